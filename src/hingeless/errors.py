@@ -1,0 +1,48 @@
+"""Exceptions raised by hingeless.
+
+Every error a user can cause by their input is a :class:`HingelessError`. Each class
+also subclasses the matching built-in (``ValueError``, ``RuntimeError``), so callers can
+catch either. The message is one line that names the parameter and what is allowed; the
+command-line interface prints it and exits with status 2.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "HingelessError",
+    "ParameterError",
+    "CaseFileError",
+    "ConvergenceError",
+]
+
+
+class HingelessError(Exception):
+    """Base class of every error hingeless raises for a user's input or a failed solve."""
+
+
+class ParameterError(HingelessError, ValueError):
+    """A parameter is unknown, missing, of the wrong type or out of its allowed range."""
+
+
+class CaseFileError(HingelessError, ValueError):
+    """A case file cannot be read, is not valid TOML, or has an unknown key."""
+
+
+class ConvergenceError(HingelessError, RuntimeError):
+    """A nonlinear solve (equilibrium Newton iteration, root bracketing) did not converge.
+
+    Attributes
+    ----------
+    theta : float or None
+        Collective pitch at which the solve failed [rad].
+    residual : float or None
+        Norm of the residual at the last iterate [-].
+    iterations : int or None
+        Iterations taken.
+    """
+
+    def __init__(self, message: str, *, theta=None, residual=None, iterations=None):
+        super().__init__(message)
+        self.theta = theta
+        self.residual = residual
+        self.iterations = iterations
