@@ -1,0 +1,32 @@
+# Set-up and everyday commands for hingeless. Everything runs in .venv, which `venv`
+# creates and installs into; the stamp .venv/.installed is redone when pyproject.toml
+# changes, so a new dependency is installed by the next `make` of any target.
+
+PYTHON ?= python3
+VENV := .venv
+STAMP := $(VENV)/.installed
+CASE := seed-eq15
+THETA := 0.195
+
+.PHONY: venv demo test bench
+
+venv: $(STAMP)
+
+$(VENV)/bin/python:
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP): pyproject.toml | $(VENV)/bin/python
+	$(VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(VENV)/bin/python -m pip install -e ".[test,io,plot]"
+	touch $(STAMP)
+
+demo: venv
+	$(VENV)/bin/hingeless equilibrium --case $(CASE) --theta $(THETA)
+	$(VENV)/bin/hingeless stability --case $(CASE) --theta $(THETA)
+	$(VENV)/bin/hingeless flutter --case $(CASE)
+
+test: venv
+	$(VENV)/bin/python -m pytest -q
+
+bench: venv
+	$(VENV)/bin/python benchmarks/run.py
