@@ -1,0 +1,110 @@
+"""Strip-theory section loads: quasi-steady lift and drag, and Greenberg's unsteady terms.
+
+All quantities are nondimensional (velocities by ΩR, time by 1/Ω, forces per unit length by
+mΩ²R, moments per unit length by mΩ²R²); see ``docs/theory.md``, section "Aerodynamics".
+The functions take arrays of any shape (including complex ones, for complex-step
+derivatives) and never branch on their values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["AERO_MODELS", "SectionCoefficients", "section_loads"]
+
+AERO_MODELS = ("greenberg", "quasi-steady")
+"""Names of the aerodynamic models; ``"greenberg"`` is the seed's."""
+
+
+@dataclass(frozen=True)
+class SectionCoefficients:
+    """Constants of the section loads.
+
+    Attributes
+    ----------
+    lift_factor : float
+        :math:`\\gamma/6 = \\rho a c R/(2m)`, the circulatory-load factor [-].
+    drag_ratio : float
+        :math:`c_{d0}/a` [-].
+    semichord : float
+        b = c/(2R) [-].
+    potential_ratio : float
+        :math:`2\\pi/a`, the non-circulatory (potential-flow) loads relative to the
+        circulatory factor [-].
+    unsteady : bool
+        True for Greenberg's model (pitch-rate, non-circulatory and free-stream-rate terms).
+    """
+
+    lift_factor: float
+    drag_ratio: float
+    semichord: float
+    potential_ratio: float
+    unsteady: bool
+
+    @classmethod
+    def from_blade(cls, blade, aero: str) -> "SectionCoefficients":
+        """Coefficients of a blade for the named aerodynamic model."""
+        return cls(
+            lift_factor=blade.lock_number / 6.0,
+            drag_ratio=blade.drag_coefficient / blade.lift_slope,
+            semichord=0.5 * blade.chord,
+            potential_ratio=2.0 * np.pi / blade.lift_slope,
+            unsteady=(aero == "greenberg"),
+        )
+
+
+def section_loads(coef: SectionCoefficients, tangential, normal, tangential_rate, normal_rate,
+                  pitch, pitch_rate, pitch_acceleration):
+    """Aerodynamic forces and pitching moment per unit length on a blade section.
+
+    Parameters
+    ----------
+    coef : SectionCoefficients
+    tangential : array_like
+        :math:`U_T`, air speed along the chord, toward the trailing edge [ΩR].
+    normal : array_like
+        :math:`U_P`, blade speed relative to the air along the section normal, up (inflow
+        plus flap velocity) [ΩR].
+    tangential_rate, normal_rate : array_like
+        :math:`\\dot U_T`, :math:`\\dot U_P` [Ω²R].
+    pitch : array_like
+        :math:`\\theta_1`, geometric pitch of the section, nose up [rad].
+    pitch_rate, pitch_acceleration : array_like
+        :math:`\\dot\\theta_1` [rad/rev·Ω], :math:`\\ddot\\theta_1` [rad Ω²].
+
+    Returns
+    -------
+    lag_force : array_like
+        :math:`F_2`, in-plane force toward the leading edge [mΩ²R].
+    flap_force : array_like
+        :math:`F_3`, force normal to the disk, up [mΩ²R].
+    moment : array_like
+        :math:`M_\\phi`, pitching moment about the elastic axis (quarter chord), nose up
+        [mΩ²R²]; zero for the quasi-steady model.
+
+    Notes
+    -----
+    Circulatory normal velocity :math:`w_c = U_T\\theta_1 - U_P\\,(+\\,b\\dot\\theta_1)`, lift
+    :math:`L_C = (\\gamma/6)U_T w_c` normal to the relative wind, drag
+    :math:`D = (\\gamma/6)(c_{d0}/a)U_T^2` along it. Greenberg adds the non-circulatory lift
+    :math:`(\\gamma/6)(2\\pi/a)(b/2)[\\tfrac{d}{d\\psi}(U_T\\theta_1 - U_P) + (b/2)\\ddot\\theta_1]`
+    and the moment :math:`-(\\gamma/6)(2\\pi/a)(b^2/4)[\\tfrac{d}{d\\psi}(U_T\\theta_1 - U_P)
+    + U_T\\dot\\theta_1 + \\tfrac34 b\\ddot\\theta_1]` (C(k) = 1).
+    """
+    g = coef.lift_factor
+    b = coef.semichord
+    downwash = tangential * pitch - normal
+    circulation = downwash + b * pitch_rate if coef.unsteady else downwash
+    flap_force = g * (tangential * circulation - coef.drag_ratio * tangential * normal)
+    lag_force = -g * (normal * circulation + coef.drag_ratio * tangential * tangential)
+    if not coef.unsteady:
+        return lag_force, flap_force, np.zeros_like(flap_force)
+    downwash_rate = tangential_rate * pitch + tangential * pitch_rate - normal_rate
+    potential = g * coef.potential_ratio
+    flap_force = flap_force + potential * 0.5 * b * (downwash_rate + 0.5 * b * pitch_acceleration)
+    moment = -potential * 0.25 * b * b * (
+        downwash_rate + tangential * pitch_rate + 0.75 * b * pitch_acceleration
+    )
+    return lag_force, flap_force, moment

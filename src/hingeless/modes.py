@@ -1,0 +1,333 @@
+"""Assumed mode shapes, quadrature and the tables the residual is built from.
+
+The bending shapes are the non-rotating, uncoupled modes of a uniform cantilever,
+normalised so that :math:`\\int_0^1 \\psi_j^2\\,dx = 1` (tip value :math:`2(-1)^{j+1}`);
+the torsion shapes are :math:`\\vartheta_j = \\sqrt{2}\\sin\\gamma_j x` with
+:math:`\\gamma_j = \\pi(j-1/2)`. See ``docs/theory.md`` (section "Galerkin reduction").
+
+Everything here is computed once per number of modes and kept in a :class:`ModeBasis`:
+the shapes and their derivatives at the Gauss-Legendre nodes, the quadrature weights and
+the spectral matrices that give :math:`\\int_0^x` and :math:`\\int_x^1` at the nodes. The
+residual then only multiplies these tables.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.polynomial import legendre as _legendre
+from scipy.optimize import brentq
+
+from .errors import ParameterError
+
+__all__ = [
+    "MAX_MODES",
+    "cantilever_roots",
+    "cantilever_alpha",
+    "bending_shapes",
+    "torsion_shapes",
+    "quadrature",
+    "ModeBasis",
+    "elastic_basis",
+    "rigid_basis",
+]
+
+MAX_MODES = 20
+"""Largest number of modes per direction that the stable evaluation is verified for."""
+
+
+def _check_modes(count: int) -> int:
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)):
+        raise ParameterError(f"modes must be an integer from 1 to {MAX_MODES}, got {count!r}")
+    if not 1 <= int(count) <= MAX_MODES:
+        raise ParameterError(f"modes must be an integer from 1 to {MAX_MODES}, got {count}")
+    return int(count)
+
+
+def _sech(beta):
+    e = np.exp(-beta)
+    return 2.0 * e / (1.0 + e * e)
+
+
+@functools.lru_cache(maxsize=None)
+def cantilever_roots(count: int) -> tuple[float, ...]:
+    """Roots of the clamped-free frequency equation :math:`\\cos\\beta\\cosh\\beta = -1`.
+
+    Parameters
+    ----------
+    count : int
+        Number of roots, 1 to 20 [-].
+
+    Returns
+    -------
+    tuple of float
+        :math:`\\beta_1 < \\beta_2 < \\dots` [-] (1.8751041, 4.6940911, 7.8547574, ...).
+
+    Notes
+    -----
+    The equation is solved as :math:`\\cos\\beta + \\operatorname{sech}\\beta = 0`, which has
+    exactly one root in each interval :math:`((j-1)\\pi, j\\pi)` for j >= 1 and stays well
+    conditioned for large :math:`\\beta`.
+    """
+    count = _check_modes(count)
+
+    def f(beta):
+        return np.cos(beta) + _sech(beta)
+
+    roots = []
+    for j in range(1, count + 1):
+        lo, hi = (j - 1) * np.pi + 1e-9, j * np.pi
+        roots.append(brentq(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return tuple(roots)
+
+
+def cantilever_alpha(beta: float) -> tuple[float, float]:
+    """Mode constant :math:`\\alpha` of a cantilever mode and the growing-exponential amplitude.
+
+    Parameters
+    ----------
+    beta : float
+        Root of the frequency equation [-].
+
+    Returns
+    -------
+    alpha : float
+        :math:`\\alpha = (\\sinh\\beta - \\sin\\beta)/(\\cosh\\beta + \\cos\\beta)` [-].
+    growing : float
+        :math:`A = \\tfrac12 e^{\\beta}(1-\\alpha)`, the coefficient of :math:`e^{\\beta(x-1)}`,
+        computed without the cancellation in :math:`1-\\alpha` [-].
+    """
+    e = np.exp(-beta)
+    sinh_b = 0.5 * (1.0 - e * e)  # sinh(beta) * e^{-beta}
+    cosh_b = 0.5 * (1.0 + e * e)  # cosh(beta) * e^{-beta}
+    s, c = np.sin(beta), np.cos(beta)
+    alpha = (sinh_b - s * e) / (cosh_b + c * e)
+    # 1 - alpha = (cosh b - sinh b + cos b + sin b)/(cosh b + cos b), and
+    # cosh b - sinh b = e^{-b}; so A = (1/2)(e^{-b} + cos b + sin b)/(e^{-b} cosh b + e^{-b} cos b).
+    growing = 0.5 * (e + c + s) / (cosh_b + c * e)
+    return float(alpha), float(growing)
+
+
+def bending_shapes(x: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Cantilever mode shapes and their first two derivatives.
+
+    Parameters
+    ----------
+    x : array_like
+        Stations :math:`0 \\le x \\le 1` [-, fraction of R].
+    count : int
+        Number of modes, 1 to 20 [-].
+
+    Returns
+    -------
+    shape, slope, curvature : ndarray, shape (count, len(x))
+        :math:`\\psi_j(x)`, :math:`\\psi_j'(x)`, :math:`\\psi_j''(x)` [-].
+
+    Notes
+    -----
+    Evaluated as :math:`\\psi = A e^{\\beta(x-1)} + \\tfrac12(1+\\alpha)e^{-\\beta x}
+    - \\cos\\beta x + \\alpha\\sin\\beta x`, which is algebraically the textbook
+    :math:`\\cosh\\beta x - \\cos\\beta x - \\alpha(\\sinh\\beta x - \\sin\\beta x)` but has no
+    difference of large numbers.
+    """
+    x = np.asarray(x, dtype=float)
+    roots = cantilever_roots(count)
+    shape = np.empty((count, x.size))
+    slope = np.empty_like(shape)
+    curvature = np.empty_like(shape)
+    for j, beta in enumerate(roots):
+        alpha, growing = cantilever_alpha(beta)
+        grow = growing * np.exp(beta * (x - 1.0))
+        decay = 0.5 * (1.0 + alpha) * np.exp(-beta * x)
+        c, s = np.cos(beta * x), np.sin(beta * x)
+        shape[j] = grow + decay - c + alpha * s
+        slope[j] = beta * (grow - decay + s + alpha * c)
+        curvature[j] = beta**2 * (grow + decay + c - alpha * s)
+    return shape, slope, curvature
+
+
+def torsion_shapes(x: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Clamped-free torsion shapes :math:`\\sqrt2\\sin\\gamma_j x` and their slopes.
+
+    Parameters
+    ----------
+    x : array_like
+        Stations [-, fraction of R].
+    count : int
+        Number of modes [-].
+
+    Returns
+    -------
+    shape, slope : ndarray, shape (count, len(x))
+        :math:`\\vartheta_j(x)` and :math:`\\vartheta_j'(x)` [-].
+    """
+    x = np.asarray(x, dtype=float)
+    gamma = np.pi * (np.arange(1, count + 1) - 0.5)[:, None]
+    return np.sqrt(2.0) * np.sin(gamma * x), np.sqrt(2.0) * gamma * np.cos(gamma * x)
+
+
+@functools.lru_cache(maxsize=None)
+def quadrature(nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes on [0, 1] with weights and a spectral integration matrix.
+
+    Parameters
+    ----------
+    nodes : int
+        Number of nodes [-].
+
+    Returns
+    -------
+    x : ndarray, shape (nodes,)
+        Nodes [-].
+    weights : ndarray, shape (nodes,)
+        Weights; ``weights @ f(x)`` integrates polynomials of degree < 2*nodes exactly [-].
+    from_root : ndarray, shape (nodes, nodes)
+        ``from_root @ f(x)`` gives :math:`\\int_0^{x_k} p(\\xi)\\,d\\xi` at each node, with
+        p the interpolating polynomial of degree nodes-1 through the nodal values [-].
+    """
+    t, w = _legendre.leggauss(nodes)
+    x = 0.5 * (t + 1.0)
+    vander = _legendre.legvander(t, nodes - 1)  # vander[k, n] = P_n(t_k)
+    integrated = np.empty_like(vander)
+    for n in range(nodes):
+        coef = np.zeros(nodes)
+        coef[n] = 1.0
+        integrated[:, n] = _legendre.legval(t, _legendre.legint(coef, lbnd=-1.0, scl=0.5))
+    # Orthogonality gives the inverse of the Vandermonde matrix in closed form.
+    norm = (2.0 * np.arange(nodes) + 1.0) / 2.0
+    inverse = (vander * w[:, None]).T * norm[:, None]
+    from_root = integrated @ inverse
+    return x, 0.5 * w, from_root
+
+
+@dataclass(frozen=True, eq=False)
+class ModeBasis:
+    """Shapes, derivatives and quadrature tables of one Galerkin basis.
+
+    Built once per analysis (per kind and number of modes); every array is read-only.
+
+    Attributes
+    ----------
+    kind : str
+        ``"elastic"`` (cantilever bending modes) or ``"rigid"`` (one shape, x).
+    bending_count, torsion_count : int
+        Shapes per bending direction and torsion shapes (0 when torsion is rigid) [-].
+    x, weights : ndarray
+        Quadrature nodes and weights on [0, 1] [-].
+    from_root, to_tip : ndarray
+        Matrices giving :math:`\\int_0^{x}` and :math:`\\int_{x}^1` at the nodes [-].
+    shape, slope, curvature : ndarray, shape (bending_count, nodes)
+        Bending shapes and derivatives at the nodes [-].
+    twist, twist_slope : ndarray, shape (torsion_count, nodes)
+        Torsion shapes and slopes at the nodes [-].
+    tip_bending, tip_twist : ndarray
+        Shape values at x = 1 [-].
+    twist_75 : ndarray
+        Torsion shape values at x = 0.75, for the inflow [-].
+    """
+
+    kind: str
+    bending_count: int
+    torsion_count: int
+    x: np.ndarray
+    weights: np.ndarray
+    from_root: np.ndarray
+    to_tip: np.ndarray
+    shape: np.ndarray
+    slope: np.ndarray
+    curvature: np.ndarray
+    twist: np.ndarray
+    twist_slope: np.ndarray
+    tip_bending: np.ndarray
+    tip_twist: np.ndarray
+    twist_75: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """Number of generalized coordinates, 2 * bending_count + torsion_count [-]."""
+        return 2 * self.bending_count + self.torsion_count
+
+
+def default_nodes(count: int) -> int:
+    """Quadrature nodes used for ``count`` modes: exact to rounding for every modal integral."""
+    return 30 + 4 * count
+
+
+def _freeze(**arrays):
+    out = {}
+    for key, value in arrays.items():
+        value = np.ascontiguousarray(value, dtype=float)
+        value.setflags(write=False)
+        out[key] = value
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None) -> ModeBasis:
+    """Galerkin basis of ``count`` cantilever bending modes per direction and torsion modes.
+
+    Parameters
+    ----------
+    count : int
+        N, modes per direction, 1 to 20 [-].
+    torsion : bool
+        Include N torsion modes (False: torsionally rigid blade, φ ≡ 0).
+    nodes : int, optional
+        Quadrature nodes (default :func:`default_nodes`).
+
+    Returns
+    -------
+    ModeBasis
+    """
+    count = _check_modes(count)
+    nodes = default_nodes(count) if nodes is None else int(nodes)
+    x, weights, from_root = quadrature(nodes)
+    shape, slope, curvature = bending_shapes(x, count)
+    n_twist = count if torsion else 0
+    twist, twist_slope = torsion_shapes(x, n_twist)
+    tip = bending_shapes(np.array([1.0]), count)[0][:, 0]
+    tip_twist = torsion_shapes(np.array([1.0]), n_twist)[0][:, 0]
+    twist_75 = torsion_shapes(np.array([0.75]), n_twist)[0][:, 0]
+    to_tip = weights[None, :] - from_root
+    return ModeBasis(
+        kind="elastic",
+        bending_count=count,
+        torsion_count=n_twist,
+        **_freeze(
+            x=x, weights=weights, from_root=from_root, to_tip=to_tip, shape=shape,
+            slope=slope, curvature=curvature, twist=twist, twist_slope=twist_slope,
+            tip_bending=tip, tip_twist=tip_twist, twist_75=twist_75,
+        ),
+    )
+
+
+@functools.lru_cache(maxsize=4)
+def rigid_basis(nodes: int = 24) -> ModeBasis:
+    """Basis of the rigid blade hinged at the root: v = x ζ, w = x β, no torsion.
+
+    Parameters
+    ----------
+    nodes : int
+        Quadrature nodes [-].
+
+    Returns
+    -------
+    ModeBasis
+        With ``bending_count = 1``, ``torsion_count = 0``; the generalized coordinates are
+        the lag angle ζ and the flap angle β [rad].
+    """
+    x, weights, from_root = quadrature(nodes)
+    empty = np.zeros((0, nodes))
+    return ModeBasis(
+        kind="rigid",
+        bending_count=1,
+        torsion_count=0,
+        **_freeze(
+            x=x, weights=weights, from_root=from_root, to_tip=weights[None, :] - from_root,
+            shape=x[None, :], slope=np.ones((1, nodes)), curvature=np.zeros((1, nodes)),
+            twist=empty, twist_slope=empty, tip_bending=np.ones(1), tip_twist=np.zeros(0),
+            twist_75=np.zeros(0),
+        ),
+    )
