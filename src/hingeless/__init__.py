@@ -1,0 +1,36 @@
+"""hingeless: vibration and aeroelastic stability of elastic hingeless rotor blades in hover.
+
+The pipeline: parameters (:mod:`hingeless.parameters`) → modes (:mod:`hingeless.modes`) →
+equations (:mod:`hingeless.equations`, the single nonlinear residual) → equilibrium
+(:mod:`hingeless.equilibrium`) → stability (:mod:`hingeless.stability`). The functions of
+:mod:`hingeless.analysis` run it for a case. Conventions and the derivation are in
+``docs/theory.md``.
+"""
+
+from .analysis import (
+    build_equations,
+    critical_pitch,
+    equilibria,
+    equilibrium,
+    frequencies,
+    resolve_case,
+    stability,
+    stability_sweep,
+)
+from .equations import BladeEquations
+from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .errors import CaseFileError, ConvergenceError, HingelessError, ParameterError
+from .parameters import BUILTIN_CASES, Blade, Case, Options, builtin_case, load_case
+from .stability import CriticalPitch, Root, Stability, analyze
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Blade", "Options", "Case", "BUILTIN_CASES", "builtin_case", "load_case", "resolve_case",
+    "BladeEquations", "Equilibrium", "solve_equilibrium", "solve_equilibria",
+    "Stability", "Root", "analyze", "CriticalPitch",
+    "build_equations", "equilibrium", "equilibria", "stability", "stability_sweep",
+    "frequencies", "critical_pitch",
+    "HingelessError", "ParameterError", "CaseFileError", "ConvergenceError",
+    "__version__",
+]

@@ -1,0 +1,149 @@
+"""The pipeline for users: case → equations → equilibrium → stability → critical pitch.
+
+Functions here take a :class:`hingeless.parameters.Case` (or a built-in case name) and
+return result objects; they never print.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from .equations import BladeEquations
+from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .parameters import Case, Options, load_case
+from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
+
+__all__ = [
+    "resolve_case",
+    "build_equations",
+    "equivalent_rigid_frequencies",
+    "equilibrium",
+    "equilibria",
+    "stability",
+    "stability_sweep",
+    "frequencies",
+    "critical_pitch",
+]
+
+
+def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **settings) -> Case:
+    """A Case from a Case, a built-in name or a case-file path, with settings applied.
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        Default ``"seed-eq15"``.
+    vacuum : bool
+        Remove the aerodynamics (Lock number 0).
+    **settings
+        Any Blade or Options field.
+    """
+    if case is None:
+        case = "seed-eq15"
+    if not isinstance(case, Case):
+        case = load_case(case)
+    if vacuum:
+        settings["lock_number"] = 0.0
+    return case.replace(**settings) if settings else case
+
+
+@functools.lru_cache(maxsize=256)
+def equivalent_rigid_frequencies(blade, modes: int = 6) -> tuple[float, float]:
+    """First rotating flap and lag frequencies of the elastic blade in vacuo at θ = 0.
+
+    Used as the default ``flap_frequency`` and ``lag_frequency`` of the rigid-blade model.
+
+    Parameters
+    ----------
+    blade : Blade
+    modes : int
+        Galerkin modes [-].
+
+    Returns
+    -------
+    (flap, lag) : tuple of float
+        [per rev]
+    """
+    from dataclasses import replace
+
+    bare = replace(blade, lock_number=0.0, precone=0.0)
+    eqs = BladeEquations(bare, Options(modes=modes, torsion="rigid"))
+    mass, _, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+    out = []
+    for direction in ("flap", "lag"):
+        idx = eqs.directions == direction
+        values = np.linalg.eigvals(np.linalg.solve(mass[np.ix_(idx, idx)],
+                                                    stiffness[np.ix_(idx, idx)]))
+        out.append(float(np.sqrt(np.min(values.real))))
+    return tuple(out)
+
+
+@functools.lru_cache(maxsize=256)
+def _equations(case: Case) -> BladeEquations:
+    rigid = None
+    if case.options.model == "rigid" and (
+        case.blade.flap_frequency is None or case.blade.lag_frequency is None
+    ):
+        rigid = equivalent_rigid_frequencies(case.blade, case.options.modes)
+    return BladeEquations(case.blade, case.options, rigid_frequencies=rigid)
+
+
+def build_equations(case: Case | str | None = None, **settings) -> BladeEquations:
+    """The :class:`BladeEquations` of a case (cached per case)."""
+    return _equations(resolve_case(case, **settings))
+
+
+def equilibrium(case: Case | str | None = None, theta: float = 0.0, **settings) -> Equilibrium:
+    """Steady equilibrium at pitch ``theta`` [rad], by continuation from θ = 0."""
+    eqs = build_equations(case, **settings)
+    return equilibria(eqs, [theta])[0]
+
+
+def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
+    """Equilibria at each pitch of ``thetas`` [rad], continued from θ = 0 in steps ≤ 0.05."""
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    order = np.argsort(thetas)
+    path = _path(thetas[order])
+    solved = solve_equilibria(equations, path)
+    lookup = {eq.theta: eq for eq in solved}
+    out = [None] * len(thetas)
+    for index in order:
+        out[index] = lookup[float(thetas[index])]
+    return out
+
+
+def _path(sorted_thetas, step=0.05):
+    """Continuation path from 0 through the sorted targets, with steps of at most ``step``."""
+    path = []
+    current = 0.0
+    for target in sorted_thetas:
+        count = int(np.ceil(abs(target - current) / step))
+        path.extend(np.linspace(current, target, count + 1)[1:] if count else [target])
+        current = target
+    return [float(t) for t in ([0.0] + path)]
+
+
+def stability(case: Case | str | None = None, theta: float = 0.0, **settings) -> Stability:
+    """Linear stability about the equilibrium at pitch ``theta`` [rad]."""
+    eqs = build_equations(case, **settings)
+    return analyze(eqs, equilibria(eqs, [theta])[0])
+
+
+def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
+    """Stability at each pitch of ``thetas`` [rad], with continuation."""
+    eqs = build_equations(case, **settings)
+    return [analyze(eqs, eq) for eq in equilibria(eqs, thetas)]
+
+
+def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
+    """Roots at pitch ``theta`` in ascending frequency (pass ``vacuum=True`` for in vacuo)."""
+    return stability(case, theta, **settings).by_frequency()
+
+
+def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: float = 0.6,
+                   **settings) -> CriticalPitch:
+    """Critical (flutter) pitch of a case in [start, stop] [rad]; see
+    :func:`hingeless.stability.critical_pitch`."""
+    return _critical_pitch(build_equations(case, **settings), start, stop)

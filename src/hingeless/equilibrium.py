@@ -1,0 +1,225 @@
+"""Nonlinear steady equilibrium of the blade at a collective pitch.
+
+The unknowns are the generalized coordinates q and the uniform inflow λ; the equations are
+the static residual R(q, 0, 0; θ, λ) = 0 of :class:`hingeless.equations.BladeEquations`
+and the momentum inflow balance. Newton's method with the exact (complex-step) Jacobian of
+that residual, with continuation in θ: see ``docs/theory.md``, section "Equilibrium".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .equations import BladeEquations
+from .errors import ConvergenceError
+
+__all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria"]
+
+RESIDUAL_TOLERANCE = 1e-11
+"""Converged when the largest residual is below this [generalized force, mΩ²R²]..."""
+STEP_TOLERANCE = 1e-13
+"""... or when the largest Newton step is below this [-]."""
+MAX_ITERATIONS = 40
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """A converged steady equilibrium.
+
+    Attributes
+    ----------
+    theta : float
+        Collective pitch θ [rad].
+    coordinates : ndarray, shape (n,)
+        Generalized coordinates q (lag V_j, flap W_j, torsion Φ_j) [-].
+    inflow : float
+        Uniform induced inflow λ, positive down [ΩR].
+    tip_flap, tip_lag : float
+        Tip flap w (up) and lag v (toward the leading edge) deflections [R].
+    tip_twist : float
+        Tip elastic twist φ, nose up [rad].
+    residual : float
+        Largest absolute residual at the solution [mΩ²R²].
+    iterations : int
+        Newton iterations taken.
+    coordinate_names : tuple of str
+        Names of the coordinates.
+    """
+
+    theta: float
+    coordinates: np.ndarray = field(repr=False)
+    inflow: float
+    tip_flap: float
+    tip_lag: float
+    tip_twist: float
+    residual: float
+    iterations: int
+    coordinate_names: tuple = field(repr=False, default=())
+
+    converged = True
+    """Always True: a solve that does not converge raises :class:`ConvergenceError`."""
+
+    def tip(self) -> dict:
+        """Tip deflections ``{"w", "v", "phi"}`` [R, R, rad]."""
+        return {"w": self.tip_flap, "v": self.tip_lag, "phi": self.tip_twist}
+
+    def to_dict(self) -> dict:
+        """Plain-Python summary (JSON-ready)."""
+        return {
+            "theta": self.theta,
+            "tip": self.tip(),
+            "inflow": self.inflow,
+            "residual": self.residual,
+            "iterations": self.iterations,
+            "coordinates": dict(zip(self.coordinate_names, map(float, self.coordinates))),
+        }
+
+
+def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int):
+    n = equations.size
+    z = np.concatenate([np.asarray(q0, dtype=float), [float(lam0)]])
+    residual, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+    norm = np.max(np.abs(residual))
+    for iteration in range(1, max_iterations + 1):
+        try:
+            step = np.linalg.solve(jacobian, -residual)
+        except np.linalg.LinAlgError:
+            return z, norm, iteration, False
+        # Backtracking: accept the full step unless it makes the residual larger.
+        scale = 1.0
+        for _ in range(12):
+            trial = z + scale * step
+            new_residual, new_jacobian = equations.static_jacobian(trial[:n], theta, trial[n])
+            new_norm = np.max(np.abs(new_residual))
+            if np.isfinite(new_norm) and (new_norm <= norm or new_norm < RESIDUAL_TOLERANCE):
+                break
+            scale *= 0.5
+        else:
+            return z, norm, iteration, False
+        z, residual, jacobian, norm = trial, new_residual, new_jacobian, new_norm
+        step_size = scale * np.max(np.abs(step))
+        if norm < RESIDUAL_TOLERANCE or step_size < STEP_TOLERANCE * max(1.0, np.max(np.abs(z))):
+            return z, norm, iteration, True
+    return z, norm, max_iterations, False
+
+
+def _package(equations, theta, z, norm, iterations) -> Equilibrium:
+    n = equations.size
+    q = z[:n].copy()
+    q.setflags(write=False)
+    w, v, phi = equations.tip(q)
+    return Equilibrium(
+        theta=float(theta), coordinates=q, inflow=float(z[n]), tip_flap=float(w),
+        tip_lag=float(v), tip_twist=float(phi), residual=float(norm),
+        iterations=int(iterations), coordinate_names=tuple(equations.coordinate_names),
+    )
+
+
+def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibrium | None = None,
+                      *, coordinates=None, inflow=None,
+                      max_iterations: int = MAX_ITERATIONS) -> Equilibrium:
+    """Steady equilibrium at one collective pitch.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+        The blade's equations.
+    theta : float
+        Collective pitch θ [rad].
+    guess : Equilibrium, optional
+        Starting point (for example the solution at a nearby pitch).
+    coordinates, inflow : optional
+        Explicit starting coordinates [-] and inflow [ΩR]; default the undeformed blade
+        with the closed-form inflow at θ.
+    max_iterations : int
+        Newton iteration limit.
+
+    Returns
+    -------
+    Equilibrium
+
+    Raises
+    ------
+    ConvergenceError
+        If Newton's method does not converge; the message gives θ, the residual and the
+        iterations.
+    """
+    if guess is not None:
+        q0, lam0 = guess.coordinates, guess.inflow
+    else:
+        q0 = np.zeros(equations.size) if coordinates is None else coordinates
+        lam0 = equations.initial_inflow(theta) if inflow is None else inflow
+    z, norm, iterations, ok = _newton(equations, theta, q0, lam0, max_iterations)
+    if not ok:
+        raise ConvergenceError(
+            f"equilibrium did not converge at theta = {theta:.6g} rad: largest residual "
+            f"{norm:.3g} after {iterations} Newton iterations (try a smaller theta step or "
+            "check the stiffness parameters)",
+            theta=theta, residual=norm, iterations=iterations,
+        )
+    return _package(equations, theta, z, norm, iterations)
+
+
+def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
+                     max_halvings: int = 8) -> list[Equilibrium]:
+    """Equilibria along a sequence of pitch angles, by continuation.
+
+    Each solve starts from a secant extrapolation of the previous two solutions; a step
+    that fails is halved (up to ``max_halvings`` times) before the sweep gives up.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    thetas : sequence of float
+        Pitch angles in the order to visit them [rad].
+    start : Equilibrium, optional
+        A known solution to continue from.
+    max_halvings : int
+        Step halvings allowed for one step.
+
+    Returns
+    -------
+    list of Equilibrium
+        One per entry of ``thetas``.
+
+    Raises
+    ------
+    ConvergenceError
+        If a step fails even after halving.
+    """
+    thetas = [float(t) for t in np.atleast_1d(thetas)]
+    results: list[Equilibrium] = []
+    history: list[Equilibrium] = [] if start is None else [start]
+    for theta in thetas:
+        target = theta
+        depth = 0
+        while True:
+            try:
+                solution = _continue(equations, target, history)
+            except ConvergenceError:
+                if not history or depth >= max_halvings:
+                    raise
+                depth += 1
+                target = 0.5 * (history[-1].theta + target)
+                continue
+            history = (history + [solution])[-2:]
+            if target == theta:
+                break
+            target, depth = theta, 0
+        results.append(solution)
+    return results
+
+
+def _continue(equations, theta, history):
+    if not history:
+        return solve_equilibrium(equations, theta)
+    last = history[-1]
+    if len(history) == 1 or history[-1].theta == history[-2].theta:
+        return solve_equilibrium(equations, theta, last)
+    prev = history[-2]
+    ratio = (theta - last.theta) / (last.theta - prev.theta)
+    q0 = last.coordinates + ratio * (last.coordinates - prev.coordinates)
+    lam0 = last.inflow + ratio * (last.inflow - prev.inflow)
+    return solve_equilibrium(equations, theta, coordinates=q0, inflow=lam0)

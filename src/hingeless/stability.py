@@ -1,0 +1,355 @@
+"""Linear stability about the equilibrium: eigenvalues, labels, critical pitch.
+
+M, C and K are the exact derivatives of the residual at the equilibrium
+(:meth:`hingeless.equations.BladeEquations.linearize`); the eigenvalues s = σ + iω of the
+first-order system are given per rev. Conventions (``docs/theory.md``, "Conventions"):
+frequency ω = Im s ≥ 0 [per rev], decay rate −σ [per rev], damping ratio ζ = −σ/|s|.
+Each root is labelled ``"lag"``, ``"flap"`` or ``"torsion"`` by the direction that holds
+the largest share of its kinetic energy (structural mass); a root whose largest share is
+below :data:`MIXED_THRESHOLD` is flagged as mixed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .equations import DIRECTIONS, BladeEquations
+from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .errors import ConvergenceError, ParameterError
+
+__all__ = [
+    "MIXED_THRESHOLD",
+    "Root",
+    "Stability",
+    "analyze",
+    "eigen_analysis",
+    "CriticalPitch",
+    "critical_pitch",
+]
+
+MIXED_THRESHOLD = 0.7
+"""A root whose dominant kinetic-energy fraction is below this is flagged ``mixed``."""
+
+UNSTABLE_TOLERANCE = 1e-9
+"""Real parts above this count as unstable [per rev]; in vacuo roots sit at ±1e-14."""
+
+
+@dataclass(frozen=True)
+class Root:
+    """One eigenvalue of the linearized blade (one per conjugate pair).
+
+    Attributes
+    ----------
+    real : float
+        σ, real part of s [per rev]; positive is unstable.
+    imag : float
+        ω, imaginary part of s, ≥ 0 [per rev].
+    label : str
+        ``"lag"``, ``"flap"`` or ``"torsion"``.
+    fractions : dict
+        Kinetic-energy fraction in each direction [-], summing to 1.
+    mixed : bool
+        True when no direction holds at least :data:`MIXED_THRESHOLD` of the energy.
+    """
+
+    real: float
+    imag: float
+    label: str
+    fractions: dict
+    mixed: bool
+
+    @property
+    def frequency(self) -> float:
+        """Damped frequency ω = Im s [per rev]."""
+        return self.imag
+
+    @property
+    def decay_rate(self) -> float:
+        """Decay rate −σ [per rev]; negative when unstable."""
+        return -self.real
+
+    @property
+    def damping_ratio(self) -> float:
+        """Damping ratio −σ/|s| [-]."""
+        modulus = np.hypot(self.real, self.imag)
+        return float(-self.real / modulus) if modulus > 0 else 0.0
+
+    def to_dict(self) -> dict:
+        """JSON-ready record (the ``stability --json`` contract)."""
+        return {
+            "real": self.real, "imag": self.imag, "frequency": self.frequency,
+            "damping_ratio": self.damping_ratio, "label": self.label,
+            "fractions": dict(self.fractions), "mixed": self.mixed,
+        }
+
+
+@dataclass(frozen=True)
+class Stability:
+    """Linear stability about one equilibrium.
+
+    Attributes
+    ----------
+    equilibrium : Equilibrium
+        The state linearized about.
+    mass, damping, stiffness : ndarray, shape (n, n)
+        M, C, K [-].
+    eigenvalues : ndarray of complex, shape (k,)
+        One root per conjugate pair (Im ≥ 0), least damped first [per rev].
+    modes : ndarray of complex, shape (n, k)
+        Generalized-coordinate part of each eigenvector, unit kinetic-energy norm.
+    fractions : ndarray, shape (k, 3)
+        Kinetic-energy fractions in (lag, flap, torsion) [-].
+    roots : tuple of Root
+        The same roots as records.
+    """
+
+    equilibrium: Equilibrium
+    mass: np.ndarray = field(repr=False)
+    damping: np.ndarray = field(repr=False)
+    stiffness: np.ndarray = field(repr=False)
+    eigenvalues: np.ndarray = field(repr=False)
+    modes: np.ndarray = field(repr=False)
+    fractions: np.ndarray = field(repr=False)
+    roots: tuple = field(repr=False)
+
+    @property
+    def theta(self) -> float:
+        """Collective pitch [rad]."""
+        return self.equilibrium.theta
+
+    @property
+    def least_stable(self) -> Root:
+        """The root with the largest real part."""
+        return self.roots[0]
+
+    @property
+    def stable(self) -> bool:
+        """True when every real part is at most :data:`UNSTABLE_TOLERANCE`."""
+        return self.least_stable.real <= UNSTABLE_TOLERANCE
+
+    def by_frequency(self) -> list:
+        """Roots in ascending frequency."""
+        return sorted(self.roots, key=lambda r: (r.imag, r.real))
+
+    def state_matrix(self) -> np.ndarray:
+        """First-order state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] of x = (q, q̇)."""
+        return state_matrix(self.mass, self.damping, self.stiffness)
+
+
+def state_matrix(mass, damping, stiffness) -> np.ndarray:
+    """First-order state matrix of M q̈ + C q̇ + K q = 0."""
+    n = mass.shape[0]
+    lower = -np.linalg.solve(mass, np.hstack([stiffness, damping]))
+    return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
+
+
+def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
+    """Eigenvalues, eigenvectors and kinetic-energy fractions of M q̈ + C q̇ + K q = 0.
+
+    Parameters
+    ----------
+    mass, damping, stiffness : ndarray, shape (n, n)
+    structural_mass : ndarray, shape (n,)
+        Diagonal structural mass of the coordinates, for the energy fractions.
+    directions : ndarray of str, shape (n,)
+        Direction of each coordinate.
+
+    Returns
+    -------
+    eigenvalues : ndarray, shape (k,)
+        One per conjugate pair (Im ≥ 0; real roots each kept), largest real part first.
+    modes : ndarray, shape (n, k)
+    fractions : ndarray, shape (k, 3)
+    """
+    n = mass.shape[0]
+    values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness))
+    scale = np.maximum(np.abs(values), 1.0)
+    keep = values.imag >= -1e-10 * scale
+    # A real root appears once; a complex pair keeps its upper member only.
+    values, vectors = values[keep], vectors[:n, keep]
+    energy = structural_mass[:, None] * np.abs(vectors) ** 2
+    fractions = np.stack(
+        [energy[directions == d].sum(axis=0) for d in DIRECTIONS], axis=1
+    )
+    total = fractions.sum(axis=1, keepdims=True)
+    fractions = fractions / total
+    vectors = vectors / np.sqrt(total[:, 0])
+    order = np.lexsort((values.imag, -values.real))
+    return values[order], vectors[:, order], fractions[order]
+
+
+def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
+    """Linearize about an equilibrium and solve the eigenproblem.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    equilibrium : Equilibrium
+
+    Returns
+    -------
+    Stability
+    """
+    mass, damping, stiffness = equations.linearize(
+        equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    )
+    values, modes, fractions = eigen_analysis(
+        mass, damping, stiffness, equations.structural_mass, equations.directions
+    )
+    roots = []
+    for value, frac in zip(values, fractions):
+        top = int(np.argmax(frac))
+        roots.append(Root(
+            real=float(value.real), imag=float(max(value.imag, 0.0)), label=DIRECTIONS[top],
+            fractions={d: float(f) for d, f in zip(DIRECTIONS, frac)},
+            mixed=bool(frac[top] < MIXED_THRESHOLD),
+        ))
+    return Stability(
+        equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
+        eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
+    )
+
+
+@dataclass(frozen=True)
+class CriticalPitch:
+    """The lowest collective pitch at which a root crosses into instability.
+
+    Attributes
+    ----------
+    theta_crit : float or None
+        Critical (flutter) pitch [rad]; None when no root crosses Re s = 0 in the range.
+    label : str or None
+        Direction of the crossing root.
+    frequency : float or None
+        Its frequency at the crossing [per rev].
+    search_range : tuple of float
+        (start, stop) of the pitch range searched [rad].
+    unstable_at_start : tuple of Root
+        Roots already unstable at the start of the range (they do not define θ_crit).
+    stability : Stability or None
+        The analysis at ``theta_crit``.
+    evaluations : int
+        Equilibrium + eigen-analyses performed.
+    """
+
+    theta_crit: float | None
+    label: str | None
+    frequency: float | None
+    search_range: tuple
+    unstable_at_start: tuple = ()
+    stability: Stability | None = field(default=None, repr=False)
+    evaluations: int = 0
+
+    def to_dict(self) -> dict:
+        """JSON-ready record (the ``flutter --json`` contract)."""
+        out = {"theta_crit": self.theta_crit, "label": self.label, "frequency": self.frequency}
+        if self.theta_crit is None:
+            out["range"] = list(self.search_range)
+        if self.unstable_at_start:
+            out["unstable_at_start"] = [
+                {"label": r.label, "frequency": r.frequency, "real": r.real}
+                for r in self.unstable_at_start
+            ]
+        return out
+
+
+def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Index into ``current`` of the root that continues each root of ``previous``.
+
+    Optimal assignment on the distance in the complex plane (small pitch steps); roots that
+    appear or vanish (a pair turning real) are matched to the nearest one left.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    cost = np.abs(previous[:, None] - current[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    index = np.argmin(cost, axis=1)
+    index[rows] = cols
+    return index
+
+
+def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6, *,
+                   step: float = 0.01, tolerance: float = 1e-8) -> CriticalPitch:
+    """Critical (flutter) pitch: the first θ in [start, stop] where a root crosses Re s = 0.
+
+    The range is scanned with continuation in steps of at most ``step``; roots are followed
+    from step to step by optimal assignment in the complex plane. The first root whose real
+    part goes from ≤ 0 to > 0 defines the bracket, which Brent's method refines on that root's
+    real part (equilibrium re-solved from the bracketing solutions) to ``tolerance``. Roots
+    that are already unstable at ``start`` are reported, not used.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    start, stop : float
+        Pitch range [rad], start < stop.
+    step : float
+        Largest scan step [rad].
+    tolerance : float
+        Absolute tolerance on θ_crit [rad].
+
+    Returns
+    -------
+    CriticalPitch
+    """
+    if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
+        raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
+    count = int(np.ceil((stop - start) / step)) + 1
+    thetas = np.linspace(start, stop, count)
+    equilibria = solve_equilibria(equations, thetas)
+    evaluations = 0
+    first = analyze(equations, equilibria[0])
+    evaluations += 1
+    at_start = tuple(r for r in first.roots if r.real > UNSTABLE_TOLERANCE)
+    was_unstable = first.eigenvalues.real > UNSTABLE_TOLERANCE
+    before = first
+    bracket = None
+    for eq in equilibria[1:]:
+        now = analyze(equations, eq)
+        evaluations += 1
+        index = match_roots(before.eigenvalues, now.eigenvalues)
+        crossing = [
+            k for k, j in enumerate(index)
+            if not was_unstable[k] and before.eigenvalues[k].real <= UNSTABLE_TOLERANCE
+            and now.eigenvalues[j].real > UNSTABLE_TOLERANCE
+        ]
+        if crossing:
+            k = max(crossing, key=lambda k: now.eigenvalues[index[k]].real)
+            bracket = (before, now, before.eigenvalues[k], now.eigenvalues[index[k]])
+            break
+        was_unstable = was_unstable[np.argsort(index)] if len(index) == len(now.eigenvalues) \
+            else now.eigenvalues.real > UNSTABLE_TOLERANCE
+        before = now
+    if bracket is None:
+        return CriticalPitch(None, None, None, (float(start), float(stop)),
+                             unstable_at_start=at_start, evaluations=evaluations)
+
+    low, high, s_low, s_high = bracket
+    cache = {}
+
+    def tracked_real(theta):
+        nonlocal evaluations
+        guess = low.equilibrium if abs(theta - low.theta) <= abs(theta - high.theta) \
+            else high.equilibrium
+        res = analyze(equations, solve_equilibria(equations, [theta], start=guess)[0])
+        evaluations += 1
+        fraction = (theta - low.theta) / (high.theta - low.theta)
+        predicted = s_low + fraction * (s_high - s_low)
+        j = int(np.argmin(np.abs(res.eigenvalues - predicted)))
+        cache[theta] = (res, j)
+        return res.eigenvalues[j].real
+
+    theta_crit = brentq(tracked_real, low.theta, high.theta, xtol=tolerance,
+                        rtol=4 * np.finfo(float).eps, maxiter=100)
+    if theta_crit not in cache:
+        tracked_real(theta_crit)
+    at, j = cache[theta_crit]
+    root = at.roots[j]
+    return CriticalPitch(
+        theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
+        search_range=(float(start), float(stop)), unstable_at_start=at_start, stability=at,
+        evaluations=evaluations,
+    )
