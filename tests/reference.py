@@ -1,0 +1,46 @@
+"""Independent reference solutions used by the tests (not the package's code paths)."""
+
+import numpy as np
+from scipy.linalg import eigh_tridiagonal
+
+# Wright, Smith, Thresher & Wang (1982), rotating uniform cantilever, flap:
+# ω̄ = ω sqrt(m R⁴/EI) against ν = Ω sqrt(m R⁴/EI). Also Hodges & Rutkowski (1981).
+WRIGHT_FLAP = {
+    0: (3.51602, 22.03449, 61.69721),
+    2: (4.13732, 22.61492, 62.27318),
+    4: (5.58500, 24.27335, 63.96676),
+    6: (7.36037, 26.80908, 66.68391),
+    8: (9.25684, 29.99538, 70.29296),
+    10: (11.20233, 33.64037, 74.64929),
+    12: (13.17015, 37.60311, 79.61448),
+}
+
+
+def torsion_frequencies_fd(kappa, inertia, trapeze, propeller, count=3, cells=4000):
+    """Torsion frequencies of -[(κ + trapeze·μ²(1-x²)/2) φ']' + propeller·φ = μ² ω² φ.
+
+    Clamped at x = 0, free at x = 1; second-order finite volumes on two grids and one
+    Richardson extrapolation (error O(h⁴)). ``inertia`` is μ², ``propeller`` the coefficient
+    of φ (μ² p cos 2θ) [-]. Returns ω [per rev].
+    """
+
+    def solve(n):
+        h = 1.0 / n
+        nodes = np.arange(1, n + 1) * h  # unknowns at x_1..x_n (x_0 = 0 clamped)
+        half = (np.arange(n) + 0.5) * h  # faces between x_{i-1} and x_i
+        a = kappa + trapeze * inertia * 0.5 * (1 - half**2)
+        mass = np.full(n, h)
+        mass[-1] = 0.5 * h  # free end: half cell
+        diag = np.empty(n)
+        diag[:-1] = (a[:-1] + a[1:]) / h
+        diag[-1] = a[-1] / h
+        diag = diag + propeller * mass
+        off = -a[1:] / h
+        # symmetric generalized problem K x = ω² μ² M x with diagonal M
+        s = 1 / np.sqrt(mass * inertia)
+        values = eigh_tridiagonal(diag * s * s, off * s[:-1] * s[1:], select="i",
+                                  select_range=(0, count - 1))[0]
+        return np.sqrt(values)
+
+    coarse, fine = solve(cells), solve(2 * cells)
+    return (4 * fine**2 - coarse**2) ** 0.5 / np.sqrt(3)

@@ -1,0 +1,123 @@
+"""Mode shapes, roots and modal integrals against published constants and mpmath.
+
+References: /work/shared/theory.md §5 (roots, α_j, Southwell coefficients, computed and
+agreeing with the published tables of cantilever constants); high-precision evaluation of
+the textbook shape formula with mpmath at 50 digits.
+"""
+
+import mpmath
+import numpy as np
+import pytest
+
+from hingeless.errors import ParameterError
+from hingeless.modes import (
+    bending_shapes,
+    cantilever_alpha,
+    cantilever_roots,
+    elastic_basis,
+    quadrature,
+    torsion_shapes,
+)
+
+BETA = [1.875104, 4.694091, 7.854757, 10.995541, 14.137168, 17.278760]
+ALPHA = [0.73409551, 1.01846732, 0.99922450, 1.00003355, 0.99999855, 1.00000006]
+SOUTHWELL = [1.19334, 6.47822, 17.85952, 36.05539]
+
+
+def test_roots_match_published_constants():
+    roots = cantilever_roots(6)
+    # The published values carry 7 significant digits: half a unit in the last place.
+    np.testing.assert_allclose(roots, BETA, atol=5e-7)
+
+
+def test_alpha_matches_published_constants():
+    alphas = [cantilever_alpha(b)[0] for b in cantilever_roots(6)]
+    np.testing.assert_allclose(alphas, ALPHA, atol=5e-9)
+
+
+def test_roots_match_mpmath_to_twenty():
+    mpmath.mp.dps = 40
+    roots = np.array(cantilever_roots(20))
+    exact = [mpmath.findroot(lambda t: mpmath.cos(t) + mpmath.sech(t), mpmath.mpf(b))
+             for b in roots]
+    # Double precision cannot do better than a few units in the last place of beta.
+    err = np.array([abs(float(e) - b) / np.spacing(b) for e, b in zip(exact, roots)])
+    assert err.max() <= 4
+    asymptotic = np.pi * (np.arange(1, 21) - 0.5)
+    np.testing.assert_allclose(roots[5:], asymptotic[5:], atol=1e-6)
+
+
+def _mp_shape(beta, x):
+    mpmath.mp.dps = 50
+    b = mpmath.findroot(lambda t: mpmath.cos(t) * mpmath.cosh(t) + 1, mpmath.mpf(beta))
+    a = (mpmath.sinh(b) - mpmath.sin(b)) / (mpmath.cosh(b) + mpmath.cos(b))
+    X = b * mpmath.mpf(x)
+    shape = mpmath.cosh(X) - mpmath.cos(X) - a * (mpmath.sinh(X) - mpmath.sin(X))
+    slope = b * (mpmath.sinh(X) + mpmath.sin(X) - a * (mpmath.cosh(X) - mpmath.cos(X)))
+    curv = b**2 * (mpmath.cosh(X) + mpmath.cos(X) - a * (mpmath.sinh(X) + mpmath.sin(X)))
+    return float(shape), float(slope), float(curv)
+
+
+@pytest.mark.parametrize("j", [0, 5, 11, 19])
+def test_stable_evaluation_matches_mpmath(j):
+    x = np.array([0.0, 0.13, 0.5, 0.87, 0.999, 1.0])
+    roots = cantilever_roots(20)
+    shape, slope, curv = bending_shapes(x, 20)
+    for k, xk in enumerate(x):
+        ref = _mp_shape(roots[j], xk)
+        scale = roots[j] ** np.arange(3)
+        got = (shape[j, k], slope[j, k], curv[j, k])
+        for g, r, sc in zip(got, ref, scale):
+            assert abs(g - r) <= 1e-12 * 2 * sc, (j, xk, g, r)
+
+
+@pytest.mark.parametrize("count", [1, 6, 20])
+def test_modal_integrals(count):
+    basis = elastic_basis(count)
+    w = basis.weights
+    eye = np.eye(count)
+    np.testing.assert_allclose((basis.shape * w) @ basis.shape.T, eye, atol=1e-12)
+    beta4 = np.array(cantilever_roots(count)) ** 4
+    np.testing.assert_allclose((basis.curvature * w) @ basis.curvature.T / beta4[None, :],
+                               eye, atol=1e-11)
+    np.testing.assert_allclose((basis.twist * w) @ basis.twist.T, eye, atol=1e-12)
+    # Tip values: bending 2(-1)^(j+1), torsion sqrt(2)(-1)^(j+1) (seed Eq. 14).
+    signs = (-1.0) ** np.arange(count)
+    np.testing.assert_allclose(basis.tip_bending, 2 * signs, atol=1e-12)
+    np.testing.assert_allclose(basis.tip_twist, np.sqrt(2) * signs, atol=1e-12)
+
+
+def test_southwell_coefficients():
+    basis = elastic_basis(6)
+    tension = 0.5 * (1 - basis.x**2)
+    diag = np.diag((basis.slope * basis.weights * tension) @ basis.slope.T)
+    np.testing.assert_allclose(diag[:4], SOUTHWELL, atol=5e-6)
+
+
+def test_torsion_tension_integral():
+    basis = elastic_basis(6)
+    tension = 0.5 * (1 - basis.x**2)
+    matrix = (basis.twist_slope * basis.weights * tension) @ basis.twist_slope.T
+    assert matrix[0, 0] == pytest.approx(np.pi**2 / 4 * (1 / 3 + 1 / np.pi**2), abs=1e-12)
+    assert matrix[0, 0] == pytest.approx(1.07247, abs=5e-6)
+    assert abs(matrix[0, 1]) > 1e-3  # the tension-torsion matrix is not diagonal
+
+
+def test_integration_matrix_is_spectrally_accurate():
+    x, w, from_root = quadrature(40)
+    f = np.exp(2 * x) * np.cos(7 * x)
+    exact = lambda t: (np.exp(2 * t) * (2 * np.cos(7 * t) + 7 * np.sin(7 * t)) - 2) / 53
+    np.testing.assert_allclose(from_root @ f, exact(x), atol=1e-14)
+    assert w.sum() == pytest.approx(1.0, abs=1e-15)
+
+
+@pytest.mark.parametrize("bad", [0, 21, -1, 2.5, True, "6"])
+def test_mode_count_out_of_range(bad):
+    with pytest.raises(ParameterError, match="modes"):
+        elastic_basis(bad)
+
+
+def test_torsion_shapes_boundary_conditions():
+    shape, slope = torsion_shapes(np.array([0.0, 1.0]), 8)
+    np.testing.assert_allclose(shape[:, 0], 0, atol=1e-15)
+    np.testing.assert_allclose(slope[:, 1], 0, atol=1e-13)
