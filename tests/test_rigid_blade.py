@@ -1,0 +1,117 @@
+"""The rigid-blade model: classical closed forms and the Ormiston-Hodges flap-lag results.
+
+The rigid blade (v = xζ, w = xβ, root springs) runs through the same residual as the
+elastic blade. Closed forms derived by hand (docs/theory.md, "Rigid-blade limits"):
+- quasi-steady, θ = 0, no drag: flap s² + (γ/8)s + ω_β² = 0, so Re s = −γ/16 exactly;
+- with drag: flap Re s = −(γ/16)(1 + cd0/a), lag Re s = −(γ/8)(cd0/a) (drag damping);
+- Greenberg adds the apparent mass: (1/3)(1 + γπb/(6a)) β̈ in the flap equation;
+- in vacuo with R̄ the root stiffness is the inverse of the blended compliance.
+"""
+
+import numpy as np
+import pytest
+
+import hingeless as h
+
+
+def rigid(theta=0.0, **settings):
+    base = dict(model="rigid", flap_frequency=1.15, lag_frequency=0.7)
+    base.update(settings)
+    return h.stability("seed-eq15", theta, **base)
+
+
+def root(st, label):
+    (r,) = [r for r in st.roots if r.label == label]
+    return complex(r.real, r.imag)
+
+
+@pytest.mark.parametrize("gamma", [2.0, 5.0, 10.0])
+def test_flap_damping_is_gamma_over_eight(gamma):
+    st = rigid(aero="quasi-steady", drag_coefficient=0.0, lock_number=gamma)
+    s = root(st, "flap")
+    assert s.real == pytest.approx(-gamma / 16, rel=1e-12)
+    assert s.imag == pytest.approx(np.sqrt(1.15**2 - (gamma / 16) ** 2), rel=1e-12)
+    assert root(st, "lag") == pytest.approx(0.7j, abs=1e-12)
+
+
+def test_drag_damps_lag_and_adds_to_flap_damping():
+    gamma, cd0, a = 5.0, 0.01, 2 * np.pi
+    st = rigid(aero="quasi-steady")
+    # The steady drag lag angle (ζ0 ≈ −0.002) couples flap and lag at second order
+    # (relative 1e-5); the drag terms themselves are first order.
+    assert root(st, "flap").real == pytest.approx(-gamma / 16 * (1 + cd0 / a), rel=2e-5)
+    assert root(st, "lag").real == pytest.approx(-gamma / 8 * cd0 / a, rel=2e-5)
+    assert -root(st, "lag").real < 0.01 * -root(st, "flap").real  # lightly damped lag
+
+
+@pytest.mark.parametrize("lift_slope", [2 * np.pi, 5.7])
+def test_greenberg_apparent_mass(lift_slope):
+    gamma, chord = 5.0, 0.07854
+    st = rigid(drag_coefficient=0.0, lift_slope=lift_slope)
+    b = chord / 2
+    mass = (1 + gamma * np.pi * b / (6 * lift_slope)) / 3
+    damping, stiffness = gamma / 24, 1.15**2 / 3
+    expected = np.roots([mass, damping, stiffness])
+    expected = expected[expected.imag > 0][0]
+    assert root(st, "flap") == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("coupling", [0.0, 0.4, 1.0])
+@pytest.mark.parametrize("theta", [0.0, 0.3, np.pi / 2])
+def test_in_vacuo_root_springs_with_structural_coupling(coupling, theta):
+    flap, lag = 1.15, 0.7
+    st = rigid(theta, lock_number=0.0, coupling=coupling)
+    kb, kz = (flap**2 - 1) / 3, lag**2 / 3
+    c, s = np.cos(theta), np.sin(theta)
+    rot = np.array([[c, -s], [s, c]])
+    hub = np.diag([1 / kb, 1 / kz])
+    compliance = (1 - coupling) * hub + coupling * rot @ hub @ rot.T
+    stiff = np.linalg.inv(compliance) + np.diag([1 / 3, 0.0])  # (β, ζ): centrifugal on β
+    omega = np.sqrt(np.sort(np.linalg.eigvalsh(stiff * 3)))
+    got = np.sort([r.imag for r in st.roots])
+    np.testing.assert_allclose(got, omega, rtol=1e-12)
+
+
+def test_full_coupling_swaps_stiffnesses_at_ninety_degrees():
+    st = rigid(np.pi / 2, lock_number=0.0, coupling=1.0)
+    # Flap now has the lag spring and vice versa: ω_β² = 1 + ω_ζ0², ω_ζ² = ω_β0² − 1.
+    got = np.sort([r.imag for r in st.roots])
+    np.testing.assert_allclose(got, np.sort([np.sqrt(1 + 0.49), np.sqrt(1.15**2 - 1)]),
+                               rtol=1e-12)
+
+
+@pytest.mark.parametrize("lag_frequency", [1.15, 1.25])
+def test_flap_lag_instability_near_equal_frequencies(lag_frequency):
+    # Ormiston & Hodges (1972): without structural coupling (R̄ = 0) the rigid hingeless
+    # blade has a flap-lag instability at high pitch when the lag frequency is near the
+    # flap frequency; full coupling (R̄ = 1) removes it.
+    uncoupled = rigid(0.4, lag_frequency=lag_frequency, coupling=0.0, aero="quasi-steady")
+    assert uncoupled.least_stable.real > 1e-3
+    coupled = rigid(0.4, lag_frequency=lag_frequency, coupling=1.0, aero="quasi-steady")
+    assert coupled.least_stable.real < -1e-2
+
+
+@pytest.mark.parametrize("lag_frequency", [0.6, 1.8])
+def test_flap_lag_stable_away_from_the_band(lag_frequency):
+    for theta in (0.1, 0.4):
+        st = rigid(theta, lag_frequency=lag_frequency, coupling=0.0, aero="quasi-steady")
+        assert st.least_stable.real < 0
+
+
+def test_low_pitch_is_stable_for_all_lag_frequencies():
+    for lag in np.arange(0.5, 1.81, 0.1):
+        st = rigid(0.05, lag_frequency=lag, coupling=0.0, aero="quasi-steady")
+        assert st.least_stable.real < 0
+
+
+def test_rigid_defaults_to_the_elastic_blade_frequencies():
+    st = h.stability("seed-eq15", 0.0, model="rigid", vacuum=True)
+    elastic = h.stability("seed-eq15", 0.0, vacuum=True)
+    for label in ("flap", "lag"):
+        first = min(r.imag for r in elastic.roots if r.label == label)
+        assert root(st, label).imag == pytest.approx(first, rel=1e-12)
+
+
+def test_flap_frequency_below_one_is_rejected():
+    with pytest.raises(h.ParameterError, match="flap_frequency"):
+        rigid(flap_frequency=0.9)
