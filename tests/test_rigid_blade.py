@@ -63,9 +63,10 @@ def test_in_vacuo_root_springs_with_structural_coupling(coupling, theta):
     st = rigid(theta, lock_number=0.0, coupling=coupling)
     kb, kz = (flap**2 - 1) / 3, lag**2 / 3
     c, s = np.cos(theta), np.sin(theta)
+    # (flapwise, chordwise) = rot @ (β, ζ): flapwise β cosθ − ζ sinθ (nose-up pitch)
     rot = np.array([[c, -s], [s, c]])
     hub = np.diag([1 / kb, 1 / kz])
-    compliance = (1 - coupling) * hub + coupling * rot @ hub @ rot.T
+    compliance = (1 - coupling) * hub + coupling * rot.T @ hub @ rot
     stiff = np.linalg.inv(compliance) + np.diag([1 / 3, 0.0])  # (β, ζ): centrifugal on β
     omega = np.sqrt(np.sort(np.linalg.eigvalsh(stiff * 3)))
     got = np.sort([r.imag for r in st.roots])

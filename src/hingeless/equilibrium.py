@@ -17,7 +17,7 @@ from .errors import ConvergenceError
 
 __all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria"]
 
-RESIDUAL_TOLERANCE = 1e-11
+RESIDUAL_TOLERANCE = 1e-12
 """Converged when the largest residual is below this [generalized force, mΩ²R²]..."""
 STEP_TOLERANCE = 1e-13
 """... or when the largest Newton step is below this [-]."""

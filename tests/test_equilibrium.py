@@ -1,0 +1,137 @@
+"""The steady equilibrium against independent solutions.
+
+- Inflow: the closed form of momentum theory (theory.md §5: λ = 0.043059, 0.070339,
+  0.092070 at θ = 0.1, 0.2, 0.3 for σ = 0.1, a = 2π) and the seed's Eq. 9 factor.
+- Rigid blade: the static equations written out by hand and solved with scipy (fsolve on
+  integrals by adaptive quadrature), a separate implementation of the same kinematics.
+- Elastic blade, linear part: the static flap beam Λ1 w'''' − ((1−x²)/2 w')' = (γ/6)(θx² − λx)
+  solved with scipy's solve_bvp.
+"""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, solve_bvp
+from scipy.optimize import fsolve
+
+import hingeless as h
+from hingeless.inflow import uniform_inflow
+
+
+@pytest.mark.parametrize("theta,expected", [(0.1, 0.043059), (0.2, 0.070339), (0.3, 0.092070)])
+def test_inflow_of_torsion_rigid_blade(theta, expected):
+    eq = h.equilibrium("seed-eq15", theta, torsion="rigid")
+    assert eq.inflow == pytest.approx(expected, abs=5e-7)
+
+
+def test_seed_inflow_factor():
+    sigma = 0.1
+    eq = h.equilibrium("seed-eq15", 0.2, torsion="rigid", inflow="seed")
+    seed = np.pi * sigma / 8 * (np.sqrt(1 + 12 / (np.pi * sigma) * 0.2) - 1)
+    assert eq.inflow == pytest.approx(seed, rel=1e-12)
+
+
+def test_inflow_uses_the_twist_at_three_quarters():
+    eqs = h.build_equations("seed-eq15")
+    eq = h.equilibria(eqs, [0.25])[0]
+    twist_75 = eq.coordinates[2 * eqs.nb:] @ eqs.basis.twist_75
+    assert abs(twist_75) > 1e-3
+    assert eq.inflow == pytest.approx(uniform_inflow(0.25 + twist_75, 0.1, 2 * np.pi), rel=1e-12)
+
+
+def test_negative_pitch_gives_upward_inflow():
+    eq = h.equilibrium("seed-eq15", -0.1, torsion="rigid")
+    assert eq.inflow == pytest.approx(-0.043059, abs=5e-7)
+    assert eq.tip_flap < 0
+
+
+@pytest.mark.parametrize("theta,coupling", [(0.2, 0.0), (0.35, 0.0), (0.3, 1.0)])
+def test_rigid_blade_equilibrium_against_hand_written_equations(theta, coupling):
+    gamma, cd0, a, flap, lag = 5.0, 0.01, 2 * np.pi, 1.15, 0.9
+    lam = float(uniform_inflow(theta, 0.1, a))
+    kb, kz = (flap**2 - 1) / 3, lag**2 / 3
+    c, s = np.cos(theta), np.sin(theta)
+    # (flapwise, chordwise) = rot @ (β, ζ): flapwise β cosθ − ζ sinθ (nose-up pitch)
+    rot = np.array([[c, -s], [s, c]])
+    hub = np.diag([1 / kb, 1 / kz])
+    springs = np.linalg.inv((1 - coupling) * hub + coupling * rot.T @ hub @ rot)
+
+    def equations(z):
+        beta, zeta = z
+        ut = lambda x: x * (1 + 0.5 * zeta**2 - 0.5 * beta**2)  # x + u + v v'
+        up = lambda x: lam + x * zeta * beta  # λ + v w'
+        f3 = lambda x: gamma / 6 * (ut(x) * (ut(x) * theta - up(x)) - cd0 / a * ut(x) * up(x))
+        f2 = lambda x: -gamma / 6 * (up(x) * (ut(x) * theta - up(x)) + cd0 / a * ut(x) ** 2)
+        moment = springs @ np.array([beta, zeta])
+        flap_eq = beta / 3 + moment[0] - quad(lambda x: x * f3(x), 0, 1, epsabs=1e-14)[0]
+        lag_eq = moment[1] - quad(lambda x: x * f2(x), 0, 1, epsabs=1e-14)[0]
+        return [flap_eq, lag_eq]
+
+    (beta, zeta), _, status, message = fsolve(equations, [0.05, -0.01], xtol=1e-13,
+                                              full_output=True)
+    assert status == 1, message
+    eq = h.equilibrium("seed-eq15", theta, model="rigid", flap_frequency=flap,
+                       lag_frequency=lag, coupling=coupling, aero="quasi-steady")
+    assert eq.tip_flap == pytest.approx(beta, abs=1e-10)
+    assert eq.tip_lag == pytest.approx(zeta, abs=1e-10)
+
+
+def test_linear_static_flap_deflection_against_a_beam_solution():
+    lam_flap, gamma, theta = 0.0105, 5.0, 1e-3
+    lam_rate = float(uniform_inflow(theta, 0.1, 2 * np.pi)) / theta  # λ ≈ (dλ/dθ) θ ...
+
+    # Linear beam: Λ w'''' − (T w')' = (γ/6)(θ x² − λ x), w(0)=w'(0)=0, w''(1)=w'''(1)=0.
+    # λ is not linear in θ near 0 (λ ~ sqrt θ at small θ is not the case here: λ is
+    # analytic at θ = 0 with slope σa/8·(8/3)/... ), so use the solver's own λ at each θ.
+    def deflection(theta):
+        eq = h.equilibrium("seed-eq15", theta, torsion="rigid", coupling=0.0,
+                           aero="quasi-steady", drag_coefficient=0.0, modes=10)
+        return eq
+
+    eq = deflection(theta)
+    lam = eq.inflow
+
+    def rhs(x, y):
+        w, w1, m, m1 = y  # m = Λ w''
+        tension = 0.5 * (1 - x**2)
+        load = gamma / 6 * (theta * x**2 - lam * x)
+        # (Λ w'')'' − T w'' + x w' = load   (since (T w')' = T w'' − x w')
+        w2 = m / lam_flap
+        return np.vstack([w1, w2, m1, load + tension * w2 - x * w1])
+
+    def bc(ya, yb):
+        return np.array([ya[0], ya[1], yb[2], yb[3]])
+
+    x = np.linspace(0, 1, 201)
+    sol = solve_bvp(rhs, bc, x, np.zeros((4, x.size)), tol=1e-12, max_nodes=100000)
+    assert sol.success
+    tip = sol.sol(1.0)[0]
+    # The nonlinear terms are O(θ) relative: 1e-3 here; Galerkin with 10 modes ~1e-6.
+    assert eq.tip_flap == pytest.approx(tip, rel=2e-3)
+    # The odd part removes the quadratic terms: agreement to O(θ²).
+    eq_minus = deflection(-theta)
+    odd = 0.5 * (eq.tip_flap - eq_minus.tip_flap)
+    assert odd == pytest.approx(tip, rel=2e-5)
+
+
+def test_equilibrium_reports_its_convergence():
+    eq = h.equilibrium("seed-eq15", 0.2)
+    assert eq.converged
+    assert eq.residual < 1e-10
+    assert 1 <= eq.iterations <= 10
+    assert set(eq.tip()) == {"w", "v", "phi"}
+    # The blade cones up, lags back (drag), twists nose down (propeller moment).
+    assert eq.tip_flap > 0 and eq.tip_lag < 0 and eq.tip_twist < 0
+
+
+def test_non_convergence_raises():
+    eqs = h.build_equations("seed-eq15")
+    with pytest.raises(h.ConvergenceError, match="theta = 0.4"):
+        h.solve_equilibrium(eqs, 0.4, max_iterations=1)
+
+
+def test_continuation_matches_a_direct_solve():
+    eqs = h.build_equations("seed-eq15")
+    path = h.equilibria(eqs, [0.1, 0.3, 0.2])
+    direct = h.solve_equilibrium(eqs, 0.3)
+    assert path[1].theta == 0.3
+    np.testing.assert_allclose(path[1].coordinates, direct.coordinates, atol=1e-12)
