@@ -1,0 +1,524 @@
+"""Command-line interface: ``hingeless frequencies|equilibrium|stability|flutter``.
+
+Every command takes the same options: ``--case NAME|FILE`` (a built-in case or a TOML case
+file), ``--set key=value`` (repeatable; any Blade or Options field), ``--model
+elastic|rigid``, ``--theta VALUE|START:STOP:COUNT``, ``--vacuum`` (Lock number 0) and
+``--json`` (machine-readable output on stdout, and nothing else there).
+
+Output is plain text by default: a header line naming the case and its key parameters,
+then an aligned table. Angles are in rad, frequencies and decay rates per rev, tip
+deflections divided by R (``w`` up, ``v`` toward the leading edge, ``phi`` nose up).
+
+A bad input (any :class:`hingeless.errors.HingelessError`, or a malformed ``--theta``)
+prints one line ``hingeless: error: <message>`` on stderr and exits with status 2;
+usage errors found by the option parser also exit with 2; an interrupt exits with 130.
+This module is the only part of hingeless that prints.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import enum
+import json
+import math
+import sys
+from collections.abc import Iterator, Sequence
+from typing import Annotated, Any
+
+import numpy as np
+import typer
+
+from hingeless import __version__
+from hingeless.analysis import build_equations, equilibria, resolve_case
+from hingeless.errors import HingelessError, ParameterError
+from hingeless.parameters import Case, apply_settings, load_case
+from hingeless.stability import UNSTABLE_TOLERANCE, MIXED_THRESHOLD, analyze, critical_pitch
+
+__all__ = ["app", "main", "parse_theta", "parse_theta_range"]
+
+DEFAULT_CASE = "seed-eq15"
+DEFAULT_FLUTTER_RANGE = (0.0, 0.6)
+MAX_THETA_COUNT = 10_000
+EXIT_USAGE = 2
+EXIT_INTERRUPT = 130
+
+app = typer.Typer(
+    name="hingeless",
+    help="Vibration and aeroelastic stability of an elastic hingeless rotor blade in hover.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+class BladeModel(str, enum.Enum):
+    """Values of ``--model``."""
+
+    elastic = "elastic"
+    rigid = "rigid"
+
+
+# --------------------------------------------------------------------------- --theta
+
+_THETA_FORMS = "VALUE or START:STOP:COUNT (COUNT an integer >= 1)"
+_RANGE_FORMS = "START:STOP or START:STOP:COUNT with START < STOP (COUNT is ignored)"
+
+
+def _number(text: str, what: str, spec: str, forms: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        where = f" (in {spec!r})" if text != spec else ""
+        raise ParameterError(
+            f"--theta must be {forms}, in rad; {what} {text.strip()!r} is not a finite"
+            f" number{where}"
+        )
+    return value
+
+
+def parse_theta(spec: str) -> tuple[list[float], bool]:
+    """Parse ``--theta VALUE`` or ``--theta START:STOP:COUNT``.
+
+    Parameters
+    ----------
+    spec : str
+        The option's text [rad].
+
+    Returns
+    -------
+    thetas : list of float
+        The pitch angles: one value, or COUNT evenly spaced values from START to STOP
+        inclusive (as :func:`numpy.linspace`) [rad].
+    is_range : bool
+        True for the START:STOP:COUNT form.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is not one of the two forms; the message names ``--theta``.
+    """
+    parts = spec.split(":")
+    if len(parts) == 1:
+        return [_number(parts[0], "VALUE", spec, _THETA_FORMS)], False
+    if len(parts) != 3:
+        raise ParameterError(f"--theta must be {_THETA_FORMS}, in rad; got {spec!r}")
+    start = _number(parts[0], "START", spec, _THETA_FORMS)
+    stop = _number(parts[1], "STOP", spec, _THETA_FORMS)
+    try:
+        count = int(parts[2].strip())
+    except ValueError:
+        count = 0
+    if not 1 <= count <= MAX_THETA_COUNT:
+        raise ParameterError(
+            f"--theta must be {_THETA_FORMS}, in rad; COUNT must be an integer from 1 to"
+            f" {MAX_THETA_COUNT}, got {parts[2].strip()!r} (in {spec!r})"
+        )
+    return [float(t) for t in np.linspace(start, stop, count)], True
+
+
+def parse_theta_range(spec: str) -> tuple[float, float]:
+    """Parse the ``flutter`` search range ``START:STOP`` or ``START:STOP:COUNT`` [rad].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is not of that form or START >= STOP.
+    """
+    parts = spec.split(":")
+    if len(parts) not in (2, 3):
+        raise ParameterError(
+            f"--theta for flutter is the search range: it must be {_RANGE_FORMS}, in rad;"
+            f" got {spec!r}"
+        )
+    start = _number(parts[0], "START", spec, _RANGE_FORMS)
+    stop = _number(parts[1], "STOP", spec, _RANGE_FORMS)
+    if not start < stop:
+        raise ParameterError(
+            f"--theta for flutter is the search range: it must be {_RANGE_FORMS}, in rad;"
+            f" got START {start:g} >= STOP {stop:g} (in {spec!r})"
+        )
+    return start, stop
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+@contextlib.contextmanager
+def _reported_errors() -> Iterator[None]:
+    """Turn a user's error into one stderr line and exit status 2; an interrupt into 130."""
+    try:
+        yield
+    except HingelessError as exc:
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        _err(f"hingeless: error: {message}")
+        raise typer.Exit(EXIT_USAGE) from None
+    except KeyboardInterrupt:
+        raise typer.Exit(EXIT_INTERRUPT) from None
+
+
+def _err(text: str) -> None:
+    typer.echo(_printable(text, sys.stderr), err=True)
+
+
+def _out(text: str = "") -> None:
+    typer.echo(_printable(text, sys.stdout))
+
+
+_ASCII = str.maketrans({
+    "Λ": "L", "κ": "kappa", "β": "beta", "γ": "gamma", "θ": "theta", "φ": "phi",
+    "ω": "w", "≥": ">=", "≤": "<=", "…": "...", "—": "-", "−": "-",
+})
+
+
+def _printable(text: str, stream: Any) -> str:
+    """``text``, spelled in ASCII if ``stream`` cannot encode it."""
+    encoding = getattr(stream, "encoding", None) or "ascii"
+    try:
+        text.encode(encoding)
+    except (UnicodeEncodeError, LookupError):
+        ascii_text = text.replace("R̄", "Rbar").translate(_ASCII)
+        return ascii_text.encode("ascii", "replace").decode("ascii")
+    return text
+
+
+def _progress(note: str, json_output: bool) -> None:
+    """A short progress note on stderr, only for a person at a terminal."""
+    if json_output:
+        return
+    try:
+        interactive = sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        interactive = False
+    if interactive:
+        _err(f"hingeless: {note}")
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON values: numpy scalars to Python, non-finite floats to null."""
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        return number if math.isfinite(number) else None
+    return value
+
+
+def _print_json(data: Any) -> None:
+    typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+
+
+def _fixed(value: float, digits: int) -> str:
+    """Fixed-point text without a negative zero."""
+    return f"{round(float(value), digits) + 0.0:.{digits}f}"
+
+
+def _g(value: float) -> str:
+    return f"{float(value) + 0.0:g}"
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], align: str,
+           indent: str = "") -> list:
+    """Lines of a plain-text table; ``align`` has one ``l`` or ``r`` per column."""
+    headers = [_printable(h, sys.stdout) for h in headers]
+    widths = [len(h) for h in headers]
+    for row in rows:
+        widths = [max(w, len(cell)) for w, cell in zip(widths, row)]
+
+    def line(cells):
+        text = [c.ljust(w) if a == "l" else c.rjust(w)
+                for c, w, a in zip(cells, widths, align)]
+        return (indent + "  ".join(text)).rstrip()
+
+    rule = ["-" * w if h else "" for h, w in zip(headers, widths)]
+    return [line(headers), line(rule)] + [line(r) for r in rows]
+
+
+def _header(case: Case) -> str:
+    """One line: the case name and its key parameters."""
+    b, o = case.blade, case.options
+    parts = [
+        f"Λ1={_g(b.lambda_flap)}", f"Λ2={_g(b.lambda_lag)}", f"κ={_g(b.kappa)}",
+        f"β_pc={_g(b.precone)}", f"R̄={_g(b.coupling)}", f"γ={_g(b.lock_number)}",
+        f"N={o.modes}", f"aero={o.aero}", f"model={o.model}",
+    ]
+    if o.torsion != "elastic":
+        parts.append(f"torsion={o.torsion}")
+    if o.inflow != "momentum":
+        parts.append(f"inflow={o.inflow}")
+    if o.model == "rigid":
+        for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
+            if value is not None:
+                parts.append(f"{key}={_g(value)}")
+    if b.lock_number == 0.0:
+        parts.append("(in vacuo)")
+    return f"case {case.name}: " + "  ".join(parts)
+
+
+def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
+          vacuum: bool) -> Case:
+    """The case of the common options: --case, then --set, then --model, then --vacuum."""
+    resolved = apply_settings(load_case(case), list(settings or ()))
+    if model is not None:
+        resolved = resolved.replace(model=model.value)
+    return resolve_case(resolved, vacuum=vacuum)
+
+
+def _theta_deg(theta: float) -> str:
+    return f"θ = {_g(round(theta, 10))} rad ({math.degrees(theta):.2f} deg)"
+
+
+def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stability: bool):
+    """Equilibria (one continuation for the whole list) and, if asked, their stability."""
+    if len(thetas) > 1:
+        _progress(f"solving {len(thetas)} pitch angles ...", json_output)
+    eqs = build_equations(case)
+    states = equilibria(eqs, thetas)
+    if not with_stability:
+        return states
+    return [analyze(eqs, state) for state in states]
+
+
+def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
+    rows, any_mixed = [], False
+    for index, root in enumerate(roots, 1):
+        mark = "*" if root.mixed else ""
+        any_mixed |= root.mixed
+        state = "unstable" if root.real > UNSTABLE_TOLERANCE else ""
+        real, imag = _fixed(root.real, 6), _fixed(root.imag, 6)
+        damping = _fixed(root.damping_ratio, 6)
+        if frequency_first:
+            rows.append([str(index), root.label + mark, imag, real, damping, state])
+        else:
+            rows.append([str(index), root.label + mark, real, imag, damping, state])
+    return rows, any_mixed
+
+
+def _mixed_note() -> str:
+    return (f"* mixed: no direction holds {MIXED_THRESHOLD:.0%} of the root's kinetic energy;"
+            " labelled by the largest share")
+
+
+# --------------------------------------------------------------------------- options
+
+CaseOption = Annotated[str, typer.Option(
+    "--case", metavar="NAME|FILE",
+    help="Built-in case (seed-eq15, seed-fig2, seed-fig4) or a TOML case file.")]
+SetOption = Annotated[list[str] | None, typer.Option(
+    "--set", metavar="KEY=VALUE",
+    help="Change one parameter or option of the case, e.g. kappa=0.0018, modes=8, "
+         "aero=quasi-steady (repeatable).")]
+ModelOption = Annotated[BladeModel | None, typer.Option(
+    "--model", case_sensitive=False,
+    help="Elastic blade, or the spring-restrained rigid flap-lag blade.")]
+ThetaOption = Annotated[str | None, typer.Option(
+    "--theta", metavar="VALUE|START:STOP:COUNT",
+    help="Collective pitch [rad]: one value, or COUNT evenly spaced values from START to "
+         "STOP inclusive. Default 0.")]
+FlutterThetaOption = Annotated[str | None, typer.Option(
+    "--theta", metavar="START:STOP[:COUNT]",
+    help="Pitch range to search [rad] (COUNT is ignored). Default 0:0.6.")]
+VacuumOption = Annotated[bool, typer.Option(
+    "--vacuum", help="No aerodynamic loads (Lock number 0).")]
+JsonOption = Annotated[bool, typer.Option(
+    "--json", help="Print the result as JSON on stdout (and nothing else there).")]
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"hingeless {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[bool, typer.Option(
+        "--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """Vibration and aeroelastic stability of an elastic hingeless rotor blade in hover.
+
+    Angles are in rad, frequencies and decay rates per rev, deflections divided by R.
+    """
+
+
+# --------------------------------------------------------------------------- commands
+
+
+@app.command()
+def frequencies(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: ThetaOption = None,
+    vacuum: VacuumOption = False,
+    json_output: JsonOption = False,
+) -> None:
+    """Rotating natural frequencies of the blade, in ascending order [per rev].
+
+    Use --vacuum for the frequencies without aerodynamics.
+    """
+    with _reported_errors():
+        thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
+        resolved = _case(case, settings, model, vacuum)
+        results = _solve(resolved, thetas, json_output, with_stability=True)
+        ordered = [result.by_frequency() for result in results]
+        if json_output:
+            records = [[root.to_dict() for root in roots] for roots in ordered]
+            if is_range or len(thetas) > 1:
+                _print_json({"theta": thetas, "roots": records})
+            else:
+                _print_json({"theta": thetas[0], "roots": records[0]})
+            return
+        _out(_header(resolved))
+        any_mixed = False
+        for theta_value, roots in zip(thetas, ordered):
+            rows, mixed = _root_rows(roots, frequency_first=True)
+            any_mixed |= mixed
+            _out()
+            _out(_theta_deg(theta_value))
+            for line in _table(["#", "label", "frequency [/rev]", "real [/rev]",
+                                "damping ratio", ""], rows, "rlrrrl", indent="  "):
+                _out(line)
+        if any_mixed:
+            _out()
+            _out(_mixed_note())
+
+
+@app.command()
+def equilibrium(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: ThetaOption = None,
+    vacuum: VacuumOption = False,
+    json_output: JsonOption = False,
+) -> None:
+    """Nonlinear steady equilibrium: tip deflections, inflow and Newton convergence.
+
+    Tip w is up and v toward the leading edge [R]; phi is the elastic twist, nose up
+    [rad]; the inflow is positive down [ΩR].
+    """
+    with _reported_errors():
+        thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
+        resolved = _case(case, settings, model, vacuum)
+        states = _solve(resolved, thetas, json_output, with_stability=False)
+        if json_output:
+            _print_json({
+                "theta": thetas,
+                "tip": [state.tip() for state in states],
+                "inflow": [state.inflow for state in states],
+                "residual": [state.residual for state in states],
+                "iterations": [state.iterations for state in states],
+            })
+            return
+        rows = [[
+            _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
+            f"{state.tip_flap + 0.0:.6e}", f"{state.tip_lag + 0.0:.6e}",
+            f"{state.tip_twist + 0.0:.6e}", _fixed(state.inflow, 6), f"{state.residual:.1e}", str(state.iterations),
+        ] for state in states]
+        _out(_header(resolved))
+        _out()
+        for line in _table(["θ [rad]", "θ [deg]", "tip w [R]", "tip v [R]", "tip φ [rad]",
+                            "inflow", "residual", "iterations"], rows, "rrrrrrrr"):
+            _out(line)
+
+
+@app.command()
+def stability(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: ThetaOption = None,
+    vacuum: VacuumOption = False,
+    json_output: JsonOption = False,
+) -> None:
+    """Eigenvalues s = real + i·imag of the motion linearized about the equilibrium.
+
+    Least damped first; a positive real part is unstable. imag is the frequency and -real
+    the decay rate [per rev]; damping ratio = -real/|s|.
+    """
+    with _reported_errors():
+        thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
+        resolved = _case(case, settings, model, vacuum)
+        results = _solve(resolved, thetas, json_output, with_stability=True)
+        if json_output:
+            _print_json({
+                "theta": thetas,
+                "roots": [[root.to_dict() for root in result.roots] for result in results],
+            })
+            return
+        _out(_header(resolved))
+        any_mixed = False
+        for theta_value, result in zip(thetas, results):
+            rows, mixed = _root_rows(result.roots, frequency_first=False)
+            any_mixed |= mixed
+            _out()
+            _out(f"{_theta_deg(theta_value)}: {'stable' if result.stable else 'UNSTABLE'}")
+            for line in _table(["#", "label", "real [/rev]", "imag [/rev]",
+                                "damping ratio", ""], rows, "rlrrrl", indent="  "):
+                _out(line)
+        if any_mixed:
+            _out()
+            _out(_mixed_note())
+
+
+@app.command()
+def flutter(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: FlutterThetaOption = None,
+    vacuum: VacuumOption = False,
+    json_output: JsonOption = False,
+) -> None:
+    """Critical (flutter) collective pitch: the lowest θ at which a root becomes unstable.
+
+    Searches --theta START:STOP (default 0 to 0.6 rad). Roots already unstable at START are
+    reported but do not define the critical pitch.
+    """
+    with _reported_errors():
+        start, stop = (parse_theta_range(theta) if theta is not None
+                       else DEFAULT_FLUTTER_RANGE)
+        resolved = _case(case, settings, model, vacuum)
+        _progress(f"searching θ = {_g(start)} to {_g(stop)} rad for the critical pitch ...",
+                  json_output)
+        result = critical_pitch(build_equations(resolved), start, stop)
+        if json_output:
+            _print_json(result.to_dict())
+            return
+        _out(_header(resolved))
+        if result.theta_crit is None:
+            _out(f"no instability in {_g(start)} to {_g(stop)} rad")
+        else:
+            _out(f"theta_crit = {result.theta_crit:.5f} rad "
+                 f"({math.degrees(result.theta_crit):.2f} deg), unstable mode: "
+                 f"{result.label} at {result.frequency:.4g}/rev")
+        if result.unstable_at_start:
+            count = len(result.unstable_at_start)
+            _out(f"note: {count} root{'s' if count > 1 else ''} already unstable at "
+                 f"θ = {_g(start)} rad (not counted as the critical pitch):")
+            for root in result.unstable_at_start:
+                _out(f"  {root.label} at {root.frequency:.4g}/rev, "
+                     f"real part {root.real:+.3g}/rev")
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Run the command line (the ``hingeless`` console script)."""
+    try:
+        app(args=None if argv is None else list(argv), prog_name="hingeless")
+    except KeyboardInterrupt:
+        sys.exit(EXIT_INTERRUPT)
+
+
+if __name__ == "__main__":
+    main()

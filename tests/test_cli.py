@@ -1,0 +1,303 @@
+"""The command line: JSON contracts, a verification value, and one-line errors with status 2."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from hingeless.cli import app, parse_theta, parse_theta_range
+from hingeless.errors import ParameterError
+
+runner = CliRunner()
+
+FEW_MODES = ["--set", "modes=2"]  # keeps the contract tests fast
+
+
+def run(*args: str):
+    result = runner.invoke(app, list(args))
+    assert "Traceback" not in result.stdout + result.stderr
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        result.exception
+    )
+    return result
+
+
+def run_json(*args: str):
+    result = run(*args, "--json")
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == ""
+    return json.loads(result.stdout)
+
+
+def assert_error(result, *words: str) -> None:
+    assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("hingeless: error: ")
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+def is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def check_root(root: dict) -> None:
+    for key in ("real", "imag", "frequency", "damping_ratio"):
+        assert is_number(root[key]), key
+    assert root["label"] in ("flap", "lag", "torsion")
+    assert root["imag"] >= 0.0
+    assert root["frequency"] == root["imag"]
+
+
+# --------------------------------------------------------------------------- --theta
+
+
+@pytest.mark.parametrize(
+    ("text", "expected", "is_range"),
+    [
+        ("0.195", [0.195], False),
+        ("-0.1", [-0.1], False),
+        ("0:0.2:3", [0.0, 0.1, 0.2], True),
+        ("0.1:0.3:1", [0.1], True),
+        (" 0 : 0.2 : 2 ", [0.0, 0.2], True),
+    ],
+)
+def test_parse_theta(text, expected, is_range):
+    thetas, ranged = parse_theta(text)
+    assert thetas == pytest.approx(expected)
+    assert ranged is is_range
+
+
+@pytest.mark.parametrize(
+    "text", ["abc", "", "nan", "inf", "0:1", "0:1:0", "0:1:-2", "0:1:2.5", "0:1:x", "a:1:3",
+             "0:1:2:3", "0:nan:3"]
+)
+def test_parse_theta_rejects(text):
+    with pytest.raises(ParameterError, match="--theta"):
+        parse_theta(text)
+
+
+def test_parse_theta_range():
+    assert parse_theta_range("0:0.6") == (0.0, 0.6)
+    assert parse_theta_range("0.1:0.4:41") == (0.1, 0.4)
+    for text in ("0.3", "0.3:0.1", "0:0", "x:1", "0:1:2:3"):
+        with pytest.raises(ParameterError, match="--theta"):
+            parse_theta_range(text)
+
+
+# --------------------------------------------------------------------------- contracts
+
+
+def test_frequencies_json_single_theta():
+    data = run_json("frequencies", *FEW_MODES)
+    assert set(data) >= {"theta", "roots"}
+    assert data["theta"] == 0.0
+    assert len(data["roots"]) >= 3 * 2
+    for root in data["roots"]:
+        check_root(root)
+    frequencies = [root["frequency"] for root in data["roots"]]
+    assert frequencies == sorted(frequencies)
+
+
+def test_frequencies_json_several_thetas():
+    data = run_json("frequencies", *FEW_MODES, "--theta", "0:0.2:3")
+    assert data["theta"] == pytest.approx([0.0, 0.1, 0.2])
+    assert len(data["roots"]) == 3
+    for roots in data["roots"]:
+        frequencies = [root["frequency"] for root in roots]
+        assert frequencies == sorted(frequencies)
+        for root in roots:
+            check_root(root)
+
+
+def test_frequencies_in_vacuo_match_wright_1982():
+    # Wright et al. (1982): first rotating flap frequency 11.20233 / nu at nu = 10, i.e.
+    # 1.120233/rev for Λ = 0.01; the lag frequency of the same uniform blade is
+    # sqrt(ω_flap² - 1). Galerkin with cantilever modes converges from above; 6 modes are
+    # 1.3e-4 high, 12 modes 6e-6, so the check uses 12.
+    data = run_json("frequencies", "--vacuum", "--theta", "0", "--set", "lambda_flap=0.01",
+                    "--set", "lambda_lag=0.01", "--set", "modes=12")
+    roots = data["roots"]
+    flap = next(r for r in roots if r["label"] == "flap")
+    lag = next(r for r in roots if r["label"] == "lag")
+    assert flap["frequency"] == pytest.approx(1.120233, abs=1e-4)
+    assert lag["frequency"] == pytest.approx(math.sqrt(1.120233**2 - 1.0), abs=1e-4)
+    for root in roots:
+        assert abs(root["real"]) < 1e-9  # no damping in vacuo
+
+
+def test_stability_json():
+    data = run_json("stability", *FEW_MODES, "--theta", "0:0.2:2")
+    assert data["theta"] == pytest.approx([0.0, 0.2])
+    assert len(data["roots"]) == 2
+    for roots in data["roots"]:
+        assert len(roots) >= 3 * 2
+        for root in roots:
+            check_root(root)
+        reals = [root["real"] for root in roots]
+        assert reals == sorted(reals, reverse=True)  # least damped first
+
+
+def test_stability_json_single_theta_is_still_a_list():
+    data = run_json("stability", *FEW_MODES, "--theta", "0.195")
+    assert data["theta"] == [0.195]
+    assert len(data["roots"]) == 1
+
+
+def test_equilibrium_json():
+    data = run_json("equilibrium", *FEW_MODES, "--theta", "0:0.2:3")
+    assert set(data) >= {"theta", "tip", "inflow", "residual", "iterations"}
+    n = 3
+    assert data["theta"] == pytest.approx([0.0, 0.1, 0.2])
+    for key in ("tip", "inflow", "residual", "iterations"):
+        assert len(data[key]) == n, key
+    for tip in data["tip"]:
+        assert set(tip) == {"w", "v", "phi"}
+        assert all(is_number(value) for value in tip.values())
+    assert all(isinstance(i, int) for i in data["iterations"])
+    assert all(r < 1e-8 for r in data["residual"])
+    assert data["tip"][2]["w"] > data["tip"][1]["w"] > 0.0  # pitch up, blade flaps up
+    assert data["inflow"][2] > data["inflow"][1] > 0.0
+
+
+def test_equilibrium_rigid_model():
+    data = run_json("equilibrium", "--model", "rigid", "--theta", "0.2")
+    assert data["tip"][0]["phi"] == 0.0
+    assert data["tip"][0]["w"] > 0.0
+
+
+def test_flutter_json_default_case():
+    data = run_json("flutter")
+    assert set(data) >= {"theta_crit", "label", "frequency"}
+    if data["theta_crit"] is None:
+        assert data["range"] == [0.0, 0.6]
+        assert data["label"] is None and data["frequency"] is None
+    else:
+        assert 0.0 <= data["theta_crit"] <= 0.6
+        assert data["label"] in ("flap", "lag", "torsion")
+        assert data["frequency"] > 0.0
+
+
+def test_flutter_json_finds_a_crossing():
+    # Precone destabilizes the coupled flap-lag motion at small pitch.
+    data = run_json("flutter", *FEW_MODES, "--set", "precone=0.1", "--theta", "0:0.3")
+    assert 0.0 < data["theta_crit"] < 0.3
+    assert data["label"] in ("flap", "lag", "torsion")
+    assert data["frequency"] > 0.0
+    assert "range" not in data
+
+
+# --------------------------------------------------------------------------- text output
+
+
+def test_text_output_has_header_and_table():
+    result = run("stability", *FEW_MODES, "--theta", "0.195")
+    assert result.exit_code == 0
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith("case seed-eq15:")
+    for symbol in ("Λ1=0.0105", "Λ2=0.1", "κ=0.001", "β_pc=0", "R̄=1", "γ=5", "N=2",
+                   "aero=greenberg", "model=elastic"):
+        assert symbol in lines[0]
+    assert any("damping ratio" in line for line in lines)
+    assert "\x1b[" not in result.stdout  # no colour codes
+
+
+def test_text_equilibrium_and_flutter():
+    result = run("equilibrium", *FEW_MODES, "--theta", "0.195")
+    assert result.exit_code == 0 and "tip w [R]" in result.stdout
+    result = run("flutter", *FEW_MODES, "--theta", "0:0.2")
+    assert result.exit_code == 0
+    last = result.stdout.splitlines()[1]
+    assert last.startswith("theta_crit = ") or last == "no instability in 0 to 0.2 rad"
+
+
+def test_text_flutter_summary_and_note_on_roots_unstable_at_start():
+    # Quasi-steady aerodynamics: flap-torsion flutter near 0.136 rad with 3 modes, and a
+    # high torsion root already (weakly) unstable at theta = 0.
+    result = run("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
+    assert result.exit_code == 0
+    lines = result.stdout.splitlines()
+    assert lines[1].startswith("theta_crit = 0.1")
+    assert "rad (" in lines[1] and "deg), unstable mode: " in lines[1]
+    assert lines[1].endswith("/rev")
+    assert lines[2].startswith("note: ") and "already unstable at θ = 0 rad" in lines[2]
+    data = run_json("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
+    assert data["theta_crit"] == pytest.approx(float(lines[1].split()[2]), abs=1e-5)
+    assert data["unstable_at_start"] and "range" not in data
+
+
+# --------------------------------------------------------------------------- errors
+
+
+@pytest.mark.parametrize("command", ["frequencies", "equilibrium", "stability", "flutter"])
+def test_negative_stiffness_is_one_line_error(command):
+    assert_error(run(command, "--set", "lambda_flap=-1"), "lambda_flap")
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--set", "modes=25"], ["modes"]),
+        (["--set", "modes=0"], ["modes"]),
+        (["--set", "lambda_flap=nan"], ["lambda_flap"]),
+        (["--set", "no_such_key=1"], ["no_such_key"]),
+        (["--set", "lamda_flap=1"], ["lambda_flap"]),  # suggests the right name
+        (["--set", "kappa"], ["--set"]),
+        (["--set", "aero=potential"], ["aero"]),
+        (["--theta", "abc"], ["--theta", "START:STOP:COUNT"]),
+        (["--theta", "0:1"], ["--theta"]),
+        (["--theta", "0:1:0"], ["--theta", "COUNT"]),
+        (["--case", "no-such-case"], ["no-such-case"]),
+    ],
+)
+def test_bad_input_is_one_line_error(args, words):
+    assert_error(run("frequencies", *args), *words)
+
+
+def test_bad_flutter_range():
+    assert_error(run("flutter", "--theta", "0.3"), "--theta")
+    assert_error(run("flutter", "--theta", "0.3:0.1"), "--theta")
+
+
+def test_malformed_case_file(tmp_path):
+    path = tmp_path / "broken.toml"
+    path.write_text("kappa = [\n")
+    assert_error(run("stability", "--case", str(path)), "broken.toml", "TOML")
+    path.write_text("kappa = 0.002\nwingspan = 3\n")
+    assert_error(run("stability", "--case", str(path)), "wingspan")
+    assert_error(run("stability", "--case", str(tmp_path / "missing.toml")), "missing.toml")
+
+
+def test_case_file(tmp_path):
+    path = tmp_path / "soft.toml"
+    path.write_text('name = "soft blade"\nbase = "seed-fig2"\nmodes = 2\n')
+    result = run("frequencies", "--case", str(path))
+    assert result.exit_code == 0
+    assert result.stdout.startswith("case soft blade:")
+    assert "κ=0.0018" in result.stdout and "β_pc=0.05" in result.stdout
+
+
+def test_usage_errors_exit_2():
+    for args in (["frequencies", "--bogus"], ["stability", "--model", "wood"], ["nonsense"]):
+        result = run(*args)
+        assert result.exit_code == 2
+
+
+def test_console_entry_point_in_a_subprocess():
+    command = [sys.executable, "-m", "hingeless.cli"]
+    done = subprocess.run(command + ["equilibrium", "--set", "kappa=-1", "--json"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert done.stdout == ""
+    assert done.stderr.startswith("hingeless: error: kappa") and done.stderr.count("\n") == 1
+    done = subprocess.run(command + ["equilibrium", "--set", "modes=1", "--json"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["theta"] == [0.0]
