@@ -77,11 +77,9 @@ def test_rigid_blade_equilibrium_against_hand_written_equations(theta, coupling)
 
 def test_linear_static_flap_deflection_against_a_beam_solution():
     lam_flap, gamma, theta = 0.0105, 5.0, 1e-3
-    lam_rate = float(uniform_inflow(theta, 0.1, 2 * np.pi)) / theta  # λ ≈ (dλ/dθ) θ ...
 
-    # Linear beam: Λ w'''' − (T w')' = (γ/6)(θ x² − λ x), w(0)=w'(0)=0, w''(1)=w'''(1)=0.
-    # λ is not linear in θ near 0 (λ ~ sqrt θ at small θ is not the case here: λ is
-    # analytic at θ = 0 with slope σa/8·(8/3)/... ), so use the solver's own λ at each θ.
+    # Linear beam: Λ w'''' − (T w')' = (γ/6)(θ x² − λ x), clamped-free, loaded with the
+    # solver's own inflow λ (odd in θ), so that only the structure is compared.
     def deflection(theta):
         eq = h.equilibrium("seed-eq15", theta, torsion="rigid", coupling=0.0,
                            aero="quasi-steady", drag_coefficient=0.0, modes=10)
