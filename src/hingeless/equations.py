@@ -347,6 +347,12 @@ class BladeEquations:
         )
 
     # ------------------------------------------------------------------ derivatives
+    def static_residual(self, q, theta, inflow):
+        """Residual of the static problem in z = (q, λ): (R(q, 0, 0), inflow balance)."""
+        rows = self.residual(q, theta=theta, inflow=inflow)
+        lam_row = self.inflow_residual(q, theta, inflow) if self.has_aero else inflow
+        return np.append(rows, lam_row)
+
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import lu_factor, lu_solve
 
 from .equations import BladeEquations
 from .errors import ConvergenceError
@@ -77,32 +78,56 @@ class Equilibrium:
         }
 
 
-def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int):
+def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int,
+            jacobian=None):
+    """Newton's method on z = (q, λ); returns (z, residual norm, iterations, ok, jacobian).
+
+    The Jacobian is exact (complex step) where it is evaluated. A Jacobian from a nearby
+    point may be passed in; it is kept while each step cuts the residual at least tenfold
+    (a chord step) and replaced by the exact Jacobian at the current point otherwise, so the
+    converged solution is that of the same residual whatever the start.
+    """
     n = equations.size
     z = np.concatenate([np.asarray(q0, dtype=float), [float(lam0)]])
-    residual, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+    residual = equations.static_residual(z[:n], theta, z[n])
     norm = np.max(np.abs(residual))
+    if not np.isfinite(norm):
+        return z, norm, 0, False, None
+    if norm < RESIDUAL_TOLERANCE:
+        return z, norm, 0, True, jacobian
+    current = jacobian is None  # is the Jacobian evaluated at the current z?
+    if current:
+        _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+    try:
+        factors = lu_factor(jacobian)
+    except (ValueError, np.linalg.LinAlgError):
+        return z, norm, 0, False, None
     for iteration in range(1, max_iterations + 1):
-        try:
-            step = np.linalg.solve(jacobian, -residual)
-        except np.linalg.LinAlgError:
-            return z, norm, iteration, False
-        # Backtracking: accept the full step unless it makes the residual larger.
+        step = lu_solve(factors, -residual)
         scale = 1.0
-        for _ in range(12):
+        while True:
             trial = z + scale * step
-            new_residual, new_jacobian = equations.static_jacobian(trial[:n], theta, trial[n])
+            new_residual = equations.static_residual(trial[:n], theta, trial[n])
             new_norm = np.max(np.abs(new_residual))
-            if np.isfinite(new_norm) and (new_norm <= norm or new_norm < RESIDUAL_TOLERANCE):
+            if np.isfinite(new_norm) and (new_norm <= 0.5 * norm or new_norm < RESIDUAL_TOLERANCE):
                 break
-            scale *= 0.5
-        else:
-            return z, norm, iteration, False
-        z, residual, jacobian, norm = trial, new_residual, new_jacobian, new_norm
+            if not current:  # stale Jacobian: refresh it here and retry the full step
+                _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+                factors, current = lu_factor(jacobian), True
+                step, scale = lu_solve(factors, -residual), 1.0
+                continue
+            scale *= 0.5  # backtracking on the exact Newton direction
+            if scale < 1e-4:
+                return z, norm, iteration, False, jacobian
         step_size = scale * np.max(np.abs(step))
+        z, residual, rate, norm = trial, new_residual, new_norm / max(norm, 1e-300), new_norm
         if norm < RESIDUAL_TOLERANCE or step_size < STEP_TOLERANCE * max(1.0, np.max(np.abs(z))):
-            return z, norm, iteration, True
-    return z, norm, max_iterations, False
+            return z, norm, iteration, True, jacobian
+        current = False
+        if rate > 0.1:  # slow: Newton proper from here
+            _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+            factors, current = lu_factor(jacobian), True
+    return z, norm, max_iterations, False, jacobian
 
 
 def _package(equations, theta, z, norm, iterations) -> Equilibrium:
@@ -119,7 +144,7 @@ def _package(equations, theta, z, norm, iterations) -> Equilibrium:
 
 def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibrium | None = None,
                       *, coordinates=None, inflow=None,
-                      max_iterations: int = MAX_ITERATIONS) -> Equilibrium:
+                      max_iterations: int = MAX_ITERATIONS, jacobian=None) -> Equilibrium:
     """Steady equilibrium at one collective pitch.
 
     Parameters
@@ -135,6 +160,8 @@ def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibriu
         with the closed-form inflow at θ.
     max_iterations : int
         Newton iteration limit.
+    jacobian : ndarray, optional
+        Jacobian of the static problem at a nearby point, to start with (see ``_newton``).
 
     Returns
     -------
@@ -151,7 +178,8 @@ def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibriu
     else:
         q0 = np.zeros(equations.size) if coordinates is None else coordinates
         lam0 = equations.initial_inflow(theta) if inflow is None else inflow
-    z, norm, iterations, ok = _newton(equations, theta, q0, lam0, max_iterations)
+    z, norm, iterations, ok, jacobian = _newton(equations, theta, q0, lam0, max_iterations,
+                                                jacobian)
     if not ok:
         raise ConvergenceError(
             f"equilibrium did not converge at theta = {theta:.6g} rad: largest residual "
@@ -159,7 +187,9 @@ def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibriu
             "check the stiffness parameters)",
             theta=theta, residual=norm, iterations=iterations,
         )
-    return _package(equations, theta, z, norm, iterations)
+    solution = _package(equations, theta, z, norm, iterations)
+    object.__setattr__(solution, "_jacobian", jacobian)
+    return solution
 
 
 def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
@@ -204,7 +234,7 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
                 depth += 1
                 target = 0.5 * (history[-1].theta + target)
                 continue
-            history = (history + [solution])[-2:]
+            history = (history + [solution])[-3:]
             if target == theta:
                 break
             target, depth = theta, 0
@@ -213,13 +243,21 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
 
 
 def _continue(equations, theta, history):
+    """Solve at θ from the recent solutions: polynomial extrapolation of (q, λ) through up
+    to three of them, and the last Newton Jacobian as a start."""
     if not history:
         return solve_equilibrium(equations, theta)
-    last = history[-1]
-    if len(history) == 1 or history[-1].theta == history[-2].theta:
-        return solve_equilibrium(equations, theta, last)
-    prev = history[-2]
-    ratio = (theta - last.theta) / (last.theta - prev.theta)
-    q0 = last.coordinates + ratio * (last.coordinates - prev.coordinates)
-    lam0 = last.inflow + ratio * (last.inflow - prev.inflow)
-    return solve_equilibrium(equations, theta, coordinates=q0, inflow=lam0)
+    points = [e for e in history if e.theta != theta]
+    distinct = {e.theta for e in points}
+    if len(distinct) < len(points) or not points:
+        points = history[-1:]
+    jacobian = getattr(history[-1], "_jacobian", None)
+    z = np.zeros(equations.size + 1)
+    for i, ei in enumerate(points):  # Lagrange extrapolation
+        weight = 1.0
+        for j, ej in enumerate(points):
+            if j != i:
+                weight *= (theta - ej.theta) / (ei.theta - ej.theta)
+        z += weight * np.append(ei.coordinates, ei.inflow)
+    return solve_equilibrium(equations, theta, coordinates=z[:-1], inflow=z[-1],
+                             jacobian=jacobian)

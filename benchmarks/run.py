@@ -1,0 +1,70 @@
+"""Speed of the core pipeline, reported as ratios measured in one run.
+
+Case: the built-in ``seed-eq15`` (N = 6, 36 states). A 61-point collective sweep,
+θ = 0 to 0.3 rad, each point an equilibrium (Newton, continuation from the previous
+point) plus the linearization and the eigen-analysis. The reference is one bare
+``numpy.linalg.eig`` of the same 36 x 36 state matrix, timed in the same process.
+
+Targets (issue 2): the sweep under 1 s; cost per point under 10 x the eig.
+Run: ``make bench`` (or ``.venv/bin/python benchmarks/run.py``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+import numpy as np
+
+import hingeless as h
+from hingeless.stability import analyze
+
+
+def best_of(func, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def sweep_61(case="seed-eq15"):
+    eqs = h.build_equations(case)
+    thetas = np.linspace(0.0, 0.3, 61)
+
+    def run():
+        for eq in h.solve_equilibria(eqs, thetas):
+            analyze(eqs, eq)
+
+    run()  # warm caches (mode tables, quadrature)
+    sweep = best_of(run, 5)
+    state = analyze(eqs, h.solve_equilibrium(eqs, 0.2)).state_matrix()
+    eig = best_of(lambda: [np.linalg.eig(state) for _ in range(200)], 5) / 200
+    return {
+        "case": case,
+        "points": len(thetas),
+        "states": state.shape[0],
+        "sweep_seconds": sweep,
+        "per_point_seconds": sweep / len(thetas),
+        "eig_seconds": eig,
+        "per_point_over_eig": sweep / len(thetas) / eig,
+        "targets": {"sweep_seconds": 1.0, "per_point_over_eig": 10.0},
+    }
+
+
+def main():
+    result = sweep_61()
+    if "--json" in sys.argv:
+        print(json.dumps(result, indent=2))
+        return
+    print(f"61-point theta sweep, {result['case']}, N = 6 ({result['states']} states)")
+    print(f"  sweep                 {result['sweep_seconds'] * 1e3:8.1f} ms   (target < 1000 ms)")
+    print(f"  per point             {result['per_point_seconds'] * 1e3:8.3f} ms")
+    print(f"  numpy.linalg.eig      {result['eig_seconds'] * 1e3:8.3f} ms")
+    print(f"  per point / eig       {result['per_point_over_eig']:8.2f}      (target < 10)")
+
+
+if __name__ == "__main__":
+    main()
