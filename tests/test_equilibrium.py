@@ -57,14 +57,21 @@ def test_rigid_blade_equilibrium_against_hand_written_equations(theta, coupling)
 
     def equations(z):
         beta, zeta = z
-        ut = lambda x: x * (1 + 0.5 * zeta**2 - 0.5 * beta**2)  # x + u + v v'
+        # Section speeds: the flapped blade's radius x(1 − β²/2); lag does not change U_T.
+        ut = lambda x: x * (1 - 0.5 * beta**2)
         up = lambda x: lam + x * zeta * beta  # λ + v w'
         f3 = lambda x: gamma / 6 * (ut(x) * (ut(x) * theta - up(x)) - cd0 / a * ut(x) * up(x))
         f2 = lambda x: -gamma / 6 * (up(x) * (ut(x) * theta - up(x)) + cd0 / a * ut(x) ** 2)
+        # Follower load on e2' = (−ζ, 1 − ζ²/2, −ζβ), e3' = (−β, 0, 1 − β²/2); generalized
+        # forces F·∂r/∂β, F·∂r/∂ζ with r = x(1 − (ζ² + β²)/2, ζ, β).
+        fx = lambda x: -f2(x) * zeta - f3(x) * beta
+        fy = lambda x: f2(x) * (1 - 0.5 * zeta**2)
+        fz = lambda x: f3(x) * (1 - 0.5 * beta**2) - f2(x) * zeta * beta
+        integral = lambda f: quad(f, 0, 1, epsabs=1e-14)[0]
+        q_flap = integral(lambda x: x * (fz(x) - beta * fx(x)))
+        q_lag = integral(lambda x: x * (fy(x) - zeta * fx(x)))
         moment = springs @ np.array([beta, zeta])
-        flap_eq = beta / 3 + moment[0] - quad(lambda x: x * f3(x), 0, 1, epsabs=1e-14)[0]
-        lag_eq = moment[1] - quad(lambda x: x * f2(x), 0, 1, epsabs=1e-14)[0]
-        return [flap_eq, lag_eq]
+        return [beta / 3 + moment[0] - q_flap, moment[1] - q_lag]
 
     (beta, zeta), _, status, message = fsolve(equations, [0.05, -0.01], xtol=1e-13,
                                               full_output=True)

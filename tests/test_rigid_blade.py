@@ -45,12 +45,19 @@ def test_drag_damps_lag_and_adds_to_flap_damping():
 
 
 @pytest.mark.parametrize("lift_slope", [2 * np.pi, 5.7])
-def test_greenberg_apparent_mass(lift_slope):
+def test_greenberg_terms_of_the_rigid_blade(lift_slope):
+    # Greenberg at θ = 0 for w = xβ: the plate spins about its span at ω₁ = β̇·0 + Ω·t = β
+    # (the rotor's rotation seen along the flapped span), so
+    #   circulatory lift (γ/6) x (−xβ̇ + bβ)           → damping γ/24, stiffness −γb/18;
+    #   apparent mass (γ/6)(2π/a)(b/2)(−xβ̈ + (b/2)β̇) → mass (γ/6)(2π/a) b/6, damping
+    #                                                    −(γ/6)(2π/a) b²/8.
     gamma, chord = 5.0, 0.07854
     st = rigid(drag_coefficient=0.0, lift_slope=lift_slope)
     b = chord / 2
-    mass = (1 + gamma * np.pi * b / (6 * lift_slope)) / 3
-    damping, stiffness = gamma / 24, 1.15**2 / 3
+    potential = gamma / 6 * 2 * np.pi / lift_slope
+    mass = 1 / 3 + potential * b / 6
+    damping = gamma / 24 - potential * b**2 / 8
+    stiffness = 1.15**2 / 3 - gamma * b / 18
     expected = np.roots([mass, damping, stiffness])
     expected = expected[expected.imag > 0][0]
     assert root(st, "flap") == pytest.approx(expected, rel=1e-12)

@@ -56,8 +56,8 @@ class SectionCoefficients:
 
 
 def section_loads(coef: SectionCoefficients, tangential, normal, tangential_rate, normal_rate,
-                  pitch, pitch_rate, pitch_acceleration):
-    """Aerodynamic forces and pitching moment per unit length on a blade section.
+                  pitch, pitch_rate, spin, spin_rate):
+    r"""Aerodynamic forces and pitching moment per unit length on a blade section.
 
     Parameters
     ----------
@@ -68,43 +68,53 @@ def section_loads(coef: SectionCoefficients, tangential, normal, tangential_rate
         :math:`U_P`, blade speed relative to the air along the section normal, up (inflow
         plus flap velocity) [ΩR].
     tangential_rate, normal_rate : array_like
-        :math:`\\dot U_T`, :math:`\\dot U_P` [Ω²R].
+        :math:`\dot U_T`, :math:`\dot U_P` [Ω²R].
     pitch : array_like
-        :math:`\\theta_1`, geometric pitch of the section, nose up [rad].
-    pitch_rate, pitch_acceleration : array_like
-        :math:`\\dot\\theta_1` [rad/rev·Ω], :math:`\\ddot\\theta_1` [rad Ω²].
+        :math:`\theta_1`, geometric pitch of the section, nose up [rad].
+    pitch_rate : array_like
+        :math:`\dot\theta_1`, rate of the geometric pitch [rad Ω].
+    spin, spin_rate : array_like
+        :math:`\omega_1`, angular velocity of the section about the span axis relative to
+        still air (pitch rate plus the rotor's rotation about the span), and its rate
+        [rad Ω, rad Ω²]. Used by the Greenberg terms only.
 
     Returns
     -------
     lag_force : array_like
-        :math:`F_2`, in-plane force toward the leading edge [mΩ²R].
+        :math:`F_2`, force along the unpitched chord axis, toward the leading edge [mΩ²R].
     flap_force : array_like
-        :math:`F_3`, force normal to the disk, up [mΩ²R].
+        :math:`F_3`, force along the unpitched section normal, up [mΩ²R].
     moment : array_like
-        :math:`M_\\phi`, pitching moment about the elastic axis (quarter chord), nose up
+        :math:`M_\phi`, pitching moment about the elastic axis (quarter chord), nose up
         [mΩ²R²]; zero for the quasi-steady model.
 
     Notes
     -----
-    Circulatory normal velocity :math:`w_c = U_T\\theta_1 - U_P\\,(+\\,b\\dot\\theta_1)`, lift
-    :math:`L_C = (\\gamma/6)U_T w_c` normal to the relative wind, drag
-    :math:`D = (\\gamma/6)(c_{d0}/a)U_T^2` along it. Greenberg adds the non-circulatory lift
-    :math:`(\\gamma/6)(2\\pi/a)(b/2)[\\tfrac{d}{d\\psi}(U_T\\theta_1 - U_P) + (b/2)\\ddot\\theta_1]`
-    and the moment :math:`-(\\gamma/6)(2\\pi/a)(b^2/4)[\\tfrac{d}{d\\psi}(U_T\\theta_1 - U_P)
-    + U_T\\dot\\theta_1 + \\tfrac34 b\\ddot\\theta_1]` (C(k) = 1).
+    Circulatory normal velocity at the three-quarter chord
+    :math:`w_c = U_T\theta_1 - U_P\,(+\,b\,\omega_1)`, lift :math:`L_C = (\gamma/6)U_T w_c`
+    normal to the relative wind, drag :math:`D = (\gamma/6)(c_{d0}/a)U_T^2` along it.
+    Greenberg (C(k) = 1) adds the non-circulatory force, normal to the plate,
+    :math:`L_{NC} = (\gamma/6)(2\pi/a)(b/2)[\dot w_{qc} + (b/2)\dot\omega_1]` with
+    :math:`\dot w_{qc} = \tfrac{d}{d\psi}(U_T\theta_1 - U_P)`, and the moment
+    :math:`-(\gamma/6)(2\pi/a)(b^2/4)[\dot w_{qc} + U_T\omega_1 + \tfrac34 b\dot\omega_1]`.
+    See docs/theory.md, "Aerodynamics".
     """
     g = coef.lift_factor
     b = coef.semichord
     downwash = tangential * pitch - normal
-    circulation = downwash + b * pitch_rate if coef.unsteady else downwash
+    circulation = downwash + b * spin if coef.unsteady else downwash
     flap_force = g * (tangential * circulation - coef.drag_ratio * tangential * normal)
     lag_force = -g * (normal * circulation + coef.drag_ratio * tangential * tangential)
     if not coef.unsteady:
         return lag_force, flap_force, np.zeros_like(flap_force)
     downwash_rate = tangential_rate * pitch + tangential * pitch_rate - normal_rate
     potential = g * coef.potential_ratio
-    flap_force = flap_force + potential * 0.5 * b * (downwash_rate + 0.5 * b * pitch_acceleration)
+    noncirculatory = potential * 0.5 * b * (downwash_rate + 0.5 * b * spin_rate)
+    # Normal to the plate: (−θ₁, 1) in the small-angle form used for the incidence, which
+    # makes the added-mass matrix symmetric.
+    flap_force = flap_force + noncirculatory
+    lag_force = lag_force - pitch * noncirculatory
     moment = -potential * 0.25 * b * b * (
-        downwash_rate + tangential * pitch_rate + 0.75 * b * pitch_acceleration
+        downwash_rate + tangential * spin + 0.75 * b * spin_rate
     )
     return lag_force, flap_force, moment

@@ -239,37 +239,36 @@ class BladeEquations:
 
         # Fields at the quadrature nodes: one product per coordinate block.
         v, v1, v2, w, w1, w2 = bending_fields(q)
-        vd, vd1, _, wd, wd1, wd2 = bending_fields(qd)
-        vdd, vdd1, _, wdd, _, wdd2 = bending_fields(qdd)
+        vd, vd1, vd2, wd, wd1, wd2 = bending_fields(qd)
+        vdd, vdd1, _, wdd, wdd1, wdd2 = bending_fields(qdd)
         moving = qd is not None
         accelerating = qdd is not None
 
-        # Integrals from the root (foreshortening, its rate, kinematic pitch and its rates)
-        # and to the tip (tension): each set is one product with the integration matrix.
+        # Integrals from the root: foreshortening and its rate; kinematic pitch ∫w″v′, the
+        # relative spin ∫(w″v̇′ − ẇ′v″) and its rate. Each set is one matrix product.
         root_terms = [v1 * v1 + w1 * w1]
         if moving:
             root_terms.append(v1 * vd1 + w1 * wd1)
         if aero:
             root_terms.append(w2 * v1)
             if moving:
-                root_terms.append(wd2 * v1 + w2 * vd1)
+                root_terms.append(w2 * vd1 - wd1 * v2)
             if moving or accelerating:
-                root_terms.append(wdd2 * v1 + 2.0 * wd2 * vd1 + w2 * vdd1)
+                root_terms.append(wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2)
         root_terms = np.broadcast_arrays(*root_terms)
         integrals = iter(np.split(
             _times(np.concatenate(root_terms, axis=0), self._from_root), len(root_terms)
         ))
         u = -0.5 * next(integrals)
         ud = -next(integrals) if moving else zero
-        tip_terms = np.broadcast_arrays(vd, w) if moving else [w]
-        to_tip = np.split(_times(np.concatenate(tip_terms, axis=0), self._to_tip), len(tip_terms))
-        tension = self.tension_base - (c * s) * to_tip[-1]
-        if moving:
-            tension = tension + (2.0 * c) * to_tip[0]
 
-        # Inertia, centrifugal and Coriolis forces per unit length (m a).
+        # Inertia, centrifugal and Coriolis forces per unit length (m a), and the axial
+        # force whose integral to the tip is the tension.
         lag_force = vdd - v + (2.0 * c) * ud - (2.0 * s) * wd
         flap_force = wdd + (2.0 * s) * vd + (s * c) * (x + u) - (s * s) * w
+        tip_terms = [w]  # tension: c²(1−x²)/2 − cs∫w + 2c∫v̇ + ∫(aerodynamic axial load)
+        if moving:
+            tip_terms.append(vd)
 
         if nt:
             phi, phi1 = np.split(_times(q[:, 2 * nb:], self._twist_table), 2, axis=1)
@@ -281,21 +280,51 @@ class BladeEquations:
         moment_aero = zero
         if aero:
             pitch = theta + phi + next(integrals)
-            pitch_rate = phid + next(integrals) if moving else phid
-            pitch_acc = phidd + next(integrals) if (moving or accelerating) else phidd
+            spin_rel = phid + next(integrals) if moving else phid
+            spin_rel_rate = phidd + next(integrals) if (moving or accelerating) else phidd
+            pitch_rate = spin_rel + wd1 * v1
+            # Rotation of the blade frame about the deformed span axis, Ω·t.
+            spin = spin_rel + s * (1.0 - 0.5 * (v1 * v1 + w1 * w1)) + c * w1
+            spin_rate = spin_rel_rate + c * wd1 - s * (v1 * vd1 + w1 * wd1)
             lam_s = inflow * s
-            tangential = c * (x + u) + vd - s * w + c * v * v1 - lam_s * v1
+            tangential = (c * (x + u) + vd - s * w + c * v * v1 - 0.5 * c * x * v1 * v1
+                          - lam_s * v1)
             normal = inflow * c + wd + s * v + c * v * w1 - lam_s * w1
-            tangential_rate = c * ud + vdd - s * wd + c * (vd * v1 + v * vd1) - lam_s * vd1
+            tangential_rate = (c * ud + vdd - s * wd + c * (vd * v1 + v * vd1)
+                               - c * x * v1 * vd1 - lam_s * vd1)
             normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
             f_lag, f_flap, moment_aero = section_loads(
                 self.aero, tangential, normal, tangential_rate, normal_rate,
-                pitch, pitch_rate, pitch_acc,
+                pitch, pitch_rate, spin, spin_rate,
             )
-            lag_force = lag_force - f_lag
-            flap_force = flap_force - f_flap
+            # A follower load on the section frame e₂′ = (−v′, 1 − v′²/2, −v′w′),
+            # e₃′ = (−w′, 0, 1 − w′²/2), working through δr = (δu, δv, δw).
+            lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
+            flap_force = flap_force - f_flap * (1.0 - 0.5 * w1 * w1) + f_lag * v1 * w1
+            tip_terms.append(-(f_lag * v1 + f_flap * w1))
+            if self.aero.unsteady:
+                # The pitching moment also works through the rotation about the span that
+                # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
+                tip_terms.append(moment_aero)
 
-        batch = np.broadcast_shapes(*(np.shape(a) for a in (lag_force, flap_force)))[0]
+        tip_terms = np.broadcast_arrays(*tip_terms)
+        to_tip = iter(np.split(
+            _times(np.concatenate(tip_terms, axis=0), self._to_tip), len(tip_terms)
+        ))
+        tension = self.tension_base - (c * s) * next(to_tip)
+        if moving:
+            tension = tension + (2.0 * c) * next(to_tip)
+        lag_slope_term, flap_slope_term = tension * v1, tension * w1
+        if aero:
+            tension = tension + next(to_tip)
+            lag_slope_term, flap_slope_term = tension * v1, tension * w1
+            if self.aero.unsteady:
+                moment_to_tip = next(to_tip)
+                lag_slope_term = lag_slope_term - moment_to_tip * w2
+                flap_slope_term = flap_slope_term + moment_to_tip * v2
+
+        batch = np.broadcast_shapes(*(np.shape(a) for a in (lag_force, flap_force, lag_slope_term,
+                                                            flap_slope_term)))[0]
         if nt:
             batch = max(batch, np.broadcast_shapes(np.shape(phid), np.shape(phidd), (1,))[0])
         dtype = np.result_type(*arrays, inflow, float)
@@ -311,16 +340,16 @@ class BladeEquations:
             moment_flap, moment_lag, _ = self._bending(
                 (np.sin(theta), np.cos(theta)), q[:, nb], q[:, 0]
             )
-            out[:, :nb] = project(lag_force, tension * v1)
-            out[:, nb:] = project(flap_force, tension * w1)
+            out[:, :nb] = project(lag_force, lag_slope_term)
+            out[:, nb:] = project(flap_force, flap_slope_term)
             out[:, 0] += moment_lag
             out[:, 1] += moment_flap
             return out[0] if single else out
 
         pitch_sin_cos = _sin_cos(structural_pitch) if nt else (np.sin(theta), np.cos(theta))
         moment_flap, moment_lag, energy_rate = self._bending(pitch_sin_cos, w2, v2)
-        out[:, :nb] = project(lag_force, tension * v1, moment_lag)
-        out[:, nb:2 * nb] = project(flap_force, tension * w1, moment_flap)
+        out[:, :nb] = project(lag_force, lag_slope_term, moment_lag)
+        out[:, nb:2 * nb] = project(flap_force, flap_slope_term, moment_flap)
         if nt:
             ss, cs = pitch_sin_cos
             torque = self.propeller * ss * cs + energy_rate - moment_aero
