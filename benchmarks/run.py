@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless.stability import analyze
+from hingeless.stability import analyze, sweep
 
 
 def best_of(func, repeat):
@@ -35,21 +35,23 @@ def sweep_61(case="seed-eq15"):
     thetas = np.linspace(0.0, 0.3, 61)
 
     def run():
-        for eq in h.solve_equilibria(eqs, thetas):
-            analyze(eqs, eq)
+        sweep(eqs, thetas)
 
     run()  # warm caches (mode tables, quadrature)
-    sweep = best_of(run, 5)
     state = analyze(eqs, h.solve_equilibrium(eqs, 0.2)).state_matrix()
-    eig = best_of(lambda: [np.linalg.eig(state) for _ in range(200)], 5) / 200
+    # Interleave the two timings so that both see the same machine load; keep the best.
+    seconds, eig = np.inf, np.inf
+    for _ in range(7):
+        seconds = min(seconds, best_of(run, 1))
+        eig = min(eig, best_of(lambda: [np.linalg.eig(state) for _ in range(50)], 1) / 50)
     return {
         "case": case,
         "points": len(thetas),
         "states": state.shape[0],
-        "sweep_seconds": sweep,
-        "per_point_seconds": sweep / len(thetas),
+        "sweep_seconds": seconds,
+        "per_point_seconds": seconds / len(thetas),
         "eig_seconds": eig,
-        "per_point_over_eig": sweep / len(thetas) / eig,
+        "per_point_over_eig": seconds / len(thetas) / eig,
         "targets": {"sweep_seconds": 1.0, "per_point_over_eig": 10.0},
     }
 

@@ -14,6 +14,7 @@ from .equations import BladeEquations
 from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
 from .parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
+from .stability import sweep as _sweep
 
 __all__ = [
     "resolve_case",
@@ -134,7 +135,11 @@ def stability(case: Case | str | None = None, theta: float = 0.0, **settings) ->
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation."""
     eqs = build_equations(case, **settings)
-    return [analyze(eqs, eq) for eq in equilibria(eqs, thetas)]
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    order = np.argsort(thetas)
+    path = _path(thetas[order])
+    solved = {st.theta: st for st in _sweep(eqs, path)}
+    return [solved[float(t)] for t in thetas]
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:

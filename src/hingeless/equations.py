@@ -54,6 +54,29 @@ def _times(array, matrix):
     return both[:rows] + 1j * both[rows:]
 
 
+def _times_each(arrays, matrix):
+    """``[a @ matrix for a in arrays]`` as one product; the arrays may differ in rows."""
+    rows = [a.shape[0] for a in arrays]
+    if any(np.iscomplexobj(a) for a in arrays):
+        stacked = np.concatenate([a.real for a in arrays] + [np.imag(a) for a in arrays])
+        product = stacked @ matrix
+        half = sum(rows)
+        product = product[:half] + 1j * product[half:]
+    else:
+        product = np.concatenate(arrays) @ matrix
+    out, start = [], 0
+    for r in rows:
+        out.append(product[start:start + r])
+        start += r
+    return out
+
+
+def _columns(array, count):
+    """Split an array's columns into ``count`` equal views."""
+    width = array.shape[1] // count
+    return [array[:, k * width:(k + 1) * width] for k in range(count)]
+
+
 class BladeEquations:
     """Nonlinear Galerkin equations of one blade with one set of options.
 
@@ -230,7 +253,7 @@ class BladeEquations:
             coordinates = np.atleast_2d(coordinates)
             lag = _times(coordinates[:, :nb], table)
             flap = _times(coordinates[:, nb:2 * nb], table)
-            return (*np.split(lag, 3, axis=1), *np.split(flap, 3, axis=1))
+            return (*_columns(lag, 3), *_columns(flap, 3))
 
         def twist_field(coordinates):
             if coordinates is None or not nt:
@@ -255,10 +278,7 @@ class BladeEquations:
                 root_terms.append(w2 * vd1 - wd1 * v2)
             if moving or accelerating:
                 root_terms.append(wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2)
-        root_terms = np.broadcast_arrays(*root_terms)
-        integrals = iter(np.split(
-            _times(np.concatenate(root_terms, axis=0), self._from_root), len(root_terms)
-        ))
+        integrals = iter(_times_each(root_terms, self._from_root))
         u = -0.5 * next(integrals)
         ud = -next(integrals) if moving else zero
 
@@ -271,7 +291,7 @@ class BladeEquations:
             tip_terms.append(vd)
 
         if nt:
-            phi, phi1 = np.split(_times(q[:, 2 * nb:], self._twist_table), 2, axis=1)
+            phi, phi1 = _columns(_times(q[:, 2 * nb:], self._twist_table), 2)
             phid, phidd = twist_field(qd), twist_field(qdd)
             structural_pitch = theta + phi
         else:
@@ -307,10 +327,7 @@ class BladeEquations:
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
                 tip_terms.append(moment_aero)
 
-        tip_terms = np.broadcast_arrays(*tip_terms)
-        to_tip = iter(np.split(
-            _times(np.concatenate(tip_terms, axis=0), self._to_tip), len(tip_terms)
-        ))
+        to_tip = iter(_times_each(tip_terms, self._to_tip))
         tension = self.tension_base - (c * s) * next(to_tip)
         if moving:
             tension = tension + (2.0 * c) * next(to_tip)
@@ -330,11 +347,12 @@ class BladeEquations:
         dtype = np.result_type(*arrays, inflow, float)
         out = np.empty((batch, self.size), dtype=dtype)
 
-        def project(force, slope_term, moment=None):
-            parts = [force, slope_term] if moment is None else [force, slope_term, moment]
-            parts = np.broadcast_arrays(*parts, np.empty((batch, ng)))[:-1]
-            rows = self._projection[: len(parts) * ng]
-            return _times(np.concatenate(parts, axis=1), rows)
+        def project(*parts):
+            # Σ_k parts[k] @ projection block k; parts of one row broadcast over the batch.
+            total = 0.0
+            for k, part in enumerate(parts):
+                total = total + _times(np.atleast_2d(part), self._projection[k * ng:(k + 1) * ng])
+            return total
 
         if self.rigid:
             moment_flap, moment_lag, _ = self._bending(
@@ -355,8 +373,10 @@ class BladeEquations:
             torque = self.propeller * ss * cs + energy_rate - moment_aero
             if accelerating:
                 torque = torque + self.polar_inertia * phidd
-            parts = np.broadcast_arrays(torque, self.torsion_stiffness * phi1, np.empty((batch, ng)))
-            out[:, 2 * nb:] = _times(np.concatenate(parts[:2], axis=1), self._twist_projection)
+            out[:, 2 * nb:] = (
+                _times(np.atleast_2d(torque), self._twist_projection[:ng])
+                + _times(np.atleast_2d(self.torsion_stiffness * phi1), self._twist_projection[ng:])
+            )
         return out[0] if single else out
 
     def inflow_residual(self, q, theta, inflow):
@@ -406,7 +426,7 @@ class BladeEquations:
         jac = full.imag.T / h
         return full[0].real, jac
 
-    def linearize(self, q, theta, inflow):
+    def linearize(self, q, theta, inflow, *, with_inflow: bool = False):
         """Mass, damping and stiffness matrices about a state, at fixed inflow.
 
         Parameters
@@ -417,12 +437,16 @@ class BladeEquations:
             Collective pitch [rad].
         inflow : float
             Inflow λ, held fixed in the perturbation (no dynamic inflow) [ΩR].
+        with_inflow : bool
+            Also return ∂R/∂λ, from the same batch as K (one more row).
 
         Returns
         -------
         mass, damping, stiffness : ndarray, shape (n, n)
             :math:`\\partial R/\\partial\\ddot q`, :math:`\\partial R/\\partial\\dot q`,
             :math:`\\partial R/\\partial q` at :math:`\\dot q = \\ddot q = 0`.
+        inflow_column : ndarray, shape (n,)
+            :math:`\\partial R/\\partial\\lambda`, only with ``with_inflow``.
         """
         n = self.size
         h = COMPLEX_STEP
@@ -430,10 +454,33 @@ class BladeEquations:
         eye = np.eye(n) * (1j * h)
         # Three evaluations, each perturbing one argument; the unperturbed ones are shared by
         # the whole batch (broadcast), so each costs about one batch of n.
-        stiffness = self.residual(q + eye, theta=theta, inflow=inflow).imag.T / h
+        if with_inflow:
+            qs = np.vstack([q + eye, q + 0j])
+            lams = np.append(np.full(n, inflow + 0j), inflow + 1j * h)
+            rows = self.residual(qs, theta=theta, inflow=lams).imag / h
+            stiffness, inflow_column = rows[:n].T, rows[n]
+        else:
+            stiffness = self.residual(q + eye, theta=theta, inflow=inflow).imag.T / h
         damping = self.residual(q, eye, theta=theta, inflow=inflow).imag.T / h
         mass = self.residual(q, None, eye, theta=theta, inflow=inflow).imag.T / h
+        if with_inflow:
+            return mass, damping, stiffness, inflow_column
         return mass, damping, stiffness
+
+    def static_jacobian_from(self, stiffness, inflow_column, q, theta, inflow):
+        """The static Jacobian in z = (q, λ) assembled from K and ∂R/∂λ of a linearization."""
+        n = self.size
+        jac = np.empty((n + 1, n + 1))
+        jac[:n, :n] = stiffness
+        jac[:n, n] = inflow_column
+        if self.has_aero:
+            h = COMPLEX_STEP
+            z = np.concatenate([q, [inflow]]) + np.eye(n + 1) * (1j * h)
+            jac[n] = self.inflow_residual(z[:, :n], theta, z[:, n]).imag / h
+        else:
+            jac[n] = 0.0
+            jac[n, n] = 1.0
+        return jac
 
     # ------------------------------------------------------------------ outputs
     def tip(self, q):

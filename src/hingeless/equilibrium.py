@@ -178,6 +178,11 @@ def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibriu
     else:
         q0 = np.zeros(equations.size) if coordinates is None else coordinates
         lam0 = equations.initial_inflow(theta) if inflow is None else inflow
+    return _solve(equations, theta, q0, lam0, max_iterations, jacobian)[0]
+
+
+def _solve(equations, theta, q0, lam0, max_iterations=MAX_ITERATIONS, jacobian=None):
+    """Newton solve; returns the Equilibrium and the last Jacobian, or raises."""
     z, norm, iterations, ok, jacobian = _newton(equations, theta, q0, lam0, max_iterations,
                                                 jacobian)
     if not ok:
@@ -187,17 +192,16 @@ def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibriu
             "check the stiffness parameters)",
             theta=theta, residual=norm, iterations=iterations,
         )
-    solution = _package(equations, theta, z, norm, iterations)
-    object.__setattr__(solution, "_jacobian", jacobian)
-    return solution
+    return _package(equations, theta, z, norm, iterations), jacobian
 
 
 def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
-                     max_halvings: int = 8) -> list[Equilibrium]:
+                     history=None, jacobian=None, max_halvings: int = 8) -> list[Equilibrium]:
     """Equilibria along a sequence of pitch angles, by continuation.
 
-    Each solve starts from a secant extrapolation of the previous two solutions; a step
-    that fails is halved (up to ``max_halvings`` times) before the sweep gives up.
+    Each solve starts from a polynomial extrapolation through up to three previous solutions
+    and from the last Newton Jacobian; a step that fails is halved (up to ``max_halvings``
+    times) before the sweep gives up.
 
     Parameters
     ----------
@@ -206,6 +210,10 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
         Pitch angles in the order to visit them [rad].
     start : Equilibrium, optional
         A known solution to continue from.
+    history : list of Equilibrium, optional
+        Up to three known solutions to extrapolate from (instead of ``start``).
+    jacobian : ndarray, optional
+        Static Jacobian at the last known solution.
     max_halvings : int
         Step halvings allowed for one step.
 
@@ -221,13 +229,16 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
     """
     thetas = [float(t) for t in np.atleast_1d(thetas)]
     results: list[Equilibrium] = []
-    history: list[Equilibrium] = [] if start is None else [start]
+    if history is None:
+        history = [] if start is None else [start]
+    history = list(history)[-3:]
     for theta in thetas:
         target = theta
         depth = 0
         while True:
+            q0, lam0 = _extrapolate(equations, target, history)
             try:
-                solution = _continue(equations, target, history)
+                solution, jacobian = _solve(equations, target, q0, lam0, jacobian=jacobian)
             except ConvergenceError:
                 if not history or depth >= max_halvings:
                     raise
@@ -242,22 +253,18 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
     return results
 
 
-def _continue(equations, theta, history):
-    """Solve at θ from the recent solutions: polynomial extrapolation of (q, λ) through up
-    to three of them, and the last Newton Jacobian as a start."""
+def _extrapolate(equations, theta, history):
+    """Starting (q, λ) at θ: Lagrange extrapolation through the recent solutions."""
     if not history:
-        return solve_equilibrium(equations, theta)
+        return np.zeros(equations.size), equations.initial_inflow(theta)
     points = [e for e in history if e.theta != theta]
-    distinct = {e.theta for e in points}
-    if len(distinct) < len(points) or not points:
+    if not points or len({e.theta for e in points}) < len(points):
         points = history[-1:]
-    jacobian = getattr(history[-1], "_jacobian", None)
     z = np.zeros(equations.size + 1)
-    for i, ei in enumerate(points):  # Lagrange extrapolation
+    for i, ei in enumerate(points):
         weight = 1.0
         for j, ej in enumerate(points):
             if j != i:
                 weight *= (theta - ej.theta) / (ei.theta - ej.theta)
         z += weight * np.append(ei.coordinates, ei.inflow)
-    return solve_equilibrium(equations, theta, coordinates=z[:-1], inflow=z[-1],
-                             jacobian=jacobian)
+    return z[:-1], z[-1]

@@ -252,7 +252,7 @@ class ModeBasis:
 
 def default_nodes(count: int) -> int:
     """Quadrature nodes used for ``count`` modes: exact to rounding for every modal integral."""
-    return 30 + 4 * count
+    return 16 + 4 * count
 
 
 def _freeze(**arrays):

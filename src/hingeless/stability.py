@@ -114,6 +114,8 @@ class Stability:
     modes: np.ndarray = field(repr=False)
     fractions: np.ndarray = field(repr=False)
     roots: tuple = field(repr=False)
+    static_jacobian: np.ndarray | None = field(default=None, repr=False)
+    """Exact Jacobian of the static problem in (q, λ) at the equilibrium (for continuation)."""
 
     @property
     def theta(self) -> float:
@@ -193,9 +195,9 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     -------
     Stability
     """
-    mass, damping, stiffness = equations.linearize(
-        equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    )
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
+                                                                  with_inflow=True)
     values, modes, fractions = eigen_analysis(
         mass, damping, stiffness, equations.structural_mass, equations.directions
     )
@@ -210,7 +212,45 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     return Stability(
         equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
         eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
+        static_jacobian=equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam),
     )
+
+
+def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None) -> list:
+    """Equilibrium and stability along a sequence of pitch angles, by continuation.
+
+    Each Newton solve starts from a polynomial extrapolation of the last solutions and the
+    exact static Jacobian of the last linearization, so a point costs about one
+    linearization, one eigen-analysis and a few residual evaluations.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    thetas : sequence of float
+        Pitch angles in the order to visit them [rad].
+    start : Stability, optional
+        A solved neighbour to continue from.
+
+    Returns
+    -------
+    list of Stability
+    """
+    out = []
+    history = [] if start is None else [start]
+    for theta in np.atleast_1d(np.asarray(thetas, dtype=float)):
+        jacobian = None
+        if history:  # the static Jacobian, extrapolated linearly in θ from the last two
+            jacobian = history[-1].static_jacobian
+            if len(history) > 1 and history[-1].theta != history[-2].theta:
+                ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
+                jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
+        equilibrium = solve_equilibria(
+            equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
+        )[0]
+        result = analyze(equations, equilibrium)
+        out.append(result)
+        history = (history + [result])[-3:]
+    return out
 
 
 @dataclass(frozen=True)
@@ -299,16 +339,18 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
     count = int(np.ceil((stop - start) / step)) + 1
     thetas = np.linspace(start, stop, count)
-    equilibria = solve_equilibria(equations, thetas)
-    evaluations = 0
-    first = analyze(equations, equilibria[0])
-    evaluations += 1
+    if start != 0.0:  # reach the start of the range by continuation from the hub-flat blade
+        approach = sweep(equations, np.linspace(0.0, start, int(np.ceil(abs(start) / 0.05)) + 1))
+        first = sweep(equations, [start], start=approach[-1])[0]
+    else:
+        first = sweep(equations, [start])[0]
+    evaluations = 1
     at_start = tuple(r for r in first.roots if r.real > UNSTABLE_TOLERANCE)
     was_unstable = first.eigenvalues.real > UNSTABLE_TOLERANCE
     before = first
     bracket = None
-    for eq in equilibria[1:]:
-        now = analyze(equations, eq)
+    for theta in thetas[1:]:
+        now = sweep(equations, [theta], start=before)[0]
         evaluations += 1
         index = match_roots(before.eigenvalues, now.eigenvalues)
         crossing = [
@@ -332,9 +374,8 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
 
     def tracked_real(theta):
         nonlocal evaluations
-        guess = low.equilibrium if abs(theta - low.theta) <= abs(theta - high.theta) \
-            else high.equilibrium
-        res = analyze(equations, solve_equilibria(equations, [theta], start=guess)[0])
+        near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
+        res = sweep(equations, [theta], start=near)[0]
         evaluations += 1
         fraction = (theta - low.theta) / (high.theta - low.theta)
         predicted = s_low + fraction * (s_high - s_low)
