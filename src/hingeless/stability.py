@@ -383,8 +383,12 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         cache[theta] = (res, j)
         return res.eigenvalues[j].real
 
-    theta_crit = brentq(tracked_real, low.theta, high.theta, xtol=tolerance,
-                        rtol=4 * np.finfo(float).eps, maxiter=100)
+    if tracked_real(low.theta) >= 0.0:
+        # A neutral root (|Re s| below the tolerance) that turns unstable at once.
+        theta_crit = low.theta
+    else:
+        theta_crit = brentq(tracked_real, low.theta, high.theta, xtol=tolerance,
+                            rtol=4 * np.finfo(float).eps, maxiter=100)
     if theta_crit not in cache:
         tracked_real(theta_crit)
     at, j = cache[theta_crit]
