@@ -462,7 +462,11 @@ class BladeEquations:
         else:
             stiffness = self.residual(q + eye, theta=theta, inflow=inflow).imag.T / h
         damping = self.residual(q, eye, theta=theta, inflow=inflow).imag.T / h
-        mass = self.residual(q, None, eye, theta=theta, inflow=inflow).imag.T / h
+        # R is linear in q̈, so M needs no complex step: R(q, 0, e_k) − R(q, 0, 0) is exact up
+        # to the rounding of the q̈-free part (relative 1e-16), in cheaper real arithmetic.
+        unit = np.vstack([np.eye(n), np.zeros(n)])
+        rows = self.residual(q, None, unit, theta=theta, inflow=inflow)
+        mass = (rows[:n] - rows[n]).T
         if with_inflow:
             return mass, damping, stiffness, inflow_column
         return mass, damping, stiffness
