@@ -17,7 +17,7 @@ $(VENV)/bin/python:
 
 $(STAMP): pyproject.toml | $(VENV)/bin/python
 	$(VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(VENV)/bin/python -m pip install -e ".[test,io,plot]"
+	$(VENV)/bin/python -m pip install -e ".[test]"
 	touch $(STAMP)
 
 demo: venv

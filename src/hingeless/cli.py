@@ -512,6 +512,11 @@ def flutter(
                      f"real part {root.real:+.3g}/rev")
 
 
+# Commands defined in their own modules register themselves on ``app`` when imported.
+from hingeless import cli_response as _cli_response  # noqa: E402,F401
+from hingeless import cli_sweep as _cli_sweep  # noqa: E402,F401
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the command line (the ``hingeless`` console script)."""
     try:
