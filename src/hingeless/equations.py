@@ -222,7 +222,7 @@ class BladeEquations:
         qd, qdd : array_like, shape (n,) or (batch, n), or None
             First and second derivatives in ψ; None means zero (the static problem).
             The three arrays broadcast against each other along the batch axis.
-        theta : float
+        theta : float or array_like, shape (batch,)
             Collective pitch θ at the root, nose up [rad].
         inflow : float or array_like, shape (batch,)
             Uniform induced inflow λ, positive down [ΩR].
@@ -235,10 +235,13 @@ class BladeEquations:
         """
         arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
         inflow = np.asarray(inflow)
-        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0
+        theta = np.asarray(theta)
+        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
         q = np.atleast_2d(arrays[0])
         if inflow.ndim == 1:
             inflow = inflow[:, None]
+        if theta.ndim == 1:  # one pitch per batch row
+            theta = theta[:, None]
         b = self.basis
         nb, nt, ng = self.nb, self.nt, b.x.size
         c, s = self.cos_precone, self.sin_precone
@@ -355,8 +358,9 @@ class BladeEquations:
             return total
 
         if self.rigid:
+            root_pitch = theta[:, 0] if theta.ndim == 2 else theta
             moment_flap, moment_lag, _ = self._bending(
-                (np.sin(theta), np.cos(theta)), q[:, nb], q[:, 0]
+                (np.sin(root_pitch), np.cos(root_pitch)), q[:, nb], q[:, 0]
             )
             out[:, :nb] = project(lag_force, lag_slope_term)
             out[:, nb:] = project(flap_force, flap_slope_term)
