@@ -1,2 +1,348 @@
 """Command-line command of parameter sweeps and stability maps (``sweep``); it registers on
-:data:`hingeless.cli.app` when this module is imported."""
+:data:`hingeless.cli.app` when this module is imported.
+
+``hingeless sweep`` takes the common options (``--case``, ``--set``, ``--model``,
+``--vacuum``, ``--json``), a θ axis (``--theta``), the grid (``--grid``, repeatable, or the
+case file's ``[sweep]`` table), ``--critical``, ``--out``, ``--resume``, ``--workers`` and
+``--scheduler``; see :mod:`hingeless.sweeps` and ``docs/sweeps.md``. A bad specification is
+one line on stderr and exit status 2, with any existing results left untouched.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from hingeless.cli import (
+    DEFAULT_CASE,
+    CaseOption,
+    JsonOption,
+    ModelOption,
+    SetOption,
+    VacuumOption,
+    _case,
+    _err,
+    _g,
+    _header,
+    _out,
+    _print_json,
+    _reported_errors,
+    _table,
+    app,
+    parse_theta,
+    parse_theta_range,
+)
+from hingeless.errors import ParameterError
+from hingeless.parameters import BUILTIN_CASES, load_case_file, parse_settings
+
+__all__ = ["sweep_command", "ProgressBar"]
+
+MAX_ROWS = 40
+"""Rows of the text summary; the rest is in the file."""
+
+
+class ProgressBar:
+    """A one-line progress bar on stderr with the rate and the time left.
+
+    Parameters
+    ----------
+    enabled : bool
+        Draw nothing when False (not a terminal, or ``--json``).
+    unit : str
+        What is counted.
+    """
+
+    def __init__(self, enabled: bool, unit: str = "points", width: int = 28):
+        self.enabled = enabled
+        self.unit = unit
+        self.width = width
+        self.start = time.monotonic()
+        self.first = None
+        self.last_draw = 0.0
+        self.drawn = False
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.monotonic()
+        if self.first is None:  # points already done (resume) do not count in the rate
+            self.first = (done, now)
+        if not self.enabled or (now - self.last_draw < 0.1 and done < total):
+            return
+        self.last_draw = now
+        fraction = done / total if total else 1.0
+        filled = int(round(self.width * fraction))
+        bar = "#" * filled + "-" * (self.width - filled)
+        base_done, base_time = self.first
+        elapsed = now - base_time
+        rate = (done - base_done) / elapsed if elapsed > 0 and done > base_done else 0.0
+        left = (total - done) / rate if rate > 0 else math.nan
+        text = f"\r[{bar}] {done}/{total} {self.unit}  {rate:.3g} {self.unit}/s  ETA {_clock(left)}"
+        sys.stderr.write(text.ljust(78))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def close(self) -> None:
+        """End the bar's line."""
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
+def _clock(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "--:--"
+    seconds = int(round(seconds))
+    hours, rest = divmod(seconds, 3600)
+    minutes, secs = divmod(rest, 60)
+    return f"{hours}:{minutes:02d}:{secs:02d}" if hours else f"{minutes}:{secs:02d}"
+
+
+def _interactive() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+ThetaSweepOption = Annotated[str | None, typer.Option(
+    "--theta", metavar="VALUE|START:STOP:COUNT",
+    help="Collective pitch axis [rad], solved by continuation from 0 (default 0, or the "
+         "[sweep] table's theta). With --critical: the search range START:STOP "
+         "(default 0:0.6).")]
+GridOption = Annotated[list[str] | None, typer.Option(
+    "--grid", metavar="NAME=START:STOP:COUNT|NAME=V1,V2,...",
+    help="A grid axis over any parameter or option, e.g. lambda_lag=0.02:0.2:10 or "
+         "aero=greenberg,quasi-steady (repeatable; replaces the case file's [sweep] axes).")]
+CriticalOption = Annotated[bool, typer.Option(
+    "--critical", help="The critical pitch theta_crit at every grid point instead of the "
+                       "eigenvalues at every theta.")]
+OutOption = Annotated[Path | None, typer.Option(
+    "--out", metavar="PATH",
+    help="NetCDF file to write (chunks are kept in PATH.parts until the sweep is done).")]
+ResumeOption = Annotated[bool, typer.Option(
+    "--resume", help="Continue the sweep stored at --out; nothing already done is computed "
+                     "again.")]
+WorkersOption = Annotated[int | None, typer.Option(
+    "--workers", metavar="N", help="Run on N local processes.")]
+SchedulerOption = Annotated[str | None, typer.Option(
+    "--scheduler", metavar="ADDRESS",
+    help="Run on the dask.distributed cluster whose scheduler is at ADDRESS, e.g. "
+         "tcp://10.0.0.5:8786.")]
+ChunkOption = Annotated[int | None, typer.Option(
+    "--chunk-size", metavar="N", help="Grid points per task and per stored chunk (default: "
+                                      "about a second of work).")]
+
+
+@app.command("sweep")
+def sweep_command(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: ThetaSweepOption = None,
+    grid: GridOption = None,
+    critical: CriticalOption = False,
+    out: OutOption = None,
+    resume: ResumeOption = False,
+    workers: WorkersOption = None,
+    scheduler: SchedulerOption = None,
+    chunk_size: ChunkOption = None,
+    vacuum: VacuumOption = False,
+    json_output: JsonOption = False,
+) -> None:
+    """Sweep a grid of parameters: tracked eigenvalues at every theta, or theta_crit.
+
+    The grid is the product of the --grid axes (or of the case file's [sweep] table); the
+    theta axis is solved by continuation at every grid point. Results go to --out as
+    NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
+    """
+    from hingeless import sweeps
+
+    with _reported_errors():
+        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum)
+        if workers is not None and workers < 1:
+            raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        if workers is not None and scheduler is not None:
+            raise ParameterError("give --workers or --scheduler, not both")
+        if resume and out is None:
+            raise ParameterError("--resume needs --out (the file of the sweep to continue)")
+        bar = ProgressBar(_interactive() and not json_output)
+        client = None
+        try:
+            executor = None
+            if scheduler is not None:
+                client = sweeps.connect(scheduler)
+                executor = client.get_executor()
+            dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
+                                       executor=executor, progress=bar)
+        finally:
+            bar.close()
+            if client is not None:
+                client.close()
+        _report(spec, dataset, out, json_output)
+
+
+def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum):
+    from hingeless import sweeps
+
+    resolved = _case(case, settings, model, vacuum)
+    table = {}
+    if case not in BUILTIN_CASES:
+        table = load_case_file(case)[1]
+    source = f"{case} [sweep]"
+    table_axes, table_theta = sweeps.grid_from_table(table, source) if table else ([], None)
+    axes = [sweeps.parse_grid(text) for text in (grid or [])] or table_axes
+    fixed = set(parse_settings(list(settings or ())))
+    if model is not None:
+        fixed.add("model")
+    if vacuum:
+        fixed.add("lock_number")
+    for axis in axes:
+        if axis.name in fixed:
+            how = {"model": "--model", "lock_number": "--vacuum"}.get(axis.name, "--set")
+            raise ParameterError(f"{axis.name} is both fixed with {how} and swept with --grid;"
+                                 " give it once")
+    if critical:
+        theta_range = parse_theta_range(theta) if theta is not None else None
+        return sweeps.make_spec(resolved, axes, critical=True, theta_range=theta_range,
+                                chunk_points=chunk_size)
+    if theta is not None:
+        thetas = parse_theta(theta)[0]
+    else:
+        thetas = table_theta if table_theta is not None else [0.0]
+    return sweeps.make_spec(resolved, axes, thetas, chunk_points=chunk_size)
+
+
+# --------------------------------------------------------------------------- output
+
+
+def _grid_text(spec) -> str:
+    parts = [f"{axis.name} ({len(axis)})" for axis in spec.axes]
+    if not spec.critical:
+        thetas = spec.thetas
+        if len(thetas) == 1:
+            parts.append(f"θ = {_g(thetas[0])}")
+        else:
+            parts.append(f"θ ({len(thetas)}: {_g(thetas[0])} to {_g(thetas[-1])} rad)")
+    return " × ".join(parts)
+
+
+def _point_values(spec, flat):
+    settings = spec.point_settings(flat)
+    return [settings[axis.name] for axis in spec.axes]
+
+
+def _cell(value) -> str:
+    return value if isinstance(value, str) else _g(value)
+
+
+def _critical_rows(spec, ds):
+    rows, records = [], []
+    theta_crit = ds.theta_crit.values.reshape(-1)
+    labels = ds.label.values.reshape(-1)
+    freq = ds.frequency.values.reshape(-1)
+    at_start = ds.unstable_at_start.values.reshape(-1)
+    messages = ds.message.values.reshape(-1)
+    for flat in range(spec.size):
+        values = _point_values(spec, flat)
+        crit = float(theta_crit[flat])
+        note = ""
+        if messages[flat]:
+            note = "failed: " + str(messages[flat])[:60]
+        elif at_start[flat]:
+            note = f"{at_start[flat]} unstable at start"
+        if math.isfinite(crit):
+            cells = [f"{crit:.5f}", f"{math.degrees(crit):.2f}", str(labels[flat]),
+                     f"{freq[flat]:.4g}"]
+        else:
+            cells = ["none", "", "", ""]
+        rows.append([_cell(v) for v in values] + cells + [note])
+        records.append({
+            "grid": dict(zip([a.name for a in spec.axes], values)),
+            "theta_crit": crit if math.isfinite(crit) else None,
+            "label": str(labels[flat]) or None,
+            "frequency": float(freq[flat]) if math.isfinite(crit) else None,
+            "unstable_at_start": int(at_start[flat]),
+            "failed": bool(messages[flat]), "message": str(messages[flat]),
+        })
+    headers = [a.name for a in spec.axes] + ["θ_crit [rad]", "[deg]", "unstable mode",
+                                             "frequency [/rev]", ""]
+    return headers, rows, records
+
+
+def _eigen_rows(spec, ds):
+    rows, records = [], []
+    count = len(spec.thetas)
+    unstable = ds.unstable.values.reshape(-1, count)
+    decay = ds.decay_rate.values.reshape(-1, count, ds.sizes["mode"])
+    labels = ds.label.values.reshape(-1, count, ds.sizes["mode"])
+    freq = ds.frequency.values.reshape(-1, count, ds.sizes["mode"])
+    low = ds.low_confidence.values.reshape(-1, count, ds.sizes["mode"])
+    messages = ds.message.values.reshape(-1)
+    for flat in range(spec.size):
+        values = _point_values(spec, flat)
+        first = np.flatnonzero(unstable[flat])
+        record = {"grid": dict(zip([a.name for a in spec.axes], values)),
+                  "first_unstable_theta": None, "label": None, "frequency": None,
+                  "low_confidence_steps": int(low[flat].sum()),
+                  "failed": bool(messages[flat]), "message": str(messages[flat])}
+        if first.size:
+            t = int(first[0])
+            j = int(np.nanargmin(np.where(np.isnan(decay[flat, t]), np.inf, decay[flat, t])))
+            record.update(first_unstable_theta=float(spec.thetas[t]),
+                          label=str(labels[flat, t, j]), frequency=float(freq[flat, t, j]))
+            cells = [_g(spec.thetas[t]), record["label"], f"{record['frequency']:.4g}"]
+        else:
+            cells = ["none", "", ""]
+        note = "failed: " + record["message"][:60] if record["failed"] else ""
+        rows.append([_cell(v) for v in values] + cells + [str(record["low_confidence_steps"]),
+                                                          note])
+        records.append(record)
+    headers = [a.name for a in spec.axes] + ["first unstable θ [rad]", "mode",
+                                             "frequency [/rev]", "low-confidence steps", ""]
+    return headers, rows, records
+
+
+def _report(spec, ds, out, json_output) -> None:
+    if spec.critical:
+        headers, rows, records = _critical_rows(spec, ds)
+    else:
+        headers, rows, records = _eigen_rows(spec, ds)
+    failed = int(np.count_nonzero(ds.failed.values))
+    summary = {
+        "kind": "critical" if spec.critical else "eigenvalues",
+        "out": None if out is None else str(out),
+        "dims": {str(k): int(v) for k, v in ds.sizes.items()},
+        "grid": {a.name: list(a.values) for a in spec.axes},
+        "points": spec.size, "failed": failed,
+    }
+    if not spec.critical:
+        summary["theta"] = list(spec.thetas)
+        summary["low_confidence_steps"] = int(np.count_nonzero(ds.low_confidence.values))
+    if json_output:
+        summary["results"] = records
+        _print_json(summary)
+        return
+    _out(_header(spec.case))
+    plural = "s" if spec.size != 1 else ""
+    _out(f"sweep over {_grid_text(spec)}: {spec.size} grid point{plural}, {failed} failed")
+    if out is not None:
+        _out(f"wrote {out}")
+    _out()
+    align = "r" * (len(headers) - 1) + "l"
+    if not spec.critical:
+        align = "r" * len(spec.axes) + "rlrrl"
+    for line in _table(headers, rows[:MAX_ROWS], align):
+        _out(line)
+    if len(rows) > MAX_ROWS:
+        where = f" (all in {out})" if out is not None else ""
+        _out(f"... {len(rows) - MAX_ROWS} more grid points{where}")
+    if failed:
+        _err(f"hingeless: {failed} grid point{'s' if failed != 1 else ''} failed to converge;"
+             " see the 'message' variable")
+

@@ -1,0 +1,281 @@
+"""Results of a sweep that are never lost: a directory of chunks, then one NetCDF file.
+
+A sweep that writes to ``OUT`` (a NetCDF file) keeps its work in progress in the directory
+``OUT.parts``:
+
+* ``manifest.json``: the sweep's specification (resolved case, grid, θ axis or range, chunk
+  layout, package version) and its SHA-256 digest;
+* ``chunk-NNNNNN.npz``: the results of one completed chunk of grid points, as plain arrays.
+
+Every file is written under a temporary name in the same directory, flushed to disk and
+then renamed over its final name (:func:`os.replace` is atomic on POSIX and Windows), so a
+process killed at any moment leaves each chunk either complete or absent, never half
+written. A resumed sweep checks the digest (a store made from a different case, grid or
+θ axis is refused before anything is touched), skips the chunks that are there and
+computes the rest; the final Dataset is assembled from the chunks in grid order, written
+to ``OUT`` atomically, and only then is ``OUT.parts`` removed. The assembled result does
+not depend on the order in which chunks were completed, nor on how many runs it took.
+
+Only the calling process writes files; workers return data.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import re
+import shutil
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+from .errors import HingelessError
+
+__all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
+
+MANIFEST_NAME = "manifest.json"
+STORE_FORMAT = 1
+_CHUNK = re.compile(r"^chunk-(\d{6,})\.npz$")
+
+
+class StoreError(HingelessError, ValueError):
+    """A sweep's output cannot be created or resumed (exists, belongs to another sweep)."""
+
+
+def netcdf_engine() -> str:
+    """The xarray engine used for NetCDF files: ``"h5netcdf"`` (NetCDF-4) when h5py is
+    installed, else ``"scipy"`` (NetCDF-3, which xarray reads back the same way)."""
+    if importlib.util.find_spec("h5netcdf") and importlib.util.find_spec("h5py"):
+        return "h5netcdf"
+    return "scipy"
+
+
+def _fsync_directory(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def atomic_write(path, write) -> None:
+    """Write a file by ``write(temporary_path)`` and rename it over ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Final file name.
+    write : callable
+        Called with the temporary path (in the same directory); it must create the file.
+    """
+    path = Path(path)
+    temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}")
+    try:
+        write(temporary)
+        with open(temporary, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            temporary.unlink()
+        except OSError:
+            pass
+        raise
+    _fsync_directory(path.parent)
+
+
+def _json_bytes(data) -> bytes:
+    return (json.dumps(data, indent=1, sort_keys=True) + "\n").encode("utf-8")
+
+
+def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
+    """A short text of how two sweep specifications differ (``key: stored vs current``)."""
+    differences = []
+
+    def walk(a, b, prefix):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for key in sorted(set(a) | set(b)):
+                walk(a.get(key), b.get(key), f"{prefix}.{key}" if prefix else key)
+        elif a != b:
+            differences.append((prefix, a, b))
+
+    walk(stored, current, "")
+
+    def show(value):
+        text = json.dumps(value)
+        return text if len(text) <= 40 else text[:37] + "..."
+
+    parts = [f"{key} {show(a)} there, {show(b)} here" for key, a, b in differences[:limit]]
+    if len(differences) > limit:
+        parts.append(f"and {len(differences) - limit} more")
+    return "; ".join(parts)
+
+
+class SweepStore:
+    """The chunk directory of one sweep written to ``out``.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        The NetCDF file the sweep ends in; the chunks live in ``<out>.parts``.
+    """
+
+    def __init__(self, out):
+        self.out = Path(out)
+        self.parts = self.out.with_name(self.out.name + ".parts")
+        self.manifest_path = self.parts / MANIFEST_NAME
+
+    # ---------------------------------------------------------------- opening
+    def open(self, spec: dict, digest: str, *, resume: bool) -> str:
+        """Check the output against this sweep and prepare it; nothing is touched on error.
+
+        Parameters
+        ----------
+        spec : dict
+            The sweep's specification (JSON-ready).
+        digest : str
+            Its SHA-256 digest.
+        resume : bool
+            Continue a store (or accept a finished file) of the same sweep.
+
+        Returns
+        -------
+        str
+            ``"new"`` (an empty store was made), ``"resume"`` (chunks may be there) or
+            ``"complete"`` (``out`` already holds this sweep's result).
+
+        Raises
+        ------
+        StoreError
+            If ``out`` or its store exists and ``resume`` is False, if they belong to a
+            different sweep, or if the directory of ``out`` does not exist.
+        """
+        out, parts = self.out, self.parts
+        if not out.parent.is_dir():
+            raise StoreError(f"cannot write {out}: directory {out.parent} does not exist")
+        if out.is_dir():
+            raise StoreError(f"--out {out} is a directory; give the path of a .nc file")
+        if not resume:
+            if parts.exists():
+                raise StoreError(
+                    f"{parts} holds a partial sweep: add --resume to continue it, or remove it"
+                )
+            if out.exists():
+                raise StoreError(f"{out} exists: add --resume to keep it, or choose another --out")
+        elif parts.exists():
+            stored = self.read_manifest()
+            if stored.get("digest") != digest:
+                difference = describe_difference(stored.get("spec", {}), spec)
+                raise StoreError(
+                    f"cannot resume: {parts} was made by a different sweep"
+                    f"{' (' + difference + ')' if difference else ''}; use the same case,"
+                    " --set, --grid and --theta, or choose another --out"
+                )
+            self._clean_temporaries()
+            return "resume"
+        elif out.exists():
+            stored_digest = self._finished_digest()
+            if stored_digest != digest:
+                raise StoreError(
+                    f"cannot resume: {out} holds the result of a different sweep; use the same"
+                    " case, --set, --grid and --theta, or choose another --out"
+                )
+            return "complete"
+        parts.mkdir()
+        manifest = {"format": STORE_FORMAT, "digest": digest, "spec": spec}
+        atomic_write(self.manifest_path, lambda p: p.write_bytes(_json_bytes(manifest)))
+        return "new"
+
+    def read_manifest(self) -> dict:
+        """The manifest of the store (raises StoreError if unreadable)."""
+        try:
+            data = json.loads(self.manifest_path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise StoreError(f"cannot resume: {self.manifest_path} is missing or unreadable"
+                             f" ({type(exc).__name__})") from None
+        if not isinstance(data, dict) or data.get("format") != STORE_FORMAT:
+            raise StoreError(f"cannot resume: {self.manifest_path} is not a hingeless sweep"
+                             " manifest of this version")
+        return data
+
+    def _finished_digest(self):
+        import xarray as xr
+
+        try:
+            with xr.open_dataset(self.out, engine=netcdf_engine()) as ds:
+                return ds.attrs.get("spec_hash")
+        except Exception:  # noqa: BLE001 - any unreadable file is "not this sweep"
+            return None
+
+    def _clean_temporaries(self) -> None:
+        for path in self.parts.glob(".*.tmp-*"):
+            try:
+                path.unlink()
+            except OSError:
+                pass
+
+    # ---------------------------------------------------------------- chunks
+    def chunk_path(self, index: int) -> Path:
+        """File of chunk ``index``."""
+        return self.parts / f"chunk-{index:06d}.npz"
+
+    def completed(self) -> set:
+        """Indices of the chunks on disk."""
+        done = set()
+        for path in self.parts.iterdir():
+            match = _CHUNK.match(path.name)
+            if match:
+                done.add(int(match.group(1)))
+        return done
+
+    def write_chunk(self, index: int, points: list) -> None:
+        """Write the results of one chunk (a list of per-point dicts of arrays)."""
+        arrays = {"points": np.array([p["point"] for p in points], dtype=np.int64)}
+        for j, record in enumerate(points):
+            for key, value in record.items():
+                if key != "point":
+                    arrays[f"{j}.{key}"] = np.asarray(value)
+
+        def write(path):
+            with open(path, "wb") as handle:
+                np.savez(handle, **arrays)
+
+        atomic_write(self.chunk_path(index), write)
+
+    def read_chunk(self, index: int) -> list | None:
+        """The per-point records of chunk ``index``, or None if the file is unreadable."""
+        try:
+            with np.load(self.chunk_path(index), allow_pickle=False) as data:
+                points = data["points"]
+                records = [{"point": int(p)} for p in points]
+                for key in data.files:
+                    if key == "points":
+                        continue
+                    j, _, name = key.partition(".")
+                    value = data[key]
+                    records[int(j)][name] = value[()] if value.ndim == 0 else value
+        except (OSError, ValueError, KeyError, EOFError):
+            return None
+        for record in records:
+            if "message" in record:
+                record["message"] = str(record["message"])
+        return records
+
+    # ---------------------------------------------------------------- the end
+    def finish(self, dataset) -> None:
+        """Write the assembled Dataset to ``out`` atomically, then remove the chunks."""
+        write_netcdf(dataset, self.out)
+        shutil.rmtree(self.parts, ignore_errors=True)
+
+
+def write_netcdf(dataset, path) -> None:
+    """Write a Dataset to a NetCDF file atomically (temporary name, then rename)."""
+    engine = netcdf_engine()
+    atomic_write(path, lambda p: dataset.to_netcdf(p, engine=engine))

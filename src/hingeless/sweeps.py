@@ -1,0 +1,1216 @@
+"""Parameter sweeps and stability maps: a grid over named parameters, θ by continuation.
+
+A sweep is a grid over any named :class:`~hingeless.parameters.Blade` or
+:class:`~hingeless.parameters.Options` parameters (the *grid axes*), and at each grid point
+either
+
+* the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
+  θ = 0 (:func:`hingeless.stability.sweep`'s method) with every branch tracked
+  (:mod:`hingeless.tracking`), or
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.stability.critical_pitch`.
+
+The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
+dimensions, units in the attributes of every variable, and the resolved case, the grid, the
+package version and the digest of the specification in the global attributes; see
+``docs/sweeps.md`` for the variables.
+
+Work is split into *chunks* of grid points (the same chunks whoever computes them). A
+chunk is a task for a :class:`concurrent.futures.Executor`: the serial loop, a
+:class:`~concurrent.futures.ProcessPoolExecutor` (``workers=N``) and a dask.distributed
+``Client.get_executor()`` run the same function on the same chunks, and each grid point is
+computed on its own from θ = 0, so the results are identical whatever the executor and the
+order. Workers return plain arrays; only the caller writes (:mod:`hingeless.store`).
+The functions here never print; progress goes to an optional ``progress(done, total)``
+callback, counted in grid points.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import json
+import math
+import multiprocessing
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .equations import DIRECTIONS
+from .equilibrium import solve_equilibria
+from .errors import ConvergenceError, HingelessError, ParameterError
+from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
+from .stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, analyze, critical_pitch
+from .store import StoreError, SweepStore, write_netcdf
+from .tracking import LOW_CONFIDENCE, assign, embed_modes, track_branches
+
+__all__ = [
+    "Axis",
+    "SweepSpec",
+    "SweepError",
+    "sweep",
+    "run_sweep",
+    "make_spec",
+    "parse_grid",
+    "grid_from_table",
+    "run_chunk",
+    "DEFAULT_THETA_RANGE",
+    "CONTINUATION_STEP",
+]
+
+DEFAULT_THETA_RANGE = (0.0, 0.6)
+"""Default search range of the critical pitch [rad]."""
+
+CONTINUATION_STEP = 0.05
+"""Largest θ step of the continuation between requested pitch angles [rad]."""
+
+GRID_FORMS = "NAME=START:STOP:COUNT or NAME=V1,V2,..."
+_MAX_COUNT = 1_000_000
+_STRING_OPTIONS = tuple(name for name in OPTIONS_FIELDS if name != "modes")
+
+#: Unit and description of every parameter that can be a grid axis.
+PARAMETER_UNITS: dict[str, tuple[str, str]] = {
+    "lambda_flap": ("1", "flapwise bending stiffness EI_flap/(m Omega^2 R^4)"),
+    "lambda_lag": ("1", "lead-lag bending stiffness EI_lag/(m Omega^2 R^4)"),
+    "kappa": ("1", "torsional stiffness GJ/(m Omega^2 R^4)"),
+    "precone": ("rad", "precone angle"),
+    "coupling": ("1", "flap-lag structural coupling parameter Rbar"),
+    "lock_number": ("1", "Lock number"),
+    "solidity": ("1", "rotor solidity"),
+    "chord": ("R", "chord c/R"),
+    "lift_slope": ("1/rad", "lift-curve slope"),
+    "drag_coefficient": ("1", "profile drag coefficient"),
+    "gyration_radius": ("R", "mass radius of gyration k_m/R"),
+    "trapeze_ratio": ("1", "tension-torsion coefficient (k_A/k_m)^2"),
+    "gyration_ratio": ("1", "ratio k_m1/k_m2 of the principal mass radii of gyration"),
+    "flap_frequency": ("per rev", "rotating flap frequency of the rigid-blade model"),
+    "lag_frequency": ("per rev", "rotating lag frequency of the rigid-blade model"),
+    "modes": ("1", "Galerkin modes in each of flap, lag and torsion"),
+    "aero": ("", "aerodynamic model"),
+    "inflow": ("", "inflow model"),
+    "torsion": ("", "torsion model"),
+    "model": ("", "blade model"),
+}
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+class SweepError(HingelessError, ValueError):
+    """A sweep cannot run as asked (no executor, scheduler unreachable, ...)."""
+
+
+# --------------------------------------------------------------------------- the grid
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One grid axis: a parameter name and its values.
+
+    Attributes
+    ----------
+    name : str
+        A :class:`~hingeless.parameters.Blade` or :class:`~hingeless.parameters.Options`
+        field name.
+    values : tuple
+        Distinct values (floats; ints for ``modes``; names for the other options).
+    """
+
+    name: str
+    values: tuple
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+
+def _grid_error(text: str, spec: str | None = None) -> ParameterError:
+    where = f" (in {spec!r})" if spec else ""
+    return ParameterError(f"--grid must be {GRID_FORMS}: {text}{where}")
+
+
+def _axis_values(name: str, values: Sequence, where: str) -> tuple:
+    """Check and normalize the values of one axis."""
+    if name == "name":
+        raise ParameterError(f"{where}: the case name cannot be swept")
+    if name == "theta":
+        raise ParameterError(f"{where}: sweep theta with --theta (or 'theta' in [sweep]),"
+                             " not as a grid axis")
+    if name not in BLADE_FIELDS + OPTIONS_FIELDS:
+        # The same message as Case.replace, with the closest name.
+        try:
+            Case().replace(**{name: None})
+        except ParameterError as exc:
+            raise ParameterError(f"{where}: {exc}") from None
+    if len(values) == 0:
+        raise ParameterError(f"{where}: {name} has no values (an empty sweep)")
+    out = []
+    for value in values:
+        if name in _STRING_OPTIONS:
+            if not isinstance(value, str):
+                raise ParameterError(f"{where}: {name} values must be names, got {value!r}")
+        elif name == "modes":
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
+                                                                 np.floating)) \
+                    or not float(value).is_integer():
+                raise ParameterError(f"{where}: modes values must be integers, got {value!r}")
+            value = int(value)
+        else:
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
+                                                                 np.floating)):
+                raise ParameterError(f"{where}: {name} values must be numbers, got {value!r}")
+            value = float(value)
+        try:
+            Case().replace(**{name: value})
+        except ParameterError as exc:
+            raise ParameterError(f"{where}: {exc}") from None
+        out.append(value)
+    if len(set(out)) != len(out):
+        seen, repeated = set(), None
+        for v in out:
+            if v in seen:
+                repeated = v
+                break
+            seen.add(v)
+        raise ParameterError(f"{where}: {name} has the value {repeated!r} twice")
+    return tuple(out)
+
+
+def _range_values(name, start_text, stop_text, count_text, spec, where):
+    try:
+        start, stop = float(start_text), float(stop_text)
+    except ValueError:
+        raise _grid_error("START and STOP must be numbers", spec) from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise _grid_error("START and STOP must be finite numbers", spec)
+    try:
+        count = int(str(count_text).strip())
+    except ValueError:
+        count = 0
+    if not 1 <= count <= _MAX_COUNT:
+        raise _grid_error(f"COUNT must be an integer from 1 to {_MAX_COUNT}", spec)
+    if name in _STRING_OPTIONS:
+        raise ParameterError(f"{where}: {name} takes names, not a range")
+    if count > 1 and start == stop:
+        raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
+    return [float(v) for v in np.linspace(start, stop, count)]
+
+
+def parse_grid(spec: str) -> Axis:
+    """Parse ``--grid NAME=START:STOP:COUNT`` or ``--grid NAME=V1,V2,...``.
+
+    Parameters
+    ----------
+    spec : str
+        The option's text. START:STOP:COUNT gives COUNT evenly spaced values from START to
+        STOP inclusive (as :func:`numpy.linspace`); a list gives the values in order.
+
+    Returns
+    -------
+    Axis
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is malformed, the name is not a parameter, a value is invalid or
+        repeated, or there are no values.
+    """
+    if "=" not in spec:
+        raise _grid_error("no '='", spec)
+    name, _, text = spec.partition("=")
+    name, text = name.strip(), text.strip()
+    if not name:
+        raise _grid_error("empty NAME", spec)
+    where = f"--grid {spec}"
+    if not text:
+        _axis_values(name, [], where)  # the name first, then "no values"
+    parts = text.split(":")
+    if len(parts) == 3 and "," not in text:
+        values = _range_values(name, *parts, spec=spec, where=where)
+    elif len(parts) == 1:
+        items = [item.strip() for item in text.split(",")]
+        if any(not item for item in items):
+            raise _grid_error("an empty value in the list", spec)
+        values = [parse_settings([f"{name}={item}"])[name] for item in items]
+    else:
+        raise _grid_error("a range needs exactly START:STOP:COUNT", spec)
+    return Axis(name, _axis_values(name, values, where))
+
+
+def grid_from_table(table: Mapping[str, Any], source: str = "[sweep]"):
+    """Read the ``[sweep]`` table of a case file.
+
+    Parameters
+    ----------
+    table : Mapping
+        ``NAME = [V1, V2, ...]`` or ``NAME = "START:STOP:COUNT"`` for each grid axis (in
+        the order of the file), and optionally ``theta = "START:STOP:COUNT"`` (or a list,
+        or one number) for the θ axis [rad].
+    source : str
+        Name of the table for messages (e.g. ``"soft.toml [sweep]"``).
+
+    Returns
+    -------
+    axes : list of Axis
+    theta : list of float or None
+        The θ values of the table, None when it has none [rad].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        On an unknown name, a bad value or an empty list.
+    """
+    axes, theta = [], None
+    for name, value in table.items():
+        where = f"{source} {name}"
+        if name == "theta":
+            theta = _theta_values(value, where)
+            continue
+        if isinstance(value, str):
+            parts = value.split(":")
+            if len(parts) != 3:
+                raise ParameterError(f"{where}: must be a list of values or"
+                                     f" 'START:STOP:COUNT', got {value!r}")
+            values = _range_values(name, *parts, spec=value, where=where)
+        elif isinstance(value, (list, tuple)):
+            values = list(value)
+        else:
+            raise ParameterError(f"{where}: must be a list of values or 'START:STOP:COUNT',"
+                                 f" got {value!r} (put a single value at the top level of"
+                                 " the case file)")
+        axes.append(Axis(name, _axis_values(name, values, where)))
+    return axes, theta
+
+
+def _theta_values(value, where):
+    if isinstance(value, str):
+        parts = value.split(":")
+        if len(parts) != 3:
+            raise ParameterError(f"{where}: must be 'START:STOP:COUNT', a list or a number")
+        return _range_values("theta", *parts, spec=value, where=where)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return [float(value)]
+    if isinstance(value, (list, tuple)) and value and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        return [float(v) for v in value]
+    raise ParameterError(f"{where}: must be 'START:STOP:COUNT', a list of numbers or a number")
+
+
+# --------------------------------------------------------------------------- the spec
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """Everything that defines a sweep's result.
+
+    Attributes
+    ----------
+    case : Case
+        The resolved base case (``--case``, ``--set``, ``--model``, ``--vacuum``); each grid
+        point replaces the swept parameters of it.
+    axes : tuple of Axis
+        The grid axes, in order (outermost first).
+    thetas : tuple of float
+        The θ axis, ascending (eigenvalue sweeps) [rad].
+    critical : bool
+        θ_crit at every grid point instead of the eigenvalues at every θ.
+    theta_range : tuple of float
+        (start, stop) of the θ_crit search (critical sweeps) [rad].
+    chunk_points : int
+        Grid points per chunk (task) [-].
+    """
+
+    case: Case
+    axes: tuple
+    thetas: tuple
+    critical: bool
+    theta_range: tuple
+    chunk_points: int
+
+    @property
+    def shape(self) -> tuple:
+        """Shape of the grid."""
+        return tuple(len(axis) for axis in self.axes)
+
+    @property
+    def size(self) -> int:
+        """Number of grid points."""
+        return int(np.prod(self.shape, dtype=np.int64)) if self.axes else 1
+
+    @property
+    def chunks(self) -> int:
+        """Number of chunks."""
+        return -(-self.size // self.chunk_points)
+
+    def chunk_range(self, index: int) -> range:
+        """Flat indices of the grid points of chunk ``index``."""
+        start = index * self.chunk_points
+        return range(start, min(start + self.chunk_points, self.size))
+
+    def point_settings(self, flat: int) -> dict:
+        """The swept parameters of grid point ``flat`` (C order)."""
+        if not self.axes:
+            return {}
+        index = np.unravel_index(flat, self.shape)
+        return {axis.name: axis.values[i] for axis, i in zip(self.axes, index)}
+
+    def point_case(self, flat: int) -> Case:
+        """The case of grid point ``flat``."""
+        settings = self.point_settings(flat)
+        return self.case.replace(**settings) if settings else self.case
+
+    def to_dict(self) -> dict:
+        """JSON-ready specification (with the package version)."""
+        out = {
+            "kind": "critical" if self.critical else "eigenvalues",
+            "case": self.case.to_dict(),
+            "axes": [[axis.name, list(axis.values)] for axis in self.axes],
+            "chunk_points": self.chunk_points,
+            "hingeless_version": _version(),
+        }
+        if self.critical:
+            out["theta_range"] = list(self.theta_range)
+        else:
+            out["theta"] = list(self.thetas)
+        return out
+
+    def digest(self) -> str:
+        """SHA-256 of :meth:`to_dict` (canonical JSON)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
+    """Grid points per chunk: about a second of work, and at least ~16 chunks if possible."""
+    target = 4 if critical else max(1, -(-256 // max(path_points, 1)))
+    return max(1, min(target, -(-size // 16)))
+
+
+def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
+              theta_range=None, chunk_points: int | None = None) -> SweepSpec:
+    """Check a sweep's specification and return it.
+
+    Parameters
+    ----------
+    case : Case
+        The base case.
+    axes : sequence of Axis
+        Grid axes; names must be distinct.
+    thetas : sequence of float, optional
+        θ axis of an eigenvalue sweep; default ``[0]`` [rad].
+    critical : bool
+        θ_crit sweep.
+    theta_range : (float, float), optional
+        Search range of θ_crit; default :data:`DEFAULT_THETA_RANGE` [rad].
+    chunk_points : int, optional
+        Grid points per chunk; default chosen from the sweep's size.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For an empty or inconsistent specification.
+    """
+    axes = tuple(axes)
+    names = [axis.name for axis in axes]
+    for name in names:
+        if names.count(name) > 1:
+            raise ParameterError(f"--grid: {name} is given twice")
+    for axis in axes:
+        if not isinstance(axis, Axis):
+            raise ParameterError(f"grid axes must be Axis objects, got {axis!r}")
+    if critical:
+        start, stop = DEFAULT_THETA_RANGE if theta_range is None else theta_range
+        start, stop = float(start), float(stop)
+        if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
+            raise ParameterError(f"--theta for --critical is the search range START:STOP"
+                                 f" with START < STOP, got {start:g}:{stop:g}")
+        if not axes:
+            raise ParameterError("empty sweep: --critical needs at least one --grid axis"
+                                 " (use 'hingeless flutter' for one case)")
+        theta_values: tuple = ()
+        theta_range = (start, stop)
+        path_points = 0
+    else:
+        theta_values = tuple(sorted(float(t) for t in (thetas if thetas is not None
+                                                        else [0.0])))
+        if not theta_values:
+            raise ParameterError("empty sweep: the theta axis has no values")
+        if any(not math.isfinite(t) for t in theta_values):
+            raise ParameterError("--theta values must be finite numbers")
+        if len(set(theta_values)) != len(theta_values):
+            raise ParameterError("--theta has a repeated value")
+        if not axes and len(theta_values) < 2:
+            raise ParameterError("empty sweep: give --grid NAME=... (or a [sweep] table in"
+                                 " the case file), or a --theta START:STOP:COUNT range")
+        theta_range = ()
+        path_points = len(_theta_path(theta_values)[0])
+    spec = SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
+                     theta_range=theta_range, chunk_points=1)
+    if chunk_points is None:
+        chunk_points = _auto_chunk(critical, spec.size, path_points)
+    if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
+            or chunk_points < 1:
+        raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
+    return SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
+                     theta_range=theta_range, chunk_points=int(chunk_points))
+
+
+# --------------------------------------------------------------------------- one point
+
+
+def _theta_path(thetas):
+    """Continuation path from θ = 0 through the ascending targets.
+
+    Returns the path, the index in it where the tracked part starts (the first target) and
+    the path index of each target. Steps are at most :data:`CONTINUATION_STEP`.
+    """
+    path = [0.0]
+
+    def walk_to(target):
+        current = path[-1]
+        count = int(np.ceil(abs(target - current) / CONTINUATION_STEP - 1e-9))
+        if count == 0:
+            return
+        path.extend(float(t) for t in np.linspace(current, target, count + 1)[1:])
+
+    first = thetas[0]
+    walk_to(first)
+    start = len(path) - 1
+    targets = [start]
+    for theta in thetas[1:]:
+        walk_to(theta)
+        targets.append(len(path) - 1)
+    return path, start, targets
+
+
+def _message(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _continue(equations, theta, history):
+    """One continuation step, as :func:`hingeless.stability.sweep` makes it."""
+    jacobian = None
+    if history:  # the static Jacobian, extrapolated linearly in θ from the last two
+        jacobian = history[-1].static_jacobian
+        if len(history) > 1 and history[-1].theta != history[-2].theta:
+            ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
+            jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
+    equilibrium = solve_equilibria(
+        equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
+    )[0]
+    return analyze(equations, equilibrium)
+
+
+_FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
+
+
+def eigen_point(case: Case, thetas) -> dict:
+    """Equilibrium and tracked eigenvalues of one case at the ascending ``thetas``.
+
+    The equilibria are continued from θ = 0 exactly as :func:`hingeless.stability.sweep`
+    does along :func:`_theta_path`; the roots are tracked along the whole path
+    (:func:`hingeless.tracking.track_branches`, first θ in ascending frequency).
+
+    Returns
+    -------
+    dict
+        Plain arrays: ``frequency``, ``decay_rate``, ``damping_ratio``, ``label`` (index
+        into ``("lag", "flap", "torsion")``, −1 for none), ``mixed``, ``confidence`` of
+        shape (T, branches); ``fractions`` (T, branches, 3); ``tip_flap``, ``tip_lag``,
+        ``tip_twist``, ``inflow``, ``residual``, ``iterations``, ``converged`` of shape
+        (T,); ``modes`` (n, branches) at the first θ and ``layout`` (bending, torsion
+        coordinates per direction); ``message`` (empty when every θ converged).
+    """
+    thetas = [float(t) for t in thetas]
+    count = len(thetas)
+    record = {
+        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
+        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
+        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
+        "converged": np.zeros(count, dtype=bool), "message": "",
+    }
+    message = ""
+    solved = []  # Stability along the tracked part of the path
+    try:
+        equations = build_equations(case)
+        path, start, targets = _theta_path(thetas)
+        history = []
+        for step, theta in enumerate(path):
+            try:
+                result = _continue(equations, theta, history)
+            except _FAILURES as exc:
+                message = _message(exc)
+                break
+            history = (history + [result])[-3:]
+            if step >= start:
+                solved.append(result)
+    except ParameterError as exc:  # e.g. a rigid blade whose flap frequency is <= 1
+        message = _message(exc)
+        equations, start, targets = None, 0, []
+    record["message"] = message
+    reached = [t for t, index in enumerate(targets) if index - start < len(solved)]
+    if not reached:
+        empty = np.zeros((count, 0))
+        record.update(
+            frequency=empty, decay_rate=empty, damping_ratio=empty,
+            label=np.zeros((count, 0), dtype=np.int8), mixed=np.zeros((count, 0), dtype=bool),
+            confidence=empty, fractions=np.zeros((count, 0, 3)),
+            modes=np.zeros((0 if equations is None else equations.size, 0), dtype=complex),
+            layout=np.array([0, 0] if equations is None else [equations.nb, equations.nt]),
+            weights=np.zeros(0) if equations is None else equations.structural_mass.copy(),
+        )
+        return record
+    tracked = track_branches(
+        [st.eigenvalues for st in solved], [st.modes for st in solved],
+        [st.theta for st in solved], weights=equations.structural_mass,
+    )
+    branches = tracked.branches
+    shape = (count, branches)
+    values = np.full(shape, np.nan + 1j * np.nan)
+    fractions = np.full(shape + (3,), np.nan)
+    confidence = np.full(shape, np.nan)
+    previous_step = 0
+    for t in reached:
+        step = targets[t] - start
+        st = solved[step]
+        index = tracked.index[step]
+        have = index >= 0
+        values[t, have] = st.eigenvalues[index[have]]
+        fractions[t, have] = st.fractions[index[have]]
+        # Confidence of reaching θ_t: the weakest step since the previous target.
+        window = tracked.confidence[previous_step + 1:step + 1] if step > 0 else \
+            tracked.confidence[:1]
+        confidence[t] = window.min(axis=0) if len(window) else 1.0
+        confidence[t, ~have] = np.nan
+        previous_step = step
+        eq = st.equilibrium
+        record["tip_flap"][t], record["tip_lag"][t] = eq.tip_flap, eq.tip_lag
+        record["tip_twist"][t], record["inflow"][t] = eq.tip_twist, eq.inflow
+        record["residual"][t], record["iterations"][t] = eq.residual, eq.iterations
+        record["converged"][t] = True
+    real, imag = values.real, np.maximum(values.imag, 0.0)
+    modulus = np.hypot(real, imag)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        damping = np.where(modulus > 0, -real / modulus, 0.0)
+    damping[np.isnan(real)] = np.nan
+    top = np.argmax(np.nan_to_num(fractions, nan=-1.0), axis=2)
+    present = ~np.isnan(real)
+    label = np.where(present, top, -1).astype(np.int8)
+    mixed = present & (np.nan_to_num(np.max(np.nan_to_num(fractions, nan=0.0), axis=2))
+                       < MIXED_THRESHOLD)
+    first = solved[0]
+    modes = np.zeros((equations.size, branches), dtype=complex)
+    index0 = tracked.index[0]
+    modes[:, index0 >= 0] = first.modes[:, index0[index0 >= 0]]
+    record.update(
+        frequency=imag, decay_rate=-real, damping_ratio=damping, label=label, mixed=mixed,
+        confidence=confidence, fractions=fractions, modes=modes,
+        layout=np.array([equations.nb, equations.nt]),
+        weights=equations.structural_mass.copy(),
+    )
+    return record
+
+
+def critical_point(case: Case, theta_range) -> dict:
+    """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
+
+    Returns
+    -------
+    dict
+        ``theta_crit`` [rad] (NaN when no root crosses in the range), ``label`` (index into
+        ``("lag", "flap", "torsion")``, −1 for none), ``frequency`` at the crossing
+        [per rev], ``unstable_at_start`` (roots already unstable at the start),
+        ``evaluations``, ``lag_frequency`` and ``flap_frequency`` (rotating, in vacuo,
+        θ = 0 [per rev]) and ``message`` (empty unless the point failed).
+    """
+    record = {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
+              "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
+              "lag_frequency": np.nan, "flap_frequency": np.nan, "message": ""}
+    try:
+        equations = build_equations(case)
+        if case.options.model == "rigid":
+            flap, lag = equations.rigid_frequencies
+        else:
+            flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
+        record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+        result = critical_pitch(equations, *theta_range)
+    except _FAILURES as exc:
+        record["message"] = _message(exc)
+        return record
+    record["unstable_at_start"] = np.int64(len(result.unstable_at_start))
+    record["evaluations"] = np.int64(result.evaluations)
+    if result.theta_crit is not None:
+        record["theta_crit"] = float(result.theta_crit)
+        record["label"] = np.int8(DIRECTIONS.index(result.label))
+        record["frequency"] = float(result.frequency)
+    return record
+
+
+def run_chunk(spec: SweepSpec, index: int) -> list:
+    """Compute the grid points of chunk ``index`` (the task a worker runs).
+
+    Returns
+    -------
+    list of dict
+        One record per grid point (``eigen_point`` or ``critical_point``) with its flat
+        index under ``"point"``.
+    """
+    out = []
+    for flat in spec.chunk_range(index):
+        case = spec.point_case(flat)
+        if spec.critical:
+            record = critical_point(case, spec.theta_range)
+        else:
+            record = eigen_point(case, spec.thetas)
+        record["point"] = flat
+        out.append(record)
+    return out
+
+
+# --------------------------------------------------------------------------- execution
+
+
+class _Serial(cf.Executor):
+    """Runs each task when it is submitted, in the calling thread."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = cf.Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller via the future
+            future.set_exception(exc)
+        return future
+
+
+def _process_pool(workers: int) -> cf.Executor:
+    methods = multiprocessing.get_all_start_methods()
+    method = "forkserver" if "forkserver" in methods else "spawn"
+    return cf.ProcessPoolExecutor(max_workers=workers,
+                                  mp_context=multiprocessing.get_context(method))
+
+
+def connect(address: str):
+    """A dask.distributed Client connected to the scheduler at ``address``.
+
+    Raises
+    ------
+    SweepError
+        If the scheduler cannot be reached.
+    """
+    try:
+        from distributed import Client
+    except ImportError:  # pragma: no cover - a dependency
+        raise SweepError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
+    try:
+        return Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SweepError(f"cannot connect to the dask scheduler at {address!r}: "
+                         f"{_message(exc)}") from None
+
+
+def _execute(spec: SweepSpec, todo: Sequence[int], executor: cf.Executor, on_result,
+             window: int) -> None:
+    """Run the chunks ``todo`` on ``executor``; ``on_result(index, records)`` as they end.
+
+    At most ``window`` tasks are in flight, so a million-point sweep does not queue a
+    million futures. An exception in a task cancels the rest and is raised.
+    """
+    pending: dict = {}
+    queue = iter(todo)
+
+    def refill():
+        for index in queue:
+            pending[executor.submit(run_chunk, spec, index)] = index
+            if len(pending) >= window:
+                break
+
+    refill()
+    try:
+        while pending:
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for future in sorted(done, key=lambda f: pending[f]):
+                index = pending.pop(future)
+                on_result(index, future.result())
+            refill()
+    finally:
+        for future in pending:
+            future.cancel()
+
+
+def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int | None = None,
+              executor: cf.Executor | None = None,
+              progress: Callable[[int, int], Any] | None = None):
+    """Run a checked sweep and return its Dataset (see :func:`sweep`)."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    if workers is not None and executor is not None:
+        raise ParameterError("give workers or an executor, not both")
+    if resume and out is None:
+        raise ParameterError("--resume needs --out (the file of the sweep to continue)")
+    total = spec.size
+    store = None
+    done_points = 0
+    results: dict[int, list] = {}
+    if out is not None:
+        store = SweepStore(out)
+        status = store.open(spec.to_dict(), spec.digest(), resume=resume)
+        if status == "complete":
+            import xarray as xr
+
+            if progress is not None:
+                progress(total, total)
+            return xr.load_dataset(store.out, engine=_engine())
+        for index in sorted(store.completed()):
+            records = store.read_chunk(index)
+            if records is not None and [r["point"] for r in records] == list(
+                    spec.chunk_range(index)):
+                results[index] = records
+    done_points = sum(len(r) for r in results.values())
+    todo = [i for i in range(spec.chunks) if i not in results]
+    if progress is not None:
+        progress(done_points, total)
+
+    def on_result(index, records):
+        nonlocal done_points
+        if store is not None:
+            store.write_chunk(index, records)
+        results[index] = records
+        done_points += len(records)
+        if progress is not None:
+            progress(done_points, total)
+
+    owned = None
+    if executor is None:
+        if workers is None or workers == 1:
+            executor, window = _Serial(), 1
+        else:
+            executor = owned = _process_pool(workers)
+            window = 2 * workers
+    else:
+        window = 64
+    try:
+        _execute(spec, todo, executor, on_result, window)
+    finally:
+        if owned is not None:
+            owned.shutdown(wait=True, cancel_futures=True)
+    records = [r for index in sorted(results) for r in results[index]]
+    dataset = assemble(spec, records)
+    if store is not None:
+        store.finish(dataset)
+    return dataset
+
+
+def _engine():
+    from .store import netcdf_engine
+
+    return netcdf_engine()
+
+
+def sweep(case: Case | str | None = None, grid=None, theta=0.0, *, critical: bool = False,
+          theta_range=None, out=None, resume: bool = False, workers: int | None = None,
+          executor: cf.Executor | None = None, progress: Callable | None = None,
+          chunk_points: int | None = None, vacuum: bool = False, **settings):
+    """Sweep a grid of parameters: eigenvalues at every θ, or θ_crit at every grid point.
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        The base case (a Case, a built-in name or a case-file path); default
+        ``"seed-eq15"``.
+    grid : mapping or sequence, optional
+        The grid axes: ``{"lambda_lag": [0.02, 0.05, 0.1], "kappa": [...]}`` or a sequence
+        of :class:`Axis` or of ``(name, values)`` pairs, outermost axis first. Any Blade or
+        Options field; values are validated before anything runs.
+    theta : float or sequence of float
+        The θ axis of an eigenvalue sweep, solved by continuation from θ = 0 [rad].
+    critical : bool
+        Find θ_crit (:func:`hingeless.stability.critical_pitch`) at every grid point
+        instead.
+    theta_range : (float, float), optional
+        Search range of θ_crit; default (0, 0.6) [rad].
+    out : str or os.PathLike, optional
+        NetCDF file to write; the work in progress is kept in ``<out>.parts`` chunk by
+        chunk (:mod:`hingeless.store`).
+    resume : bool
+        Continue the sweep stored at ``out`` (only the missing chunks are computed).
+    workers : int, optional
+        Run on this many local processes (a ProcessPoolExecutor).
+    executor : concurrent.futures.Executor, optional
+        Run the chunks on this executor, e.g. ``distributed.Client(...).get_executor()``.
+    progress : callable, optional
+        Called as ``progress(done, total)`` (grid points) when the sweep starts and after
+        every chunk.
+    chunk_points : int, optional
+        Grid points per chunk; default about a second of work per chunk.
+    vacuum : bool
+        No aerodynamic loads (Lock number 0).
+    **settings
+        Changes to the base case (any Blade or Options field) that are not swept.
+
+    Returns
+    -------
+    xarray.Dataset
+        See ``docs/sweeps.md``.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For an empty or inconsistent specification or an unknown parameter.
+    hingeless.store.StoreError
+        If ``out`` exists (without ``resume``) or belongs to a different sweep.
+
+    Examples
+    --------
+    >>> ds = sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, critical=True,
+    ...            modes=2)  # doctest: +SKIP
+    >>> ds.theta_crit.sel(lambda_lag=0.1)  # doctest: +SKIP
+    """
+    swept = _axes_of(grid)
+    overlap = sorted({axis.name for axis in swept} & set(settings))
+    if overlap:
+        raise ParameterError(f"{overlap[0]} is both set and swept; give it once")
+    base = resolve_case(case, vacuum=vacuum, **settings)
+    thetas = None if critical else list(np.atleast_1d(np.asarray(theta, dtype=float)))
+    spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
+                     chunk_points=chunk_points)
+    return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
+                     progress=progress)
+
+
+def _axes_of(grid) -> list:
+    if grid is None:
+        return []
+    if isinstance(grid, Mapping):
+        items = list(grid.items())
+    else:
+        items = list(grid)
+    axes = []
+    for item in items:
+        if isinstance(item, Axis):
+            axes.append(Axis(item.name, _axis_values(item.name, list(item.values),
+                                                     "grid")))
+            continue
+        name, values = item
+        if isinstance(values, str) and ":" in values:
+            axes.append(parse_grid(f"{name}={values}"))
+            continue
+        if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)):
+            values = [values]
+        axes.append(Axis(name, _axis_values(name, list(values), "grid")))
+    return axes
+
+
+# --------------------------------------------------------------------------- assembly
+
+
+def _grid_coords(spec: SweepSpec) -> dict:
+    coords = {}
+    for axis in spec.axes:
+        unit, description = PARAMETER_UNITS.get(axis.name, ("", axis.name))
+        attrs = {"long_name": description}
+        if unit:
+            attrs["units"] = unit
+        coords[axis.name] = ((axis.name,), np.array(axis.values), attrs)
+    return coords
+
+
+def _attrs(spec: SweepSpec, kind: str) -> dict:
+    return {
+        "title": f"hingeless {kind} sweep of case {spec.case.name}",
+        "hingeless_version": _version(),
+        "kind": kind,
+        "case": json.dumps(spec.case.to_dict(), sort_keys=True),
+        "case_toml": spec.case.to_toml(),
+        "grid": json.dumps([[a.name, list(a.values)] for a in spec.axes]),
+        "spec_hash": spec.digest(),
+        "conventions_note": ("nondimensional: lengths / R, time / (1/Omega) (frequencies and"
+                             " decay rates per rev), angles in rad; see docs/sweeps.md"),
+    }
+
+
+def _labels(codes) -> np.ndarray:
+    names = np.array(list(DIRECTIONS) + [""])
+    codes = np.asarray(codes, dtype=int)
+    return names[np.where(codes < 0, len(DIRECTIONS), codes)]
+
+
+def assemble(spec: SweepSpec, records: Sequence[dict]):
+    """The Dataset of a sweep from its per-point records (any order)."""
+    records = sorted(records, key=lambda r: r["point"])
+    if len(records) != spec.size or any(r["point"] != i for i, r in enumerate(records)):
+        raise SweepError("internal: the sweep's records do not cover the grid")
+    if spec.critical:
+        return _assemble_critical(spec, records)
+    return _assemble_eigen(spec, records)
+
+
+def _assemble_critical(spec, records):
+    import xarray as xr
+
+    shape = spec.shape
+    dims = tuple(axis.name for axis in spec.axes)
+
+    def field(name, dtype=float):
+        return np.array([r[name] for r in records], dtype=dtype).reshape(shape)
+
+    messages = np.array([str(r["message"]) for r in records], dtype=str).reshape(shape)
+    data = {
+        "theta_crit": (dims, field("theta_crit"), {
+            "units": "rad", "long_name": "critical collective pitch (first crossing of"
+            " Re s = 0 in the search range; NaN when none)"}),
+        "label": (dims, _labels(field("label", int)), {
+            "long_name": "direction of the root that becomes unstable (lag, flap, torsion;"
+            " empty when none)"}),
+        "frequency": (dims, field("frequency"), {
+            "units": "per rev", "long_name": "frequency of the root at the crossing"}),
+        "unstable_at_start": (dims, field("unstable_at_start", np.int64), {
+            "units": "1", "long_name": "roots already unstable at the start of the range"
+            " (they do not define theta_crit)"}),
+        "lag_frequency": (dims, field("lag_frequency"), {
+            "units": "per rev", "long_name": "rotating lag frequency (in vacuo, theta = 0,"
+            " no precone, torsion rigid)"}),
+        "flap_frequency": (dims, field("flap_frequency"), {
+            "units": "per rev", "long_name": "rotating flap frequency (in vacuo, theta = 0,"
+            " no precone, torsion rigid)"}),
+        "evaluations": (dims, field("evaluations", np.int64), {
+            "units": "1", "long_name": "equilibrium and eigen-analyses performed"}),
+        "failed": (dims, messages != "", {"long_name": "the point did not converge"}),
+        "message": (dims, messages, {"long_name": "error message of a failed point"}),
+    }
+    attrs = _attrs(spec, "critical")
+    attrs["theta_range"] = list(spec.theta_range)
+    attrs["theta_range_units"] = "rad"
+    return xr.Dataset(data, coords=_grid_coords(spec), attrs=attrs)
+
+
+def _embedded(record, layout_max):
+    """First-θ modes and structural mass of a record in the common layout."""
+    bending, torsion = (int(v) for v in record["layout"])
+    return embed_modes(record["modes"], bending, torsion, size_bending=layout_max[0],
+                       size_torsion=layout_max[1], weights=record["weights"])
+
+
+def _parent(index: tuple):
+    """The grid neighbour a point is tracked from: its last non-zero index minus one."""
+    for axis in range(len(index) - 1, -1, -1):
+        if index[axis] > 0:
+            parent = list(index)
+            parent[axis] -= 1
+            return tuple(parent), axis
+    return None, None
+
+
+def _cross_grid(spec, records):
+    """Global branch of every point's branches, tracked across the grid axes.
+
+    Returns the per-point maps (local branch → global branch), the confidence of each
+    point's branches (from its grid neighbour), the global branch count and, for naming,
+    the (point, local branch) where each global branch was first seen.
+    """
+    shape = spec.shape
+    layout_max = (max(int(r["layout"][0]) for r in records),
+                  max(int(r["layout"][1]) for r in records))
+    maps: dict[int, np.ndarray] = {}
+    confidence: dict[int, np.ndarray] = {}
+    origin: list = []  # global branch -> (flat, local)
+    vectors: dict[int, np.ndarray] = {}  # flat -> embedded first-θ modes in global order
+    values: dict[int, np.ndarray] = {}   # flat -> first-θ eigenvalues in global order
+    masses: dict[int, np.ndarray] = {}   # flat -> structural mass in the common layout
+    for record in records:
+        flat = record["point"]
+        local = record["frequency"].shape[1]
+        first = _first_values(record)
+        if local == 0 or first is None:
+            maps[flat] = np.zeros(0, dtype=int)
+            confidence[flat] = np.zeros(0)
+            continue
+        modes, weights = _embedded(record, layout_max)
+        index = np.unravel_index(flat, shape) if spec.axes else ()
+        parent, axis = _parent(index)
+        while parent is not None and _ravel(parent, shape) not in vectors:
+            parent, axis = _parent(parent)
+        if parent is None:
+            mapping = np.arange(len(origin), len(origin) + local)
+            origin.extend((flat, j) for j in range(local))
+            conf = np.ones(local)
+        else:
+            pflat = _ravel(parent, shape)
+            pvec, pval = vectors[pflat], values[pflat]
+            grand, gaxis = _parent(parent)
+            predicted = pval.copy()
+            if grand is not None and gaxis == axis and _ravel(grand, shape) in values:
+                gval = values[_ravel(grand, shape)]
+                with np.errstate(invalid="ignore"):
+                    trend = pval + (pval - gval)
+                predicted = np.where(np.isfinite(trend), trend, pval)
+            live = np.flatnonzero(np.isfinite(pval))
+            result = assign(pvec[:, live], first, modes, predicted=predicted[live],
+                            weights=np.sqrt(weights * masses[pflat]))
+            mapping = np.full(local, -1, dtype=int)
+            conf = np.zeros(local)
+            for k, (slot, j) in enumerate(zip(live, result.index)):
+                if j >= 0:
+                    mapping[j] = slot
+                    conf[j] = result.confidence[k]
+            for j in np.flatnonzero(mapping < 0):
+                mapping[j] = len(origin)
+                origin.append((flat, j))
+        maps[flat] = mapping
+        confidence[flat] = conf
+        total = len(origin)
+        vec = np.zeros((modes.shape[0], total), dtype=complex)
+        val = np.full(total, np.nan + 1j * np.nan)
+        vec[:, mapping] = modes
+        val[mapping] = first
+        vectors[flat], values[flat], masses[flat] = vec, val, weights
+    return maps, confidence, len(origin), origin
+
+
+def _ravel(index, shape):
+    return int(np.ravel_multi_index(index, shape)) if shape else 0
+
+
+def _first_values(record):
+    """Eigenvalues of a record's branches at its first θ, or None if it failed there."""
+    if not record["converged"][0]:
+        return None
+    return -record["decay_rate"][0] + 1j * record["frequency"][0]
+
+
+def _branch_names(records, origin):
+    by_point = {r["point"]: r for r in records}
+    counts = {d: 0 for d in DIRECTIONS}
+    # Number each direction's branches by frequency where they first appear.
+    keyed = []
+    for g, (flat, j) in enumerate(origin):
+        record = by_point[flat]
+        code = int(record["label"][0, j])
+        keyed.append((g, DIRECTIONS[code] if code >= 0 else "branch",
+                      float(record["frequency"][0, j])))
+    names = [""] * len(origin)
+    for g, label, _ in keyed:
+        counts.setdefault(label, 0)
+        counts[label] += 1
+        names[g] = f"{label} {counts[label]}"
+    return names
+
+
+def _assemble_eigen(spec, records):
+    import xarray as xr
+
+    shape = spec.shape
+    dims = tuple(axis.name for axis in spec.axes)
+    count = len(spec.thetas)
+    maps, grid_confidence, branches, origin = _cross_grid(spec, records)
+    full = shape + (count, branches)
+
+    def blank(fill, dtype=float, extra=()):
+        return np.full(full + extra, fill, dtype=dtype)
+
+    frequency, decay, damping = blank(np.nan), blank(np.nan), blank(np.nan)
+    label = blank(-1, np.int8)
+    mixed = blank(False, bool)
+    confidence = blank(np.nan)
+    fractions = blank(np.nan, extra=(3,))
+    per_theta = {name: np.full(shape + (count,), np.nan) for name in
+                 ("tip_flap", "tip_lag", "tip_twist", "inflow", "residual")}
+    iterations = np.full(shape + (count,), -1, dtype=np.int64)
+    converged = np.zeros(shape + (count,), dtype=bool)
+    messages = np.full(shape, "", dtype=object)
+    for record in records:
+        flat = record["point"]
+        at = np.unravel_index(flat, shape) if spec.axes else ()
+        mapping = maps[flat]
+        if mapping.size:
+            conf = np.array(record["confidence"], dtype=float)
+            conf[0] = np.where(np.isnan(conf[0]), np.nan, grid_confidence[flat])
+            frequency[at][:, mapping] = record["frequency"]
+            decay[at][:, mapping] = record["decay_rate"]
+            damping[at][:, mapping] = record["damping_ratio"]
+            label[at][:, mapping] = record["label"]
+            mixed[at][:, mapping] = record["mixed"]
+            confidence[at][:, mapping] = conf
+            fractions[at][:, mapping] = record["fractions"]
+        for name in per_theta:
+            per_theta[name][at] = record[name]
+        iterations[at] = record["iterations"]
+        converged[at] = record["converged"]
+        messages[at] = str(record["message"])
+    messages = messages.astype(str)
+    names = _branch_names(records, origin)
+    low = np.isfinite(confidence) & (confidence < LOW_CONFIDENCE)
+    if branches:
+        unstable = np.where(np.isnan(decay), np.inf, decay).min(axis=-1) < -UNSTABLE_TOLERANCE
+    else:
+        unstable = np.zeros(shape + (count,), dtype=bool)
+    theta_dims = dims + ("theta",)
+    mode_dims = theta_dims + ("mode",)
+    data = {
+        "frequency": (mode_dims, frequency, {
+            "units": "per rev", "long_name": "damped frequency Im s (>= 0)"}),
+        "decay_rate": (mode_dims, decay, {
+            "units": "per rev", "long_name": "decay rate -Re s (negative when unstable)"}),
+        "damping_ratio": (mode_dims, damping, {
+            "units": "1", "long_name": "damping ratio -Re s / |s|"}),
+        "label": (mode_dims, _labels(label), {
+            "long_name": "direction holding the largest share of the root's kinetic energy"}),
+        "mixed": (mode_dims, mixed, {
+            "long_name": f"no direction holds {MIXED_THRESHOLD:.0%} of the kinetic energy"}),
+        "fraction": (mode_dims + ("direction",), fractions, {
+            "units": "1", "long_name": "kinetic-energy fraction in each direction"}),
+        "confidence": (mode_dims, confidence, {
+            "units": "1", "long_name": "tracking confidence of the step that reached this"
+            " root: min(MAC, margin to the runner-up); at the first theta, from the"
+            " neighbouring grid point"}),
+        "low_confidence": (mode_dims, low, {
+            "long_name": f"tracking confidence below {LOW_CONFIDENCE:g}: check the branch"
+            " here"}),
+        "unstable": (theta_dims, unstable, {
+            "long_name": f"some root has Re s > {UNSTABLE_TOLERANCE:g} per rev"}),
+        "tip_flap": (theta_dims, per_theta["tip_flap"], {
+            "units": "R", "long_name": "equilibrium tip flap deflection w (up)"}),
+        "tip_lag": (theta_dims, per_theta["tip_lag"], {
+            "units": "R", "long_name": "equilibrium tip lag deflection v (toward the leading"
+            " edge)"}),
+        "tip_twist": (theta_dims, per_theta["tip_twist"], {
+            "units": "rad", "long_name": "equilibrium tip elastic twist phi (nose up)"}),
+        "inflow": (theta_dims, per_theta["inflow"], {
+            "units": "Omega R", "long_name": "uniform induced inflow lambda (positive down)"}),
+        "residual": (theta_dims, per_theta["residual"], {
+            "units": "m Omega^2 R^2", "long_name": "largest Newton residual at the solution"}),
+        "iterations": (theta_dims, iterations, {
+            "units": "1", "long_name": "Newton iterations (-1 where not solved)"}),
+        "converged": (theta_dims, converged, {
+            "long_name": "the equilibrium at this theta converged"}),
+        "failed": (dims, messages != "", {
+            "long_name": "some theta of this grid point did not converge"}),
+        "message": (dims, messages, {"long_name": "error message of a failed point"}),
+    }
+    coords = _grid_coords(spec)
+    coords["theta"] = (("theta",), np.array(spec.thetas), {
+        "units": "rad", "long_name": "collective pitch at the root (nose up)"})
+    coords["mode"] = (("mode",), np.arange(branches), {
+        "long_name": "tracked branch"})
+    coords["mode_name"] = (("mode",), np.array(names, dtype=str), {
+        "long_name": "branch name: its direction and number where it is first seen"})
+    coords["direction"] = (("direction",), np.array(DIRECTIONS))
+    attrs = _attrs(spec, "eigenvalues")
+    attrs["low_confidence_threshold"] = LOW_CONFIDENCE
+    attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def load(path) -> "Any":
+    """Read a sweep's NetCDF file into memory (an :class:`xarray.Dataset`)."""
+    import xarray as xr
+
+    return xr.load_dataset(Path(path), engine=_engine())
+
+
+__all__ += ["load", "connect", "eigen_point", "critical_point", "assemble", "PARAMETER_UNITS"]

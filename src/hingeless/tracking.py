@@ -1,0 +1,309 @@
+"""Mode tracking: each eigenvalue branch keeps its identity across a sweep.
+
+Two neighbouring solutions (the next θ of a continuation, or the neighbouring point of a
+parameter grid) are paired root by root with an optimal (Hungarian) assignment,
+:func:`scipy.optimize.linear_sum_assignment`, on the cost
+
+.. math:: c_{ij} = 1 - \\mathrm{MAC}_{ij} + w\\,\\frac{|\\hat s_i - s_j|}{\\max(|\\hat s_i|, 1)},
+
+where :math:`\\mathrm{MAC}_{ij} = |\\phi_i^H W \\psi_j|^2 / (\\phi_i^H W\\phi_i\\;\\psi_j^H W\\psi_j)`
+is the modal assurance criterion of the generalized-coordinate parts of the eigenvectors,
+weighted by the structural mass W (so that it measures shared kinetic energy), and
+:math:`\\hat s_i` is the eigenvalue of branch i predicted by linear extrapolation along the
+sweep (its last value when there is no history) [per rev]. The eigenvector term decides at
+a crossing (the eigenvalues meet, the vectors stay apart); the eigenvalue term decides when
+the vectors are alike, as in the middle of a veering.
+
+Each pairing gets a **confidence** in [0, 1]: the smaller of its MAC and its relative
+margin :math:`(c_1 - c_0)/(c_1 + c_0)`, where :math:`c_0` is the cost of the pair chosen and
+:math:`c_1` that of the runner-up (the best other candidate in the same row or column of the
+cost matrix). A clean step has confidence ≈ 1; a step where two candidates are equally good
+(a degenerate pair, or a veering that is too sharp for the step) has confidence ≈ 0. Steps below :data:`LOW_CONFIDENCE` are flagged, never silently
+re-ordered: the assignment stays the optimal one and the flag tells the user to look.
+
+Functions here work on plain arrays and never print.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+__all__ = [
+    "LOW_CONFIDENCE",
+    "EIGENVALUE_WEIGHT",
+    "mac_matrix",
+    "Assignment",
+    "assign",
+    "TrackedBranches",
+    "track_branches",
+    "embed_modes",
+]
+
+LOW_CONFIDENCE = 0.5
+"""A tracking step whose confidence is below this is flagged (``low_confidence``) [-]."""
+
+EIGENVALUE_WEIGHT = 0.5
+"""Weight w of the relative eigenvalue distance against 1 − MAC in the cost [-]."""
+
+_UNMATCHED_COST = 1e6
+
+
+def mac_matrix(previous, current, weights=None) -> np.ndarray:
+    """Modal assurance criterion between two sets of mode vectors.
+
+    Parameters
+    ----------
+    previous : array_like, shape (n, k)
+        Mode vectors (columns), real or complex [-].
+    current : array_like, shape (n, m)
+        Mode vectors (columns) in the same coordinates [-].
+    weights : array_like, shape (n,), optional
+        Diagonal weight W (e.g. the structural mass); default the identity [-].
+
+    Returns
+    -------
+    ndarray, shape (k, m)
+        :math:`|\\phi_i^H W \\psi_j|^2 / (\\phi_i^H W \\phi_i\\;\\psi_j^H W \\psi_j)`, in
+        [0, 1] [-]; 0 for a zero vector.
+    """
+    a = np.asarray(previous)
+    b = np.asarray(current)
+    w = np.ones(a.shape[0]) if weights is None else np.asarray(weights, dtype=float)
+    cross = (a.conj() * w[:, None]).T @ b
+    norm_a = np.einsum("ik,i,ik->k", a.conj(), w, a).real
+    norm_b = np.einsum("ik,i,ik->k", b.conj(), w, b).real
+    denominator = norm_a[:, None] * norm_b[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mac = np.where(denominator > 0.0, np.abs(cross) ** 2 / denominator, 0.0)
+    return np.clip(mac, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Assignment:
+    """The pairing of the roots of one step with the branches of the previous one.
+
+    Attributes
+    ----------
+    index : ndarray of int, shape (k,)
+        For each previous branch, the index of the current root that continues it, or −1
+        when none is left (fewer current roots than branches).
+    mac : ndarray, shape (k,)
+        MAC of each chosen pair (NaN when unmatched) [-].
+    confidence : ndarray, shape (k,)
+        min(MAC, relative margin to the runner-up) of each pair, in [0, 1] (0 when
+        unmatched) [-].
+    new : ndarray of int
+        Current roots that continue no previous branch (more roots than branches).
+    """
+
+    index: np.ndarray
+    mac: np.ndarray
+    confidence: np.ndarray
+    new: np.ndarray
+
+    @property
+    def low(self) -> np.ndarray:
+        """True for each branch whose step confidence is below :data:`LOW_CONFIDENCE`."""
+        return self.confidence < LOW_CONFIDENCE
+
+
+def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
+           weights=None, eigenvalue_weight: float = EIGENVALUE_WEIGHT) -> Assignment:
+    """Pair the current roots with the previous branches (optimal assignment).
+
+    Parameters
+    ----------
+    previous_vectors : array_like, shape (n, k)
+        Mode vectors of the k previous branches [-].
+    current_values : array_like of complex, shape (m,)
+        Current eigenvalues [per rev].
+    current_vectors : array_like, shape (n, m)
+        Current mode vectors [-].
+    predicted : array_like of complex, shape (k,), optional
+        Predicted eigenvalue of each previous branch [per rev]; without it only the MAC
+        is used.
+    weights : array_like, shape (n,), optional
+        Structural mass of the coordinates, for the MAC [-].
+    eigenvalue_weight : float
+        Weight of the eigenvalue distance in the cost [-].
+
+    Returns
+    -------
+    Assignment
+    """
+    current_values = np.asarray(current_values)
+    mac = mac_matrix(previous_vectors, current_vectors, weights)
+    cost = 1.0 - mac
+    if predicted is not None:
+        predicted = np.asarray(predicted)
+        known = np.isfinite(predicted)
+        distance = np.abs(predicted[:, None] - current_values[None, :])
+        scale = np.maximum(np.abs(predicted), 1.0)[:, None]
+        with np.errstate(invalid="ignore"):
+            term = np.where(known[:, None], eigenvalue_weight * distance / scale, 0.0)
+        cost = cost + term
+    k, m = cost.shape
+    index = np.full(k, -1, dtype=int)
+    chosen_mac = np.full(k, np.nan)
+    confidence = np.zeros(k)
+    if k and m:
+        rows, cols = linear_sum_assignment(cost)
+        index[rows] = cols
+        chosen_mac[rows] = mac[rows, cols]
+        for r, c in zip(rows, cols):
+            others = np.concatenate([np.delete(cost[r], c), np.delete(cost[:, c], r)])
+            chosen = cost[r, c]
+            if others.size:
+                runner_up = others.min()
+                margin = (runner_up - chosen) / max(runner_up + chosen, 1e-300)
+            else:
+                margin = 1.0
+            confidence[r] = float(np.clip(min(mac[r, c], margin), 0.0, 1.0))
+    used = index[index >= 0]
+    new = np.setdiff1d(np.arange(m), used)
+    return Assignment(index=index, mac=chosen_mac, confidence=confidence, new=new)
+
+
+@dataclass(frozen=True)
+class TrackedBranches:
+    """Roots of a sequence of steps arranged in branches.
+
+    Attributes
+    ----------
+    index : ndarray of int, shape (steps, branches)
+        Index into each step's roots of the root on each branch, −1 where the branch has
+        no root at that step.
+    confidence : ndarray, shape (steps, branches)
+        Confidence of the step that reached each root (1 at the first step; 0 where the
+        branch has no root) [-].
+    """
+
+    index: np.ndarray
+    confidence: np.ndarray
+
+    @property
+    def branches(self) -> int:
+        """Number of branches."""
+        return self.index.shape[1]
+
+
+def track_branches(values, vectors, parameter=None, *, weights=None,
+                   first_order=None) -> TrackedBranches:
+    """Follow the roots of a sequence of steps (a continuation) branch by branch.
+
+    Parameters
+    ----------
+    values : sequence of array_like of complex
+        The eigenvalues of each step (the count may change from step to step) [per rev].
+    vectors : sequence of array_like, shape (n, m_step)
+        The mode vectors of each step [-].
+    parameter : array_like, shape (steps,), optional
+        The swept parameter at each step (e.g. θ [rad]), for the linear prediction of the
+        eigenvalues; default the step number.
+    weights : array_like, shape (n,), optional
+        Structural mass of the coordinates [-].
+    first_order : array_like of int, optional
+        Order of the first step's roots on the branches; default ascending frequency.
+
+    Returns
+    -------
+    TrackedBranches
+        The first step's roots fill branches 0, 1, ...; a root that continues no branch
+        (a pair that turned into two real roots) starts a new branch.
+    """
+    steps = len(values)
+    parameter = np.arange(steps, dtype=float) if parameter is None else np.asarray(parameter,
+                                                                                   float)
+    values = [np.asarray(v) for v in values]
+    first = values[0]
+    if first_order is None:
+        first_order = np.lexsort((first.real, first.imag))
+    first_order = np.asarray(first_order, dtype=int)
+    index_rows = [np.asarray(first_order, dtype=int)]
+    conf_rows = [np.ones(len(first_order))]
+    # Per branch: (parameter, value) of its last two appearances and its last vector.
+    last_vec = [np.asarray(vectors[0])[:, j] for j in first_order]
+    history = [[(parameter[0], first[j])] for j in first_order]
+    for step in range(1, steps):
+        current, cur_vec = values[step], np.asarray(vectors[step])
+        live = [b for b in range(len(last_vec)) if last_vec[b] is not None]
+        predicted = np.array([_predict(history[b], parameter[step]) for b in live],
+                             dtype=complex)
+        prev = (np.stack([last_vec[b] for b in live], axis=1) if live
+                else np.zeros((cur_vec.shape[0], 0)))
+        result = assign(prev, current, cur_vec, predicted=predicted, weights=weights)
+        row = np.full(len(last_vec), -1, dtype=int)
+        conf = np.zeros(len(last_vec))
+        for slot, b in enumerate(live):
+            j = result.index[slot]
+            row[b], conf[b] = j, result.confidence[slot]
+        for j in result.new:  # a new branch (e.g. a pair turning into two real roots)
+            last_vec.append(None)
+            history.append([])
+            row = np.append(row, j)
+            conf = np.append(conf, 0.0)
+        for b, j in enumerate(row):  # a branch without a root keeps its last vector
+            if j >= 0:
+                last_vec[b] = cur_vec[:, j]
+                history[b] = (history[b] + [(parameter[step], current[j])])[-2:]
+        index_rows.append(row)
+        conf_rows.append(conf)
+    branches = max(len(r) for r in index_rows)
+    index = np.full((steps, branches), -1, dtype=int)
+    confidence = np.zeros((steps, branches))
+    for s, (r, c) in enumerate(zip(index_rows, conf_rows)):
+        index[s, :len(r)] = r
+        confidence[s, :len(c)] = c
+    return TrackedBranches(index=index, confidence=confidence)
+
+
+def _predict(history, at):
+    """Linear extrapolation of a branch's eigenvalue to parameter ``at``."""
+    if not history:
+        return np.nan
+    if len(history) == 1 or history[-1][0] == history[-2][0]:
+        return history[-1][1]
+    (p0, s0), (p1, s1) = history[-2], history[-1]
+    return s1 + (s1 - s0) * (at - p1) / (p1 - p0)
+
+
+def embed_modes(modes, bending: int, torsion: int, *, size_bending: int, size_torsion: int,
+                weights=None):
+    """Mode vectors laid out for a common basis of ``size_bending``/``size_torsion`` modes.
+
+    The elastic blade's coordinates are (lag V_1..V_N, flap W_1..W_N, torsion Φ_1..Φ_N)
+    in the same cantilever shapes whatever N, so a vector of N modes is that of a larger
+    basis with zeros in the extra slots; the rigid blade's (ζ, β) are put in the V_1 and
+    W_1 slots. This makes the MAC meaningful between grid points with different ``modes``
+    or ``torsion`` options.
+
+    Parameters
+    ----------
+    modes : array_like, shape (2 * bending + torsion, k)
+        Mode vectors [-].
+    bending, torsion : int
+        Bending and torsion coordinates per direction of ``modes`` [-].
+    size_bending, size_torsion : int
+        Those of the common layout (≥ the given ones) [-].
+    weights : array_like, shape (2 * bending + torsion,), optional
+        Structural mass of the coordinates, laid out the same way (zeros in extra slots).
+
+    Returns
+    -------
+    vectors : ndarray, shape (2 * size_bending + size_torsion, k)
+    weights : ndarray or None
+    """
+    modes = np.asarray(modes)
+    size = 2 * size_bending + size_torsion
+    out = np.zeros((size, modes.shape[1]), dtype=modes.dtype)
+    slots = np.concatenate([np.arange(bending), size_bending + np.arange(bending),
+                            2 * size_bending + np.arange(torsion)]).astype(int)
+    out[slots] = modes
+    laid = None
+    if weights is not None:
+        laid = np.zeros(size)
+        laid[slots] = np.asarray(weights, dtype=float)
+    return out, laid
