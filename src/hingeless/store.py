@@ -181,11 +181,16 @@ class SweepStore:
             self._clean_temporaries()
             return "resume"
         elif out.exists():
-            stored_digest = self._finished_digest()
-            if stored_digest != digest:
+            attrs = self._finished_attrs()
+            if attrs.get("spec_hash") != digest:
+                try:
+                    difference = describe_difference(json.loads(attrs["spec"]), spec)
+                except (KeyError, TypeError, ValueError):
+                    difference = "not a hingeless sweep file"
                 raise StoreError(
-                    f"cannot resume: {out} holds the result of a different sweep; use the same"
-                    " case, --set, --grid and --theta, or choose another --out"
+                    f"cannot resume: {out} holds the result of a different sweep"
+                    f"{' (' + difference + ')' if difference else ''}; use the same case,"
+                    " --set, --grid and --theta, or choose another --out"
                 )
             return "complete"
         parts.mkdir()
@@ -205,14 +210,14 @@ class SweepStore:
                              " manifest of this version")
         return data
 
-    def _finished_digest(self):
+    def _finished_attrs(self) -> dict:
         import xarray as xr
 
         try:
             with xr.open_dataset(self.out, engine=netcdf_engine()) as ds:
-                return ds.attrs.get("spec_hash")
+                return dict(ds.attrs)
         except Exception:  # noqa: BLE001 - any unreadable file is "not this sweep"
-            return None
+            return {}
 
     def _clean_temporaries(self) -> None:
         for path in self.parts.glob(".*.tmp-*"):

@@ -929,6 +929,7 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
         "case_toml": spec.case.to_toml(),
         "grid": json.dumps([[a.name, list(a.values)] for a in spec.axes]),
         "spec_hash": spec.digest(),
+        "spec": json.dumps(spec.to_dict(), sort_keys=True),
         "conventions_note": ("nondimensional: lengths / R, time / (1/Omega) (frequencies and"
                              " decay rates per rev), angles in rad; see docs/sweeps.md"),
     }
@@ -972,10 +973,10 @@ def _assemble_critical(spec, records):
         "unstable_at_start": (dims, field("unstable_at_start", np.int64), {
             "units": "1", "long_name": "roots already unstable at the start of the range"
             " (they do not define theta_crit)"}),
-        "lag_frequency": (dims, field("lag_frequency"), {
+        "rotating_lag_frequency": (dims, field("lag_frequency"), {
             "units": "per rev", "long_name": "rotating lag frequency (in vacuo, theta = 0,"
             " no precone, torsion rigid)"}),
-        "flap_frequency": (dims, field("flap_frequency"), {
+        "rotating_flap_frequency": (dims, field("flap_frequency"), {
             "units": "per rev", "long_name": "rotating flap frequency (in vacuo, theta = 0,"
             " no precone, torsion rigid)"}),
         "evaluations": (dims, field("evaluations", np.int64), {
@@ -1006,12 +1007,28 @@ def _parent(index: tuple):
     return None, None
 
 
+def _neighbours(index: tuple):
+    """Direct grid neighbours a point can be tracked from (one index lower), last axis
+    first, each with its axis."""
+    out = []
+    for axis in range(len(index) - 1, -1, -1):
+        if index[axis] > 0:
+            neighbour = list(index)
+            neighbour[axis] -= 1
+            out.append((tuple(neighbour), axis))
+    return out
+
+
 def _cross_grid(spec, records):
     """Global branch of every point's branches, tracked across the grid axes.
 
-    Returns the per-point maps (local branch → global branch), the confidence of each
-    point's branches (from its grid neighbour), the global branch count and, for naming,
-    the (point, local branch) where each global branch was first seen.
+    Each point's branches (at its first θ) are assigned to those of its parent (the nearest
+    point with data along :func:`_parent`); branches left over (a point with more roots,
+    e.g. a larger ``modes``) are assigned to the branches of its other lower neighbours
+    that are not used yet, and only then start new global branches. Returns the per-point
+    maps (local branch → global branch), the confidence of each point's branches (from its
+    grid neighbour), the global branch count and, for naming, the (point, local branch)
+    where each global branch was first seen.
     """
     shape = spec.shape
     layout_max = (max(int(r["layout"][0]) for r in records),
@@ -1022,6 +1039,19 @@ def _cross_grid(spec, records):
     vectors: dict[int, np.ndarray] = {}  # flat -> embedded first-θ modes in global order
     values: dict[int, np.ndarray] = {}   # flat -> first-θ eigenvalues in global order
     masses: dict[int, np.ndarray] = {}   # flat -> structural mass in the common layout
+
+    def predicted(at, axis):
+        """First-θ eigenvalues of point ``at``, extrapolated one step further along axis."""
+        value = values[_ravel(at, shape)]
+        before = list(at)
+        before[axis] -= 1
+        if before[axis] < 0 or _ravel(tuple(before), shape) not in values:
+            return value
+        previous = values[_ravel(tuple(before), shape)]
+        with np.errstate(invalid="ignore"):
+            trend = value + (value - previous)
+        return np.where(np.isfinite(trend), trend, value)
+
     for record in records:
         flat = record["point"]
         local = record["frequency"].shape[1]
@@ -1031,36 +1061,35 @@ def _cross_grid(spec, records):
             confidence[flat] = np.zeros(0)
             continue
         modes, weights = _embedded(record, layout_max)
-        index = np.unravel_index(flat, shape) if spec.axes else ()
+        index = tuple(int(i) for i in np.unravel_index(flat, shape)) if spec.axes else ()
         parent, axis = _parent(index)
         while parent is not None and _ravel(parent, shape) not in vectors:
             parent, axis = _parent(parent)
+        candidates = [] if parent is None else [(parent, axis)]
+        candidates += [(n, a) for n, a in _neighbours(index)
+                       if n != parent and _ravel(n, shape) in vectors]
+        mapping = np.full(local, -1, dtype=int)
+        conf = np.zeros(local)
         if parent is None:
-            mapping = np.arange(len(origin), len(origin) + local)
-            origin.extend((flat, j) for j in range(local))
-            conf = np.ones(local)
-        else:
-            pflat = _ravel(parent, shape)
-            pvec, pval = vectors[pflat], values[pflat]
-            grand, gaxis = _parent(parent)
-            predicted = pval.copy()
-            if grand is not None and gaxis == axis and _ravel(grand, shape) in values:
-                gval = values[_ravel(grand, shape)]
-                with np.errstate(invalid="ignore"):
-                    trend = pval + (pval - gval)
-                predicted = np.where(np.isfinite(trend), trend, pval)
-            live = np.flatnonzero(np.isfinite(pval))
-            result = assign(pvec[:, live], first, modes, predicted=predicted[live],
-                            weights=np.sqrt(weights * masses[pflat]))
-            mapping = np.full(local, -1, dtype=int)
-            conf = np.zeros(local)
-            for k, (slot, j) in enumerate(zip(live, result.index)):
+            conf[:] = 1.0  # the reference point: its branches define the global ones
+        for neighbour, along in candidates:
+            left = np.flatnonzero((mapping < 0) & np.isfinite(first))
+            nflat = _ravel(neighbour, shape)
+            used = set(mapping[mapping >= 0].tolist())
+            slots = np.array([g for g in np.flatnonzero(np.isfinite(values[nflat]))
+                              if g not in used], dtype=int)
+            if not left.size or not slots.size:
+                continue
+            result = assign(vectors[nflat][:, slots], first[left], modes[:, left],
+                            predicted=predicted(neighbour, along)[slots],
+                            weights=np.sqrt(weights * masses[nflat]))
+            for k, j in enumerate(result.index):
                 if j >= 0:
-                    mapping[j] = slot
-                    conf[j] = result.confidence[k]
-            for j in np.flatnonzero(mapping < 0):
-                mapping[j] = len(origin)
-                origin.append((flat, j))
+                    mapping[left[j]] = slots[k]
+                    conf[left[j]] = result.confidence[k]
+        for j in np.flatnonzero(mapping < 0):
+            mapping[j] = len(origin)
+            origin.append((flat, j))
         maps[flat] = mapping
         confidence[flat] = conf
         total = len(origin)
@@ -1089,12 +1118,11 @@ def _branch_names(records, origin):
     # Number each direction's branches by frequency where they first appear.
     keyed = []
     for g, (flat, j) in enumerate(origin):
-        record = by_point[flat]
-        code = int(record["label"][0, j])
-        keyed.append((g, DIRECTIONS[code] if code >= 0 else "branch",
-                      float(record["frequency"][0, j])))
+        codes = by_point[flat]["label"][:, j]
+        seen = codes[codes >= 0]  # its label where it first has a root
+        keyed.append((g, DIRECTIONS[int(seen[0])] if seen.size else "branch"))
     names = [""] * len(origin)
-    for g, label, _ in keyed:
+    for g, label in keyed:
         counts.setdefault(label, 0)
         counts[label] += 1
         names[g] = f"{label} {counts[label]}"
@@ -1180,7 +1208,7 @@ def _assemble_eigen(spec, records):
             " edge)"}),
         "tip_twist": (theta_dims, per_theta["tip_twist"], {
             "units": "rad", "long_name": "equilibrium tip elastic twist phi (nose up)"}),
-        "inflow": (theta_dims, per_theta["inflow"], {
+        "induced_inflow": (theta_dims, per_theta["inflow"], {
             "units": "Omega R", "long_name": "uniform induced inflow lambda (positive down)"}),
         "residual": (theta_dims, per_theta["residual"], {
             "units": "m Omega^2 R^2", "long_name": "largest Newton residual at the solution"}),

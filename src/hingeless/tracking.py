@@ -6,7 +6,8 @@ parameter grid) are paired root by root with an optimal (Hungarian) assignment,
 
 .. math:: c_{ij} = 1 - \\mathrm{MAC}_{ij} + w\\,\\frac{|\\hat s_i - s_j|}{\\max(|\\hat s_i|, 1)},
 
-where :math:`\\mathrm{MAC}_{ij} = |\\phi_i^H W \\psi_j|^2 / (\\phi_i^H W\\phi_i\\;\\psi_j^H W\\psi_j)`
+where
+:math:`\\mathrm{MAC}_{ij} = |\\phi_i^H W \\psi_j|^2 / (\\phi_i^H W\\phi_i\\;\\psi_j^H W\\psi_j)`
 is the modal assurance criterion of the generalized-coordinate parts of the eigenvectors,
 weighted by the structural mass W (so that it measures shared kinetic energy), and
 :math:`\\hat s_i` is the eigenvalue of branch i predicted by linear extrapolation along the
@@ -18,8 +19,9 @@ Each pairing gets a **confidence** in [0, 1]: the smaller of its MAC and its rel
 margin :math:`(c_1 - c_0)/(c_1 + c_0)`, where :math:`c_0` is the cost of the pair chosen and
 :math:`c_1` that of the runner-up (the best other candidate in the same row or column of the
 cost matrix). A clean step has confidence ≈ 1; a step where two candidates are equally good
-(a degenerate pair, or a veering that is too sharp for the step) has confidence ≈ 0. Steps below :data:`LOW_CONFIDENCE` are flagged, never silently
-re-ordered: the assignment stays the optimal one and the flag tells the user to look.
+(a degenerate pair, or a veering that is too sharp for the step) has confidence ≈ 0. Steps
+below :data:`LOW_CONFIDENCE` are flagged, never silently re-ordered: the assignment stays
+the optimal one and the flag tells the user to look.
 
 Functions here work on plain arrays and never print.
 """
@@ -145,6 +147,7 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
         with np.errstate(invalid="ignore"):
             term = np.where(known[:, None], eigenvalue_weight * distance / scale, 0.0)
         cost = cost + term
+    cost = np.where(np.isfinite(cost), cost, _UNMATCHED_COST)  # a root without a value
     k, m = cost.shape
     index = np.full(k, -1, dtype=int)
     chosen_mac = np.full(k, np.nan)

@@ -1,0 +1,332 @@
+"""Plots of sweeps: stability maps, boundary curves and tracked branches (matplotlib).
+
+Every function takes the Dataset of :func:`hingeless.sweeps.sweep` and an optional
+``ax=`` (a new figure otherwise), draws on it and returns what it drew, so the caller can
+restyle it or save the figure as PNG, SVG or PDF.
+
+* :func:`critical_map`: θ_crit over a plane of two grid axes, coloured, with the regions
+  of each unstable mode outlined and named;
+* :func:`boundary_curves`: θ_crit against one grid axis, one curve per value of another
+  (e.g. ``lambda_lag`` for several R̄ or precone values), marked by the unstable mode;
+* :func:`classical_plot`: θ_crit against the rotating lag frequency, the classical
+  presentation of flap-lag stability boundaries;
+* :func:`stability_map`: the least-stable decay rate of an eigenvalue sweep over a grid
+  axis and θ, with the boundary Re s = 0;
+* :func:`branch_plot`: tracked branches (frequency, decay rate or damping ratio) against
+  θ or a grid axis, with the low-confidence tracking steps marked.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ParameterError
+
+__all__ = ["critical_map", "boundary_curves", "classical_plot", "stability_map",
+           "branch_plot", "MODE_MARKERS"]
+
+MODE_MARKERS = {"flap": "o", "lag": "s", "torsion": "^"}
+"""Marker of each unstable-mode label."""
+
+_MODE_COLORS = {"flap": "tab:blue", "lag": "tab:red", "torsion": "tab:green"}
+
+
+def _axes(ax):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots()
+    return ax
+
+
+def _need(ds, kind):
+    if ds.attrs.get("kind") != kind:
+        raise ParameterError(f"this plot needs a {kind!r} sweep (hingeless sweep"
+                             f"{' --critical' if kind == 'critical' else ''}), got"
+                             f" {ds.attrs.get('kind')!r}")
+
+
+def _grid_dims(ds):
+    return [d for d in ds.theta_crit.dims] if "theta_crit" in ds else \
+        [d for d in ds.frequency.dims if d not in ("theta", "mode")]
+
+
+def _axis_label(ds, name):
+    if name == "theta":
+        return "collective pitch θ [rad]"
+    if name in ds.coords:
+        attrs = ds[name].attrs
+        unit = attrs.get("units", "")
+        text = attrs.get("long_name", name)
+        return f"{name}: {text}" + (f" [{unit}]" if unit and unit != "1" else "")
+    return name
+
+
+def _theta_crit(ds, degrees):
+    values = ds.theta_crit
+    return (np.degrees(values), "θ_crit [deg]") if degrees else (values, "θ_crit [rad]")
+
+
+def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis"):
+    """θ_crit over a plane of two grid axes, with the unstable mode's regions named.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A critical sweep with (at least) two grid axes; other axes must have one value.
+    x, y : str, optional
+        Grid axes on the horizontal and vertical axes; default the first two.
+    ax : matplotlib.axes.Axes, optional
+    degrees : bool
+        θ_crit in degrees instead of rad.
+    cmap : str
+        Colormap of θ_crit.
+
+    Returns
+    -------
+    dict
+        ``"mesh"`` (QuadMesh), ``"colorbar"``, ``"boundaries"`` (ContourSet between mode
+        regions or None), ``"labels"`` (Text of each region's name), ``"stable"``
+        (the hatched region with no crossing in the range, or None).
+    """
+    _need(ds, "critical")
+    dims = _grid_dims(ds)
+    if len(dims) < 2 and (x is None or y is None):
+        raise ParameterError("critical_map needs two grid axes; use boundary_curves for one")
+    x = x or dims[0]
+    y = y or next(d for d in dims if d != x)
+    sub = _squeeze_to(ds, [y, x])
+    ax = _axes(ax)
+    values, label = _theta_crit(sub, degrees)
+    xv, yv = sub[x].values, sub[y].values
+    mesh = ax.pcolormesh(xv, yv, values.transpose(y, x).values, shading="nearest", cmap=cmap)
+    colorbar = ax.figure.colorbar(mesh, ax=ax, label=label)
+    names = sub.label.transpose(y, x).values
+    codes = np.full(names.shape, np.nan)
+    present = [m for m in ("lag", "flap", "torsion") if (names == m).any()]
+    for k, m in enumerate(present):
+        codes[names == m] = k
+    boundaries = None
+    if len(present) > 1 and len(xv) > 1 and len(yv) > 1:
+        boundaries = ax.contour(xv, yv, codes, levels=np.arange(len(present) - 1) + 0.5,
+                                colors="white", linewidths=1.5)
+    texts = []
+    for k, m in enumerate(present):
+        rows, cols = np.nonzero(codes == k)
+        texts.append(ax.text(np.mean(xv[cols]), np.mean(yv[rows]), f"{m} unstable",
+                             ha="center", va="center", color="white", fontsize=9,
+                             bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0}))
+    stable = None
+    none = np.isnan(values.transpose(y, x).values) & ~sub.failed.transpose(y, x).values
+    if none.any() and len(xv) > 1 and len(yv) > 1:
+        stable = ax.contourf(xv, yv, none.astype(float), levels=[0.5, 1.5], colors="none",
+                             hatches=["//"])
+    ax.set_xlabel(_axis_label(sub, x))
+    ax.set_ylabel(_axis_label(sub, y))
+    ax.set_title(f"critical pitch, {ds.attrs.get('title', '')}".strip(", "), fontsize=9)
+    return {"mesh": mesh, "colorbar": colorbar, "boundaries": boundaries, "labels": texts,
+            "stable": stable}
+
+
+def _squeeze_to(ds, keep):
+    """The dataset with every grid axis but ``keep`` reduced to its single value."""
+    for dim in _grid_dims(ds):
+        if dim in keep:
+            continue
+        if ds.sizes[dim] != 1:
+            raise ParameterError(f"{dim} has {ds.sizes[dim]} values: select one first, e.g."
+                                 f" ds.sel({dim}=...)")
+        ds = ds.isel({dim: 0})
+    return ds
+
+
+def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None):
+    """θ_crit against one grid axis, one curve for each value of another.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A critical sweep.
+    x : str, optional
+        The grid axis on the horizontal axis; default the first.
+    by : str, optional
+        A grid axis with one curve per value; default the other grid axis, if any.
+    ax : matplotlib.axes.Axes, optional
+    degrees : bool
+        θ_crit in degrees.
+    against : str, optional
+        A variable of ``ds`` to plot against instead of the grid axis ``x`` (e.g.
+        ``"rotating_lag_frequency"``); the curves still run along ``x``.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        One line per curve, then one marker series per (curve, unstable mode).
+    """
+    _need(ds, "critical")
+    dims = _grid_dims(ds)
+    x = x or dims[0]
+    if by is None:
+        others = [d for d in dims if d != x]
+        by = others[0] if others else None
+    sub = _squeeze_to(ds, [x] + ([by] if by else []))
+    ax = _axes(ax)
+    drawn = []
+    groups = [(None, sub)] if by is None else [(v, sub.sel({by: v})) for v in sub[by].values]
+    seen = set()
+    for value, part in groups:
+        theta, label = _theta_crit(part, degrees)
+        abscissa = part[against].values if against else part[x].values
+        name = None if by is None else f"{by} = {_fmt(value)}"
+        (line,) = ax.plot(abscissa, theta.values, "-", label=name)
+        drawn.append(line)
+        for mode, marker in MODE_MARKERS.items():
+            pick = part.label.values == mode
+            if not pick.any():
+                continue
+            (points,) = ax.plot(abscissa[pick], theta.values[pick], marker, linestyle="none",
+                                color=line.get_color(), markerfacecolor="none",
+                                label=f"{mode} unstable" if mode not in seen else None)
+            seen.add(mode)
+            drawn.append(points)
+    ax.set_xlabel(_axis_label(sub, against) if against else _axis_label(sub, x))
+    ax.set_ylabel(label)
+    ax.set_title("stability boundary (unstable above each curve)", fontsize=9)
+    ax.legend(fontsize=8)
+    return drawn
+
+
+def classical_plot(ds, by=None, *, ax=None, degrees=False):
+    """θ_crit against the rotating lag frequency, one curve per value of ``by``.
+
+    The lag frequency is that of the blade in vacuo at θ = 0 (the
+    ``rotating_lag_frequency`` variable of a critical sweep), so a sweep over
+    ``lambda_lag`` (or the rigid blade's ``lag_frequency``) gives the classical flap-lag
+    boundary plot.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+    """
+    _need(ds, "critical")
+    dims = _grid_dims(ds)
+    along = next((d for d in ("lambda_lag", "lag_frequency") if d in dims), dims[0])
+    if by is None:
+        others = [d for d in dims if d != along]
+        by = others[0] if others else None
+    drawn = boundary_curves(ds, along, by, ax=ax, degrees=degrees,
+                            against="rotating_lag_frequency")
+    ax = drawn[0].axes
+    ax.set_xlabel("rotating lag frequency ω_ζ [per rev] (in vacuo, θ = 0)")
+    return drawn
+
+
+def stability_map(ds, x=None, *, ax=None, cmap="RdBu"):
+    """The least-stable decay rate over a grid axis and θ, with the boundary Re s = 0.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        An eigenvalue sweep with one grid axis of several values (others of one value).
+    x : str, optional
+        The grid axis; default the first.
+    ax : matplotlib.axes.Axes, optional
+    cmap : str
+        Diverging colormap, centred on 0.
+
+    Returns
+    -------
+    dict
+        ``"mesh"``, ``"colorbar"`` and ``"boundary"`` (ContourSet at decay rate 0, or None).
+    """
+    _need(ds, "eigenvalues")
+    dims = _grid_dims(ds)
+    if not dims:
+        raise ParameterError("stability_map needs a grid axis; use branch_plot for θ alone")
+    x = x or dims[0]
+    sub = _squeeze_to(ds, [x])
+    decay = sub.decay_rate.where(np.isfinite(sub.decay_rate))
+    least = decay.fillna(np.inf).min("mode").where(sub.converged)
+    ax = _axes(ax)
+    values = least.transpose("theta", x).values
+    limit = np.nanmax(np.abs(values)) if np.isfinite(values).any() else 1.0
+    mesh = ax.pcolormesh(sub[x].values, sub.theta.values, values, shading="nearest",
+                         cmap=cmap, vmin=-limit, vmax=limit)
+    colorbar = ax.figure.colorbar(mesh, ax=ax, label="least decay rate −Re s [per rev]")
+    boundary = None
+    if sub.sizes[x] > 1 and sub.sizes["theta"] > 1 and np.nanmin(values) < 0 < np.nanmax(values):
+        boundary = ax.contour(sub[x].values, sub.theta.values, values, levels=[0.0],
+                              colors="black", linewidths=1.5)
+    ax.set_xlabel(_axis_label(sub, x))
+    ax.set_ylabel(_axis_label(sub, "theta"))
+    ax.set_title("least-stable root (negative: unstable)", fontsize=9)
+    return {"mesh": mesh, "colorbar": colorbar, "boundary": boundary}
+
+
+def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
+                flag_low=True):
+    """Tracked branches of an eigenvalue sweep against θ or a grid axis.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        An eigenvalue sweep; every dimension but ``x`` and ``mode`` must have one value
+        (select it first).
+    x : str
+        ``"theta"`` or a grid axis.
+    quantity : {"frequency", "decay_rate", "damping_ratio"}
+    modes : sequence of int or str, optional
+        Branches to draw (indices or ``mode_name`` values); default all.
+    ax : matplotlib.axes.Axes, optional
+    flag_low : bool
+        Mark the low-confidence tracking steps with a black cross.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        One line per branch (named by ``mode_name``), then the markers of low-confidence
+        steps if any.
+    """
+    _need(ds, "eigenvalues")
+    if quantity not in ("frequency", "decay_rate", "damping_ratio"):
+        raise ParameterError(f"quantity must be 'frequency', 'decay_rate' or"
+                             f" 'damping_ratio', got {quantity!r}")
+    sub = ds
+    for dim in [d for d in ds.frequency.dims if d not in (x, "mode")]:
+        if ds.sizes[dim] != 1:
+            raise ParameterError(f"{dim} has {ds.sizes[dim]} values: select one first, e.g."
+                                 f" ds.sel({dim}=...)")
+        sub = sub.isel({dim: 0})
+    names = list(sub.mode_name.values)
+    if modes is None:
+        chosen = list(range(sub.sizes["mode"]))
+    else:
+        chosen = [names.index(m) if isinstance(m, str) else int(m) for m in modes]
+    ax = _axes(ax)
+    drawn = []
+    abscissa = sub[x].values
+    for j in chosen:
+        series = sub[quantity].isel(mode=j).transpose(x).values
+        (line,) = ax.plot(abscissa, series, "-", label=str(names[j]))
+        drawn.append(line)
+    if flag_low:
+        low = sub.low_confidence.isel(mode=chosen).transpose(x, "mode").values
+        if low.any():
+            values = sub[quantity].isel(mode=chosen).transpose(x, "mode").values
+            xs = np.broadcast_to(abscissa[:, None], low.shape)
+            (marks,) = ax.plot(xs[low], values[low], "x", color="black",
+                               label="low tracking confidence")
+            drawn.append(marks)
+    units = {"frequency": "[per rev]", "decay_rate": "[per rev]", "damping_ratio": "[-]"}
+    ax.set_xlabel(_axis_label(sub, x))
+    ax.set_ylabel(f"{quantity.replace('_', ' ')} {units[quantity]}")
+    ax.legend(fontsize=7, ncol=2)
+    return drawn
+
+
+def _fmt(value):
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):g}" if math.isfinite(value) else str(value)
+    return str(value)

@@ -1,0 +1,375 @@
+"""Sweeps: the grid specification, real numbers against the single-point solvers, failed
+points, the Dataset's contents and units, the ``sweep`` command and the plots.
+
+Every grid point of an eigenvalue sweep is the continuation of
+:func:`hingeless.stability.sweep` along the same θ path, so its equilibrium and its
+eigenvalues are bit for bit those of the single-point pipeline (and of
+:func:`hingeless.stability.analyze` at that equilibrium); θ_crit at a grid point is
+:func:`hingeless.stability.critical_pitch` of that point's case, exactly.
+"""
+
+import json
+
+import matplotlib
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+import hingeless
+from hingeless import sweeps
+from hingeless.analysis import build_equations, resolve_case
+from hingeless.cli import app
+from hingeless.errors import ParameterError
+from hingeless.parameters import Case
+from hingeless.stability import analyze, critical_pitch
+from hingeless.stability import sweep as theta_sweep
+
+matplotlib.use("Agg")
+
+runner = CliRunner()
+SMALL = ["--set", "modes=2"]
+
+
+def run(*args):
+    result = runner.invoke(app, ["sweep", *args])
+    assert "Traceback" not in result.stdout + result.stderr, result.stderr
+    return result
+
+
+def assert_error(result, *words):
+    assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("hingeless: error: ")
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+# --------------------------------------------------------------------------- the grid
+
+
+@pytest.mark.parametrize("text, name, values", [
+    ("lambda_lag=0.02:0.1:5", "lambda_lag", (0.02, 0.04, 0.06, 0.08, 0.1)),
+    ("kappa=0.001,0.0018, 0.0058", "kappa", (0.001, 0.0018, 0.0058)),
+    ("precone=0.1:0:3", "precone", (0.1, 0.05, 0.0)),
+    ("aero=greenberg,quasi-steady", "aero", ("greenberg", "quasi-steady")),
+    ("modes=2:6:3", "modes", (2, 4, 6)),
+    ("coupling=1", "coupling", (1.0,)),
+])
+def test_parse_grid(text, name, values):
+    axis = sweeps.parse_grid(text)
+    assert axis.name == name
+    assert axis.values == pytest.approx(values) if name != "aero" else axis.values == values
+    if name == "modes":
+        assert all(isinstance(v, int) for v in axis.values)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("kapa=0.001,0.002", ["unknown parameter 'kapa'", "did you mean 'kappa'"]),
+    ("kappa=", ["no values", "empty"]),
+    ("kappa", ["--grid must be", "no '='"]),
+    ("kappa=1:2", ["START:STOP:COUNT"]),
+    ("kappa=0.001:0.002:0", ["COUNT"]),
+    ("kappa=0.001:0.002:x", ["COUNT"]),
+    ("kappa=a:0.002:3", ["START and STOP"]),
+    ("kappa=0.001,,0.002", ["empty value"]),
+    ("kappa=0.001,0.001", ["twice"]),
+    ("kappa=0.001:0.001:3", ["repeated"]),
+    ("kappa=-1,0.001", ["kappa must be"]),
+    ("theta=0,0.1", ["--theta"]),
+    ("name=a,b", ["cannot be swept"]),
+    ("aero=greenberg,qs", ["aero must be one of"]),
+    ("aero=0:1:3", ["names, not a range"]),
+    ("modes=2.5,3", ["integers"]),
+])
+def test_parse_grid_rejects(text, words):
+    with pytest.raises(ParameterError) as info:
+        sweeps.parse_grid(text)
+    for word in words:
+        assert word in str(info.value)
+
+
+def test_grid_from_table():
+    axes, theta = sweeps.grid_from_table(
+        {"kappa": [0.001, 0.0058], "lambda_lag": "0.02:0.1:3", "theta": "0:0.2:3"})
+    assert [a.name for a in axes] == ["kappa", "lambda_lag"]
+    assert axes[1].values == pytest.approx((0.02, 0.06, 0.1))
+    assert theta == pytest.approx([0.0, 0.1, 0.2])
+    with pytest.raises(ParameterError, match="list of values"):
+        sweeps.grid_from_table({"kappa": 0.001})
+    with pytest.raises(ParameterError, match="no values"):
+        sweeps.grid_from_table({"kappa": []})
+
+
+def test_inconsistent_specifications():
+    case = resolve_case("seed-eq15")
+    axis = sweeps.parse_grid("kappa=0.001,0.002")
+    with pytest.raises(ParameterError, match="twice"):
+        sweeps.make_spec(case, [axis, axis])
+    with pytest.raises(ParameterError, match="empty sweep"):
+        sweeps.make_spec(case, [])
+    with pytest.raises(ParameterError, match="empty sweep"):
+        sweeps.make_spec(case, [], critical=True)
+    with pytest.raises(ParameterError, match="START < STOP"):
+        sweeps.make_spec(case, [axis], critical=True, theta_range=(0.3, 0.1))
+    with pytest.raises(ParameterError, match="repeated"):
+        sweeps.make_spec(case, [axis], [0.1, 0.1])
+    with pytest.raises(ParameterError, match="both set and swept"):
+        sweeps.sweep("seed-eq15", {"kappa": [0.001]}, kappa=0.002)
+
+
+def test_spec_digest_changes_with_the_case_and_the_grid():
+    case = resolve_case("seed-eq15", modes=2)
+    axis = sweeps.parse_grid("kappa=0.001,0.002")
+    base = sweeps.make_spec(case, [axis], [0.0, 0.1])
+    assert base.digest() == sweeps.make_spec(case, [axis], [0.1, 0.0]).digest()  # sorted θ
+    assert base.digest() != sweeps.make_spec(case.replace(precone=0.05), [axis],
+                                             [0.0, 0.1]).digest()
+    assert base.digest() != sweeps.make_spec(case, [sweeps.parse_grid("kappa=0.001")],
+                                             [0.0, 0.1]).digest()
+
+
+# --------------------------------------------------------------------------- real numbers
+
+
+def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
+    case = resolve_case("seed-eq15", modes=3)
+    thetas = [0.0, 0.08, 0.2]
+    ds = sweeps.sweep(case, {"kappa": [0.001, 0.0018]}, theta=thetas)
+    path, start, targets = sweeps._theta_path(tuple(thetas))
+    for kappa in (0.001, 0.0018):
+        eqs = build_equations(case.replace(kappa=kappa))
+        solved = theta_sweep(eqs, path)
+        point = ds.sel(kappa=kappa)
+        for t, index in enumerate(targets):
+            st = solved[index]
+            eq = st.equilibrium
+            assert point.tip_flap.values[t] == eq.tip_flap
+            assert point.tip_lag.values[t] == eq.tip_lag
+            assert point.tip_twist.values[t] == eq.tip_twist
+            assert point.induced_inflow.values[t] == eq.inflow
+            assert point.iterations.values[t] == eq.iterations
+            got = -point.decay_rate.values[t] + 1j * point.frequency.values[t]
+            expected = st.eigenvalues.real + 1j * np.maximum(st.eigenvalues.imag, 0.0)
+            assert np.array_equal(np.sort_complex(got), np.sort_complex(expected))
+            again = analyze(eqs, eq)  # the same linearization and eigen-analysis
+            assert np.array_equal(again.eigenvalues, st.eigenvalues)
+            # Labels and fractions are those of the Stability records.
+            for root in again.roots:
+                j = int(np.flatnonzero((point.frequency.values[t] == root.imag)
+                                       & (-point.decay_rate.values[t] == root.real))[0])
+                assert point.label.values[t, j] == root.label
+                assert point.mixed.values[t, j] == root.mixed
+                assert point.fraction.values[t, j].tolist() == list(root.fractions.values())
+
+
+def test_critical_grid_equals_critical_pitch_per_point():
+    grid = {"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]}
+    ds = sweeps.sweep("seed-eq15", grid, critical=True, theta_range=(0.0, 0.3), modes=2)
+    for lam in grid["lambda_lag"]:
+        for pc in grid["precone"]:
+            case = resolve_case("seed-eq15", modes=2, lambda_lag=lam, precone=pc)
+            expected = critical_pitch(build_equations(case), 0.0, 0.3)
+            point = ds.sel(lambda_lag=lam, precone=pc)
+            assert expected.theta_crit is not None
+            assert point.theta_crit.item() == expected.theta_crit
+            assert point.label.item() == expected.label
+            assert point.frequency.item() == expected.frequency
+            assert point.evaluations.item() == expected.evaluations
+            assert point.unstable_at_start.item() == len(expected.unstable_at_start)
+    assert ds.theta_crit.attrs["units"] == "rad"
+
+
+def test_failed_points_are_recorded_and_the_sweep_goes_on():
+    ds = sweeps.sweep("seed-eq15", {"lambda_lag": [1e-4, 0.1]}, theta=np.linspace(0, 0.6, 7),
+                      modes=2, lock_number=50.0)
+    bad, good = ds.sel(lambda_lag=1e-4), ds.sel(lambda_lag=0.1)
+    assert bool(bad.failed) and "did not converge" in str(bad.message.values)
+    assert bad.converged.values[:4].all() and not bad.converged.values[-1]
+    assert np.isnan(bad.frequency.values[-1]).all() and np.isnan(bad.tip_flap.values[-1])
+    assert not bool(good.failed) and good.converged.all() and str(good.message.values) == ""
+    # γ = 50 overdamps flap modes: some pairs are two real roots, so a θ may have more
+    # roots than 3 N; every θ has at least 3 N.
+    assert (np.isfinite(good.frequency.values).sum(axis=-1) >= 6).all()
+    assert (good.frequency.values == 0.0).any()
+
+
+def test_a_point_whose_case_cannot_be_built_fails_alone():
+    ds = sweeps.sweep("seed-eq15", {"flap_frequency": [0.9, 1.15]}, critical=True,
+                      model="rigid", lag_frequency=0.7)
+    assert ds.failed.values.tolist() == [True, False]
+    assert "flap_frequency must be > 1" in str(ds.message.values[0])
+    eig = sweeps.sweep("seed-eq15", {"flap_frequency": [0.9, 1.15]}, theta=[0.0, 0.1],
+                       model="rigid", lag_frequency=0.7)
+    assert eig.failed.values.tolist() == [True, False]
+    assert not eig.converged.values[0].any() and eig.converged.values[1].all()
+
+
+def test_option_and_mode_count_axes():
+    ds = sweeps.sweep("seed-eq15", {"aero": ["greenberg", "quasi-steady"], "modes": [2, 3]},
+                      theta=[0.0, 0.1])
+    assert ds.aero.values.tolist() == ["greenberg", "quasi-steady"]
+    assert ds.sizes["mode"] == 9  # 3 N roots for the largest N
+    small = ds.sel(modes=2)
+    assert np.isfinite(small.frequency.values).sum(axis=-1).tolist() == [[6, 6], [6, 6]]
+    # The first flap branch is the same branch for N = 2 and N = 3 (tracked across N).
+    flap = list(ds.mode_name.values).index("flap 1")
+    f = ds.frequency.isel(mode=flap, theta=0).values
+    assert np.allclose(f[:, 0], f[:, 1], rtol=1e-2)
+
+
+# --------------------------------------------------------------------------- the Dataset
+
+
+def test_dataset_contents_units_and_provenance(tmp_path):
+    seen = []
+    out = tmp_path / "map.nc"
+    ds = sweeps.sweep("seed-fig2", {"lambda_lag": [0.05, 0.1]}, theta=[0.0, 0.1], modes=2,
+                      out=out, progress=lambda done, total: seen.append((done, total)))
+    assert seen[0] == (0, 2) and seen[-1] == (2, 2)
+    assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:]))
+    assert ds.frequency.dims == ("lambda_lag", "theta", "mode")
+    assert ds.fraction.dims == ("lambda_lag", "theta", "mode", "direction")
+    for name, unit in [("frequency", "per rev"), ("decay_rate", "per rev"),
+                       ("damping_ratio", "1"), ("tip_flap", "R"), ("tip_lag", "R"),
+                       ("tip_twist", "rad"), ("induced_inflow", "Omega R")]:
+        assert ds[name].attrs["units"] == unit
+    assert ds.theta.attrs["units"] == "rad"
+    assert ds.attrs["hingeless_version"] == hingeless.__version__
+    case = Case.from_mapping(json.loads(ds.attrs["case"]))
+    assert case == resolve_case("seed-fig2", modes=2)
+    assert np.allclose(ds.fraction.sum("direction"), 1.0)
+    assert (ds.damping_ratio == ds.decay_rate / np.hypot(ds.decay_rate, ds.frequency)).all()
+    assert set(np.unique(ds.label.values)) <= {"lag", "flap", "torsion"}
+    assert ds.converged.all() and not ds.failed.any()
+    on_disk = xr.load_dataset(out)
+    xr.testing.assert_identical(on_disk, ds)
+    assert not (tmp_path / "map.nc.parts").exists()
+
+
+def test_the_library_never_prints(capsys):
+    sweeps.sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0], modes=1)
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+
+
+# --------------------------------------------------------------------------- the command
+
+
+def test_command_json_and_file(tmp_path):
+    out = tmp_path / "crit.nc"
+    result = run(*SMALL, "--set", "precone=0.1", "--grid", "lambda_lag=0.1,0.15",
+                 "--critical", "--theta", "0:0.3", "--out", str(out), "--json")
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == ""  # no progress bar off a terminal
+    data = json.loads(result.stdout)
+    assert data["kind"] == "critical" and data["points"] == 2 and data["failed"] == 0
+    ds = xr.load_dataset(out)
+    for record, value in zip(data["results"], ds.theta_crit.values):
+        assert record["theta_crit"] == value
+        assert record["label"] in ("lag", "flap", "torsion")
+
+
+def test_command_text_summary():
+    result = run(*SMALL, "--grid", "kappa=0.001,0.002", "--theta", "0:0.2:3")
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[0].startswith("case seed-eq15:")
+    assert "2 grid points, 0 failed" in lines[1]
+    assert "first unstable θ [rad]" in result.stdout
+
+
+def test_command_reads_the_case_files_sweep_table(tmp_path):
+    path = tmp_path / "soft.toml"
+    path.write_text('base = "seed-fig2"\nmodes = 2\n[sweep]\nkappa = [0.001, 0.0058]\n'
+                    'theta = "0:0.2:3"\n')
+    data = json.loads(run("--case", str(path), "--json").stdout)
+    assert data["dims"] == {"kappa": 2, "theta": 3, "mode": 6, "direction": 3}
+    # --grid replaces the table's axes; the table's theta still applies.
+    data = json.loads(run("--case", str(path), "--grid", "precone=0,0.1", "--json").stdout)
+    assert data["grid"] == {"precone": [0.0, 0.1]} and data["theta"] == [0.0, 0.1, 0.2]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--grid", "kapa=1"], ["did you mean 'kappa'"]),
+    (["--grid", "kappa="], ["empty"]),
+    ([], ["empty sweep"]),
+    (["--critical"], ["empty sweep"]),
+    (["--set", "kappa=0.002", "--grid", "kappa=0.001,0.003"], ["both fixed with --set"]),
+    (["--model", "rigid", "--grid", "model=elastic,rigid"], ["--model"]),
+    (["--vacuum", "--grid", "lock_number=0,5"], ["--vacuum"]),
+    (["--grid", "kappa=1", "--grid", "kappa=2"], ["twice"]),
+    (["--grid", "kappa=0.001,0.002", "--resume"], ["--resume needs --out"]),
+    (["--grid", "kappa=0.001,0.002", "--workers", "0"], ["--workers"]),
+    (["--grid", "kappa=0.001", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
+     ["not both"]),
+    (["--grid", "kappa=0.001", "--theta", "0:0.1:x"], ["--theta"]),
+    (["--grid", "kappa=0.001", "--critical", "--theta", "0.3:0.1"], ["START"]),
+    (["--grid", "kappa=0.001", "--chunk-size", "0"], ["chunk size"]),
+])
+def test_command_bad_input_is_one_line_with_status_2(args, words):
+    assert_error(run(*SMALL, *args), *words)
+
+
+def test_command_refuses_to_overwrite_or_resume_another_sweep(tmp_path):
+    out = tmp_path / "s.nc"
+    base = [*SMALL, "--grid", "kappa=0.001,0.002", "--out", str(out)]
+    assert run(*base).exit_code == 0
+    before = out.read_bytes()
+    assert_error(run(*base), "exists", "--resume")
+    assert_error(run(*base, "--set", "precone=0.05", "--resume"), "different sweep",
+                 "precone")
+    assert out.read_bytes() == before
+    # The same sweep resumed: nothing to do, the file is kept as it is.
+    assert run(*base, "--resume").exit_code == 0
+    assert out.read_bytes() == before
+    assert_error(run(*SMALL, "--grid", "kappa=0.001", "--out", str(tmp_path / "no" / "x.nc")),
+                 "does not exist")
+
+
+# --------------------------------------------------------------------------- the plots
+
+
+@pytest.fixture(scope="module")
+def rigid_map():
+    return sweeps.sweep("seed-eq15", {"lag_frequency": [0.8, 1.2, 1.4, 1.5],
+                                      "coupling": [0.0, 0.2]},
+                        critical=True, model="rigid", flap_frequency=1.15)
+
+
+def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
+    import matplotlib.pyplot as plt
+
+    from hingeless import maps
+
+    drawn = maps.critical_map(rigid_map)
+    assert drawn["mesh"].get_array().size == rigid_map.theta_crit.size
+    assert [t.get_text() for t in drawn["labels"]] == ["lag unstable"]
+    lines = maps.boundary_curves(rigid_map, "lag_frequency", "coupling")
+    assert [line.get_label() for line in lines[:1]] == ["coupling = 0"]
+    lines = maps.classical_plot(rigid_map)
+    assert np.allclose(lines[0].get_xdata(), rigid_map.rotating_lag_frequency.isel(coupling=0))
+    assert "lag frequency" in lines[0].axes.get_xlabel()
+    lines[0].figure.savefig(tmp_path / "classical.png")
+    assert (tmp_path / "classical.png").stat().st_size > 0
+    plt.close("all")
+    with pytest.raises(ParameterError, match="critical"):
+        maps.branch_plot(rigid_map)
+
+
+def test_stability_map_and_branch_plot():
+    import matplotlib.pyplot as plt
+
+    from hingeless import maps
+
+    ds = sweeps.sweep("seed-eq15", {"lag_frequency": [1.1, 1.2, 1.3]},
+                      theta=np.linspace(0.0, 0.4, 5), model="rigid", flap_frequency=1.15)
+    drawn = maps.stability_map(ds)
+    assert drawn["mesh"].get_array().shape == (5, 3)
+    lines = maps.branch_plot(ds.sel(lag_frequency=1.2), quantity="decay_rate")
+    assert [line.get_label() for line in lines[:2]] == list(ds.mode_name.values)
+    with pytest.raises(ParameterError, match="select one"):
+        maps.branch_plot(ds)
+    plt.close("all")

@@ -1,0 +1,148 @@
+"""Mode tracking: MAC, optimal assignment and confidence; crossing against veering on the
+rigid blade in vacuo; a real θ sweep whose frequency order swaps while tracking keeps
+each branch's identity.
+
+The rigid blade in vacuo with R̄ = 0 has no flap-lag coupling at all: its flap frequency is
+exactly ``flap_frequency`` and its lag frequency exactly ``lag_frequency`` at any θ, so
+sweeping the lag frequency through the flap frequency makes the two branches cross. With
+R̄ = 1 the pitched principal axes couple them (∝ sin 2θ): the branches veer instead, the
+lower one stays lower and changes character from lag to flap.
+"""
+
+import numpy as np
+import pytest
+
+from hingeless import sweeps
+from hingeless.tracking import (
+    LOW_CONFIDENCE,
+    assign,
+    embed_modes,
+    mac_matrix,
+    track_branches,
+)
+
+RIGID = dict(model="rigid", flap_frequency=1.15, vacuum=True)
+LAG_GRID = {"lag_frequency": np.linspace(0.8, 1.5, 16)}  # does not hit 1.15 exactly
+
+
+def test_mac_is_one_for_the_same_shape_and_zero_for_orthogonal_ones():
+    rng = np.random.default_rng(1)
+    a = rng.normal(size=(5, 3)) + 1j * rng.normal(size=(5, 3))
+    scaled = a * np.array([2.0, -1j, 0.5 + 0.5j])  # any complex scale is the same mode
+    mac = mac_matrix(a, scaled)
+    assert np.allclose(np.diag(mac), 1.0)
+    assert mac_matrix(np.eye(4)[:, :2], np.eye(4)[:, 2:]) == pytest.approx(np.zeros((2, 2)))
+    assert np.all((mac >= 0) & (mac <= 1))
+
+
+def test_mac_weights_count_kinetic_energy():
+    a = np.array([[1.0], [1.0]])
+    b = np.array([[1.0], [0.0]])
+    assert mac_matrix(a, b)[0, 0] == pytest.approx(0.5)
+    # With a large weight on the first coordinate the two shapes carry the same energy.
+    assert mac_matrix(a, b, weights=[1e6, 1.0])[0, 0] == pytest.approx(1.0, abs=1e-5)
+
+
+def test_assignment_recovers_a_permutation_with_full_confidence():
+    rng = np.random.default_rng(2)
+    vectors = np.linalg.qr(rng.normal(size=(6, 6)))[0]
+    values = 1j * np.arange(1.0, 7.0)
+    order = np.array([3, 0, 5, 1, 4, 2])
+    result = assign(vectors, values[order], vectors[:, order], predicted=values)
+    assert np.array_equal(order[result.index], np.arange(6))
+    assert np.allclose(result.confidence, 1.0)
+    assert not result.low.any()
+    assert result.new.size == 0
+
+
+def test_two_equally_good_candidates_are_flagged_not_trusted():
+    # Previous branches e1, e2; the current roots are both (e1 + e2)/√2-like and have the
+    # same eigenvalue: the pairing is a coin toss and must say so.
+    previous = np.eye(2)
+    current = np.array([[1.0, 1.0], [1.0, -1.0]]) / np.sqrt(2)
+    result = assign(previous, np.array([1j, 1j]), current, predicted=np.array([1j, 1j]))
+    assert np.all(result.confidence < LOW_CONFIDENCE)
+    assert result.low.all()
+
+
+def test_extra_and_missing_roots():
+    previous = np.eye(3)[:, :2]
+    result = assign(previous, np.array([1j, 2j, 3j]), np.eye(3))
+    assert list(result.index) == [0, 1] and list(result.new) == [2]
+    fewer = assign(np.eye(3), np.array([1j]), np.eye(3)[:, :1])
+    assert list(fewer.index) == [0, -1, -1]
+    assert fewer.confidence[1] == 0.0
+
+
+def test_track_branches_follows_a_synthetic_crossing():
+    # Two fixed shapes whose eigenvalues cross at t = 0.5: sorted by frequency they swap,
+    # tracked they do not.
+    t = np.linspace(0.0, 1.0, 11)
+    shapes = np.array([[1.0, 0.2], [0.1, 1.0]])
+    values = [np.array([1j * (1 + s), 1j * (2 - s)]) for s in t]
+    vectors = [shapes] * len(t)
+    tracked = track_branches(values, vectors, t)
+    assert np.array_equal(tracked.index, np.tile([0, 1], (len(t), 1)))
+    assert tracked.confidence.min() > 0.9
+
+
+def test_embed_modes_puts_coordinates_in_common_slots():
+    modes = np.arange(1.0, 6.0)[:, None]  # 2 bending + 1 torsion
+    laid, weights = embed_modes(modes, 2, 1, size_bending=3, size_torsion=2,
+                                weights=np.ones(5))
+    assert laid[:, 0].tolist() == [1, 2, 0, 3, 4, 0, 5, 0]
+    assert weights.tolist() == [1, 1, 0, 1, 1, 0, 1, 0]
+
+
+def test_rigid_blade_without_coupling_crosses():
+    ds = sweeps.sweep("seed-eq15", LAG_GRID, theta=0.3, coupling=0.0, **RIGID)
+    names = list(ds.mode_name.values)
+    flap = ds.isel(mode=names.index("flap 1"), theta=0)
+    lag = ds.isel(mode=names.index("lag 1"), theta=0)
+    # Each branch keeps its own frequency and character through the crossing.
+    assert np.allclose(flap.frequency, 1.15, rtol=1e-12)
+    assert np.allclose(lag.frequency, ds.lag_frequency, rtol=1e-12)
+    assert set(flap.label.values) == {"flap"} and set(lag.label.values) == {"lag"}
+    # Ordering by frequency would have swapped them.
+    lower = np.argmin(ds.frequency.isel(theta=0).values, axis=1)
+    assert len(set(lower)) == 2
+    assert not ds.low_confidence.any()
+
+
+def test_rigid_blade_with_coupling_veers():
+    ds = sweeps.sweep("seed-eq15", LAG_GRID, theta=0.3, coupling=1.0, **RIGID)
+    freq = ds.frequency.isel(theta=0).values
+    # The first branch (lag at the start) stays the lower one everywhere ...
+    assert np.all(freq[:, 0] < freq[:, 1])
+    # ... and exchanges its character with the other branch across the veering.
+    labels = ds.label.isel(theta=0, mode=0).values
+    assert labels[0] == "lag" and labels[-1] == "flap"
+    assert not ds.low_confidence.any()
+
+
+def test_a_veering_too_sharp_for_the_grid_is_flagged():
+    # At θ = 0.02 the coupling is weak: the eigenvectors turn within one grid step.
+    ds = sweeps.sweep("seed-eq15", LAG_GRID, theta=0.02, coupling=1.0, **RIGID)
+    low = ds.low_confidence.isel(theta=0).values
+    steps = np.flatnonzero(low.any(axis=1))
+    assert len(steps) == 1
+    lag = ds.lag_frequency.values
+    assert lag[steps[0] - 1] < 1.15 < lag[steps[0]]  # the step across the veering
+    assert (ds.confidence.isel(theta=0).values[steps[0]] < LOW_CONFIDENCE).all()
+
+
+def test_theta_sweep_keeps_identity_where_frequency_order_swaps():
+    # The first torsion and second lag modes of this blade cross in frequency near
+    # θ = 0.3 (they differ in damping, so they pass each other).
+    ds = sweeps.sweep("seed-eq15", None, theta=np.linspace(0.0, 0.4, 21), modes=4,
+                      lambda_lag=0.15, kappa=0.0018)
+    names = list(ds.mode_name.values)
+    torsion, lag = ds.isel(mode=names.index("torsion 1")), ds.isel(mode=names.index("lag 2"))
+    below = (torsion.frequency < lag.frequency).values
+    assert below[0] and not below[-1]  # frequency order swaps along θ
+    assert set(torsion.label.values) == {"torsion"}
+    assert set(lag.label.values) == {"lag"}
+    assert not (torsion.low_confidence | lag.low_confidence).any()
+    # Along θ every branch's frequency moves smoothly (no jumps from swapped roots).
+    jumps = np.abs(np.diff(ds.frequency.values, axis=0))
+    assert jumps.max() < 0.1
