@@ -694,8 +694,15 @@ def _process_pool(workers: int) -> cf.Executor:
                                   mp_context=multiprocessing.get_context(method))
 
 
-def connect(address: str):
+def connect(address: str, timeout: str = "10s"):
     """A dask.distributed Client connected to the scheduler at ``address``.
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address, e.g. ``"tcp://10.0.0.5:8786"``.
+    timeout : str
+        How long to try (a dask time string).
 
     Raises
     ------
@@ -707,7 +714,7 @@ def connect(address: str):
     except ImportError:  # pragma: no cover - a dependency
         raise SweepError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
     try:
-        return Client(address, timeout="10s")
+        return Client(address, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as exc:
         raise SweepError(f"cannot connect to the dask scheduler at {address!r}: "
                          f"{_message(exc)}") from None

@@ -1,0 +1,82 @@
+"""Scale-out: local processes and a real in-process dask.distributed cluster give results
+identical to the serial run, through the same concurrent.futures code path."""
+
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from hingeless import sweeps
+from hingeless.cli import app
+
+distributed = pytest.importorskip("distributed")
+
+EIGEN = dict(case="seed-eq15", grid={"lambda_lag": [0.05, 0.1, 0.15], "kappa": [0.001, 0.002]},
+             theta=np.linspace(0.0, 0.3, 4), modes=2, chunk_points=1)
+CRITICAL = dict(case="seed-eq15", grid={"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]},
+                critical=True, theta_range=(0.0, 0.2), modes=2, chunk_points=1)
+
+
+def identical(a, b):
+    xr.testing.assert_identical(a, b)
+    for name in a.variables:
+        equal_nan = a[name].dtype.kind in "fc"
+        assert np.array_equal(a[name].values, b[name].values, equal_nan=equal_nan), name
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return {"eigen": sweeps.sweep(**EIGEN), "critical": sweeps.sweep(**CRITICAL)}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            yield cluster, client
+
+
+def test_dask_cluster_matches_serial(serial, cluster):
+    _, client = cluster
+    executor = client.get_executor()
+    identical(sweeps.sweep(**EIGEN, executor=executor), serial["eigen"])
+    identical(sweeps.sweep(**CRITICAL, executor=executor), serial["critical"])
+    # Both workers took part.
+    assert len(client.scheduler_info()["workers"]) == 2
+
+
+def test_dask_cluster_writes_and_resumes_a_store(serial, cluster, tmp_path):
+    _, client = cluster
+    out = tmp_path / "c.nc"
+
+    def stop(done, total):
+        if done >= 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**EIGEN, out=out, executor=client.get_executor(), progress=stop)
+    ds = sweeps.sweep(**EIGEN, out=out, resume=True, executor=client.get_executor())
+    identical(ds, serial["eigen"])
+    identical(xr.load_dataset(out), serial["eigen"])
+
+
+def test_local_processes_match_serial(serial):
+    identical(sweeps.sweep(**EIGEN, workers=2), serial["eigen"])
+
+
+def test_scheduler_option_of_the_command(cluster, tmp_path):
+    local, _ = cluster
+    args = ["sweep", "--set", "modes=2", "--grid", "kappa=0.001,0.002", "--theta", "0:0.2:3"]
+    out_dask, out_serial = tmp_path / "dask.nc", tmp_path / "serial.nc"
+    runner = CliRunner()
+    result = runner.invoke(app, args + ["--scheduler", local.scheduler_address,
+                                        "--out", str(out_dask)])
+    assert result.exit_code == 0, result.stderr
+    assert runner.invoke(app, args + ["--out", str(out_serial)]).exit_code == 0
+    identical(xr.load_dataset(out_dask), xr.load_dataset(out_serial))
+
+
+def test_unreachable_scheduler_is_a_clear_error():
+    with pytest.raises(sweeps.SweepError, match="cannot connect to the dask scheduler"):
+        sweeps.connect("tcp://127.0.0.1:9", timeout="1s")

@@ -1,0 +1,202 @@
+"""Results are never lost: chunks written atomically as they arrive, a sweep killed at any
+moment resumes without recomputing what is done and ends identical to an uninterrupted
+run; a store of another sweep is refused and left untouched.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from hingeless import store as store_module
+from hingeless import sweeps
+from hingeless.cli import app
+from hingeless.store import StoreError, SweepStore, atomic_write
+
+runner = CliRunner()
+
+# The rigid blade: cheap points, so that a sweep has many chunks and takes a few seconds.
+ARGS = ["--model", "rigid", "--set", "flap_frequency=1.15", "--grid",
+        "lag_frequency=0.6:1.5:24", "--theta", "0:0.3:13", "--chunk-size", "1"]
+LIBRARY = dict(case="seed-eq15", grid={"lag_frequency": np.linspace(0.6, 1.5, 24)},
+               theta=np.linspace(0.0, 0.3, 13), model="rigid", flap_frequency=1.15,
+               chunk_points=1)
+
+
+def command():
+    script = Path(sys.executable).with_name("hingeless")
+    return [str(script)] if script.exists() else [sys.executable, "-m", "hingeless.cli"]
+
+
+def snapshot(directory: Path) -> dict:
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reference") / "ref.nc"
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out)])
+    assert result.exit_code == 0, result.stderr
+    return xr.load_dataset(out)
+
+
+class Counter:
+    def __init__(self):
+        self.chunks = []
+        self.original = sweeps.run_chunk
+
+    def __call__(self, spec, index):
+        self.chunks.append(index)
+        return self.original(spec, index)
+
+
+def test_killed_sweep_resumes_to_the_same_result(tmp_path, reference, monkeypatch):
+    out = tmp_path / "killed.nc"
+    parts = tmp_path / "killed.nc.parts"
+    process = subprocess.Popen(command() + ["sweep", *ARGS, "--out", str(out)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if parts.is_dir() and len(list(parts.glob("chunk-*.npz"))) >= 4:
+                break
+            if process.poll() is not None:
+                break
+            time.sleep(0.01)
+        process.send_signal(signal.SIGKILL)
+    finally:
+        process.wait(timeout=60)
+    assert process.returncode == -signal.SIGKILL, "the sweep ended before it was killed"
+    assert not out.exists()
+    done = {int(p.stem.split("-")[1]) for p in parts.glob("chunk-*.npz")}
+    assert 4 <= len(done) < 24
+    counter = Counter()
+    monkeypatch.setattr(sweeps, "run_chunk", counter)
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert sorted(counter.chunks) == sorted(set(range(24)) - done)  # nothing done twice
+    resumed = xr.load_dataset(out)
+    xr.testing.assert_identical(resumed, reference)
+    for name in resumed.data_vars:  # bit for bit, NaNs in the same places
+        assert np.array_equal(resumed[name].values, reference[name].values,
+                              equal_nan=resumed[name].dtype.kind == "f"), name
+    assert not parts.exists()
+
+
+def test_interrupted_in_process_then_resumed(tmp_path, reference, monkeypatch):
+    out = tmp_path / "s.nc"
+
+    def stop_after_five(done, total):
+        if done >= 5:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after_five)
+    store = SweepStore(out)
+    assert store.completed() == {0, 1, 2, 3, 4}
+    counter = Counter()
+    monkeypatch.setattr(sweeps, "run_chunk", counter)
+    seen = []
+    ds = sweeps.sweep(**LIBRARY, out=out, resume=True,
+                      progress=lambda done, total: seen.append(done))
+    assert seen[0] == 5 and seen[-1] == 24
+    assert sorted(counter.chunks) == list(range(5, 24))
+    xr.testing.assert_identical(ds, reference)
+
+
+def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+    before = snapshot(tmp_path)
+    other = dict(LIBRARY, flap_frequency=1.2)
+    with pytest.raises(StoreError, match="different sweep.*flap_frequency"):
+        sweeps.sweep(**other, out=out, resume=True)
+    result = runner.invoke(app, ["sweep", *ARGS, "--set", "coupling=0.5", "--out", str(out),
+                                 "--resume"])
+    assert result.exit_code == 2
+    assert result.stderr.count("\n") == 1 and "different sweep" in result.stderr
+    with pytest.raises(StoreError, match="partial sweep"):
+        sweeps.sweep(**LIBRARY, out=out)  # without --resume
+    assert snapshot(tmp_path) == before
+
+
+def _stop_after(count):
+    def progress(done, total):
+        if done >= count:
+            raise KeyboardInterrupt
+    return progress
+
+
+def test_unreadable_manifest_is_an_error(tmp_path):
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(1))
+    (tmp_path / "s.nc.parts" / "manifest.json").write_text("{not json")
+    with pytest.raises(StoreError, match="missing or unreadable"):
+        sweeps.sweep(**LIBRARY, out=out, resume=True)
+
+
+def test_leftover_temporaries_and_a_damaged_chunk_are_recomputed(tmp_path, reference,
+                                                                 monkeypatch):
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+    parts = tmp_path / "s.nc.parts"
+    (parts / ".chunk-000003.npz.tmp-1-abc").write_bytes(b"half a chunk")
+    (parts / "chunk-000002.npz").write_bytes(b"not an npz")  # damaged by hand
+    counter = Counter()
+    monkeypatch.setattr(sweeps, "run_chunk", counter)
+    ds = sweeps.sweep(**LIBRARY, out=out, resume=True)
+    assert sorted(counter.chunks) == list(range(2, 24))
+    xr.testing.assert_identical(ds, reference)
+
+
+def test_chunk_round_trip(tmp_path):
+    store = SweepStore(tmp_path / "x.nc")
+    store.parts.mkdir()
+    records = [{"point": 7, "a": np.arange(3.0), "b": np.array([[1 + 2j]]), "message": "",
+                "flag": np.array([True, False])},
+               {"point": 8, "a": np.full(3, np.nan), "b": np.zeros((1, 1), complex),
+                "message": "did not converge at θ = 0.5", "flag": np.zeros(2, bool)}]
+    store.write_chunk(0, records)
+    back = store.read_chunk(0)
+    assert [r["point"] for r in back] == [7, 8]
+    assert back[1]["message"] == "did not converge at θ = 0.5"
+    assert back[0]["b"][0, 0] == 1 + 2j and back[0]["flag"].tolist() == [True, False]
+    assert store.completed() == {0}
+    assert list(store.parts.glob(".*")) == []
+
+
+def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
+    path = tmp_path / "f.txt"
+    path.write_text("old")
+
+    def broken(temporary):
+        temporary.write_text("new, half")
+        raise OSError("disk full")
+
+    with pytest.raises(OSError):
+        atomic_write(path, broken)
+    assert path.read_text() == "old"
+    assert os.listdir(tmp_path) == ["f.txt"]
+
+
+def test_netcdf3_fallback_reads_back_the_same(tmp_path, monkeypatch):
+    ds = sweeps.sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 0.1], modes=1)
+    monkeypatch.setattr(store_module, "netcdf_engine", lambda: "scipy")
+    path = tmp_path / "three.nc"
+    store_module.write_netcdf(ds, path)
+    back = xr.load_dataset(path, engine="scipy")
+    for name in ds.variables:
+        assert np.array_equal(np.asarray(back[name].values, dtype=ds[name].dtype),
+                              ds[name].values, equal_nan=ds[name].dtype.kind == "f"), name
+    assert back.attrs["spec_hash"] == ds.attrs["spec_hash"]
