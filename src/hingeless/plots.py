@@ -1,0 +1,411 @@
+"""Figures of equilibria, eigenvalues, time responses and critical pitches (matplotlib).
+
+Every function takes the axes to draw on (``ax=`` or ``axes=``; new ones on a new
+:class:`matplotlib.figure.Figure` when omitted) and returns what it drew, so figures can
+be composed and restyled. The functions never use :mod:`matplotlib.pyplot` (no global
+state, no display): save a figure with ``line.figure.savefig(path)``. Keyword arguments
+such as ``linestyle`` or ``color`` go to the drawn lines, and ``label`` prefixes the
+legend entries, so the same function can overlay two aerodynamic models on one axes.
+
+Conventions (docs/theory.md §1): θ in rad, eigenvalue s = σ + iω per rev, σ > 0 unstable,
+tip w up and v toward the leading edge [R], φ nose up [rad].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+__all__ = [
+    "Branch",
+    "track_branches",
+    "plot_equilibrium",
+    "plot_frequency_damping",
+    "plot_root_locus",
+    "plot_time_history",
+    "plot_convergence",
+    "plot_critical_pitch",
+]
+
+DEFAULT_MAX_FREQUENCY = 4.0
+"""Branches whose frequency at the first pitch is at most this are drawn [per rev]."""
+
+NAME_FRACTION = 0.05
+"""A branch is named by the directions holding at least this share of its kinetic energy
+at the first pitch, largest first (e.g. ``"flap–torsion 2.45/rev"``) [-]."""
+
+_QUANTITIES = {
+    "w": ("tip_flap", "tip flap w [R]"),
+    "v": ("tip_lag", "tip lag v [R]"),
+    "phi": ("tip_twist", "tip twist φ [rad]"),
+    "inflow": ("inflow", "inflow λ [ΩR]"),
+}
+
+
+def _new_axes(rows: int = 1, figsize=None):
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=figsize or (6.4, 2.4 + 2.0 * rows), layout="constrained")
+    axes = figure.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    return list(axes)
+
+
+def _prefixed(label: str | None, text: str) -> str:
+    return f"{label}: {text}" if label else text
+
+
+def _equilibrium_of(result):
+    return getattr(result, "equilibrium", result)
+
+
+# --------------------------------------------------------------------------- branches
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One eigenvalue followed along a sequence of pitch angles.
+
+    Attributes
+    ----------
+    name : str
+        The directions holding at least :data:`NAME_FRACTION` of its kinetic energy and its
+        frequency, at the first pitch, e.g. ``"lag 1.19/rev"``, ``"flap–torsion 2.45/rev"``.
+    direction : str
+        ``"lag"``, ``"flap"`` or ``"torsion"`` (kinetic-energy label at the first pitch).
+    theta : ndarray, shape (k,)
+        Pitch angles [rad].
+    eigenvalues : ndarray of complex, shape (k,)
+        s = σ + iω along the branch [per rev].
+    fractions : ndarray, shape (k, 3)
+        Kinetic-energy fractions in (lag, flap, torsion) along the branch [-].
+    """
+
+    name: str
+    direction: str
+    theta: np.ndarray
+    eigenvalues: np.ndarray
+    fractions: np.ndarray
+
+    @property
+    def real(self) -> np.ndarray:
+        """σ along the branch [per rev]."""
+        return self.eigenvalues.real
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """ω along the branch [per rev]."""
+        return self.eigenvalues.imag
+
+    def at(self, theta: float) -> complex:
+        """The eigenvalue at the listed pitch nearest ``theta``."""
+        return complex(self.eigenvalues[int(np.argmin(np.abs(self.theta - theta)))])
+
+
+def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_FREQUENCY,
+                   ) -> list[Branch]:
+    """Follow the roots of a pitch sweep from point to point.
+
+    Consecutive points are matched by the optimal assignment on the distance in the complex
+    plane (:func:`hingeless.stability.match_roots`); the sweep should be fine enough that
+    roots move less than their spacing between points.
+
+    Parameters
+    ----------
+    results : sequence of Stability
+        In order of pitch.
+    max_frequency : float or None
+        Keep the branches whose frequency at the first point is at most this [per rev];
+        None keeps all.
+
+    Returns
+    -------
+    list of Branch
+        In ascending frequency at the first point.
+    """
+    from .equations import DIRECTIONS
+    from .stability import match_roots
+
+    if not results:
+        return []
+    first = results[0]
+    values = [np.asarray(first.eigenvalues)]
+    fractions = [np.asarray(first.fractions)]
+    current = values[0]
+    for result in results[1:]:
+        index = match_roots(current, np.asarray(result.eigenvalues))
+        current = np.asarray(result.eigenvalues)[index]
+        values.append(current)
+        fractions.append(np.asarray(result.fractions)[index])
+    values = np.array(values)
+    fractions = np.array(fractions)
+    theta = np.array([r.theta for r in results])
+    branches = []
+    for k in np.argsort(values[0].imag, kind="stable"):
+        frequency = values[0, k].imag
+        if frequency <= 0 or (max_frequency is not None and frequency > max_frequency):
+            continue
+        share = fractions[0, k]
+        direction = DIRECTIONS[int(np.argmax(share))]
+        parts = [DIRECTIONS[j] for j in np.argsort(-share) if share[j] >= NAME_FRACTION]
+        branches.append(Branch(
+            name=f"{'–'.join(parts)} {frequency:.2f}/rev", direction=direction, theta=theta,
+            eigenvalues=values[:, k].copy(), fractions=fractions[:, k].copy(),
+        ))
+    return branches
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def plot_equilibrium(results: Sequence, ax=None, *,
+                     quantities: Iterable[str] = ("w", "v", "phi", "inflow"),
+                     label: str | None = None, **style) -> list:
+    """Steady tip deflections and inflow against the collective pitch.
+
+    Parameters
+    ----------
+    results : sequence of Equilibrium or Stability
+        In order of pitch.
+    ax : matplotlib Axes, optional
+    quantities : iterable of {'w', 'v', 'phi', 'inflow'}
+        Tip flap w, tip lag v [R], tip twist φ [rad] and inflow λ [ΩR].
+    label : str, optional
+        Prefix of the legend entries (e.g. the aerodynamic model).
+    **style
+        Passed to :meth:`Axes.plot`.
+
+    Returns
+    -------
+    list of Line2D
+        One per quantity, in the order given.
+    """
+    if ax is None:
+        ax = _new_axes()[0]
+    states = [_equilibrium_of(r) for r in results]
+    theta = np.array([s.theta for s in states])
+    lines = []
+    for key in quantities:
+        if key not in _QUANTITIES:
+            raise ValueError(f"quantity must be one of {', '.join(_QUANTITIES)}, got {key!r}")
+        attribute, text = _QUANTITIES[key]
+        values = np.array([getattr(s, attribute) for s in states])
+        (line,) = ax.plot(theta, values, label=_prefixed(label, text), **style)
+        lines.append(line)
+    ax.axhline(0.0, color="0.7", linewidth=0.6, zorder=0)
+    ax.set_xlabel("collective pitch θ [rad]")
+    ax.set_ylabel("tip deflection, inflow [R, rad, ΩR]")
+    ax.legend(fontsize="small")
+    return lines
+
+
+def plot_frequency_damping(results: Sequence, axes=None, *,
+                           max_frequency: float | None = DEFAULT_MAX_FREQUENCY,
+                           label: str | None = None, **style) -> dict:
+    """Frequency and real part of each eigenvalue branch against the collective pitch.
+
+    Parameters
+    ----------
+    results : sequence of Stability
+        In order of pitch (fine enough to follow the branches).
+    axes : pair of matplotlib Axes, optional
+        Frequency on the first, real part σ on the second.
+    max_frequency : float or None
+        Draw the branches that start at or below this frequency [per rev].
+    label : str, optional
+        Prefix of the legend entries.
+    **style
+        Passed to :meth:`Axes.plot` (a ``color`` overrides the per-branch colours).
+
+    Returns
+    -------
+    dict
+        ``"frequency"`` and ``"damping"``: lists of Line2D, one per branch;
+        ``"branches"``: the :class:`Branch` objects drawn.
+    """
+    if axes is None:
+        axes = _new_axes(2)
+    top, bottom = axes[0], axes[1]
+    branches = track_branches(results, max_frequency)
+    freq_lines, damp_lines = [], []
+    for k, branch in enumerate(branches):
+        line_style = {"color": f"C{k % 10}", **style}
+        text = _prefixed(label, branch.name)
+        (f_line,) = top.plot(branch.theta, branch.frequency, label=text, **line_style)
+        (d_line,) = bottom.plot(branch.theta, branch.real, label=text, **line_style)
+        freq_lines.append(f_line)
+        damp_lines.append(d_line)
+    top.set_ylabel("frequency ω [/rev]")
+    bottom.axhline(0.0, color="0.4", linewidth=0.8, zorder=0)
+    bottom.set_ylabel("real part σ [/rev]\n(> 0 unstable)")
+    bottom.set_xlabel("collective pitch θ [rad]")
+    top.legend(fontsize="x-small", ncol=2)
+    return {"frequency": freq_lines, "damping": damp_lines, "branches": branches}
+
+
+def plot_root_locus(results: Sequence, ax=None, *,
+                    max_frequency: float | None = DEFAULT_MAX_FREQUENCY,
+                    label: str | None = None, **style) -> list:
+    """Eigenvalue branches in the complex plane as the collective pitch varies.
+
+    Each branch starts with a circle (first pitch) and ends with a triangle (last pitch).
+
+    Parameters
+    ----------
+    results : sequence of Stability
+        In order of pitch.
+    ax : matplotlib Axes, optional
+    max_frequency : float or None
+        Draw the branches that start at or below this frequency [per rev].
+    label : str, optional
+        Prefix of the legend entries.
+    **style
+        Passed to :meth:`Axes.plot`.
+
+    Returns
+    -------
+    list of Line2D
+        One per branch (the markers are extra artists on the same axes).
+    """
+    if ax is None:
+        ax = _new_axes(1, figsize=(6.4, 4.8))[0]
+    branches = track_branches(results, max_frequency)
+    lines = []
+    for k, branch in enumerate(branches):
+        line_style = {"color": f"C{k % 10}", **style}
+        (line,) = ax.plot(branch.real, branch.frequency, label=_prefixed(label, branch.name),
+                          **line_style)
+        color = line.get_color()
+        ax.plot(branch.real[:1], branch.frequency[:1], "o", color=color, markersize=4,
+                fillstyle="none")
+        ax.plot(branch.real[-1:], branch.frequency[-1:], "^", color=color, markersize=5)
+        lines.append(line)
+    ax.axvline(0.0, color="0.4", linewidth=0.8, zorder=0)
+    if results:
+        first, last = results[0].theta, results[-1].theta
+        ax.set_title(f"root locus, θ = {first:g} (○) to {last:g} rad (△)", fontsize="medium")
+    ax.set_xlabel("real part σ [/rev] (> 0 unstable)")
+    ax.set_ylabel("frequency ω [/rev]")
+    ax.legend(fontsize="x-small")
+    return lines
+
+
+def plot_time_history(response, axes=None, *, deviation: bool = False,
+                      label: str | None = None, **style) -> list:
+    """Tip flap, lag and twist of a time response against the revolutions.
+
+    Parameters
+    ----------
+    response : Response
+    axes : three matplotlib Axes, optional
+        For w, v and φ.
+    deviation : bool
+        Plot the deviation from the equilibrium instead of the total deflection.
+    label : str, optional
+        Legend entry.
+    **style
+        Passed to :meth:`Axes.plot`.
+
+    Returns
+    -------
+    list of Line2D
+        w, v, φ.
+    """
+    if axes is None:
+        axes = _new_axes(3)
+    histories = response.tip_deviation() if deviation else response.tip()
+    prefix = "Δ" if deviation else ""
+    names = (("w", f"{prefix}tip w [R]"), ("v", f"{prefix}tip v [R]"),
+             ("phi", f"{prefix}tip φ [rad]"))
+    lines = []
+    for ax, (key, text) in zip(axes, names):
+        (line,) = ax.plot(response.revolutions, histories[key], label=label, **style)
+        lines.append(line)
+        ax.set_ylabel(text)
+        if not deviation:
+            ax.axhline(response.equilibrium.tip()[key], color="0.6", linewidth=0.6,
+                       linestyle=":", zorder=0)
+        if response.reached_bound:
+            ax.axvline(response.revolutions[-1], color="0.3", linewidth=0.8, linestyle="--")
+    axes[-1].set_xlabel("revolutions ψ/2π")
+    if label:
+        axes[0].legend(fontsize="small")
+    return lines
+
+
+def plot_critical_pitch(values, ax=None, *, xlabel: str = "parameter",
+                        label: str | None = None, reference: float | None = None,
+                        none_value: float | None = None, **style):
+    """Critical pitch against a parameter; points with no instability are marked apart.
+
+    Parameters
+    ----------
+    values : mapping or sequence of pairs
+        Parameter value → θ_crit [rad], or None when no root crossed in the search range.
+    ax : matplotlib Axes, optional
+    xlabel : str
+        Name and unit of the parameter.
+    label : str, optional
+        Legend entry.
+    reference : float, optional
+        A horizontal reference line (e.g. the seed's 0.195 rad).
+    none_value : float, optional
+        Height at which "no instability" points are drawn (open triangles); default the top
+        of the found values, or 0.6.
+    **style
+        Passed to :meth:`Axes.plot`.
+
+    Returns
+    -------
+    Line2D
+        The line through the points with an instability.
+    """
+    if ax is None:
+        ax = _new_axes()[0]
+    pairs = sorted((values.items() if isinstance(values, Mapping) else values),
+                   key=lambda p: p[0])
+    x = np.array([p[0] for p in pairs], dtype=float)
+    y = np.array([np.nan if p[1] is None else p[1] for p in pairs], dtype=float)
+    style = {"marker": "o", **style}
+    (line,) = ax.plot(x, y, label=label, **style)
+    missing = np.isnan(y)
+    if missing.any():
+        height = none_value if none_value is not None else (
+            float(np.nanmax(y)) if not missing.all() else 0.6)
+        ax.plot(x[missing], np.full(missing.sum(), height), "^", color=line.get_color(),
+                fillstyle="none", linestyle="none",
+                label=_prefixed(label, "no instability in range"))
+    if reference is not None:
+        ax.axhline(reference, color="0.3", linewidth=0.8, linestyle="--",
+                   label=f"seed: {reference:g} rad")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("critical pitch θ_crit [rad]")
+    if label or reference is not None or missing.any():
+        ax.legend(fontsize="small")
+    return line
+
+
+def plot_convergence(values, ax=None, *, label: str | None = None,
+                     reference: float | None = None, **style):
+    """Critical pitch against the number of Galerkin modes N.
+
+    Parameters
+    ----------
+    values : mapping or sequence of pairs
+        N → θ_crit [rad] (None when there is no instability).
+    ax : matplotlib Axes, optional
+    label : str, optional
+    reference : float, optional
+        A horizontal reference line [rad].
+    **style
+        Passed to :meth:`Axes.plot`.
+
+    Returns
+    -------
+    Line2D
+    """
+    line = plot_critical_pitch(values, ax, xlabel="number of modes N", label=label,
+                               reference=reference, **style)
+    line.axes.xaxis.get_major_locator().set_params(integer=True)
+    return line
