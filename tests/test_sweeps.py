@@ -346,7 +346,12 @@ def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
 
     drawn = maps.critical_map(rigid_map)
     assert drawn["mesh"].get_array().size == rigid_map.theta_crit.size
-    assert [t.get_text() for t in drawn["labels"]] == ["lag unstable"]
+    labels = [line.get_label() for line in drawn["markers"]]
+    assert labels == ["lag unstable", "no crossing in the range"]
+    crossing = np.isfinite(rigid_map.theta_crit.values).sum()
+    assert len(drawn["markers"][0].get_xdata()) == crossing
+    outlined = maps.critical_map(rigid_map, markers=False)
+    assert [t.get_text() for t in outlined["labels"]] == ["lag unstable"]
     lines = maps.boundary_curves(rigid_map, "lag_frequency", "coupling")
     assert [line.get_label() for line in lines[:1]] == ["coupling = 0"]
     lines = maps.classical_plot(rigid_map)

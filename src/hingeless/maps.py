@@ -69,8 +69,9 @@ def _theta_crit(ds, degrees):
     return (np.degrees(values), "θ_crit [deg]") if degrees else (values, "θ_crit [rad]")
 
 
-def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis"):
-    """θ_crit over a plane of two grid axes, with the unstable mode's regions named.
+def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
+                 markers=None):
+    """θ_crit over a plane of two grid axes, with the unstable mode named.
 
     Parameters
     ----------
@@ -83,13 +84,17 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis"):
         θ_crit in degrees instead of rad.
     cmap : str
         Colormap of θ_crit.
+    markers : bool, optional
+        Mark every grid point with the marker of its unstable mode (:data:`MODE_MARKERS`;
+        ``x`` where no root crosses in the range). Default: when the grid has at most 900
+        points; otherwise the regions of each mode are outlined and named.
 
     Returns
     -------
     dict
-        ``"mesh"`` (QuadMesh), ``"colorbar"``, ``"boundaries"`` (ContourSet between mode
-        regions or None), ``"labels"`` (Text of each region's name), ``"stable"``
-        (the hatched region with no crossing in the range, or None).
+        ``"mesh"`` (QuadMesh), ``"colorbar"``, ``"markers"`` (a Line2D per mode, and for
+        the points without a crossing), ``"boundaries"`` (ContourSet between mode regions,
+        or None) and ``"labels"`` (the region names drawn, Text).
     """
     _need(ds, "critical")
     dims = _grid_dims(ds)
@@ -101,33 +106,51 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis"):
     ax = _axes(ax)
     values, label = _theta_crit(sub, degrees)
     xv, yv = sub[x].values, sub[y].values
-    mesh = ax.pcolormesh(xv, yv, values.transpose(y, x).values, shading="nearest", cmap=cmap)
+    grid = values.transpose(y, x).values
+    mesh = ax.pcolormesh(xv, yv, grid, shading="nearest", cmap=cmap)
     colorbar = ax.figure.colorbar(mesh, ax=ax, label=label)
     names = sub.label.transpose(y, x).values
-    codes = np.full(names.shape, np.nan)
+    failed = sub.failed.transpose(y, x).values
     present = [m for m in ("lag", "flap", "torsion") if (names == m).any()]
-    for k, m in enumerate(present):
-        codes[names == m] = k
-    boundaries = None
-    if len(present) > 1 and len(xv) > 1 and len(yv) > 1:
-        boundaries = ax.contour(xv, yv, codes, levels=np.arange(len(present) - 1) + 0.5,
-                                colors="white", linewidths=1.5)
-    texts = []
-    for k, m in enumerate(present):
-        rows, cols = np.nonzero(codes == k)
-        texts.append(ax.text(np.mean(xv[cols]), np.mean(yv[rows]), f"{m} unstable",
-                             ha="center", va="center", color="white", fontsize=9,
-                             bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0}))
-    stable = None
-    none = np.isnan(values.transpose(y, x).values) & ~sub.failed.transpose(y, x).values
-    if none.any() and len(xv) > 1 and len(yv) > 1:
-        stable = ax.contourf(xv, yv, none.astype(float), levels=[0.5, 1.5], colors="none",
-                             hatches=["//"])
+    if markers is None:
+        markers = names.size <= 900
+    drawn, boundaries, texts = [], None, []
+    gx, gy = np.meshgrid(xv, yv)
+    if markers:
+        for mode in present:
+            pick = names == mode
+            (line,) = ax.plot(gx[pick], gy[pick], MODE_MARKERS[mode], linestyle="none",
+                              markerfacecolor="white", markeredgecolor="black",
+                              label=f"{mode} unstable")
+            drawn.append(line)
+        none = ~np.isfinite(grid) & ~failed
+        if none.any():
+            (line,) = ax.plot(gx[none], gy[none], "x", color="0.4", linestyle="none",
+                              label="no crossing in the range")
+            drawn.append(line)
+        if failed.any():
+            (line,) = ax.plot(gx[failed], gy[failed], "X", color="red", linestyle="none",
+                              label="failed")
+            drawn.append(line)
+        if drawn:
+            ax.legend(fontsize=7, loc="best", framealpha=0.6)
+    else:
+        codes = np.full(names.shape, np.nan)
+        for k, mode in enumerate(present):
+            codes[names == mode] = k
+        if len(present) > 1 and len(xv) > 1 and len(yv) > 1:
+            boundaries = ax.contour(xv, yv, codes, levels=np.arange(len(present) - 1) + 0.5,
+                                    colors="white", linewidths=1.5)
+        for k, mode in enumerate(present):
+            rows, cols = np.nonzero(codes == k)
+            texts.append(ax.text(np.median(xv[cols]), np.median(yv[rows]), f"{mode} unstable",
+                                 ha="center", va="center", color="white", fontsize=9,
+                                 bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0}))
     ax.set_xlabel(_axis_label(sub, x))
     ax.set_ylabel(_axis_label(sub, y))
-    ax.set_title(f"critical pitch, {ds.attrs.get('title', '')}".strip(", "), fontsize=9)
-    return {"mesh": mesh, "colorbar": colorbar, "boundaries": boundaries, "labels": texts,
-            "stable": stable}
+    ax.set_title("critical pitch θ_crit and the mode that becomes unstable", fontsize=9)
+    return {"mesh": mesh, "colorbar": colorbar, "markers": drawn, "boundaries": boundaries,
+            "labels": texts}
 
 
 def _squeeze_to(ds, keep):

@@ -31,6 +31,7 @@ import hashlib
 import json
 import math
 import multiprocessing
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,7 +44,7 @@ from .equations import DIRECTIONS
 from .equilibrium import solve_equilibria
 from .errors import ConvergenceError, HingelessError, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
-from .stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, analyze, critical_pitch
+from .stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch, eigen_analysis
 from .store import StoreError, SweepStore, write_netcdf
 from .tracking import LOW_CONFIDENCE, assign, embed_modes, track_branches
 
@@ -387,7 +388,7 @@ class SweepSpec:
 
 def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
     """Grid points per chunk: about a second of work, and at least ~16 chunks if possible."""
-    target = 4 if critical else max(1, -(-256 // max(path_points, 1)))
+    target = 2 if critical else max(1, -(-256 // max(path_points, 1)))
     return max(1, min(target, -(-size // 16)))
 
 
@@ -492,6 +493,31 @@ def _message(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
+@dataclass(frozen=True)
+class _Solved:
+    """What a sweep keeps of one :class:`hingeless.stability.Stability` (no Root records)."""
+
+    theta: float
+    equilibrium: Any
+    eigenvalues: np.ndarray
+    modes: np.ndarray
+    fractions: np.ndarray
+    static_jacobian: np.ndarray
+
+
+def _analyze(equations, equilibrium) -> _Solved:
+    """:func:`hingeless.stability.analyze` without its Root records: the same calls in the
+    same order, so the same numbers bit for bit."""
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
+                                                                  with_inflow=True)
+    values, modes, fractions = eigen_analysis(
+        mass, damping, stiffness, equations.structural_mass, equations.directions
+    )
+    jacobian = equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam)
+    return _Solved(float(theta), equilibrium, values, modes, fractions, jacobian)
+
+
 def _continue(equations, theta, history):
     """One continuation step, as :func:`hingeless.stability.sweep` makes it."""
     jacobian = None
@@ -503,7 +529,7 @@ def _continue(equations, theta, history):
     equilibrium = solve_equilibria(
         equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
     )[0]
-    return analyze(equations, equilibrium)
+    return _analyze(equations, equilibrium)
 
 
 _FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
@@ -688,8 +714,9 @@ class _Serial(cf.Executor):
 
 
 def _process_pool(workers: int) -> cf.Executor:
-    methods = multiprocessing.get_all_start_methods()
-    method = "forkserver" if "forkserver" in methods else "spawn"
+    """Local worker processes: forked on Linux (a script needs no ``__main__`` guard and the
+    workers start at once), spawned elsewhere."""
+    method = "fork" if sys.platform.startswith("linux") else "spawn"
     return cf.ProcessPoolExecutor(max_workers=workers,
                                   mp_context=multiprocessing.get_context(method))
 

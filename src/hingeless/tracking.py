@@ -156,15 +156,17 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
         rows, cols = linear_sum_assignment(cost)
         index[rows] = cols
         chosen_mac[rows] = mac[rows, cols]
-        for r, c in zip(rows, cols):
-            others = np.concatenate([np.delete(cost[r], c), np.delete(cost[:, c], r)])
-            chosen = cost[r, c]
-            if others.size:
-                runner_up = others.min()
-                margin = (runner_up - chosen) / max(runner_up + chosen, 1e-300)
-            else:
-                margin = 1.0
-            confidence[r] = float(np.clip(min(mac[r, c], margin), 0.0, 1.0))
+        chosen = cost[rows, cols]
+        if k * m > 1:
+            others = cost.copy()
+            others[rows, cols] = np.inf  # the runner-up: best other in the row or column
+            runner_up = np.minimum(others.min(axis=1)[rows], others.min(axis=0)[cols])
+            with np.errstate(invalid="ignore"):
+                margin = (runner_up - chosen) / np.maximum(runner_up + chosen, 1e-300)
+            margin = np.where(np.isfinite(runner_up), margin, 1.0)
+        else:
+            margin = np.ones(len(rows))
+        confidence[rows] = np.clip(np.minimum(mac[rows, cols], margin), 0.0, 1.0)
     used = index[index >= 0]
     new = np.setdiff1d(np.arange(m), used)
     return Assignment(index=index, mac=chosen_mac, confidence=confidence, new=new)

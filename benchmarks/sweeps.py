@@ -1,0 +1,202 @@
+"""Speed of sweeps, reported as ratios measured in one run.
+
+1. Cost per operating point of an eigenvalue sweep (equilibrium by continuation,
+   linearization, eigen-analysis and mode tracking; N = 6, 36 states), as a ratio to one
+   bare ``numpy.linalg.eig`` of the same 36 x 36 state matrix timed in the same process,
+   with the parts of that cost as ratios too, and the cost of one residual row against
+   the number of rows in a batch (why batching more points per residual call does not
+   help here).
+2. A θ_crit map at N = 6 (``--map`` K gives a K x K grid over lambda_lag x kappa; default
+   10 x 10): grid points per second on one and on two local worker processes, and the
+   speed-up; the time of the full 100 x 100 map is extrapolated from it.
+3. How the cost per operating point grows with N (N = 4, 6, 10, 16, 20), as a ratio to
+   the eig at the same N and to the cost at N = 6.
+
+Timings interleave the thing measured with its reference and keep the best of several
+repeats, so that both see the same machine load. Run:
+``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick]``.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import multiprocessing
+import sys
+import time
+
+import numpy as np
+
+import hingeless as h
+from hingeless import sweeps
+from hingeless.equations import COMPLEX_STEP
+from hingeless.stability import eigen_analysis, state_matrix
+from hingeless.stability import sweep as theta_sweep
+from hingeless.tracking import track_branches
+
+THETAS = tuple(np.linspace(0.0, 0.4, 41))
+
+
+def best(func, repeat=5, number=1):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        for _ in range(number):
+            func()
+        times.append((time.perf_counter() - start) / number)
+    return min(times)
+
+
+def eig_seconds(matrix, number=50):
+    return best(lambda: np.linalg.eig(matrix), repeat=3, number=number)
+
+
+def reference_matrix(eqs, theta=0.2):
+    st = theta_sweep(eqs, np.linspace(0.0, theta, int(round(theta / 0.01)) + 1))[-1]
+    return st, state_matrix(st.mass, st.damping, st.stiffness)
+
+
+def per_point(modes=6, repeat=5):
+    """Seconds per operating point of an eigenvalue sweep, and its parts, against eig."""
+    case = h.resolve_case("seed-eq15", modes=modes)
+    eqs = h.build_equations(case)
+    st, matrix = reference_matrix(eqs)
+    path_points = len(sweeps._theta_path(THETAS)[0])
+    sweeps.eigen_point(case, THETAS)  # warm caches
+    point, eig = np.inf, np.inf
+    for _ in range(repeat):  # interleaved
+        point = min(point, best(lambda: sweeps.eigen_point(case, THETAS), repeat=1)
+                    / path_points)
+        eig = min(eig, eig_seconds(matrix))
+    out = {"modes": modes, "states": matrix.shape[0], "points": path_points,
+           "per_point_seconds": point, "eig_seconds": eig, "per_point_over_eig": point / eig}
+    if modes != 6:
+        return out
+    # The parts, each as a ratio to the same eig.
+    eq = st.equilibrium
+    q, theta, lam = eq.coordinates, eq.theta, eq.inflow
+    lin = best(lambda: eqs.linearize(q, theta, lam, with_inflow=True), number=20)
+    mass, damping, stiffness = st.mass, st.damping, st.stiffness
+    eigen = best(lambda: eigen_analysis(mass, damping, stiffness, eqs.structural_mass,
+                                        eqs.directions), number=20)
+    residual = best(lambda: eqs.static_residual(q, theta, lam), number=50)
+    solved = theta_sweep(eqs, np.linspace(0.0, 0.4, 41))
+    values = [s.eigenvalues for s in solved]
+    vectors = [s.modes for s in solved]
+    thetas = [s.theta for s in solved]
+    tracking = best(lambda: track_branches(values, vectors, thetas,
+                                           weights=eqs.structural_mass), repeat=3) / 41
+    old = best(lambda: theta_sweep(eqs, np.linspace(0.0, 0.4, 41)), repeat=3) / 41
+    out["parts_over_eig"] = {
+        "linearization (M, C, K, dR/dlambda)": lin / eig,
+        "eigen-analysis (state matrix, eig, energy fractions)": eigen / eig,
+        "one static residual (a Newton iteration)": residual / eig,
+        "mode tracking (MAC + assignment)": tracking / eig,
+    }
+    out["stability_sweep_per_point_over_eig"] = old / eig
+    out["newton_iterations_per_point"] = float(np.mean(
+        [s.equilibrium.iterations for s in solved[1:]]))
+    out["residual_row_microseconds"] = residual_rows(eqs, q, theta, lam)
+    return out
+
+
+def residual_rows(eqs, q, theta, lam):
+    """Cost of one complex-step residual row against the rows per call."""
+    out = {}
+    for rows in (1, 19, 38, 76, 152):
+        batch = np.tile(q, (rows, 1)) + 1j * COMPLEX_STEP
+        thetas, inflows = np.full(rows, theta), np.full(rows, lam) + 0j
+        seconds = best(lambda: eqs.residual(batch, theta=thetas, inflow=inflows), number=10)
+        out[rows] = seconds / rows * 1e6
+    return out
+
+
+def _pool(workers):
+    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() \
+        else "spawn"
+    pool = cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(method))
+    # Start the workers and import hingeless there before timing.
+    list(pool.map(_warm, range(2 * workers)))
+    return pool
+
+
+def _warm(_):
+    import hingeless.sweeps  # noqa: F401
+    return 0
+
+
+def critical_map(size=10):
+    """Points per second of a size x size θ_crit map on 1 and 2 local processes."""
+    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
+            "kappa": np.linspace(0.001, 0.006, size)}
+    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps._axes_of(grid),
+                            critical=True)
+    out = {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points}
+    results = {}
+    for workers in (1, 2):
+        pool = _pool(workers)
+        try:
+            start = time.perf_counter()
+            results[workers] = sweeps.run_sweep(spec, executor=pool)
+            seconds = time.perf_counter() - start
+        finally:
+            pool.shutdown()
+        out[f"workers_{workers}_seconds"] = seconds
+        out[f"workers_{workers}_points_per_second"] = spec.size / seconds
+    out["speedup_2_over_1"] = out["workers_1_seconds"] / out["workers_2_seconds"]
+    out["identical"] = bool(results[1].identical(results[2]))
+    rate = out["workers_2_points_per_second"]
+    out["extrapolated_100x100_hours_2_workers"] = 1e4 / rate / 3600
+    out["extrapolated_100x100_hours_1_worker"] = 1e4 / out["workers_1_points_per_second"] / 3600
+    out["evaluations_per_point"] = float(results[1].evaluations.mean())
+    return out
+
+
+def growth(modes_list=(4, 6, 10, 16, 20)):
+    rows = [per_point(modes, repeat=3) for modes in modes_list]
+    base = next(r for r in rows if r["modes"] == 6)["per_point_seconds"]
+    for r in rows:
+        r["per_point_over_n6"] = r["per_point_seconds"] / base
+    return rows
+
+
+def main(argv):
+    quick = "--quick" in argv
+    size = 4 if quick else 10
+    if "--map" in argv:
+        size = int(argv[argv.index("--map") + 1])
+    result = {"per_point": per_point(),
+              "critical_map": critical_map(size),
+              "growth_with_n": growth((4, 6) if quick else (4, 6, 10, 16, 20))}
+    if "--json" in argv:
+        print(json.dumps(result, indent=2))
+        return
+    p = result["per_point"]
+    print(f"1. Eigenvalue sweep, seed-eq15, N = 6 ({p['states']} states), 41 theta 0 to 0.4")
+    print(f"   per operating point / numpy.linalg.eig   {p['per_point_over_eig']:6.2f}"
+          f"   (target <= 3; {p['per_point_seconds'] * 1e3:.2f} ms / "
+          f"{p['eig_seconds'] * 1e3:.3f} ms)")
+    print(f"   hingeless.stability.sweep, same points   {p['stability_sweep_per_point_over_eig']:6.2f}")
+    for name, ratio in p["parts_over_eig"].items():
+        print(f"     {name:<52s} {ratio:6.2f} x eig")
+    print(f"     Newton iterations per point: {p['newton_iterations_per_point']:.1f}")
+    print("   one complex-step residual row [us] against rows per call: " + ", ".join(
+        f"{k}: {v:.1f}" for k, v in p["residual_row_microseconds"].items()))
+    m = result["critical_map"]
+    print(f"2. theta_crit map, N = 6, {m['grid']} over lambda_lag x kappa "
+          f"({m['evaluations_per_point']:.0f} evaluations per point, "
+          f"{m['chunk_points']} points per task)")
+    print(f"   1 worker : {m['workers_1_points_per_second']:6.2f} points/s")
+    print(f"   2 workers: {m['workers_2_points_per_second']:6.2f} points/s   speed-up "
+          f"{m['speedup_2_over_1']:.2f} (target >= 1.7); identical: {m['identical']}")
+    print(f"   100 x 100 extrapolated: {m['extrapolated_100x100_hours_1_worker']:.2f} h on 1,"
+          f" {m['extrapolated_100x100_hours_2_workers']:.2f} h on 2 workers")
+    print("3. cost per operating point against N")
+    for r in result["growth_with_n"]:
+        print(f"   N = {r['modes']:2d} ({r['states']:3d} states): "
+              f"{r['per_point_seconds'] * 1e3:7.2f} ms = {r['per_point_over_eig']:6.2f} x eig,"
+              f" {r['per_point_over_n6']:5.2f} x N = 6")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
