@@ -378,3 +378,25 @@ def test_stability_map_and_branch_plot():
     with pytest.raises(ParameterError, match="select one"):
         maps.branch_plot(ds)
     plt.close("all")
+
+
+def test_progress_bar_shows_rate_and_time_left(monkeypatch, capsys):
+    import itertools
+    import types
+
+    from hingeless import cli_sweep
+    from hingeless.cli_sweep import ProgressBar
+
+    clock = itertools.chain([0.0, 0.0, 2.0], itertools.repeat(10.0))
+    monkeypatch.setattr(cli_sweep, "time", types.SimpleNamespace(monotonic=lambda: next(clock)))
+    bar = ProgressBar(True)
+    bar(0, 10)
+    bar(5, 10)
+    bar.close()
+    err = capsys.readouterr().err
+    assert "5/10 points" in err and "2.5 points/s" in err and "ETA 0:02" in err
+    assert err.endswith("\n")
+    quiet = ProgressBar(False)
+    quiet(1, 10)
+    quiet.close()
+    assert capsys.readouterr().err == ""

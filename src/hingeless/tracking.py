@@ -74,13 +74,15 @@ def mac_matrix(previous, current, weights=None) -> np.ndarray:
     a = np.asarray(previous)
     b = np.asarray(current)
     w = np.ones(a.shape[0]) if weights is None else np.asarray(weights, dtype=float)
-    cross = (a.conj() * w[:, None]).T @ b
-    norm_a = np.einsum("ik,i,ik->k", a.conj(), w, a).real
-    norm_b = np.einsum("ik,i,ik->k", b.conj(), w, b).real
+    weighted = a.conj() * w[:, None]
+    cross = weighted.T @ b
+    norm_a = (weighted * a).sum(axis=0).real
+    norm_b = (b.conj() * w[:, None] * b).sum(axis=0).real
     denominator = norm_a[:, None] * norm_b[None, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        mac = np.where(denominator > 0.0, np.abs(cross) ** 2 / denominator, 0.0)
-    return np.clip(mac, 0.0, 1.0)
+    mac = np.zeros(denominator.shape)
+    np.divide(cross.real ** 2 + cross.imag ** 2, denominator, out=mac,
+              where=denominator > 0.0)
+    return np.clip(mac, 0.0, 1.0, out=mac)
 
 
 @dataclass(frozen=True)
@@ -142,12 +144,10 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
     if predicted is not None:
         predicted = np.asarray(predicted)
         known = np.isfinite(predicted)
-        distance = np.abs(predicted[:, None] - current_values[None, :])
-        scale = np.maximum(np.abs(predicted), 1.0)[:, None]
-        with np.errstate(invalid="ignore"):
-            term = np.where(known[:, None], eigenvalue_weight * distance / scale, 0.0)
-        cost = cost + term
-    cost = np.where(np.isfinite(cost), cost, _UNMATCHED_COST)  # a root without a value
+        distance = np.abs(np.where(known, predicted, 0.0)[:, None] - current_values[None, :])
+        scale = np.maximum(np.abs(np.where(known, predicted, 0.0)), 1.0)[:, None]
+        cost = cost + np.where(known[:, None], eigenvalue_weight * distance / scale, 0.0)
+    cost[~np.isfinite(cost)] = _UNMATCHED_COST  # a root without a value
     k, m = cost.shape
     index = np.full(k, -1, dtype=int)
     chosen_mac = np.full(k, np.nan)
@@ -161,14 +161,16 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
             others = cost.copy()
             others[rows, cols] = np.inf  # the runner-up: best other in the row or column
             runner_up = np.minimum(others.min(axis=1)[rows], others.min(axis=0)[cols])
-            with np.errstate(invalid="ignore"):
-                margin = (runner_up - chosen) / np.maximum(runner_up + chosen, 1e-300)
-            margin = np.where(np.isfinite(runner_up), margin, 1.0)
+            margin = np.ones(len(rows))
+            finite = np.isfinite(runner_up)
+            margin[finite] = ((runner_up[finite] - chosen[finite])
+                              / np.maximum(runner_up[finite] + chosen[finite], 1e-300))
         else:
             margin = np.ones(len(rows))
-        confidence[rows] = np.clip(np.minimum(mac[rows, cols], margin), 0.0, 1.0)
-    used = index[index >= 0]
-    new = np.setdiff1d(np.arange(m), used)
+        confidence[rows] = np.minimum(mac[rows, cols], np.maximum(margin, 0.0))
+    taken = np.zeros(m, dtype=bool)
+    taken[index[index >= 0]] = True
+    new = np.flatnonzero(~taken)
     return Assignment(index=index, mac=chosen_mac, confidence=confidence, new=new)
 
 
@@ -227,33 +229,38 @@ def track_branches(values, vectors, parameter=None, *, weights=None,
     if first_order is None:
         first_order = np.lexsort((first.real, first.imag))
     first_order = np.asarray(first_order, dtype=int)
-    index_rows = [np.asarray(first_order, dtype=int)]
-    conf_rows = [np.ones(len(first_order))]
-    # Per branch: (parameter, value) of its last two appearances and its last vector.
-    last_vec = [np.asarray(vectors[0])[:, j] for j in first_order]
-    history = [[(parameter[0], first[j])] for j in first_order]
+    count = len(first_order)
+    index_rows = [first_order.copy()]
+    conf_rows = [np.ones(count)]
+    # Per branch: its last vector, and (parameter, value) of its last two appearances.
+    last_vec = np.asarray(vectors[0])[:, first_order].astype(complex)
+    last_value = first[first_order].astype(complex)
+    last_at = np.full(count, parameter[0])
+    before_value = np.full(count, np.nan + 0j)
+    before_at = np.full(count, np.nan)
     for step in range(1, steps):
         current, cur_vec = values[step], np.asarray(vectors[step])
-        live = [b for b in range(len(last_vec)) if last_vec[b] is not None]
-        predicted = np.array([_predict(history[b], parameter[step]) for b in live],
-                             dtype=complex)
-        prev = (np.stack([last_vec[b] for b in live], axis=1) if live
-                else np.zeros((cur_vec.shape[0], 0)))
-        result = assign(prev, current, cur_vec, predicted=predicted, weights=weights)
-        row = np.full(len(last_vec), -1, dtype=int)
-        conf = np.zeros(len(last_vec))
-        for slot, b in enumerate(live):
-            j = result.index[slot]
-            row[b], conf[b] = j, result.confidence[slot]
-        for j in result.new:  # a new branch (e.g. a pair turning into two real roots)
-            last_vec.append(None)
-            history.append([])
-            row = np.append(row, j)
-            conf = np.append(conf, 0.0)
-        for b, j in enumerate(row):  # a branch without a root keeps its last vector
-            if j >= 0:
-                last_vec[b] = cur_vec[:, j]
-                history[b] = (history[b] + [(parameter[step], current[j])])[-2:]
+        at = parameter[step]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            slope = (last_value - before_value) / (last_at - before_at)
+        predicted = np.where(np.isfinite(slope), last_value + slope * (at - last_at),
+                             last_value)
+        result = assign(last_vec, current, cur_vec, predicted=predicted, weights=weights)
+        row, conf = result.index, result.confidence
+        if result.new.size:  # new branches (e.g. a pair turning into two real roots)
+            new = result.new
+            row = np.concatenate([row, new])
+            conf = np.concatenate([conf, np.zeros(new.size)])
+            last_vec = np.concatenate([last_vec, cur_vec[:, new]], axis=1)
+            last_value = np.concatenate([last_value, np.full(new.size, np.nan + 0j)])
+            last_at = np.concatenate([last_at, np.full(new.size, np.nan)])
+            before_value = np.concatenate([before_value, np.full(new.size, np.nan + 0j)])
+            before_at = np.concatenate([before_at, np.full(new.size, np.nan)])
+        have = row >= 0  # a branch without a root keeps its last vector and values
+        moved = np.flatnonzero(have)
+        before_value[moved], before_at[moved] = last_value[moved], last_at[moved]
+        last_value[moved], last_at[moved] = current[row[moved]], at
+        last_vec[:, moved] = cur_vec[:, row[moved]]
         index_rows.append(row)
         conf_rows.append(conf)
     branches = max(len(r) for r in index_rows)
@@ -263,16 +270,6 @@ def track_branches(values, vectors, parameter=None, *, weights=None,
         index[s, :len(r)] = r
         confidence[s, :len(c)] = c
     return TrackedBranches(index=index, confidence=confidence)
-
-
-def _predict(history, at):
-    """Linear extrapolation of a branch's eigenvalue to parameter ``at``."""
-    if not history:
-        return np.nan
-    if len(history) == 1 or history[-1][0] == history[-2][0]:
-        return history[-1][1]
-    (p0, s0), (p1, s1) = history[-2], history[-1]
-    return s1 + (s1 - s0) * (at - p1) / (p1 - p0)
 
 
 def embed_modes(modes, bending: int, torsion: int, *, size_bending: int, size_torsion: int,
