@@ -22,6 +22,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import multiprocessing
+import os
 import sys
 import time
 
@@ -165,9 +166,12 @@ def main(argv):
     size = 4 if quick else 10
     if "--map" in argv:
         size = int(argv[argv.index("--map") + 1])
+    load_before = os.getloadavg()[0]
     result = {"per_point": per_point(),
               "critical_map": critical_map(size),
               "growth_with_n": growth((4, 6) if quick else (4, 6, 10, 16, 20))}
+    result["load_average_1min"] = [load_before, os.getloadavg()[0]]
+    result["cpus"] = os.cpu_count()
     if "--json" in argv:
         print(json.dumps(result, indent=2))
         return
@@ -196,6 +200,9 @@ def main(argv):
         print(f"   N = {r['modes']:2d} ({r['states']:3d} states): "
               f"{r['per_point_seconds'] * 1e3:7.2f} ms = {r['per_point_over_eig']:6.2f} x eig,"
               f" {r['per_point_over_n6']:5.2f} x N = 6")
+    before, after = result["load_average_1min"]
+    print(f"({result['cpus']} CPUs; 1-minute load average {before:.2f} before, {after:.2f}"
+          " after: other work on the machine lowers the parallel speed-up)")
 
 
 if __name__ == "__main__":

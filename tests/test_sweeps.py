@@ -118,6 +118,10 @@ def test_inconsistent_specifications():
         sweeps.make_spec(case, [axis], [0.1, 0.1])
     with pytest.raises(ParameterError, match="both set and swept"):
         sweeps.sweep("seed-eq15", {"kappa": [0.001]}, kappa=0.002)
+    with pytest.raises(ParameterError, match="no theta axis"):
+        sweeps.sweep("seed-eq15", {"kappa": [0.001]}, theta=[0.1], critical=True)
+    with pytest.raises(ParameterError, match="search range of a critical sweep"):
+        sweeps.sweep("seed-eq15", {"kappa": [0.001]}, theta_range=(0, 0.3))
 
 
 def test_spec_digest_changes_with_the_case_and_the_grid():

@@ -846,7 +846,7 @@ def _engine():
     return netcdf_engine()
 
 
-def sweep(case: Case | str | None = None, grid=None, theta=0.0, *, critical: bool = False,
+def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bool = False,
           theta_range=None, out=None, resume: bool = False, workers: int | None = None,
           executor: cf.Executor | None = None, progress: Callable | None = None,
           chunk_points: int | None = None, vacuum: bool = False, **settings):
@@ -861,8 +861,9 @@ def sweep(case: Case | str | None = None, grid=None, theta=0.0, *, critical: boo
         The grid axes: ``{"lambda_lag": [0.02, 0.05, 0.1], "kappa": [...]}`` or a sequence
         of :class:`Axis` or of ``(name, values)`` pairs, outermost axis first. Any Blade or
         Options field; values are validated before anything runs.
-    theta : float or sequence of float
-        The θ axis of an eigenvalue sweep, solved by continuation from θ = 0 [rad].
+    theta : float or sequence of float, optional
+        The θ axis of an eigenvalue sweep, solved by continuation from θ = 0; default 0
+        [rad]. Not with ``critical`` (give ``theta_range``).
     critical : bool
         Find θ_crit (:func:`hingeless.stability.critical_pitch`) at every grid point
         instead.
@@ -909,8 +910,16 @@ def sweep(case: Case | str | None = None, grid=None, theta=0.0, *, critical: boo
     overlap = sorted({axis.name for axis in swept} & set(settings))
     if overlap:
         raise ParameterError(f"{overlap[0]} is both set and swept; give it once")
+    if critical and theta is not None:
+        raise ParameterError("a critical sweep searches theta_range=(start, stop); it takes"
+                             " no theta axis")
+    if not critical and theta_range is not None:
+        raise ParameterError("theta_range is the search range of a critical sweep; give"
+                             " theta for the theta axis of an eigenvalue sweep")
     base = resolve_case(case, vacuum=vacuum, **settings)
-    thetas = None if critical else list(np.atleast_1d(np.asarray(theta, dtype=float)))
+    thetas = None
+    if not critical:
+        thetas = list(np.atleast_1d(np.asarray(0.0 if theta is None else theta, dtype=float)))
     spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
                      chunk_points=chunk_points)
     return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
