@@ -490,7 +490,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
                        duration: float = 10.0,
                        samples_per_revolution: int = SAMPLES_PER_REVOLUTION,
                        linearized: bool = False, method: str = "Radau",
-                       rtol: float = 1e-7, atol: float | None = None,
+                       rtol: float = 1e-6, atol: float | None = None,
                        amplitude_bound: float = AMPLITUDE_BOUND,
                        case=None) -> Response:
     """Time response from an equilibrium plus a disturbance.
@@ -673,7 +673,7 @@ def _linear_run(equations, matrices, y0, grid, bound):
 
 def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | None = None,
              *, duration: float = 10.0, samples_per_revolution: int = SAMPLES_PER_REVOLUTION,
-             linearized: bool = False, method: str = "Radau", rtol: float = 1e-7,
+             linearized: bool = False, method: str = "Radau", rtol: float = 1e-6,
              atol: float | None = None, amplitude_bound: float = AMPLITUDE_BOUND,
              vacuum: bool = False, **settings) -> Response:
     """Time response of a case at a collective pitch, from its equilibrium plus a disturbance.
