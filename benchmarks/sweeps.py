@@ -8,7 +8,9 @@
    help here).
 2. A θ_crit map at N = 6 (``--map`` K gives a K x K grid over lambda_lag x kappa; default
    10 x 10): grid points per second on one and on two local worker processes, and the
-   speed-up; the time of the full 100 x 100 map is extrapolated from it.
+   speed-up; the time of the full 100 x 100 map is extrapolated from it. For comparison,
+   the CPUs the workers actually got and the machine's own speed-up of two processes of
+   bare eig loops (the ceiling for any 2-worker speed-up here).
 3. How the cost per operating point grows with N (N = 4, 6, 10, 16, 20), as a ratio to
    the eig at the same N and to the cost at N = 6.
 
@@ -19,9 +21,7 @@ repeats, so that both see the same machine load. Run:
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import json
-import multiprocessing
 import os
 import sys
 import time
@@ -113,17 +113,57 @@ def residual_rows(eqs, q, theta, lam):
 
 
 def _pool(workers):
-    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() \
-        else "spawn"
-    pool = cf.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context(method))
+    pool = sweeps._process_pool(workers)  # the pool of --workers N
     # Start the workers and import hingeless there before timing.
     list(pool.map(_warm, range(2 * workers)))
     return pool
 
 
+def _worker_cpu_seconds(pool):
+    """CPU time used so far by the pool's worker processes (psutil)."""
+    import psutil
+
+    total = 0.0
+    for process in list(getattr(pool, "_processes", {}).values()):
+        try:
+            times = psutil.Process(process.pid).cpu_times()
+        except (psutil.Error, ValueError):
+            continue
+        total += times.user + times.system
+    return total
+
+
 def _warm(_):
     import hingeless.sweeps  # noqa: F401
     return 0
+
+
+def _eig_loop(seed):
+    matrix = np.random.default_rng(seed).normal(size=(36, 36))
+    start = time.perf_counter()
+    for _ in range(2000):
+        np.linalg.eig(matrix)
+    return time.perf_counter() - start
+
+
+def machine_scaling():
+    """Speed-up of two processes running bare eig loops against one: the ceiling that the
+    machine itself sets for any 2-worker speed-up (shared caches, other load)."""
+    best_one, best_two = np.inf, np.inf
+    for _ in range(2):
+        pool = _pool(1)
+        try:
+            best_one = min(best_one, list(pool.map(_eig_loop, [0]))[0])
+        finally:
+            pool.shutdown()
+        pool = _pool(2)
+        try:
+            start = time.perf_counter()
+            list(pool.map(_eig_loop, [0, 1]))
+            best_two = min(best_two, time.perf_counter() - start)
+        finally:
+            pool.shutdown()
+    return 2 * best_one / best_two
 
 
 def critical_map(size=10):
@@ -134,17 +174,25 @@ def critical_map(size=10):
                             critical=True)
     out = {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points}
     results = {}
-    for workers in (1, 2):
-        pool = _pool(workers)
-        try:
-            start = time.perf_counter()
-            results[workers] = sweeps.run_sweep(spec, executor=pool)
-            seconds = time.perf_counter() - start
-        finally:
-            pool.shutdown()
-        out[f"workers_{workers}_seconds"] = seconds
-        out[f"workers_{workers}_points_per_second"] = spec.size / seconds
+    for repeat in range(2):  # alternate 1 and 2 workers; keep the best of each
+        for workers in (1, 2):
+            pool = _pool(workers)
+            try:
+                cpu = -_worker_cpu_seconds(pool)
+                start = time.perf_counter()
+                results[workers] = sweeps.run_sweep(spec, executor=pool)
+                seconds = time.perf_counter() - start
+                cpu += _worker_cpu_seconds(pool)
+            finally:
+                pool.shutdown()
+            key = f"workers_{workers}_seconds"
+            if seconds < out.get(key, np.inf):
+                out[key] = seconds
+                out[f"workers_{workers}_points_per_second"] = spec.size / seconds
+                # CPUs the workers actually got on average (at most `workers`).
+                out[f"workers_{workers}_cpus_used"] = cpu / seconds
     out["speedup_2_over_1"] = out["workers_1_seconds"] / out["workers_2_seconds"]
+    out["machine_speedup_2_over_1_bare_eig"] = machine_scaling()
     out["identical"] = bool(results[1].identical(results[2]))
     rate = out["workers_2_points_per_second"]
     out["extrapolated_100x100_hours_2_workers"] = 1e4 / rate / 3600
@@ -193,6 +241,9 @@ def main(argv):
     print(f"   1 worker : {m['workers_1_points_per_second']:6.2f} points/s")
     print(f"   2 workers: {m['workers_2_points_per_second']:6.2f} points/s   speed-up "
           f"{m['speedup_2_over_1']:.2f} (target >= 1.7); identical: {m['identical']}")
+    print(f"   CPUs the workers got on average: {m['workers_1_cpus_used']:.2f} (1 worker),"
+          f" {m['workers_2_cpus_used']:.2f} (2 workers); the machine's own 2-process speed-up"
+          f" on bare eig loops: {m['machine_speedup_2_over_1_bare_eig']:.2f}")
     print(f"   100 x 100 extrapolated: {m['extrapolated_100x100_hours_1_worker']:.2f} h on 1,"
           f" {m['extrapolated_100x100_hours_2_workers']:.2f} h on 2 workers")
     print("3. cost per operating point against N")
