@@ -1,2 +1,274 @@
 """Command-line commands of the time response and the seed-study report (``simulate``,
-``report``); they register on :data:`hingeless.cli.app` when this module is imported."""
+``report``); they register on :data:`hingeless.cli.app` when this module is imported.
+
+``hingeless simulate`` integrates the nonlinear equations from the equilibrium at one
+``--theta`` plus the ``--disturb NAME=VALUE`` disturbances, for ``--duration`` revolutions;
+``--json`` prints ``{"time", "tip": {"w", "v", "phi"}, "equilibrium": {"w", "v", "phi"},
+"success", "message"}``; ``--output FILE.nc|FILE.csv`` and ``--plot FILE.png|.svg|.pdf``
+write the response. A response that reaches the amplitude bound is a result (growth), not
+an error; a failed integration prints what it computed and exits with status 1.
+
+``hingeless report`` writes the seed study (figures, ``report.md``, ``numbers.json``) into
+``--output DIR``, with progress on stderr.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from hingeless.cli import (
+    DEFAULT_CASE,
+    CaseOption,
+    JsonOption,
+    ModelOption,
+    SetOption,
+    VacuumOption,
+    _case,
+    _err,
+    _fixed,
+    _g,
+    _header,
+    _out,
+    _print_json,
+    _progress,
+    _reported_errors,
+    _table,
+    _theta_deg,
+    app,
+    parse_theta,
+)
+from hingeless.errors import ParameterError
+
+__all__ = ["parse_disturbances"]
+
+EXIT_FAILED = 1
+"""Exit status of ``simulate`` when the integration failed (its output is still printed)."""
+
+OUTPUT_SUFFIXES = (".nc", ".csv")
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _allowed_names(equations) -> str:
+    from hingeless.response import disturbance_names
+
+    names = disturbance_names(equations)
+    tips = [n for n in names if n.startswith("tip_")]
+    coordinates = list(equations.coordinate_names)
+    modal = f"{coordinates[0]}..{coordinates[-1]}" if len(coordinates) > 2 \
+        else ", ".join(coordinates)
+    return ", ".join(tips) + f", or a modal amplitude {modal} (each with or without _velocity)"
+
+
+def parse_disturbances(items, equations) -> dict:
+    """``NAME=VALUE`` strings of ``--disturb`` as a dict; later repeats of a name add up.
+
+    Raises
+    ------
+    ParameterError
+        One line naming ``--disturb``, the bad item and the allowed names.
+    """
+    from hingeless.response import disturbance_names
+
+    allowed = set(disturbance_names(equations))
+    out: dict = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ParameterError(
+                f"--disturb must be NAME=VALUE, got {item!r}; NAME is "
+                f"{_allowed_names(equations)}")
+        if name not in allowed:
+            raise ParameterError(
+                f"--disturb: unknown name {name!r} in {item!r}; allowed: "
+                f"{_allowed_names(equations)}")
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not math.isfinite(value):
+            raise ParameterError(
+                f"--disturb {name}: VALUE must be a finite number, got {text.strip()!r} "
+                f"(tip deflections in R, tip twist in rad, velocities per unit ψ)")
+        out[name] = out.get(name, 0.0) + value
+    return out
+
+
+def _one_theta(theta: str | None) -> float:
+    if theta is None:
+        return 0.0
+    values, is_range = parse_theta(theta)
+    if is_range or len(values) != 1:
+        raise ParameterError(f"--theta for simulate must be one VALUE [rad], got {theta!r}")
+    return values[0]
+
+
+def _suffix(path: Path, allowed, option: str) -> str:
+    suffix = path.suffix.lower()
+    if suffix not in allowed:
+        raise ParameterError(f"{option} must end in {', '.join(allowed)}, got {str(path)!r}")
+    return suffix
+
+
+@app.command()
+def simulate(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    theta: Annotated[str | None, typer.Option(
+        "--theta", metavar="VALUE",
+        help="Collective pitch [rad] of the equilibrium disturbed. Default 0.")] = None,
+    vacuum: VacuumOption = False,
+    disturb: Annotated[list[str] | None, typer.Option(
+        "--disturb", metavar="NAME=VALUE",
+        help="Initial disturbance (repeatable): tip_lag, tip_flap [R], tip_twist [rad] "
+             "(first-mode shape of that direction), their *_velocity forms [per unit ψ], or "
+             "a modal amplitude V1, W2, PHI1, ... Default tip_lag=0.001.")] = None,
+    duration: Annotated[float, typer.Option(
+        "--duration", metavar="REVS", help="Length of the run [revolutions].")] = 10.0,
+    samples: Annotated[int, typer.Option(
+        "--samples", metavar="N", help="Output samples per revolution (at least 20).")] = 36,
+    linearized: Annotated[bool, typer.Option(
+        "--linearized", help="Response of the equations linearized about the equilibrium "
+                             "(for comparison).")] = False,
+    bound: Annotated[float, typer.Option(
+        "--bound", metavar="AMPLITUDE",
+        help="Stop when a tip deviation |Δw|, |Δv| [R] or |Δφ| [rad] reaches this.")] = 0.1,
+    rtol: Annotated[float, typer.Option(
+        "--rtol", help="Relative tolerance of the integrator.")] = 1e-6,
+    output: Annotated[list[Path] | None, typer.Option(
+        "--output", metavar="FILE.nc|FILE.csv",
+        help="Write the response: NetCDF (xarray, h5netcdf) or CSV (repeatable).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", metavar="FILE.png|.svg|.pdf", help="Plot the tip histories.")] = None,
+    json_output: JsonOption = False,
+) -> None:
+    """Nonlinear time response from the equilibrium plus an initial disturbance.
+
+    Integrates the full nonlinear modal equations (the residual of the equilibrium) with an
+    implicit integrator; inflow held at its equilibrium value. Time is ψ = Ωt in rad; tip w
+    up, v toward the leading edge [R], φ nose up [rad]. A response that grows to --bound
+    stops there and is reported as growth.
+    """
+    from hingeless.analysis import build_equations, equilibria
+    from hingeless.response import DEFAULT_DISTURBANCE, simulate_equations
+
+    failed = False
+    with _reported_errors():
+        theta_value = _one_theta(theta)
+        outputs = [(Path(p), _suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
+                   for p in (output or [])]
+        if plot is not None:
+            _suffix(plot, PLOT_SUFFIXES, "--plot")
+        resolved = _case(case, settings, model, vacuum)
+        equations = build_equations(resolved)
+        disturbance = (parse_disturbances(disturb, equations) if disturb
+                       else dict(DEFAULT_DISTURBANCE))
+        state = equilibria(equations, [theta_value])[0]
+        _progress(f"integrating {_g(duration)} revolutions ...", json_output)
+        response = simulate_equations(
+            equations, state, disturbance, duration=duration, samples_per_revolution=samples,
+            linearized=linearized, rtol=rtol, amplitude_bound=bound, case=resolved)
+        for path, suffix in outputs:
+            if suffix == ".nc":
+                response.to_netcdf(path)
+            else:
+                response.to_csv(path)
+        if plot is not None:
+            from hingeless.plots import plot_time_history
+
+            lines = plot_time_history(response)
+            lines[0].figure.suptitle(f"{resolved.name}, θ = {_g(theta_value)} rad", fontsize=9)
+            lines[0].figure.savefig(plot, dpi=120)
+        failed = not response.success
+        if json_output:
+            _print_json(response.to_dict())
+        else:
+            _print_response(resolved, response, outputs, plot)
+    if failed:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _print_response(case, response, outputs, plot) -> None:
+    eq = response.equilibrium
+    _out(_header(case))
+    _out()
+    _out(f"{_theta_deg(eq.theta)}: equilibrium tip w = {eq.tip_flap:.6e}, "
+         f"v = {eq.tip_lag:.6e} [R], φ = {eq.tip_twist:.6e} [rad]; inflow "
+         f"{_fixed(eq.inflow, 6)} (held fixed)")
+    _out("disturbance: " + ", ".join(f"{k}={_g(v)}" for k, v in response.disturbance.items())
+         + ("   (linearized equations)" if response.linearized else ""))
+    _out()
+    deviation = response.tip_deviation()
+    revolutions = response.revolutions
+    rows = []
+    edges = np.arange(0.0, math.ceil(revolutions[-1] - 1e-9) + 1.0)
+    for start, stop in zip(edges[:-1], edges[1:]):
+        pick = (revolutions >= start - 1e-9) & (revolutions <= stop + 1e-9)
+        if not pick.any():
+            continue
+        rows.append([f"{_g(start)}-{_g(min(stop, revolutions[-1]))}"] + [
+            f"{np.max(np.abs(deviation[k][pick])):.3e}" for k in ("w", "v", "phi")])
+    _out("largest deviation from the equilibrium in each revolution:")
+    for line in _table(["revolutions", "|Δw| [R]", "|Δv| [R]", "|Δφ| [rad]"], rows,
+                       "lrrr", indent="  "):
+        _out(line)
+    _out()
+    _out(("stopped: " if response.reached_bound else "") + response.message
+         + ("" if response.success else " (FAILED)"))
+    for path, _ in outputs:
+        _out(f"wrote {path}")
+    if plot is not None:
+        _out(f"wrote {plot}")
+
+
+@app.command()
+def report(
+    output: Annotated[Path, typer.Option(
+        "--output", metavar="DIR", help="Folder to write (created).")] = Path("report"),
+    quick: Annotated[bool, typer.Option(
+        "--quick", help="Small version for CI: N = 3, coarse grids, short responses "
+                        "(numbers not converged).")] = False,
+    aero: Annotated[list[str] | None, typer.Option(
+        "--aero", metavar="MODEL",
+        help="Aerodynamic model to include: greenberg, quasi-steady (repeatable; default "
+             "both).")] = None,
+    formats: Annotated[str, typer.Option(
+        "--format", metavar="EXT[,EXT]", help="Figure formats: png, svg, pdf.")] = "png,svg",
+    workers: Annotated[int | None, typer.Option(
+        "--workers", metavar="N", help="Worker processes (default: the CPUs, at most 4).")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No progress on stderr.")] = False,
+) -> None:
+    """The seed note's study as one report: figures, report.md and numbers.json.
+
+    Fig. 2 (steady deflections), Figs. 3 and 4 (time responses and root loci), the
+    verification against the seed's θ_crit = 0.195 rad and the six conclusions as measured
+    statements, for Greenberg and quasi-steady aerodynamics. Progress goes to stderr.
+    """
+    from hingeless.report import build_report
+
+    with _reported_errors():
+        extensions = tuple(e.strip().lower().lstrip(".") for e in formats.split(",")
+                           if e.strip())
+        if not extensions:
+            raise ParameterError("--format must list at least one of png, svg, pdf")
+        if workers is not None and workers < 1:
+            raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        started = time.perf_counter()
+
+        def progress(done, total, message):
+            if not quiet:
+                _err(f"hingeless: report [{time.perf_counter() - started:5.1f} s] "
+                     f"{done}/{total} {message}")
+
+        result = build_report(output, quick=quick, aero=aero or None, formats=extensions,
+                              workers=workers, progress=progress)
+        _out(f"wrote {result.markdown} ({len(result.figures)} figure files, "
+             f"{result.elapsed:.1f} s)")
