@@ -285,6 +285,19 @@ def test_command_text_summary():
     assert "first unstable θ [rad]" in result.stdout
 
 
+def test_command_reports_points_that_all_failed():
+    args = ["--model", "rigid", "--set", "lag_frequency=0.7", "--grid", "flap_frequency=0.8,0.9"]
+    for extra in (["--theta", "0:0.1:3"], ["--critical"]):
+        result = run(*args, *extra, "--json")
+        assert result.exit_code == 0, result.stderr
+        data = json.loads(result.stdout)
+        assert data["failed"] == 2
+        assert all("flap_frequency must be > 1" in r["message"] for r in data["results"])
+        text = run(*args, *extra)
+        assert text.exit_code == 0 and "failed: " in text.stdout
+        assert "2 grid points failed" in text.stderr
+
+
 def test_command_reads_the_case_files_sweep_table(tmp_path):
     path = tmp_path / "soft.toml"
     path.write_text('base = "seed-fig2"\nmodes = 2\n[sweep]\nkappa = [0.001, 0.0058]\n'

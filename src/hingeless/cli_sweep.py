@@ -243,11 +243,11 @@ def _cell(value) -> str:
 
 def _critical_rows(spec, ds):
     rows, records = [], []
-    theta_crit = ds.theta_crit.values.reshape(-1)
-    labels = ds.label.values.reshape(-1)
-    freq = ds.frequency.values.reshape(-1)
-    at_start = ds.unstable_at_start.values.reshape(-1)
-    messages = ds.message.values.reshape(-1)
+    theta_crit = ds.theta_crit.values.reshape(spec.size)
+    labels = ds.label.values.reshape(spec.size)
+    freq = ds.frequency.values.reshape(spec.size)
+    at_start = ds.unstable_at_start.values.reshape(spec.size)
+    messages = ds.message.values.reshape(spec.size)
     for flat in range(spec.size):
         values = _point_values(spec, flat)
         crit = float(theta_crit[flat])
@@ -277,13 +277,13 @@ def _critical_rows(spec, ds):
 
 def _eigen_rows(spec, ds):
     rows, records = [], []
-    count = len(spec.thetas)
-    unstable = ds.unstable.values.reshape(-1, count)
-    decay = ds.decay_rate.values.reshape(-1, count, ds.sizes["mode"])
-    labels = ds.label.values.reshape(-1, count, ds.sizes["mode"])
-    freq = ds.frequency.values.reshape(-1, count, ds.sizes["mode"])
-    low = ds.low_confidence.values.reshape(-1, count, ds.sizes["mode"])
-    messages = ds.message.values.reshape(-1)
+    count, modes = len(spec.thetas), ds.sizes["mode"]
+    unstable = ds.unstable.values.reshape(spec.size, count)
+    decay = ds.decay_rate.values.reshape(spec.size, count, modes)
+    labels = ds.label.values.reshape(spec.size, count, modes)
+    freq = ds.frequency.values.reshape(spec.size, count, modes)
+    low = ds.low_confidence.values.reshape(spec.size, count, modes)
+    messages = ds.message.values.reshape(spec.size)
     for flat in range(spec.size):
         values = _point_values(spec, flat)
         first = np.flatnonzero(unstable[flat])
