@@ -19,6 +19,7 @@ from hingeless.tracking import (
     embed_modes,
     mac_matrix,
     track_branches,
+    track_grid,
 )
 
 RIGID = dict(model="rigid", flap_frequency=1.15, vacuum=True)
@@ -84,6 +85,43 @@ def test_track_branches_follows_a_synthetic_crossing():
     tracked = track_branches(values, vectors, t)
     assert np.array_equal(tracked.index, np.tile([0, 1], (len(t), 1)))
     assert tracked.confidence.min() > 0.9
+
+
+def test_track_grid_undoes_any_order_of_the_roots_at_each_point():
+    # A 3 x 4 grid whose points list the same three shapes in shuffled orders; the
+    # eigenvalues drift smoothly over the grid. Every point must map each shape to the
+    # branch it had at the reference point, and the result must not depend on the order
+    # the points are given in.
+    rng = np.random.default_rng(3)
+    shapes = np.linalg.qr(rng.normal(size=(5, 3)))[0]
+    base = np.array([1.0j, 2.0j, 3.0j])
+    points, truth = {}, {}
+    for flat in range(12):
+        i, j = divmod(flat, 4)
+        order = rng.permutation(3)
+        values = (base + 0.01 * i + 0.02j * j)[order]
+        points[flat] = (values, shapes[:, order], np.ones(5))
+        truth[flat] = order
+    tracked = track_grid((3, 4), dict(reversed(list(points.items()))))
+    first = truth[0]
+    for flat, mapping in tracked.maps.items():
+        # local root j is shape truth[flat][j]; at the reference it was at first.index(...)
+        expected = [int(np.flatnonzero(first == shape)[0]) for shape in truth[flat]]
+        assert mapping.tolist() == expected
+        assert tracked.confidence[flat].min() > 0.9
+    assert len(tracked.origin) == 3
+
+
+def test_track_grid_matches_extra_roots_to_other_neighbours():
+    # Column 1 of a 2 x 2 grid has a fourth root (e.g. more modes); point (1, 1) finds
+    # its fourth branch at (0, 1), not in its parent (1, 0).
+    shapes = np.eye(4)
+    three = (1j * np.arange(1.0, 4.0), shapes[:, :3], np.ones(4))
+    four = (1j * np.arange(1.0, 5.0), shapes, np.ones(4))
+    tracked = track_grid((2, 2), {0: three, 1: four, 2: three, 3: four})
+    assert tracked.maps[1].tolist() == [0, 1, 2, 3]
+    assert tracked.maps[3].tolist() == [0, 1, 2, 3]  # branch 3 from (0, 1)
+    assert len(tracked.origin) == 4
 
 
 def test_embed_modes_puts_coordinates_in_common_slots():

@@ -46,7 +46,7 @@ from .errors import ConvergenceError, HingelessError, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from .stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch, eigen_analysis
 from .store import StoreError, SweepStore, write_netcdf
-from .tracking import LOW_CONFIDENCE, assign, embed_modes, track_branches
+from .tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
     "Axis",
@@ -1040,112 +1040,23 @@ def _embedded(record, layout_max):
                        size_torsion=layout_max[1], weights=record["weights"])
 
 
-def _parent(index: tuple):
-    """The grid neighbour a point is tracked from: its last non-zero index minus one."""
-    for axis in range(len(index) - 1, -1, -1):
-        if index[axis] > 0:
-            parent = list(index)
-            parent[axis] -= 1
-            return tuple(parent), axis
-    return None, None
-
-
-def _neighbours(index: tuple):
-    """Direct grid neighbours a point can be tracked from (one index lower), last axis
-    first, each with its axis."""
-    out = []
-    for axis in range(len(index) - 1, -1, -1):
-        if index[axis] > 0:
-            neighbour = list(index)
-            neighbour[axis] -= 1
-            out.append((tuple(neighbour), axis))
-    return out
-
-
 def _cross_grid(spec, records):
-    """Global branch of every point's branches, tracked across the grid axes.
-
-    Each point's branches (at its first θ) are assigned to those of its parent (the nearest
-    point with data along :func:`_parent`); branches left over (a point with more roots,
-    e.g. a larger ``modes``) are assigned to the branches of its other lower neighbours
-    that are not used yet, and only then start new global branches. Returns the per-point
-    maps (local branch → global branch), the confidence of each point's branches (from its
-    grid neighbour), the global branch count and, for naming, the (point, local branch)
-    where each global branch was first seen.
-    """
-    shape = spec.shape
+    """Global branches of every point, tracked across the grid axes at the first θ
+    (:func:`hingeless.tracking.track_grid`) in the common coordinate layout."""
     layout_max = (max(int(r["layout"][0]) for r in records),
                   max(int(r["layout"][1]) for r in records))
-    maps: dict[int, np.ndarray] = {}
-    confidence: dict[int, np.ndarray] = {}
-    origin: list = []  # global branch -> (flat, local)
-    vectors: dict[int, np.ndarray] = {}  # flat -> embedded first-θ modes in global order
-    values: dict[int, np.ndarray] = {}   # flat -> first-θ eigenvalues in global order
-    masses: dict[int, np.ndarray] = {}   # flat -> structural mass in the common layout
-
-    def predicted(at, axis):
-        """First-θ eigenvalues of point ``at``, extrapolated one step further along axis."""
-        value = values[_ravel(at, shape)]
-        before = list(at)
-        before[axis] -= 1
-        if before[axis] < 0 or _ravel(tuple(before), shape) not in values:
-            return value
-        previous = values[_ravel(tuple(before), shape)]
-        with np.errstate(invalid="ignore"):
-            trend = value + (value - previous)
-        return np.where(np.isfinite(trend), trend, value)
-
+    points = {}
     for record in records:
-        flat = record["point"]
-        local = record["frequency"].shape[1]
         first = _first_values(record)
-        if local == 0 or first is None:
-            maps[flat] = np.zeros(0, dtype=int)
-            confidence[flat] = np.zeros(0)
+        if record["frequency"].shape[1] == 0 or first is None:
             continue
         modes, weights = _embedded(record, layout_max)
-        index = tuple(int(i) for i in np.unravel_index(flat, shape)) if spec.axes else ()
-        parent, axis = _parent(index)
-        while parent is not None and _ravel(parent, shape) not in vectors:
-            parent, axis = _parent(parent)
-        candidates = [] if parent is None else [(parent, axis)]
-        candidates += [(n, a) for n, a in _neighbours(index)
-                       if n != parent and _ravel(n, shape) in vectors]
-        mapping = np.full(local, -1, dtype=int)
-        conf = np.zeros(local)
-        if parent is None:
-            conf[:] = 1.0  # the reference point: its branches define the global ones
-        for neighbour, along in candidates:
-            left = np.flatnonzero((mapping < 0) & np.isfinite(first))
-            nflat = _ravel(neighbour, shape)
-            used = set(mapping[mapping >= 0].tolist())
-            slots = np.array([g for g in np.flatnonzero(np.isfinite(values[nflat]))
-                              if g not in used], dtype=int)
-            if not left.size or not slots.size:
-                continue
-            result = assign(vectors[nflat][:, slots], first[left], modes[:, left],
-                            predicted=predicted(neighbour, along)[slots],
-                            weights=np.sqrt(weights * masses[nflat]))
-            for k, j in enumerate(result.index):
-                if j >= 0:
-                    mapping[left[j]] = slots[k]
-                    conf[left[j]] = result.confidence[k]
-        for j in np.flatnonzero(mapping < 0):
-            mapping[j] = len(origin)
-            origin.append((flat, j))
-        maps[flat] = mapping
-        confidence[flat] = conf
-        total = len(origin)
-        vec = np.zeros((modes.shape[0], total), dtype=complex)
-        val = np.full(total, np.nan + 1j * np.nan)
-        vec[:, mapping] = modes
-        val[mapping] = first
-        vectors[flat], values[flat], masses[flat] = vec, val, weights
-    return maps, confidence, len(origin), origin
-
-
-def _ravel(index, shape):
-    return int(np.ravel_multi_index(index, shape)) if shape else 0
+        points[record["point"]] = (first, modes, weights)
+    tracked = track_grid(spec.shape, points)
+    maps = {r["point"]: tracked.maps.get(r["point"], np.zeros(0, dtype=int)) for r in records}
+    confidence = {r["point"]: tracked.confidence.get(r["point"], np.zeros(0))
+                  for r in records}
+    return maps, confidence, len(tracked.origin), tracked.origin
 
 
 def _first_values(record):

@@ -23,7 +23,9 @@ cost matrix). A clean step has confidence ≈ 1; a step where two candidates are
 below :data:`LOW_CONFIDENCE` are flagged, never silently re-ordered: the assignment stays
 the optimal one and the flag tells the user to look.
 
-Functions here work on plain arrays and never print.
+:func:`track_branches` follows the roots along a continuation (θ); :func:`track_grid`
+carries the branches across the axes of a parameter grid, each point from a lower
+neighbour. Functions here work on plain arrays and never print.
 """
 
 from __future__ import annotations
@@ -41,6 +43,8 @@ __all__ = [
     "assign",
     "TrackedBranches",
     "track_branches",
+    "GridTracking",
+    "track_grid",
     "embed_modes",
 ]
 
@@ -270,6 +274,136 @@ def track_branches(values, vectors, parameter=None, *, weights=None,
         index[s, :len(r)] = r
         confidence[s, :len(c)] = c
     return TrackedBranches(index=index, confidence=confidence)
+
+
+def _parent(index: tuple):
+    """The grid neighbour a point is tracked from: its last non-zero index minus one."""
+    for axis in range(len(index) - 1, -1, -1):
+        if index[axis] > 0:
+            parent = list(index)
+            parent[axis] -= 1
+            return tuple(parent), axis
+    return None, None
+
+
+def _neighbours(index: tuple):
+    """Direct grid neighbours a point can be tracked from (one index lower), last axis
+    first, each with its axis."""
+    out = []
+    for axis in range(len(index) - 1, -1, -1):
+        if index[axis] > 0:
+            neighbour = list(index)
+            neighbour[axis] -= 1
+            out.append((tuple(neighbour), axis))
+    return out
+
+
+@dataclass(frozen=True)
+class GridTracking:
+    """Branches of the points of a grid, tracked across its axes.
+
+    Attributes
+    ----------
+    maps : dict
+        Flat grid index → array giving the global branch of each of the point's branches.
+    confidence : dict
+        Flat grid index → confidence of the assignment of each of its branches to the grid
+        neighbour (1 for the reference point, 0 for a branch that starts there) [-].
+    origin : list of (int, int)
+        For each global branch, the (flat index, branch) of the point where it starts.
+    """
+
+    maps: dict
+    confidence: dict
+    origin: list
+
+
+def track_grid(shape, points) -> GridTracking:
+    """Track the branches of the points of a grid across its axes.
+
+    Each point's branches are assigned (:func:`assign`) to those of its parent, the
+    nearest point with data found by lowering its last non-zero index step by step, with
+    the eigenvalues predicted by linear extrapolation along that axis. Branches left over
+    (a point with more roots, e.g. more modes) are then assigned to the unused branches of
+    its other lower neighbours, and only then start new global branches. The result does
+    not depend on the order in which the points were computed.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The grid's shape (``()`` for a single point).
+    points : dict
+        Flat index (C order) → ``(values, vectors, weights)``: the point's eigenvalues
+        (k,) [per rev], mode vectors (n, k) and structural mass (n,) in a layout common to
+        all points (:func:`embed_modes`); points without data are left out.
+
+    Returns
+    -------
+    GridTracking
+    """
+    maps: dict = {}
+    confidence: dict = {}
+    origin: list = []  # global branch -> (flat, local)
+    vectors: dict = {}  # flat -> modes in global order
+    values: dict = {}   # flat -> eigenvalues in global order
+    masses: dict = {}   # flat -> structural mass
+
+    def ravel(index):
+        return int(np.ravel_multi_index(index, shape)) if shape else 0
+
+    def predicted(at, axis):
+        """Eigenvalues of point ``at``, extrapolated one step further along ``axis``."""
+        value = values[ravel(at)]
+        before = list(at)
+        before[axis] -= 1
+        if before[axis] < 0 or ravel(tuple(before)) not in values:
+            return value
+        previous = values[ravel(tuple(before))]
+        trend = value + (value - previous)
+        return np.where(np.isfinite(trend), trend, value)
+
+    for flat in sorted(points):
+        first, modes, weights = points[flat]
+        first = np.asarray(first)
+        local = len(first)
+        index = tuple(int(i) for i in np.unravel_index(flat, shape)) if shape else ()
+        parent, axis = _parent(index)
+        while parent is not None and ravel(parent) not in vectors:
+            parent, axis = _parent(parent)
+        candidates = [] if parent is None else [(parent, axis)]
+        candidates += [(n, a) for n, a in _neighbours(index)
+                       if n != parent and ravel(n) in vectors]
+        mapping = np.full(local, -1, dtype=int)
+        conf = np.zeros(local)
+        if parent is None:
+            conf[:] = 1.0  # the reference point: its branches define the global ones
+        for neighbour, along in candidates:
+            left = np.flatnonzero((mapping < 0) & np.isfinite(first))
+            nflat = ravel(neighbour)
+            used = set(mapping[mapping >= 0].tolist())
+            slots = np.array([g for g in np.flatnonzero(np.isfinite(values[nflat]))
+                              if g not in used], dtype=int)
+            if not left.size or not slots.size:
+                continue
+            result = assign(vectors[nflat][:, slots], first[left], modes[:, left],
+                            predicted=predicted(neighbour, along)[slots],
+                            weights=np.sqrt(weights * masses[nflat]))
+            for k, j in enumerate(result.index):
+                if j >= 0:
+                    mapping[left[j]] = slots[k]
+                    conf[left[j]] = result.confidence[k]
+        for j in np.flatnonzero(mapping < 0):
+            mapping[j] = len(origin)
+            origin.append((flat, j))
+        maps[flat] = mapping
+        confidence[flat] = conf
+        total = len(origin)
+        vec = np.zeros((modes.shape[0], total), dtype=complex)
+        val = np.full(total, np.nan + 1j * np.nan)
+        vec[:, mapping] = modes
+        val[mapping] = first
+        vectors[flat], values[flat], masses[flat] = vec, val, np.asarray(weights, float)
+    return GridTracking(maps=maps, confidence=confidence, origin=origin)
 
 
 def embed_modes(modes, bending: int, torsion: int, *, size_bending: int, size_torsion: int,
