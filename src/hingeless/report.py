@@ -501,6 +501,10 @@ def _tasks(s: ReportSettings) -> dict:
                     _task_sweep, ("seed-eq15", {**base, "lambda_lag": lag_stiffness,
                                                 **torsion}, thetas),
                     f"θ sweep with Λ2 = {lag_stiffness:g}, {_settings_text(torsion)} ({name})")
+        tasks[("sweep", "noprecone", a)] = (
+            _task_sweep, (FIG3[0], {**base, "precone": 0.0},
+                          tuple(t for t in thetas if t <= 0.1 + 1e-12)),
+            f"low-pitch sweep of {FIG3[0]} without precone ({name})")
         tasks[("sweep", "nodrag", a)] = (
             _task_sweep, ("seed-eq15", {**base, "drag_coefficient": 0.0}, (0.0,)),
             f"θ = 0 without drag ({name})")
@@ -597,7 +601,7 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
         fit = _fit_history(response, stability)
         low = [v for v in stability.eigenvalues if 0 < v.imag <= LOW_FREQUENCY]
         locus_axes[0, 0].plot([v.real for v in low], [v.imag for v in low], "kx",
-                              markersize=6, label=f"{AERO_NAMES[a]}: roots at θ = {theta}"
+                              markersize=6, label=f"roots at θ = {theta}"
                               if a == s.aero[0] else None)
         locus_axes[0, 0].plot([fit["fitted_real"]], [fit["fitted_frequency"]], "*",
                               color="crimson", markersize=9, fillstyle="none",
@@ -620,11 +624,13 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
                      _f(fit["eigen_frequency"]), f"{100 * fit['frequency_difference']:.2g} %"])
         del lines_drawn
     locus_axes[0, 0].legend(fontsize="x-small")
+    locus_axes[0, 0].set_title("")
     history_link = figures.save(figure, f"{key}_time_history",
                                 f"{title}: tip response of {case} at θ = {theta} rad "
                                 f"to {_disturbance_text(s.disturbance)}")
     locus_link = figures.save(locus_figure, f"{key}_root_locus",
-                              f"{title}: root loci of {case}, θ = 0 to {s.theta_stop} rad")
+                              f"{title}: root loci of {case}, θ = 0 (○) to {s.theta_stop} rad "
+                              "(△)")
     numbers[key] = record
     first = record[s.aero[0]]
     lines += [
@@ -749,6 +755,10 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
             other = _first(_branches(r[("sweep", key, a)]), "lag")
             lag_max_low[key] = float(np.max(other.real[low])) if other is not None else None
         lag_max_low["eq15"] = float(np.max(lag.real[low]))
+        plain = _first(_branches(r[("sweep", "noprecone", a)]), "lag")
+        lag_max_low["fig3 without precone"] = float(np.max(plain.real))
+        lag_max_low["fig3 flap share at 0"] = float(
+            _first(_branches(r[("sweep", "fig3", a)]), "lag").fractions[0, 1])
         flap_s, lag_s = flap.eigenvalues[0], lag.eigenvalues[0]
         flap_zeta = -flap_s.real / abs(flap_s)
         lag_zeta = -lag_s.real / abs(lag_s)
@@ -769,7 +779,7 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
     by_drag = (first["lag_real_without_drag"] is not None
                and abs(first["lag_real_without_drag"]) < 0.5 * abs(first["lag_real"]))
     unstable_low = {k: v for k, v in first["lag_max_real_to_0.1"].items()
-                    if v is not None and v > 0}
+                    if k in _CASE_NAMES and v is not None and v > 0}
     verdict = ("Agrees" if heavily and by_drag and not unstable_low else
                "Partly agrees" if heavily else "Disagrees")
     text = (f"**{verdict}.** At θ = 0 ({AERO_NAMES[s.aero[0]]}) the flap mode has damping "
@@ -783,9 +793,15 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
         cases = ", ".join(f"`{_CASE_NAMES[k]}` (largest σ = {_f(v)}/rev)"
                           for k, v in unstable_low.items())
         text += (f" But the lag mode is not always stable at low pitch: it is unstable "
-                 f"somewhere in θ ≤ 0.1 rad for {cases} — the preconed blade's lag mode "
-                 "carries flap motion (Coriolis coupling of the coned blade), and the lift "
-                 "change with that flap motion feeds the lag.")
+                 f"somewhere in θ ≤ 0.1 rad for {cases}.")
+        if "fig3" in unstable_low:
+            plain = first["lag_max_real_to_0.1"]["fig3 without precone"]
+            share = first["lag_max_real_to_0.1"]["fig3 flap share at 0"]
+            text += (f" That blade is preconed (β_pc = 0.05): its lag branch holds "
+                     f"{100 * share:.0f} % flap kinetic energy already at θ = 0, and without "
+                     f"the precone its largest lag σ for θ ≤ 0.1 is {_f(plain)}/rev"
+                     + (" — the precone is the cause (see conclusion 3)." if plain <= 0 else
+                        "."))
     return [
         "## Conclusion 4: flap heavily, lag lightly damped at low pitch",
         "",
@@ -1130,8 +1146,10 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
         text += (f"θ_crit falls from {reference} at β_pc = {s.precones[0]:g} to "
                  f"{first['theta_crit'][strongest]:.4f} rad at β_pc = {strongest:g} "
                  f"({first['labels'][strongest]} root at {_f(first['frequencies'][strongest])}"
-                 "/rev): a few hundredths of a radian of precone do what no collective pitch "
-                 "in the range does. ")
+                 "/rev)" + (": a few hundredths of a radian of precone do what no collective "
+                            "pitch in the range does. " if base_crit is None else
+                            f": {strongest:g} rad of precone lower θ_crit by "
+                            f"{base_crit - first['theta_crit'][strongest]:.4f} rad. "))
     elif found:
         text += "Precone does not lower the critical pitch in the range studied. "
     text += (f"At θ = 0.2 rad the tip flap deflection changes by "
@@ -1181,9 +1199,9 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
                 high = [s.search[1] + 1.0 if v is None else v for v in found]
                 rising = bool(all(np.diff(high) >= 0) and high[-1] > high[0])
                 record[key]["rising"] = rising
-                label = next(results[d].label for d in s.drags if results[d].label)
+                label = ", ".join(results[d].label or "none" for d in s.drags)
                 statements.append(
-                    f"{AERO_NAMES[a]}, R̄ = {coupling:g} ({label} instability): θ_crit "
+                    f"{AERO_NAMES[a]}, R̄ = {coupling:g} (unstable mode: {label}): θ_crit "
                     f"{'rises' if rising else 'does not rise steadily'} from "
                     f"{_theta_crit_text_value(found[0], s)} to "
                     f"{_theta_crit_text_value(found[-1], s)} rad as cd0 goes from "
@@ -1199,8 +1217,12 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
                   "docs/theory.md §7.4); where θ_crit does not rise, the unstable mode is not "
                   "a lag mode, or the drag's steady lag deflection changes the coupling.")
     elif rising and all(rising):
-        reason = (" The mechanism is the seed's: profile drag adds the lag damping force "
-                  "−(γ/6)(cd0/a)·2U_T·v̇ (docs/theory.md §7.4).")
+        reason = (" Profile drag adds the lag damping force −(γ/6)(cd0/a)·2U_T·v̇ "
+                  "(docs/theory.md §7.4), the seed's mechanism; every instability found here "
+                  "is delayed by it.")
+    if any(v["theta_crit"].get(s.drags[0]) == s.search[0] for v in record.values()):
+        reason += (f" A θ_crit of exactly {s.search[0]:g} means a root that is neutral at "
+                   f"θ = {s.search[0]:g} without drag and unstable as soon as θ grows.")
     return [
         "## Conclusion 6: drag stabilizing",
         "",
@@ -1224,7 +1246,12 @@ def _section_models(s, r, figures, numbers) -> list:
                     for a, b in zip(sweep_g, sweep_q))
              for k, attr in (("w", "tip_flap"), ("v", "tip_lag"), ("phi", "tip_twist"),
                              ("inflow", "inflow"))}
+    sizes = {k: max(abs(getattr(a.equilibrium, attr)) for a in sweep_g)
+             for k, attr in (("w", "tip_flap"), ("v", "tip_lag"), ("phi", "tip_twist"),
+                             ("inflow", "inflow"))}
     record["max_equilibrium_difference"] = diffs
+    record["largest_equilibrium_value"] = sizes
+    share = {k: diffs[k] / sizes[k] for k in diffs}
     branches_g = _branches(r[("sweep", "eq15", g, 1.0)])
     branches_q = _branches(r[("sweep", "eq15", q, 1.0)])
     branch_rows = []
@@ -1257,9 +1284,12 @@ def _section_models(s, r, figures, numbers) -> list:
         "",
         f"* **Steady deflections** (`seed-fig2`, θ = 0 to {s.theta_stop}): the largest "
         f"differences are {_f(diffs['w'])} R in tip w, {_f(diffs['v'])} R in tip v, "
-        f"{_f(diffs['phi'])} rad in tip φ and {_f(diffs['inflow'])} in λ. Greenberg's "
-        "pitching moment includes a steady part (the rotation of the section about its span "
-        "axis) that twists the tip; the flap and lag deflections hardly change.",
+        f"{_f(diffs['phi'])} rad in tip φ and {_f(diffs['inflow'])} in λ, i.e. "
+        f"{100 * share['w']:.1f} %, {100 * share['v']:.1f} %, {100 * share['phi']:.0f} % and "
+        f"{100 * share['inflow']:.1f} % of their largest values. The twist differs most: "
+        "Greenberg's pitching moment has a steady part, U_T times the rotation of the section "
+        "about its deflected span axis (docs/theory.md §7.4), that the quasi-steady model "
+        "lacks.",
         f"* **Damping at θ = {s.thetas[at]}** (`seed-eq15`, R̄ = 1), σ [/rev]:",
         "",
         *_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "ω Greenberg",
@@ -1319,7 +1349,7 @@ _SECTIONS = [
     (_section_vibration_fig4, {("simulate", "fig4"), ("sweep", "fig4")}, "Fig. 4"),
     (_section_verification, {("critical", "eq15")}, "the verification"),
     (_section_conclusion4, {("sweep", "eq15"), ("sweep", "nodrag"), ("sweep", "fig3"),
-                            ("sweep", "fig4")}, "conclusion 4"),
+                            ("sweep", "fig4"), ("sweep", "noprecone")}, "conclusion 4"),
     (_section_conclusion5, {("sweep", "eq15"), ("critical", "eq15")}, "conclusion 5"),
     (_section_conclusion1, {("sweep", "torsion"), ("frequency",), ("critical", "kappa")},
      "conclusion 1"),
