@@ -540,7 +540,15 @@ def eigen_point(case: Case, thetas) -> dict:
 
     The equilibria are continued from θ = 0 exactly as :func:`hingeless.stability.sweep`
     does along :func:`_theta_path`; the roots are tracked along the whole path
-    (:func:`hingeless.tracking.track_branches`, first θ in ascending frequency).
+    (:func:`hingeless.tracking.track_branches`, first θ in ascending frequency). A failed
+    continuation step ends the point: the θ values reached keep their results.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    thetas : sequence of float
+        Ascending pitch angles [rad].
 
     Returns
     -------
@@ -627,8 +635,7 @@ def eigen_point(case: Case, thetas) -> dict:
     top = np.argmax(np.nan_to_num(fractions, nan=-1.0), axis=2)
     present = ~np.isnan(real)
     label = np.where(present, top, -1).astype(np.int8)
-    mixed = present & (np.nan_to_num(np.max(np.nan_to_num(fractions, nan=0.0), axis=2))
-                       < MIXED_THRESHOLD)
+    mixed = present & (np.max(np.nan_to_num(fractions, nan=0.0), axis=2) < MIXED_THRESHOLD)
     first = solved[0]
     modes = np.zeros((equations.size, branches), dtype=complex)
     index0 = tracked.index[0]
@@ -644,6 +651,13 @@ def eigen_point(case: Case, thetas) -> dict:
 
 def critical_point(case: Case, theta_range) -> dict:
     """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    theta_range : (float, float)
+        Search range (start, stop) [rad].
 
     Returns
     -------
@@ -679,6 +693,13 @@ def critical_point(case: Case, theta_range) -> dict:
 
 def run_chunk(spec: SweepSpec, index: int) -> list:
     """Compute the grid points of chunk ``index`` (the task a worker runs).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    index : int
+        Chunk number, 0 to ``spec.chunks - 1``.
 
     Returns
     -------
