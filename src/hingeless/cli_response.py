@@ -220,8 +220,7 @@ def _print_response(case, response, outputs, plot) -> None:
                        "lrrr", indent="  "):
         _out(line)
     _out()
-    _out(("stopped: " if response.reached_bound else "") + response.message
-         + ("" if response.success else " (FAILED)"))
+    _out(response.message + ("" if response.success else " (FAILED)"))
     for path, _ in outputs:
         _out(f"wrote {path}")
     if plot is not None:
