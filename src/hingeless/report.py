@@ -95,8 +95,8 @@ class ReportSettings:
     modes: int = 6
     theta_step: float = 0.01
     theta_stop: float = 0.5
-    duration: float = 10.0
-    rtol: float = 1e-5
+    duration: float = 8.0
+    rtol: float = 3e-5
     disturbance: dict = field(default_factory=lambda: {"tip_lag": 1e-3})
     convergence_modes: tuple = tuple(range(1, 11))
     kappas: tuple = (0.001, 0.0018, 0.0058)
