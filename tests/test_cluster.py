@@ -29,6 +29,12 @@ def serial():
     return {"eigen": sweeps.sweep(**EIGEN), "critical": sweeps.sweep(**CRITICAL)}
 
 
+def test_local_processes_match_serial(serial):
+    # First in the file: the worker processes are forked before any dask thread runs.
+    identical(sweeps.sweep(**EIGEN, workers=2), serial["eigen"])
+    identical(sweeps.sweep(**CRITICAL, workers=2), serial["critical"])
+
+
 @pytest.fixture(scope="module")
 def cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
@@ -59,10 +65,6 @@ def test_dask_cluster_writes_and_resumes_a_store(serial, cluster, tmp_path):
     ds = sweeps.sweep(**EIGEN, out=out, resume=True, executor=client.get_executor())
     identical(ds, serial["eigen"])
     identical(xr.load_dataset(out), serial["eigen"])
-
-
-def test_local_processes_match_serial(serial):
-    identical(sweeps.sweep(**EIGEN, workers=2), serial["eigen"])
 
 
 def test_scheduler_option_of_the_command(cluster, tmp_path):
