@@ -228,7 +228,8 @@ def main(argv):
     print(f"   per operating point / numpy.linalg.eig   {p['per_point_over_eig']:6.2f}"
           f"   (target <= 3; {p['per_point_seconds'] * 1e3:.2f} ms / "
           f"{p['eig_seconds'] * 1e3:.3f} ms)")
-    print(f"   hingeless.stability.sweep, same points   {p['stability_sweep_per_point_over_eig']:6.2f}")
+    old = p["stability_sweep_per_point_over_eig"]
+    print(f"   hingeless.stability.sweep, same points   {old:6.2f}")
     for name, ratio in p["parts_over_eig"].items():
         print(f"     {name:<52s} {ratio:6.2f} x eig")
     print(f"     Newton iterations per point: {p['newton_iterations_per_point']:.1f}")

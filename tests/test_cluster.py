@@ -1,6 +1,8 @@
 """Scale-out: local processes and a real in-process dask.distributed cluster give results
 identical to the serial run, through the same concurrent.futures code path."""
 
+import concurrent.futures as cf
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -45,7 +47,7 @@ def cluster():
 
 def test_dask_cluster_matches_serial(serial, cluster):
     _, client = cluster
-    executor = client.get_executor()
+    executor = client.get_executor(pure=False)
     identical(sweeps.sweep(**EIGEN, executor=executor), serial["eigen"])
     identical(sweeps.sweep(**CRITICAL, executor=executor), serial["critical"])
     # Both workers took part.
@@ -61,8 +63,10 @@ def test_dask_cluster_writes_and_resumes_a_store(serial, cluster, tmp_path):
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**EIGEN, out=out, executor=client.get_executor(), progress=stop)
-    ds = sweeps.sweep(**EIGEN, out=out, resume=True, executor=client.get_executor())
+        sweeps.sweep(**EIGEN, out=out, executor=client.get_executor(pure=False),
+                     progress=stop)
+    ds = sweeps.sweep(**EIGEN, out=out, resume=True,
+                      executor=client.get_executor(pure=False))
     identical(ds, serial["eigen"])
     identical(xr.load_dataset(out), serial["eigen"])
 
@@ -82,3 +86,27 @@ def test_scheduler_option_of_the_command(cluster, tmp_path):
 def test_unreachable_scheduler_is_a_clear_error():
     with pytest.raises(sweeps.SweepError, match="cannot connect to the dask scheduler"):
         sweeps.connect("tcp://127.0.0.1:9", timeout="1s")
+
+
+class CancelsOnce(cf.ThreadPoolExecutor):
+    """An executor whose first future of each chunk comes back cancelled (as dask does
+    when a pure task of the same key was cancelled by an earlier run)."""
+
+    def __init__(self):
+        super().__init__(max_workers=2)
+        self.seen = set()
+
+    def submit(self, fn, *args, **kwargs):
+        index = args[1]
+        if index not in self.seen:
+            self.seen.add(index)
+            future = cf.Future()
+            future.cancel()
+            future.set_running_or_notify_cancel()
+            return future
+        return super().submit(fn, *args, **kwargs)
+
+
+def test_a_task_cancelled_by_someone_else_is_submitted_again(serial):
+    with CancelsOnce() as executor:
+        identical(sweeps.sweep(**EIGEN, executor=executor), serial["eigen"])

@@ -177,7 +177,7 @@ def sweep_command(
             executor = None
             if scheduler is not None:
                 client = sweeps.connect(scheduler)
-                executor = client.get_executor()
+                executor = client.get_executor(pure=False)  # a task per submission
             dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
                                        executor=executor, progress=bar)
         finally:

@@ -777,6 +777,7 @@ def _execute(spec: SweepSpec, todo: Sequence[int], executor: cf.Executor, on_res
     """
     pending: dict = {}
     queue = iter(todo)
+    retries: dict = {}
 
     def refill():
         for index in queue:
@@ -790,7 +791,17 @@ def _execute(spec: SweepSpec, todo: Sequence[int], executor: cf.Executor, on_res
             done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: pending[f]):
                 index = pending.pop(future)
-                on_result(index, future.result())
+                try:
+                    records = future.result()
+                except cf.CancelledError:
+                    # Cancelled by someone else (e.g. dask cancelling the same task of an
+                    # earlier, interrupted run): submit it again, a few times at most.
+                    retries[index] = retries.get(index, 0) + 1
+                    if retries[index] > 3:
+                        raise
+                    pending[executor.submit(run_chunk, spec, index)] = index
+                    continue
+                on_result(index, records)
             refill()
     finally:
         for future in pending:
@@ -898,7 +909,10 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     workers : int, optional
         Run on this many local processes (a ProcessPoolExecutor).
     executor : concurrent.futures.Executor, optional
-        Run the chunks on this executor, e.g. ``distributed.Client(...).get_executor()``.
+        Run the chunks on this executor, e.g.
+        ``distributed.Client(...).get_executor(pure=False)`` (``pure=False``: every
+        submission is a task of its own, so a resumed sweep never meets the cancelled
+        tasks of the run it resumes).
     progress : callable, optional
         Called as ``progress(done, total)`` (grid points) when the sweep starts and after
         every chunk.
