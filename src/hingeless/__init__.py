@@ -22,6 +22,7 @@ from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
 from .errors import CaseFileError, ConvergenceError, HingelessError, ParameterError
 from .parameters import BUILTIN_CASES, Blade, Case, Options, builtin_case, load_case
 from .response import Response, simulate
+from .sweeps import sweep
 from .stability import CriticalPitch, Root, Stability, analyze
 
 __version__ = "0.1.0"
@@ -31,7 +32,7 @@ __all__ = [
     "BladeEquations", "Equilibrium", "solve_equilibrium", "solve_equilibria",
     "Stability", "Root", "analyze", "CriticalPitch",
     "build_equations", "equilibrium", "equilibria", "stability", "stability_sweep",
-    "frequencies", "critical_pitch", "Response", "simulate",
+    "frequencies", "critical_pitch", "Response", "simulate", "sweep",
     "HingelessError", "ParameterError", "CaseFileError", "ConvergenceError",
     "__version__",
 ]

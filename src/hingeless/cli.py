@@ -526,4 +526,8 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    # Run the imported module's app: ``python -m hingeless.cli`` executes this file as
+    # __main__, a second copy on which the command modules did not register.
+    from hingeless.cli import main as _main
+
+    _main()

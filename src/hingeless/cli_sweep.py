@@ -345,17 +345,3 @@ def _report(spec, ds, out, json_output) -> None:
     if failed:
         _err(f"hingeless: {failed} grid point{'s' if failed != 1 else ''} failed to converge;"
              " see the 'message' variable")
-
-
-
-def _register_on_main() -> None:
-    """Also register on ``app`` of ``python -m hingeless.cli``, whose module is ``__main__``
-    (a second copy of :mod:`hingeless.cli`, not the one imported above)."""
-    main = sys.modules.get("__main__")
-    spec = getattr(main, "__spec__", None)
-    if spec is not None and spec.name == "hingeless.cli" and hasattr(main, "app") \
-            and main.app is not app:
-        main.app.command("sweep")(sweep_command)
-
-
-_register_on_main()

@@ -216,7 +216,8 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     )
 
 
-def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None) -> list:
+def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
+          history=None) -> list:
     """Equilibrium and stability along a sequence of pitch angles, by continuation.
 
     Each Newton solve starts from a polynomial extrapolation of the last solutions and the
@@ -230,13 +231,17 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None) 
         Pitch angles in the order to visit them [rad].
     start : Stability, optional
         A solved neighbour to continue from.
+    history : list of Stability, optional
+        Up to three solved neighbours, oldest first (instead of ``start``).
 
     Returns
     -------
     list of Stability
     """
     out = []
-    history = [] if start is None else [start]
+    if history is None:
+        history = [] if start is None else [start]
+    history = list(history)[-3:]
     for theta in np.atleast_1d(np.asarray(thetas, dtype=float)):
         jacobian = None
         if history:  # the static Jacobian, extrapolated linearly in θ from the last two
@@ -348,9 +353,11 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     at_start = tuple(r for r in first.roots if r.real > UNSTABLE_TOLERANCE)
     was_unstable = first.eigenvalues.real > UNSTABLE_TOLERANCE
     before = first
+    recent = [first]
     bracket = None
     for theta in thetas[1:]:
-        now = sweep(equations, [theta], start=before)[0]
+        now = sweep(equations, [theta], history=recent)[0]
+        recent = (recent + [now])[-3:]
         evaluations += 1
         index = match_roots(before.eigenvalues, now.eigenvalues)
         crossing = [

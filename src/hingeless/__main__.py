@@ -1,0 +1,5 @@
+"""``python -m hingeless``: the command line."""
+
+from hingeless.cli import main
+
+main()
