@@ -183,6 +183,27 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
     return values[order], vectors[:, order], fractions[order]
 
 
+def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium):
+    """Linearization, eigen-analysis and static Jacobian at an equilibrium (no records).
+
+    Returns
+    -------
+    mass, damping, stiffness : ndarray
+    eigenvalues, modes, fractions : ndarray
+        As :func:`eigen_analysis`.
+    static_jacobian : ndarray
+        Exact Jacobian of the static problem in (q, λ), for continuation.
+    """
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
+                                                                  with_inflow=True)
+    values, modes, fractions = eigen_analysis(
+        mass, damping, stiffness, equations.structural_mass, equations.directions
+    )
+    jacobian = equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam)
+    return mass, damping, stiffness, values, modes, fractions, jacobian
+
+
 def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     """Linearize about an equilibrium and solve the eigenproblem.
 
@@ -195,11 +216,8 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     -------
     Stability
     """
-    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
-                                                                  with_inflow=True)
-    values, modes, fractions = eigen_analysis(
-        mass, damping, stiffness, equations.structural_mass, equations.directions
+    mass, damping, stiffness, values, modes, fractions, jacobian = linear_analysis(
+        equations, equilibrium
     )
     roots = []
     for value, frac in zip(values, fractions):
@@ -212,8 +230,26 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     return Stability(
         equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
         eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
-        static_jacobian=equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam),
+        static_jacobian=jacobian,
     )
+
+
+def continue_equilibrium(equations: BladeEquations, theta: float, history) -> Equilibrium:
+    """Equilibrium at θ continued from up to three solved neighbours, oldest first.
+
+    The neighbours are any objects with ``theta``, ``equilibrium`` and ``static_jacobian``
+    (a :class:`Stability`, for example). The start is a Lagrange extrapolation of their
+    solutions and their static Jacobian extrapolated linearly in θ (see ``_newton``).
+    """
+    jacobian = None
+    if history:
+        jacobian = history[-1].static_jacobian
+        if len(history) > 1 and history[-1].theta != history[-2].theta:
+            ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
+            jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
+    return solve_equilibria(
+        equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
+    )[0]
 
 
 def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
@@ -243,16 +279,7 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
         history = [] if start is None else [start]
     history = list(history)[-3:]
     for theta in np.atleast_1d(np.asarray(thetas, dtype=float)):
-        jacobian = None
-        if history:  # the static Jacobian, extrapolated linearly in θ from the last two
-            jacobian = history[-1].static_jacobian
-            if len(history) > 1 and history[-1].theta != history[-2].theta:
-                ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
-                jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
-        equilibrium = solve_equilibria(
-            equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
-        )[0]
-        result = analyze(equations, equilibrium)
+        result = analyze(equations, continue_equilibrium(equations, theta, history))
         out.append(result)
         history = (history + [result])[-3:]
     return out

@@ -41,10 +41,15 @@ import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
 from .equations import DIRECTIONS
-from .equilibrium import solve_equilibria
 from .errors import ConvergenceError, HingelessError, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
-from .stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch, eigen_analysis
+from .stability import (
+    MIXED_THRESHOLD,
+    UNSTABLE_TOLERANCE,
+    continue_equilibrium,
+    critical_pitch,
+    linear_analysis,
+)
 from .store import StoreError, SweepStore, write_netcdf
 from .tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
@@ -508,28 +513,13 @@ class _Solved:
 def _analyze(equations, equilibrium) -> _Solved:
     """:func:`hingeless.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
-    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
-                                                                  with_inflow=True)
-    values, modes, fractions = eigen_analysis(
-        mass, damping, stiffness, equations.structural_mass, equations.directions
-    )
-    jacobian = equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam)
-    return _Solved(float(theta), equilibrium, values, modes, fractions, jacobian)
+    _, _, _, values, modes, fractions, jacobian = linear_analysis(equations, equilibrium)
+    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian)
 
 
 def _continue(equations, theta, history):
     """One continuation step, as :func:`hingeless.stability.sweep` makes it."""
-    jacobian = None
-    if history:  # the static Jacobian, extrapolated linearly in θ from the last two
-        jacobian = history[-1].static_jacobian
-        if len(history) > 1 and history[-1].theta != history[-2].theta:
-            ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
-            jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
-    equilibrium = solve_equilibria(
-        equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
-    )[0]
-    return _analyze(equations, equilibrium)
+    return _analyze(equations, continue_equilibrium(equations, theta, history))
 
 
 _FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
