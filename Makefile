@@ -24,6 +24,7 @@ demo: venv
 	$(VENV)/bin/hingeless equilibrium --case $(CASE) --theta $(THETA)
 	$(VENV)/bin/hingeless stability --case $(CASE) --theta $(THETA)
 	$(VENV)/bin/hingeless flutter --case $(CASE)
+	$(VENV)/bin/hingeless flutter --case $(CASE) --set aero=quasi-steady
 
 test: venv
 	$(VENV)/bin/python -m pytest -q
