@@ -94,3 +94,23 @@ def test_linearization_equals_finite_differences(settings):
     # Central differences: truncation ~1e-12, rounding ~1e-16·|R|/step with |R| ~ 1e2.
     for exact, fd in ((K, K_fd), (C, C_fd), (M, M_fd)):
         assert np.abs(exact - fd).max() <= 1e-7 * max(1.0, np.abs(exact).max())
+
+
+@pytest.mark.parametrize("settings", [{}, {"aero": "quasi-steady"}, {"precone": 0.1, "coupling": 0.4},
+                                      {"model": "rigid"}])
+def test_residual_is_quadratic_in_the_rates(settings):
+    # linearize() takes C as a central difference with a unit step, exact only if R is a
+    # quadratic polynomial in q̇; a cubic term would make steps 1 and 3 disagree with the
+    # complex-step derivative.
+    from hingeless.equations import COMPLEX_STEP
+
+    eqs = h.build_equations("seed-eq15", **settings)
+    eq = h.equilibria(eqs, [0.4])[0]
+    q, n = eq.coordinates, eqs.size
+    exact = eqs.residual(q, np.eye(n) * 1j * COMPLEX_STEP, theta=eq.theta,
+                         inflow=eq.inflow).imag.T / COMPLEX_STEP
+    _, damping, _ = eqs.linearize(q, eq.theta, eq.inflow)
+    rows = eqs.residual(q, np.vstack([3 * np.eye(n), -3 * np.eye(n)]), theta=eq.theta,
+                        inflow=eq.inflow)
+    for candidate in (damping, (rows[:n] - rows[n:]).T / 6):
+        assert np.abs(candidate - exact).max() <= 1e-13 * np.abs(exact).max()

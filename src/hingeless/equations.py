@@ -8,7 +8,8 @@
 the Galerkin projection of the flap, lag and torsion equations of ``docs/theory.md``
 (sections "Equations of motion" and "Aerodynamics"). The equilibrium (Newton), the
 linearization (M, C, K) and the time integration all call :meth:`BladeEquations.residual`;
-derivatives are complex-step derivatives of that same function, exact to rounding.
+derivatives are exact to rounding: complex-step in q and λ, the exact central difference in
+q̇ (R is quadratic in the rates) and the exact difference in q̈ (R is linear in them).
 
 Generalized coordinates are ordered ``q = (V_1..V_N, W_1..W_N, Φ_1..Φ_N)``: lag, flap,
 torsion. For the rigid-blade model ``q = (ζ, β)``.
@@ -465,7 +466,11 @@ class BladeEquations:
             stiffness, inflow_column = rows[:n].T, rows[n]
         else:
             stiffness = self.residual(q + eye, theta=theta, inflow=inflow).imag.T / h
-        damping = self.residual(q, eye, theta=theta, inflow=inflow).imag.T / h
+        # R is a quadratic polynomial in q̇ (docs/theory.md §11), so the central difference
+        # with a unit step is exact: the even part cancels, in cheaper real arithmetic.
+        unit = np.eye(n)
+        rows = self.residual(q, np.vstack([unit, -unit]), theta=theta, inflow=inflow)
+        damping = 0.5 * (rows[:n] - rows[n:]).T
         # R is linear in q̈, so M needs no complex step: R(q, 0, e_k) − R(q, 0, 0) is exact up
         # to the rounding of the q̈-free part (relative 1e-16), in cheaper real arithmetic.
         unit = np.vstack([np.eye(n), np.zeros(n)])
