@@ -248,7 +248,7 @@ def test_mass_matrix_dependence_on_the_state(settings, constant):
     assert motion.constant_mass is constant
     q = state.coordinates + 0.05
     qd = np.full(equations.size, 0.1)
-    mass = motion._mass_and_base(q, qd)[0]
+    mass = equations.mass_and_force(q, qd, theta=state.theta, inflow=state.inflow)[0]
     change = np.max(np.abs(mass - motion.mass))
     assert bool(change < 1e-13) is constant
 

@@ -166,6 +166,9 @@ class BladeEquations:
             self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
             self.torsion_stiffness = blade.kappa + blade.trapeze_ratio * mu2 * self.tension_base
 
+        # Compliance constants of the bending model (see _bending).
+        self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+
         # Structural mass of each coordinate (diagonal: the shapes are orthonormal), used for
         # kinetic-energy fractions of eigenvectors.
         if self.rigid:
@@ -197,7 +200,7 @@ class BladeEquations:
         (∂U/∂w″, ∂U/∂v″) and ∂U/∂ϑ.
         """
         coupling = self.coupling
-        inv_flap, inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+        inv_flap, inv_lag = self._inv_flap, self._inv_lag
         diff = inv_lag - inv_flap
         s, c = sin_cos
         s_ww = coupling * (c * c * inv_flap + s * s * inv_lag) + (1.0 - coupling) * inv_flap
@@ -335,14 +338,13 @@ class BladeEquations:
         tension = self.tension_base - (c * s) * next(to_tip)
         if moving:
             tension = tension + (2.0 * c) * next(to_tip)
-        lag_slope_term, flap_slope_term = tension * v1, tension * w1
         if aero:
             tension = tension + next(to_tip)
-            lag_slope_term, flap_slope_term = tension * v1, tension * w1
-            if self.aero.unsteady:
-                moment_to_tip = next(to_tip)
-                lag_slope_term = lag_slope_term - moment_to_tip * w2
-                flap_slope_term = flap_slope_term + moment_to_tip * v2
+        lag_slope_term, flap_slope_term = tension * v1, tension * w1
+        if aero and self.aero.unsteady:
+            moment_to_tip = next(to_tip)
+            lag_slope_term = lag_slope_term - moment_to_tip * w2
+            flap_slope_term = flap_slope_term + moment_to_tip * v2
 
         batch = np.broadcast_shapes(*(np.shape(a) for a in (lag_force, flap_force, lag_slope_term,
                                                             flap_slope_term)))[0]
@@ -401,11 +403,14 @@ class BladeEquations:
         )
 
     # ------------------------------------------------------------------ derivatives
+    def _inflow_row(self, q, theta, inflow):
+        """Last equation of the static problem: the inflow balance, or λ = 0 in vacuo."""
+        return self.inflow_residual(q, theta, inflow) if self.has_aero else inflow
+
     def static_residual(self, q, theta, inflow):
         """Residual of the static problem in z = (q, λ): (R(q, 0, 0), inflow balance)."""
         rows = self.residual(q, theta=theta, inflow=inflow)
-        lam_row = self.inflow_residual(q, theta, inflow) if self.has_aero else inflow
-        return np.append(rows, lam_row)
+        return np.append(rows, self._inflow_row(q, theta, inflow))
 
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).
@@ -423,11 +428,7 @@ class BladeEquations:
         z = np.concatenate([q, [inflow]]) + eye  # row k perturbs unknown k
         qs, lams = z[:, :n], z[:, n]
         rows = self.residual(qs, theta=theta, inflow=lams)
-        if self.has_aero:
-            lam_row = self.inflow_residual(qs, theta, lams)
-        else:
-            lam_row = lams
-        full = np.concatenate([rows, lam_row[:, None]], axis=1)
+        full = np.concatenate([rows, self._inflow_row(qs, theta, lams)[:, None]], axis=1)
         jac = full.imag.T / h
         return full[0].real, jac
 
@@ -471,14 +472,21 @@ class BladeEquations:
         unit = np.eye(n)
         rows = self.residual(q, np.vstack([unit, -unit]), theta=theta, inflow=inflow)
         damping = 0.5 * (rows[:n] - rows[n:]).T
-        # R is linear in q̈, so M needs no complex step: R(q, 0, e_k) − R(q, 0, 0) is exact up
-        # to the rounding of the q̈-free part (relative 1e-16), in cheaper real arithmetic.
-        unit = np.vstack([np.eye(n), np.zeros(n)])
-        rows = self.residual(q, None, unit, theta=theta, inflow=inflow)
-        mass = (rows[:n] - rows[n]).T
+        mass, _ = self.mass_and_force(q, None, theta=theta, inflow=inflow)
         if with_inflow:
             return mass, damping, stiffness, inflow_column
         return mass, damping, stiffness
+
+    def mass_and_force(self, q, qd=None, *, theta, inflow):
+        """M(q, q̇) = ∂R/∂q̈ and R(q, q̇, 0), from one real batch of n + 1 rows.
+
+        R is linear in q̈, so column k of M is R(q, q̇, e_k) − R(q, q̇, 0), exact up to the
+        rounding of the q̈-free part (relative 1e-16); no complex step is needed.
+        """
+        n = self.size
+        unit = np.vstack([np.eye(n), np.zeros(n)])
+        rows = self.residual(q, qd, unit, theta=theta, inflow=inflow)
+        return (rows[:n] - rows[n]).T, rows[n]
 
     def static_jacobian_from(self, stiffness, inflow_column, q, theta, inflow):
         """The static Jacobian in z = (q, λ) assembled from K and ∂R/∂λ of a linearization."""
@@ -486,13 +494,9 @@ class BladeEquations:
         jac = np.empty((n + 1, n + 1))
         jac[:n, :n] = stiffness
         jac[:n, n] = inflow_column
-        if self.has_aero:
-            h = COMPLEX_STEP
-            z = np.concatenate([q, [inflow]]) + np.eye(n + 1) * (1j * h)
-            jac[n] = self.inflow_residual(z[:, :n], theta, z[:, n]).imag / h
-        else:
-            jac[n] = 0.0
-            jac[n, n] = 1.0
+        h = COMPLEX_STEP
+        z = np.concatenate([q, [inflow]]) + np.eye(n + 1) * (1j * h)
+        jac[n] = self._inflow_row(z[:, :n], theta, z[:, n]).imag / h
         return jac
 
     # ------------------------------------------------------------------ outputs

@@ -38,6 +38,7 @@ from scipy.optimize import brentq
 from .equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from .errors import ParameterError
+from .stability import state_matrix
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -404,25 +405,20 @@ class _Motion:
         self.inflow = equilibrium.inflow
         self.base = np.concatenate([np.asarray(equilibrium.coordinates, dtype=float),
                                     np.zeros(n)])
-        self.unit = np.vstack([np.eye(n), np.zeros(n)])
         # R is linear in q̈ with a coefficient that depends on the state only through the
         # unsteady (Greenberg) aerodynamic terms; otherwise M is constant and one residual
         # row per evaluation suffices.
         self.constant_mass = not (equations.has_aero and equations.aero.unsteady)
-        self.mass = self._mass_and_base(self.base[:n], self.base[n:])[0]
+        self.mass = equations.mass_and_force(self.base[:n], self.base[n:], theta=self.theta,
+                                             inflow=self.inflow)[0]
         self.evaluations = 0
-
-    def _mass_and_base(self, q, qd):
-        rows = self.equations.residual(q, qd, self.unit, theta=self.theta, inflow=self.inflow)
-        base = rows[self.n]
-        return (rows[:self.n] - base).T, base
 
     def mass_and_force(self, q, qd):
         """M(q, q̇) and R(q, q̇, 0)."""
         if self.constant_mass:
             return self.mass, self.equations.residual(q, qd, theta=self.theta,
                                                       inflow=self.inflow)
-        return self._mass_and_base(q, qd)
+        return self.equations.mass_and_force(q, qd, theta=self.theta, inflow=self.inflow)
 
     def rhs(self, t, y):
         self.evaluations += 1
@@ -448,8 +444,7 @@ class _Motion:
         qds = np.vstack([np.broadcast_to(qd + 0j, (n, n)), qd + step])
         rows = self.equations.residual(qs, qds, acceleration, theta=self.theta,
                                        inflow=self.inflow).imag / h
-        lower = -np.linalg.solve(mass, np.hstack([rows[:n].T, rows[n:].T]))
-        return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
+        return state_matrix(mass, rows[n:].T, rows[:n].T)
 
 
 def _tip_deviation(equations, y):
@@ -643,7 +638,6 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
 
 def _linear_run(equations, matrices, y0, grid, bound):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid."""
-    from .stability import state_matrix
 
     mass, damping, stiffness = matrices
     a = state_matrix(mass, damping, stiffness)
@@ -765,7 +759,8 @@ def jacobi_integral(equations: BladeEquations, equilibrium: Equilibrium, coordin
     motion = _Motion(equations, equilibrium)
     kinetic = np.empty(k)
     for i in range(k):
-        mass = motion.mass if motion.constant_mass else motion._mass_and_base(q[i], qd[i])[0]
+        mass = motion.mass if motion.constant_mass else equations.mass_and_force(
+            q[i], qd[i], theta=equilibrium.theta, inflow=equilibrium.inflow)[0]
         kinetic[i] = 0.5 * qd[i] @ mass @ qd[i]
     out = kinetic + potential
     return out[0] if np.ndim(coordinates) == 1 else out
