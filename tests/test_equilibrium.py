@@ -140,3 +140,14 @@ def test_continuation_matches_a_direct_solve():
     direct = h.solve_equilibrium(eqs, 0.3)
     assert path[1].theta == 0.3
     np.testing.assert_allclose(path[1].coordinates, direct.coordinates, atol=1e-12)
+
+
+def test_continuation_path():
+    from hingeless.equilibrium import continuation_path
+
+    path, indices = continuation_path([0.2, 0.2, 0.23, 0.1])
+    assert path[0] == 0.0
+    assert [path[i] for i in indices] == [0.2, 0.2, 0.23, 0.1]
+    steps = np.abs(np.diff(path))
+    assert steps.max() <= 0.05 + 1e-15 and steps.min() > 0  # no repeated points
+    assert len(path) == 1 + 4 + 1 + 3  # 0.2/0.05 is 4 steps despite rounding

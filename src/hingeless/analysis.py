@@ -11,7 +11,7 @@ import functools
 import numpy as np
 
 from .equations import BladeEquations
-from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
 from .stability import sweep as _sweep
@@ -104,26 +104,20 @@ def equilibrium(case: Case | str | None = None, theta: float = 0.0, **settings) 
 
 def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
     """Equilibria at each pitch of ``thetas`` [rad], continued from θ = 0 in steps ≤ 0.05."""
+    return _along_path(solve_equilibria, equations, thetas)
+
+
+def _along_path(solver, equations, thetas):
+    """``solver(equations, path)`` on one continuation path through the sorted ``thetas``,
+    returned in the order of ``thetas``."""
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
-    order = np.argsort(thetas)
-    path = _path(thetas[order])
-    solved = solve_equilibria(equations, path)
-    lookup = {eq.theta: eq for eq in solved}
+    order = np.argsort(thetas, kind="stable")
+    path, indices = continuation_path(thetas[order])
+    solved = solver(equations, path)
     out = [None] * len(thetas)
-    for index in order:
-        out[index] = lookup[float(thetas[index])]
+    for position, index in zip(order, indices):
+        out[position] = solved[index]
     return out
-
-
-def _path(sorted_thetas, step=0.05):
-    """Continuation path from 0 through the sorted targets, with steps of at most ``step``."""
-    path = []
-    current = 0.0
-    for target in sorted_thetas:
-        count = int(np.ceil(abs(target - current) / step))
-        path.extend(np.linspace(current, target, count + 1)[1:] if count else [target])
-        current = target
-    return [float(t) for t in ([0.0] + path)]
 
 
 def stability(case: Case | str | None = None, theta: float = 0.0, **settings) -> Stability:
@@ -134,12 +128,7 @@ def stability(case: Case | str | None = None, theta: float = 0.0, **settings) ->
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation."""
-    eqs = build_equations(case, **settings)
-    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
-    order = np.argsort(thetas)
-    path = _path(thetas[order])
-    solved = {st.theta: st for st in _sweep(eqs, path)}
-    return [solved[float(t)] for t in thetas]
+    return _along_path(_sweep, build_equations(case, **settings), thetas)
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:

@@ -16,7 +16,11 @@ from scipy.linalg import lu_factor, lu_solve
 from .equations import BladeEquations
 from .errors import ConvergenceError
 
-__all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria"]
+__all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria", "continuation_path",
+           "CONTINUATION_STEP"]
+
+CONTINUATION_STEP = 0.05
+"""Largest pitch step when an equilibrium is reached by continuation from θ = 0 [rad]."""
 
 RESIDUAL_TOLERANCE = 1e-12
 """Converged when the largest residual is below this [generalized force, mΩ²R²]..."""
@@ -95,9 +99,12 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
         return z, norm, 0, False, None
     if norm < RESIDUAL_TOLERANCE:
         return z, norm, 0, True, jacobian
+    def exact_at(point):
+        return equations.static_jacobian(point[:n], theta, point[n])[1]
+
     current = jacobian is None  # is the Jacobian evaluated at the current z?
     if current:
-        _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+        jacobian = exact_at(z)
     try:
         factors = lu_factor(jacobian)
     except (ValueError, np.linalg.LinAlgError):
@@ -112,7 +119,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
             if np.isfinite(new_norm) and (new_norm <= 0.5 * norm or new_norm < RESIDUAL_TOLERANCE):
                 break
             if not current:  # stale Jacobian: refresh it here and retry the full step
-                _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+                jacobian = exact_at(z)
                 factors, current = lu_factor(jacobian), True
                 step, scale = lu_solve(factors, -residual), 1.0
                 continue
@@ -125,7 +132,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
             return z, norm, iteration, True, jacobian
         current = False
         if rate > 0.1:  # slow: Newton proper from here
-            _, jacobian = equations.static_jacobian(z[:n], theta, z[n])
+            jacobian = exact_at(z)
             factors, current = lu_factor(jacobian), True
     return z, norm, max_iterations, False, jacobian
 
@@ -268,3 +275,30 @@ def _extrapolate(equations, theta, history):
                 weight *= (theta - ej.theta) / (ei.theta - ej.theta)
         z += weight * np.append(ei.coordinates, ei.inflow)
     return z[:-1], z[-1]
+
+
+def continuation_path(targets, step: float = CONTINUATION_STEP):
+    """Continuation path from θ = 0 through ``targets`` in the order given.
+
+    Parameters
+    ----------
+    targets : sequence of float
+        Pitch angles to reach [rad].
+    step : float
+        Largest step [rad].
+
+    Returns
+    -------
+    path : list of float
+        0 first, then evenly spaced steps of at most ``step`` to each target in turn [rad].
+    indices : list of int
+        Position of each target in ``path``.
+    """
+    path, indices = [0.0], []
+    for target in (float(t) for t in targets):
+        current = path[-1]
+        count = int(np.ceil(abs(target - current) / step - 1e-9))
+        if target != current:
+            path.extend(float(t) for t in np.linspace(current, target, max(count, 1) + 1)[1:])
+        indices.append(len(path) - 1)
+    return path, indices

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .equations import DIRECTIONS, BladeEquations
-from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .errors import ConvergenceError, ParameterError
 
 __all__ = [
@@ -371,11 +371,8 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
     count = int(np.ceil((stop - start) / step)) + 1
     thetas = np.linspace(start, stop, count)
-    if start != 0.0:  # reach the start of the range by continuation from the hub-flat blade
-        approach = sweep(equations, np.linspace(0.0, start, int(np.ceil(abs(start) / 0.05)) + 1))
-        first = sweep(equations, [start], start=approach[-1])[0]
-    else:
-        first = sweep(equations, [start])[0]
+    # Reach the start of the range by continuation from the undeformed blade at θ = 0.
+    first = sweep(equations, continuation_path([start])[0])[-1]
     evaluations = 1
     at_start = tuple(r for r in first.roots if r.real > UNSTABLE_TOLERANCE)
     was_unstable = first.eigenvalues.real > UNSTABLE_TOLERANCE
@@ -396,18 +393,24 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
             k = max(crossing, key=lambda k: now.eigenvalues[index[k]].real)
             bracket = (before, now, before.eigenvalues[k], now.eigenvalues[index[k]])
             break
-        was_unstable = was_unstable[np.argsort(index)] if len(index) == len(now.eigenvalues) \
-            else now.eigenvalues.real > UNSTABLE_TOLERANCE
+        carried = np.zeros(len(now.eigenvalues), dtype=bool)
+        carried[index] = was_unstable  # each root's flag follows it to its continuation
+        was_unstable = carried
         before = now
     if bracket is None:
         return CriticalPitch(None, None, None, (float(start), float(stop)),
                              unstable_at_start=at_start, evaluations=evaluations)
 
     low, high, s_low, s_high = bracket
-    cache = {}
+    # The bracket ends are solved already: Brent's first two evaluations come from here.
+    cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
+             high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
 
     def tracked_real(theta):
         nonlocal evaluations
+        if theta in cache:
+            res, j = cache[theta]
+            return res.eigenvalues[j].real
         near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
         res = sweep(equations, [theta], start=near)[0]
         evaluations += 1
@@ -417,14 +420,13 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         cache[theta] = (res, j)
         return res.eigenvalues[j].real
 
-    if tracked_real(low.theta) >= 0.0:
+    if s_low.real >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
     else:
         theta_crit = brentq(tracked_real, low.theta, high.theta, xtol=tolerance,
                             rtol=4 * np.finfo(float).eps, maxiter=100)
-    if theta_crit not in cache:
-        tracked_real(theta_crit)
+    tracked_real(theta_crit)
     at, j = cache[theta_crit]
     root = at.roots[j]
     return CriticalPitch(

@@ -41,6 +41,7 @@ import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
 from .equations import DIRECTIONS
+from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from .stability import (
@@ -69,9 +70,6 @@ __all__ = [
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
-
-CONTINUATION_STEP = 0.05
-"""Largest θ step of the continuation between requested pitch angles [rad]."""
 
 GRID_FORMS = "NAME=START:STOP:COUNT or NAME=V1,V2,..."
 _MAX_COUNT = 1_000_000
@@ -470,28 +468,14 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
 
 
 def _theta_path(thetas):
-    """Continuation path from θ = 0 through the ascending targets.
+    """Continuation path from θ = 0 through the ascending targets
+    (:func:`hingeless.equilibrium.continuation_path`).
 
     Returns the path, the index in it where the tracked part starts (the first target) and
-    the path index of each target. Steps are at most :data:`CONTINUATION_STEP`.
+    the path index of each target.
     """
-    path = [0.0]
-
-    def walk_to(target):
-        current = path[-1]
-        count = int(np.ceil(abs(target - current) / CONTINUATION_STEP - 1e-9))
-        if count == 0:
-            return
-        path.extend(float(t) for t in np.linspace(current, target, count + 1)[1:])
-
-    first = thetas[0]
-    walk_to(first)
-    start = len(path) - 1
-    targets = [start]
-    for theta in thetas[1:]:
-        walk_to(theta)
-        targets.append(len(path) - 1)
-    return path, start, targets
+    path, targets = continuation_path(thetas, CONTINUATION_STEP)
+    return path, targets[0], targets
 
 
 def _message(exc: BaseException) -> str:
