@@ -114,3 +114,17 @@ def test_residual_is_quadratic_in_the_rates(settings):
                         inflow=eq.inflow)
     for candidate in (damping, (rows[:n] - rows[n:]).T / 6):
         assert np.abs(candidate - exact).max() <= 1e-13 * np.abs(exact).max()
+
+
+def test_greenberg_added_mass_is_symmetric_to_the_ordering():
+    # The apparent-mass force acts normal to the plate, (−θ₁, 1) in the section frame, so the
+    # added mass is symmetric at first order (docs/theory.md §7.4). Undeformed (θ = 0, no
+    # drag) it is exactly symmetric; at θ = 0.3 the off-diagonal added mass is ~4e-3 and the
+    # asymmetry (third-order terms the model drops, ∝ deflection²) stays below 2e-4. Resolving
+    # it along the disk normal instead would leave an O(θ b) asymmetry of ~4e-3.
+    flat = h.stability("seed-eq15", 0.0, drag_coefficient=0.0).mass
+    np.testing.assert_allclose(flat, flat.T, atol=1e-15)
+    pitched = h.stability("seed-eq15", 0.3, drag_coefficient=0.0).mass
+    off_diagonal = np.abs(pitched - np.diag(np.diag(pitched))).max()
+    assert off_diagonal > 3e-3
+    assert np.abs(pitched - pitched.T).max() < 2e-4
