@@ -29,10 +29,10 @@ import numpy as np
 import typer
 
 from hingeless import __version__
-from hingeless.analysis import build_equations, equilibria, resolve_case
+from hingeless.analysis import build_equations, equilibria, resolve_case, stability_sweep
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.parameters import Case, apply_settings, load_case
-from hingeless.stability import UNSTABLE_TOLERANCE, MIXED_THRESHOLD, analyze, critical_pitch
+from hingeless.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -281,11 +281,9 @@ def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stabilit
     """Equilibria (one continuation for the whole list) and, if asked, their stability."""
     if len(thetas) > 1:
         _progress(f"solving {len(thetas)} pitch angles ...", json_output)
-    eqs = build_equations(case)
-    states = equilibria(eqs, thetas)
-    if not with_stability:
-        return states
-    return [analyze(eqs, state) for state in states]
+    if with_stability:
+        return stability_sweep(case, thetas)
+    return equilibria(build_equations(case), thetas)
 
 
 def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
@@ -301,6 +299,24 @@ def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
         else:
             rows.append([str(index), root.label + mark, real, imag, damping, state])
     return rows, any_mixed
+
+
+def _root_tables(titles, root_lists, *, frequency_first: bool) -> None:
+    """One aligned table of roots per pitch, under its title, and the note on mixed roots."""
+    values = ["frequency [/rev]", "real [/rev]"] if frequency_first else ["real [/rev]",
+                                                                          "imag [/rev]"]
+    any_mixed = False
+    for title, roots in zip(titles, root_lists):
+        rows, mixed = _root_rows(roots, frequency_first=frequency_first)
+        any_mixed |= mixed
+        _out()
+        _out(title)
+        for line in _table(["#", "label", *values, "damping ratio", ""], rows, "rlrrrl",
+                           indent="  "):
+            _out(line)
+    if any_mixed:
+        _out()
+        _out(_mixed_note())
 
 
 def _mixed_note() -> str:
@@ -380,18 +396,7 @@ def frequencies(
                 _print_json({"theta": thetas[0], "roots": records[0]})
             return
         _out(_header(resolved))
-        any_mixed = False
-        for theta_value, roots in zip(thetas, ordered):
-            rows, mixed = _root_rows(roots, frequency_first=True)
-            any_mixed |= mixed
-            _out()
-            _out(_theta_deg(theta_value))
-            for line in _table(["#", "label", "frequency [/rev]", "real [/rev]",
-                                "damping ratio", ""], rows, "rlrrrl", indent="  "):
-                _out(line)
-        if any_mixed:
-            _out()
-            _out(_mixed_note())
+        _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
 
 
 @app.command()
@@ -458,18 +463,9 @@ def stability(
             })
             return
         _out(_header(resolved))
-        any_mixed = False
-        for theta_value, result in zip(thetas, results):
-            rows, mixed = _root_rows(result.roots, frequency_first=False)
-            any_mixed |= mixed
-            _out()
-            _out(f"{_theta_deg(theta_value)}: {'stable' if result.stable else 'UNSTABLE'}")
-            for line in _table(["#", "label", "real [/rev]", "imag [/rev]",
-                                "damping ratio", ""], rows, "rlrrrl", indent="  "):
-                _out(line)
-        if any_mixed:
-            _out()
-            _out(_mixed_note())
+        titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
+                  for t, r in zip(thetas, results)]
+        _root_tables(titles, [result.roots for result in results], frequency_first=False)
 
 
 @app.command()
