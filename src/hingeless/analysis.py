@@ -14,6 +14,7 @@ from .equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
+from .stability import lowest_block_mode
 from .stability import sweep as _sweep
 
 __all__ = [
@@ -72,13 +73,11 @@ def equivalent_rigid_frequencies(blade, modes: int = 6) -> tuple[float, float]:
     bare = replace(blade, lock_number=0.0, precone=0.0)
     eqs = BladeEquations(bare, Options(modes=modes, torsion="rigid"))
     mass, _, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
-    out = []
-    for direction in ("flap", "lag"):
-        idx = eqs.directions == direction
-        values = np.linalg.eigvals(np.linalg.solve(mass[np.ix_(idx, idx)],
-                                                    stiffness[np.ix_(idx, idx)]))
-        out.append(float(np.sqrt(np.min(values.real))))
-    return tuple(out)
+    return tuple(
+        float(np.sqrt(lowest_block_mode(mass, stiffness,
+                                        np.flatnonzero(eqs.directions == direction))[0]))
+        for direction in ("flap", "lag")
+    )
 
 
 @functools.lru_cache(maxsize=256)

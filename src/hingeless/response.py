@@ -38,7 +38,7 @@ from scipy.optimize import brentq
 from .equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from .errors import ParameterError
-from .stability import state_matrix
+from .stability import lowest_block_mode, state_matrix
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -320,10 +320,7 @@ def _allowed_text(equations: BladeEquations) -> str:
 def _direction_mode(equations, mass, stiffness, direction):
     """Lowest eigenvector of one direction's block of M⁻¹K, tip value 1."""
     index = np.flatnonzero(equations.directions == direction)
-    block_m = mass[np.ix_(index, index)]
-    block_k = stiffness[np.ix_(index, index)]
-    values, vectors = np.linalg.eig(np.linalg.solve(block_m, block_k))
-    vector = np.real(vectors[:, int(np.argmin(values.real))])
+    vector = lowest_block_mode(mass, stiffness, index)[1]
     tip_shape = equations.basis.tip_twist if direction == "torsion" \
         else equations.basis.tip_bending
     return index, vector / float(vector @ tip_shape)

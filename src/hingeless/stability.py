@@ -21,6 +21,7 @@ from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .errors import ConvergenceError, ParameterError
 
 __all__ = [
+    "lowest_block_mode",
     "MIXED_THRESHOLD",
     "Root",
     "Stability",
@@ -146,6 +147,22 @@ def state_matrix(mass, damping, stiffness) -> np.ndarray:
     n = mass.shape[0]
     lower = -np.linalg.solve(mass, np.hstack([stiffness, damping]))
     return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
+
+
+def lowest_block_mode(mass, stiffness, index):
+    """Lowest undamped mode of the block ``index`` of M q̈ + K q = 0 (other coordinates held).
+
+    Returns
+    -------
+    omega_squared : float
+        Smallest eigenvalue of M⁻¹K on the block [per rev²].
+    vector : ndarray
+        Its (real) eigenvector on the block.
+    """
+    block = np.ix_(index, index)
+    values, vectors = np.linalg.eig(np.linalg.solve(mass[block], stiffness[block]))
+    lowest = int(np.argmin(values.real))
+    return float(values[lowest].real), np.real(vectors[:, lowest])
 
 
 def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
