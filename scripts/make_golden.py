@@ -14,8 +14,12 @@ import hingeless as h
 
 CASES = {
     "greenberg-R0": {"coupling": 0.0},
+    "greenberg-R0-compliance": {"coupling": 0.0, "coupling_model": "compliance"},
     "quasi-steady-R1": {"aero": "quasi-steady"},
     "quasi-steady-R0": {"aero": "quasi-steady", "coupling": 0.0},
+    "quasi-steady-R0-compliance": {"aero": "quasi-steady", "coupling": 0.0,
+                                   "coupling_model": "compliance"},
+    "steady-R1": {"aero": "steady"},
     "greenberg-precone": {"precone": 0.05, "kappa": 0.0018},
 }
 

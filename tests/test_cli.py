@@ -219,16 +219,16 @@ def test_text_equilibrium_and_flutter():
 
 
 def test_text_flutter_summary_and_note_on_roots_unstable_at_start():
-    # Quasi-steady aerodynamics: flap-torsion flutter near 0.136 rad with 3 modes, and a
-    # high torsion root already (weakly) unstable at theta = 0.
-    result = run("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
+    # Steady strip theory (no pitch damping): flap-torsion flutter near 0.136 rad with 3
+    # modes, and a high torsion root already (weakly) unstable at theta = 0.
+    result = run("flutter", "--set", "aero=steady", "--set", "modes=3")
     assert result.exit_code == 0
     lines = result.stdout.splitlines()
     assert lines[1].startswith("theta_crit = 0.1")
     assert "rad (" in lines[1] and "deg), unstable mode: " in lines[1]
     assert lines[1].endswith("/rev")
     assert lines[2].startswith("note: ") and "already unstable at θ = 0 rad" in lines[2]
-    data = run_json("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
+    data = run_json("flutter", "--set", "aero=steady", "--set", "modes=3")
     assert data["theta_crit"] == pytest.approx(float(lines[1].split()[2]), abs=1e-5)
     assert data["unstable_at_start"] and "range" not in data
 

@@ -77,7 +77,7 @@ def test_rigid_blade_equilibrium_against_hand_written_equations(theta, coupling)
                                               full_output=True)
     assert status == 1, message
     eq = h.equilibrium("seed-eq15", theta, model="rigid", flap_frequency=flap,
-                       lag_frequency=lag, coupling=coupling, aero="quasi-steady")
+                       lag_frequency=lag, coupling=coupling, aero="steady")
     assert eq.tip_flap == pytest.approx(beta, abs=1e-10)
     assert eq.tip_lag == pytest.approx(zeta, abs=1e-10)
 
@@ -89,7 +89,7 @@ def test_linear_static_flap_deflection_against_a_beam_solution():
     # solver's own inflow λ (odd in θ), so that only the structure is compared.
     def deflection(theta):
         eq = h.equilibrium("seed-eq15", theta, torsion="rigid", coupling=0.0,
-                           aero="quasi-steady", drag_coefficient=0.0, modes=10)
+                           aero="steady", drag_coefficient=0.0, modes=10)
         return eq
 
     eq = deflection(theta)

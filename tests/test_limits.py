@@ -49,7 +49,8 @@ def test_structural_coupling_at_ninety_degrees(coupling):
     nu = 10.0
     lam_flap, lam_lag = 1 / nu**2, 4 / nu**2
     st = h.stability("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=lam_flap,
-                     lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
+                     lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12,
+                     coupling_model="compliance")
     # At 90° the blended compliance is diagonal: flap sees the series stiffness below.
     # Compare with the unpitched blade that has it as its flap stiffness.
     flap_stiffness = 1 / ((1 - coupling) / lam_flap + coupling / lam_lag)

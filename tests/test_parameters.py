@@ -75,8 +75,11 @@ def test_options_defaults():
         "inflow": "momentum",
         "torsion": "elastic",
         "model": "elastic",
+        "coupling_model": None,
     }
-    assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model")
+    assert options.resolved_coupling_model == "axes"
+    assert Options(model="rigid").resolved_coupling_model == "compliance"
+    assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model", "coupling_model")
 
 
 def test_blade_and_options_field_names_are_disjoint():
@@ -159,7 +162,7 @@ def test_error_message_examples():
     assert str(info.value) == "lambda_flap must be a finite number > 0, got -0.01"
     with pytest.raises(ParameterError) as info:
         Options(aero="foo")
-    assert str(info.value) == "aero must be one of 'greenberg', 'quasi-steady', got 'foo'"
+    assert str(info.value) == "aero must be one of 'greenberg', 'quasi-steady', 'steady', got 'foo'"
     with pytest.raises(ParameterError) as info:
         Blade(solidity=2)
     assert str(info.value) == "solidity must be a finite number > 0 and <= 1, got 2"

@@ -49,7 +49,7 @@ def lag_fit(response: Response):
 @pytest.fixture(scope="module")
 def uncoupled():
     """seed-eq15 with R̄ = 0: the least stable root is the first lag mode (1.19/rev)."""
-    return build_equations("seed-eq15", coupling=0.0)
+    return build_equations("seed-eq15", coupling=0.0, coupling_model="compliance")
 
 
 # --------------------------------------------------------------------------- consistency
@@ -367,6 +367,7 @@ def test_cli_simulate_text_and_files(tmp_path):
 
 def test_cli_simulate_growth_is_not_an_error():
     result = runner.invoke(app, ["simulate", "--theta", "0.4", "--set", "coupling=0",
+                                 "--set", "coupling_model=compliance",
                                  "--set", "modes=2", "--bound", "0.00105", "--duration", "40",
                                  "--json"])
     assert result.exit_code == 0, result.stderr

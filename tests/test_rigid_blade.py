@@ -2,7 +2,7 @@
 
 The rigid blade (v = xζ, w = xβ, root springs) runs through the same residual as the
 elastic blade. Closed forms derived by hand (docs/theory.md, "Rigid-blade limits"):
-- quasi-steady, θ = 0, no drag: flap s² + (γ/8)s + ω_β² = 0, so Re s = −γ/16 exactly;
+- steady strip theory, θ = 0, no drag: flap s² + (γ/8)s + ω_β² = 0, so Re s = −γ/16 exactly;
 - with drag: flap Re s = −(γ/16)(1 + cd0/a), lag Re s = −(γ/8)(cd0/a) (drag damping);
 - Greenberg adds the apparent mass: (1/3)(1 + γπb/(6a)) β̈ in the flap equation;
 - in vacuo with R̄ the root stiffness is the inverse of the blended compliance.
@@ -27,7 +27,7 @@ def root(st, label):
 
 @pytest.mark.parametrize("gamma", [2.0, 5.0, 10.0])
 def test_flap_damping_is_gamma_over_eight(gamma):
-    st = rigid(aero="quasi-steady", drag_coefficient=0.0, lock_number=gamma)
+    st = rigid(aero="steady", drag_coefficient=0.0, lock_number=gamma)
     s = root(st, "flap")
     assert s.real == pytest.approx(-gamma / 16, rel=1e-12)
     assert s.imag == pytest.approx(np.sqrt(1.15**2 - (gamma / 16) ** 2), rel=1e-12)
@@ -36,7 +36,7 @@ def test_flap_damping_is_gamma_over_eight(gamma):
 
 def test_drag_damps_lag_and_adds_to_flap_damping():
     gamma, cd0, a = 5.0, 0.01, 2 * np.pi
-    st = rigid(aero="quasi-steady")
+    st = rigid(aero="steady")
     # The steady drag lag angle (ζ0 ≈ −0.002) couples flap and lag at second order
     # (relative 1e-5); the drag terms themselves are first order.
     assert root(st, "flap").real == pytest.approx(-gamma / 16 * (1 + cd0 / a), rel=2e-5)
@@ -93,22 +93,22 @@ def test_flap_lag_instability_near_equal_frequencies(lag_frequency):
     # Ormiston & Hodges (1972): without structural coupling (R̄ = 0) the rigid hingeless
     # blade has a flap-lag instability at high pitch when the lag frequency is near the
     # flap frequency; full coupling (R̄ = 1) removes it.
-    uncoupled = rigid(0.4, lag_frequency=lag_frequency, coupling=0.0, aero="quasi-steady")
+    uncoupled = rigid(0.4, lag_frequency=lag_frequency, coupling=0.0, aero="steady")
     assert uncoupled.least_stable.real > 1e-3
-    coupled = rigid(0.4, lag_frequency=lag_frequency, coupling=1.0, aero="quasi-steady")
+    coupled = rigid(0.4, lag_frequency=lag_frequency, coupling=1.0, aero="steady")
     assert coupled.least_stable.real < -1e-2
 
 
 @pytest.mark.parametrize("lag_frequency", [0.6, 1.8])
 def test_flap_lag_stable_away_from_the_band(lag_frequency):
     for theta in (0.1, 0.4):
-        st = rigid(theta, lag_frequency=lag_frequency, coupling=0.0, aero="quasi-steady")
+        st = rigid(theta, lag_frequency=lag_frequency, coupling=0.0, aero="steady")
         assert st.least_stable.real < 0
 
 
 def test_low_pitch_is_stable_for_all_lag_frequencies():
     for lag in np.arange(0.5, 1.81, 0.1):
-        st = rigid(0.05, lag_frequency=lag, coupling=0.0, aero="quasi-steady")
+        st = rigid(0.05, lag_frequency=lag, coupling=0.0, aero="steady")
         assert st.least_stable.real < 0
 
 

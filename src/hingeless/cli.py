@@ -250,6 +250,7 @@ def _header(case: Case) -> str:
         f"Λ1={_g(b.lambda_flap)}", f"Λ2={_g(b.lambda_lag)}", f"κ={_g(b.kappa)}",
         f"β_pc={_g(b.precone)}", f"R̄={_g(b.coupling)}", f"γ={_g(b.lock_number)}",
         f"N={o.modes}", f"aero={o.aero}", f"model={o.model}",
+        f"coupling_model={o.resolved_coupling_model}",
     ]
     if o.torsion != "elastic":
         parts.append(f"torsion={o.torsion}")

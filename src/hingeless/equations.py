@@ -145,6 +145,10 @@ class BladeEquations:
         self.has_aero = blade.lock_number > 0.0
         self.thrust_factor = THRUST_FACTOR[options.inflow]
         self.coupling = float(blade.coupling)
+        self.coupling_model = options.resolved_coupling_model
+        # "axes": principal axes at R̄θ + φ with the full pitched stiffness (the compliance
+        # blend with R̄ = 1); "compliance": the series blend with R̄ at θ + φ.
+        self._axes = self.coupling_model == "axes"
 
         if self.rigid:
             flap, lag = self._rigid_frequencies(rigid_frequencies)
@@ -191,15 +195,16 @@ class BladeEquations:
         return float(flap), float(lag)
 
     # ------------------------------------------------------------------ the physics
-    def _bending(self, sin_cos, flap_curvature, lag_curvature):
+    def _bending(self, sin_cos, flap_curvature, lag_curvature, coupling=None):
         """Bending moments and the pitch derivative of the bending energy.
 
         The section compliance is (1 - R̄) times the hub-axes compliance plus R̄ times the
-        compliance in axes rotated by the structural pitch ``pitch`` (θ + φ); the stiffness is
-        its inverse. ``sin_cos`` is (sin ϑ, cos ϑ). Returns the flap and lag moments
-        (∂U/∂w″, ∂U/∂v″) and ∂U/∂ϑ.
+        compliance in axes rotated by the angle ϑ; the stiffness is its inverse.
+        ``sin_cos`` is (sin ϑ, cos ϑ); ``coupling`` is the blend R̄ (default: the blade's).
+        With ``coupling = 1`` this is the stiffness of principal axes at ϑ. Returns the
+        flap and lag moments (∂U/∂w″, ∂U/∂v″) and ∂U/∂ϑ (docs/theory.md §5).
         """
-        coupling = self.coupling
+        coupling = self.coupling if coupling is None else coupling
         inv_flap, inv_lag = self._inv_flap, self._inv_lag
         diff = inv_lag - inv_flap
         s, c = sin_cos
@@ -329,7 +334,7 @@ class BladeEquations:
             lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
             flap_force = flap_force - f_flap * (1.0 - 0.5 * w1 * w1) + f_lag * v1 * w1
             tip_terms.append(-(f_lag * v1 + f_flap * w1))
-            if self.aero.unsteady:
+            if self.aero.chordwise:
                 # The pitching moment also works through the rotation about the span that
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
                 tip_terms.append(moment_aero)
@@ -341,7 +346,7 @@ class BladeEquations:
         if aero:
             tension = tension + next(to_tip)
         lag_slope_term, flap_slope_term = tension * v1, tension * w1
-        if aero and self.aero.unsteady:
+        if aero and self.aero.chordwise:
             moment_to_tip = next(to_tip)
             lag_slope_term = lag_slope_term - moment_to_tip * w2
             flap_slope_term = flap_slope_term + moment_to_tip * v2
@@ -372,7 +377,14 @@ class BladeEquations:
             return out[0] if single else out
 
         pitch_sin_cos = _sin_cos(structural_pitch) if nt else (np.sin(theta), np.cos(theta))
-        moment_flap, moment_lag, energy_rate = self._bending(pitch_sin_cos, w2, v2)
+        if self._axes:
+            # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
+            axes_angle = self.coupling * theta + (phi if nt else 0.0)
+            axes_sin_cos = _sin_cos(np.asarray(axes_angle)) if nt else (
+                np.sin(axes_angle), np.cos(axes_angle))
+            moment_flap, moment_lag, energy_rate = self._bending(axes_sin_cos, w2, v2, 1.0)
+        else:
+            moment_flap, moment_lag, energy_rate = self._bending(pitch_sin_cos, w2, v2)
         out[:, :nb] = project(lag_force, lag_slope_term, moment_lag)
         out[:, nb:2 * nb] = project(flap_force, flap_slope_term, moment_flap)
         if nt:

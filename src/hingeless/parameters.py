@@ -41,6 +41,7 @@ from hingeless.errors import CaseFileError, ParameterError
 
 __all__ = [
     "AERODYNAMIC_MODELS",
+    "COUPLING_MODELS",
     "INFLOW_MODELS",
     "TORSION_MODELS",
     "BLADE_MODELS",
@@ -59,7 +60,9 @@ __all__ = [
 ]
 
 #: Allowed values of :attr:`Options.aero`.
-AERODYNAMIC_MODELS: tuple[str, ...] = ("greenberg", "quasi-steady")
+AERODYNAMIC_MODELS: tuple[str, ...] = ("greenberg", "quasi-steady", "steady")
+#: Allowed values of :attr:`Options.coupling_model`.
+COUPLING_MODELS: tuple[str, ...] = ("axes", "compliance")
 #: Allowed values of :attr:`Options.inflow`.
 INFLOW_MODELS: tuple[str, ...] = ("momentum", "seed")
 #: Allowed values of :attr:`Options.torsion`.
@@ -303,9 +306,12 @@ class Options:
     modes : int, default 6
         Number N of Galerkin modes in each of flap bending, lag bending and torsion (the
         system has 3N degrees of freedom); an integer from 1 to 20 [-].
-    aero : {'greenberg', 'quasi-steady'}, default 'greenberg'
-        Aerodynamic model: Greenberg's unsteady strip theory with C(k) = 1, or
-        quasi-steady strip theory [-].
+    aero : {'greenberg', 'quasi-steady', 'steady'}, default 'greenberg'
+        Aerodynamic model: Greenberg's unsteady strip theory with C(k) = 1; quasi-steady
+        thin-airfoil theory (C(k) = 1, three-quarter-chord downwash, pitch-rate lift and
+        quarter-chord pitch damping, no apparent mass); or steady strip theory without any
+        chordwise term (no pitch-rate terms, no pitching moment) [-].
+        See docs/theory.md §7.
     inflow : {'momentum', 'seed'}, default 'momentum'
         Uniform induced inflow: from momentum theory, or with the factor of the seed
         note's Eq. 9 [-].
@@ -314,6 +320,14 @@ class Options:
     model : {'elastic', 'rigid'}, default 'elastic'
         Elastic blade (Galerkin with cantilever modes), or the spring-restrained rigid
         flap-lag blade [-].
+    coupling_model : {'axes', 'compliance'} or None, default None
+        Meaning of the structural coupling parameter R̄ (``coupling``): ``'axes'``, the
+        seed's approximate coupling parameter, bending principal axes at R̄θ + φ;
+        ``'compliance'``, a series hub/blade compliance, a fraction 1 − R̄ of the bending
+        compliance in hub axes and R̄ in axes at θ + φ. Both coincide at R̄ = 1. None means
+        the model's own: ``'axes'`` for the elastic blade, ``'compliance'`` for the rigid
+        blade, whose root springs are always series springs (Ormiston–Hodges);
+        ``'axes'`` with ``model='rigid'`` is an error. See docs/theory.md §5 [-].
 
     Raises
     ------
@@ -327,6 +341,7 @@ class Options:
     inflow: str = "momentum"
     torsion: str = "elastic"
     model: str = "elastic"
+    coupling_model: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -336,6 +351,20 @@ class Options:
         _choice("inflow", self.inflow, INFLOW_MODELS)
         _choice("torsion", self.torsion, TORSION_MODELS)
         _choice("model", self.model, BLADE_MODELS)
+        if self.coupling_model is not None:
+            _choice("coupling_model", self.coupling_model, COUPLING_MODELS)
+            if self.model == "rigid" and self.coupling_model != "compliance":
+                raise ParameterError(
+                    "coupling_model must be 'compliance' for the rigid model (its root springs "
+                    f"are series springs), got {_show(self.coupling_model)}"
+                )
+
+    @property
+    def resolved_coupling_model(self) -> str:
+        """The coupling model in force: ``coupling_model``, or the model's own if None [-]."""
+        if self.coupling_model is not None:
+            return self.coupling_model
+        return "compliance" if self.model == "rigid" else "axes"
 
 
 #: Field names of :class:`Blade`, in order.

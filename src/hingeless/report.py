@@ -50,8 +50,12 @@ FIG3 = ("seed-fig2", 0.21)
 FIG4 = ("seed-fig4", 0.2)
 LOW_FREQUENCY = 4.0  # branches drawn and compared: frequency at θ = 0 at most this [/rev]
 SOFT_INPLANE = 0.024  # Λ2 of the seed's soft in-plane blade (Table 2)
-AERO_NAMES = {"greenberg": "Greenberg", "quasi-steady": "quasi-steady"}
-AERO_STYLE = {"greenberg": {"linestyle": "-"}, "quasi-steady": {"linestyle": "--"}}
+AERO_NAMES = {"greenberg": "Greenberg", "quasi-steady": "quasi-steady", "steady": "steady"}
+AERO_STYLE = {"greenberg": {"linestyle": "-"}, "quasi-steady": {"linestyle": "--"},
+              "steady": {"linestyle": ":"}}
+#: Aerodynamic models the report compares by default (the steady strip theory, which lacks
+#: the pitch damping, can be added with ``aero=``).
+REPORT_AERO = ("greenberg", "quasi-steady")
 
 
 # --------------------------------------------------------------------------- settings
@@ -103,7 +107,7 @@ class ReportSettings:
     precones: tuple = (0.0, 0.025, 0.05, 0.075, 0.1)
     drags: tuple = (0.0, 0.005, 0.01, 0.02)
     search: tuple = (0.0, 0.6)
-    aero: tuple = AERODYNAMIC_MODELS
+    aero: tuple = REPORT_AERO
     formats: tuple = ("png", "svg")
 
     @classmethod
@@ -375,7 +379,7 @@ def build_report(directory="report", *, quick: bool = False,
     """
     started = time.perf_counter()
     if settings is None:
-        models = tuple(aero) if aero else AERODYNAMIC_MODELS
+        models = tuple(aero) if aero else REPORT_AERO
         for model in models:
             if model not in AERODYNAMIC_MODELS:
                 allowed = ", ".join(repr(m) for m in AERODYNAMIC_MODELS)

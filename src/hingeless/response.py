@@ -405,7 +405,7 @@ class _Motion:
         # R is linear in q̈ with a coefficient that depends on the state only through the
         # unsteady (Greenberg) aerodynamic terms; otherwise M is constant and one residual
         # row per evaluation suffices.
-        self.constant_mass = not (equations.has_aero and equations.aero.unsteady)
+        self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
         self.mass = equations.mass_and_force(self.base[:n], self.base[n:], theta=self.theta,
                                              inflow=self.inflow)[0]
         self.evaluations = 0

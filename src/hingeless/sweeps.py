@@ -979,6 +979,7 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
         "kind": kind,
         "case": json.dumps(spec.case.to_dict(), sort_keys=True),
         "case_toml": spec.case.to_toml(),
+        "coupling_model": spec.case.options.resolved_coupling_model,
         "grid": json.dumps([[a.name, list(a.values)] for a in spec.axes]),
         "spec_hash": spec.digest(),
         "spec": json.dumps(spec.to_dict(), sort_keys=True),
