@@ -1,0 +1,92 @@
+"""The numbers docs/validation.md §3 states, recomputed.
+
+The tables are read from the document itself, so a number in it that the code does not give
+fails here. Tolerances: θ_crit is refined to 1e-8 rad, the tables print 4 (main table) or 5
+(convergence table) decimals, so the check is half a unit of the last printed digit; the
+frequency is printed to 1e-3/rev.
+"""
+
+import re
+from pathlib import Path
+
+import pytest
+
+import hingeless as h
+
+DOC = (Path(__file__).resolve().parents[1] / "docs" / "validation.md").read_text()
+SECTION = DOC[DOC.index("## 3. The seed's verification case"):DOC.index("## 4. Speed")]
+
+
+def _table(header_start):
+    lines = SECTION[SECTION.index(header_start):].splitlines()
+    rows = []
+    for line in lines[2:]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip("|").split("|")])
+    return rows
+
+
+MAIN = _table("| aero | coupling_model |")
+CONVERGENCE = _table("| model | 1 |")
+MODES = (1, 2, 3, 4, 5, 6, 8, 10)
+
+
+def _critical(**settings):
+    return h.critical_pitch("seed-eq15", **settings)
+
+
+@pytest.mark.parametrize("row", MAIN, ids=lambda r: "-".join(r[:4]))
+def test_verification_table_row(row):
+    aero, model, coupling, torsion, theta_text, label, frequency = row[:7]
+    settings = dict(aero=aero, coupling=float(coupling), torsion=torsion,
+                    coupling_model="axes" if model == "either" else model)
+    result = _critical(**settings)
+    if theta_text.startswith("none"):
+        assert result.theta_crit is None
+    else:
+        assert result.theta_crit == pytest.approx(float(theta_text), abs=5e-5)
+        assert result.label == label
+        assert result.frequency == pytest.approx(float(frequency), abs=5e-4)
+    note = row[7] if len(row) > 7 else ""
+    unstable = list(getattr(result, "unstable_at_start", None) or [])
+    if note:
+        assert len(unstable) == int(note.split()[0])
+    else:
+        assert not unstable
+
+
+@pytest.mark.parametrize("row", CONVERGENCE, ids=lambda r: r[0])
+def test_convergence_table_row(row):
+    aero, model, coupling = re.fullmatch(r"(\S+), (\S+), R̄ = (\S+)", row[0]).groups()
+    for modes, text in zip(MODES, row[1:]):
+        result = _critical(aero=aero, coupling_model=model, coupling=float(coupling),
+                           modes=modes)
+        if text == "none":
+            assert result.theta_crit is None, modes
+        else:
+            assert result.theta_crit == pytest.approx(float(text), abs=5e-6), modes
+
+
+CONCLUSION4 = _table("| coupling model, R̄ | torsion |")
+
+
+@pytest.mark.parametrize("row", CONCLUSION4, ids=lambda r: f"{r[0]}-{r[1]}")
+def test_conclusion4_table_row(row):
+    model, coupling = row[0].split(", ")
+    torsion = row[1]
+    settings = dict(lambda_lag=0.024, coupling=float(coupling),
+                    coupling_model="axes" if model == "either" else model)
+    if torsion == "rigid":
+        settings.update(torsion="rigid")
+    else:
+        settings.update(kappa=float(torsion.split("=")[1]))
+    lag = [float(v.replace("−", "-")) for v in row[2].split(",")]
+    flap = [float(v.replace("−", "-")) for v in row[3].split(",")]
+    stabilities = h.stability_sweep("seed-eq15", [0.0, 0.1, 0.2, 0.3, 0.4], **settings)
+    for k in (0, 2, 4):
+        roots = stabilities[k].roots
+        first_lag = min((r for r in roots if r.label == "lag"), key=lambda r: r.imag)
+        first_flap = min((r for r in roots if r.label == "flap"), key=lambda r: r.imag)
+        assert first_lag.real == pytest.approx(lag[k], abs=5e-5)
+        assert first_flap.real == pytest.approx(flap[k], abs=5e-5)
