@@ -973,13 +973,17 @@ def _grid_coords(spec: SweepSpec) -> dict:
 
 
 def _attrs(spec: SweepSpec, kind: str) -> dict:
+    swept = {axis.name for axis in spec.axes}
+    # The R̄ model in force, unless it varies over the grid (then the coordinate says it).
+    coupling_model = ("per grid point" if swept & {"coupling_model", "model"}
+                      else spec.case.options.resolved_coupling_model)
     return {
         "title": f"hingeless {kind} sweep of case {spec.case.name}",
         "hingeless_version": _version(),
         "kind": kind,
         "case": json.dumps(spec.case.to_dict(), sort_keys=True),
         "case_toml": spec.case.to_toml(),
-        "coupling_model": spec.case.options.resolved_coupling_model,
+        "coupling_model": coupling_model,
         "grid": json.dumps([[a.name, list(a.values)] for a in spec.axes]),
         "spec_hash": spec.digest(),
         "spec": json.dumps(spec.to_dict(), sort_keys=True),
