@@ -301,3 +301,14 @@ def test_console_entry_point_in_a_subprocess():
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["theta"] == [0.0]
+
+
+@pytest.mark.parametrize("command", ["frequencies", "equilibrium", "stability", "flutter"])
+def test_json_records_the_model_choices(command):
+    data = run_json(command, "--set", "modes=2", "--set", "coupling=0.5",
+                    "--set", "aero=quasi-steady")
+    assert data["model"]["coupling_model"] == "axes"
+    assert data["model"]["aero"] == "quasi-steady"
+    assert data["model"]["coupling"] == 0.5
+    rigid = run_json(command, "--model", "rigid", "--set", "modes=2")
+    assert rigid["model"]["coupling_model"] == "compliance"

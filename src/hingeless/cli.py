@@ -213,8 +213,19 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def _print_json(data: Any) -> None:
+def _print_json(data: Any, case: Case | None = None) -> None:
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``."""
+    if case is not None:
+        data = {**data, "model": _model_record(case)}
     typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+
+
+def _model_record(case: Case) -> dict:
+    """The case name and the modelling choices that decide its numbers (JSON ``"model"``)."""
+    o = case.options
+    return {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
+            "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
+            "torsion": o.torsion, "inflow": o.inflow}
 
 
 def _fixed(value: float, digits: int) -> str:
@@ -392,9 +403,9 @@ def frequencies(
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
             if is_range or len(thetas) > 1:
-                _print_json({"theta": thetas, "roots": records})
+                _print_json({"theta": thetas, "roots": records}, resolved)
             else:
-                _print_json({"theta": thetas[0], "roots": records[0]})
+                _print_json({"theta": thetas[0], "roots": records[0]}, resolved)
             return
         _out(_header(resolved))
         _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
@@ -425,7 +436,7 @@ def equilibrium(
                 "inflow": [state.inflow for state in states],
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
-            })
+            }, resolved)
             return
         rows = [[
             _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
@@ -461,7 +472,7 @@ def stability(
             _print_json({
                 "theta": thetas,
                 "roots": [[root.to_dict() for root in result.roots] for result in results],
-            })
+            }, resolved)
             return
         _out(_header(resolved))
         titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
@@ -491,7 +502,7 @@ def flutter(
                   json_output)
         result = critical_pitch(build_equations(resolved), start, stop)
         if json_output:
-            _print_json(result.to_dict())
+            _print_json(result.to_dict(), resolved)
             return
         _out(_header(resolved))
         if result.theta_crit is None:
