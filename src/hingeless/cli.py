@@ -223,9 +223,12 @@ def _print_json(data: Any, case: Case | None = None) -> None:
 def _model_record(case: Case) -> dict:
     """The case name and the modelling choices that decide its numbers (JSON ``"model"``)."""
     o = case.options
-    return {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
-            "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
-            "torsion": o.torsion, "inflow": o.inflow}
+    record = {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
+              "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
+              "torsion": o.torsion, "inflow": o.inflow}
+    if case.rotor is not None:
+        record["reference"] = case.rotor.to_dict()
+    return record
 
 
 def _fixed(value: float, digits: int) -> str:
@@ -273,7 +276,14 @@ def _header(case: Case) -> str:
                 parts.append(f"{key}={_g(value)}")
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
-    return f"case {case.name}: " + "  ".join(parts)
+    line = f"case {case.name}: " + "  ".join(parts)
+    if case.rotor is not None:
+        r = case.rotor
+        line += (f"\nreference: R={_g(r.radius)} m  Ω={_g(r.rotor_speed)} rad/s "
+                 f"({_g(r.rpm)} rpm, 1/rev = {_g(r.rotor_speed / (2 * math.pi))} Hz)  "
+                 f"m={_g(r.mass)} kg/m  mΩ²R⁴={_g(r.reference_stiffness)} N m²  "
+                 f"ρ={_g(r.air_density)} kg/m³  blades={r.blades}")
+    return line
 
 
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from hingeless.dimensional import Rotor, read_dimensional_blade
 from hingeless.errors import CaseFileError, ParameterError
 
 __all__ = [
@@ -389,6 +390,10 @@ class Case:
         Blade properties [-].
     options : Options, default Options()
         Analysis options [-].
+    rotor : Rotor or None, default None
+        Reference scales (radius, rotor speed, reference mass, air density, blades) of a
+        case given in SI units (:mod:`hingeless.dimensional`); None for a nondimensional
+        case. Outputs state them; the analysis uses the nondimensional ``blade`` only.
 
     Raises
     ------
@@ -405,6 +410,7 @@ class Case:
     name: str = "custom"
     blade: Blade = field(default_factory=Blade)
     options: Options = field(default_factory=Options)
+    rotor: Rotor | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -413,6 +419,8 @@ class Case:
             raise ParameterError(f"blade must be a Blade, got {type(self.blade).__name__}")
         if not isinstance(self.options, Options):
             raise ParameterError(f"options must be an Options, got {type(self.options).__name__}")
+        if self.rotor is not None and not isinstance(self.rotor, Rotor):
+            raise ParameterError(f"rotor must be a Rotor or None, got {type(self.rotor).__name__}")
 
     def replace(self, **settings: Any) -> Case:
         """Return a copy with some parameters changed.
@@ -448,7 +456,8 @@ class Case:
             if options_changes
             else self.options
         )
-        return Case(name=settings.get("name", self.name), blade=blade, options=options)
+        return Case(name=settings.get("name", self.name), blade=blade, options=options,
+                    rotor=self.rotor)
 
     def to_dict(self) -> dict[str, Any]:
         """Return every parameter as one flat dict.
@@ -646,14 +655,26 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         message = _TOML_POSITION.sub("", message)
         raise CaseFileError(f"{path}: invalid TOML{where}: {message}") from None
 
-    known = ("name", "base", "sweep") + BLADE_FIELDS + OPTIONS_FIELDS
+    known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
+    rotor = None
+    if "rotor" in data or "sections" in data:
+        derived = [key for key in data if key in _DIMENSIONAL_BLADE_KEYS]
+        if derived:
+            raise CaseFileError(
+                f"{path}: {derived[0]!r} is derived from [rotor] and [sections] in a "
+                "dimensional case file; give it there, in SI units")
+        if not isinstance(data.get("rotor", {}), dict):
+            raise CaseFileError(f"{path}: 'rotor' must be a table [rotor]")
+        derived_settings, rotor = read_dimensional_blade(data, path)
+        data.update(derived_settings)
     for key, value in data.items():
         if key == "sweep":
             if not isinstance(value, dict):
                 raise CaseFileError(f"{path}: 'sweep' must be a table [sweep], got {_show(value)}")
         elif isinstance(value, dict):
             raise CaseFileError(
-                f"{path}: unknown table [{key}]; the only table allowed is [sweep]"
+                f"{path}: unknown table [{key}]; the tables allowed are [sweep], and "
+                "[rotor] with [sections] for a blade in SI units"
             )
         elif key not in known:
             raise CaseFileError(f"{path}: unknown key {key!r}{_suggestion(key, known)}")
@@ -670,7 +691,15 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         case = Case.from_mapping(data, name=path.stem or "custom", base=base_name)
     except ParameterError as exc:
         raise ParameterError(f"{path}: {exc}") from None
+    if rotor is not None:
+        case = dataclasses.replace(case, rotor=rotor)
     return case, sweep
+
+
+#: Blade fields that a dimensional case file derives from its [rotor] and [sections] tables.
+_DIMENSIONAL_BLADE_KEYS = ("lambda_flap", "lambda_lag", "kappa", "precone", "lock_number",
+                           "solidity", "chord", "gyration_radius", "trapeze_ratio",
+                           "gyration_ratio")
 
 
 def load_case(spec: str | os.PathLike[str]) -> Case:

@@ -1,0 +1,322 @@
+"""Blades given in SI units: the rotor's reference scales and the section tables.
+
+A case file may describe a blade dimensionally, as an engineer has it from a cross-section
+analysis: a ``[rotor]`` table (radius, rotor speed, blades, air density, precone, root
+cutout) and a ``[sections]`` table of spanwise arrays (or ``sections = "FILE.csv"``). This
+module reads and checks them and nondimensionalizes them once into the
+:class:`hingeless.parameters.Blade` the model uses, keeping the reference scales in a
+:class:`Rotor` so that outputs can state them and convert back (docs/theory.md §1: lengths by
+R, time by 1/Ω, stiffnesses by m Ω² R⁴).
+
+Today the model is the uniform, untwisted blade clamped at the rotation axis with all
+section centres on the elastic axis. A table that asks for more (properties that vary along
+the span, pretwist, chordwise offsets, a root cutout) is read and checked, then refused with a
+one-line message naming the column and the station, rather than analysed as something it is
+not.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import numbers
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hingeless.errors import CaseFileError, ParameterError
+
+__all__ = ["Rotor", "SECTION_COLUMNS", "read_dimensional_blade"]
+
+#: Columns of a section table: name → (unit, required, plausible range).
+SECTION_COLUMNS: dict[str, tuple[str, bool, tuple[float, float]]] = {
+    "r": ("m", True, (0.0, 200.0)),
+    "mass": ("kg/m", True, (1e-3, 1e4)),
+    "flap_stiffness": ("N m²", True, (1e-3, 1e12)),
+    "lag_stiffness": ("N m²", True, (1e-3, 1e12)),
+    "torsion_stiffness": ("N m²", True, (1e-3, 1e12)),
+    "chord": ("m", True, (1e-3, 20.0)),
+    "mass_radius": ("m", True, (1e-5, 10.0)),
+    "mass_radius_flap": ("m", True, (0.0, 10.0)),
+    "mass_radius_lag": ("m", True, (0.0, 10.0)),
+    "tension_radius": ("m", True, (0.0, 10.0)),
+    "twist": ("rad", False, (-1.0, 1.0)),
+    "cg_offset": ("m", False, (-10.0, 10.0)),
+    "aero_offset": ("m", False, (-10.0, 10.0)),
+}
+
+_ROTOR_RULES: dict[str, tuple[str, tuple[float, float]]] = {
+    "radius": ("m", (0.05, 200.0)),
+    "rotor_speed": ("rad/s", (1e-2, 1e4)),
+    "rpm": ("rev/min", (0.1, 1e5)),
+    "air_density": ("kg/m³", (0.0, 20.0)),
+    "precone": ("rad", (-0.5, 0.5)),
+    "root_cutout": ("m", (0.0, 200.0)),
+}
+
+_UNIFORM_TOLERANCE = 1e-9  # relative spread along the span that counts as uniform
+_GYRATION_TOLERANCE = 1e-6  # relative mismatch of k_m² and k_m1² + k_m2² allowed (rounding)
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """Reference scales of a blade given in SI units.
+
+    Parameters
+    ----------
+    radius : float
+        Rotor radius R, from the rotation axis to the tip [m].
+    rotor_speed : float
+        Nominal rotor speed Ω [rad/s].
+    blades : int
+        Number of blades [-].
+    air_density : float
+        Air density ρ [kg/m³].
+    mass : float
+        Reference mass per unit length m, the blade's (uniform) mass per unit length [kg/m].
+    lift_slope : float
+        Lift-curve slope a, used with ρ, c, R and m for the Lock number [1/rad].
+
+    Notes
+    -----
+    The nondimensional stiffnesses are EI/(m Ω² R⁴) (:attr:`reference_stiffness`), the Lock
+    number γ = ρ a c R⁴/I_b with I_b = m R³/3, so γ = 3 ρ a c R/m.
+    """
+
+    radius: float
+    rotor_speed: float
+    blades: int
+    air_density: float
+    mass: float
+    lift_slope: float
+
+    @property
+    def rpm(self) -> float:
+        """Nominal rotor speed [rev/min]."""
+        return self.rotor_speed * 60.0 / (2.0 * math.pi)
+
+    @property
+    def reference_stiffness(self) -> float:
+        """m Ω² R⁴, the stiffness that Λ1, Λ2 and κ are divided by [N m²]."""
+        return self.mass * self.rotor_speed**2 * self.radius**4
+
+    def to_dict(self) -> dict[str, float]:
+        """Reference scales for outputs (SI units)."""
+        return {"radius": self.radius, "rotor_speed": self.rotor_speed, "rpm": self.rpm,
+                "blades": self.blades, "air_density": self.air_density,
+                "reference_mass": self.mass,
+                "reference_stiffness": self.reference_stiffness}
+
+
+def _number(where: str, value: Any, unit: str, bounds: tuple[float, float]) -> float:
+    low, high = bounds
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(
+            float(value)):
+        raise ParameterError(f"{where} must be a finite number in {unit}, got {value!r}")
+    value = float(value)
+    if not low <= value <= high:
+        raise ParameterError(
+            f"{where} must be between {low:g} and {high:g} {unit} (a value outside cannot be "
+            f"physical), got {value:g}")
+    return value
+
+
+def _read_csv(path: Path) -> dict[str, list]:
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            rows = list(csv.reader(handle))
+    except OSError as exc:
+        raise CaseFileError(f"cannot read section table '{path}': {exc.strerror}") from None
+    rows = [row for row in rows if row and not row[0].lstrip().startswith("#")]
+    if len(rows) < 2:
+        raise CaseFileError(f"{path}: a section table needs a header row and at least 2 stations")
+    header = [name.strip() for name in rows[0]]
+    columns: dict[str, list] = {name: [] for name in header}
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise CaseFileError(f"{path}: row {line} has {len(row)} values, the header "
+                                f"{len(header)}")
+        for name, text in zip(header, row):
+            try:
+                columns[name].append(float(text))
+            except ValueError:
+                raise CaseFileError(f"{path}: row {line}, column {name!r}: not a number: "
+                                    f"{text.strip()!r}") from None
+    return columns
+
+
+def _columns(table: dict, source: str) -> dict[str, list[float]]:
+    unknown = [name for name in table if name not in SECTION_COLUMNS]
+    if unknown:
+        allowed = ", ".join(SECTION_COLUMNS)
+        raise ParameterError(f"{source}: unknown column {unknown[0]!r}; columns are {allowed}")
+    missing = [name for name, (_, required, _) in SECTION_COLUMNS.items()
+               if required and name not in table]
+    if missing:
+        raise ParameterError(f"{source}: missing column {missing[0]!r}")
+    stations = None
+    out: dict[str, list[float]] = {}
+    for name, values in table.items():
+        if not isinstance(values, list) or not values:
+            raise ParameterError(f"{source}: column {name!r} must be a list of numbers, one "
+                                 f"per station, got {values!r}")
+        if stations is None:
+            stations = len(values)
+        if len(values) != stations:
+            raise ParameterError(f"{source}: column {name!r} has {len(values)} stations, "
+                                 f"column {next(iter(table))!r} has {stations}")
+        unit, _, bounds = SECTION_COLUMNS[name]
+        out[name] = [_number(f"{source}: {name} at station {k + 1}", v, unit, bounds)
+                     for k, v in enumerate(values)]
+    if stations < 2:
+        raise ParameterError(f"{source}: at least 2 stations are needed, got {stations}")
+    r = out["r"]
+    for k in range(1, stations):
+        if not r[k] > r[k - 1]:
+            raise ParameterError(f"{source}: r must increase from station to station, got "
+                                 f"{r[k - 1]:g} m then {r[k]:g} m at station {k + 1}")
+    return out
+
+
+def _uniform(columns: dict[str, list[float]], name: str, source: str) -> float:
+    values = columns[name]
+    first = values[0]
+    for k, value in enumerate(values):
+        if abs(value - first) > _UNIFORM_TOLERANCE * max(abs(first), abs(value), 1e-300):
+            unit = SECTION_COLUMNS[name][0]
+            raise ParameterError(
+                f"{source}: {name} varies along the span ({first:g} {unit} at r = "
+                f"{columns['r'][0]:g} m, {value:g} {unit} at station {k + 1}, r = "
+                f"{columns['r'][k]:g} m); nonuniform blades are not supported yet: give "
+                "uniform properties")
+    return first
+
+
+def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Rotor]:
+    """Nondimensional Blade settings and reference scales from ``[rotor]`` and ``[sections]``.
+
+    Parameters
+    ----------
+    data : dict
+        The case file's top-level mapping; its ``rotor`` table and ``sections`` table (or
+        CSV file name) are removed from it, ``lift_slope`` is read (default 2π).
+    path : pathlib.Path
+        The case file, for messages and to resolve a CSV name relative to it.
+
+    Returns
+    -------
+    settings : dict
+        Blade field values (``lambda_flap``, ``lambda_lag``, ``kappa``, ``precone``,
+        ``lock_number``, ``solidity``, ``chord``, ``gyration_radius``, ``trapeze_ratio``,
+        ``gyration_ratio``) [-].
+    rotor : Rotor
+        The reference scales.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        A value out of range, a missing or unknown column or key, stations that do not
+        increase or cover the span, mass radii with k_m² ≠ k_m1² + k_m2², or what the model
+        does not support yet (nonuniform properties, pretwist, offsets, root cutout). The
+        message names the file, the column and the station.
+    """
+    source = str(path)
+    rotor_table = data.pop("rotor", None)
+    sections = data.pop("sections", None)
+    if not isinstance(rotor_table, dict):
+        raise ParameterError(f"{source}: a [sections] table needs a [rotor] table "
+                             "(radius, rotor_speed or rpm, blades, air_density)")
+    if sections is None:
+        raise ParameterError(f"{source}: a [rotor] table needs a [sections] table or "
+                             "sections = \"FILE.csv\"")
+    known = set(_ROTOR_RULES) | {"blades"}
+    for key in rotor_table:
+        if key not in known:
+            raise ParameterError(f"{source}: [rotor] has unknown key {key!r}; keys are "
+                                 + ", ".join(sorted(known)))
+    values = {key: _number(f"{source}: [rotor] {key}", value, *_ROTOR_RULES[key])
+              for key, value in rotor_table.items() if key in _ROTOR_RULES}
+    for key in ("radius", "air_density"):
+        if key not in values:
+            raise ParameterError(f"{source}: [rotor] needs {key!r}")
+    if ("rotor_speed" in values) == ("rpm" in values):
+        raise ParameterError(f"{source}: [rotor] needs exactly one of 'rotor_speed' [rad/s] "
+                             "and 'rpm'")
+    speed = values.get("rotor_speed", values.get("rpm", 0.0) * 2.0 * math.pi / 60.0)
+    blades = rotor_table.get("blades")
+    if isinstance(blades, bool) or not isinstance(blades, int) or not 1 <= blades <= 20:
+        raise ParameterError(f"{source}: [rotor] blades must be an integer from 1 to 20, "
+                             f"got {blades!r}")
+    radius = values["radius"]
+    if values.get("root_cutout", 0.0) != 0.0:
+        raise ParameterError(f"{source}: [rotor] root_cutout = {values['root_cutout']:g} m: a "
+                             "root cutout is not supported yet (the blade is clamped at the "
+                             "rotation axis); give 0")
+
+    if isinstance(sections, str):
+        csv_path = Path(sections)
+        if not csv_path.is_absolute():
+            csv_path = path.parent / csv_path
+        table, where = _read_csv(csv_path), str(csv_path)
+    elif isinstance(sections, dict):
+        table, where = sections, f"{source}: [sections]"
+    else:
+        raise ParameterError(f"{source}: sections must be a table or a CSV file name, got "
+                             f"{sections!r}")
+    columns = _columns(table, where)
+    r = columns["r"]
+    span = 1e-6 * radius
+    if r[0] > span or r[-1] < radius - span:
+        raise ParameterError(f"{where}: the stations must cover the span from the root (0 m) "
+                             f"to the radius ({radius:g} m), got r = {r[0]:g} to {r[-1]:g} m")
+    for k in range(len(r)):
+        k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
+                                                     "mass_radius_lag"))
+        if abs(k_m**2 - (k1**2 + k2**2)) > _GYRATION_TOLERANCE * k_m**2:
+            raise ParameterError(
+                f"{where}: at station {k + 1} (r = {r[k]:g} m) mass_radius² = {k_m**2:.6g} m² "
+                f"differs from mass_radius_flap² + mass_radius_lag² = {k1**2 + k2**2:.6g} m² "
+                "(the radii are about the elastic axis, principal directions along and "
+                "normal to the chord)")
+        if k1 > k2:
+            raise ParameterError(
+                f"{where}: at station {k + 1} mass_radius_flap ({k1:g} m, about the chord) "
+                f"exceeds mass_radius_lag ({k2:g} m, about the normal to the chord)")
+        if k_m > columns["chord"][k]:
+            raise ParameterError(f"{where}: at station {k + 1} mass_radius {k_m:g} m exceeds "
+                                 f"the chord {columns['chord'][k]:g} m")
+    for name in ("twist", "cg_offset", "aero_offset"):
+        for k, value in enumerate(columns.get(name, ())):
+            if value != 0.0:
+                what = {"twist": "pretwist", "cg_offset": "a centre-of-mass offset",
+                        "aero_offset": "an aerodynamic-centre offset"}[name]
+                raise ParameterError(f"{where}: {name} = {value:g} at station {k + 1}: "
+                                     f"{what} is not supported yet; give 0")
+    uniform = {name: _uniform(columns, name, where)
+               for name in SECTION_COLUMNS if name in columns and name != "r"}
+    mass = uniform["mass"]
+    lift_slope = data.get("lift_slope", 2.0 * math.pi)
+    rotor = Rotor(radius=radius, rotor_speed=speed, blades=blades,
+                  air_density=values["air_density"], mass=mass,
+                  lift_slope=float(lift_slope) if isinstance(lift_slope, numbers.Real)
+                  else 2.0 * math.pi)
+    reference = rotor.reference_stiffness
+    chord = uniform["chord"]
+    if chord >= radius:
+        raise ParameterError(f"{where}: chord {chord:g} m must be smaller than the radius "
+                             f"{radius:g} m")
+    k_m = uniform["mass_radius"]
+    k2 = uniform["mass_radius_lag"]
+    settings = {
+        "lambda_flap": uniform["flap_stiffness"] / reference,
+        "lambda_lag": uniform["lag_stiffness"] / reference,
+        "kappa": uniform["torsion_stiffness"] / reference,
+        "precone": values.get("precone", 0.0),
+        "lock_number": 3.0 * rotor.air_density * rotor.lift_slope * chord * radius / mass,
+        "solidity": blades * chord / (math.pi * radius),
+        "chord": chord / radius,
+        "gyration_radius": k_m / radius,
+        "trapeze_ratio": (uniform["tension_radius"] / k_m) ** 2,
+        "gyration_ratio": uniform["mass_radius_flap"] / k2 if k2 > 0 else 0.0,
+    }
+    return settings, rotor

@@ -1,0 +1,153 @@
+"""Blades in SI units: reading, nondimensionalization, and refusal of bad tables (issue 8).
+
+Reference: the nondimensionalization of docs/theory.md §1 done by hand here — Λ = EI/(mΩ²R⁴),
+γ = 3ρacR/m (I_b = mR³/3), σ = n c/(πR) — on the seed-eq15 blade written at a 5 m scale.
+"""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hingeless as h
+from hingeless.errors import ParameterError
+from hingeless.parameters import load_case
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "seed-eq15-si.toml"
+
+R, OMEGA, RHO, BLADES, MASS, CHORD = 5.0, 40.0, 1.225, 4, 9.5, 0.4
+
+
+def _file(tmp_path, rotor=None, sections=None, top="", name="blade.toml"):
+    rotor = {"radius": R, "rotor_speed": OMEGA, "blades": BLADES, "air_density": RHO,
+             **(rotor or {})}
+    ref = MASS * OMEGA**2 * R**4
+    columns = {"r": [0.0, 2.5, R], "mass": [MASS] * 3, "flap_stiffness": [0.01 * ref] * 3,
+               "lag_stiffness": [0.2 * ref] * 3, "torsion_stiffness": [0.002 * ref] * 3,
+               "chord": [CHORD] * 3, "mass_radius": [0.1] * 3, "mass_radius_flap": [0.06] * 3,
+               "mass_radius_lag": [0.08] * 3, "tension_radius": [0.12] * 3}
+    columns.update(sections or {})
+    text = top + "\n[rotor]\n" + "".join(f"{k} = {v!r}\n" for k, v in rotor.items())
+    text += "\n[sections]\n" + "".join(f"{k} = {v!r}\n" for k, v in columns.items()
+                                       if v is not None)
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_nondimensionalization_by_hand(tmp_path):
+    case = load_case(_file(tmp_path, top="lift_slope = 5.7"))
+    b = case.blade
+    assert b.lambda_flap == pytest.approx(0.01, rel=1e-14)
+    assert b.lambda_lag == pytest.approx(0.2, rel=1e-14)
+    assert b.kappa == pytest.approx(0.002, rel=1e-14)
+    assert b.lock_number == pytest.approx(3 * RHO * 5.7 * CHORD * R / MASS, rel=1e-14)
+    assert b.solidity == pytest.approx(BLADES * CHORD / (math.pi * R), rel=1e-14)
+    assert b.chord == pytest.approx(CHORD / R, rel=1e-14)
+    assert b.gyration_radius == pytest.approx(0.1 / R, rel=1e-14)
+    assert b.trapeze_ratio == pytest.approx((0.12 / 0.1) ** 2, rel=1e-14)
+    assert b.gyration_ratio == pytest.approx(0.06 / 0.08, rel=1e-14)
+    assert case.rotor.rpm == pytest.approx(OMEGA * 60 / (2 * math.pi), rel=1e-14)
+    assert case.rotor.reference_stiffness == pytest.approx(MASS * OMEGA**2 * R**4, rel=1e-14)
+
+
+def test_rpm_equals_rotor_speed(tmp_path):
+    by_speed = load_case(_file(tmp_path))
+    path = tmp_path / "rpm.toml"
+    path.write_text(_file(tmp_path).read_text().replace(
+        f"rotor_speed = {OMEGA!r}", f"rpm = {OMEGA * 60 / (2 * math.pi)!r}"))
+    by_rpm = load_case(path)
+    assert by_rpm.rotor.rotor_speed == pytest.approx(OMEGA, rel=1e-14)
+    for field in ("lambda_flap", "lambda_lag", "kappa"):
+        assert getattr(by_rpm.blade, field) == pytest.approx(getattr(by_speed.blade, field),
+                                                             rel=1e-13)
+
+
+def test_seed_blade_in_si_units_gives_the_seed_numbers():
+    # The seed's own data are consistent only to 2.3e-6: 4 blades of c/R = 0.07854 give
+    # σ = 4·0.07854/π = 0.10000023, not 0.1. A dimensional file derives σ = n c/(πR), so it
+    # equals seed-eq15 with that σ to rounding, and seed-eq15 itself to the seed's 6 digits.
+    si = load_case(EXAMPLE)
+    seed = h.parameters.builtin_case("seed-eq15").replace(solidity=4 * 0.07854 / math.pi)
+    assert si.blade.solidity == pytest.approx(0.1, rel=3e-6)
+    for field in ("lambda_flap", "lambda_lag", "kappa", "lock_number", "solidity", "chord",
+                  "gyration_radius", "trapeze_ratio", "gyration_ratio", "precone",
+                  "lift_slope", "drag_coefficient"):
+        assert getattr(si.blade, field) == pytest.approx(getattr(seed.blade, field),
+                                                         rel=1e-12, abs=1e-15), field
+    a = h.stability(si, 0.2)
+    b = h.stability(seed, 0.2)
+    np.testing.assert_allclose(a.eigenvalues, b.eigenvalues, rtol=1e-9)
+    np.testing.assert_allclose(a.equilibrium.coordinates, b.equilibrium.coordinates,
+                               rtol=1e-9, atol=1e-13)
+    assert h.critical_pitch(si, coupling=0.0).theta_crit == pytest.approx(
+        h.critical_pitch(seed, coupling=0.0).theta_crit, abs=1e-8)
+    exact_seed = h.critical_pitch("seed-eq15", coupling=0.0).theta_crit
+    assert h.critical_pitch(si, coupling=0.0).theta_crit == pytest.approx(exact_seed, rel=1e-5)
+
+
+def test_csv_sections_equal_the_table(tmp_path):
+    table = load_case(_file(tmp_path))
+    ref = MASS * OMEGA**2 * R**4
+    rows = ["r,mass,flap_stiffness,lag_stiffness,torsion_stiffness,chord,mass_radius,"
+            "mass_radius_flap,mass_radius_lag,tension_radius"]
+    for r in (0.0, 2.5, R):
+        rows.append(f"{r},{MASS},{0.01 * ref!r},{0.2 * ref!r},{0.002 * ref!r},{CHORD},0.1,0.06,"
+                    "0.08,0.12")
+    (tmp_path / "sections.csv").write_text("\n".join(rows) + "\n")
+    text = "\n[rotor]\n" + "".join(f"{k} = {v!r}\n" for k, v in (
+        ("radius", R), ("rotor_speed", OMEGA), ("blades", BLADES), ("air_density", RHO)))
+    path = tmp_path / "csv.toml"
+    path.write_text('sections = "sections.csv"\n' + text)
+    assert load_case(path).blade == table.blade
+
+
+BAD = [
+    ({"sections": {"r": [0.0, 3.0, 2.0]}}, "r must increase"),
+    ({"sections": {"flap_stiffness": [-1.0, -1.0, -1.0]}}, "flap_stiffness at station 1"),
+    ({"sections": {"torsion_stiffness": None}}, "missing column 'torsion_stiffness'"),
+    ({"sections": {"mass": [1e6, 1e6, 1e6]}}, "mass at station 1 must be between"),
+    ({"sections": {"mass": [9.5, 9.0, 8.5]}}, "mass varies along the span"),
+    ({"sections": {"twist": [0.1, 0.05, 0.0]}}, "pretwist is not supported yet"),
+    ({"sections": {"cg_offset": [0.01, 0.01, 0.01]}}, "centre-of-mass offset"),
+    ({"sections": {"mass_radius": [0.2, 0.2, 0.2]}}, "differs from mass_radius_flap"),
+    ({"sections": {"r": [0.0, 2.5, 4.0]}}, "must cover the span"),
+    ({"sections": {"sweep_angle": [0, 0, 0]}}, "unknown column 'sweep_angle'"),
+    ({"rotor": {"root_cutout": 0.3}}, "root cutout is not supported yet"),
+    ({"rotor": {"rpm": 300.0}}, "exactly one of 'rotor_speed'"),
+    ({"rotor": {"blades": 2.5}}, "blades must be an integer"),
+    ({"rotor": {"radius": 1e4}}, "[rotor] radius must be between"),
+]
+
+
+@pytest.mark.parametrize("change, message", BAD, ids=[m for _, m in BAD])
+def test_bad_tables_are_one_line_errors(tmp_path, change, message):
+    path = _file(tmp_path, **change)
+    with pytest.raises(ParameterError) as info:
+        load_case(path)
+    assert message in str(info.value)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_derived_key_beside_the_tables_is_refused(tmp_path):
+    with pytest.raises(h.errors.CaseFileError, match="'kappa' is derived from"):
+        load_case(_file(tmp_path, top="kappa = 0.001"))
+
+
+def test_cli_bad_table_exit_2_and_reference_in_outputs(tmp_path):
+    bad = _file(tmp_path, sections={"mass": [1e6, 1e6, 1e6]})
+    run = [sys.executable, "-m", "hingeless", "frequencies", "--case"]
+    result = subprocess.run(run + [str(bad)], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "hingeless: error:" in result.stderr
+    good = subprocess.run(run + [str(EXAMPLE), "--json", "--set", "modes=2"],
+                          capture_output=True, text=True)
+    assert good.returncode == 0, good.stderr
+    import json
+    reference = json.loads(good.stdout)["model"]["reference"]
+    assert reference["reference_stiffness"] == pytest.approx(9.0677202477e6, rel=1e-9)
+    assert reference["rpm"] == pytest.approx(40 * 60 / (2 * math.pi), rel=1e-12)
