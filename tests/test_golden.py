@@ -21,6 +21,15 @@ GOLDEN = json.loads((Path(__file__).parent / "data" / "golden.json").read_text()
 def test_critical_pitch_is_unchanged(name):
     ref = GOLDEN["critical_pitch"][name]
     got = h.critical_pitch("seed-eq15", **ref["settings"])
+    # Roots unstable at the start of the range (reported, never θ_crit): a stored case
+    # without the key has none. Same count, labels, frequencies and growth rates.
+    by_frequency = lambda roots: sorted(roots, key=lambda r: r["frequency"])
+    want = by_frequency(ref.get("unstable_at_start", []))
+    have = by_frequency(got.to_dict().get("unstable_at_start", []))
+    assert [r["label"] for r in have] == [r["label"] for r in want]
+    for a, b in zip(have, want):
+        assert a["frequency"] == pytest.approx(b["frequency"], rel=1e-7)
+        assert a["real"] == pytest.approx(b["real"], rel=1e-5, abs=1e-11)
     if ref["theta_crit"] is None:
         assert got.theta_crit is None
         return
