@@ -30,12 +30,26 @@ def test_seed_inflow_factor():
     assert eq.inflow == pytest.approx(seed, rel=1e-12)
 
 
+def momentum_inflow(theta_75, sigma=0.1, a=2 * np.pi):
+    """theory.md §8 written out here: 2λ² + (σa/4)λ − (σa/6)θ75 = 0, root of θ75's sign."""
+    root = (-sigma * a / 4 + np.sqrt((sigma * a / 4) ** 2 + 8 * sigma * a / 6 * abs(theta_75))) / 4
+    return np.sign(theta_75) * root
+
+
 def test_inflow_uses_the_twist_at_three_quarters():
+    # φ(0.75) from the coordinates Φ_j with the torsion modes written here, √2 sin(γ_j x),
+    # γ_j = π(j − ½) (theory.md §10), not from the package's basis; the inflow from the
+    # momentum quadratic solved here. The twist is large enough that θ alone, or the tip
+    # twist, or a sign flip of φ, would miss the closed form by > 1e-4 relative.
     eqs = h.build_equations("seed-eq15")
     eq = h.equilibria(eqs, [0.25])[0]
-    twist_75 = eq.coordinates[2 * eqs.nb:] @ eqs.basis.twist_75
+    phi = eq.coordinates[2 * eqs.nb:]
+    gammas = np.pi * (np.arange(1, phi.size + 1) - 0.5)
+    twist_75 = float(phi @ (np.sqrt(2) * np.sin(gammas * 0.75)))
     assert abs(twist_75) > 1e-3
-    assert eq.inflow == pytest.approx(uniform_inflow(0.25 + twist_75, 0.1, 2 * np.pi), rel=1e-12)
+    for wrong in (0.0, -twist_75, eq.tip_twist):
+        assert abs(momentum_inflow(0.25 + wrong) / eq.inflow - 1) > 1e-4
+    assert eq.inflow == pytest.approx(momentum_inflow(0.25 + twist_75), rel=1e-12)
 
 
 def test_negative_pitch_gives_upward_inflow():
