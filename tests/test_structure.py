@@ -7,6 +7,8 @@ finite-volume solution of the torsion equation (tests/reference.py).
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
+from scipy.optimize import brentq
 from reference import WRIGHT_FLAP, torsion_frequencies_fd
 
 import hingeless as h
@@ -101,3 +103,49 @@ def test_coriolis_coupling_appears_with_deflection():
     # nonzero, and equals minus the transpose of the flap-lag block.
     assert np.abs(block).max() > 1e-3
     np.testing.assert_allclose(block, -st.damping[np.ix_(flap, lag)].T, atol=1e-14)
+
+
+def first_cantilever_mode():
+    """ψ₁ and ψ₁′ from the textbook formula, β₁ from cos β cosh β = −1 (not the package's)."""
+    beta = brentq(lambda b: np.cos(b) * np.cosh(b) + 1, 1.5, 2.5)
+    alpha = (np.sinh(beta) - np.sin(beta)) / (np.cosh(beta) + np.cos(beta))
+    psi = lambda x: (np.cosh(beta * x) - np.cos(beta * x)
+                     - alpha * (np.sinh(beta * x) - np.sin(beta * x)))
+    slope = lambda x: beta * (np.sinh(beta * x) + np.sin(beta * x)
+                              - alpha * (np.cosh(beta * x) - np.cos(beta * x)))
+    return beta, psi, slope
+
+
+def test_coriolis_pair_signs_against_the_one_mode_closed_form():
+    """Pins the sign of each Coriolis term, which the skew-symmetry check cannot.
+
+    One mode (v = Vψ, w = Wψ), β_pc = 0.1, θ = 0, in vacuo, static flap W₀ (no lag). From
+    theory.md §3, with a lead velocity V̇ the flap row gets +2s_p ∫ψψ (precone Coriolis of
+    the lag velocity) plus the Coriolis tension 2c_p∫_x¹v̇ acting on w₀′: 2c_p W₀ I with
+    I = ∫₀¹ψ ∫₀ˣψ′² (adjoint form); the lag row gets −2s_p (flap velocity) and the
+    foreshortening −2c_p∫₀ˣw₀′ẇ′: −2c_p W₀ I. W₀ < 0 (the centrifugal force pulls the coned
+    blade back), and the two parts nearly cancel (−0.1997 + 0.1824), so flipping either sign
+    moves C by > 0.3. Integrals by adaptive quadrature of the mode written here.
+    """
+    precone = 0.1
+    sp, cp = np.sin(precone), np.cos(precone)
+    eqs = h.build_equations("seed-eq15", vacuum=True, precone=precone, modes=1)
+    eq = h.equilibria(eqs, [0.0])[0]
+    C = h.analyze(eqs, eq).damping
+    lag = int(np.flatnonzero(eqs.directions == "lag")[0])
+    flap = int(np.flatnonzero(eqs.directions == "flap")[0])
+    beta, psi, slope = first_cantilever_mode()
+    assert quad(lambda x: psi(x) ** 2, 0, 1)[0] == pytest.approx(1, abs=1e-12)
+    inner = lambda x: quad(lambda t: slope(t) ** 2, 0, x, epsabs=1e-14)[0]
+    integral = quad(lambda x: psi(x) * inner(x), 0, 1, epsabs=1e-14)[0]
+    # The static flap coordinate, checked against the linear one-mode statics
+    # (β⁴Λ1 + c_p²·Southwell − s_p²) W₀ = −s_p c_p ∫xψ (second-order terms: ~1 %).
+    w0 = eq.coordinates[flap]
+    southwell = quad(lambda x: (1 - x * x) / 2 * slope(x) ** 2, 0, 1)[0]
+    linear = -sp * cp * quad(lambda x: x * psi(x), 0, 1)[0] / (
+        beta**4 * 0.0105 + cp**2 * southwell - sp**2)
+    assert w0 < 0 and w0 == pytest.approx(linear, rel=2e-2)
+    expected = 2 * sp + 2 * cp * w0 * integral
+    assert C[flap, lag] == pytest.approx(expected, abs=1e-10)
+    assert C[lag, flap] == pytest.approx(-expected, abs=1e-10)
+    assert abs(expected) > 1e-2 and abs(2 * cp * w0 * integral) > 0.1
