@@ -11,7 +11,7 @@
 
 import numpy as np
 import pytest
-from reference import WRIGHT_FLAP
+from reference import WRIGHT_FLAP, torsion_frequencies_fd
 
 import hingeless as h
 
@@ -38,26 +38,55 @@ def test_error_of_the_torsion_rigid_limit_falls_like_one_over_kappa():
 
 
 def test_no_structural_coupling_means_frequencies_independent_of_pitch():
-    # Torsion rigid: the propeller moment twists an elastic blade with θ even when R̄ = 0.
-    freq = lambda theta: [r.imag for r in h.frequencies(
-        "seed-eq15", theta, vacuum=True, coupling=0.0, torsion="rigid")]
-    np.testing.assert_allclose(freq(0.4), freq(0.0), rtol=1e-12)
+    """R̄ = 0 with elastic torsion, in vacuo, β_pc = 0.05 (a static flap curvature).
+
+    θ enters through the propeller moment, which twists the blade (|φ_tip| > 0.05 at
+    θ = 0.4), and through ϑ = θ + φ in the bending energy. With R̄ = 0 neither may reach the
+    bending modes (D_eff = D(0), ∂U_b/∂ϑ = 0): bending frequencies at θ = 0.4 and π/2 equal
+    those at θ = 0 to 1e-12. At θ = π/2 the propeller moment vanishes (φ₀ = 0) and its
+    stiffness μ²p c_p² cos 2θ changes sign: the torsion frequencies equal the finite-volume
+    solution (tests/reference.py) with the propeller term −μ²p c_p² and the tension–torsion
+    coefficient (k_A/k_m)² c_p², to 2e-6 (N = 12, as in test_structure).
+    """
+    precone = 0.05
+    cp2 = np.cos(precone) ** 2
+    runs = {theta: h.stability("seed-eq15", theta, vacuum=True, coupling=0.0, modes=12,
+                               precone=precone) for theta in (0.0, 0.4, np.pi / 2)}
+    assert abs(runs[0.4].equilibrium.tip_twist) > 0.05
+    bending = {theta: sorted(r.imag for r in st.roots if r.label != "torsion")[:6]
+               for theta, st in runs.items()}
+    for theta in (0.4, np.pi / 2):
+        np.testing.assert_allclose(bending[theta], bending[0.0], rtol=1e-12)
+    mu2 = 0.025**2
+    torsion = sorted(r.imag for r in runs[np.pi / 2].roots if r.label == "torsion")[:3]
+    ref = torsion_frequencies_fd(0.001, mu2, 1.5 * cp2, -mu2 * cp2)
+    np.testing.assert_allclose(torsion, ref, rtol=2e-6)
+    assert torsion[0] < 0.9 * sorted(r.imag for r in runs[0.0].roots
+                                     if r.label == "torsion")[0]
 
 
-@pytest.mark.parametrize("coupling", [1.0, 0.5])
-def test_structural_coupling_at_ninety_degrees(coupling):
-    nu = 10.0
-    lam_flap, lam_lag = 1 / nu**2, 4 / nu**2
+@pytest.mark.parametrize("coupling,lam_flap,lam_lag", [(1.0, 1 / 144, 1 / 100),
+                                                      (0.5, 1 / 160, 1 / 40)])
+def test_structural_coupling_at_ninety_degrees(coupling, lam_flap, lam_lag):
+    """At θ = 90° the principal axes have turned a quarter: in the pitched part the blade's
+    flap direction has the lag stiffness and vice versa. Springs in series (compliances
+    add, theory.md §5): flap compliance (1 − R̄)/Λ1 + R̄/Λ2, lag (1 − R̄)/Λ2 + R̄/Λ1.
+
+    The blades are chosen so that these come out as table entries of Wright et al.:
+    R̄ = 1, Λ1 = 1/144, Λ2 = 1/100 gives flap 1/100 (ν = 10) and lag 1/144 (ν = 12);
+    R̄ = 0.5, Λ1 = 1/160, Λ2 = 1/40 gives 0.5·160 + 0.5·40 = 100 for both (ν = 10; a
+    blend of stiffnesses instead of compliances would give ν = 8.9). Flap frequencies
+    against the table, lag through ω_lag² = ω_flap² − 1 of its ν; to 2e-5 (N = 16, the
+    Rayleigh-Ritz error of test_full_coupling_at_ninety_degrees_matches_wright).
+    """
+    nu_flap, nu_lag = {1.0: (10, 12), 0.5: (10, 10)}[coupling]
     st = h.stability("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=lam_flap,
-                     lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
-    # At 90° the blended compliance is diagonal: flap sees the series stiffness below.
-    # Compare with the unpitched blade that has it as its flap stiffness.
-    flap_stiffness = 1 / ((1 - coupling) / lam_flap + coupling / lam_lag)
-    ref = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=flap_stiffness,
-                      lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
-    got = sorted(r.imag for r in st.roots if r.label == "flap")[:3]
-    want = sorted(r.imag for r in ref.roots if r.label == "flap")[:3]
-    np.testing.assert_allclose(got, want, rtol=1e-10)
+                     lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=16)
+    flap = np.array(sorted(r.imag for r in st.roots if r.label == "flap")[:3])
+    lag = np.array(sorted(r.imag for r in st.roots if r.label == "lag")[:3])
+    np.testing.assert_allclose(flap * nu_flap, WRIGHT_FLAP[nu_flap], rtol=2e-5)
+    lag_ref = np.sqrt((np.array(WRIGHT_FLAP[nu_lag]) / nu_lag) ** 2 - 1)
+    np.testing.assert_allclose(lag, lag_ref, rtol=2e-5)
 
 
 def test_full_coupling_at_ninety_degrees_matches_wright():
