@@ -7,9 +7,11 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from hingeless.analysis import stability_sweep
 from hingeless.cli import app, parse_theta, parse_theta_range
 from hingeless.errors import ParameterError
 
@@ -174,15 +176,14 @@ def test_equilibrium_rigid_model():
 
 
 def test_flutter_json_default_case():
+    # docs/validation.md §3: seed-eq15 with the defaults (Greenberg, R̄ = 1, N = 6) has no
+    # crossing in 0-0.6 rad and no root unstable at θ = 0.
     data = run_json("flutter")
-    assert set(data) >= {"theta_crit", "label", "frequency"}
-    if data["theta_crit"] is None:
-        assert data["range"] == [0.0, 0.6]
-        assert data["label"] is None and data["frequency"] is None
-    else:
-        assert 0.0 <= data["theta_crit"] <= 0.6
-        assert data["label"] in ("flap", "lag", "torsion")
-        assert data["frequency"] > 0.0
+    assert data == {"theta_crit": None, "label": None, "frequency": None, "range": [0.0, 0.6]}
+    # The same, not through critical_pitch's root tracking: a direct sweep of the library
+    # is stable at every point (least stable: a lag root, σ between -6.7e-4 and -8.5e-3).
+    sweep = stability_sweep("seed-eq15", np.linspace(0.0, 0.6, 13))
+    assert max(st.least_stable.real for st in sweep) < -5e-4
 
 
 def test_flutter_json_finds_a_crossing():
