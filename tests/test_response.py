@@ -69,9 +69,12 @@ def test_fitted_lag_decay_equals_least_stable_eigenvalue(uncoupled):
     response = simulate_equations(uncoupled, state, {"tip_lag": 1e-3}, duration=10)
     assert response.success and not response.reached_bound
     s = lag_fit(response)
-    assert abs(s.real - least.real) <= 0.002 * abs(least.real)
+    assert abs(s.real - least.real) <= 0.002 * abs(least.real)  # the issue asks for 2 %
     assert abs(s.imag - least.imag) <= 1e-6 * least.imag
-    assert abs(s.real - least.real) <= 0.02 * abs(least.real)  # the issue's 2 %
+    # The simulated history pinned on its own, without the eigen-analysis: a model change
+    # that moves both the integration and the eigenvalue (e.g. the drag) fails here.
+    assert s.real == pytest.approx(-6.70e-4, abs=1.5e-6)
+    assert s.imag == pytest.approx(1.1902, abs=5e-5)
 
 
 def test_growth_is_detected_and_the_bound_stops_the_run(uncoupled):
