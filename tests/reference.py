@@ -44,3 +44,30 @@ def torsion_frequencies_fd(kappa, inertia, trapeze, propeller, count=3, cells=40
 
     coarse, fine = solve(cells), solve(2 * cells)
     return (4 * fine**2 - coarse**2) ** 0.5 / np.sqrt(3)
+
+
+def rotating_beam_frequencies(stiffness, count=3, in_plane=False, terms=16):
+    """Rotating uniform cantilever (no precone), Rayleigh–Ritz in polynomials.
+
+    Λ w'''' − ((1−x²)/2 · w')' − [in plane: w] = ω² w, clamped at 0, free at 1. Trial
+    functions x²·P_k(2x−1), k = 0…terms−1 (shifted Legendre; not the package's cantilever
+    modes), integrals by Gauss–Legendre quadrature, exact for these polynomial integrands.
+    An upper bound that converges spectrally. Returns ω [per rev].
+    """
+    from numpy.polynomial.legendre import Legendre, leggauss
+    from scipy.linalg import eigh
+
+    nodes, weights = leggauss(2 * terms + 8)
+    x, weights = 0.5 * (nodes + 1), 0.5 * weights
+    legendre = [Legendre.basis(k, domain=[0, 1]) for k in range(terms)]
+    p0, p1, p2 = (np.array([p.deriv(m)(x) if m else p(x) for p in legendre]) for m in range(3))
+    value = x**2 * p0  # φ = x²P, φ′ = 2xP + x²P′, φ″ = 2P + 4xP′ + x²P″
+    slope = 2 * x * p0 + x**2 * p1
+    curvature = 2 * p0 + 4 * x * p1 + x**2 * p2
+    tension = 0.5 * (1 - x**2)
+    stiff = (stiffness * (curvature * weights) @ curvature.T
+             + (slope * weights * tension) @ slope.T)
+    mass = (value * weights) @ value.T
+    if in_plane:
+        stiff = stiff - mass
+    return np.sqrt(eigh(stiff, mass, eigvals_only=True)[:count])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
-from reference import WRIGHT_FLAP, torsion_frequencies_fd
+from reference import WRIGHT_FLAP, rotating_beam_frequencies, torsion_frequencies_fd
 
 import hingeless as h
 from hingeless.stability import state_matrix
@@ -43,11 +43,55 @@ def test_nonrotating_limit_is_the_cantilever():
     np.testing.assert_allclose(flap, WRIGHT_FLAP[0], rtol=2e-6)
 
 
-def test_six_modes_for_the_seed_blade():
-    # ν = 1/sqrt(Λ1) = 9.759 for the seed's Λ1 = 0.0105: first flap ≈ 1.124/rev (theory.md).
-    st = h.stability("seed-eq15", 0.0, vacuum=True)
-    assert roots_by_label(st, "flap")[0] == pytest.approx(1.124, abs=1e-3)
-    assert roots_by_label(st, "lag")[0] == pytest.approx(1.191, abs=1e-3)
+def test_polynomial_reference_reproduces_wright():
+    # The independent rotating-beam solver of tests/reference.py (Rayleigh-Ritz in shifted
+    # Legendre polynomials) against the 6-digit table: within its rounding (5e-7 relative
+    # of the smallest entry, 4.1e-7 measured).
+    for nu, ref in WRIGHT_FLAP.items():
+        if nu:
+            got = rotating_beam_frequencies(1.0 / nu**2) * nu
+            np.testing.assert_allclose(got, ref, rtol=6e-7)
+
+
+# docs/validation.md §1: the seed blade (Λ1 = 0.0105, Λ2 = 0.1, κ = 0.001; in vacuo, θ = 0,
+# where flap, lag and torsion are uncoupled), with the numbers the document states.
+SEED_BLADE = [
+    # (settings, direction, value stated in validation.md, its last digit)
+    ({}, "flap", 1.12372, 1e-5),
+    ({}, "lag", 1.19111, 1e-5),
+    ({"lambda_lag": 0.024}, "lag", 0.67419, 1e-5),
+    ({"lambda_lag": 0.166}, "lag", 1.49624, 1e-5),
+]
+
+
+@pytest.mark.parametrize("settings,direction,stated,digit", SEED_BLADE)
+def test_seed_blade_bending_frequencies(settings, direction, stated, digit):
+    """Against the polynomial Rayleigh-Ritz reference (converged to 1e-9 at 16 terms).
+
+    The package's non-rotating cantilever modes converge slowly in the centrifugal term:
+    N = 12 is within 5e-6 relative (measured 4.7e-6, flap), N = 6 within 2e-4 (1.1e-4);
+    both above the reference (Rayleigh-Ritz upper bounds).
+    """
+    lam = settings.get("lambda_lag", 0.1) if direction == "lag" else 0.0105
+    ref = rotating_beam_frequencies(lam, count=1, in_plane=direction == "lag")[0]
+    assert ref == pytest.approx(stated, abs=digit / 2)  # the document's number
+    for modes, rtol in ((12, 1e-5), (6, 2e-4)):
+        st = h.stability("seed-eq15", 0.0, vacuum=True, modes=modes, **settings)
+        got = roots_by_label(st, direction)[0]
+        assert got == pytest.approx(ref, rel=rtol)
+        assert got >= ref * (1 - 1e-9)
+
+
+@pytest.mark.parametrize("kappa,stated,digit", [(0.001, 2.55696, 1e-5), (0.0058, 5.04998, 1e-5)])
+def test_seed_blade_torsion_frequency(kappa, stated, digit):
+    # Finite-volume reference (tests/reference.py; its Richardson error is < 1e-8 here);
+    # the package with N = 6 and 12 against it to 2e-6 (the check of the next test).
+    mu2 = 0.025**2
+    ref = torsion_frequencies_fd(kappa, mu2, 1.5, mu2, count=1)[0]
+    assert ref == pytest.approx(stated, abs=digit / 2)
+    for modes in (6, 12):
+        st = h.stability("seed-eq15", 0.0, vacuum=True, kappa=kappa, modes=modes)
+        assert roots_by_label(st, "torsion")[0] == pytest.approx(ref, rel=2e-6)
 
 
 @pytest.mark.parametrize("kappa,trapeze,ratio", [(0.001, 1.5, 0.0), (0.0058, 1.5, 0.0),
