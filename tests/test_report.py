@@ -11,10 +11,11 @@ import json
 import re
 import time
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hingeless.analysis import critical_pitch, equilibria, build_equations, stability
+from hingeless.analysis import build_equations, equilibria, stability, stability_sweep
 from hingeless.report import SEED_THETA_CRIT, ReportSettings
 
 runner = CliRunner()
@@ -70,30 +71,78 @@ def test_every_study_of_the_issue_is_reported(built):
     assert str(SEED_THETA_CRIT) in text
 
 
+def crossing_is_confirmed(theta, frequency, step=1e-3, **settings):
+    """A root at ``frequency`` is stable at θ − step and unstable at θ + step.
+
+    Two direct stability analyses (equilibrium by Newton, eigenvalues of the state matrix),
+    not critical_pitch's tracking and Brent refinement; the root is the one nearest in
+    frequency. step = 1e-3 rad: near the crossings of seed-eq15 the real part changes by
+    more than 1e-5/rev per 1e-3 rad, far above the 1e-9 stability tolerance.
+    """
+    real = []
+    for t in (theta - step, theta + step):
+        roots = stability("seed-eq15", t, **settings).eigenvalues
+        real.append(roots[np.argmin(abs(roots.imag - frequency))].real)
+    return real[0] < 0 < real[1]
+
+
+def no_crossing_in(start, stop, unstable_at_start, **settings):
+    """Every root on a 0.05-rad grid of [start, stop] is stable, except roots at the
+    frequencies of those reported unstable at the start (within 0.5/rev)."""
+    frequencies = [r["frequency"] for r in unstable_at_start]
+    for st in stability_sweep("seed-eq15", np.arange(start, stop + 1e-9, 0.05), **settings):
+        for root in st.eigenvalues:
+            if root.real > 1e-9 and not any(abs(root.imag - f) < 0.5 for f in frequencies):
+                return False
+    return True
+
+
+def settings_of(key):
+    """'greenberg, R=0' → dict(aero="greenberg", coupling=0.0)."""
+    aero, coupling = key.split(", R=")
+    return {"aero": aero, "coupling": float(coupling), "modes": QUICK.modes}
+
+
 def test_verification_numbers_are_the_libraries(built):
-    """θ_crit of seed-eq15 (N = 3) recomputed here equals the report's."""
+    """θ_crit of seed-eq15 (N = 3) as reported: each crossing confirmed by direct analyses
+    on both sides of it, each 'none' by a direct sweep of the search range."""
     _, _, text, numbers = built
-    for aero in ("greenberg", "quasi-steady"):
-        for coupling in (1.0, 0.0):
-            expected = critical_pitch("seed-eq15", *QUICK.search, modes=QUICK.modes,
-                                      aero=aero, coupling=coupling).theta_crit
-            reported = numbers["verification"][f"{aero}, R={coupling:g}"]["theta_crit"]
-            if expected is None:
-                assert reported is None
-            else:
-                assert reported == pytest.approx(expected, abs=1e-9)
-                assert f"{expected:.4f}" in text
-    assert numbers["verification"]["greenberg, R=1"]["theta_crit"] is None
+    verification = numbers["verification"]
+    assert len(verification) == 4
+    assert verification["greenberg, R=1"]["theta_crit"] is None  # docs/validation.md §3
+    start, stop = QUICK.search
+    for key, record in verification.items():
+        settings = settings_of(key)
+        if record["theta_crit"] is None:
+            assert no_crossing_in(start, stop, record["unstable_at_start"], **settings), key
+        else:
+            assert start < record["theta_crit"] < stop
+            assert crossing_is_confirmed(record["theta_crit"], record["frequency"], **settings), key
+            assert f"{record['theta_crit']:.4f}" in text
+
+
+def momentum_inflow(theta_75, sigma=0.1, a=2 * np.pi):
+    """theory.md §8: 2λ² + (σa/4)λ − (σa/6)θ75 = 0, the root of θ75's sign."""
+    root = (-sigma * a / 4 + np.sqrt((sigma * a / 4) ** 2 + 8 * sigma * a / 6 * abs(theta_75))) / 4
+    return np.sign(theta_75) * root
 
 
 def test_fig2_numbers_are_the_libraries(built):
+    """The report's Fig. 2 equilibria (from its stability sweep) against an equilibrium
+    solved directly at each pitch, and its inflow against momentum theory at θ + φ(0.75)
+    with φ(0.75) from that equilibrium's coordinates and the modes √2 sin(γ_j x)."""
     _, _, _, numbers = built
     equations = build_equations("seed-fig2", modes=QUICK.modes)
-    state = equilibria(equations, [0.3])[0]
-    row = next(r for r in numbers["fig2"]["greenberg"] if r["theta"] == pytest.approx(0.3))
-    assert row["w"] == pytest.approx(state.tip_flap, rel=1e-9)
-    assert row["phi"] == pytest.approx(state.tip_twist, rel=1e-9)
-    assert row["inflow"] == pytest.approx(state.inflow, rel=1e-9)
+    rows = numbers["fig2"]["greenberg"]
+    assert len(rows) > 5
+    for row in rows[::3]:
+        state = equilibria(equations, [row["theta"]])[0]
+        assert row["w"] == pytest.approx(state.tip_flap, rel=1e-9, abs=1e-13)
+        assert row["phi"] == pytest.approx(state.tip_twist, rel=1e-9, abs=1e-13)
+        phi = state.coordinates[2 * equations.nb:]
+        gammas = np.pi * (np.arange(1, phi.size + 1) - 0.5)
+        twist_75 = phi @ (np.sqrt(2) * np.sin(0.75 * gammas))
+        assert row["inflow"] == pytest.approx(momentum_inflow(row["theta"] + twist_75), rel=1e-9)
 
 
 def test_simulated_histories_agree_with_the_eigenvalues(built):
@@ -106,9 +155,16 @@ def test_simulated_histories_agree_with_the_eigenvalues(built):
             assert record["success"]
             assert record["real_difference"] < 0.02
             assert record["frequency_difference"] < 0.02
-            roots = stability(case, theta, modes=QUICK.modes, aero=aero).eigenvalues
+            # The reported eigenvalue s makes M s² + C s + K singular (a check of the root
+            # itself, not a comparison with another eigenvalue list); 1e-6 away it is not.
+            st = stability(case, theta, modes=QUICK.modes, aero=aero)
             eigen = complex(record["eigen_real"], record["eigen_frequency"])
-            assert min(abs(roots - eigen)) < 1e-9
+            singular = lambda s: np.linalg.svd(st.mass * s * s + st.damping * s + st.stiffness,
+                                               compute_uv=False)
+            values = singular(eigen)
+            assert values[-1] < 1e-15 * values[0]  # measured 5e-20 to 3e-19
+            values = singular(eigen + 1e-6)
+            assert values[-1] > 1e-12 * values[0]  # measured 3e-11 to 1.3e-10
 
 
 def test_conclusion_numbers(built):
@@ -117,10 +173,12 @@ def test_conclusion_numbers(built):
     c4 = numbers["conclusion4"]["greenberg"]
     assert c4["flap_damping_ratio"] > 10 * c4["lag_damping_ratio"] > 0
     assert abs(c4["lag_real_without_drag"]) < 1e-12  # no drag: the lag mode is neutral
+    # θ_crit against N, each confirmed by direct analyses on both sides (the crossing root
+    # is the first lag mode, 1.19/rev, for every N).
     modes = numbers["conclusion2"]["greenberg, R=0"]
+    assert sorted(modes) == ["1", "2", "3", "4"]
     for n, value in modes.items():
-        expected = critical_pitch("seed-eq15", *QUICK.search, modes=int(n), coupling=0.0)
-        assert value == pytest.approx(expected.theta_crit, abs=1e-9)
+        assert crossing_is_confirmed(value, 1.19, modes=int(n), coupling=0.0), n
     drag = numbers["conclusion6"]["greenberg, R=0"]["theta_crit"]
     assert drag["0.0"] < drag["0.01"] < drag["0.02"]
 
