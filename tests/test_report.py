@@ -108,7 +108,9 @@ def test_verification_numbers_are_the_libraries(built):
     on both sides of it, each 'none' by a direct sweep of the search range."""
     _, _, text, numbers = built
     verification = numbers["verification"]
-    assert len(verification) == 4
+    # One entry per aerodynamic model and R̄ = 1, 0 (the model list may grow).
+    assert {"greenberg, R=1", "greenberg, R=0"} <= set(verification)
+    assert len(verification) == 2 * len(QUICK.aero)
     assert verification["greenberg, R=1"]["theta_crit"] is None  # docs/validation.md §3
     start, stop = QUICK.search
     for key, record in verification.items():
