@@ -8,7 +8,7 @@
   and frequency fitted from the simulated lag history beside the eigenvalue;
 * the verification: θ_crit of ``seed-eq15`` beside the seed's 0.195 rad;
 * each of the seed's six conclusions as a measured statement, with a figure and a verdict
-  computed from the numbers (agrees, partly, disagrees) and the reason when it disagrees;
+  computed from the numbers (holds, holds partly, does not hold) and the reason;
 * where Greenberg's and the quasi-steady model differ.
 
 and writes ``report.md``, ``numbers.json`` (every number in the report) and the figures
@@ -56,6 +56,25 @@ AERO_STYLE = {"greenberg": {"linestyle": "-"}, "quasi-steady": {"linestyle": "--
 #: Aerodynamic models the report compares by default (the steady strip theory, which lacks
 #: the pitch damping, can be added with ``aero=``).
 REPORT_AERO = ("greenberg", "quasi-steady")
+#: The verification also runs these (the steady strip theory shows what the pitch damping does).
+VERIFICATION_AERO = ("greenberg", "quasi-steady", "steady")
+#: Structural-coupling settings of the verification: R̄ and the coupling model (the elastic
+#: blade's default is the seed's principal-axes model, "axes"; both coincide at R̄ = 1).
+VARIANTS = {
+    "R=1": {"coupling": 1.0},
+    "R=1 compliance": {"coupling": 1.0, "coupling_model": "compliance"},
+    "R=0": {"coupling": 0.0},
+    "R=0 compliance": {"coupling": 0.0, "coupling_model": "compliance"},
+    "R=1 rigid torsion": {"coupling": 1.0, "torsion": "rigid"},
+    "R=0 rigid torsion": {"coupling": 0.0, "torsion": "rigid"},
+}
+VARIANT_NAMES = {
+    "R=1": "R̄ = 1 (axes = compliance)", "R=1 compliance": "R̄ = 1, compliance",
+    "R=0": "R̄ = 0, axes", "R=0 compliance": "R̄ = 0, compliance",
+    "R=1 rigid torsion": "R̄ = 1, rigid torsion", "R=0 rigid torsion": "R̄ = 0, rigid torsion",
+}
+#: Structural couplings of the torsional-flexibility study on the soft in-plane blade.
+TORSION_VARIANTS = ("R=1", "R=0", "R=0 compliance")
 
 
 # --------------------------------------------------------------------------- settings
@@ -171,10 +190,105 @@ def _light(stability):
                                modes=None, static_jacobian=None)
 
 
-def _task_sweep(case: str, settings: dict, thetas: Sequence[float]):
-    from .analysis import stability_sweep
+class _Sweep(list):
+    """The Stability records a θ sweep reached, in order; ``stop`` (None when every θ was
+    reached) describes where and why the equilibrium could not be continued."""
 
-    return [_light(st) for st in stability_sweep(case, list(thetas), **settings)]
+    stop: dict | None = None
+
+
+def _fold_diagnosis(first: list, last: list, failed_theta: float) -> dict:
+    """Why a continuation stopped, from its first and its last two converged points.
+
+    A static divergence (a fold of the equilibrium: no equilibrium beyond it) when the
+    smallest singular value of the static Jacobian has fallen to below half its value at the
+    start and its extrapolation reaches zero by about the θ where Newton failed; near a fold
+    it goes as √(θ_fold − θ), so its square is extrapolated linearly from the last two points.
+    """
+    record = {
+        "failed_theta": float(failed_theta), "last_theta": last[-1]["theta"],
+        "smin_first": first[0]["smin"], "smin_last": last[-1]["smin"],
+        "tip_flap_first": first[0]["w"], "tip_flap_last": last[-1]["w"],
+        "tip_twist_first": first[0]["phi"], "tip_twist_last": last[-1]["phi"],
+        "null_vector_shares": last[-1]["shares"], "fold_theta": None, "divergence": False,
+        "dw_dtheta_first": None, "dw_dtheta_last": None,
+    }
+    if len(first) < 2 or len(last) < 2:
+        return record
+
+    def slope(pair):
+        return (pair[1]["w"] - pair[0]["w"]) / (pair[1]["theta"] - pair[0]["theta"])
+
+    record["dw_dtheta_first"], record["dw_dtheta_last"] = slope(first), slope(last)
+    (t1, s1), (t2, s2) = ((p["theta"], p["smin"] ** 2) for p in last)
+    if s2 < s1:
+        fold = t2 + s2 * (t2 - t1) / (s1 - s2)
+        record["fold_theta"] = float(fold)
+        reach = 2.0 * max(failed_theta - t2, 0.0) + (t2 - t1)
+        record["divergence"] = bool(last[-1]["smin"] < 0.5 * first[0]["smin"]
+                                    and fold - t2 <= reach)
+    return record
+
+
+def _point_record(equations, result) -> dict:
+    """What the diagnosis of a stopped sweep needs of one converged point."""
+    _, singular, right = np.linalg.svd(result.static_jacobian)
+    null = np.abs(right[-1, :equations.size]) ** 2
+    total = float(null.sum())
+    shares = {d: (float(null[equations.directions == d].sum()) / total if total else 0.0)
+              for d in ("flap", "lag", "torsion")}
+    eq = result.equilibrium
+    return {"theta": float(eq.theta), "smin": float(singular[-1]), "w": float(eq.tip_flap),
+            "phi": float(eq.tip_twist), "shares": shares}
+
+
+def _robust_sweep(equations, thetas) -> "_Sweep":
+    """:func:`hingeless.stability.sweep` along the ascending ``thetas`` (each point continued
+    from up to three neighbours exactly as there), keeping what it reached when an
+    equilibrium solve fails; ``stop`` then says where and why."""
+    from .errors import ConvergenceError
+    from .stability import sweep
+
+    out, recent, first, last = _Sweep(), [], [], []
+    for theta in thetas:
+        try:
+            result = sweep(equations, [theta], history=recent)[0]
+        except ConvergenceError as error:
+            failed = float(error.theta) if error.theta is not None else float(theta)
+            out.stop = {"message": " ".join(str(error).split()), "target": float(theta),
+                        **(_fold_diagnosis(first, last, failed) if last else
+                           {"failed_theta": failed, "last_theta": None, "divergence": False})}
+            return out
+        recent = (recent + [result])[-3:]
+        point = _point_record(equations, result)
+        if len(first) < 2:
+            first.append(point)
+        last = (last + [point])[-2:]
+        out.append(_light(result))
+    return out
+
+
+def _where(case: str, settings: dict) -> dict:
+    """The case and its settings in force, for the words of a stop note."""
+    from .analysis import resolve_case
+
+    resolved = resolve_case(case, **settings)
+    return {"case": case, "settings": dict(settings), "coupling": resolved.blade.coupling,
+            "coupling_model": resolved.options.resolved_coupling_model,
+            "torsion": resolved.options.torsion, "aero": resolved.options.aero}
+
+
+def _task_sweep(case: str, settings: dict, thetas: Sequence[float]):
+    from .analysis import build_equations
+    from .equilibrium import continuation_path
+
+    equations = build_equations(case, **settings)
+    path, indices = continuation_path(sorted(thetas))
+    solved = _robust_sweep(equations, path)
+    out = _Sweep(solved[i] for i in indices if i < len(solved))
+    if solved.stop is not None:
+        out.stop = {**solved.stop, **_where(case, settings)}
+    return out
 
 
 def _task_equilibria(case: str, settings: dict, thetas: Sequence[float]):
@@ -183,11 +297,59 @@ def _task_equilibria(case: str, settings: dict, thetas: Sequence[float]):
     return equilibria(build_equations(case, **settings), list(thetas))
 
 
-def _task_critical(case: str, settings: dict, start: float, stop: float):
-    from .analysis import critical_pitch
+@dataclass(frozen=True)
+class _Critical:
+    """A :class:`hingeless.stability.CriticalPitch` without its Stability, and ``stop``:
+    None, or where and why the equilibrium ended inside the search range (the search then
+    covers the range up to there)."""
 
-    result = critical_pitch(case, start, stop, **settings)
-    return dataclasses.replace(result, stability=None)
+    theta_crit: float | None
+    label: str | None
+    frequency: float | None
+    search_range: tuple
+    unstable_at_start: tuple = ()
+    evaluations: int = 0
+    stop: dict | None = None
+
+
+def _critical(result, stop=None) -> _Critical:
+    return _Critical(result.theta_crit, result.label, result.frequency,
+                     tuple(result.search_range), tuple(result.unstable_at_start),
+                     result.evaluations, stop)
+
+
+def _task_critical(case: str, settings: dict, start: float, stop: float):
+    from .analysis import build_equations
+    from .equilibrium import continuation_path
+    from .errors import ConvergenceError
+    from .stability import critical_pitch
+
+    equations = build_equations(case, **settings)
+    try:
+        return _critical(critical_pitch(equations, start, stop))
+    except ConvergenceError as error:
+        failure = error
+    # Where does the equilibrium end? Continue along the search's own scan grid.
+    count = int(np.ceil((stop - start) / 0.01)) + 1
+    path = continuation_path([start])[0][:-1] + [float(t) for t in np.linspace(start, stop,
+                                                                                  count)]
+    reached = _robust_sweep(equations, path)
+    note = reached.stop
+    if note is None:  # every scan point solved: the failure was in the refinement
+        note = {"message": " ".join(str(failure).split()), "divergence": False,
+                "failed_theta": failure.theta, "last_theta": None}
+    note = {**note, **_where(case, settings)}
+    top = [st.theta for st in reached if st.theta > start]
+    for _ in range(3):
+        if not top:
+            break
+        try:
+            result = critical_pitch(equations, start, top[-1])
+        except ConvergenceError:
+            top = top[:-1]
+            continue
+        return _critical(result, note)
+    return _Critical(None, None, None, (float(start), float(start)), (), 0, note)
 
 
 def _task_simulate(case: str, settings: dict, theta: float, disturbance: dict,
@@ -265,8 +427,103 @@ def _f(value, digits: int = 4) -> str:
 
 def _theta_crit_text(result) -> str:
     if result.theta_crit is None:
+        stop = getattr(result, "stop", None)
+        if stop is not None:
+            return (f"none up to {_f(result.search_range[1], 3)} (no equilibrium beyond)"
+                    if stop.get("divergence") else
+                    f"none up to {_f(result.search_range[1], 3)} (Newton failed beyond)")
         return f"none up to {_f(result.search_range[1], 2)}"
     return f"{result.theta_crit:.4f}"
+
+
+_QUIET = ("modes", "aero", "coupling", "coupling_model", "torsion")
+
+
+def _where_text(stop: dict) -> str:
+    """`case`, aerodynamics, R̄ and the coupling model of a stop note, in words."""
+    extra = ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                      for k, v in stop.get("settings", {}).items() if k not in _QUIET)
+    return (f"`{stop.get('case', '?')}`, {AERO_NAMES.get(stop.get('aero'), stop.get('aero'))}, "
+            f"R̄ = {stop.get('coupling', float('nan')):g}, {stop.get('coupling_model')} "
+            "coupling model" + (", rigid torsion" if stop.get("torsion") == "rigid" else "")
+            + (f", {extra}" if extra else ""))
+
+
+def _stop_text(stop: dict) -> str:
+    """Where and why a θ sweep (or a critical-pitch scan) stopped, in words."""
+    where = _where_text(stop)
+    last = stop.get("last_theta")
+    failed = stop.get("failed_theta")
+    if last is None:
+        return (f"{where}: no equilibrium was found at all (the Newton solve failed at "
+                f"θ = {_f(failed, 3)} rad: {stop.get('message', '')}).")
+    if stop.get("divergence"):
+        shares = stop["null_vector_shares"]
+        bending = shares["flap"] + shares["lag"]
+        kind = ("bending–torsion" if bending >= 0.05 and shares["torsion"] >= 0.05 else
+                "torsion" if shares["torsion"] >= 0.05 else "bending")
+        phi0, phi1 = stop["tip_twist_first"], stop["tip_twist_last"]
+        turn = ("" if phi1 <= 0 else
+                f"; the tip twist has turned nose-up ({_f(phi1, 3)} rad)" if phi0 <= 0 else
+                f"; the tip twist is nose-up ({_f(phi1, 3)} rad)")
+        slope = ""
+        if stop.get("dw_dtheta_first") is not None:
+            slope = (f" and the tip flap runs away (dw/dθ = {_f(stop['dw_dtheta_last'], 3)} "
+                     f"R/rad at the end against {_f(stop['dw_dtheta_first'], 3)} at the "
+                     f"start; w = {_f(stop['tip_flap_last'], 3)} R)")
+        return (f"{where}: **no equilibrium beyond θ ≈ {_f(stop['fold_theta'], 3)} rad** — "
+                f"static {kind} divergence (a fold of the equilibrium); the sweep keeps its "
+                f"points up to θ = {_f(last, 3)}. The smallest singular value "
+                f"of the static Jacobian falls from {_f(stop['smin_first'], 3)} at the start to "
+                f"{_f(stop['smin_last'], 3)} at θ = {_f(last, 3)} and extrapolates to zero at "
+                f"θ ≈ {_f(stop['fold_theta'], 3)}; its null vector is "
+                f"{100 * shares['flap']:.0f} % flap, {100 * shares['lag']:.0f} % lag and "
+                f"{100 * shares['torsion']:.0f} % torsion (coordinate amplitudes){turn}{slope}. "
+                f"Newton fails at θ = {_f(failed, 4)}.")
+    reason = ""
+    if stop.get("fold_theta") is not None:
+        reason = (f" (the static Jacobian's smallest singular value is "
+                  f"{_f(stop['smin_last'], 3)} there against {_f(stop['smin_first'], 3)} at "
+                  "the start: no divergence established)")
+    return (f"{where}: the sweep stops at θ = {_f(last, 3)} rad — the Newton solve failed at "
+            f"θ = {_f(failed, 4)}{reason}.")
+
+
+def _stops(results: dict) -> list:
+    """Every distinct stop note of the results, as (text, record)."""
+    seen, out = set(), []
+    for value in results.values():
+        stop = getattr(value, "stop", None)
+        if stop is None:
+            continue
+        text = _stop_text(stop)
+        if text not in seen:
+            seen.add(text)
+            out.append((text, stop))
+    return out
+
+
+def _section_limits(s, results) -> tuple:
+    """Where the equilibrium ends (built in the caller's process from every result)."""
+    stops = _stops(results)
+    lines = ["## Where the equilibrium ends", ""]
+    if not stops:
+        lines += [f"Every θ sweep and critical-pitch scan of this report found an equilibrium "
+                  f"at every pitch up to its end ({s.theta_stop} / {s.search[1]:g} rad).", ""]
+    else:
+        lines += ["Some sweeps cannot be continued to the end of their range; each keeps what "
+                  "it computed up to there, and the sections that use it say so. A divergence "
+                  "is established when the smallest singular value of the static Jacobian "
+                  "(in the coordinates and the inflow) has fallen below half its value at the "
+                  "start and extrapolates to zero by the pitch where Newton failed; otherwise "
+                  "the note says only that the Newton solve failed.", ""]
+        lines += [f"* {text}" for text, _ in stops] + [""]
+    return lines, {"equilibrium_limits": [{"text": text, **stop} for text, stop in stops]}
+
+
+def _sweep_note(sweep) -> str:
+    stop = getattr(sweep, "stop", None)
+    return "" if stop is None else " " + _stop_text(stop)
 
 
 def _critical_record(result) -> dict:
@@ -416,7 +673,9 @@ def build_report(directory="report", *, quick: bool = False,
         if pool is not None:
             pool.shutdown()
     numbers: dict[str, Any] = {}
-    sections, files = [], []
+    limits, limit_numbers = _section_limits(settings, results)
+    numbers.update(limit_numbers)
+    sections, files = [limits], []
     for index in range(len(renders)):
         lines, part, written = drawn[index]
         sections.append(lines)
@@ -465,6 +724,18 @@ def _tasks(s: ReportSettings) -> dict:
                 f"time response of {case} at θ = {theta} ({name})")
             tasks[("sweep", fig, a)] = (_task_sweep, (case, base, thetas),
                                         f"θ sweep of {case} ({name})")
+        tasks[("sweep", "eq15", a, "R=0 compliance")] = (
+            _task_sweep, ("seed-eq15", {**base, **VARIANTS["R=0 compliance"]}, thetas),
+            f"θ sweep of seed-eq15, R̄ = 0, compliance model ({name})")
+        for lag_stiffness, variants in ((SOFT_INPLANE, TORSION_VARIANTS), (0.1, ("R=1",))):
+            torsions = [{"kappa": k} for k in s.kappas] + [{"torsion": "rigid"}]
+            for variant in variants:
+                for k, torsion in enumerate(torsions):
+                    tasks[("sweep", "torsion", a, lag_stiffness, variant, k)] = (
+                        _task_sweep, ("seed-eq15", {**base, "lambda_lag": lag_stiffness,
+                                                    **VARIANTS[variant], **torsion}, thetas),
+                        f"θ sweep with Λ2 = {lag_stiffness:g}, {variant}, "
+                        f"{_settings_text(torsion)} ({name})")
         for coupling in (1.0, 0.0):
             settings = {**base, "coupling": coupling}
             tasks[("sweep", "eq15", a, coupling)] = (
@@ -498,13 +769,6 @@ def _tasks(s: ReportSettings) -> dict:
             tasks[("equilibria", "precone", a, precone)] = (
                 _task_equilibria, ("seed-eq15", {**base, "precone": precone}, (0.0, 0.2)),
                 f"equilibria with β_pc = {precone:g} ({name})")
-        for lag_stiffness in (SOFT_INPLANE, 0.1):
-            torsions = [{"kappa": k} for k in s.kappas] + [{"torsion": "rigid"}]
-            for k, torsion in enumerate(torsions):
-                tasks[("sweep", "torsion", a, lag_stiffness, k)] = (
-                    _task_sweep, ("seed-eq15", {**base, "lambda_lag": lag_stiffness,
-                                                **torsion}, thetas),
-                    f"θ sweep with Λ2 = {lag_stiffness:g}, {_settings_text(torsion)} ({name})")
         tasks[("sweep", "noprecone", a)] = (
             _task_sweep, (FIG3[0], {**base, "precone": 0.0},
                           tuple(t for t in thetas if t <= 0.1 + 1e-12)),
@@ -512,6 +776,13 @@ def _tasks(s: ReportSettings) -> dict:
         tasks[("sweep", "nodrag", a)] = (
             _task_sweep, ("seed-eq15", {**base, "drag_coefficient": 0.0}, (0.0,)),
             f"θ = 0 without drag ({name})")
+    for a in dict.fromkeys(tuple(s.aero) + VERIFICATION_AERO):
+        for variant, changes in VARIANTS.items():
+            key = ("critical", "eq15", a, {"R=1": 1.0, "R=0": 0.0}.get(variant, variant))
+            if key not in tasks:
+                tasks[key] = (_task_critical, ("seed-eq15", {**n, "aero": a, **changes},
+                                               start, stop),
+                              f"θ_crit of seed-eq15, {variant} ({AERO_NAMES[a]})")
     for k, kappa in enumerate(s.kappas):
         tasks[("frequency", k)] = (_task_torsion_frequency, ("seed-eq15", {**n, "kappa": kappa}),
                                    f"in-vacuo torsion frequency, κ = {kappa:g}")
@@ -546,7 +817,7 @@ def _section_fig2(s, r, figures, numbers) -> list:
         plot_equilibrium(sweep, ax=axes[0, 0], label=AERO_NAMES[a], **AERO_STYLE[a])
         record[a] = []
         for theta in table_thetas:
-            eq = sweep[_index(s.thetas, theta)].equilibrium
+            eq = sweep[_index([st.theta for st in sweep], theta)].equilibrium
             record[a].append({"theta": eq.theta, "w": eq.tip_flap, "v": eq.tip_lag,
                               "phi": eq.tip_twist, "inflow": eq.inflow})
             rows.append([AERO_NAMES[a], _f(eq.theta, 2), _f(eq.tip_flap), _f(eq.tip_lag),
@@ -678,15 +949,21 @@ def _disturbance_text(disturbance: dict) -> str:
     return ", ".join(f"{k} = {v:g}" for k, v in disturbance.items())
 
 
+def _variant_key(variant: str):
+    return {"R=1": 1.0, "R=0": 0.0}.get(variant, variant)
+
+
 def _section_verification(s, r, figures, numbers) -> list:
     rows, record = [], {}
-    for a in s.aero:
-        for coupling in (1.0, 0.0):
-            result = r[("critical", "eq15", a, coupling)]
-            record[f"{a}, R={coupling:g}"] = _critical_record(result)
+    models = tuple(dict.fromkeys(tuple(s.aero) + VERIFICATION_AERO))
+    for a in models:
+        for variant in VARIANTS:
+            result = r[("critical", "eq15", a, _variant_key(variant))]
+            record[f"{a}, {variant}"] = {**_critical_record(result), "stop": result.stop,
+                                         "search_stop": result.search_range[1]}
             difference = ("—" if result.theta_crit is None else
                           f"{100 * (result.theta_crit - SEED_THETA_CRIT) / SEED_THETA_CRIT:+.1f} %")
-            rows.append([AERO_NAMES[a], f"{coupling:g}", _theta_crit_text(result),
+            rows.append([AERO_NAMES[a], VARIANT_NAMES[variant], _theta_crit_text(result),
                          result.label or "—", _f(result.frequency), difference,
                          len(result.unstable_at_start)])
     numbers["verification"] = record
@@ -694,50 +971,122 @@ def _section_verification(s, r, figures, numbers) -> list:
         "## Verification: θ_crit of `seed-eq15` beside the seed's 0.195 rad",
         "",
         "Λ1 = 0.0105, Λ2 = 0.1, κ = 0.001, β_pc = 0 (the seed's Eq. 15), searched in "
-        f"θ = {s.search[0]:g} to {s.search[1]:g} rad. The seed reports flutter at "
-        f"{SEED_THETA_CRIT} rad with Greenberg's aerodynamics and R̄ = 1.",
+        f"θ = {s.search[0]:g} to {s.search[1]:g} rad with N = {s.modes}. The seed reports "
+        f"flutter at {SEED_THETA_CRIT} rad with Greenberg's aerodynamics and R̄ = 1 (its "
+        "Table 2). Structural coupling: *axes* is the seed's approximate coupling parameter "
+        "(bending principal axes at R̄θ + φ, the elastic blade's default), *compliance* the "
+        "series hub/blade compliance; the two coincide at R̄ = 1. *Steady* is strip theory "
+        "without the pitch-rate lift and the quarter-chord pitch damping; quasi-steady has "
+        "them (thin-airfoil theory with C(k) = 1).",
         "",
-        *_table(["aero", "R̄", "θ_crit [rad]", "unstable mode", "frequency [/rev]",
-                 "vs 0.195", "roots unstable at θ = 0"], rows),
+        *_table(["aero", "structural coupling", "θ_crit [rad]", "unstable mode",
+                 "frequency [/rev]", "vs 0.195", "roots unstable at θ = 0"], rows),
         "",
     ]
-    greenberg = record.get("greenberg, R=1")
-    quasi = record.get("quasi-steady, R=1")
+
+    def get(a, variant):
+        return record.get(f"{a}, {variant}")
+
+    def crit(entry):
+        return _theta_crit_text_value(entry["theta_crit"], s)
+
+    def mode(entry):
+        return (f"{entry['label']} root at {_f(entry['frequency'])}/rev"
+                if entry["theta_crit"] is not None else "")
+
     statements = []
-    if greenberg is not None:
-        if greenberg["theta_crit"] is None:
+    seed = get("greenberg", "R=1")
+    same = get("greenberg", "R=1 compliance")
+    coincide = all(_same(get(a, "R=1")["theta_crit"], get(a, "R=1 compliance")["theta_crit"])
+                   for a in models)
+    if seed["theta_crit"] is None:
+        unstable = seed["unstable_at_start"]
+        statements.append(
+            f"**The seed's model does not reproduce 0.195 rad.** With Greenberg's "
+            f"aerodynamics and R̄ = 1 (the seed's Table 2) no root crosses into instability "
+            f"up to {_f(seed['search_stop'], 3)} rad"
+            + (" and none is unstable at θ = 0" if not unstable else
+               f" ({len(unstable)} root(s) already unstable at θ = 0)")
+            + f"; the compliance model gives the same ({crit(same)})"
+            + (", as it must at R̄ = 1" if coincide else "") + ".")
+    else:
+        statements.append(
+            f"With Greenberg's aerodynamics and R̄ = 1 (the seed's model) θ_crit = "
+            f"{seed['theta_crit']:.4f} rad ({mode(seed)}), "
+            f"{100 * _relative(seed['theta_crit'], SEED_THETA_CRIT):.1f} % from the seed.")
+    rigid = get("greenberg", "R=1 rigid torsion")
+    statements.append(f"With rigid torsion (Greenberg, R̄ = 1): {crit(rigid)} rad"
+                      + (f" ({mode(rigid)})" if rigid["theta_crit"] is not None else "") + ".")
+    quasi = get("quasi-steady", "R=1")
+    steady = get("steady", "R=1")
+    text = (f"Quasi-steady, R̄ = 1: {crit(quasi)} rad"
+            + (f" ({mode(quasi)})" if quasi["theta_crit"] is not None else "") + ".")
+    if steady is not None:
+        text += (f" Steady strip theory, R̄ = 1: {crit(steady)} rad"
+                 + (f" ({mode(steady)})" if steady["theta_crit"] is not None else ""))
+        if steady["unstable_at_start"]:
+            freqs = [x["frequency"] for x in steady["unstable_at_start"]]
+            text += (f", with {len(freqs)} root(s) at {_f(min(freqs), 3)}–{_f(max(freqs), 3)}"
+                     f"/rev (largest σ = "
+                     f"{_f(max(x['real'] for x in steady['unstable_at_start']))}/rev) "
+                     "unstable already at θ = 0")
+        text += "."
+        if steady["theta_crit"] is not None and quasi["theta_crit"] is None:
+            text += (" The two differ only by the pitch-rate lift and the quarter-chord pitch "
+                     "damping, so the steady model's crossing is an artefact of the missing "
+                     "pitch damping, not the seed's instability.")
+    statements.append(text)
+    found = []
+    for variant in ("R=0", "R=0 compliance", "R=0 rigid torsion"):
+        parts = []
+        for a in models:
+            entry = get(a, variant)
+            parts.append(f"{AERO_NAMES[a]} {crit(entry)}"
+                         + (f" ({mode(entry)})" if entry["theta_crit"] is not None else ""))
+        statements.append(f"{VARIANT_NAMES[variant]}: " + "; ".join(parts) + ".")
+    stops = [(key, v["stop"]) for key, v in record.items() if v["stop"] is not None]
+    for key, stop in stops:
+        statements.append(f"({key}: " + _stop_text(stop) + ")")
+    for key, entry in record.items():
+        if entry["theta_crit"] is not None:
+            found.append((abs(entry["theta_crit"] - SEED_THETA_CRIT), key, entry))
+    numbers["verification_nearest"] = None
+    if found:
+        distance, key, entry = min(found, key=lambda x: x[0])
+        numbers["verification_nearest"] = {"key": key, "theta_crit": entry["theta_crit"],
+                                           "relative": distance / SEED_THETA_CRIT}
+        a, variant = key.split(", ", 1)
+        if distance / SEED_THETA_CRIT > 0.02:
             statements.append(
-                "**Disagrees.** With Greenberg's aerodynamics and R̄ = 1, the seed's stated "
-                f"model, our blade has no instability up to {s.search[1]:g} rad.")
+                f"**Nothing computed here reproduces 0.195 rad**: the nearest θ_crit is "
+                f"{entry['theta_crit']:.4f} rad ({AERO_NAMES[a]}, {VARIANT_NAMES[variant]}, "
+                f"{mode(entry)}), {100 * distance / SEED_THETA_CRIT:.1f} % away, and it is not "
+                "the seed's model.")
         else:
             statements.append(
-                f"With Greenberg's aerodynamics and R̄ = 1 we find θ_crit = "
-                f"{greenberg['theta_crit']:.4f} rad "
-                f"({100 * _relative(greenberg['theta_crit'], SEED_THETA_CRIT):.1f} % from the "
-                "seed).")
-    if quasi is not None and quasi["theta_crit"] is not None:
+                f"The nearest θ_crit is {entry['theta_crit']:.4f} rad ({AERO_NAMES[a]}, "
+                f"{VARIANT_NAMES[variant]}), within {100 * distance / SEED_THETA_CRIT:.1f} % "
+                "of 0.195.")
+    damped = [get(a, v) for a in ("greenberg", "quasi-steady") if get(a, "R=1") is not None
+              for v in ("R=1", "R=1 compliance", "R=1 rigid torsion")]
+    if damped and all(e["theta_crit"] is None for e in damped):
         statements.append(
-            f"The quasi-steady model, R̄ = 1, goes unstable at {quasi['theta_crit']:.4f} rad "
-            f"in a {quasi['label']}-labelled root at {_f(quasi['frequency'])}/rev: the "
-            "flap–torsion instability near the torsion frequency that the seed's "
-            "introduction describes. Greenberg's pitch damping (the non-circulatory moment "
-            "about the quarter chord) removes it; the seed's Eq. 8 moment is not Greenberg's "
-            "(docs/theory.md §13, item 13), so its torsion damping is not ours.")
-    if quasi is not None and quasi["unstable_at_start"]:
-        worst = max(quasi["unstable_at_start"], key=lambda x: x["real"])
-        statements.append(
-            f"The quasi-steady model also has {len(quasi['unstable_at_start'])} weak "
-            f"high-frequency root{'s' if len(quasi['unstable_at_start']) > 1 else ''} "
-            f"already unstable at θ = 0 (largest σ = "
-            f"{_f(worst['real'])}/rev at {_f(worst['frequency'])}/rev): it has no aerodynamic "
-            "torsion damping; they are not counted as θ_crit.")
+            "What is left of the gap: with pitch damping (Greenberg or quasi-steady) and the "
+            "seed's R̄ = 1 the blade does not flutter in the range, with elastic or rigid "
+            "torsion; the instabilities found need R̄ < 1 or the steady model's missing pitch "
+            "damping, and none of them is at 0.195 rad.")
     statements.append(
-        "We do not tune anything to 0.195 rad; docs/validation.md §3 discusses the gap "
-        "(the seed's garbled inflow factor, torsion moment and precone load, and the "
-        "sensitivity of the quasi-steady number to the torsion model).")
+        "We do not tune anything to 0.195 rad; docs/validation.md discusses what in the seed's "
+        "equations cannot be reconstructed (its garbled inflow factor, torsion moment and "
+        "precone load).")
     if s.quick:
         statements.append(f"(Quick report: N = {s.modes}; the numbers are not converged.)")
-    return lines + [" ".join(statements), ""]
+    return lines + ["\n\n".join(statements), ""]
+
+
+def _same(a, b) -> bool:
+    return (a is None and b is None) or (a is not None and b is not None
+                                         and abs(a - b) <= 1e-6)
 
 
 def _section_conclusion4(s, r, figures, numbers) -> list:
@@ -784,8 +1133,8 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
                and abs(first["lag_real_without_drag"]) < 0.5 * abs(first["lag_real"]))
     unstable_low = {k: v for k, v in first["lag_max_real_to_0.1"].items()
                     if k in _CASE_NAMES and v is not None and v > 0}
-    verdict = ("Agrees" if heavily and by_drag and not unstable_low else
-               "Partly agrees" if heavily else "Disagrees")
+    verdict = ("Holds" if heavily and by_drag and not unstable_low else
+               "Holds partly" if heavily else "Does not hold")
     text = (f"**{verdict}.** At θ = 0 ({AERO_NAMES[s.aero[0]]}) the flap mode has damping "
             f"ratio {_f(first['flap_damping_ratio'], 3)} and the lag mode "
             f"{_f(first['lag_damping_ratio'], 3)}, {_f(first['ratio'], 3)} times less. "
@@ -832,17 +1181,19 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
     record, rows = {}, []
     marks = [t for t in (0.0, 0.1, 0.2, 0.3, 0.4) if t <= s.theta_stop + 1e-12]
     for a in s.aero:
-        for coupling, color in ((1.0, "C0"), (0.0, "C3")):
+        for coupling, color in ((1.0, "C0"), (0.0, "C3"), ("R=0 compliance", "C2")):
             sweep = r[("sweep", "eq15", a, coupling)]
+            name = coupling if isinstance(coupling, str) else f"R={coupling:g}"
             lag = _first(_branches(sweep), "lag")
             flap_share = lag.fractions[:, 1] + lag.fractions[:, 2]
-            label = f"{AERO_NAMES[a]}, R̄ = {coupling:g}"
+            label = f"{AERO_NAMES[a]}, {VARIANT_NAMES[name]}"
             axes[0, 0].plot(lag.theta, flap_share, color=color, label=label, **AERO_STYLE[a])
             axes[1, 0].plot(lag.theta, lag.real, color=color, label=label, **AERO_STYLE[a])
             crit = r[("critical", "eq15", a, coupling)]
-            picks = [_index(s.thetas, t) for t in marks]
-            record[f"{a}, R={coupling:g}"] = {
-                "theta": [s.thetas[k] for k in picks],
+            picks = [_index(lag.theta, t) for t in marks]
+            record[f"{a}, {name}"] = {
+                "stop": sweep.stop,
+                "theta": [float(lag.theta[k]) for k in picks],
                 "lag_branch_other_share": [float(flap_share[k]) for k in picks],
                 "lag_branch_real": [float(lag.real[k]) for k in picks],
                 "theta_crit": crit.theta_crit, "label": crit.label,
@@ -858,11 +1209,12 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
     numbers["conclusion5"] = record
     first_full = record.get(f"{s.aero[0]}, R=1")
     first_none = record.get(f"{s.aero[0]}, R=0")
+    first_compliance = record.get(f"{s.aero[0]}, R=0 compliance")
     grows = all(np.diff(first_full["lag_branch_other_share"]) > 0)
     lag_unstable_full = first_full["theta_crit"] is not None and first_full["label"] == "lag"
     lag_unstable_none = first_none["theta_crit"] is not None
-    verdict = "Agrees" if grows and lag_unstable_full else "Partly agrees" if grows else \
-        "Disagrees"
+    verdict = "Holds" if grows and lag_unstable_full else "Holds partly" if grows else \
+        "Does not hold"
     text = (f"**{verdict}.** The flap–lag coupling grows with pitch: the share of flap and "
             f"torsion in the lag branch's kinetic energy rises from "
             f"{100 * first_full['lag_branch_other_share'][0]:.1f} % at θ = 0 to "
@@ -873,10 +1225,21 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
                  f"branch (σ from {_f(first_full['lag_branch_real'][0])} to "
                  f"{_f(first_full['lag_branch_real'][-1])}/rev): the lag mode borrows the "
                  "flap mode's aerodynamic damping.")
-    if lag_unstable_none:
-        text += (f" Without structural coupling (R̄ = 0) the coupling is aerodynamic only, "
-                 f"stays small, and the lag mode goes unstable at θ = "
-                 f"{first_none['theta_crit']:.4f} rad: pitch does cause the instability there.")
+    for entry, words in ((first_none, "With R̄ = 0 in the axes model (the collective does "
+                          "not turn the bending axes, the elastic twist still does)"),
+                         (first_compliance, "With R̄ = 0 in the compliance model (no "
+                          "structural flap–lag coupling)")):
+        if entry["theta_crit"] is not None:
+            text += (f" {words} the lag branch's flap + torsion share is "
+                     f"{100 * entry['lag_branch_other_share'][-1]:.1f} % at θ = "
+                     f"{_f(entry['theta'][-1], 2)} and a {entry['label']} root goes unstable "
+                     f"at θ = {entry['theta_crit']:.4f} rad: pitch does cause an instability "
+                     "there.")
+        else:
+            text += f" {words} no root crosses in the search range."
+    notes = [_sweep_note(r[("sweep", "eq15", a, c)]).strip() for a in s.aero
+             for c in (1.0, 0.0, "R=0 compliance")]
+    text += "".join(f" {n}" for n in dict.fromkeys(notes) if n)
     return [
         "## Conclusion 5: coupling and instability grow with pitch",
         "",
@@ -899,48 +1262,7 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
     from .plots import plot_critical_pitch
 
     labels = [f"κ = {k:g}" for k in s.kappas] + ["rigid torsion"]
-    figure, axes = figures.new(2, 2, size=(8.8, 6.0))
-    record, rows = {"damping": {}, "theta_crit": {}}, []
-    at = 0.3 if s.theta_stop >= 0.3 else s.theta_stop
-    index = _index(s.thetas, at)
-    positive = np.asarray(s.thetas) > 0
-    for a in s.aero:
-        for column, lag_stiffness in enumerate((SOFT_INPLANE, 0.1)):
-            entry, curves = {}, {}
-            for k, label in enumerate(labels):
-                sweep = r[("sweep", "torsion", a, lag_stiffness, k)]
-                branches = _branches(sweep)
-                lag, flap = _first(branches, "lag"), _first(branches, "flap")
-                style = {**AERO_STYLE[a], "color": f"C{k}"}
-                tag = f"{label} ({AERO_NAMES[a]})"
-                axes[0, column].plot(lag.theta, lag.real, label=tag, **style)
-                axes[1, column].plot(flap.theta, flap.real, label=tag, **style)
-                curves[label] = (lag.real, flap.real)
-                entry[label] = {"lag_real": float(lag.real[index]),
-                                "flap_real": float(flap.real[index]),
-                                "lag_frequency": float(lag.frequency[0]),
-                                "flap_frequency": float(flap.frequency[0])}
-                rows.append([AERO_NAMES[a], f"{lag_stiffness:g}", label,
-                             _f(entry[label]["lag_real"]), _f(entry[label]["flap_real"])])
-            # Over the grid (θ > 0): is the most flexible blade's lag damping above, and its
-            # flap damping below, the torsionally rigid blade's?
-            lag_flex, flap_flex = curves[labels[0]]
-            lag_rigid, flap_rigid = curves["rigid torsion"]
-            entry["lag_damping_increased_fraction"] = float(
-                np.mean(lag_flex[positive] < lag_rigid[positive]))
-            entry["flap_damping_reduced_fraction"] = float(
-                np.mean(flap_flex[positive] > flap_rigid[positive]))
-            record["damping"][f"{a}, lambda_lag={lag_stiffness:g}"] = entry
-            axes[0, column].set_title(f"Λ2 = {lag_stiffness:g} "
-                                      f"(lag {entry[labels[0]]['lag_frequency']:.2f}/rev), "
-                                      f"R̄ = 1", fontsize="small")
-    for column in range(2):
-        axes[0, column].set_ylabel("lag branch σ [/rev]")
-        axes[1, column].set_ylabel("flap branch σ [/rev]")
-        axes[1, column].set_xlabel("collective pitch θ [rad]")
-    axes[0, 0].legend(fontsize="xx-small")
-    link = figures.save(figure, "c1_torsion_damping",
-                        "Torsional flexibility: lag and flap damping, seed-eq15")
+    record = {"theta_crit": {}}
     # θ_crit against the torsion frequency
     frequencies = [r[("frequency", k)] for k in range(len(s.kappas))]
     crit_figure, crit_axes = figures.new()
@@ -965,31 +1287,6 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
     record["torsion_frequencies"] = dict(zip(labels, frequencies))
     numbers["conclusion1"] = record
 
-    def judged(entry):
-        return (entry["lag_damping_increased_fraction"] > 0.5,
-                entry["flap_damping_reduced_fraction"] > 0.5)
-
-    def described(entry, blade):
-        lag_up, flap_down = judged(entry)
-        flexible, rigid = entry[labels[0]], entry["rigid torsion"]
-        return (f"{blade}: with κ = {s.kappas[0]:g} against rigid torsion, the lag damping is "
-                f"higher at {100 * entry['lag_damping_increased_fraction']:.0f} % of the "
-                f"pitch angles θ > 0 (σ = {_f(flexible['lag_real'])} against "
-                f"{_f(rigid['lag_real'])}/rev at θ = {at}) and the flap damping lower at "
-                f"{100 * entry['flap_damping_reduced_fraction']:.0f} % "
-                f"(σ = {_f(flexible['flap_real'])} against {_f(rigid['flap_real'])}/rev)")
-
-    soft = record["damping"][f"{s.aero[0]}, lambda_lag={SOFT_INPLANE:g}"]
-    stiff = record["damping"][f"{s.aero[0]}, lambda_lag=0.1"]
-    lag_up, flap_down = judged(soft)
-    verdict = "Agrees" if lag_up and flap_down else "Partly agrees" if lag_up or flap_down \
-        else "Disagrees"
-    text = (f"**{verdict}** ({AERO_NAMES[s.aero[0]]}, R̄ = 1). "
-            + described(soft, f"Soft in-plane blade (Λ2 = {SOFT_INPLANE})") + "; "
-            + described(stiff, "the seed's blade (Λ2 = 0.1)") + ".")
-    if lag_up:
-        text += (" Torsional flexibility adds lag damping through the pitch–lag coupling "
-                 "that bending–torsion coupling creates (a lag deflection twists the blade).")
     # Direction of θ_crit with torsion stiffness (flexible → rigid), per series
     trends = []
     for a in s.aero:
@@ -1011,31 +1308,186 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
     crit_text = ("The seed's conclusion 1 (\"for low values of rotating speed, the stability "
                  "will occur by increasing a torsion frequency\") is garbled; we read it as a "
                  "statement on how θ_crit depends on the torsion frequency. Measured: "
-                 + "; ".join(trends) + ". So the direction depends on which mode goes "
-                 "unstable, and no single statement about the torsion frequency holds.")
+                 + "; ".join(trends) + ".")
+    kinds = {trend.split(": ", 1)[1].split(" (")[0] for trend in trends}
+    verdict = ("Holds" if kinds == {"stiffer torsion raises θ_crit (stabilizes)"} else
+               "Holds partly" if "stiffer torsion raises θ_crit (stabilizes)" in kinds else
+               "Does not hold")
+    crit_text = f"**{verdict}.** " + crit_text + (
+        " The direction depends on the coupling and the aerodynamic model." if len(kinds) > 1
+        else "")
+    notes = "".join(_sweep_note(r[("critical", "kappa", a, c, k)]) for a in s.aero
+                    for c in (1.0, 0.0) for k in range(len(labels)))
     return [
-        "## Conclusion 1 and the Results: torsional flexibility",
+        "## Conclusion 1: the torsion frequency and the critical pitch",
         "",
-        "> The soft in-plane lead-lag mode damping is generally increased by torsional "
-        "flexibility, while the flap mode damping is reduced. (seed, Results) — For low values "
-        "of rotating speed, the stability will occur by increasing a torsion frequency. "
-        "However, for higher torsion, frequency will make the system stable. (seed, "
+        "> For low values of rotating speed, the stability will occur by increasing a torsion "
+        "frequency. However, for higher torsion, frequency will make the system stable. (seed, "
         "conclusion 1)",
-        "",
-        f"![torsion damping]({link})",
-        "",
-        *_table(["aero", "Λ2", "torsion", f"lag σ at θ = {at}", f"flap σ at θ = {at}"], rows),
-        "",
-        text,
         "",
         f"![θ_crit against torsion frequency]({crit_link})",
         "",
-        *_table(["aero", "R̄"] + labels, crit_rows),
+        *_table(["aero", "R̄ (axes)"] + labels, crit_rows),
         "",
         "In-vacuo first torsion frequency: " + ", ".join(
             f"{label}: {_f(f)}/rev" for label, f in zip(labels, frequencies)) + ".",
         "",
-        crit_text,
+        crit_text + notes,
+        "",
+    ]
+
+
+def _torsion_compare(flexible, rigid, at: float) -> dict:
+    """Lag and flap decay of the flexible against the torsionally rigid blade, over the θ > 0
+    that both sweeps reached."""
+    lag_f, flap_f = _first(_branches(flexible), "lag"), _first(_branches(flexible), "flap")
+    lag_r, flap_r = _first(_branches(rigid), "lag"), _first(_branches(rigid), "flap")
+    count = min(len(lag_f.theta), len(lag_r.theta))
+    theta = np.asarray(lag_f.theta[:count])
+    positive = theta > 0
+    lag_up = lag_f.real[:count] < lag_r.real[:count]  # more lag damping (σ more negative)
+    flap_down = flap_f.real[:count] > flap_r.real[:count]  # less flap damping
+    k = _index(theta, at)
+    beyond = None  # the θ from which the flap damping stays below the rigid blade's
+    if flap_down[-1]:
+        start = count - 1
+        while start > 0 and flap_down[start - 1]:
+            start -= 1
+        beyond = float(theta[start])
+    return {
+        "lag_damping_increased_fraction": float(np.mean(lag_up[positive])),
+        "flap_damping_reduced_fraction": float(np.mean(flap_down[positive])),
+        "flap_reduced_from_theta": beyond, "theta_end": float(theta[-1]), "at": float(theta[k]),
+        "lag_real": float(lag_f.real[k]), "lag_real_rigid": float(lag_r.real[k]),
+        "flap_real": float(flap_f.real[k]), "flap_real_rigid": float(flap_r.real[k]),
+        "lag_real_end": float(lag_f.real[count - 1]),
+        "lag_real_rigid_end": float(lag_r.real[count - 1]),
+        "flap_real_end": float(flap_f.real[count - 1]),
+        "flap_real_rigid_end": float(flap_r.real[count - 1]),
+        "lag_frequency": float(lag_f.frequency[0]), "flap_frequency": float(flap_f.frequency[0]),
+    }
+
+
+def _section_torsion(s, r, figures, numbers) -> list:
+    """The seed's Results (Fig. 4): torsional flexibility raises the soft in-plane lag
+    damping and lowers the flap damping."""
+    labels = [f"κ = {k:g}" for k in s.kappas] + ["rigid torsion"]
+    rigid = len(labels) - 1
+    at = 0.3 if s.theta_stop >= 0.3 else s.theta_stop
+    studies = [(SOFT_INPLANE, v) for v in TORSION_VARIANTS] + [(0.1, "R=1")]
+    figure, axes = figures.new(2, len(TORSION_VARIANTS), size=(11.0, 6.0))
+    record, rows, notes = {}, [], []
+    for a in s.aero:
+        for lag_stiffness, variant in studies:
+            sweeps = [r[("sweep", "torsion", a, lag_stiffness, variant, k)]
+                      for k in range(len(labels))]
+            notes += [_sweep_note(sw).strip() for sw in sweeps if sw.stop is not None]
+            entry = {}
+            for k, label in enumerate(labels[:-1]):
+                entry[label] = _torsion_compare(sweeps[k], sweeps[rigid], at)
+                e = entry[label]
+                rows.append([AERO_NAMES[a], f"{lag_stiffness:g}", VARIANT_NAMES[variant], label,
+                             f"{100 * e['lag_damping_increased_fraction']:.0f} %",
+                             f"{100 * e['flap_damping_reduced_fraction']:.0f} %",
+                             f"{_f(e['lag_real'])} / {_f(e['lag_real_rigid'])}",
+                             f"{_f(e['flap_real'])} / {_f(e['flap_real_rigid'])}",
+                             f"{_f(e['lag_real_end'])} / {_f(e['lag_real_rigid_end'])}",
+                             f"{_f(e['flap_real_end'])} / {_f(e['flap_real_rigid_end'])}"])
+            record[f"{a}, lambda_lag={lag_stiffness:g}, {variant}"] = entry
+            if lag_stiffness == SOFT_INPLANE:
+                column = TORSION_VARIANTS.index(variant)
+                for k, label in enumerate(labels):
+                    lag = _first(_branches(sweeps[k]), "lag")
+                    flap = _first(_branches(sweeps[k]), "flap")
+                    style = {**AERO_STYLE[a], "color": f"C{k}"}
+                    tag = f"{label} ({AERO_NAMES[a]})"
+                    axes[0, column].plot(lag.theta, lag.real, label=tag, **style)
+                    axes[1, column].plot(flap.theta, flap.real, label=tag, **style)
+                axes[0, column].set_title(f"Λ2 = {SOFT_INPLANE:g}, {VARIANT_NAMES[variant]}",
+                                          fontsize="small")
+    for column in range(len(TORSION_VARIANTS)):
+        axes[0, column].set_ylabel("lag branch σ [/rev]")
+        axes[1, column].set_ylabel("flap branch σ [/rev]")
+        axes[1, column].set_xlabel("collective pitch θ [rad]")
+    axes[0, 0].legend(fontsize="xx-small")
+    link = figures.save(figure, "c1_torsion_damping",
+                        "Torsional flexibility: lag and flap decay, soft in-plane seed-eq15")
+    numbers["torsion_damping"] = record
+
+    def parts(entries):
+        lag = [e["lag_damping_increased_fraction"] > 0.5 for e in entries]
+        flap = [e["flap_damping_reduced_fraction"] > 0.5 for e in entries]
+        return all(lag), any(lag), all(flap), any(flap)
+
+    def verdict_of(entries):
+        lag_all, lag_any, flap_all, flap_any = parts(entries)
+        return ("Holds" if lag_all and flap_all else
+                "Holds partly" if lag_any or flap_any else "Does not hold")
+
+    def described(entry, label):
+        e = entry[label]
+        text = (f"{label}: lag damping higher than with rigid torsion at "
+                f"{100 * e['lag_damping_increased_fraction']:.0f} % of the θ > 0 "
+                f"(σ = {_f(e['lag_real'])} against {_f(e['lag_real_rigid'])}/rev at "
+                f"θ = {_f(e['at'], 2)}, {_f(e['lag_real_end'])} against "
+                f"{_f(e['lag_real_rigid_end'])} at θ = {_f(e['theta_end'], 2)}), flap damping "
+                f"lower at {100 * e['flap_damping_reduced_fraction']:.0f} % (σ = "
+                f"{_f(e['flap_real'])} against {_f(e['flap_real_rigid'])}/rev at "
+                f"θ = {_f(e['at'], 2)}")
+        if e["flap_reduced_from_theta"] is not None:
+            text += f"; lower from θ = {_f(e['flap_reduced_from_theta'], 2)} on"
+        return text + ")"
+
+    first = s.aero[0]
+    seed_keys = [f"{first}, lambda_lag={SOFT_INPLANE:g}, {v}" for v in ("R=1", "R=0")]
+    seed_entries = [record[key][label] for key in seed_keys for label in labels[:-1]]
+    verdict = verdict_of(seed_entries)
+    verdicts = {"axes": verdict}
+    text = [f"**{verdict}** (the seed's coupling model, axes, {AERO_NAMES[first]}, soft "
+            f"in-plane blade Λ2 = {SOFT_INPLANE}, θ = 0 to {s.theta_stop} rad)."]
+    for key, variant in zip(seed_keys, ("R=1", "R=0")):
+        text.append(f"{VARIANT_NAMES[variant]}: "
+                    + "; ".join(described(record[key], label) for label in labels[:-1]) + ".")
+    lag_all, _, flap_all, flap_any = parts(seed_entries)
+    if lag_all and not flap_all:
+        text.append("The lag half holds throughout; the flap half only in part"
+                    + (": torsional flexibility lowers the flap damping only at the higher "
+                       "pitch angles, and raises it at low pitch (the torsion adds pitch "
+                       "damping there)." if flap_any else "."))
+    compliance_key = f"{first}, lambda_lag={SOFT_INPLANE:g}, R=0 compliance"
+    compliance = [record[compliance_key][label] for label in labels[:-1]]
+    verdicts["compliance"] = verdict_of(compliance)
+    text.append(f"Beside it, the compliance model at R̄ = 0 (where the elastic twist does not "
+                f"turn the bending axes): **{verdicts['compliance'].lower()}** — "
+                + "; ".join(described(record[compliance_key], label) for label in labels[:-1])
+                + ".")
+    if parts(seed_entries)[1] and not parts(compliance)[1]:
+        text.append("So the added lag damping comes with the bending–torsion structural "
+                    "coupling of the axes model (a lag bending moment twists the blade, the "
+                    "seed's equivalent pitch–lag coupling), not with the torsional freedom "
+                    "alone.")
+    stiff = record[f"{first}, lambda_lag=0.1, R=1"]
+    text.append(f"The seed's stiff in-plane blade (Λ2 = 0.1, R̄ = 1), for comparison: "
+                + "; ".join(described(stiff, label) for label in labels[:-1]) + ".")
+    numbers["torsion_damping_verdict"] = verdicts
+    return [
+        "## The Results' torsional-flexibility claim (Fig. 4): lag and flap damping",
+        "",
+        "> The soft in-plane lead-lag mode damping is generally increased by torsional "
+        "flexibility, while the flap mode damping is reduced. As torsional flexibility "
+        "increases, the increase in lead-lag damping would be due to the equivalent kinematic "
+        "pitch-lag coupling produced by bending-torsion structural coupling. (seed, Results)",
+        "",
+        f"![torsion damping]({link})",
+        "",
+        *_table(["aero", "Λ2", "structural coupling", "torsion", "lag σ lower (θ > 0)",
+                 "flap σ higher (θ > 0)", f"lag σ at {at}: flexible / rigid",
+                 f"flap σ at {at}: flexible / rigid", "lag σ at the end", "flap σ at the end"],
+               rows),
+        "",
+        "(σ in /rev; the rigid-torsion reference has the same structural coupling.)",
+        "",
+        " ".join(text) + ("" if not notes else " " + " ".join(dict.fromkeys(notes))),
         "",
     ]
 
@@ -1087,7 +1539,7 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
     numbers["conclusion2"] = record
     needs = [v for k, v in record.items() if k.endswith("needed") and v is not None]
     six = all(n <= 6 for n in needs) if needs else False
-    verdict = ("Agrees" if six else "Disagrees") if needs else "Not measurable"
+    verdict = ("Holds" if six else "Does not hold") if needs else "Not measurable"
     return [
         "## Conclusion 2: the number of modes",
         "",
@@ -1141,8 +1593,8 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
     lowered = (first["theta_crit"][strongest] is not None
                and (base_crit is None or first["theta_crit"][strongest] < base_crit))
     large = abs(first["dw_dprecone"]) > abs(first["dw_dtheta"])
-    verdict = "Agrees" if lowered and large else "Partly agrees" if lowered or large else \
-        "Disagrees"
+    verdict = "Holds" if lowered and large else "Holds partly" if lowered or large else \
+        "Does not hold"
     text = (f"**{verdict}.** ({AERO_NAMES[s.aero[0]]}, R̄ = 1) ")
     if lowered:
         reference = (f"none up to {s.search[1]:g} rad" if base_crit is None
@@ -1213,7 +1665,7 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
     link = figures.save(figure, "c6_drag", "Critical pitch against profile drag, seed-eq15")
     numbers["conclusion6"] = record
     rising = [v["rising"] for v in record.values() if "rising" in v]
-    verdict = ("Agrees" if all(rising) else "Partly agrees" if any(rising) else "Disagrees") \
+    verdict = ("Holds" if all(rising) else "Holds partly" if any(rising) else "Does not hold") \
         if rising else "Not measurable"
     reason = ""
     if rising and not all(rising):
@@ -1259,7 +1711,7 @@ def _section_models(s, r, figures, numbers) -> list:
     branches_g = _branches(r[("sweep", "eq15", g, 1.0)])
     branches_q = _branches(r[("sweep", "eq15", q, 1.0)])
     branch_rows = []
-    at = _index(s.thetas, 0.2)
+    at = _index(branches_g[0].theta, 0.2)
     for bg, bq in zip(branches_g, branches_q):
         branch_rows.append([bg.name, _f(bg.real[at]), _f(bq.real[at]),
                             _f(bg.frequency[at]), _f(bq.frequency[at])])
@@ -1294,7 +1746,7 @@ def _section_models(s, r, figures, numbers) -> list:
         "Greenberg's pitching moment has a steady part, U_T times the rotation of the section "
         "about its deflected span axis (docs/theory.md §7.4), that the quasi-steady model "
         "lacks.",
-        f"* **Damping at θ = {s.thetas[at]}** (`seed-eq15`, R̄ = 1), σ [/rev]:",
+        f"* **Damping at θ = {_f(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), σ [/rev]:",
         "",
         *_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "ω Greenberg",
                  "ω quasi-steady"], branch_rows),
@@ -1337,8 +1789,11 @@ def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -
         "kinetic energy. Every number below is computed by this build (numbers.json holds "
         "them all).",
         "",
-        "Verdicts: *agrees* when every measured part of the seed's statement holds, *partly "
-        "agrees* when some part does, *disagrees* when none does; the reason follows each.",
+        "Verdicts: *holds* when every measured part of the seed's statement holds, *holds "
+        "partly* when some part does, *does not hold* when none does; the numbers follow "
+        "each. Structural coupling: the elastic blade's default is the seed's approximate "
+        "coupling parameter (*axes*: bending principal axes at R̄θ + φ); *compliance* is the "
+        "series hub/blade compliance; they coincide at R̄ = 1.",
         "",
     ]
     body = [line for section in sections for line in section]
@@ -1355,8 +1810,8 @@ _SECTIONS = [
     (_section_conclusion4, {("sweep", "eq15"), ("sweep", "nodrag"), ("sweep", "fig3"),
                             ("sweep", "fig4"), ("sweep", "noprecone")}, "conclusion 4"),
     (_section_conclusion5, {("sweep", "eq15"), ("critical", "eq15")}, "conclusion 5"),
-    (_section_conclusion1, {("sweep", "torsion"), ("frequency",), ("critical", "kappa")},
-     "conclusion 1"),
+    (_section_torsion, {("sweep", "torsion")}, "the torsional-flexibility claim"),
+    (_section_conclusion1, {("frequency",), ("critical", "kappa")}, "conclusion 1"),
     (_section_conclusion2, {("critical", "modes")}, "conclusion 2"),
     (_section_conclusion3, {("critical", "precone"), ("equilibria", "precone")},
      "conclusion 3"),
