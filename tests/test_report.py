@@ -65,25 +65,126 @@ def test_every_study_of_the_issue_is_reported(built):
     conclusions = [s for s in sections if s.startswith("Conclusion")]
     assert len(conclusions) == 6
     for section in conclusions:
-        assert re.search(r"\*\*(Agrees|Partly agrees|Disagrees|Not measurable)", section), section
+        assert re.search(r"\*\*(Holds|Holds partly|Does not hold|Not measurable)", section), \
+            section
     assert "quick version" in text
     assert str(SEED_THETA_CRIT) in text
 
 
-def test_verification_numbers_are_the_libraries(built):
-    """θ_crit of seed-eq15 (N = 3) recomputed here equals the report's."""
+VERIFICATION = {
+    "R=1": {"coupling": 1.0},
+    "R=1 compliance": {"coupling": 1.0, "coupling_model": "compliance"},
+    "R=0": {"coupling": 0.0, "coupling_model": "axes"},
+    "R=0 compliance": {"coupling": 0.0, "coupling_model": "compliance"},
+    "R=0 rigid torsion": {"coupling": 0.0, "torsion": "rigid"},
+}
+
+
+@pytest.mark.parametrize("aero", ["greenberg", "quasi-steady", "steady"])
+def test_verification_numbers_are_the_libraries(built, aero):
+    """θ_crit of seed-eq15 (N = 3) recomputed here by critical_pitch equals the report's,
+    for both coupling models at R̄ = 0 and 1 and for rigid torsion."""
     _, _, text, numbers = built
+    for variant, settings in VERIFICATION.items():
+        expected = critical_pitch("seed-eq15", *QUICK.search, modes=QUICK.modes, aero=aero,
+                                  **settings)
+        reported = numbers["verification"][f"{aero}, {variant}"]
+        if expected.theta_crit is None:
+            assert reported["theta_crit"] is None
+        else:
+            assert reported["theta_crit"] == pytest.approx(expected.theta_crit, abs=1e-9)
+            assert reported["label"] == expected.label
+            assert f"{expected.theta_crit:.4f}" in text
+        assert len(reported["unstable_at_start"]) == len(expected.unstable_at_start)
+
+
+def test_verification_statements(built):
+    """With pitch damping and R̄ = 1 nothing flutters; the steady model does (and that is
+    called an artefact of its missing pitch damping); nothing is claimed to give 0.195."""
+    _, _, text, numbers = built
+    v = numbers["verification"]
     for aero in ("greenberg", "quasi-steady"):
-        for coupling in (1.0, 0.0):
-            expected = critical_pitch("seed-eq15", *QUICK.search, modes=QUICK.modes,
-                                      aero=aero, coupling=coupling).theta_crit
-            reported = numbers["verification"][f"{aero}, R={coupling:g}"]["theta_crit"]
-            if expected is None:
-                assert reported is None
-            else:
-                assert reported == pytest.approx(expected, abs=1e-9)
-                assert f"{expected:.4f}" in text
-    assert numbers["verification"]["greenberg, R=1"]["theta_crit"] is None
+        assert v[f"{aero}, R=1"]["theta_crit"] is None
+    assert v["steady, R=1"]["theta_crit"] is not None
+    section = text.split("## Verification")[1].split("\n## ")[0]
+    assert "artefact of the missing pitch damping" in section
+    assert "Nothing computed here reproduces 0.195 rad" in section
+    assert "flap–torsion instability near the torsion frequency" not in text
+    nearest = numbers["verification_nearest"]
+    assert nearest["relative"] == pytest.approx(
+        min(abs(e["theta_crit"] - SEED_THETA_CRIT) for e in v.values()
+            if e["theta_crit"] is not None) / SEED_THETA_CRIT)
+
+
+def test_divergence_is_reported_not_hidden(built):
+    """The axes model at R̄ = 0 has no equilibrium beyond about 0.49 rad (N = 3): the sweep
+    keeps the points before it, the report says where and why, and a direct continuation
+    fails there too while a direct stability analysis just below agrees with the report."""
+    from hingeless import ConvergenceError
+
+    _, _, text, numbers = built
+    limits = [x for x in numbers["equilibrium_limits"]
+              if x["case"] == "seed-eq15" and x["coupling"] == 0.0
+              and x["coupling_model"] == "axes" and x["settings"] == {
+                  "modes": QUICK.modes, "aero": "greenberg", "coupling": 0.0}]
+    assert len(limits) == 1
+    limit = limits[0]
+    assert limit["divergence"]
+    assert 0.45 <= limit["fold_theta"] <= 0.52
+    assert limit["tip_twist_last"] > 0 > limit["tip_twist_first"] or limit["tip_twist_last"] > 0
+    assert "## Where the equilibrium ends" in text
+    assert "no equilibrium beyond θ ≈" in text and "static bending–torsion divergence" in text
+    with pytest.raises(ConvergenceError):
+        stability("seed-eq15", 0.5, modes=QUICK.modes, coupling=0.0, coupling_model="axes")
+    # the conclusion-5 sweep stops where the continuation does, and its points are right
+    c5 = numbers["conclusion5"]["greenberg, R=0"]
+    assert c5["stop"]["last_theta"] == pytest.approx(limit["last_theta"])
+    last = stability("seed-eq15", c5["theta"][-1], modes=QUICK.modes, coupling=0.0,
+                     coupling_model="axes")
+    assert min(abs(x.real - c5["lag_branch_real"][-1]) for x in last.roots) < 1e-9
+
+
+def _lag_flap(st):
+    """Lag and flap σ of the lowest lag and flap roots (below 4/rev)."""
+    roots = [x for x in st.roots if 0 < x.frequency <= 4.0]
+    lag = min((x for x in roots if x.label == "lag"), key=lambda x: x.frequency)
+    flap = min((x for x in roots if x.label == "flap"), key=lambda x: x.frequency)
+    return lag.real, flap.real
+
+
+def test_torsional_flexibility_numbers(built):
+    """The soft in-plane blade, Greenberg, at θ = 0.3: the report's lag and flap σ (elastic
+    κ and rigid torsion, axes R̄ = 0 and 1, compliance R̄ = 0) are direct stability
+    results, and the verdict follows from them."""
+    _, _, text, numbers = built
+    record = numbers["torsion_damping"]
+    for variant, settings in (("R=1", {"coupling": 1.0}),
+                              ("R=0", {"coupling": 0.0, "coupling_model": "axes"}),
+                              ("R=0 compliance", {"coupling": 0.0,
+                                                  "coupling_model": "compliance"})):
+        entry = record[f"greenberg, lambda_lag=0.024, {variant}"]
+        common = {"modes": QUICK.modes, "lambda_lag": 0.024, **settings}
+        rigid = _lag_flap(stability("seed-eq15", 0.3, torsion="rigid", **common))
+        for kappa in QUICK.kappas:
+            e = entry[f"κ = {kappa:g}"]
+            assert e["at"] == pytest.approx(0.3)
+            flexible = _lag_flap(stability("seed-eq15", 0.3, kappa=kappa, **common))
+            assert e["lag_real"] == pytest.approx(flexible[0], abs=1e-9)
+            assert e["flap_real"] == pytest.approx(flexible[1], abs=1e-9)
+            assert e["lag_real_rigid"] == pytest.approx(rigid[0], abs=1e-9)
+            assert e["flap_real_rigid"] == pytest.approx(rigid[1], abs=1e-9)
+    # axes: flexible torsion adds lag damping at every pitch; compliance R̄ = 0 removes it
+    for variant in ("R=1", "R=0"):
+        for kappa in QUICK.kappas:
+            e = record[f"greenberg, lambda_lag=0.024, {variant}"][f"κ = {kappa:g}"]
+            assert e["lag_damping_increased_fraction"] == 1.0
+    for kappa in QUICK.kappas:
+        e = record["greenberg, lambda_lag=0.024, R=0 compliance"][f"κ = {kappa:g}"]
+        assert e["lag_damping_increased_fraction"] == 0.0
+    verdicts = numbers["torsion_damping_verdict"]
+    assert verdicts == {"axes": "Holds partly", "compliance": "Does not hold"}
+    section = text.split("## The Results' torsional-flexibility claim")[1].split("\n## ")[0]
+    assert section.lstrip().count("**Holds partly**") == 1
 
 
 def test_fig2_numbers_are_the_libraries(built):
@@ -119,7 +220,8 @@ def test_conclusion_numbers(built):
     assert abs(c4["lag_real_without_drag"]) < 1e-12  # no drag: the lag mode is neutral
     modes = numbers["conclusion2"]["greenberg, R=0"]
     for n, value in modes.items():
-        expected = critical_pitch("seed-eq15", *QUICK.search, modes=int(n), coupling=0.0)
+        expected = critical_pitch("seed-eq15", *QUICK.search, modes=int(n), coupling=0.0,
+                                  coupling_model="axes")
         assert value == pytest.approx(expected.theta_crit, abs=1e-9)
     drag = numbers["conclusion6"]["greenberg, R=0"]["theta_crit"]
     assert drag["0.0"] < drag["0.01"] < drag["0.02"]

@@ -1450,10 +1450,12 @@ def _section_torsion(s, r, figures, numbers) -> list:
                     + "; ".join(described(record[key], label) for label in labels[:-1]) + ".")
     lag_all, _, flap_all, flap_any = parts(seed_entries)
     if lag_all and not flap_all:
-        text.append("The lag half holds throughout; the flap half only in part"
-                    + (": torsional flexibility lowers the flap damping only at the higher "
-                       "pitch angles, and raises it at low pitch (the torsion adds pitch "
-                       "damping there)." if flap_any else "."))
+        starts = [e["flap_reduced_from_theta"] for e in seed_entries]
+        text.append("The lag half holds at every pitch; the flap half only in part"
+                    + (f": the flap damping is lower with torsional flexibility only from "
+                       f"θ = {_f(min(x for x in starts if x is not None), 2)}–"
+                       f"{_f(max(x for x in starts if x is not None), 2)} rad on, and higher "
+                       "below." if all(x is not None for x in starts) else "."))
     compliance_key = f"{first}, lambda_lag={SOFT_INPLANE:g}, R=0 compliance"
     compliance = [record[compliance_key][label] for label in labels[:-1]]
     verdicts["compliance"] = verdict_of(compliance)
@@ -1707,7 +1709,7 @@ def _section_models(s, r, figures, numbers) -> list:
                              ("inflow", "inflow"))}
     record["max_equilibrium_difference"] = diffs
     record["largest_equilibrium_value"] = sizes
-    share = {k: diffs[k] / sizes[k] for k in diffs}
+    share_eq = {k: (diffs[k] / sizes[k] if sizes[k] else 0.0) for k in diffs}
     branches_g = _branches(r[("sweep", "eq15", g, 1.0)])
     branches_q = _branches(r[("sweep", "eq15", q, 1.0)])
     branch_rows = []
@@ -1730,39 +1732,84 @@ def _section_models(s, r, figures, numbers) -> list:
                           for k in ("w", "v", "phi")}
     record["max_history_difference"] = histories
     numbers["models"] = record
-    # The branch where the two models differ most in σ
-    worst = max(record["branches_at_0.2"],
-                key=lambda b: abs(b["greenberg"][0] - b["quasi_steady"][0]))
+    # Relative differences: branches over the whole sweep, θ_crit of every variant, histories
+    for entry, bg, bq in zip(record["branches_at_0.2"], branches_g, branches_q):
+        count = min(len(bg.real), len(bq.real))
+        relative = np.abs(bg.real[:count] - bq.real[:count]) / np.abs(bg.real[:count])
+        entry["relative_at_0.2"] = _relative(entry["quasi_steady"][0], entry["greenberg"][0])
+        entry["largest_relative"] = float(np.max(relative))
+        entry["largest_relative_theta"] = float(bg.theta[int(np.argmax(relative))])
+    crit_relative = {}
+    for variant in VARIANTS:
+        cg = r[("critical", "eq15", g, _variant_key(variant))].theta_crit
+        cq = r[("critical", "eq15", q, _variant_key(variant))].theta_crit
+        crit_relative[variant] = {"greenberg": cg, "quasi_steady": cq,
+                                  "relative": None if cg is None or cq is None
+                                  else _relative(cq, cg)}
+    record["theta_crit_variants"] = crit_relative
+    history_size = {}
+    for key in ("fig3", "fig4"):
+        rg = r[("simulate", key, g)][0]
+        history_size[key] = {k: float(np.max(np.abs(rg.tip_deviation()[k])))
+                             for k in ("w", "v", "phi")}
+    record["history_deviation_size"] = history_size
+    numbers["models"] = record
+    worst = max(record["branches_at_0.2"], key=lambda b: b["largest_relative"])
+    crit_parts = []
+    for variant, c in crit_relative.items():
+        if c["relative"] is not None:
+            crit_parts.append(f"{VARIANT_NAMES[variant]}: {c['greenberg']:.4f} against "
+                              f"{c['quasi_steady']:.4f} rad ({100 * c['relative']:.1f} %)")
+        elif c["greenberg"] is None and c["quasi_steady"] is None:
+            crit_parts.append(f"{VARIANT_NAMES[variant]}: none in either")
+        else:
+            crit_parts.append(f"{VARIANT_NAMES[variant]}: "
+                              f"{_theta_crit_text_value(c['greenberg'], s)} against "
+                              f"{_theta_crit_text_value(c['quasi_steady'], s)}")
+    found = [c["relative"] for c in crit_relative.values() if c["relative"] is not None]
+    agree = all((c["greenberg"] is None) == (c["quasi_steady"] is None)
+                for c in crit_relative.values())
+
+    def share(k, key):
+        size = history_size[key][k]
+        return 100 * histories[key][k] / size if size else 0.0
+
     return [
         "## Greenberg against quasi-steady: where the difference matters",
         "",
-        "Every figure above draws both models (Greenberg solid, quasi-steady dashed).",
+        "Every figure above draws both models (Greenberg solid, quasi-steady dashed). "
+        "Quasi-steady is Greenberg's C(k) = 1 loads without the rates of the section "
+        "velocities (no apparent mass); both have the pitch-rate lift and the quarter-chord "
+        "pitch damping.",
         "",
         f"* **Steady deflections** (`seed-fig2`, θ = 0 to {s.theta_stop}): the largest "
         f"differences are {_f(diffs['w'])} R in tip w, {_f(diffs['v'])} R in tip v, "
         f"{_f(diffs['phi'])} rad in tip φ and {_f(diffs['inflow'])} in λ, i.e. "
-        f"{100 * share['w']:.1f} %, {100 * share['v']:.1f} %, {100 * share['phi']:.0f} % and "
-        f"{100 * share['inflow']:.1f} % of their largest values. The twist differs most: "
-        "Greenberg's pitching moment has a steady part, U_T times the rotation of the section "
-        "about its deflected span axis (docs/theory.md §7.4), that the quasi-steady model "
-        "lacks.",
-        f"* **Damping at θ = {_f(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), σ [/rev]:",
+        f"{100 * share_eq['w']:.2g} %, {100 * share_eq['v']:.2g} %, "
+        f"{100 * share_eq['phi']:.2g} % and {100 * share_eq['inflow']:.2g} % of their largest "
+        "values" + (" — the same equilibria (the two differ only in rate terms, which vanish "
+                    "in a steady state)." if max(share_eq.values()) < 1e-9 else "."),
+        f"* **Damping at θ = {_f(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), "
+        "σ [/rev], and the largest relative difference of σ along the sweep:",
         "",
-        *_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "ω Greenberg",
-                 "ω quasi-steady"], branch_rows),
+        *_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "difference",
+                 "ω Greenberg", "ω quasi-steady", "largest σ difference (at θ)"],
+                [row[:3] + [f"{100 * e['relative_at_0.2']:.1f} %"] + row[3:]
+                 + [f"{100 * e['largest_relative']:.1f} % ({_f(e['largest_relative_theta'], 2)})"]
+                 for row, e in zip(branch_rows, record["branches_at_0.2"])]),
         "",
-        f"  The largest difference is on the {worst['name']} branch ({_f(worst['greenberg'][0])} "
-        f"against {_f(worst['quasi_steady'][0])}/rev): quasi-steady theory has no pitch "
-        "damping, so branches with torsion in them lose most of their damping.",
-        f"* **Critical pitch** (`seed-eq15`): R̄ = 1: "
-        f"{_theta_crit_text_value(crit['R=1'][0], s)} (Greenberg) against "
-        f"{_theta_crit_text_value(crit['R=1'][1], s)} (quasi-steady); R̄ = 0: "
-        f"{_theta_crit_text_value(crit['R=0'][0], s)} against "
-        f"{_theta_crit_text_value(crit['R=0'][1], s)} rad. This is where the model choice "
-        "matters most: it decides whether the seed's blade flutters at all.",
+        f"  The largest relative difference is on the {worst['name']} branch: "
+        f"{100 * worst['largest_relative']:.1f} % at θ = "
+        f"{_f(worst['largest_relative_theta'], 2)}.",
+        f"* **Critical pitch** (`seed-eq15`): " + "; ".join(crit_parts) + ". "
+        + ("The two models find an instability in the same settings"
+           + (f", with θ_crit within {100 * max(found):.1f} %." if found else ".")
+           if agree else "The models disagree on whether some settings flutter."),
         f"* **Time responses**: the tip histories of Figs. 3 and 4 differ by at most "
-        f"{_f(histories['fig3']['phi'])} / {_f(histories['fig4']['phi'])} rad in φ and "
-        f"{_f(histories['fig3']['v'])} / {_f(histories['fig4']['v'])} R in v.",
+        f"{_f(histories['fig3']['phi'])} / {_f(histories['fig4']['phi'])} rad in φ "
+        f"({share('phi', 'fig3'):.2g} / {share('phi', 'fig4'):.2g} % of the Greenberg "
+        f"deviation) and {_f(histories['fig3']['v'])} / {_f(histories['fig4']['v'])} R in v "
+        f"({share('v', 'fig3'):.2g} / {share('v', 'fig4'):.2g} %).",
         "",
     ]
 
