@@ -115,17 +115,18 @@ class AirReference:
         Modes per direction N (1 or 2 are what the tests use).
     aero : {'greenberg', 'quasi-steady', 'steady'}
     coupling_model : {'compliance', 'axes'}
-    nodes : int
-        Gauss-Legendre nodes of *each* level of the nested rules.
+    nodes : int, optional
+        Gauss-Legendre nodes of *each* level of the nested rules; default 16 + 4N
+        (converged to ~1e-15 for N <= 2: see the tests).
     """
 
     def __init__(self, blade, modes=1, aero="greenberg", coupling_model="compliance",
-                 nodes=24):
+                 nodes=None):
         if not isinstance(blade, AirBlade):
             blade = AirBlade.like(blade)
         assert aero in AERO_MODELS and coupling_model in COUPLING_MODELS
         self.blade, self.n, self.aero, self.coupling_model = blade, modes, aero, coupling_model
-        t, wt = np.polynomial.legendre.leggauss(nodes)
+        t, wt = np.polynomial.legendre.leggauss(16 + 4 * modes if nodes is None else nodes)
         self.t, self.wt = 0.5 * (t + 1.0), 0.5 * wt
         # outer nodes x, mid nodes ξ ∈ [x, 1] and their weights
         x = self.t
@@ -337,11 +338,12 @@ class AirReference:
                                                self.blade.lift_slope)
         return np.concatenate([rows, balance[:, None]], axis=1)
 
-    def equilibrium(self, theta, tol=1e-14):
+    def equilibrium(self, theta, tol=1e-13, step=0.35):
         """(q, λ) at collective θ by ``scipy.optimize.root`` (hybr, complex-step Jacobian).
 
-        Continued from θ = 0 in steps of at most 0.1 rad; each step starts from the last
-        solution.
+        Started from the undeformed blade with the closed-form inflow at θ (continued from
+        θ = 0 in steps of at most ``step`` rad when |θ| is larger), then one Newton step
+        with the exact Jacobian to polish.
         """
         size = 3 * self.n + 1
         h = 1e-30
@@ -351,15 +353,15 @@ class AirReference:
             return np.imag(self.static_equations(pert, th)).T / h
 
         z = np.zeros(size)
-        steps = max(1, int(math.ceil(abs(theta) / 0.1)))
+        steps = max(1, int(math.ceil(abs(theta) / step)))
         for th in np.linspace(0, theta, steps + 1)[1:]:
             if z[-1] == 0 and self.blade.lock_number > 0:
                 z[-1] = closed_form_inflow(th, self.blade.solidity, self.blade.lift_slope)
             sol = root(lambda zz: self.static_equations(zz, th)[0].real, z,
                        jac=lambda zz: jac(zz, th), method="hybr", tol=tol)
+            self.calls = sol.nfev
             z = sol.x
-            for _ in range(2):  # Newton polish with the exact Jacobian
-                z = z - np.linalg.solve(jac(z, th), self.static_equations(z, th)[0].real)
+            z = z - np.linalg.solve(jac(z, th), self.static_equations(z, th)[0].real)
         res = np.max(np.abs(self.static_equations(z, theta)[0]))
         if not res < 1e-11:
             raise RuntimeError(f"reference equilibrium failed at θ={theta}: {res}")
