@@ -10,7 +10,21 @@ per direction), so they must agree to rounding, not to a discretization error.
 Mutation check (issue 10, item 3): each physics error below was applied by hand to a copy
 of the package source and the tests re-run; the tests that failed are listed.
 
-MUTATIONS
+* inflow station 0.75 → 0.7 R (``modes.py`` twist_75): ``test_one_mode_equilibrium_and_
+  linearization`` (every case: λ and q) and ``test_two_mode_equilibrium_and_linearization``;
+  the residual tests cannot see it (λ is an input there).
+* Greenberg moment's apparent inertia ½b instead of ¾b: ``test_greenberg_torsion_inertia_and_
+  pitch_damping``, ``test_aerodynamic_matrices_and_roots_at_zero_pitch[greenberg]``,
+  ``test_residual_at_a_deflected_moving_state[greenberg-*]`` and the Greenberg cases of the
+  one- and two-mode comparisons.
+* sign of the kinematic pitch ∫w″v′: ``test_residual_at_a_deflected_moving_state`` (all
+  aerodynamic models) and all one- and two-mode comparisons.
+* propeller moment sin ϑ instead of sin ϑ cos ϑ: the same tests as the kinematic pitch.
+* sign of the pitching moment's work through the bending rotations (moment to tip):
+  ``test_residual_at_a_deflected_moving_state`` and the one- and two-mode comparisons for
+  the models with a moment (Greenberg, quasi-steady).
+* precone factor cos instead of cos² in the tension: the residual test (all models) and
+  all one- and two-mode comparisons (β_pc = 0.05).
 """
 
 from __future__ import annotations
