@@ -36,20 +36,12 @@ import pytest
 from scipy.integrate import quad
 
 from hingeless import analysis
-from hingeless.parameters import AERODYNAMIC_MODELS, Blade, Case, Options
+from hingeless.parameters import Blade, Case, Options
 
 from reference_air import AirReference, bending_shape, cantilever_beta, torsion_shape
 
-NEW_PHYSICS = "steady" in AERODYNAMIC_MODELS and "coupling_model" in Options.__dataclass_fields__
-
-
 def _package_options(modes, aero, coupling_model, **more):
-    """Options for the package; before the issue-11 physics, 'steady' was 'quasi-steady'."""
-    if NEW_PHYSICS:
-        return Options(modes=modes, aero=aero, coupling_model=coupling_model, **more)
-    if aero == "quasi-steady" or coupling_model == "axes":
-        pytest.skip("package predates the issue-11 physics")
-    return Options(modes=modes, aero="quasi-steady" if aero == "steady" else aero, **more)
+    return Options(modes=modes, aero=aero, coupling_model=coupling_model, **more)
 
 
 def _package(blade, modes, aero, coupling_model, **more):
@@ -124,11 +116,15 @@ def _reference_solution(blade, modes, aero, coupling_model, theta):
 def _compare_case(modes, aero, coupling_model, theta, coupling):
     blade = Blade(precone=0.05, coupling=coupling)
     eqs = _package(blade, modes, aero, coupling_model)
-    eq = analysis.equilibria(eqs, [theta])[0]
-    M, C, K = eqs.linearize(eq.coordinates, theta, eq.inflow)
     q, lam, Mr, Cr, Kr = _reference_solution(blade, modes, aero, coupling_model, theta)
-    assert abs(eq.inflow - lam) < 1e-10 * abs(lam)
+    # the reference equilibrium solves the package's static equations to rounding
+    assert np.max(np.abs(eqs.static_residual(q, theta, lam))) < 1e-15
+    assert abs(eqs.inflow_residual(q, theta, lam)) < 1e-15
+    # and the package's own solve (Newton to |R| < 1e-12) lands on it
+    eq = analysis.equilibria(eqs, [theta])[0]
+    assert abs(eq.inflow - lam) < 1e-9 * abs(lam)
     assert np.max(np.abs(eq.coordinates - q)) < 1e-9 * np.max(np.abs(q))
+    M, C, K = eqs.linearize(eq.coordinates, theta, eq.inflow)
     assert _rel(M, Mr) < 1e-10
     assert _rel(C, Cr) < 1e-9
     assert _rel(K, Kr) < 1e-9
@@ -142,18 +138,24 @@ def test_one_mode_equilibrium_and_linearization(aero, coupling_model, theta, cou
     """N = 1: equilibrium (q, λ) and M, C, K about it equal the reference's.
 
     Reference: ``AirReference.equilibrium`` (scipy ``root`` on the nested-quadrature
-    residual with the inflow balance at θ + φ(0.75)) and ``linearize`` (complex step),
-    β_pc = 0.05, seed data otherwise. Tolerances: λ to 1e-10 relative, q to 1e-9 of
-    max|q|, M to 1e-10, C and K to 1e-9 of their largest entry. The package's Newton stops
-    at a residual of 1e-12, which moves q by up to ~1e-12/|K| (measured ≤ 5e-12 relative);
-    quadrature and complex step contribute ~1e-15. The margin is about 100; every mutation
-    of issue 10 changes these numbers by 1e-6 or more.
+    residual with the inflow balance at θ + φ(0.75), polished by one exact Newton step)
+    and ``linearize`` (complex step); β_pc = 0.05, seed data otherwise.
+
+    Tolerances. (i) The package's static residual and inflow balance at the *reference*
+    (q, λ) are below 1e-15 (measured ≤ 1e-17: both models have the same root to rounding).
+    (ii) The package's own equilibrium: λ to 1e-9 relative, q to 1e-9 of max|q|. Its Newton
+    stops at |R| < 1e-12 (theory.md §11), which leaves q and λ off by up to 1.3e-10 and
+    8e-11 relative (measured, θ = 0.1, where q is small); margin ≥ 8. (iii) M to 1e-10,
+    C and K to 1e-9 of their largest entry (measured ≤ 8e-14, 5e-12, 2e-12: the
+    package's q error propagated; quadrature and complex step contribute ~1e-15). Each
+    issue-10 mutation changes these numbers by far more (see the module docstring).
     """
     _compare_case(1, aero, coupling_model, theta, coupling)
 
 
-@pytest.mark.parametrize("coupling", [0.0, 0.5, 1.0])
-@pytest.mark.parametrize("coupling_model", COUPLINGS)
+@pytest.mark.parametrize("coupling_model, coupling", [
+    ("compliance", 0.0), ("compliance", 0.5), ("compliance", 1.0), ("axes", 0.0), ("axes", 0.5),
+])  # the two models coincide at R̄ = 1 (spec C), which the one-mode test covers
 @pytest.mark.parametrize("aero", ["greenberg", "quasi-steady"])
 def test_two_mode_equilibrium_and_linearization(aero, coupling_model, coupling):
     """N = 2 at θ = 0.3: as the one-mode test (same reference, same tolerances), with the
