@@ -18,6 +18,21 @@ from the package:
   ``q``, ``q̇`` and ``q̈`` (exact to rounding), and the equilibrium is found by
   ``scipy.optimize.root`` on ``(q, λ)`` with the inflow written as ``λ - λ_closed(θ75)``.
 
+Physics included (theory.md §2-9, spec A-C): exact precone trigonometry in the
+accelerations, velocities and tension; inextensional foreshortening u and its rate; the
+tension T = c_p²(1−x²)/2 + 2c_p∫ₓ¹v̇ − c_p s_p∫ₓ¹w + ∫ₓ¹L_u with the axial aerodynamic load
+L_u = −(F₂v′ + F₃w′); the Coriolis terms (2c_p u̇, ∓2s_p ẇ/v̇, the Coriolis tension);
+centrifugal softening and the precone load −s_p²w, s_pc_p(x+u); the kinematic pitch
+θ₁ = θ + φ + ∫₀ˣw″v′, ω_rel, θ̇₁, the spin ω₁ and its rate; U_T, U_P and their rates to
+second order; Greenberg, quasi-steady (with the pitch-rate terms L_Q and the quarter-chord
+pitch damping) and steady section loads, resolved as follower loads on the unpitched
+section axes; the pitching moment working through δφ and, as moment-to-tip, through the
+bending rotations; the bending models "compliance" (S = (1−R̄)D(0)⁻¹ + R̄D(θ+φ)⁻¹) and
+"axes" (D(R̄θ+φ)) with their coupling moments on δφ; the propeller moment
+μ²p c_p² sin ϑ cos ϑ at ϑ = θ + φ, tension–torsion μ²(k_A/k_m)²c_p²(1−x²)/2, κ, μ²φ̈; and
+the uniform momentum inflow at θ + φ(0.75). Not included: rigid torsion, the rigid-blade
+model, ``inflow="seed"`` (not needed for the comparisons).
+
 Coordinates are ``q = (V_1..V_N, W_1..W_N, Φ_1..Φ_N)``: lag, flap, torsion, with
 ``v = Σ V_j ψ_j``, ``w = Σ W_j ψ_j``, ``φ = Σ Φ_j ϑ_j``. The residual rows are the weak
 form of theory.md §9 with ``δv = ψ_i``, ``δw = ψ_i``, ``δφ = ϑ_i``.

@@ -8,23 +8,30 @@ complex step for M, C, K. Both sides use the same Galerkin truncation (N = 1 or 
 per direction), so they must agree to rounding, not to a discretization error.
 
 Mutation check (issue 10, item 3): each physics error below was applied by hand to a copy
-of the package source and the tests re-run; the tests that failed are listed.
+of the package source (after the issue-11 merge) and this file re-run; the tests that
+failed are listed, with the size of the change in one case (N = 1, θ = 0.3, R̄ = 0.5,
+coupling_model "axes", Greenberg), against tolerances of 1e-9 to 1e-10.
 
-* inflow station 0.75 → 0.7 R (``modes.py`` twist_75): ``test_one_mode_equilibrium_and_
-  linearization`` (every case: λ and q) and ``test_two_mode_equilibrium_and_linearization``;
-  the residual tests cannot see it (λ is an input there).
-* Greenberg moment's apparent inertia ½b instead of ¾b: ``test_greenberg_torsion_inertia_and_
-  pitch_damping``, ``test_aerodynamic_matrices_and_roots_at_zero_pitch[greenberg]``,
-  ``test_residual_at_a_deflected_moving_state[greenberg-*]`` and the Greenberg cases of the
-  one- and two-mode comparisons.
-* sign of the kinematic pitch ∫w″v′: ``test_residual_at_a_deflected_moving_state`` (all
-  aerodynamic models) and all one- and two-mode comparisons.
-* propeller moment sin ϑ instead of sin ϑ cos ϑ: the same tests as the kinematic pitch.
-* sign of the pitching moment's work through the bending rotations (moment to tip):
-  ``test_residual_at_a_deflected_moving_state`` and the one- and two-mode comparisons for
-  the models with a moment (Greenberg, quasi-steady).
-* precone factor cos instead of cos² in the tension: the residual test (all models) and
-  all one- and two-mode comparisons (β_pc = 0.05).
+* inflow station 0.75 → 0.7 R (``modes.py`` twist_75; λ 4e-3, K 1e-4 relative):
+  every case of ``test_one_mode_equilibrium_and_linearization`` and
+  ``test_two_mode_equilibrium_and_linearization`` (the inflow balance at the reference
+  equilibrium, λ and q). The residual tests cannot see it (λ is an input there).
+* Greenberg moment's apparent inertia ½b instead of ¾b (M 3e-6, C 1e-5):
+  ``test_greenberg_torsion_inertia_and_pitch_damping``,
+  ``test_aerodynamic_matrices_and_roots_at_zero_pitch[greenberg]``,
+  ``test_residual_at_a_deflected_moving_state[greenberg-*]`` and the Greenberg cases of
+  the one- and two-mode comparisons (21 tests).
+* sign of the kinematic pitch ∫w″v′ (q 1e-2, K 4e-2): ``test_residual_at_a_deflected_
+  moving_state`` (all six models) and every one- and two-mode comparison (52 tests).
+* propeller moment sin ϑ instead of sin ϑ cos ϑ (q 4e-2, C 2e-3): the same 52 tests.
+* sign of the pitching moment's work through the bending rotations, moment to tip
+  (q 1.5e-4, K 1.2e-4): ``test_residual_at_a_deflected_moving_state`` and the one- and
+  two-mode comparisons for the models with a moment, Greenberg and quasi-steady (38 tests).
+* precone factor cos instead of cos² in the tension (q 1e-3, K 1e-3): the residual test
+  (all models) and every one- and two-mode comparison, β_pc = 0.05 (52 tests).
+
+Before the issue-11 physics landed the same six mutations were caught in the same way by
+the Greenberg/compliance and the (then) quasi-steady = steady cases.
 """
 
 from __future__ import annotations
@@ -40,16 +47,20 @@ from hingeless.parameters import Blade, Case, Options
 
 from reference_air import AirReference, bending_shape, cantilever_beta, torsion_shape
 
+
 def _package_options(modes, aero, coupling_model, **more):
+    """The package's Options for the named models."""
     return Options(modes=modes, aero=aero, coupling_model=coupling_model, **more)
 
 
 def _package(blade, modes, aero, coupling_model, **more):
+    """The package's BladeEquations (built through the public ``analysis`` API)."""
     case = Case(blade=blade, options=_package_options(modes, aero, coupling_model, **more))
     return analysis.build_equations(case)
 
 
 def _rel(a, b):
+    """max|a − b| / max|b|."""
     return np.max(np.abs(np.asarray(a) - np.asarray(b))) / max(np.max(np.abs(b)), 1e-300)
 
 
@@ -105,6 +116,7 @@ _REF_CACHE: dict = {}
 
 
 def _reference_solution(blade, modes, aero, coupling_model, theta):
+    """Reference (q, λ, M, C, K), computed once per case."""
     key = (blade, modes, aero, coupling_model, theta)
     if key not in _REF_CACHE:
         ref = AirReference(blade, modes, aero, coupling_model)
@@ -114,6 +126,7 @@ def _reference_solution(blade, modes, aero, coupling_model, theta):
 
 
 def _compare_case(modes, aero, coupling_model, theta, coupling):
+    """Assertions shared by the one- and two-mode comparisons (tolerances: see there)."""
     blade = Blade(precone=0.05, coupling=coupling)
     eqs = _package(blade, modes, aero, coupling_model)
     q, lam, Mr, Cr, Kr = _reference_solution(blade, modes, aero, coupling_model, theta)
@@ -148,7 +161,7 @@ def test_one_mode_equilibrium_and_linearization(aero, coupling_model, theta, cou
     8e-11 relative (measured, θ = 0.1, where q is small); margin ≥ 8. (iii) M to 1e-10,
     C and K to 1e-9 of their largest entry (measured ≤ 8e-14, 5e-12, 2e-12: the
     package's q error propagated; quadrature and complex step contribute ~1e-15). Each
-    issue-10 mutation changes these numbers by far more (see the module docstring).
+    issue-10 mutation changes some of these numbers by 3e-6 or more (module docstring).
     """
     _compare_case(1, aero, coupling_model, theta, coupling)
 
@@ -238,6 +251,7 @@ def _closed_form_matrices(blade, aero):
 
 
 def _state_roots(M, C, K):
+    """Roots with Im s > 0 of det(s²M + sC + K) = 0, sorted."""
     n = M.shape[0]
     A = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
