@@ -213,8 +213,22 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
-def _print_json(data: Any) -> None:
+def _print_json(data: Any, case: Case | None = None) -> None:
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``."""
+    if case is not None:
+        data = {**data, "model": _model_record(case)}
     typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+
+
+def _model_record(case: Case) -> dict:
+    """The case name and the modelling choices that decide its numbers (JSON ``"model"``)."""
+    o = case.options
+    record = {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
+              "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
+              "torsion": o.torsion, "inflow": o.inflow}
+    if case.rotor is not None:
+        record["reference"] = case.rotor.to_dict()
+    return record
 
 
 def _fixed(value: float, digits: int) -> str:
@@ -262,7 +276,14 @@ def _header(case: Case) -> str:
                 parts.append(f"{key}={_g(value)}")
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
-    return f"case {case.name}: " + "  ".join(parts)
+    line = f"case {case.name}: " + "  ".join(parts)
+    if case.rotor is not None:
+        r = case.rotor
+        line += (f"\nreference: R={_g(r.radius)} m  Ω={_g(r.rotor_speed)} rad/s "
+                 f"({_g(r.rpm)} rpm, 1/rev = {_g(r.rotor_speed / (2 * math.pi))} Hz)  "
+                 f"m={_g(r.mass)} kg/m  mΩ²R⁴={_g(r.reference_stiffness)} N m²  "
+                 f"ρ={_g(r.air_density)} kg/m³  blades={r.blades}")
+    return line
 
 
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
@@ -392,9 +413,9 @@ def frequencies(
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
             if is_range or len(thetas) > 1:
-                _print_json({"theta": thetas, "roots": records})
+                _print_json({"theta": thetas, "roots": records}, resolved)
             else:
-                _print_json({"theta": thetas[0], "roots": records[0]})
+                _print_json({"theta": thetas[0], "roots": records[0]}, resolved)
             return
         _out(_header(resolved))
         _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
@@ -425,7 +446,7 @@ def equilibrium(
                 "inflow": [state.inflow for state in states],
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
-            })
+            }, resolved)
             return
         rows = [[
             _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
@@ -461,7 +482,7 @@ def stability(
             _print_json({
                 "theta": thetas,
                 "roots": [[root.to_dict() for root in result.roots] for result in results],
-            })
+            }, resolved)
             return
         _out(_header(resolved))
         titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
@@ -491,7 +512,7 @@ def flutter(
                   json_output)
         result = critical_pitch(build_equations(resolved), start, stop)
         if json_output:
-            _print_json(result.to_dict())
+            _print_json(result.to_dict(), resolved)
             return
         _out(_header(resolved))
         if result.theta_crit is None:
