@@ -90,6 +90,27 @@ def test_reference_quadrature_is_converged():
 
 
 @pytest.mark.parametrize("coupling_model", COUPLINGS)
+def test_reference_is_conservative_in_vacuo(coupling_model):
+    """Self-check of the reference (no package involved): in vacuo about the deflected
+    equilibrium at θ = 0.3 (β_pc = 0.05, R̄ = 0.5, N = 2) the static terms derive from one
+    potential and the Coriolis terms are gyroscopic (theory.md §3), so K = Kᵀ, C = −Cᵀ and
+    M = diag(1, 1, μ²). Tolerance 1e-12 of the largest entry: complex-step derivatives of a
+    converged quadrature, exact to rounding; M to 1e-13 (the textbook shapes' cosh − α sinh
+    cancellation leaves their orthonormality at ~2e-15).
+    """
+    blade = Blade(precone=0.05, coupling=0.5, lock_number=0.0)
+    ref = AirReference(blade, 2, "steady", coupling_model)
+    q, lam = ref.equilibrium(0.3)
+    assert lam == 0.0 and np.max(np.abs(q)) > 1e-3  # precone deflects the blade
+    M, C, K = ref.linearize(q, 0.3, lam)
+    assert np.max(np.abs(K - K.T)) < 1e-12 * np.max(np.abs(K))
+    assert np.max(np.abs(C + C.T)) < 1e-12 * np.max(np.abs(C))
+    assert np.max(np.abs(C)) > 1e-3  # the Coriolis coupling is there
+    expected = np.diag([1.0, 1.0, 1.0, 1.0, blade.gyration_radius**2, blade.gyration_radius**2])
+    assert np.max(np.abs(M - expected)) < 1e-13  # orthonormal shapes (textbook formula)
+
+
+@pytest.mark.parametrize("coupling_model", COUPLINGS)
 @pytest.mark.parametrize("aero", AEROS)
 def test_residual_at_a_deflected_moving_state(aero, coupling_model):
     """Package residual R(q, q̇, q̈; θ, λ) equals the reference's at an arbitrary state.
