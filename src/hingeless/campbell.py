@@ -1,0 +1,392 @@
+"""Campbell diagram: the blade's frequencies and damping against the rotor speed.
+
+The blade is nondimensional with the rotor speed (stiffnesses divided by m Ω² R⁴, time by
+1/Ω), so a change of speed Ω = s Ω₀ from the case's nominal speed Ω₀ is a change of the
+stiffnesses alone: Λ1/s², Λ2/s², κ/s² (the rigid blade's root springs likewise), with the
+Lock number, chord, inflow model and precone unchanged, because the aerodynamic loads also
+scale with Ω² (``docs/theory.md``, "Campbell diagram: rotor-speed scaling"). The roots of
+that blade come out per rev of Ω; multiplied by s (real and imaginary parts) they are per
+rev of the nominal speed Ω₀, the unit of every frequency here. At s = 0 the blade does not
+turn, and the limit is taken exactly: the equations multiplied by s² leave the nonrotating
+problem M q̈ + K_E q = 0, with K_E the elastic stiffness of the nominal blade about the
+undeformed state.
+
+Branches are followed from speed to speed with the modal-assurance-criterion tracker of
+:mod:`hingeless.tracking` (each step with its confidence). Functions here never print.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .analysis import stability as _stability
+from .equations import DIRECTIONS
+from .errors import ParameterError
+from .parameters import Case
+from .stability import MIXED_THRESHOLD, eigen_analysis
+from .tracking import LOW_CONFIDENCE, track_branches
+
+__all__ = ["Campbell", "campbell", "scaled_case", "DEFAULT_SPEEDS", "MAX_SPEED"]
+
+DEFAULT_SPEEDS = (0.0, 1.2, 25)
+"""Default speed axis: START, STOP, COUNT as fractions of the nominal rotor speed."""
+
+MAX_SPEED = 10.0
+"""Largest speed ratio Ω/Ω₀ accepted [-]."""
+
+
+def _rotor(case):
+    """The dimensional rotor of a case, when it has one (``Case.rotor``), else None."""
+    return getattr(case, "rotor", None)
+
+
+def _frozen_rigid(case: Case) -> Case:
+    """The case with the rigid blade's root springs fixed by its nominal frequencies.
+
+    The rigid blade's springs are given (or derived from the elastic blade) at the nominal
+    speed; its rotating frequencies at another speed follow from the springs, so they are
+    written into the case before the speed changes.
+    """
+    blade = case.blade
+    if case.options.model != "rigid" or (blade.flap_frequency is not None
+                                         and blade.lag_frequency is not None):
+        return case
+    flap, lag = equivalent_rigid_frequencies(blade, case.options.modes)
+    return case.replace(
+        flap_frequency=flap if blade.flap_frequency is None else blade.flap_frequency,
+        lag_frequency=lag if blade.lag_frequency is None else blade.lag_frequency,
+    )
+
+
+def scaled_case(case: Case, factor: float) -> Case:
+    """The case with every structural stiffness multiplied by ``factor`` (1/s² at speed s).
+
+    Λ1, Λ2 and κ are multiplied by ``factor``; for the rigid blade the root springs are:
+    ω_β² − 1 and ω_ζ² (per rev², the springs over the rotating inertia) are multiplied
+    by ``factor``. Everything else is unchanged.
+
+    Parameters
+    ----------
+    case : Case
+    factor : float
+        > 0 [-].
+
+    Returns
+    -------
+    Case
+    """
+    if not (math.isfinite(factor) and factor > 0):
+        raise ParameterError(f"stiffness factor must be a finite number > 0, got {factor:g}")
+    case = _frozen_rigid(case)
+    if factor == 1.0:
+        return case
+    b = case.blade
+    settings = dict(lambda_flap=b.lambda_flap * factor, lambda_lag=b.lambda_lag * factor,
+                    kappa=b.kappa * factor)
+    if case.options.model == "rigid":
+        settings["flap_frequency"] = math.sqrt(1.0 + (b.flap_frequency**2 - 1.0) * factor)
+        settings["lag_frequency"] = b.lag_frequency * math.sqrt(factor)
+    return case.replace(**settings)
+
+
+def _nonrotating(case: Case, theta: float):
+    """Eigen-analysis of the blade at rest (s = 0): M q̈ + K_E q = 0 about q = 0.
+
+    M is the mass matrix of the nominal case at the undeformed state (with the
+    aerodynamic apparent mass when there is air, which does not depend on the speed);
+    K_E, the elastic stiffness, is the part of K that is linear in the stiffnesses:
+    K(2Λ) − K(Λ) about q = 0, in vacuo (every other stiffness term cancels).
+    """
+    equations = build_equations(case)
+    zero = np.zeros(equations.size)
+    inflow = equations.initial_inflow(theta)
+    mass, _ = equations.mass_and_force(zero, None, theta=theta, inflow=inflow)
+    bare = case.replace(lock_number=0.0)
+    _, _, single = build_equations(bare).linearize(zero, theta, 0.0)
+    _, _, double = build_equations(scaled_case(bare, 2.0)).linearize(zero, theta, 0.0)
+    elastic = double - single
+    values, modes, fractions = eigen_analysis(
+        mass, np.zeros_like(mass), elastic, equations.structural_mass, equations.directions
+    )
+    return values, modes, fractions, equations.structural_mass
+
+
+@dataclass(frozen=True)
+class Campbell:
+    """Tracked roots of a blade against the rotor speed.
+
+    Every frequency and real part is per rev of the case's **nominal** rotor speed Ω₀.
+
+    Attributes
+    ----------
+    case : Case
+        The case analysed (nominal speed; in vacuo unless ``aero``).
+    speed : ndarray, shape (k,)
+        Rotor speed ratios s = Ω/Ω₀ [-].
+    theta : float
+        Collective pitch [rad].
+    aero : bool
+        True when the aerodynamic loads are included.
+    eigenvalues : ndarray of complex, shape (k, branches)
+        Root on each tracked branch at each speed, NaN where the branch has no root
+        [per rev of Ω₀].
+    fractions : ndarray, shape (k, branches, 3)
+        Kinetic-energy fractions in (lag, flap, torsion) [-].
+    confidence : ndarray, shape (k, branches)
+        Tracking confidence of the step that reached each root (1 at the first speed, NaN
+        where the branch has no root) [-].
+    names : tuple of str
+        Branch names: the direction and number where each branch is first seen, numbered
+        by frequency (``"flap 1"``, ``"lag 1"``, ``"torsion 1"``, ...).
+    rotor_speed : float or None
+        Nominal rotor speed Ω₀ of a dimensional case [rad/s]; None otherwise.
+    rpm : float or None
+        Nominal rotor speed [rev/min]; None when the case is not dimensional.
+    """
+
+    case: Case
+    speed: np.ndarray
+    theta: float
+    aero: bool
+    eigenvalues: np.ndarray = field(repr=False)
+    fractions: np.ndarray = field(repr=False)
+    confidence: np.ndarray = field(repr=False)
+    names: tuple
+    rotor_speed: float | None = None
+    rpm: float | None = None
+
+    @property
+    def branches(self) -> int:
+        """Number of tracked branches."""
+        return self.eigenvalues.shape[1]
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """Damped frequencies Im s ≥ 0, shape (k, branches) [per rev of Ω₀]."""
+        return np.maximum(self.eigenvalues.imag, 0.0)
+
+    @property
+    def real(self) -> np.ndarray:
+        """Real parts σ, shape (k, branches) [per rev of Ω₀]; positive is unstable."""
+        return self.eigenvalues.real
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """−σ/|s|, shape (k, branches) [-] (0 for a zero root)."""
+        modulus = np.abs(self.eigenvalues)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = np.where(modulus > 0, -self.real / modulus, 0.0)
+        out[np.isnan(self.real)] = np.nan
+        return out
+
+    @property
+    def labels(self) -> np.ndarray:
+        """Kinetic-energy label of each root, shape (k, branches) (``""`` where none)."""
+        top = np.argmax(np.nan_to_num(self.fractions, nan=-1.0), axis=2)
+        names = np.array(DIRECTIONS, dtype=object)[top]
+        names[np.isnan(self.real)] = ""
+        return names.astype(str)
+
+    @property
+    def mixed(self) -> np.ndarray:
+        """True where no direction holds :data:`MIXED_THRESHOLD` of a root's energy."""
+        share = np.max(np.nan_to_num(self.fractions, nan=1.0), axis=2)
+        return share < MIXED_THRESHOLD
+
+    @property
+    def low_confidence(self) -> np.ndarray:
+        """True where the tracking step's confidence is below :data:`LOW_CONFIDENCE`."""
+        return np.isfinite(self.confidence) & (self.confidence < LOW_CONFIDENCE)
+
+    @property
+    def frequency_hz(self) -> np.ndarray | None:
+        """Frequencies in Hz (frequency × Ω₀ / 2π), or None when the case is not dimensional."""
+        if self.rotor_speed is None:
+            return None
+        return self.frequency * self.rotor_speed / (2.0 * math.pi)
+
+    @property
+    def speed_rpm(self) -> np.ndarray | None:
+        """Rotor speed of each step [rev/min], or None when the case is not dimensional."""
+        return None if self.rpm is None else self.speed * self.rpm
+
+    def branch(self, name: str) -> int:
+        """Index of the branch called ``name`` (e.g. ``"flap 1"``)."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise KeyError(f"no branch {name!r}; branches are {', '.join(self.names)}") from None
+
+    def roots(self, step: int) -> list[dict]:
+        """Records of the roots at one speed, in branch order (the JSON contract)."""
+        hz = self.frequency_hz
+        out = []
+        for j in range(self.branches):
+            value = self.eigenvalues[step, j]
+            if np.isnan(value.real):
+                continue
+            out.append({
+                "frequency": float(self.frequency[step, j]),
+                "frequency_hz": None if hz is None else float(hz[step, j]),
+                "label": str(self.labels[step, j]),
+                "real": float(value.real),
+                "damping_ratio": float(self.damping_ratio[step, j]),
+                "branch": self.names[j],
+                "confidence": float(self.confidence[step, j]),
+                "mixed": bool(self.mixed[step, j]),
+            })
+        return out
+
+    def to_dict(self) -> dict:
+        """JSON-ready record (the ``campbell --json`` contract)."""
+        rpm = self.speed_rpm
+        return {
+            "speed": [float(s) for s in self.speed],
+            "rpm": None if rpm is None else [float(r) for r in rpm],
+            "theta": self.theta,
+            "aero": self.aero,
+            "branches": list(self.names),
+            "roots": [self.roots(step) for step in range(len(self.speed))],
+        }
+
+    def to_dataset(self):
+        """The result as an :class:`xarray.Dataset` (dimensions ``speed``, ``mode``,
+        ``direction``)."""
+        import xarray as xr
+
+        dims = ("speed", "mode")
+        data = {
+            "frequency": (dims, np.where(np.isnan(self.real), np.nan, self.frequency), {
+                "units": "per rev of the nominal speed", "long_name": "damped frequency"}),
+            "real": (dims, self.real, {
+                "units": "per rev of the nominal speed",
+                "long_name": "real part of the root (> 0 unstable)"}),
+            "damping_ratio": (dims, self.damping_ratio, {
+                "units": "1", "long_name": "damping ratio -Re s / |s|"}),
+            "label": (dims, self.labels, {
+                "long_name": "direction holding the largest share of the kinetic energy"}),
+            "mixed": (dims, self.mixed, {
+                "long_name": f"no direction holds {MIXED_THRESHOLD:.0%} of the energy"}),
+            "fraction": (dims + ("direction",), self.fractions, {
+                "units": "1", "long_name": "kinetic-energy fraction in each direction"}),
+            "confidence": (dims, self.confidence, {
+                "units": "1", "long_name": "tracking confidence of the step that reached "
+                "this root"}),
+            "low_confidence": (dims, self.low_confidence, {
+                "long_name": f"tracking confidence below {LOW_CONFIDENCE:g}"}),
+        }
+        if self.rotor_speed is not None:
+            data["frequency_hz"] = (dims, self.frequency_hz, {"units": "Hz",
+                                                               "long_name": "frequency"})
+        coords = {
+            "speed": ("speed", self.speed, {
+                "units": "1", "long_name": "rotor speed / nominal rotor speed"}),
+            "mode": ("mode", np.arange(self.branches), {"long_name": "tracked branch"}),
+            "mode_name": ("mode", np.array(self.names, dtype=str), {
+                "long_name": "branch name: its direction and number where first seen"}),
+            "direction": ("direction", np.array(DIRECTIONS)),
+        }
+        if self.rpm is not None:
+            coords["rpm"] = ("speed", self.speed_rpm, {"units": "rev/min"})
+        attrs = {"case": self.case.name, "theta": self.theta, "aero": int(self.aero),
+                 "low_confidence_threshold": LOW_CONFIDENCE}
+        if self.rotor_speed is not None:
+            attrs["nominal_rotor_speed"] = self.rotor_speed
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _speeds(speeds) -> np.ndarray:
+    values = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if values.ndim != 1 or values.size == 0:
+        raise ParameterError("speed must be one or more rotor speed ratios")
+    if not np.all(np.isfinite(values)) or values.min() < 0 or values.max() > MAX_SPEED:
+        raise ParameterError(
+            f"speed ratios must be finite numbers from 0 to {MAX_SPEED:g}, got "
+            + ", ".join(f"{v:g}" for v in values[:8]))
+    if values.size > 1 and not np.all(np.diff(values) > 0):
+        raise ParameterError("speed ratios must be strictly increasing")
+    return values
+
+
+def _names(labels_first: list) -> tuple:
+    counts: dict = {}
+    names = []
+    for label in labels_first:
+        counts[label] = counts.get(label, 0) + 1
+        names.append(f"{label} {counts[label]}")
+    return tuple(names)
+
+
+def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None = None,
+             aero: bool | None = None, **settings) -> Campbell:
+    """Frequencies and damping of a case against the rotor speed (a Campbell diagram).
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case or a built-in name or a case file (default ``"seed-eq15"``).
+    speeds : array_like, optional
+        Strictly increasing rotor speed ratios s = Ω/Ω₀ ≥ 0 [-]; default 25 values
+        from 0 to 1.2.
+    theta : float, optional
+        Collective pitch [rad]. Giving it turns the aerodynamics on (unless ``aero`` is
+        False), at that pitch.
+    aero : bool, optional
+        Include the aerodynamic loads (the case's Lock number and aero model). Default:
+        True when ``theta`` is given, else False (in vacuo).
+    **settings
+        Blade or Options fields applied to the case first.
+
+    Returns
+    -------
+    Campbell
+        Roots per rev of the nominal speed, tracked from speed to speed.
+    """
+    if aero is None:
+        aero = theta is not None
+    theta = 0.0 if theta is None else float(theta)
+    if not math.isfinite(theta):
+        raise ParameterError(f"theta must be a finite number, got {theta:g}")
+    case = resolve_case(case, vacuum=not aero, **settings)
+    speeds = _speeds(np.linspace(*DEFAULT_SPEEDS) if speeds is None else speeds)
+    case = _frozen_rigid(case)
+    values, vectors, fractions = [], [], []
+    weights = None
+    for s in speeds:
+        if s == 0.0:
+            v, m, f, weights = _nonrotating(case, theta)
+        else:
+            result = _stability(scaled_case(case, 1.0 / (s * s)), theta)
+            v, m, f = result.eigenvalues * s, result.modes, result.fractions
+            weights = build_equations(case).structural_mass
+        values.append(v)
+        vectors.append(m)
+        fractions.append(f)
+    tracked = track_branches(values, vectors, speeds, weights=weights)
+    steps, branches = tracked.index.shape
+    eigenvalues = np.full((steps, branches), np.nan + 1j * np.nan)
+    fraction = np.full((steps, branches, 3), np.nan)
+    confidence = np.full((steps, branches), np.nan)
+    for step in range(steps):
+        index = tracked.index[step]
+        have = index >= 0
+        eigenvalues[step, have] = values[step][index[have]]
+        fraction[step, have] = fractions[step][index[have]]
+        confidence[step, have] = tracked.confidence[step, have]
+    first_labels = []
+    for j in range(branches):
+        seen = np.flatnonzero(~np.isnan(fraction[:, j, 0]))
+        first_labels.append(DIRECTIONS[int(np.argmax(fraction[seen[0], j]))] if seen.size
+                            else "branch")
+    rotor = _rotor(case)
+    rotor_speed = None if rotor is None else float(rotor.rotor_speed)
+    rpm = None if rotor is None else float(rotor.rpm)
+    return Campbell(
+        case=case, speed=speeds, theta=theta, aero=bool(aero), eigenvalues=eigenvalues,
+        fractions=fraction, confidence=confidence, names=_names(first_labels),
+        rotor_speed=rotor_speed, rpm=rpm,
+    )
