@@ -17,6 +17,7 @@ from .analysis import (
     stability,
     stability_sweep,
 )
+from .campbell_diagram import Campbell, campbell
 from .equations import BladeEquations
 from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
 from .errors import CaseFileError, ConvergenceError, HingelessError, ParameterError
@@ -32,7 +33,7 @@ __all__ = [
     "BladeEquations", "Equilibrium", "solve_equilibrium", "solve_equilibria",
     "Stability", "Root", "analyze", "CriticalPitch",
     "build_equations", "equilibrium", "equilibria", "stability", "stability_sweep",
-    "frequencies", "critical_pitch", "Response", "simulate", "sweep",
+    "frequencies", "critical_pitch", "Campbell", "campbell", "Response", "simulate", "sweep",
     "HingelessError", "ParameterError", "CaseFileError", "ConvergenceError",
     "__version__",
 ]

@@ -1,4 +1,5 @@
-"""Command-line interface: ``hingeless frequencies|equilibrium|stability|flutter``.
+"""Command-line interface: ``hingeless frequencies|equilibrium|stability|flutter`` (and
+``campbell``, ``simulate``, ``sweep``, ``report`` from their own modules).
 
 Every command takes the same options: ``--case NAME|FILE`` (a built-in case or a TOML case
 file), ``--set key=value`` (repeatable; any Blade or Options field), ``--model
@@ -521,6 +522,7 @@ def flutter(
 
 
 # Commands defined in their own modules register themselves on ``app`` when imported.
+from hingeless import cli_campbell as _cli_campbell  # noqa: E402,F401
 from hingeless import cli_response as _cli_response  # noqa: E402,F401
 from hingeless import cli_sweep as _cli_sweep  # noqa: E402,F401
 

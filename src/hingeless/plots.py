@@ -27,6 +27,8 @@ __all__ = [
     "plot_time_history",
     "plot_convergence",
     "plot_critical_pitch",
+    "plot_campbell",
+    "plot_campbell_damping",
 ]
 
 DEFAULT_MAX_FREQUENCY = 4.0
@@ -409,3 +411,162 @@ def plot_convergence(values, ax=None, *, label: str | None = None,
                                reference=reference, **style)
     line.axes.xaxis.get_major_locator().set_params(integer=True)
     return line
+
+
+# --------------------------------------------------------------------------- Campbell
+
+_DIRECTION_COLORS = {"flap": "C0", "lag": "C3", "torsion": "C2"}
+_NUMBER_STYLES = ("-", "--", ":", "-.")
+
+
+def _campbell_default_max(result, per_rev: int) -> float:
+    top = float(np.max(result.speed)) if len(result.speed) else 0.0
+    return per_rev * top if top > 0 else 10.0
+
+
+def _campbell_branches(result, max_frequency: float):
+    """Branches with an oscillating root at or below ``max_frequency`` somewhere."""
+    frequency = np.where(np.isnan(result.real), np.nan, result.frequency)
+    chosen = []
+    for j in range(result.branches):
+        f = frequency[:, j]
+        if np.any(f > 0) and np.nanmin(np.where(f > 0, f, np.inf)) <= max_frequency:
+            chosen.append(j)
+    return chosen
+
+
+def _campbell_style(name: str, **style) -> dict:
+    direction, _, number = name.partition(" ")
+    try:
+        dash = _NUMBER_STYLES[(int(number) - 1) % len(_NUMBER_STYLES)]
+    except ValueError:
+        dash = "-"
+    return {"color": _DIRECTION_COLORS.get(direction, "0.3"), "linestyle": dash,
+            "linewidth": 1.6, **style}
+
+
+def plot_campbell(result, ax=None, *, max_frequency: float | None = None, per_rev: int = 6,
+                  label: str | None = None, mark_low_confidence: bool = True,
+                  legend: bool = True, **style) -> dict:
+    """Campbell diagram: the tracked frequencies against the rotor speed, with 1P–nP lines.
+
+    Frequencies are per rev of the nominal speed Ω₀ against s = Ω/Ω₀, so the per-rev
+    excitation nP is the line ω = n s. When the case is dimensional the rotor speed in
+    rev/min is added on the top axis and the frequency in Hz on the right.
+
+    Parameters
+    ----------
+    result : hingeless.campbell.Campbell
+    ax : matplotlib Axes, optional
+    max_frequency : float, optional
+        Top of the frequency axis; branches with a root below it are drawn [per rev of Ω₀].
+        Default ``per_rev`` × the largest speed.
+    per_rev : int
+        Draw the lines 1P to ``per_rev``P (0 for none).
+    label : str, optional
+        Prefix of the legend entries.
+    mark_low_confidence : bool
+        Circle the roots reached by a tracking step of low confidence.
+    legend : bool
+        Draw the legend (outside the axes, on the right).
+    **style
+        Passed to :meth:`Axes.plot` for the branches.
+
+    Returns
+    -------
+    dict
+        ``"branches"``: Line2D per branch drawn; ``"names"``: their branch names;
+        ``"per_rev"``: the nP Line2D; ``"per_rev_labels"``: their Text labels;
+        ``"low_confidence"``: the Line2D of circled roots, or None.
+    """
+    if ax is None:
+        ax = _new_axes(1, figsize=(7.6, 5.0))[0]
+    top = _campbell_default_max(result, per_rev) if max_frequency is None else max_frequency
+    speed = np.asarray(result.speed, dtype=float)
+    frequency = np.where(np.isnan(result.real), np.nan, result.frequency)
+    smax = float(speed.max()) if speed.size else 1.0
+    smax = smax if smax > 0 else 1.0
+    per_rev_lines, per_rev_labels = [], []
+    grid = np.array([0.0, smax])
+    for n in range(1, per_rev + 1):
+        (line,) = ax.plot(grid, n * grid, color="0.55", linewidth=0.8, linestyle="-",
+                          zorder=1)
+        per_rev_lines.append(line)
+        # Label where the line leaves the plot: outside the right edge, or under the top.
+        if n * smax <= top:
+            text = ax.text(smax, n * smax, f" {n}P", color="0.3", fontsize="small",
+                           ha="left", va="center", clip_on=False, zorder=1)
+        else:
+            text = ax.text(top / n, top, f" {n}P", color="0.3", fontsize="small",
+                           ha="left", va="top", zorder=1)
+        per_rev_labels.append(text)
+    lines, names = [], []
+    for j in _campbell_branches(result, top):
+        name = result.names[j]
+        (line,) = ax.plot(speed, frequency[:, j], label=_prefixed(label, name),
+                          **_campbell_style(name, **style), zorder=3)
+        lines.append(line)
+        names.append(name)
+    marked = None
+    if mark_low_confidence and lines:
+        drawn = [result.names.index(n) for n in names]
+        low = result.low_confidence[:, drawn]
+        if low.any():
+            rows, cols = np.nonzero(low)
+            (marked,) = ax.plot(speed[rows], frequency[rows, np.array(drawn)[cols]], "o",
+                                color="k", fillstyle="none", markersize=7, linestyle="none",
+                                label="low tracking confidence", zorder=4)
+    ax.set_xlim(0.0 if speed.min() >= 0 else speed.min(), smax)
+    ax.set_ylim(0.0, top)
+    ax.set_xlabel("rotor speed Ω/Ω₀")
+    ax.set_ylabel("frequency ω/Ω₀ [per rev of the nominal speed]")
+    where = "in vacuo" if not result.aero else f"in air, θ = {result.theta:g} rad"
+    ax.set_title(f"Campbell diagram: {result.case.name}, {where}", fontsize="medium")
+    ax.grid(True, color="0.92", linewidth=0.6, zorder=0)
+    if speed.min() <= 1.0 <= smax:
+        ax.axvline(1.0, color="0.25", linewidth=0.9, linestyle="--", zorder=2)
+        ax.text(1.0, 0.0, " nominal speed", rotation=90, ha="right", va="bottom",
+                fontsize="x-small", color="0.3", zorder=1)
+    if result.rpm is not None:
+        rpm = float(result.rpm)
+        secondary = ax.secondary_xaxis("top", functions=(lambda s: s * rpm, lambda r: r / rpm))
+        secondary.set_xlabel("rotor speed [rev/min]")
+        hz = float(result.rotor_speed) / (2.0 * np.pi)
+        right = ax.secondary_yaxis("right", functions=(lambda f: f * hz, lambda h: h / hz))
+        right.set_ylabel("frequency [Hz]")
+    if legend and lines:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.18 if result.rpm is not None else 1.07,
+                                                    1.0),
+                  fontsize="small", borderaxespad=0.0, title="branch", title_fontsize="small")
+    return {"branches": lines, "names": names, "per_rev": per_rev_lines,
+            "per_rev_labels": per_rev_labels, "low_confidence": marked}
+
+
+def plot_campbell_damping(result, ax=None, *, max_frequency: float | None = None,
+                          per_rev: int = 6, label: str | None = None, **style) -> list:
+    """Damping ratio of the Campbell branches against the rotor speed.
+
+    Draws the same branches, in the same styles, as :func:`plot_campbell` with the same
+    ``max_frequency`` and ``per_rev``.
+
+    Returns
+    -------
+    list of Line2D
+        One per branch drawn.
+    """
+    if ax is None:
+        ax = _new_axes(1, figsize=(7.6, 3.2))[0]
+    top = _campbell_default_max(result, per_rev) if max_frequency is None else max_frequency
+    speed = np.asarray(result.speed, dtype=float)
+    damping = result.damping_ratio
+    lines = []
+    for j in _campbell_branches(result, top):
+        name = result.names[j]
+        (line,) = ax.plot(speed, damping[:, j], label=_prefixed(label, name),
+                          **_campbell_style(name, **style))
+        lines.append(line)
+    ax.axhline(0.0, color="0.4", linewidth=0.8, zorder=0)
+    ax.set_xlabel("rotor speed Ω/Ω₀")
+    ax.set_ylabel("damping ratio ζ\n(< 0 unstable)")
+    ax.grid(True, color="0.92", linewidth=0.6, zorder=0)
+    return lines

@@ -1,0 +1,221 @@
+"""Command-line command of the Campbell diagram (``campbell``); it registers on
+:data:`hingeless.cli.app` when this module is imported.
+
+``hingeless campbell`` takes ``--case``, ``--set``, ``--model`` and ``--json`` as every
+command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
+in vacuo by default; ``--theta VALUE`` (or ``--aero``, at θ = 0) includes the aerodynamic
+loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines.
+See :mod:`hingeless.campbell_diagram`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from hingeless.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, campbell
+from hingeless.cli import (
+    DEFAULT_CASE,
+    CaseOption,
+    JsonOption,
+    ModelOption,
+    SetOption,
+    _case,
+    _fixed,
+    _g,
+    _header,
+    _out,
+    _print_json,
+    _progress,
+    _reported_errors,
+    _table,
+    app,
+    parse_theta,
+)
+from hingeless.errors import ParameterError
+from hingeless.tracking import LOW_CONFIDENCE
+
+__all__ = ["campbell_command", "parse_speed"]
+
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+MAX_SPEED_COUNT = 1000
+_SPEED_FORMS = "VALUE or START:STOP:COUNT (ratios of the nominal rotor speed, COUNT >= 1)"
+
+
+def _speed_number(text: str, what: str, spec: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or not 0.0 <= value <= MAX_SPEED:
+        raise ParameterError(
+            f"--speed must be {_SPEED_FORMS}; {what} {text.strip()!r} is not a number from 0"
+            f" to {MAX_SPEED:g} (in {spec!r})")
+    return value
+
+
+def parse_speed(spec: str) -> list[float]:
+    """Parse ``--speed VALUE`` or ``--speed START:STOP:COUNT`` (speed ratios Ω/Ω₀).
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is not one of the two forms, a ratio is outside 0 to
+        :data:`~hingeless.campbell_diagram.MAX_SPEED`, or START ≥ STOP with COUNT > 1.
+    """
+    parts = spec.split(":")
+    if len(parts) == 1:
+        return [_speed_number(parts[0], "VALUE", spec)]
+    if len(parts) != 3:
+        raise ParameterError(f"--speed must be {_SPEED_FORMS}; got {spec!r}")
+    start = _speed_number(parts[0], "START", spec)
+    stop = _speed_number(parts[1], "STOP", spec)
+    try:
+        count = int(parts[2].strip())
+    except ValueError:
+        count = 0
+    if not 1 <= count <= MAX_SPEED_COUNT:
+        raise ParameterError(
+            f"--speed must be {_SPEED_FORMS}; COUNT must be an integer from 1 to"
+            f" {MAX_SPEED_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
+    if count > 1 and not start < stop:
+        raise ParameterError(
+            f"--speed must be {_SPEED_FORMS}; START {start:g} must be below STOP {stop:g}"
+            f" (in {spec!r})")
+    return [float(s) for s in np.linspace(start, stop, count)]
+
+
+def _one_theta(theta: str) -> float:
+    values, is_range = parse_theta(theta)
+    if is_range or len(values) != 1:
+        raise ParameterError(
+            f"--theta for campbell must be one VALUE [rad] (the pitch of the aerodynamic"
+            f" loads), got {theta!r}")
+    return values[0]
+
+
+@app.command("campbell")
+def campbell_command(
+    case: CaseOption = DEFAULT_CASE,
+    settings: SetOption = None,
+    model: ModelOption = None,
+    speed: Annotated[str | None, typer.Option(
+        "--speed", metavar="START:STOP:COUNT|VALUE",
+        help="Rotor speeds as ratios of the case's nominal speed, COUNT evenly spaced from "
+             "START to STOP inclusive. Default 0:1.2:25.")] = None,
+    theta: Annotated[str | None, typer.Option(
+        "--theta", metavar="VALUE",
+        help="Include the aerodynamic loads, at this collective pitch [rad]. Without it "
+             "(and without --aero) the blade is in vacuo.")] = None,
+    aero: Annotated[bool, typer.Option(
+        "--aero", help="Include the aerodynamic loads (at --theta, default 0).")] = False,
+    max_frequency: Annotated[float | None, typer.Option(
+        "--max-frequency", metavar="F",
+        help="Table and plot the branches with a frequency below F [per rev of the nominal "
+             "speed]; default 6 x the top speed (the JSON has every root).")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", metavar="FILE.png|.svg|.pdf",
+        help="Draw the Campbell diagram with the 1P-6P lines (and the damping, with air).")
+    ] = None,
+    json_output: JsonOption = False,
+) -> None:
+    """Campbell diagram: frequencies (and damping) against the rotor speed.
+
+    The speed Ω = s Ω0 scales the nondimensional stiffnesses by 1/s^2; every frequency is
+    per rev of the nominal speed Ω0 (and in Hz for a dimensional case). Branches are
+    tracked from speed to speed (modal assurance criterion); a value marked ? was reached
+    by a step of low tracking confidence. s = 0 is the nonrotating blade.
+    """
+    with _reported_errors():
+        speeds = parse_speed(speed) if speed is not None else list(
+            np.linspace(*DEFAULT_SPEEDS))
+        pitch = _one_theta(theta) if theta is not None else 0.0
+        with_air = aero or theta is not None
+        if max_frequency is not None and not (math.isfinite(max_frequency)
+                                              and max_frequency > 0):
+            raise ParameterError(
+                f"--max-frequency must be a finite number > 0, got {max_frequency:g}")
+        if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
+            raise ParameterError(
+                f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
+        resolved = _case(case, settings, model, False)
+        _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
+        result = campbell(resolved, speeds, theta=pitch, aero=with_air)
+        if plot is not None:
+            _draw(result, plot, max_frequency)
+        if json_output:
+            _print_json(result.to_dict(), result.case)
+            return
+        _print_text(result, max_frequency, plot)
+
+
+def _draw(result, path: Path, max_frequency) -> None:
+    from matplotlib.figure import Figure
+
+    from hingeless.plots import plot_campbell, plot_campbell_damping
+
+    if result.aero:
+        figure = Figure(figsize=(8.4, 7.6), layout="constrained")
+        top, bottom = figure.subplots(2, 1, sharex=True, height_ratios=(2.2, 1.0))
+        plot_campbell(result, top, max_frequency=max_frequency)
+        top.set_xlabel("")
+        plot_campbell_damping(result, bottom, max_frequency=max_frequency)
+    else:
+        figure = Figure(figsize=(8.4, 5.4), layout="constrained")
+        plot_campbell(result, figure.subplots(), max_frequency=max_frequency)
+    figure.savefig(path, dpi=130)
+
+
+def _print_text(result, max_frequency, plot) -> None:
+    from hingeless.plots import _campbell_branches, _campbell_default_max
+
+    top = _campbell_default_max(result, 6) if max_frequency is None else max_frequency
+    shown = _campbell_branches(result, top)
+    _out(_header(result.case))
+    where = (f"in air at θ = {_g(result.theta)} rad" if result.aero else "in vacuo")
+    _out(f"Campbell diagram {where}: frequencies per rev of the nominal rotor speed"
+         + (f" ({_g(result.rpm)} rpm)" if result.rpm is not None else ""))
+    hidden = result.branches - len(shown)
+    rpm = result.speed_rpm
+    low = result.low_confidence
+    any_low = False
+
+    def table(values, digits):
+        nonlocal any_low
+        headers = ["Ω/Ω0"] + (["rpm"] if rpm is not None else []) + [
+            result.names[j] for j in shown]
+        rows = []
+        for step, s in enumerate(result.speed):
+            row = [_fixed(s, 4)] + ([_fixed(rpm[step], 1)] if rpm is not None else [])
+            for j in shown:
+                value = values[step, j]
+                if np.isnan(value):
+                    row.append("-")
+                    continue
+                mark = "?" if low[step, j] else ""
+                any_low |= bool(low[step, j])
+                row.append(_fixed(value, digits) + mark)
+            rows.append(row)
+        for line in _table(headers, rows, "r" * len(headers), indent="  "):
+            _out(line)
+
+    _out()
+    _out("frequency [per rev of Ω0]")
+    table(np.where(np.isnan(result.real), np.nan, result.frequency), 4)
+    if result.aero:
+        _out()
+        _out("damping ratio")
+        table(result.damping_ratio, 4)
+    _out()
+    if hidden:
+        _out(f"{hidden} branch{'es' if hidden > 1 else ''} above {_g(top)}/rev not shown "
+             "(--max-frequency; --json has every root)")
+    if any_low:
+        _out(f"? reached by a tracking step of confidence below {LOW_CONFIDENCE:g}: refine "
+             "--speed there")
+    if plot is not None:
+        _out(f"wrote {plot}")
