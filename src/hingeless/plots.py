@@ -452,7 +452,7 @@ def plot_campbell(result, ax=None, *, max_frequency: float | None = None, per_re
 
     Frequencies are per rev of the nominal speed Ω₀ against s = Ω/Ω₀, so the per-rev
     excitation nP is the line ω = n s. When the case is dimensional the rotor speed in
-    rev/min is added on the top axis and the frequency in Hz on the right.
+    rev/min is added on the top axis and the frequency of 1/rev in Hz to the frequency label.
 
     Parameters
     ----------
@@ -532,11 +532,10 @@ def plot_campbell(result, ax=None, *, max_frequency: float | None = None, per_re
         secondary = ax.secondary_xaxis("top", functions=(lambda s: s * rpm, lambda r: r / rpm))
         secondary.set_xlabel("rotor speed [rev/min]")
         hz = float(result.rotor_speed) / (2.0 * np.pi)
-        right = ax.secondary_yaxis("right", functions=(lambda f: f * hz, lambda h: h / hz))
-        right.set_ylabel("frequency [Hz]")
+        ax.set_ylabel(f"frequency ω/Ω₀ [per rev of the nominal speed]\n"
+                      f"(1/rev = {hz:.4g} Hz at {rpm:.4g} rev/min)")
     if legend and lines:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.18 if result.rpm is not None else 1.07,
-                                                    1.0),
+        ax.legend(loc="upper left", bbox_to_anchor=(1.07, 1.0),
                   fontsize="small", borderaxespad=0.0, title="branch", title_fontsize="small")
     return {"branches": lines, "names": names, "per_rev": per_rev_lines,
             "per_rev_labels": per_rev_labels, "low_confidence": marked}
