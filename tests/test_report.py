@@ -11,10 +11,11 @@ import json
 import re
 import time
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hingeless.analysis import critical_pitch, equilibria, build_equations, stability
+from hingeless.analysis import build_equations, equilibria, stability, stability_sweep
 from hingeless.report import SEED_THETA_CRIT, ReportSettings
 
 runner = CliRunner()
@@ -65,35 +66,178 @@ def test_every_study_of_the_issue_is_reported(built):
     conclusions = [s for s in sections if s.startswith("Conclusion")]
     assert len(conclusions) == 6
     for section in conclusions:
-        assert re.search(r"\*\*(Agrees|Partly agrees|Disagrees|Not measurable)", section), section
+        assert re.search(r"\*\*(Holds|Holds partly|Does not hold|Not measurable)", section), \
+            section
     assert "quick version" in text
     assert str(SEED_THETA_CRIT) in text
 
 
-def test_verification_numbers_are_the_libraries(built):
-    """θ_crit of seed-eq15 (N = 3) recomputed here equals the report's."""
+def crossing_is_confirmed(theta, frequency, step=1e-3, **settings):
+    """A root at ``frequency`` is stable at θ − step and unstable at θ + step.
+
+    Two direct stability analyses (equilibrium by Newton, eigenvalues of the state matrix),
+    not critical_pitch's tracking and Brent refinement; the root is the one nearest in
+    frequency. step = 1e-3 rad: near the crossings of seed-eq15 the real part changes by
+    more than 1e-5/rev per 1e-3 rad, far above the 1e-9 stability tolerance.
+    """
+    real = []
+    for t in (theta - step, theta + step):
+        roots = stability("seed-eq15", t, **settings).eigenvalues
+        real.append(roots[np.argmin(abs(roots.imag - frequency))].real)
+    return real[0] < 0 < real[1]
+
+
+def no_crossing_in(start, stop, unstable_at_start, **settings):
+    """Every root on a 0.05-rad grid of [start, stop] is stable, except roots at the
+    frequencies of those reported unstable at the start (within 0.5/rev)."""
+    frequencies = [r["frequency"] for r in unstable_at_start]
+    for st in stability_sweep("seed-eq15", np.arange(start, stop + 1e-9, 0.05), **settings):
+        for root in st.eigenvalues:
+            if root.real > 1e-9 and not any(abs(root.imag - f) < 0.5 for f in frequencies):
+                return False
+    return True
+
+
+def momentum_inflow(theta_75, sigma=0.1, a=2 * np.pi):
+    """theory.md §8: 2λ² + (σa/4)λ − (σa/6)θ75 = 0, the root of θ75's sign."""
+    root = (-sigma * a / 4 + np.sqrt((sigma * a / 4) ** 2 + 8 * sigma * a / 6 * abs(theta_75))) / 4
+    return np.sign(theta_75) * root
+
+
+VERIFICATION = {
+    "R=1": {"coupling": 1.0},
+    "R=1 compliance": {"coupling": 1.0, "coupling_model": "compliance"},
+    "R=0": {"coupling": 0.0, "coupling_model": "axes"},
+    "R=0 compliance": {"coupling": 0.0, "coupling_model": "compliance"},
+    "R=0 rigid torsion": {"coupling": 0.0, "torsion": "rigid"},
+}
+
+
+@pytest.mark.parametrize("aero", ["greenberg", "quasi-steady", "steady"])
+def test_verification_numbers_are_the_libraries(built, aero):
+    """θ_crit of seed-eq15 (N = 3) as reported, for both coupling models at R̄ = 0 and 1 and
+    for rigid torsion: each crossing confirmed by direct analyses on both sides of it, each
+    'none' by a direct sweep of the search range (not through critical_pitch)."""
     _, _, text, numbers = built
+    start, stop = QUICK.search
+    for variant, settings in VERIFICATION.items():
+        settings = {"modes": QUICK.modes, "aero": aero, **settings}
+        reported = numbers["verification"][f"{aero}, {variant}"]
+        if reported["theta_crit"] is None:
+            assert no_crossing_in(start, stop, reported["unstable_at_start"], **settings), \
+                variant
+        else:
+            assert start < reported["theta_crit"] < stop
+            assert crossing_is_confirmed(reported["theta_crit"], reported["frequency"],
+                                         **settings), variant
+            assert f"{reported['theta_crit']:.4f}" in text
+
+
+def test_verification_statements(built):
+    """With pitch damping and R̄ = 1 nothing flutters; the steady model does (and that is
+    called an artefact of its missing pitch damping); nothing is claimed to give 0.195."""
+    _, _, text, numbers = built
+    v = numbers["verification"]
     for aero in ("greenberg", "quasi-steady"):
-        for coupling in (1.0, 0.0):
-            expected = critical_pitch("seed-eq15", *QUICK.search, modes=QUICK.modes,
-                                      aero=aero, coupling=coupling).theta_crit
-            reported = numbers["verification"][f"{aero}, R={coupling:g}"]["theta_crit"]
-            if expected is None:
-                assert reported is None
-            else:
-                assert reported == pytest.approx(expected, abs=1e-9)
-                assert f"{expected:.4f}" in text
-    assert numbers["verification"]["greenberg, R=1"]["theta_crit"] is None
+        assert v[f"{aero}, R=1"]["theta_crit"] is None
+    assert v["steady, R=1"]["theta_crit"] is not None
+    section = text.split("## Verification")[1].split("\n## ")[0]
+    assert "artefact of the missing pitch damping" in section
+    assert "Nothing computed here reproduces 0.195 rad" in section
+    assert "flap–torsion instability near the torsion frequency" not in text
+    nearest = numbers["verification_nearest"]
+    assert nearest["relative"] == pytest.approx(
+        min(abs(e["theta_crit"] - SEED_THETA_CRIT) for e in v.values()
+            if e["theta_crit"] is not None) / SEED_THETA_CRIT)
+
+
+def test_divergence_is_reported_not_hidden(built):
+    """The axes model at R̄ = 0 has no equilibrium beyond about 0.49 rad (N = 3): the sweep
+    keeps the points before it, the report says where and why, and a direct continuation
+    fails there too while a direct stability analysis just below agrees with the report."""
+    from hingeless import ConvergenceError
+
+    _, _, text, numbers = built
+    limits = [x for x in numbers["equilibrium_limits"]
+              if x["case"] == "seed-eq15" and x["coupling"] == 0.0
+              and x["coupling_model"] == "axes" and x["settings"] == {
+                  "modes": QUICK.modes, "aero": "greenberg", "coupling": 0.0}]
+    assert len(limits) == 1
+    limit = limits[0]
+    assert limit["divergence"]
+    assert 0.45 <= limit["fold_theta"] <= 0.52
+    assert limit["tip_twist_last"] > 0 > limit["tip_twist_first"] or limit["tip_twist_last"] > 0
+    assert "## Where the equilibrium ends" in text
+    assert "no equilibrium beyond θ ≈" in text and "static bending–torsion divergence" in text
+    with pytest.raises(ConvergenceError):
+        stability("seed-eq15", 0.5, modes=QUICK.modes, coupling=0.0, coupling_model="axes")
+    # the conclusion-5 sweep stops where the continuation does, and its points are right
+    c5 = numbers["conclusion5"]["greenberg, R=0"]
+    assert c5["stop"]["last_theta"] == pytest.approx(limit["last_theta"])
+    last = stability("seed-eq15", c5["theta"][-1], modes=QUICK.modes, coupling=0.0,
+                     coupling_model="axes")
+    assert min(abs(x.real - c5["lag_branch_real"][-1]) for x in last.roots) < 1e-9
+
+
+def _lag_flap(st):
+    """Lag and flap σ of the lowest lag and flap roots (below 4/rev)."""
+    roots = [x for x in st.roots if 0 < x.frequency <= 4.0]
+    lag = min((x for x in roots if x.label == "lag"), key=lambda x: x.frequency)
+    flap = min((x for x in roots if x.label == "flap"), key=lambda x: x.frequency)
+    return lag.real, flap.real
+
+
+def test_torsional_flexibility_numbers(built):
+    """The soft in-plane blade, Greenberg, at θ = 0.3: the report's lag and flap σ (elastic
+    κ and rigid torsion, axes R̄ = 0 and 1, compliance R̄ = 0) are direct stability
+    results, and the verdict follows from them."""
+    _, _, text, numbers = built
+    record = numbers["torsion_damping"]
+    for variant, settings in (("R=1", {"coupling": 1.0}),
+                              ("R=0", {"coupling": 0.0, "coupling_model": "axes"}),
+                              ("R=0 compliance", {"coupling": 0.0,
+                                                  "coupling_model": "compliance"})):
+        entry = record[f"greenberg, lambda_lag=0.024, {variant}"]
+        common = {"modes": QUICK.modes, "lambda_lag": 0.024, **settings}
+        rigid = _lag_flap(stability("seed-eq15", 0.3, torsion="rigid", **common))
+        for kappa in QUICK.kappas:
+            e = entry[f"κ = {kappa:g}"]
+            assert e["at"] == pytest.approx(0.3)
+            flexible = _lag_flap(stability("seed-eq15", 0.3, kappa=kappa, **common))
+            assert e["lag_real"] == pytest.approx(flexible[0], abs=1e-9)
+            assert e["flap_real"] == pytest.approx(flexible[1], abs=1e-9)
+            assert e["lag_real_rigid"] == pytest.approx(rigid[0], abs=1e-9)
+            assert e["flap_real_rigid"] == pytest.approx(rigid[1], abs=1e-9)
+    # axes: flexible torsion adds lag damping at every pitch; compliance R̄ = 0 removes it
+    for variant in ("R=1", "R=0"):
+        for kappa in QUICK.kappas:
+            e = record[f"greenberg, lambda_lag=0.024, {variant}"][f"κ = {kappa:g}"]
+            assert e["lag_damping_increased_fraction"] == 1.0
+    for kappa in QUICK.kappas:
+        e = record["greenberg, lambda_lag=0.024, R=0 compliance"][f"κ = {kappa:g}"]
+        assert e["lag_damping_increased_fraction"] == 0.0
+    verdicts = numbers["torsion_damping_verdict"]
+    assert verdicts == {"axes": "Holds partly", "compliance": "Does not hold"}
+    section = text.split("## The Results' torsional-flexibility claim")[1].split("\n## ")[0]
+    assert section.lstrip().count("**Holds partly**") == 1
 
 
 def test_fig2_numbers_are_the_libraries(built):
+    """The report's Fig. 2 equilibria (from its stability sweep) against an equilibrium
+    solved directly at each pitch, and its inflow against momentum theory at θ + φ(0.75)
+    with φ(0.75) from that equilibrium's coordinates and the modes √2 sin(γ_j x)."""
     _, _, _, numbers = built
     equations = build_equations("seed-fig2", modes=QUICK.modes)
-    state = equilibria(equations, [0.3])[0]
-    row = next(r for r in numbers["fig2"]["greenberg"] if r["theta"] == pytest.approx(0.3))
-    assert row["w"] == pytest.approx(state.tip_flap, rel=1e-9)
-    assert row["phi"] == pytest.approx(state.tip_twist, rel=1e-9)
-    assert row["inflow"] == pytest.approx(state.inflow, rel=1e-9)
+    rows = numbers["fig2"]["greenberg"]
+    assert len(rows) > 5
+    for row in rows[::3]:
+        state = equilibria(equations, [row["theta"]])[0]
+        assert row["w"] == pytest.approx(state.tip_flap, rel=1e-9, abs=1e-13)
+        assert row["phi"] == pytest.approx(state.tip_twist, rel=1e-9, abs=1e-13)
+        phi = state.coordinates[2 * equations.nb:]
+        gammas = np.pi * (np.arange(1, phi.size + 1) - 0.5)
+        twist_75 = phi @ (np.sqrt(2) * np.sin(0.75 * gammas))
+        assert row["inflow"] == pytest.approx(momentum_inflow(row["theta"] + twist_75), rel=1e-9)
 
 
 def test_simulated_histories_agree_with_the_eigenvalues(built):
@@ -106,9 +250,16 @@ def test_simulated_histories_agree_with_the_eigenvalues(built):
             assert record["success"]
             assert record["real_difference"] < 0.02
             assert record["frequency_difference"] < 0.02
-            roots = stability(case, theta, modes=QUICK.modes, aero=aero).eigenvalues
+            # The reported eigenvalue s makes M s² + C s + K singular (a check of the root
+            # itself, not a comparison with another eigenvalue list); 1e-6 away it is not.
+            st = stability(case, theta, modes=QUICK.modes, aero=aero)
             eigen = complex(record["eigen_real"], record["eigen_frequency"])
-            assert min(abs(roots - eigen)) < 1e-9
+            singular = lambda s: np.linalg.svd(st.mass * s * s + st.damping * s + st.stiffness,
+                                               compute_uv=False)
+            values = singular(eigen)
+            assert values[-1] < 1e-15 * values[0]  # measured 5e-20 to 3e-19
+            values = singular(eigen + 1e-6)
+            assert values[-1] > 1e-12 * values[0]  # measured 3e-11 to 1.3e-10
 
 
 def test_conclusion_numbers(built):
@@ -117,10 +268,13 @@ def test_conclusion_numbers(built):
     c4 = numbers["conclusion4"]["greenberg"]
     assert c4["flap_damping_ratio"] > 10 * c4["lag_damping_ratio"] > 0
     assert abs(c4["lag_real_without_drag"]) < 1e-12  # no drag: the lag mode is neutral
+    # θ_crit against N, each confirmed by direct analyses on both sides (the crossing root
+    # is the first lag mode, 1.19/rev, for every N).
     modes = numbers["conclusion2"]["greenberg, R=0"]
+    assert sorted(modes) == ["1", "2", "3", "4"]
     for n, value in modes.items():
-        expected = critical_pitch("seed-eq15", *QUICK.search, modes=int(n), coupling=0.0)
-        assert value == pytest.approx(expected.theta_crit, abs=1e-9)
+        assert crossing_is_confirmed(value, 1.19, modes=int(n), coupling=0.0,
+                                     coupling_model="axes"), n
     drag = numbers["conclusion6"]["greenberg, R=0"]["theta_crit"]
     assert drag["0.0"] < drag["0.01"] < drag["0.02"]
 
