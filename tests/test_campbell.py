@@ -170,6 +170,16 @@ def in_air():
     return hingeless.campbell("seed-eq15", np.linspace(0, 1.2, 7), theta=0.2, modes=2)
 
 
+def test_dataset_writes_to_netcdf(in_air, tmp_path):
+    import xarray as xr
+
+    path = tmp_path / "campbell.nc"
+    in_air.to_dataset().to_netcdf(path, engine="h5netcdf")
+    back = xr.load_dataset(path, engine="h5netcdf")
+    np.testing.assert_array_equal(back["frequency"].values, in_air.frequency)
+    assert list(back["label"].values[2]) == list(in_air.labels[2])
+
+
 def test_dataset_and_dict(in_air):
     ds = in_air.to_dataset()
     assert ds.sizes["speed"] == 7 and ds.sizes["mode"] == in_air.branches
@@ -177,6 +187,7 @@ def test_dataset_and_dict(in_air):
     np.testing.assert_array_equal(ds["damping_ratio"].values, in_air.damping_ratio)
     assert list(ds["mode_name"].values) == list(in_air.names)
     assert "rpm" not in ds.coords and "frequency_hz" not in ds
+    assert ds.attrs["aero"] == 1 and ds.attrs["theta"] == 0.2
     record = json.loads(json.dumps(in_air.to_dict()))
     assert record["rpm"] is None and record["aero"] is True and record["theta"] == 0.2
     root = record["roots"][3][0]

@@ -292,7 +292,8 @@ class Campbell:
         }
         if self.rpm is not None:
             coords["rpm"] = ("speed", self.speed_rpm, {"units": "rev/min"})
-        attrs = {"case": self.case.name, "theta": self.theta, "aero": int(self.aero),
+        attrs = {"case": self.case.name, "case_toml": self.case.to_toml(),
+                 "theta": self.theta, "aero": int(self.aero),
                  "low_confidence_threshold": LOW_CONFIDENCE}
         if self.rotor_speed is not None:
             attrs["nominal_rotor_speed"] = self.rotor_speed
