@@ -25,7 +25,7 @@ def main():
     for name, settings in CASES.items():
         cp = h.critical_pitch("seed-eq15", **settings)
         out["critical_pitch"][name] = {"settings": settings, **cp.to_dict()}
-        st = h.stability("seed-eq15", 0.2, **settings)
+        st = h.stability_at("seed-eq15", 0.2, **settings)
         out["stability_0.2"][name] = {
             "settings": settings,
             "tip": st.equilibrium.tip(),

@@ -19,13 +19,13 @@ from hingeless.inflow import uniform_inflow
 
 @pytest.mark.parametrize("theta,expected", [(0.1, 0.043059), (0.2, 0.070339), (0.3, 0.092070)])
 def test_inflow_of_torsion_rigid_blade(theta, expected):
-    eq = h.equilibrium("seed-eq15", theta, torsion="rigid")
+    eq = h.equilibrium_at("seed-eq15", theta, torsion="rigid")
     assert eq.inflow == pytest.approx(expected, abs=5e-7)
 
 
 def test_seed_inflow_factor():
     sigma = 0.1
-    eq = h.equilibrium("seed-eq15", 0.2, torsion="rigid", inflow="seed")
+    eq = h.equilibrium_at("seed-eq15", 0.2, torsion="rigid", inflow="seed")
     seed = np.pi * sigma / 8 * (np.sqrt(1 + 12 / (np.pi * sigma) * 0.2) - 1)
     assert eq.inflow == pytest.approx(seed, rel=1e-12)
 
@@ -39,7 +39,7 @@ def test_inflow_uses_the_twist_at_three_quarters():
 
 
 def test_negative_pitch_gives_upward_inflow():
-    eq = h.equilibrium("seed-eq15", -0.1, torsion="rigid")
+    eq = h.equilibrium_at("seed-eq15", -0.1, torsion="rigid")
     assert eq.inflow == pytest.approx(-0.043059, abs=5e-7)
     assert eq.tip_flap < 0
 
@@ -76,7 +76,7 @@ def test_rigid_blade_equilibrium_against_hand_written_equations(theta, coupling)
     (beta, zeta), _, status, message = fsolve(equations, [0.05, -0.01], xtol=1e-13,
                                               full_output=True)
     assert status == 1, message
-    eq = h.equilibrium("seed-eq15", theta, model="rigid", flap_frequency=flap,
+    eq = h.equilibrium_at("seed-eq15", theta, model="rigid", flap_frequency=flap,
                        lag_frequency=lag, coupling=coupling, aero="quasi-steady")
     assert eq.tip_flap == pytest.approx(beta, abs=1e-10)
     assert eq.tip_lag == pytest.approx(zeta, abs=1e-10)
@@ -88,7 +88,7 @@ def test_linear_static_flap_deflection_against_a_beam_solution():
     # Linear beam: Λ w'''' − (T w')' = (γ/6)(θ x² − λ x), clamped-free, loaded with the
     # solver's own inflow λ (odd in θ), so that only the structure is compared.
     def deflection(theta):
-        eq = h.equilibrium("seed-eq15", theta, torsion="rigid", coupling=0.0,
+        eq = h.equilibrium_at("seed-eq15", theta, torsion="rigid", coupling=0.0,
                            aero="quasi-steady", drag_coefficient=0.0, modes=10)
         return eq
 
@@ -119,7 +119,7 @@ def test_linear_static_flap_deflection_against_a_beam_solution():
 
 
 def test_equilibrium_reports_its_convergence():
-    eq = h.equilibrium("seed-eq15", 0.2)
+    eq = h.equilibrium_at("seed-eq15", 0.2)
     assert eq.converged
     assert eq.residual < 1e-10
     assert 1 <= eq.iterations <= 10

@@ -32,7 +32,7 @@ def test_critical_pitch_is_unchanged(name):
 @pytest.mark.parametrize("name", sorted(GOLDEN["stability_0.2"]))
 def test_stability_at_0_2_is_unchanged(name):
     ref = GOLDEN["stability_0.2"][name]
-    st = h.stability("seed-eq15", 0.2, **ref["settings"])
+    st = h.stability_at("seed-eq15", 0.2, **ref["settings"])
     for key, value in ref["tip"].items():
         assert st.equilibrium.tip()[key] == pytest.approx(value, rel=1e-9, abs=1e-13)
     assert st.equilibrium.inflow == pytest.approx(ref["inflow"], rel=1e-10)

@@ -23,16 +23,16 @@ def nontorsion_roots(st, count=4):
 
 @pytest.mark.parametrize("kappa,tol", [(1e2, 1e-5), (1e4, 1e-7)])
 def test_infinite_torsional_stiffness_is_the_torsion_rigid_blade(kappa, tol):
-    soft = h.stability("seed-eq15", 0.25, kappa=kappa, precone=0.05)
-    rigid = h.stability("seed-eq15", 0.25, torsion="rigid", precone=0.05)
+    soft = h.stability_at("seed-eq15", 0.25, kappa=kappa, precone=0.05)
+    rigid = h.stability_at("seed-eq15", 0.25, torsion="rigid", precone=0.05)
     np.testing.assert_allclose(nontorsion_roots(soft), nontorsion_roots(rigid), atol=tol)
     assert soft.equilibrium.tip_flap == pytest.approx(rigid.equilibrium.tip_flap, abs=tol)
     assert abs(soft.equilibrium.tip_twist) < 100 * tol
 
 
 def test_error_of_the_torsion_rigid_limit_falls_like_one_over_kappa():
-    ref = nontorsion_roots(h.stability("seed-eq15", 0.25, torsion="rigid"))
-    errors = [np.abs(nontorsion_roots(h.stability("seed-eq15", 0.25, kappa=k)) - ref).max()
+    ref = nontorsion_roots(h.stability_at("seed-eq15", 0.25, torsion="rigid"))
+    errors = [np.abs(nontorsion_roots(h.stability_at("seed-eq15", 0.25, kappa=k)) - ref).max()
               for k in (1e2, 1e3)]
     assert errors[0] / errors[1] == pytest.approx(10, rel=0.05)
 
@@ -48,12 +48,12 @@ def test_no_structural_coupling_means_frequencies_independent_of_pitch():
 def test_structural_coupling_at_ninety_degrees(coupling):
     nu = 10.0
     lam_flap, lam_lag = 1 / nu**2, 4 / nu**2
-    st = h.stability("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=lam_flap,
+    st = h.stability_at("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=lam_flap,
                      lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
     # At 90° the blended compliance is diagonal: flap sees the series stiffness below.
     # Compare with the unpitched blade that has it as its flap stiffness.
     flap_stiffness = 1 / ((1 - coupling) / lam_flap + coupling / lam_lag)
-    ref = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=flap_stiffness,
+    ref = h.stability_at("seed-eq15", 0.0, vacuum=True, lambda_flap=flap_stiffness,
                       lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
     got = sorted(r.imag for r in st.roots if r.label == "flap")[:3]
     want = sorted(r.imag for r in ref.roots if r.label == "flap")[:3]
@@ -62,7 +62,7 @@ def test_structural_coupling_at_ninety_degrees(coupling):
 
 def test_full_coupling_at_ninety_degrees_matches_wright():
     nu = 8.0
-    st = h.stability("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=1.0,
+    st = h.stability_at("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=1.0,
                      lambda_lag=1 / nu**2, coupling=1.0, torsion="rigid", modes=16)
     flap = np.array(sorted(r.imag for r in st.roots if r.label == "flap")[:3]) * nu
     np.testing.assert_allclose(flap, WRIGHT_FLAP[8], rtol=2e-5)
@@ -122,9 +122,9 @@ def test_greenberg_added_mass_is_symmetric_to_the_ordering():
     # drag) it is exactly symmetric; at θ = 0.3 the off-diagonal added mass is ~4e-3 and the
     # asymmetry (third-order terms the model drops, ∝ deflection²) stays below 2e-4. Resolving
     # it along the disk normal instead would leave an O(θ b) asymmetry of ~4e-3.
-    flat = h.stability("seed-eq15", 0.0, drag_coefficient=0.0).mass
+    flat = h.stability_at("seed-eq15", 0.0, drag_coefficient=0.0).mass
     np.testing.assert_allclose(flat, flat.T, atol=1e-15)
-    pitched = h.stability("seed-eq15", 0.3, drag_coefficient=0.0).mass
+    pitched = h.stability_at("seed-eq15", 0.3, drag_coefficient=0.0).mass
     off_diagonal = np.abs(pitched - np.diag(np.diag(pitched))).max()
     assert off_diagonal > 3e-3
     assert np.abs(pitched - pitched.T).max() < 2e-4

@@ -17,7 +17,7 @@ import hingeless as h
 def rigid(theta=0.0, **settings):
     base = dict(model="rigid", flap_frequency=1.15, lag_frequency=0.7)
     base.update(settings)
-    return h.stability("seed-eq15", theta, **base)
+    return h.stability_at("seed-eq15", theta, **base)
 
 
 def root(st, label):
@@ -113,8 +113,8 @@ def test_low_pitch_is_stable_for_all_lag_frequencies():
 
 
 def test_rigid_defaults_to_the_elastic_blade_frequencies():
-    st = h.stability("seed-eq15", 0.0, model="rigid", vacuum=True)
-    elastic = h.stability("seed-eq15", 0.0, vacuum=True)
+    st = h.stability_at("seed-eq15", 0.0, model="rigid", vacuum=True)
+    elastic = h.stability_at("seed-eq15", 0.0, vacuum=True)
     for label in ("flap", "lag"):
         first = min(r.imag for r in elastic.roots if r.label == label)
         assert root(st, label).imag == pytest.approx(first, rel=1e-12)

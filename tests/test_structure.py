@@ -21,7 +21,7 @@ def roots_by_label(stability, label):
 def test_flap_and_lag_frequencies_match_wright(nu):
     # Λ = EI/(mΩ²R⁴) = 1/ν²; per-rev frequencies are ω̄/ν.
     lam = 1.0 / nu**2
-    st = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
                      modes=20, torsion="rigid")
     flap = np.array(roots_by_label(st, "flap")[:3]) * nu
     lag = np.array(roots_by_label(st, "lag")[:3]) * nu
@@ -35,7 +35,7 @@ def test_flap_and_lag_frequencies_match_wright(nu):
 def test_nonrotating_limit_is_the_cantilever():
     # With very stiff bending the rotation is negligible: ω/Ω → β_j² sqrt(Λ).
     lam = 1e6
-    st = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
                      modes=8, torsion="rigid")
     flap = np.array(roots_by_label(st, "flap")[:3]) / np.sqrt(lam)
     np.testing.assert_allclose(flap, WRIGHT_FLAP[0], rtol=2e-6)
@@ -43,7 +43,7 @@ def test_nonrotating_limit_is_the_cantilever():
 
 def test_six_modes_for_the_seed_blade():
     # ν = 1/sqrt(Λ1) = 9.759 for the seed's Λ1 = 0.0105: first flap ≈ 1.124/rev (theory.md).
-    st = h.stability("seed-eq15", 0.0, vacuum=True)
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True)
     assert roots_by_label(st, "flap")[0] == pytest.approx(1.124, abs=1e-3)
     assert roots_by_label(st, "lag")[0] == pytest.approx(1.191, abs=1e-3)
 
@@ -52,7 +52,7 @@ def test_six_modes_for_the_seed_blade():
                                                  (0.001, 0.0, 0.5)])
 def test_torsion_frequencies_match_finite_volumes(kappa, trapeze, ratio):
     mu2 = 0.025**2
-    st = h.stability("seed-eq15", 0.0, vacuum=True, kappa=kappa, trapeze_ratio=trapeze,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, kappa=kappa, trapeze_ratio=trapeze,
                      gyration_ratio=ratio, modes=12)
     got = np.array(roots_by_label(st, "torsion")[:3])
     propeller = mu2 * (1 - ratio**2) / (1 + ratio**2)
@@ -61,9 +61,9 @@ def test_torsion_frequencies_match_finite_volumes(kappa, trapeze, ratio):
 
 
 def test_torsion_frequency_estimates_of_theory_md():
-    st = h.stability("seed-eq15", 0.0, vacuum=True)
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True)
     assert roots_by_label(st, "torsion")[0] == pytest.approx(2.557, abs=2e-3)
-    st = h.stability("seed-eq15", 0.0, vacuum=True, trapeze_ratio=0.0)
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, trapeze_ratio=0.0)
     assert roots_by_label(st, "torsion")[0] == pytest.approx(2.22, abs=5e-3)
 
 

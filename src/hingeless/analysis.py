@@ -16,14 +16,15 @@ from .parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
+from .validation import check_theta, check_theta_range, check_thetas
 
 __all__ = [
     "resolve_case",
     "build_equations",
     "equivalent_rigid_frequencies",
-    "equilibrium",
+    "equilibrium_at",
     "equilibria",
-    "stability",
+    "stability_at",
     "stability_sweep",
     "frequencies",
     "critical_pitch",
@@ -95,15 +96,23 @@ def build_equations(case: Case | str | None = None, **settings) -> BladeEquation
     return _equations(resolve_case(case, **settings))
 
 
-def equilibrium(case: Case | str | None = None, theta: float = 0.0, **settings) -> Equilibrium:
-    """Steady equilibrium at pitch ``theta`` [rad], by continuation from θ = 0."""
+def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,
+                   **settings) -> Equilibrium:
+    """Steady equilibrium at pitch ``theta`` [rad], by continuation from θ = 0.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``theta`` is not a finite number, or for a bad setting.
+    """
+    theta = check_theta(theta)
     eqs = build_equations(case, **settings)
     return equilibria(eqs, [theta])[0]
 
 
 def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
     """Equilibria at each pitch of ``thetas`` [rad], continued from θ = 0 in steps ≤ 0.05."""
-    return _along_path(solve_equilibria, equations, thetas)
+    return _along_path(solve_equilibria, equations, check_thetas(thetas))
 
 
 def _along_path(solver, equations, thetas):
@@ -119,24 +128,34 @@ def _along_path(solver, equations, thetas):
     return out
 
 
-def stability(case: Case | str | None = None, theta: float = 0.0, **settings) -> Stability:
+def stability_at(case: Case | str | None = None, theta: float = 0.0,
+                 **settings) -> Stability:
     """Linear stability about the equilibrium at pitch ``theta`` [rad]."""
+    theta = check_theta(theta)
     eqs = build_equations(case, **settings)
     return analyze(eqs, equilibria(eqs, [theta])[0])
 
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation."""
+    thetas = check_thetas(thetas)
     return _along_path(_sweep, build_equations(case, **settings), thetas)
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
     """Roots at pitch ``theta`` in ascending frequency (pass ``vacuum=True`` for in vacuo)."""
-    return stability(case, theta, **settings).by_frequency()
+    return stability_at(case, theta, **settings).by_frequency()
 
 
 def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: float = 0.6,
                    **settings) -> CriticalPitch:
     """Critical (flutter) pitch of a case in [start, stop] [rad]; see
     :func:`hingeless.stability.critical_pitch`."""
+    start, stop = check_theta_range(start, stop)
     return _critical_pitch(build_equations(case, **settings), start, stop)
+
+
+# The names of earlier versions, kept in this module only: at the top of the package they
+# would hide the modules hingeless.equilibrium and hingeless.stability.
+equilibrium = equilibrium_at
+stability = stability_at

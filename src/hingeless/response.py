@@ -39,6 +39,7 @@ from .equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from .errors import ParameterError
 from .stability import lowest_block_mode, state_matrix
+from .validation import check_disturbance, check_theta
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -471,10 +472,11 @@ def _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, 
     if method not in INTEGRATORS:
         allowed = ", ".join(repr(m) for m in INTEGRATORS)
         raise ParameterError(f"method must be one of {allowed}, got {method!r}")
-    if not (0 < rtol < 1):
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not (0 < rtol < 1):
         raise ParameterError(f"rtol must be in (0, 1), got {rtol!r}")
-    if atol is not None and not atol > 0:
-        raise ParameterError(f"atol must be > 0, got {atol!r}")
+    if atol is not None and (isinstance(atol, bool) or not isinstance(atol, (int, float))
+                             or not math.isfinite(atol) or not atol > 0):
+        raise ParameterError(f"atol must be a finite number > 0, got {atol!r}")
 
 
 def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
@@ -523,9 +525,9 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         point when the run ends early.
     """
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
+    disturbance = check_disturbance(disturbance)
     if disturbance is None:
         disturbance = dict(DEFAULT_DISTURBANCE)
-    disturbance = dict(disturbance)
     motion = _Motion(equations, equilibrium)
     n = equations.size
     need_linear = linearized or any(name in TIP_DISTURBANCES for name in disturbance)
@@ -701,9 +703,11 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
     """
     from .analysis import build_equations, equilibria, resolve_case
 
+    theta = check_theta(theta)
+    disturbance = check_disturbance(disturbance)
     resolved = resolve_case(case, vacuum=vacuum, **settings)
     equations = build_equations(resolved)
-    state = equilibria(equations, [float(theta)])[0]
+    state = equilibria(equations, [theta])[0]
     return simulate_equations(
         equations, state, disturbance, duration=duration,
         samples_per_revolution=samples_per_revolution, linearized=linearized, method=method,

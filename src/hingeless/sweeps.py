@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .validation import check_thetas
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, ParameterError
@@ -928,7 +929,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     base = resolve_case(case, vacuum=vacuum, **settings)
     thetas = None
     if not critical:
-        thetas = list(np.atleast_1d(np.asarray(0.0 if theta is None else theta, dtype=float)))
+        thetas = check_thetas(0.0 if theta is None else theta, "theta")
     spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
                      chunk_points=chunk_points)
     return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
