@@ -58,3 +58,124 @@ def test_python_api_accepts_numpy_pitch_values():
     states = h.equilibria(h.build_equations("seed-eq15", modes=1), np.array([0.0, 0.1]))
     assert [s.theta for s in states] == [0.0, 0.1]
     assert h.equilibrium_at("seed-eq15", np.float64(0.1), modes=1).theta == 0.1
+
+
+# --------------------------------------------------------------------------- CLI helpers
+
+from typer.testing import CliRunner  # noqa: E402
+
+from hingeless.cli import app  # noqa: E402
+
+runner = CliRunner()
+
+
+def run(*args: str):
+    result = runner.invoke(app, list(args))
+    assert "Traceback" not in result.stdout + result.stderr, result.stderr
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        repr(result.exception))
+    return result
+
+
+def assert_error(result, *words: str) -> None:
+    assert result.exit_code == 2, (result.exit_code, result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("hingeless: error: "), lines[0]
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+@pytest.fixture
+def no_computing(monkeypatch):
+    """Fail the test if a simulation, a sweep or a report starts computing."""
+    import hingeless.report
+    import hingeless.response
+    import hingeless.sweeps
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("computed before the output path was checked")
+
+    monkeypatch.setattr(hingeless.response, "simulate_equations", forbidden)
+    monkeypatch.setattr(hingeless.sweeps, "run_sweep", forbidden)
+    monkeypatch.setattr(hingeless.report, "build_report", forbidden)
+
+
+# --------------------------------------------------------------------------- item 3: outputs
+
+
+def _bad_paths(tmp_path, name):
+    regular = tmp_path / "a-file"
+    regular.write_text("x")
+    paths = [(str(tmp_path / "missing" / name), "does not exist"),
+             (str(regular / name), "not a directory")]
+    if Path("/proc").is_dir():  # not writable, even for root
+        paths.append((f"/proc/{name}", "not writable"))
+    return paths
+
+
+from pathlib import Path  # noqa: E402
+
+
+@pytest.mark.parametrize("option, name", [("--output", "x.nc"), ("--output", "x.csv"),
+                                          ("--plot", "x.png")])
+def test_simulate_checks_output_paths_before_computing(tmp_path, no_computing, option, name):
+    for path, words in _bad_paths(tmp_path, name):
+        assert_error(run("simulate", "--set", "modes=1", option, path), option, words)
+    folder = tmp_path / ("folder" + name[1:])
+    folder.mkdir()
+    assert_error(run("simulate", "--set", "modes=1", option, str(folder)), option,
+                 "is a directory")
+
+
+def test_sweep_checks_out_before_computing(tmp_path, no_computing):
+    for path, words in _bad_paths(tmp_path, "map.nc"):
+        assert_error(run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
+                         "--out", path), "--out", words)
+
+
+def test_report_checks_its_folder_before_computing(tmp_path, no_computing):
+    regular = tmp_path / "report.md"
+    regular.write_text("x")
+    assert_error(run("report", "--quick", "--output", str(regular)), "--output",
+                 "not a folder")
+    assert_error(run("report", "--quick", "--output", str(regular / "sub")), "--output")
+    full = tmp_path / "full"
+    full.mkdir()
+    (full / "report.md").write_text("old")
+    assert_error(run("report", "--quick", "--output", str(full)), "--overwrite")
+    assert (full / "report.md").read_text() == "old"
+
+
+def test_report_overwrite_is_allowed_when_asked(tmp_path, monkeypatch):
+    import hingeless.report
+
+    calls = []
+
+    class Done:
+        markdown = tmp_path / "report.md"
+        figures = ()
+        elapsed = 0.0
+
+    monkeypatch.setattr(hingeless.report, "build_report",
+                        lambda output, **kw: calls.append(output) or Done())
+    (tmp_path / "report.md").write_text("old")
+    result = run("report", "--quick", "--output", str(tmp_path), "--overwrite")
+    assert result.exit_code == 0, result.stderr
+    assert calls == [tmp_path]
+    result = run("report", "--quick", "--output", str(tmp_path / "new" / "deeper"))
+    assert result.exit_code == 0, result.stderr
+
+
+def test_output_checks_of_the_library(tmp_path):
+    from hingeless.validation import check_output_directory, check_output_file
+
+    assert check_output_file(tmp_path / "x.nc", "out") == tmp_path / "x.nc"
+    (tmp_path / "x.nc").write_text("")
+    with pytest.raises(ParameterError, match="exists"):
+        check_output_file(tmp_path / "x.nc", "out", overwrite=False)
+    with pytest.raises(ParameterError, match="not a folder"):
+        check_output_directory(tmp_path / "x.nc", "out")
+    assert check_output_directory(tmp_path / "a" / "b", "out") == tmp_path / "a" / "b"
+    assert not (tmp_path / "a").exists()  # checking creates nothing
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.nc"]  # no probe left behind

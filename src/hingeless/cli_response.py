@@ -44,6 +44,7 @@ from hingeless.cli import (
     parse_theta,
 )
 from hingeless.errors import ParameterError
+from hingeless.validation import check_output_directory, check_output_file
 
 __all__ = ["parse_disturbances"]
 
@@ -166,6 +167,11 @@ def simulate(
                    for p in (output or [])]
         if plot is not None:
             _suffix(plot, PLOT_SUFFIXES, "--plot")
+        # Every output path is checked before anything is computed.
+        for path, _ in outputs:
+            check_output_file(path, "--output")
+        if plot is not None:
+            check_output_file(plot, "--plot")
         resolved = _case(case, settings, model, vacuum)
         equations = build_equations(resolved)
         disturbance = (parse_disturbances(disturb, equations) if disturb
@@ -244,6 +250,9 @@ def report(
         "--workers", metavar="N", help="Worker processes (default: the CPUs, at most 4).")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress on stderr.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Write into an existing, non-empty --output folder (its report "
+                            "files are replaced).")] = False,
 ) -> None:
     """The seed note's study as one report: figures, report.md and numbers.json.
 
@@ -260,6 +269,7 @@ def report(
             raise ParameterError("--format must list at least one of png, svg, pdf")
         if workers is not None and workers < 1:
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        check_output_directory(output, "--output", overwrite=overwrite)
         started = time.perf_counter()
 
         def progress(done, total, message):

@@ -40,6 +40,7 @@ from hingeless.cli import (
 )
 from hingeless.errors import ParameterError
 from hingeless.parameters import BUILTIN_CASES, load_case_file, parse_settings
+from hingeless.validation import check_output_file
 
 __all__ = ["sweep_command", "ProgressBar"]
 
@@ -171,6 +172,8 @@ def sweep_command(
             raise ParameterError("give --workers or --scheduler, not both")
         if resume and out is None:
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
+        if out is not None:  # writable before anything is computed (the store checks the rest)
+            check_output_file(out, "--out")
         bar = ProgressBar(_interactive() and not json_output)
         client = None
         try:

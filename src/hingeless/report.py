@@ -389,6 +389,9 @@ def build_report(directory="report", *, quick: bool = False,
     if workers is None:
         workers = max(1, min(os.cpu_count() or 1, 4))
     directory = Path(directory)
+    if directory.exists() and not directory.is_dir():
+        raise ParameterError(f"cannot write the report into {directory}: it exists and is "
+                             "not a folder")
     directory.mkdir(parents=True, exist_ok=True)
 
     tasks = _tasks(settings)
