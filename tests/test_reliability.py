@@ -179,3 +179,49 @@ def test_output_checks_of_the_library(tmp_path):
     assert check_output_directory(tmp_path / "a" / "b", "out") == tmp_path / "a" / "b"
     assert not (tmp_path / "a").exists()  # checking creates nothing
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.nc"]  # no probe left behind
+
+
+# --------------------------------------------------------------------------- item 4: scheduler
+
+
+@pytest.fixture
+def http_server():
+    import http.server
+    import threading
+
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"127.0.0.1:{server.server_address[1]}"
+    server.shutdown()
+    server.server_close()
+
+
+def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_path):
+    import time
+
+    pytest.importorskip("distributed")
+    for address in (f"tcp://{http_server}", http_server):
+        started = time.monotonic()
+        result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
+                     "--scheduler", address, "--connect-timeout", "1",
+                     "--out", str(tmp_path / "x.nc"))
+        assert time.monotonic() - started < 15
+        assert_error(result, "dask scheduler", address)
+    assert not (tmp_path / "x.nc.parts").exists()
+
+
+def test_scheduler_check_accepts_only_a_scheduler():
+    distributed = pytest.importorskip("distributed")
+    from hingeless.scheduler import scheduler_problem
+
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        assert scheduler_problem(cluster.scheduler_address, 5) is None
+        worker = next(iter(cluster.workers.values())).address
+        assert "not a dask scheduler" in scheduler_problem(worker, 5)
+    assert "not a valid address" in scheduler_problem("http://127.0.0.1:1", 1)

@@ -135,6 +135,9 @@ SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", metavar="ADDRESS",
     help="Run on the dask.distributed cluster whose scheduler is at ADDRESS, e.g. "
          "tcp://10.0.0.5:8786.")]
+ConnectTimeoutOption = Annotated[float, typer.Option(
+    "--connect-timeout", metavar="SECONDS",
+    help="How long to wait for the --scheduler to answer before giving up.")]
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk (default: "
                                       "about a second of work).")]
@@ -153,6 +156,7 @@ def sweep_command(
     workers: WorkersOption = None,
     scheduler: SchedulerOption = None,
     chunk_size: ChunkOption = None,
+    connect_timeout: ConnectTimeoutOption = 10.0,
     vacuum: VacuumOption = False,
     json_output: JsonOption = False,
 ) -> None:
@@ -170,6 +174,9 @@ def sweep_command(
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
         if workers is not None and scheduler is not None:
             raise ParameterError("give --workers or --scheduler, not both")
+        if not (math.isfinite(connect_timeout) and connect_timeout > 0):
+            raise ParameterError(f"--connect-timeout must be a number of seconds > 0, got "
+                                 f"{connect_timeout:g}")
         if resume and out is None:
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
@@ -179,7 +186,7 @@ def sweep_command(
         try:
             executor = None
             if scheduler is not None:
-                client = sweeps.connect(scheduler)
+                client = sweeps.connect(scheduler, timeout=connect_timeout)
                 executor = client.get_executor(pure=False)  # a task per submission
             dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
                                        executor=executor, progress=bar)

@@ -730,12 +730,18 @@ def connect(address: str, timeout: str = "10s"):
     Raises
     ------
     SweepError
-        If the scheduler cannot be reached.
+        If the scheduler cannot be reached within ``timeout``, or what answers there is
+        not a dask scheduler (checked first, see :mod:`hingeless.scheduler`).
     """
     try:
         from distributed import Client
     except ImportError:  # pragma: no cover - a dependency
         raise SweepError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
+    from .scheduler import scheduler_problem
+
+    problem = scheduler_problem(address, timeout)
+    if problem is not None:
+        raise SweepError(f"cannot connect to the dask scheduler at {address!r}: {problem}")
     try:
         return Client(address, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as exc:
