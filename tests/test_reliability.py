@@ -225,3 +225,56 @@ def test_scheduler_check_accepts_only_a_scheduler():
         worker = next(iter(cluster.workers.values())).address
         assert "not a dask scheduler" in scheduler_problem(worker, 5)
     assert "not a valid address" in scheduler_problem("http://127.0.0.1:1", 1)
+
+
+# --------------------------------------------------------------------------- item 5: workers
+
+
+@pytest.fixture
+def recorded_pools(monkeypatch):
+    """Replace the local process pool by threads, recording how many workers were asked."""
+    import concurrent.futures as cf
+
+    import hingeless.sweeps
+
+    asked = []
+
+    def pool(workers):
+        asked.append(workers)
+        return cf.ThreadPoolExecutor(max_workers=workers)
+
+    monkeypatch.setattr(hingeless.sweeps, "_process_pool", pool)
+    return asked
+
+
+def test_library_caps_workers_at_the_chunks_and_warns(recorded_pools):
+    from hingeless.errors import HingelessWarning
+    from hingeless.sweeps import sweep
+
+    with pytest.warns(HingelessWarning, match="workers=1000 capped at 3"):
+        ds = sweep("seed-eq15", {"kappa": [0.001, 0.002, 0.003]}, critical=True,
+                   theta_range=(0.0, 0.05), modes=1, chunk_points=1, workers=1000)
+    assert recorded_pools == [3]
+    assert ds.sizes["kappa"] == 3
+
+
+def test_cli_caps_workers_and_says_so(recorded_pools):
+    result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002,0.003",
+                 "--critical", "--theta", "0:0.05", "--chunk-size", "1", "--workers", "1000")
+    assert result.exit_code == 0, result.stderr
+    assert recorded_pools == [3]
+    assert "--workers 1000 capped at 3" in result.stderr
+
+
+def test_report_caps_its_workers(monkeypatch, tmp_path):
+    import concurrent.futures as cf
+
+    import hingeless.report as report
+
+    asked = []
+    monkeypatch.setattr(report, "_pool", lambda w: asked.append(w) or cf.ThreadPoolExecutor(1))
+    monkeypatch.setattr(report, "_run", lambda tasks, pool, *a, **k: (_ for _ in ()).throw(
+        KeyboardInterrupt))
+    with pytest.raises(KeyboardInterrupt):
+        report.build_report(tmp_path / "r", quick=True, workers=100000)
+    assert asked and asked[0] <= len(report._tasks(report.ReportSettings.quick_preset()))

@@ -279,5 +279,9 @@ def report(
 
         result = build_report(output, quick=quick, aero=aero or None, formats=extensions,
                               workers=workers, progress=progress)
+        used = getattr(result, "numbers", {}).get("workers")
+        if workers is not None and used is not None and used < workers:
+            _err(f"hingeless: --workers {workers} capped at {used}: the report has only "
+                 f"{used} computing tasks")
         _out(f"wrote {result.markdown} ({len(result.figures)} figure files, "
              f"{result.elapsed:.1f} s)")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -38,9 +39,9 @@ from hingeless.cli import (
     parse_theta,
     parse_theta_range,
 )
-from hingeless.errors import ParameterError
+from hingeless.errors import HingelessWarning, ParameterError
 from hingeless.parameters import BUILTIN_CASES, load_case_file, parse_settings
-from hingeless.validation import check_output_file
+from hingeless.validation import capped_workers, check_output_file
 
 __all__ = ["sweep_command", "ProgressBar"]
 
@@ -181,6 +182,11 @@ def sweep_command(
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
             check_output_file(out, "--out")
+        if workers is not None and workers > spec.chunks:
+            capped = capped_workers(workers, spec.chunks)
+            _err(f"hingeless: --workers {workers} capped at {capped}: the sweep has "
+                 f"{spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks)")
+            workers = capped
         bar = ProgressBar(_interactive() and not json_output)
         client = None
         try:
@@ -188,8 +194,14 @@ def sweep_command(
             if scheduler is not None:
                 client = sweeps.connect(scheduler, timeout=connect_timeout)
                 executor = client.get_executor(pure=False)  # a task per submission
-            dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
-                                       executor=executor, progress=bar)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", HingelessWarning)
+                dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
+                                           executor=executor, progress=bar)
+            for warning in caught:
+                if issubclass(warning.category, HingelessWarning):
+                    bar.close()
+                    _err(f"hingeless: {warning.message}")
         finally:
             bar.close()
             if client is not None:

@@ -13,6 +13,7 @@ __all__ = [
     "ParameterError",
     "CaseFileError",
     "ConvergenceError",
+    "HingelessWarning",
 ]
 
 
@@ -46,3 +47,8 @@ class ConvergenceError(HingelessError, RuntimeError):
         self.theta = theta
         self.residual = residual
         self.iterations = iterations
+
+
+class HingelessWarning(UserWarning):
+    """Something the caller should know that is not an error (e.g. fewer worker processes
+    than asked for, because there are fewer tasks). The library warns; it never prints."""

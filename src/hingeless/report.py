@@ -39,6 +39,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from .errors import ParameterError
+from .validation import capped_workers
 from .parameters import AERODYNAMIC_MODELS
 
 __all__ = ["SEED_THETA_CRIT", "Report", "ReportSettings", "build_report"]
@@ -397,6 +398,7 @@ def build_report(directory="report", *, quick: bool = False,
     tasks = _tasks(settings)
     renders = _SECTIONS if len(settings.aero) > 1 else _SECTIONS[:-1]
     total = len(tasks) + len(renders)
+    workers = capped_workers(workers, len(tasks))  # never more processes than tasks
     if workers > 1:
         # Import the drawing modules before the workers fork, so that each need not.
         import matplotlib.backends.backend_agg  # noqa: F401

@@ -32,6 +32,7 @@ import json
 import math
 import multiprocessing
 import sys
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,10 +41,10 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
-from .validation import check_thetas
+from .validation import capped_workers, check_thetas
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
-from .errors import ConvergenceError, HingelessError, ParameterError
+from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from .stability import (
     MIXED_THRESHOLD,
@@ -837,8 +838,13 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
         if workers is None or workers == 1:
             executor, window = _Serial(), 1
         else:
-            executor = owned = _process_pool(workers)
-            window = 2 * workers
+            used = capped_workers(workers, len(todo))
+            if used < workers:
+                warnings.warn(f"workers={workers} capped at {used}: the sweep has only "
+                              f"{len(todo)} chunk{'s' if len(todo) != 1 else ''} to compute",
+                              HingelessWarning, stacklevel=2)
+            executor = owned = _process_pool(used)
+            window = 2 * used
     else:
         window = 64
     try:
