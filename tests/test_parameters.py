@@ -156,7 +156,7 @@ def test_blade_rejects_numpy_bool(name):
 def test_error_message_examples():
     with pytest.raises(ParameterError) as info:
         Blade(lambda_flap=-0.01)
-    assert str(info.value) == "lambda_flap must be a finite number > 0, got -0.01"
+    assert str(info.value) == "lambda_flap must be a finite number > 0 and <= 1e+06, got -0.01"
     with pytest.raises(ParameterError) as info:
         Options(aero="foo")
     assert str(info.value) == "aero must be one of 'greenberg', 'quasi-steady', got 'foo'"
@@ -311,7 +311,7 @@ def test_replace_keeps_untouched_objects():
 
 
 def test_replace_validates_values():
-    with pytest.raises(ParameterError, match="^lambda_lag must be a finite number > 0, got -0.1$"):
+    with pytest.raises(ParameterError, match="^lambda_lag must be a finite number > 0 and <= 1e\+06, got -0.1$"):
         Case().replace(lambda_lag=-0.1)
     with pytest.raises(ParameterError, match="^modes must be"):
         Case().replace(modes=30)
@@ -520,7 +520,7 @@ def test_case_file_bad_value_names_file_and_parameter(tmp_path):
         load_case(path)
     message = str(info.value)
     assert_one_line(message)
-    assert message == f"{path}: kappa must be a finite number > 0, got 'stiff'"
+    assert message == f"{path}: kappa must be a finite number > 0 and <= 1e+06, got 'stiff'"
 
 
 def test_case_file_toml_nan_rejected(tmp_path):
@@ -654,6 +654,6 @@ def test_apply_settings_errors():
     ):
         apply_settings(Case(), ["modes=6.5"])
     with pytest.raises(
-        ParameterError, match=r"^lock_number must be a finite number >= 0, got True$"
+        ParameterError, match=r"^lock_number must be a finite number >= 0 and <= 30, got True$"
     ):
         apply_settings(Case(), ["lock_number=true"])

@@ -278,3 +278,53 @@ def test_report_caps_its_workers(monkeypatch, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         report.build_report(tmp_path / "r", quick=True, workers=100000)
     assert asked and asked[0] <= len(report._tasks(report.ReportSettings.quick_preset()))
+
+
+# --------------------------------------------------------------------------- item 6: validity
+
+
+def test_equilibrium_outside_validity_is_flagged_in_text_and_json():
+    import json
+
+    result = run("equilibrium", "--theta", "1.5", "--set", "modes=2")
+    assert result.exit_code == 0
+    warning = [line for line in result.stderr.splitlines() if "warning" in line]
+    assert len(warning) == 1 and "range of validity" in warning[0] and "|tip v|" in warning[0]
+    result = run("equilibrium", "--theta", "0:1.5:4", "--set", "modes=2", "--json")
+    assert json.loads(result.stdout)["outside_validity"] == [False, False, True, True]
+    assert "2 pitch angles" in result.stderr
+    quiet = run("stability", "--theta", "0.2", "--set", "modes=2", "--json")
+    assert quiet.stderr == "" and json.loads(quiet.stdout)["outside_validity"] == [False]
+    flagged = run("frequencies", "--theta", "1.5", "--set", "modes=2", "--json")
+    assert json.loads(flagged.stdout)["outside_validity"] is True
+    assert "range of validity" in flagged.stderr
+
+
+def test_sweep_dataset_and_response_flag_validity():
+    from hingeless.sweeps import sweep
+
+    ds = sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 1.5], modes=2)
+    assert ds.outside_validity.dims == ("kappa", "theta")
+    assert ds.outside_validity.values.tolist() == [[False, True], [False, True]]
+    response = h.simulate("seed-eq15", 1.5, {"tip_lag": 1e-3}, duration=0.2, modes=1)
+    assert response.outside_validity and response.to_dict()["outside_validity"] is True
+    assert response.to_dataset().attrs["outside_validity"] == 1
+
+
+@pytest.mark.parametrize("setting, words", [
+    ("lock_number=50", ["lock_number", "<= 30"]),
+    ("kappa=1e300", ["kappa", "<= 1e+06"]),
+    ("lambda_flap=1e30", ["lambda_flap", "<= 1e+06"]),
+    ("lambda_lag=2e6", ["lambda_lag", "<= 1e+06"]),
+])
+def test_unphysical_parameters_are_rejected_with_the_range(setting, words):
+    assert_error(run("stability", "--set", setting), *words)
+
+
+def test_disturbance_above_the_bound_is_an_error():
+    assert_error(run("simulate", "--set", "modes=1", "--disturb", "tip_lag=10"), "bound")
+
+
+def test_library_disturbance_above_the_bound_is_an_error():
+    with pytest.raises(ParameterError, match="amplitude bound 0.01"):
+        h.simulate("seed-eq15", 0.1, {"tip_flap": 0.02}, amplitude_bound=0.01, modes=1)

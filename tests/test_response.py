@@ -309,7 +309,8 @@ def test_samples_and_json_record(short):
     assert short.time.size == 2 * 36 + 1
     assert np.allclose(np.diff(short.time), TWO_PI / 36)
     record = short.to_dict()
-    assert set(record) == {"time", "tip", "equilibrium", "success", "message"}
+    assert set(record) == {"time", "tip", "equilibrium", "success", "message",
+                           "outside_validity"}
     assert set(record["tip"]) == set(record["equilibrium"]) == {"w", "v", "phi"}
     assert record["tip"]["w"][0] == pytest.approx(short.equilibrium.tip_flap + 1e-3)
     json.dumps(record, allow_nan=False)
@@ -344,7 +345,8 @@ def test_cli_simulate_json_contract():
     assert result.exit_code == 0, result.stderr
     assert result.stderr == ""
     data = json.loads(result.stdout)
-    assert set(data) == {"time", "tip", "equilibrium", "success", "message"}
+    assert set(data) == {"time", "tip", "equilibrium", "success", "message",
+                           "outside_validity"}
     assert data["success"] is True and isinstance(data["message"], str)
     time = np.array(data["time"])
     assert time[-1] == pytest.approx(1.5 * TWO_PI)

@@ -188,13 +188,13 @@ def test_critical_grid_equals_critical_pitch_per_point():
 
 def test_failed_points_are_recorded_and_the_sweep_goes_on():
     ds = sweeps.sweep("seed-eq15", {"lambda_lag": [1e-4, 0.1]}, theta=np.linspace(0, 0.6, 7),
-                      modes=2, lock_number=50.0)
+                      modes=2, lock_number=30.0)
     bad, good = ds.sel(lambda_lag=1e-4), ds.sel(lambda_lag=0.1)
     assert bool(bad.failed) and "did not converge" in str(bad.message.values)
     assert bad.converged.values[:4].all() and not bad.converged.values[-1]
     assert np.isnan(bad.frequency.values[-1]).all() and np.isnan(bad.tip_flap.values[-1])
     assert not bool(good.failed) and good.converged.all() and str(good.message.values) == ""
-    # γ = 50 overdamps flap modes: some pairs are two real roots, so a θ may have more
+    # γ = 30 overdamps flap modes: some pairs are two real roots, so a θ may have more
     # roots than 3 N; every θ has at least 3 N.
     assert (np.isfinite(good.frequency.values).sum(axis=-1) >= 6).all()
     assert (good.frequency.values == 0.0).any()

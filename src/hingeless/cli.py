@@ -33,6 +33,7 @@ from hingeless.analysis import build_equations, equilibria, resolve_case, stabil
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.parameters import Case, apply_settings, load_case
 from hingeless.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
+from hingeless.validation import validity_note, validity_problems
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -286,6 +287,15 @@ def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stabilit
     return equilibria(build_equations(case), thetas)
 
 
+def _validity(thetas: Sequence[float], states) -> list[bool]:
+    """Flags of the equilibria outside the model's range of validity; one warning line on
+    stderr if there are any (also with --json: stdout stays the JSON)."""
+    note = validity_note(thetas, states)
+    if note is not None:
+        _err(f"hingeless: warning: {note}")
+    return [bool(validity_problems(s.tip_flap, s.tip_lag, s.tip_twist)) for s in states]
+
+
 def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
     rows, any_mixed = [], False
     for index, root in enumerate(roots, 1):
@@ -387,13 +397,15 @@ def frequencies(
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         results = _solve(resolved, thetas, json_output, with_stability=True)
+        outside = _validity(thetas, [result.equilibrium for result in results])
         ordered = [result.by_frequency() for result in results]
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
             if is_range or len(thetas) > 1:
-                _print_json({"theta": thetas, "roots": records})
+                _print_json({"theta": thetas, "roots": records, "outside_validity": outside})
             else:
-                _print_json({"theta": thetas[0], "roots": records[0]})
+                _print_json({"theta": thetas[0], "roots": records[0],
+                             "outside_validity": outside[0]})
             return
         _out(_header(resolved))
         _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
@@ -417,6 +429,7 @@ def equilibrium(
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         states = _solve(resolved, thetas, json_output, with_stability=False)
+        outside = _validity(thetas, states)
         if json_output:
             _print_json({
                 "theta": thetas,
@@ -424,6 +437,7 @@ def equilibrium(
                 "inflow": [state.inflow for state in states],
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
+                "outside_validity": outside,
             })
             return
         rows = [[
@@ -456,10 +470,12 @@ def stability(
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         results = _solve(resolved, thetas, json_output, with_stability=True)
+        outside = _validity(thetas, [result.equilibrium for result in results])
         if json_output:
             _print_json({
                 "theta": thetas,
                 "roots": [[root.to_dict() for root in result.roots] for result in results],
+                "outside_validity": outside,
             })
             return
         _out(_header(resolved))

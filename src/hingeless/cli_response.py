@@ -40,6 +40,7 @@ from hingeless.cli import (
     _reported_errors,
     _table,
     _theta_deg,
+    _validity,
     app,
     parse_theta,
 )
@@ -177,6 +178,7 @@ def simulate(
         disturbance = (parse_disturbances(disturb, equations) if disturb
                        else dict(DEFAULT_DISTURBANCE))
         state = equilibria(equations, [theta_value])[0]
+        _validity([theta_value], [state])
         _progress(f"integrating {_g(duration)} revolutions ...", json_output)
         response = simulate_equations(
             equations, state, disturbance, duration=duration, samples_per_revolution=samples,

@@ -15,8 +15,8 @@ This module is the input layer of hingeless. It holds
 Every object is frozen and validated once, when it is made. A bad value raises
 :class:`hingeless.errors.ParameterError` whose one-line message names the parameter, says
 what is allowed and quotes the value, for example
-``lambda_flap must be a finite number > 0, got -0.01``. A case file that cannot be read,
-is not valid TOML or has an unknown key raises :class:`hingeless.errors.CaseFileError`.
+``lambda_flap must be a finite number > 0 and <= 1e+06, got -0.01``. A case file that
+cannot be read, is not valid TOML or has an unknown key raises :class:`hingeless.errors.CaseFileError`.
 
 Nondimensionalization: lengths are divided by the rotor radius R, time by 1/Ω (so
 frequencies are per rev), and stiffnesses by m Ω² R⁴, with m the mass per unit length and
@@ -68,6 +68,10 @@ TORSION_MODELS: tuple[str, ...] = ("elastic", "rigid")
 BLADE_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Largest allowed :attr:`Options.modes`.
 MAX_MODES: int = 20
+#: Largest allowed stiffness Λ1, Λ2 or κ [-].
+MAX_STIFFNESS: float = 1e6
+#: Largest allowed Lock number γ [-].
+MAX_LOCK_NUMBER: float = 30.0
 
 _MAX_SHOWN = 60  # characters of a bad value quoted in a message
 
@@ -188,13 +192,13 @@ class Blade:
     ----------
     lambda_flap : float, default 0.0105
         Flapwise bending stiffness Λ1 = EI_flap/(m Ω² R⁴): the flapwise (out-of-plane)
-        bending stiffness divided by m Ω² R⁴; must be > 0 [-].
+        bending stiffness divided by m Ω² R⁴; must be > 0 and <= 1e6 [-].
     lambda_lag : float, default 0.1
         Lead-lag bending stiffness Λ2 = EI_lag/(m Ω² R⁴): the in-plane bending stiffness
-        divided by m Ω² R⁴; must be > 0 [-].
+        divided by m Ω² R⁴; must be > 0 and <= 1e6 [-].
     kappa : float, default 0.001
         Torsional stiffness κ = GJ/(m Ω² R⁴): the torsional stiffness divided by
-        m Ω² R⁴; must be > 0 [-].
+        m Ω² R⁴; must be > 0 and <= 1e6 [-].
     precone : float, default 0.0
         Precone angle β_pc, positive tilting the blade up out of the plane of rotation;
         must satisfy |β_pc| <= 0.5 [rad].
@@ -204,7 +208,7 @@ class Blade:
         coupling; 0: no structural coupling from θ); must be in [0, 1] [-].
     lock_number : float, default 5.0
         Lock number γ = ρ a c R⁴ / I_b: aerodynamic lift divided by the blade's flapwise
-        inertia I_b; 0 means in vacuo; must be >= 0 [-].
+        inertia I_b; 0 means in vacuo; must be >= 0 and <= 30 [-].
     solidity : float, default 0.1
         Rotor solidity σ = b c / (π R): blade area divided by the disk area; must be > 0
         and <= 1 [-].
@@ -273,12 +277,15 @@ class Blade:
 
 
 _BLADE_RULES: dict[str, dict[str, Any]] = {
-    "lambda_flap": dict(minimum=0.0, min_open=True),
-    "lambda_lag": dict(minimum=0.0, min_open=True),
-    "kappa": dict(minimum=0.0, min_open=True),
+    # Upper bounds: beyond them a value cannot describe a blade (real blades have Λ1 ~ 0.01,
+    # Λ2 ~ 0.02-1, κ ~ 0.001-0.01 and γ ~ 3-15); 1e6 still allows the rigid limits that the
+    # tests check, and the arithmetic stays exact enough there.
+    "lambda_flap": dict(minimum=0.0, min_open=True, maximum=MAX_STIFFNESS),
+    "lambda_lag": dict(minimum=0.0, min_open=True, maximum=MAX_STIFFNESS),
+    "kappa": dict(minimum=0.0, min_open=True, maximum=MAX_STIFFNESS),
     "precone": dict(minimum=-0.5, maximum=0.5),
     "coupling": dict(minimum=0.0, maximum=1.0),
-    "lock_number": dict(minimum=0.0),
+    "lock_number": dict(minimum=0.0, maximum=MAX_LOCK_NUMBER),
     "solidity": dict(minimum=0.0, maximum=1.0, min_open=True),
     "chord": dict(minimum=0.0, maximum=1.0, min_open=True, max_open=True),
     "lift_slope": dict(minimum=0.0, min_open=True),

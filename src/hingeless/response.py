@@ -39,7 +39,7 @@ from .equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from .errors import ParameterError
 from .stability import lowest_block_mode, state_matrix
-from .validation import check_disturbance, check_theta
+from .validation import check_disturbance, check_theta, validity_problems
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -209,7 +209,15 @@ class Response:
             "equilibrium": self.equilibrium.tip(),
             "success": bool(self.success),
             "message": self.message,
+            "outside_validity": self.outside_validity,
         }
+
+    @property
+    def outside_validity(self) -> bool:
+        """The equilibrium lies beyond the model's range of validity
+        (:data:`hingeless.validation.VALIDITY_LIMITS`)."""
+        eq = self.equilibrium
+        return bool(validity_problems(eq.tip_flap, eq.tip_lag, eq.tip_twist))
 
     def to_dataset(self):
         """The response as an :class:`xarray.Dataset` (dimensions ``time``, ``coordinate``).
@@ -247,6 +255,7 @@ class Response:
             "disturbance": ", ".join(f"{k}={v:g}" for k, v in self.disturbance.items()),
             "success": int(self.success), "reached_bound": int(self.reached_bound),
             "linearized": int(self.linearized), "message": self.message,
+            "outside_validity": int(self.outside_validity),
             "amplitude_bound": self.amplitude_bound, "method": self.method,
             "rtol": self.rtol, "atol": self.atol, "evaluations": self.evaluations,
             "steps": self.steps, "duration_revolutions": self.duration,
@@ -536,6 +545,12 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     y0 = disturbance_state(equations, equilibrium, disturbance,
                            mass=None if matrices is None else matrices[0],
                            stiffness=None if matrices is None else matrices[2])
+    start = float(_tip_deviation(equations, y0))
+    if start >= amplitude_bound:
+        raise ParameterError(
+            f"the disturbance puts the tip {start:.3g} (R or rad) from the equilibrium, at or "
+            f"above the amplitude bound {amplitude_bound:g} (--bound) from the start: give a "
+            "smaller disturbance or a larger bound")
     scale = float(np.max(np.abs(y0))) if np.any(y0) else 1e-3
     if atol is None:
         atol = rtol * scale

@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
-from .validation import capped_workers, check_thetas
+from .validation import VALIDITY_LIMITS, capped_workers, check_thetas, outside_validity
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
@@ -1192,6 +1192,10 @@ def _assemble_eigen(spec, records):
             "units": "1", "long_name": "Newton iterations (-1 where not solved)"}),
         "converged": (theta_dims, converged, {
             "long_name": "the equilibrium at this theta converged"}),
+        "outside_validity": (theta_dims, outside_validity(
+            per_theta["tip_flap"], per_theta["tip_lag"], per_theta["tip_twist"]), {
+            "long_name": "equilibrium tip deflection beyond the model's range of validity",
+            "limits": ", ".join(f"|tip {k}| <= {v:g}" for k, v in VALIDITY_LIMITS.items())}),
         "failed": (dims, messages != "", {
             "long_name": "some theta of this grid point did not converge"}),
         "message": (dims, messages, {"long_name": "error message of a failed point"}),

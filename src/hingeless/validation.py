@@ -287,10 +287,11 @@ def validity_note(thetas: Sequence[float], states) -> str | None:
     if not bad:
         return None
     theta, problems = bad[0]
-    where = (f"at theta = {theta:g} rad" if len(bad) == 1 else
-             f"at {len(bad)} pitch angles, first at theta = {theta:g} rad")
+    where = (f"the equilibrium at theta = {theta:g} rad is" if len(bad) == 1 else
+             f"the equilibria at {len(bad)} pitch angles (the first at theta = {theta:g} "
+             "rad) are")
     limits = ", ".join(f"|{k}| <= {v:g} {_UNITS[k]}" for k, v in VALIDITY_LIMITS.items())
-    return (f"the equilibrium {where} is outside the model's range of validity "
+    return (f"{where} outside the model's range of validity "
             f"({'; '.join(problems)}; the moderate-deflection equations hold for tip "
             f"{limits}): treat the result with caution")
 
