@@ -311,7 +311,7 @@ def test_replace_keeps_untouched_objects():
 
 
 def test_replace_validates_values():
-    with pytest.raises(ParameterError, match="^lambda_lag must be a finite number > 0 and <= 1e\+06, got -0.1$"):
+    with pytest.raises(ParameterError, match=r"^lambda_lag must be a finite number > 0 and <= 1e\+06, got -0.1$"):
         Case().replace(lambda_lag=-0.1)
     with pytest.raises(ParameterError, match="^modes must be"):
         Case().replace(modes=30)
