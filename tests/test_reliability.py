@@ -328,3 +328,30 @@ def test_disturbance_above_the_bound_is_an_error():
 def test_library_disturbance_above_the_bound_is_an_error():
     with pytest.raises(ParameterError, match="amplitude bound 0.01"):
         h.simulate("seed-eq15", 0.1, {"tip_flap": 0.02}, amplitude_bound=0.01, modes=1)
+
+
+# --------------------------------------------------------------------------- item 9
+
+
+@pytest.mark.parametrize("args, words", [
+    (["stability", "--model", "flexible"], ["--model", "'flexible'", "'elastic', 'rigid'"]),
+    (["frequencies", "--bogus"], ["No such option: --bogus"]),
+    (["nonsense"], ["No such command 'nonsense'"]),
+    (["simulate", "--duration"], ["--duration", "requires an argument"]),
+    (["simulate", "--samples", "many"], ["--samples"]),
+])
+def test_option_parser_errors_are_one_line(args, words):
+    result = run(*args)
+    assert_error(result, *words)
+    assert "Usage:" not in result.stderr and "Value error" not in result.stderr
+
+
+def test_option_parser_errors_in_a_subprocess():
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "hingeless", "stability", "--model", "wood"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stdout == ""
+    assert done.stderr.startswith("hingeless: error: Invalid value for '--model'")
+    assert len(done.stderr.strip().splitlines()) == 1

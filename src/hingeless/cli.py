@@ -27,6 +27,12 @@ from typing import Annotated, Any
 
 import numpy as np
 import typer
+from typer.core import TyperGroup
+
+try:  # typer >= 0.23 carries its own copy of click
+    from typer._click import exceptions as _parser_errors
+except ImportError:  # pragma: no cover - older typer on click
+    from click import exceptions as _parser_errors
 
 from hingeless import __version__
 from hingeless.analysis import build_equations, equilibria, resolve_case, stability_sweep
@@ -43,8 +49,37 @@ MAX_THETA_COUNT = 10_000
 EXIT_USAGE = 2
 EXIT_INTERRUPT = 130
 
+class _OneLineErrors(TyperGroup):
+    """The command group, with the option parser's errors (an unknown option, a bad
+    ``--model``, a missing value) printed as the one line ``hingeless: error: ...`` on
+    stderr with exit status 2, like every other user error."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            value = super().main(args, prog_name, complete_var, standalone_mode=False,
+                                 **extra)
+        except _parser_errors.NoArgsIsHelpError as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except _parser_errors.ClickException as exc:
+            message = " ".join(exc.format_message().split()).replace("Value error, ", "")
+            context = getattr(exc, "ctx", None)
+            if isinstance(exc, _parser_errors.UsageError) and context is not None:
+                message += f" (see '{context.command_path} --help')"
+            _err(f"hingeless: error: {message}")
+            usage = isinstance(exc, _parser_errors.UsageError)
+            sys.exit(EXIT_USAGE if usage else exc.exit_code)
+        except typer.Abort:
+            sys.exit(EXIT_INTERRUPT)
+        sys.exit(value if isinstance(value, int) and not isinstance(value, bool) else 0)
+
+
 app = typer.Typer(
     name="hingeless",
+    cls=_OneLineErrors,
     help="Vibration and aeroelastic stability of an elastic hingeless rotor blade in hover.",
     no_args_is_help=True,
     add_completion=False,
