@@ -355,3 +355,30 @@ def test_option_parser_errors_in_a_subprocess():
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.startswith("hingeless: error: Invalid value for '--model'")
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_repeated_set_key_is_an_error():
+    assert_error(run("stability", "--set", "kappa=0.002", "--set", "kappa=0.003"),
+                 "--set kappa", "twice")
+    assert_error(run("sweep", "--set", "modes=1", "--set", "modes=2", "--grid",
+                     "kappa=0.001,0.002"), "--set modes", "twice")
+
+
+def test_case_file_with_a_byte_order_mark(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbfmodes = 2\nkappa = 0.002\n")
+    case = h.load_case(str(path))
+    assert case.options.modes == 2 and case.blade.kappa == 0.002
+    result = run("equilibrium", "--case", str(path))
+    assert result.exit_code == 0 and result.stdout.startswith("case bom:")
+
+
+def test_rigid_blade_frequencies_with_the_elastic_model_are_an_error():
+    assert_error(run("stability", "--set", "flap_frequency=1.1"), "flap_frequency",
+                 "rigid")
+    assert_error(run("stability", "--case", "seed-eq15", "--set", "lag_frequency=0.7",
+                     "--model", "elastic"), "lag_frequency")
+    with pytest.raises(ParameterError, match="^flap_frequency is a parameter of the rigid"):
+        h.stability_at("seed-eq15", 0.0, flap_frequency=1.1, modes=1)
+    rigid = run("stability", "--set", "flap_frequency=1.1", "--model", "rigid")
+    assert rigid.exit_code == 0 and "ω_β=1.1" in rigid.stdout

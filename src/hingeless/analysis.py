@@ -16,7 +16,7 @@ from .parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
-from .validation import check_theta, check_theta_range, check_thetas
+from .validation import check_model_settings, check_theta, check_theta_range, check_thetas
 
 __all__ = [
     "resolve_case",
@@ -42,6 +42,12 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
         Remove the aerodynamics (Lock number 0).
     **settings
         Any Blade or Options field.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For a bad setting, or ``flap_frequency``/``lag_frequency`` (parameters of the
+        rigid blade) with ``model="elastic"``.
     """
     if case is None:
         case = "seed-eq15"
@@ -49,7 +55,9 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
         case = load_case(case)
     if vacuum:
         settings["lock_number"] = 0.0
-    return case.replace(**settings) if settings else case
+    resolved = case.replace(**settings) if settings else case
+    check_model_settings(resolved)
+    return resolved
 
 
 @functools.lru_cache(maxsize=256)

@@ -303,6 +303,12 @@ def _header(case: Case) -> str:
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
           vacuum: bool) -> Case:
     """The case of the common options: --case, then --set, then --model, then --vacuum."""
+    seen = set()
+    for item in settings or ():
+        key = item.partition("=")[0].strip()
+        if key in seen:
+            raise ParameterError(f"--set {key} is given twice; give each parameter once")
+        seen.add(key)
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
         resolved = resolved.replace(model=model.value)

@@ -607,7 +607,7 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         reason = exc.strerror or exc.__class__.__name__
         raise CaseFileError(f"cannot read case file '{path}': {reason}") from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")  # a byte-order mark (some editors write one) is fine
     except UnicodeDecodeError as exc:
         raise CaseFileError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})") from None
     try:
