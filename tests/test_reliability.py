@@ -382,3 +382,34 @@ def test_rigid_blade_frequencies_with_the_elastic_model_are_an_error():
         h.stability_at("seed-eq15", 0.0, flap_frequency=1.1, modes=1)
     rigid = run("stability", "--set", "flap_frequency=1.1", "--model", "rigid")
     assert rigid.exit_code == 0 and "ω_β=1.1" in rigid.stdout
+
+
+def test_simulation_reports_progress_in_revolutions():
+    calls = []
+    response = h.simulate("seed-eq15", 0.1, {"tip_lag": 1e-3}, duration=1.5, modes=1,
+                          progress=lambda done, total: calls.append((done, total)))
+    assert response.success and len(calls) > 3
+    assert all(total == 1.5 for _, total in calls)
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and done[-1] == 1.5 and 0 < done[0] < 1.5
+    linear = []
+    h.simulate("seed-eq15", 0.1, duration=1, modes=1, linearized=True,
+               progress=lambda d, t: linear.append(d))
+    assert linear[-1] == 1 and len(linear) > 10
+
+
+def test_cli_simulate_draws_progress_on_a_terminal(monkeypatch):
+    import hingeless.cli_response
+
+    monkeypatch.setattr(hingeless.cli_response, "_interactive", lambda: True)
+    result = run("simulate", "--set", "modes=1", "--duration", "1")
+    assert result.exit_code == 0
+    assert "integrating" in result.stderr and "1.00/1 rev" in result.stderr
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--samples", "100000000"], ["samples_per_revolution", "3600"]),
+    (["--samples", "3600", "--duration", "1000"], ["at most 2,000,000"]),
+])
+def test_cli_simulate_rejects_absurd_samples(args, words):
+    assert_error(run("simulate", "--set", "modes=1", *args), *words)

@@ -15,6 +15,7 @@ an error; a failed integration prints what it computed and exits with status 1.
 from __future__ import annotations
 
 import math
+import sys
 import time
 from pathlib import Path
 from typing import Annotated
@@ -36,7 +37,6 @@ from hingeless.cli import (
     _header,
     _out,
     _print_json,
-    _progress,
     _reported_errors,
     _table,
     _theta_deg,
@@ -102,6 +102,43 @@ def parse_disturbances(items, equations) -> dict:
     return out
 
 
+def _interactive() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _RevolutionProgress:
+    """``progress(done, total)`` of a simulation [rev], drawn as one line on stderr."""
+
+    def __init__(self, enabled: bool, interval: float = 0.5):
+        self.enabled = enabled
+        self.interval = interval
+        self.start = time.monotonic()
+        self.last = -math.inf
+        self.drawn = False
+
+    def __call__(self, done: float, total: float) -> None:
+        now = time.monotonic()
+        if not self.enabled or (now - self.last < self.interval and done < total):
+            return
+        self.last = now
+        elapsed = now - self.start
+        left = elapsed * (total - done) / done if done > 0 else math.nan
+        eta = f"{left:.0f} s left" if math.isfinite(left) else "--"
+        sys.stderr.write(f"\rhingeless: integrating {done:.2f}/{_g(total)} rev  "
+                         f"{elapsed:.0f} s  {eta}".ljust(60))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def close(self) -> None:
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
 def _one_theta(theta: str | None) -> float:
     if theta is None:
         return 0.0
@@ -135,7 +172,7 @@ def simulate(
     duration: Annotated[float, typer.Option(
         "--duration", metavar="REVS", help="Length of the run [revolutions].")] = 10.0,
     samples: Annotated[int, typer.Option(
-        "--samples", metavar="N", help="Output samples per revolution (at least 20).")] = 36,
+        "--samples", metavar="N", help="Output samples per revolution (20 to 3600).")] = 36,
     linearized: Annotated[bool, typer.Option(
         "--linearized", help="Response of the equations linearized about the equilibrium "
                              "(for comparison).")] = False,
@@ -179,10 +216,14 @@ def simulate(
                        else dict(DEFAULT_DISTURBANCE))
         state = equilibria(equations, [theta_value])[0]
         _validity([theta_value], [state])
-        _progress(f"integrating {_g(duration)} revolutions ...", json_output)
-        response = simulate_equations(
-            equations, state, disturbance, duration=duration, samples_per_revolution=samples,
-            linearized=linearized, rtol=rtol, amplitude_bound=bound, case=resolved)
+        bar = _RevolutionProgress(_interactive() and not json_output)
+        try:
+            response = simulate_equations(
+                equations, state, disturbance, duration=duration,
+                samples_per_revolution=samples, linearized=linearized, rtol=rtol,
+                amplitude_bound=bound, case=resolved, progress=bar)
+        finally:
+            bar.close()
         for path, suffix in outputs:
             if suffix == ".nc":
                 response.to_netcdf(path)

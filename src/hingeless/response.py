@@ -65,6 +65,12 @@ SAMPLES_PER_REVOLUTION = 36
 MIN_SAMPLES_PER_REVOLUTION = 20
 """Fewest output samples per revolution allowed [-]."""
 
+MAX_SAMPLES_PER_REVOLUTION = 3600
+"""Most output samples per revolution allowed (one every 0.1° of azimuth) [-]."""
+
+MAX_SAMPLES = 2_000_000
+"""Most output samples of one run (duration times samples per revolution) [-]."""
+
 AMPLITUDE_BOUND = 0.1
 """Default bound on the tip deviation from the equilibrium: |Δw|, |Δv| [R] or |Δφ| [rad].
 
@@ -470,10 +476,16 @@ def _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, 
         raise ParameterError(f"duration must be a finite number > 0 (revolutions), "
                              f"got {duration!r}")
     if isinstance(samples_per_revolution, bool) or not isinstance(samples_per_revolution, int) \
-            or samples_per_revolution < MIN_SAMPLES_PER_REVOLUTION:
+            or not MIN_SAMPLES_PER_REVOLUTION <= samples_per_revolution \
+            <= MAX_SAMPLES_PER_REVOLUTION:
         raise ParameterError(
-            f"samples_per_revolution must be an integer >= {MIN_SAMPLES_PER_REVOLUTION}, "
-            f"got {samples_per_revolution!r}")
+            f"samples_per_revolution must be an integer from {MIN_SAMPLES_PER_REVOLUTION} to "
+            f"{MAX_SAMPLES_PER_REVOLUTION}, got {samples_per_revolution!r}")
+    if duration * samples_per_revolution > MAX_SAMPLES:
+        raise ParameterError(
+            f"duration x samples_per_revolution must be at most {MAX_SAMPLES:,} output "
+            f"samples, got {duration:g} x {samples_per_revolution} (fewer samples or a "
+            "shorter run)")
     if not (isinstance(amplitude_bound, (int, float)) and amplitude_bound > 0
             and math.isfinite(amplitude_bound)):
         raise ParameterError(f"amplitude_bound must be a finite number > 0 (R or rad), "
@@ -495,7 +507,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
                        linearized: bool = False, method: str = "Radau",
                        rtol: float = 1e-6, atol: float | None = None,
                        amplitude_bound: float = AMPLITUDE_BOUND,
-                       case=None) -> Response:
+                       case=None, progress=None) -> Response:
     """Time response from an equilibrium plus a disturbance.
 
     Parameters
@@ -526,6 +538,11 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         the response is then marked ``reached_bound`` and keeps the samples so far.
     case : Case, optional
         Stored with the result.
+    progress : callable, optional
+        Called as ``progress(done, total)`` in revolutions [rev] as the integration
+        advances (after every step of the nonlinear integrator, every sample of the
+        linearized run) and once at the end with ``done == total``; the library never
+        prints.
 
     Returns
     -------
@@ -558,14 +575,21 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     count = int(round(duration * samples_per_revolution))
     grid = np.linspace(0.0, end, count + 1)
 
+    if progress is not None:
+        def advanced(psi, total=float(duration)):
+            progress(min(psi / TWO_PI, total), total)
+    else:
+        advanced = None
     if linearized:
         times, states, status, steps = _linear_run(equations, matrices, y0, grid,
-                                                   amplitude_bound)
+                                                   amplitude_bound, advanced)
         evaluations, used = 0, "expm"
     else:
         times, states, status, steps = _nonlinear_run(motion, y0, grid, end, amplitude_bound,
-                                                      method, rtol, atol)
+                                                      method, rtol, atol, advanced)
         evaluations, used = motion.evaluations, method
+    if progress is not None:
+        progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
     full = motion.base + states
@@ -590,7 +614,7 @@ def _bound_message(time, bound):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
-def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
+def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
     """Step the integrator, sampling on ``grid`` from its dense output; stop at the bound."""
     equations = motion.equations
     times, states = [0.0], [y0.copy()]
@@ -613,6 +637,8 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
                     f"be evaluated ({exc}); samples up to there are kept")
             return times, states, (False, False, text), steps
         steps += 1
+        if advanced is not None:
+            advanced(solver.t)
         if solver.status == "failed":
             text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples up to "
                     "there are kept")
@@ -650,7 +676,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
     return times, states, (True, False, text), steps
 
 
-def _linear_run(equations, matrices, y0, grid, bound):
+def _linear_run(equations, matrices, y0, grid, bound, advanced=None):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid."""
 
     mass, damping, stiffness = matrices
@@ -674,6 +700,8 @@ def _linear_run(equations, matrices, y0, grid, bound):
         y = y_next
         times.append(float(grid[k]))
         states.append(y.copy())
+        if advanced is not None:
+            advanced(grid[k])
     text = (f"linearized response (matrix exponential of the state matrix) to "
             f"psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev)")
     return times, states, (True, False, text), grid.size - 1
@@ -683,7 +711,7 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
              *, duration: float = 10.0, samples_per_revolution: int = SAMPLES_PER_REVOLUTION,
              linearized: bool = False, method: str = "Radau", rtol: float = 1e-6,
              atol: float | None = None, amplitude_bound: float = AMPLITUDE_BOUND,
-             vacuum: bool = False, **settings) -> Response:
+             vacuum: bool = False, progress=None, **settings) -> Response:
     """Time response of a case at a collective pitch, from its equilibrium plus a disturbance.
 
     The equilibrium is solved by continuation from θ = 0 (as :func:`hingeless.equilibrium`);
@@ -703,6 +731,8 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
         As in :func:`simulate_equations`.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
+    progress : callable, optional
+        ``progress(done, total)`` in revolutions, as in :func:`simulate_equations`.
     **settings
         Any Blade or Options field, e.g. ``coupling=0.0``, ``aero="quasi-steady"``.
 
@@ -727,6 +757,7 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
         equations, state, disturbance, duration=duration,
         samples_per_revolution=samples_per_revolution, linearized=linearized, method=method,
         rtol=rtol, atol=atol, amplitude_bound=amplitude_bound, case=resolved,
+        progress=progress,
     )
 
 
