@@ -413,3 +413,34 @@ def test_cli_simulate_draws_progress_on_a_terminal(monkeypatch):
 ])
 def test_cli_simulate_rejects_absurd_samples(args, words):
     assert_error(run("simulate", "--set", "modes=1", *args), *words)
+
+
+def test_interrupted_sweep_says_what_is_kept_and_resume_says_what_it_reused(tmp_path,
+                                                                            monkeypatch):
+    import hingeless.cli_sweep
+
+    out = tmp_path / "s.nc"
+    args = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002,0.003,0.004",
+            "--critical", "--theta", "0:0.05", "--chunk-size", "1", "--out", str(out)]
+    real = hingeless.cli_sweep.ProgressBar.__call__
+
+    def stop_after_two(self, done, total):
+        real(self, done, total)
+        if done >= 2:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(hingeless.cli_sweep.ProgressBar, "__call__", stop_after_two)
+    result = run(*args)
+    assert result.exit_code == 130
+    assert ("interrupted: 2 of 4 chunks (2 of 4 grid points) are kept in "
+            f"{out}.parts") in result.stderr and "--resume" in result.stderr
+    monkeypatch.setattr(hingeless.cli_sweep.ProgressBar, "__call__", real)
+    # Damage one kept chunk: the resume names it and computes it again.
+    chunk = sorted((tmp_path / "s.nc.parts").glob("chunk-*.npz"))[0]
+    chunk.write_bytes(b"not a chunk")
+    result = run(*args, "--resume")
+    assert result.exit_code == 0, result.stderr
+    assert f"1 damaged chunk in {out}.parts ({chunk.name}) will be computed again" in \
+        result.stderr
+    assert "1 of 4 grid points are done and reused" in result.stderr
+    assert out.exists()

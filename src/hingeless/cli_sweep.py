@@ -189,24 +189,60 @@ def sweep_command(
             workers = capped
         bar = ProgressBar(_interactive() and not json_output)
         client = None
+        first = []
+
+        def progress(done, total):
+            if not first:
+                first.append(done)
+                if resume:
+                    _err(f"hingeless: resuming {out}: {done} of {total} grid points are done "
+                         "and reused" + ("" if done == total else "; computing the rest"))
+            bar(done, total)
+
+        def show(message, category, *args, **kwargs):
+            if issubclass(category, HingelessWarning):
+                bar.close()
+                _err(f"hingeless: {message}")
+            else:
+                previous(message, category, *args, **kwargs)
+
         try:
             executor = None
             if scheduler is not None:
                 client = sweeps.connect(scheduler, timeout=connect_timeout)
                 executor = client.get_executor(pure=False)  # a task per submission
-            with warnings.catch_warnings(record=True) as caught:
+            with warnings.catch_warnings():
                 warnings.simplefilter("always", HingelessWarning)
+                previous = warnings.showwarning
+                warnings.showwarning = show
                 dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
-                                           executor=executor, progress=bar)
-            for warning in caught:
-                if issubclass(warning.category, HingelessWarning):
-                    bar.close()
-                    _err(f"hingeless: {warning.message}")
+                                           executor=executor, progress=progress)
+        except KeyboardInterrupt:
+            bar.close()
+            _err(_interrupted(spec, out))
+            raise
         finally:
             bar.close()
             if client is not None:
                 client.close()
         _report(spec, dataset, out, json_output)
+
+
+def _interrupted(spec, out) -> str:
+    """What an interrupted sweep leaves behind, and how to go on."""
+    if out is None:
+        return "hingeless: interrupted; nothing was kept (give --out to keep a sweep's chunks)"
+    from hingeless.store import SweepStore
+
+    store = SweepStore(out)
+    try:
+        kept = sorted(store.completed()) if store.parts.is_dir() else []
+    except OSError:
+        kept = []
+    points = sum(len(spec.chunk_range(i)) for i in kept if i < spec.chunks)
+    return (f"hingeless: interrupted: {len(kept)} of {spec.chunks} chunks ({points} of "
+            f"{spec.size} grid points) are kept in {store.parts}; run the same command with "
+            "--resume to continue")
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum):

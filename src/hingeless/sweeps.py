@@ -814,11 +814,19 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
             if progress is not None:
                 progress(total, total)
             return xr.load_dataset(store.out, engine=_engine())
+        damaged = []
         for index in sorted(store.completed()):
             records = store.read_chunk(index)
             if records is not None and [r["point"] for r in records] == list(
                     spec.chunk_range(index)):
                 results[index] = records
+            else:
+                damaged.append(store.chunk_path(index).name)
+        if damaged:
+            shown = ", ".join(damaged[:5]) + (", ..." if len(damaged) > 5 else "")
+            warnings.warn(f"{len(damaged)} damaged chunk{'s' if len(damaged) != 1 else ''} in "
+                          f"{store.parts} ({shown}) will be computed again",
+                          HingelessWarning, stacklevel=2)
     done_points = sum(len(r) for r in results.values())
     todo = [i for i in range(spec.chunks) if i not in results]
     if progress is not None:
