@@ -444,3 +444,15 @@ def test_interrupted_sweep_says_what_is_kept_and_resume_says_what_it_reused(tmp_
         result.stderr
     assert "1 of 4 grid points are done and reused" in result.stderr
     assert out.exists()
+
+
+def test_grid_and_theta_ranges_hold_the_decimal_values_typed():
+    from hingeless.cli import parse_theta
+    from hingeless.sweeps import parse_grid, sweep
+
+    axis = parse_grid("lambda_lag=0.02:0.2:19")
+    assert axis.values[1] == 0.03 and axis.values[2] == 0.04 and axis.values[-1] == 0.2
+    assert parse_theta("0:0.6:7")[0] == [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    ds = sweep("seed-eq15", {"lag_frequency": "0.7:1.0:4"}, theta=0.0,
+               critical=False, model="rigid", flap_frequency=1.15, modes=1)
+    assert float(ds.sel(lag_frequency=0.8).lag_frequency) == 0.8

@@ -41,7 +41,8 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
-from .validation import VALIDITY_LIMITS, capped_workers, check_thetas, outside_validity
+from .validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
+                         outside_validity)
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
@@ -204,7 +205,7 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         raise ParameterError(f"{where}: {name} takes names, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
-    return [float(v) for v in np.linspace(start, stop, count)]
+    return decimal_range(start, stop, count)
 
 
 def parse_grid(spec: str) -> Axis:
@@ -214,7 +215,8 @@ def parse_grid(spec: str) -> Axis:
     ----------
     spec : str
         The option's text. START:STOP:COUNT gives COUNT evenly spaced values from START to
-        STOP inclusive (as :func:`numpy.linspace`); a list gives the values in order.
+        STOP inclusive (as :func:`numpy.linspace`, each rounded to its short decimal, so
+        ``0.02:0.2:19`` holds 0.03 exactly as typed); a list gives the values in order.
 
     Returns
     -------

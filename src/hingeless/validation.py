@@ -310,3 +310,13 @@ def check_model_settings(case) -> None:
                 f"{given[0]} is a parameter of the rigid-blade model; with model = "
                 f"'elastic' the frequencies follow from lambda_flap, lambda_lag and kappa "
                 f"(set model=rigid, or remove {given[0]})")
+
+
+def decimal_range(start: float, stop: float, count: int) -> list[float]:
+    """COUNT evenly spaced values from START to STOP inclusive, each the float nearest to
+    its short decimal (12 significant digits): ``decimal_range(0.02, 0.2, 19)[1]`` is 0.03,
+    not numpy.linspace's 0.030000000000000002, so a coordinate can be selected by the value
+    a person types (``ds.sel(lambda_lag=0.03)``)."""
+    import numpy as np
+
+    return [float(f"{value:.12g}") for value in np.linspace(start, stop, count)]
