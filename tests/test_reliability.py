@@ -456,3 +456,41 @@ def test_grid_and_theta_ranges_hold_the_decimal_values_typed():
     ds = sweep("seed-eq15", {"lag_frequency": "0.7:1.0:4"}, theta=0.0,
                critical=False, model="rigid", flap_frequency=1.15, modes=1)
     assert float(ds.sel(lag_frequency=0.8).lag_frequency) == 0.8
+
+
+def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hingeless import maps
+    from hingeless.sweeps import sweep
+
+    ds = sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 0.1], modes=3)
+    point = ds.sel(kappa=0.002)
+    lines = maps.branch_plot(point)
+    ax = lines[0].axes
+    drawn = [line for line in lines if line.get_linestyle() == "-"]
+    lowest = point.frequency.min("theta").values
+    assert len(drawn) == int((lowest <= 4.0).sum()) < ds.sizes["mode"]
+    assert ax.get_ylim() == (0.0, 4.0)
+    everything = maps.branch_plot(point, max_frequency=None)
+    assert len([line for line in everything if line.get_linestyle() == "-"]) == \
+        ds.sizes["mode"]
+    legend = ax.get_legend()
+    assert legend.get_bbox_to_anchor().x0 >= ax.get_window_extent().x1  # beside the axes
+    assert ax.get_xlabel() == "collective pitch θ [rad]"
+    assert maps._axis_label(ds, "kappa").startswith("κ, ")
+    assert maps._axis_label(ds, "lambda_lag") == "Λ2"
+    plt.close("all")
+
+
+def test_report_wording_of_no_instability():
+    from hingeless.report import ReportSettings, _crit_level, _crit_short
+
+    s = ReportSettings.quick_preset()
+    assert _crit_short(None, s) == f"no instability up to {s.search[1]:g} rad"
+    assert _crit_short(0.29801, s) == "0.2980 rad"
+    assert _crit_level(None, s).startswith("above the range searched")
+    assert "none" not in _crit_level(None, s) + _crit_short(None, s)

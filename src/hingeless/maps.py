@@ -37,7 +37,7 @@ def _axes(ax):
     if ax is None:
         import matplotlib.pyplot as plt
 
-        _, ax = plt.subplots()
+        _, ax = plt.subplots(layout="constrained")  # room for a legend beside the axes
     return ax
 
 
@@ -53,6 +53,16 @@ def _grid_dims(ds):
         [d for d in ds.frequency.dims if d not in ("theta", "mode")]
 
 
+_SYMBOLS = {
+    "lambda_flap": "Λ1", "lambda_lag": "Λ2", "kappa": "κ", "precone": "β_pc",
+    "coupling": "R̄", "lock_number": "γ", "solidity": "σ", "chord": "c/R",
+    "lift_slope": "a", "drag_coefficient": "c_d0", "gyration_radius": "k_m/R",
+    "trapeze_ratio": "(k_A/k_m)²", "gyration_ratio": "k_m1/k_m2",
+    "flap_frequency": "ω_β", "lag_frequency": "ω_ζ", "modes": "N",
+}
+"""The symbols of the parameters (as in the README), for axis labels."""
+
+
 def _axis_label(ds, name):
     if name == "theta":
         return "collective pitch θ [rad]"
@@ -60,8 +70,10 @@ def _axis_label(ds, name):
         attrs = ds[name].attrs
         unit = attrs.get("units", "")
         text = attrs.get("long_name", name)
-        return f"{name}: {text}" + (f" [{unit}]" if unit and unit != "1" else "")
-    return name
+        symbol = _SYMBOLS.get(name)
+        head = f"{symbol}, {text}" if symbol else text
+        return head + (f" [{unit}]" if unit and unit != "1" else "")
+    return _SYMBOLS.get(name, name)
 
 
 def _theta_crit(ds, degrees):
@@ -217,7 +229,9 @@ def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None
     ax.set_xlabel(_axis_label(sub, against) if against else _axis_label(sub, x))
     ax.set_ylabel(label)
     ax.set_title("stability boundary (unstable above each curve)", fontsize=9)
-    ax.legend(fontsize=8)
+    from .plots import outside_legend
+
+    outside_legend(ax, fontsize=8)
     return drawn
 
 
@@ -289,7 +303,7 @@ def stability_map(ds, x=None, *, ax=None, cmap="RdBu"):
 
 
 def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
-                flag_low=True):
+                flag_low=True, max_frequency=4.0):
     """Tracked branches of an eigenvalue sweep against θ or a grid axis.
 
     Parameters
@@ -301,10 +315,15 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
         ``"theta"`` or a grid axis.
     quantity : {"frequency", "decay_rate", "damping_ratio"}
     modes : sequence of int or str, optional
-        Branches to draw (indices or ``mode_name`` values); default all.
+        Branches to draw (indices or ``mode_name`` values); default those that come at or
+        below ``max_frequency``.
     ax : matplotlib.axes.Axes, optional
     flag_low : bool
         Mark the low-confidence tracking steps with a black cross.
+    max_frequency : float or None
+        Without ``modes``, draw the branches whose frequency is at or below this somewhere
+        [per rev], and limit a frequency plot to it; None draws every branch (at N = 6 the
+        lag branches reach ~95/rev and would flatten the interesting ones).
 
     Returns
     -------
@@ -324,7 +343,10 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
         sub = sub.isel({dim: 0})
     names = list(sub.mode_name.values)
     if modes is None:
-        chosen = list(range(sub.sizes["mode"]))
+        lowest = sub.frequency.min(dim=x, skipna=True).values
+        chosen = [j for j in range(sub.sizes["mode"])
+                  if max_frequency is None or (np.isfinite(lowest[j])
+                                               and lowest[j] <= max_frequency)]
     else:
         chosen = [names.index(m) if isinstance(m, str) else int(m) for m in modes]
     ax = _axes(ax)
@@ -344,8 +366,13 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
             drawn.append(marks)
     units = {"frequency": "[per rev]", "decay_rate": "[per rev]", "damping_ratio": "[-]"}
     ax.set_xlabel(_axis_label(sub, x))
-    ax.set_ylabel(f"{quantity.replace('_', ' ')} {units[quantity]}")
-    ax.legend(fontsize=7, ncol=2)
+    symbols = {"frequency": "ω", "decay_rate": "−σ", "damping_ratio": "ζ"}
+    ax.set_ylabel(f"{quantity.replace('_', ' ')} {symbols[quantity]} {units[quantity]}")
+    if quantity == "frequency" and max_frequency is not None and modes is None:
+        ax.set_ylim(0.0, max_frequency)
+    from .plots import outside_legend
+
+    outside_legend(ax, fontsize=7)
     return drawn
 
 

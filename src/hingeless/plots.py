@@ -52,6 +52,15 @@ def _new_axes(rows: int = 1, figsize=None):
     return list(axes)
 
 
+def outside_legend(ax, **options):
+    """A legend beside the axes (right, top-aligned), so that it never hides the data;
+    constrained layout (the default of the figures made here) makes room for it."""
+    settings = {"loc": "upper left", "bbox_to_anchor": (1.02, 1.0), "borderaxespad": 0.0,
+                "fontsize": "x-small"}
+    settings.update(options)
+    return ax.legend(**settings)
+
+
 def _prefixed(label: str | None, text: str) -> str:
     return f"{label}: {text}" if label else text
 
@@ -240,7 +249,7 @@ def plot_frequency_damping(results: Sequence, axes=None, *,
     bottom.axhline(0.0, color="0.4", linewidth=0.8, zorder=0)
     bottom.set_ylabel("real part σ [/rev]\n(> 0 unstable)")
     bottom.set_xlabel("collective pitch θ [rad]")
-    top.legend(fontsize="x-small", ncol=2)
+    outside_legend(top)
     return {"frequency": freq_lines, "damping": damp_lines, "branches": branches}
 
 
@@ -287,7 +296,7 @@ def plot_root_locus(results: Sequence, ax=None, *,
         ax.set_title(f"root locus, θ = {first:g} (○) to {last:g} rad (△)", fontsize="medium")
     ax.set_xlabel("real part σ [/rev] (> 0 unstable)")
     ax.set_ylabel("frequency ω [/rev]")
-    ax.legend(fontsize="x-small")
+    outside_legend(ax)
     return lines
 
 

@@ -1007,7 +1007,7 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
             else:
                 trend = "θ_crit is not monotonic in the torsion stiffness"
             trends.append(f"{AERO_NAMES[a]}, R̄ = {coupling:g}: {trend} ("
-                          + ", ".join(f"{_theta_crit_text_value(v, s)} with {label}"
+                          + ", ".join(f"{_crit_short(v, s)} with {label}"
                                       for v, label in zip(found, labels)) + ")")
     crit_text = ("The seed's conclusion 1 (\"for low values of rotating speed, the stability "
                  "will occur by increasing a torsion frequency\") is garbled; we read it as a "
@@ -1042,7 +1042,19 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
 
 
 def _theta_crit_text_value(value, s) -> str:
-    return f"none ≤ {s.search[1]:g}" if value is None else f"{value:.4f}"
+    """θ_crit in a table cell [rad]."""
+    return f"none up to {s.search[1]:g}" if value is None else f"{value:.4f}"
+
+
+def _crit_short(value, s) -> str:
+    """θ_crit in a sentence, with its unit: ``0.2980 rad`` or ``no instability up to 0.6 rad``."""
+    return f"no instability up to {s.search[1]:g} rad" if value is None else f"{value:.4f} rad"
+
+
+def _crit_level(value, s) -> str:
+    """θ_crit as a level that rises or falls: a value, or above the range searched."""
+    return (f"above the range searched (no instability up to {s.search[1]:g} rad)"
+            if value is None else f"{value:.4f} rad")
 
 
 def _section_conclusion2(s, r, figures, numbers) -> list:
@@ -1146,8 +1158,7 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
         "Disagrees"
     text = (f"**{verdict}.** ({AERO_NAMES[s.aero[0]]}, R̄ = 1) ")
     if lowered:
-        reference = (f"none up to {s.search[1]:g} rad" if base_crit is None
-                     else f"{base_crit:.4f} rad")
+        reference = _crit_level(base_crit, s)
         text += (f"θ_crit falls from {reference} at β_pc = {s.precones[0]:g} to "
                  f"{first['theta_crit'][strongest]:.4f} rad at β_pc = {strongest:g} "
                  f"({first['labels'][strongest]} root at {_f(first['frequencies'][strongest])}"
@@ -1204,12 +1215,13 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
                 high = [s.search[1] + 1.0 if v is None else v for v in found]
                 rising = bool(all(np.diff(high) >= 0) and high[-1] > high[0])
                 record[key]["rising"] = rising
-                label = ", ".join(results[d].label or "none" for d in s.drags)
+                label = ", ".join(f"{results[d].label or 'none'} at cd0 = {d:g}"
+                                  for d in s.drags)
                 statements.append(
                     f"{AERO_NAMES[a]}, R̄ = {coupling:g} (unstable mode: {label}): θ_crit "
                     f"{'rises' if rising else 'does not rise steadily'} from "
-                    f"{_theta_crit_text_value(found[0], s)} to "
-                    f"{_theta_crit_text_value(found[-1], s)} rad as cd0 goes from "
+                    f"{_crit_level(found[0], s)} to "
+                    f"{_crit_level(found[-1], s)} as cd0 goes from "
                     f"{s.drags[0]:g} to {s.drags[-1]:g}")
     link = figures.save(figure, "c6_drag", "Critical pitch against profile drag, seed-eq15")
     numbers["conclusion6"] = record
@@ -1304,10 +1316,10 @@ def _section_models(s, r, figures, numbers) -> list:
         f"against {_f(worst['quasi_steady'][0])}/rev): quasi-steady theory has no pitch "
         "damping, so branches with torsion in them lose most of their damping.",
         f"* **Critical pitch** (`seed-eq15`): R̄ = 1: "
-        f"{_theta_crit_text_value(crit['R=1'][0], s)} (Greenberg) against "
-        f"{_theta_crit_text_value(crit['R=1'][1], s)} (quasi-steady); R̄ = 0: "
-        f"{_theta_crit_text_value(crit['R=0'][0], s)} against "
-        f"{_theta_crit_text_value(crit['R=0'][1], s)} rad. This is where the model choice "
+        f"{_crit_short(crit['R=1'][0], s)} (Greenberg) against "
+        f"{_crit_short(crit['R=1'][1], s)} (quasi-steady); R̄ = 0: "
+        f"{_crit_short(crit['R=0'][0], s)} against "
+        f"{_crit_short(crit['R=0'][1], s)}. This is where the model choice "
         "matters most: it decides whether the seed's blade flutters at all.",
         f"* **Time responses**: the tip histories of Figs. 3 and 4 differ by at most "
         f"{_f(histories['fig3']['phi'])} / {_f(histories['fig4']['phi'])} rad in φ and "
