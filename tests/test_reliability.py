@@ -452,7 +452,11 @@ def test_grid_and_theta_ranges_hold_the_decimal_values_typed():
 
     axis = parse_grid("lambda_lag=0.02:0.2:19")
     assert axis.values[1] == 0.03 and axis.values[2] == 0.04 and axis.values[-1] == 0.2
-    assert parse_theta("0:0.6:7")[0] == [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6]
+    # Values that are not short decimals stay numpy.linspace's.
+    assert list(parse_grid("lag_frequency=0.6:1.5:24").values) == list(
+        np.linspace(0.6, 1.5, 24))
+    # The θ axis is numpy.linspace's, the same from --theta, a [sweep] table or Python.
+    assert parse_theta("0:0.3:13")[0] == list(np.linspace(0.0, 0.3, 13))
     ds = sweep("seed-eq15", {"lag_frequency": "0.7:1.0:4"}, theta=0.0,
                critical=False, model="rigid", flap_frequency=1.15, modes=1)
     assert float(ds.sel(lag_frequency=0.8).lag_frequency) == 0.8

@@ -39,7 +39,7 @@ from hingeless.analysis import build_equations, equilibria, resolve_case, stabil
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.parameters import Case, apply_settings, load_case
 from hingeless.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
-from hingeless.validation import decimal_range, validity_note, validity_problems
+from hingeless.validation import validity_note, validity_problems
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -128,8 +128,7 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
     -------
     thetas : list of float
         The pitch angles: one value, or COUNT evenly spaced values from START to STOP
-        inclusive (as :func:`numpy.linspace`, each the float of its short decimal, e.g.
-        0.1 rather than 0.09999999999999999) [rad].
+        inclusive (as :func:`numpy.linspace`) [rad].
     is_range : bool
         True for the START:STOP:COUNT form.
 
@@ -154,7 +153,7 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
             f"--theta must be {_THETA_FORMS}, in rad; COUNT must be an integer from 1 to"
             f" {MAX_THETA_COUNT}, got {parts[2].strip()!r} (in {spec!r})"
         )
-    return decimal_range(start, stop, count), True
+    return [float(t) for t in np.linspace(start, stop, count)], True
 
 
 def parse_theta_range(spec: str) -> tuple[float, float]:

@@ -205,6 +205,8 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         raise ParameterError(f"{where}: {name} takes names, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
+    if name == "theta":  # the θ axis is numpy.linspace's, as for --theta
+        return [float(v) for v in np.linspace(start, stop, count)]
     return decimal_range(start, stop, count)
 
 
@@ -215,8 +217,9 @@ def parse_grid(spec: str) -> Axis:
     ----------
     spec : str
         The option's text. START:STOP:COUNT gives COUNT evenly spaced values from START to
-        STOP inclusive (as :func:`numpy.linspace`, each rounded to its short decimal, so
-        ``0.02:0.2:19`` holds 0.03 exactly as typed); a list gives the values in order.
+        STOP inclusive (as :func:`numpy.linspace`, but a value within rounding of a short
+        decimal is that decimal, so ``0.02:0.2:19`` holds 0.03 as typed); a list gives the
+        values in order.
 
     Returns
     -------

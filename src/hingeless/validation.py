@@ -313,10 +313,15 @@ def check_model_settings(case) -> None:
 
 
 def decimal_range(start: float, stop: float, count: int) -> list[float]:
-    """COUNT evenly spaced values from START to STOP inclusive, each the float nearest to
-    its short decimal (12 significant digits): ``decimal_range(0.02, 0.2, 19)[1]`` is 0.03,
-    not numpy.linspace's 0.030000000000000002, so a coordinate can be selected by the value
-    a person types (``ds.sel(lambda_lag=0.03)``)."""
+    """COUNT evenly spaced values from START to STOP inclusive, as :func:`numpy.linspace`,
+    except that a value within a few units in the last place of a short decimal (12
+    significant digits) is that decimal: ``decimal_range(0.02, 0.2, 19)[1]`` is 0.03, not
+    0.030000000000000002, so a coordinate can be selected by the value a person types
+    (``ds.sel(lambda_lag=0.03)``); 0.6391304347826087 stays as it is."""
     import numpy as np
 
-    return [float(f"{value:.12g}") for value in np.linspace(start, stop, count)]
+    out = []
+    for value in np.linspace(start, stop, count):
+        short = float(f"{value:.12g}")
+        out.append(short if abs(short - value) <= 4 * np.spacing(abs(value)) else float(value))
+    return out
