@@ -498,3 +498,13 @@ def test_report_wording_of_no_instability():
     assert _crit_short(0.29801, s) == "0.2980 rad"
     assert _crit_level(None, s).startswith("above the range searched")
     assert "none" not in _crit_level(None, s) + _crit_short(None, s)
+
+
+def test_cli_sweep_counts_equilibria_outside_validity():
+    import json
+
+    result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002", "--theta",
+                 "0:1.5:2", "--json")
+    assert result.exit_code == 0, result.stderr
+    assert json.loads(result.stdout)["outside_validity"] == 2
+    assert "2 of 4 equilibria" in result.stderr

@@ -379,9 +379,16 @@ def _report(spec, ds, out, json_output) -> None:
         "grid": {a.name: list(a.values) for a in spec.axes},
         "points": spec.size, "failed": failed,
     }
+    outside = 0
     if not spec.critical:
         summary["theta"] = list(spec.thetas)
         summary["low_confidence_steps"] = int(np.count_nonzero(ds.low_confidence.values))
+        outside = int(np.count_nonzero(ds.outside_validity.values))
+        summary["outside_validity"] = outside
+    if outside:
+        _err(f"hingeless: warning: {outside} of {ds.outside_validity.size} equilibria (grid "
+             "point and theta) are outside the model's range of validity (|tip w|, |tip v| "
+             "<= 0.2 R, |tip phi| <= 0.3 rad); see the 'outside_validity' variable")
     if json_output:
         summary["results"] = records
         _print_json(summary)
