@@ -79,8 +79,8 @@ def test_seed_blade_in_si_units_gives_the_seed_numbers():
                   "lift_slope", "drag_coefficient"):
         assert getattr(si.blade, field) == pytest.approx(getattr(seed.blade, field),
                                                          rel=1e-12, abs=1e-15), field
-    a = h.stability(si, 0.2)
-    b = h.stability(seed, 0.2)
+    a = h.stability_at(si, 0.2)
+    b = h.stability_at(seed, 0.2)
     np.testing.assert_allclose(a.eigenvalues, b.eigenvalues, rtol=1e-9)
     np.testing.assert_allclose(a.equilibrium.coordinates, b.equilibrium.coordinates,
                                rtol=1e-9, atol=1e-13)

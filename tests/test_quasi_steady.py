@@ -41,7 +41,7 @@ def test_every_root_is_stable_at_zero_pitch_with_quasi_steady_aerodynamics(name)
     # All built-in cases, the preconed seed-fig2 (β_pc = 0.05) included: the least damped
     # root is the highest lag mode (about 95/rev, σ ≈ −6.7e-4/rev, drag damping), and no
     # torsion root is unstable (the pitch damping, about −0.22 to −0.28/rev on them).
-    st = h.stability(name, 0.0, aero="quasi-steady")
+    st = h.stability_at(name, 0.0, aero="quasi-steady")
     assert st.stable and st.least_stable.real < -5e-4
     torsion = [r.real for r in st.roots if r.label == "torsion"]
     assert max(torsion) < -0.1
@@ -50,7 +50,7 @@ def test_every_root_is_stable_at_zero_pitch_with_quasi_steady_aerodynamics(name)
 def test_the_steady_model_has_unstable_torsion_roots_at_zero_pitch():
     # Without the pitch damping the torsion roots have no aerodynamic damping: the reason for
     # the quasi-steady pitch-rate terms. Four torsion roots at 11-25/rev are weakly unstable.
-    st = h.stability("seed-eq15", 0.0, aero="steady")
+    st = h.stability_at("seed-eq15", 0.0, aero="steady")
     unstable = [r for r in st.roots if r.real > 0]
     assert len(unstable) >= 3
     assert all(r.label == "torsion" and r.imag > 10 for r in unstable)
@@ -60,7 +60,7 @@ def test_the_steady_model_has_unstable_torsion_roots_at_zero_pitch():
 def test_pitch_damping_equals_its_closed_form(aero):
     # θ = 0, no drag, no precone: the equilibrium is the undeformed blade (no load at all), so
     # the torsion-torsion block of C is exactly the pitch damping of the quarter chord.
-    st = h.stability("seed-eq15", 0.0, aero=aero, drag_coefficient=0.0, modes=4)
+    st = h.stability_at("seed-eq15", 0.0, aero=aero, drag_coefficient=0.0, modes=4)
     assert np.max(np.abs(st.equilibrium.coordinates)) < 1e-14
     n = 4
     torsion = slice(2 * n, 3 * n)
@@ -73,14 +73,14 @@ def test_pitch_damping_equals_its_closed_form(aero):
 
 
 def test_steady_model_has_no_pitch_damping():
-    st = h.stability("seed-eq15", 0.0, aero="steady", drag_coefficient=0.0, modes=4)
+    st = h.stability_at("seed-eq15", 0.0, aero="steady", drag_coefficient=0.0, modes=4)
     torsion = slice(8, 12)
     assert np.max(np.abs(st.damping[torsion, torsion])) < 1e-16
 
 
 def test_rigid_blade_quasi_steady_flap_root_has_spin_lift_and_no_apparent_mass():
     flap, lag = 1.15, 0.7
-    st = h.stability("seed-eq15", 0.0, model="rigid", flap_frequency=flap, lag_frequency=lag,
+    st = h.stability_at("seed-eq15", 0.0, model="rigid", flap_frequency=flap, lag_frequency=lag,
                      aero="quasi-steady", drag_coefficient=0.0)
     mass, damping, stiffness = 1 / 3, GAMMA / 24, flap**2 / 3 - GAMMA * B / 18
     expected = (-damping + 1j * np.sqrt(4 * mass * stiffness - damping**2)) / (2 * mass)
@@ -93,8 +93,8 @@ def test_rigid_blade_quasi_steady_flap_root_has_spin_lift_and_no_apparent_mass()
 
 @pytest.mark.parametrize("aero", ["greenberg", "quasi-steady"])
 def test_coupling_models_are_identical_at_full_coupling(aero):
-    a = h.stability("seed-eq15", 0.25, aero=aero, precone=0.05, coupling_model="axes")
-    b = h.stability("seed-eq15", 0.25, aero=aero, precone=0.05, coupling_model="compliance")
+    a = h.stability_at("seed-eq15", 0.25, aero=aero, precone=0.05, coupling_model="axes")
+    b = h.stability_at("seed-eq15", 0.25, aero=aero, precone=0.05, coupling_model="compliance")
     np.testing.assert_array_equal(a.equilibrium.coordinates, b.equilibrium.coordinates)
     for m_a, m_b in ((a.mass, b.mass), (a.damping, b.damping), (a.stiffness, b.stiffness)):
         np.testing.assert_allclose(m_a, m_b, rtol=0, atol=1e-15 * np.max(np.abs(m_b)))
@@ -110,9 +110,9 @@ def test_without_coupling_only_the_axes_model_couples_flap_and_lag_through_twist
     # axes (no flap-lag stiffness coupling at all), while "axes" turns the principal axes by
     # φ: K_vw = (Λ2 − Λ1) ∫ sin φ cos φ ψ_i″ψ_j″ dx ≠ 0.
     n = 3
-    compliance = h.stability("seed-eq15", 0.3, vacuum=True, coupling=0.0,
+    compliance = h.stability_at("seed-eq15", 0.3, vacuum=True, coupling=0.0,
                              coupling_model="compliance", modes=n)
-    axes = h.stability("seed-eq15", 0.3, vacuum=True, coupling=0.0, coupling_model="axes",
+    axes = h.stability_at("seed-eq15", 0.3, vacuum=True, coupling=0.0, coupling_model="axes",
                        modes=n)
     q = axes.equilibrium.coordinates
     assert np.max(np.abs(q[:2 * n])) < 1e-14  # no bending
@@ -140,9 +140,9 @@ def _cantilever_curvature(j, x):
 def test_axes_model_without_coupling_ignores_the_collective():
     # Torsion rigid, in vacuo, R̄ = 0: the axes stay at R̄θ + φ = 0 whatever θ, so the
     # frequencies at θ = 0.4 equal those at θ = 0 (and the stiffness matrices are equal).
-    a = h.stability("seed-eq15", 0.4, vacuum=True, coupling=0.0, torsion="rigid",
+    a = h.stability_at("seed-eq15", 0.4, vacuum=True, coupling=0.0, torsion="rigid",
                     coupling_model="axes", modes=4)
-    b = h.stability("seed-eq15", 0.0, vacuum=True, coupling=0.0, torsion="rigid",
+    b = h.stability_at("seed-eq15", 0.0, vacuum=True, coupling=0.0, torsion="rigid",
                     coupling_model="axes", modes=4)
     np.testing.assert_allclose(a.stiffness, b.stiffness, rtol=0, atol=1e-14)
 
@@ -150,9 +150,9 @@ def test_axes_model_without_coupling_ignores_the_collective():
 def test_axes_model_at_half_coupling_turns_the_axes_by_half_the_pitch():
     # Torsion rigid, in vacuo: "axes" at R̄ = 0.5, θ = 0.6 is the fully coupled blade at
     # θ = 0.3 (the axes angle R̄θ is all that the bending sees).
-    half = h.stability("seed-eq15", 0.6, vacuum=True, coupling=0.5, torsion="rigid",
+    half = h.stability_at("seed-eq15", 0.6, vacuum=True, coupling=0.5, torsion="rigid",
                        coupling_model="axes", modes=4)
-    full = h.stability("seed-eq15", 0.3, vacuum=True, coupling=1.0, torsion="rigid", modes=4)
+    full = h.stability_at("seed-eq15", 0.3, vacuum=True, coupling=1.0, torsion="rigid", modes=4)
     np.testing.assert_allclose(half.stiffness, full.stiffness, rtol=0,
                                atol=1e-13 * np.max(np.abs(full.stiffness)))
 

@@ -23,7 +23,7 @@ def roots_by_label(stability, label):
 def test_flap_and_lag_frequencies_match_wright(nu):
     # Λ = EI/(mΩ²R⁴) = 1/ν²; per-rev frequencies are ω̄/ν.
     lam = 1.0 / nu**2
-    st = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
                      modes=20, torsion="rigid")
     flap = np.array(roots_by_label(st, "flap")[:3]) * nu
     lag = np.array(roots_by_label(st, "lag")[:3]) * nu
@@ -37,7 +37,7 @@ def test_flap_and_lag_frequencies_match_wright(nu):
 def test_nonrotating_limit_is_the_cantilever():
     # With very stiff bending the rotation is negligible: ω/Ω → β_j² sqrt(Λ).
     lam = 1e6
-    st = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, lambda_flap=lam, lambda_lag=lam,
                      modes=8, torsion="rigid")
     flap = np.array(roots_by_label(st, "flap")[:3]) / np.sqrt(lam)
     np.testing.assert_allclose(flap, WRIGHT_FLAP[0], rtol=2e-6)
@@ -76,7 +76,7 @@ def test_seed_blade_bending_frequencies(settings, direction, stated, digit):
     ref = rotating_beam_frequencies(lam, count=1, in_plane=direction == "lag")[0]
     assert ref == pytest.approx(stated, abs=digit / 2)  # the document's number
     for modes, rtol in ((12, 1e-5), (6, 2e-4)):
-        st = h.stability("seed-eq15", 0.0, vacuum=True, modes=modes, **settings)
+        st = h.stability_at("seed-eq15", 0.0, vacuum=True, modes=modes, **settings)
         got = roots_by_label(st, direction)[0]
         assert got == pytest.approx(ref, rel=rtol)
         assert got >= ref * (1 - 1e-9)
@@ -90,7 +90,7 @@ def test_seed_blade_torsion_frequency(kappa, stated, digit):
     ref = torsion_frequencies_fd(kappa, mu2, 1.5, mu2, count=1)[0]
     assert ref == pytest.approx(stated, abs=digit / 2)
     for modes in (6, 12):
-        st = h.stability("seed-eq15", 0.0, vacuum=True, kappa=kappa, modes=modes)
+        st = h.stability_at("seed-eq15", 0.0, vacuum=True, kappa=kappa, modes=modes)
         assert roots_by_label(st, "torsion")[0] == pytest.approx(ref, rel=2e-6)
 
 
@@ -98,7 +98,7 @@ def test_seed_blade_torsion_frequency(kappa, stated, digit):
                                                  (0.001, 0.0, 0.5)])
 def test_torsion_frequencies_match_finite_volumes(kappa, trapeze, ratio):
     mu2 = 0.025**2
-    st = h.stability("seed-eq15", 0.0, vacuum=True, kappa=kappa, trapeze_ratio=trapeze,
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, kappa=kappa, trapeze_ratio=trapeze,
                      gyration_ratio=ratio, modes=12)
     got = np.array(roots_by_label(st, "torsion")[:3])
     propeller = mu2 * (1 - ratio**2) / (1 + ratio**2)
@@ -107,9 +107,9 @@ def test_torsion_frequencies_match_finite_volumes(kappa, trapeze, ratio):
 
 
 def test_torsion_frequency_estimates_of_theory_md():
-    st = h.stability("seed-eq15", 0.0, vacuum=True)
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True)
     assert roots_by_label(st, "torsion")[0] == pytest.approx(2.557, abs=2e-3)
-    st = h.stability("seed-eq15", 0.0, vacuum=True, trapeze_ratio=0.0)
+    st = h.stability_at("seed-eq15", 0.0, vacuum=True, trapeze_ratio=0.0)
     assert roots_by_label(st, "torsion")[0] == pytest.approx(2.22, abs=5e-3)
 
 

@@ -28,12 +28,19 @@ from typing import Annotated, Any
 
 import numpy as np
 import typer
+from typer.core import TyperGroup
+
+try:  # typer >= 0.23 carries its own copy of click
+    from typer._click import exceptions as _parser_errors
+except ImportError:  # pragma: no cover - older typer on click
+    from click import exceptions as _parser_errors
 
 from hingeless import __version__
 from hingeless.analysis import build_equations, equilibria, resolve_case, stability_sweep
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.parameters import Case, apply_settings, load_case
 from hingeless.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
+from hingeless.validation import validity_note, validity_problems
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -43,8 +50,37 @@ MAX_THETA_COUNT = 10_000
 EXIT_USAGE = 2
 EXIT_INTERRUPT = 130
 
+class _OneLineErrors(TyperGroup):
+    """The command group, with the option parser's errors (an unknown option, a bad
+    ``--model``, a missing value) printed as the one line ``hingeless: error: ...`` on
+    stderr with exit status 2, like every other user error."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            value = super().main(args, prog_name, complete_var, standalone_mode=False,
+                                 **extra)
+        except _parser_errors.NoArgsIsHelpError as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except _parser_errors.ClickException as exc:
+            message = " ".join(exc.format_message().split()).replace("Value error, ", "")
+            context = getattr(exc, "ctx", None)
+            if isinstance(exc, _parser_errors.UsageError) and context is not None:
+                message += f" (see '{context.command_path} --help')"
+            _err(f"hingeless: error: {message}")
+            usage = isinstance(exc, _parser_errors.UsageError)
+            sys.exit(EXIT_USAGE if usage else exc.exit_code)
+        except typer.Abort:
+            sys.exit(EXIT_INTERRUPT)
+        sys.exit(value if isinstance(value, int) and not isinstance(value, bool) else 0)
+
+
 app = typer.Typer(
     name="hingeless",
+    cls=_OneLineErrors,
     help="Vibration and aeroelastic stability of an elastic hingeless rotor blade in hover.",
     no_args_is_help=True,
     add_completion=False,
@@ -290,6 +326,12 @@ def _header(case: Case) -> str:
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
           vacuum: bool) -> Case:
     """The case of the common options: --case, then --set, then --model, then --vacuum."""
+    seen = set()
+    for item in settings or ():
+        key = item.partition("=")[0].strip()
+        if key in seen:
+            raise ParameterError(f"--set {key} is given twice; give each parameter once")
+        seen.add(key)
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
         resolved = resolved.replace(model=model.value)
@@ -307,6 +349,15 @@ def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stabilit
     if with_stability:
         return stability_sweep(case, thetas)
     return equilibria(build_equations(case), thetas)
+
+
+def _validity(thetas: Sequence[float], states) -> list[bool]:
+    """Flags of the equilibria outside the model's range of validity; one warning line on
+    stderr if there are any (also with --json: stdout stays the JSON)."""
+    note = validity_note(thetas, states)
+    if note is not None:
+        _err(f"hingeless: warning: {note}")
+    return [bool(validity_problems(s.tip_flap, s.tip_lag, s.tip_twist)) for s in states]
 
 
 def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
@@ -410,13 +461,16 @@ def frequencies(
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         results = _solve(resolved, thetas, json_output, with_stability=True)
+        outside = _validity(thetas, [result.equilibrium for result in results])
         ordered = [result.by_frequency() for result in results]
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
             if is_range or len(thetas) > 1:
-                _print_json({"theta": thetas, "roots": records}, resolved)
+                _print_json({"theta": thetas, "roots": records, "outside_validity": outside},
+                            resolved)
             else:
-                _print_json({"theta": thetas[0], "roots": records[0]}, resolved)
+                _print_json({"theta": thetas[0], "roots": records[0],
+                             "outside_validity": outside[0]}, resolved)
             return
         _out(_header(resolved))
         _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
@@ -440,6 +494,7 @@ def equilibrium(
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         states = _solve(resolved, thetas, json_output, with_stability=False)
+        outside = _validity(thetas, states)
         if json_output:
             _print_json({
                 "theta": thetas,
@@ -447,6 +502,7 @@ def equilibrium(
                 "inflow": [state.inflow for state in states],
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
+                "outside_validity": outside,
             }, resolved)
             return
         rows = [[
@@ -479,10 +535,12 @@ def stability(
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         results = _solve(resolved, thetas, json_output, with_stability=True)
+        outside = _validity(thetas, [result.equilibrium for result in results])
         if json_output:
             _print_json({
                 "theta": thetas,
                 "roots": [[root.to_dict() for root in result.roots] for result in results],
+                "outside_validity": outside,
             }, resolved)
             return
         _out(_header(resolved))

@@ -15,6 +15,7 @@ an error; a failed integration prints what it computed and exits with status 1.
 from __future__ import annotations
 
 import math
+import sys
 import time
 from pathlib import Path
 from typing import Annotated
@@ -36,14 +37,15 @@ from hingeless.cli import (
     _header,
     _out,
     _print_json,
-    _progress,
     _reported_errors,
     _table,
     _theta_deg,
+    _validity,
     app,
     parse_theta,
 )
 from hingeless.errors import ParameterError
+from hingeless.validation import check_output_directory, check_output_file
 
 __all__ = ["parse_disturbances"]
 
@@ -100,6 +102,43 @@ def parse_disturbances(items, equations) -> dict:
     return out
 
 
+def _interactive() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _RevolutionProgress:
+    """``progress(done, total)`` of a simulation [rev], drawn as one line on stderr."""
+
+    def __init__(self, enabled: bool, interval: float = 0.5):
+        self.enabled = enabled
+        self.interval = interval
+        self.start = time.monotonic()
+        self.last = -math.inf
+        self.drawn = False
+
+    def __call__(self, done: float, total: float) -> None:
+        now = time.monotonic()
+        if not self.enabled or (now - self.last < self.interval and done < total):
+            return
+        self.last = now
+        elapsed = now - self.start
+        left = elapsed * (total - done) / done if done > 0 else math.nan
+        eta = f"{left:.0f} s left" if math.isfinite(left) else "--"
+        sys.stderr.write(f"\rhingeless: integrating {done:.2f}/{_g(total)} rev  "
+                         f"{elapsed:.0f} s  {eta}".ljust(60))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def close(self) -> None:
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
 def _one_theta(theta: str | None) -> float:
     if theta is None:
         return 0.0
@@ -133,7 +172,7 @@ def simulate(
     duration: Annotated[float, typer.Option(
         "--duration", metavar="REVS", help="Length of the run [revolutions].")] = 10.0,
     samples: Annotated[int, typer.Option(
-        "--samples", metavar="N", help="Output samples per revolution (at least 20).")] = 36,
+        "--samples", metavar="N", help="Output samples per revolution (20 to 3600).")] = 36,
     linearized: Annotated[bool, typer.Option(
         "--linearized", help="Response of the equations linearized about the equilibrium "
                              "(for comparison).")] = False,
@@ -166,15 +205,25 @@ def simulate(
                    for p in (output or [])]
         if plot is not None:
             _suffix(plot, PLOT_SUFFIXES, "--plot")
+        # Every output path is checked before anything is computed.
+        for path, _ in outputs:
+            check_output_file(path, "--output")
+        if plot is not None:
+            check_output_file(plot, "--plot")
         resolved = _case(case, settings, model, vacuum)
         equations = build_equations(resolved)
         disturbance = (parse_disturbances(disturb, equations) if disturb
                        else dict(DEFAULT_DISTURBANCE))
         state = equilibria(equations, [theta_value])[0]
-        _progress(f"integrating {_g(duration)} revolutions ...", json_output)
-        response = simulate_equations(
-            equations, state, disturbance, duration=duration, samples_per_revolution=samples,
-            linearized=linearized, rtol=rtol, amplitude_bound=bound, case=resolved)
+        _validity([theta_value], [state])
+        bar = _RevolutionProgress(_interactive() and not json_output)
+        try:
+            response = simulate_equations(
+                equations, state, disturbance, duration=duration,
+                samples_per_revolution=samples, linearized=linearized, rtol=rtol,
+                amplitude_bound=bound, case=resolved, progress=bar)
+        finally:
+            bar.close()
         for path, suffix in outputs:
             if suffix == ".nc":
                 response.to_netcdf(path)
@@ -244,6 +293,9 @@ def report(
         "--workers", metavar="N", help="Worker processes (default: the CPUs, at most 4).")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress on stderr.")] = False,
+    overwrite: Annotated[bool, typer.Option(
+        "--overwrite", help="Write into an existing, non-empty --output folder (its report "
+                            "files are replaced).")] = False,
 ) -> None:
     """The seed note's study as one report: figures, report.md and numbers.json.
 
@@ -260,6 +312,7 @@ def report(
             raise ParameterError("--format must list at least one of png, svg, pdf")
         if workers is not None and workers < 1:
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        check_output_directory(output, "--output", overwrite=overwrite)
         started = time.perf_counter()
 
         def progress(done, total, message):
@@ -269,5 +322,9 @@ def report(
 
         result = build_report(output, quick=quick, aero=aero or None, formats=extensions,
                               workers=workers, progress=progress)
+        used = getattr(result, "numbers", {}).get("workers")
+        if workers is not None and used is not None and used < workers:
+            _err(f"hingeless: --workers {workers} capped at {used}: the report has only "
+                 f"{used} computing tasks")
         _out(f"wrote {result.markdown} ({len(result.figures)} figure files, "
              f"{result.elapsed:.1f} s)")

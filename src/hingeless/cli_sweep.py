@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -38,8 +39,9 @@ from hingeless.cli import (
     parse_theta,
     parse_theta_range,
 )
-from hingeless.errors import ParameterError
+from hingeless.errors import HingelessWarning, ParameterError
 from hingeless.parameters import BUILTIN_CASES, load_case_file, parse_settings
+from hingeless.validation import capped_workers, check_output_file
 
 __all__ = ["sweep_command", "ProgressBar"]
 
@@ -134,6 +136,9 @@ SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", metavar="ADDRESS",
     help="Run on the dask.distributed cluster whose scheduler is at ADDRESS, e.g. "
          "tcp://10.0.0.5:8786.")]
+ConnectTimeoutOption = Annotated[float, typer.Option(
+    "--connect-timeout", metavar="SECONDS",
+    help="How long to wait for the --scheduler to answer before giving up.")]
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk (default: "
                                       "about a second of work).")]
@@ -152,6 +157,7 @@ def sweep_command(
     workers: WorkersOption = None,
     scheduler: SchedulerOption = None,
     chunk_size: ChunkOption = None,
+    connect_timeout: ConnectTimeoutOption = 10.0,
     vacuum: VacuumOption = False,
     json_output: JsonOption = False,
 ) -> None:
@@ -169,22 +175,74 @@ def sweep_command(
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
         if workers is not None and scheduler is not None:
             raise ParameterError("give --workers or --scheduler, not both")
+        if not (math.isfinite(connect_timeout) and connect_timeout > 0):
+            raise ParameterError(f"--connect-timeout must be a number of seconds > 0, got "
+                                 f"{connect_timeout:g}")
         if resume and out is None:
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
+        if out is not None:  # writable before anything is computed (the store checks the rest)
+            check_output_file(out, "--out")
+        if workers is not None and workers > spec.chunks:
+            capped = capped_workers(workers, spec.chunks)
+            _err(f"hingeless: --workers {workers} capped at {capped}: the sweep has "
+                 f"{spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks)")
+            workers = capped
         bar = ProgressBar(_interactive() and not json_output)
         client = None
+        first = []
+
+        def progress(done, total):
+            if not first:
+                first.append(done)
+                if resume:
+                    _err(f"hingeless: resuming {out}: {done} of {total} grid points are done "
+                         "and reused" + ("" if done == total else "; computing the rest"))
+            bar(done, total)
+
+        def show(message, category, *args, **kwargs):
+            if issubclass(category, HingelessWarning):
+                bar.close()
+                _err(f"hingeless: {message}")
+            else:
+                previous(message, category, *args, **kwargs)
+
         try:
             executor = None
             if scheduler is not None:
-                client = sweeps.connect(scheduler)
+                client = sweeps.connect(scheduler, timeout=connect_timeout)
                 executor = client.get_executor(pure=False)  # a task per submission
-            dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
-                                       executor=executor, progress=bar)
+            with warnings.catch_warnings():
+                warnings.simplefilter("always", HingelessWarning)
+                previous = warnings.showwarning
+                warnings.showwarning = show
+                dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
+                                           executor=executor, progress=progress)
+        except KeyboardInterrupt:
+            bar.close()
+            _err(_interrupted(spec, out))
+            raise
         finally:
             bar.close()
             if client is not None:
                 client.close()
         _report(spec, dataset, out, json_output)
+
+
+def _interrupted(spec, out) -> str:
+    """What an interrupted sweep leaves behind, and how to go on."""
+    if out is None:
+        return "hingeless: interrupted; nothing was kept (give --out to keep a sweep's chunks)"
+    from hingeless.store import SweepStore
+
+    store = SweepStore(out)
+    try:
+        kept = sorted(store.completed()) if store.parts.is_dir() else []
+    except OSError:
+        kept = []
+    points = sum(len(spec.chunk_range(i)) for i in kept if i < spec.chunks)
+    return (f"hingeless: interrupted: {len(kept)} of {spec.chunks} chunks ({points} of "
+            f"{spec.size} grid points) are kept in {store.parts}; run the same command with "
+            "--resume to continue")
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum):
@@ -321,9 +379,16 @@ def _report(spec, ds, out, json_output) -> None:
         "grid": {a.name: list(a.values) for a in spec.axes},
         "points": spec.size, "failed": failed,
     }
+    outside = 0
     if not spec.critical:
         summary["theta"] = list(spec.thetas)
         summary["low_confidence_steps"] = int(np.count_nonzero(ds.low_confidence.values))
+        outside = int(np.count_nonzero(ds.outside_validity.values))
+        summary["outside_validity"] = outside
+    if outside:
+        _err(f"hingeless: warning: {outside} of {ds.outside_validity.size} equilibria (grid "
+             "point and theta) are outside the model's range of validity (|tip w|, |tip v| "
+             "<= 0.2 R, |tip phi| <= 0.3 rad); see the 'outside_validity' variable")
     if json_output:
         summary["results"] = records
         _print_json(summary)

@@ -39,6 +39,7 @@ from .equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from .errors import ParameterError
 from .stability import lowest_block_mode, state_matrix
+from .validation import check_disturbance, check_theta, validity_problems
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -63,6 +64,12 @@ SAMPLES_PER_REVOLUTION = 36
 
 MIN_SAMPLES_PER_REVOLUTION = 20
 """Fewest output samples per revolution allowed [-]."""
+
+MAX_SAMPLES_PER_REVOLUTION = 3600
+"""Most output samples per revolution allowed (one every 0.1° of azimuth) [-]."""
+
+MAX_SAMPLES = 2_000_000
+"""Most output samples of one run (duration times samples per revolution) [-]."""
 
 AMPLITUDE_BOUND = 0.1
 """Default bound on the tip deviation from the equilibrium: |Δw|, |Δv| [R] or |Δφ| [rad].
@@ -208,7 +215,15 @@ class Response:
             "equilibrium": self.equilibrium.tip(),
             "success": bool(self.success),
             "message": self.message,
+            "outside_validity": self.outside_validity,
         }
+
+    @property
+    def outside_validity(self) -> bool:
+        """The equilibrium lies beyond the model's range of validity
+        (:data:`hingeless.validation.VALIDITY_LIMITS`)."""
+        eq = self.equilibrium
+        return bool(validity_problems(eq.tip_flap, eq.tip_lag, eq.tip_twist))
 
     def to_dataset(self):
         """The response as an :class:`xarray.Dataset` (dimensions ``time``, ``coordinate``).
@@ -246,6 +261,7 @@ class Response:
             "disturbance": ", ".join(f"{k}={v:g}" for k, v in self.disturbance.items()),
             "success": int(self.success), "reached_bound": int(self.reached_bound),
             "linearized": int(self.linearized), "message": self.message,
+            "outside_validity": int(self.outside_validity),
             "amplitude_bound": self.amplitude_bound, "method": self.method,
             "rtol": self.rtol, "atol": self.atol, "evaluations": self.evaluations,
             "steps": self.steps, "duration_revolutions": self.duration,
@@ -460,10 +476,16 @@ def _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, 
         raise ParameterError(f"duration must be a finite number > 0 (revolutions), "
                              f"got {duration!r}")
     if isinstance(samples_per_revolution, bool) or not isinstance(samples_per_revolution, int) \
-            or samples_per_revolution < MIN_SAMPLES_PER_REVOLUTION:
+            or not MIN_SAMPLES_PER_REVOLUTION <= samples_per_revolution \
+            <= MAX_SAMPLES_PER_REVOLUTION:
         raise ParameterError(
-            f"samples_per_revolution must be an integer >= {MIN_SAMPLES_PER_REVOLUTION}, "
-            f"got {samples_per_revolution!r}")
+            f"samples_per_revolution must be an integer from {MIN_SAMPLES_PER_REVOLUTION} to "
+            f"{MAX_SAMPLES_PER_REVOLUTION}, got {samples_per_revolution!r}")
+    if duration * samples_per_revolution > MAX_SAMPLES:
+        raise ParameterError(
+            f"duration x samples_per_revolution must be at most {MAX_SAMPLES:,} output "
+            f"samples, got {duration:g} x {samples_per_revolution} (fewer samples or a "
+            "shorter run)")
     if not (isinstance(amplitude_bound, (int, float)) and amplitude_bound > 0
             and math.isfinite(amplitude_bound)):
         raise ParameterError(f"amplitude_bound must be a finite number > 0 (R or rad), "
@@ -471,10 +493,11 @@ def _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, 
     if method not in INTEGRATORS:
         allowed = ", ".join(repr(m) for m in INTEGRATORS)
         raise ParameterError(f"method must be one of {allowed}, got {method!r}")
-    if not (0 < rtol < 1):
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not (0 < rtol < 1):
         raise ParameterError(f"rtol must be in (0, 1), got {rtol!r}")
-    if atol is not None and not atol > 0:
-        raise ParameterError(f"atol must be > 0, got {atol!r}")
+    if atol is not None and (isinstance(atol, bool) or not isinstance(atol, (int, float))
+                             or not math.isfinite(atol) or not atol > 0):
+        raise ParameterError(f"atol must be a finite number > 0, got {atol!r}")
 
 
 def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
@@ -484,7 +507,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
                        linearized: bool = False, method: str = "Radau",
                        rtol: float = 1e-6, atol: float | None = None,
                        amplitude_bound: float = AMPLITUDE_BOUND,
-                       case=None) -> Response:
+                       case=None, progress=None) -> Response:
     """Time response from an equilibrium plus a disturbance.
 
     Parameters
@@ -515,6 +538,11 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         the response is then marked ``reached_bound`` and keeps the samples so far.
     case : Case, optional
         Stored with the result.
+    progress : callable, optional
+        Called as ``progress(done, total)`` in revolutions [rev] as the integration
+        advances (after every step of the nonlinear integrator, every sample of the
+        linearized run) and once at the end with ``done == total``; the library never
+        prints.
 
     Returns
     -------
@@ -523,9 +551,9 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         point when the run ends early.
     """
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
+    disturbance = check_disturbance(disturbance)
     if disturbance is None:
         disturbance = dict(DEFAULT_DISTURBANCE)
-    disturbance = dict(disturbance)
     motion = _Motion(equations, equilibrium)
     n = equations.size
     need_linear = linearized or any(name in TIP_DISTURBANCES for name in disturbance)
@@ -534,6 +562,12 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     y0 = disturbance_state(equations, equilibrium, disturbance,
                            mass=None if matrices is None else matrices[0],
                            stiffness=None if matrices is None else matrices[2])
+    start = float(_tip_deviation(equations, y0))
+    if start >= amplitude_bound:
+        raise ParameterError(
+            f"the disturbance puts the tip {start:.3g} (R or rad) from the equilibrium, at or "
+            f"above the amplitude bound {amplitude_bound:g} (--bound) from the start: give a "
+            "smaller disturbance or a larger bound")
     scale = float(np.max(np.abs(y0))) if np.any(y0) else 1e-3
     if atol is None:
         atol = rtol * scale
@@ -541,14 +575,21 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     count = int(round(duration * samples_per_revolution))
     grid = np.linspace(0.0, end, count + 1)
 
+    if progress is not None:
+        def advanced(psi, total=float(duration)):
+            progress(min(psi / TWO_PI, total), total)
+    else:
+        advanced = None
     if linearized:
         times, states, status, steps = _linear_run(equations, matrices, y0, grid,
-                                                   amplitude_bound)
+                                                   amplitude_bound, advanced)
         evaluations, used = 0, "expm"
     else:
         times, states, status, steps = _nonlinear_run(motion, y0, grid, end, amplitude_bound,
-                                                      method, rtol, atol)
+                                                      method, rtol, atol, advanced)
         evaluations, used = motion.evaluations, method
+    if progress is not None:
+        progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
     full = motion.base + states
@@ -573,7 +614,7 @@ def _bound_message(time, bound):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
-def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
+def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
     """Step the integrator, sampling on ``grid`` from its dense output; stop at the bound."""
     equations = motion.equations
     times, states = [0.0], [y0.copy()]
@@ -596,6 +637,8 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
                     f"be evaluated ({exc}); samples up to there are kept")
             return times, states, (False, False, text), steps
         steps += 1
+        if advanced is not None:
+            advanced(solver.t)
         if solver.status == "failed":
             text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples up to "
                     "there are kept")
@@ -633,7 +676,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol):
     return times, states, (True, False, text), steps
 
 
-def _linear_run(equations, matrices, y0, grid, bound):
+def _linear_run(equations, matrices, y0, grid, bound, advanced=None):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid."""
 
     mass, damping, stiffness = matrices
@@ -657,6 +700,8 @@ def _linear_run(equations, matrices, y0, grid, bound):
         y = y_next
         times.append(float(grid[k]))
         states.append(y.copy())
+        if advanced is not None:
+            advanced(grid[k])
     text = (f"linearized response (matrix exponential of the state matrix) to "
             f"psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev)")
     return times, states, (True, False, text), grid.size - 1
@@ -666,7 +711,7 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
              *, duration: float = 10.0, samples_per_revolution: int = SAMPLES_PER_REVOLUTION,
              linearized: bool = False, method: str = "Radau", rtol: float = 1e-6,
              atol: float | None = None, amplitude_bound: float = AMPLITUDE_BOUND,
-             vacuum: bool = False, **settings) -> Response:
+             vacuum: bool = False, progress=None, **settings) -> Response:
     """Time response of a case at a collective pitch, from its equilibrium plus a disturbance.
 
     The equilibrium is solved by continuation from θ = 0 (as :func:`hingeless.equilibrium`);
@@ -686,6 +731,8 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
         As in :func:`simulate_equations`.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
+    progress : callable, optional
+        ``progress(done, total)`` in revolutions, as in :func:`simulate_equations`.
     **settings
         Any Blade or Options field, e.g. ``coupling=0.0``, ``aero="quasi-steady"``.
 
@@ -701,13 +748,16 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
     """
     from .analysis import build_equations, equilibria, resolve_case
 
+    theta = check_theta(theta)
+    disturbance = check_disturbance(disturbance)
     resolved = resolve_case(case, vacuum=vacuum, **settings)
     equations = build_equations(resolved)
-    state = equilibria(equations, [float(theta)])[0]
+    state = equilibria(equations, [theta])[0]
     return simulate_equations(
         equations, state, disturbance, duration=duration,
         samples_per_revolution=samples_per_revolution, linearized=linearized, method=method,
         rtol=rtol, atol=atol, amplitude_bound=amplitude_bound, case=resolved,
+        progress=progress,
     )
 
 

@@ -32,6 +32,7 @@ import json
 import math
 import multiprocessing
 import sys
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,9 +41,11 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
+                         outside_validity)
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
-from .errors import ConvergenceError, HingelessError, ParameterError
+from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from .stability import (
     MIXED_THRESHOLD,
@@ -202,7 +205,9 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         raise ParameterError(f"{where}: {name} takes names, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
-    return [float(v) for v in np.linspace(start, stop, count)]
+    if name == "theta":  # the θ axis is numpy.linspace's, as for --theta
+        return [float(v) for v in np.linspace(start, stop, count)]
+    return decimal_range(start, stop, count)
 
 
 def parse_grid(spec: str) -> Axis:
@@ -212,7 +217,9 @@ def parse_grid(spec: str) -> Axis:
     ----------
     spec : str
         The option's text. START:STOP:COUNT gives COUNT evenly spaced values from START to
-        STOP inclusive (as :func:`numpy.linspace`); a list gives the values in order.
+        STOP inclusive (as :func:`numpy.linspace`, but a value within rounding of a short
+        decimal is that decimal, so ``0.02:0.2:19`` holds 0.03 as typed); a list gives the
+        values in order.
 
     Returns
     -------
@@ -729,12 +736,18 @@ def connect(address: str, timeout: str = "10s"):
     Raises
     ------
     SweepError
-        If the scheduler cannot be reached.
+        If the scheduler cannot be reached within ``timeout``, or what answers there is
+        not a dask scheduler (checked first, see :mod:`hingeless.scheduler`).
     """
     try:
         from distributed import Client
     except ImportError:  # pragma: no cover - a dependency
         raise SweepError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
+    from .scheduler import scheduler_problem
+
+    problem = scheduler_problem(address, timeout)
+    if problem is not None:
+        raise SweepError(f"cannot connect to the dask scheduler at {address!r}: {problem}")
     try:
         return Client(address, timeout=timeout)
     except (OSError, TimeoutError, ValueError) as exc:
@@ -806,11 +819,19 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
             if progress is not None:
                 progress(total, total)
             return xr.load_dataset(store.out, engine=_engine())
+        damaged = []
         for index in sorted(store.completed()):
             records = store.read_chunk(index)
             if records is not None and [r["point"] for r in records] == list(
                     spec.chunk_range(index)):
                 results[index] = records
+            else:
+                damaged.append(store.chunk_path(index).name)
+        if damaged:
+            shown = ", ".join(damaged[:5]) + (", ..." if len(damaged) > 5 else "")
+            warnings.warn(f"{len(damaged)} damaged chunk{'s' if len(damaged) != 1 else ''} in "
+                          f"{store.parts} ({shown}) will be computed again",
+                          HingelessWarning, stacklevel=2)
     done_points = sum(len(r) for r in results.values())
     todo = [i for i in range(spec.chunks) if i not in results]
     if progress is not None:
@@ -830,8 +851,13 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
         if workers is None or workers == 1:
             executor, window = _Serial(), 1
         else:
-            executor = owned = _process_pool(workers)
-            window = 2 * workers
+            used = capped_workers(workers, len(todo))
+            if used < workers:
+                warnings.warn(f"workers={workers} capped at {used}: the sweep has only "
+                              f"{len(todo)} chunk{'s' if len(todo) != 1 else ''} to compute",
+                              HingelessWarning, stacklevel=2)
+            executor = owned = _process_pool(used)
+            window = 2 * used
     else:
         window = 64
     try:
@@ -928,7 +954,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     base = resolve_case(case, vacuum=vacuum, **settings)
     thetas = None
     if not critical:
-        thetas = list(np.atleast_1d(np.asarray(0.0 if theta is None else theta, dtype=float)))
+        thetas = check_thetas(0.0 if theta is None else theta, "theta")
     spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
                      chunk_points=chunk_points)
     return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
@@ -1184,6 +1210,10 @@ def _assemble_eigen(spec, records):
             "units": "1", "long_name": "Newton iterations (-1 where not solved)"}),
         "converged": (theta_dims, converged, {
             "long_name": "the equilibrium at this theta converged"}),
+        "outside_validity": (theta_dims, outside_validity(
+            per_theta["tip_flap"], per_theta["tip_lag"], per_theta["tip_twist"]), {
+            "long_name": "equilibrium tip deflection beyond the model's range of validity",
+            "limits": ", ".join(f"|tip {k}| <= {v:g}" for k, v in VALIDITY_LIMITS.items())}),
         "failed": (dims, messages != "", {
             "long_name": "some theta of this grid point did not converge"}),
         "message": (dims, messages, {"long_name": "error message of a failed point"}),
