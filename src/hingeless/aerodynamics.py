@@ -3,7 +3,7 @@
 All quantities are nondimensional (velocities by ΩR, time by 1/Ω, forces per unit length by
 mΩ²R, moments per unit length by mΩ²R²); see ``docs/theory.md``, section "Aerodynamics".
 The functions take arrays of any shape (including complex ones, for complex-step
-derivatives) and never branch on their values.
+derivatives, and :class:`hingeless.jets.Jet` fields) and never branch on their values.
 """
 
 from __future__ import annotations
@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from .jets import zeros_like
 
 __all__ = ["AERO_MODELS", "SectionCoefficients", "section_loads"]
 
@@ -127,7 +129,7 @@ def section_loads(coef: SectionCoefficients, tangential, normal, tangential_rate
     flap_force = g * (tangential * circulation - coef.drag_ratio * tangential * normal)
     lag_force = -g * (normal * circulation + coef.drag_ratio * tangential * tangential)
     if not coef.chordwise:
-        return lag_force, flap_force, np.zeros_like(flap_force)
+        return lag_force, flap_force, zeros_like(flap_force)
     # Rate of the pivot's normal velocity d/dψ(U_T θ₁ − U_P), and the spin's rate; the
     # quasi-steady model keeps only the part at constant velocities, U_T θ̇₁.
     if coef.apparent_mass:

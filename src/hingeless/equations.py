@@ -7,9 +7,11 @@
 
 the Galerkin projection of the flap, lag and torsion equations of ``docs/theory.md``
 (sections "Equations of motion" and "Aerodynamics"). The equilibrium (Newton), the
-linearization (M, C, K) and the time integration all call :meth:`BladeEquations.residual`;
-derivatives are exact to rounding: complex-step in q and λ, the exact central difference in
-q̇ (R is quadratic in the rates) and the exact difference in q̈ (R is linear in them).
+linearization (M, C, K) and the time integration all evaluate the same equations
+(``BladeEquations._rows``), written once: on plain arrays it is :meth:`BladeEquations.residual`
+(Newton, time integration, complex-step checks), on forward-mode jets
+(:mod:`hingeless.jets`) it is :meth:`BladeEquations.linearization`, which gives R, K, ∂R/∂λ,
+∂R/∂θ, C and M, exact to rounding, for a batch of operating points in one pass.
 
 Generalized coordinates are ordered ``q = (V_1..V_N, W_1..W_N, Φ_1..Φ_N)``: lag, flap,
 torsion. For the rigid-blade model ``q = (ζ, β)``.
@@ -17,14 +19,17 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from .aerodynamics import SectionCoefficients, section_loads
 from .errors import ParameterError
+from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
 from .modes import ModeBasis, elastic_basis, rigid_basis
 
-__all__ = ["BladeEquations", "COMPLEX_STEP"]
+__all__ = ["BladeEquations", "Linearization", "COMPLEX_STEP"]
 
 COMPLEX_STEP = 1e-30
 """Imaginary step of the complex-step derivatives [-]."""
@@ -32,44 +37,27 @@ COMPLEX_STEP = 1e-30
 DIRECTIONS = ("lag", "flap", "torsion")
 
 
-def _sin_cos(angle):
-    """sin and cos of a real or complex array, complex ones through real functions.
+class Linearization(NamedTuple):
+    """Exact first derivatives of the residual at P operating points (q̇ = q̈ = 0).
 
-    numpy's complex sine is several times slower than the real one; for z = a + ib,
-    sin z = sin a cosh b + i cos a sinh b and cos z = cos a cosh b - i sin a sinh b exactly.
+    Attributes
+    ----------
+    residual : ndarray, shape (P, n)
+        R(q, 0, 0).
+    stiffness, damping, mass : ndarray, shape (P, n, n)
+        K = ∂R/∂q, C = ∂R/∂q̇, M = ∂R/∂q̈.
+    inflow_column : ndarray, shape (P, n)
+        ∂R/∂λ.
+    theta_column : ndarray, shape (P, n), or None
+        ∂R/∂θ (when asked for).
     """
-    if not np.iscomplexobj(angle):
-        return np.sin(angle), np.cos(angle)
-    a, b = angle.real, angle.imag
-    sa, ca = np.sin(a), np.cos(a)
-    cb, sb = np.cosh(b), np.sinh(b)
-    return sa * cb + 1j * (ca * sb), ca * cb - 1j * (sa * sb)
 
-
-def _times(array, matrix):
-    """``array @ matrix`` for a real matrix, with a complex array done as two real products."""
-    if not np.iscomplexobj(array):
-        return array @ matrix
-    rows = array.shape[0]
-    both = np.concatenate([array.real, array.imag], axis=0) @ matrix
-    return both[:rows] + 1j * both[rows:]
-
-
-def _times_each(arrays, matrix):
-    """``[a @ matrix for a in arrays]`` as one product; the arrays may differ in rows."""
-    rows = [a.shape[0] for a in arrays]
-    if any(np.iscomplexobj(a) for a in arrays):
-        stacked = np.concatenate([a.real for a in arrays] + [np.imag(a) for a in arrays])
-        product = stacked @ matrix
-        half = sum(rows)
-        product = product[:half] + 1j * product[half:]
-    else:
-        product = np.concatenate(arrays) @ matrix
-    out, start = [], 0
-    for r in rows:
-        out.append(product[start:start + r])
-        start += r
-    return out
+    residual: np.ndarray
+    stiffness: np.ndarray
+    inflow_column: np.ndarray
+    theta_column: np.ndarray | None
+    damping: np.ndarray
+    mass: np.ndarray
 
 
 def _columns(array, count):
@@ -241,6 +229,10 @@ class BladeEquations:
         ndarray, shape (n,) or (batch, n)
             R(q, q̇, q̈): inertial and elastic generalized forces minus the aerodynamic ones
             (lag and flap rows in mΩ²R², torsion rows in mΩ²R³; see docs/theory.md).
+
+        See Also
+        --------
+        linearization : the same residual on jets, with its exact first derivatives.
         """
         arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
         inflow = np.asarray(inflow)
@@ -251,33 +243,102 @@ class BladeEquations:
             inflow = inflow[:, None]
         if theta.ndim == 1:  # one pitch per batch row
             theta = theta[:, None]
+        fields = self._plain_fields(q, qd, qdd)
+        rows = self._rows(fields, theta, inflow, moving=qd is not None,
+                          accelerating=qdd is not None)
+        batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows))[0]
+        dtype = np.result_type(*arrays, inflow, float)
+        out = np.empty((batch, self.size), dtype=dtype)
+        start = 0
+        for r in rows:
+            width = np.shape(r)[1]
+            out[:, start:start + width] = r
+            start += width
+        return out[0] if single else out
+
+    def _plain_fields(self, q, qd, qdd):
+        """Fields at the quadrature nodes of plain coordinate arrays: one product per block."""
+        nb, nt = self.nb, self.nt
+        table = self._bending_table
+
+        def bending(coordinates):
+            if coordinates is None:
+                return (0.0,) * 6
+            coordinates = np.atleast_2d(coordinates)
+            lag = times(coordinates[:, :nb], table)
+            flap = times(coordinates[:, nb:2 * nb], table)
+            return (*_columns(lag, 3), *_columns(flap, 3))
+
+        def twist(coordinates):
+            if coordinates is None or not nt:
+                return 0.0
+            return times(np.atleast_2d(coordinates)[:, 2 * nb:], self.basis.twist)
+
+        fields = {"bending": bending(q), "rate": bending(qd), "acceleration": bending(qdd)}
+        if nt:
+            fields["twist"] = _columns(times(q[:, 2 * nb:], self._twist_table), 2)
+            fields["twist_rate"], fields["twist_acceleration"] = twist(qd), twist(qdd)
+        if self.rigid:
+            fields["coordinates"] = (q[:, :1], q[:, nb:nb + 1])
+        return fields
+
+    def _jet_fields(self, q, qd, blocks):
+        """Fields of coordinates q (and rates q̇, if given) as jets about q̈ = 0 (and q̇ = 0
+        if not given), carrying the derivative blocks named in ``blocks``."""
+        nb, nt = self.nb, self.nt
+        b = self.basis
+        tables = [b.shape[None], b.slope[None], b.curvature[None]]
+        table = self._bending_table
+
+        def bending(values, lag_block, flap_block):
+            if values is None:
+                lag, flap = (None,) * 3, (None,) * 3
+            else:
+                lag = _columns(values[:, :nb] @ table, 3)
+                flap = _columns(values[:, nb:2 * nb] @ table, 3)
+            out = []
+            for key, parts in ((lag_block, lag), (flap_block, flap)):
+                wanted = key in blocks
+                for part, tab in zip(parts, tables):
+                    out.append(Jet(part, {key: tab} if wanted else {}))
+            return tuple(out)
+
+        def twist(values, key, table_, count):
+            parts = (None,) * count if values is None else _columns(
+                values[:, 2 * nb:] @ table_, count)
+            if count == 1:
+                tabs = [b.twist[None]]
+            else:
+                tabs = [b.twist[None], b.twist_slope[None]]
+            return [Jet(p, {key: t} if key in blocks else {}) for p, t in zip(parts, tabs)]
+
+        fields = {"bending": bending(q, "qv", "qw"), "rate": bending(qd, "dv", "dw"),
+                  "acceleration": bending(None, "av", "aw")}
+        if nt:
+            fields["twist"] = twist(q, "qf", self._twist_table, 2)
+            fields["twist_rate"] = twist(qd, "df", b.twist, 1)[0]
+            fields["twist_acceleration"] = twist(None, "af", b.twist, 1)[0]
+        if self.rigid:
+            one = np.ones((1, 1, 1))
+            fields["coordinates"] = (Jet(q[:, :1], {"qv": one} if "qv" in blocks else {}),
+                                     Jet(q[:, nb:nb + 1], {"qw": one} if "qw" in blocks else {}))
+        return fields
+
+    def _rows(self, fields, theta, inflow, *, moving, accelerating):
+        """The projected equations, written once for plain arrays and for jets.
+
+        Returns the row blocks [lag, flap] (+ [torsion]), each (batch, rows).
+        """
         b = self.basis
         nb, nt, ng = self.nb, self.nt, b.x.size
         c, s = self.cos_precone, self.sin_precone
         x = b.x
         aero = self.has_aero
-        table = self._bending_table
         zero = 0.0
 
-        def bending_fields(coordinates):
-            if coordinates is None:
-                return (zero,) * 6
-            coordinates = np.atleast_2d(coordinates)
-            lag = _times(coordinates[:, :nb], table)
-            flap = _times(coordinates[:, nb:2 * nb], table)
-            return (*_columns(lag, 3), *_columns(flap, 3))
-
-        def twist_field(coordinates):
-            if coordinates is None or not nt:
-                return zero
-            return _times(np.atleast_2d(coordinates)[:, 2 * nb:], b.twist)
-
-        # Fields at the quadrature nodes: one product per coordinate block.
-        v, v1, v2, w, w1, w2 = bending_fields(q)
-        vd, vd1, vd2, wd, wd1, wd2 = bending_fields(qd)
-        vdd, vdd1, _, wdd, wdd1, wdd2 = bending_fields(qdd)
-        moving = qd is not None
-        accelerating = qdd is not None
+        v, v1, v2, w, w1, w2 = fields["bending"]
+        vd, vd1, vd2, wd, wd1, wd2 = fields["rate"]
+        vdd, vdd1, _, wdd, wdd1, _ = fields["acceleration"]
 
         # Integrals from the root: foreshortening and its rate; kinematic pitch ∫w″v′, the
         # relative spin ∫(w″v̇′ − ẇ′v″) and its rate. Each set is one matrix product.
@@ -290,9 +351,9 @@ class BladeEquations:
                 root_terms.append(w2 * vd1 - wd1 * v2)
             if moving or accelerating:
                 root_terms.append(wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2)
-        integrals = iter(_times_each(root_terms, self._from_root))
-        u = -0.5 * next(integrals)
-        ud = -next(integrals) if moving else zero
+        from_root = iter(integrals(root_terms, self._from_root))
+        u = -0.5 * next(from_root)
+        ud = -next(from_root) if moving else zero
 
         # Inertia, centrifugal and Coriolis forces per unit length (m a), and the axial
         # force whose integral to the tip is the tension.
@@ -303,17 +364,17 @@ class BladeEquations:
             tip_terms.append(vd)
 
         if nt:
-            phi, phi1 = _columns(_times(q[:, 2 * nb:], self._twist_table), 2)
-            phid, phidd = twist_field(qd), twist_field(qdd)
+            phi, phi1 = fields["twist"]
+            phid, phidd = fields["twist_rate"], fields["twist_acceleration"]
             structural_pitch = theta + phi
         else:
             phi = phid = phidd = zero
 
         moment_aero = zero
         if aero:
-            pitch = theta + phi + next(integrals)
-            spin_rel = phid + next(integrals) if moving else phid
-            spin_rel_rate = phidd + next(integrals) if (moving or accelerating) else phidd
+            pitch = theta + phi + next(from_root)
+            spin_rel = phid + next(from_root) if moving else phid
+            spin_rel_rate = phidd + next(from_root) if (moving or accelerating) else phidd
             pitch_rate = spin_rel + wd1 * v1
             # Rotation of the blade frame about the deformed span axis, Ω·t.
             spin = spin_rel + s * (1.0 - 0.5 * (v1 * v1 + w1 * w1)) + c * w1
@@ -339,7 +400,7 @@ class BladeEquations:
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
                 tip_terms.append(moment_aero)
 
-        to_tip = iter(_times_each(tip_terms, self._to_tip))
+        to_tip = iter(integrals(tip_terms, self._to_tip))
         tension = self.tension_base - (c * s) * next(to_tip)
         if moving:
             tension = tension + (2.0 * c) * next(to_tip)
@@ -351,52 +412,38 @@ class BladeEquations:
             lag_slope_term = lag_slope_term - moment_to_tip * w2
             flap_slope_term = flap_slope_term + moment_to_tip * v2
 
-        batch = np.broadcast_shapes(*(np.shape(a) for a in (lag_force, flap_force, lag_slope_term,
-                                                            flap_slope_term)))[0]
-        if nt:
-            batch = max(batch, np.broadcast_shapes(np.shape(phid), np.shape(phidd), (1,))[0])
-        dtype = np.result_type(*arrays, inflow, float)
-        out = np.empty((batch, self.size), dtype=dtype)
-
         def project(*parts):
             # Σ_k parts[k] @ projection block k; parts of one row broadcast over the batch.
             total = 0.0
             for k, part in enumerate(parts):
-                total = total + _times(np.atleast_2d(part), self._projection[k * ng:(k + 1) * ng])
+                total = total + times(part, self._projection[k * ng:(k + 1) * ng])
             return total
 
         if self.rigid:
-            root_pitch = theta[:, 0] if theta.ndim == 2 else theta
-            moment_flap, moment_lag, _ = self._bending(
-                (np.sin(root_pitch), np.cos(root_pitch)), q[:, nb], q[:, 0]
-            )
-            out[:, :nb] = project(lag_force, lag_slope_term)
-            out[:, nb:] = project(flap_force, flap_slope_term)
-            out[:, 0] += moment_lag
-            out[:, 1] += moment_flap
-            return out[0] if single else out
+            lag_coordinate, flap_coordinate = fields["coordinates"]
+            moment_flap, moment_lag, _ = self._bending(sin_cos(theta), flap_coordinate,
+                                                       lag_coordinate)
+            return [project(lag_force, lag_slope_term) + moment_lag,
+                    project(flap_force, flap_slope_term) + moment_flap]
 
-        pitch_sin_cos = _sin_cos(structural_pitch) if nt else (np.sin(theta), np.cos(theta))
+        pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
         if self._axes:
             # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
             axes_angle = self.coupling * theta + (phi if nt else 0.0)
-            axes_sin_cos = _sin_cos(np.asarray(axes_angle)) if nt else (
-                np.sin(axes_angle), np.cos(axes_angle))
-            moment_flap, moment_lag, energy_rate = self._bending(axes_sin_cos, w2, v2, 1.0)
+            moment_flap, moment_lag, energy_rate = self._bending(sin_cos(axes_angle), w2, v2,
+                                                                 1.0)
         else:
             moment_flap, moment_lag, energy_rate = self._bending(pitch_sin_cos, w2, v2)
-        out[:, :nb] = project(lag_force, lag_slope_term, moment_lag)
-        out[:, nb:2 * nb] = project(flap_force, flap_slope_term, moment_flap)
+        rows = [project(lag_force, lag_slope_term, moment_lag),
+                project(flap_force, flap_slope_term, moment_flap)]
         if nt:
             ss, cs = pitch_sin_cos
             torque = self.propeller * ss * cs + energy_rate - moment_aero
             if accelerating:
                 torque = torque + self.polar_inertia * phidd
-            out[:, 2 * nb:] = (
-                _times(np.atleast_2d(torque), self._twist_projection[:ng])
-                + _times(np.atleast_2d(self.torsion_stiffness * phi1), self._twist_projection[ng:])
-            )
-        return out[0] if single else out
+            rows.append(times(torque, self._twist_projection[:ng])
+                        + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
+        return rows
 
     def inflow_residual(self, q, theta, inflow):
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.inflow`)."""
@@ -419,10 +466,122 @@ class BladeEquations:
         """Last equation of the static problem: the inflow balance, or λ = 0 in vacuo."""
         return self.inflow_residual(q, theta, inflow) if self.has_aero else inflow
 
+    def _inflow_row_derivatives(self, inflow):
+        """Exact derivatives of the inflow row: (∂/∂(q, λ) per point (P, n + 1), ∂/∂θ).
+
+        The row is 2λ|λ| − (σa/2)(k(θ + φ(0.75)) − λ/2), or λ itself in vacuo.
+        """
+        n, nb = self.size, self.nb
+        inflow = np.atleast_1d(np.asarray(inflow, dtype=float))
+        rows = np.zeros((inflow.size, n + 1))
+        if not self.has_aero:
+            rows[:, n] = 1.0
+            return rows, 0.0
+        sa = self.blade.solidity * self.blade.lift_slope
+        k = self.thrust_factor
+        if self.nt:
+            rows[:, 2 * nb:n] = -0.5 * sa * k * self.basis.twist_75
+        rows[:, n] = 4.0 * np.abs(inflow) + 0.25 * sa
+        return rows, -0.5 * sa * k
+
     def static_residual(self, q, theta, inflow):
         """Residual of the static problem in z = (q, λ): (R(q, 0, 0), inflow balance)."""
         rows = self.residual(q, theta=theta, inflow=inflow)
         return np.append(rows, self._inflow_row(q, theta, inflow))
+
+    def jet_rows(self, q, theta, inflow, qd=None, *, blocks):
+        """The residual on jets: its row blocks with the derivative blocks ``blocks``.
+
+        Parameters
+        ----------
+        q : array_like, shape (P, n)
+            Coordinates of P operating points [-].
+        theta, inflow : array_like, shape (P,)
+            Pitch [rad] and inflow [ΩR] of each point.
+        qd : array_like, shape (P, n), optional
+            Rates; default q̇ = 0 (the rate fields are then exact zeros). q̈ = 0.
+        blocks : collection of str
+            Derivative blocks to carry (see :mod:`hingeless.jets`): ``"qv"``, ``"qw"``,
+            ``"qf"``, ``"lam"``, ``"th"``, ``"dv"``, ``"dw"``, ``"df"``, ``"av"``, ``"aw"``,
+            ``"af"``.
+
+        Returns
+        -------
+        list of hingeless.jets.Jet
+            The lag, flap (and torsion) rows, values (P, rows), blocks (P or 1, D, rows).
+        """
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        P = q.shape[0]
+        theta = np.broadcast_to(np.asarray(theta, dtype=float), (P,))[:, None]
+        inflow = np.broadcast_to(np.asarray(inflow, dtype=float), (P,))[:, None]
+        one = np.ones((1, 1, 1))
+        theta = Jet(theta, {"th": one} if "th" in blocks else {})
+        inflow = Jet(inflow, {"lam": one} if "lam" in blocks else {})
+        if qd is not None:
+            qd = np.atleast_2d(np.asarray(qd, dtype=float))
+        fields = self._jet_fields(q, qd, blocks)
+        rate_blocks = any(key in blocks for key in ("dv", "dw", "df"))
+        acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
+        return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
+                          accelerating=acceleration_blocks)
+
+    def _jet_matrix(self, rows, keys, batch):
+        """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""
+        widths = {"qv": self.nb, "qw": self.nb, "qf": self.nt, "dv": self.nb, "dw": self.nb,
+                  "df": self.nt, "av": self.nb, "aw": self.nb, "af": self.nt, "lam": 1,
+                  "th": 1}
+        total = sum(widths[k] for k in keys)
+        out = np.zeros((batch, self.size, total))
+        start = 0
+        for r in rows:
+            width = r.width
+            column = 0
+            for key in keys:
+                a = r.blocks.get(key)
+                if a is not None:
+                    out[:, start:start + width, column:column + widths[key]] = \
+                        a.transpose(0, 2, 1)
+                column += widths[key]
+            start += width
+        return out
+
+    def linearization(self, q, theta, inflow, *, with_theta: bool = False) -> Linearization:
+        """Exact linearization of P operating points in one jet pass.
+
+        Parameters
+        ----------
+        q : array_like, shape (P, n) or (n,)
+            Coordinates [-].
+        theta, inflow : float or array_like, shape (P,)
+            Pitch [rad] and inflow [ΩR], held fixed in the perturbation.
+        with_theta : bool
+            Also carry ∂R/∂θ (for the continuation tangent).
+
+        Returns
+        -------
+        Linearization
+            R(q, 0, 0), K, ∂R/∂λ, ∂R/∂θ (None unless ``with_theta``), C and M, each with a
+            leading batch axis of P.
+        """
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        P = q.shape[0]
+        coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
+        rate = ("dv", "dw", "df") if self.nt else ("dv", "dw")
+        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        blocks = set(coordinate + rate + acceleration + ("lam",) + (("th",) if with_theta
+                                                                    else ()))
+        rows = self.jet_rows(q, theta, inflow, blocks=blocks)
+        residual = np.concatenate([np.broadcast_to(r.value, (P, r.width)) for r in rows],
+                                  axis=1)
+        columns = self._jet_matrix(rows, ("lam", "th") if with_theta else ("lam",), P)
+        return Linearization(
+            residual=residual,
+            stiffness=self._jet_matrix(rows, coordinate, P),
+            inflow_column=columns[:, :, 0],
+            theta_column=columns[:, :, 1] if with_theta else None,
+            damping=self._jet_matrix(rows, rate, P),
+            mass=self._jet_matrix(rows, acceleration, P),
+        )
 
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).
@@ -432,17 +591,17 @@ class BladeEquations:
         residual : ndarray, shape (n + 1,)
             (R(q, 0, 0), inflow balance); the inflow row is λ itself in vacuo.
         jacobian : ndarray, shape (n + 1, n + 1)
-            Exact (complex-step) derivatives.
+            Exact derivatives (one jet pass, :meth:`jet_rows`).
         """
         n = self.size
-        h = COMPLEX_STEP
-        eye = np.eye(n + 1) * (1j * h)
-        z = np.concatenate([q, [inflow]]) + eye  # row k perturbs unknown k
-        qs, lams = z[:, :n], z[:, n]
-        rows = self.residual(qs, theta=theta, inflow=lams)
-        full = np.concatenate([rows, self._inflow_row(qs, theta, lams)[:, None]], axis=1)
-        jac = full.imag.T / h
-        return full[0].real, jac
+        q = np.asarray(q, dtype=float)
+        coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
+        rows = self.jet_rows(q[None], theta, inflow, blocks=set(coordinate + ("lam",)))
+        jac = np.empty((n + 1, n + 1))
+        jac[:n] = self._jet_matrix(rows, coordinate + ("lam",), 1)[0]
+        jac[n] = self._inflow_row_derivatives(inflow)[0][0]
+        residual = np.concatenate([r.value[0] for r in rows])
+        return np.append(residual, self._inflow_row(q, theta, inflow)), jac
 
     def linearize(self, q, theta, inflow, *, with_inflow: bool = False):
         """Mass, damping and stiffness matrices about a state, at fixed inflow.
@@ -456,49 +615,31 @@ class BladeEquations:
         inflow : float
             Inflow λ, held fixed in the perturbation (no dynamic inflow) [ΩR].
         with_inflow : bool
-            Also return ∂R/∂λ, from the same batch as K (one more row).
+            Also return ∂R/∂λ, from the same pass.
 
         Returns
         -------
         mass, damping, stiffness : ndarray, shape (n, n)
             :math:`\\partial R/\\partial\\ddot q`, :math:`\\partial R/\\partial\\dot q`,
-            :math:`\\partial R/\\partial q` at :math:`\\dot q = \\ddot q = 0`.
+            :math:`\\partial R/\\partial q` at :math:`\\dot q = \\ddot q = 0`, exact (one jet
+            pass, :meth:`linearization`).
         inflow_column : ndarray, shape (n,)
             :math:`\\partial R/\\partial\\lambda`, only with ``with_inflow``.
         """
-        n = self.size
-        h = COMPLEX_STEP
-        q = np.asarray(q, dtype=float)
-        eye = np.eye(n) * (1j * h)
-        # Three evaluations, each perturbing one argument; the unperturbed ones are shared by
-        # the whole batch (broadcast), so each costs about one batch of n.
+        lin = self.linearization(np.asarray(q, dtype=float)[None], theta, inflow)
         if with_inflow:
-            qs = np.vstack([q + eye, q + 0j])
-            lams = np.append(np.full(n, inflow + 0j), inflow + 1j * h)
-            rows = self.residual(qs, theta=theta, inflow=lams).imag / h
-            stiffness, inflow_column = rows[:n].T, rows[n]
-        else:
-            stiffness = self.residual(q + eye, theta=theta, inflow=inflow).imag.T / h
-        # R is a quadratic polynomial in q̇ (docs/theory.md §11), so the central difference
-        # with a unit step is exact: the even part cancels, in cheaper real arithmetic.
-        unit = np.eye(n)
-        rows = self.residual(q, np.vstack([unit, -unit]), theta=theta, inflow=inflow)
-        damping = 0.5 * (rows[:n] - rows[n:]).T
-        mass, _ = self.mass_and_force(q, None, theta=theta, inflow=inflow)
-        if with_inflow:
-            return mass, damping, stiffness, inflow_column
-        return mass, damping, stiffness
+            return lin.mass[0], lin.damping[0], lin.stiffness[0], lin.inflow_column[0]
+        return lin.mass[0], lin.damping[0], lin.stiffness[0]
 
     def mass_and_force(self, q, qd=None, *, theta, inflow):
-        """M(q, q̇) = ∂R/∂q̈ and R(q, q̇, 0), from one real batch of n + 1 rows.
-
-        R is linear in q̈, so column k of M is R(q, q̇, e_k) − R(q, q̇, 0), exact up to the
-        rounding of the q̈-free part (relative 1e-16); no complex step is needed.
-        """
-        n = self.size
-        unit = np.vstack([np.eye(n), np.zeros(n)])
-        rows = self.residual(q, qd, unit, theta=theta, inflow=inflow)
-        return (rows[:n] - rows[n]).T, rows[n]
+        """M(q, q̇) = ∂R/∂q̈ and R(q, q̇, 0), from one jet pass (R is linear in q̈)."""
+        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        q = np.asarray(q, dtype=float)
+        rows = self.jet_rows(q[None], theta, inflow,
+                             None if qd is None else np.asarray(qd, dtype=float)[None],
+                             blocks=set(acceleration))
+        force = np.concatenate([r.value[0] for r in rows])
+        return self._jet_matrix(rows, acceleration, 1)[0], force
 
     def static_jacobian_from(self, stiffness, inflow_column, q, theta, inflow):
         """The static Jacobian in z = (q, λ) assembled from K and ∂R/∂λ of a linearization."""
@@ -506,10 +647,25 @@ class BladeEquations:
         jac = np.empty((n + 1, n + 1))
         jac[:n, :n] = stiffness
         jac[:n, n] = inflow_column
-        h = COMPLEX_STEP
-        z = np.concatenate([q, [inflow]]) + np.eye(n + 1) * (1j * h)
-        jac[n] = self._inflow_row(z[:, :n], theta, z[:, n]).imag / h
+        jac[n] = self._inflow_row_derivatives(inflow)[0][0]
         return jac
+
+    def static_jacobians(self, lin: Linearization, inflow):
+        """Static Jacobians (P, n + 1, n + 1) and ∂/∂θ of the static residual (P, n + 1)
+        of a batched :class:`Linearization` (with ``theta_column`` for the latter)."""
+        n = self.size
+        P = lin.stiffness.shape[0]
+        jac = np.empty((P, n + 1, n + 1))
+        jac[:, :n, :n] = lin.stiffness
+        jac[:, :n, n] = lin.inflow_column
+        row, row_theta = self._inflow_row_derivatives(inflow)
+        jac[:, n] = row
+        dtheta = None
+        if lin.theta_column is not None:
+            dtheta = np.empty((P, n + 1))
+            dtheta[:, :n] = lin.theta_column
+            dtheta[:, n] = row_theta
+        return jac, dtheta
 
     # ------------------------------------------------------------------ outputs
     def tip(self, q):

@@ -1,0 +1,255 @@
+"""Forward-mode derivative-carrying numbers ("jets") for the residual.
+
+A :class:`Jet` is a field at the quadrature nodes together with its exact first derivatives
+in a few named directions. The residual of :class:`hingeless.equations.BladeEquations` is
+written once, with ordinary arithmetic and the small helpers of this module
+(:func:`sin_cos`, :func:`integrals`, :func:`zeros_like`); evaluated on plain arrays it is the
+residual, evaluated on jets it also gives its derivatives: the stiffness K = ∂R/∂q,
+∂R/∂λ, ∂R/∂θ, the damping C = ∂R/∂q̇ and the mass M = ∂R/∂q̈ in one pass, for a batch of
+operating points at once.
+
+Layout. A value is an array of the plain residual's layout, ``(batch, G)`` (or anything
+that broadcasts to it, e.g. ``(batch, 1)``), or None for an exact zero. Each derivative
+*block* (``"qv"``, ``"qw"``, ``"qf"``: the lag, flap and torsion coordinates; ``"lam"``,
+``"th"``; ``"dv"``, ``"dw"``, ``"df"``: their rates; ``"av"``, ``"aw"``, ``"af"``: their
+accelerations) is an array ``(batch or 1, D, G)``: D directions of the block at each node.
+A block a field does not depend on is absent, so a rate field about q̇ = 0 has value None
+and only its own block, and the product of two rate fields has neither value nor blocks:
+the second-order terms in the rates drop out exactly, with no arithmetic.
+
+A plain ndarray operand with two dimensions is read in the value layout (a per-point
+constant ``(batch, 1)`` or a field ``(batch, G)``) and is broadcast over the D axis of the
+blocks; one with fewer dimensions (a ``(G,)`` field or a scalar) broadcasts as it is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["Jet", "ZERO", "sin_cos", "integrals", "zeros_like", "is_jet"]
+
+
+def _spread(array):
+    """An operand of the value layout, broadcastable against the (batch, D, G) blocks."""
+    if isinstance(array, np.ndarray) and array.ndim == 2:
+        return array[:, None, :]
+    return array
+
+
+def _rmat(array, matrix):
+    """``array @ matrix`` over the last axis, as one 2-D product."""
+    shape = array.shape
+    return (array.reshape(-1, shape[-1]) @ matrix).reshape(shape[:-1] + (matrix.shape[1],))
+
+
+class Jet:
+    """A field and its first derivatives in named blocks of directions.
+
+    Parameters
+    ----------
+    value : ndarray or None
+        The value, in the plain layout (batch, G); None for an exact zero.
+    blocks : dict
+        Block name -> derivative array (batch or 1, D, G).
+    """
+
+    __slots__ = ("value", "blocks")
+    __array_ufunc__ = None  # ndarray (op) Jet -> the Jet's reflected operator
+
+    def __init__(self, value, blocks):
+        self.value = value
+        self.blocks = blocks
+
+    # ------------------------------------------------------------------ arithmetic
+    def __add__(self, other):
+        if isinstance(other, Jet):
+            if other.value is None:
+                value = self.value
+            elif self.value is None:
+                value = other.value
+            else:
+                value = self.value + other.value
+            blocks = dict(self.blocks)
+            for key, b in other.blocks.items():
+                a = blocks.get(key)
+                blocks[key] = b if a is None else a + b
+            return Jet(value, blocks)
+        if isinstance(other, float) and other == 0.0:
+            return self
+        return Jet(other if self.value is None else self.value + other, self.blocks)
+
+    __radd__ = __add__
+
+    def __neg__(self):
+        return Jet(None if self.value is None else -self.value,
+                   {key: -a for key, a in self.blocks.items()})
+
+    def __sub__(self, other):
+        if isinstance(other, Jet):
+            if other.value is None:
+                value = self.value
+            elif self.value is None:
+                value = -other.value
+            else:
+                value = self.value - other.value
+            blocks = dict(self.blocks)
+            for key, b in other.blocks.items():
+                a = blocks.get(key)
+                blocks[key] = -b if a is None else a - b
+            return Jet(value, blocks)
+        if isinstance(other, float) and other == 0.0:
+            return self
+        return Jet(-other if self.value is None else self.value - other, self.blocks)
+
+    def __rsub__(self, other):  # other - self, other not a jet
+        blocks = {key: -a for key, a in self.blocks.items()}
+        return Jet(other if self.value is None else other - self.value, blocks)
+
+    def __mul__(self, other):
+        if isinstance(other, Jet):
+            blocks = {}
+            if other.value is not None:
+                ov = _spread(other.value)
+                for key, a in self.blocks.items():
+                    blocks[key] = a * ov
+            if self.value is not None:
+                sv = _spread(self.value)
+                for key, b in other.blocks.items():
+                    a = blocks.get(key)
+                    blocks[key] = sv * b if a is None else a + sv * b
+            value = None if (self.value is None or other.value is None) \
+                else self.value * other.value
+            return Jet(value, blocks)
+        if isinstance(other, float):
+            if other == 0.0:
+                return ZERO
+            if other == 1.0:
+                return self
+        spread = _spread(other)
+        return Jet(None if self.value is None else self.value * other,
+                   {key: a * spread for key, a in self.blocks.items()})
+
+    def __rmul__(self, other):  # other * self, other not a jet (same rounding order)
+        if isinstance(other, float):
+            if other == 0.0:
+                return ZERO
+            if other == 1.0:
+                return self
+        spread = _spread(other)
+        return Jet(None if self.value is None else other * self.value,
+                   {key: spread * a for key, a in self.blocks.items()})
+
+    def __truediv__(self, other):
+        if isinstance(other, Jet):
+            ov = _spread(other.value)
+            if self.value is None:
+                return Jet(None, {key: a / ov for key, a in self.blocks.items()})
+            value = self.value / other.value
+            blocks = {key: a / ov for key, a in self.blocks.items()}
+            ratio = _spread(value)
+            for key, b in other.blocks.items():
+                a = blocks.get(key)
+                term = (ratio * b) / ov
+                blocks[key] = -term if a is None else a - term
+            return Jet(value, blocks)
+        spread = _spread(other)
+        return Jet(None if self.value is None else self.value / other,
+                   {key: a / spread for key, a in self.blocks.items()})
+
+    def __rtruediv__(self, other):  # other / self, other not a jet
+        value = other / self.value
+        factor = _spread(-value / self.value)
+        return Jet(value, {key: a * factor for key, a in self.blocks.items()})
+
+    # ------------------------------------------------------------------ functions
+    def integral(self, matrix):
+        """``self @ matrix`` along the node axis (a quadrature or an integral operator)."""
+        value = None if self.value is None else self.value @ matrix
+        return Jet(value, {key: _rmat(a, matrix) for key, a in self.blocks.items()})
+
+    def sin_cos(self):
+        """(sin, cos) of the jet."""
+        angle = np.zeros((1, 1)) if self.value is None else self.value
+        s, c = np.sin(angle), np.cos(angle)
+        s3, c3 = _spread(s), _spread(c)
+        return (Jet(s, {key: a * c3 for key, a in self.blocks.items()}),
+                Jet(c, {key: -(a * s3) for key, a in self.blocks.items()}))
+
+    def block(self, key, batch, width):
+        """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""
+        a = self.blocks.get(key)
+        if a is None:
+            return np.zeros((batch, width, self.width))
+        return np.broadcast_to(a, (batch,) + a.shape[1:])
+
+    @property
+    def width(self):
+        """Number of nodes (or rows) G of the field."""
+        if self.value is not None:
+            return self.value.shape[-1]
+        return next(iter(self.blocks.values())).shape[-1]
+
+
+ZERO = Jet(None, {})
+"""The exact zero jet."""
+
+
+def is_jet(value) -> bool:
+    """True for a :class:`Jet`."""
+    return isinstance(value, Jet)
+
+
+def sin_cos(angle):
+    """sin and cos of a plain (real or complex) array or a jet.
+
+    numpy's complex sine is several times slower than the real one; for z = a + ib,
+    sin z = sin a cosh b + i cos a sinh b and cos z = cos a cosh b - i sin a sinh b exactly.
+    """
+    if isinstance(angle, Jet):
+        return angle.sin_cos()
+    if not np.iscomplexobj(angle):
+        return np.sin(angle), np.cos(angle)
+    a, b = angle.real, angle.imag
+    sa, ca = np.sin(a), np.cos(a)
+    cb, sb = np.cosh(b), np.sinh(b)
+    return sa * cb + 1j * (ca * sb), ca * cb - 1j * (sa * sb)
+
+
+def times(array, matrix):
+    """``array @ matrix`` for a real matrix: a jet's integral, a complex array as two real
+    products."""
+    if isinstance(array, Jet):
+        return array.integral(matrix)
+    array = np.atleast_2d(array)
+    if not np.iscomplexobj(array):
+        return array @ matrix
+    rows = array.shape[0]
+    both = np.concatenate([array.real, array.imag], axis=0) @ matrix
+    return both[:rows] + 1j * both[rows:]
+
+
+def integrals(arrays, matrix):
+    """``[a @ matrix for a in arrays]``; plain arrays (which may differ in rows) as one
+    product, jets one by one."""
+    if any(isinstance(a, Jet) for a in arrays):
+        return [times(a, matrix) for a in arrays]
+    rows = [a.shape[0] for a in arrays]
+    if any(np.iscomplexobj(a) for a in arrays):
+        stacked = np.concatenate([a.real for a in arrays] + [np.imag(a) for a in arrays])
+        product = stacked @ matrix
+        half = sum(rows)
+        product = product[:half] + 1j * product[half:]
+    else:
+        product = np.concatenate(arrays) @ matrix
+    out, start = [], 0
+    for r in rows:
+        out.append(product[start:start + r])
+        start += r
+    return out
+
+
+def zeros_like(value):
+    """An exact zero of the kind of ``value`` (the zero jet for a jet)."""
+    if isinstance(value, Jet):
+        return ZERO
+    return np.zeros_like(value)
