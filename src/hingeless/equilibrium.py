@@ -203,7 +203,8 @@ def _solve(equations, theta, q0, lam0, max_iterations=MAX_ITERATIONS, jacobian=N
 
 
 def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
-                     history=None, jacobian=None, max_halvings: int = 8) -> list[Equilibrium]:
+                     history=None, jacobian=None, max_halvings: int = 8,
+                     tangents=None) -> list[Equilibrium]:
     """Equilibria along a sequence of pitch angles, by continuation.
 
     Each solve starts from a polynomial extrapolation through up to three previous solutions
@@ -223,6 +224,9 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
         Static Jacobian at the last known solution.
     max_halvings : int
         Step halvings allowed for one step.
+    tangents : list of ndarray or None, optional
+        Exact path tangents dz/dθ of the ``history`` solutions (None where unknown): with
+        two, the start is their cubic Hermite extrapolation (see :func:`predict`).
 
     Returns
     -------
@@ -239,11 +243,13 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
     if history is None:
         history = [] if start is None else [start]
     history = list(history)[-3:]
+    tangents = ([None] * len(history) if tangents is None else list(tangents))[-len(history):] \
+        if history else []
     for theta in thetas:
         target = theta
         depth = 0
         while True:
-            q0, lam0 = _extrapolate(equations, target, history)
+            q0, lam0 = _extrapolate(equations, target, history, tangents)
             try:
                 solution, jacobian = _solve(equations, target, q0, lam0, jacobian=jacobian)
             except ConvergenceError:
@@ -253,6 +259,7 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
                 target = 0.5 * (history[-1].theta + target)
                 continue
             history = (history + [solution])[-3:]
+            tangents = (tangents + [None])[-3:]
             if target == theta:
                 break
             target, depth = theta, 0
@@ -260,21 +267,57 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
     return results
 
 
-def _extrapolate(equations, theta, history):
-    """Starting (q, λ) at θ: Lagrange extrapolation through the recent solutions."""
+def _extrapolate(equations, theta, history, tangents=()):
+    """Starting (q, λ) at θ: :func:`predict` from the recent solutions."""
     if not history:
         return np.zeros(equations.size), equations.initial_inflow(theta)
-    points = [e for e in history if e.theta != theta]
-    if not points or len({e.theta for e in points}) < len(points):
-        points = history[-1:]
-    z = np.zeros(equations.size + 1)
-    for i, ei in enumerate(points):
-        weight = 1.0
-        for j, ej in enumerate(points):
-            if j != i:
-                weight *= (theta - ej.theta) / (ei.theta - ej.theta)
-        z += weight * np.append(ei.coordinates, ei.inflow)
+    z = predict(theta, [e.theta for e in history],
+                [np.append(e.coordinates, e.inflow) for e in history], tangents)
     return z[:-1], z[-1]
+
+
+def predict(theta, thetas, states, tangents=()):
+    """Continuation predictor at θ from solved states (oldest first).
+
+    The cubic Hermite extrapolation through the last two states and their exact tangents
+    dz/dθ when both are known; the first-order Taylor step from a single state with its
+    tangent; otherwise the Lagrange extrapolation through the states (up to three). Works
+    on one state (n + 1,) or a batch (P, n + 1) alike, with the same arithmetic.
+
+    Parameters
+    ----------
+    theta : float
+        Target pitch [rad].
+    thetas : sequence of float
+        Pitch of each state [rad].
+    states : sequence of ndarray
+        z = (q, λ) of each state.
+    tangents : sequence of ndarray or None
+        dz/dθ of each state (None where unknown), aligned with ``states``.
+    """
+    tangents = list(tangents) + [None] * (len(states) - len(tangents))
+    if len(states) >= 2 and tangents[-1] is not None and tangents[-2] is not None \
+            and thetas[-1] != thetas[-2]:
+        t0, t1 = thetas[-2], thetas[-1]
+        width = t1 - t0
+        t = (theta - t0) / width
+        t2, t3 = t * t, t * t * t
+        return ((2.0 * t3 - 3.0 * t2 + 1.0) * states[-2] + ((t3 - 2.0 * t2 + t) * width)
+                * tangents[-2] + (-2.0 * t3 + 3.0 * t2) * states[-1]
+                + ((t3 - t2) * width) * tangents[-1])
+    if len(states) == 1 and tangents[-1] is not None:
+        return states[-1] + (theta - thetas[-1]) * tangents[-1]
+    points = [k for k, t in enumerate(thetas) if t != theta]
+    if not points or len({thetas[k] for k in points}) < len(points):
+        points = [len(states) - 1]
+    z = 0.0
+    for i in points:
+        weight = 1.0
+        for j in points:
+            if j != i:
+                weight *= (theta - thetas[j]) / (thetas[i] - thetas[j])
+        z = z + weight * states[i]
+    return z
 
 
 def continuation_path(targets, step: float = CONTINUATION_STEP):

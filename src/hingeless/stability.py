@@ -117,6 +117,8 @@ class Stability:
     roots: tuple = field(repr=False)
     static_jacobian: np.ndarray | None = field(default=None, repr=False)
     """Exact Jacobian of the static problem in (q, λ) at the equilibrium (for continuation)."""
+    tangent: np.ndarray | None = field(default=None, repr=False)
+    """Exact dz/dθ of the equilibrium path z = (q, λ) (for the Hermite predictor)."""
 
     @property
     def theta(self) -> float:
@@ -200,8 +202,16 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
     return values[order], vectors[:, order], fractions[order]
 
 
-def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium):
+def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
+                    tangent: bool = False):
     """Linearization, eigen-analysis and static Jacobian at an equilibrium (no records).
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    equilibrium : Equilibrium
+    tangent : bool
+        Also return the path tangent dz/dθ = −J⁻¹ ∂(R, inflow row)/∂θ (same jet pass).
 
     Returns
     -------
@@ -209,16 +219,30 @@ def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium):
     eigenvalues, modes, fractions : ndarray
         As :func:`eigen_analysis`.
     static_jacobian : ndarray
-        Exact Jacobian of the static problem in (q, λ), for continuation.
+        Exact Jacobian J of the static problem in (q, λ), for continuation.
+    tangent : ndarray, shape (n + 1,)
+        Only with ``tangent``.
     """
     q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    mass, damping, stiffness, inflow_column = equations.linearize(q, theta, lam,
-                                                                  with_inflow=True)
+    lin = equations.linearization(q, theta, lam, with_theta=True)
+    mass, damping, stiffness = lin.mass[0], lin.damping[0], lin.stiffness[0]
     values, modes, fractions = eigen_analysis(
         mass, damping, stiffness, equations.structural_mass, equations.directions
     )
-    jacobian = equations.static_jacobian_from(stiffness, inflow_column, q, theta, lam)
-    return mass, damping, stiffness, values, modes, fractions, jacobian
+    jacobians, dtheta = equations.static_jacobians(lin, lam)
+    jacobian = jacobians[0]
+    if not tangent:
+        return mass, damping, stiffness, values, modes, fractions, jacobian
+    return (mass, damping, stiffness, values, modes, fractions, jacobian,
+            path_tangent(jacobian, dtheta[0]))
+
+
+def path_tangent(jacobian, dtheta):
+    """dz/dθ = −J⁻¹ ∂F/∂θ of the static problem F(z, θ) = 0 (None if J is singular)."""
+    try:
+        return -np.linalg.solve(jacobian, dtheta)
+    except np.linalg.LinAlgError:
+        return None
 
 
 def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
@@ -233,8 +257,8 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     -------
     Stability
     """
-    mass, damping, stiffness, values, modes, fractions, jacobian = linear_analysis(
-        equations, equilibrium
+    mass, damping, stiffness, values, modes, fractions, jacobian, tangent = linear_analysis(
+        equations, equilibrium, tangent=True
     )
     roots = []
     for value, frac in zip(values, fractions):
@@ -247,7 +271,7 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     return Stability(
         equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
         eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
-        static_jacobian=jacobian,
+        static_jacobian=jacobian, tangent=tangent,
     )
 
 
@@ -255,8 +279,10 @@ def continue_equilibrium(equations: BladeEquations, theta: float, history) -> Eq
     """Equilibrium at θ continued from up to three solved neighbours, oldest first.
 
     The neighbours are any objects with ``theta``, ``equilibrium`` and ``static_jacobian``
-    (a :class:`Stability`, for example). The start is a Lagrange extrapolation of their
-    solutions and their static Jacobian extrapolated linearly in θ (see ``_newton``).
+    (and optionally ``tangent``; a :class:`Stability`, for example). The start is the
+    cubic Hermite extrapolation through the last two solutions and their exact tangents
+    (Lagrange through the solutions where tangents are missing) and their static Jacobian
+    extrapolated linearly in θ (see ``_newton``).
     """
     jacobian = None
     if history:
@@ -266,6 +292,7 @@ def continue_equilibrium(equations: BladeEquations, theta: float, history) -> Eq
             jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)
     return solve_equilibria(
         equations, [theta], history=[st.equilibrium for st in history], jacobian=jacobian,
+        tangents=[getattr(st, "tangent", None) for st in history],
     )[0]
 
 

@@ -492,13 +492,16 @@ class _Solved:
     modes: np.ndarray
     fractions: np.ndarray
     static_jacobian: np.ndarray
+    tangent: np.ndarray | None = None
 
 
 def _analyze(equations, equilibrium) -> _Solved:
     """:func:`hingeless.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
-    _, _, _, values, modes, fractions, jacobian = linear_analysis(equations, equilibrium)
-    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian)
+    _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
+        equations, equilibrium, tangent=True)
+    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian,
+                   tangent)
 
 
 def _continue(equations, theta, history):
