@@ -132,6 +132,8 @@ class BladeEquations:
         self.aero = SectionCoefficients.from_blade(blade, options.aero)
         self.has_aero = blade.lock_number > 0.0
         self.thrust_factor = THRUST_FACTOR[options.inflow]
+        self.solidity = float(blade.solidity)
+        self.lift_slope = float(blade.lift_slope)
         self.coupling = float(blade.coupling)
         self.coupling_model = options.resolved_coupling_model
         # "axes": principal axes at R̄θ + φ with the full pitched stiffness (the compliance
@@ -449,9 +451,8 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
-        return inflow_residual(
-            inflow, pitch_75, self.blade.solidity, self.blade.lift_slope, self.thrust_factor
-        )
+        return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
+                               self.thrust_factor)
 
     def initial_inflow(self, theta: float) -> float:
         """Closed-form inflow of the undeformed blade at pitch θ [ΩR] (0 in vacuo)."""
@@ -477,10 +478,10 @@ class BladeEquations:
         if not self.has_aero:
             rows[:, n] = 1.0
             return rows, 0.0
-        sa = self.blade.solidity * self.blade.lift_slope
-        k = self.thrust_factor
+        sa = np.asarray(self.solidity * self.lift_slope)  # per point in a stack
+        k = np.asarray(self.thrust_factor)
         if self.nt:
-            rows[:, 2 * nb:n] = -0.5 * sa * k * self.basis.twist_75
+            rows[:, 2 * nb:n] = -0.5 * (sa * k)[..., None] * self.basis.twist_75
         rows[:, n] = 4.0 * np.abs(inflow) + 0.25 * sa
         return rows, -0.5 * sa * k
 

@@ -538,13 +538,6 @@ def eigen_point(case: Case, thetas) -> dict:
         coordinates per direction); ``message`` (empty when every θ converged).
     """
     thetas = [float(t) for t in thetas]
-    count = len(thetas)
-    record = {
-        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
-        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
-        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
-        "converged": np.zeros(count, dtype=bool), "message": "",
-    }
     message = ""
     solved = []  # Stability along the tracked part of the path
     try:
@@ -563,6 +556,18 @@ def eigen_point(case: Case, thetas) -> dict:
     except ParameterError as exc:  # e.g. a rigid blade whose flap frequency is <= 1
         message = _message(exc)
         equations, start, targets = None, 0, []
+    return _eigen_record(equations, thetas, solved, message, start, targets)
+
+
+def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
+    """The record of :func:`eigen_point` from the solved tracked part of the path."""
+    count = len(thetas)
+    record = {
+        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
+        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
+        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
+        "converged": np.zeros(count, dtype=bool), "message": "",
+    }
     record["message"] = message
     reached = [t for t, index in enumerate(targets) if index - start < len(solved)]
     if not reached:
@@ -684,13 +689,74 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
         One record per grid point (``eigen_point`` or ``critical_point``) with its flat
         index under ``"point"``.
     """
+    if not spec.critical:
+        return eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                            spec.thetas)
     out = []
     for flat in spec.chunk_range(index):
-        case = spec.point_case(flat)
-        if spec.critical:
-            record = critical_point(case, spec.theta_range)
-        else:
-            record = eigen_point(case, spec.thetas)
+        record = critical_point(spec.point_case(flat), spec.theta_range)
+        record["point"] = flat
+        out.append(record)
+    return out
+
+
+def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
+    """:func:`eigen_point` of several cases, carried along the θ path in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.lockstep.structure_key`)
+    are continued together (:class:`hingeless.lockstep.LockstepPath`); a point alone in
+    its structure, or one that cannot be built, goes through :func:`eigen_point`. The
+    results equal :func:`eigen_point`'s to rounding (batched matrix products round
+    differently; eigenvalues within 1e-10 relative).
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    thetas : sequence of float
+        Ascending pitch angles [rad].
+    lockstep : bool
+        False: every point by :func:`eigen_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from .lockstep import LockstepPath, structure_key
+
+    thetas = [float(t) for t in thetas]
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        try:
+            equations = build_equations(case) if lockstep else None
+        except ParameterError:
+            equations = None
+        if equations is None:
+            records[flat] = eigen_point(case, thetas)
+            continue
+        groups.setdefault(structure_key(equations), []).append((flat, case, equations))
+    path, start, targets = _theta_path(thetas)
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _ = members[0]
+            records[flat] = eigen_point(case, thetas)
+            continue
+        equations = [m[2] for m in members]
+        runner = LockstepPath(equations)
+
+        def fallback(p, theta, history):
+            return _continue(equations[p], theta, history)
+
+        solved, errors = runner.run(path, _Solved, fallback, _FAILURES)
+        for (flat, _, eqs), points_solved, error in zip(members, solved, errors):
+            message = "" if error is None else _message(error)
+            records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
+                                          targets)
+    out = []
+    for flat, _ in points:
+        record = records[flat]
         record["point"] = flat
         out.append(record)
     return out
@@ -1208,4 +1274,4 @@ def load(path) -> "Any":
     return xr.load_dataset(Path(path), engine=_engine())
 
 
-__all__ += ["load", "connect", "eigen_point", "critical_point", "assemble", "PARAMETER_UNITS"]
+__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "assemble", "PARAMETER_UNITS"]
