@@ -14,7 +14,7 @@ from hingeless.cli import app
 distributed = pytest.importorskip("distributed")
 
 EIGEN = dict(case="seed-eq15", grid={"lambda_lag": [0.05, 0.1, 0.15], "kappa": [0.001, 0.002]},
-             theta=np.linspace(0.0, 0.3, 4), modes=2, chunk_points=1)
+             theta=np.linspace(0.0, 0.3, 4), modes=2, chunk_points=3)  # in lockstep
 CRITICAL = dict(case="seed-eq15", grid={"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]},
                 critical=True, theta_range=(0.0, 0.2), modes=2, chunk_points=1)
 

@@ -2,9 +2,11 @@
 points, the Dataset's contents and units, the ``sweep`` command and the plots.
 
 Every grid point of an eigenvalue sweep is the continuation of
-:func:`hingeless.stability.sweep` along the same θ path, so its equilibrium and its
-eigenvalues are bit for bit those of the single-point pipeline (and of
-:func:`hingeless.stability.analyze` at that equilibrium); θ_crit at a grid point is
+:func:`hingeless.stability.sweep` along the same θ path: a chunk of one point is bit for bit
+the single-point pipeline (and :func:`hingeless.stability.analyze` at that equilibrium); the
+points of a larger chunk go along θ in lockstep (:mod:`hingeless.lockstep`), equal to it to
+rounding (1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a
+grid point is
 :func:`hingeless.stability.critical_pitch` of that point's case, exactly.
 """
 
@@ -141,7 +143,7 @@ def test_spec_digest_changes_with_the_case_and_the_grid():
 def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
     case = resolve_case("seed-eq15", modes=3)
     thetas = [0.0, 0.08, 0.2]
-    ds = sweeps.sweep(case, {"kappa": [0.001, 0.0018]}, theta=thetas)
+    ds = sweeps.sweep(case, {"kappa": [0.001, 0.0018]}, theta=thetas, chunk_points=1)
     path, start, targets = sweeps._theta_path(tuple(thetas))
     for kappa in (0.001, 0.0018):
         eqs = build_equations(case.replace(kappa=kappa))
@@ -167,6 +169,28 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
                 assert point.label.values[t, j] == root.label
                 assert point.mixed.values[t, j] == root.mixed
                 assert point.fraction.values[t, j].tolist() == list(root.fractions.values())
+
+
+@pytest.mark.parametrize("settings", [dict(), dict(aero="steady", coupling_model="compliance"),
+                                      dict(model="rigid", flap_frequency=1.15,
+                                           lag_frequency=0.7)])
+def test_lockstep_points_equal_the_single_point_pipeline(settings):
+    """A chunk in lockstep against each point alone: 1e-10 relative, same iterations."""
+    case = resolve_case("seed-eq15", modes=3, **settings)
+    thetas = [0.0, 0.1, 0.25]
+    grid = {"lambda_lag": [0.05, 0.12], "precone": [0.0, 0.05]}
+    if settings.get("model") == "rigid":
+        grid = {"lag_frequency": [0.6, 0.8], "coupling": [0.0, 0.5]}
+    ds = sweeps.sweep(case, grid, theta=thetas, chunk_points=4)
+    single = sweeps.sweep(case, grid, theta=thetas, chunk_points=1)
+    for name in ("frequency", "decay_rate", "fraction", "tip_flap", "tip_lag", "tip_twist",
+                 "induced_inflow"):
+        a, b = ds[name].values, single[name].values
+        assert np.array_equal(np.isnan(a), np.isnan(b)), name
+        scale = np.nanmax(np.abs(b))
+        assert np.nanmax(np.abs(a - b)) <= 1e-10 * scale, name
+    assert np.array_equal(ds.iterations.values, single.iterations.values)
+    assert np.array_equal(ds.label.values, single.label.values)
 
 
 def test_critical_grid_equals_critical_pitch_per_point():

@@ -389,10 +389,18 @@ class SweepSpec:
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+LOCKSTEP_CHUNK = 32
+"""Grid points per chunk of a large eigenvalue sweep: carried along θ in lockstep
+(:mod:`hingeless.lockstep`); above ~32 the batched arrays fall out of cache."""
+
+
 def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
-    """Grid points per chunk: about a second of work, and at least ~16 chunks if possible."""
-    target = 2 if critical else max(1, -(-256 // max(path_points, 1)))
-    return max(1, min(target, -(-size // 16)))
+    """Grid points per chunk: θ_crit sweeps about a second of work and at least ~16
+    chunks if possible; eigenvalue sweeps up to :data:`LOCKSTEP_CHUNK` points in lockstep
+    and at least ~4 chunks."""
+    if critical:
+        return max(1, min(2, -(-size // 16)))
+    return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
 
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
