@@ -7,7 +7,8 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.stability.critical_pitch`.
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.critical.scan_critical_pitch`
+  (the crossing of :func:`hingeless.stability.critical_pitch`, with fewer analyses).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -40,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .critical import scan_critical_pitch
 from .equations import DIRECTIONS
 from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, ParameterError
@@ -48,7 +50,6 @@ from .stability import (
     MIXED_THRESHOLD,
     UNSTABLE_TOLERANCE,
     continue_equilibrium,
-    critical_pitch,
     linear_analysis,
 )
 from .store import StoreError, SweepStore, write_netcdf
@@ -640,7 +641,10 @@ def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
 
 
 def critical_point(case: Case, theta_range) -> dict:
-    """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
+    """θ_crit of one case by :func:`hingeless.critical.scan_critical_pitch`, as plain values.
+
+    The same crossing as :func:`hingeless.stability.critical_pitch` with about half the
+    analyses, eigenvalues only; θ_crit agrees with it to the refinement tolerance (1e-8 rad).
 
     Parameters
     ----------
@@ -668,7 +672,7 @@ def critical_point(case: Case, theta_range) -> dict:
         else:
             flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
         record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
-        result = critical_pitch(equations, *theta_range)
+        result = scan_critical_pitch(equations, *theta_range)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record
