@@ -31,3 +31,4 @@ test: venv
 
 bench: venv
 	$(VENV)/bin/python benchmarks/run.py
+	$(VENV)/bin/python benchmarks/speed.py
