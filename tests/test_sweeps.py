@@ -193,6 +193,22 @@ def test_lockstep_points_equal_the_single_point_pipeline(settings):
     assert np.array_equal(ds.label.values, single.label.values)
 
 
+def test_a_point_failing_in_lockstep_goes_on_alone_and_fails_as_on_its_own():
+    """R̄ = 0 (N = 3, Greenberg) does not converge near θ = 0.49: in a lockstep chunk that
+    point leaves the batch, tries the single-point path (step halving) and fails there as
+    it does alone; its partner is unaffected."""
+    case = resolve_case("seed-eq15", modes=3)
+    thetas = [0.0, 0.25, 0.45, 0.5]
+    grid = {"coupling": [0.0, 1.0]}
+    ds = sweeps.sweep(case, grid, theta=thetas, chunk_points=2)
+    single = sweeps.sweep(case, grid, theta=thetas, chunk_points=1)
+    assert ds.failed.values.tolist() == single.failed.values.tolist() == [True, False]
+    assert np.array_equal(ds.converged.values, single.converged.values)
+    a, b = ds.frequency.values, single.frequency.values
+    assert np.array_equal(np.isnan(a), np.isnan(b))
+    assert np.nanmax(np.abs(a - b)) <= 1e-10 * np.nanmax(np.abs(b))
+
+
 def test_critical_grid_equals_critical_pitch_per_point():
     grid = {"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]}
     ds = sweeps.sweep("seed-eq15", grid, critical=True, theta_range=(0.0, 0.3), modes=2)
