@@ -38,6 +38,8 @@ CASES = [
     dict(coupling_model="axes"),
     dict(coupling_model="compliance"),
     dict(precone=0.1, coupling=0.5),
+    dict(inflow="seed"),
+    dict(model="rigid", lock_number=0.0),
     dict(precone=0.1, coupling=0.5, coupling_model="compliance", aero="quasi-steady"),
 ]
 
