@@ -2,7 +2,7 @@
 
 The unknowns are the generalized coordinates q and the uniform inflow λ; the equations are
 the static residual R(q, 0, 0; θ, λ) = 0 of :class:`hingeless.equations.BladeEquations`
-and the momentum inflow balance. Newton's method with the exact (complex-step) Jacobian of
+and the momentum inflow balance. Newton's method with the exact (jet) Jacobian of
 that residual, with continuation in θ: see ``docs/theory.md``, section "Equilibrium".
 """
 
@@ -86,7 +86,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
             jacobian=None):
     """Newton's method on z = (q, λ); returns (z, residual norm, iterations, ok, jacobian).
 
-    The Jacobian is exact (complex step) where it is evaluated. A Jacobian from a nearby
+    The Jacobian is exact (one jet pass) where it is evaluated. A Jacobian from a nearby
     point may be passed in; it is kept while each step cuts the residual at least tenfold
     (a chord step) and replaced by the exact Jacobian at the current point otherwise, so the
     converged solution is that of the same residual whatever the start.
