@@ -7,7 +7,8 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.stability.critical_pitch`.
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.critical.scan_critical_pitch`
+  (the crossing of :func:`hingeless.stability.critical_pitch`, with fewer analyses).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -41,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from .critical import scan_critical_pitch
 from .validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
                          outside_validity)
 from .equations import DIRECTIONS
@@ -51,7 +53,6 @@ from .stability import (
     MIXED_THRESHOLD,
     UNSTABLE_TOLERANCE,
     continue_equilibrium,
-    critical_pitch,
     linear_analysis,
 )
 from .store import StoreError, SweepStore, write_netcdf
@@ -396,10 +397,18 @@ class SweepSpec:
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+LOCKSTEP_CHUNK = 32
+"""Grid points per chunk of a large eigenvalue sweep: carried along θ in lockstep
+(:mod:`hingeless.lockstep`); above ~32 the batched arrays fall out of cache."""
+
+
 def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
-    """Grid points per chunk: about a second of work, and at least ~16 chunks if possible."""
-    target = 2 if critical else max(1, -(-256 // max(path_points, 1)))
-    return max(1, min(target, -(-size // 16)))
+    """Grid points per chunk: θ_crit sweeps about a second of work and at least ~16
+    chunks if possible; eigenvalue sweeps up to :data:`LOCKSTEP_CHUNK` points in lockstep
+    and at least ~4 chunks."""
+    if critical:
+        return max(1, min(2, -(-size // 16)))
+    return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
 
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
@@ -499,13 +508,16 @@ class _Solved:
     modes: np.ndarray
     fractions: np.ndarray
     static_jacobian: np.ndarray
+    tangent: np.ndarray | None = None
 
 
 def _analyze(equations, equilibrium) -> _Solved:
     """:func:`hingeless.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
-    _, _, _, values, modes, fractions, jacobian = linear_analysis(equations, equilibrium)
-    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian)
+    _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
+        equations, equilibrium, tangent=True)
+    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian,
+                   tangent)
 
 
 def _continue(equations, theta, history):
@@ -542,13 +554,6 @@ def eigen_point(case: Case, thetas) -> dict:
         coordinates per direction); ``message`` (empty when every θ converged).
     """
     thetas = [float(t) for t in thetas]
-    count = len(thetas)
-    record = {
-        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
-        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
-        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
-        "converged": np.zeros(count, dtype=bool), "message": "",
-    }
     message = ""
     solved = []  # Stability along the tracked part of the path
     try:
@@ -567,6 +572,18 @@ def eigen_point(case: Case, thetas) -> dict:
     except ParameterError as exc:  # e.g. a rigid blade whose flap frequency is <= 1
         message = _message(exc)
         equations, start, targets = None, 0, []
+    return _eigen_record(equations, thetas, solved, message, start, targets)
+
+
+def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
+    """The record of :func:`eigen_point` from the solved tracked part of the path."""
+    count = len(thetas)
+    record = {
+        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
+        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
+        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
+        "converged": np.zeros(count, dtype=bool), "message": "",
+    }
     record["message"] = message
     reached = [t for t, index in enumerate(targets) if index - start < len(solved)]
     if not reached:
@@ -631,7 +648,10 @@ def eigen_point(case: Case, thetas) -> dict:
 
 
 def critical_point(case: Case, theta_range) -> dict:
-    """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
+    """θ_crit of one case by :func:`hingeless.critical.scan_critical_pitch`, as plain values.
+
+    The same crossing as :func:`hingeless.stability.critical_pitch` with about half the
+    analyses, eigenvalues only; θ_crit agrees with it to the refinement tolerance (1e-8 rad).
 
     Parameters
     ----------
@@ -659,7 +679,7 @@ def critical_point(case: Case, theta_range) -> dict:
         else:
             flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
         record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
-        result = critical_pitch(equations, *theta_range)
+        result = scan_critical_pitch(equations, *theta_range)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record
@@ -688,13 +708,74 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
         One record per grid point (``eigen_point`` or ``critical_point``) with its flat
         index under ``"point"``.
     """
+    if not spec.critical:
+        return eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                            spec.thetas)
     out = []
     for flat in spec.chunk_range(index):
-        case = spec.point_case(flat)
-        if spec.critical:
-            record = critical_point(case, spec.theta_range)
-        else:
-            record = eigen_point(case, spec.thetas)
+        record = critical_point(spec.point_case(flat), spec.theta_range)
+        record["point"] = flat
+        out.append(record)
+    return out
+
+
+def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
+    """:func:`eigen_point` of several cases, carried along the θ path in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.lockstep.structure_key`)
+    are continued together (:class:`hingeless.lockstep.LockstepPath`); a point alone in
+    its structure, or one that cannot be built, goes through :func:`eigen_point`. The
+    results equal :func:`eigen_point`'s to rounding (batched matrix products round
+    differently; eigenvalues within 1e-10 relative).
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    thetas : sequence of float
+        Ascending pitch angles [rad].
+    lockstep : bool
+        False: every point by :func:`eigen_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from .lockstep import LockstepPath, structure_key
+
+    thetas = [float(t) for t in thetas]
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        try:
+            equations = build_equations(case) if lockstep else None
+        except ParameterError:
+            equations = None
+        if equations is None:
+            records[flat] = eigen_point(case, thetas)
+            continue
+        groups.setdefault(structure_key(equations), []).append((flat, case, equations))
+    path, start, targets = _theta_path(thetas)
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _ = members[0]
+            records[flat] = eigen_point(case, thetas)
+            continue
+        equations = [m[2] for m in members]
+        runner = LockstepPath(equations)
+
+        def fallback(p, theta, history):
+            return _continue(equations[p], theta, history)
+
+        solved, errors = runner.run(path, _Solved, fallback, _FAILURES)
+        for (flat, _, eqs), points_solved, error in zip(members, solved, errors):
+            message = "" if error is None else _message(error)
+            records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
+                                          targets)
+    out = []
+    for flat, _ in points:
+        record = records[flat]
         record["point"] = flat
         out.append(record)
     return out
@@ -1239,4 +1320,4 @@ def load(path) -> "Any":
     return xr.load_dataset(Path(path), engine=_engine())
 
 
-__all__ += ["load", "connect", "eigen_point", "critical_point", "assemble", "PARAMETER_UNITS"]
+__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "assemble", "PARAMETER_UNITS"]
