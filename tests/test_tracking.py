@@ -184,3 +184,64 @@ def test_theta_sweep_keeps_identity_where_frequency_order_swaps():
     # Along θ every branch's frequency moves smoothly (no jumps from swapped roots).
     jumps = np.abs(np.diff(ds.frequency.values, axis=0))
     assert jumps.max() < 0.1
+
+
+# ------------------------------------------------------------- unequal root sets (issue 7.1)
+
+
+def test_track_grid_along_an_axis_whose_points_have_more_and_more_roots():
+    # A 1 x 3 grid with 3, 4 and 5 roots (e.g. modes = 2, 3, 4): the third point predicts
+    # from the first two, which know different numbers of global branches.
+    shapes = np.eye(5)
+    points = {k: (1j * np.arange(1.0, 4.0 + k) + 0.01 * k, shapes[:, :3 + k], np.ones(5))
+              for k in range(3)}
+    tracked = track_grid((1, 3), points)
+    assert [tracked.maps[k].tolist() for k in range(3)] == [[0, 1, 2], [0, 1, 2, 3],
+                                                            [0, 1, 2, 3, 4]]
+    assert len(tracked.origin) == 5
+    assert min(tracked.confidence[2][:4]) > 0.9
+
+
+def test_track_grid_with_a_root_missing_at_the_point_before():
+    # The middle point has a real root that the others lack (NaN-padded in global order);
+    # its neighbour's prediction has NaN there and the MAC alone decides.
+    shapes = np.eye(4)
+    a = (np.array([1j, 2j, 3j]), shapes[:, :3], np.ones(4))
+    b = (np.array([1j, 2j, 3j, -0.5]), shapes, np.ones(4))
+    c = (np.array([-0.4, 1j, 2j, 3j]), shapes[:, [3, 0, 1, 2]], np.ones(4))
+    tracked = track_grid((3,), {0: a, 1: b, 2: c})
+    assert tracked.maps[2].tolist() == [3, 0, 1, 2]
+
+
+def test_sweep_over_modes_tracks_unequal_root_sets():
+    ds = sweeps.sweep("seed-eq15", {"modes": [1, 2, 3]}, theta=[0.0, 0.1])
+    assert ds.attrs["grid_tracking"] == "ok"
+    counts = np.isfinite(ds.frequency.isel(theta=0)).sum("mode").values
+    assert counts.tolist() == [3, 6, 9]
+    # The fundamental flap and lag branches are the same branches at every N.
+    first = ds.frequency.isel(theta=0, mode=[0, 1]).values
+    assert np.all(np.isfinite(first)) and np.ptp(first, axis=0).max() < 0.02
+
+
+def test_sweep_over_lock_number_where_a_pair_turns_into_two_real_roots():
+    ds = sweeps.sweep("seed-eq15", {"lock_number": [10.0, 20.0, 30.0]}, theta=[0.0, 0.1],
+                      modes=2)
+    assert ds.attrs["grid_tracking"] == "ok"
+    freq = ds.frequency.isel(theta=0).values
+    real_roots = (freq == 0.0).sum(axis=1)
+    assert real_roots[0] == 0 and real_roots[-1] == 2  # the flap pair split in two
+    # The extra real root has a branch of its own, missing (NaN) where there is none.
+    assert np.isnan(freq[0]).sum() == 1 and not np.isnan(freq[-1]).any()
+
+
+def test_a_tracking_failure_never_loses_the_computed_chunks(tmp_path, monkeypatch):
+    out = tmp_path / "s.nc"
+
+    def broken(*args, **kwargs):
+        raise ValueError("operands could not be broadcast")
+
+    monkeypatch.setattr(sweeps, "track_grid", broken)
+    ds = sweeps.sweep("seed-eq15", {"modes": [1, 2]}, theta=0.0, out=out)
+    assert out.exists() and not (tmp_path / "s.nc.parts").exists()
+    assert "tracking across the grid failed" in ds.attrs["grid_tracking"]
+    assert np.isfinite(ds.frequency.isel(theta=0)).sum("mode").values.tolist() == [3, 6]

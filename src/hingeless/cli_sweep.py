@@ -324,6 +324,7 @@ def _report(spec, ds, out, json_output) -> None:
     if not spec.critical:
         summary["theta"] = list(spec.thetas)
         summary["low_confidence_steps"] = int(np.count_nonzero(ds.low_confidence.values))
+        summary["grid_tracking"] = str(ds.attrs.get("grid_tracking", "ok"))
     if json_output:
         summary["results"] = records
         _print_json(summary)
@@ -345,3 +346,6 @@ def _report(spec, ds, out, json_output) -> None:
     if failed:
         _err(f"hingeless: {failed} grid point{'s' if failed != 1 else ''} failed to converge;"
              " see the 'message' variable")
+    problem = ds.attrs.get("grid_tracking", "ok")
+    if not spec.critical and problem != "ok":
+        _err(f"hingeless: warning: {problem}")

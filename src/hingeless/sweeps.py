@@ -1061,11 +1061,33 @@ def _cross_grid(spec, records):
             continue
         modes, weights = _embedded(record, layout_max)
         points[record["point"]] = (first, modes, weights)
-    tracked = track_grid(spec.shape, points)
+    try:
+        tracked = track_grid(spec.shape, points)
+        problem = ""
+    except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
+        tracked = _untracked_grid(points)
+        problem = (f"tracking across the grid failed ({type(exc).__name__}: {_message(exc)});"
+                   " branches are numbered per point in ascending frequency, not tracked"
+                   " across the grid")
     maps = {r["point"]: tracked.maps.get(r["point"], np.zeros(0, dtype=int)) for r in records}
     confidence = {r["point"]: tracked.confidence.get(r["point"], np.zeros(0))
                   for r in records}
-    return maps, confidence, len(tracked.origin), tracked.origin
+    return maps, confidence, len(tracked.origin), tracked.origin, problem
+
+
+def _untracked_grid(points):
+    """The fallback when :func:`track_grid` fails: each point's branch j is global branch
+    j (its order along θ, ascending frequency at the first θ), confidence 0."""
+    from .tracking import GridTracking
+
+    maps, confidence, origin = {}, {}, []
+    for flat in sorted(points):
+        local = len(points[flat][0])
+        while len(origin) < local:
+            origin.append((flat, len(origin)))
+        maps[flat] = np.arange(local)
+        confidence[flat] = np.zeros(local)
+    return GridTracking(maps=maps, confidence=confidence, origin=origin)
 
 
 def _first_values(record):
@@ -1098,7 +1120,7 @@ def _assemble_eigen(spec, records):
     shape = spec.shape
     dims = tuple(axis.name for axis in spec.axes)
     count = len(spec.thetas)
-    maps, grid_confidence, branches, origin = _cross_grid(spec, records)
+    maps, grid_confidence, branches, origin, tracking_problem = _cross_grid(spec, records)
     full = shape + (count, branches)
 
     def blank(fill, dtype=float, extra=()):
@@ -1193,6 +1215,7 @@ def _assemble_eigen(spec, records):
     coords["direction"] = (("direction",), np.array(DIRECTIONS))
     attrs = _attrs(spec, "eigenvalues")
     attrs["low_confidence_threshold"] = LOW_CONFIDENCE
+    attrs["grid_tracking"] = tracking_problem or "ok"
     attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
     return xr.Dataset(data, coords=coords, attrs=attrs)
 

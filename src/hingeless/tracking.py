@@ -351,14 +351,28 @@ def track_grid(shape, points) -> GridTracking:
     def ravel(index):
         return int(np.ravel_multi_index(index, shape)) if shape else 0
 
+    def padded(flat, size):
+        """Eigenvalues of point ``flat`` in global order, NaN for the global branches it
+        does not have (those started after it, or that it has no root on)."""
+        value = values[flat]
+        if len(value) < size:
+            value = np.concatenate([value, np.full(size - len(value), np.nan + 1j * np.nan)])
+        return value
+
     def predicted(at, axis):
-        """Eigenvalues of point ``at``, extrapolated one step further along ``axis``."""
-        value = values[ravel(at)]
+        """Eigenvalues of point ``at``, extrapolated one step further along ``axis``.
+
+        Points seen earlier know fewer global branches (a point with more roots, e.g.
+        more modes or a pair split into two real roots, started new ones since): both
+        are laid out over all current branches, and a branch missing at either point is
+        predicted by its last value, or not at all (NaN: MAC alone decides)."""
+        size = len(origin)
+        value = padded(ravel(at), size)
         before = list(at)
         before[axis] -= 1
         if before[axis] < 0 or ravel(tuple(before)) not in values:
             return value
-        previous = values[ravel(tuple(before))]
+        previous = padded(ravel(tuple(before)), size)
         trend = value + (value - previous)
         return np.where(np.isfinite(trend), trend, value)
 
