@@ -218,19 +218,36 @@ def test_text_equilibrium_and_flutter():
     assert last.startswith("theta_crit = ") or last == "no instability in 0 to 0.2 rad"
 
 
-def test_text_flutter_summary_and_note_on_roots_unstable_at_start():
-    # Quasi-steady aerodynamics: flap-torsion flutter near 0.136 rad with 3 modes, and a
-    # high torsion root already (weakly) unstable at theta = 0.
-    result = run("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
+def test_text_flutter_reports_a_blade_unstable_at_the_start_first():
+    # Greenberg, precone 0.05, lambda_lag 0.05: the fundamental lag mode (0.885/rev) is
+    # unstable from theta = 0. That is the critical pitch: the start of the range.
+    result = run("flutter", "--set", "precone=0.05", "--set", "lambda_lag=0.05")
     assert result.exit_code == 0
     lines = result.stdout.splitlines()
-    assert lines[1].startswith("theta_crit = 0.1")
-    assert "rad (" in lines[1] and "deg), unstable mode: " in lines[1]
-    assert lines[1].endswith("/rev")
-    assert lines[2].startswith("note: ") and "already unstable at θ = 0 rad" in lines[2]
-    data = run_json("flutter", "--set", "aero=quasi-steady", "--set", "modes=3")
-    assert data["theta_crit"] == pytest.approx(float(lines[1].split()[2]), abs=1e-5)
-    assert data["unstable_at_start"] and "range" not in data
+    assert lines[1].startswith("unstable at the start of the range: theta_crit = 0 rad")
+    assert lines[2].lstrip().startswith("lag 1 at 0.8849/rev, real part +")
+    assert not any("no instability" in line for line in lines)
+    data = run_json("flutter", "--set", "precone=0.05", "--set", "lambda_lag=0.05")
+    assert data["theta_crit"] == 0.0 and "range" not in data
+    assert data["label"] == "lag" and data["name"] == "lag 1"
+    assert [r["name"] for r in data["unstable_at_start"]] == ["lag 1"]
+    assert data["unstable_at_start"][0]["real"] > 0
+    assert data["filters"] == {"band": None, "min_growth": 0.0} and data["excluded"] == []
+
+
+def test_flutter_band_and_min_growth_filters_report_what_they_exclude():
+    args = ["flutter", "--set", "precone=0.05", "--set", "lambda_lag=0.05"]
+    data = run_json(*args, "--band", "2:10")
+    assert data["theta_crit"] is None and data["range"] == [0.0, 0.6]
+    assert data["filters"]["band"] == [2.0, 10.0]
+    assert [(r["name"], r["theta"]) for r in data["excluded"]] == [("lag 1", 0.0)]
+    text = run(*args, "--band", "2:10").stdout
+    assert "excluded by the filters: 1 unstable root" in text
+    grown = run_json(*args, "--min-growth", "1e-3")
+    assert grown["theta_crit"] > 0.0 and grown["name"] == "lag 1"
+    assert grown["excluded"][0]["theta"] == 0.0  # the weak start is still reported
+    bad = run(*args, "--band", "5:1")
+    assert bad.exit_code == 2 and "--band" in bad.stderr
 
 
 # --------------------------------------------------------------------------- errors

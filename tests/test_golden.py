@@ -20,7 +20,9 @@ GOLDEN = json.loads((Path(__file__).parent / "data" / "golden.json").read_text()
 @pytest.mark.parametrize("name", sorted(GOLDEN["critical_pitch"]))
 def test_critical_pitch_is_unchanged(name):
     ref = GOLDEN["critical_pitch"][name]
-    got = h.critical_pitch("seed-eq15", **ref["settings"])
+    filters = ref.get("filters", {})
+    got = h.critical_pitch("seed-eq15", **ref["settings"],
+                           band=filters.get("band"), min_growth=filters.get("min_growth", 0.0))
     if ref["theta_crit"] is None:
         assert got.theta_crit is None
         return

@@ -57,7 +57,10 @@ def test_branches_follow_the_eigenvalues(sweep):
     assert [b.frequency[0] for b in low] == sorted(b.frequency[0] for b in low)
     assert all(b.frequency[0] <= 4.0 for b in low)
     lag = next(b for b in low if b.direction == "lag")
-    assert lag.name.startswith("lag–flap ") and lag.name.endswith("/rev")  # coned: coupled
+    # Named by the in-vacuo mode it continues from (the coned blade's lag root is
+    # lag-flap coupled; its energy shares are in ``fractions``).
+    assert lag.name.startswith("lag 1 ") and lag.name.endswith("/rev")
+    assert lag.fractions[0, 1] > 0.05
     assert lag.at(0.0) == sweep[0].eigenvalues[np.argmin(np.abs(sweep[0].eigenvalues
                                                                  - lag.eigenvalues[0]))]
 

@@ -153,8 +153,10 @@ def test_rigid_blade_with_coupling_veers():
     # The first branch (lag at the start) stays the lower one everywhere ...
     assert np.all(freq[:, 0] < freq[:, 1])
     # ... and exchanges its character with the other branch across the veering.
-    labels = ds.label.isel(theta=0, mode=0).values
+    labels = ds.dominant.isel(theta=0, mode=0).values
     assert labels[0] == "lag" and labels[-1] == "flap"
+    # ... while it keeps the name of the in-vacuo mode it continues from.
+    assert set(ds.label.isel(theta=0, mode=0).values) == {"lag"}
     assert not ds.low_confidence.any()
 
 
@@ -170,12 +172,17 @@ def test_a_veering_too_sharp_for_the_grid_is_flagged():
 
 
 def test_theta_sweep_keeps_identity_where_frequency_order_swaps():
-    # The first torsion and second lag modes of this blade cross in frequency near
-    # θ = 0.3 (they differ in damping, so they pass each other).
+    # The second torsion and second lag modes of this blade cross in frequency near
+    # θ = 0.3 (they differ in damping, so they pass each other). (Its first torsion mode,
+    # 3.115/rev in vacuo, is flap-dominated in air: named from vacuum, it stays
+    # "torsion 1"; the energy label called the 8.7/rev branch "torsion 1".)
     ds = sweeps.sweep("seed-eq15", None, theta=np.linspace(0.0, 0.4, 21), modes=4,
                       lambda_lag=0.15, kappa=0.0018)
     names = list(ds.mode_name.values)
-    torsion, lag = ds.isel(mode=names.index("torsion 1")), ds.isel(mode=names.index("lag 2"))
+    torsion, lag = ds.isel(mode=names.index("torsion 2")), ds.isel(mode=names.index("lag 2"))
+    assert set(torsion.dominant.values) == {"torsion"} and set(lag.dominant.values) == {"lag"}
+    assert ds.vacuum_frequency.values[names.index("torsion 1")] == pytest.approx(3.115,
+                                                                                 abs=1e-3)
     below = (torsion.frequency < lag.frequency).values
     assert below[0] and not below[-1]  # frequency order swaps along θ
     assert set(torsion.label.values) == {"torsion"}

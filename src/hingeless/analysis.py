@@ -13,7 +13,8 @@ import numpy as np
 from .equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .parameters import Case, Options, load_case
-from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
+from .stability import CriticalPitch, Stability, analyze, label_roots
+from .stability import critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
 
@@ -120,14 +121,17 @@ def _along_path(solver, equations, thetas):
 
 
 def stability(case: Case | str | None = None, theta: float = 0.0, **settings) -> Stability:
-    """Linear stability about the equilibrium at pitch ``theta`` [rad]."""
+    """Linear stability about the equilibrium at pitch ``theta`` [rad], every root named
+    by the in-vacuo mode it continues from (:func:`hingeless.stability.label_roots`)."""
     eqs = build_equations(case, **settings)
-    return analyze(eqs, equilibria(eqs, [theta])[0])
+    return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
 
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
-    """Stability at each pitch of ``thetas`` [rad], with continuation."""
-    return _along_path(_sweep, build_equations(case, **settings), thetas)
+    """Stability at each pitch of ``thetas`` [rad], with continuation; roots named as by
+    :func:`stability`."""
+    eqs = build_equations(case, **settings)
+    return [label_roots(eqs, st) for st in _along_path(_sweep, eqs, thetas)]
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
@@ -136,7 +140,9 @@ def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) 
 
 
 def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: float = 0.6,
-                   **settings) -> CriticalPitch:
-    """Critical (flutter) pitch of a case in [start, stop] [rad]; see
+                   *, band=None, min_growth: float = 0.0, **settings) -> CriticalPitch:
+    """Critical (flutter) pitch of a case in [start, stop] [rad]; ``band`` and
+    ``min_growth`` filter the roots counted (default: all); see
     :func:`hingeless.stability.critical_pitch`."""
-    return _critical_pitch(build_equations(case, **settings), start, stop)
+    return _critical_pitch(build_equations(case, **settings), start, stop, band=band,
+                           min_growth=min_growth)

@@ -294,10 +294,13 @@ def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
         state = "unstable" if root.real > UNSTABLE_TOLERANCE else ""
         real, imag = _fixed(root.real, 6), _fixed(root.imag, 6)
         damping = _fixed(root.damping_ratio, 6)
+        name = (root.name or root.label) + mark
+        shares = "/".join(f"{100 * root.fractions.get(d, 0.0):.0f}"
+                          for d in ("lag", "flap", "torsion"))
         if frequency_first:
-            rows.append([str(index), root.label + mark, imag, real, damping, state])
+            rows.append([str(index), name, imag, real, damping, shares, state])
         else:
-            rows.append([str(index), root.label + mark, real, imag, damping, state])
+            rows.append([str(index), name, real, imag, damping, shares, state])
     return rows, any_mixed
 
 
@@ -311,8 +314,8 @@ def _root_tables(titles, root_lists, *, frequency_first: bool) -> None:
         any_mixed |= mixed
         _out()
         _out(title)
-        for line in _table(["#", "label", *values, "damping ratio", ""], rows, "rlrrrl",
-                           indent="  "):
+        for line in _table(["#", "mode", *values, "damping ratio", "energy % lag/flap/torsion",
+                            ""], rows, "rlrrrrl", indent="  "):
             _out(line)
     if any_mixed:
         _out()
@@ -320,8 +323,9 @@ def _root_tables(titles, root_lists, *, frequency_first: bool) -> None:
 
 
 def _mixed_note() -> str:
-    return (f"* mixed: no direction holds {MIXED_THRESHOLD:.0%} of the root's kinetic energy;"
-            " labelled by the largest share")
+    return (f"* mixed: no direction holds {MIXED_THRESHOLD:.0%} of the root's kinetic energy"
+            " (each root is named by the in-vacuo mode it continues from; its energy shares"
+            " are beside it)")
 
 
 # --------------------------------------------------------------------------- options
@@ -343,10 +347,56 @@ ThetaOption = Annotated[str | None, typer.Option(
 FlutterThetaOption = Annotated[str | None, typer.Option(
     "--theta", metavar="START:STOP[:COUNT]",
     help="Pitch range to search [rad] (COUNT is ignored). Default 0:0.6.")]
+BandOption = Annotated[str | None, typer.Option(
+    "--band", metavar="LOW:HIGH",
+    help="Count only roots with frequencies in LOW..HIGH [per rev] for the critical pitch "
+         "(default: all roots; the roots left out are reported as excluded).")]
+MinGrowthOption = Annotated[float | None, typer.Option(
+    "--min-growth", metavar="RATE",
+    help="Count a root as unstable only when Re s > RATE [per rev] (default 0: any "
+         "Re s > 1e-9; the roots left out are reported as excluded).")]
 VacuumOption = Annotated[bool, typer.Option(
     "--vacuum", help="No aerodynamic loads (Lock number 0).")]
 JsonOption = Annotated[bool, typer.Option(
     "--json", help="Print the result as JSON on stdout (and nothing else there).")]
+
+
+def parse_band(spec: str) -> tuple[float, float]:
+    """Parse ``--band LOW:HIGH`` (frequencies [per rev], 0 <= LOW < HIGH)."""
+    parts = spec.split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        low, high = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise ParameterError(f"--band must be LOW:HIGH frequencies [per rev], got"
+                             f" {spec!r}") from None
+    if not (math.isfinite(low) and low >= 0.0 and high > low and not math.isnan(high)):
+        raise ParameterError(f"--band must have 0 <= LOW < HIGH [per rev], got {spec!r}")
+    return low, high
+
+
+def _filters(band: str | None, min_growth: float | None) -> dict:
+    """The critical-pitch filters of ``--band`` and ``--min-growth`` as keyword arguments."""
+    out = {}
+    if band is not None:
+        out["band"] = parse_band(band)
+    if min_growth is not None:
+        if not (math.isfinite(min_growth) and min_growth >= 0.0):
+            raise ParameterError(f"--min-growth must be a number >= 0 [per rev], got"
+                                 f" {min_growth!r}")
+        out["min_growth"] = float(min_growth)
+    return out
+
+
+def _root_text(root) -> str:
+    name = root.name or root.label
+    return f"{name} at {root.frequency:.4g}/rev"
+
+
+def _shares(root) -> str:
+    return ", ".join(f"{d} {100 * root.fractions[d]:.0f} %" for d in ("lag", "flap", "torsion")
+                     if root.fractions.get(d, 0.0) >= 0.005)
 
 
 def _version(value: bool) -> None:
@@ -474,38 +524,57 @@ def flutter(
     settings: SetOption = None,
     model: ModelOption = None,
     theta: FlutterThetaOption = None,
+    band: BandOption = None,
+    min_growth: MinGrowthOption = None,
     vacuum: VacuumOption = False,
     json_output: JsonOption = False,
 ) -> None:
-    """Critical (flutter) collective pitch: the lowest θ at which a root becomes unstable.
+    """Critical (flutter) collective pitch: the lowest θ at which a root is unstable.
 
-    Searches --theta START:STOP (default 0 to 0.6 rad). Roots already unstable at START are
-    reported but do not define the critical pitch.
+    Searches --theta START:STOP (default 0 to 0.6 rad). A blade with a root already
+    unstable at START is unstable there: theta_crit is START. Every root counts unless
+    --band or --min-growth leaves it out; the roots left out are listed as excluded.
     """
     with _reported_errors():
         start, stop = (parse_theta_range(theta) if theta is not None
                        else DEFAULT_FLUTTER_RANGE)
+        filters = _filters(band, min_growth)
         resolved = _case(case, settings, model, vacuum)
         _progress(f"searching θ = {_g(start)} to {_g(stop)} rad for the critical pitch ...",
                   json_output)
-        result = critical_pitch(build_equations(resolved), start, stop)
+        result = critical_pitch(build_equations(resolved), start, stop, **filters)
         if json_output:
             _print_json(result.to_dict())
             return
         _out(_header(resolved))
-        if result.theta_crit is None:
-            _out(f"no instability in {_g(start)} to {_g(stop)} rad")
-        else:
-            _out(f"theta_crit = {result.theta_crit:.5f} rad "
-                 f"({math.degrees(result.theta_crit):.2f} deg), unstable mode: "
-                 f"{result.label} at {result.frequency:.4g}/rev")
         if result.unstable_at_start:
             count = len(result.unstable_at_start)
-            _out(f"note: {count} root{'s' if count > 1 else ''} already unstable at "
-                 f"θ = {_g(start)} rad (not counted as the critical pitch):")
+            _out(f"unstable at the start of the range: theta_crit = {_g(start)} rad, "
+                 f"{count} root{'s' if count > 1 else ''} already unstable at θ = "
+                 f"{_g(start)} rad:")
             for root in result.unstable_at_start:
-                _out(f"  {root.label} at {root.frequency:.4g}/rev, "
-                     f"real part {root.real:+.3g}/rev")
+                _out(f"  {_root_text(root)}, real part {root.real:+.3g}/rev ({_shares(root)})")
+        elif result.theta_crit is None:
+            _out(f"no instability in {_g(start)} to {_g(stop)} rad")
+        else:
+            roots = result.stability.roots if result.stability is not None else ()
+            root = next((r for r in roots if r.frequency == result.frequency), None)
+            shares = f" ({_shares(root)})" if root is not None else ""
+            _out(f"theta_crit = {result.theta_crit:.5f} rad "
+                 f"({math.degrees(result.theta_crit):.2f} deg), unstable mode: "
+                 f"{result.name or result.label} at {result.frequency:.4g}/rev{shares}")
+        if result.band is not None or result.min_growth > 0.0:
+            parts = []
+            if result.band is not None:
+                parts.append(f"frequencies {_g(result.band[0])} to {_g(result.band[1])}/rev")
+            if result.min_growth > 0.0:
+                parts.append(f"real parts above {_g(result.min_growth)}/rev")
+            _out(f"counted: roots with {' and '.join(parts)}")
+        if result.excluded:
+            count = len(result.excluded)
+            _out(f"excluded by the filters: {count} unstable root{'s' if count > 1 else ''}:")
+            for at, root in result.excluded:
+                _out(f"  {_root_text(root)}, real part {root.real:+.3g}/rev at θ = {_g(at)} rad")
 
 
 # Commands defined in their own modules register themselves on ``app`` when imported.

@@ -24,9 +24,12 @@ from hingeless.cli import (
     CaseOption,
     JsonOption,
     ModelOption,
+    BandOption,
+    MinGrowthOption,
     SetOption,
     VacuumOption,
     _case,
+    _filters,
     _err,
     _g,
     _header,
@@ -153,6 +156,8 @@ def sweep_command(
     scheduler: SchedulerOption = None,
     chunk_size: ChunkOption = None,
     vacuum: VacuumOption = False,
+    band: BandOption = None,
+    min_growth: MinGrowthOption = None,
     json_output: JsonOption = False,
 ) -> None:
     """Sweep a grid of parameters: tracked eigenvalues at every theta, or theta_crit.
@@ -164,7 +169,8 @@ def sweep_command(
     from hingeless import sweeps
 
     with _reported_errors():
-        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum)
+        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
+                     _filters(band, min_growth))
         if workers is not None and workers < 1:
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
         if workers is not None and scheduler is not None:
@@ -187,7 +193,7 @@ def sweep_command(
         _report(spec, dataset, out, json_output)
 
 
-def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum):
+def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
     from hingeless import sweeps
 
     resolved = _case(case, settings, model, vacuum)
@@ -210,12 +216,13 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum):
     if critical:
         theta_range = parse_theta_range(theta) if theta is not None else None
         return sweeps.make_spec(resolved, axes, critical=True, theta_range=theta_range,
-                                chunk_points=chunk_size)
+                                chunk_points=chunk_size, **(filters or {}))
     if theta is not None:
         thetas = parse_theta(theta)[0]
     else:
         thetas = table_theta if table_theta is not None else [0.0]
-    return sweeps.make_spec(resolved, axes, thetas, chunk_points=chunk_size)
+    return sweeps.make_spec(resolved, axes, thetas, chunk_points=chunk_size,
+                            **(filters or {}))
 
 
 # --------------------------------------------------------------------------- output
@@ -247,6 +254,10 @@ def _critical_rows(spec, ds):
     labels = ds.label.values.reshape(spec.size)
     freq = ds.frequency.values.reshape(spec.size)
     at_start = ds.unstable_at_start.values.reshape(spec.size)
+    names = (ds.mode_name.values.reshape(spec.size) if "mode_name" in ds
+             else np.full(spec.size, ""))
+    excluded = (ds.excluded.values.reshape(spec.size) if "excluded" in ds
+                else np.zeros(spec.size, dtype=int))
     messages = ds.message.values.reshape(spec.size)
     for flat in range(spec.size):
         values = _point_values(spec, flat)
@@ -255,10 +266,12 @@ def _critical_rows(spec, ds):
         if messages[flat]:
             note = "failed: " + str(messages[flat])[:60]
         elif at_start[flat]:
-            note = f"{at_start[flat]} unstable at start"
+            note = f"UNSTABLE AT START ({at_start[flat]} root{'s' if at_start[flat] > 1 else ''})"
+        if excluded[flat] and not messages[flat]:
+            note = (note + "; " if note else "") + f"{excluded[flat]} excluded"
         if math.isfinite(crit):
-            cells = [f"{crit:.5f}", f"{math.degrees(crit):.2f}", str(labels[flat]),
-                     f"{freq[flat]:.4g}"]
+            cells = [f"{crit:.5f}", f"{math.degrees(crit):.2f}",
+                     str(names[flat]) or str(labels[flat]), f"{freq[flat]:.4g}"]
         else:
             cells = ["none", "", "", ""]
         rows.append([_cell(v) for v in values] + cells + [note])
@@ -268,6 +281,9 @@ def _critical_rows(spec, ds):
             "label": str(labels[flat]) or None,
             "frequency": float(freq[flat]) if math.isfinite(crit) else None,
             "unstable_at_start": int(at_start[flat]),
+            "starts_unstable": bool(at_start[flat]),
+            "name": str(names[flat]) or None,
+            "excluded": int(excluded[flat]),
             "failed": bool(messages[flat]), "message": str(messages[flat]),
         })
     headers = [a.name for a in spec.axes] + ["θ_crit [rad]", "[deg]", "unstable mode",

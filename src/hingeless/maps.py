@@ -25,10 +25,22 @@ import numpy as np
 from .errors import ParameterError
 
 __all__ = ["critical_map", "boundary_curves", "classical_plot", "stability_map",
-           "branch_plot", "MODE_MARKERS"]
+           "branch_plot", "MODE_MARKERS", "START_MARKER"]
 
 MODE_MARKERS = {"flap": "o", "lag": "s", "torsion": "^"}
 """Marker of each unstable-mode label."""
+
+START_MARKER = "v"
+"""Marker of a grid point that is already unstable at the start of the search range."""
+
+
+def _starts_unstable(ds):
+    """Boolean array: the point is unstable at the start of the range (θ_crit = start)."""
+    if "starts_unstable" in ds:
+        return ds.starts_unstable.values.astype(bool)
+    return ds.unstable_at_start.values > 0 if "unstable_at_start" in ds else \
+        np.zeros(ds.theta_crit.shape, dtype=bool)
+
 
 _MODE_COLORS = {"flap": "tab:blue", "lag": "tab:red", "torsion": "tab:green"}
 
@@ -86,8 +98,10 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
         Colormap of θ_crit.
     markers : bool, optional
         Mark every grid point with the marker of its unstable mode (:data:`MODE_MARKERS`;
-        ``x`` where no root crosses in the range). Default: when the grid has at most 900
-        points; otherwise the regions of each mode are outlined and named.
+        ``x`` where no root crosses in the range); points already unstable at the start
+        of the range (θ_crit = start) get a red :data:`START_MARKER` on top. Default: when
+        the grid has at most 900 points; otherwise the regions of each mode are outlined
+        and named, and the points unstable at the start are still marked.
 
     Returns
     -------
@@ -111,6 +125,7 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
     colorbar = ax.figure.colorbar(mesh, ax=ax, label=label)
     names = sub.label.transpose(y, x).values
     failed = sub.failed.transpose(y, x).values
+    at_start = _starts_unstable(sub.transpose(y, x))
     present = [m for m in ("lag", "flap", "torsion") if (names == m).any()]
     if markers is None:
         markers = names.size <= 900
@@ -146,6 +161,12 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
             texts.append(ax.text(np.median(xv[cols]), np.median(yv[rows]), f"{mode} unstable",
                                  ha="center", va="center", color="white", fontsize=9,
                                  bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0}))
+    if at_start.any():
+        (line,) = ax.plot(gx[at_start], gy[at_start], START_MARKER, color="red",
+                          linestyle="none", markersize=5,
+                          label="unstable at the start of the range")
+        drawn.append(line)
+        ax.legend(fontsize=7, loc="best", framealpha=0.6)
     ax.set_xlabel(_axis_label(sub, x))
     ax.set_ylabel(_axis_label(sub, y))
     ax.set_title("critical pitch θ_crit and the mode that becomes unstable", fontsize=9)
@@ -186,7 +207,9 @@ def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None
     Returns
     -------
     list of matplotlib.lines.Line2D
-        One line per curve, then one marker series per (curve, unstable mode).
+        One line per curve, then one marker series per (curve, unstable mode), and per
+        curve with points already unstable at the start of the range (θ_crit = start), a
+        red :data:`START_MARKER` series labelled so.
     """
     _need(ds, "critical")
     dims = _grid_dims(ds)
@@ -213,6 +236,13 @@ def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None
                                 color=line.get_color(), markerfacecolor="none",
                                 label=f"{mode} unstable" if mode not in seen else None)
             seen.add(mode)
+            drawn.append(points)
+        start = _starts_unstable(part)
+        if start.any():
+            (points,) = ax.plot(abscissa[start], theta.values[start], START_MARKER,
+                                linestyle="none", color="red",
+                                label="unstable at start" if "start" not in seen else None)
+            seen.add("start")
             drawn.append(points)
     ax.set_xlabel(_axis_label(sub, against) if against else _axis_label(sub, x))
     ax.set_ylabel(label)

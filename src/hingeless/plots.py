@@ -147,10 +147,16 @@ def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_
         if frequency <= 0 or (max_frequency is not None and frequency > max_frequency):
             continue
         share = fractions[0, k]
-        direction = DIRECTIONS[int(np.argmax(share))]
-        parts = [DIRECTIONS[j] for j in np.argsort(-share) if share[j] >= NAME_FRACTION]
+        root = first.roots[k] if getattr(first, "roots", None) else None
+        if root is not None and getattr(root, "name", None):
+            # Named by the in-vacuo mode it continues from (hingeless.stability.label_roots).
+            direction, title = root.label, root.name
+        else:
+            direction = DIRECTIONS[int(np.argmax(share))]
+            title = "–".join(DIRECTIONS[j] for j in np.argsort(-share)
+                             if share[j] >= NAME_FRACTION)
         branches.append(Branch(
-            name=f"{'–'.join(parts)} {frequency:.2f}/rev", direction=direction, theta=theta,
+            name=f"{title} {frequency:.2f}/rev", direction=direction, theta=theta,
             eigenvalues=values[:, k].copy(), fractions=fractions[:, k].copy(),
         ))
     return branches

@@ -711,7 +711,20 @@ def _section_verification(s, r, figures, numbers) -> list:
                 f"{greenberg['theta_crit']:.4f} rad "
                 f"({100 * _relative(greenberg['theta_crit'], SEED_THETA_CRIT):.1f} % from the "
                 "seed).")
-    if quasi is not None and quasi["theta_crit"] is not None:
+    if quasi is not None and quasi["theta_crit"] is not None and quasi["unstable_at_start"]:
+        worst = max(quasi["unstable_at_start"], key=lambda x: x["real"])
+        count = len(quasi["unstable_at_start"])
+        statements.append(
+            f"The quasi-steady model, R̄ = 1, is unstable from the start of the range "
+            f"(θ_crit = {quasi['theta_crit']:g} rad): {count} weak high-frequency "
+            f"root{'s are' if count > 1 else ' is'} already unstable at θ = "
+            f"{quasi['theta_crit']:g} (largest σ = {_f(worst['real'])}/rev at "
+            f"{_f(worst['frequency'])}/rev); the model has no aerodynamic torsion damping. "
+            "Greenberg's pitch damping (the non-circulatory moment about the quarter chord) "
+            "removes this; the seed's Eq. 8 moment is not Greenberg's (docs/theory.md §13, "
+            "item 13), so its torsion damping is not ours. (`hingeless flutter --band` "
+            "leaves such roots out, and reports them as excluded.)")
+    elif quasi is not None and quasi["theta_crit"] is not None:
         statements.append(
             f"The quasi-steady model, R̄ = 1, goes unstable at {quasi['theta_crit']:.4f} rad "
             f"in a {quasi['label']}-labelled root at {_f(quasi['frequency'])}/rev: the "
@@ -719,7 +732,7 @@ def _section_verification(s, r, figures, numbers) -> list:
             "introduction describes. Greenberg's pitch damping (the non-circulatory moment "
             "about the quarter chord) removes it; the seed's Eq. 8 moment is not Greenberg's "
             "(docs/theory.md §13, item 13), so its torsion damping is not ours.")
-    if quasi is not None and quasi["unstable_at_start"]:
+    if quasi is not None and quasi["unstable_at_start"] and quasi["theta_crit"] is None:
         worst = max(quasi["unstable_at_start"], key=lambda x: x["real"])
         statements.append(
             f"The quasi-steady model also has {len(quasi['unstable_at_start'])} weak "
@@ -1064,8 +1077,9 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
                                   f"{AERO_NAMES[a]}, R̄ = {coupling:g}: the instability "
                                   "depends on N")
                 continue
-            errors = {m: (None if v is None else abs(v - last) / last)
-                      for m, v in values.items()}
+            # θ_crit = 0 (unstable from the start of the range): the error is absolute.
+            errors = {m: (None if v is None else abs(v - last) / last if last else
+                          abs(v - last)) for m, v in values.items()}
             needed = next((m for m in s.convergence_modes
                            if all(errors[k] is not None and errors[k] <= 0.005
                                   for k in s.convergence_modes if k >= m)), None)
@@ -1329,8 +1343,8 @@ def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -
         f"aerodynamic models: {', '.join(AERO_NAMES[a] for a in s.aero)}. Conventions "
         "(docs/theory.md §1): nondimensional, lengths by R, time ψ = Ωt, frequencies and "
         "real parts σ of the eigenvalues s = σ + iω per rev, σ > 0 unstable; damping ratio "
-        "ζ = −σ/|s|. Branches are named at θ = 0 by the directions holding ≥ 5 % of their "
-        "kinetic energy. Every number below is computed by this build (numbers.json holds "
+        "ζ = −σ/|s|. Branches are named at θ = 0 by the in-vacuo mode they continue from "
+        "(the roots followed from Lock number 0 to the blade's). Every number below is computed by this build (numbers.json holds "
         "them all).",
         "",
         "Verdicts: *agrees* when every measured part of the seed's statement holds, *partly "

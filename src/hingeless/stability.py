@@ -29,6 +29,11 @@ __all__ = [
     "eigen_analysis",
     "CriticalPitch",
     "critical_pitch",
+    "label_roots",
+    "vacuum_names",
+    "scan_crossing",
+    "match_roots",
+    "predict_roots",
 ]
 
 MIXED_THRESHOLD = 0.7
@@ -49,11 +54,21 @@ class Root:
     imag : float
         ω, imaginary part of s, ≥ 0 [per rev].
     label : str
-        ``"lag"``, ``"flap"`` or ``"torsion"``.
+        ``"lag"``, ``"flap"`` or ``"torsion"``: the direction of the in-vacuo mode the root
+        continues from (:func:`label_roots`); on the plain records of :func:`analyze`, the
+        direction with the largest share of the kinetic energy.
     fractions : dict
         Kinetic-energy fraction in each direction [-], summing to 1.
     mixed : bool
         True when no direction holds at least :data:`MIXED_THRESHOLD` of the energy.
+    name : str or None
+        The in-vacuo mode the root continues from, e.g. ``"torsion 1"`` (set by
+        :func:`label_roots`).
+    dominant : str or None
+        The direction with the largest share of the kinetic energy (set by
+        :func:`label_roots`).
+    vacuum_frequency : float or None
+        Frequency of that in-vacuo mode at the same θ [per rev].
     """
 
     real: float
@@ -61,6 +76,9 @@ class Root:
     label: str
     fractions: dict
     mixed: bool
+    name: str | None = None
+    dominant: str | None = None
+    vacuum_frequency: float | None = None
 
     @property
     def frequency(self) -> float:
@@ -84,6 +102,8 @@ class Root:
             "real": self.real, "imag": self.imag, "frequency": self.frequency,
             "damping_ratio": self.damping_ratio, "label": self.label,
             "fractions": dict(self.fractions), "mixed": self.mixed,
+            "name": self.name, "dominant": self.dominant if self.dominant else self.label,
+            "vacuum_frequency": self.vacuum_frequency,
         }
 
 
@@ -302,26 +322,182 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     return out
 
 
+LOCK_STEP = 1.0
+"""Largest Lock-number step of the continuation from vacuum that names the roots [-]."""
+
+
+def _lock_path(lock_number: float) -> np.ndarray:
+    """Lock numbers from 0 to ``lock_number`` in equal steps of at most :data:`LOCK_STEP`
+    (at least four)."""
+    count = max(4, int(np.ceil(lock_number / LOCK_STEP - 1e-9)))
+    return np.linspace(0.0, lock_number, count + 1)
+
+
+def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalues, modes,
+                 fractions):
+    """Name each root by the in-vacuo mode it continues from.
+
+    The roots at the equilibrium are continued from the blade in vacuo at the same θ,
+    raising the Lock number from 0 to the blade's in steps of at most :data:`LOCK_STEP`
+    (equilibrium re-solved at each step from the last), and followed with the
+    mode tracker (:func:`hingeless.tracking.track_branches`: mass-weighted MAC with
+    optimal assignment and linearly predicted eigenvalues). The in-vacuo modes are named
+    by their dominant direction, numbered in ascending frequency in each direction
+    (``flap 1``, ``lag 1``, ``flap 2``, ``torsion 1``, ...). A root that continues no
+    in-vacuo mode (the second real root of a pair that damping split in two) is named
+    after the mode of its sibling, e.g. ``"flap 1 (2nd real)"``.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    equilibrium : Equilibrium
+        The equilibrium the roots belong to.
+    eigenvalues, modes, fractions : ndarray
+        As :func:`eigen_analysis` at that equilibrium.
+
+    Returns
+    -------
+    names : list of str
+    labels : list of str
+        Direction of each root's in-vacuo mode.
+    vacuum_frequencies : list of float
+        Its frequency in vacuo [per rev] (NaN for a root without one).
+    """
+    from dataclasses import replace
+
+    from .equilibrium import solve_equilibrium
+    from .tracking import track_branches
+
+    eigenvalues = np.asarray(eigenvalues)
+    gamma = float(equations.blade.lock_number)
+    steps = [(equations, equilibrium, eigenvalues, modes, fractions)]
+    if gamma > 0.0:
+        rigid = getattr(equations, "rigid_frequencies", None) if equations.rigid else None
+        guess, jacobian = equilibrium, None
+        for value in _lock_path(gamma)[-2::-1]:
+            eqs = BladeEquations(replace(equations.blade, lock_number=float(value)),
+                                 equations.options, rigid_frequencies=rigid)
+            try:  # Newton from the last solution, with its Jacobian to start
+                state = solve_equilibrium(eqs, equilibrium.theta, guess, jacobian=jacobian)
+            except ConvergenceError:
+                state = solve_equilibria(eqs, continuation_path([equilibrium.theta])[0])[-1]
+            _, _, _, values, vectors, shares, jacobian = linear_analysis(eqs, state)
+            steps.append((eqs, state, values, vectors, shares))
+            guess = state
+        steps.reverse()  # from vacuum up to the blade's Lock number
+    gammas = [float(st[0].blade.lock_number) for st in steps]
+    tracked = track_branches([st[2] for st in steps], [st[3] for st in steps], gammas,
+                             weights=equations.structural_mass)
+    vacuum_values, vacuum_fractions = steps[0][2], steps[0][4]
+    index0 = tracked.index[0]
+    count = {d: 0 for d in DIRECTIONS}
+    branch_names, branch_labels, branch_freq = [], [], []
+    for b in range(tracked.branches):  # branches 0.. are the vacuum roots, by frequency
+        if b < len(index0) and index0[b] >= 0:
+            direction = DIRECTIONS[int(np.argmax(vacuum_fractions[index0[b]]))]
+            count[direction] += 1
+            branch_names.append(f"{direction} {count[direction]}")
+            branch_labels.append(direction)
+            branch_freq.append(float(abs(vacuum_values[index0[b]].imag)))
+        else:
+            branch_names.append(None)
+            branch_labels.append(None)
+            branch_freq.append(float("nan"))
+    # Branches born on the way (a pair split into two real roots): named after the branch
+    # whose root at the birth step is the nearest real one.
+    for b in range(tracked.branches):
+        if branch_names[b] is not None:
+            continue
+        born = int(np.flatnonzero(tracked.index[:, b] >= 0)[0])
+        values = steps[born][2]
+        mine = values[tracked.index[born, b]]
+        best, sibling = np.inf, None
+        for other in range(tracked.branches):
+            j = tracked.index[born, other]
+            if other == b or j < 0 or branch_names[other] is None:
+                continue
+            distance = abs(values[j] - mine)
+            if distance < best:
+                best, sibling = distance, other
+        if sibling is None:
+            direction = DIRECTIONS[int(np.argmax(steps[born][4][tracked.index[born, b]]))]
+            branch_names[b], branch_labels[b] = f"{direction} (new root)", direction
+        else:
+            branch_names[b] = f"{branch_names[sibling]} (2nd real)"
+            branch_labels[b] = branch_labels[sibling]
+            branch_freq[b] = branch_freq[sibling]
+    last = tracked.index[-1]
+    names = [None] * len(eigenvalues)
+    labels = [None] * len(eigenvalues)
+    frequencies = [float("nan")] * len(eigenvalues)
+    for b, j in enumerate(last):
+        if j >= 0:
+            names[j], labels[j], frequencies[j] = branch_names[b], branch_labels[b], \
+                branch_freq[b]
+    fractions = np.asarray(fractions)
+    for j in range(len(eigenvalues)):  # never happens with a complete tracking
+        if names[j] is None:
+            labels[j] = DIRECTIONS[int(np.argmax(fractions[j]))]
+            names[j] = f"{labels[j]} (new root)"
+    return names, labels, frequencies
+
+
+def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
+    """The analysis with every root named by the in-vacuo mode it continues from
+    (:func:`vacuum_names`); ``label`` becomes that mode's direction, ``dominant`` keeps
+    the direction with the largest kinetic-energy share, ``fractions`` the shares."""
+    from dataclasses import replace
+
+    if stability.roots and stability.roots[0].name is not None:
+        return stability
+    names, labels, frequencies = vacuum_names(
+        equations, stability.equilibrium, stability.eigenvalues, stability.modes,
+        stability.fractions)
+    roots = tuple(
+        replace(root, label=label, name=name, dominant=root.label,
+                vacuum_frequency=None if not np.isfinite(freq) else freq)
+        for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
+    return replace(stability, roots=roots)
+
+
 @dataclass(frozen=True)
 class CriticalPitch:
-    """The lowest collective pitch at which a root crosses into instability.
+    """The lowest collective pitch at which a counted root is unstable.
+
+    A root is *counted* when its frequency is in ``band`` and its real part is above
+    ``min_growth`` (and above :data:`UNSTABLE_TOLERANCE`); by default every root is
+    counted. A blade with a counted root already unstable at the start of the range is
+    unstable there: ``theta_crit`` is the start and ``unstable_at_start`` lists the roots.
 
     Attributes
     ----------
     theta_crit : float or None
-        Critical (flutter) pitch [rad]; None when no root crosses Re s = 0 in the range.
+        Critical (flutter) pitch [rad]: the start of the range when a counted root is
+        unstable there, else the first crossing of Re s = ``min_growth`` by a counted root;
+        None when no counted root is unstable anywhere in the range.
     label : str or None
-        Direction of the crossing root.
+        Direction of the unstable root (at the start: the least stable counted one).
     frequency : float or None
-        Its frequency at the crossing [per rev].
+        Its frequency at ``theta_crit`` [per rev].
     search_range : tuple of float
         (start, stop) of the pitch range searched [rad].
     unstable_at_start : tuple of Root
-        Roots already unstable at the start of the range (they do not define θ_crit).
+        Counted roots already unstable at the start of the range (``theta_crit`` is then
+        the start).
     stability : Stability or None
         The analysis at ``theta_crit``.
     evaluations : int
         Equilibrium + eigen-analyses performed.
+    band : tuple of float or None
+        (low, high) frequency band of the counted roots [per rev]; None: all.
+    min_growth : float
+        Real parts up to this are not counted as unstable [per rev].
+    excluded : tuple of (float, Root)
+        Roots unstable (Re s > :data:`UNSTABLE_TOLERANCE`) that the filters excluded, each
+        with the first pitch of the scan at which it was seen so [rad], up to
+        ``theta_crit`` (or the end of the range).
+    name : str or None
+        The unstable root's name (its in-vacuo mode, e.g. ``"torsion 1"``).
     """
 
     theta_crit: float | None
@@ -331,25 +507,44 @@ class CriticalPitch:
     unstable_at_start: tuple = ()
     stability: Stability | None = field(default=None, repr=False)
     evaluations: int = 0
+    band: tuple | None = None
+    min_growth: float = 0.0
+    excluded: tuple = ()
+    name: str | None = None
+
+    @property
+    def at_start(self) -> bool:
+        """True when the blade is already unstable at the start of the range."""
+        return bool(self.unstable_at_start)
 
     def to_dict(self) -> dict:
         """JSON-ready record (the ``flutter --json`` contract)."""
-        out = {"theta_crit": self.theta_crit, "label": self.label, "frequency": self.frequency}
+        out = {"theta_crit": self.theta_crit, "label": self.label, "frequency": self.frequency,
+               "name": self.name}
         if self.theta_crit is None:
             out["range"] = list(self.search_range)
         if self.unstable_at_start:
-            out["unstable_at_start"] = [
-                {"label": r.label, "frequency": r.frequency, "real": r.real}
-                for r in self.unstable_at_start
-            ]
+            out["unstable_at_start"] = [_root_record(r) for r in self.unstable_at_start]
+        out["filters"] = {"band": None if self.band is None else list(self.band),
+                          "min_growth": self.min_growth}
+        out["excluded"] = [dict(_root_record(r), theta=theta) for theta, r in self.excluded]
         return out
+
+
+def _root_record(root) -> dict:
+    record = {"label": root.label, "frequency": root.frequency, "real": root.real}
+    for key in ("name", "dominant"):
+        if getattr(root, key, None) is not None:
+            record[key] = getattr(root, key)
+    return record
 
 
 def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     """Index into ``current`` of the root that continues each root of ``previous``.
 
-    Optimal assignment on the distance in the complex plane (small pitch steps); roots that
-    appear or vanish (a pair turning real) are matched to the nearest one left.
+    Optimal assignment on the distance in the complex plane (small pitch steps; pass the
+    previous roots extrapolated to the current step, see :func:`predict_roots`); roots
+    that appear or vanish (a pair turning real) are matched to the nearest one left.
     """
     from scipy.optimize import linear_sum_assignment
 
@@ -360,15 +555,147 @@ def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     return index
 
 
+def predict_roots(last, before, ratio):
+    """Roots extrapolated linearly one step on: ``last + ratio * (last - before)``.
+
+    ``before`` holds each root's value one step earlier (NaN where it has none; its last
+    value is then the prediction); ``ratio`` is the new step over the old one.
+    """
+    last = np.asarray(last)
+    trend = last + ratio * (last - np.asarray(before))
+    return np.where(np.isfinite(trend), trend, last)
+
+
+def _check_filters(band, min_growth):
+    if band is not None:
+        try:
+            low, high = (float(v) for v in band)
+        except (TypeError, ValueError):
+            raise ParameterError(f"band must be (low, high) frequencies [per rev], got"
+                                 f" {band!r}") from None
+        if not (low >= 0.0 and high > low and not np.isnan(high)):
+            raise ParameterError(f"band must have 0 <= low < high [per rev], got"
+                                 f" {low:g}:{high:g}")
+        band = (low, high)
+    try:
+        min_growth = float(min_growth)
+    except (TypeError, ValueError):
+        raise ParameterError(f"min_growth must be a number >= 0 [per rev], got"
+                             f" {min_growth!r}") from None
+    if not (np.isfinite(min_growth) and min_growth >= 0.0):
+        raise ParameterError(f"min_growth must be a number >= 0 [per rev], got {min_growth!r}")
+    return band, min_growth
+
+
+def _margin(values, band, min_growth):
+    """min(Re s − min_growth, ω − low, high − ω): positive exactly for the counted unstable
+    roots (with the band, also continuous in θ, for Brent's method)."""
+    values = np.asarray(values)
+    margin = values.real - min_growth
+    if band is not None:
+        omega = np.abs(values.imag)
+        margin = np.minimum(margin, np.minimum(omega - band[0], band[1] - omega))
+    return margin
+
+
+def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0):
+    """Scan the pitch steps for the first counted unstable root (the matching and
+    bracketing of :func:`critical_pitch`, on any eigenvalue source).
+
+    Parameters
+    ----------
+    thetas : sequence of float
+        The scan's pitch steps, ascending [rad].
+    evaluate : callable
+        ``evaluate(theta, index)`` → an object with ``eigenvalues`` and ``theta`` (index
+        is the step number).
+    band, min_growth
+        As :func:`critical_pitch`.
+
+    Returns
+    -------
+    dict
+        ``first`` (the result at the start), ``at_start`` (indices of its counted unstable
+        roots), ``bracket`` (None, or (low, high, s_low, s_high): the results at the
+        bracketing steps and the crossing root's values there), ``excluded`` (list of
+        (theta, result, index) of roots that the filters excluded while unstable),
+        ``evaluations``.
+    """
+    threshold = max(min_growth, UNSTABLE_TOLERANCE)
+    level = min_growth
+
+    def counted(values):
+        values = np.asarray(values)
+        inside = values.real > threshold
+        if band is not None:
+            omega = np.abs(values.imag)
+            inside &= (omega >= band[0]) & (omega <= band[1])
+        return inside
+
+    first = evaluate(thetas[0], 0)
+    evaluations = 1
+    values = np.asarray(first.eigenvalues)
+    at_start = np.flatnonzero(counted(values))
+    excluded = []
+    flagged = (values.real > UNSTABLE_TOLERANCE) & ~counted(values)
+    excluded += [(float(first.theta), first, int(k)) for k in np.flatnonzero(flagged)]
+    result = {"first": first, "at_start": at_start, "bracket": None, "excluded": excluded,
+              "evaluations": evaluations}
+    if at_start.size:
+        return result
+    before, before_values = first, values
+    previous_values = np.full(values.shape, np.nan + 0j)  # each root one step earlier
+    previous_step = None
+    for step, theta in enumerate(thetas[1:], start=1):
+        now = evaluate(theta, step)
+        evaluations += 1
+        current = np.asarray(now.eigenvalues)
+        ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
+        index = match_roots(predict_roots(before_values, previous_values, ratio), current)
+        hit = np.flatnonzero(counted(current))
+        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~counted(current)
+        was = np.zeros(len(current), dtype=bool)
+        was[index] = flagged  # each root's flag follows it to its continuation
+        for j in np.flatnonzero(unstable_excluded & ~was):
+            excluded.append((float(now.theta), now, int(j)))
+        if hit.size:
+            j = int(max(hit, key=lambda j: _margin(current[j], band, level)))
+            # The crossing root's value one step before: the root it continues.
+            sources = np.flatnonzero(index == j)
+            if sources.size == 1:
+                s_low = before_values[sources[0]]
+            else:  # a new (real) root, or a duplicate continuation: the nearest
+                s_low = before_values[int(np.argmin(np.abs(before_values - current[j])))]
+            result.update(bracket=(before, now, s_low, current[j]))
+            break
+        flagged = unstable_excluded
+        successor = np.full(current.shape, np.nan + 0j)
+        successor[index] = before_values
+        previous_values, previous_step = successor, theta - before.theta
+        before, before_values = now, current
+    result["evaluations"] = evaluations
+    return result
+
+
 def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6, *,
-                   step: float = 0.01, tolerance: float = 1e-8) -> CriticalPitch:
-    """Critical (flutter) pitch: the first θ in [start, stop] where a root crosses Re s = 0.
+                   step: float = 0.01, tolerance: float = 1e-8, band=None,
+                   min_growth: float = 0.0) -> CriticalPitch:
+    """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
+    unstable.
+
+    By default every root counts. ``band`` and ``min_growth`` let a user leave out roots
+    they do not trust (e.g. the highest roots of an N-mode truncation): a root counts only
+    while its frequency is in ``band`` and its real part exceeds ``min_growth``. Roots the
+    filters leave out are still reported (``excluded``).
 
     The range is scanned with continuation in steps of at most ``step``; roots are followed
-    from step to step by optimal assignment in the complex plane. The first root whose real
-    part goes from ≤ 0 to > 0 defines the bracket, which Brent's method refines on that root's
-    real part (equilibrium re-solved from the bracketing solutions) to ``tolerance``. Roots
-    that are already unstable at ``start`` are reported, not used.
+    from step to step by optimal assignment in the complex plane on their values
+    extrapolated linearly from the last two steps. If a counted root is unstable at
+    ``start``, the blade is unstable there: ``theta_crit`` is ``start`` and
+    ``unstable_at_start`` lists those roots. Otherwise the first step with a counted
+    unstable root defines the bracket, which Brent's method refines on that root's margin
+    min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
+    equilibrium re-solved from the bracketing solutions) to ``tolerance``.
 
     Parameters
     ----------
@@ -379,6 +706,12 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         Largest scan step [rad].
     tolerance : float
         Absolute tolerance on θ_crit [rad].
+    band : (float, float), optional
+        (low, high): count only roots with frequencies in this band [per rev]; default
+        all.
+    min_growth : float
+        Count a root as unstable only when Re s > ``min_growth`` [per rev]; default 0
+        (Re s above :data:`UNSTABLE_TOLERANCE`).
 
     Returns
     -------
@@ -386,48 +719,63 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     """
     if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
         raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
+    band, min_growth = _check_filters(band, min_growth)
     count = int(np.ceil((stop - start) / step)) + 1
     thetas = np.linspace(start, stop, count)
-    # Reach the start of the range by continuation from the undeformed blade at θ = 0.
-    first = sweep(equations, continuation_path([start])[0])[-1]
-    evaluations = 1
-    at_start = tuple(r for r in first.roots if r.real > UNSTABLE_TOLERANCE)
-    was_unstable = first.eigenvalues.real > UNSTABLE_TOLERANCE
-    before = first
-    recent = [first]
-    bracket = None
-    for theta in thetas[1:]:
-        now = sweep(equations, [theta], history=recent)[0]
-        recent = (recent + [now])[-3:]
-        evaluations += 1
-        index = match_roots(before.eigenvalues, now.eigenvalues)
-        crossing = [
-            k for k, j in enumerate(index)
-            if not was_unstable[k] and before.eigenvalues[k].real <= UNSTABLE_TOLERANCE
-            and now.eigenvalues[j].real > UNSTABLE_TOLERANCE
-        ]
-        if crossing:
-            k = max(crossing, key=lambda k: now.eigenvalues[index[k]].real)
-            bracket = (before, now, before.eigenvalues[k], now.eigenvalues[index[k]])
-            break
-        carried = np.zeros(len(now.eigenvalues), dtype=bool)
-        carried[index] = was_unstable  # each root's flag follows it to its continuation
-        was_unstable = carried
-        before = now
-    if bracket is None:
-        return CriticalPitch(None, None, None, (float(start), float(stop)),
-                             unstable_at_start=at_start, evaluations=evaluations)
+    recent = []
 
-    low, high, s_low, s_high = bracket
+    def evaluate(theta, index):
+        nonlocal recent
+        if index == 0:
+            # Reach the start of the range by continuation from the undeformed blade.
+            now = sweep(equations, continuation_path([start])[0])[-1]
+        else:
+            now = sweep(equations, [theta], history=recent)[0]
+        recent = (recent + [now])[-3:]
+        return now
+
+    scan = scan_crossing(thetas, evaluate, band=band, min_growth=min_growth)
+    evaluations = scan["evaluations"]
+    first = scan["first"]
+    labelled = {}
+
+    def named(result):
+        key = id(result)
+        if key not in labelled:
+            labelled[key] = label_roots(equations, result)
+        return labelled[key]
+
+    def excluded_roots(limit):
+        out = []
+        for theta, res, j in scan["excluded"]:
+            if limit is None or theta <= limit:
+                out.append((theta, named(res).roots[j]))
+        return tuple(out)
+
+    common = dict(search_range=(float(start), float(stop)), band=band,
+                  min_growth=min_growth)
+    if scan["at_start"].size:
+        at = named(first)
+        roots = tuple(at.roots[k] for k in scan["at_start"])  # least stable first
+        worst = roots[0]
+        return CriticalPitch(
+            theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
+            unstable_at_start=roots, stability=at, evaluations=evaluations,
+            excluded=excluded_roots(float(first.theta)), name=worst.name, **common)
+    if scan["bracket"] is None:
+        return CriticalPitch(None, None, None, evaluations=evaluations,
+                             excluded=excluded_roots(None), **common)
+
+    low, high, s_low, s_high = scan["bracket"]
     # The bracket ends are solved already: Brent's first two evaluations come from here.
     cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
              high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
 
-    def tracked_real(theta):
+    def tracked_margin(theta):
         nonlocal evaluations
         if theta in cache:
             res, j = cache[theta]
-            return res.eigenvalues[j].real
+            return float(_margin(res.eigenvalues[j], band, min_growth))
         near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
         res = sweep(equations, [theta], start=near)[0]
         evaluations += 1
@@ -435,19 +783,20 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         predicted = s_low + fraction * (s_high - s_low)
         j = int(np.argmin(np.abs(res.eigenvalues - predicted)))
         cache[theta] = (res, j)
-        return res.eigenvalues[j].real
+        return float(_margin(res.eigenvalues[j], band, min_growth))
 
-    if s_low.real >= 0.0:
+    if tracked_margin(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
     else:
-        theta_crit = brentq(tracked_real, low.theta, high.theta, xtol=tolerance,
+        theta_crit = brentq(tracked_margin, low.theta, high.theta, xtol=tolerance,
                             rtol=4 * np.finfo(float).eps, maxiter=100)
-    tracked_real(theta_crit)
+    tracked_margin(theta_crit)
     at, j = cache[theta_crit]
+    at = named(at)
     root = at.roots[j]
     return CriticalPitch(
         theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
-        search_range=(float(start), float(stop)), unstable_at_start=at_start, stability=at,
-        evaluations=evaluations,
+        stability=at, evaluations=evaluations, excluded=excluded_roots(float(theta_crit)),
+        name=root.name, **common,
     )

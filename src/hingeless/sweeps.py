@@ -45,6 +45,7 @@ from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from .stability import (
+    _check_filters,
     MIXED_THRESHOLD,
     UNSTABLE_TOLERANCE,
     continue_equilibrium,
@@ -327,6 +328,11 @@ class SweepSpec:
         (start, stop) of the θ_crit search (critical sweeps) [rad].
     chunk_points : int
         Grid points per chunk (task) [-].
+    band : tuple of float or None
+        (low, high): the θ_crit search counts only roots with frequencies in this band
+        [per rev]; None: all roots.
+    min_growth : float
+        The θ_crit search counts a root as unstable only when Re s > min_growth [per rev].
     """
 
     case: Case
@@ -335,6 +341,8 @@ class SweepSpec:
     critical: bool
     theta_range: tuple
     chunk_points: int
+    band: tuple | None = None
+    min_growth: float = 0.0
 
     @property
     def shape(self) -> tuple:
@@ -379,6 +387,11 @@ class SweepSpec:
         }
         if self.critical:
             out["theta_range"] = list(self.theta_range)
+            # Only when set, so the digest of a sweep without filters is unchanged.
+            if self.band is not None:
+                out["band"] = list(self.band)
+            if self.min_growth:
+                out["min_growth"] = self.min_growth
         else:
             out["theta"] = list(self.thetas)
         return out
@@ -396,7 +409,8 @@ def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
 
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
-              theta_range=None, chunk_points: int | None = None) -> SweepSpec:
+              theta_range=None, chunk_points: int | None = None, band=None,
+              min_growth: float = 0.0) -> SweepSpec:
     """Check a sweep's specification and return it.
 
     Parameters
@@ -413,6 +427,8 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         Search range of θ_crit; default :data:`DEFAULT_THETA_RANGE` [rad].
     chunk_points : int, optional
         Grid points per chunk; default chosen from the sweep's size.
+    band, min_growth : optional
+        The critical-pitch filters (:func:`hingeless.stability.critical_pitch`).
 
     Raises
     ------
@@ -439,6 +455,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         theta_values: tuple = ()
         theta_range = (start, stop)
         path_points = 0
+        band, min_growth = _check_filters(band, min_growth)
     else:
         theta_values = tuple(sorted(float(t) for t in (thetas if thetas is not None
                                                         else [0.0])))
@@ -453,6 +470,10 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
                                  " the case file), or a --theta START:STOP:COUNT range")
         theta_range = ()
         path_points = len(_theta_path(theta_values)[0])
+        if band is not None or min_growth:
+            raise ParameterError("--band and --min-growth filter the critical pitch: they"
+                                 " need --critical")
+        band, min_growth = None, 0.0
     spec = SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=1)
     if chunk_points is None:
@@ -461,7 +482,8 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
             or chunk_points < 1:
         raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
     return SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
-                     theta_range=theta_range, chunk_points=int(chunk_points))
+                     theta_range=theta_range, chunk_points=int(chunk_points), band=band,
+                     min_growth=min_growth)
 
 
 # --------------------------------------------------------------------------- one point
@@ -623,7 +645,7 @@ def eigen_point(case: Case, thetas) -> dict:
     return record
 
 
-def critical_point(case: Case, theta_range) -> dict:
+def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) -> dict:
     """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
 
     Parameters
@@ -632,19 +654,24 @@ def critical_point(case: Case, theta_range) -> dict:
         The grid point's case.
     theta_range : (float, float)
         Search range (start, stop) [rad].
+    band, min_growth : optional
+        The filters of :func:`hingeless.stability.critical_pitch`.
 
     Returns
     -------
     dict
         ``theta_crit`` [rad] (NaN when no root crosses in the range), ``label`` (index into
         ``("lag", "flap", "torsion")``, −1 for none), ``frequency`` at the crossing
-        [per rev], ``unstable_at_start`` (roots already unstable at the start),
+        [per rev], ``unstable_at_start`` (counted roots already unstable at the start;
+        θ_crit is then the start), ``excluded`` (unstable roots the filters left out),
+        ``name`` (the unstable root's in-vacuo mode, e.g. ``"torsion 1"``),
         ``evaluations``, ``lag_frequency`` and ``flap_frequency`` (rotating, in vacuo,
         θ = 0 [per rev]) and ``message`` (empty unless the point failed).
     """
     record = {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
               "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
-              "lag_frequency": np.nan, "flap_frequency": np.nan, "message": ""}
+              "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
+              "excluded": np.int64(0), "name": ""}
     try:
         equations = build_equations(case)
         if case.options.model == "rigid":
@@ -652,16 +679,18 @@ def critical_point(case: Case, theta_range) -> dict:
         else:
             flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
         record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
-        result = critical_pitch(equations, *theta_range)
+        result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record
     record["unstable_at_start"] = np.int64(len(result.unstable_at_start))
+    record["excluded"] = np.int64(len(result.excluded))
     record["evaluations"] = np.int64(result.evaluations)
     if result.theta_crit is not None:
         record["theta_crit"] = float(result.theta_crit)
         record["label"] = np.int8(DIRECTIONS.index(result.label))
         record["frequency"] = float(result.frequency)
+        record["name"] = str(result.name or "")
     return record
 
 
@@ -685,7 +714,7 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
     for flat in spec.chunk_range(index):
         case = spec.point_case(flat)
         if spec.critical:
-            record = critical_point(case, spec.theta_range)
+            record = critical_point(case, spec.theta_range, spec.band, spec.min_growth)
         else:
             record = eigen_point(case, spec.thetas)
         record["point"] = flat
@@ -855,7 +884,8 @@ def _engine():
 def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bool = False,
           theta_range=None, out=None, resume: bool = False, workers: int | None = None,
           executor: cf.Executor | None = None, progress: Callable | None = None,
-          chunk_points: int | None = None, vacuum: bool = False, **settings):
+          chunk_points: int | None = None, vacuum: bool = False, band=None,
+          min_growth: float = 0.0, **settings):
     """Sweep a grid of parameters: eigenvalues at every θ, or θ_crit at every grid point.
 
     Parameters
@@ -894,6 +924,11 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         Grid points per chunk; default about a second of work per chunk.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
+    band : (float, float), optional
+        Critical sweeps: count only roots with frequencies in (low, high) [per rev]
+        (default all; see :func:`hingeless.stability.critical_pitch`).
+    min_growth : float
+        Critical sweeps: count a root as unstable only when Re s > min_growth [per rev].
     **settings
         Changes to the base case (any Blade or Options field) that are not swept.
 
@@ -930,7 +965,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     if not critical:
         thetas = list(np.atleast_1d(np.asarray(0.0 if theta is None else theta, dtype=float)))
     spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
-                     chunk_points=chunk_points)
+                     chunk_points=chunk_points, band=band, min_growth=min_growth)
     return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
                      progress=progress)
 
@@ -1015,8 +1050,9 @@ def _assemble_critical(spec, records):
     messages = np.array([str(r["message"]) for r in records], dtype=str).reshape(shape)
     data = {
         "theta_crit": (dims, field("theta_crit"), {
-            "units": "rad", "long_name": "critical collective pitch (first crossing of"
-            " Re s = 0 in the search range; NaN when none)"}),
+            "units": "rad", "long_name": "critical collective pitch: the start of the search"
+            " range where a root is already unstable there (unstable_at_start > 0), else the"
+            " first crossing of Re s = 0 (min_growth with a filter); NaN when none"}),
         "label": (dims, _labels(field("label", int)), {
             "long_name": "direction of the root that becomes unstable (lag, flap, torsion;"
             " empty when none)"}),
@@ -1024,7 +1060,16 @@ def _assemble_critical(spec, records):
             "units": "per rev", "long_name": "frequency of the root at the crossing"}),
         "unstable_at_start": (dims, field("unstable_at_start", np.int64), {
             "units": "1", "long_name": "roots already unstable at the start of the range"
-            " (they do not define theta_crit)"}),
+            " (theta_crit is then the start)"}),
+        "starts_unstable": (dims, field("unstable_at_start", np.int64) > 0, {
+            "long_name": "the blade is unstable at the start of the range (theta_crit ="
+            " start)"}),
+        "excluded": (dims, _field_or(records, "excluded", 0, np.int64, shape), {
+            "units": "1", "long_name": "unstable roots left out by the band and min_growth"
+            " filters"}),
+        "mode_name": (dims, _field_or(records, "name", "", str, shape), {
+            "long_name": "in-vacuo mode the unstable root continues from (e.g. torsion 1;"
+            " empty when none)"}),
         "rotating_lag_frequency": (dims, field("lag_frequency"), {
             "units": "per rev", "long_name": "rotating lag frequency (in vacuo, theta = 0,"
             " no precone, torsion rigid)"}),
@@ -1039,7 +1084,15 @@ def _assemble_critical(spec, records):
     attrs = _attrs(spec, "critical")
     attrs["theta_range"] = list(spec.theta_range)
     attrs["theta_range_units"] = "rad"
+    attrs["band"] = "all" if spec.band is None else f"{spec.band[0]:g}:{spec.band[1]:g}"
+    attrs["min_growth"] = float(spec.min_growth)
     return xr.Dataset(data, coords=_grid_coords(spec), attrs=attrs)
+
+
+def _field_or(records, name, default, dtype, shape):
+    """A per-point field as an array of the grid's shape (``default`` where a record has
+    none, e.g. a chunk stored by an older version)."""
+    return np.array([r.get(name, default) for r in records], dtype=dtype).reshape(shape)
 
 
 def _embedded(record, layout_max):
@@ -1114,6 +1167,63 @@ def _branch_names(records, origin):
     return names
 
 
+def _identity_names(spec, records, origin):
+    """Name every global branch by the in-vacuo mode it continues from.
+
+    The roots of each point where global branches start (usually the first point only)
+    are named at its first θ by :func:`hingeless.stability.vacuum_names` (continued from
+    the blade in vacuo by raising the Lock number), and each branch keeps that name along
+    θ and across the grid, where the tracker carries it. Runs in the caller, after the
+    chunks are in, so the result does not depend on the executor or on a resume.
+
+    Returns
+    -------
+    names : list of str
+    codes : ndarray of int8
+        Index into ``DIRECTIONS`` of each branch's in-vacuo direction.
+    vacuum : ndarray
+        The in-vacuo frequency of each branch's mode [per rev].
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    from .stability import sweep as stability_sweep
+    from .stability import vacuum_names
+
+    by_point = {r["point"]: r for r in records}
+    names = [""] * len(origin)
+    codes = np.full(len(origin), -1, dtype=np.int8)
+    vacuum = np.full(len(origin), np.nan)
+    for flat in sorted({f for f, _ in origin}):
+        record = by_point[flat]
+        case = spec.point_case(flat)
+        equations = build_equations(case)
+        first = stability_sweep(equations, continuation_path([spec.thetas[0]])[0])[-1]
+        found, labels, frequencies = vacuum_names(
+            equations, first.equilibrium, first.eigenvalues, first.modes, first.fractions)
+        # The record's branches at the first θ are these roots (the same continuation).
+        values = -record["decay_rate"][0] + 1j * record["frequency"][0]
+        have = np.flatnonzero(np.isfinite(values))
+        roots = first.eigenvalues.real + 1j * np.maximum(first.eigenvalues.imag, 0.0)
+        cost = np.abs(values[have][:, None] - roots[None, :])
+        rows, cols = linear_sum_assignment(cost)
+        local = {int(have[r]): int(c) for r, c in zip(rows, cols)}
+        for g, (where, j) in enumerate(origin):
+            if where != flat or j not in local:
+                continue
+            k = local[j]
+            names[g] = found[k]
+            codes[g] = DIRECTIONS.index(labels[k])
+            vacuum[g] = frequencies[k]
+    seen: dict = {}
+    for g, name in enumerate(names):  # a branch that starts elsewhere with a used name
+        if not name:
+            continue
+        seen[name] = seen.get(name, 0) + 1
+        if seen[name] > 1:
+            names[g] = f"{name} ({seen[name]})"
+    return names, codes, vacuum
+
+
 def _assemble_eigen(spec, records):
     import xarray as xr
 
@@ -1157,6 +1267,22 @@ def _assemble_eigen(spec, records):
         messages[at] = str(record["message"])
     messages = messages.astype(str)
     names = _branch_names(records, origin)
+    dominant = label.copy()
+    naming = "in vacuo"
+    try:
+        identity, identity_codes, vacuum_frequency = _identity_names(spec, records, origin)
+    except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
+        identity, vacuum_frequency = [], np.full(branches, np.nan)
+        naming = (f"naming from vacuum failed ({type(exc).__name__}: {_message(exc)}); branches"
+                  " named by their largest kinetic-energy share where first seen")
+    if identity:
+        for g in range(branches):
+            if identity[g]:
+                names[g] = identity[g]
+                present = dominant[..., g] >= 0
+                label[..., g] = np.where(present, identity_codes[g], -1)
+            else:
+                names[g] = f"{names[g]} (new root)"
     low = np.isfinite(confidence) & (confidence < LOW_CONFIDENCE)
     if branches:
         unstable = np.where(np.isnan(decay), np.inf, decay).min(axis=-1) < -UNSTABLE_TOLERANCE
@@ -1172,6 +1298,9 @@ def _assemble_eigen(spec, records):
         "damping_ratio": (mode_dims, damping, {
             "units": "1", "long_name": "damping ratio -Re s / |s|"}),
         "label": (mode_dims, _labels(label), {
+            "long_name": "direction of the in-vacuo mode the branch continues from (see"
+            " mode_name)"}),
+        "dominant": (mode_dims, _labels(dominant), {
             "long_name": "direction holding the largest share of the root's kinetic energy"}),
         "mixed": (mode_dims, mixed, {
             "long_name": f"no direction holds {MIXED_THRESHOLD:.0%} of the kinetic energy"}),
@@ -1211,11 +1340,16 @@ def _assemble_eigen(spec, records):
     coords["mode"] = (("mode",), np.arange(branches), {
         "long_name": "tracked branch"})
     coords["mode_name"] = (("mode",), np.array(names, dtype=str), {
-        "long_name": "branch name: its direction and number where it is first seen"})
+        "long_name": "branch name: the in-vacuo mode it continues from (its direction and"
+        " number in ascending in-vacuo frequency)"})
+    coords["vacuum_frequency"] = (("mode",), np.asarray(vacuum_frequency, dtype=float), {
+        "units": "per rev", "long_name": "frequency of the branch's in-vacuo mode at the"
+        " first theta of the point where it starts"})
     coords["direction"] = (("direction",), np.array(DIRECTIONS))
     attrs = _attrs(spec, "eigenvalues")
     attrs["low_confidence_threshold"] = LOW_CONFIDENCE
     attrs["grid_tracking"] = tracking_problem or "ok"
+    attrs["mode_naming"] = naming
     attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
     return xr.Dataset(data, coords=coords, attrs=attrs)
 

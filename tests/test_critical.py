@@ -1,0 +1,179 @@
+"""The critical pitch: a blade unstable at the start of the range is unstable (issue 7.2);
+the band and minimum-growth filters; the root matching of the scan against a known answer
+(issue 10.3), on synthetic eigenvalues given in closed form.
+"""
+
+import numpy as np
+import pytest
+
+from hingeless import maps, sweeps
+from hingeless.analysis import build_equations
+from hingeless.errors import ParameterError
+from hingeless.stability import critical_pitch, match_roots, scan_crossing
+from hingeless.tracking import track_branches
+
+UNSTABLE_START = dict(precone=0.05, lambda_lag=0.05)  # Greenberg; lag 1 unstable from 0
+
+
+def test_a_blade_unstable_at_the_start_has_theta_crit_at_the_start():
+    result = critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.0, 0.6)
+    assert result.theta_crit == 0.0 and result.at_start
+    assert result.label == "lag" and result.name == "lag 1"
+    assert result.frequency == pytest.approx(0.885, abs=1e-3)
+    (root,) = result.unstable_at_start
+    assert root.real > 0 and root.name == "lag 1"
+    record = result.to_dict()
+    assert record["theta_crit"] == 0.0 and "range" not in record
+    assert record["unstable_at_start"][0]["frequency"] == pytest.approx(0.885, abs=1e-3)
+    # The neighbouring blade crosses just above the start.
+    near = critical_pitch(build_equations("seed-eq15", precone=0.05, lambda_lag=0.04))
+    assert near.theta_crit == pytest.approx(0.00135, abs=2e-5) and not near.at_start
+
+
+def test_the_start_of_any_range_counts():
+    # Started inside the unstable interval the blade is unstable at that start.
+    result = critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.05, 0.6)
+    assert result.theta_crit == 0.05 and result.unstable_at_start
+
+
+def test_min_growth_moves_the_threshold_and_reports_the_excluded_root():
+    equations = build_equations("seed-eq15", **UNSTABLE_START)
+    result = critical_pitch(equations, 0.0, 0.6, min_growth=1e-3)
+    assert 0.0 < result.theta_crit < 0.1 and not result.unstable_at_start
+    assert result.stability.roots  # the crossing root's real part is min_growth there
+    real = [r.real for r in result.stability.roots if r.frequency == result.frequency][0]
+    assert real == pytest.approx(1e-3, abs=1e-9)
+    assert [(theta, root.name) for theta, root in result.excluded] == [(0.0, "lag 1")]
+
+
+def test_a_band_leaves_roots_out_but_reports_them():
+    equations = build_equations("seed-eq15", **UNSTABLE_START)
+    result = critical_pitch(equations, 0.0, 0.3, band=(2.0, 10.0))
+    assert result.theta_crit is None
+    assert [root.name for _, root in result.excluded] == ["lag 1"]
+    same = critical_pitch(equations, 0.0, 0.3, band=(0.0, 10.0))
+    assert same.theta_crit == 0.0
+    with pytest.raises(ParameterError, match="band"):
+        critical_pitch(equations, band=(3.0, 1.0))
+    with pytest.raises(ParameterError, match="min_growth"):
+        critical_pitch(equations, min_growth=-1.0)
+
+
+def test_critical_sweep_and_map_mark_points_unstable_at_the_start():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ds = sweeps.sweep("seed-eq15", {"lambda_lag": [0.04, 0.05], "kappa": [0.001, 0.0011]},
+                      critical=True, precone=0.05, modes=3, theta_range=(0.0, 0.1))
+    assert ds.starts_unstable.sel(lambda_lag=0.05).all()
+    assert not ds.starts_unstable.sel(lambda_lag=0.04).any()
+    assert (ds.theta_crit.sel(lambda_lag=0.05) == 0.0).all()
+    assert set(ds.mode_name.values.ravel()) == {"lag 1"}
+    drawn = maps.critical_map(ds)
+    marks = [m for m in drawn["markers"] if m.get_label().startswith("unstable at the start")]
+    assert len(marks) == 1 and len(marks[0].get_xdata()) == 2
+    lines = maps.boundary_curves(ds, "lambda_lag", "kappa")
+    assert any(line.get_label() == "unstable at start" for line in lines)
+    filtered = sweeps.sweep("seed-eq15", {"lambda_lag": [0.05]}, critical=True,
+                            precone=0.05, modes=3, theta_range=(0.0, 0.1), band=(2.0, 10.0))
+    assert not filtered.starts_unstable.any() and filtered.excluded.item() == 1
+    assert filtered.attrs["band"] == "2:10"
+    with pytest.raises(ParameterError, match="--critical"):
+        sweeps.sweep("seed-eq15", {"lambda_lag": [0.05]}, band=(2.0, 10.0))
+
+
+# ----------------------------------------------------- root matching (issue 10, item 3)
+#
+# Synthetic roots with known eigenvalues, fed through the scan of critical_pitch
+# (scan_crossing) in a shuffled order at every step, as an eigensolver returns them.
+#
+# Swap: linear in θ,
+#   a(θ) = 0.8 (θ - 0.125) + i (1.00 + 8 (θ - 0.12))   crosses Re s = 0 at θ = 0.125
+#   b(θ) = -0.05            + i (1.06 - 6 (θ - 0.12))   falls through a's frequency
+#   c(θ) = -0.30            + i (1.40 - 3 (θ - 0.12))   a stable bystander
+# a and b swap frequencies inside the bracketing step 0.12 → 0.13. Matched on their last
+# values, a(0.12) is nearer to b(0.13) (and b(0.12) to a(0.13)): the scan would take b as
+# the crossing root's lower end. Matched on the values predicted from the last two steps,
+# each keeps its identity.
+
+
+def _swap(theta):
+    d = theta - 0.12
+    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
+                     -0.05 + 1j * (1.06 - 6 * d),
+                     -0.30 + 1j * (1.40 - 3 * d)])
+
+
+# Shared nearest root: b is kinked at θ = 0.12 (it rose with a, then turns down), so its
+# prediction for 0.13 lands next to a(0.13), as a's own does. Nearest-neighbour matching
+# sends both to a(0.13) and the crossing root's lower end is ambiguous (the nearest raw
+# value, b(0.12), is taken); the optimal assignment gives b its own root.
+def _kink(theta):
+    d = theta - 0.12
+    rise = 3.0 * d if d <= 0 else -15.0 * d
+    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
+                     -0.006 - (0.0 if d <= 0 else 4.4 * d) + 1j * (1.05 + rise),
+                     -0.30 + 1j * (1.40 - 3 * d)])
+
+
+class _Point:
+    def __init__(self, theta, values):
+        self.theta = theta
+        self.eigenvalues = values
+
+
+def _scan(roots):
+    thetas = np.round(np.arange(0.08, 0.1501, 0.01), 12)
+    rng = np.random.default_rng(7)
+    return scan_crossing(thetas, lambda t, i: _Point(t, roots(t)[rng.permutation(3)]))
+
+
+@pytest.mark.parametrize("roots", [_swap, _kink], ids=["swap", "shared-nearest"])
+def test_the_scan_follows_the_crossing_root_through_the_bracketing_step(roots):
+    low, high, s_low, s_high = _scan(roots)["bracket"]
+    assert (low.theta, high.theta) == pytest.approx((0.12, 0.13))
+    assert s_low == pytest.approx(roots(0.12)[0])  # a itself, not b
+    assert s_high == pytest.approx(roots(0.13)[0])
+
+
+def test_brent_on_the_synthetic_bracket_finds_the_closed_form_crossing():
+    # Refined as critical_pitch refines it (the root nearest the interpolated prediction);
+    # a's real part is linear, so the zero is exactly 0.125.
+    from scipy.optimize import brentq
+
+    low, high, s_low, s_high = _scan(_swap)["bracket"]
+
+    def tracked(theta):
+        fraction = (theta - low.theta) / (high.theta - low.theta)
+        values = _swap(theta)
+        return values[np.argmin(np.abs(values - (s_low + fraction * (s_high - s_low))))].real
+
+    assert brentq(tracked, low.theta, high.theta, xtol=1e-13) == pytest.approx(0.125, abs=1e-10)
+
+
+def test_optimal_assignment_is_needed_where_two_predictions_share_a_nearest_root():
+    # Predicted p0, p1 both nearest to q0: nearest-neighbour matching maps both to q0 and
+    # loses q1; the optimal assignment gives each its own root.
+    predicted = np.array([1.00j, 1.03j, 2.0j])
+    current = np.array([1.01j, 1.10j, 2.0j])
+    assert match_roots(predicted, current).tolist() == [0, 1, 2]
+    nearest = np.argmin(np.abs(predicted[:, None] - current[None, :]), axis=1)
+    assert nearest.tolist() == [0, 0, 2]  # what plain nearest neighbour would do
+
+
+def test_tracking_prediction_keeps_identity_through_a_swap_within_one_step():
+    # Two roots with nearly parallel vectors (MAC ≈ 1 between them, so only the predicted
+    # eigenvalues can tell them apart) whose frequencies cross between two steps.
+    t = np.array([0.0, 0.1, 0.2, 0.3])
+    va = np.array([1.0, 0.01]) / np.hypot(1.0, 0.01)
+    vb = np.array([1.0, -0.01]) / np.hypot(1.0, 0.01)
+    values, vectors = [], []
+    for k, theta in enumerate(t):
+        a, b = -0.1 + 1j * (1.0 + 2.0 * theta), -0.1 + 1j * (1.5 - 2.0 * theta)
+        order = [1, 0] if k % 2 else [0, 1]
+        values.append(np.array([a, b])[order])
+        vectors.append(np.stack([va, vb], axis=1)[:, order])
+    tracked = track_branches(values, vectors, t)
+    got = np.array([values[k][tracked.index[k]] for k in range(len(t))])
+    np.testing.assert_allclose(got[:, 0].imag, 1.0 + 2.0 * t)  # branch 0 stays root a
+    np.testing.assert_allclose(got[:, 1].imag, 1.5 - 2.0 * t)
