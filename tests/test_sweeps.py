@@ -22,7 +22,7 @@ from hingeless.analysis import build_equations, resolve_case
 from hingeless.cli import app
 from hingeless.errors import ParameterError
 from hingeless.parameters import Case
-from hingeless.stability import analyze, critical_pitch
+from hingeless.stability import analyze, critical_pitch, label_roots
 from hingeless.stability import sweep as theta_sweep
 
 matplotlib.use("Agg")
@@ -160,11 +160,15 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
             assert np.array_equal(np.sort_complex(got), np.sort_complex(expected))
             again = analyze(eqs, eq)  # the same linearization and eigen-analysis
             assert np.array_equal(again.eigenvalues, st.eigenvalues)
-            # Labels and fractions are those of the Stability records.
-            for root in again.roots:
+            # Labels and fractions are those of the Stability records; the names those of
+            # the same roots named from vacuum (label_roots).
+            named = label_roots(eqs, again)
+            for root, name in zip(again.roots, named.roots):
                 j = int(np.flatnonzero((point.frequency.values[t] == root.imag)
                                        & (-point.decay_rate.values[t] == root.real))[0])
-                assert point.label.values[t, j] == root.label
+                assert point.dominant.values[t, j] == root.label
+                assert point.label.values[t, j] == name.label
+                assert str(point.mode_name.values[j]) == name.name
                 assert point.mixed.values[t, j] == root.mixed
                 assert point.fraction.values[t, j].tolist() == list(root.fractions.values())
 

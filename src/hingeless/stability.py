@@ -4,9 +4,12 @@ M, C and K are the exact derivatives of the residual at the equilibrium
 (:meth:`hingeless.equations.BladeEquations.linearize`); the eigenvalues s = σ + iω of the
 first-order system are given per rev. Conventions (``docs/theory.md``, "Conventions"):
 frequency ω = Im s ≥ 0 [per rev], decay rate −σ [per rev], damping ratio ζ = −σ/|s|.
-Each root is labelled ``"lag"``, ``"flap"`` or ``"torsion"`` by the direction that holds
-the largest share of its kinetic energy (structural mass); a root whose largest share is
-below :data:`MIXED_THRESHOLD` is flagged as mixed.
+:func:`analyze` labels each root ``"lag"``, ``"flap"`` or ``"torsion"`` by the direction
+that holds the largest share of its kinetic energy (structural mass); a root whose largest
+share is below :data:`MIXED_THRESHOLD` is flagged as mixed. :func:`label_roots` (used by
+every output: ``hingeless.analysis``, the command line, the critical pitch, sweeps, the
+report) names each root by the in-vacuo mode it continues from instead (``"torsion 1"``),
+keeping the largest-share direction as ``dominant`` and the shares as ``fractions``.
 """
 
 from __future__ import annotations

@@ -1195,11 +1195,14 @@ def _identity_names(spec, records, origin):
     vacuum = np.full(len(origin), np.nan)
     for flat in sorted({f for f, _ in origin}):
         record = by_point[flat]
-        case = spec.point_case(flat)
-        equations = build_equations(case)
-        first = stability_sweep(equations, continuation_path([spec.thetas[0]])[0])[-1]
-        found, labels, frequencies = vacuum_names(
-            equations, first.equilibrium, first.eigenvalues, first.modes, first.fractions)
+        try:
+            equations = build_equations(spec.point_case(flat))
+            first = stability_sweep(equations, continuation_path([spec.thetas[0]])[0])[-1]
+            found, labels, frequencies = vacuum_names(
+                equations, first.equilibrium, first.eigenvalues, first.modes,
+                first.fractions)
+        except _FAILURES:  # its branches keep their largest-share names
+            continue
         # The record's branches at the first θ are these roots (the same continuation).
         values = -record["decay_rate"][0] + 1j * record["frequency"][0]
         have = np.flatnonzero(np.isfinite(values))
@@ -1281,8 +1284,9 @@ def _assemble_eigen(spec, records):
                 names[g] = identity[g]
                 present = dominant[..., g] >= 0
                 label[..., g] = np.where(present, identity_codes[g], -1)
-            else:
-                names[g] = f"{names[g]} (new root)"
+        if not all(identity):
+            naming = ("in vacuo, except the branches starting where the continuation from"
+                      " vacuum failed (named by their largest kinetic-energy share)")
     low = np.isfinite(confidence) & (confidence < LOW_CONFIDENCE)
     if branches:
         unstable = np.where(np.isnan(decay), np.inf, decay).min(axis=-1) < -UNSTABLE_TOLERANCE
