@@ -41,12 +41,26 @@ def test_names_are_those_of_the_in_vacuo_modes_each_once():
     for direction in ("flap", "lag", "torsion"):
         assert sorted(n for n in names if n.startswith(direction)) == sorted(
             f"{direction} {k}" for k in range(1, 7))
-    # In vacuo every root is its own mode: the name is the dominant direction.
-    vac = stability("seed-eq15", 0.2, vacuum=True)
+    # In vacuo at θ = 0 every root is its own mode: the name is the dominant direction,
+    # and the in-vacuo frequency beside each name in air is that mode's.
+    vac = stability("seed-eq15", 0.0, vacuum=True)
     assert all(r.label == r.dominant for r in vac.roots)
     in_air = {r.name: r for r in st.roots}
-    for root in vac.roots:  # the in-vacuo frequency beside each name is that mode's
+    for root in vac.roots:
         assert in_air[root.name].vacuum_frequency == pytest.approx(root.frequency, rel=1e-8)
+
+
+def test_a_list_of_pitch_angles_names_each_root_as_a_single_pitch_does():
+    # One naming: the roots at θ = 0 named from vacuum, carried along θ; the same whether
+    # θ is asked alone or in a list (a coned blade whose lowest flap and lag branches veer).
+    from hingeless.analysis import stability_sweep
+
+    thetas = [0.0, 0.3, 0.6]
+    for theta, listed in zip(thetas, stability_sweep("seed-eq15", thetas, precone=0.05)):
+        alone = {(round(r.real, 8), round(r.imag, 8)): r.name
+                 for r in stability("seed-eq15", theta, precone=0.05).roots}
+        assert [alone[(round(r.real, 8), round(r.imag, 8))] for r in listed.roots] == [
+            r.name for r in listed.roots]
 
 
 def test_frequencies_cli_text_and_json_name_the_root_torsion():
@@ -104,3 +118,18 @@ def test_naming_does_not_depend_on_the_lock_number_step(monkeypatch):
     default = vacuum_names(*args)[0]
     monkeypatch.setattr(module, "LOCK_STEP", 0.25)
     assert vacuum_names(*args)[0] == default
+
+
+def test_a_sweep_and_a_single_pitch_name_the_same_root_alike_through_a_veering():
+    # Coned blade: its lowest flap and lag branches veer above θ ≈ 0.3. The sweep carries
+    # its branch names along θ; a single pitch names its roots the same way.
+    thetas = [0.0, 0.3, 0.6]
+    ds = sweeps.sweep("seed-eq15", None, theta=thetas, precone=0.05)
+    names = list(ds.mode_name.values)
+    for t, theta in enumerate(thetas):
+        for root in stability("seed-eq15", theta, precone=0.05).roots:
+            distance = np.abs(ds.frequency.values[t] - root.imag) + np.abs(
+                -ds.decay_rate.values[t] - root.real)
+            j = int(np.nanargmin(distance))
+            assert distance[j] < 1e-7
+            assert names[j] == root.name, (theta, root.frequency)

@@ -13,7 +13,7 @@ import numpy as np
 from .equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .parameters import Case, Options, load_case
-from .stability import CriticalPitch, Stability, analyze, label_roots
+from .stability import CriticalPitch, Stability, analyze, carry_names, label_roots
 from .stability import critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
@@ -128,10 +128,18 @@ def stability(case: Case | str | None = None, theta: float = 0.0, **settings) ->
 
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
-    """Stability at each pitch of ``thetas`` [rad], with continuation; roots named as by
-    :func:`stability`."""
+    """Stability at each pitch of ``thetas`` [rad], with continuation from θ = 0; roots
+    named as by :func:`stability` (:func:`hingeless.stability.label_roots`: named from
+    vacuum at θ = 0 and carried along the continuation path by the mode tracker)."""
     eqs = build_equations(case, **settings)
-    return [label_roots(eqs, st) for st in _along_path(_sweep, eqs, thetas)]
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    order = np.argsort(thetas, kind="stable")
+    path, indices = continuation_path(thetas[order])
+    named = carry_names(eqs, _sweep(eqs, path))
+    out = [None] * len(thetas)
+    for position, index in zip(order, indices):
+        out[position] = named[index]
+    return out
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:

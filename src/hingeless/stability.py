@@ -33,6 +33,7 @@ __all__ = [
     "CriticalPitch",
     "critical_pitch",
     "label_roots",
+    "carry_names",
     "vacuum_names",
     "scan_crossing",
     "match_roots",
@@ -445,14 +446,10 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     return names, labels, frequencies
 
 
-def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
-    """The analysis with every root named by the in-vacuo mode it continues from
-    (:func:`vacuum_names`); ``label`` becomes that mode's direction, ``dominant`` keeps
-    the direction with the largest kinetic-energy share, ``fractions`` the shares."""
+def _label_direct(equations: BladeEquations, stability: Stability) -> Stability:
+    """The analysis with its roots named by :func:`vacuum_names` at its own θ."""
     from dataclasses import replace
 
-    if stability.roots and stability.roots[0].name is not None:
-        return stability
     names, labels, frequencies = vacuum_names(
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions)
@@ -461,6 +458,100 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
                 vacuum_frequency=None if not np.isfinite(freq) else freq)
         for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
     return replace(stability, roots=roots)
+
+
+_ZERO_NAMES: dict = {}
+
+
+def _named_at_zero(equations: BladeEquations) -> Stability:
+    """The analysis at θ = 0 (from the undeformed blade), its roots named from vacuum;
+    cached per equations object."""
+    hit = _ZERO_NAMES.get(id(equations))
+    if hit is not None and hit[0] is equations:
+        return hit[1]
+    named = _label_direct(equations, sweep(equations, [0.0])[0])
+    if len(_ZERO_NAMES) >= 64:
+        _ZERO_NAMES.clear()
+    _ZERO_NAMES[id(equations)] = (equations, named)
+    return named
+
+
+def _transfer(named: Stability, target: Stability) -> Stability:
+    """``target`` with the names of ``named``'s roots (the same roots, to rounding: paired
+    by optimal assignment on the eigenvalues)."""
+    from dataclasses import replace
+
+    from scipy.optimize import linear_sum_assignment
+
+    a = np.array([complex(r.real, r.imag) for r in named.roots])
+    b = np.array([complex(r.real, r.imag) for r in target.roots])
+    rows, cols = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+    roots = list(target.roots)
+    for i, j in zip(rows, cols):
+        source = named.roots[i]
+        roots[j] = replace(target.roots[j], label=source.label, name=source.name,
+                           dominant=target.roots[j].dominant or target.roots[j].label,
+                           vacuum_frequency=source.vacuum_frequency)
+    for j, root in enumerate(roots):
+        if root.name is None:  # a root without a partner: named where it is
+            roots[j] = _label_direct_root(root)
+    return replace(target, roots=tuple(roots))
+
+
+def _label_direct_root(root):
+    from dataclasses import replace
+
+    return replace(root, name=f"{root.label} (new root)", dominant=root.label)
+
+
+def carry_names(equations: BladeEquations, steps) -> list:
+    """Name the roots of a continuation that starts at θ = 0 (``steps``: Stability along
+    the path, ascending from θ = 0): named from vacuum at θ = 0, then carried step by step
+    with the mode tracker (:func:`hingeless.tracking.track_branches`). A step where a root
+    continues no named branch (a pair split into two real roots) is named from vacuum at
+    its own θ."""
+    from dataclasses import replace
+
+    from .tracking import track_branches
+
+    first = _transfer(_named_at_zero(equations), steps[0])
+    count = len(first.roots)
+    tracked = track_branches([st.eigenvalues for st in steps], [st.modes for st in steps],
+                             [st.theta for st in steps], weights=equations.structural_mass,
+                             first_order=np.arange(count))
+    out = [first]
+    for k in range(1, len(steps)):
+        st, row = steps[k], tracked.index[k]
+        if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
+            out.append(_label_direct(equations, st))
+            continue
+        roots = list(st.roots)
+        for branch, j in enumerate(row[:count]):
+            source = first.roots[branch]
+            roots[j] = replace(st.roots[j], label=source.label, name=source.name,
+                               dominant=st.roots[j].label,
+                               vacuum_frequency=source.vacuum_frequency)
+        out.append(replace(st, roots=tuple(roots)))
+    return out
+
+
+def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
+    """The analysis with every root named by the in-vacuo mode it continues from.
+
+    One naming for every output: the roots at θ = 0 are named by :func:`vacuum_names`
+    (followed from Lock number 0 to the blade's), then followed along the continuation in
+    θ from 0 to the analysis' θ (:func:`hingeless.equilibrium.continuation_path`, steps of
+    at most 0.05 rad) with the mode tracker (:func:`carry_names`), as a sweep's branches
+    are. ``label`` becomes the direction of that in-vacuo mode, ``name`` the mode (e.g.
+    ``"torsion 1"``), ``vacuum_frequency`` its in-vacuo frequency at θ = 0; ``dominant``
+    keeps the direction with the largest kinetic-energy share, ``fractions`` the shares.
+    """
+    if stability.roots and stability.roots[0].name is not None:
+        return stability
+    path = continuation_path([stability.theta])[0]
+    zero = _named_at_zero(equations)
+    steps = [zero] + (sweep(equations, path[1:], start=zero) if len(path) > 1 else [])
+    return _transfer(carry_names(equations, steps)[-1], stability)
 
 
 @dataclass(frozen=True)

@@ -1171,9 +1171,9 @@ def _identity_names(spec, records, origin):
     """Name every global branch by the in-vacuo mode it continues from.
 
     The roots of each point where global branches start (usually the first point only)
-    are named at its first θ by :func:`hingeless.stability.vacuum_names` (continued from
-    the blade in vacuo by raising the Lock number), and each branch keeps that name along
-    θ and across the grid, where the tracker carries it. Runs in the caller, after the
+    are named at its first θ as :func:`hingeless.stability.label_roots` names them (from
+    vacuum at θ = 0 by raising the Lock number, then along the continuation in θ), and
+    each branch keeps that name along θ and across the grid, where the tracker carries it. Runs in the caller, after the
     chunks are in, so the result does not depend on the executor or on a resume.
 
     Returns
@@ -1186,8 +1186,8 @@ def _identity_names(spec, records, origin):
     """
     from scipy.optimize import linear_sum_assignment
 
+    from .stability import carry_names
     from .stability import sweep as stability_sweep
-    from .stability import vacuum_names
 
     by_point = {r["point"]: r for r in records}
     names = [""] * len(origin)
@@ -1197,12 +1197,14 @@ def _identity_names(spec, records, origin):
         record = by_point[flat]
         try:
             equations = build_equations(spec.point_case(flat))
-            first = stability_sweep(equations, continuation_path([spec.thetas[0]])[0])[-1]
-            found, labels, frequencies = vacuum_names(
-                equations, first.equilibrium, first.eigenvalues, first.modes,
-                first.fractions)
+            path = continuation_path([spec.thetas[0]])[0]
+            first = carry_names(equations, stability_sweep(equations, path))[-1]
         except _FAILURES:  # its branches keep their largest-share names
             continue
+        found = [r.name for r in first.roots]
+        labels = [r.label for r in first.roots]
+        frequencies = [np.nan if r.vacuum_frequency is None else r.vacuum_frequency
+                       for r in first.roots]
         # The record's branches at the first θ are these roots (the same continuation).
         values = -record["decay_rate"][0] + 1j * record["frequency"][0]
         have = np.flatnonzero(np.isfinite(values))
