@@ -55,8 +55,10 @@ def test_structural_coupling_at_ninety_degrees(coupling):
     flap_stiffness = 1 / ((1 - coupling) / lam_flap + coupling / lam_lag)
     ref = h.stability("seed-eq15", 0.0, vacuum=True, lambda_flap=flap_stiffness,
                       lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=12)
-    got = sorted(r.imag for r in st.roots if r.label == "flap")[:3]
-    want = sorted(r.imag for r in ref.roots if r.label == "flap")[:3]
+    # The out-of-plane (flap-dominated) roots; names follow the modes from θ = 0, where
+    # the pitched principal axes exchange the roles at 90°.
+    got = sorted(r.imag for r in st.roots if r.dominant == "flap")[:3]
+    want = sorted(r.imag for r in ref.roots if r.dominant == "flap")[:3]
     np.testing.assert_allclose(got, want, rtol=1e-10)
 
 
@@ -64,7 +66,7 @@ def test_full_coupling_at_ninety_degrees_matches_wright():
     nu = 8.0
     st = h.stability("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=1.0,
                      lambda_lag=1 / nu**2, coupling=1.0, torsion="rigid", modes=16)
-    flap = np.array(sorted(r.imag for r in st.roots if r.label == "flap")[:3]) * nu
+    flap = np.array(sorted(r.imag for r in st.roots if r.dominant == "flap")[:3]) * nu
     np.testing.assert_allclose(flap, WRIGHT_FLAP[8], rtol=2e-5)
 
 

@@ -72,7 +72,7 @@ class Root:
         The direction with the largest share of the kinetic energy (set by
         :func:`label_roots`).
     vacuum_frequency : float or None
-        Frequency of that in-vacuo mode at the same θ [per rev].
+        Frequency of that in-vacuo mode at θ = 0 [per rev].
     """
 
     real: float

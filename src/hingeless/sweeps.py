@@ -1349,8 +1349,8 @@ def _assemble_eigen(spec, records):
         "long_name": "branch name: the in-vacuo mode it continues from (its direction and"
         " number in ascending in-vacuo frequency)"})
     coords["vacuum_frequency"] = (("mode",), np.asarray(vacuum_frequency, dtype=float), {
-        "units": "per rev", "long_name": "frequency of the branch's in-vacuo mode at the"
-        " first theta of the point where it starts"})
+        "units": "per rev", "long_name": "frequency of the branch's in-vacuo mode at theta ="
+        " 0 (of the point where the branch starts)"})
     coords["direction"] = (("direction",), np.array(DIRECTIONS))
     attrs = _attrs(spec, "eigenvalues")
     attrs["low_confidence_threshold"] = LOW_CONFIDENCE
