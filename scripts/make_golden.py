@@ -20,15 +20,22 @@ CASES = {
     "quasi-steady-R0-compliance": {"aero": "quasi-steady", "coupling": 0.0,
                                    "coupling_model": "compliance"},
     "steady-R1": {"aero": "steady"},
+    "steady-R1-band": {"aero": "steady"},
     "greenberg-precone": {"precone": 0.05, "kappa": 0.0018},
 }
+#: Critical-pitch filters of some cases: the steady model's torsion roots above 10/rev are
+#: unstable at θ = 0 (θ_crit = 0); below 10/rev its flap–torsion crossing remains.
+FILTERS = {"steady-R1-band": {"band": [0.0, 10.0]}}
 
 
 def main():
     out = {"package": h.__version__, "critical_pitch": {}, "stability_0.2": {}}
     for name, settings in CASES.items():
-        cp = h.critical_pitch("seed-eq15", **settings)
+        filters = FILTERS.get(name, {})
+        cp = h.critical_pitch("seed-eq15", **settings, **filters)
         out["critical_pitch"][name] = {"settings": settings, **cp.to_dict()}
+        if filters:
+            out["critical_pitch"][name]["filters"] = filters
         st = h.stability_at("seed-eq15", 0.2, **settings)
         out["stability_0.2"][name] = {
             "settings": settings,

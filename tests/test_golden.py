@@ -20,8 +20,10 @@ GOLDEN = json.loads((Path(__file__).parent / "data" / "golden.json").read_text()
 @pytest.mark.parametrize("name", sorted(GOLDEN["critical_pitch"]))
 def test_critical_pitch_is_unchanged(name):
     ref = GOLDEN["critical_pitch"][name]
-    got = h.critical_pitch("seed-eq15", **ref["settings"])
-    # Roots unstable at the start of the range (reported, never θ_crit): a stored case
+    filters = ref.get("filters", {})
+    got = h.critical_pitch("seed-eq15", **ref["settings"],
+                           band=filters.get("band"), min_growth=filters.get("min_growth", 0.0))
+    # Roots unstable at the start of the range (θ_crit is then the start): a stored case
     # without the key has none. Same count, labels, frequencies and growth rates.
     by_frequency = lambda roots: sorted(roots, key=lambda r: r["frequency"])
     want = by_frequency(ref.get("unstable_at_start", []))

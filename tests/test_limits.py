@@ -84,8 +84,8 @@ def test_structural_coupling_at_ninety_degrees(coupling, lam_flap, lam_lag):
     st = h.stability_at("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=lam_flap,
                      lambda_lag=lam_lag, coupling=coupling, torsion="rigid", modes=16,
                      coupling_model="compliance")
-    flap = np.array(sorted(r.imag for r in st.roots if r.label == "flap")[:3])
-    lag = np.array(sorted(r.imag for r in st.roots if r.label == "lag")[:3])
+    flap = np.array(sorted(r.imag for r in st.roots if r.dominant == "flap")[:3])
+    lag = np.array(sorted(r.imag for r in st.roots if r.dominant == "lag")[:3])
     np.testing.assert_allclose(flap * nu_flap, WRIGHT_FLAP[nu_flap], rtol=2e-5)
     lag_ref = np.sqrt((np.array(WRIGHT_FLAP[nu_lag]) / nu_lag) ** 2 - 1)
     np.testing.assert_allclose(lag, lag_ref, rtol=2e-5)
@@ -95,7 +95,7 @@ def test_full_coupling_at_ninety_degrees_matches_wright():
     nu = 8.0
     st = h.stability_at("seed-eq15", np.pi / 2, vacuum=True, lambda_flap=1.0,
                      lambda_lag=1 / nu**2, coupling=1.0, torsion="rigid", modes=16)
-    flap = np.array(sorted(r.imag for r in st.roots if r.label == "flap")[:3]) * nu
+    flap = np.array(sorted(r.imag for r in st.roots if r.dominant == "flap")[:3]) * nu
     np.testing.assert_allclose(flap, WRIGHT_FLAP[8], rtol=2e-5)
 
 

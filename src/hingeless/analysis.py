@@ -13,7 +13,8 @@ import numpy as np
 from .equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from .parameters import Case, Options, load_case
-from .stability import CriticalPitch, Stability, analyze, critical_pitch as _critical_pitch
+from .stability import CriticalPitch, Stability, analyze, carry_names, label_roots
+from .stability import critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
 from .validation import check_model_settings, check_theta, check_theta_range, check_thetas
@@ -138,16 +139,20 @@ def _along_path(solver, equations, thetas):
 
 def stability_at(case: Case | str | None = None, theta: float = 0.0,
                  **settings) -> Stability:
-    """Linear stability about the equilibrium at pitch ``theta`` [rad]."""
+    """Linear stability about the equilibrium at pitch ``theta`` [rad], every root named
+    by the in-vacuo mode it continues from (:func:`hingeless.stability.label_roots`)."""
     theta = check_theta(theta)
     eqs = build_equations(case, **settings)
-    return analyze(eqs, equilibria(eqs, [theta])[0])
+    return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
 
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
-    """Stability at each pitch of ``thetas`` [rad], with continuation."""
-    thetas = check_thetas(thetas)
-    return _along_path(_sweep, build_equations(case, **settings), thetas)
+    """Stability at each pitch of ``thetas`` [rad], with continuation from θ = 0; roots
+    named as by :func:`stability_at` (:func:`hingeless.stability.label_roots`: named from
+    vacuum at θ = 0 and carried along the continuation path by the mode tracker)."""
+    eqs = build_equations(case, **settings)
+    return _along_path(lambda equations, path: carry_names(equations, _sweep(equations, path)),
+                       eqs, check_thetas(thetas))
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
@@ -156,11 +161,13 @@ def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) 
 
 
 def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: float = 0.6,
-                   **settings) -> CriticalPitch:
-    """Critical (flutter) pitch of a case in [start, stop] [rad]; see
+                   *, band=None, min_growth: float = 0.0, **settings) -> CriticalPitch:
+    """Critical (flutter) pitch of a case in [start, stop] [rad]; ``band`` and
+    ``min_growth`` filter the roots counted (default: all); see
     :func:`hingeless.stability.critical_pitch`."""
     start, stop = check_theta_range(start, stop)
-    return _critical_pitch(build_equations(case, **settings), start, stop)
+    return _critical_pitch(build_equations(case, **settings), start, stop, band=band,
+                           min_growth=min_growth)
 
 
 # The names of earlier versions, kept in this module only: at the top of the package they

@@ -1539,8 +1539,9 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
                                   f"{AERO_NAMES[a]}, R̄ = {coupling:g}: the instability "
                                   "depends on N")
                 continue
-            errors = {m: (None if v is None else abs(v - last) / last)
-                      for m, v in values.items()}
+            # θ_crit = 0 (unstable from the start of the range): the error is absolute.
+            errors = {m: (None if v is None else abs(v - last) / last if last else
+                          abs(v - last)) for m, v in values.items()}
             needed = next((m for m in s.convergence_modes
                            if all(errors[k] is not None and errors[k] <= 0.005
                                   for k in s.convergence_modes if k >= m)), None)
@@ -1849,8 +1850,8 @@ def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -
         f"aerodynamic models: {', '.join(AERO_NAMES[a] for a in s.aero)}. Conventions "
         "(docs/theory.md §1): nondimensional, lengths by R, time ψ = Ωt, frequencies and "
         "real parts σ of the eigenvalues s = σ + iω per rev, σ > 0 unstable; damping ratio "
-        "ζ = −σ/|s|. Branches are named at θ = 0 by the directions holding ≥ 5 % of their "
-        "kinetic energy. Every number below is computed by this build (numbers.json holds "
+        "ζ = −σ/|s|. Branches are named at θ = 0 by the in-vacuo mode they continue from "
+        "(the roots followed from Lock number 0 to the blade's). Every number below is computed by this build (numbers.json holds "
         "them all).",
         "",
         "Verdicts: *holds* when every measured part of the seed's statement holds, *holds "
