@@ -15,19 +15,31 @@ AERO = ("greenberg", "quasi-steady", "steady")
 COUPLING_MODELS = ("axes", "compliance")
 
 
+BAND = (0.0, 10.0)
+"""Frequency band [per rev] of the extra column: leaves out the steady model's 11-25/rev
+torsion roots that are unstable at θ = 0."""
+
+
 def _critical(settings):
     cp = h.critical_pitch("seed-eq15", **settings)
     start = getattr(cp, "unstable_at_start", None) or []
-    return settings, cp.theta_crit, cp.label, cp.frequency, len(start)
+    banded = h.critical_pitch("seed-eq15", **settings, band=BAND) if start else None
+    return settings, cp.theta_crit, cp.label, cp.frequency, len(start), banded
 
 
 def _row(result):
-    settings, theta, label, frequency, unstable = result
+    settings, theta, label, frequency, unstable, banded = result
     text = "none up to 0.6" if theta is None else f"{theta:.4f}"
     mode = "—" if theta is None else label
     freq = "—" if theta is None else f"{frequency:.3f}"
     note = f"{unstable} roots unstable at θ = 0" if unstable else ""
-    return text, mode, freq, note
+    if banded is None:
+        band = ""
+    elif banded.theta_crit is None:
+        band = "none up to 0.6"
+    else:
+        band = f"{banded.theta_crit:.4f} ({banded.label}, {banded.frequency:.3f}/rev)"
+    return text, mode, freq, note, band
 
 
 def main():
@@ -47,8 +59,8 @@ def main():
     with ProcessPoolExecutor(2) as pool:
         results = list(pool.map(_critical, grid + convergence))
     table, conv = results[:len(grid)], results[len(grid):]
-    print("| aero | coupling_model | R̄ | torsion | θ_crit [rad] | unstable mode | frequency [/rev] | note |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| aero | coupling_model | R̄ | torsion | θ_crit [rad] | unstable mode | frequency [/rev] | note | θ_crit with --band 0:10 |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for result in table:
         s = result[0]
         model = "either" if s["coupling"] == 1.0 else s["coupling_model"]

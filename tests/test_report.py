@@ -126,6 +126,14 @@ def test_verification_numbers_are_the_libraries(built, aero):
         if reported["theta_crit"] is None:
             assert no_crossing_in(start, stop, reported["unstable_at_start"], **settings), \
                 variant
+        elif reported["unstable_at_start"]:
+            # unstable at the start of the range: θ_crit is the start, and a direct analysis
+            # there has a root growing at each reported frequency
+            assert reported["theta_crit"] == start
+            roots = stability("seed-eq15", start, **settings).eigenvalues
+            for root in reported["unstable_at_start"]:
+                nearest = roots[np.argmin(abs(roots.imag - root["frequency"]))]
+                assert nearest.real > 0, variant
         else:
             assert start < reported["theta_crit"] < stop
             assert crossing_is_confirmed(reported["theta_crit"], reported["frequency"],

@@ -52,8 +52,20 @@ def test_verification_table_row(row):
     unstable = list(getattr(result, "unstable_at_start", None) or [])
     if note:
         assert len(unstable) == int(note.split()[0])
+        assert result.theta_crit == 0.0  # a blade unstable at the start: θ_crit = start
     else:
         assert not unstable
+    banded_text = row[8] if len(row) > 8 else ""
+    if banded_text:
+        banded = _critical(**settings, band=(0.0, 10.0))
+        if banded_text.startswith("none"):
+            assert banded.theta_crit is None
+        else:
+            theta, label, frequency = re.fullmatch(r"(\S+) \((\w+), (\S+)/rev\)",
+                                                   banded_text).groups()
+            assert banded.theta_crit == pytest.approx(float(theta), abs=5e-5)
+            assert banded.label == label
+            assert banded.frequency == pytest.approx(float(frequency), abs=5e-4)
 
 
 @pytest.mark.parametrize("row", CONVERGENCE, ids=lambda r: r[0])

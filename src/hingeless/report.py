@@ -1037,8 +1037,10 @@ def _section_verification(s, r, figures, numbers) -> list:
                      "unstable already at θ = 0")
         text += "."
         if steady["theta_crit"] is not None and quasi["theta_crit"] is None:
+            what = ("instability from the start of the range" if steady["unstable_at_start"]
+                    else "crossing")
             text += (" The two differ only by the pitch-rate lift and the quarter-chord pitch "
-                     "damping, so the steady model's crossing is an artefact of the missing "
+                     f"damping, so the steady model's {what} is an artefact of the missing "
                      "pitch damping, not the seed's instability.")
     statements.append(text)
     found = []
