@@ -90,6 +90,24 @@ app = typer.Typer(
 )
 
 
+class StderrLine:
+    """A status line redrawn in place on stderr (progress of long work); ``close`` ends it."""
+
+    drawn = False
+
+    def _draw(self, text: str, width: int) -> None:
+        sys.stderr.write("\r" + text.ljust(width))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def close(self) -> None:
+        """End the line, if one was drawn."""
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
 class BladeModel(str, enum.Enum):
     """Values of ``--model``."""
 

@@ -25,6 +25,7 @@ import typer
 
 from hingeless.cli import (
     DEFAULT_CASE,
+    StderrLine,
     CaseOption,
     JsonOption,
     ModelOption,
@@ -109,7 +110,7 @@ def _interactive() -> bool:
         return False
 
 
-class _RevolutionProgress:
+class _RevolutionProgress(StderrLine):
     """``progress(done, total)`` of a simulation [rev], drawn as one line on stderr."""
 
     def __init__(self, enabled: bool, interval: float = 0.5):
@@ -127,16 +128,8 @@ class _RevolutionProgress:
         elapsed = now - self.start
         left = elapsed * (total - done) / done if done > 0 else math.nan
         eta = f"{left:.0f} s left" if math.isfinite(left) else "--"
-        sys.stderr.write(f"\rhingeless: integrating {done:.2f}/{_g(total)} rev  "
-                         f"{elapsed:.0f} s  {eta}".ljust(60))
-        sys.stderr.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        if self.drawn:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-            self.drawn = False
+        self._draw(f"hingeless: integrating {done:.2f}/{_g(total)} rev  {elapsed:.0f} s  {eta}",
+                   60)
 
 
 def _one_theta(theta: str | None) -> float:

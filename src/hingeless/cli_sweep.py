@@ -22,6 +22,7 @@ import typer
 
 from hingeless.cli import (
     DEFAULT_CASE,
+    StderrLine,
     CaseOption,
     JsonOption,
     ModelOption,
@@ -52,7 +53,7 @@ MAX_ROWS = 40
 """Rows of the text summary; the rest is in the file."""
 
 
-class ProgressBar:
+class ProgressBar(StderrLine):
     """A one-line progress bar on stderr with the rate and the time left.
 
     Parameters
@@ -86,17 +87,8 @@ class ProgressBar:
         elapsed = now - base_time
         rate = (done - base_done) / elapsed if elapsed > 0 and done > base_done else 0.0
         left = (total - done) / rate if rate > 0 else math.nan
-        text = f"\r[{bar}] {done}/{total} {self.unit}  {rate:.3g} {self.unit}/s  ETA {_clock(left)}"
-        sys.stderr.write(text.ljust(78))
-        sys.stderr.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        """End the bar's line."""
-        if self.drawn:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
-            self.drawn = False
+        self._draw(f"[{bar}] {done}/{total} {self.unit}  {rate:.3g} {self.unit}/s  "
+                   f"ETA {_clock(left)}", 78)
 
 
 def _clock(seconds: float) -> str:
