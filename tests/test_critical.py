@@ -9,7 +9,13 @@ import pytest
 from hingeless import maps, sweeps
 from hingeless.analysis import build_equations
 from hingeless.errors import ParameterError
-from hingeless.stability import critical_pitch, match_roots, scan_crossing
+from hingeless.stability import (
+    MAX_STRIDE,
+    UNSTABLE_TOLERANCE,
+    critical_pitch,
+    match_roots,
+    scan_crossing,
+)
 from hingeless.tracking import track_branches
 
 UNSTABLE_START = dict(precone=0.05, lambda_lag=0.05)  # Greenberg; lag 1 unstable from 0
@@ -177,3 +183,76 @@ def test_tracking_prediction_keeps_identity_through_a_swap_within_one_step():
     got = np.array([values[k][tracked.index[k]] for k in range(len(t))])
     np.testing.assert_allclose(got[:, 0].imag, 1.0 + 2.0 * t)  # branch 0 stays root a
     np.testing.assert_allclose(got[:, 1].imag, 1.5 - 2.0 * t)
+
+
+# ------------------------------------------- the adaptive stride of the scan (the fast path)
+#
+# Bubble: a root that turns unstable only on (0.0835, 0.0925), around θ ≈ 0.088, narrower
+# than two grid steps of 0.01: only the grid point 0.09 sees it. Flat up to θ = 0.04 (so
+# the scan strides there), then rising to the bubble:
+#   Re a(θ) = 1e-4 − 5 (max(θ, 0.04) − 0.088)²,  b = −0.2 + 2.3 i,  c = −0.05 + 0.4 i − 0.1 θ
+
+
+def _bubble(theta):
+    return np.array([1e-4 - 5.0 * (max(theta, 0.04) - 0.088) ** 2 + 1.1j, -0.2 + 2.3j,
+                     -0.05 - 0.1 * theta + 0.4j])
+
+
+GRID = np.round(np.linspace(0.0, 0.3, 31), 12)
+
+
+def _scan_points(roots, thetas, max_stride):
+    return scan_crossing(thetas, lambda t, i: _Point(t, roots(t)), max_stride=max_stride)
+
+
+def _all_stable(values):
+    return bool(np.all(np.asarray(values).real < -UNSTABLE_TOLERANCE))
+
+
+def test_the_adaptive_scan_finds_a_bubble_a_coarse_stride_skips():
+    coarse = _scan_points(_bubble, GRID[::2], 1)  # every other grid point: 0.08, 0.10
+    assert coarse["bracket"] is None
+    fast = _scan_points(_bubble, GRID, MAX_STRIDE)
+    low, high, s_low, s_high = fast["bracket"]
+    assert (low.theta, high.theta) == pytest.approx((0.08, 0.09))
+    assert s_high == pytest.approx(_bubble(0.09)[0])
+    # It strode where the root was flat and visited every grid point as it rose.
+    assert fast["evaluations"] < len(GRID[GRID <= 0.09])
+    assert fast["visited"][-3:] == pytest.approx([0.07, 0.08, 0.09])
+
+
+@pytest.mark.parametrize("roots", [_bubble, _swap, _kink], ids=["bubble", "swap", "kink"])
+def test_skipped_grid_points_all_have_every_root_stable(roots):
+    thetas = GRID if roots is _bubble else np.round(np.arange(0.0, 0.1501, 0.01), 12)
+    fast = _scan_points(roots, thetas, MAX_STRIDE)
+    every = _scan_points(roots, thetas, 1)
+    end = fast["bracket"][1].theta if fast["bracket"] else thetas[-1]
+    skipped = [t for t in thetas if t <= end and not np.isclose(fast["visited"], t).any()]
+    assert all(_all_stable(roots(t)) for t in skipped)
+    assert [p.theta for p in fast["bracket"][:2]] == [p.theta for p in every["bracket"][:2]]
+    np.testing.assert_allclose(fast["bracket"][2:], every["bracket"][2:])
+
+
+def test_the_real_scan_skips_only_where_every_root_is_stable():
+    """On the blade: the grid points the stride skipped, analysed in full, have every root
+    stable; the bracket and θ_crit are those of the scan over every grid point (to the
+    refinement tolerance, 1e-8 rad: another sequence of Newton starts)."""
+    from hingeless.stability import sweep as theta_sweep
+
+    equations = build_equations("seed-eq15", lambda_lag=0.02, kappa=0.002)  # θ_crit 0.240
+    fast = critical_pitch(equations, 0.0, 0.3)
+    every = critical_pitch(equations, 0.0, 0.3, max_stride=1)
+    assert fast.theta_crit is not None
+    assert abs(fast.theta_crit - every.theta_crit) <= 1e-8
+    assert fast.name == every.name and fast.label == every.label
+    assert fast.evaluations < every.evaluations
+    thetas = np.linspace(0.0, 0.3, 31)
+    visited = []
+    scan_crossing(thetas, lambda t, i: visited.append(t) or theta_sweep(
+        equations, [0.0] if i == 0 else [t], history=None)[0], max_stride=MAX_STRIDE)
+    skipped = [t for t in thetas if t < fast.theta_crit and t not in visited]
+    assert skipped  # the stride did skip
+    for point in theta_sweep(equations, skipped):
+        assert _all_stable(point.eigenvalues)
+    with pytest.raises(ParameterError, match="max_stride"):
+        critical_pitch(equations, max_stride=0)

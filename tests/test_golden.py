@@ -35,7 +35,10 @@ def test_critical_pitch_is_unchanged(name):
     if ref["theta_crit"] is None:
         assert got.theta_crit is None
         return
-    assert got.theta_crit == pytest.approx(ref["theta_crit"], abs=5e-8)
+    # The references are the scan over every grid point with full analyses; the
+    # eigenvalues-only scan with the adaptive stride equals it to the refinement tolerance,
+    # 1e-8 rad (measured ≤ 1.5e-12), not bit for bit.
+    assert got.theta_crit == pytest.approx(ref["theta_crit"], abs=1e-8)
     assert got.label == ref["label"]
     assert got.frequency == pytest.approx(ref["frequency"], rel=1e-7)
 

@@ -222,12 +222,11 @@ def test_critical_grid_equals_critical_pitch_per_point():
             expected = critical_pitch(build_equations(case), 0.0, 0.3)
             point = ds.sel(lambda_lag=lam, precone=pc)
             assert expected.theta_crit is not None
-            # The same crossing, refined by Brent to 1e-8 rad along another sequence of
-            # evaluations (hingeless.critical): equal to the tolerance, not bit for bit.
-            assert abs(point.theta_crit.item() - expected.theta_crit) <= 1e-8
+            # A critical sweep point is critical_pitch itself: the same numbers.
+            assert point.theta_crit.item() == expected.theta_crit
             assert point.label.item() == expected.label
-            assert point.frequency.item() == pytest.approx(expected.frequency, rel=1e-6)
-            assert point.evaluations.item() <= expected.evaluations + 1
+            assert point.frequency.item() == expected.frequency
+            assert point.evaluations.item() == expected.evaluations
             assert point.unstable_at_start.item() == len(expected.unstable_at_start)
     assert ds.theta_crit.attrs["units"] == "rad"
 

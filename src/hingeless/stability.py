@@ -36,6 +36,7 @@ __all__ = [
     "carry_names",
     "vacuum_names",
     "scan_crossing",
+    "MAX_STRIDE",
     "match_roots",
     "predict_roots",
 ]
@@ -719,19 +720,47 @@ def _margin(values, band, min_growth):
     return margin
 
 
-def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0):
+MAX_STRIDE = 3
+"""Most grid steps of :func:`critical_pitch`'s scan in one step (see :func:`scan_crossing`)."""
+
+
+def _stride(thetas, position, values, rates, max_stride):
+    """Grid steps to the next scan point: the most (up to ``max_stride``) for which every
+    root is stable now and, moving at twice its last rate, stays so up to the new point;
+    one where any root is unstable, near Re s = 0 or without a known rate."""
+    values = np.asarray(values)
+    if max_stride <= 1 or not values.size or np.any(~np.isfinite(rates)):
+        return 1
+    real = values.real
+    if np.any(real >= -UNSTABLE_TOLERANCE):
+        return 1
+    last = len(thetas) - 1
+    for stride in range(min(max_stride, last - position), 1, -1):
+        distance = thetas[position + stride] - thetas[position]
+        if np.all(real + 2.0 * distance * np.maximum(rates, 0.0) < -UNSTABLE_TOLERANCE):
+            return stride
+    return 1
+
+
+def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
     """Scan the pitch steps for the first counted unstable root (the matching and
     bracketing of :func:`critical_pitch`, on any eigenvalue source).
 
     Parameters
     ----------
     thetas : sequence of float
-        The scan's pitch steps, ascending [rad].
+        The scan's pitch steps (grid), ascending [rad].
     evaluate : callable
         ``evaluate(theta, index)`` → an object with ``eigenvalues`` and ``theta`` (index
-        is the step number).
+        is the grid position).
     band, min_growth
         As :func:`critical_pitch`.
+    max_stride : int
+        Most grid steps in one scan step. With more than 1 the scan skips grid points (up
+        to ``max_stride - 1`` in a row) only where every root is stable (Re s below
+        −:data:`UNSTABLE_TOLERANCE`) and, moving at twice its rate over the last step,
+        stays so up to the next point; anywhere else (a root unstable, near Re s = 0, or
+        new since the last step) it visits every grid point. 1: every grid point.
 
     Returns
     -------
@@ -740,10 +769,11 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0):
         roots), ``bracket`` (None, or (low, high, s_low, s_high): the results at the
         bracketing steps and the crossing root's values there), ``excluded`` (list of
         (theta, result, index) of roots that the filters excluded while unstable),
-        ``evaluations``.
+        ``evaluations``, ``visited`` (the pitch steps evaluated, in order).
     """
     threshold = max(min_growth, UNSTABLE_TOLERANCE)
     level = min_growth
+    thetas = np.asarray(thetas, dtype=float)
 
     def counted(values):
         values = np.asarray(values)
@@ -760,16 +790,22 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0):
     excluded = []
     flagged = (values.real > UNSTABLE_TOLERANCE) & ~counted(values)
     excluded += [(float(first.theta), first, int(k)) for k in np.flatnonzero(flagged)]
+    visited = [float(thetas[0])]
     result = {"first": first, "at_start": at_start, "bracket": None, "excluded": excluded,
-              "evaluations": evaluations}
+              "evaluations": evaluations, "visited": visited}
     if at_start.size:
         return result
     before, before_values = first, values
     previous_values = np.full(values.shape, np.nan + 0j)  # each root one step earlier
     previous_step = None
-    for step, theta in enumerate(thetas[1:], start=1):
-        now = evaluate(theta, step)
+    rates = np.full(values.shape, np.nan)  # d(Re s)/dθ over the last step; NaN: unknown
+    position = 0
+    while position < len(thetas) - 1:
+        position += _stride(thetas, position, before_values, rates, max_stride)
+        theta = thetas[position]
+        now = evaluate(theta, position)
         evaluations += 1
+        visited.append(float(theta))
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)
@@ -792,15 +828,43 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0):
         flagged = unstable_excluded
         successor = np.full(current.shape, np.nan + 0j)
         successor[index] = before_values
+        rates = (current.real - successor.real) / (theta - before.theta)
         previous_values, previous_step = successor, theta - before.theta
         before, before_values = now, current
     result["evaluations"] = evaluations
     return result
 
 
+@dataclass(frozen=True)
+class _Light:
+    """An eigenvalues-only analysis: what continuation, root matching and Brent's method
+    need (no eigenvectors, no Root records)."""
+
+    theta: float
+    equilibrium: Equilibrium
+    eigenvalues: np.ndarray
+    static_jacobian: np.ndarray
+    tangent: np.ndarray | None
+
+
+def _light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> _Light:
+    """Jet linearization, static Jacobian, path tangent and eigenvalues only
+    (:func:`numpy.linalg.eigvals`; one root per conjugate pair, ordered as
+    :func:`eigen_analysis` orders them)."""
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    lin = equations.linearization(q, theta, lam, with_theta=True)
+    jacobians, dtheta = equations.static_jacobians(lin, lam)
+    values = np.linalg.eigvals(state_matrix(lin.mass[0], lin.damping[0], lin.stiffness[0]))
+    scale = np.maximum(np.abs(values), 1.0)
+    values = values[values.imag >= -1e-10 * scale]
+    values = values[np.lexsort((values.imag, -values.real))]
+    return _Light(float(theta), equilibrium, values, jacobians[0],
+                  path_tangent(jacobians[0], dtheta[0]))
+
+
 def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6, *,
                    step: float = 0.01, tolerance: float = 1e-8, band=None,
-                   min_growth: float = 0.0) -> CriticalPitch:
+                   min_growth: float = 0.0, max_stride: int = MAX_STRIDE) -> CriticalPitch:
     """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
     unstable.
 
@@ -809,9 +873,15 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     while its frequency is in ``band`` and its real part exceeds ``min_growth``. Roots the
     filters leave out are still reported (``excluded``).
 
-    The range is scanned with continuation in steps of at most ``step``; roots are followed
-    from step to step by optimal assignment in the complex plane on their values
-    extrapolated linearly from the last two steps. If a counted root is unstable at
+    The range is scanned with continuation over a grid of steps of at most ``step``; roots
+    are followed from step to step by optimal assignment in the complex plane on their
+    values extrapolated linearly from the last two steps. The scan's analyses are
+    eigenvalues only (:func:`numpy.linalg.eigvals`), and it skips up to ``max_stride - 1``
+    grid points in a row where every root is stable and, moving at twice its last rate,
+    stays so (:func:`scan_crossing`); near Re s = 0 it visits every grid point. Full
+    analyses (eigenvectors, root records, names) are made only where a result is reported:
+    at θ_crit, at the start when a counted root is unstable there, and where an excluded
+    root is first seen. If a counted root is unstable at
     ``start``, the blade is unstable there: ``theta_crit`` is ``start`` and
     ``unstable_at_start`` lists those roots. Otherwise the first step with a counted
     unstable root defines the bracket, which Brent's method refines on that root's margin
@@ -833,6 +903,9 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     min_growth : float
         Count a root as unstable only when Re s > ``min_growth`` [per rev]; default 0
         (Re s above :data:`UNSTABLE_TOLERANCE`).
+    max_stride : int
+        Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
+        it beyond the tolerance.
 
     Returns
     -------
@@ -843,41 +916,60 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     band, min_growth = _check_filters(band, min_growth)
     count = int(np.ceil((stop - start) / step)) + 1
     thetas = np.linspace(start, stop, count)
+    if not (isinstance(max_stride, (int, np.integer)) and max_stride >= 1):
+        raise ParameterError(f"max_stride must be an integer >= 1, got {max_stride!r}")
     recent = []
+
+    def light(theta, history):
+        return _light_analysis(equations, continue_equilibrium(equations, theta, history))
 
     def evaluate(theta, index):
         nonlocal recent
         if index == 0:
             # Reach the start of the range by continuation from the undeformed blade.
-            now = sweep(equations, continuation_path([start])[0])[-1]
+            for point in continuation_path([start])[0]:
+                recent = (recent + [light(point, recent)])[-3:]
         else:
-            now = sweep(equations, [theta], history=recent)[0]
-        recent = (recent + [now])[-3:]
-        return now
+            recent = (recent + [light(theta, recent)])[-3:]
+        return recent[-1]
 
-    scan = scan_crossing(thetas, evaluate, band=band, min_growth=min_growth)
+    scan = scan_crossing(thetas, evaluate, band=band, min_growth=min_growth,
+                         max_stride=int(max_stride))
     evaluations = scan["evaluations"]
     first = scan["first"]
-    labelled = {}
+    full = {}
 
     def named(result):
+        """The full analysis at ``result``'s equilibrium, roots named, and the index of
+        each of ``result``'s eigenvalues among its roots."""
         key = id(result)
-        if key not in labelled:
-            labelled[key] = label_roots(equations, result)
-        return labelled[key]
+        if key not in full:
+            from scipy.optimize import linear_sum_assignment
+
+            at = label_roots(equations, analyze(equations, result.equilibrium))
+            cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
+            rows, cols = linear_sum_assignment(cost)
+            index = np.argmin(cost, axis=1)
+            index[rows] = cols
+            full[key] = (at, index)
+        return full[key]
+
+    def root_of(result, j):
+        at, index = named(result)
+        return at.roots[int(index[j])]
 
     def excluded_roots(limit):
         out = []
         for theta, res, j in scan["excluded"]:
             if limit is None or theta <= limit:
-                out.append((theta, named(res).roots[j]))
+                out.append((theta, root_of(res, j)))
         return tuple(out)
 
     common = dict(search_range=(float(start), float(stop)), band=band,
                   min_growth=min_growth)
     if scan["at_start"].size:
-        at = named(first)
-        roots = tuple(at.roots[k] for k in scan["at_start"])  # least stable first
+        at, _ = named(first)
+        roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
         worst = roots[0]
         return CriticalPitch(
             theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
@@ -898,7 +990,7 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
             res, j = cache[theta]
             return float(_margin(res.eigenvalues[j], band, min_growth))
         near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
-        res = sweep(equations, [theta], start=near)[0]
+        res = light(theta, [near])
         evaluations += 1
         fraction = (theta - low.theta) / (high.theta - low.theta)
         predicted = s_low + fraction * (s_high - s_low)
@@ -913,9 +1005,9 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
         theta_crit = brentq(tracked_margin, low.theta, high.theta, xtol=tolerance,
                             rtol=4 * np.finfo(float).eps, maxiter=100)
     tracked_margin(theta_crit)
-    at, j = cache[theta_crit]
-    at = named(at)
-    root = at.roots[j]
+    res, j = cache[theta_crit]
+    at, _ = named(res)  # the one full analysis of the refinement: names, frequency
+    root = root_of(res, j)
     return CriticalPitch(
         theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
         stability=at, evaluations=evaluations, excluded=excluded_roots(float(theta_crit)),
