@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from hingeless.errors import HingelessWarning
 import xarray as xr
 from typer.testing import CliRunner
 
@@ -155,7 +157,8 @@ def test_leftover_temporaries_and_a_damaged_chunk_are_recomputed(tmp_path, refer
     (parts / "chunk-000002.npz").write_bytes(b"not an npz")  # damaged by hand
     counter = Counter()
     monkeypatch.setattr(sweeps, "run_chunk", counter)
-    ds = sweeps.sweep(**LIBRARY, out=out, resume=True)
+    with pytest.warns(HingelessWarning, match="1 damaged chunk .* will be computed again"):
+        ds = sweeps.sweep(**LIBRARY, out=out, resume=True)
     assert sorted(counter.chunks) == list(range(2, 24))
     xr.testing.assert_identical(ds, reference)
 
