@@ -12,12 +12,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from hingeless.errors import HingelessWarning
 import xarray as xr
 from typer.testing import CliRunner
 
 from hingeless import store as store_module
+from hingeless.errors import HingelessWarning
 from hingeless import sweeps
 from hingeless.cli import app
 from hingeless.store import StoreError, SweepStore, atomic_write
