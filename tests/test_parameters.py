@@ -76,10 +76,12 @@ def test_options_defaults():
         "torsion": "elastic",
         "model": "elastic",
         "coupling_model": None,
+        "inflow_dynamics": "frozen",
     }
     assert options.resolved_coupling_model == "axes"
     assert Options(model="rigid").resolved_coupling_model == "compliance"
-    assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model", "coupling_model")
+    assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model", "coupling_model",
+                             "inflow_dynamics")
 
 
 def test_blade_and_options_field_names_are_disjoint():

@@ -280,7 +280,8 @@ def _model_record(case: Case) -> dict:
     o = case.options
     record = {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
               "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
-              "torsion": o.torsion, "inflow": o.inflow}
+              "torsion": o.torsion, "inflow": o.inflow,
+              "inflow_dynamics": o.inflow_dynamics}
     if case.rotor is not None:
         record["reference"] = case.rotor.to_dict()
     return record
@@ -325,6 +326,8 @@ def _header(case: Case) -> str:
         parts.append(f"torsion={o.torsion}")
     if o.inflow != "momentum":
         parts.append(f"inflow={o.inflow}")
+    if o.inflow_dynamics != "frozen":
+        parts.append(f"inflow_dynamics={o.inflow_dynamics}")
     if o.model == "rigid":
         for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
             if value is not None:

@@ -29,7 +29,7 @@ from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
 from .modes import ModeBasis, elastic_basis, rigid_basis
 
-__all__ = ["BladeEquations", "Linearization", "COMPLEX_STEP"]
+__all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
 
 COMPLEX_STEP = 1e-30
 """Imaginary step of the complex-step derivatives [-]."""
@@ -58,6 +58,27 @@ class Linearization(NamedTuple):
     theta_column: np.ndarray | None
     damping: np.ndarray
     mass: np.ndarray
+
+
+class Thrust(NamedTuple):
+    """The blade-element thrust coefficient C_T = (σa/2)(6/γ)∫₀¹f_Z dx of the residual's own
+    section loads (docs/theory.md §8.4) and its exact derivatives at P points (q̇ = q̈ = 0).
+
+    Attributes
+    ----------
+    value : ndarray, shape (P,)
+        C_T [-].
+    coordinates, rates, accelerations : ndarray, shape (P, n)
+        T_q, T_q̇, T_q̈.
+    inflow : ndarray, shape (P,)
+        T_λ = ∂C_T/∂λ.
+    """
+
+    value: np.ndarray
+    coordinates: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+    inflow: np.ndarray
 
 
 def _columns(array, count):
@@ -124,6 +145,7 @@ class BladeEquations:
         self._twist_projection = np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T])
         self._from_root = np.ascontiguousarray(basis.from_root.T)
         self._to_tip = np.ascontiguousarray(basis.to_tip.T)
+        self._span_integral = np.ascontiguousarray(wt[:, None])
 
         self.cos_precone = float(np.cos(blade.precone))
         self.sin_precone = float(np.sin(blade.precone))
@@ -326,10 +348,12 @@ class BladeEquations:
                                      Jet(q[:, nb:nb + 1], {"qw": one} if "qw" in blocks else {}))
         return fields
 
-    def _rows(self, fields, theta, inflow, *, moving, accelerating):
+    def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False):
         """The projected equations, written once for plain arrays and for jets.
 
-        Returns the row blocks [lag, flap] (+ [torsion]), each (batch, rows).
+        Returns the row blocks [lag, flap] (+ [torsion]), each (batch, rows); with
+        ``thrust``, also ∫₀¹f_Z dx (batch, 1), the shaft-axis component of the same section
+        loads (0.0 in vacuo): ``(rows, thrust_integral)``.
         """
         b = self.basis
         nb, nt, ng = self.nb, self.nt, b.x.size
@@ -373,6 +397,7 @@ class BladeEquations:
             phi = phid = phidd = zero
 
         moment_aero = zero
+        thrust_integral = zero
         if aero:
             pitch = theta + phi + next(from_root)
             spin_rel = phid + next(from_root) if moving else phid
@@ -396,7 +421,13 @@ class BladeEquations:
             # e₃′ = (−w′, 0, 1 − w′²/2), working through δr = (δu, δv, δw).
             lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
             flap_force = flap_force - f_flap * (1.0 - 0.5 * w1 * w1) + f_lag * v1 * w1
-            tip_terms.append(-(f_lag * v1 + f_flap * w1))
+            axial_load = -(f_lag * v1 + f_flap * w1)
+            tip_terms.append(axial_load)
+            if thrust:
+                # The section load along the shaft, Z = s_p x̂ + c_p ẑ (docs/theory.md §8.4).
+                shaft_load = s * axial_load + c * (f_flap * (1.0 - 0.5 * w1 * w1)
+                                                   - f_lag * v1 * w1)
+                thrust_integral = times(shaft_load, self._span_integral)
             if self.aero.chordwise:
                 # The pitching moment also works through the rotation about the span that
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
@@ -425,8 +456,9 @@ class BladeEquations:
             lag_coordinate, flap_coordinate = fields["coordinates"]
             moment_flap, moment_lag, _ = self._bending(sin_cos(theta), flap_coordinate,
                                                        lag_coordinate)
-            return [project(lag_force, lag_slope_term) + moment_lag,
+            rows = [project(lag_force, lag_slope_term) + moment_lag,
                     project(flap_force, flap_slope_term) + moment_flap]
+            return (rows, thrust_integral) if thrust else rows
 
         pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
         if self._axes:
@@ -445,7 +477,7 @@ class BladeEquations:
                 torque = torque + self.polar_inertia * phidd
             rows.append(times(torque, self._twist_projection[:ng])
                         + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
-        return rows
+        return (rows, thrust_integral) if thrust else rows
 
     def inflow_residual(self, q, theta, inflow):
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.inflow`)."""
@@ -490,7 +522,36 @@ class BladeEquations:
         rows = self.residual(q, theta=theta, inflow=inflow)
         return np.append(rows, self._inflow_row(q, theta, inflow))
 
-    def jet_rows(self, q, theta, inflow, qd=None, *, blocks):
+    @property
+    def thrust_scale(self):
+        """(σa/2)(6/γ): C_T per ∫₀¹f_Z dx (loads in mΩ²R) [-]; 0 in vacuo."""
+        if not self.has_aero:
+            return 0.0
+        return 3.0 * self.solidity * self.lift_slope / (6.0 * self.aero.lift_factor)
+
+    def thrust_coefficient(self, q, qd=None, qdd=None, *, theta, inflow):
+        """Strip-theory thrust coefficient C_T = (σa/2)(6/γ)∫₀¹f_Z dx of the residual's
+        section loads (docs/theory.md §8.4), on plain arrays; arguments as :meth:`residual`.
+
+        Returns
+        -------
+        float or ndarray, shape (batch,)
+        """
+        arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
+        inflow, theta = np.asarray(inflow), np.asarray(theta)
+        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
+        if not self.has_aero:
+            return 0.0 if single else np.zeros(np.atleast_2d(arrays[0]).shape[0])
+        q = np.atleast_2d(arrays[0])
+        inflow = inflow[:, None] if inflow.ndim == 1 else inflow
+        theta = theta[:, None] if theta.ndim == 1 else theta
+        fields = self._plain_fields(q, qd, qdd)
+        _, integral = self._rows(fields, theta, inflow, moving=qd is not None,
+                                 accelerating=qdd is not None, thrust=True)
+        value = self.thrust_scale * np.asarray(integral)[:, 0]
+        return value[0] if single else value
+
+    def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False):
         """The residual on jets: its row blocks with the derivative blocks ``blocks``.
 
         Parameters
@@ -524,7 +585,7 @@ class BladeEquations:
         rate_blocks = any(key in blocks for key in ("dv", "dw", "df"))
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
-                          accelerating=acceleration_blocks)
+                          accelerating=acceleration_blocks, thrust=thrust)
 
     def _jet_matrix(self, rows, keys, batch):
         """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""
@@ -546,6 +607,28 @@ class BladeEquations:
             start += width
         return out
 
+    def _thrust_derivatives(self, integral, keys, P):
+        """C_T and its derivatives in the blocks ``keys`` (each (P, width)) from the jet
+        ∫f_Z (or 0.0 in vacuo)."""
+        widths = {"qv": self.nb, "qw": self.nb, "qf": self.nt, "dv": self.nb, "dw": self.nb,
+                  "df": self.nt, "av": self.nb, "aw": self.nb, "af": self.nt, "lam": 1}
+        scale = self.thrust_scale
+        scale_row = np.reshape(scale, (-1, 1)) if np.ndim(scale) else scale
+        out = []
+        for group in keys:
+            parts = []
+            for key in group:
+                block = integral.blocks.get(key) if isinstance(integral, Jet) else None
+                if block is None:
+                    parts.append(np.zeros((P, widths[key])))
+                else:
+                    parts.append(np.broadcast_to(scale_row * block[..., 0], (P, widths[key])))
+            out.append(np.concatenate(parts, axis=1))
+        value = getattr(integral, "value", None)
+        value = np.zeros(P) if value is None or not isinstance(integral, Jet) else \
+            np.broadcast_to((scale_row * np.asarray(value))[:, 0], (P,))
+        return value, out
+
     def linearization(self, q, theta, inflow, *, with_theta: bool = False) -> Linearization:
         """Exact linearization of P operating points in one jet pass.
 
@@ -563,7 +646,26 @@ class BladeEquations:
         Linearization
             R(q, 0, 0), K, ∂R/∂λ, ∂R/∂θ (None unless ``with_theta``), C and M, each with a
             leading batch axis of P.
+
+        See Also
+        --------
+        thrust_linearization : the same pass, with the thrust coefficient's derivatives.
         """
+        return self._linearization(q, theta, inflow, with_theta, False)[0]
+
+    def thrust_linearization(self, q, theta, inflow, *, with_theta: bool = False):
+        """:meth:`linearization` and, from the same jet pass, the strip-theory thrust
+        coefficient of the same section loads with its exact derivatives (for the inflow
+        perturbation, docs/theory.md §8.4).
+
+        Returns
+        -------
+        (Linearization, Thrust)
+        """
+        return self._linearization(q, theta, inflow, with_theta, True)
+
+    def _linearization(self, q, theta, inflow, with_theta, with_thrust):
+        """(Linearization, Thrust or None) of one jet pass."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
         coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
@@ -571,7 +673,13 @@ class BladeEquations:
         acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
         blocks = set(coordinate + rate + acceleration + ("lam",) + (("th",) if with_theta
                                                                     else ()))
-        rows = self.jet_rows(q, theta, inflow, blocks=blocks)
+        rows = self.jet_rows(q, theta, inflow, blocks=blocks, thrust=with_thrust)
+        thrust = None
+        if with_thrust:
+            rows, integral = rows
+            value, (t_q, t_qd, t_qdd, t_lam) = self._thrust_derivatives(
+                integral, (coordinate, rate, acceleration, ("lam",)), P)
+            thrust = Thrust(value, t_q, t_qd, t_qdd, t_lam[:, 0])
         residual = np.concatenate([np.broadcast_to(r.value, (P, r.width)) for r in rows],
                                   axis=1)
         columns = self._jet_matrix(rows, ("lam", "th") if with_theta else ("lam",), P)
@@ -582,7 +690,7 @@ class BladeEquations:
             theta_column=columns[:, :, 1] if with_theta else None,
             damping=self._jet_matrix(rows, rate, P),
             mass=self._jet_matrix(rows, acceleration, P),
-        )
+        ), thrust
 
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).

@@ -44,6 +44,7 @@ __all__ = [
     "AERODYNAMIC_MODELS",
     "COUPLING_MODELS",
     "INFLOW_MODELS",
+    "INFLOW_DYNAMICS",
     "TORSION_MODELS",
     "BLADE_MODELS",
     "MAX_MODES",
@@ -66,6 +67,8 @@ AERODYNAMIC_MODELS: tuple[str, ...] = ("greenberg", "quasi-steady", "steady")
 COUPLING_MODELS: tuple[str, ...] = ("axes", "compliance")
 #: Allowed values of :attr:`Options.inflow`.
 INFLOW_MODELS: tuple[str, ...] = ("momentum", "seed")
+#: Allowed values of :attr:`Options.inflow_dynamics`.
+INFLOW_DYNAMICS: tuple[str, ...] = ("frozen", "quasi-static", "dynamic")
 #: Allowed values of :attr:`Options.torsion`.
 TORSION_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Allowed values of :attr:`Options.model`.
@@ -336,6 +339,13 @@ class Options:
         the model's own: ``'axes'`` for the elastic blade, ``'compliance'`` for the rigid
         blade, whose root springs are always series springs (Ormiston–Hodges);
         ``'axes'`` with ``model='rigid'`` is an error. See docs/theory.md §5 [-].
+    inflow_dynamics : {'frozen', 'quasi-static', 'dynamic'}, default 'frozen'
+        The inflow perturbation in the linear analysis: held at the equilibrium's λ₀
+        (``'frozen'``, the seed's); following the strip-theory thrust through momentum theory
+        at once (``'quasi-static'``); or the Pitt–Peters uniform-inflow state, one more
+        first-order state and an ``inflow`` root (``'dynamic'``). The isolated blade's
+        inflow is the rotor's collective mode. Not yet supported by the time response.
+        See docs/theory.md §8.4 [-].
 
     Raises
     ------
@@ -350,6 +360,7 @@ class Options:
     torsion: str = "elastic"
     model: str = "elastic"
     coupling_model: str | None = None
+    inflow_dynamics: str = "frozen"
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -359,6 +370,7 @@ class Options:
         _choice("inflow", self.inflow, INFLOW_MODELS)
         _choice("torsion", self.torsion, TORSION_MODELS)
         _choice("model", self.model, BLADE_MODELS)
+        _choice("inflow_dynamics", self.inflow_dynamics, INFLOW_DYNAMICS)
         if self.coupling_model is not None:
             _choice("coupling_model", self.coupling_model, COUPLING_MODELS)
             if self.model == "rigid" and self.coupling_model != "compliance":

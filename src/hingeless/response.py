@@ -550,6 +550,10 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         Sampled at ``samples_per_revolution`` per revolution from ψ = 0, plus the stop
         point when the run ends early.
     """
+    if equations.options.inflow_dynamics != "frozen":
+        raise ParameterError(
+            f"inflow_dynamics={equations.options.inflow_dynamics} is not supported by the time "
+            "response yet (only 'frozen'; see docs/design/inflow-dynamics.md)")
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
     disturbance = check_disturbance(disturbance)
     if disturbance is None:

@@ -144,6 +144,8 @@ class Stability:
     """Exact Jacobian of the static problem in (q, λ) at the equilibrium (for continuation)."""
     tangent: np.ndarray | None = field(default=None, repr=False)
     """Exact dz/dθ of the equilibrium path z = (q, λ) (for the Hermite predictor)."""
+    inflow: InflowCoupling | None = field(default=None, repr=False)
+    """The dynamic inflow state (``inflow_dynamics = "dynamic"``; its root is the last)."""
 
     @property
     def theta(self) -> float:
@@ -165,15 +167,82 @@ class Stability:
         return sorted(self.roots, key=lambda r: (r.imag, r.real))
 
     def state_matrix(self) -> np.ndarray:
-        """First-order state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] of x = (q, q̇)."""
-        return state_matrix(self.mass, self.damping, self.stiffness)
+        """First-order state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] of x = (q, q̇) (with the
+        dynamic inflow, of x = (q, q̇, δλ))."""
+        return state_matrix(self.mass, self.damping, self.stiffness, self.inflow)
 
 
-def state_matrix(mass, damping, stiffness) -> np.ndarray:
-    """First-order state matrix of M q̈ + C q̇ + K q = 0."""
+INFLOW_APPARENT_MASS = 8.0 / (3.0 * np.pi)
+"""Pitt–Peters apparent mass of the uniform inflow, 8/(3π) in ψ and ΩR (docs/theory.md
+§8.4); read at each analysis, so a test may scale it."""
+
+
+@dataclass(frozen=True)
+class InflowCoupling:
+    """The inflow perturbation of the linear analysis (docs/theory.md §8.4):
+    M δq̈ + C δq̇ + K δq + r δλ = 0 and
+    m_a δλ̇ + D δλ = T_q δq + T_q̇ δq̇ + T_q̈ δq̈, with D = V − T_λ, V = 4|λ₀|.
+
+    Attributes
+    ----------
+    column : ndarray, shape (n,)
+        r = ∂R/∂λ.
+    coordinates, rates, accelerations : ndarray, shape (n,)
+        T_q, T_q̇, T_q̈: derivatives of the strip-theory thrust coefficient.
+    stiffness : float
+        D = 4|λ₀| − T_λ [-].
+    apparent_mass : float
+        m_a [-].
+    """
+
+    column: np.ndarray
+    coordinates: np.ndarray
+    rates: np.ndarray
+    accelerations: np.ndarray
+    stiffness: float
+    apparent_mass: float
+
+
+def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int = 0):
+    """The :class:`InflowCoupling` of point ``point`` of a linearization and its
+    :class:`~hingeless.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
+    vacuo)."""
+    if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
+        return None
+    t = thrust
+    return InflowCoupling(
+        column=lin.inflow_column[point], coordinates=t.coordinates[point],
+        rates=t.rates[point], accelerations=t.accelerations[point],
+        stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),
+        apparent_mass=float(INFLOW_APPARENT_MASS))
+
+
+def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
+    """M, C, K with δλ = (T_q δq + T_q̇ δq̇ + T_q̈ δq̈)/D substituted: rank-one updates by
+    the column r = ∂R/∂λ."""
+    r = coupling.column[:, None] / coupling.stiffness
+    return (mass + r * coupling.accelerations[None, :],
+            damping + r * coupling.rates[None, :],
+            stiffness + r * coupling.coordinates[None, :])
+
+
+def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None) -> np.ndarray:
+    """First-order state matrix of M q̈ + C q̇ + K q = 0, x = (q, q̇); with ``inflow`` (the
+    dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated."""
     n = mass.shape[0]
-    lower = -np.linalg.solve(mass, np.hstack([stiffness, damping]))
-    return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
+    if inflow is None:
+        lower = -np.linalg.solve(mass, np.hstack([stiffness, damping]))
+        return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
+    lower = -np.linalg.solve(mass, np.hstack([stiffness, damping, inflow.column[:, None]]))
+    a = np.zeros((2 * n + 1, 2 * n + 1))
+    a[:n, n:2 * n] = np.eye(n)
+    a[n:2 * n] = lower
+    row = inflow.accelerations @ lower
+    row[:n] += inflow.coordinates
+    row[n:2 * n] += inflow.rates
+    row[2 * n] -= inflow.stiffness
+    a[2 * n] = row / inflow.apparent_mass
+    return a
 
 
 def lowest_block_mode(mass, stiffness, index):
@@ -192,7 +261,7 @@ def lowest_block_mode(mass, stiffness, index):
     return float(values[lowest].real), np.real(vectors[:, lowest])
 
 
-def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
+def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow=None):
     """Eigenvalues, eigenvectors and kinetic-energy fractions of M q̈ + C q̇ + K q = 0.
 
     Parameters
@@ -202,33 +271,74 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions):
         Diagonal structural mass of the coordinates, for the energy fractions.
     directions : ndarray of str, shape (n,)
         Direction of each coordinate.
+    inflow : InflowCoupling, optional
+        The dynamic inflow state (``inflow_dynamics = "dynamic"``): one more root, the
+        ``inflow`` root, placed last (the root whose eigenvector has the largest inflow
+        component); its energy fractions are those of its structural part.
 
     Returns
     -------
     eigenvalues : ndarray, shape (k,)
-        One per conjugate pair (Im ≥ 0; real roots each kept), largest real part first.
+        One per conjugate pair (Im ≥ 0; real roots each kept), largest real part first
+        (the inflow root, if any, last).
     modes : ndarray, shape (n, k)
+        The structural part of each eigenvector.
     fractions : ndarray, shape (k, 3)
     """
     n = mass.shape[0]
-    values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness))
+    values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
     scale = np.maximum(np.abs(values), 1.0)
     keep = values.imag >= -1e-10 * scale
     # A real root appears once; a complex pair keeps its upper member only.
+    if inflow is not None:
+        inflow_share = np.abs(vectors[2 * n, keep])
     values, vectors = values[keep], vectors[:n, keep]
     energy = structural_mass[:, None] * np.abs(vectors) ** 2
     fractions = np.stack(
         [energy[directions == d].sum(axis=0) for d in DIRECTIONS], axis=1
     )
     total = fractions.sum(axis=1, keepdims=True)
+    if inflow is not None:
+        total = np.where(total > 0.0, total, 1.0)  # a pure inflow root (in vacuo)
     fractions = fractions / total
     vectors = vectors / np.sqrt(total[:, 0])
     order = np.lexsort((values.imag, -values.real))
+    if inflow is not None:
+        last = int(np.argmax(inflow_share))
+        order = np.append(order[order != last], last)
     return values[order], vectors[:, order], fractions[order]
 
 
+def has_inflow_root(equations: BladeEquations) -> bool:
+    """True when the analysis carries the dynamic inflow state (its root last)."""
+    return equations.options.inflow_dynamics == "dynamic"
+
+
+def _linear_parts(equations: BladeEquations, equilibrium: Equilibrium):
+    """Jet linearization at an equilibrium with the inflow perturbation of the options:
+    (lin, mass, damping, stiffness, coupling); M, C, K folded for "quasi-static",
+    coupling the dynamic inflow state (else None)."""
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    mode = equations.options.inflow_dynamics
+    if mode == "frozen":
+        lin, thrust = equations.linearization(q, theta, lam, with_theta=True), None
+    else:
+        lin, thrust = equations.thrust_linearization(q, theta, lam, with_theta=True)
+    mass, damping, stiffness = lin.mass[0], lin.damping[0], lin.stiffness[0]
+    coupling = inflow_coupling(equations, lin, thrust, lam)
+    if mode == "quasi-static" and coupling is not None:
+        mass, damping, stiffness = quasi_static_matrices(mass, damping, stiffness, coupling)
+        coupling = None
+    if mode == "dynamic" and coupling is None:  # in vacuo: the inflow state is uncoupled
+        n = equations.size
+        zero = np.zeros(n)
+        coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
+                                  float(INFLOW_APPARENT_MASS))
+    return lin, mass, damping, stiffness, coupling
+
+
 def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
-                    tangent: bool = False):
+                    tangent: bool = False, _with_coupling: bool = False):
     """Linearization, eigen-analysis and static Jacobian at an equilibrium (no records).
 
     Parameters
@@ -248,18 +358,17 @@ def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
     tangent : ndarray, shape (n + 1,)
         Only with ``tangent``.
     """
-    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    lin = equations.linearization(q, theta, lam, with_theta=True)
-    mass, damping, stiffness = lin.mass[0], lin.damping[0], lin.stiffness[0]
+    lam = equilibrium.inflow
+    lin, mass, damping, stiffness, coupling = _linear_parts(equations, equilibrium)
     values, modes, fractions = eigen_analysis(
-        mass, damping, stiffness, equations.structural_mass, equations.directions
+        mass, damping, stiffness, equations.structural_mass, equations.directions, coupling
     )
     jacobians, dtheta = equations.static_jacobians(lin, lam)
     jacobian = jacobians[0]
-    if not tangent:
-        return mass, damping, stiffness, values, modes, fractions, jacobian
-    return (mass, damping, stiffness, values, modes, fractions, jacobian,
-            path_tangent(jacobian, dtheta[0]))
+    out = (mass, damping, stiffness, values, modes, fractions, jacobian)
+    if tangent:
+        out = out + (path_tangent(jacobian, dtheta[0]),)
+    return out + (coupling,) if _with_coupling else out
 
 
 def path_tangent(jacobian, dtheta):
@@ -282,9 +391,8 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     -------
     Stability
     """
-    mass, damping, stiffness, values, modes, fractions, jacobian, tangent = linear_analysis(
-        equations, equilibrium, tangent=True
-    )
+    (mass, damping, stiffness, values, modes, fractions, jacobian, tangent,
+     coupling) = linear_analysis(equations, equilibrium, tangent=True, _with_coupling=True)
     roots = []
     for value, frac in zip(values, fractions):
         top = int(np.argmax(frac))
@@ -293,11 +401,43 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
             fractions={d: float(f) for d, f in zip(DIRECTIONS, frac)},
             mixed=bool(frac[top] < MIXED_THRESHOLD),
         ))
+    if has_inflow_root(equations):
+        roots[-1] = _inflow_root(roots[-1])
     return Stability(
         equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
         eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
-        static_jacobian=jacobian, tangent=tangent,
+        static_jacobian=jacobian, tangent=tangent, inflow=coupling,
     )
+
+
+def _inflow_root(root):
+    """The dynamic inflow state's root, named ``inflow``."""
+    from dataclasses import replace
+
+    return replace(root, label="inflow", name="inflow", mixed=False,
+                   dominant=root.dominant or root.label)
+
+
+def _structural(stability: Stability) -> Stability:
+    """The analysis without its inflow root (the last), for the naming of the others."""
+    from dataclasses import replace
+
+    return replace(stability, eigenvalues=stability.eigenvalues[:-1],
+                   modes=stability.modes[:, :-1], fractions=stability.fractions[:-1],
+                   roots=stability.roots[:-1])
+
+
+def _with_inflow(named: Stability, original: Stability) -> Stability:
+    """``named`` (the structural roots of ``original``, named) with ``original``'s inflow
+    root appended again."""
+    from dataclasses import replace
+
+    root = original.roots[-1]
+    dominant = root.dominant if root.label == "inflow" and root.dominant else \
+        DIRECTIONS[int(np.argmax([root.fractions[d] for d in DIRECTIONS]))]
+    root = replace(root, label="inflow", name="inflow", dominant=dominant)
+    return replace(named, eigenvalues=original.eigenvalues, modes=original.modes,
+                   fractions=original.fractions, roots=tuple(named.roots) + (root,))
 
 
 def continue_equilibrium(equations: BladeEquations, theta: float, history) -> Equilibrium:
@@ -401,6 +541,22 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     from .tracking import track_branches
 
     eigenvalues = np.asarray(eigenvalues)
+    if has_inflow_root(equations):  # the inflow root (last) is named "inflow"
+        names, labels, frequencies = _vacuum_names(
+            equations, equilibrium, eigenvalues[:-1], np.asarray(modes)[:, :-1],
+            np.asarray(fractions)[:-1], strip=True)
+        return names + ["inflow"], labels + ["inflow"], frequencies + [float("nan")]
+    return _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions)
+
+
+def _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions, strip=False):
+    """:func:`vacuum_names` of the structural roots (``strip``: drop each Lock step's
+    inflow root, the last)."""
+    from dataclasses import replace
+
+    from .equilibrium import solve_equilibrium
+    from .tracking import track_branches
+
     gamma = float(equations.blade.lock_number)
     steps = [(equations, equilibrium, eigenvalues, modes, fractions)]
     if gamma > 0.0:
@@ -414,6 +570,8 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
             except ConvergenceError:
                 state = solve_equilibria(eqs, continuation_path([equilibrium.theta])[0])[-1]
             _, _, _, values, vectors, shares, jacobian = linear_analysis(eqs, state)
+            if strip:
+                values, vectors, shares = values[:-1], vectors[:, :-1], shares[:-1]
             steps.append((eqs, state, values, vectors, shares))
             guess = state
         steps.reverse()  # from vacuum up to the blade's Lock number
@@ -474,6 +632,20 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     return names, labels, frequencies
 
 
+def _label_direct_structural(equations, stability):
+    """:func:`_label_direct` of an analysis whose inflow root is stripped already."""
+    from dataclasses import replace
+
+    names, labels, frequencies = _vacuum_names(
+        equations, stability.equilibrium, stability.eigenvalues, stability.modes,
+        stability.fractions, strip=has_inflow_root(equations))
+    roots = tuple(
+        replace(root, label=label, name=name, dominant=root.label,
+                vacuum_frequency=None if not np.isfinite(freq) else freq)
+        for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
+    return replace(stability, roots=roots)
+
+
 def _label_direct(equations: BladeEquations, stability: Stability) -> Stability:
     """The analysis with its roots named by :func:`vacuum_names` at its own θ."""
     from dataclasses import replace
@@ -482,7 +654,8 @@ def _label_direct(equations: BladeEquations, stability: Stability) -> Stability:
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions)
     roots = tuple(
-        replace(root, label=label, name=name, dominant=root.label,
+        replace(root, label=label, name=name,
+                dominant=root.dominant if root.label == "inflow" else root.label,
                 vacuum_frequency=None if not np.isfinite(freq) else freq)
         for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
     return replace(stability, roots=roots)
@@ -508,6 +681,10 @@ def _transfer(named: Stability, target: Stability) -> Stability:
     """``target`` with the names of ``named``'s roots (the same roots, to rounding: paired
     by optimal assignment on the eigenvalues)."""
     from dataclasses import replace
+
+    if target.inflow is not None and target.roots and target.roots[-1].label == "inflow":
+        source = _structural(named) if named.inflow is not None else named
+        return _with_inflow(_transfer(source, _structural(target)), target)
 
     from scipy.optimize import linear_sum_assignment
 
@@ -542,7 +719,22 @@ def carry_names(equations: BladeEquations, steps) -> list:
 
     from .tracking import track_branches
 
+    if has_inflow_root(equations):
+        originals = list(steps)
+        first = _transfer(_named_at_zero(equations), steps[0])
+        named = _carry_structural(equations, _structural(first),
+                                  [_structural(st) for st in steps])
+        return [_with_inflow(st, original) for st, original in zip(named, originals)]
     first = _transfer(_named_at_zero(equations), steps[0])
+    return _carry_structural(equations, first, steps)
+
+
+def _carry_structural(equations, first, steps):
+    """:func:`carry_names` from the named first step ``first``."""
+    from dataclasses import replace
+
+    from .tracking import track_branches
+
     count = len(first.roots)
     tracked = track_branches([st.eigenvalues for st in steps], [st.modes for st in steps],
                              [st.theta for st in steps], weights=equations.structural_mass,
@@ -551,7 +743,7 @@ def carry_names(equations: BladeEquations, steps) -> list:
     for k in range(1, len(steps)):
         st, row = steps[k], tracked.index[k]
         if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
-            out.append(_label_direct(equations, st))
+            out.append(_label_direct_structural(equations, st))
             continue
         roots = list(st.roots)
         for branch, j in enumerate(row[:count]):
@@ -851,10 +1043,10 @@ def _light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> _Lig
     """Jet linearization, static Jacobian, path tangent and eigenvalues only
     (:func:`numpy.linalg.eigvals`; one root per conjugate pair, ordered as
     :func:`eigen_analysis` orders them)."""
-    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    lin = equations.linearization(q, theta, lam, with_theta=True)
+    theta, lam = equilibrium.theta, equilibrium.inflow
+    lin, mass, damping, stiffness, coupling = _linear_parts(equations, equilibrium)
     jacobians, dtheta = equations.static_jacobians(lin, lam)
-    values = np.linalg.eigvals(state_matrix(lin.mass[0], lin.damping[0], lin.stiffness[0]))
+    values = np.linalg.eigvals(state_matrix(mass, damping, stiffness, coupling))
     scale = np.maximum(np.abs(values), 1.0)
     values = values[values.imag >= -1e-10 * scale]
     values = values[np.lexsort((values.imag, -values.real))]

@@ -775,7 +775,9 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     groups: dict = {}
     for flat, case in points:
         try:
-            equations = build_equations(case) if lockstep else None
+            # The lockstep linearization is that of the frozen inflow.
+            equations = (build_equations(case)
+                         if lockstep and case.options.inflow_dynamics == "frozen" else None)
         except ParameterError:
             equations = None
         if equations is None:
