@@ -102,3 +102,22 @@ def test_conclusion4_table_row(row):
         first_flap = min((r for r in roots if r.label == "flap"), key=lambda r: r.imag)
         assert first_lag.real == pytest.approx(lag[k], abs=5e-5)
         assert first_flap.real == pytest.approx(flap[k], abs=5e-5)
+
+
+INFLOW = _table("| case | coupling | frozen | quasi-static | dynamic |")
+INFLOW_SETTINGS = {"R̄ = 1": {}, "R̄ = 0, axes": {"coupling": 0.0},
+                   "R̄ = 0, compliance": {"coupling": 0.0, "coupling_model": "compliance"}}
+
+
+@pytest.mark.parametrize("row", INFLOW, ids=lambda r: f"{r[0]}-{r[1]}")
+def test_inflow_dynamics_table_row(row):
+    case, coupling = row[0], row[1]
+    for option, text in zip(("frozen", "quasi-static", "dynamic"), row[2:5]):
+        result = h.critical_pitch(case, inflow_dynamics=option, **INFLOW_SETTINGS[coupling])
+        if text.startswith("none"):
+            assert result.theta_crit is None, option
+        else:
+            theta, name, frequency = re.fullmatch(r"(\S+) \((.+), (\S+)/rev\)", text).groups()
+            assert result.theta_crit == pytest.approx(float(theta), abs=5e-6), option
+            assert result.name == name
+            assert result.frequency == pytest.approx(float(frequency), abs=5e-4)
