@@ -45,6 +45,9 @@ SEED_TABLE_2 = {
     "gyration_ratio": 0.0,
     "flap_frequency": None,
     "lag_frequency": None,
+    "damping_flap": 0.0,
+    "damping_lag": 0.0,
+    "damping_torsion": 0.0,
 }
 
 
@@ -206,6 +209,8 @@ def test_blade_accepts_int_for_every_float_field():
     # chord and gyration_radius lie strictly between 0 and 1: no integer is valid there
     ints = {name: 1 for name in BLADE_FIELDS if name not in ("chord", "gyration_radius")}
     ints["precone"] = 0
+    for name in ("damping_flap", "damping_lag", "damping_torsion"):  # 0 <= ζ < 1
+        ints[name] = 0
     blade = Blade(**ints)
     for name in BLADE_FIELDS:
         assert type(getattr(blade, name)) is float, name

@@ -2,7 +2,8 @@
 
 A case file may describe a blade dimensionally, as an engineer has it from a cross-section
 analysis: a ``[rotor]`` table (radius, rotor speed, blades, air density, precone, root
-cutout) and a ``[sections]`` table of spanwise arrays (or ``sections = "FILE.csv"``). This
+cutout), a ``[sections]`` table of spanwise arrays (or ``sections = "FILE.csv"``) and an
+optional ``[damping]`` table of structural damping ratios (``flap``, ``lag``, ``torsion``). This
 module reads and checks them and nondimensionalizes them once into the
 :class:`hingeless.parameters.Blade` the model uses, keeping the reference scales in a
 :class:`Rotor` so that outputs can state them and convert back (docs/theory.md §1: lengths by
@@ -26,7 +27,7 @@ from typing import Any
 
 from hingeless.errors import CaseFileError, ParameterError
 
-__all__ = ["Rotor", "SECTION_COLUMNS", "read_dimensional_blade"]
+__all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade"]
 
 #: Columns of a section table: name → (unit, required, plausible range).
 SECTION_COLUMNS: dict[str, tuple[str, bool, tuple[float, float]]] = {
@@ -221,6 +222,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         message names the file, the column and the station.
     """
     source = str(path)
+    damping = _damping(data.pop("damping", None), data, source)
     rotor_table = data.pop("rotor", None)
     sections = data.pop("sections", None)
     if not isinstance(rotor_table, dict):
@@ -319,4 +321,28 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         "trapeze_ratio": (uniform["tension_radius"] / k_m) ** 2,
         "gyration_ratio": uniform["mass_radius_flap"] / k2 if k2 > 0 else 0.0,
     }
+    settings.update(damping)
     return settings, rotor
+
+
+#: Keys of the ``[damping]`` table: viscous damping ratios of the in-vacuo modes by direction.
+DAMPING_KEYS: tuple[str, ...] = ("flap", "lag", "torsion")
+
+
+def _damping(table: Any, data: dict, source: str) -> dict[str, Any]:
+    """Blade settings ``damping_<key>`` of a ``[damping]`` table (ratios, checked by Blade)."""
+    if table is None:
+        return {}
+    if not isinstance(table, dict):
+        raise ParameterError(f"{source}: 'damping' must be a table [damping] with keys "
+                             + ", ".join(DAMPING_KEYS))
+    out = {}
+    for key, value in table.items():
+        if key not in DAMPING_KEYS:
+            raise ParameterError(f"{source}: [damping] has unknown key {key!r}; keys are "
+                                 + ", ".join(DAMPING_KEYS) + " (damping ratios ζ)")
+        if f"damping_{key}" in data:
+            raise ParameterError(f"{source}: damping_{key} is given twice, at the top level "
+                                 "and in [damping]; give it once")
+        out[f"damping_{key}"] = value
+    return out

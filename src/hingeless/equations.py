@@ -60,6 +60,14 @@ class Linearization(NamedTuple):
     mass: np.ndarray
 
 
+def _batched_product(array, matrices):
+    """Row p of ``array`` (a plain array or a jet) times ``matrices[p]`` (P, n, m)."""
+    if isinstance(array, Jet):
+        value = None if array.value is None else _batched_product(array.value, matrices)
+        return Jet(value, {key: a @ matrices for key, a in array.blocks.items()})
+    return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
+
+
 def _columns(array, count):
     """Split an array's columns into ``count`` equal views."""
     width = array.shape[1] // count
@@ -172,6 +180,14 @@ class BladeEquations:
                 [np.ones(2 * self.nb), np.full(self.nt, self.polar_inertia)]
             )
 
+        # Structural damping C_s (docs/theory.md §9.1), stored transposed so that its
+        # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
+        self.structural_damping = None
+        self._damping_T = None
+        if any(getattr(blade, f"damping_{d}", 0.0) > 0.0 for d in DIRECTIONS):
+            self.structural_damping = self._modal_damping()
+            self._damping_T = np.ascontiguousarray(self.structural_damping.T)
+
     # ------------------------------------------------------------------ set-up helpers
     def _rigid_frequencies(self, given):
         flap, lag = self.blade.flap_frequency, self.blade.lag_frequency
@@ -183,6 +199,52 @@ class BladeEquations:
             flap = given[0] if flap is None else flap
             lag = given[1] if lag is None else lag
         return float(flap), float(lag)
+
+    def _modal_damping(self):
+        """C_s = M₀ Φ diag(2 ζ_k ω_k) Φᵀ M₀ of the in-vacuo modes about q = 0 at θ = 0.
+
+        M₀, K₀ are the linearization of this blade without air (Lock number 0) and without
+        damping at q = 0, θ = 0, λ = 0; Φ is mass-normalized (ΦᵀM₀Φ = I) and mode k gets
+        the ratio ζ of the direction (lag, flap, torsion) with the largest share of its
+        kinetic energy. Also sets :attr:`modal_frequencies` and :attr:`modal_directions`.
+        """
+        import dataclasses
+
+        import scipy.linalg
+
+        bare = dataclasses.replace(self.blade, lock_number=0.0, damping_flap=0.0,
+                                   damping_lag=0.0, damping_torsion=0.0)
+        given = self.rigid_frequencies if self.rigid else None
+        eqs = BladeEquations(bare, self.options, rigid_frequencies=given)
+        mass, _, stiffness = eqs.linearize(np.zeros(self.size), 0.0, 0.0)
+        squared, shapes = scipy.linalg.eigh(0.5 * (stiffness + stiffness.T), mass)
+        if not np.all(squared > 0.0):
+            raise ParameterError(
+                "structural damping needs a blade whose in-vacuo modes at θ = 0 are stable, "
+                f"got a squared frequency {float(np.min(squared)):g}")
+        frequencies = np.sqrt(squared)
+        energy = shapes * (mass @ shapes)  # kinetic-energy shares, column k: mode k
+        shares = np.stack([energy[self.directions == d].sum(axis=0) for d in DIRECTIONS])
+        directions = [DIRECTIONS[k] for k in np.argmax(shares, axis=0)]
+        ratios = np.array([getattr(self.blade, f"damping_{d}") for d in directions])
+        left = mass @ shapes
+        self.modal_frequencies = frequencies
+        self.modal_directions = np.array(directions)
+        return (left * (2.0 * ratios * frequencies)) @ left.T
+
+    def _damped(self, fields, rows):
+        """The row blocks plus the structural damping force C_s q̇ (unchanged without it)."""
+        matrix, velocity = self._damping_T, fields.get("velocity")
+        if matrix is None or velocity is None:
+            return rows
+        out, start = [], 0
+        for r in rows:
+            width = (r.width if isinstance(r, Jet) else np.shape(r)[1])
+            part = matrix[..., start:start + width]
+            out.append(r + (times(velocity, part) if part.ndim == 2
+                            else _batched_product(velocity, part)))
+            start += width
+        return out
 
     # ------------------------------------------------------------------ the physics
     def _bending(self, sin_cos, flap_curvature, lag_curvature, coupling=None):
@@ -282,6 +344,8 @@ class BladeEquations:
             fields["twist_rate"], fields["twist_acceleration"] = twist(qd), twist(qdd)
         if self.rigid:
             fields["coordinates"] = (q[:, :1], q[:, nb:nb + 1])
+        if self._damping_T is not None and qd is not None:
+            fields["velocity"] = np.atleast_2d(qd)
         return fields
 
     def _jet_fields(self, q, qd, blocks):
@@ -324,6 +388,14 @@ class BladeEquations:
             one = np.ones((1, 1, 1))
             fields["coordinates"] = (Jet(q[:, :1], {"qv": one} if "qv" in blocks else {}),
                                      Jet(q[:, nb:nb + 1], {"qw": one} if "qw" in blocks else {}))
+        if self._damping_T is not None:
+            # The raw rates, for the structural damping force C_s q̇.
+            n, identity = self.size, np.eye(self.size)[None]
+            spans = {"dv": (0, nb), "dw": (nb, 2 * nb), "df": (2 * nb, n)}
+            rates = {key: identity[:, a:b] for key, (a, b) in spans.items()
+                     if key in blocks and b > a}
+            if qd is not None or rates:
+                fields["velocity"] = Jet(qd, rates)
         return fields
 
     def _rows(self, fields, theta, inflow, *, moving, accelerating):
@@ -425,8 +497,8 @@ class BladeEquations:
             lag_coordinate, flap_coordinate = fields["coordinates"]
             moment_flap, moment_lag, _ = self._bending(sin_cos(theta), flap_coordinate,
                                                        lag_coordinate)
-            return [project(lag_force, lag_slope_term) + moment_lag,
-                    project(flap_force, flap_slope_term) + moment_flap]
+            return self._damped(fields, [project(lag_force, lag_slope_term) + moment_lag,
+                                         project(flap_force, flap_slope_term) + moment_flap])
 
         pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
         if self._axes:
@@ -445,7 +517,7 @@ class BladeEquations:
                 torque = torque + self.polar_inertia * phidd
             rows.append(times(torque, self._twist_projection[:ng])
                         + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
-        return rows
+        return self._damped(fields, rows)
 
     def inflow_residual(self, q, theta, inflow):
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.inflow`)."""

@@ -48,7 +48,8 @@ def structure_key(equations: BladeEquations) -> tuple:
     """What must agree for equations to stack: everything but the constants."""
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
-            equations.aero.apparent_mass, equations._axes, equations.has_aero)
+            equations.aero.apparent_mass, equations._axes, equations.has_aero,
+            equations._damping_T is not None)
 
 
 def stack_equations(equations) -> BladeEquations:
@@ -92,6 +93,9 @@ def stack_equations(equations) -> BladeEquations:
         out.torsion_stiffness = np.stack([np.broadcast_to(e.torsion_stiffness,
                                                           first.tension_base.shape)
                                           for e in equations])
+    if first._damping_T is not None:  # structural damping: one C_s per point
+        out._damping_T = np.stack([e._damping_T for e in equations])
+        out.structural_damping = np.stack([e.structural_damping for e in equations])
     return out
 
 
@@ -109,6 +113,9 @@ def _subset(stacked: BladeEquations, index) -> BladeEquations:
     if not stacked.rigid:
         for name in ("polar_inertia", "propeller", "torsion_stiffness"):
             setattr(out, name, getattr(stacked, name)[index])
+    if stacked._damping_T is not None:
+        out._damping_T = stacked._damping_T[index]
+        out.structural_damping = stacked.structural_damping[index]
     return out
 
 

@@ -241,6 +241,10 @@ class Blade:
         Rotating lag frequency ω_ζ/Ω of the spring-restrained rigid-blade model, the
         frequency divided by the rotor speed; None lets the solver derive it from the
         elastic blade; must be None or > 0 [per rev].
+    damping_flap, damping_lag, damping_torsion : float, default 0.0
+        Structural (viscous) damping ratios ζ of the in-vacuo modes at θ = 0 and the
+        nominal speed, by direction: each mode gets the ratio of the direction with the
+        largest share of its kinetic energy (docs/theory.md §9.1); must be >= 0 and < 1 [-].
 
     Raises
     ------
@@ -274,6 +278,9 @@ class Blade:
     gyration_ratio: float = 0.0
     flap_frequency: float | None = None
     lag_frequency: float | None = None
+    damping_flap: float = 0.0
+    damping_lag: float = 0.0
+    damping_torsion: float = 0.0
 
     def __post_init__(self) -> None:
         for name, rule in _BLADE_RULES.items():
@@ -299,6 +306,9 @@ _BLADE_RULES: dict[str, dict[str, Any]] = {
     "gyration_ratio": dict(minimum=0.0, maximum=1.0),
     "flap_frequency": dict(minimum=0.0, min_open=True, optional=True),
     "lag_frequency": dict(minimum=0.0, min_open=True, optional=True),
+    "damping_flap": dict(minimum=0.0, maximum=1.0, max_open=True),
+    "damping_lag": dict(minimum=0.0, maximum=1.0, max_open=True),
+    "damping_torsion": dict(minimum=0.0, maximum=1.0, max_open=True),
 }
 
 
@@ -681,7 +691,7 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         elif isinstance(value, dict):
             raise CaseFileError(
                 f"{path}: unknown table [{key}]; the tables allowed are [sweep], and "
-                "[rotor] with [sections] for a blade in SI units"
+                "[rotor] with [sections] (and [damping]) for a blade in SI units"
             )
         elif key not in known:
             raise CaseFileError(f"{path}: unknown key {key!r}{_suggestion(key, known)}")
