@@ -6,6 +6,9 @@ the equilibrium is q = 0 and there is no gyroscopic coupling) every root's dampi
 exactly its direction's ζ, and its undamped frequency is ω_k.
 """
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -14,8 +17,6 @@ from hingeless.equations import BladeEquations
 from hingeless.errors import ParameterError
 from hingeless.lockstep import stack_equations
 from hingeless.parameters import Blade, Options, apply_settings, builtin_case, load_case
-
-from pathlib import Path
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "seed-eq15-si.toml"
 RATIOS = dict(damping_lag=0.01, damping_flap=0.02, damping_torsion=0.03)
@@ -172,3 +173,34 @@ def test_lag_decay_rate_in_air_increases_by_zeta_omega():
     r1 = next(r for r in h.stability_at(damped, 0.0).roots if r.name == "lag 1")
     assert r1.decay_rate - r0.decay_rate == pytest.approx(0.01 * omega_lag, rel=1e-3)
     assert r1.frequency == pytest.approx(r0.frequency, rel=1e-3)
+
+
+def test_cli_states_the_damping_and_rejects_bad_ratios():
+    from typer.testing import CliRunner
+
+    from hingeless.cli import app
+
+    runner = CliRunner()
+    done = runner.invoke(app, ["stability", "--set", "modes=2", "--set", "damping_lag=0.01"])
+    assert done.exit_code == 0
+    assert "ζ_lag=0.01" in done.stdout.splitlines()[0]
+    plain = runner.invoke(app, ["stability", "--set", "modes=2"])
+    assert "ζ_" not in plain.stdout
+    data = json.loads(runner.invoke(app, ["equilibrium", "--set", "modes=2", "--set",
+                                          "damping_torsion=0.02", "--json"]).stdout)
+    assert data["model"]["structural_damping"] == {"lag": 0.0, "flap": 0.0, "torsion": 0.02}
+    bad = runner.invoke(app, ["stability", "--set", "damping_lag=2"])
+    assert bad.exit_code == 2 and bad.stdout == ""
+    assert bad.stderr.strip() == ("hingeless: error: damping_lag must be a finite number "
+                                  ">= 0 and < 1, got 2")
+
+
+def test_sweep_over_a_damping_ratio_matches_single_cases():
+    ds = h.sweep("seed-eq15", {"damping_lag": [0.0, 0.02]}, theta=[0.0, 0.1], modes=2,
+                 workers=1)
+    k = list(ds.mode_name.values).index("lag 1")
+    for i, zeta in enumerate((0.0, 0.02)):
+        path = h.stability_sweep(h.resolve_case("seed-eq15", modes=2, damping_lag=zeta),
+                                 [0.0, 0.1])
+        expected = [next(r.decay_rate for r in st.roots if r.name == "lag 1") for st in path]
+        np.testing.assert_allclose(ds.decay_rate.values[i, :, k], expected, rtol=1e-9)

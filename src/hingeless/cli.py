@@ -281,6 +281,9 @@ def _model_record(case: Case) -> dict:
     record = {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
               "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
               "torsion": o.torsion, "inflow": o.inflow}
+    damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
+    if any(value > 0.0 for value in damping.values()):
+        record["structural_damping"] = damping
     if case.rotor is not None:
         record["reference"] = case.rotor.to_dict()
     return record
@@ -329,6 +332,10 @@ def _header(case: Case) -> str:
         for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
             if value is not None:
                 parts.append(f"{key}={_g(value)}")
+    for direction in ("lag", "flap", "torsion"):  # structural damping ratios, when set
+        value = getattr(b, f"damping_{direction}")
+        if value > 0.0:
+            parts.append(f"ζ_{direction}={_g(value)}")
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
     line = f"case {case.name}: " + "  ".join(parts)
