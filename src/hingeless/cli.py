@@ -282,6 +282,9 @@ def _model_record(case: Case) -> dict:
               "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
               "torsion": o.torsion, "inflow": o.inflow,
               "inflow_dynamics": o.inflow_dynamics}
+    damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
+    if any(value > 0.0 for value in damping.values()):
+        record["structural_damping"] = damping
     if case.rotor is not None:
         record["reference"] = case.rotor.to_dict()
     return record
@@ -332,6 +335,10 @@ def _header(case: Case) -> str:
         for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
             if value is not None:
                 parts.append(f"{key}={_g(value)}")
+    for direction in ("lag", "flap", "torsion"):  # structural damping ratios, when set
+        value = getattr(b, f"damping_{direction}")
+        if value > 0.0:
+            parts.append(f"ζ_{direction}={_g(value)}")
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
     line = f"case {case.name}: " + "  ".join(parts)
