@@ -297,3 +297,16 @@ def test_report_bad_options(args, word, tmp_path):
     assert result.exit_code == 2
     assert result.stderr.strip().startswith("hingeless: error: ")
     assert word in result.stderr
+
+
+def test_branch_names_are_the_in_vacuo_modes(built):
+    """One naming everywhere (issue 7, item 8): the report's branch tables name the 2.45/rev
+    root of seed-eq15 by the in-vacuo mode it continues from, 'torsion 1', as `frequencies`
+    does, not by its kinetic-energy shares ('flap–torsion')."""
+    _, _, text, _ = built
+    section = text.split("## Greenberg against quasi-steady")[1].split("\n## ")[0]
+    assert "torsion 1 2.4" in section
+    assert "flap–torsion" not in section
+    named = {r.name for r in stability("seed-eq15", 0.0, modes=QUICK.modes).roots
+             if 2.3 < r.frequency < 2.6}
+    assert named == {"torsion 1"}

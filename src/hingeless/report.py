@@ -246,11 +246,13 @@ def _point_record(equations, result) -> dict:
 def _robust_sweep(equations, thetas) -> "_Sweep":
     """:func:`hingeless.stability.sweep` along the ascending ``thetas`` (each point continued
     from up to three neighbours exactly as there), keeping what it reached when an
-    equilibrium solve fails; ``stop`` then says where and why."""
+    equilibrium solve fails; ``stop`` then says where and why. The roots are named as
+    everywhere else (:func:`hingeless.stability.carry_names`: by the in-vacuo mode they
+    continue from)."""
     from .errors import ConvergenceError
-    from .stability import sweep
+    from .stability import carry_names, sweep
 
-    out, recent, first, last = _Sweep(), [], [], []
+    out, recent, first, last, reached = _Sweep(), [], [], [], []
     for theta in thetas:
         try:
             result = sweep(equations, [theta], history=recent)[0]
@@ -259,13 +261,16 @@ def _robust_sweep(equations, thetas) -> "_Sweep":
             out.stop = {"message": " ".join(str(error).split()), "target": float(theta),
                         **(_fold_diagnosis(first, last, failed) if last else
                            {"failed_theta": failed, "last_theta": None, "divergence": False})}
-            return out
+            break
         recent = (recent + [result])[-3:]
         point = _point_record(equations, result)
         if len(first) < 2:
             first.append(point)
         last = (last + [point])[-2:]
-        out.append(_light(result))
+        reached.append(result)
+    if reached and reached[0].theta == 0.0:
+        reached = carry_names(equations, reached)
+    out.extend(_light(result) for result in reached)
     return out
 
 
