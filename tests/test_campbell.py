@@ -296,3 +296,21 @@ def test_dimensional_case_gives_rpm_and_hz():
     assert data["rpm"] == pytest.approx([rotor.rpm])
     assert data["roots"][0][0]["frequency_hz"] == pytest.approx(
         data["roots"][0][0]["frequency"] * rotor.rotor_speed / (2 * math.pi))
+
+
+def test_cli_plot_path_is_checked_before_computing(tmp_path, monkeypatch):
+    """A --plot in a folder that does not exist is a one-line error, exit 2, before any
+    rotor speed is solved."""
+    from typer.testing import CliRunner
+
+    import hingeless.cli_campbell as cli_campbell
+    from hingeless.cli import app
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("computed before checking the output path")
+
+    monkeypatch.setattr(cli_campbell, "campbell", refuse)
+    result = CliRunner().invoke(app, ["campbell", "--plot", str(tmp_path / "no" / "c.png")])
+    assert result.exit_code == 2
+    assert result.stderr.strip().startswith("hingeless: error: --plot")
+    assert result.stderr.count("\n") == 1

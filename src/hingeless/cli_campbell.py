@@ -38,6 +38,7 @@ from hingeless.cli import (
 )
 from hingeless.errors import ParameterError
 from hingeless.tracking import LOW_CONFIDENCE
+from hingeless.validation import check_output_file
 
 __all__ = ["campbell_command", "parse_speed"]
 
@@ -142,6 +143,8 @@ def campbell_command(
         if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
             raise ParameterError(
                 f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
+        if plot is not None:
+            check_output_file(plot, "--plot")
         resolved = _case(case, settings, model, False)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
