@@ -155,3 +155,18 @@ def test_time_response_refuses_responding_inflow():
 
     with pytest.raises(ParameterError, match="inflow_dynamics"):
         simulate("seed-eq15", 0.1, duration=0.1, inflow_dynamics="dynamic")
+
+
+def test_dynamic_inflow_sweep_keeps_the_mode_names():
+    """A sweep with the inflow state names its branches as a single-point analysis does,
+    the inflow root included (its label is not one of the structural directions)."""
+    import hingeless as h
+    from hingeless import sweeps
+
+    ds = sweeps.sweep("seed-eq15", {"inflow_dynamics": ["frozen", "dynamic"]},
+                      theta=[0.0, 0.1, 0.2], modes=2)
+    names = [str(n) for n in ds.mode_name.values]
+    assert "inflow" in names and "lag 1" in names and "flap 1" in names
+    single = {r.name for r in h.stability_at("seed-eq15", 0.2, modes=2,
+                                             inflow_dynamics="dynamic").roots}
+    assert single <= set(names)

@@ -44,6 +44,10 @@ from .analysis import build_equations, equivalent_rigid_frequencies, resolve_cas
 from .validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
                          outside_validity)
 from .equations import DIRECTIONS
+
+LABELS = DIRECTIONS + ("inflow",)
+"""Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
+is the inflow root of ``inflow_dynamics="dynamic"``."""
 from .equilibrium import CONTINUATION_STEP, continuation_path
 from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
@@ -711,7 +715,7 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     record["evaluations"] = np.int64(result.evaluations)
     if result.theta_crit is not None:
         record["theta_crit"] = float(result.theta_crit)
-        record["label"] = np.int8(DIRECTIONS.index(result.label))
+        record["label"] = np.int8(LABELS.index(result.label))
         record["frequency"] = float(result.frequency)
         record["name"] = str(result.name or "")
     return record
@@ -1134,9 +1138,9 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
 
 
 def _labels(codes) -> np.ndarray:
-    names = np.array(list(DIRECTIONS) + [""])
+    names = np.array(list(LABELS) + [""])
     codes = np.asarray(codes, dtype=int)
-    return names[np.where(codes < 0, len(DIRECTIONS), codes)]
+    return names[np.where(codes < 0, len(LABELS), codes)]
 
 
 def assemble(spec: SweepSpec, records: Sequence[dict]):
@@ -1269,7 +1273,7 @@ def _branch_names(records, origin):
     for g, (flat, j) in enumerate(origin):
         codes = by_point[flat]["label"][:, j]
         seen = codes[codes >= 0]  # its label where it first has a root
-        keyed.append((g, DIRECTIONS[int(seen[0])] if seen.size else "branch"))
+        keyed.append((g, LABELS[int(seen[0])] if seen.size else "branch"))
     names = [""] * len(origin)
     for g, label in keyed:
         counts.setdefault(label, 0)
@@ -1328,7 +1332,7 @@ def _identity_names(spec, records, origin):
                 continue
             k = local[j]
             names[g] = found[k]
-            codes[g] = DIRECTIONS.index(labels[k])
+            codes[g] = LABELS.index(labels[k])
             vacuum[g] = frequencies[k]
     seen: dict = {}
     for g, name in enumerate(names):  # a branch that starts elsewhere with a used name
