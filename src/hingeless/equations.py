@@ -428,7 +428,7 @@ class BladeEquations:
         loads (0.0 in vacuo): ``(rows, thrust_integral)``.
         """
         b = self.basis
-        nb, nt, ng = self.nb, self.nt, b.x.size
+        nt, ng = self.nt, b.x.size
         c, s = self.cos_precone, self.sin_precone
         x = b.x
         aero = self.has_aero
@@ -822,15 +822,6 @@ class BladeEquations:
                              blocks=set(acceleration))
         force = np.concatenate([r.value[0] for r in rows])
         return self._jet_matrix(rows, acceleration, 1)[0], force
-
-    def static_jacobian_from(self, stiffness, inflow_column, q, theta, inflow):
-        """The static Jacobian in z = (q, λ) assembled from K and ∂R/∂λ of a linearization."""
-        n = self.size
-        jac = np.empty((n + 1, n + 1))
-        jac[:n, :n] = stiffness
-        jac[:n, n] = inflow_column
-        jac[n] = self._inflow_row_derivatives(inflow)[0][0]
-        return jac
 
     def static_jacobians(self, lin: Linearization, inflow):
         """Static Jacobians (P, n + 1, n + 1) and ∂/∂θ of the static residual (P, n + 1)

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Jet", "ZERO", "sin_cos", "integrals", "zeros_like", "is_jet"]
+__all__ = ["Jet", "ZERO", "sin_cos", "integrals", "zeros_like"]
 
 
 def _spread(array):
@@ -129,15 +129,7 @@ class Jet:
         return Jet(None if self.value is None else self.value * other,
                    {key: a * spread for key, a in self.blocks.items()})
 
-    def __rmul__(self, other):  # other * self, other not a jet (same rounding order)
-        if isinstance(other, float):
-            if other == 0.0:
-                return ZERO
-            if other == 1.0:
-                return self
-        spread = _spread(other)
-        return Jet(None if self.value is None else other * self.value,
-                   {key: spread * a for key, a in self.blocks.items()})
+    __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
@@ -192,11 +184,6 @@ class Jet:
 
 ZERO = Jet(None, {})
 """The exact zero jet."""
-
-
-def is_jet(value) -> bool:
-    """True for a :class:`Jet`."""
-    return isinstance(value, Jet)
 
 
 def sin_cos(angle):

@@ -26,7 +26,6 @@ measured ~1e-13.
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -39,7 +38,6 @@ from .equilibrium import (
     Equilibrium,
     predict,
 )
-from .stability import state_matrix
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "LockstepPath"]
 
@@ -170,14 +168,6 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     return out
 
 
-@dataclass
-class _Point:
-    """One point's state in the lockstep."""
-
-    thetas: list
-    states: list
-    tangents: list
-    jacobians: list
 
 
 class LockstepPath:

@@ -1224,7 +1224,6 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
     first_compliance = record.get(f"{s.aero[0]}, R=0 compliance")
     grows = all(np.diff(first_full["lag_branch_other_share"]) > 0)
     lag_unstable_full = first_full["theta_crit"] is not None and first_full["label"] == "lag"
-    lag_unstable_none = first_none["theta_crit"] is not None
     verdict = "Holds" if grows and lag_unstable_full else "Holds partly" if grows else \
         "Does not hold"
     text = (f"**{verdict}.** The flap–lag coupling grows with pitch: the share of flap and "

@@ -535,11 +535,6 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     vacuum_frequencies : list of float
         Its frequency in vacuo [per rev] (NaN for a root without one).
     """
-    from dataclasses import replace
-
-    from .equilibrium import solve_equilibrium
-    from .tracking import track_branches
-
     eigenvalues = np.asarray(eigenvalues)
     if has_inflow_root(equations):  # the inflow root (last) is named "inflow"
         names, labels, frequencies = _vacuum_names(
@@ -715,10 +710,6 @@ def carry_names(equations: BladeEquations, steps) -> list:
     with the mode tracker (:func:`hingeless.tracking.track_branches`). A step where a root
     continues no named branch (a pair split into two real roots) is named from vacuum at
     its own θ."""
-    from dataclasses import replace
-
-    from .tracking import track_branches
-
     if has_inflow_root(equations):
         originals = list(steps)
         first = _transfer(_named_at_zero(equations), steps[0])

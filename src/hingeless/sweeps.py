@@ -418,7 +418,7 @@ LOCKSTEP_CHUNK = 32
 (:mod:`hingeless.lockstep`); above ~32 the batched arrays fall out of cache."""
 
 
-def _auto_chunk(critical: bool, size: int, path_points: int) -> int:
+def _auto_chunk(critical: bool, size: int) -> int:
     """Grid points per chunk: θ_crit sweeps about a second of work and at least ~16
     chunks if possible; eigenvalue sweeps up to :data:`LOCKSTEP_CHUNK` points in lockstep
     and at least ~4 chunks."""
@@ -473,7 +473,6 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
                                  " (use 'hingeless flutter' for one case)")
         theta_values: tuple = ()
         theta_range = (start, stop)
-        path_points = 0
         band, min_growth = _check_filters(band, min_growth)
     else:
         theta_values = tuple(sorted(float(t) for t in (thetas if thetas is not None
@@ -488,7 +487,6 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
             raise ParameterError("empty sweep: give --grid NAME=... (or a [sweep] table in"
                                  " the case file), or a --theta START:STOP:COUNT range")
         theta_range = ()
-        path_points = len(_theta_path(theta_values)[0])
         if band is not None or min_growth:
             raise ParameterError("--band and --min-growth filter the critical pitch: they"
                                  " need --critical")
@@ -496,7 +494,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     spec = SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=1)
     if chunk_points is None:
-        chunk_points = _auto_chunk(critical, spec.size, path_points)
+        chunk_points = _auto_chunk(critical, spec.size)
     if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
             or chunk_points < 1:
         raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
