@@ -447,7 +447,8 @@ class BladeEquations:
             root_terms.append(w2 * v1)
             if moving:
                 root_terms.append(w2 * vd1 - wd1 * v2)
-            if moving or accelerating:
+            rates = self.aero.apparent_mass and (moving or accelerating)
+            if rates:  # the spin's rate: only Greenberg's apparent-mass terms use it
                 root_terms.append(wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2)
         from_root = iter(integrals(root_terms, self._from_root))
         u = -0.5 * next(from_root)
@@ -473,18 +474,21 @@ class BladeEquations:
         if aero:
             pitch = theta + phi + next(from_root)
             spin_rel = phid + next(from_root) if moving else phid
-            spin_rel_rate = phidd + next(from_root) if (moving or accelerating) else phidd
             pitch_rate = spin_rel + wd1 * v1
             # Rotation of the blade frame about the deformed span axis, Ω·t.
             spin = spin_rel + s * (1.0 - 0.5 * (v1 * v1 + w1 * w1)) + c * w1
-            spin_rate = spin_rel_rate + c * wd1 - s * (v1 * vd1 + w1 * wd1)
             lam_s = inflow * s
             tangential = (c * (x + u) + vd - s * w + c * v * v1 - 0.5 * c * x * v1 * v1
                           - lam_s * v1)
             normal = inflow * c + wd + s * v + c * v * w1 - lam_s * w1
-            tangential_rate = (c * ud + vdd - s * wd + c * (vd * v1 + v * vd1)
-                               - c * x * v1 * vd1 - lam_s * vd1)
-            normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
+            if self.aero.apparent_mass:  # the rates of the velocities (Greenberg only)
+                spin_rel_rate = phidd + next(from_root) if rates else phidd
+                spin_rate = spin_rel_rate + c * wd1 - s * (v1 * vd1 + w1 * wd1)
+                tangential_rate = (c * ud + vdd - s * wd + c * (vd * v1 + v * vd1)
+                                   - c * x * v1 * vd1 - lam_s * vd1)
+                normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
+            else:
+                spin_rate = tangential_rate = normal_rate = zero
             f_lag, f_flap, moment_aero = section_loads(
                 self.aero, tangential, normal, tangential_rate, normal_rate,
                 pitch, pitch_rate, spin, spin_rate,
