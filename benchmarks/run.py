@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless.stability import analyze, sweep
+from hingeless.analyses.stability import analyze, sweep
 
 
 def best_of(func, repeat):

@@ -29,9 +29,9 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless import sweeps
-from hingeless.stability import state_matrix
-from hingeless.stability import sweep as theta_sweep
+from hingeless.studies import sweeps
+from hingeless.analyses.stability import state_matrix
+from hingeless.analyses.stability import sweep as theta_sweep
 
 
 def clock(func):

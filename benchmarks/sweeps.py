@@ -29,11 +29,11 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless import sweeps
-from hingeless.equations import COMPLEX_STEP
-from hingeless.stability import eigen_analysis, state_matrix
-from hingeless.stability import sweep as theta_sweep
-from hingeless.tracking import track_branches
+from hingeless.studies import sweeps
+from hingeless.model.equations import COMPLEX_STEP
+from hingeless.analyses.stability import eigen_analysis, state_matrix
+from hingeless.analyses.stability import sweep as theta_sweep
+from hingeless.analyses.tracking import track_branches
 
 THETAS = tuple(np.linspace(0.0, 0.4, 41))
 
@@ -134,7 +134,7 @@ def _worker_cpu_seconds(pool):
 
 
 def _warm(_):
-    import hingeless.sweeps  # noqa: F401
+    import hingeless.studies.sweeps  # noqa: F401
     return 0
 
 
@@ -229,7 +229,7 @@ def main(argv):
           f"   (target <= 3; {p['per_point_seconds'] * 1e3:.2f} ms / "
           f"{p['eig_seconds'] * 1e3:.3f} ms)")
     old = p["stability_sweep_per_point_over_eig"]
-    print(f"   hingeless.stability.sweep, same points   {old:6.2f}")
+    print(f"   hingeless.analyses.stability.sweep, same points   {old:6.2f}")
     for name, ratio in p["parts_over_eig"].items():
         print(f"     {name:<52s} {ratio:6.2f} x eig")
     print(f"     Newton iterations per point: {p['newton_iterations_per_point']:.1f}")

@@ -23,11 +23,11 @@ from matplotlib.figure import Figure  # noqa: E402
 from typer.testing import CliRunner  # noqa: E402
 
 import hingeless  # noqa: E402
-from hingeless.campbell_diagram import Campbell, scaled_case  # noqa: E402
-from hingeless.cli import app  # noqa: E402
+from hingeless.analyses.campbell_diagram import Campbell, scaled_case  # noqa: E402
+from hingeless.interfaces.cli import app  # noqa: E402
 from hingeless.errors import ParameterError  # noqa: E402
-from hingeless.parameters import load_case  # noqa: E402
-from hingeless.plots import plot_campbell, plot_campbell_damping  # noqa: E402
+from hingeless.model.parameters import load_case  # noqa: E402
+from hingeless.interfaces.plots import plot_campbell, plot_campbell_damping  # noqa: E402
 
 BETA = (1.875104068711961, 4.694091132974175, 7.854757438237613)
 runner = CliRunner()
@@ -303,8 +303,8 @@ def test_cli_plot_path_is_checked_before_computing(tmp_path, monkeypatch):
     rotor speed is solved."""
     from typer.testing import CliRunner
 
-    import hingeless.cli_campbell as cli_campbell
-    from hingeless.cli import app
+    import hingeless.interfaces.cli_campbell as cli_campbell
+    from hingeless.interfaces.cli import app
 
     def refuse(*args, **kwargs):
         raise AssertionError("computed before checking the output path")

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hingeless.analysis import stability_sweep
-from hingeless.cli import app, parse_theta, parse_theta_range
+from hingeless.analyses.analysis import stability_sweep
+from hingeless.interfaces.cli import app, parse_theta, parse_theta_range
 from hingeless.errors import ParameterError
 
 runner = CliRunner()
@@ -311,7 +311,7 @@ def test_usage_errors_exit_2():
 
 
 def test_console_entry_point_in_a_subprocess():
-    command = [sys.executable, "-m", "hingeless.cli"]
+    command = [sys.executable, "-m", "hingeless.interfaces.cli"]
     done = subprocess.run(command + ["equilibrium", "--set", "kappa=-1", "--json"],
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2

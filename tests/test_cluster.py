@@ -8,8 +8,8 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from hingeless import sweeps
-from hingeless.cli import app
+from hingeless.studies import sweeps
+from hingeless.interfaces.cli import app
 
 distributed = pytest.importorskip("distributed")
 

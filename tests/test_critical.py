@@ -6,17 +6,19 @@ the band and minimum-growth filters; the root matching of the scan against a kno
 import numpy as np
 import pytest
 
-from hingeless import maps, sweeps
-from hingeless.analysis import build_equations
+from hingeless.studies import maps
+
+from hingeless.studies import sweeps
+from hingeless.analyses.analysis import build_equations
 from hingeless.errors import ParameterError
-from hingeless.stability import (
+from hingeless.analyses.stability import (
     MAX_STRIDE,
     UNSTABLE_TOLERANCE,
     critical_pitch,
     match_roots,
     scan_crossing,
 )
-from hingeless.tracking import track_branches
+from hingeless.analyses.tracking import track_branches
 
 UNSTABLE_START = dict(precone=0.05, lambda_lag=0.05)  # Greenberg; lag 1 unstable from 0
 
@@ -237,7 +239,7 @@ def test_the_real_scan_skips_only_where_every_root_is_stable():
     """On the blade: the grid points the stride skipped, analysed in full, have every root
     stable; the bracket and θ_crit are those of the scan over every grid point (to the
     refinement tolerance, 1e-8 rad: another sequence of Newton starts)."""
-    from hingeless.stability import sweep as theta_sweep
+    from hingeless.analyses.stability import sweep as theta_sweep
 
     equations = build_equations("seed-eq15", lambda_lag=0.02, kappa=0.002)  # θ_crit 0.240
     fast = critical_pitch(equations, 0.0, 0.3)

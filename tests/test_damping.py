@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import hingeless as h
-from hingeless.equations import BladeEquations
+from hingeless.model.equations import BladeEquations
 from hingeless.errors import ParameterError
-from hingeless.lockstep import stack_equations
-from hingeless.parameters import Blade, Options, apply_settings, builtin_case, load_case
+from hingeless.studies.lockstep import stack_equations
+from hingeless.model.parameters import Blade, Options, apply_settings, builtin_case, load_case
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "seed-eq15-si.toml"
 RATIOS = dict(damping_lag=0.01, damping_flap=0.02, damping_torsion=0.03)
@@ -178,7 +178,7 @@ def test_lag_decay_rate_in_air_increases_by_zeta_omega():
 def test_cli_states_the_damping_and_rejects_bad_ratios():
     from typer.testing import CliRunner
 
-    from hingeless.cli import app
+    from hingeless.interfaces.cli import app
 
     runner = CliRunner()
     done = runner.invoke(app, ["stability", "--set", "modes=2", "--set", "damping_lag=0.01"])

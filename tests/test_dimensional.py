@@ -14,7 +14,7 @@ import pytest
 
 import hingeless as h
 from hingeless.errors import ParameterError
-from hingeless.parameters import load_case
+from hingeless.model.parameters import load_case
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "seed-eq15-si.toml"
@@ -72,7 +72,7 @@ def test_seed_blade_in_si_units_gives_the_seed_numbers():
     # σ = 4·0.07854/π = 0.10000023, not 0.1. A dimensional file derives σ = n c/(πR), so it
     # equals seed-eq15 with that σ to rounding, and seed-eq15 itself to the seed's 6 digits.
     si = load_case(EXAMPLE)
-    seed = h.parameters.builtin_case("seed-eq15").replace(solidity=4 * 0.07854 / math.pi)
+    seed = h.builtin_case("seed-eq15").replace(solidity=4 * 0.07854 / math.pi)
     assert si.blade.solidity == pytest.approx(0.1, rel=3e-6)
     for field in ("lambda_flap", "lambda_lag", "kappa", "lock_number", "solidity", "chord",
                   "gyration_radius", "trapeze_ratio", "gyration_ratio", "precone",

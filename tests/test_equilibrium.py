@@ -14,7 +14,7 @@ from scipy.integrate import quad, solve_bvp
 from scipy.optimize import fsolve
 
 import hingeless as h
-from hingeless.inflow import uniform_inflow
+from hingeless.model.inflow import uniform_inflow
 
 
 @pytest.mark.parametrize("theta,expected", [(0.1, 0.043059), (0.2, 0.070339), (0.3, 0.092070)])
@@ -157,7 +157,7 @@ def test_continuation_matches_a_direct_solve():
 
 
 def test_continuation_path():
-    from hingeless.equilibrium import continuation_path
+    from hingeless.analyses.equilibrium import continuation_path
 
     path, indices = continuation_path([0.2, 0.2, 0.23, 0.1])
     assert path[0] == 0.0

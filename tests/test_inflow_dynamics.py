@@ -6,12 +6,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from hingeless.equations import BladeEquations
-from hingeless.equilibrium import continuation_path, solve_equilibria
+from hingeless.model.equations import BladeEquations
+from hingeless.analyses.equilibrium import continuation_path, solve_equilibria
 from hingeless.errors import ParameterError
-from hingeless.parameters import Options, builtin_case
-from hingeless import stability as stability_module
-from hingeless.stability import analyze, label_roots
+from hingeless.model.parameters import Options, builtin_case
+from hingeless.analyses import stability as stability_module
+from hingeless.analyses.stability import analyze, label_roots
 
 
 def _seed(**options):
@@ -151,7 +151,7 @@ def test_frozen_is_unchanged_by_the_thrust_pass():
 
 
 def test_time_response_refuses_responding_inflow():
-    from hingeless.response import simulate
+    from hingeless.analyses.response import simulate
 
     with pytest.raises(ParameterError, match="inflow_dynamics"):
         simulate("seed-eq15", 0.1, duration=0.1, inflow_dynamics="dynamic")
@@ -161,7 +161,7 @@ def test_dynamic_inflow_sweep_keeps_the_mode_names():
     """A sweep with the inflow state names its branches as a single-point analysis does,
     the inflow root included (its label is not one of the structural directions)."""
     import hingeless as h
-    from hingeless import sweeps
+    from hingeless.studies import sweeps
 
     ds = sweeps.sweep("seed-eq15", {"inflow_dynamics": ["frozen", "dynamic"]},
                       theta=[0.0, 0.1, 0.2], modes=2)

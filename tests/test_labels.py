@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hingeless import sweeps
-from hingeless.analysis import build_equations, frequencies, stability
-from hingeless.cli import app
-from hingeless.plots import track_branches
-from hingeless.stability import analyze, label_roots, vacuum_names
+from hingeless.studies import sweeps
+from hingeless.analyses.analysis import build_equations, frequencies, stability
+from hingeless.interfaces.cli import app
+from hingeless.interfaces.plots import track_branches
+from hingeless.analyses.stability import analyze, label_roots, vacuum_names
 
 runner = CliRunner()
 
@@ -53,7 +53,7 @@ def test_names_are_those_of_the_in_vacuo_modes_each_once():
 def test_a_list_of_pitch_angles_names_each_root_as_a_single_pitch_does():
     # One naming: the roots at θ = 0 named from vacuum, carried along θ; the same whether
     # θ is asked alone or in a list (a coned blade whose lowest flap and lag branches veer).
-    from hingeless.analysis import stability_sweep
+    from hingeless.analyses.analysis import stability_sweep
 
     thetas = [0.0, 0.3, 0.6]
     for theta, listed in zip(thetas, stability_sweep("seed-eq15", thetas, precone=0.05)):
@@ -90,7 +90,7 @@ def test_a_sweep_names_its_branches_as_the_other_outputs_do():
 
 
 def test_the_report_branches_use_the_same_names():
-    from hingeless.analysis import stability_sweep
+    from hingeless.analyses.analysis import stability_sweep
 
     branches = track_branches(stability_sweep("seed-eq15", [0.0, 0.05]))
     assert any(b.name.startswith("torsion 1 2.45") for b in branches)
@@ -111,7 +111,7 @@ def test_a_pair_split_into_two_real_roots_is_named_after_its_mode():
 def test_naming_does_not_depend_on_the_lock_number_step(monkeypatch):
     import sys
 
-    module = sys.modules["hingeless.stability"]
+    module = sys.modules["hingeless.analyses.stability"]
     st = stability("seed-eq15", 0.6, precone=0.05)
     equations = build_equations("seed-eq15", precone=0.05)
     args = (equations, st.equilibrium, st.eigenvalues, st.modes, st.fractions)

@@ -133,7 +133,7 @@ def test_residual_is_quadratic_in_the_rates(settings):
     # linearize() takes C as a central difference with a unit step, exact only if R is a
     # quadratic polynomial in q̇; a cubic term would make steps 1 and 3 disagree with the
     # complex-step derivative.
-    from hingeless.equations import COMPLEX_STEP
+    from hingeless.model.equations import COMPLEX_STEP
 
     eqs = h.build_equations("seed-eq15", **settings)
     eq = h.equilibria(eqs, [0.4])[0]

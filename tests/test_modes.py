@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hingeless.errors import ParameterError
-from hingeless.modes import (
+from hingeless.model.modes import (
     bending_shapes,
     cantilever_alpha,
     cantilever_roots,

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hingeless.errors import CaseFileError, HingelessError, ParameterError
-from hingeless.parameters import (
+from hingeless.model.parameters import (
     AERODYNAMIC_MODELS,
     BLADE_FIELDS,
     BLADE_MODELS,

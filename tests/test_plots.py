@@ -15,8 +15,8 @@ import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.image import imread  # noqa: E402
 
-from hingeless.analysis import stability_sweep  # noqa: E402
-from hingeless.plots import (  # noqa: E402
+from hingeless.analyses.analysis import stability_sweep  # noqa: E402
+from hingeless.interfaces.plots import (  # noqa: E402
     plot_convergence,
     plot_critical_pitch,
     plot_equilibrium,
@@ -25,7 +25,7 @@ from hingeless.plots import (  # noqa: E402
     plot_time_history,
     track_branches,
 )
-from hingeless.response import simulate  # noqa: E402
+from hingeless.analyses.response import simulate  # noqa: E402
 
 THETAS = np.linspace(0.0, 0.4, 21)
 

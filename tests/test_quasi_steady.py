@@ -16,7 +16,7 @@ import pytest
 
 import hingeless as h
 from hingeless.errors import ParameterError
-from hingeless.parameters import BUILTIN_CASES, Options
+from hingeless.model.parameters import BUILTIN_CASES, Options
 
 GAMMA, CHORD, SLOPE = 5.0, 0.07854, 2 * np.pi
 B = CHORD / 2

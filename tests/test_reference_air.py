@@ -42,8 +42,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from hingeless import analysis
-from hingeless.parameters import Blade, Case, Options
+from hingeless.analyses import analysis
+from hingeless.model.parameters import Blade, Case, Options
 
 from reference_air import AirReference, bending_shape, cantilever_beta, torsion_shape
 

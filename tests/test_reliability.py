@@ -17,11 +17,11 @@ from hingeless.errors import ParameterError
 
 
 def test_documented_module_functions_are_not_shadowed():
-    import hingeless.equilibrium
-    import hingeless.stability
+    import hingeless.analyses.equilibrium
+    import hingeless.analyses.stability
 
-    assert h.stability is hingeless.stability
-    assert h.equilibrium is hingeless.equilibrium
+    assert h.stability is hingeless.analyses.stability
+    assert h.equilibrium is hingeless.analyses.equilibrium
     assert callable(h.stability.sweep)  # named in docs/sweeps.md
     assert callable(h.stability.critical_pitch)
     assert callable(h.equilibrium.solve_equilibrium)
@@ -64,7 +64,7 @@ def test_python_api_accepts_numpy_pitch_values():
 
 from typer.testing import CliRunner  # noqa: E402
 
-from hingeless.cli import app  # noqa: E402
+from hingeless.interfaces.cli import app  # noqa: E402
 
 runner = CliRunner()
 
@@ -89,16 +89,16 @@ def assert_error(result, *words: str) -> None:
 @pytest.fixture
 def no_computing(monkeypatch):
     """Fail the test if a simulation, a sweep or a report starts computing."""
-    import hingeless.report
-    import hingeless.response
-    import hingeless.sweeps
+    import hingeless.interfaces.report
+    import hingeless.analyses.response
+    import hingeless.studies.sweeps
 
     def forbidden(*args, **kwargs):
         raise AssertionError("computed before the output path was checked")
 
-    monkeypatch.setattr(hingeless.response, "simulate_equations", forbidden)
-    monkeypatch.setattr(hingeless.sweeps, "run_sweep", forbidden)
-    monkeypatch.setattr(hingeless.report, "build_report", forbidden)
+    monkeypatch.setattr(hingeless.analyses.response, "simulate_equations", forbidden)
+    monkeypatch.setattr(hingeless.studies.sweeps, "run_sweep", forbidden)
+    monkeypatch.setattr(hingeless.interfaces.report, "build_report", forbidden)
 
 
 # --------------------------------------------------------------------------- item 3: outputs
@@ -148,7 +148,7 @@ def test_report_checks_its_folder_before_computing(tmp_path, no_computing):
 
 
 def test_report_overwrite_is_allowed_when_asked(tmp_path, monkeypatch):
-    import hingeless.report
+    import hingeless.interfaces.report
 
     calls = []
 
@@ -157,7 +157,7 @@ def test_report_overwrite_is_allowed_when_asked(tmp_path, monkeypatch):
         figures = ()
         elapsed = 0.0
 
-    monkeypatch.setattr(hingeless.report, "build_report",
+    monkeypatch.setattr(hingeless.interfaces.report, "build_report",
                         lambda output, **kw: calls.append(output) or Done())
     (tmp_path / "report.md").write_text("old")
     result = run("report", "--quick", "--output", str(tmp_path), "--overwrite")
@@ -217,7 +217,7 @@ def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_
 
 def test_scheduler_check_accepts_only_a_scheduler():
     distributed = pytest.importorskip("distributed")
-    from hingeless.scheduler import scheduler_problem
+    from hingeless.studies.scheduler import scheduler_problem
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
@@ -235,7 +235,7 @@ def recorded_pools(monkeypatch):
     """Replace the local process pool by threads, recording how many workers were asked."""
     import concurrent.futures as cf
 
-    import hingeless.sweeps
+    import hingeless.studies.sweeps
 
     asked = []
 
@@ -243,13 +243,13 @@ def recorded_pools(monkeypatch):
         asked.append(workers)
         return cf.ThreadPoolExecutor(max_workers=workers)
 
-    monkeypatch.setattr(hingeless.sweeps, "_process_pool", pool)
+    monkeypatch.setattr(hingeless.studies.sweeps, "_process_pool", pool)
     return asked
 
 
 def test_library_caps_workers_at_the_chunks_and_warns(recorded_pools):
     from hingeless.errors import HingelessWarning
-    from hingeless.sweeps import sweep
+    from hingeless.studies.sweeps import sweep
 
     with pytest.warns(HingelessWarning, match="workers=1000 capped at 3"):
         ds = sweep("seed-eq15", {"kappa": [0.001, 0.002, 0.003]}, critical=True,
@@ -269,7 +269,7 @@ def test_cli_caps_workers_and_says_so(recorded_pools):
 def test_report_caps_its_workers(monkeypatch, tmp_path):
     import concurrent.futures as cf
 
-    import hingeless.report as report
+    import hingeless.interfaces.report as report
 
     asked = []
     monkeypatch.setattr(report, "_pool", lambda w: asked.append(w) or cf.ThreadPoolExecutor(1))
@@ -301,7 +301,7 @@ def test_equilibrium_outside_validity_is_flagged_in_text_and_json():
 
 
 def test_sweep_dataset_and_response_flag_validity():
-    from hingeless.sweeps import sweep
+    from hingeless.studies.sweeps import sweep
 
     ds = sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 1.5], modes=2)
     assert ds.outside_validity.dims == ("kappa", "theta")
@@ -399,9 +399,9 @@ def test_simulation_reports_progress_in_revolutions():
 
 
 def test_cli_simulate_draws_progress_on_a_terminal(monkeypatch):
-    import hingeless.cli_response
+    import hingeless.interfaces.cli_response
 
-    monkeypatch.setattr(hingeless.cli_response, "_interactive", lambda: True)
+    monkeypatch.setattr(hingeless.interfaces.cli_response, "_interactive", lambda: True)
     result = run("simulate", "--set", "modes=1", "--duration", "1")
     assert result.exit_code == 0
     assert "integrating" in result.stderr and "1.00/1 rev" in result.stderr
@@ -417,24 +417,24 @@ def test_cli_simulate_rejects_absurd_samples(args, words):
 
 def test_interrupted_sweep_says_what_is_kept_and_resume_says_what_it_reused(tmp_path,
                                                                             monkeypatch):
-    import hingeless.cli_sweep
+    import hingeless.interfaces.cli_sweep
 
     out = tmp_path / "s.nc"
     args = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002,0.003,0.004",
             "--critical", "--theta", "0:0.05", "--chunk-size", "1", "--out", str(out)]
-    real = hingeless.cli_sweep.ProgressBar.__call__
+    real = hingeless.interfaces.cli_sweep.ProgressBar.__call__
 
     def stop_after_two(self, done, total):
         real(self, done, total)
         if done >= 2:
             raise KeyboardInterrupt
 
-    monkeypatch.setattr(hingeless.cli_sweep.ProgressBar, "__call__", stop_after_two)
+    monkeypatch.setattr(hingeless.interfaces.cli_sweep.ProgressBar, "__call__", stop_after_two)
     result = run(*args)
     assert result.exit_code == 130
     assert ("interrupted: 2 of 4 chunks (2 of 4 grid points) are kept in "
             f"{out}.parts") in result.stderr and "--resume" in result.stderr
-    monkeypatch.setattr(hingeless.cli_sweep.ProgressBar, "__call__", real)
+    monkeypatch.setattr(hingeless.interfaces.cli_sweep.ProgressBar, "__call__", real)
     # Damage one kept chunk: the resume names it and computes it again.
     chunk = sorted((tmp_path / "s.nc.parts").glob("chunk-*.npz"))[0]
     chunk.write_bytes(b"not a chunk")
@@ -447,8 +447,8 @@ def test_interrupted_sweep_says_what_is_kept_and_resume_says_what_it_reused(tmp_
 
 
 def test_grid_and_theta_ranges_hold_the_decimal_values_typed():
-    from hingeless.cli import parse_theta
-    from hingeless.sweeps import parse_grid, sweep
+    from hingeless.interfaces.cli import parse_theta
+    from hingeless.studies.sweeps import parse_grid, sweep
 
     axis = parse_grid("lambda_lag=0.02:0.2:19")
     assert axis.values[1] == 0.03 and axis.values[2] == 0.04 and axis.values[-1] == 0.2
@@ -468,8 +468,8 @@ def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from hingeless import maps
-    from hingeless.sweeps import sweep
+    from hingeless.studies import maps
+    from hingeless.studies.sweeps import sweep
 
     ds = sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 0.1], modes=3)
     point = ds.sel(kappa=0.002)
@@ -491,7 +491,7 @@ def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
 
 
 def test_report_wording_of_no_instability():
-    from hingeless.report import ReportSettings, _crit_level, _crit_short
+    from hingeless.interfaces.report import ReportSettings, _crit_level, _crit_short
 
     s = ReportSettings.quick_preset()
     assert _crit_short(None, s) == f"no instability up to {s.search[1]:g} rad"

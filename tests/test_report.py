@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hingeless.analysis import build_equations, equilibria, stability, stability_sweep
-from hingeless.report import SEED_THETA_CRIT, ReportSettings
+from hingeless.analyses.analysis import build_equations, equilibria, stability, stability_sweep
+from hingeless.interfaces.report import SEED_THETA_CRIT, ReportSettings
 
 runner = CliRunner()
 QUICK = ReportSettings.quick_preset()
@@ -24,7 +24,7 @@ QUICK = ReportSettings.quick_preset()
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    from hingeless.cli import app
+    from hingeless.interfaces.cli import app
 
     folder = tmp_path_factory.mktemp("report")
     result = runner.invoke(app, ["report", "--quick", "--output", str(folder)])
@@ -291,7 +291,7 @@ def test_conclusion_numbers(built):
     (["--aero", "theodorsen"], "aero"), (["--format", "bmp"], "format"),
     (["--workers", "0"], "--workers")])
 def test_report_bad_options(args, word, tmp_path):
-    from hingeless.cli import app
+    from hingeless.interfaces.cli import app
 
     result = runner.invoke(app, ["report", "--quick", "--output", str(tmp_path), *args])
     assert result.exit_code == 2

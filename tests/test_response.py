@@ -2,8 +2,8 @@
 conservation in vacuo, the linearized option, the amplitude bound, files and the command.
 
 The references are independent of the integrator: the eigenvalues of the linearization
-(``hingeless.stability.analyze``, a different code path: complex-step M, C, K and
-``numpy.linalg.eig``), the Newton equilibrium (``hingeless.equilibrium``), the exact
+(``hingeless.analyses.stability.analyze``, a different code path: complex-step M, C, K and
+``numpy.linalg.eig``), the Newton equilibrium (``hingeless.analyses.equilibrium``), the exact
 conservation law of the in-vacuo equations (a gyroscopic system with a potential,
 docs/theory.md §3) and the modal solution of the linear equations (``numpy.linalg.eig``).
 """
@@ -19,10 +19,10 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from hingeless.analysis import build_equations, equilibria
-from hingeless.cli import app
+from hingeless.analyses.analysis import build_equations, equilibria
+from hingeless.interfaces.cli import app
 from hingeless.errors import ParameterError
-from hingeless.response import (
+from hingeless.analyses.response import (
     TIP_DISTURBANCES,
     Response,
     _Motion,
@@ -33,7 +33,7 @@ from hingeless.response import (
     simulate,
     simulate_equations,
 )
-from hingeless.stability import analyze
+from hingeless.analyses.stability import analyze
 
 TWO_PI = 2.0 * math.pi
 

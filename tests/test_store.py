@@ -15,11 +15,11 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from hingeless import store as store_module
+from hingeless.studies import store as store_module
 from hingeless.errors import HingelessWarning
-from hingeless import sweeps
-from hingeless.cli import app
-from hingeless.store import StoreError, SweepStore, atomic_write
+from hingeless.studies import sweeps
+from hingeless.interfaces.cli import app
+from hingeless.studies.store import StoreError, SweepStore, atomic_write
 
 runner = CliRunner()
 
@@ -33,7 +33,7 @@ LIBRARY = dict(case="seed-eq15", grid={"lag_frequency": np.linspace(0.6, 1.5, 24
 
 def command():
     script = Path(sys.executable).with_name("hingeless")
-    return [str(script)] if script.exists() else [sys.executable, "-m", "hingeless.cli"]
+    return [str(script)] if script.exists() else [sys.executable, "-m", "hingeless.interfaces.cli"]
 
 
 def snapshot(directory: Path) -> dict:

@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from reference import WRIGHT_FLAP, rotating_beam_frequencies, torsion_frequencies_fd
 
 import hingeless as h
-from hingeless.stability import state_matrix
+from hingeless.analyses.stability import state_matrix
 
 
 def roots_by_label(stability, label):

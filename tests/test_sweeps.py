@@ -2,12 +2,12 @@
 points, the Dataset's contents and units, the ``sweep`` command and the plots.
 
 Every grid point of an eigenvalue sweep is the continuation of
-:func:`hingeless.stability.sweep` along the same θ path: a chunk of one point is bit for bit
-the single-point pipeline (and :func:`hingeless.stability.analyze` at that equilibrium); the
-points of a larger chunk go along θ in lockstep (:mod:`hingeless.lockstep`), equal to it to
+:func:`hingeless.analyses.stability.sweep` along the same θ path: a chunk of one point is bit for bit
+the single-point pipeline (and :func:`hingeless.analyses.stability.analyze` at that equilibrium); the
+points of a larger chunk go along θ in lockstep (:mod:`hingeless.studies.lockstep`), equal to it to
 rounding (1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a
 grid point is
-:func:`hingeless.stability.critical_pitch` of that point's case, exactly.
+:func:`hingeless.analyses.stability.critical_pitch` of that point's case, exactly.
 """
 
 import json
@@ -19,13 +19,13 @@ import xarray as xr
 from typer.testing import CliRunner
 
 import hingeless
-from hingeless import sweeps
-from hingeless.analysis import build_equations, resolve_case
-from hingeless.cli import app
+from hingeless.studies import sweeps
+from hingeless.analyses.analysis import build_equations, resolve_case
+from hingeless.interfaces.cli import app
 from hingeless.errors import ParameterError
-from hingeless.parameters import Case
-from hingeless.stability import analyze, critical_pitch, label_roots
-from hingeless.stability import sweep as theta_sweep
+from hingeless.model.parameters import Case
+from hingeless.analyses.stability import analyze, critical_pitch, label_roots
+from hingeless.analyses.stability import sweep as theta_sweep
 
 matplotlib.use("Agg")
 
@@ -404,7 +404,7 @@ def rigid_map():
 def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
     import matplotlib.pyplot as plt
 
-    from hingeless import maps
+    from hingeless.studies import maps
 
     drawn = maps.critical_map(rigid_map)
     assert drawn["mesh"].get_array().size == rigid_map.theta_crit.size
@@ -429,7 +429,7 @@ def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
 def test_stability_map_and_branch_plot():
     import matplotlib.pyplot as plt
 
-    from hingeless import maps
+    from hingeless.studies import maps
 
     ds = sweeps.sweep("seed-eq15", {"lag_frequency": [1.1, 1.2, 1.3]},
                       theta=np.linspace(0.0, 0.4, 5), model="rigid", flap_frequency=1.15)
@@ -446,8 +446,8 @@ def test_progress_bar_shows_rate_and_time_left(monkeypatch, capsys):
     import itertools
     import types
 
-    from hingeless import cli_sweep
-    from hingeless.cli_sweep import ProgressBar
+    from hingeless.interfaces import cli_sweep
+    from hingeless.interfaces.cli_sweep import ProgressBar
 
     clock = itertools.chain([0.0, 0.0, 2.0], itertools.repeat(10.0))
     monkeypatch.setattr(cli_sweep, "time", types.SimpleNamespace(monotonic=lambda: next(clock)))

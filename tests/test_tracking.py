@@ -12,8 +12,8 @@ lower one stays lower and changes character from lag to flap.
 import numpy as np
 import pytest
 
-from hingeless import sweeps
-from hingeless.tracking import (
+from hingeless.studies import sweeps
+from hingeless.analyses.tracking import (
     LOW_CONFIDENCE,
     assign,
     embed_modes,

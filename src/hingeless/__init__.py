@@ -1,16 +1,21 @@
 """hingeless: vibration and aeroelastic stability of elastic hingeless rotor blades in hover.
 
-The pipeline: parameters (:mod:`hingeless.parameters`) → modes (:mod:`hingeless.modes`) →
-equations (:mod:`hingeless.equations`, the single nonlinear residual) → equilibrium
-(:mod:`hingeless.equilibrium`) → stability (:mod:`hingeless.stability`). The functions of
-:mod:`hingeless.analysis` run it for a case and are exported here: ``equilibrium_at``,
-``equilibria``, ``stability_at``, ``stability_sweep``, ``frequencies``, ``critical_pitch``
-(no function here has the name of a module, so ``hingeless.stability.sweep`` and
-``hingeless.equilibrium.solve_equilibrium`` are the modules' functions). Conventions and
-the derivation are in ``docs/theory.md``.
+The package is layered as the pipeline runs:
+
+* :mod:`hingeless.model`: parameters and case files → modes → the single nonlinear
+  residual (:mod:`hingeless.model.equations`);
+* :mod:`hingeless.analyses`: equilibrium → stability → time response, Campbell diagram;
+  :mod:`hingeless.analyses.analysis` runs them for a case;
+* :mod:`hingeless.studies`: sweeps, maps, lockstep batches, the store and dask;
+* :mod:`hingeless.interfaces`: command line, plots, report.
+
+The user functions are exported here: ``equilibrium_at``, ``equilibria``, ``stability_at``,
+``stability_sweep``, ``frequencies``, ``critical_pitch`` (no function here has the name of a
+module, so ``hingeless.stability.sweep`` and ``hingeless.equilibrium.solve_equilibrium`` are
+the modules' functions). Conventions and the derivation are in ``docs/theory.md``.
 """
 
-from .analysis import (
+from .analyses.analysis import (
     build_equations,
     critical_pitch,
     equilibria,
@@ -20,15 +25,15 @@ from .analysis import (
     stability_at,
     stability_sweep,
 )
-from .campbell_diagram import Campbell, campbell
-from .equations import BladeEquations
-from .equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
+from .analyses.campbell_diagram import Campbell, campbell
+from .model.equations import BladeEquations
+from .analyses.equilibrium import Equilibrium, solve_equilibria, solve_equilibrium
 from .errors import CaseFileError, ConvergenceError, HingelessError, ParameterError
-from .parameters import BUILTIN_CASES, Blade, Case, Options, builtin_case, load_case
-from .response import Response, simulate
-from .sweeps import sweep
-from .stability import CriticalPitch, Root, Stability, analyze
-from . import equilibrium, stability  # the modules, never shadowed by a function
+from .model.parameters import BUILTIN_CASES, Blade, Case, Options, builtin_case, load_case
+from .analyses.response import Response, simulate
+from .studies.sweeps import sweep
+from .analyses.stability import CriticalPitch, Root, Stability, analyze
+from .analyses import equilibrium, stability  # noqa: F401  (the modules, never shadowed)
 
 __version__ = "0.2.0"
 

@@ -1,5 +1,5 @@
 """``python -m hingeless``: the command line."""
 
-from hingeless.cli import main
+from hingeless.interfaces.cli import main
 
 main()

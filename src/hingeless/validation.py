@@ -125,7 +125,7 @@ def check_disturbance(disturbance: Any) -> dict | None:
     """A disturbance: None or a mapping of names (str) to finite numbers.
 
     The names themselves are checked against the equations by
-    :func:`hingeless.response.disturbance_state`.
+    :func:`hingeless.analyses.response.disturbance_state`.
     """
     if disturbance is None:
         return None

@@ -2,23 +2,23 @@
 
 The grid points of a sweep chunk that share the structure of their equations (model, modes,
 torsion, aerodynamic and coupling models, in vacuo or not) differ only in constants, so
-their equations stack into one :class:`~hingeless.equations.BladeEquations` whose constants
+their equations stack into one :class:`~hingeless.model.equations.BladeEquations` whose constants
 are per-point columns (:func:`stack_equations`). Along the common θ path, for all points at
 once:
 
 * predictor: the cubic Hermite extrapolation through the last two solutions and their exact
-  tangents dz/dθ (:func:`hingeless.equilibrium.predict`), the static Jacobian extrapolated
+  tangents dz/dθ (:func:`hingeless.analyses.equilibrium.predict`), the static Jacobian extrapolated
   linearly in θ;
 * Newton: chord steps with per-point convergence masks, the exact Jacobian (a jet pass of
   the points concerned) where a step fails to halve the residual or convergence is slow,
-  backtracking on the exact direction, the same rules as :func:`hingeless.equilibrium._newton`;
+  backtracking on the exact direction, the same rules as :func:`hingeless.analyses.equilibrium._newton`;
 * linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point;
 * eigen-analysis: a stacked state matrix and one :func:`numpy.linalg.eig` on the stack,
   kinetic-energy fractions vectorized (:func:`stacked_eigen_analysis`).
 
 A point whose batched Newton fails leaves the batch and goes on alone by the single-point
 continuation (with its step halving) from its own solutions, so failures end a point exactly
-as in :func:`hingeless.sweeps.eigen_point`. The results agree with the single-point pipeline
+as in :func:`hingeless.studies.sweeps.eigen_point`. The results agree with the single-point pipeline
 to rounding (batched matrix products round differently): relative 1e-10 on eigenvalues,
 measured ~1e-13.
 """
@@ -29,9 +29,9 @@ import copy
 
 import numpy as np
 
-from .aerodynamics import SectionCoefficients
-from .equations import DIRECTIONS, BladeEquations
-from .equilibrium import (
+from ..model.aerodynamics import SectionCoefficients
+from ..model.equations import DIRECTIONS, BladeEquations
+from ..analyses.equilibrium import (
     MAX_ITERATIONS,
     RESIDUAL_TOLERANCE,
     STEP_TOLERANCE,
@@ -118,7 +118,7 @@ def _subset(stacked: BladeEquations, index) -> BladeEquations:
 
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions):
-    """:func:`hingeless.stability.eigen_analysis` of P points at once.
+    """:func:`hingeless.analyses.stability.eigen_analysis` of P points at once.
 
     Parameters
     ----------
@@ -129,7 +129,7 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     Returns
     -------
     list of (eigenvalues, modes, fractions)
-        Per point, as :func:`~hingeless.stability.eigen_analysis` returns them.
+        Per point, as :func:`~hingeless.analyses.stability.eigen_analysis` returns them.
     """
     P, n, _ = mass.shape
     lower = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=2))
@@ -309,7 +309,7 @@ class LockstepPath:
             The θ path [rad], starting at 0.
         make : callable
             ``make(theta, equilibrium, eigenvalues, modes, fractions, jacobian, tangent)``
-            builds a solved record (``hingeless.sweeps._Solved``).
+            builds a solved record (``hingeless.studies.sweeps._Solved``).
         fallback : callable
             ``fallback(p, theta, history)``: the single-point continuation step of point p
             (raises one of ``failures`` when it fails).
@@ -368,8 +368,8 @@ class LockstepPath:
         return solved, errors
 
     def _predict(self, theta, history):
-        """Stacked predictor: :func:`hingeless.equilibrium.predict` and the Jacobian
-        extrapolated linearly in θ, as :func:`hingeless.stability.continue_equilibrium`."""
+        """Stacked predictor: :func:`hingeless.analyses.equilibrium.predict` and the Jacobian
+        extrapolated linearly in θ, as :func:`hingeless.analyses.stability.continue_equilibrium`."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
         states = [np.stack([np.append(h[k].equilibrium.coordinates, h[k].equilibrium.inflow)

@@ -1,13 +1,13 @@
 """Linear stability about the equilibrium: eigenvalues, labels, critical pitch.
 
 M, C and K are the exact derivatives of the residual at the equilibrium
-(:meth:`hingeless.equations.BladeEquations.linearize`); the eigenvalues s = σ + iω of the
+(:meth:`hingeless.model.equations.BladeEquations.linearize`); the eigenvalues s = σ + iω of the
 first-order system are given per rev. Conventions (``docs/theory.md``, "Conventions"):
 frequency ω = Im s ≥ 0 [per rev], decay rate −σ [per rev], damping ratio ζ = −σ/|s|.
 :func:`analyze` labels each root ``"lag"``, ``"flap"`` or ``"torsion"`` by the direction
 that holds the largest share of its kinetic energy (structural mass); a root whose largest
 share is below :data:`MIXED_THRESHOLD` is flagged as mixed. :func:`label_roots` (used by
-every output: ``hingeless.analysis``, the command line, the critical pitch, sweeps, the
+every output: ``hingeless.analyses.analysis``, the command line, the critical pitch, sweeps, the
 report) names each root by the in-vacuo mode it continues from instead (``"torsion 1"``),
 keeping the largest-share direction as ``dominant`` and the shares as ``fractions``.
 """
@@ -19,9 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from .equations import DIRECTIONS, BladeEquations
+from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
-from .errors import ConvergenceError, ParameterError
+from ..errors import ConvergenceError, ParameterError
 
 __all__ = [
     "lowest_block_mode",
@@ -205,7 +205,7 @@ class InflowCoupling:
 
 def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int = 0):
     """The :class:`InflowCoupling` of point ``point`` of a linearization and its
-    :class:`~hingeless.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
+    :class:`~hingeless.model.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
     vacuo)."""
     if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
         return None
@@ -512,7 +512,7 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     The roots at the equilibrium are continued from the blade in vacuo at the same θ,
     raising the Lock number from 0 to the blade's in steps of at most :data:`LOCK_STEP`
     (equilibrium re-solved at each step from the last), and followed with the
-    mode tracker (:func:`hingeless.tracking.track_branches`: mass-weighted MAC with
+    mode tracker (:func:`hingeless.analyses.tracking.track_branches`: mass-weighted MAC with
     optimal assignment and linearly predicted eigenvalues). The in-vacuo modes are named
     by their dominant direction, numbered in ascending frequency in each direction
     (``flap 1``, ``lag 1``, ``flap 2``, ``torsion 1``, ...). A root that continues no
@@ -707,7 +707,7 @@ def _label_direct_root(root):
 def carry_names(equations: BladeEquations, steps) -> list:
     """Name the roots of a continuation that starts at θ = 0 (``steps``: Stability along
     the path, ascending from θ = 0): named from vacuum at θ = 0, then carried step by step
-    with the mode tracker (:func:`hingeless.tracking.track_branches`). A step where a root
+    with the mode tracker (:func:`hingeless.analyses.tracking.track_branches`). A step where a root
     continues no named branch (a pair split into two real roots) is named from vacuum at
     its own θ."""
     if has_inflow_root(equations):
@@ -751,7 +751,7 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
 
     One naming for every output: the roots at θ = 0 are named by :func:`vacuum_names`
     (followed from Lock number 0 to the blade's), then followed along the continuation in
-    θ from 0 to the analysis' θ (:func:`hingeless.equilibrium.continuation_path`, steps of
+    θ from 0 to the analysis' θ (:func:`hingeless.analyses.equilibrium.continuation_path`, steps of
     at most 0.05 rad) with the mode tracker (:func:`carry_names`), as a sweep's branches
     are. ``label`` becomes the direction of that in-vacuo mode, ``name`` the mode (e.g.
     ``"torsion 1"``), ``vacuum_frequency`` its in-vacuo frequency at θ = 0; ``dominant``

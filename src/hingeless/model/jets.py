@@ -1,7 +1,7 @@
 """Forward-mode derivative-carrying numbers ("jets") for the residual.
 
 A :class:`Jet` is a field at the quadrature nodes together with its exact first derivatives
-in a few named directions. The residual of :class:`hingeless.equations.BladeEquations` is
+in a few named directions. The residual of :class:`hingeless.model.equations.BladeEquations` is
 written once, with ordinary arithmetic and the small helpers of this module
 (:func:`sin_cos`, :func:`integrals`, :func:`zeros_like`); evaluated on plain arrays it is the
 residual, evaluated on jets it also gives its derivatives: the stiffness K = ∂R/∂q,

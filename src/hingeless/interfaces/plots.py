@@ -119,7 +119,7 @@ def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_
     """Follow the roots of a pitch sweep from point to point.
 
     Consecutive points are matched by the optimal assignment on the distance in the complex
-    plane (:func:`hingeless.stability.match_roots`); the sweep should be fine enough that
+    plane (:func:`hingeless.analyses.stability.match_roots`); the sweep should be fine enough that
     roots move less than their spacing between points.
 
     Parameters
@@ -135,8 +135,8 @@ def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_
     list of Branch
         In ascending frequency at the first point.
     """
-    from .equations import DIRECTIONS
-    from .stability import match_roots
+    from ..model.equations import DIRECTIONS
+    from ..analyses.stability import match_roots
 
     if not results:
         return []
@@ -160,7 +160,7 @@ def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_
         share = fractions[0, k]
         root = first.roots[k] if getattr(first, "roots", None) else None
         if root is not None and getattr(root, "name", None):
-            # Named by the in-vacuo mode it continues from (hingeless.stability.label_roots).
+            # Named by the in-vacuo mode it continues from (hingeless.analyses.stability.label_roots).
             direction, title = root.label, root.name
         else:
             direction = DIRECTIONS[int(np.argmax(share))]

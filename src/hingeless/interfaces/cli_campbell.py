@@ -1,11 +1,11 @@
 """Command-line command of the Campbell diagram (``campbell``); it registers on
-:data:`hingeless.cli.app` when this module is imported.
+:data:`hingeless.interfaces.cli.app` when this module is imported.
 
 ``hingeless campbell`` takes ``--case``, ``--set``, ``--model`` and ``--json`` as every
 command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
 in vacuo by default; ``--theta VALUE`` (or ``--aero``, at θ = 0) includes the aerodynamic
 loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines.
-See :mod:`hingeless.campbell_diagram`.
+See :mod:`hingeless.analyses.campbell_diagram`.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, campbell
-from hingeless.cli import (
+from hingeless.analyses.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, campbell
+from hingeless.interfaces.cli import (
     DEFAULT_CASE,
     CaseOption,
     JsonOption,
@@ -37,7 +37,7 @@ from hingeless.cli import (
     parse_theta,
 )
 from hingeless.errors import ParameterError
-from hingeless.tracking import LOW_CONFIDENCE
+from hingeless.analyses.tracking import LOW_CONFIDENCE
 from hingeless.validation import check_output_file
 
 __all__ = ["campbell_command", "parse_speed"]
@@ -66,7 +66,7 @@ def parse_speed(spec: str) -> list[float]:
     ------
     hingeless.errors.ParameterError
         If the text is not one of the two forms, a ratio is outside 0 to
-        :data:`~hingeless.campbell_diagram.MAX_SPEED`, or START ≥ STOP with COUNT > 1.
+        :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, or START ≥ STOP with COUNT > 1.
     """
     parts = spec.split(":")
     if len(parts) == 1:
@@ -159,7 +159,7 @@ def campbell_command(
 def _draw(result, path: Path, max_frequency) -> None:
     from matplotlib.figure import Figure
 
-    from hingeless.plots import plot_campbell, plot_campbell_damping
+    from hingeless.interfaces.plots import plot_campbell, plot_campbell_damping
 
     if result.aero:
         figure = Figure(figsize=(8.4, 7.6), layout="constrained")
@@ -174,7 +174,7 @@ def _draw(result, path: Path, max_frequency) -> None:
 
 
 def _print_text(result, max_frequency, plot) -> None:
-    from hingeless.plots import _campbell_branches, _campbell_default_max
+    from hingeless.interfaces.plots import _campbell_branches, _campbell_default_max
 
     top = _campbell_default_max(result, 6) if max_frequency is None else max_frequency
     shown = _campbell_branches(result, top)

@@ -1,13 +1,13 @@
 """Parameter sweeps and stability maps: a grid over named parameters, θ by continuation.
 
-A sweep is a grid over any named :class:`~hingeless.parameters.Blade` or
-:class:`~hingeless.parameters.Options` parameters (the *grid axes*), and at each grid point
+A sweep is a grid over any named :class:`~hingeless.model.parameters.Blade` or
+:class:`~hingeless.model.parameters.Options` parameters (the *grid axes*), and at each grid point
 either
 
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
-  θ = 0 (:func:`hingeless.stability.sweep`'s method) with every branch tracked
-  (:mod:`hingeless.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.stability.critical_pitch`.
+  θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
+  (:mod:`hingeless.analyses.tracking`), or
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`.
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -19,7 +19,7 @@ chunk is a task for a :class:`concurrent.futures.Executor`: the serial loop, a
 :class:`~concurrent.futures.ProcessPoolExecutor` (``workers=N``) and a dask.distributed
 ``Client.get_executor()`` run the same function on the same chunks, and each grid point is
 computed on its own from θ = 0, so the results are identical whatever the executor and the
-order. Workers return plain arrays; only the caller writes (:mod:`hingeless.store`).
+order. Workers return plain arrays; only the caller writes (:mod:`hingeless.studies.store`).
 The functions here never print; progress goes to an optional ``progress(done, total)``
 callback, counted in grid points.
 """
@@ -40,18 +40,18 @@ from typing import Any
 
 import numpy as np
 
-from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
-from .validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
+from ..analyses.analysis import build_equations, equivalent_rigid_frequencies, resolve_case
+from ..validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
                          outside_validity)
-from .equations import DIRECTIONS
+from ..model.equations import DIRECTIONS
 
 LABELS = DIRECTIONS + ("inflow",)
 """Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
 is the inflow root of ``inflow_dynamics="dynamic"``."""
-from .equilibrium import CONTINUATION_STEP, continuation_path
-from .errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
-from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
-from .stability import (
+from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
+from ..errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
+from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
+from ..analyses.stability import (
     _check_filters,
     MIXED_THRESHOLD,
     UNSTABLE_TOLERANCE,
@@ -60,7 +60,7 @@ from .stability import (
     linear_analysis,
 )
 from .store import StoreError, SweepStore, write_netcdf
-from .tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
+from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
     "Axis",
@@ -109,7 +109,7 @@ PARAMETER_UNITS: dict[str, tuple[str, str]] = {
 
 
 def _version() -> str:
-    from . import __version__
+    from .. import __version__
 
     return __version__
 
@@ -128,7 +128,7 @@ class Axis:
     Attributes
     ----------
     name : str
-        A :class:`~hingeless.parameters.Blade` or :class:`~hingeless.parameters.Options`
+        A :class:`~hingeless.model.parameters.Blade` or :class:`~hingeless.model.parameters.Options`
         field name.
     values : tuple
         Distinct values (floats; ints for ``modes``; names for the other options).
@@ -415,7 +415,7 @@ class SweepSpec:
 
 LOCKSTEP_CHUNK = 32
 """Grid points per chunk of a large eigenvalue sweep: carried along θ in lockstep
-(:mod:`hingeless.lockstep`); above ~32 the batched arrays fall out of cache."""
+(:mod:`hingeless.studies.lockstep`); above ~32 the batched arrays fall out of cache."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
@@ -447,7 +447,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     chunk_points : int, optional
         Grid points per chunk; default chosen from the sweep's size.
     band, min_growth : optional
-        The critical-pitch filters (:func:`hingeless.stability.critical_pitch`).
+        The critical-pitch filters (:func:`hingeless.analyses.stability.critical_pitch`).
 
     Raises
     ------
@@ -508,7 +508,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
 
 def _theta_path(thetas):
     """Continuation path from θ = 0 through the ascending targets
-    (:func:`hingeless.equilibrium.continuation_path`).
+    (:func:`hingeless.analyses.equilibrium.continuation_path`).
 
     Returns the path, the index in it where the tracked part starts (the first target) and
     the path index of each target.
@@ -523,7 +523,7 @@ def _message(exc: BaseException) -> str:
 
 @dataclass(frozen=True)
 class _Solved:
-    """What a sweep keeps of one :class:`hingeless.stability.Stability` (no Root records)."""
+    """What a sweep keeps of one :class:`hingeless.analyses.stability.Stability` (no Root records)."""
 
     theta: float
     equilibrium: Any
@@ -535,7 +535,7 @@ class _Solved:
 
 
 def _analyze(equations, equilibrium) -> _Solved:
-    """:func:`hingeless.stability.analyze` without its Root records: the same calls in the
+    """:func:`hingeless.analyses.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
     _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
         equations, equilibrium, tangent=True)
@@ -544,7 +544,7 @@ def _analyze(equations, equilibrium) -> _Solved:
 
 
 def _continue(equations, theta, history):
-    """One continuation step, as :func:`hingeless.stability.sweep` makes it."""
+    """One continuation step, as :func:`hingeless.analyses.stability.sweep` makes it."""
     return _analyze(equations, continue_equilibrium(equations, theta, history))
 
 
@@ -554,9 +554,9 @@ _FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, Parame
 def eigen_point(case: Case, thetas) -> dict:
     """Equilibrium and tracked eigenvalues of one case at the ascending ``thetas``.
 
-    The equilibria are continued from θ = 0 exactly as :func:`hingeless.stability.sweep`
+    The equilibria are continued from θ = 0 exactly as :func:`hingeless.analyses.stability.sweep`
     does along :func:`_theta_path`; the roots are tracked along the whole path
-    (:func:`hingeless.tracking.track_branches`, first θ in ascending frequency). A failed
+    (:func:`hingeless.analyses.tracking.track_branches`, first θ in ascending frequency). A failed
     continuation step ends the point: the θ values reached keep their results.
 
     Parameters
@@ -671,7 +671,7 @@ def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
 
 
 def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) -> dict:
-    """θ_crit of one case by :func:`hingeless.stability.critical_pitch`, as plain values.
+    """θ_crit of one case by :func:`hingeless.analyses.stability.critical_pitch`, as plain values.
 
     Parameters
     ----------
@@ -680,7 +680,7 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     theta_range : (float, float)
         Search range (start, stop) [rad].
     band, min_growth : optional
-        The filters of :func:`hingeless.stability.critical_pitch`.
+        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
 
     Returns
     -------
@@ -750,8 +750,8 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
 def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     """:func:`eigen_point` of several cases, carried along the θ path in lockstep.
 
-    Points whose equations share a structure (:func:`hingeless.lockstep.structure_key`)
-    are continued together (:class:`hingeless.lockstep.LockstepPath`); a point alone in
+    Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`)
+    are continued together (:class:`hingeless.studies.lockstep.LockstepPath`); a point alone in
     its structure, or one that cannot be built, goes through :func:`eigen_point`. The
     results equal :func:`eigen_point`'s to rounding (batched matrix products round
     differently; eigenvalues within 1e-10 relative).
@@ -848,7 +848,7 @@ def connect(address: str, timeout: str = "10s"):
     ------
     SweepError
         If the scheduler cannot be reached within ``timeout``, or what answers there is
-        not a dask scheduler (checked first, see :mod:`hingeless.scheduler`).
+        not a dask scheduler (checked first, see :mod:`hingeless.studies.scheduler`).
     """
     try:
         from distributed import Client
@@ -1009,13 +1009,13 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         The θ axis of an eigenvalue sweep, solved by continuation from θ = 0; default 0
         [rad]. Not with ``critical`` (give ``theta_range``).
     critical : bool
-        Find θ_crit (:func:`hingeless.stability.critical_pitch`) at every grid point
+        Find θ_crit (:func:`hingeless.analyses.stability.critical_pitch`) at every grid point
         instead.
     theta_range : (float, float), optional
         Search range of θ_crit; default (0, 0.6) [rad].
     out : str or os.PathLike, optional
         NetCDF file to write; the work in progress is kept in ``<out>.parts`` chunk by
-        chunk (:mod:`hingeless.store`).
+        chunk (:mod:`hingeless.studies.store`).
     resume : bool
         Continue the sweep stored at ``out`` (only the missing chunks are computed).
     workers : int, optional
@@ -1034,7 +1034,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         No aerodynamic loads (Lock number 0).
     band : (float, float), optional
         Critical sweeps: count only roots with frequencies in (low, high) [per rev]
-        (default all; see :func:`hingeless.stability.critical_pitch`).
+        (default all; see :func:`hingeless.analyses.stability.critical_pitch`).
     min_growth : float
         Critical sweeps: count a root as unstable only when Re s > min_growth [per rev].
     **settings
@@ -1049,7 +1049,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     ------
     hingeless.errors.ParameterError
         For an empty or inconsistent specification or an unknown parameter.
-    hingeless.store.StoreError
+    hingeless.studies.store.StoreError
         If ``out`` exists (without ``resume``) or belongs to a different sweep.
 
     Examples
@@ -1217,7 +1217,7 @@ def _embedded(record, layout_max):
 
 def _cross_grid(spec, records):
     """Global branches of every point, tracked across the grid axes at the first θ
-    (:func:`hingeless.tracking.track_grid`) in the common coordinate layout."""
+    (:func:`hingeless.analyses.tracking.track_grid`) in the common coordinate layout."""
     layout_max = (max(int(r["layout"][0]) for r in records),
                   max(int(r["layout"][1]) for r in records))
     points = {}
@@ -1244,7 +1244,7 @@ def _cross_grid(spec, records):
 def _untracked_grid(points):
     """The fallback when :func:`track_grid` fails: each point's branch j is global branch
     j (its order along θ, ascending frequency at the first θ), confidence 0."""
-    from .tracking import GridTracking
+    from ..analyses.tracking import GridTracking
 
     maps, confidence, origin = {}, {}, []
     for flat in sorted(points):
@@ -1284,7 +1284,7 @@ def _identity_names(spec, records, origin):
     """Name every global branch by the in-vacuo mode it continues from.
 
     The roots of each point where global branches start (usually the first point only)
-    are named at its first θ as :func:`hingeless.stability.label_roots` names them (from
+    are named at its first θ as :func:`hingeless.analyses.stability.label_roots` names them (from
     vacuum at θ = 0 by raising the Lock number, then along the continuation in θ), and
     each branch keeps that name along θ and across the grid, where the tracker carries it. Runs in the caller, after the
     chunks are in, so the result does not depend on the executor or on a resume.
@@ -1299,8 +1299,8 @@ def _identity_names(spec, records, origin):
     """
     from scipy.optimize import linear_sum_assignment
 
-    from .stability import carry_names
-    from .stability import sweep as stability_sweep
+    from ..analyses.stability import carry_names
+    from ..analyses.stability import sweep as stability_sweep
 
     by_point = {r["point"]: r for r in records}
     names = [""] * len(origin)

@@ -10,7 +10,7 @@ the Galerkin projection of the flap, lag and torsion equations of ``docs/theory.
 linearization (M, C, K) and the time integration all evaluate the same equations
 (``BladeEquations._rows``), written once: on plain arrays it is :meth:`BladeEquations.residual`
 (Newton, time integration, complex-step checks), on forward-mode jets
-(:mod:`hingeless.jets`) it is :meth:`BladeEquations.linearization`, which gives R, K, ∂R/∂λ,
+(:mod:`hingeless.model.jets`) it is :meth:`BladeEquations.linearization`, which gives R, K, ∂R/∂λ,
 ∂R/∂θ, C and M, exact to rounding, for a batch of operating points in one pass.
 
 Generalized coordinates are ordered ``q = (V_1..V_N, W_1..W_N, Φ_1..Φ_N)``: lag, flap,
@@ -24,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .aerodynamics import SectionCoefficients, section_loads
-from .errors import ParameterError
+from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
 from .modes import ModeBasis, elastic_basis, rigid_basis
@@ -100,9 +100,9 @@ class BladeEquations:
 
     Parameters
     ----------
-    blade : hingeless.parameters.Blade
+    blade : hingeless.model.parameters.Blade
         Nondimensional blade parameters.
-    options : hingeless.parameters.Options
+    options : hingeless.model.parameters.Options
         Modelling options (``modes``, ``aero``, ``inflow``, ``torsion``, ``model``).
     rigid_frequencies : tuple of float, optional
         (flap, lag) rotating frequencies at θ = 0 of the rigid-blade model [per rev]; used
@@ -557,7 +557,7 @@ class BladeEquations:
         return (rows, thrust_integral) if thrust else rows
 
     def inflow_residual(self, q, theta, inflow):
-        """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.inflow`)."""
+        """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
         return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
@@ -640,13 +640,13 @@ class BladeEquations:
         qd : array_like, shape (P, n), optional
             Rates; default q̇ = 0 (the rate fields are then exact zeros). q̈ = 0.
         blocks : collection of str
-            Derivative blocks to carry (see :mod:`hingeless.jets`): ``"qv"``, ``"qw"``,
+            Derivative blocks to carry (see :mod:`hingeless.model.jets`): ``"qv"``, ``"qw"``,
             ``"qf"``, ``"lam"``, ``"th"``, ``"dv"``, ``"dw"``, ``"df"``, ``"av"``, ``"aw"``,
             ``"af"``.
 
         Returns
         -------
-        list of hingeless.jets.Jet
+        list of hingeless.model.jets.Jet
             The lag, flap (and torsion) rows, values (P, rows), blocks (P or 1, D, rows).
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.polynomial import legendre as _legendre
 from scipy.optimize import brentq
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 __all__ = [
     "MAX_MODES",

@@ -12,7 +12,7 @@ problem M q̈ + K_E q = 0, with K_E the elastic stiffness of the nominal blade a
 undeformed state.
 
 Branches are followed from speed to speed with the modal-assurance-criterion tracker of
-:mod:`hingeless.tracking` (each step with its confidence). Functions here never print.
+:mod:`hingeless.analyses.tracking` (each step with its confidence). Functions here never print.
 """
 
 from __future__ import annotations
@@ -24,9 +24,9 @@ import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
 from .analysis import stability as _stability
-from .equations import DIRECTIONS
-from .errors import ParameterError
-from .parameters import Case
+from ..model.equations import DIRECTIONS
+from ..errors import ParameterError
+from ..model.parameters import Case
 from .stability import MIXED_THRESHOLD, eigen_analysis
 from .tracking import LOW_CONFIDENCE, track_branches
 

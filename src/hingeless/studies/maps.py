@@ -1,6 +1,6 @@
 """Plots of sweeps: stability maps, boundary curves and tracked branches (matplotlib).
 
-Every function takes the Dataset of :func:`hingeless.sweeps.sweep` and an optional
+Every function takes the Dataset of :func:`hingeless.studies.sweeps.sweep` and an optional
 ``ax=`` (a new figure otherwise), draws on it and returns what it drew, so the caller can
 restyle it or save the figure as PNG, SVG or PDF.
 
@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 __all__ = ["critical_map", "boundary_curves", "classical_plot", "stability_map",
            "branch_plot", "MODE_MARKERS", "START_MARKER"]
@@ -259,7 +259,7 @@ def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None
     ax.set_xlabel(_axis_label(sub, against) if against else _axis_label(sub, x))
     ax.set_ylabel(label)
     ax.set_title("stability boundary (unstable above each curve)", fontsize=9)
-    from .plots import outside_legend
+    from ..interfaces.plots import outside_legend
 
     outside_legend(ax, fontsize=8)
     return drawn
@@ -400,7 +400,7 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
     ax.set_ylabel(f"{quantity.replace('_', ' ')} {symbols[quantity]} {units[quantity]}")
     if quantity == "frequency" and max_frequency is not None and modes is None:
         ax.set_ylim(0.0, max_frequency)
-    from .plots import outside_legend
+    from ..interfaces.plots import outside_legend
 
     outside_legend(ax, fontsize=7)
     return drawn

@@ -1,6 +1,6 @@
 """The pipeline for users: case → equations → equilibrium → stability → critical pitch.
 
-Functions here take a :class:`hingeless.parameters.Case` (or a built-in case name) and
+Functions here take a :class:`hingeless.model.parameters.Case` (or a built-in case name) and
 return result objects; they never print.
 """
 
@@ -10,14 +10,14 @@ import functools
 
 import numpy as np
 
-from .equations import BladeEquations
+from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
-from .parameters import Case, Options, load_case
+from ..model.parameters import Case, Options, load_case
 from .stability import CriticalPitch, Stability, analyze, carry_names, label_roots
 from .stability import critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
-from .validation import check_model_settings, check_theta, check_theta_range, check_thetas
+from ..validation import check_model_settings, check_theta, check_theta_range, check_thetas
 
 __all__ = [
     "resolve_case",
@@ -140,7 +140,7 @@ def _along_path(solver, equations, thetas):
 def stability_at(case: Case | str | None = None, theta: float = 0.0,
                  **settings) -> Stability:
     """Linear stability about the equilibrium at pitch ``theta`` [rad], every root named
-    by the in-vacuo mode it continues from (:func:`hingeless.stability.label_roots`)."""
+    by the in-vacuo mode it continues from (:func:`hingeless.analyses.stability.label_roots`)."""
     theta = check_theta(theta)
     eqs = build_equations(case, **settings)
     return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
@@ -148,7 +148,7 @@ def stability_at(case: Case | str | None = None, theta: float = 0.0,
 
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation from θ = 0; roots
-    named as by :func:`stability_at` (:func:`hingeless.stability.label_roots`: named from
+    named as by :func:`stability_at` (:func:`hingeless.analyses.stability.label_roots`: named from
     vacuum at θ = 0 and carried along the continuation path by the mode tracker)."""
     eqs = build_equations(case, **settings)
     return _along_path(lambda equations, path: carry_names(equations, _sweep(equations, path)),
@@ -164,13 +164,13 @@ def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: flo
                    *, band=None, min_growth: float = 0.0, **settings) -> CriticalPitch:
     """Critical (flutter) pitch of a case in [start, stop] [rad]; ``band`` and
     ``min_growth`` filter the roots counted (default: all); see
-    :func:`hingeless.stability.critical_pitch`."""
+    :func:`hingeless.analyses.stability.critical_pitch`."""
     start, stop = check_theta_range(start, stop)
     return _critical_pitch(build_equations(case, **settings), start, stop, band=band,
                            min_growth=min_growth)
 
 
 # The names of earlier versions, kept in this module only: at the top of the package they
-# would hide the modules hingeless.equilibrium and hingeless.stability.
+# would hide the modules hingeless.analyses.equilibrium and hingeless.analyses.stability.
 equilibrium = equilibrium_at
 stability = stability_at

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import HingelessError
+from ..errors import HingelessError
 
 __all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
 

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hingeless.dimensional import Rotor, read_dimensional_blade
+from hingeless.model.dimensional import Rotor, read_dimensional_blade
 from hingeless.errors import CaseFileError, ParameterError
 
 __all__ = [
@@ -421,7 +421,7 @@ class Case:
         Analysis options [-].
     rotor : Rotor or None, default None
         Reference scales (radius, rotor speed, reference mass, air density, blades) of a
-        case given in SI units (:mod:`hingeless.dimensional`); None for a nondimensional
+        case given in SI units (:mod:`hingeless.model.dimensional`); None for a nondimensional
         case. Outputs state them; the analysis uses the nondimensional ``blade`` only.
 
     Raises

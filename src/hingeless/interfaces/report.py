@@ -38,9 +38,9 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from .errors import ParameterError
-from .validation import capped_workers
-from .parameters import AERODYNAMIC_MODELS
+from ..errors import ParameterError
+from ..validation import capped_workers
+from ..model.parameters import AERODYNAMIC_MODELS
 
 __all__ = ["SEED_THETA_CRIT", "Report", "ReportSettings", "build_report"]
 
@@ -98,7 +98,7 @@ class ReportSettings:
     rtol : float
         Relative tolerance of the time integration [-].
     disturbance : dict
-        Initial disturbance of the time responses (see :mod:`hingeless.response`).
+        Initial disturbance of the time responses (see :mod:`hingeless.analyses.response`).
     convergence_modes : tuple of int
         N of the convergence study.
     kappas : tuple of float
@@ -244,13 +244,13 @@ def _point_record(equations, result) -> dict:
 
 
 def _robust_sweep(equations, thetas) -> "_Sweep":
-    """:func:`hingeless.stability.sweep` along the ascending ``thetas`` (each point continued
+    """:func:`hingeless.analyses.stability.sweep` along the ascending ``thetas`` (each point continued
     from up to three neighbours exactly as there), keeping what it reached when an
     equilibrium solve fails; ``stop`` then says where and why. The roots are named as
-    everywhere else (:func:`hingeless.stability.carry_names`: by the in-vacuo mode they
+    everywhere else (:func:`hingeless.analyses.stability.carry_names`: by the in-vacuo mode they
     continue from)."""
-    from .errors import ConvergenceError
-    from .stability import carry_names, sweep
+    from ..errors import ConvergenceError
+    from ..analyses.stability import carry_names, sweep
 
     out, recent, first, last, reached = _Sweep(), [], [], [], []
     for theta in thetas:
@@ -276,7 +276,7 @@ def _robust_sweep(equations, thetas) -> "_Sweep":
 
 def _where(case: str, settings: dict) -> dict:
     """The case and its settings in force, for the words of a stop note."""
-    from .analysis import resolve_case
+    from ..analyses.analysis import resolve_case
 
     resolved = resolve_case(case, **settings)
     return {"case": case, "settings": dict(settings), "coupling": resolved.blade.coupling,
@@ -285,8 +285,8 @@ def _where(case: str, settings: dict) -> dict:
 
 
 def _task_sweep(case: str, settings: dict, thetas: Sequence[float]):
-    from .analysis import build_equations
-    from .equilibrium import continuation_path
+    from ..analyses.analysis import build_equations
+    from ..analyses.equilibrium import continuation_path
 
     equations = build_equations(case, **settings)
     path, indices = continuation_path(sorted(thetas))
@@ -298,14 +298,14 @@ def _task_sweep(case: str, settings: dict, thetas: Sequence[float]):
 
 
 def _task_equilibria(case: str, settings: dict, thetas: Sequence[float]):
-    from .analysis import build_equations, equilibria
+    from ..analyses.analysis import build_equations, equilibria
 
     return equilibria(build_equations(case, **settings), list(thetas))
 
 
 @dataclass(frozen=True)
 class _Critical:
-    """A :class:`hingeless.stability.CriticalPitch` without its Stability, and ``stop``:
+    """A :class:`hingeless.analyses.stability.CriticalPitch` without its Stability, and ``stop``:
     None, or where and why the equilibrium ended inside the search range (the search then
     covers the range up to there)."""
 
@@ -325,10 +325,10 @@ def _critical(result, stop=None) -> _Critical:
 
 
 def _task_critical(case: str, settings: dict, start: float, stop: float):
-    from .analysis import build_equations
-    from .equilibrium import continuation_path
-    from .errors import ConvergenceError
-    from .stability import critical_pitch
+    from ..analyses.analysis import build_equations
+    from ..analyses.equilibrium import continuation_path
+    from ..errors import ConvergenceError
+    from ..analyses.stability import critical_pitch
 
     equations = build_equations(case, **settings)
     try:
@@ -360,9 +360,9 @@ def _task_critical(case: str, settings: dict, start: float, stop: float):
 
 def _task_simulate(case: str, settings: dict, theta: float, disturbance: dict,
                    duration: float, rtol: float):
-    from .analysis import build_equations, equilibria, resolve_case
-    from .response import simulate_equations
-    from .stability import analyze
+    from ..analyses.analysis import build_equations, equilibria, resolve_case
+    from ..analyses.response import simulate_equations
+    from ..analyses.stability import analyze
 
     resolved = resolve_case(case, **settings)
     equations = build_equations(resolved)
@@ -373,7 +373,7 @@ def _task_simulate(case: str, settings: dict, theta: float, disturbance: dict,
 
 
 def _task_torsion_frequency(case: str, settings: dict):
-    from .analysis import stability
+    from ..analyses.analysis import stability
 
     roots = stability(case, 0.0, vacuum=True, **settings).by_frequency()
     return next((r.frequency for r in roots if r.label == "torsion"), None)
@@ -563,7 +563,7 @@ def _settings_text(settings: dict) -> str:
 
 def _fit_history(response, stability):
     """Dominant oscillation of the tip-lag history beside the nearest eigenvalue."""
-    from .response import fit_damped_sinusoids
+    from ..analyses.response import fit_damped_sinusoids
 
     time_axis = response.time
     lag = response.tip_deviation()["v"]
@@ -1839,7 +1839,7 @@ def _section_models(s, r, figures, numbers) -> list:
 
 
 def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -> str:
-    from . import __version__
+    from .. import __version__
 
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     head = [

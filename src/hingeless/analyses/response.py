@@ -1,6 +1,6 @@
 """Nonlinear time response of the blade about its equilibrium.
 
-The equations of motion are the residual of :class:`hingeless.equations.BladeEquations`,
+The equations of motion are the residual of :class:`hingeless.model.equations.BladeEquations`,
 the same function the equilibrium and the linearization use,
 
 .. math:: R(q, \\dot q, \\ddot q;\\ \\theta, \\lambda) = 0 .
@@ -35,11 +35,11 @@ from scipy.integrate import BDF, LSODA, Radau
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
-from .equations import COMPLEX_STEP, BladeEquations
+from ..model.equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
-from .errors import ParameterError
+from ..errors import ParameterError
 from .stability import lowest_block_mode, state_matrix
-from .validation import check_disturbance, check_theta, validity_problems
+from ..validation import check_disturbance, check_theta, validity_problems
 
 __all__ = [
     "AMPLITUDE_BOUND",
@@ -234,7 +234,7 @@ class Response:
         """
         import xarray as xr
 
-        from . import __version__
+        from .. import __version__
 
         eq = self.equilibrium
         names = list(self.coordinate_names) or [f"q{k + 1}" for k in
@@ -718,7 +718,7 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
              vacuum: bool = False, progress=None, **settings) -> Response:
     """Time response of a case at a collective pitch, from its equilibrium plus a disturbance.
 
-    The equilibrium is solved by continuation from θ = 0 (as :func:`hingeless.equilibrium`);
+    The equilibrium is solved by continuation from θ = 0 (as :func:`hingeless.analyses.equilibrium`);
     the motion integrates the full nonlinear residual (see the module notes).
 
     Parameters

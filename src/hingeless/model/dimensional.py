@@ -5,7 +5,7 @@ analysis: a ``[rotor]`` table (radius, rotor speed, blades, air density, precone
 cutout), a ``[sections]`` table of spanwise arrays (or ``sections = "FILE.csv"``) and an
 optional ``[damping]`` table of structural damping ratios (``flap``, ``lag``, ``torsion``). This
 module reads and checks them and nondimensionalizes them once into the
-:class:`hingeless.parameters.Blade` the model uses, keeping the reference scales in a
+:class:`hingeless.model.parameters.Blade` the model uses, keeping the reference scales in a
 :class:`Rotor` so that outputs can state them and convert back (docs/theory.md §1: lengths by
 R, time by 1/Ω, stiffnesses by m Ω² R⁴).
 

@@ -36,10 +36,10 @@ except ImportError:  # pragma: no cover - older typer on click
     from click import exceptions as _parser_errors
 
 from hingeless import __version__
-from hingeless.analysis import build_equations, equilibria, resolve_case, stability_sweep
+from hingeless.analyses.analysis import build_equations, equilibria, resolve_case, stability_sweep
 from hingeless.errors import HingelessError, ParameterError
-from hingeless.parameters import Case, apply_settings, load_case
-from hingeless.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
+from hingeless.model.parameters import Case, apply_settings, load_case
+from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
 from hingeless.validation import validity_note, validity_problems
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
@@ -687,9 +687,9 @@ def flutter(
 
 
 # Commands defined in their own modules register themselves on ``app`` when imported.
-from hingeless import cli_campbell as _cli_campbell  # noqa: E402,F401
-from hingeless import cli_response as _cli_response  # noqa: E402,F401
-from hingeless import cli_sweep as _cli_sweep  # noqa: E402,F401
+from hingeless.interfaces import cli_campbell as _cli_campbell  # noqa: E402,F401
+from hingeless.interfaces import cli_response as _cli_response  # noqa: E402,F401
+from hingeless.interfaces import cli_sweep as _cli_sweep  # noqa: E402,F401
 
 
 def main(argv: Sequence[str] | None = None) -> None:
@@ -701,8 +701,8 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    # Run the imported module's app: ``python -m hingeless.cli`` executes this file as
+    # Run the imported module's app: ``python -m hingeless.interfaces.cli`` executes this file as
     # __main__, a second copy on which the command modules did not register.
-    from hingeless.cli import main as _main
+    from hingeless.interfaces.cli import main as _main
 
     _main()

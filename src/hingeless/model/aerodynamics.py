@@ -3,7 +3,7 @@
 All quantities are nondimensional (velocities by ΩR, time by 1/Ω, forces per unit length by
 mΩ²R, moments per unit length by mΩ²R²); see ``docs/theory.md``, section "Aerodynamics".
 The functions take arrays of any shape (including complex ones, for complex-step
-derivatives, and :class:`hingeless.jets.Jet` fields) and never branch on their values.
+derivatives, and :class:`hingeless.model.jets.Jet` fields) and never branch on their values.
 """
 
 from __future__ import annotations

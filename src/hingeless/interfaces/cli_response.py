@@ -1,5 +1,5 @@
 """Command-line commands of the time response and the seed-study report (``simulate``,
-``report``); they register on :data:`hingeless.cli.app` when this module is imported.
+``report``); they register on :data:`hingeless.interfaces.cli.app` when this module is imported.
 
 ``hingeless simulate`` integrates the nonlinear equations from the equilibrium at one
 ``--theta`` plus the ``--disturb NAME=VALUE`` disturbances, for ``--duration`` revolutions;
@@ -23,7 +23,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.cli import (
+from hingeless.interfaces.cli import (
     DEFAULT_CASE,
     StderrLine,
     CaseOption,
@@ -58,7 +58,7 @@ PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _allowed_names(equations) -> str:
-    from hingeless.response import disturbance_names
+    from hingeless.analyses.response import disturbance_names
 
     names = disturbance_names(equations)
     tips = [n for n in names if n.startswith("tip_")]
@@ -76,7 +76,7 @@ def parse_disturbances(items, equations) -> dict:
     ParameterError
         One line naming ``--disturb``, the bad item and the allowed names.
     """
-    from hingeless.response import disturbance_names
+    from hingeless.analyses.response import disturbance_names
 
     allowed = set(disturbance_names(equations))
     out: dict = {}
@@ -188,8 +188,8 @@ def simulate(
     up, v toward the leading edge [R], φ nose up [rad]. A response that grows to --bound
     stops there and is reported as growth.
     """
-    from hingeless.analysis import build_equations, equilibria
-    from hingeless.response import DEFAULT_DISTURBANCE, simulate_equations
+    from hingeless.analyses.analysis import build_equations, equilibria
+    from hingeless.analyses.response import DEFAULT_DISTURBANCE, simulate_equations
 
     failed = False
     with _reported_errors():
@@ -223,7 +223,7 @@ def simulate(
             else:
                 response.to_csv(path)
         if plot is not None:
-            from hingeless.plots import plot_time_history
+            from hingeless.interfaces.plots import plot_time_history
 
             lines = plot_time_history(response)
             lines[0].figure.suptitle(f"{resolved.name}, θ = {_g(theta_value)} rad", fontsize=9)
@@ -296,7 +296,7 @@ def report(
     verification against the seed's θ_crit = 0.195 rad and the six conclusions as measured
     statements, for Greenberg and quasi-steady aerodynamics. Progress goes to stderr.
     """
-    from hingeless.report import build_report
+    from hingeless.interfaces.report import build_report
 
     with _reported_errors():
         extensions = tuple(e.strip().lower().lstrip(".") for e in formats.split(",")

@@ -1,10 +1,10 @@
 """Command-line command of parameter sweeps and stability maps (``sweep``); it registers on
-:data:`hingeless.cli.app` when this module is imported.
+:data:`hingeless.interfaces.cli.app` when this module is imported.
 
 ``hingeless sweep`` takes the common options (``--case``, ``--set``, ``--model``,
 ``--vacuum``, ``--json``), a θ axis (``--theta``), the grid (``--grid``, repeatable, or the
 case file's ``[sweep]`` table), ``--critical``, ``--out``, ``--resume``, ``--workers`` and
-``--scheduler``; see :mod:`hingeless.sweeps` and ``docs/sweeps.md``. A bad specification is
+``--scheduler``; see :mod:`hingeless.studies.sweeps` and ``docs/sweeps.md``. A bad specification is
 one line on stderr and exit status 2, with any existing results left untouched.
 """
 
@@ -20,7 +20,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.cli import (
+from hingeless.interfaces.cli import (
     DEFAULT_CASE,
     StderrLine,
     CaseOption,
@@ -44,7 +44,7 @@ from hingeless.cli import (
     parse_theta_range,
 )
 from hingeless.errors import HingelessWarning, ParameterError
-from hingeless.parameters import BUILTIN_CASES, load_case_file, parse_settings
+from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
 from hingeless.validation import capped_workers, check_output_file
 
 __all__ = ["sweep_command", "ProgressBar"]
@@ -164,7 +164,7 @@ def sweep_command(
     theta axis is solved by continuation at every grid point. Results go to --out as
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
-    from hingeless import sweeps
+    from hingeless.studies import sweeps
 
     with _reported_errors():
         spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
@@ -230,7 +230,7 @@ def _interrupted(spec, out) -> str:
     """What an interrupted sweep leaves behind, and how to go on."""
     if out is None:
         return "hingeless: interrupted; nothing was kept (give --out to keep a sweep's chunks)"
-    from hingeless.store import SweepStore
+    from hingeless.studies.store import SweepStore
 
     store = SweepStore(out)
     try:
@@ -244,7 +244,7 @@ def _interrupted(spec, out) -> str:
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
-    from hingeless import sweeps
+    from hingeless.studies import sweeps
 
     resolved = _case(case, settings, model, vacuum)
     table = {}

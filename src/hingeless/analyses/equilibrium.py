@@ -1,7 +1,7 @@
 """Nonlinear steady equilibrium of the blade at a collective pitch.
 
 The unknowns are the generalized coordinates q and the uniform inflow λ; the equations are
-the static residual R(q, 0, 0; θ, λ) = 0 of :class:`hingeless.equations.BladeEquations`
+the static residual R(q, 0, 0; θ, λ) = 0 of :class:`hingeless.model.equations.BladeEquations`
 and the momentum inflow balance. Newton's method with the exact (jet) Jacobian of
 that residual, with continuation in θ: see ``docs/theory.md``, section "Equilibrium".
 """
@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
-from .equations import BladeEquations
-from .errors import ConvergenceError
+from ..model.equations import BladeEquations
+from ..errors import ConvergenceError
 
 __all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria", "continuation_path",
            "CONTINUATION_STEP"]

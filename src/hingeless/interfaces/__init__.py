@@ -1,0 +1,1 @@
+"""What users touch: the command line, plots and the report."""
