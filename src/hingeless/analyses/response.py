@@ -17,8 +17,18 @@ relative tolerance applies to the motion, not to the steady deflection) by an im
 scipy integrator (Radau IIA by default) with the exact Jacobian
 :math:`\\partial\\dot x/\\partial x = [[0, I], [-M^{-1}\\partial R/\\partial q,\\,
 -M^{-1}\\partial R/\\partial\\dot q]]`, the complex-step derivatives of the same residual at
-the current state and its acceleration. The collective pitch θ and the uniform inflow λ are
-held at their equilibrium values (no dynamic inflow), as in the linearization.
+the current state and its acceleration. The collective pitch θ is held at its equilibrium
+value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory.md §8.4):
+
+* ``"frozen"`` (default): λ held at its equilibrium value λ₀, as in the linearization;
+* ``"dynamic"``: λ is one more state, with the Pitt–Peters equation
+  :math:`m_a\dot\lambda = [C_T(q, \dot q, \ddot q, \lambda) - C_{T0}]
+  - [2\lambda|\lambda| - 2\lambda_0|\lambda_0|]`, C_T the strip-theory thrust of the same
+  residual pass (:meth:`~hingeless.model.equations.BladeEquations.residual_and_thrust`) and
+  C_T0 its value at the equilibrium; q̈ enters C_T linearly (Greenberg's apparent mass), so
+  the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
+* ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation solved
+  for λ at every evaluation (chord Newton from the last λ), so the state stays (q, q̇).
 
 Time is the azimuth ψ = Ωt [rad]; one revolution is 2π. Deflections are divided by R, the
 twist is in rad. See ``docs/response.md``.
@@ -38,12 +48,15 @@ from scipy.optimize import brentq
 from ..model.equations import COMPLEX_STEP, BladeEquations
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
-from .stability import lowest_block_mode, state_matrix
+from . import stability
+from .stability import (InflowCoupling, inflow_coupling, lowest_block_mode,
+                        quasi_static_matrices, state_matrix)
 from ..validation import check_disturbance, check_theta, validity_problems
 
 __all__ = [
     "AMPLITUDE_BOUND",
     "DEFAULT_DISTURBANCE",
+    "INFLOW_DISTURBANCE",
     "INTEGRATORS",
     "SAMPLES_PER_REVOLUTION",
     "TIP_DISTURBANCES",
@@ -67,6 +80,9 @@ MIN_SAMPLES_PER_REVOLUTION = 20
 
 MAX_SAMPLES_PER_REVOLUTION = 3600
 """Most output samples per revolution allowed (one every 0.1° of azimuth) [-]."""
+
+MAX_INFLOW_ITERATIONS = 50
+"""Most chord-Newton iterations of the quasi-static inflow balance per evaluation [-]."""
 
 MAX_SAMPLES = 2_000_000
 """Most output samples of one run (duration times samples per revolution) [-]."""
@@ -99,6 +115,10 @@ A tip disturbance has the shape of the first mode of its direction alone (the lo
 eigenvector of that direction's block of M⁻¹K at the equilibrium), scaled so that the tip
 value (w, v [R] or φ [rad]; velocities per unit ψ) equals the given number; the other
 directions start at their equilibrium values."""
+
+INFLOW_DISTURBANCE = "inflow"
+"""Name of the disturbance of the inflow state (``inflow_dynamics = "dynamic"`` only): the
+initial δλ [ΩR]."""
 
 _VELOCITY_SUFFIX = "_velocity"
 
@@ -153,6 +173,12 @@ class Response:
         Names of the coordinates.
     case : Case or None
         The case simulated, when known.
+    inflow_history : ndarray, shape (k,), or None
+        Uniform inflow λ(ψ), equilibrium included [ΩR], when it responds
+        (``inflow_dynamics`` ``"dynamic"``: the state; ``"quasi-static"``: the balance solved
+        at each sample); None when it is frozen at :attr:`inflow`.
+    inflow_dynamics : str
+        The option the run used: ``"frozen"``, ``"quasi-static"`` or ``"dynamic"``.
     """
 
     time: np.ndarray = field(repr=False)
@@ -176,6 +202,8 @@ class Response:
     duration: float
     coordinate_names: tuple = field(repr=False, default=())
     case: Any = field(repr=False, default=None)
+    inflow_history: np.ndarray | None = field(repr=False, default=None)
+    inflow_dynamics: str = "frozen"
 
     @property
     def theta(self) -> float:
@@ -184,7 +212,8 @@ class Response:
 
     @property
     def inflow(self) -> float:
-        """Uniform inflow, held at its equilibrium value [ΩR]."""
+        """Uniform inflow of the equilibrium [ΩR] (held there when frozen; see
+        :attr:`inflow_history` otherwise)."""
         return self.equilibrium.inflow
 
     @property
@@ -208,8 +237,10 @@ class Response:
                 "phi": self.tip_twist - eq.tip_twist}
 
     def to_dict(self) -> dict:
-        """The ``simulate --json`` record: time [rad], tip histories, equilibrium, status."""
-        return {
+        """The ``simulate --json`` record: time [rad], tip histories, equilibrium, status;
+        with a responding inflow also ``"inflow"`` (λ(ψ) [ΩR]), ``"equilibrium_inflow"``
+        [ΩR] and ``"inflow_dynamics"``."""
+        record = {
             "time": self.time.tolist(),
             "tip": {key: value.tolist() for key, value in self.tip().items()},
             "equilibrium": self.equilibrium.tip(),
@@ -217,6 +248,11 @@ class Response:
             "message": self.message,
             "outside_validity": self.outside_validity,
         }
+        if self.inflow_history is not None:
+            record["inflow"] = self.inflow_history.tolist()
+            record["equilibrium_inflow"] = float(self.inflow)
+            record["inflow_dynamics"] = self.inflow_dynamics
+        return record
 
     @property
     def outside_validity(self) -> bool:
@@ -252,10 +288,16 @@ class Response:
             "q_equilibrium": ("coordinate", np.asarray(eq.coordinates),
                               {"units": "1", "long_name": "equilibrium coordinates"}),
         }
+        if self.inflow_history is not None:
+            data["inflow"] = ("time", self.inflow_history,
+                              {"units": "Omega R", "long_name": "uniform induced inflow lambda, "
+                               f"positive down ({self.inflow_dynamics})"})
         attrs = {
             "title": "hingeless time response" + (" (linearized)" if self.linearized else ""),
             "theta": self.theta, "theta_units": "rad",
-            "inflow": self.inflow, "inflow_units": "Omega R (held fixed)",
+            "inflow": self.inflow, "inflow_units": "Omega R (held fixed)"
+            if self.inflow_history is None else "Omega R (equilibrium)",
+            "inflow_dynamics": self.inflow_dynamics,
             "equilibrium_tip_flap": eq.tip_flap, "equilibrium_tip_lag": eq.tip_lag,
             "equilibrium_tip_twist": eq.tip_twist,
             "disturbance": ", ".join(f"{k}={v:g}" for k, v in self.disturbance.items()),
@@ -282,14 +324,16 @@ class Response:
     def to_dataframe(self):
         """Tip histories and coordinates as a :class:`pandas.DataFrame` indexed by ψ [rad].
 
-        Columns ``tip_flap``, ``tip_lag`` [R], ``tip_twist`` [rad], then one column per
-        generalized coordinate.
+        Columns ``tip_flap``, ``tip_lag`` [R], ``tip_twist`` [rad], ``inflow`` [ΩR] (only
+        when it responds), then one column per generalized coordinate.
         """
         import pandas as pd
 
-        frame = pd.DataFrame({"tip_flap": self.tip_flap, "tip_lag": self.tip_lag,
-                              "tip_twist": self.tip_twist},
-                             index=pd.Index(self.time, name="time"))
+        columns = {"tip_flap": self.tip_flap, "tip_lag": self.tip_lag,
+                   "tip_twist": self.tip_twist}
+        if self.inflow_history is not None:
+            columns["inflow"] = self.inflow_history
+        frame = pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
         names = list(self.coordinate_names) or [f"q{k + 1}" for k in
                                                 range(self.coordinates.shape[1])]
         for k, name in enumerate(names):
@@ -320,7 +364,15 @@ def disturbance_names(equations: BladeEquations) -> list[str]:
              if direction != "torsion" or equations.nt]
     names += list(equations.coordinate_names)
     names += [name + _VELOCITY_SUFFIX for name in equations.coordinate_names]
+    if has_inflow_state(equations):
+        names.append(INFLOW_DISTURBANCE)
     return names
+
+
+def has_inflow_state(equations: BladeEquations) -> bool:
+    """True when the time response carries the inflow λ as a state
+    (``inflow_dynamics = "dynamic"``)."""
+    return equations.options.inflow_dynamics == "dynamic"
 
 
 def _allowed_text(equations: BladeEquations) -> str:
@@ -330,7 +382,10 @@ def _allowed_text(equations: BladeEquations) -> str:
         modal = f"{coords[0]}..{coords[-1]}"
     else:
         modal = ", ".join(coords)
-    return ", ".join(tips) + f", or a modal amplitude {modal} (each also with _velocity)"
+    text = ", ".join(tips) + f", or a modal amplitude {modal} (each also with _velocity)"
+    if has_inflow_state(equations):
+        text += f", or {INFLOW_DISTURBANCE} [Omega R]"
+    return text
 
 
 def _direction_mode(equations, mass, stiffness, direction):
@@ -362,7 +417,9 @@ def disturbance_state(equations: BladeEquations, equilibrium: Equilibrium,
 
     Returns
     -------
-    ndarray, shape (2n,)
+    ndarray, shape (2n,), or (2n + 1,) with the inflow state
+        (Δq, Δq̇), and Δλ last when ``inflow_dynamics = "dynamic"`` (the disturbance
+        ``inflow`` [ΩR]).
 
     Raises
     ------
@@ -370,7 +427,7 @@ def disturbance_state(equations: BladeEquations, equilibrium: Equilibrium,
         For an unknown name or a value that is not a finite number.
     """
     n = equations.size
-    state = np.zeros(2 * n)
+    state = np.zeros(2 * n + (1 if has_inflow_state(equations) else 0))
     if not disturbance:
         return state
     allowed = disturbance_names(equations)
@@ -387,7 +444,9 @@ def disturbance_state(equations: BladeEquations, equilibrium: Equilibrium,
                 f"disturbance {name} must be a finite number, got {value!r}"
             )
         value = float(value)
-        if name in TIP_DISTURBANCES:
+        if name == INFLOW_DISTURBANCE:
+            state[2 * n] += value
+        elif name in TIP_DISTURBANCES:
             direction, kind = TIP_DISTURBANCES[name]
             if direction not in modes:
                 if mass is None or stiffness is None:
@@ -458,6 +517,170 @@ class _Motion:
         rows = self.equations.residual(qs, qds, acceleration, theta=self.theta,
                                        inflow=self.inflow).imag / h
         return state_matrix(mass, rows[n:].T, rows[:n].T)
+
+
+class _InflowMotion:
+    """First-order equations of motion with the inflow responding (docs/theory.md §8.4).
+
+    The balance of the uniform inflow is
+
+    .. math:: m_a\dot\lambda = g(q, \dot q, \lambda), \qquad
+              g = [C_T(q, \dot q, \ddot q, \lambda) - C_{T0}] - [2\lambda|\lambda|
+              - 2\lambda_0|\lambda_0|],
+
+    with q̈ = −M⁻¹R(q, q̇, 0; λ) and C_T the strip-theory thrust of the same residual pass.
+    Measured from the equilibrium (C_T0 = C_T(q₀, 0, 0, λ₀)), g vanishes there whatever the
+    equilibrium's inflow model (its closed-form blade-element thrust is not the deformed
+    blade's strip thrust), and its linearization is the Pitt–Peters perturbation of the
+    eigen-analysis exactly. ``"dynamic"``: the state is y = (Δq, Δq̇, Δλ), m_a the
+    Pitt–Peters apparent mass (:data:`hingeless.analyses.stability.INFLOW_APPARENT_MASS`,
+    read here). ``"quasi-static"``: m_a = 0, g = 0 solved for λ at each evaluation by chord
+    Newton (the slope ∂g/∂λ of the last Jacobian, updated by secants) from the first-order
+    predictor λ_J + ℓ·(y − y_J) of the last Jacobian, to 10⁻³ of the integrator's atol
+    (g is nearly affine in λ: 2–3 residual passes per evaluation); the state stays
+    y = (Δq, Δq̇).
+    """
+
+    def __init__(self, equations: BladeEquations, equilibrium: Equilibrium):
+        self.equations = equations
+        self.n = n = equations.size
+        self.dynamic = equations.options.inflow_dynamics == "dynamic"
+        self.theta = equilibrium.theta
+        self.inflow = float(equilibrium.inflow)
+        q0 = np.asarray(equilibrium.coordinates, dtype=float)
+        self.base = np.concatenate([q0, np.zeros(n)] + ([[self.inflow]] if self.dynamic
+                                                        else []))
+        self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
+        self.mass = equations.mass_and_force(q0, np.zeros(n), theta=self.theta,
+                                             inflow=self.inflow)[0]
+        self.apparent_mass = float(stability.INFLOW_APPARENT_MASS)
+        self.reference_thrust = float(equations.residual_and_thrust(
+            q0, np.zeros(n), theta=self.theta, inflow=self.inflow)[1])
+        self.reference_momentum = 2.0 * self.inflow * abs(self.inflow)
+        self.evaluations = 0
+        self.last_inflow = self.inflow
+        self.inflow_tolerance = 1e-15
+        """Quasi-static: accept λ when the chord correction |g/(∂g/∂λ)| is at most this [ΩR]
+        (:func:`simulate_equations` sets 10⁻³ atol)."""
+        if not self.dynamic:  # the chord slope and the predictor at the equilibrium
+            self.slope = self._linear_pieces(q0, np.zeros(n), self.inflow)[2]
+            self.jacobian(0.0, np.zeros(2 * n))
+
+    # -------------------------------------------------------------- one evaluation
+    def accelerations(self, q, qd, inflow):
+        """q̈ = −M⁻¹R(q, q̇, 0; λ), the balance g, M and ∂C_T/∂q̈ at a state."""
+        self.evaluations += 1
+        equations = self.equations
+        if self.constant_mass:  # no apparent mass: C_T does not depend on q̈
+            mass = self.mass
+            force, thrust = equations.residual_and_thrust(q, qd, theta=self.theta,
+                                                          inflow=inflow)
+            thrust_acceleration = None
+        else:
+            mass, force, thrust, thrust_acceleration = equations.mass_force_and_thrust(
+                q, qd, theta=self.theta, inflow=inflow)
+        acceleration = -np.linalg.solve(mass, force)
+        if thrust_acceleration is not None:
+            thrust = thrust + thrust_acceleration @ acceleration
+        if not (np.all(np.isfinite(acceleration)) and math.isfinite(thrust)):
+            raise FloatingPointError("non-finite acceleration or thrust")
+        balance = (float(thrust) - self.reference_thrust) - (
+            2.0 * inflow * abs(inflow) - self.reference_momentum)
+        return acceleration, balance, mass, thrust_acceleration
+
+    def solve_inflow(self, q, qd, guess=None):
+        """λ with g(q, q̇, λ) = 0 (quasi-static) and q̈ there: chord Newton from ``guess``
+        (default the last λ)."""
+        inflow = self.last_inflow if guess is None else guess
+        previous = None
+        for _ in range(MAX_INFLOW_ITERATIONS):
+            acceleration, balance, _, _ = self.accelerations(q, qd, inflow)
+            if previous is not None and inflow != previous[0] and balance != previous[1]:
+                # The secant slope of this state (g is nearly affine in λ), kept for the next.
+                secant = (balance - previous[1]) / (inflow - previous[0])
+                if secant < 0.0 and abs(secant - self.slope) < 0.5 * abs(self.slope):
+                    self.slope = secant
+            correction = balance / self.slope
+            if abs(correction) <= self.inflow_tolerance:
+                self.last_inflow = inflow
+                return inflow, acceleration
+            previous = (inflow, balance)
+            inflow = inflow - correction
+        raise FloatingPointError(f"the quasi-static inflow balance did not converge in "
+                                 f"{MAX_INFLOW_ITERATIONS} iterations")
+
+    def _split(self, y):
+        x = self.base + y
+        n = self.n
+        return x[:n], x[n:2 * n], (float(x[2 * n]) if self.dynamic else None)
+
+    def rhs(self, t, y):
+        q, qd, inflow = self._split(y)
+        if self.dynamic:
+            acceleration, balance, _, _ = self.accelerations(q, qd, inflow)
+            return np.concatenate([qd, acceleration, [balance / self.apparent_mass]])
+        # First-order predictor from the last Jacobian: λ ≈ λ_J + ℓ·(y − y_J).
+        guess = self.gradient_inflow + self.inflow_gradient @ (y - self.gradient_state)
+        acceleration = self.solve_inflow(q, qd, guess)[1]
+        return np.concatenate([qd, acceleration])
+
+    def inflow_at(self, y):
+        """λ of state(s) y [ΩR]: the state itself (dynamic) or the balance solved."""
+        y = np.atleast_2d(y)
+        if self.dynamic:
+            return self.inflow + y[:, 2 * self.n]
+        out = np.empty(y.shape[0])
+        for i, row in enumerate(y):
+            q, qd, _ = self._split(row)
+            out[i] = self.solve_inflow(q, qd)[0]
+        return out
+
+    # -------------------------------------------------------------- Jacobian
+    def _linear_pieces(self, q, qd, inflow):
+        """(M, C, K) at fixed q̈ and the :class:`InflowCoupling` of the state; ∂g/∂λ.
+
+        Complex-step derivatives of R and C_T in q, q̇ and λ at the current q̈, one batch."""
+        n = self.n
+        acceleration, _, mass, thrust_acceleration = self.accelerations(q, qd, inflow)
+        h = COMPLEX_STEP
+        step = np.eye(n) * (1j * h)
+        qs = np.vstack([q + step, np.broadcast_to(q + 0j, (n + 1, n))])
+        qds = np.vstack([np.broadcast_to(qd + 0j, (n, n)), qd + step,
+                         np.broadcast_to(qd + 0j, (1, n))])
+        lams = np.full(2 * n + 1, inflow, dtype=complex)
+        lams[2 * n] += 1j * h
+        rows, thrust = self.equations.residual_and_thrust(qs, qds, acceleration,
+                                                          theta=self.theta, inflow=lams)
+        rows, thrust = rows.imag / h, np.asarray(thrust).imag / h
+        zero = np.zeros(n)
+        coupling = InflowCoupling(
+            column=rows[2 * n], coordinates=thrust[:n], rates=thrust[n:2 * n],
+            accelerations=zero if thrust_acceleration is None else thrust_acceleration,
+            stiffness=float(4.0 * abs(inflow) - thrust[2 * n]),
+            apparent_mass=self.apparent_mass)
+        matrices = (mass, rows[n:2 * n].T, rows[:n].T)
+        # ∂g/∂λ at fixed (q, q̇), through q̈(λ) too.
+        slope = -coupling.stiffness - coupling.accelerations @ np.linalg.solve(
+            mass, coupling.column)
+        return matrices, coupling, slope
+
+    def jacobian(self, t, y):
+        """Exact Jacobian of :meth:`rhs` (complex-step derivatives at fixed q̈): the state
+        matrix of the (2n + 1)-state system (dynamic) or of the quasi-static rank-one
+        matrices (the implicit-function derivative of λ(q, q̇))."""
+        q, qd, inflow = self._split(y)
+        if not self.dynamic:
+            inflow = self.solve_inflow(q, qd)[0]
+        matrices, coupling, slope = self._linear_pieces(q, qd, inflow)
+        if self.dynamic:
+            return state_matrix(*matrices, coupling)
+        self.slope = slope
+        a = state_matrix(*quasi_static_matrices(*matrices, coupling))
+        n = self.n
+        self.inflow_gradient = (np.concatenate([coupling.coordinates, coupling.rates])
+                                + coupling.accelerations @ a[n:]) / coupling.stiffness
+        self.gradient_state, self.gradient_inflow = np.array(y, dtype=float), inflow
+        return a
 
 
 def _tip_deviation(equations, y):
@@ -550,15 +773,15 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         Sampled at ``samples_per_revolution`` per revolution from ψ = 0, plus the stop
         point when the run ends early.
     """
-    if equations.options.inflow_dynamics != "frozen":
-        raise ParameterError(
-            f"inflow_dynamics={equations.options.inflow_dynamics} is not supported by the time "
-            "response yet (only 'frozen'; see docs/design/inflow-dynamics.md)")
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
     disturbance = check_disturbance(disturbance)
     if disturbance is None:
         disturbance = dict(DEFAULT_DISTURBANCE)
-    motion = _Motion(equations, equilibrium)
+    mode = equations.options.inflow_dynamics
+    # In vacuo the quasi-static inflow has nothing to balance (no thrust): it stays frozen.
+    responding = mode == "dynamic" or (mode == "quasi-static" and equations.has_aero)
+    motion = _InflowMotion(equations, equilibrium) if responding \
+        else _Motion(equations, equilibrium)
     n = equations.size
     need_linear = linearized or any(name in TIP_DISTURBANCES for name in disturbance)
     matrices = (equations.linearize(equilibrium.coordinates, equilibrium.theta,
@@ -575,6 +798,8 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     scale = float(np.max(np.abs(y0))) if np.any(y0) else 1e-3
     if atol is None:
         atol = rtol * scale
+    if isinstance(motion, _InflowMotion):  # the quasi-static λ, well inside the motion's atol
+        motion.inflow_tolerance = max(1e-3 * atol, 1e-15)
     end = TWO_PI * float(duration)
     count = int(round(duration * samples_per_revolution))
     grid = np.linspace(0.0, end, count + 1)
@@ -585,7 +810,11 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     else:
         advanced = None
     if linearized:
-        times, states, status, steps = _linear_run(equations, matrices, y0, grid,
+        if responding:
+            a, inflow_row = _responding_state_matrix(equations, equilibrium)
+        else:
+            a, inflow_row = state_matrix(*matrices), None
+        times, states, status, steps = _linear_run(equations, a, y0, grid,
                                                    amplitude_bound, advanced)
         evaluations, used = 0, "expm"
     else:
@@ -597,9 +826,17 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     success, reached, message = status
     states = np.asarray(states)
     full = motion.base + states
-    coordinates, velocities = full[:, :n], full[:, n:]
+    coordinates, velocities = full[:, :n], full[:, n:2 * n]
+    inflow_history = None
+    if responding and linearized:
+        inflow_history = float(equilibrium.inflow) + (
+            states[:, 2 * n] if inflow_row is None else states @ inflow_row)
+    elif responding:
+        inflow_history = motion.inflow_at(states)
     w, v, phi = equations.tip(coordinates)
     arrays = [np.asarray(a, dtype=float) for a in (times, coordinates, velocities, w, v, phi)]
+    if inflow_history is not None:
+        arrays.append(np.asarray(inflow_history, dtype=float))
     for a in arrays:
         a.setflags(write=False)
     return Response(
@@ -610,6 +847,8 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         linearized=bool(linearized), method=used, rtol=float(rtol), atol=float(atol),
         evaluations=int(evaluations), steps=int(steps), duration=float(duration),
         coordinate_names=tuple(equations.coordinate_names), case=case,
+        inflow_history=arrays[6] if inflow_history is not None else None,
+        inflow_dynamics=mode,
     )
 
 
@@ -680,11 +919,31 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     return times, states, (True, False, text), steps
 
 
-def _linear_run(equations, matrices, y0, grid, bound, advanced=None):
-    """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid."""
+def _responding_state_matrix(equations, equilibrium):
+    """State matrix of the linearized equations with the inflow responding, and (for
+    quasi-static, whose state is (δq, δq̇)) the row δλ = ℓ·y; None for dynamic (δλ is the
+    last state). The matrices of the eigen-analysis (docs/theory.md §8.4)."""
+    q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
+    lin, thrust = equations.thrust_linearization(q, theta, lam)
+    matrices = (lin.mass[0], lin.damping[0], lin.stiffness[0])
+    coupling = inflow_coupling(equations, lin, thrust, lam)
+    n = equations.size
+    if coupling is None:  # in vacuo (dynamic): the inflow state is uncoupled
+        zero = np.zeros(n)
+        coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
+                                  float(stability.INFLOW_APPARENT_MASS))
+    if equations.options.inflow_dynamics == "dynamic":
+        return state_matrix(*matrices, coupling), None
+    a = state_matrix(*quasi_static_matrices(*matrices, coupling))
+    row = (np.concatenate([coupling.coordinates, coupling.rates])
+           + coupling.accelerations @ a[n:]) / coupling.stiffness
+    return a, row
 
-    mass, damping, stiffness = matrices
-    a = state_matrix(mass, damping, stiffness)
+
+def _linear_run(equations, a, y0, grid, bound, advanced=None):
+    """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid, A the
+    first-order state matrix."""
+
     spacing = grid[1] - grid[0]
     propagator = expm(a * spacing)
     times, states = [0.0], [y0.copy()]

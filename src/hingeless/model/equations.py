@@ -628,6 +628,60 @@ class BladeEquations:
         value = self.thrust_scale * np.asarray(integral)[:, 0]
         return value[0] if single else value
 
+    def residual_and_thrust(self, q, qd=None, qdd=None, *, theta, inflow):
+        """:meth:`residual` and :meth:`thrust_coefficient` of one pass (plain arrays, real or
+        complex; arguments as :meth:`residual`), for the time response with the inflow as a
+        state (docs/theory.md §8.4).
+
+        Returns
+        -------
+        residual : ndarray, shape (n,) or (batch, n)
+        thrust : float or ndarray, shape (batch,)
+            C_T = (σa/2)(6/γ)∫₀¹f_Z dx [-]; 0 in vacuo.
+        """
+        arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
+        inflow, theta = np.asarray(inflow), np.asarray(theta)
+        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
+        q = np.atleast_2d(arrays[0])
+        inflow = inflow[:, None] if inflow.ndim == 1 else inflow
+        theta = theta[:, None] if theta.ndim == 1 else theta
+        fields = self._plain_fields(q, qd, qdd)
+        rows, integral = self._rows(fields, theta, inflow, moving=qd is not None,
+                                    accelerating=qdd is not None, thrust=True)
+        batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows), np.shape(inflow)[:1],
+                                    q.shape[:1])[0]
+        out = np.empty((batch, self.size), dtype=np.result_type(*arrays, inflow, float))
+        start = 0
+        for r in rows:
+            out[:, start:start + np.shape(r)[1]] = r
+            start += np.shape(r)[1]
+        thrust = self.thrust_scale * np.broadcast_to(
+            np.reshape(np.asarray(integral), (-1, 1))[:, 0], (batch,))
+        return (out[0], thrust[0]) if single else (out, thrust)
+
+    def mass_force_and_thrust(self, q, qd=None, *, theta, inflow):
+        """:meth:`mass_and_force` and the thrust with its q̈ derivative, from one jet pass.
+
+        Returns
+        -------
+        mass : ndarray, shape (n, n)
+            M(q, q̇) = ∂R/∂q̈.
+        force : ndarray, shape (n,)
+            R(q, q̇, 0).
+        thrust : float
+            C_T(q, q̇, 0) [-].
+        thrust_acceleration : ndarray, shape (n,)
+            ∂C_T/∂q̈ (C_T is linear in q̈: Greenberg's apparent mass) [-].
+        """
+        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        q = np.asarray(q, dtype=float)
+        rows, integral = self.jet_rows(
+            q[None], theta, inflow, None if qd is None else np.asarray(qd, dtype=float)[None],
+            blocks=set(acceleration), thrust=True)
+        force = np.concatenate([np.broadcast_to(r.value, (1, r.width))[0] for r in rows])
+        value, (t_a,) = self._thrust_derivatives(integral, (acceleration,), 1)
+        return self._jet_matrix(rows, acceleration, 1)[0], force, float(value[0]), t_a[0]
+
     def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False):
         """The residual on jets: its row blocks with the derivative blocks ``blocks``.
 
