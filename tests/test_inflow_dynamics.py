@@ -1,6 +1,7 @@
 """Inflow that responds (issue 9): the strip-theory thrust, the quasi-static and dynamic
 inflow perturbation of the linear analysis, and their limits (docs/theory.md §8.4)."""
 
+import json
 from dataclasses import replace
 
 import numpy as np
@@ -12,6 +13,9 @@ from hingeless.errors import ParameterError
 from hingeless.model.parameters import Options, builtin_case
 from hingeless.analyses import stability as stability_module
 from hingeless.analyses.stability import analyze, label_roots
+from hingeless.analyses.analysis import build_equations, equilibria
+from hingeless.analyses.response import (_InflowMotion, disturbance_state,
+                                         fit_damped_sinusoids, simulate_equations)
 
 
 def _seed(**options):
@@ -150,11 +154,201 @@ def test_frozen_is_unchanged_by_the_thrust_pass():
         assert np.array_equal(getattr(lin, name), getattr(with_thrust, name))
 
 
-def test_time_response_refuses_responding_inflow():
-    from hingeless.analyses.response import simulate
+# --------------------------------------------------------------------------- time response
 
-    with pytest.raises(ParameterError, match="inflow_dynamics"):
-        simulate("seed-eq15", 0.1, duration=0.1, inflow_dynamics="dynamic")
+
+@pytest.fixture(scope="module")
+def uncoupled():
+    """seed-eq15, N = 2, R̄ = 0 (compliance), θ = 0.2: the least stable root is the first
+    lag mode, whose damping the inflow changes by a quarter (frozen −6.7e-4/rev)."""
+    out = {}
+    for mode in ("frozen", "quasi-static", "dynamic"):
+        eqs = BladeEquations(*_uncoupled_case(inflow_dynamics=mode))
+        out[mode] = (eqs, _equilibrium(eqs, 0.2))
+    return out
+
+
+def _uncoupled_case(**options):
+    case = builtin_case("seed-eq15")
+    blade = replace(case.blade, coupling=0.0)
+    return blade, replace(case.options, modes=2, coupling_model="compliance", **options)
+
+
+def _nearest(values, target):
+    values = np.asarray(values)
+    return complex(values[np.argmin(np.abs(values - target))])
+
+
+def test_dynamic_response_decays_at_its_eigenvalues(uncoupled):
+    """The nonlinear response with the inflow state against the (2n + 1)-state eigenvalues.
+
+    Lag: the tip-lag history of a 10⁻³ R disturbance, fitted by the matrix pencil, has the
+    least stable root σ = −8.55e-4/rev, ω = 1.1919/rev to 0.2 % and 10⁻⁶ (the integration
+    error at rtol 10⁻⁶ and the O(10⁻³) nonlinear shift; measured 2e-5 and 5e-9), and σ is
+    not the frozen root's (−6.7e-4). Inflow: after δλ₀ = 10⁻³ the λ history holds the
+    inflow root (real, −0.5144/rev) and the first flap root, each to 10⁻³ relative
+    (measured 1e-5 and 3e-4; the flap amplitude is a tenth of the inflow's)."""
+    equations, state = uncoupled["dynamic"]
+    roots = {r.name: complex(r.real, r.imag) for r in
+             label_roots(equations, analyze(equations, state)).roots}
+    frozen_equations, frozen_state = uncoupled["frozen"]
+    frozen = analyze(frozen_equations, frozen_state).least_stable
+    lag = roots["lag 1"]
+    assert abs(lag.real - frozen.real) > 0.2 * abs(frozen.real)
+    response = simulate_equations(equations, state, {"tip_lag": 1e-3}, duration=6)
+    assert response.success and response.inflow_history is not None
+    fitted = fit_damped_sinusoids(response.time, response.tip_deviation()["v"]).dominant(0.3)
+    assert abs(fitted.real - lag.real) <= 0.002 * abs(lag.real)
+    assert abs(fitted.imag - lag.imag) <= 1e-6 * lag.imag
+
+    response = simulate_equations(equations, state, {"inflow": 1e-3}, duration=3,
+                                  samples_per_revolution=72)
+    fit = fit_damped_sinusoids(response.time, response.inflow_history - state.inflow)
+    inflow = roots["inflow"]
+    assert inflow.imag == 0.0 and fit.exponents[0].imag == pytest.approx(0.0, abs=1e-9)
+    assert fit.exponents[0].real == pytest.approx(inflow.real, rel=1e-3)
+    flap = roots["flap 1"]
+    assert abs(_nearest(fit.exponents, flap) - flap) <= 1e-3 * abs(flap)
+
+
+def test_rigid_blade_response_has_the_closed_form_flap_damping():
+    """Rigid blade, steady strip theory, no drag, θ = 0.2, quasi-static inflow: the flap decay
+    fitted from the time response over the frozen one's is (u + 1/9)/(u + 1) = 0.6815, the
+    closed form of theory.md §8.4, to 2·10⁻³ (the eigenvalue ratio holds it to 10⁻⁴; the
+    pencil fits of 3 revs add ~10⁻⁴). (θ = 0 is not used: λ₀ = 0 makes 2λ|λ| non-smooth
+    and the response nonlinear at any amplitude.)"""
+    blade = _rigid_blade()
+    sa = blade.solidity * blade.lift_slope
+    decay = {}
+    for mode in ("frozen", "quasi-static"):
+        eqs = BladeEquations(blade, Options(model="rigid", aero="steady",
+                                            inflow_dynamics=mode))
+        state = _equilibrium(eqs, 0.2)
+        response = simulate_equations(eqs, state, {"tip_flap": 1e-3}, duration=3)
+        decay[mode] = fit_damped_sinusoids(response.time,
+                                           response.tip_deviation()["w"]).dominant(0.3).real
+    assert np.max(np.abs(response.inflow_history - state.inflow)) > 1e-5  # it responds
+    u = 16.0 * state.inflow / sa
+    assert decay["quasi-static"] / decay["frozen"] == pytest.approx(
+        (u + 1.0 / 9.0) / (u + 1.0), rel=2e-3)
+
+
+@pytest.mark.parametrize("scale, limit", [(1e-6, "quasi-static"), (1e6, "frozen")])
+def test_dynamic_response_tends_to_its_limits(monkeypatch, scale, limit):
+    """Rigid blade, steady strip theory, θ = 0.2: the response with m_a scaled by
+    10⁻⁶ is the quasi-static one, by 10⁶ the frozen one: tip flap and λ within 10⁻⁸ (the
+    O(m_a) or O(1/m_a) gap is ~10⁻⁹; the integrators' own error at rtol 10⁻⁶ of a 10⁻³
+    motion is ~10⁻⁹), while the two limits differ by more than 10⁻⁴ in the tip flap."""
+    blade = _rigid_blade()
+
+    def run(mode):
+        eqs = BladeEquations(blade, Options(model="rigid", aero="steady",
+                                            inflow_dynamics=mode))
+        return simulate_equations(eqs, _equilibrium(eqs, 0.2), {"tip_flap": 1e-3},
+                                  duration=1)
+
+    expected, other = run(limit), run("frozen" if limit == "quasi-static" else "quasi-static")
+    monkeypatch.setattr(stability_module, "INFLOW_APPARENT_MASS",
+                        stability_module.INFLOW_APPARENT_MASS * scale)
+    dynamic = run("dynamic")
+    w = dynamic.tip_deviation()["w"]
+    assert np.max(np.abs(expected.tip_deviation()["w"] - other.tip_deviation()["w"])) > 1e-4
+    assert np.max(np.abs(w[1:] - expected.tip_deviation()["w"][1:])) < 1e-8
+    reference = expected.inflow_history if expected.inflow_history is not None \
+        else np.full(w.size, expected.inflow)
+    # After the initial layer of the stiff state (the first sample is at 10°).
+    assert np.max(np.abs(dynamic.inflow_history[1:] - reference[1:])) < 1e-8
+
+
+@pytest.mark.parametrize("mode", ["dynamic", "quasi-static"])
+@pytest.mark.parametrize("aero", ["greenberg", "steady"])
+def test_response_jacobian_is_exact(mode, aero):
+    """The Jacobian of the system with the responding inflow equals central differences of
+    its right-hand side at a disturbed state (to 10⁻⁹ of its largest entry), and at rest
+    the state matrix of the eigen-analysis (to 10⁻¹²)."""
+    equations = build_equations("seed-fig2", modes=2, aero=aero, inflow_dynamics=mode)
+    state = equilibria(equations, [0.2])[0]
+    motion = _InflowMotion(equations, state)
+    disturbance = {"tip_flap": 0.02, "tip_lag_velocity": 0.01}
+    if mode == "dynamic":
+        disturbance["inflow"] = 0.003
+    y = disturbance_state(equations, state, disturbance)
+    assert y.size == 2 * equations.size + (mode == "dynamic")
+    jacobian = motion.jacobian(0.0, y)
+    step = 1e-6
+    difference = np.array([(motion.rhs(0.0, y + step * e) - motion.rhs(0.0, y - step * e))
+                           / (2 * step) for e in np.eye(y.size)]).T
+    assert np.max(np.abs(jacobian - difference)) < 1e-9 * np.max(np.abs(jacobian))
+    at_rest = motion.jacobian(0.0, np.zeros_like(y))
+    assert np.max(np.abs(motion.rhs(0.0, np.zeros_like(y)))) < 1e-10  # a rest point
+    matrix = analyze(equations, state).state_matrix()
+    assert np.max(np.abs(at_rest - matrix)) < 1e-12 * np.max(np.abs(matrix))
+
+
+@pytest.mark.parametrize("mode", ["dynamic", "quasi-static"])
+def test_linearized_response_with_the_inflow(uncoupled, mode):
+    """The linearized run (matrix exponential of the eigen-analysis' state matrix, λ from
+    its row) and the nonlinear run agree to second order in a 10⁻⁴ R disturbance: within
+    2 % of the motion in the tip flap and in λ."""
+    equations, state = uncoupled[mode]
+    runs = [simulate_equations(equations, state, {"tip_flap": 1e-4}, duration=1,
+                               linearized=linearized) for linearized in (True, False)]
+    for key in ("w",):
+        a, b = (r.tip_deviation()[key] for r in runs)
+        assert np.max(np.abs(a - b)) < 0.02 * np.max(np.abs(b))
+    a, b = (r.inflow_history - state.inflow for r in runs)
+    assert np.max(np.abs(b)) > 1e-6
+    assert np.max(np.abs(a - b)) < 0.02 * np.max(np.abs(b))
+    assert runs[0].method == "expm" and runs[0].inflow_history.size == runs[0].time.size
+
+
+def test_outputs_grow_by_the_inflow(uncoupled, tmp_path):
+    """JSON record, NetCDF and CSV carry λ(ψ) when it responds; frozen runs do not."""
+    equations, state = uncoupled["dynamic"]
+    response = simulate_equations(equations, state, {"inflow": 1e-3}, duration=0.5)
+    record = response.to_dict()
+    assert record["inflow"][0] == pytest.approx(state.inflow + 1e-3, rel=1e-12)
+    assert record["inflow_dynamics"] == "dynamic"
+    assert record["equilibrium_inflow"] == state.inflow
+    assert len(record["inflow"]) == len(record["time"])
+    path = tmp_path / "r.nc"
+    response.to_netcdf(path)
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="h5netcdf") as data:
+        np.testing.assert_array_equal(data.inflow.values, response.inflow_history)
+        assert data.inflow.attrs["units"] == "Omega R"
+        assert data.attrs["inflow_dynamics"] == "dynamic"
+    csv = tmp_path / "r.csv"
+    response.to_csv(csv)
+    assert csv.read_text().splitlines()[0].startswith("time,tip_flap,tip_lag,tip_twist,inflow,")
+    frozen_equations, frozen_state = uncoupled["frozen"]
+    frozen = simulate_equations(frozen_equations, frozen_state, {"tip_flap": 1e-3},
+                                duration=0.2)
+    assert frozen.inflow_history is None and "inflow" not in frozen.to_dict()
+    with pytest.raises(ParameterError, match="unknown disturbance 'inflow'"):
+        simulate_equations(frozen_equations, frozen_state, {"inflow": 1e-3}, duration=0.2)
+
+
+def test_cli_simulate_with_the_inflow_state():
+    from typer.testing import CliRunner
+
+    from hingeless.interfaces.cli import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["simulate", "--theta", "0.2", "--set", "modes=1",
+                                 "--set", "inflow_dynamics=dynamic", "--disturb",
+                                 "inflow=0.001", "--duration", "0.5", "--json"])
+    assert result.exit_code == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["inflow_dynamics"] == "dynamic" and len(data["inflow"]) == len(data["time"])
+    assert data["inflow"][0] == pytest.approx(data["equilibrium_inflow"] + 1e-3)
+    result = runner.invoke(app, ["simulate", "--set", "modes=1", "--set",
+                                 "inflow_dynamics=quasi-static", "--duration", "0.5"])
+    assert result.exit_code == 0, result.stderr
+    assert "(quasi-static)" in result.stdout and "|Δλ| [ΩR]" in result.stdout
+    result = runner.invoke(app, ["simulate", "--set", "modes=1", "--disturb", "inflow=1e-3"])
+    assert result.exit_code == 2 and "unknown name 'inflow'" in result.stderr
 
 
 def test_dynamic_inflow_sweep_keeps_the_mode_names():

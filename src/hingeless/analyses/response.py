@@ -22,8 +22,8 @@ value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory
 
 * ``"frozen"`` (default): λ held at its equilibrium value λ₀, as in the linearization;
 * ``"dynamic"``: λ is one more state, with the Pitt–Peters equation
-  :math:`m_a\dot\lambda = [C_T(q, \dot q, \ddot q, \lambda) - C_{T0}]
-  - [2\lambda|\lambda| - 2\lambda_0|\lambda_0|]`, C_T the strip-theory thrust of the same
+  :math:`m_a\\dot\\lambda = [C_T(q, \\dot q, \\ddot q, \\lambda) - C_{T0}]
+  - [2\\lambda|\\lambda| - 2\\lambda_0|\\lambda_0|]`, C_T the strip-theory thrust of the same
   residual pass (:meth:`~hingeless.model.equations.BladeEquations.residual_and_thrust`) and
   C_T0 its value at the equilibrium; q̈ enters C_T linearly (Greenberg's apparent mass), so
   the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
@@ -524,9 +524,9 @@ class _InflowMotion:
 
     The balance of the uniform inflow is
 
-    .. math:: m_a\dot\lambda = g(q, \dot q, \lambda), \qquad
-              g = [C_T(q, \dot q, \ddot q, \lambda) - C_{T0}] - [2\lambda|\lambda|
-              - 2\lambda_0|\lambda_0|],
+    .. math:: m_a\\dot\\lambda = g(q, \\dot q, \\lambda), \\qquad
+              g = [C_T(q, \\dot q, \\ddot q, \\lambda) - C_{T0}] - [2\\lambda|\\lambda|
+              - 2\\lambda_0|\\lambda_0|],
 
     with q̈ = −M⁻¹R(q, q̇, 0; λ) and C_T the strip-theory thrust of the same residual pass.
     Measured from the equilibrium (C_T0 = C_T(q₀, 0, 0, λ₀)), g vanishes there whatever the

@@ -4,7 +4,8 @@
 ``hingeless simulate`` integrates the nonlinear equations from the equilibrium at one
 ``--theta`` plus the ``--disturb NAME=VALUE`` disturbances, for ``--duration`` revolutions;
 ``--json`` prints ``{"time", "tip": {"w", "v", "phi"}, "equilibrium": {"w", "v", "phi"},
-"success", "message"}``; ``--output FILE.nc|FILE.csv`` and ``--plot FILE.png|.svg|.pdf``
+"success", "message", "outside_validity"}``, with ``--set inflow_dynamics=quasi-static|dynamic``
+also ``"inflow"`` (λ(ψ) [ΩR]), ``"equilibrium_inflow"`` and ``"inflow_dynamics"``; ``--output FILE.nc|FILE.csv`` and ``--plot FILE.png|.svg|.pdf``
 write the response. A response that reaches the amplitude bound is a result (growth), not
 an error; a failed integration prints what it computed and exits with status 1.
 
@@ -65,7 +66,10 @@ def _allowed_names(equations) -> str:
     coordinates = list(equations.coordinate_names)
     modal = f"{coordinates[0]}..{coordinates[-1]}" if len(coordinates) > 2 \
         else ", ".join(coordinates)
-    return ", ".join(tips) + f", or a modal amplitude {modal} (each with or without _velocity)"
+    text = ", ".join(tips) + f", or a modal amplitude {modal} (each with or without _velocity)"
+    if "inflow" in names:
+        text += ", or inflow [ΩR] (the inflow state)"
+    return text
 
 
 def parse_disturbances(items, equations) -> dict:
@@ -161,7 +165,8 @@ def simulate(
         "--disturb", metavar="NAME=VALUE",
         help="Initial disturbance (repeatable): tip_lag, tip_flap [R], tip_twist [rad] "
              "(first-mode shape of that direction), their *_velocity forms [per unit ψ], or "
-             "a modal amplitude V1, W2, PHI1, ... Default tip_lag=0.001.")] = None,
+             "a modal amplitude V1, W2, PHI1, ..., or (with inflow_dynamics=dynamic) inflow "
+             "[ΩR]. Default tip_lag=0.001.")] = None,
     duration: Annotated[float, typer.Option(
         "--duration", metavar="REVS", help="Length of the run [revolutions].")] = 10.0,
     samples: Annotated[int, typer.Option(
@@ -184,7 +189,8 @@ def simulate(
     """Nonlinear time response from the equilibrium plus an initial disturbance.
 
     Integrates the full nonlinear modal equations (the residual of the equilibrium) with an
-    implicit integrator; inflow held at its equilibrium value. Time is ψ = Ωt in rad; tip w
+    implicit integrator; the inflow held at its equilibrium value, or responding with
+    --set inflow_dynamics=quasi-static|dynamic. Time is ψ = Ωt in rad; tip w
     up, v toward the leading edge [R], φ nose up [rad]. A response that grows to --bound
     stops there and is reported as growth.
     """
@@ -243,11 +249,17 @@ def _print_response(case, response, outputs, plot) -> None:
     _out()
     _out(f"{_theta_deg(eq.theta)}: equilibrium tip w = {eq.tip_flap:.6e}, "
          f"v = {eq.tip_lag:.6e} [R], φ = {eq.tip_twist:.6e} [rad]; inflow "
-         f"{_fixed(eq.inflow, 6)} (held fixed)")
+         f"{_fixed(eq.inflow, 6)} "
+         + ("(held fixed)" if response.inflow_history is None
+            else f"({response.inflow_dynamics})"))
     _out("disturbance: " + ", ".join(f"{k}={_g(v)}" for k, v in response.disturbance.items())
          + ("   (linearized equations)" if response.linearized else ""))
     _out()
     deviation = response.tip_deviation()
+    keys = ("w", "v", "phi")
+    if response.inflow_history is not None:
+        deviation["inflow"] = response.inflow_history - eq.inflow
+        keys = keys + ("inflow",)
     revolutions = response.revolutions
     rows = []
     edges = np.arange(0.0, math.ceil(revolutions[-1] - 1e-9) + 1.0)
@@ -256,10 +268,12 @@ def _print_response(case, response, outputs, plot) -> None:
         if not pick.any():
             continue
         rows.append([f"{_g(start)}-{_g(min(stop, revolutions[-1]))}"] + [
-            f"{np.max(np.abs(deviation[k][pick])):.3e}" for k in ("w", "v", "phi")])
+            f"{np.max(np.abs(deviation[k][pick])):.3e}" for k in keys])
+    heads, align = ["revolutions", "|Δw| [R]", "|Δv| [R]", "|Δφ| [rad]"], "lrrr"
+    if "inflow" in keys:
+        heads, align = heads + ["|Δλ| [ΩR]"], align + "r"
     _out("largest deviation from the equilibrium in each revolution:")
-    for line in _table(["revolutions", "|Δw| [R]", "|Δv| [R]", "|Δφ| [rad]"], rows,
-                       "lrrr", indent="  "):
+    for line in _table(heads, rows, align, indent="  "):
         _out(line)
     _out()
     _out(response.message + ("" if response.success else " (FAILED)"))

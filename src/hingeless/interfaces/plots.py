@@ -310,13 +310,15 @@ def plot_root_locus(results: Sequence, ax=None, *,
 
 def plot_time_history(response, axes=None, *, deviation: bool = False,
                       label: str | None = None, **style) -> list:
-    """Tip flap, lag and twist of a time response against the revolutions.
+    """Tip flap, lag and twist of a time response (and the inflow λ when it responds)
+    against the revolutions.
 
     Parameters
     ----------
     response : Response
-    axes : three matplotlib Axes, optional
-        For w, v and φ.
+    axes : three (or four) matplotlib Axes, optional
+        For w, v and φ (and λ [ΩR]: a fourth panel by default when the response has
+        ``inflow_history``).
     deviation : bool
         Plot the deviation from the equilibrium instead of the total deflection.
     label : str, optional
@@ -327,21 +329,28 @@ def plot_time_history(response, axes=None, *, deviation: bool = False,
     Returns
     -------
     list of Line2D
-        w, v, φ.
+        w, v, φ (and λ).
     """
+    inflow = getattr(response, "inflow_history", None)
     if axes is None:
-        axes = _new_axes(3)
+        axes = _new_axes(3 if inflow is None else 4)
     histories = response.tip_deviation() if deviation else response.tip()
     prefix = "Δ" if deviation else ""
     names = (("w", f"{prefix}tip w [R]"), ("v", f"{prefix}tip v [R]"),
              ("phi", f"{prefix}tip φ [rad]"))
+    equilibrium = dict(response.equilibrium.tip())
+    if inflow is not None and len(axes) > 3:
+        histories = dict(histories)
+        histories["inflow"] = inflow - response.inflow if deviation else inflow
+        equilibrium["inflow"] = response.inflow
+        names = names + (("inflow", f"{prefix}inflow λ [ΩR]"),)
     lines = []
     for ax, (key, text) in zip(axes, names):
         (line,) = ax.plot(response.revolutions, histories[key], label=label, **style)
         lines.append(line)
         ax.set_ylabel(text)
         if not deviation:
-            ax.axhline(response.equilibrium.tip()[key], color="0.6", linewidth=0.6,
+            ax.axhline(equilibrium[key], color="0.6", linewidth=0.6,
                        linestyle=":", zorder=0)
         if response.reached_bound:
             ax.axvline(response.revolutions[-1], color="0.3", linewidth=0.8, linestyle="--")
