@@ -310,3 +310,33 @@ def test_branch_names_are_the_in_vacuo_modes(built):
     named = {r.name for r in stability("seed-eq15", 0.0, modes=QUICK.modes).roots
              if 2.3 < r.frequency < 2.6}
     assert named == {"torsion 1"}
+
+
+def test_inflow_options_section(built):
+    """The three inflow options side by side: θ_crit recomputed by the library, the rigid
+    blade's quasi-static collective flap damping against the closed form (γ/8)(u + 1/9)/(u + 1)
+    of docs/theory.md §8.4 (exact at θ = 0; within 0.3 % at θ ≤ 0.3 for the nearly pure flap
+    root of a 3/rev lag blade, measured 0.19 %)."""
+    import hingeless as h
+
+    _, _, text, numbers = built
+    assert "## Inflow that responds: frozen, quasi-static and dynamic" in text
+    record = numbers["inflow_dynamics"]
+    for variant, settings in (("R=0", {"coupling": 0.0}),
+                              ("R=0 compliance", {"coupling": 0.0,
+                                                  "coupling_model": "compliance"})):
+        entries = record["theta_crit"][f"greenberg, {variant}"]
+        for option in ("quasi-static", "dynamic"):
+            result = h.critical_pitch("seed-eq15", modes=QUICK.modes, inflow_dynamics=option,
+                                      **settings)
+            expected = entries[option]["theta_crit"]
+            if expected is None:
+                assert result.theta_crit is None
+            else:
+                assert result.theta_crit == pytest.approx(expected, abs=1e-8)
+    exact = record["rigid_theta_0_exact"]
+    assert exact["quasi_static"] == pytest.approx(exact["closed_form"], rel=1e-10)
+    assert record["rigid_largest_relative_error"] < 3e-3
+    ratio = record["rigid"]["0.2"]
+    assert ratio["ratio"] == pytest.approx(ratio["closed_form"], rel=3e-3)
+    assert record["rigid_dynamic_between"] is True

@@ -76,6 +76,17 @@ VARIANT_NAMES = {
 }
 #: Structural couplings of the torsional-flexibility study on the soft in-plane blade.
 TORSION_VARIANTS = ("R=1", "R=0", "R=0 compliance")
+#: Structural couplings and inflow options of the responding-inflow section (the frozen
+#: θ_crit are the verification's).
+INFLOW_VARIANTS = ("R=1", "R=0", "R=0 compliance")
+INFLOW_OPTIONS = ("frozen", "quasi-static", "dynamic")
+#: Pitches of the rigid-blade collective flap damping against its closed form [rad].
+INFLOW_RIGID_THETAS = (0.0, 0.1, 0.2, 0.3)
+#: The rigid blade of that closed form: steady strip theory, no precone, no drag, the lag
+#: mode far above the flap mode (3/rev against 1.15/rev) so that the flap root is nearly pure
+#: (docs/theory.md §8.4).
+INFLOW_RIGID = {"model": "rigid", "aero": "steady", "precone": 0.0, "drag_coefficient": 0.0,
+                "flap_frequency": 1.15, "lag_frequency": 3.0}
 
 
 # --------------------------------------------------------------------------- settings
@@ -370,6 +381,31 @@ def _task_simulate(case: str, settings: dict, theta: float, disturbance: dict,
     response = simulate_equations(equations, state, disturbance, duration=duration,
                                   rtol=rtol, case=resolved)
     return response, _light(analyze(equations, state))
+
+
+def _task_rigid_inflow(thetas: Sequence[float]):
+    """Collective flap root of the rigid blade (:data:`INFLOW_RIGID`) under each inflow
+    option, with the equilibrium inflow and the closed form of the quasi-static damping."""
+    from ..analyses.analysis import build_equations, equilibria
+    from ..analyses.stability import analyze
+
+    out = {}
+    for option in INFLOW_OPTIONS:
+        equations = build_equations("seed-eq15", **INFLOW_RIGID, inflow_dynamics=option)
+        rows = []
+        for state in equilibria(equations, list(thetas)):
+            result = analyze(equations, state)
+            flap = next(r for r in result.roots if r.label == "flap")
+            inflow = next((r for r in result.roots if r.label == "inflow"), None)
+            rows.append({"theta": state.theta, "inflow": state.inflow,
+                         "flap": [flap.real, flap.imag],
+                         "inflow_root": None if inflow is None else [inflow.real,
+                                                                     inflow.imag]})
+        out[option] = rows
+    blade = build_equations("seed-eq15", **INFLOW_RIGID).blade
+    out["lock_number"] = blade.lock_number
+    out["solidity_lift_slope"] = blade.solidity * blade.lift_slope
+    return out
 
 
 def _task_torsion_frequency(case: str, settings: dict):
@@ -793,6 +829,15 @@ def _tasks(s: ReportSettings) -> dict:
                 tasks[key] = (_task_critical, ("seed-eq15", {**n, "aero": a, **changes},
                                                start, stop),
                               f"θ_crit of seed-eq15, {variant} ({AERO_NAMES[a]})")
+    for a in s.aero:
+        for variant in INFLOW_VARIANTS:
+            for option in INFLOW_OPTIONS[1:]:
+                tasks[("critical", "inflow", a, variant, option)] = (
+                    _task_critical, ("seed-eq15", {**n, "aero": a, **VARIANTS[variant],
+                                                   "inflow_dynamics": option}, start, stop),
+                    f"θ_crit of seed-eq15, {variant}, {option} inflow ({AERO_NAMES[a]})")
+    tasks[("inflow", "rigid")] = (_task_rigid_inflow, (INFLOW_RIGID_THETAS,),
+                                  "rigid-blade collective flap damping, three inflow options")
     for k, kappa in enumerate(s.kappas):
         tasks[("frequency", k)] = (_task_torsion_frequency, ("seed-eq15", {**n, "kappa": kappa}),
                                    f"in-vacuo torsion frequency, κ = {kappa:g}")
@@ -1838,6 +1883,81 @@ def _section_models(s, r, figures, numbers) -> list:
     ]
 
 
+def _section_inflow(s, r, figures, numbers) -> list:
+    """θ_crit under the three inflow options and the rigid blade's collective flap damping
+    against the closed form of docs/theory.md §8.4 (no figure)."""
+    record: dict = {"theta_crit": {}, "rigid": {}}
+    rows = []
+    for a in s.aero:
+        for variant in INFLOW_VARIANTS:
+            entries = {"frozen": r[("critical", "eq15", a, _variant_key(variant))]}
+            entries.update({o: r[("critical", "inflow", a, variant, o)]
+                            for o in INFLOW_OPTIONS[1:]})
+            record["theta_crit"][f"{a}, {variant}"] = {
+                o: {"theta_crit": e.theta_crit, "label": e.label, "frequency": e.frequency}
+                for o, e in entries.items()}
+            rows.append([AERO_NAMES[a], VARIANT_NAMES[variant]]
+                        + [_theta_crit_text(entries[o]) for o in INFLOW_OPTIONS])
+    rigid = r[("inflow", "rigid")]
+    gamma, sa = rigid["lock_number"], rigid["solidity_lift_slope"]
+    rigid_rows, errors = [], []
+    for frozen, quasi, dynamic in zip(*(rigid[o] for o in INFLOW_OPTIONS)):
+        u = 16.0 * frozen["inflow"] / sa
+        closed = (u + 1.0 / 9.0) / (u + 1.0)
+        ratio = quasi["flap"][0] / frozen["flap"][0]
+        errors.append(abs(ratio / closed - 1.0))
+        record["rigid"][f"{frozen['theta']:g}"] = {
+            "inflow": frozen["inflow"], "frozen": frozen["flap"], "quasi_static": quasi["flap"],
+            "dynamic": dynamic["flap"], "inflow_root": dynamic["inflow_root"],
+            "ratio": ratio, "closed_form": closed}
+        rigid_rows.append([_f(frozen["theta"], 2), _f(frozen["inflow"]), _f(frozen["flap"][0]),
+                           _f(quasi["flap"][0]), _f(ratio), _f(closed),
+                           _f(dynamic["flap"][0]), _f(dynamic["inflow_root"][0])])
+    record["rigid_largest_relative_error"] = max(errors)
+    between = all(min(f["flap"][0], q["flap"][0]) <= d["flap"][0] <= max(f["flap"][0],
+                                                                         q["flap"][0])
+                  for f, q, d in zip(*(rigid[o] for o in INFLOW_OPTIONS)))
+    record["rigid_dynamic_between"] = between
+    record["rigid_theta_0_exact"] = {"quasi_static": rigid["quasi-static"][0]["flap"][0],
+                                     "closed_form": -gamma / 16.0 / 9.0}
+    numbers["inflow_dynamics"] = record
+    changed = [f"{AERO_NAMES[a]}, {VARIANT_NAMES[v]}" for a in s.aero for v in INFLOW_VARIANTS
+               if len({(None if e["theta_crit"] is None else round(e["theta_crit"], 4))
+                       for e in record["theta_crit"][f"{a}, {v}"].values()}) > 1]
+    return [
+        "## Inflow that responds: frozen, quasi-static and dynamic (docs/theory.md §8.4)",
+        "",
+        "The seed holds the induced inflow at its equilibrium value in the perturbation "
+        "(`frozen`, the default). With `quasi-static` the momentum balance follows the thrust "
+        "of the blade's motion at once; with `dynamic` the inflow is the Pitt–Peters state "
+        "with the apparent mass 8/(3π). The isolated blade is the rotor's collective mode "
+        "(all blades in phase). θ_crit [rad] of `seed-eq15` (the Fig. 4 case `seed-fig4` has "
+        "its parameters):",
+        "",
+        *_table(["aero", "coupling"] + [f"`{o}`" for o in INFLOW_OPTIONS], rows),
+        "",
+        ("The option moves θ_crit in: " + "; ".join(changed) + "."
+         if changed else "The option does not move θ_crit in these settings."),
+        "",
+        f"Collective flap damping of the rigid blade (steady strip theory, no precone, no drag, "
+        f"γ = {_f(gamma, 3)}): σ [/rev] of the flap root, the quasi-static over the frozen one, "
+        "and the closed form (u + 1/9)/(u + 1), u = 16λ₀/(σa), of the effective Lock number "
+        "(docs/theory.md §8.4); the dynamic flap root and the inflow root beside them:",
+        "",
+        *_table(["θ [rad]", "λ₀", "σ frozen", "σ quasi-static", "ratio", "closed form",
+                 "σ dynamic", "inflow root"], rigid_rows),
+        "",
+        f"The ratio matches the closed form within {100 * max(errors):.2g} % (exact at θ = 0: "
+        f"σ = −γ/144 = {_f(-gamma / 144.0)}, computed {_f(rigid['quasi-static'][0]['flap'][0])}; "
+        "at θ > 0 the coning and the flap–lag coupling change both roots alike). "
+        + ("The dynamic flap damping lies between the two at every θ: the inflow root is "
+           "real and slower than the flap mode, so the inflow follows the flap motion only "
+           "in part." if between else "The dynamic flap damping is not between the two at "
+           "every θ."),
+        "",
+    ]
+
+
 def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -> str:
     from .. import __version__
 
@@ -1887,6 +2007,8 @@ _SECTIONS = [
     (_section_conclusion3, {("critical", "precone"), ("equilibria", "precone")},
      "conclusion 3"),
     (_section_conclusion6, {("critical", "drag")}, "conclusion 6"),
+    (_section_inflow, {("critical", "inflow"), ("critical", "eq15"), ("inflow",)},
+     "the inflow options"),
     (_section_models, {("sweep", "fig3"), ("sweep", "eq15"), ("critical", "eq15"),
                        ("simulate",)}, "Greenberg against quasi-steady"),
 ]
