@@ -104,16 +104,17 @@ def test_conclusion4_table_row(row):
         assert first_flap.real == pytest.approx(flap[k], abs=5e-5)
 
 
-INFLOW = _table("| case | coupling | frozen | quasi-static | dynamic |")
+INFLOW = _table("| aero | case | coupling | frozen | quasi-static | dynamic |")
 INFLOW_SETTINGS = {"R̄ = 1": {}, "R̄ = 0, axes": {"coupling": 0.0},
                    "R̄ = 0, compliance": {"coupling": 0.0, "coupling_model": "compliance"}}
 
 
-@pytest.mark.parametrize("row", INFLOW, ids=lambda r: f"{r[0]}-{r[1]}")
+@pytest.mark.parametrize("row", INFLOW, ids=lambda r: f"{r[0]}-{r[1]}-{r[2]}")
 def test_inflow_dynamics_table_row(row):
-    case, coupling = row[0], row[1]
-    for option, text in zip(("frozen", "quasi-static", "dynamic"), row[2:5]):
-        result = h.critical_pitch(case, inflow_dynamics=option, **INFLOW_SETTINGS[coupling])
+    aero, case, coupling = row[0], row[1], row[2]
+    for option, text in zip(("frozen", "quasi-static", "dynamic"), row[3:6]):
+        result = h.critical_pitch(case, aero=aero, inflow_dynamics=option,
+                                  **INFLOW_SETTINGS[coupling])
         if text.startswith("none"):
             assert result.theta_crit is None, option
         else:
@@ -121,3 +122,43 @@ def test_inflow_dynamics_table_row(row):
             assert result.theta_crit == pytest.approx(float(theta), abs=5e-6), option
             assert result.name == name
             assert result.frequency == pytest.approx(float(frequency), abs=5e-4)
+
+
+def test_the_fig4_case_is_the_eq15_blade():
+    """The inflow table's `seed-eq15` rows stand for the Fig. 4 case too."""
+    from hingeless.model.parameters import builtin_case
+
+    assert builtin_case("seed-fig4").blade == builtin_case("seed-eq15").blade
+    assert builtin_case("seed-fig4").options == builtin_case("seed-eq15").options
+
+
+RIGID_INFLOW = _table("| θ [rad] | λ₀ | σ frozen | σ quasi-static |")
+RIGID = dict(model="rigid", aero="steady", precone=0.0, drag_coefficient=0.0,
+             flap_frequency=1.15, lag_frequency=3.0)
+
+
+@pytest.mark.parametrize("row", RIGID_INFLOW, ids=lambda r: r[0])
+def test_rigid_collective_flap_damping_row(row):
+    """σ to half a unit of the printed 5th decimal; the ratio against the closed form
+    (u + 1/9)/(u + 1), computed here from λ₀, exactly at θ = 0 and to 0.2 % above."""
+    theta = float(row[0])
+    values = [float(v.replace("−", "-")) for v in row[1:]]
+    lam, frozen, quasi, ratio, closed, dynamic, inflow_root = values
+    roots = {}
+    for option in ("frozen", "quasi-static", "dynamic"):
+        st = h.stability_at("seed-eq15", theta, inflow_dynamics=option, **RIGID)
+        roots[option] = st
+        assert st.equilibrium.inflow == pytest.approx(lam, abs=5e-6)
+    flap = {o: next(r for r in st.roots if r.label == "flap").real for o, st in roots.items()}
+    assert flap["frozen"] == pytest.approx(frozen, abs=5e-6)
+    assert flap["quasi-static"] == pytest.approx(quasi, abs=5e-6)
+    assert flap["dynamic"] == pytest.approx(dynamic, abs=5e-6)
+    assert roots["dynamic"].roots[-1].label == "inflow"
+    assert roots["dynamic"].roots[-1].real == pytest.approx(inflow_root, abs=5e-6)
+    blade = h.build_equations("seed-eq15", **RIGID).blade
+    u = 16.0 * roots["frozen"].equilibrium.inflow / (blade.solidity * blade.lift_slope)
+    factor = (u + 1.0 / 9.0) / (u + 1.0)
+    assert factor == pytest.approx(closed, abs=5e-6)
+    computed = flap["quasi-static"] / flap["frozen"]
+    assert computed == pytest.approx(ratio, abs=5e-6)
+    assert computed == pytest.approx(factor, rel=1e-10 if theta == 0.0 else 2e-3)
