@@ -364,3 +364,55 @@ def test_dynamic_inflow_sweep_keeps_the_mode_names():
     single = {r.name for r in h.stability_at("seed-eq15", 0.2, modes=2,
                                              inflow_dynamics="dynamic").roots}
     assert single <= set(names)
+
+
+def test_the_option_as_a_sweep_axis():
+    """``inflow_dynamics`` as a grid axis: each option's tracked roots are the single-point
+    analysis' roots by name (to 1e-9), nothing is hidden (frozen and quasi-static: one root
+    per conjugate pair of the 2n-state matrix; dynamic one more, the inflow root, NaN in
+    the other options' columns), and the only low-confidence steps are the genuinely
+    ambiguous eigenvector matches of the quasi-static point to the frozen one at θ = 0
+    (MAC 0.45 for torsion 1: the quasi-static inflow turns the flap–torsion shapes), which
+    the per-point naming from vacuum confirms. Along the axis, whose values have no order,
+    each option is tracked from the first (no trend extrapolated across options)."""
+    import hingeless as h
+    from hingeless.studies import sweeps
+
+    thetas = [0.0, 0.1, 0.2]
+    options = ["frozen", "quasi-static", "dynamic"]
+    ds = sweeps.sweep("seed-eq15", {"inflow_dynamics": options}, theta=thetas, modes=2)
+    names = [str(n) for n in ds.mode_name.values]
+    assert names[-1] == "inflow"
+    for option in options:
+        sub = ds.sel(inflow_dynamics=option)
+        for k, theta in enumerate(thetas):
+            st = h.stability_at("seed-eq15", theta, modes=2, inflow_dynamics=option)
+            present = np.isfinite(sub.decay_rate.values[k])
+            assert present.sum() == len(st.roots)
+            pairs = np.linalg.eigvals(st.state_matrix())
+            assert len(st.roots) == int(np.sum(pairs.imag >= -1e-10))
+            for root in st.roots:
+                j = names.index(root.name)
+                assert sub.decay_rate.values[k, j] == pytest.approx(-root.real, abs=1e-9)
+                assert sub.frequency.values[k, j] == pytest.approx(root.imag, abs=1e-9)
+        low = np.argwhere(sub.low_confidence.values).tolist()
+        if option == "quasi-static":
+            assert sorted(names[j] for t, j in low if t == 0) == ["flap 1", "torsion 1"]
+            assert all(t == 0 for t, _ in low)
+        else:
+            assert low == []
+        assert np.isfinite(sub.decay_rate.values[:, -1]).all() == (option == "dynamic")
+
+
+def test_inflow_label_confidence_flags_an_ambiguous_inflow_root():
+    from hingeless.analyses.stability import inflow_label_confidence
+
+    clear = np.diag([-1.0, -2.0, -3.0])
+    assert inflow_label_confidence(clear) == 1.0
+    # Two roots sharing the inflow state alike: the label is arbitrary.
+    shared = np.array([[-1.0, 1.0], [1.0, -1.0]])
+    assert inflow_label_confidence(shared) == pytest.approx(0.0, abs=1e-12)
+    _, eqs = _seed(inflow_dynamics="dynamic")
+    result = analyze(eqs, _equilibrium(eqs, 0.2))
+    assert 0.5 < inflow_label_confidence(result.state_matrix()) <= 1.0
+    assert result.roots[-1].mixed is False

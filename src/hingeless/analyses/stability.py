@@ -402,7 +402,9 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
             mixed=bool(frac[top] < MIXED_THRESHOLD),
         ))
     if has_inflow_root(equations):
-        roots[-1] = _inflow_root(roots[-1])
+        confidence = inflow_label_confidence(state_matrix(mass, damping, stiffness,
+                                                          coupling))
+        roots[-1] = _inflow_root(roots[-1], confidence < INFLOW_LABEL_CONFIDENCE)
     return Stability(
         equilibrium=equilibrium, mass=mass, damping=damping, stiffness=stiffness,
         eigenvalues=values, modes=modes, fractions=fractions, roots=tuple(roots),
@@ -410,11 +412,30 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     )
 
 
-def _inflow_root(root):
-    """The dynamic inflow state's root, named ``inflow``."""
+INFLOW_LABEL_CONFIDENCE = 0.5
+"""Below this :func:`inflow_label_confidence` the inflow root is flagged ``mixed`` [-]."""
+
+
+def inflow_label_confidence(matrix) -> float:
+    """How clearly one root is the inflow state's: 1 − s₂/s₁ of the two largest δλ
+    components |v_λ| of the unit eigenvectors of the (2n + 1)-state matrix (one per
+    conjugate pair) [-]. Near 1 the inflow root stands apart; near 0 (it has coalesced with
+    a structural root, or two roots share the inflow state alike) the choice of the root
+    named ``inflow`` is arbitrary."""
+    values, vectors = np.linalg.eig(matrix)
+    keep = values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)
+    share = np.sort(np.abs(vectors[-1, keep]))[::-1]
+    if share.size < 2 or share[0] == 0.0:
+        return 1.0
+    return float(1.0 - share[1] / share[0])
+
+
+def _inflow_root(root, ambiguous: bool = False):
+    """The dynamic inflow state's root, named ``inflow``; ``mixed`` when the label is
+    ambiguous (:func:`inflow_label_confidence` below :data:`INFLOW_LABEL_CONFIDENCE`)."""
     from dataclasses import replace
 
-    return replace(root, label="inflow", name="inflow", mixed=False,
+    return replace(root, label="inflow", name="inflow", mixed=bool(ambiguous),
                    dominant=root.dominant or root.label)
 
 

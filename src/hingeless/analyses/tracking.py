@@ -276,24 +276,26 @@ def track_branches(values, vectors, parameter=None, *, weights=None,
     return TrackedBranches(index=index, confidence=confidence)
 
 
-def _parent(index: tuple):
-    """The grid neighbour a point is tracked from: its last non-zero index minus one."""
+def _parent(index: tuple, categorical=()):
+    """The grid neighbour a point is tracked from: its last non-zero index minus one (set
+    to 0 on a ``categorical`` axis, whose values have no order: each is tracked from the
+    first)."""
     for axis in range(len(index) - 1, -1, -1):
         if index[axis] > 0:
             parent = list(index)
-            parent[axis] -= 1
+            parent[axis] = 0 if axis in categorical else parent[axis] - 1
             return tuple(parent), axis
     return None, None
 
 
-def _neighbours(index: tuple):
-    """Direct grid neighbours a point can be tracked from (one index lower), last axis
-    first, each with its axis."""
+def _neighbours(index: tuple, categorical=()):
+    """Direct grid neighbours a point can be tracked from (one index lower, or the first
+    value of a ``categorical`` axis), last axis first, each with its axis."""
     out = []
     for axis in range(len(index) - 1, -1, -1):
         if index[axis] > 0:
             neighbour = list(index)
-            neighbour[axis] -= 1
+            neighbour[axis] = 0 if axis in categorical else neighbour[axis] - 1
             out.append((tuple(neighbour), axis))
     return out
 
@@ -318,7 +320,7 @@ class GridTracking:
     origin: list
 
 
-def track_grid(shape, points) -> GridTracking:
+def track_grid(shape, points, *, categorical=()) -> GridTracking:
     """Track the branches of the points of a grid across its axes.
 
     Each point's branches are assigned (:func:`assign`) to those of its parent, the
@@ -326,7 +328,9 @@ def track_grid(shape, points) -> GridTracking:
     the eigenvalues predicted by linear extrapolation along that axis. Branches left over
     (a point with more roots, e.g. more modes) are then assigned to the unused branches of
     its other lower neighbours, and only then start new global branches. The result does
-    not depend on the order in which the points were computed.
+    not depend on the order in which the points were computed. Along a ``categorical``
+    axis (a model option: its values have no order and no trend) every value is tracked
+    from the axis' first value, with the eigenvalues of that point as the prediction.
 
     Parameters
     ----------
@@ -336,6 +340,8 @@ def track_grid(shape, points) -> GridTracking:
         Flat index (C order) → ``(values, vectors, weights)``: the point's eigenvalues
         (k,) [per rev], mode vectors (n, k) and structural mass (n,) in a layout common to
         all points (:func:`embed_modes`); points without data are left out.
+    categorical : collection of int
+        The axes whose values are names (e.g. ``aero``, ``inflow_dynamics``).
 
     Returns
     -------
@@ -370,7 +376,7 @@ def track_grid(shape, points) -> GridTracking:
         value = padded(ravel(at), size)
         before = list(at)
         before[axis] -= 1
-        if before[axis] < 0 or ravel(tuple(before)) not in values:
+        if axis in categorical or before[axis] < 0 or ravel(tuple(before)) not in values:
             return value
         previous = padded(ravel(tuple(before)), size)
         trend = value + (value - previous)
@@ -381,11 +387,11 @@ def track_grid(shape, points) -> GridTracking:
         first = np.asarray(first)
         local = len(first)
         index = tuple(int(i) for i in np.unravel_index(flat, shape)) if shape else ()
-        parent, axis = _parent(index)
+        parent, axis = _parent(index, categorical)
         while parent is not None and ravel(parent) not in vectors:
-            parent, axis = _parent(parent)
+            parent, axis = _parent(parent, categorical)
         candidates = [] if parent is None else [(parent, axis)]
-        candidates += [(n, a) for n, a in _neighbours(index)
+        candidates += [(n, a) for n, a in _neighbours(index, categorical)
                        if n != parent and ravel(n) in vectors]
         mapping = np.full(local, -1, dtype=int)
         conf = np.zeros(local)

@@ -660,12 +660,17 @@ def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
     first = solved[0]
     modes = np.zeros((equations.size, branches), dtype=complex)
     index0 = tracked.index[0]
+    # The branch of the inflow root (the last root of each analysis with the inflow state).
+    inflow_branch = -1
+    if equations.options.inflow_dynamics == "dynamic":
+        found = np.flatnonzero(index0 == len(first.eigenvalues) - 1)
+        inflow_branch = int(found[0]) if found.size else -1
     modes[:, index0 >= 0] = first.modes[:, index0[index0 >= 0]]
     record.update(
         frequency=imag, decay_rate=-real, damping_ratio=damping, label=label, mixed=mixed,
         confidence=confidence, fractions=fractions, modes=modes,
         layout=np.array([equations.nb, equations.nt]),
-        weights=equations.structural_mass.copy(),
+        weights=equations.structural_mass.copy(), inflow_branch=inflow_branch,
     )
     return record
 
@@ -1227,8 +1232,9 @@ def _cross_grid(spec, records):
             continue
         modes, weights = _embedded(record, layout_max)
         points[record["point"]] = (first, modes, weights)
+    categorical = {k for k, axis in enumerate(spec.axes) if axis.name in _STRING_OPTIONS}
     try:
-        tracked = track_grid(spec.shape, points)
+        tracked = track_grid(spec.shape, points, categorical=categorical)
         problem = ""
     except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
         tracked = _untracked_grid(points)
@@ -1238,6 +1244,13 @@ def _cross_grid(spec, records):
     maps = {r["point"]: tracked.maps.get(r["point"], np.zeros(0, dtype=int)) for r in records}
     confidence = {r["point"]: tracked.confidence.get(r["point"], np.zeros(0))
                   for r in records}
+    # The inflow root (one per point, labelled by its state) starting a branch where its
+    # neighbour has none (a frozen or quasi-static point) is no uncertain step.
+    by_point = {r["point"]: r for r in records}
+    for flat, j in tracked.origin:
+        if int(by_point[flat].get("inflow_branch", -1)) == j and flat in confidence:
+            confidence[flat] = np.array(confidence[flat], dtype=float)
+            confidence[flat][j] = 1.0
     return maps, confidence, len(tracked.origin), tracked.origin, problem
 
 
