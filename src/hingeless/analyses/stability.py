@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
@@ -36,6 +35,11 @@ __all__ = [
     "carry_names",
     "vacuum_names",
     "scan_crossing",
+    "critical_steps",
+    "critical_result",
+    "light_step",
+    "root_order",
+    "LightAnalysis",
     "MAX_STRIDE",
     "match_roots",
     "predict_roots",
@@ -287,11 +291,7 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
     """
     n = mass.shape[0]
     values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
-    scale = np.maximum(np.abs(values), 1.0)
-    keep = values.imag >= -1e-10 * scale
-    # A real root appears once; a complex pair keeps its upper member only.
-    if inflow is not None:
-        inflow_share = np.abs(vectors[2 * n, keep])
+    keep, order = root_order(values, vectors[2 * n] if inflow is not None else None)
     values, vectors = values[keep], vectors[:n, keep]
     energy = structural_mass[:, None] * np.abs(vectors) ** 2
     fractions = np.stack(
@@ -302,11 +302,50 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
         total = np.where(total > 0.0, total, 1.0)  # a pure inflow root (in vacuo)
     fractions = fractions / total
     vectors = vectors / np.sqrt(total[:, 0])
-    order = np.lexsort((values.imag, -values.real))
-    if inflow is not None:
-        last = int(np.argmax(inflow_share))
-        order = np.append(order[order != last], last)
     return values[order], vectors[:, order], fractions[order]
+
+
+def root_order(values, inflow_component=None):
+    """The one rule that keeps and orders the roots of a state matrix.
+
+    One root per conjugate pair is kept (Im s ≥ −1e-10 max(|s|, 1): the upper member; a
+    real root once); the kept roots are ordered largest real part first, then by
+    ascending imaginary part; with the dynamic inflow state, the root whose eigenvector
+    has the largest inflow component is put last.
+
+    Parameters
+    ----------
+    values : ndarray of complex, shape (m,) or (P, m)
+        Eigenvalues of one state matrix, or of a stack.
+    inflow_component : ndarray, shape like ``values``, optional
+        Each eigenvector's inflow component (dynamic inflow only).
+
+    Returns
+    -------
+    keep : ndarray of bool, shape like ``values``
+    order : ndarray of int, shape (k,) or (P, k)
+        Order of the kept roots (indices into ``values[keep]``, per row for a stack: all
+        rows must keep as many roots).
+    """
+    values = np.asarray(values)
+    scale = np.maximum(np.abs(values), 1.0)
+    keep = values.imag >= -1e-10 * scale
+    if values.ndim == 1:
+        kept = values[keep]
+        order = np.lexsort((kept.imag, -kept.real))
+        if inflow_component is not None:
+            last = int(np.argmax(np.abs(np.asarray(inflow_component)[keep])))
+            order = np.append(order[order != last], last)
+        return keep, order
+    if inflow_component is not None:
+        raise ValueError("internal: the inflow root of a stack is ordered row by row")
+    count = int(keep[0].sum())
+    kept = values[keep].reshape(values.shape[0], count)
+    # np.lexsort((imag, -real)) row by row: a stable sort on the secondary key, then on
+    # the primary one.
+    first = np.argsort(kept.imag, axis=1, kind="stable")
+    second = np.argsort(-np.take_along_axis(kept.real, first, axis=1), axis=1, kind="stable")
+    return keep, np.take_along_axis(first, second, axis=1)
 
 
 def has_inflow_root(equations: BladeEquations) -> bool:
@@ -954,6 +993,24 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
         (theta, result, index) of roots that the filters excluded while unstable),
         ``evaluations``, ``visited`` (the pitch steps evaluated, in order).
     """
+    return drive(_scan_steps(thetas, band=band, min_growth=min_growth,
+                             max_stride=max_stride), lambda request: evaluate(*request))
+
+
+def drive(steps, answer):
+    """Run a generator of requests to its end: each request it yields is answered with
+    ``answer(request)``; returns the generator's return value."""
+    try:
+        request = next(steps)
+        while True:
+            request = steps.send(answer(request))
+    except StopIteration as stop:
+        return stop.value
+
+
+def _scan_steps(thetas, *, band, min_growth, max_stride):
+    """:func:`scan_crossing` as a generator: yields ``(theta, index)``, is sent the result
+    there, returns the scan's dict (so that many scans can run in lockstep)."""
     threshold = max(min_growth, UNSTABLE_TOLERANCE)
     level = min_growth
     thetas = np.asarray(thetas, dtype=float)
@@ -966,7 +1023,7 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
             inside &= (omega >= band[0]) & (omega <= band[1])
         return inside
 
-    first = evaluate(thetas[0], 0)
+    first = yield float(thetas[0]), 0
     evaluations = 1
     values = np.asarray(first.eigenvalues)
     at_start = np.flatnonzero(counted(values))
@@ -986,7 +1043,7 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
     while position < len(thetas) - 1:
         position += _stride(thetas, position, before_values, rates, max_stride)
         theta = thetas[position]
-        now = evaluate(theta, position)
+        now = yield float(theta), position
         evaluations += 1
         visited.append(float(theta))
         current = np.asarray(now.eigenvalues)
@@ -1019,9 +1076,22 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
 
 
 @dataclass(frozen=True)
-class _Light:
+class LightAnalysis:
     """An eigenvalues-only analysis: what continuation, root matching and Brent's method
-    need (no eigenvectors, no Root records)."""
+    need (no eigenvectors, no Root records).
+
+    Attributes
+    ----------
+    theta : float
+        Collective pitch [rad].
+    equilibrium : Equilibrium
+    eigenvalues : ndarray of complex
+        Kept and ordered by :func:`root_order` [per rev].
+    static_jacobian : ndarray, shape (n + 1, n + 1)
+        Exact Jacobian of the static problem in (q, λ).
+    tangent : ndarray, shape (n + 1,), or None
+        dz/dθ (None where the Jacobian is singular).
+    """
 
     theta: float
     equilibrium: Equilibrium
@@ -1030,19 +1100,214 @@ class _Light:
     tangent: np.ndarray | None
 
 
-def _light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> _Light:
+def _light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> LightAnalysis:
     """Jet linearization, static Jacobian, path tangent and eigenvalues only
-    (:func:`numpy.linalg.eigvals`; one root per conjugate pair, ordered as
-    :func:`eigen_analysis` orders them)."""
+    (:func:`numpy.linalg.eigvals`; kept and ordered by :func:`root_order`, as
+    :func:`eigen_analysis` keeps and orders them; with the dynamic inflow state the
+    eigenvectors are needed for that order, and taken)."""
     theta, lam = equilibrium.theta, equilibrium.inflow
     lin, mass, damping, stiffness, coupling = _linear_parts(equations, equilibrium)
     jacobians, dtheta = equations.static_jacobians(lin, lam)
-    values = np.linalg.eigvals(state_matrix(mass, damping, stiffness, coupling))
-    scale = np.maximum(np.abs(values), 1.0)
-    values = values[values.imag >= -1e-10 * scale]
-    values = values[np.lexsort((values.imag, -values.real))]
-    return _Light(float(theta), equilibrium, values, jacobians[0],
+    matrix = state_matrix(mass, damping, stiffness, coupling)
+    if coupling is None:
+        values = np.linalg.eigvals(matrix)
+        keep, order = root_order(values)
+    else:
+        values, vectors = np.linalg.eig(matrix)
+        keep, order = root_order(values, vectors[equations.size])
+    return LightAnalysis(float(theta), equilibrium, values[keep][order], jacobians[0],
                   path_tangent(jacobians[0], dtheta[0]))
+
+
+def light_step(equations: BladeEquations, theta: float, history) -> LightAnalysis:
+    """One eigenvalues-only continuation step: the equilibrium at θ continued from
+    ``history`` (:func:`continue_equilibrium`) and its :func:`_light_analysis`."""
+    return _light_analysis(equations, continue_equilibrium(equations, theta, history))
+
+
+def _brent_steps(low, high, xtol, rtol, maxiter):
+    """Brent's method (``scipy.optimize.brentq``'s algorithm and arithmetic, step for
+    step) as a generator: yields each abscissa x [rad], is sent f(x), returns the root.
+
+    Raises ValueError when f(low) and f(high) have the same sign and RuntimeError when
+    it does not converge in ``maxiter`` iterations, as :func:`scipy.optimize.brentq`.
+    """
+    xpre, xcur = float(low), float(high)
+    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
+    fpre = yield xpre
+    fcur = yield xcur
+    if fpre == 0:
+        return xpre
+    if fcur == 0:
+        return xcur
+    if np.signbit(fpre) == np.signbit(fcur):
+        raise ValueError("f(a) and f(b) must have different signs")
+    for _ in range(maxiter):
+        if fpre != 0 and fcur != 0 and np.signbit(fpre) != np.signbit(fcur):
+            xblk, fblk = xpre, fpre
+            spre = scur = xcur - xpre
+        if abs(fblk) < abs(fcur):
+            xpre, xcur, xblk = xcur, xblk, xcur
+            fpre, fcur, fblk = fcur, fblk, fcur
+        delta = (xtol + rtol * abs(xcur)) / 2
+        sbis = (xblk - xcur) / 2
+        if fcur == 0 or abs(sbis) < delta:
+            return xcur
+        if abs(spre) > delta and abs(fcur) < abs(fpre):
+            if xpre == xblk:  # interpolate
+                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+            else:  # extrapolate
+                dpre = (fpre - fcur) / (xpre - xcur)
+                dblk = (fblk - fcur) / (xblk - xcur)
+                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
+                spre, scur = scur, stry  # a good short step
+            else:
+                spre, scur = sbis, sbis  # bisect
+        else:
+            spre, scur = sbis, sbis  # bisect
+        xpre, fpre = xcur, fcur
+        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
+        fcur = yield xcur
+    raise RuntimeError(f"Failed to converge after {maxiter} iterations, value is {xcur}")
+
+
+def critical_steps(start: float, stop: float, *, step: float = 0.01,
+                   tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
+                   max_stride: int = MAX_STRIDE):
+    """The eigenvalues-only part of :func:`critical_pitch` (the scan and Brent's
+    refinement) as a generator, so that many points can be driven in lockstep.
+
+    It yields each continuation step it needs as ``(theta, history)`` (history: up to
+    three solved neighbours, oldest first, as :func:`continue_equilibrium` takes them) and
+    must be sent that step's :func:`light_step`; it returns the outcome that
+    :func:`critical_result` turns into a :class:`CriticalPitch`. Arguments are those of
+    :func:`critical_pitch`, checked already.
+    """
+    count = int(np.ceil((stop - start) / step)) + 1
+    thetas = np.linspace(start, stop, count)
+    recent = []
+    scan_steps = _scan_steps(thetas, band=band, min_growth=min_growth,
+                             max_stride=int(max_stride))
+    try:
+        theta, index = next(scan_steps)
+        while True:
+            if index == 0:
+                # Reach the start of the range by continuation from the undeformed blade.
+                for point in continuation_path([start])[0]:
+                    recent = (recent + [(yield point, tuple(recent))])[-3:]
+            else:
+                recent = (recent + [(yield theta, tuple(recent))])[-3:]
+            theta, index = scan_steps.send(recent[-1])
+    except StopIteration as stop_scan:
+        scan = stop_scan.value
+    outcome = {"scan": scan, "evaluations": scan["evaluations"], "crossing": None}
+    if scan["at_start"].size or scan["bracket"] is None:
+        return outcome
+    low, high, s_low, s_high = scan["bracket"]
+    # The bracket ends are solved already: Brent's first two evaluations come from here.
+    cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
+             high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
+
+    def margin_at(theta):
+        res, j = cache[theta]
+        return float(_margin(res.eigenvalues[j], band, min_growth))
+
+    def tracked(theta):
+        """Make sure ``cache`` holds θ (the crossing root followed from the bracket)."""
+        if theta in cache:
+            return
+        near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
+        res = yield theta, (near,)
+        outcome["evaluations"] += 1
+        fraction = (theta - low.theta) / (high.theta - low.theta)
+        predicted = s_low + fraction * (s_high - s_low)
+        cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
+
+    if margin_at(low.theta) >= 0.0:
+        # A neutral root (|Re s| below the tolerance) that turns unstable at once.
+        theta_crit = low.theta
+    else:
+        brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
+        try:
+            x = next(brent)
+            while True:
+                yield from tracked(x)
+                x = brent.send(margin_at(x))
+        except StopIteration as done:
+            theta_crit = done.value
+    yield from tracked(theta_crit)
+    outcome["crossing"] = (float(theta_crit),) + cache[theta_crit]
+    return outcome
+
+
+def critical_result(equations: BladeEquations, outcome, start: float, stop: float, *,
+                    band=None, min_growth: float = 0.0) -> CriticalPitch:
+    """The :class:`CriticalPitch` of a finished :func:`critical_steps`: full analyses
+    (eigenvectors, root records, names by :func:`label_roots`) only where a result is
+    reported (at θ_crit, at the start when a counted root is unstable there, where an
+    excluded root is first seen)."""
+    from scipy.optimize import linear_sum_assignment
+
+    scan, evaluations = outcome["scan"], outcome["evaluations"]
+    first = scan["first"]
+    full = {}
+
+    def named(result):
+        """The full analysis at ``result``'s equilibrium, roots named, and the index of
+        each of ``result``'s eigenvalues among its roots."""
+        key = id(result)
+        if key not in full:
+            at = label_roots(equations, analyze(equations, result.equilibrium))
+            cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
+            rows, cols = linear_sum_assignment(cost)
+            index = np.argmin(cost, axis=1)
+            index[rows] = cols
+            full[key] = (at, index)
+        return full[key]
+
+    def root_of(result, j):
+        at, index = named(result)
+        return at.roots[int(index[j])]
+
+    def excluded_roots(limit):
+        out = []
+        for theta, res, j in scan["excluded"]:
+            if limit is None or theta <= limit:
+                out.append((theta, root_of(res, j)))
+        return tuple(out)
+
+    common = dict(search_range=(float(start), float(stop)), band=band,
+                  min_growth=min_growth)
+    if scan["at_start"].size:
+        at, _ = named(first)
+        roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
+        worst = roots[0]
+        return CriticalPitch(
+            theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
+            unstable_at_start=roots, stability=at, evaluations=evaluations,
+            excluded=excluded_roots(float(first.theta)), name=worst.name, **common)
+    if outcome["crossing"] is None:
+        return CriticalPitch(None, None, None, evaluations=evaluations,
+                             excluded=excluded_roots(None), **common)
+    theta_crit, res, j = outcome["crossing"]
+    at, _ = named(res)  # the one full analysis of the refinement: names, frequency
+    root = root_of(res, j)
+    return CriticalPitch(
+        theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
+        stability=at, evaluations=evaluations, excluded=excluded_roots(float(theta_crit)),
+        name=root.name, **common,
+    )
+
+
+def check_critical(start, stop, band, min_growth, max_stride):
+    """Check :func:`critical_pitch`'s arguments; returns (band, min_growth) normalized."""
+    if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
+        raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
+    band, min_growth = _check_filters(band, min_growth)
+    if not (isinstance(max_stride, (int, np.integer)) and max_stride >= 1):
+        raise ParameterError(f"max_stride must be an integer >= 1, got {max_stride!r}")
+    return band, min_growth
 
 
 def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6, *,
@@ -1093,106 +1358,15 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     Returns
     -------
     CriticalPitch
+
+    Notes
+    -----
+    The scan and the refinement are :func:`critical_steps` driven by :func:`light_step`
+    one point at a time; :func:`hingeless.studies.lockstep.critical_points` drives many
+    points' :func:`critical_steps` together with batched steps instead.
     """
-    if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
-        raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
-    band, min_growth = _check_filters(band, min_growth)
-    count = int(np.ceil((stop - start) / step)) + 1
-    thetas = np.linspace(start, stop, count)
-    if not (isinstance(max_stride, (int, np.integer)) and max_stride >= 1):
-        raise ParameterError(f"max_stride must be an integer >= 1, got {max_stride!r}")
-    recent = []
-
-    def light(theta, history):
-        return _light_analysis(equations, continue_equilibrium(equations, theta, history))
-
-    def evaluate(theta, index):
-        nonlocal recent
-        if index == 0:
-            # Reach the start of the range by continuation from the undeformed blade.
-            for point in continuation_path([start])[0]:
-                recent = (recent + [light(point, recent)])[-3:]
-        else:
-            recent = (recent + [light(theta, recent)])[-3:]
-        return recent[-1]
-
-    scan = scan_crossing(thetas, evaluate, band=band, min_growth=min_growth,
-                         max_stride=int(max_stride))
-    evaluations = scan["evaluations"]
-    first = scan["first"]
-    full = {}
-
-    def named(result):
-        """The full analysis at ``result``'s equilibrium, roots named, and the index of
-        each of ``result``'s eigenvalues among its roots."""
-        key = id(result)
-        if key not in full:
-            from scipy.optimize import linear_sum_assignment
-
-            at = label_roots(equations, analyze(equations, result.equilibrium))
-            cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
-            rows, cols = linear_sum_assignment(cost)
-            index = np.argmin(cost, axis=1)
-            index[rows] = cols
-            full[key] = (at, index)
-        return full[key]
-
-    def root_of(result, j):
-        at, index = named(result)
-        return at.roots[int(index[j])]
-
-    def excluded_roots(limit):
-        out = []
-        for theta, res, j in scan["excluded"]:
-            if limit is None or theta <= limit:
-                out.append((theta, root_of(res, j)))
-        return tuple(out)
-
-    common = dict(search_range=(float(start), float(stop)), band=band,
-                  min_growth=min_growth)
-    if scan["at_start"].size:
-        at, _ = named(first)
-        roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
-        worst = roots[0]
-        return CriticalPitch(
-            theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
-            unstable_at_start=roots, stability=at, evaluations=evaluations,
-            excluded=excluded_roots(float(first.theta)), name=worst.name, **common)
-    if scan["bracket"] is None:
-        return CriticalPitch(None, None, None, evaluations=evaluations,
-                             excluded=excluded_roots(None), **common)
-
-    low, high, s_low, s_high = scan["bracket"]
-    # The bracket ends are solved already: Brent's first two evaluations come from here.
-    cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
-             high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
-
-    def tracked_margin(theta):
-        nonlocal evaluations
-        if theta in cache:
-            res, j = cache[theta]
-            return float(_margin(res.eigenvalues[j], band, min_growth))
-        near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
-        res = light(theta, [near])
-        evaluations += 1
-        fraction = (theta - low.theta) / (high.theta - low.theta)
-        predicted = s_low + fraction * (s_high - s_low)
-        j = int(np.argmin(np.abs(res.eigenvalues - predicted)))
-        cache[theta] = (res, j)
-        return float(_margin(res.eigenvalues[j], band, min_growth))
-
-    if tracked_margin(low.theta) >= 0.0:
-        # A neutral root (|Re s| below the tolerance) that turns unstable at once.
-        theta_crit = low.theta
-    else:
-        theta_crit = brentq(tracked_margin, low.theta, high.theta, xtol=tolerance,
-                            rtol=4 * np.finfo(float).eps, maxiter=100)
-    tracked_margin(theta_crit)
-    res, j = cache[theta_crit]
-    at, _ = named(res)  # the one full analysis of the refinement: names, frequency
-    root = root_of(res, j)
-    return CriticalPitch(
-        theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
-        stability=at, evaluations=evaluations, excluded=excluded_roots(float(theta_crit)),
-        name=root.name, **common,
-    )
+    band, min_growth = check_critical(start, stop, band, min_growth, max_stride)
+    steps = critical_steps(start, stop, step=step, tolerance=tolerance, band=band,
+                           min_growth=min_growth, max_stride=max_stride)
+    outcome = drive(steps, lambda request: light_step(equations, *request))
+    return critical_result(equations, outcome, start, stop, band=band, min_growth=min_growth)

@@ -59,7 +59,7 @@ from ..analyses.stability import (
     critical_pitch,
     linear_analysis,
 )
-from .store import StoreError, SweepStore, write_netcdf
+from .store import SweepStore
 from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
@@ -414,16 +414,14 @@ class SweepSpec:
 
 
 LOCKSTEP_CHUNK = 32
-"""Grid points per chunk of a large eigenvalue sweep: carried along θ in lockstep
-(:mod:`hingeless.studies.lockstep`); above ~32 the batched arrays fall out of cache."""
+"""Grid points per chunk of a large sweep: carried along θ (eigenvalue sweeps) or through
+their θ_crit scans (critical sweeps) in lockstep (:mod:`hingeless.studies.lockstep`);
+above ~32 the batched arrays fall out of cache."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
-    """Grid points per chunk: θ_crit sweeps about a second of work and at least ~16
-    chunks if possible; eigenvalue sweeps up to :data:`LOCKSTEP_CHUNK` points in lockstep
-    and at least ~4 chunks."""
-    if critical:
-        return max(1, min(2, -(-size // 16)))
+    """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` points in lockstep (θ_crit scans
+    as eigenvalue sweeps, :mod:`hingeless.studies.lockstep`) and at least ~4 chunks."""
     return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
 
 
@@ -693,21 +691,38 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
         ``evaluations``, ``lag_frequency`` and ``flap_frequency`` (rotating, in vacuo,
         θ = 0 [per rev]) and ``message`` (empty unless the point failed).
     """
-    record = {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
-              "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
-              "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
-              "excluded": np.int64(0), "name": ""}
+    record = _critical_blank()
     try:
-        equations = build_equations(case)
-        if case.options.model == "rigid":
-            flap, lag = equations.rigid_frequencies
-        else:
-            flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
-        record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+        equations = _critical_start(case, record)
         result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record
+    return _critical_record(record, result)
+
+
+def _critical_blank() -> dict:
+    """:func:`critical_point`'s record of a point without results."""
+    return {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
+            "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
+            "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
+            "excluded": np.int64(0), "name": ""}
+
+
+def _critical_start(case: Case, record: dict):
+    """The case's equations, with the rotating frequencies of :func:`critical_point` set
+    in ``record``."""
+    equations = build_equations(case)
+    if case.options.model == "rigid":
+        flap, lag = equations.rigid_frequencies
+    else:
+        flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
+    record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+    return equations
+
+
+def _critical_record(record, result):
+    """:func:`critical_point`'s record filled from a CriticalPitch."""
     record["unstable_at_start"] = np.int64(len(result.unstable_at_start))
     record["excluded"] = np.int64(len(result.excluded))
     record["evaluations"] = np.int64(result.evaluations)
@@ -738,10 +753,72 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
     if not spec.critical:
         return eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
                             spec.thetas)
+    return critical_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                           spec.theta_range, spec.band, spec.min_growth)
+
+
+def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
+                    lockstep: bool = True) -> list:
+    """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`,
+    frozen inflow) scan θ and refine their brackets together
+    (:func:`hingeless.studies.lockstep.critical_points`); a point alone in its structure, one
+    with another inflow model, or one that cannot be built, goes through
+    :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
+    tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
+    are the same.
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    theta_range : (float, float)
+        Search range (start, stop) [rad].
+    band, min_growth : optional
+        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+    lockstep : bool
+        False: every point by :func:`critical_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from . import lockstep as _lockstep
+
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        if not lockstep or case.options.inflow_dynamics != "frozen":
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        record = _critical_blank()
+        try:
+            equations = _critical_start(case, record)
+        except _FAILURES as exc:
+            record["message"] = _message(exc)
+            records[flat] = record
+            continue
+        groups.setdefault(_lockstep.structure_key(equations), []).append(
+            (flat, case, equations, record))
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _, _ = members[0]
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        results = _lockstep.critical_points(
+            [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
+            failures=_FAILURES)
+        for (flat, _, _, record), result in zip(members, results):
+            if isinstance(result, BaseException):
+                record["message"] = _message(result)
+                records[flat] = record
+            else:
+                records[flat] = _critical_record(record, result)
     out = []
-    for flat in spec.chunk_range(index):
-        record = critical_point(spec.point_case(flat), spec.theta_range, spec.band,
-                                spec.min_growth)
+    for flat, _ in points:
+        record = records[flat]
         record["point"] = flat
         out.append(record)
     return out
@@ -1484,4 +1561,5 @@ def load(path) -> "Any":
     return xr.load_dataset(Path(path), engine=_engine())
 
 
-__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "assemble", "PARAMETER_UNITS"]
+__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "critical_points",
+            "assemble", "PARAMETER_UNITS"]

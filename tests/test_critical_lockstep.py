@@ -1,0 +1,187 @@
+"""θ_crit in lockstep (issue 12): many grid points scan θ and refine their brackets
+together (:func:`hingeless.studies.lockstep.critical_points`), with the semantics of the
+single-point :func:`hingeless.analyses.stability.critical_pitch`.
+
+The scan, the stride, the root matching and Brent's iterations are the same code for both
+(:func:`hingeless.analyses.stability.critical_steps`); only the arithmetic of the batched
+steps rounds differently, so θ_crit is compared at the refinement tolerance, 1e-8 rad
+(measured ~1e-12), and the labels, names, counts and scan points must be equal.
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from hingeless.analyses import stability
+from hingeless.analyses.analysis import build_equations, resolve_case
+from hingeless.errors import ConvergenceError
+from hingeless.analyses.stability import (
+    _brent_steps,
+    critical_pitch,
+    drive,
+    light_step,
+    root_order,
+)
+from hingeless.studies import lockstep, sweeps
+
+TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
+
+
+def _same(lock, single):
+    if single.theta_crit is None:
+        assert lock.theta_crit is None
+    else:
+        assert lock.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
+        assert lock.frequency == pytest.approx(single.frequency, abs=1e-6)
+    assert (lock.label, lock.name) == (single.label, single.name)
+    assert [r.name for r in lock.unstable_at_start] == \
+        [r.name for r in single.unstable_at_start]
+    assert [(t, r.name) for t, r in lock.excluded] == \
+        [(pytest.approx(t, abs=TOLERANCE), r.name) for t, r in single.excluded]
+    # The scan's analyses are the same; Brent may stop one iteration apart when the
+    # margins differ in the last digits.
+    assert abs(lock.evaluations - single.evaluations) <= 1
+
+
+# Crossing points (lag 2, lag 3 ...), points stable over the whole range, one unstable at
+# the start (precone 0.05, lambda_lag 0.05, kappa 0.001), at N = 2 for speed.
+POINTS = [dict(lambda_lag=lag, kappa=kappa, precone=pc) for lag, kappa, pc in [
+    (0.05, 0.001, 0.05), (0.03, 0.001, 0.05), (0.1, 0.001, 0.05), (0.15, 0.002, 0.1),
+    (0.2, 0.004, 0.0), (0.02, 0.002, 0.0), (0.1, 0.006, 0.1)]]
+
+
+@pytest.fixture(scope="module")
+def equations():
+    return [build_equations("seed-eq15", modes=2, **p) for p in POINTS]
+
+
+@pytest.mark.parametrize("filters", [{}, {"band": (0.5, 2.0)}, {"min_growth": 2e-3}])
+def test_lockstep_theta_crit_equals_critical_pitch(equations, filters):
+    together = lockstep.critical_points(equations, 0.0, 0.6, **filters)
+    kinds = set()
+    for eqs, lock in zip(equations, together):
+        single = critical_pitch(eqs, 0.0, 0.6, **filters)
+        _same(lock, single)
+        kinds.add("start" if single.at_start else "none" if single.theta_crit is None
+                  else "crossing")
+    if not filters:  # the grid holds every kind of outcome
+        assert kinds == {"start", "none", "crossing"}
+
+
+def test_a_range_that_starts_above_zero(equations):
+    together = lockstep.critical_points(equations[:4], 0.05, 0.4)
+    for eqs, lock in zip(equations[:4], together):
+        _same(lock, critical_pitch(eqs, 0.05, 0.4))
+
+
+def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch):
+    # The batched Newton "fails" for point 2 from the 4th round on: that point takes its
+    # steps by the single-point path from there, with the same outcome.
+    original = lockstep.LockstepPath.newton
+    calls = {"rounds": 0}
+
+    def flaky(self, index, z, theta, jacobian):
+        z, norm, its, ok = original(self, index, z, theta, jacobian)
+        calls["rounds"] += 1
+        if calls["rounds"] >= 4:
+            ok = ok & (np.asarray(index) != 2)
+        return z, norm, its, ok
+
+    monkeypatch.setattr(lockstep.LockstepPath, "newton", flaky)
+    alone = []
+    original_step = stability.light_step
+    monkeypatch.setattr(stability, "light_step",
+                        lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
+    together = lockstep.critical_points(equations, 0.0, 0.6)
+    assert alone and all(eqs is equations[2] for eqs in alone)
+    for eqs, lock in zip(equations, together):
+        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+
+
+def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypatch):
+    last = len(equations) - 1
+    original = lockstep.LockstepPath.newton
+    monkeypatch.setattr(lockstep.LockstepPath, "newton", lambda self, index, *a: (
+        lambda out: out[:3] + (out[3] & (np.asarray(index) != last),))(
+            original(self, index, *a)))
+    original_step = stability.light_step
+
+    def failing(eqs, theta, history):
+        if eqs is equations[last] and theta > 0.005:
+            raise ConvergenceError("equilibrium did not converge at theta = ...")
+        return original_step(eqs, theta, history)
+
+    monkeypatch.setattr(stability, "light_step", failing)
+    together = lockstep.critical_points(equations, 0.0, 0.6, failures=(ConvergenceError,))
+    assert isinstance(together[last], ConvergenceError)
+    for eqs, lock in zip(equations[:last], together[:last]):
+        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+
+
+def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
+    grid = {"lambda_lag": [0.04, 0.1, 0.15], "precone": [0.05, 0.1]}
+    spec = sweeps.make_spec(resolve_case("seed-eq15", modes=2), sweeps._axes_of(grid),
+                            critical=True, theta_range=(0.0, 0.3), chunk_points=3)
+    serial = sweeps.run_sweep(spec)
+    parallel = sweeps.run_sweep(spec, workers=2)
+    for name in serial.data_vars:
+        assert np.array_equal(serial[name].values, parallel[name].values), name
+    for lag in grid["lambda_lag"]:
+        for pc in grid["precone"]:
+            case = resolve_case("seed-eq15", modes=2, lambda_lag=lag, precone=pc)
+            single = sweeps.critical_point(case, (0.0, 0.3))
+            point = serial.sel(lambda_lag=lag, precone=pc)
+            assert np.isfinite(single["theta_crit"])
+            assert point.theta_crit.item() == pytest.approx(single["theta_crit"],
+                                                            abs=TOLERANCE)
+            assert point.mode_name.item() == single["name"]
+            assert point.unstable_at_start.item() == single["unstable_at_start"]
+            assert abs(point.evaluations.item() - single["evaluations"]) <= 1
+
+
+def test_batched_light_steps_equal_single_steps_to_rounding(equations):
+    runner = lockstep.LockstepPath(equations)
+    first = runner.light_steps(range(len(equations)), [0.0] * len(equations),
+                               [()] * len(equations))
+    thetas = np.linspace(0.02, 0.14, len(equations))  # each point its own θ
+    made = runner.light_steps(range(len(equations)), thetas, [(f,) for f in first])
+    for eqs, theta, start, step in zip(equations, thetas, first, made):
+        alone = light_step(eqs, theta, (light_step(eqs, 0.0, ()),))
+        assert step.theta == theta
+        assert step.equilibrium.iterations == alone.equilibrium.iterations
+        assert np.allclose(step.eigenvalues, alone.eigenvalues, rtol=0, atol=1e-10)
+        assert np.allclose(step.equilibrium.coordinates, alone.equilibrium.coordinates,
+                           rtol=0, atol=1e-12)
+
+
+def test_brent_generator_takes_scipys_iterates():
+    rng = np.random.default_rng(3)
+    functions = [lambda x: x ** 3 - 2 * x - 5, lambda x: np.tanh(20 * (x - 0.3)) + 0.1 * x,
+                 lambda x: (x - 0.123456789) * (1 + x * x), lambda x: np.sin(7 * x) - 0.2]
+    brackets = [(2.0, 3.0), (0.0, 1.0), (0.0, 1.0), (0.3, 0.6)]
+    for f, (a, b) in zip(functions, brackets):
+        for _ in range(20):
+            lo, hi = a + rng.uniform(0, 0.03), b - rng.uniform(0, 0.03)
+            xtol = 10 ** rng.uniform(-12, -3)
+            ours, theirs = [], []
+            root = drive(_brent_steps(lo, hi, xtol, 4 * np.finfo(float).eps, 100),
+                         lambda x: ours.append(x) or float(f(x)))
+            expected = brentq(lambda x: theirs.append(x) or float(f(x)), lo, hi, xtol=xtol,
+                              rtol=4 * np.finfo(float).eps, maxiter=100)
+            assert root == expected and ours == theirs
+    with pytest.raises(ValueError, match="different signs"):
+        drive(_brent_steps(0.0, 1.0, 1e-8, 1e-15, 100), lambda x: 1.0 + x)
+
+
+def test_root_order_of_a_stack_is_that_of_each_row():
+    rng = np.random.default_rng(5)
+    values = rng.normal(size=(6, 10)) + 1j * rng.normal(size=(6, 10))
+    values.imag[:, 2:] = np.abs(values.imag[:, 2:])
+    values[:, 1] = values[:, 0].conj()  # a pair: one member kept
+    values[:, 3] = values[:, 2].real  # a real root, and a tie in the real part
+    keep, order = root_order(values)
+    for row, k, o in zip(values, keep, order):
+        k1, o1 = root_order(row)
+        assert np.array_equal(k, k1) and np.array_equal(o, o1)
+        kept = row[k1]
+        assert np.array_equal(o1, np.lexsort((kept.imag, -kept.real)))
