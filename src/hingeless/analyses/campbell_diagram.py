@@ -30,7 +30,7 @@ from ..model.parameters import Case
 from .stability import MIXED_THRESHOLD, eigen_analysis
 from .tracking import LOW_CONFIDENCE, track_branches
 
-__all__ = ["Campbell", "campbell", "scaled_case", "DEFAULT_SPEEDS", "MAX_SPEED"]
+__all__ = ["Campbell", "campbell", "scaled_case", "at_speed", "DEFAULT_SPEEDS", "MAX_SPEED"]
 
 DEFAULT_SPEEDS = (0.0, 1.2, 25)
 """Default speed axis: START, STOP, COUNT as fractions of the nominal rotor speed."""
@@ -91,6 +91,29 @@ def scaled_case(case: Case, factor: float) -> Case:
         settings["flap_frequency"] = math.sqrt(1.0 + (b.flap_frequency**2 - 1.0) * factor)
         settings["lag_frequency"] = b.lag_frequency * math.sqrt(factor)
     return case.replace(**settings)
+
+
+def at_speed(case: Case, speed: float) -> Case:
+    """The case turning at ``speed`` = Ω/Ω₀ > 0 times its nominal rotor speed.
+
+    Its roots come out per rev of Ω; multiplied by ``speed`` (real and imaginary parts)
+    they are per rev of the nominal speed Ω₀ (docs/theory.md, "Campbell diagram: rotor-speed
+    scaling"). The Campbell diagram and the ``rotor_speed`` sweep axis both use this.
+
+    Parameters
+    ----------
+    case : Case
+    speed : float
+        Speed ratio s = Ω/Ω₀, > 0 [-].
+
+    Returns
+    -------
+    Case
+        :func:`scaled_case` with the factor 1/s².
+    """
+    if not (math.isfinite(speed) and speed > 0):
+        raise ParameterError(f"rotor speed ratio must be a finite number > 0, got {speed:g}")
+    return scaled_case(case, 1.0 / (speed * speed))
 
 
 def _nonrotating(case: Case, theta: float):
@@ -361,7 +384,7 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
         if s == 0.0:
             v, m, f, weights = _nonrotating(case, theta)
         else:
-            result = _stability(scaled_case(case, 1.0 / (s * s)), theta)
+            result = _stability(at_speed(case, s), theta)
             v, m, f = result.eigenvalues * s, result.modes, result.fractions
             weights = build_equations(case).structural_mass
         values.append(v)

@@ -101,6 +101,8 @@ PARAMETER_UNITS: dict[str, tuple[str, str]] = {
     "flap_frequency": ("per rev", "rotating flap frequency of the rigid-blade model"),
     "lag_frequency": ("per rev", "rotating lag frequency of the rigid-blade model"),
     "modes": ("1", "Galerkin modes in each of flap, lag and torsion"),
+    "rotor_speed": ("1", "rotor speed Omega/Omega_0 as a fraction of the case's nominal speed"
+                    " (frequencies and decay rates per rev of Omega_0)"),
     "aero": ("", "aerodynamic model"),
     "inflow": ("", "inflow model"),
     "torsion": ("", "torsion model"),
@@ -146,8 +148,35 @@ def _grid_error(text: str, spec: str | None = None) -> ParameterError:
     return ParameterError(f"--grid must be {GRID_FORMS}: {text}{where}")
 
 
+#: The axis that is not a case field: the rotor speed as a fraction s = Ω/Ω₀ of the case's
+#: nominal speed (:func:`hingeless.analyses.campbell_diagram.at_speed`).
+SPEED_AXIS = "rotor_speed"
+
+
+def _speed_values(values: Sequence, where: str) -> tuple:
+    from ..analyses.campbell_diagram import MAX_SPEED
+
+    if len(values) == 0:
+        raise ParameterError(f"{where}: {SPEED_AXIS} has no values (an empty sweep)")
+    out = []
+    for value in values:
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
+                                                             np.floating)) \
+                or not math.isfinite(float(value)) or not 0.0 < float(value) <= MAX_SPEED:
+            raise ParameterError(
+                f"{where}: {SPEED_AXIS} values are fractions Omega/Omega_0 of the case's "
+                f"nominal rotor speed, > 0 and <= {MAX_SPEED:g}, got {value!r} (the blade at "
+                "rest, 0, is in 'hingeless campbell')")
+        out.append(float(value))
+    if len(set(out)) != len(out):
+        raise ParameterError(f"{where}: {SPEED_AXIS} has a value twice")
+    return tuple(out)
+
+
 def _axis_values(name: str, values: Sequence, where: str) -> tuple:
     """Check and normalize the values of one axis."""
+    if name == SPEED_AXIS:
+        return _speed_values(values, where)
     if name == "name":
         raise ParameterError(f"{where}: the case name cannot be swept")
     if name == "theta":
@@ -383,9 +412,19 @@ class SweepSpec:
         return {axis.name: axis.values[i] for axis, i in zip(self.axes, index)}
 
     def point_case(self, flat: int) -> Case:
-        """The case of grid point ``flat``."""
+        """The case of grid point ``flat`` (at the point's rotor speed, if it is swept)."""
         settings = self.point_settings(flat)
-        return self.case.replace(**settings) if settings else self.case
+        speed = settings.pop(SPEED_AXIS, None)
+        case = self.case.replace(**settings) if settings else self.case
+        if speed is None:
+            return case
+        from ..analyses.campbell_diagram import at_speed
+
+        return at_speed(case, speed)
+
+    def point_speed(self, flat: int) -> float:
+        """Rotor speed ratio Ω/Ω₀ of grid point ``flat`` (1 unless swept) [-]."""
+        return float(self.point_settings(flat).get(SPEED_AXIS, 1.0))
 
     def to_dict(self) -> dict:
         """JSON-ready specification (with the package version)."""
@@ -474,6 +513,10 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         theta_values: tuple = ()
         theta_range = (start, stop)
         band, min_growth = _check_filters(band, min_growth)
+        if (band is not None or min_growth) and SPEED_AXIS in names:
+            raise ParameterError(f"--band and --min-growth are per rev of each point's own "
+                                 f"speed, which a {SPEED_AXIS} axis changes: give them "
+                                 f"without a {SPEED_AXIS} axis")
     else:
         theta_values = tuple(sorted(float(t) for t in (thetas if thetas is not None
                                                         else [0.0])))
@@ -736,15 +779,32 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
         index under ``"point"``.
     """
     if not spec.critical:
-        return eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
-                            spec.thetas)
-    out = []
-    for flat in spec.chunk_range(index):
-        record = critical_point(spec.point_case(flat), spec.theta_range, spec.band,
-                                spec.min_growth)
-        record["point"] = flat
-        out.append(record)
+        out = eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                           spec.thetas)
+    else:
+        out = []
+        for flat in spec.chunk_range(index):
+            record = critical_point(spec.point_case(flat), spec.theta_range, spec.band,
+                                    spec.min_growth)
+            record["point"] = flat
+            out.append(record)
+    for record in out:
+        _per_nominal_rev(record, spec.point_speed(record["point"]))
     return out
+
+
+_RATES = ("frequency", "decay_rate", "lag_frequency", "flap_frequency")
+
+
+def _per_nominal_rev(record: dict, speed: float) -> None:
+    """Frequencies and decay rates of a point at Ω = s Ω₀, computed per rev of Ω, made per
+    rev of Ω₀ (times s, :func:`hingeless.analyses.campbell_diagram.at_speed`); damping ratios
+    and θ_crit do not change."""
+    if speed == 1.0:
+        return
+    for key in _RATES:
+        if key in record:
+            record[key] = record[key] * speed
 
 
 def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
@@ -1131,7 +1191,9 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
         "spec_hash": spec.digest(),
         "spec": json.dumps(spec.to_dict(), sort_keys=True),
         "conventions_note": ("nondimensional: lengths / R, time / (1/Omega) (frequencies and"
-                             " decay rates per rev), angles in rad; see docs/sweeps.md"),
+                             " decay rates per rev), angles in rad; see docs/sweeps.md"
+                             + ("; with the rotor_speed axis, per rev of the case's nominal"
+                                " speed Omega_0" if SPEED_AXIS in swept else "")),
     }
 
 
