@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import eigh
 
-__all__ = ["BeamBlade", "Vibration", "uniform_blade", "sections_blade", "vibration"]
+__all__ = ["BeamBlade", "Vibration", "uniform_blade", "sections_blade", "vibration", "extrapolated"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -508,22 +508,29 @@ def vibration(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, ele
     M, G, K, direction, _ = matrices(blade, theta=theta, rotor_speed=rotor_speed,
                                      coupling=coupling, elements=elements, rotary=rotary)
     n = len(M)
+    # Jacobi scaling (the slope and torsion dofs differ from the deflections by orders of
+    # magnitude), then every mode of (K, M) by the divide-and-conquer solver.
+    scale = 1.0 / np.sqrt(np.diag(M))
+    M, G, K = (scale[:, None] * X * scale[None, :] for X in (M, G, K))
+    values, modes = eigh(K, M, driver="gvd")
     if np.max(np.abs(G), initial=0.0) <= 1e-14 * np.max(np.abs(K)):
-        values, vectors = eigh(K, M, subset_by_index=(0, count - 1))
-        omega = np.sqrt(values)
+        omega, vectors = np.sqrt(values[:count]), modes[:, :count]
     else:
-        # B ż = A z with z = (q, q̇), B = diag(K, M) symmetric positive definite and
-        # A = [[0, K], [−K, −G]] skew (G is): the roots s = iω have real ω, the eigenvalues
-        # of the Hermitian pencil (−iA, B), solved without forming M⁻¹K.
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = K
-        A[n:, :n] = -K
-        A[n:, n:] = -G
-        B = np.zeros((2 * n, 2 * n))
-        B[:n, :n] = K
-        B[n:, n:] = M
-        omega, full = eigh(-1j * A, B, subset_by_index=(n, n + count - 1))
-        vectors = full[:n]
+        # In the modal coordinates η of (K, M), with ξ = Ω_k η and the rates u = η̇:
+        # ξ̇ = diag(Ω_k) u, u̇ = −diag(Ω_k) ξ − Φᵀ G Φ u, a skew-symmetric system (G is skew),
+        # whose roots s = iω are the eigenvalues of the Hermitian matrix −i S.
+        natural = np.sqrt(values)
+        gyro = modes.T @ G @ modes
+        S = np.zeros((2 * n, 2 * n))
+        S[:n, n:] = np.diag(natural)
+        S[n:, :n] = -np.diag(natural)
+        S[n:, n:] = -gyro
+        roots, z = eigh(-1j * S)
+        positive = np.flatnonzero(roots > 0)[:count]
+        omega = roots[positive]
+        vectors = modes @ (z[:n, positive] / natural[:, None])
+    vectors = scale[:, None] * vectors
+    M = M / (scale[:, None] * scale[None, :])
     shares = []
     for vector in vectors.T:
         parts = [np.real(np.conj(vector[direction == d]) @ M[np.ix_(direction == d,
@@ -534,3 +541,14 @@ def vibration(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, ele
     labels = np.array(["lag", "flap", "torsion"])[np.argmax(shares, axis=1)]
     scale = rotor_speed if rotor_speed > 0 else 1.0
     return Vibration(frequency=omega / scale, label=labels, share=shares, dofs=n)
+
+
+def extrapolated(blade: BeamBlade, *, elements=(30, 60), **settings) -> Vibration:
+    """:func:`vibration` on two meshes, Richardson-extrapolated for the h⁴ convergence of the
+    elements: f = f₂ + (f₂ − f₁)/15 (the meshes must give the same mode order)."""
+    coarse, fine = (vibration(blade, elements=n, **settings) for n in elements)
+    if list(coarse.label) != list(fine.label):
+        raise ValueError("the two meshes order the modes differently: give more elements")
+    ratio = (elements[1] / elements[0]) ** 4
+    frequency = fine.frequency + (fine.frequency - coarse.frequency) / (ratio - 1)
+    return Vibration(frequency=frequency, label=fine.label, share=fine.share, dofs=fine.dofs)
