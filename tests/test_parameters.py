@@ -48,6 +48,8 @@ SEED_TABLE_2 = {
     "damping_flap": 0.0,
     "damping_lag": 0.0,
     "damping_torsion": 0.0,
+    "root_cutout": 0.0,
+    "sections": None,
 }
 
 
@@ -147,7 +149,10 @@ def test_blade_rejects_out_of_range(name, value):
     assert message.endswith(f"got {value!r}") or message.endswith(f"got {float(value)!r}")
 
 
-@pytest.mark.parametrize("name", BLADE_FIELDS)
+NUMBER_FIELDS = tuple(name for name in BLADE_FIELDS if name != "sections")
+
+
+@pytest.mark.parametrize("name", NUMBER_FIELDS)
 @pytest.mark.parametrize("value", BAD_NUMBERS, ids=repr)
 def test_blade_rejects_non_numbers_and_non_finite(name, value):
     with pytest.raises(ParameterError, match=rf"^{name} must be .*finite number") as info:
@@ -209,12 +214,13 @@ def test_blade_converts_numbers_to_float(value):
 
 def test_blade_accepts_int_for_every_float_field():
     # chord and gyration_radius lie strictly between 0 and 1: no integer is valid there
-    ints = {name: 1 for name in BLADE_FIELDS if name not in ("chord", "gyration_radius")}
+    ints = {name: 1 for name in NUMBER_FIELDS if name not in ("chord", "gyration_radius")}
     ints["precone"] = 0
+    ints["root_cutout"] = 0
     for name in ("damping_flap", "damping_lag", "damping_torsion"):  # 0 <= ζ < 1
         ints[name] = 0
     blade = Blade(**ints)
-    for name in BLADE_FIELDS:
+    for name in NUMBER_FIELDS:
         assert type(getattr(blade, name)) is float, name
 
 

@@ -9,11 +9,12 @@ module reads and checks them and nondimensionalizes them once into the
 :class:`Rotor` so that outputs can state them and convert back (docs/theory.md §1: lengths by
 R, time by 1/Ω, stiffnesses by m Ω² R⁴).
 
-Today the model is the uniform, untwisted blade clamped at the rotation axis with all
-section centres on the elastic axis. A table that asks for more (properties that vary along
-the span, pretwist, chordwise offsets, a root cutout) is read and checked, then refused with a
-one-line message naming the column and the station, rather than analysed as something it is
-not.
+A uniform table clamped at the axis becomes the scalar Blade of today (bit for bit); a
+table whose properties vary along the span, or a root cutout, becomes reference values (the
+r²-weighted means over the blade, so that the reference mass gives the flap inertia about the
+axis) and a :class:`hingeless.model.sections.Sections` table of ratios to them
+(docs/theory.md §16.1). Pretwist and chordwise offsets are read and checked, then refused
+with a one-line message naming the column and the station, until the model has them.
 """
 
 from __future__ import annotations
@@ -74,7 +75,8 @@ class Rotor:
     air_density : float
         Air density ρ [kg/m³].
     mass : float
-        Reference mass per unit length m, the blade's (uniform) mass per unit length [kg/m].
+        Reference mass per unit length m_ref: the blade's mass per unit length if uniform,
+        else its r²-weighted mean over the span [kg/m].
     lift_slope : float
         Lift-curve slope a, used with ρ, c, R and m for the Lock number [1/rad].
 
@@ -250,10 +252,10 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         raise ParameterError(f"{source}: [rotor] blades must be an integer from 1 to 20, "
                              f"got {blades!r}")
     radius = values["radius"]
-    if values.get("root_cutout", 0.0) != 0.0:
-        raise ParameterError(f"{source}: [rotor] root_cutout = {values['root_cutout']:g} m: a "
-                             "root cutout is not supported yet (the blade is clamped at the "
-                             "rotation axis); give 0")
+    cutout = values.get("root_cutout", 0.0)
+    if cutout > 0.5 * radius:
+        raise ParameterError(f"{source}: [rotor] root_cutout = {cutout:g} m must be at most "
+                             f"half the radius ({0.5 * radius:g} m)")
 
     if isinstance(sections, str):
         csv_path = Path(sections)
@@ -268,9 +270,10 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
     columns = _columns(table, where)
     r = columns["r"]
     span = 1e-6 * radius
-    if r[0] > span or r[-1] < radius - span:
-        raise ParameterError(f"{where}: the stations must cover the span from the root (0 m) "
-                             f"to the radius ({radius:g} m), got r = {r[0]:g} to {r[-1]:g} m")
+    if r[0] > cutout + span or abs(r[-1] - radius) > span:
+        raise ParameterError(f"{where}: the stations must cover the span from the root cutout "
+                             f"({cutout:g} m) to the radius ({radius:g} m), got r = {r[0]:g} to "
+                             f"{r[-1]:g} m")
     for k in range(len(r)):
         k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
                                                      "mass_radius_lag"))
@@ -294,6 +297,10 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                         "aero_offset": "an aerodynamic-centre offset"}[name]
                 raise ParameterError(f"{where}: {name} = {value:g} at station {k + 1}: "
                                      f"{what} is not supported yet; give 0")
+    if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
+               if name in columns and name != "r") or cutout > 0.0:
+        return _sectioned(data, columns, where, values, radius, speed, blades, cutout,
+                          damping)
     uniform = {name: _uniform(columns, name, where)
                for name in SECTION_COLUMNS if name in columns and name != "r"}
     mass = uniform["mass"]
@@ -321,6 +328,92 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         "trapeze_ratio": (uniform["tension_radius"] / k_m) ** 2,
         "gyration_ratio": uniform["mass_radius_flap"] / k2 if k2 > 0 else 0.0,
     }
+    settings.update(damping)
+    return settings, rotor
+
+
+def _is_uniform(values: list[float]) -> bool:
+    first = values[0]
+    return all(abs(v - first) <= _UNIFORM_TOLERANCE * max(abs(first), abs(v), 1e-300)
+               for v in values)
+
+
+def _lift_slope(data: dict) -> float:
+    value = data.get("lift_slope", 2.0 * math.pi)
+    return float(value) if isinstance(value, numbers.Real) else 2.0 * math.pi
+
+
+def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damping):
+    """Reference values and a Sections table of a nonuniform blade or one with a cutout.
+
+    The reference of each column is its r²-weighted mean over [cutout, R] (exact for the
+    piecewise-linear interpolant): m_ref gives the flap inertia I_b = m_ref (R³ − e³)/3,
+    c_ref is the thrust-weighted chord. Every column is divided by its reference; the mass
+    radii by the reference k_m, the tension radius by the reference k_A.
+    """
+    from .sections import Sections, weighted_mean
+
+    r = [value / radius for value in columns["r"]]
+    r[-1] = 1.0  # within 1e-6 R of the radius (checked)
+    e = cutout / radius
+
+    def mean(name):
+        return weighted_mean(r, columns[name], e)
+
+    reference = {name: mean(name) for name in ("mass", "flap_stiffness", "lag_stiffness",
+                                               "torsion_stiffness", "chord", "mass_radius",
+                                               "tension_radius")}
+    mass = reference["mass"]
+    lift_slope = _lift_slope(data)
+    rotor = Rotor(radius=radius, rotor_speed=speed, blades=blades,
+                  air_density=values["air_density"], mass=mass, lift_slope=lift_slope)
+    stiffness = rotor.reference_stiffness
+    chord, k_m, k_a = reference["chord"], reference["mass_radius"], reference["tension_radius"]
+    if chord >= radius:
+        raise ParameterError(f"{where}: the mean chord {chord:g} m must be smaller than the "
+                             f"radius {radius:g} m")
+
+    def ratio(name, scale):
+        return tuple(v / scale for v in columns[name])
+
+    table = {
+        "r": tuple(r),
+        "mass": ratio("mass", mass),
+        "flap_stiffness": ratio("flap_stiffness", reference["flap_stiffness"]),
+        "lag_stiffness": ratio("lag_stiffness", reference["lag_stiffness"]),
+        "torsion_stiffness": ratio("torsion_stiffness", reference["torsion_stiffness"]),
+        "chord": ratio("chord", chord),
+        "mass_radius": ratio("mass_radius", k_m),
+        "mass_radius_flap": ratio("mass_radius_flap", k_m),
+        "mass_radius_lag": ratio("mass_radius_lag", k_m),
+        "tension_radius": ratio("tension_radius", k_a) if k_a > 0 else (0.0,) * len(r),
+    }
+    for name in ("twist", "cg_offset", "aero_offset"):
+        if name in columns:
+            table[name] = tuple(columns[name]) if name == "twist" else ratio(name, radius)
+    try:
+        sections = Sections(**table)
+    except ParameterError as exc:
+        raise ParameterError(f"{where}: {str(exc).removeprefix('sections: ')}") from None
+    settings = {
+        "lambda_flap": reference["flap_stiffness"] / stiffness,
+        "lambda_lag": reference["lag_stiffness"] / stiffness,
+        "kappa": reference["torsion_stiffness"] / stiffness,
+        "precone": values.get("precone", 0.0),
+        "lock_number": 3.0 * rotor.air_density * lift_slope * chord * radius / mass,
+        "solidity": blades * chord / (math.pi * radius),
+        "chord": chord / radius,
+        "gyration_radius": k_m / radius,
+        "trapeze_ratio": (k_a / k_m) ** 2,
+        "gyration_ratio": 0.0,
+        "root_cutout": e,
+    }
+    if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
+               if name in columns and name != "r"):
+        settings["sections"] = sections
+    else:  # a uniform blade with a root cutout: the scalar blade, clamped at e
+        k1, k2 = columns["mass_radius_flap"][0], columns["mass_radius_lag"][0]
+        settings["gyration_ratio"] = k1 / k2 if k2 > 0 else 0.0
     settings.update(damping)
     return settings, rotor
 

@@ -19,6 +19,7 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -28,6 +29,7 @@ from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
 from .modes import ModeBasis, elastic_basis, rigid_basis
+from .sections import node_properties
 
 __all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
 
@@ -107,6 +109,10 @@ class BladeEquations:
     rigid_frequencies : tuple of float, optional
         (flap, lag) rotating frequencies at θ = 0 of the rigid-blade model [per rev]; used
         only when ``options.model == "rigid"`` and the blade does not set them.
+    nodes : int, optional
+        Gauss–Legendre nodes of the elastic blade's span quadrature (default
+        :func:`hingeless.model.modes.default_nodes`, 16 + 4N); more for convergence studies of
+        a section table with kinks or steps (docs/theory.md §16.3) [-].
 
     Attributes
     ----------
@@ -120,12 +126,25 @@ class BladeEquations:
         ``"V1"``, ..., ``"W1"``, ..., ``"PHI1"``, ... (``"zeta"``, ``"beta"`` for the rigid blade).
     """
 
-    def __init__(self, blade, options, rigid_frequencies=None):
+    def __init__(self, blade, options, rigid_frequencies=None, nodes=None):
         self.blade = blade
         self.options = options
         self.rigid = options.model == "rigid"
+        sections = getattr(blade, "sections", None)
+        cutout = float(getattr(blade, "root_cutout", 0.0))
+        self.sectioned = sections is not None
+        if self.rigid and (self.sectioned or cutout > 0.0):
+            raise ParameterError("model='rigid' takes the uniform blade clamped at the axis: "
+                                 "a section table or a root_cutout needs model='elastic'")
+        if self.sectioned and (sections.has_offsets or sections.has_twist):
+            name = "twist" if sections.has_twist else (
+                "cg_offset" if any(v != 0.0 for v in sections.cg_offset) else "aero_offset")
+            raise ParameterError(f"sections: {name} is not supported yet; give 0")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
+        elif cutout > 0.0 or nodes is not None:
+            self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"),
+                                       nodes=nodes, root=cutout)
         else:
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"))
         basis = self.basis
@@ -158,10 +177,34 @@ class BladeEquations:
         self.cos_precone = float(np.cos(blade.precone))
         self.sin_precone = float(np.sin(blade.precone))
         x = basis.x
-        self.tension_base = self.cos_precone**2 * 0.5 * (1.0 - x * x)
+        # Spanwise properties at the nodes (docs/theory.md §16.1); None: the uniform blade,
+        # whose residual is then bit for bit the one without this section.
+        self._mass = None
+        self._lift_reference = None
+        props = node_properties(blade, x) if self.sectioned else None
+        self.properties = props
+        if props is None:
+            self.tension_base = self.cos_precone**2 * 0.5 * (1.0 - x * x)
+        else:
+            # c_p² ∫_x^1 m ξ dξ: the centrifugal tension of the whole outboard mass.
+            self._mass = props.mass
+            self.tension_base = self.cos_precone**2 * ((props.mass * x) @ self._to_tip)
         self.aero = SectionCoefficients.from_blade(blade, options.aero)
+        if props is not None:
+            self._lift_reference = self.aero.lift_factor
+            self.aero = dataclasses.replace(self.aero,
+                                            lift_factor=self.aero.lift_factor * props.chord,
+                                            semichord=self.aero.semichord * props.chord)
         self.has_aero = blade.lock_number > 0.0
         self.thrust_factor = THRUST_FACTOR[options.inflow]
+        # Blade-element thrust of the undeformed blade (docs/theory.md §16.2):
+        # C_T = (σa/2)(k θ₇₅ − k_λ λ), k = k₀ 3∫c̄x², k_λ = ∫c̄x over [e, 1].
+        self.inflow_factor = 0.5
+        if props is not None or cutout > 0.0:
+            chord = 1.0 if props is None else props.chord
+            self.thrust_factor = self.thrust_factor * 3.0 * float(
+                basis.weights @ (chord * x * x))
+            self.inflow_factor = float(basis.weights @ (chord * x))
         self.solidity = float(blade.solidity)
         self.lift_slope = float(blade.lift_slope)
         self.coupling = float(blade.coupling)
@@ -186,21 +229,44 @@ class BladeEquations:
             self.stiff_lag = float(blade.lambda_lag)
             mu2 = blade.gyration_radius**2
             r2 = blade.gyration_ratio**2
-            self.polar_inertia = mu2
-            self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
-            self.torsion_stiffness = blade.kappa + blade.trapeze_ratio * mu2 * self.tension_base
+            if props is None:
+                self.polar_inertia = mu2
+                self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
+                self.torsion_stiffness = (blade.kappa
+                                          + blade.trapeze_ratio * mu2 * self.tension_base)
+            else:
+                self.polar_inertia = props.polar_inertia
+                self.propeller = props.inertia_difference * self.cos_precone**2
+                self.torsion_stiffness = (props.torsion_stiffness
+                                          + props.tension_radius_squared * self.tension_base)
 
         # Compliance constants of the bending model (see _bending).
-        self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+        if props is None:
+            self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+        else:
+            self._inv_flap = 1.0 / props.flap_stiffness
+            self._inv_lag = 1.0 / props.lag_stiffness
 
         # Structural mass of each coordinate (diagonal: the shapes are orthonormal), used for
-        # kinetic-energy fractions of eigenvectors.
+        # kinetic-energy fractions of eigenvectors. With a section table the structural mass
+        # matrix ∫m ψ_i ψ_j is full (structural_mass_matrix); its diagonal stands in.
         if self.rigid:
             self.structural_mass = np.full(self.size, 1.0 / 3.0)
-        else:
+        elif props is None:
             self.structural_mass = np.concatenate(
                 [np.ones(2 * self.nb), np.full(self.nt, self.polar_inertia)]
             )
+        else:
+            wt = basis.weights
+            bending = (basis.shape * (props.mass * wt)) @ basis.shape.T
+            torsion = (basis.twist * (props.polar_inertia * wt)) @ basis.twist.T
+            matrix = np.zeros((self.size, self.size))
+            nb2 = 2 * self.nb
+            matrix[:self.nb, :self.nb] = bending
+            matrix[self.nb:nb2, self.nb:nb2] = bending
+            matrix[nb2:, nb2:] = torsion
+            self.structural_mass_matrix = matrix
+            self.structural_mass = np.diag(matrix).copy()
 
         # Structural damping C_s (docs/theory.md §9.1), stored transposed so that its
         # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
@@ -458,9 +524,14 @@ class BladeEquations:
         # force whose integral to the tip is the tension.
         lag_force = vdd - v + (2.0 * c) * ud - (2.0 * s) * wd
         flap_force = wdd + (2.0 * s) * vd + (s * c) * (x + u) - (s * s) * w
-        tip_terms = [w]  # tension: c²(1−x²)/2 − cs∫w + 2c∫v̇ + ∫(aerodynamic axial load)
+        mass = self._mass
+        # tension: c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(aerodynamic axial load)
+        tip_terms = [w if mass is None else mass * w]
         if moving:
-            tip_terms.append(vd)
+            tip_terms.append(vd if mass is None else mass * vd)
+        if mass is not None:  # a nonuniform blade: m(x) a (docs/theory.md §16.1)
+            lag_force = mass * lag_force
+            flap_force = mass * flap_force
 
         if nt:
             phi, phi1 = fields["twist"]
@@ -560,6 +631,9 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
+        if self.inflow_factor != 0.5:
+            return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
+                                   self.thrust_factor, inflow_factor=self.inflow_factor)
         return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
                                self.thrust_factor)
 
@@ -567,6 +641,9 @@ class BladeEquations:
         """Closed-form inflow of the undeformed blade at pitch θ [ΩR] (0 in vacuo)."""
         if not self.has_aero:
             return 0.0
+        if self.inflow_factor != 0.5:
+            return float(uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope,
+                                        self.thrust_factor, inflow_factor=self.inflow_factor))
         return float(
             uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope, self.thrust_factor)
         )
@@ -591,7 +668,7 @@ class BladeEquations:
         k = np.asarray(self.thrust_factor)
         if self.nt:
             rows[:, 2 * nb:n] = -0.5 * (sa * k)[..., None] * self.basis.twist_75
-        rows[:, n] = 4.0 * np.abs(inflow) + 0.25 * sa
+        rows[:, n] = 4.0 * np.abs(inflow) + (0.5 * self.inflow_factor) * sa
         return rows, -0.5 * sa * k
 
     def static_residual(self, q, theta, inflow):
@@ -604,7 +681,8 @@ class BladeEquations:
         """(σa/2)(6/γ): C_T per ∫₀¹f_Z dx (loads in mΩ²R) [-]; 0 in vacuo."""
         if not self.has_aero:
             return 0.0
-        return 3.0 * self.solidity * self.lift_slope / (6.0 * self.aero.lift_factor)
+        lift = self.aero.lift_factor if self._lift_reference is None else self._lift_reference
+        return 3.0 * self.solidity * self.lift_slope / (6.0 * lift)
 
     def thrust_coefficient(self, q, qd=None, qdd=None, *, theta, inflow):
         """Strip-theory thrust coefficient C_T = (σa/2)(6/γ)∫₀¹f_Z dx of the residual's

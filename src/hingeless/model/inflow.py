@@ -19,8 +19,9 @@ THRUST_FACTOR = {"momentum": 1.0 / 3.0, "seed": 3.0 / 8.0}
 INFLOW_MODELS = tuple(THRUST_FACTOR)
 
 
-def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor: float):
-    """Momentum balance :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - \\lambda/2)`.
+def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor: float,
+                    inflow_factor: float = 0.5):
+    """Momentum balance :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - k_\\lambda\\lambda)`.
 
     Parameters
     ----------
@@ -30,6 +31,8 @@ def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor
         :math:`\\theta + \\phi(0.75)` [rad].
     solidity, lift_slope, factor : float
         σ [-], a [1/rad], k [-].
+    inflow_factor : float, default 0.5
+        k_λ = ∫c̄x dx, ½ for the uniform blade clamped at the axis (docs/theory.md §16.2) [-].
 
     Returns
     -------
@@ -38,11 +41,12 @@ def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor
         written as sqrt(λ²)), so complex-step derivatives hold.
     """
     return 2.0 * inflow * np.sqrt(inflow * inflow) - 0.5 * solidity * lift_slope * (
-        factor * pitch_75 - 0.5 * inflow
+        factor * pitch_75 - inflow_factor * inflow
     )
 
 
-def uniform_inflow(pitch_75, solidity: float, lift_slope: float, factor: float = 1.0 / 3.0):
+def uniform_inflow(pitch_75, solidity: float, lift_slope: float, factor: float = 1.0 / 3.0,
+                   inflow_factor: float = 0.5):
     """Closed-form root of :func:`inflow_residual`.
 
     Parameters
@@ -60,6 +64,12 @@ def uniform_inflow(pitch_75, solidity: float, lift_slope: float, factor: float =
         64/(3σa), i.e. 32/(3πσ) for a = 2π; with k = 3/8 it is 12/(πσ), the seed's.
     """
     pitch_75 = np.asarray(pitch_75, dtype=float)
+    if inflow_factor != 0.5:
+        # 2λ² + Aλ − B = 0 with A = σa k_λ/2, B = σa k|θ₇₅|/2.
+        a_term = 0.5 * solidity * lift_slope * inflow_factor
+        b_term = 0.5 * solidity * lift_slope * factor * np.abs(pitch_75)
+        return np.sign(pitch_75) * 0.25 * a_term * (
+            np.sqrt(1.0 + 8.0 * b_term / (a_term * a_term)) - 1.0)
     scale = solidity * lift_slope / 16.0
     return np.sign(pitch_75) * scale * (
         np.sqrt(1.0 + 64.0 * factor * np.abs(pitch_75) / (solidity * lift_slope)) - 1.0

@@ -265,7 +265,8 @@ def _freeze(**arrays):
 
 
 @functools.lru_cache(maxsize=64)
-def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None) -> ModeBasis:
+def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
+                  root: float = 0.0) -> ModeBasis:
     """Galerkin basis of ``count`` cantilever bending modes per direction and torsion modes.
 
     Parameters
@@ -276,20 +277,41 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None) ->
         Include N torsion modes (False: torsionally rigid blade, φ ≡ 0).
     nodes : int, optional
         Quadrature nodes (default :func:`default_nodes`).
+    root : float, default 0
+        Radius e of the clamped root from the rotation axis (root cutout), 0 <= e < 0.75
+        [R]. The shapes are those of the cantilever of length L = 1 - e clamped at x = e,
+        ψ_j((x - e)/L)/√L and ϑ_j((x - e)/L)/√L, so that they stay orthonormal on [e, 1];
+        the nodes, weights and integration matrices are mapped onto [e, 1]
+        (docs/theory.md §16.2).
 
     Returns
     -------
     ModeBasis
+        ``x`` is the radius from the rotation axis [R]; derivatives are in x.
     """
     count = _check_modes(count)
     nodes = default_nodes(count) if nodes is None else int(nodes)
+    root = float(root)
+    if not 0.0 <= root < 0.75:
+        raise ParameterError(f"root must be >= 0 and < 0.75 (fraction of R), got {root!r}")
     x, weights, from_root = quadrature(nodes)
     shape, slope, curvature = bending_shapes(x, count)
     n_twist = count if torsion else 0
     twist, twist_slope = torsion_shapes(x, n_twist)
     tip = bending_shapes(np.array([1.0]), count)[0][:, 0]
     tip_twist = torsion_shapes(np.array([1.0]), n_twist)[0][:, 0]
-    twist_75 = torsion_shapes(np.array([0.75]), n_twist)[0][:, 0]
+    twist_75 = torsion_shapes(np.array([(0.75 - root) / (1.0 - root)]), n_twist)[0][:, 0]
+    if root > 0.0:
+        # x = e + L ξ: d/dx = (1/L) d/dξ, dx = L dξ; the factor 1/√L keeps ∫_e^1 ψ_i ψ_j = δ_ij.
+        length = 1.0 - root
+        scale = 1.0 / np.sqrt(length)
+        x = root + length * x
+        weights = length * weights
+        from_root = length * from_root
+        shape, slope, curvature = (scale * shape, scale / length * slope,
+                                   scale / length**2 * curvature)
+        twist, twist_slope = scale * twist, scale / length * twist_slope
+        tip, tip_twist, twist_75 = scale * tip, scale * tip_twist, scale * twist_75
     to_tip = weights[None, :] - from_root
     return ModeBasis(
         kind="elastic",

@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from hingeless.model.dimensional import Rotor, read_dimensional_blade
+from hingeless.model.sections import Sections
 from hingeless.errors import CaseFileError, ParameterError
 
 __all__ = [
@@ -248,6 +249,14 @@ class Blade:
         Structural (viscous) damping ratios ζ of the in-vacuo modes at θ = 0 and the
         nominal speed, by direction: each mode gets the ratio of the direction with the
         largest share of its kinetic energy (docs/theory.md §9.1); must be >= 0 and < 1 [-].
+    root_cutout : float, default 0.0
+        Radius e of the clamped root from the rotation axis divided by R; the blade spans
+        [e, 1]; must be >= 0 and <= 0.5 (docs/theory.md §16.2) [-].
+    sections : Sections or mapping or None, default None
+        Spanwise distributions of a nonuniform blade relative to the reference values
+        above (:class:`hingeless.model.sections.Sections`); None is the uniform blade.
+        With a table, ``gyration_ratio`` must be 0: the table's mass radii give the
+        propeller moment (docs/theory.md §16.1) [-].
 
     Raises
     ------
@@ -284,10 +293,36 @@ class Blade:
     damping_flap: float = 0.0
     damping_lag: float = 0.0
     damping_torsion: float = 0.0
+    root_cutout: float = 0.0
+    sections: Sections | None = None
 
     def __post_init__(self) -> None:
         for name, rule in _BLADE_RULES.items():
             object.__setattr__(self, name, _real(name, getattr(self, name), **rule))
+        table = self.sections
+        if table is None:
+            return
+        if isinstance(table, Mapping):
+            unknown = [key for key in table if key not in _SECTION_FIELDS]
+            if unknown:
+                raise ParameterError(f"sections: unknown column {unknown[0]!r}; columns are "
+                                     + ", ".join(_SECTION_FIELDS))
+            missing = [key for key in _SECTION_FIELDS[:10] if key not in table]
+            if missing:
+                raise ParameterError(f"sections: missing column {missing[0]!r}")
+            table = Sections(**table)
+            object.__setattr__(self, "sections", table)
+        elif not isinstance(table, Sections):
+            raise ParameterError("sections must be a Sections table, a mapping of its "
+                                 f"columns or None, got {type(table).__name__}")
+        if table.r[0] > self.root_cutout + 1e-9:
+            raise ParameterError(f"sections: the stations must cover the span from the root "
+                                 f"cutout ({self.root_cutout:g}) to the tip, got r = "
+                                 f"{table.r[0]:g} at station 1")
+        if self.gyration_ratio != 0.0:
+            raise ParameterError("gyration_ratio must be 0 with a section table (its "
+                                 "mass_radius_flap and mass_radius_lag give the propeller "
+                                 f"moment), got {self.gyration_ratio:g}")
 
 
 _BLADE_RULES: dict[str, dict[str, Any]] = {
@@ -312,7 +347,9 @@ _BLADE_RULES: dict[str, dict[str, Any]] = {
     "damping_flap": dict(minimum=0.0, maximum=1.0, max_open=True),
     "damping_lag": dict(minimum=0.0, maximum=1.0, max_open=True),
     "damping_torsion": dict(minimum=0.0, maximum=1.0, max_open=True),
+    "root_cutout": dict(minimum=0.0, maximum=0.5),
 }
+_SECTION_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Sections))
 
 
 # --------------------------------------------------------------------------- Options
@@ -557,9 +594,12 @@ class Case:
         str
             TOML text with one top-level key per parameter [-].
         """
-        lines = []
+        lines, table = [], None
         for key, value in self.to_dict().items():
             if value is None:
+                continue
+            if key == "sections":
+                table = value
                 continue
             if isinstance(value, str):
                 text = _toml_string(value)
@@ -568,6 +608,11 @@ class Case:
             else:
                 text = str(value)
             lines.append(f"{key} = {text}")
+        if table is not None:
+            lines.append("")
+            lines.append("[sections]")
+            for key, column in table.items():
+                lines.append(f"{key} = [" + ", ".join(repr(float(v)) for v in column) + "]")
         return "\n".join(lines) + "\n"
 
 
@@ -686,7 +731,7 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
 
     known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
     rotor = None
-    if "rotor" in data or "sections" in data:
+    if "rotor" in data:
         derived = [key for key in data if key in _DIMENSIONAL_BLADE_KEYS]
         if derived:
             raise CaseFileError(
@@ -700,6 +745,11 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         if key == "sweep":
             if not isinstance(value, dict):
                 raise CaseFileError(f"{path}: 'sweep' must be a table [sweep], got {_show(value)}")
+        elif key == "sections" and rotor is None:
+            if not isinstance(value, dict):
+                raise CaseFileError(
+                    f"{path}: a nondimensional 'sections' must be a table [sections] of "
+                    "ratios to the reference values (a CSV file needs a [rotor] table)")
         elif isinstance(value, dict):
             raise CaseFileError(
                 f"{path}: unknown table [{key}]; the tables allowed are [sweep], and "
@@ -728,7 +778,7 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
 #: Blade fields that a dimensional case file derives from its [rotor] and [sections] tables.
 _DIMENSIONAL_BLADE_KEYS = ("lambda_flap", "lambda_lag", "kappa", "precone", "lock_number",
                            "solidity", "chord", "gyration_radius", "trapeze_ratio",
-                           "gyration_ratio")
+                           "gyration_ratio", "root_cutout")
 
 
 def load_case(spec: str | os.PathLike[str]) -> Case:
