@@ -13,8 +13,9 @@ A uniform table clamped at the axis becomes the scalar Blade of today (bit for b
 table whose properties vary along the span, or a root cutout, becomes reference values (the
 r²-weighted means over the blade, so that the reference mass gives the flap inertia about the
 axis) and a :class:`hingeless.model.sections.Sections` table of ratios to them
-(docs/theory.md §16.1). Pretwist and chordwise offsets are read and checked, then refused
-with a one-line message naming the column and the station, until the model has them.
+(docs/theory.md §16.1); chordwise offsets go into the table too (§16.4–16.5). Pretwist is
+read and checked, then refused with a one-line message naming the column and the station,
+until the model has it.
 """
 
 from __future__ import annotations
@@ -290,15 +291,21 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         if k_m > columns["chord"][k]:
             raise ParameterError(f"{where}: at station {k + 1} mass_radius {k_m:g} m exceeds "
                                  f"the chord {columns['chord'][k]:g} m")
-    for name in ("twist", "cg_offset", "aero_offset"):
-        for k, value in enumerate(columns.get(name, ())):
-            if value != 0.0:
-                what = {"twist": "pretwist", "cg_offset": "a centre-of-mass offset",
-                        "aero_offset": "an aerodynamic-centre offset"}[name]
-                raise ParameterError(f"{where}: {name} = {value:g} at station {k + 1}: "
-                                     f"{what} is not supported yet; give 0")
+    for k, value in enumerate(columns.get("twist", ())):
+        if value != 0.0:
+            raise ParameterError(f"{where}: twist = {value:g} at station {k + 1}: pretwist is "
+                                 "not supported yet; give 0")
+    for k, value in enumerate(columns.get("cg_offset", ())):
+        k2 = columns["mass_radius_lag"][k]
+        if abs(value) > k2 * (1.0 + _GYRATION_TOLERANCE):
+            raise ParameterError(
+                f"{where}: at station {k + 1} |cg_offset| = {abs(value):g} m exceeds "
+                f"mass_radius_lag = {k2:g} m (the radius about the elastic axis contains the "
+                "offset's share: k_m2² >= cg_offset²)")
+    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset")
+                  for v in columns.get(name, ()))
     if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
-               if name in columns and name != "r") or cutout > 0.0:
+               if name in columns and name != "r") or cutout > 0.0 or offsets:
         return _sectioned(data, columns, where, values, radius, speed, blades, cutout,
                           damping)
     uniform = {name: _uniform(columns, name, where)
@@ -351,6 +358,8 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
     c_ref is the thrust-weighted chord. Every column is divided by its reference; the mass
     radii by the reference k_m, the tension radius by the reference k_A.
     """
+    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset")
+                  for v in columns.get(name, ()))
     from .sections import Sections, weighted_mean
 
     r = [value / radius for value in columns["r"]]
@@ -408,8 +417,8 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
         "gyration_ratio": 0.0,
         "root_cutout": e,
     }
-    if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
-               if name in columns and name != "r"):
+    if offsets or not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
+                          if name in columns and name != "r"):
         settings["sections"] = sections
     else:  # a uniform blade with a root cutout: the scalar blade, clamped at e
         k1, k2 = columns["mass_radius_flap"][0], columns["mass_radius_lag"][0]

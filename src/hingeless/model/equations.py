@@ -136,10 +136,8 @@ class BladeEquations:
         if self.rigid and (self.sectioned or cutout > 0.0):
             raise ParameterError("model='rigid' takes the uniform blade clamped at the axis: "
                                  "a section table or a root_cutout needs model='elastic'")
-        if self.sectioned and (sections.has_offsets or sections.has_twist):
-            name = "twist" if sections.has_twist else (
-                "cg_offset" if any(v != 0.0 for v in sections.cg_offset) else "aero_offset")
-            raise ParameterError(f"sections: {name} is not supported yet; give 0")
+        if self.sectioned and sections.has_twist:
+            raise ParameterError("sections: twist is not supported yet; give 0")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
         elif cutout > 0.0 or nodes is not None:
@@ -181,6 +179,8 @@ class BladeEquations:
         # whose residual is then bit for bit the one without this section.
         self._mass = None
         self._lift_reference = None
+        self._offset = None  # m x_I: the first mass moment about the elastic axis
+        self._aero_offset = None  # x_A: the aerodynamic centre ahead of the elastic axis
         props = node_properties(blade, x) if self.sectioned else None
         self.properties = props
         if props is None:
@@ -189,6 +189,10 @@ class BladeEquations:
             # c_p² ∫_x^1 m ξ dξ: the centrifugal tension of the whole outboard mass.
             self._mass = props.mass
             self.tension_base = self.cos_precone**2 * ((props.mass * x) @ self._to_tip)
+            if np.any(props.cg_offset != 0.0):
+                self._offset = props.mass * props.cg_offset
+            if np.any(props.aero_offset != 0.0):
+                self._aero_offset = props.aero_offset
         self.aero = SectionCoefficients.from_blade(blade, options.aero)
         if props is not None:
             self._lift_reference = self.aero.lift_factor
@@ -540,6 +544,43 @@ class BladeEquations:
         else:
             phi = phid = phidd = zero
 
+        # The centre of mass x_I ahead of the elastic axis along the pitched chord e₂: the
+        # virtual work m x_I (A₂·δr + a·δe₂) to first order in the deflections
+        # (docs/theory.md §16.4); a is the elastic axis's acceleration, A₂ that of e₂.
+        offset = self._offset
+        offset_slopes = offset_torque = None
+        offset_precone = offset is not None and np.any(s != 0.0)
+        if offset is not None:
+            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+            sp, cp = pitch_sin_cos
+            a_x = (s * c) * w - (c * c) * x
+            a_y = vdd - v
+            a_z = wdd + (s * c) * x - (s * s) * w
+            chord_x = -(v1 * cp + w1 * sp)  # e₂·x̂ of the deflected section
+            along_y = -cp
+            along_z = (c * s) * chord_x - (s * s) * sp
+            if moving:
+                a_x = a_x - (2.0 * c) * vd
+                a_y = a_y - (2.0 * s) * wd
+                a_z = a_z + (2.0 * s) * vd
+                along_y = along_y - (2.0 * c) * (vd1 * cp + wd1 * sp) - (2.0 * s) * (cp * phid)
+                if nt:  # the rate of e₂·x̂ through the twist rate
+                    along_y = along_y + (2.0 * c) * ((v1 * sp - w1 * cp) * phid)
+                along_z = along_z - (2.0 * s) * (sp * phid)
+            if accelerating and nt:
+                along_y = along_y - sp * phidd
+                along_z = along_z + cp * phidd
+            lag_force = lag_force + offset * along_y
+            flap_force = flap_force + offset * along_z
+            offset_slopes = [-(offset * cp) * a_x, -(offset * sp) * a_x]
+            if nt:
+                offset_torque = offset * (a_x * (v1 * sp - w1 * cp) - a_y * sp + a_z * cp)
+            if offset_precone:
+                # The second-order orientation of e₂ under precone: g = s c m x_I x.
+                precone_load = (s * c) * (offset * x)
+                offset_slopes[0] = offset_slopes[0] - (precone_load * cp) * w1
+                offset_slopes[1] = offset_slopes[1] - (precone_load * sp) * w1
+
         moment_aero = zero
         thrust_integral = zero
         if aero:
@@ -560,10 +601,19 @@ class BladeEquations:
                 normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
             else:
                 spin_rate = tangential_rate = normal_rate = zero
+            aero_offset = self._aero_offset
+            if aero_offset is not None:
+                # The loads act at the aerodynamic centre, x_A ahead of the elastic axis,
+                # which moves normally by x_A ω₁ (docs/theory.md §16.5).
+                normal = normal + aero_offset * spin
+                if self.aero.apparent_mass:
+                    normal_rate = normal_rate + aero_offset * spin_rate
             f_lag, f_flap, moment_aero = section_loads(
                 self.aero, tangential, normal, tangential_rate, normal_rate,
                 pitch, pitch_rate, spin, spin_rate,
             )
+            if aero_offset is not None:  # the normal force's moment about the elastic axis
+                moment_aero = moment_aero + aero_offset * (f_flap - pitch * f_lag)
             # A follower load on the section frame e₂′ = (−v′, 1 − v′²/2, −v′w′),
             # e₃′ = (−w′, 0, 1 − w′²/2), working through δr = (δu, δv, δw).
             lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
@@ -575,10 +625,13 @@ class BladeEquations:
                 shaft_load = s * axial_load + c * (f_flap * (1.0 - 0.5 * w1 * w1)
                                                    - f_lag * v1 * w1)
                 thrust_integral = times(shaft_load, self._span_integral)
-            if self.aero.chordwise:
+            if self.aero.chordwise or self._aero_offset is not None:
                 # The pitching moment also works through the rotation about the span that
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
                 tip_terms.append(moment_aero)
+        if offset_precone:  # the offset's tension and its moment-to-tip (§16.4)
+            tip_terms.append(offset * sp)
+            tip_terms.append(precone_load * cp)
 
         to_tip = iter(integrals(tip_terms, self._to_tip))
         tension = self.tension_base - (c * s) * next(to_tip)
@@ -586,11 +639,21 @@ class BladeEquations:
             tension = tension + (2.0 * c) * next(to_tip)
         if aero:
             tension = tension + next(to_tip)
-        lag_slope_term, flap_slope_term = tension * v1, tension * w1
-        if aero and self.aero.chordwise:
+        moment_to_tip = None
+        if aero and (self.aero.chordwise or self._aero_offset is not None):
             moment_to_tip = next(to_tip)
+        if offset_precone:
+            tension = tension - (c * s) * next(to_tip)
+            offset_moment = next(to_tip)
+            moment_to_tip = -offset_moment if moment_to_tip is None else (
+                moment_to_tip - offset_moment)
+        lag_slope_term, flap_slope_term = tension * v1, tension * w1
+        if moment_to_tip is not None:
             lag_slope_term = lag_slope_term - moment_to_tip * w2
             flap_slope_term = flap_slope_term + moment_to_tip * v2
+        if offset_slopes is not None:
+            lag_slope_term = lag_slope_term + offset_slopes[0]
+            flap_slope_term = flap_slope_term + offset_slopes[1]
 
         def project(*parts):
             # Σ_k parts[k] @ projection block k; parts of one row broadcast over the batch.
@@ -607,7 +670,8 @@ class BladeEquations:
                                          project(flap_force, flap_slope_term) + moment_flap])
             return (rows, thrust_integral) if thrust else rows
 
-        pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+        if offset is None:
+            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
         if self._axes:
             # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
             axes_angle = self.coupling * theta + (phi if nt else 0.0)
@@ -622,6 +686,8 @@ class BladeEquations:
             torque = self.propeller * ss * cs + energy_rate - moment_aero
             if accelerating:
                 torque = torque + self.polar_inertia * phidd
+            if offset_torque is not None:
+                torque = torque + offset_torque
             rows.append(times(torque, self._twist_projection[:ng])
                         + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
         rows = self._damped(fields, rows)

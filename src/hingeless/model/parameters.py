@@ -319,6 +319,12 @@ class Blade:
             raise ParameterError(f"sections: the stations must cover the span from the root "
                                  f"cutout ({self.root_cutout:g}) to the tip, got r = "
                                  f"{table.r[0]:g} at station 1")
+        for k, (offset, k2) in enumerate(zip(table.cg_offset, table.mass_radius_lag)):
+            if abs(offset) > self.gyration_radius * k2 * (1.0 + 1e-6):
+                raise ParameterError(
+                    f"sections: at station {k + 1} |cg_offset| = {abs(offset):g} exceeds the "
+                    f"mass radius about the normal, {self.gyration_radius * k2:g} (k_m2 about "
+                    "the elastic axis contains the offset's share: k_m2² >= cg_offset²)")
         if self.gyration_ratio != 0.0:
             raise ParameterError("gyration_ratio must be 0 with a section table (its "
                                  "mass_radius_flap and mass_radius_lag give the propeller "

@@ -1,0 +1,217 @@
+"""Chordwise offsets: the centre of mass and the aerodynamic centre ahead of the elastic
+axis (issue 8 item 2; docs/theory.md §16.4–16.5).
+
+References: closed forms in limits, with every modal integral computed independently here
+by adaptive quadrature of the textbook cantilever shape cosh βx − cos βx − α(sinh βx − sin βx)
+and of √2 sin γx — the two-mode flap–torsion system in vacuo at θ = 0 (inertial coupling
+m x_I ∫ψϑ, centrifugal coupling m x_I ∫xψ′ϑ), the aerodynamic stiffness and damping of the
+lift acting x_A ahead of the elastic axis with the three-quarter-chord point moving with it;
+the potential and gyroscopic structure of the in-vacuo equations; zero offsets → today.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import scipy.integrate
+import scipy.linalg
+
+import hingeless as h
+from hingeless.errors import ParameterError
+from hingeless.model.equations import BladeEquations
+from hingeless.model.parameters import Blade, Options, load_case
+
+from test_nonuniform import tapered_sections, uniform_sections
+
+BETA1 = 1.875104068711961
+GAMMA1 = math.pi / 2
+
+
+def bending(x, beta=BETA1):
+    alpha = (math.sinh(beta) - math.sin(beta)) / (math.cosh(beta) + math.cos(beta))
+    return (math.cosh(beta * x) - math.cos(beta * x)
+            - alpha * (math.sinh(beta * x) - math.sin(beta * x)))
+
+
+def bending_slope(x, beta=BETA1):
+    alpha = (math.sinh(beta) - math.sin(beta)) / (math.cosh(beta) + math.cos(beta))
+    return beta * (math.sinh(beta * x) + math.sin(beta * x)
+                   - alpha * (math.cosh(beta * x) - math.cos(beta * x)))
+
+
+def torsion(x, gamma=GAMMA1):
+    return math.sqrt(2.0) * math.sin(gamma * x)
+
+
+def quad(f):
+    return scipy.integrate.quad(f, 0.0, 1.0, epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+
+
+NORM = math.sqrt(quad(lambda x: bending(x) ** 2))  # ∫ψ² = 1 after division
+
+
+def offset_sections(cg=0.0, aero=0.0, base=None):
+    base = uniform_sections() if base is None else base
+    n = len(base.r)
+    return dataclasses.replace(base, cg_offset=(cg,) * n, aero_offset=(aero,) * n)
+
+
+def test_zero_offsets_are_today():
+    blade = Blade(precone=0.05, sections=uniform_sections())
+    with_zeros = dataclasses.replace(blade, sections=offset_sections(0.0, 0.0))
+    a = BladeEquations(blade, Options(modes=3))
+    b = BladeEquations(with_zeros, Options(modes=3))
+    q = 0.02 * np.random.default_rng(5).normal(size=a.size)
+    la, lb = a.linearization(q[None], 0.2, 0.05), b.linearization(q[None], 0.2, 0.05)
+    for name in ("residual", "stiffness", "damping", "mass"):
+        np.testing.assert_array_equal(getattr(lb, name), getattr(la, name), err_msg=name)
+
+
+def test_two_mode_flap_torsion_in_vacuo_closed_form():
+    # N = 1, θ = 0, no precone, in vacuo: lag decouples and (W1, Φ1) obey
+    #   [1, x_I J; x_I J, μ²] s² + [Λ1β⁴ + S_w, x_I P; x_I P, κγ² + μ²((k_A/k_m)² S_φ + p)] = 0
+    # with J = ∫ψϑ, P = ∫xψ′ϑ, S_w = ∫(1−x²)/2 ψ′², S_φ = ∫(1−x²)/2 ϑ′², p = 1 − 2k_m1².
+    xi = 0.004
+    k1 = 0.3  # k_m1/k_m
+    table = dataclasses.replace(offset_sections(cg=xi), mass_radius_flap=(k1, k1),
+                                mass_radius_lag=(math.sqrt(1 - k1**2),) * 2)
+    blade = Blade(lock_number=0.0, sections=table)
+    eqs = BladeEquations(blade, Options(modes=1))
+    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+    J = quad(lambda x: bending(x) * torsion(x)) / NORM
+    P = quad(lambda x: x * bending_slope(x) * torsion(x)) / NORM
+    S_w = quad(lambda x: 0.5 * (1 - x * x) * bending_slope(x) ** 2) / NORM**2
+    S_phi = quad(lambda x: 0.5 * (1 - x * x) * 2 * GAMMA1**2 * math.cos(GAMMA1 * x) ** 2)
+    mu2 = blade.gyration_radius**2
+    M = np.array([[1.0, xi * J], [xi * J, mu2]])
+    K = np.array([[blade.lambda_flap * BETA1**4 + S_w, xi * P],
+                  [xi * P, blade.kappa * GAMMA1**2
+                   + mu2 * (blade.trapeze_ratio * S_phi + (1 - 2 * k1**2))]])
+    flap_torsion = [1, 2]  # V1, W1, PHI1
+    np.testing.assert_allclose(mass[np.ix_(flap_torsion, flap_torsion)], M, rtol=1e-12,
+                               atol=1e-16)
+    np.testing.assert_allclose(stiffness[np.ix_(flap_torsion, flap_torsion)], K, rtol=1e-10)
+    assert mass[0, 2] == 0.0 and abs(stiffness[0, 2]) < 1e-16
+    ours = np.sort(np.sqrt(scipy.linalg.eigvals(stiffness, mass).real))
+    lag = math.sqrt(stiffness[0, 0] / mass[0, 0])
+    theirs = np.sort(np.append(np.sqrt(scipy.linalg.eigvals(K, M).real), lag))
+    np.testing.assert_allclose(ours, theirs, rtol=1e-10)
+    # The coupling spreads the two: flap lower, torsion higher than uncoupled.
+    coupled = np.sort(np.sqrt(scipy.linalg.eigvals(K, M).real))
+    uncoupled = np.sqrt(np.diag(K) / np.diag(M))
+    assert coupled[0] < uncoupled[0] and coupled[1] > uncoupled[1]
+
+
+@pytest.mark.parametrize("precone", [0.0, 0.06])
+def test_offset_in_vacuo_is_potential_and_gyroscopic(precone):
+    # About the undeformed state at θ = 0.3 (not an equilibrium) every kept term is the
+    # exact linearization: K symmetric, C skew, M symmetric; without precone also at a
+    # deflected state (the dropped terms are O(β_pc x_I ε²)).
+    blade = Blade(lock_number=0.0, precone=precone,
+                  sections=offset_sections(cg=0.01, base=tapered_sections()),
+                  root_cutout=0.1)
+    eqs = BladeEquations(blade, Options(modes=4))
+    states = [np.zeros(eqs.size)]
+    if precone == 0.0:
+        states.append(0.01 * np.random.default_rng(2).normal(size=eqs.size))
+    for q in states:
+        mass, damping, stiffness = eqs.linearize(q, 0.3, 0.0)
+        assert np.max(np.abs(stiffness - stiffness.T)) < 1e-13 * np.max(np.abs(stiffness))
+        assert np.max(np.abs(damping + damping.T)) < 1e-13 * np.max(np.abs(damping))
+        np.testing.assert_allclose(mass, mass.T, atol=1e-16)
+        assert np.max(np.abs(damping)) > 0.1  # the offset's Coriolis terms are there
+
+
+def _aero_difference(aero, xa):
+    """K and C of the undeformed blade at θ = 0, λ = 0 with x_A minus those without."""
+    big = dict(lambda_flap=1.0, lambda_lag=1.0, kappa=0.01, drag_coefficient=0.0)
+    out = []
+    for offset in (0.0, xa):
+        blade = Blade(**big, sections=offset_sections(aero=offset))
+        eqs = BladeEquations(blade, Options(modes=3, aero=aero))
+        _, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+        out.append((stiffness, damping))
+    return out[1][0] - out[0][0], out[1][1] - out[0][1], eqs, blade
+
+
+def test_lift_ahead_of_the_elastic_axis_closed_form():
+    # Steady strip theory, undeformed, θ = λ = 0: the lift (γ/6)x²φ acts x_A ahead, so the
+    # torsion stiffness drops by x_A(γ/6)∫x²ϑ_iϑ_j; and the a.c.'s normal velocity x_A w′
+    # adds the flap stiffness (γ/6)x_A∫xψ_iψ_j′ (lift of the a.c.'s incidence −x_A w′/x).
+    xa = 0.006
+    dK, dC, eqs, blade = _aero_difference("steady", xa)
+    g = blade.lock_number / 6
+    gammas = math.pi * (np.arange(1, 4) - 0.5)
+    expected = np.array([[quad(lambda x: x * x * 2 * math.sin(a * x) * math.sin(b * x))
+                          for b in gammas] for a in gammas])
+    nb = eqs.nb
+    np.testing.assert_allclose(dK[2 * nb:, 2 * nb:], -xa * g * expected, rtol=1e-10,
+                               atol=1e-15)
+    shapes = eqs.basis
+    flap_expected = g * xa * (shapes.shape * (shapes.x * shapes.weights)) @ shapes.slope.T
+    np.testing.assert_allclose(dK[nb:2 * nb, nb:2 * nb], flap_expected, rtol=1e-10,
+                               atol=1e-15)
+    first = quad(lambda x: x * bending(x) * bending_slope(x)) / NORM**2
+    assert dK[nb, nb] == pytest.approx(g * xa * first, rel=1e-9)
+    # One torsion mode and stiff bending: divergence at x_A = K_φφ/((γ/6)∫x²ϑ₁²).
+    k_phi = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)[2][2 * nb, 2 * nb] + xa * g * \
+        expected[0, 0]
+    assert k_phi / (g * expected[0, 0]) == pytest.approx(
+        (blade.kappa * GAMMA1**2 + blade.gyration_radius**2
+         * (blade.trapeze_ratio * quad(lambda x: (1 - x * x) * GAMMA1**2
+                                       * math.cos(GAMMA1 * x) ** 2) + 1.0))
+        / (g * (1 / 3 + 2 / math.pi**2)), rel=1e-9)
+
+
+def test_three_quarter_chord_moves_with_the_aerodynamic_centre():
+    # Quasi-steady, undeformed, θ = λ = 0, β_pc = 0: the pitch rate's lift at the 3/4 chord,
+    # now b − x_A behind the elastic axis, and the non-circulatory lift (π/a)b U_T φ̇, both
+    # acting x_A ahead: the torsion damping changes by −x_A(γ/6)[(b − x_A) + (π/a)b]∫xϑ_iϑ_j.
+    xa = 0.006
+    dK, dC, eqs, blade = _aero_difference("quasi-steady", xa)
+    g, b = blade.lock_number / 6, blade.chord / 2
+    gammas = math.pi * (np.arange(1, 4) - 0.5)
+    integral = np.array([[quad(lambda x: x * 2 * math.sin(p * x) * math.sin(q * x))
+                          for q in gammas] for p in gammas])
+    nb = eqs.nb
+    factor = -xa * g * ((b - xa) + math.pi / blade.lift_slope * b)
+    np.testing.assert_allclose(dC[2 * nb:, 2 * nb:], factor * integral, rtol=1e-10,
+                               atol=1e-16)
+
+
+def test_offsets_in_a_dimensional_table(tmp_path):
+    R = 5.0
+    ref = 9.0 * 40.0**2 * R**4
+    text = f"""
+[rotor]
+radius = {R}
+rotor_speed = 40.0
+blades = 4
+air_density = 1.225
+
+[sections]
+r = [0.0, 5.0]
+mass = [10.0, 8.0]
+flap_stiffness = [{0.01 * ref}, {0.01 * ref}]
+lag_stiffness = [{0.2 * ref}, {0.2 * ref}]
+torsion_stiffness = [{0.002 * ref}, {0.002 * ref}]
+chord = [0.4, 0.4]
+mass_radius = [0.1, 0.1]
+mass_radius_flap = [0.06, 0.06]
+mass_radius_lag = [0.08, 0.08]
+tension_radius = [0.12, 0.12]
+cg_offset = [0.02, -0.01]
+aero_offset = [0.01, 0.01]
+"""
+    path = tmp_path / "offsets.toml"
+    path.write_text(text)
+    case = load_case(path)
+    np.testing.assert_allclose(case.blade.sections.cg_offset, [0.004, -0.002], rtol=1e-14)
+    np.testing.assert_allclose(case.blade.sections.aero_offset, [0.002, 0.002], rtol=1e-14)
+    eqs = BladeEquations(case.blade, case.options)
+    np.testing.assert_allclose(eqs._offset,
+                               eqs.properties.mass * np.interp(eqs.basis.x, [0, 1],
+                                                               [0.004, -0.002]), rtol=1e-13)
