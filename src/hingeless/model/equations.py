@@ -19,6 +19,7 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import NamedTuple
 
 import numpy as np
@@ -28,6 +29,7 @@ from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
 from .modes import ModeBasis, elastic_basis, rigid_basis
+from .sections import node_properties
 
 __all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
 
@@ -107,6 +109,10 @@ class BladeEquations:
     rigid_frequencies : tuple of float, optional
         (flap, lag) rotating frequencies at θ = 0 of the rigid-blade model [per rev]; used
         only when ``options.model == "rigid"`` and the blade does not set them.
+    nodes : int, optional
+        Gauss–Legendre nodes of the elastic blade's span quadrature (default
+        :func:`hingeless.model.modes.default_nodes`, 16 + 4N); more for convergence studies of
+        a section table with kinks or steps (docs/theory.md §16.3) [-].
 
     Attributes
     ----------
@@ -120,12 +126,23 @@ class BladeEquations:
         ``"V1"``, ..., ``"W1"``, ..., ``"PHI1"``, ... (``"zeta"``, ``"beta"`` for the rigid blade).
     """
 
-    def __init__(self, blade, options, rigid_frequencies=None):
+    def __init__(self, blade, options, rigid_frequencies=None, nodes=None):
         self.blade = blade
         self.options = options
         self.rigid = options.model == "rigid"
+        sections = getattr(blade, "sections", None)
+        cutout = float(getattr(blade, "root_cutout", 0.0))
+        self.sectioned = sections is not None
+        if self.rigid and (self.sectioned or cutout > 0.0):
+            raise ParameterError("model='rigid' takes the uniform blade clamped at the axis: "
+                                 "a section table or a root_cutout needs model='elastic'")
+        if self.sectioned and sections.has_twist:
+            raise ParameterError("sections: twist is not supported yet; give 0")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
+        elif cutout > 0.0 or nodes is not None:
+            self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"),
+                                       nodes=nodes, root=cutout)
         else:
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"))
         basis = self.basis
@@ -158,10 +175,40 @@ class BladeEquations:
         self.cos_precone = float(np.cos(blade.precone))
         self.sin_precone = float(np.sin(blade.precone))
         x = basis.x
-        self.tension_base = self.cos_precone**2 * 0.5 * (1.0 - x * x)
+        # Spanwise properties at the nodes (docs/theory.md §16.1); None: the uniform blade,
+        # whose residual is then bit for bit the one without this section.
+        self._mass = None
+        self._lift_reference = None
+        self._offset = None  # m x_I: the first mass moment about the elastic axis
+        self._aero_offset = None  # x_A: the aerodynamic centre ahead of the elastic axis
+        props = node_properties(blade, x) if self.sectioned else None
+        self.properties = props
+        if props is None:
+            self.tension_base = self.cos_precone**2 * 0.5 * (1.0 - x * x)
+        else:
+            # c_p² ∫_x^1 m ξ dξ: the centrifugal tension of the whole outboard mass.
+            self._mass = props.mass
+            self.tension_base = self.cos_precone**2 * ((props.mass * x) @ self._to_tip)
+            if np.any(props.cg_offset != 0.0):
+                self._offset = props.mass * props.cg_offset
+            if np.any(props.aero_offset != 0.0):
+                self._aero_offset = props.aero_offset
         self.aero = SectionCoefficients.from_blade(blade, options.aero)
+        if props is not None:
+            self._lift_reference = self.aero.lift_factor
+            self.aero = dataclasses.replace(self.aero,
+                                            lift_factor=self.aero.lift_factor * props.chord,
+                                            semichord=self.aero.semichord * props.chord)
         self.has_aero = blade.lock_number > 0.0
         self.thrust_factor = THRUST_FACTOR[options.inflow]
+        # Blade-element thrust of the undeformed blade (docs/theory.md §16.2):
+        # C_T = (σa/2)(k θ₇₅ − k_λ λ), k = k₀ 3∫c̄x², k_λ = ∫c̄x over [e, 1].
+        self.inflow_factor = 0.5
+        if props is not None or cutout > 0.0:
+            chord = 1.0 if props is None else props.chord
+            self.thrust_factor = self.thrust_factor * 3.0 * float(
+                basis.weights @ (chord * x * x))
+            self.inflow_factor = float(basis.weights @ (chord * x))
         self.solidity = float(blade.solidity)
         self.lift_slope = float(blade.lift_slope)
         self.coupling = float(blade.coupling)
@@ -186,21 +233,44 @@ class BladeEquations:
             self.stiff_lag = float(blade.lambda_lag)
             mu2 = blade.gyration_radius**2
             r2 = blade.gyration_ratio**2
-            self.polar_inertia = mu2
-            self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
-            self.torsion_stiffness = blade.kappa + blade.trapeze_ratio * mu2 * self.tension_base
+            if props is None:
+                self.polar_inertia = mu2
+                self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
+                self.torsion_stiffness = (blade.kappa
+                                          + blade.trapeze_ratio * mu2 * self.tension_base)
+            else:
+                self.polar_inertia = props.polar_inertia
+                self.propeller = props.inertia_difference * self.cos_precone**2
+                self.torsion_stiffness = (props.torsion_stiffness
+                                          + props.tension_radius_squared * self.tension_base)
 
         # Compliance constants of the bending model (see _bending).
-        self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+        if props is None:
+            self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
+        else:
+            self._inv_flap = 1.0 / props.flap_stiffness
+            self._inv_lag = 1.0 / props.lag_stiffness
 
         # Structural mass of each coordinate (diagonal: the shapes are orthonormal), used for
-        # kinetic-energy fractions of eigenvectors.
+        # kinetic-energy fractions of eigenvectors. With a section table the structural mass
+        # matrix ∫m ψ_i ψ_j is full (structural_mass_matrix); its diagonal stands in.
         if self.rigid:
             self.structural_mass = np.full(self.size, 1.0 / 3.0)
-        else:
+        elif props is None:
             self.structural_mass = np.concatenate(
                 [np.ones(2 * self.nb), np.full(self.nt, self.polar_inertia)]
             )
+        else:
+            wt = basis.weights
+            bending = (basis.shape * (props.mass * wt)) @ basis.shape.T
+            torsion = (basis.twist * (props.polar_inertia * wt)) @ basis.twist.T
+            matrix = np.zeros((self.size, self.size))
+            nb2 = 2 * self.nb
+            matrix[:self.nb, :self.nb] = bending
+            matrix[self.nb:nb2, self.nb:nb2] = bending
+            matrix[nb2:, nb2:] = torsion
+            self.structural_mass_matrix = matrix
+            self.structural_mass = np.diag(matrix).copy()
 
         # Structural damping C_s (docs/theory.md §9.1), stored transposed so that its
         # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
@@ -458,9 +528,14 @@ class BladeEquations:
         # force whose integral to the tip is the tension.
         lag_force = vdd - v + (2.0 * c) * ud - (2.0 * s) * wd
         flap_force = wdd + (2.0 * s) * vd + (s * c) * (x + u) - (s * s) * w
-        tip_terms = [w]  # tension: c²(1−x²)/2 − cs∫w + 2c∫v̇ + ∫(aerodynamic axial load)
+        mass = self._mass
+        # tension: c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(aerodynamic axial load)
+        tip_terms = [w if mass is None else mass * w]
         if moving:
-            tip_terms.append(vd)
+            tip_terms.append(vd if mass is None else mass * vd)
+        if mass is not None:  # a nonuniform blade: m(x) a (docs/theory.md §16.1)
+            lag_force = mass * lag_force
+            flap_force = mass * flap_force
 
         if nt:
             phi, phi1 = fields["twist"]
@@ -468,6 +543,43 @@ class BladeEquations:
             structural_pitch = theta + phi
         else:
             phi = phid = phidd = zero
+
+        # The centre of mass x_I ahead of the elastic axis along the pitched chord e₂: the
+        # virtual work m x_I (A₂·δr + a·δe₂) to first order in the deflections
+        # (docs/theory.md §16.4); a is the elastic axis's acceleration, A₂ that of e₂.
+        offset = self._offset
+        offset_slopes = offset_torque = None
+        offset_precone = offset is not None and np.any(s != 0.0)
+        if offset is not None:
+            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+            sp, cp = pitch_sin_cos
+            a_x = (s * c) * w - (c * c) * x
+            a_y = vdd - v
+            a_z = wdd + (s * c) * x - (s * s) * w
+            chord_x = -(v1 * cp + w1 * sp)  # e₂·x̂ of the deflected section
+            along_y = -cp
+            along_z = (c * s) * chord_x - (s * s) * sp
+            if moving:
+                a_x = a_x - (2.0 * c) * vd
+                a_y = a_y - (2.0 * s) * wd
+                a_z = a_z + (2.0 * s) * vd
+                along_y = along_y - (2.0 * c) * (vd1 * cp + wd1 * sp) - (2.0 * s) * (cp * phid)
+                if nt:  # the rate of e₂·x̂ through the twist rate
+                    along_y = along_y + (2.0 * c) * ((v1 * sp - w1 * cp) * phid)
+                along_z = along_z - (2.0 * s) * (sp * phid)
+            if accelerating and nt:
+                along_y = along_y - sp * phidd
+                along_z = along_z + cp * phidd
+            lag_force = lag_force + offset * along_y
+            flap_force = flap_force + offset * along_z
+            offset_slopes = [-(offset * cp) * a_x, -(offset * sp) * a_x]
+            if nt:
+                offset_torque = offset * (a_x * (v1 * sp - w1 * cp) - a_y * sp + a_z * cp)
+            if offset_precone:
+                # The second-order orientation of e₂ under precone: g = s c m x_I x.
+                precone_load = (s * c) * (offset * x)
+                offset_slopes[0] = offset_slopes[0] - (precone_load * cp) * w1
+                offset_slopes[1] = offset_slopes[1] - (precone_load * sp) * w1
 
         moment_aero = zero
         thrust_integral = zero
@@ -489,10 +601,19 @@ class BladeEquations:
                 normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
             else:
                 spin_rate = tangential_rate = normal_rate = zero
+            aero_offset = self._aero_offset
+            if aero_offset is not None:
+                # The loads act at the aerodynamic centre, x_A ahead of the elastic axis,
+                # which moves normally by x_A ω₁ (docs/theory.md §16.5).
+                normal = normal + aero_offset * spin
+                if self.aero.apparent_mass:
+                    normal_rate = normal_rate + aero_offset * spin_rate
             f_lag, f_flap, moment_aero = section_loads(
                 self.aero, tangential, normal, tangential_rate, normal_rate,
                 pitch, pitch_rate, spin, spin_rate,
             )
+            if aero_offset is not None:  # the normal force's moment about the elastic axis
+                moment_aero = moment_aero + aero_offset * (f_flap - pitch * f_lag)
             # A follower load on the section frame e₂′ = (−v′, 1 − v′²/2, −v′w′),
             # e₃′ = (−w′, 0, 1 − w′²/2), working through δr = (δu, δv, δw).
             lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
@@ -504,10 +625,13 @@ class BladeEquations:
                 shaft_load = s * axial_load + c * (f_flap * (1.0 - 0.5 * w1 * w1)
                                                    - f_lag * v1 * w1)
                 thrust_integral = times(shaft_load, self._span_integral)
-            if self.aero.chordwise:
+            if self.aero.chordwise or self._aero_offset is not None:
                 # The pitching moment also works through the rotation about the span that
                 # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
                 tip_terms.append(moment_aero)
+        if offset_precone:  # the offset's tension and its moment-to-tip (§16.4)
+            tip_terms.append(offset * sp)
+            tip_terms.append(precone_load * cp)
 
         to_tip = iter(integrals(tip_terms, self._to_tip))
         tension = self.tension_base - (c * s) * next(to_tip)
@@ -515,11 +639,21 @@ class BladeEquations:
             tension = tension + (2.0 * c) * next(to_tip)
         if aero:
             tension = tension + next(to_tip)
-        lag_slope_term, flap_slope_term = tension * v1, tension * w1
-        if aero and self.aero.chordwise:
+        moment_to_tip = None
+        if aero and (self.aero.chordwise or self._aero_offset is not None):
             moment_to_tip = next(to_tip)
+        if offset_precone:
+            tension = tension - (c * s) * next(to_tip)
+            offset_moment = next(to_tip)
+            moment_to_tip = -offset_moment if moment_to_tip is None else (
+                moment_to_tip - offset_moment)
+        lag_slope_term, flap_slope_term = tension * v1, tension * w1
+        if moment_to_tip is not None:
             lag_slope_term = lag_slope_term - moment_to_tip * w2
             flap_slope_term = flap_slope_term + moment_to_tip * v2
+        if offset_slopes is not None:
+            lag_slope_term = lag_slope_term + offset_slopes[0]
+            flap_slope_term = flap_slope_term + offset_slopes[1]
 
         def project(*parts):
             # Σ_k parts[k] @ projection block k; parts of one row broadcast over the batch.
@@ -536,7 +670,8 @@ class BladeEquations:
                                          project(flap_force, flap_slope_term) + moment_flap])
             return (rows, thrust_integral) if thrust else rows
 
-        pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+        if offset is None:
+            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
         if self._axes:
             # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
             axes_angle = self.coupling * theta + (phi if nt else 0.0)
@@ -551,6 +686,8 @@ class BladeEquations:
             torque = self.propeller * ss * cs + energy_rate - moment_aero
             if accelerating:
                 torque = torque + self.polar_inertia * phidd
+            if offset_torque is not None:
+                torque = torque + offset_torque
             rows.append(times(torque, self._twist_projection[:ng])
                         + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
         rows = self._damped(fields, rows)
@@ -560,6 +697,9 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
+        if self.inflow_factor != 0.5:
+            return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
+                                   self.thrust_factor, inflow_factor=self.inflow_factor)
         return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
                                self.thrust_factor)
 
@@ -567,6 +707,9 @@ class BladeEquations:
         """Closed-form inflow of the undeformed blade at pitch θ [ΩR] (0 in vacuo)."""
         if not self.has_aero:
             return 0.0
+        if self.inflow_factor != 0.5:
+            return float(uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope,
+                                        self.thrust_factor, inflow_factor=self.inflow_factor))
         return float(
             uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope, self.thrust_factor)
         )
@@ -591,7 +734,7 @@ class BladeEquations:
         k = np.asarray(self.thrust_factor)
         if self.nt:
             rows[:, 2 * nb:n] = -0.5 * (sa * k)[..., None] * self.basis.twist_75
-        rows[:, n] = 4.0 * np.abs(inflow) + 0.25 * sa
+        rows[:, n] = 4.0 * np.abs(inflow) + (0.5 * self.inflow_factor) * sa
         return rows, -0.5 * sa * k
 
     def static_residual(self, q, theta, inflow):
@@ -604,7 +747,8 @@ class BladeEquations:
         """(σa/2)(6/γ): C_T per ∫₀¹f_Z dx (loads in mΩ²R) [-]; 0 in vacuo."""
         if not self.has_aero:
             return 0.0
-        return 3.0 * self.solidity * self.lift_slope / (6.0 * self.aero.lift_factor)
+        lift = self.aero.lift_factor if self._lift_reference is None else self._lift_reference
+        return 3.0 * self.solidity * self.lift_slope / (6.0 * lift)
 
     def thrust_coefficient(self, q, qd=None, qdd=None, *, theta, inflow):
         """Strip-theory thrust coefficient C_T = (σa/2)(6/γ)∫₀¹f_Z dx of the residual's
