@@ -737,10 +737,13 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     ----------
     equations : BladeEquations
     equilibrium : Equilibrium
-        Newton equilibrium at the collective pitch (and its inflow, held fixed).
+        Newton equilibrium at the collective pitch and its inflow λ₀ (held fixed with
+        ``inflow_dynamics = "frozen"``; the state's start with ``"dynamic"``; the
+        reference of the balance with ``"quasi-static"``, see the module notes).
     disturbance : mapping of str to float, optional
-        Initial disturbance, name → value (see :func:`disturbance_state`); default
-        :data:`DEFAULT_DISTURBANCE`. An empty mapping starts at the equilibrium itself.
+        Initial disturbance, name → value (see :func:`disturbance_state`; ``inflow`` [ΩR]
+        with ``"dynamic"``); default :data:`DEFAULT_DISTURBANCE`. An empty mapping starts at
+        the equilibrium itself.
     duration : float
         Length of the run [revolutions].
     samples_per_revolution : int
@@ -997,7 +1000,8 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
     progress : callable, optional
         ``progress(done, total)`` in revolutions, as in :func:`simulate_equations`.
     **settings
-        Any Blade or Options field, e.g. ``coupling=0.0``, ``aero="quasi-steady"``.
+        Any Blade or Options field, e.g. ``coupling=0.0``, ``aero="quasi-steady"``,
+        ``inflow_dynamics="dynamic"`` (the inflow a state of the motion).
 
     Returns
     -------
