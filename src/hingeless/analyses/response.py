@@ -46,6 +46,7 @@ from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from ..model.equations import COMPLEX_STEP, BladeEquations
+from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
 from . import stability
@@ -556,7 +557,7 @@ class _InflowMotion:
         self.apparent_mass = float(stability.INFLOW_APPARENT_MASS)
         self.reference_thrust = float(equations.residual_and_thrust(
             q0, np.zeros(n), theta=self.theta, inflow=self.inflow)[1])
-        self.reference_momentum = 2.0 * self.inflow * abs(self.inflow)
+        self.reference_momentum = float(momentum_thrust(self.inflow))
         self.evaluations = 0
         self.last_inflow = self.inflow
         self.inflow_tolerance = 1e-15
@@ -585,7 +586,7 @@ class _InflowMotion:
         if not (np.all(np.isfinite(acceleration)) and math.isfinite(thrust)):
             raise FloatingPointError("non-finite acceleration or thrust")
         balance = (float(thrust) - self.reference_thrust) - (
-            2.0 * inflow * abs(inflow) - self.reference_momentum)
+            float(momentum_thrust(inflow)) - self.reference_momentum)
         return acceleration, balance, mass, thrust_acceleration
 
     def solve_inflow(self, q, qd, guess=None):

@@ -11,12 +11,31 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["INFLOW_MODELS", "THRUST_FACTOR", "inflow_residual", "uniform_inflow"]
+__all__ = ["INFLOW_MODELS", "THRUST_FACTOR", "inflow_residual", "momentum_thrust",
+           "uniform_inflow"]
 
 THRUST_FACTOR = {"momentum": 1.0 / 3.0, "seed": 3.0 / 8.0}
 """Blade-element thrust factor k of each inflow model [-]."""
 
 INFLOW_MODELS = tuple(THRUST_FACTOR)
+
+
+def momentum_thrust(inflow):
+    """Momentum-theory thrust coefficient of the uniform inflow in hover, 2λ|λ|.
+
+    Parameters
+    ----------
+    inflow : array_like
+        :math:`\\lambda`, positive down through the disk [ΩR].
+
+    Returns
+    -------
+    array_like
+        C_T [-]; |λ| is written as sqrt(λ²), so complex-step derivatives hold away from 0.
+        The equilibrium's balance (:func:`inflow_residual`) and the time response's inflow
+        state (:mod:`hingeless.analyses.response`, docs/theory.md §8.4) both use it.
+    """
+    return 2.0 * inflow * np.sqrt(inflow * inflow)
 
 
 def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor: float,
@@ -40,7 +59,7 @@ def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor
         Residual [-, thrust coefficient]. Analytic in ``inflow`` away from zero (|λ| is
         written as sqrt(λ²)), so complex-step derivatives hold.
     """
-    return 2.0 * inflow * np.sqrt(inflow * inflow) - 0.5 * solidity * lift_slope * (
+    return momentum_thrust(inflow) - 0.5 * solidity * lift_slope * (
         factor * pitch_75 - inflow_factor * inflow
     )
 
