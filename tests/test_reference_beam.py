@@ -293,6 +293,7 @@ NONUNIFORM = EXAMPLES / "hingeless-nonuniform.toml"
 
 
 def _nonuniform_case():
+    """The example case; skips while the package refuses it (twist or offsets)."""
     if not NONUNIFORM.exists():
         pytest.skip("no nonuniform example blade")
     try:
@@ -301,3 +302,110 @@ def _nonuniform_case():
         if "not supported yet" in str(exc):
             pytest.skip(f"the package refuses nonuniform blades: {exc}")
         raise
+
+
+def _read_table(path: Path) -> dict:
+    import csv
+
+    rows = [row for row in csv.reader(path.open()) if row and not row[0].startswith("#")]
+    return {name: np.array([float(row[k]) for row in rows[1:]])
+            for k, name in enumerate(rows[0])}
+
+
+def _variant(tmp_path: Path, drop=(), stations=None) -> tuple[Path, dict]:
+    """The example blade's case file and table, without the columns ``drop`` and, if
+    ``stations`` is given, with only those rows of the table."""
+    import tomllib
+
+    data = tomllib.loads(NONUNIFORM.read_text())
+    table = _read_table(NONUNIFORM.parent / data["sections"])
+    for name in drop:
+        table.pop(name)
+    if stations is not None:
+        table = {name: values[list(stations)] for name, values in table.items()}
+    csv_path = tmp_path / "sections.csv"
+    names = list(table)
+    lines = [",".join(names)] + [",".join(repr(float(table[n][k])) for n in names)
+                                 for k in range(len(table["r"]))]
+    csv_path.write_text("\n".join(lines) + "\n")
+    text = NONUNIFORM.read_text().replace(f'sections = "{data["sections"]}"',
+                                          f'sections = "{csv_path.name}"')
+    case_path = tmp_path / "case.toml"
+    case_path.write_text(text)
+    return case_path, {"table": table, "rotor": data["rotor"]}
+
+
+def _package_case_roots(case, theta: float, modes: int) -> np.ndarray:
+    eqs = hingeless.build_equations(case, vacuum=True, modes=modes)
+    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), theta, 0.0)
+    n = len(mass)
+    state = np.zeros((2 * n, 2 * n))
+    state[:n, n:] = np.eye(n)
+    state[n:, :n] = -np.linalg.solve(mass, stiffness)
+    state[n:, n:] = -np.linalg.solve(mass, damping)
+    roots = np.linalg.eigvals(state)
+    return np.sort(roots.imag[roots.imag > 0])
+
+
+def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count: int = 8):
+    """The package's roots for each N of ``modes`` and the oracle's (Richardson from 20 and
+    40 elements, and its error estimate against 40 elements), on the SI table at Ω in rad/s."""
+    try:
+        case = hingeless.load_case(str(case_path))
+    except ParameterError as exc:
+        if "not supported yet" in str(exc):
+            pytest.skip(f"the package refuses: {exc}")
+        raise
+    rotor = data["rotor"]
+    blade = rb.sections_blade(data["table"], precone=rotor.get("precone", 0.0))
+    speed = rotor["rotor_speed"]
+    fine = rb.vibration(blade, theta=theta, rotor_speed=speed, elements=40, count=count)
+    oracle = rb.extrapolated(blade, theta=theta, rotor_speed=speed, elements=(20, 40),
+                             count=count)
+    package = {n: _package_case_roots(case, theta, n)[:count] for n in modes}
+    return package, oracle, np.abs(oracle.frequency - fine.frequency)
+
+
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_package_linear_taper_root_cutout_precone(tmp_path, theta):
+    """The example blade between its root and tip stations only (linear taper of every
+    property by up to 5, the 0.1 R root cutout, precone 0.04), without pretwist and offset:
+    eight lowest in-vacuo roots about the undeformed state. Smooth properties: the package
+    converges monotonically (errors 2·10⁻⁷, 1.3·10⁻⁸ on lag 1 for N = 10, 20), so its N = 20
+    error is bounded by twice the change from N = 16, plus the oracle's."""
+    case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"), stations=(0, -1))
+    package, oracle, oracle_error = _package_and_oracle(case_path, data, theta, (16, 20))
+    tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
+    difference = package[20] - oracle.frequency
+    assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
+    assert np.max(np.abs(difference[:4]) / oracle.frequency[:4]) < 1e-7
+
+
+def _check_kinked(package, oracle, oracle_error):
+    """The example's table has slope breaks (a stiff root segment over 6 % of the span): the
+    cantilever basis then converges slowly and, with the default quadrature across the
+    breaks, not monotonically (measured on the eight lowest roots: relative errors up to
+    1.5·10⁻³ at N = 10, up to 5·10⁻⁵ at N = 20; with 600 quadrature nodes the convergence is
+    monotone, 2.5·10⁻⁴ → 7·10⁻⁵ on lag 1 from N = 10 to 20). Asserted: N = 20 is closer to
+    the oracle than N = 10 on every root, and within 10⁻⁴ relative."""
+    error10 = np.abs(package[10] - oracle.frequency) + oracle_error
+    error20 = np.abs(package[20] - oracle.frequency)
+    assert np.all(error20 < error10), (error20, error10, oracle.label)
+    assert np.max(error20 / oracle.frequency) < 1e-4, (error20 / oracle.frequency,
+                                                        oracle.label)
+
+
+def test_package_example_taper_root_cutout(tmp_path):
+    """The example blade's full table (stiff root, breaks at the stations), without pretwist
+    and offset, at θ = 0.3."""
+    case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"))
+    _check_kinked(*_package_and_oracle(case_path, data, 0.3, (10, 20)))
+
+
+@pytest.mark.parametrize("drop", [("cg_offset",), ()], ids=["twist", "twist+offset"])
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_package_nonuniform_example_blade(tmp_path, theta, drop):
+    """The example blade with its pretwist (and its centre-of-mass offset), once the package
+    takes them; as above."""
+    case_path, data = _variant(tmp_path, drop=drop)
+    _check_kinked(*_package_and_oracle(case_path, data, theta, (10, 20)))
