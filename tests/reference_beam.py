@@ -525,10 +525,9 @@ def vibration(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, ele
         S[:n, n:] = np.diag(natural)
         S[n:, :n] = -np.diag(natural)
         S[n:, n:] = -gyro
-        roots, z = eigh(-1j * S)
-        positive = np.flatnonzero(roots > 0)[:count]
-        omega = roots[positive]
-        vectors = modes @ (z[:n, positive] / natural[:, None])
+        # the spectrum is symmetric (±ω): the lowest ``count`` positive ones are n … n+count−1
+        omega, z = eigh(-1j * S, subset_by_index=(n, n + count - 1), driver="evr")
+        vectors = modes @ (z[:n] / natural[:, None])
     vectors = scale[:, None] * vectors
     M = M / (scale[:, None] * scale[None, :])
     shares = []

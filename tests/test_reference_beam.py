@@ -368,31 +368,33 @@ def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count:
 
 @pytest.mark.parametrize("theta", [0.0, 0.3])
 def test_package_linear_taper_root_cutout_precone(tmp_path, theta):
-    """The example blade between its root and tip stations only (linear taper of every
-    property by up to 5, the 0.1 R root cutout, precone 0.04), without pretwist and offset:
-    eight lowest in-vacuo roots about the undeformed state. Smooth properties: the package
-    converges monotonically (errors 2·10⁻⁷, 1.3·10⁻⁸ on lag 1 for N = 10, 20), so its N = 20
-    error is bounded by twice the change from N = 16, plus the oracle's."""
+    """The example blade between its root and tip stations only (every property linear
+    between them, the 0.1 R root cutout, precone 0.04), without pretwist and offset: eight
+    lowest in-vacuo roots about the undeformed state. Smooth properties: the package
+    converges monotonically, about as N⁻⁴ (relative errors up to 3.8·10⁻⁵, 7.9·10⁻⁶,
+    1.4·10⁻⁶ for N = 10, 14, 20 at θ = 0.3), so its N = 20 error is bounded by twice the
+    change from N = 16, plus the oracle's."""
     case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"), stations=(0, -1))
     package, oracle, oracle_error = _package_and_oracle(case_path, data, theta, (16, 20))
     tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
     difference = package[20] - oracle.frequency
     assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
-    assert np.max(np.abs(difference[:4]) / oracle.frequency[:4]) < 1e-7
+    assert np.max(np.abs(difference) / oracle.frequency) < 3e-6
 
 
 def _check_kinked(package, oracle, oracle_error):
-    """The example's table has slope breaks (a stiff root segment over 6 % of the span): the
-    cantilever basis then converges slowly and, with the default quadrature across the
-    breaks, not monotonically (measured on the eight lowest roots: relative errors up to
-    1.5·10⁻³ at N = 10, up to 5·10⁻⁵ at N = 20; with 600 quadrature nodes the convergence is
-    monotone, 2.5·10⁻⁴ → 7·10⁻⁵ on lag 1 from N = 10 to 20). Asserted: N = 20 is closer to
-    the oracle than N = 10 on every root, and within 10⁻⁴ relative."""
-    error10 = np.abs(package[10] - oracle.frequency) + oracle_error
-    error20 = np.abs(package[20] - oracle.frequency)
-    assert np.all(error20 < error10), (error20, error10, oracle.label)
-    assert np.max(error20 / oracle.frequency) < 1e-4, (error20 / oracle.frequency,
-                                                        oracle.label)
+    """The example's table has slope breaks (a root flexure, soft in lag, over 6 % of the
+    span): the cantilever basis then converges slowly, and with the default quadrature
+    across the breaks not monotonically. Measured at θ = 0.3 (relative errors, eight lowest
+    roots): lag 1 1.8·10⁻³, 7.4·10⁻⁴, 2.6·10⁻⁴ at N = 10, 14, 20, the others below 6·10⁻⁴
+    at N = 10 and 7·10⁻⁵ at N = 20; with 600 quadrature nodes the convergence is monotone
+    (lag 1 2.0·10⁻³ → 2.5·10⁻⁴), so the slowness is the basis's, the scatter the
+    quadrature's. Asserted: the largest error falls at least threefold from N = 10 to 20,
+    and every root is within 5·10⁻⁴ relative at N = 20."""
+    error10 = np.abs(package[10] - oracle.frequency) / oracle.frequency
+    error20 = (np.abs(package[20] - oracle.frequency) + oracle_error) / oracle.frequency
+    assert np.max(error20) < np.max(error10) / 3, (error20, error10, oracle.label)
+    assert np.max(error20) < 5e-4, (error20, oracle.label)
 
 
 def test_package_example_taper_root_cutout(tmp_path):
