@@ -60,6 +60,19 @@ def _case(variant: str, folder: Path):
     return h.load_case(str(folder / "case.toml")), table
 
 
+def _undeformed(case, modes: int) -> np.ndarray:
+    """In-vacuo frequencies of the package's linearization about q = 0 at θ = 0 [per rev]."""
+    eqs = h.build_equations(case, vacuum=True, modes=modes)
+    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+    n = len(mass)
+    state = np.zeros((2 * n, 2 * n))
+    state[:n, n:] = np.eye(n)
+    state[n:, :n] = -np.linalg.solve(mass, stiffness)
+    state[n:, n:] = -np.linalg.solve(mass, damping)
+    roots = np.linalg.eigvals(state)
+    return np.sort(roots.imag[roots.imag > 0])
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variant", choices=sorted(DROPS), default="full")
@@ -84,7 +97,7 @@ def main(argv=None) -> int:
 
         thetas = np.linspace(0.0, 0.4, 41)
         results = h.stability_sweep(case, thetas)
-        drawn = plot_frequency_damping(results, max_frequency=6.0)
+        drawn = plot_frequency_damping(results, max_frequency=7.0)
         drawn["frequency"][0].axes.set_title(f"{case.name}: stability against θ")
         drawn["frequency"][0].figure.savefig(FIGURES / f"stability-nonuniform{suffix}.png",
                                              dpi=110, bbox_inches="tight")
@@ -96,18 +109,22 @@ def main(argv=None) -> int:
         rotor = case.rotor
         blade = rb.sections_blade(table, precone=case.blade.precone)
         oracle = rb.extrapolated(blade, rotor_speed=rotor.rotor_speed, count=8)
-        n10 = sorted(r.frequency for r in h.frequencies(case, 0.0, vacuum=True))[:8]
-        n20 = sorted(r.frequency for r in h.frequencies(case, 0.0, vacuum=True,
-                                                        modes=20))[:8]
+        undeformed = {n: _undeformed(case, n)[:8] for n in (10, 20)}
+        equilibrium = sorted(r.frequency for r in h.frequencies(case, 0.0, vacuum=True,
+                                                                modes=20))[:8]
 
     print(f"## {case.name} ({args.variant})\n")
     print("reference scales: " + ", ".join(f"{k} = {v:.6g}" for k, v in rotor.to_dict().items()))
     print(f"Λ1 = {case.blade.lambda_flap:.5g}, Λ2 = {case.blade.lambda_lag:.5g}, "
           f"κ = {case.blade.kappa:.5g}, γ = {case.blade.lock_number:.4g}, "
           f"σ = {case.blade.solidity:.4g}\n")
-    print("| mode | oracle [/rev] | N = 10 | N = 20 |\n|---|---|---|---|")
-    for label, f, a, b in zip(oracle.label, oracle.frequency, n10, n20):
-        print(f"| {label} | {f:.6f} | {a:.6f} | {b:.6f} |")
+    print("In vacuo at θ = 0, nominal speed [per rev]: about the undeformed blade (oracle;"
+          " package N = 10, 20) and about the package's equilibrium (N = 20; the precone"
+          " bends it)\n")
+    print("| mode | oracle | N = 10 | N = 20 | equilibrium, N = 20 |\n|---|---|---|---|---|")
+    for label, f, a, b, c in zip(oracle.label, oracle.frequency, undeformed[10],
+                                 undeformed[20], equilibrium):
+        print(f"| {label} | {f:.6f} | {a:.6f} | {b:.6f} | {c:.6f} |")
     print(f"\nθ_crit in 0–0.6 rad: {critical.theta_crit} ({critical.label}, "
           f"{critical.frequency} /rev)" if critical.theta_crit is not None
           else "\nno critical pitch in 0–0.6 rad")
