@@ -130,3 +130,55 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
     M = (table[0] * (fields["inertia"] * ws)) @ table[0].T
     values = scipy.linalg.eigh(K, M, eigvals_only=True)
     return np.sqrt(values[:count])
+
+
+def bending_frequencies(blade, count=4, order=14):
+    """Coupled flap–lag frequencies [per rev] of a pretwisted blade in vacuo at θ = 0 (no
+    precone), about the undeformed state: principal bending axes at the pretwist θ_tw(x),
+    U = ½∫(Λ1 κ_flap² + Λ2 κ_lag²) + ½∫T(w′² + v′²) − ½∫m v², κ_flap = w″cos θ_tw −
+    v″sin θ_tw, κ_lag = v″cos θ_tw + w″sin θ_tw; kinetic ½∫m(ẇ² + v̇²)."""
+    e = blade.root_cutout
+    table = blade.sections
+    breaks = sorted(set([e] + [s for s in table.r if e < s < 1.0] + [1.0]))
+    t, wt = np.polynomial.legendre.leggauss(40)
+    xs = np.concatenate([0.5 * (a + b) + 0.5 * (b - a) * t for a, b in zip(breaks[:-1],
+                                                                              breaks[1:])])
+    ws = np.concatenate([0.5 * (b - a) * wt for a, b in zip(breaks[:-1], breaks[1:])])
+    r = np.asarray(table.r)
+    mass = np.interp(xs, r, table.mass)
+    flap = blade.lambda_flap * np.interp(xs, r, table.flap_stiffness)
+    lag = blade.lambda_lag * np.interp(xs, r, table.lag_stiffness)
+    twist = np.interp(xs, r, table.twist)
+    tension_of = _tension(blade)
+    tension = np.array([tension_of(x) for x in xs])
+    length = 1.0 - e
+    s_ = (xs - e) / length
+    tt = 2.0 * s_ - 1.0
+    shape, slope, curvature = [], [], []
+    for k in range(order):
+        P = np.polynomial.legendre.Legendre.basis(k)
+        p0, p1, p2 = P(tt), P.deriv(1)(tt), P.deriv(2)(tt)
+        shape.append(s_ * s_ * p0)
+        slope.append((2.0 * s_ * p0 + 2.0 * s_ * s_ * p1) / length)
+        curvature.append((2.0 * p0 + 8.0 * s_ * p1 + 4.0 * s_ * s_ * p2) / length**2)
+    shape, slope, curvature = (np.array(a) for a in (shape, slope, curvature))
+    c, s = np.cos(twist), np.sin(twist)
+    d_ww = flap * c * c + lag * s * s
+    d_vv = flap * s * s + lag * c * c
+    d_wv = (lag - flap) * s * c
+
+    def form(a, f, b):
+        return (a * (f * ws)) @ b.T
+
+    n = order
+    K = np.zeros((2 * n, 2 * n))
+    M = np.zeros((2 * n, 2 * n))
+    # coordinates: (lag v, flap w)
+    K[:n, :n] = form(curvature, d_vv, curvature) + form(slope, tension, slope) \
+        - form(shape, mass, shape)
+    K[n:, n:] = form(curvature, d_ww, curvature) + form(slope, tension, slope)
+    K[:n, n:] = form(curvature, d_wv, curvature)
+    K[n:, :n] = K[:n, n:].T
+    M[:n, :n] = M[n:, n:] = form(shape, mass, shape)
+    values = scipy.linalg.eigh(K, M, eigvals_only=True)
+    return np.sqrt(values[:count])

@@ -112,7 +112,7 @@ BAD = [
     ({"sections": {"torsion_stiffness": None}}, "missing column 'torsion_stiffness'"),
     ({"sections": {"mass": [1e6, 1e6, 1e6]}}, "mass at station 1 must be between"),
     ({"sections": {"mass": [9.5, -9.0, 8.5]}}, "mass at station 2 must be between"),
-    ({"sections": {"twist": [0.1, 0.05, 0.0]}}, "pretwist is not supported yet"),
+    ({"sections": {"twist": [0.1, 1.5, 0.0]}}, "twist at station 2 must be between"),
     ({"sections": {"cg_offset": [0.01, 0.09, 0.01]}}, "at station 2 |cg_offset| = 0.09 m exceeds"),
     ({"sections": {"mass_radius": [0.2, 0.2, 0.2]}}, "differs from mass_radius_flap"),
     ({"sections": {"r": [0.0, 2.5, 4.0]}}, "must cover the span"),

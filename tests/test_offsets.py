@@ -205,12 +205,14 @@ mass_radius_lag = [0.08, 0.08]
 tension_radius = [0.12, 0.12]
 cg_offset = [0.02, -0.01]
 aero_offset = [0.01, 0.01]
+twist = [0.1, -0.1]
 """
     path = tmp_path / "offsets.toml"
     path.write_text(text)
     case = load_case(path)
     np.testing.assert_allclose(case.blade.sections.cg_offset, [0.004, -0.002], rtol=1e-14)
     np.testing.assert_allclose(case.blade.sections.aero_offset, [0.002, 0.002], rtol=1e-14)
+    assert case.blade.sections.twist == (0.1, -0.1)
     eqs = BladeEquations(case.blade, case.options)
     np.testing.assert_allclose(eqs._offset,
                                eqs.properties.mass * np.interp(eqs.basis.x, [0, 1],

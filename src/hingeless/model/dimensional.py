@@ -13,9 +13,7 @@ A uniform table clamped at the axis becomes the scalar Blade of today (bit for b
 table whose properties vary along the span, or a root cutout, becomes reference values (the
 r²-weighted means over the blade, so that the reference mass gives the flap inertia about the
 axis) and a :class:`hingeless.model.sections.Sections` table of ratios to them
-(docs/theory.md §16.1); chordwise offsets go into the table too (§16.4–16.5). Pretwist is
-read and checked, then refused with a one-line message naming the column and the station,
-until the model has it.
+(docs/theory.md §16.1); chordwise offsets and pretwist go into the table too (§16.4–16.6).
 """
 
 from __future__ import annotations
@@ -182,18 +180,9 @@ def _columns(table: dict, source: str) -> dict[str, list[float]]:
     return out
 
 
-def _uniform(columns: dict[str, list[float]], name: str, source: str) -> float:
-    values = columns[name]
-    first = values[0]
-    for k, value in enumerate(values):
-        if abs(value - first) > _UNIFORM_TOLERANCE * max(abs(first), abs(value), 1e-300):
-            unit = SECTION_COLUMNS[name][0]
-            raise ParameterError(
-                f"{source}: {name} varies along the span ({first:g} {unit} at r = "
-                f"{columns['r'][0]:g} m, {value:g} {unit} at station {k + 1}, r = "
-                f"{columns['r'][k]:g} m); nonuniform blades are not supported yet: give "
-                "uniform properties")
-    return first
+def _uniform(columns: dict[str, list[float]], name: str) -> float:
+    """The value of a column that is uniform along the span (checked by the caller)."""
+    return columns[name][0]
 
 
 def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Rotor]:
@@ -291,10 +280,6 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         if k_m > columns["chord"][k]:
             raise ParameterError(f"{where}: at station {k + 1} mass_radius {k_m:g} m exceeds "
                                  f"the chord {columns['chord'][k]:g} m")
-    for k, value in enumerate(columns.get("twist", ())):
-        if value != 0.0:
-            raise ParameterError(f"{where}: twist = {value:g} at station {k + 1}: pretwist is "
-                                 "not supported yet; give 0")
     for k, value in enumerate(columns.get("cg_offset", ())):
         k2 = columns["mass_radius_lag"][k]
         if abs(value) > k2 * (1.0 + _GYRATION_TOLERANCE):
@@ -302,13 +287,13 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                 f"{where}: at station {k + 1} |cg_offset| = {abs(value):g} m exceeds "
                 f"mass_radius_lag = {k2:g} m (the radius about the elastic axis contains the "
                 "offset's share: k_m2² >= cg_offset²)")
-    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset")
+    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset", "twist")
                   for v in columns.get(name, ()))
     if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
                if name in columns and name != "r") or cutout > 0.0 or offsets:
         return _sectioned(data, columns, where, values, radius, speed, blades, cutout,
                           damping)
-    uniform = {name: _uniform(columns, name, where)
+    uniform = {name: _uniform(columns, name)
                for name in SECTION_COLUMNS if name in columns and name != "r"}
     mass = uniform["mass"]
     lift_slope = data.get("lift_slope", 2.0 * math.pi)
@@ -358,7 +343,7 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
     c_ref is the thrust-weighted chord. Every column is divided by its reference; the mass
     radii by the reference k_m, the tension radius by the reference k_A.
     """
-    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset")
+    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset", "twist")
                   for v in columns.get(name, ()))
     from .sections import Sections, weighted_mean
 

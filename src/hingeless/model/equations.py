@@ -136,8 +136,6 @@ class BladeEquations:
         if self.rigid and (self.sectioned or cutout > 0.0):
             raise ParameterError("model='rigid' takes the uniform blade clamped at the axis: "
                                  "a section table or a root_cutout needs model='elastic'")
-        if self.sectioned and sections.has_twist:
-            raise ParameterError("sections: twist is not supported yet; give 0")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
         elif cutout > 0.0 or nodes is not None:
@@ -181,6 +179,10 @@ class BladeEquations:
         self._lift_reference = None
         self._offset = None  # m x_I: the first mass moment about the elastic axis
         self._aero_offset = None  # x_A: the aerodynamic centre ahead of the elastic axis
+        self._twist = None  # θ_tw: the pretwist at the nodes
+        self._twist_rotation = None  # (sin θ_tw, cos θ_tw)
+        self._twist_torque = None  # k_A² T₀ θ_tw′: the tension's untwisting torque
+        self.twist_equivalent = 0.0  # ∫c̄x²θ_tw/∫c̄x², the pretwist's share of θ₇₅
         props = node_properties(blade, x) if self.sectioned else None
         self.properties = props
         if props is None:
@@ -193,6 +195,9 @@ class BladeEquations:
                 self._offset = props.mass * props.cg_offset
             if np.any(props.aero_offset != 0.0):
                 self._aero_offset = props.aero_offset
+            if np.any(props.twist != 0.0):
+                self._twist = props.twist
+                self._twist_rotation = (np.sin(props.twist), np.cos(props.twist))
         self.aero = SectionCoefficients.from_blade(blade, options.aero)
         if props is not None:
             self._lift_reference = self.aero.lift_factor
@@ -209,6 +214,9 @@ class BladeEquations:
             self.thrust_factor = self.thrust_factor * 3.0 * float(
                 basis.weights @ (chord * x * x))
             self.inflow_factor = float(basis.weights @ (chord * x))
+            if self._twist is not None:
+                weight = basis.weights * chord * x * x
+                self.twist_equivalent = float(weight @ self._twist) / float(np.sum(weight))
         self.solidity = float(blade.solidity)
         self.lift_slope = float(blade.lift_slope)
         self.coupling = float(blade.coupling)
@@ -243,6 +251,9 @@ class BladeEquations:
                 self.propeller = props.inertia_difference * self.cos_precone**2
                 self.torsion_stiffness = (props.torsion_stiffness
                                           + props.tension_radius_squared * self.tension_base)
+                if self._twist is not None:
+                    self._twist_torque = (props.tension_radius_squared * self.tension_base
+                                          * props.twist_slope)
 
         # Compliance constants of the bending model (see _bending).
         if props is None:
@@ -543,6 +554,10 @@ class BladeEquations:
             structural_pitch = theta + phi
         else:
             phi = phid = phidd = zero
+            structural_pitch = theta
+        twist = self._twist
+        if twist is not None:  # pretwist: the section's pitch is θ + θ_tw + φ (§16.6)
+            structural_pitch = structural_pitch + twist
 
         # The centre of mass x_I ahead of the elastic axis along the pitched chord e₂: the
         # virtual work m x_I (A₂·δr + a·δe₂) to first order in the deflections
@@ -551,7 +566,7 @@ class BladeEquations:
         offset_slopes = offset_torque = None
         offset_precone = offset is not None and np.any(s != 0.0)
         if offset is not None:
-            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+            pitch_sin_cos = sin_cos(structural_pitch)
             sp, cp = pitch_sin_cos
             a_x = (s * c) * w - (c * c) * x
             a_y = vdd - v
@@ -584,7 +599,7 @@ class BladeEquations:
         moment_aero = zero
         thrust_integral = zero
         if aero:
-            pitch = theta + phi + next(from_root)
+            pitch = (theta + phi if twist is None else structural_pitch) + next(from_root)
             spin_rel = phid + next(from_root) if moving else phid
             pitch_rate = spin_rel + wd1 * v1
             # Rotation of the blade frame about the deformed span axis, Ω·t.
@@ -671,14 +686,26 @@ class BladeEquations:
             return (rows, thrust_integral) if thrust else rows
 
         if offset is None:
-            pitch_sin_cos = sin_cos(structural_pitch if nt else theta)
+            pitch_sin_cos = sin_cos(structural_pitch)
+        flap_curvature, lag_curvature = w2, v2
+        if twist is not None:
+            # The bending model in axes turned by the pretwist (its built-in principal axes):
+            # curvatures rotated by θ_tw, the pitch θ + φ relative to them, moments back.
+            st, ct = self._twist_rotation
+            flap_curvature, lag_curvature = w2 * ct - v2 * st, v2 * ct + w2 * st
         if self._axes:
             # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
             axes_angle = self.coupling * theta + (phi if nt else 0.0)
-            moment_flap, moment_lag, energy_rate = self._bending(sin_cos(axes_angle), w2, v2,
-                                                                 1.0)
+            moment_flap, moment_lag, energy_rate = self._bending(
+                sin_cos(axes_angle), flap_curvature, lag_curvature, 1.0)
         else:
-            moment_flap, moment_lag, energy_rate = self._bending(pitch_sin_cos, w2, v2)
+            relative = (theta + phi if nt else theta) if twist is not None else None
+            moment_flap, moment_lag, energy_rate = self._bending(
+                pitch_sin_cos if relative is None else sin_cos(relative), flap_curvature,
+                lag_curvature)
+        if twist is not None:
+            moment_flap, moment_lag = (moment_flap * ct + moment_lag * st,
+                                       moment_lag * ct - moment_flap * st)
         rows = [project(lag_force, lag_slope_term, moment_lag),
                 project(flap_force, flap_slope_term, moment_flap)]
         if nt:
@@ -688,8 +715,11 @@ class BladeEquations:
                 torque = torque + self.polar_inertia * phidd
             if offset_torque is not None:
                 torque = torque + offset_torque
+            twist_moment = self.torsion_stiffness * phi1
+            if self._twist_torque is not None:
+                twist_moment = twist_moment + self._twist_torque
             rows.append(times(torque, self._twist_projection[:ng])
-                        + times(self.torsion_stiffness * phi1, self._twist_projection[ng:]))
+                        + times(twist_moment, self._twist_projection[ng:]))
         rows = self._damped(fields, rows)
         return (rows, thrust_integral) if thrust else rows
 
@@ -697,6 +727,8 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
+        if self.twist_equivalent != 0.0:
+            pitch_75 = pitch_75 + self.twist_equivalent
         if self.inflow_factor != 0.5:
             return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
                                    self.thrust_factor, inflow_factor=self.inflow_factor)
@@ -708,8 +740,9 @@ class BladeEquations:
         if not self.has_aero:
             return 0.0
         if self.inflow_factor != 0.5:
-            return float(uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope,
-                                        self.thrust_factor, inflow_factor=self.inflow_factor))
+            return float(uniform_inflow(theta + self.twist_equivalent, self.blade.solidity,
+                                        self.blade.lift_slope, self.thrust_factor,
+                                        inflow_factor=self.inflow_factor))
         return float(
             uniform_inflow(theta, self.blade.solidity, self.blade.lift_slope, self.thrust_factor)
         )

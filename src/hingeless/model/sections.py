@@ -219,6 +219,8 @@ class NodeProperties:
         k_A² [R²].
     twist, cg_offset, aero_offset : ndarray (G,)
         θ_tw [rad], x_I [R] and x_A [R] (ahead of the elastic axis).
+    twist_slope : ndarray (G,)
+        θ_tw′, the slope of the piecewise-linear pretwist on the node's interval [rad/R].
     """
 
     mass: np.ndarray
@@ -232,6 +234,7 @@ class NodeProperties:
     twist: np.ndarray
     cg_offset: np.ndarray
     aero_offset: np.ndarray
+    twist_slope: np.ndarray
 
 
 def node_properties(blade, x) -> NodeProperties:
@@ -259,4 +262,11 @@ def node_properties(blade, x) -> NodeProperties:
         twist=at("twist"),
         cg_offset=at("cg_offset"),
         aero_offset=at("aero_offset"),
+        twist_slope=_slope(r, np.asarray(table.twist), x),
     )
+
+
+def _slope(r, values, x):
+    """Slope of the piecewise-linear interpolant at x (nodes never sit on a station)."""
+    index = np.clip(np.searchsorted(r, x) - 1, 0, len(r) - 2)
+    return (values[index + 1] - values[index]) / (r[index + 1] - r[index])
