@@ -318,3 +318,16 @@ def test_rigid_model_refuses_a_table():
                                                flap_frequency=1.1, lag_frequency=0.7)
     with pytest.raises(ParameterError, match="model='rigid' takes the uniform blade"):
         BladeEquations(case.blade, case.options)
+
+
+def test_sweep_points_with_tables_run_alone():
+    # The lockstep stacks per-point scalars only: points with a table or a cutout (each its
+    # own node constants and basis) go through eigen_point, with the same records.
+    from hingeless.studies.sweeps import eigen_point, eigen_points
+    base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
+                                               modes=3)
+    points = [(0, base), (1, base.replace(lambda_flap=0.02)), (2, base.replace(root_cutout=0.12))]
+    records = eigen_points(points, [0.0, 0.1])
+    alone = eigen_point(points[2][1], [0.0, 0.1])
+    np.testing.assert_allclose(np.asarray(records[2]["tip_flap"]), np.asarray(alone["tip_flap"]),
+                               rtol=1e-12)
