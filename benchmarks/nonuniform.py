@@ -1,0 +1,93 @@
+"""Cost per operating point of a nonuniform blade against the uniform one, in one run.
+
+The 61-point θ sweep (0–0.3 rad, continuation + linearization + eigen-analysis per point,
+``stability.sweep``) of ``seed-eq15`` (N = 6, Greenberg) and of the same reference values
+with a section table: (a) a table of ones (the uniform blade through the node arrays),
+(b) a tapered blade with a root cutout, (c) the same with a centre-of-mass and an
+aerodynamic-centre offset and a linear pretwist; and the exact jet linearization alone
+(``BladeEquations.linearization`` at one point). Interleaved, best of repeats; the figures
+are ratios to the uniform blade's (issue 8: "a nonuniform blade costs no more per point").
+
+Run: ``.venv/bin/python benchmarks/nonuniform.py [--json]``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+import time
+
+import numpy as np
+
+import hingeless as h
+from hingeless.analyses.stability import sweep as theta_sweep
+from hingeless.model.sections import Sections
+
+
+def tables():
+    ones = (1.0, 1.0)
+    uniform = Sections(r=(0.0, 1.0), mass=ones, flap_stiffness=ones, lag_stiffness=ones,
+                       torsion_stiffness=ones, chord=ones, mass_radius=ones,
+                       mass_radius_flap=(0.0, 0.0), mass_radius_lag=ones,
+                       tension_radius=ones)
+    k1, km = np.array([0.3, 0.1]), np.array([1.3, 0.8])
+    tapered = Sections(r=(0.1, 1.0), mass=(1.7, 0.5), flap_stiffness=(3.0, 0.4),
+                       lag_stiffness=(2.5, 0.5), torsion_stiffness=(2.0, 0.7),
+                       chord=(1.2, 0.8), mass_radius=tuple(km), mass_radius_flap=tuple(k1),
+                       mass_radius_lag=tuple(np.sqrt(km**2 - k1**2)),
+                       tension_radius=(1.2, 0.9))
+    full = dataclasses.replace(tapered, cg_offset=(0.001, -0.001), aero_offset=(0.001, 0.001),
+                               twist=(0.1, -0.1))
+    seed = h.builtin_case("seed-eq15")
+    return {"uniform (scalar)": seed,
+            "table of ones": seed.replace(sections=uniform),
+            "tapered, cutout 0.1": seed.replace(sections=tapered, root_cutout=0.1),
+            "+ offsets, pretwist": seed.replace(sections=full, root_cutout=0.1)}
+
+
+def best(func, repeat):
+    out = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        out = min(out, time.perf_counter() - start)
+    return out
+
+
+def main(argv):
+    cases = tables()
+    thetas = np.linspace(0.0, 0.3, 61)
+    equations = {name: h.build_equations(case) for name, case in cases.items()}
+    for eqs in equations.values():
+        theta_sweep(eqs, thetas[:5])  # warm
+    sweep_seconds = {name: np.inf for name in cases}
+    jet_seconds = {name: np.inf for name in cases}
+    for _ in range(3):  # interleaved
+        for name, eqs in equations.items():
+            sweep_seconds[name] = min(sweep_seconds[name],
+                                      best(lambda: theta_sweep(eqs, thetas), 1) / len(thetas))
+            q = 0.01 * np.ones(eqs.size)
+            jet_seconds[name] = min(jet_seconds[name],
+                                    best(lambda: [eqs.linearization(q[None], 0.2, 0.05)
+                                                  for _ in range(50)], 1) / 50)
+    ref_sweep = sweep_seconds["uniform (scalar)"]
+    ref_jet = jet_seconds["uniform (scalar)"]
+    result = {name: {"sweep_point_seconds": sweep_seconds[name],
+                     "sweep_point_over_uniform": sweep_seconds[name] / ref_sweep,
+                     "linearization_seconds": jet_seconds[name],
+                     "linearization_over_uniform": jet_seconds[name] / ref_jet}
+              for name in cases}
+    if "--json" in argv:
+        print(json.dumps(result, indent=2))
+        return
+    print("cost per operating point, seed-eq15 reference values, N = 6, Greenberg")
+    for name, r in result.items():
+        print(f"  {name:22s} sweep point {r['sweep_point_seconds'] * 1e3:6.2f} ms "
+              f"= {r['sweep_point_over_uniform']:4.2f} x uniform;  linearization "
+              f"{r['linearization_seconds'] * 1e3:6.3f} ms = "
+              f"{r['linearization_over_uniform']:4.2f} x uniform")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
