@@ -217,3 +217,46 @@ twist = [0.1, -0.1]
     np.testing.assert_allclose(eqs._offset,
                                eqs.properties.mass * np.interp(eqs.basis.x, [0, 1],
                                                                [0.004, -0.002]), rtol=1e-13)
+
+
+def test_static_divergence_of_the_one_mode_blade_closed_form():
+    # Steady strip theory, no drag, θ = λ = 0 (the undeformed blade is the equilibrium),
+    # N = 1: lag decouples and the (W1, Φ1) stiffness is
+    #   [Λ1β⁴ + S_w + g x_A Q,  −g A;  g x_A² Q′,  K_φ − g x_A B]
+    # with g = γ/6, Q = ∫xψψ′, A = ∫x²ψϑ, Q′ = ∫xϑψ′, B = ∫x²ϑ². Divergence where its
+    # determinant vanishes: the model's real root crosses zero there.
+    from scipy.optimize import brentq
+    base = Blade(drag_coefficient=0.0)
+    g = base.lock_number / 6
+    Q = quad(lambda x: x * bending(x) * bending_slope(x)) / NORM**2
+    A = quad(lambda x: x * x * bending(x) * torsion(x)) / NORM
+    Qp = quad(lambda x: x * torsion(x) * bending_slope(x)) / NORM
+    B = quad(lambda x: x * x * torsion(x) ** 2)
+    S_w = quad(lambda x: 0.5 * (1 - x * x) * bending_slope(x) ** 2) / NORM**2
+    S_phi = quad(lambda x: 0.5 * (1 - x * x) * 2 * GAMMA1**2 * math.cos(GAMMA1 * x) ** 2)
+    mu2 = base.gyration_radius**2
+    k_phi = base.kappa * GAMMA1**2 + mu2 * (base.trapeze_ratio * S_phi + 1.0)
+    k_w = base.lambda_flap * BETA1**4 + S_w
+
+    def closed(xa):
+        return (k_w + g * xa * Q) * (k_phi - g * xa * B) + g * A * g * xa * xa * Qp
+
+    def model(xa):
+        blade = dataclasses.replace(base, sections=offset_sections(aero=xa))
+        eqs = BladeEquations(blade, Options(modes=1, aero="steady"))
+        stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)[2]
+        return np.linalg.det(stiffness[1:, 1:])
+
+    expected = brentq(closed, 0.001, 0.05, xtol=1e-12)
+    ours = brentq(model, 0.001, 0.05, xtol=1e-12)
+    assert ours == pytest.approx(expected, rel=1e-9)
+    # The torsion-only estimate k_φ/(gB) = 0.009175; the flap's bending relief adds 0.9 %.
+    assert k_phi / (g * B) == pytest.approx(0.009175, rel=1e-4)
+    assert 1.0 < expected / (k_phi / (g * B)) < 1.02
+    # Beyond it the blade has a real positive root (static divergence).
+    blade = dataclasses.replace(base, sections=offset_sections(aero=1.05 * expected))
+    eqs = BladeEquations(blade, Options(modes=1, aero="steady"))
+    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+    from hingeless.analyses.stability import state_matrix
+    roots = np.linalg.eigvals(state_matrix(mass, damping, stiffness))
+    assert np.max(roots[np.abs(roots.imag) < 1e-12].real) > 0
