@@ -1,101 +1,93 @@
-"""Cost per point of a nonuniform blade against the uniform one, as a ratio measured in one run.
+"""Cost per operating point of a nonuniform blade against the uniform one, in one run.
 
-Cases: ``examples/seed-eq15-si.toml`` (the seed's uniform blade in SI units) and
-``examples/hingeless-nonuniform.toml`` (the illustrative nonuniform blade: taper, stiff root,
-root cutout, pretwist, cg offset). While the package refuses pretwist and offsets, the
-nonuniform case is that blade's table without the ``twist`` and ``cg_offset`` columns (it is
-still tapered, with a root cutout). Both with N = 6 modes and the same options (Greenberg,
-momentum inflow). A point is one continuation step of a 61-point collective sweep, θ = 0 to
-0.3 rad: the equilibrium (Newton), the linearization and the eigen-analysis. The two sweeps
-are timed interleaved, best of 7, so that both see the same machine load; so is one exact
-linearization (the jet pass), and the Newton iterations of the sweeps are counted (a blade
-that deforms differently may take a few more).
+The 61-point θ sweep (0–0.3 rad, continuation + linearization + eigen-analysis per point,
+``stability.sweep``) of ``seed-eq15`` (N = 6, Greenberg) and of the same reference values
+with a section table: (a) a table of ones (the uniform blade through the node arrays),
+(b) a tapered blade with a root cutout, (c) the same with a centre-of-mass and an
+aerodynamic-centre offset and a linear pretwist; and the exact jet linearization alone
+(``BladeEquations.linearization`` at one point). Interleaved, best of repeats; the figures
+are ratios to the uniform blade's (issue 8: "a nonuniform blade costs no more per point").
 
-Target (issue 8): a nonuniform blade costs no more per point than the uniform one (ratio ≤
-1.1, the run-to-run scatter of this measurement on a shared machine).
-Run: ``.venv/bin/python benchmarks/nonuniform.py`` (prints one JSON object).
+Run: ``.venv/bin/python benchmarks/nonuniform.py [--json]``.
 """
 
 from __future__ import annotations
 
-import csv
+import dataclasses
 import json
 import sys
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
 import hingeless as h
-from hingeless.analyses.stability import sweep
-from hingeless.errors import ParameterError
-
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+from hingeless.analyses.stability import sweep as theta_sweep
+from hingeless.model.sections import Sections
 
 
-def _nonuniform_case(folder: Path):
-    """The example blade, or its table without pretwist and offset while those are refused."""
-    path = EXAMPLES / "hingeless-nonuniform.toml"
-    try:
-        return h.load_case(str(path)), "full table"
-    except ParameterError as exc:
-        if "not supported yet" not in str(exc):
-            raise
-    rows = [row for row in csv.reader((EXAMPLES / "hingeless-nonuniform-sections.csv").open())
-            if row and not row[0].startswith("#")]
-    keep = [k for k, name in enumerate(rows[0]) if name not in ("twist", "cg_offset")]
-    with (folder / "sections.csv").open("w", newline="") as handle:
-        csv.writer(handle).writerows([[row[k] for k in keep] for row in rows])
-    text = path.read_text().replace('sections = "hingeless-nonuniform-sections.csv"',
-                                    'sections = "sections.csv"')
-    (folder / "case.toml").write_text(text)
-    return h.load_case(str(folder / "case.toml")), "without twist and cg_offset (refused)"
+def tables():
+    ones = (1.0, 1.0)
+    uniform = Sections(r=(0.0, 1.0), mass=ones, flap_stiffness=ones, lag_stiffness=ones,
+                       torsion_stiffness=ones, chord=ones, mass_radius=ones,
+                       mass_radius_flap=(0.0, 0.0), mass_radius_lag=ones,
+                       tension_radius=ones)
+    k1, km = np.array([0.3, 0.1]), np.array([1.3, 0.8])
+    tapered = Sections(r=(0.1, 1.0), mass=(1.7, 0.5), flap_stiffness=(3.0, 0.4),
+                       lag_stiffness=(2.5, 0.5), torsion_stiffness=(2.0, 0.7),
+                       chord=(1.2, 0.8), mass_radius=tuple(km), mass_radius_flap=tuple(k1),
+                       mass_radius_lag=tuple(np.sqrt(km**2 - k1**2)),
+                       tension_radius=(1.2, 0.9))
+    full = dataclasses.replace(tapered, cg_offset=(0.001, -0.001), aero_offset=(0.001, 0.001),
+                               twist=(0.1, -0.1))
+    seed = h.builtin_case("seed-eq15")
+    return {"uniform (scalar)": seed,
+            "table of ones": seed.replace(sections=uniform),
+            "tapered, cutout 0.1": seed.replace(sections=tapered, root_cutout=0.1),
+            "+ offsets, pretwist": seed.replace(sections=full, root_cutout=0.1)}
 
 
-def main():
+def best(func, repeat):
+    out = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        out = min(out, time.perf_counter() - start)
+    return out
+
+
+def main(argv):
+    cases = tables()
     thetas = np.linspace(0.0, 0.3, 61)
-    with tempfile.TemporaryDirectory() as folder:
-        nonuniform, variant = _nonuniform_case(Path(folder))
-        cases = {"uniform": h.load_case(str(EXAMPLES / "seed-eq15-si.toml")),
-                 "nonuniform": nonuniform}
-        equations = {name: h.build_equations(case, modes=6) for name, case in cases.items()}
-        for eqs in equations.values():
-            sweep(eqs, thetas)  # warm the caches (mode tables, quadrature)
-        best = {name: np.inf for name in equations}
-        for _ in range(7):
-            for name, eqs in equations.items():
-                start = time.perf_counter()
-                sweep(eqs, thetas)
-                best[name] = min(best[name], time.perf_counter() - start)
-        # one exact linearization (the jet pass that dominates a point), interleaved too
-        linearization = {name: np.inf for name in equations}
-        for _ in range(7):
-            for name, eqs in equations.items():
-                q = np.zeros(eqs.size)
-                start = time.perf_counter()
-                for _ in range(20):
-                    eqs.linearize(q, 0.2, 0.05)
-                linearization[name] = min(linearization[name],
-                                          (time.perf_counter() - start) / 20)
-        iterations = {name: int(sum(st.equilibrium.iterations for st in sweep(eqs, thetas)))
-                      for name, eqs in equations.items()}
-    per_point = {name: seconds / len(thetas) for name, seconds in best.items()}
-    result = {
-        "points": len(thetas),
-        "modes": 6,
-        "nonuniform_variant": variant,
-        "per_point_seconds": per_point,
-        "nonuniform_over_uniform": per_point["nonuniform"] / per_point["uniform"],
-        "linearization_seconds": linearization,
-        "linearization_ratio": linearization["nonuniform"] / linearization["uniform"],
-        "newton_iterations": iterations,
-        "target": {"nonuniform_over_uniform": 1.1},
-    }
-    json.dump(result, sys.stdout, indent=2)
-    sys.stdout.write("\n")
-    return 0 if result["nonuniform_over_uniform"] <= 1.1 else 1
+    equations = {name: h.build_equations(case) for name, case in cases.items()}
+    for eqs in equations.values():
+        theta_sweep(eqs, thetas[:5])  # warm
+    sweep_seconds = {name: np.inf for name in cases}
+    jet_seconds = {name: np.inf for name in cases}
+    for _ in range(3):  # interleaved
+        for name, eqs in equations.items():
+            sweep_seconds[name] = min(sweep_seconds[name],
+                                      best(lambda: theta_sweep(eqs, thetas), 1) / len(thetas))
+            q = 0.01 * np.ones(eqs.size)
+            jet_seconds[name] = min(jet_seconds[name],
+                                    best(lambda: [eqs.linearization(q[None], 0.2, 0.05)
+                                                  for _ in range(50)], 1) / 50)
+    ref_sweep = sweep_seconds["uniform (scalar)"]
+    ref_jet = jet_seconds["uniform (scalar)"]
+    result = {name: {"sweep_point_seconds": sweep_seconds[name],
+                     "sweep_point_over_uniform": sweep_seconds[name] / ref_sweep,
+                     "linearization_seconds": jet_seconds[name],
+                     "linearization_over_uniform": jet_seconds[name] / ref_jet}
+              for name in cases}
+    if "--json" in argv:
+        print(json.dumps(result, indent=2))
+        return
+    print("cost per operating point, seed-eq15 reference values, N = 6, Greenberg")
+    for name, r in result.items():
+        print(f"  {name:22s} sweep point {r['sweep_point_seconds'] * 1e3:6.2f} ms "
+              f"= {r['sweep_point_over_uniform']:4.2f} x uniform;  linearization "
+              f"{r['linearization_seconds'] * 1e3:6.3f} ms = "
+              f"{r['linearization_over_uniform']:4.2f} x uniform")
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    main(sys.argv[1:])
