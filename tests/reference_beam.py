@@ -31,7 +31,8 @@ Rotary inertia (``rotary``): ``"full"`` keeps the whole section inertia (k_m1, k
 kinetic energy, including the O(μ²) bending rotary inertia and gyroscopic terms that the
 package drops (docs/theory.md §6); ``"twist"`` keeps of it only what the package keeps, the
 twist inertia ½ m k_m² φ̇² and the propeller potential at the structural pitch θ + twist + φ
-(the cg-offset terms ``m e V₀·(ω×e₂)`` are kept in full in both).
+and, in the tension–torsion term, the centrifugal tension T₀ = Ω²c_p²∫m r' dr' rather than
+the whole axial force (the cg-offset terms ``m e V₀·(ω×e₂)`` are kept in full in both).
 
 Units: any consistent set. Nondimensional (docs/theory.md §1: R = 1, m = 1, Ω = 1, the
 stiffnesses Λ, κ) gives frequencies per rev; SI tables with the rotor speed in rad/s give
@@ -176,6 +177,11 @@ class BeamBlade:
         Centre of mass ahead of (toward the leading edge of) the elastic axis, e [length].
     precone : float
         β_pc, the blade axis tilted up from the disk plane at the rotation axis [rad].
+    mass_radius : array_like, optional
+        k_m, about the elastic axis; default √(k_m1² + k_m2²) at the stations. Like every
+        column it is interpolated linearly, and the twist inertia m k_m² of ``rotary="twist"``
+        uses it (the package's convention); between stations it differs from
+        √(k_m1² + k_m2²) of the interpolated radii when k_m1/k_m2 varies along the span.
     """
 
     r: np.ndarray
@@ -189,12 +195,17 @@ class BeamBlade:
     twist: np.ndarray
     cg_offset: np.ndarray
     precone: float = 0.0
+    mass_radius: np.ndarray | None = None
 
     def __post_init__(self):
         r = np.asarray(self.r, float)
+        if self.mass_radius is None:
+            k1 = np.broadcast_to(np.asarray(self.mass_radius_flap, float), r.shape)
+            k2 = np.broadcast_to(np.asarray(self.mass_radius_lag, float), r.shape)
+            object.__setattr__(self, "mass_radius", np.hypot(k1, k2))
         for name in ("r", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness",
                      "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist",
-                     "cg_offset"):
+                     "cg_offset", "mass_radius"):
             value = np.broadcast_to(np.asarray(getattr(self, name), float), r.shape).copy()
             object.__setattr__(self, name, value)
         if r.size < 2 or np.any(np.diff(r) <= 0):
@@ -211,7 +222,8 @@ class BeamBlade:
     def at(self, x):
         """Properties interpolated linearly at the points ``x``, as a dict of arrays."""
         names = ("mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness",
-                 "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist", "cg_offset")
+                 "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist", "cg_offset",
+                 "mass_radius")
         return {name: np.interp(x, self.r, getattr(self, name)) for name in names}
 
 
@@ -243,7 +255,7 @@ def sections_blade(columns: dict, precone: float = 0.0) -> BeamBlade:
                      mass_radius_lag=columns["mass_radius_lag"],
                      tension_radius=columns["tension_radius"],
                      twist=columns.get("twist", zeros), cg_offset=columns.get("cg_offset", zeros),
-                     precone=precone)
+                     precone=precone, mass_radius=columns.get("mass_radius"))
 
 
 # --------------------------------------------------------------------------------------------
@@ -303,7 +315,8 @@ def _kinetic(x, props, theta, speed, precone, rotary, second=True):
         e2s = (zero, cs, ss)
         e3s = (zero, -ss, cs)
         a_s, b_s = _cross(spin, e2s), _cross(spin, e3s)
-        energy = energy + 0.5 * m * ((k1s + k2s) * phd * phd + k2s * _dot(a_s, a_s)
+        kms = props.get("mass_radius", np.sqrt(k1s + k2s)) ** 2
+        energy = energy + 0.5 * m * (kms * phd * phd + k2s * _dot(a_s, a_s)
                                      + k1s * _dot(b_s, b_s))
     else:
         raise ValueError(f"rotary must be 'full' or 'twist', got {rotary!r}")
@@ -419,6 +432,14 @@ def matrices(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, elem
     # ∫_x^tip of ∂L/∂u (the axial force T), ∂L/∂I, ∂L/∂İ, ∂L/∂u̇
     tails = _tail(lambda x: kinetic(x, False).g[:, [_U, _I, _ID, _UD]], mesh, xg)
     axial, pitch_moment, pitch_rate, axial_rate = np.moveaxis(tails, -1, 0)
+    if rotary == "twist":
+        # the package's tension–torsion uses the centrifugal tension T₀ = Ω²c_p²∫m ξ dξ
+        # (docs/theory.md §6), not the whole axial force (which has, with precone and a cg
+        # offset, the share −Ω²c_p s_p ∫m e sin ϑ)
+        cp2 = (rotor_speed * np.cos(precone)) ** 2
+        trapeze = _tail(lambda x: (cp2 * blade.at(x)["mass"] * x)[:, None], mesh, xg)[..., 0]
+    else:
+        trapeze = axial
 
     props = blade.at(xg)
     angle = coupling * theta + props["twist"]
@@ -454,7 +475,7 @@ def matrices(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, elem
     kloc[..., 2, 2] += d_vv
     kloc[..., 5, 2] += d_wv
     kloc[..., 2, 5] += d_wv
-    kloc[..., 7, 7] += props["torsion_stiffness"] + axial * props["tension_radius"] ** 2
+    kloc[..., 7, 7] += props["torsion_stiffness"] + trapeze * props["tension_radius"] ** 2
 
     # dofs: v (2 per node), w (2 per node), φ (end nodes and mid-nodes)
     nv = 2 * (E + 1)

@@ -312,9 +312,11 @@ def _read_table(path: Path) -> dict:
             for k, name in enumerate(rows[0])}
 
 
-def _variant(tmp_path: Path, drop=(), stations=None) -> tuple[Path, dict]:
-    """The example blade's case file and table, without the columns ``drop`` and, if
-    ``stations`` is given, with only those rows of the table."""
+def _variant(tmp_path: Path, drop=(), stations=None, offset=None) -> tuple[Path, dict]:
+    """The example blade's case file and table, without the columns ``drop``, if
+    ``stations`` is given with only those rows of the table, and if ``offset`` is given
+    with that cg offset [m] (the mass radii rebuilt as the example's: k_m2² = (0.24 c)² + e²,
+    k_m² = k_m1² + k_m2², k_A² = 1.5 k_m²)."""
     import tomllib
 
     data = tomllib.loads(NONUNIFORM.read_text())
@@ -323,6 +325,11 @@ def _variant(tmp_path: Path, drop=(), stations=None) -> tuple[Path, dict]:
         table.pop(name)
     if stations is not None:
         table = {name: values[list(stations)] for name, values in table.items()}
+    if offset is not None:
+        table["cg_offset"] = np.full(len(table["r"]), float(offset))
+        table["mass_radius_lag"] = np.sqrt((0.24 * table["chord"]) ** 2 + offset**2)
+        table["mass_radius"] = np.hypot(table["mass_radius_flap"], table["mass_radius_lag"])
+        table["tension_radius"] = math.sqrt(1.5) * table["mass_radius"]
     csv_path = tmp_path / "sections.csv"
     names = list(table)
     lines = [",".join(names)] + [",".join(repr(float(table[n][k])) for n in names)
@@ -366,16 +373,36 @@ def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count:
     return package, oracle, np.abs(oracle.frequency - fine.frequency)
 
 
+@pytest.mark.parametrize("drop", [("twist", "cg_offset"), ("cg_offset",), ()],
+                         ids=["taper", "taper+twist", "taper+twist+offset"])
 @pytest.mark.parametrize("theta", [0.0, 0.3])
-def test_package_linear_taper_root_cutout_precone(tmp_path, theta):
+def test_package_linear_taper_root_cutout_precone(tmp_path, theta, drop):
     """The example blade between its root and tip stations only (every property linear
     between them, the 0.1 R root cutout, precone 0.04), without pretwist and offset: eight
     lowest in-vacuo roots about the undeformed state. Smooth properties: the package
     converges monotonically, about as N⁻⁴ (relative errors up to 3.8·10⁻⁵, 7.9·10⁻⁶,
     1.4·10⁻⁶ for N = 10, 14, 20 at θ = 0.3), so its N = 20 error is bounded by twice the
     change from N = 16, plus the oracle's."""
-    case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"), stations=(0, -1))
+    case_path, data = _variant(tmp_path, drop=drop, stations=(0, -1))
     package, oracle, oracle_error = _package_and_oracle(case_path, data, theta, (16, 20))
+    tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
+    difference = package[20] - oracle.frequency
+    assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
+    assert np.max(np.abs(difference) / oracle.frequency) < 3e-6
+
+
+@pytest.mark.parametrize("offset", [0.03, -0.03])
+def test_package_large_offset(tmp_path, offset):
+    """A cg offset of 0.03 m (7.5 % of the root chord) ahead and aft on the linear variant
+    with pretwist, θ = 0.3: the offset moves torsion 1 by 7 %, flap 2 and 3 by 0.4 %, lag 1
+    by −6·10⁻⁴ (ahead) and +2.5·10⁻⁴ (aft) (oracle with and without the offset's terms); the
+    package agrees as in the test above. The offset makes the torsion mode converge slowly in
+    N (about N⁻³: the mode's flap part has a tip shear m e Ω² φ(1) that no cantilever mode
+    has), and this comparison is what found the two conventions the oracle now follows
+    (docs/reference-beam.md): the twist inertia from the interpolated k_m column, and the
+    tension–torsion with the centrifugal tension T₀."""
+    case_path, data = _variant(tmp_path, stations=(0, -1), offset=offset)
+    package, oracle, oracle_error = _package_and_oracle(case_path, data, 0.3, (16, 20))
     tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
     difference = package[20] - oracle.frequency
     assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
