@@ -1,12 +1,12 @@
-"""Figures and numbers of the example nonuniform blade (examples/hingeless-nonuniform.toml).
+"""Figures and numbers of the example nonuniform blade (examples/hingeless-soft-inplane.toml).
 
     PYTHONPATH=src .venv/bin/python scripts/example_blade_figures.py [--variant NAME]
 
 writes into docs/figures/
 
-* ``campbell-nonuniform.png``: its Campbell diagram in vacuo (s = Ω/Ω₀ = 0 to 1.2);
-* ``campbell-nonuniform-air.png``: the same in air at θ = 0.2 rad;
-* ``stability-nonuniform.png``: frequencies and real parts against θ = 0 to 0.4 rad at the
+* ``campbell-soft-inplane.png``: its Campbell diagram in vacuo (s = Ω/Ω₀ = 0 to 1.2);
+* ``campbell-soft-inplane-air.png``: the same in air at θ = 0.2 rad;
+* ``stability-soft-inplane.png``: frequencies and real parts against θ = 0 to 0.4 rad at the
   nominal speed (Greenberg, momentum inflow, N = 10);
 
 and prints, in Markdown, the in-vacuo frequencies at the nominal speed (package, N = 10 and
@@ -37,8 +37,8 @@ import hingeless as h  # noqa: E402
 from hingeless.interfaces.plots import plot_campbell, plot_frequency_damping  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-EXAMPLE = ROOT / "examples" / "hingeless-nonuniform.toml"
-TABLE = ROOT / "examples" / "hingeless-nonuniform-sections.csv"
+EXAMPLE = ROOT / "examples" / "hingeless-soft-inplane.toml"
+TABLE = ROOT / "examples" / "hingeless-soft-inplane-sections.csv"
 FIGURES = ROOT / "docs" / "figures"
 DROPS = {"full": (), "no-offset": ("cg_offset",), "untwisted": ("cg_offset", "twist")}
 sys.path.insert(0, str(ROOT / "tests"))
@@ -85,13 +85,13 @@ def main(argv=None) -> int:
         vacuum = h.campbell(case, np.linspace(0.0, 1.2, 25))
         drawn = plot_campbell(vacuum)
         drawn["branches"][0].axes.set_title(f"{case.name}: in vacuo")
-        drawn["branches"][0].figure.savefig(FIGURES / f"campbell-nonuniform{suffix}.png",
+        drawn["branches"][0].figure.savefig(FIGURES / f"campbell-soft-inplane{suffix}.png",
                                             dpi=110, bbox_inches="tight")
         plt.close("all")
         air = h.campbell(case, np.linspace(0.0, 1.2, 25), theta=0.2)
         drawn = plot_campbell(air)
         drawn["branches"][0].axes.set_title(f"{case.name}: in air, θ = 0.2 rad")
-        drawn["branches"][0].figure.savefig(FIGURES / f"campbell-nonuniform{suffix}-air.png",
+        drawn["branches"][0].figure.savefig(FIGURES / f"campbell-soft-inplane{suffix}-air.png",
                                             dpi=110, bbox_inches="tight")
         plt.close("all")
 
@@ -99,7 +99,7 @@ def main(argv=None) -> int:
         results = h.stability_sweep(case, thetas)
         drawn = plot_frequency_damping(results, max_frequency=7.0)
         drawn["frequency"][0].axes.set_title(f"{case.name}: stability against θ")
-        drawn["frequency"][0].figure.savefig(FIGURES / f"stability-nonuniform{suffix}.png",
+        drawn["frequency"][0].figure.savefig(FIGURES / f"stability-soft-inplane{suffix}.png",
                                              dpi=110, bbox_inches="tight")
         plt.close("all")
         critical = h.critical_pitch(case, 0.0, 0.6)

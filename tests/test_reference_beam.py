@@ -289,7 +289,7 @@ def test_package_public_frequencies_and_si_example():
 
 # --------------------------------------------------- part 3: the nonuniform package blade
 
-NONUNIFORM = EXAMPLES / "hingeless-nonuniform.toml"
+NONUNIFORM = EXAMPLES / "hingeless-soft-inplane.toml"
 
 
 def _nonuniform_case():
