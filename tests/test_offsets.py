@@ -260,3 +260,28 @@ def test_static_divergence_of_the_one_mode_blade_closed_form():
     from hingeless.analyses.stability import state_matrix
     roots = np.linalg.eigvals(state_matrix(mass, damping, stiffness))
     assert np.max(roots[np.abs(roots.imag) < 1e-12].real) > 0
+
+
+@pytest.mark.parametrize("aero", ["greenberg", "quasi-steady", "steady"])
+def test_jets_equal_the_complex_step_of_the_plain_residual(aero):
+    # One residual for plain arrays and jets: with every new term on (nonuniform table,
+    # cutout, both offsets, pretwist, precone), at a deflected moving state, the jet M, C, K
+    # equal the complex-step derivatives of the plain residual in q, q̇, q̈.
+    from hingeless.model.equations import COMPLEX_STEP
+    table = dataclasses.replace(tapered_sections(), cg_offset=(0.003, -0.002),
+                                aero_offset=(0.002, 0.001), twist=(0.1, -0.05))
+    blade = Blade(precone=0.05, root_cutout=0.1, sections=table)
+    eqs = BladeEquations(blade, Options(modes=3, aero=aero))
+    rng = np.random.default_rng(11)
+    q = 0.02 * rng.normal(size=eqs.size)
+    n, h = eqs.size, COMPLEX_STEP
+    zero = np.zeros((n, n))
+    lin = eqs.linearization(q[None], 0.25, 0.04)
+    K = eqs.residual(q + 1j * h * np.eye(n), zero, zero, theta=0.25, inflow=0.04).imag.T / h
+    C = eqs.residual(np.broadcast_to(q, (n, n)), 1j * h * np.eye(n), zero, theta=0.25,
+                     inflow=0.04).imag.T / h
+    M = eqs.residual(np.broadcast_to(q, (n, n)), zero, 1j * h * np.eye(n), theta=0.25,
+                     inflow=0.04).imag.T / h
+    for name, exact in (("stiffness", K), ("damping", C), ("mass", M)):
+        np.testing.assert_allclose(getattr(lin, name)[0], exact, rtol=0,
+                                   atol=1e-12 * np.max(np.abs(exact)), err_msg=name)

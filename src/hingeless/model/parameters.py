@@ -191,7 +191,12 @@ def _suggestion(key: str, candidates: Sequence[str]) -> str:
 
 @dataclass(frozen=True)
 class Blade:
-    """Nondimensional properties of a uniform, untwisted hingeless blade in hover.
+    """Nondimensional properties of a hingeless blade in hover.
+
+    The scalar fields describe the uniform, untwisted blade clamped at the rotation axis; with
+    ``sections`` they are the reference values of a nonuniform blade whose spanwise
+    distributions, pretwist and chordwise offsets the table gives, and ``root_cutout`` puts
+    the clamp off the axis (docs/theory.md §16).
 
     The defaults are the seed note's Table 2 and Eq. 15 values (with Λ1 = 0.0105, as in
     Eq. 15 and the figure captions; Table 2 misprints it as 0.00105).
