@@ -59,7 +59,7 @@ from ..analyses.stability import (
     critical_pitch,
     linear_analysis,
 )
-from .store import StoreError, SweepStore, write_netcdf
+from .store import SweepStore
 from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
@@ -101,6 +101,8 @@ PARAMETER_UNITS: dict[str, tuple[str, str]] = {
     "flap_frequency": ("per rev", "rotating flap frequency of the rigid-blade model"),
     "lag_frequency": ("per rev", "rotating lag frequency of the rigid-blade model"),
     "modes": ("1", "Galerkin modes in each of flap, lag and torsion"),
+    "rotor_speed": ("1", "rotor speed Omega/Omega_0 as a fraction of the case's nominal speed"
+                    " (frequencies and decay rates per rev of Omega_0)"),
     "aero": ("", "aerodynamic model"),
     "inflow": ("", "inflow model"),
     "torsion": ("", "torsion model"),
@@ -146,8 +148,35 @@ def _grid_error(text: str, spec: str | None = None) -> ParameterError:
     return ParameterError(f"--grid must be {GRID_FORMS}: {text}{where}")
 
 
+#: The axis that is not a case field: the rotor speed as a fraction s = Ω/Ω₀ of the case's
+#: nominal speed (:func:`hingeless.analyses.campbell_diagram.at_speed`).
+SPEED_AXIS = "rotor_speed"
+
+
+def _speed_values(values: Sequence, where: str) -> tuple:
+    from ..analyses.campbell_diagram import MAX_SPEED
+
+    if len(values) == 0:
+        raise ParameterError(f"{where}: {SPEED_AXIS} has no values (an empty sweep)")
+    out = []
+    for value in values:
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
+                                                             np.floating)) \
+                or not math.isfinite(float(value)) or not 0.0 < float(value) <= MAX_SPEED:
+            raise ParameterError(
+                f"{where}: {SPEED_AXIS} values are fractions Omega/Omega_0 of the case's "
+                f"nominal rotor speed, > 0 and <= {MAX_SPEED:g}, got {value!r} (the blade at "
+                "rest, 0, is in 'hingeless campbell')")
+        out.append(float(value))
+    if len(set(out)) != len(out):
+        raise ParameterError(f"{where}: {SPEED_AXIS} has a value twice")
+    return tuple(out)
+
+
 def _axis_values(name: str, values: Sequence, where: str) -> tuple:
     """Check and normalize the values of one axis."""
+    if name == SPEED_AXIS:
+        return _speed_values(values, where)
     if name == "name":
         raise ParameterError(f"{where}: the case name cannot be swept")
     if name == "theta":
@@ -383,9 +412,19 @@ class SweepSpec:
         return {axis.name: axis.values[i] for axis, i in zip(self.axes, index)}
 
     def point_case(self, flat: int) -> Case:
-        """The case of grid point ``flat``."""
+        """The case of grid point ``flat`` (at the point's rotor speed, if it is swept)."""
         settings = self.point_settings(flat)
-        return self.case.replace(**settings) if settings else self.case
+        speed = settings.pop(SPEED_AXIS, None)
+        case = self.case.replace(**settings) if settings else self.case
+        if speed is None:
+            return case
+        from ..analyses.campbell_diagram import at_speed
+
+        return at_speed(case, speed)
+
+    def point_speed(self, flat: int) -> float:
+        """Rotor speed ratio Ω/Ω₀ of grid point ``flat`` (1 unless swept) [-]."""
+        return float(self.point_settings(flat).get(SPEED_AXIS, 1.0))
 
     def to_dict(self) -> dict:
         """JSON-ready specification (with the package version)."""
@@ -414,16 +453,14 @@ class SweepSpec:
 
 
 LOCKSTEP_CHUNK = 32
-"""Grid points per chunk of a large eigenvalue sweep: carried along θ in lockstep
-(:mod:`hingeless.studies.lockstep`); above ~32 the batched arrays fall out of cache."""
+"""Grid points per chunk of a large sweep: carried along θ (eigenvalue sweeps) or through
+their θ_crit scans (critical sweeps) in lockstep (:mod:`hingeless.studies.lockstep`);
+above ~32 the batched arrays fall out of cache."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
-    """Grid points per chunk: θ_crit sweeps about a second of work and at least ~16
-    chunks if possible; eigenvalue sweeps up to :data:`LOCKSTEP_CHUNK` points in lockstep
-    and at least ~4 chunks."""
-    if critical:
-        return max(1, min(2, -(-size // 16)))
+    """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` points in lockstep (θ_crit scans
+    as eigenvalue sweeps, :mod:`hingeless.studies.lockstep`) and at least ~4 chunks."""
     return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
 
 
@@ -474,6 +511,10 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         theta_values: tuple = ()
         theta_range = (start, stop)
         band, min_growth = _check_filters(band, min_growth)
+        if (band is not None or min_growth) and SPEED_AXIS in names:
+            raise ParameterError(f"--band and --min-growth are per rev of each point's own "
+                                 f"speed, which a {SPEED_AXIS} axis changes: give them "
+                                 f"without a {SPEED_AXIS} axis")
     else:
         theta_values = tuple(sorted(float(t) for t in (thetas if thetas is not None
                                                         else [0.0])))
@@ -693,21 +734,38 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
         ``evaluations``, ``lag_frequency`` and ``flap_frequency`` (rotating, in vacuo,
         θ = 0 [per rev]) and ``message`` (empty unless the point failed).
     """
-    record = {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
-              "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
-              "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
-              "excluded": np.int64(0), "name": ""}
+    record = _critical_blank()
     try:
-        equations = build_equations(case)
-        if case.options.model == "rigid":
-            flap, lag = equations.rigid_frequencies
-        else:
-            flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
-        record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+        equations = _critical_start(case, record)
         result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record
+    return _critical_record(record, result)
+
+
+def _critical_blank() -> dict:
+    """:func:`critical_point`'s record of a point without results."""
+    return {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
+            "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
+            "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
+            "excluded": np.int64(0), "name": ""}
+
+
+def _critical_start(case: Case, record: dict):
+    """The case's equations, with the rotating frequencies of :func:`critical_point` set
+    in ``record``."""
+    equations = build_equations(case)
+    if case.options.model == "rigid":
+        flap, lag = equations.rigid_frequencies
+    else:
+        flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
+    record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+    return equations
+
+
+def _critical_record(record, result):
+    """:func:`critical_point`'s record filled from a CriticalPitch."""
     record["unstable_at_start"] = np.int64(len(result.unstable_at_start))
     record["excluded"] = np.int64(len(result.excluded))
     record["evaluations"] = np.int64(result.evaluations)
@@ -736,15 +794,95 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
         index under ``"point"``.
     """
     if not spec.critical:
-        return eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
-                            spec.thetas)
+        out = eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                           spec.thetas)
+    else:
+        out = critical_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                              spec.theta_range, spec.band, spec.min_growth)
+    for record in out:
+        _per_nominal_rev(record, spec.point_speed(record["point"]))
+    return out
+
+
+def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
+                    lockstep: bool = True) -> list:
+    """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`,
+    frozen inflow) scan θ and refine their brackets together
+    (:func:`hingeless.studies.lockstep.critical_points`); a point alone in its structure, one
+    with another inflow model, or one that cannot be built, goes through
+    :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
+    tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
+    are the same.
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    theta_range : (float, float)
+        Search range (start, stop) [rad].
+    band, min_growth : optional
+        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+    lockstep : bool
+        False: every point by :func:`critical_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from . import lockstep as _lockstep
+
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        if not lockstep or case.options.inflow_dynamics != "frozen":
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        record = _critical_blank()
+        try:
+            equations = _critical_start(case, record)
+        except _FAILURES as exc:
+            record["message"] = _message(exc)
+            records[flat] = record
+            continue
+        groups.setdefault(_lockstep.structure_key(equations), []).append(
+            (flat, case, equations, record))
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _, _ = members[0]
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        results = _lockstep.critical_points(
+            [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
+            failures=_FAILURES)
+        for (flat, _, _, record), result in zip(members, results):
+            if isinstance(result, BaseException):
+                record["message"] = _message(result)
+                records[flat] = record
+            else:
+                records[flat] = _critical_record(record, result)
     out = []
-    for flat in spec.chunk_range(index):
-        record = critical_point(spec.point_case(flat), spec.theta_range, spec.band,
-                                spec.min_growth)
+    for flat, _ in points:
+        record = records[flat]
         record["point"] = flat
         out.append(record)
     return out
+
+
+_RATES = ("frequency", "decay_rate", "lag_frequency", "flap_frequency")
+
+
+def _per_nominal_rev(record: dict, speed: float) -> None:
+    """Frequencies and decay rates of a point at Ω = s Ω₀, computed per rev of Ω, made per
+    rev of Ω₀ (times s, :func:`hingeless.analyses.campbell_diagram.at_speed`); damping ratios
+    and θ_crit do not change."""
+    if speed == 1.0:
+        return
+    for key in _RATES:
+        if key in record:
+            record[key] = record[key] * speed
 
 
 def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
@@ -1134,7 +1272,9 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
         "spec_hash": spec.digest(),
         "spec": json.dumps(spec.to_dict(), sort_keys=True),
         "conventions_note": ("nondimensional: lengths / R, time / (1/Omega) (frequencies and"
-                             " decay rates per rev), angles in rad; see docs/sweeps.md"),
+                             " decay rates per rev), angles in rad; see docs/sweeps.md"
+                             + ("; with the rotor_speed axis, per rev of the case's nominal"
+                                " speed Omega_0" if SPEED_AXIS in swept else "")),
     }
 
 
@@ -1487,4 +1627,5 @@ def load(path) -> "Any":
     return xr.load_dataset(Path(path), engine=_engine())
 
 
-__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "assemble", "PARAMETER_UNITS"]
+__all__ += ["load", "connect", "eigen_point", "eigen_points", "critical_point", "critical_points",
+            "assemble", "PARAMETER_UNITS"]
