@@ -9,7 +9,7 @@ flap, lag and torsion decouple (docs/theory.md §16.1), so each is a symmetric e
 
 * flap:    ½∫EI_f w″² + ½∫T w′²,                 kinetic ½∫m ẇ²
 * lag:     ½∫EI_l v″² + ½∫T v′² − ½∫m v²,       kinetic ½∫m v̇²
-* torsion: ½∫(GJ + k_A² T) φ′² + ½∫m(k_m2² − k_m1²) φ², kinetic ½∫m k_m² φ̇²
+* torsion: ½∫(GJ + k_A² T) φ′² + ½∫m(k_m2² − k_m1²) φ², kinetic ½∫m(k_m1² + k_m2²) φ̇²
 
 (nondimensional: m by m_ref, stiffnesses by m_ref Ω² R⁴, lengths by R, frequencies per rev).
 Rotation can be switched off (``rotating=False``) for the nonrotating cantilever.
@@ -60,8 +60,7 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
         powers = np.arange(1, order)
         stiffness_field = _interp(blade, "torsion_stiffness")
         radius_a = _interp(blade, "tension_radius")
-        k1, k2, k_m = (_interp(blade, n) for n in ("mass_radius_flap", "mass_radius_lag",
-                                                   "mass_radius"))
+        k1, k2 = (_interp(blade, n) for n in ("mass_radius_flap", "mass_radius_lag"))
 
         def elastic(x):
             return (blade.kappa * stiffness_field(x)
@@ -70,8 +69,8 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
         def potential(x):
             return spin * mu2 * mass(x) * (k2(x) ** 2 - k1(x) ** 2)
 
-        def inertia(x):
-            return mu2 * mass(x) * k_m(x) ** 2
+        def inertia(x):  # the polar inertia of the two interpolated principal radii
+            return mu2 * mass(x) * (k1(x) ** 2 + k2(x) ** 2)
 
         derivative = 1
     else:

@@ -6,8 +6,8 @@ Taylor arithmetic) about the undeformed blade at a collective θ, in vacuo, with
 inertia the package keeps (``rotary="twist"``); the package is linearized at the same state
 (q = 0, which is not an equilibrium with offsets or a propeller moment: both are the
 quadratic Lagrangian there). Roots compared per rev, both sorted; the tolerance is the
-package's own convergence in N at N = 12 (docs/theory.md §16.3: about 2e-6 for the first
-bending and torsion modes of a tapered blade) plus the oracle's (h⁴, Richardson).
+package's own convergence in N at N = 12 (docs/theory.md §16.3: a few 1e-6 for the first
+modes of a tapered blade) plus the oracle's (h⁴, Richardson).
 """
 
 from __future__ import annotations
@@ -68,4 +68,30 @@ def test_tapered_twisted_blade_with_offset_against_the_oracle(theta, precone, cg
     blade = Blade(lock_number=0.0, precone=precone, root_cutout=0.15, sections=table)
     ours = _package(blade, theta)[:6]
     theirs = _oracle(blade, theta, 6)
-    np.testing.assert_allclose(ours, theirs, rtol=2e-5)
+    # Measured: at most 4.5e-6 (N = 12), the package's convergence (theory.md §16.3).
+    np.testing.assert_allclose(ours, theirs, rtol=1e-5)
+
+
+def test_example_blade_in_si_units_against_the_oracle():
+    # examples/hingeless-nonuniform.toml (illustrative): the SI table straight to the oracle
+    # (rad/s at 40 rad/s, divided by Ω), the package through the dimensional loader's
+    # reference values and ratios (per rev).
+    import tomllib
+    from pathlib import Path
+
+    from hingeless.model.parameters import load_case
+
+    path = Path(__file__).resolve().parent.parent / "examples" / "hingeless-nonuniform.toml"
+    case = load_case(path)
+    data = tomllib.loads(path.read_text())
+    columns = {name: np.array(values, float) for name, values in data["sections"].items()}
+    beam = rb.sections_blade(columns, precone=data["rotor"]["precone"])
+    omega = data["rotor"]["rotor_speed"]
+    theirs = np.sort(rb.extrapolated(beam, theta=0.0, rotor_speed=omega, count=6).frequency)
+    blade = dataclasses.replace(case.blade, lock_number=0.0)
+    # Five stations: the properties have kinks, the exact modes discontinuous higher
+    # derivatives, and the cantilever basis converges slowly (theory.md §16.3): measured
+    # 1.6e-4 with N = 12, 4.3e-5 with 16, 2.4e-5 with 20 (the lag mode; the quadrature's
+    # share is below 1e-5: 600 nodes change nothing).
+    assert np.max(np.abs(_package(blade, 0.0, 12)[:6] / theirs - 1)) < 2e-4
+    np.testing.assert_allclose(_package(blade, 0.0, 20)[:6], theirs, rtol=3e-5)

@@ -7,7 +7,7 @@ properties **relative to the reference values** that the scalar fields of
 that a reference value scales its whole distribution (``--set lambda_flap=...`` and the
 Campbell diagram's Λ/s² keep working) and a table of ones is the uniform blade. Between
 stations every column is interpolated linearly (docs/theory.md §16.1); products such as the
-polar inertia m k_m² are formed at the nodes from the interpolated columns.
+polar inertia m(k_m1² + k_m2²) are formed at the nodes from the interpolated columns.
 
 Columns and their units (all nondimensional):
 
@@ -212,7 +212,7 @@ class NodeProperties:
     chord : ndarray (G,)
         c(x)/c_ref [-].
     polar_inertia : ndarray (G,)
-        m k_m² [m_ref R²].
+        m (k_m1² + k_m2²) [m_ref R²], from the interpolated principal radii.
     inertia_difference : ndarray (G,)
         m (k_m2² − k_m1²) [m_ref R²], the propeller-moment coefficient.
     tension_radius_squared : ndarray (G,)
@@ -249,14 +249,16 @@ def node_properties(blade, x) -> NodeProperties:
     mu2 = blade.gyration_radius**2
     mass = at("mass")
     k1, k2 = at("mass_radius_flap"), at("mass_radius_lag")
-    k_m = at("mass_radius")
     return NodeProperties(
         mass=mass,
         flap_stiffness=blade.lambda_flap * at("flap_stiffness"),
         lag_stiffness=blade.lambda_lag * at("lag_stiffness"),
         torsion_stiffness=blade.kappa * at("torsion_stiffness"),
         chord=at("chord"),
-        polar_inertia=mu2 * mass * k_m * k_m,
+        # The principal radii are interpolated, their sum is the polar radius: I_p = I₁ + I₂
+        # holds at every point (k_m, interpolated on its own, would break it between
+        # stations; it is checked against them at the stations).
+        polar_inertia=mu2 * mass * (k1 * k1 + k2 * k2),
         inertia_difference=mu2 * mass * (k2 * k2 - k1 * k1),
         tension_radius_squared=mu2 * blade.trapeze_ratio * at("tension_radius") ** 2,
         twist=at("twist"),
