@@ -178,10 +178,9 @@ class BeamBlade:
     precone : float
         β_pc, the blade axis tilted up from the disk plane at the rotation axis [rad].
     mass_radius : array_like, optional
-        k_m, about the elastic axis; default √(k_m1² + k_m2²) at the stations. Like every
-        column it is interpolated linearly, and the twist inertia m k_m² of ``rotary="twist"``
-        uses it (the package's convention); between stations it differs from
-        √(k_m1² + k_m2²) of the interpolated radii when k_m1/k_m2 varies along the span.
+        k_m, about the elastic axis; default √(k_m1² + k_m2²) at the stations. Not used: the
+        twist inertia is m (k_m1² + k_m2²) of the interpolated radii, between stations too
+        (a linearly interpolated k_m differs from it when k_m1/k_m2 varies along the span).
     """
 
     r: np.ndarray
@@ -315,8 +314,7 @@ def _kinetic(x, props, theta, speed, precone, rotary, second=True):
         e2s = (zero, cs, ss)
         e3s = (zero, -ss, cs)
         a_s, b_s = _cross(spin, e2s), _cross(spin, e3s)
-        kms = props.get("mass_radius", np.sqrt(k1s + k2s)) ** 2
-        energy = energy + 0.5 * m * (kms * phd * phd + k2s * _dot(a_s, a_s)
+        energy = energy + 0.5 * m * ((k1s + k2s) * phd * phd + k2s * _dot(a_s, a_s)
                                      + k1s * _dot(b_s, b_s))
     else:
         raise ValueError(f"rotary must be 'full' or 'twist', got {rotary!r}")

@@ -398,9 +398,10 @@ def test_package_large_offset(tmp_path, offset):
     by −6·10⁻⁴ (ahead) and +2.5·10⁻⁴ (aft) (oracle with and without the offset's terms); the
     package agrees as in the test above. The offset makes the torsion mode converge slowly in
     N (about N⁻³: the mode's flap part has a tip shear m e Ω² φ(1) that no cantilever mode
-    has), and this comparison is what found the two conventions the oracle now follows
-    (docs/reference-beam.md): the twist inertia from the interpolated k_m column, and the
-    tension–torsion with the centrifugal tension T₀."""
+    has), and this comparison is what found two conventions (docs/reference-beam.md): the
+    twist inertia between stations (the package now takes the oracle's m(k_m1² + k_m2²)) and
+    the tension–torsion with the centrifugal tension T₀ (the oracle now takes the
+    package's)."""
     case_path, data = _variant(tmp_path, stations=(0, -1), offset=offset)
     package, oracle, oracle_error = _package_and_oracle(case_path, data, 0.3, (16, 20))
     tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
