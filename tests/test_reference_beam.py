@@ -287,6 +287,23 @@ def test_package_public_frequencies_and_si_example():
     np.testing.assert_allclose(package, oracle.frequency, rtol=1e-6)
 
 
+def test_campbell_against_the_oracle_at_half_speed():
+    """``hingeless.campbell`` of examples/seed-eq15-si.toml at s = 0.5 (in vacuo, N = 20),
+    per rev of the nominal 40 rad/s, against the oracle turning at 20 rad/s (its roots per
+    rev of 20 rad/s, times 0.5): the speed scaling Λ/s² against a rotor that really turns
+    slower, to the N = 20 truncation (10⁻⁶ relative)."""
+    import tomllib
+
+    path = EXAMPLES / "seed-eq15-si.toml"
+    data = tomllib.loads(path.read_text())
+    blade = rb.sections_blade({k: np.array(v, float) for k, v in data["sections"].items()})
+    oracle = rb.vibration(blade, rotor_speed=0.5 * data["rotor"]["rotor_speed"], elements=60,
+                          count=8)
+    diagram = hingeless.campbell(str(path), [0.5], modes=20)
+    np.testing.assert_allclose(np.sort(diagram.frequency[0])[:8], 0.5 * oracle.frequency,
+                               rtol=1e-6)
+
+
 # --------------------------------------------------- part 3: the nonuniform package blade
 
 NONUNIFORM = EXAMPLES / "hingeless-soft-inplane.toml"
