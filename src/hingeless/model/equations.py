@@ -130,6 +130,7 @@ class BladeEquations:
         self.blade = blade
         self.options = options
         self.rigid = options.model == "rigid"
+        self._nodes = nodes
         sections = getattr(blade, "sections", None)
         cutout = float(getattr(blade, "root_cutout", 0.0))
         self.sectioned = sections is not None
@@ -318,7 +319,7 @@ class BladeEquations:
         bare = dataclasses.replace(self.blade, lock_number=0.0, damping_flap=0.0,
                                    damping_lag=0.0, damping_torsion=0.0)
         given = self.rigid_frequencies if self.rigid else None
-        eqs = BladeEquations(bare, self.options, rigid_frequencies=given)
+        eqs = BladeEquations(bare, self.options, rigid_frequencies=given, nodes=self._nodes)
         mass, _, stiffness = eqs.linearize(np.zeros(self.size), 0.0, 0.0)
         squared, shapes = scipy.linalg.eigh(0.5 * (stiffness + stiffness.T), mass)
         if not np.all(squared > 0.0):
