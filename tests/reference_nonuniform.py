@@ -1,11 +1,12 @@
 """An independent Rayleigh–Ritz reference for the in-vacuo frequencies of a nonuniform blade
 with a root cutout at θ = 0, without precone.
 
-Independent of the package's modal machinery: a polynomial basis s²P_k(2s − 1) (bending) and sP_k(2s − 1)
-(torsion), s = (x − e)/(1 − e), P_k Legendre, k < K (clamped at x = e), integrals by 40-point Gauss–Legendre quadrature on each interval between stations,
-where the linearly interpolated properties are linear and every integrand a polynomial (exact); the centrifugal tension
-T(x) = ∫_x^1 m ξ dξ integrated in closed form on each interval. At θ = 0 and zero deflection
-flap, lag and torsion decouple (docs/theory.md §16.1), so each is a symmetric eigenproblem:
+Independent of the package's modal machinery: a polynomial basis s²P_k(2s − 1) (bending)
+and sP_k(2s − 1) (torsion), s = (x − e)/(1 − e), P_k Legendre, k < K (clamped at x = e);
+integrals by 40-point Gauss–Legendre quadrature on each interval between stations, where the
+linearly interpolated properties are linear and every integrand a polynomial (exact); the
+centrifugal tension T(x) = ∫_x^1 m ξ dξ integrated in closed form on each interval. At θ = 0
+and zero deflection flap, lag and torsion decouple (docs/theory.md §16.1), so each is a symmetric eigenproblem:
 
 * flap:    ½∫EI_f w″² + ½∫T w′²,                 kinetic ½∫m ẇ²
 * lag:     ½∫EI_l v″² + ½∫T v′² − ½∫m v²,       kinetic ½∫m v̇²

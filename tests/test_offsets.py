@@ -19,8 +19,6 @@ import pytest
 import scipy.integrate
 import scipy.linalg
 
-import hingeless as h
-from hingeless.errors import ParameterError
 from hingeless.model.equations import BladeEquations
 from hingeless.model.parameters import Blade, Options, load_case
 
@@ -274,14 +272,14 @@ def test_jets_equal_the_complex_step_of_the_plain_residual(aero):
     eqs = BladeEquations(blade, Options(modes=3, aero=aero))
     rng = np.random.default_rng(11)
     q = 0.02 * rng.normal(size=eqs.size)
-    n, h = eqs.size, COMPLEX_STEP
+    n, step = eqs.size, COMPLEX_STEP
     zero = np.zeros((n, n))
     lin = eqs.linearization(q[None], 0.25, 0.04)
-    K = eqs.residual(q + 1j * h * np.eye(n), zero, zero, theta=0.25, inflow=0.04).imag.T / h
-    C = eqs.residual(np.broadcast_to(q, (n, n)), 1j * h * np.eye(n), zero, theta=0.25,
-                     inflow=0.04).imag.T / h
-    M = eqs.residual(np.broadcast_to(q, (n, n)), zero, 1j * h * np.eye(n), theta=0.25,
-                     inflow=0.04).imag.T / h
+    K = eqs.residual(q + 1j * step * np.eye(n), zero, zero, theta=0.25, inflow=0.04).imag.T / step
+    C = eqs.residual(np.broadcast_to(q, (n, n)), 1j * step * np.eye(n), zero, theta=0.25,
+                     inflow=0.04).imag.T / step
+    M = eqs.residual(np.broadcast_to(q, (n, n)), zero, 1j * step * np.eye(n), theta=0.25,
+                     inflow=0.04).imag.T / step
     for name, exact in (("stiffness", K), ("damping", C), ("mass", M)):
         np.testing.assert_allclose(getattr(lin, name)[0], exact, rtol=0,
                                    atol=1e-12 * np.max(np.abs(exact)), err_msg=name)

@@ -21,7 +21,8 @@ INFLOW_MODELS = tuple(THRUST_FACTOR)
 
 def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor: float,
                     inflow_factor: float = 0.5):
-    """Momentum balance :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - k_\\lambda\\lambda)`.
+    """Momentum balance
+    :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - k_\\lambda\\lambda)`.
 
     Parameters
     ----------
