@@ -573,6 +573,7 @@ class BladeEquations:
             a_y = vdd - v
             a_z = wdd + (s * c) * x - (s * s) * w
             chord_x = -(v1 * cp + w1 * sp)  # e₂·x̂ of the deflected section
+            cross = v1 * sp - w1 * cp if nt else None  # ∂(e₂·x̂)/∂ϑ
             along_y = -cp
             along_z = (c * s) * chord_x - (s * s) * sp
             if moving:
@@ -581,7 +582,7 @@ class BladeEquations:
                 a_z = a_z + (2.0 * s) * vd
                 along_y = along_y - (2.0 * c) * (vd1 * cp + wd1 * sp) - (2.0 * s) * (cp * phid)
                 if nt:  # the rate of e₂·x̂ through the twist rate
-                    along_y = along_y + (2.0 * c) * ((v1 * sp - w1 * cp) * phid)
+                    along_y = along_y + (2.0 * c) * (cross * phid)
                 along_z = along_z - (2.0 * s) * (sp * phid)
             if accelerating and nt:
                 along_y = along_y - sp * phidd
@@ -590,7 +591,7 @@ class BladeEquations:
             flap_force = flap_force + offset * along_z
             offset_slopes = [-(offset * cp) * a_x, -(offset * sp) * a_x]
             if nt:
-                offset_torque = offset * (a_x * (v1 * sp - w1 * cp) - a_y * sp + a_z * cp)
+                offset_torque = offset * (a_x * cross - a_y * sp + a_z * cp)
             if offset_precone:
                 # The second-order orientation of e₂ under precone: g = s c m x_I x.
                 precone_load = (s * c) * (offset * x)
