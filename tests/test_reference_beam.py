@@ -151,7 +151,8 @@ def _tapered_blade(cg_offset=0.0, precone=0.0, kink=True):
 def test_tapered_twisted_blade_with_cutout_against_ritz(theta):
     """Linear taper, linear pretwist, root cutout: the six lowest bending frequencies against
     the polynomial Rayleigh–Ritz solution, to 2·10⁻⁸ relative (the oracle extrapolated from
-    30 and 60 elements; the Ritz solution's own error, 14 against 18 terms, is < 10⁻⁹; a slope break in the
+    30 and 60 elements; the Ritz solution's own error, 14 against 18 terms, is < 10⁻⁹; a
+    slope break in the
     properties would make it converge only algebraically, so the Ritz blade has none)."""
     blade = _tapered_blade(kink=False)
     result = rb.extrapolated(blade, theta=theta, elements=(30, 60), count=12)
@@ -257,7 +258,8 @@ def test_package_uniform_blade(theta, precone, coupling, ratio):
     package about the undeformed state, in vacuo. The package's Galerkin error falls like
     N⁻⁴ (measured: 3·10⁻⁵, 4·10⁻⁶, 1.2·10⁻⁶, 5·10⁻⁷ on flap 1 for N = 8, 12, 16, 20), so
     with N = 20 it is bounded by twice the change from N = 16 (exact for an error ∝ N⁻ᵖ,
-    p ≥ 2.3); the oracle's own error is bounded by the change from 20 to 40 elements (16 times it)."""
+    p ≥ 2.3); the oracle's own error is bounded by the change from 20 to 40 elements (16
+    times it)."""
     blade = Blade(lambda_flap=0.0105, lambda_lag=0.1, kappa=0.003, lock_number=0.0,
                   precone=precone, coupling=coupling, gyration_ratio=ratio)
     oracle_blade = rb.uniform_blade(0.0105, 0.1, 0.003, gyration_ratio=ratio, precone=precone)
