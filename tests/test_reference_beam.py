@@ -152,8 +152,8 @@ def test_tapered_twisted_blade_with_cutout_against_ritz(theta):
     """Linear taper, linear pretwist, root cutout: the six lowest bending frequencies against
     the polynomial Rayleigh–Ritz solution, to 2·10⁻⁸ relative (the oracle extrapolated from
     30 and 60 elements; the Ritz solution's own error, 14 against 18 terms, is < 10⁻⁹; a
-    slope break in the
-    properties would make it converge only algebraically, so the Ritz blade has none)."""
+    slope break in the properties would make it converge only algebraically, so the Ritz
+    blade has none)."""
     blade = _tapered_blade(kink=False)
     result = rb.extrapolated(blade, theta=theta, elements=(30, 60), count=12)
     bending = result.frequency[result.label != "torsion"][:6]
