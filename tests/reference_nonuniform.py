@@ -1,15 +1,16 @@
 """An independent Rayleigh–Ritz reference for the in-vacuo frequencies of a nonuniform blade
 with a root cutout at θ = 0, without precone.
 
-Independent of the package's modal machinery: a polynomial basis s²P_k(2s − 1) (bending) and sP_k(2s − 1)
-(torsion), s = (x − e)/(1 − e), P_k Legendre, k < K (clamped at x = e), integrals by 40-point Gauss–Legendre quadrature on each interval between stations,
-where the linearly interpolated properties are linear and every integrand a polynomial (exact); the centrifugal tension
-T(x) = ∫_x^1 m ξ dξ integrated in closed form on each interval. At θ = 0 and zero deflection
-flap, lag and torsion decouple (docs/theory.md §16.1), so each is a symmetric eigenproblem:
+Independent of the package's modal machinery: a polynomial basis s²P_k(2s − 1) (bending)
+and sP_k(2s − 1) (torsion), s = (x − e)/(1 − e), P_k Legendre, k < K (clamped at x = e);
+integrals by 40-point Gauss–Legendre quadrature on each interval between stations, where the
+linearly interpolated properties are linear and every integrand a polynomial (exact); the
+centrifugal tension T(x) = ∫_x^1 m ξ dξ integrated in closed form on each interval. At θ = 0
+and zero deflection flap, lag and torsion decouple (docs/theory.md §16.1), so each is a symmetric eigenproblem:
 
 * flap:    ½∫EI_f w″² + ½∫T w′²,                 kinetic ½∫m ẇ²
 * lag:     ½∫EI_l v″² + ½∫T v′² − ½∫m v²,       kinetic ½∫m v̇²
-* torsion: ½∫(GJ + k_A² T) φ′² + ½∫m(k_m2² − k_m1²) φ², kinetic ½∫m k_m² φ̇²
+* torsion: ½∫(GJ + k_A² T) φ′² + ½∫m(k_m2² − k_m1²) φ², kinetic ½∫m(k_m1² + k_m2²) φ̇²
 
 (nondimensional: m by m_ref, stiffnesses by m_ref Ω² R⁴, lengths by R, frequencies per rev).
 Rotation can be switched off (``rotating=False``) for the nonrotating cantilever.
@@ -60,8 +61,7 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
         powers = np.arange(1, order)
         stiffness_field = _interp(blade, "torsion_stiffness")
         radius_a = _interp(blade, "tension_radius")
-        k1, k2, k_m = (_interp(blade, n) for n in ("mass_radius_flap", "mass_radius_lag",
-                                                   "mass_radius"))
+        k1, k2 = (_interp(blade, n) for n in ("mass_radius_flap", "mass_radius_lag"))
 
         def elastic(x):
             return (blade.kappa * stiffness_field(x)
@@ -70,8 +70,8 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
         def potential(x):
             return spin * mu2 * mass(x) * (k2(x) ** 2 - k1(x) ** 2)
 
-        def inertia(x):
-            return mu2 * mass(x) * k_m(x) ** 2
+        def inertia(x):  # the polar inertia of the two interpolated principal radii
+            return mu2 * mass(x) * (k1(x) ** 2 + k2(x) ** 2)
 
         derivative = 1
     else:
@@ -128,5 +128,57 @@ def frequencies(blade, direction, count=4, order=14, rotating=True):
         K += (table[1] * (fields["tension"] * ws)) @ table[1].T
     K += (table[0] * (fields["potential"] * ws)) @ table[0].T
     M = (table[0] * (fields["inertia"] * ws)) @ table[0].T
+    values = scipy.linalg.eigh(K, M, eigvals_only=True)
+    return np.sqrt(values[:count])
+
+
+def bending_frequencies(blade, count=4, order=14):
+    """Coupled flap–lag frequencies [per rev] of a pretwisted blade in vacuo at θ = 0 (no
+    precone), about the undeformed state: principal bending axes at the pretwist θ_tw(x),
+    U = ½∫(Λ1 κ_flap² + Λ2 κ_lag²) + ½∫T(w′² + v′²) − ½∫m v², κ_flap = w″cos θ_tw −
+    v″sin θ_tw, κ_lag = v″cos θ_tw + w″sin θ_tw; kinetic ½∫m(ẇ² + v̇²)."""
+    e = blade.root_cutout
+    table = blade.sections
+    breaks = sorted(set([e] + [s for s in table.r if e < s < 1.0] + [1.0]))
+    t, wt = np.polynomial.legendre.leggauss(40)
+    xs = np.concatenate([0.5 * (a + b) + 0.5 * (b - a) * t for a, b in zip(breaks[:-1],
+                                                                              breaks[1:])])
+    ws = np.concatenate([0.5 * (b - a) * wt for a, b in zip(breaks[:-1], breaks[1:])])
+    r = np.asarray(table.r)
+    mass = np.interp(xs, r, table.mass)
+    flap = blade.lambda_flap * np.interp(xs, r, table.flap_stiffness)
+    lag = blade.lambda_lag * np.interp(xs, r, table.lag_stiffness)
+    twist = np.interp(xs, r, table.twist)
+    tension_of = _tension(blade)
+    tension = np.array([tension_of(x) for x in xs])
+    length = 1.0 - e
+    s_ = (xs - e) / length
+    tt = 2.0 * s_ - 1.0
+    shape, slope, curvature = [], [], []
+    for k in range(order):
+        P = np.polynomial.legendre.Legendre.basis(k)
+        p0, p1, p2 = P(tt), P.deriv(1)(tt), P.deriv(2)(tt)
+        shape.append(s_ * s_ * p0)
+        slope.append((2.0 * s_ * p0 + 2.0 * s_ * s_ * p1) / length)
+        curvature.append((2.0 * p0 + 8.0 * s_ * p1 + 4.0 * s_ * s_ * p2) / length**2)
+    shape, slope, curvature = (np.array(a) for a in (shape, slope, curvature))
+    c, s = np.cos(twist), np.sin(twist)
+    d_ww = flap * c * c + lag * s * s
+    d_vv = flap * s * s + lag * c * c
+    d_wv = (lag - flap) * s * c
+
+    def form(a, f, b):
+        return (a * (f * ws)) @ b.T
+
+    n = order
+    K = np.zeros((2 * n, 2 * n))
+    M = np.zeros((2 * n, 2 * n))
+    # coordinates: (lag v, flap w)
+    K[:n, :n] = form(curvature, d_vv, curvature) + form(slope, tension, slope) \
+        - form(shape, mass, shape)
+    K[n:, n:] = form(curvature, d_ww, curvature) + form(slope, tension, slope)
+    K[:n, n:] = form(curvature, d_wv, curvature)
+    K[n:, :n] = K[:n, n:].T
+    M[:n, :n] = M[n:, n:] = form(shape, mass, shape)
     values = scipy.linalg.eigh(K, M, eigvals_only=True)
     return np.sqrt(values[:count])

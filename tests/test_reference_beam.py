@@ -151,8 +151,9 @@ def _tapered_blade(cg_offset=0.0, precone=0.0, kink=True):
 def test_tapered_twisted_blade_with_cutout_against_ritz(theta):
     """Linear taper, linear pretwist, root cutout: the six lowest bending frequencies against
     the polynomial Rayleigh–Ritz solution, to 2·10⁻⁸ relative (the oracle extrapolated from
-    30 and 60 elements; the Ritz solution's own error, 14 against 18 terms, is < 10⁻⁹; a slope break in the
-    properties would make it converge only algebraically, so the Ritz blade has none)."""
+    30 and 60 elements; the Ritz solution's own error, 14 against 18 terms, is < 10⁻⁹; a
+    slope break in the properties would make it converge only algebraically, so the Ritz
+    blade has none)."""
     blade = _tapered_blade(kink=False)
     result = rb.extrapolated(blade, theta=theta, elements=(30, 60), count=12)
     bending = result.frequency[result.label != "torsion"][:6]
@@ -257,7 +258,8 @@ def test_package_uniform_blade(theta, precone, coupling, ratio):
     package about the undeformed state, in vacuo. The package's Galerkin error falls like
     N⁻⁴ (measured: 3·10⁻⁵, 4·10⁻⁶, 1.2·10⁻⁶, 5·10⁻⁷ on flap 1 for N = 8, 12, 16, 20), so
     with N = 20 it is bounded by twice the change from N = 16 (exact for an error ∝ N⁻ᵖ,
-    p ≥ 2.3); the oracle's own error is bounded by the change from 20 to 40 elements (16 times it)."""
+    p ≥ 2.3); the oracle's own error is bounded by the change from 20 to 40 elements (16
+    times it)."""
     blade = Blade(lambda_flap=0.0105, lambda_lag=0.1, kappa=0.003, lock_number=0.0,
                   precone=precone, coupling=coupling, gyration_ratio=ratio)
     oracle_blade = rb.uniform_blade(0.0105, 0.1, 0.003, gyration_ratio=ratio, precone=precone)
@@ -287,12 +289,30 @@ def test_package_public_frequencies_and_si_example():
     np.testing.assert_allclose(package, oracle.frequency, rtol=1e-6)
 
 
+def test_campbell_against_the_oracle_at_half_speed():
+    """``hingeless.campbell`` of examples/seed-eq15-si.toml at s = 0.5 (in vacuo, N = 20),
+    per rev of the nominal 40 rad/s, against the oracle turning at 20 rad/s (its roots per
+    rev of 20 rad/s, times 0.5): the speed scaling Λ/s² against a rotor that really turns
+    slower, to the N = 20 truncation (10⁻⁶ relative)."""
+    import tomllib
+
+    path = EXAMPLES / "seed-eq15-si.toml"
+    data = tomllib.loads(path.read_text())
+    blade = rb.sections_blade({k: np.array(v, float) for k, v in data["sections"].items()})
+    oracle = rb.vibration(blade, rotor_speed=0.5 * data["rotor"]["rotor_speed"], elements=60,
+                          count=8)
+    diagram = hingeless.campbell(str(path), [0.5], modes=20)
+    np.testing.assert_allclose(np.sort(diagram.frequency[0])[:8], 0.5 * oracle.frequency,
+                               rtol=1e-6)
+
+
 # --------------------------------------------------- part 3: the nonuniform package blade
 
-NONUNIFORM = EXAMPLES / "hingeless-nonuniform.toml"
+NONUNIFORM = EXAMPLES / "hingeless-soft-inplane.toml"
 
 
 def _nonuniform_case():
+    """The example case; skips while the package refuses it (twist or offsets)."""
     if not NONUNIFORM.exists():
         pytest.skip("no nonuniform example blade")
     try:
@@ -301,3 +321,140 @@ def _nonuniform_case():
         if "not supported yet" in str(exc):
             pytest.skip(f"the package refuses nonuniform blades: {exc}")
         raise
+
+
+def _read_table(path: Path) -> dict:
+    import csv
+
+    rows = [row for row in csv.reader(path.open()) if row and not row[0].startswith("#")]
+    return {name: np.array([float(row[k]) for row in rows[1:]])
+            for k, name in enumerate(rows[0])}
+
+
+def _variant(tmp_path: Path, drop=(), stations=None, offset=None) -> tuple[Path, dict]:
+    """The example blade's case file and table, without the columns ``drop``, if
+    ``stations`` is given with only those rows of the table, and if ``offset`` is given
+    with that cg offset [m] (the mass radii rebuilt as the example's: k_m2² = (0.24 c)² + e²,
+    k_m² = k_m1² + k_m2², k_A² = 1.5 k_m²)."""
+    import tomllib
+
+    data = tomllib.loads(NONUNIFORM.read_text())
+    table = _read_table(NONUNIFORM.parent / data["sections"])
+    for name in drop:
+        table.pop(name)
+    if stations is not None:
+        table = {name: values[list(stations)] for name, values in table.items()}
+    if offset is not None:
+        table["cg_offset"] = np.full(len(table["r"]), float(offset))
+        table["mass_radius_lag"] = np.sqrt((0.24 * table["chord"]) ** 2 + offset**2)
+        table["mass_radius"] = np.hypot(table["mass_radius_flap"], table["mass_radius_lag"])
+        table["tension_radius"] = math.sqrt(1.5) * table["mass_radius"]
+    csv_path = tmp_path / "sections.csv"
+    names = list(table)
+    lines = [",".join(names)] + [",".join(repr(float(table[n][k])) for n in names)
+                                 for k in range(len(table["r"]))]
+    csv_path.write_text("\n".join(lines) + "\n")
+    text = NONUNIFORM.read_text().replace(f'sections = "{data["sections"]}"',
+                                          f'sections = "{csv_path.name}"')
+    case_path = tmp_path / "case.toml"
+    case_path.write_text(text)
+    return case_path, {"table": table, "rotor": data["rotor"]}
+
+
+def _package_case_roots(case, theta: float, modes: int) -> np.ndarray:
+    eqs = hingeless.build_equations(case, vacuum=True, modes=modes)
+    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), theta, 0.0)
+    n = len(mass)
+    state = np.zeros((2 * n, 2 * n))
+    state[:n, n:] = np.eye(n)
+    state[n:, :n] = -np.linalg.solve(mass, stiffness)
+    state[n:, n:] = -np.linalg.solve(mass, damping)
+    roots = np.linalg.eigvals(state)
+    return np.sort(roots.imag[roots.imag > 0])
+
+
+def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count: int = 8):
+    """The package's roots for each N of ``modes`` and the oracle's (Richardson from 20 and
+    40 elements, and its error estimate against 40 elements), on the SI table at Ω in rad/s."""
+    try:
+        case = hingeless.load_case(str(case_path))
+    except ParameterError as exc:
+        if "not supported yet" in str(exc):
+            pytest.skip(f"the package refuses: {exc}")
+        raise
+    rotor = data["rotor"]
+    blade = rb.sections_blade(data["table"], precone=rotor.get("precone", 0.0))
+    speed = rotor["rotor_speed"]
+    fine = rb.vibration(blade, theta=theta, rotor_speed=speed, elements=40, count=count)
+    oracle = rb.extrapolated(blade, theta=theta, rotor_speed=speed, elements=(20, 40),
+                             count=count)
+    package = {n: _package_case_roots(case, theta, n)[:count] for n in modes}
+    return package, oracle, np.abs(oracle.frequency - fine.frequency)
+
+
+@pytest.mark.parametrize("drop", [("twist", "cg_offset"), ("cg_offset",), ()],
+                         ids=["taper", "taper+twist", "taper+twist+offset"])
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_package_linear_taper_root_cutout_precone(tmp_path, theta, drop):
+    """The example blade between its root and tip stations only (every property linear
+    between them, the 0.1 R root cutout, precone 0.04), without pretwist and offset: eight
+    lowest in-vacuo roots about the undeformed state. Smooth properties: the package
+    converges monotonically, about as N⁻⁴ (relative errors up to 3.8·10⁻⁵, 7.9·10⁻⁶,
+    1.4·10⁻⁶ for N = 10, 14, 20 at θ = 0.3), so its N = 20 error is bounded by twice the
+    change from N = 16, plus the oracle's."""
+    case_path, data = _variant(tmp_path, drop=drop, stations=(0, -1))
+    package, oracle, oracle_error = _package_and_oracle(case_path, data, theta, (16, 20))
+    tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
+    difference = package[20] - oracle.frequency
+    assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
+    assert np.max(np.abs(difference) / oracle.frequency) < 3e-6
+
+
+@pytest.mark.parametrize("offset", [0.03, -0.03])
+def test_package_large_offset(tmp_path, offset):
+    """A cg offset of 0.03 m (7.5 % of the root chord) ahead and aft on the linear variant
+    with pretwist, θ = 0.3: the offset moves torsion 1 by 7 %, flap 2 and 3 by 0.4 %, lag 1
+    by −6·10⁻⁴ (ahead) and +2.5·10⁻⁴ (aft) (oracle with and without the offset's terms); the
+    package agrees as in the test above. The offset makes the torsion mode converge slowly in
+    N (about N⁻³: the mode's flap part has a tip shear m e Ω² φ(1) that no cantilever mode
+    has), and this comparison is what found two conventions (docs/reference-beam.md): the
+    twist inertia between stations (the package now takes the oracle's m(k_m1² + k_m2²)) and
+    the tension–torsion with the centrifugal tension T₀ (the oracle now takes the
+    package's)."""
+    case_path, data = _variant(tmp_path, stations=(0, -1), offset=offset)
+    package, oracle, oracle_error = _package_and_oracle(case_path, data, 0.3, (16, 20))
+    tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9
+    difference = package[20] - oracle.frequency
+    assert np.all(np.abs(difference) <= tolerance), (difference, tolerance, oracle.label)
+    assert np.max(np.abs(difference) / oracle.frequency) < 3e-6
+
+
+def _check_kinked(package, oracle, oracle_error):
+    """The example's table has slope breaks (a root flexure, soft in lag, over 6 % of the
+    span): the cantilever basis then converges slowly, and with the default quadrature
+    across the breaks not monotonically. Measured at θ = 0.3 (relative errors, eight lowest
+    roots): lag 1 1.8·10⁻³, 7.4·10⁻⁴, 2.6·10⁻⁴ at N = 10, 14, 20, the others below 6·10⁻⁴
+    at N = 10 and 7·10⁻⁵ at N = 20; with 600 quadrature nodes the convergence is monotone
+    (lag 1 2.0·10⁻³ → 2.5·10⁻⁴), so the slowness is the basis's, the scatter the
+    quadrature's. Asserted: the largest error falls at least threefold from N = 10 to 20,
+    and every root is within 5·10⁻⁴ relative at N = 20."""
+    error10 = np.abs(package[10] - oracle.frequency) / oracle.frequency
+    error20 = (np.abs(package[20] - oracle.frequency) + oracle_error) / oracle.frequency
+    assert np.max(error20) < np.max(error10) / 3, (error20, error10, oracle.label)
+    assert np.max(error20) < 5e-4, (error20, oracle.label)
+
+
+def test_package_example_taper_root_cutout(tmp_path):
+    """The example blade's full table (stiff root, breaks at the stations), without pretwist
+    and offset, at θ = 0.3."""
+    case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"))
+    _check_kinked(*_package_and_oracle(case_path, data, 0.3, (10, 20)))
+
+
+@pytest.mark.parametrize("drop", [("cg_offset",), ()], ids=["twist", "twist+offset"])
+@pytest.mark.parametrize("theta", [0.0, 0.3])
+def test_package_nonuniform_example_blade(tmp_path, theta, drop):
+    """The example blade with its pretwist (and its centre-of-mass offset), once the package
+    takes them; as above."""
+    case_path, data = _variant(tmp_path, drop=drop)
+    _check_kinked(*_package_and_oracle(case_path, data, theta, (10, 20)))

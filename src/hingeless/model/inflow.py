@@ -40,7 +40,8 @@ def momentum_thrust(inflow):
 
 def inflow_residual(inflow, pitch_75, solidity: float, lift_slope: float, factor: float,
                     inflow_factor: float = 0.5):
-    """Momentum balance :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - k_\\lambda\\lambda)`.
+    """Momentum balance
+    :math:`2\\lambda|\\lambda| - (\\sigma a/2)(k\\theta_{75} - k_\\lambda\\lambda)`.
 
     Parameters
     ----------
