@@ -11,12 +11,15 @@ machine is shared: ratios, not seconds, are the figures to compare).
    Dataset, and one point at a time (``lockstep=False``).
 2. One case on its own: the 61-point θ sweep of ``seed-eq15`` (``stability.sweep``), with
    Newton iterations per point.
-3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 6 x 6): points per
-   second on one process and analyses (equilibrium + eigen-analyses) per point.
+3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 8 x 8, chunks of 32 points
+   in lockstep): points per second and bare eigs per point on one process, analyses
+   (equilibrium + eigen-analyses) per point: the scan's and Brent's eigenvalues-only ones
+   and the naming's full ones; the same points one at a time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
    11-point θ path).
 
-Run: ``make bench`` or ``.venv/bin/python benchmarks/speed.py [--json] [--map K] [--quick]``.
+Run: ``make bench`` or ``.venv/bin/python benchmarks/speed.py [--json] [--map K] [--quick]
+[--only eigen_sweep,single_case,critical_map,growth_with_n]``.
 """
 
 from __future__ import annotations
@@ -99,22 +102,60 @@ def single_case(repeat=5):
             "eig_seconds": eig, "newton_iterations_per_point": float(iterations)}
 
 
-def critical_map(size=6):
+def critical_map(size=8, repeat=3, alone_points=6):
+    """θ_crit map over lambda_lag x kappa (size x size), N = 6, on one process: chunks of
+    32 points in lockstep through ``run_sweep`` (the Dataset included), against a bare
+    eig timed interleaved; the analyses per point by kind; the same points one at a time
+    (``lockstep=False``) on a few of them."""
+    from hingeless.studies import lockstep
+
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}
-    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps._axes_of(grid),
-                            critical=True)
-    start = time.perf_counter()
-    ds = sweeps.run_sweep(spec)
-    seconds = time.perf_counter() - start
-    evaluations = float(ds.evaluations.mean())
-    rate = spec.size / seconds
-    matrix = reference_matrix(h.build_equations("seed-eq15"))
-    eig = min(eig_seconds(matrix) for _ in range(3))
-    return {"grid": f"{size} x {size}", "points": spec.size, "seconds": seconds,
-            "points_per_second": rate, "analyses_per_point": evaluations,
-            "seconds_per_point_over_eig": seconds / spec.size / eig,
-            "extrapolated_100x100_minutes_1_worker": 1e4 / rate / 60}
+    case = h.resolve_case("seed-eq15")
+    spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
+                            chunk_points=min(32, size * size))
+    matrix = reference_matrix(h.build_equations(case))
+    sweeps.critical_points([(0, case), (1, case.replace(kappa=0.002))], (0.0, 0.6))  # warm
+    holder = {}
+
+    def fresh():
+        """Forget the per-case caches (equations, in-vacuo names and frequencies) that a
+        repeat would reuse and a map computes once per point."""
+        from hingeless.analyses import analysis, stability
+
+        analysis._equations.cache_clear()
+        analysis.equivalent_rigid_frequencies.cache_clear()
+        stability._ZERO_NAMES.clear()
+
+    def run():
+        fresh()
+        holder.update(ds=sweeps.run_sweep(spec))
+
+    seconds, eig = interleaved(run, matrix, spec.size, repeat)
+    ds = holder["ds"]
+    points = [spec.point_case(flat) for flat in range(spec.size)]
+    stats = {}
+    fresh()
+    for start in range(0, len(points), 32):
+        lockstep.critical_points([h.build_equations(c) for c in points[start:start + 32]],
+                                 0.0, 0.6, stats=stats)
+    scan = (stats.get("batched_light", 0) + stats.get("single_light", 0)) / spec.size
+    naming = sum(v for k, v in stats.items() if k != "rounds" and not k.endswith("light")) \
+        / spec.size
+    single = (stats.get("single_light", 0) + sum(v for k, v in stats.items()
+                                                  if k.startswith("single_"))) / spec.size
+    few = [(i, c) for i, c in enumerate(points[::max(1, len(points) // alone_points)])]
+    alone, eig2 = interleaved(lambda: fresh() or sweeps.critical_points(
+        few, (0.0, 0.6), lockstep=False), matrix, len(few), 1)
+    crossing = int(np.isfinite(ds.theta_crit.values).sum())
+    return {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points,
+            "seconds_per_point": seconds, "points_per_second": 1.0 / seconds,
+            "eigs_per_point": seconds / eig, "one_at_a_time_eigs_per_point": alone / eig2,
+            "scan_analyses_per_point": float(ds.evaluations.mean()),
+            "scan_analyses_per_point_lockstep": scan,
+            "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
+            "crossing_points": crossing, "eig_seconds": min(eig, eig2),
+            "extrapolated_100x100_minutes_1_worker": 1e4 * seconds / 60}
 
 
 def growth(modes_list=(4, 6, 10, 16, 20)):
@@ -134,40 +175,63 @@ def growth(modes_list=(4, 6, 10, 16, 20)):
     return rows
 
 
+PARTS = ("eigen_sweep", "single_case", "critical_map", "growth_with_n")
+
+
 def main(argv):
     quick = "--quick" in argv
-    size = 3 if quick else 6
+    size = 4 if quick else 8
     if "--map" in argv:
         size = int(argv[argv.index("--map") + 1])
+    parts = PARTS
+    if "--only" in argv:
+        parts = tuple(argv[argv.index("--only") + 1].split(","))
     load = os.getloadavg()[0]
-    result = {"eigen_sweep": eigen_sweep(1 if quick else 3), "single_case": single_case(),
-              "critical_map": critical_map(size),
-              "growth_with_n": growth((4, 6) if quick else (4, 6, 10, 16, 20)),
-              "load_average_1min": [load, os.getloadavg()[0]], "cpus": os.cpu_count()}
+    run = {"eigen_sweep": lambda: eigen_sweep(1 if quick else 3),
+           "single_case": single_case, "critical_map": lambda: critical_map(size),
+           "growth_with_n": lambda: growth((4, 6) if quick else (4, 6, 10, 16, 20))}
+    result = {name: run[name]() for name in parts}
+    result.update(load_average_1min=[load, os.getloadavg()[0]], cpus=os.cpu_count())
     if "--json" in argv:
         print(json.dumps(result, indent=2))
         return
-    e = result["eigen_sweep"]
-    print(f"1. eigenvalue sweep, {e['operating_points']} operating points ({e['grid_points']}"
-          f" grid points in lockstep x {e['path_points']} theta), N = 6, 36 states")
-    print(f"   run_sweep (tracking, Dataset)   {e['run_sweep_over_eig']:6.2f} x eig  (target <= 3)")
-    print(f"   eigen_points (records)          {e['eigen_points_over_eig']:6.2f} x eig")
-    print(f"   one point at a time             {e['one_at_a_time_over_eig']:6.2f} x eig")
-    print(f"   (eig {e['eig_seconds'] * 1e3:.3f} ms)")
-    s = result["single_case"]
-    print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x eig"
-          f" (target <= 5), {s['newton_iterations_per_point']:.2f} Newton iterations/point")
-    m = result["critical_map"]
-    print(f"3. theta_crit map {m['grid']}, N = 6: {m['points_per_second']:.2f} points/s on 1"
-          f" process, {m['analyses_per_point']:.1f} analyses/point, "
-          f"{m['seconds_per_point_over_eig']:.0f} x eig per point; 100 x 100 extrapolated "
-          f"{m['extrapolated_100x100_minutes_1_worker']:.0f} min on 1 worker")
-    print("4. lockstep cost per operating point against N")
-    for r in result["growth_with_n"]:
-        print(f"   N = {r['modes']:2d} ({r['states']:3d} states): {r['per_point_seconds'] * 1e3:7.2f}"
-              f" ms = {r['per_point_over_eig']:5.2f} x eig, {r['per_point_over_n6']:5.2f} x N = 6")
+    if "eigen_sweep" in result:
+        e = result["eigen_sweep"]
+        print(f"1. eigenvalue sweep, {e['operating_points']} operating points"
+              f" ({e['grid_points']} grid points in lockstep x {e['path_points']} theta),"
+              " N = 6, 36 states")
+        print(f"   run_sweep (tracking, Dataset)   {e['run_sweep_over_eig']:6.2f} x eig"
+              "  (target <= 3)")
+        print(f"   eigen_points (records)          {e['eigen_points_over_eig']:6.2f} x eig")
+        print(f"   one point at a time             {e['one_at_a_time_over_eig']:6.2f} x eig")
+        print(f"   (eig {e['eig_seconds'] * 1e3:.3f} ms)")
+    if "single_case" in result:
+        s = result["single_case"]
+        print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x"
+              f" eig (target <= 5), {s['newton_iterations_per_point']:.2f} Newton"
+              " iterations/point")
+    if "critical_map" in result:
+        m = result["critical_map"]
+        print(f"3. theta_crit map {m['grid']} over lambda_lag x kappa, N = 6, chunks of"
+              f" {m['chunk_points']} in lockstep, 1 process ({m['crossing_points']} points"
+              " cross):")
+        print(f"   {m['points_per_second']:.1f} points/s = {m['eigs_per_point']:.1f} x eig per"
+              f" point (target <= 40); one point at a time"
+              f" {m['one_at_a_time_eigs_per_point']:.0f} x eig")
+        print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan and"
+              f" Brent (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full ones for"
+              f" the names; {m['analyses_alone_per_point']:.2f} of them one at a time")
+        print(f"   100 x 100 at this rate: {m['extrapolated_100x100_minutes_1_worker']:.1f} min"
+              " on 1 worker")
+    if "growth_with_n" in result:
+        print("4. lockstep cost per operating point against N")
+        for r in result["growth_with_n"]:
+            print(f"   N = {r['modes']:2d} ({r['states']:3d} states):"
+                  f" {r['per_point_seconds'] * 1e3:7.2f} ms = {r['per_point_over_eig']:5.2f} x"
+                  f" eig, {r['per_point_over_n6']:5.2f} x N = 6")
     before, after = result["load_average_1min"]
-    print(f"({result['cpus']} CPUs; 1-minute load average {before:.2f} before, {after:.2f} after)")
+    print(f"({result['cpus']} CPUs; 1-minute load average {before:.2f} before, {after:.2f}"
+          " after)")
 
 
 if __name__ == "__main__":

@@ -93,7 +93,7 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
     monkeypatch.setattr(stability, "light_step",
                         lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
     together = lockstep.critical_points(equations, 0.0, 0.6)
-    assert alone and all(eqs is equations[2] for eqs in alone)
+    assert sum(eqs is equations[2] for eqs in alone) >= 3
     for eqs, lock in zip(equations, together):
         _same(lock, critical_pitch(eqs, 0.0, 0.6))
 

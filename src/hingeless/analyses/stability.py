@@ -40,6 +40,10 @@ __all__ = [
     "light_step",
     "root_order",
     "LightAnalysis",
+    "answer_step",
+    "label_roots_steps",
+    "critical_result_steps",
+    "stability_record",
     "MAX_STRIDE",
     "match_roots",
     "predict_roots",
@@ -432,6 +436,14 @@ def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
     """
     (mass, damping, stiffness, values, modes, fractions, jacobian, tangent,
      coupling) = linear_analysis(equations, equilibrium, tangent=True, _with_coupling=True)
+    return stability_record(equations, equilibrium, mass, damping, stiffness, values, modes,
+                            fractions, jacobian, tangent, coupling)
+
+
+def stability_record(equations, equilibrium, mass, damping, stiffness, values, modes,
+                     fractions, jacobian, tangent, coupling=None) -> Stability:
+    """The :class:`Stability` of :func:`analyze` from its parts (:func:`linear_analysis`'s
+    arrays): the roots labelled by their largest kinetic-energy share."""
     roots = []
     for value, frac in zip(values, fractions):
         top = int(np.argmax(frac))
@@ -574,21 +586,71 @@ def vacuum_names(equations: BladeEquations, equilibrium: Equilibrium, eigenvalue
     vacuum_frequencies : list of float
         Its frequency in vacuo [per rev] (NaN for a root without one).
     """
+    return drive(_vacuum_names_steps(equations, equilibrium, eigenvalues, modes, fractions),
+                 answer_step)
+
+
+def _vacuum_names_steps(equations, equilibrium, eigenvalues, modes, fractions):
+    """:func:`vacuum_names` as a generator of analysis requests (:func:`answer_step`)."""
     eigenvalues = np.asarray(eigenvalues)
     if has_inflow_root(equations):  # the inflow root (last) is named "inflow"
-        names, labels, frequencies = _vacuum_names(
+        names, labels, frequencies = yield from _structural_names_steps(
             equations, equilibrium, eigenvalues[:-1], np.asarray(modes)[:, :-1],
             np.asarray(fractions)[:-1], strip=True)
         return names + ["inflow"], labels + ["inflow"], frequencies + [float("nan")]
-    return _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions)
+    return (yield from _structural_names_steps(equations, equilibrium, eigenvalues, modes,
+                                               fractions))
+
+
+def answer_step(request):
+    """The single-point answer to an analysis request of the naming and θ_crit
+    generators (a batch of them is answered together by
+    :func:`hingeless.studies.lockstep.answer_steps`).
+
+    Requests are tuples:
+
+    * ``("step", equations, theta, history)``: the continuation step
+      ``analyze(equations, continue_equilibrium(equations, theta, history))`` → Stability;
+    * ``("analyze", equations, equilibrium)``: ``analyze(equations, equilibrium)`` →
+      Stability;
+    * ``("lock", equations, theta, guess, jacobian)``: a step of the Lock-number
+      continuation from vacuum: Newton from the equilibrium ``guess`` with ``jacobian``
+      (None: exact), or if that fails the continuation in θ from 0, and the linear
+      analysis there → (equilibrium, eigenvalues, modes, fractions, static Jacobian);
+    * ``("light", equations, theta, history)``: :func:`light_step` → LightAnalysis.
+    """
+    kind, equations = request[0], request[1]
+    if kind == "step":
+        return analyze(equations, continue_equilibrium(equations, *request[2:]))
+    if kind == "analyze":
+        return analyze(equations, request[2])
+    if kind == "light":
+        return light_step(equations, *request[2:])
+    if kind == "lock":
+        from .equilibrium import solve_equilibrium
+
+        theta, guess, jacobian = request[2:]
+        try:  # Newton from the last solution, with its Jacobian to start
+            state = solve_equilibrium(equations, theta, guess, jacobian=jacobian)
+        except ConvergenceError:
+            state = solve_equilibria(equations, continuation_path([theta])[0])[-1]
+        _, _, _, values, vectors, shares, jacobian = linear_analysis(equations, state)
+        return state, values, vectors, shares, jacobian
+    raise ValueError(f"internal: unknown analysis request {kind!r}")
 
 
 def _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions, strip=False):
     """:func:`vacuum_names` of the structural roots (``strip``: drop each Lock step's
     inflow root, the last)."""
+    return drive(_structural_names_steps(equations, equilibrium, eigenvalues, modes,
+                                         fractions, strip), answer_step)
+
+
+def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fractions,
+                            strip=False):
+    """:func:`_vacuum_names` as a generator of analysis requests."""
     from dataclasses import replace
 
-    from .equilibrium import solve_equilibrium
     from .tracking import track_branches
 
     gamma = float(equations.blade.lock_number)
@@ -599,11 +661,8 @@ def _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions, strip=F
         for value in _lock_path(gamma)[-2::-1]:
             eqs = BladeEquations(replace(equations.blade, lock_number=float(value)),
                                  equations.options, rigid_frequencies=rigid)
-            try:  # Newton from the last solution, with its Jacobian to start
-                state = solve_equilibrium(eqs, equilibrium.theta, guess, jacobian=jacobian)
-            except ConvergenceError:
-                state = solve_equilibria(eqs, continuation_path([equilibrium.theta])[0])[-1]
-            _, _, _, values, vectors, shares, jacobian = linear_analysis(eqs, state)
+            state, values, vectors, shares, jacobian = yield (
+                "lock", eqs, equilibrium.theta, guess, jacobian)
             if strip:
                 values, vectors, shares = values[:-1], vectors[:, :-1], shares[:-1]
             steps.append((eqs, state, values, vectors, shares))
@@ -666,11 +725,12 @@ def _vacuum_names(equations, equilibrium, eigenvalues, modes, fractions, strip=F
     return names, labels, frequencies
 
 
-def _label_direct_structural(equations, stability):
-    """:func:`_label_direct` of an analysis whose inflow root is stripped already."""
+def _label_direct_structural_steps(equations, stability):
+    """:func:`_label_direct` of an analysis whose inflow root is stripped already (a
+    generator of analysis requests)."""
     from dataclasses import replace
 
-    names, labels, frequencies = _vacuum_names(
+    names, labels, frequencies = yield from _structural_names_steps(
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions, strip=has_inflow_root(equations))
     roots = tuple(
@@ -680,11 +740,12 @@ def _label_direct_structural(equations, stability):
     return replace(stability, roots=roots)
 
 
-def _label_direct(equations: BladeEquations, stability: Stability) -> Stability:
-    """The analysis with its roots named by :func:`vacuum_names` at its own θ."""
+def _label_direct_steps(equations: BladeEquations, stability: Stability):
+    """The analysis with its roots named by :func:`vacuum_names` at its own θ (a
+    generator of analysis requests)."""
     from dataclasses import replace
 
-    names, labels, frequencies = vacuum_names(
+    names, labels, frequencies = yield from _vacuum_names_steps(
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions)
     roots = tuple(
@@ -698,13 +759,14 @@ def _label_direct(equations: BladeEquations, stability: Stability) -> Stability:
 _ZERO_NAMES: dict = {}
 
 
-def _named_at_zero(equations: BladeEquations) -> Stability:
+def _named_at_zero_steps(equations: BladeEquations):
     """The analysis at θ = 0 (from the undeformed blade), its roots named from vacuum;
-    cached per equations object."""
+    cached per equations object (a generator of analysis requests)."""
     hit = _ZERO_NAMES.get(id(equations))
     if hit is not None and hit[0] is equations:
         return hit[1]
-    named = _label_direct(equations, sweep(equations, [0.0])[0])
+    zero = yield "step", equations, 0.0, ()
+    named = yield from _label_direct_steps(equations, zero)
     if len(_ZERO_NAMES) >= 64:
         _ZERO_NAMES.clear()
     _ZERO_NAMES[id(equations)] = (equations, named)
@@ -749,18 +811,24 @@ def carry_names(equations: BladeEquations, steps) -> list:
     with the mode tracker (:func:`hingeless.analyses.tracking.track_branches`). A step where a root
     continues no named branch (a pair split into two real roots) is named from vacuum at
     its own θ."""
+    return drive(_carry_names_steps(equations, steps), answer_step)
+
+
+def _carry_names_steps(equations: BladeEquations, steps):
+    """:func:`carry_names` as a generator of analysis requests."""
     if has_inflow_root(equations):
         originals = list(steps)
-        first = _transfer(_named_at_zero(equations), steps[0])
-        named = _carry_structural(equations, _structural(first),
-                                  [_structural(st) for st in steps])
+        first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+        named = yield from _carry_structural_steps(equations, _structural(first),
+                                                   [_structural(st) for st in steps])
         return [_with_inflow(st, original) for st, original in zip(named, originals)]
-    first = _transfer(_named_at_zero(equations), steps[0])
-    return _carry_structural(equations, first, steps)
+    first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+    return (yield from _carry_structural_steps(equations, first, steps))
 
 
-def _carry_structural(equations, first, steps):
-    """:func:`carry_names` from the named first step ``first``."""
+def _carry_structural_steps(equations, first, steps):
+    """:func:`carry_names` from the named first step ``first`` (a generator of analysis
+    requests)."""
     from dataclasses import replace
 
     from .tracking import track_branches
@@ -773,7 +841,7 @@ def _carry_structural(equations, first, steps):
     for k in range(1, len(steps)):
         st, row = steps[k], tracked.index[k]
         if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
-            out.append(_label_direct_structural(equations, st))
+            out.append((yield from _label_direct_structural_steps(equations, st)))
             continue
         roots = list(st.roots)
         for branch, j in enumerate(row[:count]):
@@ -796,12 +864,22 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
     ``"torsion 1"``), ``vacuum_frequency`` its in-vacuo frequency at θ = 0; ``dominant``
     keeps the direction with the largest kinetic-energy share, ``fractions`` the shares.
     """
+    return drive(label_roots_steps(equations, stability), answer_step)
+
+
+def label_roots_steps(equations: BladeEquations, stability: Stability):
+    """:func:`label_roots` as a generator of analysis requests (see :func:`answer_step`),
+    so that the names of many points can be found in lockstep."""
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
-    zero = _named_at_zero(equations)
-    steps = [zero] + (sweep(equations, path[1:], start=zero) if len(path) > 1 else [])
-    return _transfer(carry_names(equations, steps)[-1], stability)
+    zero = yield from _named_at_zero_steps(equations)
+    steps, history = [zero], [zero]
+    for theta in path[1:]:  # stability.sweep(equations, path[1:], start=zero)
+        result = yield "step", equations, float(theta), tuple(history)
+        steps.append(result)
+        history = (history + [result])[-3:]
+    return _transfer((yield from _carry_names_steps(equations, steps))[-1], stability)
 
 
 @dataclass(frozen=True)
@@ -942,7 +1020,7 @@ def _margin(values, band, min_growth):
     return margin
 
 
-MAX_STRIDE = 3
+MAX_STRIDE = 5
 """Most grid steps of :func:`critical_pitch`'s scan in one step (see :func:`scan_crossing`)."""
 
 
@@ -957,11 +1035,14 @@ def _stride(thetas, position, values, rates, max_stride):
     if np.any(real >= -UNSTABLE_TOLERANCE):
         return 1
     last = len(thetas) - 1
-    for stride in range(min(max_stride, last - position), 1, -1):
-        distance = thetas[position + stride] - thetas[position]
-        if np.all(real + 2.0 * distance * np.maximum(rates, 0.0) < -UNSTABLE_TOLERANCE):
-            return stride
-    return 1
+    strides = np.arange(min(max_stride, last - position), 1, -1)  # the longest first
+    if not strides.size:
+        return 1
+    distance = thetas[position + strides] - thetas[position]
+    # Every candidate at once, with the arithmetic of one at a time.
+    safe = np.all(real[None, :] + (2.0 * distance)[:, None] * np.maximum(rates, 0.0)[None, :]
+                  < -UNSTABLE_TOLERANCE, axis=1)
+    return int(strides[np.argmax(safe)]) if safe.any() else 1
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
@@ -1172,17 +1253,18 @@ def _brent_steps(low, high, xtol, rtol, maxiter):
     raise RuntimeError(f"Failed to converge after {maxiter} iterations, value is {xcur}")
 
 
-def critical_steps(start: float, stop: float, *, step: float = 0.01,
+def critical_steps(equations: BladeEquations, start: float, stop: float, *,
+                   step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                    max_stride: int = MAX_STRIDE):
     """The eigenvalues-only part of :func:`critical_pitch` (the scan and Brent's
     refinement) as a generator, so that many points can be driven in lockstep.
 
-    It yields each continuation step it needs as ``(theta, history)`` (history: up to
-    three solved neighbours, oldest first, as :func:`continue_equilibrium` takes them) and
-    must be sent that step's :func:`light_step`; it returns the outcome that
-    :func:`critical_result` turns into a :class:`CriticalPitch`. Arguments are those of
-    :func:`critical_pitch`, checked already.
+    It yields each continuation step it needs as ``("light", equations, theta, history)``
+    (history: up to three solved neighbours, oldest first, as :func:`continue_equilibrium`
+    takes them) and must be sent that step's :func:`light_step` (:func:`answer_step`); it
+    returns the outcome that :func:`critical_result` turns into a :class:`CriticalPitch`.
+    Arguments are those of :func:`critical_pitch`, checked already.
     """
     count = int(np.ceil((stop - start) / step)) + 1
     thetas = np.linspace(start, stop, count)
@@ -1195,9 +1277,9 @@ def critical_steps(start: float, stop: float, *, step: float = 0.01,
             if index == 0:
                 # Reach the start of the range by continuation from the undeformed blade.
                 for point in continuation_path([start])[0]:
-                    recent = (recent + [(yield point, tuple(recent))])[-3:]
+                    recent = (recent + [(yield "light", equations, point, tuple(recent))])[-3:]
             else:
-                recent = (recent + [(yield theta, tuple(recent))])[-3:]
+                recent = (recent + [(yield "light", equations, theta, tuple(recent))])[-3:]
             theta, index = scan_steps.send(recent[-1])
     except StopIteration as stop_scan:
         scan = stop_scan.value
@@ -1218,7 +1300,7 @@ def critical_steps(start: float, stop: float, *, step: float = 0.01,
         if theta in cache:
             return
         near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
-        res = yield theta, (near,)
+        res = yield "light", equations, theta, (near,)
         outcome["evaluations"] += 1
         fraction = (theta - low.theta) / (high.theta - low.theta)
         predicted = s_low + fraction * (s_high - s_low)
@@ -1247,56 +1329,63 @@ def critical_result(equations: BladeEquations, outcome, start: float, stop: floa
     (eigenvectors, root records, names by :func:`label_roots`) only where a result is
     reported (at θ_crit, at the start when a counted root is unstable there, where an
     excluded root is first seen)."""
+    return drive(critical_result_steps(equations, outcome, start, stop, band=band,
+                                       min_growth=min_growth), answer_step)
+
+
+def critical_result_steps(equations: BladeEquations, outcome, start: float, stop: float, *,
+                          band=None, min_growth: float = 0.0):
+    """:func:`critical_result` as a generator of analysis requests (:func:`answer_step`)."""
     from scipy.optimize import linear_sum_assignment
 
     scan, evaluations = outcome["scan"], outcome["evaluations"]
     first = scan["first"]
+    if scan["at_start"].size:
+        limit, reported = float(first.theta), [first]
+    elif outcome["crossing"] is None:
+        limit, reported = None, []
+    else:
+        limit, reported = float(outcome["crossing"][0]), [outcome["crossing"][1]]
+    excluded = [(theta, res, j) for theta, res, j in scan["excluded"]
+                if limit is None or theta <= limit]
     full = {}
-
-    def named(result):
-        """The full analysis at ``result``'s equilibrium, roots named, and the index of
-        each of ``result``'s eigenvalues among its roots."""
+    for result in reported + [res for _, res, _ in excluded]:
+        # The full analysis at the result's equilibrium, roots named, and the index of
+        # each of the result's eigenvalues among its roots.
         key = id(result)
-        if key not in full:
-            at = label_roots(equations, analyze(equations, result.equilibrium))
-            cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
-            rows, cols = linear_sum_assignment(cost)
-            index = np.argmin(cost, axis=1)
-            index[rows] = cols
-            full[key] = (at, index)
-        return full[key]
+        if key in full:
+            continue
+        analysis = yield "analyze", equations, result.equilibrium
+        at = yield from label_roots_steps(equations, analysis)
+        cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
+        rows, cols = linear_sum_assignment(cost)
+        index = np.argmin(cost, axis=1)
+        index[rows] = cols
+        full[key] = (at, index)
 
     def root_of(result, j):
-        at, index = named(result)
+        at, index = full[id(result)]
         return at.roots[int(index[j])]
 
-    def excluded_roots(limit):
-        out = []
-        for theta, res, j in scan["excluded"]:
-            if limit is None or theta <= limit:
-                out.append((theta, root_of(res, j)))
-        return tuple(out)
-
+    excluded_roots = tuple((theta, root_of(res, j)) for theta, res, j in excluded)
     common = dict(search_range=(float(start), float(stop)), band=band,
-                  min_growth=min_growth)
+                  min_growth=min_growth, excluded=excluded_roots)
     if scan["at_start"].size:
-        at, _ = named(first)
+        at, _ = full[id(first)]
         roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
         worst = roots[0]
         return CriticalPitch(
             theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
             unstable_at_start=roots, stability=at, evaluations=evaluations,
-            excluded=excluded_roots(float(first.theta)), name=worst.name, **common)
+            name=worst.name, **common)
     if outcome["crossing"] is None:
-        return CriticalPitch(None, None, None, evaluations=evaluations,
-                             excluded=excluded_roots(None), **common)
+        return CriticalPitch(None, None, None, evaluations=evaluations, **common)
     theta_crit, res, j = outcome["crossing"]
-    at, _ = named(res)  # the one full analysis of the refinement: names, frequency
+    at, _ = full[id(res)]  # the one full analysis of the refinement: names, frequency
     root = root_of(res, j)
     return CriticalPitch(
         theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
-        stability=at, evaluations=evaluations, excluded=excluded_roots(float(theta_crit)),
-        name=root.name, **common,
+        stability=at, evaluations=evaluations, name=root.name, **common,
     )
 
 
@@ -1366,7 +1455,7 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     points' :func:`critical_steps` together with batched steps instead.
     """
     band, min_growth = check_critical(start, stop, band, min_growth, max_stride)
-    steps = critical_steps(start, stop, step=step, tolerance=tolerance, band=band,
+    steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
                            min_growth=min_growth, max_stride=max_stride)
-    outcome = drive(steps, lambda request: light_step(equations, *request))
+    outcome = drive(steps, answer_step)
     return critical_result(equations, outcome, start, stop, band=band, min_growth=min_growth)

@@ -41,6 +41,7 @@ from ..analyses.equilibrium import (
 from ..analyses.stability import LightAnalysis, root_order
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
+           "answer_steps",
            "LockstepPath", "critical_points"]
 
 
@@ -220,7 +221,6 @@ class LockstepPath:
         self.size = self.stacked.size
         self.newton_iterations = 0  # accepted Newton steps, all points
         self.refreshes = 0  # exact-Jacobian refreshes (jet passes of some points)
-        self.rounds = 0  # batched steps taken (critical_points)
         self._subsets = {}
 
     def points(self, index) -> BladeEquations:
@@ -438,6 +438,63 @@ class LockstepPath:
         return np.array(z, dtype=float), jacobian
 
     # ------------------------------------------------------------------ θ_crit
+    def _start(self, p, theta, history):
+        """Newton's start of point p at θ from its solved neighbours, as
+        :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
+        Jacobian None (exact at z) from the undeformed blade."""
+        n = self.size
+        if not history:
+            z = np.zeros(n + 1)
+            z[n] = self.single[p].initial_inflow(float(theta))
+            return z, None
+        z = predict(theta, [h.theta for h in history],
+                    [np.append(h.equilibrium.coordinates, h.equilibrium.inflow)
+                     for h in history],
+                    [getattr(h, "tangent", None) for h in history])
+        jac = history[-1].static_jacobian
+        if len(history) > 1 and history[-1].theta != history[-2].theta:
+            ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
+            jac = jac + ratio * (jac - history[-2].static_jacobian)
+        return z, jac
+
+    def solve(self, points, thetas, starts):
+        """Batched Newton of the points ``points`` at their own θ from ``starts`` (z,
+        Jacobian or None); returns (z, norms, iterations, ok)."""
+        n = self.size
+        P = len(points)
+        index = np.asarray(points, dtype=np.intp)
+        thetas = np.asarray(thetas, dtype=float)
+        z = np.stack([start[0] for start in starts]) if P else np.zeros((0, n + 1))
+        exact = np.array([start[1] is None for start in starts], dtype=bool)
+        norm, its, ok = np.zeros(P), np.zeros(P, dtype=int), np.zeros(P, dtype=bool)
+        for group, fresh in ((np.flatnonzero(exact), True), (np.flatnonzero(~exact), False)):
+            if group.size:
+                jacobian = None if fresh else np.stack([starts[k][1] for k in group])
+                z[group], norm[group], its[group], ok[group] = self.newton(
+                    index[group], z[group], thetas[group], jacobian)
+        return z, norm, its, ok
+
+    def linear(self, points, thetas, z, *, vectors):
+        """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
+        θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
+        fractions) with ``vectors``, and the Linearization)."""
+        n = self.size
+        eqs = self.points(points)
+        lin = eqs.linearization(z[:, :n], thetas, z[:, n], with_theta=True)
+        jac, dtheta = eqs.static_jacobians(lin, z[:, n])
+        if vectors:
+            eig = stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
+                                         eqs.structural_mass, eqs.directions)
+        else:
+            eig = stacked_eigenvalues(lin.mass, lin.damping, lin.stiffness)
+        try:
+            tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
+        except np.linalg.LinAlgError:
+            from ..analyses.stability import path_tangent
+
+            tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
+        return jac, tangents, eig, lin
+
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
         θ from its own solved neighbours: the batched form of
@@ -459,79 +516,141 @@ class LockstepPath:
             Per point; None where the batched Newton failed (the caller takes the
             single-point step, with its step halving).
         """
-        n = self.size
-        P = len(points)
-        index = np.asarray(points, dtype=np.intp)
+        return self._steps(points, thetas, [self._start(p, t, h) for p, t, h in
+                                            zip(points, thetas, histories)], "light")
+
+    def _steps(self, points, thetas, starts, kind):
+        """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
+        from ..analyses.stability import stability_record
+
+        points = list(points)
         thetas = np.asarray(thetas, dtype=float)
-        z = np.empty((P, n + 1))
-        jacobian = np.empty((P, n + 1, n + 1))
-        fresh = np.zeros(P, dtype=bool)
-        for k, (theta, history) in enumerate(zip(thetas, histories)):
-            if not history:  # from the undeformed blade, exact Jacobian
-                fresh[k] = True
-                z[k, :n] = 0.0
-                z[k, n] = self.single[index[k]].initial_inflow(float(theta))
-                continue
-            # As continue_equilibrium: the predictor and the extrapolated Jacobian.
-            z[k] = predict(theta, [h.theta for h in history],
-                           [np.append(h.equilibrium.coordinates, h.equilibrium.inflow)
-                            for h in history],
-                           [getattr(h, "tangent", None) for h in history])
-            jac = history[-1].static_jacobian
-            if len(history) > 1 and history[-1].theta != history[-2].theta:
-                ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
-                jac = jac + ratio * (jac - history[-2].static_jacobian)
-            jacobian[k] = jac
-        norm = np.zeros(P)
-        its = np.zeros(P, dtype=int)
-        ok = np.zeros(P, dtype=bool)
-        for group, exact in ((np.flatnonzero(fresh), True), (np.flatnonzero(~fresh), False)):
-            if group.size:
-                z[group], norm[group], its[group], ok[group] = self.newton(
-                    index[group], z[group], thetas[group],
-                    None if exact else jacobian[group])
-        out = [None] * P
+        z, norm, its, ok = self.solve(points, thetas, starts)
+        out = [None] * len(points)
         good = np.flatnonzero(ok)
         if not good.size:
             return out
-        eqs = self.points(index[good])
-        zg, tg = z[good], thetas[good]
+        index = np.asarray(points, dtype=np.intp)[good]
         try:
-            lin = eqs.linearization(zg[:, :n], tg, zg[:, n], with_theta=True)
-            jac, dtheta = eqs.static_jacobians(lin, zg[:, n])
-            values = stacked_eigenvalues(lin.mass, lin.damping, lin.stiffness)
+            jac, tangents, eig, lin = self.linear(index, thetas[good], z[good],
+                                                  vectors=kind != "light")
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
-        try:
-            tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
-        except np.linalg.LinAlgError:
-            from ..analyses.stability import path_tangent
-
-            tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
         for g, k in enumerate(good):
-            eq = self.package(index[k], tg[g], zg[g], norm[k], its[k])
-            out[k] = LightAnalysis(float(tg[g]), eq, values[g], jac[g], tangents[g])
+            p = points[k]
+            eq = self.package(p, thetas[k], z[k], norm[k], its[k])
+            if kind == "light":
+                out[k] = LightAnalysis(float(thetas[k]), eq, eig[g], jac[g], tangents[g])
+            elif kind == "lock":
+                out[k] = (eq,) + tuple(eig[g]) + (jac[g],)
+            else:
+                out[k] = stability_record(
+                    self.single[p], eq, lin.mass[g], lin.damping[g], lin.stiffness[g],
+                    *eig[g], jac[g], tangents[g])
         return out
+
+    def analyses(self, points, equilibria):
+        """:func:`hingeless.analyses.stability.analyze` of the points ``points`` at their
+        equilibria, batched (no Newton)."""
+        from ..analyses.stability import stability_record
+
+        index = np.asarray(points, dtype=np.intp)
+        z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
+        thetas = np.array([e.theta for e in equilibria], dtype=float)
+        try:
+            jac, tangents, eig, lin = self.linear(index, thetas, z, vectors=True)
+        except np.linalg.LinAlgError:
+            return [None] * len(equilibria)
+        return [stability_record(self.single[p], e, lin.mass[g], lin.damping[g],
+                                 lin.stiffness[g], *eig[g], jac[g], tangents[g])
+                for g, (p, e) in enumerate(zip(points, equilibria))]
+
+
+def answer_steps(requests, runner_of) -> list:
+    """Answer many analysis requests of the naming and θ_crit generators together (the
+    batched form of :func:`hingeless.analyses.stability.answer_step`).
+
+    The requests of one kind whose equations share a structure are made as one batch: the
+    continuation steps (``"light"``, ``"step"``) with the predictor of
+    :func:`hingeless.analyses.stability.continue_equilibrium`, the Lock-number steps
+    (``"lock"``) by Newton from their guess with their Jacobian, then one jet pass and one
+    stacked eigen-analysis (eigenvalues only for ``"light"``).
+
+    Parameters
+    ----------
+    requests : sequence of tuple
+        As :func:`hingeless.analyses.stability.answer_step` takes them.
+    runner_of : callable
+        ``runner_of(equations_list)`` → (LockstepPath, point indices) of those equations.
+
+    Returns
+    -------
+    list
+        Per request its answer, or None where the batch could not make it (a failed
+        Newton, a request alone in its kind): the caller answers it by the single-point
+        path.
+    """
+    groups: dict = {}
+    for k, request in enumerate(requests):
+        groups.setdefault((request[0], structure_key(request[1])), []).append(k)
+    out = [None] * len(requests)
+    for (kind, _), members in groups.items():
+        if len(members) < 2:
+            continue
+        runner, points = runner_of([requests[k][1] for k in members])
+        if kind in ("light", "step"):
+            starts = [runner._start(p, requests[k][2], requests[k][3])
+                      for p, k in zip(points, members)]
+            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
+        elif kind == "lock":
+            starts = [(np.append(requests[k][3].coordinates, requests[k][3].inflow),
+                       requests[k][4]) for k in members]
+            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
+        elif kind == "analyze":
+            made = runner.analyses(points, [requests[k][2] for k in members])
+        else:
+            continue
+        for k, answer in zip(members, made):
+            out[k] = answer
+    return out
+
+
+class _Runners:
+    """Stacks of equations for :func:`answer_steps`: the chunk's own (one stack, its
+    subsets reused) and, for the Lock-number steps of the naming (new equations at each
+    step), a new stack."""
+
+    def __init__(self, equations):
+        self.main = LockstepPath(equations)
+        self.stats = {}
+        self.position = {id(e): p for p, e in enumerate(self.main.single)}
+
+    def __call__(self, equations):
+        if all(id(e) in self.position for e in equations):
+            return self.main, [self.position[id(e)] for e in equations]
+        return LockstepPath(equations), list(range(len(equations)))
 
 
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
-                    max_stride: int | None = None, failures=()) -> list:
+                    max_stride: int | None = None, failures=(), stats=None) -> list:
     """:func:`hingeless.analyses.stability.critical_pitch` of P points of one structure,
-    their scans and refinements in lockstep.
+    their scans, refinements and namings in lockstep.
 
     Every point runs its own :func:`hingeless.analyses.stability.critical_steps` (the same
-    scan, stride, root matching and Brent iterations as ``critical_pitch``); at each
-    round the steps all live points ask for (each at its own θ, from its own neighbours)
-    are made together by :meth:`LockstepPath.light_steps`: one batched Newton with
-    per-point masks, one jet pass, one stacked ``eigvals``. A point whose finished
-    refinement leaves the batch; a point whose batched Newton fails takes that step by
-    the single-point path (:func:`hingeless.analyses.stability.light_step`, with its step
-    halving) and its later steps too. The full analyses with the names (at θ_crit, at the
-    start, at excluded roots) are made per point
-    (:func:`hingeless.analyses.stability.critical_result`). θ_crit equals
-    ``critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
-    differently; measured ~1e-13 rad).
+    scan, stride, root matching and Brent iterations as ``critical_pitch``); when all are
+    done, each runs its own :func:`hingeless.analyses.stability.critical_result_steps` (the
+    full analyses with the names, at θ_crit, at the start, at excluded roots: the
+    continuation from vacuum in Lock number and along θ of
+    :func:`hingeless.analyses.stability.label_roots`). At each round the analyses all live
+    points ask for (each at its own θ, from its own
+    neighbours) are made together (:func:`answer_steps`): one batched Newton with
+    per-point masks, one jet pass, one stacked ``eigvals`` or ``eig``. A point that has
+    finished leaves the batch; a request the batch cannot make (a failed batched Newton, a
+    request alone in its kind) is made by the single-point path
+    (:func:`hingeless.analyses.stability.answer_step`, with its step halving). θ_crit
+    equals ``critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
+    differently; measured ≤ 1.1e-12 rad); names, labels and counts are the same.
 
     Parameters
     ----------
@@ -542,6 +661,11 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         default).
     failures : tuple of exception types
         Exceptions that end a point (returned in its place) rather than the call.
+    stats : dict, optional
+        Filled with counts: ``rounds`` (batched rounds), and per request kind
+        (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
+        ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
+        (``batched_KIND``) and one at a time (``single_KIND``).
 
     Returns
     -------
@@ -549,49 +673,58 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Per point, its :class:`~hingeless.analyses.stability.CriticalPitch` or the
         exception (one of ``failures``) that ended it.
     """
-    from ..analyses.stability import (MAX_STRIDE, check_critical, critical_result,
-                                      critical_steps, light_step)
+    from ..analyses import stability
 
-    max_stride = MAX_STRIDE if max_stride is None else max_stride
-    band, min_growth = check_critical(start, stop, band, min_growth, max_stride)
-    runner = LockstepPath(equations)
-    P = len(runner.single)
-    steps = [critical_steps(start, stop, step=step, tolerance=tolerance, band=band,
-                            min_growth=min_growth, max_stride=max_stride) for _ in range(P)]
-    results = [None] * P
-    outcomes = [None] * P
-    pending = {p: next(steps[p]) for p in range(P)}
-    alone = set()
+    max_stride = stability.MAX_STRIDE if max_stride is None else max_stride
+    band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride)
+    runners = _Runners(equations)
+    runners.stats = {} if stats is None else stats
+    single = runners.main.single
+    # First every point's scan and refinement, then every point's naming: so the points
+    # that need names start their continuations from vacuum together, in one batch.
+    outcomes = _lockstep(runners, [stability.critical_steps(
+        eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
+        max_stride=max_stride) for eqs in single], failures)
+    live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
+    named = _lockstep(runners, [stability.critical_result_steps(
+        single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
+        for p in live], failures)
+    for p, result in zip(live, named):
+        outcomes[p] = result
+    return outcomes
+
+
+def _lockstep(runners, steps, failures) -> list:
+    """Run the request generators ``steps`` to their ends together: at each round the
+    requests of all unfinished ones are answered by :func:`answer_steps` (the single-point
+    :func:`hingeless.analyses.stability.answer_step` where the batch cannot). Returns each
+    generator's return value, or the exception (one of ``failures``) that ended it."""
+    from ..analyses import stability
+
+    results = [None] * len(steps)
+    pending = {}
+    for p, gen in enumerate(steps):
+        try:
+            pending[p] = next(gen)
+        except StopIteration as done:
+            results[p] = done.value
     while pending:
-        batch = sorted(p for p in pending if p not in alone)
-        answers = dict.fromkeys(pending)
-        if batch:
-            runner.rounds += 1
-            made = runner.light_steps(batch, [pending[p][0] for p in batch],
-                                      [pending[p][1] for p in batch])
-            answers.update(zip(batch, made))
-        for p in sorted(pending):
-            answer = answers[p]
-            if answer is None:  # by the single-point path from here
-                alone.add(p)
-                try:
-                    answer = light_step(runner.single[p], *pending[p])
-                except failures as exc:
-                    results[p] = exc
-                    steps[p].close()
-                    del pending[p]
-                    continue
+        live = sorted(pending)
+        stats = runners.stats
+        stats["rounds"] = stats.get("rounds", 0) + 1
+        answers = answer_steps([pending[p] for p in live], runners)
+        for p, answer in zip(live, answers):
+            key = ("batched_" if answer is not None else "single_") + pending[p][0]
+            stats[key] = stats.get(key, 0) + 1
             try:
+                if answer is None:  # by the single-point path
+                    answer = stability.answer_step(pending[p])
                 pending[p] = steps[p].send(answer)
             except StopIteration as done:
-                outcomes[p] = done.value
+                results[p] = done.value
                 del pending[p]
-    for p in range(P):
-        if outcomes[p] is None:
-            continue
-        try:
-            results[p] = critical_result(runner.single[p], outcomes[p], start, stop,
-                                         band=band, min_growth=min_growth)
-        except failures as exc:
-            results[p] = exc
+            except failures as exc:
+                results[p] = exc
+                steps[p].close()
+                del pending[p]
     return results
