@@ -137,6 +137,10 @@ def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
             assert point.mode_name.item() == single["name"]
             assert point.unstable_at_start.item() == single["unstable_at_start"]
             assert abs(point.evaluations.item() - single["evaluations"]) <= 1
+            # The in-vacuo rotating frequencies come from one stacked linearization.
+            for name in ("lag_frequency", "flap_frequency"):
+                assert point[f"rotating_{name}"].item() == pytest.approx(single[name],
+                                                                         rel=1e-12)
 
 
 def test_batched_light_steps_equal_single_steps_to_rounding(equations):

@@ -728,3 +728,34 @@ def _lockstep(runners, steps, failures) -> list:
                 steps[p].close()
                 del pending[p]
     return results
+
+
+def rotating_frequencies(blades, modes: int) -> list:
+    """:func:`hingeless.analyses.analysis.equivalent_rigid_frequencies` of several blades
+    (the first rotating flap and lag frequencies in vacuo at θ = 0, no precone, torsion
+    rigid) from one stacked jet linearization; equal to it to rounding.
+
+    Parameters
+    ----------
+    blades : sequence of Blade
+    modes : int
+        Galerkin modes [-].
+
+    Returns
+    -------
+    list of (float, float)
+        (flap, lag) per blade [per rev].
+    """
+    from dataclasses import replace
+
+    from ..analyses.stability import lowest_block_mode
+    from ..model.parameters import Options
+
+    options = Options(modes=modes, torsion="rigid")
+    bare = [BladeEquations(replace(b, lock_number=0.0, precone=0.0), options) for b in blades]
+    stacked = stack_equations(bare)
+    P, n = len(bare), stacked.size
+    lin = stacked.linearization(np.zeros((P, n)), np.zeros(P), np.zeros(P))
+    return [tuple(float(np.sqrt(lowest_block_mode(
+        lin.mass[p], lin.stiffness[p], np.flatnonzero(eqs.directions == direction))[0]))
+        for direction in ("flap", "lag")) for p, eqs in enumerate(bare)]

@@ -795,7 +795,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
             continue
         record = _critical_blank()
         try:
-            equations = _critical_start(case, record)
+            equations = build_equations(case)
         except _FAILURES as exc:
             record["message"] = _message(exc)
             records[flat] = record
@@ -807,6 +807,13 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
             flat, case, _, _ = members[0]
             records[flat] = critical_point(case, theta_range, band, min_growth)
             continue
+        if members[0][1].options.model == "rigid":
+            frequencies = [m[2].rigid_frequencies for m in members]
+        else:  # equivalent_rigid_frequencies of every member, in one batch
+            frequencies = _lockstep.rotating_frequencies([m[1].blade for m in members],
+                                                         members[0][1].options.modes)
+        for (_, _, _, record), (flap, lag) in zip(members, frequencies):
+            record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
         results = _lockstep.critical_points(
             [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
             failures=_FAILURES)
