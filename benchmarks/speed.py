@@ -27,20 +27,17 @@ from __future__ import annotations
 import json
 import os
 import sys
-import time
 
 import numpy as np
 
 import hingeless as h
+
 from hingeless.studies import sweeps
 from hingeless.analyses.stability import state_matrix
 from hingeless.analyses.stability import sweep as theta_sweep
 
-
-def clock(func):
-    start = time.perf_counter()
-    func()
-    return time.perf_counter() - start
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from timing import clock, relative_to_n6  # noqa: E402
 
 
 def reference_matrix(eqs, theta=0.2):
@@ -169,10 +166,7 @@ def growth(modes_list=(4, 6, 10, 16, 20)):
                                  len(points) * path, 2)
         rows.append({"modes": modes, "states": matrix.shape[0], "per_point_seconds": point,
                      "per_point_over_eig": point / eig})
-    base = next(r for r in rows if r["modes"] == 6)["per_point_seconds"]
-    for r in rows:
-        r["per_point_over_n6"] = r["per_point_seconds"] / base
-    return rows
+    return relative_to_n6(rows)
 
 
 PARTS = ("eigen_sweep", "single_case", "critical_map", "growth_with_n")

@@ -29,11 +29,15 @@ import time
 import numpy as np
 
 import hingeless as h
+
 from hingeless.studies import sweeps
 from hingeless.model.equations import COMPLEX_STEP
 from hingeless.analyses.stability import eigen_analysis, state_matrix
 from hingeless.analyses.stability import sweep as theta_sweep
 from hingeless.analyses.tracking import track_branches
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from timing import relative_to_n6  # noqa: E402
 
 THETAS = tuple(np.linspace(0.0, 0.4, 41))
 
@@ -202,11 +206,7 @@ def critical_map(size=10):
 
 
 def growth(modes_list=(4, 6, 10, 16, 20)):
-    rows = [per_point(modes, repeat=3) for modes in modes_list]
-    base = next(r for r in rows if r["modes"] == 6)["per_point_seconds"]
-    for r in rows:
-        r["per_point_over_n6"] = r["per_point_seconds"] / base
-    return rows
+    return relative_to_n6([per_point(modes, repeat=3) for modes in modes_list])
 
 
 def main(argv):

@@ -1,0 +1,22 @@
+"""Timing helpers shared by the benchmark scripts (run them from any folder: each script
+puts its own folder on ``sys.path``)."""
+
+from __future__ import annotations
+
+import time
+
+
+def clock(func):
+    """Seconds of one call of ``func``."""
+    start = time.perf_counter()
+    func()
+    return time.perf_counter() - start
+
+
+def relative_to_n6(rows, key="per_point_seconds"):
+    """Add ``per_point_over_n6`` (``key`` over that of the N = 6 row) to each row of a
+    growth-with-N table; returns the rows."""
+    base = next(r for r in rows if r["modes"] == 6)[key]
+    for r in rows:
+        r["per_point_over_n6"] = r[key] / base
+    return rows
