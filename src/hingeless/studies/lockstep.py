@@ -21,6 +21,15 @@ continuation (with its step halving) from its own solutions, so failures end a p
 as in :func:`hingeless.studies.sweeps.eigen_point`. The results agree with the single-point pipeline
 to rounding (batched matrix products round differently): relative 1e-10 on eigenvalues,
 measured ~1e-13.
+
+θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
+request generator :func:`hingeless.analyses.stability.critical_steps` (scan, stride, root
+matching, Brent) and then the naming of what it reports
+(:func:`hingeless.analyses.stability.critical_result_steps`); the analyses all unfinished
+points ask for, each at its own θ from its own neighbours, are made at once
+(:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
+``eigvals`` or ``eig``). The search is the single-point one, so θ_crit equals
+:func:`hingeless.analyses.stability.critical_pitch`'s to its refinement tolerance.
 """
 
 from __future__ import annotations
@@ -438,10 +447,12 @@ class LockstepPath:
         return np.array(z, dtype=float), jacobian
 
     # ------------------------------------------------------------------ θ_crit
-    def _start(self, p, theta, history):
+    def _start(self, p, theta, history, jacobian_order=1):
         """Newton's start of point p at θ from its solved neighbours, as
         :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
         Jacobian None (exact at z) from the undeformed blade."""
+        from ..analyses.stability import predict_jacobian
+
         n = self.size
         if not history:
             z = np.zeros(n + 1)
@@ -451,11 +462,7 @@ class LockstepPath:
                     [np.append(h.equilibrium.coordinates, h.equilibrium.inflow)
                      for h in history],
                     [getattr(h, "tangent", None) for h in history])
-        jac = history[-1].static_jacobian
-        if len(history) > 1 and history[-1].theta != history[-2].theta:
-            ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
-            jac = jac + ratio * (jac - history[-2].static_jacobian)
-        return z, jac
+        return z, predict_jacobian(theta, history, jacobian_order)
 
     def solve(self, points, thetas, starts):
         """Batched Newton of the points ``points`` at their own θ from ``starts`` (z,
@@ -516,8 +523,11 @@ class LockstepPath:
             Per point; None where the batched Newton failed (the caller takes the
             single-point step, with its step halving).
         """
-        return self._steps(points, thetas, [self._start(p, t, h) for p, t, h in
-                                            zip(points, thetas, histories)], "light")
+        from ..analyses.stability import LIGHT_JACOBIAN_ORDER
+
+        return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
+                                            for p, t, h in zip(points, thetas, histories)],
+                           "light")
 
     def _steps(self, points, thetas, starts, kind):
         """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
@@ -599,7 +609,10 @@ def answer_steps(requests, runner_of) -> list:
             continue
         runner, points = runner_of([requests[k][1] for k in members])
         if kind in ("light", "step"):
-            starts = [runner._start(p, requests[k][2], requests[k][3])
+            from ..analyses.stability import LIGHT_JACOBIAN_ORDER
+
+            order = LIGHT_JACOBIAN_ORDER if kind == "light" else 1
+            starts = [runner._start(p, requests[k][2], requests[k][3], order)
                       for p, k in zip(points, members)]
             made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
         elif kind == "lock":

@@ -7,7 +7,8 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.analyses.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`.
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`'s
+  search, the points of a chunk in lockstep (:func:`hingeless.studies.lockstep.critical_points`).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
