@@ -89,14 +89,43 @@ def eigen_sweep(repeat=3):
 
 
 def single_case(repeat=5):
+    """The 61-point θ sweep of seed-eq15 on its own, and where its time goes: the parts of
+    one point (at θ = 0.2), each timed interleaved with the eig."""
+    from hingeless.analyses import stability
+
     eqs = h.build_equations("seed-eq15")
     thetas = np.linspace(0.0, 0.3, 61)
-    theta_sweep(eqs, thetas)
+    solved = theta_sweep(eqs, thetas)
     matrix = reference_matrix(eqs)
     point, eig = interleaved(lambda: theta_sweep(eqs, thetas), matrix, len(thetas), repeat)
-    iterations = np.mean([st.equilibrium.iterations for st in theta_sweep(eqs, thetas)])
+    iterations = np.mean([st.equilibrium.iterations for st in solved])
+    k = 40
+    eq = solved[k].equilibrium
+    q, theta, lam = eq.coordinates, eq.theta, eq.inflow
+    lin = eqs.linearization(q, theta, lam, with_theta=True)
+    m, c, kk = lin.mass[0], lin.damping[0], lin.stiffness[0]
+    parts = stability.linear_analysis(eqs, eq, tangent=True, _with_coupling=True)
+    number = 20
+    pieces = {
+        "continuation step (predictor, Newton)": lambda: stability.continue_equilibrium(
+            eqs, solved[k + 1].theta, solved[k - 2:k + 1]),
+        "  one plain residual": lambda: eqs.static_residual(q, theta, lam),
+        "jet pass (R, K, C, M, dR/dlambda, dR/dtheta)": lambda: eqs.linearization(
+            q, theta, lam, with_theta=True),
+        "eig of the state matrix": lambda: np.linalg.eig(matrix),
+        "state matrix + eig + energy fractions": lambda: stability.eigen_analysis(
+            m, c, kk, eqs.structural_mass, eqs.directions),
+        "static Jacobian, tangent": lambda: stability.path_tangent(
+            *[a[0] for a in eqs.static_jacobians(lin, lam)]),
+        "Root records": lambda: stability.stability_record(eqs, eq, *parts),
+    }
+    out = {}
+    for name, func in pieces.items():
+        seconds, eig2 = interleaved(lambda: [func() for _ in range(number)], matrix, number, 3)
+        out[name] = seconds / eig2
     return {"per_point_over_eig": point / eig, "per_point_seconds": point,
-            "eig_seconds": eig, "newton_iterations_per_point": float(iterations)}
+            "eig_seconds": eig, "newton_iterations_per_point": float(iterations),
+            "residuals_per_point": float(iterations) + 1.0, "parts_over_eig": out}
 
 
 def critical_map(size=8, repeat=3, alone_points=6):
@@ -203,7 +232,9 @@ def main(argv):
         s = result["single_case"]
         print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x"
               f" eig (target <= 5), {s['newton_iterations_per_point']:.2f} Newton"
-              " iterations/point")
+              " iterations/point; the parts of one point:")
+        for name, ratio in s["parts_over_eig"].items():
+            print(f"   {name:46s} {ratio:6.2f} x eig")
     if "critical_map" in result:
         m = result["critical_map"]
         print(f"3. theta_crit map {m['grid']} over lambda_lag x kappa, N = 6, chunks of"
