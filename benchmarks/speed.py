@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import time
 
 import numpy as np
 
@@ -45,16 +46,17 @@ def reference_matrix(eqs, theta=0.2):
     return state_matrix(st.mass, st.damping, st.stiffness)
 
 
-def eig_seconds(matrix, number=40):
-    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)]) / number
+def eig_seconds(matrix, number=40, timer=time.perf_counter):
+    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)], timer) / number
 
 
-def interleaved(func, matrix, operating_points, repeat=3):
-    """Best seconds per operating point of ``func`` and of eig, interleaved."""
+def interleaved(func, matrix, operating_points, repeat=3, timer=time.perf_counter):
+    """Best seconds per operating point of ``func`` and of eig, interleaved (wall time, or
+    the thread's CPU time with ``timer=time.thread_time``)."""
     best, eig = np.inf, np.inf
     for _ in range(repeat):
-        best = min(best, clock(func) / operating_points)
-        eig = min(eig, eig_seconds(matrix))
+        best = min(best, clock(func, timer) / operating_points)
+        eig = min(eig, eig_seconds(matrix, timer=timer))
     return best, eig
 
 
@@ -98,6 +100,8 @@ def single_case(repeat=5):
     solved = theta_sweep(eqs, thetas)
     matrix = reference_matrix(eqs)
     point, eig = interleaved(lambda: theta_sweep(eqs, thetas), matrix, len(thetas), repeat)
+    cpu, cpu_eig = interleaved(lambda: theta_sweep(eqs, thetas), matrix, len(thetas), repeat,
+                               timer=time.thread_time)
     iterations = np.mean([st.equilibrium.iterations for st in solved])
     k = 40
     eq = solved[k].equilibrium
@@ -124,6 +128,7 @@ def single_case(repeat=5):
         seconds, eig2 = interleaved(lambda: [func() for _ in range(number)], matrix, number, 3)
         out[name] = seconds / eig2
     return {"per_point_over_eig": point / eig, "per_point_seconds": point,
+            "cpu_per_point_over_eig": cpu / cpu_eig,
             "eig_seconds": eig, "newton_iterations_per_point": float(iterations),
             "residuals_per_point": float(iterations) + 1.0, "parts_over_eig": out}
 
@@ -158,6 +163,7 @@ def critical_map(size=8, repeat=3, alone_points=6):
         holder.update(ds=sweeps.run_sweep(spec))
 
     seconds, eig = interleaved(run, matrix, spec.size, repeat)
+    cpu, cpu_eig = interleaved(run, matrix, spec.size, repeat, timer=time.thread_time)
     ds = holder["ds"]
     points = [spec.point_case(flat) for flat in range(spec.size)]
     stats = {}
@@ -176,7 +182,8 @@ def critical_map(size=8, repeat=3, alone_points=6):
     crossing = int(np.isfinite(ds.theta_crit.values).sum())
     return {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points,
             "seconds_per_point": seconds, "points_per_second": 1.0 / seconds,
-            "eigs_per_point": seconds / eig, "one_at_a_time_eigs_per_point": alone / eig2,
+            "eigs_per_point": seconds / eig, "cpu_eigs_per_point": cpu / cpu_eig,
+            "cpu_seconds_per_point": cpu, "one_at_a_time_eigs_per_point": alone / eig2,
             "scan_analyses_per_point": float(ds.evaluations.mean()),
             "scan_analyses_per_point_lockstep": scan,
             "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
@@ -231,7 +238,8 @@ def main(argv):
     if "single_case" in result:
         s = result["single_case"]
         print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x"
-              f" eig (target <= 5), {s['newton_iterations_per_point']:.2f} Newton"
+              f" eig in wall time, {s['cpu_per_point_over_eig']:.2f} x in CPU time (target <= 5),"
+              f" {s['newton_iterations_per_point']:.2f} Newton"
               " iterations/point; the parts of one point:")
         for name, ratio in s["parts_over_eig"].items():
             print(f"   {name:46s} {ratio:6.2f} x eig")
@@ -241,8 +249,8 @@ def main(argv):
               f" {m['chunk_points']} in lockstep, 1 process ({m['crossing_points']} points"
               " cross):")
         print(f"   {m['points_per_second']:.1f} points/s = {m['eigs_per_point']:.1f} x eig per"
-              f" point (target <= 40); one point at a time"
-              f" {m['one_at_a_time_eigs_per_point']:.0f} x eig")
+              f" point in wall time, {m['cpu_eigs_per_point']:.1f} x in CPU time (target <= 40);"
+              f" one point at a time {m['one_at_a_time_eigs_per_point']:.0f} x eig")
         print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan and"
               f" Brent (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full ones for"
               f" the names; {m['analyses_alone_per_point']:.2f} of them one at a time")

@@ -6,11 +6,13 @@ from __future__ import annotations
 import time
 
 
-def clock(func):
-    """Seconds of one call of ``func``."""
-    start = time.perf_counter()
+def clock(func, timer=time.perf_counter):
+    """Seconds of one call of ``func`` (wall time; ``timer=time.thread_time``: the calling
+    thread's CPU time, which leaves out the time the process waits for a core on a shared
+    machine)."""
+    start = timer()
     func()
-    return time.perf_counter() - start
+    return timer() - start
 
 
 def relative_to_n6(rows, key="per_point_seconds"):
