@@ -189,3 +189,28 @@ def test_root_order_of_a_stack_is_that_of_each_row():
         assert np.array_equal(k, k1) and np.array_equal(o, o1)
         kept = row[k1]
         assert np.array_equal(o1, np.lexsort((kept.imag, -kept.real)))
+
+
+def test_predict_jacobian_is_exact_on_polynomials_of_its_order():
+    from types import SimpleNamespace
+
+    rng = np.random.default_rng(7)
+    a, b, c = (rng.normal(size=(4, 4)) for _ in range(3))
+    thetas = [0.1, 0.13, 0.18]  # uneven steps, as the strided scan makes them
+    quadratic = [SimpleNamespace(theta=t, static_jacobian=a + b * t + c * t * t)
+                 for t in thetas]
+    linear = [SimpleNamespace(theta=t, static_jacobian=a + b * t) for t in thetas]
+    target = 0.23
+    np.testing.assert_allclose(stability.predict_jacobian(target, quadratic, 2),
+                               a + b * target + c * target ** 2, atol=1e-13)
+    np.testing.assert_allclose(stability.predict_jacobian(target, linear, 1),
+                               a + b * target, atol=1e-13)
+    # Order 1 is the extrapolation the eigenvalue sweeps always made, bit for bit.
+    last, before = linear[-1], linear[-2]
+    ratio = (target - last.theta) / (last.theta - before.theta)
+    expected = last.static_jacobian + ratio * (last.static_jacobian - before.static_jacobian)
+    assert np.array_equal(stability.predict_jacobian(target, linear, 1), expected)
+    # Fewer neighbours than the order asks for: the lower order.
+    assert np.array_equal(stability.predict_jacobian(target, quadratic[:2], 2),
+                          stability.predict_jacobian(target, quadratic[:2], 1))
+    assert stability.predict_jacobian(target, [], 2) is None

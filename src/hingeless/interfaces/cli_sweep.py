@@ -135,8 +135,8 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
     "--connect-timeout", metavar="SECONDS",
     help="How long to wait for the --scheduler to answer before giving up.")]
 ChunkOption = Annotated[int | None, typer.Option(
-    "--chunk-size", metavar="N", help="Grid points per task and per stored chunk (default: "
-                                      "about a second of work).")]
+    "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
+                                      "in lockstep (default: up to 32, at least ~4 chunks).")]
 
 
 @app.command("sweep")

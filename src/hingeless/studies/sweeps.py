@@ -1114,7 +1114,8 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         Called as ``progress(done, total)`` (grid points) when the sweep starts and after
         every chunk.
     chunk_points : int, optional
-        Grid points per chunk; default about a second of work per chunk.
+        Grid points per chunk, carried in lockstep; default up to
+        :data:`LOCKSTEP_CHUNK`, and at least about 4 chunks.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
     band : (float, float), optional
