@@ -214,3 +214,33 @@ def test_predict_jacobian_is_exact_on_polynomials_of_its_order():
     assert np.array_equal(stability.predict_jacobian(target, quadratic[:2], 2),
                           stability.predict_jacobian(target, quadratic[:2], 1))
     assert stability.predict_jacobian(target, [], 2) is None
+
+
+def test_points_of_other_mode_bases_do_not_stack():
+    # A root cutout gives each point its own mode basis (and thrust integrals): such
+    # points never share a batch, so their results are those of the points alone.
+    grid = {"root_cutout": [0.0, 0.1], "lambda_lag": [0.05, 0.1]}
+    case = resolve_case("seed-eq15", modes=2, precone=0.05)
+    one = build_equations(case.replace(root_cutout=0.1))
+    assert lockstep.structure_key(one) != lockstep.structure_key(build_equations(case))
+    spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
+                            theta_range=(0.0, 0.3), chunk_points=4)
+    ds = sweeps.run_sweep(spec)
+    eigen = sweeps.run_sweep(sweeps.make_spec(case, sweeps._axes_of(grid), [0.0, 0.1],
+                                              chunk_points=4))
+    for cutout in grid["root_cutout"]:
+        for lag in grid["lambda_lag"]:
+            point = case.replace(root_cutout=cutout, lambda_lag=lag)
+            single = sweeps.critical_point(point, (0.0, 0.3))
+            got = ds.sel(root_cutout=cutout, lambda_lag=lag)
+            if np.isnan(single["theta_crit"]):
+                assert np.isnan(got.theta_crit.item())
+            else:
+                assert got.theta_crit.item() == pytest.approx(single["theta_crit"],
+                                                              abs=TOLERANCE)
+            assert got.mode_name.item() == single["name"]
+            alone = sweeps.eigen_point(point, [0.0, 0.1])
+            values = eigen.sel(root_cutout=cutout, lambda_lag=lag).frequency.values
+            expected = np.sort(alone["frequency"], axis=1)
+            np.testing.assert_allclose(np.sort(values[:, :expected.shape[1]], axis=1),
+                                       expected, rtol=1e-10, atol=1e-12)

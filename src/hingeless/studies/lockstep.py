@@ -55,11 +55,17 @@ __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacke
 
 
 def structure_key(equations: BladeEquations) -> tuple:
-    """What must agree for equations to stack: everything but the constants."""
+    """What must agree for equations to stack: everything but the constants that
+    :func:`stack_equations` stacks. The mode basis must be the same object (a root cutout
+    or other nodes make another), and a blade with spanwise properties (``sections``:
+    node arrays in place of the uniform constants) stacks with no other: it goes alone,
+    by the single-point path."""
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
             equations.aero.apparent_mass, equations._axes, equations.has_aero,
-            equations._damping_T is not None)
+            equations._damping_T is not None, id(equations.basis),
+            float(getattr(equations, "inflow_factor", 0.5)),
+            id(equations) if getattr(equations, "sectioned", False) else None)
 
 
 _POINT_COLUMNS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
