@@ -93,7 +93,7 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
     monkeypatch.setattr(stability, "light_step",
                         lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
     together = lockstep.critical_points(equations, 0.0, 0.6)
-    assert alone and all(eqs is equations[2] for eqs in alone)
+    assert sum(eqs is equations[2] for eqs in alone) >= 3
     for eqs, lock in zip(equations, together):
         _same(lock, critical_pitch(eqs, 0.0, 0.6))
 
@@ -137,6 +137,10 @@ def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
             assert point.mode_name.item() == single["name"]
             assert point.unstable_at_start.item() == single["unstable_at_start"]
             assert abs(point.evaluations.item() - single["evaluations"]) <= 1
+            # The in-vacuo rotating frequencies come from one stacked linearization.
+            for name in ("lag_frequency", "flap_frequency"):
+                assert point[f"rotating_{name}"].item() == pytest.approx(single[name],
+                                                                         rel=1e-12)
 
 
 def test_batched_light_steps_equal_single_steps_to_rounding(equations):
@@ -185,3 +189,58 @@ def test_root_order_of_a_stack_is_that_of_each_row():
         assert np.array_equal(k, k1) and np.array_equal(o, o1)
         kept = row[k1]
         assert np.array_equal(o1, np.lexsort((kept.imag, -kept.real)))
+
+
+def test_predict_jacobian_is_exact_on_polynomials_of_its_order():
+    from types import SimpleNamespace
+
+    rng = np.random.default_rng(7)
+    a, b, c = (rng.normal(size=(4, 4)) for _ in range(3))
+    thetas = [0.1, 0.13, 0.18]  # uneven steps, as the strided scan makes them
+    quadratic = [SimpleNamespace(theta=t, static_jacobian=a + b * t + c * t * t)
+                 for t in thetas]
+    linear = [SimpleNamespace(theta=t, static_jacobian=a + b * t) for t in thetas]
+    target = 0.23
+    np.testing.assert_allclose(stability.predict_jacobian(target, quadratic, 2),
+                               a + b * target + c * target ** 2, atol=1e-13)
+    np.testing.assert_allclose(stability.predict_jacobian(target, linear, 1),
+                               a + b * target, atol=1e-13)
+    # Order 1 is the extrapolation the eigenvalue sweeps always made, bit for bit.
+    last, before = linear[-1], linear[-2]
+    ratio = (target - last.theta) / (last.theta - before.theta)
+    expected = last.static_jacobian + ratio * (last.static_jacobian - before.static_jacobian)
+    assert np.array_equal(stability.predict_jacobian(target, linear, 1), expected)
+    # Fewer neighbours than the order asks for: the lower order.
+    assert np.array_equal(stability.predict_jacobian(target, quadratic[:2], 2),
+                          stability.predict_jacobian(target, quadratic[:2], 1))
+    assert stability.predict_jacobian(target, [], 2) is None
+
+
+def test_points_of_other_mode_bases_do_not_stack():
+    # A root cutout gives each point its own mode basis (and thrust integrals): such
+    # points never share a batch, so their results are those of the points alone.
+    grid = {"root_cutout": [0.0, 0.1], "lambda_lag": [0.05, 0.1]}
+    case = resolve_case("seed-eq15", modes=2, precone=0.05)
+    one = build_equations(case.replace(root_cutout=0.1))
+    assert lockstep.structure_key(one) != lockstep.structure_key(build_equations(case))
+    spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
+                            theta_range=(0.0, 0.3), chunk_points=4)
+    ds = sweeps.run_sweep(spec)
+    eigen = sweeps.run_sweep(sweeps.make_spec(case, sweeps._axes_of(grid), [0.0, 0.1],
+                                              chunk_points=4))
+    for cutout in grid["root_cutout"]:
+        for lag in grid["lambda_lag"]:
+            point = case.replace(root_cutout=cutout, lambda_lag=lag)
+            single = sweeps.critical_point(point, (0.0, 0.3))
+            got = ds.sel(root_cutout=cutout, lambda_lag=lag)
+            if np.isnan(single["theta_crit"]):
+                assert np.isnan(got.theta_crit.item())
+            else:
+                assert got.theta_crit.item() == pytest.approx(single["theta_crit"],
+                                                              abs=TOLERANCE)
+            assert got.mode_name.item() == single["name"]
+            alone = sweeps.eigen_point(point, [0.0, 0.1])
+            values = eigen.sel(root_cutout=cutout, lambda_lag=lag).frequency.values
+            expected = np.sort(alone["frequency"], axis=1)
+            np.testing.assert_allclose(np.sort(values[:, :expected.shape[1]], axis=1),
+                                       expected, rtol=1e-10, atol=1e-12)

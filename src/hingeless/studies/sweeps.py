@@ -7,7 +7,8 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.analyses.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`.
+* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`'s
+  search, the points of a chunk in lockstep (:func:`hingeless.studies.lockstep.critical_points`).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -847,7 +848,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
             continue
         record = _critical_blank()
         try:
-            equations = _critical_start(case, record)
+            equations = build_equations(case)
         except _FAILURES as exc:
             record["message"] = _message(exc)
             records[flat] = record
@@ -859,6 +860,13 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
             flat, case, _, _ = members[0]
             records[flat] = critical_point(case, theta_range, band, min_growth)
             continue
+        if members[0][1].options.model == "rigid":
+            frequencies = [m[2].rigid_frequencies for m in members]
+        else:  # equivalent_rigid_frequencies of every member, in one batch
+            frequencies = _lockstep.rotating_frequencies([m[1].blade for m in members],
+                                                         members[0][1].options.modes)
+        for (_, _, _, record), (flap, lag) in zip(members, frequencies):
+            record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
         results = _lockstep.critical_points(
             [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
             failures=_FAILURES)
@@ -1175,7 +1183,8 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         Called as ``progress(done, total)`` (grid points) when the sweep starts and after
         every chunk.
     chunk_points : int, optional
-        Grid points per chunk; default about a second of work per chunk.
+        Grid points per chunk, carried in lockstep; default up to
+        :data:`LOCKSTEP_CHUNK`, and at least about 4 chunks.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
     band : (float, float), optional
