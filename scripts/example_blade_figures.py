@@ -34,6 +34,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hingeless as h  # noqa: E402
+from hingeless.analyses.stability import state_matrix  # noqa: E402
 from hingeless.interfaces.plots import plot_campbell, plot_frequency_damping  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,13 +64,7 @@ def _case(variant: str, folder: Path):
 def _undeformed(case, modes: int) -> np.ndarray:
     """In-vacuo frequencies of the package's linearization about q = 0 at θ = 0 [per rev]."""
     eqs = h.build_equations(case, vacuum=True, modes=modes)
-    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
-    n = len(mass)
-    state = np.zeros((2 * n, 2 * n))
-    state[:n, n:] = np.eye(n)
-    state[n:, :n] = -np.linalg.solve(mass, stiffness)
-    state[n:, n:] = -np.linalg.solve(mass, damping)
-    roots = np.linalg.eigvals(state)
+    roots = np.linalg.eigvals(state_matrix(*eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)))
     return np.sort(roots.imag[roots.imag > 0])
 
 

@@ -37,6 +37,7 @@ from reference import WRIGHT_FLAP, rotating_beam_frequencies, torsion_frequencie
 
 import hingeless
 from hingeless import Blade, BladeEquations, Options
+from hingeless.analyses.stability import state_matrix
 from hingeless.errors import ParameterError
 
 BETA = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613])
@@ -238,17 +239,16 @@ def test_mesh_convergence_is_fourth_order():
 # ------------------------------------------------------------------ part 2: the package
 
 
+
+def _undeformed_roots(eqs, theta: float) -> np.ndarray:
+    """Frequencies of ``eqs`` linearized about q = 0, λ = 0 at pitch θ [per rev], ascending."""
+    roots = np.linalg.eigvals(state_matrix(*eqs.linearize(np.zeros(eqs.size), theta, 0.0)))
+    return np.sort(roots.imag[roots.imag > 0])
+
 def _package_roots(blade: Blade, theta: float, modes: int) -> np.ndarray:
     """Frequencies of the package's linearization about q = 0 in vacuo, ascending."""
     eqs = BladeEquations(blade, Options(modes=modes))
-    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), theta, 0.0)
-    n = len(mass)
-    state = np.zeros((2 * n, 2 * n))
-    state[:n, n:] = np.eye(n)
-    state[n:, :n] = -np.linalg.solve(mass, stiffness)
-    state[n:, n:] = -np.linalg.solve(mass, damping)
-    roots = np.linalg.eigvals(state)
-    return np.sort(roots.imag[roots.imag > 0])
+    return _undeformed_roots(eqs, theta)
 
 
 @pytest.mark.parametrize("theta, precone, coupling, ratio", [
@@ -363,14 +363,7 @@ def _variant(tmp_path: Path, drop=(), stations=None, offset=None) -> tuple[Path,
 
 def _package_case_roots(case, theta: float, modes: int) -> np.ndarray:
     eqs = hingeless.build_equations(case, vacuum=True, modes=modes)
-    mass, damping, stiffness = eqs.linearize(np.zeros(eqs.size), theta, 0.0)
-    n = len(mass)
-    state = np.zeros((2 * n, 2 * n))
-    state[:n, n:] = np.eye(n)
-    state[n:, :n] = -np.linalg.solve(mass, stiffness)
-    state[n:, n:] = -np.linalg.solve(mass, damping)
-    roots = np.linalg.eigvals(state)
-    return np.sort(roots.imag[roots.imag > 0])
+    return _undeformed_roots(eqs, theta)
 
 
 def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count: int = 8):
