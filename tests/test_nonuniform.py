@@ -322,7 +322,8 @@ def test_rigid_model_refuses_a_table():
 
 def test_sweep_points_with_tables_run_alone():
     # The lockstep stacks per-point scalars only: points with a table or a cutout (each its
-    # own node constants and basis) go through eigen_point, with the same records.
+    # own node constants and basis) have a structure key of their own and go through
+    # eigen_point / critical_point, with the same records.
     from hingeless.studies.sweeps import eigen_point, eigen_points
     base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
                                                modes=3)
@@ -331,3 +332,16 @@ def test_sweep_points_with_tables_run_alone():
     alone = eigen_point(points[2][1], [0.0, 0.1])
     np.testing.assert_allclose(np.asarray(records[2]["tip_flap"]), np.asarray(alone["tip_flap"]),
                                rtol=1e-12)
+
+
+def test_critical_sweep_points_with_tables_run_alone():
+    from hingeless.studies.lockstep import structure_key
+    from hingeless.studies.sweeps import critical_point, critical_points
+    base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
+                                               modes=3)
+    other = base.replace(lambda_flap=0.02)
+    assert structure_key(h.build_equations(base)) != structure_key(h.build_equations(other))
+    records = critical_points([(0, base), (1, other)], (0.0, 0.3))
+    alone = critical_point(other, (0.0, 0.3))
+    assert records[1]["theta_crit"] == alone["theta_crit"] or (
+        np.isnan(records[1]["theta_crit"]) and np.isnan(alone["theta_crit"]))

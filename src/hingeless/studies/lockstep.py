@@ -49,7 +49,11 @@ def structure_key(equations: BladeEquations) -> tuple:
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
             equations.aero.apparent_mass, equations._axes, equations.has_aero,
-            equations._damping_T is not None)
+            equations._damping_T is not None,
+            # A section table or a root cutout: per-node constants and its own basis, which
+            # the stacking does not carry; such equations stack with none (run alone).
+            id(equations) if equations.sectioned or equations.blade.root_cutout > 0.0
+            else None)
 
 
 _POINT_COLUMNS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",

@@ -916,11 +916,8 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     for flat, case in points:
         try:
             # The lockstep linearization is that of the frozen inflow.
-            # A section table or a root cutout has per-node constants and its own basis:
-            # such a point runs alone (the lockstep stacks per-point scalars only).
-            stackable = case.blade.sections is None and case.blade.root_cutout == 0.0
-            equations = (build_equations(case) if lockstep and stackable
-                         and case.options.inflow_dynamics == "frozen" else None)
+            equations = (build_equations(case)
+                         if lockstep and case.options.inflow_dynamics == "frozen" else None)
         except ParameterError:
             equations = None
         if equations is None:
