@@ -64,8 +64,11 @@ def structure_key(equations: BladeEquations) -> tuple:
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
             equations.aero.apparent_mass, equations._axes, equations.has_aero,
             equations._damping_T is not None, id(equations.basis),
-            float(getattr(equations, "inflow_factor", 0.5)),
-            id(equations) if getattr(equations, "sectioned", False) else None)
+            float(equations.inflow_factor),
+            # A section table or a root cutout: per-node constants and its own basis, which
+            # the stacking does not carry; such equations stack with none (run alone).
+            id(equations) if equations.sectioned or equations.blade.root_cutout > 0.0
+            else None)
 
 
 _POINT_COLUMNS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
