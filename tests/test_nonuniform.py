@@ -345,3 +345,32 @@ def test_critical_sweep_points_with_tables_run_alone():
     alone = critical_point(other, (0.0, 0.3))
     assert records[1]["theta_crit"] == alone["theta_crit"] or (
         np.isnan(records[1]["theta_crit"]) and np.isnan(alone["theta_crit"]))
+
+
+def test_energy_fractions_use_the_full_structural_mass():
+    # A blade whose mass falls 4:1 along the span, at θ = 0.3 in air: coupled flap–lag
+    # roots. Each root's kinetic-energy shares must be those of the physical motion,
+    # ∫m|v|², ∫m|w|², ∫I_p|φ|² (m from the table by linear interpolation, here, not from
+    # the package's node arrays), not of the diagonal of ∫m ψ_i ψ_j.
+    ones = (1.0, 1.0)
+    sections = Sections(r=(0.0, 1.0), mass=(1.6, 0.4), flap_stiffness=(2.0, 0.5),
+                        lag_stiffness=(2.0, 0.5), torsion_stiffness=ones, chord=ones,
+                        mass_radius=ones, mass_radius_flap=(0.0, 0.0),
+                        mass_radius_lag=ones, tension_radius=ones)
+    case = h.builtin_case("seed-eq15").replace(sections=sections, modes=4)
+    eqs = h.build_equations(case)
+    result = h.stability_at(case, 0.3)
+    b = eqs.basis
+    mass = np.interp(b.x, sections.r, sections.mass)
+    polar = np.interp(b.x, sections.r, np.full(2, case.blade.gyration_radius**2)) * mass
+    nb = eqs.nb
+    off_diagonal = eqs.structural_mass_matrix - np.diag(eqs.structural_mass)
+    assert np.max(np.abs(off_diagonal)) > 0.05  # the diagonal alone would be wrong
+    for k in range(result.modes.shape[1]):
+        x = result.modes[:, k]
+        v, w = x[:nb] @ b.shape, x[nb:2 * nb] @ b.shape
+        phi = x[2 * nb:] @ b.twist
+        shares = np.array([b.weights @ (mass * np.abs(v) ** 2),
+                           b.weights @ (mass * np.abs(w) ** 2),
+                           b.weights @ (polar * np.abs(phi) ** 2)])
+        np.testing.assert_allclose(result.fractions[k], shares / shares.sum(), atol=1e-10)

@@ -133,7 +133,7 @@ def _nonrotating(case: Case, theta: float):
     _, _, double = build_equations(scaled_case(bare, 2.0)).linearize(zero, theta, 0.0)
     elastic = double - single
     values, modes, fractions = eigen_analysis(
-        mass, np.zeros_like(mass), elastic, equations.structural_mass, equations.directions
+        mass, np.zeros_like(mass), elastic, equations.energy_metric, equations.directions
     )
     return values, modes, fractions, equations.structural_mass
 

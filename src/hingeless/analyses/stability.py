@@ -275,8 +275,10 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
     Parameters
     ----------
     mass, damping, stiffness : ndarray, shape (n, n)
-    structural_mass : ndarray, shape (n,)
-        Diagonal structural mass of the coordinates, for the energy fractions.
+    structural_mass : ndarray, shape (n,) or (n, n)
+        Structural mass of the coordinates, for the energy fractions: its diagonal, or the
+        full matrix M_s (a blade with a section table), whose direction blocks split
+        x^H M_s x into the lag, flap and torsion shares.
     directions : ndarray of str, shape (n,)
         Direction of each coordinate.
     inflow : InflowCoupling, optional
@@ -297,7 +299,10 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
     values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
     keep, order = root_order(values, vectors[2 * n] if inflow is not None else None)
     values, vectors = values[keep], vectors[:n, keep]
-    energy = structural_mass[:, None] * np.abs(vectors) ** 2
+    if np.ndim(structural_mass) == 2:
+        energy = (np.conj(vectors) * (structural_mass @ vectors)).real
+    else:
+        energy = structural_mass[:, None] * np.abs(vectors) ** 2
     fractions = np.stack(
         [energy[directions == d].sum(axis=0) for d in DIRECTIONS], axis=1
     )
@@ -404,7 +409,7 @@ def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
     lam = equilibrium.inflow
     lin, mass, damping, stiffness, coupling = _linear_parts(equations, equilibrium)
     values, modes, fractions = eigen_analysis(
-        mass, damping, stiffness, equations.structural_mass, equations.directions, coupling
+        mass, damping, stiffness, equations.energy_metric, equations.directions, coupling
     )
     jacobians, dtheta = equations.static_jacobians(lin, lam)
     jacobian = jacobians[0]

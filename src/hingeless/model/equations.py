@@ -263,9 +263,11 @@ class BladeEquations:
             self._inv_flap = 1.0 / props.flap_stiffness
             self._inv_lag = 1.0 / props.lag_stiffness
 
-        # Structural mass of each coordinate (diagonal: the shapes are orthonormal), used for
-        # kinetic-energy fractions of eigenvectors. With a section table the structural mass
-        # matrix ∫m ψ_i ψ_j is full (structural_mass_matrix); its diagonal stands in.
+        # Structural mass of each coordinate (diagonal: the shapes are orthonormal), the
+        # weights of the MAC in root tracking. With a section table the structural mass
+        # matrix ∫m ψ_i ψ_j is full (structural_mass_matrix, else None): the kinetic-energy
+        # fractions of eigenvectors use it (energy_metric); its diagonal weights the MAC.
+        self.structural_mass_matrix = None
         if self.rigid:
             self.structural_mass = np.full(self.size, 1.0 / 3.0)
         elif props is None:
@@ -291,6 +293,14 @@ class BladeEquations:
         if any(getattr(blade, f"damping_{d}", 0.0) > 0.0 for d in DIRECTIONS):
             self.structural_damping = self._modal_damping()
             self._damping_T = np.ascontiguousarray(self.structural_damping.T)
+
+    @property
+    def energy_metric(self) -> np.ndarray:
+        """The structural mass of the kinetic-energy fractions: the full matrix ∫m ψ_i ψ_j
+        with a section table, else its diagonal :attr:`structural_mass` (shape (n, n) or
+        (n,))."""
+        matrix = self.structural_mass_matrix
+        return self.structural_mass if matrix is None else matrix
 
     # ------------------------------------------------------------------ set-up helpers
     def _rigid_frequencies(self, given):
