@@ -14,7 +14,9 @@ from hingeless.model.modes import (
     bending_shapes,
     cantilever_alpha,
     cantilever_roots,
+    composite_quadrature,
     elastic_basis,
+    panel_nodes,
     quadrature,
     torsion_shapes,
 )
@@ -121,3 +123,40 @@ def test_torsion_shapes_boundary_conditions():
     shape, slope = torsion_shapes(np.array([0.0, 1.0]), 8)
     np.testing.assert_allclose(shape[:, 0], 0, atol=1e-15)
     np.testing.assert_allclose(slope[:, 1], 0, atol=1e-13)
+
+
+def test_composite_rule_integrates_a_kinked_function_exactly():
+    # f = |x - b|³ is a cubic on each side of the break b: the composite rule with 4 nodes per
+    # panel integrates it exactly; from the root to x_k and to the tip, in closed form.
+    b = 0.3
+    x, weights, from_root = composite_quadrature((0.0, b, 1.0), (4, 4))
+    f = np.abs(x - b) ** 3
+
+    def primitive(t):  # ∫_0^t |ξ - b|³ dξ
+        return np.where(t < b, (b**4 - (b - t) ** 4) / 4, b**4 / 4 + (t - b) ** 4 / 4)
+
+    np.testing.assert_allclose(weights @ f, primitive(1.0), rtol=1e-14)
+    np.testing.assert_allclose(from_root @ f, primitive(x), rtol=1e-13, atol=1e-16)
+    # One Gauss rule of as many nodes does not (the kink): the reason for the split.
+    x1, w1, _ = quadrature(8)
+    assert abs(w1 @ np.abs(x1 - b) ** 3 - primitive(1.0)) > 1e-6
+
+
+def test_panel_nodes_share_the_budget():
+    assert panel_nodes((0.0, 0.5, 1.0), 32) == (16, 16)
+    assert panel_nodes((0.0, 0.1, 1.0), 56) == (12, 44)  # 8 + 4, 8 + 36
+    assert sum(panel_nodes((0.0, 0.07, 0.19, 0.39, 0.6, 0.8, 1.0), 56)) == 56
+    assert panel_nodes((0.0, 0.25, 0.5, 0.75, 1.0), 20) == (8, 8, 8, 8)  # the minimum
+
+
+def test_sectioned_basis_is_shared_and_orthonormal():
+    # Equal interior stations give one cached object (stacked blades share it); stations at
+    # the clamp or the tip split nothing; the shapes stay orthonormal on [e, 1].
+    a = elastic_basis(6, root=0.1, stations=(0.0, 0.1, 0.4, 1.0))
+    assert a is elastic_basis(6, root=0.1, stations=[0.05, 0.1, 0.4, 1.0])
+    assert elastic_basis(6, root=0.1, stations=(0.1, 1.0)) is elastic_basis(6, root=0.1)
+    assert a.x.size == 40 and np.all(np.diff(a.x) > 0) and a.x[0] > 0.1
+    gram = (a.shape * a.weights) @ a.shape.T
+    np.testing.assert_allclose(gram, np.eye(6), atol=1e-12)
+    np.testing.assert_allclose(a.to_tip, a.weights[None, :] - a.from_root, rtol=0, atol=0)
+    np.testing.assert_allclose(a.from_root @ np.ones_like(a.x), a.x - 0.1, atol=1e-14)

@@ -71,11 +71,14 @@ def vacuum_frequencies(equations, count=3, elastic_only=False):
 @pytest.mark.parametrize("aero", ["greenberg", "quasi-steady"])
 def test_a_table_of_ones_is_the_scalar_blade(aero):
     # Every field of the residual and of its exact linearization, off equilibrium, with
-    # precone and rates: equal to rounding.
+    # precone and rates: equal to rounding. The interior station splits the table's
+    # quadrature into two panels (a composite rule); with 40 nodes both rules integrate
+    # every term to rounding (measured 1e-14; with the default 32 the composite rule's
+    # truncation is 7e-12).
     scalar = Blade(precone=0.05, gyration_ratio=0.0)
     table = dataclasses.replace(scalar, sections=uniform_sections((0.0, 0.4, 1.0)))
     options = Options(modes=4, aero=aero)
-    a, b = BladeEquations(scalar, options), BladeEquations(table, options)
+    a, b = BladeEquations(scalar, options, nodes=40), BladeEquations(table, options, nodes=40)
     rng = np.random.default_rng(3)
     q, qd, qdd = (0.02 * rng.normal(size=a.size) for _ in range(3))
     ra = a.residual(q, qd, qdd, theta=0.2, inflow=0.05)
@@ -156,17 +159,19 @@ def test_uniform_cutout_rotating_against_rayleigh_ritz():
 
 
 def test_mass_step_nonrotating_against_independent_quadrature():
-    # A step in mass at midspan (two stations 1e-6 apart): the Gauss quadrature of the
-    # residual meets a discontinuous integrand and converges algebraically in the nodes
-    # (§16.3): 7e-5 off with the default 56 nodes, 1.6e-6 with 400.
+    # A step in mass at midspan (two stations 1e-6 apart): the quadrature is split at the
+    # stations (a composite rule, §16.3), so each panel's integrand is smooth. Measured with
+    # the default 56 nodes: 9e-9 (mode 1) and 5.5e-7 (mode 2) relative, the same with 400
+    # nodes, so what is left is the N = 10 basis's truncation (one global Gauss rule was
+    # 7e-5 off with 56 nodes, 1.6e-6 with 400).
     r = (0.0, 0.5, 0.5 + 1e-6, 1.0)
     step = dataclasses.replace(uniform_sections(r), mass=(1.5, 1.5, 0.6, 0.6))
     blade = Blade(lock_number=0.0, sections=step)
-    ours = vacuum_frequencies(BladeEquations(blade, Options(modes=10), nodes=400),
-                              elastic_only=True)
+    ours = vacuum_frequencies(BladeEquations(blade, Options(modes=10)), elastic_only=True)
     for d in ("flap", "lag"):
         theirs = reference.frequencies(blade, d, count=3, order=18, rotating=False)
-        np.testing.assert_allclose(ours[d][:2], theirs[:2], rtol=3e-6, err_msg=d)
+        np.testing.assert_allclose(ours[d][:2], theirs[:2], rtol=1e-6, err_msg=d)
+        assert abs(ours[d][0] / theirs[0] - 1) < 5e-8, d
 
 
 # --------------------------------------------------------------------------- structure

@@ -424,24 +424,28 @@ def test_package_large_offset(tmp_path, offset):
 
 def _check_kinked(package, oracle, oracle_error):
     """The example's table has slope breaks (a root flexure, soft in lag, over 6 % of the
-    span): the cantilever basis then converges slowly, and with the default quadrature
-    across the breaks not monotonically. Measured at θ = 0.3 (relative errors, eight lowest
-    roots): lag 1 1.8·10⁻³, 7.4·10⁻⁴, 2.6·10⁻⁴ at N = 10, 14, 20, the others below 6·10⁻⁴
-    at N = 10 and 7·10⁻⁵ at N = 20; with 600 quadrature nodes the convergence is monotone
-    (lag 1 2.0·10⁻³ → 2.5·10⁻⁴), so the slowness is the basis's, the scatter the
-    quadrature's. Asserted: the largest error falls at least threefold from N = 10 to 20,
-    and every root is within 5·10⁻⁴ relative at N = 20."""
-    error10 = np.abs(package[10] - oracle.frequency) / oracle.frequency
-    error20 = (np.abs(package[20] - oracle.frequency) + oracle_error) / oracle.frequency
-    assert np.max(error20) < np.max(error10) / 3, (error20, error10, oracle.label)
-    assert np.max(error20) < 5e-4, (error20, oracle.label)
+    span): the cantilever basis then converges slowly (the exact mode's third derivative
+    jumps at a break). The quadrature is split at the stations (docs/theory.md §16.3), so the
+    convergence is monotone. Measured at θ = 0.3 (relative errors, eight lowest roots): lag 1
+    2.0·10⁻³, 6.5·10⁻⁴, 2.5·10⁻⁴ at N = 10, 14, 20, the others below 6.1·10⁻⁴ at N = 10 and
+    6.2·10⁻⁵ at N = 20 (with one Gauss rule over the span: lag 1 1.8·10⁻³, 7.4·10⁻⁴,
+    2.6·10⁻⁴, and not monotone in between). Asserted: the largest error falls from N = 10 to
+    14 to 20, at least sixfold over all (measured 7.7–7.8 in the five cases), and every root
+    is within 3·10⁻⁴ relative at N = 20 (measured, with the oracle's 10⁻⁵: 2.6·10⁻⁴ at
+    θ = 0.3, 2.8·10⁻⁴ at θ = 0)."""
+    error = {n: np.abs(package[n] - oracle.frequency) / oracle.frequency for n in (10, 14)}
+    error[20] = (np.abs(package[20] - oracle.frequency) + oracle_error) / oracle.frequency
+    largest = [float(np.max(error[n])) for n in (10, 14, 20)]
+    assert largest[0] > largest[1] > largest[2], (largest, oracle.label)
+    assert largest[2] < largest[0] / 6, (largest, oracle.label)
+    assert largest[2] < 3e-4, (error[20], oracle.label)
 
 
 def test_package_example_taper_root_cutout(tmp_path):
     """The example blade's full table (stiff root, breaks at the stations), without pretwist
     and offset, at θ = 0.3."""
     case_path, data = _variant(tmp_path, drop=("twist", "cg_offset"))
-    _check_kinked(*_package_and_oracle(case_path, data, 0.3, (10, 20)))
+    _check_kinked(*_package_and_oracle(case_path, data, 0.3, (10, 14, 20)))
 
 
 @pytest.mark.parametrize("drop", [("cg_offset",), ()], ids=["twist", "twist+offset"])
@@ -450,4 +454,4 @@ def test_package_nonuniform_example_blade(tmp_path, theta, drop):
     """The example blade with its pretwist (and its centre-of-mass offset), once the package
     takes them; as above."""
     case_path, data = _variant(tmp_path, drop=drop)
-    _check_kinked(*_package_and_oracle(case_path, data, theta, (10, 20)))
+    _check_kinked(*_package_and_oracle(case_path, data, theta, (10, 14, 20)))

@@ -111,8 +111,9 @@ class BladeEquations:
         only when ``options.model == "rigid"`` and the blade does not set them.
     nodes : int, optional
         Gauss–Legendre nodes of the elastic blade's span quadrature (default
-        :func:`hingeless.model.modes.default_nodes`, 16 + 4N); more for convergence studies of
-        a section table with kinks or steps (docs/theory.md §16.3) [-].
+        :func:`hingeless.model.modes.default_nodes`, 16 + 4N); with a section table they are
+        shared among the panels between its stations (a composite rule,
+        :func:`hingeless.model.modes.panel_nodes`, docs/theory.md §16.3) [-].
 
     Attributes
     ----------
@@ -139,9 +140,11 @@ class BladeEquations:
                                  "a section table or a root_cutout needs model='elastic'")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
-        elif cutout > 0.0 or nodes is not None:
+        elif cutout > 0.0 or nodes is not None or self.sectioned:
+            # A section table's interior stations split the quadrature into panels.
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"),
-                                       nodes=nodes, root=cutout)
+                                       nodes=nodes, root=cutout,
+                                       stations=sections.r if self.sectioned else None)
         else:
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"))
         basis = self.basis

@@ -8,7 +8,9 @@ the torsion shapes are :math:`\\vartheta_j = \\sqrt{2}\\sin\\gamma_j x` with
 Everything here is computed once per number of modes and kept in a :class:`ModeBasis`:
 the shapes and their derivatives at the Gauss-Legendre nodes, the quadrature weights and
 the spectral matrices that give :math:`\\int_0^x` and :math:`\\int_x^1` at the nodes. The
-residual then only multiplies these tables.
+residual then only multiplies these tables A blade with a section table
+is integrated by a composite rule, one Gauss rule per interval between its stations
+(:func:`composite_quadrature`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ __all__ = [
     "bending_shapes",
     "torsion_shapes",
     "quadrature",
+    "composite_quadrature",
+    "panel_nodes",
     "ModeBasis",
     "elastic_basis",
     "rigid_basis",
@@ -202,6 +206,76 @@ def quadrature(nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return x, 0.5 * w, from_root
 
 
+MIN_PANEL_NODES = 8
+"""Fewest Gauss points of one panel of the composite rule (:func:`panel_nodes`)."""
+
+
+def panel_nodes(breaks: tuple[float, ...], nodes: int) -> tuple[int, ...]:
+    """Gauss points per panel of a composite rule with ``nodes`` points in all.
+
+    Parameters
+    ----------
+    breaks : tuple of float
+        Panel ends on [0, 1], from 0 to 1, strictly increasing [-].
+    nodes : int
+        Total budget [-].
+
+    Returns
+    -------
+    tuple of int
+        :data:`MIN_PANEL_NODES` per panel, the rest of the budget shared in proportion to
+        the panels' lengths (largest remainders); the sum is ``nodes`` unless the minimum
+        alone exceeds it.
+    """
+    length = np.diff(np.asarray(breaks, dtype=float))
+    count = np.full(length.size, MIN_PANEL_NODES)
+    spare = int(nodes) - int(count.sum())
+    if spare > 0:
+        share = spare * length / length.sum()
+        extra = np.floor(share).astype(int)
+        order = np.argsort(-(share - extra), kind="stable")
+        extra[order[:spare - int(extra.sum())]] += 1
+        count = count + extra
+    return tuple(int(c) for c in count)
+
+
+@functools.lru_cache(maxsize=64)
+def composite_quadrature(breaks: tuple[float, ...],
+                         counts: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Composite Gauss-Legendre rule on [0, 1]: ``counts[k]`` nodes on [breaks[k], breaks[k+1]].
+
+    Parameters
+    ----------
+    breaks : tuple of float
+        Panel ends, from 0 to 1, strictly increasing [-].
+    counts : tuple of int
+        Nodes per panel [-].
+
+    Returns
+    -------
+    x, weights, from_root : ndarray
+        As :func:`quadrature`: ``from_root @ f(x)`` gives :math:`\\int_0^{x_k}` of the
+        piecewise polynomial interpolating f on each panel; its rows are the full weights of
+        the panels inboard and the panel's own spectral matrix, so that
+        ``weights - from_root`` is :math:`\\int_{x_k}^1` with the same rule [-].
+    """
+    total = sum(counts)
+    x = np.empty(total)
+    weights = np.empty(total)
+    from_root = np.zeros((total, total))
+    start = 0
+    for k, count in enumerate(counts):
+        lo, length = breaks[k], breaks[k + 1] - breaks[k]
+        local_x, local_w, local_from_root = quadrature(count)
+        stop = start + count
+        x[start:stop] = lo + length * local_x
+        weights[start:stop] = length * local_w
+        from_root[start:stop, :start] = weights[None, :start]
+        from_root[start:stop, start:stop] = length * local_from_root
+        start = stop
+    return x, weights, from_root
+
+
 @dataclass(frozen=True, eq=False)
 class ModeBasis:
     """Shapes, derivatives and quadrature tables of one Galerkin basis.
@@ -264,9 +338,8 @@ def _freeze(**arrays):
     return out
 
 
-@functools.lru_cache(maxsize=64)
 def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
-                  root: float = 0.0) -> ModeBasis:
+                  root: float = 0.0, stations=None) -> ModeBasis:
     """Galerkin basis of ``count`` cantilever bending modes per direction and torsion modes.
 
     Parameters
@@ -284,17 +357,45 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
         the nodes, weights and integration matrices are mapped onto [e, 1]
         (docs/theory.md §16.2).
 
+    stations : sequence of float, optional
+        Radii of a section table's stations [R]. Those strictly between ``root`` and 1
+        split the span into panels, each integrated by its own Gauss rule
+        (:func:`composite_quadrature`, :func:`panel_nodes` shares the ``nodes`` among them),
+        so that properties interpolated linearly between stations are smooth on every
+        panel (docs/theory.md §16.3). Without interior stations: the single Gauss rule.
+
     Returns
     -------
     ModeBasis
-        ``x`` is the radius from the rotation axis [R]; derivatives are in x.
+        ``x`` is the radius from the rotation axis [R]; derivatives are in x. Equal
+        arguments (the same interior stations) give the same, shared object.
     """
     count = _check_modes(count)
     nodes = default_nodes(count) if nodes is None else int(nodes)
+    if nodes < 1:
+        raise ParameterError(f"nodes must be a positive integer, got {nodes}")
     root = float(root)
     if not 0.0 <= root < 0.75:
         raise ParameterError(f"root must be >= 0 and < 0.75 (fraction of R), got {root!r}")
-    x, weights, from_root = quadrature(nodes)
+    interior = ()
+    if stations is not None:
+        # Stations within rounding of the clamp or of the tip split nothing.
+        tolerance = 1e-12
+        interior = tuple(sorted(float(r) for r in stations
+                                if root + tolerance < float(r) < 1.0 - tolerance))
+    return _elastic_basis(count, bool(torsion), nodes, root, interior)
+
+
+@functools.lru_cache(maxsize=64)
+def _elastic_basis(count: int, torsion: bool, nodes: int, root: float,
+                   interior: tuple[float, ...]) -> ModeBasis:
+    if interior:
+        # Panel ends in ξ = (x - e)/(1 - e), the cantilever's own coordinate.
+        length = 1.0 - root
+        breaks = (0.0,) + tuple((r - root) / length for r in interior) + (1.0,)
+        x, weights, from_root = composite_quadrature(breaks, panel_nodes(breaks, nodes))
+    else:
+        x, weights, from_root = quadrature(nodes)
     shape, slope, curvature = bending_shapes(x, count)
     n_twist = count if torsion else 0
     twist, twist_slope = torsion_shapes(x, n_twist)
