@@ -91,7 +91,8 @@ def test_example_blade_in_si_units_against_the_oracle():
     blade = dataclasses.replace(case.blade, lock_number=0.0)
     # Five stations: the properties have kinks, the exact modes discontinuous higher
     # derivatives, and the cantilever basis converges slowly (theory.md §16.3): measured
-    # 1.6e-4 with N = 12, 4.3e-5 with 16, 2.4e-5 with 20 (the lag mode; the quadrature's
-    # share is below 1e-5: 600 nodes change nothing).
+    # with the composite quadrature (split at the stations) 1.6e-4 with N = 12, 4.3e-5 with
+    # 16, 2.4e-5 with 20 (the lag mode), monotone; one Gauss rule over the span gave 1.6e-4,
+    # 8.1e-5, 3.8e-6, the last a chance cancellation of its quadrature error.
     assert np.max(np.abs(_package(blade, 0.0, 12)[:6] / theirs - 1)) < 2e-4
     np.testing.assert_allclose(_package(blade, 0.0, 20)[:6], theirs, rtol=3e-5)
