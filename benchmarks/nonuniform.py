@@ -4,7 +4,8 @@ The 61-point θ sweep (0–0.3 rad, continuation + linearization + eigen-analysi
 ``stability.sweep``) of ``seed-eq15`` (N = 6, Greenberg) and of the same reference values
 with a section table: (a) a table of ones (the uniform blade through the node arrays),
 (b) a tapered blade with a root cutout, (c) the same with a centre-of-mass and an
-aerodynamic-centre offset and a linear pretwist; and the exact jet linearization alone
+aerodynamic-centre offset and a linear pretwist, (d) a table with two interior stations (the
+composite quadrature, the same 40 nodes in three panels); and the exact jet linearization alone
 (``BladeEquations.linearization`` at one point). Interleaved, best of repeats; the figures
 are ratios to the uniform blade's (issue 8: "a nonuniform blade costs no more per point").
 
@@ -39,11 +40,19 @@ def tables():
                        tension_radius=(1.2, 0.9))
     full = dataclasses.replace(tapered, cg_offset=(0.001, -0.001), aero_offset=(0.001, 0.001),
                                twist=(0.1, -0.1))
+    # Interior stations (kinks): the composite quadrature, 40 nodes shared by three panels.
+    kinked = Sections(r=(0.1, 0.3, 0.6, 1.0), mass=(1.7, 1.0, 0.8, 0.5),
+                      flap_stiffness=(3.0, 1.5, 1.0, 0.4), lag_stiffness=(2.5, 1.2, 0.9, 0.5),
+                      torsion_stiffness=(2.0, 1.2, 1.0, 0.7), chord=(1.2, 1.1, 1.0, 0.8),
+                      mass_radius=(1.3,) * 4, mass_radius_flap=(0.3,) * 4,
+                      mass_radius_lag=(float(np.sqrt(1.3**2 - 0.3**2)),) * 4,
+                      tension_radius=(1.2, 1.1, 1.0, 0.9))
     seed = h.builtin_case("seed-eq15")
     return {"uniform (scalar)": seed,
             "table of ones": seed.replace(sections=uniform),
             "tapered, cutout 0.1": seed.replace(sections=tapered, root_cutout=0.1),
-            "+ offsets, pretwist": seed.replace(sections=full, root_cutout=0.1)}
+            "+ offsets, pretwist": seed.replace(sections=full, root_cutout=0.1),
+            "kinked (3 panels), cutout 0.1": seed.replace(sections=kinked, root_cutout=0.1)}
 
 
 def best(func, repeat):
