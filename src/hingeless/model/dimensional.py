@@ -27,6 +27,8 @@ from typing import Any
 
 from hingeless.errors import CaseFileError, ParameterError
 
+from .sections import GYRATION_TOLERANCE, check_mass_radii
+
 __all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade"]
 
 #: Columns of a section table: name → (unit, required, plausible range).
@@ -56,7 +58,6 @@ _ROTOR_RULES: dict[str, tuple[str, tuple[float, float]]] = {
 }
 
 _UNIFORM_TOLERANCE = 1e-9  # relative spread along the span that counts as uniform
-_GYRATION_TOLERANCE = 1e-6  # relative mismatch of k_m² and k_m1² + k_m2² allowed (rounding)
 
 
 @dataclass(frozen=True)
@@ -267,12 +268,8 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
     for k in range(len(r)):
         k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
                                                      "mass_radius_lag"))
-        if abs(k_m**2 - (k1**2 + k2**2)) > _GYRATION_TOLERANCE * k_m**2:
-            raise ParameterError(
-                f"{where}: at station {k + 1} (r = {r[k]:g} m) mass_radius² = {k_m**2:.6g} m² "
-                f"differs from mass_radius_flap² + mass_radius_lag² = {k1**2 + k2**2:.6g} m² "
-                "(the radii are about the elastic axis, principal directions along and "
-                "normal to the chord)")
+        check_mass_radii(k_m, k1, k2, f"{where}: at station {k + 1} (r = {r[k]:g} m)",
+                         " m²")
         if k1 > k2:
             raise ParameterError(
                 f"{where}: at station {k + 1} mass_radius_flap ({k1:g} m, about the chord) "
@@ -282,7 +279,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                                  f"the chord {columns['chord'][k]:g} m")
     for k, value in enumerate(columns.get("cg_offset", ())):
         k2 = columns["mass_radius_lag"][k]
-        if abs(value) > k2 * (1.0 + _GYRATION_TOLERANCE):
+        if abs(value) > k2 * (1.0 + GYRATION_TOLERANCE):
             raise ParameterError(
                 f"{where}: at station {k + 1} |cg_offset| = {abs(value):g} m exceeds "
                 f"mass_radius_lag = {k2:g} m (the radius about the elastic axis contains the "

@@ -58,7 +58,22 @@ _OPTIONAL = {"twist": 0.0, "cg_offset": 0.0, "aero_offset": 0.0}
 _POSITIVE = ("mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "chord",
              "mass_radius")
 _NONNEGATIVE = ("mass_radius_flap", "mass_radius_lag", "tension_radius")
-_GYRATION_TOLERANCE = 1e-6  # relative mismatch of k_m² and k_m1² + k_m2² allowed (rounding)
+GYRATION_TOLERANCE = 1e-6  # relative mismatch of k_m² and k_m1² + k_m2² allowed (rounding)
+
+
+def check_mass_radii(k_m: float, k_flap: float, k_lag: float, where: str,
+                     unit: str = "") -> None:
+    """Raise a one-line ParameterError unless k_m² = k_m1² + k_m2² to rounding.
+
+    The mass radii are about the elastic axis, principal directions along and normal to the
+    chord (docs/theory.md §16.1), so the polar one is made of the other two. ``where`` names
+    the station in the message; ``unit`` is that of the squares (``" m²"`` in SI tables).
+    """
+    if abs(k_m**2 - (k_flap**2 + k_lag**2)) > GYRATION_TOLERANCE * k_m**2:
+        raise ParameterError(
+            f"{where} mass_radius² = {k_m**2:.6g}{unit} differs from mass_radius_flap² + "
+            f"mass_radius_lag² = {k_flap**2 + k_lag**2:.6g}{unit} (the radii are about the "
+            "elastic axis, principal directions along and normal to the chord)")
 #: Largest allowed ratio of a property to its reference value.
 MAX_RATIO = 1e4
 
@@ -156,13 +171,8 @@ class Sections:
                                          f"±0.2 (fraction of R), got {value:g}")
             object.__setattr__(self, name, values)
         for k in range(len(r)):
-            k_m, k1, k2 = self.mass_radius[k], self.mass_radius_flap[k], self.mass_radius_lag[k]
-            if abs(k_m**2 - (k1**2 + k2**2)) > _GYRATION_TOLERANCE * k_m**2:
-                raise ParameterError(
-                    f"sections: at station {k + 1} mass_radius² = {k_m**2:.6g} differs from "
-                    f"mass_radius_flap² + mass_radius_lag² = {k1**2 + k2**2:.6g} (the radii are "
-                    "about the elastic axis, principal directions along and normal to the "
-                    "chord)")
+            check_mass_radii(self.mass_radius[k], self.mass_radius_flap[k],
+                             self.mass_radius_lag[k], f"sections: at station {k + 1}")
 
     def to_dict(self) -> dict[str, list[float]]:
         """The table as lists, one per column (a ``[sections]`` table of a case file)."""
