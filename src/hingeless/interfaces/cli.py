@@ -39,6 +39,7 @@ from hingeless import __version__
 from hingeless.analyses.analysis import build_equations, equilibria, resolve_case, stability_sweep
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
+from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
 from hingeless.validation import validity_note, validity_problems
 
@@ -287,6 +288,9 @@ def _model_record(case: Case) -> dict:
         record["structural_damping"] = damping
     if case.rotor is not None:
         record["reference"] = case.rotor.to_dict()
+    sections = section_summary(case.blade, case.rotor)
+    if sections is not None:  # a uniform blade clamped at the axis gains nothing
+        record["sections"] = sections
     return record
 
 
@@ -348,6 +352,9 @@ def _header(case: Case) -> str:
                  f"({_g(r.rpm)} rpm, 1/rev = {_g(r.rotor_speed / (2 * math.pi))} Hz)  "
                  f"m={_g(r.mass)} kg/m  mΩ²R⁴={_g(r.reference_stiffness)} N m²  "
                  f"ρ={_g(r.air_density)} kg/m³  blades={r.blades}")
+    sections = section_summary_text(section_summary(b, case.rotor))
+    if sections is not None:
+        line += "\n" + sections
     return line
 
 

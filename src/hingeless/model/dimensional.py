@@ -19,6 +19,7 @@ axis) and a :class:`hingeless.model.sections.Sections` table of ratios to them
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
@@ -78,6 +79,9 @@ class Rotor:
         else its r²-weighted mean over the span [kg/m].
     lift_slope : float
         Lift-curve slope a, used with ρ, c, R and m for the Lock number [1/rad].
+    sections_file : str or None, default None
+        The CSV file of the section table as the case file names it (``sections =
+        "FILE.csv"``), for outputs; None when the table is inline.
 
     Notes
     -----
@@ -91,6 +95,7 @@ class Rotor:
     air_density: float
     mass: float
     lift_slope: float
+    sections_file: str | None = None
 
     @property
     def rpm(self) -> float:
@@ -247,6 +252,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         raise ParameterError(f"{source}: [rotor] root_cutout = {cutout:g} m must be at most "
                              f"half the radius ({0.5 * radius:g} m)")
 
+    csv_name = sections if isinstance(sections, str) else None
     if isinstance(sections, str):
         csv_path = Path(sections)
         if not csv_path.is_absolute():
@@ -291,8 +297,9 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                   for v in columns.get(name, ()))
     if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
                if name in columns and name != "r") or cutout > 0.0 or offsets:
-        return _sectioned(data, columns, where, values, radius, speed, blades, cutout,
-                          damping)
+        settings, rotor = _sectioned(data, columns, where, values, radius, speed, blades,
+                                     cutout, damping)
+        return settings, dataclasses.replace(rotor, sections_file=csv_name)
     uniform = {name: _uniform(columns, name)
                for name in SECTION_COLUMNS if name in columns and name != "r"}
     mass = uniform["mass"]
@@ -321,7 +328,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         "gyration_ratio": uniform["mass_radius_flap"] / k2 if k2 > 0 else 0.0,
     }
     settings.update(damping)
-    return settings, rotor
+    return settings, dataclasses.replace(rotor, sections_file=csv_name)
 
 
 def _is_uniform(values: list[float]) -> bool:

@@ -45,6 +45,7 @@ from ..analyses.analysis import build_equations, equivalent_rigid_frequencies, r
 from ..validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
                          outside_validity)
 from ..model.equations import DIRECTIONS
+from ..model.summary import section_summary
 
 LABELS = DIRECTIONS + ("inflow",)
 """Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
@@ -1272,7 +1273,7 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
     # The R̄ model in force, unless it varies over the grid (then the coordinate says it).
     coupling_model = ("per grid point" if swept & {"coupling_model", "model"}
                       else spec.case.options.resolved_coupling_model)
-    return {
+    attrs = {
         "title": f"hingeless {kind} sweep of case {spec.case.name}",
         "hingeless_version": _version(),
         "kind": kind,
@@ -1287,6 +1288,10 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
                              + ("; with the rotor_speed axis, per rev of the case's nominal"
                                 " speed Omega_0" if SPEED_AXIS in swept else "")),
     }
+    sections = section_summary(spec.case.blade, spec.case.rotor)
+    if sections is not None:  # the section table's description (docs/sweeps.md)
+        attrs["sections"] = json.dumps(sections, sort_keys=True)
+    return attrs
 
 
 def _labels(codes) -> np.ndarray:
