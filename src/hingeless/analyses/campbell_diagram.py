@@ -30,13 +30,18 @@ from ..model.parameters import Case
 from .stability import MIXED_THRESHOLD, eigen_analysis
 from .tracking import LOW_CONFIDENCE, track_branches
 
-__all__ = ["Campbell", "campbell", "scaled_case", "at_speed", "DEFAULT_SPEEDS", "MAX_SPEED"]
+__all__ = ["Campbell", "campbell", "scaled_case", "at_speed", "DEFAULT_SPEEDS", "MAX_SPEED",
+           "PER_REV"]
 
 DEFAULT_SPEEDS = (0.0, 1.2, 25)
 """Default speed axis: START, STOP, COUNT as fractions of the nominal rotor speed."""
 
 MAX_SPEED = 10.0
 """Largest speed ratio Ω/Ω₀ accepted [-]."""
+
+PER_REV = 6
+"""Default highest per-rev line nP whose crossings :meth:`Campbell.crossings` reports (the
+lines the diagram draws, 1P–6P)."""
 
 
 def _rotor(case):
@@ -264,6 +269,68 @@ class Campbell:
             })
         return out
 
+    def crossings(self, per_rev: int = PER_REV) -> list[dict]:
+        """Speeds where a tracked branch's frequency crosses a per-rev line nP.
+
+        The excitation nP is the line ω = n s (per rev of Ω₀), so a branch crosses it where
+        g(s) = ω(s) − n s changes sign; the crossing speed is interpolated linearly in g
+        between the two speeds that bracket it (error O(h²) in the step h; exact where
+        the branch's frequency is linear in s).
+
+        Parameters
+        ----------
+        per_rev : int, default :data:`PER_REV`
+            Report the lines 1P to ``per_rev``P; >= 1 [-].
+
+        Returns
+        -------
+        list of dict
+            One record per crossing, by branch (in branch order), then n, then speed:
+            ``branch``, ``label`` (the kinetic-energy label of the branch's root at the
+            computed speed nearer the crossing: a branch keeps its name through a veering,
+            where its character changes), ``per_rev`` (n), ``speed`` (s = Ω/Ω₀ at the crossing), ``frequency``
+            (n s, per rev of Ω₀), ``rpm`` and ``frequency_hz`` (None unless dimensional),
+            ``low_confidence`` (the step that brackets it was tracked with confidence
+            below :data:`LOW_CONFIDENCE`). Steps where the branch has no root or a zero
+            frequency (a real root) bracket no crossing.
+        """
+        if isinstance(per_rev, bool) or not isinstance(per_rev, (int, np.integer)) or per_rev < 1:
+            raise ParameterError(f"per_rev must be an integer >= 1, got {per_rev!r}")
+        speed = self.speed
+        frequency = np.where(np.isnan(self.real), np.nan, self.frequency)
+        low = self.low_confidence
+        labels = self.labels
+        out = []
+        for j in range(self.branches):
+            for n in range(1, int(per_rev) + 1):
+                g = frequency[:, j] - n * speed
+                for k in range(len(speed) - 1):
+                    a, b = g[k], g[k + 1]
+                    if not (np.isfinite(a) and np.isfinite(b)) or frequency[k, j] <= 0.0 \
+                            or frequency[k + 1, j] <= 0.0:
+                        continue
+                    if a == 0.0:
+                        at = speed[k]
+                    elif a * b < 0.0:
+                        at = speed[k] + a * (speed[k + 1] - speed[k]) / (a - b)
+                    elif b == 0.0 and k + 2 == len(speed):
+                        at = speed[k + 1]  # on the line at the last speed
+                    else:
+                        continue
+                    near = k if at - speed[k] <= speed[k + 1] - at else k + 1
+                    out.append({
+                        "branch": self.names[j],
+                        "label": str(labels[near, j]),
+                        "per_rev": n,
+                        "speed": float(at),
+                        "frequency": float(n * at),
+                        "rpm": None if self.rpm is None else float(at * self.rpm),
+                        "frequency_hz": None if self.rotor_speed is None
+                        else float(n * at * self.rotor_speed / (2.0 * math.pi)),
+                        "low_confidence": bool(low[k + 1, j]),
+                    })
+        return out
+
     def to_dict(self) -> dict:
         """JSON-ready record (the ``campbell --json`` contract)."""
         rpm = self.speed_rpm
@@ -274,6 +341,7 @@ class Campbell:
             "aero": self.aero,
             "branches": list(self.names),
             "roots": [self.roots(step) for step in range(len(self.speed))],
+            "crossings": self.crossings(),
         }
 
     def to_dataset(self):

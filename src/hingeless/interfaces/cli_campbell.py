@@ -17,7 +17,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.analyses.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, campbell
+from hingeless.analyses.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, PER_REV, campbell
 from hingeless.interfaces.cli import (
     DEFAULT_CASE,
     CaseOption,
@@ -214,6 +214,7 @@ def _print_text(result, max_frequency, plot) -> None:
         _out("damping ratio")
         table(result.damping_ratio, 4)
     _out()
+    _crossings(result, [result.names[j] for j in shown])
     if hidden:
         _out(f"{hidden} branch{'es' if hidden > 1 else ''} above {_g(top)}/rev not shown "
              "(--max-frequency; --json has every root)")
@@ -222,3 +223,27 @@ def _print_text(result, max_frequency, plot) -> None:
              "--speed there")
     if plot is not None:
         _out(f"wrote {plot}")
+
+
+def _crossings(result, shown) -> None:
+    """The table of the shown branches' crossings with 1P–6P (interpolated speeds)."""
+    records = [c for c in result.crossings() if c["branch"] in shown]
+    if not records:
+        _out(f"no shown branch crosses 1P to {PER_REV}P over the speeds")
+        _out()
+        return
+    dimensional = result.rpm is not None
+    headers = ["branch", "label", "line", "Ω/Ω0"] + (["rpm"] if dimensional else []) + [
+        "frequency [per rev of Ω0]"] + (["[Hz]"] if dimensional else [])
+    rows = []
+    for c in records:
+        rows.append([c["branch"], c["label"], f"{c['per_rev']}P",
+                     _fixed(c["speed"], 4) + ("?" if c["low_confidence"] else "")]
+                    + ([_fixed(c["rpm"], 1)] if dimensional else [])
+                    + [_fixed(c["frequency"], 4)]
+                    + ([_fixed(c["frequency_hz"], 2)] if dimensional else []))
+    _out(f"crossings with 1P to {PER_REV}P (speed interpolated linearly between the speeds "
+         "computed)")
+    for line in _table(headers, rows, "lll" + "r" * (len(headers) - 3), indent="  "):
+        _out(line)
+    _out()
