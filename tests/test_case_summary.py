@@ -121,3 +121,11 @@ def test_sweep_dataset_states_the_section_table(tmp_path):
                                  "--theta", "0:0.1:2", "--out", str(plain)])
     assert result.exit_code == 0, result.stderr
     assert "sections" not in load(plain).attrs
+
+
+def test_campbell_dataset_states_the_section_table():
+    case = load_case(NONUNIFORM)
+    ds = h.campbell(case, speeds=[0.5, 1.0], modes=2).to_dataset()
+    assert json.loads(ds.attrs["sections"]) == json.loads(
+        json.dumps(section_summary(case.blade, case.rotor)))
+    assert "sections" not in h.campbell(speeds=[0.5, 1.0], modes=2).to_dataset().attrs

@@ -17,6 +17,7 @@ Branches are followed from speed to speed with the modal-assurance-criterion tra
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ from .analysis import stability as _stability
 from ..model.equations import DIRECTIONS
 from ..errors import ParameterError
 from ..model.parameters import Case
+from ..model.summary import section_summary
 from .stability import MIXED_THRESHOLD, eigen_analysis
 from .tracking import LOW_CONFIDENCE, track_branches
 
@@ -294,7 +296,8 @@ class Campbell:
             below :data:`LOW_CONFIDENCE`). Steps where the branch has no root or a zero
             frequency (a real root) bracket no crossing.
         """
-        if isinstance(per_rev, bool) or not isinstance(per_rev, (int, np.integer)) or per_rev < 1:
+        if (isinstance(per_rev, bool) or not isinstance(per_rev, (int, np.integer))
+                or per_rev < 1):
             raise ParameterError(f"per_rev must be an integer >= 1, got {per_rev!r}")
         speed = self.speed
         frequency = np.where(np.isnan(self.real), np.nan, self.frequency)
@@ -388,6 +391,9 @@ class Campbell:
                  "low_confidence_threshold": LOW_CONFIDENCE}
         if self.rotor_speed is not None:
             attrs["nominal_rotor_speed"] = self.rotor_speed
+        sections = section_summary(self.case.blade, _rotor(self.case))
+        if sections is not None:  # the section table's description, as in every output
+            attrs["sections"] = json.dumps(sections, sort_keys=True)
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
