@@ -4,9 +4,12 @@ The 61-point θ sweep (0–0.3 rad, continuation + linearization + eigen-analysi
 ``stability.sweep``) of ``seed-eq15`` (N = 6, Greenberg) and of the same reference values
 with a section table: (a) a table of ones (the uniform blade through the node arrays),
 (b) a tapered blade with a root cutout, (c) the same with a centre-of-mass and an
-aerodynamic-centre offset and a linear pretwist; and the exact jet linearization alone
-(``BladeEquations.linearization`` at one point). Interleaved, best of repeats; the figures
-are ratios to the uniform blade's (issue 8: "a nonuniform blade costs no more per point").
+aerodynamic-centre offset and a linear pretwist; the exact jet linearization alone
+(``BladeEquations.linearization`` at one point); and a lockstep grid sweep
+(``sweeps.eigen_points``: a 4 × 4 grid over ``lambda_lag`` × ``coupling``, one chunk of 16
+points stacked, each along the 16-point θ path 0–0.3 rad), per operating point. Interleaved,
+best of repeats; the figures are ratios to the uniform blade's (issue 8: "a nonuniform blade
+costs no more per point").
 
 Run: ``.venv/bin/python benchmarks/nonuniform.py [--json]``.
 """
@@ -22,6 +25,7 @@ import numpy as np
 
 import hingeless as h
 from hingeless.analyses.stability import sweep as theta_sweep
+from hingeless.studies.sweeps import eigen_points
 from hingeless.model.sections import Sections
 
 
@@ -55,16 +59,32 @@ def best(func, repeat):
     return out
 
 
+GRID = [(lag, coupling) for lag in (0.06, 0.09, 0.12, 0.15) for coupling in (0.0, 0.3, 0.6, 1.0)]
+GRID_THETAS = np.linspace(0.0, 0.3, 16)
+
+
+def grid_points(case):
+    """The 16 grid points of the lockstep sweep (one chunk, one structure)."""
+    return [(k, case.replace(lambda_lag=lag, coupling=coupling))
+            for k, (lag, coupling) in enumerate(GRID)]
+
+
 def main(argv):
     cases = tables()
     thetas = np.linspace(0.0, 0.3, 61)
     equations = {name: h.build_equations(case) for name, case in cases.items()}
-    for eqs in equations.values():
+    grids = {name: grid_points(case) for name, case in cases.items()}
+    for name, eqs in equations.items():
         theta_sweep(eqs, thetas[:5])  # warm
+        eigen_points(grids[name], GRID_THETAS[:3])
     sweep_seconds = {name: np.inf for name in cases}
     jet_seconds = {name: np.inf for name in cases}
+    grid_seconds = {name: np.inf for name in cases}
+    operating_points = len(GRID) * len(GRID_THETAS)
     for _ in range(3):  # interleaved
         for name, eqs in equations.items():
+            grid_seconds[name] = min(grid_seconds[name], best(
+                lambda: eigen_points(grids[name], GRID_THETAS), 1) / operating_points)
             sweep_seconds[name] = min(sweep_seconds[name],
                                       best(lambda: theta_sweep(eqs, thetas), 1) / len(thetas))
             q = 0.01 * np.ones(eqs.size)
@@ -73,10 +93,13 @@ def main(argv):
                                                   for _ in range(50)], 1) / 50)
     ref_sweep = sweep_seconds["uniform (scalar)"]
     ref_jet = jet_seconds["uniform (scalar)"]
+    ref_grid = grid_seconds["uniform (scalar)"]
     result = {name: {"sweep_point_seconds": sweep_seconds[name],
                      "sweep_point_over_uniform": sweep_seconds[name] / ref_sweep,
                      "linearization_seconds": jet_seconds[name],
-                     "linearization_over_uniform": jet_seconds[name] / ref_jet}
+                     "linearization_over_uniform": jet_seconds[name] / ref_jet,
+                     "lockstep_point_seconds": grid_seconds[name],
+                     "lockstep_point_over_uniform": grid_seconds[name] / ref_grid}
               for name in cases}
     if "--json" in argv:
         print(json.dumps(result, indent=2))
@@ -87,6 +110,13 @@ def main(argv):
               f"= {r['sweep_point_over_uniform']:4.2f} x uniform;  linearization "
               f"{r['linearization_seconds'] * 1e3:6.3f} ms = "
               f"{r['linearization_over_uniform']:4.2f} x uniform")
+    print(f"lockstep grid sweep ({len(GRID)} points in one chunk x {len(GRID_THETAS)} theta), "
+          "per operating point")
+    for name, r in result.items():
+        print(f"  {name:22s} {r['lockstep_point_seconds'] * 1e3:6.2f} ms "
+              f"= {r['lockstep_point_over_uniform']:4.2f} x uniform in lockstep; "
+              f"{r['lockstep_point_seconds'] / r['sweep_point_seconds']:4.2f} x its own "
+              "one-case sweep point")
 
 
 if __name__ == "__main__":

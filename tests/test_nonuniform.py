@@ -320,10 +320,10 @@ def test_rigid_model_refuses_a_table():
         BladeEquations(case.blade, case.options)
 
 
-def test_sweep_points_with_tables_run_alone():
-    # The lockstep stacks per-point scalars only: points with a table or a cutout (each its
-    # own node constants and basis) have a structure key of their own and go through
-    # eigen_point / critical_point, with the same records.
+def test_sweep_points_with_tables_stack_by_basis():
+    # Points with a table of one kind and one cutout stack (their node arrays per point);
+    # another cutout is another basis and goes alone, with eigen_point's records
+    # (tests/test_lockstep_tables.py: the batches against each point alone).
     from hingeless.studies.sweeps import eigen_point, eigen_points
     base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
                                                modes=3)
@@ -332,19 +332,27 @@ def test_sweep_points_with_tables_run_alone():
     alone = eigen_point(points[2][1], [0.0, 0.1])
     np.testing.assert_allclose(np.asarray(records[2]["tip_flap"]), np.asarray(alone["tip_flap"]),
                                rtol=1e-12)
+    stacked = eigen_point(points[1][1], [0.0, 0.1])
+    np.testing.assert_allclose(np.asarray(records[1]["tip_flap"]),
+                               np.asarray(stacked["tip_flap"]), rtol=1e-10)
 
 
-def test_critical_sweep_points_with_tables_run_alone():
+def test_critical_sweep_points_with_tables_stack_by_basis():
     from hingeless.studies.lockstep import structure_key
     from hingeless.studies.sweeps import critical_point, critical_points
     base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
                                                modes=3)
     other = base.replace(lambda_flap=0.02)
-    assert structure_key(h.build_equations(base)) != structure_key(h.build_equations(other))
+    assert structure_key(h.build_equations(base)) == structure_key(h.build_equations(other))
+    assert structure_key(h.build_equations(base)) != structure_key(
+        h.build_equations(base.replace(root_cutout=0.12)))
     records = critical_points([(0, base), (1, other)], (0.0, 0.3))
     alone = critical_point(other, (0.0, 0.3))
-    assert records[1]["theta_crit"] == alone["theta_crit"] or (
-        np.isnan(records[1]["theta_crit"]) and np.isnan(alone["theta_crit"]))
+    if np.isnan(alone["theta_crit"]):
+        assert np.isnan(records[1]["theta_crit"])
+    else:
+        assert records[1]["theta_crit"] == pytest.approx(alone["theta_crit"], abs=1e-8)
+    assert records[1]["name"] == alone["name"]
 
 
 def test_energy_fractions_use_the_full_structural_mass():

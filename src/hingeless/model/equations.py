@@ -739,9 +739,10 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
-        if self.twist_equivalent != 0.0:
+        # Per-point vectors (P,) in a lockstep stack (hingeless.studies.lockstep).
+        if np.any(self.twist_equivalent != 0.0):
             pitch_75 = pitch_75 + self.twist_equivalent
-        if self.inflow_factor != 0.5:
+        if np.any(self.inflow_factor != 0.5):
             return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,
                                    self.thrust_factor, inflow_factor=self.inflow_factor)
         return inflow_residual(inflow, pitch_75, self.solidity, self.lift_slope,

@@ -1,10 +1,13 @@
 """Lockstep continuation: many grid points carried along one θ path together.
 
 The grid points of a sweep chunk that share the structure of their equations (model, modes,
-torsion, aerodynamic and coupling models, in vacuo or not) differ only in constants, so
-their equations stack into one :class:`~hingeless.model.equations.BladeEquations` whose constants
-are per-point columns (:func:`stack_equations`). Along the common θ path, for all points at
-once:
+torsion, aerodynamic and coupling models, in vacuo or not, the mode basis itself, and the
+kind of blade: uniform, or a section table with the same optional terms) differ only in
+constants, so their equations stack into one
+:class:`~hingeless.model.equations.BladeEquations` whose constants are per-point columns and
+whose node arrays (a section table's mass, compliances, inertias, offsets, pretwist,
+chord-scaled load constants, the tension) are per-point rows (:func:`stack_equations`).
+Along the common θ path, for all points at once:
 
 * predictor: the cubic Hermite extrapolation through the last two solutions and their exact
   tangents dz/dθ (:func:`hingeless.analyses.equilibrium.predict`), the static Jacobian extrapolated
@@ -35,10 +38,10 @@ points ask for, each at its own θ from its own neighbours, are made at once
 from __future__ import annotations
 
 import copy
+import dataclasses
 
 import numpy as np
 
-from ..model.aerodynamics import SectionCoefficients
 from ..model.equations import DIRECTIONS, BladeEquations
 from ..analyses.equilibrium import (
     MAX_ITERATIONS,
@@ -55,31 +58,86 @@ __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacke
 
 
 def structure_key(equations: BladeEquations) -> tuple:
-    """What must agree for equations to stack: everything but the constants that
-    :func:`stack_equations` stacks. The mode basis must be the same object (a root cutout
-    or other nodes make another), and a blade with spanwise properties (``sections``:
-    node arrays in place of the uniform constants) stacks with no other: it goes alone,
-    by the single-point path."""
+    """What must agree for equations to stack: everything but the per-point constants and
+    node arrays that :func:`stack_equations` stacks.
+
+    The mode basis must be the same object (a root cutout, other quadrature nodes or another
+    node set make another basis: its nodes, weights and integration matrices are not
+    stacked), and the blades of one stack must be of one kind: all uniform or all with a
+    section table, with the same optional terms on (centre-of-mass and aerodynamic-centre
+    offsets, pretwist, structural damping), so that every stacked attribute has one layout.
+    """
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
             equations.aero.apparent_mass, equations._axes, equations.has_aero,
-            equations._damping_T is not None, id(equations.basis),
-            float(equations.inflow_factor),
-            # A section table or a root cutout: per-node constants and its own basis, which
-            # the stacking does not carry; such equations stack with none (run alone).
-            id(equations) if equations.sectioned or equations.blade.root_cutout > 0.0
-            else None)
+            id(equations.basis), equations.sectioned,
+            tuple(getattr(equations, name, None) is not None for name in _OPTIONAL))
 
 
-_POINT_COLUMNS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
-                  "_inv_flap", "_inv_lag")
-"""Per-point constants stacked as (P, 1) columns."""
-_POINT_VECTORS = ("thrust_factor", "solidity", "lift_slope")
-"""Per-point constants stacked as (P,) vectors."""
-_POINT_ARRAYS = ("tension_base", "structural_mass")
-"""Per-point arrays stacked along a new first axis."""
-_ELASTIC_POINT = ("polar_inertia", "propeller", "torsion_stiffness")
-"""Per-point constants of an elastic blade (torsion)."""
+_POINT_FIELDS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
+                 "_inv_flap", "_inv_lag", "tension_base",
+                 # an elastic blade (absent on the rigid one)
+                 "polar_inertia", "propeller", "torsion_stiffness",
+                 # a section table (None on the uniform blade): m, m x_I, x_A, θ_tw, k_A² T₀ θ_tw′
+                 "_mass", "_offset", "_aero_offset", "_twist", "_twist_torque")
+"""Per-point constants of the residual's fields: a scalar stacks as a (P, 1) column, a node
+array (G,) as (P, G); both broadcast against the (P, G) fields of ``_rows`` (and against the
+(P, D, G) derivative blocks of its jets, :mod:`hingeless.model.jets`)."""
+_POINT_PAIRS = ("_twist_rotation",)
+"""Per-point pairs of node arrays ((sin θ_tw, cos θ_tw)), each stacked as (P, G)."""
+_AERO_FIELDS = ("lift_factor", "drag_ratio", "semichord", "potential_ratio")
+"""Per-point section-load constants (``aero``), as :data:`_POINT_FIELDS` (the lift factor and
+semichord are node arrays with a table: scaled by the chord)."""
+_POINT_VECTORS = ("thrust_factor", "solidity", "lift_slope", "inflow_factor",
+                  "twist_equivalent", "_lift_reference")
+"""Per-point constants of the inflow row and the thrust, stacked as (P,) vectors."""
+_POINT_ARRAYS = ("structural_mass", "structural_mass_matrix", "structural_damping",
+                 "_damping_T")
+"""Per-point arrays (n,) or (n, n), stacked along a new first axis."""
+_OPTIONAL = ("polar_inertia", "_mass", "_offset", "_aero_offset", "_twist", "_twist_torque",
+             "_lift_reference", "structural_mass_matrix", "_damping_T")
+"""Stacked attributes that a point may lack (None): which ones it has is in the structure."""
+_SINGLE_ONLY = ("blade", "properties", "options", "rigid_frequencies", "modal_frequencies",
+                "modal_directions")
+"""Per-point attributes the stacked residual does not read (each point's own equations keep
+them: records, initial inflow, names)."""
+_STACKED = frozenset(_POINT_FIELDS + _POINT_PAIRS + _POINT_VECTORS + _POINT_ARRAYS
+                     + ("aero", "basis"))
+
+
+def _same(a, b) -> bool:
+    if a is b:
+        return True
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.shape(a) == np.shape(b) and bool(np.array_equal(a, b))
+    try:
+        return bool(a == b)
+    except (TypeError, ValueError):
+        return False
+
+
+def _check_shared(equations) -> None:
+    """Every attribute that is neither stacked nor the points' own must be equal at every
+    point: the stack keeps the first point's (a new per-point array that no one stacked
+    would otherwise take the first point's values for all, silently)."""
+    first = vars(equations[0])
+    for eqs in equations[1:]:
+        other = vars(eqs)
+        if other.keys() != first.keys():
+            raise ValueError("internal: equations of one structure with other attributes: "
+                             f"{sorted(other.keys() ^ first.keys())}")
+        for name, value in first.items():
+            if name in _STACKED or name in _SINGLE_ONLY:
+                continue
+            if not _same(value, other[name]):
+                raise ValueError(f"internal: {name!r} differs between points of one "
+                                 "structure and is not stacked (hingeless.studies.lockstep)")
+
+
+def _field(values):
+    """Per-point scalars as a (P, 1) column, per-point node arrays as (P, G)."""
+    out = np.array([np.asarray(v, dtype=float) for v in values])
+    return out[:, None] if out.ndim == 1 else out
 
 
 def stack_equations(equations) -> BladeEquations:
@@ -93,56 +151,55 @@ def stack_equations(equations) -> BladeEquations:
     Returns
     -------
     BladeEquations
-        Its residual and linearization take a batch of exactly P rows, row p the point p.
+        Its residual and linearization take a batch of exactly P rows, row p the point p:
+        per-point scalars are (P, 1) columns, per-point node arrays (a section table's mass,
+        compliances, inertias, chord-scaled load constants, pretwist, offsets, tension) are
+        (P, G), the inflow row's constants (P,) vectors, the structural mass and damping
+        (P, n) or (P, n, n).
+
+    Raises
+    ------
+    ValueError
+        Equations of different structures, or an attribute that differs between the points
+        and is not stacked (internal errors).
     """
     first = equations[0]
-    if any(structure_key(e) != structure_key(first) for e in equations):
+    key = structure_key(first)
+    if any(structure_key(e) != key for e in equations[1:]):
         raise ValueError("internal: only equations of one structure stack")
+    _check_shared(equations)
     out = copy.copy(first)
-
-    def column(name):
-        return np.array([[float(getattr(e, name))] for e in equations])
-
-    for name in _POINT_COLUMNS:
-        setattr(out, name, column(name))
+    for name in _POINT_FIELDS:
+        if getattr(first, name, None) is not None:
+            setattr(out, name, _field([getattr(e, name) for e in equations]))
+    for name in _POINT_PAIRS:
+        if getattr(first, name, None) is not None:
+            setattr(out, name, tuple(np.stack(parts) for parts in
+                                     zip(*(getattr(e, name) for e in equations))))
     for name in _POINT_VECTORS:
-        setattr(out, name, np.array([float(getattr(e, name)) for e in equations]))
+        if getattr(first, name, None) is not None:
+            setattr(out, name, np.array([float(getattr(e, name)) for e in equations]))
     for name in _POINT_ARRAYS:
-        setattr(out, name, np.stack([getattr(e, name) for e in equations]))
-    out.aero = SectionCoefficients(
-        lift_factor=np.array([[e.aero.lift_factor] for e in equations]),
-        drag_ratio=np.array([[e.aero.drag_ratio] for e in equations]),
-        semichord=np.array([[e.aero.semichord] for e in equations]),
-        potential_ratio=np.array([[e.aero.potential_ratio] for e in equations]),
-        chordwise=first.aero.chordwise, apparent_mass=first.aero.apparent_mass,
-    )
-    if not first.rigid:
-        for name in _ELASTIC_POINT[:2]:
-            setattr(out, name, column(name))
-        out.torsion_stiffness = np.stack([np.broadcast_to(e.torsion_stiffness,
-                                                          first.tension_base.shape)
-                                          for e in equations])
-    if first._damping_T is not None:  # structural damping: one C_s per point
-        out._damping_T = np.stack([e._damping_T for e in equations])
-        out.structural_damping = np.stack([e.structural_damping for e in equations])
+        if getattr(first, name, None) is not None:
+            setattr(out, name, np.stack([getattr(e, name) for e in equations]))
+    out.aero = dataclasses.replace(first.aero, **{
+        name: _field([getattr(e.aero, name) for e in equations]) for name in _AERO_FIELDS})
     return out
 
 
 def _subset(stacked: BladeEquations, index) -> BladeEquations:
     """The stacked equations of the points ``index`` only."""
     out = copy.copy(stacked)
-    for name in _POINT_COLUMNS + _POINT_VECTORS + _POINT_ARRAYS:
-        setattr(out, name, getattr(stacked, name)[index])
-    a = stacked.aero
-    out.aero = SectionCoefficients(a.lift_factor[index], a.drag_ratio[index],
-                                   a.semichord[index], a.potential_ratio[index], a.chordwise,
-                                   a.apparent_mass)
-    if not stacked.rigid:
-        for name in _ELASTIC_POINT:
-            setattr(out, name, getattr(stacked, name)[index])
-    if stacked._damping_T is not None:
-        out._damping_T = stacked._damping_T[index]
-        out.structural_damping = stacked.structural_damping[index]
+    for name in _POINT_FIELDS + _POINT_VECTORS + _POINT_ARRAYS:
+        value = getattr(stacked, name, None)
+        if value is not None:
+            setattr(out, name, value[index])
+    for name in _POINT_PAIRS:
+        value = getattr(stacked, name, None)
+        if value is not None:
+            setattr(out, name, tuple(part[index] for part in value))
+    out.aero = dataclasses.replace(stacked.aero, **{
+        name: getattr(stacked.aero, name)[index] for name in _AERO_FIELDS})
     return out
 
 
@@ -163,7 +220,9 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     Parameters
     ----------
     mass, damping, stiffness : ndarray, shape (P, n, n)
-    structural_mass : ndarray, shape (P, n)
+    structural_mass : ndarray, shape (P, n) or (P, n, n)
+        Each point's structural mass for the energy fractions: its diagonal, or the full
+        matrix (a blade with a section table: ``BladeEquations.energy_metric``).
     directions : ndarray of str, shape (n,)
 
     Returns
@@ -182,7 +241,10 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         k = int(counts[0])
         v = values[keep].reshape(P, k)
         x = vectors[:, :n, :].transpose(0, 2, 1)[keep].reshape(P, k, n).transpose(0, 2, 1)
-        energy = structural_mass[:, :, None] * np.abs(x) ** 2
+        if structural_mass.ndim == 3:
+            energy = (np.conj(x) * (structural_mass @ x)).real
+        else:
+            energy = structural_mass[:, :, None] * np.abs(x) ** 2
         fractions = np.stack([energy[:, m, :].sum(axis=1) for m in masks], axis=2)
         total = fractions.sum(axis=2, keepdims=True)
         fractions = fractions / total
@@ -192,8 +254,11 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         return out
     for p in range(P):  # rare: a pair turned real somewhere; point by point
         keep, order = root_order(values[p])
-        vp, xp = values[p, keep], vectors[p, :n, keep]
-        energy = structural_mass[p][:, None] * np.abs(xp) ** 2
+        vp, xp = values[p, keep], vectors[p][:n, keep]  # (n, k): not vectors[p, :n, keep]
+        if structural_mass.ndim == 3:
+            energy = (np.conj(xp) * (structural_mass[p] @ xp)).real
+        else:
+            energy = structural_mass[p][:, None] * np.abs(xp) ** 2
         fr = np.stack([energy[m].sum(axis=0) for m in masks], axis=1)
         total = fr.sum(axis=1, keepdims=True)
         fr = fr / total
@@ -354,7 +419,7 @@ class LockstepPath:
         except np.linalg.LinAlgError:
             tangents = [None] * P
         eig = stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
-                                     eqs.structural_mass, eqs.directions)
+                                     eqs.energy_metric, eqs.directions)
         return jac, tangents, eig
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
@@ -500,7 +565,7 @@ class LockstepPath:
         jac, dtheta = eqs.static_jacobians(lin, z[:, n])
         if vectors:
             eig = stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
-                                         eqs.structural_mass, eqs.directions)
+                                         eqs.energy_metric, eqs.directions)
         else:
             eig = stacked_eigenvalues(lin.mass, lin.damping, lin.stiffness)
         try:
@@ -775,9 +840,17 @@ def rotating_frequencies(blades, modes: int) -> list:
 
     options = Options(modes=modes, torsion="rigid")
     bare = [BladeEquations(replace(b, lock_number=0.0, precone=0.0), options) for b in blades]
-    stacked = stack_equations(bare)
-    P, n = len(bare), stacked.size
-    lin = stacked.linearization(np.zeros((P, n)), np.zeros(P), np.zeros(P))
-    return [tuple(float(np.sqrt(lowest_block_mode(
-        lin.mass[p], lin.stiffness[p], np.flatnonzero(eqs.directions == direction))[0]))
-        for direction in ("flap", "lag")) for p, eqs in enumerate(bare)]
+    groups: dict = {}  # blades of other bases or kinds of table: one stack each
+    for p, eqs in enumerate(bare):
+        groups.setdefault(structure_key(eqs), []).append(p)
+    out = [None] * len(bare)
+    for members in groups.values():
+        stacked = stack_equations([bare[p] for p in members])
+        P, n = len(members), stacked.size
+        lin = stacked.linearization(np.zeros((P, n)), np.zeros(P), np.zeros(P))
+        for g, p in enumerate(members):
+            out[p] = tuple(float(np.sqrt(lowest_block_mode(
+                lin.mass[g], lin.stiffness[g],
+                np.flatnonzero(bare[p].directions == direction))[0]))
+                for direction in ("flap", "lag"))
+    return out
