@@ -348,7 +348,7 @@ def test_cli_simulate_with_the_inflow_state():
     assert result.exit_code == 0, result.stderr
     assert "(quasi-static)" in result.stdout and "|Δλ| [ΩR]" in result.stdout
     result = runner.invoke(app, ["simulate", "--set", "modes=1", "--disturb", "inflow=1e-3"])
-    assert result.exit_code == 2 and "unknown name 'inflow'" in result.stderr
+    assert result.exit_code == 2 and "inflow is a state only with inflow_dynamics=dynamic" in result.stderr
 
 
 def test_dynamic_inflow_sweep_keeps_the_mode_names():

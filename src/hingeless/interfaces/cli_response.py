@@ -91,6 +91,11 @@ def parse_disturbances(items, equations) -> dict:
             raise ParameterError(
                 f"--disturb must be NAME=VALUE, got {item!r}; NAME is "
                 f"{_allowed_names(equations)}")
+        if name == "inflow" and name not in allowed:
+            raise ParameterError(
+                "--disturb inflow: the inflow is a state only with inflow_dynamics=dynamic "
+                f"(this case has {equations.options.inflow_dynamics}); allowed: "
+                f"{_allowed_names(equations)}")
         if name not in allowed:
             raise ParameterError(
                 f"--disturb: unknown name {name!r} in {item!r}; allowed: "
