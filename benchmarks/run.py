@@ -2,10 +2,13 @@
 
 Case: the built-in ``seed-eq15`` (N = 6, 36 states). A 61-point collective sweep,
 θ = 0 to 0.3 rad, each point an equilibrium (Newton, continuation from the previous
-point) plus the linearization and the eigen-analysis. The reference is one bare
-``numpy.linalg.eig`` of the same 36 x 36 state matrix, timed in the same process.
+point) plus the linearization and the eigen-analysis, by ``stability.sweep`` as a user's
+θ sweep of one case runs: cut into segments carried in lockstep (the default), and point
+after point (``segments=1``). The reference is one bare ``numpy.linalg.eig`` of the same
+36 x 36 state matrix, timed in the same process, interleaved.
 
-Targets (issue 2): the sweep under 1 s; cost per point under 10 x the eig.
+Targets: the sweep under 1 s; cost per point under 10 x the eig (issue 2), under 5 x
+(issue 12).
 Run: ``make bench`` (or ``.venv/bin/python benchmarks/run.py``).
 """
 
@@ -37,12 +40,16 @@ def sweep_61(case="seed-eq15"):
     def run():
         sweep(eqs, thetas)
 
+    def sequential():
+        sweep(eqs, thetas, segments=1)
+
     run()  # warm caches (mode tables, quadrature)
     state = analyze(eqs, h.solve_equilibrium(eqs, 0.2)).state_matrix()
-    # Interleave the two timings so that both see the same machine load; keep the best.
-    seconds, eig = np.inf, np.inf
+    # Interleave the timings so that all see the same machine load; keep the best.
+    seconds, alone, eig = np.inf, np.inf, np.inf
     for _ in range(7):
         seconds = min(seconds, best_of(run, 1))
+        alone = min(alone, best_of(sequential, 1))
         eig = min(eig, best_of(lambda: [np.linalg.eig(state) for _ in range(50)], 1) / 50)
     return {
         "case": case,
@@ -52,7 +59,8 @@ def sweep_61(case="seed-eq15"):
         "per_point_seconds": seconds / len(thetas),
         "eig_seconds": eig,
         "per_point_over_eig": seconds / len(thetas) / eig,
-        "targets": {"sweep_seconds": 1.0, "per_point_over_eig": 10.0},
+        "point_after_point_over_eig": alone / len(thetas) / eig,
+        "targets": {"sweep_seconds": 1.0, "per_point_over_eig": 5.0},
     }
 
 
@@ -65,7 +73,9 @@ def main():
     print(f"  sweep                 {result['sweep_seconds'] * 1e3:8.1f} ms   (target < 1000 ms)")
     print(f"  per point             {result['per_point_seconds'] * 1e3:8.3f} ms")
     print(f"  numpy.linalg.eig      {result['eig_seconds'] * 1e3:8.3f} ms")
-    print(f"  per point / eig       {result['per_point_over_eig']:8.2f}      (target < 10)")
+    print(f"  per point / eig       {result['per_point_over_eig']:8.2f}      (target < 5)")
+    print(f"  point after point     {result['point_after_point_over_eig']:8.2f}      "
+          "(segments=1, the same sweep unsegmented)")
 
 
 if __name__ == "__main__":

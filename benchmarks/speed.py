@@ -9,8 +9,9 @@ machine is shared: ratios, not seconds, are the figures to compare).
    (θ = 0 to 0.39), one chunk of 31 points in lockstep, through ``run_sweep`` (tracking
    and assembly included), and the same points through ``eigen_points`` without the
    Dataset, and one point at a time (``lockstep=False``).
-2. One case on its own: the 61-point θ sweep of ``seed-eq15`` (``stability.sweep``), with
-   Newton iterations per point.
+2. One case on its own: the 61-point θ sweep of ``seed-eq15`` (``stability.sweep``: cut
+   into segments carried in lockstep, and point after point with ``segments=1``), with
+   Newton iterations per point and the parts of a point after point step.
 3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 8 x 8, chunks of 32 points
    in lockstep): points per second and bare eigs per point on one process, analyses
    (equilibrium + eigen-analyses) per point: the scan's and Brent's eigenvalues-only ones
@@ -97,11 +98,13 @@ def single_case(repeat=5):
 
     eqs = h.build_equations("seed-eq15")
     thetas = np.linspace(0.0, 0.3, 61)
-    solved = theta_sweep(eqs, thetas)
+    solved = theta_sweep(eqs, thetas, segments=1)
     matrix = reference_matrix(eqs)
     point, eig = interleaved(lambda: theta_sweep(eqs, thetas), matrix, len(thetas), repeat)
     cpu, cpu_eig = interleaved(lambda: theta_sweep(eqs, thetas), matrix, len(thetas), repeat,
                                timer=time.thread_time)
+    alone, alone_eig = interleaved(lambda: theta_sweep(eqs, thetas, segments=1), matrix,
+                                   len(thetas), repeat)
     iterations = np.mean([st.equilibrium.iterations for st in solved])
     k = 40
     eq = solved[k].equilibrium
@@ -129,6 +132,7 @@ def single_case(repeat=5):
         out[name] = seconds / eig2
     return {"per_point_over_eig": point / eig, "per_point_seconds": point,
             "cpu_per_point_over_eig": cpu / cpu_eig,
+            "point_after_point_over_eig": alone / alone_eig,
             "eig_seconds": eig, "newton_iterations_per_point": float(iterations),
             "residuals_per_point": float(iterations) + 1.0, "parts_over_eig": out}
 
@@ -239,8 +243,10 @@ def main(argv):
         s = result["single_case"]
         print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x"
               f" eig in wall time, {s['cpu_per_point_over_eig']:.2f} x in CPU time (target <= 5),"
-              f" {s['newton_iterations_per_point']:.2f} Newton"
-              " iterations/point; the parts of one point:")
+              " in segments carried in lockstep;")
+        print(f"   point after point (segments=1) {s['point_after_point_over_eig']:.2f} x eig,"
+              f" {s['newton_iterations_per_point']:.2f} Newton iterations/point; the parts"
+              " of one such point:")
         for name, ratio in s["parts_over_eig"].items():
             print(f"   {name:46s} {ratio:6.2f} x eig")
     if "critical_map" in result:

@@ -319,7 +319,9 @@ def root_order(values, inflow_component=None):
 
     One root per conjugate pair is kept (Im s ≥ −1e-10 max(|s|, 1): the upper member; a
     real root once); the kept roots are ordered largest real part first, then by
-    ascending imaginary part; with the dynamic inflow state, the root whose eigenvector
+    ascending imaginary part (a real part within rounding of zero, |Re s| ≤ 1e-11
+    max(|s|, 1), counts as zero: undamped roots in vacuo go by frequency, not by the
+    sign of their rounding); with the dynamic inflow state, the root whose eigenvector
     has the largest inflow component is put last.
 
     Parameters
@@ -339,9 +341,10 @@ def root_order(values, inflow_component=None):
     values = np.asarray(values)
     scale = np.maximum(np.abs(values), 1.0)
     keep = values.imag >= -1e-10 * scale
+    real = np.where(np.abs(values.real) <= 1e-11 * scale, 0.0, values.real)
     if values.ndim == 1:
         kept = values[keep]
-        order = np.lexsort((kept.imag, -kept.real))
+        order = np.lexsort((kept.imag, -real[keep]))
         if inflow_component is not None:
             last = int(np.argmax(np.abs(np.asarray(inflow_component)[keep])))
             order = np.append(order[order != last], last)
@@ -353,7 +356,8 @@ def root_order(values, inflow_component=None):
     # np.lexsort((imag, -real)) row by row: a stable sort on the secondary key, then on
     # the primary one.
     first = np.argsort(kept.imag, axis=1, kind="stable")
-    second = np.argsort(-np.take_along_axis(kept.real, first, axis=1), axis=1, kind="stable")
+    real = real[keep].reshape(values.shape[0], count)
+    second = np.argsort(-np.take_along_axis(real, first, axis=1), axis=1, kind="stable")
     return keep, np.take_along_axis(first, second, axis=1)
 
 
@@ -559,12 +563,15 @@ def predict_jacobian(theta: float, history, order: int = 1):
 
 
 def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
-          history=None) -> list:
+          history=None, segments: int | None = None) -> list:
     """Equilibrium and stability along a sequence of pitch angles, by continuation.
 
     Each Newton solve starts from a polynomial extrapolation of the last solutions and the
     exact static Jacobian of the last linearization, so a point costs about one
-    linearization, one eigen-analysis and a few residual evaluations.
+    linearization, one eigen-analysis and a few residual evaluations. A long sweep is cut
+    into segments carried in lockstep, each segment checked to continue the one before it
+    (:func:`hingeless.studies.lockstep.segment_sweep`): the same records to Newton's
+    tolerance, at a fraction of the cost.
 
     Parameters
     ----------
@@ -575,6 +582,9 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
         A solved neighbour to continue from.
     history : list of Stability, optional
         Up to three solved neighbours, oldest first (instead of ``start``).
+    segments : int, optional
+        Segments to cut the sweep into (1: point after point); by default about one per
+        six points (:func:`hingeless.studies.lockstep.segment_count`).
 
     Returns
     -------
@@ -584,7 +594,16 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     if history is None:
         history = [] if start is None else [start]
     history = list(history)[-3:]
-    for theta in np.atleast_1d(np.asarray(thetas, dtype=float)):
+    thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
+    # The lockstep machinery sits in hingeless.studies for its grid sweeps; imported here
+    # lazily, as it imports this module.
+    from ..studies.lockstep import segment_count, segment_sweep
+
+    if segments is None:
+        segments = segment_count(equations, len(thetas))
+    if segments > 1:
+        return segment_sweep(equations, thetas, history, segments)
+    for theta in thetas:
         result = analyze(equations, continue_equilibrium(equations, theta, history))
         out.append(result)
         history = (history + [result])[-3:]

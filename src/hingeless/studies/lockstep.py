@@ -854,3 +854,109 @@ def rotating_frequencies(blades, modes: int) -> list:
                 np.flatnonzero(bare[p].directions == direction))[0]))
                 for direction in ("flap", "lag"))
     return out
+
+
+SEGMENT_POINTS = 6
+"""Points per segment (about) of a one-case θ sweep cut into segments (:func:`segment_sweep`)."""
+
+MAX_SEGMENTS = 16
+"""Most segments of one θ sweep carried in lockstep."""
+
+SAME_BRANCH = 1e-7
+"""Largest difference, relative to max(1, |z|), between a segment's first equilibrium and
+the continuation from the previous segment's end for the two to be one branch [-]."""
+
+
+def segment_count(equations: BladeEquations, points: int) -> int:
+    """Segments :func:`segment_sweep` cuts a θ sweep of ``points`` pitches into (1: the
+    sweep is sequential): about :data:`SEGMENT_POINTS` each, at most :data:`MAX_SEGMENTS`;
+    1 where the lockstep linearization does not cover the options (responding inflow)."""
+    if equations.options.inflow_dynamics != "frozen":
+        return 1
+    return int(min(MAX_SEGMENTS, max(1, points // SEGMENT_POINTS)))
+
+
+def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int = 2) -> list:
+    """:func:`hingeless.analyses.stability.sweep` of one case, its θ path cut into
+    ``segments`` consecutive segments carried in lockstep.
+
+    A θ sweep is a sequence of continuation steps, each from the solutions before it, so
+    one case cannot be batched across its points as a grid is. Cut into segments, it can:
+    the first segment continues from ``history`` (or the undeformed blade), every other
+    one from the undeformed blade at its first pitch, as a sweep that started there would,
+    and the segments step together, each step one batched Newton, one jet pass and one
+    stacked eigen-analysis for all of them (:meth:`LockstepPath._steps`).
+
+    The sweep must stay the continuation of one branch. After the batch, each segment's
+    first equilibrium is compared with the continuation step from the end of the segment
+    before it (one single-point Newton from the Hermite predictor, the step the sequential
+    sweep makes there); where they differ by more than :data:`SAME_BRANCH` (another branch,
+    or a point the batch could not solve), the segment is recomputed by the sequential
+    continuation from that end. A step that fails there raises as the sequential sweep
+    does. So the records are the sequential sweep's to Newton's tolerance (equilibria
+    solved from other starts: measured ≤ 1e-12 on the eigenvalues).
+
+    Parameters
+    ----------
+    equations : BladeEquations
+        Frozen inflow (:func:`segment_count`).
+    thetas : sequence of float
+        Pitch angles in the order to visit them [rad].
+    history : sequence of Stability
+        Up to three solved neighbours of the first pitch, oldest first.
+    segments : int
+        Number of segments (≥ 2).
+
+    Returns
+    -------
+    list of Stability
+        One per pitch, as the sequential sweep returns them.
+    """
+    from ..analyses.stability import analyze, continue_equilibrium
+    from ..analyses.stability import sweep as sequential
+
+    thetas = [float(t) for t in thetas]
+    bounds = np.linspace(0, len(thetas), segments + 1).round().astype(int)
+    parts = [thetas[a:b] for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+    count = len(parts)
+    path = LockstepPath([equations] * count)
+    records = [[] for _ in range(count)]
+    broken = [False] * count
+    first = list(history)[-3:]
+    for j in range(max(len(part) for part in parts)):
+        active = [k for k in range(count) if not broken[k] and j < len(parts[k])]
+        histories = [records[k][-3:] if j else (first if k == 0 else []) for k in active]
+        pitches = [parts[k][j] for k in active]
+        starts = [path._start(k, t, h) for k, t, h in zip(active, pitches, histories)]
+        made = path._steps(active, pitches, starts, "step")
+        for k, theta, h, record in zip(active, pitches, histories, made):
+            if record is None:  # the batched Newton failed: the single-point step
+                if k:  # its segment is redone from the one before (below)
+                    broken[k] = True
+                    continue
+                record = analyze(equations, continue_equilibrium(equations, theta, h))
+            records[k].append(record)
+    # The continuation steps across the seams, batched: segment k's first pitch from the
+    # end of segment k - 1.
+    seams = [k for k in range(1, count) if not broken[k]]
+    z, _, _, ok = path.solve(seams, [parts[k][0] for k in seams],
+                             [path._start(k, parts[k][0], records[k - 1][-3:]) for k in seams])
+    for k, zk, good in zip(seams, z, ok):
+        broken[k] = not (good and _same_branch(zk, records[k][0].equilibrium))
+    redone = [False] * count
+    for k in range(1, count):
+        end = records[k - 1][-3:]
+        if redone[k - 1] and not broken[k]:  # its seam moved: the step again, alone
+            check = continue_equilibrium(equations, parts[k][0], end)
+            broken[k] = not _same_branch(np.append(check.coordinates, check.inflow),
+                                         records[k][0].equilibrium)
+        if broken[k]:
+            records[k] = sequential(equations, parts[k], history=end, segments=1)
+            redone[k] = True
+    return [record for part in records for record in part]
+
+
+def _same_branch(z, equilibrium) -> bool:
+    """True when the state z = (q, λ) and the equilibrium agree to :data:`SAME_BRANCH`."""
+    other = np.append(equilibrium.coordinates, equilibrium.inflow)
+    return bool(np.max(np.abs(z - other)) <= SAME_BRANCH * max(1.0, np.max(np.abs(z))))
