@@ -797,6 +797,8 @@ class BladeEquations:
         if not self.has_aero:
             return 0.0
         lift = self.aero.lift_factor if self._lift_reference is None else self._lift_reference
+        if np.ndim(lift) == 2:  # a lockstep stack's (P, 1) column (hingeless.studies.lockstep)
+            lift = lift[:, 0]
         return 3.0 * self.solidity * self.lift_slope / (6.0 * lift)
 
     def thrust_coefficient(self, q, qd=None, qdd=None, *, theta, inflow):
