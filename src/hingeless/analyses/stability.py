@@ -29,6 +29,8 @@ __all__ = [
     "Stability",
     "analyze",
     "eigen_analysis",
+    "eigen_parts",
+    "inflow_perturbation",
     "CriticalPitch",
     "critical_pitch",
     "label_roots",
@@ -201,6 +203,14 @@ class InflowCoupling:
         D = 4|λ₀| − T_λ [-].
     apparent_mass : float
         m_a [-].
+
+    Notes
+    -----
+    The coupling of P points at once (``inflow_coupling(..., point=None)``, the lockstep
+    of :mod:`hingeless.studies.lockstep`) has a leading axis P on every field but
+    ``apparent_mass``: ``column`` and the thrust derivatives (P, n), ``stiffness`` (P,);
+    :func:`quasi_static_matrices` and :func:`state_matrix` take it with stacked M, C, K
+    (:meth:`point` gives one point's).
     """
 
     column: np.ndarray
@@ -210,14 +220,26 @@ class InflowCoupling:
     stiffness: float
     apparent_mass: float
 
+    def point(self, p: int) -> InflowCoupling:
+        """The coupling of point ``p`` of a stacked coupling (see Notes)."""
+        return InflowCoupling(self.column[p], self.coordinates[p], self.rates[p],
+                              self.accelerations[p], float(self.stiffness[p]),
+                              self.apparent_mass)
 
-def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int = 0):
+
+def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
     """The :class:`InflowCoupling` of point ``point`` of a linearization and its
     :class:`~hingeless.model.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
-    vacuo)."""
+    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes)."""
     if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
         return None
     t = thrust
+    if point is None:
+        return InflowCoupling(
+            column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
+            accelerations=t.accelerations,
+            stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
+            apparent_mass=float(INFLOW_APPARENT_MASS))
     return InflowCoupling(
         column=lin.inflow_column[point], coordinates=t.coordinates[point],
         rates=t.rates[point], accelerations=t.accelerations[point],
@@ -227,29 +249,41 @@ def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int =
 
 def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
     """M, C, K with δλ = (T_q δq + T_q̇ δq̇ + T_q̈ δq̈)/D substituted: rank-one updates by
-    the column r = ∂R/∂λ."""
-    r = coupling.column[:, None] / coupling.stiffness
-    return (mass + r * coupling.accelerations[None, :],
-            damping + r * coupling.rates[None, :],
-            stiffness + r * coupling.coordinates[None, :])
+    the column r = ∂R/∂λ (of one point, or of P points: M, C, K (P, n, n) with a stacked
+    coupling)."""
+    r = coupling.column[..., :, None] / np.asarray(coupling.stiffness)[..., None, None]
+    return (mass + r * coupling.accelerations[..., None, :],
+            damping + r * coupling.rates[..., None, :],
+            stiffness + r * coupling.coordinates[..., None, :])
 
 
 def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None) -> np.ndarray:
     """First-order state matrix of M q̈ + C q̇ + K q = 0, x = (q, q̇); with ``inflow`` (the
-    dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated."""
-    n = mass.shape[0]
+    dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated.
+
+    M, C, K may have a leading batch axis (P, n, n) (with ``inflow`` a stacked
+    :class:`InflowCoupling`): the P state matrices, (P, 2n, 2n) or (P, 2n + 1, 2n + 1).
+    """
+    mass = np.asarray(mass)
+    n = mass.shape[-1]
+    batch = mass.shape[:-2]
     if inflow is None:
-        lower = -np.linalg.solve(mass, np.hstack([stiffness, damping]))
-        return np.block([[np.zeros((n, n)), np.eye(n)], [lower]])
-    lower = -np.linalg.solve(mass, np.hstack([stiffness, damping, inflow.column[:, None]]))
-    a = np.zeros((2 * n + 1, 2 * n + 1))
-    a[:n, n:2 * n] = np.eye(n)
-    a[n:2 * n] = lower
-    row = inflow.accelerations @ lower
-    row[:n] += inflow.coordinates
-    row[n:2 * n] += inflow.rates
-    row[2 * n] -= inflow.stiffness
-    a[2 * n] = row / inflow.apparent_mass
+        lower = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=-1))
+        a = np.zeros(batch + (2 * n, 2 * n))
+        a[..., :n, n:] = np.eye(n)
+        a[..., n:, :] = lower
+        return a
+    lower = -np.linalg.solve(mass, np.concatenate(
+        [stiffness, damping, inflow.column[..., :, None]], axis=-1))
+    a = np.zeros(batch + (2 * n + 1, 2 * n + 1))
+    a[..., :n, n:2 * n] = np.eye(n)
+    a[..., n:2 * n, :] = lower
+    accelerations = inflow.accelerations
+    row = accelerations @ lower if not batch else (accelerations[..., None, :] @ lower)[..., 0, :]
+    row[..., :n] += inflow.coordinates
+    row[..., n:2 * n] += inflow.rates
+    row[..., 2 * n] -= inflow.stiffness
+    a[..., 2 * n, :] = row / np.asarray(inflow.apparent_mass)[..., None]
     return a
 
 
@@ -295,9 +329,34 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
         The structural part of each eigenvector.
     fractions : ndarray, shape (k, 3)
     """
-    n = mass.shape[0]
     values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
-    keep, order = root_order(values, vectors[2 * n] if inflow is not None else None)
+    return eigen_parts(values, vectors, mass.shape[0], structural_mass, directions,
+                       inflow is not None)
+
+
+def eigen_parts(values, vectors, n, structural_mass, directions, inflow_state=False):
+    """What :func:`eigen_analysis` makes of the eigenvalues and eigenvectors of one state
+    matrix (the lockstep's stacked ``eig`` gives them for many,
+    :func:`hingeless.studies.lockstep.stacked_eigen_analysis`).
+
+    Parameters
+    ----------
+    values : ndarray, shape (m,)
+    vectors : ndarray, shape (m, m)
+        Of the state matrix, m = 2n or 2n + 1 (``inflow_state``: the last state δλ).
+    n : int
+        Coordinates.
+    structural_mass, directions
+        As :func:`eigen_analysis`.
+    inflow_state : bool
+        The dynamic inflow state is the last state.
+
+    Returns
+    -------
+    eigenvalues, modes, fractions
+        As :func:`eigen_analysis`.
+    """
+    keep, order = root_order(values, vectors[2 * n] if inflow_state else None)
     values, vectors = values[keep], vectors[:n, keep]
     if np.ndim(structural_mass) == 2:
         energy = (np.conj(vectors) * (structural_mass @ vectors)).real
@@ -307,7 +366,7 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
         [energy[directions == d].sum(axis=0) for d in DIRECTIONS], axis=1
     )
     total = fractions.sum(axis=1, keepdims=True)
-    if inflow is not None:
+    if inflow_state:
         total = np.where(total > 0.0, total, 1.0)  # a pure inflow root (in vacuo)
     fractions = fractions / total
     vectors = vectors / np.sqrt(total[:, 0])
@@ -327,7 +386,7 @@ def root_order(values, inflow_component=None):
     values : ndarray of complex, shape (m,) or (P, m)
         Eigenvalues of one state matrix, or of a stack.
     inflow_component : ndarray, shape like ``values``, optional
-        Each eigenvector's inflow component (dynamic inflow only).
+        Each eigenvector's inflow component (dynamic inflow only; per row for a stack).
 
     Returns
     -------
@@ -346,15 +405,20 @@ def root_order(values, inflow_component=None):
             last = int(np.argmax(np.abs(np.asarray(inflow_component)[keep])))
             order = np.append(order[order != last], last)
         return keep, order
-    if inflow_component is not None:
-        raise ValueError("internal: the inflow root of a stack is ordered row by row")
+    rows = values.shape[0]
     count = int(keep[0].sum())
-    kept = values[keep].reshape(values.shape[0], count)
+    kept = values[keep].reshape(rows, count)
     # np.lexsort((imag, -real)) row by row: a stable sort on the secondary key, then on
     # the primary one.
     first = np.argsort(kept.imag, axis=1, kind="stable")
     second = np.argsort(-np.take_along_axis(kept.real, first, axis=1), axis=1, kind="stable")
-    return keep, np.take_along_axis(first, second, axis=1)
+    order = np.take_along_axis(first, second, axis=1)
+    if inflow_component is not None:  # the one-row rule, row by row
+        share = np.abs(np.asarray(inflow_component)[keep]).reshape(rows, count)
+        last = np.argmax(share, axis=1)
+        others = order[order != last[:, None]].reshape(rows, count - 1)
+        order = np.concatenate([others, last[:, None]], axis=1)
+    return keep, order
 
 
 def has_inflow_root(equations: BladeEquations) -> bool:
@@ -367,22 +431,55 @@ def _linear_parts(equations: BladeEquations, equilibrium: Equilibrium):
     (lin, mass, damping, stiffness, coupling); M, C, K folded for "quasi-static",
     coupling the dynamic inflow state (else None)."""
     q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
-    mode = equations.options.inflow_dynamics
-    if mode == "frozen":
+    if equations.options.inflow_dynamics == "frozen":
         lin, thrust = equations.linearization(q, theta, lam, with_theta=True), None
     else:
         lin, thrust = equations.thrust_linearization(q, theta, lam, with_theta=True)
-    mass, damping, stiffness = lin.mass[0], lin.damping[0], lin.stiffness[0]
-    coupling = inflow_coupling(equations, lin, thrust, lam)
+    return (lin,) + inflow_perturbation(equations, lin, thrust, lam)
+
+
+def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
+    """M, C, K and the inflow coupling of the options' inflow perturbation at point
+    ``point`` of a linearization: M, C, K folded for ``"quasi-static"``
+    (:func:`quasi_static_matrices`, coupling None), the coupling of the dynamic inflow
+    state for ``"dynamic"`` (uncoupled in vacuo), the plain M, C, K for ``"frozen"``.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+        Their options and ``has_aero`` decide (a lockstep stack's are its points').
+    lin : Linearization
+    thrust : Thrust or None
+        From the same jet pass (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`;
+        None for ``"frozen"``).
+    inflow : float or ndarray, shape (P,)
+        The equilibrium inflow λ₀ of each point [ΩR].
+    point : int or None
+        The point; None: all P points at once (M, C, K (P, n, n), a stacked
+        :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.studies.lockstep`).
+
+    Returns
+    -------
+    mass, damping, stiffness : ndarray
+    coupling : InflowCoupling or None
+    """
+    mode = equations.options.inflow_dynamics
+    if point is None:
+        mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
+    else:
+        mass, damping, stiffness = lin.mass[point], lin.damping[point], lin.stiffness[point]
+    coupling = inflow_coupling(equations, lin, thrust, inflow, point)
     if mode == "quasi-static" and coupling is not None:
         mass, damping, stiffness = quasi_static_matrices(mass, damping, stiffness, coupling)
         coupling = None
     if mode == "dynamic" and coupling is None:  # in vacuo: the inflow state is uncoupled
-        n = equations.size
-        zero = np.zeros(n)
-        coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
-                                  float(INFLOW_APPARENT_MASS))
-    return lin, mass, damping, stiffness, coupling
+        zero = np.zeros(mass.shape[:-1])
+        if point is None:
+            stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
+        else:
+            stiff = 4.0 * abs(float(np.ravel(inflow)[point]))
+        coupling = InflowCoupling(zero, zero, zero, zero, stiff, float(INFLOW_APPARENT_MASS))
+    return mass, damping, stiffness, coupling
 
 
 def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
