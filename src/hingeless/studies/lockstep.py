@@ -50,7 +50,8 @@ from ..analyses.equilibrium import (
     Equilibrium,
     predict,
 )
-from ..analyses.stability import LightAnalysis, root_order
+from ..analyses.stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
+                                  state_matrix)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps",
@@ -66,12 +67,15 @@ def structure_key(equations: BladeEquations) -> tuple:
     stacked), and the blades of one stack must be of one kind: all uniform or all with a
     section table, with the same optional terms on (centre-of-mass and aerodynamic-centre
     offsets, pretwist, structural damping), so that every stacked attribute has one layout.
+    The inflow perturbation (``options.inflow_dynamics``) must be the same too: it decides
+    the linearization (with the thrust or not) and the state matrix (2n or 2n + 1 states).
     """
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, equations.aero.chordwise,
             equations.aero.apparent_mass, equations._axes, equations.has_aero,
             id(equations.basis), equations.sectioned,
-            tuple(getattr(equations, name, None) is not None for name in _OPTIONAL))
+            tuple(getattr(equations, name, None) is not None for name in _OPTIONAL),
+            equations.options.inflow_dynamics)
 
 
 _POINT_FIELDS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
@@ -203,18 +207,15 @@ def _subset(stacked: BladeEquations, index) -> BladeEquations:
     return out
 
 
-def stacked_state_matrices(mass, damping, stiffness):
-    """:func:`hingeless.analyses.stability.state_matrix` of P points (frozen inflow):
-    (P, 2n, 2n)."""
-    P, n, _ = mass.shape
-    lower = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=2))
-    A = np.zeros((P, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :] = lower
-    return A
+def stacked_state_matrices(mass, damping, stiffness, inflow=None):
+    """:func:`hingeless.analyses.stability.state_matrix` of P points: (P, 2n, 2n), or
+    (P, 2n + 1, 2n + 1) with ``inflow`` (the dynamic inflow, a stacked
+    :class:`~hingeless.analyses.stability.InflowCoupling`)."""
+    return state_matrix(mass, damping, stiffness, inflow)
 
 
-def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions):
+def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
+                           inflow=None):
     """:func:`hingeless.analyses.stability.eigen_analysis` of P points at once.
 
     Parameters
@@ -224,6 +225,12 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         Each point's structural mass for the energy fractions: its diagonal, or the full
         matrix (a blade with a section table: ``BladeEquations.energy_metric``).
     directions : ndarray of str, shape (n,)
+    inflow : InflowCoupling, optional
+        The dynamic inflow state of the P points, stacked
+        (:func:`~hingeless.analyses.stability.inflow_perturbation` with ``point=None``):
+        each point's inflow root last, as ``eigen_analysis`` places it (the same
+        :func:`~hingeless.analyses.stability.root_order` on the eigenvectors' inflow
+        components), its energy fractions those of its structural part.
 
     Returns
     -------
@@ -231,6 +238,9 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         Per point, as :func:`~hingeless.analyses.stability.eigen_analysis` returns them
         (kept and ordered by :func:`~hingeless.analyses.stability.root_order`).
     """
+    if inflow is not None:
+        return _inflow_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
+                                      inflow)
     P, n, _ = mass.shape
     values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness))
     counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
@@ -267,15 +277,46 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     return out
 
 
-def stacked_eigenvalues(mass, damping, stiffness):
+def _inflow_eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow):
+    """:func:`stacked_eigen_analysis` with the dynamic inflow state: one stacked eig of
+    the (2n + 1)-state matrices, then per point what
+    :func:`~hingeless.analyses.stability.eigen_analysis` makes of its eig
+    (:func:`~hingeless.analyses.stability.eigen_parts`: the keep and order on the inflow
+    components, the energy of the structural part)."""
+    P, n, _ = mass.shape
+    values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness, inflow))
+    return [eigen_parts(values[p], vectors[p], n, structural_mass[p], directions, True)
+            for p in range(P)]
+
+
+def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     """Eigenvalues only of P points' state matrices (:func:`numpy.linalg.eigvals` on the
     stack), each kept and ordered by :func:`~hingeless.analyses.stability.root_order`.
+
+    With ``inflow`` (the dynamic inflow state, a stacked
+    :class:`~hingeless.analyses.stability.InflowCoupling`) the order needs the
+    eigenvectors' inflow components, so the stack takes :func:`numpy.linalg.eig`, as
+    :func:`hingeless.analyses.stability._light_analysis` does.
 
     Returns
     -------
     list of ndarray
         Per point, as :func:`hingeless.analyses.stability._light_analysis` gives them.
     """
+    if inflow is not None:
+        values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness,
+                                                               inflow))
+        component = vectors[:, mass.shape[1] * 2, :]
+        counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
+        if np.all(counts == counts[0]):
+            keep, order = root_order(values, component)
+            kept = values[keep].reshape(values.shape[0], int(counts[0]))
+            return list(np.take_along_axis(kept, order, axis=1))
+        out = []
+        for row, part in zip(values, component):  # rare: a pair turned real somewhere
+            keep, order = root_order(row, part)
+            out.append(row[keep][order])
+        return out
     values = np.linalg.eigvals(stacked_state_matrices(mass, damping, stiffness))
     counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
     if np.all(counts == counts[0]):
@@ -407,19 +448,35 @@ class LockstepPath:
         self.newton_iterations += int(its.sum())
         return z, norm, its, ok
 
+    def linearize(self, eqs, z, thetas):
+        """One jet pass of the stacked points ``eqs`` at z (P', n + 1) and their θ, with the
+        inflow perturbation of their option, as
+        :func:`hingeless.analyses.stability._linear_parts` makes it for one point:
+        (Linearization, M, C, K, coupling). Frozen: the plain linearization (coupling
+        None); otherwise the jet pass that also carries the thrust and its derivatives
+        (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`) and
+        :func:`~hingeless.analyses.stability.inflow_perturbation` of all the points at
+        once (quasi-static: M, C, K folded; dynamic: a stacked coupling)."""
+        n = self.size
+        if eqs.options.inflow_dynamics == "frozen":
+            lin = eqs.linearization(z[:, :n], thetas, z[:, n], with_theta=True)
+            return lin, lin.mass, lin.damping, lin.stiffness, None
+        lin, thrust = eqs.thrust_linearization(z[:, :n], thetas, z[:, n], with_theta=True)
+        return (lin,) + inflow_perturbation(eqs, lin, thrust, z[:, n], point=None)
+
     def analyze(self, index, z, theta):
         """Jet linearization, static Jacobians, tangents and stacked eigen-analysis."""
         eqs = self.points(index)
-        n = self.size
         P = z.shape[0]
-        lin = eqs.linearization(z[:, :n], np.full(P, float(theta)), z[:, n], with_theta=True)
-        jac, dtheta = eqs.static_jacobians(lin, z[:, n])
+        lin, mass, damping, stiffness, coupling = self.linearize(
+            eqs, z, np.full(P, float(theta)))
+        jac, dtheta = eqs.static_jacobians(lin, z[:, self.size])
         try:
             tangents = -np.linalg.solve(jac, dtheta[..., None])[..., 0]
         except np.linalg.LinAlgError:
             tangents = [None] * P
-        eig = stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
-                                     eqs.energy_metric, eqs.directions)
+        eig = stacked_eigen_analysis(mass, damping, stiffness, eqs.energy_metric,
+                                     eqs.directions, coupling)
         return jac, tangents, eig
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
@@ -558,23 +615,29 @@ class LockstepPath:
     def linear(self, points, thetas, z, *, vectors):
         """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
         θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
-        fractions) with ``vectors``, and the Linearization)."""
+        fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
+        (M, C, K, coupling) as :func:`hingeless.analyses.stability.linear_analysis` has
+        them: for :func:`~hingeless.analyses.stability.stability_record`)."""
         n = self.size
         eqs = self.points(points)
-        lin = eqs.linearization(z[:, :n], thetas, z[:, n], with_theta=True)
+        lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
         jac, dtheta = eqs.static_jacobians(lin, z[:, n])
         if vectors:
-            eig = stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
-                                         eqs.energy_metric, eqs.directions)
+            eig = stacked_eigen_analysis(mass, damping, stiffness, eqs.energy_metric,
+                                         eqs.directions, coupling)
         else:
-            eig = stacked_eigenvalues(lin.mass, lin.damping, lin.stiffness)
+            eig = stacked_eigenvalues(mass, damping, stiffness, coupling)
+
+        def parts(g):
+            return (mass[g], damping[g], stiffness[g],
+                    None if coupling is None else coupling.point(g))
         try:
             tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
         except np.linalg.LinAlgError:
             from ..analyses.stability import path_tangent
 
             tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
-        return jac, tangents, eig, lin
+        return jac, tangents, eig, parts
 
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
@@ -616,8 +679,8 @@ class LockstepPath:
             return out
         index = np.asarray(points, dtype=np.intp)[good]
         try:
-            jac, tangents, eig, lin = self.linear(index, thetas[good], z[good],
-                                                  vectors=kind != "light")
+            jac, tangents, eig, parts = self.linear(index, thetas[good], z[good],
+                                                    vectors=kind != "light")
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):
@@ -628,9 +691,9 @@ class LockstepPath:
             elif kind == "lock":
                 out[k] = (eq,) + tuple(eig[g]) + (jac[g],)
             else:
-                out[k] = stability_record(
-                    self.single[p], eq, lin.mass[g], lin.damping[g], lin.stiffness[g],
-                    *eig[g], jac[g], tangents[g])
+                mass, damping, stiffness, coupling = parts(g)
+                out[k] = stability_record(self.single[p], eq, mass, damping, stiffness,
+                                          *eig[g], jac[g], tangents[g], coupling)
         return out
 
     def analyses(self, points, equilibria):
@@ -642,11 +705,11 @@ class LockstepPath:
         z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
         thetas = np.array([e.theta for e in equilibria], dtype=float)
         try:
-            jac, tangents, eig, lin = self.linear(index, thetas, z, vectors=True)
+            jac, tangents, eig, parts = self.linear(index, thetas, z, vectors=True)
         except np.linalg.LinAlgError:
             return [None] * len(equilibria)
-        return [stability_record(self.single[p], e, lin.mass[g], lin.damping[g],
-                                 lin.stiffness[g], *eig[g], jac[g], tangents[g])
+        return [stability_record(self.single[p], e, *parts(g)[:3], *eig[g], jac[g],
+                                 tangents[g], parts(g)[3])
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
