@@ -816,9 +816,9 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
 
     Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`,
-    frozen inflow) scan θ and refine their brackets together
-    (:func:`hingeless.studies.lockstep.critical_points`); a point alone in its structure, one
-    with another inflow model, or one that cannot be built, goes through
+    the inflow perturbation ``inflow_dynamics`` included) scan θ and refine their brackets
+    together (:func:`hingeless.studies.lockstep.critical_points`); a point alone in its
+    structure, or one that cannot be built, goes through
     :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
     tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
     are the same.
@@ -844,7 +844,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     records = {}
     groups: dict = {}
     for flat, case in points:
-        if not lockstep or case.options.inflow_dynamics != "frozen":
+        if not lockstep:
             records[flat] = critical_point(case, theta_range, band, min_growth)
             continue
         record = _critical_blank()
@@ -929,9 +929,7 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     groups: dict = {}
     for flat, case in points:
         try:
-            # The lockstep linearization is that of the frozen inflow.
-            equations = (build_equations(case)
-                         if lockstep and case.options.inflow_dynamics == "frozen" else None)
+            equations = build_equations(case) if lockstep else None
         except ParameterError:
             equations = None
         if equations is None:
