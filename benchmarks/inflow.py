@@ -6,9 +6,14 @@ one run, interleaved, best of repeats (the machine is shared: ratios, not second
    frozen one's, and over one bare ``numpy.linalg.eig`` of the frozen state matrix
    (``"dynamic"`` has one more state, 2N·3 + 1).
 2. Eigenvalue sweep records (``sweeps.eigen_points``, 4 grid points x the 0.01 rad path to
-   θ = 0.2): frozen in lockstep (the default), frozen one point at a time, and the
-   responding options (one point at a time: lockstep stacks the frozen linearization only).
-3. Time response: 2 revolutions of ``seed-eq15`` at θ = 0.2 (N = 2, R̄ = 0, compliance,
+   θ = 0.2): each option in lockstep (the default: the 4 points of one option stack) and
+   one point at a time (``lockstep=False``); ms per operating point, over frozen one by
+   one and over frozen in lockstep.
+3. θ_crit map records (``sweeps.critical_points``, 8 grid points over ``lambda_lag`` x
+   ``kappa``, N = 6, range 0 to 0.4): each option in lockstep and one by one; seconds per
+   grid point over frozen in lockstep (the options' searches differ: their analyses per
+   point are reported).
+4. Time response: 2 revolutions of ``seed-eq15`` at θ = 0.2 (N = 2, R̄ = 0, compliance,
    Greenberg; a 10⁻³ R tip-lag disturbance): seconds, right-hand-side residual passes and
    steps of each option over the frozen run's.
 
@@ -76,16 +81,46 @@ def records(repeat, count):
         return [(k, base.replace(lambda_lag=float(lag), inflow_dynamics=option))
                 for k, lag in enumerate(lags)]
 
-    funcs = {"frozen (lockstep)": lambda: sweeps.eigen_points(points("frozen"), thetas)}
+    funcs = {}
     for o in OPTIONS:
+        funcs[o + " (lockstep)"] = lambda o=o: sweeps.eigen_points(points(o), thetas)
         funcs[o + " (one by one)"] = (
             lambda o=o: sweeps.eigen_points(points(o), thetas, lockstep=False))
     times, _ = best(funcs, repeat)
     operating = count * len(sweeps._theta_path(thetas)[0])
     reference = times["frozen (one by one)"]
+    lockstep = times["frozen (lockstep)"]
     return {"operating_points": int(operating),
             "ms_per_point": {k: 1e3 * v / operating for k, v in times.items()},
-            "over_frozen_one_by_one": {k: v / reference for k, v in times.items()}}
+            "over_frozen_one_by_one": {k: v / reference for k, v in times.items()},
+            "over_frozen_lockstep": {k: v / lockstep for k, v in times.items()}}
+
+
+def critical_map(repeat, count):
+    base = h.resolve_case("seed-eq15", modes=6)
+    grid = [(float(lag), float(kappa)) for lag in np.linspace(0.05, 0.2, count // 2)
+            for kappa in (0.001, 0.004)]
+
+    def points(option):
+        return [(k, base.replace(lambda_lag=lag, kappa=kappa, inflow_dynamics=option))
+                for k, (lag, kappa) in enumerate(grid)]
+
+    funcs = {}
+    for o in OPTIONS:
+        funcs[o + " (lockstep)"] = lambda o=o: sweeps.critical_points(points(o), (0.0, 0.4))
+        funcs[o + " (one by one)"] = (
+            lambda o=o: sweeps.critical_points(points(o), (0.0, 0.4), lockstep=False))
+    times, outputs = best(funcs, repeat)
+    lockstep = times["frozen (lockstep)"]
+    return {"grid_points": len(grid),
+            "ms_per_point": {k: 1e3 * v / len(grid) for k, v in times.items()},
+            "over_frozen_lockstep": {k: v / lockstep for k, v in times.items()},
+            "analyses_per_point": {o: float(np.mean([r["evaluations"] for r in
+                                                     outputs[o + " (lockstep)"]]))
+                                   for o in OPTIONS},
+            "crossing": {o: int(np.isfinite([r["theta_crit"] for r in
+                                             outputs[o + " (lockstep)"]]).sum())
+                         for o in OPTIONS}}
 
 
 def response(repeat, duration):
@@ -113,6 +148,7 @@ def main(argv):
     out = {
         "linear_analysis": linear(repeat, 11 if quick else 31),
         "sweep_records": records(repeat, 2 if quick else 4),
+        "critical_map": critical_map(repeat, 4 if quick else 8),
         "time_response": response(1 if quick else 2, 1.0 if quick else 2.0),
     }
     if "--json" in argv:
@@ -128,7 +164,14 @@ def main(argv):
     print(f"sweep records, {sr['operating_points']} operating points:")
     for k, v in sr["ms_per_point"].items():
         print(f"  {k:26s} {v:7.2f} ms per point, {sr['over_frozen_one_by_one'][k]:5.2f} x "
-              "frozen one by one")
+              f"frozen one by one, {sr['over_frozen_lockstep'][k]:5.2f} x frozen in lockstep")
+    cm = out["critical_map"]
+    print(f"θ_crit map records, {cm['grid_points']} grid points, N = 6 (analyses per point "
+          + ", ".join(f"{o} {cm['analyses_per_point'][o]:.1f}" for o in OPTIONS)
+          + "; crossing " + ", ".join(f"{o} {cm['crossing'][o]}" for o in OPTIONS) + "):")
+    for k, v in cm["ms_per_point"].items():
+        print(f"  {k:26s} {v:7.1f} ms per point, {cm['over_frozen_lockstep'][k]:5.2f} x "
+              "frozen in lockstep")
     tr = out["time_response"]
     print(f"time response, {tr['revolutions']:g} rev, N = 2:")
     for o in OPTIONS:
