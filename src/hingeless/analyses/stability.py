@@ -450,7 +450,7 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
         Their options and ``has_aero`` decide (a lockstep stack's are its points').
     lin : Linearization
     thrust : Thrust or None
-        From the same jet pass (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`;
+        From the same jet pass (``BladeEquations.thrust_linearization``;
         None for ``"frozen"``).
     inflow : float or ndarray, shape (P,)
         The equilibrium inflow λ₀ of each point [ΩR].

@@ -1,9 +1,9 @@
 """Lockstep continuation: many grid points carried along one θ path together.
 
 The grid points of a sweep chunk that share the structure of their equations (model, modes,
-torsion, aerodynamic and coupling models, in vacuo or not, the mode basis itself, and the
-kind of blade: uniform, or a section table with the same optional terms) differ only in
-constants, so their equations stack into one
+torsion, aerodynamic and coupling models, in vacuo or not, the mode basis itself, the
+kind of blade: uniform, or a section table with the same optional terms, and the inflow
+perturbation ``inflow_dynamics``) differ only in constants, so their equations stack into one
 :class:`~hingeless.model.equations.BladeEquations` whose constants are per-point columns and
 whose node arrays (a section table's mass, compliances, inertias, offsets, pretwist,
 chord-scaled load constants, the tension) are per-point rows (:func:`stack_equations`).
@@ -15,15 +15,28 @@ Along the common θ path, for all points at once:
 * Newton: chord steps with per-point convergence masks, the exact Jacobian (a jet pass of
   the points concerned) where a step fails to halve the residual or convergence is slow,
   backtracking on the exact direction, the same rules as :func:`hingeless.analyses.equilibrium._newton`;
-* linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point;
-* eigen-analysis: a stacked state matrix and one :func:`numpy.linalg.eig` on the stack,
-  kinetic-energy fractions vectorized (:func:`stacked_eigen_analysis`).
+* linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point; with the
+  responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
+  its derivatives T_q, T_q̇, T_q̈, T_λ
+  (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`), and
+  :func:`hingeless.analyses.stability.inflow_perturbation` builds for all points at once
+  what it builds for one (:meth:`LockstepPath.linearize`): the rank-one folded M, C, K
+  (quasi-static) or the stacked inflow coupling of the (2n + 1)-state matrix (dynamic);
+* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.stability.state_matrix`
+  with a batch axis) and one :func:`numpy.linalg.eig` on the stack, kinetic-energy fractions
+  vectorized (:func:`stacked_eigen_analysis`); with the dynamic inflow state each point's
+  inflow root is put last by :func:`hingeless.analyses.stability.root_order` on the
+  eigenvectors' inflow components and its fractions are made by
+  :func:`hingeless.analyses.stability.eigen_parts`, as for a single point.
 
 A point whose batched Newton fails leaves the batch and goes on alone by the single-point
 continuation (with its step halving) from its own solutions, so failures end a point exactly
 as in :func:`hingeless.studies.sweeps.eigen_point`. The results agree with the single-point pipeline
 to rounding (batched matrix products round differently): relative 1e-10 on eigenvalues,
-measured ~1e-13.
+measured ~1e-13 (frozen) and ~2e-15 (quasi-static, dynamic;
+``tests/test_lockstep_inflow.py``). A chunk's quasi-static or dynamic point costs what a
+frozen one does (1.01 ×, 1.05 × frozen in lockstep in ``benchmarks/inflow.py``; one by one,
+as before this stacking, about 2 ×).
 
 θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
 request generator :func:`hingeless.analyses.stability.critical_steps` (scan, stride, root
@@ -31,8 +44,11 @@ matching, Brent) and then the naming of what it reports
 (:func:`hingeless.analyses.stability.critical_result_steps`); the analyses all unfinished
 points ask for, each at its own θ from its own neighbours, are made at once
 (:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
-``eigvals`` or ``eig``). The search is the single-point one, so θ_crit equals
-:func:`hingeless.analyses.stability.critical_pitch`'s to its refinement tolerance.
+``eigvals`` or ``eig``; with the dynamic inflow state the eigenvalues-only analyses take
+``eig`` too, the inflow components ordering the roots, as
+:func:`hingeless.analyses.stability._light_analysis` does). The search is the single-point
+one, so θ_crit equals :func:`hingeless.analyses.stability.critical_pitch`'s to its
+refinement tolerance.
 """
 
 from __future__ import annotations
@@ -805,7 +821,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     Parameters
     ----------
     equations : sequence of BladeEquations
-        One per point, of one structure (:func:`structure_key`), frozen inflow.
+        One per point, of one structure (:func:`structure_key`: one inflow option).
     start, stop, step, tolerance, band, min_growth, max_stride
         As :func:`hingeless.analyses.stability.critical_pitch` (``max_stride`` None: its
         default).
