@@ -56,8 +56,6 @@ def assert_same(records, reference):
 def test_default_sweep_is_segmented(equations):
     assert lockstep.segment_count(equations, len(THETAS)) == 10
     assert lockstep.segment_count(equations, 5) == 1
-    dynamic = h.build_equations("seed-eq15", inflow_dynamics="dynamic")
-    assert lockstep.segment_count(dynamic, len(THETAS)) == 1
 
 
 @pytest.mark.parametrize("segments", [None, 2, 7, 16])
@@ -130,10 +128,11 @@ def test_a_failing_sweep_fails_where_the_sequential_one_does():
 @pytest.mark.parametrize("settings", [
     dict(model="rigid"), dict(torsion="rigid"), dict(aero="quasi-steady"),
     dict(aero="steady"), dict(coupling_model="compliance", coupling=0.5),
-    dict(lock_number=0.0),
+    dict(lock_number=0.0), dict(inflow_dynamics="quasi-static"),
+    dict(inflow_dynamics="dynamic"),
     dict(modes=3, sections=tapered(**FULL), root_cutout=0.1),
 ], ids=["rigid blade", "rigid torsion", "quasi-steady", "steady", "compliance", "in vacuo",
-        "section table"])
+        "quasi-static inflow", "dynamic inflow", "section table"])
 def test_every_model_option(settings):
     """Every structure the lockstep stacks: the segmented sweep is the sequential one."""
     eqs = h.build_equations("seed-eq15", **settings)
