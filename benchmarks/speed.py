@@ -142,7 +142,7 @@ def critical_map(size=8, repeat=3, alone_points=6):
     32 points in lockstep through ``run_sweep`` (the Dataset included), against a bare
     eig timed interleaved; the analyses per point by kind; the same points one at a time
     (``lockstep=False``) on a few of them."""
-    from hingeless.studies import lockstep
+    from hingeless.analyses import lockstep
 
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}

@@ -1,5 +1,5 @@
 """θ_crit in lockstep (issue 12): many grid points scan θ and refine their brackets
-together (:func:`hingeless.studies.lockstep.critical_points`), with the semantics of the
+together (:func:`hingeless.analyses.lockstep.critical_points`), with the semantics of the
 single-point :func:`hingeless.analyses.stability.critical_pitch`.
 
 The scan, the stride, the root matching and Brent's iterations are the same code for both
@@ -22,7 +22,8 @@ from hingeless.analyses.stability import (
     light_step,
     root_order,
 )
-from hingeless.studies import lockstep, sweeps
+from hingeless.analyses import lockstep
+from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
 

@@ -15,7 +15,7 @@ import pytest
 import hingeless as h
 from hingeless.model.equations import BladeEquations
 from hingeless.errors import ParameterError
-from hingeless.studies.lockstep import stack_equations
+from hingeless.analyses.lockstep import stack_equations
 from hingeless.model.parameters import Blade, Options, apply_settings, builtin_case, load_case
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "seed-eq15-si.toml"

@@ -1,6 +1,6 @@
 """Lockstep with the responding inflow (``inflow_dynamics`` = ``"quasi-static"``,
 ``"dynamic"``): such grid points stack like the frozen ones
-(:mod:`hingeless.studies.lockstep`), their linearization the one jet pass that also carries
+(:mod:`hingeless.analyses.lockstep`), their linearization the one jet pass that also carries
 the thrust and its derivatives, with the inflow perturbation of each point
 (:func:`hingeless.analyses.stability.inflow_perturbation`: M, C, K folded, or the
 (2n + 1)-state matrix with the inflow state).
@@ -29,7 +29,8 @@ from hingeless.analyses.stability import (
     state_matrix,
 )
 from hingeless.model.sections import Sections
-from hingeless.studies import lockstep, sweeps
+from hingeless.analyses import lockstep
+from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
 RESPONDING = ("quasi-static", "dynamic")

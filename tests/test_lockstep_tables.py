@@ -3,7 +3,7 @@ more per point than the uniform one).
 
 Points whose equations share a mode basis (the same object: modes, torsion, root cutout,
 nodes) and a kind of blade (a section table with the same optional terms: offsets, pretwist,
-damping) stack (:func:`hingeless.studies.lockstep.stack_equations`): every per-point node
+damping) stack (:func:`hingeless.analyses.lockstep.stack_equations`): every per-point node
 array (mass, compliances, inertias, chord-scaled load constants, pretwist, offsets, tension)
 is a (P, G) row, the inflow row's constants (P,) vectors. Each point of such a batch must be
 the point analysed alone to the tolerances of the uniform blade's lockstep tests
@@ -23,7 +23,8 @@ from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.stability import critical_pitch, eigen_analysis
 from hingeless.model.equations import BladeEquations
 from hingeless.model.sections import Sections
-from hingeless.studies import lockstep, sweeps
+from hingeless.analyses import lockstep
+from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
 

@@ -343,7 +343,7 @@ def test_sweep_points_with_tables_stack_by_basis():
 
 
 def test_critical_sweep_points_with_tables_stack_by_basis():
-    from hingeless.studies.lockstep import structure_key
+    from hingeless.analyses.lockstep import structure_key
     from hingeless.studies.sweeps import critical_point, critical_points
     base = h.builtin_case("seed-eq15").replace(sections=tapered_sections(), root_cutout=0.1,
                                                modes=3)

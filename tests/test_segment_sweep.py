@@ -20,7 +20,7 @@ import pytest
 import hingeless as h
 from hingeless.analyses.equilibrium import RESIDUAL_TOLERANCE
 from hingeless.analyses.stability import sweep
-from hingeless.studies import lockstep
+from hingeless.analyses import lockstep
 from test_lockstep_tables import FULL, tapered
 
 THETAS = np.linspace(0.0, 0.3, 61)

@@ -4,7 +4,7 @@ points, the Dataset's contents and units, the ``sweep`` command and the plots.
 Every grid point of an eigenvalue sweep is the continuation of
 :func:`hingeless.analyses.stability.sweep` along the same θ path: a chunk of one point is bit for bit
 the single-point pipeline (and :func:`hingeless.analyses.stability.analyze` at that equilibrium); the
-points of a larger chunk go along θ in lockstep (:mod:`hingeless.studies.lockstep`), equal to it to
+points of a larger chunk go along θ in lockstep (:mod:`hingeless.analyses.lockstep`), equal to it to
 rounding (1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a
 grid point is
 :func:`hingeless.analyses.stability.critical_pitch` of that point's case, exactly.

@@ -207,7 +207,7 @@ class InflowCoupling:
     Notes
     -----
     The coupling of P points at once (``inflow_coupling(..., point=None)``, the lockstep
-    of :mod:`hingeless.studies.lockstep`) has a leading axis P on every field but
+    of :mod:`hingeless.analyses.lockstep`) has a leading axis P on every field but
     ``apparent_mass``: ``column`` and the thrust derivatives (P, n), ``stiffness`` (P,);
     :func:`quasi_static_matrices` and :func:`state_matrix` take it with stacked M, C, K
     (:meth:`point` gives one point's).
@@ -337,7 +337,7 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
 def eigen_parts(values, vectors, n, structural_mass, directions, inflow_state=False):
     """What :func:`eigen_analysis` makes of the eigenvalues and eigenvectors of one state
     matrix (the lockstep's stacked ``eig`` gives them for many,
-    :func:`hingeless.studies.lockstep.stacked_eigen_analysis`).
+    :func:`hingeless.analyses.lockstep.stacked_eigen_analysis`).
 
     Parameters
     ----------
@@ -460,7 +460,7 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
         The equilibrium inflow λ₀ of each point [ΩR].
     point : int or None
         The point; None: all P points at once (M, C, K (P, n, n), a stacked
-        :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.studies.lockstep`).
+        :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.analyses.lockstep`).
 
     Returns
     -------
@@ -667,7 +667,7 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     exact static Jacobian of the last linearization, so a point costs about one
     linearization, one eigen-analysis and a few residual evaluations. A long sweep is cut
     into segments carried in lockstep, each segment checked to continue the one before it
-    (:func:`hingeless.studies.lockstep.segment_sweep`): the same records to Newton's
+    (:func:`hingeless.analyses.lockstep.segment_sweep`): the same records to Newton's
     tolerance, at a fraction of the cost.
 
     Parameters
@@ -681,7 +681,7 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
         Up to three solved neighbours, oldest first (instead of ``start``).
     segments : int, optional
         Segments to cut the sweep into (1: point after point); by default about one per
-        six points (:func:`hingeless.studies.lockstep.segment_count`).
+        six points (:func:`hingeless.analyses.lockstep.segment_count`).
 
     Returns
     -------
@@ -692,9 +692,8 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
         history = [] if start is None else [start]
     history = list(history)[-3:]
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
-    # The lockstep machinery sits in hingeless.studies for its grid sweeps; imported here
-    # lazily, as it imports this module.
-    from ..studies.lockstep import segment_count, segment_sweep
+    # The batched analyses import this module: imported when called.
+    from .lockstep import segment_count, segment_sweep
 
     if segments is None:
         segments = segment_count(equations, len(thetas))
@@ -767,7 +766,7 @@ def _vacuum_names_steps(equations, equilibrium, eigenvalues, modes, fractions):
 def answer_step(request):
     """The single-point answer to an analysis request of the naming and θ_crit
     generators (a batch of them is answered together by
-    :func:`hingeless.studies.lockstep.answer_steps`).
+    :func:`hingeless.analyses.lockstep.answer_steps`).
 
     Requests are tuples:
 
@@ -1620,7 +1619,7 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     Notes
     -----
     The scan and the refinement are :func:`critical_steps` driven by :func:`light_step`
-    one point at a time; :func:`hingeless.studies.lockstep.critical_points` drives many
+    one point at a time; :func:`hingeless.analyses.lockstep.critical_points` drives many
     points' :func:`critical_steps` together with batched steps instead.
     """
     band, min_growth = check_critical(start, stop, band, min_growth, max_stride)

@@ -742,7 +742,7 @@ class BladeEquations:
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
         q = np.asarray(q)
         pitch_75 = theta + (q[..., 2 * self.nb:] @ self.basis.twist_75 if self.nt else 0.0)
-        # Per-point vectors (P,) in a lockstep stack (hingeless.studies.lockstep).
+        # Per-point vectors (P,) in a lockstep stack (hingeless.analyses.lockstep).
         if np.any(self.twist_equivalent != 0.0):
             pitch_75 = pitch_75 + self.twist_equivalent
         if np.any(self.inflow_factor != 0.5):
@@ -797,7 +797,7 @@ class BladeEquations:
         if not self.has_aero:
             return 0.0
         lift = self.aero.lift_factor if self._lift_reference is None else self._lift_reference
-        if np.ndim(lift) == 2:  # a lockstep stack's (P, 1) column (hingeless.studies.lockstep)
+        if np.ndim(lift) == 2:  # a lockstep stack's (P, 1) column (hingeless.analyses.lockstep)
             lift = lift[:, 0]
         return 3.0 * self.solidity * self.lift_slope / (6.0 * lift)
 

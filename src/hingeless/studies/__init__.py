@@ -1,2 +1,2 @@
-"""Studies at scale: parameter sweeps and stability maps, lockstep batches of operating
-points, the resumable store and the dask scheduler."""
+"""Studies at scale: parameter sweeps and stability maps (their grid points batched by
+:mod:`hingeless.analyses.lockstep`), the resumable store and the dask scheduler."""

@@ -8,7 +8,7 @@ either
   θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.analyses.tracking`), or
 * the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`'s
-  search, the points of a chunk in lockstep (:func:`hingeless.studies.lockstep.critical_points`).
+  search, the points of a chunk in lockstep (:func:`hingeless.analyses.lockstep.critical_points`).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -456,13 +456,13 @@ class SweepSpec:
 
 LOCKSTEP_CHUNK = 32
 """Grid points per chunk of a large sweep: carried along θ (eigenvalue sweeps) or through
-their θ_crit scans (critical sweeps) in lockstep (:mod:`hingeless.studies.lockstep`);
+their θ_crit scans (critical sweeps) in lockstep (:mod:`hingeless.analyses.lockstep`);
 above ~32 the batched arrays fall out of cache."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
     """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` points in lockstep (θ_crit scans
-    as eigenvalue sweeps, :mod:`hingeless.studies.lockstep`) and at least ~4 chunks."""
+    as eigenvalue sweeps, :mod:`hingeless.analyses.lockstep`) and at least ~4 chunks."""
     return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
 
 
@@ -815,9 +815,9 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
                     lockstep: bool = True) -> list:
     """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
 
-    Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`,
+    Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`,
     the inflow perturbation ``inflow_dynamics`` included) scan θ and refine their brackets
-    together (:func:`hingeless.studies.lockstep.critical_points`); a point alone in its
+    together (:func:`hingeless.analyses.lockstep.critical_points`); a point alone in its
     structure, or one that cannot be built, goes through
     :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
     tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
@@ -839,7 +839,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     list of dict
         The records, in the order of ``points``, with ``"point"`` set.
     """
-    from . import lockstep as _lockstep
+    from ..analyses import lockstep as _lockstep
 
     records = {}
     groups: dict = {}
@@ -902,8 +902,8 @@ def _per_nominal_rev(record: dict, speed: float) -> None:
 def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     """:func:`eigen_point` of several cases, carried along the θ path in lockstep.
 
-    Points whose equations share a structure (:func:`hingeless.studies.lockstep.structure_key`)
-    are continued together (:class:`hingeless.studies.lockstep.LockstepPath`); a point alone in
+    Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`)
+    are continued together (:class:`hingeless.analyses.lockstep.LockstepPath`); a point alone in
     its structure, or one that cannot be built, goes through :func:`eigen_point`. The
     results equal :func:`eigen_point`'s to rounding (batched matrix products round
     differently; eigenvalues within 1e-10 relative).
@@ -922,7 +922,7 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
     list of dict
         The records, in the order of ``points``, with ``"point"`` set.
     """
-    from .lockstep import LockstepPath, structure_key
+    from ..analyses.lockstep import LockstepPath, structure_key
 
     thetas = [float(t) for t in thetas]
     records = {}

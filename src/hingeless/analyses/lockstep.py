@@ -1,4 +1,4 @@
-"""Lockstep continuation: many grid points carried along one θ path together.
+"""Lockstep continuation: many operating points carried along θ together.
 
 The grid points of a sweep chunk that share the structure of their equations (model, modes,
 torsion, aerodynamic and coupling models, in vacuo or not, the mode basis itself, the
@@ -49,6 +49,11 @@ points ask for, each at its own θ from its own neighbours, are made at once
 :func:`hingeless.analyses.stability._light_analysis` does). The search is the single-point
 one, so θ_crit equals :func:`hingeless.analyses.stability.critical_pitch`'s to its
 refinement tolerance.
+
+One case's θ sweep (:func:`segment_sweep`, the default of
+:func:`hingeless.analyses.stability.sweep`): its path cut into segments, the segments are
+the points of one stack, each continued along its own θ, and each seam checked to continue
+the branch of the segment before it.
 """
 
 from __future__ import annotations
@@ -59,14 +64,14 @@ import dataclasses
 import numpy as np
 
 from ..model.equations import DIRECTIONS, BladeEquations
-from ..analyses.equilibrium import (
+from .equilibrium import (
     MAX_ITERATIONS,
     RESIDUAL_TOLERANCE,
     STEP_TOLERANCE,
     Equilibrium,
     predict,
 )
-from ..analyses.stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
+from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
                                   state_matrix)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
@@ -151,7 +156,7 @@ def _check_shared(equations) -> None:
                 continue
             if not _same(value, other[name]):
                 raise ValueError(f"internal: {name!r} differs between points of one "
-                                 "structure and is not stacked (hingeless.studies.lockstep)")
+                                 "structure and is not stacked (hingeless.analyses.lockstep)")
 
 
 def _field(values):
@@ -598,7 +603,7 @@ class LockstepPath:
         """Newton's start of point p at θ from its solved neighbours, as
         :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
         Jacobian None (exact at z) from the undeformed blade."""
-        from ..analyses.stability import predict_jacobian
+        from .stability import predict_jacobian
 
         n = self.size
         if not history:
@@ -650,7 +655,7 @@ class LockstepPath:
         try:
             tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
         except np.linalg.LinAlgError:
-            from ..analyses.stability import path_tangent
+            from .stability import path_tangent
 
             tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
         return jac, tangents, eig, parts
@@ -676,7 +681,7 @@ class LockstepPath:
             Per point; None where the batched Newton failed (the caller takes the
             single-point step, with its step halving).
         """
-        from ..analyses.stability import LIGHT_JACOBIAN_ORDER
+        from .stability import LIGHT_JACOBIAN_ORDER
 
         return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
                                             for p, t, h in zip(points, thetas, histories)],
@@ -684,7 +689,7 @@ class LockstepPath:
 
     def _steps(self, points, thetas, starts, kind):
         """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
-        from ..analyses.stability import stability_record
+        from .stability import stability_record
 
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
@@ -715,7 +720,7 @@ class LockstepPath:
     def analyses(self, points, equilibria):
         """:func:`hingeless.analyses.stability.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
-        from ..analyses.stability import stability_record
+        from .stability import stability_record
 
         index = np.asarray(points, dtype=np.intp)
         z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
@@ -762,7 +767,7 @@ def answer_steps(requests, runner_of) -> list:
             continue
         runner, points = runner_of([requests[k][1] for k in members])
         if kind in ("light", "step"):
-            from ..analyses.stability import LIGHT_JACOBIAN_ORDER
+            from .stability import LIGHT_JACOBIAN_ORDER
 
             order = LIGHT_JACOBIAN_ORDER if kind == "light" else 1
             starts = [runner._start(p, requests[k][2], requests[k][3], order)
@@ -839,7 +844,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Per point, its :class:`~hingeless.analyses.stability.CriticalPitch` or the
         exception (one of ``failures``) that ended it.
     """
-    from ..analyses import stability
+    from . import stability
 
     max_stride = stability.MAX_STRIDE if max_stride is None else max_stride
     band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride)
@@ -865,7 +870,7 @@ def _lockstep(runners, steps, failures) -> list:
     requests of all unfinished ones are answered by :func:`answer_steps` (the single-point
     :func:`hingeless.analyses.stability.answer_step` where the batch cannot). Returns each
     generator's return value, or the exception (one of ``failures``) that ended it."""
-    from ..analyses import stability
+    from . import stability
 
     results = [None] * len(steps)
     pending = {}
@@ -914,7 +919,7 @@ def rotating_frequencies(blades, modes: int) -> list:
     """
     from dataclasses import replace
 
-    from ..analyses.stability import lowest_block_mode
+    from .stability import lowest_block_mode
     from ..model.parameters import Options
 
     options = Options(modes=modes, torsion="rigid")
@@ -987,8 +992,8 @@ def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int =
     list of Stability
         One per pitch, as the sequential sweep returns them.
     """
-    from ..analyses.stability import analyze, continue_equilibrium
-    from ..analyses.stability import sweep as sequential
+    from .stability import analyze, continue_equilibrium
+    from .stability import sweep as sequential
 
     thetas = [float(t) for t in thetas]
     bounds = np.linspace(0, len(thetas), segments + 1).round().astype(int)
