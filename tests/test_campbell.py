@@ -314,3 +314,33 @@ def test_cli_plot_path_is_checked_before_computing(tmp_path, monkeypatch):
     assert result.exit_code == 2
     assert result.stderr.strip().startswith("hingeless: error: --plot")
     assert result.stderr.count("\n") == 1
+
+
+FOOTNOTE = "? reached by a tracking step of confidence below"
+
+
+def test_cli_footnote_only_when_a_value_is_marked(monkeypatch):
+    """The footnote explaining ``?`` is printed when, and only when, some shown value (or
+    crossing) carries the mark."""
+    import dataclasses
+
+    import hingeless.interfaces.cli_campbell as cli_campbell
+
+    plain = _run("--set", "modes=2", "--speed", "0:1:3")
+    assert plain.exit_code == 0, plain.stderr
+    assert "?" not in plain.stdout and FOOTNOTE not in plain.stdout
+
+    computed = cli_campbell.campbell
+
+    def one_low_step(*args, **kwargs):
+        result = computed(*args, **kwargs)
+        confidence = result.confidence.copy()
+        confidence[1, 0] = 0.1  # the first branch at the second speed
+        return dataclasses.replace(result, confidence=confidence)
+
+    monkeypatch.setattr(cli_campbell, "campbell", one_low_step)
+    marked = _run("--set", "modes=2", "--speed", "0:1:3")
+    assert marked.exit_code == 0, marked.stderr
+    rows = [line for line in marked.stdout.splitlines() if line.strip().startswith("0.5000")]
+    assert len(rows) == 1 and rows[0].split()[1].endswith("?")
+    assert marked.stdout.count(FOOTNOTE) == 1
