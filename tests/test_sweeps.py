@@ -426,6 +426,45 @@ def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
         maps.branch_plot(rigid_map)
 
 
+def test_critical_map_notes_what_blank_cells_mean(rigid_map):
+    """The caption under the map says a blank cell is stable over the θ range searched
+    (naming it), and, only when a point failed, that the red X is a failed point."""
+    import matplotlib.pyplot as plt
+
+    from hingeless.studies import maps
+
+    start, stop = rigid_map.attrs["theta_range"]
+    assert (start, stop) == (0.0, 0.6)
+    for markers in (True, False):
+        drawn = maps.critical_map(rigid_map, markers=markers)
+        texts = [t.get_text() for t in drawn["note"].axes.texts]
+        assert drawn["note"].get_text() in texts
+        assert drawn["note"].get_text() == (
+            "blank: stable over the whole range searched, θ = 0–0.6 rad"
+            " (no crossing up to 0.6 rad)")
+        assert not any("failed" in t for t in texts)
+        plt.close("all")
+    broken = rigid_map.copy(deep=True)
+    first = {"lag_frequency": 0, "coupling": 0}
+    broken["failed"][first] = True
+    broken["theta_crit"][first] = np.nan
+    drawn = maps.critical_map(broken, markers=False)
+    lines = drawn["note"].get_text().splitlines()
+    assert lines[0].startswith("blank: stable over the whole range searched, θ = 0–0.6 rad")
+    assert lines[1].startswith("red X: failed")
+    assert [m.get_label() for m in drawn["markers"]] == ["failed"]
+    assert len(drawn["markers"][0].get_xdata()) == 1
+    # Every point crosses: no blank cell, no caption.
+    crossing = rigid_map.sel(lag_frequency=[1.4, 1.5])
+    assert np.isfinite(crossing.theta_crit).all()
+    assert maps.blank_cells_note(crossing) == ""
+    assert maps.critical_map(crossing)["note"] is None
+    filtered = rigid_map.assign_attrs(band="2:10", min_growth=1e-3)
+    assert "stable in the roots counted (frequency band 2:10 per rev, Re s > 0.001 per rev)" \
+        in maps.blank_cells_note(filtered)
+    plt.close("all")
+
+
 def test_stability_map_and_branch_plot():
     import matplotlib.pyplot as plt
 

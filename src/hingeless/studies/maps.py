@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import ParameterError
 
 __all__ = ["critical_map", "boundary_curves", "classical_plot", "stability_map",
-           "branch_plot", "MODE_MARKERS", "START_MARKER"]
+           "branch_plot", "blank_cells_note", "MODE_MARKERS", "START_MARKER"]
 
 MODE_MARKERS = {"flap": "o", "lag": "s", "torsion": "^"}
 """Marker of each unstable-mode label."""
@@ -113,14 +113,17 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
         ``x`` where no root crosses in the range); points already unstable at the start
         of the range (θ_crit = start) get a red :data:`START_MARKER` on top. Default: when
         the grid has at most 900 points; otherwise the regions of each mode are outlined
-        and named, and the points unstable at the start are still marked.
+        and named, and the points unstable at the start are still marked. Failed points
+        get a red ``X`` either way.
 
     Returns
     -------
     dict
         ``"mesh"`` (QuadMesh), ``"colorbar"``, ``"markers"`` (a Line2D per mode, and for
         the points without a crossing), ``"boundaries"`` (ContourSet between mode regions,
-        or None) and ``"labels"`` (the region names drawn, Text).
+        or None), ``"labels"`` (the region names drawn, Text) and ``"note"`` (the caption
+        under the x label, :func:`blank_cells_note`: a blank cell is stable over the whole
+        θ range searched; a failed point is blank too, with a red ``X``).
     """
     _need(ds, "critical")
     dims = _grid_dims(ds)
@@ -155,10 +158,6 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
             (line,) = ax.plot(gx[none], gy[none], "x", color="0.4", linestyle="none",
                               label="no crossing in the range")
             drawn.append(line)
-        if failed.any():
-            (line,) = ax.plot(gx[failed], gy[failed], "X", color="red", linestyle="none",
-                              label="failed")
-            drawn.append(line)
         if drawn:
             ax.legend(fontsize=7, loc="best", framealpha=0.6)
     else:
@@ -173,17 +172,64 @@ def critical_map(ds, x=None, y=None, *, ax=None, degrees=False, cmap="viridis",
             texts.append(ax.text(np.median(xv[cols]), np.median(yv[rows]), f"{mode} unstable",
                                  ha="center", va="center", color="white", fontsize=9,
                                  bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0}))
+    if failed.any():  # marked in both styles: a failed point is blank too, but not stable
+        (line,) = ax.plot(gx[failed], gy[failed], "X", color="red", linestyle="none",
+                          label="failed")
+        drawn.append(line)
     if at_start.any():
         (line,) = ax.plot(gx[at_start], gy[at_start], START_MARKER, color="red",
                           linestyle="none", markersize=5,
                           label="unstable at the start of the range")
         drawn.append(line)
+    if failed.any() or at_start.any():
         ax.legend(fontsize=7, loc="best", framealpha=0.6)
     ax.set_xlabel(_axis_label(sub, x))
     ax.set_ylabel(_axis_label(sub, y))
     ax.set_title("critical pitch θ_crit and the mode that becomes unstable", fontsize=9)
+    # The caption, under the x label (off the data): what a blank cell means.
+    caption = blank_cells_note(sub)
+    note = None if not caption else ax.annotate(
+        caption, xy=(0.5, 0.0), xycoords=ax.xaxis.label, xytext=(0.0, -4.0),
+        textcoords="offset points", ha="center", va="top", fontsize=7, color="0.25")
     return {"mesh": mesh, "colorbar": colorbar, "markers": drawn, "boundaries": boundaries,
-            "labels": texts}
+            "labels": texts, "note": note}
+
+
+def blank_cells_note(ds) -> str:
+    """The caption of :func:`critical_map`: what its blank cells (and red X) mean.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A critical sweep (its ``theta_range``, ``band`` and ``min_growth`` attributes).
+
+    Returns
+    -------
+    str
+        E.g. ``"blank: stable over the whole range searched, θ = 0–0.6 rad (no crossing up
+        to 0.6 rad)"``, with a second line ``"red X: failed (did not converge; blank, but
+        not known to be stable)"`` when a point failed; ``""`` when no cell is blank.
+    """
+    failed = ds.failed.values.astype(bool) if "failed" in ds else np.zeros(
+        ds.theta_crit.shape, dtype=bool)
+    stable = ~np.isfinite(ds.theta_crit.values) & ~failed
+    parts = []
+    if stable.any():
+        start, stop = (float(v) for v in ds.attrs.get("theta_range", (math.nan, math.nan)))
+        band = ds.attrs.get("band", "all")
+        growth = float(ds.attrs.get("min_growth", 0.0))
+        counted = []
+        if band not in ("all", None, ""):
+            counted.append(f"frequency band {band} per rev")
+        if growth > 0:
+            counted.append(f"Re s > {growth:g} per rev")
+        what = "stable" if not counted else (
+            f"stable in the roots counted ({', '.join(counted)})")
+        parts.append(f"blank: {what} over the whole range searched, θ = {start:g}–{stop:g}"
+                     f" rad (no crossing up to {stop:g} rad)")
+    if failed.any():
+        parts.append("red X: failed (did not converge; blank, but not known to be stable)")
+    return "\n".join(parts)
 
 
 def _squeeze_to(ds, keep):
