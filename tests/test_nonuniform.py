@@ -17,7 +17,7 @@ import pytest
 import scipy.linalg
 
 import hingeless as h
-from hingeless.errors import ParameterError
+from hingeless.errors import CaseFileError, ParameterError
 from hingeless.model.equations import BladeEquations
 from hingeless.model.parameters import Blade, Options, load_case
 from hingeless.model.sections import Sections, weighted_mean
@@ -387,3 +387,74 @@ def test_energy_fractions_use_the_full_structural_mass():
                            b.weights @ (mass * np.abs(w) ** 2),
                            b.weights @ (polar * np.abs(phi) ** 2)])
         np.testing.assert_allclose(result.fractions[k], shares / shares.sum(), atol=1e-10)
+
+
+# ------------------------------------------------- a nondimensional table as a CSV file
+
+
+def _offset_sections():
+    """A three-station table with every optional column nonzero somewhere."""
+    km = np.array([1.3, 1.0, 0.8])
+    k1 = np.array([0.3, 0.2, 0.1])
+    return Sections(r=(0.1, 0.55, 1.0), mass=(1.7, 1.1, 0.5),
+                    flap_stiffness=(3.0, 1.3, 0.4), lag_stiffness=(2.5, 1.2, 0.5),
+                    torsion_stiffness=(2.0, 1.1, 0.7), chord=(1.2, 1.0, 0.8),
+                    mass_radius=tuple(km), mass_radius_flap=tuple(k1),
+                    mass_radius_lag=tuple(np.sqrt(km**2 - k1**2)),
+                    tension_radius=(1.2, 1.0, 0.9), twist=(0.05, 0.0, -0.08),
+                    cg_offset=(0.0, 0.001, 0.002), aero_offset=(0.0, -0.001, 0.0))
+
+
+_HEAD = 'name = "tabled"\nbase = "seed-eq15"\nroot_cutout = 0.1\nmodes = 3\n'
+
+
+def _write_csv(path, columns):
+    names = list(columns)
+    rows = [",".join(names)] + [",".join(repr(float(columns[n][k])) for n in names)
+                                for k in range(len(columns["r"]))]
+    path.write_text("# a nondimensional section table\n" + "\n".join(rows) + "\n")
+
+
+def test_nondimensional_csv_table_is_the_inline_table(tmp_path):
+    """A nondimensional case file's ``sections = "FILE.csv"`` (relative to the case file's
+    folder) gives the same blade as the inline ``[sections]`` table, hence the same M, C, K."""
+    table = _offset_sections().to_dict()
+    inline = tmp_path / "inline.toml"
+    inline.write_text(_HEAD + "\n[sections]\n" + "".join(
+        f"{k} = {[float(v) for v in values]!r}\n" for k, values in table.items()))
+    folder = tmp_path / "cases"
+    (folder / "tables").mkdir(parents=True)
+    _write_csv(folder / "tables" / "blade.csv", table)
+    tabled = folder / "tabled.toml"
+    tabled.write_text(_HEAD + 'sections = "tables/blade.csv"\n')
+    a, b = load_case(inline), load_case(tabled)
+    assert b.blade.sections is not None
+    assert a.blade == b.blade and a.options == b.options
+    q = np.full(BladeEquations(a.blade, a.options).size, 1e-3)
+    for left, right in zip(BladeEquations(a.blade, a.options).linearize(q, 0.2, 0.05),
+                           BladeEquations(b.blade, b.options).linearize(q, 0.2, 0.05)):
+        np.testing.assert_allclose(right, left, rtol=0, atol=1e-13 * np.abs(left).max())
+
+
+@pytest.mark.parametrize("edit, error, words", [
+    (lambda t: t.replace("mass_radius_lag", "mass_radius_lagg", 1), ParameterError,
+     ["unknown column 'mass_radius_lagg'", "columns are"]),
+    (lambda t: t.replace(",0.5,", ",abc,", 1), CaseFileError,
+     ["row 4, column 'mass': not a number: 'abc'"]),
+    (lambda t: t.replace(",0.5,", ",-0.5,", 1), ParameterError,
+     ["mass at station 3 must be > 0"]),
+    (lambda t: t + "1.5,2\n", CaseFileError, ["row 5 has 2 values, the header 13"]),
+])
+def test_malformed_nondimensional_csv_is_a_one_line_error(tmp_path, edit, error, words):
+    table = _offset_sections().to_dict()
+    csv_path = tmp_path / "blade.csv"
+    _write_csv(csv_path, table)
+    csv_path.write_text(edit(csv_path.read_text()))
+    case_path = tmp_path / "tabled.toml"
+    case_path.write_text(_HEAD + 'sections = "blade.csv"\n')
+    with pytest.raises(error) as info:
+        load_case(case_path)
+    message = str(info.value)
+    assert message.startswith(str(csv_path)) and "\n" not in message
+    for word in words:
+        assert word in message

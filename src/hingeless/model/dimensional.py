@@ -30,7 +30,8 @@ from hingeless.errors import CaseFileError, ParameterError
 
 from .sections import GYRATION_TOLERANCE, check_mass_radii
 
-__all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade"]
+__all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade",
+           "read_section_csv", "section_csv_path"]
 
 #: Columns of a section table: name → (unit, required, plausible range).
 SECTION_COLUMNS: dict[str, tuple[str, bool, tuple[float, float]]] = {
@@ -129,7 +130,37 @@ def _number(where: str, value: Any, unit: str, bounds: tuple[float, float]) -> f
     return value
 
 
-def _read_csv(path: Path) -> dict[str, list]:
+def section_csv_path(name: str, case_file: Path) -> Path:
+    """The path of a section table's CSV file, ``name`` as a case file gives it
+    (``sections = "FILE.csv"``): relative names are relative to the case file's folder."""
+    csv_path = Path(name)
+    return csv_path if csv_path.is_absolute() else case_file.parent / csv_path
+
+
+def read_section_csv(path: Path) -> dict[str, list[float]]:
+    """The columns of a section table's CSV file, by the names of its header row.
+
+    The file has a header row of column names, then one row of numbers per station; blank
+    rows and rows whose first cell starts with ``#`` are skipped. The columns are those of
+    the inline ``[sections]`` table (in SI units for a dimensional case file, as ratios for a
+    nondimensional one); they are checked by the caller, as an inline table's are.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The CSV file.
+
+    Returns
+    -------
+    dict
+        Column name → list of values, one per station.
+
+    Raises
+    ------
+    hingeless.errors.CaseFileError
+        If the file cannot be read, has fewer than 2 stations, a row of the wrong length or
+        a cell that is not a number; the message names the file, the row and the column.
+    """
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:
             rows = list(csv.reader(handle))
@@ -255,10 +286,8 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
 
     csv_name = sections if isinstance(sections, str) else None
     if isinstance(sections, str):
-        csv_path = Path(sections)
-        if not csv_path.is_absolute():
-            csv_path = path.parent / csv_path
-        table, where = _read_csv(csv_path), str(csv_path)
+        csv_path = section_csv_path(sections, path)
+        table, where = read_section_csv(csv_path), str(csv_path)
     elif isinstance(sections, dict):
         table, where = sections, f"{source}: [sections]"
     else:

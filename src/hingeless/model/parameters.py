@@ -37,7 +37,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from hingeless.model.dimensional import Rotor, read_dimensional_blade
+from hingeless.model.dimensional import (
+    Rotor,
+    read_dimensional_blade,
+    read_section_csv,
+    section_csv_path,
+)
 from hingeless.model.sections import Sections
 from hingeless.errors import CaseFileError, ParameterError
 
@@ -694,7 +699,10 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
     the Blade and Options field names), an optional ``base = "<built-in case>"`` to start
     from (the defaults otherwise), and an optional ``[sweep]`` table that is returned as
     read, for the sweep feature to interpret. The case is named by ``name``, or else by
-    the file's stem.
+    the file's stem. A nonuniform blade is a ``[sections]`` table of ratios
+    (:class:`~hingeless.model.sections.Sections`' columns) or ``sections = "FILE.csv"``
+    with the same columns (relative to the file's folder), checked by the same rules; with
+    a ``[rotor]`` table the sections are in SI units (:mod:`hingeless.model.dimensional`).
 
     Parameters
     ----------
@@ -712,9 +720,11 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
     ------
     hingeless.errors.CaseFileError
         If the file cannot be read, is not valid TOML, has an unknown key or table, or
-        ``base`` is not a built-in case name. The message names the file.
+        ``base`` is not a built-in case name, or a section table's CSV file cannot be read
+        or has a cell that is not a number. The message names the file.
     hingeless.errors.ParameterError
-        If a value is invalid; the message starts with the file name.
+        If a value is invalid; the message starts with the file name (the CSV file's for a
+        column of a nondimensional table read from one).
     """
     path = Path(path)
     try:
@@ -757,10 +767,11 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
             if not isinstance(value, dict):
                 raise CaseFileError(f"{path}: 'sweep' must be a table [sweep], got {_show(value)}")
         elif key == "sections" and rotor is None:
-            if not isinstance(value, dict):
+            if not isinstance(value, (dict, str)):
                 raise CaseFileError(
                     f"{path}: a nondimensional 'sections' must be a table [sections] of "
-                    "ratios to the reference values (a CSV file needs a [rotor] table)")
+                    "ratios to the reference values or the name of a CSV file with the same"
+                    f" columns (sections = \"FILE.csv\"), got {_show(value)}")
         elif isinstance(value, dict):
             raise CaseFileError(
                 f"{path}: unknown table [{key}]; the tables allowed are [sweep], and "
@@ -777,10 +788,18 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         raise CaseFileError(
             f"{path}: base must be one of {_builtin_names()}, got {_show(base_name)}"
         )
+    csv_path = None
+    if rotor is None and isinstance(data.get("sections"), str):
+        # The CSV holds the inline table's columns; the Blade checks them as it checks those.
+        csv_path = section_csv_path(data["sections"], path)
+        data["sections"] = read_section_csv(csv_path)
     try:
         case = Case.from_mapping(data, name=path.stem or "custom", base=base_name)
     except ParameterError as exc:
-        raise ParameterError(f"{path}: {exc}") from None
+        message = str(exc)
+        if csv_path is not None and message.startswith("sections: "):
+            raise ParameterError(f"{csv_path}: {message[len('sections: '):]}") from None
+        raise ParameterError(f"{path}: {message}") from None
     if rotor is not None:
         case = dataclasses.replace(case, rotor=rotor)
     return case, sweep
