@@ -344,3 +344,20 @@ def test_cli_footnote_only_when_a_value_is_marked(monkeypatch):
     rows = [line for line in marked.stdout.splitlines() if line.strip().startswith("0.5000")]
     assert len(rows) == 1 and rows[0].split()[1].endswith("?")
     assert marked.stdout.count(FOOTNOTE) == 1
+
+
+@pytest.mark.parametrize("speed, words", [
+    ("1e-200", ["rotor speed ratio 1e-200 is too small", "overflows"]),
+    ("0:1e-200:3", ["rotor speed ratio 5e-201 is too small"]),
+    ("1e-05", ["rotor speed ratio 1e-05 is too small for this blade", "lambda_flap"]),
+])
+def test_cli_too_slow_a_speed_is_one_line(speed, words):
+    """A speed whose 1/s² overflows printed a numpy RuntimeWarning and "stiffness factor
+    must be ..."; one that scales Λ1 out of range named lambda_flap only. Both name the
+    speed ratio now, on one line, exit 2."""
+    result = _run("--set", "modes=2", "--speed", speed)
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: rotor speed ratio")
+    for word in words:
+        assert word in lines[0]

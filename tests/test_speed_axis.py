@@ -96,3 +96,25 @@ def test_command_line_speed_axis(tmp_path):
                                  "--out", str(tmp_path / "bad.nc")])
     assert result.exit_code == 2
     assert "rotor_speed" in result.output and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("critical", [False, True])
+@pytest.mark.parametrize("speed, words", [
+    ("1e-200", ["rotor speed ratio 1e-200 is too small", "overflows"]),
+    ("1e-05", ["rotor speed ratio 1e-05 is too small for this blade", "lambda_flap"]),
+])
+def test_command_line_too_slow_a_speed_is_one_line(tmp_path, critical, speed, words):
+    """A speed so small that 1/s² overflows (it was a ZeroDivisionError traceback in
+    ``sweep --critical``) or scales a stiffness out of range: one line naming the speed,
+    exit 2, refused before any point is solved (no partial sweep left behind)."""
+    out = tmp_path / "slow.nc"
+    result = runner.invoke(app, ["sweep", *(["--critical"] if critical else []),
+                                 "--grid", f"rotor_speed={speed},1", "--grid",
+                                 "lambda_lag=0.1,0.2", "--set", "modes=2", "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert result.stdout == "" and "Traceback" not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: rotor speed ratio")
+    for word in words:
+        assert word in lines[0]
+    assert list(tmp_path.iterdir()) == []

@@ -117,10 +117,27 @@ def at_speed(case: Case, speed: float) -> Case:
     -------
     Case
         :func:`scaled_case` with the factor 1/s².
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``speed`` is not a finite number > 0, or is so small that a scaled stiffness
+        leaves its allowed range; the message names the speed ratio.
     """
+    speed = float(speed)
     if not (math.isfinite(speed) and speed > 0):
         raise ParameterError(f"rotor speed ratio must be a finite number > 0, got {speed:g}")
-    return scaled_case(case, 1.0 / (speed * speed))
+    square = speed * speed
+    factor = 1.0 / square if square > 0.0 else math.inf
+    if not math.isfinite(factor):
+        raise ParameterError(f"rotor speed ratio {speed:g} is too small: the stiffnesses "
+                             "scale as 1/s², which overflows (s = 0, the blade at rest, is "
+                             "solved exactly by the Campbell diagram)")
+    try:
+        return scaled_case(case, factor)
+    except ParameterError as exc:
+        raise ParameterError(f"rotor speed ratio {speed:g} is too small for this blade (its "
+                             f"stiffnesses scale as 1/s² = {factor:.3g}): {exc}") from None
 
 
 def _nonrotating(case: Case, theta: float):

@@ -491,7 +491,8 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     Raises
     ------
     hingeless.errors.ParameterError
-        For an empty or inconsistent specification.
+        For an empty or inconsistent specification, or a ``rotor_speed`` value so small
+        that a point's stiffnesses (scaled by 1/s²) leave their range.
     """
     axes = tuple(axes)
     names = [axis.name for axis in axes]
@@ -541,6 +542,13 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
             or chunk_points < 1:
         raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
+    if SPEED_AXIS in names:
+        # Before any point is solved: the slowest points have the largest stiffnesses (1/s²),
+        # so if their cases are valid every point's is.
+        slowest = min(axes[names.index(SPEED_AXIS)].values)
+        for flat in range(spec.size):
+            if spec.point_speed(flat) == slowest:
+                spec.point_case(flat)
     return SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=int(chunk_points), band=band,
                      min_growth=min_growth)
