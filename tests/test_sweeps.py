@@ -501,3 +501,16 @@ def test_progress_bar_shows_rate_and_time_left(monkeypatch, capsys):
     quiet(1, 10)
     quiet.close()
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("theta, words", [
+    ("0.6:0.1", ["--theta for sweep --critical is the search range", "START 0.6 >= STOP 0.1"]),
+    ("0.1", ["--theta for sweep --critical is the search range", "'0.1'"]),
+])
+def test_critical_search_range_errors_name_the_sweep(tmp_path, theta, words):
+    """The search range of ``sweep --critical`` is refused in its own name (it read
+    "--theta for flutter")."""
+    result = run("--critical", *SMALL, "--grid", "lambda_lag=0.1", "--theta", theta,
+                 "--out", str(tmp_path / "x.nc"))
+    assert_error(result, *words)
+    assert "flutter" not in result.stderr

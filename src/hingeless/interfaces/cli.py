@@ -176,8 +176,11 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
     return [float(t) for t in np.linspace(start, stop, count)], True
 
 
-def parse_theta_range(spec: str) -> tuple[float, float]:
+def parse_theta_range(spec: str, command: str = "flutter") -> tuple[float, float]:
     """Parse the ``flutter`` search range ``START:STOP`` or ``START:STOP:COUNT`` [rad].
+
+    ``command`` names the command in the message (``"sweep --critical"`` takes the same
+    range).
 
     Raises
     ------
@@ -187,14 +190,14 @@ def parse_theta_range(spec: str) -> tuple[float, float]:
     parts = spec.split(":")
     if len(parts) not in (2, 3):
         raise ParameterError(
-            f"--theta for flutter is the search range: it must be {_RANGE_FORMS}, in rad;"
+            f"--theta for {command} is the search range: it must be {_RANGE_FORMS}, in rad;"
             f" got {spec!r}"
         )
     start = _number(parts[0], "START", spec, _RANGE_FORMS)
     stop = _number(parts[1], "STOP", spec, _RANGE_FORMS)
     if not start < stop:
         raise ParameterError(
-            f"--theta for flutter is the search range: it must be {_RANGE_FORMS}, in rad;"
+            f"--theta for {command} is the search range: it must be {_RANGE_FORMS}, in rad;"
             f" got START {start:g} >= STOP {stop:g} (in {spec!r})"
         )
     return start, stop

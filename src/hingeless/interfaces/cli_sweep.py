@@ -264,7 +264,8 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
             raise ParameterError(f"{axis.name} is both fixed with {how} and swept with --grid;"
                                  " give it once")
     if critical:
-        theta_range = parse_theta_range(theta) if theta is not None else None
+        theta_range = (parse_theta_range(theta, "sweep --critical") if theta is not None
+                       else None)
         return sweeps.make_spec(resolved, axes, critical=True, theta_range=theta_range,
                                 chunk_points=chunk_size, **(filters or {}))
     if theta is not None:
