@@ -286,6 +286,16 @@ def test_bad_flutter_range():
     assert_error(run("flutter", "--theta", "0.3:0.1"), "--theta")
 
 
+@pytest.mark.parametrize("theta, shown, steps", [
+    ("-1e308:1e308", "-1e+308:1e+308", "inf"), ("0:1e9", "0:1e+09", "1e+11"),
+    ("0:200", "0:200", "2e+04")])
+def test_too_wide_a_flutter_range_is_one_line(theta, shown, steps):
+    """A search range too wide for the scan grid (-1e308:1e308 overflowed into a traceback,
+    0:1e9 ran out of memory) is refused before the scan, naming the range and the limit."""
+    assert_error(run("flutter", *FEW_MODES, "--theta", theta), f"theta range {shown} rad",
+                 "too wide", f"{steps} scan steps", "at most 10000", "100 rad")
+
+
 def test_malformed_case_file(tmp_path):
     path = tmp_path / "broken.toml"
     path.write_text("kappa = [\n")

@@ -514,3 +514,12 @@ def test_critical_search_range_errors_name_the_sweep(tmp_path, theta, words):
                  "--out", str(tmp_path / "x.nc"))
     assert_error(result, *words)
     assert "flutter" not in result.stderr
+
+
+def test_critical_sweep_refuses_too_wide_a_range_before_solving(tmp_path):
+    """A search range too wide for the scan grid: one line, exit 2, before any point is
+    solved (it was an OverflowError traceback, with a partial sweep left behind)."""
+    result = run("--critical", *SMALL, "--grid", "lambda_lag=0.1", "--theta",
+                 "-1e308:1e308", "--out", str(tmp_path / "x.nc"))
+    assert_error(result, "theta range", "too wide", "at most 10000")
+    assert list(tmp_path.iterdir()) == []

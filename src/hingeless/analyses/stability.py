@@ -14,6 +14,7 @@ keeping the largest-share direction as ``dominant`` and the shares as ``fraction
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -1442,10 +1443,29 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
     )
 
 
-def check_critical(start, stop, band, min_growth, max_stride):
-    """Check :func:`critical_pitch`'s arguments; returns (band, min_growth) normalized."""
+#: Most scan grid steps of a critical-pitch search: 100 rad at the default 0.01 rad (as
+#: many as a --theta list may hold; a wider range overflowed or ran out of memory).
+MAX_SCAN_STEPS = 10_000
+
+
+def check_scan_range(start, stop, step: float = 0.01) -> None:
+    """Raise a one-line ParameterError unless ``start < stop`` are finite and the range
+    holds at most :data:`MAX_SCAN_STEPS` scan steps of ``step`` [rad]."""
     if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
         raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
+    if not (isinstance(step, numbers.Real) and np.isfinite(step) and step > 0):
+        raise ParameterError(f"step must be a finite number > 0 [rad], got {step!r}")
+    steps = (float(stop) - float(start)) / float(step)
+    if not steps <= MAX_SCAN_STEPS:
+        raise ParameterError(
+            f"theta range {start:g}:{stop:g} rad is too wide: {steps:.3g} scan steps of "
+            f"{step:g} rad, at most {MAX_SCAN_STEPS} (a range of at most "
+            f"{MAX_SCAN_STEPS * step:g} rad)")
+
+
+def check_critical(start, stop, band, min_growth, max_stride, step: float = 0.01):
+    """Check :func:`critical_pitch`'s arguments; returns (band, min_growth) normalized."""
+    check_scan_range(start, stop, step)
     band, min_growth = _check_filters(band, min_growth)
     if not (isinstance(max_stride, (int, np.integer)) and max_stride >= 1):
         raise ParameterError(f"max_stride must be an integer >= 1, got {max_stride!r}")
@@ -1507,7 +1527,7 @@ def critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 
     one point at a time; :func:`hingeless.studies.lockstep.critical_points` drives many
     points' :func:`critical_steps` together with batched steps instead.
     """
-    band, min_growth = check_critical(start, stop, band, min_growth, max_stride)
+    band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
     steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
                            min_growth=min_growth, max_stride=max_stride)
     outcome = drive(steps, answer_step)

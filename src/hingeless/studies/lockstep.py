@@ -763,7 +763,8 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     from ..analyses import stability
 
     max_stride = stability.MAX_STRIDE if max_stride is None else max_stride
-    band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride)
+    band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride,
+                                                step)
     runners = _Runners(equations)
     runners.stats = {} if stats is None else stats
     single = runners.main.single

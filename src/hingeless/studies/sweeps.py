@@ -508,6 +508,9 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
             raise ParameterError(f"--theta for --critical is the search range START:STOP"
                                  f" with START < STOP, got {start:g}:{stop:g}")
+        from ..analyses.stability import check_scan_range
+
+        check_scan_range(start, stop)  # the default scan step of critical_pitch
         if not axes:
             raise ParameterError("empty sweep: --critical needs at least one --grid axis"
                                  " (use 'hingeless flutter' for one case)")
