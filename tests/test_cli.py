@@ -342,3 +342,25 @@ def test_json_records_the_model_choices(command):
     assert data["model"]["coupling"] == 0.5
     rigid = run_json(command, "--model", "rigid", "--set", "modes=2")
     assert rigid["model"]["coupling_model"] == "compliance"
+
+
+@pytest.mark.parametrize("command, theta", [
+    (["stability"], "1e308"), (["equilibrium"], "-1e9"), (["frequencies"], "0:1e308:3"),
+    (["campbell", "--speed", "1"], "1e9"), (["flutter"], "1000000000:1000000001"),
+    (["simulate"], "1e9")])
+def test_too_far_a_pitch_is_one_line(command, theta):
+    """A pitch the continuation from θ = 0 cannot reach in 10 000 steps (1e308 overflowed
+    into a traceback, 1e9 ran out of memory building the path): one line naming θ."""
+    assert_error(run(*command, *FEW_MODES, "--theta", theta), "is too far for the"
+                 " continuation from theta = 0", "more than 10000 steps", "500 rad")
+
+
+def test_continuation_path_refuses_too_far_a_pitch():
+    from hingeless.analyses.equilibrium import MAX_CONTINUATION_STEPS, continuation_path
+    from hingeless.errors import ParameterError
+
+    path, indices = continuation_path([MAX_CONTINUATION_STEPS * 0.05])
+    assert len(path) == MAX_CONTINUATION_STEPS + 1 and indices == [MAX_CONTINUATION_STEPS]
+    for targets in ([1e308], [float("nan")], [300.0, -300.0]):
+        with pytest.raises(ParameterError, match="too far for the continuation"):
+            continuation_path(targets)

@@ -523,3 +523,15 @@ def test_critical_sweep_refuses_too_wide_a_range_before_solving(tmp_path):
                  "-1e308:1e308", "--out", str(tmp_path / "x.nc"))
     assert_error(result, "theta range", "too wide", "at most 10000")
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("critical, theta", [(False, "0:1e308:3"),
+                                              (True, "1000000000:1000000001")])
+def test_sweep_refuses_too_far_a_pitch_before_solving(tmp_path, critical, theta):
+    """θ (or the start of the search range) beyond the continuation's reach: one line,
+    exit 2, no partial sweep (an OverflowError traceback; with --critical, every point
+    "failed")."""
+    result = run(*(["--critical"] if critical else []), *SMALL, "--grid", "lambda_lag=0.1",
+                 "--theta", theta, "--out", str(tmp_path / "x.nc"))
+    assert_error(result, "too far for the continuation from theta = 0")
+    assert list(tmp_path.iterdir()) == []

@@ -14,13 +14,17 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 
 from ..model.equations import BladeEquations
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, ParameterError
 
 __all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria", "continuation_path",
            "CONTINUATION_STEP"]
 
 CONTINUATION_STEP = 0.05
 """Largest pitch step when an equilibrium is reached by continuation from θ = 0 [rad]."""
+
+#: Most steps of a continuation path (500 rad at :data:`CONTINUATION_STEP`): a pitch far
+#: beyond any blade's overflowed or ran out of memory building the path.
+MAX_CONTINUATION_STEPS = 10_000
 
 RESIDUAL_TOLERANCE = 1e-12
 """Converged when the largest residual is below this [generalized force, mΩ²R²]..."""
@@ -336,11 +340,25 @@ def continuation_path(targets, step: float = CONTINUATION_STEP):
         0 first, then evenly spaced steps of at most ``step`` to each target in turn [rad].
     indices : list of int
         Position of each target in ``path``.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If a target is not finite or the path would take more than
+        :data:`MAX_CONTINUATION_STEPS` steps.
     """
     path, indices = [0.0], []
+    total = 0.0
     for target in (float(t) for t in targets):
         current = path[-1]
-        count = int(np.ceil(abs(target - current) / step - 1e-9))
+        steps = abs(target - current) / step
+        total += steps
+        if not (np.isfinite(target) and total <= MAX_CONTINUATION_STEPS):
+            raise ParameterError(
+                f"theta = {target:g} rad is too far for the continuation from theta = 0: more "
+                f"than {MAX_CONTINUATION_STEPS} steps of {step:g} rad (at most "
+                f"{MAX_CONTINUATION_STEPS * step:g} rad of pitch in all)")
+        count = int(np.ceil(steps - 1e-9))
         if target != current:
             path.extend(float(t) for t in np.linspace(current, target, max(count, 1) + 1)[1:])
         indices.append(len(path) - 1)

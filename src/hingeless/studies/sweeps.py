@@ -511,6 +511,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         from ..analyses.stability import check_scan_range
 
         check_scan_range(start, stop)  # the default scan step of critical_pitch
+        continuation_path([start], CONTINUATION_STEP)  # reachable from θ = 0
         if not axes:
             raise ParameterError("empty sweep: --critical needs at least one --grid axis"
                                  " (use 'hingeless flutter' for one case)")
@@ -530,6 +531,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
             raise ParameterError("--theta values must be finite numbers")
         if len(set(theta_values)) != len(theta_values):
             raise ParameterError("--theta has a repeated value")
+        continuation_path(theta_values, CONTINUATION_STEP)  # reachable from θ = 0
         if not axes and len(theta_values) < 2:
             raise ParameterError("empty sweep: give --grid NAME=... (or a [sweep] table in"
                                  " the case file), or a --theta START:STOP:COUNT range")
