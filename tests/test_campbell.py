@@ -314,3 +314,50 @@ def test_cli_plot_path_is_checked_before_computing(tmp_path, monkeypatch):
     assert result.exit_code == 2
     assert result.stderr.strip().startswith("hingeless: error: --plot")
     assert result.stderr.count("\n") == 1
+
+
+FOOTNOTE = "? reached by a tracking step of confidence below"
+
+
+def test_cli_footnote_only_when_a_value_is_marked(monkeypatch):
+    """The footnote explaining ``?`` is printed when, and only when, some shown value (or
+    crossing) carries the mark."""
+    import dataclasses
+
+    import hingeless.interfaces.cli_campbell as cli_campbell
+
+    plain = _run("--set", "modes=2", "--speed", "0:1:3")
+    assert plain.exit_code == 0, plain.stderr
+    assert "?" not in plain.stdout and FOOTNOTE not in plain.stdout
+
+    computed = cli_campbell.campbell
+
+    def one_low_step(*args, **kwargs):
+        result = computed(*args, **kwargs)
+        confidence = result.confidence.copy()
+        confidence[1, 0] = 0.1  # the first branch at the second speed
+        return dataclasses.replace(result, confidence=confidence)
+
+    monkeypatch.setattr(cli_campbell, "campbell", one_low_step)
+    marked = _run("--set", "modes=2", "--speed", "0:1:3")
+    assert marked.exit_code == 0, marked.stderr
+    rows = [line for line in marked.stdout.splitlines() if line.strip().startswith("0.5000")]
+    assert len(rows) == 1 and rows[0].split()[1].endswith("?")
+    assert marked.stdout.count(FOOTNOTE) == 1
+
+
+@pytest.mark.parametrize("speed, words", [
+    ("1e-200", ["rotor speed ratio 1e-200 is too small", "overflows"]),
+    ("0:1e-200:3", ["rotor speed ratio 5e-201 is too small"]),
+    ("1e-05", ["rotor speed ratio 1e-05 is too small for this blade", "lambda_flap"]),
+])
+def test_cli_too_slow_a_speed_is_one_line(speed, words):
+    """A speed whose 1/s² overflows printed a numpy RuntimeWarning and "stiffness factor
+    must be ..."; one that scales Λ1 out of range named lambda_flap only. Both name the
+    speed ratio now, on one line, exit 2."""
+    result = _run("--set", "modes=2", "--speed", speed)
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: rotor speed ratio")
+    for word in words:
+        assert word in lines[0]

@@ -426,6 +426,45 @@ def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
         maps.branch_plot(rigid_map)
 
 
+def test_critical_map_notes_what_blank_cells_mean(rigid_map):
+    """The caption under the map says a blank cell is stable over the θ range searched
+    (naming it), and, only when a point failed, that the red X is a failed point."""
+    import matplotlib.pyplot as plt
+
+    from hingeless.studies import maps
+
+    start, stop = rigid_map.attrs["theta_range"]
+    assert (start, stop) == (0.0, 0.6)
+    for markers in (True, False):
+        drawn = maps.critical_map(rigid_map, markers=markers)
+        texts = [t.get_text() for t in drawn["note"].axes.texts]
+        assert drawn["note"].get_text() in texts
+        assert drawn["note"].get_text() == (
+            "blank: stable over the whole range searched, θ = 0–0.6 rad"
+            " (no crossing up to 0.6 rad)")
+        assert not any("failed" in t for t in texts)
+        plt.close("all")
+    broken = rigid_map.copy(deep=True)
+    first = {"lag_frequency": 0, "coupling": 0}
+    broken["failed"][first] = True
+    broken["theta_crit"][first] = np.nan
+    drawn = maps.critical_map(broken, markers=False)
+    lines = drawn["note"].get_text().splitlines()
+    assert lines[0].startswith("blank: stable over the whole range searched, θ = 0–0.6 rad")
+    assert lines[1].startswith("red X: failed")
+    assert [m.get_label() for m in drawn["markers"]] == ["failed"]
+    assert len(drawn["markers"][0].get_xdata()) == 1
+    # Every point crosses: no blank cell, no caption.
+    crossing = rigid_map.sel(lag_frequency=[1.4, 1.5])
+    assert np.isfinite(crossing.theta_crit).all()
+    assert maps.blank_cells_note(crossing) == ""
+    assert maps.critical_map(crossing)["note"] is None
+    filtered = rigid_map.assign_attrs(band="2:10", min_growth=1e-3)
+    assert "stable in the roots counted (frequency band 2:10 per rev, Re s > 0.001 per rev)" \
+        in maps.blank_cells_note(filtered)
+    plt.close("all")
+
+
 def test_stability_map_and_branch_plot():
     import matplotlib.pyplot as plt
 
@@ -462,3 +501,37 @@ def test_progress_bar_shows_rate_and_time_left(monkeypatch, capsys):
     quiet(1, 10)
     quiet.close()
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("theta, words", [
+    ("0.6:0.1", ["--theta for sweep --critical is the search range", "START 0.6 >= STOP 0.1"]),
+    ("0.1", ["--theta for sweep --critical is the search range", "'0.1'"]),
+])
+def test_critical_search_range_errors_name_the_sweep(tmp_path, theta, words):
+    """The search range of ``sweep --critical`` is refused in its own name (it read
+    "--theta for flutter")."""
+    result = run("--critical", *SMALL, "--grid", "lambda_lag=0.1", "--theta", theta,
+                 "--out", str(tmp_path / "x.nc"))
+    assert_error(result, *words)
+    assert "flutter" not in result.stderr
+
+
+def test_critical_sweep_refuses_too_wide_a_range_before_solving(tmp_path):
+    """A search range too wide for the scan grid: one line, exit 2, before any point is
+    solved (it was an OverflowError traceback, with a partial sweep left behind)."""
+    result = run("--critical", *SMALL, "--grid", "lambda_lag=0.1", "--theta",
+                 "-1e308:1e308", "--out", str(tmp_path / "x.nc"))
+    assert_error(result, "theta range", "too wide", "at most 10000")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("critical, theta", [(False, "0:1e308:3"),
+                                              (True, "1000000000:1000000001")])
+def test_sweep_refuses_too_far_a_pitch_before_solving(tmp_path, critical, theta):
+    """θ (or the start of the search range) beyond the continuation's reach: one line,
+    exit 2, no partial sweep (an OverflowError traceback; with --critical, every point
+    "failed")."""
+    result = run(*(["--critical"] if critical else []), *SMALL, "--grid", "lambda_lag=0.1",
+                 "--theta", theta, "--out", str(tmp_path / "x.nc"))
+    assert_error(result, "too far for the continuation from theta = 0")
+    assert list(tmp_path.iterdir()) == []

@@ -491,7 +491,8 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     Raises
     ------
     hingeless.errors.ParameterError
-        For an empty or inconsistent specification.
+        For an empty or inconsistent specification, or a ``rotor_speed`` value so small
+        that a point's stiffnesses (scaled by 1/s²) leave their range.
     """
     axes = tuple(axes)
     names = [axis.name for axis in axes]
@@ -507,6 +508,10 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
             raise ParameterError(f"--theta for --critical is the search range START:STOP"
                                  f" with START < STOP, got {start:g}:{stop:g}")
+        from ..analyses.stability import check_scan_range
+
+        check_scan_range(start, stop)  # the default scan step of critical_pitch
+        continuation_path([start], CONTINUATION_STEP)  # reachable from θ = 0
         if not axes:
             raise ParameterError("empty sweep: --critical needs at least one --grid axis"
                                  " (use 'hingeless flutter' for one case)")
@@ -526,6 +531,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
             raise ParameterError("--theta values must be finite numbers")
         if len(set(theta_values)) != len(theta_values):
             raise ParameterError("--theta has a repeated value")
+        continuation_path(theta_values, CONTINUATION_STEP)  # reachable from θ = 0
         if not axes and len(theta_values) < 2:
             raise ParameterError("empty sweep: give --grid NAME=... (or a [sweep] table in"
                                  " the case file), or a --theta START:STOP:COUNT range")
@@ -541,6 +547,13 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
             or chunk_points < 1:
         raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
+    if SPEED_AXIS in names:
+        # Before any point is solved: the slowest points have the largest stiffnesses (1/s²),
+        # so if their cases are valid every point's is.
+        slowest = min(axes[names.index(SPEED_AXIS)].values)
+        for flat in range(spec.size):
+            if spec.point_speed(flat) == slowest:
+                spec.point_case(flat)
     return SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=int(chunk_points), band=band,
                      min_growth=min_growth)
