@@ -105,6 +105,11 @@ def single_case(repeat=5):
                                timer=time.thread_time)
     alone, alone_eig = interleaved(lambda: theta_sweep(eqs, thetas, segments=1), matrix,
                                    len(thetas), repeat)
+    by_segments = {}
+    for count in (2, 4, 6, 10, 16, 30):
+        seconds, eig_k = interleaved(lambda: theta_sweep(eqs, thetas, segments=count), matrix,
+                                     len(thetas), 3)
+        by_segments[count] = seconds / eig_k
     iterations = np.mean([st.equilibrium.iterations for st in solved])
     k = 40
     eq = solved[k].equilibrium
@@ -133,6 +138,7 @@ def single_case(repeat=5):
     return {"per_point_over_eig": point / eig, "per_point_seconds": point,
             "cpu_per_point_over_eig": cpu / cpu_eig,
             "point_after_point_over_eig": alone / alone_eig,
+            "segments_over_eig": by_segments,
             "eig_seconds": eig, "newton_iterations_per_point": float(iterations),
             "residuals_per_point": float(iterations) + 1.0, "parts_over_eig": out}
 
@@ -244,6 +250,8 @@ def main(argv):
         print(f"2. one case, 61-point theta sweep of seed-eq15: {s['per_point_over_eig']:.2f} x"
               f" eig in wall time, {s['cpu_per_point_over_eig']:.2f} x in CPU time (target <= 5),"
               " in segments carried in lockstep;")
+        print("   against the number of segments: " + ", ".join(
+            f"{k}: {v:.2f}" for k, v in s["segments_over_eig"].items()) + " x eig")
         print(f"   point after point (segments=1) {s['point_after_point_over_eig']:.2f} x eig,"
               f" {s['newton_iterations_per_point']:.2f} Newton iterations/point; the parts"
               " of one such point:")
