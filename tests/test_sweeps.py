@@ -2,12 +2,12 @@
 points, the Dataset's contents and units, the ``sweep`` command and the plots.
 
 Every grid point of an eigenvalue sweep is the continuation of
-:func:`hingeless.analyses.stability.sweep` along the same θ path: a chunk of one point is bit for bit
-the single-point pipeline (and :func:`hingeless.analyses.stability.analyze` at that equilibrium); the
-points of a larger chunk go along θ in lockstep (:mod:`hingeless.analyses.lockstep`), equal to it to
-rounding (1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a
-grid point is
-:func:`hingeless.analyses.stability.critical_pitch` of that point's case, exactly.
+:func:`hingeless.analyses.stability.sweep` along the same θ path: a chunk of one point is bit
+for bit the single-point pipeline made point after point (``segments=1``; and
+:func:`hingeless.analyses.stability.analyze` at that equilibrium); the points of a larger
+chunk go along θ in lockstep (:mod:`hingeless.analyses.lockstep`), equal to it to rounding
+(1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a grid
+point is :func:`hingeless.analyses.stability.critical_pitch` of that point's case, exactly.
 """
 
 import json
@@ -147,7 +147,7 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
     path, start, targets = sweeps._theta_path(tuple(thetas))
     for kappa in (0.001, 0.0018):
         eqs = build_equations(case.replace(kappa=kappa))
-        solved = theta_sweep(eqs, path)
+        solved = theta_sweep(eqs, path, segments=1)  # point after point
         point = ds.sel(kappa=kappa)
         for t, index in enumerate(targets):
             st = solved[index]

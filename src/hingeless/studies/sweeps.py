@@ -600,7 +600,8 @@ def _analyze(equations, equilibrium) -> _Solved:
 
 
 def _continue(equations, theta, history):
-    """One continuation step, as :func:`hingeless.analyses.stability.sweep` makes it."""
+    """One continuation step, as :func:`hingeless.analyses.stability.sweep` makes it point
+    after point (``segments=1``)."""
     return _analyze(equations, continue_equilibrium(equations, theta, history))
 
 
@@ -611,7 +612,7 @@ def eigen_point(case: Case, thetas) -> dict:
     """Equilibrium and tracked eigenvalues of one case at the ascending ``thetas``.
 
     The equilibria are continued from θ = 0 exactly as :func:`hingeless.analyses.stability.sweep`
-    does along :func:`_theta_path`; the roots are tracked along the whole path
+    does point after point (``segments=1``) along :func:`_theta_path`; the roots are tracked along the whole path
     (:func:`hingeless.analyses.tracking.track_branches`, first θ in ascending frequency). A failed
     continuation step ends the point: the θ values reached keep their results.
 
