@@ -258,3 +258,32 @@ def test_the_real_scan_skips_only_where_every_root_is_stable():
         assert _all_stable(point.eigenvalues)
     with pytest.raises(ParameterError, match="max_stride"):
         critical_pitch(equations, max_stride=0)
+
+
+# A stride that lands past a change goes back over the grid points it skipped. Roots: a
+# counted one (in the band 0.5-2 per rev) that is flat and then rises steeply, crossing at
+# θ = 0.0635 (first unstable grid point 0.07), and an excluded one (3 per rev, outside the
+# band) that turns unstable at θ = 0.0325 (first unstable grid point 0.04). Both are flat
+# over the first two grid points, so the scan strides from 0.01 straight past both.
+
+
+def _late(theta):
+    return np.array([-0.001 + 0.05 * max(theta - 0.0435, 0.0) + 1.0j,
+                     -0.001 + 0.1 * max(theta - 0.0225, 0.0) + 3.0j,
+                     -0.2 + 0.5j])
+
+
+def test_a_stride_past_a_change_goes_back_to_its_first_unstable_grid_point():
+    thetas = np.round(np.arange(0.0, 0.1501, 0.01), 12)
+    band = (0.5, 2.0)
+    fast = scan_crossing(thetas, lambda t, i: _Point(t, _late(t)), band=band,
+                         max_stride=MAX_STRIDE)
+    every = scan_crossing(thetas, lambda t, i: _Point(t, _late(t)), band=band, max_stride=1)
+    assert fast["visited"][:3] == pytest.approx([0.0, 0.01, 0.01 + 0.01 * MAX_STRIDE])
+    # reported where the scan of every grid point reports them
+    assert [(t, j) for t, _, j in fast["excluded"]] == [(0.04, 1)]
+    assert [(t, j) for t, _, j in every["excluded"]] == [(0.04, 1)]
+    assert [p.theta for p in fast["bracket"][:2]] == pytest.approx([0.06, 0.07])
+    assert [p.theta for p in every["bracket"][:2]] == pytest.approx([0.06, 0.07])
+    # the stride's end is reused on the way back, not analysed twice
+    assert len(fast["visited"]) == len(set(np.round(fast["visited"], 12)))

@@ -1225,7 +1225,10 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
         to ``max_stride - 1`` in a row) only where every root is stable (Re s below
         −:data:`UNSTABLE_TOLERANCE`) and, moving at twice its rate over the last step,
         stays so up to the next point; anywhere else (a root unstable, near Re s = 0, or
-        new since the last step) it visits every grid point. 1: every grid point.
+        new since the last step) it visits every grid point. A stride whose end finds a
+        root newly unstable (counted or excluded) goes back and visits the grid points it
+        skipped one by one, so each is found at its first unstable grid point, as by the
+        scan of every grid point. 1: every grid point.
 
     Returns
     -------
@@ -1283,12 +1286,21 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
     previous_step = None
     rates = np.full(values.shape, np.nan)  # d(Re s)/dθ over the last step; NaN: unknown
     position = 0
+    careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
+    seen = None  # (position, result) of the stride's end, to reuse on the way back
     while position < len(thetas) - 1:
-        position += _stride(thetas, position, before_values, rates, max_stride)
+        if position < careful_until:
+            stride = 1
+        else:
+            stride = _stride(thetas, position, before_values, rates, max_stride)
+        start_position, position = position, position + stride
         theta = thetas[position]
-        now = yield float(theta), position
-        evaluations += 1
-        visited.append(float(theta))
+        if seen is not None and seen[0] == position:
+            now, seen = seen[1], None
+        else:
+            now = yield float(theta), position
+            evaluations += 1
+            visited.append(float(theta))
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)
@@ -1296,7 +1308,14 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
         unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~counted(current)
         was = np.zeros(len(current), dtype=bool)
         was[index] = flagged  # each root's flag follows it to its continuation
-        for j in np.flatnonzero(unstable_excluded & ~was):
+        new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        if stride > 1 and (hit.size or new_excluded.size):
+            # A root turned unstable somewhere in the skipped grid points: go back and
+            # visit them one by one, so that the crossing and the excluded roots are
+            # found at their first unstable grid point, as by the scan of every point.
+            careful_until, seen, position = position, (position, now), start_position
+            continue
+        for j in new_excluded:
             excluded.append((float(now.theta), now, int(j)))
         if hit.size:
             j = int(max(hit, key=lambda j: _margin(current[j], band, level)))
