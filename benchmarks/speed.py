@@ -12,8 +12,8 @@ machine is shared: ratios, not seconds, are the figures to compare).
 2. One case on its own: the 61-point θ sweep of ``seed-eq15`` (``stability.sweep``: cut
    into segments carried in lockstep, and point after point with ``segments=1``), with
    Newton iterations per point and the parts of a point after point step.
-3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 8 x 8, chunks of 32 points
-   in lockstep): points per second and bare eigs per point on one process, analyses
+3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 12 x 12, chunks of
+   ``CRITICAL_CHUNK`` = 64 points in lockstep, as a large map is cut): points per second and bare eigs per point on one process, analyses
    (equilibrium + eigen-analyses) per point: the scan's and Brent's eigenvalues-only ones
    and the naming's full ones; the same points one at a time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
@@ -143,9 +143,9 @@ def single_case(repeat=5):
             "residuals_per_point": float(iterations) + 1.0, "parts_over_eig": out}
 
 
-def critical_map(size=8, repeat=3, alone_points=6):
+def critical_map(size=12, repeat=3, alone_points=6):
     """θ_crit map over lambda_lag x kappa (size x size), N = 6, on one process: chunks of
-    32 points in lockstep through ``run_sweep`` (the Dataset included), against a bare
+    up to ``CRITICAL_CHUNK`` points in lockstep through ``run_sweep`` (the Dataset included), against a bare
     eig timed interleaved; the analyses per point by kind; the same points one at a time
     (``lockstep=False``) on a few of them."""
     from hingeless.analyses import lockstep
@@ -154,7 +154,7 @@ def critical_map(size=8, repeat=3, alone_points=6):
             "kappa": np.linspace(0.001, 0.006, size)}
     case = h.resolve_case("seed-eq15")
     spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
-                            chunk_points=min(32, size * size))
+                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
     matrix = reference_matrix(h.build_equations(case))
     sweeps.critical_points([(0, case), (1, case.replace(kappa=0.002))], (0.0, 0.6))  # warm
     holder = {}
@@ -178,8 +178,9 @@ def critical_map(size=8, repeat=3, alone_points=6):
     points = [spec.point_case(flat) for flat in range(spec.size)]
     stats = {}
     fresh()
-    for start in range(0, len(points), 32):
-        lockstep.critical_points([h.build_equations(c) for c in points[start:start + 32]],
+    chunk = spec.chunk_points
+    for start in range(0, len(points), chunk):
+        lockstep.critical_points([h.build_equations(c) for c in points[start:start + chunk]],
                                  0.0, 0.6, stats=stats)
     scan = (stats.get("batched_light", 0) + stats.get("single_light", 0)) / spec.size
     naming = sum(v for k, v in stats.items() if k != "rounds" and not k.endswith("light")) \
@@ -220,7 +221,7 @@ PARTS = ("eigen_sweep", "single_case", "critical_map", "growth_with_n")
 
 def main(argv):
     quick = "--quick" in argv
-    size = 4 if quick else 8
+    size = 4 if quick else 12
     if "--map" in argv:
         size = int(argv[argv.index("--map") + 1])
     parts = PARTS

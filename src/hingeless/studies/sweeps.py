@@ -455,15 +455,23 @@ class SweepSpec:
 
 
 LOCKSTEP_CHUNK = 32
-"""Grid points per chunk of a large sweep: carried along θ (eigenvalue sweeps) or through
-their θ_crit scans (critical sweeps) in lockstep (:mod:`hingeless.analyses.lockstep`);
-above ~32 the batched arrays fall out of cache."""
+"""Grid points per chunk of a large eigenvalue sweep, carried along θ in lockstep
+(:mod:`hingeless.analyses.lockstep`); above ~32 the batched arrays fall out of cache."""
+
+CRITICAL_CHUNK = 64
+"""Grid points per chunk of a large critical sweep, whose θ_crit searches run in lockstep:
+points finish their searches at different rounds (a search stable over the whole range
+ends after its scan; one that crosses goes on to Brent and the names), so a round holds
+fewer points than the chunk (about 13 of 32 on the 8 × 8 map of docs/sweeps.md) and a
+chunk of 64 costs 11–17 % less per point than one of 32 (16 × 16 map, two runs; 128: no
+less than 64)."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
-    """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` points in lockstep (θ_crit scans
-    as eigenvalue sweeps, :mod:`hingeless.analyses.lockstep`) and at least ~4 chunks."""
-    return max(1, min(LOCKSTEP_CHUNK, -(-size // 4)))
+    """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` (:data:`CRITICAL_CHUNK` for a
+    critical sweep) points in lockstep (:mod:`hingeless.analyses.lockstep`) and at least
+    ~4 chunks."""
+    return max(1, min(CRITICAL_CHUNK if critical else LOCKSTEP_CHUNK, -(-size // 4)))
 
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
@@ -1194,7 +1202,8 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         every chunk.
     chunk_points : int, optional
         Grid points per chunk, carried in lockstep; default up to
-        :data:`LOCKSTEP_CHUNK`, and at least about 4 chunks.
+        :data:`LOCKSTEP_CHUNK` (:data:`CRITICAL_CHUNK` for a critical sweep), and at least
+        about 4 chunks.
     vacuum : bool
         No aerodynamic loads (Lock number 0).
     band : (float, float), optional
