@@ -31,6 +31,7 @@ from hingeless.analyses.stability import (
 from hingeless.model.sections import Sections
 from hingeless.analyses import lockstep
 from hingeless.studies import sweeps
+from test_critical_lockstep import _same as same_critical
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
 RESPONDING = ("quasi-static", "dynamic")
@@ -227,16 +228,7 @@ def test_theta_crit_in_lockstep_equals_critical_pitch(option, filters):
     kinds = set()
     for eqs, lock in zip(equations, together):
         single = critical_pitch(eqs, 0.0, 0.6, **filters)
-        if single.theta_crit is None:
-            assert lock.theta_crit is None
-        else:
-            assert lock.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
-            assert lock.frequency == pytest.approx(single.frequency, abs=1e-6)
-        assert (lock.label, lock.name) == (single.label, single.name)
-        assert [r.name for r in lock.unstable_at_start] == \
-            [r.name for r in single.unstable_at_start]
-        assert [r.name for _, r in lock.excluded] == [r.name for _, r in single.excluded]
-        assert abs(lock.evaluations - single.evaluations) <= 1
+        same_critical(lock, single)  # θ_crit, names, labels, counts, excluded roots
         _same_roots(lock.stability, single.stability)
         if single.stability is not None and option == "dynamic":
             assert lock.stability.roots[-1].name == "inflow"

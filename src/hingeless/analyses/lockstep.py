@@ -69,6 +69,7 @@ from .equilibrium import (
     RESIDUAL_TOLERANCE,
     STEP_TOLERANCE,
     Equilibrium,
+    _package,
     predict,
 )
 from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
@@ -501,16 +502,8 @@ class LockstepPath:
         return jac, tangents, eig
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
-        eqs = self.single[p]
-        n = self.size
-        q = z[:n].copy()
-        q.setflags(write=False)
-        w, v, phi = eqs.tip(q)
-        return Equilibrium(
-            theta=float(theta), coordinates=q, inflow=float(z[n]), tip_flap=float(w),
-            tip_lag=float(v), tip_twist=float(phi), residual=float(norm),
-            iterations=int(its), coordinate_names=tuple(eqs.coordinate_names),
-        )
+        """Point p's solution z = (q, λ) at θ as the single-point solver returns it."""
+        return _package(self.single[p], theta, z, norm, its)
 
     # ------------------------------------------------------------------ the path
     def run(self, path, make, fallback, failures):
