@@ -1487,8 +1487,12 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         """Make sure ``cache`` holds θ (the crossing root followed from the bracket)."""
         if theta in cache:
             return
-        near = low if abs(theta - low.theta) <= abs(theta - high.theta) else high
-        res = yield "light", equations, theta, (near,)
+        # Newton's start: the cubic Hermite interpolation between the nearest solved
+        # points on either side (the bracket's ends at first, then Brent's own iterates).
+        solved = [r for r, _ in cache.values()]
+        below = max((r for r in solved if r.theta < theta), key=lambda r: r.theta)
+        above = min((r for r in solved if r.theta > theta), key=lambda r: r.theta)
+        res = yield "light", equations, theta, (below, above)
         outcome["evaluations"] += 1
         fraction = (theta - low.theta) / (high.theta - low.theta)
         predicted = s_low + fraction * (s_high - s_low)
