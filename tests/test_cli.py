@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+import hingeless as h
 from hingeless.analyses.analysis import stability_sweep
 from hingeless.interfaces.cli import app, parse_theta, parse_theta_range
 from hingeless.errors import ParameterError
@@ -364,3 +365,41 @@ def test_continuation_path_refuses_too_far_a_pitch():
     for targets in ([1e308], [float("nan")], [300.0, -300.0]):
         with pytest.raises(ParameterError, match="too far for the continuation"):
             continuation_path(targets)
+
+
+# A sweep over θ that ends part-way (seed-eq15 without structural coupling has no
+# equilibrium beyond θ ≈ 0.488, validation.md): what it reached is printed, then the error.
+FOLD = ["--theta", "0:0.6:13", "--set", "coupling=0", "--set", "coupling_model=axes",
+        "--set", "modes=4"]
+
+
+@pytest.mark.parametrize("command", ["stability", "frequencies", "equilibrium"])
+def test_a_sweep_that_stops_prints_what_it_reached_then_the_error(command):
+    result = run(command, *FOLD)
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert lines[-1].startswith("hingeless: error: equilibrium did not converge at theta = 0.48")
+    for theta in ("0.45", "0.4"):  # the last pitches reached are in the tables
+        assert theta in result.stdout
+    data = run(command, *FOLD, "--json")
+    assert data.exit_code == 2
+    record = json.loads(data.stdout)
+    assert record["theta"] == pytest.approx(np.linspace(0.0, 0.45, 10))
+    assert record["stopped"]["theta"] == pytest.approx(0.488, abs=1e-3)
+    assert "did not converge" in record["stopped"]["message"]
+
+
+def test_the_reached_records_are_the_sweeps_own():
+    """The library's error carries the results at the requested pitches reached, named,
+    equal to a sweep that stops short of the failure."""
+    thetas = np.linspace(0.0, 0.6, 13)
+    settings = dict(modes=4, coupling=0.0, coupling_model="axes")
+    with pytest.raises(h.ConvergenceError) as info:
+        stability_sweep("seed-eq15", thetas, **settings)
+    reached = info.value.reached
+    assert len(reached) == 13 and reached[9] is not None and reached[10] is None
+    short = stability_sweep("seed-eq15", thetas[:10], **settings)
+    for a, b in zip(reached[:10], short):
+        assert a.theta == b.theta
+        assert np.allclose(a.eigenvalues, b.eigenvalues, rtol=1e-9, atol=0.0)
+        assert [r.name for r in a.roots] == [r.name for r in b.roots]

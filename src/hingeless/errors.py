@@ -40,6 +40,11 @@ class ConvergenceError(HingelessError, RuntimeError):
         Norm of the residual at the last iterate [-].
     iterations : int or None
         Iterations taken.
+    reached : list
+        What a sweep had solved before the failure, in the order it was asked for (a
+        sweep over several pitches sets it: :func:`hingeless.stability_sweep` gives the
+        results at the requested pitches it reached, ``None`` at the others); empty
+        otherwise.
     """
 
     def __init__(self, message: str, *, theta=None, residual=None, iterations=None):
@@ -47,6 +52,7 @@ class ConvergenceError(HingelessError, RuntimeError):
         self.theta = theta
         self.residual = residual
         self.iterations = iterations
+        self.reached = []
 
 
 class HingelessWarning(UserWarning):

@@ -10,6 +10,7 @@ import functools
 
 import numpy as np
 
+from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from ..model.parameters import Case, Options, load_case
@@ -126,11 +127,20 @@ def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
 
 def _along_path(solver, equations, thetas):
     """``solver(equations, path)`` on one continuation path through the sorted ``thetas``,
-    returned in the order of ``thetas``."""
+    returned in the order of ``thetas``. Where the path fails, the ConvergenceError's
+    ``reached`` becomes the results at the ``thetas`` it reached (None at the others)."""
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
     order = np.argsort(thetas, kind="stable")
     path, indices = continuation_path(thetas[order])
-    solved = solver(equations, path)
+    try:
+        solved = solver(equations, path)
+    except ConvergenceError as error:
+        along = getattr(error, "path_reached", error.reached)  # in the order of ``path``
+        error.reached = [None] * len(thetas)
+        for position, index in zip(order, indices):
+            if index < len(along):
+                error.reached[position] = along[index]
+        raise
     out = [None] * len(thetas)
     for position, index in zip(order, indices):
         out[position] = solved[index]
@@ -151,8 +161,17 @@ def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -
     named as by :func:`stability_at` (:func:`hingeless.analyses.stability.label_roots`: named from
     vacuum at θ = 0 and carried along the continuation path by the mode tracker)."""
     eqs = build_equations(case, **settings)
-    return _along_path(lambda equations, path: carry_names(equations, _sweep(equations, path)),
-                       eqs, check_thetas(thetas))
+    return _along_path(_named_sweep, eqs, check_thetas(thetas))
+
+
+def _named_sweep(equations, path):
+    """:func:`hingeless.analyses.stability.sweep` along ``path`` (from θ = 0) with the roots
+    named; where it fails, the error's ``path_reached`` holds the named records before."""
+    try:
+        return carry_names(equations, _sweep(equations, path))
+    except ConvergenceError as error:
+        error.path_reached = carry_names(equations, error.reached) if error.reached else []
+        raise
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:

@@ -240,7 +240,8 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
     Raises
     ------
     ConvergenceError
-        If a step fails even after halving.
+        If a step fails even after halving (its ``reached``: the equilibria solved before,
+        one per entry of ``thetas``).
     """
     thetas = [float(t) for t in np.atleast_1d(thetas)]
     results: list[Equilibrium] = []
@@ -256,8 +257,9 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
             q0, lam0 = _extrapolate(equations, target, history, tangents)
             try:
                 solution, jacobian = _solve(equations, target, q0, lam0, jacobian=jacobian)
-            except ConvergenceError:
+            except ConvergenceError as error:
                 if not history or depth >= max_halvings:
+                    error.reached = results
                     raise
                 depth += 1
                 target = 0.5 * (history[-1].theta + target)

@@ -63,6 +63,7 @@ import dataclasses
 
 import numpy as np
 
+from ..errors import ConvergenceError
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import (
     MAX_ITERATIONS,
@@ -1008,7 +1009,11 @@ def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int =
                 if k:  # its segment is redone from the one before (below)
                     broken[k] = True
                     continue
-                record = analyze(equations, continue_equilibrium(equations, theta, h))
+                try:
+                    record = analyze(equations, continue_equilibrium(equations, theta, h))
+                except ConvergenceError as error:  # where the sequential sweep fails
+                    error.reached = list(records[0])
+                    raise
             records[k].append(record)
     # The continuation steps across the seams, batched: segment k's first pitch from the
     # end of segment k - 1.
@@ -1020,13 +1025,17 @@ def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int =
     redone = [False] * count
     for k in range(1, count):
         end = records[k - 1][-3:]
-        if redone[k - 1] and not broken[k]:  # its seam moved: the step again, alone
-            check = continue_equilibrium(equations, parts[k][0], end)
-            broken[k] = not _same_branch(np.append(check.coordinates, check.inflow),
-                                         records[k][0].equilibrium)
-        if broken[k]:
-            records[k] = sequential(equations, parts[k], history=end, segments=1)
-            redone[k] = True
+        try:
+            if redone[k - 1] and not broken[k]:  # its seam moved: the step again, alone
+                check = continue_equilibrium(equations, parts[k][0], end)
+                broken[k] = not _same_branch(np.append(check.coordinates, check.inflow),
+                                             records[k][0].equilibrium)
+            if broken[k]:
+                records[k] = sequential(equations, parts[k], history=end, segments=1)
+                redone[k] = True
+        except ConvergenceError as error:  # where the sequential sweep fails
+            error.reached = [r for part in records[:k] for r in part] + error.reached
+            raise
     return [record for part in records for record in part]
 
 

@@ -687,6 +687,12 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     Returns
     -------
     list of Stability
+
+    Raises
+    ------
+    ConvergenceError
+        Where a step fails (after the step halving of :func:`continue_equilibrium`); its
+        ``reached`` holds the records solved before it, in the order of ``thetas``.
     """
     out = []
     if history is None:
@@ -701,7 +707,11 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     if segments > 1:
         return segment_sweep(equations, thetas, history, segments)
     for theta in thetas:
-        result = analyze(equations, continue_equilibrium(equations, theta, history))
+        try:
+            result = analyze(equations, continue_equilibrium(equations, theta, history))
+        except ConvergenceError as error:
+            error.reached = out
+            raise
         out.append(result)
         history = (history + [result])[-3:]
     return out

@@ -37,7 +37,7 @@ except ImportError:  # pragma: no cover - older typer on click
 
 from hingeless import __version__
 from hingeless.analyses.analysis import build_equations, equilibria, resolve_case, stability_sweep
-from hingeless.errors import HingelessError, ParameterError
+from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
@@ -381,12 +381,29 @@ def _theta_deg(theta: float) -> str:
 
 
 def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stability: bool):
-    """Equilibria (one continuation for the whole list) and, if asked, their stability."""
+    """Equilibria (one continuation for the whole list) and, if asked, their stability:
+    (the pitches solved, their results, None), or, where the continuation fails part-way,
+    (the pitches it reached, their results, the ConvergenceError), which the command
+    prints before it reports the error: no result is lost."""
     if len(thetas) > 1:
         _progress(f"solving {len(thetas)} pitch angles ...", json_output)
-    if with_stability:
-        return stability_sweep(case, thetas)
-    return equilibria(build_equations(case), thetas)
+    try:
+        if with_stability:
+            return list(thetas), stability_sweep(case, thetas), None
+        return list(thetas), equilibria(build_equations(case), thetas), None
+    except ConvergenceError as error:
+        kept = [(t, r) for t, r in zip(thetas, error.reached) if r is not None] \
+            if len(error.reached) == len(thetas) else []
+        if not kept:
+            raise
+        return [t for t, _ in kept], [r for _, r in kept], error
+
+
+def _stopped(error) -> dict:
+    """The JSON record of a sweep that stopped part-way (empty if it did not)."""
+    if error is None:
+        return {}
+    return {"stopped": {"theta": error.theta, "message": " ".join(str(error).split())}}
 
 
 def _validity(thetas: Sequence[float], states) -> list[bool]:
@@ -548,20 +565,23 @@ def frequencies(
     with _reported_errors():
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
-        results = _solve(resolved, thetas, json_output, with_stability=True)
+        multiple = is_range or len(thetas) > 1
+        thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
         outside = _validity(thetas, [result.equilibrium for result in results])
         ordered = [result.by_frequency() for result in results]
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
-            if is_range or len(thetas) > 1:
-                _print_json({"theta": thetas, "roots": records, "outside_validity": outside},
-                            resolved)
+            if multiple:
+                _print_json({"theta": thetas, "roots": records, "outside_validity": outside,
+                             **_stopped(stopped)}, resolved)
             else:
                 _print_json({"theta": thetas[0], "roots": records[0],
                              "outside_validity": outside[0]}, resolved)
-            return
-        _out(_header(resolved))
-        _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
+        else:
+            _out(_header(resolved))
+            _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
+        if stopped is not None:
+            raise stopped
 
 
 @app.command()
@@ -581,7 +601,7 @@ def equilibrium(
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
-        states = _solve(resolved, thetas, json_output, with_stability=False)
+        thetas, states, stopped = _solve(resolved, thetas, json_output, with_stability=False)
         outside = _validity(thetas, states)
         if json_output:
             _print_json({
@@ -591,7 +611,10 @@ def equilibrium(
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
                 "outside_validity": outside,
+                **_stopped(stopped),
             }, resolved)
+            if stopped is not None:
+                raise stopped
             return
         rows = [[
             _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
@@ -603,6 +626,8 @@ def equilibrium(
         for line in _table(["θ [rad]", "θ [deg]", "tip w [R]", "tip v [R]", "tip φ [rad]",
                             "inflow", "residual", "iterations"], rows, "rrrrrrrr"):
             _out(line)
+        if stopped is not None:
+            raise stopped
 
 
 @app.command()
@@ -622,19 +647,22 @@ def stability(
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
-        results = _solve(resolved, thetas, json_output, with_stability=True)
+        thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
         outside = _validity(thetas, [result.equilibrium for result in results])
         if json_output:
             _print_json({
                 "theta": thetas,
                 "roots": [[root.to_dict() for root in result.roots] for result in results],
                 "outside_validity": outside,
+                **_stopped(stopped),
             }, resolved)
-            return
-        _out(_header(resolved))
-        titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
-                  for t, r in zip(thetas, results)]
-        _root_tables(titles, [result.roots for result in results], frequency_first=False)
+        else:
+            _out(_header(resolved))
+            titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
+                      for t, r in zip(thetas, results)]
+            _root_tables(titles, [result.roots for result in results], frequency_first=False)
+        if stopped is not None:
+            raise stopped
 
 
 @app.command()
