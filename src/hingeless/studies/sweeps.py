@@ -1309,10 +1309,45 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
                              + ("; with the rotor_speed axis, per rev of the case's nominal"
                                 " speed Omega_0" if SPEED_AXIS in swept else "")),
     }
-    sections = section_summary(spec.case.blade, spec.case.rotor)
+    sections = _section_attrs(spec)
     if sections is not None:  # the section table's description (docs/sweeps.md)
         attrs["sections"] = json.dumps(sections, sort_keys=True)
     return attrs
+
+
+def _section_attrs(spec: SweepSpec) -> dict | None:
+    """The base case's section-table description (:func:`section_summary`) and, as
+    ``per_grid_point``, the entries of it that the grid changes (found at both ends of each
+    axis, the others at their first value): those hold the base case's value only."""
+    base = section_summary(spec.case.blade, spec.case.rotor)
+    if base is None:
+        return None
+    shape = tuple(len(axis.values) for axis in spec.axes)
+    mine = _flat_items(base)
+    varying = set()
+    for k in range(len(shape)):
+        for end in {0, shape[k] - 1}:
+            index = [0] * len(shape)
+            index[k] = end
+            case = spec.point_case(int(np.ravel_multi_index(index, shape)))
+            other = _flat_items(section_summary(case.blade, case.rotor) or {})
+            varying |= {key for key in mine.keys() | other.keys()
+                        if mine.get(key) != other.get(key)}
+    if varying:
+        base["per_grid_point"] = sorted(varying)
+    return base
+
+
+def _flat_items(record: dict, prefix: str = "") -> dict:
+    """A nested JSON record as {"a.b": value} (lists as tuples)."""
+    out = {}
+    for key, value in record.items():
+        name = prefix + str(key)
+        if isinstance(value, dict):
+            out.update(_flat_items(value, name + "."))
+        else:
+            out[name] = tuple(value) if isinstance(value, list) else value
+    return out
 
 
 def _labels(codes) -> np.ndarray:
