@@ -97,6 +97,18 @@ def _columns(array, count):
     return [array[:, k * width:(k + 1) * width] for k in range(count)]
 
 
+
+def _plain_arguments(q, qd, qdd, theta, inflow):
+    """The plain residual's arguments in its layout: (the given coordinate arrays, q as
+    (batch, n), θ and λ as (batch, 1) columns or scalars, and whether all were given for
+    one point, so that the result drops its batch axis)."""
+    arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
+    inflow, theta = np.asarray(inflow), np.asarray(theta)
+    single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
+    inflow = inflow[:, None] if inflow.ndim == 1 else inflow
+    theta = theta[:, None] if theta.ndim == 1 else theta  # one pitch per batch row
+    return arrays, np.atleast_2d(arrays[0]), theta, inflow, single
+
 class BladeEquations:
     """Nonlinear Galerkin equations of one blade with one set of options.
 
@@ -415,27 +427,23 @@ class BladeEquations:
         --------
         linearization : the same residual on jets, with its exact first derivatives.
         """
-        arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
-        inflow = np.asarray(inflow)
-        theta = np.asarray(theta)
-        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
-        q = np.atleast_2d(arrays[0])
-        if inflow.ndim == 1:
-            inflow = inflow[:, None]
-        if theta.ndim == 1:  # one pitch per batch row
-            theta = theta[:, None]
+        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
         fields = self._plain_fields(q, qd, qdd)
         rows = self._rows(fields, theta, inflow, moving=qd is not None,
                           accelerating=qdd is not None)
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows))[0]
-        dtype = np.result_type(*arrays, inflow, float)
+        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float))
+        return out[0] if single else out
+
+    def _joined(self, rows, batch, dtype):
+        """The residual's rows (lag, flap, torsion blocks) side by side, (batch, n)."""
         out = np.empty((batch, self.size), dtype=dtype)
         start = 0
         for r in rows:
             width = np.shape(r)[1]
             out[:, start:start + width] = r
             start += width
-        return out[0] if single else out
+        return out
 
     def _plain_fields(self, q, qd, qdd):
         """Fields at the quadrature nodes of plain coordinate arrays: one product per block."""
@@ -809,14 +817,9 @@ class BladeEquations:
         -------
         float or ndarray, shape (batch,)
         """
-        arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
-        inflow, theta = np.asarray(inflow), np.asarray(theta)
-        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
+        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
         if not self.has_aero:
-            return 0.0 if single else np.zeros(np.atleast_2d(arrays[0]).shape[0])
-        q = np.atleast_2d(arrays[0])
-        inflow = inflow[:, None] if inflow.ndim == 1 else inflow
-        theta = theta[:, None] if theta.ndim == 1 else theta
+            return 0.0 if single else np.zeros(q.shape[0])
         fields = self._plain_fields(q, qd, qdd)
         _, integral = self._rows(fields, theta, inflow, moving=qd is not None,
                                  accelerating=qdd is not None, thrust=True)
@@ -834,22 +837,13 @@ class BladeEquations:
         thrust : float or ndarray, shape (batch,)
             C_T = (σa/2)(6/γ)∫₀¹f_Z dx [-]; 0 in vacuo.
         """
-        arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
-        inflow, theta = np.asarray(inflow), np.asarray(theta)
-        single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
-        q = np.atleast_2d(arrays[0])
-        inflow = inflow[:, None] if inflow.ndim == 1 else inflow
-        theta = theta[:, None] if theta.ndim == 1 else theta
+        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
         fields = self._plain_fields(q, qd, qdd)
         rows, integral = self._rows(fields, theta, inflow, moving=qd is not None,
                                     accelerating=qdd is not None, thrust=True)
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows), np.shape(inflow)[:1],
                                     q.shape[:1])[0]
-        out = np.empty((batch, self.size), dtype=np.result_type(*arrays, inflow, float))
-        start = 0
-        for r in rows:
-            out[:, start:start + np.shape(r)[1]] = r
-            start += np.shape(r)[1]
+        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float))
         thrust = self.thrust_scale * np.broadcast_to(
             np.reshape(np.asarray(integral), (-1, 1))[:, 0], (batch,))
         return (out[0], thrust[0]) if single else (out, thrust)
