@@ -255,30 +255,26 @@ def _point_record(equations, result) -> dict:
 
 
 def _robust_sweep(equations, thetas) -> "_Sweep":
-    """:func:`hingeless.analyses.stability.sweep` along the ascending ``thetas`` (each point continued
-    from up to three neighbours exactly as there), keeping what it reached when an
-    equilibrium solve fails; ``stop`` then says where and why. The roots are named as
-    everywhere else (:func:`hingeless.analyses.stability.carry_names`: by the in-vacuo mode they
-    continue from)."""
+    """:func:`hingeless.analyses.stability.sweep` along the ascending ``thetas``, keeping
+    what it reached when an equilibrium solve fails (the error's ``reached``: the sweep
+    stops where the point-after-point continuation does); ``stop`` then says where and why.
+    The roots are named as everywhere else (:func:`hingeless.analyses.stability.carry_names`:
+    by the in-vacuo mode they continue from)."""
     from ..errors import ConvergenceError
     from ..analyses.stability import carry_names, sweep
 
-    out, recent, first, last, reached = _Sweep(), [], [], [], []
-    for theta in thetas:
-        try:
-            result = sweep(equations, [theta], history=recent)[0]
-        except ConvergenceError as error:
-            failed = float(error.theta) if error.theta is not None else float(theta)
-            out.stop = {"message": " ".join(str(error).split()), "target": float(theta),
-                        **(_fold_diagnosis(first, last, failed) if last else
-                           {"failed_theta": failed, "last_theta": None, "divergence": False})}
-            break
-        recent = (recent + [result])[-3:]
-        point = _point_record(equations, result)
-        if len(first) < 2:
-            first.append(point)
-        last = (last + [point])[-2:]
-        reached.append(result)
+    out = _Sweep()
+    try:
+        reached = sweep(equations, thetas)
+    except ConvergenceError as error:
+        reached = list(error.reached)
+        target = float(thetas[len(reached)])
+        failed = float(error.theta) if error.theta is not None else target
+        first = [_point_record(equations, r) for r in reached[:2]]
+        last = [_point_record(equations, r) for r in reached[-2:]]
+        out.stop = {"message": " ".join(str(error).split()), "target": target,
+                    **(_fold_diagnosis(first, last, failed) if last else
+                       {"failed_theta": failed, "last_theta": None, "divergence": False})}
     if reached and reached[0].theta == 0.0:
         reached = carry_names(equations, reached)
     out.extend(_light(result) for result in reached)
