@@ -75,6 +75,19 @@ def test_a_range_that_starts_above_zero(equations):
         _same(lock, critical_pitch(eqs, 0.05, 0.4))
 
 
+def test_a_window_carries_a_few_points_at_once_with_the_same_outcomes(equations, monkeypatch):
+    """With a window of 3 the 7 points are carried at most 3 at a time, a finished point
+    making room for the next; every outcome is the one of critical_pitch."""
+    original = lockstep.answer_steps
+    sizes = []
+    monkeypatch.setattr(lockstep, "answer_steps", lambda requests, runner_of: sizes.append(
+        len(requests)) or original(requests, runner_of))
+    together = lockstep.critical_points(equations, 0.0, 0.6, window=3)
+    assert max(sizes) == 3 and sizes.count(3) > len(sizes) // 2
+    for eqs, lock in zip(equations, together):
+        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+
+
 def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch):
     # The batched Newton "fails" for point 2 from the 4th round on: that point takes its
     # steps by the single-point path from there, with the same outcome.

@@ -537,13 +537,13 @@ def test_sweep_refuses_too_far_a_pitch_before_solving(tmp_path, critical, theta)
     assert list(tmp_path.iterdir()) == []
 
 
-def test_default_chunks_eigen_32_critical_64_and_at_least_four():
+def test_default_chunks_eigen_32_critical_256_and_at_least_four():
     """Eigenvalue sweeps chunk by LOCKSTEP_CHUNK (the batched arrays' cache size), critical
-    sweeps by CRITICAL_CHUNK (their rounds hold fewer points than the chunk), both into at
-    least about four chunks for the workers."""
+    sweeps by CRITICAL_CHUNK (carried CRITICAL_WINDOW at a time, a finished point making
+    room for the next), both into at least about four chunks for the workers."""
     case = resolve_case("seed-eq15", modes=2)
-    big = [sweeps.parse_grid("lambda_lag=0.02:0.2:20"), sweeps.parse_grid("kappa=0.001:0.006:20")]
+    big = [sweeps.parse_grid("lambda_lag=0.02:0.2:40"), sweeps.parse_grid("kappa=0.001:0.006:40")]
     assert sweeps.make_spec(case, big, [0.0, 0.1]).chunk_points == sweeps.LOCKSTEP_CHUNK == 32
-    assert sweeps.make_spec(case, big, critical=True).chunk_points == sweeps.CRITICAL_CHUNK == 64
+    assert sweeps.make_spec(case, big, critical=True).chunk_points == sweeps.CRITICAL_CHUNK == 256
     small = [sweeps.parse_grid("lambda_lag=0.02:0.2:6"), sweeps.parse_grid("kappa=0.001:0.006:6")]
     assert sweeps.make_spec(case, small, critical=True).chunk_points == 9

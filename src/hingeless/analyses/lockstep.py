@@ -796,9 +796,16 @@ class _Runners:
         return LockstepPath(equations), list(range(len(equations)))
 
 
+CRITICAL_WINDOW = 64
+"""Most points of a :func:`critical_points` call whose searches are carried at once: a
+point that finishes makes room for the next, so that every round holds about this many
+(the jet pass costs least per point at 64 and 29 % more at 128, N = 6)."""
+
+
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
-                    max_stride: int | None = None, failures=(), stats=None) -> list:
+                    max_stride: int | None = None, failures=(), stats=None,
+                    window: int | None = CRITICAL_WINDOW) -> list:
     """:func:`hingeless.analyses.stability.critical_pitch` of P points of one structure,
     their scans, refinements and namings in lockstep.
 
@@ -850,17 +857,17 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     # that need names start their continuations from vacuum together, in one batch.
     outcomes = _lockstep(runners, [stability.critical_steps(
         eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
-        max_stride=max_stride) for eqs in single], failures)
+        max_stride=max_stride) for eqs in single], failures, window)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = _lockstep(runners, [stability.critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
-        for p in live], failures)
+        for p in live], failures, window)
     for p, result in zip(live, named):
         outcomes[p] = result
     return outcomes
 
 
-def _lockstep(runners, steps, failures) -> list:
+def _lockstep(runners, steps, failures, window=None) -> list:
     """Run the request generators ``steps`` to their ends together: at each round the
     requests of all unfinished ones are answered by :func:`answer_steps` (the single-point
     :func:`hingeless.analyses.stability.answer_step` where the batch cannot). Returns each
@@ -869,11 +876,17 @@ def _lockstep(runners, steps, failures) -> list:
 
     results = [None] * len(steps)
     pending = {}
-    for p, gen in enumerate(steps):
-        try:
-            pending[p] = next(gen)
-        except StopIteration as done:
-            results[p] = done.value
+    waiting = list(range(len(steps)))[::-1]  # not started yet, the next one last
+
+    def start():
+        while waiting and len(pending) < (window or len(steps)):
+            p = waiting.pop()
+            try:
+                pending[p] = next(steps[p])
+            except StopIteration as done:
+                results[p] = done.value
+
+    start()
     while pending:
         live = sorted(pending)
         stats = runners.stats
@@ -893,6 +906,7 @@ def _lockstep(runners, steps, failures) -> list:
                 results[p] = exc
                 steps[p].close()
                 del pending[p]
+        start()
     return results
 
 

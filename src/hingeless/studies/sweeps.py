@@ -458,13 +458,13 @@ LOCKSTEP_CHUNK = 32
 """Grid points per chunk of a large eigenvalue sweep, carried along θ in lockstep
 (:mod:`hingeless.analyses.lockstep`); above ~32 the batched arrays fall out of cache."""
 
-CRITICAL_CHUNK = 64
-"""Grid points per chunk of a large critical sweep, whose θ_crit searches run in lockstep:
-points finish their searches at different rounds (a search stable over the whole range
-ends after its scan; one that crosses goes on to Brent and the names), so a round holds
-fewer points than the chunk (about 13 of 32 on the 8 × 8 map of docs/sweeps.md) and a
-chunk of 64 costs 11–17 % less per point than one of 32 (16 × 16 map, two runs; 128: no
-less than 64)."""
+CRITICAL_CHUNK = 256
+"""Grid points per chunk of a large critical sweep. Its θ_crit searches are carried
+:data:`hingeless.analyses.lockstep.CRITICAL_WINDOW` (64) at a time, a point that finishes
+(a search stable over the whole range ends after its scan; one that crosses goes on to
+Brent and the names) making room for the next, so that the rounds stay full; only the
+last rounds of a chunk hold fewer. A chunk of 256 is about 8 s of work on one process
+(what a killed run can lose)."""
 
 
 def _auto_chunk(critical: bool, size: int) -> int:
