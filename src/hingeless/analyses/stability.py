@@ -1201,20 +1201,19 @@ def _stride(thetas, position, values, rates, max_stride):
     root is stable now and, moving at twice its last rate, stays so up to the new point;
     one where any root is unstable, near Re s = 0 or without a known rate."""
     values = np.asarray(values)
-    if max_stride <= 1 or not values.size or np.any(~np.isfinite(rates)):
+    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
         return 1
     real = values.real
-    if np.any(real >= -UNSTABLE_TOLERANCE):
+    if real.max() >= -UNSTABLE_TOLERANCE:
         return 1
-    last = len(thetas) - 1
-    strides = np.arange(min(max_stride, last - position), 1, -1)  # the longest first
-    if not strides.size:
-        return 1
-    distance = thetas[position + strides] - thetas[position]
-    # Every candidate at once, with the arithmetic of one at a time.
-    safe = np.all(real[None, :] + (2.0 * distance)[:, None] * np.maximum(rates, 0.0)[None, :]
-                  < -UNSTABLE_TOLERANCE, axis=1)
-    return int(strides[np.argmax(safe)]) if safe.any() else 1
+    rising = 2.0 * np.maximum(rates, 0.0)
+    # The longest first; a shorter stride is safe wherever a longer one is (the rates
+    # taken are >= 0), so the first safe one is the answer.
+    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
+        distance = thetas[position + stride] - thetas[position]
+        if (real + distance * rising).max() < -UNSTABLE_TOLERANCE:
+            return stride
+    return 1
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
@@ -1314,8 +1313,9 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)
-        hit = np.flatnonzero(counted(current))
-        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~counted(current)
+        inside = counted(current)
+        hit = np.flatnonzero(inside)
+        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~inside
         was = np.zeros(len(current), dtype=bool)
         was[index] = flagged  # each root's flag follows it to its continuation
         new_excluded = np.flatnonzero(unstable_excluded & ~was)
