@@ -63,6 +63,19 @@ def test_a_list_of_pitch_angles_names_each_root_as_a_single_pitch_does():
             r.name for r in listed.roots]
 
 
+def test_a_single_pitch_names_the_roots_as_a_list_does_with_the_dynamic_inflow_root():
+    # label_roots names only the last step of its path (the names come from θ = 0 and the
+    # tracking); a sweep names every step: the same names, the inflow root's included.
+    from hingeless.analyses.analysis import stability_sweep
+
+    thetas = [0.0, 0.15, 0.3]
+    options = dict(modes=2, inflow_dynamics="dynamic")
+    for theta, listed in zip(thetas, stability_sweep("seed-eq15", thetas, **options)):
+        alone = stability("seed-eq15", theta, **options)
+        assert [r.name for r in alone.roots] == [r.name for r in listed.roots]
+        assert alone.roots[-1].name == "inflow"
+
+
 def test_frequencies_cli_text_and_json_name_the_root_torsion():
     text = runner.invoke(app, ["frequencies"]).stdout
     row = next(line for line in text.splitlines() if "2.450568" in line)

@@ -986,21 +986,25 @@ def carry_names(equations: BladeEquations, steps) -> list:
     return drive(_carry_names_steps(equations, steps), answer_step)
 
 
-def _carry_names_steps(equations: BladeEquations, steps):
-    """:func:`carry_names` as a generator of analysis requests."""
+def _carry_names_steps(equations: BladeEquations, steps, last_only: bool = False):
+    """:func:`carry_names` as a generator of analysis requests (``last_only``: only the
+    last step named, returned alone in the list: what :func:`label_roots` needs; its names
+    are the same, since each step's come from the first step's and the tracking)."""
     if has_inflow_root(equations):
         originals = list(steps)
         first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
         named = yield from _carry_structural_steps(equations, _structural(first),
-                                                   [_structural(st) for st in steps])
+                                                   [_structural(st) for st in steps],
+                                                   last_only)
+        originals = originals[-len(named):]
         return [_with_inflow(st, original) for st, original in zip(named, originals)]
     first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
-    return (yield from _carry_structural_steps(equations, first, steps))
+    return (yield from _carry_structural_steps(equations, first, steps, last_only))
 
 
-def _carry_structural_steps(equations, first, steps):
+def _carry_structural_steps(equations, first, steps, last_only: bool = False):
     """:func:`carry_names` from the named first step ``first`` (a generator of analysis
-    requests)."""
+    requests; ``last_only`` as :func:`_carry_names_steps`)."""
     from dataclasses import replace
 
     from .tracking import track_branches
@@ -1011,6 +1015,8 @@ def _carry_structural_steps(equations, first, steps):
                              first_order=np.arange(count))
     out = [first]
     for k in range(1, len(steps)):
+        if last_only and k < len(steps) - 1:
+            continue
         st, row = steps[k], tracked.index[k]
         if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
             out.append((yield from _label_direct_structural_steps(equations, st)))
@@ -1022,7 +1028,7 @@ def _carry_structural_steps(equations, first, steps):
                                dominant=st.roots[j].label,
                                vacuum_frequency=source.vacuum_frequency)
         out.append(replace(st, roots=tuple(roots)))
-    return out
+    return out[-1:] if last_only else out
 
 
 def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
@@ -1051,7 +1057,8 @@ def label_roots_steps(equations: BladeEquations, stability: Stability):
         result = yield "step", equations, float(theta), tuple(history)
         steps.append(result)
         history = (history + [result])[-3:]
-    return _transfer((yield from _carry_names_steps(equations, steps))[-1], stability)
+    return _transfer((yield from _carry_names_steps(equations, steps, last_only=True))[-1],
+                     stability)
 
 
 @dataclass(frozen=True)
