@@ -165,3 +165,37 @@ def test_continuation_path():
     steps = np.abs(np.diff(path))
     assert steps.max() <= 0.05 + 1e-15 and steps.min() > 0  # no repeated points
     assert len(path) == 1 + 4 + 1 + 3  # 0.2/0.05 is 4 steps despite rounding
+
+
+def test_a_chord_step_is_kept_only_while_it_reaches_the_tolerance_in_three_more_steps():
+    from hingeless.analyses.equilibrium import RESIDUAL_TOLERANCE, chord_too_slow
+
+    # Tenfold per step or slower: too slow anywhere.
+    assert chord_too_slow(0.2, 1e-3) and chord_too_slow(0.2, 2 * RESIDUAL_TOLERANCE)
+    # The θ_crit scan's first long stride: 4.8e-5 left at 0.085 a step is 7 more steps.
+    assert chord_too_slow(0.085, 4.8e-5)
+    # A good continuation step: 2e-8 left at 2e-3 a step is 2 more.
+    assert not chord_too_slow(2e-3, 2e-8)
+    # The rule holds point by point on arrays (the batched Newton).
+    np.testing.assert_array_equal(chord_too_slow(np.array([0.085, 2e-3, 0.05]),
+                                                 np.array([4.8e-5, 2e-8, 1e-11])),
+                                  [True, False, False])
+
+
+def test_the_long_first_stride_of_the_scan_converges_in_few_steps():
+    # From θ = 0 and 0.01 to 0.06 (the scan's first stride of five grid steps): the chord
+    # Jacobian extrapolated over five spacings converged at 0.085 a step (9 iterations);
+    # with the exact Jacobian once the chord is seen to be slow, at most 5.
+    from hingeless.analyses.stability import light_step
+
+    eqs = h.build_equations("seed-eq15", lambda_lag=0.1, kappa=0.003)
+    start = light_step(eqs, 0.0, ())
+    first = light_step(eqs, 0.01, (start,))
+    far = light_step(eqs, 0.06, (start, first))
+    assert far.equilibrium.converged and far.equilibrium.iterations <= 5
+    # The same equilibrium as the continuation in steps of 0.01 (|J⁻¹| ~ 100: 1e-10).
+    from hingeless.analyses.equilibrium import continuation_path, solve_equilibria
+
+    steps = solve_equilibria(eqs, continuation_path([0.06], step=0.01)[0])
+    np.testing.assert_allclose(far.equilibrium.coordinates, steps[-1].coordinates, atol=1e-10)
+    assert far.equilibrium.inflow == pytest.approx(steps[-1].inflow, abs=1e-10)

@@ -86,14 +86,32 @@ class Equilibrium:
         }
 
 
+CHORD_RATE = 0.1
+"""Slowest residual reduction per step for which Newton keeps a Jacobian that was not
+evaluated at the current point (a chord step) [-]."""
+
+CHORD_STEPS = 3
+"""Most further chord steps Newton accepts, at the last step's rate, before it evaluates the
+exact Jacobian: one exact evaluation costs several residuals, and converges in about two."""
+
+
+def chord_too_slow(rate, norm):
+    """True where a chord step's reduction ``rate`` (new over old residual norm) is too
+    slow: above :data:`CHORD_RATE`, or such that more than :data:`CHORD_STEPS` further steps
+    at that rate would be needed to bring ``norm`` below ``RESIDUAL_TOLERANCE``. Works on
+    one point or on arrays of them."""
+    reach = (RESIDUAL_TOLERANCE / np.maximum(norm, RESIDUAL_TOLERANCE)) ** (1.0 / CHORD_STEPS)
+    return rate > np.minimum(CHORD_RATE, reach)
+
+
 def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int,
             jacobian=None):
     """Newton's method on z = (q, λ); returns (z, residual norm, iterations, ok, jacobian).
 
     The Jacobian is exact (one jet pass) where it is evaluated. A Jacobian from a nearby
-    point may be passed in; it is kept while each step cuts the residual at least tenfold
-    (a chord step) and replaced by the exact Jacobian at the current point otherwise, so the
-    converged solution is that of the same residual whatever the start.
+    point may be passed in; it is kept while its steps converge fast enough
+    (:func:`chord_too_slow`) and replaced by the exact Jacobian at the current point
+    otherwise, so the converged solution is that of the same residual whatever the start.
     """
     n = equations.size
     z = np.concatenate([np.asarray(q0, dtype=float), [float(lam0)]])
@@ -135,7 +153,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
         if norm < RESIDUAL_TOLERANCE or step_size < STEP_TOLERANCE * max(1.0, np.max(np.abs(z))):
             return z, norm, iteration, True, jacobian
         current = False
-        if rate > 0.1:  # slow: Newton proper from here
+        if chord_too_slow(rate, norm):  # slow: Newton proper from here
             jacobian = exact_at(z)
             factors, current = lu_factor(jacobian), True
     return z, norm, max_iterations, False, jacobian

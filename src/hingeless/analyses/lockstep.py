@@ -71,6 +71,7 @@ from .equilibrium import (
     STEP_TOLERANCE,
     Equilibrium,
     _package,
+    chord_too_slow,
     predict,
 )
 from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
@@ -460,7 +461,7 @@ class LockstepPath:
                 need[acc[conv]] = False
                 going = acc[~conv]
                 current[going], scale[going], fresh[going] = False, 1.0, True
-                slow = going[rate[~conv] > 0.1]
+                slow = going[chord_too_slow(rate[~conv], norm[going])]
                 if slow.size:
                     jacobian[slow] = self.jacobians(self.points(index[slow]), z[slow],
                                                     theta[slow])
