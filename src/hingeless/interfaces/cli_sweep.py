@@ -136,7 +136,7 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
     help="How long to wait for the --scheduler to answer before giving up.")]
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
-                                      "in lockstep (default: up to 32, 64 with --critical, "
+                                      "in lockstep (default: up to 32, 256 with --critical, "
                                       "at least ~4 chunks).")]
 
 
