@@ -202,3 +202,18 @@ def test_netcdf3_fallback_reads_back_the_same(tmp_path, monkeypatch):
         assert np.array_equal(np.asarray(back[name].values, dtype=ds[name].dtype),
                               ds[name].values, equal_nan=ds[name].dtype.kind == "f"), name
     assert back.attrs["spec_hash"] == ds.attrs["spec_hash"]
+
+
+def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
+    # A store made with other chunks (an earlier default, or --chunk-size): the message
+    # says which --chunk-size resumes it, and that one does.
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+    result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
+                                 "--resume"])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1
+    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "add --chunk-size 1 to resume it" in result.stderr
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 0, result.stderr

@@ -800,7 +800,7 @@ class _Runners:
 CRITICAL_WINDOW = 64
 """Most points of a :func:`critical_points` call whose searches are carried at once: a
 point that finishes makes room for the next, so that every round holds about this many
-(the jet pass costs least per point at 64 and 29 % more at 128, N = 6)."""
+(at N = 6 the jet pass costs 0.49 × eig per point at 64 points, 0.61 at 32, 0.66 at 128)."""
 
 
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
@@ -839,6 +839,10 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
         ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``).
+    window : int or None
+        Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
+        point finishes, the next one starts. The outcomes do not depend on it (to
+        rounding).
 
     Returns
     -------
@@ -870,8 +874,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
 
 def _lockstep(runners, steps, failures, window=None) -> list:
     """Run the request generators ``steps`` to their ends together: at each round the
-    requests of all unfinished ones are answered by :func:`answer_steps` (the single-point
-    :func:`hingeless.analyses.stability.answer_step` where the batch cannot). Returns each
+    requests of the unfinished ones are answered by :func:`answer_steps` (the single-point
+    :func:`hingeless.analyses.stability.answer_step` where the batch cannot); with
+    ``window``, at most that many are under way, the next starting as one ends. Returns each
     generator's return value, or the exception (one of ``failures``) that ended it."""
     from . import stability
 

@@ -172,11 +172,16 @@ class SweepStore:
         elif parts.exists():
             stored = self.read_manifest()
             if stored.get("digest") != digest:
-                difference = describe_difference(stored.get("spec", {}), spec)
+                made = stored.get("spec", {})
+                difference = describe_difference(made, spec)
+                changed = {key for key in set(made) | set(spec) if made.get(key) != spec.get(key)}
+                if changed == {"chunk_points"}:  # e.g. made with an earlier default
+                    advice = f"add --chunk-size {made['chunk_points']} to resume it"
+                else:
+                    advice = "use the same case, --set, --grid and --theta, or choose another --out"
                 raise StoreError(
                     f"cannot resume: {parts} was made by a different sweep"
-                    f"{' (' + difference + ')' if difference else ''}; use the same case,"
-                    " --set, --grid and --theta, or choose another --out"
+                    f"{' (' + difference + ')' if difference else ''}; {advice}"
                 )
             self._clean_temporaries()
             return "resume"
