@@ -13,7 +13,8 @@ machine is shared: ratios, not seconds, are the figures to compare).
    into segments carried in lockstep, and point after point with ``segments=1``), with
    Newton iterations per point and the parts of a point after point step.
 3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 12 x 12, chunks of
-   ``CRITICAL_CHUNK`` = 256 points, carried ``CRITICAL_WINDOW`` = 64 at a time, as a large map is cut): points per second and bare eigs per point on one process, analyses
+   ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 64 at a time, as a large
+   map is cut): points per second and bare eigs per point on one process, analyses
    (equilibrium + eigen-analyses) per point: the scan's and Brent's eigenvalues-only ones
    and the naming's full ones; the same points one at a time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
@@ -145,8 +146,8 @@ def single_case(repeat=5):
 
 def critical_map(size=12, repeat=3, alone_points=6):
     """θ_crit map over lambda_lag x kappa (size x size), N = 6, on one process: chunks of
-    up to ``CRITICAL_CHUNK`` points in lockstep through ``run_sweep`` (the Dataset included), against a bare
-    eig timed interleaved; the analyses per point by kind; the same points one at a time
+    up to ``CRITICAL_CHUNK`` points in lockstep through ``run_sweep`` (the Dataset
+    included), against a bare eig timed interleaved; the analyses per point by kind; the same points one at a time
     (``lockstep=False``) on a few of them."""
     from hingeless.analyses import lockstep
 

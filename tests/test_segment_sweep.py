@@ -92,8 +92,8 @@ def test_every_seam_redone_when_no_branch_matches(equations, sequential, monkeyp
 
 def test_another_branch_at_a_seam_is_caught(equations, sequential, monkeypatch):
     """A segment whose first equilibrium is not the continuation of the segment before
-    (here: moved by 1e-6, ten times the tolerance, the segment carrying on from it) is recomputed; a segment start the
-    batch could not solve is recomputed too."""
+    (here: moved by 1e-6, ten times the tolerance, the segment carrying on from it) is
+    recomputed; a segment start the batch could not solve is recomputed too."""
     real = lockstep.LockstepPath._steps
     state = {"call": 0}
 

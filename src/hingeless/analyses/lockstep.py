@@ -14,7 +14,8 @@ Along the common θ path, for all points at once:
   linearly in θ;
 * Newton: chord steps with per-point convergence masks, the exact Jacobian (a jet pass of
   the points concerned) where a step fails to halve the residual or convergence is slow,
-  backtracking on the exact direction, the same rules as :func:`hingeless.analyses.equilibrium._newton`;
+  backtracking on the exact direction, the same rules as
+  :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``);
 * linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point; with the
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
@@ -74,8 +75,8 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, root_order,
-                                  state_matrix)
+from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, kept_roots,
+                        root_order, state_matrix)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps",
@@ -231,13 +232,6 @@ def _subset(stacked: BladeEquations, index) -> BladeEquations:
     return out
 
 
-def stacked_state_matrices(mass, damping, stiffness, inflow=None):
-    """:func:`hingeless.analyses.stability.state_matrix` of P points: (P, 2n, 2n), or
-    (P, 2n + 1, 2n + 1) with ``inflow`` (the dynamic inflow, a stacked
-    :class:`~hingeless.analyses.stability.InflowCoupling`)."""
-    return state_matrix(mass, damping, stiffness, inflow)
-
-
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
                            inflow=None):
     """:func:`hingeless.analyses.stability.eigen_analysis` of P points at once.
@@ -262,15 +256,10 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         Per point, as :func:`~hingeless.analyses.stability.eigen_analysis` returns them
         (kept and ordered by :func:`~hingeless.analyses.stability.root_order`).
     """
-    if inflow is not None:
-        return _inflow_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
-                                      inflow)
     P, n, _ = mass.shape
-    values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness))
-    counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
-    masks = [directions == d for d in DIRECTIONS]
-    out = []
-    if np.all(counts == counts[0]):
+    values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
+    counts = kept_roots(values).sum(axis=1)
+    if inflow is None and np.all(counts == counts[0]):
         keep, order = root_order(values)
         k = int(counts[0])
         v = values[keep].reshape(P, k)
@@ -279,38 +268,16 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
             energy = (np.conj(x) * (structural_mass @ x)).real
         else:
             energy = structural_mass[:, :, None] * np.abs(x) ** 2
-        fractions = np.stack([energy[:, m, :].sum(axis=1) for m in masks], axis=2)
+        fractions = np.stack([energy[:, directions == d, :].sum(axis=1) for d in DIRECTIONS],
+                             axis=2)
         total = fractions.sum(axis=2, keepdims=True)
         fractions = fractions / total
         x = x / np.sqrt(total[:, None, :, 0])
-        for p in range(P):
-            out.append((v[p, order[p]], x[p][:, order[p]], fractions[p, order[p]]))
-        return out
-    for p in range(P):  # rare: a pair turned real somewhere; point by point
-        keep, order = root_order(values[p])
-        vp, xp = values[p, keep], vectors[p][:n, keep]  # (n, k): not vectors[p, :n, keep]
-        if structural_mass.ndim == 3:
-            energy = (np.conj(xp) * (structural_mass[p] @ xp)).real
-        else:
-            energy = structural_mass[p][:, None] * np.abs(xp) ** 2
-        fr = np.stack([energy[m].sum(axis=0) for m in masks], axis=1)
-        total = fr.sum(axis=1, keepdims=True)
-        fr = fr / total
-        xp = xp / np.sqrt(total[:, 0])
-        out.append((vp[order], xp[:, order], fr[order]))
-    return out
-
-
-def _inflow_eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow):
-    """:func:`stacked_eigen_analysis` with the dynamic inflow state: one stacked eig of
-    the (2n + 1)-state matrices, then per point what
-    :func:`~hingeless.analyses.stability.eigen_analysis` makes of its eig
-    (:func:`~hingeless.analyses.stability.eigen_parts`: the keep and order on the inflow
-    components, the energy of the structural part)."""
-    P, n, _ = mass.shape
-    values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness, inflow))
-    return [eigen_parts(values[p], vectors[p], n, structural_mass[p], directions, True)
-            for p in range(P)]
+        return [(v[p, order[p]], x[p][:, order[p]], fractions[p, order[p]]) for p in range(P)]
+    # One by one: with the dynamic inflow state (each point's inflow root placed by its
+    # eigenvectors), or where a pair turned real somewhere (the points keep other counts).
+    return [eigen_parts(values[p], vectors[p], n, structural_mass[p], directions,
+                        inflow is not None) for p in range(P)]
 
 
 def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
@@ -327,29 +294,20 @@ def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     list of ndarray
         Per point, as :func:`hingeless.analyses.stability._light_analysis` gives them.
     """
-    if inflow is not None:
-        values, vectors = np.linalg.eig(stacked_state_matrices(mass, damping, stiffness,
-                                                               inflow))
+    matrices = state_matrix(mass, damping, stiffness, inflow)
+    if inflow is None:
+        values, component = np.linalg.eigvals(matrices), None
+    else:
+        values, vectors = np.linalg.eig(matrices)
         component = vectors[:, mass.shape[1] * 2, :]
-        counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
-        if np.all(counts == counts[0]):
-            keep, order = root_order(values, component)
-            kept = values[keep].reshape(values.shape[0], int(counts[0]))
-            return list(np.take_along_axis(kept, order, axis=1))
-        out = []
-        for row, part in zip(values, component):  # rare: a pair turned real somewhere
-            keep, order = root_order(row, part)
-            out.append(row[keep][order])
-        return out
-    values = np.linalg.eigvals(stacked_state_matrices(mass, damping, stiffness))
-    counts = (values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)).sum(axis=1)
+    counts = kept_roots(values).sum(axis=1)
     if np.all(counts == counts[0]):
-        keep, order = root_order(values)
+        keep, order = root_order(values, component)
         kept = values[keep].reshape(values.shape[0], int(counts[0]))
         return list(np.take_along_axis(kept, order, axis=1))
     out = []
-    for row in values:  # rare: a pair turned real somewhere
-        keep, order = root_order(row)
+    for p, row in enumerate(values):  # rare: a pair turned real somewhere
+        keep, order = root_order(row, None if component is None else component[p])
         out.append(row[keep][order])
     return out
 

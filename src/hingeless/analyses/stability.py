@@ -374,6 +374,14 @@ def eigen_parts(values, vectors, n, structural_mass, directions, inflow_state=Fa
     return values[order], vectors[:, order], fractions[order]
 
 
+def kept_roots(values):
+    """The roots of a state matrix that :func:`root_order` keeps: one per conjugate pair
+    (Im s ≥ −1e-10 max(|s|, 1), the upper member; a real root once). ``values`` of one
+    matrix (m,) or of a stack (P, m); a boolean array of that shape."""
+    values = np.asarray(values)
+    return values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)
+
+
 def root_order(values, inflow_component=None):
     """The one rule that keeps and orders the roots of a state matrix.
 
@@ -400,7 +408,7 @@ def root_order(values, inflow_component=None):
     """
     values = np.asarray(values)
     scale = np.maximum(np.abs(values), 1.0)
-    keep = values.imag >= -1e-10 * scale
+    keep = kept_roots(values)
     real = np.where(np.abs(values.real) <= 1e-11 * scale, 0.0, values.real)
     if values.ndim == 1:
         kept = values[keep]
@@ -581,7 +589,7 @@ def inflow_label_confidence(matrix) -> float:
     a structural root, or two roots share the inflow state alike) the choice of the root
     named ``inflow`` is arbitrary."""
     values, vectors = np.linalg.eig(matrix)
-    keep = values.imag >= -1e-10 * np.maximum(np.abs(values), 1.0)
+    keep = kept_roots(values)
     share = np.sort(np.abs(vectors[-1, keep]))[::-1]
     if share.size < 2 or share[0] == 0.0:
         return 1.0
@@ -1014,9 +1022,7 @@ def _carry_structural_steps(equations, first, steps, last_only: bool = False):
                              [st.theta for st in steps], weights=equations.structural_mass,
                              first_order=np.arange(count))
     out = [first]
-    for k in range(1, len(steps)):
-        if last_only and k < len(steps) - 1:
-            continue
+    for k in range(max(1, len(steps) - 1) if last_only else 1, len(steps)):
         st, row = steps[k], tracked.index[k]
         if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
             out.append((yield from _label_direct_structural_steps(equations, st)))

@@ -613,19 +613,18 @@ def equilibrium(
                 "outside_validity": outside,
                 **_stopped(stopped),
             }, resolved)
-            if stopped is not None:
-                raise stopped
-            return
-        rows = [[
-            _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
-            f"{state.tip_flap + 0.0:.6e}", f"{state.tip_lag + 0.0:.6e}",
-            f"{state.tip_twist + 0.0:.6e}", _fixed(state.inflow, 6), f"{state.residual:.1e}", str(state.iterations),
-        ] for state in states]
-        _out(_header(resolved))
-        _out()
-        for line in _table(["θ [rad]", "θ [deg]", "tip w [R]", "tip v [R]", "tip φ [rad]",
-                            "inflow", "residual", "iterations"], rows, "rrrrrrrr"):
-            _out(line)
+        else:
+            rows = [[
+                _g(round(state.theta, 10)), f"{math.degrees(state.theta):.2f}",
+                f"{state.tip_flap + 0.0:.6e}", f"{state.tip_lag + 0.0:.6e}",
+                f"{state.tip_twist + 0.0:.6e}", _fixed(state.inflow, 6),
+                f"{state.residual:.1e}", str(state.iterations),
+            ] for state in states]
+            _out(_header(resolved))
+            _out()
+            for line in _table(["θ [rad]", "θ [deg]", "tip w [R]", "tip v [R]", "tip φ [rad]",
+                                "inflow", "residual", "iterations"], rows, "rrrrrrrr"):
+                _out(line)
         if stopped is not None:
             raise stopped
 

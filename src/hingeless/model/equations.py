@@ -97,7 +97,6 @@ def _columns(array, count):
     return [array[:, k * width:(k + 1) * width] for k in range(count)]
 
 
-
 def _plain_arguments(q, qd, qdd, theta, inflow):
     """The plain residual's arguments in its layout: (the given coordinate arrays, q as
     (batch, n), θ and λ as (batch, 1) columns or scalars, and whether all were given for
@@ -108,6 +107,7 @@ def _plain_arguments(q, qd, qdd, theta, inflow):
     inflow = inflow[:, None] if inflow.ndim == 1 else inflow
     theta = theta[:, None] if theta.ndim == 1 else theta  # one pitch per batch row
     return arrays, np.atleast_2d(arrays[0]), theta, inflow, single
+
 
 class BladeEquations:
     """Nonlinear Galerkin equations of one blade with one set of options.

@@ -95,26 +95,37 @@ def _json_bytes(data) -> bytes:
     return (json.dumps(data, indent=1, sort_keys=True) + "\n").encode("utf-8")
 
 
+def flat_items(record: dict, prefix: str = "") -> dict:
+    """A nested JSON record as {"a.b": value}, lists as tuples (hashable, comparable)."""
+    out = {}
+    for key, value in record.items():
+        name = prefix + str(key)
+        if isinstance(value, dict):
+            out.update(flat_items(value, name + "."))
+        else:
+            out[name] = tuple(value) if isinstance(value, list) else value
+    return out
+
+
+def differences(stored: dict, current: dict) -> list:
+    """The entries (``"a.b"``, stored value, current value) in which two sweep
+    specifications differ, sorted by name (None where one has no such entry)."""
+    a, b = flat_items(stored), flat_items(current)
+    return [(key, a.get(key), b.get(key)) for key in sorted(a.keys() | b.keys())
+            if a.get(key) != b.get(key)]
+
+
 def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     """A short text of how two sweep specifications differ (``key: stored vs current``)."""
-    differences = []
-
-    def walk(a, b, prefix):
-        if isinstance(a, dict) and isinstance(b, dict):
-            for key in sorted(set(a) | set(b)):
-                walk(a.get(key), b.get(key), f"{prefix}.{key}" if prefix else key)
-        elif a != b:
-            differences.append((prefix, a, b))
-
-    walk(stored, current, "")
+    found = differences(stored, current)
 
     def show(value):
-        text = json.dumps(value)
+        text = json.dumps(list(value) if isinstance(value, tuple) else value)
         return text if len(text) <= 40 else text[:37] + "..."
 
-    parts = [f"{key} {show(a)} there, {show(b)} here" for key, a, b in differences[:limit]]
-    if len(differences) > limit:
-        parts.append(f"and {len(differences) - limit} more")
+    parts = [f"{key} {show(a)} there, {show(b)} here" for key, a, b in found[:limit]]
+    if len(found) > limit:
+        parts.append(f"and {len(found) - limit} more")
     return "; ".join(parts)
 
 
@@ -174,11 +185,12 @@ class SweepStore:
             if stored.get("digest") != digest:
                 made = stored.get("spec", {})
                 difference = describe_difference(made, spec)
-                changed = {key for key in set(made) | set(spec) if made.get(key) != spec.get(key)}
-                if changed == {"chunk_points"}:  # e.g. made with an earlier default
+                if [key for key, _, _ in differences(made, spec)] == ["chunk_points"]:
+                    # e.g. made with an earlier default
                     advice = f"add --chunk-size {made['chunk_points']} to resume it"
                 else:
-                    advice = "use the same case, --set, --grid and --theta, or choose another --out"
+                    advice = ("use the same case, --set, --grid and --theta, or choose"
+                              " another --out")
                 raise StoreError(
                     f"cannot resume: {parts} was made by a different sweep"
                     f"{' (' + difference + ')' if difference else ''}; {advice}"

@@ -61,7 +61,7 @@ from ..analyses.stability import (
     critical_pitch,
     linear_analysis,
 )
-from .store import SweepStore
+from .store import SweepStore, flat_items
 from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
@@ -619,8 +619,9 @@ _FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, Parame
 def eigen_point(case: Case, thetas) -> dict:
     """Equilibrium and tracked eigenvalues of one case at the ascending ``thetas``.
 
-    The equilibria are continued from θ = 0 exactly as :func:`hingeless.analyses.stability.sweep`
-    does point after point (``segments=1``) along :func:`_theta_path`; the roots are tracked along the whole path
+    The equilibria are continued from θ = 0 exactly as
+    :func:`hingeless.analyses.stability.sweep` does point after point (``segments=1``)
+    along :func:`_theta_path`; the roots are tracked along the whole path
     (:func:`hingeless.analyses.tracking.track_branches`, first θ in ascending frequency). A failed
     continuation step ends the point: the θ values reached keep their results.
 
@@ -1323,31 +1324,19 @@ def _section_attrs(spec: SweepSpec) -> dict | None:
     if base is None:
         return None
     shape = tuple(len(axis.values) for axis in spec.axes)
-    mine = _flat_items(base)
+    mine = flat_items(base)
     varying = set()
     for k in range(len(shape)):
         for end in {0, shape[k] - 1}:
             index = [0] * len(shape)
             index[k] = end
             case = spec.point_case(int(np.ravel_multi_index(index, shape)))
-            other = _flat_items(section_summary(case.blade, case.rotor) or {})
+            other = flat_items(section_summary(case.blade, case.rotor) or {})
             varying |= {key for key in mine.keys() | other.keys()
                         if mine.get(key) != other.get(key)}
     if varying:
         base["per_grid_point"] = sorted(varying)
     return base
-
-
-def _flat_items(record: dict, prefix: str = "") -> dict:
-    """A nested JSON record as {"a.b": value} (lists as tuples)."""
-    out = {}
-    for key, value in record.items():
-        name = prefix + str(key)
-        if isinstance(value, dict):
-            out.update(_flat_items(value, name + "."))
-        else:
-            out[name] = tuple(value) if isinstance(value, list) else value
-    return out
 
 
 def _labels(codes) -> np.ndarray:
