@@ -217,8 +217,8 @@ def _solve(equations, theta, q0, lam0, max_iterations=MAX_ITERATIONS, jacobian=N
     if not ok:
         raise ConvergenceError(
             f"equilibrium did not converge at theta = {theta:.6g} rad: largest residual "
-            f"{norm:.3g} after {iterations} Newton iterations (try a smaller theta step or "
-            "check the stiffness parameters)",
+            f"{norm:.3g} after {iterations} Newton iteration{'' if iterations == 1 else 's'}"
+            " (try a smaller theta step or check the stiffness parameters)",
             theta=theta, residual=norm, iterations=iterations,
         )
     return _package(equations, theta, z, norm, iterations), jacobian
