@@ -1,0 +1,495 @@
+"""The documentation runs: every command and snippet shown in README.md, docs/*.md and
+docs/design/*.md is executed, and the output it shows is what the code prints.
+
+What is checked (the conventions are those of tests/docs_harness.py's docstring):
+
+* every ``$ hingeless ...`` command of a session block is run in-process (typer's CliRunner
+  on ``hingeless.interfaces.cli.app``), in a temporary folder that mirrors a checkout's root
+  (``examples/`` copied, ``tests/`` linked, the document's named ``# NAME.toml`` blocks
+  written), and its output (stdout and stderr) must reproduce the lines shown: text equal
+  modulo whitespace, numbers equal to the printed number rounded to the digits shown, ``...``
+  for omitted lines; the exit status must be 0, or 2 when the output shown is an error;
+* every ``hingeless ...`` line of a block without output is run the same way (status 0, no
+  traceback), unless it is listed in ``NOT_RUN`` below with the reason, in which case its
+  options are still parsed by the command line's parser (click), so that a renamed or
+  removed option fails;
+* every ``python`` block is run as a script in a fresh namespace in such a folder (any
+  exception fails), and an expression ending in ``# -> TEXT`` must show TEXT;
+* every ``toml`` block is valid TOML, and a case file (one with case keys) is read by
+  ``load_case`` unless ``NOT_RUN`` says why not;
+* every relative Markdown link (and image) points to an existing file, and its ``#anchor``
+  to a heading of that file; every path written as ``docs/...``, ``tests/...``,
+  ``examples/...``, ``src/...``, ``benchmarks/...``, ``scripts/...`` exists.
+
+Nothing is skipped silently: ``NOT_RUN`` holds every command and block that is not run, each
+with its reason, and a test checks that each entry still names something in the documents.
+``KNOWN_STALE`` lists the blocks known not to reproduce on the current code, with the owner of
+the fix; they are strict xfails, so a block that starts to reproduce fails until its entry is
+removed.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import shutil
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from docs_harness import (
+    LINK,
+    PATH_MENTION,
+    ROOT,
+    Block,
+    anchors,
+    blocks,
+    documents,
+    line_matches,
+    mismatch,
+    number_matches,
+    prose,
+    slug,
+)
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+# A usage synopsis is not run; its command names and --options must exist.
+SYNOPSIS = "a synopsis, not a command (its commands and options are checked to exist)"
+
+# (document, the command's or block's first words) -> why it is not run. A command listed
+# here is still parsed; a python or other block listed here is not run at all.
+NOT_RUN = {
+    ("README.md", "make demo"): "a Makefile target (sets up .venv); its commands are the "
+    "seed's verification case, run by tests/test_cli.py and tests/test_golden.py",
+    ("README.md", "make test"): "a Makefile target: the whole test suite",
+    ("README.md", "hingeless frequencies|equilibrium|"): SYNOPSIS,
+    ("README.md", "hingeless simulate [--case"): SYNOPSIS,
+    ("README.md", "hingeless report [--output"): SYNOPSIS,
+    ("docs/campbell.md", "hingeless campbell [--case"): SYNOPSIS,
+    ("README.md", "dask "): "starts a dask cluster",
+    ("docs/sweeps.md", "dask "): "starts a dask cluster",
+    ("README.md", "hingeless sweep --critical --grid lambda_lag=0.02:0.2:100"):
+        "needs a dask scheduler at tcp://HOST:8786 (10,000 points)",
+    ("docs/sweeps.md", "hingeless sweep --critical --grid lambda_lag=0.02:0.2:100"):
+        "needs a dask scheduler at tcp://HOST:8786 (10,000 points)",
+    ("docs/sweeps.md", "hingeless sweep --critical --case seed-eq15 --grid"):
+        "the 100 x 100 map: 3 minutes on two cores",
+    ("docs/response.md", "hingeless report --output report"): "the full report: ~50 s",
+    ("docs/response.md", "hingeless report --quick"):
+        "~10 s; tests/test_report.py runs the same command (report --quick --output DIR)",
+    ("README.md", "# tapered.toml"): "a fragment naming a tapered.csv that is not shown",
+}
+
+# A block showing the form of a command's JSON output (quoted keys; "key": {...} for a record
+# whose keys are described elsewhere) -> the command whose --json output it describes. The
+# keys shown and the keys printed must be the same.
+SCHEMAS = {
+    ("docs/campbell.md", '{"speed": [...]'): ["campbell", "--speed", "0:1.2:4", "--json"],
+}
+
+# Block id prefix (document:first words) -> the owner of the fix, for blocks known not to
+# reproduce on the current code. Strict xfail.
+KNOWN_STALE: dict[tuple[str, str], str] = {
+    ("README.md", "$ hingeless simulate --theta 0.4 --set coupling=0"):
+        "the response helper (issue 18): the run stops at psi = 0.589 rad, where the twist "
+        "deviation 1.05e-3 rad reaches the bound, not at the 76.66 rad shown",
+}
+
+
+def _not_run(doc: str, text: str) -> str | None:
+    for (where, prefix), reason in NOT_RUN.items():
+        if where == doc and text.strip().startswith(prefix):
+            return reason
+    return None
+
+
+def _stale(doc: str, text: str) -> str | None:
+    for (where, prefix), owner in KNOWN_STALE.items():
+        if where == doc and text.strip().startswith(prefix):
+            return owner
+    return None
+
+
+COMMAND_WORDS = ("hingeless", "make", "dask", "#", "$")
+ALL_BLOCKS = [block for doc in documents() for block in blocks(doc)]
+RUN_KINDS = ("session", "commands", "python", "toml")
+
+
+def _params():
+    out = []
+    for block in ALL_BLOCKS:
+        marks = []
+        owner = _stale(block.doc, block.first)
+        if owner:
+            marks.append(pytest.mark.xfail(strict=True, reason=owner))
+        out.append(pytest.param(block, id=f"{block.id} {block.first[:50]}", marks=marks))
+    return out
+
+
+# ------------------------------------------------------------------------------ running
+
+
+@pytest.fixture
+def checkout(tmp_path, monkeypatch):
+    """A temporary folder laid out as a checkout's root, the current directory."""
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    (tmp_path / "tests").symlink_to(ROOT / "tests", target_is_directory=True)
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def _write_named_files(block: Block, folder: Path) -> None:
+    for other in blocks(block.doc):
+        name = other.named_file()
+        if other.kind == "toml" and name:
+            (folder / name).write_text(other.source, encoding="utf-8")
+
+
+def _parse_only(words: list[str]) -> None:
+    """Parse a command's options with the command line's parser, without running it."""
+    import click
+    import typer
+
+    from hingeless.interfaces.cli import app
+
+    group = typer.main.get_command(app)
+    name = words[1]
+    command = group.commands.get(name)
+    assert command is not None, f"unknown command {name!r}"
+    try:
+        command.make_context(name, list(words[2:])).close()
+    except click.UsageError as error:
+        raise AssertionError(f"the command line refuses it: {error.format_message()}")
+
+
+def _check_synopsis(text: str) -> None:
+    """Every command named (a|b|c) exists, and every --option is one of theirs."""
+    import re
+
+    import typer
+
+    from hingeless.interfaces.cli import app
+
+    group = typer.main.get_command(app)
+    names = text.split()[1].split("|")
+    options = set()
+    for name in names:
+        assert name in group.commands, f"unknown command {name!r}"
+        for param in group.commands[name].params:
+            options.update(param.opts + param.secondary_opts)
+    for option in re.findall(r"(?<![\w-])--[a-z][\w-]*", text):
+        assert option in options, f"{'|'.join(names)} has no option {option}"
+
+
+def _run_command(block: Block, command) -> None:
+    from typer.testing import CliRunner
+
+    from hingeless.interfaces.cli import app
+
+    where = f"{block.doc}:{command.line}: {command.text}"
+    words, target = command.argv()
+    reason = _not_run(block.doc, command.text)
+    if words[0] != "hingeless" or reason:
+        assert reason, f"{where}: not a hingeless command, and not in NOT_RUN with a reason"
+        if reason == SYNOPSIS:
+            _check_synopsis(command.text)
+        elif words[0] == "hingeless":
+            _parse_only(words)
+        return
+    result = CliRunner().invoke(app, words[1:])
+    output = result.output
+    assert "Traceback" not in output, f"{where}\n{output}"
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"{where}: {result.exception!r}") from result.exception
+    shows_error = command.shown is not None and any(
+        line.startswith("hingeless: error:") for line in command.shown)
+    assert result.exit_code == (2 if shows_error else 0), f"{where}\n{output}"
+    if target is not None:
+        Path(target).write_text(result.stdout, encoding="utf-8")
+        output = result.stderr
+    if command.shown is not None:
+        problem = mismatch(command.shown, output)
+        assert problem is None, f"{where}\n{problem}"
+
+
+def _run_python(block: Block) -> None:
+    import matplotlib.pyplot as plt
+
+    tree = ast.parse(block.source, filename=block.doc)
+    ast.increment_lineno(tree, block.line)
+    lines = block.lines
+    namespace: dict = {"__name__": "__docs__"}
+    try:
+        for node in tree.body:
+            text = lines[node.end_lineno - block.line - 1]
+            expected = text.split("# -> ", 1)[1].strip() if "# -> " in text else None
+            if expected is not None and isinstance(node, ast.Expr):
+                code = compile(ast.Expression(node.value), block.doc, "eval")
+                value = eval(code, namespace)  # noqa: S307 - the documentation's own code
+                assert line_matches(expected, str(value)), (
+                    f"{block.doc}:{node.lineno}: shows {expected}, the value is {value}")
+            else:
+                assert expected is None, f"{block.doc}:{node.lineno}: '# -> ' after a statement"
+                exec(compile(ast.Module([node], []), block.doc, "exec"), namespace)  # noqa: S102
+    finally:
+        plt.close("all")
+
+
+def _schema_blocks() -> set:
+    return {(doc, block.first) for block in ALL_BLOCKS for doc, prefix in SCHEMAS
+            if block.doc == doc and block.first.startswith(prefix)}
+
+
+def _json_keys(value) -> set[str]:
+    keys = set()
+    if isinstance(value, dict):
+        for key, item in value.items():
+            keys.add(key)
+            keys |= _json_keys(item)
+    elif isinstance(value, list):
+        for item in value:
+            keys |= _json_keys(item)
+    return keys
+
+
+def _check_schema(block: Block) -> None:
+    """The keys a JSON-form block shows are the keys the command prints."""
+    import json
+    import re
+
+    from typer.testing import CliRunner
+
+    from hingeless.interfaces.cli import app
+
+    args = next(a for (doc, prefix), a in SCHEMAS.items()
+                if doc == block.doc and block.first.startswith(prefix))
+    text = " ".join(block.lines)
+    opaque = set(re.findall(r'"(\w+)":\s*\{\.\.\.\}', text))
+    shown = set(re.findall(r'"(\w+)"', text))
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    printed = _json_keys({k: (None if k in opaque else v) for k, v in data.items()})
+    assert shown == printed, (
+        f"{block.id}: keys shown but not printed {sorted(shown - printed)}, "
+        f"printed but not shown {sorted(printed - shown)}")
+
+
+def _check_toml(block: Block, folder: Path) -> None:
+    from hingeless.model.parameters import load_case
+
+    data = tomllib.loads(block.source)
+    if _not_run(block.doc, block.first):
+        return
+    path = folder / (block.named_file() or f"block-{block.line}.toml")
+    path.write_text(block.source, encoding="utf-8")
+    assert data, f"{block.id}: an empty TOML block"
+    load_case(path)
+
+
+@pytest.mark.parametrize("block", _params())
+def test_block_reproduces(block: Block, checkout):
+    kind = block.kind
+    if kind in ("python", "other") or (kind == "toml" and not block.named_file()):
+        reason = _not_run(block.doc, block.first)
+    else:
+        reason = None
+    if kind == "other" or reason:
+        assert reason, f"{block.id}: a block of language {block.language!r} that is neither " \
+            "run nor listed in NOT_RUN"
+        pytest.skip(reason)
+    _write_named_files(block, checkout)
+    if kind == "python":
+        _run_python(block)
+    elif kind == "toml":
+        _check_toml(block, checkout)
+    elif kind == "commands" and _not_run(block.doc, block.first) == SYNOPSIS:
+        synopses: list[str] = []
+        for line in block.lines:  # a line starting "hingeless " starts the next synopsis
+            if line.startswith("hingeless ") or not synopses:
+                synopses.append(line)
+            else:
+                synopses[-1] += " " + line.rstrip("\\")
+        for synopsis in synopses:
+            _check_synopsis(synopsis.replace("\\", " "))
+    elif kind == "commands" and (block.doc, block.first) in _schema_blocks():
+        _check_schema(block)
+    elif kind == "commands" and block.first.split()[0] not in COMMAND_WORDS:
+        reason = _not_run(block.doc, block.first)
+        assert reason, f"{block.id}: a block that shows no command, and not in NOT_RUN"
+        pytest.skip(reason)
+    else:
+        commands = block.commands()
+        assert commands, f"{block.id}: a block without a command"
+        for command in commands:
+            _run_command(block, command)
+
+
+def test_every_not_run_entry_names_something_shown():
+    texts = {(b.doc, c.text) for b in ALL_BLOCKS if b.kind in ("session", "commands")
+             for c in b.commands()}
+    texts |= {(b.doc, b.first) for b in ALL_BLOCKS}
+    for entries in (NOT_RUN, KNOWN_STALE):
+        for doc, prefix in entries:
+            assert any(d == doc and t.startswith(prefix) for d, t in texts), (doc, prefix)
+
+
+# ------------------------------------------------------------------------------ prose
+
+
+def _radau_exact_row() -> str:
+    from hingeless.analyses.response import simulate
+
+    run = simulate("seed-eq15", 0.2, {"tip_lag": 1e-3}, duration=10, coupling=0.0)
+    return f"| Radau | exact, at the current state | {run.steps} | {run.evaluations} |"
+
+
+# Numbers measured by running the code that a document states in its text rather than as a
+# block's output: (document, the text as it stands, how to compute it). The text must still
+# be in the document (else update the claim), and the computed text must match it. Times
+# are not claims: they are measured by benchmarks/, never by a test.
+PROSE_CLAIMS = [
+    pytest.param(
+        "docs/response.md", "| Radau | exact, at the current state | 523 | 3762 |",
+        _radau_exact_row, id="response.md integrator table, Radau exact: steps, evaluations",
+        marks=pytest.mark.xfail(run=False, reason=(
+            "the response helper (issue 18): the run takes 4229 steps (~40 s at the current "
+            "~10 ms/step); run it (drop this mark) once a step takes ~1 ms"))),
+]
+
+
+@pytest.mark.parametrize(("doc", "text", "compute"), PROSE_CLAIMS)
+def test_prose_claim(doc, text, compute):
+    lines = [line for _, line in prose(doc) if text in line]
+    assert lines, f"{doc}: the text {text!r} is no longer there: update PROSE_CLAIMS"
+    actual = compute()
+    assert line_matches(text, actual), f"{doc}: shows {text}, the code gives {actual}"
+
+
+# ------------------------------------------------------------------------------ links
+
+
+def _relative_targets():
+    for doc in documents():
+        for number, line in prose(doc):
+            for match in LINK.finditer(line):
+                target = match.group(1)
+                if "://" in target or target.startswith("mailto:"):
+                    continue
+                yield pytest.param(str(doc), number, target, id=f"{doc}:{number} {target}")
+
+
+@pytest.mark.parametrize(("doc", "number", "target"), list(_relative_targets()))
+def test_relative_link_exists(doc, number, target):
+    path_part, _, anchor = target.partition("#")
+    base = ROOT / doc
+    path = (base.parent / path_part).resolve() if path_part else base
+    assert path.exists(), f"{doc}:{number}: {target}: no file {path_part}"
+    if anchor and path.suffix == ".md":
+        assert anchor in anchors(path), f"{doc}:{number}: {target}: no heading #{anchor}"
+
+
+def test_paths_mentioned_exist():
+    missing = []
+    for doc in documents():
+        for number, line in prose(doc):
+            for match in PATH_MENTION.finditer(line):
+                mention = match.group(1).rstrip(".")
+                if not (ROOT / mention).exists():
+                    missing.append(f"{doc}:{number}: {mention}")
+    assert not missing, "\n".join(missing)
+
+
+# ------------------------------------------------------------------------------ the harness
+
+
+@pytest.mark.parametrize(("shown", "actual", "expected"), [
+    ("0.00456", "0.00456", True),
+    ("0.0046", "0.00456", True),      # shown to fewer digits: the printed number rounded
+    ("0.0045", "0.00456", False),
+    ("0.00456", "0.0046", False),     # the document may not show digits not printed
+    ("0.00457", "0.00456", False),
+    ("76.66", "76.6552", True),
+    ("76.65", "76.6552", False),
+    ("+0.000133", "+0.000133", True),
+    ("-0.000133", "+0.000133", False),
+    ("1.3e-4", "1.33e-4", True),
+    ("1.3e-4", "1.36e-4", False),
+    ("4229", "523", False),
+])
+def test_number_rule(shown, actual, expected):
+    assert number_matches(shown, actual) is expected
+
+
+@pytest.mark.parametrize(("shown", "actual", "expected"), [
+    ("theta_crit = 0.00456 rad (0.26 deg)", "theta_crit  =  0.004561 rad (0.26 deg)", True),
+    ("theta_crit = 0.00456 rad (0.26 deg)", "theta_crit = 0.00456 rad (0.27 deg)", False),
+    ("unstable mode: flap 1", "unstable mode: lag 1", False),
+    ("case seed-eq15: N=6", "case seed-eq16: N=6", False),
+    ("Λ1=0.0105", "Λ2=0.0105", False),
+    ("a 1 b", "a 1 b 2", False),
+])
+def test_line_rule(shown, actual, expected):
+    assert line_matches(shown, actual) is expected
+
+
+def test_omitted_lines():
+    out = "head\nline 1\nline 2\n\nstopped at psi = 76.6552 rad\n"
+    assert mismatch(["...", "stopped at psi = 76.66 rad"], out) is None
+    assert mismatch(["head", "...", "stopped at psi = 76.66 rad"], out) is None
+    assert mismatch(["head", "..."], out) is None
+    assert mismatch(["line 1", "..."], out) is not None          # not the first line
+    assert mismatch(["head", "line 2", "..."], out) is not None   # not consecutive
+    assert mismatch(["...", "stopped at psi = 0.589 rad"], out) is not None
+    assert mismatch(["head", "line 1"], out) is not None          # lines left over
+    assert mismatch(["head", "line 1", "line 2", "stopped at psi = 76.66 rad"], out) is None
+    assert mismatch([], out) is not None
+
+
+def test_blocks_and_commands_are_read():
+    block = Block("README.md", 10, "", (
+        "$ hingeless flutter --set precone=0.1 \\",
+        "    --json > out.json",
+        "...",
+        "$ hingeless frequencies",
+        "case x",
+    ))
+    assert block.kind == "session"
+    first, second = block.commands()
+    assert first.text == "hingeless flutter --set precone=0.1 --json > out.json"
+    assert first.line == 11 and first.shown == ("...",)
+    assert first.argv() == (["hingeless", "flutter", "--set", "precone=0.1", "--json"],
+                            "out.json")
+    assert second.line == 14 and second.shown == ("case x",)
+    plain = Block("README.md", 1, "", ("hingeless campbell --plot c.png   # in vacuo",))
+    assert plain.kind == "commands"
+    assert plain.commands()[0].argv() == (["hingeless", "campbell", "--plot", "c.png"], None)
+    assert Block("d.md", 1, "toml", ("# soft-inplane.toml", "a = 1")).named_file() \
+        == "soft-inplane.toml"
+
+
+def test_every_document_is_read():
+    kinds = {block.kind for block in ALL_BLOCKS}
+    assert {"session", "commands", "python", "toml"} <= kinds
+    assert {str(doc) for doc in documents()} >= {"README.md", "docs/campbell.md",
+                                                 "docs/design/inflow-dynamics.md"}
+
+
+def test_heading_anchors():
+    seen: dict[str, int] = {}
+    assert slug("Time response and the seed-study report", seen) \
+        == "time-response-and-the-seed-study-report"
+    assert slug("6. The seed's study: `hingeless report`", seen) \
+        == "6-the-seeds-study-hingeless-report"
+    assert slug("Blade (`hingeless.model.parameters.Blade`)", seen) \
+        == "blade-hingelessmodelparametersblade"
+    assert [slug("Python", seen), slug("Python", seen)] == ["python", "python-1"]
+    assert "command-line" in anchors(ROOT / "README.md")
+    assert "no-such-heading" not in anchors(ROOT / "README.md")
+
+
+def test_json_keys_are_collected_at_every_level():
+    assert _json_keys({"a": [{"b": 1}, {"c": {"d": None}}], "e": [[{"f": 2}]]}) \
+        == {"a", "b", "c", "d", "e", "f"}
