@@ -58,6 +58,9 @@ class Command:
     def argv(self) -> tuple[list[str], str | None]:
         """The words of the command and the file its stdout is redirected to (or None)."""
         words = shlex.split(self.text, comments=True)
+        unsupported = [w for w in words if w in ("|", "&&", ";", "<", ">>", "2>", "2>&1", "&")]
+        if unsupported:
+            raise ValueError(f"line {self.line}: the harness runs no shell: {unsupported[0]!r}")
         target = None
         if ">" in words:
             at = words.index(">")
@@ -171,6 +174,23 @@ def prose(doc: str | Path) -> list[tuple[int, str]]:
         elif inside is None:
             out.append((number, line))
     return out
+
+
+def inline_commands(doc: str | Path) -> list[tuple[int, str]]:
+    """The ``hingeless ...`` code spans of a document's prose, with their first line (a span
+    may run over a line break within its paragraph)."""
+    found = []
+    paragraph: list[tuple[int, str]] = []
+    for number, line in [*prose(doc), (0, "")]:
+        if line.strip():
+            paragraph.append((number, line))
+            continue
+        text = " ".join(part for _, part in paragraph)
+        starts = [n for n, part in paragraph for _ in range(len(part) + 1)]
+        for match in re.finditer(r"`(hingeless [a-z][^`]*)`", text):
+            found.append((starts[min(match.start(), len(starts) - 1)], match.group(1)))
+        paragraph = []
+    return found
 
 
 # ------------------------------------------------------------------------------ comparison

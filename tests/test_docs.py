@@ -47,6 +47,7 @@ from docs_harness import (
     blocks,
     documents,
     line_matches,
+    inline_commands,
     mismatch,
     number_matches,
     prose,
@@ -296,7 +297,7 @@ def test_block_reproduces(block: Block, checkout):
         reason = _not_run(block.doc, block.first)
     else:
         reason = None
-    if kind == "other" or reason:
+    if (kind == "other" or reason) and (block.doc, block.first) not in _schema_blocks():
         assert reason, f"{block.id}: a block of language {block.language!r} that is neither " \
             "run nor listed in NOT_RUN"
         pytest.skip(reason)
@@ -314,7 +315,7 @@ def test_block_reproduces(block: Block, checkout):
                 synopses[-1] += " " + line.rstrip("\\")
         for synopsis in synopses:
             _check_synopsis(synopsis.replace("\\", " "))
-    elif kind == "commands" and (block.doc, block.first) in _schema_blocks():
+    elif (block.doc, block.first) in _schema_blocks():
         _check_schema(block)
     elif kind == "commands" and block.first.split()[0] not in COMMAND_WORDS:
         reason = _not_run(block.doc, block.first)
@@ -325,6 +326,28 @@ def test_block_reproduces(block: Block, checkout):
         assert commands, f"{block.id}: a block without a command"
         for command in commands:
             _run_command(block, command)
+
+
+def _inline_params():
+    return [pytest.param(str(doc), number, text, id=f"{doc}:{number} {text[:50]}")
+            for doc in documents() for number, text in inline_commands(doc)]
+
+
+@pytest.mark.parametrize(("doc", "number", "text"), _inline_params())
+def test_inline_command_parses(doc, number, text):
+    """A command quoted in the prose (`hingeless campbell --theta 0.2 ...`) is one the
+    command line accepts (parsed, not run)."""
+    import typer
+
+    from hingeless.interfaces.cli import app
+
+    words = text.split()
+    assert words[1] in typer.main.get_command(app).commands, f"{doc}:{number}: {text}"
+    if len(words) > 2:
+        try:
+            _parse_only(words)
+        except AssertionError as error:
+            raise AssertionError(f"{doc}:{number}: {text}: {error}") from None
 
 
 def test_every_not_run_entry_names_something_shown():
