@@ -265,6 +265,10 @@ def mismatch(shown: list[str] | tuple[str, ...], actual: str) -> str | None:
 
 def _explain(segment: list[str], rest: list[str]) -> str:
     lines = ["shown lines not found in order in the actual output:"]
+    for shown, actual in zip(segment, rest):
+        if not line_matches(shown, actual):
+            lines += ["first difference:", f"  shown : {shown}", f"  actual: {actual}", ""]
+            break
     lines += [f"  shown : {line}" for line in segment] or ["  shown : (end of output)"]
     lines += [f"  actual: {line}" for line in rest[:max(len(segment), 1) + 6]]
     if len(rest) > len(segment) + 7:
@@ -296,3 +300,115 @@ def anchors(doc: Path) -> set[str]:
     rel = doc.relative_to(ROOT)
     return {slug(match.group(1), seen) for _, line in prose(rel)
             if (match := re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", line))}
+
+
+# ------------------------------------------------------------------------------ JSON forms
+#
+# The documents show the form of a command's JSON output in a JSON-like shorthand:
+# {"key": value, "other", ...} where a key without a value has an undescribed value, [form,
+# ...] a list of such elements, {...} a record described elsewhere, and anything else (θ,
+# null, "or null", bool, [...]) a value. parse_form reads that into nested dicts and lists:
+# Form objects map keys to forms or None (undescribed), a list holds its element's form.
+
+FORM_TOKEN = re.compile(r'"[^"]*"|[{}\[\]:,]|\.\.\.|…|[^\s{}\[\]:,"]+')
+
+
+@dataclass
+class ObjectForm:
+    keys: dict  # name -> ObjectForm | ListForm | None
+
+
+@dataclass
+class ListForm:
+    element: object  # ObjectForm | ListForm | None
+
+
+def parse_form(text: str):
+    """The form of a JSON-like shorthand (see above), or None for a plain value."""
+    tokens = FORM_TOKEN.findall(text)
+    form, _ = _form(tokens, 0)
+    return form
+
+
+def _form(tokens, at):
+    if at >= len(tokens):
+        return None, at
+    token = tokens[at]
+    if token == "{":
+        keys: dict = {}
+        at += 1
+        while at < len(tokens) and tokens[at] != "}":
+            if tokens[at].startswith('"'):
+                name = tokens[at][1:-1]
+                at += 1
+                child = None
+                if at < len(tokens) and tokens[at] == ":":
+                    child, at = _form(tokens, at + 1)
+                keys[name] = child
+            else:
+                at = _skip(tokens, at)
+        return ObjectForm(keys), at + 1
+    if token == "[":
+        element = None
+        at += 1
+        while at < len(tokens) and tokens[at] != "]":
+            if tokens[at] in (",", "...", "…"):
+                at += 1
+                continue
+            child, at = _form(tokens, at)
+            element = element or child
+        return ListForm(element), at + 1
+    return None, at + 1
+
+
+def _skip(tokens, at):
+    """Past one token that is not a key (a value word, ':' or ','), or a nested value."""
+    if tokens[at] in ("{", "["):
+        return _form(tokens, at)[1]
+    return at + 1
+
+
+def form_problems(form, value, path, seen, optional=frozenset(), also=frozenset()):
+    """Compare printed JSON ``value`` with ``form``: the keys printed but not shown, as
+    messages; ``seen`` collects, per path, the keys printed (for the keys shown but never
+    printed, checked over several runs by the caller). ``also``: keys of the top level
+    printed without being shown here."""
+    problems = []
+    if value is None or form is None:
+        return problems
+    if isinstance(form, ObjectForm):
+        if not form.keys:
+            return problems  # {...}: described elsewhere
+        if not isinstance(value, dict):
+            return [f"{path or 'top'}: shown as a record, printed {type(value).__name__}"]
+        seen.setdefault(path, set()).update(value)
+        extra = set(value) - set(form.keys) - (set(also) if not path else set())
+        if extra:
+            problems.append(f"{path or 'top'}: printed but not shown: {sorted(extra)}")
+        for name, child in form.keys.items():
+            if name in value:
+                problems += form_problems(child, value[name], f"{path}.{name}".lstrip("."),
+                                          seen, optional)
+    elif isinstance(form, ListForm):
+        if not isinstance(value, list):
+            return [f"{path}: shown as a list, printed {type(value).__name__}"]
+        for item in value:
+            problems += form_problems(form.element, item, f"{path}[]", seen, optional)
+    return problems
+
+
+def unseen_keys(form, seen, path="", optional=frozenset()):
+    """Keys the form shows that no run printed (or a path no run reached), as messages."""
+    problems = []
+    if isinstance(form, ObjectForm) and form.keys:
+        if path not in seen:
+            return [f"{path or 'top'}: no run prints it (add a run that does)"]
+        missing = set(form.keys) - seen[path] - set(optional)
+        if missing:
+            problems.append(f"{path or 'top'}: shown but not printed: {sorted(missing)}")
+        for name, child in form.keys.items():
+            if name not in optional:
+                problems += unseen_keys(child, seen, f"{path}.{name}".lstrip("."), optional)
+    elif isinstance(form, ListForm):
+        problems += unseen_keys(form.element, seen, f"{path}[]", optional)
+    return problems

@@ -17,6 +17,11 @@ What is checked (the conventions are those of tests/docs_harness.py's docstring)
   exception fails), and an expression ending in ``# -> TEXT`` must show TEXT;
 * every ``toml`` block is valid TOML, and a case file (one with case keys) is read by
   ``load_case`` unless ``NOT_RUN`` says why not;
+* every JSON form a document shows (README's JSON table and paragraphs, campbell.md's block;
+  ``JSON_FORMS``) has, at every level, the keys the command prints in the runs listed: no
+  key printed and not shown, no key shown that no run prints;
+* every ``hingeless ...`` code span of the prose is a command the parser accepts;
+* the numbers of ``PROSE_CLAIMS`` (measured results quoted in the text) are recomputed;
 * every relative Markdown link (and image) points to an existing file, and its ``#anchor``
   to a heading of that file; every path written as ``docs/...``, ``tests/...``,
   ``examples/...``, ``src/...``, ``benchmarks/...``, ``scripts/...`` exists.
@@ -47,11 +52,15 @@ from docs_harness import (
     blocks,
     documents,
     line_matches,
+    ObjectForm,
+    form_problems,
     inline_commands,
     mismatch,
     number_matches,
+    parse_form,
     prose,
     slug,
+    unseen_keys,
 )
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -83,11 +92,54 @@ NOT_RUN = {
     ("README.md", "# tapered.toml"): "a fragment naming a tapered.csv that is not shown",
 }
 
-# A block showing the form of a command's JSON output (quoted keys; "key": {...} for a record
-# whose keys are described elsewhere) -> the command whose --json output it describes. The
-# keys shown and the keys printed must be the same.
-SCHEMAS = {
-    ("docs/campbell.md", '{"speed": [...]'): ["campbell", "--speed", "0:1.2:4", "--json"],
+# The JSON forms the documents show (docs_harness's shorthand) and the runs whose --json output
+# they describe: (document, where the text starts, where it ends (None: a block's end),
+# the runs, the top-level keys shown elsewhere ("also"), the keys the text shows as extra
+# top-level keys outside the main {...} ("record.key": inside that record), whether the
+# text shows only some top-level keys ("partial"), the record it describes ("select")).
+# Keys printed but not shown fail, and keys shown that no run prints.
+FEW = ["--set", "modes=2"]
+MODEL_ALSO = frozenset({"model"})
+JSON_FORMS = {
+    "README frequencies": dict(
+        doc="README.md", start="| `frequencies` | `{", end="| `stability` | `{",
+        runs=[["frequencies", *FEW, "--json"]], also=MODEL_ALSO, extra={"outside_validity"}),
+    "README stability": dict(
+        doc="README.md", start="| `stability` | `{", end="| `equilibrium` | `{",
+        runs=[["stability", *FEW, "--theta", "0.1", "--json"]], also=MODEL_ALSO,
+        extra={"outside_validity"}),
+    "README equilibrium": dict(
+        doc="README.md", start="| `equilibrium` | `{", end="| `flutter` | `{",
+        runs=[["equilibrium", *FEW, "--theta", "0.1", "--json"]], also=MODEL_ALSO),
+    "README flutter": dict(
+        doc="README.md", start="| `flutter` | `{", end="Every JSON object also has",
+        runs=[["flutter", *FEW, "--json"],                       # no crossing: "range"
+              ["flutter", *FEW, "--set", "precone=0.05", "--set", "lambda_lag=0.05",
+               "--json"],                                        # unstable at the start
+              ["flutter", *FEW, "--set", "precone=0.05", "--set", "lambda_lag=0.05",
+               "--band", "2:100", "--json"]],                    # the root excluded
+        also=MODEL_ALSO, extra={"range", "unstable_at_start"}),
+    "README model record": dict(
+        doc="README.md", start="Every JSON object also has `", end="and so on)",
+        runs=[["frequencies", *FEW, "--set", "damping_lag=0.01", "--json"]],
+        extra=("model", "model.structural_damping"), partial=True),
+    "README sections record": dict(
+        doc="README.md", start="A blade with a section table adds `", end="and the text",
+        runs=[["frequencies", "--case", str(ROOT / "examples" / "hingeless-soft-inplane.toml"),
+               *FEW, "--json"]],
+        select="model", extra=("sections",), partial=True),
+    "README campbell": dict(
+        doc="README.md", start='`--json` gives `{"speed"', end="From Python:",
+        runs=[["campbell", "--speed", "0:1.2:4", "--json"]], partial=True),
+    "README simulate": dict(
+        doc="README.md", start='`--json` prints `{"time"', end="A response that grows",
+        runs=[["simulate", *FEW, "--theta", "0.1", "--duration", "0.1", "--json"],
+              ["simulate", *FEW, "--theta", "0.1", "--duration", "0.1", "--set",
+               "inflow_dynamics=dynamic", "--json"]],
+        also=MODEL_ALSO, extra={"inflow", "equilibrium_inflow", "inflow_dynamics"}),
+    "campbell.md block": dict(
+        doc="docs/campbell.md", start='{"speed": [...]', end=None,
+        runs=[["campbell", "--speed", "0:1.2:4", "--json"]]),
 }
 
 # Block id prefix (document:first words) -> the owner of the fix, for blocks known not to
@@ -238,44 +290,50 @@ def _run_python(block: Block) -> None:
         plt.close("all")
 
 
-def _schema_blocks() -> set:
-    return {(doc, block.first) for block in ALL_BLOCKS for doc, prefix in SCHEMAS
-            if block.doc == doc and block.first.startswith(prefix)}
+def _json_form_block(block: Block) -> str | None:
+    for name, entry in JSON_FORMS.items():
+        if entry["end"] is None and entry["doc"] == block.doc \
+                and block.first.startswith(entry["start"]):
+            return name
+    return None
 
 
-def _json_keys(value) -> set[str]:
-    keys = set()
-    if isinstance(value, dict):
-        for key, item in value.items():
-            keys.add(key)
-            keys |= _json_keys(item)
-    elif isinstance(value, list):
-        for item in value:
-            keys |= _json_keys(item)
-    return keys
+def _form_text(entry) -> str:
+    if entry["end"] is None:
+        block = next(b for b in ALL_BLOCKS if b.doc == entry["doc"]
+                     and b.first.startswith(entry["start"]))
+        return " ".join(block.lines)
+    text = " ".join(line for _, line in prose(entry["doc"]))
+    start = text.find(entry["start"])
+    assert start >= 0, f"{entry['doc']}: no text {entry['start']!r}: update JSON_FORMS"
+    end = text.find(entry["end"], start + len(entry["start"]))
+    assert end >= 0, f"{entry['doc']}: no text {entry['end']!r}: update JSON_FORMS"
+    return text[start:end]
 
 
-def _check_schema(block: Block) -> None:
-    """The keys a JSON-form block shows are the keys the command prints."""
-    import json
+def _shown_form(entry) -> ObjectForm:
+    """The main {...} of the text, with the extra top-level keys it shows elsewhere."""
     import re
 
-    from typer.testing import CliRunner
-
-    from hingeless.interfaces.cli import app
-
-    args = next(a for (doc, prefix), a in SCHEMAS.items()
-                if doc == block.doc and block.first.startswith(prefix))
-    text = " ".join(block.lines)
-    opaque = set(re.findall(r'"(\w+)":\s*\{\.\.\.\}', text))
-    shown = set(re.findall(r'"(\w+)"', text))
-    result = CliRunner().invoke(app, args)
-    assert result.exit_code == 0, result.output
-    data = json.loads(result.stdout)
-    printed = _json_keys({k: (None if k in opaque else v) for k, v in data.items()})
-    assert shown == printed, (
-        f"{block.id}: keys shown but not printed {sorted(shown - printed)}, "
-        f"printed but not shown {sorted(printed - shown)}")
+    text = _form_text(entry)
+    if entry["end"] is None:
+        return parse_form(text)
+    spans = re.findall(r"`([^`]*)`", text)
+    main = next((parse_form(span) for span in spans if span.lstrip().startswith("{")), None)
+    form = main if isinstance(main, ObjectForm) else ObjectForm({})
+    for extra in entry.get("extra", ()):  # "key" at the top, "record.key" inside record
+        *where, name = extra.split(".")
+        target = form
+        for part in where:
+            target = target.keys[part]
+        for span in spans:
+            match = re.match(r'\s*"(\w+)"\s*(:?)', span)
+            if match and match.group(1) == name:
+                if match.group(2):
+                    target.keys.update(parse_form("{" + span + "}").keys)
+                else:
+                    target.keys.setdefault(name, None)
+    return form
 
 
 def _check_toml(block: Block, folder: Path) -> None:
@@ -297,7 +355,10 @@ def test_block_reproduces(block: Block, checkout):
         reason = _not_run(block.doc, block.first)
     else:
         reason = None
-    if (kind == "other" or reason) and (block.doc, block.first) not in _schema_blocks():
+    form = _json_form_block(block)
+    if form:
+        pytest.skip(f"a JSON form: checked by test_json_form[{form}]")
+    if kind == "other" or reason:
         assert reason, f"{block.id}: a block of language {block.language!r} that is neither " \
             "run nor listed in NOT_RUN"
         pytest.skip(reason)
@@ -315,8 +376,6 @@ def test_block_reproduces(block: Block, checkout):
                 synopses[-1] += " " + line.rstrip("\\")
         for synopsis in synopses:
             _check_synopsis(synopsis.replace("\\", " "))
-    elif (block.doc, block.first) in _schema_blocks():
-        _check_schema(block)
     elif kind == "commands" and block.first.split()[0] not in COMMAND_WORDS:
         reason = _not_run(block.doc, block.first)
         assert reason, f"{block.id}: a block that shows no command, and not in NOT_RUN"
@@ -513,6 +572,48 @@ def test_heading_anchors():
     assert "no-such-heading" not in anchors(ROOT / "README.md")
 
 
-def test_json_keys_are_collected_at_every_level():
-    assert _json_keys({"a": [{"b": 1}, {"c": {"d": None}}], "e": [[{"f": 2}]]}) \
-        == {"a", "b", "c", "d", "e", "f"}
+def test_json_form_rule():
+    form = parse_form('{"theta": θ or null, "roots": [[{"real", "name"}, ...], ...], '
+                      '"filters": {"band": [low, high] or null}, "model": {...}}')
+    assert set(form.keys) == {"theta", "roots", "filters", "model"}
+    assert set(form.keys["roots"].element.element.keys) == {"real", "name"}
+    printed = {"theta": None, "roots": [[{"real": 1, "name": "a"}]],
+               "filters": {"band": [1, 2]}, "model": {"case": "x"}}
+    seen: dict = {}
+    assert form_problems(form, printed, "", seen) == []
+    assert unseen_keys(form, seen) == []
+    renamed = {**printed, "roots": [[{"real": 1, "branch": "a"}]]}
+    seen = {}
+    assert form_problems(form, renamed, "", seen) == [
+        "roots[][]: printed but not shown: ['branch']"]
+    assert unseen_keys(form, seen) == ["roots[][]: shown but not printed: ['name']"]
+    seen = {}
+    form_problems(form, {**printed, "roots": []}, "", seen)
+    assert unseen_keys(form, seen) == ["roots[][]: no run prints it (add a run that does)"]
+
+
+@pytest.mark.parametrize("name", list(JSON_FORMS))
+def test_json_form(name):
+    """The JSON form a document shows has the keys the command prints, at every level."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from hingeless.interfaces.cli import app
+
+    entry = JSON_FORMS[name]
+    form = _shown_form(entry)
+    assert isinstance(form, ObjectForm) and form.keys, f"{name}: no JSON form found"
+    seen: dict = {}
+    problems = []
+    for args in entry["runs"]:
+        result = CliRunner().invoke(app, args)
+        assert result.exit_code == 0, f"{args}: {result.output}"
+        data = json.loads(result.stdout)
+        if entry.get("select"):
+            data = data[entry["select"]]
+        if entry.get("partial"):
+            data = {key: value for key, value in data.items() if key in form.keys}
+        problems += form_problems(form, data, "", seen, also=entry.get("also", frozenset()))
+    problems += unseen_keys(form, seen)
+    assert not problems, f"{entry['doc']} ({name}):\n" + "\n".join(dict.fromkeys(problems))
