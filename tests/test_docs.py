@@ -167,7 +167,6 @@ def _stale(doc: str, text: str) -> str | None:
 
 COMMAND_WORDS = ("hingeless", "make", "dask", "#", "$")
 ALL_BLOCKS = [block for doc in documents() for block in blocks(doc)]
-RUN_KINDS = ("session", "commands", "python", "toml")
 
 
 def _params():
