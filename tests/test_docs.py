@@ -408,6 +408,25 @@ def test_inline_command_parses(doc, number, text):
             raise AssertionError(f"{doc}:{number}: {text}: {error}") from None
 
 
+def test_every_option_is_documented():
+    """Every option of every command is named in README.md or docs/ (as --name)."""
+    import re
+
+    import typer
+
+    from hingeless.interfaces.cli import app
+
+    text = "\n".join((ROOT / doc).read_text(encoding="utf-8") for doc in documents())
+    missing = []
+    for name, command in typer.main.get_command(app).commands.items():
+        for param in command.params:
+            for option in param.opts + param.secondary_opts:
+                if option.startswith("--") and option != "--help" and not re.search(
+                        re.escape(option) + r"(?![\w-])", text):
+                    missing.append(f"{name} {option}")
+    assert not missing, f"options the documents never name: {missing}"
+
+
 def test_every_not_run_entry_names_something_shown():
     texts = {(b.doc, c.text) for b in ALL_BLOCKS if b.kind in ("session", "commands")
              for c in b.commands()}
