@@ -446,11 +446,48 @@ def _radau_exact_row() -> str:
     return f"| Radau | exact, at the current state | {run.steps} | {run.evaluations} |"
 
 
+def _torsion_in_air() -> str:
+    import hingeless
+
+    root = next(r for r in hingeless.frequencies("seed-eq15", 0.0) if r.name == "torsion 1")
+    return (f"first torsion mode ({root.vacuum_frequency:.3f}/rev in vacuo) is `{root.name}` "
+            f"at {root.frequency:.3f}/rev in air with {100 * root.fractions['flap']:.0f} % of "
+            "its kinetic energy in flap")
+
+
+def _validity_edge() -> str:
+    import hingeless
+
+    tip = hingeless.equilibrium_at("seed-eq15", 0.6).tip_flap
+    return f"leaves the range near θ = 0.6 rad (tip w = {tip:.3f} R)"
+
+
+def _crossing_fine_grid() -> str:
+    import numpy as np
+
+    import hingeless
+
+    fine = hingeless.campbell("seed-eq15", speeds=list(np.linspace(0.6, 1.2, 13)))
+    speed = next(c["speed"] for c in fine.crossings()
+                 if c["branch"] == "flap 2" and c["per_rev"] == 4)
+    return f"on 13 speeds from 0.6 to 1.2 (h = 0.05) at {speed:.4f}."
+
+
 # Numbers measured by running the code that a document states in its text rather than as a
 # block's output: (document, the text as it stands, how to compute it). The text must still
 # be in the document (else update the claim), and the computed text must match it. Times
 # are not claims: they are measured by benchmarks/, never by a test.
 PROSE_CLAIMS = [
+    pytest.param(
+        "README.md", "first torsion mode (2.557/rev in vacuo) is `torsion 1` at 2.451/rev in "
+        "air with 94 % of its kinetic energy in flap", _torsion_in_air,
+        id="README mode names: torsion 1 in air"),
+    pytest.param(
+        "README.md", "leaves the range near θ = 0.6 rad (tip w = 0.205 R)", _validity_edge,
+        id="README range of validity: tip w at 0.6 rad"),
+    pytest.param(
+        "docs/campbell.md", "on 13 speeds from 0.6 to 1.2 (h = 0.05) at 0.7318.",
+        _crossing_fine_grid, id="campbell.md crossing flap 2 / 4P on the finer grid"),
     pytest.param(
         "docs/response.md", "| Radau | exact, at the current state | 523 | 3762 |",
         _radau_exact_row, id="response.md integrator table, Radau exact: steps, evaluations",
@@ -462,8 +499,8 @@ PROSE_CLAIMS = [
 
 @pytest.mark.parametrize(("doc", "text", "compute"), PROSE_CLAIMS)
 def test_prose_claim(doc, text, compute):
-    lines = [line for _, line in prose(doc) if text in line]
-    assert lines, f"{doc}: the text {text!r} is no longer there: update PROSE_CLAIMS"
+    whole = " ".join(" ".join(line for _, line in prose(doc)).split())
+    assert text in whole, f"{doc}: the text {text!r} is no longer there: update PROSE_CLAIMS"
     actual = compute()
     assert line_matches(text, actual), f"{doc}: shows {text}, the code gives {actual}"
 
