@@ -156,6 +156,84 @@ def test_tracking_through_a_lag_torsion_crossing():
     assert result.frequency[0, lag] == pytest.approx(BETA[0]**2 * math.sqrt(0.2), rel=1e-9)
 
 
+# --------------------------------------------------------------------------- names
+
+
+def _named(result: Campbell, speed: float) -> dict:
+    """Branch name → root at the computed speed nearest ``speed``."""
+    step = int(np.argmin(np.abs(result.speed - speed)))
+    return {name: result.eigenvalues[step, j] for j, name in enumerate(result.names)
+            if not np.isnan(result.eigenvalues[step, j].real)}
+
+
+def _frequencies_names(case, theta=None, **settings) -> dict:
+    """Name → root of ``frequencies`` at the nominal speed (in vacuo without ``theta``)."""
+    if theta is None:
+        roots = hingeless.frequencies(case, vacuum=True, **settings)
+    else:
+        roots = hingeless.frequencies(case, theta, **settings)
+    return {r.name: complex(r.real, r.imag) for r in roots}
+
+
+def _assert_same_roots(got: dict, expected: dict, tol: float):
+    assert set(got) == set(expected)
+    for name, value in expected.items():
+        assert abs(got[name] - value) < tol, (name, got[name], value)
+
+
+@pytest.mark.parametrize("speeds", [[0.5, 0.75, 1.0], np.linspace(0.0, 1.0, 5),
+                                    np.linspace(0.0, 1.2, 25), [0.9, 1.1]])
+def test_names_at_the_nominal_speed_are_those_of_frequencies(speeds):
+    """Issue 18: in air (θ = 0) the 2.45/rev root, 94 % flap by energy, was "flap 2" with
+    --speed 0.5:1:3 and "torsion 1" with 0:1:5 (the branches were named at the first
+    speed). Named at s = 1 by the package's rule, every root has the name ``frequencies``
+    gives it, whatever the range (s = 1 inside it, or only bracketed by it)."""
+    expected = _frequencies_names("seed-eq15", 0.0)
+    assert abs(expected["torsion 1"] - (-0.332926 + 2.450568j)) < 1e-5
+    result = hingeless.campbell("seed-eq15", speeds, aero=True)
+    if np.any(np.abs(result.speed - 1.0) < 1e-12):
+        _assert_same_roots(_named(result, 1.0), expected, 1e-10)
+    else:  # 0.9 and 1.1: the names bracket the nominal speed's, within its neighbours
+        full = hingeless.campbell("seed-eq15", np.linspace(0.8, 1.2, 9), aero=True)
+        for speed in (0.9, 1.1):
+            _assert_same_roots(_named(result, speed), _named(full, speed), 1e-10)
+
+
+@pytest.mark.parametrize("speeds, at", [([0.0, 0.3, 0.6], 0.6), ([1.5, 2.0], 1.5),
+                                        ([0.25], 0.25)])
+def test_names_do_not_depend_on_the_range(speeds, at):
+    """A range without s = 1 is named at s = 1 too (the names carried over steps of at most
+    0.05 to the range): the same names, on the same roots, as a range through s = 1."""
+    full = hingeless.campbell("seed-eq15", np.linspace(0.0, 2.0, 41), theta=0.1, modes=4)
+    part = hingeless.campbell("seed-eq15", speeds, theta=0.1, modes=4)
+    assert part.speed.tolist() == list(speeds)  # the extra speeds are not shown
+    _assert_same_roots(_named(part, at), _named(full, at), 1e-10)
+    assert set(part.names) == set(full.names)
+
+
+def test_dynamic_inflow_root_is_the_inflow_branch():
+    """Issue 18: with inflow_dynamics=dynamic the inflow root (a real root, −0.205/rev at
+    θ = 0) was named "flap 1", or "flap 7" of a 6-mode blade, shifting the flap modes. It
+    is the ``inflow`` branch now, as in ``stability``, and flap 1..6 are the flap modes
+    ``frequencies`` names (flap 1 at 1.0385/rev)."""
+    settings = {"inflow_dynamics": "dynamic"}
+    expected = _frequencies_names("seed-eq15", 0.0, **settings)
+    assert abs(expected["inflow"] - (-0.204975)) < 1e-5
+    assert abs(expected["flap 1"].imag - 1.038527) < 1e-5
+    for speeds in ([0.5, 0.75, 1.0], np.linspace(0.0, 1.0, 5)):
+        result = hingeless.campbell("seed-eq15", speeds, aero=True, **settings)
+        assert sorted(n for n in result.names if n.startswith("flap")) == [
+            f"flap {j}" for j in range(1, 7)]
+        _assert_same_roots(_named(result, 1.0), expected, 1e-10)
+        inflow = result.branch("inflow")
+        rotating = result.speed > 0
+        assert np.all(result.frequency[rotating, inflow] == 0.0)  # a real root
+        assert np.all(result.real[rotating, inflow] < 0)
+        assert np.all(np.isnan(result.real[~rotating, inflow]))  # no inflow at rest
+        assert set(result.labels[rotating, inflow]) == {"inflow"}
+        assert np.all(result.frequency[:, result.branch("flap 1")] > 0.3)
+
+
 def test_bad_speeds_are_errors():
     for speeds in ([-0.1, 1.0], [1.0, 0.5], [0.0, math.nan], [], [11.0]):
         with pytest.raises(ParameterError):

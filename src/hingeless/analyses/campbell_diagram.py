@@ -11,8 +11,12 @@ turn, and the limit is taken exactly: the equations multiplied by s² leave the 
 problem M q̈ + K_E q = 0, with K_E the elastic stiffness of the nominal blade about the
 undeformed state.
 
-Branches are followed from speed to speed with the modal-assurance-criterion tracker of
-:mod:`hingeless.analyses.tracking` (each step with its confidence). Functions here never print.
+Branches are named at the nominal speed s = 1 as ``frequencies``/``stability`` name the roots
+there (:func:`hingeless.analyses.stability.label_roots`; the dynamic inflow root is
+``inflow``) and followed from s = 1 up and down the speeds with the
+modal-assurance-criterion tracker of :mod:`hingeless.analyses.tracking` (each step with its
+confidence), so one root has one name in every output, whatever the speed range. Functions
+here never print.
 """
 
 from __future__ import annotations
@@ -23,17 +27,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
-from .analysis import stability as _stability
+from .analysis import build_equations, equilibria, equivalent_rigid_frequencies, resolve_case
 from ..model.equations import DIRECTIONS
 from ..errors import ParameterError
 from ..model.parameters import Case
 from ..model.summary import section_summary
-from .stability import MIXED_THRESHOLD, eigen_analysis
+from .stability import (MIXED_THRESHOLD, analyze, eigen_analysis, has_inflow_root,
+                        inflow_label_confidence, label_roots)
 from .tracking import LOW_CONFIDENCE, track_branches
 
 __all__ = ["Campbell", "campbell", "scaled_case", "at_speed", "DEFAULT_SPEEDS", "MAX_SPEED",
-           "PER_REV"]
+           "PER_REV", "BRIDGE_STEP"]
 
 DEFAULT_SPEEDS = (0.0, 1.2, 25)
 """Default speed axis: START, STOP, COUNT as fractions of the nominal rotor speed."""
@@ -184,11 +188,16 @@ class Campbell:
     fractions : ndarray, shape (k, branches, 3)
         Kinetic-energy fractions in (lag, flap, torsion) [-].
     confidence : ndarray, shape (k, branches)
-        Tracking confidence of the step that reached each root (1 at the first speed, NaN
-        where the branch has no root) [-].
+        Tracking confidence of the step that reached each root from the nominal speed's
+        side (1 at s = 1; the weakest step of the ones carrying the names to a range
+        without s = 1; the ``inflow`` branch: the inflow root's label confidence; NaN where
+        the branch has no root) [-].
     names : tuple of str
-        Branch names: the direction and number where each branch is first seen, numbered
-        by frequency (``"flap 1"``, ``"lag 1"``, ``"torsion 1"``, ...).
+        Branch names, those ``frequencies``/``stability`` give the roots at the nominal
+        speed (:func:`hingeless.analyses.stability.label_roots`: the in-vacuo mode each
+        continues from, ``"flap 1"``, ``"lag 1"``, ``"torsion 1"``, ...; ``"inflow"``),
+        in ascending frequency there; a branch that has no root at s = 1 (a pair split into
+        two real roots) is named after its nearest real sibling (``"flap 1 (2nd real)"``).
     rotor_speed : float or None
         Nominal rotor speed Ω₀ of a dimensional case [rad/s]; None otherwise.
     rpm : float or None
@@ -232,9 +241,11 @@ class Campbell:
 
     @property
     def labels(self) -> np.ndarray:
-        """Kinetic-energy label of each root, shape (k, branches) (``""`` where none)."""
+        """Kinetic-energy label of each root, shape (k, branches) (``""`` where none;
+        ``"inflow"`` on the inflow branch, as ``stability`` labels that root)."""
         top = np.argmax(np.nan_to_num(self.fractions, nan=-1.0), axis=2)
         names = np.array(DIRECTIONS, dtype=object)[top]
+        names[:, [j for j, name in enumerate(self.names) if name == "inflow"]] = "inflow"
         names[np.isnan(self.real)] = ""
         return names.astype(str)
 
@@ -398,7 +409,8 @@ class Campbell:
                 "units": "1", "long_name": "rotor speed / nominal rotor speed"}),
             "mode": ("mode", np.arange(self.branches), {"long_name": "tracked branch"}),
             "mode_name": ("mode", np.array(self.names, dtype=str), {
-                "long_name": "branch name: its direction and number where first seen"}),
+                "long_name": "branch name: the in-vacuo mode its root at the nominal speed "
+                "continues from, as frequencies and stability name it"}),
             "direction": ("direction", np.array(DIRECTIONS)),
         }
         if self.rpm is not None:
@@ -427,13 +439,138 @@ def _speeds(speeds) -> np.ndarray:
     return values
 
 
-def _names(labels_first: list) -> tuple:
-    counts: dict = {}
-    names = []
-    for label in labels_first:
-        counts[label] = counts.get(label, 0) + 1
-        names.append(f"{label} {counts[label]}")
-    return tuple(names)
+BRIDGE_STEP = 0.05
+"""Largest speed step [-] of the extra speeds, not shown, that carry the names from the
+nominal speed s = 1 to a speed range that does not contain it (the default axis' step)."""
+
+
+def _computed_speeds(speeds: np.ndarray):
+    """The speeds solved: the requested ones, the nominal speed 1 (where the branches are
+    named) and, when the range does not contain 1, a bridge of steps of at most
+    :data:`BRIDGE_STEP` from 1 to the range's nearer end. A requested speed within
+    rounding of 1 (``linspace(0, 1.2, 25)`` gives 0.9999999999999999) is the nominal one.
+    Returns the speeds (ascending), a mask of the requested ones among them and the index
+    of the nominal speed."""
+    near = np.flatnonzero(np.abs(speeds - 1.0) <= 1e-12)
+    extra = [] if near.size else [1.0]
+    low, high = float(speeds.min()), float(speeds.max())
+    nearer = high if high < 1.0 else low if low > 1.0 else None
+    if nearer is not None:
+        count = int(math.ceil(abs(nearer - 1.0) / BRIDGE_STEP - 1e-9))
+        extra += [float(v) for v in np.linspace(1.0, nearer, count + 1)[1:-1]]
+    computed = np.union1d(speeds, np.asarray(extra, dtype=float))
+    nominal = int(np.argmin(np.abs(computed - 1.0)))
+    return computed, np.isin(computed, speeds), nominal
+
+
+def _born_name(values, index, fractions, named_index, names) -> str:
+    """Name of a branch that starts away from the nominal speed (a pair split into two
+    real roots on the way, as :func:`hingeless.analyses.stability.vacuum_names` names one):
+    after the nearest real root of a named branch (``"flap 1 (2nd real)"``), else by its
+    own largest kinetic-energy share (``"flap (new root)"``)."""
+    mine = values[index]
+    scale = max(abs(mine), 1.0)
+    best, sibling = math.inf, None
+    if abs(mine.imag) <= 1e-9 * scale:
+        for j, name in zip(named_index, names):
+            if j < 0 or abs(values[j].imag) > 1e-9 * max(abs(values[j]), 1.0):
+                continue
+            if abs(values[j] - mine) < best:
+                best, sibling = abs(values[j] - mine), name
+    if sibling is not None:
+        return f"{sibling} (2nd real)"
+    return f"{DIRECTIONS[int(np.argmax(fractions[index]))]} (new root)"
+
+
+def _name_branches(computed, nominal, values, vectors, fractions, inflow_confidence,
+                   reference, weights):
+    """Branches over the computed speeds, named at the nominal speed and tracked from it.
+
+    The roots at s = 1 (``reference``, the :class:`Stability` named by
+    :func:`hingeless.analyses.stability.label_roots`, as ``frequencies``/``stability``
+    name them) start the branches, in ascending frequency; the structural roots are
+    tracked from s = 1 up to the top speed and down to the lowest one. The dynamic inflow
+    root (the last of each analysis at s > 0) is the ``inflow`` branch.
+
+    Returns
+    -------
+    index : ndarray of int, shape (speeds, branches)
+        Root of each branch at each computed speed, −1 where it has none.
+    confidence : ndarray, shape (speeds, branches)
+        Confidence of the tracking step that reached the root from the nominal speed's
+        side (1 at s = 1; the inflow branch: the inflow root's label confidence).
+    names : list of str
+    """
+    steps = len(computed)
+    has_inflow = [inflow_confidence[k] is not None for k in range(steps)]
+    structural = [len(values[k]) - (1 if has_inflow[k] else 0) for k in range(steps)]
+    ref_values = values[nominal]
+    ref_names = [root.name for root in reference.roots]
+    order = np.lexsort((ref_values.real, ref_values.imag))  # ascending frequency
+    inflow_at = len(ref_values) - 1 if has_inflow[nominal] else None
+    tracked_order = np.array([j for j in order if j != inflow_at], dtype=int)
+    halves = []
+    for path in (np.arange(nominal, steps), np.arange(nominal, -1, -1)):
+        tracked = track_branches(
+            [values[k][:structural[k]] for k in path],
+            [vectors[k][:, :structural[k]] for k in path], computed[path],
+            weights=weights, first_order=tracked_order)
+        halves.append((path, tracked))
+    count = len(tracked_order)
+    columns = [("reference", int(j)) for j in order]  # branch order: by frequency at s = 1
+    for half, (path, tracked) in enumerate(halves):
+        columns += [("born", half, b) for b in range(count, tracked.branches)]
+    index = np.full((steps, len(columns)), -1, dtype=int)
+    confidence = np.full((steps, len(columns)), np.nan)
+    names: list = []
+    position = {int(j): b for b, j in enumerate(tracked_order)}
+    for c, column in enumerate(columns):
+        if column[0] == "reference" and column[1] == inflow_at:
+            for k in range(steps):
+                if has_inflow[k]:
+                    index[k, c] = len(values[k]) - 1
+                    confidence[k, c] = inflow_confidence[k]
+            names.append("inflow")
+            continue
+        if column[0] == "reference":
+            branch = position[column[1]]
+            for path, tracked in halves:
+                index[path, c] = tracked.index[:, branch]
+                confidence[path, c] = tracked.confidence[:, branch]
+            names.append(ref_names[column[1]])
+            continue
+        _, half, branch = column
+        path, tracked = halves[half]
+        index[path, c] = tracked.index[:, branch]
+        confidence[path, c] = tracked.confidence[:, branch]
+        born = int(path[np.flatnonzero(tracked.index[:, branch] >= 0)[0]])
+        named = [c2 for c2 in range(len(columns)) if columns[c2][0] == "reference"]
+        names.append(_born_name(values[born], index[born, c], fractions[born],
+                                [index[born, c2] for c2 in named],
+                                [names[c2] for c2 in named]))
+    confidence[index < 0] = np.nan
+    return index, confidence, names
+
+
+def _unique(names, index) -> tuple:
+    """Branches with the same name (a root born both above and below s = 1) merged when
+    they never have a root at the same speed, else numbered; returns the groups of
+    columns and their names."""
+    groups: list = []
+    for c, name in enumerate(names):
+        for group in groups:
+            if group[0] == name and not np.any((index[:, group[1]] >= 0).any(axis=1)
+                                               & (index[:, c] >= 0)):
+                group[1].append(c)
+                break
+        else:
+            groups.append([name, [c]])
+    seen: dict = {}
+    out = []
+    for name, columns in groups:
+        seen[name] = seen.get(name, 0) + 1
+        out.append((name if seen[name] == 1 else f"{name} ({seen[name]})", columns))
+    return out
 
 
 def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None = None,
@@ -459,7 +596,10 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
     Returns
     -------
     Campbell
-        Roots per rev of the nominal speed, tracked from speed to speed.
+        Roots per rev of the nominal speed, named at s = 1 and tracked from there (s = 1
+        is solved even when ``speeds`` does not contain it, with steps of at most
+        :data:`BRIDGE_STEP` to the nearer end of ``speeds``; only ``speeds`` are in the
+        result).
     """
     if aero is None:
         aero = theta is not None
@@ -469,39 +609,61 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
     case = resolve_case(case, vacuum=not aero, **settings)
     speeds = _speeds(np.linspace(*DEFAULT_SPEEDS) if speeds is None else speeds)
     case = _frozen_rigid(case)
-    values, vectors, fractions = [], [], []
-    weights = None
-    for s in speeds:
+    computed, shown, nominal = _computed_speeds(speeds)
+    values, vectors, fractions, inflow_confidence = [], [], [], []
+    weights = build_equations(case).structural_mass
+    reference = None
+    for k, s in enumerate(computed):
         if s == 0.0:
             v, m, f, weights = _nonrotating(case, theta)
+            inflow_confidence.append(None)
         else:
-            result = _stability(at_speed(case, s), theta)
+            equations = build_equations(at_speed(case, s))
+            result = analyze(equations, equilibria(equations, [theta])[0])
+            if k == nominal:  # named as frequencies/stability name them
+                result = reference = label_roots(equations, result)
             v, m, f = result.eigenvalues * s, result.modes, result.fractions
-            weights = build_equations(case).structural_mass
+            inflow_confidence.append(
+                inflow_label_confidence(result.state_matrix()) if has_inflow_root(equations)
+                else None)
         values.append(v)
         vectors.append(m)
         fractions.append(f)
-    tracked = track_branches(values, vectors, speeds, weights=weights)
-    steps, branches = tracked.index.shape
-    eigenvalues = np.full((steps, branches), np.nan + 1j * np.nan)
-    fraction = np.full((steps, branches, 3), np.nan)
-    confidence = np.full((steps, branches), np.nan)
-    for step in range(steps):
-        index = tracked.index[step]
-        have = index >= 0
-        eigenvalues[step, have] = values[step][index[have]]
-        fraction[step, have] = fractions[step][index[have]]
-        confidence[step, have] = tracked.confidence[step, have]
-    first_labels = []
-    for j in range(branches):
-        seen = np.flatnonzero(~np.isnan(fraction[:, j, 0]))
-        first_labels.append(DIRECTIONS[int(np.argmax(fraction[seen[0], j]))] if seen.size
-                            else "branch")
+    index, tracked_confidence, raw_names = _name_branches(
+        computed, nominal, values, vectors, fractions, inflow_confidence, reference, weights)
+    groups = _unique(raw_names, index)
+    rows = np.flatnonzero(shown)
+    eigenvalues = np.full((len(rows), len(groups)), np.nan + 1j * np.nan)
+    fraction = np.full((len(rows), len(groups), 3), np.nan)
+    confidence = np.full((len(rows), len(groups)), np.nan)
+    walks = (range(nominal, len(computed)), range(nominal, -1, -1))
+    for b, (name, columns) in enumerate(groups):
+        for c in columns:
+            for walk in walks:  # from s = 1 outward: the weakest step since a shown speed
+                carried = 1.0
+                for k in walk:
+                    j = index[k, c]
+                    if j < 0:
+                        continue
+                    step = tracked_confidence[k, c]
+                    carried = step if name == "inflow" else min(carried, step)
+                    if shown[k]:
+                        row = int(np.searchsorted(rows, k))
+                        eigenvalues[row, b] = values[k][j]
+                        fraction[row, b] = fractions[k][j]
+                        confidence[row, b] = carried
+                        carried = 1.0
+    # a branch with no root at any speed shown (only at the nominal speed or the bridge)
+    keep = ~np.all(np.isnan(eigenvalues.real), axis=0)
+    names = tuple(name for (name, _), k in zip(groups, keep) if k)
+    eigenvalues, fraction, confidence = eigenvalues[:, keep], fraction[:, keep], \
+        confidence[:, keep]
+    speeds = computed[shown]
     rotor = _rotor(case)
     rotor_speed = None if rotor is None else float(rotor.rotor_speed)
     rpm = None if rotor is None else float(rotor.rpm)
     return Campbell(
         case=case, speed=speeds, theta=theta, aero=bool(aero), eigenvalues=eigenvalues,
-        fractions=fraction, confidence=confidence, names=_names(first_labels),
+        fractions=fraction, confidence=confidence, names=names,
         rotor_speed=rotor_speed, rpm=rpm,
     )

@@ -215,9 +215,15 @@ def _print_text(result, max_frequency, plot) -> None:
         table(result.damping_ratio, 4)
     _out()
     _crossings(result, [result.names[j] for j in shown])
+    real = [result.names[j] for j in range(result.branches) if j not in shown
+            and not np.any(result.frequency[:, j] > 0)]  # e.g. the inflow root
+    hidden -= len(real)
     if hidden:
         _out(f"{hidden} branch{'es' if hidden > 1 else ''} above {_g(top)}/rev not shown "
              "(--max-frequency; --json has every root)")
+    if real:
+        _out(f"not shown, without an oscillating root: {', '.join(real)} (--json has every "
+             "root)")
     if any_low:
         _out(f"? reached by a tracking step of confidence below {LOW_CONFIDENCE:g}: refine "
              "--speed there")
