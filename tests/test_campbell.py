@@ -439,3 +439,85 @@ def test_cli_too_slow_a_speed_is_one_line(speed, words):
     assert len(lines) == 1 and lines[0].startswith("hingeless: error: rotor speed ratio")
     for word in words:
         assert word in lines[0]
+
+
+# --------------------------------------------------------------------------- exports
+
+SI_CASE = __import__("pathlib").Path(__file__).parents[1] / "examples" / "seed-eq15-si.toml"
+
+
+def test_cli_hz_table_and_exports(tmp_path):
+    """An SI case (40 rad/s, 381.972 rpm) gets a table in Hz (frequency × 40/2π) beside
+    the per-rev one, and --csv/--out write every root: the CSV rows and the NetCDF file
+    carry the numbers of the Python result."""
+    import csv as csvlib
+
+    import xarray as xr
+
+    csv_path, nc_path = tmp_path / "c.csv", tmp_path / "c.nc"
+    result = _run("--case", str(SI_CASE), "--set", "modes=2", "--speed", "0:1:3",
+                  "--csv", str(csv_path), "--out", str(nc_path))
+    assert result.exit_code == 0, result.stderr
+    text = result.stdout
+    assert "frequency [Hz] (1/rev of Ω0 = 6.3662 Hz)" in text
+    assert f"wrote {csv_path}" in text and f"wrote {nc_path}" in text
+    expected = hingeless.campbell(load_case(str(SI_CASE)), [0.0, 0.5, 1.0], modes=2)
+    lines = text.splitlines()
+    hz_table = lines[lines.index("frequency [Hz] (1/rev of Ω0 = 6.3662 Hz)") + 1:]
+    header = hz_table[0].split()
+    nominal = next(line for line in hz_table if line.strip().startswith("1.0000")).split()
+    lag = expected.branch("lag 1")
+    # column of lag 1 (the header is Ω/Ω0, rpm, then the names of two words each)
+    names = [" ".join(header[2 + 2 * i: 4 + 2 * i]) for i in range((len(header) - 2) // 2)]
+    hz = float(nominal[2 + names.index("lag 1")])
+    assert hz == pytest.approx(expected.frequency[2, lag] * 40.0 / (2 * math.pi), abs=5e-4)
+    assert float(nominal[1]) == pytest.approx(381.972, abs=0.05)
+
+    with csv_path.open(newline="") as handle:
+        rows = list(csvlib.DictReader(handle))
+    assert list(rows[0]) == list(Campbell.CSV_COLUMNS)
+    assert len(rows) == int(np.sum(~np.isnan(expected.real)))
+    for row in rows:
+        k = [0.0, 0.5, 1.0].index(float(row["speed"]))
+        j = expected.branch(row["name"])
+        assert float(row["frequency"]) == pytest.approx(expected.frequency[k, j], rel=1e-11)
+        assert float(row["frequency_hz"]) == pytest.approx(
+            float(row["frequency"]) * 40.0 / (2 * math.pi), rel=1e-11)
+        assert float(row["rpm"]) == pytest.approx(float(row["speed"]) * 381.9718634, rel=1e-9)
+        assert row["label"] == row["name"].split()[0]
+        assert row["dominant"] == expected.labels[k, j]
+        shares = [float(row[f"fractions_{d}"]) for d in ("lag", "flap", "torsion")]
+        assert sum(shares) == pytest.approx(1.0, abs=1e-12)
+
+    back = xr.load_dataset(nc_path)
+    np.testing.assert_allclose(back["frequency_hz"].values, expected.frequency_hz, rtol=1e-12)
+    assert list(back["mode_name"].values) == list(expected.names)
+
+
+def test_csv_without_rotor_has_no_dimensional_columns(tmp_path):
+    path = tmp_path / "c.csv"
+    hingeless.campbell("seed-eq15", [0.0, 1.0], modes=2).to_csv(path)
+    header = path.read_text().splitlines()[0].split(",")
+    assert "rpm" not in header and "frequency_hz" not in header
+    assert header[:3] == ["speed", "name", "label"]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--csv", "{tmp}/no/c.csv"], ["--csv", "does not exist"]),
+    (["--out", "{tmp}/no/c.nc"], ["--out", "does not exist"]),
+    (["--out", "{tmp}"], ["--out", "is a directory"]),
+    (["--csv", "{tmp}/a.csv", "--out", "{tmp}/a.csv"], ["--out", "--csv", "same file"]),
+])
+def test_cli_export_paths_are_checked_before_computing(tmp_path, monkeypatch, args, words):
+    import hingeless.interfaces.cli_campbell as cli_campbell
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("computed before checking the output paths")
+
+    monkeypatch.setattr(cli_campbell, "campbell", refuse)
+    result = _run(*[a.format(tmp=tmp_path) for a in args])
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error:")
+    for word in words:
+        assert word in lines[0]

@@ -375,6 +375,62 @@ class Campbell:
             "crossings": self.crossings(),
         }
 
+    @property
+    def branch_labels(self) -> tuple:
+        """Direction of each branch's in-vacuo mode (``"lag"`` for ``"lag 1"``; ``"inflow"``
+        for the inflow branch)."""
+        return tuple(name.split(" ", 1)[0] for name in self.names)
+
+    CSV_COLUMNS = ("speed", "rpm", "name", "label", "frequency", "frequency_hz", "real",
+                   "damping_ratio", "dominant", "mixed", "confidence", "fractions_lag",
+                   "fractions_flap", "fractions_torsion")
+    """Columns of :meth:`to_csv` (``rpm`` and ``frequency_hz`` only for a dimensional
+    case)."""
+
+    def csv_rows(self) -> tuple[list, list]:
+        """The table of :meth:`to_csv`: its header and one row per root (by speed, then in
+        branch order; a branch without a root at a speed has no row there)."""
+        dimensional = self.rotor_speed is not None
+        header = [c for c in self.CSV_COLUMNS
+                  if dimensional or c not in ("rpm", "frequency_hz")]
+        hz, rpm, labels = self.frequency_hz, self.speed_rpm, self.labels
+        damping, mixed, kinds = self.damping_ratio, self.mixed, self.branch_labels
+        rows = []
+        for k, s in enumerate(self.speed):
+            for j in range(self.branches):
+                value = self.eigenvalues[k, j]
+                if np.isnan(value.real):
+                    continue
+                record = {
+                    "speed": float(s), "rpm": None if rpm is None else float(rpm[k]),
+                    "name": self.names[j], "label": kinds[j],
+                    "frequency": float(self.frequency[k, j]),
+                    "frequency_hz": None if hz is None else float(hz[k, j]),
+                    "real": float(value.real), "damping_ratio": float(damping[k, j]),
+                    "dominant": str(labels[k, j]), "mixed": bool(mixed[k, j]),
+                    "confidence": float(self.confidence[k, j]),
+                }
+                for d, direction in enumerate(DIRECTIONS):
+                    record[f"fractions_{direction}"] = float(self.fractions[k, j, d])
+                rows.append([record[c] for c in header])
+        return header, rows
+
+    def to_csv(self, path) -> None:
+        """Write the roots as CSV: one row per root (speed, branch), columns
+        :data:`CSV_COLUMNS` — ``frequency`` and ``real`` per rev of the nominal speed,
+        ``frequency_hz`` [Hz] and ``rpm`` [rev/min] for a dimensional case, ``name`` the
+        branch, ``label`` the direction of its in-vacuo mode, ``dominant`` the direction
+        with the root's largest kinetic-energy share, ``fractions_*`` the shares [-]."""
+        import csv
+
+        header, rows = self.csv_rows()
+        with open(path, "w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(header)
+            for row in rows:
+                writer.writerow([f"{v:.12g}" if isinstance(v, float) else
+                                 str(v).lower() if isinstance(v, bool) else v for v in row])
+
     def to_dataset(self):
         """The result as an :class:`xarray.Dataset` (dimensions ``speed``, ``mode``,
         ``direction``)."""

@@ -4,7 +4,8 @@
 ``hingeless campbell`` takes ``--case``, ``--set``, ``--model`` and ``--json`` as every
 command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
 in vacuo by default; ``--theta VALUE`` (or ``--aero``, at θ = 0) includes the aerodynamic
-loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines.
+loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines;
+``--csv FILE`` and ``--out FILE.nc`` write every root (CSV, NetCDF).
 See :mod:`hingeless.analyses.campbell_diagram`.
 """
 
@@ -122,6 +123,15 @@ def campbell_command(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Campbell diagram with the 1P-6P lines (and the damping, with air).")
     ] = None,
+    csv: Annotated[Path | None, typer.Option(
+        "--csv", metavar="FILE",
+        help="Write every root as CSV: one row per speed and branch (speed, rpm, name, "
+             "label, frequency, frequency_hz, real, damping_ratio, dominant, mixed, "
+             "confidence, fractions_lag/_flap/_torsion).")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", metavar="FILE.nc",
+        help="Write the result as a NetCDF file (xarray Dataset: dims speed, mode, "
+             "direction).")] = None,
     json_output: JsonOption = False,
 ) -> None:
     """Campbell diagram: frequencies (and damping) against the rotor speed.
@@ -143,17 +153,47 @@ def campbell_command(
         if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
             raise ParameterError(
                 f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
-        if plot is not None:
-            check_output_file(plot, "--plot")
+        outputs = [(path, option) for path, option in
+                   ((plot, "--plot"), (csv, "--csv"), (out, "--out")) if path is not None]
+        _distinct(outputs)
+        for path, option in outputs:  # writable before anything is computed
+            check_output_file(path, option)
         resolved = _case(case, settings, model, False)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
+        written = _write(result, csv, out)
         if plot is not None:
             _draw(result, plot, max_frequency)
+            written.append(plot)
         if json_output:
             _print_json(result.to_dict(), result.case)
             return
-        _print_text(result, max_frequency, plot)
+        _print_text(result, max_frequency, written)
+
+
+def _distinct(outputs) -> None:
+    """Two output options naming one file would overwrite each other: one-line error."""
+    seen: dict = {}
+    for path, option in outputs:
+        key = Path(path).resolve()
+        if key in seen:
+            raise ParameterError(f"{option} and {seen[key]} name the same file {str(path)!r}; "
+                                 "give each its own")
+        seen[key] = option
+
+
+def _write(result, csv: Path | None, out: Path | None) -> list:
+    """Write the CSV and NetCDF files (each atomically: never a half-written file)."""
+    from hingeless.studies.store import atomic_write, write_netcdf
+
+    written = []
+    if csv is not None:
+        atomic_write(csv, result.to_csv)
+        written.append(csv)
+    if out is not None:
+        write_netcdf(result.to_dataset(), out)
+        written.append(out)
+    return written
 
 
 def _draw(result, path: Path, max_frequency) -> None:
@@ -173,7 +213,7 @@ def _draw(result, path: Path, max_frequency) -> None:
     figure.savefig(path, dpi=130)
 
 
-def _print_text(result, max_frequency, plot) -> None:
+def _print_text(result, max_frequency, written) -> None:
     from hingeless.interfaces.plots import _campbell_branches, _campbell_default_max
 
     top = _campbell_default_max(result, 6) if max_frequency is None else max_frequency
@@ -209,6 +249,10 @@ def _print_text(result, max_frequency, plot) -> None:
     _out()
     _out("frequency [per rev of Ω0]")
     table(np.where(np.isnan(result.real), np.nan, result.frequency), 4)
+    if result.frequency_hz is not None:
+        _out()
+        _out(f"frequency [Hz] (1/rev of Ω0 = {_g(result.rotor_speed / (2 * math.pi))} Hz)")
+        table(np.where(np.isnan(result.real), np.nan, result.frequency_hz), 3)
     if result.aero:
         _out()
         _out("damping ratio")
@@ -227,8 +271,8 @@ def _print_text(result, max_frequency, plot) -> None:
     if any_low:
         _out(f"? reached by a tracking step of confidence below {LOW_CONFIDENCE:g}: refine "
              "--speed there")
-    if plot is not None:
-        _out(f"wrote {plot}")
+    for path in written:
+        _out(f"wrote {path}")
 
 
 def _crossings(result, shown) -> None:
