@@ -71,3 +71,34 @@ def rotating_beam_frequencies(stiffness, count=3, in_plane=False, terms=16):
     if in_plane:
         stiff = stiff - mass
     return np.sqrt(eigh(stiff, mass, eigvals_only=True)[:count])
+
+
+def rotating_beam_modes(stiffness, x, count=3, in_plane=False, terms=16):
+    """The Rayleigh–Ritz solution of :func:`rotating_beam_frequencies` with its mode shapes.
+
+    Returns ω [per rev], shape (count,), and the shapes at the stations ``x``, shape
+    (count, len(x)), each scaled so that its largest |value| on ``x`` is +1.
+    """
+    from numpy.polynomial.legendre import Legendre, leggauss
+    from scipy.linalg import eigh
+
+    nodes, weights = leggauss(2 * terms + 8)
+    xq, weights = 0.5 * (nodes + 1), 0.5 * weights
+    legendre = [Legendre.basis(k, domain=[0, 1]) for k in range(terms)]
+    p0, p1, p2 = (np.array([p.deriv(m)(xq) if m else p(xq) for p in legendre])
+                  for m in range(3))
+    value = xq**2 * p0
+    slope = 2 * xq * p0 + xq**2 * p1
+    curvature = 2 * p0 + 4 * xq * p1 + xq**2 * p2
+    tension = 0.5 * (1 - xq**2)
+    stiff = (stiffness * (curvature * weights) @ curvature.T
+             + (slope * weights * tension) @ slope.T)
+    mass = (value * weights) @ value.T
+    if in_plane:
+        stiff = stiff - mass
+    squares, vectors = eigh(stiff, mass)
+    x = np.asarray(x, dtype=float)
+    trial = x**2 * np.array([p(x) for p in legendre])
+    shapes = (vectors[:, :count].T @ trial)
+    peak = shapes[np.arange(count), np.argmax(np.abs(shapes), axis=1)]
+    return np.sqrt(squares[:count]), shapes / peak[:, None]

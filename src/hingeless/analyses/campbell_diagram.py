@@ -202,6 +202,9 @@ class Campbell:
         Nominal rotor speed Ω₀ of a dimensional case [rad/s]; None otherwise.
     rpm : float or None
         Nominal rotor speed [rev/min]; None when the case is not dimensional.
+    modes : ndarray of complex, shape (k, n, branches), or None
+        Generalized-coordinate part of each root's eigenvector (NaN where the branch has
+        no root), for :func:`hingeless.analyses.mode_shapes.mode_shape` [-].
     """
 
     case: Case
@@ -214,6 +217,7 @@ class Campbell:
     names: tuple
     rotor_speed: float | None = None
     rpm: float | None = None
+    modes: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def branches(self) -> int:
@@ -692,6 +696,7 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
     eigenvalues = np.full((len(rows), len(groups)), np.nan + 1j * np.nan)
     fraction = np.full((len(rows), len(groups), 3), np.nan)
     confidence = np.full((len(rows), len(groups)), np.nan)
+    modes = np.full((len(rows), len(weights), len(groups)), np.nan + 1j * np.nan)
     walks = (range(nominal, len(computed)), range(nominal, -1, -1))
     for b, (name, columns) in enumerate(groups):
         for c in columns:
@@ -708,12 +713,14 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
                         eigenvalues[row, b] = values[k][j]
                         fraction[row, b] = fractions[k][j]
                         confidence[row, b] = carried
+                        modes[row, :, b] = vectors[k][:, j]
                         carried = 1.0
     # a branch with no root at any speed shown (only at the nominal speed or the bridge)
     keep = ~np.all(np.isnan(eigenvalues.real), axis=0)
     names = tuple(name for (name, _), k in zip(groups, keep) if k)
     eigenvalues, fraction, confidence = eigenvalues[:, keep], fraction[:, keep], \
         confidence[:, keep]
+    modes = modes[:, :, keep]
     speeds = computed[shown]
     rotor = _rotor(case)
     rotor_speed = None if rotor is None else float(rotor.rotor_speed)
@@ -721,5 +728,5 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
     return Campbell(
         case=case, speed=speeds, theta=theta, aero=bool(aero), eigenvalues=eigenvalues,
         fractions=fraction, confidence=confidence, names=names,
-        rotor_speed=rotor_speed, rpm=rpm,
+        rotor_speed=rotor_speed, rpm=rpm, modes=modes,
     )

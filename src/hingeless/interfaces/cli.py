@@ -42,6 +42,8 @@ from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
 from hingeless.validation import validity_note, validity_problems
+from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
+                                                check_shape_options, write_shape)
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -399,6 +401,26 @@ def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stabilit
         return [t for t, _ in kept], [r for _, r in kept], error
 
 
+def _check_shape(name, path, case, thetas) -> None:
+    """--mode-shape/--plot-shape checked before anything is computed (one pitch only)."""
+    check_shape_options(name, path, case)
+    if name is not None and len(thetas) != 1:
+        raise ParameterError("--mode-shape draws one root: give one --theta VALUE, not a "
+                             "range")
+
+
+def _draw_shape(name, path, results, case, json_output: bool) -> None:
+    """The figure of --mode-shape, after the results are printed (an unknown name is then
+    an error that loses nothing)."""
+    if name is None or not results:
+        return
+    from hingeless.analyses.mode_shapes import mode_shape
+
+    write_shape(mode_shape(results[0], name.strip(), case=case), path)
+    if not json_output:
+        _out(f"wrote {path}")
+
+
 def _stopped(error) -> dict:
     """The JSON record of a sweep that stopped part-way (empty if it did not)."""
     if error is None:
@@ -556,6 +578,8 @@ def frequencies(
     model: ModelOption = None,
     theta: ThetaOption = None,
     vacuum: VacuumOption = False,
+    mode_shape: ModeShapeOption = None,
+    plot_shape: PlotShapeOption = None,
     json_output: JsonOption = False,
 ) -> None:
     """Rotating natural frequencies of the blade, in ascending order [per rev].
@@ -566,6 +590,7 @@ def frequencies(
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         multiple = is_range or len(thetas) > 1
+        _check_shape(mode_shape, plot_shape, resolved, thetas)
         thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
         outside = _validity(thetas, [result.equilibrium for result in results])
         ordered = [result.by_frequency() for result in results]
@@ -580,6 +605,7 @@ def frequencies(
         else:
             _out(_header(resolved))
             _root_tables([_theta_deg(t) for t in thetas], ordered, frequency_first=True)
+        _draw_shape(mode_shape, plot_shape, results, resolved, json_output)
         if stopped is not None:
             raise stopped
 
@@ -636,6 +662,8 @@ def stability(
     model: ModelOption = None,
     theta: ThetaOption = None,
     vacuum: VacuumOption = False,
+    mode_shape: ModeShapeOption = None,
+    plot_shape: PlotShapeOption = None,
     json_output: JsonOption = False,
 ) -> None:
     """Eigenvalues s = real + i·imag of the motion linearized about the equilibrium.
@@ -646,6 +674,7 @@ def stability(
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
+        _check_shape(mode_shape, plot_shape, resolved, thetas)
         thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
         outside = _validity(thetas, [result.equilibrium for result in results])
         if json_output:
@@ -660,6 +689,7 @@ def stability(
             titles = [f"{_theta_deg(t)}: {'stable' if r.stable else 'UNSTABLE'}"
                       for t, r in zip(thetas, results)]
             _root_tables(titles, [result.roots for result in results], frequency_first=False)
+        _draw_shape(mode_shape, plot_shape, results, resolved, json_output)
         if stopped is not None:
             raise stopped
 

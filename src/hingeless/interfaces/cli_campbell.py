@@ -5,7 +5,8 @@
 command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
 in vacuo by default; ``--theta VALUE`` (or ``--aero``, at θ = 0) includes the aerodynamic
 loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines;
-``--csv FILE`` and ``--out FILE.nc`` write every root (CSV, NetCDF).
+``--csv FILE`` and ``--out FILE.nc`` write every root (CSV, NetCDF); ``--mode-shape NAME
+--plot-shape FILE`` (at ``--shape-speed S``) draws one branch's mode shape.
 See :mod:`hingeless.analyses.campbell_diagram`.
 """
 
@@ -40,6 +41,8 @@ from hingeless.interfaces.cli import (
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
 from hingeless.validation import check_output_file
+from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
+                                                check_shape_options, write_shape)
 
 __all__ = ["campbell_command", "parse_speed"]
 
@@ -132,6 +135,12 @@ def campbell_command(
         "--out", metavar="FILE.nc",
         help="Write the result as a NetCDF file (xarray Dataset: dims speed, mode, "
              "direction).")] = None,
+    mode_shape: ModeShapeOption = None,
+    plot_shape: PlotShapeOption = None,
+    shape_speed: Annotated[float | None, typer.Option(
+        "--shape-speed", metavar="S",
+        help="The speed ratio of --mode-shape, one of --speed; default the nominal speed 1 "
+             "(or the speed nearest it).")] = None,
     json_output: JsonOption = False,
 ) -> None:
     """Campbell diagram: frequencies (and damping) against the rotor speed.
@@ -154,11 +163,14 @@ def campbell_command(
             raise ParameterError(
                 f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
         outputs = [(path, option) for path, option in
-                   ((plot, "--plot"), (csv, "--csv"), (out, "--out")) if path is not None]
+                   ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
+                    (plot_shape, "--plot-shape")) if path is not None]
         _distinct(outputs)
         for path, option in outputs:  # writable before anything is computed
             check_output_file(path, option)
         resolved = _case(case, settings, model, False)
+        check_shape_options(mode_shape, plot_shape, resolved)
+        at = _shape_speed(shape_speed, speeds, mode_shape)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
         written = _write(result, csv, out)
@@ -167,8 +179,29 @@ def campbell_command(
             written.append(plot)
         if json_output:
             _print_json(result.to_dict(), result.case)
-            return
-        _print_text(result, max_frequency, written)
+        else:
+            _print_text(result, max_frequency, written)
+        if mode_shape is not None:  # after the results: an unknown branch loses nothing
+            from hingeless.analyses.mode_shapes import mode_shape as shape_of
+
+            write_shape(shape_of(result, mode_shape.strip(), speed=at), plot_shape)
+            if not json_output:
+                _out(f"wrote {plot_shape}")
+
+
+def _shape_speed(value, speeds, name) -> float | None:
+    """The speed of --mode-shape: --shape-speed, one of the speeds; by default the nominal
+    speed (or the speed nearest it)."""
+    if value is None:
+        return None
+    if name is None:
+        raise ParameterError("--shape-speed needs --mode-shape and --plot-shape")
+    for s in speeds:
+        if abs(s - value) <= 1e-9 * max(1.0, abs(value)):
+            return float(s)
+    shown = ", ".join(_g(s) for s in speeds[:8]) + (", ..." if len(speeds) > 8 else "")
+    raise ParameterError(f"--shape-speed must be one of the --speed values ({shown}), got "
+                         f"{value:g}")
 
 
 def _distinct(outputs) -> None:

@@ -29,6 +29,7 @@ __all__ = [
     "plot_critical_pitch",
     "plot_campbell",
     "plot_campbell_damping",
+    "plot_mode_shape",
 ]
 
 DEFAULT_MAX_FREQUENCY = 4.0
@@ -593,3 +594,92 @@ def plot_campbell_damping(result, ax=None, *, max_frequency: float | None = None
     ax.set_ylabel("damping ratio ζ\n(< 0 unstable)")
     ax.grid(True, color="0.92", linewidth=0.6, zorder=0)
     return lines
+
+
+# --------------------------------------------------------------------------- mode shapes
+
+
+def plot_mode_shape(shape, ax=None, *, label: str | None = None, twist_axis: bool = True,
+                    legend: bool = True, **style) -> dict:
+    """Flap w, lag v and torsion φ of one mode along the span.
+
+    Draws the real parts of the normalized shape of
+    :func:`hingeless.analyses.mode_shapes.mode_shape` (the reference direction, the one
+    with the largest kinetic-energy share, is 1 where it is largest). A complex mode (in
+    air) is drawn at the phase that makes the reference component real; the legend gives
+    each direction's phase relative to it and the title the largest |Im| left out.
+
+    Parameters
+    ----------
+    shape : hingeless.analyses.mode_shapes.ModeShape
+    ax : matplotlib Axes, optional
+    label : str, optional
+        Prefix of the legend entries.
+    twist_axis : bool
+        Draw φ [rad] on a second y-axis on the right (its scale differs from w, v [R]);
+        False: on ``ax``.
+    legend : bool
+        Draw the legend (outside the axes, on the right).
+    **style
+        Passed to :meth:`Axes.plot` for the three lines.
+
+    Returns
+    -------
+    dict
+        ``"flap"``, ``"lag"``, ``"torsion"``: the Line2D of each (``"torsion"`` None for a
+        blade without torsion); ``"twist_axis"``: the Axes of φ (``ax`` itself when
+        ``twist_axis`` is False).
+    """
+    if ax is None:
+        ax = _new_axes(1, figsize=(7.6, 4.2))[0]
+    x = np.asarray(shape.x, dtype=float)
+    phase = shape.phase
+    complex_mode = shape.complexity > 1e-6
+
+    def entry(direction, text):
+        angle = phase.get(direction)
+        if complex_mode and angle is not None:
+            text += f", phase {int(round(np.degrees(angle))):+d}°"
+        return _prefixed(label, text)
+
+    settings = {"linewidth": 1.6, **style}
+    (flap,) = ax.plot(x, shape.flap.real, color=_DIRECTION_COLORS["flap"], linestyle="-",
+                      label=entry("flap", "flap w [R]"), **settings)
+    (lag,) = ax.plot(x, shape.lag.real, color=_DIRECTION_COLORS["lag"], linestyle="--",
+                     label=entry("lag", "lag v [R]"), **settings)
+    # φ on its own scale, unless it is nothing but rounding (then on ax, flat at 0)
+    twist_axis = twist_axis and phase.get("torsion") is not None
+    twist_ax = ax.twinx() if twist_axis else ax
+    twist = None
+    if shape.twist.size and (np.any(shape.twist != 0) or phase.get("torsion") is not None):
+        (twist,) = twist_ax.plot(x, shape.twist.real, color=_DIRECTION_COLORS["torsion"],
+                                 linestyle="-.", label=entry("torsion", "torsion φ [rad]"),
+                                 **settings)
+    ax.axhline(0.0, color="0.6", linewidth=0.7, zorder=0)
+    ax.set_xlim(float(x.min()), float(x.max()))
+    ax.set_xlabel("radius x [R]")
+    ax.set_ylabel("w, v [R] (normalized)")
+    if twist_axis:
+        twist_ax.set_ylabel("φ [rad]", color=_DIRECTION_COLORS["torsion"])
+        # zero on both axes at the same height
+        for axis in (ax, twist_ax):
+            low, high = axis.get_ylim()
+            top = max(abs(low), abs(high)) * 1.05 or 1.0
+            axis.set_ylim(-top, top)
+    ax.grid(True, color="0.92", linewidth=0.6, zorder=0)
+    name = shape.name or "root"
+    where = "" if shape.speed is None else f" at Ω/Ω₀ = {shape.speed:g}"
+    zeta = shape.damping_ratio if abs(shape.damping_ratio) > 1e-12 else 0.0
+    unit = "/rev" if shape.speed is None else "/rev of Ω₀"
+    title = (f"mode shape: {name}{where}, {shape.frequency:.4g}{unit}, "
+             f"damping ratio {zeta:.3g}; {shape.reference} = 1 at its largest")
+    if complex_mode:
+        title += (f"\nreal part at the reference's phase (complex mode: |Im| up to "
+                  f"{shape.complexity:.0%} of a component's largest value)")
+    ax.set_title(title, fontsize="small")
+    if legend:
+        handles = [h for h in (flap, lag, twist) if h is not None]
+        ax.legend(handles, [h.get_label() for h in handles], loc="upper left",
+                  bbox_to_anchor=(1.12 if twist_axis else 1.02, 1.0), fontsize="x-small",
+                  borderaxespad=0.0)
+    return {"flap": flap, "lag": lag, "torsion": twist, "twist_axis": twist_ax}
