@@ -147,8 +147,9 @@ def campbell_command(
 
     The speed Ω = s Ω0 scales the nondimensional stiffnesses by 1/s^2; every frequency is
     per rev of the nominal speed Ω0 (and in Hz for a dimensional case). Branches are
-    tracked from speed to speed (modal assurance criterion); a value marked ? was reached
-    by a step of low tracking confidence. s = 0 is the nonrotating blade.
+    named at the nominal speed as frequencies/stability name the roots there, and tracked
+    from it up and down the speeds (modal assurance criterion); a value marked ? was
+    reached by a step of low tracking confidence. s = 0 is the nonrotating blade.
     """
     with _reported_errors():
         speeds = parse_speed(speed) if speed is not None else list(
