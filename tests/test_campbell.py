@@ -521,3 +521,22 @@ def test_cli_export_paths_are_checked_before_computing(tmp_path, monkeypatch, ar
     assert len(lines) == 1 and lines[0].startswith("hingeless: error:")
     for word in words:
         assert word in lines[0]
+
+
+def test_branches_born_on_both_sides_of_the_nominal_speed():
+    """A root born below s = 1 and one born above it under the same name ("flap 1 (2nd
+    real)") are one branch when they never share a speed, and numbered apart when they
+    do; a new real root is named after the nearest real root of a named branch."""
+    from hingeless.analyses.campbell_diagram import _born_name, _unique
+
+    index = np.array([[0, 1, -1], [0, -1, -1], [0, -1, 2]])  # speeds × branches
+    groups = _unique(["flap 1", "flap 1 (2nd real)", "flap 1 (2nd real)"], index)
+    assert groups == [("flap 1", [0]), ("flap 1 (2nd real)", [1, 2])]
+    index[0, 2] = 2  # both at the first speed
+    assert [name for name, _ in _unique(["a", "b", "b"], index)] == ["a", "b", "b (2)"]
+    values = np.array([-0.5 + 0j, 0.2 + 1.1j, -0.9 + 0j])
+    fractions = np.array([[0, 1, 0], [1, 0, 0], [0.1, 0.8, 0.1]])
+    assert _born_name(values, 2, fractions, [0, 1], ["flap 1", "lag 1"]) == \
+        "flap 1 (2nd real)"
+    assert _born_name(values, 2, fractions, [-1, 1], ["flap 1", "lag 1"]) == \
+        "flap (new root)"
