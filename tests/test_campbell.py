@@ -156,6 +156,84 @@ def test_tracking_through_a_lag_torsion_crossing():
     assert result.frequency[0, lag] == pytest.approx(BETA[0]**2 * math.sqrt(0.2), rel=1e-9)
 
 
+# --------------------------------------------------------------------------- names
+
+
+def _named(result: Campbell, speed: float) -> dict:
+    """Branch name → root at the computed speed nearest ``speed``."""
+    step = int(np.argmin(np.abs(result.speed - speed)))
+    return {name: result.eigenvalues[step, j] for j, name in enumerate(result.names)
+            if not np.isnan(result.eigenvalues[step, j].real)}
+
+
+def _frequencies_names(case, theta=None, **settings) -> dict:
+    """Name → root of ``frequencies`` at the nominal speed (in vacuo without ``theta``)."""
+    if theta is None:
+        roots = hingeless.frequencies(case, vacuum=True, **settings)
+    else:
+        roots = hingeless.frequencies(case, theta, **settings)
+    return {r.name: complex(r.real, r.imag) for r in roots}
+
+
+def _assert_same_roots(got: dict, expected: dict, tol: float):
+    assert set(got) == set(expected)
+    for name, value in expected.items():
+        assert abs(got[name] - value) < tol, (name, got[name], value)
+
+
+@pytest.mark.parametrize("speeds", [[0.5, 0.75, 1.0], np.linspace(0.0, 1.0, 5),
+                                    np.linspace(0.0, 1.2, 25), [0.9, 1.1]])
+def test_names_at_the_nominal_speed_are_those_of_frequencies(speeds):
+    """Issue 18: in air (θ = 0) the 2.45/rev root, 94 % flap by energy, was "flap 2" with
+    --speed 0.5:1:3 and "torsion 1" with 0:1:5 (the branches were named at the first
+    speed). Named at s = 1 by the package's rule, every root has the name ``frequencies``
+    gives it, whatever the range (s = 1 inside it, or only bracketed by it)."""
+    expected = _frequencies_names("seed-eq15", 0.0)
+    assert abs(expected["torsion 1"] - (-0.332926 + 2.450568j)) < 1e-5
+    result = hingeless.campbell("seed-eq15", speeds, aero=True)
+    if np.any(np.abs(result.speed - 1.0) < 1e-12):
+        _assert_same_roots(_named(result, 1.0), expected, 1e-10)
+    else:  # 0.9 and 1.1: the names bracket the nominal speed's, within its neighbours
+        full = hingeless.campbell("seed-eq15", np.linspace(0.8, 1.2, 9), aero=True)
+        for speed in (0.9, 1.1):
+            _assert_same_roots(_named(result, speed), _named(full, speed), 1e-10)
+
+
+@pytest.mark.parametrize("speeds, at", [([0.0, 0.3, 0.6], 0.6), ([1.5, 2.0], 1.5),
+                                        ([0.25], 0.25)])
+def test_names_do_not_depend_on_the_range(speeds, at):
+    """A range without s = 1 is named at s = 1 too (the names carried over steps of at most
+    0.05 to the range): the same names, on the same roots, as a range through s = 1."""
+    full = hingeless.campbell("seed-eq15", np.linspace(0.0, 2.0, 41), theta=0.1, modes=4)
+    part = hingeless.campbell("seed-eq15", speeds, theta=0.1, modes=4)
+    assert part.speed.tolist() == list(speeds)  # the extra speeds are not shown
+    _assert_same_roots(_named(part, at), _named(full, at), 1e-10)
+    assert set(part.names) == set(full.names)
+
+
+def test_dynamic_inflow_root_is_the_inflow_branch():
+    """Issue 18: with inflow_dynamics=dynamic the inflow root (a real root, −0.205/rev at
+    θ = 0) was named "flap 1", or "flap 7" of a 6-mode blade, shifting the flap modes. It
+    is the ``inflow`` branch now, as in ``stability``, and flap 1..6 are the flap modes
+    ``frequencies`` names (flap 1 at 1.0385/rev)."""
+    settings = {"inflow_dynamics": "dynamic"}
+    expected = _frequencies_names("seed-eq15", 0.0, **settings)
+    assert abs(expected["inflow"] - (-0.204975)) < 1e-5
+    assert abs(expected["flap 1"].imag - 1.038527) < 1e-5
+    for speeds in ([0.5, 0.75, 1.0], np.linspace(0.0, 1.0, 5)):
+        result = hingeless.campbell("seed-eq15", speeds, aero=True, **settings)
+        assert sorted(n for n in result.names if n.startswith("flap")) == [
+            f"flap {j}" for j in range(1, 7)]
+        _assert_same_roots(_named(result, 1.0), expected, 1e-10)
+        inflow = result.branch("inflow")
+        rotating = result.speed > 0
+        assert np.all(result.frequency[rotating, inflow] == 0.0)  # a real root
+        assert np.all(result.real[rotating, inflow] < 0)
+        assert np.all(np.isnan(result.real[~rotating, inflow]))  # no inflow at rest
+        assert set(result.labels[rotating, inflow]) == {"inflow"}
+        assert np.all(result.frequency[:, result.branch("flap 1")] > 0.3)
+
+
 def test_bad_speeds_are_errors():
     for speeds in ([-0.1, 1.0], [1.0, 0.5], [0.0, math.nan], [], [11.0]):
         with pytest.raises(ParameterError):
@@ -361,3 +439,104 @@ def test_cli_too_slow_a_speed_is_one_line(speed, words):
     assert len(lines) == 1 and lines[0].startswith("hingeless: error: rotor speed ratio")
     for word in words:
         assert word in lines[0]
+
+
+# --------------------------------------------------------------------------- exports
+
+SI_CASE = __import__("pathlib").Path(__file__).parents[1] / "examples" / "seed-eq15-si.toml"
+
+
+def test_cli_hz_table_and_exports(tmp_path):
+    """An SI case (40 rad/s, 381.972 rpm) gets a table in Hz (frequency × 40/2π) beside
+    the per-rev one, and --csv/--out write every root: the CSV rows and the NetCDF file
+    carry the numbers of the Python result."""
+    import csv as csvlib
+
+    import xarray as xr
+
+    csv_path, nc_path = tmp_path / "c.csv", tmp_path / "c.nc"
+    result = _run("--case", str(SI_CASE), "--set", "modes=2", "--speed", "0:1:3",
+                  "--csv", str(csv_path), "--out", str(nc_path))
+    assert result.exit_code == 0, result.stderr
+    text = result.stdout
+    assert "frequency [Hz] (1/rev of Ω0 = 6.3662 Hz)" in text
+    assert f"wrote {csv_path}" in text and f"wrote {nc_path}" in text
+    expected = hingeless.campbell(load_case(str(SI_CASE)), [0.0, 0.5, 1.0], modes=2)
+    lines = text.splitlines()
+    hz_table = lines[lines.index("frequency [Hz] (1/rev of Ω0 = 6.3662 Hz)") + 1:]
+    header = hz_table[0].split()
+    nominal = next(line for line in hz_table if line.strip().startswith("1.0000")).split()
+    lag = expected.branch("lag 1")
+    # column of lag 1 (the header is Ω/Ω0, rpm, then the names of two words each)
+    names = [" ".join(header[2 + 2 * i: 4 + 2 * i]) for i in range((len(header) - 2) // 2)]
+    hz = float(nominal[2 + names.index("lag 1")])
+    assert hz == pytest.approx(expected.frequency[2, lag] * 40.0 / (2 * math.pi), abs=5e-4)
+    assert float(nominal[1]) == pytest.approx(381.972, abs=0.05)
+
+    with csv_path.open(newline="") as handle:
+        rows = list(csvlib.DictReader(handle))
+    assert list(rows[0]) == list(Campbell.CSV_COLUMNS)
+    assert len(rows) == int(np.sum(~np.isnan(expected.real)))
+    for row in rows:
+        k = [0.0, 0.5, 1.0].index(float(row["speed"]))
+        j = expected.branch(row["name"])
+        assert float(row["frequency"]) == pytest.approx(expected.frequency[k, j], rel=1e-11)
+        assert float(row["frequency_hz"]) == pytest.approx(
+            float(row["frequency"]) * 40.0 / (2 * math.pi), rel=1e-11)
+        assert float(row["rpm"]) == pytest.approx(float(row["speed"]) * 381.9718634, rel=1e-9)
+        assert row["label"] == row["name"].split()[0]
+        assert row["dominant"] == expected.labels[k, j]
+        shares = [float(row[f"fractions_{d}"]) for d in ("lag", "flap", "torsion")]
+        assert sum(shares) == pytest.approx(1.0, abs=1e-12)
+
+    back = xr.load_dataset(nc_path)
+    np.testing.assert_allclose(back["frequency_hz"].values, expected.frequency_hz, rtol=1e-12)
+    assert list(back["mode_name"].values) == list(expected.names)
+
+
+def test_csv_without_rotor_has_no_dimensional_columns(tmp_path):
+    path = tmp_path / "c.csv"
+    hingeless.campbell("seed-eq15", [0.0, 1.0], modes=2).to_csv(path)
+    header = path.read_text().splitlines()[0].split(",")
+    assert "rpm" not in header and "frequency_hz" not in header
+    assert header[:3] == ["speed", "name", "label"]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--csv", "{tmp}/no/c.csv"], ["--csv", "does not exist"]),
+    (["--out", "{tmp}/no/c.nc"], ["--out", "does not exist"]),
+    (["--out", "{tmp}"], ["--out", "is a directory"]),
+    (["--csv", "{tmp}/a.csv", "--out", "{tmp}/a.csv"], ["--out", "--csv", "same file"]),
+])
+def test_cli_export_paths_are_checked_before_computing(tmp_path, monkeypatch, args, words):
+    import hingeless.interfaces.cli_campbell as cli_campbell
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("computed before checking the output paths")
+
+    monkeypatch.setattr(cli_campbell, "campbell", refuse)
+    result = _run(*[a.format(tmp=tmp_path) for a in args])
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error:")
+    for word in words:
+        assert word in lines[0]
+
+
+def test_branches_born_on_both_sides_of_the_nominal_speed():
+    """A root born below s = 1 and one born above it under the same name ("flap 1 (2nd
+    real)") are one branch when they never share a speed, and numbered apart when they
+    do; a new real root is named after the nearest real root of a named branch."""
+    from hingeless.analyses.campbell_diagram import _born_name, _unique
+
+    index = np.array([[0, 1, -1], [0, -1, -1], [0, -1, 2]])  # speeds × branches
+    groups = _unique(["flap 1", "flap 1 (2nd real)", "flap 1 (2nd real)"], index)
+    assert groups == [("flap 1", [0]), ("flap 1 (2nd real)", [1, 2])]
+    index[0, 2] = 2  # both at the first speed
+    assert [name for name, _ in _unique(["a", "b", "b"], index)] == ["a", "b", "b (2)"]
+    values = np.array([-0.5 + 0j, 0.2 + 1.1j, -0.9 + 0j])
+    fractions = np.array([[0, 1, 0], [1, 0, 0], [0.1, 0.8, 0.1]])
+    assert _born_name(values, 2, fractions, [0, 1], ["flap 1", "lag 1"]) == \
+        "flap 1 (2nd real)"
+    assert _born_name(values, 2, fractions, [-1, 1], ["flap 1", "lag 1"]) == \
+        "flap (new root)"

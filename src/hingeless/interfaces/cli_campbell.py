@@ -4,7 +4,9 @@
 ``hingeless campbell`` takes ``--case``, ``--set``, ``--model`` and ``--json`` as every
 command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
 in vacuo by default; ``--theta VALUE`` (or ``--aero``, at θ = 0) includes the aerodynamic
-loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines.
+loads at that pitch. ``--plot FILE.png|.svg|.pdf`` draws the diagram with the 1P–6P lines;
+``--csv FILE`` and ``--out FILE.nc`` write every root (CSV, NetCDF); ``--mode-shape NAME
+--plot-shape FILE`` (at ``--shape-speed S``) draws one branch's mode shape.
 See :mod:`hingeless.analyses.campbell_diagram`.
 """
 
@@ -39,6 +41,8 @@ from hingeless.interfaces.cli import (
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
 from hingeless.validation import check_output_file
+from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
+                                                check_shape_options, write_shape)
 
 __all__ = ["campbell_command", "parse_speed"]
 
@@ -122,14 +126,30 @@ def campbell_command(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Campbell diagram with the 1P-6P lines (and the damping, with air).")
     ] = None,
+    csv: Annotated[Path | None, typer.Option(
+        "--csv", metavar="FILE",
+        help="Write every root as CSV: one row per speed and branch (speed, rpm, name, "
+             "label, frequency, frequency_hz, real, damping_ratio, dominant, mixed, "
+             "confidence, fractions_lag/_flap/_torsion).")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", metavar="FILE.nc",
+        help="Write the result as a NetCDF file (xarray Dataset: dims speed, mode, "
+             "direction).")] = None,
+    mode_shape: ModeShapeOption = None,
+    plot_shape: PlotShapeOption = None,
+    shape_speed: Annotated[float | None, typer.Option(
+        "--shape-speed", metavar="S",
+        help="The speed ratio of --mode-shape, one of --speed; default the nominal speed 1 "
+             "(or the speed nearest it).")] = None,
     json_output: JsonOption = False,
 ) -> None:
     """Campbell diagram: frequencies (and damping) against the rotor speed.
 
     The speed Ω = s Ω0 scales the nondimensional stiffnesses by 1/s^2; every frequency is
     per rev of the nominal speed Ω0 (and in Hz for a dimensional case). Branches are
-    tracked from speed to speed (modal assurance criterion); a value marked ? was reached
-    by a step of low tracking confidence. s = 0 is the nonrotating blade.
+    named at the nominal speed as frequencies/stability name the roots there, and tracked
+    from it up and down the speeds (modal assurance criterion); a value marked ? was
+    reached by a step of low tracking confidence. s = 0 is the nonrotating blade.
     """
     with _reported_errors():
         speeds = parse_speed(speed) if speed is not None else list(
@@ -143,17 +163,71 @@ def campbell_command(
         if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
             raise ParameterError(
                 f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
-        if plot is not None:
-            check_output_file(plot, "--plot")
+        outputs = [(path, option) for path, option in
+                   ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
+                    (plot_shape, "--plot-shape")) if path is not None]
+        _distinct(outputs)
+        for path, option in outputs:  # writable before anything is computed
+            check_output_file(path, option)
         resolved = _case(case, settings, model, False)
+        check_shape_options(mode_shape, plot_shape, resolved)
+        at = _shape_speed(shape_speed, speeds, mode_shape)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
+        written = _write(result, csv, out)
         if plot is not None:
             _draw(result, plot, max_frequency)
+            written.append(plot)
         if json_output:
             _print_json(result.to_dict(), result.case)
-            return
-        _print_text(result, max_frequency, plot)
+        else:
+            _print_text(result, max_frequency, written)
+        if mode_shape is not None:  # after the results: an unknown branch loses nothing
+            from hingeless.analyses.mode_shapes import mode_shape as shape_of
+
+            write_shape(shape_of(result, mode_shape.strip(), speed=at), plot_shape)
+            if not json_output:
+                _out(f"wrote {plot_shape}")
+
+
+def _shape_speed(value, speeds, name) -> float | None:
+    """The speed of --mode-shape: --shape-speed, one of the speeds; by default the nominal
+    speed (or the speed nearest it)."""
+    if value is None:
+        return None
+    if name is None:
+        raise ParameterError("--shape-speed needs --mode-shape and --plot-shape")
+    for s in speeds:
+        if abs(s - value) <= 1e-9 * max(1.0, abs(value)):
+            return float(s)
+    shown = ", ".join(_g(s) for s in speeds[:8]) + (", ..." if len(speeds) > 8 else "")
+    raise ParameterError(f"--shape-speed must be one of the --speed values ({shown}), got "
+                         f"{value:g}")
+
+
+def _distinct(outputs) -> None:
+    """Two output options naming one file would overwrite each other: one-line error."""
+    seen: dict = {}
+    for path, option in outputs:
+        key = Path(path).resolve()
+        if key in seen:
+            raise ParameterError(f"{option} and {seen[key]} name the same file {str(path)!r}; "
+                                 "give each its own")
+        seen[key] = option
+
+
+def _write(result, csv: Path | None, out: Path | None) -> list:
+    """Write the CSV and NetCDF files (each atomically: never a half-written file)."""
+    from hingeless.studies.store import atomic_write, write_netcdf
+
+    written = []
+    if csv is not None:
+        atomic_write(csv, result.to_csv)
+        written.append(csv)
+    if out is not None:
+        write_netcdf(result.to_dataset(), out)
+        written.append(out)
+    return written
 
 
 def _draw(result, path: Path, max_frequency) -> None:
@@ -173,7 +247,7 @@ def _draw(result, path: Path, max_frequency) -> None:
     figure.savefig(path, dpi=130)
 
 
-def _print_text(result, max_frequency, plot) -> None:
+def _print_text(result, max_frequency, written) -> None:
     from hingeless.interfaces.plots import _campbell_branches, _campbell_default_max
 
     top = _campbell_default_max(result, 6) if max_frequency is None else max_frequency
@@ -209,20 +283,30 @@ def _print_text(result, max_frequency, plot) -> None:
     _out()
     _out("frequency [per rev of Ω0]")
     table(np.where(np.isnan(result.real), np.nan, result.frequency), 4)
+    if result.frequency_hz is not None:
+        _out()
+        _out(f"frequency [Hz] (1/rev of Ω0 = {_g(result.rotor_speed / (2 * math.pi))} Hz)")
+        table(np.where(np.isnan(result.real), np.nan, result.frequency_hz), 3)
     if result.aero:
         _out()
         _out("damping ratio")
         table(result.damping_ratio, 4)
     _out()
     _crossings(result, [result.names[j] for j in shown])
+    real = [result.names[j] for j in range(result.branches) if j not in shown
+            and not np.any(result.frequency[:, j] > 0)]  # e.g. the inflow root
+    hidden -= len(real)
     if hidden:
         _out(f"{hidden} branch{'es' if hidden > 1 else ''} above {_g(top)}/rev not shown "
              "(--max-frequency; --json has every root)")
+    if real:
+        _out(f"not shown, without an oscillating root: {', '.join(real)} (--json has every "
+             "root)")
     if any_low:
         _out(f"? reached by a tracking step of confidence below {LOW_CONFIDENCE:g}: refine "
              "--speed there")
-    if plot is not None:
-        _out(f"wrote {plot}")
+    for path in written:
+        _out(f"wrote {path}")
 
 
 def _crossings(result, shown) -> None:
