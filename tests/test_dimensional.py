@@ -114,7 +114,7 @@ BAD = [
     ({"sections": {"mass": [9.5, -9.0, 8.5]}}, "mass at station 2 must be between"),
     ({"sections": {"twist": [0.1, 1.5, 0.0]}}, "twist at station 2 must be between"),
     ({"sections": {"cg_offset": [0.01, 0.09, 0.01]}}, "at station 2 |cg_offset| = 0.09 m exceeds"),
-    ({"sections": {"mass_radius": [0.2, 0.2, 0.2]}}, "differs from mass_radius_flap"),
+    ({"sections": {"mass_radius": [0.2, 0.2, 0.2]}}, "mass_radius = 0.2 m differs from"),
     ({"sections": {"r": [0.0, 2.5, 4.0]}}, "must cover the span"),
     ({"sections": {"sweep_angle": [0, 0, 0]}}, "unknown column 'sweep_angle'"),
     ({"rotor": {"root_cutout": 3.0}}, "root_cutout = 3 m must be at most half the radius"),
@@ -153,3 +153,86 @@ def test_cli_bad_table_exit_2_and_reference_in_outputs(tmp_path):
     reference = json.loads(good.stdout)["model"]["reference"]
     assert reference["reference_stiffness"] == pytest.approx(9.0677202477e6, rel=1e-9)
     assert reference["rpm"] == pytest.approx(40 * 60 / (2 * math.pi), rel=1e-12)
+
+
+# --------------------------------------------------------------------------- issue 18, item 6
+
+
+def _csv_case(tmp_path, header, rows, encoding="utf-8"):
+    (tmp_path / "sections.csv").write_bytes(
+        ("\n".join([header] + rows) + "\n").encode(encoding))
+    text = "\n[rotor]\n" + "".join(f"{k} = {v!r}\n" for k, v in (
+        ("radius", R), ("rotor_speed", OMEGA), ("blades", BLADES), ("air_density", RHO)))
+    path = tmp_path / "csv.toml"
+    path.write_text('sections = "sections.csv"\n' + text)
+    return path
+
+
+_HEADER = ("r,mass,flap_stiffness,lag_stiffness,torsion_stiffness,chord,mass_radius,"
+           "mass_radius_flap,mass_radius_lag,tension_radius")
+
+
+def _rows(extra=""):
+    ref = MASS * OMEGA**2 * R**4
+    return [f"{r},{MASS},{0.01 * ref!r},{0.2 * ref!r},{0.002 * ref!r},{CHORD},0.1,0.06,0.08,"
+            f"0.12{extra}" for r in (0.0, 2.5, R)]
+
+
+def test_a_csv_that_is_not_utf8_is_a_one_line_error(tmp_path):
+    # A spreadsheet's Latin-1 export: the "é" of a comment row is byte 0xE9. The TOML
+    # reader's message is the model ("not UTF-8 text"), the CSV reader gave a traceback.
+    path = _csv_case(tmp_path, "# blade relevé\n" + _HEADER, _rows(), encoding="latin-1")
+    with pytest.raises(h.errors.CaseFileError) as info:
+        load_case(path)
+    message = str(info.value)
+    assert "sections.csv: not UTF-8 text (bad byte at offset 13)" in message
+    assert "\n" not in message
+    done = subprocess.run([sys.executable, "-m", "hingeless", "frequencies", "--case",
+                           str(path)], capture_output=True, text=True)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.startswith("hingeless: error: ") and "not UTF-8" in done.stderr
+
+
+def test_a_duplicated_csv_column_is_named(tmp_path):
+    path = _csv_case(tmp_path, _HEADER + ",mass", _rows(f",{MASS}"))
+    with pytest.raises(h.errors.CaseFileError) as info:
+        load_case(path)
+    assert ("column 'mass' appears twice in the header row (as columns 2 and 11)"
+            in str(info.value))
+    assert "stations" not in str(info.value)
+
+
+def test_mass_radii_written_to_six_digits_pass(tmp_path):
+    # k_m = 0.0104 m and k_m1 = 0.00624 m, k_m2 = 0.00831987 m (6 digits) give
+    # √(k_m1² + k_m2²) = 0.0103999: 1.0e-5 apart, within the tolerance of 1e-4 (the squares
+    # are 2e-5 apart, which the earlier 1e-6 on the squares refused).
+    sections = {"mass_radius": [0.0104] * 3, "mass_radius_flap": [0.00624] * 3,
+                "mass_radius_lag": [0.00831987] * 3}
+    case = load_case(_file(tmp_path, sections=sections))
+    assert case.blade.gyration_radius == pytest.approx(0.0104 / R, rel=1e-14)
+    assert case.blade.gyration_ratio == pytest.approx(0.00624 / 0.00831987, rel=1e-14)
+    # 1e-3 apart is still a mistake; the message states the tolerance.
+    sections["mass_radius"] = [0.01041] * 3
+    with pytest.raises(ParameterError) as info:
+        load_case(_file(tmp_path, sections=sections))
+    message = str(info.value)
+    assert "mass_radius = 0.01041 m differs from √(mass_radius_flap² + mass_radius_lag²)" \
+        " = 0.0103999 m by 0.00097 relative, more than the 0.0001 allowed" in message
+    assert "leave the mass_radius column out to derive it" in message
+
+
+def test_mass_radius_left_out_is_derived(tmp_path):
+    given = load_case(_file(tmp_path))  # k_m = 0.1 m = √(0.06² + 0.08²)
+    derived = load_case(_file(tmp_path, sections={"mass_radius": None}, name="derived.toml"))
+    assert derived.blade == given.blade
+    assert derived.blade.gyration_radius == pytest.approx(0.1 / R, rel=1e-15)
+    # ... also in a nonuniform table, where it sets the reference k_m (its r²-mean)
+    taper = {"mass_radius_flap": [0.06, 0.045, 0.03], "mass_radius_lag": [0.08, 0.06, 0.04]}
+    with_km = load_case(_file(tmp_path, sections={**taper, "mass_radius": [0.1, 0.075, 0.05]},
+                              name="with.toml"))
+    without = load_case(_file(tmp_path, sections={**taper, "mass_radius": None},
+                              name="without.toml"))
+    assert without.blade.gyration_radius == pytest.approx(with_km.blade.gyration_radius,
+                                                          rel=1e-15)
+    np.testing.assert_allclose(without.blade.sections.mass_radius,
+                               with_km.blade.sections.mass_radius, rtol=1e-15)

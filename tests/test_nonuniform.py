@@ -304,7 +304,7 @@ def test_case_with_sections_round_trips_through_toml(tmp_path):
     ({"mass": (1.0, -1.0)}, "mass at station 2 must be > 0"),
     ({"r": (0.0, 0.9)}, "from the root (r >= 0) to the tip (r = 1)"),
     ({"r": (0.3, 1.0)}, "cover the span from the root cutout"),
-    ({"mass_radius": (1.0, 2.0)}, "at station 2 mass_radius²"),
+    ({"mass_radius": (1.0, 2.0)}, "at station 2 mass_radius = 2 differs"),
 ])
 def test_bad_nondimensional_tables_are_one_line_errors(change, message):
     with pytest.raises(ParameterError) as info:
@@ -458,3 +458,14 @@ def test_malformed_nondimensional_csv_is_a_one_line_error(tmp_path, edit, error,
     assert message.startswith(str(csv_path)) and "\n" not in message
     for word in words:
         assert word in message
+
+
+def test_mass_radius_left_out_of_a_nondimensional_table_is_derived():
+    # Issue 18 item 6: k_m = √(k_m1² + k_m2²) when the table leaves mass_radius out; by
+    # hand for the taper's two stations.
+    full = tapered_sections()
+    derived = dataclasses.replace(full, mass_radius=None)
+    np.testing.assert_allclose(derived.mass_radius, (1.3, 0.8), rtol=1e-15)
+    columns = {k: v for k, v in full.to_dict().items() if k != "mass_radius"}
+    blade = Blade(root_cutout=0.1, sections=columns)
+    np.testing.assert_allclose(blade.sections.mass_radius, (1.3, 0.8), rtol=1e-15)

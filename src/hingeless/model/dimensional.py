@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import math
 import numbers
 from dataclasses import dataclass
@@ -28,7 +29,7 @@ from typing import Any
 
 from hingeless.errors import CaseFileError, ParameterError
 
-from .sections import GYRATION_TOLERANCE, check_mass_radii
+from .sections import GYRATION_TOLERANCE, check_mass_radii, derived_mass_radius
 
 __all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade",
            "read_section_csv", "section_csv_path"]
@@ -158,18 +159,29 @@ def read_section_csv(path: Path) -> dict[str, list[float]]:
     Raises
     ------
     hingeless.errors.CaseFileError
-        If the file cannot be read, has fewer than 2 stations, a row of the wrong length or
-        a cell that is not a number; the message names the file, the row and the column.
+        If the file cannot be read or is not UTF-8 text, has fewer than 2 stations, a column
+        named twice in the header, a row of the wrong length or a cell that is not a number;
+        the message names the file, the row and the column.
     """
     try:
-        with path.open(newline="", encoding="utf-8-sig") as handle:
-            rows = list(csv.reader(handle))
+        raw = path.read_bytes()
     except OSError as exc:
         raise CaseFileError(f"cannot read section table '{path}': {exc.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")  # a byte-order mark (spreadsheets write one) is fine
+    except UnicodeDecodeError as exc:
+        raise CaseFileError(f"{path}: not UTF-8 text (bad byte at offset {exc.start}); save "
+                            "the section table as UTF-8 CSV") from None
+    rows = list(csv.reader(io.StringIO(text, newline="")))
     rows = [row for row in rows if row and not row[0].lstrip().startswith("#")]
     if len(rows) < 2:
         raise CaseFileError(f"{path}: a section table needs a header row and at least 2 stations")
     header = [name.strip() for name in rows[0]]
+    for index, name in enumerate(header):
+        if name in header[:index]:
+            raise CaseFileError(f"{path}: column {name!r} appears twice in the header row (as "
+                                f"columns {header.index(name) + 1} and {index + 1}); give "
+                                "each column once")
     columns: dict[str, list] = {name: [] for name in header}
     for line, row in enumerate(rows[1:], start=2):
         if len(row) != len(header):
@@ -190,7 +202,7 @@ def _columns(table: dict, source: str) -> dict[str, list[float]]:
         allowed = ", ".join(SECTION_COLUMNS)
         raise ParameterError(f"{source}: unknown column {unknown[0]!r}; columns are {allowed}")
     missing = [name for name, (_, required, _) in SECTION_COLUMNS.items()
-               if required and name not in table]
+               if required and name not in table and name != "mass_radius"]
     if missing:
         raise ParameterError(f"{source}: missing column {missing[0]!r}")
     stations = None
@@ -209,6 +221,13 @@ def _columns(table: dict, source: str) -> dict[str, list[float]]:
                      for k, v in enumerate(values)]
     if stations < 2:
         raise ParameterError(f"{source}: at least 2 stations are needed, got {stations}")
+    if "mass_radius" not in out:  # derived from the principal radii
+        unit, _, bounds = SECTION_COLUMNS["mass_radius"]
+        out["mass_radius"] = [
+            _number(f"{source}: mass_radius (derived from mass_radius_flap and "
+                    f"mass_radius_lag) at station {k + 1}", derived_mass_radius(k1, k2), unit,
+                    bounds)
+            for k, (k1, k2) in enumerate(zip(out["mass_radius_flap"], out["mass_radius_lag"]))]
     r = out["r"]
     for k in range(1, stations):
         if not r[k] > r[k - 1]:
@@ -303,8 +322,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
     for k in range(len(r)):
         k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
                                                      "mass_radius_lag"))
-        check_mass_radii(k_m, k1, k2, f"{where}: at station {k + 1} (r = {r[k]:g} m)",
-                         " m²")
+        check_mass_radii(k_m, k1, k2, f"{where}: at station {k + 1} (r = {r[k]:g} m)", " m")
         if k1 > k2:
             raise ParameterError(
                 f"{where}: at station {k + 1} mass_radius_flap ({k1:g} m, about the chord) "

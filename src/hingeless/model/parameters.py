@@ -317,10 +317,12 @@ class Blade:
             if unknown:
                 raise ParameterError(f"sections: unknown column {unknown[0]!r}; columns are "
                                      + ", ".join(_SECTION_FIELDS))
-            missing = [key for key in _SECTION_FIELDS[:10] if key not in table]
+            missing = [key for key in _SECTION_FIELDS[:10]
+                       if key not in table and key != "mass_radius"]
             if missing:
                 raise ParameterError(f"sections: missing column {missing[0]!r}")
-            table = Sections(**table)
+            # mass_radius left out: derived from mass_radius_flap and mass_radius_lag
+            table = Sections(**{"mass_radius": None, **table})
             object.__setattr__(self, "sections", table)
         elif not isinstance(table, Sections):
             raise ParameterError("sections must be a Sections table, a mapping of its "

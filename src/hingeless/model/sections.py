@@ -31,7 +31,8 @@ column                 meaning                                                  
 =====================  ==========================================================  ======
 
 The mass radii are about the elastic axis, so mass_radius² = mass_radius_flap² +
-mass_radius_lag² at every station (checked to rounding).
+mass_radius_lag² at every station (checked to 1e-4 relative, which values written to 6
+significant digits pass); a ``mass_radius`` left out (None) is derived from the other two.
 """
 
 from __future__ import annotations
@@ -58,22 +59,36 @@ _OPTIONAL = {"twist": 0.0, "cg_offset": 0.0, "aero_offset": 0.0}
 _POSITIVE = ("mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "chord",
              "mass_radius")
 _NONNEGATIVE = ("mass_radius_flap", "mass_radius_lag", "tension_radius")
-GYRATION_TOLERANCE = 1e-6  # relative mismatch of k_m² and k_m1² + k_m2² allowed (rounding)
+GYRATION_TOLERANCE = 1e-6  # relative excess of |cg_offset| over k_m2 allowed (rounding)
+#: Relative mismatch allowed between mass_radius and √(mass_radius_flap² + mass_radius_lag²):
+#: values written to 6 significant digits (rounding errors up to 5e-6 each) pass.
+MASS_RADII_TOLERANCE = 1e-4
+
+
+def derived_mass_radius(k_flap: float, k_lag: float) -> float:
+    """The polar mass radius k_m = √(k_m1² + k_m2²) of the principal ones (any unit)."""
+    return math.hypot(k_flap, k_lag)
 
 
 def check_mass_radii(k_m: float, k_flap: float, k_lag: float, where: str,
                      unit: str = "") -> None:
-    """Raise a one-line ParameterError unless k_m² = k_m1² + k_m2² to rounding.
+    """Raise a one-line ParameterError unless k_m = √(k_m1² + k_m2²) to
+    :data:`MASS_RADII_TOLERANCE` (relative).
 
     The mass radii are about the elastic axis, principal directions along and normal to the
     chord (docs/theory.md §16.1), so the polar one is made of the other two. ``where`` names
-    the station in the message; ``unit`` is that of the squares (``" m²"`` in SI tables).
+    the station in the message; ``unit`` is that of the radii (``" m"`` in SI tables).
     """
-    if abs(k_m**2 - (k_flap**2 + k_lag**2)) > GYRATION_TOLERANCE * k_m**2:
+    polar = derived_mass_radius(k_flap, k_lag)
+    if abs(k_m - polar) > MASS_RADII_TOLERANCE * k_m:
         raise ParameterError(
-            f"{where} mass_radius² = {k_m**2:.6g}{unit} differs from mass_radius_flap² + "
-            f"mass_radius_lag² = {k_flap**2 + k_lag**2:.6g}{unit} (the radii are about the "
+            f"{where} mass_radius = {k_m:.6g}{unit} differs from √(mass_radius_flap² + "
+            f"mass_radius_lag²) = {polar:.6g}{unit} by {abs(k_m - polar) / k_m:.2g} relative, "
+            f"more than the {MASS_RADII_TOLERANCE:g} allowed (values to 6 significant digits "
+            "pass; leave the mass_radius column out to derive it; the radii are about the "
             "elastic axis, principal directions along and normal to the chord)")
+
+
 #: Largest allowed ratio of a property to its reference value.
 MAX_RATIO = 1e4
 
@@ -109,7 +124,8 @@ class Sections:
         <= 1e4 [-].
     mass_radius_flap, mass_radius_lag : sequence of float
         k_m1 and k_m2 in units of the reference k_m; >= 0, with mass_radius² =
-        mass_radius_flap² + mass_radius_lag² to rounding [-].
+        mass_radius_flap² + mass_radius_lag² to 1e-4 relative (mass_radius None derives it
+        from them) [-].
     tension_radius : sequence of float
         k_A in units of the reference k_A = k_m,ref √((k_A/k_m)²); >= 0 [-].
     twist : sequence of float, optional
@@ -150,8 +166,11 @@ class Sections:
             raise ParameterError(f"sections: the stations must run from the root (r >= 0) to "
                                  f"the tip (r = 1), got r = {r[0]:g} to {r[-1]:g}")
         object.__setattr__(self, "r", r)
+        derive = self.mass_radius is None
         for name in SECTION_PROFILES:
             values = getattr(self, name)
+            if values is None and name == "mass_radius":
+                continue  # derived from the principal radii, below
             if values is None:
                 values = (_OPTIONAL[name],) * len(r)
             values = _column(name, values, len(r))
@@ -170,6 +189,15 @@ class Sections:
                     raise ParameterError(f"sections: {name} at station {k + 1} must be within "
                                          f"±0.2 (fraction of R), got {value:g}")
             object.__setattr__(self, name, values)
+        if derive:
+            polar = tuple(derived_mass_radius(k1, k2) for k1, k2 in
+                          zip(self.mass_radius_flap, self.mass_radius_lag))
+            for k, value in enumerate(polar):
+                if not 0.0 < value <= MAX_RATIO:
+                    raise ParameterError(f"sections: mass_radius at station {k + 1}, derived "
+                                         "from mass_radius_flap and mass_radius_lag, must be "
+                                         f"> 0 and <= {MAX_RATIO:g}, got {value:g}")
+            object.__setattr__(self, "mass_radius", polar)
         for k in range(len(r)):
             check_mass_radii(self.mass_radius[k], self.mass_radius_flap[k],
                              self.mass_radius_lag[k], f"sections: at station {k + 1}")
