@@ -361,11 +361,11 @@ def test_cli_simulate_json_contract():
 def test_cli_simulate_text_and_files(tmp_path):
     nc, csv, png = tmp_path / "a.nc", tmp_path / "a.csv", tmp_path / "a.png"
     result = runner.invoke(app, ["simulate", "--set", "modes=2", "--duration", "2",
-                                 "--disturb", "tip_flap=0.002", "--disturb", "tip_flap=0.001",
+                                 "--disturb", "tip_flap=0.003", "--disturb", "tip_lag=0.001",
                                  "--output", str(nc), "--output", str(csv), "--plot",
                                  str(png)])
     assert result.exit_code == 0, result.stderr
-    assert "tip_flap=0.003" in result.stdout
+    assert "tip_flap=0.003" in result.stdout and "tip_lag=0.001" in result.stdout
     assert "integrated to psi" in result.stdout
     assert nc.stat().st_size > 0 and csv.stat().st_size > 0 and png.stat().st_size > 1000
 
@@ -385,6 +385,9 @@ def test_cli_simulate_growth_is_not_an_error():
     (["--disturb", "tip_lagg=0.001"], ["--disturb", "tip_lagg", "tip_lag", "V1"]),
     (["--disturb", "tip_lag=x"], ["--disturb", "finite number"]),
     (["--disturb", "tip_lag"], ["--disturb", "NAME=VALUE"]),
+    # a name given twice was summed silently (issue 18 item 6)
+    (["--disturb", "tip_lag=0.002", "--disturb", "tip_lag=0.001"],
+     ["--disturb tip_lag is given twice (0.002 and 0.001)"]),
     (["--theta", "0:0.3:4"], ["--theta", "one VALUE"]),
     (["--duration", "-1"], ["duration"]),
     (["--output", "a.txt"], ["--output", ".nc"]),

@@ -73,7 +73,7 @@ def _allowed_names(equations) -> str:
 
 
 def parse_disturbances(items, equations) -> dict:
-    """``NAME=VALUE`` strings of ``--disturb`` as a dict; later repeats of a name add up.
+    """``NAME=VALUE`` strings of ``--disturb`` as a dict; a name given twice is an error.
 
     Raises
     ------
@@ -108,7 +108,11 @@ def parse_disturbances(items, equations) -> dict:
             raise ParameterError(
                 f"--disturb {name}: VALUE must be a finite number, got {text.strip()!r} "
                 f"(tip deflections in R, tip twist in rad, velocities per unit ψ)")
-        out[name] = out.get(name, 0.0) + value
+        if name in out:
+            raise ParameterError(
+                f"--disturb {name} is given twice ({_g(out[name])} and {_g(value)}); give"
+                " each name once")
+        out[name] = value
     return out
 
 
