@@ -162,6 +162,31 @@ def test_bad_speeds_are_errors():
             hingeless.campbell("seed-eq15", speeds, modes=2)
 
 
+@pytest.mark.parametrize("arguments, words", [
+    # Issue 18 item 6: these raised a bare TypeError or ValueError.
+    ({"speeds": "fast"}, "speeds must be a number or a sequence of rotor speed ratios"),
+    ({"speeds": [[0.0, 1.0], [1.1]]}, "speeds must be a number or a sequence"),
+    ({"speeds": [0.5, None]}, "speeds must be a number or a sequence"),
+    ({"speeds": [1.0, 0.5]}, "strictly increasing), got 1, 0.5"),
+    ({"theta": "0.1"}, "theta must be a finite number (the collective pitch in rad), got '0.1'"),
+    ({"theta": [0.1]}, "theta must be a finite number"),
+    ({"theta": math.inf}, "theta must be a finite number"),
+    ({"aero": "yes"}, "aero must be True, False or None, got 'yes'"),
+    ({"lock_number": 8.0}, "lock_number=8.0 has no effect in vacuo"),
+])
+def test_bad_api_arguments_are_parameter_errors(arguments, words):
+    with pytest.raises(ParameterError) as info:
+        hingeless.campbell("seed-eq15", **{"modes": 2, **arguments})
+    assert words in str(info.value) and "\n" not in str(info.value)
+
+
+def test_one_speed_alone_is_start_equal_stop():
+    # --speed 1:1:1 is the one speed 1 (START = STOP: nothing is ignored), as --speed 1.
+    one = _run("--set", "modes=2", "--speed", "1:1:1", "--json")
+    alone = _run("--set", "modes=2", "--speed", "1", "--json")
+    assert one.exit_code == 0 and json.loads(one.stdout) == json.loads(alone.stdout)
+
+
 # --------------------------------------------------------------------------- outputs
 
 
@@ -260,6 +285,10 @@ def test_cli_theta_means_air_and_plot(tmp_path):
     (["--plot", "x.gif"], ["--plot", ".png"]),
     (["--max-frequency", "0"], ["--max-frequency"]),
     (["--set", "kappa=-1"], ["kappa"]),
+    # issue 18 item 6: COUNT 1 was START alone, STOP ignored silently
+    (["--speed", "0:1.2:1"], ["--speed START:STOP:1", "ignore STOP 1.2", "--speed VALUE"]),
+    # in vacuo (no --aero, no --theta) a Lock number has no effect
+    (["--set", "lock_number=8"], ["--set lock_number has no effect in vacuo", "--aero"]),
 ])
 def test_cli_errors(args, words):
     result = _run(*args)

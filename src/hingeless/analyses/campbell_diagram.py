@@ -29,6 +29,7 @@ from ..model.equations import DIRECTIONS
 from ..errors import ParameterError
 from ..model.parameters import Case
 from ..model.summary import section_summary
+from ..validation import check_theta
 from .stability import MIXED_THRESHOLD, eigen_analysis
 from .tracking import LOW_CONFIDENCE, track_branches
 
@@ -415,15 +416,24 @@ class Campbell:
 
 
 def _speeds(speeds) -> np.ndarray:
-    values = np.atleast_1d(np.asarray(speeds, dtype=float))
+    allowed = (f"a number or a sequence of rotor speed ratios Ω/Ω₀ (finite numbers from 0 to "
+               f"{MAX_SPEED:g}, strictly increasing)")
+    text = repr(speeds)
+    text = text if len(text) <= 60 else text[:57] + "..."
+    if isinstance(speeds, (str, bytes, bool, dict)):
+        raise ParameterError(f"speeds must be {allowed}, got {text}")
+    try:
+        values = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise ParameterError(f"speeds must be {allowed}, got {text}") from None
     if values.ndim != 1 or values.size == 0:
-        raise ParameterError("speed must be one or more rotor speed ratios")
+        raise ParameterError(f"speeds must be {allowed}, got {text}")
     if not np.all(np.isfinite(values)) or values.min() < 0 or values.max() > MAX_SPEED:
         raise ParameterError(
-            f"speed ratios must be finite numbers from 0 to {MAX_SPEED:g}, got "
-            + ", ".join(f"{v:g}" for v in values[:8]))
+            f"speeds must be {allowed}, got " + ", ".join(f"{v:g}" for v in values[:8]))
     if values.size > 1 and not np.all(np.diff(values) > 0):
-        raise ParameterError("speed ratios must be strictly increasing")
+        raise ParameterError(f"speeds must be {allowed}, got "
+                             + ", ".join(f"{v:g}" for v in values[:8]))
     return values
 
 
@@ -460,12 +470,23 @@ def campbell(case: Case | str | None = None, speeds=None, *, theta: float | None
     -------
     Campbell
         Roots per rev of the nominal speed, tracked from speed to speed.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``theta`` is not a finite number, ``aero`` not a bool or None, ``speeds`` not
+        finite increasing ratios from 0 to :data:`MAX_SPEED`, a setting is invalid, or
+        ``lock_number`` is given for a diagram in vacuo; the message names the argument.
     """
     if aero is None:
         aero = theta is not None
-    theta = 0.0 if theta is None else float(theta)
-    if not math.isfinite(theta):
-        raise ParameterError(f"theta must be a finite number, got {theta:g}")
+    if not isinstance(aero, (bool, np.bool_)):
+        raise ParameterError(f"aero must be True, False or None, got {aero!r}")
+    theta = 0.0 if theta is None else check_theta(theta, "theta")
+    if not aero and settings.get("lock_number", 0.0) != 0.0:
+        raise ParameterError(
+            f"lock_number={settings['lock_number']!r} has no effect in vacuo: the Campbell "
+            "diagram has the aerodynamic loads only with theta or aero=True")
     case = resolve_case(case, vacuum=not aero, **settings)
     speeds = _speeds(np.linspace(*DEFAULT_SPEEDS) if speeds is None else speeds)
     case = _frozen_rigid(case)

@@ -66,7 +66,8 @@ def parse_speed(spec: str) -> list[float]:
     ------
     hingeless.errors.ParameterError
         If the text is not one of the two forms, a ratio is outside 0 to
-        :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, or START ≥ STOP with COUNT > 1.
+        :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, START ≥ STOP with COUNT > 1,
+        or COUNT 1 with STOP ≠ START (STOP would be ignored).
     """
     parts = spec.split(":")
     if len(parts) == 1:
@@ -83,6 +84,10 @@ def parse_speed(spec: str) -> list[float]:
         raise ParameterError(
             f"--speed must be {_SPEED_FORMS}; COUNT must be an integer from 1 to"
             f" {MAX_SPEED_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
+    if count == 1 and start != stop:
+        raise ParameterError(
+            f"--speed START:STOP:1 is START alone and would ignore STOP {stop:g}: give"
+            f" --speed VALUE for one speed, or COUNT >= 2 (in {spec!r})")
     if count > 1 and not start < stop:
         raise ParameterError(
             f"--speed must be {_SPEED_FORMS}; START {start:g} must be below STOP {stop:g}"
@@ -146,6 +151,11 @@ def campbell_command(
         if plot is not None:
             check_output_file(plot, "--plot")
         resolved = _case(case, settings, model, False)
+        if not with_air and any(item.partition("=")[0].strip() == "lock_number"
+                                for item in settings or ()):
+            raise ParameterError(
+                "--set lock_number has no effect in vacuo: campbell has the aerodynamic loads"
+                " only with --aero or --theta")
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
         if plot is not None:
