@@ -403,3 +403,51 @@ def test_the_reached_records_are_the_sweeps_own():
         assert a.theta == b.theta
         assert np.allclose(a.eigenvalues, b.eigenvalues, rtol=1e-9, atol=0.0)
         assert [r.name for r in a.roots] == [r.name for r in b.roots]
+
+
+# --------------------------------------------------------------------------- issue 18
+
+
+def test_vacuum_with_a_lock_number_is_refused():
+    # --vacuum beat --set lock_number=8 silently: the result was in vacuo.
+    assert_error(run("frequencies", *FEW_MODES, "--vacuum", "--set", "lock_number=8"),
+                 "--vacuum (no aerodynamics, Lock number 0) conflicts with",
+                 "--set lock_number=8")
+    with pytest.raises(ParameterError, match="vacuum=True .* conflicts with lock_number=8"):
+        h.resolve_case("seed-eq15", vacuum=True, lock_number=8.0)
+    # Lock number 0 agrees with --vacuum; a case file's Lock number is what --vacuum removes.
+    both = run_json("frequencies", *FEW_MODES, "--vacuum", "--set", "lock_number=0")
+    alone = run_json("frequencies", *FEW_MODES, "--vacuum")
+    assert both == alone
+    assert h.resolve_case("seed-eq15", vacuum=True).blade.lock_number == 0.0
+
+
+@pytest.mark.parametrize("settings, words", [
+    (["lag_frequency=0.7", "lambda_lag=0.3"],
+     ["--set lambda_lag has no effect with model = 'rigid' and lag_frequency = 0.7",
+      "lag_frequency=none"]),
+    (["flap_frequency=1.1", "lambda_flap=0.05"],
+     ["--set lambda_flap has no effect", "flap_frequency = 1.1"]),
+    (["kappa=0.01"], ["--set kappa has no effect with model = 'rigid'", "no torsion"]),
+])
+def test_rigid_model_refuses_the_stiffness_it_ignores(settings, words):
+    args = [item for setting in settings for item in ("--set", setting)]
+    assert_error(run("frequencies", "--model", "rigid", *args), *words)
+    with pytest.raises(ParameterError, match=words[0].removeprefix("--set ")):
+        h.frequencies("seed-eq15", model="rigid", **{
+            k: float(v) for k, v in (s.split("=") for s in settings)})
+
+
+def test_rigid_model_takes_lambda_lag_when_it_derives_the_lag_frequency():
+    # Without lag_frequency the rigid blade's lag frequency is the elastic blade's first
+    # rotating lag frequency in vacuo at θ = 0 (the definition of the equivalent blade), so
+    # lambda_lag is used: the two models' lag 1 agree there.
+    rigid = run_json("frequencies", "--model", "rigid", "--vacuum", "--set", "lambda_lag=0.3")
+    elastic = run_json("frequencies", "--vacuum", "--set", "lambda_lag=0.3",
+                       "--set", "torsion=rigid")
+
+    def lag(data):
+        return next(r["frequency"] for r in data["roots"] if r["name"] == "lag 1")
+
+    assert lag(rigid) == pytest.approx(lag(elastic), rel=1e-9)
+    assert lag(rigid) > 1.9  # Λ2 = 0.3: far from the default's 1.19/rev

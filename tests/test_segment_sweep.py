@@ -138,3 +138,23 @@ def test_every_model_option(settings):
     eqs = h.build_equations("seed-eq15", **settings)
     thetas = np.linspace(0.0, 0.25, 26)
     assert_same(sweep(eqs, thetas, segments=4), sweep(eqs, thetas, segments=1))
+
+
+def test_case_level_sweep_takes_segments(sequential):
+    # Issue 18 item 6: the README's `segments=1` for stability_sweep was refused as an
+    # unknown parameter of the case. Point after point, it is the sequential sweep itself
+    # (the same equations, the same path); the default is the segmented one.
+    # (stability_sweep names the roots by the in-vacuo modes; sweep labels them by energy.)
+    one = h.stability_sweep("seed-eq15", THETAS, segments=1)
+    assert [a.theta for a in one] == [b.theta for b in sequential]
+    for a, b in zip(one, sequential):
+        np.testing.assert_array_equal(np.sort_complex(a.eigenvalues),
+                                      np.sort_complex(b.eigenvalues))
+        np.testing.assert_array_equal(a.equilibrium.coordinates, b.equilibrium.coordinates)
+    assert [r.name for r in one[-1].roots] == [r.name for r in
+                                               h.stability_sweep("seed-eq15", THETAS)[-1].roots]
+    for bad in (0, 1.5, True, "1"):
+        with pytest.raises(h.errors.ParameterError, match="segments must be None"):
+            h.stability_sweep("seed-eq15", [0.1], segments=bad)
+        with pytest.raises(h.errors.ParameterError, match="segments must be None"):
+            sweep(h.build_equations("seed-eq15"), [0.1], segments=bad)

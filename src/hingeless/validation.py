@@ -1,7 +1,7 @@
 """Checks of a user's input that come before a computation, and of a result's validity.
 
 * Arguments of the Python API (:func:`check_theta`, :func:`check_thetas`,
-  :func:`check_theta_range`, :func:`check_disturbance`): a bad one raises
+  :func:`check_theta_range`, :func:`check_segments`, :func:`check_disturbance`): a bad one raises
   :class:`hingeless.errors.ParameterError` naming the argument, as the command line does.
 * Output paths (:func:`check_output_file`, :func:`check_output_directory`): checked before
   a long computation, so a result is never computed only to be lost.
@@ -9,8 +9,9 @@
 * The model's range of validity (:data:`VALIDITY_LIMITS`, :func:`validity_problems`): the
   moderate-deflection equations hold for small slopes and twists; an equilibrium beyond
   these tip deflections is flagged (it is still returned: the limits are not sharp).
-* The model choice (:func:`check_model_settings`): rigid-blade-only parameters with the
-  elastic blade.
+* The model choice (:func:`check_model_settings`, :func:`check_given_settings`,
+  :func:`check_vacuum`): rigid-blade-only parameters with the elastic blade, parameters
+  given explicitly that the rigid blade ignores, a Lock number given with ``vacuum``.
 
 Nothing here prints.
 """
@@ -32,6 +33,7 @@ __all__ = [
     "check_theta",
     "check_thetas",
     "check_theta_range",
+    "check_segments",
     "check_disturbance",
     "check_output_file",
     "check_output_directory",
@@ -39,6 +41,8 @@ __all__ = [
     "validity_problems",
     "outside_validity",
     "check_model_settings",
+    "check_given_settings",
+    "check_vacuum",
 ]
 
 #: Largest tip deflections of an equilibrium inside the model's range of validity:
@@ -109,6 +113,20 @@ def check_thetas(values: Any, name: str = "thetas") -> list[float]:
                                  f"{_show(item)}")
         out.append(float(item))
     return out
+
+
+def check_segments(value: Any, name: str = "segments") -> int | None:
+    """The number of segments of a θ sweep: None (the default rule) or an integer >= 1."""
+    if value is None:
+        return None
+    if isinstance(value, numbers.Integral) and not _is_bool_like(value) and int(value) >= 1:
+        return int(value)
+    raise ParameterError(f"{name} must be None (about one segment per six points) or an "
+                         f"integer >= 1 (1: point after point), got {_show(value)}")
+
+
+def _is_bool_like(value: Any) -> bool:
+    return isinstance(value, bool) or type(value).__name__ in ("bool_", "bool")
 
 
 def check_theta_range(start: Any, stop: Any) -> tuple[float, float]:
@@ -310,6 +328,46 @@ def check_model_settings(case) -> None:
                 f"{given[0]} is a parameter of the rigid-blade model; with model = "
                 f"'elastic' the frequencies follow from lambda_flap, lambda_lag and kappa "
                 f"(set model=rigid, or remove {given[0]})")
+
+
+def check_given_settings(case, given, *, cli: bool = False) -> None:
+    """Reject a parameter given explicitly that the case's blade model would ignore.
+
+    ``given`` names the parameters set explicitly (the command line's ``--set`` keys, the
+    keyword settings of the Python API); a case file's values do not count (a file written
+    by :meth:`~hingeless.model.parameters.Case.to_toml` holds every parameter). The rigid
+    flap-lag blade (``model="rigid"``) has no torsion, so it ignores ``kappa``; its springs
+    are set by ``flap_frequency`` and ``lag_frequency``, derived from ``lambda_flap`` and
+    ``lambda_lag`` only when they are None, so a stiffness beside its frequency is ignored.
+    ``cli`` spells the parameter as the command line gives it (``--set kappa``).
+    """
+    if case.options.model != "rigid":
+        return
+    given = set(given)
+    name = "--set {}".format if cli else "{}".format
+    if "kappa" in given:
+        raise ParameterError(
+            f"{name('kappa')} has no effect with model = 'rigid' (the rigid flap-lag blade has "
+            "no torsion); remove it, or use model=elastic")
+    for stiffness, frequency in (("lambda_flap", "flap_frequency"),
+                                 ("lambda_lag", "lag_frequency")):
+        value = getattr(case.blade, frequency)
+        if stiffness in given and value is not None:
+            raise ParameterError(
+                f"{name(stiffness)} has no effect with model = 'rigid' and {frequency} = "
+                f"{value:g}: the rigid blade's spring is set by {frequency} (remove "
+                f"{stiffness}, or set {frequency}=none to derive it from {stiffness})")
+
+
+def check_vacuum(case, given, *, cli: bool = False) -> None:
+    """Reject ``vacuum`` (Lock number 0) together with a Lock number > 0 given explicitly
+    (``given`` as for :func:`check_given_settings`; ``case`` before the vacuum applies)."""
+    if "lock_number" in given and case.blade.lock_number != 0.0:
+        vacuum, lock = ("--vacuum", "--set lock_number") if cli else ("vacuum=True",
+                                                                      "lock_number")
+        raise ParameterError(
+            f"{vacuum} (no aerodynamics, Lock number 0) conflicts with {lock}="
+            f"{case.blade.lock_number:g}; give one of them")
 
 
 def decimal_range(start: float, stop: float, count: int) -> list[float]:

@@ -18,7 +18,8 @@ from .stability import CriticalPitch, Stability, analyze, carry_names, label_roo
 from .stability import critical_pitch as _critical_pitch
 from .stability import lowest_block_mode
 from .stability import sweep as _sweep
-from ..validation import check_model_settings, check_theta, check_theta_range, check_thetas
+from ..validation import (check_given_settings, check_model_settings, check_segments,
+                          check_theta, check_theta_range, check_thetas, check_vacuum)
 
 __all__ = [
     "resolve_case",
@@ -48,17 +49,22 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
     Raises
     ------
     hingeless.errors.ParameterError
-        For a bad setting, or ``flap_frequency``/``lag_frequency`` (parameters of the
-        rigid blade) with ``model="elastic"``.
+        For a bad setting, ``flap_frequency``/``lag_frequency`` (parameters of the
+        rigid blade) with ``model="elastic"``, a setting the rigid blade ignores
+        (:func:`hingeless.validation.check_given_settings`), or ``vacuum`` with a
+        ``lock_number`` > 0.
     """
     if case is None:
         case = "seed-eq15"
     if not isinstance(case, Case):
         case = load_case(case)
-    if vacuum:
-        settings["lock_number"] = 0.0
+    given = tuple(settings)
     resolved = case.replace(**settings) if settings else case
+    if vacuum:
+        check_vacuum(resolved, given)
+        resolved = resolved.replace(lock_number=0.0)
     check_model_settings(resolved)
+    check_given_settings(resolved, given)
     return resolved
 
 
@@ -156,19 +162,26 @@ def stability_at(case: Case | str | None = None, theta: float = 0.0,
     return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
 
 
-def stability_sweep(case: Case | str | None = None, thetas=(0.0,), **settings) -> list[Stability]:
+def stability_sweep(case: Case | str | None = None, thetas=(0.0,), *,
+                    segments: int | None = None, **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation from θ = 0; roots
     named as by :func:`stability_at` (:func:`hingeless.analyses.stability.label_roots`: named from
-    vacuum at θ = 0 and carried along the continuation path by the mode tracker)."""
+    vacuum at θ = 0 and carried along the continuation path by the mode tracker).
+
+    ``segments`` is passed to :func:`hingeless.analyses.stability.sweep`: None cuts a long
+    continuation path into segments of about six points carried in lockstep, 1 keeps point
+    after point (an integer >= 1)."""
+    segments = check_segments(segments)
     eqs = build_equations(case, **settings)
-    return _along_path(_named_sweep, eqs, check_thetas(thetas))
+    return _along_path(functools.partial(_named_sweep, segments=segments), eqs,
+                       check_thetas(thetas))
 
 
-def _named_sweep(equations, path):
+def _named_sweep(equations, path, segments=None):
     """:func:`hingeless.analyses.stability.sweep` along ``path`` (from θ = 0) with the roots
     named; where it fails, the error's ``path_reached`` holds the named records before."""
     try:
-        return carry_names(equations, _sweep(equations, path))
+        return carry_names(equations, _sweep(equations, path, segments=segments))
     except ConvergenceError as error:
         error.path_reached = carry_names(equations, error.reached) if error.reached else []
         raise

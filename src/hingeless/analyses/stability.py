@@ -22,6 +22,7 @@ import numpy as np
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from ..errors import ConvergenceError, ParameterError
+from ..validation import check_segments
 
 __all__ = [
     "lowest_block_mode",
@@ -710,6 +711,7 @@ def sweep(equations: BladeEquations, thetas, *, start: Stability | None = None,
     # The batched analyses import this module: imported when called.
     from .lockstep import segment_count, segment_sweep
 
+    segments = check_segments(segments)
     if segments is None:
         segments = segment_count(equations, len(thetas))
     if segments > 1:

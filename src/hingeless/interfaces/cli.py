@@ -41,7 +41,8 @@ from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
-from hingeless.validation import validity_note, validity_problems
+from hingeless.validation import (check_given_settings, check_vacuum, validity_note,
+                                  validity_problems)
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -363,7 +364,10 @@ def _header(case: Case) -> str:
 
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
           vacuum: bool) -> Case:
-    """The case of the common options: --case, then --set, then --model, then --vacuum."""
+    """The case of the common options: --case, then --set, then --model, then --vacuum.
+
+    A --set given twice, a --set lock_number > 0 with --vacuum, and a --set parameter the
+    rigid blade ignores (kappa; lambda_flap or lambda_lag beside its frequency) are errors."""
     seen = set()
     for item in settings or ():
         key = item.partition("=")[0].strip()
@@ -373,6 +377,9 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
         resolved = resolved.replace(model=model.value)
+    if vacuum:
+        check_vacuum(resolved, seen, cli=True)
+    check_given_settings(resolved, seen, cli=True)
     return resolve_case(resolved, vacuum=vacuum)
 
 
