@@ -451,3 +451,20 @@ def test_rigid_model_takes_lambda_lag_when_it_derives_the_lag_frequency():
 
     assert lag(rigid) == pytest.approx(lag(elastic), rel=1e-9)
     assert lag(rigid) > 1.9  # Λ2 = 0.3: far from the default's 1.19/rev
+
+
+def test_flutter_headline_says_unstable_roots_were_excluded():
+    # seed-fig2's lag 1 is unstable from θ ≈ 0.009 rad (1.18/rev); a band above it finds
+    # no counted instability, and the headline must not read as a stable blade.
+    args = ["flutter", "--case", "seed-fig2", *FEW_MODES]
+    text = run(*args, "--band", "2:10").stdout.splitlines()
+    assert text[1] == ("no instability among the counted roots in 0 to 0.6 rad, but 1 "
+                       "unstable root was excluded by the filters (listed below)")
+    assert text[3] == "excluded by the filters: 1 unstable root:"
+    assert text[4].startswith("  lag 1 at 1.18")
+    # with a critical pitch found, the headline also says what the filter left out
+    grown = run(*args, "--min-growth", "1e-3").stdout.splitlines()[1]
+    assert grown.startswith("theta_crit = ") and grown.endswith(
+        "; 1 unstable root excluded by the filters (listed below)")
+    # unfiltered, nothing is excluded and the headline is as before
+    assert "excluded" not in run(*args).stdout

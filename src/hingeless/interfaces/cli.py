@@ -707,15 +707,26 @@ def flutter(
                  f"{_g(start)} rad:")
             for root in result.unstable_at_start:
                 _out(f"  {_root_text(root)}, real part {root.real:+.3g}/rev ({_shares(root)})")
+        elif result.theta_crit is None and result.excluded:
+            count = len(result.excluded)
+            _out(f"no instability among the counted roots in {_g(start)} to {_g(stop)} rad, "
+                 f"but {count} unstable root{'s were' if count > 1 else ' was'} excluded by "
+                 "the filters (listed below)")
         elif result.theta_crit is None:
             _out(f"no instability in {_g(start)} to {_g(stop)} rad")
         else:
             roots = result.stability.roots if result.stability is not None else ()
             root = next((r for r in roots if r.frequency == result.frequency), None)
             shares = f" ({_shares(root)})" if root is not None else ""
+            excluded = ""
+            if result.excluded:
+                count = len(result.excluded)
+                excluded = (f"; {count} unstable root{'s' if count > 1 else ''} excluded by the"
+                            " filters (listed below)")
             _out(f"theta_crit = {result.theta_crit:.5f} rad "
                  f"({math.degrees(result.theta_crit):.2f} deg), unstable mode: "
-                 f"{result.name or result.label} at {result.frequency:.4g}/rev{shares}")
+                 f"{result.name or result.label} at {result.frequency:.4g}/rev{shares}"
+                 f"{excluded}")
         if result.band is not None or result.min_growth > 0.0:
             parts = []
             if result.band is not None:
