@@ -468,3 +468,44 @@ def test_flutter_headline_says_unstable_roots_were_excluded():
         "; 1 unstable root excluded by the filters (listed below)")
     # unfiltered, nothing is excluded and the headline is as before
     assert "excluded" not in run(*args).stdout
+
+
+def test_implausible_stiffness_warns_and_names_the_unit_mistake():
+    # Λ1 = 10500 is the seed's 0.0105 × 1e6 (EI in N·mm²): flap 1 at ≈ 360/rev. The rotating
+    # cantilever's flap 1 at so stiff a blade is √(β₁⁴ Λ1 + K) with β₁ = 1.8751 (the
+    # centrifugal K ≈ 1.19 is negligible beside 1.3e5): 360.28/rev.
+    result = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500", "--json")
+    assert result.exit_code == 0
+    data = json.loads(result.stdout)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith("hingeless: warning: ") for line in lines)
+    assert data["warnings"] == [line.removeprefix("hingeless: warning: ") for line in lines]
+    assert data["warnings"][0] == (
+        "lambda_flap (Λ1) = 10500 is 2.1e5 times the largest of real blades (0.005–0.05): is "
+        "it a dimensional stiffness [N·m²] instead of EI/(m Ω² R⁴)?")
+    shown = float(data["warnings"][1].split(" is ")[1].split("/rev")[0])
+    assert shown == pytest.approx(math.sqrt(1.8751040687**4 * 10500 + 1.19), rel=2e-4)
+    # it is the in-vacuo, torsionally rigid blade's flap 1 at θ = 0, to the text's 4 digits
+    bare = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500", "--vacuum", "--set",
+               "torsion=rigid", "--json")
+    flap = next(r["frequency"] for r in json.loads(bare.stdout)["roots"] if r["name"] == "flap 1")
+    assert shown == pytest.approx(flap, rel=2e-4)
+    # a plausible blade has neither the lines nor the key
+    plain = run("frequencies", *FEW_MODES, "--json")
+    assert plain.stderr == "" and "warnings" not in json.loads(plain.stdout)
+
+
+@pytest.mark.parametrize("settings, words", [
+    (["kappa=5e-6"], ["kappa (κ) = 5e-06 is 1/200 of the smallest of real blades (0.001–0.05)"]),
+    (["lock_number=0.01"], ["lock_number (γ) = 0.01 is 1/300 of the smallest"]),
+    (["lambda_flap=1"], ["the first rotating flap frequency is 3.6", "above the 3/rev"]),
+    (["model=rigid", "flap_frequency=4"], ["the first rotating flap frequency is 4/rev"]),
+])
+def test_implausible_groups_warn(settings, words):
+    args = [item for setting in settings for item in ("--set", setting)]
+    result = run("frequencies", *FEW_MODES, *args)
+    assert result.exit_code == 0
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: warning: ")
+    for word in words:
+        assert word in lines[0], lines[0]

@@ -236,3 +236,32 @@ def test_mass_radius_left_out_is_derived(tmp_path):
                                                           rel=1e-15)
     np.testing.assert_allclose(without.blade.sections.mass_radius,
                                with_km.blade.sections.mass_radius, rtol=1e-15)
+
+
+def test_stiffnesses_in_newton_square_millimetres_warn(tmp_path):
+    # Issue 18 item 5: the seed-like table with EI and GJ in N·mm² (× 1e6) passed without a
+    # word: Λ1 = 0.01 × 1e6, Λ2 = 0.1 × 1e6, κ = 0.002 × 1e6, flap 1 far above 3/rev.
+    from hingeless.validation import plausibility_warnings
+
+    ref = MASS * OMEGA**2 * R**4
+    mm = {"flap_stiffness": [0.01 * ref * 1e6] * 3, "lag_stiffness": [0.1 * ref * 1e6] * 3,
+          "torsion_stiffness": [0.002 * ref * 1e6] * 3}
+    case = load_case(_file(tmp_path, sections=mm))
+    assert case.blade.lambda_flap == pytest.approx(1e4, rel=1e-12)
+    warnings = plausibility_warnings(case)
+    assert len(warnings) == 4
+    for warning, column in zip(warnings, ("flap_stiffness", "lag_stiffness",
+                                          "torsion_stiffness")):
+        assert warning.endswith(f"is {column} in N·mm² instead of N·m² (a factor 1e6)?")
+    assert warnings[0].startswith("lambda_flap (Λ1) = 10000 is 2e5 times the largest")
+    assert warnings[3].startswith("the first rotating flap frequency is ")
+    assert "are the stiffnesses in N·mm² instead of N·m²" in warnings[3]
+    # the mass in g/m (× 1000) makes γ 1000 times too small (and every Λ too)
+    grams = load_case(_file(tmp_path, sections={"mass": [MASS * 1e3] * 3}, name="g.toml"))
+    assert any(w.startswith("lock_number (γ) = ") and w.endswith(
+        "is the mass per length in g/m instead of kg/m (a factor 1000)?")
+        for w in plausibility_warnings(grams))
+    # the real-scale examples and the file as written are plausible
+    assert plausibility_warnings(load_case(_file(tmp_path, name="plain.toml"))) == []
+    for example in sorted((ROOT / "examples").glob("*.toml")):
+        assert plausibility_warnings(load_case(example)) == [], example

@@ -41,8 +41,8 @@ from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
-from hingeless.validation import (check_given_settings, check_vacuum, validity_note,
-                                  validity_problems)
+from hingeless.validation import (check_given_settings, check_vacuum, plausibility_warnings,
+                                  validity_note, validity_problems)
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -210,6 +210,7 @@ def parse_theta_range(spec: str, command: str = "flutter") -> tuple[float, float
 @contextlib.contextmanager
 def _reported_errors() -> Iterator[None]:
     """Turn a user's error into one stderr line and exit status 2; an interrupt into 130."""
+    _WARNINGS.clear()  # a new command: no warnings yet
     try:
         yield
     except HingelessError as exc:
@@ -231,6 +232,7 @@ def _out(text: str = "") -> None:
 _ASCII = str.maketrans({
     "Λ": "L", "κ": "kappa", "β": "beta", "γ": "gamma", "θ": "theta", "φ": "phi",
     "ω": "w", "≥": ">=", "≤": "<=", "…": "...", "—": "-", "−": "-",
+    "–": "-", "·": " ", "²": "^2", "⁴": "^4", "Ω": "Omega",
 })
 
 
@@ -274,9 +276,12 @@ def _jsonable(value: Any) -> Any:
 
 
 def _print_json(data: Any, case: Case | None = None) -> None:
-    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``."""
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``;
+    with plausibility warnings about the command's case, add them as ``"warnings"``."""
     if case is not None:
         data = {**data, "model": _model_record(case)}
+    if _WARNINGS and isinstance(data, dict):
+        data = {**data, "warnings": list(_WARNINGS)}
     typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
 
 
@@ -380,7 +385,15 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     if vacuum:
         check_vacuum(resolved, seen, cli=True)
     check_given_settings(resolved, seen, cli=True)
-    return resolve_case(resolved, vacuum=vacuum)
+    resolved = resolve_case(resolved, vacuum=vacuum)
+    _WARNINGS[:] = plausibility_warnings(resolved)
+    for warning in _WARNINGS:
+        _err(f"hingeless: warning: {warning}")
+    return resolved
+
+
+#: The plausibility warnings of the command's case (:func:`_case`), for its JSON.
+_WARNINGS: list = []
 
 
 def _theta_deg(theta: float) -> str:
