@@ -150,12 +150,12 @@ def campbell_command(
                 f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
         if plot is not None:
             check_output_file(plot, "--plot")
-        resolved = _case(case, settings, model, False)
         if not with_air and any(item.partition("=")[0].strip() == "lock_number"
                                 for item in settings or ()):
             raise ParameterError(
                 "--set lock_number has no effect in vacuo: campbell has the aerodynamic loads"
                 " only with --aero or --theta")
+        resolved = _case(case, settings, model, False)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)
         if plot is not None:
