@@ -420,6 +420,8 @@ def test_vacuum_with_a_lock_number_is_refused():
     alone = run_json("frequencies", *FEW_MODES, "--vacuum")
     assert both == alone
     assert h.resolve_case("seed-eq15", vacuum=True).blade.lock_number == 0.0
+    with pytest.raises(ParameterError, match="vacuum must be True or False, got 'no'"):
+        h.resolve_case("seed-eq15", vacuum="no")  # a truthy string meant in vacuo
 
 
 @pytest.mark.parametrize("settings, words", [

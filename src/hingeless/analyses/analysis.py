@@ -10,7 +10,7 @@ import functools
 
 import numpy as np
 
-from ..errors import ConvergenceError
+from ..errors import ConvergenceError, ParameterError
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from ..model.parameters import Case, Options, load_case
@@ -52,10 +52,12 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
         For a bad setting, ``flap_frequency``/``lag_frequency`` (parameters of the
         rigid blade) with ``model="elastic"``, a setting the rigid blade ignores
         (:func:`hingeless.validation.check_given_settings`), or ``vacuum`` with a
-        ``lock_number`` > 0.
+        ``lock_number`` > 0, or a ``vacuum`` that is not a bool.
     """
     if case is None:
         case = "seed-eq15"
+    if not isinstance(vacuum, (bool, np.bool_)):
+        raise ParameterError(f"vacuum must be True or False, got {vacuum!r}")
     if not isinstance(case, Case):
         case = load_case(case)
     given = tuple(settings)
