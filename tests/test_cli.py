@@ -403,3 +403,111 @@ def test_the_reached_records_are_the_sweeps_own():
         assert a.theta == b.theta
         assert np.allclose(a.eigenvalues, b.eigenvalues, rtol=1e-9, atol=0.0)
         assert [r.name for r in a.roots] == [r.name for r in b.roots]
+
+
+# --------------------------------------------------------------------------- issue 18
+
+
+def test_vacuum_with_a_lock_number_is_refused():
+    # --vacuum beat --set lock_number=8 silently: the result was in vacuo.
+    assert_error(run("frequencies", *FEW_MODES, "--vacuum", "--set", "lock_number=8"),
+                 "--vacuum (no aerodynamics, Lock number 0) conflicts with",
+                 "--set lock_number=8")
+    with pytest.raises(ParameterError, match="vacuum=True .* conflicts with lock_number=8"):
+        h.resolve_case("seed-eq15", vacuum=True, lock_number=8.0)
+    # Lock number 0 agrees with --vacuum; a case file's Lock number is what --vacuum removes.
+    both = run_json("frequencies", *FEW_MODES, "--vacuum", "--set", "lock_number=0")
+    alone = run_json("frequencies", *FEW_MODES, "--vacuum")
+    assert both == alone
+    assert h.resolve_case("seed-eq15", vacuum=True).blade.lock_number == 0.0
+    with pytest.raises(ParameterError, match="vacuum must be True or False, got 'no'"):
+        h.resolve_case("seed-eq15", vacuum="no")  # a truthy string meant in vacuo
+
+
+@pytest.mark.parametrize("settings, words", [
+    (["lag_frequency=0.7", "lambda_lag=0.3"],
+     ["--set lambda_lag has no effect with model = 'rigid' and lag_frequency = 0.7",
+      "lag_frequency=none"]),
+    (["flap_frequency=1.1", "lambda_flap=0.05"],
+     ["--set lambda_flap has no effect", "flap_frequency = 1.1"]),
+    (["kappa=0.01"], ["--set kappa has no effect with model = 'rigid'", "no torsion"]),
+])
+def test_rigid_model_refuses_the_stiffness_it_ignores(settings, words):
+    args = [item for setting in settings for item in ("--set", setting)]
+    assert_error(run("frequencies", "--model", "rigid", *args), *words)
+    with pytest.raises(ParameterError, match=words[0].removeprefix("--set ")):
+        h.frequencies("seed-eq15", model="rigid", **{
+            k: float(v) for k, v in (s.split("=") for s in settings)})
+
+
+def test_rigid_model_takes_lambda_lag_when_it_derives_the_lag_frequency():
+    # Without lag_frequency the rigid blade's lag frequency is the elastic blade's first
+    # rotating lag frequency in vacuo at θ = 0 (the definition of the equivalent blade), so
+    # lambda_lag is used: the two models' lag 1 agree there.
+    rigid = run_json("frequencies", "--model", "rigid", "--vacuum", "--set", "lambda_lag=0.3")
+    elastic = run_json("frequencies", "--vacuum", "--set", "lambda_lag=0.3",
+                       "--set", "torsion=rigid")
+
+    def lag(data):
+        return next(r["frequency"] for r in data["roots"] if r["name"] == "lag 1")
+
+    assert lag(rigid) == pytest.approx(lag(elastic), rel=1e-9)
+    assert lag(rigid) > 1.9  # Λ2 = 0.3: far from the default's 1.19/rev
+
+
+def test_flutter_headline_says_unstable_roots_were_excluded():
+    # seed-fig2's lag 1 is unstable from θ ≈ 0.009 rad (1.18/rev); a band above it finds
+    # no counted instability, and the headline must not read as a stable blade.
+    args = ["flutter", "--case", "seed-fig2", *FEW_MODES]
+    text = run(*args, "--band", "2:10").stdout.splitlines()
+    assert text[1] == ("no instability among the counted roots in 0 to 0.6 rad, but 1 "
+                       "unstable root was excluded by the filters (listed below)")
+    assert text[3] == "excluded by the filters: 1 unstable root:"
+    assert text[4].startswith("  lag 1 at 1.18")
+    # with a critical pitch found, the headline also says what the filter left out
+    grown = run(*args, "--min-growth", "1e-3").stdout.splitlines()[1]
+    assert grown.startswith("theta_crit = ") and grown.endswith(
+        "; 1 unstable root excluded by the filters (listed below)")
+    # unfiltered, nothing is excluded and the headline is as before
+    assert "excluded" not in run(*args).stdout
+
+
+def test_implausible_stiffness_warns_and_names_the_unit_mistake():
+    # Λ1 = 10500 is the seed's 0.0105 × 1e6 (EI in N·mm²): flap 1 at ≈ 360/rev. The rotating
+    # cantilever's flap 1 at so stiff a blade is √(β₁⁴ Λ1 + K) with β₁ = 1.8751 (the
+    # centrifugal K ≈ 1.19 is negligible beside 1.3e5): 360.28/rev.
+    result = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500", "--json")
+    assert result.exit_code == 0
+    data = json.loads(result.stdout)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith("hingeless: warning: ") for line in lines)
+    assert data["warnings"] == [line.removeprefix("hingeless: warning: ") for line in lines]
+    assert data["warnings"][0] == (
+        "lambda_flap (Λ1) = 10500 is 2.1e5 times the largest of real blades (0.005–0.05): is "
+        "it a dimensional stiffness [N·m²] instead of EI/(m Ω² R⁴)?")
+    shown = float(data["warnings"][1].split(" is ")[1].split("/rev")[0])
+    assert shown == pytest.approx(math.sqrt(1.8751040687**4 * 10500 + 1.19), rel=2e-4)
+    # it is the in-vacuo, torsionally rigid blade's flap 1 at θ = 0, to the text's 4 digits
+    bare = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500", "--vacuum", "--set",
+               "torsion=rigid", "--json")
+    flap = next(r["frequency"] for r in json.loads(bare.stdout)["roots"] if r["name"] == "flap 1")
+    assert shown == pytest.approx(flap, rel=2e-4)
+    # a plausible blade has neither the lines nor the key
+    plain = run("frequencies", *FEW_MODES, "--json")
+    assert plain.stderr == "" and "warnings" not in json.loads(plain.stdout)
+
+
+@pytest.mark.parametrize("settings, words", [
+    (["kappa=5e-6"], ["kappa (κ) = 5e-06 is 1/200 of the smallest of real blades (0.001–0.05)"]),
+    (["lock_number=0.01"], ["lock_number (γ) = 0.01 is 1/300 of the smallest"]),
+    (["lambda_flap=1"], ["the first rotating flap frequency is 3.6", "above the 3/rev"]),
+    (["model=rigid", "flap_frequency=4"], ["the first rotating flap frequency is 4/rev"]),
+])
+def test_implausible_groups_warn(settings, words):
+    args = [item for setting in settings for item in ("--set", setting)]
+    result = run("frequencies", *FEW_MODES, *args)
+    assert result.exit_code == 0
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: warning: ")
+    for word in words:
+        assert word in lines[0], lines[0]

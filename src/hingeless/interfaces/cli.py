@@ -41,7 +41,8 @@ from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
-from hingeless.validation import validity_note, validity_problems
+from hingeless.validation import (check_given_settings, check_vacuum, plausibility_warnings,
+                                  validity_note, validity_problems)
 from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
                                                 check_shape_options, write_shape)
 
@@ -211,6 +212,7 @@ def parse_theta_range(spec: str, command: str = "flutter") -> tuple[float, float
 @contextlib.contextmanager
 def _reported_errors() -> Iterator[None]:
     """Turn a user's error into one stderr line and exit status 2; an interrupt into 130."""
+    _WARNINGS.clear()  # a new command: no warnings yet
     try:
         yield
     except HingelessError as exc:
@@ -232,6 +234,7 @@ def _out(text: str = "") -> None:
 _ASCII = str.maketrans({
     "Λ": "L", "κ": "kappa", "β": "beta", "γ": "gamma", "θ": "theta", "φ": "phi",
     "ω": "w", "≥": ">=", "≤": "<=", "…": "...", "—": "-", "−": "-",
+    "–": "-", "·": " ", "²": "^2", "⁴": "^4", "Ω": "Omega",
 })
 
 
@@ -275,9 +278,12 @@ def _jsonable(value: Any) -> Any:
 
 
 def _print_json(data: Any, case: Case | None = None) -> None:
-    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``."""
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``;
+    with plausibility warnings about the command's case, add them as ``"warnings"``."""
     if case is not None:
         data = {**data, "model": _model_record(case)}
+    if _WARNINGS and isinstance(data, dict):
+        data = {**data, "warnings": list(_WARNINGS)}
     typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
 
 
@@ -365,7 +371,10 @@ def _header(case: Case) -> str:
 
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
           vacuum: bool) -> Case:
-    """The case of the common options: --case, then --set, then --model, then --vacuum."""
+    """The case of the common options: --case, then --set, then --model, then --vacuum.
+
+    A --set given twice, a --set lock_number > 0 with --vacuum, and a --set parameter the
+    rigid blade ignores (kappa; lambda_flap or lambda_lag beside its frequency) are errors."""
     seen = set()
     for item in settings or ():
         key = item.partition("=")[0].strip()
@@ -375,7 +384,18 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
         resolved = resolved.replace(model=model.value)
-    return resolve_case(resolved, vacuum=vacuum)
+    if vacuum:
+        check_vacuum(resolved, seen, cli=True)
+    check_given_settings(resolved, seen, cli=True)
+    resolved = resolve_case(resolved, vacuum=vacuum)
+    _WARNINGS[:] = plausibility_warnings(resolved)
+    for warning in _WARNINGS:
+        _err(f"hingeless: warning: {warning}")
+    return resolved
+
+
+#: The plausibility warnings of the command's case (:func:`_case`), for its JSON.
+_WARNINGS: list = []
 
 
 def _theta_deg(theta: float) -> str:
@@ -730,15 +750,26 @@ def flutter(
                  f"{_g(start)} rad:")
             for root in result.unstable_at_start:
                 _out(f"  {_root_text(root)}, real part {root.real:+.3g}/rev ({_shares(root)})")
+        elif result.theta_crit is None and result.excluded:
+            count = len(result.excluded)
+            _out(f"no instability among the counted roots in {_g(start)} to {_g(stop)} rad, "
+                 f"but {count} unstable root{'s were' if count > 1 else ' was'} excluded by "
+                 "the filters (listed below)")
         elif result.theta_crit is None:
             _out(f"no instability in {_g(start)} to {_g(stop)} rad")
         else:
             roots = result.stability.roots if result.stability is not None else ()
             root = next((r for r in roots if r.frequency == result.frequency), None)
             shares = f" ({_shares(root)})" if root is not None else ""
+            excluded = ""
+            if result.excluded:
+                count = len(result.excluded)
+                excluded = (f"; {count} unstable root{'s' if count > 1 else ''} excluded by the"
+                            " filters (listed below)")
             _out(f"theta_crit = {result.theta_crit:.5f} rad "
                  f"({math.degrees(result.theta_crit):.2f} deg), unstable mode: "
-                 f"{result.name or result.label} at {result.frequency:.4g}/rev{shares}")
+                 f"{result.name or result.label} at {result.frequency:.4g}/rev{shares}"
+                 f"{excluded}")
         if result.band is not None or result.min_growth > 0.0:
             parts = []
             if result.band is not None:

@@ -70,7 +70,8 @@ def parse_speed(spec: str) -> list[float]:
     ------
     hingeless.errors.ParameterError
         If the text is not one of the two forms, a ratio is outside 0 to
-        :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, or START ≥ STOP with COUNT > 1.
+        :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, START ≥ STOP with COUNT > 1,
+        or COUNT 1 with STOP ≠ START (STOP would be ignored).
     """
     parts = spec.split(":")
     if len(parts) == 1:
@@ -87,6 +88,10 @@ def parse_speed(spec: str) -> list[float]:
         raise ParameterError(
             f"--speed must be {_SPEED_FORMS}; COUNT must be an integer from 1 to"
             f" {MAX_SPEED_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
+    if count == 1 and start != stop:
+        raise ParameterError(
+            f"--speed START:STOP:1 is START alone and would ignore STOP {stop:g}: give"
+            f" --speed VALUE for one speed, or COUNT >= 2 (in {spec!r})")
     if count > 1 and not start < stop:
         raise ParameterError(
             f"--speed must be {_SPEED_FORMS}; START {start:g} must be below STOP {stop:g}"
@@ -169,6 +174,11 @@ def campbell_command(
         _distinct(outputs)
         for path, option in outputs:  # writable before anything is computed
             check_output_file(path, option)
+        if not with_air and any(item.partition("=")[0].strip() == "lock_number"
+                                for item in settings or ()):
+            raise ParameterError(
+                "--set lock_number has no effect in vacuo: campbell has the aerodynamic loads"
+                " only with --aero or --theta")
         resolved = _case(case, settings, model, False)
         check_shape_options(mode_shape, plot_shape, resolved)
         at = _shape_speed(shape_speed, speeds, mode_shape)
