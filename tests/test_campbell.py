@@ -35,7 +35,7 @@ runner = CliRunner()
 
 def _by_label(result: Campbell, step: int, label: str) -> np.ndarray:
     """Frequencies of the roots labelled ``label`` at one step, ascending."""
-    return np.sort([r["frequency"] for r in result.roots(step) if r["label"] == label])
+    return np.sort([r["frequency"] for r in result.roots(step) if r["dominant"] == label])
 
 
 # --------------------------------------------------------------------------- s = 0
@@ -177,7 +177,7 @@ def test_dataset_writes_to_netcdf(in_air, tmp_path):
     in_air.to_dataset().to_netcdf(path, engine="h5netcdf")
     back = xr.load_dataset(path, engine="h5netcdf")
     np.testing.assert_array_equal(back["frequency"].values, in_air.frequency)
-    assert list(back["label"].values[2]) == list(in_air.labels[2])
+    assert list(back["dominant"].values[2]) == list(in_air.labels[2])
 
 
 def test_dataset_and_dict(in_air):
@@ -185,13 +185,13 @@ def test_dataset_and_dict(in_air):
     assert ds.sizes["speed"] == 7 and ds.sizes["mode"] == in_air.branches
     np.testing.assert_array_equal(ds["frequency"].values, in_air.frequency)
     np.testing.assert_array_equal(ds["damping_ratio"].values, in_air.damping_ratio)
-    assert list(ds["mode_name"].values) == list(in_air.names)
+    assert list(ds["name"].values) == list(in_air.names)
     assert "rpm" not in ds.coords and "frequency_hz" not in ds
     assert ds.attrs["aero"] == 1 and ds.attrs["theta"] == 0.2
     record = json.loads(json.dumps(in_air.to_dict()))
     assert record["rpm"] is None and record["aero"] is True and record["theta"] == 0.2
     root = record["roots"][3][0]
-    assert {"frequency", "frequency_hz", "label", "real", "damping_ratio", "branch",
+    assert {"frequency", "frequency_hz", "dominant", "real", "damping_ratio", "name",
             "confidence"} <= set(root)
     assert root["frequency_hz"] is None
     assert in_air.damping_ratio[1:, in_air.branch("flap 1")].min() > 0.05  # air damps flap
@@ -232,9 +232,9 @@ def test_cli_json_contract():
     assert data["aero"] is False and data["model"]["case"] == "seed-eq15"
     assert len(data["roots"]) == 3
     for roots in data["roots"]:
-        assert {r["branch"] for r in roots} <= set(data["branches"])
+        assert {r["name"] for r in roots} <= set(data["names"])
         for r in roots:
-            assert r["label"] in ("flap", "lag", "torsion") and r["frequency_hz"] is None
+            assert r["dominant"] in ("flap", "lag", "torsion") and r["frequency_hz"] is None
     expected = hingeless.frequencies("seed-eq15", vacuum=True, modes=2)
     assert sorted(r["frequency"] for r in data["roots"][2]) == pytest.approx(
         sorted(r.frequency for r in expected), abs=1e-12)

@@ -28,7 +28,7 @@ def _rigid(speeds):
 
 
 def _found(result, branch, n):
-    return [c for c in result.crossings() if c["branch"] == branch and c["per_rev"] == n]
+    return [c for c in result.crossings() if c["name"] == branch and c["per_rev"] == n]
 
 
 def _flap_error_bound(n, h):
@@ -54,7 +54,7 @@ def test_rigid_blade_crossings_against_the_closed_form():
         assert bound < 2e-4  # the test is sharp on this grid
         assert abs(record["speed"] - exact) <= bound, (n, record["speed"], exact, bound)
         assert record["frequency"] == pytest.approx(n * record["speed"], rel=1e-14)
-        assert record["label"] == "flap" and record["rpm"] is None
+        assert record["dominant"] == "flap" and record["rpm"] is None
     for n in range(1, 7):  # ω_ζ constant: g linear, so the interpolation is exact
         (record,) = _found(result, "lag 1", n)
         assert record["speed"] == pytest.approx(LAG / n, rel=1e-12)
@@ -80,7 +80,7 @@ def test_elastic_crossing_lies_on_the_line():
     doubled for its variation)."""
     speeds = np.linspace(0.6, 1.2, 13)
     result = hingeless.campbell("seed-eq15", speeds=speeds, modes=4)
-    crossings = [c for c in result.crossings() if c["branch"] == "flap 2"]
+    crossings = [c for c in result.crossings() if c["name"] == "flap 2"]
     assert crossings, result.crossings()
     record = crossings[0]
     n, at = record["per_rev"], record["speed"]
@@ -111,7 +111,7 @@ def test_cli_json_and_text_report_the_crossings():
     result = runner.invoke(app, [*args, "--json"])
     assert result.exit_code == 0, result.stderr
     data = json.loads(result.stdout)
-    lag = [c for c in data["crossings"] if c["branch"] == "lag 1" and c["per_rev"] == 2]
+    lag = [c for c in data["crossings"] if c["name"] == "lag 1" and c["per_rev"] == 2]
     assert lag[0]["speed"] == pytest.approx(LAG / 2, rel=1e-12)
     text = runner.invoke(app, args)
     assert text.exit_code == 0, text.stderr

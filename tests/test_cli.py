@@ -52,11 +52,11 @@ def is_number(value) -> bool:
 
 
 def check_root(root: dict) -> None:
-    for key in ("real", "imag", "frequency", "damping_ratio"):
+    for key in ("real", "frequency", "damping_ratio"):
         assert is_number(root[key]), key
     assert root["label"] in ("flap", "lag", "torsion")
-    assert root["imag"] >= 0.0
-    assert root["frequency"] == root["imag"]
+    assert root["frequency"] >= 0.0
+    assert "imag" not in root  # one name per quantity: Im s is "frequency"
 
 
 # --------------------------------------------------------------------------- --theta
@@ -156,24 +156,24 @@ def test_stability_json_single_theta_is_still_a_list():
 
 def test_equilibrium_json():
     data = run_json("equilibrium", *FEW_MODES, "--theta", "0:0.2:3")
-    assert set(data) >= {"theta", "tip", "inflow", "residual", "iterations"}
+    tips = ("tip_flap", "tip_lag", "tip_twist")
+    assert set(data) >= {"theta", *tips, "induced_inflow", "residual", "iterations"}
     n = 3
     assert data["theta"] == pytest.approx([0.0, 0.1, 0.2])
-    for key in ("tip", "inflow", "residual", "iterations"):
+    for key in (*tips, "induced_inflow", "residual", "iterations"):
         assert len(data[key]) == n, key
-    for tip in data["tip"]:
-        assert set(tip) == {"w", "v", "phi"}
-        assert all(is_number(value) for value in tip.values())
+    for key in tips:
+        assert all(is_number(value) for value in data[key])
     assert all(isinstance(i, int) for i in data["iterations"])
     assert all(r < 1e-8 for r in data["residual"])
-    assert data["tip"][2]["w"] > data["tip"][1]["w"] > 0.0  # pitch up, blade flaps up
-    assert data["inflow"][2] > data["inflow"][1] > 0.0
+    assert data["tip_flap"][2] > data["tip_flap"][1] > 0.0  # pitch up, blade flaps up
+    assert data["induced_inflow"][2] > data["induced_inflow"][1] > 0.0
 
 
 def test_equilibrium_rigid_model():
     data = run_json("equilibrium", "--model", "rigid", "--theta", "0.2")
-    assert data["tip"][0]["phi"] == 0.0
-    assert data["tip"][0]["w"] > 0.0
+    assert data["tip_twist"][0] == 0.0
+    assert data["tip_flap"][0] > 0.0
 
 
 def test_flutter_json_default_case():
@@ -209,13 +209,13 @@ def test_text_output_has_header_and_table():
     for symbol in ("Λ1=0.0105", "Λ2=0.1", "κ=0.001", "β_pc=0", "R̄=1", "γ=5", "N=2",
                    "aero=greenberg", "model=elastic"):
         assert symbol in lines[0]
-    assert any("damping ratio" in line for line in lines)
+    assert any("damping_ratio" in line for line in lines)
     assert "\x1b[" not in result.stdout  # no colour codes
 
 
 def test_text_equilibrium_and_flutter():
     result = run("equilibrium", *FEW_MODES, "--theta", "0.195")
-    assert result.exit_code == 0 and "tip w [R]" in result.stdout
+    assert result.exit_code == 0 and "tip_flap [R]" in result.stdout
     result = run("flutter", *FEW_MODES, "--theta", "0:0.2")
     assert result.exit_code == 0
     last = result.stdout.splitlines()[1]

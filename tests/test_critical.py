@@ -76,7 +76,7 @@ def test_critical_sweep_and_map_mark_points_unstable_at_the_start():
     assert ds.starts_unstable.sel(lambda_lag=0.05).all()
     assert not ds.starts_unstable.sel(lambda_lag=0.04).any()
     assert (ds.theta_crit.sel(lambda_lag=0.05) == 0.0).all()
-    assert set(ds.mode_name.values.ravel()) == {"lag 1"}
+    assert set(ds["name"].values.ravel()) == {"lag 1"}
     drawn = maps.critical_map(ds)
     marks = [m for m in drawn["markers"] if m.get_label().startswith("unstable at the start")]
     assert len(marks) == 1 and len(marks[0].get_xdata()) == 2

@@ -148,7 +148,7 @@ def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
             assert np.isfinite(single["theta_crit"])
             assert point.theta_crit.item() == pytest.approx(single["theta_crit"],
                                                             abs=TOLERANCE)
-            assert point.mode_name.item() == single["name"]
+            assert point["name"].item() == single["name"]
             assert point.unstable_at_start.item() == single["unstable_at_start"]
             assert abs(point.evaluations.item() - single["evaluations"]) <= 1
             # The in-vacuo rotating frequencies come from one stacked linearization.
@@ -252,7 +252,7 @@ def test_points_of_other_mode_bases_do_not_stack():
             else:
                 assert got.theta_crit.item() == pytest.approx(single["theta_crit"],
                                                               abs=TOLERANCE)
-            assert got.mode_name.item() == single["name"]
+            assert got["name"].item() == single["name"]
             alone = sweeps.eigen_point(point, [0.0, 0.1])
             values = eigen.sel(root_cutout=cutout, lambda_lag=lag).frequency.values
             expected = np.sort(alone["frequency"], axis=1)

@@ -198,9 +198,9 @@ def test_cli_states_the_damping_and_rejects_bad_ratios():
 def test_sweep_over_a_damping_ratio_matches_single_cases():
     ds = h.sweep("seed-eq15", {"damping_lag": [0.0, 0.02]}, theta=[0.0, 0.1], modes=2,
                  workers=1)
-    k = list(ds.mode_name.values).index("lag 1")
+    k = list(ds["name"].values).index("lag 1")
     for i, zeta in enumerate((0.0, 0.02)):
         path = h.stability_sweep(h.resolve_case("seed-eq15", modes=2, damping_lag=zeta),
                                  [0.0, 0.1])
-        expected = [next(r.decay_rate for r in st.roots if r.name == "lag 1") for st in path]
-        np.testing.assert_allclose(ds.decay_rate.values[i, :, k], expected, rtol=1e-9)
+        expected = [next(r.real for r in st.roots if r.name == "lag 1") for st in path]
+        np.testing.assert_allclose(ds["real"].values[i, :, k], expected, rtol=1e-9)

@@ -307,25 +307,26 @@ def test_outputs_grow_by_the_inflow(uncoupled, tmp_path):
     equations, state = uncoupled["dynamic"]
     response = simulate_equations(equations, state, {"inflow": 1e-3}, duration=0.5)
     record = response.to_dict()
-    assert record["inflow"][0] == pytest.approx(state.inflow + 1e-3, rel=1e-12)
+    assert record["induced_inflow"][0] == pytest.approx(state.inflow + 1e-3, rel=1e-12)
     assert record["inflow_dynamics"] == "dynamic"
-    assert record["equilibrium_inflow"] == state.inflow
-    assert len(record["inflow"]) == len(record["time"])
+    assert record["equilibrium"]["induced_inflow"] == state.inflow
+    assert len(record["induced_inflow"]) == len(record["time"])
     path = tmp_path / "r.nc"
     response.to_netcdf(path)
     import xarray as xr
 
     with xr.open_dataset(path, engine="h5netcdf") as data:
-        np.testing.assert_array_equal(data.inflow.values, response.inflow_history)
-        assert data.inflow.attrs["units"] == "Omega R"
+        np.testing.assert_array_equal(data.induced_inflow.values, response.inflow_history)
+        assert data.induced_inflow.attrs["units"] == "Omega R"
         assert data.attrs["inflow_dynamics"] == "dynamic"
     csv = tmp_path / "r.csv"
     response.to_csv(csv)
-    assert csv.read_text().splitlines()[0].startswith("time,tip_flap,tip_lag,tip_twist,inflow,")
+    assert csv.read_text().splitlines()[0].startswith(
+        "time,tip_flap,tip_lag,tip_twist,induced_inflow,")
     frozen_equations, frozen_state = uncoupled["frozen"]
     frozen = simulate_equations(frozen_equations, frozen_state, {"tip_flap": 1e-3},
                                 duration=0.2)
-    assert frozen.inflow_history is None and "inflow" not in frozen.to_dict()
+    assert frozen.inflow_history is None and "induced_inflow" not in frozen.to_dict()
     with pytest.raises(ParameterError, match="unknown disturbance 'inflow'"):
         simulate_equations(frozen_equations, frozen_state, {"inflow": 1e-3}, duration=0.2)
 
@@ -341,8 +342,10 @@ def test_cli_simulate_with_the_inflow_state():
                                  "inflow=0.001", "--duration", "0.5", "--json"])
     assert result.exit_code == 0, result.stderr
     data = json.loads(result.stdout)
-    assert data["inflow_dynamics"] == "dynamic" and len(data["inflow"]) == len(data["time"])
-    assert data["inflow"][0] == pytest.approx(data["equilibrium_inflow"] + 1e-3)
+    assert data["inflow_dynamics"] == "dynamic"
+    assert len(data["induced_inflow"]) == len(data["time"])
+    assert data["induced_inflow"][0] == pytest.approx(
+        data["equilibrium"]["induced_inflow"] + 1e-3)
     result = runner.invoke(app, ["simulate", "--set", "modes=1", "--set",
                                  "inflow_dynamics=quasi-static", "--duration", "0.5"])
     assert result.exit_code == 0, result.stderr
@@ -359,7 +362,7 @@ def test_dynamic_inflow_sweep_keeps_the_mode_names():
 
     ds = sweeps.sweep("seed-eq15", {"inflow_dynamics": ["frozen", "dynamic"]},
                       theta=[0.0, 0.1, 0.2], modes=2)
-    names = [str(n) for n in ds.mode_name.values]
+    names = [str(n) for n in ds["name"].values]
     assert "inflow" in names and "lag 1" in names and "flap 1" in names
     single = {r.name for r in h.stability_at("seed-eq15", 0.2, modes=2,
                                              inflow_dynamics="dynamic").roots}
@@ -381,19 +384,19 @@ def test_the_option_as_a_sweep_axis():
     thetas = [0.0, 0.1, 0.2]
     options = ["frozen", "quasi-static", "dynamic"]
     ds = sweeps.sweep("seed-eq15", {"inflow_dynamics": options}, theta=thetas, modes=2)
-    names = [str(n) for n in ds.mode_name.values]
+    names = [str(n) for n in ds["name"].values]
     assert names[-1] == "inflow"
     for option in options:
         sub = ds.sel(inflow_dynamics=option)
         for k, theta in enumerate(thetas):
             st = h.stability_at("seed-eq15", theta, modes=2, inflow_dynamics=option)
-            present = np.isfinite(sub.decay_rate.values[k])
+            present = np.isfinite(sub["real"].values[k])
             assert present.sum() == len(st.roots)
             pairs = np.linalg.eigvals(st.state_matrix())
             assert len(st.roots) == int(np.sum(pairs.imag >= -1e-10))
             for root in st.roots:
                 j = names.index(root.name)
-                assert sub.decay_rate.values[k, j] == pytest.approx(-root.real, abs=1e-9)
+                assert sub["real"].values[k, j] == pytest.approx(root.real, abs=1e-9)
                 assert sub.frequency.values[k, j] == pytest.approx(root.imag, abs=1e-9)
         low = np.argwhere(sub.low_confidence.values).tolist()
         if option == "quasi-static":
@@ -401,7 +404,7 @@ def test_the_option_as_a_sweep_axis():
             assert all(t == 0 for t, _ in low)
         else:
             assert low == []
-        assert np.isfinite(sub.decay_rate.values[:, -1]).all() == (option == "dynamic")
+        assert np.isfinite(sub["real"].values[:, -1]).all() == (option == "dynamic")
 
 
 def test_inflow_label_confidence_flags_an_ambiguous_inflow_root():

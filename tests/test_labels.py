@@ -87,18 +87,18 @@ def test_frequencies_cli_text_and_json_name_the_root_torsion():
 
 def test_a_sweep_names_its_branches_as_the_other_outputs_do():
     ds = sweeps.sweep("seed-eq15", None, theta=[0.0, 0.1])
-    names = list(ds.mode_name.values)
+    names = list(ds["name"].values)
     assert "flap 7" not in names
     assert sorted(names) == sorted(f"{d} {k}" for d in ("flap", "lag", "torsion")
                                    for k in range(1, 7))
     branch = ds.isel(mode=names.index("torsion 1"), theta=0)
     assert float(branch.frequency) == pytest.approx(2.4506, abs=1e-3)
     assert str(branch.label.values) == "torsion" and str(branch.dominant.values) == "flap"
-    assert float(branch.fraction.sel(direction="flap")) == pytest.approx(0.94, abs=0.01)
+    assert float(branch.fractions.sel(direction="flap")) == pytest.approx(0.94, abs=0.01)
     # Each branch has the name the root has in ``frequencies``.
     for root in frequencies("seed-eq15"):
         j = int(np.nanargmin(np.abs(ds.frequency.isel(theta=0).values - root.frequency)
-                             + np.abs(-ds.decay_rate.isel(theta=0).values - root.real)))
+                             + np.abs(ds["real"].isel(theta=0).values - root.real)))
         assert names[j] == root.name
 
 
@@ -138,11 +138,11 @@ def test_a_sweep_and_a_single_pitch_name_the_same_root_alike_through_a_veering()
     # its branch names along θ; a single pitch names its roots the same way.
     thetas = [0.0, 0.3, 0.6]
     ds = sweeps.sweep("seed-eq15", None, theta=thetas, precone=0.05)
-    names = list(ds.mode_name.values)
+    names = list(ds["name"].values)
     for t, theta in enumerate(thetas):
         for root in stability("seed-eq15", theta, precone=0.05).roots:
             distance = np.abs(ds.frequency.values[t] - root.imag) + np.abs(
-                -ds.decay_rate.values[t] - root.real)
+                ds["real"].values[t] - root.real)
             j = int(np.nanargmin(distance))
             assert distance[j] < 1e-7
             assert names[j] == root.name, (theta, root.frequency)

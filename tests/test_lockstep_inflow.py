@@ -141,12 +141,12 @@ def test_eigen_sweep_dataset_names_in_lockstep(option):
     thetas = [0.0, 0.15, 0.3]
     ds = sweeps.sweep(case, grid, theta=thetas, chunk_points=6)
     single = sweeps.sweep(case, grid, theta=thetas, chunk_points=1)
-    assert ds.mode_name.values.tolist() == single.mode_name.values.tolist()
+    assert ds["name"].values.tolist() == single["name"].values.tolist()
     if option == "dynamic":
-        assert "inflow" in ds.mode_name.values.tolist()
+        assert "inflow" in ds["name"].values.tolist()
     for name in ("label", "dominant", "mixed", "iterations", "converged"):
         assert np.array_equal(ds[name].values, single[name].values), name
-    for name in ("frequency", "decay_rate", "fraction", "induced_inflow"):
+    for name in ("frequency", "real", "fractions", "induced_inflow"):
         _close(ds[name].values, single[name].values, name)
     assert np.array_equal(np.isfinite(ds.frequency.values).sum(axis=-1),
                           np.isfinite(single.frequency.values).sum(axis=-1))

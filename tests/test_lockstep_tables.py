@@ -306,9 +306,9 @@ def test_a_sweep_of_tables_through_run_sweep_matches_chunks_of_one():
     thetas = [0.0, 0.1, 0.25]
     ds = sweeps.sweep(case, grid, theta=thetas, chunk_points=4)
     single = sweeps.sweep(case, grid, theta=thetas, chunk_points=1)
-    for name in ("frequency", "decay_rate", "fraction", "tip_flap", "tip_lag", "tip_twist",
+    for name in ("frequency", "real", "fractions", "tip_flap", "tip_lag", "tip_twist",
                  "induced_inflow"):
         _close(ds[name].values, single[name].values, name)
     assert np.array_equal(ds.iterations.values, single.iterations.values)
     assert np.array_equal(ds.label.values, single.label.values)
-    assert np.array_equal(ds.mode_name.values, single.mode_name.values)
+    assert np.array_equal(ds["name"].values, single["name"].values)

@@ -79,7 +79,7 @@ def test_plot_equilibrium_draws_the_tip_deflections_and_inflow(sweep):
         np.testing.assert_array_equal(line.get_ydata(), expected[k])
     assert lines[0].get_label() == "Greenberg: tip flap w [R]"
     assert "θ" in ax.get_xlabel()
-    only = plot_equilibrium([st.equilibrium for st in sweep], quantities=("phi",),
+    only = plot_equilibrium([st.equilibrium for st in sweep], quantities=("tip_twist",),
                             linestyle="--")
     assert len(only) == 1 and only[0].get_linestyle() == "--"
     np.testing.assert_array_equal(only[0].get_ydata(), expected[2])

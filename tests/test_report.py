@@ -240,12 +240,13 @@ def test_fig2_numbers_are_the_libraries(built):
     assert len(rows) > 5
     for row in rows[::3]:
         state = equilibria(equations, [row["theta"]])[0]
-        assert row["w"] == pytest.approx(state.tip_flap, rel=1e-9, abs=1e-13)
-        assert row["phi"] == pytest.approx(state.tip_twist, rel=1e-9, abs=1e-13)
+        assert row["tip_flap"] == pytest.approx(state.tip_flap, rel=1e-9, abs=1e-13)
+        assert row["tip_twist"] == pytest.approx(state.tip_twist, rel=1e-9, abs=1e-13)
         phi = state.coordinates[2 * equations.nb:]
         gammas = np.pi * (np.arange(1, phi.size + 1) - 0.5)
         twist_75 = phi @ (np.sqrt(2) * np.sin(0.75 * gammas))
-        assert row["inflow"] == pytest.approx(momentum_inflow(row["theta"] + twist_75), rel=1e-9)
+        assert row["induced_inflow"] == pytest.approx(momentum_inflow(row["theta"] + twist_75),
+                                                      rel=1e-9)
 
 
 def test_simulated_histories_agree_with_the_eigenvalues(built):

@@ -312,10 +312,12 @@ def test_samples_and_json_record(short):
     assert short.time.size == 2 * 36 + 1
     assert np.allclose(np.diff(short.time), TWO_PI / 36)
     record = short.to_dict()
-    assert set(record) == {"time", "tip", "equilibrium", "success", "message",
+    tips = {"tip_flap", "tip_lag", "tip_twist"}
+    assert set(record) == {"time", *tips, "equilibrium", "success", "message",
                            "outside_validity"}
-    assert set(record["tip"]) == set(record["equilibrium"]) == {"w", "v", "phi"}
-    assert record["tip"]["w"][0] == pytest.approx(short.equilibrium.tip_flap + 1e-3)
+    assert set(record["equilibrium"]) == tips | {"induced_inflow"}
+    assert record["tip_flap"][0] == pytest.approx(short.equilibrium.tip_flap + 1e-3)
+    assert record["equilibrium"]["induced_inflow"] == short.equilibrium.inflow
     json.dumps(record, allow_nan=False)
 
 
@@ -348,14 +350,15 @@ def test_cli_simulate_json_contract():
     assert result.exit_code == 0, result.stderr
     assert result.stderr == ""
     data = json.loads(result.stdout)
-    assert set(data) == {"time", "tip", "equilibrium", "success", "message",
-                           "outside_validity"}
+    assert set(data) == {"time", "tip_flap", "tip_lag", "tip_twist", "equilibrium",
+                         "success", "message", "outside_validity", "model"}
+    assert data["model"]["case"] == "seed-eq15" and data["model"]["modes"] == 2
     assert data["success"] is True and isinstance(data["message"], str)
     time = np.array(data["time"])
     assert time[-1] == pytest.approx(1.5 * TWO_PI)
     assert np.all(np.diff(time) <= TWO_PI / 20 + 1e-12)  # at least 20 per revolution
-    assert len(data["tip"]["v"]) == time.size
-    assert data["tip"]["v"][0] == pytest.approx(data["equilibrium"]["v"] + 1e-3)
+    assert len(data["tip_lag"]) == time.size
+    assert data["tip_lag"][0] == pytest.approx(data["equilibrium"]["tip_lag"] + 1e-3)
 
 
 def test_cli_simulate_text_and_files(tmp_path):

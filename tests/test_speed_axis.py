@@ -39,7 +39,7 @@ def test_speed_points_equal_the_campbell_diagram():
                                    rtol=1e-9, atol=1e-11)
         order = np.argsort(point.frequency.values)
         theirs = np.argsort(diagram.frequency[step])
-        np.testing.assert_allclose(-point.decay_rate.values[order], diagram.real[step][theirs],
+        np.testing.assert_allclose(point["real"].values[order], diagram.real[step][theirs],
                                    rtol=1e-7, atol=1e-11)
         np.testing.assert_allclose(point.damping_ratio.values[order],
                                    diagram.damping_ratio[step][theirs], rtol=1e-7, atol=1e-11)

@@ -157,7 +157,7 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
             assert point.tip_twist.values[t] == eq.tip_twist
             assert point.induced_inflow.values[t] == eq.inflow
             assert point.iterations.values[t] == eq.iterations
-            got = -point.decay_rate.values[t] + 1j * point.frequency.values[t]
+            got = point["real"].values[t] + 1j * point.frequency.values[t]
             expected = st.eigenvalues.real + 1j * np.maximum(st.eigenvalues.imag, 0.0)
             assert np.array_equal(np.sort_complex(got), np.sort_complex(expected))
             again = analyze(eqs, eq)  # the same linearization and eigen-analysis
@@ -167,12 +167,12 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
             named = label_roots(eqs, again)
             for root, name in zip(again.roots, named.roots):
                 j = int(np.flatnonzero((point.frequency.values[t] == root.imag)
-                                       & (-point.decay_rate.values[t] == root.real))[0])
+                                       & (point["real"].values[t] == root.real))[0])
                 assert point.dominant.values[t, j] == root.label
                 assert point.label.values[t, j] == name.label
-                assert str(point.mode_name.values[j]) == name.name
+                assert str(point["name"].values[j]) == name.name
                 assert point.mixed.values[t, j] == root.mixed
-                assert point.fraction.values[t, j].tolist() == list(root.fractions.values())
+                assert point.fractions.values[t, j].tolist() == list(root.fractions.values())
 
 
 @pytest.mark.parametrize("settings", [dict(), dict(aero="steady", coupling_model="compliance"),
@@ -187,7 +187,7 @@ def test_lockstep_points_equal_the_single_point_pipeline(settings):
         grid = {"lag_frequency": [0.6, 0.8], "coupling": [0.0, 0.5]}
     ds = sweeps.sweep(case, grid, theta=thetas, chunk_points=4)
     single = sweeps.sweep(case, grid, theta=thetas, chunk_points=1)
-    for name in ("frequency", "decay_rate", "fraction", "tip_flap", "tip_lag", "tip_twist",
+    for name in ("frequency", "real", "fractions", "tip_flap", "tip_lag", "tip_twist",
                  "induced_inflow"):
         a, b = ds[name].values, single[name].values
         assert np.array_equal(np.isnan(a), np.isnan(b)), name
@@ -264,7 +264,7 @@ def test_option_and_mode_count_axes():
     small = ds.sel(modes=2)
     assert np.isfinite(small.frequency.values).sum(axis=-1).tolist() == [[6, 6], [6, 6]]
     # The first flap branch is the same branch for N = 2 and N = 3 (tracked across N).
-    flap = list(ds.mode_name.values).index("flap 1")
+    flap = list(ds["name"].values).index("flap 1")
     f = ds.frequency.isel(mode=flap, theta=0).values
     assert np.allclose(f[:, 0], f[:, 1], rtol=1e-2)
 
@@ -280,8 +280,8 @@ def test_dataset_contents_units_and_provenance(tmp_path):
     assert seen[0] == (0, 2) and seen[-1] == (2, 2)
     assert all(a[0] <= b[0] for a, b in zip(seen, seen[1:]))
     assert ds.frequency.dims == ("lambda_lag", "theta", "mode")
-    assert ds.fraction.dims == ("lambda_lag", "theta", "mode", "direction")
-    for name, unit in [("frequency", "per rev"), ("decay_rate", "per rev"),
+    assert ds.fractions.dims == ("lambda_lag", "theta", "mode", "direction")
+    for name, unit in [("frequency", "per rev"), ("real", "per rev"),
                        ("damping_ratio", "1"), ("tip_flap", "R"), ("tip_lag", "R"),
                        ("tip_twist", "rad"), ("induced_inflow", "Omega R")]:
         assert ds[name].attrs["units"] == unit
@@ -289,8 +289,8 @@ def test_dataset_contents_units_and_provenance(tmp_path):
     assert ds.attrs["hingeless_version"] == hingeless.__version__
     case = Case.from_mapping(json.loads(ds.attrs["case"]))
     assert case == resolve_case("seed-fig2", modes=2)
-    assert np.allclose(ds.fraction.sum("direction"), 1.0)
-    assert (ds.damping_ratio == ds.decay_rate / np.hypot(ds.decay_rate, ds.frequency)).all()
+    assert np.allclose(ds.fractions.sum("direction"), 1.0)
+    assert (ds.damping_ratio == -ds["real"] / np.hypot(ds["real"], ds.frequency)).all()
     assert set(np.unique(ds.label.values)) <= {"lag", "flap", "torsion"}
     assert ds.converged.all() and not ds.failed.any()
     on_disk = xr.load_dataset(out)
@@ -474,8 +474,8 @@ def test_stability_map_and_branch_plot():
                       theta=np.linspace(0.0, 0.4, 5), model="rigid", flap_frequency=1.15)
     drawn = maps.stability_map(ds)
     assert drawn["mesh"].get_array().shape == (5, 3)
-    lines = maps.branch_plot(ds.sel(lag_frequency=1.2), quantity="decay_rate")
-    assert [line.get_label() for line in lines[:2]] == list(ds.mode_name.values)
+    lines = maps.branch_plot(ds.sel(lag_frequency=1.2), quantity="real")
+    assert [line.get_label() for line in lines[:2]] == list(ds["name"].values)
     with pytest.raises(ParameterError, match="select one"):
         maps.branch_plot(ds)
     plt.close("all")

@@ -134,7 +134,7 @@ def test_embed_modes_puts_coordinates_in_common_slots():
 
 def test_rigid_blade_without_coupling_crosses():
     ds = sweeps.sweep("seed-eq15", LAG_GRID, theta=0.3, coupling=0.0, **RIGID)
-    names = list(ds.mode_name.values)
+    names = list(ds["name"].values)
     flap = ds.isel(mode=names.index("flap 1"), theta=0)
     lag = ds.isel(mode=names.index("lag 1"), theta=0)
     # Each branch keeps its own frequency and character through the crossing.
@@ -178,7 +178,7 @@ def test_theta_sweep_keeps_identity_where_frequency_order_swaps():
     # "torsion 1"; the energy label called the 8.7/rev branch "torsion 1".)
     ds = sweeps.sweep("seed-eq15", None, theta=np.linspace(0.0, 0.4, 21), modes=4,
                       lambda_lag=0.15, kappa=0.0018)
-    names = list(ds.mode_name.values)
+    names = list(ds["name"].values)
     torsion, lag = ds.isel(mode=names.index("torsion 2")), ds.isel(mode=names.index("lag 2"))
     assert set(torsion.dominant.values) == {"torsion"} and set(lag.dominant.values) == {"lag"}
     assert ds.vacuum_frequency.values[names.index("torsion 1")] == pytest.approx(3.115,

@@ -25,6 +25,7 @@ import numpy as np
 
 from .analysis import build_equations, equivalent_rigid_frequencies, resolve_case
 from .analysis import stability as _stability
+from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
 from ..errors import ParameterError
 from ..model.parameters import Case
@@ -279,10 +280,10 @@ class Campbell:
             out.append({
                 "frequency": float(self.frequency[step, j]),
                 "frequency_hz": None if hz is None else float(hz[step, j]),
-                "label": str(self.labels[step, j]),
+                "dominant": str(self.labels[step, j]),
                 "real": float(value.real),
                 "damping_ratio": float(self.damping_ratio[step, j]),
-                "branch": self.names[j],
+                "name": self.names[j],
                 "confidence": float(self.confidence[step, j]),
                 "mixed": bool(self.mixed[step, j]),
             })
@@ -305,9 +306,10 @@ class Campbell:
         -------
         list of dict
             One record per crossing, by branch (in branch order), then n, then speed:
-            ``branch``, ``label`` (the kinetic-energy label of the branch's root at the
-            computed speed nearer the crossing: a branch keeps its name through a veering,
-            where its character changes), ``per_rev`` (n), ``speed`` (s = Ω/Ω₀ at the crossing), ``frequency``
+            ``name`` (the branch's), ``dominant`` (the direction with the largest
+            kinetic-energy share of the branch's root at the computed speed nearer the
+            crossing: a branch keeps its name through a veering, where its character
+            changes), ``per_rev`` (n), ``speed`` (s = Ω/Ω₀ at the crossing), ``frequency``
             (n s, per rev of Ω₀), ``rpm`` and ``frequency_hz`` (None unless dimensional),
             ``low_confidence`` (the step that brackets it was tracked with confidence
             below :data:`LOW_CONFIDENCE`). Steps where the branch has no root or a zero
@@ -339,8 +341,8 @@ class Campbell:
                         continue
                     near = k if at - speed[k] <= speed[k + 1] - at else k + 1
                     out.append({
-                        "branch": self.names[j],
-                        "label": str(labels[near, j]),
+                        "name": self.names[j],
+                        "dominant": str(labels[near, j]),
                         "per_rev": n,
                         "speed": float(at),
                         "frequency": float(n * at),
@@ -359,7 +361,7 @@ class Campbell:
             "rpm": None if rpm is None else [float(r) for r in rpm],
             "theta": self.theta,
             "aero": self.aero,
-            "branches": list(self.names),
+            "names": list(self.names),
             "roots": [self.roots(step) for step in range(len(self.speed))],
             "crossings": self.crossings(),
         }
@@ -378,11 +380,11 @@ class Campbell:
                 "long_name": "real part of the root (> 0 unstable)"}),
             "damping_ratio": (dims, self.damping_ratio, {
                 "units": "1", "long_name": "damping ratio -Re s / |s|"}),
-            "label": (dims, self.labels, {
+            "dominant": (dims, self.labels, {
                 "long_name": "direction holding the largest share of the kinetic energy"}),
             "mixed": (dims, self.mixed, {
                 "long_name": f"no direction holds {MIXED_THRESHOLD:.0%} of the energy"}),
-            "fraction": (dims + ("direction",), self.fractions, {
+            "fractions": (dims + ("direction",), self.fractions, {
                 "units": "1", "long_name": "kinetic-energy fraction in each direction"}),
             "confidence": (dims, self.confidence, {
                 "units": "1", "long_name": "tracking confidence of the step that reached "
@@ -397,7 +399,7 @@ class Campbell:
             "speed": ("speed", self.speed, {
                 "units": "1", "long_name": "rotor speed / nominal rotor speed"}),
             "mode": ("mode", np.arange(self.branches), {"long_name": "tracked branch"}),
-            "mode_name": ("mode", np.array(self.names, dtype=str), {
+            "name": ("mode", np.array(self.names, dtype=str), {
                 "long_name": "branch name: its direction and number where first seen"}),
             "direction": ("direction", np.array(DIRECTIONS)),
         }
@@ -406,8 +408,9 @@ class Campbell:
         attrs = {"case": self.case.name, "case_toml": self.case.to_toml(),
                  "theta": self.theta, "aero": int(self.aero),
                  "low_confidence_threshold": LOW_CONFIDENCE}
-        if self.rotor_speed is not None:
-            attrs["nominal_rotor_speed"] = self.rotor_speed
+        rotor = _rotor(self.case)
+        if rotor is not None:  # the reference scales, as in a sweep's Dataset
+            attrs.update(reference_attrs(rotor))
         sections = section_summary(self.case.blade, _rotor(self.case))
         if sections is not None:  # the section table's description, as in every output
             attrs["sections"] = json.dumps(sections, sort_keys=True)

@@ -75,11 +75,12 @@ class Equilibrium:
         return {"w": self.tip_flap, "v": self.tip_lag, "phi": self.tip_twist}
 
     def to_dict(self) -> dict:
-        """Plain-Python summary (JSON-ready)."""
+        """Plain-Python summary (JSON-ready), with the output names of the package
+        (``tip_flap``, ``tip_lag``, ``tip_twist``, ``induced_inflow``)."""
         return {
             "theta": self.theta,
-            "tip": self.tip(),
-            "inflow": self.inflow,
+            "tip_flap": self.tip_flap, "tip_lag": self.tip_lag, "tip_twist": self.tip_twist,
+            "induced_inflow": self.inflow,
             "residual": self.residual,
             "iterations": self.iterations,
             "coordinates": dict(zip(self.coordinate_names, map(float, self.coordinates))),

@@ -238,20 +238,23 @@ class Response:
                 "phi": self.tip_twist - eq.tip_twist}
 
     def to_dict(self) -> dict:
-        """The ``simulate --json`` record: time [rad], tip histories, equilibrium, status;
-        with a responding inflow also ``"inflow"`` (λ(ψ) [ΩR]), ``"equilibrium_inflow"``
-        [ΩR] and ``"inflow_dynamics"``."""
+        """The ``simulate --json`` record: ``time`` [rad], the tip histories ``tip_flap``,
+        ``tip_lag`` [R], ``tip_twist`` [rad], the ``equilibrium`` (its ``tip_flap``,
+        ``tip_lag``, ``tip_twist`` and ``induced_inflow`` [ΩR]), status; with a responding
+        inflow also ``"induced_inflow"`` (λ(ψ) [ΩR]) and ``"inflow_dynamics"``."""
+        eq = self.equilibrium
         record = {
             "time": self.time.tolist(),
-            "tip": {key: value.tolist() for key, value in self.tip().items()},
-            "equilibrium": self.equilibrium.tip(),
+            "tip_flap": self.tip_flap.tolist(), "tip_lag": self.tip_lag.tolist(),
+            "tip_twist": self.tip_twist.tolist(),
+            "equilibrium": {"tip_flap": eq.tip_flap, "tip_lag": eq.tip_lag,
+                            "tip_twist": eq.tip_twist, "induced_inflow": eq.inflow},
             "success": bool(self.success),
             "message": self.message,
             "outside_validity": self.outside_validity,
         }
         if self.inflow_history is not None:
-            record["inflow"] = self.inflow_history.tolist()
-            record["equilibrium_inflow"] = float(self.inflow)
+            record["induced_inflow"] = self.inflow_history.tolist()
             record["inflow_dynamics"] = self.inflow_dynamics
         return record
 
@@ -290,14 +293,15 @@ class Response:
                               {"units": "1", "long_name": "equilibrium coordinates"}),
         }
         if self.inflow_history is not None:
-            data["inflow"] = ("time", self.inflow_history,
+            data["induced_inflow"] = ("time", self.inflow_history,
                               {"units": "Omega R", "long_name": "uniform induced inflow lambda, "
                                f"positive down ({self.inflow_dynamics})"})
         attrs = {
             "title": "hingeless time response" + (" (linearized)" if self.linearized else ""),
             "theta": self.theta, "theta_units": "rad",
-            "inflow": self.inflow, "inflow_units": "Omega R (held fixed)"
-            if self.inflow_history is None else "Omega R (equilibrium)",
+            "equilibrium_induced_inflow": self.inflow,
+            "equilibrium_induced_inflow_units": "Omega R (held fixed)"
+            if self.inflow_history is None else "Omega R",
             "inflow_dynamics": self.inflow_dynamics,
             "equilibrium_tip_flap": eq.tip_flap, "equilibrium_tip_lag": eq.tip_lag,
             "equilibrium_tip_twist": eq.tip_twist,
@@ -325,15 +329,15 @@ class Response:
     def to_dataframe(self):
         """Tip histories and coordinates as a :class:`pandas.DataFrame` indexed by ψ [rad].
 
-        Columns ``tip_flap``, ``tip_lag`` [R], ``tip_twist`` [rad], ``inflow`` [ΩR] (only
-        when it responds), then one column per generalized coordinate.
+        Columns ``tip_flap``, ``tip_lag`` [R], ``tip_twist`` [rad], ``induced_inflow`` [ΩR]
+        (only when it responds), then one column per generalized coordinate.
         """
         import pandas as pd
 
         columns = {"tip_flap": self.tip_flap, "tip_lag": self.tip_lag,
                    "tip_twist": self.tip_twist}
         if self.inflow_history is not None:
-            columns["inflow"] = self.inflow_history
+            columns["induced_inflow"] = self.inflow_history
         frame = pd.DataFrame(columns, index=pd.Index(self.time, name="time"))
         names = list(self.coordinate_names) or [f"q{k + 1}" for k in
                                                 range(self.coordinates.shape[1])]

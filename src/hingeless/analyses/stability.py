@@ -115,7 +115,7 @@ class Root:
     def to_dict(self) -> dict:
         """JSON-ready record (the ``stability --json`` contract)."""
         return {
-            "real": self.real, "imag": self.imag, "frequency": self.frequency,
+            "real": self.real, "frequency": self.frequency,
             "damping_ratio": self.damping_ratio, "label": self.label,
             "fractions": dict(self.fractions), "mixed": self.mixed,
             "name": self.name, "dominant": self.dominant if self.dominant else self.label,

@@ -7,8 +7,9 @@ elastic|rigid``, ``--theta VALUE|START:STOP:COUNT``, ``--vacuum`` (Lock number 0
 ``--json`` (machine-readable output on stdout, and nothing else there).
 
 Output is plain text by default: a header line naming the case and its key parameters,
-then an aligned table. Angles are in rad, frequencies and decay rates per rev, tip
-deflections divided by R (``w`` up, ``v`` toward the leading edge, ``phi`` nose up).
+then an aligned table. Angles are in rad, frequencies and real parts per rev, tip
+deflections divided by R (``tip_flap`` up, ``tip_lag`` toward the leading edge, ``tip_twist``
+nose up); every output names a quantity the same way (README "Outputs").
 
 A bad input (any :class:`hingeless.errors.HingelessError`, or a malformed ``--theta``)
 prints one line ``hingeless: error: <message>`` on stderr and exits with status 2;
@@ -435,16 +436,17 @@ def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
 
 def _root_tables(titles, root_lists, *, frequency_first: bool) -> None:
     """One aligned table of roots per pitch, under its title, and the note on mixed roots."""
-    values = ["frequency [/rev]", "real [/rev]"] if frequency_first else ["real [/rev]",
-                                                                          "imag [/rev]"]
+    values = (["frequency [/rev]", "real [/rev]"] if frequency_first
+              else ["real [/rev]", "frequency [/rev]"])
     any_mixed = False
     for title, roots in zip(titles, root_lists):
         rows, mixed = _root_rows(roots, frequency_first=frequency_first)
         any_mixed |= mixed
         _out()
         _out(title)
-        for line in _table(["#", "mode", *values, "damping ratio", "energy % lag/flap/torsion",
-                            ""], rows, "rlrrrrl", indent="  "):
+        for line in _table(["#", "name", *values, "damping_ratio",
+                            "fractions lag/flap/torsion [%]", ""], rows, "rlrrrrl",
+                           indent="  "):
             _out(line)
     if any_mixed:
         _out()
@@ -542,7 +544,7 @@ def _root(
 ) -> None:
     """Vibration and aeroelastic stability of an elastic hingeless rotor blade in hover.
 
-    Angles are in rad, frequencies and decay rates per rev, deflections divided by R.
+    Angles are in rad, frequencies and real parts per rev, deflections divided by R.
     """
 
 
@@ -595,8 +597,8 @@ def equilibrium(
 ) -> None:
     """Nonlinear steady equilibrium: tip deflections, inflow and Newton convergence.
 
-    Tip w is up and v toward the leading edge [R]; phi is the elastic twist, nose up
-    [rad]; the inflow is positive down [ΩR].
+    tip_flap is up and tip_lag toward the leading edge [R]; tip_twist is the elastic
+    twist, nose up [rad]; the induced inflow is positive down [ΩR].
     """
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
@@ -606,8 +608,10 @@ def equilibrium(
         if json_output:
             _print_json({
                 "theta": thetas,
-                "tip": [state.tip() for state in states],
-                "inflow": [state.inflow for state in states],
+                "tip_flap": [state.tip_flap for state in states],
+                "tip_lag": [state.tip_lag for state in states],
+                "tip_twist": [state.tip_twist for state in states],
+                "induced_inflow": [state.inflow for state in states],
                 "residual": [state.residual for state in states],
                 "iterations": [state.iterations for state in states],
                 "outside_validity": outside,
@@ -622,8 +626,9 @@ def equilibrium(
             ] for state in states]
             _out(_header(resolved))
             _out()
-            for line in _table(["θ [rad]", "θ [deg]", "tip w [R]", "tip v [R]", "tip φ [rad]",
-                                "inflow", "residual", "iterations"], rows, "rrrrrrrr"):
+            for line in _table(["θ [rad]", "θ [deg]", "tip_flap [R]", "tip_lag [R]",
+                                "tip_twist [rad]", "induced_inflow [ΩR]", "residual",
+                                "iterations"], rows, "rrrrrrrr"):
                 _out(line)
         if stopped is not None:
             raise stopped
@@ -638,10 +643,10 @@ def stability(
     vacuum: VacuumOption = False,
     json_output: JsonOption = False,
 ) -> None:
-    """Eigenvalues s = real + i·imag of the motion linearized about the equilibrium.
+    """Eigenvalues s = real + i·frequency of the motion linearized about the equilibrium.
 
-    Least damped first; a positive real part is unstable. imag is the frequency and -real
-    the decay rate [per rev]; damping ratio = -real/|s|.
+    Least damped first; a positive real part is unstable [per rev]; damping ratio =
+    -real/|s|.
     """
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)

@@ -227,17 +227,17 @@ def _print_text(result, max_frequency, plot) -> None:
 
 def _crossings(result, shown) -> None:
     """The table of the shown branches' crossings with 1P–6P (interpolated speeds)."""
-    records = [c for c in result.crossings() if c["branch"] in shown]
+    records = [c for c in result.crossings() if c["name"] in shown]
     if not records:
         _out(f"no shown branch crosses 1P to {PER_REV}P over the speeds")
         _out()
         return
     dimensional = result.rpm is not None
-    headers = ["branch", "label", "line", "Ω/Ω0"] + (["rpm"] if dimensional else []) + [
+    headers = ["name", "dominant", "line", "Ω/Ω0"] + (["rpm"] if dimensional else []) + [
         "frequency [per rev of Ω0]"] + (["[Hz]"] if dimensional else [])
     rows = []
     for c in records:
-        rows.append([c["branch"], c["label"], f"{c['per_rev']}P",
+        rows.append([c["name"], c["dominant"], f"{c['per_rev']}P",
                      _fixed(c["speed"], 4) + ("?" if c["low_confidence"] else "")]
                     + ([_fixed(c["rpm"], 1)] if dimensional else [])
                     + [_fixed(c["frequency"], 4)]

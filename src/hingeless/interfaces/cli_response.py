@@ -3,9 +3,10 @@
 
 ``hingeless simulate`` integrates the nonlinear equations from the equilibrium at one
 ``--theta`` plus the ``--disturb NAME=VALUE`` disturbances, for ``--duration`` revolutions;
-``--json`` prints ``{"time", "tip": {"w", "v", "phi"}, "equilibrium": {"w", "v", "phi"},
-"success", "message", "outside_validity"}``, with ``--set inflow_dynamics=quasi-static|dynamic``
-also ``"inflow"`` (λ(ψ) [ΩR]), ``"equilibrium_inflow"`` and ``"inflow_dynamics"``; ``--output FILE.nc|FILE.csv`` and ``--plot FILE.png|.svg|.pdf``
+``--json`` prints ``{"time", "tip_flap", "tip_lag", "tip_twist", "equilibrium": {"tip_flap",
+"tip_lag", "tip_twist", "induced_inflow"}, "success", "message", "outside_validity",
+"model"}``, with ``--set inflow_dynamics=quasi-static|dynamic`` also ``"induced_inflow"``
+(λ(ψ) [ΩR]) and ``"inflow_dynamics"``; ``--output FILE.nc|FILE.csv`` and ``--plot FILE.png|.svg|.pdf``
 write the response. A response that reaches the amplitude bound is a result (growth), not
 an error; a failed integration prints what it computed and exits with status 1.
 
@@ -241,7 +242,7 @@ def simulate(
             lines[0].figure.savefig(plot, dpi=120)
         failed = not response.success
         if json_output:
-            _print_json(response.to_dict())
+            _print_json(response.to_dict(), resolved)
         else:
             _print_response(resolved, response, outputs, plot)
     if failed:

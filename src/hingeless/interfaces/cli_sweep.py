@@ -306,7 +306,7 @@ def _critical_rows(spec, ds):
     labels = ds.label.values.reshape(spec.size)
     freq = ds.frequency.values.reshape(spec.size)
     at_start = ds.unstable_at_start.values.reshape(spec.size)
-    names = (ds.mode_name.values.reshape(spec.size) if "mode_name" in ds
+    names = (ds["name"].values.reshape(spec.size) if "name" in ds
              else np.full(spec.size, ""))
     excluded = (ds.excluded.values.reshape(spec.size) if "excluded" in ds
                 else np.zeros(spec.size, dtype=int))
@@ -347,8 +347,9 @@ def _eigen_rows(spec, ds):
     rows, records = [], []
     count, modes = len(spec.thetas), ds.sizes["mode"]
     unstable = ds.unstable.values.reshape(spec.size, count)
-    decay = ds.decay_rate.values.reshape(spec.size, count, modes)
+    real = ds["real"].values.reshape(spec.size, count, modes)
     labels = ds.label.values.reshape(spec.size, count, modes)
+    names = ds["name"].values
     freq = ds.frequency.values.reshape(spec.size, count, modes)
     low = ds.low_confidence.values.reshape(spec.size, count, modes)
     messages = ds.message.values.reshape(spec.size)
@@ -356,14 +357,16 @@ def _eigen_rows(spec, ds):
         values = _point_values(spec, flat)
         first = np.flatnonzero(unstable[flat])
         record = {"grid": dict(zip([a.name for a in spec.axes], values)),
-                  "first_unstable_theta": None, "label": None, "frequency": None,
+                  "first_unstable_theta": None, "label": None, "name": None,
+                  "frequency": None,
                   "low_confidence_steps": int(low[flat].sum()),
                   "failed": bool(messages[flat]), "message": str(messages[flat])}
         if first.size:
             t = int(first[0])
-            j = int(np.nanargmin(np.where(np.isnan(decay[flat, t]), np.inf, decay[flat, t])))
+            j = int(np.nanargmax(np.where(np.isnan(real[flat, t]), -np.inf, real[flat, t])))
             record.update(first_unstable_theta=float(spec.thetas[t]),
-                          label=str(labels[flat, t, j]), frequency=float(freq[flat, t, j]))
+                          label=str(labels[flat, t, j]), name=str(names[j]),
+                          frequency=float(freq[flat, t, j]))
             cells = [_g(spec.thetas[t]), record["label"], f"{record['frequency']:.4g}"]
         else:
             cells = ["none", "", ""]
@@ -402,7 +405,7 @@ def _report(spec, ds, out, json_output) -> None:
              "<= 0.2 R, |tip phi| <= 0.3 rad); see the 'outside_validity' variable")
     if json_output:
         summary["results"] = records
-        _print_json(summary)
+        _print_json(summary, spec.case)
         return
     _out(_header(spec.case))
     plural = "s" if spec.size != 1 else ""

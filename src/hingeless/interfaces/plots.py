@@ -38,11 +38,11 @@ NAME_FRACTION = 0.05
 """A branch is named by the directions holding at least this share of its kinetic energy
 at the first pitch, largest first (e.g. ``"flap–torsion 2.45/rev"``) [-]."""
 
-_QUANTITIES = {
-    "w": ("tip_flap", "tip flap w [R]"),
-    "v": ("tip_lag", "tip lag v [R]"),
-    "phi": ("tip_twist", "tip twist φ [rad]"),
-    "inflow": ("inflow", "inflow λ [ΩR]"),
+_QUANTITIES = {  # output name (README "Outputs") -> Equilibrium attribute, axis text
+    "tip_flap": ("tip_flap", "tip flap w [R]"),
+    "tip_lag": ("tip_lag", "tip lag v [R]"),
+    "tip_twist": ("tip_twist", "tip twist φ [rad]"),
+    "induced_inflow": ("inflow", "inflow λ [ΩR]"),
 }
 
 
@@ -177,7 +177,8 @@ def track_branches(results: Sequence, max_frequency: float | None = DEFAULT_MAX_
 
 
 def plot_equilibrium(results: Sequence, ax=None, *,
-                     quantities: Iterable[str] = ("w", "v", "phi", "inflow"),
+                     quantities: Iterable[str] = ("tip_flap", "tip_lag", "tip_twist",
+                                                  "induced_inflow"),
                      label: str | None = None, **style) -> list:
     """Steady tip deflections and inflow against the collective pitch.
 
@@ -186,7 +187,7 @@ def plot_equilibrium(results: Sequence, ax=None, *,
     results : sequence of Equilibrium or Stability
         In order of pitch.
     ax : matplotlib Axes, optional
-    quantities : iterable of {'w', 'v', 'phi', 'inflow'}
+    quantities : iterable of {'tip_flap', 'tip_lag', 'tip_twist', 'induced_inflow'}
         Tip flap w, tip lag v [R], tip twist φ [rad] and inflow λ [ΩR].
     label : str, optional
         Prefix of the legend entries (e.g. the aerodynamic model).

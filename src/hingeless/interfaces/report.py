@@ -49,6 +49,8 @@ SEED_THETA_CRIT = 0.195
 
 FIG3 = ("seed-fig2", 0.21)
 FIG4 = ("seed-fig4", 0.2)
+TIP_NAMES = {"w": "tip_flap", "v": "tip_lag", "phi": "tip_twist"}
+"""The output names (README "Outputs") of the keys of ``tip()`` and ``tip_deviation()``."""
 LOW_FREQUENCY = 4.0  # branches drawn and compared: frequency at θ = 0 at most this [/rev]
 SOFT_INPLANE = 0.024  # Λ2 of the seed's soft in-plane blade (Table 2)
 AERO_NAMES = {"greenberg": "Greenberg", "quasi-steady": "quasi-steady", "steady": "steady"}
@@ -869,8 +871,9 @@ def _section_fig2(s, r, figures, numbers) -> list:
         record[a] = []
         for theta in table_thetas:
             eq = sweep[_index([st.theta for st in sweep], theta)].equilibrium
-            record[a].append({"theta": eq.theta, "w": eq.tip_flap, "v": eq.tip_lag,
-                              "phi": eq.tip_twist, "inflow": eq.inflow})
+            record[a].append({"theta": eq.theta, "tip_flap": eq.tip_flap,
+                              "tip_lag": eq.tip_lag, "tip_twist": eq.tip_twist,
+                              "induced_inflow": eq.inflow})
             rows.append([AERO_NAMES[a], _f(eq.theta, 2), _f(eq.tip_flap), _f(eq.tip_lag),
                          _f(eq.tip_twist), _f(eq.inflow)])
     link = figures.save(figure, "fig2_equilibrium",
@@ -893,7 +896,8 @@ def _section_fig2(s, r, figures, numbers) -> list:
     w = np.array([st.equilibrium.tip_flap for st in sweep])
     crossing = np.flatnonzero(np.diff(np.sign(w)) != 0)
     text = (f"{AERO_NAMES[s.aero[0]]}: at θ = 0 the precone alone deflects the tip by "
-            f"w = {_f(first[0]['w'])} R ({'down' if first[0]['w'] < 0 else 'up'}: the "
+            f"w = {_f(first[0]['tip_flap'])} R "
+            f"({'down' if first[0]['tip_flap'] < 0 else 'up'}: the "
             "centrifugal force has a component normal to the preconed blade, toward the "
             "plane of rotation).")
     if crossing.size:
@@ -902,10 +906,11 @@ def _section_fig2(s, r, figures, numbers) -> list:
         text += (f" The lift raises it back through the preconed line (w = 0) near "
                  f"θ = {_f(theta0, 3)} rad.")
     last = first[-1]
-    text += (f" At θ = {_f(last['theta'], 2)} rad: w = {_f(last['w'])} R, v = "
-             f"{_f(last['v'])} R ({'aft' if last['v'] < 0 else 'forward'}, the induced and "
-             f"profile drag), φ = {_f(last['phi'])} rad "
-             f"({'nose down' if last['phi'] < 0 else 'nose up'}), λ = {_f(last['inflow'])}.")
+    text += (f" At θ = {_f(last['theta'], 2)} rad: w = {_f(last['tip_flap'])} R, v = "
+             f"{_f(last['tip_lag'])} R ({'aft' if last['tip_lag'] < 0 else 'forward'}, the "
+             f"induced and profile drag), φ = {_f(last['tip_twist'])} rad "
+             f"({'nose down' if last['tip_twist'] < 0 else 'nose up'}), "
+             f"λ = {_f(last['induced_inflow'])}.")
     lines += [text, ""]
     return lines
 
@@ -938,8 +943,9 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
         record[a] = {
             **fit, "success": response.success, "message": response.message,
             "steps": response.steps, "end_revolutions": response.end / (2 * math.pi),
-            "max_deviation": {k: float(np.max(np.abs(v))) for k, v in deviation.items()},
-            "final_deviation": {k: float(np.max(np.abs(v[-int(len(v) / s.duration):])))
+            "max_deviation": {TIP_NAMES[k]: float(np.max(np.abs(v)))
+                              for k, v in deviation.items()},
+            "final_deviation": {TIP_NAMES[k]: float(np.max(np.abs(v[-int(len(v) / s.duration):])))
                                 for k, v in deviation.items()},
             "least_stable": {"real": least.real, "frequency": least.frequency,
                              "label": least.label},
@@ -977,8 +983,8 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
         "",
         f"The lag history is dominated by the root at ω = {_f(first['eigen_frequency'])}/rev, "
         f"σ = {_f(first['eigen_real'])}/rev ({AERO_NAMES[s.aero[0]]}); its tip-lag deviation "
-        f"falls from {_f(first['max_deviation']['v'])} R to "
-        f"{_f(first['final_deviation']['v'])} R in the last revolution. The least stable "
+        f"falls from {_f(first['max_deviation']['tip_lag'])} R to "
+        f"{_f(first['final_deviation']['tip_lag'])} R in the last revolution. The least stable "
         f"root at this pitch is {first['least_stable']['label']} at "
         f"{_f(first['least_stable']['frequency'])}/rev with σ = "
         f"{_f(first['least_stable']['real'])}/rev: the blade is "
@@ -1765,13 +1771,13 @@ def _section_models(s, r, figures, numbers) -> list:
     g, q = "greenberg", "quasi-steady"
     record = {}
     sweep_g, sweep_q = r[("sweep", "fig3", g)], r[("sweep", "fig3", q)]
+    steady = (("tip_flap", "tip_flap"), ("tip_lag", "tip_lag"), ("tip_twist", "tip_twist"),
+              ("induced_inflow", "inflow"))
     diffs = {k: max(abs(getattr(a.equilibrium, attr) - getattr(b.equilibrium, attr))
                     for a, b in zip(sweep_g, sweep_q))
-             for k, attr in (("w", "tip_flap"), ("v", "tip_lag"), ("phi", "tip_twist"),
-                             ("inflow", "inflow"))}
+             for k, attr in steady}
     sizes = {k: max(abs(getattr(a.equilibrium, attr)) for a in sweep_g)
-             for k, attr in (("w", "tip_flap"), ("v", "tip_lag"), ("phi", "tip_twist"),
-                             ("inflow", "inflow"))}
+             for k, attr in steady}
     record["max_equilibrium_difference"] = diffs
     record["largest_equilibrium_value"] = sizes
     share_eq = {k: (diffs[k] / sizes[k] if sizes[k] else 0.0) for k in diffs}
@@ -1793,7 +1799,8 @@ def _section_models(s, r, figures, numbers) -> list:
     for key in ("fig3", "fig4"):
         rg, rq = r[("simulate", key, g)][0], r[("simulate", key, q)][0]
         count = min(rg.time.size, rq.time.size)
-        histories[key] = {k: float(np.max(np.abs(rg.tip()[k][:count] - rq.tip()[k][:count])))
+        histories[key] = {TIP_NAMES[k]: float(np.max(np.abs(rg.tip()[k][:count]
+                                                            - rq.tip()[k][:count])))
                           for k in ("w", "v", "phi")}
     record["max_history_difference"] = histories
     numbers["models"] = record
@@ -1815,7 +1822,7 @@ def _section_models(s, r, figures, numbers) -> list:
     history_size = {}
     for key in ("fig3", "fig4"):
         rg = r[("simulate", key, g)][0]
-        history_size[key] = {k: float(np.max(np.abs(rg.tip_deviation()[k])))
+        history_size[key] = {TIP_NAMES[k]: float(np.max(np.abs(rg.tip_deviation()[k])))
                              for k in ("w", "v", "phi")}
     record["history_deviation_size"] = history_size
     numbers["models"] = record
@@ -1848,10 +1855,11 @@ def _section_models(s, r, figures, numbers) -> list:
         "pitch damping.",
         "",
         f"* **Steady deflections** (`seed-fig2`, θ = 0 to {s.theta_stop}): the largest "
-        f"differences are {_f(diffs['w'])} R in tip w, {_f(diffs['v'])} R in tip v, "
-        f"{_f(diffs['phi'])} rad in tip φ and {_f(diffs['inflow'])} in λ, i.e. "
-        f"{100 * share_eq['w']:.2g} %, {100 * share_eq['v']:.2g} %, "
-        f"{100 * share_eq['phi']:.2g} % and {100 * share_eq['inflow']:.2g} % of their largest "
+        f"differences are {_f(diffs['tip_flap'])} R in tip w, {_f(diffs['tip_lag'])} R in "
+        f"tip v, {_f(diffs['tip_twist'])} rad in tip φ and {_f(diffs['induced_inflow'])} in "
+        f"λ, i.e. {100 * share_eq['tip_flap']:.2g} %, {100 * share_eq['tip_lag']:.2g} %, "
+        f"{100 * share_eq['tip_twist']:.2g} % and {100 * share_eq['induced_inflow']:.2g} % "
+        "of their largest "
         "values" + (" — the same equilibria (the two differ only in rate terms, which vanish "
                     "in a steady state)." if max(share_eq.values()) < 1e-9 else "."),
         f"* **Damping at θ = {_f(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), "
@@ -1871,10 +1879,11 @@ def _section_models(s, r, figures, numbers) -> list:
            + (f", with θ_crit within {100 * max(found):.1f} %." if found else ".")
            if agree else "The models disagree on whether some settings flutter."),
         f"* **Time responses**: the tip histories of Figs. 3 and 4 differ by at most "
-        f"{_f(histories['fig3']['phi'])} / {_f(histories['fig4']['phi'])} rad in φ "
-        f"({share('phi', 'fig3'):.2g} / {share('phi', 'fig4'):.2g} % of the Greenberg "
-        f"deviation) and {_f(histories['fig3']['v'])} / {_f(histories['fig4']['v'])} R in v "
-        f"({share('v', 'fig3'):.2g} / {share('v', 'fig4'):.2g} %).",
+        f"{_f(histories['fig3']['tip_twist'])} / {_f(histories['fig4']['tip_twist'])} rad "
+        f"in φ ({share('tip_twist', 'fig3'):.2g} / {share('tip_twist', 'fig4'):.2g} % of the "
+        f"Greenberg deviation) and {_f(histories['fig3']['tip_lag'])} / "
+        f"{_f(histories['fig4']['tip_lag'])} R in v ({share('tip_lag', 'fig3'):.2g} / "
+        f"{share('tip_lag', 'fig4'):.2g} %).",
         "",
     ]
 
@@ -1903,7 +1912,8 @@ def _section_inflow(s, r, figures, numbers) -> list:
         ratio = quasi["flap"][0] / frozen["flap"][0]
         errors.append(abs(ratio / closed - 1.0))
         record["rigid"][f"{frozen['theta']:g}"] = {
-            "inflow": frozen["inflow"], "frozen": frozen["flap"], "quasi_static": quasi["flap"],
+            "induced_inflow": frozen["inflow"], "frozen": frozen["flap"],
+            "quasi_static": quasi["flap"],
             "dynamic": dynamic["flap"], "inflow_root": dynamic["inflow_root"],
             "ratio": ratio, "closed_form": closed}
         rigid_rows.append([_f(frozen["theta"], 2), _f(frozen["inflow"]), _f(frozen["flap"][0]),

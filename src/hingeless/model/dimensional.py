@@ -31,7 +31,7 @@ from hingeless.errors import CaseFileError, ParameterError
 from .sections import GYRATION_TOLERANCE, check_mass_radii
 
 __all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade",
-           "read_section_csv", "section_csv_path"]
+           "read_section_csv", "section_csv_path", "reference_attrs"]
 
 #: Columns of a section table: name → (unit, required, plausible range).
 SECTION_COLUMNS: dict[str, tuple[str, bool, tuple[float, float]]] = {
@@ -115,6 +115,20 @@ class Rotor:
                 "blades": self.blades, "air_density": self.air_density,
                 "reference_mass": self.mass,
                 "reference_stiffness": self.reference_stiffness}
+
+
+def reference_attrs(rotor: Rotor) -> dict[str, float]:
+    """The reference scales of :meth:`Rotor.to_dict` as flat NetCDF attributes.
+
+    Each key ``k`` of the JSON ``"reference"`` record is the attribute ``reference_k``
+    (``reference_mass`` and ``reference_stiffness`` keep their names): ``reference_radius``
+    [m], ``reference_rotor_speed`` [rad/s], ``reference_rpm`` [rev/min],
+    ``reference_blades`` [-], ``reference_air_density`` [kg/m³], ``reference_mass`` [kg/m]
+    and ``reference_stiffness`` [N m²]. A frequency per rev of the nominal speed is
+    ``frequency * reference_rotor_speed / (2 pi)`` in Hz.
+    """
+    return {key if key.startswith("reference_") else f"reference_{key}": value
+            for key, value in rotor.to_dict().items()}
 
 
 def _number(where: str, value: Any, unit: str, bounds: tuple[float, float]) -> float:

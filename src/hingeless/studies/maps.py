@@ -336,8 +336,8 @@ def classical_plot(ds, by=None, *, ax=None, degrees=False):
     return drawn
 
 
-def stability_map(ds, x=None, *, ax=None, cmap="RdBu"):
-    """The least-stable decay rate over a grid axis and θ, with the boundary Re s = 0.
+def stability_map(ds, x=None, *, ax=None, cmap="RdBu_r"):
+    """The least-stable root's real part over a grid axis and θ, with the boundary Re s = 0.
 
     Parameters
     ----------
@@ -352,7 +352,7 @@ def stability_map(ds, x=None, *, ax=None, cmap="RdBu"):
     Returns
     -------
     dict
-        ``"mesh"``, ``"colorbar"`` and ``"boundary"`` (ContourSet at decay rate 0, or None).
+        ``"mesh"``, ``"colorbar"`` and ``"boundary"`` (ContourSet at Re s = 0, or None).
     """
     _need(ds, "eigenvalues")
     dims = _grid_dims(ds)
@@ -360,21 +360,21 @@ def stability_map(ds, x=None, *, ax=None, cmap="RdBu"):
         raise ParameterError("stability_map needs a grid axis; use branch_plot for θ alone")
     x = x or dims[0]
     sub = _squeeze_to(ds, [x])
-    decay = sub.decay_rate.where(np.isfinite(sub.decay_rate))
-    least = decay.fillna(np.inf).min("mode").where(sub.converged)
+    real = sub["real"].where(np.isfinite(sub["real"]))
+    least = real.fillna(-np.inf).max("mode").where(sub.converged)
     ax = _axes(ax)
     values = least.transpose("theta", x).values
     limit = np.nanmax(np.abs(values)) if np.isfinite(values).any() else 1.0
     mesh = ax.pcolormesh(sub[x].values, sub.theta.values, values, shading="nearest",
                          cmap=cmap, vmin=-limit, vmax=limit)
-    colorbar = ax.figure.colorbar(mesh, ax=ax, label="least decay rate −Re s [per rev]")
+    colorbar = ax.figure.colorbar(mesh, ax=ax, label="largest real part Re s [per rev]")
     boundary = None
     if sub.sizes[x] > 1 and sub.sizes["theta"] > 1 and np.nanmin(values) < 0 < np.nanmax(values):
         boundary = ax.contour(sub[x].values, sub.theta.values, values, levels=[0.0],
                               colors="black", linewidths=1.5)
     ax.set_xlabel(_axis_label(sub, x))
     ax.set_ylabel(_axis_label(sub, "theta"))
-    ax.set_title("least-stable root (negative: unstable)", fontsize=9)
+    ax.set_title("least-stable root (positive: unstable)", fontsize=9)
     return {"mesh": mesh, "colorbar": colorbar, "boundary": boundary}
 
 
@@ -389,9 +389,9 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
         (select it first).
     x : str
         ``"theta"`` or a grid axis.
-    quantity : {"frequency", "decay_rate", "damping_ratio"}
+    quantity : {"frequency", "real", "damping_ratio"}
     modes : sequence of int or str, optional
-        Branches to draw (indices or ``mode_name`` values); default those that come at or
+        Branches to draw (indices or ``name`` values); default those that come at or
         below ``max_frequency``.
     ax : matplotlib.axes.Axes, optional
     flag_low : bool
@@ -404,12 +404,12 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
     Returns
     -------
     list of matplotlib.lines.Line2D
-        One line per branch (named by ``mode_name``), then the markers of low-confidence
+        One line per branch (named by ``name``), then the markers of low-confidence
         steps if any.
     """
     _need(ds, "eigenvalues")
-    if quantity not in ("frequency", "decay_rate", "damping_ratio"):
-        raise ParameterError(f"quantity must be 'frequency', 'decay_rate' or"
+    if quantity not in ("frequency", "real", "damping_ratio"):
+        raise ParameterError(f"quantity must be 'frequency', 'real' or"
                              f" 'damping_ratio', got {quantity!r}")
     sub = ds
     for dim in [d for d in ds.frequency.dims if d not in (x, "mode")]:
@@ -417,7 +417,7 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
             raise ParameterError(f"{dim} has {ds.sizes[dim]} values: select one first, e.g."
                                  f" ds.sel({dim}=...)")
         sub = sub.isel({dim: 0})
-    names = list(sub.mode_name.values)
+    names = list(sub["name"].values)
     if modes is None:
         lowest = sub.frequency.min(dim=x, skipna=True).values
         chosen = [j for j in range(sub.sizes["mode"])
@@ -440,10 +440,11 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
             (marks,) = ax.plot(xs[low], values[low], "x", color="black",
                                label="low tracking confidence")
             drawn.append(marks)
-    units = {"frequency": "[per rev]", "decay_rate": "[per rev]", "damping_ratio": "[-]"}
+    units = {"frequency": "[per rev]", "real": "[per rev]", "damping_ratio": "[-]"}
     ax.set_xlabel(_axis_label(sub, x))
-    symbols = {"frequency": "ω", "decay_rate": "−σ", "damping_ratio": "ζ"}
-    ax.set_ylabel(f"{quantity.replace('_', ' ')} {symbols[quantity]} {units[quantity]}")
+    words = {"frequency": "frequency ω", "real": "real part σ",
+             "damping_ratio": "damping ratio ζ"}
+    ax.set_ylabel(f"{words[quantity]} {units[quantity]}")
     if quantity == "frequency" and max_frequency is not None and modes is None:
         ax.set_ylim(0.0, max_frequency)
     from ..interfaces.plots import outside_legend

@@ -44,8 +44,15 @@ import numpy as np
 from ..analyses.analysis import build_equations, equivalent_rigid_frequencies, resolve_case
 from ..validation import (VALIDITY_LIMITS, capped_workers, check_thetas, decimal_range,
                          outside_validity)
+from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
 from ..model.summary import section_summary
+
+OUTPUT_NAMES = 2
+"""Version of the output names of the sweep Datasets (attribute ``output_names``): 2 since
+the one vocabulary of README "Outputs" (``real``, ``name``, ``fractions``, the reference
+scales); a finished file without it (``decay_rate``, ``mode_name``, ``fraction``) is not
+resumed."""
 
 LABELS = DIRECTIONS + ("inflow",)
 """Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
@@ -61,7 +68,7 @@ from ..analyses.stability import (
     critical_pitch,
     linear_analysis,
 )
-from .store import SweepStore, flat_items
+from .store import StoreError, SweepStore, flat_items
 from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
 __all__ = [
@@ -635,7 +642,8 @@ def eigen_point(case: Case, thetas) -> dict:
     Returns
     -------
     dict
-        Plain arrays: ``frequency``, ``decay_rate``, ``damping_ratio``, ``label`` (index
+        Plain arrays (the chunk files' names, not the Dataset's): ``frequency``,
+        ``decay_rate`` (−Re s), ``damping_ratio``, ``label`` (index
         into ``("lag", "flap", "torsion")``, −1 for none), ``mixed``, ``confidence`` of
         shape (T, branches); ``fractions`` (T, branches, 3); ``tip_flap``, ``tip_lag``,
         ``tip_twist``, ``inflow``, ``residual``, ``iterations``, ``converged`` of shape
@@ -1100,9 +1108,15 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
         if status == "complete":
             import xarray as xr
 
+            finished = xr.load_dataset(store.out, engine=_engine())
+            if finished.attrs.get("output_names") != OUTPUT_NAMES:
+                raise StoreError(
+                    f"cannot resume: {store.out} was written by an earlier hingeless with"
+                    " other output names (decay_rate, mode_name, fraction); run the sweep"
+                    " again with another --out (or remove the file)")
             if progress is not None:
                 progress(total, total)
-            return xr.load_dataset(store.out, engine=_engine())
+            return finished
         damaged = []
         for index in sorted(store.completed()):
             records = store.read_chunk(index)
@@ -1305,11 +1319,14 @@ def _attrs(spec: SweepSpec, kind: str) -> dict:
         "grid": json.dumps([[a.name, list(a.values)] for a in spec.axes]),
         "spec_hash": spec.digest(),
         "spec": json.dumps(spec.to_dict(), sort_keys=True),
+        "output_names": OUTPUT_NAMES,
         "conventions_note": ("nondimensional: lengths / R, time / (1/Omega) (frequencies and"
-                             " decay rates per rev), angles in rad; see docs/sweeps.md"
+                             " real parts per rev), angles in rad; see docs/sweeps.md"
                              + ("; with the rotor_speed axis, per rev of the case's nominal"
                                 " speed Omega_0" if SPEED_AXIS in swept else "")),
     }
+    if spec.case.rotor is not None:  # an SI case: its reference scales, for Hz and SI units
+        attrs.update(reference_attrs(spec.case.rotor))
     sections = _section_attrs(spec)
     if sections is not None:  # the section table's description (docs/sweeps.md)
         attrs["sections"] = json.dumps(sections, sort_keys=True)
@@ -1384,7 +1401,7 @@ def _assemble_critical(spec, records):
         "excluded": (dims, _field_or(records, "excluded", 0, np.int64, shape), {
             "units": "1", "long_name": "unstable roots left out by the band and min_growth"
             " filters"}),
-        "mode_name": (dims, _field_or(records, "name", "", str, shape), {
+        "name": (dims, _field_or(records, "name", "", str, shape), {
             "long_name": "in-vacuo mode the unstable root continues from (e.g. torsion 1;"
             " empty when none)"}),
         "rotating_lag_frequency": (dims, field("lag_frequency"), {
@@ -1624,18 +1641,18 @@ def _assemble_eigen(spec, records):
     data = {
         "frequency": (mode_dims, frequency, {
             "units": "per rev", "long_name": "damped frequency Im s (>= 0)"}),
-        "decay_rate": (mode_dims, decay, {
-            "units": "per rev", "long_name": "decay rate -Re s (negative when unstable)"}),
+        "real": (mode_dims, -decay, {
+            "units": "per rev", "long_name": "real part Re s (positive when unstable)"}),
         "damping_ratio": (mode_dims, damping, {
             "units": "1", "long_name": "damping ratio -Re s / |s|"}),
         "label": (mode_dims, _labels(label), {
             "long_name": "direction of the in-vacuo mode the branch continues from (see"
-            " mode_name)"}),
+            " name)"}),
         "dominant": (mode_dims, _labels(dominant), {
             "long_name": "direction holding the largest share of the root's kinetic energy"}),
         "mixed": (mode_dims, mixed, {
             "long_name": f"no direction holds {MIXED_THRESHOLD:.0%} of the kinetic energy"}),
-        "fraction": (mode_dims + ("direction",), fractions, {
+        "fractions": (mode_dims + ("direction",), fractions, {
             "units": "1", "long_name": "kinetic-energy fraction in each direction"}),
         "confidence": (mode_dims, confidence, {
             "units": "1", "long_name": "tracking confidence of the step that reached this"
@@ -1674,7 +1691,7 @@ def _assemble_eigen(spec, records):
         "units": "rad", "long_name": "collective pitch at the root (nose up)"})
     coords["mode"] = (("mode",), np.arange(branches), {
         "long_name": "tracked branch"})
-    coords["mode_name"] = (("mode",), np.array(names, dtype=str), {
+    coords["name"] = (("mode",), np.array(names, dtype=str), {
         "long_name": "branch name: the in-vacuo mode it continues from (its direction and"
         " number in ascending in-vacuo frequency)"})
     coords["vacuum_frequency"] = (("mode",), np.asarray(vacuum_frequency, dtype=float), {
