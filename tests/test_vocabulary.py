@@ -161,6 +161,8 @@ def test_sweep_of_an_si_case_keeps_the_reference_and_converts_to_hz(tmp_path):
     assert a["reference_mass"] == pytest.approx(mass, rel=1e-15)
     assert a["reference_stiffness"] == pytest.approx(mass * 40.0**2 * 5.0**4, rel=1e-14)
     diagram = h.campbell(SI_CASE, [1.0], theta=0.1, modes=2)
+    same = {k: v for k, v in diagram.to_dataset().attrs.items() if k.startswith("reference_")}
+    assert same == {k: v for k, v in a.items() if k.startswith("reference_")}
     point = ds.sel(kappa=0.001).isel(theta=0)
     hz = point["frequency"].values * a["reference_rotor_speed"] / (2.0 * math.pi)
     for j, name in enumerate(diagram.names):
