@@ -90,6 +90,11 @@ NOT_RUN = {
     ("docs/response.md", "hingeless report --quick"):
         "~10 s; tests/test_report.py runs the same command (report --quick --output DIR)",
     ("README.md", "# tapered.toml"): "a fragment naming a tapered.csv that is not shown",
+    ("README.md", "hingeless: warning: lambda_flap"): "the warnings of a case file that is not "
+    "shown (the SI example with EI and GJ in N·mm²); test_plausibility_warnings_as_shown "
+    "recomputes these lines",
+    ("docs/campbell.md", "speed,rpm,name,label"): "a CSV header; test_campbell_csv_header_"
+    "as_shown compares it with what Campbell.to_csv writes",
 }
 
 # The JSON forms the documents show (docs_harness's shorthand) and the runs whose --json output
@@ -136,7 +141,7 @@ JSON_FORMS = {
         runs=[["simulate", *FEW, "--theta", "0.1", "--duration", "0.1", "--json"],
               ["simulate", *FEW, "--theta", "0.1", "--duration", "0.1", "--set",
                "inflow_dynamics=dynamic", "--json"]],
-        also=MODEL_ALSO, extra={"inflow", "equilibrium_inflow", "inflow_dynamics"}),
+        also=MODEL_ALSO, extra={"induced_inflow", "inflow_dynamics"}),
     "campbell.md block": dict(
         doc="docs/campbell.md", start='{"speed": [...]', end=None,
         runs=[["campbell", "--speed", "0:1.2:4", "--json"]]),
@@ -469,7 +474,7 @@ def _crossing_fine_grid() -> str:
 
     fine = hingeless.campbell("seed-eq15", speeds=list(np.linspace(0.6, 1.2, 13)))
     speed = next(c["speed"] for c in fine.crossings()
-                 if c["branch"] == "flap 2" and c["per_rev"] == 4)
+                 if c["name"] == "flap 2" and c["per_rev"] == 4)
     return f"on 13 speeds from 0.6 to 1.2 (h = 0.05) at {speed:.4f}."
 
 
@@ -672,3 +677,47 @@ def test_json_form(name):
         problems += form_problems(form, data, "", seen, also=entry.get("also", frozenset()))
     problems += unseen_keys(form, seen)
     assert not problems, f"{entry['doc']} ({name}):\n" + "\n".join(dict.fromkeys(problems))
+
+
+def _block_starting(doc: str, prefix: str) -> Block:
+    found = [b for b in blocks(doc) if b.first.startswith(prefix)]
+    assert len(found) == 1, f"{doc}: {len(found)} blocks start with {prefix!r}"
+    return found[0]
+
+
+def test_plausibility_warnings_as_shown(tmp_path):
+    """README's warning lines are those of examples/seed-eq15-si.toml with every stiffness
+    of its table × 1e6 (N·mm² given as N·m²)."""
+    import re
+
+    from hingeless.model.parameters import load_case
+    from hingeless.validation import plausibility_warnings
+
+    block = _block_starting("README.md", "hingeless: warning: lambda_flap")
+    source = ROOT / "examples" / "seed-eq15-si.toml"
+    text = source.read_text(encoding="utf-8")
+    for column in ("flap_stiffness", "lag_stiffness", "torsion_stiffness"):
+        text, count = re.subn(rf"^({column}\s*=\s*)\[([^\]]*)\]",
+                              lambda m: m.group(1) + "[" + ", ".join(
+                                  repr(float(v) * 1e6) for v in m.group(2).split(",")
+                                  if v.strip()) + "]",
+                              text, flags=re.M)
+        assert count == 1, column
+    case_file = tmp_path / "mm.toml"
+    case_file.write_text(text, encoding="utf-8")
+    printed = [f"hingeless: warning: {w}" for w in plausibility_warnings(load_case(case_file))]
+    shown = [line for line in block.lines if line.strip()]
+    assert len(printed) == len(shown)
+    for got, want in zip(printed, shown):
+        assert line_matches(want, got), (want, got)
+
+
+def test_campbell_csv_header_as_shown(tmp_path):
+    """docs/campbell.md's CSV header is the header Campbell.to_csv writes for an SI case."""
+    import hingeless
+
+    block = _block_starting("docs/campbell.md", "speed,rpm,name,label")
+    c = hingeless.campbell(str(ROOT / "examples" / "seed-eq15-si.toml"), speeds=[0.5, 1.0])
+    c.to_csv(tmp_path / "c.csv")
+    header = (tmp_path / "c.csv").read_text(encoding="utf-8").splitlines()[0]
+    assert header == block.first
