@@ -29,6 +29,8 @@ from hingeless.errors import ParameterError  # noqa: E402
 from hingeless.model.parameters import load_case  # noqa: E402
 from hingeless.interfaces.plots import plot_campbell, plot_campbell_damping  # noqa: E402
 
+from roots import assert_roots_close  # noqa: E402
+
 BETA = (1.875104068711961, 4.694091132974175, 7.854757438237613)
 runner = CliRunner()
 
@@ -93,10 +95,9 @@ def test_nominal_speed_reproduces_frequencies(theta):
         roots = hingeless.frequencies(case, vacuum=True)
     else:
         roots = hingeless.frequencies(case, theta)
-    expected = sorted((r.imag, r.real) for r in roots)
-    got = sorted((r["frequency"], r["real"]) for r in result.roots(1))
-    assert len(got) == len(expected)
-    assert np.max(np.abs(np.array(got) - np.array(expected))) < 1e-12
+    expected = [complex(r.real, r.imag) for r in roots]
+    got = [complex(r["real"], r["frequency"]) for r in result.roots(1)]
+    assert_roots_close(got, expected, rtol=0, atol=1e-12)  # paired by nearest
 
 
 @pytest.mark.parametrize("speed, omega_bar", [(0.5, 5.58500), (1.0, 9.25684)])

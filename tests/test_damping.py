@@ -18,6 +18,8 @@ from hingeless.errors import ParameterError
 from hingeless.analyses.lockstep import stack_equations
 from hingeless.model.parameters import Blade, Options, apply_settings, builtin_case, load_case
 
+from roots import match
+
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "seed-eq15-si.toml"
 RATIOS = dict(damping_lag=0.01, damping_flap=0.02, damping_torsion=0.03)
 RIGID = dict(flap_frequency=1.15, lag_frequency=0.7)
@@ -42,7 +44,7 @@ def test_in_vacuo_roots_have_the_ratio_of_their_direction(model):
     assert values.size == eqs.size  # every mode underdamped: one root per pair
     modulus = np.abs(values)
     ratio = -values.real / modulus
-    order = np.argsort(modulus)
+    order = match(modulus, eqs.modal_frequencies)  # each root paired with its mode
     expected = np.array([RATIOS[f"damping_{d}"] for d in eqs.modal_directions])
     np.testing.assert_allclose(modulus[order], eqs.modal_frequencies, rtol=1e-10)
     np.testing.assert_allclose(ratio[order], expected, atol=1e-10)

@@ -17,6 +17,8 @@ from hingeless.analyses.analysis import build_equations, equilibria
 from hingeless.analyses.response import (_InflowMotion, disturbance_state,
                                          fit_damped_sinusoids, simulate_equations)
 
+from roots import assert_roots_close, matched
+
 
 def _seed(**options):
     case = builtin_case("seed-eq15")
@@ -109,7 +111,7 @@ def _structural_values(equations, theta):
     values = result.eigenvalues
     if equations.options.inflow_dynamics == "dynamic":
         values = values[:-1]
-    return np.sort_complex(values)
+    return values
 
 
 @pytest.mark.parametrize("scale, limit", [(1e-7, "quasi-static"), (1e7, "frozen")])
@@ -124,8 +126,8 @@ def test_dynamic_tends_to_its_limits(monkeypatch, scale, limit):
                         stability_module.INFLOW_APPARENT_MASS * scale)
     _, dynamic = _seed(inflow_dynamics="dynamic")
     values = _structural_values(dynamic, theta)
-    assert np.max(np.abs(expected - distinct)) > 1e-3  # the limits differ
-    np.testing.assert_allclose(values, expected, atol=1e-5)
+    assert np.max(np.abs(matched(distinct, expected) - expected)) > 1e-3  # the limits differ
+    assert_roots_close(values, expected, rtol=0, atol=1e-5)
 
 
 def test_dynamic_adds_one_state_and_an_inflow_root():

@@ -46,6 +46,7 @@ from hingeless.analyses import analysis
 from hingeless.model.parameters import Blade, Case, Options
 
 from reference_air import AirReference, bending_shape, cantilever_beta, torsion_shape
+from roots import assert_roots_close
 
 
 def _package_options(modes, aero, coupling_model, **more):
@@ -272,12 +273,12 @@ def _closed_form_matrices(blade, aero):
 
 
 def _state_roots(M, C, K):
-    """Roots with Im s > 0 of det(s²M + sC + K) = 0, sorted."""
+    """Roots with Im s > 0 of det(s²M + sC + K) = 0 (in the eigen-solver's order)."""
     n = M.shape[0]
     A = np.block([[np.zeros((n, n)), np.eye(n)],
                   [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
     s = np.linalg.eigvals(A)
-    return np.sort_complex(s[s.imag > 0])
+    return s[s.imag > 0]
 
 
 @pytest.mark.parametrize("aero", AEROS)
@@ -300,9 +301,9 @@ def test_aerodynamic_matrices_and_roots_at_zero_pitch(aero):
     assert np.max(np.abs(C - Cr)) < 1e-10 * np.max(np.abs(Cr))
     assert _rel(K, Kr) < 1e-10
     roots = analysis.stability(Case(blade=blade, options=eqs.options), 0.0).eigenvalues
-    roots = np.sort_complex(roots[roots.imag > 0])
     expected = _state_roots(Mr, Cr, Kr)
-    assert np.allclose(roots, expected, rtol=1e-10, atol=0)
+    # paired by nearest: two of the roots are undamped, their real parts ±1e-16 by rounding
+    assert_roots_close(roots[roots.imag > 0], expected, rtol=1e-10, atol=0)
 
 
 def test_greenberg_torsion_inertia_and_pitch_damping():

@@ -17,6 +17,7 @@ from hingeless.errors import ParameterError
 from hingeless.interfaces.cli import app
 from hingeless.studies.sweeps import sweep
 from reference import WRIGHT_FLAP
+from roots import match
 
 runner = CliRunner()
 
@@ -37,12 +38,15 @@ def test_speed_points_equal_the_campbell_diagram():
         point = ds.sel(rotor_speed=s, theta=0.1)
         np.testing.assert_allclose(_sorted(point.frequency), np.sort(diagram.frequency[step]),
                                    rtol=1e-9, atol=1e-11)
-        order = np.argsort(point.frequency.values)
-        theirs = np.argsort(diagram.frequency[step])
-        np.testing.assert_allclose(-point.decay_rate.values[order], diagram.real[step][theirs],
-                                   rtol=1e-7, atol=1e-11)
-        np.testing.assert_allclose(point.damping_ratio.values[order],
-                                   diagram.damping_ratio[step][theirs], rtol=1e-7, atol=1e-11)
+        # each root paired with the diagram's nearest (not by a sort on the frequency,
+        # whose ties and near-ties rounding would order)
+        ours = -point.decay_rate.values + 1j * point.frequency.values
+        theirs = diagram.real[step] + 1j * diagram.frequency[step]
+        a, b = ~np.isnan(ours), ~np.isnan(theirs)  # the store's padding, if any
+        index = match(ours[a], theirs[b])
+        np.testing.assert_allclose(ours[a].real[index], theirs[b].real, rtol=1e-7, atol=1e-11)
+        np.testing.assert_allclose(point.damping_ratio.values[a][index],
+                                   diagram.damping_ratio[step][b], rtol=1e-7, atol=1e-11)
     assert "nominal" in ds.attrs["conventions_note"]
     assert ds.rotor_speed.attrs["units"] == "1"
 

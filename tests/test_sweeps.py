@@ -27,6 +27,8 @@ from hingeless.model.parameters import Case
 from hingeless.analyses.stability import analyze, critical_pitch, label_roots
 from hingeless.analyses.stability import sweep as theta_sweep
 
+from roots import assert_roots_close
+
 matplotlib.use("Agg")
 
 runner = CliRunner()
@@ -159,7 +161,7 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
             assert point.iterations.values[t] == eq.iterations
             got = -point.decay_rate.values[t] + 1j * point.frequency.values[t]
             expected = st.eigenvalues.real + 1j * np.maximum(st.eigenvalues.imag, 0.0)
-            assert np.array_equal(np.sort_complex(got), np.sort_complex(expected))
+            assert_roots_close(got, expected, rtol=0, atol=0)  # bit for bit, in any order
             again = analyze(eqs, eq)  # the same linearization and eigen-analysis
             assert np.array_equal(again.eigenvalues, st.eigenvalues)
             # Labels and fractions are those of the Stability records; the names those of
