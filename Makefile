@@ -1,23 +1,32 @@
 # Set-up and everyday commands for hingeless. Everything runs in .venv, which `venv`
-# creates and installs into; the stamp .venv/.installed is redone when pyproject.toml
-# changes, so a new dependency is installed by the next `make` of any target.
+# creates and installs into at the exact versions of requirements/lock.txt (pip itself
+# included); the stamp .venv/.installed is redone when pyproject.toml or the lock changes,
+# so a new dependency or a new pin is installed by the next `make` of any target.
+# `make lock` refreshes the lock: the newest releases pyproject.toml allows, in a fresh
+# venv, written to the lock only if the whole suite passes there.
 
 PYTHON ?= python3
 VENV := .venv
 STAMP := $(VENV)/.installed
+LOCK := requirements/lock.txt
+LOCK_VENV := .venv-lock
+# The suite in parallel (pytest-xdist): one worker per core; the files that must stay in one
+# worker are marked xdist_group. `make test PYTEST_WORKERS=0` runs it in one process.
+PYTEST_WORKERS ?= auto
+PYTEST_ARGS = -q -n $(PYTEST_WORKERS) --dist loadgroup
 CASE := seed-eq15
 THETA := 0.195
 
-.PHONY: venv demo test bench
+.PHONY: venv demo test bench lock
 
 venv: $(STAMP)
 
 $(VENV)/bin/python:
 	$(PYTHON) -m venv $(VENV)
 
-$(STAMP): pyproject.toml | $(VENV)/bin/python
-	$(VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(VENV)/bin/python -m pip install -e ".[test]"
+$(STAMP): pyproject.toml $(LOCK) | $(VENV)/bin/python
+	$(VENV)/bin/python -m pip install --quiet -c $(LOCK) pip
+	$(VENV)/bin/python -m pip install -c $(LOCK) -e ".[test]"
 	touch $(STAMP)
 
 demo: venv
@@ -27,7 +36,20 @@ demo: venv
 	$(VENV)/bin/hingeless flutter --case $(CASE) --set aero=quasi-steady
 
 test: venv
-	$(VENV)/bin/python -m pytest -q
+	$(VENV)/bin/python -m pytest $(PYTEST_ARGS)
+
+lock:
+	rm -rf $(LOCK_VENV)
+	$(PYTHON) -m venv $(LOCK_VENV)
+	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade -e ".[test]"
+	$(LOCK_VENV)/bin/python -m pytest $(PYTEST_ARGS)
+	{ echo "# Exact versions the test suite passed with (make lock, $$(date -u +%F), Python $$($(LOCK_VENV)/bin/python -c 'import platform; print(platform.python_version())')):"; \
+	  echo "# make venv installs these (pip -c). Refresh with make lock; do not edit by hand."; \
+	  $(LOCK_VENV)/bin/python -m pip freeze --all --exclude-editable; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+	rm -rf $(LOCK_VENV)
+	$(MAKE) venv
 
 bench: venv
 	$(VENV)/bin/python benchmarks/run.py

@@ -13,6 +13,10 @@ from hingeless.interfaces.cli import app
 
 distributed = pytest.importorskip("distributed")
 
+# One worker runs the file in its order (make test: pytest-xdist, --dist loadgroup): the
+# local processes fork before the in-process cluster's threads start.
+pytestmark = pytest.mark.xdist_group("cluster")
+
 EIGEN = dict(case="seed-eq15", grid={"lambda_lag": [0.05, 0.1, 0.15], "kappa": [0.001, 0.002]},
              theta=np.linspace(0.0, 0.3, 4), modes=2, chunk_points=3)  # in lockstep
 CRITICAL = dict(case="seed-eq15", grid={"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]},

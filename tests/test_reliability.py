@@ -201,17 +201,18 @@ def http_server():
     server.server_close()
 
 
-def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_path):
+@pytest.mark.parametrize("scheme", ["tcp://", ""])
+def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_path, scheme):
     import time
 
     pytest.importorskip("distributed")
-    for address in (f"tcp://{http_server}", http_server):
-        started = time.monotonic()
-        result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
-                     "--scheduler", address, "--connect-timeout", "1",
-                     "--out", str(tmp_path / "x.nc"))
-        assert time.monotonic() - started < 15
-        assert_error(result, "dask scheduler", address)
+    address = f"{scheme}{http_server}"
+    started = time.monotonic()
+    result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
+                 "--scheduler", address, "--connect-timeout", "1",
+                 "--out", str(tmp_path / "x.nc"))
+    assert time.monotonic() - started < 15
+    assert_error(result, "dask scheduler", address)
     assert not (tmp_path / "x.nc.parts").exists()
 
 
