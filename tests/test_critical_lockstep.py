@@ -23,6 +23,7 @@ from hingeless.analyses.stability import (
     root_order,
 )
 from hingeless.analyses import lockstep
+from hingeless.model.equations import DIRECTIONS
 from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
@@ -203,6 +204,58 @@ def test_root_order_of_a_stack_is_that_of_each_row():
         assert np.array_equal(k, k1) and np.array_equal(o, o1)
         kept = row[k1]
         assert np.array_equal(o1, np.lexsort((kept.imag, -kept.real)))
+
+
+def _double_root_eig(flap_last_bits, lag_last_bits, real_signs):
+    """What eig may give for a blade whose uncoupled lag (coordinate 0) and flap
+    (coordinate 1) frequencies are both 1.15/rev: the double root's two members with last
+    bits and ±1e-17 real parts that rounding decides, in either column order."""
+    values, vectors = [], []
+    for k, (imag, sign) in enumerate(zip((lag_last_bits, flap_last_bits), real_signs)):
+        for conj in (1, -1):
+            values.append(sign * 1e-17 + conj * 1j * imag)
+            shape = np.zeros(4, dtype=complex)
+            shape[k], shape[2 + k] = 1.0, conj * 1j * imag
+            vectors.append(shape / np.linalg.norm(shape))
+    return np.array(values), np.array(vectors).T
+
+
+@pytest.mark.parametrize("lag, flap, signs, swap", [
+    (1.1499999999999995, 1.1499999999999997, (1, -1), False),
+    (1.1499999999999997, 1.1499999999999995, (-1, 1), False),
+    (1.1499999999999997, 1.1499999999999995, (1, 1), True),
+    (1.15, 1.15, (0, 0), True),
+])
+def test_a_double_root_is_ordered_by_direction_not_by_rounding(lag, flap, signs, swap):
+    # Before: lag or flap first as the last bits fell (the rigid blade in vacuo with equal
+    # flap and lag frequencies did so on one BLAS and the other way round on another).
+    values, vectors = _double_root_eig(flap, lag, signs)
+    if swap:
+        values, vectors = values[[2, 3, 0, 1]], vectors[:, [2, 3, 0, 1]]
+    directions = np.array(["lag", "flap"])
+    got, _, fractions = stability.eigen_parts(values, vectors, 2, np.ones(2), directions)
+    assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["lag", "flap"]
+    np.testing.assert_allclose(got, [1.15j, 1.15j], atol=1e-15)
+    # No tie, no change: the order of distinct roots is root_order's.
+    apart = values.copy()
+    apart[[0, 1] if not swap else [2, 3]] *= 1.01  # lag 1 % higher
+    got, _, fractions = stability.eigen_parts(apart, vectors, 2, np.ones(2), directions)
+    assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["flap", "lag"]
+
+
+def test_the_stacked_eigen_analysis_orders_a_double_root_as_one_point():
+    # The rigid blade's uncoupled lag and flap at 1.15/rev, and a point where lag is lower.
+    stiffness = np.array([np.diag([1.3225, 1.3225]), np.diag([1.0, 1.3225])])
+    mass, damping = np.broadcast_to(np.eye(2), (2, 2, 2)), np.zeros((2, 2, 2))
+    directions = np.array(["lag", "flap"])
+    stacked = lockstep.stacked_eigen_analysis(mass, damping, stiffness, np.ones((2, 2)),
+                                              directions)
+    for p, (values, modes, fractions) in enumerate(stacked):
+        alone = stability.eigen_analysis(mass[p], damping[p], stiffness[p], np.ones(2),
+                                         directions)
+        assert np.array_equal(values, alone[0]) and np.array_equal(fractions, alone[2])
+        assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["lag", "flap"]
+    np.testing.assert_allclose(stacked[0][0].imag, [1.15, 1.15], rtol=1e-15)
 
 
 def test_predict_jacobian_is_exact_on_polynomials_of_its_order():

@@ -75,8 +75,8 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .stability import (LightAnalysis, eigen_parts, inflow_perturbation, kept_roots,
-                        root_order, state_matrix)
+from .stability import (LightAnalysis, eigen_parts, equal_root_order, inflow_perturbation,
+                        kept_roots, root_order, state_matrix)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps",
@@ -273,6 +273,11 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         total = fractions.sum(axis=2, keepdims=True)
         fractions = fractions / total
         x = x / np.sqrt(total[:, None, :, 0])
+        ordered = np.take_along_axis(v, order, axis=1)
+        equal = (np.abs(np.diff(ordered, axis=1))
+                 <= 1e-11 * np.maximum(np.abs(ordered[:, 1:]), 1.0)).any(axis=1)
+        for p in np.flatnonzero(equal):  # rare: a double root (eigen_parts' rule)
+            order[p] = order[p][equal_root_order(ordered[p], fractions[p, order[p]])]
         return [(v[p, order[p]], x[p][:, order[p]], fractions[p, order[p]]) for p in range(P)]
     # One by one: with the dynamic inflow state (each point's inflow root placed by its
     # eigenvectors), or where a pair turned real somewhere (the points keep other counts).

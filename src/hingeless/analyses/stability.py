@@ -42,6 +42,7 @@ __all__ = [
     "critical_result",
     "light_step",
     "root_order",
+    "equal_root_order",
     "LightAnalysis",
     "answer_step",
     "label_roots_steps",
@@ -371,7 +372,52 @@ def eigen_parts(values, vectors, n, structural_mass, directions, inflow_state=Fa
         total = np.where(total > 0.0, total, 1.0)  # a pure inflow root (in vacuo)
     fractions = fractions / total
     vectors = vectors / np.sqrt(total[:, 0])
+    order = order[equal_root_order(values[order], fractions[order], inflow_state)]
     return values[order], vectors[:, order], fractions[order]
+
+
+def equal_root_order(values, fractions, inflow_last=False):
+    """Order among equal roots, which :func:`root_order` leaves to rounding.
+
+    Roots that :func:`root_order` puts next to each other and that are equal within
+    rounding, |s_a − s_b| ≤ 1e-11 max(|s|, 1) (a double root: the rigid blade in vacuo with
+    equal flap and lag frequencies), come out of ``eig`` in either order and with real and
+    imaginary parts that differ in the last bits either way, so their order would follow the
+    machine's BLAS. They are put in the order of their dominant direction
+    (:data:`~hingeless.model.equations.DIRECTIONS`: lag, flap, torsion), and otherwise
+    keep their order.
+
+    Parameters
+    ----------
+    values : ndarray of complex, shape (k,)
+        Roots in :func:`root_order`'s order.
+    fractions : ndarray, shape (k, 3)
+        Their energy fractions, in that order.
+    inflow_last : bool
+        The last root is the inflow root and stays last.
+
+    Returns
+    -------
+    ndarray of int, shape (k,)
+        Permutation of ``values`` (the identity when no two roots are equal).
+    """
+    count = len(values) - (1 if inflow_last else 0)
+    index = np.arange(len(values))
+    if count < 2:
+        return index
+    head = values[:count]
+    equal = np.abs(np.diff(head)) <= 1e-11 * np.maximum(np.abs(head[1:]), 1.0)
+    if not equal.any():
+        return index
+    dominant = np.argmax(fractions[:count], axis=1)
+    start = 0
+    for j in range(1, count + 1):  # runs of equal neighbours
+        if j == count or not equal[j - 1]:
+            if j - start > 1:
+                run = index[start:j]
+                index[start:j] = run[np.argsort(dominant[run], kind="stable")]
+            start = j
+    return index
 
 
 def kept_roots(values):
