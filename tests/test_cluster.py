@@ -43,8 +43,11 @@ def test_local_processes_match_serial(serial):
 
 @pytest.fixture(scope="module")
 def cluster():
+    # No fixed port: the scheduler's HTTP server would try 8787, which a parallel run
+    # or another cluster on the machine may hold.
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=None,
+                                  scheduler_kwargs={"dashboard_address": ":0"}) as cluster:
         with distributed.Client(cluster) as client:
             yield cluster, client
 

@@ -221,7 +221,8 @@ def test_scheduler_check_accepts_only_a_scheduler():
     from hingeless.studies.scheduler import scheduler_problem
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=None,  # and no fixed port (8787):
+                                  scheduler_kwargs={"dashboard_address": ":0"}) as cluster:
         assert scheduler_problem(cluster.scheduler_address, 5) is None
         worker = next(iter(cluster.workers.values())).address
         assert "not a dask scheduler" in scheduler_problem(worker, 5)
