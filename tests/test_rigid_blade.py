@@ -123,3 +123,25 @@ def test_rigid_defaults_to_the_elastic_blade_frequencies():
 def test_flap_frequency_below_one_is_rejected():
     with pytest.raises(h.ParameterError, match="flap_frequency"):
         rigid(flap_frequency=0.9)
+
+
+@pytest.mark.parametrize("lag_bits, flap_bits", [(1.1499999999999995, 1.1499999999999997),
+                                                 (1.1499999999999997, 1.1499999999999995),
+                                                 (1.15, 1.15)])
+def test_a_double_root_lists_lag_before_flap_whatever_its_last_bits(lag_bits, flap_bits):
+    # Equal flap and lag frequencies, in vacuo: a double root at 1.15/rev whose two members
+    # eig returns with last bits (and order) that the machine's BLAS decides. Both the
+    # root order and the frequency order (the frequencies command) put lag first.
+    import dataclasses
+
+    st = rigid(lag_frequency=1.15, vacuum=True)
+    assert sorted(r.label for r in st.roots) == ["flap", "lag"]
+    assert [r.label for r in st.roots] == ["lag", "flap"]
+    assert [r.imag for r in st.roots] == pytest.approx([1.15, 1.15], rel=1e-15)
+    bits = {"lag": lag_bits, "flap": flap_bits}
+    for roots in (st.roots, st.roots[::-1]):
+        other = dataclasses.replace(st, roots=tuple(dataclasses.replace(r, imag=bits[r.label])
+                                                    for r in roots))
+        assert [r.label for r in other.by_frequency()] == ["lag", "flap"]
+    assert [r.label for r in h.frequencies(h.load_case("seed-eq15").replace(
+        model="rigid", flap_frequency=1.15, lag_frequency=1.15), vacuum=True)] == ["lag", "flap"]

@@ -175,8 +175,12 @@ class Stability:
         return self.least_stable.real <= UNSTABLE_TOLERANCE
 
     def by_frequency(self) -> list:
-        """Roots in ascending frequency."""
-        return sorted(self.roots, key=lambda r: (r.imag, r.real))
+        """Roots in ascending frequency (then real part); the members of a double root,
+        equal within rounding, by direction as in :func:`equal_root_order`."""
+        roots = sorted(self.roots, key=lambda r: (r.imag, r.real))
+        values = np.array([complex(r.real, r.imag) for r in roots])
+        fractions = np.array([[r.fractions[d] for d in DIRECTIONS] for r in roots])
+        return [roots[j] for j in equal_root_order(values, fractions)]
 
     def state_matrix(self) -> np.ndarray:
         """First-order state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] of x = (q, q̇) (with the
