@@ -13,6 +13,10 @@ from hingeless.interfaces.cli import app
 
 distributed = pytest.importorskip("distributed")
 
+# One worker runs the file in its order (make test: pytest-xdist, --dist loadgroup): the
+# local processes fork before the in-process cluster's threads start.
+pytestmark = pytest.mark.xdist_group("cluster")
+
 EIGEN = dict(case="seed-eq15", grid={"lambda_lag": [0.05, 0.1, 0.15], "kappa": [0.001, 0.002]},
              theta=np.linspace(0.0, 0.3, 4), modes=2, chunk_points=3)  # in lockstep
 CRITICAL = dict(case="seed-eq15", grid={"lambda_lag": [0.1, 0.15], "precone": [0.05, 0.1]},
@@ -39,8 +43,11 @@ def test_local_processes_match_serial(serial):
 
 @pytest.fixture(scope="module")
 def cluster():
+    # No fixed port: the scheduler's HTTP server would try 8787, which a parallel run
+    # or another cluster on the machine may hold.
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=None,
+                                  scheduler_kwargs={"dashboard_address": ":0"}) as cluster:
         with distributed.Client(cluster) as client:
             yield cluster, client
 

@@ -201,17 +201,18 @@ def http_server():
     server.server_close()
 
 
-def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_path):
+@pytest.mark.parametrize("scheme", ["tcp://", ""])
+def test_scheduler_that_is_a_web_server_fails_fast_in_one_line(http_server, tmp_path, scheme):
     import time
 
     pytest.importorskip("distributed")
-    for address in (f"tcp://{http_server}", http_server):
-        started = time.monotonic()
-        result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
-                     "--scheduler", address, "--connect-timeout", "1",
-                     "--out", str(tmp_path / "x.nc"))
-        assert time.monotonic() - started < 15
-        assert_error(result, "dask scheduler", address)
+    address = f"{scheme}{http_server}"
+    started = time.monotonic()
+    result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002",
+                 "--scheduler", address, "--connect-timeout", "1",
+                 "--out", str(tmp_path / "x.nc"))
+    assert time.monotonic() - started < 15
+    assert_error(result, "dask scheduler", address)
     assert not (tmp_path / "x.nc.parts").exists()
 
 
@@ -220,7 +221,8 @@ def test_scheduler_check_accepts_only_a_scheduler():
     from hingeless.studies.scheduler import scheduler_problem
 
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=None,  # and no fixed port (8787):
+                                  scheduler_kwargs={"dashboard_address": ":0"}) as cluster:
         assert scheduler_problem(cluster.scheduler_address, 5) is None
         worker = next(iter(cluster.workers.values())).address
         assert "not a dask scheduler" in scheduler_problem(worker, 5)
