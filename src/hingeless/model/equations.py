@@ -91,6 +91,13 @@ def _batched_product(array, matrices):
     return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
 
 
+def _transposed(matrix):
+    """A running-integral matrix's transpose, contiguous if dense."""
+    if isinstance(matrix, np.ndarray):
+        return np.ascontiguousarray(matrix.T)
+    return matrix.T
+
+
 def _columns(array, count):
     """Split an array's columns into ``count`` equal views."""
     width = array.shape[1] // count
@@ -182,8 +189,10 @@ class BladeEquations:
         self._projection = np.vstack([(basis.shape * wt).T, (basis.slope * wt).T,
                                       (basis.curvature * wt).T])
         self._twist_projection = np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T])
-        self._from_root = np.ascontiguousarray(basis.from_root.T)
-        self._to_tip = np.ascontiguousarray(basis.to_tip.T)
+        # f @ _from_root is ∫ from the root at the nodes (dense, or panel by panel for a
+        # large table: hingeless.model.modes.PanelIntegral).
+        self._from_root = _transposed(basis.from_root)
+        self._to_tip = _transposed(basis.to_tip)
         self._span_integral = np.ascontiguousarray(wt[:, None])
 
         self.cos_precone = float(np.cos(blade.precone))

@@ -32,6 +32,9 @@ __all__ = [
     "torsion_shapes",
     "quadrature",
     "composite_quadrature",
+    "composite_nodes",
+    "PanelIntegral",
+    "DENSE_NODES",
     "panel_nodes",
     "ModeBasis",
     "elastic_basis",
@@ -239,6 +242,131 @@ def panel_nodes(breaks: tuple[float, ...], nodes: int) -> tuple[int, ...]:
     return tuple(int(c) for c in count)
 
 
+DENSE_NODES = 128
+"""Largest composite rule whose running integrals are dense (G, G) matrices; a larger one
+applies them panel by panel (:class:`PanelIntegral`), in memory and work linear in G."""
+
+
+class PanelIntegral:
+    """The running integral of a composite Gauss rule as a (G, G) operator, never formed.
+
+    ``A = PanelIntegral(counts, lengths)`` is the matrix ``from_root`` of
+    :func:`composite_quadrature` (``tip=True``: ``weights - from_root``, the integral to the
+    tip): its rows are the full weights of the panels inboard (outboard) plus the panel's own
+    spectral matrix, so ``A @ f`` is, at every node, the running sum of the panels' totals
+    plus one small (count × count) product per panel: O(G) memory and work, where the dense
+    matrix holds G² numbers (2 GB at G = 16,000). ``A @ f``, ``f @ A``, ``A.T`` (so
+    ``f @ A.T``) and :meth:`toarray` behave as with the dense matrix, along the last axis of
+    ``f`` (``A @ f`` also takes f of shape (G, m)); results agree with it to rounding.
+
+    Parameters
+    ----------
+    counts : tuple of int
+        Nodes per panel, from the root [-].
+    lengths : sequence of float
+        Panel lengths, from the root [R]; the weights are ``lengths[p]`` times those of
+        :func:`quadrature` (``counts[p]``).
+    tip : bool
+        False: ∫ from the root to each node; True: ∫ from each node to the tip.
+    """
+
+    __array_ufunc__ = None  # ndarray @ PanelIntegral -> PanelIntegral.__rmatmul__
+
+    def __init__(self, counts, lengths, tip: bool = False, _transposed: bool = False):
+        self.counts = tuple(int(c) for c in counts)
+        self.lengths = np.asarray(lengths, dtype=float)
+        self.tip = bool(tip)
+        self._transposed = bool(_transposed)
+        size = sum(self.counts)
+        self.shape = (size, size)
+        starts = np.concatenate([[0], np.cumsum(self.counts)[:-1]]).astype(int)
+        groups = []
+        for count in sorted(set(self.counts)):
+            panels = np.flatnonzero(np.asarray(self.counts) == count)
+            _, local_w, local_from_root = quadrature(count)
+            local = local_w[None, :] - local_from_root if self.tip else local_from_root
+            nodes = starts[panels][:, None] + np.arange(count)[None, :]
+            groups.append((panels, nodes, self.lengths[panels], local_w, local))
+        self._groups = groups
+        self._contiguous = len(groups) == 1
+
+    @property
+    def T(self) -> "PanelIntegral":
+        """The transposed operator: one object, sharing the tables (so that equations of
+        one basis hold the same operators, as the lockstep stacks expect)."""
+        other = self.__dict__.get("_other")
+        if other is None:
+            other = object.__new__(PanelIntegral)
+            other.__dict__.update(self.__dict__)
+            other._transposed = not self._transposed
+            other._other = self
+            self._other = other
+        return other
+
+    @property
+    def ndim(self) -> int:
+        return 2
+
+    def _gather(self, f, group):
+        panels, nodes = group[0], group[1]
+        if self._contiguous:
+            return f.reshape(f.shape[:-1] + nodes.shape)
+        return f[..., nodes]
+
+    def _apply(self, f, transposed):
+        """A f (or Aᵀ f with ``transposed``) along the last axis of f."""
+        f = np.asarray(f)
+        panels_count = len(self.counts)
+        out = np.empty(f.shape, dtype=np.result_type(f, float))
+        totals = np.empty(f.shape[:-1] + (panels_count,), dtype=out.dtype)
+        own = []
+        for group in self._groups:
+            panels, nodes, lengths, local_w, local = group
+            part = self._gather(f, group)  # (..., panels, count)
+            matrix = local if transposed else local.T
+            own.append(lengths[:, None] * (part @ matrix))
+            # A: the panel totals ∫ f (weights); Aᵀ: the plain sums Σ f, times the weights.
+            totals[..., panels] = (lengths * (part @ local_w)) if not transposed \
+                else part.sum(axis=-1)
+        # The panels inboard (from the root) or outboard (to the tip) of each panel; for
+        # Aᵀ the roles swap: node j of panel p collects the rows of the panels beyond it.
+        outward = self.tip != transposed
+        if outward:
+            running = np.cumsum(totals[..., ::-1], axis=-1)[..., ::-1]
+            before = np.concatenate([running[..., 1:], np.zeros_like(running[..., :1])],
+                                    axis=-1)
+        else:
+            running = np.cumsum(totals, axis=-1)
+            before = np.concatenate([np.zeros_like(running[..., :1]), running[..., :-1]],
+                                    axis=-1)
+        for group, part in zip(self._groups, own):
+            panels, nodes, lengths, local_w, _ = group
+            if transposed:
+                part = part + (lengths[:, None] * local_w[None, :]) * before[..., panels, None]
+            else:
+                part = part + before[..., panels, None]
+            if self._contiguous:
+                out[...] = part.reshape(out.shape)
+            else:
+                out[..., nodes] = part
+        return out
+
+    def __matmul__(self, other):
+        """A @ f: f of shape (G,) or (G, m)."""
+        other = np.asarray(other)
+        if other.ndim == 1:
+            return self._apply(other, self._transposed)
+        return self._apply(other.T, self._transposed).T
+
+    def __rmatmul__(self, other):
+        """f @ A along the last axis of f (= Aᵀ f)."""
+        return self._apply(other, not self._transposed)
+
+    def toarray(self) -> np.ndarray:
+        """The dense (G, G) matrix (for tests and small rules)."""
+        return self @ np.eye(self.shape[0])
+
+
 @functools.lru_cache(maxsize=64)
 def composite_quadrature(breaks: tuple[float, ...],
                          counts: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -259,21 +387,35 @@ def composite_quadrature(breaks: tuple[float, ...],
         the panels inboard and the panel's own spectral matrix, so that
         ``weights - from_root`` is :math:`\\int_{x_k}^1` with the same rule [-].
     """
-    total = sum(counts)
-    x = np.empty(total)
-    weights = np.empty(total)
+    x, weights = composite_nodes(breaks, counts)
+    total = x.size
     from_root = np.zeros((total, total))
     start = 0
     for k, count in enumerate(counts):
+        length = breaks[k + 1] - breaks[k]
+        stop = start + count
+        from_root[start:stop, :start] = weights[None, :start]
+        from_root[start:stop, start:stop] = length * quadrature(count)[2]
+        start = stop
+    return x, weights, from_root
+
+
+def composite_nodes(breaks: tuple[float, ...],
+                    counts: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights of the composite rule of :func:`composite_quadrature` (no matrix:
+    O(G) memory) [-]."""
+    total = sum(counts)
+    x = np.empty(total)
+    weights = np.empty(total)
+    start = 0
+    for k, count in enumerate(counts):
         lo, length = breaks[k], breaks[k + 1] - breaks[k]
-        local_x, local_w, local_from_root = quadrature(count)
+        local_x, local_w, _ = quadrature(count)
         stop = start + count
         x[start:stop] = lo + length * local_x
         weights[start:stop] = length * local_w
-        from_root[start:stop, :start] = weights[None, :start]
-        from_root[start:stop, start:stop] = length * local_from_root
         start = stop
-    return x, weights, from_root
+    return x, weights
 
 
 @dataclass(frozen=True, eq=False)
@@ -290,8 +432,11 @@ class ModeBasis:
         Shapes per bending direction and torsion shapes (0 when torsion is rigid) [-].
     x, weights : ndarray
         Quadrature nodes and weights on [0, 1] [-].
-    from_root, to_tip : ndarray
-        Matrices giving :math:`\\int_0^{x}` and :math:`\\int_{x}^1` at the nodes [-].
+    from_root, to_tip : ndarray or PanelIntegral
+        Matrices giving :math:`\\int_0^{x}` and :math:`\\int_{x}^1` at the nodes: dense
+        (G, G) arrays, or for a composite rule of more than :data:`DENSE_NODES` nodes (a large
+        section table) the same operators applied panel by panel (:class:`PanelIntegral`,
+        O(G) memory) [-].
     shape, slope, curvature : ndarray, shape (bending_count, nodes)
         Bending shapes and derivatives at the nodes [-].
     twist, twist_slope : ndarray, shape (torsion_count, nodes)
@@ -389,11 +534,19 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
 @functools.lru_cache(maxsize=64)
 def _elastic_basis(count: int, torsion: bool, nodes: int, root: float,
                    interior: tuple[float, ...]) -> ModeBasis:
+    operator = None
     if interior:
         # Panel ends in ξ = (x - e)/(1 - e), the cantilever's own coordinate.
         length = 1.0 - root
         breaks = (0.0,) + tuple((r - root) / length for r in interior) + (1.0,)
-        x, weights, from_root = composite_quadrature(breaks, panel_nodes(breaks, nodes))
+        counts = panel_nodes(breaks, nodes)
+        if sum(counts) > DENSE_NODES:
+            # A large table: the running integrals panel by panel, linear in the stations.
+            x, weights = composite_nodes(breaks, counts)
+            from_root = None
+            operator = counts, length * np.diff(np.asarray(breaks))
+        else:
+            x, weights, from_root = composite_quadrature(breaks, counts)
     else:
         x, weights, from_root = quadrature(nodes)
     shape, slope, curvature = bending_shapes(x, count)
@@ -408,18 +561,24 @@ def _elastic_basis(count: int, torsion: bool, nodes: int, root: float,
         scale = 1.0 / np.sqrt(length)
         x = root + length * x
         weights = length * weights
-        from_root = length * from_root
+        if from_root is not None:
+            from_root = length * from_root
         shape, slope, curvature = (scale * shape, scale / length * slope,
                                    scale / length**2 * curvature)
         twist, twist_slope = scale * twist, scale / length * twist_slope
         tip, tip_twist, twist_75 = scale * tip, scale * tip_twist, scale * twist_75
-    to_tip = weights[None, :] - from_root
+    if operator is None:
+        integrals = _freeze(from_root=from_root, to_tip=weights[None, :] - from_root)
+    else:
+        integrals = {"from_root": PanelIntegral(*operator),
+                     "to_tip": PanelIntegral(*operator, tip=True)}
     return ModeBasis(
         kind="elastic",
         bending_count=count,
         torsion_count=n_twist,
+        **integrals,
         **_freeze(
-            x=x, weights=weights, from_root=from_root, to_tip=to_tip, shape=shape,
+            x=x, weights=weights, shape=shape,
             slope=slope, curvature=curvature, twist=twist, twist_slope=twist_slope,
             tip_bending=tip, tip_twist=tip_twist, twist_75=twist_75,
         ),

@@ -1,0 +1,199 @@
+"""Large section tables (issue 18 item 4): cost and memory linear in the stations.
+
+References: the dense running-integral matrices of ``modes.composite_quadrature`` (the
+operator applied panel by panel is the same matrix, to rounding); the scalar blade (a table
+of ones at 2000 stations is the uniform blade); the same piecewise-linear blade given at few
+stations (a linear taper at 11 stations, the example soft-in-plane blade at its own 7), whose
+rule is the dense one. Memory and time per station count are measured by
+``benchmarks/stations.py``, not here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hingeless as h
+from hingeless.model.equations import BladeEquations
+from hingeless.model.modes import (DENSE_NODES, PanelIntegral, composite_quadrature,
+                                   elastic_basis)
+from hingeless.model.parameters import Blade, Options, load_case
+from hingeless.model.sections import Sections
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+
+def ones_table(r):
+    ones = (1.0,) * len(r)
+    return Sections(r=tuple(r), mass=ones, flap_stiffness=ones, lag_stiffness=ones,
+                    torsion_stiffness=ones, chord=ones, mass_radius=ones,
+                    mass_radius_flap=(0.0,) * len(r), mass_radius_lag=ones,
+                    tension_radius=ones)
+
+
+def tapered_table(r):
+    """A linear taper from the clamp at 0.1 to the tip: the same blade at any stations."""
+    r = np.asarray(r, dtype=float)
+    s = (r - 0.1) / 0.9
+
+    def line(root, tip):
+        return tuple(root + (tip - root) * s)
+
+    k1, k2 = np.array(line(0.3, 0.1)), np.array(line(1.25, 0.79))
+    return Sections(r=tuple(r), mass=line(1.7, 0.5), flap_stiffness=line(3.0, 0.4),
+                    lag_stiffness=line(2.5, 0.5), torsion_stiffness=line(2.0, 0.7),
+                    chord=line(1.2, 0.8), mass_radius=tuple(np.sqrt(k1**2 + k2**2)),
+                    mass_radius_flap=tuple(k1), mass_radius_lag=tuple(k2),
+                    tension_radius=line(1.2, 0.9), twist=line(0.1, -0.1),
+                    cg_offset=line(-0.002, -0.001))
+
+
+@pytest.mark.parametrize("counts", [(8, 8, 8, 8), (8, 13, 9, 8, 11)])
+def test_panel_integral_is_the_dense_matrix(counts):
+    # One count (the contiguous path) and several (gathered by count), complex operands.
+    rng = np.random.default_rng(7)
+    breaks = (0.0,) + tuple(np.sort(rng.uniform(0.05, 0.95, len(counts) - 1))) + (1.0,)
+    x, weights, from_root = composite_quadrature(breaks, counts)
+    to_tip = weights[None, :] - from_root
+    lengths = np.diff(breaks)
+    f = rng.normal(size=(2, 3, x.size)) + 1j * rng.normal(size=(2, 3, x.size))
+    for operator, dense in ((PanelIntegral(counts, lengths), from_root),
+                            (PanelIntegral(counts, lengths, tip=True), to_tip)):
+        assert operator.shape == dense.shape
+        np.testing.assert_allclose(operator.toarray(), dense, rtol=0, atol=1e-16)
+        np.testing.assert_allclose(operator.T.toarray(), dense.T, rtol=0, atol=1e-16)
+        for got, want in ((f @ operator.T, f @ dense.T), (f @ operator, f @ dense),
+                          (operator @ f[0, 0], dense @ f[0, 0]),
+                          (operator @ f[0].T, dense @ f[0].T)):
+            np.testing.assert_allclose(got, want, rtol=0, atol=1e-15)
+    # ∫ from the root of 1 is x; to the tip, 1 - x.
+    np.testing.assert_allclose(PanelIntegral(counts, lengths) @ np.ones(x.size), x,
+                               rtol=0, atol=1e-15)
+    np.testing.assert_allclose(PanelIntegral(counts, lengths, tip=True) @ np.ones(x.size),
+                               1.0 - x, rtol=0, atol=1e-15)
+
+
+def test_a_large_table_holds_nothing_quadratic_in_the_stations():
+    # Before: dense (G, G) integration matrices (2 GB each at 2000 stations).
+    r = np.linspace(0.1, 1.0, 2000)
+    basis = elastic_basis(6, root=0.1, stations=r)
+    G = basis.x.size
+    assert G == 8 * 1999
+    assert isinstance(basis.from_root, PanelIntegral)
+    assert isinstance(basis.to_tip, PanelIntegral)
+    eqs = BladeEquations(Blade(root_cutout=0.1, sections=tapered_table(r)), Options())
+    sizes = [np.size(v) for v in vars(eqs).values() if isinstance(v, np.ndarray)]
+    sizes += [np.size(v) for v in vars(basis).values() if isinstance(v, np.ndarray)]
+    assert max(sizes) <= 3 * G * eqs.nb
+    # A small table keeps the dense matrices (bit for bit the rule of before).
+    small = elastic_basis(6, root=0.1, stations=np.linspace(0.1, 1.0, 11))
+    assert isinstance(small.from_root, np.ndarray) and small.x.size <= DENSE_NODES
+
+
+def test_a_2000_station_table_of_ones_is_the_scalar_blade():
+    # The residual and its exact linearization off equilibrium, with precone and rates,
+    # against the scalar blade on one Gauss rule of 64 nodes (the default 40 leave a
+    # truncation of 1.2e-12 of the largest term with N = 6; 60 and more, 3e-15): the 8 nodes
+    # on each of the 1999 panels integrate every term to rounding (measured 9e-15).
+    scalar = Blade(precone=0.05, gyration_ratio=0.0)
+    table = dataclasses.replace(scalar, sections=ones_table(np.linspace(0.0, 1.0, 2000)))
+    options = Options(modes=6)
+    a, b = BladeEquations(scalar, options, nodes=64), BladeEquations(table, options)
+    assert b.basis.x.size == 8 * 1999
+    rng = np.random.default_rng(11)
+    q, qd, qdd = (0.02 * rng.normal(size=a.size) for _ in range(3))
+    ra = a.residual(q, qd, qdd, theta=0.2, inflow=0.05)
+    rb = b.residual(q, qd, qdd, theta=0.2, inflow=0.05)
+    np.testing.assert_allclose(rb, ra, rtol=0, atol=1e-13 * np.max(np.abs(ra)))
+    la, lb = a.linearization(q[None], 0.2, 0.05), b.linearization(q[None], 0.2, 0.05)
+    for name in ("residual", "stiffness", "damping", "mass", "inflow_column"):
+        x, y = getattr(la, name), getattr(lb, name)
+        np.testing.assert_allclose(y, x, rtol=0, atol=1e-13 * max(np.max(np.abs(x)), 1.0),
+                                   err_msg=name)
+    seed = h.builtin_case("seed-eq15")
+    one = h.stability_at(seed, 0.25).eigenvalues
+    many = h.stability_at(seed.replace(sections=table.sections), 0.25).eigenvalues
+    np.testing.assert_allclose(many, one, rtol=1e-12)  # measured 1.0e-14
+
+
+def test_a_taper_at_2000_stations_is_the_taper_at_11():
+    # The same piecewise-linear (here linear) blade: the 11-station table's dense rule and
+    # the 2000-station table's panel-by-panel one integrate it to rounding (measured 5e-15
+    # with air at θ = 0.2, 9e-16 of the largest root in vacuo).
+    seed = h.builtin_case("seed-eq15").replace(root_cutout=0.1)
+    few = seed.replace(sections=tapered_table(np.linspace(0.1, 1.0, 11)))
+    many = seed.replace(sections=tapered_table(np.linspace(0.1, 1.0, 2000)))
+    np.testing.assert_allclose(h.stability_at(many, 0.2).eigenvalues,
+                               h.stability_at(few, 0.2).eigenvalues, rtol=1e-12)
+    vacuum_few = h.stability_at(few, 0.0, vacuum=True).eigenvalues
+    vacuum_many = h.stability_at(many, 0.0, vacuum=True).eigenvalues
+    np.testing.assert_allclose(vacuum_many, vacuum_few, rtol=0,
+                               atol=1e-12 * np.max(np.abs(vacuum_few)))
+
+
+def _resampled_example(tmp_path, stations):
+    """examples/hingeless-soft-inplane.toml with its CSV table resampled onto its own stations
+    plus a uniform grid of ``stations`` points: the same piecewise-linear blade."""
+    lines = (EXAMPLES / "hingeless-soft-inplane-sections.csv").read_text().splitlines()
+    rows = [line for line in lines if not line.startswith("#")]
+    header = rows[0]
+    data = np.array([[float(v) for v in row.split(",")] for row in rows[1:]])
+    r = np.union1d(data[:, 0], np.linspace(data[0, 0], data[-1, 0], stations))
+    columns = [r] + [np.interp(r, data[:, 0], data[:, k]) for k in range(1, data.shape[1])]
+    names = header.split(",")
+    k1, k2 = columns[names.index("mass_radius_flap")], columns[names.index("mass_radius_lag")]
+    # k_m from the interpolated principal radii (so that k_m² = k_m1² + k_m2² holds).
+    columns[names.index("mass_radius")] = np.sqrt(k1**2 + k2**2)
+    table = tmp_path / "sections.csv"
+    table.write_text(header + "\n" + "\n".join(
+        ",".join(repr(float(c[k])) for c in columns) for k in range(r.size)) + "\n")
+    text = (EXAMPLES / "hingeless-soft-inplane.toml").read_text()
+    case_file = tmp_path / "case.toml"
+    case_file.write_text(text.replace("hingeless-soft-inplane-sections.csv", table.name))
+    return load_case(case_file), r.size
+
+
+def test_the_example_blade_at_2000_stations_is_the_example(tmp_path):
+    example = load_case(EXAMPLES / "hingeless-soft-inplane.toml")
+    case, count = _resampled_example(tmp_path, 1995)
+    assert count == 2000 and len(case.blade.sections.r) == 2000
+    # The reference values (r²-weighted means, exact per interval) are the example's.
+    for name in ("lambda_flap", "lambda_lag", "kappa", "lock_number"):
+        assert getattr(case.blade, name) == pytest.approx(getattr(example.blade, name),
+                                                          rel=1e-12), name
+    # Against the example on 600 nodes (its own 48, 8 per panel, leave a truncation of 9e-11
+    # in the roots; 300 and more agree to 4e-15): the 2000-station table's rule is converged
+    # (measured 6e-15).
+    def roots(case, nodes=None):
+        eqs = BladeEquations(case.blade, case.options, nodes=nodes)
+        return h.analyze(eqs, h.equilibria(eqs, [0.2])[0]).eigenvalues
+
+    np.testing.assert_allclose(roots(case), roots(example, 600), rtol=1e-13)
+
+
+def test_points_of_a_large_table_stack_in_lockstep():
+    # The panel-by-panel operators are the basis's, shared by every point of it: the points
+    # stack (one structure), and row p of the stacked linearization is point p's alone.
+    from hingeless.analyses import lockstep
+    from hingeless.analyses.analysis import build_equations, resolve_case
+
+    table = tapered_table(np.linspace(0.1, 1.0, 300))
+    case = resolve_case("seed-eq15", modes=4, sections=table, root_cutout=0.1)
+    single = [build_equations(case.replace(lambda_lag=lag, kappa=kappa))
+              for lag, kappa in ((0.08, 0.002), (0.15, 0.003), (0.1, 0.0025))]
+    assert single[0].basis.x.size > DENSE_NODES
+    assert len({lockstep.structure_key(e) for e in single}) == 1
+    stacked = lockstep.stack_equations(single)
+    rng = np.random.default_rng(5)
+    q = 0.02 * rng.standard_normal((3, stacked.size))
+    theta, inflow = np.array([0.05, 0.2, 0.3]), np.array([0.02, 0.05, 0.06])
+    lin = stacked.linearization(q, theta, inflow, with_theta=True)
+    for p, eqs in enumerate(single):
+        one = eqs.linearization(q[p][None], theta[p], inflow[p], with_theta=True)
+        for name in ("residual", "stiffness", "theta_column", "damping", "mass"):
+            b = getattr(one, name)[0]
+            np.testing.assert_allclose(getattr(lin, name)[p], b, rtol=0,
+                                       atol=1e-13 * np.abs(b).max(), err_msg=name)
