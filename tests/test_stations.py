@@ -197,3 +197,106 @@ def test_points_of_a_large_table_stack_in_lockstep():
             b = getattr(one, name)[0]
             np.testing.assert_allclose(getattr(lin, name)[p], b, rtol=0,
                                        atol=1e-13 * np.abs(b).max(), err_msg=name)
+
+
+# --------------------------------------------------------------------------- resources
+
+
+def test_check_memory_says_what_it_needs_and_what_is_available():
+    from hingeless import resources
+    from hingeless.errors import HingelessError, ResourceError
+
+    with pytest.raises(ResourceError) as error:
+        resources.check_memory(12_000_000_000, "the thing", "do less", available=4_000_000_000)
+    message = str(error.value)
+    assert "\n" not in message
+    assert message == ("the thing needs about 12 GB of memory and 4.0 GB is available: "
+                       "do less")
+    assert isinstance(error.value, HingelessError) and isinstance(error.value, MemoryError)
+    # Within the safe fraction (80 %), or below the unchecked size: no error.
+    resources.check_memory(3_000_000_000, "the thing", "do less", available=4_000_000_000)
+    resources.check_memory(resources.CHECKED_ABOVE, "the thing", "do less", available=1)
+    assert resources.available_memory() is None or resources.available_memory() > 0
+
+
+def test_the_estimate_bounds_the_measured_peak_of_a_pass():
+    # The check is conservative: the estimate is at least the traced peak of the largest
+    # pass (the linearization with the thrust; measured 24.3 live arrays) and within 50 % of
+    # the plain linearization's (19.5); tracemalloc counts numpy's buffers.
+    import tracemalloc
+
+    table = tapered_table(np.linspace(0.1, 1.0, 300))
+    eqs = BladeEquations(Blade(root_cutout=0.1, sections=table), Options(modes=6))
+    q = 0.01 * np.ones((3, eqs.size))
+    theta, inflow = np.full(3, 0.2), np.full(3, 0.05)
+    peaks = []
+    for method in (eqs.linearization, eqs.thrust_linearization):
+        method(q, theta, inflow, with_theta=True)  # warm (caches)
+        tracemalloc.start()
+        try:
+            method(q, theta, inflow, with_theta=True)
+            peaks.append(tracemalloc.get_traced_memory()[1])
+        finally:
+            tracemalloc.stop()
+    estimate = eqs.jet_bytes(3)
+    assert max(peaks) <= estimate <= 1.5 * min(peaks), (peaks, estimate)
+
+
+def test_a_pass_that_does_not_fit_stops_before_it_starts(monkeypatch):
+    from hingeless import resources
+    from hingeless.errors import ResourceError
+
+    monkeypatch.setattr(resources, "available_memory", lambda: 1_000_000_000)
+    table = tapered_table(np.linspace(0.1, 1.0, 2000))
+    eqs = BladeEquations(Blade(root_cutout=0.1, sections=table), Options(modes=6))
+    with pytest.raises(ResourceError, match=r"at 10 operating points at once on 15992 "
+                       r"quadrature nodes \(N = 6, a 2000-station section table\) needs "
+                       r"about 1\.9 GB of memory and 1\.0 GB is available"):
+        eqs.linearization(np.zeros((10, eqs.size)), 0.1, 0.05)
+    eqs.linearization(np.zeros((1, eqs.size)), 0.1, 0.05)  # 190 MB: fits
+
+
+def test_a_sweep_of_a_large_table_chunks_to_fit(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from hingeless import resources
+    from hingeless.interfaces.cli import app
+    from hingeless.studies import sweeps
+
+    case = h.builtin_case("seed-eq15").replace(
+        root_cutout=0.1, sections=tapered_table(np.linspace(0.1, 1.0, 2000)))
+    per_point = h.build_equations(case).jet_bytes(1)
+    assert 150e6 < per_point < 250e6
+    # The default chunk: at most BATCH_BUDGET (1 GiB) in lockstep, the same on every machine.
+    fit = resources.BATCH_BUDGET // per_point
+    axis = sweeps.Axis("kappa", tuple(np.linspace(0.001, 0.003, 200)))
+    assert sweeps.make_spec(case, [axis]).chunk_points == fit
+    assert sweeps.make_spec(case.replace(sections=None), [axis]).chunk_points == 32
+    # A chunk that does not fit: one line, status 2, before anything is written.
+    monkeypatch.setattr(resources, "available_memory", lambda: 4_000_000_000)
+    path = tmp_path / "case.toml"
+    path.write_text(case.to_toml())
+    out = tmp_path / "sweep.nc"
+    result = CliRunner().invoke(app, ["sweep", "--case", str(path), "--grid",
+                                      "kappa=0.001:0.003:200", "--chunk-size", "100",
+                                      "--out", str(out)])
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: a sweep chunk of 100 "
+                                                   "points in lockstep on 15992 quadrature")
+    assert f"give --chunk-size {int(0.8 * 4e9 // per_point)} or less" in lines[0]
+    assert not out.exists() and not (tmp_path / "sweep.nc.parts").exists()
+
+
+def test_a_large_table_gets_a_note_of_its_memory(monkeypatch):
+    from hingeless.interfaces import cli
+
+    notes = []
+    monkeypatch.setattr(cli, "_progress", lambda note, json_output: notes.append(note))
+    case = h.builtin_case("seed-eq15").replace(
+        root_cutout=0.1, sections=tapered_table(np.linspace(0.1, 1.0, 2000)))
+    cli._large_table_note(case)
+    cli._large_table_note(case.replace(sections=tapered_table(np.linspace(0.1, 1.0, 99))))
+    assert len(notes) == 1
+    assert notes[0].startswith("note: 2000 stations, 15992 quadrature nodes, N = 6: about "
+                               "190 MB of memory per operating point in a linearization")

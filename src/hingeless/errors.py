@@ -13,6 +13,7 @@ __all__ = [
     "ParameterError",
     "CaseFileError",
     "ConvergenceError",
+    "ResourceError",
     "HingelessWarning",
 ]
 
@@ -53,6 +54,11 @@ class ConvergenceError(HingelessError, RuntimeError):
         self.residual = residual
         self.iterations = iterations
         self.reached = []
+
+
+class ResourceError(HingelessError, MemoryError):
+    """A computation would need more memory than is available (estimated before it starts;
+    :mod:`hingeless.resources`). The message says what it needs and what is available."""
 
 
 class HingelessWarning(UserWarning):

@@ -37,6 +37,7 @@ except ImportError:  # pragma: no cover - older typer on click
 
 from hingeless import __version__
 from hingeless.analyses.analysis import build_equations, equilibria, resolve_case, stability_sweep
+from hingeless import resources
 from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
@@ -373,7 +374,33 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
         resolved = resolved.replace(model=model.value)
-    return resolve_case(resolved, vacuum=vacuum)
+    resolved = resolve_case(resolved, vacuum=vacuum)
+    _large_table_note(resolved)
+    return resolved
+
+
+LARGE_PASS = 100e6
+"""A case whose jet pass of one point is estimated above this [bytes] gets a note on stderr
+(at a terminal): a 2000-station table with N = 6 is 190 MB, about 0.2 s per linearization."""
+
+
+def _large_table_note(case: Case) -> None:
+    """At a terminal, a note on stderr of what a large section table needs per point."""
+    sections = getattr(case.blade, "sections", None)
+    if sections is None or len(sections.r) < 100:
+        return
+    try:
+        equations = build_equations(case)
+    except HingelessError:
+        return  # the command reports it
+    per_point = equations.jet_bytes(1)
+    if per_point < LARGE_PASS:
+        return
+    available = resources.available_memory()
+    free = "" if available is None else f", {resources.describe_bytes(available)} available"
+    _progress(f"note: {len(sections.r)} stations, {equations.basis.x.size} quadrature nodes, "
+              f"N = {equations.nb}: about {resources.describe_bytes(per_point)} of memory per "
+              f"operating point in a linearization{free}", False)
 
 
 def _theta_deg(theta: float) -> str:

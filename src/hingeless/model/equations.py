@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .aerodynamics import SectionCoefficients, section_loads
+from .. import resources
 from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
@@ -903,6 +904,7 @@ class BladeEquations:
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
+        self._check_memory(P, blocks)
         theta = np.broadcast_to(np.asarray(theta, dtype=float), (P,))[:, None]
         inflow = np.broadcast_to(np.asarray(inflow, dtype=float), (P,))[:, None]
         one = np.ones((1, 1, 1))
@@ -915,6 +917,32 @@ class BladeEquations:
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
                           accelerating=acceleration_blocks, thrust=thrust)
+
+    def jet_bytes(self, points: int = 1, blocks=None) -> int:
+        """Estimated peak memory of one jet pass of ``points`` operating points carrying
+        ``blocks`` (default: a linearization with ∂/∂θ, D = 3n + 2 directions)
+        (:func:`hingeless.resources.jet_bytes`) [bytes]."""
+        if blocks is None:
+            directions = 3 * self.size + 2
+        else:
+            widths = {"qf": self.nt, "df": self.nt, "af": self.nt, "lam": 1, "th": 1}
+            directions = sum(widths.get(key, self.nb) for key in blocks)
+        return resources.jet_bytes(points, self.basis.x.size, directions)
+
+    def _check_memory(self, points, blocks):
+        """Stop a jet pass that would not fit in memory, before it starts
+        (:func:`hingeless.resources.check_memory`)."""
+        needed = self.jet_bytes(points, blocks)
+        if needed <= resources.CHECKED_ABOVE:
+            return
+        sections = getattr(self.blade, "sections", None)
+        table = "" if sections is None else f", a {len(sections.r)}-station section table"
+        at_once = "1 operating point" if points == 1 else f"{points} operating points at once"
+        resources.check_memory(
+            needed, f"the residual's derivatives at {at_once} on {self.basis.x.size} "
+            f"quadrature nodes (N = {self.nb}{table})",
+            "use fewer points at a time (a sweep's --chunk-size), fewer stations or fewer "
+            "modes")
 
     def _jet_matrix(self, rows, keys, batch):
         """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""

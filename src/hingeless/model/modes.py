@@ -10,7 +10,8 @@ the shapes and their derivatives at the Gauss-Legendre nodes, the quadrature wei
 the spectral matrices that give :math:`\\int_0^x` and :math:`\\int_x^1` at the nodes. The
 residual then only multiplies these tables A blade with a section table
 is integrated by a composite rule, one Gauss rule per interval between its stations
-(:func:`composite_quadrature`).
+(:func:`composite_quadrature`); for a large table its running integrals are applied panel by
+panel (:class:`PanelIntegral`), so that memory and work stay linear in the stations.
 """
 
 from __future__ import annotations
@@ -508,6 +509,9 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
         (:func:`composite_quadrature`, :func:`panel_nodes` shares the ``nodes`` among them),
         so that properties interpolated linearly between stations are smooth on every
         panel (docs/theory.md §16.3). Without interior stations: the single Gauss rule.
+        A rule of more than :data:`DENSE_NODES` nodes gets :class:`PanelIntegral` operators
+        for ``from_root`` and ``to_tip`` (linear in the stations), a smaller one the dense
+        matrices.
 
     Returns
     -------

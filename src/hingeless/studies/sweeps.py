@@ -51,6 +51,7 @@ LABELS = DIRECTIONS + ("inflow",)
 """Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
 is the inflow root of ``inflow_dynamics="dynamic"``."""
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
+from .. import resources
 from ..errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from ..analyses.stability import (
@@ -467,11 +468,45 @@ last rounds of a chunk hold fewer. A chunk of 256 is about 8 s of work on one pr
 (what a killed run can lose)."""
 
 
-def _auto_chunk(critical: bool, size: int) -> int:
+def _auto_chunk(critical: bool, size: int, point_bytes: int | None = None) -> int:
     """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` (:data:`CRITICAL_CHUNK` for a
     critical sweep) points in lockstep (:mod:`hingeless.analyses.lockstep`) and at least
-    ~4 chunks."""
-    return max(1, min(CRITICAL_CHUNK if critical else LOCKSTEP_CHUNK, -(-size // 4)))
+    ~4 chunks; with ``point_bytes`` (one point's jet pass), no more points in lockstep than
+    :data:`hingeless.resources.BATCH_BUDGET` holds (a large section table), at least one."""
+    chunk = max(1, min(CRITICAL_CHUNK if critical else LOCKSTEP_CHUNK, -(-size // 4)))
+    if point_bytes:
+        chunk = min(chunk, max(1, resources.BATCH_BUDGET // point_bytes))
+    return chunk
+
+
+def _point_bytes(case: Case):
+    """(Peak bytes of one point's jet pass, its equations) for the base case, or
+    (None, None) if it has no equations of its own (the grid makes them)."""
+    try:
+        equations = build_equations(case)
+    except HingelessError:
+        return None, None
+    return equations.jet_bytes(1), equations
+
+
+def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
+    """Stop a sweep whose chunks would not fit in memory, before it starts (a chunk's
+    points are linearized together at least once, also in a θ_crit sweep: the names)."""
+    if not point_bytes:
+        return
+    batch = chunk
+    available = resources.available_memory()
+    if available is None:
+        return
+    fit = max(1, int(resources.SAFE_FRACTION * available // point_bytes))
+    sections = getattr(equations.blade, "sections", None)
+    table = "" if sections is None else f", a {len(sections.r)}-station section table"
+    resources.check_memory(
+        batch * point_bytes,
+        f"a sweep chunk of {batch} points in lockstep on {equations.basis.x.size} "
+        f"quadrature nodes (N = {equations.nb}{table})",
+        f"give --chunk-size {fit} or less (about {resources.describe_bytes(point_bytes)} "
+        "a point; each worker holds its own chunk)", available=available)
 
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
@@ -550,11 +585,13 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         band, min_growth = None, 0.0
     spec = SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=1)
+    point_bytes, equations = _point_bytes(case)
     if chunk_points is None:
-        chunk_points = _auto_chunk(critical, spec.size)
+        chunk_points = _auto_chunk(critical, spec.size, point_bytes)
     if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
             or chunk_points < 1:
         raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
+    _check_chunk_memory(int(chunk_points), point_bytes, equations)
     if SPEED_AXIS in names:
         # Before any point is solved: the slowest points have the largest stiffnesses (1/s²),
         # so if their cases are valid every point's is.

@@ -1,0 +1,109 @@
+"""Memory of the residual's jet passes: an estimate, and a check before a large one.
+
+The residual (:meth:`hingeless.model.equations.BladeEquations.jet_rows`) carries, for P
+operating points at once, each field at the G quadrature nodes with its derivatives in D
+directions (D = 3n + 2 for a full linearization of n coordinates: q, q̇, q̈, λ and θ): arrays of
+P × D × G numbers, about :data:`LIVE_ARRAYS` of them alive at the peak. G is 16 + 4N for a
+uniform blade and 8 per interval between stations for a large section table
+(docs/theory.md §16.3), so the memory is linear in the stations: about 190 MB per point for
+a 2000-station table with N = 6, 0.5 MB for the uniform blade (benchmarks/stations.py
+measures it). No physical limit bounds the stations; memory does, and :func:`check_memory`
+stops a pass that would not fit with a one-line :class:`hingeless.errors.ResourceError`
+before it starts.
+"""
+
+from __future__ import annotations
+
+import os
+
+from .errors import ResourceError
+
+__all__ = ["LIVE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION", "jet_bytes",
+           "available_memory", "check_memory", "describe_bytes"]
+
+LIVE_ARRAYS = 26
+"""(P, D, G) float arrays alive at the peak of a jet pass (tracemalloc: 23.9–24.8 for N = 6
+and 12, 100 to 2000 stations, 1 and 8 points; benchmarks/stations.py), rounded up."""
+
+BATCH_BUDGET = 1 << 30
+"""Bytes that a sweep's default chunk may hold in one jet pass (1 GiB): the default chunk
+of a large table is cut to fit (at least one point), the same on every machine so that a
+stored sweep resumes with the same chunks."""
+
+CHECKED_ABOVE = 256 << 20
+"""Passes estimated below this (256 MiB: every uniform blade, any table of up to ~2500
+stations one point at a time) are not checked: no read of /proc/meminfo per pass."""
+
+SAFE_FRACTION = 0.8
+"""Share of the available memory a pass may take."""
+
+
+def jet_bytes(points: int, nodes: int, directions: int) -> int:
+    """Estimated peak bytes of one jet pass.
+
+    Parameters
+    ----------
+    points : int
+        Operating points carried together, P [-].
+    nodes : int
+        Quadrature nodes, G [-].
+    directions : int
+        Derivative directions carried, D (3n + 2 for a linearization with ∂/∂θ) [-].
+
+    Returns
+    -------
+    int
+        :data:`LIVE_ARRAYS` × P × (D + 1) × G × 8 (the +1: the values) [bytes].
+    """
+    return int(LIVE_ARRAYS * 8 * int(points) * (int(directions) + 1) * int(nodes))
+
+
+def available_memory() -> int | None:
+    """Memory available to a new allocation without swapping: ``MemAvailable`` of
+    /proc/meminfo, else the free physical pages (``os.sysconf``); None if neither is known
+    [bytes]."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):
+        return None
+
+
+def describe_bytes(count: float) -> str:
+    """``count`` bytes as "1.2 GB", "340 MB" (decimal units) [-]."""
+    for unit, size in (("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if count >= size:
+            value = count / size
+            return f"{value:.1f} {unit}" if value < 10 else f"{value:.0f} {unit}"
+    return f"{int(count)} B"
+
+
+def check_memory(needed: int, what: str, advice: str, available: int | None = None) -> None:
+    """Raise a one-line :class:`hingeless.errors.ResourceError` if ``needed`` bytes exceed
+    :data:`SAFE_FRACTION` of the available memory.
+
+    Parameters
+    ----------
+    needed : int
+        Estimated bytes [bytes].
+    what : str
+        The computation, e.g. "the linearization of 64 points at a time on 15992 nodes".
+    advice : str
+        What makes it smaller, e.g. "fewer points at a time (--chunk-size)".
+    available : int, optional
+        Bytes available (default :func:`available_memory`; unknown: no check) [bytes].
+    """
+    if needed <= CHECKED_ABOVE:
+        return
+    available = available_memory() if available is None else available
+    if available is None or needed <= SAFE_FRACTION * available:
+        return
+    raise ResourceError(
+        f"{what} needs about {describe_bytes(needed)} of memory and "
+        f"{describe_bytes(available)} is available: {advice}")
