@@ -256,6 +256,19 @@ def test_a_pass_that_does_not_fit_stops_before_it_starts(monkeypatch):
     eqs.linearization(np.zeros((1, eqs.size)), 0.1, 0.05)  # 190 MB: fits
 
 
+def test_mode_tables_that_do_not_fit_stop_before_they_are_built(monkeypatch):
+    from hingeless import resources
+    from hingeless.errors import ResourceError
+
+    monkeypatch.setattr(resources, "available_memory", lambda: 300_000_000)
+    blade = Blade(root_cutout=0.1, sections=tapered_table(np.linspace(0.1, 1.0, 10_000)))
+    # 79,992 nodes × 61 × 8 arrays of 8 bytes = 312 MB, above 80 % of 300 MB.
+    with pytest.raises(ResourceError, match=r"^the mode tables of a 10000-station section "
+                       r"table \(79992 quadrature nodes, N = 20\) needs about 312 MB of "
+                       r"memory and 300 MB is available: use fewer stations or fewer modes$"):
+        BladeEquations(blade, Options(modes=20))
+
+
 def test_a_sweep_of_a_large_table_chunks_to_fit(tmp_path, monkeypatch):
     from typer.testing import CliRunner
 

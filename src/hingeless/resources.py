@@ -18,8 +18,8 @@ import os
 
 from .errors import ResourceError
 
-__all__ = ["LIVE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION", "jet_bytes",
-           "available_memory", "check_memory", "describe_bytes"]
+__all__ = ["LIVE_ARRAYS", "TABLE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION",
+           "jet_bytes", "table_bytes", "available_memory", "check_memory", "describe_bytes"]
 
 LIVE_ARRAYS = 26
 """(P, D, G) float arrays alive at the peak of a jet pass (tracemalloc: 23.9–24.8 for N = 6
@@ -56,6 +56,17 @@ def jet_bytes(points: int, nodes: int, directions: int) -> int:
         :data:`LIVE_ARRAYS` × P × (D + 1) × G × 8 (the +1: the values) [bytes].
     """
     return int(LIVE_ARRAYS * 8 * int(points) * (int(directions) + 1) * int(nodes))
+
+
+TABLE_ARRAYS = 8
+"""(G, n) float arrays of the mode tables and node properties of one BladeEquations
+(tracemalloc: 6.2–7.0 for N = 6 and 12, 2000 and 8000 stations), rounded up."""
+
+
+def table_bytes(nodes: int, size: int) -> int:
+    """Estimated bytes of the mode tables of one blade: :data:`TABLE_ARRAYS` × G × (n + 1)
+    × 8 for G nodes and n coordinates [bytes]."""
+    return int(TABLE_ARRAYS * 8 * int(nodes) * (int(size) + 1))
 
 
 def available_memory() -> int | None:

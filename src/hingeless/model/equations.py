@@ -29,7 +29,7 @@ from .. import resources
 from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
-from .modes import ModeBasis, elastic_basis, rigid_basis
+from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
 from .sections import node_properties
 
 __all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
@@ -161,6 +161,13 @@ class BladeEquations:
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
         elif cutout > 0.0 or nodes is not None or self.sectioned:
+            if self.sectioned:  # the node tables of a large table: will they fit?
+                count = basis_nodes(options.modes, nodes, cutout, sections.r)
+                resources.check_memory(
+                    resources.table_bytes(count, 3 * options.modes),
+                    f"the mode tables of a {len(sections.r)}-station section table "
+                    f"({count} quadrature nodes, N = {options.modes})",
+                    "use fewer stations or fewer modes")
             # A section table's interior stations split the quadrature into panels.
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"),
                                        nodes=nodes, root=cutout,

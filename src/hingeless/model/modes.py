@@ -39,6 +39,7 @@ __all__ = [
     "panel_nodes",
     "ModeBasis",
     "elastic_basis",
+    "basis_nodes",
     "rigid_basis",
 ]
 
@@ -526,13 +527,27 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
     root = float(root)
     if not 0.0 <= root < 0.75:
         raise ParameterError(f"root must be >= 0 and < 0.75 (fraction of R), got {root!r}")
-    interior = ()
-    if stations is not None:
-        # Stations within rounding of the clamp or of the tip split nothing.
-        tolerance = 1e-12
-        interior = tuple(sorted(float(r) for r in stations
-                                if root + tolerance < float(r) < 1.0 - tolerance))
-    return _elastic_basis(count, bool(torsion), nodes, root, interior)
+    return _elastic_basis(count, bool(torsion), nodes, root, _interior(root, stations))
+
+
+def _interior(root: float, stations) -> tuple[float, ...]:
+    """The stations that split the span [root, 1] into panels."""
+    if stations is None:
+        return ()
+    # Stations within rounding of the clamp or of the tip split nothing.
+    tolerance = 1e-12
+    return tuple(sorted(float(r) for r in stations
+                        if root + tolerance < float(r) < 1.0 - tolerance))
+
+
+def basis_nodes(count: int, nodes: int | None = None, root: float = 0.0,
+                stations=None) -> int:
+    """Quadrature nodes G of :func:`elastic_basis` with these arguments, without building
+    it: ``nodes`` (default :func:`default_nodes`) or :data:`MIN_PANEL_NODES` per panel,
+    whichever is more [-]."""
+    nodes = default_nodes(count) if nodes is None else int(nodes)
+    panels = len(_interior(float(root), stations)) + 1
+    return nodes if panels == 1 else max(nodes, MIN_PANEL_NODES * panels)
 
 
 @functools.lru_cache(maxsize=64)
