@@ -313,3 +313,16 @@ def test_a_large_table_gets_a_note_of_its_memory(monkeypatch):
     assert len(notes) == 1
     assert notes[0].startswith("note: 2000 stations, 15992 quadrature nodes, N = 6: about "
                                "190 MB of memory per operating point in a linearization")
+
+
+def test_blades_of_one_basis_share_its_tables():
+    # A sweep's points of one large table hold only their own node properties (about 3 MB
+    # each at 2000 stations, N = 6), not a copy of the basis's stacked tables (7.7 MB more).
+    table = tapered_table(np.linspace(0.1, 1.0, 300))
+    a, b = (BladeEquations(Blade(root_cutout=0.1, sections=table, kappa=kappa), Options())
+            for kappa in (0.002, 0.003))
+    assert a.basis is b.basis
+    for name in ("_bending_table", "_twist_table", "_projection", "_twist_projection",
+                 "_from_root", "_to_tip", "_span_integral"):
+        assert getattr(a, name) is getattr(b, name), name
+    assert not a._projection.flags.writeable

@@ -20,6 +20,7 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -90,6 +91,26 @@ def _batched_product(array, matrices):
         value = None if array.value is None else _batched_product(array.value, matrices)
         return Jet(value, {key: a @ matrices for key, a in array.blocks.items()})
     return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
+
+
+@functools.lru_cache(maxsize=64)
+def _basis_tables(basis: ModeBasis) -> tuple:
+    """The residual's stacked tables of one basis (read-only): the bending and torsion
+    shapes side by side, the weighted projections, the running integrals transposed (f @
+    _from_root is ∫ from the root at the nodes: dense, or panel by panel for a large table,
+    hingeless.model.modes.PanelIntegral) and the span weights as a column."""
+    wt = basis.weights
+    tables = (np.hstack([basis.shape, basis.slope, basis.curvature]),
+              np.hstack([basis.twist, basis.twist_slope]),
+              np.vstack([(basis.shape * wt).T, (basis.slope * wt).T, (basis.curvature * wt).T]),
+              np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T]))
+    out = []
+    for table in tables + (_transposed(basis.from_root), _transposed(basis.to_tip),
+                           np.ascontiguousarray(wt[:, None])):
+        if isinstance(table, np.ndarray):
+            table.setflags(write=False)
+        out.append(table)
+    return tuple(out)
 
 
 def _transposed(matrix):
@@ -190,18 +211,10 @@ class BladeEquations:
                 + [f"PHI{j}" for j in range(1, self.nt + 1)]
             )
 
-        # Stacked tables, so that each field block is one matrix product in the residual.
-        wt = basis.weights
-        self._bending_table = np.hstack([basis.shape, basis.slope, basis.curvature])
-        self._twist_table = np.hstack([basis.twist, basis.twist_slope])
-        self._projection = np.vstack([(basis.shape * wt).T, (basis.slope * wt).T,
-                                      (basis.curvature * wt).T])
-        self._twist_projection = np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T])
-        # f @ _from_root is ∫ from the root at the nodes (dense, or panel by panel for a
-        # large table: hingeless.model.modes.PanelIntegral).
-        self._from_root = _transposed(basis.from_root)
-        self._to_tip = _transposed(basis.to_tip)
-        self._span_integral = np.ascontiguousarray(wt[:, None])
+        # Stacked tables, so that each field block is one matrix product in the residual;
+        # one read-only set per basis, shared by the blades of it (a sweep's points).
+        (self._bending_table, self._twist_table, self._projection, self._twist_projection,
+         self._from_root, self._to_tip, self._span_integral) = _basis_tables(basis)
 
         self.cos_precone = float(np.cos(blade.precone))
         self.sin_precone = float(np.sin(blade.precone))
