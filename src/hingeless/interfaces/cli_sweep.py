@@ -137,7 +137,7 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
                                       "in lockstep (default: up to 32, 256 with --critical, "
-                                      "at least ~4 chunks).")]
+                                      "at least ~4 chunks, at most ~1 GiB of memory).")]
 
 
 @app.command("sweep")
