@@ -921,6 +921,12 @@ class BladeEquations:
         -------
         list of hingeless.model.jets.Jet
             The lag, flap (and torsion) rows, values (P, rows), blocks (P or 1, D, rows).
+
+        Raises
+        ------
+        hingeless.errors.ResourceError
+            Before the pass, when its estimated peak (:meth:`jet_bytes`) exceeds 80 % of the
+            available memory (a large section table, many points at once).
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]

@@ -492,9 +492,8 @@ def _point_bytes(case: Case):
 def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
     """Stop a sweep whose chunks would not fit in memory, before it starts (a chunk's
     points are linearized together at least once, also in a θ_crit sweep: the names)."""
-    if not point_bytes:
+    if not point_bytes or chunk * point_bytes <= resources.CHECKED_ABOVE:
         return
-    batch = chunk
     available = resources.available_memory()
     if available is None:
         return
@@ -502,8 +501,8 @@ def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
     sections = getattr(equations.blade, "sections", None)
     table = "" if sections is None else f", a {len(sections.r)}-station section table"
     resources.check_memory(
-        batch * point_bytes,
-        f"a sweep chunk of {batch} points in lockstep on {equations.basis.x.size} "
+        chunk * point_bytes,
+        f"a sweep chunk of {chunk} points in lockstep on {equations.basis.x.size} "
         f"quadrature nodes (N = {equations.nb}{table})",
         f"give --chunk-size {fit} or less (about {resources.describe_bytes(point_bytes)} "
         "a point; each worker holds its own chunk)", available=available)
@@ -536,6 +535,9 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     hingeless.errors.ParameterError
         For an empty or inconsistent specification, or a ``rotor_speed`` value so small
         that a point's stiffnesses (scaled by 1/s²) leave their range.
+    hingeless.errors.ResourceError
+        When a chunk's points in lockstep would not fit in the available memory (a large
+        section table; :mod:`hingeless.resources`).
     """
     axes = tuple(axes)
     names = [axis.name for axis in axes]
