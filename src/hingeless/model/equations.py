@@ -20,15 +20,17 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import NamedTuple
 
 import numpy as np
 
 from .aerodynamics import SectionCoefficients, section_loads
+from .. import resources
 from ..errors import ParameterError
 from .jets import Jet, integrals, sin_cos, times
 from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
-from .modes import ModeBasis, elastic_basis, rigid_basis
+from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
 from .sections import node_properties
 
 __all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
@@ -89,6 +91,33 @@ def _batched_product(array, matrices):
         value = None if array.value is None else _batched_product(array.value, matrices)
         return Jet(value, {key: a @ matrices for key, a in array.blocks.items()})
     return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
+
+
+@functools.lru_cache(maxsize=64)
+def _basis_tables(basis: ModeBasis) -> tuple:
+    """The residual's stacked tables of one basis (read-only): the bending and torsion
+    shapes side by side, the weighted projections, the running integrals transposed (f @
+    _from_root is ∫ from the root at the nodes: dense, or panel by panel for a large table,
+    hingeless.model.modes.PanelIntegral) and the span weights as a column."""
+    wt = basis.weights
+    tables = (np.hstack([basis.shape, basis.slope, basis.curvature]),
+              np.hstack([basis.twist, basis.twist_slope]),
+              np.vstack([(basis.shape * wt).T, (basis.slope * wt).T, (basis.curvature * wt).T]),
+              np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T]))
+    out = []
+    for table in tables + (_transposed(basis.from_root), _transposed(basis.to_tip),
+                           np.ascontiguousarray(wt[:, None])):
+        if isinstance(table, np.ndarray):
+            table.setflags(write=False)
+        out.append(table)
+    return tuple(out)
+
+
+def _transposed(matrix):
+    """A running-integral matrix's transpose, contiguous if dense."""
+    if isinstance(matrix, np.ndarray):
+        return np.ascontiguousarray(matrix.T)
+    return matrix.T
 
 
 def _columns(array, count):
@@ -153,6 +182,13 @@ class BladeEquations:
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
         elif cutout > 0.0 or nodes is not None or self.sectioned:
+            if self.sectioned:  # the node tables of a large table: will they fit?
+                count = basis_nodes(options.modes, nodes, cutout, sections.r)
+                resources.check_memory(
+                    resources.table_bytes(count, 3 * options.modes),
+                    f"the mode tables of a {len(sections.r)}-station section table "
+                    f"({count} quadrature nodes, N = {options.modes})",
+                    "use fewer stations or fewer modes")
             # A section table's interior stations split the quadrature into panels.
             self.basis = elastic_basis(options.modes, torsion=(options.torsion == "elastic"),
                                        nodes=nodes, root=cutout,
@@ -175,16 +211,10 @@ class BladeEquations:
                 + [f"PHI{j}" for j in range(1, self.nt + 1)]
             )
 
-        # Stacked tables, so that each field block is one matrix product in the residual.
-        wt = basis.weights
-        self._bending_table = np.hstack([basis.shape, basis.slope, basis.curvature])
-        self._twist_table = np.hstack([basis.twist, basis.twist_slope])
-        self._projection = np.vstack([(basis.shape * wt).T, (basis.slope * wt).T,
-                                      (basis.curvature * wt).T])
-        self._twist_projection = np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T])
-        self._from_root = np.ascontiguousarray(basis.from_root.T)
-        self._to_tip = np.ascontiguousarray(basis.to_tip.T)
-        self._span_integral = np.ascontiguousarray(wt[:, None])
+        # Stacked tables, so that each field block is one matrix product in the residual;
+        # one read-only set per basis, shared by the blades of it (a sweep's points).
+        (self._bending_table, self._twist_table, self._projection, self._twist_projection,
+         self._from_root, self._to_tip, self._span_integral) = _basis_tables(basis)
 
         self.cos_precone = float(np.cos(blade.precone))
         self.sin_precone = float(np.sin(blade.precone))
@@ -891,9 +921,16 @@ class BladeEquations:
         -------
         list of hingeless.model.jets.Jet
             The lag, flap (and torsion) rows, values (P, rows), blocks (P or 1, D, rows).
+
+        Raises
+        ------
+        hingeless.errors.ResourceError
+            Before the pass, when its estimated peak (:meth:`jet_bytes`) exceeds 80 % of the
+            available memory (a large section table, many points at once).
         """
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
+        self._check_memory(P, blocks)
         theta = np.broadcast_to(np.asarray(theta, dtype=float), (P,))[:, None]
         inflow = np.broadcast_to(np.asarray(inflow, dtype=float), (P,))[:, None]
         one = np.ones((1, 1, 1))
@@ -906,6 +943,32 @@ class BladeEquations:
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
                           accelerating=acceleration_blocks, thrust=thrust)
+
+    def jet_bytes(self, points: int = 1, blocks=None) -> int:
+        """Estimated peak memory of one jet pass of ``points`` operating points carrying
+        ``blocks`` (default: a linearization with ∂/∂θ, D = 3n + 2 directions)
+        (:func:`hingeless.resources.jet_bytes`) [bytes]."""
+        if blocks is None:
+            directions = 3 * self.size + 2
+        else:
+            widths = {"qf": self.nt, "df": self.nt, "af": self.nt, "lam": 1, "th": 1}
+            directions = sum(widths.get(key, self.nb) for key in blocks)
+        return resources.jet_bytes(points, self.basis.x.size, directions)
+
+    def _check_memory(self, points, blocks):
+        """Stop a jet pass that would not fit in memory, before it starts
+        (:func:`hingeless.resources.check_memory`)."""
+        needed = self.jet_bytes(points, blocks)
+        if needed <= resources.CHECKED_ABOVE:
+            return
+        sections = getattr(self.blade, "sections", None)
+        table = "" if sections is None else f", a {len(sections.r)}-station section table"
+        at_once = "1 operating point" if points == 1 else f"{points} operating points at once"
+        resources.check_memory(
+            needed, f"the residual's derivatives at {at_once} on {self.basis.x.size} "
+            f"quadrature nodes (N = {self.nb}{table})",
+            "use fewer points at a time (a sweep's --chunk-size), fewer stations or fewer "
+            "modes")
 
     def _jet_matrix(self, rows, keys, batch):
         """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""
