@@ -50,6 +50,7 @@ from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
 from . import stability
+from .integrator import ImplicitRadau
 from .stability import (InflowCoupling, inflow_coupling, lowest_block_mode,
                         quasi_static_matrices, state_matrix)
 from ..validation import check_disturbance, check_theta, validity_problems
@@ -97,10 +98,14 @@ response stops there."""
 DEFAULT_DISTURBANCE = {"tip_lag": 1e-3}
 """Disturbance used when none is given: the tip lagged forward by 0.001 R."""
 
-INTEGRATORS = {"Radau": Radau, "BDF": BDF, "LSODA": LSODA}
-"""Stiffness-aware scipy integrators by name; Radau (implicit Runge-Kutta, order 5,
-L-stable) is the default: it keeps lightly damped oscillations with few steps, where BDF
-of order > 2 needs many more (measured in docs/response.md)."""
+INTEGRATORS = {"Radau": ImplicitRadau, "scipy-Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+"""Stiffness-aware integrators by name. ``"Radau"`` (implicit Runge-Kutta, order 5,
+L-stable), the default, is :class:`hingeless.analyses.integrator.ImplicitRadau` on the
+implicit equations R(q, q̇, q̈) = 0 (no M⁻¹ per evaluation; scipy's Radau with quasi-static
+inflow, whose λ is solved inside the right-hand side); ``"scipy-Radau"`` is
+``scipy.integrate.Radau`` on the explicit right-hand side, the same method (the reference
+of the implicit one); BDF and LSODA are scipy's. Radau keeps lightly damped oscillations
+with few steps, where BDF of order > 2 needs many more (measured in docs/response.md)."""
 
 TIP_DISTURBANCES = {
     "tip_lag": ("lag", "displacement"),
@@ -485,6 +490,7 @@ class _Motion:
         self.mass = equations.mass_and_force(self.base[:n], self.base[n:], theta=self.theta,
                                              inflow=self.inflow)[0]
         self.evaluations = 0
+        self.implicit = True  # ImplicitRadau takes it
 
     def mass_and_force(self, q, qd):
         """M(q, q̇) and R(q, q̇, 0)."""
@@ -504,8 +510,9 @@ class _Motion:
             raise FloatingPointError("non-finite acceleration")
         return np.concatenate([qd, acceleration])
 
-    def jacobian(self, t, y):
-        """Exact Jacobian of :meth:`rhs`: complex-step derivatives at fixed q̈."""
+    def _linear_parts(self, y):
+        """M(q, q̇), ∂R/∂q̇ and ∂R/∂q at the state's own q̈ = −M⁻¹R(q, q̇, 0): complex-step
+        derivatives of the residual at fixed q̈, exact to rounding."""
         n = self.n
         x = self.base + y
         q, qd = x[:n], x[n:]
@@ -517,7 +524,39 @@ class _Motion:
         qds = np.vstack([np.broadcast_to(qd + 0j, (n, n)), qd + step])
         rows = self.equations.residual(qs, qds, acceleration, theta=self.theta,
                                        inflow=self.inflow).imag / h
-        return state_matrix(mass, rows[n:].T, rows[:n].T)
+        return mass, rows[n:].T, rows[:n].T
+
+    def jacobian(self, t, y):
+        """Exact Jacobian of :meth:`rhs`: complex-step derivatives at fixed q̈."""
+        return state_matrix(*self._linear_parts(y))
+
+    # The implicit form F(y, ẏ) = (q̇ − v, R(q, v, v̇)) of hingeless.analyses.integrator.
+    def residual(self, y, ydot):
+        """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n): one batched residual."""
+        self.evaluations += 1
+        n = self.n
+        x = self.base + y
+        out = np.empty(np.shape(y))
+        out[:, :n] = ydot[:, :n] - x[:, n:]
+        out[:, n:] = self.equations.residual(x[:, :n], x[:, n:], ydot[:, n:],
+                                             theta=self.theta, inflow=self.inflow)
+        return out
+
+    def matrices(self, y):
+        """E = ∂F/∂ẏ = diag(I, M) and ∂F/∂y = [[0, −I], [∂R/∂q, ∂R/∂q̇]] at a state."""
+        mass, damping, stiffness = self._linear_parts(y)
+        n = self.n
+        e = np.eye(2 * n)
+        e[n:, n:] = mass
+        j = np.zeros((2 * n, 2 * n))
+        j[:n, n:] = -np.eye(n)
+        j[n:, :n] = stiffness
+        j[n:, n:] = damping
+        return e, j
+
+    def rate(self, y):
+        """ẏ at a state (the explicit right-hand side)."""
+        return self.rhs(0.0, y)
 
 
 class _InflowMotion:
@@ -546,6 +585,7 @@ class _InflowMotion:
         self.equations = equations
         self.n = n = equations.size
         self.dynamic = equations.options.inflow_dynamics == "dynamic"
+        self.implicit = self.dynamic  # ImplicitRadau takes it (quasi-static: scipy's Radau)
         self.theta = equilibrium.theta
         self.inflow = float(equilibrium.inflow)
         q0 = np.asarray(equilibrium.coordinates, dtype=float)
@@ -624,6 +664,48 @@ class _InflowMotion:
         guess = self.gradient_inflow + self.inflow_gradient @ (y - self.gradient_state)
         acceleration = self.solve_inflow(q, qd, guess)[1]
         return np.concatenate([qd, acceleration])
+
+    # The implicit form of hingeless.analyses.integrator (dynamic only: the quasi-static λ is
+    # solved inside rhs): F = (q̇ − v, R(q, v, v̇; λ), m_a λ̇ − g(q, v, v̇, λ)).
+    def residual(self, y, ydot):
+        """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n + 1): one batched residual
+        and thrust pass."""
+        self.evaluations += 1
+        n = self.n
+        x = self.base + y
+        q, qd, inflow = x[:, :n], x[:, n:2 * n], x[:, 2 * n]
+        rows, thrust = self.equations.residual_and_thrust(
+            q, qd, ydot[:, n:2 * n], theta=self.theta, inflow=inflow)
+        balance = (thrust - self.reference_thrust) - (
+            momentum_thrust(inflow) - self.reference_momentum)
+        out = np.empty(np.shape(y))
+        out[:, :n] = ydot[:, :n] - qd
+        out[:, n:2 * n] = rows
+        out[:, 2 * n] = self.apparent_mass * ydot[:, 2 * n] - balance
+        return out
+
+    def matrices(self, y):
+        """E = ∂F/∂ẏ and ∂F/∂y at a state (the pieces of the dynamic state matrix)."""
+        q, qd, inflow = self._split(y)
+        (mass, damping, stiffness), coupling, _ = self._linear_pieces(q, qd, inflow)
+        n = self.n
+        e = np.eye(2 * n + 1)
+        e[n:2 * n, n:2 * n] = mass
+        e[2 * n, n:2 * n] = -coupling.accelerations
+        e[2 * n, 2 * n] = self.apparent_mass
+        j = np.zeros((2 * n + 1, 2 * n + 1))
+        j[:n, n:2 * n] = -np.eye(n)
+        j[n:2 * n, :n] = stiffness
+        j[n:2 * n, n:2 * n] = damping
+        j[n:2 * n, 2 * n] = coupling.column
+        j[2 * n, :n] = -coupling.coordinates
+        j[2 * n, n:2 * n] = -coupling.rates
+        j[2 * n, 2 * n] = coupling.stiffness
+        return e, j
+
+    def rate(self, y):
+        """ẏ at a state (the explicit right-hand side)."""
+        return self.rhs(0.0, y)
 
     def inflow_at(self, y):
         """λ of state(s) y [ΩR]: the state itself (dynamic) or the balance solved."""
@@ -869,10 +951,15 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), steps
     kwargs = {"rtol": rtol, "atol": atol}
-    if method in ("Radau", "BDF"):
+    implicit = method == "Radau" and motion.implicit
+    if method in ("Radau", "scipy-Radau", "BDF") and not implicit:
         kwargs["jac"] = motion.jacobian
     try:
-        solver = INTEGRATORS[method](motion.rhs, 0.0, y0, end, **kwargs)
+        if implicit:
+            solver = ImplicitRadau(motion, 0.0, y0, end, **kwargs)
+        else:
+            explicit = Radau if method == "Radau" else INTEGRATORS[method]
+            solver = explicit(motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
     next_sample = 1

@@ -1,0 +1,320 @@
+"""Radau IIA (order 5) for implicit equations of motion F(y, ẏ) = 0, linear in ẏ.
+
+The time response (:mod:`hingeless.analyses.response`) integrates the blade's residual
+R(q, q̇, q̈) = 0 in the first-order state y = (q, v):
+
+.. math:: F(y, \\dot y) = \\big(\\dot q - v,\\; R(q, v, \\dot v)\\big) = E(y)\\,\\dot y - f(y) = 0 ,
+
+with E = diag(I, M(q, v)). Written this way the collocation equations need only plain
+residual passes (the three stages in one batch) and never M⁻¹: an explicit right-hand side
+ẏ = E⁻¹f would cost a jet pass for M(q, q̇) and a solve at every evaluation, which made
+``scipy.integrate.Radau`` spend 8 of 10 ms per step there.
+
+The method is the three-stage Radau IIA collocation (Hairer & Wanner, *Solving Ordinary
+Differential Equations II*, §IV.8) with the mass-matrix form of its simplified Newton
+iteration, its embedded error estimate and its step-size rule; the stage values, the step
+control and the dense output follow the algorithm of ``scipy.integrate.Radau`` step for
+step (same tolerances, same Newton tolerance, same safety factors), with E entering where
+the identity stands for an explicit system:
+
+* the stages Y_i = y₀ + Z_i at ψ₀ + c_i h satisfy F(Y_i, (A⁻¹Z)_i / h) = 0, A the Radau
+  IIA matrix;
+* simplified Newton: transformed by the eigenvectors of A⁻¹, one real and one complex
+  system, with the matrices (μ/h)E + ∂F/∂y, factorized once and reused while the iteration
+  converges (a new Jacobian only when it converges slowly or not at all, a new
+  factorization when the step changes);
+* the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E e·Z/h), where, F being linear in ẏ,
+  f(y₀) + E w = F(y₀, w) − 2F(y₀, 0) exactly (one batched pass of two rows);
+* dense output: the collocation polynomial through (0, y₀), (c_i h, Y_i).
+
+The system object supplies ``residual(y, ydot)`` (batched, rows of states and rates),
+``matrices(y)`` (E and ∂F/∂y at a state, exact) and ``rate(y)`` (ẏ, for the first step
+only). The solver offers the part of scipy's ``OdeSolver`` interface the time response uses
+(``step``, ``status``, ``t``, ``t_old``, ``y``, ``dense_output``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+__all__ = ["ImplicitRadau"]
+
+_S6 = math.sqrt(6.0)
+NODES = np.array([(4.0 - _S6) / 10.0, (4.0 + _S6) / 10.0, 1.0])
+"""Collocation nodes c_i of Radau IIA, order 5 [-]."""
+
+BUTCHER = np.array([
+    [(88.0 - 7.0 * _S6) / 360.0, (296.0 - 169.0 * _S6) / 1800.0, (-2.0 + 3.0 * _S6) / 225.0],
+    [(296.0 + 169.0 * _S6) / 1800.0, (88.0 + 7.0 * _S6) / 360.0, (-2.0 - 3.0 * _S6) / 225.0],
+    [(16.0 - _S6) / 36.0, (16.0 + _S6) / 36.0, 1.0 / 9.0],
+])
+"""The Radau IIA matrix A [-]."""
+
+STAGE_RATES = np.linalg.inv(BUTCHER)
+"""A⁻¹: the stage rates are (A⁻¹Z)/h."""
+
+
+def _transformation():
+    """T with A⁻¹T = T [[μ, 0, 0], [0, α, β], [0, −β, α]], T⁻¹, μ and α − iβ."""
+    values, vectors = np.linalg.eig(STAGE_RATES)
+    real = int(np.argmin(np.abs(values.imag)))
+    pair = int(np.argmax(values.imag))
+    u = vectors[:, pair]
+    t = np.column_stack([vectors[:, real].real, u.real, u.imag])
+    return t, np.linalg.inv(t), float(values[real].real), complex(values[pair].conjugate())
+
+
+TRANSFORM, TRANSFORM_INVERSE, MU_REAL, MU_COMPLEX = _transformation()
+
+ERROR_WEIGHTS = np.array([-13.0 - 7.0 * _S6, -13.0 + 7.0 * _S6, -1.0]) / 3.0
+"""Weights e of the embedded error estimate, divided by the real eigenvalue's γ₀ (scaled
+as in Hairer & Wanner's RADAU5 and scipy) [-]."""
+
+DENSE = np.linalg.inv(NODES[:, None] ** np.arange(1, 4)[None, :])
+"""Z_i = Σ_k b_k c_iᵏ (k = 1..3) solved for the coefficients b of the collocation polynomial."""
+
+NEWTON_MAXITER = 6
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+EPS = np.finfo(float).eps
+
+
+def _norm(x):
+    return float(np.linalg.norm(x) / math.sqrt(x.size))
+
+
+class _Dense:
+    """The collocation polynomial of one step: y(t) for t in [t_old, t]."""
+
+    def __init__(self, t_old, h, y_old, coefficients):
+        self.t_old, self.h, self.y_old, self.coefficients = t_old, h, y_old, coefficients
+
+    def __call__(self, t):
+        t = np.asarray(t, dtype=float)
+        x = (t - self.t_old) / self.h
+        powers = np.atleast_1d(x)[None, :] ** np.arange(1, 4)[:, None]  # (3, k)
+        out = self.y_old[:, None] + self.coefficients.T @ powers
+        return out[:, 0] if t.ndim == 0 else out
+
+
+class ImplicitRadau:
+    """Radau IIA, order 5, for F(y, ẏ) = 0 linear in ẏ (see the module notes).
+
+    Parameters
+    ----------
+    system : object
+        ``residual(y, ydot)`` of rows (k, N) → (k, N); ``matrices(y)`` → (E, ∂F/∂y), each
+        (N, N); ``rate(y)`` → ẏ (N,).
+    t0, y0 : float, ndarray (N,)
+        Start.
+    t_bound : float
+        End of the integration (> t0).
+    rtol, atol : float
+        Tolerances, as in scipy (the local error scaled by atol + rtol|y|).
+
+    Attributes
+    ----------
+    status : str
+        ``"running"``, ``"finished"`` or ``"failed"``.
+    t, t_old, y : float, float, ndarray
+        Current time, the previous one and the state.
+    residual_passes, jacobians, factorizations : int
+        Batched residual evaluations, Jacobians and pairs of LU factorizations so far [-].
+    """
+
+    TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
+
+    def __init__(self, system, t0, y0, t_bound, *, rtol, atol):
+        self.system = system
+        self.t = float(t0)
+        self.t_old = None
+        self.y = np.array(y0, dtype=float)
+        self.t_bound = float(t_bound)
+        self.rtol, self.atol = float(rtol), float(atol)
+        self.n = self.y.size
+        self.status = "running" if self.t < self.t_bound else "finished"
+        self.newton_tol = max(10.0 * EPS / self.rtol, min(0.03, self.rtol ** 0.5))
+        self.residual_passes = 0
+        self.jacobians = 0
+        self.factorizations = 0
+        self.matrices = self._matrices(self.y)
+        self.current_jac = True
+        self.lu_real = self.lu_complex = None
+        self.force = None  # f(y) = E ẏ at the current state, from the first Newton pass
+        self.h_abs = self._initial_step()
+        self.h_abs_old = None
+        self.error_norm_old = None
+        self.sol = None
+
+    # ------------------------------------------------------------------ pieces
+    def _residual(self, y, ydot):
+        self.residual_passes += 1
+        return self.system.residual(y, ydot)
+
+    def _matrices(self, y):
+        self.jacobians += 1
+        return self.system.matrices(y)
+
+    def _factorize(self, h):
+        mass, jac = self.matrices
+        self.factorizations += 1
+        return (lu_factor(MU_REAL / h * mass + jac, check_finite=False),
+                lu_factor(MU_COMPLEX / h * mass + jac, check_finite=False))
+
+    def _initial_step(self):
+        """Hairer, Nørsett & Wanner's starting step for an error estimator of order 3."""
+        span = self.t_bound - self.t
+        y0 = self.y
+        f0 = self.ydot = self.system.rate(y0)
+        scale = self.atol + np.abs(y0) * self.rtol
+        d0, d1 = _norm(y0 / scale), _norm(f0 / scale)
+        h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+        h0 = min(h0, span)
+        f1 = self.system.rate(y0 + h0 * f0)
+        d2 = _norm((f1 - f0) / scale) / h0
+        if d1 <= 1e-15 and d2 <= 1e-15:
+            h1 = max(1e-6, h0 * 1e-3)
+        else:
+            h1 = (0.01 / max(d1, d2)) ** (1.0 / 4.0)
+        return min(100.0 * h0, h1, span)
+
+    def _collocation(self, h, z0, scale):
+        """Simplified Newton on the stage equations from the guess z0 (3, N)."""
+        y, t_inv = self.y, TRANSFORM_INVERSE
+        w = t_inv @ z0
+        z = z0
+        dw = np.empty_like(w)
+        previous = None
+        rate = None
+        converged = False
+        k = 0
+        for k in range(NEWTON_MAXITER):
+            points, rates = y + z, (STAGE_RATES @ z) / h
+            if self.force is None:  # F(y₀, 0) and F(y₀, ẏ₀) for the error estimate
+                points = np.vstack([points, y, y])
+                rates = np.vstack([rates, np.zeros(self.n), self.ydot])
+                g = self._residual(points, rates)
+                self.force, self.weighted_rate = -g[3], g[4] - g[3]
+                g = g[:3]
+            else:
+                g = self._residual(points, rates)
+            if not np.all(np.isfinite(g)):
+                break
+            g = t_inv @ g
+            dw[0] = -lu_solve(self.lu_real, g[0], check_finite=False)
+            dc = -lu_solve(self.lu_complex, g[1] + 1j * g[2], check_finite=False)
+            dw[1], dw[2] = dc.real, dc.imag
+            dw_norm = _norm(dw / scale)
+            if previous is not None:
+                rate = dw_norm / previous
+            if rate is not None and (rate >= 1.0 or rate ** (NEWTON_MAXITER - k)
+                                     / (1.0 - rate) * dw_norm > self.newton_tol):
+                break
+            w = w + dw
+            z = TRANSFORM @ w
+            if dw_norm == 0.0 or (rate is not None
+                                  and rate / (1.0 - rate) * dw_norm < self.newton_tol):
+                converged = True
+                break
+            previous = dw_norm
+        return converged, k + 1, z, rate
+
+    @staticmethod
+    def _factor(h_abs, h_abs_old, error_norm, error_norm_old):
+        if error_norm_old is None or h_abs_old is None or error_norm == 0.0:
+            multiplier = 1.0
+        else:
+            multiplier = h_abs / h_abs_old * (error_norm_old / error_norm) ** 0.25
+        with np.errstate(divide="ignore"):
+            return min(1.0, multiplier) * error_norm ** -0.25
+
+    # ------------------------------------------------------------------ one step
+    def step(self):
+        """Advance by one accepted step; returns None or a failure message."""
+        if self.status != "running":
+            raise RuntimeError("attempt to step on a finished or failed solver")
+        message = self._step()
+        if message is not None:
+            self.status = "failed"
+        elif self.t >= self.t_bound:
+            self.status = "finished"
+        return message
+
+    def _step(self):
+        t, y = self.t, self.y
+        min_step = 10.0 * abs(np.nextafter(t, math.inf) - t)
+        if self.h_abs < min_step:
+            h_abs, h_abs_old, error_norm_old = min_step, None, None
+        else:
+            h_abs, h_abs_old, error_norm_old = self.h_abs, self.h_abs_old, self.error_norm_old
+        rejected = False
+        while True:
+            if h_abs < min_step:
+                return self.TOO_SMALL_STEP
+            t_new = min(t + h_abs, self.t_bound)
+            h = t_new - t
+            h_abs = abs(h)
+            z0 = np.zeros((3, self.n)) if self.sol is None else \
+                self.sol(t + h * NODES).T - y
+            scale = self.atol + np.abs(y) * self.rtol
+            while True:
+                if self.lu_real is None:
+                    self.lu_real, self.lu_complex = self._factorize(h)
+                converged, iterations, z, rate = self._collocation(h, z0, scale)
+                if converged or self.current_jac:
+                    break
+                self.matrices = self._matrices(y)
+                self.current_jac = True
+                self.lu_real = self.lu_complex = None
+            if not converged:
+                h_abs *= 0.5
+                self.lu_real = self.lu_complex = None
+                continue
+            y_new = y + z[-1]
+            ze = (z.T @ ERROR_WEIGHTS) / h
+            # E(y₀) ze = −E(y₀) ẏ₀ + E(y₀)(ze + ẏ₀): the first term exact (F is linear in
+            # ẏ), the second, O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the Newton
+            # matrices.
+            weighted = self.matrices[0] @ (ze + self.ydot) - self.weighted_rate
+            error = lu_solve(self.lu_real, self.force + weighted, check_finite=False)
+            scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
+            error_norm = _norm(error / scale)
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + iterations)
+            if rejected and error_norm > 1.0:
+                again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
+                error = lu_solve(self.lu_real, weighted - again, check_finite=False)
+                error_norm = _norm(error / scale)
+            if error_norm > 1.0:
+                factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
+                h_abs *= max(MIN_FACTOR, safety * factor)
+                self.lu_real = self.lu_complex = None
+                rejected = True
+                continue
+            break
+        recompute = iterations > 2 and rate > 1e-3
+        factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
+        factor = min(MAX_FACTOR, safety * factor)
+        if not recompute and factor < 1.2:
+            factor = 1.0
+        else:
+            self.lu_real = self.lu_complex = None
+        if recompute:
+            self.matrices = self._matrices(y_new)
+            self.current_jac = True
+        else:
+            self.current_jac = False
+        self.h_abs_old = self.h_abs
+        self.error_norm_old = error_norm
+        self.h_abs = h_abs * factor
+        self.t_old, self.t, self.y = t, t_new, y_new
+        self.ydot = (STAGE_RATES[2] @ z) / h  # the collocation polynomial's slope at t_new
+        self.force = None
+        self.sol = _Dense(t, h, y, DENSE @ z)
+        return None
+
+    def dense_output(self):
+        """The collocation polynomial of the last step (callable on ψ, scalar or array)."""
+        return self.sol
