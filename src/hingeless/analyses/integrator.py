@@ -23,8 +23,11 @@ the identity stands for an explicit system:
   system, with the matrices (μ/h)E + ∂F/∂y, factorized once and reused while the iteration
   converges (a new Jacobian only when it converges slowly or not at all, a new
   factorization when the step changes);
-* the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E e·Z/h), where, F being linear in ẏ,
-  f(y₀) + E w = F(y₀, w) − 2F(y₀, 0) exactly (one batched pass of two rows);
+* the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E(y₀) e·Z/h): F being linear in ẏ,
+  f(y₀) = −F(y₀, 0) and E(y₀)ẏ₀ = F(y₀, ẏ₀) − F(y₀, 0) exactly, from two more rows of the
+  step's first Newton pass (ẏ₀ the slope of the last step's polynomial), and the small
+  rest E(y₀)(e·Z/h + ẏ₀) = O(h³) with the E of the Newton matrices — so a step costs one
+  batched pass per Newton iteration (about two) and nothing more;
 * dense output: the collocation polynomial through (0, y₀), (c_i h, Y_i).
 
 The system object supplies ``residual(y, ydot)`` (batched, rows of states and rates),
