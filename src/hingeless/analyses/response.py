@@ -64,6 +64,7 @@ __all__ = [
     "TIP_DISTURBANCES",
     "DampedSinusoids",
     "Response",
+    "SimulationInterrupted",
     "disturbance_names",
     "disturbance_state",
     "fit_damped_sinusoids",
@@ -185,6 +186,9 @@ class Response:
         at each sample); None when it is frozen at :attr:`inflow`.
     inflow_dynamics : str
         The option the run used: ``"frozen"``, ``"quasi-static"`` or ``"dynamic"``.
+    interrupted : bool
+        True when a KeyboardInterrupt stopped the run (``success`` is then False and the
+        samples are those computed before it; see :class:`SimulationInterrupted`).
     """
 
     time: np.ndarray = field(repr=False)
@@ -210,6 +214,7 @@ class Response:
     case: Any = field(repr=False, default=None)
     inflow_history: np.ndarray | None = field(repr=False, default=None)
     inflow_dynamics: str = "frozen"
+    interrupted: bool = False
 
     @property
     def theta(self) -> float:
@@ -353,6 +358,25 @@ class Response:
     def to_csv(self, path) -> None:
         """Write :meth:`to_dataframe` as CSV (first column ``time`` [rad])."""
         self.to_dataframe().to_csv(path, float_format="%.12g")
+
+
+class SimulationInterrupted(KeyboardInterrupt):
+    """A KeyboardInterrupt (Ctrl-C) during the integration, carrying what was computed.
+
+    Raised by :func:`simulate` and :func:`simulate_equations` instead of a bare
+    KeyboardInterrupt once the integration has started; ``except KeyboardInterrupt`` still
+    catches it.
+
+    Attributes
+    ----------
+    response : Response
+        The samples up to the interrupt (``interrupted`` True, ``success`` False, the
+        message naming the azimuth reached).
+    """
+
+    def __init__(self, response: Response):
+        super().__init__(response.message)
+        self.response = response
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -858,6 +882,12 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     Response
         Sampled at ``samples_per_revolution`` per revolution from ψ = 0, plus the stop
         point when the run ends early.
+
+    Raises
+    ------
+    SimulationInterrupted
+        On KeyboardInterrupt during the integration; its ``response`` holds the samples
+        computed until then.
     """
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
     disturbance = check_disturbance(disturbance)
@@ -895,19 +925,27 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
             progress(min(psi / TWO_PI, total), total)
     else:
         advanced = None
-    if linearized:
-        if responding:
-            a, inflow_row = _responding_state_matrix(equations, equilibrium)
+    interrupted = False
+    try:
+        if linearized:
+            if responding:
+                a, inflow_row = _responding_state_matrix(equations, equilibrium)
+            else:
+                a, inflow_row = state_matrix(*matrices), None
+            times, states, status, steps = _linear_run(equations, a, y0, grid,
+                                                       amplitude_bound, advanced)
         else:
-            a, inflow_row = state_matrix(*matrices), None
-        times, states, status, steps = _linear_run(equations, a, y0, grid,
-                                                   amplitude_bound, advanced)
-        evaluations, used = 0, "expm"
-    else:
-        times, states, status, steps = _nonlinear_run(motion, y0, grid, end, amplitude_bound,
-                                                      method, rtol, atol, advanced)
-        evaluations, used = motion.evaluations, method
-    if progress is not None:
+            times, states, status, steps = _nonlinear_run(motion, y0, grid, end,
+                                                          amplitude_bound, method, rtol, atol,
+                                                          advanced)
+    except _Interrupted as stop:
+        interrupted = True
+        times, states, steps = stop.times, stop.states, stop.steps
+        status = (False, False, f"interrupted at psi = {times[-1]:.6g} rad "
+                  f"({times[-1] / TWO_PI:.4g} rev) after {steps} steps; samples up to there "
+                  "are kept")
+    evaluations, used = (0, "expm") if linearized else (motion.evaluations, method)
+    if progress is not None and not interrupted:
         progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
@@ -925,7 +963,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         arrays.append(np.asarray(inflow_history, dtype=float))
     for a in arrays:
         a.setflags(write=False)
-    return Response(
+    response = Response(
         time=arrays[0], coordinates=arrays[1], velocities=arrays[2], tip_flap=arrays[3],
         tip_lag=arrays[4], tip_twist=arrays[5], equilibrium=equilibrium,
         disturbance=disturbance, success=bool(success), message=message,
@@ -934,13 +972,25 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         evaluations=int(evaluations), steps=int(steps), duration=float(duration),
         coordinate_names=tuple(equations.coordinate_names), case=case,
         inflow_history=arrays[6] if inflow_history is not None else None,
-        inflow_dynamics=mode,
+        inflow_dynamics=mode, interrupted=interrupted,
     )
+    if interrupted:
+        raise SimulationInterrupted(response)
+    return response
 
 
 def _bound_message(time, bound):
     return (f"stopped at psi = {time:.6g} rad ({time / TWO_PI:.4g} rev): the tip deviation "
             f"reached the amplitude bound {bound:g} (growing response)")
+
+
+class _Interrupted(Exception):
+    """A run stopped by KeyboardInterrupt, with the samples and steps it had."""
+
+    def __init__(self, times, states, steps):
+        super().__init__("interrupted")
+        count = min(len(times), len(states))  # an interrupt between the two appends
+        self.times, self.states, self.steps = times[:count], states[:count], steps
 
 
 def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
@@ -962,46 +1012,49 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
             solver = explicit(motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
-    next_sample = 1
-    while solver.status == "running":
-        try:
-            message = solver.step()
-        except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
-            text = (f"integration failed at psi = {times[-1]:.6g} rad: the equations could not "
-                    f"be evaluated ({exc}); samples up to there are kept")
-            return times, states, (False, False, text), steps
-        steps += 1
-        if advanced is not None:
-            advanced(solver.t)
-        if solver.status == "failed":
-            text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples up to "
-                    "there are kept")
-            return times, states, (False, False, text), steps
-        t_old, t_new = solver.t_old, solver.t
-        dense = solver.dense_output()
-        # Samples in this step, and a few interior points to catch a crossing of the bound.
-        last = np.searchsorted(grid, t_new, side="right")
-        sample_times = grid[next_sample:last]
-        probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
-        probe_states = np.atleast_2d(dense(probe).T)
-        over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
-        if over.size:
-            t_hit = probe[over[0]]
-            t_before = probe[over[0] - 1] if over[0] > 0 else t_old
-            crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
-                              t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
-                if _tip_deviation(equations, dense(t_before)) < bound else t_before
-            keep = sample_times[sample_times < crossing]
-            for t in keep:
+    try:
+        next_sample = 1
+        while solver.status == "running":
+            try:
+                message = solver.step()
+            except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
+                text = (f"integration failed at psi = {times[-1]:.6g} rad: the equations could "
+                        f"not be evaluated ({exc}); samples up to there are kept")
+                return times, states, (False, False, text), steps
+            steps += 1
+            if advanced is not None:
+                advanced(solver.t)
+            if solver.status == "failed":
+                text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples "
+                        "up to there are kept")
+                return times, states, (False, False, text), steps
+            t_old, t_new = solver.t_old, solver.t
+            dense = solver.dense_output()
+            # Samples in this step, and a few interior points to catch a crossing of the bound.
+            last = np.searchsorted(grid, t_new, side="right")
+            sample_times = grid[next_sample:last]
+            probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
+            probe_states = np.atleast_2d(dense(probe).T)
+            over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
+            if over.size:
+                t_hit = probe[over[0]]
+                t_before = probe[over[0] - 1] if over[0] > 0 else t_old
+                crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
+                                  t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
+                    if _tip_deviation(equations, dense(t_before)) < bound else t_before
+                keep = sample_times[sample_times < crossing]
+                for t in keep:
+                    times.append(float(t))
+                    states.append(dense(t))
+                times.append(float(crossing))
+                states.append(dense(crossing))
+                return times, states, (True, True, _bound_message(crossing, bound)), steps
+            for t in sample_times:
                 times.append(float(t))
                 states.append(dense(t))
-            times.append(float(crossing))
-            states.append(dense(crossing))
-            return times, states, (True, True, _bound_message(crossing, bound)), steps
-        for t in sample_times:
-            times.append(float(t))
-            states.append(dense(t))
-        next_sample = last
+            next_sample = last
+    except KeyboardInterrupt:
+        raise _Interrupted(times, states, steps) from None
     if next_sample < grid.size:  # the end point, if rounding left it out
         times.append(float(grid[-1]))
         states.append(solver.y.copy())
@@ -1040,22 +1093,25 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
     times, states = [0.0], [y0.copy()]
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), 0
-    y = y0.copy()
-    for k in range(1, grid.size):
-        y_next = propagator @ y
-        if _tip_deviation(equations, y_next) >= bound:
-            start = grid[k - 1]
-            def excess(tau, y=y):
-                return _tip_deviation(equations, expm(a * tau) @ y) - bound
-            tau = brentq(excess, 0.0, spacing, xtol=1e-12)
-            times.append(float(start + tau))
-            states.append(expm(a * tau) @ y)
-            return times, states, (True, True, _bound_message(start + tau, bound)), k
-        y = y_next
-        times.append(float(grid[k]))
-        states.append(y.copy())
-        if advanced is not None:
-            advanced(grid[k])
+    try:
+        y = y0.copy()
+        for k in range(1, grid.size):
+            y_next = propagator @ y
+            if _tip_deviation(equations, y_next) >= bound:
+                start = grid[k - 1]
+                def excess(tau, y=y):
+                    return _tip_deviation(equations, expm(a * tau) @ y) - bound
+                tau = brentq(excess, 0.0, spacing, xtol=1e-12)
+                times.append(float(start + tau))
+                states.append(expm(a * tau) @ y)
+                return times, states, (True, True, _bound_message(start + tau, bound)), k
+            y = y_next
+            times.append(float(grid[k]))
+            states.append(y.copy())
+            if advanced is not None:
+                advanced(grid[k])
+    except KeyboardInterrupt:
+        raise _Interrupted(times, states, len(times) - 1) from None
     text = (f"linearized response (matrix exponential of the state matrix) to "
             f"psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev)")
     return times, states, (True, False, text), grid.size - 1
@@ -1094,6 +1150,12 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
     Returns
     -------
     Response
+
+    Raises
+    ------
+    SimulationInterrupted
+        On KeyboardInterrupt during the integration (a KeyboardInterrupt carrying the
+        partial :class:`Response`).
 
     Examples
     --------

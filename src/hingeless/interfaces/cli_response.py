@@ -26,6 +26,7 @@ import typer
 
 from hingeless.interfaces.cli import (
     DEFAULT_CASE,
+    EXIT_INTERRUPT,
     StderrLine,
     CaseOption,
     JsonOption,
@@ -200,9 +201,10 @@ def simulate(
     stops there and is reported as growth.
     """
     from hingeless.analyses.analysis import build_equations, equilibria
-    from hingeless.analyses.response import DEFAULT_DISTURBANCE, simulate_equations
+    from hingeless.analyses.response import (DEFAULT_DISTURBANCE, SimulationInterrupted,
+                                              simulate_equations)
 
-    failed = False
+    failed = interrupted = False
     with _reported_errors():
         theta_value = _one_theta(theta)
         outputs = [(Path(p), _suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
@@ -214,20 +216,26 @@ def simulate(
             check_output_file(path, "--output")
         if plot is not None:
             check_output_file(plot, "--plot")
-        resolved = _case(case, settings, model, vacuum)
-        equations = build_equations(resolved)
-        disturbance = (parse_disturbances(disturb, equations) if disturb
-                       else dict(DEFAULT_DISTURBANCE))
-        state = equilibria(equations, [theta_value])[0]
-        _validity([theta_value], [state])
-        bar = _RevolutionProgress(_interactive() and not json_output)
         try:
-            response = simulate_equations(
-                equations, state, disturbance, duration=duration,
-                samples_per_revolution=samples, linearized=linearized, rtol=rtol,
-                amplitude_bound=bound, case=resolved, progress=bar)
-        finally:
-            bar.close()
+            resolved = _case(case, settings, model, vacuum)
+            equations = build_equations(resolved)
+            disturbance = (parse_disturbances(disturb, equations) if disturb
+                           else dict(DEFAULT_DISTURBANCE))
+            state = equilibria(equations, [theta_value])[0]
+            _validity([theta_value], [state])
+            bar = _RevolutionProgress(_interactive() and not json_output)
+            try:
+                response = simulate_equations(
+                    equations, state, disturbance, duration=duration,
+                    samples_per_revolution=samples, linearized=linearized, rtol=rtol,
+                    amplitude_bound=bound, case=resolved, progress=bar)
+            except SimulationInterrupted as stop:  # keep what was computed
+                response, interrupted = stop.response, True
+            finally:
+                bar.close()
+        except KeyboardInterrupt:
+            _err("hingeless: interrupted before the integration started; nothing written")
+            raise
         for path, suffix in outputs:
             if suffix == ".nc":
                 response.to_netcdf(path)
@@ -244,6 +252,14 @@ def simulate(
             _print_json(response.to_dict())
         else:
             _print_response(resolved, response, outputs, plot)
+        if interrupted:
+            kept = [str(path) for path, _ in outputs] + ([str(plot)] if plot else [])
+            _err(f"hingeless: interrupted at psi = {response.end:.6g} rad "
+                 f"({response.end / (2 * math.pi):.4g} of {_g(duration)} rev): kept the "
+                 f"{response.time.size} samples computed until then"
+                 + (f" (wrote {', '.join(kept)})" if kept else ""))
+    if interrupted:
+        raise typer.Exit(EXIT_INTERRUPT)
     if failed:
         raise typer.Exit(EXIT_FAILED)
 
@@ -281,11 +297,19 @@ def _print_response(case, response, outputs, plot) -> None:
     for line in _table(heads, rows, align, indent="  "):
         _out(line)
     _out()
-    _out(response.message + ("" if response.success else " (FAILED)"))
+    _out(response.message + ("" if response.success or response.interrupted
+                             else " (FAILED)"))
     for path, _ in outputs:
         _out(f"wrote {path}")
     if plot is not None:
         _out(f"wrote {plot}")
+
+
+def _file_times(folder: Path) -> dict:
+    """{path: modification time [ns]} of the files in a folder (empty if it does not exist)."""
+    if not folder.is_dir():
+        return {}
+    return {p: p.stat().st_mtime_ns for p in folder.rglob("*") if p.is_file()}
 
 
 @app.command()
@@ -326,14 +350,26 @@ def report(
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
         check_output_directory(output, "--output", overwrite=overwrite)
         started = time.perf_counter()
+        before = _file_times(output)
 
         def progress(done, total, message):
             if not quiet:
                 _err(f"hingeless: report [{time.perf_counter() - started:5.1f} s] "
                      f"{done}/{total} {message}")
 
-        result = build_report(output, quick=quick, aero=aero or None, formats=extensions,
-                              workers=workers, progress=progress)
+        try:
+            result = build_report(output, quick=quick, aero=aero or None, formats=extensions,
+                                  workers=workers, progress=progress)
+        except KeyboardInterrupt:
+            written = [path for path, stamp in _file_times(output).items()
+                       if before.get(path) != stamp]
+            figures = [p for p in written if p.name not in ("report.md", "numbers.json")]
+            _err(f"hingeless: report interrupted after {time.perf_counter() - started:.1f} s: "
+                 + (f"wrote {len(figures)} figure files into {output} "
+                    f"({', '.join(sorted(p.name for p in figures))}); " if figures else
+                    f"no figure written into {output}; ")
+                 + "report.md and numbers.json not written")
+            raise
         used = getattr(result, "numbers", {}).get("workers")
         if workers is not None and used is not None and used < workers:
             _err(f"hingeless: --workers {workers} capped at {used}: the report has only "

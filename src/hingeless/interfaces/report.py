@@ -30,6 +30,7 @@ import json
 import math
 import multiprocessing
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -411,10 +412,27 @@ def _task_torsion_frequency(case: str, settings: dict):
     return next((r.frequency for r in roots if r.label == "torsion"), None)
 
 
+def _ignore_interrupts() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _pool(workers: int) -> cf.Executor:
     method = "fork" if sys.platform.startswith("linux") else "spawn"
     return cf.ProcessPoolExecutor(max_workers=workers,
-                                  mp_context=multiprocessing.get_context(method))
+                                  mp_context=multiprocessing.get_context(method),
+                                  initializer=_ignore_interrupts)
+
+
+def _stop(pool) -> None:
+    """Shut the pool down at once: cancel the queued tasks and end the running ones
+    (instead of waiting for them, which took 10–16 s after a Ctrl-C)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # before shutdown
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=1.0)
 
 
 def _run(tasks: dict, pool, progress: Callable | None, offset: int = 0,
@@ -711,6 +729,11 @@ def build_report(directory="report", *, quick: bool = False,
             jobs[index] = (_render, (function.__name__, settings, subset, str(directory)),
                            f"drew {note}")
         drawn = _run(jobs, pool, progress, offset=len(tasks), total=total)
+    except BaseException:  # Ctrl-C or an error: do not wait for the other tasks
+        if pool is not None:
+            _stop(pool)
+            pool = None
+        raise
     finally:
         if pool is not None:
             pool.shutdown()

@@ -1,0 +1,126 @@
+"""Ctrl-C keeps what was computed: ``simulate`` (library and command) returns or writes the
+samples up to the interrupt and says so (status 130); ``report`` stops its worker processes
+at once and says what it wrote.
+
+The reference of the kept samples is the same run left to finish: the interrupted one must
+be its exact prefix (the integrator is deterministic).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from hingeless.analyses.response import SimulationInterrupted, simulate
+from hingeless.interfaces import cli_response
+from hingeless.interfaces.cli import app
+
+TWO_PI = 2.0 * math.pi
+SETTINGS = dict(modes=2)
+
+
+def _interrupt_after(revolutions):
+    def progress(done, total):
+        if done >= revolutions:
+            raise KeyboardInterrupt
+    return progress
+
+
+@pytest.mark.parametrize("linearized", [False, True])
+def test_interrupted_simulation_keeps_the_samples(linearized):
+    full = simulate("seed-eq15", 0.2, duration=2, linearized=linearized, **SETTINGS)
+    with pytest.raises(SimulationInterrupted) as caught:
+        simulate("seed-eq15", 0.2, duration=2, linearized=linearized,
+                 progress=_interrupt_after(0.5), **SETTINGS)
+    assert isinstance(caught.value, KeyboardInterrupt)
+    part = caught.value.response
+    assert part.interrupted and not part.success and not part.reached_bound
+    assert "interrupted at psi" in part.message
+    k = part.time.size
+    assert 0.5 * TWO_PI - 2 * TWO_PI / 36 < part.end < 2 * TWO_PI and 1 < k < full.time.size
+    assert np.array_equal(part.time, full.time[:k])
+    assert np.array_equal(part.tip_lag, full.tip_lag[:k])
+    assert np.array_equal(part.coordinates, full.coordinates[:k])
+
+
+def test_cli_simulate_interrupted_writes_and_says_so(tmp_path, monkeypatch):
+    """A KeyboardInterrupt raised in the progress callback, as Ctrl-C would arrive there."""
+    def interrupt(self, done, total):
+        if done >= 1.0:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_response._RevolutionProgress, "__call__", interrupt)
+    csv, png = tmp_path / "a.csv", tmp_path / "a.png"
+    result = CliRunner().invoke(app, ["simulate", "--theta", "0.2", "--set", "modes=2",
+                                      "--duration", "5", "--output", str(csv),
+                                      "--plot", str(png)])
+    assert result.exit_code == 130
+    assert "interrupted at psi" in result.stdout and "(FAILED)" not in result.stdout
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: interrupted at psi = ")
+    assert "of 5 rev" in lines[0] and str(csv) in lines[0] and str(png) in lines[0]
+    table = pd.read_csv(csv, index_col=0)
+    full = simulate("seed-eq15", 0.2, duration=5, **SETTINGS)
+    k = len(table)
+    assert f"kept the {k} samples" in lines[0]
+    assert TWO_PI - 2 * TWO_PI / 36 < table.index[-1] < 5 * TWO_PI
+    assert np.allclose(table["tip_lag"].to_numpy(), full.tip_lag[:k], rtol=1e-11, atol=0)
+    assert png.stat().st_size > 1000
+
+
+def test_cli_simulate_json_when_interrupted(monkeypatch):
+    def interrupt(self, done, total):
+        if done >= 0.5:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli_response._RevolutionProgress, "__call__", interrupt)
+    result = CliRunner().invoke(app, ["simulate", "--set", "modes=2", "--duration", "3",
+                                      "--json"])
+    assert result.exit_code == 130
+    import json
+
+    data = json.loads(result.stdout)
+    assert data["success"] is False and data["message"].startswith("interrupted at psi")
+    assert len(data["time"]) == len(data["tip"]["v"]) > 1
+
+
+def _command(*args):
+    """The CLI as a child process that takes SIGINT (a shell's background job ignores it)."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "hingeless", *args], stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
+def test_report_stops_promptly_on_sigint(tmp_path):
+    """Ctrl-C while the worker processes compute: the command ends within a few seconds
+    (it waited 10–16 s for the running tasks before) and says what it wrote."""
+    out = tmp_path / "report"
+    child = _command("report", "--quick", "--workers", "2", "--format", "png",
+                     "--output", str(out))
+    try:
+        for line in child.stderr:  # wait until the pool has done some tasks
+            if "report [" in line and int(line.split("]")[1].split("/")[0]) >= 3:
+                break
+        else:
+            pytest.fail("no progress line: " + child.stdout.read())
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=30)
+        reaction = time.monotonic() - sent
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 130
+    assert "hingeless: report interrupted after" in err and "report.md" in err
+    assert reaction < 5.0
+    assert not (out / "report.md").exists()
