@@ -32,3 +32,4 @@ test: venv
 bench: venv
 	$(VENV)/bin/python benchmarks/run.py
 	$(VENV)/bin/python benchmarks/speed.py
+	$(VENV)/bin/python benchmarks/response.py

@@ -979,8 +979,18 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     return response
 
 
-def _bound_message(time, bound):
-    return (f"stopped at psi = {time:.6g} rad ({time / TWO_PI:.4g} rev): the tip deviation "
+_TIP_NAMES = ("flap deviation", "lag deviation", "twist deviation")
+
+
+def _bound_message(time, bound, equations=None, y=None):
+    """The stop at the bound, naming the tip deviation that reached it (when y is given):
+    the bound applies to |Δw|, |Δv| [R] and |Δφ| [rad] alike, and a twist or flap transient
+    can reach it before any growth."""
+    which = "deviation"
+    if y is not None:
+        w, v, phi = equations.tip(np.asarray(y)[:equations.size])
+        which = _TIP_NAMES[int(np.argmax(np.abs([w, v, phi])))]
+    return (f"stopped at psi = {time:.6g} rad ({time / TWO_PI:.4g} rev): the tip {which} "
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
@@ -1048,7 +1058,8 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                     states.append(dense(t))
                 times.append(float(crossing))
                 states.append(dense(crossing))
-                return times, states, (True, True, _bound_message(crossing, bound)), steps
+                return times, states, (True, True, _bound_message(crossing, bound, equations,
+                                                                  states[-1])), steps
             for t in sample_times:
                 times.append(float(t))
                 states.append(dense(t))
@@ -1104,7 +1115,8 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
                 tau = brentq(excess, 0.0, spacing, xtol=1e-12)
                 times.append(float(start + tau))
                 states.append(expm(a * tau) @ y)
-                return times, states, (True, True, _bound_message(start + tau, bound)), k
+                message = _bound_message(start + tau, bound, equations, states[-1])
+                return times, states, (True, True, message), k
             y = y_next
             times.append(float(grid[k]))
             states.append(y.copy())

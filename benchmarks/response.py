@@ -1,0 +1,112 @@
+"""Speed of the time response (``simulate``), as ratios measured in one run.
+
+The cost of an integrator step is divided by one bare ``numpy.linalg.eig`` of the
+36 x 36 state matrix of the same blade (N = 6), timed in the same process and interleaved
+with the runs, best of repeats (the machine is shared: ratios, not seconds, are the figures
+to compare). Target: at most 3 eigs per step (about 1 ms on an idle core).
+
+Runs, each from the equilibrium plus ``tip_lag = 0.001``, rtol = 1e-6:
+
+1. seed-eq15, R̄ = 0, θ = 0.2 (the docs/response.md case), 5 revolutions: the implicit
+   Radau (``method="Radau"``, the default) and scipy's Radau on the explicit right-hand
+   side (``"scipy-Radau"``, what ``simulate`` used before): steps, ms per step, eigs per
+   step, batched residual passes and Jacobians per step, and the largest difference of
+   the tip histories between the two.
+2. The same with ``inflow_dynamics = "dynamic"`` (the inflow one more state).
+3. seed-eq15 as ``hingeless simulate`` runs it by default (R̄ = 1, θ = 0, 10 revolutions).
+
+Run: ``make bench`` or ``.venv/bin/python benchmarks/response.py [--json] [--quick]``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from hingeless.analyses.analysis import build_equations, equilibria
+from hingeless.analyses.response import simulate_equations
+from hingeless.analyses.stability import analyze
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from timing import clock  # noqa: E402
+
+
+def eig_seconds(matrix, number=40):
+    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)]) / number
+
+
+def measure(settings, theta, duration, methods, repeat):
+    equations = build_equations("seed-eq15", **settings)
+    state = equilibria(equations, [theta])[0]
+    matrix = analyze(build_equations("seed-eq15", **{**settings, "inflow_dynamics": "frozen"}),
+                     state).state_matrix()
+    disturbance = {"tip_lag": 1e-3}
+    rows, responses = {}, {}
+    eig = np.inf
+    for method in methods:
+        best = np.inf
+        for _ in range(repeat):
+            eig = min(eig, eig_seconds(matrix))
+            start = time.perf_counter()
+            response = simulate_equations(equations, state, disturbance, duration=duration,
+                                          method=method)
+            best = min(best, time.perf_counter() - start)
+        eig = min(eig, eig_seconds(matrix))
+        responses[method] = response
+        rows[method] = {"steps": response.steps, "seconds": best,
+                        "ms_per_step": 1e3 * best / response.steps,
+                        "evaluations_per_step": response.evaluations / response.steps}
+    for row in rows.values():
+        row["eigs_per_step"] = row["ms_per_step"] / (1e3 * eig)
+    out = {"settings": settings, "theta": theta, "revolutions": duration,
+           "eig_ms": 1e3 * eig, "methods": rows}
+    if len(responses) == 2:
+        a, b = responses.values()
+        size = max(np.max(np.abs(d)) for d in b.tip_deviation().values())
+        out["max_difference_over_motion"] = max(
+            float(np.max(np.abs(getattr(a, k) - getattr(b, k))))
+            for k in ("tip_flap", "tip_lag", "tip_twist")) / size
+    return out
+
+
+def main(argv):
+    quick = "--quick" in argv
+    repeat = 1 if quick else 2
+    load = os.getloadavg()[0]
+    both = ("Radau", "scipy-Radau")
+    result = {
+        "docs_case": measure({"coupling": 0.0}, 0.2, 2 if quick else 5, both, repeat),
+        "dynamic_inflow": measure({"coupling": 0.0, "inflow_dynamics": "dynamic"}, 0.2,
+                                  1 if quick else 2, both, repeat),
+        "default_command": measure({}, 0.0, 2 if quick else 10, ("Radau",), repeat),
+        "load_average_1min": [load, os.getloadavg()[0]], "cpus": os.cpu_count(),
+    }
+    if "--json" in argv:
+        print(json.dumps(result, indent=2))
+        return
+    titles = {"docs_case": "seed-eq15, R̄ = 0, θ = 0.2",
+              "dynamic_inflow": "seed-eq15, R̄ = 0, θ = 0.2, dynamic inflow",
+              "default_command": "seed-eq15 (R̄ = 1), θ = 0: `hingeless simulate`'s default"}
+    print("time response, N = 6 (36 states), tip_lag = 0.001, rtol = 1e-6; per integrator step")
+    for key, title in titles.items():
+        r = result[key]
+        print(f"{title}, {r['revolutions']:g} rev (eig {r['eig_ms']:.3f} ms):")
+        for method, row in r["methods"].items():
+            print(f"   {method:12s} {row['steps']:6d} steps {row['seconds']:7.2f} s"
+                  f" {row['ms_per_step']:7.3f} ms/step = {row['eigs_per_step']:6.2f} x eig"
+                  f" per step (target <= 3), {row['evaluations_per_step']:.2f} residual"
+                  " passes/step")
+        if "max_difference_over_motion" in r:
+            print(f"   largest difference of the tip histories: "
+                  f"{r['max_difference_over_motion']:.1e} of the motion (rtol 1e-6)")
+    before, after = result["load_average_1min"]
+    print(f"({result['cpus']} CPUs; 1-minute load average {before:.2f} before, {after:.2f}"
+          " after)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
