@@ -106,6 +106,7 @@ CASES = [
     ("seed-eq15", 0.2, {"tip_lag": 1e-3}, dict(model="rigid")),
     ("seed-eq15", 0.2, {"tip_lag": 1e-3}, dict(aero="quasi-steady")),
     ("seed-eq15", 0.2, {"tip_lag": 1e-3, "inflow": 1e-3}, dict(inflow_dynamics="dynamic")),
+    ("seed-eq15", 0.2, {"tip_lag": 1e-3}, dict(inflow_dynamics="quasi-static")),
 ]
 
 
@@ -156,11 +157,13 @@ def test_no_mass_matrix_per_evaluation(monkeypatch):
     assert response.evaluations < 3.0 * response.steps
 
 
-def test_quasi_static_inflow_keeps_the_explicit_radau():
-    """The quasi-static λ is solved inside the explicit right-hand side: method "Radau"
-    runs scipy's Radau there, identical to "scipy-Radau"."""
-    settings = dict(duration=0.2, modes=2, inflow_dynamics="quasi-static")
-    a = simulate("seed-eq15", 0.2, **settings)
-    b = simulate("seed-eq15", 0.2, method="scipy-Radau", **settings)
-    assert np.array_equal(a.tip_lag, b.tip_lag) and a.steps == b.steps
-    assert response_module.INTEGRATORS["Radau"] is ImplicitRadau
+def test_quasi_static_inflow_is_an_algebraic_state():
+    """Quasi-static, the implicit Radau carries λ as an index-1 algebraic state (E's λ
+    column zero; its accuracy is in the comparison with scipy above): the samples stay
+    (Δq, Δq̇), λ(ψ) is reported beside them."""
+    response = simulate("seed-eq15", 0.2, duration=0.3, modes=2,
+                        inflow_dynamics="quasi-static")
+    assert response.method == "Radau" and response_module.INTEGRATORS["Radau"] is ImplicitRadau
+    assert response.coordinates.shape == response.velocities.shape
+    assert response.inflow_history.shape == response.time.shape
+    assert np.ptp(response.inflow_history) > 0.0

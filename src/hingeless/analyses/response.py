@@ -13,11 +13,16 @@ minus the row :math:`\\ddot q = 0`). The first-order system in the state
 .. math:: \\dot x = \\big(\\dot q,\\; -M^{-1}R(q, \\dot q, 0)\\big),
 
 integrated for the deviation :math:`y = x - x_{eq}` from the Newton equilibrium (so that the
-relative tolerance applies to the motion, not to the steady deflection) by an implicit
-scipy integrator (Radau IIA by default) with the exact Jacobian
-:math:`\\partial\\dot x/\\partial x = [[0, I], [-M^{-1}\\partial R/\\partial q,\\,
--M^{-1}\\partial R/\\partial\\dot q]]`, the complex-step derivatives of the same residual at
-the current state and its acceleration. The collective pitch θ is held at its equilibrium
+relative tolerance applies to the motion, not to the steady deflection). The default
+integrator (Radau IIA, :mod:`hingeless.analyses.integrator`) takes the implicit form
+:math:`F(x, \\dot x) = (\\dot q - v,\\ R(q, v, \\dot v)) = 0` instead, with
+:math:`\\partial F/\\partial\\dot x = \\mathrm{diag}(I, M)` and
+:math:`\\partial F/\\partial x = [[0, -I], [\\partial R/\\partial q,\\,
+\\partial R/\\partial\\dot q]]`, so that an evaluation is one plain residual pass (no M, no
+solve); scipy's integrators take the explicit form with its exact Jacobian
+:math:`[[0, I], [-M^{-1}\\partial R/\\partial q,\\, -M^{-1}\\partial R/\\partial\\dot q]]`.
+Both Jacobians are the complex-step derivatives of the same residual at the current state
+and its acceleration. The collective pitch θ is held at its equilibrium
 value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory.md §8.4):
 
 * ``"frozen"`` (default): λ held at its equilibrium value λ₀, as in the linearization;
@@ -27,8 +32,9 @@ value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory
   residual pass (:meth:`~hingeless.model.equations.BladeEquations.residual_and_thrust`) and
   C_T0 its value at the equilibrium; q̈ enters C_T linearly (Greenberg's apparent mass), so
   the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
-* ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation solved
-  for λ at every evaluation (chord Newton from the last λ), so the state stays (q, q̇).
+* ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation: with
+  the default Radau λ is an algebraic state of the implicit form; with scipy's integrators
+  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇).
 
 Time is the azimuth ψ = Ωt [rad]; one revolution is 2π. Deflections are divided by R, the
 twist is in rad. See ``docs/response.md``.
@@ -102,8 +108,8 @@ DEFAULT_DISTURBANCE = {"tip_lag": 1e-3}
 INTEGRATORS = {"Radau": ImplicitRadau, "scipy-Radau": Radau, "BDF": BDF, "LSODA": LSODA}
 """Stiffness-aware integrators by name. ``"Radau"`` (implicit Runge-Kutta, order 5,
 L-stable), the default, is :class:`hingeless.analyses.integrator.ImplicitRadau` on the
-implicit equations R(q, q̇, q̈) = 0 (no M⁻¹ per evaluation; scipy's Radau with quasi-static
-inflow, whose λ is solved inside the right-hand side); ``"scipy-Radau"`` is
+implicit equations R(q, q̇, q̈) = 0 (no M⁻¹ per evaluation; a quasi-static λ is an
+algebraic state of it); ``"scipy-Radau"`` is
 ``scipy.integrate.Radau`` on the explicit right-hand side, the same method (the reference
 of the implicit one); BDF and LSODA are scipy's. Radau keeps lightly damped oscillations
 with few steps, where BDF of order > 2 needs many more (measured in docs/response.md)."""
@@ -582,6 +588,10 @@ class _Motion:
         """ẏ at a state (the explicit right-hand side)."""
         return self.rhs(0.0, y)
 
+    def implicit_start(self, y0):
+        """The integrator's start: y₀ itself."""
+        return np.asarray(y0, dtype=float)
+
 
 class _InflowMotion:
     """First-order equations of motion with the inflow responding (docs/theory.md §8.4).
@@ -609,12 +619,13 @@ class _InflowMotion:
         self.equations = equations
         self.n = n = equations.size
         self.dynamic = equations.options.inflow_dynamics == "dynamic"
-        self.implicit = self.dynamic  # ImplicitRadau takes it (quasi-static: scipy's Radau)
+        self.implicit = True  # ImplicitRadau takes it (quasi-static: with λ as a state)
         self.theta = equilibrium.theta
         self.inflow = float(equilibrium.inflow)
         q0 = np.asarray(equilibrium.coordinates, dtype=float)
         self.base = np.concatenate([q0, np.zeros(n)] + ([[self.inflow]] if self.dynamic
                                                         else []))
+        self.implicit_base = np.concatenate([q0, np.zeros(n), [self.inflow]])
         self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
         self.mass = equations.mass_and_force(q0, np.zeros(n), theta=self.theta,
                                              inflow=self.inflow)[0]
@@ -689,14 +700,16 @@ class _InflowMotion:
         acceleration = self.solve_inflow(q, qd, guess)[1]
         return np.concatenate([qd, acceleration])
 
-    # The implicit form of hingeless.analyses.integrator (dynamic only: the quasi-static λ is
-    # solved inside rhs): F = (q̇ − v, R(q, v, v̇; λ), m_a λ̇ − g(q, v, v̇, λ)).
+    # The implicit form of hingeless.analyses.integrator: F = (q̇ − v, R(q, v, v̇; λ),
+    # m_a λ̇ − g(q, v, v̇, λ)) in y = (Δq, Δq̇, Δλ); quasi-static (m_a = 0): the same with λ
+    # a state of the integrator too (an index-1 DAE), which the time response drops from
+    # its samples (_QuasiStaticStates).
     def residual(self, y, ydot):
         """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n + 1): one batched residual
         and thrust pass."""
         self.evaluations += 1
         n = self.n
-        x = self.base + y
+        x = self.implicit_base + y
         q, qd, inflow = x[:, :n], x[:, n:2 * n], x[:, 2 * n]
         rows, thrust = self.equations.residual_and_thrust(
             q, qd, ydot[:, n:2 * n], theta=self.theta, inflow=inflow)
@@ -705,18 +718,21 @@ class _InflowMotion:
         out = np.empty(np.shape(y))
         out[:, :n] = ydot[:, :n] - qd
         out[:, n:2 * n] = rows
-        out[:, 2 * n] = self.apparent_mass * ydot[:, 2 * n] - balance
+        out[:, 2 * n] = (self.apparent_mass * ydot[:, 2 * n] if self.dynamic else 0.0) \
+            - balance
         return out
 
     def matrices(self, y):
         """E = ∂F/∂ẏ and ∂F/∂y at a state (the pieces of the dynamic state matrix)."""
-        q, qd, inflow = self._split(y)
+        x = self.implicit_base + y
+        n = self.n
+        q, qd, inflow = x[:n], x[n:2 * n], float(x[2 * n])
         (mass, damping, stiffness), coupling, _ = self._linear_pieces(q, qd, inflow)
         n = self.n
         e = np.eye(2 * n + 1)
         e[n:2 * n, n:2 * n] = mass
         e[2 * n, n:2 * n] = -coupling.accelerations
-        e[2 * n, 2 * n] = self.apparent_mass
+        e[2 * n, 2 * n] = self.apparent_mass if self.dynamic else 0.0
         j = np.zeros((2 * n + 1, 2 * n + 1))
         j[:n, n:2 * n] = -np.eye(n)
         j[n:2 * n, :n] = stiffness
@@ -728,8 +744,21 @@ class _InflowMotion:
         return e, j
 
     def rate(self, y):
-        """ẏ at a state (the explicit right-hand side)."""
-        return self.rhs(0.0, y)
+        """ẏ at a state (the explicit right-hand side; quasi-static: with λ̇ = ℓ·ẏ, the
+        implicit-function derivative of λ(q, q̇), and λ solved, whatever y's λ)."""
+        if self.dynamic:
+            return self.rhs(0.0, y)
+        y = np.asarray(y)[:2 * self.n]
+        self.jacobian(0.0, y)  # ℓ at this state
+        rate = self.rhs(0.0, y)
+        return np.append(rate, self.inflow_gradient @ rate)
+
+    def implicit_start(self, y0):
+        """The integrator's start: y₀, and quasi-static its λ − λ₀ from the balance."""
+        if self.dynamic:
+            return np.asarray(y0, dtype=float)
+        q, qd, _ = self._split(np.asarray(y0, dtype=float))
+        return np.append(y0, self.solve_inflow(q, qd)[0] - self.inflow)
 
     def inflow_at(self, y):
         """λ of state(s) y [ΩR]: the state itself (dynamic) or the balance solved."""
@@ -994,6 +1023,14 @@ def _bound_message(time, bound, equations=None, y=None):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
+def _first(dense, size):
+    """The dense output restricted to the first ``size`` states."""
+    full = getattr(dense, "y_old", None)
+    if full is None or full.size == size:
+        return dense
+    return lambda t: dense(t)[:size]
+
+
 class _Interrupted(Exception):
     """A run stopped by KeyboardInterrupt, with the samples and steps it had."""
 
@@ -1014,9 +1051,10 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     implicit = method == "Radau" and motion.implicit
     if method in ("Radau", "scipy-Radau", "BDF") and not implicit:
         kwargs["jac"] = motion.jacobian
+    size = y0.size  # quasi-static: the integrator's state has λ last, the samples do not
     try:
         if implicit:
-            solver = ImplicitRadau(motion, 0.0, y0, end, **kwargs)
+            solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
         else:
             explicit = Radau if method == "Radau" else INTEGRATORS[method]
             solver = explicit(motion.rhs, 0.0, y0, end, **kwargs)
@@ -1039,7 +1077,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                         "up to there are kept")
                 return times, states, (False, False, text), steps
             t_old, t_new = solver.t_old, solver.t
-            dense = solver.dense_output()
+            dense = _first(solver.dense_output(), size)
             # Samples in this step, and a few interior points to catch a crossing of the bound.
             last = np.searchsorted(grid, t_new, side="right")
             sample_times = grid[next_sample:last]
@@ -1068,7 +1106,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
         raise _Interrupted(times, states, steps) from None
     if next_sample < grid.size:  # the end point, if rounding left it out
         times.append(float(grid[-1]))
-        states.append(solver.y.copy())
+        states.append(solver.y[:size].copy())
     text = (f"integrated to psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev) with "
             f"{steps} steps")
     return times, states, (True, False, text), steps
