@@ -12,7 +12,8 @@ Runs, each from the equilibrium plus ``tip_lag = 0.001``, rtol = 1e-6:
    side (``"scipy-Radau"``, what ``simulate`` used before): steps, ms per step, eigs per
    step, batched residual passes and Jacobians per step, and the largest difference of
    the tip histories between the two.
-2. The same with ``inflow_dynamics = "dynamic"`` (the inflow one more state).
+2. The same with ``inflow_dynamics = "dynamic"`` (the inflow one more state) and
+   ``"quasi-static"`` (an algebraic state; scipy's Radau solves it in every evaluation).
 3. seed-eq15 as ``hingeless simulate`` runs it by default (R̄ = 1, θ = 0, 10 revolutions).
 
 Run: ``make bench`` or ``.venv/bin/python benchmarks/response.py [--json] [--quick]``.
@@ -82,6 +83,8 @@ def main(argv):
         "docs_case": measure({"coupling": 0.0}, 0.2, 2 if quick else 5, both, repeat),
         "dynamic_inflow": measure({"coupling": 0.0, "inflow_dynamics": "dynamic"}, 0.2,
                                   1 if quick else 2, both, repeat),
+        "quasi_static_inflow": measure({"coupling": 0.0, "inflow_dynamics": "quasi-static"},
+                                       0.2, 1 if quick else 2, both, repeat),
         "default_command": measure({}, 0.0, 2 if quick else 10, ("Radau",), repeat),
         "load_average_1min": [load, os.getloadavg()[0]], "cpus": os.cpu_count(),
     }
@@ -90,6 +93,7 @@ def main(argv):
         return
     titles = {"docs_case": "seed-eq15, R̄ = 0, θ = 0.2",
               "dynamic_inflow": "seed-eq15, R̄ = 0, θ = 0.2, dynamic inflow",
+              "quasi_static_inflow": "seed-eq15, R̄ = 0, θ = 0.2, quasi-static inflow",
               "default_command": "seed-eq15 (R̄ = 1), θ = 0: `hingeless simulate`'s default"}
     print("time response, N = 6 (36 states), tip_lag = 0.001, rtol = 1e-6; per integrator step")
     for key, title in titles.items():

@@ -177,7 +177,8 @@ class Response:
     rtol, atol : float
         Tolerances of the integrator on the deviation from the equilibrium [-].
     evaluations : int
-        Right-hand-side evaluations (each one batched residual) [-].
+        Batched residual passes (of the implicit Radau; right-hand sides of scipy's
+        integrators) [-].
     steps : int
         Integrator steps [-].
     duration : float
