@@ -521,7 +521,6 @@ class _Motion:
         self.mass = equations.mass_and_force(self.base[:n], self.base[n:], theta=self.theta,
                                              inflow=self.inflow)[0]
         self.evaluations = 0
-        self.implicit = True  # ImplicitRadau takes it
 
     def mass_and_force(self, q, qd):
         """M(q, q̇) and R(q, q̇, 0)."""
@@ -620,7 +619,6 @@ class _InflowMotion:
         self.equations = equations
         self.n = n = equations.size
         self.dynamic = equations.options.inflow_dynamics == "dynamic"
-        self.implicit = True  # ImplicitRadau takes it (quasi-static: with λ as a state)
         self.theta = equilibrium.theta
         self.inflow = float(equilibrium.inflow)
         q0 = np.asarray(equilibrium.coordinates, dtype=float)
@@ -703,8 +701,8 @@ class _InflowMotion:
 
     # The implicit form of hingeless.analyses.integrator: F = (q̇ − v, R(q, v, v̇; λ),
     # m_a λ̇ − g(q, v, v̇, λ)) in y = (Δq, Δq̇, Δλ); quasi-static (m_a = 0): the same with λ
-    # a state of the integrator too (an index-1 DAE), which the time response drops from
-    # its samples (_QuasiStaticStates).
+    # a state of the integrator too (an index-1 DAE), which _nonlinear_run drops from the
+    # samples.
     def residual(self, y, ydot):
         """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n + 1): one batched residual
         and thrust pass."""
@@ -729,7 +727,6 @@ class _InflowMotion:
         n = self.n
         q, qd, inflow = x[:n], x[n:2 * n], float(x[2 * n])
         (mass, damping, stiffness), coupling, _ = self._linear_pieces(q, qd, inflow)
-        n = self.n
         e = np.eye(2 * n + 1)
         e[n:2 * n, n:2 * n] = mass
         e[2 * n, n:2 * n] = -coupling.accelerations
@@ -1049,16 +1046,15 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), steps
     kwargs = {"rtol": rtol, "atol": atol}
-    implicit = method == "Radau" and motion.implicit
-    if method in ("Radau", "scipy-Radau", "BDF") and not implicit:
+    implicit = method == "Radau"  # ImplicitRadau on the motion's implicit form
+    if method in ("scipy-Radau", "BDF"):
         kwargs["jac"] = motion.jacobian
     size = y0.size  # quasi-static: the integrator's state has λ last, the samples do not
     try:
         if implicit:
             solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
         else:
-            explicit = Radau if method == "Radau" else INTEGRATORS[method]
-            solver = explicit(motion.rhs, 0.0, y0, end, **kwargs)
+            solver = INTEGRATORS[method](motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
     try:
