@@ -55,3 +55,4 @@ bench: venv
 	$(VENV)/bin/python benchmarks/run.py
 	$(VENV)/bin/python benchmarks/speed.py
 	$(VENV)/bin/python benchmarks/stations.py
+	$(VENV)/bin/python benchmarks/response.py

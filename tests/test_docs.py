@@ -149,11 +149,7 @@ JSON_FORMS = {
 
 # Block id prefix (document:first words) -> the owner of the fix, for blocks known not to
 # reproduce on the current code. Strict xfail.
-KNOWN_STALE: dict[tuple[str, str], str] = {
-    ("README.md", "$ hingeless simulate --theta 0.4 --set coupling=0"):
-        "the response helper (issue 18): the run stops at psi = 0.589 rad, where the twist "
-        "deviation 1.05e-3 rad reaches the bound, not at the 76.66 rad shown",
-}
+KNOWN_STALE: dict[tuple[str, str], str] = {}
 
 
 def _not_run(doc: str, text: str) -> str | None:
@@ -444,11 +440,21 @@ def test_every_not_run_entry_names_something_shown():
 # ------------------------------------------------------------------------------ prose
 
 
-def _radau_exact_row() -> str:
+def test_response_integrator_table_counts():
+    """docs/response.md's default-Radau row: its steps and residual passes are what the run
+    takes, to 1 % (an adaptive step control accepts or rejects a step on an error estimate
+    whose last bits the arithmetic decides, so a count is not reproducible to the unit
+    everywhere; the times are measured by benchmarks/response.py, never here)."""
+    import re
+
     from hingeless.analyses.response import simulate
 
+    row = next(line for _, line in prose("docs/response.md")
+               if line.startswith("| Radau (default) | exact, at the current state |"))
+    shown_steps, shown_passes = (int(v) for v in re.findall(r"\| (\d+) ", row)[:2])
     run = simulate("seed-eq15", 0.2, {"tip_lag": 1e-3}, duration=10, coupling=0.0)
-    return f"| Radau | exact, at the current state | {run.steps} | {run.evaluations} |"
+    assert run.steps == pytest.approx(shown_steps, rel=0.01)
+    assert run.evaluations == pytest.approx(shown_passes, rel=0.01)
 
 
 def _torsion_in_air() -> str:
@@ -493,12 +499,6 @@ PROSE_CLAIMS = [
     pytest.param(
         "docs/campbell.md", "on 13 speeds from 0.6 to 1.2 (h = 0.05) at 0.7318.",
         _crossing_fine_grid, id="campbell.md crossing flap 2 / 4P on the finer grid"),
-    pytest.param(
-        "docs/response.md", "| Radau | exact, at the current state | 523 | 3762 |",
-        _radau_exact_row, id="response.md integrator table, Radau exact: steps, evaluations",
-        marks=pytest.mark.xfail(run=False, reason=(
-            "the response helper (issue 18): the run takes 4229 steps (~40 s at the current "
-            "~10 ms/step); run it (drop this mark) once a step takes ~1 ms"))),
 ]
 
 

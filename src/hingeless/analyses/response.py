@@ -13,11 +13,16 @@ minus the row :math:`\\ddot q = 0`). The first-order system in the state
 .. math:: \\dot x = \\big(\\dot q,\\; -M^{-1}R(q, \\dot q, 0)\\big),
 
 integrated for the deviation :math:`y = x - x_{eq}` from the Newton equilibrium (so that the
-relative tolerance applies to the motion, not to the steady deflection) by an implicit
-scipy integrator (Radau IIA by default) with the exact Jacobian
-:math:`\\partial\\dot x/\\partial x = [[0, I], [-M^{-1}\\partial R/\\partial q,\\,
--M^{-1}\\partial R/\\partial\\dot q]]`, the complex-step derivatives of the same residual at
-the current state and its acceleration. The collective pitch θ is held at its equilibrium
+relative tolerance applies to the motion, not to the steady deflection). The default
+integrator (Radau IIA, :mod:`hingeless.analyses.integrator`) takes the implicit form
+:math:`F(x, \\dot x) = (\\dot q - v,\\ R(q, v, \\dot v)) = 0` instead, with
+:math:`\\partial F/\\partial\\dot x = \\mathrm{diag}(I, M)` and
+:math:`\\partial F/\\partial x = [[0, -I], [\\partial R/\\partial q,\\,
+\\partial R/\\partial\\dot q]]`, so that an evaluation is one plain residual pass (no M, no
+solve); scipy's integrators take the explicit form with its exact Jacobian
+:math:`[[0, I], [-M^{-1}\\partial R/\\partial q,\\, -M^{-1}\\partial R/\\partial\\dot q]]`.
+Both Jacobians are the complex-step derivatives of the same residual at the current state
+and its acceleration. The collective pitch θ is held at its equilibrium
 value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory.md §8.4):
 
 * ``"frozen"`` (default): λ held at its equilibrium value λ₀, as in the linearization;
@@ -27,8 +32,9 @@ value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory
   residual pass (:meth:`~hingeless.model.equations.BladeEquations.residual_and_thrust`) and
   C_T0 its value at the equilibrium; q̈ enters C_T linearly (Greenberg's apparent mass), so
   the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
-* ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation solved
-  for λ at every evaluation (chord Newton from the last λ), so the state stays (q, q̇).
+* ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation: with
+  the default Radau λ is an algebraic state of the implicit form; with scipy's integrators
+  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇).
 
 Time is the azimuth ψ = Ωt [rad]; one revolution is 2π. Deflections are divided by R, the
 twist is in rad. See ``docs/response.md``.
@@ -50,6 +56,7 @@ from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
 from . import stability
+from .integrator import ImplicitRadau
 from .stability import (InflowCoupling, inflow_coupling, lowest_block_mode,
                         quasi_static_matrices, state_matrix)
 from ..validation import check_disturbance, check_theta, validity_problems
@@ -63,6 +70,7 @@ __all__ = [
     "TIP_DISTURBANCES",
     "DampedSinusoids",
     "Response",
+    "SimulationInterrupted",
     "disturbance_names",
     "disturbance_state",
     "fit_damped_sinusoids",
@@ -97,10 +105,14 @@ response stops there."""
 DEFAULT_DISTURBANCE = {"tip_lag": 1e-3}
 """Disturbance used when none is given: the tip lagged forward by 0.001 R."""
 
-INTEGRATORS = {"Radau": Radau, "BDF": BDF, "LSODA": LSODA}
-"""Stiffness-aware scipy integrators by name; Radau (implicit Runge-Kutta, order 5,
-L-stable) is the default: it keeps lightly damped oscillations with few steps, where BDF
-of order > 2 needs many more (measured in docs/response.md)."""
+INTEGRATORS = {"Radau": ImplicitRadau, "scipy-Radau": Radau, "BDF": BDF, "LSODA": LSODA}
+"""Stiffness-aware integrators by name. ``"Radau"`` (implicit Runge-Kutta, order 5,
+L-stable), the default, is :class:`hingeless.analyses.integrator.ImplicitRadau` on the
+implicit equations R(q, q̇, q̈) = 0 (no M⁻¹ per evaluation; a quasi-static λ is an
+algebraic state of it); ``"scipy-Radau"`` is
+``scipy.integrate.Radau`` on the explicit right-hand side, the same method (the reference
+of the implicit one); BDF and LSODA are scipy's. Radau keeps lightly damped oscillations
+with few steps, where BDF of order > 2 needs many more (measured in docs/response.md)."""
 
 TIP_DISTURBANCES = {
     "tip_lag": ("lag", "displacement"),
@@ -165,7 +177,8 @@ class Response:
     rtol, atol : float
         Tolerances of the integrator on the deviation from the equilibrium [-].
     evaluations : int
-        Right-hand-side evaluations (each one batched residual) [-].
+        Batched residual passes (of the implicit Radau; right-hand sides of scipy's
+        integrators) [-].
     steps : int
         Integrator steps [-].
     duration : float
@@ -180,6 +193,9 @@ class Response:
         at each sample); None when it is frozen at :attr:`inflow`.
     inflow_dynamics : str
         The option the run used: ``"frozen"``, ``"quasi-static"`` or ``"dynamic"``.
+    interrupted : bool
+        True when a KeyboardInterrupt stopped the run (``success`` is then False and the
+        samples are those computed before it; see :class:`SimulationInterrupted`).
     """
 
     time: np.ndarray = field(repr=False)
@@ -205,6 +221,7 @@ class Response:
     case: Any = field(repr=False, default=None)
     inflow_history: np.ndarray | None = field(repr=False, default=None)
     inflow_dynamics: str = "frozen"
+    interrupted: bool = False
 
     @property
     def theta(self) -> float:
@@ -352,6 +369,25 @@ class Response:
     def to_csv(self, path) -> None:
         """Write :meth:`to_dataframe` as CSV (first column ``time`` [rad])."""
         self.to_dataframe().to_csv(path, float_format="%.12g")
+
+
+class SimulationInterrupted(KeyboardInterrupt):
+    """A KeyboardInterrupt (Ctrl-C) during the integration, carrying what was computed.
+
+    Raised by :func:`simulate` and :func:`simulate_equations` instead of a bare
+    KeyboardInterrupt once the integration has started; ``except KeyboardInterrupt`` still
+    catches it.
+
+    Attributes
+    ----------
+    response : Response
+        The samples up to the interrupt (``interrupted`` True, ``success`` False, the
+        message naming the azimuth reached).
+    """
+
+    def __init__(self, response: Response):
+        super().__init__(response.message)
+        self.response = response
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -508,8 +544,9 @@ class _Motion:
             raise FloatingPointError("non-finite acceleration")
         return np.concatenate([qd, acceleration])
 
-    def jacobian(self, t, y):
-        """Exact Jacobian of :meth:`rhs`: complex-step derivatives at fixed q̈."""
+    def _linear_parts(self, y):
+        """M(q, q̇), ∂R/∂q̇ and ∂R/∂q at the state's own q̈ = −M⁻¹R(q, q̇, 0): complex-step
+        derivatives of the residual at fixed q̈, exact to rounding."""
         n = self.n
         x = self.base + y
         q, qd = x[:n], x[n:]
@@ -521,7 +558,43 @@ class _Motion:
         qds = np.vstack([np.broadcast_to(qd + 0j, (n, n)), qd + step])
         rows = self.equations.residual(qs, qds, acceleration, theta=self.theta,
                                        inflow=self.inflow).imag / h
-        return state_matrix(mass, rows[n:].T, rows[:n].T)
+        return mass, rows[n:].T, rows[:n].T
+
+    def jacobian(self, t, y):
+        """Exact Jacobian of :meth:`rhs`: complex-step derivatives at fixed q̈."""
+        return state_matrix(*self._linear_parts(y))
+
+    # The implicit form F(y, ẏ) = (q̇ − v, R(q, v, v̇)) of hingeless.analyses.integrator.
+    def residual(self, y, ydot):
+        """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n): one batched residual."""
+        self.evaluations += 1
+        n = self.n
+        x = self.base + y
+        out = np.empty(np.shape(y))
+        out[:, :n] = ydot[:, :n] - x[:, n:]
+        out[:, n:] = self.equations.residual(x[:, :n], x[:, n:], ydot[:, n:],
+                                             theta=self.theta, inflow=self.inflow)
+        return out
+
+    def matrices(self, y):
+        """E = ∂F/∂ẏ = diag(I, M) and ∂F/∂y = [[0, −I], [∂R/∂q, ∂R/∂q̇]] at a state."""
+        mass, damping, stiffness = self._linear_parts(y)
+        n = self.n
+        e = np.eye(2 * n)
+        e[n:, n:] = mass
+        j = np.zeros((2 * n, 2 * n))
+        j[:n, n:] = -np.eye(n)
+        j[n:, :n] = stiffness
+        j[n:, n:] = damping
+        return e, j
+
+    def rate(self, y):
+        """ẏ at a state (the explicit right-hand side)."""
+        return self.rhs(0.0, y)
+
+    def implicit_start(self, y0):
+        """The integrator's start: y₀ itself."""
+        return np.asarray(y0, dtype=float)
 
 
 class _InflowMotion:
@@ -555,6 +628,7 @@ class _InflowMotion:
         q0 = np.asarray(equilibrium.coordinates, dtype=float)
         self.base = np.concatenate([q0, np.zeros(n)] + ([[self.inflow]] if self.dynamic
                                                         else []))
+        self.implicit_base = np.concatenate([q0, np.zeros(n), [self.inflow]])
         self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
         self.mass = equations.mass_and_force(q0, np.zeros(n), theta=self.theta,
                                              inflow=self.inflow)[0]
@@ -628,6 +702,65 @@ class _InflowMotion:
         guess = self.gradient_inflow + self.inflow_gradient @ (y - self.gradient_state)
         acceleration = self.solve_inflow(q, qd, guess)[1]
         return np.concatenate([qd, acceleration])
+
+    # The implicit form of hingeless.analyses.integrator: F = (q̇ − v, R(q, v, v̇; λ),
+    # m_a λ̇ − g(q, v, v̇, λ)) in y = (Δq, Δq̇, Δλ); quasi-static (m_a = 0): the same with λ
+    # a state of the integrator too (an index-1 DAE), which _nonlinear_run drops from the
+    # samples.
+    def residual(self, y, ydot):
+        """F(y, ẏ) of rows of deviations y and rates ẏ (k, 2n + 1): one batched residual
+        and thrust pass."""
+        self.evaluations += 1
+        n = self.n
+        x = self.implicit_base + y
+        q, qd, inflow = x[:, :n], x[:, n:2 * n], x[:, 2 * n]
+        rows, thrust = self.equations.residual_and_thrust(
+            q, qd, ydot[:, n:2 * n], theta=self.theta, inflow=inflow)
+        balance = (thrust - self.reference_thrust) - (
+            momentum_thrust(inflow) - self.reference_momentum)
+        out = np.empty(np.shape(y))
+        out[:, :n] = ydot[:, :n] - qd
+        out[:, n:2 * n] = rows
+        out[:, 2 * n] = (self.apparent_mass * ydot[:, 2 * n] if self.dynamic else 0.0) \
+            - balance
+        return out
+
+    def matrices(self, y):
+        """E = ∂F/∂ẏ and ∂F/∂y at a state (the pieces of the dynamic state matrix)."""
+        x = self.implicit_base + y
+        n = self.n
+        q, qd, inflow = x[:n], x[n:2 * n], float(x[2 * n])
+        (mass, damping, stiffness), coupling, _ = self._linear_pieces(q, qd, inflow)
+        e = np.eye(2 * n + 1)
+        e[n:2 * n, n:2 * n] = mass
+        e[2 * n, n:2 * n] = -coupling.accelerations
+        e[2 * n, 2 * n] = self.apparent_mass if self.dynamic else 0.0
+        j = np.zeros((2 * n + 1, 2 * n + 1))
+        j[:n, n:2 * n] = -np.eye(n)
+        j[n:2 * n, :n] = stiffness
+        j[n:2 * n, n:2 * n] = damping
+        j[n:2 * n, 2 * n] = coupling.column
+        j[2 * n, :n] = -coupling.coordinates
+        j[2 * n, n:2 * n] = -coupling.rates
+        j[2 * n, 2 * n] = coupling.stiffness
+        return e, j
+
+    def rate(self, y):
+        """ẏ at a state (the explicit right-hand side; quasi-static: with λ̇ = ℓ·ẏ, the
+        implicit-function derivative of λ(q, q̇), and λ solved, whatever y's λ)."""
+        if self.dynamic:
+            return self.rhs(0.0, y)
+        y = np.asarray(y)[:2 * self.n]
+        self.jacobian(0.0, y)  # ℓ at this state
+        rate = self.rhs(0.0, y)
+        return np.append(rate, self.inflow_gradient @ rate)
+
+    def implicit_start(self, y0):
+        """The integrator's start: y₀, and quasi-static its λ − λ₀ from the balance."""
+        if self.dynamic:
+            return np.asarray(y0, dtype=float)
+        q, qd, _ = self._split(np.asarray(y0, dtype=float))
+        return np.append(y0, self.solve_inflow(q, qd)[0] - self.inflow)
 
     def inflow_at(self, y):
         """λ of state(s) y [ΩR]: the state itself (dynamic) or the balance solved."""
@@ -780,6 +913,12 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     Response
         Sampled at ``samples_per_revolution`` per revolution from ψ = 0, plus the stop
         point when the run ends early.
+
+    Raises
+    ------
+    SimulationInterrupted
+        On KeyboardInterrupt during the integration; its ``response`` holds the samples
+        computed until then.
     """
     _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
     disturbance = check_disturbance(disturbance)
@@ -817,19 +956,27 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
             progress(min(psi / TWO_PI, total), total)
     else:
         advanced = None
-    if linearized:
-        if responding:
-            a, inflow_row = _responding_state_matrix(equations, equilibrium)
+    interrupted = False
+    try:
+        if linearized:
+            if responding:
+                a, inflow_row = _responding_state_matrix(equations, equilibrium)
+            else:
+                a, inflow_row = state_matrix(*matrices), None
+            times, states, status, steps = _linear_run(equations, a, y0, grid,
+                                                       amplitude_bound, advanced)
         else:
-            a, inflow_row = state_matrix(*matrices), None
-        times, states, status, steps = _linear_run(equations, a, y0, grid,
-                                                   amplitude_bound, advanced)
-        evaluations, used = 0, "expm"
-    else:
-        times, states, status, steps = _nonlinear_run(motion, y0, grid, end, amplitude_bound,
-                                                      method, rtol, atol, advanced)
-        evaluations, used = motion.evaluations, method
-    if progress is not None:
+            times, states, status, steps = _nonlinear_run(motion, y0, grid, end,
+                                                          amplitude_bound, method, rtol, atol,
+                                                          advanced)
+    except _Interrupted as stop:
+        interrupted = True
+        times, states, steps = stop.times, stop.states, stop.steps
+        status = (False, False, f"interrupted at psi = {times[-1]:.6g} rad "
+                  f"({times[-1] / TWO_PI:.4g} rev) after {steps} steps; samples up to there "
+                  "are kept")
+    evaluations, used = (0, "expm") if linearized else (motion.evaluations, method)
+    if progress is not None and not interrupted:
         progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
@@ -847,7 +994,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         arrays.append(np.asarray(inflow_history, dtype=float))
     for a in arrays:
         a.setflags(write=False)
-    return Response(
+    response = Response(
         time=arrays[0], coordinates=arrays[1], velocities=arrays[2], tip_flap=arrays[3],
         tip_lag=arrays[4], tip_twist=arrays[5], equilibrium=equilibrium,
         disturbance=disturbance, success=bool(success), message=message,
@@ -856,13 +1003,43 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         evaluations=int(evaluations), steps=int(steps), duration=float(duration),
         coordinate_names=tuple(equations.coordinate_names), case=case,
         inflow_history=arrays[6] if inflow_history is not None else None,
-        inflow_dynamics=mode,
+        inflow_dynamics=mode, interrupted=interrupted,
     )
+    if interrupted:
+        raise SimulationInterrupted(response)
+    return response
 
 
-def _bound_message(time, bound):
-    return (f"stopped at psi = {time:.6g} rad ({time / TWO_PI:.4g} rev): the tip deviation "
+_TIP_NAMES = ("flap deviation", "lag deviation", "twist deviation")
+
+
+def _bound_message(time, bound, equations=None, y=None):
+    """The stop at the bound, naming the tip deviation that reached it (when y is given):
+    the bound applies to |Δw|, |Δv| [R] and |Δφ| [rad] alike, and a twist or flap transient
+    can reach it before any growth."""
+    which = "deviation"
+    if y is not None:
+        w, v, phi = equations.tip(np.asarray(y)[:equations.size])
+        which = _TIP_NAMES[int(np.argmax(np.abs([w, v, phi])))]
+    return (f"stopped at psi = {time:.6g} rad ({time / TWO_PI:.4g} rev): the tip {which} "
             f"reached the amplitude bound {bound:g} (growing response)")
+
+
+def _first(dense, size):
+    """The dense output restricted to the first ``size`` states."""
+    full = getattr(dense, "y_old", None)
+    if full is None or full.size == size:
+        return dense
+    return lambda t: dense(t)[:size]
+
+
+class _Interrupted(Exception):
+    """A run stopped by KeyboardInterrupt, with the samples and steps it had."""
+
+    def __init__(self, times, states, steps):
+        super().__init__("interrupted")
+        count = min(len(times), len(states))  # an interrupt between the two appends
+        self.times, self.states, self.steps = times[:count], states[:count], steps
 
 
 def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
@@ -873,55 +1050,64 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), steps
     kwargs = {"rtol": rtol, "atol": atol}
-    if method in ("Radau", "BDF"):
+    implicit = method == "Radau"  # ImplicitRadau on the motion's implicit form
+    if method in ("scipy-Radau", "BDF"):
         kwargs["jac"] = motion.jacobian
+    size = y0.size  # quasi-static: the integrator's state has λ last, the samples do not
     try:
-        solver = INTEGRATORS[method](motion.rhs, 0.0, y0, end, **kwargs)
+        if implicit:
+            solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
+        else:
+            solver = INTEGRATORS[method](motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
-    next_sample = 1
-    while solver.status == "running":
-        try:
-            message = solver.step()
-        except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
-            text = (f"integration failed at psi = {times[-1]:.6g} rad: the equations could not "
-                    f"be evaluated ({exc}); samples up to there are kept")
-            return times, states, (False, False, text), steps
-        steps += 1
-        if advanced is not None:
-            advanced(solver.t)
-        if solver.status == "failed":
-            text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples up to "
-                    "there are kept")
-            return times, states, (False, False, text), steps
-        t_old, t_new = solver.t_old, solver.t
-        dense = solver.dense_output()
-        # Samples in this step, and a few interior points to catch a crossing of the bound.
-        last = np.searchsorted(grid, t_new, side="right")
-        sample_times = grid[next_sample:last]
-        probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
-        probe_states = np.atleast_2d(dense(probe).T)
-        over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
-        if over.size:
-            t_hit = probe[over[0]]
-            t_before = probe[over[0] - 1] if over[0] > 0 else t_old
-            crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
-                              t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
-                if _tip_deviation(equations, dense(t_before)) < bound else t_before
-            keep = sample_times[sample_times < crossing]
-            for t in keep:
+    try:
+        next_sample = 1
+        while solver.status == "running":
+            try:
+                message = solver.step()
+            except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
+                text = (f"integration failed at psi = {times[-1]:.6g} rad: the equations could "
+                        f"not be evaluated ({exc}); samples up to there are kept")
+                return times, states, (False, False, text), steps
+            steps += 1
+            if advanced is not None:
+                advanced(solver.t)
+            if solver.status == "failed":
+                text = (f"integration failed at psi = {solver.t:.6g} rad ({message}); samples "
+                        "up to there are kept")
+                return times, states, (False, False, text), steps
+            t_old, t_new = solver.t_old, solver.t
+            dense = _first(solver.dense_output(), size)
+            # Samples in this step, and a few interior points to catch a crossing of the bound.
+            last = np.searchsorted(grid, t_new, side="right")
+            sample_times = grid[next_sample:last]
+            probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
+            probe_states = np.atleast_2d(dense(probe).T)
+            over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
+            if over.size:
+                t_hit = probe[over[0]]
+                t_before = probe[over[0] - 1] if over[0] > 0 else t_old
+                crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
+                                  t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
+                    if _tip_deviation(equations, dense(t_before)) < bound else t_before
+                keep = sample_times[sample_times < crossing]
+                for t in keep:
+                    times.append(float(t))
+                    states.append(dense(t))
+                times.append(float(crossing))
+                states.append(dense(crossing))
+                return times, states, (True, True, _bound_message(crossing, bound, equations,
+                                                                  states[-1])), steps
+            for t in sample_times:
                 times.append(float(t))
                 states.append(dense(t))
-            times.append(float(crossing))
-            states.append(dense(crossing))
-            return times, states, (True, True, _bound_message(crossing, bound)), steps
-        for t in sample_times:
-            times.append(float(t))
-            states.append(dense(t))
-        next_sample = last
+            next_sample = last
+    except KeyboardInterrupt:
+        raise _Interrupted(times, states, steps) from None
     if next_sample < grid.size:  # the end point, if rounding left it out
         times.append(float(grid[-1]))
-        states.append(solver.y.copy())
+        states.append(solver.y[:size].copy())
     text = (f"integrated to psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev) with "
             f"{steps} steps")
     return times, states, (True, False, text), steps
@@ -957,22 +1143,26 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
     times, states = [0.0], [y0.copy()]
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), 0
-    y = y0.copy()
-    for k in range(1, grid.size):
-        y_next = propagator @ y
-        if _tip_deviation(equations, y_next) >= bound:
-            start = grid[k - 1]
-            def excess(tau, y=y):
-                return _tip_deviation(equations, expm(a * tau) @ y) - bound
-            tau = brentq(excess, 0.0, spacing, xtol=1e-12)
-            times.append(float(start + tau))
-            states.append(expm(a * tau) @ y)
-            return times, states, (True, True, _bound_message(start + tau, bound)), k
-        y = y_next
-        times.append(float(grid[k]))
-        states.append(y.copy())
-        if advanced is not None:
-            advanced(grid[k])
+    try:
+        y = y0.copy()
+        for k in range(1, grid.size):
+            y_next = propagator @ y
+            if _tip_deviation(equations, y_next) >= bound:
+                start = grid[k - 1]
+                def excess(tau, y=y):
+                    return _tip_deviation(equations, expm(a * tau) @ y) - bound
+                tau = brentq(excess, 0.0, spacing, xtol=1e-12)
+                times.append(float(start + tau))
+                states.append(expm(a * tau) @ y)
+                message = _bound_message(start + tau, bound, equations, states[-1])
+                return times, states, (True, True, message), k
+            y = y_next
+            times.append(float(grid[k]))
+            states.append(y.copy())
+            if advanced is not None:
+                advanced(grid[k])
+    except KeyboardInterrupt:
+        raise _Interrupted(times, states, len(times) - 1) from None
     text = (f"linearized response (matrix exponential of the state matrix) to "
             f"psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev)")
     return times, states, (True, False, text), grid.size - 1
@@ -1011,6 +1201,12 @@ def simulate(case=None, theta: float = 0.0, disturbance: Mapping[str, float] | N
     Returns
     -------
     Response
+
+    Raises
+    ------
+    SimulationInterrupted
+        On KeyboardInterrupt during the integration (a KeyboardInterrupt carrying the
+        partial :class:`Response`).
 
     Examples
     --------
