@@ -46,14 +46,9 @@ def torsion_frequencies_fd(kappa, inertia, trapeze, propeller, count=3, cells=40
     return (4 * fine**2 - coarse**2) ** 0.5 / np.sqrt(3)
 
 
-def rotating_beam_frequencies(stiffness, count=3, in_plane=False, terms=16):
-    """Rotating uniform cantilever (no precone), Rayleigh–Ritz in polynomials.
-
-    Λ w'''' − ((1−x²)/2 · w')' − [in plane: w] = ω² w, clamped at 0, free at 1. Trial
-    functions x²·P_k(2x−1), k = 0…terms−1 (shifted Legendre; not the package's cantilever
-    modes), integrals by Gauss–Legendre quadrature, exact for these polynomial integrands.
-    An upper bound that converges spectrally. Returns ω [per rev].
-    """
+def _ritz(stiffness, in_plane, terms):
+    """The Rayleigh–Ritz eigenproblem of :func:`rotating_beam_frequencies`: squared
+    frequencies, eigenvectors (columns) and the Legendre polynomials of the trial functions."""
     from numpy.polynomial.legendre import Legendre, leggauss
     from scipy.linalg import eigh
 
@@ -70,7 +65,19 @@ def rotating_beam_frequencies(stiffness, count=3, in_plane=False, terms=16):
     mass = (value * weights) @ value.T
     if in_plane:
         stiff = stiff - mass
-    return np.sqrt(eigh(stiff, mass, eigvals_only=True)[:count])
+    squares, vectors = eigh(stiff, mass)
+    return squares, vectors, legendre
+
+
+def rotating_beam_frequencies(stiffness, count=3, in_plane=False, terms=16):
+    """Rotating uniform cantilever (no precone), Rayleigh–Ritz in polynomials.
+
+    Λ w'''' − ((1−x²)/2 · w')' − [in plane: w] = ω² w, clamped at 0, free at 1. Trial
+    functions x²·P_k(2x−1), k = 0…terms−1 (shifted Legendre; not the package's cantilever
+    modes), integrals by Gauss–Legendre quadrature, exact for these polynomial integrands.
+    An upper bound that converges spectrally. Returns ω [per rev].
+    """
+    return np.sqrt(_ritz(stiffness, in_plane, terms)[0][:count])
 
 
 def rotating_beam_modes(stiffness, x, count=3, in_plane=False, terms=16):
@@ -79,24 +86,7 @@ def rotating_beam_modes(stiffness, x, count=3, in_plane=False, terms=16):
     Returns ω [per rev], shape (count,), and the shapes at the stations ``x``, shape
     (count, len(x)), each scaled so that its largest |value| on ``x`` is +1.
     """
-    from numpy.polynomial.legendre import Legendre, leggauss
-    from scipy.linalg import eigh
-
-    nodes, weights = leggauss(2 * terms + 8)
-    xq, weights = 0.5 * (nodes + 1), 0.5 * weights
-    legendre = [Legendre.basis(k, domain=[0, 1]) for k in range(terms)]
-    p0, p1, p2 = (np.array([p.deriv(m)(xq) if m else p(xq) for p in legendre])
-                  for m in range(3))
-    value = xq**2 * p0
-    slope = 2 * xq * p0 + xq**2 * p1
-    curvature = 2 * p0 + 4 * xq * p1 + xq**2 * p2
-    tension = 0.5 * (1 - xq**2)
-    stiff = (stiffness * (curvature * weights) @ curvature.T
-             + (slope * weights * tension) @ slope.T)
-    mass = (value * weights) @ value.T
-    if in_plane:
-        stiff = stiff - mass
-    squares, vectors = eigh(stiff, mass)
+    squares, vectors, legendre = _ritz(stiffness, in_plane, terms)
     x = np.asarray(x, dtype=float)
     trial = x**2 * np.array([p(x) for p in legendre])
     shapes = (vectors[:, :count].T @ trial)
