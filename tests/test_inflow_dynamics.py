@@ -416,3 +416,86 @@ def test_inflow_label_confidence_flags_an_ambiguous_inflow_root():
     result = analyze(eqs, _equilibrium(eqs, 0.2))
     assert 0.5 < inflow_label_confidence(result.state_matrix()) <= 1.0
     assert result.roots[-1].mixed is False
+
+
+def _match_by_nearest(values, targets):
+    """Each target's nearest value, one value per target (an assignment, not a sort)."""
+    from scipy.optimize import linear_sum_assignment
+
+    values, targets = np.asarray(values), np.asarray(targets)
+    rows, cols = linear_sum_assignment(np.abs(targets[:, None] - values[None, :]))
+    return values[cols[np.argsort(rows)]]
+
+
+def _flap_inflow_cubic(gamma, sa, flap_factor, inflow):
+    """Coefficients of the coupled flap–inflow characteristic polynomial (theory.md §8.4).
+
+    Rigid blade, steady strip theory, no drag, β_pc = 0. Per flap inertia I_b = 1/3 the
+    flap equation is P(s)β + (γ/6)δλ = 0, where P(s) is the frozen-inflow flap polynomial
+    (s² + (γ/8)s + ω_β² at θ = 0) and (γ/6)δλ = (γ/8)(4/3)δλ the lift of the inflow change
+    (§12: Q_β ∋ −(γ/8)(4/3)λ). The thrust of the same strip theory is
+    δC_T = (σa/2)(−δλ/2 − β̇/3) (T_λ = −σa/4, T_β̇ = −σa/6), and Pitt–Peters' collective
+    inflow m_a δλ̇ + 4|λ₀|δλ = δC_T with m_a = 8/(3π) (in ψ and ΩR). With D = 4|λ₀| + σa/4:
+    (m_a s + D)δλ = −(σa/6)sβ, and eliminating δλ,
+    P(s)(m_a s + D) − (γ/6)(σa/6)s = 0, a cubic in s."""
+    m_a, D = 8.0 / (3.0 * np.pi), 4.0 * abs(inflow) + sa / 4.0
+    return np.polysub(np.polymul(flap_factor, [m_a, D]), [0.0, 0.0, gamma * sa / 36.0, 0.0])
+
+
+def test_rigid_blade_flap_inflow_roots_are_the_roots_of_the_cubic():
+    """Dynamic inflow, rigid blade at θ = 0 (λ₀ = 0, β₀ = 0, lag decoupled: no drag, no
+    pitch): the three flap–inflow roots of the package are the roots of
+    (s² + (γ/8)s + ω_β²)(m_a s + σa/4) − (γσa/36)s = 0, i.e. of
+    m_a s³ + (σa/4 + m_aγ/8)s² + (m_aω_β² + γσa/288)s + ω_β²σa/4 = 0, solved by
+    numpy.roots, to 1e-10 relative (the cubic is exact here; measured ~4e-16). The roots
+    depend on m_a = 8/(3π) and on T_λ, T_β̇ themselves, not only in the limits: 10 % more
+    apparent mass moves the inflow root by 10 %, the flap root by 0.4 %. Two Lock numbers
+    and two flap frequencies (coupling weak and strong)."""
+    base = _rigid_blade()
+    sa = base.solidity * base.lift_slope
+    for gamma, flap in ((5.0, 1.15), (10.0, 1.05), (5.0, 1.6)):
+        blade = replace(base, lock_number=gamma, flap_frequency=flap)
+        eqs = BladeEquations(blade, Options(model="rigid", aero="steady",
+                                            inflow_dynamics="dynamic"))
+        state = _equilibrium(eqs, 0.0)
+        assert state.inflow == 0.0 and np.max(np.abs(state.coordinates)) == 0.0
+        roots = np.roots(_flap_inflow_cubic(gamma, sa, [1.0, gamma / 8.0, flap**2], 0.0))
+        roots = roots[roots.imag >= 0.0]  # one of the conjugate pair, and the real root
+        assert np.sum(roots.imag == 0.0) == 1 and roots.size == 2
+        values = analyze(eqs, state).eigenvalues
+        ours = _match_by_nearest(values, roots)
+        np.testing.assert_allclose(ours, roots, rtol=1e-10)
+        # The remaining root is the lag root in vacuo, ±iω_ζ exactly (decoupled at θ = 0).
+        rest = [v for v in values if not np.any(np.isclose(v, ours, rtol=1e-10))]
+        assert len(rest) == 1 and rest[0] == pytest.approx(3.0j, abs=1e-12)
+
+
+def test_flap_inflow_roots_at_pitch_follow_the_momentum_slope():
+    """Dynamic inflow, rigid blade at θ = 0.2 (λ₀ = 0.0703, so the momentum slope
+    V = 4λ₀ = 0.28 is 64 % of D = V + σa/4): the flap–inflow roots against the cubic
+    P(s)(m_a s + D) − (γσa/36)s with P(s) = (s − s_f)(s − s̄_f) the frozen flap root's
+    polynomial (the coning changes the structural flap root, which the frozen analysis
+    holds; the inflow terms are the closed form above) and λ₀ from the momentum closed form
+    written here. The cubic leaves out the coning's second-order terms in the thrust and
+    the flap–lag coupling (β₀ = 0.051, β₀² = 2.6e-3): 3e-3 relative (measured 7e-4). A
+    slope 2λ₀ instead of 4λ₀ moves the inflow root by 32 %, 10 % more apparent mass by
+    10 %."""
+    blade = replace(_rigid_blade(), lag_frequency=30.0)
+    sa, gamma = blade.solidity * blade.lift_slope, blade.lock_number
+    theta = 0.2
+    lam = sa / 16.0 * (np.sqrt(1.0 + 64.0 * theta / (3.0 * sa)) - 1.0)  # theory.md §8
+    values = {}
+    for mode in ("frozen", "dynamic"):
+        eqs = BladeEquations(blade, Options(model="rigid", aero="steady", inflow_dynamics=mode))
+        state = _equilibrium(eqs, theta)
+        assert state.inflow == pytest.approx(lam, rel=1e-12)
+        values[mode] = analyze(eqs, state).eigenvalues
+    flap = _match_by_nearest(values["frozen"], np.array([1.1j]))[0]
+    assert abs(flap.imag - 1.05) < 0.05  # the flap root, not the lag root at 30/rev
+    cubic = _flap_inflow_cubic(gamma, sa, np.poly([flap, np.conj(flap)]).real, lam)
+    roots = np.roots(cubic)
+    roots = roots[roots.imag >= 0.0]
+    ours = _match_by_nearest(values["dynamic"], roots)
+    np.testing.assert_allclose(ours, roots, rtol=3e-3)
+    inflow_root = roots[roots.imag == 0.0][0]
+    assert inflow_root == pytest.approx(-0.5634, abs=1e-3)  # ≈ −D/m_a, shifted by the flap
