@@ -120,3 +120,61 @@ def test_tension_untwists_a_pretwisted_blade():
         0.0, 1.0)[0]
     assert expected > 0.01  # the blade untwists (nose up at the tip of a nose-down twist)
     assert phi_tip == pytest.approx(expected, rel=1e-3)
+
+
+BETAS = (1.875104068711961, 4.694091132974175, 7.854757438237613)
+
+
+def _cantilever(x, beta):
+    """Textbook cantilever mode cosh βx − cos βx − α(sinh βx − sin βx), ∫₀¹ψ² = 1."""
+    alpha = (math.sinh(beta) - math.sin(beta)) / (math.cosh(beta) + math.cos(beta))
+    return (math.cosh(beta * x) - math.cos(beta * x)
+            - alpha * (math.sinh(beta * x) - math.sin(beta * x)))
+
+
+@pytest.mark.parametrize("theta, lam", [(0.2, 0.06), (0.35, 0.02)])
+def test_linear_twist_loads_and_inflow_in_closed_form(theta, lam):
+    """A second check of the pretwist in the aerodynamic pitch and in the inflow, on the
+    uniform blade (chord 1, no cutout) with the linear twist θ_tw = θ_t x, θ_t = −0.2.
+
+    Loads: steady strip theory, no drag, undeformed, β_pc = 0: U_T = x, U_P = λ, the pitch
+    θ + θ_tw(x), so F₃ = (γ/6)x(x(θ + θ_t x) − λ) and F₂ = −(γ/6)λ(x(θ + θ_t x) − λ); the
+    flap and lag rows of the residual are −∫F₃ψ_j and −∫F₂ψ_j with the textbook cantilever
+    modes (quad, 1e-13). Inflow: the blade-element thrust
+    (σa/2)∫(x²(θ + θ_t x) − xλ) = (σa/2)((θ + ¾θ_t)/3 − λ/2) is the untwisted blade's at the
+    collective θ + ¾θ_t, the pitch at the 3/4 radius, so with torsion rigid the equilibrium
+    inflow is the momentum closed form of theory.md §8 at θ₇₅ = θ + ¾θ_t (written here), to
+    Newton's tolerance; it differs from the one at θ by 0.03–0.05, far outside it."""
+    tip = -0.2
+    table = twisted(uniform_sections(), 0.0, tip)
+    blade = Blade(drag_coefficient=0.0, sections=table)
+    eqs = BladeEquations(blade, Options(modes=3, aero="steady", torsion="rigid"))
+    g = blade.lock_number / 6.0
+    rows = eqs.residual(np.zeros(eqs.size), theta=theta, inflow=lam)
+    nb = eqs.nb
+
+    def quad(f):
+        return scipy.integrate.quad(f, 0.0, 1.0, epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+
+    def pitch(x):
+        return theta + tip * x
+
+    flap = [-g * quad(lambda x: x * (x * pitch(x) - lam) * _cantilever(x, beta))
+            for beta in BETAS]
+    lag = [g * lam * quad(lambda x: (x * pitch(x) - lam) * _cantilever(x, beta))
+           for beta in BETAS]
+    np.testing.assert_allclose(rows[nb:2 * nb], flap, rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(rows[:nb], lag, rtol=1e-10, atol=1e-14)
+
+    import hingeless as h
+    from hingeless.model.parameters import Case
+
+    sa = blade.solidity * blade.lift_slope
+
+    def momentum(pitch_75):
+        return sa / 16.0 * (math.sqrt(1.0 + 64.0 * pitch_75 / (3.0 * sa)) - 1.0)
+
+    case = Case(blade=blade, options=eqs.options)
+    state = h.equilibrium_at(case, theta)
+    assert state.inflow == pytest.approx(momentum(theta + 0.75 * tip), rel=1e-9)
+    assert abs(momentum(theta) - state.inflow) > 0.03
