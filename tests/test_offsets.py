@@ -123,14 +123,14 @@ def test_offset_in_vacuo_is_potential_and_gyroscopic(precone):
         assert np.max(np.abs(damping)) > 0.1  # the offset's Coriolis terms are there
 
 
-def _aero_difference(aero, xa):
-    """K and C of the undeformed blade at θ = 0, λ = 0 with x_A minus those without."""
+def _aero_difference(aero, xa, theta=0.0, inflow=0.0):
+    """K and C of the undeformed blade at θ, λ (default 0) with x_A minus those without."""
     big = dict(lambda_flap=1.0, lambda_lag=1.0, kappa=0.01, drag_coefficient=0.0)
     out = []
     for offset in (0.0, xa):
         blade = Blade(**big, sections=offset_sections(aero=offset))
         eqs = BladeEquations(blade, Options(modes=3, aero=aero))
-        _, damping, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
+        _, damping, stiffness = eqs.linearize(np.zeros(eqs.size), theta, inflow)
         out.append((stiffness, damping))
     return out[1][0] - out[0][0], out[1][1] - out[0][1], eqs, blade
 
@@ -162,6 +162,40 @@ def test_lift_ahead_of_the_elastic_axis_closed_form():
          * (blade.trapeze_ratio * quad(lambda x: (1 - x * x) * GAMMA1**2
                                        * math.cos(GAMMA1 * x) ** 2) + 1.0))
         / (g * (1 / 3 + 2 / math.pi**2)), rel=1e-9)
+
+
+@pytest.mark.parametrize("theta, lam", [(0.3, 0.08), (0.5, 0.1)])
+def test_lift_ahead_of_the_elastic_axis_at_pitch(theta, lam):
+    """Steady strip theory, undeformed, β_pc = 0, at θ > 0 and λ > 0 (the linearization at
+    q = 0, not an equilibrium): the normal force F₃ − θ₁F₂ acts x_A ahead of the elastic
+    axis, with F₃ = (γ/6)U_T(U_Tθ₁ − U_P), F₂ = −(γ/6)U_P(U_Tθ₁ − U_P), U_T = x and
+    U_P = λ + x_A c_p w′ (the a.c.'s normal velocity). Its moment is
+    M = x_A(γ/6)(U_Tθ₁ − U_P)(U_T + θ₁U_P), so
+    ∂M/∂φ = x_A(γ/6)(x² + 2θλx − λ²) and ∂M/∂w′ = −x_A²(γ/6)(x(1 − θ²) + 2θλ):
+    the torsion row's stiffness changes by −∫∂M/∂φ ϑ_iϑ_j and −∫∂M/∂w′ ϑ_iψ_j′ (ψ′ of
+    the package's modes, checked in test_modes; ϑ = √2 sin γx by quad). At θ = λ = 0 this is
+    the test above; here the θ₁F₂ share and the λ terms are 5 % and 11 % of the φ block (a
+    wrong sign of θ₁F₂ changes it by 4θλx − 2λ²). Tolerance 1e-10 (quad and rounding)."""
+    xa = 0.006
+    dK, _, eqs, blade = _aero_difference("steady", xa, theta, lam)
+    g = blade.lock_number / 6
+    gammas = math.pi * (np.arange(1, 4) - 0.5)
+    torsion_block = np.array([[quad(lambda x: (x * x + 2 * theta * lam * x - lam * lam)
+                                    * 2 * math.sin(a * x) * math.sin(b * x))
+                               for b in gammas] for a in gammas])
+    nb = eqs.nb
+    np.testing.assert_allclose(dK[2 * nb:, 2 * nb:], -xa * g * torsion_block, rtol=1e-10,
+                               atol=1e-15)
+    shapes = eqs.basis
+    slope_weight = (-xa * xa * g) * (shapes.x * (1 - theta**2) + 2 * theta * lam) \
+        * shapes.weights
+    expected = -(shapes.twist * slope_weight) @ shapes.slope.T
+    np.testing.assert_allclose(dK[2 * nb:, nb:2 * nb], expected, rtol=1e-10,
+                               atol=1e-12 * np.max(np.abs(expected)))
+    plain = -xa * g * np.array([[quad(lambda x: x * x * 2 * math.sin(a * x) * math.sin(b * x))
+                                 for b in gammas] for a in gammas])
+    share = np.max(np.abs(-xa * g * torsion_block - plain)) / np.max(np.abs(plain))
+    assert share > 0.04  # 5.1 % and 11 %: the terms that vanish at θ = λ = 0
 
 
 def test_three_quarter_chord_moves_with_the_aerodynamic_centre():
