@@ -204,3 +204,34 @@ def test_sweep_over_a_damping_ratio_matches_single_cases():
                                  [0.0, 0.1])
         expected = [next(r.decay_rate for r in st.roots if r.name == "lag 1") for st in path]
         np.testing.assert_allclose(ds.decay_rate.values[i, :, k], expected, rtol=1e-9)
+
+
+@pytest.mark.parametrize("lift_slope", [2 * np.pi, 5.7])
+def test_rigid_blade_in_air_adds_the_in_vacuo_structural_damping(lift_slope):
+    """Rigid blade, Greenberg, θ = 0, no drag, β_pc = 0, with ζ_β = 0.02, ζ_ζ = 0.01.
+
+    In vacuo the rigid blade's modes at θ = 0 are β and ζ alone, with M₀ = I_b = 1/3 and
+    ω_β, ω_ζ, so C_s = diag(2ζ_βω_β, 2ζ_ζω_ζ)/3 (theory.md §9.1: mass-normalized shapes
+    √3). In air the flap equation (theory.md §12, Greenberg terms) gains it:
+    (1/3 + (γ/6)(2π/a)b/6)s² + (γ/24 − (γ/6)(2π/a)b²/8 + 2ζ_βω_β/3)s + ω_β²/3 − γb/18 = 0,
+    and the lag root stays decoupled and aerodynamically undamped at θ = 0:
+    s = −ζ_ζω_ζ ± iω_ζ√(1 − ζ_ζ²). Both to 1e-12. The damping is the vacuum modes': built
+    from the modes in air (M₀, K₀ with the apparent mass and the spin lift) it would be
+    2ζ_βω′M₀′, 0.44 % less, which moves the flap root by 9e-5 (a = 2π)."""
+    gamma, chord, flap, lag = 5.0, 0.07854, 1.15, 0.7
+    zeta_flap, zeta_lag = 0.02, 0.01
+    blade = Blade(drag_coefficient=0.0, lift_slope=lift_slope, flap_frequency=flap,
+                  lag_frequency=lag, damping_flap=zeta_flap, damping_lag=zeta_lag)
+    eqs = BladeEquations(blade, Options(model="rigid", aero="greenberg"))
+    state = h.equilibrium_at(h.Case(blade=blade, options=eqs.options), 0.0)
+    assert np.max(np.abs(state.coordinates)) == 0.0 and state.inflow == 0.0
+    values = h.analyses.stability.analyze(eqs, state).eigenvalues
+    b = chord / 2
+    potential = gamma / 6 * 2 * np.pi / lift_slope
+    flap_roots = np.roots([1 / 3 + potential * b / 6,
+                           gamma / 24 - potential * b**2 / 8 + 2 * zeta_flap * flap / 3,
+                           flap**2 / 3 - gamma * b / 18])
+    expected = [flap_roots[flap_roots.imag > 0][0],
+                complex(-zeta_lag * lag, lag * np.sqrt(1 - zeta_lag**2))]
+    for target in expected:
+        assert values[np.argmin(np.abs(values - target))] == pytest.approx(target, rel=1e-12)
