@@ -88,28 +88,116 @@ def test_full_coupling_swaps_stiffnesses_at_ninety_degrees():
                                rtol=1e-12)
 
 
+GAUSS_X, GAUSS_W = np.polynomial.legendre.leggauss(12)
+GAUSS_X, GAUSS_W = 0.5 * (GAUSS_X + 1.0), 0.5 * GAUSS_W  # on [0, 1]; exact to degree 23
+
+
+def hand_rigid_roots(theta, lag_frequency, coupling, flap_frequency=1.15, gamma=5.0,
+                     cd0=0.01, a=2 * np.pi, sigma=0.1):
+    """Roots of the rigid blade (steady strip theory, frozen inflow, β_pc = 0) from the
+    second-order equations of theory.md §12 written out here, independently of the package.
+
+    r = x(1 − (ζ² + β²)/2, ζ, β); U_T = x(1 − β²/2 + ζ̇), U_P = λ + x(β̇ + ζβ);
+    F₃ = (γ/6)(U_T(U_Tθ − U_P) − (c_d0/a)U_TU_P), F₂ = −(γ/6)(U_P(U_Tθ − U_P) + (c_d0/a)U_T²);
+    the follower load (F_x, F_y, F_z) = (−(F₂ζ + F₃β), F₂(1 − ζ²/2), F₃(1 − β²/2) − F₂ζβ);
+    the inertia per I_b = 1/3: flap β̈ + β + 2βζ̇, lag ζ̈ − 2ββ̇ (the centrifugal lag terms
+    cancel at β_pc = 0); the root springs (1 − R̄) hub + R̄ pitched compliance, inverted.
+    λ is the momentum closed form of theory.md §8 at θ. The equilibrium by Newton, the
+    linearization by complex step on Gauss–Legendre quadrature (exact: the integrands are
+    polynomials in x), the roots of the 4×4 state matrix, one per conjugate pair."""
+    sa = sigma * a
+    lam = np.sign(theta) * sa / 16 * (np.sqrt(1 + 64 * abs(theta) / (3 * sa)) - 1)
+    g, d = gamma / 6, cd0 / a
+    kb, kz = (flap_frequency**2 - 1) / 3, lag_frequency**2 / 3
+    c, s = np.cos(theta), np.sin(theta)
+    rot = np.array([[c, -s], [s, c]])
+    hub = np.diag([1 / kb, 1 / kz])
+    springs = np.linalg.inv((1 - coupling) * hub + coupling * rot.T @ hub @ rot)
+    x, w = GAUSS_X, GAUSS_W
+
+    def residual(z):
+        beta, zeta, beta_d, zeta_d, beta_dd, zeta_dd = z
+        ut = x * (1 - 0.5 * beta**2 + zeta_d)
+        up = lam + x * (beta_d + zeta * beta)
+        f3 = g * (ut * (ut * theta - up) - d * ut * up)
+        f2 = -g * (up * (ut * theta - up) + d * ut * ut)
+        fx = -(f2 * zeta + f3 * beta)
+        fy = f2 * (1 - 0.5 * zeta**2)
+        fz = f3 * (1 - 0.5 * beta**2) - f2 * zeta * beta
+        q_flap = np.sum(w * x * (fz - beta * fx))
+        q_lag = np.sum(w * x * (fy - zeta * fx))
+        moment = springs @ np.array([beta, zeta])
+        return np.array([(beta_dd + beta + 2 * beta * zeta_d) / 3 + moment[0] - q_flap,
+                         (zeta_dd - 2 * beta * beta_d) / 3 + moment[1] - q_lag])
+
+    h_step = 1e-30
+
+    def jacobian(z):
+        z = np.asarray(z, dtype=complex)
+        return np.array([residual(z + 1j * h_step * e).imag / h_step for e in np.eye(6)]).T
+
+    z0 = np.zeros(6, dtype=complex)
+    for _ in range(30):  # Newton on (β, ζ) with the complex-step Jacobian
+        step = np.linalg.solve(jacobian(z0)[:, :2], residual(z0).real)
+        z0[:2] -= step
+        if np.max(np.abs(step)) < 1e-15:
+            break
+    assert np.max(np.abs(residual(z0).real)) < 1e-15
+    jac = jacobian(z0)
+    K, C, M = jac[:, :2], jac[:, 2:4], jac[:, 4:]
+    A = np.block([[np.zeros((2, 2)), np.eye(2)],
+                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    values = np.linalg.eigvals(A)
+    return values[values.imag >= 0]
+
+
+def _nearest_pairs(values, targets):
+    """The package's root nearest each target (an assignment, never an ordering)."""
+    from scipy.optimize import linear_sum_assignment
+
+    values, targets = np.asarray(values), np.asarray(targets)
+    rows, cols = linear_sum_assignment(np.abs(targets[:, None] - values[None, :]))
+    return values[cols[np.argsort(rows)]]
+
+
+def _check_against_hand(st, theta, lag_frequency, coupling):
+    """The package's two roots equal the hand-written model's, to 1e-10 of their size (the
+    package's Newton tolerance on the equilibrium; measured 6e-15); return the latter."""
+    expected = hand_rigid_roots(theta, lag_frequency, coupling)
+    ours = _nearest_pairs(st.eigenvalues, expected)
+    np.testing.assert_allclose(ours, expected, rtol=0, atol=1e-10 * np.max(np.abs(expected)))
+    return expected
+
+
 @pytest.mark.parametrize("lag_frequency", [1.15, 1.25])
 def test_flap_lag_instability_near_equal_frequencies(lag_frequency):
     # Ormiston & Hodges (1972): without structural coupling (R̄ = 0) the rigid hingeless
     # blade has a flap-lag instability at high pitch when the lag frequency is near the
-    # flap frequency; full coupling (R̄ = 1) removes it.
-    uncoupled = rigid(0.4, lag_frequency=lag_frequency, coupling=0.0, aero="steady")
-    assert uncoupled.least_stable.real > 1e-3
-    coupled = rigid(0.4, lag_frequency=lag_frequency, coupling=1.0, aero="steady")
-    assert coupled.least_stable.real < -1e-2
+    # flap frequency; full coupling (R̄ = 1) removes it. The roots against the hand-written
+    # second-order equations (hand_rigid_roots), whose least stable root is the reference:
+    # σ = +0.00366 (ω_ζ = 1.15), +0.00414 (1.25) per rev uncoupled (the lag root);
+    # −0.08995, −0.06461 coupled.
+    expected_real = {1.15: (0.00366, -0.08995), 1.25: (0.00414, -0.06461)}[lag_frequency]
+    for coupling, reference in zip((0.0, 1.0), expected_real):
+        st = rigid(0.4, lag_frequency=lag_frequency, coupling=coupling, aero="steady")
+        hand = _check_against_hand(st, 0.4, lag_frequency, coupling)
+        assert st.least_stable.real == pytest.approx(np.max(hand.real), abs=1e-9)
+        assert st.least_stable.real == pytest.approx(reference, abs=1e-5)
 
 
 @pytest.mark.parametrize("lag_frequency", [0.6, 1.8])
 def test_flap_lag_stable_away_from_the_band(lag_frequency):
     for theta in (0.1, 0.4):
         st = rigid(theta, lag_frequency=lag_frequency, coupling=0.0, aero="steady")
-        assert st.least_stable.real < 0
+        hand = _check_against_hand(st, theta, lag_frequency, 0.0)
+        assert np.max(hand.real) < 0 and st.least_stable.real < 0
 
 
 def test_low_pitch_is_stable_for_all_lag_frequencies():
     for lag in np.arange(0.5, 1.81, 0.1):
         st = rigid(0.05, lag_frequency=lag, coupling=0.0, aero="steady")
-        assert st.least_stable.real < 0
+        hand = _check_against_hand(st, 0.05, lag, 0.0)
+        assert np.max(hand.real) < 0 and st.least_stable.real < 0
 
 
 def test_rigid_defaults_to_the_elastic_blade_frequencies():
