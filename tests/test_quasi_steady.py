@@ -41,6 +41,9 @@ def test_every_root_is_stable_at_zero_pitch_with_quasi_steady_aerodynamics(name)
     # All built-in cases, the preconed seed-fig2 (β_pc = 0.05) included: the least damped
     # root is the highest lag mode (about 95/rev, σ ≈ −6.7e-4/rev, drag damping), and no
     # torsion root is unstable (the pitch damping, about −0.22 to −0.28/rev on them).
+    # A regression check of the package's own roots (bounds, not values): no independent
+    # value exists for the N = 6 blades; the pitch damping's value is guarded by
+    # test_pitch_damping_equals_its_closed_form and test_reference_air.
     st = h.stability_at(name, 0.0, aero="quasi-steady")
     assert st.stable and st.least_stable.real < -5e-4
     torsion = [r.real for r in st.roots if r.label == "torsion"]
@@ -50,6 +53,8 @@ def test_every_root_is_stable_at_zero_pitch_with_quasi_steady_aerodynamics(name)
 def test_the_steady_model_has_unstable_torsion_roots_at_zero_pitch():
     # Without the pitch damping the torsion roots have no aerodynamic damping: the reason for
     # the quasi-steady pitch-rate terms. Four torsion roots at 11-25/rev are weakly unstable.
+    # A regression check (signs only): the growth rates (≤ 2e-4/rev) have no independent
+    # value; the absence of pitch damping is guarded by test_steady_model_has_no_pitch_damping.
     st = h.stability_at("seed-eq15", 0.0, aero="steady")
     unstable = [r for r in st.roots if r.real > 0]
     assert len(unstable) >= 3

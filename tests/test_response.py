@@ -82,6 +82,8 @@ def test_growth_is_detected_and_the_bound_stops_the_run(uncoupled):
     the run stops at the stated bound as a success, keeping its samples."""
     state = equilibria(uncoupled, [0.4])[0]
     least = analyze(uncoupled, state).least_stable
+    # The sign is the premise; σ itself has no independent value for this N = 2 blade (the
+    # test checks the time response against the eigen-analysis, two separate computations).
     assert least.label == "lag" and least.real > 0
     bound = 1.05e-3  # above the initial 1e-3 (the lag mode holds ~0.97 of it)
     response = simulate_equations(uncoupled, state, {"tip_lag": 1e-3}, duration=40,
@@ -173,13 +175,29 @@ def test_potential_of_the_jacobi_integral():
 
 
 def test_energy_is_not_conserved_with_aerodynamics():
-    """The energy test can fail: with air (γ = 5) the disturbance energy decays."""
-    response = simulate("seed-eq15", 0.3, {"tip_flap": 0.01}, duration=2, precone=0.05,
-                        modes=3, rtol=1e-5)
+    """The energy test can fail: with air the disturbance energy decays, at the rate of the
+    closed form. Rigid blade, θ = 0, steady strip theory, no drag, β_pc = 0: the flap
+    motion from β(0) = 10⁻³ is β = β₀e^{σt}(cos ω_d t − (σ/ω_d) sin ω_d t), σ = −γ/16,
+    ω_d = √(ω_β² − σ²) (lag decoupled to first order), and the Jacobi integral is
+    H = ½(β̇²/3 + ω_β²β²/3) (I_b = 1/3; the static residual is linear to first order).
+    H(t) along the run within 10⁻⁵ of H(0) (the second-order terms and rtol 10⁻⁷;
+    measured 2e-7); after two revs H has fallen to 4.955e-4 of H(0)."""
+    flap, beta0 = 1.15, 1e-3
+    response = simulate("seed-eq15", 0.0, {"tip_flap": beta0}, duration=2, model="rigid",
+                        flap_frequency=flap, lag_frequency=0.7, aero="steady",
+                        drag_coefficient=0.0, precone=0.0, rtol=1e-7)
     equations = build_equations(response.case)
     energy = jacobi_integral(equations, response.equilibrium, response.coordinates,
                              response.velocities)
-    assert energy[-1] < 0.5 * energy[0]
+    t = response.time
+    sigma = -response.case.blade.lock_number / 16
+    omega = math.sqrt(flap**2 - sigma**2)
+    decay = beta0 * np.exp(sigma * t)
+    beta = decay * (np.cos(omega * t) - sigma / omega * np.sin(omega * t))
+    rate = -decay * (sigma**2 / omega + omega) * np.sin(omega * t)
+    expected = 0.5 * (rate**2 / 3 + flap**2 * beta**2 / 3)
+    assert np.max(np.abs(energy - expected)) < 1e-5 * expected[0]
+    assert energy[-1] / energy[0] == pytest.approx(4.955e-4, rel=1e-3)
 
 
 # --------------------------------------------------------------------------- linearized
