@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 CASE := seed-eq15
 THETA := 0.195
 
-.PHONY: venv demo test bench
+.PHONY: venv demo test bench mutate
 
 venv: $(STAMP)
 
@@ -32,3 +32,6 @@ test: venv
 bench: venv
 	$(VENV)/bin/python benchmarks/run.py
 	$(VENV)/bin/python benchmarks/speed.py
+
+mutate: venv  # physics mutants against the independent tests (docs/validation.md §3b)
+	$(VENV)/bin/python scripts/mutate.py --markdown
