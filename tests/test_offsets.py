@@ -198,6 +198,30 @@ def test_lift_ahead_of_the_elastic_axis_at_pitch(theta, lam):
     assert share > 0.04  # 5.1 % and 11 %: the terms that vanish at θ = λ = 0
 
 
+def test_apparent_mass_of_the_lift_ahead_of_the_elastic_axis():
+    """Greenberg, undeformed, θ = λ = 0, β_pc = 0: the a.c., x_A ahead, accelerates normally
+    by x_A ω̇₁ = x_A φ̈, so the pivot's normal acceleration in L_NC and in the quarter-chord
+    moment loses x_A φ̈. With P = (γ/6)(2π/a): L_NC = P(b/2)[−x_Aφ̈ + (b/2)φ̈ + …] acting
+    x_A ahead, and M_G = −P(b²/4)[−x_Aφ̈ + (3/4)bφ̈ + …], so the x_A part of ∂M/∂φ̈ is
+    P[x_Ab²/4 + x_A(b/2)(b/2 − x_A)] = P x_A b(b − x_A)/2: the torsion mass block changes
+    by −P x_A b(b − x_A)/2 ∫ϑ_iϑ_j = −P x_A b(b − x_A)/2 δ_ij (chord uniform, ∫ϑ_iϑ_j = δ_ij).
+    Tolerance 1e-10 of the change (rounding). A wrong sign of x_A ω̇₁ gives P x_A²b/2
+    instead, 18 % of it here (b = 0.0393)."""
+    xa = 0.006
+    big = dict(lambda_flap=1.0, lambda_lag=1.0, kappa=0.01, drag_coefficient=0.0)
+    masses = []
+    for offset in (0.0, xa):
+        blade = Blade(**big, sections=offset_sections(aero=offset))
+        eqs = BladeEquations(blade, Options(modes=3, aero="greenberg"))
+        masses.append(eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)[0])
+    nb = eqs.nb
+    dM = (masses[1] - masses[0])[2 * nb:, 2 * nb:]
+    p = blade.lock_number / 6 * 2 * math.pi / blade.lift_slope
+    b = blade.chord / 2
+    expected = -p * xa * b * (b - xa) / 2 * np.eye(3)
+    np.testing.assert_allclose(dM, expected, rtol=0, atol=1e-10 * abs(expected[0, 0]))
+
+
 def test_three_quarter_chord_moves_with_the_aerodynamic_centre():
     # Quasi-steady, undeformed, θ = λ = 0, β_pc = 0: the pitch rate's lift at the 3/4 chord,
     # now b − x_A behind the elastic axis, and the non-circulatory lift (π/a)b U_T φ̇, both
