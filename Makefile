@@ -33,5 +33,5 @@ bench: venv
 	$(VENV)/bin/python benchmarks/run.py
 	$(VENV)/bin/python benchmarks/speed.py
 
-mutate: venv  # physics mutants against the independent tests (docs/validation.md §3b)
+mutate: venv  # physics mutants against the independent tests (docs/validation.md §3c)
 	$(VENV)/bin/python scripts/mutate.py --markdown

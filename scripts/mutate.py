@@ -412,7 +412,8 @@ def main(argv=None) -> int:
         for m, outcome in results:
             catcher = outcome.replace("tests/", "`", 1) + "`" if outcome.startswith(
                 "tests/") else f"**{outcome}**"
-            print(f"| `{m.name}` | {m.description} ({m.path}) | {catcher} |")
+            description = m.description.replace("|", "\\|")
+            print(f"| `{m.name}` | {description} ({m.path}) | {catcher} |")
     return 0 if not bad else 1
 
 

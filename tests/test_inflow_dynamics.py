@@ -477,7 +477,7 @@ def test_flap_inflow_roots_at_pitch_follow_the_momentum_slope():
     polynomial (the coning changes the structural flap root, which the frozen analysis
     holds; the inflow terms are the closed form above) and λ₀ from the momentum closed form
     written here. The cubic leaves out the coning's second-order terms in the thrust and
-    the flap–lag coupling (β₀ = 0.051, β₀² = 2.6e-3): 3e-3 relative (measured 7e-4). A
+    the flap–lag coupling (β₀ = 0.051, β₀² = 2.6e-3): 3e-3 relative (measured 8e-4). A
     slope 2λ₀ instead of 4λ₀ moves the inflow root by 32 %, 10 % more apparent mass by
     10 %."""
     blade = replace(_rigid_blade(), lag_frequency=30.0)
