@@ -17,7 +17,7 @@ PYTEST_ARGS = -q -n $(PYTEST_WORKERS) --dist loadgroup
 CASE := seed-eq15
 THETA := 0.195
 
-.PHONY: venv demo test bench lock
+.PHONY: venv demo test bench lock mutate
 
 venv: $(STAMP)
 
@@ -56,3 +56,6 @@ bench: venv
 	$(VENV)/bin/python benchmarks/speed.py
 	$(VENV)/bin/python benchmarks/stations.py
 	$(VENV)/bin/python benchmarks/response.py
+
+mutate: venv  # physics mutants against the independent tests (docs/validation.md §3c)
+	$(VENV)/bin/python scripts/mutate.py --markdown
