@@ -34,8 +34,8 @@ from .analyses.response import Response, simulate
 from .studies.sweeps import sweep
 from .analyses.stability import CriticalPitch, Root, Stability, analyze
 from .analyses import equilibrium, stability  # noqa: F401  (the modules, never shadowed)
+from ._version import __version__
 
-__version__ = "0.2.0"
 
 __all__ = [
     "Blade", "Options", "Case", "BUILTIN_CASES", "builtin_case", "load_case", "resolve_case",

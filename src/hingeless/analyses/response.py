@@ -291,7 +291,7 @@ class Response:
         """
         import xarray as xr
 
-        from .. import __version__
+        from .._version import __version__
 
         eq = self.equilibrium
         names = list(self.coordinate_names) or [f"q{k + 1}" for k in

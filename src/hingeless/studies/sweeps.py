@@ -121,7 +121,7 @@ PARAMETER_UNITS: dict[str, tuple[str, str]] = {
 
 
 def _version() -> str:
-    from .. import __version__
+    from .._version import __version__
 
     return __version__
 
