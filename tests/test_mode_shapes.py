@@ -194,13 +194,13 @@ def test_cli_draws_the_mode_shape(tmp_path, command):
       "--plot-shape", "{tmp}/s.png"], ["--shape-speed", "0.5"]),
 ])
 def test_cli_shape_options_are_checked_before_computing(tmp_path, monkeypatch, args, words):
-    import hingeless.interfaces.cli as cli
     import hingeless.interfaces.cli_campbell as cli_campbell
+    import hingeless.interfaces.cli_stability as cli_stability
 
     def refuse(*a, **k):
         raise AssertionError("computed before checking the options")
 
-    monkeypatch.setattr(cli, "stability_sweep", refuse)
+    monkeypatch.setattr(cli_stability, "stability_sweep", refuse)
     monkeypatch.setattr(cli_campbell, "campbell", refuse)
     result = _run(*[a.format(tmp=tmp_path) for a in args], "--set", "modes=2")
     assert result.exit_code == 2

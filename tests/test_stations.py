@@ -302,14 +302,15 @@ def test_a_sweep_of_a_large_table_chunks_to_fit(tmp_path, monkeypatch):
 
 
 def test_a_large_table_gets_a_note_of_its_memory(monkeypatch):
-    from hingeless.interfaces import cli
+    from hingeless.interfaces import cli_options
 
     notes = []
-    monkeypatch.setattr(cli, "_progress", lambda note, json_output: notes.append(note))
+    monkeypatch.setattr(cli_options, "_progress", lambda note, json_output: notes.append(note))
     case = h.builtin_case("seed-eq15").replace(
         root_cutout=0.1, sections=tapered_table(np.linspace(0.1, 1.0, 2000)))
-    cli._large_table_note(case)
-    cli._large_table_note(case.replace(sections=tapered_table(np.linspace(0.1, 1.0, 99))))
+    cli_options._large_table_note(case)
+    cli_options._large_table_note(
+        case.replace(sections=tapered_table(np.linspace(0.1, 1.0, 99))))
     assert len(notes) == 1
     assert notes[0].startswith("note: 2000 stations, 15992 quadrature nodes, N = 6: about "
                                "190 MB of memory per operating point in a linearization")

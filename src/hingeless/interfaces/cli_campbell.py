@@ -1,5 +1,5 @@
-"""Command-line command of the Campbell diagram (``campbell``); it registers on
-:data:`hingeless.interfaces.cli.app` when this module is imported.
+"""Command-line command of the Campbell diagram (``campbell``); registered on
+:data:`hingeless.interfaces.cli.app`.
 
 ``hingeless campbell`` takes ``--case``, ``--set``, ``--model`` and ``--json`` as every
 command, ``--speed START:STOP:COUNT`` (fractions of the case's nominal rotor speed), and
@@ -20,13 +20,16 @@ import numpy as np
 import typer
 
 from hingeless.analyses.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, PER_REV, campbell
-from hingeless.interfaces.cli import (
-    DEFAULT_CASE,
+from hingeless.interfaces.cli_options import (
     CaseOption,
+    DEFAULT_CASE,
     JsonOption,
     ModelOption,
+    parse_theta,
     SetOption,
     _case,
+)
+from hingeless.interfaces.cli_output import (
     _fixed,
     _g,
     _header,
@@ -35,8 +38,6 @@ from hingeless.interfaces.cli import (
     _progress,
     _reported_errors,
     _table,
-    app,
-    parse_theta,
 )
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
@@ -108,7 +109,6 @@ def _one_theta(theta: str) -> float:
     return values[0]
 
 
-@app.command("campbell")
 def campbell_command(
     case: CaseOption = DEFAULT_CASE,
     settings: SetOption = None,

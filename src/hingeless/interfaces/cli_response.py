@@ -1,5 +1,5 @@
 """Command-line commands of the time response and the seed-study report (``simulate``,
-``report``); they register on :data:`hingeless.interfaces.cli.app` when this module is imported.
+``report``); registered on :data:`hingeless.interfaces.cli.app`.
 
 ``hingeless simulate`` integrates the nonlinear equations from the equilibrium at one
 ``--theta`` plus the ``--disturb NAME=VALUE`` disturbances, for ``--duration`` revolutions;
@@ -25,16 +25,19 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.interfaces.cli import (
-    DEFAULT_CASE,
-    EXIT_INTERRUPT,
-    StderrLine,
+from hingeless.interfaces.cli_options import (
     CaseOption,
+    DEFAULT_CASE,
     JsonOption,
     ModelOption,
+    parse_theta,
     SetOption,
     VacuumOption,
     _case,
+)
+from hingeless.interfaces.cli_output import (
+    EXIT_INTERRUPT,
+    StderrLine,
     _err,
     _fixed,
     _g,
@@ -45,8 +48,6 @@ from hingeless.interfaces.cli import (
     _table,
     _theta_deg,
     _validity,
-    app,
-    parse_theta,
 )
 from hingeless.errors import ParameterError
 from hingeless.validation import check_output_directory, check_output_file
@@ -163,7 +164,6 @@ def _suffix(path: Path, allowed, option: str) -> str:
     return suffix
 
 
-@app.command()
 def simulate(
     case: CaseOption = DEFAULT_CASE,
     settings: SetOption = None,
@@ -317,7 +317,6 @@ def _file_times(folder: Path) -> dict:
     return {p: p.stat().st_mtime_ns for p in folder.rglob("*") if p.is_file()}
 
 
-@app.command()
 def report(
     output: Annotated[Path, typer.Option(
         "--output", metavar="DIR", help="Folder to write (created).")] = Path("report"),

@@ -1,5 +1,5 @@
-"""Command-line command of parameter sweeps and stability maps (``sweep``); it registers on
-:data:`hingeless.interfaces.cli.app` when this module is imported.
+"""Command-line command of parameter sweeps and stability maps (``sweep``); registered on
+:data:`hingeless.interfaces.cli.app`.
 
 ``hingeless sweep`` takes the common options (``--case``, ``--set``, ``--model``,
 ``--vacuum``, ``--json``), a θ axis (``--theta``), the grid (``--grid``, repeatable, or the
@@ -20,18 +20,22 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.interfaces.cli import (
-    DEFAULT_CASE,
-    StderrLine,
-    CaseOption,
-    JsonOption,
-    ModelOption,
+from hingeless.interfaces.cli_options import (
     BandOption,
+    CaseOption,
+    DEFAULT_CASE,
+    JsonOption,
     MinGrowthOption,
+    ModelOption,
+    parse_theta,
+    parse_theta_range,
     SetOption,
     VacuumOption,
     _case,
     _filters,
+)
+from hingeless.interfaces.cli_output import (
+    StderrLine,
     _err,
     _g,
     _header,
@@ -39,9 +43,6 @@ from hingeless.interfaces.cli import (
     _print_json,
     _reported_errors,
     _table,
-    app,
-    parse_theta,
-    parse_theta_range,
 )
 from hingeless.errors import HingelessWarning, ParameterError
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
@@ -140,7 +141,6 @@ ChunkOption = Annotated[int | None, typer.Option(
                                       "at least ~4 chunks, at most ~1 GiB of memory).")]
 
 
-@app.command("sweep")
 def sweep_command(
     case: CaseOption = DEFAULT_CASE,
     settings: SetOption = None,

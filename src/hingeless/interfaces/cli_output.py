@@ -1,0 +1,226 @@
+"""What the command line prints, and how (the library itself never prints).
+
+Text goes through :func:`_out` (stdout) and :func:`_err` (stderr), spelled in ASCII when
+the stream cannot encode it; :func:`_print_json` writes a command's JSON (numpy values
+to plain ones, non-finite floats to null, the case's model record and plausibility
+warnings added); :func:`_table` and :func:`_header` lay out the text tables;
+:func:`_reported_errors` turns a user's error into one line ``hingeless: error: ...`` on
+stderr with exit status 2, and an interrupt into 130.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import sys
+from collections.abc import Iterator, Sequence
+from typing import Any
+
+import numpy as np
+import typer
+
+from hingeless.errors import HingelessError
+from hingeless.model.parameters import Case
+from hingeless.model.summary import section_summary, section_summary_text
+from hingeless.validation import validity_note, validity_problems
+
+__all__ = ["EXIT_USAGE", "EXIT_INTERRUPT", "StderrLine"]
+
+EXIT_USAGE = 2
+EXIT_INTERRUPT = 130
+
+#: The plausibility warnings of the command's case (set by
+#: :func:`hingeless.interfaces.cli_options._case`), for its JSON.
+_WARNINGS: list = []
+
+
+class StderrLine:
+    """A status line redrawn in place on stderr (progress of long work); ``close`` ends it."""
+
+    drawn = False
+
+    def _draw(self, text: str, width: int) -> None:
+        sys.stderr.write("\r" + text.ljust(width))
+        sys.stderr.flush()
+        self.drawn = True
+
+    def close(self) -> None:
+        """End the line, if one was drawn."""
+        if self.drawn:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+            self.drawn = False
+
+
+@contextlib.contextmanager
+def _reported_errors() -> Iterator[None]:
+    """Turn a user's error into one stderr line and exit status 2; an interrupt into 130."""
+    _WARNINGS.clear()  # a new command: no warnings yet
+    try:
+        yield
+    except HingelessError as exc:
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        _err(f"hingeless: error: {message}")
+        raise typer.Exit(EXIT_USAGE) from None
+    except KeyboardInterrupt:
+        raise typer.Exit(EXIT_INTERRUPT) from None
+
+
+def _err(text: str) -> None:
+    typer.echo(_printable(text, sys.stderr), err=True)
+
+
+def _out(text: str = "") -> None:
+    typer.echo(_printable(text, sys.stdout))
+
+
+_ASCII = str.maketrans({
+    "Λ": "L", "κ": "kappa", "β": "beta", "γ": "gamma", "θ": "theta", "φ": "phi",
+    "ω": "w", "≥": ">=", "≤": "<=", "…": "...", "—": "-", "−": "-",
+    "–": "-", "·": " ", "²": "^2", "⁴": "^4", "Ω": "Omega",
+})
+
+
+def _printable(text: str, stream: Any) -> str:
+    """``text``, spelled in ASCII if ``stream`` cannot encode it."""
+    encoding = getattr(stream, "encoding", None) or "ascii"
+    try:
+        text.encode(encoding)
+    except (UnicodeEncodeError, LookupError):
+        ascii_text = text.replace("R̄", "Rbar").translate(_ASCII)
+        return ascii_text.encode("ascii", "replace").decode("ascii")
+    return text
+
+
+def _progress(note: str, json_output: bool) -> None:
+    """A short progress note on stderr, only for a person at a terminal."""
+    if json_output:
+        return
+    try:
+        interactive = sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        interactive = False
+    if interactive:
+        _err(f"hingeless: {note}")
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON values: numpy scalars to Python, non-finite floats to null."""
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        return number if math.isfinite(number) else None
+    return value
+
+
+def _print_json(data: Any, case: Case | None = None) -> None:
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``;
+    with plausibility warnings about the command's case, add them as ``"warnings"``."""
+    if case is not None:
+        data = {**data, "model": _model_record(case)}
+    if _WARNINGS and isinstance(data, dict):
+        data = {**data, "warnings": list(_WARNINGS)}
+    typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+
+
+def _model_record(case: Case) -> dict:
+    """The case name and the modelling choices that decide its numbers (JSON ``"model"``)."""
+    o = case.options
+    record = {"case": case.name, "model": o.model, "modes": o.modes, "aero": o.aero,
+              "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
+              "torsion": o.torsion, "inflow": o.inflow,
+              "inflow_dynamics": o.inflow_dynamics}
+    damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
+    if any(value > 0.0 for value in damping.values()):
+        record["structural_damping"] = damping
+    if case.rotor is not None:
+        record["reference"] = case.rotor.to_dict()
+    sections = section_summary(case.blade, case.rotor)
+    if sections is not None:  # a uniform blade clamped at the axis gains nothing
+        record["sections"] = sections
+    return record
+
+
+def _fixed(value: float, digits: int) -> str:
+    """Fixed-point text without a negative zero."""
+    return f"{round(float(value), digits) + 0.0:.{digits}f}"
+
+
+def _g(value: float) -> str:
+    return f"{float(value) + 0.0:g}"
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], align: str,
+           indent: str = "") -> list:
+    """Lines of a plain-text table; ``align`` has one ``l`` or ``r`` per column."""
+    headers = [_printable(h, sys.stdout) for h in headers]
+    widths = [len(h) for h in headers]
+    for row in rows:
+        widths = [max(w, len(cell)) for w, cell in zip(widths, row)]
+
+    def line(cells):
+        text = [c.ljust(w) if a == "l" else c.rjust(w)
+                for c, w, a in zip(cells, widths, align)]
+        return (indent + "  ".join(text)).rstrip()
+
+    rule = ["-" * w if h else "" for h, w in zip(headers, widths)]
+    return [line(headers), line(rule)] + [line(r) for r in rows]
+
+
+def _header(case: Case) -> str:
+    """One line: the case name and its key parameters."""
+    b, o = case.blade, case.options
+    parts = [
+        f"Λ1={_g(b.lambda_flap)}", f"Λ2={_g(b.lambda_lag)}", f"κ={_g(b.kappa)}",
+        f"β_pc={_g(b.precone)}", f"R̄={_g(b.coupling)}", f"γ={_g(b.lock_number)}",
+        f"N={o.modes}", f"aero={o.aero}", f"model={o.model}",
+        f"coupling_model={o.resolved_coupling_model}",
+    ]
+    if o.torsion != "elastic":
+        parts.append(f"torsion={o.torsion}")
+    if o.inflow != "momentum":
+        parts.append(f"inflow={o.inflow}")
+    if o.inflow_dynamics != "frozen":
+        parts.append(f"inflow_dynamics={o.inflow_dynamics}")
+    if o.model == "rigid":
+        for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
+            if value is not None:
+                parts.append(f"{key}={_g(value)}")
+    for direction in ("lag", "flap", "torsion"):  # structural damping ratios, when set
+        value = getattr(b, f"damping_{direction}")
+        if value > 0.0:
+            parts.append(f"ζ_{direction}={_g(value)}")
+    if b.lock_number == 0.0:
+        parts.append("(in vacuo)")
+    line = f"case {case.name}: " + "  ".join(parts)
+    if case.rotor is not None:
+        r = case.rotor
+        line += (f"\nreference: R={_g(r.radius)} m  Ω={_g(r.rotor_speed)} rad/s "
+                 f"({_g(r.rpm)} rpm, 1/rev = {_g(r.rotor_speed / (2 * math.pi))} Hz)  "
+                 f"m={_g(r.mass)} kg/m  mΩ²R⁴={_g(r.reference_stiffness)} N m²  "
+                 f"ρ={_g(r.air_density)} kg/m³  blades={r.blades}")
+    sections = section_summary_text(section_summary(b, case.rotor))
+    if sections is not None:
+        line += "\n" + sections
+    return line
+
+
+def _theta_deg(theta: float) -> str:
+    return f"θ = {_g(round(theta, 10))} rad ({math.degrees(theta):.2f} deg)"
+
+
+def _validity(thetas: Sequence[float], states) -> list[bool]:
+    """Flags of the equilibria outside the model's range of validity; one warning line on
+    stderr if there are any (also with --json: stdout stays the JSON)."""
+    note = validity_note(thetas, states)
+    if note is not None:
+        _err(f"hingeless: warning: {note}")
+    return [bool(validity_problems(s.tip_flap, s.tip_lag, s.tip_twist)) for s in states]
