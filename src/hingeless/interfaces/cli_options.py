@@ -160,16 +160,38 @@ JsonOption = Annotated[bool, typer.Option(
     "--json", help="Print the result as JSON on stdout (and nothing else there).")]
 
 
-def parse_band(spec: str) -> tuple[float, float]:
-    """Parse ``--band LOW:HIGH`` (frequencies [per rev], 0 <= LOW < HIGH)."""
-    parts = spec.split(":")
+def _two_numbers(parts: Sequence[str]) -> tuple[float, float] | None:
+    """The two texts as floats, or None if either is not a number."""
     try:
-        if len(parts) != 2:
-            raise ValueError
-        low, high = float(parts[0]), float(parts[1])
+        return float(parts[0]), float(parts[1])
     except ValueError:
+        return None
+
+
+def parse_band(spec: str) -> tuple[float, float]:
+    """Parse ``--band LOW:HIGH`` (frequencies [per rev], 0 <= LOW < HIGH).
+
+    Parameters
+    ----------
+    spec : str
+        The option's text [per rev].
+
+    Returns
+    -------
+    low, high : float
+        The band's limits [per rev].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is not two numbers LOW:HIGH with 0 <= LOW < HIGH.
+    """
+    parts = spec.split(":")
+    numbers = _two_numbers(parts) if len(parts) == 2 else None
+    if numbers is None:
         raise ParameterError(f"--band must be LOW:HIGH frequencies [per rev], got"
-                             f" {spec!r}") from None
+                             f" {spec!r}")
+    low, high = numbers
     if not (math.isfinite(low) and low >= 0.0 and high > low and not math.isnan(high)):
         raise ParameterError(f"--band must have 0 <= LOW < HIGH [per rev], got {spec!r}")
     return low, high
