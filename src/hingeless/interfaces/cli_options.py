@@ -7,6 +7,9 @@
 the command modules use in their signatures; :func:`_case` turns the first four into
 the :class:`hingeless.model.parameters.Case` of a command. A malformed value is a
 :class:`hingeless.errors.ParameterError` that names the option.
+
+The names with a leading underscore are shared by the command modules
+(``hingeless.interfaces.cli_*``) and are not part of the package's API.
 """
 
 from __future__ import annotations

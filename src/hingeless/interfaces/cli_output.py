@@ -6,6 +6,9 @@ to plain ones, non-finite floats to null, the case's model record and plausibili
 warnings added); :func:`_table` and :func:`_header` lay out the text tables;
 :func:`_reported_errors` turns a user's error into one line ``hingeless: error: ...`` on
 stderr with exit status 2, and an interrupt into 130.
+
+The names with a leading underscore are shared by the command modules
+(``hingeless.interfaces.cli_*``) and are not part of the package's API.
 """
 
 from __future__ import annotations
