@@ -1,8 +1,9 @@
-"""Every name docs/validation.md §3a ("Which check guards which term") cites exists: a test
-file (``test_structure``), a test in it (``test_structure::test_x``, or ``::test_y`` for
-another test of the file named last), a file (``tests/reference_air.py``), a function of
-the package (``hingeless.x.y``) or a Blade/Options field (``coupling_model``). A renamed or
-removed test would otherwise leave the table guarding a term with nothing."""
+"""Every name docs/validation.md §3a ("Which check guards which term") cites exists: a
+test file (``test_structure`` or ``test_structure.py``), a test in it
+(``test_structure::test_x``, or ``::test_y`` for another test of the file named last), a
+file (``tests/reference_air.py``), a function of the package (``hingeless.x.y``) or a
+Blade/Options field (``coupling_model``). A renamed or removed test would otherwise leave
+the table guarding a term with nothing."""
 
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def _citations() -> list[str]:
             assert current is not None, f"{token!r} follows no test file"
             token = current + token
         elif token.startswith("test_"):
-            current = token.split("::")[0]
+            current = token.split("::")[0].removesuffix(".py")
         names.append(token)
     return names
 
@@ -53,6 +54,7 @@ def _missing(name: str) -> str | None:
     """Why ``name`` does not exist, or None if it does."""
     if name.startswith("test_"):
         module, _, test = name.partition("::")
+        module = module.removesuffix(".py")
         if not (ROOT / "tests" / f"{module}.py").is_file():
             return f"no file tests/{module}.py"
         if test and test not in _test_functions(module):
