@@ -4,6 +4,10 @@
   bare ``ValueError``, ``RuntimeError`` or ``TypeError``: a caller can catch
   :class:`hingeless.errors.HingelessError` and know it is hingeless speaking.
 * Every exception class a user can meet is defined in ``src/hingeless/errors.py``.
+* No module imports from a layer above its own (bottom to top: ``errors.py``,
+  ``validation.py``, ``_version.py``, ``resources.py``; ``model``; ``analyses``;
+  ``studies``; ``interfaces``; the package's ``__init__``), and no modules import each
+  other in a circle (imports inside functions count: they hide a circle, not remove it).
 * The command-line modules import in one direction: options and output below the commands,
   the commands below ``cli.py``, which assembles the one ``app``.
 
@@ -152,3 +156,116 @@ def test_the_command_line_modules_import_downward(level):
                     imported.update(alias.name for alias in node.names)
         others = {m for m in imported if m in set().union(*CLI_LAYERS)}
         assert others <= below, f"{module} imports {sorted(others - below)}, not below it"
+
+
+LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "model": 1,
+          "analyses": 2, "studies": 3, "interfaces": 4}
+TOP = 5  # hingeless/__init__.py and __main__.py
+
+#: Imports up a layer that remain, by (importer, imported), each with its reason.
+KNOWN_UPWARD = {
+    ("interfaces/report.py", "__init__.py"):
+        "the report's version (from .. import __version__): the report moves to studies/ and "
+        "takes _version",
+    ("studies/maps.py", "interfaces/plots.py"):
+        "the maps' legend helper: the plotting package moves below the studies",
+    ("validation.py", "analyses/analysis.py"):
+        "plausibility_warnings computes the first flap frequency with "
+        "equivalent_rigid_frequencies (an in-vacuo linearization: belongs in model/)",
+}
+
+#: Import circles that remain, each as the set of its modules, with its reason.
+KNOWN_CIRCLES = {
+    frozenset({"analyses/analysis.py", "analyses/lockstep.py", "analyses/stability.py",
+               "validation.py"}):
+        "stability <-> lockstep (issue 19: split into rooms) and validation's upward import",
+}
+
+
+def _module_paths() -> dict[str, Path]:
+    """Dotted module name -> path, for every module of the package."""
+    out = {}
+    for path in SOURCE.rglob("*.py"):
+        parts = list(path.relative_to(SOURCE.parent).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = path
+    return out
+
+
+def _import_graph() -> dict[str, set[str]]:
+    """Each module's imports of the package's modules (relative paths, e.g. model/modes.py),
+    at module level or inside functions."""
+    modules = _module_paths()
+    rel = {name: path.relative_to(SOURCE).as_posix() for name, path in modules.items()}
+    graph = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        imported = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package.split(".")[:len(package.split(".")) - node.level + 1]
+                    target = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    target = node.module or ""
+                for alias in node.names:
+                    module = f"{target}.{alias.name}"
+                    imported.add(module if module in modules else target)
+            elif isinstance(node, ast.Import):
+                imported.update(alias.name for alias in node.names)
+        graph[rel[name]] = {rel[m] for m in imported if m in modules and m != name}
+    return graph
+
+
+def _layer(module: str) -> int:
+    first = module.split("/")[0].removesuffix(".py")
+    return LAYERS.get(first, TOP)
+
+
+def test_no_import_up_a_layer():
+    found = {(module, other) for module, imported in _import_graph().items()
+             for other in imported if _layer(other) > _layer(module)}
+    unknown = found - set(KNOWN_UPWARD)
+    assert not unknown, f"imports up a layer: {sorted(unknown)}"
+    stale = set(KNOWN_UPWARD) - found
+    assert not stale, f"remove from KNOWN_UPWARD: {sorted(stale)}"
+
+
+def _circles(graph: dict[str, set[str]]) -> set[frozenset]:
+    """The strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on_stack, out = {}, {}, [], set(), set()
+
+    def visit(node):
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        on_stack.add(node)
+        for other in sorted(graph.get(node, ())):
+            if other not in index:
+                visit(other)
+                low[node] = min(low[node], low[other])
+            elif other in on_stack:
+                low[node] = min(low[node], index[other])
+        if low[node] == index[node]:
+            component = set()
+            while True:
+                other = stack.pop()
+                on_stack.discard(other)
+                component.add(other)
+                if other == node:
+                    break
+            if len(component) > 1:
+                out.add(frozenset(component))
+
+    for node in sorted(graph):
+        if node not in index:
+            visit(node)
+    return out
+
+
+def test_no_import_circle():
+    found = _circles(_import_graph())
+    unknown = found - set(KNOWN_CIRCLES)
+    assert not unknown, f"import circles: {[sorted(c) for c in unknown]}"
+    stale = set(KNOWN_CIRCLES) - found
+    assert not stale, f"remove from KNOWN_CIRCLES: {[sorted(c) for c in stale]}"
