@@ -4,8 +4,9 @@
 ``--theta VALUE|START:STOP:COUNT`` (or the search range ``START:STOP`` of ``flutter`` and
 ``sweep --critical``), ``--band``/``--min-growth`` (the critical pitch's filters),
 ``--vacuum`` and ``--json`` are declared here once, as :data:`typing.Annotated` types
-the command modules use in their signatures; :func:`_case` turns the first four into
-the :class:`hingeless.model.parameters.Case` of a command. A malformed value is a
+the command modules use in their signatures; :func:`_case` turns ``--case``, ``--set``,
+``--model`` and ``--vacuum`` into the :class:`hingeless.model.parameters.Case` of a
+command. A malformed value is a
 :class:`hingeless.errors.ParameterError` that names the option.
 
 The names with a leading underscore are shared by the command modules
