@@ -110,10 +110,11 @@ BAD = [
     ({"sections": {"r": [0.0, 3.0, 2.0]}}, "r must increase"),
     ({"sections": {"flap_stiffness": [-1.0, -1.0, -1.0]}}, "flap_stiffness at station 1"),
     ({"sections": {"torsion_stiffness": None}}, "missing column 'torsion_stiffness'"),
-    ({"sections": {"mass": [1e6, 1e6, 1e6]}}, "mass at station 1 must be between"),
-    ({"sections": {"mass": [9.5, -9.0, 8.5]}}, "mass at station 2 must be between"),
-    ({"sections": {"twist": [0.1, 1.5, 0.0]}}, "twist at station 2 must be between"),
-    ({"sections": {"cg_offset": [0.01, 0.09, 0.01]}}, "at station 2 |cg_offset| = 0.09 m exceeds"),
+    ({"sections": {"mass": [0.0, 0.0, 0.0]}}, "mass at station 1 must be > 0 kg/m"),
+    ({"sections": {"mass": [9.5, -9.0, 8.5]}}, "mass at station 2 must be > 0 kg/m"),
+    ({"sections": {"twist": [0.1, 1.5, 0.0]}}, "twist at station 2 must be within ±1 rad"),
+    ({"sections": {"cg_offset": [0.01, 0.09, 0.01]}},
+     "at station 2 (r = 2.5 m) |cg_offset| = 0.09 m exceeds"),
     ({"sections": {"mass_radius": [0.2, 0.2, 0.2]}}, "mass_radius = 0.2 m differs from"),
     ({"sections": {"r": [0.0, 2.5, 4.0]}}, "must cover the span"),
     ({"sections": {"sweep_angle": [0, 0, 0]}}, "unknown column 'sweep_angle'"),
@@ -122,7 +123,7 @@ BAD = [
      "must cover the span from the root cutout"),
     ({"rotor": {"rpm": 300.0}}, "exactly one of 'rotor_speed'"),
     ({"rotor": {"blades": 2.5}}, "blades must be an integer"),
-    ({"rotor": {"radius": 1e4}}, "[rotor] radius must be between"),
+    ({"rotor": {"radius": -3.0}}, "[rotor] radius must be > 0 m"),
 ]
 
 
@@ -141,7 +142,7 @@ def test_derived_key_beside_the_tables_is_refused(tmp_path):
 
 
 def test_cli_bad_table_exit_2_and_reference_in_outputs(tmp_path):
-    bad = _file(tmp_path, sections={"mass": [1e6, 1e6, 1e6]})
+    bad = _file(tmp_path, sections={"mass": [0.0, 0.0, 0.0]})
     run = [sys.executable, "-m", "hingeless", "frequencies", "--case"]
     result = subprocess.run(run + [str(bad)], capture_output=True, text=True)
     assert result.returncode == 2

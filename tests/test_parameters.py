@@ -119,7 +119,6 @@ INVALID_BLADE_VALUES = [
     ("gyration_radius", 1.0),
     ("trapeze_ratio", -0.5),
     ("gyration_ratio", -0.1),
-    ("gyration_ratio", 1.1),
     ("flap_frequency", 0.0),
     ("flap_frequency", -1.1),
     ("lag_frequency", 0.0),

@@ -31,33 +31,46 @@ from hingeless.errors import CaseFileError, ParameterError
 
 from .sections import GYRATION_TOLERANCE, check_mass_radii, derived_mass_radius
 
-__all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "read_dimensional_blade",
-           "read_section_csv", "section_csv_path", "reference_attrs"]
+__all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "DEFAULT_TENSION_RADIUS",
+           "read_dimensional_blade", "read_section_csv", "section_csv_path", "speed_change",
+           "reference_attrs"]
 
-#: Columns of a section table: name → (unit, required, plausible range).
-SECTION_COLUMNS: dict[str, tuple[str, bool, tuple[float, float]]] = {
-    "r": ("m", True, (0.0, 200.0)),
-    "mass": ("kg/m", True, (1e-3, 1e4)),
-    "flap_stiffness": ("N m²", True, (1e-3, 1e12)),
-    "lag_stiffness": ("N m²", True, (1e-3, 1e12)),
-    "torsion_stiffness": ("N m²", True, (1e-3, 1e12)),
-    "chord": ("m", True, (1e-3, 20.0)),
-    "mass_radius": ("m", True, (1e-5, 10.0)),
-    "mass_radius_flap": ("m", True, (0.0, 10.0)),
-    "mass_radius_lag": ("m", True, (0.0, 10.0)),
-    "tension_radius": ("m", True, (0.0, 10.0)),
-    "twist": ("rad", False, (-1.0, 1.0)),
-    "cg_offset": ("m", False, (-10.0, 10.0)),
-    "aero_offset": ("m", False, (-10.0, 10.0)),
+#: Columns of a section table: name → (unit, required, lowest value, whether the lowest is
+#: excluded). Only what cannot be physical is refused here (a mass or stiffness <= 0, a
+#: negative radius); the upper bounds are relative to the blade's own scales and checked
+#: per station by :func:`read_dimensional_blade` (radii and offsets against the chord or
+#: the radius, the table's ratios to their reference values by
+#: :class:`hingeless.model.sections.Sections`).
+SECTION_COLUMNS: dict[str, tuple[str, bool, float, bool]] = {
+    "r": ("m", True, 0.0, False),
+    "mass": ("kg/m", True, 0.0, True),
+    "flap_stiffness": ("N m²", True, 0.0, True),
+    "lag_stiffness": ("N m²", True, 0.0, True),
+    "torsion_stiffness": ("N m²", True, 0.0, True),
+    "chord": ("m", False, 0.0, True),
+    "mass_radius": ("m", True, 0.0, True),
+    "mass_radius_flap": ("m", True, 0.0, False),
+    "mass_radius_lag": ("m", True, 0.0, False),
+    "tension_radius": ("m", False, 0.0, False),
+    "twist": ("rad", False, -math.inf, False),
+    "cg_offset": ("m", False, -math.inf, False),
+    "aero_offset": ("m", False, -math.inf, False),
 }
 
-_ROTOR_RULES: dict[str, tuple[str, tuple[float, float]]] = {
-    "radius": ("m", (0.05, 200.0)),
-    "rotor_speed": ("rad/s", (1e-2, 1e4)),
-    "rpm": ("rev/min", (0.1, 1e5)),
-    "air_density": ("kg/m³", (0.0, 20.0)),
-    "precone": ("rad", (-0.5, 0.5)),
-    "root_cutout": ("m", (0.0, 200.0)),
+#: The tension radius k_A of a table that leaves the column out [m]: 0, no tension–torsion
+#: (trapeze) stiffening, as BModes and pyBModes assume (their torsion stiffness is GJ and
+#: the propeller moment only), so that a table converted from a BModes deck gives its
+#: frequencies. It errs low: the trapeze term stiffens torsion (docs/theory.md §16.1).
+DEFAULT_TENSION_RADIUS = 0.0
+
+_ROTOR_RULES: dict[str, tuple[str, float, bool, float]] = {
+    # key: (unit, lowest, lowest excluded, highest)
+    "radius": ("m", 0.0, True, math.inf),
+    "rotor_speed": ("rad/s", 0.0, True, math.inf),
+    "rpm": ("rev/min", 0.0, True, math.inf),
+    "air_density": ("kg/m³", 0.0, False, math.inf),
+    "precone": ("rad", -0.5, False, 0.5),
+    "root_cutout": ("m", 0.0, False, math.inf),
 }
 
 _UNIFORM_TOLERANCE = 1e-9  # relative spread along the span that counts as uniform
@@ -118,6 +131,57 @@ class Rotor:
                 "reference_stiffness": self.reference_stiffness}
 
 
+def speed_change(rotor: Rotor | None, *, rpm: Any = None,
+                 rotor_speed: Any = None) -> tuple[float, Rotor]:
+    """The factor on Λ1, Λ2 and κ, and the reference scales, of a blade given in SI units
+    turning at another speed (``--set rpm=...`` or ``--set rotor_speed=...``).
+
+    The nondimensional stiffnesses are EI/(m Ω² R⁴) (docs/theory.md §1): re-derived at the
+    new Ω from the same EI they are multiplied by (Ω_old/Ω_new)²; nothing else of the blade
+    depends on Ω (γ, c/R, the mass radii, the table's ratios, the damping ratios). A case
+    so changed agrees with its file written at the new speed to a few units in the last
+    place.
+
+    Parameters
+    ----------
+    rotor : Rotor or None
+        The case's reference scales; None (a nondimensional case) is an error.
+    rpm, rotor_speed : float, optional
+        The new speed, exactly one of them [rev/min] or [rad/s]; > 0.
+
+    Returns
+    -------
+    factor : float
+        (Ω_old/Ω_new)² [-].
+    rotor : Rotor
+        ``rotor`` with the new ``rotor_speed``.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``rotor`` is None, both or neither speed is given, or the speed is not a finite
+        number > 0 (the blade at rest: the Campbell diagram's speed ratio 0).
+    """
+    given = {key: value for key, value in (("rpm", rpm), ("rotor_speed", rotor_speed))
+             if value is not None}
+    if rotor is None:
+        raise ParameterError(f"{', '.join(given) or 'rpm'} is a key of a case in SI units "
+                             "(a [rotor] table); a nondimensional case is per rev of its "
+                             "speed: scale the stiffnesses, or use the rotor_speed sweep axis "
+                             "or the Campbell diagram")
+    if len(given) != 1:
+        raise ParameterError("give exactly one of rpm [rev/min] and rotor_speed [rad/s]")
+    key, value = next(iter(given.items()))
+    if _is_zero(value):
+        raise ParameterError(f"{key} = 0: the nondimensional model is per rev of a turning "
+                             "rotor; the blade at rest is the Campbell diagram's speed ratio 0 "
+                             "(hingeless campbell --speed 0:1:11)")
+    unit, low, low_open, high = _ROTOR_RULES[key]
+    value = _number(key, value, unit, low, low_open, high)
+    speed = value * 2.0 * math.pi / 60.0 if key == "rpm" else value
+    return (rotor.rotor_speed / speed) ** 2, dataclasses.replace(rotor, rotor_speed=speed)
+
+
 def reference_attrs(rotor: Rotor) -> dict[str, float]:
     """The reference scales of :meth:`Rotor.to_dict` as flat NetCDF attributes.
 
@@ -132,17 +196,27 @@ def reference_attrs(rotor: Rotor) -> dict[str, float]:
             for key, value in rotor.to_dict().items()}
 
 
-def _number(where: str, value: Any, unit: str, bounds: tuple[float, float]) -> float:
-    low, high = bounds
+def _number(where: str, value: Any, unit: str, low: float = -math.inf,
+            low_open: bool = False, high: float = math.inf) -> float:
+    """A finite number >= ``low`` (> with ``low_open``) and <= ``high``, or a one-line
+    ParameterError naming ``where``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(
             float(value)):
         raise ParameterError(f"{where} must be a finite number in {unit}, got {value!r}")
     value = float(value)
-    if not low <= value <= high:
-        raise ParameterError(
-            f"{where} must be between {low:g} and {high:g} {unit} (a value outside cannot be "
-            f"physical), got {value:g}")
+    if value < low or (low_open and value == low) or value > high:
+        if math.isfinite(high):
+            allowed = f"between {low:g} and {high:g} {unit}"
+        else:
+            allowed = f"{'>' if low_open else '>='} {low:g} {unit}"
+        raise ParameterError(f"{where} must be {allowed} (a value outside cannot be "
+                             f"physical), got {value:g}")
     return value
+
+
+def _column_number(where: str, name: str, value: Any) -> float:
+    unit, _, low, low_open = SECTION_COLUMNS[name]
+    return _number(where, value, unit, low, low_open)
 
 
 def section_csv_path(name: str, case_file: Path) -> Path:
@@ -215,7 +289,7 @@ def _columns(table: dict, source: str) -> dict[str, list[float]]:
     if unknown:
         allowed = ", ".join(SECTION_COLUMNS)
         raise ParameterError(f"{source}: unknown column {unknown[0]!r}; columns are {allowed}")
-    missing = [name for name, (_, required, _) in SECTION_COLUMNS.items()
+    missing = [name for name, (_, required, *_) in SECTION_COLUMNS.items()
                if required and name not in table and name != "mass_radius"]
     if missing:
         raise ParameterError(f"{source}: missing column {missing[0]!r}")
@@ -230,17 +304,17 @@ def _columns(table: dict, source: str) -> dict[str, list[float]]:
         if len(values) != stations:
             raise ParameterError(f"{source}: column {name!r} has {len(values)} stations, "
                                  f"column {next(iter(table))!r} has {stations}")
-        unit, _, bounds = SECTION_COLUMNS[name]
-        out[name] = [_number(f"{source}: {name} at station {k + 1}", v, unit, bounds)
+        out[name] = [_column_number(f"{source}: {name} at station {k + 1}", name, v)
                      for k, v in enumerate(values)]
     if stations < 2:
         raise ParameterError(f"{source}: at least 2 stations are needed, got {stations}")
+    if "tension_radius" not in out:
+        out["tension_radius"] = [DEFAULT_TENSION_RADIUS] * stations
     if "mass_radius" not in out:  # derived from the principal radii
-        unit, _, bounds = SECTION_COLUMNS["mass_radius"]
         out["mass_radius"] = [
-            _number(f"{source}: mass_radius (derived from mass_radius_flap and "
-                    f"mass_radius_lag) at station {k + 1}", derived_mass_radius(k1, k2), unit,
-                    bounds)
+            _column_number(f"{source}: mass_radius (derived from mass_radius_flap and "
+                           f"mass_radius_lag) at station {k + 1}", "mass_radius",
+                           derived_mass_radius(k1, k2))
             for k, (k1, k2) in enumerate(zip(out["mass_radius_flap"], out["mass_radius_lag"]))]
     r = out["r"]
     for k in range(1, stations):
@@ -298,8 +372,17 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         if key not in known:
             raise ParameterError(f"{source}: [rotor] has unknown key {key!r}; keys are "
                                  + ", ".join(sorted(known)))
-    values = {key: _number(f"{source}: [rotor] {key}", value, *_ROTOR_RULES[key])
-              for key, value in rotor_table.items() if key in _ROTOR_RULES}
+    values = {}
+    for key, value in rotor_table.items():
+        if key in ("rpm", "rotor_speed") and _is_zero(value):
+            raise ParameterError(
+                f"{source}: [rotor] {key} = 0: the blade at rest is not a case of its own yet "
+                "(the model is nondimensionalized by the rotor speed); give the nominal speed "
+                "and take the Campbell diagram's speed ratio 0 (hingeless campbell --speed "
+                "0:1:11 --vacuum gives the frequencies at rest in Hz)")
+        if key in _ROTOR_RULES:
+            unit, low, low_open, high = _ROTOR_RULES[key]
+            values[key] = _number(f"{source}: [rotor] {key}", value, unit, low, low_open, high)
     for key in ("radius", "air_density"):
         if key not in values:
             raise ParameterError(f"{source}: [rotor] needs {key!r}")
@@ -333,24 +416,10 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         raise ParameterError(f"{where}: the stations must cover the span from the root cutout "
                              f"({cutout:g} m) to the radius ({radius:g} m), got r = {r[0]:g} to "
                              f"{r[-1]:g} m")
-    for k in range(len(r)):
-        k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
-                                                     "mass_radius_lag"))
-        check_mass_radii(k_m, k1, k2, f"{where}: at station {k + 1} (r = {r[k]:g} m)", " m")
-        if k1 > k2:
-            raise ParameterError(
-                f"{where}: at station {k + 1} mass_radius_flap ({k1:g} m, about the chord) "
-                f"exceeds mass_radius_lag ({k2:g} m, about the normal to the chord)")
-        if k_m > columns["chord"][k]:
-            raise ParameterError(f"{where}: at station {k + 1} mass_radius {k_m:g} m exceeds "
-                                 f"the chord {columns['chord'][k]:g} m")
-    for k, value in enumerate(columns.get("cg_offset", ())):
-        k2 = columns["mass_radius_lag"][k]
-        if abs(value) > k2 * (1.0 + GYRATION_TOLERANCE):
-            raise ParameterError(
-                f"{where}: at station {k + 1} |cg_offset| = {abs(value):g} m exceeds "
-                f"mass_radius_lag = {k2:g} m (the radius about the elastic axis contains the "
-                "offset's share: k_m2² >= cg_offset²)")
+    if "chord" not in columns and values["air_density"] > 0.0:
+        raise ParameterError(f"{where}: missing column 'chord' (it may be left out only in "
+                             "vacuo, with [rotor] air_density = 0)")
+    _check_scales(columns, where, radius)
     offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset", "twist")
                   for v in columns.get(name, ()))
     if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
@@ -367,26 +436,74 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                   lift_slope=float(lift_slope) if isinstance(lift_slope, numbers.Real)
                   else 2.0 * math.pi)
     reference = rotor.reference_stiffness
-    chord = uniform["chord"]
-    if chord >= radius:
-        raise ParameterError(f"{where}: chord {chord:g} m must be smaller than the radius "
-                             f"{radius:g} m")
     k_m = uniform["mass_radius"]
-    k2 = uniform["mass_radius_lag"]
     settings = {
         "lambda_flap": uniform["flap_stiffness"] / reference,
         "lambda_lag": uniform["lag_stiffness"] / reference,
         "kappa": uniform["torsion_stiffness"] / reference,
         "precone": values.get("precone", 0.0),
-        "lock_number": 3.0 * rotor.air_density * rotor.lift_slope * chord * radius / mass,
-        "solidity": blades * chord / (math.pi * radius),
-        "chord": chord / radius,
+        "lock_number": 0.0,
         "gyration_radius": k_m / radius,
         "trapeze_ratio": (uniform["tension_radius"] / k_m) ** 2,
-        "gyration_ratio": uniform["mass_radius_flap"] / k2 if k2 > 0 else 0.0,
+        "gyration_ratio": _gyration_ratio(uniform["mass_radius_flap"],
+                                          uniform["mass_radius_lag"], where),
     }
+    if "chord" in uniform:  # else in vacuo (checked): c/R and σ keep their defaults, unused
+        chord = uniform["chord"]
+        settings.update(
+            lock_number=3.0 * rotor.air_density * rotor.lift_slope * chord * radius / mass,
+            solidity=blades * chord / (math.pi * radius), chord=chord / radius)
     settings.update(damping)
     return settings, dataclasses.replace(rotor, sections_file=csv_name)
+
+
+def _is_zero(value: Any) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and value == 0
+
+
+def _check_scales(columns: dict[str, list[float]], where: str, radius: float) -> None:
+    """Refuse, station by station, what cannot be physical relative to the blade's own
+    scales: mass radii that do not make k_m² = k_m1² + k_m2², a chord not smaller than the
+    radius, a mass or tension radius larger than the chord (than the radius without a
+    chord column), a centre of mass farther from the elastic axis than k_m2, an
+    aerodynamic centre farther than a chord. Either order of k_m1 and k_m2 is a real
+    section (a near-circular root has k_m1 ≈ k_m2)."""
+    r = columns["r"]
+    chord = columns.get("chord")
+    for k in range(len(r)):
+        at = f"{where}: at station {k + 1} (r = {r[k]:g} m)"
+        k_m, k1, k2 = (columns[name][k] for name in ("mass_radius", "mass_radius_flap",
+                                                     "mass_radius_lag"))
+        check_mass_radii(k_m, k1, k2, at, " m")
+        if chord is not None and not chord[k] < radius:
+            raise ParameterError(f"{at} chord {chord[k]:g} m must be smaller than the radius "
+                                 f"{radius:g} m")
+        scale, scale_name = ((chord[k], f"the chord {chord[k]:g} m") if chord is not None
+                             else (radius, f"the radius {radius:g} m"))
+        for name in ("mass_radius", "tension_radius"):
+            if columns[name][k] > scale:
+                raise ParameterError(f"{at} {name} {columns[name][k]:g} m exceeds "
+                                     f"{scale_name}")
+        offset = columns.get("cg_offset", [0.0] * len(r))[k]
+        if abs(offset) > k2 * (1.0 + GYRATION_TOLERANCE):
+            raise ParameterError(
+                f"{at} |cg_offset| = {abs(offset):g} m exceeds mass_radius_lag = {k2:g} m "
+                "(the radius about the elastic axis contains the offset's share: k_m2² >= "
+                "cg_offset²)")
+        aero = columns.get("aero_offset", [0.0] * len(r))[k]
+        if abs(aero) > scale:
+            raise ParameterError(f"{at} |aero_offset| = {abs(aero):g} m exceeds {scale_name}")
+
+
+def _gyration_ratio(k_flap: float, k_lag: float, where: str) -> float:
+    """k_m1/k_m2 of a uniform blade (any order; 0 when both are 0)."""
+    if k_lag > 0.0:
+        return k_flap / k_lag
+    if k_flap > 0.0:
+        raise ParameterError(f"{where}: mass_radius_lag = 0 with mass_radius_flap = "
+                             f"{k_flap:g} m > 0 cannot be a scalar blade's gyration ratio "
+                             "k_m1/k_m2; give mass_radius_lag > 0")
+    return 0.0
 
 
 def _is_uniform(values: list[float]) -> bool:
@@ -421,16 +538,14 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
 
     reference = {name: mean(name) for name in ("mass", "flap_stiffness", "lag_stiffness",
                                                "torsion_stiffness", "chord", "mass_radius",
-                                               "tension_radius")}
+                                               "tension_radius") if name in columns}
     mass = reference["mass"]
     lift_slope = _lift_slope(data)
     rotor = Rotor(radius=radius, rotor_speed=speed, blades=blades,
                   air_density=values["air_density"], mass=mass, lift_slope=lift_slope)
     stiffness = rotor.reference_stiffness
-    chord, k_m, k_a = reference["chord"], reference["mass_radius"], reference["tension_radius"]
-    if chord >= radius:
-        raise ParameterError(f"{where}: the mean chord {chord:g} m must be smaller than the "
-                             f"radius {radius:g} m")
+    chord, k_m, k_a = (reference.get("chord"), reference["mass_radius"],
+                       reference["tension_radius"])
 
     def ratio(name, scale):
         return tuple(v / scale for v in columns[name])
@@ -441,7 +556,8 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
         "flap_stiffness": ratio("flap_stiffness", reference["flap_stiffness"]),
         "lag_stiffness": ratio("lag_stiffness", reference["lag_stiffness"]),
         "torsion_stiffness": ratio("torsion_stiffness", reference["torsion_stiffness"]),
-        "chord": ratio("chord", chord),
+        # No chord column (in vacuo, checked): ones, the reference c/R keeps its default.
+        "chord": ratio("chord", chord) if chord is not None else (1.0,) * len(r),
         "mass_radius": ratio("mass_radius", k_m),
         "mass_radius_flap": ratio("mass_radius_flap", k_m),
         "mass_radius_lag": ratio("mass_radius_lag", k_m),
@@ -459,20 +575,21 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
         "lambda_lag": reference["lag_stiffness"] / stiffness,
         "kappa": reference["torsion_stiffness"] / stiffness,
         "precone": values.get("precone", 0.0),
-        "lock_number": 3.0 * rotor.air_density * lift_slope * chord * radius / mass,
-        "solidity": blades * chord / (math.pi * radius),
-        "chord": chord / radius,
+        "lock_number": 0.0,
         "gyration_radius": k_m / radius,
         "trapeze_ratio": (k_a / k_m) ** 2,
         "gyration_ratio": 0.0,
         "root_cutout": e,
     }
+    if chord is not None:
+        settings.update(lock_number=3.0 * rotor.air_density * lift_slope * chord * radius / mass,
+                        solidity=blades * chord / (math.pi * radius), chord=chord / radius)
     if offsets or not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
                           if name in columns and name != "r"):
         settings["sections"] = sections
     else:  # a uniform blade with a root cutout: the scalar blade, clamped at e
         k1, k2 = columns["mass_radius_flap"][0], columns["mass_radius_lag"][0]
-        settings["gyration_ratio"] = k1 / k2 if k2 > 0 else 0.0
+        settings["gyration_ratio"] = _gyration_ratio(k1, k2, where)
     settings.update(damping)
     return settings, rotor
 

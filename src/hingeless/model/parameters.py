@@ -42,6 +42,7 @@ from hingeless.model.dimensional import (
     read_dimensional_blade,
     read_section_csv,
     section_csv_path,
+    speed_change,
 )
 from hingeless.model.sections import Sections
 from hingeless.errors import CaseFileError, ParameterError
@@ -65,6 +66,7 @@ __all__ = [
     "load_case_file",
     "parse_settings",
     "apply_settings",
+    "at_rotor_speed",
 ]
 
 #: Allowed values of :attr:`Options.aero`.
@@ -245,8 +247,9 @@ class Blade:
         the cross-sectional area divided by the squared mass radius of gyration; must be
         >= 0 [-].
     gyration_ratio : float, default 0.0
-        Ratio k_m1/k_m2 of the mass radii of gyration about the major and minor principal
-        axes (0 puts all the polar inertia in k_m2); must be in [0, 1] [-].
+        Ratio k_m1/k_m2 of the mass radii of gyration about the chord and about the normal
+        to it (0 puts all the polar inertia in k_m2; above 1, a section whose flap inertia
+        exceeds its lag inertia, the propeller moment changes sign); must be >= 0 [-].
     flap_frequency : float or None, default None
         Rotating flap frequency ω_β/Ω of the spring-restrained rigid-blade model, the
         frequency divided by the rotor speed; None lets the solver derive it from the
@@ -359,7 +362,8 @@ _BLADE_RULES: dict[str, dict[str, Any]] = {
     "drag_coefficient": dict(minimum=0.0),
     "gyration_radius": dict(minimum=0.0, maximum=1.0, min_open=True, max_open=True),
     "trapeze_ratio": dict(minimum=0.0),
-    "gyration_ratio": dict(minimum=0.0, maximum=1.0),
+    # Either order of k_m1 and k_m2 is a real section: p = (1 − r²)/(1 + r²) in (−1, 1].
+    "gyration_ratio": dict(minimum=0.0),
     "flap_frequency": dict(minimum=0.0, min_open=True, optional=True),
     "lag_frequency": dict(minimum=0.0, min_open=True, optional=True),
     "damping_flap": dict(minimum=0.0, maximum=1.0, max_open=True),
@@ -954,4 +958,38 @@ def apply_settings(case: Case, items: Sequence[str]) -> Case:
     settings = parse_settings(items)
     if not settings:
         return case
-    return case.replace(**settings)
+    speeds = {key: settings.pop(key) for key in ("rpm", "rotor_speed") if key in settings}
+    if speeds:  # a case in SI units at another speed (at_rotor_speed)
+        case = at_rotor_speed(case, **speeds)
+    return case.replace(**settings) if settings else case
+
+
+def at_rotor_speed(case: Case, *, rpm: Any = None, rotor_speed: Any = None) -> Case:
+    """The case of a blade given in SI units turning at another speed.
+
+    Parameters
+    ----------
+    case : Case
+        A case with reference scales (``case.rotor``).
+    rpm, rotor_speed : float, optional
+        The new speed, exactly one of them [rev/min] or [rad/s].
+
+    Returns
+    -------
+    Case
+        Λ1, Λ2 and κ re-derived at the new Ω, ``rotor.rotor_speed`` the new speed
+        (:func:`hingeless.model.dimensional.speed_change`).
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For a nondimensional case, or a speed that is not one finite number > 0.
+    """
+    factor, rotor = speed_change(case.rotor, rpm=rpm, rotor_speed=rotor_speed)
+    blade = case.blade
+    try:
+        changed = case.replace(lambda_flap=blade.lambda_flap * factor,
+                               lambda_lag=blade.lambda_lag * factor, kappa=blade.kappa * factor)
+    except ParameterError as exc:
+        raise ParameterError(f"rotor speed {rotor.rpm:g} rpm: {exc}") from None
+    return dataclasses.replace(changed, rotor=rotor)
