@@ -819,6 +819,7 @@ def flutter(
 from hingeless.interfaces import cli_campbell as _cli_campbell  # noqa: E402,F401
 from hingeless.interfaces import cli_response as _cli_response  # noqa: E402,F401
 from hingeless.interfaces import cli_sweep as _cli_sweep  # noqa: E402,F401
+from hingeless.interfaces import cli_convert as _cli_convert  # noqa: E402,F401
 
 
 def main(argv: Sequence[str] | None = None) -> None:
