@@ -78,6 +78,8 @@ NOT_RUN = {
     ("README.md", "hingeless simulate [--case"): SYNOPSIS,
     ("README.md", "hingeless report [--output"): SYNOPSIS,
     ("docs/campbell.md", "hingeless campbell [--case"): SYNOPSIS,
+    ("docs/real-blades.md", "hingeless convert bmodes path/to/"): "the deck is inside "
+    "pybmodes' package folder; the python block after it converts the same deck",
     ("README.md", "dask "): "starts a dask cluster",
     ("docs/sweeps.md", "dask "): "starts a dask cluster",
     ("README.md", "hingeless sweep --critical --grid lambda_lag=0.02:0.2:100"):
