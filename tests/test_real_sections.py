@@ -143,13 +143,30 @@ def test_cli_set_rpm(tmp_path):
 
 
 def test_chord_optional_in_vacuo(tmp_path):
-    vacuo = load_case(_file(tmp_path, rotor={"air_density": 0.0}, drop=("chord",)))
+    vacuo = load_case(_file(tmp_path, rotor={"air_density": 0.0}, drop=("chord",),
+                            name="vacuo.toml"))
     assert vacuo.blade.lock_number == 0.0
     assert vacuo.blade.chord == Blade().chord and vacuo.blade.solidity == Blade().solidity
     assert vacuo.blade.sections.chord == (1.0, 1.0, 1.0)
     with pytest.raises(ParameterError, match="missing column 'chord' \\(it may be left out "
                                              "only in vacuo"):
         load_case(_file(tmp_path, drop=("chord",)))
+    # its c/R is a default no aerodynamic analysis may use: a Lock number > 0 is refused
+    assert not vacuo.rotor.has_chord and load_case(_file(tmp_path, name="c.toml")).rotor.has_chord
+    with pytest.raises(ParameterError, match="lock_number = 5: .* no chord column"):
+        apply_settings(vacuo, ["lock_number=5"])
+    result = runner.invoke(app, ["frequencies", "--case", str(tmp_path / "vacuo.toml"),
+                                 "--set", "lock_number=5", "--set", "modes=2"])
+    assert result.exit_code == 2 and "in vacuo only" in result.stderr
+
+
+def test_a_uniform_blade_without_lag_radius_but_with_a_flap_one_is_refused(tmp_path):
+    with pytest.raises(ParameterError, match="mass_radius_lag = 0 with mass_radius_flap = "
+                                             "0.06 m > 0 cannot be a scalar blade's"):
+        load_case(_file(tmp_path, rotor={"root_cutout": None},
+                        sections={"r": [0.0, 2.5, R], "mass": [MASS] * 3,
+                                  "flap_stiffness": [1e5] * 3, "mass_radius_flap": [0.06] * 3,
+                                  "mass_radius_lag": [0.0] * 3}))
 
 
 def test_tension_radius_optional_defaults_to_no_trapeze_term(tmp_path):

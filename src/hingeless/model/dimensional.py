@@ -98,6 +98,10 @@ class Rotor:
     sections_file : str or None, default None
         The CSV file of the section table as the case file names it (``sections =
         "FILE.csv"``), for outputs; None when the table is inline.
+    has_chord : bool, default True
+        False when the table has no ``chord`` column (allowed in vacuo only): the case's
+        c/R is then a default that no aerodynamic analysis may use, so a Lock number > 0
+        is refused (:class:`hingeless.model.parameters.Case`).
 
     Notes
     -----
@@ -112,6 +116,7 @@ class Rotor:
     mass: float
     lift_slope: float
     sections_file: str | None = None
+    has_chord: bool = True
 
     @property
     def rpm(self) -> float:
@@ -426,7 +431,8 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                if name in columns and name != "r") or cutout > 0.0 or offsets:
         settings, rotor = _sectioned(data, columns, where, values, radius, speed, blades,
                                      cutout, damping)
-        return settings, dataclasses.replace(rotor, sections_file=csv_name)
+        return settings, dataclasses.replace(rotor, sections_file=csv_name,
+                                             has_chord="chord" in columns)
     uniform = {name: _uniform(columns, name)
                for name in SECTION_COLUMNS if name in columns and name != "r"}
     mass = uniform["mass"]
@@ -454,7 +460,8 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
             lock_number=3.0 * rotor.air_density * rotor.lift_slope * chord * radius / mass,
             solidity=blades * chord / (math.pi * radius), chord=chord / radius)
     settings.update(damping)
-    return settings, dataclasses.replace(rotor, sections_file=csv_name)
+    return settings, dataclasses.replace(rotor, sections_file=csv_name,
+                                         has_chord="chord" in columns)
 
 
 def _is_zero(value: Any) -> bool:

@@ -509,6 +509,11 @@ class Case:
             raise ParameterError(f"options must be an Options, got {type(self.options).__name__}")
         if self.rotor is not None and not isinstance(self.rotor, Rotor):
             raise ParameterError(f"rotor must be a Rotor or None, got {type(self.rotor).__name__}")
+        if self.rotor is not None and not self.rotor.has_chord and self.blade.lock_number > 0:
+            raise ParameterError(
+                f"lock_number = {self.blade.lock_number:g}: this blade's section table has no "
+                "chord column, so it is in vacuo only; add a chord column and air_density "
+                "to analyse it in air")
 
     def replace(self, **settings: Any) -> Case:
         """Return a copy with some parameters changed.
