@@ -68,7 +68,7 @@ def check_root(root: dict) -> None:
         ("0.195", [0.195], False),
         ("-0.1", [-0.1], False),
         ("0:0.2:3", [0.0, 0.1, 0.2], True),
-        ("0.1:0.3:1", [0.1], True),
+        ("0.1:0.1:1", [0.1], True),
         (" 0 : 0.2 : 2 ", [0.0, 0.2], True),
     ],
 )
@@ -76,6 +76,18 @@ def test_parse_theta(text, expected, is_range):
     thetas, ranged = parse_theta(text)
     assert thetas == pytest.approx(expected)
     assert ranged is is_range
+
+
+def test_theta_count_one_with_another_stop_is_refused():
+    # START:STOP:1 gave [START] and silently ignored STOP (issue 18, as --speed)
+    with pytest.raises(ParameterError,
+                       match=r"START:STOP:1 is START alone and would ignore STOP 0\.3"):
+        parse_theta("0.1:0.3:1")
+    result = runner.invoke(app, ["stability", "--theta", "0.1:0.3:1"])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == [
+        "hingeless: error: --theta START:STOP:1 is START alone and would ignore STOP 0.3: give "
+        "--theta VALUE for one pitch, or COUNT >= 2 (in '0.1:0.3:1')"]
 
 
 @pytest.mark.parametrize(

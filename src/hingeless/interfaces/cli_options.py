@@ -83,7 +83,8 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
     Raises
     ------
     hingeless.errors.ParameterError
-        If the text is not one of the two forms; the message names ``--theta``.
+        If the text is not one of the two forms, or COUNT is 1 with STOP ≠ START (STOP
+        would be ignored); the message names ``--theta``.
     """
     parts = spec.split(":")
     if len(parts) == 1:
@@ -101,6 +102,10 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
             f"--theta must be {_THETA_FORMS}, in rad; COUNT must be an integer from 1 to"
             f" {MAX_THETA_COUNT}, got {parts[2].strip()!r} (in {spec!r})"
         )
+    if count == 1 and stop != start:
+        raise ParameterError(
+            f"--theta START:STOP:1 is START alone and would ignore STOP {stop:g}: give --theta"
+            f" VALUE for one pitch, or COUNT >= 2 (in {spec!r})")
     return [float(t) for t in np.linspace(start, stop, count)], True
 
 
