@@ -212,7 +212,7 @@ twist = [0.1, -0.1]
     np.testing.assert_allclose(case.blade.sections.aero_offset, [0.002, 0.002], rtol=1e-14)
     assert case.blade.sections.twist == (0.1, -0.1)
     eqs = BladeEquations(case.blade, case.options)
-    np.testing.assert_allclose(eqs._offset,
+    np.testing.assert_allclose(eqs.constants.offset,
                                eqs.properties.mass * np.interp(eqs.basis.x, [0, 1],
                                                                [0.004, -0.002]), rtol=1e-13)
 

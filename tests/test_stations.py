@@ -322,7 +322,7 @@ def test_blades_of_one_basis_share_its_tables():
     a, b = (BladeEquations(Blade(root_cutout=0.1, sections=table, kappa=kappa), Options())
             for kappa in (0.002, 0.003))
     assert a.basis is b.basis
-    for name in ("_bending_table", "_twist_table", "_projection", "_twist_projection",
-                 "_from_root", "_to_tip", "_span_integral"):
-        assert getattr(a, name) is getattr(b, name), name
-    assert not a._projection.flags.writeable
+    assert a._tables is b._tables
+    for name in a._tables._fields:  # every table, not a copy of it
+        assert getattr(a._tables, name) is getattr(b._tables, name), name
+    assert not a._tables.projection.flags.writeable

@@ -59,13 +59,12 @@ the branch of the segment before it.
 
 from __future__ import annotations
 
-import copy
-import dataclasses
-
 import numpy as np
 
 from ..errors import ConvergenceError
 from ..model.equations import DIRECTIONS, BladeEquations
+from ..model.stacking import select_points as _subset
+from ..model.stacking import stack_equations, structure_key
 from .equilibrium import (
     MAX_ITERATIONS,
     RESIDUAL_TOLERANCE,
@@ -81,155 +80,6 @@ from .stability import (LightAnalysis, eigen_parts, equal_root_order, inflow_per
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps",
            "LockstepPath", "critical_points"]
-
-
-def structure_key(equations: BladeEquations) -> tuple:
-    """What must agree for equations to stack: everything but the per-point constants and
-    node arrays that :func:`stack_equations` stacks.
-
-    The mode basis must be the same object (a root cutout, other quadrature nodes or another
-    node set make another basis: its nodes, weights and integration matrices are not
-    stacked), and the blades of one stack must be of one kind: all uniform or all with a
-    section table, with the same optional terms on (centre-of-mass and aerodynamic-centre
-    offsets, pretwist, structural damping), so that every stacked attribute has one layout.
-    The inflow perturbation (``options.inflow_dynamics``) must be the same too: it decides
-    the linearization (with the thrust or not) and the state matrix (2n or 2n + 1 states).
-    """
-    return (equations.rigid, equations.size, equations.nb, equations.nt,
-            equations.options.modes, equations.options.torsion, equations.aero.chordwise,
-            equations.aero.apparent_mass, equations._axes, equations.has_aero,
-            id(equations.basis), equations.sectioned,
-            tuple(getattr(equations, name, None) is not None for name in _OPTIONAL),
-            equations.options.inflow_dynamics)
-
-
-_POINT_FIELDS = ("cos_precone", "sin_precone", "coupling", "stiff_flap", "stiff_lag",
-                 "_inv_flap", "_inv_lag", "tension_base",
-                 # an elastic blade (absent on the rigid one)
-                 "polar_inertia", "propeller", "torsion_stiffness",
-                 # a section table (None on the uniform blade): m, m x_I, x_A, θ_tw, k_A² T₀ θ_tw′
-                 "_mass", "_offset", "_aero_offset", "_twist", "_twist_torque")
-"""Per-point constants of the residual's fields: a scalar stacks as a (P, 1) column, a node
-array (G,) as (P, G); both broadcast against the (P, G) fields of ``_rows`` (and against the
-(P, D, G) derivative blocks of its jets, :mod:`hingeless.model.jets`)."""
-_POINT_PAIRS = ("_twist_rotation",)
-"""Per-point pairs of node arrays ((sin θ_tw, cos θ_tw)), each stacked as (P, G)."""
-_AERO_FIELDS = ("lift_factor", "drag_ratio", "semichord", "potential_ratio")
-"""Per-point section-load constants (``aero``), as :data:`_POINT_FIELDS` (the lift factor and
-semichord are node arrays with a table: scaled by the chord)."""
-_POINT_VECTORS = ("thrust_factor", "solidity", "lift_slope", "inflow_factor",
-                  "twist_equivalent", "_lift_reference")
-"""Per-point constants of the inflow row and the thrust, stacked as (P,) vectors."""
-_POINT_ARRAYS = ("structural_mass", "structural_mass_matrix", "structural_damping",
-                 "_damping_T")
-"""Per-point arrays (n,) or (n, n), stacked along a new first axis."""
-_OPTIONAL = ("polar_inertia", "_mass", "_offset", "_aero_offset", "_twist", "_twist_torque",
-             "_lift_reference", "structural_mass_matrix", "_damping_T")
-"""Stacked attributes that a point may lack (None): which ones it has is in the structure."""
-_SINGLE_ONLY = ("blade", "properties", "options", "rigid_frequencies", "modal_frequencies",
-                "modal_directions")
-"""Per-point attributes the stacked residual does not read (each point's own equations keep
-them: records, initial inflow, names)."""
-_STACKED = frozenset(_POINT_FIELDS + _POINT_PAIRS + _POINT_VECTORS + _POINT_ARRAYS
-                     + ("aero", "basis"))
-
-
-def _same(a, b) -> bool:
-    if a is b:
-        return True
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        return np.shape(a) == np.shape(b) and bool(np.array_equal(a, b))
-    try:
-        return bool(a == b)
-    except (TypeError, ValueError):
-        return False
-
-
-def _check_shared(equations) -> None:
-    """Every attribute that is neither stacked nor the points' own must be equal at every
-    point: the stack keeps the first point's (a new per-point array that no one stacked
-    would otherwise take the first point's values for all, silently)."""
-    first = vars(equations[0])
-    for eqs in equations[1:]:
-        other = vars(eqs)
-        if other.keys() != first.keys():
-            raise ValueError("internal: equations of one structure with other attributes: "
-                             f"{sorted(other.keys() ^ first.keys())}")
-        for name, value in first.items():
-            if name in _STACKED or name in _SINGLE_ONLY:
-                continue
-            if not _same(value, other[name]):
-                raise ValueError(f"internal: {name!r} differs between points of one "
-                                 "structure and is not stacked (hingeless.analyses.lockstep)")
-
-
-def _field(values):
-    """Per-point scalars as a (P, 1) column, per-point node arrays as (P, G)."""
-    out = np.array([np.asarray(v, dtype=float) for v in values])
-    return out[:, None] if out.ndim == 1 else out
-
-
-def stack_equations(equations) -> BladeEquations:
-    """One BladeEquations for P points of one structure, constants as per-point columns.
-
-    Parameters
-    ----------
-    equations : sequence of BladeEquations
-        Equations with equal :func:`structure_key`.
-
-    Returns
-    -------
-    BladeEquations
-        Its residual and linearization take a batch of exactly P rows, row p the point p:
-        per-point scalars are (P, 1) columns, per-point node arrays (a section table's mass,
-        compliances, inertias, chord-scaled load constants, pretwist, offsets, tension) are
-        (P, G), the inflow row's constants (P,) vectors, the structural mass and damping
-        (P, n) or (P, n, n).
-
-    Raises
-    ------
-    ValueError
-        Equations of different structures, or an attribute that differs between the points
-        and is not stacked (internal errors).
-    """
-    first = equations[0]
-    key = structure_key(first)
-    if any(structure_key(e) != key for e in equations[1:]):
-        raise ValueError("internal: only equations of one structure stack")
-    _check_shared(equations)
-    out = copy.copy(first)
-    for name in _POINT_FIELDS:
-        if getattr(first, name, None) is not None:
-            setattr(out, name, _field([getattr(e, name) for e in equations]))
-    for name in _POINT_PAIRS:
-        if getattr(first, name, None) is not None:
-            setattr(out, name, tuple(np.stack(parts) for parts in
-                                     zip(*(getattr(e, name) for e in equations))))
-    for name in _POINT_VECTORS:
-        if getattr(first, name, None) is not None:
-            setattr(out, name, np.array([float(getattr(e, name)) for e in equations]))
-    for name in _POINT_ARRAYS:
-        if getattr(first, name, None) is not None:
-            setattr(out, name, np.stack([getattr(e, name) for e in equations]))
-    out.aero = dataclasses.replace(first.aero, **{
-        name: _field([getattr(e.aero, name) for e in equations]) for name in _AERO_FIELDS})
-    return out
-
-
-def _subset(stacked: BladeEquations, index) -> BladeEquations:
-    """The stacked equations of the points ``index`` only."""
-    out = copy.copy(stacked)
-    for name in _POINT_FIELDS + _POINT_VECTORS + _POINT_ARRAYS:
-        value = getattr(stacked, name, None)
-        if value is not None:
-            setattr(out, name, value[index])
-    for name in _POINT_PAIRS:
-        value = getattr(stacked, name, None)
-        if value is not None:
-            setattr(out, name, tuple(part[index] for part in value))
-    out.aero = dataclasses.replace(stacked.aero, **{
-        name: getattr(stacked.aero, name)[index] for name in _AERO_FIELDS})
-    return out
 
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,

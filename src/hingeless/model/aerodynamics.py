@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .jets import zeros_like
+from .stacking import PER_POINT, SHARED, stacks
 
 __all__ = ["AERO_MODELS", "SectionCoefficients", "section_loads"]
 
@@ -55,12 +56,13 @@ class SectionCoefficients:
         and the free-stream-rate term (``"greenberg"`` only).
     """
 
-    lift_factor: float
-    drag_ratio: float
-    semichord: float
-    potential_ratio: float
-    chordwise: bool
-    apparent_mass: bool
+    # How each stacks across the points of a lockstep batch (hingeless.model.stacking).
+    lift_factor: float = stacks(PER_POINT)
+    drag_ratio: float = stacks(PER_POINT)
+    semichord: float = stacks(PER_POINT)
+    potential_ratio: float = stacks(PER_POINT)
+    chordwise: bool = stacks(SHARED)
+    apparent_mass: bool = stacks(SHARED)
 
     @classmethod
     def from_blade(cls, blade, aero: str) -> "SectionCoefficients":

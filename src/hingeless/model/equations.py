@@ -20,18 +20,19 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 from __future__ import annotations
 
 import dataclasses
-import functools
+import operator
 from typing import NamedTuple
 
 import numpy as np
 
-from .aerodynamics import SectionCoefficients, section_loads
 from .. import resources
 from ..errors import ParameterError
-from .jets import Jet, integrals, sin_cos, times
-from .inflow import THRUST_FACTOR, inflow_residual, uniform_inflow
+from . import physics
+from .constants import BladeConstants, blade_constants
+from .fields import basis_tables, jet_fields, plain_fields
+from .inflow import inflow_residual, uniform_inflow
+from .jets import Jet, sin_cos, times
 from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
-from .sections import node_properties
 
 __all__ = ["BladeEquations", "Linearization", "Thrust", "COMPLEX_STEP"]
 
@@ -93,39 +94,6 @@ def _batched_product(array, matrices):
     return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
 
 
-@functools.lru_cache(maxsize=64)
-def _basis_tables(basis: ModeBasis) -> tuple:
-    """The residual's stacked tables of one basis (read-only): the bending and torsion
-    shapes side by side, the weighted projections, the running integrals transposed (f @
-    _from_root is ∫ from the root at the nodes: dense, or panel by panel for a large table,
-    hingeless.model.modes.PanelIntegral) and the span weights as a column."""
-    wt = basis.weights
-    tables = (np.hstack([basis.shape, basis.slope, basis.curvature]),
-              np.hstack([basis.twist, basis.twist_slope]),
-              np.vstack([(basis.shape * wt).T, (basis.slope * wt).T, (basis.curvature * wt).T]),
-              np.vstack([(basis.twist * wt).T, (basis.twist_slope * wt).T]))
-    out = []
-    for table in tables + (_transposed(basis.from_root), _transposed(basis.to_tip),
-                           np.ascontiguousarray(wt[:, None])):
-        if isinstance(table, np.ndarray):
-            table.setflags(write=False)
-        out.append(table)
-    return tuple(out)
-
-
-def _transposed(matrix):
-    """A running-integral matrix's transpose, contiguous if dense."""
-    if isinstance(matrix, np.ndarray):
-        return np.ascontiguousarray(matrix.T)
-    return matrix.T
-
-
-def _columns(array, count):
-    """Split an array's columns into ``count`` equal views."""
-    width = array.shape[1] // count
-    return [array[:, k * width:(k + 1) * width] for k in range(count)]
-
-
 def _plain_arguments(q, qd, qdd, theta, inflow):
     """The plain residual's arguments in its layout: (the given coordinate arrays, q as
     (batch, n), θ and λ as (batch, 1) columns or scalars, and whether all were given for
@@ -166,11 +134,13 @@ class BladeEquations:
         ``"lag"``, ``"flap"`` or ``"torsion"`` for each coordinate.
     coordinate_names : list of str
         ``"V1"``, ..., ``"W1"``, ..., ``"PHI1"``, ... (``"zeta"``, ``"beta"`` for the rigid blade).
+    constants : hingeless.model.constants.BladeConstants
+        Every constant of the residual, each declaring how it stacks across operating
+        points (:mod:`hingeless.model.stacking`); each also reads as an attribute of the
+        equations (``equations.solidity`` is ``equations.constants.solidity``).
     """
 
     def __init__(self, blade, options, rigid_frequencies=None, nodes=None):
-        self.blade = blade
-        self.options = options
         self.rigid = options.model == "rigid"
         self._nodes = nodes
         sections = getattr(blade, "sections", None)
@@ -213,131 +183,16 @@ class BladeEquations:
 
         # Stacked tables, so that each field block is one matrix product in the residual;
         # one read-only set per basis, shared by the blades of it (a sweep's points).
-        (self._bending_table, self._twist_table, self._projection, self._twist_projection,
-         self._from_root, self._to_tip, self._span_integral) = _basis_tables(basis)
-
-        self.cos_precone = float(np.cos(blade.precone))
-        self.sin_precone = float(np.sin(blade.precone))
-        x = basis.x
-        # Spanwise properties at the nodes (docs/theory.md §16.1); None: the uniform blade,
-        # whose residual is then bit for bit the one without this section.
-        self._mass = None
-        self._lift_reference = None
-        self._offset = None  # m x_I: the first mass moment about the elastic axis
-        self._aero_offset = None  # x_A: the aerodynamic centre ahead of the elastic axis
-        self._twist = None  # θ_tw: the pretwist at the nodes
-        self._twist_rotation = None  # (sin θ_tw, cos θ_tw)
-        self._twist_torque = None  # k_A² T₀ θ_tw′: the tension's untwisting torque
-        self.twist_equivalent = 0.0  # ∫c̄x²θ_tw/∫c̄x², the pretwist's share of θ₇₅
-        props = node_properties(blade, x) if self.sectioned else None
-        self.properties = props
-        if props is None:
-            self.tension_base = self.cos_precone**2 * 0.5 * (1.0 - x * x)
-        else:
-            # c_p² ∫_x^1 m ξ dξ: the centrifugal tension of the whole outboard mass.
-            self._mass = props.mass
-            self.tension_base = self.cos_precone**2 * ((props.mass * x) @ self._to_tip)
-            if np.any(props.cg_offset != 0.0):
-                self._offset = props.mass * props.cg_offset
-            if np.any(props.aero_offset != 0.0):
-                self._aero_offset = props.aero_offset
-            if np.any(props.twist != 0.0):
-                self._twist = props.twist
-                self._twist_rotation = (np.sin(props.twist), np.cos(props.twist))
-        self.aero = SectionCoefficients.from_blade(blade, options.aero)
-        if props is not None:
-            self._lift_reference = self.aero.lift_factor
-            self.aero = dataclasses.replace(self.aero,
-                                            lift_factor=self.aero.lift_factor * props.chord,
-                                            semichord=self.aero.semichord * props.chord)
-        self.has_aero = blade.lock_number > 0.0
-        self.thrust_factor = THRUST_FACTOR[options.inflow]
-        # Blade-element thrust of the undeformed blade (docs/theory.md §16.2):
-        # C_T = (σa/2)(k θ₇₅ − k_λ λ), k = k₀ 3∫c̄x², k_λ = ∫c̄x over [e, 1].
-        self.inflow_factor = 0.5
-        if props is not None or cutout > 0.0:
-            chord = 1.0 if props is None else props.chord
-            self.thrust_factor = self.thrust_factor * 3.0 * float(
-                basis.weights @ (chord * x * x))
-            self.inflow_factor = float(basis.weights @ (chord * x))
-            if self._twist is not None:
-                weight = basis.weights * chord * x * x
-                self.twist_equivalent = float(weight @ self._twist) / float(np.sum(weight))
-        self.solidity = float(blade.solidity)
-        self.lift_slope = float(blade.lift_slope)
-        self.coupling = float(blade.coupling)
-        self.coupling_model = options.resolved_coupling_model
-        # "axes": principal axes at R̄θ + φ with the full pitched stiffness (the compliance
-        # blend with R̄ = 1); "compliance": the series blend with R̄ at θ + φ.
-        self._axes = self.coupling_model == "axes"
-
-        if self.rigid:
-            flap, lag = self._rigid_frequencies(rigid_frequencies)
-            inertia = 1.0 / 3.0
-            if not flap > 1.0:
-                raise ParameterError(
-                    "flap_frequency must be > 1 per rev for the rigid model "
-                    f"(a positive root spring), got {flap:g}"
-                )
-            self.rigid_frequencies = (flap, lag)
-            self.stiff_flap = (flap * flap - 1.0) * inertia
-            self.stiff_lag = lag * lag * inertia
-        else:
-            self.stiff_flap = float(blade.lambda_flap)
-            self.stiff_lag = float(blade.lambda_lag)
-            mu2 = blade.gyration_radius**2
-            r2 = blade.gyration_ratio**2
-            if props is None:
-                self.polar_inertia = mu2
-                self.propeller = mu2 * (1.0 - r2) / (1.0 + r2) * self.cos_precone**2
-                self.torsion_stiffness = (blade.kappa
-                                          + blade.trapeze_ratio * mu2 * self.tension_base)
-            else:
-                self.polar_inertia = props.polar_inertia
-                self.propeller = props.inertia_difference * self.cos_precone**2
-                self.torsion_stiffness = (props.torsion_stiffness
-                                          + props.tension_radius_squared * self.tension_base)
-                if self._twist is not None:
-                    self._twist_torque = (props.tension_radius_squared * self.tension_base
-                                          * props.twist_slope)
-
-        # Compliance constants of the bending model (see _bending).
-        if props is None:
-            self._inv_flap, self._inv_lag = 1.0 / self.stiff_flap, 1.0 / self.stiff_lag
-        else:
-            self._inv_flap = 1.0 / props.flap_stiffness
-            self._inv_lag = 1.0 / props.lag_stiffness
-
-        # Structural mass of each coordinate (diagonal: the shapes are orthonormal), the
-        # weights of the MAC in root tracking. With a section table the structural mass
-        # matrix ∫m ψ_i ψ_j is full (structural_mass_matrix, else None): the kinetic-energy
-        # fractions of eigenvectors use it (energy_metric); its diagonal weights the MAC.
-        self.structural_mass_matrix = None
-        if self.rigid:
-            self.structural_mass = np.full(self.size, 1.0 / 3.0)
-        elif props is None:
-            self.structural_mass = np.concatenate(
-                [np.ones(2 * self.nb), np.full(self.nt, self.polar_inertia)]
-            )
-        else:
-            wt = basis.weights
-            bending = (basis.shape * (props.mass * wt)) @ basis.shape.T
-            torsion = (basis.twist * (props.polar_inertia * wt)) @ basis.twist.T
-            matrix = np.zeros((self.size, self.size))
-            nb2 = 2 * self.nb
-            matrix[:self.nb, :self.nb] = bending
-            matrix[self.nb:nb2, self.nb:nb2] = bending
-            matrix[nb2:, nb2:] = torsion
-            self.structural_mass_matrix = matrix
-            self.structural_mass = np.diag(matrix).copy()
-
-        # Structural damping C_s (docs/theory.md §9.1), stored transposed so that its
+        self._tables = basis_tables(basis)
+        # Every constant of the residual, each declaring how it stacks across the points of
+        # a lockstep batch (hingeless.model.stacking).
+        self.constants: BladeConstants = blade_constants(
+            blade, options, basis, self._tables.to_tip, rigid=self.rigid,
+            rigid_frequencies=rigid_frequencies)
+        # Structural damping C_s (docs/theory.md §9.1), also stored transposed so that its
         # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
-        self.structural_damping = None
-        self._damping_T = None
         if any(getattr(blade, f"damping_{d}", 0.0) > 0.0 for d in DIRECTIONS):
-            self.structural_damping = self._modal_damping()
-            self._damping_T = np.ascontiguousarray(self.structural_damping.T)
+            self.constants = self._with_modal_damping(self.constants)
 
     @property
     def energy_metric(self) -> np.ndarray:
@@ -348,33 +203,24 @@ class BladeEquations:
         return self.structural_mass if matrix is None else matrix
 
     # ------------------------------------------------------------------ set-up helpers
-    def _rigid_frequencies(self, given):
-        flap, lag = self.blade.flap_frequency, self.blade.lag_frequency
-        if flap is None or lag is None:
-            if given is None:
-                raise ParameterError(
-                    "the rigid model needs flap_frequency and lag_frequency (per rev, > 0)"
-                )
-            flap = given[0] if flap is None else flap
-            lag = given[1] if lag is None else lag
-        return float(flap), float(lag)
-
-    def _modal_damping(self):
-        """C_s = M₀ Φ diag(2 ζ_k ω_k) Φᵀ M₀ of the in-vacuo modes about q = 0 at θ = 0.
+    def _with_modal_damping(self, constants: BladeConstants) -> BladeConstants:
+        """The constants with C_s = M₀ Φ diag(2 ζ_k ω_k) Φᵀ M₀ of the in-vacuo modes about
+        q = 0 at θ = 0.
 
         M₀, K₀ are the linearization of this blade without air (Lock number 0) and without
         damping at q = 0, θ = 0, λ = 0; Φ is mass-normalized (ΦᵀM₀Φ = I) and mode k gets
         the ratio ζ of the direction (lag, flap, torsion) with the largest share of its
-        kinetic energy. Also sets :attr:`modal_frequencies` and :attr:`modal_directions`.
+        kinetic energy. Also sets the records ``modal_frequencies`` and
+        ``modal_directions``.
         """
-        import dataclasses
-
         import scipy.linalg
 
-        bare = dataclasses.replace(self.blade, lock_number=0.0, damping_flap=0.0,
+        blade = constants.blade
+        bare = dataclasses.replace(blade, lock_number=0.0, damping_flap=0.0,
                                    damping_lag=0.0, damping_torsion=0.0)
-        given = self.rigid_frequencies if self.rigid else None
-        eqs = BladeEquations(bare, self.options, rigid_frequencies=given, nodes=self._nodes)
+        given = constants.rigid_frequencies if self.rigid else None
+        eqs = BladeEquations(bare, constants.options, rigid_frequencies=given,
+                             nodes=self._nodes)
         mass, _, stiffness = eqs.linearize(np.zeros(self.size), 0.0, 0.0)
         squared, shapes = scipy.linalg.eigh(0.5 * (stiffness + stiffness.T), mass)
         if not np.all(squared > 0.0):
@@ -385,15 +231,17 @@ class BladeEquations:
         energy = shapes * (mass @ shapes)  # kinetic-energy shares, column k: mode k
         shares = np.stack([energy[self.directions == d].sum(axis=0) for d in DIRECTIONS])
         directions = [DIRECTIONS[k] for k in np.argmax(shares, axis=0)]
-        ratios = np.array([getattr(self.blade, f"damping_{d}") for d in directions])
+        ratios = np.array([getattr(blade, f"damping_{d}") for d in directions])
         left = mass @ shapes
-        self.modal_frequencies = frequencies
-        self.modal_directions = np.array(directions)
-        return (left * (2.0 * ratios * frequencies)) @ left.T
+        damping = (left * (2.0 * ratios * frequencies)) @ left.T
+        return dataclasses.replace(
+            constants, structural_damping=damping,
+            damping_transposed=np.ascontiguousarray(damping.T),
+            modal_frequencies=frequencies, modal_directions=np.array(directions))
 
     def _damped(self, fields, rows):
         """The row blocks plus the structural damping force C_s q̇ (unchanged without it)."""
-        matrix, velocity = self._damping_T, fields.get("velocity")
+        matrix, velocity = self.constants.damping_transposed, fields.get("velocity")
         if matrix is None or velocity is None:
             return rows
         out, start = [], 0
@@ -404,33 +252,6 @@ class BladeEquations:
                             else _batched_product(velocity, part)))
             start += width
         return out
-
-    # ------------------------------------------------------------------ the physics
-    def _bending(self, sin_cos, flap_curvature, lag_curvature, coupling=None):
-        """Bending moments and the pitch derivative of the bending energy.
-
-        The section compliance is (1 - R̄) times the hub-axes compliance plus R̄ times the
-        compliance in axes rotated by the angle ϑ; the stiffness is its inverse.
-        ``sin_cos`` is (sin ϑ, cos ϑ); ``coupling`` is the blend R̄ (default: the blade's).
-        With ``coupling = 1`` this is the stiffness of principal axes at ϑ. Returns the
-        flap and lag moments (∂U/∂w″, ∂U/∂v″) and ∂U/∂ϑ (docs/theory.md §5).
-        """
-        coupling = self.coupling if coupling is None else coupling
-        inv_flap, inv_lag = self._inv_flap, self._inv_lag
-        diff = inv_lag - inv_flap
-        s, c = sin_cos
-        s_ww = coupling * (c * c * inv_flap + s * s * inv_lag) + (1.0 - coupling) * inv_flap
-        s_vv = coupling * (s * s * inv_flap + c * c * inv_lag) + (1.0 - coupling) * inv_lag
-        s_wv = coupling * diff * s * c
-        det = s_ww * s_vv - s_wv * s_wv
-        moment_flap = (s_vv * flap_curvature - s_wv * lag_curvature) / det
-        moment_lag = (s_ww * lag_curvature - s_wv * flap_curvature) / det
-        sin2, cos2 = 2.0 * s * c, c * c - s * s
-        energy_rate = -0.5 * coupling * diff * (
-            sin2 * (moment_flap * moment_flap - moment_lag * moment_lag)
-            + 2.0 * cos2 * moment_flap * moment_lag
-        )
-        return moment_flap, moment_lag, energy_rate
 
     def residual(self, q, qd=None, qdd=None, *, theta, inflow):
         """Generalized-force residual of the nonlinear equations.
@@ -476,305 +297,98 @@ class BladeEquations:
         return out
 
     def _plain_fields(self, q, qd, qdd):
-        """Fields at the quadrature nodes of plain coordinate arrays: one product per block."""
-        nb, nt = self.nb, self.nt
-        table = self._bending_table
-
-        def bending(coordinates):
-            if coordinates is None:
-                return (0.0,) * 6
-            coordinates = np.atleast_2d(coordinates)
-            lag = times(coordinates[:, :nb], table)
-            flap = times(coordinates[:, nb:2 * nb], table)
-            return (*_columns(lag, 3), *_columns(flap, 3))
-
-        def twist(coordinates):
-            if coordinates is None or not nt:
-                return 0.0
-            return times(np.atleast_2d(coordinates)[:, 2 * nb:], self.basis.twist)
-
-        fields = {"bending": bending(q), "rate": bending(qd), "acceleration": bending(qdd)}
-        if nt:
-            fields["twist"] = _columns(times(q[:, 2 * nb:], self._twist_table), 2)
-            fields["twist_rate"], fields["twist_acceleration"] = twist(qd), twist(qdd)
-        if self.rigid:
-            fields["coordinates"] = (q[:, :1], q[:, nb:nb + 1])
-        if self._damping_T is not None and qd is not None:
-            fields["velocity"] = np.atleast_2d(qd)
-        return fields
+        """Fields at the quadrature nodes of plain coordinate arrays
+        (:func:`hingeless.model.fields.plain_fields`)."""
+        return plain_fields(self.basis, self._tables, q, qd, qdd, rigid=self.rigid,
+                            damped=self.constants.damping_transposed is not None)
 
     def _jet_fields(self, q, qd, blocks):
         """Fields of coordinates q (and rates q̇, if given) as jets about q̈ = 0 (and q̇ = 0
-        if not given), carrying the derivative blocks named in ``blocks``."""
-        nb, nt = self.nb, self.nt
-        b = self.basis
-        tables = [b.shape[None], b.slope[None], b.curvature[None]]
-        table = self._bending_table
+        if not given), carrying the derivative blocks named in ``blocks``
+        (:func:`hingeless.model.fields.jet_fields`)."""
+        return jet_fields(self.basis, self._tables, q, qd, blocks, rigid=self.rigid,
+                          damped=self.constants.damping_transposed is not None)
 
-        def bending(values, lag_block, flap_block):
-            if values is None:
-                lag, flap = (None,) * 3, (None,) * 3
-            else:
-                lag = _columns(values[:, :nb] @ table, 3)
-                flap = _columns(values[:, nb:2 * nb] @ table, 3)
-            out = []
-            for key, parts in ((lag_block, lag), (flap_block, flap)):
-                wanted = key in blocks
-                for part, tab in zip(parts, tables):
-                    out.append(Jet(part, {key: tab} if wanted else {}))
-            return tuple(out)
-
-        def twist(values, key, table_, count):
-            parts = (None,) * count if values is None else _columns(
-                values[:, 2 * nb:] @ table_, count)
-            if count == 1:
-                tabs = [b.twist[None]]
-            else:
-                tabs = [b.twist[None], b.twist_slope[None]]
-            return [Jet(p, {key: t} if key in blocks else {}) for p, t in zip(parts, tabs)]
-
-        fields = {"bending": bending(q, "qv", "qw"), "rate": bending(qd, "dv", "dw"),
-                  "acceleration": bending(None, "av", "aw")}
-        if nt:
-            fields["twist"] = twist(q, "qf", self._twist_table, 2)
-            fields["twist_rate"] = twist(qd, "df", b.twist, 1)[0]
-            fields["twist_acceleration"] = twist(None, "af", b.twist, 1)[0]
-        if self.rigid:
-            one = np.ones((1, 1, 1))
-            fields["coordinates"] = (Jet(q[:, :1], {"qv": one} if "qv" in blocks else {}),
-                                     Jet(q[:, nb:nb + 1], {"qw": one} if "qw" in blocks else {}))
-        if self._damping_T is not None:
-            # The raw rates, for the structural damping force C_s q̇.
-            n, identity = self.size, np.eye(self.size)[None]
-            spans = {"dv": (0, nb), "dw": (nb, 2 * nb), "df": (2 * nb, n)}
-            rates = {key: identity[:, a:b] for key, (a, b) in spans.items()
-                     if key in blocks and b > a}
-            if qd is not None or rates:
-                fields["velocity"] = Jet(qd, rates)
-        return fields
-
+    # ------------------------------------------------------------------ the physics
     def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False):
-        """The projected equations, written once for plain arrays and for jets.
+        """The projected equations, written once for plain arrays and for jets: the
+        assembly of the physics of :mod:`hingeless.model.physics` with named integrals.
 
-        Returns the row blocks [lag, flap] (+ [torsion]), each (batch, rows); with
-        ``thrust``, also ∫₀¹f_Z dx (batch, 1), the shaft-axis component of the same section
-        loads (0.0 in vacuo): ``(rows, thrust_integral)``.
+        ``moving``: the rates q̇ are not all zero; ``accelerating``: nor the q̈. Returns the
+        row blocks [lag, flap] (+ [torsion]), each (batch, rows); with ``thrust``, also
+        ∫₀¹f_Z dx (batch, 1), the shaft-axis component of the same section loads (0.0 in
+        vacuo): ``(rows, thrust_integral)``.
         """
-        b = self.basis
-        nt, ng = self.nt, b.x.size
-        c, s = self.cos_precone, self.sin_precone
-        x = b.x
-        aero = self.has_aero
-        zero = 0.0
+        k, tables, x = self.constants, self._tables, self.basis.x
+        c, s = k.cos_precone, k.sin_precone
+        torsion, air = bool(self.nt), k.has_aero
+        section = fields["section"]
 
-        v, v1, v2, w, w1, w2 = fields["bending"]
-        vd, vd1, vd2, wd, wd1, wd2 = fields["rate"]
-        vdd, vdd1, _, wdd, wdd1, _ = fields["acceleration"]
-
-        # Integrals from the root: foreshortening and its rate; kinematic pitch ∫w″v′, the
-        # relative spin ∫(w″v̇′ − ẇ′v″) and its rate. Each set is one matrix product.
-        root_terms = [v1 * v1 + w1 * w1]
-        if moving:
-            root_terms.append(v1 * vd1 + w1 * wd1)
-        if aero:
-            root_terms.append(w2 * v1)
-            if moving:
-                root_terms.append(w2 * vd1 - wd1 * v2)
-            rates = self.aero.apparent_mass and (moving or accelerating)
-            if rates:  # the spin's rate: only Greenberg's apparent-mass terms use it
-                root_terms.append(wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2)
-        from_root = iter(integrals(root_terms, self._from_root))
-        u = -0.5 * next(from_root)
-        ud = -next(from_root) if moving else zero
-
-        # Inertia, centrifugal and Coriolis forces per unit length (m a), and the axial
-        # force whose integral to the tip is the tension.
-        lag_force = vdd - v + (2.0 * c) * ud - (2.0 * s) * wd
-        flap_force = wdd + (2.0 * s) * vd + (s * c) * (x + u) - (s * s) * w
-        mass = self._mass
-        # tension: c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(aerodynamic axial load)
-        tip_terms = [w if mass is None else mass * w]
-        if moving:
-            tip_terms.append(vd if mass is None else mass * vd)
-        if mass is not None:  # a nonuniform blade: m(x) a (docs/theory.md §16.1)
-            lag_force = mass * lag_force
-            flap_force = mass * flap_force
-
-        if nt:
-            phi, phi1 = fields["twist"]
-            phid, phidd = fields["twist_rate"], fields["twist_acceleration"]
-            structural_pitch = theta + phi
-        else:
-            phi = phid = phidd = zero
-            structural_pitch = theta
-        twist = self._twist
-        if twist is not None:  # pretwist: the section's pitch is θ + θ_tw + φ (§16.6)
-            structural_pitch = structural_pitch + twist
-
-        # The centre of mass x_I ahead of the elastic axis along the pitched chord e₂: the
-        # virtual work m x_I (A₂·δr + a·δe₂) to first order in the deflections
-        # (docs/theory.md §16.4); a is the elastic axis's acceleration, A₂ that of e₂.
-        offset = self._offset
-        offset_slopes = offset_torque = None
-        offset_precone = offset is not None and np.any(s != 0.0)
-        if offset is not None:
-            pitch_sin_cos = sin_cos(structural_pitch)
-            sp, cp = pitch_sin_cos
-            a_x = (s * c) * w - (c * c) * x
-            a_y = vdd - v
-            a_z = wdd + (s * c) * x - (s * s) * w
-            chord_x = -(v1 * cp + w1 * sp)  # e₂·x̂ of the deflected section
-            cross = v1 * sp - w1 * cp if nt else None  # ∂(e₂·x̂)/∂ϑ
-            along_y = -cp
-            along_z = (c * s) * chord_x - (s * s) * sp
-            if moving:
-                a_x = a_x - (2.0 * c) * vd
-                a_y = a_y - (2.0 * s) * wd
-                a_z = a_z + (2.0 * s) * vd
-                along_y = along_y - (2.0 * c) * (vd1 * cp + wd1 * sp) - (2.0 * s) * (cp * phid)
-                if nt:  # the rate of e₂·x̂ through the twist rate
-                    along_y = along_y + (2.0 * c) * (cross * phid)
-                along_z = along_z - (2.0 * s) * (sp * phid)
-            if accelerating and nt:
-                along_y = along_y - sp * phidd
-                along_z = along_z + cp * phidd
-            lag_force = lag_force + offset * along_y
-            flap_force = flap_force + offset * along_z
-            offset_slopes = [-(offset * cp) * a_x, -(offset * sp) * a_x]
-            if nt:
-                offset_torque = offset * (a_x * cross - a_y * sp + a_z * cp)
-            if offset_precone:
-                # The second-order orientation of e₂ under precone: g = s c m x_I x.
-                precone_load = (s * c) * (offset * x)
-                offset_slopes[0] = offset_slopes[0] - (precone_load * cp) * w1
-                offset_slopes[1] = offset_slopes[1] - (precone_load * sp) * w1
-
-        moment_aero = zero
-        thrust_integral = zero
-        if aero:
-            pitch = (theta + phi if twist is None else structural_pitch) + next(from_root)
-            spin_rel = phid + next(from_root) if moving else phid
-            pitch_rate = spin_rel + wd1 * v1
-            # Rotation of the blade frame about the deformed span axis, Ω·t.
-            spin = spin_rel + s * (1.0 - 0.5 * (v1 * v1 + w1 * w1)) + c * w1
-            lam_s = inflow * s
-            tangential = (c * (x + u) + vd - s * w + c * v * v1 - 0.5 * c * x * v1 * v1
-                          - lam_s * v1)
-            normal = inflow * c + wd + s * v + c * v * w1 - lam_s * w1
-            if self.aero.apparent_mass:  # the rates of the velocities (Greenberg only)
-                spin_rel_rate = phidd + next(from_root) if rates else phidd
-                spin_rate = spin_rel_rate + c * wd1 - s * (v1 * vd1 + w1 * wd1)
-                tangential_rate = (c * ud + vdd - s * wd + c * (vd * v1 + v * vd1)
-                                   - c * x * v1 * vd1 - lam_s * vd1)
-                normal_rate = wdd + s * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
-            else:
-                spin_rate = tangential_rate = normal_rate = zero
-            aero_offset = self._aero_offset
-            if aero_offset is not None:
-                # The loads act at the aerodynamic centre, x_A ahead of the elastic axis,
-                # which moves normally by x_A ω₁ (docs/theory.md §16.5).
-                normal = normal + aero_offset * spin
-                if self.aero.apparent_mass:
-                    normal_rate = normal_rate + aero_offset * spin_rate
-            f_lag, f_flap, moment_aero = section_loads(
-                self.aero, tangential, normal, tangential_rate, normal_rate,
-                pitch, pitch_rate, spin, spin_rate,
-            )
-            if aero_offset is not None:  # the normal force's moment about the elastic axis
-                moment_aero = moment_aero + aero_offset * (f_flap - pitch * f_lag)
-            # A follower load on the section frame e₂′ = (−v′, 1 − v′²/2, −v′w′),
-            # e₃′ = (−w′, 0, 1 − w′²/2), working through δr = (δu, δv, δw).
-            lag_force = lag_force - f_lag * (1.0 - 0.5 * v1 * v1)
-            flap_force = flap_force - f_flap * (1.0 - 0.5 * w1 * w1) + f_lag * v1 * w1
-            axial_load = -(f_lag * v1 + f_flap * w1)
-            tip_terms.append(axial_load)
+        # Integrals from the root (one matrix product): the foreshortening and its rate;
+        # with air the kinematic pitch, the relative spin and its rate (Greenberg's only).
+        spin_rate = air and k.aero.apparent_mass and (moving or accelerating)
+        from_root = physics.named_integrals(physics.root_integrands(
+            section, moving=moving, air=air, spin_rate=spin_rate), tables.from_root)
+        motion = physics.kinematics(from_root)
+        # Section loads per unit length, and the integrands of the tension (to the tip).
+        lag, flap, to_tip = physics.inertial_loads(section, motion, c, s, x, k.mass,
+                                                   moving=moving)
+        pitch = physics.structural_pitch(theta, section.phi if torsion else None, k.twist)
+        pitch_sin_cos = None if self.rigid else sin_cos(pitch)
+        offset = None
+        if k.offset is not None:
+            offset = physics.centre_of_mass_offset(
+                section, k.offset, pitch_sin_cos, c, s, x, moving=moving,
+                accelerating=accelerating, torsion=torsion, precone=bool(np.any(s != 0.0)))
+            lag, flap = lag + offset.lag, flap + offset.flap
+        air_moment = thrust_integral = 0.0
+        if air:
+            velocities = physics.section_velocities(
+                section, motion, from_root, pitch, c, s, x, inflow,
+                apparent_mass=k.aero.apparent_mass)
+            loads = physics.air_loads(k.aero, velocities, k.aero_offset, section, c, s,
+                                      thrust=thrust)
+            lag, flap = physics.follower_load(lag, flap, loads, section)
+            to_tip.update(loads.tip_integrands)
+            air_moment = loads.moment
             if thrust:
-                # The section load along the shaft, Z = s_p x̂ + c_p ẑ (docs/theory.md §8.4).
-                shaft_load = s * axial_load + c * (f_flap * (1.0 - 0.5 * w1 * w1)
-                                                   - f_lag * v1 * w1)
-                thrust_integral = times(shaft_load, self._span_integral)
-            if self.aero.chordwise or self._aero_offset is not None:
-                # The pitching moment also works through the rotation about the span that
-                # bending makes, ∫₀ˣ(w″δv′ − v″δw′): its moment-to-tip acts on δv′, δw′.
-                tip_terms.append(moment_aero)
-        if offset_precone:  # the offset's tension and its moment-to-tip (§16.4)
-            tip_terms.append(offset * sp)
-            tip_terms.append(precone_load * cp)
-
-        to_tip = iter(integrals(tip_terms, self._to_tip))
-        tension = self.tension_base - (c * s) * next(to_tip)
-        if moving:
-            tension = tension + (2.0 * c) * next(to_tip)
-        if aero:
-            tension = tension + next(to_tip)
-        moment_to_tip = None
-        if aero and (self.aero.chordwise or self._aero_offset is not None):
-            moment_to_tip = next(to_tip)
-        if offset_precone:
-            tension = tension - (c * s) * next(to_tip)
-            offset_moment = next(to_tip)
-            moment_to_tip = -offset_moment if moment_to_tip is None else (
-                moment_to_tip - offset_moment)
-        lag_slope_term, flap_slope_term = tension * v1, tension * w1
-        if moment_to_tip is not None:
-            lag_slope_term = lag_slope_term - moment_to_tip * w2
-            flap_slope_term = flap_slope_term + moment_to_tip * v2
-        if offset_slopes is not None:
-            lag_slope_term = lag_slope_term + offset_slopes[0]
-            flap_slope_term = flap_slope_term + offset_slopes[1]
-
-        def project(*parts):
-            # Σ_k parts[k] @ projection block k; parts of one row broadcast over the batch.
-            total = 0.0
-            for k, part in enumerate(parts):
-                total = total + times(part, self._projection[k * ng:(k + 1) * ng])
-            return total
+                thrust_integral = times(loads.shaft, tables.span_integral)
+        if offset is not None:
+            to_tip.update(offset.tip_integrands)
+        tension, moment_to_tip = physics.tension(
+            physics.named_integrals(to_tip, tables.to_tip), k.tension_base, c, s)
+        lag_slope, flap_slope = physics.slope_loads(
+            section, tension, moment_to_tip, None if offset is None else offset.slopes)
 
         if self.rigid:
-            lag_coordinate, flap_coordinate = fields["coordinates"]
-            moment_flap, moment_lag, _ = self._bending(sin_cos(theta), flap_coordinate,
-                                                       lag_coordinate)
-            rows = self._damped(fields, [project(lag_force, lag_slope_term) + moment_lag,
-                                         project(flap_force, flap_slope_term) + moment_flap])
-            return (rows, thrust_integral) if thrust else rows
-
-        if offset is None:
-            pitch_sin_cos = sin_cos(structural_pitch)
-        flap_curvature, lag_curvature = w2, v2
-        if twist is not None:
-            # The bending model in axes turned by the pretwist (its built-in principal axes):
-            # curvatures rotated by θ_tw, the pitch θ + φ relative to them, moments back.
-            st, ct = self._twist_rotation
-            flap_curvature, lag_curvature = w2 * ct - v2 * st, v2 * ct + w2 * st
-        if self._axes:
-            # Principal bending axes at R̄θ + φ (the seed's approximate coupling parameter).
-            axes_angle = self.coupling * theta + (phi if nt else 0.0)
-            moment_flap, moment_lag, energy_rate = self._bending(
-                sin_cos(axes_angle), flap_curvature, lag_curvature, 1.0)
+            lag_angle, flap_angle = fields["coordinates"]
+            moment_flap, moment_lag = physics.rigid_root_moments(k, theta, flap_angle,
+                                                                 lag_angle)
+            rows = [self._project(lag, lag_slope) + moment_lag,
+                    self._project(flap, flap_slope) + moment_flap]
         else:
-            relative = (theta + phi if nt else theta) if twist is not None else None
-            moment_flap, moment_lag, energy_rate = self._bending(
-                pitch_sin_cos if relative is None else sin_cos(relative), flap_curvature,
-                lag_curvature)
-        if twist is not None:
-            moment_flap, moment_lag = (moment_flap * ct + moment_lag * st,
-                                       moment_lag * ct - moment_flap * st)
-        rows = [project(lag_force, lag_slope_term, moment_lag),
-                project(flap_force, flap_slope_term, moment_flap)]
-        if nt:
-            ss, cs = pitch_sin_cos
-            torque = self.propeller * ss * cs + energy_rate - moment_aero
-            if accelerating:
-                torque = torque + self.polar_inertia * phidd
-            if offset_torque is not None:
-                torque = torque + offset_torque
-            twist_moment = self.torsion_stiffness * phi1
-            if self._twist_torque is not None:
-                twist_moment = twist_moment + self._twist_torque
-            rows.append(times(torque, self._twist_projection[:ng])
-                        + times(twist_moment, self._twist_projection[ng:]))
+            moment_flap, moment_lag, energy_rate = physics.elastic_moments(
+                k, section, theta, pitch_sin_cos, torsion=torsion)
+            rows = [self._project(lag, lag_slope, moment_lag),
+                    self._project(flap, flap_slope, moment_flap)]
+            if torsion:
+                torque, twist_moment = physics.torsion_loads(
+                    k, section, pitch_sin_cos, energy_rate, air_moment,
+                    None if offset is None else offset.torque, accelerating=accelerating)
+                ng, projection = x.size, tables.twist_projection
+                rows.append(times(torque, projection[:ng])
+                            + times(twist_moment, projection[ng:]))
         rows = self._damped(fields, rows)
         return (rows, thrust_integral) if thrust else rows
+
+    def _project(self, *parts):
+        """Σ_k parts[k] @ (projection block k: the weighted shapes, slopes, curvatures);
+        parts of one row broadcast over the batch."""
+        ng, projection = self.basis.x.size, self._tables.projection
+        total = 0.0
+        for k, part in enumerate(parts):
+            total = total + times(part, projection[k * ng:(k + 1) * ng])
+        return total
 
     def inflow_residual(self, q, theta, inflow):
         """Momentum-theory inflow balance at pitch θ + φ(0.75) (see :mod:`hingeless.model.inflow`)."""
@@ -834,7 +448,7 @@ class BladeEquations:
         """(σa/2)(6/γ): C_T per ∫₀¹f_Z dx (loads in mΩ²R) [-]; 0 in vacuo."""
         if not self.has_aero:
             return 0.0
-        lift = self.aero.lift_factor if self._lift_reference is None else self._lift_reference
+        lift = self.aero.lift_factor if self.lift_reference is None else self.lift_reference
         if np.ndim(lift) == 2:  # a lockstep stack's (P, 1) column (hingeless.analyses.lockstep)
             lift = lift[:, 0]
         return 3.0 * self.solidity * self.lift_slope / (6.0 * lift)
@@ -1159,3 +773,12 @@ class BladeEquations:
         w = q[..., self.nb:2 * self.nb] @ b.tip_bending
         phi = q[..., 2 * self.nb:] @ b.tip_twist if self.nt else np.zeros_like(v)
         return w, v, phi
+
+
+# Each constant reads as a (read-only) attribute of the equations: eqs.aero, eqs.blade, ...
+for _field in dataclasses.fields(BladeConstants):
+    assert not hasattr(BladeEquations, _field.name), _field.name
+    setattr(BladeEquations, _field.name, property(
+        operator.attrgetter(f"constants.{_field.name}"),
+        doc=f"``constants.{_field.name}`` (:class:`~hingeless.model.constants.BladeConstants`)."))
+del _field
