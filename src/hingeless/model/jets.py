@@ -207,8 +207,9 @@ def times(array, matrix):
     products."""
     if isinstance(array, Jet):
         return array.integral(matrix)
-    array = np.atleast_2d(array)
-    if not np.iscomplexobj(array):
+    if not (isinstance(array, np.ndarray) and array.ndim >= 2):  # (np.atleast_2d's test)
+        array = np.atleast_2d(array)
+    if array.dtype.kind != "c":  # np.iscomplexobj, without its cost on the hot path
         return array @ matrix
     rows = array.shape[0]
     both = np.concatenate([array.real, array.imag], axis=0) @ matrix
@@ -221,7 +222,7 @@ def integrals(arrays, matrix):
     if any(isinstance(a, Jet) for a in arrays):
         return [times(a, matrix) for a in arrays]
     rows = [a.shape[0] for a in arrays]
-    if any(np.iscomplexobj(a) for a in arrays):
+    if any(a.dtype.kind == "c" for a in arrays):
         stacked = np.concatenate([a.real for a in arrays] + [np.imag(a) for a in arrays])
         product = stacked @ matrix
         half = sum(rows)
