@@ -8,10 +8,14 @@
 the Galerkin projection of the flap, lag and torsion equations of ``docs/theory.md``
 (sections "Equations of motion" and "Aerodynamics"). The equilibrium (Newton), the
 linearization (M, C, K) and the time integration all evaluate the same equations
-(``BladeEquations._rows``), written once: on plain arrays it is :meth:`BladeEquations.residual`
-(Newton, time integration, complex-step checks), on forward-mode jets
-(:mod:`hingeless.model.jets`) it is :meth:`BladeEquations.linearization`, which gives R, K, ∂R/∂λ,
-∂R/∂θ, C and M, exact to rounding, for a batch of operating points in one pass.
+(``BladeEquations._rows``, the assembly of the named physics functions of
+:mod:`hingeless.model.physics` on the fields of :mod:`hingeless.model.fields`), written once:
+on plain arrays it is :meth:`BladeEquations.residual` (Newton, time integration,
+complex-step checks), on forward-mode jets (:mod:`hingeless.model.jets`) it is
+:meth:`BladeEquations.linearization`, which gives R, K, ∂R/∂λ, ∂R/∂θ, C and M, exact to
+rounding, for a batch of operating points in one pass. Its constants are one frozen
+:class:`hingeless.model.constants.BladeConstants`, whose fields declare how they stack
+across the points of a batch (:mod:`hingeless.model.stacking`).
 
 Generalized coordinates are ordered ``q = (V_1..V_N, W_1..W_N, Φ_1..Φ_N)``: lag, flap,
 torsion. For the rigid-blade model ``q = (ζ, β)``.

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numpy as np
 
 from .aerodynamics import section_loads
 from .jets import integrals, sin_cos
@@ -127,16 +126,16 @@ def root_integrands(s: Section, *, moving: bool, air: bool, spin_rate: bool) -> 
     """The integrands from the root: the foreshortening v′² + w′² and its rate v′v̇′ + w′ẇ′;
     with air, the kinematic pitch w″v′, the relative spin w″v̇′ − ẇ′v″ and (Greenberg's
     apparent mass only) its rate [1/R, Ω/R, Ω²/R]."""
-    out = {"foreshortening": s.v1 * s.v1 + s.w1 * s.w1}
+    v, v1, v2, w, w1, w2, vd, vd1, vd2, wd, wd1, wd2, vdd, vdd1, wdd, wdd1, *_ = s
+    out = {"foreshortening": v1 * v1 + w1 * w1}
     if moving:
-        out["foreshortening_rate"] = s.v1 * s.vd1 + s.w1 * s.wd1
+        out["foreshortening_rate"] = v1 * vd1 + w1 * wd1
     if air:
-        out["kinematic_pitch"] = s.w2 * s.v1
+        out["kinematic_pitch"] = w2 * v1
         if moving:
-            out["relative_spin"] = s.w2 * s.vd1 - s.wd1 * s.v2
+            out["relative_spin"] = w2 * vd1 - wd1 * v2
         if spin_rate:
-            out["relative_spin_rate"] = (s.wd2 * s.vd1 + s.w2 * s.vdd1 - s.wdd1 * s.v2
-                                         - s.wd1 * s.vd2)
+            out["relative_spin_rate"] = wd2 * vd1 + w2 * vdd1 - wdd1 * v2 - wd1 * vd2
     return out
 
 
@@ -226,25 +225,25 @@ def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_pr
     (docs/theory.md "Aerodynamics"); ``pitch`` is the structural pitch ϑ [rad],
     ``inflow`` λ [ΩR], ``from_root`` the integrals of :func:`root_integrands`."""
     c, s_ = cos_precone, sin_precone
-    v, v1, w, w1 = s.v, s.v1, s.w, s.w1
+    v, v1, _, w, w1, _, vd, vd1, _, wd, wd1, _, vdd, _, wdd, _, _, _, phid, phidd = s
     pitch = pitch + from_root["kinematic_pitch"]
-    spin_rel = s.phid + from_root["relative_spin"] if "relative_spin" in from_root else s.phid
-    pitch_rate = spin_rel + s.wd1 * v1
+    spin_rel = phid + from_root["relative_spin"] if "relative_spin" in from_root else phid
+    pitch_rate = spin_rel + wd1 * v1
     # Rotation of the blade frame about the deformed span axis, Ω·t.
     spin = spin_rel + s_ * (1.0 - 0.5 * (v1 * v1 + w1 * w1)) + c * w1
     lam_s = inflow * s_
-    tangential = (c * (x + k.u) + s.vd - s_ * w + c * v * v1 - 0.5 * c * x * v1 * v1
+    tangential = (c * (x + k.u) + vd - s_ * w + c * v * v1 - 0.5 * c * x * v1 * v1
                   - lam_s * v1)
-    normal = inflow * c + s.wd + s_ * v + c * v * w1 - lam_s * w1
+    normal = inflow * c + wd + s_ * v + c * v * w1 - lam_s * w1
     if not apparent_mass:
         return Velocities(tangential, normal, 0.0, 0.0, pitch, pitch_rate, spin, 0.0)
     # The rates of the velocities (Greenberg only).
     rate = from_root.get("relative_spin_rate")
-    spin_rel_rate = s.phidd if rate is None else s.phidd + rate
-    spin_rate = spin_rel_rate + c * s.wd1 - s_ * (v1 * s.vd1 + w1 * s.wd1)
-    tangential_rate = (c * k.ud + s.vdd - s_ * s.wd + c * (s.vd * v1 + v * s.vd1)
-                       - c * x * v1 * s.vd1 - lam_s * s.vd1)
-    normal_rate = s.wdd + s_ * s.vd + c * (s.vd * w1 + v * s.wd1) - lam_s * s.wd1
+    spin_rel_rate = phidd if rate is None else phidd + rate
+    spin_rate = spin_rel_rate + c * wd1 - s_ * (v1 * vd1 + w1 * wd1)
+    tangential_rate = (c * k.ud + vdd - s_ * wd + c * (vd * v1 + v * vd1)
+                       - c * x * v1 * vd1 - lam_s * vd1)
+    normal_rate = wdd + s_ * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
     return Velocities(tangential, normal, tangential_rate, normal_rate, pitch, pitch_rate,
                       spin, spin_rate)
 
