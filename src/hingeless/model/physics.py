@@ -18,7 +18,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-
 from .aerodynamics import section_loads
 from .jets import integrals, sin_cos
 
