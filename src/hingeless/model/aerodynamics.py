@@ -36,6 +36,9 @@ AERO_MODELS = ("greenberg", "quasi-steady", "steady")
 class SectionCoefficients:
     """Constants of the section loads.
 
+    In a lockstep stack (:mod:`hingeless.model.stacking`) the four numbers are per-point
+    (P, 1) columns, or (P, G) with a section table; the two switches are shared.
+
     Attributes
     ----------
     lift_factor : float
