@@ -31,12 +31,21 @@ BARE = ("ValueError", "RuntimeError", "TypeError")
 #: to errors.py by the redesign of their module (issue 19, items 1-2).
 KNOWN_BARE_RAISES = {
     ("ValueError", "internal: only equations of one structure stack"):
-        "internal invariant of the stacking (lockstep.py; moves to model/ with the "
-        "declared stacking)",
+        "internal invariant of the declared stacking (model/stacking.py)",
     ("ValueError", "internal: equations of one structure with other attributes: "):
-        "internal invariant of the stacking (lockstep.py; goes with the lists of names)",
+        "internal invariant of the declared stacking (model/stacking.py)",
     ("ValueError", "internal: {...} differs between points of one "):
-        "internal invariant of the stacking (lockstep.py; goes with the lists of names)",
+        "internal invariant of the declared stacking (model/stacking.py)",
+    ("ValueError", "internal: unknown stacking rule {...}, not one of {...}"):
+        "internal invariant of the declared stacking: a field declares a rule that does "
+        "not exist (model/stacking.py)",
+    ("ValueError", "internal: the field {...} declares no stacking rule "):
+        "internal invariant of the declared stacking: a constant without its declaration "
+        "(model/stacking.py)",
+    ("ValueError", "internal: the shared constant {...} differs between "):
+        "internal invariant of the declared stacking (model/stacking.py)",
+    ("ValueError", "internal: the constant {...} is set at some points of one "):
+        "internal invariant of the declared stacking (model/stacking.py)",
     ("ValueError", "internal: unknown analysis request {...}"):
         "internal invariant of the string-keyed requests (stability.py; typed requests "
         "remove it)",
