@@ -30,7 +30,7 @@ import numpy as np
 
 import hingeless as h
 
-from hingeless.studies import sweeps
+from hingeless.studies import execution, sweeps
 from hingeless.model.equations import COMPLEX_STEP
 from hingeless.analyses.stability import eigen_analysis, state_matrix
 from hingeless.analyses.stability import sweep as theta_sweep
@@ -117,7 +117,7 @@ def residual_rows(eqs, q, theta, lam):
 
 
 def _pool(workers):
-    pool = sweeps._process_pool(workers)  # the pool of --workers N
+    pool = execution.process_pool(workers)  # the pool of --workers N
     # Start the workers and import hingeless there before timing.
     list(pool.map(_warm, range(2 * workers)))
     return pool

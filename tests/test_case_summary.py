@@ -134,17 +134,17 @@ def test_campbell_dataset_states_the_section_table():
 def test_sweep_dataset_names_the_section_entries_the_grid_changes():
     """A grid axis that moves the table's reference values (here the lag stiffness) leaves
     the base case's values in the description, and names them as per grid point."""
-    from hingeless.studies import sweeps
+    from hingeless.studies import dataset, sweeps
 
     case = load_case(NONUNIFORM)
     lag = case.blade.lambda_lag
     spec = sweeps.make_spec(case, [sweeps.Axis("lambda_lag", (0.5 * lag, 2.0 * lag))],
                             [0.0, 0.1])
-    record = json.loads(sweeps._attrs(spec, "eigenvalues")["sections"])
+    record = json.loads(dataset._attrs(spec, "eigenvalues")["sections"])
     assert "reference.lambda_lag" in record["per_grid_point"]
     assert "reference.si.lag_stiffness" in record["per_grid_point"]
     assert "reference.kappa" not in record["per_grid_point"]
     assert record["reference"]["lambda_lag"] == pytest.approx(
         section_summary(case.blade, case.rotor)["reference"]["lambda_lag"])
     unmoved = sweeps.make_spec(case, [sweeps.Axis("precone", (0.0, 0.04))], [0.0, 0.1])
-    assert "per_grid_point" not in json.loads(sweeps._attrs(unmoved, "eigenvalues")["sections"])
+    assert "per_grid_point" not in json.loads(dataset._attrs(unmoved, "eigenvalues")["sections"])

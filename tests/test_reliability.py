@@ -237,7 +237,7 @@ def recorded_pools(monkeypatch):
     """Replace the local process pool by threads, recording how many workers were asked."""
     import concurrent.futures as cf
 
-    import hingeless.studies.sweeps
+    import hingeless.studies.execution
 
     asked = []
 
@@ -245,7 +245,7 @@ def recorded_pools(monkeypatch):
         asked.append(workers)
         return cf.ThreadPoolExecutor(max_workers=workers)
 
-    monkeypatch.setattr(hingeless.studies.sweeps, "_process_pool", pool)
+    monkeypatch.setattr(hingeless.studies.execution, "process_pool", pool)
     return asked
 
 

@@ -247,7 +247,9 @@ def test_a_tracking_failure_never_loses_the_computed_chunks(tmp_path, monkeypatc
     def broken(*args, **kwargs):
         raise ValueError("operands could not be broadcast")
 
-    monkeypatch.setattr(sweeps, "track_grid", broken)
+    from hingeless.studies import dataset
+
+    monkeypatch.setattr(dataset, "track_grid", broken)
     ds = sweeps.sweep("seed-eq15", {"modes": [1, 2]}, theta=0.0, out=out)
     assert out.exists() and not (tmp_path / "s.nc.parts").exists()
     assert "tracking across the grid failed" in ds.attrs["grid_tracking"]

@@ -14,6 +14,8 @@ __all__ = [
     "CaseFileError",
     "ConvergenceError",
     "ResourceError",
+    "SweepError",
+    "StoreError",
     "HingelessWarning",
 ]
 
@@ -59,6 +61,14 @@ class ConvergenceError(HingelessError, RuntimeError):
 class ResourceError(HingelessError, MemoryError):
     """A computation would need more memory than is available (estimated before it starts;
     :mod:`hingeless.resources`). The message says what it needs and what is available."""
+
+
+class SweepError(HingelessError, ValueError):
+    """A sweep cannot run as asked (no executor, scheduler unreachable, ...)."""
+
+
+class StoreError(HingelessError, ValueError):
+    """A sweep's output cannot be created or resumed (exists, belongs to another sweep)."""
 
 
 class HingelessWarning(UserWarning):

@@ -31,17 +31,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import HingelessError
+from ..errors import StoreError
 
 __all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
 
 MANIFEST_NAME = "manifest.json"
 STORE_FORMAT = 1
 _CHUNK = re.compile(r"^chunk-(\d{6,})\.npz$")
-
-
-class StoreError(HingelessError, ValueError):
-    """A sweep's output cannot be created or resumed (exists, belongs to another sweep)."""
 
 
 def netcdf_engine() -> str:

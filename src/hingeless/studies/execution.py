@@ -1,0 +1,166 @@
+"""Where the studies' tasks run: in this process, on the package's one process pool, or on
+a dask.distributed scheduler.
+
+A study (a sweep's chunks, the seed report's computations and figures) is a list of
+independent tasks, each a picklable function and its arguments that returns plain results.
+:func:`run_tasks` runs them on any :class:`concurrent.futures.Executor`: the
+:class:`SerialExecutor` (each task when it is submitted, here), the local
+:func:`process_pool` or a dask ``Client.get_executor()`` (:func:`connect`), and hands each
+result to the caller as it ends; only the caller writes.
+
+The process pool's workers ignore Ctrl-C (SIGINT): the parent handles it, and
+:func:`stop_pool` ends the workers at once instead of waiting for their running tasks.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import signal
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from ..errors import SweepError
+
+__all__ = ["SerialExecutor", "process_pool", "stop_pool", "run_tasks", "connect"]
+
+
+class SerialExecutor(cf.Executor):
+    """Runs each task when it is submitted, in the calling thread."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        future = cf.Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller via the future
+            future.set_exception(exc)
+        return future
+
+
+def _ignore_interrupts() -> None:
+    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def process_pool(workers: int) -> cf.ProcessPoolExecutor:
+    """The package's local worker processes.
+
+    Forked on Linux (a script needs no ``__main__`` guard and the workers start at once),
+    spawned elsewhere; the workers ignore SIGINT (:func:`stop_pool` ends them).
+
+    Parameters
+    ----------
+    workers : int
+        Number of worker processes [-].
+    """
+    method = "fork" if sys.platform.startswith("linux") else "spawn"
+    return cf.ProcessPoolExecutor(max_workers=workers,
+                                  mp_context=multiprocessing.get_context(method),
+                                  initializer=_ignore_interrupts)
+
+
+def stop_pool(pool: cf.Executor) -> None:
+    """Shut a pool down at once: cancel the queued tasks and end the running ones (instead
+    of waiting for them, which took 10–16 s after a Ctrl-C)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # before shutdown
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=1.0)
+
+
+def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]],
+              on_result: Callable[[Any, Any], Any], window: int | None = None,
+              retries: int = 3) -> None:
+    """Run ``tasks`` on ``executor``, calling ``on_result(key, result)`` as they end.
+
+    Parameters
+    ----------
+    executor : concurrent.futures.Executor
+        Where the tasks run.
+    tasks : sequence of (key, function, args)
+        Submitted in this order; ``function(*args)`` must be picklable for a process pool.
+    on_result : callable
+        Called in the caller's thread with each task's key and result; the tasks that end
+        together are handed over in the order of ``tasks``.
+    window : int, optional
+        At most this many tasks in flight (so a million-point sweep does not queue a
+        million futures); default all.
+    retries : int
+        A task cancelled by someone else (e.g. dask cancelling the same task of an earlier,
+        interrupted run) is submitted again, this many times at most.
+
+    Raises
+    ------
+    BaseException
+        The first exception of a task (the tasks not yet ended are cancelled).
+    """
+    window = len(tasks) if window is None else window
+    pending: dict = {}
+    queue = iter(enumerate(tasks))
+    cancelled: dict = {}
+
+    def submit(position):
+        _, function, args = tasks[position]
+        pending[executor.submit(function, *args)] = position
+
+    def refill():
+        for position, _ in queue:
+            submit(position)
+            if len(pending) >= window:
+                break
+
+    refill()
+    try:
+        while pending:
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for future in sorted(done, key=lambda f: pending[f]):
+                position = pending.pop(future)
+                try:
+                    result = future.result()
+                except cf.CancelledError:
+                    cancelled[position] = cancelled.get(position, 0) + 1
+                    if cancelled[position] > retries:
+                        raise
+                    submit(position)
+                    continue
+                on_result(tasks[position][0], result)
+            refill()
+    finally:
+        for future in pending:
+            future.cancel()
+
+
+def connect(address: str, timeout: str = "10s"):
+    """A dask.distributed Client connected to the scheduler at ``address``.
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address, e.g. ``"tcp://10.0.0.5:8786"``.
+    timeout : str
+        How long to try (a dask time string).
+
+    Raises
+    ------
+    hingeless.errors.SweepError
+        If the scheduler cannot be reached within ``timeout``, or what answers there is
+        not a dask scheduler (checked first, see :mod:`hingeless.studies.scheduler`).
+    """
+    try:
+        from distributed import Client
+    except ImportError:  # pragma: no cover - a dependency
+        raise SweepError("--scheduler needs dask.distributed (pip install 'dask[distributed]')")
+    from .scheduler import scheduler_problem
+
+    problem = scheduler_problem(address, timeout)
+    if problem is not None:
+        raise SweepError(f"cannot connect to the dask scheduler at {address!r}: {problem}")
+    try:
+        return Client(address, timeout=timeout)
+    except (OSError, TimeoutError, ValueError) as exc:
+        text = " ".join(str(exc).split()) or type(exc).__name__
+        raise SweepError(f"cannot connect to the dask scheduler at {address!r}: "
+                         f"{text}") from None

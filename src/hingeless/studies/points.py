@@ -1,0 +1,452 @@
+"""What one grid point, or one chunk of them, computes: plain records of arrays.
+
+An eigenvalue point is continued from θ = 0 along the θ axis with every branch tracked
+(:func:`eigen_point`); a critical point is a θ_crit search (:func:`critical_point`). The
+points of a chunk that share a structure go in lockstep (:func:`eigen_points`,
+:func:`critical_points`; :mod:`hingeless.analyses.lockstep`). :func:`run_chunk` is the task
+an executor runs (:mod:`hingeless.studies.execution`); the records are what the store keeps
+and the Dataset is assembled from (:mod:`hingeless.studies.dataset`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..analyses.analysis import build_equations, equivalent_rigid_frequencies
+from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
+from ..analyses.stability import (
+    MIXED_THRESHOLD,
+    continue_equilibrium,
+    critical_pitch,
+    linear_analysis,
+)
+from ..analyses.tracking import track_branches
+from ..errors import ConvergenceError, ParameterError
+from ..model.equations import DIRECTIONS
+from ..model.parameters import Case
+from .grid import SweepSpec
+
+__all__ = ["LABELS", "eigen_point", "eigen_points", "critical_point", "critical_points",
+           "run_chunk"]
+
+LABELS = DIRECTIONS + ("inflow",)
+"""Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
+is the inflow root of ``inflow_dynamics="dynamic"``."""
+
+
+def _theta_path(thetas):
+    """Continuation path from θ = 0 through the ascending targets
+    (:func:`hingeless.analyses.equilibrium.continuation_path`).
+
+    Returns the path, the index in it where the tracked part starts (the first target) and
+    the path index of each target.
+    """
+    path, targets = continuation_path(thetas, CONTINUATION_STEP)
+    return path, targets[0], targets
+
+
+def _message(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+@dataclass(frozen=True)
+class _Solved:
+    """What a sweep keeps of one :class:`hingeless.analyses.stability.Stability` (no Root records)."""
+
+    theta: float
+    equilibrium: Any
+    eigenvalues: np.ndarray
+    modes: np.ndarray
+    fractions: np.ndarray
+    static_jacobian: np.ndarray
+    tangent: np.ndarray | None = None
+
+
+def _analyze(equations, equilibrium) -> _Solved:
+    """:func:`hingeless.analyses.stability.analyze` without its Root records: the same calls in the
+    same order, so the same numbers bit for bit."""
+    _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
+        equations, equilibrium, tangent=True)
+    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian,
+                   tangent)
+
+
+def _continue(equations, theta, history):
+    """One continuation step, as :func:`hingeless.analyses.stability.sweep` makes it point
+    after point (``segments=1``)."""
+    return _analyze(equations, continue_equilibrium(equations, theta, history))
+
+
+_FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
+
+
+def eigen_point(case: Case, thetas) -> dict:
+    """Equilibrium and tracked eigenvalues of one case at the ascending ``thetas``.
+
+    The equilibria are continued from θ = 0 exactly as
+    :func:`hingeless.analyses.stability.sweep` does point after point (``segments=1``)
+    along :func:`_theta_path`; the roots are tracked along the whole path
+    (:func:`hingeless.analyses.tracking.track_branches`, first θ in ascending frequency). A failed
+    continuation step ends the point: the θ values reached keep their results.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    thetas : sequence of float
+        Ascending pitch angles [rad].
+
+    Returns
+    -------
+    dict
+        Plain arrays (the chunk files' names, not the Dataset's): ``frequency``,
+        ``decay_rate`` (−Re s), ``damping_ratio``, ``label`` (index
+        into ``("lag", "flap", "torsion")``, −1 for none), ``mixed``, ``confidence`` of
+        shape (T, branches); ``fractions`` (T, branches, 3); ``tip_flap``, ``tip_lag``,
+        ``tip_twist``, ``inflow``, ``residual``, ``iterations``, ``converged`` of shape
+        (T,); ``modes`` (n, branches) at the first θ and ``layout`` (bending, torsion
+        coordinates per direction); ``message`` (empty when every θ converged).
+    """
+    thetas = [float(t) for t in thetas]
+    message = ""
+    solved = []  # Stability along the tracked part of the path
+    try:
+        equations = build_equations(case)
+        path, start, targets = _theta_path(thetas)
+        history = []
+        for step, theta in enumerate(path):
+            try:
+                result = _continue(equations, theta, history)
+            except _FAILURES as exc:
+                message = _message(exc)
+                break
+            history = (history + [result])[-3:]
+            if step >= start:
+                solved.append(result)
+    except ParameterError as exc:  # e.g. a rigid blade whose flap frequency is <= 1
+        message = _message(exc)
+        equations, start, targets = None, 0, []
+    return _eigen_record(equations, thetas, solved, message, start, targets)
+
+
+def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
+    """The record of :func:`eigen_point` from the solved tracked part of the path."""
+    count = len(thetas)
+    record = {
+        "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
+        "tip_twist": np.full(count, np.nan), "inflow": np.full(count, np.nan),
+        "residual": np.full(count, np.nan), "iterations": np.full(count, -1, dtype=np.int64),
+        "converged": np.zeros(count, dtype=bool), "message": "",
+    }
+    record["message"] = message
+    reached = [t for t, index in enumerate(targets) if index - start < len(solved)]
+    if not reached:
+        empty = np.zeros((count, 0))
+        record.update(
+            frequency=empty, decay_rate=empty, damping_ratio=empty,
+            label=np.zeros((count, 0), dtype=np.int8), mixed=np.zeros((count, 0), dtype=bool),
+            confidence=empty, fractions=np.zeros((count, 0, 3)),
+            modes=np.zeros((0 if equations is None else equations.size, 0), dtype=complex),
+            layout=np.array([0, 0] if equations is None else [equations.nb, equations.nt]),
+            weights=np.zeros(0) if equations is None else equations.structural_mass.copy(),
+        )
+        return record
+    tracked = track_branches(
+        [st.eigenvalues for st in solved], [st.modes for st in solved],
+        [st.theta for st in solved], weights=equations.structural_mass,
+    )
+    branches = tracked.branches
+    shape = (count, branches)
+    values = np.full(shape, np.nan + 1j * np.nan)
+    fractions = np.full(shape + (3,), np.nan)
+    confidence = np.full(shape, np.nan)
+    previous_step = 0
+    for t in reached:
+        step = targets[t] - start
+        st = solved[step]
+        index = tracked.index[step]
+        have = index >= 0
+        values[t, have] = st.eigenvalues[index[have]]
+        fractions[t, have] = st.fractions[index[have]]
+        # Confidence of reaching θ_t: the weakest step since the previous target.
+        window = tracked.confidence[previous_step + 1:step + 1] if step > 0 else \
+            tracked.confidence[:1]
+        confidence[t] = window.min(axis=0) if len(window) else 1.0
+        confidence[t, ~have] = np.nan
+        previous_step = step
+        eq = st.equilibrium
+        record["tip_flap"][t], record["tip_lag"][t] = eq.tip_flap, eq.tip_lag
+        record["tip_twist"][t], record["inflow"][t] = eq.tip_twist, eq.inflow
+        record["residual"][t], record["iterations"][t] = eq.residual, eq.iterations
+        record["converged"][t] = True
+    real, imag = values.real, np.maximum(values.imag, 0.0)
+    modulus = np.hypot(real, imag)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        damping = np.where(modulus > 0, -real / modulus, 0.0)
+    damping[np.isnan(real)] = np.nan
+    top = np.argmax(np.nan_to_num(fractions, nan=-1.0), axis=2)
+    present = ~np.isnan(real)
+    label = np.where(present, top, -1).astype(np.int8)
+    mixed = present & (np.max(np.nan_to_num(fractions, nan=0.0), axis=2) < MIXED_THRESHOLD)
+    first = solved[0]
+    modes = np.zeros((equations.size, branches), dtype=complex)
+    index0 = tracked.index[0]
+    # The branch of the inflow root (the last root of each analysis with the inflow state).
+    inflow_branch = -1
+    if equations.options.inflow_dynamics == "dynamic":
+        found = np.flatnonzero(index0 == len(first.eigenvalues) - 1)
+        inflow_branch = int(found[0]) if found.size else -1
+    modes[:, index0 >= 0] = first.modes[:, index0[index0 >= 0]]
+    record.update(
+        frequency=imag, decay_rate=-real, damping_ratio=damping, label=label, mixed=mixed,
+        confidence=confidence, fractions=fractions, modes=modes,
+        layout=np.array([equations.nb, equations.nt]),
+        weights=equations.structural_mass.copy(), inflow_branch=inflow_branch,
+    )
+    return record
+
+
+def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) -> dict:
+    """θ_crit of one case by :func:`hingeless.analyses.stability.critical_pitch`, as plain values.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    theta_range : (float, float)
+        Search range (start, stop) [rad].
+    band, min_growth : optional
+        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+
+    Returns
+    -------
+    dict
+        ``theta_crit`` [rad] (NaN when no root crosses in the range), ``label`` (index into
+        ``("lag", "flap", "torsion")``, −1 for none), ``frequency`` at the crossing
+        [per rev], ``unstable_at_start`` (counted roots already unstable at the start;
+        θ_crit is then the start), ``excluded`` (unstable roots the filters left out),
+        ``name`` (the unstable root's in-vacuo mode, e.g. ``"torsion 1"``),
+        ``evaluations``, ``lag_frequency`` and ``flap_frequency`` (rotating, in vacuo,
+        θ = 0 [per rev]) and ``message`` (empty unless the point failed).
+    """
+    record = _critical_blank()
+    try:
+        equations = _critical_start(case, record)
+        result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
+    except _FAILURES as exc:
+        record["message"] = _message(exc)
+        return record
+    return _critical_record(record, result)
+
+
+def _critical_blank() -> dict:
+    """:func:`critical_point`'s record of a point without results."""
+    return {"theta_crit": np.nan, "label": np.int8(-1), "frequency": np.nan,
+            "unstable_at_start": np.int64(0), "evaluations": np.int64(0),
+            "lag_frequency": np.nan, "flap_frequency": np.nan, "message": "",
+            "excluded": np.int64(0), "name": ""}
+
+
+def _critical_start(case: Case, record: dict):
+    """The case's equations, with the rotating frequencies of :func:`critical_point` set
+    in ``record``."""
+    equations = build_equations(case)
+    if case.options.model == "rigid":
+        flap, lag = equations.rigid_frequencies
+    else:
+        flap, lag = equivalent_rigid_frequencies(case.blade, case.options.modes)
+    record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+    return equations
+
+
+def _critical_record(record, result):
+    """:func:`critical_point`'s record filled from a CriticalPitch."""
+    record["unstable_at_start"] = np.int64(len(result.unstable_at_start))
+    record["excluded"] = np.int64(len(result.excluded))
+    record["evaluations"] = np.int64(result.evaluations)
+    if result.theta_crit is not None:
+        record["theta_crit"] = float(result.theta_crit)
+        record["label"] = np.int8(LABELS.index(result.label))
+        record["frequency"] = float(result.frequency)
+        record["name"] = str(result.name or "")
+    return record
+
+
+def run_chunk(spec: SweepSpec, index: int) -> list:
+    """Compute the grid points of chunk ``index`` (the task a worker runs).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    index : int
+        Chunk number, 0 to ``spec.chunks - 1``.
+
+    Returns
+    -------
+    list of dict
+        One record per grid point (``eigen_point`` or ``critical_point``) with its flat
+        index under ``"point"``.
+    """
+    if not spec.critical:
+        out = eigen_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                           spec.thetas)
+    else:
+        out = critical_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
+                              spec.theta_range, spec.band, spec.min_growth)
+    for record in out:
+        _per_nominal_rev(record, spec.point_speed(record["point"]))
+    return out
+
+
+def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
+                    lockstep: bool = True) -> list:
+    """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`,
+    the inflow perturbation ``inflow_dynamics`` included) scan θ and refine their brackets
+    together (:func:`hingeless.analyses.lockstep.critical_points`); a point alone in its
+    structure, or one that cannot be built, goes through
+    :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
+    tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
+    are the same.
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    theta_range : (float, float)
+        Search range (start, stop) [rad].
+    band, min_growth : optional
+        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+    lockstep : bool
+        False: every point by :func:`critical_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from ..analyses import lockstep as _lockstep
+
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        if not lockstep:
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        record = _critical_blank()
+        try:
+            equations = build_equations(case)
+        except _FAILURES as exc:
+            record["message"] = _message(exc)
+            records[flat] = record
+            continue
+        groups.setdefault(_lockstep.structure_key(equations), []).append(
+            (flat, case, equations, record))
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _, _ = members[0]
+            records[flat] = critical_point(case, theta_range, band, min_growth)
+            continue
+        if members[0][1].options.model == "rigid":
+            frequencies = [m[2].rigid_frequencies for m in members]
+        else:  # equivalent_rigid_frequencies of every member, in one batch
+            frequencies = _lockstep.rotating_frequencies([m[1].blade for m in members],
+                                                         members[0][1].options.modes)
+        for (_, _, _, record), (flap, lag) in zip(members, frequencies):
+            record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+        results = _lockstep.critical_points(
+            [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
+            failures=_FAILURES)
+        for (flat, _, _, record), result in zip(members, results):
+            if isinstance(result, BaseException):
+                record["message"] = _message(result)
+                records[flat] = record
+            else:
+                records[flat] = _critical_record(record, result)
+    out = []
+    for flat, _ in points:
+        record = records[flat]
+        record["point"] = flat
+        out.append(record)
+    return out
+
+
+_RATES = ("frequency", "decay_rate", "lag_frequency", "flap_frequency")
+
+
+def _per_nominal_rev(record: dict, speed: float) -> None:
+    """Frequencies and decay rates of a point at Ω = s Ω₀, computed per rev of Ω, made per
+    rev of Ω₀ (times s, :func:`hingeless.analyses.campbell_diagram.at_speed`); damping ratios
+    and θ_crit do not change."""
+    if speed == 1.0:
+        return
+    for key in _RATES:
+        if key in record:
+            record[key] = record[key] * speed
+
+
+def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
+    """:func:`eigen_point` of several cases, carried along the θ path in lockstep.
+
+    Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`)
+    are continued together (:class:`hingeless.analyses.lockstep.LockstepPath`); a point alone in
+    its structure, or one that cannot be built, goes through :func:`eigen_point`. The
+    results equal :func:`eigen_point`'s to rounding (batched matrix products round
+    differently; eigenvalues within 1e-10 relative).
+
+    Parameters
+    ----------
+    points : sequence of (int, Case)
+        Flat index and case of each grid point.
+    thetas : sequence of float
+        Ascending pitch angles [rad].
+    lockstep : bool
+        False: every point by :func:`eigen_point` on its own.
+
+    Returns
+    -------
+    list of dict
+        The records, in the order of ``points``, with ``"point"`` set.
+    """
+    from ..analyses.lockstep import LockstepPath, structure_key
+
+    thetas = [float(t) for t in thetas]
+    records = {}
+    groups: dict = {}
+    for flat, case in points:
+        try:
+            equations = build_equations(case) if lockstep else None
+        except ParameterError:
+            equations = None
+        if equations is None:
+            records[flat] = eigen_point(case, thetas)
+            continue
+        groups.setdefault(structure_key(equations), []).append((flat, case, equations))
+    path, start, targets = _theta_path(thetas)
+    for members in groups.values():
+        if len(members) == 1:
+            flat, case, _ = members[0]
+            records[flat] = eigen_point(case, thetas)
+            continue
+        equations = [m[2] for m in members]
+        runner = LockstepPath(equations)
+
+        def fallback(p, theta, history):
+            return _continue(equations[p], theta, history)
+
+        solved, errors = runner.run(path, _Solved, fallback, _FAILURES)
+        for (flat, _, eqs), points_solved, error in zip(members, solved, errors):
+            message = "" if error is None else _message(error)
+            records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
+                                          targets)
+    out = []
+    for flat, _ in points:
+        record = records[flat]
+        record["point"] = flat
+        out.append(record)
+    return out
