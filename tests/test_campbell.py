@@ -27,7 +27,7 @@ from hingeless.analyses.campbell_diagram import Campbell, scaled_case  # noqa: E
 from hingeless.interfaces.cli import app  # noqa: E402
 from hingeless.errors import ParameterError  # noqa: E402
 from hingeless.model.parameters import load_case  # noqa: E402
-from hingeless.interfaces.plots import plot_campbell, plot_campbell_damping  # noqa: E402
+from hingeless.plots import plot_campbell, plot_campbell_damping  # noqa: E402
 
 from roots import assert_roots_close  # noqa: E402
 

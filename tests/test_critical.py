@@ -6,7 +6,7 @@ the band and minimum-growth filters; the root matching of the scan against a kno
 import numpy as np
 import pytest
 
-from hingeless.studies import maps
+from hingeless.plots import maps
 
 from hingeless.studies import sweeps
 from hingeless.analyses.analysis import build_equations

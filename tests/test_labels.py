@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 from hingeless.studies import sweeps
 from hingeless.analyses.analysis import build_equations, frequencies, stability
 from hingeless.interfaces.cli import app
-from hingeless.interfaces.plots import track_branches
+from hingeless.plots import follow_roots
 from hingeless.analyses.stability import analyze, label_roots, vacuum_names
 
 runner = CliRunner()
@@ -105,7 +105,7 @@ def test_a_sweep_names_its_branches_as_the_other_outputs_do():
 def test_the_report_branches_use_the_same_names():
     from hingeless.analyses.analysis import stability_sweep
 
-    branches = track_branches(stability_sweep("seed-eq15", [0.0, 0.05]))
+    branches = follow_roots(stability_sweep("seed-eq15", [0.0, 0.05]))
     assert any(b.name.startswith("torsion 1 2.45") for b in branches)
     assert not any("–" in b.name for b in branches)
 

@@ -25,7 +25,7 @@ import hingeless  # noqa: E402
 from hingeless.analyses.mode_shapes import mode_shape  # noqa: E402
 from hingeless.errors import ParameterError  # noqa: E402
 from hingeless.interfaces.cli import app  # noqa: E402
-from hingeless.interfaces.plots import plot_mode_shape  # noqa: E402
+from hingeless.plots import plot_mode_shape  # noqa: E402
 from reference import rotating_beam_modes  # noqa: E402
 
 X = np.linspace(0.0, 1.0, 41)

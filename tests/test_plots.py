@@ -16,14 +16,14 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.image import imread  # noqa: E402
 
 from hingeless.analyses.analysis import stability_sweep  # noqa: E402
-from hingeless.interfaces.plots import (  # noqa: E402
+from hingeless.plots import (  # noqa: E402
     plot_convergence,
     plot_critical_pitch,
     plot_equilibrium,
     plot_frequency_damping,
     plot_root_locus,
     plot_time_history,
-    track_branches,
+    follow_roots,
 )
 from hingeless.analyses.response import simulate  # noqa: E402
 
@@ -41,7 +41,7 @@ def response():
 
 
 def test_branches_follow_the_eigenvalues(sweep):
-    branches = track_branches(sweep, max_frequency=None)
+    branches = follow_roots(sweep, max_frequency=None)
     assert len(branches) == len(sweep[0].eigenvalues)
     for branch in branches:
         np.testing.assert_array_equal(branch.theta, THETAS)
@@ -53,7 +53,7 @@ def test_branches_follow_the_eigenvalues(sweep):
     for k, result in enumerate(sweep):
         drawn = sorted(b.eigenvalues[k] for b in branches)
         assert np.allclose(sorted(result.eigenvalues), drawn, atol=0)
-    low = track_branches(sweep)
+    low = follow_roots(sweep)
     assert [b.frequency[0] for b in low] == sorted(b.frequency[0] for b in low)
     assert all(b.frequency[0] <= 4.0 for b in low)
     lag = next(b for b in low if b.direction == "lag")
@@ -105,7 +105,7 @@ def test_plot_root_locus_draws_real_against_imaginary(sweep):
     figure = Figure()
     ax = figure.subplots()
     lines = plot_root_locus(sweep, ax=ax)
-    branches = track_branches(sweep)
+    branches = follow_roots(sweep)
     assert len(lines) == len(branches)
     for line, branch in zip(lines, branches):
         np.testing.assert_array_equal(line.get_xdata(), branch.real)

@@ -470,7 +470,7 @@ def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from hingeless.studies import maps
+    from hingeless.plots import maps
     from hingeless.studies.sweeps import sweep
 
     ds = sweep("seed-eq15", {"kappa": [0.001, 0.002]}, theta=[0.0, 0.1], modes=3)

@@ -406,7 +406,7 @@ def rigid_map():
 def test_critical_map_and_boundary_curves(rigid_map, tmp_path):
     import matplotlib.pyplot as plt
 
-    from hingeless.studies import maps
+    from hingeless.plots import maps
 
     drawn = maps.critical_map(rigid_map)
     assert drawn["mesh"].get_array().size == rigid_map.theta_crit.size
@@ -433,7 +433,7 @@ def test_critical_map_notes_what_blank_cells_mean(rigid_map):
     (naming it), and, only when a point failed, that the red X is a failed point."""
     import matplotlib.pyplot as plt
 
-    from hingeless.studies import maps
+    from hingeless.plots import maps
 
     start, stop = rigid_map.attrs["theta_range"]
     assert (start, stop) == (0.0, 0.6)
@@ -470,7 +470,7 @@ def test_critical_map_notes_what_blank_cells_mean(rigid_map):
 def test_stability_map_and_branch_plot():
     import matplotlib.pyplot as plt
 
-    from hingeless.studies import maps
+    from hingeless.plots import maps
 
     ds = sweeps.sweep("seed-eq15", {"lag_frequency": [1.1, 1.2, 1.3]},
                       theta=np.linspace(0.0, 0.4, 5), model="rigid", flap_frequency=1.15)

@@ -243,7 +243,7 @@ def _write(result, csv: Path | None, out: Path | None) -> list:
 def _draw(result, path: Path, max_frequency) -> None:
     from matplotlib.figure import Figure
 
-    from hingeless.interfaces.plots import plot_campbell, plot_campbell_damping
+    from hingeless.plots import plot_campbell, plot_campbell_damping
 
     if result.aero:
         figure = Figure(figsize=(8.4, 7.6), layout="constrained")
@@ -258,7 +258,7 @@ def _draw(result, path: Path, max_frequency) -> None:
 
 
 def _print_text(result, max_frequency, written) -> None:
-    from hingeless.interfaces.plots import _campbell_branches, _campbell_default_max
+    from hingeless.plots.campbell import _campbell_branches, _campbell_default_max
 
     top = _campbell_default_max(result, 6) if max_frequency is None else max_frequency
     shown = _campbell_branches(result, top)

@@ -247,7 +247,7 @@ def simulate(
             else:
                 response.to_csv(path)
         if plot is not None:
-            from hingeless.interfaces.plots import plot_time_history
+            from hingeless.plots import plot_time_history
 
             lines = plot_time_history(response)
             lines[0].figure.suptitle(f"{resolved.name}, θ = {_g(theta_value)} rad", fontsize=9)

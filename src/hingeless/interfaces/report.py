@@ -592,9 +592,9 @@ def _critical_record(result) -> dict:
 
 
 def _branches(results):
-    from .plots import track_branches
+    from ..plots import follow_roots
 
-    return track_branches(results, LOW_FREQUENCY)
+    return follow_roots(results, LOW_FREQUENCY)
 
 
 def _first(branches, direction):
@@ -883,7 +883,7 @@ def _table(headers, rows) -> list:
 
 
 def _section_fig2(s, r, figures, numbers) -> list:
-    from .plots import plot_equilibrium
+    from ..plots import plot_equilibrium
 
     figure, axes = figures.new()
     table_thetas = [t for t in (0.0, 0.1, 0.2, 0.3, 0.4, 0.5) if t <= s.theta_stop + 1e-12]
@@ -939,7 +939,7 @@ def _section_fig2(s, r, figures, numbers) -> list:
 
 
 def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
-    from .plots import plot_root_locus, plot_time_history
+    from ..plots import plot_root_locus, plot_time_history
 
     case, theta = where
     figure, axes = figures.new(3, 1, size=(6.4, 6.6))
@@ -1172,7 +1172,7 @@ def _same(a, b) -> bool:
 
 
 def _section_conclusion4(s, r, figures, numbers) -> list:
-    from .plots import plot_frequency_damping
+    from ..plots import plot_frequency_damping
 
     figure, axes = figures.new(2, 1, size=(6.4, 6.4))
     rows, record = [], {}
@@ -1340,7 +1340,7 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
 
 
 def _section_conclusion1(s, r, figures, numbers) -> list:
-    from .plots import plot_critical_pitch
+    from ..plots import plot_critical_pitch
 
     labels = [f"κ = {k:g}" for k in s.kappas] + ["rigid torsion"]
     record = {"theta_crit": {}}
@@ -1592,7 +1592,7 @@ def _crit_level(value, s) -> str:
 
 
 def _section_conclusion2(s, r, figures, numbers) -> list:
-    from .plots import plot_convergence
+    from ..plots import plot_convergence
 
     figure, axes = figures.new()
     record, rows = {}, []
@@ -1653,7 +1653,7 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
 
 
 def _section_conclusion3(s, r, figures, numbers) -> list:
-    from .plots import plot_critical_pitch
+    from ..plots import plot_critical_pitch
 
     figure, axes = figures.new(2, 1, size=(6.4, 6.0))
     record, rows = {}, []
@@ -1726,7 +1726,7 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
 
 
 def _section_conclusion6(s, r, figures, numbers) -> list:
-    from .plots import plot_critical_pitch
+    from ..plots import plot_critical_pitch
 
     figure, axes = figures.new()
     record, rows = {}, []

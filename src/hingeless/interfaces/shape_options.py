@@ -2,7 +2,7 @@
 ``--mode-shape NAME`` (a root's name, e.g. ``"lag 1"``) with ``--plot-shape FILE`` draws
 the flap w, lag v and torsion φ of that root along the span
 (:func:`hingeless.analyses.mode_shapes.mode_shape`,
-:func:`hingeless.interfaces.plots.plot_mode_shape`). The name and the file are checked
+:func:`hingeless.plots.plot_mode_shape`). The name and the file are checked
 before anything is computed.
 """
 
@@ -80,7 +80,7 @@ def write_shape(shape, path: Path) -> None:
     """Draw ``shape`` (a ModeShape) and save the figure to ``path``."""
     from matplotlib.figure import Figure
 
-    from hingeless.interfaces.plots import plot_mode_shape
+    from hingeless.plots import plot_mode_shape
 
     figure = Figure(figsize=(8.4, 4.6), layout="constrained")
     plot_mode_shape(shape, figure.subplots())

@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from ..errors import ParameterError
+from .common import outside_legend
 
 __all__ = ["critical_map", "boundary_curves", "classical_plot", "stability_map",
            "branch_plot", "blank_cells_note", "MODE_MARKERS", "START_MARKER"]
@@ -305,8 +306,6 @@ def boundary_curves(ds, x=None, by=None, *, ax=None, degrees=False, against=None
     ax.set_xlabel(_axis_label(sub, against) if against else _axis_label(sub, x))
     ax.set_ylabel(label)
     ax.set_title("stability boundary (unstable above each curve)", fontsize=9)
-    from ..interfaces.plots import outside_legend
-
     outside_legend(ax, fontsize=8)
     return drawn
 
@@ -447,8 +446,6 @@ def branch_plot(ds, x="theta", quantity="frequency", *, modes=None, ax=None,
     ax.set_ylabel(f"{words[quantity]} {units[quantity]}")
     if quantity == "frequency" and max_frequency is not None and modes is None:
         ax.set_ylim(0.0, max_frequency)
-    from ..interfaces.plots import outside_legend
-
     outside_legend(ax, fontsize=7)
     return drawn
 
