@@ -89,7 +89,7 @@ def assert_error(result, *words: str) -> None:
 @pytest.fixture
 def no_computing(monkeypatch):
     """Fail the test if a simulation, a sweep or a report starts computing."""
-    import hingeless.interfaces.report
+    import hingeless.studies.seed_report
     import hingeless.analyses.response
     import hingeless.studies.sweeps
 
@@ -98,7 +98,7 @@ def no_computing(monkeypatch):
 
     monkeypatch.setattr(hingeless.analyses.response, "simulate_equations", forbidden)
     monkeypatch.setattr(hingeless.studies.sweeps, "run_sweep", forbidden)
-    monkeypatch.setattr(hingeless.interfaces.report, "build_report", forbidden)
+    monkeypatch.setattr(hingeless.studies.seed_report, "build_report", forbidden)
 
 
 # --------------------------------------------------------------------------- item 3: outputs
@@ -148,7 +148,7 @@ def test_report_checks_its_folder_before_computing(tmp_path, no_computing):
 
 
 def test_report_overwrite_is_allowed_when_asked(tmp_path, monkeypatch):
-    import hingeless.interfaces.report
+    import hingeless.studies.seed_report
 
     calls = []
 
@@ -157,7 +157,7 @@ def test_report_overwrite_is_allowed_when_asked(tmp_path, monkeypatch):
         figures = ()
         elapsed = 0.0
 
-    monkeypatch.setattr(hingeless.interfaces.report, "build_report",
+    monkeypatch.setattr(hingeless.studies.seed_report, "build_report",
                         lambda output, **kw: calls.append(output) or Done())
     (tmp_path / "report.md").write_text("old")
     result = run("report", "--quick", "--output", str(tmp_path), "--overwrite")
@@ -271,15 +271,17 @@ def test_cli_caps_workers_and_says_so(recorded_pools):
 def test_report_caps_its_workers(monkeypatch, tmp_path):
     import concurrent.futures as cf
 
-    import hingeless.interfaces.report as report
+    import hingeless.studies.execution as execution
+    from hingeless.studies.seed_report import ReportSettings, build, tasks
 
     asked = []
-    monkeypatch.setattr(report, "_pool", lambda w: asked.append(w) or cf.ThreadPoolExecutor(1))
-    monkeypatch.setattr(report, "_run", lambda tasks, pool, *a, **k: (_ for _ in ()).throw(
+    monkeypatch.setattr(execution, "process_pool",
+                        lambda w: asked.append(w) or cf.ThreadPoolExecutor(1))
+    monkeypatch.setattr(build, "_run", lambda tasks, pool, *a, **k: (_ for _ in ()).throw(
         KeyboardInterrupt))
     with pytest.raises(KeyboardInterrupt):
-        report.build_report(tmp_path / "r", quick=True, workers=100000)
-    assert asked and asked[0] <= len(report._tasks(report.ReportSettings.quick_preset()))
+        build.build_report(tmp_path / "r", quick=True, workers=100000)
+    assert asked and asked[0] <= len(tasks._tasks(ReportSettings.quick_preset()))
 
 
 # --------------------------------------------------------------------------- item 6: validity
@@ -493,7 +495,8 @@ def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
 
 
 def test_report_wording_of_no_instability():
-    from hingeless.interfaces.report import ReportSettings, _crit_level, _crit_short
+    from hingeless.studies.seed_report import ReportSettings
+    from hingeless.studies.seed_report.text import _crit_level, _crit_short
 
     s = ReportSettings.quick_preset()
     assert _crit_short(None, s) == f"no instability up to {s.search[1]:g} rad"

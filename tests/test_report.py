@@ -16,7 +16,7 @@ import pytest
 from typer.testing import CliRunner
 
 from hingeless.analyses.analysis import build_equations, equilibria, stability, stability_sweep
-from hingeless.interfaces.report import SEED_THETA_CRIT, ReportSettings
+from hingeless.studies.seed_report import SEED_THETA_CRIT, ReportSettings
 
 # In parallel runs (make test: pytest-xdist, --dist loadgroup) the file goes to one worker,
 # so that the module's quick report (the suite's longest fixture) is built once.

@@ -344,7 +344,7 @@ def report(
     verification against the seed's θ_crit = 0.195 rad and the six conclusions as measured
     statements, for Greenberg and quasi-steady aerodynamics. Progress goes to stderr.
     """
-    from hingeless.interfaces.report import build_report
+    from hingeless.studies.seed_report import build_report
 
     with _reported_errors():
         extensions = tuple(e.strip().lower().lstrip(".") for e in formats.split(",")
