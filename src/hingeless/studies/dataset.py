@@ -273,9 +273,7 @@ def _identity_names(spec, records, origin):
     vacuum : ndarray
         The in-vacuo frequency of each branch's mode [per rev].
     """
-    from scipy.optimize import linear_sum_assignment
-
-    from ..analyses.stability import carry_names
+    from ..analyses.stability import carry_names, match_roots
     from ..analyses.stability import sweep as stability_sweep
 
     by_point = {r["point"]: r for r in records}
@@ -298,9 +296,8 @@ def _identity_names(spec, records, origin):
         values = -record["decay_rate"][0] + 1j * record["frequency"][0]
         have = np.flatnonzero(np.isfinite(values))
         roots = first.eigenvalues.real + 1j * np.maximum(first.eigenvalues.imag, 0.0)
-        cost = np.abs(values[have][:, None] - roots[None, :])
-        rows, cols = linear_sum_assignment(cost)
-        local = {int(have[r]): int(c) for r, c in zip(rows, cols)}
+        # Each branch present there is one of the roots (no more branches than roots).
+        local = {int(j): int(k) for j, k in zip(have, match_roots(values[have], roots))}
         for g, (where, j) in enumerate(origin):
             if where != flat or j not in local:
                 continue
