@@ -281,7 +281,7 @@ def test_report_caps_its_workers(monkeypatch, tmp_path):
         KeyboardInterrupt))
     with pytest.raises(KeyboardInterrupt):
         build.build_report(tmp_path / "r", quick=True, workers=100000)
-    assert asked and asked[0] <= len(tasks._tasks(ReportSettings.quick_preset()))
+    assert asked and asked[0] <= len(tasks.report_tasks(ReportSettings.quick_preset()))
 
 
 # --------------------------------------------------------------------------- item 6: validity
@@ -496,13 +496,13 @@ def test_branch_plot_limits_frequencies_and_keeps_the_legend_off_the_data():
 
 def test_report_wording_of_no_instability():
     from hingeless.studies.seed_report import ReportSettings
-    from hingeless.studies.seed_report.text import _crit_level, _crit_short
+    from hingeless.studies.seed_report.text import crit_level, crit_short
 
     s = ReportSettings.quick_preset()
-    assert _crit_short(None, s) == f"no instability up to {s.search[1]:g} rad"
-    assert _crit_short(0.29801, s) == "0.2980 rad"
-    assert _crit_level(None, s).startswith("above the range searched")
-    assert "none" not in _crit_level(None, s) + _crit_short(None, s)
+    assert crit_short(None, s) == f"no instability up to {s.search[1]:g} rad"
+    assert crit_short(0.29801, s) == "0.2980 rad"
+    assert crit_level(None, s).startswith("above the range searched")
+    assert "none" not in crit_level(None, s) + crit_short(None, s)
 
 
 def test_cli_sweep_counts_equilibria_outside_validity():

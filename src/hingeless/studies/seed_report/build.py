@@ -15,17 +15,17 @@ from ...model.parameters import AERODYNAMIC_MODELS
 from ...validation import capped_workers
 from .. import execution
 from .settings import REPORT_AERO, Report, ReportSettings
-from .text import _document, _plain, _section_limits
-from .tasks import _COST, _tasks
+from .text import markdown_document, plain_json, section_limits
+from .tasks import TASK_COST, report_tasks
 from .figures import (
-    _Figures, _section_fig2, _section_verification, _section_vibration_fig3,
-    _section_vibration_fig4,
+    Figures, section_fig2, section_verification, section_vibration_fig3,
+    section_vibration_fig4,
 )
 from .conclusions import (
-    _section_conclusion1, _section_conclusion2, _section_conclusion3,
-    _section_conclusion4, _section_conclusion5, _section_conclusion6,
+    section_conclusion1, section_conclusion2, section_conclusion3,
+    section_conclusion4, section_conclusion5, section_conclusion6,
 )
-from .comparisons import _section_inflow, _section_models, _section_torsion
+from .comparisons import section_inflow, section_models, section_torsion
 
 
 def build_report(directory="report", *, quick: bool = False,
@@ -76,7 +76,7 @@ def build_report(directory="report", *, quick: bool = False,
                              "not a folder")
     directory.mkdir(parents=True, exist_ok=True)
 
-    tasks = _tasks(settings)
+    tasks = report_tasks(settings)
     renders = _SECTIONS if len(settings.aero) > 1 else _SECTIONS[:-1]
     total = len(tasks) + len(renders)
     workers = capped_workers(workers, len(tasks))  # never more processes than tasks
@@ -106,7 +106,7 @@ def build_report(directory="report", *, quick: bool = False,
         if pool is not None:
             pool.shutdown()
     numbers: dict[str, Any] = {}
-    limits, limit_numbers = _section_limits(settings, results)
+    limits, limit_numbers = section_limits(settings, results)
     numbers.update(limit_numbers)
     sections, files = [limits], []
     for index in range(len(renders)):
@@ -117,11 +117,11 @@ def build_report(directory="report", *, quick: bool = False,
     elapsed = time.perf_counter() - started
     numbers["runtime_seconds"] = elapsed
     numbers["workers"] = workers
-    text = _document(settings, sections, elapsed, workers)
+    text = markdown_document(settings, sections, elapsed, workers)
     markdown = directory / "report.md"
     markdown.write_text(text, encoding="utf-8")
     numbers_file = directory / "numbers.json"
-    numbers_file.write_text(json.dumps(_plain(numbers), indent=2, allow_nan=False),
+    numbers_file.write_text(json.dumps(plain_json(numbers), indent=2, allow_nan=False),
                             encoding="utf-8")
     return Report(directory=directory, markdown=markdown, numbers_file=numbers_file,
                   figures=tuple(files), numbers=numbers, elapsed=elapsed,
@@ -132,7 +132,7 @@ def _run(tasks: dict, executor, progress: Callable | None, offset: int = 0,
          total: int | None = None, window: int | None = None) -> dict:
     """Run ``{key: (function, args, note)}`` on ``executor``, the expensive first, at most
     ``window`` at a time (default all)."""
-    order = sorted(tasks, key=lambda k: -_COST.get(tasks[k][0], 1.0))
+    order = sorted(tasks, key=lambda k: -TASK_COST.get(tasks[k][0], 1.0))
     total = len(order) if total is None else total
     results: dict = {}
 
@@ -168,7 +168,7 @@ class Section:
 
 def _render(section: Section, settings: ReportSettings, results: dict, directory: str):
     """Draw and save one section's figures; return (Markdown lines, numbers, files)."""
-    figures = _Figures(Path(directory), settings.formats)
+    figures = Figures(Path(directory), settings.formats)
     numbers: dict = {}
     lines = section.draw(settings, results, figures, numbers)
     return lines, numbers, [str(f) for f in figures.files]
@@ -177,28 +177,28 @@ def _render(section: Section, settings: ReportSettings, results: dict, directory
 #: The sections in the order of the document; the comparison of the models comes last (and
 #: only with two models or more).
 _SECTIONS = [
-    Section(_section_fig2, frozenset({("sweep", "fig3")}), "Fig. 2"),
-    Section(_section_vibration_fig3, frozenset({("simulate", "fig3"), ("sweep", "fig3")}),
+    Section(section_fig2, frozenset({("sweep", "fig3")}), "Fig. 2"),
+    Section(section_vibration_fig3, frozenset({("simulate", "fig3"), ("sweep", "fig3")}),
             "Fig. 3"),
-    Section(_section_vibration_fig4, frozenset({("simulate", "fig4"), ("sweep", "fig4")}),
+    Section(section_vibration_fig4, frozenset({("simulate", "fig4"), ("sweep", "fig4")}),
             "Fig. 4"),
-    Section(_section_verification, frozenset({("critical", "eq15")}), "the verification"),
-    Section(_section_conclusion4, frozenset({("sweep", "eq15"), ("sweep", "nodrag"),
+    Section(section_verification, frozenset({("critical", "eq15")}), "the verification"),
+    Section(section_conclusion4, frozenset({("sweep", "eq15"), ("sweep", "nodrag"),
                                              ("sweep", "fig3"), ("sweep", "fig4"),
                                              ("sweep", "noprecone")}), "conclusion 4"),
-    Section(_section_conclusion5, frozenset({("sweep", "eq15"), ("critical", "eq15")}),
+    Section(section_conclusion5, frozenset({("sweep", "eq15"), ("critical", "eq15")}),
             "conclusion 5"),
-    Section(_section_torsion, frozenset({("sweep", "torsion")}),
+    Section(section_torsion, frozenset({("sweep", "torsion")}),
             "the torsional-flexibility claim"),
-    Section(_section_conclusion1, frozenset({("frequency",), ("critical", "kappa")}),
+    Section(section_conclusion1, frozenset({("frequency",), ("critical", "kappa")}),
             "conclusion 1"),
-    Section(_section_conclusion2, frozenset({("critical", "modes")}), "conclusion 2"),
-    Section(_section_conclusion3, frozenset({("critical", "precone"),
+    Section(section_conclusion2, frozenset({("critical", "modes")}), "conclusion 2"),
+    Section(section_conclusion3, frozenset({("critical", "precone"),
                                              ("equilibria", "precone")}), "conclusion 3"),
-    Section(_section_conclusion6, frozenset({("critical", "drag")}), "conclusion 6"),
-    Section(_section_inflow, frozenset({("critical", "inflow"), ("critical", "eq15"),
+    Section(section_conclusion6, frozenset({("critical", "drag")}), "conclusion 6"),
+    Section(section_inflow, frozenset({("critical", "inflow"), ("critical", "eq15"),
                                         ("inflow",)}), "the inflow options"),
-    Section(_section_models, frozenset({("sweep", "fig3"), ("sweep", "eq15"),
+    Section(section_models, frozenset({("sweep", "fig3"), ("sweep", "eq15"),
                                         ("critical", "eq15"), ("simulate",)}),
             "Greenberg against quasi-steady"),
 ]

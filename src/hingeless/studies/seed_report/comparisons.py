@@ -10,22 +10,22 @@ from .settings import (
     TORSION_VARIANTS, VARIANTS, VARIANT_NAMES
 )
 from .text import (
-    _branches, _f, _first, _index, _relative, _sweep_note, _table, _theta_crit_text,
-    _theta_crit_text_value, _variant_key,
+    low_branches, number_text, first_of, nearest_index, relative_difference, sweep_note, markdown_table, theta_crit_text,
+    theta_crit_value_text, variant_key,
 )
 
 
 def _torsion_compare(flexible, rigid, at: float) -> dict:
     """Lag and flap decay of the flexible against the torsionally rigid blade, over the θ > 0
     that both sweeps reached."""
-    lag_f, flap_f = _first(_branches(flexible), "lag"), _first(_branches(flexible), "flap")
-    lag_r, flap_r = _first(_branches(rigid), "lag"), _first(_branches(rigid), "flap")
+    lag_f, flap_f = first_of(low_branches(flexible), "lag"), first_of(low_branches(flexible), "flap")
+    lag_r, flap_r = first_of(low_branches(rigid), "lag"), first_of(low_branches(rigid), "flap")
     count = min(len(lag_f.theta), len(lag_r.theta))
     theta = np.asarray(lag_f.theta[:count])
     positive = theta > 0
     lag_up = lag_f.real[:count] < lag_r.real[:count]  # more lag damping (σ more negative)
     flap_down = flap_f.real[:count] > flap_r.real[:count]  # less flap damping
-    k = _index(theta, at)
+    k = nearest_index(theta, at)
     beyond = None  # the θ from which the flap damping stays below the rigid blade's
     if flap_down[-1]:
         start = count - 1
@@ -46,7 +46,7 @@ def _torsion_compare(flexible, rigid, at: float) -> dict:
     }
 
 
-def _section_torsion(s, r, figures, numbers) -> list:
+def section_torsion(s, r, figures, numbers) -> list:
     """The seed's Results (Fig. 4): torsional flexibility raises the soft in-plane lag
     damping and lowers the flap damping."""
     labels = [f"κ = {k:g}" for k in s.kappas] + ["rigid torsion"]
@@ -59,7 +59,7 @@ def _section_torsion(s, r, figures, numbers) -> list:
         for lag_stiffness, variant in studies:
             sweeps = [r[("sweep", "torsion", a, lag_stiffness, variant, k)]
                       for k in range(len(labels))]
-            notes += [_sweep_note(sw).strip() for sw in sweeps if sw.stop is not None]
+            notes += [sweep_note(sw).strip() for sw in sweeps if sw.stop is not None]
             entry = {}
             for k, label in enumerate(labels[:-1]):
                 entry[label] = _torsion_compare(sweeps[k], sweeps[rigid], at)
@@ -67,16 +67,16 @@ def _section_torsion(s, r, figures, numbers) -> list:
                 rows.append([AERO_NAMES[a], f"{lag_stiffness:g}", VARIANT_NAMES[variant], label,
                              f"{100 * e['lag_damping_increased_fraction']:.0f} %",
                              f"{100 * e['flap_damping_reduced_fraction']:.0f} %",
-                             f"{_f(e['lag_real'])} / {_f(e['lag_real_rigid'])}",
-                             f"{_f(e['flap_real'])} / {_f(e['flap_real_rigid'])}",
-                             f"{_f(e['lag_real_end'])} / {_f(e['lag_real_rigid_end'])}",
-                             f"{_f(e['flap_real_end'])} / {_f(e['flap_real_rigid_end'])}"])
+                             f"{number_text(e['lag_real'])} / {number_text(e['lag_real_rigid'])}",
+                             f"{number_text(e['flap_real'])} / {number_text(e['flap_real_rigid'])}",
+                             f"{number_text(e['lag_real_end'])} / {number_text(e['lag_real_rigid_end'])}",
+                             f"{number_text(e['flap_real_end'])} / {number_text(e['flap_real_rigid_end'])}"])
             record[f"{a}, lambda_lag={lag_stiffness:g}, {variant}"] = entry
             if lag_stiffness == SOFT_INPLANE:
                 column = TORSION_VARIANTS.index(variant)
                 for k, label in enumerate(labels):
-                    lag = _first(_branches(sweeps[k]), "lag")
-                    flap = _first(_branches(sweeps[k]), "flap")
+                    lag = first_of(low_branches(sweeps[k]), "lag")
+                    flap = first_of(low_branches(sweeps[k]), "flap")
                     style = {**AERO_STYLE[a], "color": f"C{k}"}
                     tag = f"{label} ({AERO_NAMES[a]})"
                     axes[0, column].plot(lag.theta, lag.real, label=tag, **style)
@@ -106,14 +106,14 @@ def _section_torsion(s, r, figures, numbers) -> list:
         e = entry[label]
         text = (f"{label}: lag damping higher than with rigid torsion at "
                 f"{100 * e['lag_damping_increased_fraction']:.0f} % of the θ > 0 "
-                f"(σ = {_f(e['lag_real'])} against {_f(e['lag_real_rigid'])}/rev at "
-                f"θ = {_f(e['at'], 2)}, {_f(e['lag_real_end'])} against "
-                f"{_f(e['lag_real_rigid_end'])} at θ = {_f(e['theta_end'], 2)}), flap damping "
+                f"(σ = {number_text(e['lag_real'])} against {number_text(e['lag_real_rigid'])}/rev at "
+                f"θ = {number_text(e['at'], 2)}, {number_text(e['lag_real_end'])} against "
+                f"{number_text(e['lag_real_rigid_end'])} at θ = {number_text(e['theta_end'], 2)}), flap damping "
                 f"lower at {100 * e['flap_damping_reduced_fraction']:.0f} % (σ = "
-                f"{_f(e['flap_real'])} against {_f(e['flap_real_rigid'])}/rev at "
-                f"θ = {_f(e['at'], 2)}")
+                f"{number_text(e['flap_real'])} against {number_text(e['flap_real_rigid'])}/rev at "
+                f"θ = {number_text(e['at'], 2)}")
         if e["flap_reduced_from_theta"] is not None:
-            text += f"; lower from θ = {_f(e['flap_reduced_from_theta'], 2)} on"
+            text += f"; lower from θ = {number_text(e['flap_reduced_from_theta'], 2)} on"
         return text + ")"
 
     first = s.aero[0]
@@ -131,8 +131,8 @@ def _section_torsion(s, r, figures, numbers) -> list:
         starts = [e["flap_reduced_from_theta"] for e in seed_entries]
         text.append("The lag half holds at every pitch; the flap half only in part"
                     + (f": the flap damping is lower with torsional flexibility only from "
-                       f"θ = {_f(min(x for x in starts if x is not None), 2)}–"
-                       f"{_f(max(x for x in starts if x is not None), 2)} rad on, and higher "
+                       f"θ = {number_text(min(x for x in starts if x is not None), 2)}–"
+                       f"{number_text(max(x for x in starts if x is not None), 2)} rad on, and higher "
                        "below." if all(x is not None for x in starts) else "."))
     compliance_key = f"{first}, lambda_lag={SOFT_INPLANE:g}, R=0 compliance"
     compliance = [record[compliance_key][label] for label in labels[:-1]]
@@ -160,7 +160,7 @@ def _section_torsion(s, r, figures, numbers) -> list:
         "",
         f"![torsion damping]({link})",
         "",
-        *_table(["aero", "Λ2", "structural coupling", "torsion", "lag σ lower (θ > 0)",
+        *markdown_table(["aero", "Λ2", "structural coupling", "torsion", "lag σ lower (θ > 0)",
                  "flap σ higher (θ > 0)", f"lag σ at {at}: flexible / rigid",
                  f"flap σ at {at}: flexible / rigid", "lag σ at the end", "flap σ at the end"],
                rows),
@@ -172,7 +172,7 @@ def _section_torsion(s, r, figures, numbers) -> list:
     ]
 
 
-def _section_models(s, r, figures, numbers) -> list:
+def section_models(s, r, figures, numbers) -> list:
     g, q = "greenberg", "quasi-steady"
     record = {}
     sweep_g, sweep_q = r[("sweep", "fig3", g)], r[("sweep", "fig3", q)]
@@ -186,13 +186,13 @@ def _section_models(s, r, figures, numbers) -> list:
     record["max_equilibrium_difference"] = diffs
     record["largest_equilibrium_value"] = sizes
     share_eq = {k: (diffs[k] / sizes[k] if sizes[k] else 0.0) for k in diffs}
-    branches_g = _branches(r[("sweep", "eq15", g, 1.0)])
-    branches_q = _branches(r[("sweep", "eq15", q, 1.0)])
+    branches_g = low_branches(r[("sweep", "eq15", g, 1.0)])
+    branches_q = low_branches(r[("sweep", "eq15", q, 1.0)])
     branch_rows = []
-    at = _index(branches_g[0].theta, 0.2)
+    at = nearest_index(branches_g[0].theta, 0.2)
     for bg, bq in zip(branches_g, branches_q):
-        branch_rows.append([bg.name, _f(bg.real[at]), _f(bq.real[at]),
-                            _f(bg.frequency[at]), _f(bq.frequency[at])])
+        branch_rows.append([bg.name, number_text(bg.real[at]), number_text(bq.real[at]),
+                            number_text(bg.frequency[at]), number_text(bq.frequency[at])])
     record["branches_at_0.2"] = [{"name": bg.name, "greenberg": [bg.real[at], bg.frequency[at]],
                                   "quasi_steady": [bq.real[at], bq.frequency[at]]}
                                  for bg, bq in zip(branches_g, branches_q)]
@@ -213,16 +213,16 @@ def _section_models(s, r, figures, numbers) -> list:
     for entry, bg, bq in zip(record["branches_at_0.2"], branches_g, branches_q):
         count = min(len(bg.real), len(bq.real))
         relative = np.abs(bg.real[:count] - bq.real[:count]) / np.abs(bg.real[:count])
-        entry["relative_at_0.2"] = _relative(entry["quasi_steady"][0], entry["greenberg"][0])
+        entry["relative_at_0.2"] = relative_difference(entry["quasi_steady"][0], entry["greenberg"][0])
         entry["largest_relative"] = float(np.max(relative))
         entry["largest_relative_theta"] = float(bg.theta[int(np.argmax(relative))])
     crit_relative = {}
     for variant in VARIANTS:
-        cg = r[("critical", "eq15", g, _variant_key(variant))].theta_crit
-        cq = r[("critical", "eq15", q, _variant_key(variant))].theta_crit
+        cg = r[("critical", "eq15", g, variant_key(variant))].theta_crit
+        cq = r[("critical", "eq15", q, variant_key(variant))].theta_crit
         crit_relative[variant] = {"greenberg": cg, "quasi_steady": cq,
                                   "relative": None if cg is None or cq is None
-                                  else _relative(cq, cg)}
+                                  else relative_difference(cq, cg)}
     record["theta_crit_variants"] = crit_relative
     history_size = {}
     for key in ("fig3", "fig4"):
@@ -241,8 +241,8 @@ def _section_models(s, r, figures, numbers) -> list:
             crit_parts.append(f"{VARIANT_NAMES[variant]}: none in either")
         else:
             crit_parts.append(f"{VARIANT_NAMES[variant]}: "
-                              f"{_theta_crit_text_value(c['greenberg'], s)} against "
-                              f"{_theta_crit_text_value(c['quasi_steady'], s)}")
+                              f"{theta_crit_value_text(c['greenberg'], s)} against "
+                              f"{theta_crit_value_text(c['quasi_steady'], s)}")
     found = [c["relative"] for c in crit_relative.values() if c["relative"] is not None]
     agree = all((c["greenberg"] is None) == (c["quasi_steady"] is None)
                 for c in crit_relative.values())
@@ -260,54 +260,54 @@ def _section_models(s, r, figures, numbers) -> list:
         "pitch damping.",
         "",
         f"* **Steady deflections** (`seed-fig2`, θ = 0 to {s.theta_stop}): the largest "
-        f"differences are {_f(diffs['tip_flap'])} R in tip w, {_f(diffs['tip_lag'])} R in "
-        f"tip v, {_f(diffs['tip_twist'])} rad in tip φ and {_f(diffs['induced_inflow'])} in "
+        f"differences are {number_text(diffs['tip_flap'])} R in tip w, {number_text(diffs['tip_lag'])} R in "
+        f"tip v, {number_text(diffs['tip_twist'])} rad in tip φ and {number_text(diffs['induced_inflow'])} in "
         f"λ, i.e. {100 * share_eq['tip_flap']:.2g} %, {100 * share_eq['tip_lag']:.2g} %, "
         f"{100 * share_eq['tip_twist']:.2g} % and {100 * share_eq['induced_inflow']:.2g} % "
         "of their largest "
         "values" + (" — the same equilibria (the two differ only in rate terms, which vanish "
                     "in a steady state)." if max(share_eq.values()) < 1e-9 else "."),
-        f"* **Damping at θ = {_f(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), "
+        f"* **Damping at θ = {number_text(float(branches_g[0].theta[at]), 2)}** (`seed-eq15`, R̄ = 1), "
         "σ [/rev], and the largest relative difference of σ along the sweep:",
         "",
-        *_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "difference",
+        *markdown_table(["branch (at θ = 0)", "σ Greenberg", "σ quasi-steady", "difference",
                  "ω Greenberg", "ω quasi-steady", "largest σ difference (at θ)"],
                 [row[:3] + [f"{100 * e['relative_at_0.2']:.1f} %"] + row[3:]
-                 + [f"{100 * e['largest_relative']:.1f} % ({_f(e['largest_relative_theta'], 2)})"]
+                 + [f"{100 * e['largest_relative']:.1f} % ({number_text(e['largest_relative_theta'], 2)})"]
                  for row, e in zip(branch_rows, record["branches_at_0.2"])]),
         "",
         f"  The largest relative difference is on the {worst['name']} branch: "
         f"{100 * worst['largest_relative']:.1f} % at θ = "
-        f"{_f(worst['largest_relative_theta'], 2)}.",
+        f"{number_text(worst['largest_relative_theta'], 2)}.",
         f"* **Critical pitch** (`seed-eq15`): " + "; ".join(crit_parts) + ". "
         + ("The two models find an instability in the same settings"
            + (f", with θ_crit within {100 * max(found):.1f} %." if found else ".")
            if agree else "The models disagree on whether some settings flutter."),
         f"* **Time responses**: the tip histories of Figs. 3 and 4 differ by at most "
-        f"{_f(histories['fig3']['tip_twist'])} / {_f(histories['fig4']['tip_twist'])} rad "
+        f"{number_text(histories['fig3']['tip_twist'])} / {number_text(histories['fig4']['tip_twist'])} rad "
         f"in φ ({share('tip_twist', 'fig3'):.2g} / {share('tip_twist', 'fig4'):.2g} % of the "
-        f"Greenberg deviation) and {_f(histories['fig3']['tip_lag'])} / "
-        f"{_f(histories['fig4']['tip_lag'])} R in v ({share('tip_lag', 'fig3'):.2g} / "
+        f"Greenberg deviation) and {number_text(histories['fig3']['tip_lag'])} / "
+        f"{number_text(histories['fig4']['tip_lag'])} R in v ({share('tip_lag', 'fig3'):.2g} / "
         f"{share('tip_lag', 'fig4'):.2g} %).",
         "",
     ]
 
 
-def _section_inflow(s, r, figures, numbers) -> list:
+def section_inflow(s, r, figures, numbers) -> list:
     """θ_crit under the three inflow options and the rigid blade's collective flap damping
     against the closed form of docs/theory.md §8.4 (no figure)."""
     record: dict = {"theta_crit": {}, "rigid": {}}
     rows = []
     for a in s.aero:
         for variant in INFLOW_VARIANTS:
-            entries = {"frozen": r[("critical", "eq15", a, _variant_key(variant))]}
+            entries = {"frozen": r[("critical", "eq15", a, variant_key(variant))]}
             entries.update({o: r[("critical", "inflow", a, variant, o)]
                             for o in INFLOW_OPTIONS[1:]})
             record["theta_crit"][f"{a}, {variant}"] = {
                 o: {"theta_crit": e.theta_crit, "label": e.label, "frequency": e.frequency}
                 for o, e in entries.items()}
             rows.append([AERO_NAMES[a], VARIANT_NAMES[variant]]
-                        + [_theta_crit_text(entries[o]) for o in INFLOW_OPTIONS])
+                        + [theta_crit_text(entries[o]) for o in INFLOW_OPTIONS])
     rigid = r[("inflow", "rigid")]
     gamma, sa = rigid["lock_number"], rigid["solidity_lift_slope"]
     rigid_rows, errors = [], []
@@ -321,9 +321,9 @@ def _section_inflow(s, r, figures, numbers) -> list:
             "quasi_static": quasi["flap"],
             "dynamic": dynamic["flap"], "inflow_root": dynamic["inflow_root"],
             "ratio": ratio, "closed_form": closed}
-        rigid_rows.append([_f(frozen["theta"], 2), _f(frozen["inflow"]), _f(frozen["flap"][0]),
-                           _f(quasi["flap"][0]), _f(ratio), _f(closed),
-                           _f(dynamic["flap"][0]), _f(dynamic["inflow_root"][0])])
+        rigid_rows.append([number_text(frozen["theta"], 2), number_text(frozen["inflow"]), number_text(frozen["flap"][0]),
+                           number_text(quasi["flap"][0]), number_text(ratio), number_text(closed),
+                           number_text(dynamic["flap"][0]), number_text(dynamic["inflow_root"][0])])
     record["rigid_largest_relative_error"] = max(errors)
     between = all(min(f["flap"][0], q["flap"][0]) <= d["flap"][0] <= max(f["flap"][0],
                                                                          q["flap"][0])
@@ -345,21 +345,21 @@ def _section_inflow(s, r, figures, numbers) -> list:
         "(all blades in phase). θ_crit [rad] of `seed-eq15` (the Fig. 4 case `seed-fig4` has "
         "its parameters):",
         "",
-        *_table(["aero", "coupling"] + [f"`{o}`" for o in INFLOW_OPTIONS], rows),
+        *markdown_table(["aero", "coupling"] + [f"`{o}`" for o in INFLOW_OPTIONS], rows),
         "",
         ("The option moves θ_crit in: " + "; ".join(changed) + "."
          if changed else "The option does not move θ_crit in these settings."),
         "",
         f"Collective flap damping of the rigid blade (steady strip theory, no precone, no drag, "
-        f"γ = {_f(gamma, 3)}): σ [/rev] of the flap root, the quasi-static over the frozen one, "
+        f"γ = {number_text(gamma, 3)}): σ [/rev] of the flap root, the quasi-static over the frozen one, "
         "and the closed form (u + 1/9)/(u + 1), u = 16λ₀/(σa), of the effective Lock number "
         "(docs/theory.md §8.4); the dynamic flap root and the inflow root beside them:",
         "",
-        *_table(["θ [rad]", "λ₀", "σ frozen", "σ quasi-static", "ratio", "closed form",
+        *markdown_table(["θ [rad]", "λ₀", "σ frozen", "σ quasi-static", "ratio", "closed form",
                  "σ dynamic", "inflow root"], rigid_rows),
         "",
         f"The ratio matches the closed form within {100 * max(errors):.2g} % (exact at θ = 0: "
-        f"σ = −γ/144 = {_f(-gamma / 144.0)}, computed {_f(rigid['quasi-static'][0]['flap'][0])}; "
+        f"σ = −γ/144 = {number_text(-gamma / 144.0)}, computed {number_text(rigid['quasi-static'][0]['flap'][0])}; "
         "at θ > 0 the coning and the flap–lag coupling change both roots alike). "
         + ("The dynamic flap damping lies between the two at every θ: the inflow root is "
            "real and slower than the flap mode, so the inflow follows the flap motion only "

@@ -7,12 +7,12 @@ import numpy as np
 
 from .settings import AERO_NAMES, AERO_STYLE, FIG3, FIG4, SEED_THETA_CRIT, VARIANT_NAMES
 from .text import (
-    _branches, _crit_level, _crit_short, _critical_record, _f, _first, _index,
-    _sweep_note, _table, _theta_crit_text, _theta_crit_text_value,
+    low_branches, crit_level, crit_short, critical_summary, number_text, first_of, nearest_index,
+    sweep_note, markdown_table, theta_crit_text, theta_crit_value_text,
 )
 
 
-def _section_conclusion4(s, r, figures, numbers) -> list:
+def section_conclusion4(s, r, figures, numbers) -> list:
     from ...plots import plot_frequency_damping
 
     figure, axes = figures.new(2, 1, size=(6.4, 6.4))
@@ -21,20 +21,20 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
         sweep = r[("sweep", "eq15", a, 1.0)]
         plot_frequency_damping(sweep, axes=list(axes[:, 0]), label=AERO_NAMES[a],
                                **AERO_STYLE[a])
-        branches = _branches(sweep)
-        flap, lag = _first(branches, "flap"), _first(branches, "lag")
-        nodrag = _branches(r[("sweep", "nodrag", a)])
-        lag_nodrag = _first(nodrag, "lag")
+        branches = low_branches(sweep)
+        flap, lag = first_of(branches, "flap"), first_of(branches, "lag")
+        nodrag = low_branches(r[("sweep", "nodrag", a)])
+        lag_nodrag = first_of(nodrag, "lag")
         low = [k for k, t in enumerate(s.thetas) if t <= 0.1 + 1e-12]
         lag_max_low = {}
         for key in ("fig3", "fig4"):
-            other = _first(_branches(r[("sweep", key, a)]), "lag")
+            other = first_of(low_branches(r[("sweep", key, a)]), "lag")
             lag_max_low[key] = float(np.max(other.real[low])) if other is not None else None
         lag_max_low["eq15"] = float(np.max(lag.real[low]))
-        plain = _first(_branches(r[("sweep", "noprecone", a)]), "lag")
+        plain = first_of(low_branches(r[("sweep", "noprecone", a)]), "lag")
         lag_max_low["fig3 without precone"] = float(np.max(plain.real))
         lag_max_low["fig3 flap share at 0"] = float(
-            _first(_branches(r[("sweep", "fig3", a)]), "lag").fractions[0, 1])
+            first_of(low_branches(r[("sweep", "fig3", a)]), "lag").fractions[0, 1])
         flap_s, lag_s = flap.eigenvalues[0], lag.eigenvalues[0]
         flap_zeta = -flap_s.real / abs(flap_s)
         lag_zeta = -lag_s.real / abs(lag_s)
@@ -45,8 +45,8 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
             "lag_real_without_drag": lag_nodrag.eigenvalues[0].real if lag_nodrag else None,
             "lag_max_real_to_0.1": lag_max_low,
         }
-        rows.append([AERO_NAMES[a], _f(flap_s.real), _f(flap_zeta), _f(lag_s.real),
-                     _f(lag_zeta), _f(record[a]["lag_real_without_drag"])])
+        rows.append([AERO_NAMES[a], number_text(flap_s.real), number_text(flap_zeta), number_text(lag_s.real),
+                     number_text(lag_zeta), number_text(record[a]["lag_real_without_drag"])])
     link = figures.save(figure, "c4_frequency_damping",
                         "Frequency and real part of the branches, seed-eq15 (R̄ = 1)")
     numbers["conclusion4"] = record
@@ -59,14 +59,14 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
     verdict = ("Holds" if heavily and by_drag and not unstable_low else
                "Holds partly" if heavily else "Does not hold")
     text = (f"**{verdict}.** At θ = 0 ({AERO_NAMES[s.aero[0]]}) the flap mode has damping "
-            f"ratio {_f(first['flap_damping_ratio'], 3)} and the lag mode "
-            f"{_f(first['lag_damping_ratio'], 3)}, {_f(first['ratio'], 3)} times less. "
+            f"ratio {number_text(first['flap_damping_ratio'], 3)} and the lag mode "
+            f"{number_text(first['lag_damping_ratio'], 3)}, {number_text(first['ratio'], 3)} times less. "
             f"Without profile drag the lag real part at θ = 0 is "
-            f"{_f(first['lag_real_without_drag'])}/rev instead of {_f(first['lag_real'])}/rev: "
+            f"{number_text(first['lag_real_without_drag'])}/rev instead of {number_text(first['lag_real'])}/rev: "
             + ("the lag damping is the drag's." if by_drag else
                "the lag damping is not mainly the drag's."))
     if unstable_low:
-        cases = ", ".join(f"`{_CASE_NAMES[k]}` (largest σ = {_f(v)}/rev)"
+        cases = ", ".join(f"`{_CASE_NAMES[k]}` (largest σ = {number_text(v)}/rev)"
                           for k, v in unstable_low.items())
         text += (f" But the lag mode is not always stable at low pitch: it is unstable "
                  f"somewhere in θ ≤ 0.1 rad for {cases}.")
@@ -75,7 +75,7 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
             share = first["lag_max_real_to_0.1"]["fig3 flap share at 0"]
             text += (f" That blade is preconed (β_pc = 0.05): its lag branch holds "
                      f"{100 * share:.0f} % flap kinetic energy already at θ = 0, and without "
-                     f"the precone its largest lag σ for θ ≤ 0.1 is {_f(plain)}/rev"
+                     f"the precone its largest lag σ for θ ≤ 0.1 is {number_text(plain)}/rev"
                      + (" — the precone is the cause (see conclusion 3)." if plain <= 0 else
                         "."))
     return [
@@ -88,7 +88,7 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
         "",
         f"![frequency and damping]({link})",
         "",
-        *_table(["aero", "flap σ [/rev]", "flap ζ", "lag σ [/rev]", "lag ζ",
+        *markdown_table(["aero", "flap σ [/rev]", "flap ζ", "lag σ [/rev]", "lag ζ",
                  "lag σ without drag [/rev]"], rows),
         "",
         text,
@@ -99,7 +99,7 @@ def _section_conclusion4(s, r, figures, numbers) -> list:
 _CASE_NAMES = {"fig3": FIG3[0], "fig4": FIG4[0], "eq15": "seed-eq15"}
 
 
-def _section_conclusion5(s, r, figures, numbers) -> list:
+def section_conclusion5(s, r, figures, numbers) -> list:
     figure, axes = figures.new(2, 1, size=(6.4, 5.6))
     record, rows = {}, []
     marks = [t for t in (0.0, 0.1, 0.2, 0.3, 0.4) if t <= s.theta_stop + 1e-12]
@@ -107,13 +107,13 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
         for coupling, color in ((1.0, "C0"), (0.0, "C3"), ("R=0 compliance", "C2")):
             sweep = r[("sweep", "eq15", a, coupling)]
             name = coupling if isinstance(coupling, str) else f"R={coupling:g}"
-            lag = _first(_branches(sweep), "lag")
+            lag = first_of(low_branches(sweep), "lag")
             flap_share = lag.fractions[:, 1] + lag.fractions[:, 2]
             label = f"{AERO_NAMES[a]}, {VARIANT_NAMES[name]}"
             axes[0, 0].plot(lag.theta, flap_share, color=color, label=label, **AERO_STYLE[a])
             axes[1, 0].plot(lag.theta, lag.real, color=color, label=label, **AERO_STYLE[a])
             crit = r[("critical", "eq15", a, coupling)]
-            picks = [_index(lag.theta, t) for t in marks]
+            picks = [nearest_index(lag.theta, t) for t in marks]
             record[f"{a}, {name}"] = {
                 "stop": sweep.stop,
                 "theta": [float(lag.theta[k]) for k in picks],
@@ -122,7 +122,7 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
                 "theta_crit": crit.theta_crit, "label": crit.label,
             }
             rows.append([label] + [f"{100 * flap_share[k]:.1f} %" for k in picks]
-                        + [_theta_crit_text(crit)])
+                        + [theta_crit_text(crit)])
     axes[0, 0].set_ylabel("flap + torsion share of the\nlag branch's kinetic energy")
     axes[1, 0].set_ylabel("lag branch σ [/rev]")
     axes[1, 0].axhline(0.0, color="0.4", linewidth=0.8)
@@ -144,8 +144,8 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
             f"(R̄ = 1, {AERO_NAMES[s.aero[0]]}).")
     if not lag_unstable_full:
         text += (f" With full structural coupling (R̄ = 1) that coupling *damps* the lag "
-                 f"branch (σ from {_f(first_full['lag_branch_real'][0])} to "
-                 f"{_f(first_full['lag_branch_real'][-1])}/rev): the lag mode borrows the "
+                 f"branch (σ from {number_text(first_full['lag_branch_real'][0])} to "
+                 f"{number_text(first_full['lag_branch_real'][-1])}/rev): the lag mode borrows the "
                  "flap mode's aerodynamic damping.")
     for entry, words in ((first_none, "With R̄ = 0 in the axes model (the collective does "
                           "not turn the bending axes, the elastic twist still does)"),
@@ -154,12 +154,12 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
         if entry["theta_crit"] is not None:
             text += (f" {words} the lag branch's flap + torsion share is "
                      f"{100 * entry['lag_branch_other_share'][-1]:.1f} % at θ = "
-                     f"{_f(entry['theta'][-1], 2)} and a {entry['label']} root goes unstable "
+                     f"{number_text(entry['theta'][-1], 2)} and a {entry['label']} root goes unstable "
                      f"at θ = {entry['theta_crit']:.4f} rad: pitch does cause an instability "
                      "there.")
         else:
             text += f" {words} no root crosses in the search range."
-    notes = [_sweep_note(r[("sweep", "eq15", a, c)]).strip() for a in s.aero
+    notes = [sweep_note(r[("sweep", "eq15", a, c)]).strip() for a in s.aero
              for c in (1.0, 0.0, "R=0 compliance")]
     text += "".join(f" {n}" for n in dict.fromkeys(notes) if n)
     return [
@@ -170,7 +170,7 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
         "",
         f"![coupling]({link})",
         "",
-        *_table(["model"] + [f"θ = {t}" for t in marks] + ["θ_crit [rad]"], rows),
+        *markdown_table(["model"] + [f"θ = {t}" for t in marks] + ["θ_crit [rad]"], rows),
         "",
         "(flap + torsion share of the kinetic energy of the branch that is the lag mode at "
         "θ = 0)",
@@ -180,7 +180,7 @@ def _section_conclusion5(s, r, figures, numbers) -> list:
     ]
 
 
-def _section_conclusion1(s, r, figures, numbers) -> list:
+def section_conclusion1(s, r, figures, numbers) -> list:
     from ...plots import plot_critical_pitch
 
     labels = [f"κ = {k:g}" for k in s.kappas] + ["rigid torsion"]
@@ -195,14 +195,14 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
             for k, label in enumerate(labels):
                 result = r[("critical", "kappa", a, coupling, k)]
                 record["theta_crit"].setdefault(f"{a}, R={coupling:g}", {})[label] = \
-                    _critical_record(result)
+                    critical_summary(result)
                 if k < len(frequencies) and frequencies[k] is not None:
                     values[frequencies[k]] = result.theta_crit
             plot_critical_pitch(values, ax=crit_axes[0, 0], xlabel="first torsion frequency "
                                 "in vacuo [/rev]", label=f"{AERO_NAMES[a]}, R̄ = {coupling:g}",
                                 none_value=s.search[1], **AERO_STYLE[a])
             crit_rows.append([AERO_NAMES[a], f"{coupling:g}"] + [
-                _theta_crit_text(r[("critical", "kappa", a, coupling, k)])
+                theta_crit_text(r[("critical", "kappa", a, coupling, k)])
                 for k in range(len(labels))])
     crit_link = figures.save(crit_figure, "c1_theta_crit_torsion",
                              "Critical pitch against the torsion frequency, seed-eq15")
@@ -225,7 +225,7 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
             else:
                 trend = "θ_crit is not monotonic in the torsion stiffness"
             trends.append(f"{AERO_NAMES[a]}, R̄ = {coupling:g}: {trend} ("
-                          + ", ".join(f"{_crit_short(v, s)} with {label}"
+                          + ", ".join(f"{crit_short(v, s)} with {label}"
                                       for v, label in zip(found, labels)) + ")")
     crit_text = ("The seed's conclusion 1 (\"for low values of rotating speed, the stability "
                  "will occur by increasing a torsion frequency\") is garbled; we read it as a "
@@ -238,7 +238,7 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
     crit_text = f"**{verdict}.** " + crit_text + (
         " The direction depends on the coupling and the aerodynamic model." if len(kinds) > 1
         else "")
-    notes = "".join(_sweep_note(r[("critical", "kappa", a, c, k)]) for a in s.aero
+    notes = "".join(sweep_note(r[("critical", "kappa", a, c, k)]) for a in s.aero
                     for c in (1.0, 0.0) for k in range(len(labels)))
     return [
         "## Conclusion 1: the torsion frequency and the critical pitch",
@@ -249,17 +249,17 @@ def _section_conclusion1(s, r, figures, numbers) -> list:
         "",
         f"![θ_crit against torsion frequency]({crit_link})",
         "",
-        *_table(["aero", "R̄ (axes)"] + labels, crit_rows),
+        *markdown_table(["aero", "R̄ (axes)"] + labels, crit_rows),
         "",
         "In-vacuo first torsion frequency: " + ", ".join(
-            f"{label}: {_f(f)}/rev" for label, f in zip(labels, frequencies)) + ".",
+            f"{label}: {number_text(f)}/rev" for label, f in zip(labels, frequencies)) + ".",
         "",
         crit_text + notes,
         "",
     ]
 
 
-def _section_conclusion2(s, r, figures, numbers) -> list:
+def section_conclusion2(s, r, figures, numbers) -> list:
     from ...plots import plot_convergence
 
     figure, axes = figures.new()
@@ -272,7 +272,7 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
             key = f"{a}, R={coupling:g}"
             record[key] = values
             rows.append([AERO_NAMES[a], f"{coupling:g}"] + [
-                _theta_crit_text_value(values[m], s) for m in s.convergence_modes])
+                theta_crit_value_text(values[m], s) for m in s.convergence_modes])
             if any(v is not None for v in values.values()):
                 plot_convergence(values, ax=axes[0, 0], label=f"{AERO_NAMES[a]}, R̄ = "
                                  f"{coupling:g}", **AERO_STYLE[a])
@@ -294,7 +294,7 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
             statements.append(
                 f"{AERO_NAMES[a]}, R̄ = {coupling:g}: within 0.5 % of N = "
                 f"{s.convergence_modes[-1]} from N = {needed}; N = 1 is off by "
-                f"{_f(100 * errors[s.convergence_modes[0]], 2) if errors[s.convergence_modes[0]] is not None else '—'} %")
+                f"{number_text(100 * errors[s.convergence_modes[0]], 2) if errors[s.convergence_modes[0]] is not None else '—'} %")
     axes[0, 0].axhline(SEED_THETA_CRIT, color="0.3", linewidth=0.8, linestyle=":",
                        label="seed: 0.195 rad")
     axes[0, 0].legend(fontsize="x-small")
@@ -313,14 +313,14 @@ def _section_conclusion2(s, r, figures, numbers) -> list:
         "",
         f"![θ_crit against N]({link})",
         "",
-        *_table(["aero", "R̄"] + [f"N = {m}" for m in s.convergence_modes], rows),
+        *markdown_table(["aero", "R̄"] + [f"N = {m}" for m in s.convergence_modes], rows),
         "",
         f"**{verdict}.** " + "; ".join(statements) + ".",
         "",
     ]
 
 
-def _section_conclusion3(s, r, figures, numbers) -> list:
+def section_conclusion3(s, r, figures, numbers) -> list:
     from ...plots import plot_critical_pitch
 
     figure, axes = figures.new(2, 1, size=(6.4, 6.0))
@@ -342,7 +342,7 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
             / (s.precones[-1] - s.precones[0]),
             "dw_dtheta": (base[2].tip_flap - base[1].tip_flap) / 0.05,
         }
-        rows.append([AERO_NAMES[a]] + [_theta_crit_text(r[("critical", "precone", a, p)])
+        rows.append([AERO_NAMES[a]] + [theta_crit_text(r[("critical", "precone", a, p)])
                                         for p in s.precones])
     axes[1, 0].set_xlabel("precone β_pc [rad]")
     axes[1, 0].set_ylabel("tip flap w [R]")
@@ -361,10 +361,10 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
         "Does not hold"
     text = (f"**{verdict}.** ({AERO_NAMES[s.aero[0]]}, R̄ = 1) ")
     if lowered:
-        reference = _crit_level(base_crit, s)
+        reference = crit_level(base_crit, s)
         text += (f"θ_crit falls from {reference} at β_pc = {s.precones[0]:g} to "
                  f"{first['theta_crit'][strongest]:.4f} rad at β_pc = {strongest:g} "
-                 f"({first['labels'][strongest]} root at {_f(first['frequencies'][strongest])}"
+                 f"({first['labels'][strongest]} root at {number_text(first['frequencies'][strongest])}"
                  "/rev)" + (": a few hundredths of a radian of precone do what no collective "
                             "pitch in the range does. " if base_crit is None else
                             f": {strongest:g} rad of precone lower θ_crit by "
@@ -372,8 +372,8 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
     elif found:
         text += "Precone does not lower the critical pitch in the range studied. "
     text += (f"At θ = 0.2 rad the tip flap deflection changes by "
-             f"{_f(first['dw_dprecone'])} R per rad of precone against "
-             f"{_f(first['dw_dtheta'])} R per rad of collective: "
+             f"{number_text(first['dw_dprecone'])} R per rad of precone against "
+             f"{number_text(first['dw_dtheta'])} R per rad of collective: "
              + ("precone moves the tip more." if large else "collective moves the tip more."))
     return [
         "## Conclusion 3: precone against collective pitch",
@@ -384,7 +384,7 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
         "",
         f"![precone]({link})",
         "",
-        *_table(["aero"] + [f"β_pc = {p:g}" for p in s.precones], rows),
+        *markdown_table(["aero"] + [f"β_pc = {p:g}" for p in s.precones], rows),
         "",
         "(θ_crit [rad] of seed-eq15 with the precone changed)",
         "",
@@ -393,7 +393,7 @@ def _section_conclusion3(s, r, figures, numbers) -> list:
     ]
 
 
-def _section_conclusion6(s, r, figures, numbers) -> list:
+def section_conclusion6(s, r, figures, numbers) -> list:
     from ...plots import plot_critical_pitch
 
     figure, axes = figures.new()
@@ -406,7 +406,7 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
             key = f"{a}, R={coupling:g}"
             record[key] = {"theta_crit": values,
                            "labels": {d: res.label for d, res in results.items()}}
-            rows.append([AERO_NAMES[a], f"{coupling:g}"] + [_theta_crit_text(results[d])
+            rows.append([AERO_NAMES[a], f"{coupling:g}"] + [theta_crit_text(results[d])
                                                             for d in s.drags])
             if any(v is not None for v in values.values()):
                 plot_critical_pitch(values, ax=axes[0, 0], xlabel="profile drag "
@@ -423,8 +423,8 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
                 statements.append(
                     f"{AERO_NAMES[a]}, R̄ = {coupling:g} (unstable mode: {label}): θ_crit "
                     f"{'rises' if rising else 'does not rise steadily'} from "
-                    f"{_crit_level(found[0], s)} to "
-                    f"{_crit_level(found[-1], s)} as cd0 goes from "
+                    f"{crit_level(found[0], s)} to "
+                    f"{crit_level(found[-1], s)} as cd0 goes from "
                     f"{s.drags[0]:g} to {s.drags[-1]:g}")
     link = figures.save(figure, "c6_drag", "Critical pitch against profile drag, seed-eq15")
     numbers["conclusion6"] = record
@@ -451,7 +451,7 @@ def _section_conclusion6(s, r, figures, numbers) -> list:
         "",
         f"![drag]({link})",
         "",
-        *_table(["aero", "R̄"] + [f"cd0 = {d:g}" for d in s.drags], rows),
+        *markdown_table(["aero", "R̄"] + [f"cd0 = {d:g}" for d in s.drags], rows),
         "",
         f"**{verdict}.** " + "; ".join(statements) + "." + reason,
         "",

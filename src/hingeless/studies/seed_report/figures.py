@@ -1,5 +1,5 @@
 """The sections of the report that redraw the seed's figures (Figs. 2 to 4) and the
-verification of θ_crit, and :class:`_Figures`, which creates and saves a section's figures.
+verification of θ_crit, and :class:`Figures`, which creates and saves a section's figures.
 
 A section is a function ``(settings, results, figures, numbers) -> lines``: it draws on
 ``figures``, records its numbers in ``numbers`` and returns its Markdown lines."""
@@ -17,12 +17,12 @@ from .settings import (
     VARIANTS, VARIANT_NAMES, VERIFICATION_AERO
 )
 from .text import (
-    _critical_record, _disturbance_text, _f, _fit_history, _index, _relative, _same,
-    _stop_text, _table, _theta_crit_text, _theta_crit_text_value, _variant_key,
+    critical_summary, disturbance_text, number_text, fitted_history, nearest_index, relative_difference, same_value,
+    stop_text, markdown_table, theta_crit_text, theta_crit_value_text, variant_key,
 )
 
 
-class _Figures:
+class Figures:
     """Creates, saves and lists the figures."""
 
     def __init__(self, directory: Path, formats: Sequence[str]):
@@ -50,7 +50,7 @@ class _Figures:
         return f"figures/{name}.{first}"
 
 
-def _section_fig2(s, r, figures, numbers) -> list:
+def section_fig2(s, r, figures, numbers) -> list:
     from ...plots import plot_equilibrium
 
     figure, axes = figures.new()
@@ -61,12 +61,12 @@ def _section_fig2(s, r, figures, numbers) -> list:
         plot_equilibrium(sweep, ax=axes[0, 0], label=AERO_NAMES[a], **AERO_STYLE[a])
         record[a] = []
         for theta in table_thetas:
-            eq = sweep[_index([st.theta for st in sweep], theta)].equilibrium
+            eq = sweep[nearest_index([st.theta for st in sweep], theta)].equilibrium
             record[a].append({"theta": eq.theta, "tip_flap": eq.tip_flap,
                               "tip_lag": eq.tip_lag, "tip_twist": eq.tip_twist,
                               "induced_inflow": eq.inflow})
-            rows.append([AERO_NAMES[a], _f(eq.theta, 2), _f(eq.tip_flap), _f(eq.tip_lag),
-                         _f(eq.tip_twist), _f(eq.inflow)])
+            rows.append([AERO_NAMES[a], number_text(eq.theta, 2), number_text(eq.tip_flap), number_text(eq.tip_lag),
+                         number_text(eq.tip_twist), number_text(eq.inflow)])
     link = figures.save(figure, "fig2_equilibrium",
                         "Fig. 2: steady tip deflections and inflow, seed-fig2")
     numbers["fig2"] = record
@@ -79,7 +79,7 @@ def _section_fig2(s, r, figures, numbers) -> list:
         "",
         f"![Fig. 2]({link})",
         "",
-        *_table(["aero", "θ [rad]", "tip w [R]", "tip v [R]", "tip φ [rad]", "λ [ΩR]"], rows),
+        *markdown_table(["aero", "θ [rad]", "tip w [R]", "tip v [R]", "tip φ [rad]", "λ [ΩR]"], rows),
         "",
     ]
     first = record[s.aero[0]]
@@ -87,7 +87,7 @@ def _section_fig2(s, r, figures, numbers) -> list:
     w = np.array([st.equilibrium.tip_flap for st in sweep])
     crossing = np.flatnonzero(np.diff(np.sign(w)) != 0)
     text = (f"{AERO_NAMES[s.aero[0]]}: at θ = 0 the precone alone deflects the tip by "
-            f"w = {_f(first[0]['tip_flap'])} R "
+            f"w = {number_text(first[0]['tip_flap'])} R "
             f"({'down' if first[0]['tip_flap'] < 0 else 'up'}: the "
             "centrifugal force has a component normal to the preconed blade, toward the "
             "plane of rotation).")
@@ -95,13 +95,13 @@ def _section_fig2(s, r, figures, numbers) -> list:
         k = int(crossing[0])
         theta0 = s.thetas[k] - w[k] * (s.thetas[k + 1] - s.thetas[k]) / (w[k + 1] - w[k])
         text += (f" The lift raises it back through the preconed line (w = 0) near "
-                 f"θ = {_f(theta0, 3)} rad.")
+                 f"θ = {number_text(theta0, 3)} rad.")
     last = first[-1]
-    text += (f" At θ = {_f(last['theta'], 2)} rad: w = {_f(last['tip_flap'])} R, v = "
-             f"{_f(last['tip_lag'])} R ({'aft' if last['tip_lag'] < 0 else 'forward'}, the "
-             f"induced and profile drag), φ = {_f(last['tip_twist'])} rad "
+    text += (f" At θ = {number_text(last['theta'], 2)} rad: w = {number_text(last['tip_flap'])} R, v = "
+             f"{number_text(last['tip_lag'])} R ({'aft' if last['tip_lag'] < 0 else 'forward'}, the "
+             f"induced and profile drag), φ = {number_text(last['tip_twist'])} rad "
              f"({'nose down' if last['tip_twist'] < 0 else 'nose up'}), "
-             f"λ = {_f(last['induced_inflow'])}.")
+             f"λ = {number_text(last['induced_inflow'])}.")
     lines += [text, ""]
     return lines
 
@@ -120,7 +120,7 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
                           **AERO_STYLE[a])
         lines_drawn = plot_root_locus(r[("sweep", key, a)], ax=locus_axes[0, 0],
                                       label=AERO_NAMES[a], **AERO_STYLE[a])
-        fit = _fit_history(response, stability)
+        fit = fitted_history(response, stability)
         low = [v for v in stability.eigenvalues if 0 < v.imag <= LOW_FREQUENCY]
         locus_axes[0, 0].plot([v.real for v in low], [v.imag for v in low], "kx",
                               markersize=6, label=f"roots at θ = {theta}"
@@ -142,23 +142,23 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
                              "label": least.label},
             "stable": stability.stable,
         }
-        rows.append([AERO_NAMES[a], _f(fit["fitted_real"]), _f(fit["eigen_real"]),
-                     f"{100 * fit['real_difference']:.2g} %", _f(fit["fitted_frequency"]),
-                     _f(fit["eigen_frequency"]), f"{100 * fit['frequency_difference']:.2g} %"])
+        rows.append([AERO_NAMES[a], number_text(fit["fitted_real"]), number_text(fit["eigen_real"]),
+                     f"{100 * fit['real_difference']:.2g} %", number_text(fit["fitted_frequency"]),
+                     number_text(fit["eigen_frequency"]), f"{100 * fit['frequency_difference']:.2g} %"])
         del lines_drawn
     locus_axes[0, 0].legend(fontsize="x-small")
     locus_axes[0, 0].set_title("")
     history_link = figures.save(figure, f"{key}_time_history",
                                 f"{title}: tip response of {case} at θ = {theta} rad "
-                                f"to {_disturbance_text(s.disturbance)}")
+                                f"to {disturbance_text(s.disturbance)}")
     locus_link = figures.save(locus_figure, f"{key}_root_locus",
                               f"{title}: root loci of {case}, θ = 0 (○) to {s.theta_stop} rad "
                               "(△)")
     numbers[key] = record
     first = record[s.aero[0]]
     lines += [
-        f"Released from the Newton equilibrium with {_disturbance_text(s.disturbance)}; the "
-        f"full nonlinear equations integrated for {_f(s.duration, 3)} revolutions (Radau, "
+        f"Released from the Newton equilibrium with {disturbance_text(s.disturbance)}; the "
+        f"full nonlinear equations integrated for {number_text(s.duration, 3)} revolutions (Radau, "
         f"rtol = {s.rtol:g}, inflow held at its equilibrium value).",
         "",
         f"![{title} time history]({history_link})",
@@ -169,42 +169,42 @@ def _section_vibration(s, r, figures, numbers, key, where, title) -> list:
         "method (σ real part, ω frequency, per rev), beside the nearest eigenvalue of the "
         "linearization:",
         "",
-        *_table(["aero", "fitted σ", "eigenvalue σ", "difference", "fitted ω", "eigenvalue ω",
+        *markdown_table(["aero", "fitted σ", "eigenvalue σ", "difference", "fitted ω", "eigenvalue ω",
                  "difference"], rows),
         "",
-        f"The lag history is dominated by the root at ω = {_f(first['eigen_frequency'])}/rev, "
-        f"σ = {_f(first['eigen_real'])}/rev ({AERO_NAMES[s.aero[0]]}); its tip-lag deviation "
-        f"falls from {_f(first['max_deviation']['tip_lag'])} R to "
-        f"{_f(first['final_deviation']['tip_lag'])} R in the last revolution. The least stable "
+        f"The lag history is dominated by the root at ω = {number_text(first['eigen_frequency'])}/rev, "
+        f"σ = {number_text(first['eigen_real'])}/rev ({AERO_NAMES[s.aero[0]]}); its tip-lag deviation "
+        f"falls from {number_text(first['max_deviation']['tip_lag'])} R to "
+        f"{number_text(first['final_deviation']['tip_lag'])} R in the last revolution. The least stable "
         f"root at this pitch is {first['least_stable']['label']} at "
-        f"{_f(first['least_stable']['frequency'])}/rev with σ = "
-        f"{_f(first['least_stable']['real'])}/rev: the blade is "
+        f"{number_text(first['least_stable']['frequency'])}/rev with σ = "
+        f"{number_text(first['least_stable']['real'])}/rev: the blade is "
         f"{'stable' if first['stable'] else 'unstable'} here.",
         "",
     ]
     return lines
 
 
-def _section_vibration_fig3(s, r, figures, numbers) -> list:
+def section_vibration_fig3(s, r, figures, numbers) -> list:
     return _section_vibration(s, r, figures, numbers, "fig3", FIG3, "Fig. 3")
 
 
-def _section_vibration_fig4(s, r, figures, numbers) -> list:
+def section_vibration_fig4(s, r, figures, numbers) -> list:
     return _section_vibration(s, r, figures, numbers, "fig4", FIG4, "Fig. 4")
 
 
-def _section_verification(s, r, figures, numbers) -> list:
+def section_verification(s, r, figures, numbers) -> list:
     rows, record = [], {}
     models = tuple(dict.fromkeys(tuple(s.aero) + VERIFICATION_AERO))
     for a in models:
         for variant in VARIANTS:
-            result = r[("critical", "eq15", a, _variant_key(variant))]
-            record[f"{a}, {variant}"] = {**_critical_record(result), "stop": result.stop,
+            result = r[("critical", "eq15", a, variant_key(variant))]
+            record[f"{a}, {variant}"] = {**critical_summary(result), "stop": result.stop,
                                          "search_stop": result.search_range[1]}
             difference = ("—" if result.theta_crit is None else
                           f"{100 * (result.theta_crit - SEED_THETA_CRIT) / SEED_THETA_CRIT:+.1f} %")
-            rows.append([AERO_NAMES[a], VARIANT_NAMES[variant], _theta_crit_text(result),
-                         result.label or "—", _f(result.frequency), difference,
+            rows.append([AERO_NAMES[a], VARIANT_NAMES[variant], theta_crit_text(result),
+                         result.label or "—", number_text(result.frequency), difference,
                          len(result.unstable_at_start)])
     numbers["verification"] = record
     lines = [
@@ -219,7 +219,7 @@ def _section_verification(s, r, figures, numbers) -> list:
         "without the pitch-rate lift and the quarter-chord pitch damping; quasi-steady has "
         "them (thin-airfoil theory with C(k) = 1).",
         "",
-        *_table(["aero", "structural coupling", "θ_crit [rad]", "unstable mode",
+        *markdown_table(["aero", "structural coupling", "θ_crit [rad]", "unstable mode",
                  "frequency [/rev]", "vs 0.195", "roots unstable at θ = 0"], rows),
         "",
     ]
@@ -228,23 +228,23 @@ def _section_verification(s, r, figures, numbers) -> list:
         return record.get(f"{a}, {variant}")
 
     def crit(entry):
-        return _theta_crit_text_value(entry["theta_crit"], s)
+        return theta_crit_value_text(entry["theta_crit"], s)
 
     def mode(entry):
-        return (f"{entry['label']} root at {_f(entry['frequency'])}/rev"
+        return (f"{entry['label']} root at {number_text(entry['frequency'])}/rev"
                 if entry["theta_crit"] is not None else "")
 
     statements = []
     seed = get("greenberg", "R=1")
     same = get("greenberg", "R=1 compliance")
-    coincide = all(_same(get(a, "R=1")["theta_crit"], get(a, "R=1 compliance")["theta_crit"])
+    coincide = all(same_value(get(a, "R=1")["theta_crit"], get(a, "R=1 compliance")["theta_crit"])
                    for a in models)
     if seed["theta_crit"] is None:
         unstable = seed["unstable_at_start"]
         statements.append(
             f"**The seed's model does not reproduce 0.195 rad.** With Greenberg's "
             f"aerodynamics and R̄ = 1 (the seed's Table 2) no root crosses into instability "
-            f"up to {_f(seed['search_stop'], 3)} rad"
+            f"up to {number_text(seed['search_stop'], 3)} rad"
             + (" and none is unstable at θ = 0" if not unstable else
                f" ({len(unstable)} root(s) already unstable at θ = 0)")
             + f"; the compliance model gives the same ({crit(same)})"
@@ -253,7 +253,7 @@ def _section_verification(s, r, figures, numbers) -> list:
         statements.append(
             f"With Greenberg's aerodynamics and R̄ = 1 (the seed's model) θ_crit = "
             f"{seed['theta_crit']:.4f} rad ({mode(seed)}), "
-            f"{100 * _relative(seed['theta_crit'], SEED_THETA_CRIT):.1f} % from the seed.")
+            f"{100 * relative_difference(seed['theta_crit'], SEED_THETA_CRIT):.1f} % from the seed.")
     rigid = get("greenberg", "R=1 rigid torsion")
     statements.append(f"With rigid torsion (Greenberg, R̄ = 1): {crit(rigid)} rad"
                       + (f" ({mode(rigid)})" if rigid["theta_crit"] is not None else "") + ".")
@@ -266,9 +266,9 @@ def _section_verification(s, r, figures, numbers) -> list:
                  + (f" ({mode(steady)})" if steady["theta_crit"] is not None else ""))
         if steady["unstable_at_start"]:
             freqs = [x["frequency"] for x in steady["unstable_at_start"]]
-            text += (f", with {len(freqs)} root(s) at {_f(min(freqs), 3)}–{_f(max(freqs), 3)}"
+            text += (f", with {len(freqs)} root(s) at {number_text(min(freqs), 3)}–{number_text(max(freqs), 3)}"
                      f"/rev (largest σ = "
-                     f"{_f(max(x['real'] for x in steady['unstable_at_start']))}/rev) "
+                     f"{number_text(max(x['real'] for x in steady['unstable_at_start']))}/rev) "
                      "unstable already at θ = 0")
         text += "."
         if steady["theta_crit"] is not None and quasi["theta_crit"] is None:
@@ -288,7 +288,7 @@ def _section_verification(s, r, figures, numbers) -> list:
         statements.append(f"{VARIANT_NAMES[variant]}: " + "; ".join(parts) + ".")
     stops = [(key, v["stop"]) for key, v in record.items() if v["stop"] is not None]
     for key, stop in stops:
-        statements.append(f"({key}: " + _stop_text(stop) + ")")
+        statements.append(f"({key}: " + stop_text(stop) + ")")
     for key, entry in record.items():
         if entry["theta_crit"] is not None:
             found.append((abs(entry["theta_crit"] - SEED_THETA_CRIT), key, entry))

@@ -1,5 +1,5 @@
 """The report's computations as independent tasks (module-level functions, so that a
-process pool can run them; each returns results only) and :func:`_tasks`, every task of a
+process pool can run them; each returns results only) and :func:`report_tasks`, every task of a
 report keyed by what it computes."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from .settings import (
     INFLOW_VARIANTS, ReportSettings, SOFT_INPLANE, TORSION_VARIANTS, VARIANTS,
     VERIFICATION_AERO
 )
-from .text import _settings_text
+from .text import settings_text
 
 
 def _light(stability):
@@ -233,10 +233,10 @@ def _task_torsion_frequency(case: str, settings: dict):
     return next((r.frequency for r in roots if r.label == "torsion"), None)
 
 
-_COST = {_task_simulate: 100.0, _task_sweep: 3.0, _task_critical: 2.0}
+TASK_COST = {_task_simulate: 100.0, _task_sweep: 3.0, _task_critical: 2.0}
 
 
-def _tasks(s: ReportSettings) -> dict:
+def report_tasks(s: ReportSettings) -> dict:
     """Every computation of the report, keyed."""
     n = {"modes": s.modes}
     thetas = tuple(s.thetas)
@@ -262,7 +262,7 @@ def _tasks(s: ReportSettings) -> dict:
                         _task_sweep, ("seed-eq15", {**base, "lambda_lag": lag_stiffness,
                                                     **VARIANTS[variant], **torsion}, thetas),
                         f"θ sweep with Λ2 = {lag_stiffness:g}, {variant}, "
-                        f"{_settings_text(torsion)} ({name})")
+                        f"{settings_text(torsion)} ({name})")
         for coupling in (1.0, 0.0):
             settings = {**base, "coupling": coupling}
             tasks[("sweep", "eq15", a, coupling)] = (
@@ -279,7 +279,7 @@ def _tasks(s: ReportSettings) -> dict:
             for k, torsion in enumerate(torsions):
                 tasks[("critical", "kappa", a, coupling, k)] = (
                     _task_critical, ("seed-eq15", {**settings, **torsion}, start, stop),
-                    f"θ_crit with {_settings_text(torsion)}, R̄ = {coupling:g} ({name})")
+                    f"θ_crit with {settings_text(torsion)}, R̄ = {coupling:g} ({name})")
             for drag in s.drags:
                 tasks[("critical", "drag", a, coupling, drag)] = (
                     _task_critical, ("seed-eq15", {**settings, "drag_coefficient": drag},

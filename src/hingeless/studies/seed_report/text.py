@@ -11,7 +11,7 @@ import numpy as np
 from .settings import AERO_NAMES, LOW_FREQUENCY, ReportSettings
 
 
-def _f(value, digits: int = 4) -> str:
+def number_text(value, digits: int = 4) -> str:
     """A number in the report, with a fixed count of significant digits; ``—`` for None."""
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "—"
@@ -25,14 +25,14 @@ def _f(value, digits: int = 4) -> str:
     return f"{value:.{decimals}f}"
 
 
-def _theta_crit_text(result) -> str:
+def theta_crit_text(result) -> str:
     if result.theta_crit is None:
         stop = getattr(result, "stop", None)
         if stop is not None:
-            return (f"none up to {_f(result.search_range[1], 3)} (no equilibrium beyond)"
+            return (f"none up to {number_text(result.search_range[1], 3)} (no equilibrium beyond)"
                     if stop.get("divergence") else
-                    f"none up to {_f(result.search_range[1], 3)} (Newton failed beyond)")
-        return f"none up to {_f(result.search_range[1], 2)}"
+                    f"none up to {number_text(result.search_range[1], 3)} (Newton failed beyond)")
+        return f"none up to {number_text(result.search_range[1], 2)}"
     return f"{result.theta_crit:.4f}"
 
 
@@ -49,14 +49,14 @@ def _where_text(stop: dict) -> str:
             + (f", {extra}" if extra else ""))
 
 
-def _stop_text(stop: dict) -> str:
+def stop_text(stop: dict) -> str:
     """Where and why a θ sweep (or a critical-pitch scan) stopped, in words."""
     where = _where_text(stop)
     last = stop.get("last_theta")
     failed = stop.get("failed_theta")
     if last is None:
         return (f"{where}: no equilibrium was found at all (the Newton solve failed at "
-                f"θ = {_f(failed, 3)} rad: {stop.get('message', '')}).")
+                f"θ = {number_text(failed, 3)} rad: {stop.get('message', '')}).")
     if stop.get("divergence"):
         shares = stop["null_vector_shares"]
         bending = shares["flap"] + shares["lag"]
@@ -64,29 +64,29 @@ def _stop_text(stop: dict) -> str:
                 "torsion" if shares["torsion"] >= 0.05 else "bending")
         phi0, phi1 = stop["tip_twist_first"], stop["tip_twist_last"]
         turn = ("" if phi1 <= 0 else
-                f"; the tip twist has turned nose-up ({_f(phi1, 3)} rad)" if phi0 <= 0 else
-                f"; the tip twist is nose-up ({_f(phi1, 3)} rad)")
+                f"; the tip twist has turned nose-up ({number_text(phi1, 3)} rad)" if phi0 <= 0 else
+                f"; the tip twist is nose-up ({number_text(phi1, 3)} rad)")
         slope = ""
         if stop.get("dw_dtheta_first") is not None:
-            slope = (f" and the tip flap runs away (dw/dθ = {_f(stop['dw_dtheta_last'], 3)} "
-                     f"R/rad at the end against {_f(stop['dw_dtheta_first'], 3)} at the "
-                     f"start; w = {_f(stop['tip_flap_last'], 3)} R)")
-        return (f"{where}: **no equilibrium beyond θ ≈ {_f(stop['fold_theta'], 3)} rad** — "
+            slope = (f" and the tip flap runs away (dw/dθ = {number_text(stop['dw_dtheta_last'], 3)} "
+                     f"R/rad at the end against {number_text(stop['dw_dtheta_first'], 3)} at the "
+                     f"start; w = {number_text(stop['tip_flap_last'], 3)} R)")
+        return (f"{where}: **no equilibrium beyond θ ≈ {number_text(stop['fold_theta'], 3)} rad** — "
                 f"static {kind} divergence (a fold of the equilibrium); the sweep keeps its "
-                f"points up to θ = {_f(last, 3)}. The smallest singular value "
-                f"of the static Jacobian falls from {_f(stop['smin_first'], 3)} at the start to "
-                f"{_f(stop['smin_last'], 3)} at θ = {_f(last, 3)} and extrapolates to zero at "
-                f"θ ≈ {_f(stop['fold_theta'], 3)}; its null vector is "
+                f"points up to θ = {number_text(last, 3)}. The smallest singular value "
+                f"of the static Jacobian falls from {number_text(stop['smin_first'], 3)} at the start to "
+                f"{number_text(stop['smin_last'], 3)} at θ = {number_text(last, 3)} and extrapolates to zero at "
+                f"θ ≈ {number_text(stop['fold_theta'], 3)}; its null vector is "
                 f"{100 * shares['flap']:.0f} % flap, {100 * shares['lag']:.0f} % lag and "
                 f"{100 * shares['torsion']:.0f} % torsion (coordinate amplitudes){turn}{slope}. "
-                f"Newton fails at θ = {_f(failed, 4)}.")
+                f"Newton fails at θ = {number_text(failed, 4)}.")
     reason = ""
     if stop.get("fold_theta") is not None:
         reason = (f" (the static Jacobian's smallest singular value is "
-                  f"{_f(stop['smin_last'], 3)} there against {_f(stop['smin_first'], 3)} at "
+                  f"{number_text(stop['smin_last'], 3)} there against {number_text(stop['smin_first'], 3)} at "
                   "the start: no divergence established)")
-    return (f"{where}: the sweep stops at θ = {_f(last, 3)} rad — the Newton solve failed at "
-            f"θ = {_f(failed, 4)}{reason}.")
+    return (f"{where}: the sweep stops at θ = {number_text(last, 3)} rad — the Newton solve failed at "
+            f"θ = {number_text(failed, 4)}{reason}.")
 
 
 def _stops(results: dict) -> list:
@@ -96,14 +96,14 @@ def _stops(results: dict) -> list:
         stop = getattr(value, "stop", None)
         if stop is None:
             continue
-        text = _stop_text(stop)
+        text = stop_text(stop)
         if text not in seen:
             seen.add(text)
             out.append((text, stop))
     return out
 
 
-def _section_limits(s, results) -> tuple:
+def section_limits(s, results) -> tuple:
     """Where the equilibrium ends (built in the caller's process from every result)."""
     stops = _stops(results)
     lines = ["## Where the equilibrium ends", ""]
@@ -121,41 +121,41 @@ def _section_limits(s, results) -> tuple:
     return lines, {"equilibrium_limits": [{"text": text, **stop} for text, stop in stops]}
 
 
-def _sweep_note(sweep) -> str:
+def sweep_note(sweep) -> str:
     stop = getattr(sweep, "stop", None)
-    return "" if stop is None else " " + _stop_text(stop)
+    return "" if stop is None else " " + stop_text(stop)
 
 
-def _critical_record(result) -> dict:
+def critical_summary(result) -> dict:
     return {"theta_crit": result.theta_crit, "label": result.label,
             "frequency": result.frequency,
             "unstable_at_start": [{"label": r.label, "frequency": r.frequency,
                                    "real": r.real} for r in result.unstable_at_start]}
 
 
-def _branches(results):
+def low_branches(results):
     from ...plots import follow_roots
 
     return follow_roots(results, LOW_FREQUENCY)
 
 
-def _first(branches, direction):
+def first_of(branches, direction):
     return next((b for b in branches if b.direction == direction), None)
 
 
-def _index(thetas, theta) -> int:
+def nearest_index(thetas, theta) -> int:
     return int(np.argmin(np.abs(np.asarray(thetas) - theta)))
 
 
-def _relative(a, b) -> float:
+def relative_difference(a, b) -> float:
     return float(abs(a - b) / abs(b)) if b else float("inf")
 
 
-def _settings_text(settings: dict) -> str:
+def settings_text(settings: dict) -> str:
     return ", ".join(f"{k} = {v}" for k, v in settings.items()) or "as defined"
 
 
-def _fit_history(response, stability):
+def fitted_history(response, stability):
     """Dominant oscillation of the tip-lag history beside the nearest eigenvalue."""
     from ...analyses.response import fit_damped_sinusoids
 
@@ -170,17 +170,17 @@ def _fit_history(response, stability):
     return {
         "fitted_real": dominant.real, "fitted_frequency": dominant.imag,
         "eigen_real": nearest.real, "eigen_frequency": nearest.imag,
-        "real_difference": _relative(dominant.real, nearest.real),
-        "frequency_difference": _relative(dominant.imag, nearest.imag),
+        "real_difference": relative_difference(dominant.real, nearest.real),
+        "frequency_difference": relative_difference(dominant.imag, nearest.imag),
         "fit_residual": fit.residual,
     }
 
 
-def _plain(value):
+def plain_json(value):
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): plain_json(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [plain_json(v) for v in value]
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, np.integer)):
@@ -190,42 +190,42 @@ def _plain(value):
     return value
 
 
-def _table(headers, rows) -> list:
+def markdown_table(headers, rows) -> list:
     lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return lines
 
 
-def _disturbance_text(disturbance: dict) -> str:
+def disturbance_text(disturbance: dict) -> str:
     return ", ".join(f"{k} = {v:g}" for k, v in disturbance.items())
 
 
-def _variant_key(variant: str):
+def variant_key(variant: str):
     return {"R=1": 1.0, "R=0": 0.0}.get(variant, variant)
 
 
-def _same(a, b) -> bool:
+def same_value(a, b) -> bool:
     return (a is None and b is None) or (a is not None and b is not None
                                          and abs(a - b) <= 1e-6)
 
 
-def _theta_crit_text_value(value, s) -> str:
+def theta_crit_value_text(value, s) -> str:
     """θ_crit in a table cell [rad]."""
     return f"none up to {s.search[1]:g}" if value is None else f"{value:.4f}"
 
 
-def _crit_short(value, s) -> str:
+def crit_short(value, s) -> str:
     """θ_crit in a sentence, with its unit: ``0.2980 rad`` or ``no instability up to 0.6 rad``."""
     return f"no instability up to {s.search[1]:g} rad" if value is None else f"{value:.4f} rad"
 
 
-def _crit_level(value, s) -> str:
+def crit_level(value, s) -> str:
     """θ_crit as a level that rises or falls: a value, or above the range searched."""
     return (f"above the range searched (no instability up to {s.search[1]:g} rad)"
             if value is None else f"{value:.4f} rad")
 
 
-def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -> str:
+def markdown_document(s: ReportSettings, sections: list, elapsed: float, workers: int) -> str:
     from ..._version import __version__
 
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
@@ -238,7 +238,7 @@ def _document(s: ReportSettings, sections: list, elapsed: float, workers: int) -
            "its numbers are not converged." if s.quick else "."),
         "",
         f"Settings: N = {s.modes} modes, θ grid 0 to {s.theta_stop} rad in steps of "
-        f"{s.theta_step}, time responses of {_f(s.duration, 3)} revolutions at rtol = "
+        f"{s.theta_step}, time responses of {number_text(s.duration, 3)} revolutions at rtol = "
         f"{s.rtol:g}, critical pitch searched in {s.search[0]:g}–{s.search[1]:g} rad; "
         f"aerodynamic models: {', '.join(AERO_NAMES[a] for a in s.aero)}. Conventions "
         "(docs/theory.md §1): nondimensional, lengths by R, time ψ = Ωt, frequencies and "
