@@ -87,7 +87,7 @@ def records(repeat, count):
         funcs[o + " (one by one)"] = (
             lambda o=o: sweeps.eigen_points(points(o), thetas, lockstep=False))
     times, _ = best(funcs, repeat)
-    operating = count * len(sweeps._theta_path(thetas)[0])
+    operating = count * len(sweeps.theta_path(thetas)[0])
     reference = times["frozen (one by one)"]
     lockstep = times["frozen (lockstep)"]
     return {"operating_points": int(operating),

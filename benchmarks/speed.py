@@ -74,7 +74,7 @@ def grid_points(count, modes=6):
 def eigen_sweep(repeat=3):
     thetas = list(np.linspace(0.0, 0.39, 40))
     case, points = grid_points(31)
-    path = len(sweeps._theta_path(thetas)[0])
+    path = len(sweeps.theta_path(thetas)[0])
     ops = len(points) * path
     matrix = reference_matrix(h.build_equations(case))
     spec = sweeps.make_spec(case, [sweeps.Axis("lambda_lag", tuple(
@@ -154,7 +154,7 @@ def critical_map(size=12, repeat=3, alone_points=6):
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}
     case = h.resolve_case("seed-eq15")
-    spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
+    spec = sweeps.make_spec(case, sweeps.axes_of(grid), critical=True,
                             chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
     matrix = reference_matrix(h.build_equations(case))
     sweeps.critical_points([(0, case), (1, case.replace(kappa=0.002))], (0.0, 0.6))  # warm
@@ -208,7 +208,7 @@ def growth(modes_list=(4, 6, 10, 16, 20)):
     thetas = list(np.linspace(0.0, 0.1, 11))
     for modes in modes_list:
         case, points = grid_points(16, modes)
-        path = len(sweeps._theta_path(thetas)[0])
+        path = len(sweeps.theta_path(thetas)[0])
         matrix = reference_matrix(h.build_equations(case))
         point, eig = interleaved(lambda: sweeps.eigen_points(points, thetas), matrix,
                                  len(points) * path, 2)

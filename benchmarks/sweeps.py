@@ -66,7 +66,7 @@ def per_point(modes=6, repeat=5):
     case = h.resolve_case("seed-eq15", modes=modes)
     eqs = h.build_equations(case)
     st, matrix = reference_matrix(eqs)
-    path_points = len(sweeps._theta_path(THETAS)[0])
+    path_points = len(sweeps.theta_path(THETAS)[0])
     sweeps.eigen_point(case, THETAS)  # warm caches
     point, eig = np.inf, np.inf
     for _ in range(repeat):  # interleaved
@@ -174,7 +174,7 @@ def critical_map(size=10):
     """Points per second of a size x size θ_crit map on 1 and 2 local processes."""
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}
-    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps._axes_of(grid),
+    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid),
                             critical=True)
     out = {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points}
     results = {}

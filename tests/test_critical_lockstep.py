@@ -135,7 +135,7 @@ def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypa
 
 def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
     grid = {"lambda_lag": [0.04, 0.1, 0.15], "precone": [0.05, 0.1]}
-    spec = sweeps.make_spec(resolve_case("seed-eq15", modes=2), sweeps._axes_of(grid),
+    spec = sweeps.make_spec(resolve_case("seed-eq15", modes=2), sweeps.axes_of(grid),
                             critical=True, theta_range=(0.0, 0.3), chunk_points=3)
     serial = sweeps.run_sweep(spec)
     parallel = sweeps.run_sweep(spec, workers=2)
@@ -290,10 +290,10 @@ def test_points_of_other_mode_bases_do_not_stack():
     case = resolve_case("seed-eq15", modes=2, precone=0.05)
     one = build_equations(case.replace(root_cutout=0.1))
     assert lockstep.structure_key(one) != lockstep.structure_key(build_equations(case))
-    spec = sweeps.make_spec(case, sweeps._axes_of(grid), critical=True,
+    spec = sweeps.make_spec(case, sweeps.axes_of(grid), critical=True,
                             theta_range=(0.0, 0.3), chunk_points=4)
     ds = sweeps.run_sweep(spec)
-    eigen = sweeps.run_sweep(sweeps.make_spec(case, sweeps._axes_of(grid), [0.0, 0.1],
+    eigen = sweeps.run_sweep(sweeps.make_spec(case, sweeps.axes_of(grid), [0.0, 0.1],
                                               chunk_points=4))
     for cutout in grid["root_cutout"]:
         for lag in grid["lambda_lag"]:

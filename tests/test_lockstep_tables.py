@@ -221,7 +221,7 @@ def test_eigen_grid_of_tables_in_lockstep_equals_each_point_alone(kind, batches)
     case = base(kind)
     grid = {"lambda_lag": [0.05, 0.12], "coupling": [0.0, 0.6], "precone": [0.0, 0.05]}
     thetas = [0.0, 0.1, 0.25]
-    spec = sweeps.make_spec(case, sweeps._axes_of(grid), thetas, chunk_points=8)
+    spec = sweeps.make_spec(case, sweeps.axes_of(grid), thetas, chunk_points=8)
     points = [(flat, spec.point_case(flat)) for flat in spec.chunk_range(0)]
     assert len(points) == 8
     together = sweeps.eigen_points(points, thetas)
@@ -282,7 +282,7 @@ def test_a_grid_over_cutouts_is_split_by_basis_not_stacked(batches):
     case = base("offsets, pretwist, cutout", sections=tapered(r=(0.05, 1.0), **FULL))
     grid = {"root_cutout": [0.05, 0.1], "lambda_lag": [0.05, 0.12]}
     thetas = [0.0, 0.1, 0.2]
-    spec = sweeps.make_spec(case, sweeps._axes_of(grid), thetas, chunk_points=4)
+    spec = sweeps.make_spec(case, sweeps.axes_of(grid), thetas, chunk_points=4)
     points = [(flat, spec.point_case(flat)) for flat in spec.chunk_range(0)]
     assert len({id(build_equations(c).basis) for _, c in points}) == 2
     together = sweeps.eigen_points(points, thetas)

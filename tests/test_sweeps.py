@@ -146,7 +146,7 @@ def test_every_grid_point_is_the_single_point_continuation_bit_for_bit():
     case = resolve_case("seed-eq15", modes=3)
     thetas = [0.0, 0.08, 0.2]
     ds = sweeps.sweep(case, {"kappa": [0.001, 0.0018]}, theta=thetas, chunk_points=1)
-    path, start, targets = sweeps._theta_path(tuple(thetas))
+    path, start, targets = sweeps.theta_path(tuple(thetas))
     for kappa in (0.001, 0.0018):
         eqs = build_equations(case.replace(kappa=kappa))
         solved = theta_sweep(eqs, path, segments=1)  # point after point

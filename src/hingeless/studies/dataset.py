@@ -26,8 +26,8 @@ from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
 from ..model.summary import section_summary
 from ..validation import VALIDITY_LIMITS, outside_validity
-from .grid import _STRING_OPTIONS, PARAMETER_UNITS, SPEED_AXIS, SweepSpec
-from .points import _FAILURES, LABELS, _message
+from .grid import NAMED_OPTIONS, PARAMETER_UNITS, SPEED_AXIS, SweepSpec
+from .points import POINT_FAILURES, LABELS, one_line
 from .store import flat_items, netcdf_engine
 
 __all__ = ["OUTPUT_NAMES", "assemble", "load"]
@@ -195,13 +195,13 @@ def _cross_grid(spec, records):
             continue
         modes, weights = _embedded(record, layout_max)
         points[record["point"]] = (first, modes, weights)
-    categorical = {k for k, axis in enumerate(spec.axes) if axis.name in _STRING_OPTIONS}
+    categorical = {k for k, axis in enumerate(spec.axes) if axis.name in NAMED_OPTIONS}
     try:
         tracked = track_grid(spec.shape, points, categorical=categorical)
         problem = ""
     except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
         tracked = _untracked_grid(points)
-        problem = (f"tracking across the grid failed ({type(exc).__name__}: {_message(exc)});"
+        problem = (f"tracking across the grid failed ({type(exc).__name__}: {one_line(exc)});"
                    " branches are numbered per point in ascending frequency, not tracked"
                    " across the grid")
     maps = {r["point"]: tracked.maps.get(r["point"], np.zeros(0, dtype=int)) for r in records}
@@ -286,7 +286,7 @@ def _identity_names(spec, records, origin):
             equations = build_equations(spec.point_case(flat))
             path = continuation_path([spec.thetas[0]])[0]
             first = carry_names(equations, stability_sweep(equations, path))[-1]
-        except _FAILURES:  # its branches keep their largest-share names
+        except POINT_FAILURES:  # its branches keep their largest-share names
             continue
         found = [r.name for r in first.roots]
         labels = [r.label for r in first.roots]
@@ -364,7 +364,7 @@ def _assemble_eigen(spec, records):
         identity, identity_codes, vacuum_frequency = _identity_names(spec, records, origin)
     except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
         identity, vacuum_frequency = [], np.full(branches, np.nan)
-        naming = (f"naming from vacuum failed ({type(exc).__name__}: {_message(exc)}); branches"
+        naming = (f"naming from vacuum failed ({type(exc).__name__}: {one_line(exc)}); branches"
                   " named by their largest kinetic-energy share where first seen")
     if identity:
         for g in range(branches):

@@ -35,7 +35,8 @@ DEFAULT_THETA_RANGE = (0.0, 0.6)
 
 GRID_FORMS = "NAME=START:STOP:COUNT or NAME=V1,V2,..."
 _MAX_COUNT = 1_000_000
-_STRING_OPTIONS = tuple(name for name in OPTIONS_FIELDS if name != "modes")
+NAMED_OPTIONS = tuple(name for name in OPTIONS_FIELDS if name != "modes")
+"""The Options fields whose values are names (an axis of them is categorical)."""
 
 #: Unit and description of every parameter that can be a grid axis.
 PARAMETER_UNITS: dict[str, tuple[str, str]] = {
@@ -137,7 +138,7 @@ def _axis_values(name: str, values: Sequence, where: str) -> tuple:
         raise ParameterError(f"{where}: {name} has no values (an empty sweep)")
     out = []
     for value in values:
-        if name in _STRING_OPTIONS:
+        if name in NAMED_OPTIONS:
             if not isinstance(value, str):
                 raise ParameterError(f"{where}: {name} values must be names, got {value!r}")
         elif name == "modes":
@@ -180,7 +181,7 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         count = 0
     if not 1 <= count <= _MAX_COUNT:
         raise _grid_error(f"COUNT must be an integer from 1 to {_MAX_COUNT}", spec)
-    if name in _STRING_OPTIONS:
+    if name in NAMED_OPTIONS:
         raise ParameterError(f"{where}: {name} takes names, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
@@ -549,7 +550,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
 
 
 
-def _axes_of(grid) -> list:
+def axes_of(grid) -> list:
     if grid is None:
         return []
     if isinstance(grid, Mapping):

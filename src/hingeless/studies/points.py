@@ -37,7 +37,7 @@ LABELS = DIRECTIONS + ("inflow",)
 is the inflow root of ``inflow_dynamics="dynamic"``."""
 
 
-def _theta_path(thetas):
+def theta_path(thetas):
     """Continuation path from θ = 0 through the ascending targets
     (:func:`hingeless.analyses.equilibrium.continuation_path`).
 
@@ -48,7 +48,9 @@ def _theta_path(thetas):
     return path, targets[0], targets
 
 
-def _message(exc: BaseException) -> str:
+def one_line(exc: BaseException) -> str:
+    """An error's message on one line (its type's name if it has none): a record's
+    ``message``."""
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
@@ -80,7 +82,8 @@ def _continue(equations, theta, history):
     return _analyze(equations, continue_equilibrium(equations, theta, history))
 
 
-_FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
+POINT_FAILURES = (ConvergenceError, np.linalg.LinAlgError, FloatingPointError, ParameterError)
+"""What ends a grid point without ending the sweep: its record keeps the message."""
 
 
 def eigen_point(case: Case, thetas) -> dict:
@@ -88,7 +91,7 @@ def eigen_point(case: Case, thetas) -> dict:
 
     The equilibria are continued from θ = 0 exactly as
     :func:`hingeless.analyses.stability.sweep` does point after point (``segments=1``)
-    along :func:`_theta_path`; the roots are tracked along the whole path
+    along :func:`theta_path`; the roots are tracked along the whole path
     (:func:`hingeless.analyses.tracking.track_branches`, first θ in ascending frequency). A failed
     continuation step ends the point: the θ values reached keep their results.
 
@@ -115,19 +118,19 @@ def eigen_point(case: Case, thetas) -> dict:
     solved = []  # Stability along the tracked part of the path
     try:
         equations = build_equations(case)
-        path, start, targets = _theta_path(thetas)
+        path, start, targets = theta_path(thetas)
         history = []
         for step, theta in enumerate(path):
             try:
                 result = _continue(equations, theta, history)
-            except _FAILURES as exc:
-                message = _message(exc)
+            except POINT_FAILURES as exc:
+                message = one_line(exc)
                 break
             history = (history + [result])[-3:]
             if step >= start:
                 solved.append(result)
     except ParameterError as exc:  # e.g. a rigid blade whose flap frequency is <= 1
-        message = _message(exc)
+        message = one_line(exc)
         equations, start, targets = None, 0, []
     return _eigen_record(equations, thetas, solved, message, start, targets)
 
@@ -236,8 +239,8 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     try:
         equations = _critical_start(case, record)
         result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
-    except _FAILURES as exc:
-        record["message"] = _message(exc)
+    except POINT_FAILURES as exc:
+        record["message"] = one_line(exc)
         return record
     return _critical_record(record, result)
 
@@ -341,8 +344,8 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         record = _critical_blank()
         try:
             equations = build_equations(case)
-        except _FAILURES as exc:
-            record["message"] = _message(exc)
+        except POINT_FAILURES as exc:
+            record["message"] = one_line(exc)
             records[flat] = record
             continue
         groups.setdefault(_lockstep.structure_key(equations), []).append(
@@ -361,10 +364,10 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
             record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
         results = _lockstep.critical_points(
             [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
-            failures=_FAILURES)
+            failures=POINT_FAILURES)
         for (flat, _, _, record), result in zip(members, results):
             if isinstance(result, BaseException):
-                record["message"] = _message(result)
+                record["message"] = one_line(result)
                 records[flat] = record
             else:
                 records[flat] = _critical_record(record, result)
@@ -427,7 +430,7 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
             records[flat] = eigen_point(case, thetas)
             continue
         groups.setdefault(structure_key(equations), []).append((flat, case, equations))
-    path, start, targets = _theta_path(thetas)
+    path, start, targets = theta_path(thetas)
     for members in groups.values():
         if len(members) == 1:
             flat, case, _ = members[0]
@@ -439,9 +442,9 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
         def fallback(p, theta, history):
             return _continue(equations[p], theta, history)
 
-        solved, errors = runner.run(path, _Solved, fallback, _FAILURES)
+        solved, errors = runner.run(path, _Solved, fallback, POINT_FAILURES)
         for (flat, _, eqs), points_solved, error in zip(members, solved, errors):
-            message = "" if error is None else _message(error)
+            message = "" if error is None else one_line(error)
             records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
                                           targets)
     out = []

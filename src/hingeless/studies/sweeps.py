@@ -47,9 +47,9 @@ from . import execution
 from .dataset import OUTPUT_NAMES, assemble, load
 from .execution import connect
 from .grid import (CRITICAL_CHUNK, DEFAULT_THETA_RANGE, LOCKSTEP_CHUNK, PARAMETER_UNITS,
-                   SPEED_AXIS, Axis, SweepSpec, _axes_of, grid_from_table, make_spec,
+                   SPEED_AXIS, Axis, SweepSpec, axes_of, grid_from_table, make_spec,
                    parse_grid)
-from .points import (LABELS, _theta_path, critical_point, critical_points, eigen_point,
+from .points import (LABELS, theta_path, critical_point, critical_points, eigen_point,
                      eigen_points, run_chunk)
 from .store import SweepStore, netcdf_engine
 
@@ -231,7 +231,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     ...            modes=2)  # doctest: +SKIP
     >>> ds.theta_crit.sel(lambda_lag=0.1)  # doctest: +SKIP
     """
-    swept = _axes_of(grid)
+    swept = axes_of(grid)
     overlap = sorted({axis.name for axis in swept} & set(settings))
     if overlap:
         raise ParameterError(f"{overlap[0]} is both set and swept; give it once")
