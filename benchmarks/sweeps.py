@@ -30,7 +30,7 @@ import numpy as np
 
 import hingeless as h
 
-from hingeless.studies import sweeps
+from hingeless.studies import execution, sweeps
 from hingeless.model.equations import COMPLEX_STEP
 from hingeless.analyses.stability import eigen_analysis, state_matrix
 from hingeless.analyses.stability import sweep as theta_sweep
@@ -66,7 +66,7 @@ def per_point(modes=6, repeat=5):
     case = h.resolve_case("seed-eq15", modes=modes)
     eqs = h.build_equations(case)
     st, matrix = reference_matrix(eqs)
-    path_points = len(sweeps._theta_path(THETAS)[0])
+    path_points = len(sweeps.theta_path(THETAS)[0])
     sweeps.eigen_point(case, THETAS)  # warm caches
     point, eig = np.inf, np.inf
     for _ in range(repeat):  # interleaved
@@ -117,7 +117,7 @@ def residual_rows(eqs, q, theta, lam):
 
 
 def _pool(workers):
-    pool = sweeps._process_pool(workers)  # the pool of --workers N
+    pool = execution.process_pool(workers)  # the pool of --workers N
     # Start the workers and import hingeless there before timing.
     list(pool.map(_warm, range(2 * workers)))
     return pool
@@ -174,7 +174,7 @@ def critical_map(size=10):
     """Points per second of a size x size θ_crit map on 1 and 2 local processes."""
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}
-    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps._axes_of(grid),
+    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid),
                             critical=True)
     out = {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points}
     results = {}

@@ -35,7 +35,7 @@ import numpy as np  # noqa: E402
 
 import hingeless as h  # noqa: E402
 from hingeless.analyses.stability import state_matrix  # noqa: E402
-from hingeless.interfaces.plots import plot_campbell, plot_frequency_damping  # noqa: E402
+from hingeless.plots import plot_campbell, plot_frequency_damping  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "hingeless-soft-inplane.toml"

@@ -63,7 +63,7 @@ KNOWN_BARE_RAISES = {
     ("ValueError", "time must be uniformly spaced"):
         "fit_damped_sinusoids (response.py): owed to errors.py (ParameterError)",
     ("ValueError", "quantity must be one of {...}, got {...}"):
-        "plot_equilibrium (interfaces/plots.py): owed to errors.py (ParameterError)",
+        "plot_equilibrium (plots/curves.py): owed to errors.py (ParameterError)",
 }
 
 #: Exception classes defined outside errors.py, by (file, class): private control flow
@@ -71,8 +71,6 @@ KNOWN_BARE_RAISES = {
 KNOWN_OUTSIDE_ERRORS = {
     ("analyses/response.py", "_Interrupted"):
         "private control flow of simulate (an interrupt carried out of the integrator)",
-    ("studies/store.py", "StoreError"): "owed to errors.py",
-    ("studies/sweeps.py", "SweepError"): "owed to errors.py",
 }
 
 
@@ -168,16 +166,11 @@ def test_the_command_line_modules_import_downward(level):
 
 
 LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "model": 1,
-          "analyses": 2, "studies": 3, "interfaces": 4}
-TOP = 5  # hingeless/__init__.py and __main__.py
+          "analyses": 2, "plots": 3, "studies": 4, "interfaces": 5}
+TOP = 6  # hingeless/__init__.py and __main__.py
 
 #: Imports up a layer that remain, by (importer, imported), each with its reason.
 KNOWN_UPWARD = {
-    ("interfaces/report.py", "__init__.py"):
-        "the report's version (from .. import __version__): the report moves to studies/ and "
-        "takes _version",
-    ("studies/maps.py", "interfaces/plots.py"):
-        "the maps' legend helper: the plotting package moves below the studies",
     ("validation.py", "analyses/analysis.py"):
         "plausibility_warnings computes the first flap frequency with "
         "equivalent_rigid_frequencies (an in-vacuo linearization: belongs in model/)",

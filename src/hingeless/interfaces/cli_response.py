@@ -247,7 +247,7 @@ def simulate(
             else:
                 response.to_csv(path)
         if plot is not None:
-            from hingeless.interfaces.plots import plot_time_history
+            from hingeless.plots import plot_time_history
 
             lines = plot_time_history(response)
             lines[0].figure.suptitle(f"{resolved.name}, θ = {_g(theta_value)} rad", fontsize=9)
@@ -343,7 +343,7 @@ def report(
     verification against the seed's θ_crit = 0.195 rad and the six conclusions as measured
     statements, for Greenberg and quasi-steady aerodynamics. Progress goes to stderr.
     """
-    from hingeless.interfaces.report import build_report
+    from hingeless.studies.seed_report import build_report
 
     with _reported_errors():
         extensions = tuple(e.strip().lower().lstrip(".") for e in formats.split(",")
