@@ -95,7 +95,7 @@ def eigen_sweep(repeat=3):
 def single_case(repeat=5):
     """The 61-point θ sweep of seed-eq15 on its own, and where its time goes: the parts of
     one point (at θ = 0.2), each timed interleaved with the eig."""
-    from hingeless.analyses import stability
+    from hingeless.analyses import continuation, linear
 
     eqs = h.build_equations("seed-eq15")
     thetas = np.linspace(0.0, 0.3, 61)
@@ -117,20 +117,20 @@ def single_case(repeat=5):
     q, theta, lam = eq.coordinates, eq.theta, eq.inflow
     lin = eqs.linearization(q, theta, lam, with_theta=True)
     m, c, kk = lin.mass[0], lin.damping[0], lin.stiffness[0]
-    parts = stability.linear_analysis(eqs, eq, tangent=True, _with_coupling=True)
+    parts = linear.linear_analysis(eqs, eq, tangent=True)
     number = 20
     pieces = {
-        "continuation step (predictor, Newton)": lambda: stability.continue_equilibrium(
+        "continuation step (predictor, Newton)": lambda: continuation.continue_equilibrium(
             eqs, solved[k + 1].theta, solved[k - 2:k + 1]),
         "  one plain residual": lambda: eqs.static_residual(q, theta, lam),
         "jet pass (R, K, C, M, dR/dlambda, dR/dtheta)": lambda: eqs.linearization(
             q, theta, lam, with_theta=True),
         "eig of the state matrix": lambda: np.linalg.eig(matrix),
-        "state matrix + eig + energy fractions": lambda: stability.eigen_analysis(
+        "state matrix + eig + energy fractions": lambda: linear.eigen_analysis(
             m, c, kk, eqs.structural_mass, eqs.directions),
-        "static Jacobian, tangent": lambda: stability.path_tangent(
+        "static Jacobian, tangent": lambda: linear.path_tangent(
             *[a[0] for a in eqs.static_jacobians(lin, lam)]),
-        "Root records": lambda: stability.stability_record(eqs, eq, *parts),
+        "Root records": lambda: linear.stability_record(eqs, eq, parts),
     }
     out = {}
     for name, func in pieces.items():
@@ -163,11 +163,11 @@ def critical_map(size=12, repeat=3, alone_points=6):
     def fresh():
         """Forget the per-case caches (equations, in-vacuo names and frequencies) that a
         repeat would reuse and a map computes once per point."""
-        from hingeless.analyses import analysis, stability
+        from hingeless.analyses import analysis, naming
 
         analysis._equations.cache_clear()
         analysis.equivalent_rigid_frequencies.cache_clear()
-        stability._ZERO_NAMES.clear()
+        naming._ZERO_NAMES.clear()
 
     def run():
         fresh()

@@ -14,7 +14,7 @@ from hingeless.errors import ParameterError
 from hingeless.analyses.stability import (
     MAX_STRIDE,
     UNSTABLE_TOLERANCE,
-    critical_pitch,
+    search_critical_pitch,
     match_roots,
     scan_crossing,
 )
@@ -24,7 +24,7 @@ UNSTABLE_START = dict(precone=0.05, lambda_lag=0.05)  # Greenberg; lag 1 unstabl
 
 
 def test_a_blade_unstable_at_the_start_has_theta_crit_at_the_start():
-    result = critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.0, 0.6)
+    result = search_critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.0, 0.6)
     assert result.theta_crit == 0.0 and result.at_start
     assert result.label == "lag" and result.name == "lag 1"
     assert result.frequency == pytest.approx(0.885, abs=1e-3)
@@ -34,19 +34,19 @@ def test_a_blade_unstable_at_the_start_has_theta_crit_at_the_start():
     assert record["theta_crit"] == 0.0 and "range" not in record
     assert record["unstable_at_start"][0]["frequency"] == pytest.approx(0.885, abs=1e-3)
     # The neighbouring blade crosses just above the start.
-    near = critical_pitch(build_equations("seed-eq15", precone=0.05, lambda_lag=0.04))
+    near = search_critical_pitch(build_equations("seed-eq15", precone=0.05, lambda_lag=0.04))
     assert near.theta_crit == pytest.approx(0.00135, abs=2e-5) and not near.at_start
 
 
 def test_the_start_of_any_range_counts():
     # Started inside the unstable interval the blade is unstable at that start.
-    result = critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.05, 0.6)
+    result = search_critical_pitch(build_equations("seed-eq15", **UNSTABLE_START), 0.05, 0.6)
     assert result.theta_crit == 0.05 and result.unstable_at_start
 
 
 def test_min_growth_moves_the_threshold_and_reports_the_excluded_root():
     equations = build_equations("seed-eq15", **UNSTABLE_START)
-    result = critical_pitch(equations, 0.0, 0.6, min_growth=1e-3)
+    result = search_critical_pitch(equations, 0.0, 0.6, min_growth=1e-3)
     assert 0.0 < result.theta_crit < 0.1 and not result.unstable_at_start
     assert result.stability.roots  # the crossing root's real part is min_growth there
     real = [r.real for r in result.stability.roots if r.frequency == result.frequency][0]
@@ -56,15 +56,15 @@ def test_min_growth_moves_the_threshold_and_reports_the_excluded_root():
 
 def test_a_band_leaves_roots_out_but_reports_them():
     equations = build_equations("seed-eq15", **UNSTABLE_START)
-    result = critical_pitch(equations, 0.0, 0.3, band=(2.0, 10.0))
+    result = search_critical_pitch(equations, 0.0, 0.3, band=(2.0, 10.0))
     assert result.theta_crit is None
     assert [root.name for _, root in result.excluded] == ["lag 1"]
-    same = critical_pitch(equations, 0.0, 0.3, band=(0.0, 10.0))
+    same = search_critical_pitch(equations, 0.0, 0.3, band=(0.0, 10.0))
     assert same.theta_crit == 0.0
     with pytest.raises(ParameterError, match="band"):
-        critical_pitch(equations, band=(3.0, 1.0))
+        search_critical_pitch(equations, band=(3.0, 1.0))
     with pytest.raises(ParameterError, match="min_growth"):
-        critical_pitch(equations, min_growth=-1.0)
+        search_critical_pitch(equations, min_growth=-1.0)
 
 
 def test_critical_sweep_and_map_mark_points_unstable_at_the_start():
@@ -242,8 +242,8 @@ def test_the_real_scan_skips_only_where_every_root_is_stable():
     from hingeless.analyses.stability import sweep as theta_sweep
 
     equations = build_equations("seed-eq15", lambda_lag=0.02, kappa=0.002)  # θ_crit 0.240
-    fast = critical_pitch(equations, 0.0, 0.3)
-    every = critical_pitch(equations, 0.0, 0.3, max_stride=1)
+    fast = search_critical_pitch(equations, 0.0, 0.3)
+    every = search_critical_pitch(equations, 0.0, 0.3, max_stride=1)
     assert fast.theta_crit is not None
     assert abs(fast.theta_crit - every.theta_crit) <= 1e-8
     assert fast.name == every.name and fast.label == every.label
@@ -257,7 +257,7 @@ def test_the_real_scan_skips_only_where_every_root_is_stable():
     for point in theta_sweep(equations, skipped):
         assert _all_stable(point.eigenvalues)
     with pytest.raises(ParameterError, match="max_stride"):
-        critical_pitch(equations, max_stride=0)
+        search_critical_pitch(equations, max_stride=0)
 
 
 # A stride that lands past a change goes back over the grid points it skipped. Roots: a

@@ -12,16 +12,13 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from hingeless.analyses import stability
+from hingeless.analyses import linear, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.errors import ConvergenceError
-from hingeless.analyses.stability import (
-    _brent_steps,
-    critical_pitch,
-    drive,
-    light_step,
-    root_order,
-)
+from hingeless.analyses.continuation import light_step, predict_jacobian
+from hingeless.analyses.critical import _brent_steps, search_critical_pitch
+from hingeless.analyses.linear import root_order
+from hingeless.analyses.requests import drive
 from hingeless.analyses import lockstep
 from hingeless.model.equations import DIRECTIONS
 from hingeless.studies import sweeps
@@ -62,7 +59,7 @@ def test_lockstep_theta_crit_equals_critical_pitch(equations, filters):
     together = lockstep.critical_points(equations, 0.0, 0.6, **filters)
     kinds = set()
     for eqs, lock in zip(equations, together):
-        single = critical_pitch(eqs, 0.0, 0.6, **filters)
+        single = search_critical_pitch(eqs, 0.0, 0.6, **filters)
         _same(lock, single)
         kinds.add("start" if single.at_start else "none" if single.theta_crit is None
                   else "crossing")
@@ -73,7 +70,7 @@ def test_lockstep_theta_crit_equals_critical_pitch(equations, filters):
 def test_a_range_that_starts_above_zero(equations):
     together = lockstep.critical_points(equations[:4], 0.05, 0.4)
     for eqs, lock in zip(equations[:4], together):
-        _same(lock, critical_pitch(eqs, 0.05, 0.4))
+        _same(lock, search_critical_pitch(eqs, 0.05, 0.4))
 
 
 def test_a_window_carries_a_few_points_at_once_with_the_same_outcomes(equations, monkeypatch):
@@ -86,7 +83,7 @@ def test_a_window_carries_a_few_points_at_once_with_the_same_outcomes(equations,
     together = lockstep.critical_points(equations, 0.0, 0.6, window=3)
     assert max(sizes) == 3 and sizes.count(3) > len(sizes) // 2
     for eqs, lock in zip(equations, together):
-        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+        _same(lock, search_critical_pitch(eqs, 0.0, 0.6))
 
 
 def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch):
@@ -104,13 +101,13 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
 
     monkeypatch.setattr(lockstep.LockstepPath, "newton", flaky)
     alone = []
-    original_step = stability.light_step
-    monkeypatch.setattr(stability, "light_step",
+    original_step = requests.light_step
+    monkeypatch.setattr(requests, "light_step",
                         lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
     together = lockstep.critical_points(equations, 0.0, 0.6)
     assert sum(eqs is equations[2] for eqs in alone) >= 3
     for eqs, lock in zip(equations, together):
-        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+        _same(lock, search_critical_pitch(eqs, 0.0, 0.6))
 
 
 def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypatch):
@@ -119,18 +116,18 @@ def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypa
     monkeypatch.setattr(lockstep.LockstepPath, "newton", lambda self, index, *a: (
         lambda out: out[:3] + (out[3] & (np.asarray(index) != last),))(
             original(self, index, *a)))
-    original_step = stability.light_step
+    original_step = requests.light_step
 
     def failing(eqs, theta, history):
         if eqs is equations[last] and theta > 0.005:
             raise ConvergenceError("equilibrium did not converge at theta = ...")
         return original_step(eqs, theta, history)
 
-    monkeypatch.setattr(stability, "light_step", failing)
+    monkeypatch.setattr(requests, "light_step", failing)
     together = lockstep.critical_points(equations, 0.0, 0.6, failures=(ConvergenceError,))
     assert isinstance(together[last], ConvergenceError)
     for eqs, lock in zip(equations[:last], together[:last]):
-        _same(lock, critical_pitch(eqs, 0.0, 0.6))
+        _same(lock, search_critical_pitch(eqs, 0.0, 0.6))
 
 
 def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
@@ -233,13 +230,13 @@ def test_a_double_root_is_ordered_by_direction_not_by_rounding(lag, flap, signs,
     if swap:
         values, vectors = values[[2, 3, 0, 1]], vectors[:, [2, 3, 0, 1]]
     directions = np.array(["lag", "flap"])
-    got, _, fractions = stability.eigen_parts(values, vectors, 2, np.ones(2), directions)
+    got, _, fractions = linear.eigen_parts(values, vectors, 2, np.ones(2), directions)
     assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["lag", "flap"]
     np.testing.assert_allclose(got, [1.15j, 1.15j], atol=1e-15)
     # No tie, no change: the order of distinct roots is root_order's.
     apart = values.copy()
     apart[[0, 1] if not swap else [2, 3]] *= 1.01  # lag 1 % higher
-    got, _, fractions = stability.eigen_parts(apart, vectors, 2, np.ones(2), directions)
+    got, _, fractions = linear.eigen_parts(apart, vectors, 2, np.ones(2), directions)
     assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["flap", "lag"]
 
 
@@ -251,7 +248,7 @@ def test_the_stacked_eigen_analysis_orders_a_double_root_as_one_point():
     stacked = lockstep.stacked_eigen_analysis(mass, damping, stiffness, np.ones((2, 2)),
                                               directions)
     for p, (values, modes, fractions) in enumerate(stacked):
-        alone = stability.eigen_analysis(mass[p], damping[p], stiffness[p], np.ones(2),
+        alone = linear.eigen_analysis(mass[p], damping[p], stiffness[p], np.ones(2),
                                          directions)
         assert np.array_equal(values, alone[0]) and np.array_equal(fractions, alone[2])
         assert [DIRECTIONS[j] for j in np.argmax(fractions, axis=1)] == ["lag", "flap"]
@@ -268,19 +265,19 @@ def test_predict_jacobian_is_exact_on_polynomials_of_its_order():
                  for t in thetas]
     linear = [SimpleNamespace(theta=t, static_jacobian=a + b * t) for t in thetas]
     target = 0.23
-    np.testing.assert_allclose(stability.predict_jacobian(target, quadratic, 2),
+    np.testing.assert_allclose(predict_jacobian(target, quadratic, 2),
                                a + b * target + c * target ** 2, atol=1e-13)
-    np.testing.assert_allclose(stability.predict_jacobian(target, linear, 1),
+    np.testing.assert_allclose(predict_jacobian(target, linear, 1),
                                a + b * target, atol=1e-13)
     # Order 1 is the extrapolation the eigenvalue sweeps always made, bit for bit.
     last, before = linear[-1], linear[-2]
     ratio = (target - last.theta) / (last.theta - before.theta)
     expected = last.static_jacobian + ratio * (last.static_jacobian - before.static_jacobian)
-    assert np.array_equal(stability.predict_jacobian(target, linear, 1), expected)
+    assert np.array_equal(predict_jacobian(target, linear, 1), expected)
     # Fewer neighbours than the order asks for: the lower order.
-    assert np.array_equal(stability.predict_jacobian(target, quadratic[:2], 2),
-                          stability.predict_jacobian(target, quadratic[:2], 1))
-    assert stability.predict_jacobian(target, [], 2) is None
+    assert np.array_equal(predict_jacobian(target, quadratic[:2], 2),
+                          predict_jacobian(target, quadratic[:2], 1))
+    assert predict_jacobian(target, [], 2) is None
 
 
 def test_points_of_other_mode_bases_do_not_stack():

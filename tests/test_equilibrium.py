@@ -186,7 +186,7 @@ def test_the_long_first_stride_of_the_scan_converges_in_few_steps():
     # From θ = 0 and 0.01 to 0.06 (the scan's first stride of five grid steps): the chord
     # Jacobian extrapolated over five spacings converged at 0.085 a step (9 iterations);
     # with the exact Jacobian once the chord is seen to be slow, at most 5.
-    from hingeless.analyses.stability import light_step
+    from hingeless.analyses.continuation import light_step
 
     eqs = h.build_equations("seed-eq15", lambda_lag=0.1, kappa=0.003)
     start = light_step(eqs, 0.0, ())

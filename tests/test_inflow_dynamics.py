@@ -11,7 +11,7 @@ from hingeless.model.equations import BladeEquations
 from hingeless.analyses.equilibrium import continuation_path, solve_equilibria
 from hingeless.errors import ParameterError
 from hingeless.model.parameters import Options, builtin_case
-from hingeless.analyses import stability as stability_module
+from hingeless.analyses import linear as stability_module
 from hingeless.analyses.stability import analyze, label_roots
 from hingeless.analyses.analysis import build_equations, equilibria
 from hingeless.analyses.response import (_InflowMotion, disturbance_state,
@@ -410,7 +410,7 @@ def test_the_option_as_a_sweep_axis():
 
 
 def test_inflow_label_confidence_flags_an_ambiguous_inflow_root():
-    from hingeless.analyses.stability import inflow_label_confidence
+    from hingeless.analyses.linear import inflow_label_confidence
 
     clear = np.diag([-1.0, -2.0, -3.0])
     assert inflow_label_confidence(clear) == 1.0

@@ -124,7 +124,7 @@ def test_a_pair_split_into_two_real_roots_is_named_after_its_mode():
 def test_naming_does_not_depend_on_the_lock_number_step(monkeypatch):
     import sys
 
-    module = sys.modules["hingeless.analyses.stability"]
+    module = sys.modules["hingeless.analyses.naming"]
     st = stability("seed-eq15", 0.6, precone=0.05)
     equations = build_equations("seed-eq15", precone=0.05)
     args = (equations, st.equilibrium, st.eigenvalues, st.modes, st.fractions)

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 from hingeless.analyses.analysis import build_equations, resolve_case
-from hingeless.analyses.stability import (
-    critical_pitch,
+from hingeless.analyses.critical import search_critical_pitch
+from hingeless.analyses.linear import (
     inflow_perturbation,
     quasi_static_matrices,
     root_order,
@@ -227,7 +227,7 @@ def test_theta_crit_in_lockstep_equals_critical_pitch(option, filters):
         assert sum(stats.get("batched_" + kind, 0) for kind in ("analyze", "step", "lock")) > 0
     kinds = set()
     for eqs, lock in zip(equations, together):
-        single = critical_pitch(eqs, 0.0, 0.6, **filters)
+        single = search_critical_pitch(eqs, 0.0, 0.6, **filters)
         same_critical(lock, single)  # θ_crit, names, labels, counts, excluded roots
         _same_roots(lock.stability, single.stability)
         if single.stability is not None and option == "dynamic":

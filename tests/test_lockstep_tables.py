@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from hingeless.analyses.analysis import build_equations, resolve_case
-from hingeless.analyses.stability import critical_pitch, eigen_analysis
+from hingeless.analyses.stability import eigen_analysis, search_critical_pitch
 from hingeless.model.equations import BladeEquations
 from hingeless.model.sections import Sections
 from hingeless.analyses import lockstep
@@ -265,7 +265,7 @@ def test_lockstep_theta_crit_of_tables_equals_critical_pitch():
                  for lag, kappa in [(0.05, 0.002), (0.1, 0.004), (0.15, 0.006), (0.3, 0.01)]]
     together = lockstep.critical_points(equations, 0.0, 0.4)
     for eqs, lock in zip(equations, together):
-        single = critical_pitch(eqs, 0.0, 0.4)
+        single = search_critical_pitch(eqs, 0.0, 0.4)
         if single.theta_crit is None:
             assert lock.theta_crit is None
         else:

@@ -23,7 +23,7 @@ def test_documented_module_functions_are_not_shadowed():
     assert h.stability is hingeless.analyses.stability
     assert h.equilibrium is hingeless.analyses.equilibrium
     assert callable(h.stability.sweep)  # named in docs/sweeps.md
-    assert callable(h.stability.critical_pitch)
+    assert callable(h.stability.search_critical_pitch)
     assert callable(h.equilibrium.solve_equilibrium)
     state = h.equilibrium_at("seed-eq15", 0.1, modes=2)
     roots = h.stability_at("seed-eq15", 0.1, modes=2)

@@ -20,7 +20,7 @@ import pytest
 import hingeless as h
 from hingeless.analyses.equilibrium import RESIDUAL_TOLERANCE
 from hingeless.analyses.stability import sweep
-from hingeless.analyses import lockstep
+from hingeless.analyses import lockstep, segments as segmented
 from test_lockstep_tables import FULL, tapered
 
 THETAS = np.linspace(0.0, 0.3, 61)
@@ -54,8 +54,8 @@ def assert_same(records, reference):
 
 
 def test_default_sweep_is_segmented(equations):
-    assert lockstep.segment_count(equations, len(THETAS)) == 10
-    assert lockstep.segment_count(equations, 5) == 1
+    assert segmented.segment_count(equations, len(THETAS)) == 10
+    assert segmented.segment_count(equations, 5) == 1
 
 
 @pytest.mark.parametrize("segments", [None, 2, 7, 16])
@@ -75,18 +75,15 @@ def test_every_seam_redone_when_no_branch_matches(equations, sequential, monkeyp
     """With no tolerance every seam counts as a branch change: each segment after the first
     is recomputed by the sequential continuation from the end of the one before."""
     calls = []
-    monkeypatch.setattr(lockstep, "SAME_BRANCH", -1.0)
-    import hingeless.analyses.stability as stability
-
-    original = stability.sweep
+    monkeypatch.setattr(segmented, "SAME_BRANCH", -1.0)
+    original = segmented.sequential_path
 
     def counting(*args, **kwargs):
-        if kwargs.get("segments") == 1:
-            calls.append(args[1])
+        calls.append(args[1])
         return original(*args, **kwargs)
 
-    monkeypatch.setattr(stability, "sweep", counting)
-    assert_same(lockstep.segment_sweep(equations, THETAS, (), 6), sequential)
+    monkeypatch.setattr(segmented, "sequential_path", counting)
+    assert_same(segmented.segment_sweep(equations, THETAS, (), 6), sequential)
     assert len(calls) == 5
 
 
@@ -108,7 +105,7 @@ def test_another_branch_at_a_seam_is_caught(equations, sequential, monkeypatch):
         return out
 
     monkeypatch.setattr(lockstep.LockstepPath, "_steps", steps)
-    assert_same(lockstep.segment_sweep(equations, THETAS, (), 6), sequential)
+    assert_same(segmented.segment_sweep(equations, THETAS, (), 6), sequential)
 
 
 def test_a_failing_sweep_fails_where_the_sequential_one_does():

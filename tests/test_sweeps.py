@@ -24,7 +24,7 @@ from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.interfaces.cli import app
 from hingeless.errors import ParameterError
 from hingeless.model.parameters import Case
-from hingeless.analyses.stability import analyze, critical_pitch, label_roots
+from hingeless.analyses.stability import analyze, label_roots, search_critical_pitch
 from hingeless.analyses.stability import sweep as theta_sweep
 
 from roots import assert_roots_close
@@ -221,7 +221,7 @@ def test_critical_grid_equals_critical_pitch_per_point():
     for lam in grid["lambda_lag"]:
         for pc in grid["precone"]:
             case = resolve_case("seed-eq15", modes=2, lambda_lag=lam, precone=pc)
-            expected = critical_pitch(build_equations(case), 0.0, 0.3)
+            expected = search_critical_pitch(build_equations(case), 0.0, 0.3)
             point = ds.sel(lambda_lag=lam, precone=pc)
             assert expected.theta_crit is not None
             # A critical sweep point is critical_pitch itself: the same numbers.

@@ -15,6 +15,7 @@ __all__ = [
     "ConvergenceError",
     "ResourceError",
     "HingelessWarning",
+    "BracketError",
 ]
 
 
@@ -64,3 +65,8 @@ class ResourceError(HingelessError, MemoryError):
 class HingelessWarning(UserWarning):
     """Something the caller should know that is not an error (e.g. fewer worker processes
     than asked for, because there are fewer tasks). The library warns; it never prints."""
+
+
+class BracketError(HingelessError, ValueError):
+    """A root-finding bracket whose ends do not enclose a sign change (Brent's method of the
+    critical pitch, :mod:`hingeless.analyses.critical`)."""

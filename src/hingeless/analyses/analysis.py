@@ -6,6 +6,7 @@ return result objects; they never print.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -14,10 +15,11 @@ from ..errors import ConvergenceError, ParameterError
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria
 from ..model.parameters import Case, Options, load_case
-from .stability import CriticalPitch, Stability, analyze, carry_names, label_roots
-from .stability import critical_pitch as _critical_pitch
-from .stability import lowest_block_mode
-from .stability import sweep as _sweep
+from .continuation import PathResult
+from .critical import CriticalPitch, search_critical_pitch
+from .linear import Stability, analyze, lowest_block_mode
+from .naming import carry_names, label_roots
+from .segments import sweep_path
 from ..validation import (check_given_settings, check_model_settings, check_segments,
                           check_theta, check_theta_range, check_thetas, check_vacuum)
 
@@ -130,28 +132,33 @@ def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,
 
 def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
     """Equilibria at each pitch of ``thetas`` [rad], continued from θ = 0 in steps ≤ 0.05."""
-    return _along_path(solve_equilibria, equations, check_thetas(thetas))
+    return _along_path(_equilibrium_path, equations, check_thetas(thetas))
+
+
+def _equilibrium_path(equations, path) -> PathResult:
+    """The equilibria along ``path`` as a :class:`PathResult`."""
+    try:
+        return PathResult(solve_equilibria(equations, path))
+    except ConvergenceError as error:
+        return PathResult.failed(error.reached, error)
 
 
 def _along_path(solver, equations, thetas):
-    """``solver(equations, path)`` on one continuation path through the sorted ``thetas``,
-    returned in the order of ``thetas``. Where the path fails, the ConvergenceError's
-    ``reached`` becomes the results at the ``thetas`` it reached (None at the others)."""
+    """``solver(equations, path)`` (a :class:`PathResult`) on one continuation path through
+    the sorted ``thetas``, returned in the order of ``thetas``. Where the path fails, raises
+    its ConvergenceError, ``reached`` the results at the ``thetas`` it reached (None at the
+    others)."""
     thetas = np.atleast_1d(np.asarray(thetas, dtype=float))
     order = np.argsort(thetas, kind="stable")
     path, indices = continuation_path(thetas[order])
-    try:
-        solved = solver(equations, path)
-    except ConvergenceError as error:
-        along = getattr(error, "path_reached", error.reached)  # in the order of ``path``
-        error.reached = [None] * len(thetas)
-        for position, index in zip(order, indices):
-            if index < len(along):
-                error.reached[position] = along[index]
-        raise
+    result = solver(equations, path)
+    along = result.records  # in the order of ``path``
     out = [None] * len(thetas)
     for position, index in zip(order, indices):
-        out[position] = solved[index]
+        if index < len(along):
+            out[position] = along[index]
+    if not result.success:
+        raise result.error(out) from result.failure
     return out
 
 
@@ -179,14 +186,13 @@ def stability_sweep(case: Case | str | None = None, thetas=(0.0,), *,
                        check_thetas(thetas))
 
 
-def _named_sweep(equations, path, segments=None):
-    """:func:`hingeless.analyses.stability.sweep` along ``path`` (from θ = 0) with the roots
-    named; where it fails, the error's ``path_reached`` holds the named records before."""
-    try:
-        return carry_names(equations, _sweep(equations, path, segments=segments))
-    except ConvergenceError as error:
-        error.path_reached = carry_names(equations, error.reached) if error.reached else []
-        raise
+def _named_sweep(equations, path, segments=None) -> PathResult:
+    """:func:`hingeless.analyses.segments.sweep_path` along ``path`` (from θ = 0) with the
+    roots named (where it fails, the records before)."""
+    result = sweep_path(equations, path, segments=segments)
+    if result.success or result.records:
+        return dataclasses.replace(result, records=carry_names(equations, result.records))
+    return result
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
@@ -198,10 +204,10 @@ def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: flo
                    *, band=None, min_growth: float = 0.0, **settings) -> CriticalPitch:
     """Critical (flutter) pitch of a case in [start, stop] [rad]; ``band`` and
     ``min_growth`` filter the roots counted (default: all); see
-    :func:`hingeless.analyses.stability.critical_pitch`."""
+    :func:`hingeless.analyses.critical.search_critical_pitch`."""
     start, stop = check_theta_range(start, stop)
-    return _critical_pitch(build_equations(case, **settings), start, stop, band=band,
-                           min_growth=min_growth)
+    return search_critical_pitch(build_equations(case, **settings), start, stop, band=band,
+                                 min_growth=min_growth)
 
 
 # The names of earlier versions, kept in this module only: at the top of the package they

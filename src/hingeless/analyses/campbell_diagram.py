@@ -34,8 +34,9 @@ from ..errors import ParameterError
 from ..model.parameters import Case
 from ..model.summary import section_summary
 from ..validation import check_theta
-from .stability import (MIXED_THRESHOLD, analyze, eigen_analysis, has_inflow_root,
-                        inflow_label_confidence, label_roots)
+from .linear import (MIXED_THRESHOLD, analyze, eigen_analysis, has_inflow_root,
+                     inflow_label_confidence)
+from .naming import label_roots
 from .tracking import LOW_CONFIDENCE, track_branches
 
 __all__ = ["Campbell", "campbell", "scaled_case", "at_speed", "DEFAULT_SPEEDS", "MAX_SPEED",

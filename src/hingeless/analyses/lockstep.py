@@ -75,11 +75,16 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .stability import (LightAnalysis, eigen_parts, equal_root_order, inflow_perturbation,
-                        kept_roots, root_order, state_matrix)
+from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
+from .critical import MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
+                     equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
+                     path_tangent, root_order, state_matrix, stability_record)
+from .requests import (ContinuationStep, EigenvaluesStep, FullAnalysis, LockNumberAnswer,
+                       LockNumberStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
-           "answer_steps",
+           "answer_steps", "LockstepEngine",
            "LockstepPath", "critical_points"]
 
 
@@ -264,15 +269,7 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         k = int(counts[0])
         v = values[keep].reshape(P, k)
         x = vectors[:, :n, :].transpose(0, 2, 1)[keep].reshape(P, k, n).transpose(0, 2, 1)
-        if structural_mass.ndim == 3:
-            energy = (np.conj(x) * (structural_mass @ x)).real
-        else:
-            energy = structural_mass[:, :, None] * np.abs(x) ** 2
-        fractions = np.stack([energy[:, directions == d, :].sum(axis=1) for d in DIRECTIONS],
-                             axis=2)
-        total = fractions.sum(axis=2, keepdims=True)
-        fractions = fractions / total
-        x = x / np.sqrt(total[:, None, :, 0])
+        fractions, x = energy_fractions(x, structural_mass, directions)
         ordered = np.take_along_axis(v, order, axis=1)
         equal = (np.abs(np.diff(ordered, axis=1))
                  <= 1e-11 * np.maximum(np.abs(ordered[:, 1:]), 1.0)).any(axis=1)
@@ -561,8 +558,6 @@ class LockstepPath:
         """Newton's start of point p at θ from its solved neighbours, as
         :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
         Jacobian None (exact at z) from the undeformed blade."""
-        from .stability import predict_jacobian
-
         n = self.size
         if not history:
             z = np.zeros(n + 1)
@@ -613,8 +608,6 @@ class LockstepPath:
         try:
             tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
         except np.linalg.LinAlgError:
-            from .stability import path_tangent
-
             tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
         return jac, tangents, eig, parts
 
@@ -635,20 +628,16 @@ class LockstepPath:
 
         Returns
         -------
-        list of LightAnalysis or None
+        list of Stability (light) or None
             Per point; None where the batched Newton failed (the caller takes the
             single-point step, with its step halving).
         """
-        from .stability import LIGHT_JACOBIAN_ORDER
-
         return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
                                             for p, t, h in zip(points, thetas, histories)],
                            "light")
 
     def _steps(self, points, thetas, starts, kind):
         """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
-        from .stability import stability_record
-
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
         z, norm, its, ok = self.solve(points, thetas, starts)
@@ -666,20 +655,19 @@ class LockstepPath:
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
             if kind == "light":
-                out[k] = LightAnalysis(float(thetas[k]), eq, eig[g], jac[g], tangents[g])
+                out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
+                                   tangent=tangents[g])
             elif kind == "lock":
-                out[k] = (eq,) + tuple(eig[g]) + (jac[g],)
+                out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
-                mass, damping, stiffness, coupling = parts(g)
-                out[k] = stability_record(self.single[p], eq, mass, damping, stiffness,
-                                          *eig[g], jac[g], tangents[g], coupling)
+                out[k] = stability_record(self.single[p], eq,
+                                          LinearAnalysis(*parts(g)[:3], *eig[g], jac[g],
+                                                         tangents[g], parts(g)[3]))
         return out
 
     def analyses(self, points, equilibria):
         """:func:`hingeless.analyses.stability.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
-        from .stability import stability_record
-
         index = np.asarray(points, dtype=np.intp)
         z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
         thetas = np.array([e.theta for e in equilibria], dtype=float)
@@ -687,8 +675,9 @@ class LockstepPath:
             jac, tangents, eig, parts = self.linear(index, thetas, z, vectors=True)
         except np.linalg.LinAlgError:
             return [None] * len(equilibria)
-        return [stability_record(self.single[p], e, *parts(g)[:3], *eig[g], jac[g],
-                                 tangents[g], parts(g)[3])
+        return [stability_record(self.single[p], e,
+                                 LinearAnalysis(*parts(g)[:3], *eig[g], jac[g], tangents[g],
+                                                parts(g)[3]))
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
@@ -718,25 +707,23 @@ def answer_steps(requests, runner_of) -> list:
     """
     groups: dict = {}
     for k, request in enumerate(requests):
-        groups.setdefault((request[0], structure_key(request[1])), []).append(k)
+        groups.setdefault((type(request), structure_key(request.equations)), []).append(k)
     out = [None] * len(requests)
     for (kind, _), members in groups.items():
         if len(members) < 2:
             continue
-        runner, points = runner_of([requests[k][1] for k in members])
-        if kind in ("light", "step"):
-            from .stability import LIGHT_JACOBIAN_ORDER
-
-            order = LIGHT_JACOBIAN_ORDER if kind == "light" else 1
-            starts = [runner._start(p, requests[k][2], requests[k][3], order)
-                      for p, k in zip(points, members)]
-            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
-        elif kind == "lock":
-            starts = [(np.append(requests[k][3].coordinates, requests[k][3].inflow),
-                       requests[k][4]) for k in members]
-            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
-        elif kind == "analyze":
-            made = runner.analyses(points, [requests[k][2] for k in members])
+        runner, points = runner_of([requests[k].equations for k in members])
+        mine = [requests[k] for k in members]
+        if kind in (EigenvaluesStep, ContinuationStep):
+            order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
+            starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
+            made = runner._steps(points, [r.theta for r in mine], starts, kind.kind)
+        elif kind is LockNumberStep:
+            starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)
+                      for r in mine]
+            made = runner._steps(points, [r.theta for r in mine], starts, kind.kind)
+        elif kind is FullAnalysis:
+            made = runner.analyses(points, [r.equilibrium for r in mine])
         else:
             continue
         for k, answer in zip(members, made):
@@ -744,20 +731,31 @@ def answer_steps(requests, runner_of) -> list:
     return out
 
 
-class _Runners:
-    """Stacks of equations for :func:`answer_steps`: the chunk's own (one stack, its
-    subsets reused) and, for the Lock-number steps of the naming (new equations at each
-    step), a new stack."""
+class LockstepEngine:
+    """The lockstep engine (:class:`hingeless.analyses.requests.Engine`): the requests of a
+    round of one kind whose equations share a structure made as one batch
+    (:func:`answer_steps`), on the stack of a chunk's equations (its subsets reused) or, for
+    the Lock-number steps of the naming (new equations at each step), on a new stack.
+
+    Parameters
+    ----------
+    equations : sequence of BladeEquations
+        The chunk's points, of one structure (:func:`structure_key`).
+    """
 
     def __init__(self, equations):
         self.main = LockstepPath(equations)
-        self.stats = {}
         self.position = {id(e): p for p, e in enumerate(self.main.single)}
 
-    def __call__(self, equations):
+    def path_of(self, equations):
+        """(LockstepPath, point indices) of the equations ``equations``."""
         if all(id(e) in self.position for e in equations):
             return self.main, [self.position[id(e)] for e in equations]
         return LockstepPath(equations), list(range(len(equations)))
+
+    def answer(self, requests: list) -> list:
+        """Per request its batched answer, None where the batch cannot make it."""
+        return answer_steps(requests, self.path_of)
 
 
 CRITICAL_WINDOW = 64
@@ -813,70 +811,24 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Per point, its :class:`~hingeless.analyses.stability.CriticalPitch` or the
         exception (one of ``failures``) that ended it.
     """
-    from . import stability
-
-    max_stride = stability.MAX_STRIDE if max_stride is None else max_stride
-    band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride,
-                                                step)
-    runners = _Runners(equations)
-    runners.stats = {} if stats is None else stats
-    single = runners.main.single
+    max_stride = MAX_STRIDE if max_stride is None else max_stride
+    band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
+    engine = LockstepEngine(equations)
+    stats = {} if stats is None else stats
+    single = engine.main.single
     # First every point's scan and refinement, then every point's naming: so the points
     # that need names start their continuations from vacuum together, in one batch.
-    outcomes = _lockstep(runners, [stability.critical_steps(
+    outcomes = run([critical_steps(
         eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
-        max_stride=max_stride) for eqs in single], failures, window)
+        max_stride=max_stride) for eqs in single], engine, failures=failures, window=window,
+        stats=stats)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
-    named = _lockstep(runners, [stability.critical_result_steps(
+    named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
-        for p in live], failures, window)
+        for p in live], engine, failures=failures, window=window, stats=stats)
     for p, result in zip(live, named):
         outcomes[p] = result
     return outcomes
-
-
-def _lockstep(runners, steps, failures, window=None) -> list:
-    """Run the request generators ``steps`` to their ends together: at each round the
-    requests of the unfinished ones are answered by :func:`answer_steps` (the single-point
-    :func:`hingeless.analyses.stability.answer_step` where the batch cannot); with
-    ``window``, at most that many are under way, the next starting as one ends. Returns each
-    generator's return value, or the exception (one of ``failures``) that ended it."""
-    from . import stability
-
-    results = [None] * len(steps)
-    pending = {}
-    waiting = list(range(len(steps)))[::-1]  # not started yet, the next one last
-
-    def start():
-        while waiting and len(pending) < (window or len(steps)):
-            p = waiting.pop()
-            try:
-                pending[p] = next(steps[p])
-            except StopIteration as done:
-                results[p] = done.value
-
-    start()
-    while pending:
-        live = sorted(pending)
-        stats = runners.stats
-        stats["rounds"] = stats.get("rounds", 0) + 1
-        answers = answer_steps([pending[p] for p in live], runners)
-        for p, answer in zip(live, answers):
-            key = ("batched_" if answer is not None else "single_") + pending[p][0]
-            stats[key] = stats.get(key, 0) + 1
-            try:
-                if answer is None:  # by the single-point path
-                    answer = stability.answer_step(pending[p])
-                pending[p] = steps[p].send(answer)
-            except StopIteration as done:
-                results[p] = done.value
-                del pending[p]
-            except failures as exc:
-                results[p] = exc
-                steps[p].close()
-                del pending[p]
-        start()
-    return results
 
 
 def rotating_frequencies(blades, modes: int) -> list:
@@ -897,7 +849,6 @@ def rotating_frequencies(blades, modes: int) -> list:
     """
     from dataclasses import replace
 
-    from .stability import lowest_block_mode
     from ..model.parameters import Options
 
     options = Options(modes=modes, torsion="rigid")
@@ -916,113 +867,3 @@ def rotating_frequencies(blades, modes: int) -> list:
                 np.flatnonzero(bare[p].directions == direction))[0]))
                 for direction in ("flap", "lag"))
     return out
-
-
-SEGMENT_POINTS = 6
-"""Points per segment (about) of a one-case θ sweep cut into segments (:func:`segment_sweep`)."""
-
-MAX_SEGMENTS = 16
-"""Most segments of one θ sweep carried in lockstep."""
-
-SAME_BRANCH = 1e-7
-"""Largest difference, relative to max(1, |z|), between a segment's first equilibrium and
-the continuation from the previous segment's end for the two to be one branch [-]."""
-
-
-def segment_count(equations: BladeEquations, points: int) -> int:
-    """Segments :func:`segment_sweep` cuts a θ sweep of ``points`` pitches into (1: the
-    sweep is sequential): about :data:`SEGMENT_POINTS` each, at most :data:`MAX_SEGMENTS`."""
-    return int(min(MAX_SEGMENTS, max(1, points // SEGMENT_POINTS)))
-
-
-def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int = 2) -> list:
-    """:func:`hingeless.analyses.stability.sweep` of one case, its θ path cut into
-    ``segments`` consecutive segments carried in lockstep.
-
-    A θ sweep is a sequence of continuation steps, each from the solutions before it, so
-    one case cannot be batched across its points as a grid is. Cut into segments, it can:
-    the first segment continues from ``history`` (or the undeformed blade), every other
-    one from the undeformed blade at its first pitch, as a sweep that started there would,
-    and the segments step together, each step one batched Newton, one jet pass and one
-    stacked eigen-analysis for all of them (:meth:`LockstepPath._steps`).
-
-    The sweep must stay the continuation of one branch. After the batch, each segment's
-    first equilibrium is compared with the continuation step from the end of the segment
-    before it (one single-point Newton from the Hermite predictor, the step the sequential
-    sweep makes there); where they differ by more than :data:`SAME_BRANCH` (another branch,
-    or a point the batch could not solve), the segment is recomputed by the sequential
-    continuation from that end. A step that fails there raises as the sequential sweep
-    does. So the records are the sequential sweep's to Newton's tolerance (equilibria
-    solved from other starts: measured ≤ 1e-12 on the eigenvalues).
-
-    Parameters
-    ----------
-    equations : BladeEquations
-    thetas : sequence of float
-        Pitch angles in the order to visit them [rad].
-    history : sequence of Stability
-        Up to three solved neighbours of the first pitch, oldest first.
-    segments : int
-        Number of segments (≥ 2).
-
-    Returns
-    -------
-    list of Stability
-        One per pitch, as the sequential sweep returns them.
-    """
-    from .stability import analyze, continue_equilibrium
-    from .stability import sweep as sequential
-
-    thetas = [float(t) for t in thetas]
-    bounds = np.linspace(0, len(thetas), segments + 1).round().astype(int)
-    parts = [thetas[a:b] for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
-    count = len(parts)
-    path = LockstepPath([equations] * count)
-    records = [[] for _ in range(count)]
-    broken = [False] * count
-    first = list(history)[-3:]
-    for j in range(max(len(part) for part in parts)):
-        active = [k for k in range(count) if not broken[k] and j < len(parts[k])]
-        histories = [records[k][-3:] if j else (first if k == 0 else []) for k in active]
-        pitches = [parts[k][j] for k in active]
-        starts = [path._start(k, t, h) for k, t, h in zip(active, pitches, histories)]
-        made = path._steps(active, pitches, starts, "step")
-        for k, theta, h, record in zip(active, pitches, histories, made):
-            if record is None:  # the batched Newton failed: the single-point step
-                if k:  # its segment is redone from the one before (below)
-                    broken[k] = True
-                    continue
-                try:
-                    record = analyze(equations, continue_equilibrium(equations, theta, h))
-                except ConvergenceError as error:  # where the sequential sweep fails
-                    error.reached = list(records[0])
-                    raise
-            records[k].append(record)
-    # The continuation steps across the seams, batched: segment k's first pitch from the
-    # end of segment k - 1.
-    seams = [k for k in range(1, count) if not broken[k]]
-    z, _, _, ok = path.solve(seams, [parts[k][0] for k in seams],
-                             [path._start(k, parts[k][0], records[k - 1][-3:]) for k in seams])
-    for k, zk, good in zip(seams, z, ok):
-        broken[k] = not (good and _same_branch(zk, records[k][0].equilibrium))
-    redone = [False] * count
-    for k in range(1, count):
-        end = records[k - 1][-3:]
-        try:
-            if redone[k - 1] and not broken[k]:  # its seam moved: the step again, alone
-                check = continue_equilibrium(equations, parts[k][0], end)
-                broken[k] = not _same_branch(np.append(check.coordinates, check.inflow),
-                                             records[k][0].equilibrium)
-            if broken[k]:
-                records[k] = sequential(equations, parts[k], history=end, segments=1)
-                redone[k] = True
-        except ConvergenceError as error:  # where the sequential sweep fails
-            error.reached = [r for part in records[:k] for r in part] + error.reached
-            raise
-    return [record for part in records for record in part]
-
-
-def _same_branch(z, equilibrium) -> bool:
-    """True when the state z = (q, λ) and the equilibrium agree to :data:`SAME_BRANCH`."""
-    other = np.append(equilibrium.coordinates, equilibrium.inflow)
-    return bool(np.max(np.abs(z - other)) <= SAME_BRANCH * max(1.0, np.max(np.abs(z))))

@@ -55,10 +55,10 @@ from ..model.equations import COMPLEX_STEP, BladeEquations
 from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
-from . import stability
+from . import linear
 from .integrator import ImplicitRadau
-from .stability import (InflowCoupling, inflow_coupling, lowest_block_mode,
-                        quasi_static_matrices, state_matrix)
+from .linear import (InflowCoupling, inflow_coupling, lowest_block_mode,
+                     quasi_static_matrices, state_matrix)
 from ..validation import check_disturbance, check_theta, validity_problems
 
 __all__ = [
@@ -611,7 +611,7 @@ class _InflowMotion:
     equilibrium's inflow model (its closed-form blade-element thrust is not the deformed
     blade's strip thrust), and its linearization is the Pitt–Peters perturbation of the
     eigen-analysis exactly. ``"dynamic"``: the state is y = (Δq, Δq̇, Δλ), m_a the
-    Pitt–Peters apparent mass (:data:`hingeless.analyses.stability.INFLOW_APPARENT_MASS`,
+    Pitt–Peters apparent mass (:data:`hingeless.analyses.linear.INFLOW_APPARENT_MASS`,
     read here). ``"quasi-static"``: m_a = 0, g = 0 solved for λ at each evaluation by chord
     Newton (the slope ∂g/∂λ of the last Jacobian, updated by secants) from the first-order
     predictor λ_J + ℓ·(y − y_J) of the last Jacobian, to 10⁻³ of the integrator's atol
@@ -632,7 +632,7 @@ class _InflowMotion:
         self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
         self.mass = equations.mass_and_force(q0, np.zeros(n), theta=self.theta,
                                              inflow=self.inflow)[0]
-        self.apparent_mass = float(stability.INFLOW_APPARENT_MASS)
+        self.apparent_mass = float(linear.INFLOW_APPARENT_MASS)
         self.reference_thrust = float(equations.residual_and_thrust(
             q0, np.zeros(n), theta=self.theta, inflow=self.inflow)[1])
         self.reference_momentum = float(momentum_thrust(self.inflow))
@@ -1125,7 +1125,7 @@ def _responding_state_matrix(equations, equilibrium):
     if coupling is None:  # in vacuo (dynamic): the inflow state is uncoupled
         zero = np.zeros(n)
         coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
-                                  float(stability.INFLOW_APPARENT_MASS))
+                                  float(linear.INFLOW_APPARENT_MASS))
     if equations.options.inflow_dynamics == "dynamic":
         return state_matrix(*matrices, coupling), None
     a = state_matrix(*quasi_static_matrices(*matrices, coupling))

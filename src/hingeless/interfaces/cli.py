@@ -42,7 +42,8 @@ from hingeless import resources
 from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.model.summary import section_summary, section_summary_text
-from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, critical_pitch
+from hingeless.analyses.critical import search_critical_pitch
+from hingeless.analyses.linear import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
 from hingeless.validation import (check_given_settings, check_vacuum, plausibility_warnings,
                                   validity_note, validity_problems)
 from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
@@ -769,7 +770,7 @@ def flutter(
         resolved = _case(case, settings, model, vacuum)
         _progress(f"searching θ = {_g(start)} to {_g(stop)} rad for the critical pitch ...",
                   json_output)
-        result = critical_pitch(build_equations(resolved), start, stop, **filters)
+        result = search_critical_pitch(build_equations(resolved), start, stop, **filters)
         if json_output:
             _print_json(result.to_dict(), resolved)
             return

@@ -338,7 +338,7 @@ def _task_critical(case: str, settings: dict, start: float, stop: float):
     from ..analyses.analysis import build_equations
     from ..analyses.equilibrium import continuation_path
     from ..errors import ConvergenceError
-    from ..analyses.stability import critical_pitch
+    from ..analyses.critical import search_critical_pitch as critical_pitch
 
     equations = build_equations(case, **settings)
     try:

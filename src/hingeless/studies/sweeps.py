@@ -61,14 +61,9 @@ from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
 from .. import resources
 from ..errors import ConvergenceError, HingelessError, HingelessWarning, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
-from ..analyses.stability import (
-    _check_filters,
-    MIXED_THRESHOLD,
-    UNSTABLE_TOLERANCE,
-    continue_equilibrium,
-    critical_pitch,
-    linear_analysis,
-)
+from ..analyses.continuation import continue_equilibrium
+from ..analyses.critical import _check_filters, search_critical_pitch
+from ..analyses.linear import MIXED_THRESHOLD, UNSTABLE_TOLERANCE, linear_analysis
 from .store import StoreError, SweepStore, flat_items
 from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_branches, track_grid
 
@@ -560,7 +555,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
             raise ParameterError(f"--theta for --critical is the search range START:STOP"
                                  f" with START < STOP, got {start:g}:{stop:g}")
-        from ..analyses.stability import check_scan_range
+        from ..analyses.critical import check_scan_range
 
         check_scan_range(start, stop)  # the default scan step of critical_pitch
         continuation_path([start], CONTINUATION_STEP)  # reachable from θ = 0
@@ -647,10 +642,9 @@ class _Solved:
 def _analyze(equations, equilibrium) -> _Solved:
     """:func:`hingeless.analyses.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
-    _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
-        equations, equilibrium, tangent=True)
-    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian,
-                   tangent)
+    linear = linear_analysis(equations, equilibrium, tangent=True)
+    return _Solved(float(equilibrium.theta), equilibrium, linear.eigenvalues, linear.modes,
+                   linear.fractions, linear.static_jacobian, linear.tangent)
 
 
 def _continue(equations, theta, history):
@@ -814,7 +808,8 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     record = _critical_blank()
     try:
         equations = _critical_start(case, record)
-        result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
+        result = search_critical_pitch(equations, *theta_range, band=band,
+                                       min_growth=min_growth)
     except _FAILURES as exc:
         record["message"] = _message(exc)
         return record

@@ -1,0 +1,597 @@
+"""The critical (flutter) pitch of one case: a scan in θ and Brent's refinement.
+
+:func:`search_critical_pitch` scans a pitch range by eigenvalues-only continuation steps,
+follows the roots from step to step by optimal assignment (:func:`match_roots`), brackets the
+first counted unstable root and refines its crossing with Brent's method
+(:func:`_brent_steps`, scipy's ``brentq`` step for step). The scan and the refinement are one
+request generator (:func:`critical_steps`), then the naming of what is reported
+(:func:`critical_result_steps`): the one-point engine drives them for one case, the lockstep
+engine for many (:func:`hingeless.analyses.lockstep.critical_points`).
+"""
+
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..errors import BracketError, ConvergenceError, ParameterError
+from ..model.equations import BladeEquations
+from .equilibrium import continuation_path
+from .linear import UNSTABLE_TOLERANCE, Stability
+from .naming import label_roots_steps
+from .requests import EigenvaluesStep, FullAnalysis, drive, solve
+
+__all__ = ["CriticalPitch", "search_critical_pitch", "critical_steps", "critical_result",
+           "critical_result_steps", "scan_crossing", "match_roots", "predict_roots",
+           "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS"]
+
+
+@dataclass(frozen=True)
+class CriticalPitch:
+    """The lowest collective pitch at which a counted root is unstable.
+
+    A root is *counted* when its frequency is in ``band`` and its real part is above
+    ``min_growth`` (and above :data:`UNSTABLE_TOLERANCE`); by default every root is
+    counted. A blade with a counted root already unstable at the start of the range is
+    unstable there: ``theta_crit`` is the start and ``unstable_at_start`` lists the roots.
+
+    Attributes
+    ----------
+    theta_crit : float or None
+        Critical (flutter) pitch [rad]: the start of the range when a counted root is
+        unstable there, else the first crossing of Re s = ``min_growth`` by a counted root;
+        None when no counted root is unstable anywhere in the range.
+    label : str or None
+        Direction of the unstable root (at the start: the least stable counted one).
+    frequency : float or None
+        Its frequency at ``theta_crit`` [per rev].
+    search_range : tuple of float
+        (start, stop) of the pitch range searched [rad].
+    unstable_at_start : tuple of Root
+        Counted roots already unstable at the start of the range (``theta_crit`` is then
+        the start).
+    stability : Stability or None
+        The analysis at ``theta_crit``.
+    evaluations : int
+        Equilibrium + eigen-analyses performed.
+    band : tuple of float or None
+        (low, high) frequency band of the counted roots [per rev]; None: all.
+    min_growth : float
+        Real parts up to this are not counted as unstable [per rev].
+    excluded : tuple of (float, Root)
+        Roots unstable (Re s > :data:`UNSTABLE_TOLERANCE`) that the filters excluded, each
+        with the first pitch of the scan at which it was seen so [rad], up to
+        ``theta_crit`` (or the end of the range).
+    name : str or None
+        The unstable root's name (its in-vacuo mode, e.g. ``"torsion 1"``).
+    """
+
+    theta_crit: float | None
+    label: str | None
+    frequency: float | None
+    search_range: tuple
+    unstable_at_start: tuple = ()
+    stability: Stability | None = field(default=None, repr=False)
+    evaluations: int = 0
+    band: tuple | None = None
+    min_growth: float = 0.0
+    excluded: tuple = ()
+    name: str | None = None
+
+    @property
+    def at_start(self) -> bool:
+        """True when the blade is already unstable at the start of the range."""
+        return bool(self.unstable_at_start)
+
+    def to_dict(self) -> dict:
+        """JSON-ready record (the ``flutter --json`` contract)."""
+        out = {"theta_crit": self.theta_crit, "label": self.label, "frequency": self.frequency,
+               "name": self.name}
+        if self.theta_crit is None:
+            out["range"] = list(self.search_range)
+        if self.unstable_at_start:
+            out["unstable_at_start"] = [_root_record(r) for r in self.unstable_at_start]
+        out["filters"] = {"band": None if self.band is None else list(self.band),
+                          "min_growth": self.min_growth}
+        out["excluded"] = [dict(_root_record(r), theta=theta) for theta, r in self.excluded]
+        return out
+
+
+def _root_record(root) -> dict:
+    record = {"label": root.label, "frequency": root.frequency, "real": root.real}
+    for key in ("name", "dominant"):
+        if getattr(root, key, None) is not None:
+            record[key] = getattr(root, key)
+    return record
+
+
+def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Index into ``current`` of the root that continues each root of ``previous``.
+
+    Optimal assignment on the distance in the complex plane (small pitch steps; pass the
+    previous roots extrapolated to the current step, see :func:`predict_roots`); roots
+    that appear or vanish (a pair turning real) are matched to the nearest one left.
+    """
+    cost = np.abs(previous[:, None] - current[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    index = np.argmin(cost, axis=1)
+    index[rows] = cols
+    return index
+
+
+def predict_roots(last, before, ratio):
+    """Roots extrapolated linearly one step on: ``last + ratio * (last - before)``.
+
+    ``before`` holds each root's value one step earlier (NaN where it has none; its last
+    value is then the prediction); ``ratio`` is the new step over the old one.
+    """
+    last = np.asarray(last)
+    trend = last + ratio * (last - np.asarray(before))
+    return np.where(np.isfinite(trend), trend, last)
+
+
+def _check_filters(band, min_growth):
+    if band is not None:
+        try:
+            low, high = (float(v) for v in band)
+        except (TypeError, ValueError):
+            raise ParameterError(f"band must be (low, high) frequencies [per rev], got"
+                                 f" {band!r}") from None
+        if not (low >= 0.0 and high > low and not np.isnan(high)):
+            raise ParameterError(f"band must have 0 <= low < high [per rev], got"
+                                 f" {low:g}:{high:g}")
+        band = (low, high)
+    try:
+        min_growth = float(min_growth)
+    except (TypeError, ValueError):
+        raise ParameterError(f"min_growth must be a number >= 0 [per rev], got"
+                             f" {min_growth!r}") from None
+    if not (np.isfinite(min_growth) and min_growth >= 0.0):
+        raise ParameterError(f"min_growth must be a number >= 0 [per rev], got {min_growth!r}")
+    return band, min_growth
+
+
+def _margin(values, band, min_growth):
+    """min(Re s − min_growth, ω − low, high − ω): positive exactly for the counted unstable
+    roots (with the band, also continuous in θ, for Brent's method)."""
+    values = np.asarray(values)
+    margin = values.real - min_growth
+    if band is not None:
+        omega = np.abs(values.imag)
+        margin = np.minimum(margin, np.minimum(omega - band[0], band[1] - omega))
+    return margin
+
+
+MAX_STRIDE = 5
+"""Most grid steps of :func:`search_critical_pitch`'s scan in one step (:func:`scan_crossing`)."""
+
+
+def _stride(thetas, position, values, rates, max_stride):
+    """Grid steps to the next scan point: the most (up to ``max_stride``) for which every
+    root is stable now and, moving at twice its last rate, stays so up to the new point;
+    one where any root is unstable, near Re s = 0 or without a known rate."""
+    values = np.asarray(values)
+    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
+        return 1
+    real = values.real
+    if real.max() >= -UNSTABLE_TOLERANCE:
+        return 1
+    rising = 2.0 * np.maximum(rates, 0.0)
+    # The longest first; a shorter stride is safe wherever a longer one is (the rates
+    # taken are >= 0), so the first safe one is the answer.
+    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
+        distance = thetas[position + stride] - thetas[position]
+        if (real + distance * rising).max() < -UNSTABLE_TOLERANCE:
+            return stride
+    return 1
+
+
+def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
+    """Scan the pitch steps for the first counted unstable root (the matching and
+    bracketing of :func:`search_critical_pitch`, on any eigenvalue source).
+
+    Parameters
+    ----------
+    thetas : sequence of float
+        The scan's pitch steps (grid), ascending [rad].
+    evaluate : callable
+        ``evaluate(theta, index)`` → an object with ``eigenvalues`` and ``theta`` (index
+        is the grid position).
+    band, min_growth
+        As :func:`search_critical_pitch`.
+    max_stride : int
+        Most grid steps in one scan step. With more than 1 the scan skips grid points (up
+        to ``max_stride - 1`` in a row) only where every root is stable (Re s below
+        −:data:`UNSTABLE_TOLERANCE`) and, moving at twice its rate over the last step,
+        stays so up to the next point; anywhere else (a root unstable, near Re s = 0, or
+        new since the last step) it visits every grid point. A stride whose end finds a
+        root newly unstable (counted or excluded) goes back and visits the grid points it
+        skipped one by one, so each is found at its first unstable grid point, as by the
+        scan of every grid point. 1: every grid point.
+
+    Returns
+    -------
+    dict
+        ``first`` (the result at the start), ``at_start`` (indices of its counted unstable
+        roots), ``bracket`` (None, or (low, high, s_low, s_high): the results at the
+        bracketing steps and the crossing root's values there), ``excluded`` (list of
+        (theta, result, index) of roots that the filters excluded while unstable),
+        ``evaluations``, ``visited`` (the pitch steps evaluated, in order).
+    """
+    return drive(_scan_steps(thetas, band=band, min_growth=min_growth,
+                             max_stride=max_stride), lambda request: evaluate(*request))
+
+
+def _scan_steps(thetas, *, band, min_growth, max_stride):
+    """:func:`scan_crossing` as a generator: yields ``(theta, index)``, is sent the result
+    there, returns the scan's dict (so that many scans can run in lockstep)."""
+    threshold = max(min_growth, UNSTABLE_TOLERANCE)
+    level = min_growth
+    thetas = np.asarray(thetas, dtype=float)
+
+    def counted(values):
+        values = np.asarray(values)
+        inside = values.real > threshold
+        if band is not None:
+            omega = np.abs(values.imag)
+            inside &= (omega >= band[0]) & (omega <= band[1])
+        return inside
+
+    first = yield float(thetas[0]), 0
+    evaluations = 1
+    values = np.asarray(first.eigenvalues)
+    at_start = np.flatnonzero(counted(values))
+    excluded = []
+    flagged = (values.real > UNSTABLE_TOLERANCE) & ~counted(values)
+    excluded += [(float(first.theta), first, int(k)) for k in np.flatnonzero(flagged)]
+    visited = [float(thetas[0])]
+    result = {"first": first, "at_start": at_start, "bracket": None, "excluded": excluded,
+              "evaluations": evaluations, "visited": visited}
+    if at_start.size:
+        return result
+    before, before_values = first, values
+    previous_values = np.full(values.shape, np.nan + 0j)  # each root one step earlier
+    previous_step = None
+    rates = np.full(values.shape, np.nan)  # d(Re s)/dθ over the last step; NaN: unknown
+    position = 0
+    careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
+    seen = None  # (position, result) of the stride's end, to reuse on the way back
+    while position < len(thetas) - 1:
+        if position < careful_until:
+            stride = 1
+        else:
+            stride = _stride(thetas, position, before_values, rates, max_stride)
+        start_position, position = position, position + stride
+        theta = thetas[position]
+        if seen is not None and seen[0] == position:
+            now, seen = seen[1], None
+        else:
+            now = yield float(theta), position
+            evaluations += 1
+            visited.append(float(theta))
+        current = np.asarray(now.eigenvalues)
+        ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
+        index = match_roots(predict_roots(before_values, previous_values, ratio), current)
+        inside = counted(current)
+        hit = np.flatnonzero(inside)
+        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~inside
+        was = np.zeros(len(current), dtype=bool)
+        was[index] = flagged  # each root's flag follows it to its continuation
+        new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        if stride > 1 and (hit.size or new_excluded.size):
+            # A root turned unstable somewhere in the skipped grid points: go back and
+            # visit them one by one, so that the crossing and the excluded roots are
+            # found at their first unstable grid point, as by the scan of every point.
+            careful_until, seen, position = position, (position, now), start_position
+            continue
+        for j in new_excluded:
+            excluded.append((float(now.theta), now, int(j)))
+        if hit.size:
+            j = int(max(hit, key=lambda j: _margin(current[j], band, level)))
+            # The crossing root's value one step before: the root it continues.
+            sources = np.flatnonzero(index == j)
+            if sources.size == 1:
+                s_low = before_values[sources[0]]
+            else:  # a new (real) root, or a duplicate continuation: the nearest
+                s_low = before_values[int(np.argmin(np.abs(before_values - current[j])))]
+            result.update(bracket=(before, now, s_low, current[j]))
+            break
+        flagged = unstable_excluded
+        successor = np.full(current.shape, np.nan + 0j)
+        successor[index] = before_values
+        rates = (current.real - successor.real) / (theta - before.theta)
+        previous_values, previous_step = successor, theta - before.theta
+        before, before_values = now, current
+    result["evaluations"] = evaluations
+    return result
+
+
+def _brent_steps(low, high, xtol, rtol, maxiter):
+    """Brent's method (``scipy.optimize.brentq``'s algorithm and arithmetic, step for
+    step) as a generator: yields each abscissa x [rad], is sent f(x), returns the root.
+
+    Raises :class:`~hingeless.errors.BracketError` (a ValueError) when f(low) and f(high)
+    have the same sign and :class:`~hingeless.errors.ConvergenceError` (a RuntimeError) when
+    it does not converge in ``maxiter`` iterations, where :func:`scipy.optimize.brentq`
+    raises ValueError and RuntimeError.
+    """
+    xpre, xcur = float(low), float(high)
+    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
+    fpre = yield xpre
+    fcur = yield xcur
+    if fpre == 0:
+        return xpre
+    if fcur == 0:
+        return xcur
+    if np.signbit(fpre) == np.signbit(fcur):
+        raise BracketError("f(a) and f(b) must have different signs")
+    for _ in range(maxiter):
+        if fpre != 0 and fcur != 0 and np.signbit(fpre) != np.signbit(fcur):
+            xblk, fblk = xpre, fpre
+            spre = scur = xcur - xpre
+        if abs(fblk) < abs(fcur):
+            xpre, xcur, xblk = xcur, xblk, xcur
+            fpre, fcur, fblk = fcur, fblk, fcur
+        delta = (xtol + rtol * abs(xcur)) / 2
+        sbis = (xblk - xcur) / 2
+        if fcur == 0 or abs(sbis) < delta:
+            return xcur
+        if abs(spre) > delta and abs(fcur) < abs(fpre):
+            if xpre == xblk:  # interpolate
+                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+            else:  # extrapolate
+                dpre = (fpre - fcur) / (xpre - xcur)
+                dblk = (fblk - fcur) / (xblk - xcur)
+                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
+                spre, scur = scur, stry  # a good short step
+            else:
+                spre, scur = sbis, sbis  # bisect
+        else:
+            spre, scur = sbis, sbis  # bisect
+        xpre, fpre = xcur, fcur
+        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
+        fcur = yield xcur
+    raise ConvergenceError(f"Failed to converge after {maxiter} iterations, value is {xcur}",
+                           theta=xcur, iterations=maxiter)
+
+
+def critical_steps(equations: BladeEquations, start: float, stop: float, *,
+                   step: float = 0.01,
+                   tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
+                   max_stride: int = MAX_STRIDE):
+    """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and Brent's
+    refinement) as a generator, so that many points can be driven in lockstep.
+
+    It yields each continuation step it needs as an
+    :class:`~hingeless.analyses.requests.EigenvaluesStep` (history: up to three solved
+    neighbours, oldest first, as
+    :func:`~hingeless.analyses.continuation.continue_equilibrium` takes them) and must be sent
+    that step's light analysis; it returns the outcome that :func:`critical_result` turns into
+    a :class:`CriticalPitch`. Arguments are those of :func:`search_critical_pitch`, checked
+    already.
+    """
+    count = int(np.ceil((stop - start) / step)) + 1
+    thetas = np.linspace(start, stop, count)
+    recent = []
+    scan_steps = _scan_steps(thetas, band=band, min_growth=min_growth,
+                             max_stride=int(max_stride))
+    try:
+        theta, index = next(scan_steps)
+        while True:
+            if index == 0:
+                # Reach the start of the range by continuation from the undeformed blade.
+                for point in continuation_path([start])[0]:
+                    recent = (recent + [(yield EigenvaluesStep(equations, point,
+                                                               tuple(recent)))])[-3:]
+            else:
+                recent = (recent + [(yield EigenvaluesStep(equations, theta,
+                                                           tuple(recent)))])[-3:]
+            theta, index = scan_steps.send(recent[-1])
+    except StopIteration as stop_scan:
+        scan = stop_scan.value
+    outcome = {"scan": scan, "evaluations": scan["evaluations"], "crossing": None}
+    if scan["at_start"].size or scan["bracket"] is None:
+        return outcome
+    low, high, s_low, s_high = scan["bracket"]
+    # The bracket ends are solved already: Brent's first two evaluations come from here.
+    cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
+             high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
+
+    def margin_at(theta):
+        res, j = cache[theta]
+        return float(_margin(res.eigenvalues[j], band, min_growth))
+
+    def tracked(theta):
+        """Make sure ``cache`` holds θ (the crossing root followed from the bracket)."""
+        if theta in cache:
+            return
+        # Newton's start: the cubic Hermite interpolation between the nearest solved
+        # points on either side (the bracket's ends at first, then Brent's own iterates).
+        solved = [r for r, _ in cache.values()]
+        below = max((r for r in solved if r.theta < theta), key=lambda r: r.theta)
+        above = min((r for r in solved if r.theta > theta), key=lambda r: r.theta)
+        res = yield EigenvaluesStep(equations, theta, (below, above))
+        outcome["evaluations"] += 1
+        fraction = (theta - low.theta) / (high.theta - low.theta)
+        predicted = s_low + fraction * (s_high - s_low)
+        cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
+
+    if margin_at(low.theta) >= 0.0:
+        # A neutral root (|Re s| below the tolerance) that turns unstable at once.
+        theta_crit = low.theta
+    else:
+        brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
+        try:
+            x = next(brent)
+            while True:
+                yield from tracked(x)
+                x = brent.send(margin_at(x))
+        except StopIteration as done:
+            theta_crit = done.value
+    yield from tracked(theta_crit)
+    outcome["crossing"] = (float(theta_crit),) + cache[theta_crit]
+    return outcome
+
+
+def critical_result(equations: BladeEquations, outcome, start: float, stop: float, *,
+                    band=None, min_growth: float = 0.0) -> CriticalPitch:
+    """The :class:`CriticalPitch` of a finished :func:`critical_steps`: full analyses
+    (eigenvectors, root records, names by :func:`label_roots`) only where a result is
+    reported (at θ_crit, at the start when a counted root is unstable there, where an
+    excluded root is first seen)."""
+    return solve(critical_result_steps(equations, outcome, start, stop, band=band,
+                                       min_growth=min_growth))
+
+
+def critical_result_steps(equations: BladeEquations, outcome, start: float, stop: float, *,
+                          band=None, min_growth: float = 0.0):
+    """:func:`critical_result` as a generator of analysis requests
+    (:mod:`hingeless.analyses.requests`)."""
+    scan, evaluations = outcome["scan"], outcome["evaluations"]
+    first = scan["first"]
+    if scan["at_start"].size:
+        limit, reported = float(first.theta), [first]
+    elif outcome["crossing"] is None:
+        limit, reported = None, []
+    else:
+        limit, reported = float(outcome["crossing"][0]), [outcome["crossing"][1]]
+    excluded = [(theta, res, j) for theta, res, j in scan["excluded"]
+                if limit is None or theta <= limit]
+    full = {}
+    for result in reported + [res for _, res, _ in excluded]:
+        # The full analysis at the result's equilibrium, roots named, and the index of
+        # each of the result's eigenvalues among its roots.
+        key = id(result)
+        if key in full:
+            continue
+        analysis = yield FullAnalysis(equations, result.equilibrium)
+        at = yield from label_roots_steps(equations, analysis)
+        cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
+        rows, cols = linear_sum_assignment(cost)
+        index = np.argmin(cost, axis=1)
+        index[rows] = cols
+        full[key] = (at, index)
+
+    def root_of(result, j):
+        at, index = full[id(result)]
+        return at.roots[int(index[j])]
+
+    excluded_roots = tuple((theta, root_of(res, j)) for theta, res, j in excluded)
+    common = dict(search_range=(float(start), float(stop)), band=band,
+                  min_growth=min_growth, excluded=excluded_roots)
+    if scan["at_start"].size:
+        at, _ = full[id(first)]
+        roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
+        worst = roots[0]
+        return CriticalPitch(
+            theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
+            unstable_at_start=roots, stability=at, evaluations=evaluations,
+            name=worst.name, **common)
+    if outcome["crossing"] is None:
+        return CriticalPitch(None, None, None, evaluations=evaluations, **common)
+    theta_crit, res, j = outcome["crossing"]
+    at, _ = full[id(res)]  # the one full analysis of the refinement: names, frequency
+    root = root_of(res, j)
+    return CriticalPitch(
+        theta_crit=float(theta_crit), label=root.label, frequency=root.frequency,
+        stability=at, evaluations=evaluations, name=root.name, **common,
+    )
+
+
+#: Most scan grid steps of a critical-pitch search: 100 rad at the default 0.01 rad (as
+#: many as a --theta list may hold; a wider range overflowed or ran out of memory).
+MAX_SCAN_STEPS = 10_000
+
+
+def check_scan_range(start, stop, step: float = 0.01) -> None:
+    """Raise a one-line ParameterError unless ``start < stop`` are finite and the range
+    holds at most :data:`MAX_SCAN_STEPS` scan steps of ``step`` [rad]."""
+    if not (np.isfinite(start) and np.isfinite(stop) and stop > start):
+        raise ParameterError(f"theta range must have start < stop, got {start:g}:{stop:g}")
+    if not (isinstance(step, numbers.Real) and np.isfinite(step) and step > 0):
+        raise ParameterError(f"step must be a finite number > 0 [rad], got {step!r}")
+    steps = (float(stop) - float(start)) / float(step)
+    if not steps <= MAX_SCAN_STEPS:
+        raise ParameterError(
+            f"theta range {start:g}:{stop:g} rad is too wide: {steps:.3g} scan steps of "
+            f"{step:g} rad, at most {MAX_SCAN_STEPS} (a range of at most "
+            f"{MAX_SCAN_STEPS * step:g} rad)")
+
+
+def check_critical(start, stop, band, min_growth, max_stride, step: float = 0.01):
+    """Check :func:`search_critical_pitch`'s arguments; returns (band, min_growth) normalized."""
+    check_scan_range(start, stop, step)
+    band, min_growth = _check_filters(band, min_growth)
+    if not (isinstance(max_stride, (int, np.integer)) and max_stride >= 1):
+        raise ParameterError(f"max_stride must be an integer >= 1, got {max_stride!r}")
+    return band, min_growth
+
+
+def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6,
+                          *, step: float = 0.01, tolerance: float = 1e-8, band=None,
+                          min_growth: float = 0.0,
+                          max_stride: int = MAX_STRIDE) -> CriticalPitch:
+    """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
+    unstable.
+
+    By default every root counts. ``band`` and ``min_growth`` let a user leave out roots
+    they do not trust (e.g. the highest roots of an N-mode truncation): a root counts only
+    while its frequency is in ``band`` and its real part exceeds ``min_growth``. Roots the
+    filters leave out are still reported (``excluded``).
+
+    The range is scanned with continuation over a grid of steps of at most ``step``; roots
+    are followed from step to step by optimal assignment in the complex plane on their
+    values extrapolated linearly from the last two steps. The scan's analyses are
+    eigenvalues only (:func:`numpy.linalg.eigvals`), and it skips up to ``max_stride - 1``
+    grid points in a row where every root is stable and, moving at twice its last rate,
+    stays so (:func:`scan_crossing`); near Re s = 0 it visits every grid point. Full
+    analyses (eigenvectors, root records, names) are made only where a result is reported:
+    at θ_crit, at the start when a counted root is unstable there, and where an excluded
+    root is first seen. If a counted root is unstable at
+    ``start``, the blade is unstable there: ``theta_crit`` is ``start`` and
+    ``unstable_at_start`` lists those roots. Otherwise the first step with a counted
+    unstable root defines the bracket, which Brent's method refines on that root's margin
+    min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
+    equilibrium re-solved from the bracketing solutions) to ``tolerance``.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    start, stop : float
+        Pitch range [rad], start < stop.
+    step : float
+        Largest scan step [rad].
+    tolerance : float
+        Absolute tolerance on θ_crit [rad].
+    band : (float, float), optional
+        (low, high): count only roots with frequencies in this band [per rev]; default
+        all.
+    min_growth : float
+        Count a root as unstable only when Re s > ``min_growth`` [per rev]; default 0
+        (Re s above :data:`UNSTABLE_TOLERANCE`).
+    max_stride : int
+        Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
+        it beyond the tolerance.
+
+    Returns
+    -------
+    CriticalPitch
+
+    Notes
+    -----
+    The scan and the refinement are :func:`critical_steps` driven by the one-point engine
+    (:func:`hingeless.analyses.requests.solve`);
+    :func:`hingeless.analyses.lockstep.critical_points` drives many points'
+    :func:`critical_steps` together with the lockstep engine instead. The case-level
+    function is :func:`hingeless.analyses.analysis.critical_pitch`.
+    """
+    band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
+    steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
+                           min_growth=min_growth, max_stride=max_stride)
+    outcome = solve(steps)
+    return critical_result(equations, outcome, start, stop, band=band, min_growth=min_growth)
+

@@ -1,0 +1,214 @@
+"""Requests between the algorithms and the engines that answer them.
+
+The algorithms that need analyses at points of their own choosing (the naming of the roots,
+:mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
+:mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
+request (:class:`ContinuationStep`, :class:`EigenvaluesStep`, :class:`FullAnalysis`,
+:class:`LockNumberStep`), is sent its answer, and returns its result. An *engine* answers the
+requests of many generators at once (:class:`Engine`): the one-point engine
+(:data:`ONE_POINT`) leaves each request to its own one-point answer
+(:meth:`Request.solve`), the lockstep engine
+(:class:`hingeless.analyses.lockstep.LockstepEngine`) makes the requests of one kind and
+structure as one batch. :func:`run` drives the generators with an engine; the one-point
+path is :func:`run` of one generator with :data:`ONE_POINT`, so the two paths share every
+line of the algorithms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar, Protocol
+
+from ..errors import ConvergenceError
+from ..model.equations import BladeEquations
+from .continuation import continue_equilibrium, light_step
+from .equilibrium import Equilibrium, continuation_path, solve_equilibria, solve_equilibrium
+from .linear import analyze, linear_analysis
+
+__all__ = ["Request", "ContinuationStep", "EigenvaluesStep", "FullAnalysis", "LockNumberStep",
+           "LockNumberAnswer", "Engine", "OnePointEngine", "ONE_POINT", "run", "solve",
+           "drive"]
+
+
+class Request:
+    """An analysis an algorithm asks for; ``kind`` names it in an engine's counts."""
+
+    kind: ClassVar[str] = ""
+    equations: BladeEquations
+
+    def solve(self):
+        """The one-point answer (raises what its solver raises)."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True, eq=False)
+class ContinuationStep(Request):
+    """The continuation step to θ from ``history`` (up to three solved neighbours, oldest
+    first) and its full analysis → :class:`~hingeless.analyses.linear.Stability`."""
+
+    kind: ClassVar[str] = "step"
+    equations: BladeEquations
+    theta: float
+    history: tuple = ()
+
+    def solve(self):
+        return analyze(self.equations,
+                       continue_equilibrium(self.equations, self.theta, self.history))
+
+
+@dataclass(frozen=True, eq=False)
+class EigenvaluesStep(Request):
+    """The eigenvalues-only continuation step to θ from ``history``
+    (:func:`~hingeless.analyses.continuation.light_step`) → a light
+    :class:`~hingeless.analyses.linear.Stability`."""
+
+    kind: ClassVar[str] = "light"
+    equations: BladeEquations
+    theta: float
+    history: tuple = ()
+
+    def solve(self):
+        return light_step(self.equations, self.theta, self.history)
+
+
+@dataclass(frozen=True, eq=False)
+class FullAnalysis(Request):
+    """The full analysis at a solved equilibrium → :class:`~hingeless.analyses.linear.Stability`."""
+
+    kind: ClassVar[str] = "analyze"
+    equations: BladeEquations
+    equilibrium: Equilibrium
+
+    def solve(self):
+        return analyze(self.equations, self.equilibrium)
+
+
+@dataclass(frozen=True)
+class LockNumberAnswer:
+    """The answer to a :class:`LockNumberStep`: the equilibrium and its eigen-analysis."""
+
+    equilibrium: Equilibrium
+    eigenvalues: Any
+    modes: Any
+    fractions: Any
+    static_jacobian: Any
+
+
+@dataclass(frozen=True, eq=False)
+class LockNumberStep(Request):
+    """A step of the Lock-number continuation from vacuum (the naming): Newton at θ from the
+    equilibrium ``guess`` with ``jacobian`` (None: exact), or if that fails the continuation
+    in θ from 0, and the linear analysis there → :class:`LockNumberAnswer`."""
+
+    kind: ClassVar[str] = "lock"
+    equations: BladeEquations
+    theta: float
+    guess: Equilibrium
+    jacobian: Any = None
+
+    def solve(self):
+        try:  # Newton from the last solution, with its Jacobian to start
+            state = solve_equilibrium(self.equations, self.theta, self.guess,
+                                      jacobian=self.jacobian)
+        except ConvergenceError:
+            state = solve_equilibria(self.equations, continuation_path([self.theta])[0])[-1]
+        linear = linear_analysis(self.equations, state)
+        return LockNumberAnswer(state, linear.eigenvalues, linear.modes, linear.fractions,
+                                linear.static_jacobian)
+
+
+class Engine(Protocol):
+    """What answers the requests of a round (one request per unfinished generator)."""
+
+    def answer(self, requests: list) -> list:
+        """Per request its answer, or None where the engine leaves it to the request's
+        one-point answer (:meth:`Request.solve`)."""
+
+
+class OnePointEngine:
+    """The one-point engine: every request by its own one-point answer."""
+
+    def answer(self, requests: list) -> list:
+        return [None] * len(requests)
+
+
+ONE_POINT = OnePointEngine()
+"""The engine of the one-point path (it keeps no state)."""
+
+
+def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | None = None,
+        stats: dict | None = None) -> list:
+    """Run request generators to their ends with ``engine``.
+
+    At each round the requests of the unfinished generators are given to
+    ``engine.answer``; a request it leaves (None) is answered by its own
+    :meth:`Request.solve`.
+
+    Parameters
+    ----------
+    generators : sequence of generator
+        Each yields :class:`Request` objects and returns its result.
+    engine : Engine
+    failures : tuple of exception types
+        Exceptions that end a generator (returned in its place) rather than the call.
+    window : int or None
+        Most generators under way at once (None: all); the next starts as one ends.
+    stats : dict, optional
+        Filled with counts: ``rounds``, and per request kind the answers made by the engine
+        (``batched_KIND``) and one at a time (``single_KIND``).
+
+    Returns
+    -------
+    list
+        Each generator's result, or the exception (one of ``failures``) that ended it.
+    """
+    stats = {} if stats is None else stats
+    results = [None] * len(generators)
+    pending = {}
+    waiting = list(range(len(generators)))[::-1]  # not started yet, the next one last
+
+    def start():
+        while waiting and len(pending) < (window or len(generators)):
+            p = waiting.pop()
+            try:
+                pending[p] = next(generators[p])
+            except StopIteration as done:
+                results[p] = done.value
+
+    start()
+    while pending:
+        live = sorted(pending)
+        stats["rounds"] = stats.get("rounds", 0) + 1
+        answers = engine.answer([pending[p] for p in live])
+        for p, answer in zip(live, answers):
+            key = ("batched_" if answer is not None else "single_") + pending[p].kind
+            stats[key] = stats.get(key, 0) + 1
+            try:
+                if answer is None:  # by the single-point path
+                    answer = pending[p].solve()
+                pending[p] = generators[p].send(answer)
+            except StopIteration as done:
+                results[p] = done.value
+                del pending[p]
+            except failures as exc:
+                results[p] = exc
+                generators[p].close()
+                del pending[p]
+        start()
+    return results
+
+
+def solve(generator):
+    """The result of one request generator on the one-point path."""
+    return run([generator])[0]
+
+
+def drive(steps, answer):
+    """Run a coroutine to its end: each value it yields is answered with
+    ``answer(value)``; returns its return value (the scan's and Brent's plain loops)."""
+    try:
+        request = next(steps)
+        while True:
+            request = steps.send(answer(request))
+    except StopIteration as stop:
+        return stop.value
