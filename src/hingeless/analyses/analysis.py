@@ -165,7 +165,7 @@ def _along_path(solver, equations, thetas):
 def stability_at(case: Case | str | None = None, theta: float = 0.0,
                  **settings) -> Stability:
     """Linear stability about the equilibrium at pitch ``theta`` [rad], every root named
-    by the in-vacuo mode it continues from (:func:`hingeless.analyses.stability.label_roots`)."""
+    by the in-vacuo mode it continues from (:func:`hingeless.analyses.naming.label_roots`)."""
     theta = check_theta(theta)
     eqs = build_equations(case, **settings)
     return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
@@ -174,10 +174,10 @@ def stability_at(case: Case | str | None = None, theta: float = 0.0,
 def stability_sweep(case: Case | str | None = None, thetas=(0.0,), *,
                     segments: int | None = None, **settings) -> list[Stability]:
     """Stability at each pitch of ``thetas`` [rad], with continuation from θ = 0; roots
-    named as by :func:`stability_at` (:func:`hingeless.analyses.stability.label_roots`: named from
+    named as by :func:`stability_at` (:func:`hingeless.analyses.naming.label_roots`: named from
     vacuum at θ = 0 and carried along the continuation path by the mode tracker).
 
-    ``segments`` is passed to :func:`hingeless.analyses.stability.sweep`: None cuts a long
+    ``segments`` is passed to :func:`hingeless.analyses.segments.sweep`: None cuts a long
     continuation path into segments of about six points carried in lockstep, 1 keeps point
     after point (an integer >= 1)."""
     segments = check_segments(segments)

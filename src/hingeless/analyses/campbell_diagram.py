@@ -12,7 +12,7 @@ problem M q̈ + K_E q = 0, with K_E the elastic stiffness of the nominal blade a
 undeformed state.
 
 Branches are named at the nominal speed s = 1 as ``frequencies``/``stability`` name the roots
-there (:func:`hingeless.analyses.stability.label_roots`; the dynamic inflow root is
+there (:func:`hingeless.analyses.naming.label_roots`; the dynamic inflow root is
 ``inflow``) and followed from s = 1 up and down the speeds with the
 modal-assurance-criterion tracker of :mod:`hingeless.analyses.tracking` (each step with its
 confidence), so one root has one name in every output, whatever the speed range. Functions
@@ -197,7 +197,7 @@ class Campbell:
         the branch has no root) [-].
     names : tuple of str
         Branch names, those ``frequencies``/``stability`` give the roots at the nominal
-        speed (:func:`hingeless.analyses.stability.label_roots`: the in-vacuo mode each
+        speed (:func:`hingeless.analyses.naming.label_roots`: the in-vacuo mode each
         continues from, ``"flap 1"``, ``"lag 1"``, ``"torsion 1"``, ...; ``"inflow"``),
         in ascending frequency there; a branch that has no root at s = 1 (a pair split into
         two real roots) is named after its nearest real sibling (``"flap 1 (2nd real)"``).
@@ -540,7 +540,7 @@ def _computed_speeds(speeds: np.ndarray):
 
 def _born_name(values, index, fractions, named_index, names) -> str:
     """Name of a branch that starts away from the nominal speed (a pair split into two
-    real roots on the way, as :func:`hingeless.analyses.stability.vacuum_names` names one):
+    real roots on the way, as :func:`hingeless.analyses.naming.vacuum_names` names one):
     after the nearest real root of a named branch (``"flap 1 (2nd real)"``), else by its
     own largest kinetic-energy share (``"flap (new root)"``)."""
     mine = values[index]
@@ -562,7 +562,7 @@ def _name_branches(computed, nominal, values, vectors, fractions, inflow_confide
     """Branches over the computed speeds, named at the nominal speed and tracked from it.
 
     The roots at s = 1 (``reference``, the :class:`Stability` named by
-    :func:`hingeless.analyses.stability.label_roots`, as ``frequencies``/``stability``
+    :func:`hingeless.analyses.naming.label_roots`, as ``frequencies``/``stability``
     name them) start the branches, in ascending frequency; the structural roots are
     tracked from s = 1 up to the top speed and down to the lowest one. The dynamic inflow
     root (the last of each analysis at s > 0) is the ``inflow`` branch.

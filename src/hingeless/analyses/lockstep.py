@@ -20,15 +20,15 @@ Along the common θ path, for all points at once:
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
   (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`), and
-  :func:`hingeless.analyses.stability.inflow_perturbation` builds for all points at once
+  :func:`hingeless.analyses.linear.inflow_perturbation` builds for all points at once
   what it builds for one (:meth:`LockstepPath.linearize`): the rank-one folded M, C, K
   (quasi-static) or the stacked inflow coupling of the (2n + 1)-state matrix (dynamic);
-* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.stability.state_matrix`
+* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.linear.state_matrix`
   with a batch axis) and one :func:`numpy.linalg.eig` on the stack, kinetic-energy fractions
   vectorized (:func:`stacked_eigen_analysis`); with the dynamic inflow state each point's
-  inflow root is put last by :func:`hingeless.analyses.stability.root_order` on the
+  inflow root is put last by :func:`hingeless.analyses.linear.root_order` on the
   eigenvectors' inflow components and its fractions are made by
-  :func:`hingeless.analyses.stability.eigen_parts`, as for a single point.
+  :func:`hingeless.analyses.linear.eigen_parts`, as for a single point.
 
 A point whose batched Newton fails leaves the batch and goes on alone by the single-point
 continuation (with its step halving) from its own solutions, so failures end a point exactly
@@ -40,19 +40,19 @@ frozen one does (1.01 ×, 1.05 × frozen in lockstep in ``benchmarks/inflow.py``
 as before this stacking, about 2 ×).
 
 θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
-request generator :func:`hingeless.analyses.stability.critical_steps` (scan, stride, root
+request generator :func:`hingeless.analyses.critical.critical_steps` (scan, stride, root
 matching, Brent) and then the naming of what it reports
-(:func:`hingeless.analyses.stability.critical_result_steps`); the analyses all unfinished
+(:func:`hingeless.analyses.critical.critical_result_steps`); the analyses all unfinished
 points ask for, each at its own θ from its own neighbours, are made at once
 (:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
 ``eigvals`` or ``eig``; with the dynamic inflow state the eigenvalues-only analyses take
 ``eig`` too, the inflow components ordering the roots, as
-:func:`hingeless.analyses.stability._light_analysis` does). The search is the single-point
-one, so θ_crit equals :func:`hingeless.analyses.stability.critical_pitch`'s to its
+:func:`hingeless.analyses.linear.light_analysis` does). The search is the single-point
+one, so θ_crit equals :func:`hingeless.analyses.critical.search_critical_pitch`'s to its
 refinement tolerance.
 
-One case's θ sweep (:func:`segment_sweep`, the default of
-:func:`hingeless.analyses.stability.sweep`): its path cut into segments, the segments are
+One case's θ sweep (:func:`hingeless.analyses.segments.segment_path`, the default of
+:func:`hingeless.analyses.segments.sweep`): its path cut into segments, the segments are
 the points of one stack, each continued along its own θ, and each seam checked to continue
 the branch of the segment before it.
 """
@@ -64,8 +64,7 @@ import dataclasses
 
 import numpy as np
 
-from ..errors import ConvergenceError
-from ..model.equations import DIRECTIONS, BladeEquations
+from ..model.equations import BladeEquations
 from .equilibrium import (
     MAX_ITERATIONS,
     RESIDUAL_TOLERANCE,
@@ -239,7 +238,7 @@ def _subset(stacked: BladeEquations, index) -> BladeEquations:
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
                            inflow=None):
-    """:func:`hingeless.analyses.stability.eigen_analysis` of P points at once.
+    """:func:`hingeless.analyses.linear.eigen_analysis` of P points at once.
 
     Parameters
     ----------
@@ -250,16 +249,16 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     directions : ndarray of str, shape (n,)
     inflow : InflowCoupling, optional
         The dynamic inflow state of the P points, stacked
-        (:func:`~hingeless.analyses.stability.inflow_perturbation` with ``point=None``):
+        (:func:`~hingeless.analyses.linear.inflow_perturbation` with ``point=None``):
         each point's inflow root last, as ``eigen_analysis`` places it (the same
-        :func:`~hingeless.analyses.stability.root_order` on the eigenvectors' inflow
+        :func:`~hingeless.analyses.linear.root_order` on the eigenvectors' inflow
         components), its energy fractions those of its structural part.
 
     Returns
     -------
     list of (eigenvalues, modes, fractions)
-        Per point, as :func:`~hingeless.analyses.stability.eigen_analysis` returns them
-        (kept and ordered by :func:`~hingeless.analyses.stability.root_order`).
+        Per point, as :func:`~hingeless.analyses.linear.eigen_analysis` returns them
+        (kept and ordered by :func:`~hingeless.analyses.linear.root_order`).
     """
     P, n, _ = mass.shape
     values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
@@ -284,17 +283,17 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
 
 def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     """Eigenvalues only of P points' state matrices (:func:`numpy.linalg.eigvals` on the
-    stack), each kept and ordered by :func:`~hingeless.analyses.stability.root_order`.
+    stack), each kept and ordered by :func:`~hingeless.analyses.linear.root_order`.
 
     With ``inflow`` (the dynamic inflow state, a stacked
-    :class:`~hingeless.analyses.stability.InflowCoupling`) the order needs the
+    :class:`~hingeless.analyses.linear.InflowCoupling`) the order needs the
     eigenvectors' inflow components, so the stack takes :func:`numpy.linalg.eig`, as
-    :func:`hingeless.analyses.stability._light_analysis` does.
+    :func:`hingeless.analyses.linear.light_analysis` does.
 
     Returns
     -------
     list of ndarray
-        Per point, as :func:`hingeless.analyses.stability._light_analysis` gives them.
+        Per point, as :func:`hingeless.analyses.linear.light_analysis` gives them.
     """
     matrices = state_matrix(mass, damping, stiffness, inflow)
     if inflow is None:
@@ -435,11 +434,11 @@ class LockstepPath:
     def linearize(self, eqs, z, thetas):
         """One jet pass of the stacked points ``eqs`` at z (P', n + 1) and their θ, with the
         inflow perturbation of their option, as
-        :func:`hingeless.analyses.stability._linear_parts` makes it for one point:
+        :func:`hingeless.analyses.linear._linear_parts` makes it for one point:
         (Linearization, M, C, K, coupling). Frozen: the plain linearization (coupling
         None); otherwise the jet pass that also carries the thrust and its derivatives
         (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`) and
-        :func:`~hingeless.analyses.stability.inflow_perturbation` of all the points at
+        :func:`~hingeless.analyses.linear.inflow_perturbation` of all the points at
         once (quasi-static: M, C, K folded; dynamic: a stacked coupling)."""
         n = self.size
         if eqs.options.inflow_dynamics == "frozen":
@@ -537,7 +536,7 @@ class LockstepPath:
 
     def _predict(self, theta, history):
         """Stacked predictor: :func:`hingeless.analyses.equilibrium.predict` and the Jacobian
-        extrapolated linearly in θ, as :func:`hingeless.analyses.stability.continue_equilibrium`."""
+        extrapolated linearly in θ, as :func:`hingeless.analyses.continuation.continue_equilibrium`."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
         states = [np.stack([np.append(h[k].equilibrium.coordinates, h[k].equilibrium.inflow)
@@ -556,7 +555,7 @@ class LockstepPath:
     # ------------------------------------------------------------------ θ_crit
     def _start(self, p, theta, history, jacobian_order=1):
         """Newton's start of point p at θ from its solved neighbours, as
-        :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
+        :func:`hingeless.analyses.continuation.continue_equilibrium` makes it: (z, Jacobian), the
         Jacobian None (exact at z) from the undeformed blade."""
         n = self.size
         if not history:
@@ -590,8 +589,8 @@ class LockstepPath:
         """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
         θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
         fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
-        (M, C, K, coupling) as :func:`hingeless.analyses.stability.linear_analysis` has
-        them: for :func:`~hingeless.analyses.stability.stability_record`)."""
+        (M, C, K, coupling) as :func:`hingeless.analyses.linear.linear_analysis` has
+        them: for :func:`~hingeless.analyses.linear.stability_record`)."""
         n = self.size
         eqs = self.points(points)
         lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
@@ -614,7 +613,7 @@ class LockstepPath:
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
         θ from its own solved neighbours: the batched form of
-        :func:`hingeless.analyses.stability.light_step`.
+        :func:`hingeless.analyses.continuation.light_step`.
 
         Parameters
         ----------
@@ -666,7 +665,7 @@ class LockstepPath:
         return out
 
     def analyses(self, points, equilibria):
-        """:func:`hingeless.analyses.stability.analyze` of the points ``points`` at their
+        """:func:`hingeless.analyses.linear.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
         index = np.asarray(points, dtype=np.intp)
         z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
@@ -683,18 +682,21 @@ class LockstepPath:
 
 def answer_steps(requests, runner_of) -> list:
     """Answer many analysis requests of the naming and θ_crit generators together (the
-    batched form of :func:`hingeless.analyses.stability.answer_step`).
+    batched answers of :class:`LockstepEngine`; the one-point answers are the requests' own,
+    :meth:`hingeless.analyses.requests.Request.solve`).
 
     The requests of one kind whose equations share a structure are made as one batch: the
-    continuation steps (``"light"``, ``"step"``) with the predictor of
-    :func:`hingeless.analyses.stability.continue_equilibrium`, the Lock-number steps
-    (``"lock"``) by Newton from their guess with their Jacobian, then one jet pass and one
-    stacked eigen-analysis (eigenvalues only for ``"light"``).
+    continuation steps (:class:`~hingeless.analyses.requests.EigenvaluesStep`,
+    :class:`~hingeless.analyses.requests.ContinuationStep`) with the predictor of
+    :func:`hingeless.analyses.continuation.continue_equilibrium`, the Lock-number steps
+    (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
+    their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
+    the eigenvalues steps).
 
     Parameters
     ----------
-    requests : sequence of tuple
-        As :func:`hingeless.analyses.stability.answer_step` takes them.
+    requests : sequence of Request
+        Typed requests (:mod:`hingeless.analyses.requests`).
     runner_of : callable
         ``runner_of(equations_list)`` → (LockstepPath, point indices) of those equations.
 
@@ -768,21 +770,21 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                     max_stride: int | None = None, failures=(), stats=None,
                     window: int | None = CRITICAL_WINDOW) -> list:
-    """:func:`hingeless.analyses.stability.critical_pitch` of P points of one structure,
+    """:func:`hingeless.analyses.critical.search_critical_pitch` of P points of one structure,
     their scans, refinements and namings in lockstep.
 
-    Every point runs its own :func:`hingeless.analyses.stability.critical_steps` (the same
+    Every point runs its own :func:`hingeless.analyses.critical.critical_steps` (the same
     scan, stride, root matching and Brent iterations as ``critical_pitch``); when all are
-    done, each runs its own :func:`hingeless.analyses.stability.critical_result_steps` (the
+    done, each runs its own :func:`hingeless.analyses.critical.critical_result_steps` (the
     full analyses with the names, at θ_crit, at the start, at excluded roots: the
     continuation from vacuum in Lock number and along θ of
-    :func:`hingeless.analyses.stability.label_roots`). At each round the analyses all live
+    :func:`hingeless.analyses.naming.label_roots`). At each round the analyses all live
     points ask for (each at its own θ, from its own
     neighbours) are made together (:func:`answer_steps`): one batched Newton with
     per-point masks, one jet pass, one stacked ``eigvals`` or ``eig``. A point that has
     finished leaves the batch; a request the batch cannot make (a failed batched Newton, a
     request alone in its kind) is made by the single-point path
-    (:func:`hingeless.analyses.stability.answer_step`, with its step halving). θ_crit
+    (:meth:`hingeless.analyses.requests.Request.solve`, with its step halving). θ_crit
     equals ``critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
     differently; measured ≤ 1.1e-12 rad); names, labels and counts are the same.
 
@@ -791,7 +793,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     equations : sequence of BladeEquations
         One per point, of one structure (:func:`structure_key`: one inflow option).
     start, stop, step, tolerance, band, min_growth, max_stride
-        As :func:`hingeless.analyses.stability.critical_pitch` (``max_stride`` None: its
+        As :func:`hingeless.analyses.critical.search_critical_pitch` (``max_stride`` None: its
         default).
     failures : tuple of exception types
         Exceptions that end a point (returned in its place) rather than the call.
@@ -808,7 +810,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     Returns
     -------
     list
-        Per point, its :class:`~hingeless.analyses.stability.CriticalPitch` or the
+        Per point, its :class:`~hingeless.analyses.critical.CriticalPitch` or the
         exception (one of ``failures``) that ended it.
     """
     max_stride = MAX_STRIDE if max_stride is None else max_stride
