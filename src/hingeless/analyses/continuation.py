@@ -3,9 +3,9 @@
 A step continues the equilibrium to a new θ from up to three solved neighbours (the cubic
 Hermite predictor and the extrapolated static Jacobian, :func:`continue_equilibrium`) and
 analyses it there, fully (:func:`hingeless.analyses.linear.analyze`) or eigenvalues only
-(:func:`light_step`). :func:`sequential_path` makes the steps of a path point after point and
-returns a :class:`PathResult`, which says where the path stopped instead of raising: callers
-at the edge (:func:`hingeless.analyses.segments.sweep`, the case-level functions of
+(:func:`light_step`). A path of steps (:mod:`hingeless.analyses.path`) returns a
+:class:`PathResult`, which says where the path stopped instead of raising: callers at the
+edge (:func:`hingeless.analyses.segments.sweep`, the case-level functions of
 :mod:`hingeless.analyses.analysis`) raise the user's :class:`~hingeless.errors.ConvergenceError`
 from it (:meth:`PathResult.error`).
 """
@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, solve_equilibria
-from .linear import Stability, analyze, light_analysis
+from .linear import Stability, light_analysis
 
 __all__ = ["PathResult", "continue_equilibrium", "predict_jacobian", "LIGHT_JACOBIAN_ORDER",
-           "light_step", "sequential_path"]
+           "light_step"]
 
 
 @dataclass(frozen=True)
@@ -123,33 +123,3 @@ def light_step(equations: BladeEquations, theta: float, history) -> Stability:
     (:func:`~hingeless.analyses.linear.light_analysis`)."""
     return light_analysis(equations, continue_equilibrium(
         equations, theta, history, jacobian_order=LIGHT_JACOBIAN_ORDER))
-
-
-def sequential_path(equations: BladeEquations, thetas, history=()) -> PathResult:
-    """Full analyses along ``thetas`` point after point, each step continued from the last
-    solutions (:func:`continue_equilibrium`, its step halving): the sequential form of
-    :func:`hingeless.analyses.segments.sweep` (``segments=1``).
-
-    Parameters
-    ----------
-    equations : BladeEquations
-    thetas : sequence of float
-        Pitch angles in the order to visit them [rad].
-    history : sequence of Stability
-        Up to three solved neighbours of the first pitch, oldest first.
-
-    Returns
-    -------
-    PathResult
-        Its records the :class:`~hingeless.analyses.linear.Stability` of each pitch solved.
-    """
-    out = []
-    history = list(history)[-3:]
-    for theta in thetas:
-        try:
-            result = analyze(equations, continue_equilibrium(equations, theta, history))
-        except ConvergenceError as error:
-            return PathResult.failed(out, error)
-        out.append(result)
-        history = (history + [result])[-3:]
-    return PathResult(out)

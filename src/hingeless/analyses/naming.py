@@ -21,6 +21,7 @@ from scipy.optimize import linear_sum_assignment
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
 from .linear import Stability, _structural, _with_inflow, has_inflow_root
+from .path import continuation_steps
 from .requests import ContinuationStep, LockNumberStep, solve
 from .tracking import track_branches
 
@@ -307,11 +308,10 @@ def label_roots_steps(equations: BladeEquations, stability: Stability):
         return stability
     path = continuation_path([stability.theta])[0]
     zero = yield from _named_at_zero_steps(equations)
-    steps, history = [zero], [zero]
-    for theta in path[1:]:  # stability.sweep(equations, path[1:], start=zero)
-        result = yield ContinuationStep(equations, float(theta), tuple(history))
-        steps.append(result)
-        history = (history + [result])[-3:]
+    along = yield from continuation_steps(equations, [float(t) for t in path[1:]], [zero])
+    if not along.success:
+        raise along.failure
+    steps = [zero] + along.records
     return _transfer((yield from _carry_names_steps(equations, steps, last_only=True))[-1],
                      stability)
 

@@ -142,7 +142,9 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
 
     At each round the requests of the unfinished generators are given to
     ``engine.answer``; a request it leaves (None) is answered by its own
-    :meth:`Request.solve`.
+    :meth:`Request.solve`. An exception of that answer is thrown into the generator at its
+    request: a generator may end there with a result (a continuation that stops,
+    :func:`hingeless.analyses.path.continuation_steps`) or let it end the generator.
 
     Parameters
     ----------
@@ -185,7 +187,11 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
             stats[key] = stats.get(key, 0) + 1
             try:
                 if answer is None:  # by the single-point path
-                    answer = pending[p].solve()
+                    try:
+                        answer = pending[p].solve()
+                    except Exception as exc:  # the generator's to handle (a continuation
+                        pending[p] = generators[p].throw(exc)  # ends there) or to raise
+                        continue
                 pending[p] = generators[p].send(answer)
             except StopIteration as done:
                 results[p] = done.value

@@ -16,7 +16,8 @@ import numpy as np
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from ..validation import check_segments
-from .continuation import PathResult, continue_equilibrium, sequential_path
+from .continuation import PathResult, continue_equilibrium
+from .path import sequential_path
 from .linear import Stability, analyze
 from .lockstep import LockstepPath
 
@@ -140,7 +141,7 @@ def segment_path(equations: BladeEquations, thetas, history=(),
     -------
     PathResult
         Its records the :class:`~hingeless.analyses.linear.Stability` of each pitch, as the
-        sequential path (:func:`~hingeless.analyses.continuation.sequential_path`) returns
+        sequential path (:func:`~hingeless.analyses.path.sequential_path`) returns
         them; where that path fails, the records before the failure.
     """
     thetas = [float(t) for t in thetas]

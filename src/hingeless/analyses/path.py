@@ -1,0 +1,57 @@
+"""The continuation along θ, written once: a request generator of full continuation steps.
+
+:func:`continuation_steps` yields one :class:`~hingeless.analyses.requests.ContinuationStep`
+per pitch, each from the last three solutions, and returns a
+:class:`~hingeless.analyses.continuation.PathResult` (where a step fails: the records before
+it, ``success`` False). The θ sweep of one case point after point is this generator on the
+one-point engine (:func:`sequential_path`); the naming carries the roots along the same
+generator from θ = 0 (:func:`hingeless.analyses.naming.label_roots_steps`), so its
+continuation is the sweep's, on either engine.
+"""
+
+from __future__ import annotations
+
+from ..errors import ConvergenceError
+from ..model.equations import BladeEquations
+from .continuation import PathResult
+from .requests import ContinuationStep, solve
+
+__all__ = ["continuation_steps", "sequential_path"]
+
+
+def continuation_steps(equations: BladeEquations, thetas, history=()):
+    """Full analyses along ``thetas``, each step continued from the last solutions, as a
+    generator of :class:`~hingeless.analyses.requests.ContinuationStep` requests.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    thetas : sequence of float
+        Pitch angles in the order to visit them [rad].
+    history : sequence of Stability
+        Up to three solved neighbours of the first pitch, oldest first.
+
+    Returns
+    -------
+    PathResult
+        Its records the :class:`~hingeless.analyses.linear.Stability` of each pitch solved;
+        a step whose answer raises a :class:`~hingeless.errors.ConvergenceError` (after the
+        step halving of :func:`~hingeless.analyses.continuation.continue_equilibrium`) ends
+        the path there.
+    """
+    out = []
+    history = list(history)[-3:]
+    for theta in thetas:
+        try:
+            result = yield ContinuationStep(equations, theta, tuple(history))
+        except ConvergenceError as error:
+            return PathResult.failed(out, error)
+        out.append(result)
+        history = (history + [result])[-3:]
+    return PathResult(out)
+
+
+def sequential_path(equations: BladeEquations, thetas, history=()) -> PathResult:
+    """:func:`continuation_steps` on the one-point engine: the sequential form of
+    :func:`hingeless.analyses.segments.sweep` (``segments=1``)."""
+    return solve(continuation_steps(equations, thetas, history))
