@@ -11,11 +11,10 @@ import functools
 
 import numpy as np
 
-from ..errors import ConvergenceError, ParameterError
+from ..errors import ParameterError
 from ..model.equations import BladeEquations
-from .equilibrium import Equilibrium, continuation_path, solve_equilibria
+from .equilibrium import Equilibrium, PathResult, continuation_path, equilibrium_path
 from ..model.parameters import Case, Options, load_case
-from .continuation import PathResult
 from .critical import CriticalPitch, search_critical_pitch
 from .linear import Stability, analyze, lowest_block_mode
 from .naming import carry_names, label_roots
@@ -132,15 +131,7 @@ def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,
 
 def equilibria(equations: BladeEquations, thetas) -> list[Equilibrium]:
     """Equilibria at each pitch of ``thetas`` [rad], continued from θ = 0 in steps ≤ 0.05."""
-    return _along_path(_equilibrium_path, equations, check_thetas(thetas))
-
-
-def _equilibrium_path(equations, path) -> PathResult:
-    """The equilibria along ``path`` as a :class:`PathResult`."""
-    try:
-        return PathResult(solve_equilibria(equations, path))
-    except ConvergenceError as error:
-        return PathResult.failed(error.reached, error)
+    return _along_path(equilibrium_path, equations, check_thetas(thetas))
 
 
 def _along_path(solver, equations, thetas):

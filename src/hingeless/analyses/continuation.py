@@ -12,62 +12,12 @@ from it (:meth:`PathResult.error`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
-from .equilibrium import Equilibrium, solve_equilibria
+from .equilibrium import Equilibrium, PathResult, solve_equilibria
 from .linear import Stability, light_analysis
 
 __all__ = ["PathResult", "continue_equilibrium", "predict_jacobian", "LIGHT_JACOBIAN_ORDER",
            "light_step"]
-
-
-@dataclass(frozen=True)
-class PathResult:
-    """A continuation along θ: its records, whether it reached the end, and where it
-    stopped (as :class:`scipy.integrate.OdeResult` reports an integration).
-
-    Attributes
-    ----------
-    records : list
-        The results solved, in the order of the path (all of them when ``success``).
-    success : bool
-        True when every step of the path was solved.
-    message : str
-        Empty on success; else the failed step's message.
-    stopped_at : float or None
-        The pitch of the step that failed [rad] (None on success).
-    failure : ConvergenceError or None
-        The failed step's error, as its solver raised it.
-    """
-
-    records: list
-    success: bool = True
-    message: str = ""
-    stopped_at: float | None = None
-    failure: ConvergenceError | None = field(default=None, repr=False)
-
-    @classmethod
-    def failed(cls, records, failure: ConvergenceError) -> "PathResult":
-        """The path that solved ``records`` and stopped at ``failure``."""
-        return cls(list(records), False, str(failure), failure.theta, failure)
-
-    def error(self, reached=None) -> ConvergenceError:
-        """The user's :class:`~hingeless.errors.ConvergenceError` of a failed path: the
-        failed step's message, pitch, residual and iterations, ``reached`` the records
-        (or ``reached``, e.g. the records placed at the pitches asked for)."""
-        failure = self.failure
-        error = ConvergenceError(self.message, theta=failure.theta, residual=failure.residual,
-                                 iterations=failure.iterations)
-        error.reached = list(self.records if reached is None else reached)
-        return error
-
-    def unwrap(self) -> list:
-        """The records; raises :meth:`error` when the path failed."""
-        if not self.success:
-            raise self.error() from self.failure
-        return self.records
 
 
 def continue_equilibrium(equations: BladeEquations, theta: float, history, *,

@@ -16,8 +16,8 @@ from scipy.linalg import lu_factor, lu_solve
 from ..model.equations import BladeEquations
 from ..errors import ConvergenceError, ParameterError
 
-__all__ = ["Equilibrium", "solve_equilibrium", "solve_equilibria", "continuation_path",
-           "CONTINUATION_STEP"]
+__all__ = ["Equilibrium", "PathResult", "solve_equilibrium", "solve_equilibria",
+           "equilibrium_path", "continuation_path", "CONTINUATION_STEP"]
 
 CONTINUATION_STEP = 0.05
 """Largest pitch step when an equilibrium is reached by continuation from θ = 0 [rad]."""
@@ -225,9 +225,74 @@ def _solve(equations, theta, q0, lam0, max_iterations=MAX_ITERATIONS, jacobian=N
     return _package(equations, theta, z, norm, iterations), jacobian
 
 
+@dataclass(frozen=True)
+class PathResult:
+    """A continuation along θ: its records, whether it reached the end, and where it
+    stopped (as :class:`scipy.integrate.OdeResult` reports an integration).
+
+    Attributes
+    ----------
+    records : list
+        The results solved, in the order of the path (all of them when ``success``).
+    success : bool
+        True when every step of the path was solved.
+    message : str
+        Empty on success; else the failed step's message.
+    stopped_at : float or None
+        The pitch of the step that failed [rad] (None on success).
+    failure : ConvergenceError or None
+        The failed step's error, as its solver raised it.
+    """
+
+    records: list
+    success: bool = True
+    message: str = ""
+    stopped_at: float | None = None
+    failure: ConvergenceError | None = field(default=None, repr=False)
+
+    @classmethod
+    def failed(cls, records, failure: ConvergenceError) -> "PathResult":
+        """The path that solved ``records`` and stopped at ``failure``."""
+        return cls(list(records), False, str(failure), failure.theta, failure)
+
+    def error(self, reached=None) -> ConvergenceError:
+        """The user's :class:`~hingeless.errors.ConvergenceError` of a failed path: the
+        failed step's message, pitch, residual and iterations, ``reached`` the records
+        (or ``reached``, e.g. the records placed at the pitches asked for)."""
+        failure = self.failure
+        error = ConvergenceError(self.message, theta=failure.theta, residual=failure.residual,
+                                 iterations=failure.iterations)
+        error.reached = list(self.records if reached is None else reached)
+        return error
+
+    def unwrap(self) -> list:
+        """The records; raises :meth:`error` when the path failed."""
+        if not self.success:
+            raise self.error() from self.failure
+        return self.records
+
+
+
 def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
                      history=None, jacobian=None, max_halvings: int = 8,
                      tangents=None) -> list[Equilibrium]:
+    """Equilibria along a sequence of pitch angles, by continuation: the records of
+    :func:`equilibrium_path` (same arguments), or its ConvergenceError.
+
+    Raises
+    ------
+    ConvergenceError
+        If a step fails even after halving (its ``reached``: the equilibria solved before,
+        one per entry of ``thetas``).
+    """
+    return equilibrium_path(equations, thetas, start=start, history=history,
+                            jacobian=jacobian, max_halvings=max_halvings,
+                            tangents=tangents).unwrap()
+
+
+def equilibrium_path(equations: BladeEquations, thetas, *, start: Equilibrium | None = None,
+                     history=None, jacobian=None, max_halvings: int = 8,
+                     tangents=None) -> PathResult:
     """Equilibria along a sequence of pitch angles, by continuation.
 
     Each solve starts from a polynomial extrapolation through up to three previous solutions
@@ -253,14 +318,9 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
 
     Returns
     -------
-    list of Equilibrium
-        One per entry of ``thetas``.
-
-    Raises
-    ------
-    ConvergenceError
-        If a step fails even after halving (its ``reached``: the equilibria solved before,
-        one per entry of ``thetas``).
+    PathResult
+        Its records one Equilibrium per entry of ``thetas``; where a step fails even after
+        halving, those solved before it (``success`` False).
     """
     thetas = [float(t) for t in np.atleast_1d(thetas)]
     results: list[Equilibrium] = []
@@ -278,8 +338,7 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
                 solution, jacobian = _solve(equations, target, q0, lam0, jacobian=jacobian)
             except ConvergenceError as error:
                 if not history or depth >= max_halvings:
-                    error.reached = results
-                    raise
+                    return PathResult.failed(results, error)
                 depth += 1
                 target = 0.5 * (history[-1].theta + target)
                 continue
@@ -289,7 +348,7 @@ def solve_equilibria(equations: BladeEquations, thetas, *, start: Equilibrium | 
                 break
             target, depth = theta, 0
         results.append(solution)
-    return results
+    return PathResult(results)
 
 
 def _extrapolate(equations, theta, history, tangents=()):
