@@ -138,7 +138,7 @@ def _scan(roots):
 
 @pytest.mark.parametrize("roots", [_swap, _kink], ids=["swap", "shared-nearest"])
 def test_the_scan_follows_the_crossing_root_through_the_bracketing_step(roots):
-    low, high, s_low, s_high = _scan(roots)["bracket"]
+    low, high, s_low, s_high = _scan(roots).bracket
     assert (low.theta, high.theta) == pytest.approx((0.12, 0.13))
     assert s_low == pytest.approx(roots(0.12)[0])  # a itself, not b
     assert s_high == pytest.approx(roots(0.13)[0])
@@ -149,7 +149,7 @@ def test_brent_on_the_synthetic_bracket_finds_the_closed_form_crossing():
     # a's real part is linear, so the zero is exactly 0.125.
     from scipy.optimize import brentq
 
-    low, high, s_low, s_high = _scan(_swap)["bracket"]
+    low, high, s_low, s_high = _scan(_swap).bracket
 
     def tracked(theta):
         fraction = (theta - low.theta) / (high.theta - low.theta)
@@ -213,14 +213,14 @@ def _all_stable(values):
 
 def test_the_adaptive_scan_finds_a_bubble_a_coarse_stride_skips():
     coarse = _scan_points(_bubble, GRID[::2], 1)  # every other grid point: 0.08, 0.10
-    assert coarse["bracket"] is None
+    assert coarse.bracket is None
     fast = _scan_points(_bubble, GRID, MAX_STRIDE)
-    low, high, s_low, s_high = fast["bracket"]
+    low, high, s_low, s_high = fast.bracket
     assert (low.theta, high.theta) == pytest.approx((0.08, 0.09))
     assert s_high == pytest.approx(_bubble(0.09)[0])
     # It strode where the root was flat and visited every grid point as it rose.
-    assert fast["evaluations"] < len(GRID[GRID <= 0.09])
-    assert fast["visited"][-3:] == pytest.approx([0.07, 0.08, 0.09])
+    assert fast.evaluations < len(GRID[GRID <= 0.09])
+    assert fast.visited[-3:] == pytest.approx([0.07, 0.08, 0.09])
 
 
 @pytest.mark.parametrize("roots", [_bubble, _swap, _kink], ids=["bubble", "swap", "kink"])
@@ -228,11 +228,11 @@ def test_skipped_grid_points_all_have_every_root_stable(roots):
     thetas = GRID if roots is _bubble else np.round(np.arange(0.0, 0.1501, 0.01), 12)
     fast = _scan_points(roots, thetas, MAX_STRIDE)
     every = _scan_points(roots, thetas, 1)
-    end = fast["bracket"][1].theta if fast["bracket"] else thetas[-1]
-    skipped = [t for t in thetas if t <= end and not np.isclose(fast["visited"], t).any()]
+    end = fast.bracket[1].theta if fast.bracket else thetas[-1]
+    skipped = [t for t in thetas if t <= end and not np.isclose(fast.visited, t).any()]
     assert all(_all_stable(roots(t)) for t in skipped)
-    assert [p.theta for p in fast["bracket"][:2]] == [p.theta for p in every["bracket"][:2]]
-    np.testing.assert_allclose(fast["bracket"][2:], every["bracket"][2:])
+    assert [p.theta for p in fast.bracket[:2]] == [p.theta for p in every.bracket[:2]]
+    np.testing.assert_allclose(fast.bracket[2:], every.bracket[2:])
 
 
 def test_the_real_scan_skips_only_where_every_root_is_stable():
@@ -279,11 +279,11 @@ def test_a_stride_past_a_change_goes_back_to_its_first_unstable_grid_point():
     fast = scan_crossing(thetas, lambda t, i: _Point(t, _late(t)), band=band,
                          max_stride=MAX_STRIDE)
     every = scan_crossing(thetas, lambda t, i: _Point(t, _late(t)), band=band, max_stride=1)
-    assert fast["visited"][:3] == pytest.approx([0.0, 0.01, 0.01 + 0.01 * MAX_STRIDE])
+    assert fast.visited[:3] == pytest.approx([0.0, 0.01, 0.01 + 0.01 * MAX_STRIDE])
     # reported where the scan of every grid point reports them
-    assert [(t, j) for t, _, j in fast["excluded"]] == [(0.04, 1)]
-    assert [(t, j) for t, _, j in every["excluded"]] == [(0.04, 1)]
-    assert [p.theta for p in fast["bracket"][:2]] == pytest.approx([0.06, 0.07])
-    assert [p.theta for p in every["bracket"][:2]] == pytest.approx([0.06, 0.07])
+    assert [(t, j) for t, _, j in fast.excluded] == [(0.04, 1)]
+    assert [(t, j) for t, _, j in every.excluded] == [(0.04, 1)]
+    assert [p.theta for p in fast.bracket[:2]] == pytest.approx([0.06, 0.07])
+    assert [p.theta for p in every.bracket[:2]] == pytest.approx([0.06, 0.07])
     # the stride's end is reused on the way back, not analysed twice
-    assert len(fast["visited"]) == len(set(np.round(fast["visited"], 12)))
+    assert len(fast.visited) == len(set(np.round(fast.visited, 12)))

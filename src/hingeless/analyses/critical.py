@@ -24,7 +24,7 @@ from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
 from .requests import EigenvaluesStep, FullAnalysis, drive, solve
 
-__all__ = ["CriticalPitch", "search_critical_pitch", "critical_steps", "critical_result",
+__all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch", "critical_steps", "critical_result",
            "critical_result_steps", "scan_crossing", "match_roots", "predict_roots",
            "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS"]
 
@@ -189,6 +189,48 @@ def _stride(thetas, position, values, rates, max_stride):
     return 1
 
 
+@dataclass
+class ScanResult:
+    """What the θ scan of :func:`scan_crossing` found.
+
+    Attributes
+    ----------
+    first : object
+        The result at the start of the range (an object with ``theta`` and
+        ``eigenvalues``).
+    at_start : ndarray of int
+        Indices of its counted unstable roots.
+    bracket : tuple or None
+        (low, high, s_low, s_high): the results at the bracketing steps and the crossing
+        root's values there; None when no counted root turned unstable.
+    excluded : list of (float, object, int)
+        (θ [rad], result, index) of each root the filters excluded while unstable, where it
+        was first seen so.
+    evaluations : int
+        Results asked for.
+    visited : list of float
+        The pitch steps evaluated, in order [rad].
+    """
+
+    first: object
+    at_start: np.ndarray
+    bracket: tuple | None = None
+    excluded: list = field(default_factory=list)
+    evaluations: int = 0
+    visited: list = field(default_factory=list)
+
+
+@dataclass
+class CriticalOutcome:
+    """What :func:`critical_steps` returns: the scan, the analyses made, and the refined
+    crossing ((θ_crit [rad], the light analysis there, the crossing root's index), or None
+    without one)."""
+
+    scan: ScanResult
+    evaluations: int
+    crossing: tuple | None = None
+
+
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
     """Scan the pitch steps for the first counted unstable root (the matching and
     bracketing of :func:`search_critical_pitch`, on any eigenvalue source).
@@ -214,12 +256,7 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
 
     Returns
     -------
-    dict
-        ``first`` (the result at the start), ``at_start`` (indices of its counted unstable
-        roots), ``bracket`` (None, or (low, high, s_low, s_high): the results at the
-        bracketing steps and the crossing root's values there), ``excluded`` (list of
-        (theta, result, index) of roots that the filters excluded while unstable),
-        ``evaluations``, ``visited`` (the pitch steps evaluated, in order).
+    ScanResult
     """
     return drive(_scan_steps(thetas, band=band, min_growth=min_growth,
                              max_stride=max_stride), lambda request: evaluate(*request))
@@ -227,7 +264,7 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
 
 def _scan_steps(thetas, *, band, min_growth, max_stride):
     """:func:`scan_crossing` as a generator: yields ``(theta, index)``, is sent the result
-    there, returns the scan's dict (so that many scans can run in lockstep)."""
+    there, returns the :class:`ScanResult` (so that many scans can run in lockstep)."""
     threshold = max(min_growth, UNSTABLE_TOLERANCE)
     level = min_growth
     thetas = np.asarray(thetas, dtype=float)
@@ -248,8 +285,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
     flagged = (values.real > UNSTABLE_TOLERANCE) & ~counted(values)
     excluded += [(float(first.theta), first, int(k)) for k in np.flatnonzero(flagged)]
     visited = [float(thetas[0])]
-    result = {"first": first, "at_start": at_start, "bracket": None, "excluded": excluded,
-              "evaluations": evaluations, "visited": visited}
+    result = ScanResult(first, at_start, None, excluded, evaluations, visited)
     if at_start.size:
         return result
     before, before_values = first, values
@@ -297,7 +333,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
                 s_low = before_values[sources[0]]
             else:  # a new (real) root, or a duplicate continuation: the nearest
                 s_low = before_values[int(np.argmin(np.abs(before_values - current[j])))]
-            result.update(bracket=(before, now, s_low, current[j]))
+            result.bracket = (before, now, s_low, current[j])
             break
         flagged = unstable_excluded
         successor = np.full(current.shape, np.nan + 0j)
@@ -305,7 +341,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
         rates = (current.real - successor.real) / (theta - before.theta)
         previous_values, previous_step = successor, theta - before.theta
         before, before_values = now, current
-    result["evaluations"] = evaluations
+    result.evaluations = evaluations
     return result
 
 
@@ -393,10 +429,10 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
             theta, index = scan_steps.send(recent[-1])
     except StopIteration as stop_scan:
         scan = stop_scan.value
-    outcome = {"scan": scan, "evaluations": scan["evaluations"], "crossing": None}
-    if scan["at_start"].size or scan["bracket"] is None:
+    outcome = CriticalOutcome(scan, scan.evaluations)
+    if scan.at_start.size or scan.bracket is None:
         return outcome
-    low, high, s_low, s_high = scan["bracket"]
+    low, high, s_low, s_high = scan.bracket
     # The bracket ends are solved already: Brent's first two evaluations come from here.
     cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
              high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
@@ -415,7 +451,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         below = max((r for r in solved if r.theta < theta), key=lambda r: r.theta)
         above = min((r for r in solved if r.theta > theta), key=lambda r: r.theta)
         res = yield EigenvaluesStep(equations, theta, (below, above))
-        outcome["evaluations"] += 1
+        outcome.evaluations += 1
         fraction = (theta - low.theta) / (high.theta - low.theta)
         predicted = s_low + fraction * (s_high - s_low)
         cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
@@ -433,7 +469,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         except StopIteration as done:
             theta_crit = done.value
     yield from tracked(theta_crit)
-    outcome["crossing"] = (float(theta_crit),) + cache[theta_crit]
+    outcome.crossing = (float(theta_crit),) + cache[theta_crit]
     return outcome
 
 
@@ -451,15 +487,15 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
                           band=None, min_growth: float = 0.0):
     """:func:`critical_result` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`)."""
-    scan, evaluations = outcome["scan"], outcome["evaluations"]
-    first = scan["first"]
-    if scan["at_start"].size:
+    scan, evaluations = outcome.scan, outcome.evaluations
+    first = scan.first
+    if scan.at_start.size:
         limit, reported = float(first.theta), [first]
-    elif outcome["crossing"] is None:
+    elif outcome.crossing is None:
         limit, reported = None, []
     else:
-        limit, reported = float(outcome["crossing"][0]), [outcome["crossing"][1]]
-    excluded = [(theta, res, j) for theta, res, j in scan["excluded"]
+        limit, reported = float(outcome.crossing[0]), [outcome.crossing[1]]
+    excluded = [(theta, res, j) for theta, res, j in scan.excluded
                 if limit is None or theta <= limit]
     full = {}
     for result in reported + [res for _, res, _ in excluded]:
@@ -483,17 +519,17 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
     excluded_roots = tuple((theta, root_of(res, j)) for theta, res, j in excluded)
     common = dict(search_range=(float(start), float(stop)), band=band,
                   min_growth=min_growth, excluded=excluded_roots)
-    if scan["at_start"].size:
+    if scan.at_start.size:
         at, _ = full[id(first)]
-        roots = tuple(root_of(first, k) for k in scan["at_start"])  # least stable first
+        roots = tuple(root_of(first, k) for k in scan.at_start)  # least stable first
         worst = roots[0]
         return CriticalPitch(
             theta_crit=float(first.theta), label=worst.label, frequency=worst.frequency,
             unstable_at_start=roots, stability=at, evaluations=evaluations,
             name=worst.name, **common)
-    if outcome["crossing"] is None:
+    if outcome.crossing is None:
         return CriticalPitch(None, None, None, evaluations=evaluations, **common)
-    theta_crit, res, j = outcome["crossing"]
+    theta_crit, res, j = outcome.crossing
     at, _ = full[id(res)]  # the one full analysis of the refinement: names, frequency
     root = root_of(res, j)
     return CriticalPitch(
