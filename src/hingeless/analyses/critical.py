@@ -15,7 +15,6 @@ import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from ..errors import BracketError, ConvergenceError, ParameterError
 from ..model.equations import BladeEquations
@@ -23,9 +22,10 @@ from .equilibrium import continuation_path
 from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
 from .requests import EigenvaluesStep, FullAnalysis, drive, solve
+from .tracking import match_roots, predict_roots
 
-__all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch", "critical_steps", "critical_result",
-           "critical_result_steps", "scan_crossing", "match_roots", "predict_roots",
+__all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
+           "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
            "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS"]
 
 
@@ -106,31 +106,6 @@ def _root_record(root) -> dict:
         if getattr(root, key, None) is not None:
             record[key] = getattr(root, key)
     return record
-
-
-def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
-    """Index into ``current`` of the root that continues each root of ``previous``.
-
-    Optimal assignment on the distance in the complex plane (small pitch steps; pass the
-    previous roots extrapolated to the current step, see :func:`predict_roots`); roots
-    that appear or vanish (a pair turning real) are matched to the nearest one left.
-    """
-    cost = np.abs(previous[:, None] - current[None, :])
-    rows, cols = linear_sum_assignment(cost)
-    index = np.argmin(cost, axis=1)
-    index[rows] = cols
-    return index
-
-
-def predict_roots(last, before, ratio):
-    """Roots extrapolated linearly one step on: ``last + ratio * (last - before)``.
-
-    ``before`` holds each root's value one step earlier (NaN where it has none; its last
-    value is then the prediction); ``ratio`` is the new step over the old one.
-    """
-    last = np.asarray(last)
-    trend = last + ratio * (last - np.asarray(before))
-    return np.where(np.isfinite(trend), trend, last)
 
 
 def _check_filters(band, min_growth):
@@ -506,11 +481,7 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
             continue
         analysis = yield FullAnalysis(equations, result.equilibrium)
         at = yield from label_roots_steps(equations, analysis)
-        cost = np.abs(np.asarray(result.eigenvalues)[:, None] - at.eigenvalues[None, :])
-        rows, cols = linear_sum_assignment(cost)
-        index = np.argmin(cost, axis=1)
-        index[rows] = cols
-        full[key] = (at, index)
+        full[key] = (at, match_roots(np.asarray(result.eigenvalues), at.eigenvalues))
 
     def root_of(result, j):
         at, index = full[id(result)]

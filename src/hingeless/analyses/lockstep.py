@@ -536,7 +536,8 @@ class LockstepPath:
 
     def _predict(self, theta, history):
         """Stacked predictor: :func:`hingeless.analyses.equilibrium.predict` and the Jacobian
-        extrapolated linearly in θ, as :func:`hingeless.analyses.continuation.continue_equilibrium`."""
+        extrapolated linearly in θ, as
+        :func:`hingeless.analyses.continuation.continue_equilibrium` makes them."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
         states = [np.stack([np.append(h[k].equilibrium.coordinates, h[k].equilibrium.inflow)

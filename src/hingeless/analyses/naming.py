@@ -16,14 +16,13 @@ import weakref
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
 from .linear import Stability, _structural, _with_inflow, has_inflow_root
 from .path import continuation_steps
 from .requests import ContinuationStep, LockNumberStep, solve
-from .tracking import track_branches
+from .tracking import pair_roots, track_branches
 
 __all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "label_roots", "label_roots_steps"]
 
@@ -221,7 +220,7 @@ def _transfer(named: Stability, target: Stability) -> Stability:
 
     a = np.array([complex(r.real, r.imag) for r in named.roots])
     b = np.array([complex(r.real, r.imag) for r in target.roots])
-    rows, cols = linear_sum_assignment(np.abs(a[:, None] - b[None, :]))
+    rows, cols, _ = pair_roots(a, b)
     roots = list(target.roots)
     for i, j in zip(rows, cols):
         source = named.roots[i]

@@ -73,7 +73,8 @@ class EigenvaluesStep(Request):
 
 @dataclass(frozen=True, eq=False)
 class FullAnalysis(Request):
-    """The full analysis at a solved equilibrium → :class:`~hingeless.analyses.linear.Stability`."""
+    """The full analysis at a solved equilibrium →
+    :class:`~hingeless.analyses.linear.Stability`."""
 
     kind: ClassVar[str] = "analyze"
     equations: BladeEquations

@@ -46,6 +46,9 @@ __all__ = [
     "GridTracking",
     "track_grid",
     "embed_modes",
+    "pair_roots",
+    "match_roots",
+    "predict_roots",
 ]
 
 LOW_CONFIDENCE = 0.5
@@ -463,3 +466,46 @@ def embed_modes(modes, bending: int, torsion: int, *, size_bending: int, size_to
         laid = np.zeros(size)
         laid[slots] = np.asarray(weights, dtype=float)
     return out, laid
+
+
+# ------------------------------------------------------------- by the eigenvalues alone
+
+
+def pair_roots(previous: np.ndarray, current: np.ndarray):
+    """The one pairing of two sets of roots by their values: optimal assignment on the
+    distance in the complex plane, :math:`c_{ij} = |s_i - s_j|` (no eigenvectors: the
+    critical pitch's scan, the transfer of names between two analyses of one equilibrium).
+
+    Returns
+    -------
+    rows, cols : ndarray of int
+        Pairs: ``previous[rows[k]]`` goes with ``current[cols[k]]`` (min(len) of them).
+    cost : ndarray, shape (len(previous), len(current))
+    """
+    cost = np.abs(previous[:, None] - current[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    return rows, cols, cost
+
+
+def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Index into ``current`` of the root that continues each root of ``previous``.
+
+    Optimal assignment on the distance in the complex plane (small pitch steps; pass the
+    previous roots extrapolated to the current step, see :func:`predict_roots`); roots
+    that appear or vanish (a pair turning real) are matched to the nearest one left.
+    """
+    rows, cols, cost = pair_roots(previous, current)
+    index = np.argmin(cost, axis=1)
+    index[rows] = cols
+    return index
+
+
+def predict_roots(last, before, ratio):
+    """Roots extrapolated linearly one step on: ``last + ratio * (last - before)``.
+
+    ``before`` holds each root's value one step earlier (NaN where it has none; its last
+    value is then the prediction); ``ratio`` is the new step over the old one.
+    """
+    last = np.asarray(last)
+    trend = last + ratio * (last - np.asarray(before))
+    return np.where(np.isfinite(trend), trend, last)
