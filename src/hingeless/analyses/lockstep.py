@@ -634,10 +634,13 @@ class LockstepPath:
         """
         return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
                                             for p, t, h in zip(points, thetas, histories)],
-                           "light")
+                           EigenvaluesStep)
 
     def _steps(self, points, thetas, starts, kind):
-        """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
+        """Newton from ``starts`` and the analyses that answer the request type ``kind``
+        (:class:`~hingeless.analyses.requests.EigenvaluesStep`: eigenvalues only;
+        :class:`~hingeless.analyses.requests.ContinuationStep`: full analyses;
+        :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
         z, norm, its, ok = self.solve(points, thetas, starts)
@@ -648,16 +651,16 @@ class LockstepPath:
         index = np.asarray(points, dtype=np.intp)[good]
         try:
             jac, tangents, eig, parts = self.linear(index, thetas[good], z[good],
-                                                    vectors=kind != "light")
+                                                    vectors=kind is not EigenvaluesStep)
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
-            if kind == "light":
+            if kind is EigenvaluesStep:
                 out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
                                    tangent=tangents[g])
-            elif kind == "lock":
+            elif kind is LockNumberStep:
                 out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
                 out[k] = stability_record(self.single[p], eq,
@@ -720,11 +723,11 @@ def answer_steps(requests, runner_of) -> list:
         if kind in (EigenvaluesStep, ContinuationStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
             starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
-            made = runner._steps(points, [r.theta for r in mine], starts, kind.kind)
+            made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is LockNumberStep:
             starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)
                       for r in mine]
-            made = runner._steps(points, [r.theta for r in mine], starts, kind.kind)
+            made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is FullAnalysis:
             made = runner.analyses(points, [r.equilibrium for r in mine])
         else:
@@ -775,7 +778,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     their scans, refinements and namings in lockstep.
 
     Every point runs its own :func:`hingeless.analyses.critical.critical_steps` (the same
-    scan, stride, root matching and Brent iterations as ``critical_pitch``); when all are
+    scan, stride, root matching and Brent iterations as ``search_critical_pitch``); when all are
     done, each runs its own :func:`hingeless.analyses.critical.critical_result_steps` (the
     full analyses with the names, at θ_crit, at the start, at excluded roots: the
     continuation from vacuum in Lock number and along θ of
@@ -786,7 +789,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     finished leaves the batch; a request the batch cannot make (a failed batched Newton, a
     request alone in its kind) is made by the single-point path
     (:meth:`hingeless.analyses.requests.Request.solve`, with its step halving). θ_crit
-    equals ``critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
+    equals ``search_critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
     differently; measured ≤ 1.1e-12 rad); names, labels and counts are the same.
 
     Parameters

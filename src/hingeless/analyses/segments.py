@@ -20,6 +20,7 @@ from .continuation import PathResult, continue_equilibrium
 from .path import sequential_path
 from .linear import Stability, analyze
 from .lockstep import LockstepPath
+from .requests import ContinuationStep
 
 __all__ = ["sweep", "sweep_path", "segment_sweep", "segment_path", "segment_count",
            "SEGMENT_POINTS", "MAX_SEGMENTS", "SAME_BRANCH"]
@@ -157,7 +158,7 @@ def segment_path(equations: BladeEquations, thetas, history=(),
         histories = [records[k][-3:] if j else (first if k == 0 else []) for k in active]
         pitches = [parts[k][j] for k in active]
         starts = [path._start(k, t, h) for k, t, h in zip(active, pitches, histories)]
-        made = path._steps(active, pitches, starts, "step")
+        made = path._steps(active, pitches, starts, ContinuationStep)
         for k, theta, h, record in zip(active, pitches, histories, made):
             if record is None:  # the batched Newton failed: the single-point step
                 if k:  # its segment is redone from the one before (below)
