@@ -46,13 +46,6 @@ KNOWN_BARE_RAISES = {
         "internal invariant of the declared stacking (model/stacking.py)",
     ("ValueError", "internal: the constant {...} is set at some points of one "):
         "internal invariant of the declared stacking (model/stacking.py)",
-    ("ValueError", "internal: unknown analysis request {...}"):
-        "internal invariant of the string-keyed requests (stability.py; typed requests "
-        "remove it)",
-    ("ValueError", "f(a) and f(b) must have different signs"):
-        "Brent's root finder (stability.py): owed to errors.py",
-    ("RuntimeError", "Failed to converge after {...} iterations, value is {...}"):
-        "Brent's root finder (stability.py): owed to errors.py",
     ("RuntimeError", "attempt to step on a finished or failed solver"):
         "internal invariant of the Radau IIA stepper (integrator.py), as scipy's OdeSolver",
     ("ValueError", "no component with frequency >= {...}"):
@@ -170,18 +163,10 @@ LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "model": 
 TOP = 6  # hingeless/__init__.py and __main__.py
 
 #: Imports up a layer that remain, by (importer, imported), each with its reason.
-KNOWN_UPWARD = {
-    ("validation.py", "analyses/analysis.py"):
-        "plausibility_warnings computes the first flap frequency with "
-        "equivalent_rigid_frequencies (an in-vacuo linearization: belongs in model/)",
-}
+KNOWN_UPWARD: dict = {}
 
 #: Import circles that remain, each as the set of its modules, with its reason.
-KNOWN_CIRCLES = {
-    frozenset({"analyses/analysis.py", "analyses/lockstep.py", "analyses/stability.py",
-               "validation.py"}):
-        "stability <-> lockstep (issue 19: split into rooms) and validation's upward import",
-}
+KNOWN_CIRCLES: dict = {}
 
 
 def _module_paths() -> dict[str, Path]:

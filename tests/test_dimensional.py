@@ -242,7 +242,7 @@ def test_mass_radius_left_out_is_derived(tmp_path):
 def test_stiffnesses_in_newton_square_millimetres_warn(tmp_path):
     # Issue 18 item 5: the seed-like table with EI and GJ in N·mm² (× 1e6) passed without a
     # word: Λ1 = 0.01 × 1e6, Λ2 = 0.1 × 1e6, κ = 0.002 × 1e6, flap 1 far above 3/rev.
-    from hingeless.validation import plausibility_warnings
+    from hingeless.analyses.plausibility import plausibility_warnings
 
     ref = MASS * OMEGA**2 * R**4
     mm = {"flap_stiffness": [0.01 * ref * 1e6] * 3, "lag_stiffness": [0.1 * ref * 1e6] * 3,

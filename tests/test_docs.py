@@ -693,7 +693,7 @@ def test_plausibility_warnings_as_shown(tmp_path):
     import re
 
     from hingeless.model.parameters import load_case
-    from hingeless.validation import plausibility_warnings
+    from hingeless.analyses.plausibility import plausibility_warnings
 
     block = _block_starting("README.md", "hingeless: warning: lambda_flap")
     source = ROOT / "examples" / "seed-eq15-si.toml"

@@ -20,15 +20,15 @@ Along the common θ path, for all points at once:
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
   (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`), and
-  :func:`hingeless.analyses.stability.inflow_perturbation` builds for all points at once
+  :func:`hingeless.analyses.linear.inflow_perturbation` builds for all points at once
   what it builds for one (:meth:`LockstepPath.linearize`): the rank-one folded M, C, K
   (quasi-static) or the stacked inflow coupling of the (2n + 1)-state matrix (dynamic);
-* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.stability.state_matrix`
+* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.linear.state_matrix`
   with a batch axis) and one :func:`numpy.linalg.eig` on the stack, kinetic-energy fractions
   vectorized (:func:`stacked_eigen_analysis`); with the dynamic inflow state each point's
-  inflow root is put last by :func:`hingeless.analyses.stability.root_order` on the
+  inflow root is put last by :func:`hingeless.analyses.linear.root_order` on the
   eigenvectors' inflow components and its fractions are made by
-  :func:`hingeless.analyses.stability.eigen_parts`, as for a single point.
+  :func:`hingeless.analyses.linear.eigen_parts`, as for a single point.
 
 A point whose batched Newton fails leaves the batch and goes on alone by the single-point
 continuation (with its step halving) from its own solutions, so failures end a point exactly
@@ -40,19 +40,19 @@ frozen one does (1.01 ×, 1.05 × frozen in lockstep in ``benchmarks/inflow.py``
 as before this stacking, about 2 ×).
 
 θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
-request generator :func:`hingeless.analyses.stability.critical_steps` (scan, stride, root
+request generator :func:`hingeless.analyses.critical.critical_steps` (scan, stride, root
 matching, Brent) and then the naming of what it reports
-(:func:`hingeless.analyses.stability.critical_result_steps`); the analyses all unfinished
+(:func:`hingeless.analyses.critical.critical_result_steps`); the analyses all unfinished
 points ask for, each at its own θ from its own neighbours, are made at once
 (:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
 ``eigvals`` or ``eig``; with the dynamic inflow state the eigenvalues-only analyses take
 ``eig`` too, the inflow components ordering the roots, as
-:func:`hingeless.analyses.stability._light_analysis` does). The search is the single-point
-one, so θ_crit equals :func:`hingeless.analyses.stability.critical_pitch`'s to its
+:func:`hingeless.analyses.linear.light_analysis` does). The search is the single-point
+one, so θ_crit equals :func:`hingeless.analyses.critical.search_critical_pitch`'s to its
 refinement tolerance.
 
-One case's θ sweep (:func:`segment_sweep`, the default of
-:func:`hingeless.analyses.stability.sweep`): its path cut into segments, the segments are
+One case's θ sweep (:func:`hingeless.analyses.segments.segment_path`, the default of
+:func:`hingeless.analyses.segments.sweep`): its path cut into segments, the segments are
 the points of one stack, each continued along its own θ, and each seam checked to continue
 the branch of the segment before it.
 """
@@ -61,8 +61,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ConvergenceError
-from ..model.equations import DIRECTIONS, BladeEquations
+from ..model.equations import BladeEquations
 from ..model.stacking import select_points as _subset
 from ..model.stacking import stack_equations, structure_key
 from .equilibrium import (
@@ -74,17 +73,22 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .stability import (LightAnalysis, eigen_parts, equal_root_order, inflow_perturbation,
-                        kept_roots, root_order, state_matrix)
+from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
+from .critical import MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
+                     equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
+                     path_tangent, root_order, state_matrix, stability_record)
+from .requests import (ContinuationStep, EigenvaluesStep, FullAnalysis, LockNumberAnswer,
+                       LockNumberStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
-           "answer_steps",
+           "answer_steps", "LockstepEngine",
            "LockstepPath", "critical_points"]
 
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
                            inflow=None):
-    """:func:`hingeless.analyses.stability.eigen_analysis` of P points at once.
+    """:func:`hingeless.analyses.linear.eigen_analysis` of P points at once.
 
     Parameters
     ----------
@@ -95,16 +99,16 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     directions : ndarray of str, shape (n,)
     inflow : InflowCoupling, optional
         The dynamic inflow state of the P points, stacked
-        (:func:`~hingeless.analyses.stability.inflow_perturbation` with ``point=None``):
+        (:func:`~hingeless.analyses.linear.inflow_perturbation` with ``point=None``):
         each point's inflow root last, as ``eigen_analysis`` places it (the same
-        :func:`~hingeless.analyses.stability.root_order` on the eigenvectors' inflow
+        :func:`~hingeless.analyses.linear.root_order` on the eigenvectors' inflow
         components), its energy fractions those of its structural part.
 
     Returns
     -------
     list of (eigenvalues, modes, fractions)
-        Per point, as :func:`~hingeless.analyses.stability.eigen_analysis` returns them
-        (kept and ordered by :func:`~hingeless.analyses.stability.root_order`).
+        Per point, as :func:`~hingeless.analyses.linear.eigen_analysis` returns them
+        (kept and ordered by :func:`~hingeless.analyses.linear.root_order`).
     """
     P, n, _ = mass.shape
     values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
@@ -114,15 +118,7 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         k = int(counts[0])
         v = values[keep].reshape(P, k)
         x = vectors[:, :n, :].transpose(0, 2, 1)[keep].reshape(P, k, n).transpose(0, 2, 1)
-        if structural_mass.ndim == 3:
-            energy = (np.conj(x) * (structural_mass @ x)).real
-        else:
-            energy = structural_mass[:, :, None] * np.abs(x) ** 2
-        fractions = np.stack([energy[:, directions == d, :].sum(axis=1) for d in DIRECTIONS],
-                             axis=2)
-        total = fractions.sum(axis=2, keepdims=True)
-        fractions = fractions / total
-        x = x / np.sqrt(total[:, None, :, 0])
+        fractions, x = energy_fractions(x, structural_mass, directions)
         ordered = np.take_along_axis(v, order, axis=1)
         equal = (np.abs(np.diff(ordered, axis=1))
                  <= 1e-11 * np.maximum(np.abs(ordered[:, 1:]), 1.0)).any(axis=1)
@@ -137,17 +133,17 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
 
 def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     """Eigenvalues only of P points' state matrices (:func:`numpy.linalg.eigvals` on the
-    stack), each kept and ordered by :func:`~hingeless.analyses.stability.root_order`.
+    stack), each kept and ordered by :func:`~hingeless.analyses.linear.root_order`.
 
     With ``inflow`` (the dynamic inflow state, a stacked
-    :class:`~hingeless.analyses.stability.InflowCoupling`) the order needs the
+    :class:`~hingeless.analyses.linear.InflowCoupling`) the order needs the
     eigenvectors' inflow components, so the stack takes :func:`numpy.linalg.eig`, as
-    :func:`hingeless.analyses.stability._light_analysis` does.
+    :func:`hingeless.analyses.linear.light_analysis` does.
 
     Returns
     -------
     list of ndarray
-        Per point, as :func:`hingeless.analyses.stability._light_analysis` gives them.
+        Per point, as :func:`hingeless.analyses.linear.light_analysis` gives them.
     """
     matrices = state_matrix(mass, damping, stiffness, inflow)
     if inflow is None:
@@ -288,11 +284,11 @@ class LockstepPath:
     def linearize(self, eqs, z, thetas):
         """One jet pass of the stacked points ``eqs`` at z (P', n + 1) and their θ, with the
         inflow perturbation of their option, as
-        :func:`hingeless.analyses.stability._linear_parts` makes it for one point:
+        :func:`hingeless.analyses.linear._linear_parts` makes it for one point:
         (Linearization, M, C, K, coupling). Frozen: the plain linearization (coupling
         None); otherwise the jet pass that also carries the thrust and its derivatives
         (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`) and
-        :func:`~hingeless.analyses.stability.inflow_perturbation` of all the points at
+        :func:`~hingeless.analyses.linear.inflow_perturbation` of all the points at
         once (quasi-static: M, C, K folded; dynamic: a stacked coupling)."""
         n = self.size
         if eqs.options.inflow_dynamics == "frozen":
@@ -390,7 +386,8 @@ class LockstepPath:
 
     def _predict(self, theta, history):
         """Stacked predictor: :func:`hingeless.analyses.equilibrium.predict` and the Jacobian
-        extrapolated linearly in θ, as :func:`hingeless.analyses.stability.continue_equilibrium`."""
+        extrapolated linearly in θ, as
+        :func:`hingeless.analyses.continuation.continue_equilibrium` makes them."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
         states = [np.stack([np.append(h[k].equilibrium.coordinates, h[k].equilibrium.inflow)
@@ -409,10 +406,8 @@ class LockstepPath:
     # ------------------------------------------------------------------ θ_crit
     def _start(self, p, theta, history, jacobian_order=1):
         """Newton's start of point p at θ from its solved neighbours, as
-        :func:`hingeless.analyses.stability.continue_equilibrium` makes it: (z, Jacobian), the
+        :func:`hingeless.analyses.continuation.continue_equilibrium` makes it: (z, Jacobian), the
         Jacobian None (exact at z) from the undeformed blade."""
-        from .stability import predict_jacobian
-
         n = self.size
         if not history:
             z = np.zeros(n + 1)
@@ -445,8 +440,8 @@ class LockstepPath:
         """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
         θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
         fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
-        (M, C, K, coupling) as :func:`hingeless.analyses.stability.linear_analysis` has
-        them: for :func:`~hingeless.analyses.stability.stability_record`)."""
+        (M, C, K, coupling) as :func:`hingeless.analyses.linear.linear_analysis` has
+        them: for :func:`~hingeless.analyses.linear.stability_record`)."""
         n = self.size
         eqs = self.points(points)
         lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
@@ -463,15 +458,13 @@ class LockstepPath:
         try:
             tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
         except np.linalg.LinAlgError:
-            from .stability import path_tangent
-
             tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
         return jac, tangents, eig, parts
 
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
         θ from its own solved neighbours: the batched form of
-        :func:`hingeless.analyses.stability.light_step`.
+        :func:`hingeless.analyses.continuation.light_step`.
 
         Parameters
         ----------
@@ -485,20 +478,19 @@ class LockstepPath:
 
         Returns
         -------
-        list of LightAnalysis or None
+        list of Stability (light) or None
             Per point; None where the batched Newton failed (the caller takes the
             single-point step, with its step halving).
         """
-        from .stability import LIGHT_JACOBIAN_ORDER
-
         return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
                                             for p, t, h in zip(points, thetas, histories)],
-                           "light")
+                           EigenvaluesStep)
 
     def _steps(self, points, thetas, starts, kind):
-        """Newton from ``starts`` and the analyses of ``kind`` ("light", "step", "lock")."""
-        from .stability import stability_record
-
+        """Newton from ``starts`` and the analyses that answer the request type ``kind``
+        (:class:`~hingeless.analyses.requests.EigenvaluesStep`: eigenvalues only;
+        :class:`~hingeless.analyses.requests.ContinuationStep`: full analyses;
+        :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
         z, norm, its, ok = self.solve(points, thetas, starts)
@@ -509,27 +501,26 @@ class LockstepPath:
         index = np.asarray(points, dtype=np.intp)[good]
         try:
             jac, tangents, eig, parts = self.linear(index, thetas[good], z[good],
-                                                    vectors=kind != "light")
+                                                    vectors=kind is not EigenvaluesStep)
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
-            if kind == "light":
-                out[k] = LightAnalysis(float(thetas[k]), eq, eig[g], jac[g], tangents[g])
-            elif kind == "lock":
-                out[k] = (eq,) + tuple(eig[g]) + (jac[g],)
+            if kind is EigenvaluesStep:
+                out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
+                                   tangent=tangents[g])
+            elif kind is LockNumberStep:
+                out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
-                mass, damping, stiffness, coupling = parts(g)
-                out[k] = stability_record(self.single[p], eq, mass, damping, stiffness,
-                                          *eig[g], jac[g], tangents[g], coupling)
+                out[k] = stability_record(self.single[p], eq,
+                                          LinearAnalysis(*parts(g)[:3], *eig[g], jac[g],
+                                                         tangents[g], parts(g)[3]))
         return out
 
     def analyses(self, points, equilibria):
-        """:func:`hingeless.analyses.stability.analyze` of the points ``points`` at their
+        """:func:`hingeless.analyses.linear.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
-        from .stability import stability_record
-
         index = np.asarray(points, dtype=np.intp)
         z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
         thetas = np.array([e.theta for e in equilibria], dtype=float)
@@ -537,25 +528,29 @@ class LockstepPath:
             jac, tangents, eig, parts = self.linear(index, thetas, z, vectors=True)
         except np.linalg.LinAlgError:
             return [None] * len(equilibria)
-        return [stability_record(self.single[p], e, *parts(g)[:3], *eig[g], jac[g],
-                                 tangents[g], parts(g)[3])
+        return [stability_record(self.single[p], e,
+                                 LinearAnalysis(*parts(g)[:3], *eig[g], jac[g], tangents[g],
+                                                parts(g)[3]))
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
 def answer_steps(requests, runner_of) -> list:
     """Answer many analysis requests of the naming and θ_crit generators together (the
-    batched form of :func:`hingeless.analyses.stability.answer_step`).
+    batched answers of :class:`LockstepEngine`; the one-point answers are the requests' own,
+    :meth:`hingeless.analyses.requests.Request.solve`).
 
     The requests of one kind whose equations share a structure are made as one batch: the
-    continuation steps (``"light"``, ``"step"``) with the predictor of
-    :func:`hingeless.analyses.stability.continue_equilibrium`, the Lock-number steps
-    (``"lock"``) by Newton from their guess with their Jacobian, then one jet pass and one
-    stacked eigen-analysis (eigenvalues only for ``"light"``).
+    continuation steps (:class:`~hingeless.analyses.requests.EigenvaluesStep`,
+    :class:`~hingeless.analyses.requests.ContinuationStep`) with the predictor of
+    :func:`hingeless.analyses.continuation.continue_equilibrium`, the Lock-number steps
+    (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
+    their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
+    the eigenvalues steps).
 
     Parameters
     ----------
-    requests : sequence of tuple
-        As :func:`hingeless.analyses.stability.answer_step` takes them.
+    requests : sequence of Request
+        Typed requests (:mod:`hingeless.analyses.requests`).
     runner_of : callable
         ``runner_of(equations_list)`` → (LockstepPath, point indices) of those equations.
 
@@ -568,25 +563,23 @@ def answer_steps(requests, runner_of) -> list:
     """
     groups: dict = {}
     for k, request in enumerate(requests):
-        groups.setdefault((request[0], structure_key(request[1])), []).append(k)
+        groups.setdefault((type(request), structure_key(request.equations)), []).append(k)
     out = [None] * len(requests)
     for (kind, _), members in groups.items():
         if len(members) < 2:
             continue
-        runner, points = runner_of([requests[k][1] for k in members])
-        if kind in ("light", "step"):
-            from .stability import LIGHT_JACOBIAN_ORDER
-
-            order = LIGHT_JACOBIAN_ORDER if kind == "light" else 1
-            starts = [runner._start(p, requests[k][2], requests[k][3], order)
-                      for p, k in zip(points, members)]
-            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
-        elif kind == "lock":
-            starts = [(np.append(requests[k][3].coordinates, requests[k][3].inflow),
-                       requests[k][4]) for k in members]
-            made = runner._steps(points, [requests[k][2] for k in members], starts, kind)
-        elif kind == "analyze":
-            made = runner.analyses(points, [requests[k][2] for k in members])
+        runner, points = runner_of([requests[k].equations for k in members])
+        mine = [requests[k] for k in members]
+        if kind in (EigenvaluesStep, ContinuationStep):
+            order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
+            starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
+            made = runner._steps(points, [r.theta for r in mine], starts, kind)
+        elif kind is LockNumberStep:
+            starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)
+                      for r in mine]
+            made = runner._steps(points, [r.theta for r in mine], starts, kind)
+        elif kind is FullAnalysis:
+            made = runner.analyses(points, [r.equilibrium for r in mine])
         else:
             continue
         for k, answer in zip(members, made):
@@ -594,20 +587,31 @@ def answer_steps(requests, runner_of) -> list:
     return out
 
 
-class _Runners:
-    """Stacks of equations for :func:`answer_steps`: the chunk's own (one stack, its
-    subsets reused) and, for the Lock-number steps of the naming (new equations at each
-    step), a new stack."""
+class LockstepEngine:
+    """The lockstep engine (:class:`hingeless.analyses.requests.Engine`): the requests of a
+    round of one kind whose equations share a structure made as one batch
+    (:func:`answer_steps`), on the stack of a chunk's equations (its subsets reused) or, for
+    the Lock-number steps of the naming (new equations at each step), on a new stack.
+
+    Parameters
+    ----------
+    equations : sequence of BladeEquations
+        The chunk's points, of one structure (:func:`structure_key`).
+    """
 
     def __init__(self, equations):
         self.main = LockstepPath(equations)
-        self.stats = {}
         self.position = {id(e): p for p, e in enumerate(self.main.single)}
 
-    def __call__(self, equations):
+    def path_of(self, equations):
+        """(LockstepPath, point indices) of the equations ``equations``."""
         if all(id(e) in self.position for e in equations):
             return self.main, [self.position[id(e)] for e in equations]
         return LockstepPath(equations), list(range(len(equations)))
+
+    def answer(self, requests: list) -> list:
+        """Per request its batched answer, None where the batch cannot make it."""
+        return answer_steps(requests, self.path_of)
 
 
 CRITICAL_WINDOW = 64
@@ -620,22 +624,22 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                     max_stride: int | None = None, failures=(), stats=None,
                     window: int | None = CRITICAL_WINDOW) -> list:
-    """:func:`hingeless.analyses.stability.critical_pitch` of P points of one structure,
+    """:func:`hingeless.analyses.critical.search_critical_pitch` of P points of one structure,
     their scans, refinements and namings in lockstep.
 
-    Every point runs its own :func:`hingeless.analyses.stability.critical_steps` (the same
-    scan, stride, root matching and Brent iterations as ``critical_pitch``); when all are
-    done, each runs its own :func:`hingeless.analyses.stability.critical_result_steps` (the
+    Every point runs its own :func:`hingeless.analyses.critical.critical_steps` (the same
+    scan, stride, root matching and Brent iterations as ``search_critical_pitch``); when all are
+    done, each runs its own :func:`hingeless.analyses.critical.critical_result_steps` (the
     full analyses with the names, at θ_crit, at the start, at excluded roots: the
     continuation from vacuum in Lock number and along θ of
-    :func:`hingeless.analyses.stability.label_roots`). At each round the analyses all live
+    :func:`hingeless.analyses.naming.label_roots`). At each round the analyses all live
     points ask for (each at its own θ, from its own
     neighbours) are made together (:func:`answer_steps`): one batched Newton with
     per-point masks, one jet pass, one stacked ``eigvals`` or ``eig``. A point that has
     finished leaves the batch; a request the batch cannot make (a failed batched Newton, a
     request alone in its kind) is made by the single-point path
-    (:func:`hingeless.analyses.stability.answer_step`, with its step halving). θ_crit
-    equals ``critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
+    (:meth:`hingeless.analyses.requests.Request.solve`, with its step halving). θ_crit
+    equals ``search_critical_pitch``'s to the refinement tolerance (the batched arithmetic rounds
     differently; measured ≤ 1.1e-12 rad); names, labels and counts are the same.
 
     Parameters
@@ -643,7 +647,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     equations : sequence of BladeEquations
         One per point, of one structure (:func:`structure_key`: one inflow option).
     start, stop, step, tolerance, band, min_growth, max_stride
-        As :func:`hingeless.analyses.stability.critical_pitch` (``max_stride`` None: its
+        As :func:`hingeless.analyses.critical.search_critical_pitch` (``max_stride`` None: its
         default).
     failures : tuple of exception types
         Exceptions that end a point (returned in its place) rather than the call.
@@ -660,73 +664,27 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     Returns
     -------
     list
-        Per point, its :class:`~hingeless.analyses.stability.CriticalPitch` or the
+        Per point, its :class:`~hingeless.analyses.critical.CriticalPitch` or the
         exception (one of ``failures``) that ended it.
     """
-    from . import stability
-
-    max_stride = stability.MAX_STRIDE if max_stride is None else max_stride
-    band, min_growth = stability.check_critical(start, stop, band, min_growth, max_stride,
-                                                step)
-    runners = _Runners(equations)
-    runners.stats = {} if stats is None else stats
-    single = runners.main.single
+    max_stride = MAX_STRIDE if max_stride is None else max_stride
+    band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
+    engine = LockstepEngine(equations)
+    stats = {} if stats is None else stats
+    single = engine.main.single
     # First every point's scan and refinement, then every point's naming: so the points
     # that need names start their continuations from vacuum together, in one batch.
-    outcomes = _lockstep(runners, [stability.critical_steps(
+    outcomes = run([critical_steps(
         eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
-        max_stride=max_stride) for eqs in single], failures, window)
+        max_stride=max_stride) for eqs in single], engine, failures=failures, window=window,
+        stats=stats)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
-    named = _lockstep(runners, [stability.critical_result_steps(
+    named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
-        for p in live], failures, window)
+        for p in live], engine, failures=failures, window=window, stats=stats)
     for p, result in zip(live, named):
         outcomes[p] = result
     return outcomes
-
-
-def _lockstep(runners, steps, failures, window=None) -> list:
-    """Run the request generators ``steps`` to their ends together: at each round the
-    requests of the unfinished ones are answered by :func:`answer_steps` (the single-point
-    :func:`hingeless.analyses.stability.answer_step` where the batch cannot); with
-    ``window``, at most that many are under way, the next starting as one ends. Returns each
-    generator's return value, or the exception (one of ``failures``) that ended it."""
-    from . import stability
-
-    results = [None] * len(steps)
-    pending = {}
-    waiting = list(range(len(steps)))[::-1]  # not started yet, the next one last
-
-    def start():
-        while waiting and len(pending) < (window or len(steps)):
-            p = waiting.pop()
-            try:
-                pending[p] = next(steps[p])
-            except StopIteration as done:
-                results[p] = done.value
-
-    start()
-    while pending:
-        live = sorted(pending)
-        stats = runners.stats
-        stats["rounds"] = stats.get("rounds", 0) + 1
-        answers = answer_steps([pending[p] for p in live], runners)
-        for p, answer in zip(live, answers):
-            key = ("batched_" if answer is not None else "single_") + pending[p][0]
-            stats[key] = stats.get(key, 0) + 1
-            try:
-                if answer is None:  # by the single-point path
-                    answer = stability.answer_step(pending[p])
-                pending[p] = steps[p].send(answer)
-            except StopIteration as done:
-                results[p] = done.value
-                del pending[p]
-            except failures as exc:
-                results[p] = exc
-                steps[p].close()
-                del pending[p]
-        start()
-    return results
 
 
 def rotating_frequencies(blades, modes: int) -> list:
@@ -747,7 +705,6 @@ def rotating_frequencies(blades, modes: int) -> list:
     """
     from dataclasses import replace
 
-    from .stability import lowest_block_mode
     from ..model.parameters import Options
 
     options = Options(modes=modes, torsion="rigid")
@@ -766,113 +723,3 @@ def rotating_frequencies(blades, modes: int) -> list:
                 np.flatnonzero(bare[p].directions == direction))[0]))
                 for direction in ("flap", "lag"))
     return out
-
-
-SEGMENT_POINTS = 6
-"""Points per segment (about) of a one-case θ sweep cut into segments (:func:`segment_sweep`)."""
-
-MAX_SEGMENTS = 16
-"""Most segments of one θ sweep carried in lockstep."""
-
-SAME_BRANCH = 1e-7
-"""Largest difference, relative to max(1, |z|), between a segment's first equilibrium and
-the continuation from the previous segment's end for the two to be one branch [-]."""
-
-
-def segment_count(equations: BladeEquations, points: int) -> int:
-    """Segments :func:`segment_sweep` cuts a θ sweep of ``points`` pitches into (1: the
-    sweep is sequential): about :data:`SEGMENT_POINTS` each, at most :data:`MAX_SEGMENTS`."""
-    return int(min(MAX_SEGMENTS, max(1, points // SEGMENT_POINTS)))
-
-
-def segment_sweep(equations: BladeEquations, thetas, history=(), segments: int = 2) -> list:
-    """:func:`hingeless.analyses.stability.sweep` of one case, its θ path cut into
-    ``segments`` consecutive segments carried in lockstep.
-
-    A θ sweep is a sequence of continuation steps, each from the solutions before it, so
-    one case cannot be batched across its points as a grid is. Cut into segments, it can:
-    the first segment continues from ``history`` (or the undeformed blade), every other
-    one from the undeformed blade at its first pitch, as a sweep that started there would,
-    and the segments step together, each step one batched Newton, one jet pass and one
-    stacked eigen-analysis for all of them (:meth:`LockstepPath._steps`).
-
-    The sweep must stay the continuation of one branch. After the batch, each segment's
-    first equilibrium is compared with the continuation step from the end of the segment
-    before it (one single-point Newton from the Hermite predictor, the step the sequential
-    sweep makes there); where they differ by more than :data:`SAME_BRANCH` (another branch,
-    or a point the batch could not solve), the segment is recomputed by the sequential
-    continuation from that end. A step that fails there raises as the sequential sweep
-    does. So the records are the sequential sweep's to Newton's tolerance (equilibria
-    solved from other starts: measured ≤ 1e-12 on the eigenvalues).
-
-    Parameters
-    ----------
-    equations : BladeEquations
-    thetas : sequence of float
-        Pitch angles in the order to visit them [rad].
-    history : sequence of Stability
-        Up to three solved neighbours of the first pitch, oldest first.
-    segments : int
-        Number of segments (≥ 2).
-
-    Returns
-    -------
-    list of Stability
-        One per pitch, as the sequential sweep returns them.
-    """
-    from .stability import analyze, continue_equilibrium
-    from .stability import sweep as sequential
-
-    thetas = [float(t) for t in thetas]
-    bounds = np.linspace(0, len(thetas), segments + 1).round().astype(int)
-    parts = [thetas[a:b] for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
-    count = len(parts)
-    path = LockstepPath([equations] * count)
-    records = [[] for _ in range(count)]
-    broken = [False] * count
-    first = list(history)[-3:]
-    for j in range(max(len(part) for part in parts)):
-        active = [k for k in range(count) if not broken[k] and j < len(parts[k])]
-        histories = [records[k][-3:] if j else (first if k == 0 else []) for k in active]
-        pitches = [parts[k][j] for k in active]
-        starts = [path._start(k, t, h) for k, t, h in zip(active, pitches, histories)]
-        made = path._steps(active, pitches, starts, "step")
-        for k, theta, h, record in zip(active, pitches, histories, made):
-            if record is None:  # the batched Newton failed: the single-point step
-                if k:  # its segment is redone from the one before (below)
-                    broken[k] = True
-                    continue
-                try:
-                    record = analyze(equations, continue_equilibrium(equations, theta, h))
-                except ConvergenceError as error:  # where the sequential sweep fails
-                    error.reached = list(records[0])
-                    raise
-            records[k].append(record)
-    # The continuation steps across the seams, batched: segment k's first pitch from the
-    # end of segment k - 1.
-    seams = [k for k in range(1, count) if not broken[k]]
-    z, _, _, ok = path.solve(seams, [parts[k][0] for k in seams],
-                             [path._start(k, parts[k][0], records[k - 1][-3:]) for k in seams])
-    for k, zk, good in zip(seams, z, ok):
-        broken[k] = not (good and _same_branch(zk, records[k][0].equilibrium))
-    redone = [False] * count
-    for k in range(1, count):
-        end = records[k - 1][-3:]
-        try:
-            if redone[k - 1] and not broken[k]:  # its seam moved: the step again, alone
-                check = continue_equilibrium(equations, parts[k][0], end)
-                broken[k] = not _same_branch(np.append(check.coordinates, check.inflow),
-                                             records[k][0].equilibrium)
-            if broken[k]:
-                records[k] = sequential(equations, parts[k], history=end, segments=1)
-                redone[k] = True
-        except ConvergenceError as error:  # where the sequential sweep fails
-            error.reached = [r for part in records[:k] for r in part] + error.reached
-            raise
-    return [record for part in records for record in part]
-
-
-def _same_branch(z, equilibrium) -> bool:
-    """True when the state z = (q, λ) and the equilibrium agree to :data:`SAME_BRANCH`."""
-    other = np.append(equilibrium.coordinates, equilibrium.inflow)
-    return bool(np.max(np.abs(z - other)) <= SAME_BRANCH * max(1.0, np.max(np.abs(z))))

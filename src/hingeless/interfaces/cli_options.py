@@ -27,7 +27,8 @@ from hingeless import resources
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
-from hingeless.validation import check_given_settings, check_vacuum, plausibility_warnings
+from hingeless.analyses.plausibility import plausibility_warnings
+from hingeless.validation import check_given_settings, check_vacuum
 from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress
 
 __all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band"]

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from hingeless.analyses.analysis import (build_equations, critical_pitch, equilibria,
                                          stability_sweep)
-from hingeless.analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
+from hingeless.analyses.linear import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
 from hingeless.errors import ConvergenceError, ParameterError
 from hingeless.model.parameters import Case
 from hingeless.interfaces.cli_options import (

@@ -21,7 +21,7 @@ from .. import resources
 from .._version import __version__
 from ..analyses.analysis import build_equations
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
-from ..analyses.stability import _check_filters
+from ..analyses.critical import _check_filters
 from ..errors import HingelessError, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
 from ..validation import decimal_range
@@ -496,7 +496,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         if not (math.isfinite(start) and math.isfinite(stop) and start < stop):
             raise ParameterError(f"--theta for --critical is the search range START:STOP"
                                  f" with START < STOP, got {start:g}:{stop:g}")
-        from ..analyses.stability import check_scan_range
+        from ..analyses.critical import check_scan_range
 
         check_scan_range(start, stop)  # the default scan step of critical_pitch
         continuation_path([start], CONTINUATION_STEP)  # reachable from θ = 0

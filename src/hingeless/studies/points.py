@@ -17,12 +17,9 @@ import numpy as np
 
 from ..analyses.analysis import build_equations, equivalent_rigid_frequencies
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
-from ..analyses.stability import (
-    MIXED_THRESHOLD,
-    continue_equilibrium,
-    critical_pitch,
-    linear_analysis,
-)
+from ..analyses.continuation import continue_equilibrium
+from ..analyses.critical import search_critical_pitch
+from ..analyses.linear import MIXED_THRESHOLD, linear_analysis
 from ..analyses.tracking import track_branches
 from ..errors import ConvergenceError, ParameterError
 from ..model.equations import DIRECTIONS
@@ -70,10 +67,9 @@ class _Solved:
 def _analyze(equations, equilibrium) -> _Solved:
     """:func:`hingeless.analyses.stability.analyze` without its Root records: the same calls in the
     same order, so the same numbers bit for bit."""
-    _, _, _, values, modes, fractions, jacobian, tangent = linear_analysis(
-        equations, equilibrium, tangent=True)
-    return _Solved(float(equilibrium.theta), equilibrium, values, modes, fractions, jacobian,
-                   tangent)
+    linear = linear_analysis(equations, equilibrium, tangent=True)
+    return _Solved(float(equilibrium.theta), equilibrium, linear.eigenvalues, linear.modes,
+                   linear.fractions, linear.static_jacobian, linear.tangent)
 
 
 def _continue(equations, theta, history):
@@ -238,7 +234,8 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     record = _critical_blank()
     try:
         equations = _critical_start(case, record)
-        result = critical_pitch(equations, *theta_range, band=band, min_growth=min_growth)
+        result = search_critical_pitch(equations, *theta_range, band=band,
+                                       min_growth=min_growth)
     except POINT_FAILURES as exc:
         record["message"] = one_line(exc)
         return record
