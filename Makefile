@@ -56,6 +56,7 @@ bench: venv
 	$(VENV)/bin/python benchmarks/speed.py
 	$(VENV)/bin/python benchmarks/stations.py
 	$(VENV)/bin/python benchmarks/response.py
+	$(VENV)/bin/python benchmarks/startup.py
 
 mutate: venv  # physics mutants against the independent tests (docs/validation.md §3c)
 	$(VENV)/bin/python scripts/mutate.py --markdown

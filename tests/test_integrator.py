@@ -163,7 +163,7 @@ def test_quasi_static_inflow_is_an_algebraic_state():
     (Δq, Δq̇), λ(ψ) is reported beside them."""
     response = simulate("seed-eq15", 0.2, duration=0.3, modes=2,
                         inflow_dynamics="quasi-static")
-    assert response.method == "Radau" and response_module.INTEGRATORS["Radau"] is ImplicitRadau
+    assert response.method == "Radau" and response_module._integrator("Radau") is ImplicitRadau
     assert response.coordinates.shape == response.velocities.shape
     assert response.inflow_history.shape == response.time.shape
     assert np.ptp(response.inflow_history) > 0.0

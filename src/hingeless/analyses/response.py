@@ -46,9 +46,6 @@ import math
 from typing import Mapping
 
 import numpy as np
-from scipy.integrate import BDF, LSODA, Radau
-from scipy.linalg import expm
-from scipy.optimize import brentq
 
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium
@@ -101,8 +98,9 @@ response stops there."""
 DEFAULT_DISTURBANCE = {"tip_lag": 1e-3}
 """Disturbance used when none is given: the tip lagged forward by 0.001 R."""
 
-INTEGRATORS = {"Radau": ImplicitRadau, "scipy-Radau": Radau, "BDF": BDF, "LSODA": LSODA}
-"""Stiffness-aware integrators by name. ``"Radau"`` (implicit Runge-Kutta, order 5,
+INTEGRATORS = {"Radau": "ImplicitRadau", "scipy-Radau": "Radau", "BDF": "BDF",
+               "LSODA": "LSODA"}
+"""Stiffness-aware integrators by name (the name of the class, :func:`_integrator`). ``"Radau"`` (implicit Runge-Kutta, order 5,
 L-stable), the default, is :class:`hingeless.analyses.integrator.ImplicitRadau` on the
 implicit equations R(q, q̇, q̈) = 0 (no M⁻¹ per evaluation; a quasi-static λ is an
 algebraic state of it); ``"scipy-Radau"`` is
@@ -473,6 +471,8 @@ class _Interrupted(Exception):
 
 def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
     """Step the integrator, sampling on ``grid`` from its dense output; stop at the bound."""
+    from scipy.optimize import brentq
+
     equations = motion.equations
     times, states = [0.0], [y0.copy()]
     steps = 0
@@ -487,7 +487,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
         if implicit:
             solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
         else:
-            solver = INTEGRATORS[method](motion.rhs, 0.0, y0, end, **kwargs)
+            solver = _integrator(method)(motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
     try:
@@ -563,9 +563,21 @@ def _responding_state_matrix(equations, equilibrium):
     return a, row
 
 
+def _integrator(method: str):
+    """The integrator class of :data:`INTEGRATORS` (scipy.integrate is imported here, when a
+    response is computed, not with the package: it costs 0.15 s of start-up)."""
+    if method == "Radau":
+        return ImplicitRadau
+    import scipy.integrate
+
+    return getattr(scipy.integrate, INTEGRATORS[method])
+
+
 def _linear_run(equations, a, y0, grid, bound, advanced=None):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid, A the
     first-order state matrix."""
+    from scipy.linalg import expm
+    from scipy.optimize import brentq
 
     spacing = grid[1] - grid[0]
     propagator = expm(a * spacing)

@@ -33,7 +33,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 __all__ = [
     "LOW_CONFIDENCE",
@@ -160,7 +159,7 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
     chosen_mac = np.full(k, np.nan)
     confidence = np.zeros(k)
     if k and m:
-        rows, cols = linear_sum_assignment(cost)
+        rows, cols = _assignment(cost)
         index[rows] = cols
         chosen_mac[rows] = mac[rows, cols]
         chosen = cost[rows, cols]
@@ -483,7 +482,7 @@ def pair_roots(previous: np.ndarray, current: np.ndarray):
     cost : ndarray, shape (len(previous), len(current))
     """
     cost = np.abs(previous[:, None] - current[None, :])
-    rows, cols = linear_sum_assignment(cost)
+    rows, cols = _assignment(cost)
     return rows, cols, cost
 
 
@@ -509,3 +508,11 @@ def predict_roots(last, before, ratio):
     last = np.asarray(last)
     trend = last + ratio * (last - np.asarray(before))
     return np.where(np.isfinite(trend), trend, last)
+
+
+def _assignment(cost):
+    """:func:`scipy.optimize.linear_sum_assignment` (imported here, not with the package:
+    scipy.optimize alone costs 0.3 s of start-up)."""
+    from scipy.optimize import linear_sum_assignment
+
+    return linear_sum_assignment(cost)

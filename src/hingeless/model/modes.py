@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import legendre as _legendre
-from scipy.optimize import brentq
 
 from ..errors import ParameterError
 
@@ -80,6 +79,8 @@ def cantilever_roots(count: int) -> tuple[float, ...]:
     exactly one root in each interval :math:`((j-1)\\pi, j\\pi)` for j >= 1 and stays well
     conditioned for large :math:`\\beta`.
     """
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize costs 0.3 s
+
     count = _check_modes(count)
 
     def f(beta):
