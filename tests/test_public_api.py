@@ -18,8 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: Names whose docstrings are not yet numpydoc: the case-level functions of
 #: hingeless.analyses.analysis (issue 19: their module is being redesigned). A name that
 #: becomes numpydoc fails the test until it leaves this set.
-DOCSTRINGS_OWED = {"resolve_case", "equilibrium_at", "stability_at", "stability_sweep",
-                   "frequencies", "critical_pitch"}
+DOCSTRINGS_OWED: set = set()
 
 
 def _documented() -> list[str]:

@@ -47,6 +47,12 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
     **settings
         Any Blade or Options field.
 
+    Returns
+    -------
+    Case
+        The case, validated, with the settings applied (and the Lock number 0 with
+        ``vacuum``).
+
     Raises
     ------
     hingeless.errors.ParameterError
@@ -119,6 +125,22 @@ def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,
                    **settings) -> Equilibrium:
     """Steady equilibrium at pitch ``theta`` [rad], by continuation from θ = 0.
 
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case, a built-in case's name or a case file's path (default ``"seed-eq15"``).
+    theta : float
+        Collective pitch θ [rad].
+    **settings
+        Any Blade or Options field, applied to the case first (``vacuum=True`` for the
+        blade in vacuo).
+
+    Returns
+    -------
+    Equilibrium
+        The converged state: modal coordinates, tip deflections, inflow λ, Newton residual
+        and iterations.
+
     Raises
     ------
     hingeless.errors.ParameterError
@@ -156,7 +178,31 @@ def _along_path(solver, equations, thetas):
 def stability_at(case: Case | str | None = None, theta: float = 0.0,
                  **settings) -> Stability:
     """Linear stability about the equilibrium at pitch ``theta`` [rad], every root named
-    by the in-vacuo mode it continues from (:func:`hingeless.analyses.naming.label_roots`)."""
+    by the in-vacuo mode it continues from (:func:`hingeless.analyses.naming.label_roots`).
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case, a built-in case's name or a case file's path (default ``"seed-eq15"``).
+    theta : float
+        Collective pitch θ [rad].
+    **settings
+        Any Blade or Options field, applied to the case first (``vacuum=True`` for the
+        blade in vacuo).
+
+    Returns
+    -------
+    Stability
+        The equilibrium, the roots least damped first (real part and frequency [per rev],
+        damping ratio, name, kinetic-energy fractions) and the matrices M, C, K.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``theta`` is not a finite number, or for a bad setting.
+    hingeless.errors.ConvergenceError
+        If the equilibrium is not reached.
+    """
     theta = check_theta(theta)
     eqs = build_equations(case, **settings)
     return label_roots(eqs, analyze(eqs, equilibria(eqs, [theta])[0]))
@@ -168,9 +214,33 @@ def stability_sweep(case: Case | str | None = None, thetas=(0.0,), *,
     named as by :func:`stability_at` (:func:`hingeless.analyses.naming.label_roots`: named from
     vacuum at θ = 0 and carried along the continuation path by the mode tracker).
 
-    ``segments`` is passed to :func:`hingeless.analyses.segments.sweep`: None cuts a long
-    continuation path into segments of about six points carried in lockstep, 1 keeps point
-    after point (an integer >= 1)."""
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case, a built-in case's name or a case file's path (default ``"seed-eq15"``).
+    thetas : sequence of float
+        Collective pitches θ [rad], solved in one continuation from θ = 0.
+    segments : int, optional
+        Passed to :func:`hingeless.analyses.segments.sweep`: None cuts a long continuation
+        path into segments of about six points carried in lockstep, 1 keeps point after
+        point (an integer >= 1).
+    **settings
+        Any Blade or Options field, applied to the case first (``vacuum=True`` for the
+        blade in vacuo).
+
+    Returns
+    -------
+    list of Stability
+        One analysis per pitch of ``thetas``, in their order.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For a bad ``thetas``, ``segments`` or setting.
+    hingeless.errors.ConvergenceError
+        If the continuation stops part-way; its ``reached`` holds the analyses of the
+        pitches reached (None at the others).
+    """
     segments = check_segments(segments)
     eqs = build_equations(case, **settings)
     return _along_path(functools.partial(_named_sweep, segments=segments), eqs,
@@ -187,15 +257,60 @@ def _named_sweep(equations, path, segments=None) -> PathResult:
 
 
 def frequencies(case: Case | str | None = None, theta: float = 0.0, **settings) -> list:
-    """Roots at pitch ``theta`` in ascending frequency (pass ``vacuum=True`` for in vacuo)."""
+    """Roots at pitch ``theta`` in ascending frequency (pass ``vacuum=True`` for in vacuo).
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case, a built-in case's name or a case file's path (default ``"seed-eq15"``).
+    theta : float
+        Collective pitch θ [rad].
+    **settings
+        Any Blade or Options field, applied to the case first (``vacuum=True`` for the
+        blade in vacuo).
+
+    Returns
+    -------
+    list of Root
+        The roots of :func:`stability_at`, in ascending frequency [per rev].
+    """
     return stability_at(case, theta, **settings).by_frequency()
 
 
 def critical_pitch(case: Case | str | None = None, start: float = 0.0, stop: float = 0.6,
                    *, band=None, min_growth: float = 0.0, **settings) -> CriticalPitch:
-    """Critical (flutter) pitch of a case in [start, stop] [rad]; ``band`` and
-    ``min_growth`` filter the roots counted (default: all); see
-    :func:`hingeless.analyses.critical.search_critical_pitch`."""
+    """Critical (flutter) pitch of a case in [start, stop] [rad].
+
+    Parameters
+    ----------
+    case : Case or str, optional
+        A case, a built-in case's name or a case file's path (default ``"seed-eq15"``).
+    start, stop : float
+        The search range of θ [rad].
+    band : (float, float), optional
+        Count only roots whose frequency is in this band [per rev] (default: all roots).
+    min_growth : float
+        Count a root as unstable only when its real part exceeds this [per rev] (default 0:
+        any Re s > 1e-9).
+    **settings
+        Any Blade or Options field, applied to the case first (``vacuum=True`` for the
+        blade in vacuo).
+
+    Returns
+    -------
+    CriticalPitch
+        θ_crit (None if no counted root is unstable in the range), the unstable root's name,
+        label and frequency, the roots unstable at the start of the range, and the unstable
+        roots the filters excluded (see
+        :func:`hingeless.analyses.critical.search_critical_pitch`).
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For a bad range, filter or setting.
+    hingeless.errors.ConvergenceError
+        If an equilibrium of the search is not reached.
+    """
     start, stop = check_theta_range(start, stop)
     return search_critical_pitch(build_equations(case, **settings), start, stop, band=band,
                                  min_growth=min_growth)
