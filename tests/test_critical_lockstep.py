@@ -1,9 +1,9 @@
 """θ_crit in lockstep (issue 12): many grid points scan θ and refine their brackets
 together (:func:`hingeless.analyses.lockstep.critical_points`), with the semantics of the
-single-point :func:`hingeless.analyses.stability.critical_pitch`.
+single-point :func:`hingeless.analyses.critical.search_critical_pitch`.
 
 The scan, the stride, the root matching and Brent's iterations are the same code for both
-(:func:`hingeless.analyses.stability.critical_steps`); only the arithmetic of the batched
+(:func:`hingeless.analyses.critical.critical_steps`); only the arithmetic of the batched
 steps rounds differently, so θ_crit is compared at the refinement tolerance, 1e-8 rad
 (measured ~1e-12), and the labels, names, counts and scan points must be equal.
 """

@@ -7,7 +7,7 @@ for bit the single-point pipeline made point after point (``segments=1``; and
 :func:`hingeless.analyses.stability.analyze` at that equilibrium); the points of a larger
 chunk go along θ in lockstep (:mod:`hingeless.analyses.lockstep`), equal to it to rounding
 (1e-10 relative asked, ~1e-12 measured) with the same Newton iterations; θ_crit at a grid
-point is :func:`hingeless.analyses.stability.critical_pitch` of that point's case, exactly.
+point is :func:`hingeless.analyses.critical.search_critical_pitch` of that point's case, exactly.
 """
 
 import json

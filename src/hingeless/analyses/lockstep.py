@@ -326,7 +326,7 @@ class LockstepPath:
             The θ path [rad], starting at 0.
         make : callable
             ``make(theta, equilibrium, eigenvalues, modes, fractions, jacobian, tangent)``
-            builds a solved record (``hingeless.studies.sweeps._Solved``).
+            builds a solved record (``hingeless.studies.points._Solved``).
         fallback : callable
             ``fallback(p, theta, history)``: the single-point continuation step of point p
             (raises one of ``failures`` when it fails).

@@ -471,7 +471,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     chunk_points : int, optional
         Grid points per chunk; default chosen from the sweep's size.
     band, min_growth : optional
-        The critical-pitch filters (:func:`hingeless.analyses.stability.critical_pitch`).
+        The critical-pitch filters (:func:`hingeless.analyses.critical.search_critical_pitch`).
 
     Raises
     ------

@@ -209,7 +209,8 @@ def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
 
 
 def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) -> dict:
-    """θ_crit of one case by :func:`hingeless.analyses.stability.critical_pitch`, as plain values.
+    """θ_crit of one case by :func:`hingeless.analyses.critical.search_critical_pitch`, as
+    plain values.
 
     Parameters
     ----------
@@ -218,7 +219,7 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     theta_range : (float, float)
         Search range (start, stop) [rad].
     band, min_growth : optional
-        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+        The filters of :func:`hingeless.analyses.critical.search_critical_pitch`.
 
     Returns
     -------
@@ -321,7 +322,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     theta_range : (float, float)
         Search range (start, stop) [rad].
     band, min_growth : optional
-        The filters of :func:`hingeless.analyses.stability.critical_pitch`.
+        The filters of :func:`hingeless.analyses.critical.search_critical_pitch`.
     lockstep : bool
         False: every point by :func:`critical_point` on its own.
 

@@ -7,8 +7,8 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.analyses.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by :func:`hingeless.analyses.stability.critical_pitch`'s
-  search, the points of a chunk in lockstep (:func:`hingeless.analyses.lockstep.critical_points`).
+* the critical pitch θ_crit (``critical=True``), by the search of
+  :func:`hingeless.analyses.critical.search_critical_pitch`, the points of a chunk in lockstep (:func:`hingeless.analyses.lockstep.critical_points`).
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
@@ -180,8 +180,8 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         The θ axis of an eigenvalue sweep, solved by continuation from θ = 0; default 0
         [rad]. Not with ``critical`` (give ``theta_range``).
     critical : bool
-        Find θ_crit (:func:`hingeless.analyses.stability.critical_pitch`) at every grid point
-        instead.
+        Find θ_crit (:func:`hingeless.analyses.critical.search_critical_pitch`) at every
+        grid point instead.
     theta_range : (float, float), optional
         Search range of θ_crit; default (0, 0.6) [rad].
     out : str or os.PathLike, optional
@@ -207,7 +207,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         No aerodynamic loads (Lock number 0).
     band : (float, float), optional
         Critical sweeps: count only roots with frequencies in (low, high) [per rev]
-        (default all; see :func:`hingeless.analyses.stability.critical_pitch`).
+        (default all; see :func:`hingeless.analyses.critical.search_critical_pitch`).
     min_growth : float
         Critical sweeps: count a root as unstable only when Re s > min_growth [per rev].
     **settings
