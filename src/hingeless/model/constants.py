@@ -55,6 +55,12 @@ class BladeConstants:
     """Lag compliance 1/EI_lag [-]."""
     tension_base: object = stacks(PER_POINT)
     """c_p² ∫_x^1 m ξ dξ: the centrifugal tension at the nodes [mΩ²R²]."""
+    mass_to_tip: object = stacks(PER_POINT, default=None)
+    """∫_x^1 m dξ at the nodes: the outboard mass, the hub acceleration's tension [-]."""
+    root_mass: object = stacks(PER_POINT, default=None)
+    """∫m over the span: the blade's mass [m R], for the root shear."""
+    root_tension_base: object = stacks(PER_POINT, default=None)
+    """c_p² ∫ m ξ dξ over the span: the centrifugal tension at the root [mΩ²R²]."""
     polar_inertia: object = stacks(PER_POINT, default=None)
     """Polar mass moment of inertia k_m² [R²] (elastic blade)."""
     propeller: object = stacks(PER_POINT, default=None)
@@ -162,10 +168,12 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
     k["properties"] = props
     if props is None:
         tension_base = cos_precone**2 * 0.5 * (1.0 - x * x)
+        k["mass_to_tip"] = 1.0 - x
     else:
         # c_p² ∫_x^1 m ξ dξ: the centrifugal tension of the whole outboard mass.
         k["mass"] = props.mass
         tension_base = cos_precone**2 * ((props.mass * x) @ to_tip)
+        k["mass_to_tip"] = props.mass @ to_tip
         if np.any(props.cg_offset != 0.0):
             k["offset"] = props.mass * props.cg_offset
         if np.any(props.aero_offset != 0.0):
@@ -174,6 +182,10 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
             k["twist"] = props.twist
             k["twist_rotation"] = (np.sin(props.twist), np.cos(props.twist))
     k["tension_base"] = tension_base
+    # The whole span's mass and centrifugal tension: the root shear (docs/theory.md §17).
+    span_mass = basis.weights * (1.0 if props is None else props.mass)
+    k["root_mass"] = float(np.sum(span_mass))
+    k["root_tension_base"] = cos_precone**2 * float(span_mass @ x)
     aero = SectionCoefficients.from_blade(blade, options.aero)
     if props is not None:
         k["lift_reference"] = aero.lift_factor

@@ -33,7 +33,8 @@ from .. import resources
 from ..errors import ParameterError
 from . import physics
 from .constants import BladeConstants, blade_constants
-from .fields import basis_tables, jet_fields, plain_fields
+from .fields import (basis_tables, jet_fields, jet_hub, plain_arguments, plain_fields,
+                     plain_hub)
 from .inflow import inflow_residual, uniform_inflow
 from .jets import Jet, sin_cos, times
 from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
@@ -96,18 +97,6 @@ def _batched_product(array, matrices):
         value = None if array.value is None else _batched_product(array.value, matrices)
         return Jet(value, {key: a @ matrices for key, a in array.blocks.items()})
     return (np.atleast_2d(array)[:, None, :] @ matrices)[:, 0, :]
-
-
-def _plain_arguments(q, qd, qdd, theta, inflow):
-    """The plain residual's arguments in its layout: (the given coordinate arrays, q as
-    (batch, n), θ and λ as (batch, 1) columns or scalars, and whether all were given for
-    one point, so that the result drops its batch axis)."""
-    arrays = [np.asarray(a) for a in (q, qd, qdd) if a is not None]
-    inflow, theta = np.asarray(inflow), np.asarray(theta)
-    single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
-    inflow = inflow[:, None] if inflow.ndim == 1 else inflow
-    theta = theta[:, None] if theta.ndim == 1 else theta  # one pitch per batch row
-    return arrays, np.atleast_2d(arrays[0]), theta, inflow, single
 
 
 class BladeEquations:
@@ -257,7 +246,7 @@ class BladeEquations:
             start += width
         return out
 
-    def residual(self, q, qd=None, qdd=None, *, theta, inflow):
+    def residual(self, q, qd=None, qdd=None, *, theta, inflow, hub=None):
         """Generalized-force residual of the nonlinear equations.
 
         Parameters
@@ -271,6 +260,10 @@ class BladeEquations:
             Collective pitch θ at the root, nose up [rad].
         inflow : float or array_like, shape (batch,)
             Uniform induced inflow λ, positive down [ΩR].
+        hub : array_like, shape (2,) or (batch, 2), optional
+            The hub's in-plane acceleration (a_X, a_Y) in the rotating hub frame (X radial
+            at the blade, Y in the direction of rotation), real or complex; None: a hub at
+            rest (docs/theory.md §17) [Ω²R].
 
         Returns
         -------
@@ -282,10 +275,10 @@ class BladeEquations:
         --------
         linearization : the same residual on jets, with its exact first derivatives.
         """
-        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
+        arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow, hub)
         fields = self._plain_fields(q, qd, qdd)
         rows = self._rows(fields, theta, inflow, moving=qd is not None,
-                          accelerating=qdd is not None)
+                          accelerating=qdd is not None, hub=plain_hub(hub))
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows))[0]
         out = self._joined(rows, batch, np.result_type(*arrays, inflow, float))
         return out[0] if single else out
@@ -314,14 +307,18 @@ class BladeEquations:
                           damped=self.constants.damping_transposed is not None)
 
     # ------------------------------------------------------------------ the physics
-    def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False):
+    def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False, hub=None,
+              shear=False):
         """The projected equations, written once for plain arrays and for jets: the
         assembly of the physics of :mod:`hingeless.model.physics` with named integrals.
 
-        ``moving``: the rates q̇ are not all zero; ``accelerating``: nor the q̈. Returns the
+        ``moving``: the rates q̇ are not all zero; ``accelerating``: nor the q̈; ``hub``:
+        the hub's acceleration (a_X, a_Y) as two (batch, 1) columns, or None. Returns the
         row blocks [lag, flap] (+ [torsion]), each (batch, rows); with ``thrust``, also
         ∫₀¹f_Z dx (batch, 1), the shaft-axis component of the same section loads (0.0 in
-        vacuo): ``(rows, thrust_integral)``.
+        vacuo): ``(rows, thrust_integral)``; with ``shear`` (not with ``thrust``), the root
+        shear (F_X, F_Y) of the same loads (:func:`hingeless.model.physics.root_shear`):
+        ``(rows, shear)``.
         """
         k, tables, x = self.constants, self._tables, self.basis.x
         c, s = k.cos_precone, k.sin_precone
@@ -336,14 +333,15 @@ class BladeEquations:
         motion = physics.kinematics(from_root)
         # Section loads per unit length, and the integrands of the tension (to the tip).
         lag, flap, to_tip = physics.inertial_loads(section, motion, c, s, x, k.mass,
-                                                   moving=moving)
+                                                   moving=moving, hub=hub)
         pitch = physics.structural_pitch(theta, section.phi if torsion else None, k.twist)
         pitch_sin_cos = None if self.rigid else sin_cos(pitch)
         offset = None
         if k.offset is not None:
             offset = physics.centre_of_mass_offset(
                 section, k.offset, pitch_sin_cos, c, s, x, moving=moving,
-                accelerating=accelerating, torsion=torsion, precone=bool(np.any(s != 0.0)))
+                accelerating=accelerating, torsion=torsion, precone=bool(np.any(s != 0.0)),
+                hub=hub)
             lag, flap = lag + offset.lag, flap + offset.flap
         air_moment = thrust_integral = 0.0
         if air:
@@ -360,7 +358,14 @@ class BladeEquations:
         if offset is not None:
             to_tip.update(offset.tip_integrands)
         tension, moment_to_tip = physics.tension(
-            physics.named_integrals(to_tip, tables.to_tip), k.tension_base, c, s)
+            physics.named_integrals(to_tip, tables.to_tip), k.tension_base, c, s, hub,
+            k.mass_to_tip)
+        if shear:  # the same loads over the whole span (docs/theory.md §17)
+            root_tension = physics.tension(
+                physics.named_integrals(to_tip, tables.span_integral), k.root_tension_base,
+                c, s, hub, k.root_mass)[0]
+            root_shear = physics.root_shear(lag, flap, root_tension, c, s,
+                                            tables.span_integral)
         lag_slope, flap_slope = physics.slope_loads(
             section, tension, moment_to_tip, None if offset is None else offset.slopes)
 
@@ -383,6 +388,8 @@ class BladeEquations:
                 rows.append(times(torque, projection[:ng])
                             + times(twist_moment, projection[ng:]))
         rows = self._damped(fields, rows)
+        if shear:
+            return rows, root_shear
         return (rows, thrust_integral) if thrust else rows
 
     def _project(self, *parts):
@@ -465,7 +472,7 @@ class BladeEquations:
         -------
         float or ndarray, shape (batch,)
         """
-        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
+        arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow)
         if not self.has_aero:
             return 0.0 if single else np.zeros(q.shape[0])
         fields = self._plain_fields(q, qd, qdd)
@@ -485,7 +492,7 @@ class BladeEquations:
         thrust : float or ndarray, shape (batch,)
             C_T = (σa/2)(6/γ)∫₀¹f_Z dx [-]; 0 in vacuo.
         """
-        arrays, q, theta, inflow, single = _plain_arguments(q, qd, qdd, theta, inflow)
+        arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow)
         fields = self._plain_fields(q, qd, qdd)
         rows, integral = self._rows(fields, theta, inflow, moving=qd is not None,
                                     accelerating=qdd is not None, thrust=True)
@@ -519,7 +526,8 @@ class BladeEquations:
         value, (t_a,) = self._thrust_derivatives(integral, (acceleration,), 1)
         return self._jet_matrix(rows, acceleration, 1)[0], force, float(value[0]), t_a[0]
 
-    def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False):
+    def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False, hub=None,
+                 shear=False):
         """The residual on jets: its row blocks with the derivative blocks ``blocks``.
 
         Parameters
@@ -533,7 +541,11 @@ class BladeEquations:
         blocks : collection of str
             Derivative blocks to carry (see :mod:`hingeless.model.jets`): ``"qv"``, ``"qw"``,
             ``"qf"``, ``"lam"``, ``"th"``, ``"dv"``, ``"dw"``, ``"df"``, ``"av"``, ``"aw"``,
-            ``"af"``.
+            ``"af"``, and ``"hx"``, ``"hy"`` (the hub's acceleration a_X, a_Y).
+        hub : array_like, shape (2,) or (P, 2), optional
+            The hub's acceleration (a_X, a_Y) [Ω²R]; None: at rest (zero, with its blocks).
+        shear : bool
+            Also return the root shear's jets (F_X, F_Y) (:meth:`_rows`).
 
         Returns
         -------
@@ -554,13 +566,15 @@ class BladeEquations:
         one = np.ones((1, 1, 1))
         theta = Jet(theta, {"th": one} if "th" in blocks else {})
         inflow = Jet(inflow, {"lam": one} if "lam" in blocks else {})
+        hub = jet_hub(hub, blocks, P)
         if qd is not None:
             qd = np.atleast_2d(np.asarray(qd, dtype=float))
         fields = self._jet_fields(q, qd, blocks)
         rate_blocks = any(key in blocks for key in ("dv", "dw", "df"))
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
-                          accelerating=acceleration_blocks, thrust=thrust)
+                          accelerating=acceleration_blocks, thrust=thrust, hub=hub,
+                          shear=shear)
 
     def jet_bytes(self, points: int = 1, blocks=None) -> int:
         """Estimated peak memory of one jet pass of ``points`` operating points carrying
@@ -569,9 +583,17 @@ class BladeEquations:
         if blocks is None:
             directions = 3 * self.size + 2
         else:
-            widths = {"qf": self.nt, "df": self.nt, "af": self.nt, "lam": 1, "th": 1}
-            directions = sum(widths.get(key, self.nb) for key in blocks)
+            directions = sum(self.block_widths[key] for key in blocks)
         return resources.jet_bytes(points, self.basis.x.size, directions)
+
+    @property
+    def block_widths(self) -> dict:
+        """The number of directions D of each derivative block (:mod:`hingeless.model.jets`):
+        N for the lag and flap coordinates, rates, accelerations, N_t for the torsion's, 1
+        for λ, θ and the hub's a_X, a_Y."""
+        widths = dict.fromkeys(("qv", "qw", "dv", "dw", "av", "aw"), self.nb)
+        widths.update(dict.fromkeys(("qf", "df", "af"), self.nt))
+        return {**widths, **dict.fromkeys(("lam", "th", "hx", "hy"), 1)}
 
     def _check_memory(self, points, blocks):
         """Stop a jet pass that would not fit in memory, before it starts
@@ -590,9 +612,7 @@ class BladeEquations:
 
     def _jet_matrix(self, rows, keys, batch):
         """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""
-        widths = {"qv": self.nb, "qw": self.nb, "qf": self.nt, "dv": self.nb, "dw": self.nb,
-                  "df": self.nt, "av": self.nb, "aw": self.nb, "af": self.nt, "lam": 1,
-                  "th": 1}
+        widths = self.block_widths
         total = sum(widths[k] for k in keys)
         out = np.zeros((batch, self.size, total))
         start = 0
@@ -611,8 +631,7 @@ class BladeEquations:
     def _thrust_derivatives(self, integral, keys, P):
         """C_T and its derivatives in the blocks ``keys`` (each (P, width)) from the jet
         ∫f_Z (or 0.0 in vacuo)."""
-        widths = {"qv": self.nb, "qw": self.nb, "qf": self.nt, "dv": self.nb, "dw": self.nb,
-                  "df": self.nt, "av": self.nb, "aw": self.nb, "af": self.nt, "lam": 1}
+        widths = self.block_widths
         scale = self.thrust_scale
         scale_row = np.reshape(scale, (-1, 1)) if np.ndim(scale) else scale
         out = []
@@ -630,7 +649,8 @@ class BladeEquations:
             np.broadcast_to((scale_row * np.asarray(value))[:, 0], (P,))
         return value, out
 
-    def linearization(self, q, theta, inflow, *, with_theta: bool = False) -> Linearization:
+    def linearization(self, q, theta, inflow, *, with_theta: bool = False,
+                      hub=None) -> Linearization:
         """Exact linearization of P operating points in one jet pass.
 
         Parameters
@@ -641,6 +661,9 @@ class BladeEquations:
             Pitch [rad] and inflow [ΩR], held fixed in the perturbation.
         with_theta : bool
             Also carry ∂R/∂θ (for the continuation tangent).
+        hub : array_like, shape (2,) or (P, 2), optional
+            The hub's acceleration (a_X, a_Y) about which to linearize [Ω²R]; None: at rest
+            (its input matrix ∂R/∂a: :func:`hingeless.model.hub.hub_linearization`).
 
         Returns
         -------
@@ -652,7 +675,7 @@ class BladeEquations:
         --------
         thrust_linearization : the same pass, with the thrust coefficient's derivatives.
         """
-        return self._linearization(q, theta, inflow, with_theta, False)[0]
+        return self._linearization(q, theta, inflow, with_theta, False, hub)[0]
 
     def thrust_linearization(self, q, theta, inflow, *, with_theta: bool = False):
         """:meth:`linearization` and, from the same jet pass, the strip-theory thrust
@@ -663,10 +686,12 @@ class BladeEquations:
         -------
         (Linearization, Thrust)
         """
-        return self._linearization(q, theta, inflow, with_theta, True)
+        return self._linearization(q, theta, inflow, with_theta, True)[:2]
 
-    def _linearization(self, q, theta, inflow, with_theta, with_thrust):
-        """(Linearization, Thrust or None) of one jet pass."""
+    def _linearization(self, q, theta, inflow, with_theta, with_thrust, hub=None,
+                       with_hub=False):
+        """(Linearization, Thrust or None, ∂R/∂(a_X, a_Y) (P, n, 2) or None) of one jet
+        pass."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
         coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
@@ -674,7 +699,9 @@ class BladeEquations:
         acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
         blocks = set(coordinate + rate + acceleration + ("lam",) + (("th",) if with_theta
                                                                     else ()))
-        rows = self.jet_rows(q, theta, inflow, blocks=blocks, thrust=with_thrust)
+        if with_hub:
+            blocks |= {"hx", "hy"}
+        rows = self.jet_rows(q, theta, inflow, blocks=blocks, thrust=with_thrust, hub=hub)
         thrust = None
         if with_thrust:
             rows, integral = rows
@@ -691,7 +718,7 @@ class BladeEquations:
             theta_column=columns[:, :, 1] if with_theta else None,
             damping=self._jet_matrix(rows, rate, P),
             mass=self._jet_matrix(rows, acceleration, P),
-        ), thrust
+        ), thrust, self._jet_matrix(rows, ("hx", "hy"), P) if with_hub else None
 
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).

@@ -19,7 +19,8 @@ from .jets import Jet, times
 from .modes import ModeBasis
 from .physics import Section
 
-__all__ = ["BasisTables", "basis_tables", "plain_fields", "jet_fields"]
+__all__ = ["BasisTables", "basis_tables", "plain_fields", "jet_fields", "plain_arguments",
+           "plain_hub", "jet_hub"]
 
 
 class BasisTables(NamedTuple):
@@ -170,3 +171,36 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
         if qd is not None or rates:
             fields["velocity"] = Jet(qd, rates)
     return fields
+
+
+def plain_arguments(q, qd, qdd, theta, inflow, hub=None):
+    """The plain residual's arguments in its layout: (the given coordinate arrays (and the
+    hub's acceleration), q as (batch, n), θ and λ as (batch, 1) columns or scalars, and
+    whether all were given for one point, so that the result drops its batch axis)."""
+    arrays = [np.asarray(a) for a in (q, qd, qdd, hub) if a is not None]
+    inflow, theta = np.asarray(inflow), np.asarray(theta)
+    single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
+    inflow = inflow[:, None] if inflow.ndim == 1 else inflow
+    theta = theta[:, None] if theta.ndim == 1 else theta  # one pitch per batch row
+    return arrays, np.atleast_2d(arrays[0]), theta, inflow, single
+
+
+def plain_hub(hub):
+    """The hub's acceleration (a_X, a_Y), shape (2,) or (batch, 2), as the two (batch, 1)
+    columns the physics reads, or None [Ω²R]."""
+    if hub is None:
+        return None
+    hub = np.atleast_2d(np.asarray(hub))
+    return hub[:, 0:1], hub[:, 1:2]
+
+
+def jet_hub(hub, blocks, points):
+    """The hub's acceleration (a_X, a_Y) (shape (2,) or (P, 2), or None: zero) as two
+    (P, 1) jets carrying the blocks ``"hx"``, ``"hy"`` if in ``blocks``; None when neither
+    the acceleration nor its blocks are asked for [Ω²R]."""
+    if hub is None and "hx" not in blocks and "hy" not in blocks:
+        return None
+    hub = np.broadcast_to(np.zeros(2) if hub is None else np.asarray(hub, float), (points, 2))
+    one = np.ones((1, 1, 1))
+    return tuple(Jet(hub[:, j:j + 1], {key: one} if key in blocks else {})
+                 for j, key in enumerate(("hx", "hy")))

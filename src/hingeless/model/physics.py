@@ -18,14 +18,16 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import numpy as np
+
 from .aerodynamics import section_loads
-from .jets import integrals, sin_cos
+from .jets import integrals, sin_cos, times
 
 __all__ = ["Section", "Kinematics", "Velocities", "Offset", "AirLoads", "named_integrals",
            "root_integrands", "kinematics", "inertial_loads", "structural_pitch",
            "centre_of_mass_offset", "section_velocities", "air_loads", "follower_load",
            "tension", "slope_loads", "bending_moments", "elastic_moments",
-           "rigid_root_moments", "torsion_loads"]
+           "rigid_root_moments", "torsion_loads", "root_shear"]
 
 
 class Section(NamedTuple):
@@ -146,9 +148,12 @@ def kinematics(from_root: dict) -> Kinematics:
 
 
 def inertial_loads(s: Section, k: Kinematics, cos_precone, sin_precone, x, mass, *,
-                   moving: bool):
+                   moving: bool, hub=None):
     """Inertia, centrifugal and Coriolis forces per unit length m a of the elastic axis
-    (docs/theory.md "Equations of motion", §16.1 with a mass distribution m(x)).
+    (docs/theory.md "Equations of motion", §16.1 with a mass distribution m(x)), and the
+    hub's in-plane acceleration ``hub`` = (a_X, a_Y) in the rotating hub frame [Ω²R] (None:
+    a hub at rest; §17): its lag and flap components a_Y, −s_p a_X (its axial one, c_p a_X,
+    enters the tension, :func:`tension`).
 
     Returns
     -------
@@ -160,6 +165,10 @@ def inertial_loads(s: Section, k: Kinematics, cos_precone, sin_precone, x, mass,
     c, s_ = cos_precone, sin_precone
     lag = s.vdd - s.v + (2.0 * c) * k.ud - (2.0 * s_) * s.wd
     flap = s.wdd + (2.0 * s_) * s.vd + (s_ * c) * (x + k.u) - (s_ * s_) * s.w
+    if hub is not None:  # (batch, 1) columns, spread over the nodes
+        spread = np.ones_like(x)
+        lag = lag + hub[1] * spread
+        flap = flap - (s_ * hub[0]) * spread
     tip = {"mass_flap": s.w if mass is None else mass * s.w}
     if moving:
         tip["mass_lag_rate"] = s.vd if mass is None else mass * s.vd
@@ -177,13 +186,14 @@ def structural_pitch(theta, phi, pretwist):
 
 def centre_of_mass_offset(s: Section, offset, pitch_sin_cos, cos_precone, sin_precone, x, *,
                           moving: bool, accelerating: bool, torsion: bool,
-                          precone: bool) -> Offset:
+                          precone: bool, hub=None) -> Offset:
     """The centre of mass x_I ahead of the elastic axis along the pitched chord e₂: the
     virtual work m x_I (A₂·δr + a·δe₂) to first order in the deflections (docs/theory.md
     §16.4); a is the elastic axis's acceleration, A₂ that of e₂.
 
     ``offset`` is m x_I [m R], ``pitch_sin_cos`` (sin ϑ, cos ϑ); ``precone``: the
-    second-order orientation of e₂ under precone is kept (a nonzero precone).
+    second-order orientation of e₂ under precone is kept (a nonzero precone); ``hub`` the
+    hub's acceleration (a_X, a_Y) [Ω²R], part of a (as in :func:`inertial_loads`), or None.
     """
     c, s_ = cos_precone, sin_precone
     sp, cp = pitch_sin_cos
@@ -203,6 +213,10 @@ def centre_of_mass_offset(s: Section, offset, pitch_sin_cos, cos_precone, sin_pr
         if torsion:  # the rate of e₂·x̂ through the twist rate
             along_y = along_y + (2.0 * c) * (cross * s.phid)
         along_z = along_z - (2.0 * s_) * (sp * s.phid)
+    if hub is not None:
+        a_x = a_x + c * hub[0]
+        a_y = a_y + hub[1]
+        a_z = a_z - s_ * hub[0]
     if accelerating and torsion:
         along_y = along_y - sp * s.phidd
         along_z = along_z + cp * s.phidd
@@ -289,14 +303,19 @@ def follower_load(lag, flap, loads: AirLoads, s: Section):
     return lag, flap
 
 
-def tension(to_tip: dict, tension_base, cos_precone, sin_precone):
+def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass_to_tip=None):
     """The tension T = c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(air axial load) (− cs∫m x_I sin ϑ with a
-    centre-of-mass offset under precone) [mΩ²R²], and the moment to the tip of the
-    pitching moments (None if there are none) [mΩ²R³], from the integrals to the tip of
-    :func:`inertial_loads`, :func:`air_loads` and :func:`centre_of_mass_offset`; the
-    centrifugal c²∫mξ is ``tension_base``."""
+    centre-of-mass offset under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
+    (a_X, a_Y) [Ω²R], ``mass_to_tip`` ∫m, docs/theory.md §17) [mΩ²R²], and the moment to
+    the tip of the pitching moments (None if there are none) [mΩ²R³], from the integrals
+    to the tip of :func:`inertial_loads`, :func:`air_loads` and
+    :func:`centre_of_mass_offset`; the centrifugal c²∫mξ is ``tension_base``. The same
+    function with the integrals over the whole span gives the axial force at the root
+    (:func:`root_shear`)."""
     c, s_ = cos_precone, sin_precone
     out = tension_base - (c * s_) * to_tip["mass_flap"]
+    if hub is not None:
+        out = out - (c * hub[0]) * mass_to_tip
     if "mass_lag_rate" in to_tip:
         out = out + (2.0 * c) * to_tip["mass_lag_rate"]
     if "air_axial" in to_tip:
@@ -409,3 +428,22 @@ def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
     if k.twist_torque is not None:
         twist_moment = twist_moment + k.twist_torque
     return torque, twist_moment
+
+
+def root_shear(lag, flap, root_tension, cos_precone, sin_precone, span_integral):
+    """The in-plane force the blade applies on the hub at its root, in the rotating hub
+    frame (docs/theory.md §17): the span integral of the section's net load, the air's
+    less the inertial, −∫(m a − f), resolved in the disk plane [mΩ²R²].
+
+    ``lag``, ``flap`` are the residual's section loads on δv, δw (m a less the air's
+    follower load, [mΩ²R]), ``root_tension`` the axial force at the root (:func:`tension`
+    of the integrals over the span) [mΩ²R²], ``span_integral`` the span weights (G, 1).
+
+    Returns
+    -------
+    radial, tangential : F_X = c_p T(root) + s_p ∫(flap load), F_Y = −∫(lag load), each
+        (batch, 1) [mΩ²R²]
+    """
+    radial = cos_precone * root_tension + sin_precone * times(flap, span_integral)
+    return radial, -times(lag, span_integral)
+
