@@ -258,6 +258,15 @@ MUTANTS = (
            'k["twist_torque"] = (props.tension_radius_squared',
            'k["twist_torque"] = (-props.tension_radius_squared',
            "sign of the tension's untwisting torque k_A²T₀θ_tw′"),
+    # The hub's in-plane acceleration (theory.md §17).
+    Mutant("hub-tension", PHYS,
+           "out = out - (c * hub[0]) * mass_to_tip",
+           "out = out + (c * hub[0]) * mass_to_tip",
+           "sign of the radial hub acceleration's tension −c_p a_X ∫m"),
+    Mutant("hub-precone-flap", PHYS,
+           "flap = flap - (s_ * hub[0]) * spread",
+           "flap = flap + (s_ * hub[0]) * spread",
+           "sign of the radial hub acceleration's flap component −s_p a_X under precone"),
 )
 
 
