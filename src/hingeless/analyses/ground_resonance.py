@@ -1,0 +1,504 @@
+"""Ground resonance: the rotor of N blades on a hub that moves in its plane.
+
+Two ways to the rotor's roots in the fixed frame (docs/theory.md, "Ground resonance"):
+
+* **multiblade** (:func:`multiblade_stability`): identical blades on an isotropic support
+  with N >= 3. In Coleman's multiblade coordinates (collective, cyclic n c/s,
+  differential) the equations are time-invariant; the first cyclic couples with the hub
+  x, y, the others not. One eigen-solve of the assembled M, C, K per rotor speed.
+* **Floquet** (:func:`floquet_stability`): an anisotropic support, dissimilar blades (an
+  inoperative damper) or N = 2. The periodic equations in the blades' own coordinates are
+  integrated over one revolution for the monodromy matrix Φ(T); each characteristic
+  multiplier μ gives λ = ln μ / T, whose frequency is known only modulo Ω. It is resolved
+  by the dominant harmonic of the mode's periodic part seen in the fixed frame (hub x, y
+  and the blades' multiblade coordinates).
+
+Each root is named from its fixed-frame shape (:func:`name_root`): ``regressing lag``,
+``advancing lag``, ``hub forward whirl``/``hub backward whirl`` (isotropic support) or
+``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``. Every
+blade model that gives :class:`~hingeless.model.rotor.BladeMatrices` can be assembled; the
+rigid lag blade is the first. No aerodynamic loads (Lock number 0): the classical in-vacuo
+ground resonance.
+
+Units: real parts [1/s], frequencies [Hz] and [per rev], rotor speed [rpm].
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+import scipy.integrate
+import scipy.linalg
+
+from hingeless.errors import ConvergenceError
+from hingeless.model.rotor import BladeMatrices, RotorCase
+
+__all__ = [
+    "RotorRoot",
+    "RotorStability",
+    "multiblade_matrices",
+    "multiblade_stability",
+    "floquet_stability",
+    "rotor_stability",
+    "rotating_matrices",
+    "name_root",
+    "FLOQUET_SAMPLES",
+]
+
+#: Samples per revolution of a Floquet mode's periodic part (its harmonics up to half).
+FLOQUET_SAMPLES = 64
+#: The Floquet integration's relative and absolute tolerances (DOP853).
+FLOQUET_RTOL = 1e-12
+FLOQUET_ATOL = 1e-13
+
+
+@dataclasses.dataclass(frozen=True)
+class RotorRoot:
+    """One root of the rotor on its support, in the fixed frame.
+
+    Attributes
+    ----------
+    real : float
+        Real part σ [1/s] (> 0: growing).
+    frequency_hz : float
+        Frequency ω / 2π in the fixed frame [Hz], >= 0.
+    frequency : float
+        The same per rev of the rotor speed [-].
+    damping_ratio : float
+        -σ / |λ| [-].
+    name : str
+    fractions : dict
+        The mode's kinetic-energy-weighted share in the fixed-frame coordinate groups
+        (``hub``, ``collective``, ``cyclic``, ``differential``, ``cyclic_n``...) [-].
+    """
+
+    real: float
+    frequency_hz: float
+    frequency: float
+    damping_ratio: float
+    name: str
+    fractions: dict = dataclasses.field(default_factory=dict, compare=False)
+
+    @property
+    def eigenvalue(self) -> complex:
+        """λ = σ + iω [1/s]."""
+        return complex(self.real, 2 * math.pi * self.frequency_hz)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The root as the JSON of ``hingeless rotor`` gives it."""
+        return {"real": self.real, "frequency_hz": self.frequency_hz,
+                "frequency": self.frequency, "damping_ratio": self.damping_ratio,
+                "name": self.name}
+
+
+@dataclasses.dataclass(frozen=True)
+class RotorStability:
+    """The roots of the rotor at one rotor speed, least damped (largest real part) first.
+
+    Attributes
+    ----------
+    rpm : float
+        The rotor speed [rpm].
+    roots : tuple of RotorRoot
+    method : str
+        ``"multiblade"`` or ``"floquet"``.
+    """
+
+    rpm: float
+    roots: tuple
+    method: str
+
+    @property
+    def max_real(self) -> float:
+        """The largest real part [1/s]."""
+        return max(root.real for root in self.roots)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"rpm": self.rpm, "roots": [r.to_dict() for r in self.roots],
+                "method": self.method}
+
+
+# ----------------------------------------------------------------------------------------
+# the blades and the hub
+
+
+def _blade_set(case: RotorCase, omega: float) -> list[BladeMatrices]:
+    """Each blade's matrices at Ω [rad/s] (its damper off if inoperative)."""
+    return [case.blade.hub_matrices(omega, damper=k + 1 not in case.inoperative_dampers)
+            for k in range(case.blades)]
+
+
+def _hub(case: RotorCase, blade: BladeMatrices) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The hub's mass (the support's and the blades'), damping and stiffness, x and y."""
+    support = case.support
+    carried = case.blades * blade.total_mass
+    return (np.array([support.mass_x + carried, support.mass_y + carried]),
+            np.array([support.damping_x, support.damping_y]),
+            np.array([support.stiffness_x, support.stiffness_y]))
+
+
+def _groups(blades: int) -> list[tuple[str, int]]:
+    """The blades' fixed-frame coordinate groups in order: (kind, harmonic).
+
+    N >= 3: collective, the cyclics n = 1 ... (N - 1) // 2 (c and s), the differential for
+    even N. N = 2 (for naming only): collective and the first cyclic, which then are three
+    coordinates of two blades.
+    """
+    if blades == 2:
+        return [("collective", 0), ("cyclic", 1)]
+    groups = [("collective", 0)] + [("cyclic", n) for n in range(1, (blades - 1) // 2 + 1)]
+    if blades % 2 == 0:
+        groups.append(("differential", blades // 2))
+    return groups
+
+
+def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray, list[str]]:
+    """M, C, K of the rotor on its support in multiblade coordinates (time-invariant).
+
+    Parameters
+    ----------
+    case : RotorCase
+        Identical blades, an isotropic support, N >= 3 (:attr:`RotorCase.time_invariant`;
+        an anisotropic support is assembled too, but then the cyclic-hub coupling of this
+        form holds only for identical blades and N >= 3).
+    rpm : float
+        Rotor speed [rpm].
+
+    Returns
+    -------
+    M, C, K : numpy.ndarray
+        (n, n): the coordinates x, y [m], then the blade coordinates' collective, cyclic
+        1c, 1s, ..., differential [rad].
+    labels : list of str
+        The coordinates' names.
+    """
+    omega = rpm * math.pi / 30.0
+    blade = case.blade.hub_matrices(omega)
+    Mb, Cb, Kb, b = blade.mass, blade.damping, blade.stiffness, blade.coupling
+    nb = Mb.shape[0]
+    N = case.blades
+    hub_mass, hub_damping, hub_stiffness = _hub(case, blade)
+    groups = _groups(N)
+    size = 2 + nb * sum(2 if kind == "cyclic" else 1 for kind, _ in groups)
+    M = np.zeros((size, size))
+    C = np.zeros((size, size))
+    K = np.zeros((size, size))
+    M[0, 0], M[1, 1] = hub_mass
+    C[0, 0], C[1, 1] = hub_damping
+    K[0, 0], K[1, 1] = hub_stiffness
+    labels = ["x", "y"]
+    at = 2
+    for kind, n in groups:
+        if kind != "cyclic":
+            block = slice(at, at + nb)
+            M[block, block] = N * Mb
+            C[block, block] = N * Cb
+            K[block, block] = N * Kb
+            labels += [f"{kind}[{j}]" for j in range(nb)]
+            at += nb
+            continue
+        c, s = slice(at, at + nb), slice(at + nb, at + 2 * nb)
+        half, w = N / 2.0, n * omega
+        for rows, other, sign in ((c, s, 1.0), (s, c, -1.0)):
+            M[rows, rows] = half * Mb
+            C[rows, rows] = half * Cb
+            C[rows, other] = sign * half * 2 * w * Mb
+            K[rows, rows] = half * (Kb - w ** 2 * Mb)
+            K[rows, other] = sign * half * w * Cb
+        if n == 1:  # the first cyclic and the hub: the blades' first moment
+            M[1, c] = M[c, 1] = half * b
+            M[0, s] = M[s, 0] = -half * b
+        labels += [f"cyclic{n}c[{j}]" for j in range(nb)] + [
+            f"cyclic{n}s[{j}]" for j in range(nb)]
+        at += 2 * nb
+    return M, C, K, labels
+
+
+def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
+    n = M.shape[0]
+    lu = scipy.linalg.lu_factor(M)
+    return np.block([[np.zeros((n, n)), np.eye(n)],
+                     [-scipy.linalg.lu_solve(lu, K), -scipy.linalg.lu_solve(lu, C)]])
+
+
+def _weights(case: RotorCase, blade: BladeMatrices) -> tuple[np.ndarray, list[tuple]]:
+    """Kinetic-energy weights of the fixed-frame coordinates and their groups' slices."""
+    hub_mass = _hub(case, blade)[0]
+    nb = blade.mass.shape[0]
+    inertia = np.diag(blade.mass)
+    N = case.blades
+    weights = [hub_mass]
+    spans = [("hub", 0, slice(0, 2))]
+    at = 2
+    for kind, n in _groups(N):
+        width = 2 * nb if kind == "cyclic" else nb
+        scale = N / 2.0 if kind == "cyclic" else float(N)
+        weights.append(np.tile(scale * inertia, width // nb))
+        spans.append((kind, n, slice(at, at + width)))
+        at += width
+    return np.concatenate(weights), spans
+
+
+def _whirl(first: complex, second: complex) -> float:
+    """+1 if (first, second) ~ e^{iωt} (ω > 0) whirls forward (x to y), -1 backward."""
+    forward = abs(first + 1j * second)
+    backward = abs(first - 1j * second)
+    return 1.0 if forward >= backward else -1.0
+
+
+def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: float,
+              blade: BladeMatrices) -> tuple[str, dict]:
+    """The name of a root from its fixed-frame shape, and its energy fractions.
+
+    Parameters
+    ----------
+    shape : numpy.ndarray
+        The mode's fixed-frame displacement amplitudes (x, y, then the blades' multiblade
+        coordinates in the order of :func:`multiblade_matrices`), complex, for the time
+        dependence e^{iωt}.
+    omega_root : float
+        ω, the root's fixed-frame frequency [rad/s], >= 0.
+    omega : float
+        The rotor speed Ω [rad/s].
+
+    Returns
+    -------
+    name : str
+        The dominant group's name: a lag group's (``collective lag``, ``differential lag``,
+        ``cyclic lag n``), for the hub and the first cyclic the one of the four that the
+        shape is: the lag cyclic whose whirl (signed, forward positive) is below Ω is the
+        ``regressing lag``, above Ω the ``advancing lag``; the hub's ``hub forward whirl``
+        or ``hub backward whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
+    fractions : dict
+    """
+    weights, spans = _weights(case, blade)
+    energy = weights * np.abs(shape) ** 2
+    total = float(energy.sum()) or 1.0
+    fractions = {}
+    for kind, n, where in spans:
+        key = kind if kind in ("hub", "collective", "differential") or n == 1 else f"{kind}_{n}"
+        fractions[key] = float(energy[where].sum() / total)
+    group = max(fractions, key=fractions.get)
+    if group == "collective":
+        return "collective lag", fractions
+    if group == "differential":
+        return "differential lag", fractions
+    if group.startswith("cyclic_"):
+        return f"cyclic lag {group.split('_')[1]}", fractions
+    if group == "cyclic":
+        nb = blade.mass.shape[0]
+        start = [where for kind, n, where in spans if kind == "cyclic" and n == 1][0].start
+        cos_part = shape[start:start + nb]
+        sin_part = shape[start + nb:start + 2 * nb]
+        j = int(np.argmax(np.abs(cos_part) ** 2 + np.abs(sin_part) ** 2))
+        whirl = _whirl(cos_part[j], sin_part[j]) * omega_root
+        return ("advancing lag" if whirl > omega else "regressing lag"), fractions
+    if case.support.isotropic:
+        if omega_root == 0.0:
+            return "hub", fractions
+        forward = _whirl(shape[0], shape[1]) > 0
+        return ("hub forward whirl" if forward else "hub backward whirl"), fractions
+    x, y = energy[0], energy[1]
+    return ("hub x" if x >= y else "hub y"), fractions
+
+
+def _root(case, eigenvalue: complex, shape, omega: float, blade) -> RotorRoot:
+    frequency = abs(eigenvalue.imag)
+    if eigenvalue.imag < 0:
+        shape = np.conj(shape)
+    name, fractions = name_root(case, shape, frequency, omega, blade)
+    modulus = abs(eigenvalue)
+    return RotorRoot(real=float(eigenvalue.real), frequency_hz=frequency / (2 * math.pi),
+                     frequency=frequency / omega,
+                     damping_ratio=float(-eigenvalue.real / modulus) if modulus else 0.0,
+                     name=name, fractions=fractions)
+
+
+def _ordered(roots: list[RotorRoot]) -> tuple:
+    return tuple(sorted(roots, key=lambda r: (-r.real, r.frequency_hz, r.name)))
+
+
+def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
+    """The rotor's roots at one speed in multiblade coordinates (time-invariant case).
+
+    One eigen-solve of the coupled state matrix; each oscillating pair is kept once, with
+    ω >= 0 (real roots once each).
+
+    Parameters
+    ----------
+    case : RotorCase
+        Identical blades on an isotropic support, N >= 3.
+    rpm : float
+        Rotor speed [rpm], > 0.
+    """
+    omega = rpm * math.pi / 30.0
+    M, C, K, _ = multiblade_matrices(case, rpm)
+    values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
+    n = M.shape[0]
+    blade = case.blade.hub_matrices(omega)
+    roots = [_root(case, complex(v), vectors[:n, j], omega, blade)
+             for j, v in enumerate(values) if v.imag >= 0.0]  # a real root is exactly real
+    return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="multiblade")
+
+
+# ----------------------------------------------------------------------------------------
+# Floquet
+
+
+def rotating_matrices(case: RotorCase, rpm: float, azimuth: float) -> tuple[np.ndarray,
+                                                                             np.ndarray,
+                                                                             np.ndarray]:
+    """M(ψ), C(ψ), K(ψ) of the rotor on its support in the blades' own coordinates.
+
+    Parameters
+    ----------
+    rpm : float
+        Rotor speed [rpm].
+    azimuth : float
+        ψ = Ω t, the first blade's azimuth [rad] (blade k at ψ + 2π (k - 1) / N).
+
+    Returns
+    -------
+    M, C, K : numpy.ndarray
+        (2 + N n_b): x, y [m], then each blade's coordinates [rad] in turn.
+    """
+    omega = rpm * math.pi / 30.0
+    blades = _blade_set(case, omega)
+    nb = blades[0].mass.shape[0]
+    N = case.blades
+    size = 2 + N * nb
+    M = np.zeros((size, size))
+    C = np.zeros((size, size))
+    K = np.zeros((size, size))
+    hub_mass, hub_damping, hub_stiffness = _hub(case, blades[0])
+    M[0, 0], M[1, 1] = hub_mass
+    C[0, 0], C[1, 1] = hub_damping
+    K[0, 0], K[1, 1] = hub_stiffness
+    for k, blade in enumerate(blades):
+        psi = azimuth + 2 * math.pi * k / N
+        sin, cos = math.sin(psi), math.cos(psi)
+        q = slice(2 + k * nb, 2 + (k + 1) * nb)
+        b = blade.coupling
+        M[q, q], C[q, q], K[q, q] = blade.mass, blade.damping, blade.stiffness
+        M[0, q] = M[q, 0] = -b * sin
+        M[1, q] = M[q, 1] = b * cos
+        C[0, q] = -2 * omega * b * cos
+        C[1, q] = -2 * omega * b * sin
+        K[0, q] = omega ** 2 * b * sin
+        K[1, q] = -omega ** 2 * b * cos
+    return M, C, K
+
+
+def _to_fixed(case: RotorCase, nb: int, displacement: np.ndarray,
+              azimuth: np.ndarray) -> np.ndarray:
+    """Rotating-frame displacements (2 + N n_b, samples) at the azimuths ψ to the fixed
+    frame's coordinates (x, y, the multiblade coordinates), (n_fixed, samples)."""
+    N = case.blades
+    blade = displacement[2:].reshape(N, nb, -1)
+    psi = azimuth[None, :] + 2 * np.pi * np.arange(N)[:, None] / N  # (N, samples)
+    parts = [displacement[:2]]
+    for kind, n in _groups(N):
+        if kind == "collective":
+            parts.append(blade.mean(axis=0))
+        elif kind == "differential":
+            sign = (-1.0) ** np.arange(N)
+            parts.append(np.einsum("k,kjs->js", sign, blade) / N)
+        else:
+            parts.append(2.0 / N * np.einsum("ks,kjs->js", np.cos(n * psi), blade))
+            parts.append(2.0 / N * np.einsum("ks,kjs->js", np.sin(n * psi), blade))
+    return np.concatenate(parts)
+
+
+def floquet_stability(case: RotorCase, rpm: float, *,
+                      samples: int = FLOQUET_SAMPLES) -> RotorStability:
+    """The rotor's roots at one speed by Floquet analysis over one revolution.
+
+    The monodromy matrix Φ(T), T = 2π/Ω, by integrating Φ' = A(t) Φ (DOP853, relative
+    tolerance :data:`FLOQUET_RTOL`) with the state at ``samples`` azimuths kept. Each
+    multiplier μ gives σ = ln|μ| / T and a frequency arg(μ)/T known modulo Ω; the mode's
+    periodic part p(t) = e^{-λ₀ t} Φ(t) v, seen in the fixed frame, has one dominant
+    harmonic m (by the kinetic-energy weights), and the frequency is arg(μ)/T + m Ω. For a
+    time-invariant case p has the one harmonic exactly, so the roots are the multiblade
+    ones (``tests/test_ground_resonance.py``).
+
+    Parameters
+    ----------
+    case : RotorCase
+    rpm : float
+        Rotor speed [rpm], > 0.
+    samples : int
+        Azimuths per revolution of the periodic part (even, >= 16).
+
+    Raises
+    ------
+    ConvergenceError
+        If the integration fails.
+    """
+    omega = rpm * math.pi / 30.0
+    period = 2 * math.pi / omega
+    M0, _, _ = rotating_matrices(case, rpm, 0.0)
+    n = M0.shape[0]
+
+    def rhs(t, flat):
+        M, C, K = rotating_matrices(case, rpm, omega * t)
+        phi = flat.reshape(2 * n, 2 * n)
+        lu = scipy.linalg.lu_factor(M)
+        acceleration = -scipy.linalg.lu_solve(lu, K @ phi[:n] + C @ phi[n:])
+        return np.concatenate([phi[n:], acceleration]).ravel()
+
+    times = np.linspace(0.0, period, samples + 1)
+    solution = scipy.integrate.solve_ivp(
+        rhs, (0.0, period), np.eye(2 * n).ravel(), method="DOP853", t_eval=times,
+        rtol=FLOQUET_RTOL, atol=FLOQUET_ATOL)
+    if not solution.success:
+        raise ConvergenceError(f"the Floquet integration at {rpm:g} rpm failed: "
+                               f"{solution.message}")
+    history = solution.y.reshape(2 * n, 2 * n, -1)  # (state, column, sample)
+    monodromy = history[:, :, -1]
+    multipliers, vectors = scipy.linalg.eig(monodromy)
+    blade = case.blade.hub_matrices(omega)
+    nb = blade.mass.shape[0]
+    weights, _ = _weights(case, blade)
+    harmonics = np.fft.fftfreq(samples, 1.0 / samples)  # the integers m
+    roots = []
+    for j, mu in enumerate(multipliers):
+        principal = complex(np.log(complex(mu))) / period
+        motion = np.einsum("scj,c->sj", history[:n, :, :-1], vectors[:, j])
+        periodic = motion * np.exp(-principal * times[:-1])[None, :]
+        fixed = _to_fixed(case, nb, periodic, omega * times[:-1])
+        spectrum = np.fft.fft(fixed, axis=1) / samples  # (coordinate, harmonic)
+        energy = weights @ np.abs(spectrum) ** 2
+        m = int(np.argmax(energy))
+        eigenvalue = principal + 1j * harmonics[m] * omega
+        if eigenvalue.imag < 0.0 and mu.imag != 0.0:
+            continue  # the conjugate multiplier's root, kept with ω > 0
+        roots.append(_root(case, complex(eigenvalue), spectrum[:, m], omega, blade))
+    return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="floquet")
+
+
+def rotor_stability(case: RotorCase, rpm: float, *, method: str | None = None) -> RotorStability:
+    """The rotor's roots at one speed: multiblade if the case is time-invariant (identical
+    blades, isotropic support, N >= 3), Floquet otherwise, or as ``method`` says
+    (``"multiblade"`` only for a time-invariant case).
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        For an unknown method, or multiblade asked for a periodic case.
+    """
+    from hingeless.errors import ParameterError
+
+    chosen = method or ("multiblade" if case.time_invariant else "floquet")
+    if chosen == "multiblade":
+        if not case.time_invariant:
+            raise ParameterError(
+                "method 'multiblade' needs identical blades on an isotropic support with at "
+                "least 3 blades; this case is periodic: use 'floquet'")
+        return multiblade_stability(case, rpm)
+    if chosen == "floquet":
+        return floquet_stability(case, rpm)
+    raise ParameterError(f"method must be 'multiblade' or 'floquet', got {method!r}")
