@@ -265,4 +265,6 @@ def test_stiffnesses_in_newton_square_millimetres_warn(tmp_path):
     # the real-scale examples and the file as written are plausible
     assert plausibility_warnings(load_case(_file(tmp_path, name="plain.toml"))) == []
     for example in sorted((ROOT / "examples").glob("*.toml")):
+        if "[support]" in example.read_text():  # a rotor case (tests/test_cli_rotor.py)
+            continue
         assert plausibility_warnings(load_case(example)) == [], example

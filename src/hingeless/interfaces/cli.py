@@ -43,8 +43,8 @@ except ImportError:  # pragma: no cover - older typer on click
     from click import exceptions as _parser_errors
 
 from hingeless._version import __version__
-from hingeless.interfaces import (cli_campbell, cli_convert, cli_response, cli_stability,
-                                  cli_sweep)
+from hingeless.interfaces import (cli_campbell, cli_convert, cli_response, cli_rotor,
+                                  cli_stability, cli_sweep)
 from hingeless.interfaces.cli_options import parse_theta, parse_theta_range
 from hingeless.interfaces.cli_output import EXIT_INTERRUPT, EXIT_USAGE, _err
 
@@ -118,6 +118,7 @@ app.command("campbell")(cli_campbell.campbell_command)
 app.command()(cli_response.simulate)
 app.command()(cli_response.report)
 app.command("sweep")(cli_sweep.sweep_command)
+app.command("rotor")(cli_rotor.rotor_command)
 app.add_typer(cli_convert.convert_app, name="convert")
 
 

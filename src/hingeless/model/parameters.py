@@ -384,6 +384,10 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         message = _TOML_POSITION.sub("", message)
         raise CaseFileError(f"{path}: invalid TOML{where}: {message}") from None
 
+    if "support" in data:  # a rotor on its support (issue 20): model/rotor.py reads it
+        raise CaseFileError(f"{path}: a case with a [support] table is a rotor case: run it "
+                            "with 'hingeless rotor --case FILE' (the rigid lag blades on the"
+                            " support); the blade's own analyses take a case without one")
     known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
     rotor = None
     if "rotor" in data:

@@ -1,0 +1,151 @@
+"""Command-line command of ground resonance (``rotor``); registered on
+:data:`hingeless.interfaces.cli.app`.
+
+``hingeless rotor --case FILE --rpm START:STOP:COUNT [--json] [--plot FILE]``: the rotor
+of a rotor case file (``[rotor]``, ``[blade]``, ``[support]``;
+:mod:`hingeless.model.rotor`) on its support, at each rpm its roots in the fixed frame,
+least damped first, and the unstable bands. ``--json`` prints ``{"rpm", "roots", "bands",
+"method"}``; ``--plot FILE.png|.svg|.pdf`` draws the Coleman diagram. See
+:mod:`hingeless.analyses.rotor_sweep`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+
+from hingeless.analyses.rotor_sweep import rotor_sweep
+from hingeless.errors import ParameterError
+from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
+from hingeless.model.rotor import load_rotor_case
+from hingeless.validation import check_output_file
+
+__all__ = ["rotor_command", "parse_rpm"]
+
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+MAX_RPM_COUNT = 2000
+_FORMS = "VALUE or START:STOP:COUNT [rpm], START < STOP, COUNT >= 2"
+
+
+def _rpm_number(text: str, what: str, spec: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(f"--rpm must be {_FORMS}; {what} {text.strip()!r} is not a "
+                             f"number > 0 (in {spec!r})")
+    return value
+
+
+def parse_rpm(spec: str) -> list[float]:
+    """Parse ``--rpm VALUE`` or ``--rpm START:STOP:COUNT`` (rotor speeds [rpm]).
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is neither form, a speed is not > 0, START >= STOP, or COUNT is not an
+        integer from 2 to :data:`MAX_RPM_COUNT`.
+    """
+    parts = spec.split(":")
+    if len(parts) == 1:
+        return [_rpm_number(parts[0], "VALUE", spec)]
+    if len(parts) != 3:
+        raise ParameterError(f"--rpm must be {_FORMS}; got {spec!r}")
+    start = _rpm_number(parts[0], "START", spec)
+    stop = _rpm_number(parts[1], "STOP", spec)
+    try:
+        count = int(parts[2].strip())
+    except ValueError:
+        count = 0
+    if not 2 <= count <= MAX_RPM_COUNT:
+        raise ParameterError(f"--rpm must be {_FORMS}; COUNT must be an integer from 2 to "
+                             f"{MAX_RPM_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
+    if not start < stop:
+        raise ParameterError(f"--rpm must be {_FORMS}; START {start:g} must be below STOP "
+                             f"{stop:g} (in {spec!r})")
+    return [float(r) for r in np.linspace(start, stop, count)]
+
+
+def rotor_command(
+    case: Annotated[str, typer.Option(
+        "--case", metavar="FILE",
+        help="A rotor case file: TOML with [rotor], [blade] and [support].")],
+    rpm: Annotated[str | None, typer.Option(
+        "--rpm", metavar="START:STOP:COUNT|VALUE",
+        help="Rotor speeds [rpm], COUNT evenly spaced from START to STOP inclusive; default "
+             "the case's rpm.")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", metavar="FILE.png|.svg|.pdf",
+        help="Draw the Coleman diagram: frequency and real part against rpm, the unstable "
+             "bands shaded.")] = None,
+    json_output: Annotated[bool, typer.Option(
+        "--json", help="Print the result as JSON on stdout (and nothing else there).")
+    ] = False,
+) -> None:
+    """Ground resonance: the rotor on its support, roots in the fixed frame against rpm.
+
+    Identical blades on an isotropic support (N >= 3) are solved in multiblade
+    coordinates, the others by Floquet analysis over one revolution. In vacuo (no
+    aerodynamic loads). Real parts in 1/s, frequencies in Hz and per rev.
+    """
+    with _reported_errors():
+        if plot is not None:
+            if plot.suffix.lower() not in PLOT_SUFFIXES:
+                raise ParameterError(
+                    f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
+            check_output_file(plot, "--plot")  # writable before anything is computed
+        rotor = load_rotor_case(case)
+        speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
+        sweep = rotor_sweep(rotor, speeds)
+        if plot is not None:
+            _draw(sweep, plot)
+        if json_output:
+            _print_json(sweep.to_dict())
+        else:
+            _print_text(sweep, plot)
+
+
+def _draw(sweep, path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    from hingeless.plots.rotor import plot_coleman
+
+    figure = Figure(figsize=(8.0, 7.0), layout="constrained")
+    top, bottom = figure.subplots(2, 1, sharex=True)
+    plot_coleman(sweep, top, bottom)
+    figure.savefig(path, dpi=130)
+
+
+def _print_text(sweep, plot) -> None:
+    rotor = sweep.case
+    support = rotor.support
+    _out(f"{rotor.name}: {rotor.blades} blades on a support "
+         f"({'isotropic' if support.isotropic else 'anisotropic'}"
+         + (f", dampers inoperative on blade {', '.join(map(str, rotor.inoperative_dampers))}"
+            if rotor.inoperative_dampers else "") + f"); method {sweep.method}; in vacuo")
+    for point in sweep.points:
+        _out()
+        _out(f"rpm {_fixed(point.rpm, 2)}")
+        rows = [[root.name, f"{root.real:+.6f}", _fixed(root.frequency_hz, 5),
+                 _fixed(root.frequency, 5), f"{root.damping_ratio:+.6f}"]
+                for root in point.roots]
+        for line in _table(["name", "real [1/s]", "frequency [Hz]", "frequency [per rev]",
+                            "damping ratio"], rows, "lrrrr", indent="  "):
+            _out(line)
+    _out()
+    if not sweep.bands:
+        _out("no unstable band over the speeds")
+    else:
+        _out("unstable bands")
+        rows = [[_fixed(b.start_rpm, 4), _fixed(b.stop_rpm, 4), b.name,
+                 f"{b.peak_real:.6f}", _fixed(b.peak_rpm, 3)] for b in sweep.bands]
+        for line in _table(["start [rpm]", "stop [rpm]", "name", "peak real [1/s]",
+                            "peak [rpm]"], rows, "rrlrr", indent="  "):
+            _out(line)
+    if plot is not None:
+        _out(f"wrote {plot}")

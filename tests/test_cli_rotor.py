@@ -1,0 +1,130 @@
+"""``hingeless rotor`` (issue 20): the text table, the JSON fields the issue names, the
+Coleman diagram plot, and the one-line errors with exit status 2."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from hingeless.interfaces.cli import app
+from hingeless.interfaces.cli_rotor import parse_rpm
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "ground-resonance-articulated.toml"
+runner = CliRunner()
+
+ISOTROPIC = """name = "iso"
+[rotor]
+blades = 4
+rpm = 250.0
+[blade]
+mass = 60.0
+first_moment = 110.0
+inertia = 300.0
+hinge_offset = 0.3
+[support]
+mass_x = 2000.0
+mass_y = 2000.0
+stiffness_x = 3.0e5
+stiffness_y = 3.0e5
+"""
+
+
+def _run(*args):
+    return runner.invoke(app, ["rotor", *args])
+
+
+def _file(tmp_path, text, name="case.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_json_has_the_issue_fields_and_the_band(tmp_path):
+    result = _run("--case", str(_file(tmp_path, ISOTROPIC)), "--rpm", "100:400:16", "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert set(data) == {"rpm", "roots", "bands", "method"}
+    assert data["method"] == "multiblade"
+    assert len(data["rpm"]) == len(data["roots"]) == 16
+    assert set(data["roots"][0][0]) == {"real", "frequency_hz", "frequency",
+                                        "damping_ratio", "name"}
+    reals = [root["real"] for root in data["roots"][5]]
+    assert reals == sorted(reals, reverse=True)  # least damped first
+    (band,) = data["bands"]
+    assert band["name"] == "regressing lag"
+    assert band["start_rpm"] < band["peak_rpm"] < band["stop_rpm"]
+
+
+def test_the_example_text_and_plot(tmp_path):
+    plot = tmp_path / "coleman.png"
+    result = _run("--case", str(EXAMPLE), "--rpm", "150:300:6", "--plot", str(plot))
+    assert result.exit_code == 0, result.output
+    assert "method floquet" in result.stdout
+    assert "unstable bands" in result.stdout
+    assert "regressing lag" in result.stdout
+    assert plot.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("edit, message", [
+    (("mass = 60.0", "mass = 0.0"), "[blade] mass must be a finite number > 0"),
+    (("mass_x = 2000.0", "mass_x = -1.0"), "[support] mass_x must be a finite number > 0"),
+    (("mass_y = 2000.0\n", ""), "[support] needs the y axis: mass_y missing"),
+    (("blades = 4", "blades = 1"), "[rotor] blades must be an integer from 2"),
+    (("rpm = 250.0", "rpm = 250.0\ninoperative_dampers = [5]"),
+     "blade 5 is not a blade of this rotor; blades are numbered from 1 to 4"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path, edit, message):
+    path = _file(tmp_path, ISOTROPIC.replace(*edit))
+    result = _run("--case", str(path), "--rpm", "200")
+    assert result.exit_code == 2
+    assert result.stderr.startswith("hingeless: error: ")
+    assert message in result.stderr
+    assert result.stderr.count("\n") == 1
+
+
+def test_the_plot_path_is_checked_before_computing(tmp_path):
+    result = _run("--case", str(EXAMPLE), "--plot", str(tmp_path / "no" / "x.png"))
+    assert result.exit_code == 2
+    assert "does not exist" in result.stderr
+    result = _run("--case", str(EXAMPLE), "--plot", str(tmp_path / "x.txt"))
+    assert result.exit_code == 2 and "--plot must end in" in result.stderr
+
+
+def test_not_a_rotor_case(tmp_path):
+    result = _run("--case", str(_file(tmp_path, 'name = "x"\n')))
+    assert result.exit_code == 2 and "not a rotor case" in result.stderr
+
+
+def test_parse_rpm():
+    assert parse_rpm("100:200:3") == [100.0, 150.0, 200.0]
+    assert parse_rpm("230") == [230.0]
+    for bad in ("0", "200:100:3", "100:200:1", "a:b:c", "1:2"):
+        with pytest.raises(ValueError, match="--rpm must be"):
+            parse_rpm(bad)
+
+
+def test_plot_coleman_draws_on_the_given_axes(tmp_path):
+    from matplotlib.figure import Figure
+
+    from hingeless.analyses.rotor_sweep import rotor_sweep
+    from hingeless.model.rotor import load_rotor_case
+    from hingeless.plots.rotor import plot_coleman
+
+    sweep = rotor_sweep(load_rotor_case(_file(tmp_path, ISOTROPIC)), [150.0, 200.0, 300.0])
+    top, bottom = Figure().subplots(2, 1)
+    drawn = plot_coleman(sweep, top, bottom)
+    assert drawn["frequency"] is top and drawn["real"] is bottom
+    assert "regressing lag" in drawn["names"]
+    assert len(drawn["bands"]) == 1
+    only = plot_coleman(sweep, Figure().subplots())
+    assert only["real"] is None
+
+
+def test_the_blade_commands_send_a_rotor_case_to_rotor():
+    result = runner.invoke(app, ["frequencies", "--case", str(EXAMPLE)])
+    assert result.exit_code == 2
+    assert "is a rotor case: run it with 'hingeless rotor --case FILE'" in result.stderr
