@@ -102,6 +102,10 @@ def outputs(tmp_path_factory):
         data = run_json(*args)
         assert "model" in data, title  # every command's JSON carries the model record
         found[f"{title} --json"] = json_names(data)
+    rotor = run_json("rotor", "--case", str(ROOT / "examples" /
+                                             "ground-resonance-articulated.toml"),
+                     "--rpm", "150:300:4")  # a rotor case carries no blade model record
+    found["rotor --json"] = json_names(rotor)
     eigen = sweep(SI_CASE, {"precone": [0.0, 0.05]}, theta=[0.0, 0.1], modes=2)
     critical = sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, critical=True, modes=2,
                      precone=0.05)

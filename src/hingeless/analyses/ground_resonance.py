@@ -349,48 +349,69 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
 # Floquet
 
 
+class _PeriodicSystem:
+    """The rotor's periodic M(ψ), C(ψ), K(ψ) in the blades' own coordinates, with the
+    constant parts assembled once (the Floquet integration evaluates it thousands of
+    times per revolution)."""
+
+    def __init__(self, case: RotorCase, rpm: float):
+        omega = rpm * math.pi / 30.0
+        blades = _blade_set(case, omega)
+        nb = blades[0].mass.shape[0]
+        N = case.blades
+        size = 2 + N * nb
+        self.omega, self.size = omega, size
+        self.M, self.C, self.K = (np.zeros((size, size)) for _ in range(3))
+        hub_mass, hub_damping, hub_stiffness = _hub(case, blades[0])
+        self.M[0, 0], self.M[1, 1] = hub_mass
+        self.C[0, 0], self.C[1, 1] = hub_damping
+        self.K[0, 0], self.K[1, 1] = hub_stiffness
+        for k, blade in enumerate(blades):
+            q = slice(2 + k * nb, 2 + (k + 1) * nb)
+            self.M[q, q], self.C[q, q], self.K[q, q] = (blade.mass, blade.damping,
+                                                        blade.stiffness)
+        self.columns = np.arange(2, size)
+        self.coupling = np.concatenate([blade.coupling for blade in blades])
+        self.blade_of = np.repeat(np.arange(N), nb)
+        self.phase = 2 * np.pi * np.arange(N) / N
+
+    def matrices(self, azimuth: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        psi = azimuth + self.phase
+        sin = np.sin(psi)[self.blade_of] * self.coupling
+        cos = np.cos(psi)[self.blade_of] * self.coupling
+        M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
+        j, w = self.columns, self.omega
+        M[0, j] = M[j, 0] = -sin
+        M[1, j] = M[j, 1] = cos
+        C[0, j] = -2 * w * cos
+        C[1, j] = -2 * w * sin
+        K[0, j] = w ** 2 * sin
+        K[1, j] = -w ** 2 * cos
+        return M, C, K
+
+
 def rotating_matrices(case: RotorCase, rpm: float, azimuth: float) -> tuple[np.ndarray,
                                                                              np.ndarray,
                                                                              np.ndarray]:
     """M(ψ), C(ψ), K(ψ) of the rotor on its support in the blades' own coordinates.
+
+    Blade k's equation is that of :class:`~hingeless.model.rotor.BladeMatrices` at
+    ψ_k = ψ + 2π (k - 1) / N; the hub's: m ẍ + c ẋ + k x = d²/dt² Σ bᵀq_k sin ψ_k and
+    m ÿ + c ẏ + k y = -d²/dt² Σ bᵀq_k cos ψ_k, expanded (docs/theory.md).
 
     Parameters
     ----------
     rpm : float
         Rotor speed [rpm].
     azimuth : float
-        ψ = Ω t, the first blade's azimuth [rad] (blade k at ψ + 2π (k - 1) / N).
+        ψ = Ω t, the first blade's azimuth [rad].
 
     Returns
     -------
     M, C, K : numpy.ndarray
         (2 + N n_b): x, y [m], then each blade's coordinates [rad] in turn.
     """
-    omega = rpm * math.pi / 30.0
-    blades = _blade_set(case, omega)
-    nb = blades[0].mass.shape[0]
-    N = case.blades
-    size = 2 + N * nb
-    M = np.zeros((size, size))
-    C = np.zeros((size, size))
-    K = np.zeros((size, size))
-    hub_mass, hub_damping, hub_stiffness = _hub(case, blades[0])
-    M[0, 0], M[1, 1] = hub_mass
-    C[0, 0], C[1, 1] = hub_damping
-    K[0, 0], K[1, 1] = hub_stiffness
-    for k, blade in enumerate(blades):
-        psi = azimuth + 2 * math.pi * k / N
-        sin, cos = math.sin(psi), math.cos(psi)
-        q = slice(2 + k * nb, 2 + (k + 1) * nb)
-        b = blade.coupling
-        M[q, q], C[q, q], K[q, q] = blade.mass, blade.damping, blade.stiffness
-        M[0, q] = M[q, 0] = -b * sin
-        M[1, q] = M[q, 1] = b * cos
-        C[0, q] = -2 * omega * b * cos
-        C[1, q] = -2 * omega * b * sin
-        K[0, q] = omega ** 2 * b * sin
-        K[1, q] = -omega ** 2 * b * cos
-    return M, C, K
+    return _PeriodicSystem(case, rpm).matrices(azimuth)
 
 
 def _to_fixed(case: RotorCase, nb: int, displacement: np.ndarray,
@@ -440,14 +461,13 @@ def floquet_stability(case: RotorCase, rpm: float, *,
     """
     omega = rpm * math.pi / 30.0
     period = 2 * math.pi / omega
-    M0, _, _ = rotating_matrices(case, rpm, 0.0)
-    n = M0.shape[0]
+    system = _PeriodicSystem(case, rpm)
+    n = system.size
 
     def rhs(t, flat):
-        M, C, K = rotating_matrices(case, rpm, omega * t)
+        M, C, K = system.matrices(omega * t)
         phi = flat.reshape(2 * n, 2 * n)
-        lu = scipy.linalg.lu_factor(M)
-        acceleration = -scipy.linalg.lu_solve(lu, K @ phi[:n] + C @ phi[n:])
+        acceleration = -np.linalg.solve(M, K @ phi[:n] + C @ phi[n:])
         return np.concatenate([phi[n:], acceleration]).ravel()
 
     times = np.linspace(0.0, period, samples + 1)
