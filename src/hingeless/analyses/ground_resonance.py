@@ -220,9 +220,8 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
 
 def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
     n = M.shape[0]
-    lu = scipy.linalg.lu_factor(M)
-    return np.block([[np.zeros((n, n)), np.eye(n)],
-                     [-scipy.linalg.lu_solve(lu, K), -scipy.linalg.lu_solve(lu, C)]])
+    stiffness, damping = np.hsplit(np.linalg.solve(M, np.hstack([K, C])), 2)
+    return np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]])
 
 
 def _weights(case: RotorCase, blade: BladeMatrices) -> tuple[np.ndarray, list[tuple]]:
