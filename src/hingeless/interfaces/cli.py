@@ -1,5 +1,5 @@
 """Command-line interface: ``hingeless frequencies|equilibrium|stability|flutter|campbell|
-simulate|report|sweep``; this module assembles the one :data:`app` from the command modules.
+simulate|report|sweep|rotor``; this module assembles the one :data:`app` from the command modules.
 
 Every command takes the same options: ``--case NAME|FILE`` (a built-in case or a TOML case
 file), ``--set key=value`` (repeatable; any Blade or Options field), ``--model
@@ -24,7 +24,9 @@ The modules, each importing only those below it:
 * the commands: :mod:`~hingeless.interfaces.cli_stability` (``frequencies``,
   ``equilibrium``, ``stability``, ``flutter``), :mod:`~hingeless.interfaces.cli_campbell`,
   :mod:`~hingeless.interfaces.cli_response` (``simulate``, ``report``),
-  :mod:`~hingeless.interfaces.cli_sweep`, :mod:`~hingeless.interfaces.cli_convert` (``convert``);
+  :mod:`~hingeless.interfaces.cli_sweep`, :mod:`~hingeless.interfaces.cli_rotor` (``rotor``,
+  ground resonance: a rotor case's own options), :mod:`~hingeless.interfaces.cli_convert`
+  (``convert``);
 * this module: the :data:`app` with the commands in their order, and :func:`main`.
 """
 

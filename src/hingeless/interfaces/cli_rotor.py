@@ -126,7 +126,9 @@ def _print_text(sweep, plot) -> None:
     support = rotor.support
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}"
-         + (f", dampers inoperative on blade {', '.join(map(str, rotor.inoperative_dampers))}"
+         + (f", lag damper inoperative on blade"
+            f"{'s' if len(rotor.inoperative_dampers) > 1 else ''} "
+            f"{', '.join(map(str, rotor.inoperative_dampers))}"
             if rotor.inoperative_dampers else "") + f"); method {sweep.method}; in vacuo")
     for point in sweep.points:
         _out()
