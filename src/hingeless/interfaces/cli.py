@@ -1,5 +1,6 @@
 """Command-line interface: ``hingeless frequencies|equilibrium|stability|flutter|campbell|
-simulate|report|sweep|rotor``; this module assembles the one :data:`app` from the command modules.
+simulate|report|sweep|rotor``; this module assembles the one :data:`app` from the command
+modules.
 
 Every command takes the same options: ``--case NAME|FILE`` (a built-in case or a TOML case
 file), ``--set key=value`` (repeatable; any Blade or Options field), ``--model
