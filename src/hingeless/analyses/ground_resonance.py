@@ -33,7 +33,7 @@ import numpy as np
 import scipy.integrate
 import scipy.linalg
 
-from hingeless.errors import ConvergenceError
+from hingeless.errors import ConvergenceError, ParameterError
 from hingeless.model.rotor import BladeMatrices, RotorCase
 
 __all__ = [
@@ -509,8 +509,6 @@ def rotor_stability(case: RotorCase, rpm: float, *, method: str | None = None) -
     hingeless.errors.ParameterError
         For an unknown method, or multiblade asked for a periodic case.
     """
-    from hingeless.errors import ParameterError
-
     chosen = method or ("multiblade" if case.time_invariant else "floquet")
     if chosen == "multiblade":
         if not case.time_invariant:

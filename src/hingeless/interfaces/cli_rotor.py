@@ -18,10 +18,8 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from hingeless.analyses.rotor_sweep import rotor_sweep
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
-from hingeless.model.rotor import load_rotor_case
 from hingeless.validation import check_output_file
 
 __all__ = ["rotor_command", "parse_rpm"]
@@ -93,6 +91,9 @@ def rotor_command(
     coordinates, the others by Floquet analysis over one revolution. In vacuo (no
     aerodynamic loads). Real parts in 1/s, frequencies in Hz and per rev.
     """
+    from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
+    from hingeless.model.rotor import load_rotor_case
+
     with _reported_errors():
         if plot is not None:
             if plot.suffix.lower() not in PLOT_SUFFIXES:
