@@ -162,9 +162,10 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
     Parameters
     ----------
     case : RotorCase
-        Identical blades, an isotropic support, N >= 3 (:attr:`RotorCase.time_invariant`;
-        an anisotropic support is assembled too, but then the cyclic-hub coupling of this
-        form holds only for identical blades and N >= 3).
+        Identical blades, an isotropic support, N >= 3 (:attr:`RotorCase.time_invariant`).
+        Another case is assembled as given (the first blade's damper, x and y as they
+        are), but its multiblade form then leaves out the periodic terms:
+        :func:`rotor_stability` takes Floquet for it.
     rpm : float
         Rotor speed [rpm].
 
