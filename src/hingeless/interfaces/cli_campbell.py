@@ -25,6 +25,7 @@ from hingeless.interfaces.cli_options import (
     DEFAULT_CASE,
     JsonOption,
     ModelOption,
+    parse_count_range,
     parse_theta,
     SetOption,
     _case,
@@ -74,30 +75,9 @@ def parse_speed(spec: str) -> list[float]:
         :data:`~hingeless.analyses.campbell_diagram.MAX_SPEED`, START ≥ STOP with COUNT > 1,
         or COUNT 1 with STOP ≠ START (STOP would be ignored).
     """
-    parts = spec.split(":")
-    if len(parts) == 1:
-        return [_speed_number(parts[0], "VALUE", spec)]
-    if len(parts) != 3:
-        raise ParameterError(f"--speed must be {_SPEED_FORMS}; got {spec!r}")
-    start = _speed_number(parts[0], "START", spec)
-    stop = _speed_number(parts[1], "STOP", spec)
-    try:
-        count = int(parts[2].strip())
-    except ValueError:
-        count = 0
-    if not 1 <= count <= MAX_SPEED_COUNT:
-        raise ParameterError(
-            f"--speed must be {_SPEED_FORMS}; COUNT must be an integer from 1 to"
-            f" {MAX_SPEED_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
-    if count == 1 and start != stop:
-        raise ParameterError(
-            f"--speed START:STOP:1 is START alone and would ignore STOP {stop:g}: give"
-            f" --speed VALUE for one speed, or COUNT >= 2 (in {spec!r})")
-    if count > 1 and not start < stop:
-        raise ParameterError(
-            f"--speed must be {_SPEED_FORMS}; START {start:g} must be below STOP {stop:g}"
-            f" (in {spec!r})")
-    return [float(s) for s in np.linspace(start, stop, count)]
+    return parse_count_range(
+        spec, "speed", lambda text, what: _speed_number(text, what, spec),
+        forms=_SPEED_FORMS, max_count=MAX_SPEED_COUNT, increasing=True, one="speed")[0]
 
 
 def _one_theta(theta: str) -> float:

@@ -51,6 +51,71 @@ _THETA_FORMS = "VALUE or START:STOP:COUNT (COUNT an integer >= 1)"
 _RANGE_FORMS = "START:STOP or START:STOP:COUNT with START < STOP (COUNT is ignored)"
 
 
+def parse_count_range(spec: str, option: str, number, *, forms: str, max_count: int,
+                      min_count: int = 1, increasing: bool = False, unit: str = "",
+                      one: str = "value") -> tuple[list[float], bool]:
+    """Parse ``--OPTION VALUE`` or ``--OPTION START:STOP:COUNT``, written once for the
+    options that take such a list (``--theta``, ``campbell --speed``, ``rotor --rpm``).
+
+    Parameters
+    ----------
+    spec : str
+        The option's text.
+    option : str
+        The option's name without the dashes, for the messages.
+    number : callable
+        ``number(text, what)`` → float: one number checked (``what`` is ``"VALUE"``,
+        ``"START"`` or ``"STOP"``), raising ParameterError with the option's own rule.
+    forms : str
+        The allowed forms, as the messages state them.
+    max_count, min_count : int
+        The allowed COUNT.
+    increasing : bool
+        Require START < STOP when COUNT > 1.
+    unit : str
+        Appended to ``forms`` in the messages (e.g. ``", in rad"``).
+    one : str
+        What one value is, in the COUNT 1 message (``"pitch"``, ``"speed"``).
+
+    Returns
+    -------
+    values : list of float
+        One value, or COUNT evenly spaced values from START to STOP inclusive (as
+        :func:`numpy.linspace`).
+    is_range : bool
+        True for the START:STOP:COUNT form.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If the text is neither form, a number breaks ``number``'s rule, COUNT is outside
+        ``min_count`` to ``max_count``, COUNT is 1 with STOP ≠ START (STOP would be ignored),
+        or ``increasing`` and START ≥ STOP.
+    """
+    must = f"--{option} must be {forms}{unit}"
+    parts = spec.split(":")
+    if len(parts) == 1:
+        return [number(parts[0], "VALUE")], False
+    if len(parts) != 3:
+        raise ParameterError(f"{must}; got {spec!r}")
+    start, stop = number(parts[0], "START"), number(parts[1], "STOP")
+    try:
+        count = int(parts[2].strip())
+    except ValueError:
+        count = 0
+    if not min_count <= count <= max_count:
+        raise ParameterError(f"{must}; COUNT must be an integer from {min_count} to"
+                             f" {max_count}, got {parts[2].strip()!r} (in {spec!r})")
+    if count == 1 and stop != start:
+        raise ParameterError(
+            f"--{option} START:STOP:1 is START alone and would ignore STOP {stop:g}: give"
+            f" --{option} VALUE for one {one}, or COUNT >= 2 (in {spec!r})")
+    if increasing and count > 1 and not start < stop:
+        raise ParameterError(f"{must}; START {start:g} must be below STOP {stop:g}"
+                             f" (in {spec!r})")
+    return [float(v) for v in np.linspace(start, stop, count)], True
+
+
 def _number(text: str, what: str, spec: str, forms: str) -> float:
     try:
         value = float(text)
@@ -87,27 +152,9 @@ def parse_theta(spec: str) -> tuple[list[float], bool]:
         If the text is not one of the two forms, or COUNT is 1 with STOP ≠ START (STOP
         would be ignored); the message names ``--theta``.
     """
-    parts = spec.split(":")
-    if len(parts) == 1:
-        return [_number(parts[0], "VALUE", spec, _THETA_FORMS)], False
-    if len(parts) != 3:
-        raise ParameterError(f"--theta must be {_THETA_FORMS}, in rad; got {spec!r}")
-    start = _number(parts[0], "START", spec, _THETA_FORMS)
-    stop = _number(parts[1], "STOP", spec, _THETA_FORMS)
-    try:
-        count = int(parts[2].strip())
-    except ValueError:
-        count = 0
-    if not 1 <= count <= MAX_THETA_COUNT:
-        raise ParameterError(
-            f"--theta must be {_THETA_FORMS}, in rad; COUNT must be an integer from 1 to"
-            f" {MAX_THETA_COUNT}, got {parts[2].strip()!r} (in {spec!r})"
-        )
-    if count == 1 and stop != start:
-        raise ParameterError(
-            f"--theta START:STOP:1 is START alone and would ignore STOP {stop:g}: give --theta"
-            f" VALUE for one pitch, or COUNT >= 2 (in {spec!r})")
-    return [float(t) for t in np.linspace(start, stop, count)], True
+    return parse_count_range(
+        spec, "theta", lambda text, what: _number(text, what, spec, _THETA_FORMS),
+        forms=_THETA_FORMS, max_count=MAX_THETA_COUNT, unit=", in rad", one="pitch")
 
 
 def parse_theta_range(spec: str, command: str = "flutter") -> tuple[float, float]:

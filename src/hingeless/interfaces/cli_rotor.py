@@ -15,10 +15,10 @@ import math
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from hingeless.errors import ParameterError
+from hingeless.interfaces.cli_options import parse_count_range
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
 from hingeless.validation import check_output_file
 
@@ -49,24 +49,9 @@ def parse_rpm(spec: str) -> list[float]:
         If the text is neither form, a speed is not > 0, START >= STOP, or COUNT is not an
         integer from 2 to :data:`MAX_RPM_COUNT`.
     """
-    parts = spec.split(":")
-    if len(parts) == 1:
-        return [_rpm_number(parts[0], "VALUE", spec)]
-    if len(parts) != 3:
-        raise ParameterError(f"--rpm must be {_FORMS}; got {spec!r}")
-    start = _rpm_number(parts[0], "START", spec)
-    stop = _rpm_number(parts[1], "STOP", spec)
-    try:
-        count = int(parts[2].strip())
-    except ValueError:
-        count = 0
-    if not 2 <= count <= MAX_RPM_COUNT:
-        raise ParameterError(f"--rpm must be {_FORMS}; COUNT must be an integer from 2 to "
-                             f"{MAX_RPM_COUNT}, got {parts[2].strip()!r} (in {spec!r})")
-    if not start < stop:
-        raise ParameterError(f"--rpm must be {_FORMS}; START {start:g} must be below STOP "
-                             f"{stop:g} (in {spec!r})")
-    return [float(r) for r in np.linspace(start, stop, count)]
+    return parse_count_range(
+        spec, "rpm", lambda text, what: _rpm_number(text, what, spec), forms=_FORMS,
+        max_count=MAX_RPM_COUNT, min_count=2, increasing=True, one="speed")[0]
 
 
 def rotor_command(
