@@ -47,7 +47,7 @@ ORDER = (
     "test_modes.py", "test_structure.py", "test_rigid_blade.py", "test_equilibrium.py",
     "test_offsets.py", "test_twist.py", "test_damping.py", "test_reference_air.py",
     "test_inflow_dynamics.py", "test_quasi_steady.py", "test_limits.py", "test_nonuniform.py",
-    "test_nonuniform_oracle.py",
+    "test_nonuniform_oracle.py", "test_rotary_inertia.py",
 )
 """The fast files with independent references first (closed forms, limits, symmetries,
 the second model in air, the finite-element oracle); then the rest in name order."""
@@ -267,6 +267,15 @@ MUTANTS = (
            "flap = flap - (s_ * hub[0]) * spread",
            "flap = flap + (s_ * hub[0]) * spread",
            "sign of the radial hub acceleration's flap component −s_p a_X under precone"),
+    # The bending rotary inertia (theory.md §6.1, rotary_inertia = true).
+    Mutant("rotary-centrifugal-flap", PHYS,
+           "flap = (propeller * s.v1 - cos_2precone * (flap_inertia * s.w1 + product * s.v1)",
+           "flap = (propeller * s.v1 + cos_2precone * (flap_inertia * s.w1 + product * s.v1)",
+           "sign of the rotary inertia's centrifugal flap term −cos2β_p(I_ww w′ + I_vw v′)"),
+    Mutant("rotary-lag-inertia", PHYS,
+           "lag = lag + lag_inertia * s.vdd1 + product * s.wdd1",
+           "lag = lag + flap_inertia * s.vdd1 + product * s.wdd1",
+           "the lag slope's rotary inertia I_vv = I₁sin²ϑ + I₂cos²ϑ taken as I_ww"),
 )
 
 

@@ -82,11 +82,12 @@ def test_options_defaults():
         "model": "elastic",
         "coupling_model": None,
         "inflow_dynamics": "frozen",
+        "rotary_inertia": False,
     }
     assert options.resolved_coupling_model == "axes"
     assert Options(model="rigid").resolved_coupling_model == "compliance"
     assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model", "coupling_model",
-                             "inflow_dynamics")
+                             "inflow_dynamics", "rotary_inertia")
 
 
 def test_blade_and_options_field_names_are_disjoint():

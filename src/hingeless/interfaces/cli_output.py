@@ -141,6 +141,8 @@ def _model_record(case: Case) -> dict:
               "coupling": case.blade.coupling, "coupling_model": o.resolved_coupling_model,
               "torsion": o.torsion, "inflow": o.inflow,
               "inflow_dynamics": o.inflow_dynamics}
+    if o.rotary_inertia:  # the bending rotary inertia (docs/theory.md §6.1)
+        record["rotary_inertia"] = True
     damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
     if any(value > 0.0 for value in damping.values()):
         record["structural_damping"] = damping
@@ -193,6 +195,8 @@ def _header(case: Case) -> str:
         parts.append(f"inflow={o.inflow}")
     if o.inflow_dynamics != "frozen":
         parts.append(f"inflow_dynamics={o.inflow_dynamics}")
+    if o.rotary_inertia:
+        parts.append("rotary_inertia=true")
     if o.model == "rigid":
         for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
             if value is not None:

@@ -386,6 +386,11 @@ class Options:
         first-order state and an ``inflow`` root (``'dynamic'``). The isolated blade's
         inflow is the rotor's collective mode. Not yet supported by the time response.
         See docs/theory.md §8.4 [-].
+    rotary_inertia : bool, default False
+        Keep the section's bending rotary inertia (flap about the chord with k_m1, lag about
+        the normal with k_m2, at the structural pitch), its centrifugal stiffness and its
+        gyroscopic coupling with the twist rate (elastic blade only; the rigid blade ignores
+        it). False keeps the seed's ordering, μ = k_m/R = O(ε). See docs/theory.md §6.1 [-].
 
     Raises
     ------
@@ -401,6 +406,7 @@ class Options:
     model: str = "elastic"
     coupling_model: str | None = None
     inflow_dynamics: str = "frozen"
+    rotary_inertia: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(
@@ -411,6 +417,10 @@ class Options:
         _choice("torsion", self.torsion, TORSION_MODELS)
         _choice("model", self.model, BLADE_MODELS)
         _choice("inflow_dynamics", self.inflow_dynamics, INFLOW_DYNAMICS)
+        if not _is_bool(self.rotary_inertia):
+            raise ParameterError(
+                f"rotary_inertia must be true or false, got {_show(self.rotary_inertia)}")
+        object.__setattr__(self, "rotary_inertia", bool(self.rotary_inertia))
         if self.coupling_model is not None:
             _choice("coupling_model", self.coupling_model, COUPLING_MODELS)
             if self.model == "rigid" and self.coupling_model != "compliance":

@@ -65,6 +65,10 @@ class BladeConstants:
     """Polar mass moment of inertia k_m² [R²] (elastic blade)."""
     propeller: object = stacks(PER_POINT, default=None)
     """The propeller moment's inertia difference times c_p² [R²] (elastic blade)."""
+    rotary_flap: object = stacks(PER_POINT, default=None)
+    """m k_m1²: the section's rotary inertia about the chord [R²] (``rotary_inertia``)."""
+    rotary_lag: object = stacks(PER_POINT, default=None)
+    """m k_m2²: its rotary inertia about the normal to the chord [R²] (``rotary_inertia``)."""
     torsion_stiffness: object = stacks(PER_POINT, default=None)
     """GJ plus the tension's k_A² T₀ [-] (elastic blade)."""
     mass: object = stacks(PER_POINT, default=None)
@@ -240,6 +244,12 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
             if "twist" in k:
                 k["twist_torque"] = (props.tension_radius_squared * tension_base
                                      * props.twist_slope)
+        if options.rotary_inertia:  # m k_m1², m k_m2² from the polar sum and the difference
+            polar = k["polar_inertia"]
+            difference = (mu2 * (1.0 - r2) / (1.0 + r2) if props is None
+                          else props.inertia_difference)
+            k["rotary_flap"] = 0.5 * (polar - difference)
+            k["rotary_lag"] = 0.5 * (polar + difference)
 
     # Compliance constants of the bending model (hingeless.model.physics.bending_moments).
     if props is None:

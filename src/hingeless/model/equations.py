@@ -357,6 +357,11 @@ class BladeEquations:
                 thrust_integral = times(loads.shaft, tables.span_integral)
         if offset is not None:
             to_tip.update(offset.tip_integrands)
+        rotary = None if k.rotary_flap is None else physics.rotary_inertia(
+            k, section, pitch_sin_cos, c, s, moving=moving, accelerating=accelerating,
+            torsion=torsion)  # docs/theory.md §6.1
+        if rotary is not None:
+            to_tip.update(rotary.tip_integrands)
         tension, moment_to_tip = physics.tension(
             physics.named_integrals(to_tip, tables.to_tip), k.tension_base, c, s, hub,
             k.mass_to_tip)
@@ -368,6 +373,8 @@ class BladeEquations:
                                             tables.span_integral)
         lag_slope, flap_slope = physics.slope_loads(
             section, tension, moment_to_tip, None if offset is None else offset.slopes)
+        if rotary is not None:
+            lag_slope, flap_slope = lag_slope + rotary.lag, flap_slope + rotary.flap
 
         if self.rigid:
             lag_angle, flap_angle = fields["coordinates"]
@@ -384,6 +391,8 @@ class BladeEquations:
                 torque, twist_moment = physics.torsion_loads(
                     k, section, pitch_sin_cos, energy_rate, air_moment,
                     None if offset is None else offset.torque, accelerating=accelerating)
+                if rotary is not None:
+                    torque = torque + rotary.torque
                 ng, projection = x.size, tables.twist_projection
                 rows.append(times(torque, projection[:ng])
                             + times(twist_moment, projection[ng:]))

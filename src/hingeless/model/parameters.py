@@ -253,6 +253,8 @@ class Case:
                 continue
             if isinstance(value, str):
                 text = _toml_string(value)
+            elif isinstance(value, bool):
+                text = "true" if value else "false"
             elif isinstance(value, float):
                 text = repr(value)
             else:

@@ -27,7 +27,8 @@ __all__ = ["Section", "Kinematics", "Velocities", "Offset", "AirLoads", "named_i
            "root_integrands", "kinematics", "inertial_loads", "structural_pitch",
            "centre_of_mass_offset", "section_velocities", "air_loads", "follower_load",
            "tension", "slope_loads", "bending_moments", "elastic_moments",
-           "rigid_root_moments", "torsion_loads", "root_shear"]
+           "rigid_root_moments", "torsion_loads", "RotaryInertia", "rotary_inertia",
+           "root_shear"]
 
 
 class Section(NamedTuple):
@@ -308,8 +309,8 @@ def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass
     centre-of-mass offset under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
     (a_X, a_Y) [Ω²R], ``mass_to_tip`` ∫m, docs/theory.md §17) [mΩ²R²], and the moment to
     the tip of the pitching moments (None if there are none) [mΩ²R³], from the integrals
-    to the tip of :func:`inertial_loads`, :func:`air_loads` and
-    :func:`centre_of_mass_offset`; the centrifugal c²∫mξ is ``tension_base``. The same
+    to the tip of :func:`inertial_loads`, :func:`air_loads`,
+    :func:`centre_of_mass_offset` and :func:`rotary_inertia`; the centrifugal c²∫mξ is ``tension_base``. The same
     function with the integrals over the whole span gives the axial force at the root
     (:func:`root_shear`)."""
     c, s_ = cos_precone, sin_precone
@@ -326,6 +327,10 @@ def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass
         offset_moment = to_tip["offset_moment"]
         moment_to_tip = -offset_moment if moment_to_tip is None else (
             moment_to_tip - offset_moment)
+    if "propeller_moment" in to_tip:  # the rotary inertia's Π (rotary_inertia)
+        propeller_moment = to_tip["propeller_moment"]
+        moment_to_tip = -propeller_moment if moment_to_tip is None else (
+            moment_to_tip - propeller_moment)
     return out, moment_to_tip
 
 
@@ -410,6 +415,59 @@ def rigid_root_moments(constants, theta, flap_angle, lag_angle):
     moment_flap, moment_lag, _ = bending_moments(sin_cos(theta), flap_angle, lag_angle,
                                                  k.coupling, k.inverse_flap, k.inverse_lag)
     return moment_flap, moment_lag
+
+
+class RotaryInertia(NamedTuple):
+    """Loads of the section's bending rotary inertia (docs/theory.md §6.1).
+
+    lag, flap : the loads on δv′ and δw′ [mΩ²R²]; torque : on δφ (None without torsion)
+    [mΩ²R²]; tip_integrands : the propeller moment's integrand, to be integrated to the tip
+    (it works through the kinematic pitch θ₁, :func:`tension`).
+    """
+
+    lag: object
+    flap: object
+    torque: object
+    tip_integrands: dict
+
+
+def rotary_inertia(constants, s: Section, pitch_sin_cos, cos_precone, sin_precone, *,
+                   moving: bool, accelerating: bool, torsion: bool) -> RotaryInertia:
+    """The section's bending rotary inertia (docs/theory.md §6.1): its inertia, centrifugal,
+    gyroscopic and precone loads on δv′, δw′ and δφ, and the propeller moment's share
+    through the bending (its moment to the tip Π, :func:`tension`; the local part on δw′).
+
+    With I₁ = m k_m1² about the chord and I₂ = m k_m2² about its normal at the structural
+    pitch ϑ, the slopes' inertia tensor is I_ww = I₁cos²ϑ + I₂sin²ϑ,
+    I_vv = I₁sin²ϑ + I₂cos²ϑ, I_vw = (I₂ − I₁) sinϑ cosϑ [R²]; the loads are
+    lag = I_vv v̈′ + I_vw ẅ′ + s_p² I_vv v′ − cos2β_p I_vw w′ − 2c_p I_vw φ̇ − s_pc_p I_vw,
+    flap = I_ww ẅ′ + I_vw v̈′ − cos2β_p (I_ww w′ + I_vw v′) − 2c_p I_ww φ̇ − s_pc_p I_ww
+    + P v′ with P = c_p²I_vw the propeller moment, and the torque
+    2c_p (I_ww ẇ′ + I_vw v̇′) − s_pc_p (2I_vw w′ + (I_vv − I_ww) v′).
+    """
+    ss, cs = pitch_sin_cos
+    c, s_ = cos_precone, sin_precone
+    flap_inertia = constants.rotary_flap * (cs * cs) + constants.rotary_lag * (ss * ss)
+    lag_inertia = constants.rotary_flap * (ss * ss) + constants.rotary_lag * (cs * cs)
+    product = (constants.rotary_lag - constants.rotary_flap) * (ss * cs)
+    cos_2precone, sin_cos_precone = c * c - s_ * s_, s_ * c
+    propeller = (c * c) * product
+    lag = ((s_ * s_) * (lag_inertia * s.v1) - cos_2precone * (product * s.w1)
+           - sin_cos_precone * product)
+    flap = (propeller * s.v1 - cos_2precone * (flap_inertia * s.w1 + product * s.v1)
+            - sin_cos_precone * flap_inertia)
+    if accelerating:
+        lag = lag + lag_inertia * s.vdd1 + product * s.wdd1
+        flap = flap + flap_inertia * s.wdd1 + product * s.vdd1
+    torque = None
+    if torsion:
+        torque = -sin_cos_precone * ((2.0 * product) * s.w1
+                                     + (lag_inertia - flap_inertia) * s.v1)
+        if moving:
+            lag = lag - (2.0 * c) * (product * s.phid)
+            flap = flap - (2.0 * c) * (flap_inertia * s.phid)
+            torque = torque + (2.0 * c) * (flap_inertia * s.wd1 + product * s.vd1)
+    return RotaryInertia(lag, flap, torque, {"propeller_moment": propeller})
 
 
 def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
