@@ -97,8 +97,8 @@ def test_nonrotating_cantilever_rayleigh_correction():
 def test_uniform_blade_against_the_oracle(theta, precone):
     """A wide chord (k_m/R = 0.1, k_m1/k_m2 = 0.3): the change of the nine lowest roots from
     the rotary inertia, the package's (N = 16) against the oracle's (40 elements),
-    ``rotary="full"`` minus ``"twist"``; measured agreement 5·10⁻⁸ on the first two, 6·10⁻⁷
-    on the others, of changes from 1.3·10⁻⁴ to 0.5 per rev (theory.md §6.1)."""
+    ``rotary="full"`` minus ``"twist"``; measured agreement 1.3·10⁻⁶ on the first five and
+    0.2 % of the change on the others, of changes from 1.3·10⁻⁴ to 0.5 per rev (theory.md §6.1)."""
     kwargs = dict(gyration_radius=0.1, gyration_ratio=0.3, precone=precone)
     blade = Blade(lambda_flap=0.0105, lambda_lag=0.1, kappa=0.003, lock_number=0.0, **kwargs)
     beam = rb.uniform_blade(0.0105, 0.1, 0.003, **kwargs)
