@@ -42,9 +42,14 @@ __all__ = [
     "multiblade_matrices",
     "multiblade_stability",
     "floquet_stability",
+    "FloquetModes",
+    "floquet_modes",
+    "floquet_root",
     "rotor_stability",
     "rotating_matrices",
     "name_root",
+    "fixed_frame_weights",
+    "rotating_weights",
     "FLOQUET_SAMPLES",
 ]
 
@@ -73,6 +78,13 @@ class RotorRoot:
     fractions : dict
         The mode's kinetic-energy-weighted share in the fixed-frame coordinate groups
         (``hub``, ``collective``, ``cyclic``, ``differential``, ``cyclic_n``...) [-].
+    shape : numpy.ndarray or None
+        Its fixed-frame displacement amplitudes (x, y [m], the multiblade coordinates
+        [rad], as :func:`multiblade_matrices` orders them) for e^{iωt}, ω >= 0; for
+        Floquet the harmonic chosen; what a sweep tracks it by.
+    confidence : float or None
+        In a sweep, the tracking confidence of the step that reached it (1 at the first
+        speed; :mod:`hingeless.analyses.tracking`) [-]; None for one speed alone.
     """
 
     real: float
@@ -81,6 +93,8 @@ class RotorRoot:
     damping_ratio: float
     name: str
     fractions: dict = dataclasses.field(default_factory=dict, compare=False)
+    shape: np.ndarray | None = dataclasses.field(default=None, compare=False, repr=False)
+    confidence: float | None = dataclasses.field(default=None, compare=False)
 
     @property
     def eigenvalue(self) -> complex:
@@ -88,10 +102,14 @@ class RotorRoot:
         return complex(self.real, 2 * math.pi * self.frequency_hz)
 
     def to_dict(self) -> dict[str, Any]:
-        """The root as the JSON of ``hingeless rotor`` gives it."""
-        return {"real": self.real, "frequency_hz": self.frequency_hz,
-                "frequency": self.frequency, "damping_ratio": self.damping_ratio,
-                "name": self.name}
+        """The root as the JSON of ``hingeless rotor`` gives it (``confidence`` in a
+        sweep)."""
+        out = {"real": self.real, "frequency_hz": self.frequency_hz,
+               "frequency": self.frequency, "damping_ratio": self.damping_ratio,
+               "name": self.name}
+        if self.confidence is not None:
+            out["confidence"] = self.confidence
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -225,6 +243,20 @@ def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
     return np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]])
 
 
+def fixed_frame_weights(case: RotorCase, rpm: float) -> np.ndarray:
+    """The kinetic-energy weights of the fixed-frame coordinates of :attr:`RotorRoot.shape`
+    (the hub's masses [kg], the blade coordinates' N I or N I / 2 [kg m²]), for the MAC."""
+    return _weights(case, case.blade.hub_matrices(rpm * math.pi / 30.0))[0]
+
+
+def rotating_weights(case: RotorCase, rpm: float) -> np.ndarray:
+    """The masses of the rotating-frame coordinates of :func:`rotating_matrices` (the hub's
+    [kg], each blade's diagonal mass [kg m²]), for the MAC of Floquet modes."""
+    omega = rpm * math.pi / 30.0
+    blades = _blade_set(case, omega)
+    return np.concatenate([_hub(case, blades[0])[0]] + [np.diag(b.mass) for b in blades])
+
+
 def _weights(case: RotorCase, blade: BladeMatrices) -> tuple[np.ndarray, list[tuple]]:
     """Kinetic-energy weights of the fixed-frame coordinates and their groups' slices."""
     hub_mass = _hub(case, blade)[0]
@@ -315,7 +347,7 @@ def _root(case, eigenvalue: complex, shape, omega: float, blade) -> RotorRoot:
     return RotorRoot(real=float(eigenvalue.real), frequency_hz=frequency / (2 * math.pi),
                      frequency=frequency / omega,
                      damping_ratio=float(-eigenvalue.real / modulus) if modulus else 0.0,
-                     name=name, fractions=fractions)
+                     name=name, fractions=fractions, shape=np.asarray(shape))
 
 
 def _ordered(roots: list[RotorRoot]) -> tuple:
@@ -434,25 +466,46 @@ def _to_fixed(case: RotorCase, nb: int, displacement: np.ndarray,
     return np.concatenate(parts)
 
 
-def floquet_stability(case: RotorCase, rpm: float, *,
-                      samples: int = FLOQUET_SAMPLES) -> RotorStability:
-    """The rotor's roots at one speed by Floquet analysis over one revolution.
+@dataclasses.dataclass(frozen=True)
+class FloquetModes:
+    """The characteristic multipliers of the rotor at one speed and what names them.
 
-    The monodromy matrix Φ(T), T = 2π/Ω, by integrating Φ' = A(t) Φ (DOP853, relative
-    tolerance :data:`FLOQUET_RTOL`) with the state at ``samples`` azimuths kept. Each
-    multiplier μ gives σ = ln|μ| / T and a frequency arg(μ)/T known modulo Ω; the mode's
-    periodic part p(t) = e^{-λ₀ t} Φ(t) v, seen in the fixed frame, has one dominant
-    harmonic m (by the kinetic-energy weights), and the frequency is arg(μ)/T + m Ω. For a
-    time-invariant case p has the one harmonic exactly, so the roots are the multiblade
-    ones (``tests/test_ground_resonance.py``).
-
-    Parameters
+    Attributes
     ----------
-    case : RotorCase
     rpm : float
-        Rotor speed [rpm], > 0.
-    samples : int
-        Azimuths per revolution of the periodic part (even, >= 16).
+        The rotor speed [rpm].
+    multipliers : numpy.ndarray
+        μ_j, the monodromy matrix's eigenvalues (2n,) [-].
+    vectors : numpy.ndarray
+        Its eigenvectors (2n, 2n), columns: the rotating-frame state (displacements, then
+        velocities) at ψ = 0 [m, rad, m/s, rad/s].
+    spectra : numpy.ndarray
+        (2n, n_fixed, samples): each mode's periodic part in the fixed frame, by harmonic
+        (the order of :func:`numpy.fft.fftfreq`) [m, rad].
+    energy : numpy.ndarray
+        (2n, samples): the kinetic-energy-weighted share of each harmonic [kg m², kg m²].
+    harmonics : numpy.ndarray
+        The integer harmonics m of the spectra's columns.
+    """
+
+    rpm: float
+    multipliers: np.ndarray
+    vectors: np.ndarray
+    spectra: np.ndarray
+    energy: np.ndarray
+    harmonics: np.ndarray
+
+    @property
+    def principal(self) -> np.ndarray:
+        """ln μ / T, the principal exponents [1/s] (frequency in (-Ω/2, Ω/2])."""
+        omega = self.rpm * math.pi / 30.0
+        return np.log(self.multipliers.astype(complex)) * omega / (2 * math.pi)
+
+
+def floquet_modes(case: RotorCase, rpm: float, *,
+                  samples: int = FLOQUET_SAMPLES) -> FloquetModes:
+    """The monodromy matrix's eigen-decomposition at one speed, each mode's periodic part
+    in the fixed frame Fourier-analysed (:func:`floquet_stability` for the method).
 
     Raises
     ------
@@ -483,20 +536,63 @@ def floquet_stability(case: RotorCase, rpm: float, *,
     blade = case.blade.hub_matrices(omega)
     nb = blade.mass.shape[0]
     weights, _ = _weights(case, blade)
-    harmonics = np.fft.fftfreq(samples, 1.0 / samples)  # the integers m
-    roots = []
+    spectra, energy = [], []
     for j, mu in enumerate(multipliers):
         principal = complex(np.log(complex(mu))) / period
         motion = np.einsum("scj,c->sj", history[:n, :, :-1], vectors[:, j])
         periodic = motion * np.exp(-principal * times[:-1])[None, :]
         fixed = _to_fixed(case, nb, periodic, omega * times[:-1])
         spectrum = np.fft.fft(fixed, axis=1) / samples  # (coordinate, harmonic)
-        energy = weights @ np.abs(spectrum) ** 2
-        m = int(np.argmax(energy))
-        eigenvalue = principal + 1j * harmonics[m] * omega
-        if eigenvalue.imag < 0.0 and mu.imag != 0.0:
+        spectra.append(spectrum)
+        energy.append(weights @ np.abs(spectrum) ** 2)
+    return FloquetModes(rpm=float(rpm), multipliers=multipliers, vectors=vectors,
+                        spectra=np.array(spectra), energy=np.array(energy),
+                        harmonics=np.fft.fftfreq(samples, 1.0 / samples))
+
+
+def floquet_root(case: RotorCase, modes: FloquetModes, j: int, column: int) -> RotorRoot:
+    """The root of multiplier ``j`` with the fixed-frame frequency of the harmonic in
+    ``column`` of its spectrum: λ = ln μ / T + i m Ω."""
+    omega = modes.rpm * math.pi / 30.0
+    eigenvalue = modes.principal[j] + 1j * modes.harmonics[column] * omega
+    return _root(case, complex(eigenvalue), modes.spectra[j][:, column], omega,
+                 case.blade.hub_matrices(omega))
+
+
+def floquet_stability(case: RotorCase, rpm: float, *,
+                      samples: int = FLOQUET_SAMPLES) -> RotorStability:
+    """The rotor's roots at one speed by Floquet analysis over one revolution.
+
+    The monodromy matrix Φ(T), T = 2π/Ω, by integrating Φ' = A(t) Φ (DOP853, relative
+    tolerance :data:`FLOQUET_RTOL`) with the state at ``samples`` azimuths kept. Each
+    multiplier μ gives σ = ln|μ| / T and a frequency arg(μ)/T known modulo Ω; the mode's
+    periodic part p(t) = e^{-λ₀ t} Φ(t) v, seen in the fixed frame, has one dominant
+    harmonic m (by the kinetic-energy weights), and the frequency is arg(μ)/T + m Ω. For a
+    time-invariant case p has the one harmonic exactly, so the roots are the multiblade
+    ones (``tests/test_ground_resonance.py``). A sweep keeps the harmonic consistent along
+    each tracked branch instead (:mod:`hingeless.analyses.rotor_sweep`).
+
+    Parameters
+    ----------
+    case : RotorCase
+    rpm : float
+        Rotor speed [rpm], > 0.
+    samples : int
+        Azimuths per revolution of the periodic part (even, >= 16).
+
+    Raises
+    ------
+    ConvergenceError
+        If the integration fails.
+    """
+    modes = floquet_modes(case, rpm, samples=samples)
+    roots = []
+    for j, mu in enumerate(modes.multipliers):
+        column = int(np.argmax(modes.energy[j]))
+        if modes.principal[j].imag + modes.harmonics[column] * rpm * math.pi / 30.0 < 0.0 \
+                and mu.imag != 0.0:
             continue  # the conjugate multiplier's root, kept with ω > 0
-        roots.append(_root(case, complex(eigenvalue), spectrum[:, m], omega, blade))
+        roots.append(floquet_root(case, modes, j, column))
     return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="floquet")
 
 
