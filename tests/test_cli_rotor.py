@@ -51,7 +51,7 @@ def test_json_has_the_issue_fields_and_the_band(tmp_path):
     assert data["method"] == "multiblade"
     assert len(data["rpm"]) == len(data["roots"]) == 16
     assert set(data["roots"][0][0]) == {"real", "frequency_hz", "frequency",
-                                        "damping_ratio", "name"}
+                                        "damping_ratio", "name", "confidence"}
     reals = [root["real"] for root in data["roots"][5]]
     assert reals == sorted(reals, reverse=True)  # least damped first
     (band,) = data["bands"]

@@ -10,6 +10,7 @@ the coupled system's time response against the Floquet exponent. docs/validation
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,7 +22,8 @@ from hingeless.analyses.ground_resonance import (floquet_stability, multiblade_m
                                                  rotor_stability)
 from hingeless.analyses.rotor_sweep import rotor_sweep
 from hingeless.errors import CaseFileError, ParameterError
-from hingeless.model.rotor import LagBlade, RotorCase, Support, rotor_case_from_mapping
+from hingeless.model.rotor import (LagBlade, RotorCase, Support, load_rotor_case,
+                                   rotor_case_from_mapping)
 
 BLADE = dict(mass=60.0, first_moment=110.0, inertia=300.0, hinge_offset=0.3)
 
@@ -226,6 +228,68 @@ def test_the_sweep_json_has_the_issue_field_names():
     data = sweep.to_dict()
     assert set(data) == {"rpm", "roots", "bands", "method"}
     assert set(data["roots"][0][0]) == {"real", "frequency_hz", "frequency",
-                                        "damping_ratio", "name"}
+                                        "damping_ratio", "name", "confidence"}
     assert set(data["bands"][0]) == {"start_rpm", "stop_rpm", "name", "peak_real",
                                      "peak_rpm"}
+
+
+# ------------------------------------------------------------------ tracking across rpm
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "ground-resonance-articulated.toml"
+
+
+def _shared(first, second):
+    """(rpm, root of first, root of second) for each root of ``first`` at an rpm both
+    sweeps have, paired by eigenvalue."""
+    for point in first.points:
+        other = [p for p in second.points if abs(p.rpm - point.rpm) < 1e-9]
+        if not other:
+            continue
+        for root in point.roots:
+            twin = min(other[0].roots, key=lambda r: abs(r.eigenvalue - root.eigenvalue))
+            assert abs(twin.eigenvalue - root.eigenvalue) < 1e-6 * max(abs(root.eigenvalue), 1)
+            yield point.rpm, root, twin
+
+
+def test_names_do_not_depend_on_where_the_rpm_range_starts():
+    """The example (Floquet, anisotropic, one damper inoperative): --rpm 150:300:16 and
+    120:340:45 give each hub and first-cyclic root the same name, frequency and band. (The
+    three working blades' lag modes are degenerate: collective and differential share
+    them in any mix, so their names are left out, docs/theory.md §18.5.)"""
+    case = load_rotor_case(EXAMPLE)
+    first = rotor_sweep(case, np.linspace(150.0, 300.0, 16))
+    second = rotor_sweep(case, np.linspace(120.0, 340.0, 45))
+    checked = 0
+    for rpm, root, twin in _shared(first, second):
+        if root.name in ("regressing lag", "advancing lag", "hub x", "hub y"):
+            assert twin.name == root.name, rpm
+            checked += 1
+    assert checked == 16 * 4
+    for sweep in (first, second):
+        assert len(sweep.bands) == 1
+        band = sweep.bands[0]
+        assert band.name == "regressing lag"
+        assert band.start_rpm == pytest.approx(186.9551, abs=1e-4)
+        assert band.stop_rpm == pytest.approx(271.2127, abs=1e-4)
+        assert band.peak_real == pytest.approx(0.284540, abs=1e-6)
+        assert band.peak_rpm == pytest.approx(232.226, abs=1e-3)
+
+
+def test_an_isotropic_multiblade_sweep_has_continuous_named_branches():
+    """No branch's frequency jumps more than a rotor speed step allows (the fastest root,
+    the advancing lag, moves at (1 + ν) per rev: < 1.5 Δrpm / 60 Hz a step), each
+    branch has one name, and the names do not depend on the range's start."""
+    case = _case(lag_damping=1000.0, support_damping=2e4)  # every root oscillates
+    rpms = np.linspace(100.0, 400.0, 31)
+    sweep = rotor_sweep(case, rpms)
+    assert sweep.method == "multiblade"
+    step = rpms[1] - rpms[0]
+    for b, name in enumerate(sweep.names):
+        frequency = [sweep.points[s].roots[j].frequency_hz
+                     for s, j in enumerate(sweep.branches.index[:, b]) if j >= 0]
+        assert np.all(np.abs(np.diff(frequency)) < 1.5 * step / 60.0), name
+        assert {sweep.points[s].roots[j].name for s, j in enumerate(sweep.branches.index[:, b])
+                if j >= 0} == {name}
+    later = rotor_sweep(case, np.linspace(160.0, 400.0, 25))
+    for rpm, root, twin in _shared(later, sweep):
+        assert twin.name == root.name, rpm

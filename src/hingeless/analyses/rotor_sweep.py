@@ -3,9 +3,12 @@ and the unstable bands (ground resonance).
 
 :func:`rotor_sweep` solves the roots at each rpm (:func:`~hingeless.analyses.
 ground_resonance.rotor_stability`, multiblade or Floquet) and finds each band where the
-largest real part exceeds a threshold τ (:data:`GROWTH_THRESHOLD` times Ω, a round-off
+real part of a tracked branch exceeds a threshold τ (:data:`GROWTH_THRESHOLD` times Ω, a round-off
 floor of the method) by Brent's method between the speeds that bracket its edges; the
-peak growth rate by a bounded scalar maximization inside the band. Where the growth rises
+peak growth rate by a bounded scalar maximization inside the band. The roots are tracked
+across the speeds (:mod:`hingeless.analyses.tracking`), each branch named once, and the
+bands found per branch: its real part between two speeds is that of the root there that
+continues it. Where the growth rises
 as the square root of the distance to the edge (an undamped coalescence), the edge found
 is within (τ / c)² of the true one, far below the tolerances of the tests. A band
 narrower than the spacing of the speeds can be missed; a band open at the sweep's end has
@@ -16,12 +19,16 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.optimize
 
-from hingeless.analyses.ground_resonance import RotorStability, rotor_stability
+from hingeless.analyses.ground_resonance import (FloquetModes, RotorRoot, RotorStability,
+                                                 fixed_frame_weights, floquet_modes,
+                                                 floquet_root, rotating_weights,
+                                                 rotor_stability)
+from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
 from hingeless.model.rotor import RotorCase
 
 __all__ = ["UnstableBand", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD"]
@@ -67,12 +74,19 @@ class RotorSweep:
         One per rpm, in the order asked.
     bands : tuple of UnstableBand
     method : str
+    branches : TrackedBranches or None
+        The tracked branches: ``index[s, b]`` is branch b's root in ``points[s].roots``
+        (−1 where it has none), ``confidence[s, b]`` its step's confidence [-].
+    names : tuple of str
+        Each branch's name.
     """
 
     case: RotorCase
     points: tuple
     bands: tuple
     method: str
+    branches: TrackedBranches | None = None
+    names: tuple = ()
 
     @property
     def rpm(self) -> np.ndarray:
@@ -95,6 +109,12 @@ def _method(case: RotorCase, method: str | None) -> str:
 def rotor_sweep(case: RotorCase, rpms, *, method: str | None = None) -> RotorSweep:
     """The Coleman diagram and the unstable bands of a rotor over its speeds.
 
+    The roots are tracked from speed to speed (:func:`~hingeless.analyses.tracking.
+    track_branches`: MAC of the mode vectors, predicted eigenvalues, a confidence per
+    step; :func:`_steps` says which vectors), each branch is named once, where its shape
+    is purest (:func:`_branch_names`), and the name is carried along it; the bands are
+    found branch by branch.
+
     Parameters
     ----------
     case : RotorCase
@@ -106,38 +126,208 @@ def rotor_sweep(case: RotorCase, rpms, *, method: str | None = None) -> RotorSwe
     Returns
     -------
     RotorSweep
+        Its points' roots carry the branch's name and the step's ``confidence``.
     """
     chosen = _method(case, method)
     rpms = [float(r) for r in rpms]
-    points = tuple(rotor_stability(case, r, method=chosen) for r in rpms)
-    return RotorSweep(case=case, points=points,
-                      bands=tuple(_bands(case, points, chosen)), method=chosen)
+    if not rpms:
+        return RotorSweep(case=case, points=(), bands=(), method=chosen)
+    steps = [_step(case, r, chosen) for r in rpms]
+    tracked = track_branches([st.values for st in steps], [st.vectors for st in steps],
+                             parameter=np.array(rpms), weights=steps[0].weights)
+    roots = _branch_roots(case, steps, tracked)  # branch -> {step: RotorRoot}
+    names = _branch_names(roots)
+    points, index = [], np.full((len(rpms), len(roots)), -1, dtype=int)
+    for s, rpm in enumerate(rpms):
+        here = [(b, dataclasses.replace(by_step[s], name=names[b],
+                                        confidence=float(tracked.confidence[s, by_step.key])))
+                for b, by_step in enumerate(roots) if s in by_step]
+        order = sorted(range(len(here)), key=lambda k: _key(here[k][1]))
+        for position, k in enumerate(order):
+            index[s, here[k][0]] = position
+        points.append(RotorStability(rpm=rpm, roots=tuple(here[k][1] for k in order),
+                                     method=chosen))
+    branches = TrackedBranches(index=index, confidence=np.array(
+        [[points[s].roots[j].confidence if j >= 0 else 0.0 for j in row]
+         for s, row in enumerate(index)]).reshape(index.shape))
+    bands = [band for b, by_step in enumerate(roots)
+             for band in _branch_bands(case, chosen, steps, tracked, by_step, names[b])]
+    return RotorSweep(case=case, points=tuple(points),
+                      bands=tuple(sorted(bands, key=lambda x: (x.start_rpm, x.name))),
+                      method=chosen, branches=branches, names=tuple(names))
 
 
-def _growth(case: RotorCase, method: str):
-    def excess(rpm: float) -> float:
+def _key(root: RotorRoot):
+    """Least damped first (as :func:`rotor_stability` orders its roots)."""
+    return (-root.real, root.frequency_hz, root.name)
+
+
+class _Step(NamedTuple):
+    """What the tracker sees of one speed: ``values`` and ``vectors`` (its columns) and
+    the coordinates' ``weights``; ``point`` (multiblade) or ``modes`` (Floquet)."""
+
+    rpm: float
+    values: np.ndarray
+    vectors: np.ndarray
+    weights: np.ndarray
+    point: RotorStability | None
+    modes: FloquetModes | None
+
+    def real(self, j: int) -> float:
+        """The real part of the tracked root j [1/s]."""
+        if self.modes is None:
+            return self.point.roots[j].real
+        omega = self.rpm * math.pi / 30.0
+        return float(np.log(abs(self.values[j])) * omega / (2 * math.pi))
+
+
+def _step(case: RotorCase, rpm: float, method: str) -> _Step:
+    """One speed for the tracker.
+
+    Multiblade: the roots (ω >= 0) by λ / Ω [per rev] and their fixed-frame shapes.
+    Floquet: every characteristic multiplier μ (both of a conjugate pair) with the
+    displacement part of its monodromy eigenvector in the blades' own coordinates, which,
+    unlike the fixed-frame shape, does not depend on the harmonic chosen for the frequency;
+    the harmonic is then chosen once per branch (:func:`_branch_roots`)."""
+    if method == "multiblade":
+        point = rotor_stability(case, rpm, method=method)
         omega = rpm * math.pi / 30.0
-        return rotor_stability(case, rpm, method=method).max_real - (
-            GROWTH_THRESHOLD[method] * omega)
-    return excess
+        return _Step(rpm, np.array([root.eigenvalue / omega for root in point.roots]),
+                     np.column_stack([root.shape for root in point.roots]),
+                     fixed_frame_weights(case, rpm), point, None)
+    modes = floquet_modes(case, rpm)
+    n = modes.vectors.shape[0] // 2
+    return _Step(rpm, modes.multipliers, modes.vectors[:n], rotating_weights(case, rpm),
+                 None, modes)
 
 
-def _bands(case: RotorCase, points, method: str) -> list[UnstableBand]:
-    if not points:
+class _ByStep(dict):
+    """A branch's roots by step, with the tracked branch's column (``key``)."""
+
+    def __init__(self, key: int):
+        super().__init__()
+        self.key = key
+
+
+def _branch_roots(case: RotorCase, steps, tracked: TrackedBranches) -> list[_ByStep]:
+    """Each tracked branch's roots, in the fixed frame, by step.
+
+    Multiblade: the roots as solved. Floquet: the frequency of a multiplier is
+    arg μ / T + m Ω; along a branch arg μ is unwrapped (continuous in the rotor speed) and
+    the one alias (the integer added to the unwrapped arg μ / 2π) is the dominant
+    harmonic at the branch's least damped speed (largest |μ|: where it matters, and inside
+    any band, so the same whatever the sweep's range), so the frequency is continuous
+    along the branch and the fixed-frame shape is that of the same harmonic. Of a conjugate pair of multipliers the one with ω >= 0 is kept, a real
+    multiplier always.
+    """
+    out = []
+    for b in range(tracked.branches):
+        at = [s for s in range(len(steps)) if tracked.index[s, b] >= 0]
+        by_step = _ByStep(b)
+        if steps[0].modes is None:
+            for s in at:
+                by_step[s] = steps[s].point.roots[tracked.index[s, b]]
+            out.append(by_step)
+            continue
+        j = [int(tracked.index[s, b]) for s in at]
+        mu = np.array([steps[s].modes.multipliers[k] for s, k in zip(at, j)])
+        angle = np.angle(mu)
+        turns = np.unwrap(angle) / (2 * math.pi)  # continuous arg μ / 2π [per rev]
+        energy = [steps[s].modes.energy[k] for s, k in zip(at, j)]
+        harmonics = steps[at[0]].modes.harmonics
+        lowest, highest = int(harmonics.min()), int(harmonics.max())
+
+        def columns(offset):
+            """Each step's spectrum column of the harmonic continuing ``offset``."""
+            m = np.rint(turns + offset - angle / (2 * math.pi)).astype(int)
+            return np.where((m >= lowest) & (m <= highest), m % len(harmonics), -1)
+
+        least = int(np.argmax([abs(m) for m in mu]))  # the least damped step
+        dominant = int(np.argmax(energy[least]))
+        offset = round(angle[least] / (2 * math.pi) + harmonics[dominant] - turns[least])
+        kept = (mu.imag == 0.0) | (turns + offset >= 0.0)  # else its conjugate's
+        for (s, k), column, keep in zip(zip(at, j), columns(offset), kept):
+            if not keep:
+                continue
+            if column < 0:
+                column = int(np.argmax(steps[s].modes.energy[k]))
+            by_step[s] = floquet_root(case, steps[s].modes, k, column)
+        if by_step:
+            out.append(by_step)
+    return out
+
+
+def _purity(root: RotorRoot) -> float:
+    """The largest energy fraction of a root's shape: 1 for a pure one [-]."""
+    return max(root.fractions.values(), default=0.0)
+
+
+def _branch_names(roots) -> list[str]:
+    """Each branch's one name: that of its root at the speed where the root's shape is
+    purest (the largest share of kinetic energy in one coordinate group; the first such
+    speed on a tie). Far from a coalescence the name is unambiguous, and the purest point
+    is the one farthest from it, so the name does not depend on where the sweep starts."""
+    names = []
+    for by_step in roots:
+        purest = max(sorted(by_step), key=lambda s: _purity(by_step[s]))
+        names.append(by_step[purest].name)
+    return names
+
+
+def _threshold(method: str, rpm: float) -> float:
+    return GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
+
+
+def _real_between(case: RotorCase, method: str, steps, tracked: TrackedBranches, key: int):
+    """The real part [1/s] of branch ``key``'s root at any speed between the sweep's: the
+    roots there paired (:func:`~hingeless.analyses.tracking.assign`) with the branch's
+    vector at the nearest sweep speed that has it, its value predicted by linear
+    interpolation between the bracketing ones."""
+    at = [s for s in range(len(steps)) if tracked.index[s, key] >= 0]
+    rpms = np.array([steps[s].rpm for s in at])
+    vectors = [steps[s].vectors[:, tracked.index[s, key]] for s in at]
+    values = np.array([steps[s].values[tracked.index[s, key]] for s in at])
+
+    def real(rpm: float) -> float:
+        step = _step(case, rpm, method)
+        if len(at) > 1:
+            k = int(np.clip(np.searchsorted(rpms, rpm), 1, len(at) - 1))
+            t = (rpm - rpms[k - 1]) / (rpms[k] - rpms[k - 1])
+            predicted = (1 - t) * values[k - 1] + t * values[k]
+            near = k if abs(rpms[k] - rpm) < abs(rpms[k - 1] - rpm) else k - 1
+        else:
+            predicted, near = values[0], 0
+        found = assign(vectors[near][:, None], step.values, step.vectors,
+                       predicted=np.array([predicted]), weights=step.weights)
+        return step.real(int(found.index[0]))
+
+    return real
+
+
+def _branch_bands(case: RotorCase, method: str, steps, tracked: TrackedBranches,
+                  by_step, name: str) -> list[UnstableBand]:
+    """The unstable bands of one branch: where its real part exceeds τ."""
+    key = by_step.key
+    at = sorted(by_step)
+    rpms = [steps[s].rpm for s in at]
+    values = [by_step[s].real - _threshold(method, r) for s, r in zip(at, rpms)]
+    if not any(v > 0 for v in values):
         return []
-    excess = _growth(case, method)
-    values = [p.max_real - GROWTH_THRESHOLD[method] * p.rpm * math.pi / 30.0 for p in points]
-    rpms = [p.rpm for p in points]
+    real = _real_between(case, method, steps, tracked, key)
+
+    def excess(rpm: float) -> float:
+        return real(rpm) - _threshold(method, rpm)
+
     bands = []
     start = rpms[0] if values[0] > 0 else None
-    for j in range(1, len(points)):
+    for j in range(1, len(rpms)):
         if values[j - 1] <= 0 < values[j]:
             start = _edge(excess, rpms[j - 1], rpms[j])
         elif values[j - 1] > 0 >= values[j]:
-            bands.append(_band(case, method, start, _edge(excess, rpms[j - 1], rpms[j])))
+            bands.append(_band(real, name, start, _edge(excess, rpms[j - 1], rpms[j])))
             start = None
     if start is not None:
-        bands.append(_band(case, method, start, rpms[-1]))
+        bands.append(_band(real, name, start, rpms[-1]))
     return bands
 
 
@@ -146,18 +336,13 @@ def _edge(excess, low: float, high: float) -> float:
                                        maxiter=200))
 
 
-def _band(case: RotorCase, method: str, start: float, stop: float) -> UnstableBand:
-    def negative_growth(rpm: float) -> float:
-        return -rotor_stability(case, rpm, method=method).max_real
-
+def _band(real, name: str, start: float, stop: float) -> UnstableBand:
     if stop > start:
-        found = scipy.optimize.minimize_scalar(negative_growth, bounds=(start, stop),
+        found = scipy.optimize.minimize_scalar(lambda rpm: -real(rpm), bounds=(start, stop),
                                                method="bounded",
                                                options={"xatol": 1e-6 * stop})
         peak_rpm = float(found.x)
     else:
         peak_rpm = start
-    at_peak = rotor_stability(case, peak_rpm, method=method)
-    top = at_peak.roots[0]
-    return UnstableBand(start_rpm=float(start), stop_rpm=float(stop), name=top.name,
-                        peak_real=float(top.real), peak_rpm=peak_rpm)
+    return UnstableBand(start_rpm=float(start), stop_rpm=float(stop), name=name,
+                        peak_real=float(real(peak_rpm)), peak_rpm=peak_rpm)

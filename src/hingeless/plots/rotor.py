@@ -1,8 +1,9 @@
 """The fixed-frame Coleman diagram of a rotor on its support (ground resonance).
 
 :func:`plot_coleman` draws a :class:`~hingeless.analyses.rotor_sweep.RotorSweep`: each
-root's fixed-frame frequency [Hz] against the rotor speed [rpm] on one axes and its real
-part [1/s] on the other, coloured by its name, the 1P line and the unstable bands shaded.
+tracked branch's fixed-frame frequency [Hz] against the rotor speed [rpm] on one axes and
+its real part [1/s] on the other, one line per branch coloured by its name, steps of low
+tracking confidence marked, the 1P line and the unstable bands shaded.
 """
 
 from __future__ import annotations
@@ -23,27 +24,39 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
     Returns
     -------
     dict
-        ``"frequency"`` and ``"real"``: the axes drawn on; ``"names"``: the root names in
-        their colours' order; ``"bands"``: the (start_rpm, stop_rpm) shaded.
+        ``"frequency"`` and ``"real"``: the axes drawn on; ``"names"``: the branch names in
+        their colours' order (a cross marks a step of low tracking confidence); ``"bands"``: the (start_rpm, stop_rpm) shaded.
     """
     if ax_frequency is None and ax_real is None:
         from matplotlib.figure import Figure
 
         figure = Figure(figsize=(8.0, 7.0), layout="constrained")
         ax_frequency, ax_real = figure.subplots(2, 1, sharex=True)
-    names = sorted({root.name for point in sweep.points for root in point.roots})
+    from hingeless.analyses.tracking import LOW_CONFIDENCE
+
+    names = sorted(set(sweep.names))
     colours = {name: f"C{j % 10}" for j, name in enumerate(names)}
-    for name in names:
-        rpm, frequency, real = [], [], []
-        for point in sweep.points:
-            for root in point.roots:
-                if root.name == name:
-                    rpm.append(point.rpm)
-                    frequency.append(root.frequency_hz)
-                    real.append(root.real)
+    labelled = set()
+    for b, name in enumerate(sweep.names):
+        rpm, frequency, real, low = [], [], [], []
+        for s, point in enumerate(sweep.points):
+            j = sweep.branches.index[s, b]
+            if j >= 0:
+                root = point.roots[j]
+                rpm.append(point.rpm)
+                frequency.append(root.frequency_hz)
+                real.append(root.real)
+                low.append(root.confidence < LOW_CONFIDENCE)
+        label = None if name in labelled else name
+        labelled.add(name)
         for ax, values in ((ax_frequency, frequency), (ax_real, real)):
-            if ax is not None:
-                ax.plot(rpm, values, "o", ms=3, color=colours[name], label=name)
+            if ax is None:
+                continue
+            ax.plot(rpm, values, "-", lw=1.4, marker="o", ms=2.5, color=colours[name],
+                    label=label)
+            flagged = [(r, v) for r, v, f in zip(rpm, values, low) if f]
+            if flagged:
+                ax.plot(*zip(*flagged), "x", ms=6, color=colours[name])
     bands = [(band.start_rpm, band.stop_rpm) for band in sweep.bands]
     rpms = sweep.rpm
     for ax in (ax_frequency, ax_real):
