@@ -498,8 +498,8 @@ class FloquetModes:
     @property
     def principal(self) -> np.ndarray:
         """ln μ / T, the principal exponents [1/s] (frequency in (-Ω/2, Ω/2])."""
-        omega = self.rpm * math.pi / 30.0
-        return np.log(self.multipliers.astype(complex)) * omega / (2 * math.pi)
+        period = 2 * math.pi / (self.rpm * math.pi / 30.0)
+        return np.log(self.multipliers.astype(complex)) / period
 
 
 def floquet_modes(case: RotorCase, rpm: float, *,

@@ -177,8 +177,7 @@ class _Step(NamedTuple):
         """The real part of the tracked root j [1/s]."""
         if self.modes is None:
             return self.point.roots[j].real
-        omega = self.rpm * math.pi / 30.0
-        return float(np.log(abs(self.values[j])) * omega / (2 * math.pi))
+        return float(self.modes.principal[j].real)
 
 
 def _step(case: RotorCase, rpm: float, method: str) -> _Step:
