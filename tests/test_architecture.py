@@ -158,8 +158,8 @@ def test_the_command_line_modules_import_downward(level):
         assert others <= below, f"{module} imports {sorted(others - below)}, not below it"
 
 
-LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "model": 1,
-          "analyses": 2, "plots": 3, "studies": 4, "interfaces": 5}
+LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "jsonable": 0,
+          "model": 1, "analyses": 2, "plots": 3, "studies": 4, "interfaces": 5}
 TOP = 6  # hingeless/__init__.py and __main__.py
 
 #: Imports up a layer that remain, by (importer, imported), each with its reason.

@@ -20,9 +20,9 @@ import sys
 from collections.abc import Iterator, Sequence
 from typing import Any
 
-import numpy as np
 import typer
 
+from hingeless.jsonable import plain_json
 from hingeless.errors import HingelessError
 from hingeless.model.parameters import Case
 from hingeless.model.summary import section_summary, section_summary_text
@@ -108,22 +108,6 @@ def _progress(note: str, json_output: bool) -> None:
         _err(f"hingeless: {note}")
 
 
-def _jsonable(value: Any) -> Any:
-    """Plain JSON values: numpy scalars to Python, non-finite floats to null."""
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        number = float(value)
-        return number if math.isfinite(number) else None
-    return value
-
-
 def _print_json(data: Any, case: Case | None = None) -> None:
     """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``;
     with plausibility warnings about the command's case, add them as ``"warnings"``."""
@@ -131,7 +115,7 @@ def _print_json(data: Any, case: Case | None = None) -> None:
         data = {**data, "model": _model_record(case)}
     if _WARNINGS and isinstance(data, dict):
         data = {**data, "warnings": list(_WARNINGS)}
-    typer.echo(json.dumps(_jsonable(data), indent=2, allow_nan=False))
+    typer.echo(json.dumps(plain_json(data), indent=2, allow_nan=False))
 
 
 def _model_record(case: Case) -> dict:

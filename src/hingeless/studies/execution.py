@@ -15,6 +15,7 @@ The process pool's workers ignore Ctrl-C (SIGINT): the parent handles it, and
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import multiprocessing
 import signal
 import sys
@@ -69,6 +70,22 @@ def stop_pool(pool: cf.Executor) -> None:
         process.terminate()
     for process in processes:
         process.join(timeout=1.0)
+
+
+@contextlib.contextmanager
+def pool_lifetime(pool: cf.Executor | None):
+    """The lifetime of a pool the caller made (None: nothing to manage): on a normal end
+    the pool is shut down after its tasks; on Ctrl-C or an error it is stopped at once
+    (:func:`stop_pool`), never waited for."""
+    if pool is None:
+        yield None
+        return
+    try:
+        yield pool
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]],

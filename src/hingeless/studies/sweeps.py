@@ -143,16 +143,8 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     else:
         window = 64
     tasks = [(index, run_chunk, (spec, index)) for index in todo]
-    try:
+    with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
         execution.run_tasks(executor, tasks, on_result, window)
-    except BaseException:  # Ctrl-C or an error: do not wait for the running chunks
-        if owned is not None:
-            execution.stop_pool(owned)
-            owned = None
-        raise
-    finally:
-        if owned is not None:
-            owned.shutdown(wait=True, cancel_futures=True)
     records = [r for index in sorted(results) for r in results[index]]
     dataset = assemble(spec, records)
     if store is not None:

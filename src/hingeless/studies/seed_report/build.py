@@ -15,7 +15,8 @@ from ...model.parameters import AERODYNAMIC_MODELS
 from ...validation import capped_workers
 from .. import execution
 from .settings import REPORT_AERO, Report, ReportSettings
-from .text import markdown_document, plain_json, section_limits
+from ...jsonable import plain_json
+from .text import markdown_document, section_limits
 from .tasks import TASK_COST, report_tasks
 from .figures import (
     Figures, section_fig2, section_verification, section_vibration_fig3,
@@ -88,7 +89,7 @@ def build_report(directory="report", *, quick: bool = False,
     pool = execution.process_pool(workers) if workers > 1 else None
     executor = execution.SerialExecutor() if pool is None else pool
     window = 1 if pool is None else None  # in this process: the progress after each task
-    try:
+    with execution.pool_lifetime(pool):  # Ctrl-C or an error: stopped, not waited for
         results = _run(tasks, executor, progress, total=total, window=window)
         jobs = {}
         for index, section in enumerate(renders):
@@ -97,14 +98,6 @@ def build_report(directory="report", *, quick: bool = False,
             jobs[index] = (_render, (section, settings, subset, str(directory)),
                            f"drew {section.note}")
         drawn = _run(jobs, executor, progress, offset=len(tasks), total=total, window=window)
-    except BaseException:  # Ctrl-C or an error: do not wait for the other tasks
-        if pool is not None:
-            execution.stop_pool(pool)
-            pool = None
-        raise
-    finally:
-        if pool is not None:
-            pool.shutdown()
     numbers: dict[str, Any] = {}
     limits, limit_numbers = section_limits(settings, results)
     numbers.update(limit_numbers)
