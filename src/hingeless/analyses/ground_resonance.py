@@ -34,7 +34,9 @@ import scipy.integrate
 import scipy.linalg
 
 from hingeless.errors import ConvergenceError, ParameterError
-from hingeless.model.rotor import BladeMatrices, RotorCase
+from hingeless.model.rotor import BladeMatrices, ElasticBlade, RotorCase
+
+from .elastic_hub import elastic_hub_matrices
 
 __all__ = [
     "RotorRoot",
@@ -50,6 +52,7 @@ __all__ = [
     "name_root",
     "fixed_frame_weights",
     "rotating_weights",
+    "blade_matrices",
     "FLOQUET_SAMPLES",
 ]
 
@@ -143,9 +146,18 @@ class RotorStability:
 # the blades and the hub
 
 
+def blade_matrices(blade, rotor_speed: float, *, damper: bool = True) -> BladeMatrices:
+    """One blade's :class:`~hingeless.model.rotor.BladeMatrices` at Ω [rad/s]: a
+    :class:`~hingeless.model.rotor.HubBlade`'s own, or the elastic blade's from its residual
+    (:func:`~hingeless.analyses.elastic_hub.elastic_hub_matrices`)."""
+    if isinstance(blade, ElasticBlade):
+        return elastic_hub_matrices(blade, float(rotor_speed), damper=damper)
+    return blade.hub_matrices(rotor_speed, damper=damper)
+
+
 def _blade_set(case: RotorCase, omega: float) -> list[BladeMatrices]:
     """Each blade's matrices at Ω [rad/s] (its damper off if inoperative)."""
-    return [case.blade.hub_matrices(omega, damper=k + 1 not in case.inoperative_dampers)
+    return [blade_matrices(case.blade, omega, damper=k + 1 not in case.inoperative_dampers)
             for k in range(case.blades)]
 
 
@@ -196,8 +208,12 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
         The coordinates' names.
     """
     omega = rpm * math.pi / 30.0
-    blade = case.blade.hub_matrices(omega)
-    Mb, Cb, Kb, b = blade.mass, blade.damping, blade.stiffness, blade.coupling
+    blade = blade_matrices(case.blade, omega)
+    Mb, Cb, Kb = blade.mass, blade.damping, blade.stiffness
+    BX, BY = blade.input[:, 0], blade.input[:, 1]
+    GqX, GqY = blade.shear_coordinates
+    GdX, GdY = blade.shear_rates
+    GaX, GaY = blade.shear_accelerations
     nb = Mb.shape[0]
     N = case.blades
     hub_mass, hub_damping, hub_stiffness = _hub(case, blade)
@@ -228,9 +244,17 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
             C[rows, other] = sign * half * 2 * w * Mb
             K[rows, rows] = half * (Kb - w ** 2 * Mb)
             K[rows, other] = sign * half * w * Cb
-        if n == 1:  # the first cyclic and the hub: the blades' first moment
-            M[1, c] = M[c, 1] = half * b
-            M[0, s] = M[s, 0] = -half * b
+        if n == 1:  # the first cyclic and the hub (docs/theory.md §18.6)
+            M[c, 0], M[c, 1], M[s, 0], M[s, 1] = half * BX, half * BY, -half * BY, half * BX
+            M[0, c], M[0, s] = -half * GaX, half * GaY
+            M[1, c], M[1, s] = -half * GaY, -half * GaX
+            C[0, c] = -half * (GdX + (2.0 * w) * GaY)
+            C[0, s] = -half * ((2.0 * w) * GaX - GdY)
+            C[1, c] = -half * (GdY - (2.0 * w) * GaX)
+            C[1, s] = -half * (GdX + (2.0 * w) * GaY)
+            K[0, c] = K[1, s] = -half * (GqX + w * (GdY - w * GaX))
+            K[0, s] = -half * (w * (GdX + w * GaY) - GqY)
+            K[1, c] = -half * (GqY - w * (GdX + w * GaY))
         labels += [f"cyclic{n}c[{j}]" for j in range(nb)] + [
             f"cyclic{n}s[{j}]" for j in range(nb)]
         at += 2 * nb
@@ -246,7 +270,7 @@ def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
 def fixed_frame_weights(case: RotorCase, rpm: float) -> np.ndarray:
     """The kinetic-energy weights of the fixed-frame coordinates of :attr:`RotorRoot.shape`
     (the hub's masses [kg], the blade coordinates' N I or N I / 2 [kg m²]), for the MAC."""
-    return _weights(case, case.blade.hub_matrices(rpm * math.pi / 30.0))[0]
+    return _weights(case, blade_matrices(case.blade, rpm * math.pi / 30.0))[0]
 
 
 def rotating_weights(case: RotorCase, rpm: float) -> np.ndarray:
@@ -315,20 +339,30 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         key = kind if kind in ("hub", "collective", "differential") or n == 1 else f"{kind}_{n}"
         fractions[key] = float(energy[where].sum() / total)
     group = max(fractions, key=fractions.get)
-    if group == "collective":
-        return "collective lag", fractions
-    if group == "differential":
-        return "differential lag", fractions
+    labels = blade.labels
+    nb = blade.mass.shape[0]
+    inertia = np.diag(blade.mass)
+
+    def dominant(where: slice) -> int:  # the coordinate with the group's largest energy
+        part = energy[where].reshape(-1, nb).sum(axis=0)
+        return int(np.argmax(part))
+
+    where = {(kind if kind in ("hub", "collective", "differential") or n == 1
+              else f"{kind}_{n}"): span for kind, n, span in spans}
+    if group in ("collective", "differential"):
+        return f"{group} {labels[dominant(where[group])]}", fractions
     if group.startswith("cyclic_"):
-        return f"cyclic lag {group.split('_')[1]}", fractions
+        n = group.split("_")[1]
+        label = labels[dominant(where[group])]
+        return (f"cyclic {label} {n}" if len(labels) == 1 else f"cyclic {n} {label}"), fractions
     if group == "cyclic":
-        nb = blade.mass.shape[0]
-        start = [where for kind, n, where in spans if kind == "cyclic" and n == 1][0].start
+        start = where["cyclic"].start
         cos_part = shape[start:start + nb]
         sin_part = shape[start + nb:start + 2 * nb]
-        j = int(np.argmax(np.abs(cos_part) ** 2 + np.abs(sin_part) ** 2))
+        j = int(np.argmax(inertia * (np.abs(cos_part) ** 2 + np.abs(sin_part) ** 2)))
         whirl = _whirl(cos_part[j], sin_part[j]) * omega_root
-        return ("advancing lag" if whirl > omega else "regressing lag"), fractions
+        label = "lag" if labels[j] in ("lag", "lag 1") else labels[j]
+        return ("advancing " if whirl > omega else "regressing ") + label, fractions
     if case.support.isotropic:
         if omega_root == 0.0:
             return "hub", fractions
@@ -371,7 +405,7 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     M, C, K, _ = multiblade_matrices(case, rpm)
     values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
     n = M.shape[0]
-    blade = case.blade.hub_matrices(omega)
+    blade = blade_matrices(case.blade, omega)
     roots = [_root(case, complex(v), vectors[:n, j], omega, blade)
              for j, v in enumerate(values) if v.imag >= 0.0]  # a real root is exactly real
     return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="multiblade")
@@ -403,22 +437,23 @@ class _PeriodicSystem:
             self.M[q, q], self.C[q, q], self.K[q, q] = (blade.mass, blade.damping,
                                                         blade.stiffness)
         self.columns = np.arange(2, size)
-        self.coupling = np.concatenate([blade.coupling for blade in blades])
+        self.input = np.concatenate([blade.input for blade in blades])  # (N n_b, 2)
+        self.rows = [np.concatenate([getattr(blade, name) for blade in blades], axis=1)
+                     for name in ("shear_coordinates", "shear_rates", "shear_accelerations")]
         self.blade_of = np.repeat(np.arange(N), nb)
         self.phase = 2 * np.pi * np.arange(N) / N
 
     def matrices(self, azimuth: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         psi = azimuth + self.phase
-        sin = np.sin(psi)[self.blade_of] * self.coupling
-        cos = np.cos(psi)[self.blade_of] * self.coupling
+        sin, cos = np.sin(psi)[self.blade_of], np.cos(psi)[self.blade_of]
         M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
-        j, w = self.columns, self.omega
-        M[0, j] = M[j, 0] = -sin
-        M[1, j] = M[j, 1] = cos
-        C[0, j] = -2 * w * cos
-        C[1, j] = -2 * w * sin
-        K[0, j] = w ** 2 * sin
-        K[1, j] = -w ** 2 * cos
+        j = self.columns
+        BX, BY = self.input[:, 0], self.input[:, 1]
+        M[j, 0] = cos * BX - sin * BY  # the blade's a_X, a_Y from the hub's ẍ, ÿ
+        M[j, 1] = sin * BX + cos * BY
+        for matrix, (X, Y) in zip((K, C, M), self.rows):  # the root shears in x, y
+            matrix[0, j] = -(cos * X - sin * Y)
+            matrix[1, j] = -(sin * X + cos * Y)
         return M, C, K
 
 
@@ -533,7 +568,7 @@ def floquet_modes(case: RotorCase, rpm: float, *,
     history = solution.y.reshape(2 * n, 2 * n, -1)  # (state, column, sample)
     monodromy = history[:, :, -1]
     multipliers, vectors = scipy.linalg.eig(monodromy)
-    blade = case.blade.hub_matrices(omega)
+    blade = blade_matrices(case.blade, omega)
     nb = blade.mass.shape[0]
     weights, _ = _weights(case, blade)
     spectra, energy = [], []
@@ -556,7 +591,7 @@ def floquet_root(case: RotorCase, modes: FloquetModes, j: int, column: int) -> R
     omega = modes.rpm * math.pi / 30.0
     eigenvalue = modes.principal[j] + 1j * modes.harmonics[column] * omega
     return _root(case, complex(eigenvalue), modes.spectra[j][:, column], omega,
-                 case.blade.hub_matrices(omega))
+                 blade_matrices(case.blade, omega))
 
 
 def floquet_stability(case: RotorCase, rpm: float, *,

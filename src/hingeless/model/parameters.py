@@ -78,6 +78,7 @@ __all__ = [
     "builtin_case",
     "load_case",
     "load_case_file",
+    "case_from_file_data",
     "parse_settings",
     "apply_settings",
     "at_rotor_speed",
@@ -388,8 +389,34 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
 
     if "support" in data:  # a rotor on its support (issue 20): model/rotor.py reads it
         raise CaseFileError(f"{path}: a case with a [support] table is a rotor case: run it "
-                            "with 'hingeless rotor --case FILE' (the rigid lag blades on the"
-                            " support); the blade's own analyses take a case without one")
+                            "with 'hingeless rotor --case FILE' (the blades on the support);"
+                            " the blade's own analyses take a case without one")
+    return case_from_file_data(data, path)
+
+
+def case_from_file_data(data: dict[str, Any],
+                        path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
+    """The case and ``[sweep]`` table of a case file's parsed TOML (:func:`load_case_file`
+    after the parse; a rotor case's blade, :mod:`hingeless.model.rotor`, is read with it).
+
+    Parameters
+    ----------
+    data : dict
+        The file's top-level mapping (changed in place).
+    path : str or os.PathLike
+        The case file, for messages and to resolve a section CSV relative to it [-].
+
+    Returns
+    -------
+    case : Case
+    sweep : dict
+
+    Raises
+    ------
+    hingeless.errors.CaseFileError, hingeless.errors.ParameterError
+        As :func:`load_case_file`.
+    """
+    path = Path(path)
     known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
     rotor = None
     if "rotor" in data:

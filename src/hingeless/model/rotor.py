@@ -30,10 +30,14 @@ import numpy as np
 
 from hingeless.errors import CaseFileError, ParameterError
 
+from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, case_from_file_data
+
 __all__ = [
     "BladeMatrices",
     "HubBlade",
     "LagBlade",
+    "ElasticBlade",
+    "NONDIMENSIONAL_ROTOR_SPEED",
     "Support",
     "RotorCase",
     "MAX_BLADES",
@@ -62,30 +66,70 @@ def _number(where: str, value: Any, unit: str, *, positive: bool) -> float:
 class BladeMatrices:
     """One blade's linear equations on the moving hub, in its own rotating coordinates q.
 
-    M q̈ + C q̇ + K q + b (-ẍ sin ψ + ÿ cos ψ) = 0, with ψ the blade's azimuth and
-    (x, y) the hub's displacement in the fixed frame; the blade's root shear on the hub is
-    the second derivative of its in-plane first moment bᵀq (docs/theory.md, "Ground
-    resonance").
+    M q̈ + C q̇ + K q + B (a_X, a_Y) = 0, with (a_X, a_Y) the hub's acceleration in the
+    blade's rotating frame (radial, in the direction of rotation): a_X + i a_Y =
+    e^{-iψ}(ẍ + iÿ), ψ the blade's azimuth and (x, y) the hub's displacement in the fixed
+    frame. The force the blade applies on the hub, in the same frame, is (perturbation about
+    the equilibrium) F = F_q q + F_q̇ q̇ + F_q̈ q̈ − m_b (a_X, a_Y) (docs/theory.md §17.2,
+    §18.2). The rigid lag blade is the special case :meth:`from_first_moment`.
 
     Attributes
     ----------
     mass : numpy.ndarray
-        M, (n, n) [kg m² for a lag angle].
+        M, (n, n) [kg m² for an angle-like coordinate].
     damping : numpy.ndarray
         C, (n, n) [N m s].
     stiffness : numpy.ndarray
         K, (n, n), the centrifugal stiffness included [N m].
-    coupling : numpy.ndarray
-        b, (n,): the in-plane (lead-lag) first moment of each coordinate [kg m].
+    input : numpy.ndarray
+        B, (n, 2): the coefficients of a_X and a_Y in the blade's rows [kg m].
+    shear_coordinates, shear_rates, shear_accelerations : numpy.ndarray
+        F_q, F_q̇, F_q̈, (2, n): rows F_X, F_Y [N, N s, N s²].
     total_mass : float
-        The blade's mass, carried by the hub [kg].
+        m_b, the blade's mass, carried by the hub [kg].
+    labels : tuple of str
+        The coordinates' names (``"lag"`` for the rigid lag blade, ``"lag 1"``,
+        ``"flap 1"``, ``"torsion 1"``... for the elastic blade's modal coordinates).
     """
 
     mass: np.ndarray
     damping: np.ndarray
     stiffness: np.ndarray
-    coupling: np.ndarray
+    input: np.ndarray
+    shear_coordinates: np.ndarray
+    shear_rates: np.ndarray
+    shear_accelerations: np.ndarray
     total_mass: float
+    labels: tuple = ("lag",)
+
+    @classmethod
+    def from_first_moment(cls, mass, damping, stiffness, coupling, total_mass: float,
+                          rotor_speed: float, labels: tuple = ("lag",)) -> BladeMatrices:
+        """The blade whose in-plane first moment is bᵀq (lead-lag coordinates only): its
+        rows take b a_Y, its root shear is F_X = 2Ω bᵀq̇, F_Y = −bᵀ(q̈ − Ω² q), so that the
+        hub is driven by the second derivative of the blades' first moment in the fixed
+        frame (the rigid lag blade, docs/theory.md §18.2).
+
+        Parameters
+        ----------
+        mass, damping, stiffness : array_like, shape (n, n)
+        coupling : array_like, shape (n,)
+            b, the in-plane first moment of each coordinate [kg m].
+        total_mass : float
+            [kg].
+        rotor_speed : float
+            Ω [rad/s].
+        labels : tuple of str
+        """
+        b = np.asarray(coupling, dtype=float)
+        zero = np.zeros_like(b)
+        return cls(mass=np.asarray(mass, dtype=float), damping=np.asarray(damping, dtype=float),
+                   stiffness=np.asarray(stiffness, dtype=float),
+                   input=np.stack([zero, b], axis=1),
+                   shear_coordinates=np.stack([zero, rotor_speed * (rotor_speed * b)]),
+                   shear_rates=np.stack([(2.0 * rotor_speed) * b, zero]),
+                   shear_accelerations=np.stack([zero, -b]),
+                   total_mass=float(total_mass), labels=tuple(labels))
 
 
 class HubBlade(Protocol):
@@ -141,6 +185,11 @@ class LagBlade:
                 f" mass * inertia = {self.mass * self.inertia:g} kg^2 m^2 (a real mass "
                 "distribution: S^2 <= m I)")
 
+    @property
+    def has_damper(self) -> bool:
+        """Whether the blade has a lag damper (what an inoperative damper removes)."""
+        return self.lag_damping > 0.0
+
     def lag_frequency(self, rotor_speed: float) -> float:
         """ν, the rotating lag frequency on a fixed hub [per rev] at Ω [rad/s] (Ω > 0)."""
         return math.sqrt((self.lag_stiffness / rotor_speed ** 2
@@ -149,12 +198,72 @@ class LagBlade:
     def hub_matrices(self, rotor_speed: float, *, damper: bool = True) -> BladeMatrices:
         """The blade's :class:`BladeMatrices` (one coordinate, ζ [rad]) at Ω [rad/s]."""
         stiffness = self.lag_stiffness + self.first_moment * self.hinge_offset * rotor_speed ** 2
-        return BladeMatrices(
+        return BladeMatrices.from_first_moment(
             mass=np.array([[self.inertia]]),
             damping=np.array([[self.lag_damping if damper else 0.0]]),
             stiffness=np.array([[stiffness]]),
             coupling=np.array([self.first_moment]),
-            total_mass=self.mass)
+            total_mass=self.mass, rotor_speed=rotor_speed)
+
+
+#: The nominal rotor speed of a nondimensional rotor case in the units it is computed in
+#: [rad/s]: 1 rpm, so that its speeds in rpm are the speed ratios Ω/Ω₀ (with the reference
+#: mass per length m₀ = 1 kg/m and the radius R = 1 m; docs/theory.md §18.6).
+NONDIMENSIONAL_ROTOR_SPEED = math.pi / 30.0
+
+
+@dataclasses.dataclass(frozen=True)
+class ElasticBlade:
+    """The elastic (or rigid-model) hingeless blade of a case on the moving hub.
+
+    Its matrices come from the blade's own residual at its equilibrium at the collective
+    pitch ``theta`` (:func:`hingeless.analyses.elastic_hub.elastic_hub_matrices`: the
+    linearization, the input matrix of the hub's acceleration and the root shear's rows of
+    :func:`hingeless.model.hub.hub_coupling`), at each rotor speed the blade rescaled as the
+    Campbell diagram does it, turned into SI units by the case's reference scales.
+
+    Attributes
+    ----------
+    case : hingeless.model.parameters.Case
+        The blade's case: in SI units (``case.rotor``) or nondimensional.
+    theta : float
+        θ, the collective pitch [rad].
+    """
+
+    case: Case
+    theta: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.case, Case):
+            raise ParameterError(f"an elastic rotor blade needs a Case, got "
+                                 f"{type(self.case).__name__}")
+        theta = self.theta
+        if isinstance(theta, bool) or not isinstance(theta, (int, float)) or not (
+                math.isfinite(theta) and abs(theta) <= 0.5):
+            raise ParameterError(f"theta (the rotor's collective pitch) must be a number from "
+                                 f"-0.5 to 0.5 [rad], got {theta!r}")
+        object.__setattr__(self, "theta", float(theta))
+
+    @property
+    def nondimensional(self) -> bool:
+        """Whether the blade's case is nondimensional (no reference scales in SI)."""
+        return self.case.rotor is None
+
+    @property
+    def scales(self) -> tuple[float, float, float]:
+        """(m₀ [kg/m], R [m], Ω₀ [rad/s]): the reference mass per length, the radius and
+        the nominal rotor speed (:data:`NONDIMENSIONAL_ROTOR_SPEED` and unit m₀, R for a
+        nondimensional case)."""
+        rotor = self.case.rotor
+        if rotor is None:
+            return 1.0, 1.0, NONDIMENSIONAL_ROTOR_SPEED
+        return float(rotor.mass), float(rotor.radius), float(rotor.rotor_speed)
+
+    @property
+    def has_damper(self) -> bool:
+        """Whether the blade has structural lag damping (what an inoperative damper
+        removes)."""
+        return self.case.blade.damping_lag > 0.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -201,7 +310,7 @@ class RotorCase:
 
     Attributes
     ----------
-    blade : LagBlade
+    blade : LagBlade or ElasticBlade
         The blade (every blade the same, but for an inoperative damper).
     support : Support
     blades : int
@@ -213,7 +322,7 @@ class RotorCase:
     name : str
     """
 
-    blade: LagBlade
+    blade: LagBlade | ElasticBlade
     support: Support
     blades: int
     rpm: float
@@ -243,6 +352,17 @@ class RotorCase:
             raise ParameterError(f"[rotor] inoperative_dampers names a blade twice: "
                                  f"{list(dampers)!r}")
         object.__setattr__(self, "inoperative_dampers", tuple(sorted(dampers)))
+        if dampers and isinstance(self.blade, ElasticBlade) and not self.blade.has_damper:
+            raise ParameterError(
+                "[rotor] inoperative_dampers: this hingeless blade has no structural lag "
+                "damping to remove (damping_lag = 0); give it ([damping] lag, or damping_lag) "
+                "or leave inoperative_dampers out")
+
+    @property
+    def nondimensional(self) -> bool:
+        """Whether the case is nondimensional (an elastic blade without SI scales): its
+        rpm are then speed ratios Ω/Ω₀ and the outputs are per rev of Ω₀."""
+        return isinstance(self.blade, ElasticBlade) and self.blade.nondimensional
 
     @property
     def rotor_speed(self) -> float:
@@ -253,7 +373,7 @@ class RotorCase:
     def similar(self) -> bool:
         """Whether the blades are identical (no damper inoperative, or the damper does
         nothing anyway)."""
-        return not self.inoperative_dampers or self.blade.lag_damping == 0.0
+        return not self.inoperative_dampers or not self.blade.has_damper
 
     @property
     def time_invariant(self) -> bool:
@@ -317,16 +437,7 @@ def rotor_case_from_mapping(data: dict, source: str = "rotor case") -> RotorCase
         if key not in ("name", "rotor", "blade", "support"):
             raise CaseFileError(f"{source}: unknown key {key!r} in a rotor case; keys are "
                                 "name and the tables [rotor], [blade], [support]")
-    support_keys = _SUPPORT_KEYS
-    if not isinstance(data.get("support"), dict):
-        raise CaseFileError(f"{source}: 'support' must be a table [support]")
-    support = _table(data, "support", support_keys, (), source)
-    for axis in ("x", "y"):
-        missing = [k for k in (f"mass_{axis}", f"stiffness_{axis}") if k not in support]
-        if missing:
-            raise ParameterError(f"{source}: [support] needs the {axis} axis: "
-                                 f"{', '.join(missing)} missing (give mass_{axis} [kg], "
-                                 f"stiffness_{axis} [N/m], damping_{axis} [N s/m])")
+    support = _support_table(data, source)
     blade = _table(data, "blade", _BLADE_KEYS, _REQUIRED_BLADE, source)
     rotor = _table(data, "rotor", _ROTOR_KEYS, ("blades", "rpm"), source)
     name = data.get("name", "rotor")
@@ -368,4 +479,89 @@ def load_rotor_case(path: str | os.PathLike[str]) -> RotorCase:
     if not is_rotor_case_file(data):
         raise CaseFileError(f"{path}: not a rotor case: a rotor case has a [support] table "
                             "(with [rotor] and [blade])")
-    return rotor_case_from_mapping(data, str(path))
+    if "blade" in data:
+        hingeless = [key for key in data if key in _HINGELESS_KEYS]
+        rotor = data.get("rotor")
+        if isinstance(rotor, dict):
+            hingeless += [f"[rotor] {key}" for key in rotor if key in _SI_ROTOR_KEYS]
+        if hingeless:
+            raise CaseFileError(
+                f"{path}: a [blade] table is the rigid lag blade (mass, first_moment, inertia"
+                f", ...) and cannot be mixed with the hingeless blade's {hingeless[0]!r}; give"
+                " one or the other")
+        return rotor_case_from_mapping(data, str(path))
+    return _elastic_rotor_case(data, path)
+
+
+#: Top-level keys and tables of a hingeless blade's case file (not of the rigid form).
+_HINGELESS_KEYS = ("sections", "damping", "base", "sweep") + BLADE_FIELDS + OPTIONS_FIELDS
+#: [rotor] keys of a hingeless blade in SI units (not of the rigid form).
+_SI_ROTOR_KEYS = ("radius", "rotor_speed", "air_density", "precone", "root_cutout")
+#: The rotor's own keys beside the hingeless blade's: in [rotor] (SI) or at the top level.
+_ELASTIC_ROTOR_KEYS = ("blades", "inoperative_dampers", "theta")
+
+
+def _support_table(data: dict, source: str) -> dict:
+    if not isinstance(data.get("support"), dict):
+        raise CaseFileError(f"{source}: 'support' must be a table [support]")
+    support = _table(data, "support", _SUPPORT_KEYS, (), source)
+    for axis in ("x", "y"):
+        missing = [k for k in (f"mass_{axis}", f"stiffness_{axis}") if k not in support]
+        if missing:
+            raise ParameterError(f"{source}: [support] needs the {axis} axis: "
+                                 f"{', '.join(missing)} missing (give mass_{axis} [kg], "
+                                 f"stiffness_{axis} [N/m], damping_{axis} [N s/m])")
+    return support
+
+
+def _elastic_rotor_case(data: dict, path: Path) -> RotorCase:
+    """The rotor of hingeless blades: a blade's case file (SI with [rotor] and [sections],
+    or nondimensional) with a [support] table; the rotor's keys ``blades``,
+    ``inoperative_dampers`` and ``theta`` in [rotor] (SI) or at the top level
+    (nondimensional, where [support] is in the units of docs/theory.md §18.6)."""
+    source = str(path)
+    support = _support_table(data, source)
+    del data["support"]
+    if "sweep" in data:
+        raise CaseFileError(f"{source}: a rotor case takes no [sweep] table (hingeless rotor "
+                            "sweeps the rpm with --rpm)")
+    rotor_table = data.get("rotor")
+    if isinstance(rotor_table, dict):
+        if "sections" not in data:
+            raise CaseFileError(
+                f"{source}: a rotor case needs a [blade] table (the rigid lag blade: mass, "
+                "first_moment, inertia, ...) or a hingeless blade ([rotor] radius, rpm or "
+                "rotor_speed, blades, air_density with [sections], or a nondimensional case)")
+        own = {key: rotor_table.pop(key) for key in ("inoperative_dampers", "theta")
+               if key in rotor_table}
+        own["blades"] = rotor_table.get("blades")
+        where = "[rotor] "
+    else:
+        own = {key: data.pop(key) for key in _ELASTIC_ROTOR_KEYS if key in data}
+        if "blades" not in own:
+            raise ParameterError(f"{source}: a nondimensional rotor case needs 'blades' (the "
+                                 "number of blades, 2 to 20) at the top level")
+        where = ""
+    case, _ = case_from_file_data(data, path)
+    blade_scales = ElasticBlade(case=case).scales
+    if case.rotor is None:  # the support in m₀R, m₀Ω₀²R, m₀Ω₀R: to the computing units
+        mass_unit, length, speed = blade_scales
+        for key, scale in (("stiffness", speed ** 2), ("damping", speed)):
+            for axis in ("x", "y"):
+                name = f"{key}_{axis}"
+                if name in support and isinstance(support[name], (int, float)) and not \
+                        isinstance(support[name], bool):
+                    support[name] = support[name] * mass_unit * length * scale
+    dampers = own.get("inoperative_dampers", ())
+    if isinstance(dampers, list):
+        dampers = tuple(dampers)
+    try:
+        blade = ElasticBlade(case=case, theta=own.get("theta", 0.0))
+        return RotorCase(blade=blade, support=Support(**support), blades=own["blades"],
+                         rpm=(case.rotor.rpm if case.rotor is not None else 1.0),
+                         inoperative_dampers=dampers, name=case.name)
+    except ParameterError as exc:
+        message = str(exc)
+        if where == "" and message.startswith("[rotor] "):
+            message = message[len("[rotor] "):]
+        raise ParameterError(f"{source}: {message}") from None

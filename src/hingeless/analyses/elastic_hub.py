@@ -1,0 +1,111 @@
+"""The elastic hingeless blade's matrices on the moving hub, in SI units, at a rotor speed.
+
+:func:`elastic_hub_matrices` turns :class:`~hingeless.model.rotor.ElasticBlade` into the
+:class:`~hingeless.model.rotor.BladeMatrices` the rotor's assembly takes
+(:mod:`hingeless.analyses.ground_resonance`): the blade rescaled to the speed
+(:func:`hingeless.analyses.campbell_diagram.at_speed`, as the Campbell diagram does it), its
+equilibrium at the rotor's collective pitch (continuation from θ = 0), and at it the blade's
+M, C, K, the input matrix of the hub's acceleration and the root shear's rows
+(:func:`hingeless.model.hub.hub_coupling`, all from the one residual), dimensioned by the
+reference scales m₀ [kg/m], R [m] and the speed Ω [rad/s] (docs/theory.md §18.6):
+
+M m₀R³, C m₀R³Ω, K m₀R³Ω², B m₀R², F_q m₀Ω²R², F_q̇ m₀ΩR², F_q̈ m₀R², m_b = m₀R ∫m dx.
+
+The blade's rows are then its nondimensional rows times m₀Ω²R³ with time in seconds, and
+its modal coordinates stay as they are [-]. A blade without its lag damper is the case with
+``damping_lag = 0``.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from hingeless.model.hub import hub_coupling, root_shear_linearization
+from hingeless.model.rotor import BladeMatrices, ElasticBlade
+
+from .analysis import build_equations, equilibrium_at
+from .campbell_diagram import at_speed
+
+__all__ = ["elastic_hub_matrices", "inertial_shear_rows", "coordinate_labels"]
+
+
+def coordinate_labels(equations) -> tuple[str, ...]:
+    """The names of the blade's coordinates: ``lag j``, ``flap j``, ``torsion j``."""
+    nb, nt = equations.nb, equations.nt
+    return tuple([f"lag {j}" for j in range(1, nb + 1)] + [f"flap {j}" for j in range(1, nb + 1)]
+                 + [f"torsion {j}" for j in range(1, nt + 1)])
+
+
+@functools.lru_cache(maxsize=256)
+def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
+                         damper: bool = True) -> BladeMatrices:
+    """The elastic blade's :class:`~hingeless.model.rotor.BladeMatrices` at Ω [rad/s].
+
+    Parameters
+    ----------
+    blade : ElasticBlade
+    rotor_speed : float
+        Ω [rad/s] (in the units of :attr:`ElasticBlade.scales` for a nondimensional case),
+        > 0.
+    damper : bool
+        False: the blade's structural lag damping removed (an inoperative damper).
+
+    Returns
+    -------
+    BladeMatrices
+        Cached per (blade, Ω, damper); its arrays must not be changed.
+
+    Raises
+    ------
+    hingeless.errors.ConvergenceError
+        If the blade's equilibrium does not converge at this speed.
+    """
+    mass_per_length, radius, nominal = blade.scales
+    case = at_speed(blade.case, rotor_speed / nominal)
+    if not damper:
+        case = case.replace(damping_lag=0.0)
+    equations = build_equations(case)
+    state = equilibrium_at(case, blade.theta)
+    c = hub_coupling(equations, state.coordinates, blade.theta, state.inflow)
+    inertial = inertial_shear_rows(c.input)
+    if case.blade.lock_number > 0.0:  # the air's share of the root shear (§17.2)
+        vacuum = root_shear_linearization(build_equations(case.replace(lock_number=0.0)),
+                                          state.coordinates[None], blade.theta, state.inflow)
+        air = [full - alone[0] for full, alone in zip(
+            (c.shear_coordinates, c.shear_rates, c.shear_accelerations),
+            (vacuum.coordinates, vacuum.rates, vacuum.accelerations))]
+        inertial = [a + b for a, b in zip(inertial, air)]
+    omega = float(rotor_speed)
+    rows = mass_per_length * radius ** 3  # the blade's rows: m₀R³ (Ω² with K, Ω with C)
+    shear = mass_per_length * radius ** 2
+    total_mass = -0.5 * float(np.trace(c.shear_input)) * mass_per_length * radius
+    return BladeMatrices(
+        mass=rows * c.mass, damping=rows * omega * c.damping,
+        stiffness=rows * omega ** 2 * c.stiffness, input=shear * c.input,
+        shear_coordinates=shear * omega ** 2 * inertial[0],
+        shear_rates=shear * omega * inertial[1],
+        shear_accelerations=shear * inertial[2], total_mass=total_mass,
+        labels=coordinate_labels(equations))
+
+
+def inertial_shear_rows(input_matrix) -> list[np.ndarray]:
+    """The root shear's rows F_q, F_q̇, F_q̈ of the blade's inertia, from its in-plane first
+    moment's Jacobian P = Bᵀ (docs/theory.md §18.6): the force on the hub is minus the
+    fixed-frame second derivative of the first moment, seen in the rotating frame
+    (time in 1/Ω): F = −(P q̈ + 2 J P q̇ − P q), J the quarter turn (X, Y) → (−Y, X).
+
+    Parameters
+    ----------
+    input_matrix : array_like, shape (n, 2)
+        B = ∂R/∂(a_X, a_Y) of the blade's rows [m₀R², nondimensional].
+
+    Returns
+    -------
+    list of numpy.ndarray
+        F_q, F_q̇, F_q̈, each (2, n): rows F_X, F_Y.
+    """
+    first = np.asarray(input_matrix, dtype=float).T  # P, (2, n)
+    quarter = np.array([-first[1], first[0]])       # J P
+    return [first.copy(), -2.0 * quarter, -first]
