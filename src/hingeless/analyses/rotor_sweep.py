@@ -29,12 +29,18 @@ from hingeless.analyses.ground_resonance import (FloquetModes, RotorRoot, RotorS
                                                  floquet_root, rotating_weights,
                                                  rotor_stability)
 from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
-from hingeless.model.rotor import RotorCase
+from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
-__all__ = ["UnstableBand", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD"]
+__all__ = ["UnstableBand", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD",
+           "ELASTIC_GROWTH_THRESHOLD"]
 
 #: τ / Ω, the growth rate below which a root counts as neutral, by method [-].
 GROWTH_THRESHOLD = {"multiblade": 1e-10, "floquet": 1e-8}
+#: τ / Ω for the elastic blade: its model's floor. At a deflected equilibrium in vacuo
+#: (a sectioned blade with its centre of mass off the axis, pretwist and precone) the
+#: moderate-deflection ordering leaves the blade's K unsymmetric by ~3e-7 of its size, and
+#: an undamped blade's real parts reach ~1e-8 Ω (docs/theory.md §18.6).
+ELASTIC_GROWTH_THRESHOLD = 1e-6
 
 
 @dataclasses.dataclass(frozen=True)
@@ -96,10 +102,32 @@ class RotorSweep:
     def to_dict(self) -> dict[str, Any]:
         """The sweep as the JSON of ``hingeless rotor``: ``rpm``, ``roots`` (a list per
         rpm), ``bands``, ``method``."""
+        if self.case.nondimensional:
+            return self._nondimensional_dict()
         return {"rpm": [float(r) for r in self.rpm],
                 "roots": [[root.to_dict() for root in p.roots] for p in self.points],
                 "bands": [band.to_dict() for band in self.bands],
                 "method": self.method}
+
+    def _nondimensional_dict(self) -> dict[str, Any]:
+        """A nondimensional case's JSON: ``rpm`` the speed ratios Ω/Ω₀, ``real`` and
+        ``peak_real`` per rev of Ω₀ [-], ``frequency_hz`` null, and ``"units":
+        "nondimensional"`` (docs/theory.md §18.6)."""
+        nominal = NONDIMENSIONAL_ROTOR_SPEED
+
+        def root(r: RotorRoot) -> dict[str, Any]:
+            out = r.to_dict()
+            out.update(real=r.real / nominal, frequency_hz=None)
+            return out
+
+        bands = []
+        for band in self.bands:
+            out = band.to_dict()
+            out["peak_real"] = band.peak_real / nominal
+            bands.append(out)
+        return {"rpm": [float(r) for r in self.rpm],
+                "roots": [[root(r) for r in p.roots] for p in self.points],
+                "bands": bands, "method": self.method, "units": "nondimensional"}
 
 
 def _method(case: RotorCase, method: str | None) -> str:
@@ -273,8 +301,11 @@ def _branch_names(roots) -> list[str]:
     return names
 
 
-def _threshold(method: str, rpm: float) -> float:
-    return GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
+def _threshold(case: RotorCase, method: str, rpm: float) -> float:
+    scale = GROWTH_THRESHOLD[method]
+    if isinstance(case.blade, ElasticBlade):
+        scale = max(scale, ELASTIC_GROWTH_THRESHOLD)
+    return scale * rpm * math.pi / 30.0
 
 
 def _real_between(case: RotorCase, method: str, steps, tracked: TrackedBranches, key: int):
@@ -309,13 +340,13 @@ def _branch_bands(case: RotorCase, method: str, steps, tracked: TrackedBranches,
     key = by_step.key
     at = sorted(by_step)
     rpms = [steps[s].rpm for s in at]
-    values = [by_step[s].real - _threshold(method, r) for s, r in zip(at, rpms)]
+    values = [by_step[s].real - _threshold(case, method, r) for s, r in zip(at, rpms)]
     if not any(v > 0 for v in values):
         return []
     real = _real_between(case, method, steps, tracked, key)
 
     def excess(rpm: float) -> float:
-        return real(rpm) - _threshold(method, rpm)
+        return real(rpm) - _threshold(case, method, rpm)
 
     bands = []
     start = rpms[0] if values[0] > 0 else None

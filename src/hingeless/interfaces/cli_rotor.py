@@ -57,7 +57,8 @@ def parse_rpm(spec: str) -> list[float]:
 def rotor_command(
     case: Annotated[str, typer.Option(
         "--case", metavar="FILE",
-        help="A rotor case file: TOML with [rotor], [blade] and [support].")],
+        help="A rotor case file: TOML with [support] and the blade: [rotor] and [blade] "
+             "(rigid lag blades), or a hingeless blade's case.")],
     rpm: Annotated[str | None, typer.Option(
         "--rpm", metavar="START:STOP:COUNT|VALUE",
         help="Rotor speeds [rpm], COUNT evenly spaced from START to STOP inclusive; default "
@@ -69,15 +70,20 @@ def rotor_command(
     json_output: Annotated[bool, typer.Option(
         "--json", help="Print the result as JSON on stdout (and nothing else there).")
     ] = False,
+    theta: Annotated[float | None, typer.Option(
+        "--theta", metavar="RAD",
+        help="Collective pitch of a hingeless rotor's blades [rad]; default the case's "
+             "theta (0).")] = None,
 ) -> None:
     """Ground resonance: the rotor on its support, roots in the fixed frame against rpm.
 
     Identical blades on an isotropic support (N >= 3) are solved in multiblade
-    coordinates, the others by Floquet analysis over one revolution. In vacuo (no
-    aerodynamic loads). Real parts in 1/s, frequencies in Hz and per rev.
+    coordinates, the others by Floquet analysis over one revolution. Rigid lag blades in
+    vacuo; hingeless blades with their own loads (in air unless in vacuo). Real parts in
+    1/s, frequencies in Hz and per rev (a nondimensional case: speeds Ω/Ω₀, per rev of Ω₀).
     """
     from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
-    from hingeless.model.rotor import load_rotor_case
+    from hingeless.model.rotor import ElasticBlade, load_rotor_case
 
     with _reported_errors():
         if plot is not None:
@@ -86,6 +92,11 @@ def rotor_command(
                     f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
             check_output_file(plot, "--plot")  # writable before anything is computed
         rotor = load_rotor_case(case)
+        if theta is not None:
+            if not isinstance(rotor.blade, ElasticBlade):
+                raise ParameterError("--theta is the collective pitch of a hingeless rotor's "
+                                     "blades; the rigid lag blade of this case has none")
+            rotor = rotor.replace(blade_theta=theta)
         speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
         sweep = rotor_sweep(rotor, speeds)
         if plot is not None:
@@ -108,22 +119,38 @@ def _draw(sweep, path: Path) -> None:
 
 
 def _print_text(sweep, plot) -> None:
+    from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade
+
     rotor = sweep.case
     support = rotor.support
+    elastic = isinstance(rotor.blade, ElasticBlade)
+    if elastic:
+        lock = rotor.blade.case.blade.lock_number
+        loads = (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
+                 + ("in vacuo" if lock == 0.0 else "in air"))
+    else:
+        loads = "in vacuo"
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}"
          + (f", lag damper inoperative on blade"
             f"{'s' if len(rotor.inoperative_dampers) > 1 else ''} "
             f"{', '.join(map(str, rotor.inoperative_dampers))}"
-            if rotor.inoperative_dampers else "") + f"); method {sweep.method}; in vacuo")
+            if rotor.inoperative_dampers else "") + f"); method {sweep.method}; {loads}")
+    nondimensional = rotor.nondimensional
+    if nondimensional:
+        _out("nondimensional case: speeds are Ω/Ω₀, real parts per rev of Ω₀")
+    scale = 1.0 / NONDIMENSIONAL_ROTOR_SPEED if nondimensional else 1.0
+    speed, real = ("speed", "real [per rev]") if nondimensional else ("rpm", "real [1/s]")
     for point in sweep.points:
         _out()
-        _out(f"rpm {_fixed(point.rpm, 2)}")
-        rows = [[root.name, f"{root.real:+.6f}", _fixed(root.frequency_hz, 5),
-                 _fixed(root.frequency, 5), f"{root.damping_ratio:+.6f}"]
+        _out(f"{speed} {_fixed(point.rpm, 2)}")
+        rows = [[root.name, f"{root.real * scale:+.6f}"]
+                + ([] if nondimensional else [_fixed(root.frequency_hz, 5)])
+                + [_fixed(root.frequency, 5), f"{root.damping_ratio:+.6f}"]
                 for root in point.roots]
-        for line in _table(["name", "real [1/s]", "frequency [Hz]", "frequency [per rev]",
-                            "damping ratio"], rows, "lrrrr", indent="  "):
+        head = ["name", real] + ([] if nondimensional else ["frequency [Hz]"]) + [
+            "frequency [per rev]", "damping ratio"]
+        for line in _table(head, rows, "l" + "r" * (len(head) - 1), indent="  "):
             _out(line)
     _out()
     if not sweep.bands:
@@ -131,9 +158,11 @@ def _print_text(sweep, plot) -> None:
     else:
         _out("unstable bands")
         rows = [[_fixed(b.start_rpm, 4), _fixed(b.stop_rpm, 4), b.name,
-                 f"{b.peak_real:.6f}", _fixed(b.peak_rpm, 3)] for b in sweep.bands]
-        for line in _table(["start [rpm]", "stop [rpm]", "name", "peak real [1/s]",
-                            "peak [rpm]"], rows, "rrlrr", indent="  "):
+                 f"{b.peak_real * scale:.6f}", _fixed(b.peak_rpm, 3)] for b in sweep.bands]
+        unit = "[per rev]" if nondimensional else "[1/s]"
+        for line in _table([f"start [{speed}]", f"stop [{speed}]", "name",
+                            f"peak real {unit}", f"peak [{speed}]"], rows, "rrlrr",
+                           indent="  "):
             _out(line)
     if plot is not None:
         _out(f"wrote {plot}")

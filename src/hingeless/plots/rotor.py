@@ -8,6 +8,8 @@ tracking confidence marked, the 1P line and the unstable bands shaded.
 
 from __future__ import annotations
 
+import math
+
 __all__ = ["plot_coleman"]
 
 
@@ -34,6 +36,8 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
         ax_frequency, ax_real = figure.subplots(2, 1, sharex=True)
     from hingeless.analyses.tracking import LOW_CONFIDENCE
 
+    nondimensional = sweep.case.nondimensional  # speeds Ω/Ω₀, per rev of Ω₀ (1 "rpm")
+    hz, per_second = (60.0, 30.0 / math.pi) if nondimensional else (1.0, 1.0)
     names = sorted(set(sweep.names))
     colours = {name: f"C{j % 10}" for j, name in enumerate(names)}
     labelled = set()
@@ -44,8 +48,8 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
             if j >= 0:
                 root = point.roots[j]
                 rpm.append(point.rpm)
-                frequency.append(root.frequency_hz)
-                real.append(root.real)
+                frequency.append(root.frequency_hz * hz)
+                real.append(root.real * per_second)
                 low.append(root.confidence < LOW_CONFIDENCE)
         label = None if name in labelled else name
         labelled.add(name)
@@ -66,12 +70,13 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
             ax.axvspan(start, stop, color="tab:red", alpha=0.15, lw=0)
         ax.grid(True, alpha=0.3)
     if ax_frequency is not None:
-        ax_frequency.plot(rpms, rpms / 60.0, "k--", lw=0.8, label="1P")
-        ax_frequency.set_ylabel("frequency in the fixed frame [Hz]")
+        ax_frequency.plot(rpms, rpms * hz / 60.0, "k--", lw=0.8, label="1P")
+        ax_frequency.set_ylabel("frequency in the fixed frame "
+                                + ("[per rev of Ω₀]" if nondimensional else "[Hz]"))
         ax_frequency.legend(fontsize="small", loc="upper left")
         ax_frequency.set_title(f"{sweep.case.name}: Coleman diagram ({sweep.method})")
     if ax_real is not None:
         ax_real.axhline(0.0, color="k", lw=0.8)
-        ax_real.set_ylabel("real part [1/s]")
-        ax_real.set_xlabel("rotor speed [rpm]")
+        ax_real.set_ylabel("real part " + ("[per rev of Ω₀]" if nondimensional else "[1/s]"))
+        ax_real.set_xlabel("rotor speed " + ("Ω/Ω₀" if nondimensional else "[rpm]"))
     return {"frequency": ax_frequency, "real": ax_real, "names": names, "bands": bands}
