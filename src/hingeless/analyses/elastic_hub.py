@@ -25,7 +25,7 @@ import numpy as np
 from hingeless.model.hub import hub_coupling, root_shear_linearization
 from hingeless.model.rotor import BladeMatrices, ElasticBlade
 
-from .analysis import build_equations, equilibrium_at
+from .analysis import build_equations, equilibrium_at, stability_at
 from .campbell_diagram import at_speed
 
 __all__ = ["elastic_hub_matrices", "inertial_shear_rows", "coordinate_labels"]
@@ -87,7 +87,16 @@ def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
         shear_coordinates=shear * omega ** 2 * inertial[0],
         shear_rates=shear * omega * inertial[1],
         shear_accelerations=shear * inertial[2], total_mass=total_mass,
-        labels=coordinate_labels(equations))
+        labels=coordinate_labels(equations), **_named_modes(case, blade.theta))
+
+
+def _named_modes(case, theta: float) -> dict:
+    """The isolated blade's mode shapes (displacements) and the package's names for them
+    (:func:`hingeless.analyses.analysis.stability_at`: each root named by the in-vacuo
+    mode it continues from), for naming the rotor's roots."""
+    stability = stability_at(case, theta)
+    return {"mode_shapes": np.asarray(stability.modes),
+            "mode_labels": tuple(root.name or root.label for root in stability.roots)}
 
 
 def inertial_shear_rows(input_matrix) -> list[np.ndarray]:

@@ -339,29 +339,29 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         key = kind if kind in ("hub", "collective", "differential") or n == 1 else f"{kind}_{n}"
         fractions[key] = float(energy[where].sum() / total)
     group = max(fractions, key=fractions.get)
-    labels = blade.labels
     nb = blade.mass.shape[0]
-    inertia = np.diag(blade.mass)
-
-    def dominant(where: slice) -> int:  # the coordinate with the group's largest energy
-        part = energy[where].reshape(-1, nb).sum(axis=0)
-        return int(np.argmax(part))
-
     where = {(kind if kind in ("hub", "collective", "differential") or n == 1
               else f"{kind}_{n}"): span for kind, n, span in spans}
     if group in ("collective", "differential"):
-        return f"{group} {labels[dominant(where[group])]}", fractions
+        part = shape[where[group]]
+        return f"{group} {_mode_label(blade, [part])[0]}", fractions
     if group.startswith("cyclic_"):
         n = group.split("_")[1]
-        label = labels[dominant(where[group])]
-        return (f"cyclic {label} {n}" if len(labels) == 1 else f"cyclic {n} {label}"), fractions
+        start = where[group].start
+        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
+        label = _mode_label(blade, [cos_part + 1j * sin_part, cos_part - 1j * sin_part])[0]
+        single = blade.mode_shapes is None and len(blade.mode_labels) == 1
+        return (f"cyclic {label} {n}" if single else f"cyclic {n} {label}"), fractions
     if group == "cyclic":
         start = where["cyclic"].start
-        cos_part = shape[start:start + nb]
-        sin_part = shape[start + nb:start + 2 * nb]
-        j = int(np.argmax(inertia * (np.abs(cos_part) ** 2 + np.abs(sin_part) ** 2)))
-        whirl = _whirl(cos_part[j], sin_part[j]) * omega_root
-        label = "lag" if labels[j] in ("lag", "lag 1") else labels[j]
+        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
+        label, mode = _mode_label(blade, [cos_part + 1j * sin_part,
+                                          cos_part - 1j * sin_part])
+        if nb > 1:  # the chosen mode's share of the cos and sin parts
+            cos_part = np.array([np.vdot(mode, blade.mass @ cos_part)])
+            sin_part = np.array([np.vdot(mode, blade.mass @ sin_part)])
+        whirl = _whirl(cos_part[0], sin_part[0]) * omega_root
+        label = "lag" if label in ("lag", "lag 1") else label
         return ("advancing " if whirl > omega else "regressing ") + label, fractions
     if case.support.isotropic:
         if omega_root == 0.0:
@@ -370,6 +370,27 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         return ("hub forward whirl" if forward else "hub backward whirl"), fractions
     x, y = energy[0], energy[1]
     return ("hub x" if x >= y else "hub y"), fractions
+
+
+def _mode_label(blade: BladeMatrices, parts) -> tuple[str, np.ndarray]:
+    """The name of the isolated blade's mode that best matches any of ``parts`` (complex
+    displacement vectors in the blade's coordinates) by the mass-weighted MAC, and that
+    mode's shape. Without mode shapes each coordinate is a mode."""
+    M = blade.mass
+    shapes = (np.eye(M.shape[0]) if blade.mode_shapes is None else blade.mode_shapes)
+    best, label, mode = -1.0, blade.mode_labels[0], shapes[:, 0]
+    for part in parts:
+        norm = float(np.real(np.vdot(part, M @ part)))
+        if norm <= 0.0:
+            continue
+        for k in range(shapes.shape[1]):
+            phi = shapes[:, k]
+            scale = float(np.real(np.vdot(phi, M @ phi))) * norm
+            for candidate in (phi, np.conj(phi)):
+                mac = abs(np.vdot(candidate, M @ part)) ** 2 / scale
+                if mac > best + 1e-12:
+                    best, label, mode = mac, blade.mode_labels[k], candidate
+    return label, mode
 
 
 def _root(case, eigenvalue: complex, shape, omega: float, blade) -> RotorRoot:

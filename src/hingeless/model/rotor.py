@@ -90,6 +90,12 @@ class BladeMatrices:
     labels : tuple of str
         The coordinates' names (``"lag"`` for the rigid lag blade, ``"lag 1"``,
         ``"flap 1"``, ``"torsion 1"``... for the elastic blade's modal coordinates).
+    mode_shapes : numpy.ndarray or None
+        (n, k): the isolated blade's mode shapes in these coordinates, what names the
+        rotor's roots (None: each coordinate is a mode).
+    mode_labels : tuple of str
+        Their names (the blade's own, ``"lag 1"``, ``"flap 1"``...; :attr:`labels` if
+        ``mode_shapes`` is None).
     """
 
     mass: np.ndarray
@@ -101,6 +107,12 @@ class BladeMatrices:
     shear_accelerations: np.ndarray
     total_mass: float
     labels: tuple = ("lag",)
+    mode_shapes: np.ndarray | None = None
+    mode_labels: tuple | None = None
+
+    def __post_init__(self) -> None:
+        if self.mode_labels is None:
+            object.__setattr__(self, "mode_labels", tuple(self.labels))
 
     @classmethod
     def from_first_moment(cls, mass, damping, stiffness, coupling, total_mass: float,

@@ -13,7 +13,8 @@ import math
 __all__ = ["plot_coleman"]
 
 
-def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
+def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
+                 real_limits=None) -> dict:
     """Draw the Coleman diagram of a rotor sweep.
 
     Parameters
@@ -22,6 +23,13 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
     ax_frequency, ax_real : matplotlib.axes.Axes, optional
         The axes of the frequencies [Hz] and of the real parts [1/s]; new ones (one figure,
         two rows) if both are None; either may be None alone to skip it.
+    max_frequency : float, optional
+        Leave out the branches whose frequency is above this at every speed, and end the
+        frequency axis there [per rev of the sweep's highest speed] (an elastic blade's
+        higher modes; default: every branch).
+    real_limits : (float, float), optional
+        The real-part axis' limits [1/s; per rev of Ω₀ for a nondimensional case] (to
+        zoom on a band; default: all of it).
 
     Returns
     -------
@@ -38,9 +46,8 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
 
     nondimensional = sweep.case.nondimensional  # speeds Ω/Ω₀, per rev of Ω₀ (1 "rpm")
     hz, per_second = (60.0, 30.0 / math.pi) if nondimensional else (1.0, 1.0)
-    names = sorted(set(sweep.names))
-    colours = {name: f"C{j % 10}" for j, name in enumerate(names)}
-    labelled = set()
+    top = None if max_frequency is None else max_frequency * float(max(sweep.rpm)) / 60.0 * hz
+    series = []
     for b, name in enumerate(sweep.names):
         rpm, frequency, real, low = [], [], [], []
         for s, point in enumerate(sweep.points):
@@ -51,6 +58,18 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
                 frequency.append(root.frequency_hz * hz)
                 real.append(root.real * per_second)
                 low.append(root.confidence < LOW_CONFIDENCE)
+        if top is None or min(frequency, default=0.0) <= top:
+            series.append((name, rpm, frequency, real, low))
+    names = sorted({name for name, *_ in series})
+    if len(names) <= 10:
+        colours = {name: f"C{j}" for j, name in enumerate(names)}
+    else:
+        from matplotlib import colormaps
+
+        palette = colormaps["tab20"]
+        colours = {name: palette(j % 20) for j, name in enumerate(names)}
+    labelled = set()
+    for name, rpm, frequency, real, low in series:
         label = None if name in labelled else name
         labelled.add(name)
         for ax, values in ((ax_frequency, frequency), (ax_real, real)):
@@ -73,10 +92,14 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None) -> dict:
         ax_frequency.plot(rpms, rpms * hz / 60.0, "k--", lw=0.8, label="1P")
         ax_frequency.set_ylabel("frequency in the fixed frame "
                                 + ("[per rev of Ω₀]" if nondimensional else "[Hz]"))
+        if top is not None:
+            ax_frequency.set_ylim(0.0, top)
         ax_frequency.legend(fontsize="small", loc="upper left")
         ax_frequency.set_title(f"{sweep.case.name}: Coleman diagram ({sweep.method})")
     if ax_real is not None:
         ax_real.axhline(0.0, color="k", lw=0.8)
+        if real_limits is not None:
+            ax_real.set_ylim(*real_limits)
         ax_real.set_ylabel("real part " + ("[per rev of Ω₀]" if nondimensional else "[1/s]"))
         ax_real.set_xlabel("rotor speed " + ("Ω/Ω₀" if nondimensional else "[rpm]"))
     return {"frequency": ax_frequency, "real": ax_real, "names": names, "bands": bands}
