@@ -29,7 +29,8 @@ from typer.testing import CliRunner
 
 from hingeless.analyses.analysis import build_equations, stability_at
 from hingeless.analyses.elastic_hub import elastic_hub_matrices, inertial_shear_rows
-from hingeless.analyses.ground_resonance import (blade_matrices, floquet_modes,
+from hingeless.analyses.ground_resonance import (_PeriodicSystem, blade_matrices,
+                                                 floquet_modes,
                                                  multiblade_matrices, multiblade_stability,
                                                  rotating_matrices, rotor_stability)
 from hingeless.analyses.rotor_sweep import rotor_sweep
@@ -150,11 +151,19 @@ def test_the_general_multiblade_assembly_with_a_lag_blade_is_the_old_one_bit_for
 
 
 def test_the_general_periodic_assembly_with_a_lag_blade_is_the_old_one():
+    """The general rows (the lag blade's matrices without their first-moment mark) give
+    the old M(ψ), C(ψ), K(ψ) to rounding; the marked ones, the rigid lag blade's own
+    arithmetic, bit for bit."""
     for case in (_lag_rotor(4, dampers=(2,), ky=2e5), _lag_rotor(2, ky=2e5), _lag_rotor(3)):
+        system = _PeriodicSystem(case, 250.0)
         for azimuth in (0.0, 0.7, 2.9, 5.1):
-            new = rotating_matrices(case, 250.0, azimuth)
-            for a, b in zip(new, _old_rotating(case, 250.0, azimuth)):
+            old = _old_rotating(case, 250.0, azimuth)
+            for a, b in zip(rotating_matrices(case, 250.0, azimuth), old):
+                assert np.array_equal(a, b)
+            marked, system.coupling = system.coupling, None  # the general rows
+            for a, b in zip(system.matrices(azimuth), old):
                 assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b))
+            system.coupling = marked
 
 
 def test_the_lag_blades_rows_are_newtons_law_on_its_first_moment():

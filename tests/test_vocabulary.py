@@ -106,6 +106,12 @@ def outputs(tmp_path_factory):
                                              "ground-resonance-articulated.toml"),
                      "--rpm", "150:300:4")  # a rotor case carries no blade model record
     found["rotor --json"] = json_names(rotor)
+    nondimensional = folder / "rotor.toml"  # a hingeless rotor case without SI scales
+    nondimensional.write_text("blades = 3\nlambda_lag = 0.04\nlock_number = 0.0\nmodes = 1\n"
+                              "[support]\nmass_x = 2.0\nmass_y = 2.0\nstiffness_x = 0.06\n"
+                              "stiffness_y = 0.06\n")
+    found["rotor --json, nondimensional"] = json_names(run_json(
+        "rotor", "--case", str(nondimensional), "--rpm", "0.9:1.1:2"))
     eigen = sweep(SI_CASE, {"precone": [0.0, 0.05]}, theta=[0.0, 0.1], modes=2)
     critical = sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, critical=True, modes=2,
                      precone=0.05)

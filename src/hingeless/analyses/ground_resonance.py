@@ -461,11 +461,15 @@ class _PeriodicSystem:
         self.input = np.concatenate([blade.input for blade in blades])  # (N n_b, 2)
         self.rows = [np.concatenate([getattr(blade, name) for blade in blades], axis=1)
                      for name in ("shear_coordinates", "shear_rates", "shear_accelerations")]
+        self.coupling = (np.concatenate([blade.first_moment for blade in blades])
+                         if all(blade.first_moment is not None for blade in blades) else None)
         self.blade_of = np.repeat(np.arange(N), nb)
         self.phase = 2 * np.pi * np.arange(N) / N
 
     def matrices(self, azimuth: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         psi = azimuth + self.phase
+        if self.coupling is not None:  # the first-moment form (§18.2), its own arithmetic
+            return self._first_moment_matrices(psi)
         sin, cos = np.sin(psi)[self.blade_of], np.cos(psi)[self.blade_of]
         M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
         j = self.columns
@@ -475,6 +479,22 @@ class _PeriodicSystem:
         for matrix, (X, Y) in zip((K, C, M), self.rows):  # the root shears in x, y
             matrix[0, j] = -(cos * X - sin * Y)
             matrix[1, j] = -(sin * X + cos * Y)
+        return M, C, K
+
+    def _first_moment_matrices(self, psi: np.ndarray):
+        """The general rows' special case of blades whose root shear is the second
+        derivative of their first moment bᵀq: the hub's rows ∓d²/dt² Σ bᵀq_k (sin, cos)ψ_k
+        expanded (docs/theory.md §18.2), equal to the general rows to rounding."""
+        sin = np.sin(psi)[self.blade_of] * self.coupling
+        cos = np.cos(psi)[self.blade_of] * self.coupling
+        M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
+        j, w = self.columns, self.omega
+        M[0, j] = M[j, 0] = -sin
+        M[1, j] = M[j, 1] = cos
+        C[0, j] = -2 * w * cos
+        C[1, j] = -2 * w * sin
+        K[0, j] = w ** 2 * sin
+        K[1, j] = -w ** 2 * cos
         return M, C, K
 
 

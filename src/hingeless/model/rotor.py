@@ -96,6 +96,9 @@ class BladeMatrices:
     mode_labels : tuple of str
         Their names (the blade's own, ``"lag 1"``, ``"flap 1"``...; :attr:`labels` if
         ``mode_shapes`` is None).
+    first_moment : numpy.ndarray or None
+        b of :meth:`from_first_moment`, whose rows it is (None for another blade): the
+        periodic assembly then keeps the rigid lag blade's own arithmetic, bit for bit.
     """
 
     mass: np.ndarray
@@ -109,6 +112,7 @@ class BladeMatrices:
     labels: tuple = ("lag",)
     mode_shapes: np.ndarray | None = None
     mode_labels: tuple | None = None
+    first_moment: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.mode_labels is None:
@@ -141,7 +145,7 @@ class BladeMatrices:
                    shear_coordinates=np.stack([zero, rotor_speed * (rotor_speed * b)]),
                    shear_rates=np.stack([(2.0 * rotor_speed) * b, zero]),
                    shear_accelerations=np.stack([zero, -b]),
-                   total_mass=float(total_mass), labels=tuple(labels))
+                   total_mass=float(total_mass), labels=tuple(labels), first_moment=b)
 
 
 class HubBlade(Protocol):
