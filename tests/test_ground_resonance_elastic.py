@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.linalg
 import scipy.optimize
 from typer.testing import CliRunner
@@ -356,6 +357,37 @@ def test_floquet_of_an_isotropic_elastic_case_equals_multiblade(speed):
     assert rotor_stability(rotor, speed).method == "multiblade"
 
 
+def test_a_dissimilar_elastic_rotors_time_response_grows_at_the_floquet_exponent():
+    """Four one-mode elastic blades, blade 1's lag damping removed, on an anisotropic
+    damped support inside its band: Floquet (one revolution's monodromy) against the
+    coupled periodic system integrated over 48 revolutions from a hub displacement, the
+    envelope of the hub's excursion growing at the largest exponent's rate (the envelope
+    sampled per 4-revolution window: 1 %)."""
+    rotor = _rotor(Blade(lock_number=0.0, lambda_lag=0.02, lambda_flap=0.05, kappa=0.02,
+                         damping_lag=0.01), Options(modes=1, torsion="elastic"),
+                   _support(2.0, 0.6, 0.02, stiffness_y=0.75), dampers=(1,))
+    assert rotor_stability(rotor, 1.0).method == "floquet"
+    growth = max(float(v.real) for v in floquet_modes(rotor, 1.0).principal)
+    assert growth / W0 > 0.02  # per rev: inside the band
+    n = rotating_matrices(rotor, 1.0, 0.0)[0].shape[0]
+
+    def rhs(t, z):
+        M, C, K = rotating_matrices(rotor, 1.0, W0 * t)
+        return np.concatenate([z[n:], np.linalg.solve(M, -K @ z[:n] - C @ z[n:])])
+
+    period = 2 * math.pi / W0
+    window, windows, per_rev = 4, 12, 24
+    times = np.arange(window * windows * per_rev + 1) * period / per_rev
+    start = np.zeros(2 * n)
+    start[0] = start[1] = 1e-3
+    solution = scipy.integrate.solve_ivp(rhs, (0, times[-1]), start, method="DOP853",
+                                         t_eval=times, rtol=1e-10, atol=1e-15)
+    hub = np.hypot(solution.y[0], solution.y[1])[:-1].reshape(windows, window * per_rev)
+    envelope = np.log(hub.max(axis=1))
+    late = (envelope[-1] - envelope[4]) / ((windows - 5) * window * period)
+    assert late == pytest.approx(growth, rel=1e-2)
+
+
 def test_a_conservative_rotor_outside_resonance_has_zero_real_parts():
     """In vacuo, θ = 0, no precone, no damping anywhere: the undeflected blade is
     conservative, and the rotor on its support too (the hub and the lag far apart)."""
@@ -464,6 +496,7 @@ def test_a_nondimensional_rotor_case_file_and_its_units(tmp_path):
     (SI_CASE.format(rotor_extra="").replace("blades = 4", "blades = 1"),
      "[rotor] blades must be an integer from 2"),
     (ND_CASE.replace("blades = 3\n", ""), "needs 'blades'"),
+    ("theta = 0.1\n" + SI_CASE.format(rotor_extra=""), "goes in its [rotor] table"),
     (ND_CASE.replace("mass_y = 2.0\n", ""), "[support] needs the y axis"),
     (ND_CASE + "[sweep]\nparameter = 'theta'\n", "takes no [sweep] table"),
     ("[rotor]\nblades = 4\nrpm = 300.0\n[support]\nmass_x = 1.0\nmass_y = 1.0\n"

@@ -548,6 +548,10 @@ def _elastic_rotor_case(data: dict, path: Path) -> RotorCase:
                 f"{source}: a rotor case needs a [blade] table (the rigid lag blade: mass, "
                 "first_moment, inertia, ...) or a hingeless blade ([rotor] radius, rpm or "
                 "rotor_speed, blades, air_density with [sections], or a nondimensional case)")
+        misplaced = [key for key in _ELASTIC_ROTOR_KEYS if key in data]
+        if misplaced:
+            raise CaseFileError(f"{source}: {misplaced[0]!r} of a rotor case in SI units goes "
+                                "in its [rotor] table (with blades)")
         own = {key: rotor_table.pop(key) for key in ("inoperative_dampers", "theta")
                if key in rotor_table}
         own["blades"] = rotor_table.get("blades")
