@@ -15,10 +15,13 @@ Two ways to the rotor's roots in the fixed frame (docs/theory.md, "Ground resona
 
 Each root is named from its fixed-frame shape (:func:`name_root`): ``regressing lag``,
 ``advancing lag``, ``hub forward whirl``/``hub backward whirl`` (isotropic support) or
-``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``. Every
-blade model that gives :class:`~hingeless.model.rotor.BladeMatrices` can be assembled; the
-rigid lag blade is the first. No aerodynamic loads (Lock number 0): the classical in-vacuo
-ground resonance.
+``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``; a
+hingeless blade's after its own modes (``collective flap 1``, ``regressing torsion 1``,
+``cyclic 2 lag 2``). Every blade model that gives
+:class:`~hingeless.model.rotor.BladeMatrices` (its rows, the input matrix of the hub's
+acceleration, the root shear's rows) is assembled by the same general rows
+(docs/theory.md §18.6): the rigid lag blade (in vacuo) and the elastic hingeless blade (its
+own loads, in air or in vacuo).
 
 Units: real parts [1/s], frequencies [Hz] and [per rev], rotor speed [rpm].
 """
@@ -324,11 +327,14 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
     Returns
     -------
     name : str
-        The dominant group's name: a lag group's (``collective lag``, ``differential lag``,
-        ``cyclic lag n``), for the hub and the first cyclic the one of the four that the
-        shape is: the lag cyclic whose whirl (signed, forward positive) is below Ω is the
-        ``regressing lag``, above Ω the ``advancing lag``; the hub's ``hub forward whirl``
-        or ``hub backward whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
+        The dominant group's name with the blade's mode that best matches it
+        (:func:`_mode_label`; the rigid lag blade's one mode ``lag``): ``collective lag``,
+        ``differential flap 1``, ``cyclic lag n`` (one mode) or ``cyclic n torsion 1``;
+        for the hub and the first cyclic the one of the four that the shape is: the
+        cyclic whose whirl (signed, forward positive) is below Ω is the ``regressing``,
+        above Ω the ``advancing`` one (``regressing lag`` for the first lag mode,
+        ``advancing flap 1``...); the hub's ``hub forward whirl`` or ``hub backward
+        whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
     fractions : dict
     """
     weights, spans = _weights(case, blade)

@@ -1,9 +1,10 @@
 """Command-line command of ground resonance (``rotor``); registered on
 :data:`hingeless.interfaces.cli.app`.
 
-``hingeless rotor --case FILE --rpm START:STOP:COUNT [--json] [--plot FILE]``: the rotor
-of a rotor case file (``[rotor]``, ``[blade]``, ``[support]``;
-:mod:`hingeless.model.rotor`) on its support, at each rpm its roots in the fixed frame,
+``hingeless rotor --case FILE --rpm START:STOP:COUNT [--theta RAD] [--json] [--plot FILE]``:
+the rotor of a rotor case file (``[support]`` with rigid lag blades, ``[rotor]`` and
+``[blade]``, or with a hingeless blade's case; :mod:`hingeless.model.rotor`) on its
+support, at each rpm its roots in the fixed frame,
 least damped first, and the unstable bands. ``--json`` prints ``{"rpm", "roots", "bands",
 "method"}``; ``--plot FILE.png|.svg|.pdf`` draws the Coleman diagram. See
 :mod:`hingeless.analyses.rotor_sweep`.

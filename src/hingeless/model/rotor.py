@@ -2,19 +2,25 @@
 
 A rotor case is a case file with a ``[support]`` table: the hub's support (landing gear,
 fuselage) in x and y, the rotor (``blades``, ``rpm``, ``inoperative_dampers``) and the
-blade, here the rigid articulated or equivalent-hinge lag blade given in SI units. Every
-value is checked once, when the case is made: a bad one is a
+blade. With a ``[blade]`` table the blade is the rigid articulated or equivalent-hinge lag
+blade given in SI units (:class:`LagBlade`); without one the file is a hingeless blade's
+ordinary case (SI with ``[rotor]`` and ``[sections]``, or nondimensional) and the blade is
+:class:`ElasticBlade`, with the rotor's ``theta`` and ``inoperative_dampers`` in
+``[rotor]`` (SI) or beside ``blades`` at the top level (nondimensional). Every value is
+checked once, when the case is made: a bad one is a
 :class:`~hingeless.errors.ParameterError` (or :class:`~hingeless.errors.CaseFileError` for
 the file's form) of one line naming the key and what is allowed.
 
-The seam for other blade models is :class:`HubBlade`: anything that gives one blade's
-rotating-frame mass, damping and stiffness matrices and its coupling with the hub's
-in-plane acceleration (:class:`BladeMatrices`) can sit on the hub; the rotor's equations
+The seam for blade models is :class:`BladeMatrices`: one blade's rotating-frame mass,
+damping and stiffness matrices, the input matrix of the hub's in-plane acceleration and the
+rows of the root shear it applies on the hub; the rotor's equations
 (:mod:`hingeless.analyses.ground_resonance`) are assembled from that alone. The rigid lag
-blade :class:`LagBlade` is the first such model; the elastic hingeless blade (its modal
-M, C, K and the modal first moments ∫ m φ dr) is the next.
+blade gives its own (:class:`HubBlade`); the hingeless blade's come from its residual at
+each speed (:mod:`hingeless.analyses.elastic_hub`).
 
-Units: SI throughout (kg, m, s, rad); the rotor speed in rpm in the file.
+Units: SI throughout (kg, m, s, rad); the rotor speed in rpm in the file. A nondimensional
+case is computed in the units m₀ = 1 kg/m, R = 1 m, Ω₀ = 1 rpm
+(:data:`NONDIMENSIONAL_ROTOR_SPEED`; docs/theory.md §18.6).
 """
 
 from __future__ import annotations
