@@ -15,10 +15,13 @@ Two ways to the rotor's roots in the fixed frame (docs/theory.md, "Ground resona
 
 Each root is named from its fixed-frame shape (:func:`name_root`): ``regressing lag``,
 ``advancing lag``, ``hub forward whirl``/``hub backward whirl`` (isotropic support) or
-``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``. Every
-blade model that gives :class:`~hingeless.model.rotor.BladeMatrices` can be assembled; the
-rigid lag blade is the first. No aerodynamic loads (Lock number 0): the classical in-vacuo
-ground resonance.
+``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``; a
+hingeless blade's after its own modes (``collective flap 1``, ``regressing torsion 1``,
+``cyclic 2 lag 2``). Every blade model that gives
+:class:`~hingeless.model.rotor.BladeMatrices` (its rows, the input matrix of the hub's
+acceleration, the root shear's rows) is assembled by the same general rows
+(docs/theory.md §18.6): the rigid lag blade (in vacuo) and the elastic hingeless blade (its
+own loads, in air or in vacuo).
 
 Units: real parts [1/s], frequencies [Hz] and [per rev], rotor speed [rpm].
 """
@@ -34,7 +37,9 @@ import scipy.integrate
 import scipy.linalg
 
 from hingeless.errors import ConvergenceError, ParameterError
-from hingeless.model.rotor import BladeMatrices, RotorCase
+from hingeless.model.rotor import BladeMatrices, ElasticBlade, RotorCase
+
+from .elastic_hub import elastic_hub_matrices
 
 __all__ = [
     "RotorRoot",
@@ -50,6 +55,7 @@ __all__ = [
     "name_root",
     "fixed_frame_weights",
     "rotating_weights",
+    "blade_matrices",
     "FLOQUET_SAMPLES",
 ]
 
@@ -143,9 +149,18 @@ class RotorStability:
 # the blades and the hub
 
 
+def blade_matrices(blade, rotor_speed: float, *, damper: bool = True) -> BladeMatrices:
+    """One blade's :class:`~hingeless.model.rotor.BladeMatrices` at Ω [rad/s]: a
+    :class:`~hingeless.model.rotor.HubBlade`'s own, or the elastic blade's from its residual
+    (:func:`~hingeless.analyses.elastic_hub.elastic_hub_matrices`)."""
+    if isinstance(blade, ElasticBlade):
+        return elastic_hub_matrices(blade, float(rotor_speed), damper=damper)
+    return blade.hub_matrices(rotor_speed, damper=damper)
+
+
 def _blade_set(case: RotorCase, omega: float) -> list[BladeMatrices]:
     """Each blade's matrices at Ω [rad/s] (its damper off if inoperative)."""
-    return [case.blade.hub_matrices(omega, damper=k + 1 not in case.inoperative_dampers)
+    return [blade_matrices(case.blade, omega, damper=k + 1 not in case.inoperative_dampers)
             for k in range(case.blades)]
 
 
@@ -196,8 +211,12 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
         The coordinates' names.
     """
     omega = rpm * math.pi / 30.0
-    blade = case.blade.hub_matrices(omega)
-    Mb, Cb, Kb, b = blade.mass, blade.damping, blade.stiffness, blade.coupling
+    blade = blade_matrices(case.blade, omega)
+    Mb, Cb, Kb = blade.mass, blade.damping, blade.stiffness
+    BX, BY = blade.input[:, 0], blade.input[:, 1]
+    GqX, GqY = blade.shear_coordinates
+    GdX, GdY = blade.shear_rates
+    GaX, GaY = blade.shear_accelerations
     nb = Mb.shape[0]
     N = case.blades
     hub_mass, hub_damping, hub_stiffness = _hub(case, blade)
@@ -228,9 +247,17 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
             C[rows, other] = sign * half * 2 * w * Mb
             K[rows, rows] = half * (Kb - w ** 2 * Mb)
             K[rows, other] = sign * half * w * Cb
-        if n == 1:  # the first cyclic and the hub: the blades' first moment
-            M[1, c] = M[c, 1] = half * b
-            M[0, s] = M[s, 0] = -half * b
+        if n == 1:  # the first cyclic and the hub (docs/theory.md §18.6)
+            M[c, 0], M[c, 1], M[s, 0], M[s, 1] = half * BX, half * BY, -half * BY, half * BX
+            M[0, c], M[0, s] = -half * GaX, half * GaY
+            M[1, c], M[1, s] = -half * GaY, -half * GaX
+            C[0, c] = -half * (GdX + (2.0 * w) * GaY)
+            C[0, s] = -half * ((2.0 * w) * GaX - GdY)
+            C[1, c] = -half * (GdY - (2.0 * w) * GaX)
+            C[1, s] = -half * (GdX + (2.0 * w) * GaY)
+            K[0, c] = K[1, s] = -half * (GqX + w * (GdY - w * GaX))
+            K[0, s] = -half * (w * (GdX + w * GaY) - GqY)
+            K[1, c] = -half * (GqY - w * (GdX + w * GaY))
         labels += [f"cyclic{n}c[{j}]" for j in range(nb)] + [
             f"cyclic{n}s[{j}]" for j in range(nb)]
         at += 2 * nb
@@ -246,7 +273,7 @@ def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
 def fixed_frame_weights(case: RotorCase, rpm: float) -> np.ndarray:
     """The kinetic-energy weights of the fixed-frame coordinates of :attr:`RotorRoot.shape`
     (the hub's masses [kg], the blade coordinates' N I or N I / 2 [kg m²]), for the MAC."""
-    return _weights(case, case.blade.hub_matrices(rpm * math.pi / 30.0))[0]
+    return _weights(case, blade_matrices(case.blade, rpm * math.pi / 30.0))[0]
 
 
 def rotating_weights(case: RotorCase, rpm: float) -> np.ndarray:
@@ -300,11 +327,14 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
     Returns
     -------
     name : str
-        The dominant group's name: a lag group's (``collective lag``, ``differential lag``,
-        ``cyclic lag n``), for the hub and the first cyclic the one of the four that the
-        shape is: the lag cyclic whose whirl (signed, forward positive) is below Ω is the
-        ``regressing lag``, above Ω the ``advancing lag``; the hub's ``hub forward whirl``
-        or ``hub backward whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
+        The dominant group's name with the blade's mode that best matches it
+        (:func:`_mode_label`; the rigid lag blade's one mode ``lag``): ``collective lag``,
+        ``differential flap 1``, ``cyclic lag n`` (one mode) or ``cyclic n torsion 1``;
+        for the hub and the first cyclic the one of the four that the shape is: the
+        cyclic whose whirl (signed, forward positive) is below Ω is the ``regressing``,
+        above Ω the ``advancing`` one (``regressing lag`` for the first lag mode,
+        ``advancing flap 1``...); the hub's ``hub forward whirl`` or ``hub backward
+        whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
     fractions : dict
     """
     weights, spans = _weights(case, blade)
@@ -315,20 +345,30 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         key = kind if kind in ("hub", "collective", "differential") or n == 1 else f"{kind}_{n}"
         fractions[key] = float(energy[where].sum() / total)
     group = max(fractions, key=fractions.get)
-    if group == "collective":
-        return "collective lag", fractions
-    if group == "differential":
-        return "differential lag", fractions
+    nb = blade.mass.shape[0]
+    where = {(kind if kind in ("hub", "collective", "differential") or n == 1
+              else f"{kind}_{n}"): span for kind, n, span in spans}
+    if group in ("collective", "differential"):
+        part = shape[where[group]]
+        return f"{group} {_mode_label(blade, [part])[0]}", fractions
     if group.startswith("cyclic_"):
-        return f"cyclic lag {group.split('_')[1]}", fractions
+        n = group.split("_")[1]
+        start = where[group].start
+        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
+        label = _mode_label(blade, [cos_part + 1j * sin_part, cos_part - 1j * sin_part])[0]
+        single = blade.mode_shapes is None and len(blade.mode_labels) == 1
+        return (f"cyclic {label} {n}" if single else f"cyclic {n} {label}"), fractions
     if group == "cyclic":
-        nb = blade.mass.shape[0]
-        start = [where for kind, n, where in spans if kind == "cyclic" and n == 1][0].start
-        cos_part = shape[start:start + nb]
-        sin_part = shape[start + nb:start + 2 * nb]
-        j = int(np.argmax(np.abs(cos_part) ** 2 + np.abs(sin_part) ** 2))
-        whirl = _whirl(cos_part[j], sin_part[j]) * omega_root
-        return ("advancing lag" if whirl > omega else "regressing lag"), fractions
+        start = where["cyclic"].start
+        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
+        label, mode = _mode_label(blade, [cos_part + 1j * sin_part,
+                                          cos_part - 1j * sin_part])
+        if nb > 1:  # the chosen mode's share of the cos and sin parts
+            cos_part = np.array([np.vdot(mode, blade.mass @ cos_part)])
+            sin_part = np.array([np.vdot(mode, blade.mass @ sin_part)])
+        whirl = _whirl(cos_part[0], sin_part[0]) * omega_root
+        label = "lag" if label in ("lag", "lag 1") else label
+        return ("advancing " if whirl > omega else "regressing ") + label, fractions
     if case.support.isotropic:
         if omega_root == 0.0:
             return "hub", fractions
@@ -336,6 +376,27 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         return ("hub forward whirl" if forward else "hub backward whirl"), fractions
     x, y = energy[0], energy[1]
     return ("hub x" if x >= y else "hub y"), fractions
+
+
+def _mode_label(blade: BladeMatrices, parts) -> tuple[str, np.ndarray]:
+    """The name of the isolated blade's mode that best matches any of ``parts`` (complex
+    displacement vectors in the blade's coordinates) by the mass-weighted MAC, and that
+    mode's shape. Without mode shapes each coordinate is a mode."""
+    M = blade.mass
+    shapes = (np.eye(M.shape[0]) if blade.mode_shapes is None else blade.mode_shapes)
+    best, label, mode = -1.0, blade.mode_labels[0], shapes[:, 0]
+    for part in parts:
+        norm = float(np.real(np.vdot(part, M @ part)))
+        if norm <= 0.0:
+            continue
+        for k in range(shapes.shape[1]):
+            phi = shapes[:, k]
+            scale = float(np.real(np.vdot(phi, M @ phi))) * norm
+            for candidate in (phi, np.conj(phi)):
+                mac = abs(np.vdot(candidate, M @ part)) ** 2 / scale
+                if mac > best + 1e-12:
+                    best, label, mode = mac, blade.mode_labels[k], candidate
+    return label, mode
 
 
 def _root(case, eigenvalue: complex, shape, omega: float, blade) -> RotorRoot:
@@ -371,7 +432,7 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     M, C, K, _ = multiblade_matrices(case, rpm)
     values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
     n = M.shape[0]
-    blade = case.blade.hub_matrices(omega)
+    blade = blade_matrices(case.blade, omega)
     roots = [_root(case, complex(v), vectors[:n, j], omega, blade)
              for j, v in enumerate(values) if v.imag >= 0.0]  # a real root is exactly real
     return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="multiblade")
@@ -403,12 +464,33 @@ class _PeriodicSystem:
             self.M[q, q], self.C[q, q], self.K[q, q] = (blade.mass, blade.damping,
                                                         blade.stiffness)
         self.columns = np.arange(2, size)
-        self.coupling = np.concatenate([blade.coupling for blade in blades])
+        self.input = np.concatenate([blade.input for blade in blades])  # (N n_b, 2)
+        self.rows = [np.concatenate([getattr(blade, name) for blade in blades], axis=1)
+                     for name in ("shear_coordinates", "shear_rates", "shear_accelerations")]
+        self.coupling = (np.concatenate([blade.first_moment for blade in blades])
+                         if all(blade.first_moment is not None for blade in blades) else None)
         self.blade_of = np.repeat(np.arange(N), nb)
         self.phase = 2 * np.pi * np.arange(N) / N
 
     def matrices(self, azimuth: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         psi = azimuth + self.phase
+        if self.coupling is not None:  # the first-moment form (§18.2), its own arithmetic
+            return self._first_moment_matrices(psi)
+        sin, cos = np.sin(psi)[self.blade_of], np.cos(psi)[self.blade_of]
+        M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
+        j = self.columns
+        BX, BY = self.input[:, 0], self.input[:, 1]
+        M[j, 0] = cos * BX - sin * BY  # the blade's a_X, a_Y from the hub's ẍ, ÿ
+        M[j, 1] = sin * BX + cos * BY
+        for matrix, (X, Y) in zip((K, C, M), self.rows):  # the root shears in x, y
+            matrix[0, j] = -(cos * X - sin * Y)
+            matrix[1, j] = -(sin * X + cos * Y)
+        return M, C, K
+
+    def _first_moment_matrices(self, psi: np.ndarray):
+        """The general rows' special case of blades whose root shear is the second
+        derivative of their first moment bᵀq: the hub's rows ∓d²/dt² Σ bᵀq_k (sin, cos)ψ_k
+        expanded (docs/theory.md §18.2), equal to the general rows to rounding."""
         sin = np.sin(psi)[self.blade_of] * self.coupling
         cos = np.cos(psi)[self.blade_of] * self.coupling
         M, C, K = self.M.copy(), self.C.copy(), self.K.copy()
@@ -533,7 +615,7 @@ def floquet_modes(case: RotorCase, rpm: float, *,
     history = solution.y.reshape(2 * n, 2 * n, -1)  # (state, column, sample)
     monodromy = history[:, :, -1]
     multipliers, vectors = scipy.linalg.eig(monodromy)
-    blade = case.blade.hub_matrices(omega)
+    blade = blade_matrices(case.blade, omega)
     nb = blade.mass.shape[0]
     weights, _ = _weights(case, blade)
     spectra, energy = [], []
@@ -556,7 +638,7 @@ def floquet_root(case: RotorCase, modes: FloquetModes, j: int, column: int) -> R
     omega = modes.rpm * math.pi / 30.0
     eigenvalue = modes.principal[j] + 1j * modes.harmonics[column] * omega
     return _root(case, complex(eigenvalue), modes.spectra[j][:, column], omega,
-                 case.blade.hub_matrices(omega))
+                 blade_matrices(case.blade, omega))
 
 
 def floquet_stability(case: RotorCase, rpm: float, *,
