@@ -253,18 +253,25 @@ def _shared(first, second):
 
 def test_names_do_not_depend_on_where_the_rpm_range_starts():
     """The example (Floquet, anisotropic, one damper inoperative): --rpm 150:300:16 and
-    120:340:45 give each hub and first-cyclic root the same name, frequency and band. (The
-    three working blades' lag modes are degenerate: collective and differential share
-    them in any mix, so their names are left out, docs/theory.md §18.5.)"""
+    120:340:45 give every root the same name, frequency and band. Blades 2 and 4 (the
+    working pair opposite each other) lagging in phase, blades 1 and 3 still, is exactly
+    half collective, half differential: a tie, named by both (docs/theory.md §18.5)."""
     case = load_rotor_case(EXAMPLE)
     first = rotor_sweep(case, np.linspace(150.0, 300.0, 16))
     second = rotor_sweep(case, np.linspace(120.0, 340.0, 45))
-    checked = 0
+    checked, names = 0, set()
     for rpm, root, twin in _shared(first, second):
-        if root.name in ("regressing lag", "advancing lag", "hub x", "hub y"):
-            assert twin.name == root.name, rpm
-            checked += 1
-    assert checked == 16 * 4
+        assert twin.name == root.name, (rpm, root.name, twin.name)
+        names.add(root.name)
+        checked += 1
+    assert checked >= 16 * 6  # six roots a speed, more where a pair is over-damped
+    assert "collective/differential lag" in names
+    for sweep in (first, second):
+        for point in sweep.points:
+            for root in point.roots:
+                if root.name == "collective/differential lag":
+                    assert root.fractions["collective"] == pytest.approx(0.5, abs=1e-9)
+                    assert root.fractions["differential"] == pytest.approx(0.5, abs=1e-9)
     for sweep in (first, second):
         assert len(sweep.bands) == 1
         band = sweep.bands[0]
@@ -273,6 +280,34 @@ def test_names_do_not_depend_on_where_the_rpm_range_starts():
         assert band.stop_rpm == pytest.approx(271.2127, abs=1e-4)
         assert band.peak_real == pytest.approx(0.284540, abs=1e-6)
         assert band.peak_rpm == pytest.approx(232.226, abs=1e-3)
+
+
+def test_a_double_multiplier_is_split_into_the_collective_and_differential_lag():
+    """Identical blades on the example's anisotropic support (Floquet): the collective
+    (all four blades in phase) and the differential (alternate blades in antiphase) lag do
+    not move the hub and both have the isolated blade's exponent, a double multiplier
+    whose eigen-solver vectors are any mix. Split by the coordinate groups, each root is
+    one pure group (energy fraction 1 to 1e-9) with the isolated blade's root
+    I s² + c s + S e Ω² = 0, and both ranges name them alike. (The over-damped cyclic
+    lag's two real rotating roots both sit at Ω in the fixed frame, neither below nor above
+    it, so regressing/advancing is not asked of them here.)"""
+    case = load_rotor_case(EXAMPLE).replace(inoperative_dampers=())
+    assert not case.time_invariant
+    first = rotor_sweep(case, np.linspace(150.0, 300.0, 16))
+    second = rotor_sweep(case, np.linspace(120.0, 340.0, 45))
+    blade = case.blade
+    for rpm, root, twin in _shared(first, second):
+        if root.name in ("collective lag", "differential lag"):
+            assert twin.name == root.name, (rpm, root.name, twin.name)
+            group = root.name.split()[0]
+            assert root.fractions[group] == pytest.approx(1.0, abs=1e-9), rpm
+            omega = rpm * math.pi / 30.0
+            isolated = np.roots([blade.inertia, blade.lag_damping,
+                                 blade.first_moment * blade.hinge_offset * omega**2])
+            assert min(abs(isolated - root.eigenvalue)) < 1e-7 * abs(root.eigenvalue), rpm
+    counts = [sum(r.name == name for r in first.points[0].roots)
+              for name in ("collective lag", "differential lag")]
+    assert counts == [2, 2]  # two real roots each at 150 rpm (over-damped lag)
 
 
 def test_an_isotropic_multiblade_sweep_has_continuous_named_branches():

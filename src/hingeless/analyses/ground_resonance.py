@@ -55,6 +55,12 @@ __all__ = [
 
 #: Samples per revolution of a Floquet mode's periodic part (its harmonics up to half).
 FLOQUET_SAMPLES = 64
+#: Two groups' energy fractions within this of each other are a tie: the root is named by
+#: both (``collective/differential lag``) [-].
+NAME_TIE = 1e-6
+#: Characteristic multipliers within this (relative) are one double multiplier, whose
+#: eigenspace is split by the coordinate groups before naming [-].
+DOUBLE_MULTIPLIER = 1e-7
 #: The Floquet integration's relative and absolute tolerances (DOP853).
 FLOQUET_RTOL = 1e-12
 FLOQUET_ATOL = 1e-13
@@ -315,6 +321,10 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         key = kind if kind in ("hub", "collective", "differential") or n == 1 else f"{kind}_{n}"
         fractions[key] = float(energy[where].sum() / total)
     group = max(fractions, key=fractions.get)
+    tied = [key for key in fractions if key not in ("hub", "cyclic")
+            and fractions[group] - fractions[key] <= NAME_TIE]
+    if len(tied) > 1:  # e.g. two opposite blades of four in phase: half each (§18.5)
+        return "/".join(key.replace("_", " ") for key in tied) + " lag", fractions
     if group == "collective":
         return "collective lag", fractions
     if group == "differential":
@@ -466,6 +476,46 @@ def _to_fixed(case: RotorCase, nb: int, displacement: np.ndarray,
     return np.concatenate(parts)
 
 
+def _split_double(case: RotorCase, nb: int, multipliers: np.ndarray, vectors: np.ndarray,
+                  weights: np.ndarray, spans: list) -> np.ndarray:
+    """The monodromy eigenvectors with each double (or multiple) multiplier's eigenspace
+    split by the fixed-frame coordinate groups (docs/theory.md §18.5).
+
+    Multipliers within :data:`DOUBLE_MULTIPLIER` (relative) of each other share an
+    eigenspace in which the eigen-solver's vectors are an arbitrary mix (the collective and
+    differential lag of identical blades have one equation). Within it, the combinations
+    that are stationary for the group-coded energy ratio vᴴ T ᴴ W G T v / vᴴ T ᴴ W T v (T:
+    the rotating-frame displacements at ψ = 0 to the fixed-frame coordinates, W the
+    kinetic-energy weights, G a distinct number per group) are taken: a group's pure mode,
+    where the eigenspace holds one, is one of them exactly.
+    """
+    n = vectors.shape[0] // 2
+    done = np.zeros(len(multipliers), dtype=bool)
+    transform = None
+    for j, mu in enumerate(multipliers):
+        if done[j]:
+            continue
+        near = np.flatnonzero(np.abs(multipliers - mu) <= DOUBLE_MULTIPLIER * max(1.0, abs(mu)))
+        done[near] = True
+        if len(near) < 2:
+            continue
+        if transform is None:
+            transform = np.column_stack([_to_fixed(case, nb, column[:, None],
+                                                   np.zeros(1))[:, 0]
+                                         for column in np.eye(n)])
+            code = np.zeros(len(weights))
+            for g, (_, _, where) in enumerate(spans):
+                code[where] = g + 1.0
+            energy = transform.T @ np.diag(weights) @ transform
+            coded = transform.T @ np.diag(weights * code) @ transform
+        basis = vectors[:n, near]
+        _, mix = scipy.linalg.eigh(basis.conj().T @ coded @ basis,
+                                   basis.conj().T @ energy @ basis)
+        split = vectors[:, near] @ mix
+        vectors[:, near] = split / np.linalg.norm(split, axis=0)
+    return vectors
+
+
 @dataclasses.dataclass(frozen=True)
 class FloquetModes:
     """The characteristic multipliers of the rotor at one speed and what names them.
@@ -535,7 +585,8 @@ def floquet_modes(case: RotorCase, rpm: float, *,
     multipliers, vectors = scipy.linalg.eig(monodromy)
     blade = case.blade.hub_matrices(omega)
     nb = blade.mass.shape[0]
-    weights, _ = _weights(case, blade)
+    weights, spans = _weights(case, blade)
+    vectors = _split_double(case, nb, multipliers, vectors, weights, spans)
     spectra, energy = [], []
     for j, mu in enumerate(multipliers):
         principal = complex(np.log(complex(mu))) / period
