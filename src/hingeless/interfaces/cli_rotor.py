@@ -69,6 +69,16 @@ def rotor_command(
     json_output: Annotated[bool, typer.Option(
         "--json", help="Print the result as JSON on stdout (and nothing else there).")
     ] = False,
+    grid: Annotated[list[str] | None, typer.Option(
+        "--grid", metavar="NAME=START:STOP:COUNT|NAME=V1,V2,...",
+        help="A stability map: an axis over the support's or the blade's parameters, e.g. "
+             "support_damping=0:40000:9 or blade_lag_damping=0:20000:9 (repeatable); at "
+             "each point the largest real part over the --rpm range. --plot then draws the "
+             "boundary map.")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", metavar="FILE.nc", help="With --grid: write the map as NetCDF.")] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", metavar="N", help="With --grid: run on N local processes.")] = None,
 ) -> None:
     """Ground resonance: the rotor on its support, roots in the fixed frame against rpm.
 
@@ -86,6 +96,14 @@ def rotor_command(
                     f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
             check_output_file(plot, "--plot")  # writable before anything is computed
         rotor = load_rotor_case(case)
+        if grid:  # a stability map (hingeless.interfaces.cli_rotor_map)
+            from hingeless.interfaces.cli_rotor_map import run_rotor_map
+
+            run_rotor_map(rotor, parse_rpm(rpm) if rpm is not None else None, grid, out=out,
+                          workers=workers, plot=plot, json_output=json_output)
+            return
+        if out is not None or workers is not None:
+            raise ParameterError("--out and --workers are for a stability map: give --grid")
         speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
         sweep = rotor_sweep(rotor, speeds)
         if plot is not None:

@@ -1,0 +1,152 @@
+"""``hingeless rotor --grid``: the stability map of a rotor on its support over the
+support's and the blade's parameters (:mod:`hingeless.studies.rotor_map`).
+
+``hingeless rotor --case FILE --rpm START:STOP:COUNT --grid NAME=START:STOP:COUNT
+[--grid ...] [--out FILE.nc] [--workers N] [--plot FILE] [--json]``: at every grid point the
+largest real part of the rotor's roots over the rpm range, where it is, its branch's name
+and the unstable bands; a table (the first :data:`MAX_ROWS` points), ``--json`` the summary
+and a record per point, ``--out`` the Dataset as NetCDF, ``--plot`` the boundary map.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from hingeless.errors import ParameterError
+from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
+from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
+from hingeless.validation import check_output_file
+
+__all__ = ["run_rotor_map", "MAX_ROWS"]
+
+#: Rows of the text table; the rest is in the file.
+MAX_ROWS = 40
+
+
+def run_rotor_map(rotor, speeds, grid: list[str], *, out: Path | None, workers: int | None,
+                  plot: Path | None, json_output: bool) -> None:
+    """Compute and report a rotor map (inside the command's error reporting).
+
+    Parameters
+    ----------
+    rotor : hingeless.model.rotor.RotorCase
+    speeds : list of float or None
+        ``--rpm`` [rpm]; None: the case's rpm (or the ``rpm`` axis).
+    grid : list of str
+        The ``--grid`` texts.
+    """
+    from hingeless.studies.rotor_map import parse_rotor_grid, rotor_map
+    from hingeless.studies.store import write_netcdf
+
+    if workers is not None and workers < 1:
+        raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+    if out is not None:
+        if out.suffix.lower() != ".nc":
+            raise ParameterError(f"--out must end in .nc (a NetCDF file), got {str(out)!r}")
+        check_output_file(out, "--out")
+    axes = [parse_rotor_grid(text, rotor) for text in grid]
+    bar = ProgressBar(_interactive() and not json_output)
+    try:
+        ds = rotor_map(rotor, axes, speeds, workers=workers, progress=bar)
+    finally:
+        bar.close()
+    if out is not None:
+        write_netcdf(ds, out)
+    if plot is not None:
+        _draw(ds, plot)
+    records = _records(ds, axes)
+    failed = sum(r["failed"] for r in records)
+    if json_output:
+        _print_json({"kind": "rotor_map", "out": None if out is None else str(out),
+                     "dims": {str(k): int(v) for k, v in ds.sizes.items()},
+                     "grid": {a.name: list(a.values) for a in axes},
+                     "rpm": speeds if speeds is not None else (
+                         None if "rpm" in ds.dims else [rotor.rpm]),
+                     "points": len(records), "failed": failed, "results": records})
+        return
+    _print_text(rotor, ds, axes, speeds, records, out, plot)
+    if failed:
+        _err(f"hingeless: {failed} grid point{'s' if failed != 1 else ''} failed; see the "
+             "'message' variable")
+
+
+def _records(ds, axes) -> list[dict]:
+    """One record per grid point, in grid (C) order."""
+    names = [a.name for a in axes]
+    flat = {k: ds[k].values.ravel() for k in ("max_real", "peak_rpm", "name", "unstable",
+                                              "band_count", "start_rpm", "stop_rpm",
+                                              "method", "failed", "message")}
+    grids = [g.ravel() for g in
+             np.meshgrid(*[ds[n].values for n in names], indexing="ij")]
+    out = []
+    for j in range(len(flat["max_real"])):
+        real = float(flat["max_real"][j])
+        start, stop = float(flat["start_rpm"][j]), float(flat["stop_rpm"][j])
+        out.append({
+            "grid": {n: float(g[j]) for n, g in zip(names, grids)},
+            "max_real": real if math.isfinite(real) else None,
+            "peak_rpm": float(flat["peak_rpm"][j]) if math.isfinite(real) else None,
+            "name": str(flat["name"][j]) or None,
+            "unstable": bool(flat["unstable"][j]),
+            "band_count": int(flat["band_count"][j]),
+            "start_rpm": start if math.isfinite(start) else None,
+            "stop_rpm": stop if math.isfinite(stop) else None,
+            "method": str(flat["method"][j]),
+            "failed": bool(flat["failed"][j]), "message": str(flat["message"][j])})
+    return out
+
+
+def _draw(ds, path: Path) -> None:
+    from matplotlib.figure import Figure
+
+    from hingeless.plots.rotor_map import plot_rotor_map
+
+    figure = Figure(figsize=(7.5, 5.5), layout="constrained")
+    plot_rotor_map(ds, figure.subplots())
+    figure.savefig(path, dpi=130)
+
+
+def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
+    support = rotor.support
+    over = " × ".join(f"{a.name} ({len(a)})" for a in axes)
+    if speeds is None:
+        where = "each point at its rpm" if "rpm" in ds.dims else f"at {_g(rotor.rpm)} rpm"
+    elif len(speeds) == 1:
+        where = f"at {_g(speeds[0])} rpm"
+    else:
+        where = f"over {_g(speeds[0])} to {_g(speeds[-1])} rpm ({len(speeds)} speeds)"
+    _out(f"{rotor.name}: {rotor.blades} blades on a support "
+         f"({'isotropic' if support.isotropic else 'anisotropic'}); stability map over "
+         f"{over}, {where}; in vacuo")
+    if out is not None:
+        _out(f"wrote {out}")
+    _out()
+    rows = []
+    for record in records[:MAX_ROWS]:
+        cells = [_g(v) for v in record["grid"].values()]
+        if record["failed"]:
+            rows.append(cells + ["", "", "", "failed: " + record["message"][:50]])
+            continue
+        band = ""
+        if record["band_count"]:
+            band = f"{record['start_rpm']:.2f}-{record['stop_rpm']:.2f}"
+            if record["band_count"] > 1:
+                band += f" (+{record['band_count'] - 1})"
+        rows.append(cells + [f"{record['max_real']:+.6f}", f"{record['peak_rpm']:.2f}",
+                             record["name"] or "",
+                             "unstable " + band if record["unstable"] else "stable"])
+    headers = [a.name for a in axes] + ["max real [1/s]", "peak [rpm]", "name",
+                                        "stability [band rpm]"]
+    for line in _table(headers, rows, "r" * (len(axes) + 2) + "ll", indent="  "):
+        _out(line)
+    if len(records) > MAX_ROWS:
+        where_all = f" (all in {out})" if out is not None else ""
+        _out(f"  ... {len(records) - MAX_ROWS} more grid points{where_all}")
+    _out()
+    unstable = sum(r["unstable"] for r in records)
+    _out(f"{unstable} of {len(records)} grid points unstable")
+    if plot is not None:
+        _out(f"wrote {plot}")

@@ -1,0 +1,110 @@
+"""The stability map of a rotor on its support (ground resonance): the classical boundary
+map, e.g. lag damping against landing-gear damping.
+
+:func:`plot_rotor_map` draws the Dataset of :func:`hingeless.studies.rotor_map.rotor_map`:
+over two axes the filled contour of the largest real part over the rpm range [1/s], on a
+diverging scale centred at zero (stable blue, unstable red), with the zero contour, the
+stability boundary, drawn; over one axis the largest real part against it, the unstable
+stretches shaded.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from ..errors import ParameterError
+
+__all__ = ["plot_rotor_map"]
+
+
+def _label(ds, name: str) -> str:
+    unit = ds[name].attrs.get("units", "")
+    return f"{name} [{unit}]" if unit else name
+
+
+def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
+    """Draw a rotor stability map.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A rotor map (``kind`` ``"rotor_map"``) of one or two axes (of more than one value;
+        an axis of one value is that value).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure otherwise.
+    levels : int
+        Filled-contour levels (two axes) [-].
+
+    Returns
+    -------
+    dict
+        ``"ax"``; ``"boundary"``: the zero contour's matplotlib object (two axes, None if
+        the map does not cross zero); ``"filled"``: the filled contour (two axes);
+        ``"colorbar"``; ``"unstable"``: how many grid points are unstable.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        If ``ds`` is not a rotor map of one or two axes.
+    """
+    if ds.attrs.get("kind") != "rotor_map":
+        raise ParameterError("plot_rotor_map needs a rotor map (hingeless rotor --grid), got"
+                             f" kind {ds.attrs.get('kind')!r}")
+    dims = [d for d in ds["max_real"].dims if ds.sizes[d] > 1] or list(ds["max_real"].dims[:1])
+    ds = ds.isel({d: 0 for d in ds["max_real"].dims if d not in dims})  # single values
+    if len(dims) not in (1, 2):
+        raise ParameterError(f"plot_rotor_map draws one or two axes; this map has "
+                             f"{len(dims)} ({', '.join(dims)})")
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        ax = Figure(figsize=(7.5, 5.5), layout="constrained").subplots()
+    from matplotlib.colors import TwoSlopeNorm
+
+    real = np.asarray(ds["max_real"].values, dtype=float)
+    finite = real[np.isfinite(real)]
+    span = float(np.max(np.abs(finite))) if finite.size else 1.0
+    span = span or 1.0
+    low = float(finite.min()) if finite.size else -span
+    high = float(finite.max()) if finite.size else span
+    norm = TwoSlopeNorm(vcenter=0.0, vmin=min(low, -1e-3 * span), vmax=max(high, 1e-3 * span))
+    speeds = json.loads(ds.attrs.get("rpm_range", "null"))
+    where = (f"over {speeds[0]:g} to {speeds[-1]:g} rpm" if speeds and len(speeds) > 1
+             else f"at {speeds[0]:g} rpm" if speeds else "at each rpm")
+    title = ds.attrs.get("title", "rotor map").replace("hingeless rotor stability map of "
+                                                       "case ", "")
+    out = {"ax": ax, "boundary": None, "filled": None, "colorbar": None,
+           "unstable": int(np.count_nonzero(ds["unstable"].values))}
+    if len(dims) == 2:
+        y_name, x_name = dims
+        x = ds[x_name].values
+        y = ds[y_name].values
+        half = max(levels // 2, 2)  # zero is a level: the colours change at the boundary
+        edges = np.concatenate([np.linspace(norm.vmin, 0.0, half),
+                                np.linspace(0.0, norm.vmax, half)[1:]])
+        filled = ax.contourf(x, y, real, levels=edges, cmap="RdBu_r", norm=norm)
+        out["filled"] = filled
+        out["colorbar"] = ax.figure.colorbar(filled, ax=ax,
+                                             label="largest real part [1/s]")
+        if finite.size and low < 0.0 < high:
+            out["boundary"] = ax.contour(x, y, real, levels=[0.0], colors="k",
+                                         linewidths=2.0)
+            ax.plot([], [], "k-", lw=2.0, label="stability boundary (real part 0)")
+            ax.legend(loc="upper right", fontsize="small")
+        ax.set_xlabel(_label(ds, x_name))
+        ax.set_ylabel(_label(ds, y_name))
+    else:
+        (x_name,) = dims
+        x = ds[x_name].values
+        ax.plot(x, real, "-o", ms=3, color="k", lw=1.4)
+        ax.axhline(0.0, color="k", lw=0.8)
+        unstable = np.asarray(ds["unstable"].values, dtype=bool)
+        ax.fill_between(x, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
+                        color="tab:red", alpha=0.15, lw=0, label="unstable")
+        ax.set_xlabel(_label(ds, x_name))
+        ax.set_ylabel("largest real part [1/s]")
+        ax.grid(True, alpha=0.3)
+    ax.set_title(f"{title}: largest real part {where}")
+    return out
