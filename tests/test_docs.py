@@ -89,6 +89,10 @@ NOT_RUN = {
     ("docs/sweeps.md", "hingeless sweep --critical --case seed-eq15 --grid"):
         "the 100 x 100 map: 3 minutes on two cores",
     ("docs/response.md", "hingeless report --output report"): "the full report: ~50 s",
+    ("docs/ground-resonance.md", "hingeless rotor --case examples/ground-resonance-isotropic"
+     ".toml --rpm 150:300:16 --grid support_damping=0:40000:21"):
+        "the figure's 441 points (~10 s); the 3 x 3 map above and tests/test_rotor_map.py "
+        "run the same path, --plot included",
     ("docs/response.md", "hingeless report --quick"):
         "~10 s; tests/test_report.py runs the same command (report --quick --output DIR)",
     ("README.md", "# tapered.toml"): "a fragment naming a tapered.csv that is not shown",
@@ -144,6 +148,10 @@ JSON_FORMS = {
               ["simulate", *FEW, "--theta", "0.1", "--duration", "0.1", "--set",
                "inflow_dynamics=dynamic", "--json"]],
         also=MODEL_ALSO, extra={"induced_inflow", "inflow_dynamics"}),
+    "ground-resonance.md rotor map": dict(
+        doc="docs/ground-resonance.md", start='`--json` prints `{"kind"', end="one record per",
+        runs=[["rotor", "--case", str(ROOT / "examples" / "ground-resonance-isotropic.toml"),
+               "--rpm", "200:250:2", "--grid", "support_damping=10000,30000", "--json"]]),
     "campbell.md block": dict(
         doc="docs/campbell.md", start='{"speed": [...]', end=None,
         runs=[["campbell", "--speed", "0:1.2:4", "--json"]]),

@@ -106,6 +106,17 @@ def outputs(tmp_path_factory):
                                              "ground-resonance-articulated.toml"),
                      "--rpm", "150:300:4")  # a rotor case carries no blade model record
     found["rotor --json"] = json_names(rotor)
+    isotropic = str(ROOT / "examples" / "ground-resonance-isotropic.toml")
+    rotor_map_json = run_json("rotor", "--case", isotropic, "--rpm", "200:260:3", "--grid",
+                              "support_damping=10000,30000", "--grid",
+                              "blade_lag_damping=5000")
+    found["rotor --grid --json"] = json_names(rotor_map_json)
+    from hingeless.model.rotor import load_rotor_case
+    from hingeless.studies.rotor_map import parse_rotor_grid, rotor_map
+
+    rotor_case = load_rotor_case(isotropic)
+    rotor_map_ds = rotor_map(rotor_case, [parse_rotor_grid("support_damping=1e4,3e4",
+                                                           rotor_case)], [200.0, 260.0])
     eigen = sweep(SI_CASE, {"precone": [0.0, 0.05]}, theta=[0.0, 0.1], modes=2)
     critical = sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, critical=True, modes=2,
                      precone=0.05)
@@ -114,7 +125,8 @@ def outputs(tmp_path_factory):
                         inflow_dynamics="dynamic")
     for title, ds in (("sweep Dataset", eigen), ("critical Dataset", critical),
                       ("Campbell Dataset", diagram.to_dataset()),
-                      ("simulate Dataset", response.to_dataset())):
+                      ("simulate Dataset", response.to_dataset()),
+                      ("rotor map Dataset", rotor_map_ds)):
         axes = {name for name, _ in json.loads(ds.attrs.get("grid", "[]"))}
         found[title] = set(ds.data_vars) | (set(ds.coords) - axes)
     csv = folder / "r.csv"
