@@ -118,9 +118,12 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
         where = f"at {_g(speeds[0])} rpm"
     else:
         where = f"over {_g(speeds[0])} to {_g(speeds[-1])} rpm ({len(speeds)} speeds)"
+    dampers = rotor.inoperative_dampers
+    inoperative = (f", lag damper inoperative on blade{'s' if len(dampers) > 1 else ''} "
+                   f"{', '.join(map(str, dampers))}" if dampers else "")
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
-         f"({'isotropic' if support.isotropic else 'anisotropic'}); stability map over "
-         f"{over}, {where}; in vacuo")
+         f"({'isotropic' if support.isotropic else 'anisotropic'}{inoperative}); stability "
+         f"map over {over}, {where}; in vacuo")
     if out is not None:
         _out(f"wrote {out}")
     _out()
@@ -131,7 +134,9 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
             rows.append(cells + ["", "", "", "failed: " + record["message"][:50]])
             continue
         band = ""
-        if record["band_count"]:
+        if record["band_count"] and record["start_rpm"] == record["stop_rpm"]:
+            band = f"at {record['start_rpm']:.2f}"
+        elif record["band_count"]:
             band = f"{record['start_rpm']:.2f}-{record['stop_rpm']:.2f}"
             if record["band_count"] > 1:
                 band += f" (+{record['band_count'] - 1})"
