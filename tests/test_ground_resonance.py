@@ -310,6 +310,20 @@ def test_a_double_multiplier_is_split_into_the_collective_and_differential_lag()
     assert counts == [2, 2]  # two real roots each at 150 rpm (over-damped lag)
 
 
+def test_a_double_multiblade_root_is_split_into_the_collective_and_differential_lag():
+    """The same in multiblade coordinates (isotropic support, identical blades): at 150 rpm
+    the over-damped collective and differential lag have the same two real roots; each
+    root found is one pure group, two of each name."""
+    case = load_rotor_case(EXAMPLE).replace(
+        inoperative_dampers=(), support_mass_y=3000.0, support_stiffness_y=1e6,
+        support_damping_y=15000.0)
+    point = multiblade_stability(case, 150.0)
+    lag = [r for r in point.roots if r.name in ("collective lag", "differential lag")]
+    assert sorted(r.name for r in lag) == ["collective lag"] * 2 + ["differential lag"] * 2
+    for root in lag:
+        assert root.fractions[root.name.split()[0]] == pytest.approx(1.0, abs=1e-9)
+
+
 def test_an_isotropic_multiblade_sweep_has_continuous_named_branches():
     """No branch's frequency jumps more than a rotor speed step allows (the fastest root,
     the advancing lag, moves at (1 + ν) per rev: < 1.5 Δrpm / 60 Hz a step), each

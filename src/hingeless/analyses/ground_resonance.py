@@ -15,7 +15,9 @@ Two ways to the rotor's roots in the fixed frame (docs/theory.md, "Ground resona
 
 Each root is named from its fixed-frame shape (:func:`name_root`): ``regressing lag``,
 ``advancing lag``, ``hub forward whirl``/``hub backward whirl`` (isotropic support) or
-``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``. Every
+``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n`` (two
+groups tied: ``collective/differential lag``; a double root's eigenspace is first split by
+the groups, :func:`_split_double`). Every
 blade model that gives :class:`~hingeless.model.rotor.BladeMatrices` can be assembled; the
 rigid lag blade is the first. No aerodynamic loads (Lock number 0): the classical in-vacuo
 ground resonance.
@@ -58,9 +60,10 @@ FLOQUET_SAMPLES = 64
 #: Two groups' energy fractions within this of each other are a tie: the root is named by
 #: both (``collective/differential lag``) [-].
 NAME_TIE = 1e-6
-#: Characteristic multipliers within this (relative) are one double multiplier, whose
-#: eigenspace is split by the coordinate groups before naming [-].
-DOUBLE_MULTIPLIER = 1e-7
+#: Roots within this of each other are one double root, whose eigenspace is split by the
+#: coordinate groups before naming: eigenvalues λ relative to max(|λ|, Ω), Floquet
+#: multipliers μ relative to max(|μ|, 1) [-].
+DOUBLE_ROOT = 1e-7
 #: The Floquet integration's relative and absolute tolerances (DOP853).
 FLOQUET_RTOL = 1e-12
 FLOQUET_ATOL = 1e-13
@@ -311,6 +314,9 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         shape is: the lag cyclic whose whirl (signed, forward positive) is below Ω is the
         ``regressing lag``, above Ω the ``advancing lag``; the hub's ``hub forward whirl``
         or ``hub backward whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
+        Lag groups other than the first cyclic whose fractions are within
+        :data:`NAME_TIE` of the largest are named together, e.g.
+        ``collective/differential lag`` (two opposite blades of four in phase).
     fractions : dict
     """
     weights, spans = _weights(case, blade)
@@ -364,6 +370,47 @@ def _ordered(roots: list[RotorRoot]) -> tuple:
     return tuple(sorted(roots, key=lambda r: (-r.real, r.frequency_hz, r.name)))
 
 
+def _split_double(values: np.ndarray, vectors: np.ndarray, transform: np.ndarray | None,
+                  weights: np.ndarray, spans: list, scale: float) -> np.ndarray:
+    """The eigenvectors with each double (or multiple) root's eigenspace split by the
+    fixed-frame coordinate groups (docs/theory.md §18.5, "Degenerate and tied shapes").
+
+    Eigenvalues within :data:`DOUBLE_ROOT` of each other (relative to max(|value|,
+    ``scale``)) share an eigenspace in which the eigen-solver's vectors are an arbitrary mix
+    (the collective and differential lag of identical blades have one equation). Within
+    it, the combinations stationary for the group-coded energy ratio
+    vᴴTᴴWGTv / vᴴTᴴWTv are taken (T: ``transform``, the vectors' displacement part to the
+    fixed-frame coordinates, None for the identity; W the kinetic-energy ``weights``; G a
+    distinct number per group of ``spans``): a group's pure mode, where the eigenspace
+    holds one, is one of them exactly.
+    """
+    n = len(weights) if transform is None else transform.shape[1]
+    done = np.zeros(len(values), dtype=bool)
+    energy = coded = None
+    for j, value in enumerate(values):
+        if done[j]:
+            continue
+        near = np.flatnonzero(np.abs(values - value) <= DOUBLE_ROOT * max(scale, abs(value)))
+        done[near] = True
+        if len(near) < 2:
+            continue
+        if energy is None:
+            to_fixed = np.eye(n) if transform is None else transform
+            code = np.zeros(len(weights))
+            for g, (_, _, where) in enumerate(spans):
+                code[where] = g + 1.0
+            energy = to_fixed.T @ np.diag(weights) @ to_fixed
+            coded = to_fixed.T @ np.diag(weights * code) @ to_fixed
+        basis = vectors[:n, near]
+        gram = basis.conj().T @ energy @ basis
+        if np.linalg.cond(gram) > 1e8:  # a defective root (a coalescence): one direction
+            continue
+        _, mix = scipy.linalg.eigh(basis.conj().T @ coded @ basis, gram)
+        split = vectors[:, near] @ mix
+        vectors[:, near] = split / np.linalg.norm(split, axis=0)
+    return vectors
+
+
 def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     """The rotor's roots at one speed in multiblade coordinates (time-invariant case).
 
@@ -382,6 +429,8 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
     n = M.shape[0]
     blade = case.blade.hub_matrices(omega)
+    weights, spans = _weights(case, blade)
+    vectors = _split_double(values, vectors, None, weights, spans, omega)
     roots = [_root(case, complex(v), vectors[:n, j], omega, blade)
              for j, v in enumerate(values) if v.imag >= 0.0]  # a real root is exactly real
     return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="multiblade")
@@ -476,46 +525,6 @@ def _to_fixed(case: RotorCase, nb: int, displacement: np.ndarray,
     return np.concatenate(parts)
 
 
-def _split_double(case: RotorCase, nb: int, multipliers: np.ndarray, vectors: np.ndarray,
-                  weights: np.ndarray, spans: list) -> np.ndarray:
-    """The monodromy eigenvectors with each double (or multiple) multiplier's eigenspace
-    split by the fixed-frame coordinate groups (docs/theory.md §18.5).
-
-    Multipliers within :data:`DOUBLE_MULTIPLIER` (relative) of each other share an
-    eigenspace in which the eigen-solver's vectors are an arbitrary mix (the collective and
-    differential lag of identical blades have one equation). Within it, the combinations
-    that are stationary for the group-coded energy ratio vᴴ T ᴴ W G T v / vᴴ T ᴴ W T v (T:
-    the rotating-frame displacements at ψ = 0 to the fixed-frame coordinates, W the
-    kinetic-energy weights, G a distinct number per group) are taken: a group's pure mode,
-    where the eigenspace holds one, is one of them exactly.
-    """
-    n = vectors.shape[0] // 2
-    done = np.zeros(len(multipliers), dtype=bool)
-    transform = None
-    for j, mu in enumerate(multipliers):
-        if done[j]:
-            continue
-        near = np.flatnonzero(np.abs(multipliers - mu) <= DOUBLE_MULTIPLIER * max(1.0, abs(mu)))
-        done[near] = True
-        if len(near) < 2:
-            continue
-        if transform is None:
-            transform = np.column_stack([_to_fixed(case, nb, column[:, None],
-                                                   np.zeros(1))[:, 0]
-                                         for column in np.eye(n)])
-            code = np.zeros(len(weights))
-            for g, (_, _, where) in enumerate(spans):
-                code[where] = g + 1.0
-            energy = transform.T @ np.diag(weights) @ transform
-            coded = transform.T @ np.diag(weights * code) @ transform
-        basis = vectors[:n, near]
-        _, mix = scipy.linalg.eigh(basis.conj().T @ coded @ basis,
-                                   basis.conj().T @ energy @ basis)
-        split = vectors[:, near] @ mix
-        vectors[:, near] = split / np.linalg.norm(split, axis=0)
-    return vectors
-
-
 @dataclasses.dataclass(frozen=True)
 class FloquetModes:
     """The characteristic multipliers of the rotor at one speed and what names them.
@@ -586,7 +595,9 @@ def floquet_modes(case: RotorCase, rpm: float, *,
     blade = case.blade.hub_matrices(omega)
     nb = blade.mass.shape[0]
     weights, spans = _weights(case, blade)
-    vectors = _split_double(case, nb, multipliers, vectors, weights, spans)
+    transform = np.column_stack([_to_fixed(case, nb, column[:, None], np.zeros(1))[:, 0]
+                                 for column in np.eye(n)])  # at ψ = 0
+    vectors = _split_double(multipliers, vectors, transform, weights, spans, 1.0)
     spectra, energy = [], []
     for j, mu in enumerate(multipliers):
         principal = complex(np.log(complex(mu))) / period
