@@ -261,6 +261,8 @@ def test_axes_that_clash_or_values_the_case_refuses(case):
     with pytest.raises(ParameterError,
                        match=r"--grid at support_damping=-1: \[support\] damping_x must"):
         rotor_map(case, [parse_rotor_grid("support_damping=-1,0", case)], RPMS)
+    with pytest.raises(ParameterError, match="the rpm range must be rotor speeds > 0"):
+        rotor_map(case, [parse_rotor_grid("support_damping=0,1", case)], [250.0, 200.0])
     assert {"blade_lag_damping", "support_damping", "rpm"} <= set(rotor_axes(case))
 
 

@@ -405,6 +405,10 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
         raise ParameterError("--grid rpm: the speeds must be > 0 [rpm]")
     speeds = None if on_axis else [float(r) for r in (rpms if rpms is not None
                                                       else [case.rpm])]
+    if speeds is not None and (not speeds or not all(math.isfinite(r) and r > 0 for r in speeds)
+                               or any(b <= a for a, b in zip(speeds, speeds[1:]))):
+        raise ParameterError(f"the rpm range must be rotor speeds > 0 [rpm], increasing; got "
+                             f"{speeds!r}")
     shape = tuple(len(axis) for axis in axes)
     size = int(np.prod(shape))
     if size > MAX_MAP_POINTS:
@@ -474,7 +478,9 @@ def _dataset(case, axes, speeds, results, shape, xr):
         "title": f"hingeless rotor stability map of case {case.name}",
         "hingeless_version": __version__,
         "kind": "rotor_map",
-        "case": json.dumps(plain_json(_case_record(case)), sort_keys=True),
+        "case": json.dumps(plain_json(_case_record(case)), sort_keys=True,
+                           default=lambda value: (value.tolist() if hasattr(value, "tolist")
+                                                  else str(value))),
         "grid": json.dumps([[a.name, list(a.values)] for a in axes]),
         "rpm_range": json.dumps(speeds),
         "growth_threshold": json.dumps({m: GROWTH_THRESHOLD[m] for m in methods}),
