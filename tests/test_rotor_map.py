@@ -179,6 +179,25 @@ def test_the_floquet_example_gives_the_sweeps_band():
     assert ds["name"].values[0] == band.name == "regressing lag"
 
 
+def test_the_floquet_map_of_the_isotropic_rotor_is_the_multiblade_map(case):
+    """The same map by Floquet over one revolution and by multiblade coordinates (an
+    isotropic case: docs/validation.md, Floquet equals multiblade): the largest real parts
+    agree to 1e-9 1/s (they do to ~1e-14; the Floquet roots are tested to 1e-8), the names,
+    the stability and the band count exactly."""
+    axes = [parse_rotor_grid("support_damping=10000,30000", case),
+            parse_rotor_grid("blade_lag_damping=5000", case)]
+    rpms = [180.0, 230.0, 280.0]
+    multiblade = rotor_map(case, axes, rpms, method="multiblade")
+    floquet = rotor_map(case, axes, rpms, method="floquet")
+    assert set(floquet["method"].values.ravel()) == {"floquet"}
+    np.testing.assert_allclose(floquet["max_real"].values, multiblade["max_real"].values,
+                               atol=1e-9, rtol=0)
+    assert list(floquet["name"].values.ravel()) == list(multiblade["name"].values.ravel())
+    np.testing.assert_array_equal(floquet["unstable"].values, multiblade["unstable"].values)
+    np.testing.assert_array_equal(floquet["band_count"].values,
+                                  multiblade["band_count"].values)
+
+
 def test_an_rpm_axis_gives_each_point_its_speed(case):
     ds = rotor_map(case, [parse_rotor_grid("rpm=180,230", case),
                           parse_rotor_grid("support_damping=5000,30000", case)])
