@@ -84,7 +84,8 @@ def rotor_command(
 
     Identical blades on an isotropic support (N >= 3) are solved in multiblade
     coordinates, the others by Floquet analysis over one revolution. In vacuo (no
-    aerodynamic loads). Real parts in 1/s, frequencies in Hz and per rev.
+    aerodynamic loads). Real parts in 1/s, frequencies in Hz and per rev. With --grid: a
+    stability map, at each grid point the largest real part over the --rpm range.
     """
     from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
     from hingeless.model.rotor import load_rotor_case
