@@ -15,11 +15,12 @@ Two ways to the rotor's roots in the fixed frame (docs/theory.md, "Ground resona
 
 Each root is named from its fixed-frame shape (:func:`name_root`): ``regressing lag``,
 ``advancing lag``, ``hub forward whirl``/``hub backward whirl`` (isotropic support) or
-``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n``; a
-hingeless blade's after its own modes (``collective flap 1``, ``regressing torsion 1``,
-``cyclic 2 lag 2``). Every blade model that gives
-:class:`~hingeless.model.rotor.BladeMatrices` (its rows, the input matrix of the hub's
-acceleration, the root shear's rows) is assembled by the same general rows
+``hub x``/``hub y``, ``collective lag``, ``differential lag``, ``cyclic lag n`` (two
+groups tied: ``collective/differential lag``; a double root's eigenspace is first split by
+the groups, :func:`_split_double`); a hingeless blade's after its own modes
+(``collective flap 1``, ``regressing torsion 1``, ``cyclic 2 lag 2``). Every blade model
+that gives :class:`~hingeless.model.rotor.BladeMatrices` (its rows, the input matrix of the
+hub's acceleration, the root shear's rows) is assembled by the same general rows
 (docs/theory.md §18.6): the rigid lag blade (in vacuo) and the elastic hingeless blade (its
 own loads, in air or in vacuo).
 
@@ -61,6 +62,13 @@ __all__ = [
 
 #: Samples per revolution of a Floquet mode's periodic part (its harmonics up to half).
 FLOQUET_SAMPLES = 64
+#: Two groups' energy fractions within this of each other are a tie: the root is named by
+#: both (``collective/differential lag``) [-].
+NAME_TIE = 1e-6
+#: Roots within this of each other are one double root, whose eigenspace is split by the
+#: coordinate groups before naming: eigenvalues λ relative to max(|λ|, Ω), Floquet
+#: multipliers μ relative to max(|μ|, 1) [-].
+DOUBLE_ROOT = 1e-7
 #: The Floquet integration's relative and absolute tolerances (DOP853).
 FLOQUET_RTOL = 1e-12
 FLOQUET_ATOL = 1e-13
@@ -335,6 +343,9 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
         above Ω the ``advancing`` one (``regressing lag`` for the first lag mode,
         ``advancing flap 1``...); the hub's ``hub forward whirl`` or ``hub backward
         whirl`` on an isotropic support, ``hub x`` or ``hub y`` otherwise.
+        Groups other than the hub and the first cyclic whose fractions are within
+        :data:`NAME_TIE` of the largest are named together, e.g.
+        ``collective/differential lag`` (two opposite blades of four in phase).
     fractions : dict
     """
     weights, spans = _weights(case, blade)
@@ -348,14 +359,24 @@ def name_root(case: RotorCase, shape: np.ndarray, omega_root: float, omega: floa
     nb = blade.mass.shape[0]
     where = {(kind if kind in ("hub", "collective", "differential") or n == 1
               else f"{kind}_{n}"): span for kind, n, span in spans}
+
+    def label_of(key: str) -> str:
+        if key in ("collective", "differential"):
+            return _mode_label(blade, [shape[where[key]]])[0]
+        start = where[key].start
+        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
+        return _mode_label(blade, [cos_part + 1j * sin_part, cos_part - 1j * sin_part])[0]
+
+    tied = [key for key in fractions if key not in ("hub", "cyclic")
+            and fractions[group] - fractions[key] <= NAME_TIE]
+    if len(tied) > 1:  # e.g. two opposite blades of four in phase: half each (§18.5)
+        return ("/".join(key.replace("_", " ") for key in tied) + " " + label_of(group),
+                fractions)
     if group in ("collective", "differential"):
-        part = shape[where[group]]
-        return f"{group} {_mode_label(blade, [part])[0]}", fractions
+        return f"{group} {label_of(group)}", fractions
     if group.startswith("cyclic_"):
         n = group.split("_")[1]
-        start = where[group].start
-        cos_part, sin_part = shape[start:start + nb], shape[start + nb:start + 2 * nb]
-        label = _mode_label(blade, [cos_part + 1j * sin_part, cos_part - 1j * sin_part])[0]
+        label = label_of(group)
         single = blade.mode_shapes is None and len(blade.mode_labels) == 1
         return (f"cyclic {label} {n}" if single else f"cyclic {n} {label}"), fractions
     if group == "cyclic":
@@ -415,6 +436,47 @@ def _ordered(roots: list[RotorRoot]) -> tuple:
     return tuple(sorted(roots, key=lambda r: (-r.real, r.frequency_hz, r.name)))
 
 
+def _split_double(values: np.ndarray, vectors: np.ndarray, transform: np.ndarray | None,
+                  weights: np.ndarray, spans: list, scale: float) -> np.ndarray:
+    """The eigenvectors with each double (or multiple) root's eigenspace split by the
+    fixed-frame coordinate groups (docs/theory.md §18.5, "Degenerate and tied shapes").
+
+    Eigenvalues within :data:`DOUBLE_ROOT` of each other (relative to max(|value|,
+    ``scale``)) share an eigenspace in which the eigen-solver's vectors are an arbitrary mix
+    (the collective and differential lag of identical blades have one equation). Within
+    it, the combinations stationary for the group-coded energy ratio
+    vᴴTᴴWGTv / vᴴTᴴWTv are taken (T: ``transform``, the vectors' displacement part to the
+    fixed-frame coordinates, None for the identity; W the kinetic-energy ``weights``; G a
+    distinct number per group of ``spans``): a group's pure mode, where the eigenspace
+    holds one, is one of them exactly.
+    """
+    n = len(weights) if transform is None else transform.shape[1]
+    done = np.zeros(len(values), dtype=bool)
+    energy = coded = None
+    for j, value in enumerate(values):
+        if done[j]:
+            continue
+        near = np.flatnonzero(np.abs(values - value) <= DOUBLE_ROOT * max(scale, abs(value)))
+        done[near] = True
+        if len(near) < 2:
+            continue
+        if energy is None:
+            to_fixed = np.eye(n) if transform is None else transform
+            code = np.zeros(len(weights))
+            for g, (_, _, where) in enumerate(spans):
+                code[where] = g + 1.0
+            energy = to_fixed.T @ np.diag(weights) @ to_fixed
+            coded = to_fixed.T @ np.diag(weights * code) @ to_fixed
+        basis = vectors[:n, near]
+        gram = basis.conj().T @ energy @ basis
+        if np.linalg.cond(gram) > 1e8:  # a defective root (a coalescence): one direction
+            continue
+        _, mix = scipy.linalg.eigh(basis.conj().T @ coded @ basis, gram)
+        split = vectors[:, near] @ mix
+        vectors[:, near] = split / np.linalg.norm(split, axis=0)
+    return vectors
+
+
 def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     """The rotor's roots at one speed in multiblade coordinates (time-invariant case).
 
@@ -433,6 +495,8 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
     n = M.shape[0]
     blade = blade_matrices(case.blade, omega)
+    weights, spans = _weights(case, blade)
+    vectors = _split_double(values, vectors, None, weights, spans, omega)
     roots = [_root(case, complex(v), vectors[:n, j], omega, blade)
              for j, v in enumerate(values) if v.imag >= 0.0]  # a real root is exactly real
     return RotorStability(rpm=float(rpm), roots=_ordered(roots), method="multiblade")
@@ -617,7 +681,10 @@ def floquet_modes(case: RotorCase, rpm: float, *,
     multipliers, vectors = scipy.linalg.eig(monodromy)
     blade = blade_matrices(case.blade, omega)
     nb = blade.mass.shape[0]
-    weights, _ = _weights(case, blade)
+    weights, spans = _weights(case, blade)
+    transform = np.column_stack([_to_fixed(case, nb, column[:, None], np.zeros(1))[:, 0]
+                                 for column in np.eye(n)])  # at ψ = 0
+    vectors = _split_double(multipliers, vectors, transform, weights, spans, 1.0)
     spectra, energy = [], []
     for j, mu in enumerate(multipliers):
         principal = complex(np.log(complex(mu))) / period

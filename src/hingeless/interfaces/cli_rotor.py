@@ -75,6 +75,16 @@ def rotor_command(
         "--theta", metavar="RAD",
         help="Collective pitch of a hingeless rotor's blades [rad]; default the case's "
              "theta (0).")] = None,
+    grid: Annotated[list[str] | None, typer.Option(
+        "--grid", metavar="NAME=START:STOP:COUNT|NAME=V1,V2,...",
+        help="A stability map: an axis over the support's or the blade's parameters, e.g. "
+             "support_damping=0:40000:9 or blade_lag_damping=0:20000:9 (repeatable); at "
+             "each point the largest real part over the --rpm range. --plot then draws the "
+             "boundary map.")] = None,
+    out: Annotated[Path | None, typer.Option(
+        "--out", metavar="FILE.nc", help="With --grid: write the map as NetCDF.")] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", metavar="N", help="With --grid: run on N local processes.")] = None,
 ) -> None:
     """Ground resonance: the rotor on its support, roots in the fixed frame against rpm.
 
@@ -82,6 +92,8 @@ def rotor_command(
     coordinates, the others by Floquet analysis over one revolution. Rigid lag blades in
     vacuo; hingeless blades with their own loads (in air unless in vacuo). Real parts in
     1/s, frequencies in Hz and per rev (a nondimensional case: speeds Ω/Ω₀, per rev of Ω₀).
+    With --grid: a stability map, at each grid point the largest real part over the --rpm
+    range.
     """
     from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
     from hingeless.model.rotor import ElasticBlade, load_rotor_case
@@ -98,6 +110,14 @@ def rotor_command(
                 raise ParameterError("--theta is the collective pitch of a hingeless rotor's "
                                      "blades; the rigid lag blade of this case has none")
             rotor = rotor.replace(blade_theta=theta)
+        if grid:  # a stability map (hingeless.interfaces.cli_rotor_map)
+            from hingeless.interfaces.cli_rotor_map import run_rotor_map
+
+            run_rotor_map(rotor, parse_rpm(rpm) if rpm is not None else None, grid, out=out,
+                          workers=workers, plot=plot, json_output=json_output)
+            return
+        if out is not None or workers is not None:
+            raise ParameterError("--out and --workers are for a stability map: give --grid")
         speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
         sweep = rotor_sweep(rotor, speeds)
         if plot is not None:
