@@ -77,6 +77,13 @@ class BladeConstants:
     """m x_I: the first mass moment about the elastic axis [R]."""
     aero_offset: object = stacks(PER_POINT, default=None)
     """x_A: the aerodynamic centre ahead of the elastic axis [R]."""
+    offset_flap: object = stacks(PER_POINT, default=None)
+    """m z_I: the first mass moment along the chord's normal e₃ (docs/theory.md §16.8) [R]."""
+    tension_offset: object = stacks(PER_POINT, default=None)
+    """x_T: the tension centre ahead of the elastic axis (§16.8) [R]; with
+    ``tension_offset_flap`` both are node arrays when either is not zero."""
+    tension_offset_flap: object = stacks(PER_POINT, default=None)
+    """z_T: the tension centre along the chord's normal e₃ (§16.8) [R]."""
     twist: object = stacks(PER_POINT, default=None)
     """θ_tw: the pretwist at the nodes [rad]."""
     twist_rotation: object = stacks(PER_POINT, default=None)
@@ -182,6 +189,12 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
             k["offset"] = props.mass * props.cg_offset
         if np.any(props.aero_offset != 0.0):
             k["aero_offset"] = props.aero_offset
+        # The flapwise c.g. and the tension-centre offsets (docs/theory.md §16.8).
+        if np.any(props.cg_offset_flap != 0.0):
+            k["offset_flap"] = props.mass * props.cg_offset_flap
+        if np.any(props.tension_offset != 0.0) or np.any(props.tension_offset_flap != 0.0):
+            k["tension_offset"] = props.tension_offset + 0.0 * x
+            k["tension_offset_flap"] = props.tension_offset_flap + 0.0 * x
         if np.any(props.twist != 0.0):
             k["twist"] = props.twist
             k["twist_rotation"] = (np.sin(props.twist), np.cos(props.twist))

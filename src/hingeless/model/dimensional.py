@@ -55,7 +55,14 @@ SECTION_COLUMNS: dict[str, tuple[str, bool, float, bool]] = {
     "twist": ("rad", False, -math.inf, False),
     "cg_offset": ("m", False, -math.inf, False),
     "aero_offset": ("m", False, -math.inf, False),
+    "cg_offset_flap": ("m", False, -math.inf, False),
+    "tension_offset": ("m", False, -math.inf, False),
+    "tension_offset_flap": ("m", False, -math.inf, False),
 }
+
+#: The offset columns of a table (docs/theory.md §16.4, §16.5, §16.8), absolute lengths.
+_OFFSET_COLUMNS = ("cg_offset", "aero_offset", "cg_offset_flap", "tension_offset",
+                   "tension_offset_flap")
 
 #: The tension radius k_A of a table that leaves the column out [m]: 0, no tension–torsion
 #: (trapeze) stiffening, as BModes and pyBModes assume (their torsion stiffness is GJ and
@@ -425,7 +432,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
         raise ParameterError(f"{where}: missing column 'chord' (it may be left out only in "
                              "vacuo, with [rotor] air_density = 0)")
     _check_scales(columns, where, radius)
-    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset", "twist")
+    offsets = any(v != 0.0 for name in _OFFSET_COLUMNS + ("twist",)
                   for v in columns.get(name, ()))
     if not all(_is_uniform(columns[name]) for name in SECTION_COLUMNS
                if name in columns and name != "r") or cutout > 0.0 or offsets:
@@ -497,9 +504,16 @@ def _check_scales(columns: dict[str, list[float]], where: str, radius: float) ->
                 f"{at} |cg_offset| = {abs(offset):g} m exceeds mass_radius_lag = {k2:g} m "
                 "(the radius about the elastic axis contains the offset's share: k_m2² >= "
                 "cg_offset²)")
-        aero = columns.get("aero_offset", [0.0] * len(r))[k]
-        if abs(aero) > scale:
-            raise ParameterError(f"{at} |aero_offset| = {abs(aero):g} m exceeds {scale_name}")
+        normal = columns.get("cg_offset_flap", [0.0] * len(r))[k]
+        if abs(normal) > k1 * (1.0 + GYRATION_TOLERANCE):
+            raise ParameterError(
+                f"{at} |cg_offset_flap| = {abs(normal):g} m exceeds mass_radius_flap = "
+                f"{k1:g} m (the radius about the elastic axis contains the offset's share: "
+                "k_m1² >= cg_offset_flap²)")
+        for name in ("aero_offset", "tension_offset", "tension_offset_flap"):
+            value = columns.get(name, [0.0] * len(r))[k]
+            if abs(value) > scale:
+                raise ParameterError(f"{at} |{name}| = {abs(value):g} m exceeds {scale_name}")
 
 
 def _gyration_ratio(k_flap: float, k_lag: float, where: str) -> float:
@@ -532,7 +546,7 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
     c_ref is the thrust-weighted chord. Every column is divided by its reference; the mass
     radii by the reference k_m, the tension radius by the reference k_A.
     """
-    offsets = any(v != 0.0 for name in ("cg_offset", "aero_offset", "twist")
+    offsets = any(v != 0.0 for name in _OFFSET_COLUMNS + ("twist",)
                   for v in columns.get(name, ()))
     from .sections import Sections, weighted_mean
 
@@ -570,7 +584,7 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
         "mass_radius_lag": ratio("mass_radius_lag", k_m),
         "tension_radius": ratio("tension_radius", k_a) if k_a > 0 else (0.0,) * len(r),
     }
-    for name in ("twist", "cg_offset", "aero_offset"):
+    for name in ("twist",) + _OFFSET_COLUMNS:
         if name in columns:
             table[name] = tuple(columns[name]) if name == "twist" else ratio(name, radius)
     try:

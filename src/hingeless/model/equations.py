@@ -331,6 +331,14 @@ class BladeEquations:
         from_root = physics.named_integrals(physics.root_integrands(
             section, moving=moving, air=air, spin_rate=spin_rate), tables.from_root)
         motion = physics.kinematics(from_root)
+        tension_pitch = None
+        if k.tension_offset is not None:  # the tension centre's stretch (§16.8)
+            tension_pitch = sin_cos(physics.structural_pitch(
+                theta, section.phi if torsion else None, k.twist))
+            motion = physics.tension_centre_kinematics(motion, physics.named_integrals(
+                physics.tension_centre_stretch(
+                    section, k.tension_offset, k.tension_offset_flap, tension_pitch,
+                    moving=moving, torsion=torsion), tables.from_root))
         # Section loads per unit length, and the integrands of the tension (to the tip).
         lag, flap, to_tip = physics.inertial_loads(section, motion, c, s, x, k.mass,
                                                    moving=moving, hub=hub)
@@ -343,6 +351,13 @@ class BladeEquations:
                 accelerating=accelerating, torsion=torsion, precone=bool(np.any(s != 0.0)),
                 hub=hub)
             lag, flap = lag + offset.lag, flap + offset.flap
+        if k.offset_flap is not None:  # the centre of mass along e₃ (§16.8)
+            normal_offset = physics.flapwise_centre_of_mass_offset(
+                section, k.offset_flap, pitch_sin_cos, c, s, x, moving=moving,
+                accelerating=accelerating, torsion=torsion, precone=bool(np.any(s != 0.0)),
+                hub=hub)
+            lag, flap = lag + normal_offset.lag, flap + normal_offset.flap
+            offset = physics.combined_offset(offset, normal_offset)
         air_moment = thrust_integral = 0.0
         if air:
             velocities = physics.section_velocities(
@@ -385,6 +400,13 @@ class BladeEquations:
         else:
             moment_flap, moment_lag, energy_rate = physics.elastic_moments(
                 k, section, theta, pitch_sin_cos, torsion=torsion)
+            tension_centre = None
+            if tension_pitch is not None:  # the tension acting at the tension centre
+                tension_centre = physics.tension_centre_loads(
+                    tension, k.tension_offset, k.tension_offset_flap, section,
+                    tension_pitch, torsion=torsion)
+                moment_lag = moment_lag + tension_centre[0]
+                moment_flap = moment_flap + tension_centre[1]
             rows = [self._project(lag, lag_slope, moment_lag),
                     self._project(flap, flap_slope, moment_flap)]
             if torsion:
@@ -393,6 +415,8 @@ class BladeEquations:
                     None if offset is None else offset.torque, accelerating=accelerating)
                 if rotary is not None:
                     torque = torque + rotary.torque
+                if tension_centre is not None:
+                    torque = torque + tension_centre[2]
                 ng, projection = x.size, tables.twist_projection
                 rows.append(times(torque, projection[:ng])
                             + times(twist_moment, projection[ng:]))

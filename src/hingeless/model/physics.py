@@ -233,6 +233,93 @@ def centre_of_mass_offset(s: Section, offset, pitch_sin_cos, cos_precone, sin_pr
     return Offset(offset * along_y, offset * along_z, slopes, torque, tip)
 
 
+# The flapwise centre of mass and the tension centre (docs/theory.md §16.8).
+__all__ += ["flapwise_centre_of_mass_offset", "combined_offset", "tension_centre_stretch",
+            "tension_centre_kinematics", "tension_centre_loads"]
+
+
+def flapwise_centre_of_mass_offset(s: Section, offset_flap, pitch_sin_cos, cos_precone,
+                                   sin_precone, x, *, moving: bool, accelerating: bool,
+                                   torsion: bool, precone: bool, hub=None) -> Offset:
+    """The centre of mass z_I along the chord's normal e₃ (docs/theory.md §16.8).
+
+    e₃ at the pitch ϑ is exactly e₂ at ϑ + π/2 (both turn with the kinematic pitch θ₁ about
+    the tangent), so the virtual work m z_I (A₃·δr + a·δe₃) is that of
+    :func:`centre_of_mass_offset` with (sin ϑ, cos ϑ) turned a quarter: (cos ϑ, −sin ϑ).
+    ``offset_flap`` is m z_I [m R]; the other arguments as there.
+    """
+    sp, cp = pitch_sin_cos
+    return centre_of_mass_offset(s, offset_flap, (cp, -sp), cos_precone, sin_precone, x,
+                                 moving=moving, accelerating=accelerating, torsion=torsion,
+                                 precone=precone, hub=hub)
+
+
+def combined_offset(first: Offset | None, second: Offset | None) -> Offset | None:
+    """The sum of two offsets' loads (the chordwise and the flapwise centre of mass); None
+    stands for no offset."""
+    if first is None or second is None:
+        return second if first is None else first
+    tip = dict(first.tip_integrands)
+    for name, value in second.tip_integrands.items():
+        tip[name] = tip[name] + value if name in tip else value
+    torque = None if first.torque is None else first.torque + second.torque
+    return Offset(first.lag + second.lag, first.flap + second.flap,
+                  [a + b for a, b in zip(first.slopes, second.slopes)], torque, tip)
+
+
+def _tension_curvatures(s: Section, pitch_sin_cos):
+    """κ_c = k·e₃ = v″cos ϑ + w″sin ϑ and κ_n = −k·e₂ = w″cos ϑ − v″sin ϑ [1/R]: the
+    curvatures that stretch a fibre ahead of and above the elastic axis."""
+    sp, cp = pitch_sin_cos
+    return cp * s.v2 + sp * s.w2, cp * s.w2 - sp * s.v2
+
+
+def tension_centre_stretch(s: Section, chordwise, normal, pitch_sin_cos, *, moving: bool,
+                           torsion: bool) -> dict:
+    """The integrands from the root of the elastic axis's stretch when the tension centre
+    (x_T ahead, z_T along e₃) is the fibre that does not stretch (docs/theory.md §16.8):
+    ε_T = x_T κ_c + z_T κ_n and, moving, its rate [1/R, Ω/R].
+
+    ``chordwise``, ``normal`` are x_T, z_T [R]; ``pitch_sin_cos`` (sin ϑ, cos ϑ).
+    """
+    chord_curvature, normal_curvature = _tension_curvatures(s, pitch_sin_cos)
+    out = {"tension_stretch": chordwise * chord_curvature + normal * normal_curvature}
+    if moving:
+        sp, cp = pitch_sin_cos
+        chord_rate = cp * s.vd2 + sp * s.wd2
+        normal_rate = cp * s.wd2 - sp * s.vd2
+        if torsion:  # the curvatures turn with the twist rate
+            chord_rate = chord_rate + normal_curvature * s.phid
+            normal_rate = normal_rate - chord_curvature * s.phid
+        out["tension_stretch_rate"] = chordwise * chord_rate + normal * normal_rate
+    return out
+
+
+def tension_centre_kinematics(motion: Kinematics, from_root: dict) -> Kinematics:
+    """The axial displacement u and its rate with the stretch of :func:`tension_centre_stretch`
+    integrated from the root, ∫ε_T and ∫ε̇_T, added (docs/theory.md §16.8)."""
+    rate = from_root.get("tension_stretch_rate")
+    return Kinematics(motion.u + from_root["tension_stretch"],
+                      motion.ud if rate is None else motion.ud + rate)
+
+
+def tension_centre_loads(tension_, chordwise, normal, s: Section, pitch_sin_cos, *,
+                         torsion: bool):
+    """The tension T acting at the tension centre: −T δε_T (docs/theory.md §16.8).
+
+    Returns the loads on δv″ and δw″, −T (x_T cos ϑ − z_T sin ϑ) and −T (x_T sin ϑ + z_T cos ϑ)
+    [mΩ²R³], and on δφ, −T (x_T κ_n − z_T κ_c) (None without torsion) [mΩ²R²].
+    """
+    sp, cp = pitch_sin_cos
+    lag = -tension_ * (chordwise * cp - normal * sp)
+    flap = -tension_ * (chordwise * sp + normal * cp)
+    torque = None
+    if torsion:
+        chord_curvature, normal_curvature = _tension_curvatures(s, pitch_sin_cos)
+        torque = -tension_ * (chordwise * normal_curvature - normal * chord_curvature)
+    return lag, flap, torque
+
+
 def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_precone,
                        sin_precone, x, inflow, *, apparent_mass: bool) -> Velocities:
     """The air's velocities at the deformed section and its pitch and spin

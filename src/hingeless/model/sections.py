@@ -28,7 +28,15 @@ column                 meaning                                                  
 ``twist``              pretwist θ_tw(x), nose up                                   rad
 ``cg_offset``          centre of mass ahead of the elastic axis                    R
 ``aero_offset``        aerodynamic centre ahead of the elastic axis                R
+``cg_offset_flap``     centre of mass along the chord's normal e₃ from the         R
+                       elastic axis (up at zero pitch)
+``tension_offset``     tension centre ahead of the elastic axis                    R
+``tension_offset_flap`` tension centre along the chord's normal e₃                 R
 =====================  ==========================================================  ======
+
+The last three (docs/theory.md §16.8) are optional and default to 0, like ``twist``,
+``cg_offset`` and ``aero_offset``; a table that leaves them out (or gives zeros) is the
+blade without them, bit for bit.
 
 The mass radii are about the elastic axis, so mass_radius² = mass_radius_flap² +
 mass_radius_lag² at every station (checked to 1e-4 relative, which values written to 6
@@ -53,9 +61,16 @@ __all__ = ["Sections", "SECTION_PROFILES", "NodeProperties", "node_properties",
 SECTION_PROFILES: tuple[str, ...] = (
     "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "chord", "mass_radius",
     "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist", "cg_offset",
-    "aero_offset")
+    "aero_offset", "cg_offset_flap", "tension_offset", "tension_offset_flap")
 
-_OPTIONAL = {"twist": 0.0, "cg_offset": 0.0, "aero_offset": 0.0}
+#: The offsets of docs/theory.md §16.8: written by :meth:`Sections.to_dict` only when not
+#: all zero (a table without them reads and writes as before).
+NORMAL_AND_TENSION_OFFSETS: tuple[str, ...] = ("cg_offset_flap", "tension_offset",
+                                               "tension_offset_flap")
+_OFFSETS = ("cg_offset", "aero_offset") + NORMAL_AND_TENSION_OFFSETS
+
+_OPTIONAL = {"twist": 0.0, "cg_offset": 0.0, "aero_offset": 0.0, "cg_offset_flap": 0.0,
+             "tension_offset": 0.0, "tension_offset_flap": 0.0}
 _POSITIVE = ("mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness", "chord",
              "mass_radius")
 _NONNEGATIVE = ("mass_radius_flap", "mass_radius_lag", "tension_radius")
@@ -133,6 +148,13 @@ class Sections:
     cg_offset, aero_offset : sequence of float, optional
         Chordwise distance of the centre of mass and of the aerodynamic centre ahead of the
         elastic axis; default 0 [R].
+    cg_offset_flap : sequence of float, optional
+        Distance of the centre of mass from the elastic axis along the normal to the chord
+        e₃ (up at zero pitch, docs/theory.md §16.8); default 0 [R].
+    tension_offset, tension_offset_flap : sequence of float, optional
+        The tension centre (where the section's axial force acts: the area centroid of its
+        axial stiffness) ahead of the elastic axis along the chord and along its normal;
+        default 0 [R].
 
     Raises
     ------
@@ -153,6 +175,9 @@ class Sections:
     twist: tuple | None = None
     cg_offset: tuple | None = None
     aero_offset: tuple | None = None
+    cg_offset_flap: tuple | None = None
+    tension_offset: tuple | None = None
+    tension_offset_flap: tuple | None = None
 
     def __post_init__(self) -> None:
         r = _column("r", self.r, None)
@@ -185,7 +210,7 @@ class Sections:
                 if name == "twist" and abs(value) > 1.0:
                     raise ParameterError(f"sections: twist at station {k + 1} must be within "
                                          f"±1 rad, got {value:g}")
-                if name in ("cg_offset", "aero_offset") and abs(value) > 0.2:
+                if name in _OFFSETS and abs(value) > 0.2:
                     raise ParameterError(f"sections: {name} at station {k + 1} must be within "
                                          f"±0.2 (fraction of R), got {value:g}")
             object.__setattr__(self, name, values)
@@ -204,12 +229,15 @@ class Sections:
 
     def to_dict(self) -> dict[str, list[float]]:
         """The table as lists, one per column (a ``[sections]`` table of a case file)."""
-        return {f.name: list(getattr(self, f.name)) for f in fields(self)}
+        return {f.name: list(getattr(self, f.name)) for f in fields(self)
+                if f.name not in NORMAL_AND_TENSION_OFFSETS
+                or any(v != 0.0 for v in getattr(self, f.name))}
 
     @property
     def has_offsets(self) -> bool:
-        """True if a centre-of-mass or aerodynamic-centre offset is not zero somewhere."""
-        return any(v != 0.0 for v in self.cg_offset + self.aero_offset)
+        """True if a centre-of-mass, aerodynamic-centre or tension-centre offset is not zero
+        somewhere."""
+        return any(v != 0.0 for name in _OFFSETS for v in getattr(self, name))
 
     @property
     def has_twist(self) -> bool:
@@ -259,6 +287,8 @@ class NodeProperties:
         θ_tw [rad], x_I [R] and x_A [R] (ahead of the elastic axis).
     twist_slope : ndarray (G,)
         θ_tw′, the slope of the piecewise-linear pretwist on the node's interval [rad/R].
+    cg_offset_flap, tension_offset, tension_offset_flap : ndarray (G,)
+        z_I, x_T, z_T [R] (docs/theory.md §16.8).
     """
 
     mass: np.ndarray
@@ -273,6 +303,9 @@ class NodeProperties:
     cg_offset: np.ndarray
     aero_offset: np.ndarray
     twist_slope: np.ndarray
+    cg_offset_flap: np.ndarray | float = 0.0
+    tension_offset: np.ndarray | float = 0.0
+    tension_offset_flap: np.ndarray | float = 0.0
 
 
 def node_properties(blade, x) -> NodeProperties:
@@ -303,6 +336,9 @@ def node_properties(blade, x) -> NodeProperties:
         cg_offset=at("cg_offset"),
         aero_offset=at("aero_offset"),
         twist_slope=_slope(r, np.asarray(table.twist), x),
+        cg_offset_flap=at("cg_offset_flap"),
+        tension_offset=at("tension_offset"),
+        tension_offset_flap=at("tension_offset_flap"),
     )
 
 
