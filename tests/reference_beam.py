@@ -1,7 +1,8 @@
 """An independent finite-element oracle for the in-vacuo vibration of a rotating blade.
 
 The linear free vibration of a rotating, nonuniform, pretwisted cantilever blade (flap, lag
-and torsion; chordwise centre-of-mass offset, root cutout, precone), about the undeformed
+and torsion; chordwise and flapwise centre-of-mass offsets, tension-centre offsets, root
+cutout, precone), about the undeformed
 state at a collective pitch θ. It is written from first principles and deliberately shares
 nothing with the package (``hingeless``: cantilever-mode Galerkin of a residual written term by
 term, docs/theory.md §9–§10):
@@ -21,6 +22,16 @@ term, docs/theory.md §9–§10):
   coefficients integrated to the tip give the axial force T(r) (for a blade without offsets
   Ω²c_p²∫_r^R m r' dr', the centrifugal tension with the precone factor) and the matching
   moments, evaluated by Gauss quadrature of the running integrals.
+* **The tension centre.** With the tension centre (x_T ahead, z_T along e₃) off the elastic
+  axis, the fibre that does not stretch is the tension centre's: the elastic axis stretches
+  by ε = x_T k·e₃ − z_T k·e₂, with the curvature k of the same lag-then-flap frame (ζ′ẑ −
+  β′e₂′ + θ₁′e₁, the angles' span derivatives in place of their rates), so
+  u = ∫(ε − ½(v'² + w'²)). Its second-order part works with the axial force T (by Taylor
+  arithmetic as above); its first-order part ∫ε is an axial displacement of first order that
+  every term of the kinetic energy in u and u̇ sees (centrifugal, Coriolis, precone), a
+  nonlocal coupling assembled with the running integral of the elements' shape functions.
+  The terms of second order in the offsets (u̇², the centrifugal u², x_I x_T) are left out,
+  as in the package.
 * **Finite elements.** Hermite-cubic elements in lag and flap, quadratic Lagrange elements
   in torsion, element matrices by Gauss quadrature (6 points) of the linearly interpolated
   section properties, mesh nodes at every table station; clamped at the root cutout.
@@ -151,6 +162,9 @@ def _plus(a, b):
 # The blade.
 
 
+_OPTIONAL_OFFSETS = ("cg_offset_flap", "tension_offset", "tension_offset_flap")
+
+
 @dataclass(frozen=True)
 class BeamBlade:
     """Section properties at stations, linearly interpolated in between.
@@ -181,6 +195,11 @@ class BeamBlade:
         k_m, about the elastic axis; default √(k_m1² + k_m2²) at the stations. Not used: the
         twist inertia is m (k_m1² + k_m2²) of the interpolated radii, between stations too
         (a linearly interpolated k_m differs from it when k_m1/k_m2 varies along the span).
+    cg_offset_flap : array_like, optional
+        Centre of mass along the normal e₃ to the chord (up at zero pitch); default 0
+        [length].
+    tension_offset, tension_offset_flap : array_like, optional
+        Tension centre ahead of the elastic axis and along e₃; default 0 [length].
     """
 
     r: np.ndarray
@@ -195,16 +214,22 @@ class BeamBlade:
     cg_offset: np.ndarray
     precone: float = 0.0
     mass_radius: np.ndarray | None = None
+    cg_offset_flap: np.ndarray | None = None
+    tension_offset: np.ndarray | None = None
+    tension_offset_flap: np.ndarray | None = None
 
     def __post_init__(self):
         r = np.asarray(self.r, float)
+        for name in _OPTIONAL_OFFSETS:
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, 0.0)
         if self.mass_radius is None:
             k1 = np.broadcast_to(np.asarray(self.mass_radius_flap, float), r.shape)
             k2 = np.broadcast_to(np.asarray(self.mass_radius_lag, float), r.shape)
             object.__setattr__(self, "mass_radius", np.hypot(k1, k2))
         for name in ("r", "mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness",
                      "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist",
-                     "cg_offset", "mass_radius"):
+                     "cg_offset", "mass_radius") + _OPTIONAL_OFFSETS:
             value = np.broadcast_to(np.asarray(getattr(self, name), float), r.shape).copy()
             object.__setattr__(self, name, value)
         if r.size < 2 or np.any(np.diff(r) <= 0):
@@ -222,17 +247,22 @@ class BeamBlade:
         """Properties interpolated linearly at the points ``x``, as a dict of arrays."""
         names = ("mass", "flap_stiffness", "lag_stiffness", "torsion_stiffness",
                  "mass_radius_flap", "mass_radius_lag", "tension_radius", "twist", "cg_offset",
-                 "mass_radius")
+                 "mass_radius") + _OPTIONAL_OFFSETS
         return {name: np.interp(x, self.r, getattr(self, name)) for name in names}
+
+    @property
+    def has_tension_offset(self) -> bool:
+        return bool(np.any(self.tension_offset != 0.0) or np.any(self.tension_offset_flap != 0.0))
 
 
 def uniform_blade(lambda_flap, lambda_lag, kappa, gyration_radius=0.025, trapeze_ratio=1.5,
                   gyration_ratio=0.0, precone=0.0, cg_offset=0.0, twist=(0.0, 0.0),
-                  root=0.0):
+                  root=0.0, cg_offset_flap=0.0, tension_offset=0.0, tension_offset_flap=0.0):
     """The nondimensional uniform blade of docs/theory.md §1 (R = 1, m = 1, Ω = 1).
 
     ``gyration_ratio`` is k_m1/k_m2, ``trapeze_ratio`` (k_A/k_m)²; ``twist`` is the pretwist
-    at the root and the tip (linear) [rad]; ``cg_offset`` is e/R; ``root`` the cutout x₀.
+    at the root and the tip (linear) [rad]; ``cg_offset`` is e/R; ``root`` the cutout x₀;
+    ``cg_offset_flap``, ``tension_offset``, ``tension_offset_flap`` z_I, x_T, z_T [R].
     """
     k2 = gyration_radius**2 / (1.0 + gyration_ratio**2)
     return BeamBlade(r=np.array([root, 1.0]), mass=1.0, flap_stiffness=lambda_flap,
@@ -240,7 +270,9 @@ def uniform_blade(lambda_flap, lambda_lag, kappa, gyration_radius=0.025, trapeze
                      mass_radius_flap=np.sqrt(k2) * gyration_ratio,
                      mass_radius_lag=np.sqrt(k2),
                      tension_radius=gyration_radius * np.sqrt(trapeze_ratio),
-                     twist=np.asarray(twist, float), cg_offset=cg_offset, precone=precone)
+                     twist=np.asarray(twist, float), cg_offset=cg_offset, precone=precone,
+                     cg_offset_flap=cg_offset_flap, tension_offset=tension_offset,
+                     tension_offset_flap=tension_offset_flap)
 
 
 def sections_blade(columns: dict, precone: float = 0.0) -> BeamBlade:
@@ -254,7 +286,8 @@ def sections_blade(columns: dict, precone: float = 0.0) -> BeamBlade:
                      mass_radius_lag=columns["mass_radius_lag"],
                      tension_radius=columns["tension_radius"],
                      twist=columns.get("twist", zeros), cg_offset=columns.get("cg_offset", zeros),
-                     precone=precone, mass_radius=columns.get("mass_radius"))
+                     precone=precone, mass_radius=columns.get("mass_radius"),
+                     **{name: columns[name] for name in _OPTIONAL_OFFSETS if name in columns})
 
 
 # --------------------------------------------------------------------------------------------
@@ -275,6 +308,7 @@ def _kinetic(x, props, theta, speed, precone, rotary, second=True):
     v, vp, w, wp, ph, vd, vpd, wd, wpd, phd, u, ud, integral, integral_d = var
     m = props["mass"]
     e = props["cg_offset"]
+    f = props["cg_offset_flap"]
     k1s = props["mass_radius_flap"] ** 2
     k2s = props["mass_radius_lag"] ** 2
     pitch = theta + props["twist"]
@@ -304,9 +338,10 @@ def _kinetic(x, props, theta, speed, precone, rotary, second=True):
     position = (u + x, v, w)
     velocity = _plus((ud, vd, wd), _cross(spin, position))
     a = _cross(omega, e2)
-    energy = 0.5 * m * _dot(velocity, velocity) + m * e * _dot(velocity, a)
+    b = _cross(omega, e3)
+    energy = (0.5 * m * _dot(velocity, velocity) + m * e * _dot(velocity, a)
+              + m * f * _dot(velocity, b))
     if rotary == "full":
-        b = _cross(omega, e3)
         energy = energy + 0.5 * m * (k2s * _dot(a, a) + k1s * _dot(b, b))
     elif rotary == "twist":
         structural = ph + pitch
@@ -319,6 +354,33 @@ def _kinetic(x, props, theta, speed, precone, rotary, second=True):
     else:
         raise ValueError(f"rotary must be 'full' or 'twist', got {rotary!r}")
     return energy
+
+
+def _stretch(x, props, theta, second=True):
+    """The elastic axis's stretch ε = x_T k·e₃ − z_T k·e₂ when the tension centre's fibre
+    does not stretch, as a Taylor polynomial in the local fields z = (v, v', v'', w, w', w'',
+    φ, φ') at the undeformed state (value, gradient and, if ``second``, Hessian)."""
+    P, n = len(x), 8
+    z = [_Q(np.zeros(P), np.tile(np.eye(n)[k], (P, 1)),
+            np.zeros((P, n, n)) if second else None) for k in range(n)]
+    vp, vpp, wp, wpp, ph = z[1], z[2], z[4], z[5], z[6]
+    zero = _Q.constant(0.0, P, n, second)
+    # the frame of _kinetic: lag-then-flap angles, sin β = w', sin ζ = v'/cos β
+    cb = _sqrt(1.0 - wp * wp)
+    sz = vp / cb
+    cz = _sqrt(1.0 - sz * sz)
+    e2p = (-sz, cz, zero)
+    e3p = (-wp * cz, -wp * sz, cb)
+    th1 = ph + theta + props["twist"]
+    c1, s1 = _cos(th1), _sin(th1)
+    e2 = _plus(_scale(c1, e2p), _scale(s1, e3p))
+    e3 = _plus(_scale(-s1, e2p), _scale(c1, e3p))
+    # the curvature: ζ'ẑ − β'e₂' (+ θ₁'e₁, normal to e₂ and e₃), the span derivatives
+    beta_slope = wpp / cb
+    zeta_slope = (vpp / cb + vp * wp * wpp / (cb * cb * cb)) / cz
+    curvature = _plus((zero, zero, zeta_slope), _scale(-beta_slope, e2p))
+    return (props["tension_offset"] * _dot(curvature, e3)
+            - props["tension_offset_flap"] * _dot(curvature, e2))
 
 
 def _gauss(count):
@@ -497,11 +559,86 @@ def matrices(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, elem
         M[index] += (weights * Bt @ mloc[k] @ B).sum(axis=0)
         A[index] += (weights * Bt @ aloc[k] @ B).sum(axis=0)
         K[index] += (weights * Bt @ kloc[k] @ B).sum(axis=0)
+    if blade.has_tension_offset:
+        def axis_kinetic(x, second):  # the mass at the elastic axis: no x_I x_T products
+            props = dict(blade.at(x), cg_offset=0.0 * x, cg_offset_flap=0.0 * x)
+            return _kinetic(x, props, theta, rotor_speed, precone, rotary, second)
+
+        _tension_centre(blade, mesh, theta, axis_kinetic, axial, M, A, K)
     clamped = [0, 1, nv, nv + 1, 2 * nv]
     free = np.setdiff1d(np.arange(total), clamped)
     direction = np.array(["lag"] * nv + ["flap"] * nv + ["torsion"] * nphi)[free]
     M, A, K = (X[np.ix_(free, free)] for X in (M, A, K))
     return M, A - A.T, 0.5 * (K + K.T), direction, K
+
+
+def _element_fields(k, xi, h, nv):
+    """The local fields z (8) at local coordinates ``xi`` of element k as rows over the
+    global dofs: (len(xi), 8, total)."""
+    E = (nv - 2) // 2
+    total = 2 * nv + 2 * E + 1
+    hn, hd, hdd = _hermite(xi, h)
+    ln, ld = _lagrange2(xi, h)
+    bend = np.arange(2 * k, 2 * k + 4)
+    out = np.zeros((len(xi), 8, total))
+    out[:, 0, bend], out[:, 1, bend], out[:, 2, bend] = hn, hd, hdd
+    out[:, 3, nv + bend], out[:, 4, nv + bend], out[:, 5, nv + bend] = hn, hd, hdd
+    torsion = 2 * nv + np.arange(2 * k, 2 * k + 3)
+    out[:, 6, torsion], out[:, 7, torsion] = ln, ld
+    return out
+
+
+def _tension_centre(blade, mesh, theta, kinetic, axial, M, A, K):
+    """Add the tension centre's terms to the global M, A (gyroscopic, before A − Aᵀ), K.
+
+    The second-order stretch works with the axial force T (``axial`` at the Gauss points):
+    L ∋ T ε⁽²⁾. The first-order axial displacement u⁽¹⁾ = ∫ε⁽¹⁾ and its rate enter every
+    term of the kinetic energy linear in u and u̇: L ∋ (∂²L/∂u∂z) u z + (∂²L/∂u̇∂z) u̇ z and
+    the same with the rates ż, from its Hessian at the undeformed state (``kinetic``: that of
+    the mass at the elastic axis, the products of x_T with the c.g. offsets left out).
+    """
+    nodes, xi, wt = mesh.nodes, mesh.xi, mesh.wt
+    E, G = len(nodes) - 1, len(xi)
+    nv = 2 * (E + 1)
+    h = np.diff(nodes)
+    xg, wg = mesh.points()
+
+    def gradient(x):  # ε⁽¹⁾ = gradient · z at the points x
+        return _stretch(x, blade.at(x), theta, second=False).g
+
+    running = np.zeros(M.shape[0])
+    for k in range(E):
+        fields = _element_fields(k, xi, h[k], nv)  # (G, 8, total)
+        stretch = _stretch(xg[k], blade.at(xg[k]), theta)
+        hess = kinetic(xg[k], True).h
+        for g in range(G):
+            # u⁽¹⁾ at the Gauss point: the elements inboard, and the element's own part
+            # by a Gauss rule on [node, point]
+            sub = xi[g] * xi
+            length = h[k] * xi[g]
+            inner = np.einsum("j,jz,jzt->t", length * wt, gradient(nodes[k] + h[k] * sub),
+                              _element_fields(k, sub, h[k], nv))
+            u_row = running + inner
+            z = fields[g]  # (8, total)
+            w = wg[k, g]
+            # T ε⁽²⁾: K ∋ −T ∂²ε
+            K -= w * axial[k, g] * (z.T @ stretch.h[g] @ z)
+            u_disp = np.zeros(8)
+            u_rate = np.zeros(8)
+            ud_disp = np.zeros(8)
+            ud_rate = np.zeros(8)
+            for j, zj in _DISP.items():
+                u_disp[zj] = hess[g, _U, j]
+                ud_disp[zj] = hess[g, _UD, j]
+            for j, zj in _RATE.items():
+                u_rate[zj] = hess[g, _U, j]
+                ud_rate[zj] = hess[g, _UD, j]
+            a = z.T @ u_disp
+            K -= w * (np.outer(a, u_row) + np.outer(u_row, a))
+            A += w * (np.outer(z.T @ u_rate, u_row) + np.outer(u_row, z.T @ ud_disp))
+            b = z.T @ ud_rate
+            M += w * (np.outer(b, u_row) + np.outer(u_row, b))
+        running = running + np.einsum("j,jz,jzt->t", h[k] * wt, gradient(xg[k]), fields)
 
 
 def vibration(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, elements=60,
