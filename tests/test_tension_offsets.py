@@ -296,3 +296,46 @@ def test_bounds_of_the_new_columns():
         with_columns(uniform_sections(), tension_offset=np.array([0.0, 0.3]))
     table = with_columns(uniform_sections(), cg_offset_flap=-0.01)
     assert isinstance(table, Sections) and table.has_offsets
+
+
+# --------------------------------------------------------------------------- carried through
+
+def test_lockstep_stack_matches_single_points():
+    """A stack of two points (different precone) of a blade with the new offsets: each row of
+    the stacked residual is the single point's (to rounding: the batched products)."""
+    from hingeless.model.stacking import stack_equations
+    table = tapered(cg_offset_flap=0.002, tension_offset=0.004, tension_offset_flap=-0.003)
+    blades = [Blade(precone=p, sections=table, root_cutout=0.1) for p in (0.0, 0.05)]
+    single = [BladeEquations(b, Options(modes=4)) for b in blades]
+    stack = stack_equations(single)
+    rng = np.random.default_rng(3)
+    q, qd, qdd = (0.01 * rng.normal(size=(2, single[0].size)) for _ in range(3))
+    stacked = stack.residual(q, qd, qdd, theta=np.array([[0.2], [0.3]]),
+                             inflow=np.array([[0.03], [0.04]]))
+    for p, eqs in enumerate(single):
+        alone = eqs.residual(q[p], qd[p], qdd[p], theta=0.2 + 0.1 * p, inflow=0.03 + 0.01 * p)
+        np.testing.assert_allclose(stacked[p], alone, rtol=1e-13, atol=1e-15)
+
+
+def test_equilibrium_stability_response_sweep_campbell_carry_them():
+    import hingeless
+    plain = hingeless.resolve_case("seed-eq15").replace(sections=tapered(), root_cutout=0.1)
+    on = plain.replace(sections=tapered(cg_offset_flap=0.002, tension_offset=0.006,
+                                        tension_offset_flap=0.004))
+    e0, e1 = hingeless.equilibrium_at(plain, 0.25), hingeless.equilibrium_at(on, 0.25)
+    assert abs(e1.tip_lag - e0.tip_lag) > 1e-6
+    s0, s1 = hingeless.stability_at(plain, 0.25), hingeless.stability_at(on, 0.25)
+    assert not np.allclose(s0.eigenvalues, s1.eigenvalues, rtol=1e-6)
+    r0 = hingeless.simulate(plain, 0.25, {"V1": 0.01}, duration=2.0)
+    r1 = hingeless.simulate(on, 0.25, {"V1": 0.01}, duration=2.0)
+    a0, a1 = np.asarray(r0.coordinates), np.asarray(r1.coordinates)
+    steps = min(len(a0), len(a1))  # adaptive steps: compare the common ones' final state
+    assert np.max(np.abs(a1[-1] - a0[-1])) > 1e-7 and steps > 1
+    d0 = hingeless.sweep(plain, theta=[0.1, 0.25])
+    d1 = hingeless.sweep(on, theta=[0.1, 0.25])
+    name = next(v for v in d0.data_vars if np.issubdtype(d0[v].dtype, np.floating))
+    assert not np.allclose(d0[name].values, d1[name].values, rtol=1e-9, equal_nan=True)
+    c0 = hingeless.campbell(plain, [0.5, 1.0], theta=0.0)
+    c1 = hingeless.campbell(on, [0.5, 1.0], theta=0.0)
+    assert not np.allclose(np.asarray(c0.frequency), np.asarray(c1.frequency), rtol=1e-6,
+                           equal_nan=True)
