@@ -123,6 +123,31 @@ def test_own_deck_against_pybmodes_turning_and_at_rest(tmp_path):
     np.testing.assert_allclose(rest[:6], at_rest[:6], rtol=2e-4)
 
 
+def test_tension_centre_offset_against_pybmodes(tmp_path):
+    """A deck of the example blade with tc_offst = ±0.02 m and axial_stff = 1e9 N: hingeless
+    takes tension_offset = −tc_offst and the edgewise stiffness about the tension centre,
+    edge_stff − axial_stff tc_offst² (its parallel-axis share, 15 % of lag 1 here), which is
+    what pyBModes' extensible beam gives once its axial coupling is condensed out. pyBModes
+    has no tension acting at the offset (docs/theory.md §16.8: the terms odd in the offset),
+    so the mean of the ± decks is compared: to 5e-4, the agreement without the offset."""
+    def deck(tc):
+        def change(rows):
+            for row in rows:
+                row[9], row[12] = 1e9, tc
+        return _rows(tmp_path / f"tc{tc}", change)
+
+    (tmp_path / "tc0.02").mkdir()
+    (tmp_path / "tc-0.02").mkdir()
+    case = load_case(convert_bmodes(deck(0.02), tmp_path / "tc0.02" / "c.toml")[0])
+    assert case.blade.sections.tension_offset[0] == pytest.approx(-0.02 / 5.0, rel=1e-12)
+    mirrored = load_case(convert_bmodes(deck(-0.02), tmp_path / "tc-0.02" / "c.toml")[0])
+    turning = 0.5 * (_hingeless_hz(case)[1][:6] + _hingeless_hz(mirrored)[1][:6])
+    theirs = _pybmodes_frequencies(deck(0.02))[:6]
+    np.testing.assert_allclose(turning, theirs, rtol=5e-4)
+    plain = load_case(convert_bmodes(_own_deck(tmp_path), tmp_path / "own.toml")[0])
+    assert _hingeless_hz(plain)[1][1] > 1.1 * turning[1]  # lag 1 drops by 15 %
+
+
 def _shipped(*parts) -> Path:
     pybmodes = pytest.importorskip("pybmodes")
     path = Path(pybmodes.__file__).parent.joinpath("_examples", "sample_inputs", *parts)
@@ -180,8 +205,8 @@ BAD = [
     (dict(beam_type=2), "beam_type = 2: only a blade"),
     (dict(hub_conn=2), "hub_conn = 2: only a cantilevered root"),
     (dict(tip_mass=50.0), "tip_mass = 50: hingeless has no concentrated tip mass"),
-    (dict(rows=lambda rows: rows[2].__setitem__(12, 0.01)),
-     "tc_offst at station 3 is 0.01 m"),
+    (dict(rows=lambda rows: rows[2].__setitem__(12, 0.3)),
+     "edge_stff - axial_stff tc_offst^2 at station 3 is"),
     (dict(rows=lambda rows: rows[1].__setitem__(11, -0.02)),
      "sc_offst at station 2 is -0.02 m"),
     (dict(rows=lambda rows: rows[3].__setitem__(2, 1.0)),

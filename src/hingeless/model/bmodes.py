@@ -19,21 +19,25 @@ The conventions applied (:data:`CONVENTIONS`, also written into the case file):
   (either order is a real section);
 * twist and offsets: the deck is in the wind-turbine convention (twist positive toward
   feather, offsets positive toward the trailing edge); hingeless's pretwist is nose up and
-  its offsets are ahead of the elastic axis, so twist = −``str_tw`` (in rad) and
-  cg_offset = −``cg_offst``, as pyBModes negates them for a blade;
+  its offsets are ahead of the elastic axis, so twist = −``str_tw`` (in rad),
+  cg_offset = −``cg_offst`` and tension_offset = −``tc_offst`` (the tension centre,
+  docs/theory.md §16.8; written only when not zero), as pyBModes negates them for a blade;
 * precone: ``precone`` in rad, positive toward the thrust; pyBModes's solver does not use
   it (nor ``bl_thp``, the pitch setting, which hingeless takes as the analysis's collective
   θ, not as a case key);
 * in vacuo: a deck has no chord nor air, so the case has ``air_density = 0`` and no chord
   column; no tension radius either: k_A = 0, no tension–torsion term, as BModes;
-* ``axial_stff`` is not used (hingeless's blade is axially rigid), nor the finite-element
-  mesh (``nselt``, ``el_loc``).
+* the tension centre: BModes's stiffnesses are about the reference axis, hingeless's about
+  the tension centre (docs/theory.md §16.8), so with ``tc_offst`` ≠ 0 the edgewise one loses
+  the parallel-axis share, lag_stiffness = ``edge_stff`` − ``axial_stff`` ``tc_offst``²;
+  otherwise ``axial_stff`` is not used (hingeless's blade is axially rigid), nor ever the
+  finite-element mesh (``nselt``, ``el_loc``).
 
 Refused, with a one-line error naming the file, the column and the station: a tower
 (``beam_type`` 2), a root other than a cantilever (``hub_conn`` 1), a tip mass, an inertia
 twist ``tw_iner`` other than the structural one (hingeless has one principal-axis angle),
-nonzero shear-centre or tension-centre offsets (``sc_offst``, ``tc_offst``: not
-representable yet), stations that do not run from 0 to 1, and a blade at rest
+a nonzero shear-centre offset (``sc_offst``: the reference axis is hingeless's elastic
+axis, a shear centre off it is not representable), stations that do not run from 0 to 1, and a blade at rest
 (``rot_rpm`` 0: give ``rpm`` to convert at a speed; the blade at rest is the Campbell
 diagram's speed ratio 0).
 """
@@ -80,14 +84,16 @@ CONVENTIONS: tuple[str, ...] = (
     "rpm = rot_rpm * rpm_mult; the property multipliers are applied",
     "mass_radius_flap = sqrt(flp_iner/mass_den) (about the chord), mass_radius_lag = "
     "sqrt(edge_iner/mass_den) (about its normal), both about the reference axis",
-    "twist = -str_tw [rad], cg_offset = -cg_offst [m]: the deck's wind-turbine convention "
+    "twist = -str_tw [rad], cg_offset = -cg_offst [m], tension_offset = -tc_offst [m] "
+    "(when not zero): the deck's wind-turbine convention "
     "(toward feather, toward the trailing edge) turned into hingeless's (nose up, ahead of "
     "the elastic axis)",
     "precone [rad] positive toward the thrust; bl_thp is not a case key (it is the "
     "analysis's collective theta); pyBModes uses neither",
     "in vacuo: air_density = 0 and no chord column (a deck has neither); tension_radius left "
     "out (k_A = 0, no tension-torsion term, as BModes)",
-    "axial_stff and the finite-element mesh (nselt, el_loc) are not used",
+    "axial_stff is used only with tc_offst: lag_stiffness = edge_stff - axial_stff tc_offst^2 "
+    "(about the tension centre); the finite-element mesh (nselt, el_loc) is not used",
 )
 
 _LABELS = {label for label, _ in _MAIN_FIELDS} | {"rot_rpm", "hub_rad"}
@@ -327,13 +333,12 @@ def _hingeless_columns(deck: BModesDeck) -> dict[str, list[float]]:
                 f"{where}: tw_iner at station {k + 1} is {inertial:g} deg, str_tw "
                 f"{structural:g} deg: hingeless has one principal-axis angle for the "
                 "stiffness and the inertia (give tw_iner = str_tw)")
-    for name, meaning in (("sc_offst", "shear-centre"), ("tc_offst", "tension-centre")):
-        for k, value in enumerate(c[name]):
-            if value != 0.0:
-                raise ParameterError(
-                    f"{where}: {name} at station {k + 1} is {value:g} m: a {meaning} offset "
-                    "from the reference axis cannot be represented yet (the reference axis "
-                    "is hingeless's elastic axis)")
+    for k, value in enumerate(c["sc_offst"]):
+        if value != 0.0:
+            raise ParameterError(
+                f"{where}: sc_offst at station {k + 1} is {value:g} m: a shear-centre offset "
+                "from the reference axis cannot be represented (the reference axis is "
+                "hingeless's elastic axis)")
     for k, value in enumerate(c["mass_den"]):
         if not value > 0.0:
             raise ParameterError(f"{where}: mass_den at station {k + 1} must be > 0 kg/m, "
@@ -344,7 +349,7 @@ def _hingeless_columns(deck: BModesDeck) -> dict[str, list[float]]:
                 raise ParameterError(f"{where}: {name} at station {k + 1} must be >= 0 kg m, "
                                      f"got {value:g}")
     span = deck.radius - deck.hub_radius
-    return {
+    columns = {
         "r": [deck.hub_radius + s * span for s in loc[:-1]] + [deck.radius],
         "mass": list(c["mass_den"]),
         "flap_stiffness": list(c["flp_stff"]),
@@ -355,6 +360,18 @@ def _hingeless_columns(deck: BModesDeck) -> dict[str, list[float]]:
         "twist": [-math.radians(value) for value in c["str_tw"]],
         "cg_offset": [-value for value in c["cg_offst"]],
     }
+    if any(value != 0.0 for value in c["tc_offst"]):  # docs/theory.md §16.8
+        columns["tension_offset"] = [-value for value in c["tc_offst"]]
+        # the edgewise stiffness about the tension centre: the parallel-axis share
+        columns["lag_stiffness"] = [ei - ea * e * e for ei, ea, e in
+                                    zip(c["edge_stff"], c["axial_stff"], c["tc_offst"])]
+        for k, value in enumerate(columns["lag_stiffness"]):
+            if not value > 0.0:
+                raise ParameterError(
+                    f"{where}: edge_stff - axial_stff tc_offst^2 at station {k + 1} is "
+                    f"{value:g} N m^2: the edgewise stiffness about the tension centre must "
+                    "be > 0")
+    return columns
 
 
 def bmodes_case_files(deck: BModesDeck, csv_name: str, *, blades: int = 3,
