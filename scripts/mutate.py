@@ -47,7 +47,7 @@ ORDER = (
     "test_modes.py", "test_structure.py", "test_rigid_blade.py", "test_equilibrium.py",
     "test_offsets.py", "test_twist.py", "test_damping.py", "test_reference_air.py",
     "test_inflow_dynamics.py", "test_quasi_steady.py", "test_limits.py", "test_nonuniform.py",
-    "test_nonuniform_oracle.py", "test_rotary_inertia.py",
+    "test_nonuniform_oracle.py", "test_rotary_inertia.py", "test_tension_offsets.py",
 )
 """The fast files with independent references first (closed forms, limits, symmetries,
 the second model in air, the finite-element oracle); then the rest in name order."""
@@ -276,6 +276,27 @@ MUTANTS = (
            "lag = lag + lag_inertia * s.vdd1 + product * s.wdd1",
            "lag = lag + flap_inertia * s.vdd1 + product * s.wdd1",
            "the lag slope's rotary inertia I_vv = I₁sin²ϑ + I₂cos²ϑ taken as I_ww"),
+    # The flapwise centre of mass and the tension centre (theory.md §16.8).
+    Mutant("flap-cg-quarter-turn", PHYS,
+           "return centre_of_mass_offset(s, offset_flap, (cp, -sp), cos_precone, sin_precone, x,",
+           "return centre_of_mass_offset(s, offset_flap, (cp, sp), cos_precone, sin_precone, x,",
+           "the flapwise c.g.'s direction e₃ = e₂(ϑ + π/2) turned the wrong way, e₂(π/2 − ϑ)"),
+    Mutant("tension-centre-moment", PHYS,
+           "lag = -tension_ * (chordwise * cp - normal * sp)",
+           "lag = tension_ * (chordwise * cp - normal * sp)",
+           "sign of the tension's moment −T(x_T cos ϑ − z_T sin ϑ) on the lag curvature"),
+    Mutant("tension-centre-torque", PHYS,
+           "torque = -tension_ * (chordwise * normal_curvature - normal * chord_curvature)",
+           "torque = tension_ * (chordwise * normal_curvature - normal * chord_curvature)",
+           "sign of the tension centre's bending–torsion torque −T(x_T κ_n − z_T κ_c)"),
+    Mutant("tension-centre-stretch", PHYS,
+           'return Kinematics(motion.u + from_root["tension_stretch"],',
+           "return Kinematics(motion.u,",
+           "the tension centre's stretch ∫ε_T left out of the axial displacement u"),
+    Mutant("tension-centre-stretch-rate", PHYS,
+           "motion.ud if rate is None else motion.ud + rate)",
+           "motion.ud)",
+           "the stretch's rate ∫ε̇_T left out of u̇ (the Coriolis partner of the tension's)"),
 )
 
 

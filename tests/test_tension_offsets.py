@@ -130,8 +130,8 @@ def test_against_the_finite_element_oracle(name):
     relative: the package's own convergence in N on this blade (without these offsets
     2.0e-6 at N = 12 and 0.9e-6 at N = 16; a tension centre ahead slows it, the "all four"
     case is 7.1e-6 off at N = 12, 2.9e-6 at 16, coming down with N) plus the oracle's
-    (Richardson, < 1e-7); the offsets move the roots by up to 2e-4 to 1.4e-2 of a root,
-    40 to 3000 times the tolerance."""
+    (Richardson, < 1e-7). Measured: 0.9e-6, 1.5e-6, 2.9e-6; the offsets move the roots by
+    up to 1.8e-3, 4.3e-3 and 2.8e-3 of a root, 360 to 860 times the tolerance."""
     columns, theta, precone = ORACLE_CASES[name]
     blade = Blade(lock_number=0.0, precone=precone, sections=tapered(**columns),
                   root_cutout=0.1)
@@ -139,7 +139,7 @@ def test_against_the_finite_element_oracle(name):
     ours, theirs = roots_at(blade, theta, modes=16)[:6], oracle(blade, theta, 6)
     np.testing.assert_allclose(ours, theirs, rtol=5e-6)
     change = np.max(np.abs(ours - roots_at(without, theta, modes=16)[:6]) / ours)
-    assert change > 2e-4
+    assert change > 1e-3
 
 
 def test_flapwise_pair_about_its_equilibrium_against_the_oracle():
@@ -271,16 +271,23 @@ def test_an_offset_above_mirrors_one_below(name):
 
 # --------------------------------------------------------------------------- structure
 
-def test_in_vacuo_potential_and_gyroscopic():
-    """In vacuo without precone the tension-centre and flapwise offset terms are the
-    variation of a potential and a gyroscopic form: K symmetric and C skew at a deflected
-    state; the tension centre's Coriolis terms are there."""
-    blade = Blade(lock_number=0.0, root_cutout=0.1,
-                  sections=tapered(cg_offset_flap=0.002, tension_offset=0.006,
+@pytest.mark.parametrize("precone", [0.0, 0.05])
+def test_in_vacuo_potential_and_gyroscopic(precone):
+    """In vacuo the tension-centre and flapwise offset terms are the variation of a
+    potential and a gyroscopic form: K symmetric and C skew about the undeformed state (with
+    precone: the stretch ∫ε_T in u pairs with the precone share of T) and, without precone,
+    at a deflected state; the tension centre's Coriolis terms are there. (With precone and
+    a c.g. offset too, the products of the two offsets the ordering drops leave 7e-10.)"""
+    flap_cg = 0.002 if precone == 0.0 else 0.0
+    blade = Blade(lock_number=0.0, root_cutout=0.1, precone=precone,
+                  sections=tapered(cg_offset_flap=flap_cg, tension_offset=0.006,
                                    tension_offset_flap=-0.004))
-    plain = dataclasses.replace(blade, sections=tapered(cg_offset_flap=0.002))
+    plain = dataclasses.replace(blade, sections=tapered(cg_offset_flap=flap_cg))
     eqs = BladeEquations(blade, Options(modes=4))
-    for q in (np.zeros(eqs.size), 0.01 * np.random.default_rng(4).normal(size=eqs.size)):
+    states = [np.zeros(eqs.size)]
+    if precone == 0.0:
+        states.append(0.01 * np.random.default_rng(4).normal(size=eqs.size))
+    for q in states:
         mass, damping, stiffness = eqs.linearize(q, 0.3, 0.0)
         assert np.max(np.abs(stiffness - stiffness.T)) < 1e-13 * np.max(np.abs(stiffness))
         assert np.max(np.abs(damping + damping.T)) < 1e-13 * np.max(np.abs(damping))

@@ -14,7 +14,8 @@ from typing import Any
 __all__ = ["section_summary", "section_summary_text", "OPTIONAL_COLUMNS"]
 
 #: Optional columns of a section table, listed in a summary when nonzero somewhere.
-OPTIONAL_COLUMNS: tuple[str, ...] = ("twist", "cg_offset", "aero_offset")
+OPTIONAL_COLUMNS: tuple[str, ...] = ("twist", "cg_offset", "aero_offset", "cg_offset_flap",
+                                     "tension_offset", "tension_offset_flap")
 
 
 def section_summary(blade, rotor=None) -> dict[str, Any] | None:
@@ -33,8 +34,8 @@ def section_summary(blade, rotor=None) -> dict[str, Any] | None:
     dict or None
         None for a uniform blade clamped at the axis (nothing to add). Otherwise
         ``stations`` (count), ``span`` ([first station, 1], in R), ``root_cutout`` [R],
-        ``nonzero`` (the optional columns twist / cg_offset / aero_offset that are nonzero
-        somewhere, in that order), ``file`` (the CSV as the case file names it, or None),
+        ``nonzero`` (the optional columns twist / cg_offset / aero_offset / cg_offset_flap /
+        tension_offset / tension_offset_flap that are nonzero somewhere, in that order), ``file`` (the CSV as the case file names it, or None),
         and ``reference``: the values the table's ratios refer to, nondimensional
         (``lambda_flap``, ``lambda_lag``, ``kappa``, ``chord`` [R], ``gyration_radius``
         [R], ``trapeze_ratio``) and, for a dimensional case, ``si`` (``mass`` [kg/m],
