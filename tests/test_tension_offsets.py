@@ -346,3 +346,49 @@ def test_equilibrium_stability_response_sweep_campbell_carry_them():
     c1 = hingeless.campbell(on, [0.5, 1.0], theta=0.0)
     assert not np.allclose(np.asarray(c0.frequency), np.asarray(c1.frequency), rtol=1e-6,
                            equal_nan=True)
+
+
+def _si_case(tmp_path, **extra):
+    R = 5.0
+    ref = 9.0 * 40.0**2 * R**4
+    lines = "".join(f"{name} = {values!r}\n" for name, values in extra.items())
+    text = f"""
+[rotor]
+radius = {R}
+rotor_speed = 40.0
+blades = 4
+air_density = 1.225
+
+[sections]
+r = [0.0, 5.0]
+mass = [10.0, 8.0]
+flap_stiffness = [{0.01 * ref}, {0.01 * ref}]
+lag_stiffness = [{0.2 * ref}, {0.2 * ref}]
+torsion_stiffness = [{0.002 * ref}, {0.002 * ref}]
+chord = [0.4, 0.4]
+mass_radius = [0.1, 0.1]
+mass_radius_flap = [0.06, 0.06]
+mass_radius_lag = [0.08, 0.08]
+tension_radius = [0.12, 0.12]
+{lines}"""
+    path = tmp_path / "offsets.toml"
+    path.write_text(text)
+    return path
+
+
+def test_the_columns_in_a_dimensional_table(tmp_path):
+    from hingeless.model.parameters import load_case
+    case = load_case(_si_case(tmp_path, cg_offset_flap=[0.01, -0.02],
+                              tension_offset=[0.05, 0.0], tension_offset_flap=[0.0, -0.03]))
+    t = case.blade.sections
+    np.testing.assert_allclose(t.cg_offset_flap, [0.002, -0.004], rtol=1e-14)
+    np.testing.assert_allclose(t.tension_offset, [0.01, 0.0], rtol=1e-14)
+    np.testing.assert_allclose(t.tension_offset_flap, [0.0, -0.006], rtol=1e-14)
+    eqs = BladeEquations(case.blade, case.options)
+    np.testing.assert_allclose(eqs.constants.offset_flap, eqs.properties.mass * np.interp(
+        eqs.basis.x, [0, 1], [0.002, -0.004]), rtol=1e-13)
+    with pytest.raises(ParameterError, match=r"\|cg_offset_flap\| = 0.07 m exceeds "
+                                             "mass_radius_flap = 0.06 m"):
+        load_case(_si_case(tmp_path, cg_offset_flap=[0.0, 0.07]))
+    with pytest.raises(ParameterError, match=r"\|tension_offset\| = 0.5 m exceeds the chord"):
+        load_case(_si_case(tmp_path, tension_offset=[0.5, 0.0]))
