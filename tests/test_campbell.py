@@ -213,14 +213,15 @@ def test_names_do_not_depend_on_the_range(speeds, at):
 
 
 def test_dynamic_inflow_root_is_the_inflow_branch():
-    """Issue 18: with inflow_dynamics=dynamic the inflow root (a real root, −0.205/rev at
+    """Issue 18: with inflow_dynamics=dynamic the inflow root (a real root, −0.206/rev at
     θ = 0) was named "flap 1", or "flap 7" of a 6-mode blade, shifting the flap modes. It
     is the ``inflow`` branch now, as in ``stability``, and flap 1..6 are the flap modes
-    ``frequencies`` names (flap 1 at 1.0385/rev)."""
+    ``frequencies`` names (flap 1 at 1.0364/rev; both with the inflow rate in Greenberg's
+    apparent mass, theory.md §8.4, which moved them from −0.204975 and 1.038527)."""
     settings = {"inflow_dynamics": "dynamic"}
     expected = _frequencies_names("seed-eq15", 0.0, **settings)
-    assert abs(expected["inflow"] - (-0.204975)) < 1e-5
-    assert abs(expected["flap 1"].imag - 1.038527) < 1e-5
+    assert abs(expected["inflow"] - (-0.205962)) < 1e-5
+    assert abs(expected["flap 1"].imag - 1.036353) < 1e-5
     for speeds in ([0.5, 0.75, 1.0], np.linspace(0.0, 1.0, 5)):
         result = hingeless.campbell("seed-eq15", speeds, aero=True, **settings)
         assert sorted(n for n in result.names if n.startswith("flap")) == [

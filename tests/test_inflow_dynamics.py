@@ -114,17 +114,23 @@ def _structural_values(equations, theta):
     return values
 
 
-@pytest.mark.parametrize("scale, limit", [(1e-7, "quasi-static"), (1e7, "frozen")])
-def test_dynamic_tends_to_its_limits(monkeypatch, scale, limit):
-    """Dynamic inflow → quasi-static as the apparent mass → 0, → frozen as it → ∞."""
+@pytest.mark.parametrize("scale, limit, aero", [(1e-7, "quasi-static", "quasi-steady"),
+                                               (1e7, "frozen", "greenberg")])
+def test_dynamic_tends_to_its_limits(monkeypatch, scale, limit, aero):
+    """Dynamic inflow → quasi-static as the apparent mass → 0, → frozen as it → ∞.
+
+    The quasi-static limit with the quasi-steady loads: Greenberg's apparent mass adds the
+    blades' own inertia of the inflow, −T_λ̇ = σπb/2 = 0.006 (theory.md §8.4), which stays
+    as m_a → 0 (test_greenberg_inflow_rate_roots_are_the_roots_of_the_cubic checks it)."""
     theta = 0.25
-    _, reference = _seed(inflow_dynamics=limit)
+    _, reference = _seed(inflow_dynamics=limit, aero=aero)
     expected = _structural_values(reference, theta)
-    _, other = _seed(inflow_dynamics="frozen" if limit == "quasi-static" else "quasi-static")
+    _, other = _seed(inflow_dynamics="frozen" if limit == "quasi-static" else "quasi-static",
+                     aero=aero)
     distinct = _structural_values(other, theta)
     monkeypatch.setattr(stability_module, "INFLOW_APPARENT_MASS",
                         stability_module.INFLOW_APPARENT_MASS * scale)
-    _, dynamic = _seed(inflow_dynamics="dynamic")
+    _, dynamic = _seed(inflow_dynamics="dynamic", aero=aero)
     values = _structural_values(dynamic, theta)
     assert np.max(np.abs(matched(distinct, expected) - expected)) > 1e-3  # the limits differ
     assert_roots_close(values, expected, rtol=0, atol=1e-5)
@@ -504,3 +510,84 @@ def test_flap_inflow_roots_at_pitch_follow_the_momentum_slope():
     np.testing.assert_allclose(ours, roots, rtol=3e-3)
     inflow_root = roots[roots.imag == 0.0][0]
     assert inflow_root == pytest.approx(-0.5634, abs=1e-3)  # ≈ −D/m_a, shifted by the flap
+
+
+def _greenberg_flap_inflow_cubic(gamma, sa, flap, semichord, potential_ratio, with_rate=True):
+    """Coefficients (highest power first) of the coupled flap–inflow polynomial of the rigid
+    blade with Greenberg's loads at θ = 0, λ₀ = 0, β_pc = 0, no drag (theory.md §8.4,
+    "The inflow rate in the apparent mass").
+
+    Per unit g = γ/6, p = 2π/a: the circulatory lift g x(−λ − xβ̇ + bβ) (the spin c_pw′ = β
+    in the three-quarter-chord downwash) and the apparent mass g p (b/2)(−xβ̈ − λ̇ + (b/2)β̇)
+    (Ṽ_P = xβ̈ + λ̇, ω̇₁ = β̇) give the flap moment about the axis, ∫x(·)dx:
+    (1/3 + gpb/6)β̈ + (g/4 − gpb²/8)β̇ + (ω_β²/3 − gb/3)β + (g/3)λ + (gpb/4)λ̇ = 0, and
+    the thrust, (σa/2)(6/γ)∫(·)dx: C_T = (σa/2)(−λ/2 − pbλ̇/2 − β̇/3 + bβ/2 − pbβ̈/4
+    + pb²β̇/4); with m_a s λ = C_T the determinant is a cubic in s. ``with_rate=False``
+    drops the two λ̇ terms (the model before them)."""
+    g, p, b, m_a = gamma / 6.0, potential_ratio, semichord, 8.0 / (3.0 * np.pi)
+    rate = 1.0 if with_rate else 0.0
+    poly = np.polynomial.polynomial  # ascending powers
+    flap_row = [flap**2 / 3.0 - g * b / 3.0, g / 4.0 - g * p * b * b / 8.0,
+                1.0 / 3.0 + g * p * b / 6.0]
+    flap_inflow = [g / 3.0, rate * g * p * b / 4.0]
+    thrust_flap = [0.5 * sa * b / 2.0, 0.5 * sa * (-1.0 / 3.0 + p * b * b / 4.0),
+                   -0.5 * sa * p * b / 4.0]
+    inflow_row = [0.25 * sa, m_a + rate * 0.25 * sa * p * b]  # m_a s − T_λ − T_λ̇ s
+    det = poly.polyadd(poly.polymul(flap_row, inflow_row),
+                       poly.polymul(flap_inflow, thrust_flap))
+    return det[::-1]
+
+
+def test_greenberg_inflow_rate_roots_are_the_roots_of_the_cubic():
+    """Dynamic inflow with Greenberg's apparent mass, rigid blade at θ = 0: the three
+    flap–inflow roots are the roots of the closed-form cubic with the inflow rate in the
+    apparent mass (r_λ̇ = gpb/4 in the flap moment, T_λ̇ = −σπb/2 in the thrust), to 1e-10
+    relative (measured ~1e-15). Without the two λ̇ terms the cubic's roots move by 1e-3 to
+    1e-2 (the inflow root by 0.9 % and 1.5 %): the check sees the term's value."""
+    base = _rigid_blade()
+    sa = base.solidity * base.lift_slope
+    b, p = 0.5 * base.chord, 2.0 * np.pi / base.lift_slope
+    for gamma, flap in ((5.0, 1.15), (10.0, 1.05), (5.0, 1.6)):
+        blade = replace(base, lock_number=gamma, flap_frequency=flap)
+        eqs = BladeEquations(blade, Options(model="rigid", aero="greenberg",
+                                            inflow_dynamics="dynamic"))
+        state = _equilibrium(eqs, 0.0)
+        assert state.inflow == 0.0 and np.max(np.abs(state.coordinates)) == 0.0
+        roots = np.roots(_greenberg_flap_inflow_cubic(gamma, sa, flap, b, p))
+        roots = roots[roots.imag >= 0.0]
+        assert np.sum(roots.imag == 0.0) == 1 and roots.size == 2
+        ours = _match_by_nearest(analyze(eqs, state).eigenvalues, roots)
+        np.testing.assert_allclose(ours, roots, rtol=1e-10)
+        without = np.roots(_greenberg_flap_inflow_cubic(gamma, sa, flap, b, p, False))
+        without = _match_by_nearest(without[without.imag >= 0.0], roots)
+        assert np.min(np.abs(without / roots - 1.0)) > 5e-4
+
+
+@pytest.mark.parametrize("precone", [0.0, 0.05])
+def test_inflow_rate_derivatives_of_the_undeformed_blade(precone):
+    """Undeformed elastic blade, Greenberg: the air's acceleration λ̇Z enters U̇_P as
+    c_pλ̇, so T_λ̇ = (σa/2)(6/γ)∫c_p L_NC = −(σa/2)(2π/a)(b/2)c_p² = −σπb c_p²/2 exactly
+    (any θ: U̇_Tθ₁ holds λ̇ only through v′ = 0); the jets' ∂R/∂λ̇ and T_λ̇ at a deformed
+    state against central differences of the plain residual and thrust."""
+    case = builtin_case("seed-eq15")
+    blade = replace(case.blade, precone=precone)
+    eqs = BladeEquations(blade, replace(case.options, modes=3, inflow_dynamics="dynamic"))
+    b, c = 0.5 * blade.chord, np.cos(precone)
+    lin, thrust = eqs.thrust_linearization(np.zeros(eqs.size), 0.2, 0.05)
+    assert thrust.inflow_rate[0] == pytest.approx(
+        -0.5 * np.pi * blade.solidity * b * c * c, rel=1e-12)
+    q = np.random.default_rng(3).normal(size=eqs.size) * 0.01
+    lin, thrust = eqs.thrust_linearization(q, 0.2, 0.05)
+    h = 1e-6
+
+    def both(rate):
+        return eqs.residual_and_thrust(q, theta=0.2, inflow=0.05, inflow_rate=rate)
+
+    (r_plus, t_plus), (r_minus, t_minus) = both(h), both(-h)
+    np.testing.assert_allclose((r_plus - r_minus) / (2 * h), lin.inflow_rate_column[0],
+                               rtol=1e-7, atol=1e-10)
+    assert thrust.inflow_rate[0] == pytest.approx((t_plus - t_minus) / (2 * h), rel=1e-7)
+    # Steady loads have no apparent mass: no λ̇ column at all.
+    steady = BladeEquations(blade, replace(case.options, modes=3, aero="quasi-steady"))
+    lin, thrust = steady.thrust_linearization(q, 0.2, 0.05)
+    assert lin.inflow_rate_column is None and thrust.inflow_rate is None

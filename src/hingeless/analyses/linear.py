@@ -205,8 +205,8 @@ INFLOW_APPARENT_MASS = 8.0 / (3.0 * np.pi)
 @dataclass(frozen=True)
 class InflowCoupling:
     """The inflow perturbation of the linear analysis (docs/theory.md §8.4):
-    M δq̈ + C δq̇ + K δq + r δλ = 0 and
-    m_a δλ̇ + D δλ = T_q δq + T_q̇ δq̇ + T_q̈ δq̈, with D = V − T_λ, V = 4|λ₀|.
+    M δq̈ + C δq̇ + K δq + r δλ + r_λ̇ δλ̇ = 0 and
+    m_a δλ̇ + D δλ = T_q δq + T_q̇ δq̇ + T_q̈ δq̈ + T_λ̇ δλ̇, with D = V − T_λ, V = 4|λ₀|.
 
     Attributes
     ----------
@@ -218,6 +218,11 @@ class InflowCoupling:
         D = 4|λ₀| − T_λ [-].
     apparent_mass : float
         m_a [-].
+    rate_column : ndarray, shape (n,), or None
+        r_λ̇ = ∂R/∂λ̇, the inflow rate in Greenberg's apparent mass (None: zero, the other
+        aerodynamic models and the quasi-static inflow).
+    rate_thrust : float
+        T_λ̇ = ∂C_T/∂λ̇ [-] (0 with ``rate_column`` None).
 
     Notes
     -----
@@ -225,7 +230,7 @@ class InflowCoupling:
     of :mod:`hingeless.analyses.lockstep`) has a leading axis P on every field but
     ``apparent_mass``: ``column`` and the thrust derivatives (P, n), ``stiffness`` (P,);
     :func:`quasi_static_matrices` and :func:`state_matrix` take it with stacked M, C, K
-    (:meth:`point` gives one point's).
+    (:meth:`point` gives one point's); ``rate_column`` (P, n), ``rate_thrust`` (P,).
     """
 
     column: np.ndarray
@@ -234,12 +239,17 @@ class InflowCoupling:
     accelerations: np.ndarray
     stiffness: float
     apparent_mass: float
+    rate_column: np.ndarray | None = None
+    rate_thrust: float = 0.0
 
     def point(self, p: int) -> InflowCoupling:
         """The coupling of point ``p`` of a stacked coupling (see Notes)."""
+        rated = self.rate_column is not None
         return InflowCoupling(self.column[p], self.coordinates[p], self.rates[p],
                               self.accelerations[p], float(self.stiffness[p]),
-                              self.apparent_mass)
+                              self.apparent_mass,
+                              self.rate_column[p] if rated else None,
+                              float(self.rate_thrust[p]) if rated else 0.0)
 
 
 def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
@@ -249,17 +259,25 @@ def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int |
     if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
         return None
     t = thrust
+    # The inflow's rate in Greenberg's apparent mass: a state's rate under dynamic inflow
+    # only (the quasi-static inflow has no rate of its own, docs/theory.md §8.4).
+    rated = (equations.options.inflow_dynamics == "dynamic"
+             and lin.inflow_rate_column is not None and t.inflow_rate is not None)
     if point is None:
         return InflowCoupling(
             column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
             accelerations=t.accelerations,
             stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
-            apparent_mass=float(INFLOW_APPARENT_MASS))
+            apparent_mass=float(INFLOW_APPARENT_MASS),
+            rate_column=lin.inflow_rate_column if rated else None,
+            rate_thrust=t.inflow_rate if rated else 0.0)
     return InflowCoupling(
         column=lin.inflow_column[point], coordinates=t.coordinates[point],
         rates=t.rates[point], accelerations=t.accelerations[point],
         stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),
-        apparent_mass=float(INFLOW_APPARENT_MASS))
+        apparent_mass=float(INFLOW_APPARENT_MASS),
+        rate_column=lin.inflow_rate_column[point] if rated else None,
+        rate_thrust=float(t.inflow_rate[point]) if rated else 0.0)
 
 
 def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
@@ -275,6 +293,11 @@ def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
 def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None) -> np.ndarray:
     """First-order state matrix of M q̈ + C q̇ + K q = 0, x = (q, q̇); with ``inflow`` (the
     dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated.
+
+    With the inflow rate's terms (``inflow.rate_column``, Greenberg's apparent mass) δq̈ and
+    δλ̇ solve the bordered system [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]]: with
+    δq̈ = ℓ x + w δλ̇ (ℓ = −M⁻¹[K, C, r], w = −M⁻¹r_λ̇), the inflow row is
+    (T_q̈ ℓ + [T_q, T_q̇, −D]) x / (m_a − T_λ̇ − T_q̈ w), and δq̈ gets w times it.
 
     M, C, K may have a leading batch axis (P, n, n) (with ``inflow`` a stacked
     :class:`InflowCoupling`): the P state matrices, (P, 2n, 2n) or (P, 2n + 1, 2n + 1).
@@ -298,7 +321,14 @@ def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None)
     row[..., :n] += inflow.coordinates
     row[..., n:2 * n] += inflow.rates
     row[..., 2 * n] -= inflow.stiffness
-    a[..., 2 * n, :] = row / np.asarray(inflow.apparent_mass)[..., None]
+    if inflow.rate_column is None:
+        a[..., 2 * n, :] = row / np.asarray(inflow.apparent_mass)[..., None]
+        return a
+    shift = -np.linalg.solve(mass, inflow.rate_column[..., :, None])[..., 0]  # w
+    inertia = (np.asarray(inflow.apparent_mass) - np.asarray(inflow.rate_thrust)
+               - np.sum(accelerations * shift, axis=-1))
+    a[..., 2 * n, :] = row / np.asarray(inertia)[..., None]
+    a[..., n:2 * n, :] += shift[..., :, None] * a[..., 2 * n, None, :]
     return a
 
 

@@ -167,14 +167,24 @@ class _InflowMotion:
 
     # -------------------------------------------------------------- one evaluation
     def accelerations(self, q, qd, inflow):
-        """q̈ = −M⁻¹R(q, q̇, 0; λ), the balance g, M and ∂C_T/∂q̈ at a state."""
+        """q̈, the balance g, M, ∂C_T/∂q̈ and the inflow rate's pieces at a state.
+
+        q̈ = −M⁻¹R(q, q̇, 0; λ); under dynamic inflow with Greenberg's apparent mass R and
+        C_T also hold λ̇ (linearly, r_λ̇ λ̇ and T_λ̇ λ̇), and q̈, λ̇ solve
+        [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]] (q̈, λ̇) = (−R₀, g₀), R₀ and g₀ at q̈ = λ̇ = 0:
+        then g = m_a λ̇. The last item is None or (r_λ̇, T_λ̇, λ̇)."""
         self.evaluations += 1
         equations = self.equations
+        rated = None
         if self.constant_mass:  # no apparent mass: C_T does not depend on q̈
             mass = self.mass
             force, thrust = equations.residual_and_thrust(q, qd, theta=self.theta,
                                                           inflow=inflow)
             thrust_acceleration = None
+        elif self.dynamic:
+            mass, force, thrust, thrust_acceleration, rate_column, rate_thrust = \
+                equations.mass_force_and_thrust(q, qd, theta=self.theta, inflow=inflow,
+                                                with_inflow_rate=True)
         else:
             mass, force, thrust, thrust_acceleration = equations.mass_force_and_thrust(
                 q, qd, theta=self.theta, inflow=inflow)
@@ -185,7 +195,14 @@ class _InflowMotion:
             raise FloatingPointError("non-finite acceleration or thrust")
         balance = (float(thrust) - self.reference_thrust) - (
             float(momentum_thrust(inflow)) - self.reference_momentum)
-        return acceleration, balance, mass, thrust_acceleration
+        if not self.constant_mass and self.dynamic:
+            shift = -np.linalg.solve(mass, rate_column)
+            inflow_rate = balance / (self.apparent_mass - rate_thrust
+                                     - thrust_acceleration @ shift)
+            acceleration = acceleration + shift * inflow_rate
+            balance = self.apparent_mass * inflow_rate
+            rated = (rate_column, rate_thrust, inflow_rate)
+        return acceleration, balance, mass, thrust_acceleration, rated
 
     def solve_inflow(self, q, qd, guess=None):
         """λ with g(q, q̇, λ) = 0 (quasi-static) and q̈ there: chord Newton from ``guess``
@@ -193,7 +210,7 @@ class _InflowMotion:
         inflow = self.last_inflow if guess is None else guess
         previous = None
         for _ in range(MAX_INFLOW_ITERATIONS):
-            acceleration, balance, _, _ = self.accelerations(q, qd, inflow)
+            acceleration, balance = self.accelerations(q, qd, inflow)[:2]
             if previous is not None and inflow != previous[0] and balance != previous[1]:
                 # The secant slope of this state (g is nearly affine in λ), kept for the next.
                 secant = (balance - previous[1]) / (inflow - previous[0])
@@ -216,7 +233,7 @@ class _InflowMotion:
     def rhs(self, t, y):
         q, qd, inflow = self._split(y)
         if self.dynamic:
-            acceleration, balance, _, _ = self.accelerations(q, qd, inflow)
+            acceleration, balance = self.accelerations(q, qd, inflow)[:2]
             return np.concatenate([qd, acceleration, [balance / self.apparent_mass]])
         # First-order predictor from the last Jacobian: λ ≈ λ_J + ℓ·(y − y_J).
         guess = self.gradient_inflow + self.inflow_gradient @ (y - self.gradient_state)
@@ -235,7 +252,8 @@ class _InflowMotion:
         x = self.implicit_base + y
         q, qd, inflow = x[:, :n], x[:, n:2 * n], x[:, 2 * n]
         rows, thrust = self.equations.residual_and_thrust(
-            q, qd, ydot[:, n:2 * n], theta=self.theta, inflow=inflow)
+            q, qd, ydot[:, n:2 * n], theta=self.theta, inflow=inflow,
+            inflow_rate=ydot[:, 2 * n] if self.dynamic else None)
         balance = (thrust - self.reference_thrust) - (
             momentum_thrust(inflow) - self.reference_momentum)
         out = np.empty(np.shape(y))
@@ -255,6 +273,9 @@ class _InflowMotion:
         e[n:2 * n, n:2 * n] = mass
         e[2 * n, n:2 * n] = -coupling.accelerations
         e[2 * n, 2 * n] = self.apparent_mass if self.dynamic else 0.0
+        if coupling.rate_column is not None:  # the inflow rate in the apparent mass
+            e[n:2 * n, 2 * n] = coupling.rate_column
+            e[2 * n, 2 * n] -= coupling.rate_thrust
         j = np.zeros((2 * n + 1, 2 * n + 1))
         j[:n, n:2 * n] = -np.eye(n)
         j[n:2 * n, :n] = stiffness
@@ -299,7 +320,7 @@ class _InflowMotion:
 
         Complex-step derivatives of R and C_T in q, q̇ and λ at the current q̈, one batch."""
         n = self.n
-        acceleration, _, mass, thrust_acceleration = self.accelerations(q, qd, inflow)
+        acceleration, _, mass, thrust_acceleration, rated = self.accelerations(q, qd, inflow)
         h = COMPLEX_STEP
         step = np.eye(n) * (1j * h)
         qs = np.vstack([q + step, np.broadcast_to(q + 0j, (n + 1, n))])
@@ -307,15 +328,18 @@ class _InflowMotion:
                          np.broadcast_to(qd + 0j, (1, n))])
         lams = np.full(2 * n + 1, inflow, dtype=complex)
         lams[2 * n] += 1j * h
-        rows, thrust = self.equations.residual_and_thrust(qs, qds, acceleration,
-                                                          theta=self.theta, inflow=lams)
+        rows, thrust = self.equations.residual_and_thrust(
+            qs, qds, acceleration, theta=self.theta, inflow=lams,
+            inflow_rate=None if rated is None else np.full(2 * n + 1, rated[2]))
         rows, thrust = rows.imag / h, np.asarray(thrust).imag / h
         zero = np.zeros(n)
         coupling = InflowCoupling(
             column=rows[2 * n], coordinates=thrust[:n], rates=thrust[n:2 * n],
             accelerations=zero if thrust_acceleration is None else thrust_acceleration,
             stiffness=float(4.0 * abs(inflow) - thrust[2 * n]),
-            apparent_mass=self.apparent_mass)
+            apparent_mass=self.apparent_mass,
+            rate_column=None if rated is None else rated[0],
+            rate_thrust=0.0 if rated is None else rated[1])
         matrices = (mass, rows[n:2 * n].T, rows[:n].T)
         # ∂g/∂λ at fixed (q, q̇), through q̈(λ) too.
         slope = -coupling.stiffness - coupling.accelerations @ np.linalg.solve(

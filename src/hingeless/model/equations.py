@@ -60,6 +60,10 @@ class Linearization(NamedTuple):
         ∂R/∂λ.
     theta_column : ndarray, shape (P, n), or None
         ∂R/∂θ (when asked for).
+    inflow_rate_column : ndarray, shape (P, n), or None
+        ∂R/∂λ̇, the inflow rate's share of Greenberg's apparent mass (with the thrust's
+        derivatives, :meth:`BladeEquations.thrust_linearization`, and Greenberg's model;
+        else None: zero).
     """
 
     residual: np.ndarray
@@ -68,6 +72,7 @@ class Linearization(NamedTuple):
     theta_column: np.ndarray | None
     damping: np.ndarray
     mass: np.ndarray
+    inflow_rate_column: np.ndarray | None = None
 
 
 class Thrust(NamedTuple):
@@ -82,6 +87,8 @@ class Thrust(NamedTuple):
         T_q, T_q̇, T_q̈.
     inflow : ndarray, shape (P,)
         T_λ = ∂C_T/∂λ.
+    inflow_rate : ndarray, shape (P,), or None
+        T_λ̇ = ∂C_T/∂λ̇ (Greenberg's apparent mass; None: zero, the other models).
     """
 
     value: np.ndarray
@@ -89,6 +96,15 @@ class Thrust(NamedTuple):
     rates: np.ndarray
     accelerations: np.ndarray
     inflow: np.ndarray
+    inflow_rate: np.ndarray | None = None
+
+
+def _rate_column(inflow_rate):
+    """The inflow's rate λ̇ in the residual's layout: None, a scalar or a (batch, 1) column."""
+    if inflow_rate is None:
+        return None
+    inflow_rate = np.asarray(inflow_rate)
+    return inflow_rate[:, None] if inflow_rate.ndim == 1 else inflow_rate
 
 
 def _batched_product(array, matrices):
@@ -246,7 +262,7 @@ class BladeEquations:
             start += width
         return out
 
-    def residual(self, q, qd=None, qdd=None, *, theta, inflow, hub=None):
+    def residual(self, q, qd=None, qdd=None, *, theta, inflow, hub=None, inflow_rate=None):
         """Generalized-force residual of the nonlinear equations.
 
         Parameters
@@ -264,6 +280,10 @@ class BladeEquations:
             The hub's in-plane acceleration (a_X, a_Y) in the rotating hub frame (X radial
             at the blade, Y in the direction of rotation), real or complex; None: a hub at
             rest (docs/theory.md §17) [Ω²R].
+        inflow_rate : float or array_like, shape (batch,), optional
+            λ̇, the inflow's rate when it is a state (dynamic inflow): it enters the rates
+            of the section's velocities, i.e. Greenberg's apparent mass (docs/theory.md
+            §7.1, §8.4); None: 0 [ΩR Ω].
 
         Returns
         -------
@@ -276,11 +296,13 @@ class BladeEquations:
         linearization : the same residual on jets, with its exact first derivatives.
         """
         arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow, hub)
+        rate = _rate_column(inflow_rate)
         fields = self._plain_fields(q, qd, qdd)
         rows = self._rows(fields, theta, inflow, moving=qd is not None,
-                          accelerating=qdd is not None, hub=plain_hub(hub))
+                          accelerating=qdd is not None, hub=plain_hub(hub), inflow_rate=rate)
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows))[0]
-        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float))
+        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float,
+                                                       *(() if rate is None else (rate,))))
         return out[0] if single else out
 
     def _joined(self, rows, batch, dtype):
@@ -308,7 +330,7 @@ class BladeEquations:
 
     # ------------------------------------------------------------------ the physics
     def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False, hub=None,
-              shear=False):
+              shear=False, inflow_rate=None):
         """The projected equations, written once for plain arrays and for jets: the
         assembly of the physics of :mod:`hingeless.model.physics` with named integrals.
 
@@ -318,7 +340,8 @@ class BladeEquations:
         ∫₀¹f_Z dx (batch, 1), the shaft-axis component of the same section loads (0.0 in
         vacuo): ``(rows, thrust_integral)``; with ``shear`` (not with ``thrust``), the root
         shear (F_X, F_Y) of the same loads (:func:`hingeless.model.physics.root_shear`):
-        ``(rows, shear)``.
+        ``(rows, shear)``. ``inflow_rate``: λ̇ (a (batch, 1) column or a jet), in Greenberg's
+        apparent mass only; None: 0.
         """
         k, tables, x = self.constants, self._tables, self.basis.x
         c, s = k.cos_precone, k.sin_precone
@@ -347,7 +370,8 @@ class BladeEquations:
         if air:
             velocities = physics.section_velocities(
                 section, motion, from_root, pitch, c, s, x, inflow,
-                apparent_mass=k.aero.apparent_mass)
+                apparent_mass=k.aero.apparent_mass,
+                inflow_rate=inflow_rate if k.aero.apparent_mass else None)
             loads = physics.air_loads(k.aero, velocities, k.aero_offset, section, c, s,
                                       thrust=thrust)
             lag, flap = physics.follower_load(lag, flap, loads, section)
@@ -490,7 +514,7 @@ class BladeEquations:
         value = self.thrust_scale * np.asarray(integral)[:, 0]
         return value[0] if single else value
 
-    def residual_and_thrust(self, q, qd=None, qdd=None, *, theta, inflow):
+    def residual_and_thrust(self, q, qd=None, qdd=None, *, theta, inflow, inflow_rate=None):
         """:meth:`residual` and :meth:`thrust_coefficient` of one pass (plain arrays, real or
         complex; arguments as :meth:`residual`), for the time response with the inflow as a
         state (docs/theory.md §8.4).
@@ -502,18 +526,25 @@ class BladeEquations:
             C_T = (σa/2)(6/γ)∫₀¹f_Z dx [-]; 0 in vacuo.
         """
         arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow)
+        rate = _rate_column(inflow_rate)
         fields = self._plain_fields(q, qd, qdd)
         rows, integral = self._rows(fields, theta, inflow, moving=qd is not None,
-                                    accelerating=qdd is not None, thrust=True)
+                                    accelerating=qdd is not None, thrust=True,
+                                    inflow_rate=rate)
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows), np.shape(inflow)[:1],
                                     q.shape[:1])[0]
-        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float))
+        out = self._joined(rows, batch, np.result_type(*arrays, inflow, float,
+                                                       *(() if rate is None else (rate,))))
         thrust = self.thrust_scale * np.broadcast_to(
             np.reshape(np.asarray(integral), (-1, 1))[:, 0], (batch,))
         return (out[0], thrust[0]) if single else (out, thrust)
 
-    def mass_force_and_thrust(self, q, qd=None, *, theta, inflow):
+    def mass_force_and_thrust(self, q, qd=None, *, theta, inflow, with_inflow_rate=False):
         """:meth:`mass_and_force` and the thrust with its q̈ derivative, from one jet pass.
+
+        With ``with_inflow_rate`` also the derivatives in the inflow's rate λ̇ (R and C_T
+        are linear in q̈ and λ̇ jointly, with no product of the two: Greenberg's apparent
+        mass, docs/theory.md §8.4).
 
         Returns
         -------
@@ -525,15 +556,23 @@ class BladeEquations:
             C_T(q, q̇, 0) [-].
         thrust_acceleration : ndarray, shape (n,)
             ∂C_T/∂q̈ (C_T is linear in q̈: Greenberg's apparent mass) [-].
+        rate_column : ndarray, shape (n,)
+            ∂R/∂λ̇, only with ``with_inflow_rate``.
+        thrust_rate : float
+            ∂C_T/∂λ̇ [-], only with ``with_inflow_rate``.
         """
         acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        keys = acceleration + (("lamd",) if with_inflow_rate else ())
         q = np.asarray(q, dtype=float)
         rows, integral = self.jet_rows(
             q[None], theta, inflow, None if qd is None else np.asarray(qd, dtype=float)[None],
-            blocks=set(acceleration), thrust=True)
+            blocks=set(keys), thrust=True)
         force = np.concatenate([np.broadcast_to(r.value, (1, r.width))[0] for r in rows])
-        value, (t_a,) = self._thrust_derivatives(integral, (acceleration,), 1)
-        return self._jet_matrix(rows, acceleration, 1)[0], force, float(value[0]), t_a[0]
+        value, (t_a,) = self._thrust_derivatives(integral, (keys,), 1)
+        matrix = self._jet_matrix(rows, keys, 1)[0]
+        n = self.size
+        out = (matrix[:, :n], force, float(value[0]), t_a[0, :n])
+        return out + (matrix[:, n], float(t_a[0, n])) if with_inflow_rate else out
 
     def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False, hub=None,
                  shear=False):
@@ -550,7 +589,8 @@ class BladeEquations:
         blocks : collection of str
             Derivative blocks to carry (see :mod:`hingeless.model.jets`): ``"qv"``, ``"qw"``,
             ``"qf"``, ``"lam"``, ``"th"``, ``"dv"``, ``"dw"``, ``"df"``, ``"av"``, ``"aw"``,
-            ``"af"``, and ``"hx"``, ``"hy"`` (the hub's acceleration a_X, a_Y).
+            ``"af"``, ``"lamd"`` (the inflow's rate λ̇, about λ̇ = 0), and ``"hx"``, ``"hy"``
+            (the hub's acceleration a_X, a_Y).
         hub : array_like, shape (2,) or (P, 2), optional
             The hub's acceleration (a_X, a_Y) [Ω²R]; None: at rest (zero, with its blocks).
         shear : bool
@@ -575,6 +615,7 @@ class BladeEquations:
         one = np.ones((1, 1, 1))
         theta = Jet(theta, {"th": one} if "th" in blocks else {})
         inflow = Jet(inflow, {"lam": one} if "lam" in blocks else {})
+        inflow_rate = (Jet(np.zeros((P, 1)), {"lamd": one}) if "lamd" in blocks else None)
         hub = jet_hub(hub, blocks, P)
         if qd is not None:
             qd = np.atleast_2d(np.asarray(qd, dtype=float))
@@ -583,7 +624,7 @@ class BladeEquations:
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
                           accelerating=acceleration_blocks, thrust=thrust, hub=hub,
-                          shear=shear)
+                          shear=shear, inflow_rate=inflow_rate)
 
     def jet_bytes(self, points: int = 1, blocks=None) -> int:
         """Estimated peak memory of one jet pass of ``points`` operating points carrying
@@ -599,10 +640,10 @@ class BladeEquations:
     def block_widths(self) -> dict:
         """The number of directions D of each derivative block (:mod:`hingeless.model.jets`):
         N for the lag and flap coordinates, rates, accelerations, N_t for the torsion's, 1
-        for λ, θ and the hub's a_X, a_Y."""
+        for λ, λ̇, θ and the hub's a_X, a_Y."""
         widths = dict.fromkeys(("qv", "qw", "dv", "dw", "av", "aw"), self.nb)
         widths.update(dict.fromkeys(("qf", "df", "af"), self.nt))
-        return {**widths, **dict.fromkeys(("lam", "th", "hx", "hy"), 1)}
+        return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy"), 1)}
 
     def _check_memory(self, points, blocks):
         """Stop a jet pass that would not fit in memory, before it starts
@@ -710,13 +751,18 @@ class BladeEquations:
                                                                     else ()))
         if with_hub:
             blocks |= {"hx", "hy"}
+        # The inflow's rate enters Greenberg's apparent mass only (docs/theory.md §8.4).
+        with_rate = with_thrust and self.has_aero and bool(self.aero.apparent_mass)
+        if with_rate:
+            blocks.add("lamd")
         rows = self.jet_rows(q, theta, inflow, blocks=blocks, thrust=with_thrust, hub=hub)
         thrust = None
         if with_thrust:
             rows, integral = rows
-            value, (t_q, t_qd, t_qdd, t_lam) = self._thrust_derivatives(
-                integral, (coordinate, rate, acceleration, ("lam",)), P)
-            thrust = Thrust(value, t_q, t_qd, t_qdd, t_lam[:, 0])
+            value, (t_q, t_qd, t_qdd, t_lam, t_rate) = self._thrust_derivatives(
+                integral, (coordinate, rate, acceleration, ("lam",), ("lamd",)), P)
+            thrust = Thrust(value, t_q, t_qd, t_qdd, t_lam[:, 0],
+                            t_rate[:, 0] if with_rate else None)
         residual = np.concatenate([np.broadcast_to(r.value, (P, r.width)) for r in rows],
                                   axis=1)
         columns = self._jet_matrix(rows, ("lam", "th") if with_theta else ("lam",), P)
@@ -727,6 +773,8 @@ class BladeEquations:
             theta_column=columns[:, :, 1] if with_theta else None,
             damping=self._jet_matrix(rows, rate, P),
             mass=self._jet_matrix(rows, acceleration, P),
+            inflow_rate_column=(self._jet_matrix(rows, ("lamd",), P)[:, :, 0] if with_rate
+                                else None),
         ), thrust, self._jet_matrix(rows, ("hx", "hy"), P) if with_hub else None
 
     def static_jacobian(self, q, theta, inflow):

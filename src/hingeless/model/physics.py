@@ -234,10 +234,13 @@ def centre_of_mass_offset(s: Section, offset, pitch_sin_cos, cos_precone, sin_pr
 
 
 def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_precone,
-                       sin_precone, x, inflow, *, apparent_mass: bool) -> Velocities:
+                       sin_precone, x, inflow, *, apparent_mass: bool,
+                       inflow_rate=None) -> Velocities:
     """The air's velocities at the deformed section and its pitch and spin
     (docs/theory.md "Aerodynamics"); ``pitch`` is the structural pitch ϑ [rad],
-    ``inflow`` λ [ΩR], ``from_root`` the integrals of :func:`root_integrands`."""
+    ``inflow`` λ [ΩR], ``inflow_rate`` λ̇ (a state's rate under dynamic inflow, in the
+    velocities' rates only; None: 0) [ΩR Ω], ``from_root`` the integrals of
+    :func:`root_integrands`."""
     c, s_ = cos_precone, sin_precone
     v, v1, _, w, w1, _, vd, vd1, _, wd, wd1, _, vdd, _, wdd, _, _, _, phid, phidd = s
     pitch = pitch + from_root["kinematic_pitch"]
@@ -258,6 +261,11 @@ def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_pr
     tangential_rate = (c * k.ud + vdd - s_ * wd + c * (vd * v1 + v * vd1)
                        - c * x * v1 * vd1 - lam_s * vd1)
     normal_rate = wdd + s_ * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
+    if inflow_rate is not None:  # the air's acceleration, λ̇Z (docs/theory.md §7.1)
+        # c_p over the nodes, so that a jet's λ̇ block has the nodes' width.
+        tangential_rate = tangential_rate - (inflow_rate * s_) * v1
+        normal_rate = (normal_rate + inflow_rate * (c * np.ones_like(x))
+                       - (inflow_rate * s_) * w1)
     return Velocities(tangential, normal, tangential_rate, normal_rate, pitch, pitch_rate,
                       spin, spin_rate)
 
