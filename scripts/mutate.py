@@ -276,6 +276,16 @@ MUTANTS = (
            "lag = lag + lag_inertia * s.vdd1 + product * s.wdd1",
            "lag = lag + flap_inertia * s.vdd1 + product * s.wdd1",
            "the lag slope's rotary inertia I_vv = I₁sin²ϑ + I₂cos²ϑ taken as I_ww"),
+    # The inflow rate in Greenberg's apparent mass (theory.md §8.4, dynamic inflow).
+    Mutant("inflow-rate-apparent-mass", PHYS,
+           "normal_rate = (normal_rate + inflow_rate * (c * np.ones_like(x))",
+           "normal_rate = (normal_rate - inflow_rate * (c * np.ones_like(x))",
+           "sign of the air's acceleration c_pλ̇ in U̇_P (Greenberg, dynamic inflow)"),
+    # The energy shares' structural mass (theory.md §11 "Mode labels").
+    Mutant("energy-offset-cross", "model/energy.py",
+           "add(flap, torsion, basis.shape, first_moment * cos, basis.twist)",
+           "add(flap, torsion, basis.shape, -first_moment * cos, basis.twist)",
+           "sign of the offset's flap–torsion inertia m x_I cos ϑ in the energy fractions"),
 )
 
 

@@ -30,6 +30,7 @@ import numpy as np
 from .analysis import build_equations, equilibria, equivalent_rigid_frequencies, resolve_case
 from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
+from ..model.energy import kinetic_energy_metric
 from ..errors import ParameterError
 from ..model.parameters import Case
 from ..model.summary import section_summary
@@ -164,7 +165,8 @@ def _nonrotating(case: Case, theta: float):
     _, _, double = build_equations(scaled_case(bare, 2.0)).linearize(zero, theta, 0.0)
     elastic = double - single
     values, modes, fractions = eigen_analysis(
-        mass, np.zeros_like(mass), elastic, equations.energy_metric, equations.directions
+        mass, np.zeros_like(mass), elastic, kinetic_energy_metric(equations, theta),
+        equations.directions
     )
     return values, modes, fractions, equations.structural_mass
 

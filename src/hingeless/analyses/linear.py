@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..model.energy import kinetic_energy_metric
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium
 
@@ -659,7 +660,9 @@ def linear_analysis(equations: BladeEquations, equilibrium: Equilibrium, *,
     lam = equilibrium.inflow
     lin, mass, damping, stiffness, coupling = _linear_parts(equations, equilibrium)
     values, modes, fractions = eigen_analysis(
-        mass, damping, stiffness, equations.energy_metric, equations.directions, coupling
+        mass, damping, stiffness,
+        kinetic_energy_metric(equations, equilibrium.theta, equilibrium.coordinates),
+        equations.directions, coupling
     )
     jacobians, dtheta = equations.static_jacobians(lin, lam)
     jacobian = jacobians[0]

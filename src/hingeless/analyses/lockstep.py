@@ -61,6 +61,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..model.energy import kinetic_energy_metric
 from ..model.equations import BladeEquations
 from ..model.stacking import select_points as _subset
 from ..model.stacking import stack_equations, structure_key
@@ -308,8 +309,10 @@ class LockstepPath:
             tangents = -np.linalg.solve(jac, dtheta[..., None])[..., 0]
         except np.linalg.LinAlgError:
             tangents = [None] * P
-        eig = stacked_eigen_analysis(mass, damping, stiffness, eqs.energy_metric,
-                                     eqs.directions, coupling)
+        eig = stacked_eigen_analysis(
+            mass, damping, stiffness,
+            kinetic_energy_metric(eqs, np.full(P, float(theta)), z[:, :self.size]),
+            eqs.directions, coupling)
         return jac, tangents, eig
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
@@ -447,8 +450,9 @@ class LockstepPath:
         lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
         jac, dtheta = eqs.static_jacobians(lin, z[:, n])
         if vectors:
-            eig = stacked_eigen_analysis(mass, damping, stiffness, eqs.energy_metric,
-                                         eqs.directions, coupling)
+            eig = stacked_eigen_analysis(
+                mass, damping, stiffness, kinetic_energy_metric(eqs, thetas, z[:, :n]),
+                eqs.directions, coupling)
         else:
             eig = stacked_eigenvalues(mass, damping, stiffness, coupling)
 
