@@ -281,6 +281,11 @@ MUTANTS = (
            "normal_rate = (normal_rate + inflow_rate * (c * np.ones_like(x))",
            "normal_rate = (normal_rate - inflow_rate * (c * np.ones_like(x))",
            "sign of the air's acceleration c_pλ̇ in U̇_P (Greenberg, dynamic inflow)"),
+    # The offset's precone share of the axial force in the tension–torsion (theory.md §16.4).
+    Mutant("offset-tension-torsion", PHYS,
+           "twist_moment = twist_moment + (k.offset_tension_radius * s.phi1) * offset_tension",
+           "twist_moment = twist_moment - (k.offset_tension_radius * s.phi1) * offset_tension",
+           "sign of the offset's precone share −c_ps_p∫m x_I sin ϑ in the tension–torsion"),
     # The energy shares' structural mass (theory.md §11 "Mode labels").
     Mutant("energy-offset-cross", "model/energy.py",
            "add(flap, torsion, basis.shape, first_moment * cos, basis.twist)",

@@ -31,8 +31,8 @@ Rotary inertia (``rotary``): ``"full"`` keeps the whole section inertia (k_m1, k
 kinetic energy, including the O(μ²) bending rotary inertia and gyroscopic terms that the
 package drops (docs/theory.md §6); ``"twist"`` keeps of it only what the package keeps, the
 twist inertia ½ m k_m² φ̇² and the propeller potential at the structural pitch θ + twist + φ
-and, in the tension–torsion term, the centrifugal tension T₀ = Ω²c_p²∫m r' dr' rather than
-the whole axial force (the cg-offset terms ``m e V₀·(ω×e₂)`` are kept in full in both).
+(the cg-offset terms ``m e V₀·(ω×e₂)`` are kept in full in both, and the tension–torsion
+takes the whole axial force in both).
 
 Units: any consistent set. Nondimensional (docs/theory.md §1: R = 1, m = 1, Ω = 1, the
 stiffnesses Λ, κ) gives frequencies per rev; SI tables with the rotor speed in rad/s give
@@ -430,14 +430,10 @@ def matrices(blade: BeamBlade, *, theta=0.0, rotor_speed=1.0, coupling=1.0, elem
     # ∫_x^tip of ∂L/∂u (the axial force T), ∂L/∂I, ∂L/∂İ, ∂L/∂u̇
     tails = _tail(lambda x: kinetic(x, False).g[:, [_U, _I, _ID, _UD]], mesh, xg)
     axial, pitch_moment, pitch_rate, axial_rate = np.moveaxis(tails, -1, 0)
-    if rotary == "twist":
-        # the package's tension–torsion uses the centrifugal tension T₀ = Ω²c_p²∫m ξ dξ
-        # (docs/theory.md §6), not the whole axial force (which has, with precone and a cg
-        # offset, the share −Ω²c_p s_p ∫m e sin ϑ)
-        cp2 = (rotor_speed * np.cos(precone)) ** 2
-        trapeze = _tail(lambda x: (cp2 * blade.at(x)["mass"] * x)[:, None], mesh, xg)[..., 0]
-    else:
-        trapeze = axial
+    # The tension–torsion with the whole axial force about the undeformed state: the
+    # centrifugal T₀ and, with precone and a cg offset, −Ω²c_p s_p ∫m e sin ϑ (the package
+    # keeps that share too since issue 21, docs/theory.md §16.4).
+    trapeze = axial
 
     props = blade.at(xg)
     angle = coupling * theta + props["twist"]

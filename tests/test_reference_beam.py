@@ -412,8 +412,9 @@ def test_package_large_offset(tmp_path, offset):
     N (about N⁻³: the mode's flap part has a tip shear m e Ω² φ(1) that no cantilever mode
     has), and this comparison is what found two conventions (docs/reference-beam.md): the
     twist inertia between stations (the package now takes the oracle's m(k_m1² + k_m2²)) and
-    the tension–torsion with the centrifugal tension T₀ (the oracle now takes the
-    package's)."""
+    the tension–torsion with the whole axial force (its offset share under precone, which the
+    package keeps since issue 21, theory.md §16.4; with the example's rotary_inertia = true
+    the oracle's rotary="full")."""
     case_path, data = _variant(tmp_path, stations=(0, -1), offset=offset)
     package, oracle, oracle_error = _package_and_oracle(case_path, data, 0.3, (16, 20))
     tolerance = 2 * np.abs(package[16] - package[20]) + oracle_error + 1e-9

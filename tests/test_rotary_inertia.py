@@ -125,11 +125,11 @@ def test_tapered_offset_twisted_blade_against_the_oracle(theta, precone):
     full = np.sort(rb.extrapolated(beam, theta=theta, count=6, rotary="full").frequency)
     twist = np.sort(rb.extrapolated(beam, theta=theta, count=6, rotary="twist").frequency)
     ours, plain = _roots(blade, theta, True, modes=12)[:6], _roots(blade, theta, False, 12)[:6]
-    # Measured: 3.5e-6 (as without the rotary inertia) but with precone and the offset
-    # together, 2.2e-5: the oracle's "full" puts the whole axial force, with its precone-offset
-    # share −c_ps_p∫m x_I sin ϑ, in the tension–torsion (docs/reference-beam.md), the package
-    # the centrifugal T₀ (theory.md §6) — not a rotary-inertia term.
-    np.testing.assert_allclose(ours, full, rtol=3e-5)
+    # Measured: 3.5e-6 (as without the rotary inertia) and, with precone and the offset
+    # together, 9.0e-6 (2.2e-5 before the package kept the offset's precone share
+    # −c_ps_p∫m x_I sin ϑ of the axial force in the tension–torsion, theory.md §16.4, as
+    # the oracle does). Issue 21's acceptance asks 2e-4 of this independent exact model.
+    np.testing.assert_allclose(ours, full, rtol=1.5e-5)
     assert np.max(np.abs(full - twist) / full) > 5e-3  # the term matters here
     assert np.all(np.abs((ours - plain) - (full - twist)) <= 1e-2 * np.abs(full - twist)
                   + 3e-5 * full)

@@ -83,6 +83,11 @@ class BladeConstants:
     """(sin θ_tw, cos θ_tw)."""
     twist_torque: object = stacks(PER_POINT, default=None)
     """k_A² T₀ θ_tw′: the tension's untwisting torque [mΩ²R²]."""
+    offset_tension_radius: object = stacks(PER_POINT, default=None)
+    """k_A² at the nodes of a table with a c.g. offset: the tension–torsion of the offset's
+    share of the axial force under precone, −c_ps_p∫m x_I sin ϑ (docs/theory.md §16.4) [R²]."""
+    offset_tension_twist: object = stacks(PER_POINT, default=None)
+    """k_A² θ_tw′ with an offset and a pretwist: that share's untwisting [R²/R]."""
     structural_mass: object = stacks(PER_POINT, default=None)
     """The structural mass of each coordinate, (n,): the MAC's weights."""
     structural_mass_matrix: object = stacks(PER_POINT, default=None)
@@ -244,6 +249,11 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
             if "twist" in k:
                 k["twist_torque"] = (props.tension_radius_squared * tension_base
                                      * props.twist_slope)
+            if "offset" in k:  # the offset's share of the axial force (theory.md §16.4)
+                k["offset_tension_radius"] = props.tension_radius_squared
+                if "twist" in k:
+                    k["offset_tension_twist"] = (props.tension_radius_squared
+                                                 * props.twist_slope)
         if options.rotary_inertia:  # m k_m1², m k_m2² from the polar sum and the difference
             polar = k["polar_inertia"]
             difference = (mu2 * (1.0 - r2) / (1.0 + r2) if props is None

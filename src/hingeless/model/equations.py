@@ -386,9 +386,9 @@ class BladeEquations:
             torsion=torsion)  # docs/theory.md §6.1
         if rotary is not None:
             to_tip.update(rotary.tip_integrands)
-        tension, moment_to_tip = physics.tension(
-            physics.named_integrals(to_tip, tables.to_tip), k.tension_base, c, s, hub,
-            k.mass_to_tip)
+        tip_integrals = physics.named_integrals(to_tip, tables.to_tip)
+        tension, moment_to_tip = physics.tension(tip_integrals, k.tension_base, c, s, hub,
+                                                 k.mass_to_tip)
         if shear:  # the same loads over the whole span (docs/theory.md §17)
             root_tension = physics.tension(
                 physics.named_integrals(to_tip, tables.span_integral), k.root_tension_base,
@@ -412,9 +412,13 @@ class BladeEquations:
             rows = [self._project(lag, lag_slope, moment_lag),
                     self._project(flap, flap_slope, moment_flap)]
             if torsion:
+                # The offset's share of the axial force in the tension–torsion (§16.4).
+                offset_tension = (-(c * s)) * tip_integrals["offset_axial"] \
+                    if "offset_axial" in tip_integrals else None
                 torque, twist_moment = physics.torsion_loads(
                     k, section, pitch_sin_cos, energy_rate, air_moment,
-                    None if offset is None else offset.torque, accelerating=accelerating)
+                    None if offset is None else offset.torque, accelerating=accelerating,
+                    offset_tension=offset_tension)
                 if rotary is not None:
                     torque = torque + rotary.torque
                 ng, projection = x.size, tables.twist_projection

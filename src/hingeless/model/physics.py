@@ -479,10 +479,13 @@ def rotary_inertia(constants, s: Section, pitch_sin_cos, cos_precone, sin_precon
 
 
 def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
-                  offset_torque, *, accelerating: bool):
+                  offset_torque, *, accelerating: bool, offset_tension=None):
     """The torsion equation's loads: the torque on δφ (propeller moment, ∂U/∂ϑ, the air's
     pitching moment, the polar inertia, a centre-of-mass offset's) and the twisting moment
-    on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²]."""
+    on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²].
+    ``offset_tension``: the offset's share of the axial force under precone,
+    −c_ps_p∫ₓ¹m x_I sin ϑ [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it adds (None:
+    no offset or no precone; docs/theory.md §16.4)."""
     k = constants
     ss, cs = pitch_sin_cos
     torque = k.propeller * ss * cs + energy_rate - air_moment
@@ -493,6 +496,10 @@ def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
     twist_moment = k.torsion_stiffness * s.phi1
     if k.twist_torque is not None:
         twist_moment = twist_moment + k.twist_torque
+    if offset_tension is not None and k.offset_tension_radius is not None:
+        twist_moment = twist_moment + (k.offset_tension_radius * s.phi1) * offset_tension
+        if k.offset_tension_twist is not None:
+            twist_moment = twist_moment + k.offset_tension_twist * offset_tension
     return torque, twist_moment
 
 
