@@ -378,9 +378,13 @@ def _package_and_oracle(case_path: Path, data: dict, theta: float, modes, count:
     rotor = data["rotor"]
     blade = rb.sections_blade(data["table"], precone=rotor.get("precone", 0.0))
     speed = rotor["rotor_speed"]
-    fine = rb.vibration(blade, theta=theta, rotor_speed=speed, elements=40, count=count)
+    # The example sets rotary_inertia = true: the oracle then keeps the whole rotational
+    # energy (rotary="full"), else what the package keeps by default.
+    rotary = "full" if case.options.rotary_inertia else "twist"
+    fine = rb.vibration(blade, theta=theta, rotor_speed=speed, elements=40, count=count,
+                        rotary=rotary)
     oracle = rb.extrapolated(blade, theta=theta, rotor_speed=speed, elements=(20, 40),
-                             count=count)
+                             count=count, rotary=rotary)
     package = {n: _package_case_roots(case, theta, n)[:count] for n in modes}
     return package, oracle, np.abs(oracle.frequency - fine.frequency)
 

@@ -193,3 +193,43 @@ def test_equilibrium_stability_response_sweep_campbell_carry_it():
     c1 = hingeless.campbell(on, [0.5, 1.0], theta=0.0)
     assert not np.allclose(np.asarray(c0.frequency), np.asarray(c1.frequency), rtol=1e-6,
                            equal_nan=True)
+
+
+def test_the_option_as_a_sweep_axis(tmp_path):
+    """``--grid rotary_inertia=true,false``: each value's roots are the single-point
+    analysis' roots by name (to 1e-9); the coordinate is int8 1/0 with CF flag attributes
+    (NetCDF has no booleans) and survives a NetCDF round trip; a range or another word is one
+    line of error."""
+    import xarray as xr
+
+    from hingeless.studies import sweeps
+    from hingeless.studies.grid import parse_grid
+
+    case = _wide_chord()
+    thetas = [0.0, 0.2]
+    ds = sweeps.sweep(case, {"rotary_inertia": [True, False]}, theta=thetas, modes=3)
+    coordinate = ds["rotary_inertia"]
+    assert coordinate.dtype == np.int8 and list(coordinate.values) == [1, 0]
+    assert list(coordinate.attrs["flag_values"]) == [0, 1]
+    assert coordinate.attrs["flag_meanings"] == "false true"
+    names = [str(n) for n in ds["name"].values]
+    for flag, on in ((1, True), (0, False)):
+        sub = ds.sel(rotary_inertia=flag)
+        for k, theta in enumerate(thetas):
+            st = hingeless.stability_at(case.replace(rotary_inertia=on), theta, modes=3)
+            for root in st.roots:
+                j = names.index(root.name)
+                assert sub["real"].values[k, j] == pytest.approx(root.real, abs=1e-9)
+                assert sub["frequency"].values[k, j] == pytest.approx(root.imag, abs=1e-9)
+    on, off = (ds.sel(rotary_inertia=f)["frequency"].values for f in (1, 0))
+    assert np.nanmax(np.abs(on - off)) > 1e-4  # the two values differ
+    path = tmp_path / "sweep.nc"
+    ds.to_netcdf(path)
+    with xr.open_dataset(path) as back:
+        assert list(back["rotary_inertia"].values) == [1, 0]
+        np.testing.assert_array_equal(back["frequency"].values, ds["frequency"].values)
+    assert parse_grid("rotary_inertia=false,true").values == (False, True)
+    for text, words in (("rotary_inertia=0:1:2", "not a range"),
+                        ("rotary_inertia=yes", "true or false")):
+        with pytest.raises(ParameterError, match=words):
+            parse_grid(text)

@@ -26,7 +26,7 @@ from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
 from ..model.summary import section_summary
 from ..validation import VALIDITY_LIMITS, outside_validity
-from .grid import NAMED_OPTIONS, PARAMETER_UNITS, SPEED_AXIS, SweepSpec
+from .grid import NAMED_OPTIONS, PARAMETER_UNITS, SPEED_AXIS, SWITCH_OPTIONS, SweepSpec
 from .points import POINT_FAILURES, LABELS, one_line
 from .store import flat_items, netcdf_engine
 
@@ -47,7 +47,12 @@ def _grid_coords(spec: SweepSpec) -> dict:
         attrs = {"long_name": description}
         if unit:
             attrs["units"] = unit
-        coords[axis.name] = ((axis.name,), np.array(axis.values), attrs)
+        values = np.array(axis.values)
+        if axis.name in SWITCH_OPTIONS:  # NetCDF has no booleans: 1 true, 0 false (CF flags)
+            values = values.astype(np.int8)
+            attrs.update(flag_values=np.array([0, 1], dtype=np.int8),
+                         flag_meanings="false true")
+        coords[axis.name] = ((axis.name,), values, attrs)
     return coords
 
 
@@ -195,7 +200,8 @@ def _cross_grid(spec, records):
             continue
         modes, weights = _embedded(record, layout_max)
         points[record["point"]] = (first, modes, weights)
-    categorical = {k for k, axis in enumerate(spec.axes) if axis.name in NAMED_OPTIONS}
+    categorical = {k for k, axis in enumerate(spec.axes)
+                   if axis.name in NAMED_OPTIONS or axis.name in SWITCH_OPTIONS}
     try:
         tracked = track_grid(spec.shape, points, categorical=categorical)
         problem = ""

@@ -12,7 +12,7 @@ import hashlib
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -23,19 +23,24 @@ from ..analyses.analysis import build_equations
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
 from ..analyses.critical import _check_filters
 from ..errors import HingelessError, ParameterError
-from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, parse_settings
+from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, parse_settings
 from ..validation import decimal_range
 
 __all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
            "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS", "LOCKSTEP_CHUNK",
-           "CRITICAL_CHUNK"]
+           "CRITICAL_CHUNK", "SWITCH_OPTIONS"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
 
 GRID_FORMS = "NAME=START:STOP:COUNT or NAME=V1,V2,..."
 _MAX_COUNT = 1_000_000
-NAMED_OPTIONS = tuple(name for name in OPTIONS_FIELDS if name != "modes")
+SWITCH_OPTIONS = tuple(f.name for f in fields(Options) if isinstance(f.default, bool))
+"""The Options fields that are switches, true or false (``rotary_inertia``): an axis of
+them is categorical, and a Dataset stores it as an int8 coordinate 1 (true) and 0 (false)
+with CF ``flag_values`` / ``flag_meanings`` (NetCDF has no boolean type)."""
+NAMED_OPTIONS = tuple(name for name in OPTIONS_FIELDS
+                      if name != "modes" and name not in SWITCH_OPTIONS)
 """The Options fields whose values are names (an axis of them is categorical)."""
 
 #: Unit and description of every parameter that can be a grid axis.
@@ -62,6 +67,7 @@ PARAMETER_UNITS: dict[str, tuple[str, str]] = {
     "inflow": ("", "inflow model"),
     "torsion": ("", "torsion model"),
     "model": ("", "blade model"),
+    "rotary_inertia": ("", "the sections' bending rotary inertia (1 true, 0 false)"),
 }
 
 
@@ -141,6 +147,11 @@ def _axis_values(name: str, values: Sequence, where: str) -> tuple:
         if name in NAMED_OPTIONS:
             if not isinstance(value, str):
                 raise ParameterError(f"{where}: {name} values must be names, got {value!r}")
+        elif name in SWITCH_OPTIONS:
+            if not isinstance(value, (bool, np.bool_)):
+                raise ParameterError(f"{where}: {name} values must be true or false, got "
+                                     f"{value!r}")
+            value = bool(value)
         elif name == "modes":
             if isinstance(value, bool) or not isinstance(value, (int, float, np.integer,
                                                                  np.floating)) \
@@ -183,6 +194,8 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         raise _grid_error(f"COUNT must be an integer from 1 to {_MAX_COUNT}", spec)
     if name in NAMED_OPTIONS:
         raise ParameterError(f"{where}: {name} takes names, not a range")
+    if name in SWITCH_OPTIONS:
+        raise ParameterError(f"{where}: {name} takes true,false, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
     if name == "theta":  # the θ axis is numpy.linspace's, as for --theta
