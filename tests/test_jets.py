@@ -93,5 +93,8 @@ def test_a_batch_is_its_points():
     for p, e in enumerate(qs):
         one = eqs.linearization(e.coordinates, e.theta, e.inflow, with_theta=True)
         for a, b in zip(lin, one):
+            if b is None:  # a field not asked for (inflow_rate_column: with the thrust)
+                assert a is None
+                continue
             # Equal to rounding: the matrix products of a batch may round differently.
             np.testing.assert_allclose(a[p], b[0], rtol=0, atol=1e-14 * max(np.max(np.abs(b)), 1.0))
