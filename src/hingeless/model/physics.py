@@ -321,10 +321,13 @@ def tension_centre_loads(tension_, chordwise, normal, s: Section, pitch_sin_cos,
 
 
 def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_precone,
-                       sin_precone, x, inflow, *, apparent_mass: bool) -> Velocities:
+                       sin_precone, x, inflow, *, apparent_mass: bool,
+                       inflow_rate=None) -> Velocities:
     """The air's velocities at the deformed section and its pitch and spin
     (docs/theory.md "Aerodynamics"); ``pitch`` is the structural pitch ϑ [rad],
-    ``inflow`` λ [ΩR], ``from_root`` the integrals of :func:`root_integrands`."""
+    ``inflow`` λ [ΩR], ``inflow_rate`` λ̇ (a state's rate under dynamic inflow, in the
+    velocities' rates only; None: 0) [ΩR Ω], ``from_root`` the integrals of
+    :func:`root_integrands`."""
     c, s_ = cos_precone, sin_precone
     v, v1, _, w, w1, _, vd, vd1, _, wd, wd1, _, vdd, _, wdd, _, _, _, phid, phidd = s
     pitch = pitch + from_root["kinematic_pitch"]
@@ -345,6 +348,11 @@ def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_pr
     tangential_rate = (c * k.ud + vdd - s_ * wd + c * (vd * v1 + v * vd1)
                        - c * x * v1 * vd1 - lam_s * vd1)
     normal_rate = wdd + s_ * vd + c * (vd * w1 + v * wd1) - lam_s * wd1
+    if inflow_rate is not None:  # the air's acceleration, λ̇Z (docs/theory.md §7.1)
+        # c_p over the nodes, so that a jet's λ̇ block has the nodes' width.
+        tangential_rate = tangential_rate - (inflow_rate * s_) * v1
+        normal_rate = (normal_rate + inflow_rate * (c * np.ones_like(x))
+                       - (inflow_rate * s_) * w1)
     return Velocities(tangential, normal, tangential_rate, normal_rate, pitch, pitch_rate,
                       spin, spin_rate)
 
@@ -558,10 +566,13 @@ def rotary_inertia(constants, s: Section, pitch_sin_cos, cos_precone, sin_precon
 
 
 def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
-                  offset_torque, *, accelerating: bool):
+                  offset_torque, *, accelerating: bool, offset_tension=None):
     """The torsion equation's loads: the torque on δφ (propeller moment, ∂U/∂ϑ, the air's
     pitching moment, the polar inertia, a centre-of-mass offset's) and the twisting moment
-    on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²]."""
+    on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²].
+    ``offset_tension``: the offset's share of the axial force under precone,
+    −c_ps_p∫ₓ¹m x_I sin ϑ [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it adds (None:
+    no offset or no precone; docs/theory.md §16.4)."""
     k = constants
     ss, cs = pitch_sin_cos
     torque = k.propeller * ss * cs + energy_rate - air_moment
@@ -572,6 +583,10 @@ def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
     twist_moment = k.torsion_stiffness * s.phi1
     if k.twist_torque is not None:
         twist_moment = twist_moment + k.twist_torque
+    if offset_tension is not None and k.offset_tension_radius is not None:
+        twist_moment = twist_moment + (k.offset_tension_radius * s.phi1) * offset_tension
+        if k.offset_tension_twist is not None:
+            twist_moment = twist_moment + k.offset_tension_twist * offset_tension
     return torque, twist_moment
 
 
