@@ -37,21 +37,21 @@ def test_alpha_matches_published_constants():
     np.testing.assert_allclose(alphas, ALPHA, atol=5e-9)
 
 
-def test_roots_match_mpmath_to_twenty():
+def test_roots_match_mpmath_to_forty():
     mpmath.mp.dps = 40
-    roots = np.array(cantilever_roots(20))
+    roots = np.array(cantilever_roots(40))
     exact = [mpmath.findroot(lambda t: mpmath.cos(t) + mpmath.sech(t), mpmath.mpf(b))
              for b in roots]
     # Double precision cannot do better than a few units in the last place of beta.
     err = np.array([abs(float(e) - b) / np.spacing(b) for e, b in zip(exact, roots)])
     assert err.max() <= 4
-    asymptotic = np.pi * (np.arange(1, 21) - 0.5)
+    asymptotic = np.pi * (np.arange(1, 41) - 0.5)
     np.testing.assert_allclose(roots[5:], asymptotic[5:], atol=1e-6)
 
 
 def _mp_shape(beta, x):
-    mpmath.mp.dps = 50
-    b = mpmath.findroot(lambda t: mpmath.cos(t) * mpmath.cosh(t) + 1, mpmath.mpf(beta))
+    mpmath.mp.dps = 120  # cosh(124) ~ 1e53: the textbook form needs the digits
+    b = mpmath.findroot(lambda t: mpmath.cos(t) + mpmath.sech(t), mpmath.mpf(beta))
     a = (mpmath.sinh(b) - mpmath.sin(b)) / (mpmath.cosh(b) + mpmath.cos(b))
     X = b * mpmath.mpf(x)
     shape = mpmath.cosh(X) - mpmath.cos(X) - a * (mpmath.sinh(X) - mpmath.sin(X))
@@ -60,11 +60,13 @@ def _mp_shape(beta, x):
     return float(shape), float(slope), float(curv)
 
 
-@pytest.mark.parametrize("j", [0, 5, 11, 19])
+@pytest.mark.parametrize("j", [0, 5, 11, 19, 29, 39])
 def test_stable_evaluation_matches_mpmath(j):
+    # Up to N = 40 (beta = 124): the textbook cosh - alpha sinh form would lose
+    # e^124 / 1e16 of everything; the exp(-beta x) form keeps 1e-12 of the scale beta^k.
     x = np.array([0.0, 0.13, 0.5, 0.87, 0.999, 1.0])
-    roots = cantilever_roots(20)
-    shape, slope, curv = bending_shapes(x, 20)
+    roots = cantilever_roots(40)
+    shape, slope, curv = bending_shapes(x, 40)
     for k, xk in enumerate(x):
         ref = _mp_shape(roots[j], xk)
         scale = roots[j] ** np.arange(3)
@@ -73,15 +75,17 @@ def test_stable_evaluation_matches_mpmath(j):
             assert abs(g - r) <= 1e-12 * 2 * sc, (j, xk, g, r)
 
 
-@pytest.mark.parametrize("count", [1, 6, 20])
+@pytest.mark.parametrize("count", [1, 6, 20, 40])
 def test_modal_integrals(count):
     basis = elastic_basis(count)
     w = basis.weights
     eye = np.eye(count)
     np.testing.assert_allclose((basis.shape * w) @ basis.shape.T, eye, atol=1e-12)
     beta4 = np.array(cantilever_roots(count)) ** 4
+    # Rounding of the curvatures grows as beta_N^2 eps (5e-11 at N = 40, the same with 176
+    # or 240 nodes: not the quadrature).
     np.testing.assert_allclose((basis.curvature * w) @ basis.curvature.T / beta4[None, :],
-                               eye, atol=1e-11)
+                               eye, atol=1e-11 if count <= 20 else 1e-10)
     np.testing.assert_allclose((basis.twist * w) @ basis.twist.T, eye, atol=1e-12)
     # Tip values: bending 2(-1)^(j+1), torsion sqrt(2)(-1)^(j+1) (seed Eq. 14).
     signs = (-1.0) ** np.arange(count)

@@ -32,6 +32,7 @@ __all__ = [
     "TORSION_MODELS",
     "BLADE_MODELS",
     "MAX_MODES",
+    "AUTO_MODES",
     "MAX_STIFFNESS",
     "MAX_LOCK_NUMBER",
     "Blade",
@@ -53,7 +54,10 @@ TORSION_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Allowed values of :attr:`Options.model`.
 BLADE_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Largest allowed :attr:`Options.modes`.
-MAX_MODES: int = 20
+MAX_MODES: int = 40
+#: The value of :attr:`Options.modes` that lets the analysis choose N (a section table's
+#: default: ``hingeless.analyses.convergence``).
+AUTO_MODES: str = "auto"
 #: Largest allowed stiffness Λ1, Λ2 or κ [-].
 MAX_STIFFNESS: float = 1e6
 #: Largest allowed Lock number γ [-].
@@ -354,9 +358,13 @@ class Options:
 
     Parameters
     ----------
-    modes : int, default 6
+    modes : int or 'auto', default 6
         Number N of Galerkin modes in each of flap bending, lag bending and torsion (the
-        system has 3N degrees of freedom); an integer from 1 to 20 [-].
+        system has 3N degrees of freedom); an integer from 1 to 40, or ``'auto'``: the
+        analysis increases N until its estimate of the error left in the lowest in-vacuo
+        frequencies is within a tolerance (:mod:`hingeless.analyses.convergence`,
+        docs/theory.md §16.7). A case file with a section table has ``'auto'`` unless it
+        gives ``modes`` [-].
     aero : {'greenberg', 'quasi-steady', 'steady'}, default 'greenberg'
         Aerodynamic model: Greenberg's unsteady strip theory with C(k) = 1; quasi-steady
         thin-airfoil theory (C(k) = 1, three-quarter-chord downwash, pitch-rate lift and
@@ -395,11 +403,11 @@ class Options:
     Raises
     ------
     hingeless.errors.ParameterError
-        If ``modes`` is not an integer from 1 to 20 or a model name is not one of the
+        If ``modes`` is not an integer from 1 to 40 or 'auto', or a model name is not one of the
         allowed values.
     """
 
-    modes: int = 6
+    modes: int | str = 6
     aero: str = "greenberg"
     inflow: str = "momentum"
     torsion: str = "elastic"
@@ -409,9 +417,13 @@ class Options:
     rotary_inertia: bool = False
 
     def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "modes", _integer("modes", self.modes, minimum=1, maximum=MAX_MODES)
-        )
+        if self.modes != AUTO_MODES:
+            if isinstance(self.modes, str):
+                raise ParameterError(f"modes must be an integer >= 1 and <= {MAX_MODES} or "
+                                     f"{AUTO_MODES!r}, got {_show(self.modes)}")
+            object.__setattr__(
+                self, "modes", _integer("modes", self.modes, minimum=1, maximum=MAX_MODES)
+            )
         _choice("aero", self.aero, AERODYNAMIC_MODELS)
         _choice("inflow", self.inflow, INFLOW_MODELS)
         _choice("torsion", self.torsion, TORSION_MODELS)

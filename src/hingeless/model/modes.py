@@ -42,7 +42,7 @@ __all__ = [
     "rigid_basis",
 ]
 
-MAX_MODES = 20
+MAX_MODES = 40
 """Largest number of modes per direction that the stable evaluation is verified for."""
 
 
@@ -66,7 +66,7 @@ def cantilever_roots(count: int) -> tuple[float, ...]:
     Parameters
     ----------
     count : int
-        Number of roots, 1 to 20 [-].
+        Number of roots, 1 to 40 [-].
 
     Returns
     -------
@@ -128,7 +128,7 @@ def bending_shapes(x: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, n
     x : array_like
         Stations :math:`0 \\le x \\le 1` [-, fraction of R].
     count : int
-        Number of modes, 1 to 20 [-].
+        Number of modes, 1 to 40 [-].
 
     Returns
     -------
@@ -493,7 +493,7 @@ def elastic_basis(count: int, torsion: bool = True, nodes: int | None = None,
     Parameters
     ----------
     count : int
-        N, modes per direction, 1 to 20 [-].
+        N, modes per direction, 1 to 40 [-].
     torsion : bool
         Include N torsion modes (False: torsionally rigid blade, φ ≡ 0).
     nodes : int, optional
