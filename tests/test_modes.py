@@ -117,7 +117,7 @@ def test_integration_matrix_is_spectrally_accurate():
     assert w.sum() == pytest.approx(1.0, abs=1e-15)
 
 
-@pytest.mark.parametrize("bad", [0, 21, -1, 2.5, True, "6"])
+@pytest.mark.parametrize("bad", [0, 41, -1, 2.5, True, "6"])
 def test_mode_count_out_of_range(bad):
     with pytest.raises(ParameterError, match="modes"):
         elastic_basis(bad)
