@@ -17,6 +17,7 @@ from .equilibrium import Equilibrium, PathResult, continuation_path, equilibrium
 from ..model.parameters import Case, Options, load_case
 from .critical import CriticalPitch, search_critical_pitch
 from .linear import Stability, analyze, lowest_block_mode
+from .convergence import resolve_modes
 from .naming import carry_names, label_roots
 from .segments import sweep_path
 from ..validation import (check_given_settings, check_model_settings, check_segments,
@@ -51,7 +52,8 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
     -------
     Case
         The case, validated, with the settings applied (and the Lock number 0 with
-        ``vacuum``).
+        ``vacuum``); ``modes = "auto"`` replaced by the N it chooses
+        (:func:`hingeless.analyses.convergence.resolve_modes`).
 
     Raises
     ------
@@ -74,7 +76,7 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
         resolved = resolved.replace(lock_number=0.0)
     check_model_settings(resolved)
     check_given_settings(resolved, given)
-    return resolved
+    return resolve_modes(resolved)
 
 
 @functools.lru_cache(maxsize=256)

@@ -109,10 +109,14 @@ def _progress(note: str, json_output: bool) -> None:
 
 
 def _print_json(data: Any, case: Case | None = None) -> None:
-    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``;
-    with plausibility warnings about the command's case, add them as ``"warnings"``."""
+    """Print ``data`` as JSON; with ``case``, add the model choices in force as ``"model"``
+    (and, when it chose its number of modes, ``"mode_convergence"``); with plausibility
+    warnings about the command's case, add them as ``"warnings"``."""
     if case is not None:
         data = {**data, "model": _model_record(case)}
+    convergence = None if case is None else case.mode_convergence
+    if convergence is not None and isinstance(data, dict):  # modes = "auto": N and its error
+        data = {**data, "mode_convergence": convergence.to_dict()}
     if _WARNINGS and isinstance(data, dict):
         data = {**data, "warnings": list(_WARNINGS)}
     typer.echo(json.dumps(plain_json(data), indent=2, allow_nan=False))
@@ -201,6 +205,8 @@ def _header(case: Case) -> str:
     sections = section_summary_text(section_summary(b, case.rotor))
     if sections is not None:
         line += "\n" + sections
+    if case.mode_convergence is not None:
+        line += "\n" + case.mode_convergence.text()
     return line
 
 

@@ -40,6 +40,7 @@ __all__ = [
     "elastic_basis",
     "basis_nodes",
     "rigid_basis",
+    "ModeConvergence",
 ]
 
 MAX_MODES = 40
@@ -633,3 +634,59 @@ def rigid_basis(nodes: int = 24) -> ModeBasis:
             twist_75=np.zeros(0),
         ),
     )
+
+
+@dataclass(frozen=True)
+class ModeConvergence:
+    """How a case with ``modes = "auto"`` chose its number of modes N, and the error left.
+
+    Made by :func:`hingeless.analyses.convergence.resolve_modes`; the case then has
+    ``modes = count`` and keeps this record (``Case.mode_convergence``) for its outputs.
+
+    Attributes
+    ----------
+    count : int
+        N chosen: the first of :attr:`tried` whose :attr:`estimated_error` is within the
+        tolerance, else the last [-].
+    estimated_error : float
+        Estimated largest relative error of the checked frequencies at N [-].
+    tolerance : float
+        Relative tolerance asked for [-].
+    tried : tuple of int
+        The numbers of modes computed, ascending [-].
+    errors : tuple of float
+        The estimate at each of :attr:`tried` (NaN at the first, which has no
+        predecessor) [-].
+    changes : tuple of float
+        The largest relative change of the checked frequencies from the previous N [-].
+    roots : int
+        Number of frequencies checked [-].
+    """
+
+    count: int
+    estimated_error: float
+    tolerance: float
+    tried: tuple
+    errors: tuple
+    changes: tuple
+    roots: int
+
+    @property
+    def converged(self) -> bool:
+        """True when :attr:`estimated_error` is within :attr:`tolerance`."""
+        return bool(self.estimated_error <= self.tolerance)
+
+    def to_dict(self) -> dict:
+        """The JSON record ``"mode_convergence"``."""
+        return {"modes": self.count, "estimated_error": self.estimated_error,
+                "tolerance": self.tolerance, "converged": self.converged,
+                "modes_tried": list(self.tried)}
+
+    def text(self) -> str:
+        """One line for the text outputs."""
+        relation = "<=" if self.converged else ">"
+        note = "" if self.converged else (f"; not converged within N <= {self.tried[-1]}: "
+                                          "the frequencies may be high by about that much")
+        return (f"modes: auto, N = {self.count} (estimated error {self.estimated_error:.1e} "
+                f"{relation} tolerance {self.tolerance:.0e} on the lowest {self.roots} "
+                f"in-vacuo frequencies{note})")

@@ -51,6 +51,7 @@ from hingeless.model.blade import (  # noqa: F401 (the case's inputs, exported h
     INFLOW_MODELS,
     MAX_LOCK_NUMBER,
     MAX_MODES,
+    AUTO_MODES,
     MAX_STIFFNESS,
     OPTIONS_FIELDS,
     TORSION_MODELS,
@@ -60,6 +61,7 @@ from hingeless.model.blade import (  # noqa: F401 (the case's inputs, exported h
     _suggestion,
 )
 from hingeless.errors import CaseFileError, ParameterError
+from hingeless.model.modes import ModeConvergence
 
 __all__ = [
     "AERODYNAMIC_MODELS",
@@ -105,6 +107,10 @@ class Case:
         Reference scales (radius, rotor speed, reference mass, air density, blades) of a
         case given in SI units (:mod:`hingeless.model.dimensional`); None for a nondimensional
         case. Outputs state them; the analysis uses the nondimensional ``blade`` only.
+    mode_convergence : ModeConvergence or None, default None
+        How ``modes = "auto"`` chose N (set by
+        :func:`hingeless.analyses.convergence.resolve_modes`, for the outputs); None for a
+        case whose N is given. Not compared: two cases that differ only in it are equal.
 
     Raises
     ------
@@ -122,6 +128,7 @@ class Case:
     blade: Blade = field(default_factory=Blade)
     options: Options = field(default_factory=Options)
     rotor: Rotor | None = None
+    mode_convergence: ModeConvergence | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -172,8 +179,10 @@ class Case:
             if options_changes
             else self.options
         )
+        # A given N replaces the one "auto" chose, and its record.
+        convergence = None if "modes" in settings else self.mode_convergence
         return Case(name=settings.get("name", self.name), blade=blade, options=options,
-                    rotor=self.rotor)
+                    rotor=self.rotor, mode_convergence=convergence)
 
     def to_dict(self) -> dict[str, Any]:
         """Return every parameter as one flat dict.
@@ -442,6 +451,10 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         raise ParameterError(f"{path}: {message}") from None
     if rotor is not None:
         case = dataclasses.replace(case, rotor=rotor)
+    if case.blade.sections is not None and "modes" not in data:
+        # A section table converges slowly in N: the analysis chooses it (docs/theory.md
+        # §16.7); a uniform blade keeps N = 6.
+        case = case.replace(modes=AUTO_MODES)
     return case, sweep
 
 
