@@ -269,7 +269,8 @@ twist = [0.1, -0.1]
     np.testing.assert_allclose(case.blade.sections.cg_offset, [0.004, -0.002], rtol=1e-14)
     np.testing.assert_allclose(case.blade.sections.aero_offset, [0.002, 0.002], rtol=1e-14)
     assert case.blade.sections.twist == (0.1, -0.1)
-    eqs = BladeEquations(case.blade, case.options)
+    assert case.options.modes == "auto"  # a table's default; the tables here take any N
+    eqs = BladeEquations(case.blade, case.replace(modes=6).options)
     np.testing.assert_allclose(eqs.constants.offset,
                                eqs.properties.mass * np.interp(eqs.basis.x, [0, 1],
                                                                [0.004, -0.002]), rtol=1e-13)

@@ -224,10 +224,11 @@ def test_blade_accepts_int_for_every_float_field():
         assert type(getattr(blade, name)) is float, name
 
 
-@pytest.mark.parametrize("value", [0, 21, -3, 6.0, 6.5, "6", True, None, np.float64(6)], ids=repr)
+@pytest.mark.parametrize("value", [0, 41, -3, 6.0, 6.5, "6", "Auto", True, None, np.float64(6)],
+                         ids=repr)
 def test_options_rejects_bad_modes(value):
     with pytest.raises(
-        ParameterError, match=r"^modes must be an integer >= 1 and <= 20, got "
+        ParameterError, match=r"^modes must be an integer >= 1 and <= 40 or 'auto', got "
     ) as info:
         Options(modes=value)
     assert_one_line(str(info.value))
@@ -330,7 +331,7 @@ def test_replace_validates_values():
     with pytest.raises(ParameterError, match=r"^lambda_lag must be a finite number > 0 and <= 1e\+06, got -0.1$"):
         Case().replace(lambda_lag=-0.1)
     with pytest.raises(ParameterError, match="^modes must be"):
-        Case().replace(modes=30)
+        Case().replace(modes=41)
 
 
 def test_replace_unknown_key_suggests():
@@ -666,7 +667,7 @@ def test_apply_settings_errors():
     with pytest.raises(ParameterError, match="did you mean 'lock_number'"):
         apply_settings(Case(), ["lok_number=3"])
     with pytest.raises(
-        ParameterError, match=r"^modes must be an integer >= 1 and <= 20, got 6.5$"
+        ParameterError, match=r"^modes must be an integer >= 1 and <= 40 or 'auto', got 6.5$"
     ):
         apply_settings(Case(), ["modes=6.5"])
     with pytest.raises(

@@ -108,6 +108,7 @@ def _flap_frequency(case) -> float | None:
     if case.options.model == "rigid" and case.blade.flap_frequency is not None:
         return float(case.blade.flap_frequency)
     try:
-        return float(equivalent_rigid_frequencies(case.blade, case.options.modes)[0])
+        modes = case.options.modes if isinstance(case.options.modes, int) else 6  # "auto"
+        return float(equivalent_rigid_frequencies(case.blade, modes)[0])
     except (HingelessError, ArithmeticError, ValueError):
         return None

@@ -418,12 +418,12 @@ class Options:
 
     def __post_init__(self) -> None:
         if self.modes != AUTO_MODES:
-            if isinstance(self.modes, str):
+            try:
+                modes = _integer("modes", self.modes, minimum=1, maximum=MAX_MODES)
+            except ParameterError:
                 raise ParameterError(f"modes must be an integer >= 1 and <= {MAX_MODES} or "
-                                     f"{AUTO_MODES!r}, got {_show(self.modes)}")
-            object.__setattr__(
-                self, "modes", _integer("modes", self.modes, minimum=1, maximum=MAX_MODES)
-            )
+                                     f"{AUTO_MODES!r}, got {_show(self.modes)}") from None
+            object.__setattr__(self, "modes", modes)
         _choice("aero", self.aero, AERODYNAMIC_MODELS)
         _choice("inflow", self.inflow, INFLOW_MODELS)
         _choice("torsion", self.torsion, TORSION_MODELS)

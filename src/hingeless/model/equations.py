@@ -134,6 +134,10 @@ class BladeEquations:
     """
 
     def __init__(self, blade, options, rigid_frequencies=None, nodes=None):
+        if not isinstance(options.modes, int):
+            raise ParameterError("modes = 'auto' is chosen by the analyses (resolve_case, "
+                                 "hingeless.analyses.convergence.resolve_modes); the equations "
+                                 "take a number of modes")
         self.rigid = options.model == "rigid"
         self._nodes = nodes
         sections = getattr(blade, "sections", None)
