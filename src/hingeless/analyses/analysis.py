@@ -119,8 +119,18 @@ def _equations(case: Case) -> BladeEquations:
 
 
 def build_equations(case: Case | str | None = None, **settings) -> BladeEquations:
-    """The :class:`BladeEquations` of a case (cached per case)."""
-    return _equations(resolve_case(case, **settings))
+    """The :class:`BladeEquations` of a case (cached per case).
+
+    A case at rest (``rpm = 0``) has none: its one analysis is
+    :func:`hingeless.analyses.at_rest.frequencies_at_rest`; the error says so."""
+    resolved = resolve_case(case, **settings)
+    if getattr(resolved.rotor, "at_rest", False):
+        raise ParameterError(
+            f"case {resolved.name!r} is at rest (rpm = 0): its one analysis is its natural "
+            "frequencies in Hz (hingeless frequencies); equilibria, stability, flutter, "
+            "sweeps, the Campbell diagram and the time response are per rev of a turning "
+            "rotor and need its speed (no rotation, no airflow in hover): give --set rpm=...")
+    return _equations(resolved)
 
 
 def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,

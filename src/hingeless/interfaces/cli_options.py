@@ -287,7 +287,9 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     check_given_settings(resolved, seen, cli=True)
     resolved = resolve_case(resolved, vacuum=vacuum)
     _large_table_note(resolved)
-    _WARNINGS[:] = plausibility_warnings(resolved)
+    # The plausibility checks are per rev of a turning rotor: none at rest (rpm = 0).
+    at_rest = getattr(resolved.rotor, "at_rest", False)
+    _WARNINGS[:] = [] if at_rest else plausibility_warnings(resolved)
     for warning in _WARNINGS:
         _err(f"hingeless: warning: {warning}")
     return resolved

@@ -196,7 +196,12 @@ def _header(case: Case) -> str:
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
     line = f"case {case.name}: " + "  ".join(parts)
-    if case.rotor is not None:
+    if case.rotor is not None and case.rotor.at_rest:
+        r = case.rotor
+        line += (f"\nreference: R={_g(r.radius)} m  at rest (rpm 0); units of time 1/Ω_u, "
+                 f"Ω_u=√(EI_flap/(m R⁴))={_g(r.rotor_speed)} rad/s  m={_g(r.mass)} kg/m  "
+                 f"mΩ_u²R⁴={_g(r.reference_stiffness)} N m²  blades={r.blades}")
+    elif case.rotor is not None:
         r = case.rotor
         line += (f"\nreference: R={_g(r.radius)} m  Ω={_g(r.rotor_speed)} rad/s "
                  f"({_g(r.rpm)} rpm, 1/rev = {_g(r.rotor_speed / (2 * math.pi))} Hz)  "

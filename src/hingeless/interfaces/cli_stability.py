@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 from hingeless.analyses.analysis import (build_equations, critical_pitch, equilibria,
                                          stability_sweep)
+from hingeless.analyses.at_rest import frequencies_at_rest, is_at_rest
 from hingeless.analyses.linear import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
 from hingeless.errors import ConvergenceError, ParameterError
 from hingeless.model.parameters import Case
@@ -165,12 +166,19 @@ def frequencies(
 ) -> None:
     """Rotating natural frequencies of the blade, in ascending order [per rev].
 
-    Use --vacuum for the frequencies without aerodynamics.
+    Use --vacuum for the frequencies without aerodynamics. A case at rest (rpm = 0)
+    gives its natural frequencies in Hz and rad/s.
     """
     with _reported_errors():
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
         multiple = is_range or len(thetas) > 1
+        if is_at_rest(resolved):
+            if mode_shape is not None or plot_shape is not None:
+                raise ParameterError("--mode-shape and --plot-shape draw a root of the "
+                                     "turning blade; this case is at rest (rpm = 0)")
+            _frequencies_at_rest(resolved, thetas, multiple, json_output)
+            return
         _check_shape(mode_shape, plot_shape, resolved, thetas)
         thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
         outside = _validity(thetas, [result.equilibrium for result in results])
@@ -189,6 +197,37 @@ def frequencies(
         _draw_shape(mode_shape, plot_shape, results, resolved, json_output)
         if stopped is not None:
             raise stopped
+
+
+def _frequencies_at_rest(case: Case, thetas, multiple: bool, json_output: bool) -> None:
+    """The natural frequencies of a case at rest, in Hz and rad/s (no per-rev output)."""
+    results = [frequencies_at_rest(case, t) for t in thetas]
+    if json_output:
+        records = [[root.to_dict() for root in result.roots] for result in results]
+        if multiple:
+            _print_json({"at_rest": True, "theta": list(thetas), "roots": records}, case)
+        else:
+            _print_json({"at_rest": True, "theta": thetas[0], "roots": records[0]}, case)
+        return
+    _out(_header(case))
+    any_mixed = False
+    for t, result in zip(thetas, results):
+        rows = []
+        for index, root in enumerate(result.roots, 1):
+            any_mixed |= root.mixed
+            shares = "/".join(f"{100 * root.fractions[d]:.0f}"
+                              for d in ("lag", "flap", "torsion"))
+            rows.append([str(index), root.name + ("*" if root.mixed else ""),
+                         _fixed(root.frequency_hz, 6), _fixed(root.angular_frequency, 5),
+                         shares])
+        _out()
+        _out(f"{_theta_deg(t)}, at rest (rpm 0), in vacuo")
+        for line in _table(["#", "name", "frequency [Hz]", "frequency [rad/s]",
+                            "fractions lag/flap/torsion [%]"], rows, "rlrrr", indent="  "):
+            _out(line)
+    if any_mixed:
+        _out()
+        _out(_mixed_note())
 
 
 def equilibrium(

@@ -102,6 +102,11 @@ class Rotor:
         False when the table has no ``chord`` column (allowed in vacuo only): the case's
         c/R is then a default that no aerodynamic analysis may use, so a Lock number > 0
         is refused (:class:`hingeless.model.parameters.Case`).
+    at_rest : bool, default False
+        The blade does not turn (``rpm = 0`` or ``rotor_speed = 0``): ``rotor_speed`` is
+        then the speed of the units only, Ω_u = √(EI_flap/(m R⁴)) of the reference values
+        (so that Λ1 = 1), and the blade's only analysis is its frequencies at rest, in Hz
+        (the Campbell diagram's speed ratio 0: no rotation, no airflow).
 
     Notes
     -----
@@ -117,11 +122,17 @@ class Rotor:
     lift_slope: float
     sections_file: str | None = None
     has_chord: bool = True
+    at_rest: bool = False
 
     @property
     def rpm(self) -> float:
-        """Nominal rotor speed [rev/min]."""
-        return self.rotor_speed * 60.0 / (2.0 * math.pi)
+        """Nominal rotor speed [rev/min] (0 at rest)."""
+        return 0.0 if self.at_rest else self.rotor_speed * 60.0 / (2.0 * math.pi)
+
+    @property
+    def speed(self) -> float:
+        """The rotor's speed Ω [rad/s]: ``rotor_speed``, or 0 at rest."""
+        return 0.0 if self.at_rest else self.rotor_speed
 
     @property
     def reference_stiffness(self) -> float:
@@ -129,15 +140,21 @@ class Rotor:
         return self.mass * self.rotor_speed**2 * self.radius**4
 
     def to_dict(self) -> dict[str, float]:
-        """Reference scales for outputs (SI units)."""
+        """Reference scales for outputs (SI units); at rest ``rotor_speed`` and ``rpm`` are 0
+        and ``unit_speed`` is the speed of the units Ω_u [rad/s]."""
+        if self.at_rest:
+            return {"radius": self.radius, "rotor_speed": 0.0, "rpm": 0.0,
+                    "unit_speed": self.rotor_speed, "blades": self.blades,
+                    "air_density": self.air_density, "reference_mass": self.mass,
+                    "reference_stiffness": self.reference_stiffness}
         return {"radius": self.radius, "rotor_speed": self.rotor_speed, "rpm": self.rpm,
                 "blades": self.blades, "air_density": self.air_density,
                 "reference_mass": self.mass,
                 "reference_stiffness": self.reference_stiffness}
 
 
-def speed_change(rotor: Rotor | None, *, rpm: Any = None,
-                 rotor_speed: Any = None) -> tuple[float, Rotor]:
+def speed_change(rotor: Rotor | None, *, rpm: Any = None, rotor_speed: Any = None,
+                 lambda_flap: float = 1.0) -> tuple[float, Rotor]:
     """The factor on Λ1, Λ2 and κ, and the reference scales, of a blade given in SI units
     turning at another speed (``--set rpm=...`` or ``--set rotor_speed=...``).
 
@@ -152,7 +169,10 @@ def speed_change(rotor: Rotor | None, *, rpm: Any = None,
     rotor : Rotor or None
         The case's reference scales; None (a nondimensional case) is an error.
     rpm, rotor_speed : float, optional
-        The new speed, exactly one of them [rev/min] or [rad/s]; > 0.
+        The new speed, exactly one of them [rev/min] or [rad/s]; >= 0 (0: the blade at
+        rest, nondimensionalized at the speed of units Ω_u = Ω √Λ1, so that Λ1 = 1).
+    lambda_flap : float, default 1
+        The case's Λ1 at the speed of ``rotor``, for the units at rest [-].
 
     Returns
     -------
@@ -165,7 +185,7 @@ def speed_change(rotor: Rotor | None, *, rpm: Any = None,
     ------
     hingeless.errors.ParameterError
         If ``rotor`` is None, both or neither speed is given, or the speed is not a finite
-        number > 0 (the blade at rest: the Campbell diagram's speed ratio 0).
+        number >= 0.
     """
     given = {key: value for key, value in (("rpm", rpm), ("rotor_speed", rotor_speed))
              if value is not None}
@@ -177,14 +197,17 @@ def speed_change(rotor: Rotor | None, *, rpm: Any = None,
     if len(given) != 1:
         raise ParameterError("give exactly one of rpm [rev/min] and rotor_speed [rad/s]")
     key, value = next(iter(given.items()))
-    if _is_zero(value):
-        raise ParameterError(f"{key} = 0: the nondimensional model is per rev of a turning "
-                             "rotor; the blade at rest is the Campbell diagram's speed ratio 0 "
-                             "(hingeless campbell --speed 0:1:11)")
+    if _is_zero(value):  # at rest: the units of the blade's flap stiffness (Λ1 = 1)
+        if rotor.at_rest:
+            return 1.0, rotor
+        speed = rotor.rotor_speed * math.sqrt(lambda_flap)
+        return (rotor.rotor_speed / speed) ** 2, dataclasses.replace(rotor, rotor_speed=speed,
+                                                                     at_rest=True)
     unit, low, low_open, high = _ROTOR_RULES[key]
     value = _number(key, value, unit, low, low_open, high)
     speed = value * 2.0 * math.pi / 60.0 if key == "rpm" else value
-    return (rotor.rotor_speed / speed) ** 2, dataclasses.replace(rotor, rotor_speed=speed)
+    return (rotor.rotor_speed / speed) ** 2, dataclasses.replace(rotor, rotor_speed=speed,
+                                                                 at_rest=False)
 
 
 def reference_attrs(rotor: Rotor) -> dict[str, float]:
@@ -380,11 +403,8 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
     values = {}
     for key, value in rotor_table.items():
         if key in ("rpm", "rotor_speed") and _is_zero(value):
-            raise ParameterError(
-                f"{source}: [rotor] {key} = 0: the blade at rest is not a case of its own yet "
-                "(the model is nondimensionalized by the rotor speed); give the nominal speed "
-                "and take the Campbell diagram's speed ratio 0 (hingeless campbell --speed "
-                "0:1:11 --vacuum gives the frequencies at rest in Hz)")
+            values[key] = 0.0  # at rest: nondimensionalized at the speed of units (Rotor)
+            continue
         if key in _ROTOR_RULES:
             unit, low, low_open, high = _ROTOR_RULES[key]
             values[key] = _number(f"{source}: [rotor] {key}", value, unit, low, low_open, high)
@@ -441,6 +461,7 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                   air_density=values["air_density"], mass=mass,
                   lift_slope=float(lift_slope) if isinstance(lift_slope, numbers.Real)
                   else 2.0 * math.pi)
+    rotor = _at_rest(rotor, uniform["flap_stiffness"])
     reference = rotor.reference_stiffness
     k_m = uniform["mass_radius"]
     settings = {
@@ -462,6 +483,15 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
     settings.update(damping)
     return settings, dataclasses.replace(rotor, sections_file=csv_name,
                                          has_chord="chord" in columns)
+
+
+def _at_rest(rotor: Rotor, flap_stiffness: float) -> Rotor:
+    """A rotor of speed 0 at rest, nondimensionalized at the speed of units
+    Ω_u = √(EI_flap/(m R⁴)) (Λ1 = 1); a turning rotor as it is."""
+    if rotor.rotor_speed > 0.0:
+        return rotor
+    unit = math.sqrt(flap_stiffness / (rotor.mass * rotor.radius**4))
+    return dataclasses.replace(rotor, rotor_speed=unit, at_rest=True)
 
 
 def _is_zero(value: Any) -> bool:
@@ -550,6 +580,7 @@ def _sectioned(data, columns, where, values, radius, speed, blades, cutout, damp
     lift_slope = _lift_slope(data)
     rotor = Rotor(radius=radius, rotor_speed=speed, blades=blades,
                   air_density=values["air_density"], mass=mass, lift_slope=lift_slope)
+    rotor = _at_rest(rotor, reference["flap_stiffness"])
     stiffness = rotor.reference_stiffness
     chord, k_m, k_a = (reference.get("chord"), reference["mass_radius"],
                        reference["tension_radius"])

@@ -619,20 +619,22 @@ def at_rotor_speed(case: Case, *, rpm: Any = None, rotor_speed: Any = None) -> C
     case : Case
         A case with reference scales (``case.rotor``).
     rpm, rotor_speed : float, optional
-        The new speed, exactly one of them [rev/min] or [rad/s].
+        The new speed, exactly one of them [rev/min] or [rad/s]; 0 puts the blade at rest
+        (its only analysis is then its frequencies at rest, in Hz).
 
     Returns
     -------
     Case
         Λ1, Λ2 and κ re-derived at the new Ω, ``rotor.rotor_speed`` the new speed
-        (:func:`hingeless.model.dimensional.speed_change`).
+        (:func:`hingeless.model.dimensional.speed_change`; at rest the speed of units).
 
     Raises
     ------
     hingeless.errors.ParameterError
         For a nondimensional case, or a speed that is not one finite number > 0.
     """
-    factor, rotor = speed_change(case.rotor, rpm=rpm, rotor_speed=rotor_speed)
+    factor, rotor = speed_change(case.rotor, rpm=rpm, rotor_speed=rotor_speed,
+                                 lambda_flap=case.blade.lambda_flap)
     blade = case.blade
     try:
         changed = case.replace(lambda_flap=blade.lambda_flap * factor,
