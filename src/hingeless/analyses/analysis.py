@@ -124,13 +124,18 @@ def build_equations(case: Case | str | None = None, **settings) -> BladeEquation
     A case at rest (``rpm = 0``) has none: its one analysis is
     :func:`hingeless.analyses.at_rest.frequencies_at_rest`; the error says so."""
     resolved = resolve_case(case, **settings)
-    if getattr(resolved.rotor, "at_rest", False):
+    refuse_at_rest(resolved)
+    return _equations(resolved)
+
+
+def refuse_at_rest(case: Case) -> None:
+    """Raise the one-line error of a per-rev analysis asked of a case at rest (rpm = 0)."""
+    if getattr(case.rotor, "at_rest", False):
         raise ParameterError(
-            f"case {resolved.name!r} is at rest (rpm = 0): its one analysis is its natural "
+            f"case {case.name!r} is at rest (rpm = 0): its one analysis is its natural "
             "frequencies in Hz (hingeless frequencies); equilibria, stability, flutter, "
             "sweeps, the Campbell diagram and the time response are per rev of a turning "
             "rotor and need its speed (no rotation, no airflow in hover): give --set rpm=...")
-    return _equations(resolved)
 
 
 def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,

@@ -24,7 +24,7 @@ import numpy as np
 import typer
 
 from hingeless import resources
-from hingeless.analyses.analysis import build_equations, resolve_case
+from hingeless.analyses.analysis import build_equations, refuse_at_rest, resolve_case
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.analyses.plausibility import plausibility_warnings
@@ -268,8 +268,11 @@ def _filters(band: str | None, min_growth: float | None) -> dict:
 
 
 def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
-          vacuum: bool) -> Case:
+          vacuum: bool, at_rest: bool = False) -> Case:
     """The case of the common options: --case, then --set, then --model, then --vacuum.
+
+    A case at rest (rpm = 0) is an error unless ``at_rest`` (the command's own analysis
+    takes it: ``frequencies``).
 
     A --set given twice, a --set lock_number > 0 with --vacuum, and a --set parameter the
     rigid blade ignores (kappa; lambda_flap or lambda_lag beside its frequency) are errors."""
@@ -286,6 +289,8 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
         check_vacuum(resolved, seen, cli=True)
     check_given_settings(resolved, seen, cli=True)
     resolved = resolve_case(resolved, vacuum=vacuum)
+    if not at_rest:
+        refuse_at_rest(resolved)
     _large_table_note(resolved)
     # The plausibility checks are per rev of a turning rotor: none at rest (rpm = 0).
     at_rest = getattr(resolved.rotor, "at_rest", False)

@@ -171,7 +171,7 @@ def frequencies(
     """
     with _reported_errors():
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
-        resolved = _case(case, settings, model, vacuum)
+        resolved = _case(case, settings, model, vacuum, at_rest=True)
         multiple = is_range or len(thetas) > 1
         if is_at_rest(resolved):
             if mode_shape is not None or plot_shape is not None:

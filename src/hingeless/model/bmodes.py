@@ -33,9 +33,13 @@ Refused, with a one-line error naming the file, the column and the station: a to
 (``beam_type`` 2), a root other than a cantilever (``hub_conn`` 1), a tip mass, an inertia
 twist ``tw_iner`` other than the structural one (hingeless has one principal-axis angle),
 nonzero shear-centre or tension-centre offsets (``sc_offst``, ``tc_offst``: not
-representable yet), stations that do not run from 0 to 1, and a blade at rest
-(``rot_rpm`` 0: give ``rpm`` to convert at a speed; the blade at rest is the Campbell
-diagram's speed ratio 0).
+representable yet), stations that do not run from 0 to 1. A deck at rest (``rot_rpm`` 0)
+is a case at rest (``rpm = 0``): its frequencies in Hz, nothing per rev.
+
+A case file may also name a deck itself, ``bmodes = "FILE.bmi"`` (relative to the case
+file; :func:`bmodes_case_tables`): the blade is read from it with these conventions, and an
+optional ``[rotor]`` table may change its ``rpm`` (or ``rotor_speed``), ``blades`` and
+``precone`` (pyBModes uses no precone).
 """
 
 from __future__ import annotations
@@ -47,7 +51,7 @@ from pathlib import Path
 from hingeless.errors import CaseFileError, ParameterError
 
 __all__ = ["BModesDeck", "CONVENTIONS", "SECTION_FILE_COLUMNS", "read_bmodes",
-           "bmodes_case_files", "convert_bmodes"]
+           "bmodes_case_tables", "bmodes_case_files", "convert_bmodes"]
 
 #: The 13 columns of a BModes section-property file, in order.
 SECTION_FILE_COLUMNS: tuple[str, ...] = (
@@ -369,7 +373,8 @@ def bmodes_case_files(deck: BModesDeck, csv_name: str, *, blades: int = 3,
     blades : int, default 3
         Number of blades (a deck has none; in vacuo it changes nothing) [-].
     rpm : float or None, default None
-        Rotor speed to write instead of the deck's [rev/min]; needed for a deck at rest.
+        Rotor speed to write instead of the deck's [rev/min]; 0 (or a deck at rest) is
+        the blade at rest.
     name : str or None, default None
         The case's name; the deck's title by default.
 
@@ -383,13 +388,8 @@ def bmodes_case_files(deck: BModesDeck, csv_name: str, *, blades: int = 3,
         What a hingeless case cannot represent; the message names the file, the column and
         the station.
     """
-    speed = deck.rpm if rpm is None else float(rpm)
-    if not speed > 0.0:
-        raise ParameterError(
-            f"{deck.main_file}: rot_rpm * rpm_mult = {speed:g}: a hingeless case turns; give "
-            "the speed to convert at (--rpm), the blade at rest is then the Campbell "
-            "diagram's speed ratio 0 (hingeless campbell --speed 0)")
-    columns = _hingeless_columns(deck)
+    rotor, columns = bmodes_case_tables(deck, blades=blades, rpm=rpm)
+    speed = rotor["rpm"]
     header = list(columns)
     rows = [",".join(header)]
     for k in range(len(columns["r"])):
@@ -407,6 +407,43 @@ def bmodes_case_files(deck: BModesDeck, csv_name: str, *, blades: int = 3,
               "air_density = 0.0", f"precone = {math.radians(deck.precone)!r}",
               f"root_cutout = {deck.hub_radius!r}"]
     return "\n".join(lines) + "\n", "\n".join(rows) + "\n"
+
+
+def bmodes_case_tables(deck: BModesDeck, *, blades: int = 3, rpm: float | None = None
+                       ) -> tuple[dict, dict]:
+    """The ``[rotor]`` table and the section columns (SI) of a case for a BModes deck.
+
+    Parameters
+    ----------
+    deck : BModesDeck
+    blades : int, default 3
+        Number of blades (a deck has none; in vacuo it changes nothing) [-].
+    rpm : float or None, default None
+        Rotor speed instead of the deck's [rev/min]; 0 (or a deck at rest, ``rot_rpm`` 0)
+        is the blade at rest, whose frequencies are given in Hz.
+
+    Returns
+    -------
+    rotor : dict
+        ``radius``, ``rpm``, ``blades``, ``air_density`` (0), ``precone`` [rad],
+        ``root_cutout`` (the hub radius) [SI].
+    columns : dict
+        The section table's columns (:data:`CONVENTIONS`) [SI].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        A negative speed, or what a hingeless case cannot represent; the message names the
+        file, the column and the station.
+    """
+    speed = deck.rpm if rpm is None else float(rpm)
+    if not speed >= 0.0:
+        raise ParameterError(
+            f"{deck.main_file}: rot_rpm * rpm_mult = {speed:g}: the rotor speed must be >= 0 "
+            "rev/min (0: the blade at rest)")
+    rotor = {"radius": deck.radius, "rpm": speed, "blades": blades, "air_density": 0.0,
+             "precone": math.radians(deck.precone), "root_cutout": deck.hub_radius}
+    return rotor, _hingeless_columns(deck)
 
 
 def _quoted(text: str) -> str:

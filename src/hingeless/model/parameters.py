@@ -401,6 +401,8 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
                             " support); the blade's own analyses take a case without one")
     known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
     rotor = None
+    if "bmodes" in data:  # the blade of a BModes deck: its [rotor] and sections tables
+        _read_bmodes_key(data, path)
     if "rotor" in data:
         derived = [key for key in data if key in _DIMENSIONAL_BLADE_KEYS]
         if derived:
@@ -456,6 +458,45 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         # §16.7); a uniform blade keeps N = 6.
         case = case.replace(modes=AUTO_MODES)
     return case, sweep
+
+
+#: Keys of a ``[rotor]`` table beside ``bmodes = "FILE.bmi"``: what the deck does not fix.
+_BMODES_ROTOR_KEYS = ("rpm", "rotor_speed", "blades", "precone")
+
+
+def _read_bmodes_key(data: dict, path: Path) -> None:
+    """Replace ``bmodes = "FILE.bmi"`` by the deck's ``[rotor]`` and ``[sections]`` tables
+    (:func:`hingeless.model.bmodes.bmodes_case_tables`, the conventions of
+    docs/real-blades.md); a ``[rotor]`` table beside it may give ``rpm`` (or
+    ``rotor_speed``), ``blades`` and ``precone``."""
+    from hingeless.model.bmodes import bmodes_case_tables, read_bmodes
+
+    name = data.pop("bmodes")
+    if not isinstance(name, str) or not name.strip():
+        raise CaseFileError(f"{path}: bmodes must be the name of a BModes main file "
+                            f"(bmodes = \"FILE.bmi\"), got {_show(name)}")
+    if "sections" in data:
+        raise CaseFileError(f"{path}: give the blade once: bmodes = {name!r} or sections, "
+                            "not both")
+    changes = data.pop("rotor", {})
+    if not isinstance(changes, dict):
+        raise CaseFileError(f"{path}: 'rotor' must be a table [rotor]")
+    for key in changes:
+        if key not in _BMODES_ROTOR_KEYS:
+            raise CaseFileError(f"{path}: [rotor] {key!r} is fixed by the BModes deck "
+                                f"{name!r}; beside bmodes the [rotor] table takes "
+                                + ", ".join(_BMODES_ROTOR_KEYS))
+    deck_path = Path(name) if Path(name).is_absolute() else path.parent / name
+    try:
+        deck = read_bmodes(deck_path)
+        rotor, columns = bmodes_case_tables(deck)
+    except (CaseFileError, ParameterError) as exc:
+        raise type(exc)(f"{path}: bmodes = {name!r}: {exc}") from None
+    if "rotor_speed" in changes:
+        rotor.pop("rpm")
+    rotor.update(changes)
+    data["rotor"], data["sections"] = rotor, columns
+    data.setdefault("name", deck.title or deck_path.stem)
 
 
 #: Blade fields that a dimensional case file derives from its [rotor] and [sections] tables.

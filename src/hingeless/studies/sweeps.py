@@ -38,7 +38,7 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-from ..analyses.analysis import resolve_case
+from ..analyses.analysis import refuse_at_rest, resolve_case
 from ..analyses.equilibrium import CONTINUATION_STEP
 from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
 from ..model.parameters import Case
@@ -234,6 +234,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         raise ParameterError("theta_range is the search range of a critical sweep; give"
                              " theta for the theta axis of an eigenvalue sweep")
     base = resolve_case(case, vacuum=vacuum, **settings)
+    refuse_at_rest(base)  # a case at rest has no per-rev roots to sweep
     thetas = None
     if not critical:
         thetas = check_thetas(0.0 if theta is None else theta, "theta")
