@@ -23,6 +23,7 @@ import hingeless as h
 from bmodes_decks import deck_rows, write_deck
 from hingeless.errors import CaseFileError, ParameterError
 from hingeless.interfaces.cli import app
+from hingeless.analyses.at_rest import frequencies_at_rest
 from hingeless.model.bmodes import CONVENTIONS, convert_bmodes, read_bmodes
 from hingeless.model.parameters import load_case
 
@@ -154,16 +155,19 @@ def test_nrel_5mw_deck_against_pybmodes(tmp_path):
 def test_uniform_sample_deck_at_rest_is_the_closed_form(tmp_path):
     # pyBModes' uniform cantilever (EI/(m L⁴) = 1 s⁻², no rotation): f_k = (β_k L)²/(2π) Hz,
     # β₁L = 1.8751040687, β₂L = 4.6940911330 (Euler-Bernoulli). The deck is at rest, so it
-    # is converted at --rpm 10 and solved at the Campbell diagram's speed ratio 0.
+    # is converted at --rpm 10 and solved at the Campbell diagram's speed ratio 0; and
+    # converted as it is (rpm = 0), the case at rest gives the same in Hz.
     deck = _shipped("01_uniform_blade", "uniform_blade.bmi")
-    with pytest.raises(ParameterError, match="rot_rpm \\* rpm_mult = 0"):
-        convert_bmodes(deck, tmp_path / "u.toml")
+    at_rest = load_case(convert_bmodes(deck, tmp_path / "rest.toml")[0])
+    assert at_rest.rotor.at_rest and at_rest.rotor.rpm == 0.0
+    still = [root.frequency_hz for root in frequencies_at_rest(at_rest.replace(modes=6)).roots]
     case = load_case(convert_bmodes(deck, tmp_path / "u.toml", rpm=10.0)[0])
     rest, _ = _hingeless_hz(case, modes=6)
     scale = math.sqrt(1e8 / (100.0 * 31.623**4))  # EI/(m L⁴) of the deck, 1 to 5 digits
     flap = [b * b * scale / (2 * math.pi) for b in (1.8751040687, 4.6940911330)]
     assert rest[0] == pytest.approx(flap[0], rel=1e-9)
     assert rest[2] == pytest.approx(flap[1], rel=1e-6)
+    np.testing.assert_allclose(still, rest, rtol=1e-12)
 
 
 # ----------------------------------------------------------------------------- bad decks

@@ -277,7 +277,7 @@ def test_negative_stiffness_is_one_line_error(command):
 @pytest.mark.parametrize(
     ("args", "words"),
     [
-        (["--set", "modes=25"], ["modes"]),
+        (["--set", "modes=41"], ["modes"]),
         (["--set", "modes=0"], ["modes"]),
         (["--set", "lambda_flap=nan"], ["lambda_flap"]),
         (["--set", "no_such_key=1"], ["no_such_key"]),
