@@ -1,6 +1,6 @@
 """modes = "auto": the number of modes chosen, and whether its error estimate is honest.
 
-The estimate (hingeless.analyses.convergence, docs/theory.md §16.7) is checked against the
+The estimate (hingeless.analyses.convergence, docs/theory.md §16.8) is checked against the
 independent finite-element oracle (tests/reference_beam.py, Richardson-extrapolated over
 120 and 240 elements: its own change to 240/480 is below 1e-5 on these roots) on the two
 tables the issue names: the NREL 5-MW blade (49 stations with steps; "N = 6-10 look

@@ -84,6 +84,10 @@ COMMANDS = {
     "flutter unstable at the start": ["flutter", *FEW, "--set", "precone=0.05", "--set",
                                       "lambda_lag=0.05", "--band", "0:1"],
     "campbell": ["campbell", *FEW, "--case", SI_CASE, "--speed", "0.2:1.2:6", "--aero"],
+    "frequencies at rest": ["frequencies", *FEW, "--case", SI_CASE, "--set", "rpm=0"],
+    "frequencies of a table, modes auto": [
+        "frequencies", "--case", str(ROOT / "examples" / "hingeless-nonuniform.toml"),
+        "--set", "modes=auto", "--vacuum"],
     "simulate": ["simulate", *FEW, "--set", "inflow_dynamics=dynamic", "--theta", "0.1",
                  "--duration", "0.2"],
     "sweep": ["sweep", *FEW, "--grid", "precone=0,0.05", "--set", "lambda_lag=0.05",

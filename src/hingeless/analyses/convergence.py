@@ -7,7 +7,7 @@ steps as N grows, with plateaus on which two consecutive N agree to 1e-5 while b
 therefore never trusts two neighbouring N: it computes the lowest in-vacuo frequencies at
 the N of :data:`AUTO_SEQUENCE` (each about 1.3-1.5 times the previous) and estimates the
 error left at N_k from the change since N_{k-1} with the slowest algebraic rate a section
-table can have, p = 1 (a step in a stiffness: docs/theory.md §16.7),
+table can have, p = 1 (a step in a stiffness: docs/theory.md §16.8),
 
     e_k = max_j |f_j(N_k) - f_j(N_{k-1})| / f_j(N_k) / ((N_k / N_{k-1})^p - 1),
 
@@ -44,7 +44,7 @@ AUTO_TOLERANCE = 1e-4
 
 CONVERGENCE_RATE = 1.0
 """Algebraic rate p assumed in the error estimate, error ∝ N^-p: the slowest of a section
-table (a step in a stiffness, docs/theory.md §16.7), so that the estimate errs high [-]."""
+table (a step in a stiffness, docs/theory.md §16.8), so that the estimate errs high [-]."""
 
 CHECKED_ROOTS = 6
 """The lowest in-vacuo frequencies checked (with the lowest torsion frequency) [-]."""

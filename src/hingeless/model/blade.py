@@ -363,7 +363,7 @@ class Options:
         system has 3N degrees of freedom); an integer from 1 to 40, or ``'auto'``: the
         analysis increases N until its estimate of the error left in the lowest in-vacuo
         frequencies is within a tolerance (:mod:`hingeless.analyses.convergence`,
-        docs/theory.md §16.7). A case file with a section table has ``'auto'`` unless it
+        docs/theory.md §16.8). A case file with a section table has ``'auto'`` unless it
         gives ``modes`` [-].
     aero : {'greenberg', 'quasi-steady', 'steady'}, default 'greenberg'
         Aerodynamic model: Greenberg's unsteady strip theory with C(k) = 1; quasi-steady

@@ -455,7 +455,7 @@ def load_case_file(path: str | os.PathLike[str]) -> tuple[Case, dict[str, Any]]:
         case = dataclasses.replace(case, rotor=rotor)
     if case.blade.sections is not None and "modes" not in data:
         # A section table converges slowly in N: the analysis chooses it (docs/theory.md
-        # §16.7); a uniform blade keeps N = 6.
+        # §16.8); a uniform blade keeps N = 6.
         case = case.replace(modes=AUTO_MODES)
     return case, sweep
 
