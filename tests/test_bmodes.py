@@ -11,6 +11,7 @@ refined to 401 nodes, whose own change from 201 nodes is up to 2e-4).
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 import warnings
 from pathlib import Path
@@ -246,3 +247,71 @@ def test_cli_convert_writes_loads_and_states_the_conventions(tmp_path):
     result = runner.invoke(app, ["convert", "bmodes", str(_own_deck(tmp_path)), "--out",
                                  str(tmp_path / "case.txt")])
     assert result.exit_code == 2 and "must end in .toml" in result.stderr
+
+
+# ------------------------------------------------------------------ the bmodes = case key
+
+
+def _same_blade(got, expected):
+    for field in ("lambda_flap", "lambda_lag", "kappa", "precone", "gyration_radius",
+                  "trapeze_ratio", "root_cutout"):
+        assert getattr(got.blade, field) == pytest.approx(getattr(expected.blade, field),
+                                                          rel=1e-14, abs=1e-15), field
+    a, b = got.blade.sections.to_dict(), expected.blade.sections.to_dict()
+    assert a.keys() == b.keys()
+    for column in a:
+        np.testing.assert_allclose(a[column], b[column], rtol=1e-14, err_msg=column)
+
+
+def test_a_case_naming_the_deck_is_the_converted_case(tmp_path):
+    # docs/real-blades.md's case file, beside a copy of the NREL 5-MW deck.
+    deck = _shipped(*NREL5MW)
+    for source in (deck, deck.with_name(deck.name.replace(".bmi", "_sec_props.dat"))):
+        (tmp_path / source.name).write_bytes(source.read_bytes())
+    text = ('name = "NREL 5-MW blade, no precone"\nbmodes = "01_nrel5mw_land_blade.bmi"\n\n'
+            "[rotor]\nprecone = 0.0   # pyBModes does not use the deck's -2.5 deg\n")
+    (tmp_path / "named.toml").write_text(text)
+    named = load_case(tmp_path / "named.toml")
+    converted = load_case(convert_bmodes(deck, tmp_path / "c.toml")[0]).replace(precone=0.0)
+    assert named.name == "NREL 5-MW blade, no precone" and named.options.modes == "auto"
+    assert named.rotor.rpm == pytest.approx(12.1, rel=1e-14) and named.rotor.blades == 3
+    _same_blade(named, converted)
+    # [rotor] changes what the deck leaves open: the speed (0: at rest) and the blades.
+    (tmp_path / "rest.toml").write_text('bmodes = "01_nrel5mw_land_blade.bmi"\n[rotor]\n'
+                                        "rpm = 0\nblades = 2\n")
+    rest = load_case(tmp_path / "rest.toml")
+    assert rest.rotor.at_rest and rest.rotor.blades == 2 and rest.blade.lambda_flap == 1.0
+
+
+def test_the_bmodes_key_of_the_example_deck_against_its_table(tmp_path):
+    deck = _own_deck(tmp_path)
+    (tmp_path / "key.toml").write_text(f'bmodes = "{deck.name}"\nmodes = 12\n')
+    case = load_case(tmp_path / "key.toml")
+    assert case.options.modes == 12
+    _same_blade(case, load_case(_in_vacuo_example(tmp_path)))
+
+
+KEY_ERRORS = [
+    ('bmodes = "missing.bmi"\n', CaseFileError,
+     "key.toml: bmodes = 'missing.bmi': cannot read BModes file"),
+    ('bmodes = 3\n', CaseFileError, "bmodes must be the name of a BModes main file"),
+    ('bmodes = "own.bmi"\nsections = "x.csv"\n', CaseFileError, "give the blade once"),
+    ('bmodes = "own.bmi"\n[rotor]\nradius = 4.0\n', CaseFileError,
+     "[rotor] 'radius' is fixed by the BModes deck 'own.bmi'"),
+    ('bmodes = "bad.bmi"\n', ParameterError,
+     "key.toml: bmodes = 'bad.bmi': .*tc_offst at station 3 is 0.01 m"),
+]
+
+
+@pytest.mark.parametrize("text, error, message", KEY_ERRORS, ids=[m for *_, m in KEY_ERRORS])
+def test_bmodes_key_errors_are_one_line(tmp_path, text, error, message):
+    _own_deck(tmp_path)
+    rotor, sections = _example()
+    rows = deck_rows(sections, rotor["radius"], rotor["root_cutout"])
+    rows[2][12] = 0.01
+    _own_deck(tmp_path, name="bad", rows=rows)
+    (tmp_path / "key.toml").write_text(text)
+    with pytest.raises(error, match=message if ".*" in message else re.escape(message)):
+        load_case(tmp_path / "key.toml")
+    result = runner.invoke(app, ["frequencies", "--case", str(tmp_path / "key.toml")])
+    assert result.exit_code == 2 and len(result.stderr.strip().splitlines()) == 1

@@ -80,6 +80,8 @@ NOT_RUN = {
     ("docs/campbell.md", "hingeless campbell [--case"): SYNOPSIS,
     ("docs/real-blades.md", "hingeless convert bmodes path/to/"): "the deck is inside "
     "pybmodes' package folder; the python block after it converts the same deck",
+    ("docs/real-blades.md", "name = \"NREL 5-MW blade, no precone\""): "names the deck "
+    "inside pybmodes' package folder; tests/test_bmodes.py loads this case beside a copy",
     ("README.md", "dask "): "starts a dask cluster",
     ("docs/sweeps.md", "dask "): "starts a dask cluster",
     ("README.md", "hingeless sweep --critical --grid lambda_lag=0.02:0.2:100"):
