@@ -119,11 +119,10 @@ def test_set_rpm_re_derives_the_stiffnesses(tmp_path):
 
 def test_set_rpm_errors(tmp_path):
     case = load_case(_file(tmp_path))
-    with pytest.raises(ParameterError, match="rpm = 0: .*Campbell diagram's speed ratio 0"):
-        apply_settings(case, ["rpm=0"])
+    assert apply_settings(case, ["rpm=0"]).rotor.at_rest  # the blade at rest, not an error
     with pytest.raises(ParameterError, match="exactly one of rpm"):
         apply_settings(case, ["rpm=300", "rotor_speed=30"])
-    with pytest.raises(ParameterError, match="rpm must be > 0 rev/min"):
+    with pytest.raises(ParameterError, match="rpm must be >= 0 rev/min"):
         apply_settings(case, ["rpm=-5"])
     with pytest.raises(ParameterError, match="rpm is a key of a case in SI units"):
         apply_settings(h.builtin_case("seed-eq15"), ["rpm=300"])
@@ -180,8 +179,9 @@ def test_tension_radius_optional_defaults_to_no_trapeze_term(tmp_path):
     assert uniform.blade.sections is None and uniform.blade.trapeze_ratio == 0.0
 
 
-def test_rpm_zero_in_a_case_file_says_where_the_blade_at_rest_is(tmp_path):
+def test_rpm_zero_in_a_case_file_is_the_blade_at_rest(tmp_path):
+    # tests/test_at_rest.py checks its frequencies; here: it loads, at rest, Λ1 = 1.
     for key in ("rpm", "rotor_speed"):
-        with pytest.raises(ParameterError, match=f"\\[rotor\\] {key} = 0: the blade at rest "
-                                                 ".*hingeless campbell --speed 0:1:11"):
-            load_case(_file(tmp_path, rotor={"rotor_speed": None, key: 0}))
+        case = load_case(_file(tmp_path, rotor={"rotor_speed": None, key: 0}))
+        assert case.rotor.at_rest and case.rotor.rpm == 0.0
+        assert case.blade.lambda_flap == pytest.approx(1.0, rel=1e-14)

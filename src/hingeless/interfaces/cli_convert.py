@@ -40,8 +40,9 @@ def bmodes_command(
     blades: Annotated[int, typer.Option(
         help="Number of blades (a deck has none; in vacuo it changes nothing).")] = 3,
     rpm: Annotated[float | None, typer.Option(
-        help="Rotor speed to write instead of the deck's [rev/min] (needed for a deck at "
-             "rest, rot_rpm = 0).")] = None,
+        help="Rotor speed to write instead of the deck's [rev/min] (a deck at rest, "
+             "rot_rpm = 0, converts to rpm = 0: the blade at rest, its frequencies in "
+             "Hz).")] = None,
 ) -> None:
     """Convert a BModes blade deck into a hingeless case in SI units (in vacuo).
 

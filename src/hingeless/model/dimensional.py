@@ -66,8 +66,8 @@ DEFAULT_TENSION_RADIUS = 0.0
 _ROTOR_RULES: dict[str, tuple[str, float, bool, float]] = {
     # key: (unit, lowest, lowest excluded, highest)
     "radius": ("m", 0.0, True, math.inf),
-    "rotor_speed": ("rad/s", 0.0, True, math.inf),
-    "rpm": ("rev/min", 0.0, True, math.inf),
+    "rotor_speed": ("rad/s", 0.0, False, math.inf),  # 0: the blade at rest
+    "rpm": ("rev/min", 0.0, False, math.inf),
     "air_density": ("kg/m³", 0.0, False, math.inf),
     "precone": ("rad", -0.5, False, 0.5),
     "root_cutout": ("m", 0.0, False, math.inf),
