@@ -36,6 +36,7 @@ removed.
 from __future__ import annotations
 
 import ast
+import json
 import os
 import shutil
 import tomllib
@@ -488,6 +489,17 @@ def _crossing_fine_grid() -> str:
     return f"on 13 speeds from 0.6 to 1.2 (h = 0.05) at {speed:.4f}."
 
 
+def _nrel_mode_convergence() -> str:
+    from hingeless.analyses.analysis import resolve_case
+    from hingeless.model.parameters import apply_settings, load_case
+
+    case = load_case(ROOT / "examples" / "nrel5mw" / "nrel5mw-blade.toml")
+    record = resolve_case(apply_settings(case, ["rpm=0"])).mode_convergence.to_dict()
+    shown = json.dumps(record).replace(f"{record['estimated_error']!r}",
+                                       f"{record['estimated_error']:.6f}...")
+    return f'"mode_convergence": {shown}'
+
+
 # Numbers measured by running the code that a document states in its text rather than as a
 # block's output: (document, the text as it stands, how to compute it). The text must still
 # be in the document (else update the claim), and the computed text must match it. Times
@@ -503,6 +515,10 @@ PROSE_CLAIMS = [
     pytest.param(
         "docs/campbell.md", "on 13 speeds from 0.6 to 1.2 (h = 0.05) at 0.7318.",
         _crossing_fine_grid, id="campbell.md crossing flap 2 / 4P on the finer grid"),
+    pytest.param(
+        "docs/real-blades.md", '"mode_convergence": {"modes": 40, "estimated_error": '
+        '0.000144..., "tolerance": 0.0001, "converged": false, "modes_tried": [6, 8, 12, 16, '
+        '24, 32, 40]}', _nrel_mode_convergence, id="real-blades.md the NREL mode convergence"),
 ]
 
 

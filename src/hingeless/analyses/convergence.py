@@ -50,6 +50,7 @@ CHECKED_ROOTS = 6
 """The lowest in-vacuo frequencies checked (with the lowest torsion frequency) [-]."""
 
 
+@functools.lru_cache(maxsize=128)
 def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.ndarray:
     """The checked in-vacuo frequencies of a blade with an integer ``options.modes``.
 
@@ -68,7 +69,7 @@ def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.nd
     ndarray
         The lowest :data:`CHECKED_ROOTS` frequencies, ascending, then the lowest
         torsion-dominated one (when the blade has elastic torsion and it is not among them)
-        [per rev of the blade's speed].
+        [per rev of the blade's speed]; read-only (cached per blade and options).
     """
     bare = dataclasses.replace(blade, lock_number=0.0)
     equations = BladeEquations(bare, options)
@@ -88,7 +89,9 @@ def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.nd
     torsion = np.flatnonzero(np.argmax(fractions, axis=1) == 2)
     if torsion.size and torsion[0] >= CHECKED_ROOTS:
         chosen.append(frequency[torsion[0]])
-    return np.asarray(chosen)
+    chosen = np.asarray(chosen)
+    chosen.setflags(write=False)  # cached: shared by every caller
+    return chosen
 
 
 @functools.lru_cache(maxsize=64)
