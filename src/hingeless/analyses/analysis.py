@@ -17,6 +17,7 @@ from .equilibrium import Equilibrium, PathResult, continuation_path, equilibrium
 from ..model.parameters import Case, Options, load_case
 from .critical import CriticalPitch, search_critical_pitch
 from .linear import Stability, analyze, lowest_block_mode
+from .convergence import resolve_modes
 from .naming import carry_names, label_roots
 from .segments import sweep_path
 from ..validation import (check_given_settings, check_model_settings, check_segments,
@@ -51,7 +52,8 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
     -------
     Case
         The case, validated, with the settings applied (and the Lock number 0 with
-        ``vacuum``).
+        ``vacuum``); ``modes = "auto"`` replaced by the N it chooses
+        (:func:`hingeless.analyses.convergence.resolve_modes`).
 
     Raises
     ------
@@ -74,7 +76,7 @@ def resolve_case(case: Case | str | None = None, *, vacuum: bool = False, **sett
         resolved = resolved.replace(lock_number=0.0)
     check_model_settings(resolved)
     check_given_settings(resolved, given)
-    return resolved
+    return resolve_modes(resolved)
 
 
 @functools.lru_cache(maxsize=256)
@@ -117,8 +119,23 @@ def _equations(case: Case) -> BladeEquations:
 
 
 def build_equations(case: Case | str | None = None, **settings) -> BladeEquations:
-    """The :class:`BladeEquations` of a case (cached per case)."""
-    return _equations(resolve_case(case, **settings))
+    """The :class:`BladeEquations` of a case (cached per case).
+
+    A case at rest (``rpm = 0``) has none: its one analysis is
+    :func:`hingeless.analyses.at_rest.frequencies_at_rest`; the error says so."""
+    resolved = resolve_case(case, **settings)
+    refuse_at_rest(resolved)
+    return _equations(resolved)
+
+
+def refuse_at_rest(case: Case) -> None:
+    """Raise the one-line error of a per-rev analysis asked of a case at rest (rpm = 0)."""
+    if getattr(case.rotor, "at_rest", False):
+        raise ParameterError(
+            f"case {case.name!r} is at rest (rpm = 0): its one analysis is its natural "
+            "frequencies in Hz (hingeless frequencies); equilibria, stability, flutter, "
+            "sweeps, the Campbell diagram and the time response are per rev of a turning "
+            "rotor and need its speed (no rotation, no airflow in hover): give --set rpm=...")
 
 
 def equilibrium_at(case: Case | str | None = None, theta: float = 0.0,

@@ -51,6 +51,7 @@ from hingeless.model.blade import (  # noqa: F401 (the case's inputs, exported h
     INFLOW_MODELS,
     MAX_LOCK_NUMBER,
     MAX_MODES,
+    AUTO_MODES,
     MAX_STIFFNESS,
     OPTIONS_FIELDS,
     TORSION_MODELS,
@@ -60,6 +61,7 @@ from hingeless.model.blade import (  # noqa: F401 (the case's inputs, exported h
     _suggestion,
 )
 from hingeless.errors import CaseFileError, ParameterError
+from hingeless.model.modes import ModeConvergence
 
 __all__ = [
     "AERODYNAMIC_MODELS",
@@ -106,6 +108,10 @@ class Case:
         Reference scales (radius, rotor speed, reference mass, air density, blades) of a
         case given in SI units (:mod:`hingeless.model.dimensional`); None for a nondimensional
         case. Outputs state them; the analysis uses the nondimensional ``blade`` only.
+    mode_convergence : ModeConvergence or None, default None
+        How ``modes = "auto"`` chose N (set by
+        :func:`hingeless.analyses.convergence.resolve_modes`, for the outputs); None for a
+        case whose N is given. Not compared: two cases that differ only in it are equal.
 
     Raises
     ------
@@ -123,6 +129,7 @@ class Case:
     blade: Blade = field(default_factory=Blade)
     options: Options = field(default_factory=Options)
     rotor: Rotor | None = None
+    mode_convergence: ModeConvergence | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
@@ -173,8 +180,10 @@ class Case:
             if options_changes
             else self.options
         )
+        # A given N replaces the one "auto" chose, and its record.
+        convergence = None if "modes" in settings else self.mode_convergence
         return Case(name=settings.get("name", self.name), blade=blade, options=options,
-                    rotor=self.rotor)
+                    rotor=self.rotor, mode_convergence=convergence)
 
     def to_dict(self) -> dict[str, Any]:
         """Return every parameter as one flat dict.
@@ -419,6 +428,8 @@ def case_from_file_data(data: dict[str, Any],
     path = Path(path)
     known = ("name", "base", "sweep", "rotor", "sections") + BLADE_FIELDS + OPTIONS_FIELDS
     rotor = None
+    if "bmodes" in data:  # the blade of a BModes deck: its [rotor] and sections tables
+        _read_bmodes_key(data, path)
     if "rotor" in data:
         derived = [key for key in data if key in _DIMENSIONAL_BLADE_KEYS]
         if derived:
@@ -469,7 +480,50 @@ def case_from_file_data(data: dict[str, Any],
         raise ParameterError(f"{path}: {message}") from None
     if rotor is not None:
         case = dataclasses.replace(case, rotor=rotor)
+    if case.blade.sections is not None and "modes" not in data:
+        # A section table converges slowly in N: the analysis chooses it (docs/theory.md
+        # §16.9); a uniform blade keeps N = 6.
+        case = case.replace(modes=AUTO_MODES)
     return case, sweep
+
+
+#: Keys of a ``[rotor]`` table beside ``bmodes = "FILE.bmi"``: what the deck does not fix.
+_BMODES_ROTOR_KEYS = ("rpm", "rotor_speed", "blades", "precone")
+
+
+def _read_bmodes_key(data: dict, path: Path) -> None:
+    """Replace ``bmodes = "FILE.bmi"`` by the deck's ``[rotor]`` and ``[sections]`` tables
+    (:func:`hingeless.model.bmodes.bmodes_case_tables`, the conventions of
+    docs/real-blades.md); a ``[rotor]`` table beside it may give ``rpm`` (or
+    ``rotor_speed``), ``blades`` and ``precone``."""
+    from hingeless.model.bmodes import bmodes_case_tables, read_bmodes
+
+    name = data.pop("bmodes")
+    if not isinstance(name, str) or not name.strip():
+        raise CaseFileError(f"{path}: bmodes must be the name of a BModes main file "
+                            f"(bmodes = \"FILE.bmi\"), got {_show(name)}")
+    if "sections" in data:
+        raise CaseFileError(f"{path}: give the blade once: bmodes = {name!r} or sections, "
+                            "not both")
+    changes = data.pop("rotor", {})
+    if not isinstance(changes, dict):
+        raise CaseFileError(f"{path}: 'rotor' must be a table [rotor]")
+    for key in changes:
+        if key not in _BMODES_ROTOR_KEYS:
+            raise CaseFileError(f"{path}: [rotor] {key!r} is fixed by the BModes deck "
+                                f"{name!r}; beside bmodes the [rotor] table takes "
+                                + ", ".join(_BMODES_ROTOR_KEYS))
+    deck_path = Path(name) if Path(name).is_absolute() else path.parent / name
+    try:
+        deck = read_bmodes(deck_path)
+        rotor, columns = bmodes_case_tables(deck)
+    except (CaseFileError, ParameterError) as exc:
+        raise type(exc)(f"{path}: bmodes = {name!r}: {exc}") from None
+    if "rotor_speed" in changes:
+        rotor.pop("rpm")
+    rotor.update(changes)
+    data["rotor"], data["sections"] = rotor, columns
+    data.setdefault("name", deck.title or deck_path.stem)
 
 
 #: Blade fields that a dimensional case file derives from its [rotor] and [sections] tables.
@@ -633,20 +687,22 @@ def at_rotor_speed(case: Case, *, rpm: Any = None, rotor_speed: Any = None) -> C
     case : Case
         A case with reference scales (``case.rotor``).
     rpm, rotor_speed : float, optional
-        The new speed, exactly one of them [rev/min] or [rad/s].
+        The new speed, exactly one of them [rev/min] or [rad/s]; 0 puts the blade at rest
+        (its only analysis is then its frequencies at rest, in Hz).
 
     Returns
     -------
     Case
         Λ1, Λ2 and κ re-derived at the new Ω, ``rotor.rotor_speed`` the new speed
-        (:func:`hingeless.model.dimensional.speed_change`).
+        (:func:`hingeless.model.dimensional.speed_change`; at rest the speed of units).
 
     Raises
     ------
     hingeless.errors.ParameterError
         For a nondimensional case, or a speed that is not one finite number > 0.
     """
-    factor, rotor = speed_change(case.rotor, rpm=rpm, rotor_speed=rotor_speed)
+    factor, rotor = speed_change(case.rotor, rpm=rpm, rotor_speed=rotor_speed,
+                                 lambda_flap=case.blade.lambda_flap)
     blade = case.blade
     try:
         changed = case.replace(lambda_flap=blade.lambda_flap * factor,
