@@ -296,4 +296,23 @@ class SweepStore:
 def write_netcdf(dataset, path) -> None:
     """Write a Dataset to a NetCDF file atomically (temporary name, then rename)."""
     engine = netcdf_engine()
-    atomic_write(path, lambda p: dataset.to_netcdf(p, engine=engine))
+    atomic_write(path, lambda p: _to_netcdf(dataset, p, engine))
+
+
+def _to_netcdf(dataset, path, engine: str) -> None:
+    """``dataset.to_netcdf(path, engine=engine)``, the h5netcdf file written through
+    xarray's own store with the HDF5 lock given: ``to_netcdf`` asks dask which scheduler
+    is active to choose its write lock, which imports dask.distributed (0.2–0.3 s, a fifth
+    of a 1,240-point sweep from the command line) for a file this process alone writes.
+    The file read back is the same Dataset (``identical``, tested)."""
+    if engine != "h5netcdf":
+        dataset.to_netcdf(path, engine=engine)
+        return
+    from xarray.backends import H5NetCDFStore
+    from xarray.backends.locks import HDF5_LOCK
+
+    store = H5NetCDFStore.open(path, mode="w", lock=HDF5_LOCK)
+    try:
+        dataset.dump_to_store(store)
+    finally:
+        store.close()
