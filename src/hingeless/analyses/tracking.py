@@ -44,6 +44,7 @@ __all__ = [
     "track_branches",
     "GridTracking",
     "track_grid",
+    "grid_parent",
     "embed_modes",
     "pair_roots",
     "match_roots",
@@ -288,6 +289,12 @@ def _parent(index: tuple, categorical=()):
             parent[axis] = 0 if axis in categorical else parent[axis] - 1
             return tuple(parent), axis
     return None, None
+
+
+def grid_parent(index: tuple, categorical=()):
+    """The grid index a point is tracked from by :func:`track_grid` (its last non-zero
+    index minus one; 0 on a ``categorical`` axis), or None for the first point."""
+    return _parent(index, categorical)[0]
 
 
 def _neighbours(index: tuple, categorical=()):

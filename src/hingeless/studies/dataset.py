@@ -17,17 +17,16 @@ from typing import Any
 import numpy as np
 
 from .._version import __version__
-from ..analyses.analysis import build_equations
-from ..analyses.equilibrium import continuation_path
 from ..analyses.stability import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
-from ..analyses.tracking import LOW_CONFIDENCE, embed_modes, track_grid
+from ..analyses.tracking import LOW_CONFIDENCE, track_grid
 from ..errors import SweepError
 from ..model.dimensional import reference_attrs
 from ..model.equations import DIRECTIONS
 from ..model.summary import section_summary
 from ..validation import VALIDITY_LIMITS, outside_validity
-from .grid import NAMED_OPTIONS, PARAMETER_UNITS, SPEED_AXIS, SweepSpec
-from .points import POINT_FAILURES, LABELS, one_line
+from .grid import PARAMETER_UNITS, SPEED_AXIS, SweepSpec
+from .points import (POINT_FAILURES, LABELS, categorical_axes, first_theta_keys,
+                     first_theta_names, one_line)
 from .store import flat_items, netcdf_engine
 
 __all__ = ["OUTPUT_NAMES", "assemble", "load"]
@@ -176,26 +175,11 @@ def _field_or(records, name, default, dtype, shape):
     return np.array([r.get(name, default) for r in records], dtype=dtype).reshape(shape)
 
 
-def _embedded(record, layout_max):
-    """First-θ modes and structural mass of a record in the common layout."""
-    bending, torsion = (int(v) for v in record["layout"])
-    return embed_modes(record["modes"], bending, torsion, size_bending=layout_max[0],
-                       size_torsion=layout_max[1], weights=record["weights"])
-
-
 def _cross_grid(spec, records):
     """Global branches of every point, tracked across the grid axes at the first θ
     (:func:`hingeless.analyses.tracking.track_grid`) in the common coordinate layout."""
-    layout_max = (max(int(r["layout"][0]) for r in records),
-                  max(int(r["layout"][1]) for r in records))
-    points = {}
-    for record in records:
-        first = _first_values(record)
-        if record["frequency"].shape[1] == 0 or first is None:
-            continue
-        modes, weights = _embedded(record, layout_max)
-        points[record["point"]] = (first, modes, weights)
-    categorical = {k for k, axis in enumerate(spec.axes) if axis.name in NAMED_OPTIONS}
+    points = first_theta_keys(records)
+    categorical = categorical_axes(spec)
     try:
         tracked = track_grid(spec.shape, points, categorical=categorical)
         problem = ""
@@ -232,13 +216,6 @@ def _untracked_grid(points):
     return GridTracking(maps=maps, confidence=confidence, origin=origin)
 
 
-def _first_values(record):
-    """Eigenvalues of a record's branches at its first θ, or None if it failed there."""
-    if not record["converged"][0]:
-        return None
-    return -record["decay_rate"][0] + 1j * record["frequency"][0]
-
-
 def _branch_names(records, origin):
     by_point = {r["point"]: r for r in records}
     counts = {d: 0 for d in DIRECTIONS}
@@ -260,10 +237,14 @@ def _identity_names(spec, records, origin):
     """Name every global branch by the in-vacuo mode it continues from.
 
     The roots of each point where global branches start (usually the first point only)
-    are named at its first θ as :func:`hingeless.analyses.stability.label_roots` names them (from
+    are named at its first θ (:func:`hingeless.studies.points.first_theta_names`: from
     vacuum at θ = 0 by raising the Lock number, then along the continuation in θ), and
-    each branch keeps that name along θ and across the grid, where the tracker carries it. Runs in the caller, after the
-    chunks are in, so the result does not depend on the executor or on a resume.
+    each branch keeps that name along θ and across the grid, where the tracker carries it.
+    The names come with the records: the worker that computed a chunk named the branches
+    that may start in it (:func:`hingeless.studies.points.name_chunk_origins`); a point
+    where a branch starts without names in its record (a start the worker could not see,
+    or a chunk stored by an earlier version) is named here, the same way. So the result
+    does not depend on the executor, the chunking or a resume.
 
     Returns
     -------
@@ -272,39 +253,30 @@ def _identity_names(spec, records, origin):
         Index into ``DIRECTIONS`` of each branch's in-vacuo direction.
     vacuum : ndarray
         The in-vacuo frequency of each branch's mode [per rev].
+    failure : str
+        Empty, or the type and message of what made the naming fail (the worker's).
     """
-    from ..analyses.stability import carry_names, match_roots
-    from ..analyses.stability import sweep as stability_sweep
-
     by_point = {r["point"]: r for r in records}
     names = [""] * len(origin)
     codes = np.full(len(origin), -1, dtype=np.int8)
     vacuum = np.full(len(origin), np.nan)
     for flat in sorted({f for f, _ in origin}):
         record = by_point[flat]
-        try:
-            equations = build_equations(spec.point_case(flat))
-            path = continuation_path([spec.thetas[0]])[0]
-            first = carry_names(equations, stability_sweep(equations, path))[-1]
-        except POINT_FAILURES:  # its branches keep their largest-share names
-            continue
-        found = [r.name for r in first.roots]
-        labels = [r.label for r in first.roots]
-        frequencies = [np.nan if r.vacuum_frequency is None else r.vacuum_frequency
-                       for r in first.roots]
-        # The record's branches at the first θ are these roots (the same continuation).
-        values = -record["decay_rate"][0] + 1j * record["frequency"][0]
-        have = np.flatnonzero(np.isfinite(values))
-        roots = first.eigenvalues.real + 1j * np.maximum(first.eigenvalues.imag, 0.0)
-        # Each branch present there is one of the roots (no more branches than roots).
-        local = {int(j): int(k) for j, k in zip(have, match_roots(values[have], roots))}
-        for g, (where, j) in enumerate(origin):
-            if where != flat or j not in local:
+        if "branch_names" in record:
+            if str(record["naming_error"]):  # as if it had raised here
+                return [], None, None, str(record["naming_error"])
+            local = (record["branch_names"], record["branch_codes"], record["branch_vacuum"])
+        else:
+            try:
+                local = first_theta_names(spec.point_case(flat), spec.thetas[0], record)
+            except POINT_FAILURES:  # its branches keep their largest-share names
                 continue
-            k = local[j]
-            names[g] = found[k]
-            codes[g] = LABELS.index(labels[k])
-            vacuum[g] = frequencies[k]
+        for g, (where, j) in enumerate(origin):
+            if where != flat or not str(local[0][j]):
+                continue
+            names[g] = str(local[0][j])
+            codes[g] = int(local[1][j])
+            vacuum[g] = float(local[2][j])
     seen: dict = {}
     for g, name in enumerate(names):  # a branch that starts elsewhere with a used name
         if not name:
@@ -312,7 +284,7 @@ def _identity_names(spec, records, origin):
         seen[name] = seen.get(name, 0) + 1
         if seen[name] > 1:
             names[g] = f"{name} ({seen[name]})"
-    return names, codes, vacuum
+    return names, codes, vacuum, ""
 
 
 def _assemble_eigen(spec, records):
@@ -361,10 +333,13 @@ def _assemble_eigen(spec, records):
     dominant = label.copy()
     naming = "in vacuo"
     try:
-        identity, identity_codes, vacuum_frequency = _identity_names(spec, records, origin)
+        identity, identity_codes, vacuum_frequency, failure = _identity_names(spec, records,
+                                                                              origin)
     except Exception as exc:  # noqa: BLE001 - computed chunks must still become a result
+        failure = f"{type(exc).__name__}: {one_line(exc)}"
+    if failure:
         identity, vacuum_frequency = [], np.full(branches, np.nan)
-        naming = (f"naming from vacuum failed ({type(exc).__name__}: {one_line(exc)}); branches"
+        naming = (f"naming from vacuum failed ({failure}); branches"
                   " named by their largest kinetic-energy share where first seen")
     if identity:
         for g in range(branches):

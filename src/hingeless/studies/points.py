@@ -20,11 +20,11 @@ from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
 from ..analyses.continuation import continue_equilibrium
 from ..analyses.critical import search_critical_pitch
 from ..analyses.linear import MIXED_THRESHOLD, linear_analysis
-from ..analyses.tracking import track_branches
+from ..analyses.tracking import embed_modes, grid_parent, track_branches, track_grid
 from ..errors import ConvergenceError, ParameterError
 from ..model.equations import DIRECTIONS
 from ..model.parameters import Case
-from .grid import SweepSpec
+from .grid import NAMED_OPTIONS, SweepSpec
 
 __all__ = ["LABELS", "eigen_point", "eigen_points", "critical_point", "critical_points",
            "run_chunk"]
@@ -300,6 +300,7 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
                               spec.theta_range, spec.band, spec.min_growth)
     for record in out:
         _per_nominal_rev(record, spec.point_speed(record["point"]))
+    name_chunk_origins(spec, out)  # eigenvalue sweeps: the names, here and not in the caller
     return out
 
 
@@ -451,3 +452,137 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
         record["point"] = flat
         out.append(record)
     return out
+
+
+# ------------------------------------------------ what the Dataset needs, made in the worker
+
+
+def first_theta_keys(records) -> dict:
+    """The cross-grid tracking keys of records: flat index → (eigenvalues at the first θ,
+    modes and structural mass in the layout common to these records,
+    :func:`hingeless.analyses.tracking.embed_modes`); a point without branches or failed
+    at its first θ is left out."""
+    if not records:
+        return {}
+    layout_max = (max(int(r["layout"][0]) for r in records),
+                  max(int(r["layout"][1]) for r in records))
+    keys = {}
+    for record in records:
+        if record["frequency"].shape[1] == 0 or not record["converged"][0]:
+            continue
+        first = -record["decay_rate"][0] + 1j * record["frequency"][0]
+        bending, torsion = (int(v) for v in record["layout"])
+        modes, weights = embed_modes(record["modes"], bending, torsion,
+                                     size_bending=layout_max[0], size_torsion=layout_max[1],
+                                     weights=record["weights"])
+        keys[record["point"]] = (first, modes, weights)
+    return keys
+
+
+def categorical_axes(spec: SweepSpec) -> set:
+    """The grid axes whose values are names (tracked from the axis' first value)."""
+    return {k for k, axis in enumerate(spec.axes) if axis.name in NAMED_OPTIONS}
+
+
+def first_theta_names(case: Case, first_theta: float, record: dict):
+    """The in-vacuo names of a record's branches at its first θ.
+
+    At θ = 0 the roots are followed from the blade in vacuo (Lock number 0) to the
+    point's Lock number, then along the continuation to the first θ with the mode tracker
+    (:func:`hingeless.analyses.stability.carry_names`); each branch present at the first θ
+    is one of those roots (the same continuation), paired with it by its eigenvalue.
+
+    Parameters
+    ----------
+    case : Case
+        The grid point's case.
+    first_theta : float
+        The first θ of the sweep's axis [rad].
+    record : dict
+        The point's record (:func:`eigen_point`), frequencies per rev of the nominal speed.
+
+    Returns
+    -------
+    names : ndarray of str
+        Each branch's name ("" for a branch without a root at the first θ).
+    codes : ndarray of int8
+        Index into ``LABELS`` of its in-vacuo direction (−1: none).
+    vacuum : ndarray
+        Its in-vacuo frequency at θ = 0 [per rev] (NaN: none).
+
+    Raises
+    ------
+    ConvergenceError, ParameterError, ...
+        One of :data:`POINT_FAILURES` if the continuation from vacuum fails.
+    """
+    from ..analyses.stability import carry_names, match_roots
+    from ..analyses.stability import sweep as stability_sweep
+
+    branches = record["frequency"].shape[1]
+    names = np.full(branches, "", dtype=object)
+    codes = np.full(branches, -1, dtype=np.int8)
+    vacuum = np.full(branches, np.nan)
+    equations = build_equations(case)
+    path = continuation_path([first_theta])[0]
+    first = carry_names(equations, stability_sweep(equations, path))[-1]
+    found = [r.name for r in first.roots]
+    labels = [r.label for r in first.roots]
+    frequencies = [np.nan if r.vacuum_frequency is None else r.vacuum_frequency
+                   for r in first.roots]
+    values = -record["decay_rate"][0] + 1j * record["frequency"][0]
+    have = np.flatnonzero(np.isfinite(values))
+    roots = first.eigenvalues.real + 1j * np.maximum(first.eigenvalues.imag, 0.0)
+    # Each branch present there is one of the roots (no more branches than roots).
+    for j, k in zip(have, match_roots(values[have], roots)):
+        names[j], codes[j], vacuum[j] = found[k], LABELS.index(labels[k]), frequencies[k]
+    return names.astype(str), codes, vacuum
+
+
+_LAYOUT_OPTIONS = ("model", "modes", "torsion", "inflow_dynamics")
+"""The options that set how many roots a point has and how its coordinates are laid out."""
+
+
+def name_chunk_origins(spec: SweepSpec, records: list) -> None:
+    """Name, in the worker, the branches that may start in this chunk (set in the records).
+
+    The chunk's points are tracked across the grid among themselves
+    (:func:`hingeless.analyses.tracking.track_grid`, as the caller tracks all of them);
+    the points where a branch starts are named by :func:`first_theta_names`, except the
+    chunk's first point when its grid parent (in an earlier chunk) has the same layout of
+    roots (:data:`_LAYOUT_OPTIONS`), whose branches then continue that parent's. The
+    caller names any branch start this leaves out (a point whose roots outnumber its
+    parent's, e.g. a pair split into two real roots), so the names never depend on the
+    chunking. A record named here carries ``branch_names``, ``branch_codes``,
+    ``branch_vacuum`` (per branch) and ``naming_error`` (empty, or the failure's type and
+    message when the naming raised something other than :data:`POINT_FAILURES`; a point
+    failure leaves its names empty, its branches keep their largest-share names).
+    """
+    if not records or spec.critical:
+        return
+    categorical = categorical_axes(spec)
+    tracked = track_grid(spec.shape, first_theta_keys(records), categorical=categorical)
+    starts = sorted({flat for flat, _ in tracked.origin})
+    first = records[0]["point"]
+    if first in starts and first != 0 and spec.axes:
+        index = tuple(int(i) for i in np.unravel_index(first, spec.shape))
+        parent = grid_parent(index, categorical)
+        if parent is not None:
+            mine = spec.point_case(first).options
+            theirs = spec.point_case(int(np.ravel_multi_index(parent, spec.shape))).options
+            if all(getattr(mine, k) == getattr(theirs, k) for k in _LAYOUT_OPTIONS):
+                starts.remove(first)
+    by_point = {r["point"]: r for r in records}
+    for flat in starts:
+        record = by_point[flat]
+        branches = record["frequency"].shape[1]
+        names, codes = np.full(branches, "", dtype=str), np.full(branches, -1, dtype=np.int8)
+        vacuum, error = np.full(branches, np.nan), ""
+        try:
+            names, codes, vacuum = first_theta_names(spec.point_case(flat), spec.thetas[0],
+                                                     record)
+        except POINT_FAILURES:  # its branches keep their largest-share names
+            pass
+        except Exception as exc:  # noqa: BLE001 - reported in the Dataset's mode_naming
+            error = f"{type(exc).__name__}: {one_line(exc)}"
+        record.update(branch_names=names, branch_codes=codes, branch_vacuum=vacuum,
+                      naming_error=error)
