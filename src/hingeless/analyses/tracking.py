@@ -45,6 +45,7 @@ __all__ = [
     "GridTracking",
     "track_grid",
     "grid_parent",
+    "track_branches_stacked",
     "embed_modes",
     "pair_roots",
     "match_roots",
@@ -289,6 +290,108 @@ def _parent(index: tuple, categorical=()):
             parent[axis] = 0 if axis in categorical else parent[axis] - 1
             return tuple(parent), axis
     return None, None
+
+
+def track_branches_stacked(values, vectors, parameter, *, weights) -> list | None:
+    """:func:`track_branches` of several points at once, or None where it cannot be.
+
+    The points of a lockstep stack (:mod:`hingeless.analyses.lockstep`) are tracked along
+    the same path together: each step's MAC matrices, costs and confidences are computed
+    for the whole stack in one pass of array operations and only the assignment itself is
+    made point by point (:func:`scipy.optimize.linear_sum_assignment`, as in
+    :func:`assign`). The arithmetic is :func:`assign`'s, stacked: the batched products
+    may round differently (confidence to ~1e-15), the pairings are the same. It is done
+    only where every point has the same number k of roots at every step (no branch
+    starts on the way); else None, and each point is tracked on its own.
+
+    Parameters
+    ----------
+    values : array_like of complex, shape (P, steps, k)
+        The eigenvalues of each point at each step [per rev].
+    vectors : array_like, shape (P, steps, n, k)
+        Their mode vectors [-].
+    parameter : array_like, shape (steps,)
+        The swept parameter at each step (θ [rad]) [-].
+    weights : array_like, shape (P, n)
+        Structural mass of each point's coordinates [-].
+
+    Returns
+    -------
+    list of TrackedBranches or None
+        The first step's roots in ascending frequency on branches 0, 1, ..., as
+        :func:`track_branches` orders them.
+    """
+    values = np.asarray(values)
+    if values.ndim != 3 or values.shape[1] == 0 or values.shape[2] == 0:
+        return None
+    vectors = np.asarray(vectors)
+    points, steps, count = values.shape
+    parameter = np.asarray(parameter, dtype=float)
+    w = np.asarray(weights, dtype=float)[:, :, None]  # (P, n, 1)
+    order = np.stack([np.lexsort((v.real, v.imag)) for v in values[:, 0]])  # (P, k)
+    take = np.arange(points)[:, None]
+    index = np.zeros((points, steps, count), dtype=int)
+    confidence = np.ones((points, steps, count))
+    index[:, 0] = order
+    last_vec = _columns(np.take_along_axis(vectors[:, 0], order[:, None, :], axis=2))
+    last_value = values[take, 0, order].astype(complex)
+    last_at = parameter[0]
+    before_value = np.full((points, count), np.nan + 0j)
+    before_at = np.nan
+    rows = np.arange(count)
+    for step in range(1, steps):
+        current, cur_vec, at = values[:, step], vectors[:, step], parameter[step]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            slope = (last_value - before_value) / (last_at - before_at)
+        predicted = np.where(np.isfinite(slope), last_value + slope * (at - last_at),
+                             last_value)
+        # mac_matrix, stacked
+        weighted = last_vec.conj() * w
+        cross = np.swapaxes(weighted, 1, 2) @ cur_vec
+        norm_a = (weighted * last_vec).sum(axis=1).real
+        norm_b = (cur_vec.conj() * w * cur_vec).sum(axis=1).real
+        denominator = norm_a[:, :, None] * norm_b[:, None, :]
+        mac = np.zeros(denominator.shape)
+        np.divide(cross.real ** 2 + cross.imag ** 2, denominator, out=mac,
+                  where=denominator > 0.0)
+        np.clip(mac, 0.0, 1.0, out=mac)
+        # assign's cost with the predicted eigenvalues (all known here)
+        known = np.isfinite(predicted)
+        distance = np.abs(np.where(known, predicted, 0.0)[:, :, None] - current[:, None, :])
+        scale = np.maximum(np.abs(np.where(known, predicted, 0.0)), 1.0)[:, :, None]
+        cost = (1.0 - mac) + np.where(known[:, :, None],
+                                      EIGENVALUE_WEIGHT * distance / scale, 0.0)
+        cost[~np.isfinite(cost)] = _UNMATCHED_COST
+        cols = np.empty((points, count), dtype=int)
+        for p in range(points):
+            found_rows, cols[p] = _assignment(cost[p])
+            if not np.array_equal(found_rows, rows):  # pragma: no cover - square problems
+                return None
+        chosen = np.take_along_axis(cost, cols[:, :, None], axis=2)[:, :, 0]
+        chosen_mac = np.take_along_axis(mac, cols[:, :, None], axis=2)[:, :, 0]
+        if count > 1:
+            others = cost.copy()
+            others[take, rows[None, :], cols] = np.inf
+            runner_up = np.minimum(others.min(axis=2),
+                                   np.take_along_axis(others.min(axis=1), cols, axis=1))
+            margin = np.ones((points, count))
+            finite = np.isfinite(runner_up)
+            margin[finite] = ((runner_up[finite] - chosen[finite])
+                              / np.maximum(runner_up[finite] + chosen[finite], 1e-300))
+        else:
+            margin = np.ones((points, count))
+        index[:, step] = cols
+        confidence[:, step] = np.minimum(chosen_mac, np.maximum(margin, 0.0))
+        before_value, before_at = last_value, last_at
+        last_value, last_at = current[take, cols], at
+        last_vec = _columns(np.take_along_axis(cur_vec, cols[:, None, :], axis=2))
+    return [TrackedBranches(index=index[p], confidence=confidence[p]) for p in range(points)]
+
+
+def _columns(vectors) -> np.ndarray:
+    """Complex mode vectors (P, n, k) laid out with each column contiguous, as
+    :func:`track_branches` holds its last vectors (its sums then add in the same order)."""
+    return np.swapaxes(np.ascontiguousarray(np.swapaxes(vectors, 1, 2), dtype=complex), 1, 2)
 
 
 def grid_parent(index: tuple, categorical=()):

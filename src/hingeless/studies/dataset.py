@@ -29,7 +29,7 @@ from .points import (POINT_FAILURES, LABELS, categorical_axes, first_theta_keys,
                      first_theta_names, one_line)
 from .store import flat_items, netcdf_engine
 
-__all__ = ["OUTPUT_NAMES", "assemble", "load"]
+__all__ = ["OUTPUT_NAMES", "assemble", "load", "import_for_dataset"]
 
 OUTPUT_NAMES = 2
 """Version of the output names of the sweep Datasets (attribute ``output_names``): 2 since
@@ -424,6 +424,21 @@ def _assemble_eigen(spec, records):
     attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
+
+
+def import_for_dataset() -> None:
+    """Import what assembling and writing a sweep's Dataset needs: xarray, dask.array
+    (which xarray imports to tell dask arrays from others when it makes a variable) and
+    the NetCDF engine, 0.4–0.6 s in all. :func:`hingeless.studies.sweeps.run_sweep`
+    calls it while its workers compute, so the caller's imports overlap their work."""
+    import importlib
+
+    engine = "h5netcdf" if netcdf_engine() == "h5netcdf" else "scipy.io"
+    for module in ("xarray", "dask.array", engine):
+        try:
+            importlib.import_module(module)
+        except ImportError:  # an optional one; xarray itself then fails where it is used
+            pass
 
 
 def load(path) -> "Any":

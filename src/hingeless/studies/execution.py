@@ -90,7 +90,7 @@ def pool_lifetime(pool: cf.Executor | None):
 
 def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]],
               on_result: Callable[[Any, Any], Any], window: int | None = None,
-              retries: int = 3) -> None:
+              retries: int = 3, while_waiting: Callable[[], Any] | None = None) -> None:
     """Run ``tasks`` on ``executor``, calling ``on_result(key, result)`` as they end.
 
     Parameters
@@ -108,6 +108,9 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
     retries : int
         A task cancelled by someone else (e.g. dask cancelling the same task of an earlier,
         interrupted run) is submitted again, this many times at most.
+    while_waiting : callable, optional
+        Called once in the caller's thread after the first tasks are submitted, while
+        they run elsewhere (e.g. the imports the caller will need for the results).
 
     Raises
     ------
@@ -130,6 +133,8 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
                 break
 
     refill()
+    if while_waiting is not None:
+        while_waiting()
     try:
         while pending:
             done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)

@@ -20,7 +20,8 @@ from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
 from ..analyses.continuation import continue_equilibrium
 from ..analyses.critical import search_critical_pitch
 from ..analyses.linear import MIXED_THRESHOLD, linear_analysis
-from ..analyses.tracking import embed_modes, grid_parent, track_branches, track_grid
+from ..analyses.tracking import (embed_modes, grid_parent, track_branches,
+                                 track_branches_stacked, track_grid)
 from ..errors import ConvergenceError, ParameterError
 from ..model.equations import DIRECTIONS
 from ..model.parameters import Case
@@ -131,8 +132,9 @@ def eigen_point(case: Case, thetas) -> dict:
     return _eigen_record(equations, thetas, solved, message, start, targets)
 
 
-def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
-    """The record of :func:`eigen_point` from the solved tracked part of the path."""
+def _eigen_record(equations, thetas, solved, message, start, targets, tracked=None) -> dict:
+    """The record of :func:`eigen_point` from the solved tracked part of the path
+    (``tracked``: its branches, if tracked already with its lockstep stack)."""
     count = len(thetas)
     record = {
         "tip_flap": np.full(count, np.nan), "tip_lag": np.full(count, np.nan),
@@ -153,10 +155,11 @@ def _eigen_record(equations, thetas, solved, message, start, targets) -> dict:
             weights=np.zeros(0) if equations is None else equations.structural_mass.copy(),
         )
         return record
-    tracked = track_branches(
-        [st.eigenvalues for st in solved], [st.modes for st in solved],
-        [st.theta for st in solved], weights=equations.structural_mass,
-    )
+    if tracked is None:
+        tracked = track_branches(
+            [st.eigenvalues for st in solved], [st.modes for st in solved],
+            [st.theta for st in solved], weights=equations.structural_mass,
+        )
     branches = tracked.branches
     shape = (count, branches)
     values = np.full(shape, np.nan + 1j * np.nan)
@@ -442,10 +445,13 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
             return _continue(equations[p], theta, history)
 
         solved, errors = runner.run(path, _Solved, fallback, POINT_FAILURES)
-        for (flat, _, eqs), points_solved, error in zip(members, solved, errors):
+        tracked = _tracked_in_lockstep(equations, [points_solved[start:]
+                                                   for points_solved in solved])
+        for (flat, _, eqs), points_solved, error, branches in zip(members, solved, errors,
+                                                                  tracked):
             message = "" if error is None else one_line(error)
             records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
-                                          targets)
+                                          targets, tracked=branches)
     out = []
     for flat, _ in points:
         record = records[flat]
@@ -586,3 +592,27 @@ def name_chunk_origins(spec: SweepSpec, records: list) -> None:
             error = f"{type(exc).__name__}: {one_line(exc)}"
         record.update(branch_names=names, branch_codes=codes, branch_vacuum=vacuum,
                       naming_error=error)
+
+
+def _tracked_in_lockstep(equations, solved) -> list:
+    """The branches of a lockstep stack's points along the path, tracked together
+    (:func:`hingeless.analyses.tracking.track_branches_stacked`) where every point reached
+    the whole path with the same number of roots at every step; else None for each (each
+    tracked on its own by :func:`_eigen_record`)."""
+    none = [None] * len(solved)
+    lengths = {len(points_solved) for points_solved in solved}
+    if len(lengths) != 1 or 0 in lengths:
+        return none
+    counts = {len(st.eigenvalues) for points_solved in solved for st in points_solved}
+    sizes = {st.modes.shape[0] for points_solved in solved for st in points_solved}
+    if len(counts) != 1 or len(sizes) != 1:
+        return none
+    values = np.array([[st.eigenvalues for st in points_solved] for points_solved in solved])
+    # Each step's vectors laid out as the eigen-analysis gives them (columns contiguous),
+    # so that the stacked sums and products take track_branches' order of operations.
+    vectors = np.swapaxes(np.array([[st.modes.T for st in points_solved]
+                                    for points_solved in solved]), 2, 3)
+    thetas = [st.theta for st in solved[0]]
+    weights = np.array([eqs.structural_mass for eqs in equations])
+    tracked = track_branches_stacked(values, vectors, thetas, weights=weights)
+    return none if tracked is None else tracked

@@ -44,7 +44,7 @@ from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
-from .dataset import OUTPUT_NAMES, assemble, load
+from .dataset import OUTPUT_NAMES, assemble, import_for_dataset, load
 from .execution import connect
 from .grid import (CRITICAL_CHUNK, DEFAULT_THETA_RANGE, LOCKSTEP_CHUNK, PARAMETER_UNITS,
                    SPEED_AXIS, Axis, SweepSpec, axes_of, grid_from_table, make_spec,
@@ -129,9 +129,10 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
             progress(done_points, total)
 
     owned = None
+    waiting = import_for_dataset  # while the workers compute (not with the serial loop)
     if executor is None:
         if workers is None or workers == 1:
-            executor, window = execution.SerialExecutor(), 1
+            executor, window, waiting = execution.SerialExecutor(), 1, None
         else:
             used = capped_workers(workers, len(todo))
             if used < workers:
@@ -144,7 +145,7 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
         window = 64
     tasks = [(index, run_chunk, (spec, index)) for index in todo]
     with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
-        execution.run_tasks(executor, tasks, on_result, window)
+        execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
     records = [r for index in sorted(results) for r in results[index]]
     dataset = assemble(spec, records)
     if store is not None:
