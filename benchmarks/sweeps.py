@@ -13,10 +13,20 @@
    bare eig loops (the ceiling for any 2-worker speed-up here).
 3. How the cost per operating point grows with N (N = 4, 6, 10, 16, 20), as a ratio to
    the eig at the same N and to the cost at N = 6.
+4. End to end (``--end-to-end`` runs only this): the 1,240-operating-point eigenvalue
+   sweep of ``benchmarks/speed.py`` (31 ``lambda_lag`` values x the 40-point θ axis 0 to
+   0.39, N = 6) as ``hingeless sweep ... --out FILE`` runs it, in a fresh process each
+   time: from the CLI entry (``hingeless.interfaces.cli.app`` called, ``import hingeless``
+   done: start-up is its own target) to the NetCDF file written, every import the command
+   makes on the way included (scipy.optimize, xarray, dask.array, h5netcdf); per operating
+   point as a ratio to one bare 36 x 36 ``numpy.linalg.eig`` timed in this process
+   between the runs. On 1 and 2 workers with the default chunks (4 of 8 points), and on
+   1 worker in one chunk of 31; with the whole command's wall time (interpreter start-up
+   included) for information.
 
 Timings interleave the thing measured with its reference and keep the best of several
 repeats, so that both see the same machine load. Run:
-``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick]``.
+``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick] [--end-to-end]``.
 """
 
 from __future__ import annotations
@@ -205,19 +215,126 @@ def critical_map(size=10):
     return out
 
 
+END_TO_END = ["sweep", "--grid", "lambda_lag=0.02:0.2:31", "--theta", "0:0.39:40"]
+"""The 1,240-operating-point sweep of section 4 (31 grid points x 40 θ)."""
+
+_TIMED_COMMAND = """
+import contextlib, io, sys, time
+start = time.perf_counter()
+from hingeless.interfaces.cli import app
+entry, cpu = time.perf_counter(), time.process_time()
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        app(sys.argv[1:], standalone_mode=False)
+    except SystemExit:
+        pass
+done, cpu = time.perf_counter(), time.process_time() - cpu
+import numpy as np
+from hingeless.analyses.stability import state_matrix, sweep
+st = sweep(__import__("hingeless").build_equations("seed-eq15"), np.linspace(0, 0.2, 21))[-1]
+matrix = state_matrix(st.mass, st.damping, st.stiffness)
+eig = eig_cpu = float("inf")
+for _ in range(5):
+    a, b = time.perf_counter(), time.thread_time()
+    for _ in range(40):
+        np.linalg.eig(matrix)
+    eig = min(eig, (time.perf_counter() - a) / 40)
+    eig_cpu = min(eig_cpu, (time.thread_time() - b) / 40)
+print(entry - start, done - entry, cpu, eig, eig_cpu)
+"""
+
+
+def _command_seconds(args, folder, tag):
+    """(seconds of the command from its entry to the file, wall seconds of the whole
+    process) of one fresh run of ``hingeless`` with ``args`` writing to a new file."""
+    import subprocess
+    import tempfile
+
+    out = tempfile.mktemp(suffix=f"-{tag}.nc", dir=folder)
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-c", _TIMED_COMMAND, *args, "--out", out],
+                            capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - start
+    if not os.path.exists(out):
+        raise RuntimeError(f"no file written: {result.stderr}")
+    os.remove(out)
+    _, command, cpu, eig, eig_cpu = (float(v) for v in result.stdout.split())
+    return command, wall, cpu, eig, eig_cpu
+
+
+def end_to_end(repeat=3):
+    """Section 4: the sweep from the command line to the NetCDF file, per operating point
+    over one bare eig timed in the same process right after it (wall time; and, on one
+    worker, the command's CPU time over the eig's: the figure the shared machine's load
+    disturbs least), best of ``repeat`` fresh runs of each variant, the variants
+    interleaved."""
+    import tempfile
+
+    operating_points = 31 * 40
+    variants = {"1 worker, default chunks (4 of 8 points)": [],
+                "2 workers, default chunks": ["--workers", "2"],
+                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"]}
+    rows = {name: {"ratios": [], "cpu_ratios": [], "process_ratios": []} for name in variants}
+    with tempfile.TemporaryDirectory() as folder:
+        for _ in range(repeat):
+            for tag, (name, extra) in enumerate(variants.items()):
+                command, wall, cpu, eig, eig_cpu = _command_seconds(END_TO_END + extra,
+                                                                    folder, tag)
+                row = rows[name]
+                row["ratios"].append(command / operating_points / eig)
+                row["process_ratios"].append(wall / operating_points / eig)
+                if not extra or extra[0] != "--workers":  # the children's CPU is not counted
+                    row["cpu_ratios"].append(cpu / operating_points / eig_cpu)
+                if command < row.get("command_seconds", np.inf):
+                    row.update(command_seconds=command, process_seconds=wall,
+                               eig_seconds=eig)
+    for row in rows.values():
+        row["command_over_eig_per_point"] = min(row["ratios"])
+        row["process_over_eig_per_point"] = min(row["process_ratios"])
+        if row["cpu_ratios"]:
+            row["cpu_over_eig_per_point"] = min(row["cpu_ratios"])
+    return {"operating_points": operating_points, "variants": rows,
+            "command": "hingeless " + " ".join(END_TO_END) + " --out FILE"}
+
+
+def _print_end_to_end(e):
+    print(f"4. End to end, {e['command']} ({e['operating_points']} operating points),"
+          " x one bare eig per operating point, best of the runs")
+    for name, row in e["variants"].items():
+        cpu = (f"; CPU {row['cpu_over_eig_per_point']:5.2f} x" if "cpu_over_eig_per_point"
+               in row else "")
+        print(f"   {name:<44s} entry to file {row['command_over_eig_per_point']:5.2f} x"
+              f" ({row['command_seconds']:5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
+              f" target <= 2){cpu}; whole process {row['process_over_eig_per_point']:5.2f}"
+              " x")
+        print("      each run: " + ", ".join(f"{r:.2f}" for r in row["ratios"]))
+
+
 def growth(modes_list=(4, 6, 10, 16, 20)):
     return relative_to_n6([per_point(modes, repeat=3) for modes in modes_list])
 
 
 def main(argv):
     quick = "--quick" in argv
+    if "--end-to-end" in argv:
+        load_before = os.getloadavg()[0]
+        result = {"end_to_end": end_to_end(2 if quick else 3),
+                  "load_average_1min": [load_before, os.getloadavg()[0]]}
+        if "--json" in argv:
+            print(json.dumps(result, indent=2))
+        else:
+            _print_end_to_end(result["end_to_end"])
+            print(f"(1-minute load average {load_before:.2f} before,"
+                  f" {result['load_average_1min'][1]:.2f} after)")
+        return
     size = 4 if quick else 10
     if "--map" in argv:
         size = int(argv[argv.index("--map") + 1])
     load_before = os.getloadavg()[0]
     result = {"per_point": per_point(),
               "critical_map": critical_map(size),
-              "growth_with_n": growth((4, 6) if quick else (4, 6, 10, 16, 20))}
+              "growth_with_n": growth((4, 6) if quick else (4, 6, 10, 16, 20)),
+              "end_to_end": end_to_end(2 if quick else 3)}
     result["load_average_1min"] = [load_before, os.getloadavg()[0]]
     result["cpus"] = os.cpu_count()
     if "--json" in argv:
@@ -252,6 +369,7 @@ def main(argv):
         print(f"   N = {r['modes']:2d} ({r['states']:3d} states): "
               f"{r['per_point_seconds'] * 1e3:7.2f} ms = {r['per_point_over_eig']:6.2f} x eig,"
               f" {r['per_point_over_n6']:5.2f} x N = 6")
+    _print_end_to_end(result["end_to_end"])
     before, after = result["load_average_1min"]
     print(f"({result['cpus']} CPUs; 1-minute load average {before:.2f} before, {after:.2f}"
           " after: other work on the machine lowers the parallel speed-up)")

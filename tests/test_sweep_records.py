@@ -157,3 +157,23 @@ def test_workers_and_chunks_give_the_same_file(tmp_path, workers):
     assert ds.identical(serial)
     assert sweeps.load(tmp_path / "a.nc").identical(serial)
     _same_names(ds, sweeps.sweep("seed-eq15", grid, theta=THETAS, modes=2, chunk_points=4))
+
+
+def test_a_chunk_that_cannot_be_written_fails_the_sweep(tmp_path, monkeypatch):
+    """Chunk files are written by a thread of their own; a write that fails (a full disk)
+    still ends the sweep with its error, and the chunks written before it are kept."""
+    from hingeless.studies.store import SweepStore
+
+    written = SweepStore.write_chunk
+
+    def full_disk(self, index, records):
+        if index == 1:
+            raise OSError(28, "No space left on device")
+        written(self, index, records)
+
+    monkeypatch.setattr(SweepStore, "write_chunk", full_disk)
+    with pytest.raises(OSError, match="No space left"):
+        sweeps.sweep("seed-eq15", {"lambda_lag": [0.05, 0.1, 0.15]}, theta=[0.0], modes=2,
+                     chunk_points=1, out=tmp_path / "x.nc")
+    assert not (tmp_path / "x.nc").exists()
+    assert (tmp_path / "x.nc.parts" / "chunk-000000.npz").exists()

@@ -268,7 +268,8 @@ def _identity_names(spec, records, origin):
             local = (record["branch_names"], record["branch_codes"], record["branch_vacuum"])
         else:
             try:
-                local = first_theta_names(spec.point_case(flat), spec.thetas[0], record)
+                local = first_theta_names(spec.point_case(flat), spec.thetas[0], record,
+                                          spec.point_speed(flat))
             except POINT_FAILURES:  # its branches keep their largest-share names
                 continue
         for g, (where, j) in enumerate(origin):

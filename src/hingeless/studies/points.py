@@ -490,7 +490,7 @@ def categorical_axes(spec: SweepSpec) -> set:
     return {k for k, axis in enumerate(spec.axes) if axis.name in NAMED_OPTIONS}
 
 
-def first_theta_names(case: Case, first_theta: float, record: dict):
+def first_theta_names(case: Case, first_theta: float, record: dict, speed: float = 1.0):
     """The in-vacuo names of a record's branches at its first θ.
 
     At θ = 0 the roots are followed from the blade in vacuo (Lock number 0) to the
@@ -506,6 +506,10 @@ def first_theta_names(case: Case, first_theta: float, record: dict):
         The first θ of the sweep's axis [rad].
     record : dict
         The point's record (:func:`eigen_point`), frequencies per rev of the nominal speed.
+    speed : float
+        The point's rotor speed over the nominal one, s = Ω/Ω₀: the record's roots are
+        paired with the analysis' at the point's own speed (per rev of Ω, the record's
+        divided by s) [-].
 
     Returns
     -------
@@ -535,7 +539,7 @@ def first_theta_names(case: Case, first_theta: float, record: dict):
     labels = [r.label for r in first.roots]
     frequencies = [np.nan if r.vacuum_frequency is None else r.vacuum_frequency
                    for r in first.roots]
-    values = -record["decay_rate"][0] + 1j * record["frequency"][0]
+    values = (-record["decay_rate"][0] + 1j * record["frequency"][0]) / speed
     have = np.flatnonzero(np.isfinite(values))
     roots = first.eigenvalues.real + 1j * np.maximum(first.eigenvalues.imag, 0.0)
     # Each branch present there is one of the roots (no more branches than roots).
@@ -585,7 +589,7 @@ def name_chunk_origins(spec: SweepSpec, records: list) -> None:
         vacuum, error = np.full(branches, np.nan), ""
         try:
             names, codes, vacuum = first_theta_names(spec.point_case(flat), spec.thetas[0],
-                                                     record)
+                                                     record, spec.point_speed(flat))
         except POINT_FAILURES:  # its branches keep their largest-share names
             pass
         except Exception as exc:  # noqa: BLE001 - reported in the Dataset's mode_naming

@@ -119,10 +119,20 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     if progress is not None:
         progress(done_points, total)
 
+    # Chunk files are written by one thread of their own, in order, so that computing goes
+    # on while a file is flushed to disk (fsync: ~20 ms a chunk, the time of ~80 eigs);
+    # every write is waited for before the sweep ends, is interrupted or fails, and a write
+    # that failed raises here as it did in line.
+    writer = (cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="hingeless-chunks")
+              if store is not None else None)
+    writes: list = []
+
     def on_result(index, records):
         nonlocal done_points
         if store is not None:
-            store.write_chunk(index, records)
+            for done in [w for w in writes if w.done()]:
+                done.result()
+            writes.append(writer.submit(store.write_chunk, index, records))
         results[index] = records
         done_points += len(records)
         if progress is not None:
@@ -144,8 +154,14 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     else:
         window = 64
     tasks = [(index, run_chunk, (spec, index)) for index in todo]
-    with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
-        execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
+    try:
+        with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
+            execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
+    finally:
+        if writer is not None:  # the chunks computed are on disk before anything else
+            writer.shutdown(wait=True)
+    for write in writes:
+        write.result()
     records = [r for index in sorted(results) for r in results[index]]
     dataset = assemble(spec, records)
     if store is not None:
