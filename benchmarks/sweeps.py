@@ -19,9 +19,10 @@
    time: from the CLI entry (``hingeless.interfaces.cli.app`` called, ``import hingeless``
    done: start-up is its own target) to the NetCDF file written, every import the command
    makes on the way included (scipy.optimize, xarray, dask.array, h5netcdf); per operating
-   point as a ratio to one bare 36 x 36 ``numpy.linalg.eig`` timed in this process
-   between the runs. On 1 and 2 workers with the default chunks (4 of 8 points), and on
-   1 worker in one chunk of 31; with the whole command's wall time (interpreter start-up
+   point as a ratio to one bare 36 x 36 ``numpy.linalg.eig`` timed right after the
+   command in the same process (wall time; and CPU time, the command's with its workers'
+   over the eig's). On 1 and 2 workers with the default chunks (4 of 8 points), and on 1
+   worker in one chunk of 31; with the whole command's wall time (interpreter start-up
    included) for information.
 
 Timings interleave the thing measured with its reference and keep the best of several
@@ -219,16 +220,19 @@ END_TO_END = ["sweep", "--grid", "lambda_lag=0.02:0.2:31", "--theta", "0:0.39:40
 """The 1,240-operating-point sweep of section 4 (31 grid points x 40 θ)."""
 
 _TIMED_COMMAND = """
-import contextlib, io, sys, time
+import contextlib, io, resource, sys, time
+def children():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 start = time.perf_counter()
 from hingeless.interfaces.cli import app
-entry, cpu = time.perf_counter(), time.process_time()
+entry, cpu = time.perf_counter(), time.process_time() + children()
 with contextlib.redirect_stdout(io.StringIO()):
     try:
         app(sys.argv[1:], standalone_mode=False)
     except SystemExit:
         pass
-done, cpu = time.perf_counter(), time.process_time() - cpu
+done, cpu = time.perf_counter(), time.process_time() + children() - cpu
 import numpy as np
 from hingeless.analyses.stability import state_matrix, sweep
 st = sweep(__import__("hingeless").build_equations("seed-eq15"), np.linspace(0, 0.2, 21))[-1]
@@ -264,10 +268,10 @@ def _command_seconds(args, folder, tag):
 
 def end_to_end(repeat=3):
     """Section 4: the sweep from the command line to the NetCDF file, per operating point
-    over one bare eig timed in the same process right after it (wall time; and, on one
-    worker, the command's CPU time over the eig's: the figure the shared machine's load
-    disturbs least), best of ``repeat`` fresh runs of each variant, the variants
-    interleaved."""
+    over one bare eig timed in the same process right after it (wall time; and the CPU
+    time of the command and its worker processes over the eig's: the figure the shared
+    machine's load disturbs least), best of ``repeat`` fresh runs of each variant, the
+    variants interleaved."""
     import tempfile
 
     operating_points = 31 * 40
@@ -283,8 +287,8 @@ def end_to_end(repeat=3):
                 row = rows[name]
                 row["ratios"].append(command / operating_points / eig)
                 row["process_ratios"].append(wall / operating_points / eig)
-                if not extra or extra[0] != "--workers":  # the children's CPU is not counted
-                    row["cpu_ratios"].append(cpu / operating_points / eig_cpu)
+                # CPU time of the command and of its worker processes (ended with it)
+                row["cpu_ratios"].append(cpu / operating_points / eig_cpu)
                 if command < row.get("command_seconds", np.inf):
                     row.update(command_seconds=command, process_seconds=wall,
                                eig_seconds=eig)
