@@ -177,3 +177,22 @@ def test_a_chunk_that_cannot_be_written_fails_the_sweep(tmp_path, monkeypatch):
                      chunk_points=1, out=tmp_path / "x.nc")
     assert not (tmp_path / "x.nc").exists()
     assert (tmp_path / "x.nc.parts" / "chunk-000000.npz").exists()
+
+
+def test_the_caller_waits_once_after_the_first_submissions():
+    """``run_tasks(while_waiting=...)``: called once, after the first tasks are submitted
+    and before any result is handed over (the caller's imports while the workers
+    compute)."""
+    from hingeless.studies import execution
+
+    calls = []
+
+    def task(x):
+        calls.append(("task", x))
+        return x
+
+    execution.run_tasks(execution.SerialExecutor(), [(i, task, (i,)) for i in range(3)],
+                        lambda key, result: calls.append(("result", key)), window=1,
+                        while_waiting=lambda: calls.append("waiting"))
+    assert calls[:3] == [("task", 0), "waiting", ("result", 0)]
+    assert calls.count("waiting") == 1 and len(calls) == 7

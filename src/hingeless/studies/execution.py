@@ -133,9 +133,9 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
                 break
 
     refill()
-    if while_waiting is not None:
-        while_waiting()
     try:
+        if while_waiting is not None:
+            while_waiting()
         while pending:
             done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
             for future in sorted(done, key=lambda f: pending[f]):

@@ -576,11 +576,15 @@ def name_chunk_origins(spec: SweepSpec, records: list) -> None:
     if first in starts and first != 0 and spec.axes:
         index = tuple(int(i) for i in np.unravel_index(first, spec.shape))
         parent = grid_parent(index, categorical)
-        if parent is not None:
+        try:
             mine = spec.point_case(first).options
-            theirs = spec.point_case(int(np.ravel_multi_index(parent, spec.shape))).options
-            if all(getattr(mine, k) == getattr(theirs, k) for k in _LAYOUT_OPTIONS):
-                starts.remove(first)
+            theirs = (None if parent is None else
+                      spec.point_case(int(np.ravel_multi_index(parent, spec.shape))).options)
+        except POINT_FAILURES:  # named here, to be safe
+            theirs = None
+        if theirs is not None and all(getattr(mine, k) == getattr(theirs, k)
+                                      for k in _LAYOUT_OPTIONS):
+            starts.remove(first)
     by_point = {r["point"]: r for r in records}
     for flat in starts:
         record = by_point[flat]
