@@ -82,11 +82,18 @@ def mac_matrix(previous, current, weights=None) -> np.ndarray:
     a = np.asarray(previous)
     b = np.asarray(current)
     w = np.ones(a.shape[0]) if weights is None else np.asarray(weights, dtype=float)
-    weighted = a.conj() * w[:, None]
-    cross = weighted.T @ b
-    norm_a = (weighted * a).sum(axis=0).real
-    norm_b = (b.conj() * w[:, None] * b).sum(axis=0).real
-    denominator = norm_a[:, None] * norm_b[None, :]
+    return _mac_stack(a[None], b[None], w[None])[0]
+
+
+def _mac_stack(previous, current, weights) -> np.ndarray:
+    """:func:`mac_matrix` of a stack of P pairs of vector sets, (P, n, k) and (P, n, m)
+    with weights (P, n): (P, k, m). The one arithmetic of the MAC (a single pair is a stack
+    of one, to the bit)."""
+    weighted = previous.conj() * weights[:, :, None]
+    cross = np.swapaxes(weighted, 1, 2) @ current
+    norm_a = (weighted * previous).sum(axis=1).real
+    norm_b = (current.conj() * weights[:, :, None] * current).sum(axis=1).real
+    denominator = norm_a[:, :, None] * norm_b[:, None, :]
     mac = np.zeros(denominator.shape)
     np.divide(cross.real ** 2 + cross.imag ** 2, denominator, out=mac,
               where=denominator > 0.0)
@@ -146,40 +153,72 @@ def assign(previous_vectors, current_values, current_vectors, *, predicted=None,
     -------
     Assignment
     """
+    previous_vectors = np.asarray(previous_vectors)
     current_values = np.asarray(current_values)
-    mac = mac_matrix(previous_vectors, current_vectors, weights)
+    current_vectors = np.asarray(current_vectors)
+    w = (np.ones(previous_vectors.shape[0]) if weights is None
+         else np.asarray(weights, dtype=float))
+    index, chosen_mac, confidence = _assign_stack(
+        previous_vectors[None], current_values[None], current_vectors[None],
+        None if predicted is None else np.asarray(predicted)[None], w[None],
+        eigenvalue_weight)
+    index, chosen_mac, confidence = index[0], chosen_mac[0], confidence[0]
+    taken = np.zeros(len(current_values), dtype=bool)
+    taken[index[index >= 0]] = True
+    new = np.flatnonzero(~taken)
+    return Assignment(index=index, mac=chosen_mac, confidence=confidence, new=new)
+
+
+def _assign_stack(previous_vectors, current_values, current_vectors, predicted, weights,
+                  eigenvalue_weight: float = EIGENVALUE_WEIGHT):
+    """:func:`assign` of a stack of P problems of the same sizes (k branches, m roots):
+    the arrays of :func:`assign` with a leading axis P (``predicted`` None or (P, k),
+    ``weights`` (P, n)). The costs, MAC and confidences are computed for the whole stack at
+    once, the optimal assignment point by point; a single problem is a stack of one.
+
+    Returns
+    -------
+    index : ndarray of int, shape (P, k)
+    mac : ndarray, shape (P, k)
+    confidence : ndarray, shape (P, k)
+        As the fields of :class:`Assignment`.
+    """
+    mac = _mac_stack(previous_vectors, current_vectors, weights)
     cost = 1.0 - mac
     if predicted is not None:
-        predicted = np.asarray(predicted)
         known = np.isfinite(predicted)
-        distance = np.abs(np.where(known, predicted, 0.0)[:, None] - current_values[None, :])
-        scale = np.maximum(np.abs(np.where(known, predicted, 0.0)), 1.0)[:, None]
-        cost = cost + np.where(known[:, None], eigenvalue_weight * distance / scale, 0.0)
+        distance = np.abs(np.where(known, predicted, 0.0)[:, :, None]
+                          - current_values[:, None, :])
+        scale = np.maximum(np.abs(np.where(known, predicted, 0.0)), 1.0)[:, :, None]
+        cost = cost + np.where(known[:, :, None], eigenvalue_weight * distance / scale, 0.0)
     cost[~np.isfinite(cost)] = _UNMATCHED_COST  # a root without a value
-    k, m = cost.shape
-    index = np.full(k, -1, dtype=int)
-    chosen_mac = np.full(k, np.nan)
-    confidence = np.zeros(k)
+    points, k, m = cost.shape
+    index = np.full((points, k), -1, dtype=int)
+    chosen_mac = np.full((points, k), np.nan)
+    confidence = np.zeros((points, k))
     if k and m:
-        rows, cols = _assignment(cost)
-        index[rows] = cols
-        chosen_mac[rows] = mac[rows, cols]
-        chosen = cost[rows, cols]
+        if points == 1:
+            rows, cols = (pair[None] for pair in _assignment(cost[0]))
+        else:  # (P, min(k, m)): the same count for all
+            pairs = [_assignment(cost[p]) for p in range(points)]
+            rows, cols = np.stack([r for r, _ in pairs]), np.stack([c for _, c in pairs])
+        take = np.arange(points)[:, None]
+        index[take, rows] = cols
+        chosen_mac[take, rows] = paired_mac = mac[take, rows, cols]
+        chosen = cost[take, rows, cols]
         if k * m > 1:
             others = cost.copy()
-            others[rows, cols] = np.inf  # the runner-up: best other in the row or column
-            runner_up = np.minimum(others.min(axis=1)[rows], others.min(axis=0)[cols])
-            margin = np.ones(len(rows))
+            others[take, rows, cols] = np.inf  # the runner-up: best other in the row or column
+            runner_up = np.minimum(others.min(axis=2)[take, rows],
+                                   others.min(axis=1)[take, cols])
+            margin = np.ones(rows.shape)
             finite = np.isfinite(runner_up)
             margin[finite] = ((runner_up[finite] - chosen[finite])
                               / np.maximum(runner_up[finite] + chosen[finite], 1e-300))
         else:
-            margin = np.ones(len(rows))
-        confidence[rows] = np.minimum(mac[rows, cols], np.maximum(margin, 0.0))
-    taken = np.zeros(m, dtype=bool)
-    taken[index[index >= 0]] = True
-    new = np.flatnonzero(~taken)
-    return Assignment(index=index, mac=chosen_mac, confidence=confidence, new=new)
+            margin = np.ones(rows.shape)
+        confidence[take, rows] = np.minimum(paired_mac, np.maximum(margin, 0.0))
+    return index, chosen_mac, confidence
 
 
 @dataclass(frozen=True)
@@ -298,11 +337,12 @@ def track_branches_stacked(values, vectors, parameter, *, weights) -> list | Non
     The points of a lockstep stack (:mod:`hingeless.analyses.lockstep`) are tracked along
     the same path together: each step's MAC matrices, costs and confidences are computed
     for the whole stack in one pass of array operations and only the assignment itself is
-    made point by point (:func:`scipy.optimize.linear_sum_assignment`, as in
-    :func:`assign`). The arithmetic is :func:`assign`'s, stacked: the batched products
-    may round differently (confidence to ~1e-15), the pairings are the same. It is done
-    only where every point has the same number k of roots at every step (no branch
-    starts on the way); else None, and each point is tracked on its own.
+    made point by point (:func:`scipy.optimize.linear_sum_assignment`). The arithmetic is
+    :func:`assign`'s, which is this stack's with one point (``_assign_stack``); with each
+    point's vectors laid out as :func:`track_branches` holds them (columns contiguous) the
+    pairings and confidences are the same to the bit. It is done only where every point
+    has the same number k of roots at every step (no branch starts on the way); else
+    None, and each point is tracked on its own.
 
     Parameters
     ----------
@@ -327,7 +367,7 @@ def track_branches_stacked(values, vectors, parameter, *, weights) -> list | Non
     vectors = np.asarray(vectors)
     points, steps, count = values.shape
     parameter = np.asarray(parameter, dtype=float)
-    w = np.asarray(weights, dtype=float)[:, :, None]  # (P, n, 1)
+    w = np.asarray(weights, dtype=float)  # (P, n)
     order = np.stack([np.lexsort((v.real, v.imag)) for v in values[:, 0]])  # (P, k)
     take = np.arange(points)[:, None]
     index = np.zeros((points, steps, count), dtype=int)
@@ -338,50 +378,17 @@ def track_branches_stacked(values, vectors, parameter, *, weights) -> list | Non
     last_at = parameter[0]
     before_value = np.full((points, count), np.nan + 0j)
     before_at = np.nan
-    rows = np.arange(count)
     for step in range(1, steps):
         current, cur_vec, at = values[:, step], vectors[:, step], parameter[step]
         with np.errstate(invalid="ignore", divide="ignore"):
             slope = (last_value - before_value) / (last_at - before_at)
         predicted = np.where(np.isfinite(slope), last_value + slope * (at - last_at),
                              last_value)
-        # mac_matrix, stacked
-        weighted = last_vec.conj() * w
-        cross = np.swapaxes(weighted, 1, 2) @ cur_vec
-        norm_a = (weighted * last_vec).sum(axis=1).real
-        norm_b = (cur_vec.conj() * w * cur_vec).sum(axis=1).real
-        denominator = norm_a[:, :, None] * norm_b[:, None, :]
-        mac = np.zeros(denominator.shape)
-        np.divide(cross.real ** 2 + cross.imag ** 2, denominator, out=mac,
-                  where=denominator > 0.0)
-        np.clip(mac, 0.0, 1.0, out=mac)
-        # assign's cost with the predicted eigenvalues (all known here)
-        known = np.isfinite(predicted)
-        distance = np.abs(np.where(known, predicted, 0.0)[:, :, None] - current[:, None, :])
-        scale = np.maximum(np.abs(np.where(known, predicted, 0.0)), 1.0)[:, :, None]
-        cost = (1.0 - mac) + np.where(known[:, :, None],
-                                      EIGENVALUE_WEIGHT * distance / scale, 0.0)
-        cost[~np.isfinite(cost)] = _UNMATCHED_COST
-        cols = np.empty((points, count), dtype=int)
-        for p in range(points):
-            found_rows, cols[p] = _assignment(cost[p])
-            if not np.array_equal(found_rows, rows):  # pragma: no cover - square problems
-                return None
-        chosen = np.take_along_axis(cost, cols[:, :, None], axis=2)[:, :, 0]
-        chosen_mac = np.take_along_axis(mac, cols[:, :, None], axis=2)[:, :, 0]
-        if count > 1:
-            others = cost.copy()
-            others[take, rows[None, :], cols] = np.inf
-            runner_up = np.minimum(others.min(axis=2),
-                                   np.take_along_axis(others.min(axis=1), cols, axis=1))
-            margin = np.ones((points, count))
-            finite = np.isfinite(runner_up)
-            margin[finite] = ((runner_up[finite] - chosen[finite])
-                              / np.maximum(runner_up[finite] + chosen[finite], 1e-300))
-        else:
-            margin = np.ones((points, count))
+        cols, _, step_confidence = _assign_stack(last_vec, current, cur_vec, predicted, w)
+        if np.any(cols < 0):  # pragma: no cover - k roots for k branches: all paired
+            return None
         index[:, step] = cols
-        confidence[:, step] = np.minimum(chosen_mac, np.maximum(margin, 0.0))
+        confidence[:, step] = step_confidence
         before_value, before_at = last_value, last_at
         last_value, last_at = current[take, cols], at
         last_vec = _columns(np.take_along_axis(cur_vec, cols[:, None, :], axis=2))
