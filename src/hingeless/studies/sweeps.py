@@ -44,7 +44,7 @@ from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
-from .dataset import OUTPUT_NAMES, assemble, load
+from .dataset import OUTPUT_NAMES, assemble, import_for_dataset, load
 from .execution import connect
 from .grid import (CRITICAL_CHUNK, DEFAULT_THETA_RANGE, LOCKSTEP_CHUNK, PARAMETER_UNITS,
                    SPEED_AXIS, Axis, SweepSpec, axes_of, grid_from_table, make_spec,
@@ -119,19 +119,30 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     if progress is not None:
         progress(done_points, total)
 
+    # Chunk files are written by one thread of their own, in order, so that computing goes
+    # on while a file is flushed to disk (fsync: ~20 ms a chunk, the time of ~80 eigs);
+    # every write is waited for before the sweep ends, is interrupted or fails, and a write
+    # that failed raises here as it did in line.
+    writer = (cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="hingeless-chunks")
+              if store is not None else None)
+    writes: list = []
+
     def on_result(index, records):
         nonlocal done_points
         if store is not None:
-            store.write_chunk(index, records)
+            for done in [w for w in writes if w.done()]:
+                done.result()
+            writes.append(writer.submit(store.write_chunk, index, records))
         results[index] = records
         done_points += len(records)
         if progress is not None:
             progress(done_points, total)
 
     owned = None
+    waiting = import_for_dataset  # while the workers compute (not with the serial loop)
     if executor is None:
         if workers is None or workers == 1:
-            executor, window = execution.SerialExecutor(), 1
+            executor, window, waiting = execution.SerialExecutor(), 1, None
         else:
             used = capped_workers(workers, len(todo))
             if used < workers:
@@ -143,8 +154,14 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     else:
         window = 64
     tasks = [(index, run_chunk, (spec, index)) for index in todo]
-    with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
-        execution.run_tasks(executor, tasks, on_result, window)
+    try:
+        with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
+            execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
+    finally:
+        if writer is not None:  # the chunks computed are on disk before anything else
+            writer.shutdown(wait=True)
+    for write in writes:
+        write.result()
     records = [r for index in sorted(results) for r in results[index]]
     dataset = assemble(spec, records)
     if store is not None:
