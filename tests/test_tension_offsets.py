@@ -384,7 +384,7 @@ def test_the_columns_in_a_dimensional_table(tmp_path):
     np.testing.assert_allclose(t.cg_offset_flap, [0.002, -0.004], rtol=1e-14)
     np.testing.assert_allclose(t.tension_offset, [0.01, 0.0], rtol=1e-14)
     np.testing.assert_allclose(t.tension_offset_flap, [0.0, -0.006], rtol=1e-14)
-    eqs = BladeEquations(case.blade, case.options)
+    eqs = BladeEquations(case.blade, dataclasses.replace(case.options, modes=6))  # not auto
     np.testing.assert_allclose(eqs.constants.offset_flap, eqs.properties.mass * np.interp(
         eqs.basis.x, [0, 1], [0.002, -0.004]), rtol=1e-13)
     with pytest.raises(ParameterError, match=r"\|cg_offset_flap\| = 0.07 m exceeds "
