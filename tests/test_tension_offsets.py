@@ -130,7 +130,9 @@ def test_against_the_finite_element_oracle(name):
     relative: the package's own convergence in N on this blade (without these offsets
     2.0e-6 at N = 12 and 0.9e-6 at N = 16; a tension centre ahead slows it, the "all four"
     case is 7.1e-6 off at N = 12, 2.9e-6 at 16, coming down with N) plus the oracle's
-    (Richardson, < 1e-7). Measured: 0.9e-6, 1.5e-6, 2.9e-6; the offsets move the roots by
+    (Richardson, < 1e-7). Measured: 0.75e-6, 1.5e-6, 2.9e-6 (the flapwise case was 1.8e-5 on
+    the two torsion roots while z_I's precone share of the axial force was missing from the
+    tension–torsion, docs/theory.md §16.8); the offsets move the roots by
     up to 1.8e-3, 4.3e-3 and 2.8e-3 of a root, 360 to 860 times the tolerance."""
     columns, theta, precone = ORACLE_CASES[name]
     blade = Blade(lock_number=0.0, precone=precone, sections=tapered(**columns),

@@ -91,8 +91,9 @@ class BladeConstants:
     twist_torque: object = stacks(PER_POINT, default=None)
     """k_A² T₀ θ_tw′: the tension's untwisting torque [mΩ²R²]."""
     offset_tension_radius: object = stacks(PER_POINT, default=None)
-    """k_A² at the nodes of a table with a c.g. offset: the tension–torsion of the offset's
-    share of the axial force under precone, −c_ps_p∫m x_I sin ϑ (docs/theory.md §16.4) [R²]."""
+    """k_A² at the nodes of a table with a c.g. offset: the tension–torsion of the offsets'
+    share of the axial force under precone, −c_ps_p∫m(x_I sin ϑ + z_I cos ϑ) (docs/theory.md
+    §16.4, §16.8) [R²]."""
     offset_tension_twist: object = stacks(PER_POINT, default=None)
     """k_A² θ_tw′ with an offset and a pretwist: that share's untwisting [R²/R]."""
     structural_mass: object = stacks(PER_POINT, default=None)
@@ -262,7 +263,8 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
             if "twist" in k:
                 k["twist_torque"] = (props.tension_radius_squared * tension_base
                                      * props.twist_slope)
-            if "offset" in k:  # the offset's share of the axial force (theory.md §16.4)
+            if "offset" in k or "offset_flap" in k:  # their share of the axial force
+                # under precone, in the tension–torsion (theory.md §16.4, §16.8)
                 k["offset_tension_radius"] = props.tension_radius_squared
                 if "twist" in k:
                     k["offset_tension_twist"] = (props.tension_radius_squared

@@ -570,9 +570,9 @@ def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
     """The torsion equation's loads: the torque on δφ (propeller moment, ∂U/∂ϑ, the air's
     pitching moment, the polar inertia, a centre-of-mass offset's) and the twisting moment
     on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²].
-    ``offset_tension``: the offset's share of the axial force under precone,
-    −c_ps_p∫ₓ¹m x_I sin ϑ [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it adds (None:
-    no offset or no precone; docs/theory.md §16.4)."""
+    ``offset_tension``: the c.g. offsets' share of the axial force under precone,
+    −c_ps_p∫ₓ¹m(x_I sin ϑ + z_I cos ϑ) [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it
+    adds (None: no offset or no precone; docs/theory.md §16.4, §16.8)."""
     k = constants
     ss, cs = pitch_sin_cos
     torque = k.propeller * ss * cs + energy_rate - air_moment
