@@ -1,11 +1,14 @@
-"""The kinetic-energy shares with the centre-of-mass offset's inertia and the bending rotary
-inertia (issue 21 item 3; docs/theory.md §11 "Mode labels", §16.1 "Structural mass").
+"""The kinetic-energy shares with the centre-of-mass offsets' inertia and the bending rotary
+inertia (issue 21 item 3, issue 23 item 1; docs/theory.md §11 "Mode labels", §16.1 "Structural
+mass", §16.8).
 
 References: the q̈ terms of the residual's own inertial loads in vacuo at q = 0 (the mass
-matrix the analysis uses, by an independent route: a jet pass of the equations), and a hand
-case, the uniform blade with N = 1 and an offset x_I, whose cross inertia x_I J cos θ,
-J = ∫ψ₁ϑ₁ (scipy quadrature of the closed-form shapes), and rotary inertia on ∫ψ₁′² are
-written here.
+matrix the analysis uses, by an independent route: a jet pass of the equations), with the
+chordwise c.g. offset x_I alone, with the flapwise one z_I too, and with the tension-centre
+offsets x_T, z_T (which must add no inertia); and hand cases, the uniform blade with N = 1 and
+an offset x_I, whose cross inertia x_I J cos θ, J = ∫ψ₁ϑ₁ (scipy quadrature of the
+closed-form shapes), and rotary inertia on ∫ψ₁′² are written here, or an offset z_I, whose
+cross inertia is −z_I J sin θ (flap) and −z_I J cos θ (lag).
 """
 
 from __future__ import annotations
@@ -26,20 +29,30 @@ from test_nonuniform import tapered_sections
 from test_offsets import NORM, bending, bending_slope, offset_sections, quad, torsion
 
 
-def _real_blade(lock_number=0.0):
-    """A tapered blade with a c.g. offset, an aerodynamic offset and a linear pretwist."""
+def _real_blade(lock_number=0.0, **columns):
+    """A tapered blade with a c.g. offset, an aerodynamic offset and a linear pretwist (and
+    the given further columns, (root, tip) pairs)."""
     base = tapered_sections()
     table = dataclasses.replace(base, cg_offset=(0.012, 0.006), aero_offset=(0.004, 0.002),
-                                twist=(0.05, -0.1))
+                                twist=(0.05, -0.1), **columns)
     return Blade(lock_number=lock_number, precone=0.03, root_cutout=0.1, sections=table)
 
 
+FLAPWISE = {"cg_offset_flap": (0.0025, -0.002)}  # |z_I| ≤ k_m1 of the tapered table
+TENSION_CENTRE = {"tension_offset": (0.008, 0.004), "tension_offset_flap": (-0.004, 0.003)}
+EXTRA_COLUMNS = {"x_I": {}, "x_I and z_I": FLAPWISE,
+                 "x_I, z_I, x_T and z_T": {**FLAPWISE, **TENSION_CENTRE}}
+
+
+@pytest.mark.parametrize("columns", list(EXTRA_COLUMNS))
 @pytest.mark.parametrize("rotary", [False, True])
 @pytest.mark.parametrize("theta", [0.0, 0.15, 0.4])
-def test_metric_is_the_residuals_structural_mass(rotary, theta):
+def test_metric_is_the_residuals_structural_mass(rotary, theta, columns):
     """M_s(θ) equals ∂R/∂q̈ of the same blade in vacuo at q = 0, to rounding (1e-13 of its
-    largest entry): every inertial q̈ term, offset cross terms and rotary inertia included."""
-    eqs = BladeEquations(_real_blade(), Options(modes=4, rotary_inertia=rotary))
+    largest entry): every inertial q̈ term, both c.g. offsets' cross terms and rotary inertia
+    included; the tension-centre offsets add no q̈ term to the residual either."""
+    eqs = BladeEquations(_real_blade(**EXTRA_COLUMNS[columns]),
+                         Options(modes=4, rotary_inertia=rotary))
     mass = eqs.linearize(np.zeros(eqs.size), theta, 0.0)[0]
     metric = kinetic_energy_metric(eqs, theta)
     assert metric.shape == (eqs.size, eqs.size)
@@ -47,6 +60,10 @@ def test_metric_is_the_residuals_structural_mass(rotary, theta):
     # The cross terms are there (flap–torsion of the offset): not the block-diagonal metric.
     nb = eqs.nb
     assert np.max(np.abs(metric[nb:2 * nb, 2 * nb:])) > 1e-3
+    if columns != "x_I":  # z_I's share is there: 1e-4 is ~1e4 times the tolerance above
+        plain = BladeEquations(_real_blade(), Options(modes=4, rotary_inertia=rotary))
+        change = np.max(np.abs(kinetic_energy_metric(plain, theta) - metric))
+        assert change > 1e-4
 
 
 def test_hand_case_uniform_blade_with_an_offset():
@@ -85,6 +102,26 @@ def test_hand_case_uniform_blade_with_an_offset():
     # Without the cross terms the torsion share would be off by 2 %:
     plain = energy_fractions(vector, np.diag(np.diag(hand)), eqs.directions)[0][0]
     assert abs(plain[2] - fractions[0][2]) > 1e-2
+
+
+def test_hand_case_uniform_blade_with_a_flapwise_offset():
+    """Uniform blade, N = 1, z_I = 0.02 (no rotary inertia) at θ = 0.3: e₃ = e₂(ϑ + π/2), so
+    the cross inertia of the hand case above turns to M_wφ = −z_I J sinθ, M_vφ = −z_I J cosθ,
+    J = ∫ψ₁ϑ₁ (quadrature of the closed-form shapes); and the residual's ∂R/∂q̈ agrees."""
+    z_i, theta = 0.02, 0.3
+    n = len(offset_sections().r)
+    table = dataclasses.replace(offset_sections(), cg_offset_flap=(z_i,) * n)
+    eqs = BladeEquations(Blade(lock_number=0.0, sections=table), Options(modes=1))
+    J = quad(lambda x: bending(x) * torsion(x)) / NORM
+    mu2 = eqs.blade.gyration_radius**2
+    s, c = math.sin(theta), math.cos(theta)
+    hand = np.array([[1.0, 0.0, -z_i * J * c],
+                     [0.0, 1.0, -z_i * J * s],
+                     [-z_i * J * c, -z_i * J * s, mu2]])
+    metric = kinetic_energy_metric(eqs, theta)
+    np.testing.assert_allclose(metric, hand, rtol=1e-10, atol=1e-16)
+    np.testing.assert_allclose(eqs.linearize(np.zeros(3), theta, 0.0)[0], hand, rtol=1e-10,
+                               atol=1e-16)
 
 
 def test_the_analysis_reports_the_shares_of_that_metric():

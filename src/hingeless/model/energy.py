@@ -6,10 +6,12 @@ split the structural kinetic energy x^H M_s x of an eigenvector by the rows of M
 mass matrix of the blade's inertia at the analysis' pitch: the mass at the elastic axis
 ∫m ψ_i ψ_j, the polar inertia ∫I_p ϑ_i ϑ_j, and, when the blade has them, the centre-of-mass
 offset's flap–torsion and lag–torsion inertia ∫m x_I cos ϑ ψ_i ϑ_j, −∫m x_I sin ϑ ψ_i ϑ_j
-(§16.4) and the bending rotary inertia on the slopes, ∫I_vv ψ_i′ψ_j′, ∫I_ww ψ_i′ψ_j′,
+(§16.4), those of the flapwise one with the direction turned a quarter, −∫m z_I sin ϑ ψ_i ϑ_j,
+−∫m z_I cos ϑ ψ_i ϑ_j (§16.8; the tension-centre offsets are stiffness-side and add no
+inertia to the order kept), and the bending rotary inertia on the slopes, ∫I_vv ψ_i′ψ_j′, ∫I_ww ψ_i′ψ_j′,
 ∫I_vw ψ_i′ψ_j′ (§6.1), with ϑ = θ + θ_tw + φ₀ the structural pitch at the nodes. These are the
-q̈ terms of the residual's inertial loads at q = 0 in vacuo, exactly; a blade with neither
-offset nor rotary inertia keeps its θ-independent metric
+q̈ terms of the residual's inertial loads at q = 0 in vacuo, exactly; a blade with no c.g.
+offset and no rotary inertia keeps its θ-independent metric
 (:attr:`hingeless.model.equations.BladeEquations.energy_metric`) bit for bit.
 """
 
@@ -47,7 +49,8 @@ def kinetic_energy_metric(equations, theta, coordinates=None):
     """
     k, basis = equations.constants, equations.basis
     offset = k.offset if equations.nt else None  # no torsion: no flap–torsion inertia
-    if offset is None and k.rotary_flap is None:
+    offset_flap = k.offset_flap if equations.nt else None
+    if offset is None and offset_flap is None and k.rotary_flap is None:
         return equations.energy_metric
     theta = np.asarray(theta, dtype=float)
     metric = np.asarray(equations.energy_metric, dtype=float)
@@ -80,6 +83,10 @@ def kinetic_energy_metric(equations, theta, coordinates=None):
         first_moment = _per_point(offset, points, nodes)
         add(flap, torsion, basis.shape, first_moment * cos, basis.twist)
         add(lag, torsion, basis.shape, -first_moment * sin, basis.twist)
+    if offset_flap is not None:  # m z_I along e₃ = e₂(ϑ + π/2): (C, S) → (−S, C) (§16.8)
+        normal_moment = _per_point(offset_flap, points, nodes)
+        add(flap, torsion, basis.shape, -normal_moment * sin, basis.twist)
+        add(lag, torsion, basis.shape, -normal_moment * cos, basis.twist)
     if k.rotary_flap is not None:  # the slopes' inertia tensor at ϑ (§6.1)
         about_chord = _per_point(k.rotary_flap, points, nodes)
         about_normal = _per_point(k.rotary_lag, points, nodes)
