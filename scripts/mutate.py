@@ -312,6 +312,22 @@ MUTANTS = (
            "add(flap, torsion, basis.shape, first_moment * cos, basis.twist)",
            "add(flap, torsion, basis.shape, -first_moment * cos, basis.twist)",
            "sign of the offset's flap–torsion inertia m x_I cos ϑ in the energy fractions"),
+    # The flapwise c.g. offset with both (issue 23 item 1 with issue 21 item 3; §16.8).
+    Mutant("flap-cg-tension-torsion", CONST,
+           'if "offset" in k or "offset_flap" in k:  # their share of the axial force',
+           'if "offset" in k:  # their share of the axial force',
+           "the flapwise c.g.'s precone share −c_ps_p∫m z_I cos ϑ left out of the "
+           "tension–torsion"),
+    Mutant("energy-flap-cg-lag", "model/energy.py",
+           "add(lag, torsion, basis.shape, -normal_moment * cos, basis.twist)",
+           "add(lag, torsion, basis.shape, normal_moment * cos, basis.twist)",
+           "sign of the flapwise offset's lag–torsion inertia −m z_I cos ϑ in the energy "
+           "fractions"),
+    Mutant("energy-flap-cg-flap", "model/energy.py",
+           "add(flap, torsion, basis.shape, -normal_moment * sin, basis.twist)",
+           "add(flap, torsion, basis.shape, -normal_moment * cos, basis.twist)",
+           "the flapwise offset's flap–torsion inertia −m z_I sin ϑ taken with cos ϑ "
+           "(the direction not turned) in the energy fractions"),
 )
 
 

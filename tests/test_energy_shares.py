@@ -40,8 +40,8 @@ def _real_blade(lock_number=0.0, **columns):
 
 FLAPWISE = {"cg_offset_flap": (0.0025, -0.002)}  # |z_I| ≤ k_m1 of the tapered table
 TENSION_CENTRE = {"tension_offset": (0.008, 0.004), "tension_offset_flap": (-0.004, 0.003)}
-EXTRA_COLUMNS = {"x_I": {}, "x_I and z_I": FLAPWISE,
-                 "x_I, z_I, x_T and z_T": {**FLAPWISE, **TENSION_CENTRE}}
+EXTRA_COLUMNS = {"x_I": {}, "x_I+z_I": FLAPWISE,
+                 "x_I+z_I+x_T+z_T": {**FLAPWISE, **TENSION_CENTRE}}
 
 
 @pytest.mark.parametrize("columns", list(EXTRA_COLUMNS))
