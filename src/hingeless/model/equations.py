@@ -434,7 +434,7 @@ class BladeEquations:
             rows = [self._project(lag, lag_slope, moment_lag),
                     self._project(flap, flap_slope, moment_flap)]
             if torsion:
-                # The offset's share of the axial force in the tension–torsion (§16.4).
+                # The c.g. offsets' share of the axial force in the tension–torsion (§16.8).
                 offset_tension = (-(c * s)) * tip_integrals["offset_axial"] \
                     if "offset_axial" in tip_integrals else None
                 torque, twist_moment = physics.torsion_loads(

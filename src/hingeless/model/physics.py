@@ -400,8 +400,8 @@ def follower_load(lag, flap, loads: AirLoads, s: Section):
 
 
 def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass_to_tip=None):
-    """The tension T = c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(air axial load) (− cs∫m x_I sin ϑ with a
-    centre-of-mass offset under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
+    """The tension T = c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(air axial load) (− cs∫m(x_I sin ϑ + z_I cos ϑ)
+    with centre-of-mass offsets under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
     (a_X, a_Y) [Ω²R], ``mass_to_tip`` ∫m, docs/theory.md §17) [mΩ²R²], and the moment to
     the tip of the pitching moments (None if there are none) [mΩ²R³], from the integrals
     to the tip of :func:`inertial_loads`, :func:`air_loads`,
