@@ -400,8 +400,8 @@ def follower_load(lag, flap, loads: AirLoads, s: Section):
 
 
 def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass_to_tip=None):
-    """The tension T = c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(air axial load) (− cs∫m x_I sin ϑ with a
-    centre-of-mass offset under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
+    """The tension T = c²∫mξ − cs∫mw + 2c∫mv̇ + ∫(air axial load) (− cs∫m(x_I sin ϑ + z_I cos ϑ)
+    with centre-of-mass offsets under precone) (− c a_X ∫m with the hub's acceleration ``hub`` =
     (a_X, a_Y) [Ω²R], ``mass_to_tip`` ∫m, docs/theory.md §17) [mΩ²R²], and the moment to
     the tip of the pitching moments (None if there are none) [mΩ²R³], from the integrals
     to the tip of :func:`inertial_loads`, :func:`air_loads`,
@@ -570,9 +570,9 @@ def torsion_loads(constants, s: Section, pitch_sin_cos, energy_rate, air_moment,
     """The torsion equation's loads: the torque on δφ (propeller moment, ∂U/∂ϑ, the air's
     pitching moment, the polar inertia, a centre-of-mass offset's) and the twisting moment
     on δφ′ (GJ φ′ plus the tension's untwisting of a pretwist, k_A² T θ_tw′) [mΩ²R²].
-    ``offset_tension``: the offset's share of the axial force under precone,
-    −c_ps_p∫ₓ¹m x_I sin ϑ [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it adds (None:
-    no offset or no precone; docs/theory.md §16.4)."""
+    ``offset_tension``: the c.g. offsets' share of the axial force under precone,
+    −c_ps_p∫ₓ¹m(x_I sin ϑ + z_I cos ϑ) [mΩ²R²], whose tension–torsion k_A²(φ′ + θ_tw′) it
+    adds (None: no offset or no precone; docs/theory.md §16.4, §16.8)."""
     k = constants
     ss, cs = pitch_sin_cos
     torque = k.propeller * ss * cs + energy_rate - air_moment
