@@ -9,7 +9,9 @@ M, C, K, the input matrix of the hub's acceleration and the root shear's rows
 (:func:`hingeless.model.hub.hub_coupling`, all from the one residual), dimensioned by the
 reference scales m₀ [kg/m], R [m] and the speed Ω [rad/s] (docs/theory.md §18.6):
 
-M m₀R³, C m₀R³Ω, K m₀R³Ω², B m₀R², F_q m₀Ω²R², F_q̇ m₀ΩR², F_q̈ m₀R², m_b = m₀R ∫m dx.
+M m₀R³, C m₀R³Ω, K m₀R³Ω², B m₀R², F_q m₀Ω²R², F_q̇ m₀ΩR², F_q̈ m₀R², m_b = m₀R ∫m dx,
+and, in air with the blade's ``hub_air`` (the default), the hub's velocity in the air
+loads (§17.5): B_v m₀ΩR², F_v m₀ΩR.
 
 The blade's rows are then its nondimensional rows times m₀Ω²R³ with time in seconds, and
 its modal coordinates stay as they are [-]. A blade without its lag damper is the case with
@@ -78,6 +80,10 @@ def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
             (vacuum.coordinates, vacuum.rates, vacuum.accelerations))]
         inertial = [a + b for a, b in zip(inertial, air)]
     omega = float(rotor_speed)
+    velocity = {}
+    if case.blade.lock_number > 0.0 and blade.hub_air:  # the air on the moving hub (§17.5)
+        velocity = {"velocity_input": mass_per_length * radius ** 2 * omega * c.velocity_input,
+                    "shear_velocity": mass_per_length * radius * omega * c.shear_velocity}
     rows = mass_per_length * radius ** 3  # the blade's rows: m₀R³ (Ω² with K, Ω with C)
     shear = mass_per_length * radius ** 2
     total_mass = -0.5 * float(np.trace(c.shear_input)) * mass_per_length * radius
@@ -87,7 +93,7 @@ def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
         shear_coordinates=shear * omega ** 2 * inertial[0],
         shear_rates=shear * omega * inertial[1],
         shear_accelerations=shear * inertial[2], total_mass=total_mass,
-        labels=coordinate_labels(equations), **_named_modes(case, blade.theta))
+        labels=coordinate_labels(equations), **velocity, **_named_modes(case, blade.theta))
 
 
 def _named_modes(case, theta: float) -> dict:

@@ -266,10 +266,22 @@ def multiblade_matrices(case: RotorCase, rpm: float) -> tuple[np.ndarray, np.nda
             K[0, c] = K[1, s] = -half * (GqX + w * (GdY - w * GaX))
             K[0, s] = -half * (w * (GdX + w * GaY) - GqY)
             K[1, c] = -half * (GqY - w * (GdX + w * GaY))
+            if blade.velocity_input is not None:  # the air on the moving hub (§17.5)
+                VX, VY = blade.velocity_input[:, 0], blade.velocity_input[:, 1]
+                C[c, 0], C[c, 1], C[s, 0], C[s, 1] = half * VX, half * VY, -half * VY, half * VX
+                C[:2, :2] -= N * isotropic_part(blade.shear_velocity)
         labels += [f"cyclic{n}c[{j}]" for j in range(nb)] + [
             f"cyclic{n}s[{j}]" for j in range(nb)]
         at += 2 * nb
     return M, C, K, labels
+
+
+def isotropic_part(matrix) -> np.ndarray:
+    """The mean over the azimuth of R(ψ) F R(ψ)ᵀ for a 2 × 2 rotating-frame matrix F =
+    [[a, b], [c, d]], R the rotation by ψ: ½(a + d) I + ½(c − b) J, J the quarter turn
+    (the 2ψ part averages out over N >= 3 equally spaced blades; docs/theory.md §17.5)."""
+    (a, b), (c, d) = np.asarray(matrix, dtype=float)
+    return 0.5 * np.array([[a + d, b - c], [c - b, a + d]])
 
 
 def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -533,6 +545,11 @@ class _PeriodicSystem:
                      for name in ("shear_coordinates", "shear_rates", "shear_accelerations")]
         self.coupling = (np.concatenate([blade.first_moment for blade in blades])
                          if all(blade.first_moment is not None for blade in blades) else None)
+        # The hub's velocity in the air loads (§17.5): B_v per blade, F_v per blade.
+        self.velocity_input = (None if blades[0].velocity_input is None else
+                               np.concatenate([blade.velocity_input for blade in blades]))
+        self.shear_velocity = (None if blades[0].shear_velocity is None else
+                               np.stack([blade.shear_velocity for blade in blades]))
         self.blade_of = np.repeat(np.arange(N), nb)
         self.phase = 2 * np.pi * np.arange(N) / N
 
@@ -549,6 +566,14 @@ class _PeriodicSystem:
         for matrix, (X, Y) in zip((K, C, M), self.rows):  # the root shears in x, y
             matrix[0, j] = -(cos * X - sin * Y)
             matrix[1, j] = -(sin * X + cos * Y)
+        if self.velocity_input is not None:  # the blade's v_X, v_Y from ẋ, ẏ; the air's
+            VX, VY = self.velocity_input[:, 0], self.velocity_input[:, 1]  # root shear
+            C[j, 0] = cos * VX - sin * VY
+            C[j, 1] = sin * VX + cos * VY
+            c, s = np.cos(psi), np.sin(psi)
+            rotation = np.array([[c, -s], [s, c]]).transpose(2, 0, 1)  # R(ψ_k), (N, 2, 2)
+            C[:2, :2] -= np.einsum("kij,kjl,kml->im", rotation, self.shear_velocity,
+                                   rotation)
         return M, C, K
 
     def _first_moment_matrices(self, psi: np.ndarray):

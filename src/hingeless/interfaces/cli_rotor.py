@@ -1,7 +1,8 @@
 """Command-line command of ground resonance (``rotor``); registered on
 :data:`hingeless.interfaces.cli.app`.
 
-``hingeless rotor --case FILE --rpm START:STOP:COUNT [--theta RAD] [--json] [--plot FILE]``:
+``hingeless rotor --case FILE --rpm START:STOP:COUNT [--theta RAD] [--hub-air on|off] [--json]
+[--plot FILE]``:
 the rotor of a rotor case file (``[support]`` with rigid lag blades, ``[rotor]`` and
 ``[blade]``, or with a hingeless blade's case; :mod:`hingeless.model.rotor`) on its
 support, at each rpm its roots in the fixed frame,
@@ -75,6 +76,11 @@ def rotor_command(
         "--theta", metavar="RAD",
         help="Collective pitch of a hingeless rotor's blades [rad]; default the case's "
              "theta (0).")] = None,
+    hub_air: Annotated[str | None, typer.Option(
+        "--hub-air", metavar="on|off",
+        help="Whether a hingeless rotor's air loads see the hub's velocity (the rotor's "
+             "aerodynamic damping of the hub's motion); default the case's hub_air (on).")
+    ] = None,
     grid: Annotated[list[str] | None, typer.Option(
         "--grid", metavar="NAME=START:STOP:COUNT|NAME=V1,V2,...",
         help="A stability map: an axis over the support's or the blade's parameters, e.g. "
@@ -110,6 +116,13 @@ def rotor_command(
                 raise ParameterError("--theta is the collective pitch of a hingeless rotor's "
                                      "blades; the rigid lag blade of this case has none")
             rotor = rotor.replace(blade_theta=theta)
+        if hub_air is not None:
+            if hub_air not in ("on", "off"):
+                raise ParameterError(f"--hub-air must be on or off, got {hub_air!r}")
+            if not isinstance(rotor.blade, ElasticBlade):
+                raise ParameterError("--hub-air is for a hingeless rotor's blades in air; the "
+                                     "rigid lag blade of this case is in vacuo")
+            rotor = rotor.replace(blade_hub_air=(hub_air == "on"))
         if grid:  # a stability map (hingeless.interfaces.cli_rotor_map)
             from hingeless.interfaces.cli_rotor_map import run_rotor_map
 
@@ -148,7 +161,8 @@ def _print_text(sweep, plot) -> None:
     if elastic:
         lock = rotor.blade.case.blade.lock_number
         loads = (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
-                 + ("in vacuo" if lock == 0.0 else "in air"))
+                 + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
+                    else "in air, the hub's velocity left out of the air loads (hub_air off)"))
     else:
         loads = "in vacuo"
     _out(f"{rotor.name}: {rotor.blades} blades on a support "

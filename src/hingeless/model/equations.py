@@ -266,7 +266,8 @@ class BladeEquations:
             start += width
         return out
 
-    def residual(self, q, qd=None, qdd=None, *, theta, inflow, hub=None, inflow_rate=None):
+    def residual(self, q, qd=None, qdd=None, *, theta, inflow, hub=None, inflow_rate=None,
+                 hub_velocity=None):
         """Generalized-force residual of the nonlinear equations.
 
         Parameters
@@ -288,6 +289,11 @@ class BladeEquations:
             λ̇, the inflow's rate when it is a state (dynamic inflow): it enters the rates
             of the section's velocities, i.e. Greenberg's apparent mass (docs/theory.md
             §7.1, §8.4); None: 0 [ΩR Ω].
+        hub_velocity : array_like, shape (2,) or (batch, 2), optional
+            The hub's in-plane velocity (v_X, v_Y) in the rotating hub frame, seen by the
+            air: added to the section's velocity in U_T, U_P (docs/theory.md §17.5); None:
+            the air sees the blade's motion relative to the hub only (bit for bit the
+            residual without it) [ΩR].
 
         Returns
         -------
@@ -299,11 +305,13 @@ class BladeEquations:
         --------
         linearization : the same residual on jets, with its exact first derivatives.
         """
-        arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow, hub)
+        arrays, q, theta, inflow, single = plain_arguments(q, qd, qdd, theta, inflow, hub,
+                                                           hub_velocity)
         rate = _rate_column(inflow_rate)
         fields = self._plain_fields(q, qd, qdd)
         rows = self._rows(fields, theta, inflow, moving=qd is not None,
-                          accelerating=qdd is not None, hub=plain_hub(hub), inflow_rate=rate)
+                          accelerating=qdd is not None, hub=plain_hub(hub), inflow_rate=rate,
+                          hub_velocity=plain_hub(hub_velocity))
         batch = np.broadcast_shapes(*(np.shape(r)[:1] for r in rows))[0]
         out = self._joined(rows, batch, np.result_type(*arrays, inflow, float,
                                                        *(() if rate is None else (rate,))))
@@ -334,7 +342,7 @@ class BladeEquations:
 
     # ------------------------------------------------------------------ the physics
     def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False, hub=None,
-              shear=False, inflow_rate=None):
+              shear=False, inflow_rate=None, hub_velocity=None):
         """The projected equations, written once for plain arrays and for jets: the
         assembly of the physics of :mod:`hingeless.model.physics` with named integrals.
 
@@ -345,7 +353,8 @@ class BladeEquations:
         vacuo): ``(rows, thrust_integral)``; with ``shear`` (not with ``thrust``), the root
         shear (F_X, F_Y) of the same loads (:func:`hingeless.model.physics.root_shear`):
         ``(rows, shear)``. ``inflow_rate``: λ̇ (a (batch, 1) column or a jet), in Greenberg's
-        apparent mass only; None: 0.
+        apparent mass only; None: 0. ``hub_velocity``: the hub's velocity (v_X, v_Y) as two
+        (batch, 1) columns or jets, seen by the air only (§17.5), or None.
         """
         k, tables, x = self.constants, self._tables, self.basis.x
         c, s = k.cos_precone, k.sin_precone
@@ -390,7 +399,8 @@ class BladeEquations:
             velocities = physics.section_velocities(
                 section, motion, from_root, pitch, c, s, x, inflow,
                 apparent_mass=k.aero.apparent_mass,
-                inflow_rate=inflow_rate if k.aero.apparent_mass else None)
+                inflow_rate=inflow_rate if k.aero.apparent_mass else None,
+                hub_velocity=hub_velocity)
             loads = physics.air_loads(k.aero, velocities, k.aero_offset, section, c, s,
                                       thrust=thrust)
             lag, flap = physics.follower_load(lag, flap, loads, section)
@@ -607,7 +617,7 @@ class BladeEquations:
         return out + (matrix[:, n], float(t_a[0, n])) if with_inflow_rate else out
 
     def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False, hub=None,
-                 shear=False):
+                 shear=False, hub_velocity=None):
         """The residual on jets: its row blocks with the derivative blocks ``blocks``.
 
         Parameters
@@ -622,9 +632,13 @@ class BladeEquations:
             Derivative blocks to carry (see :mod:`hingeless.model.jets`): ``"qv"``, ``"qw"``,
             ``"qf"``, ``"lam"``, ``"th"``, ``"dv"``, ``"dw"``, ``"df"``, ``"av"``, ``"aw"``,
             ``"af"``, ``"lamd"`` (the inflow's rate λ̇, about λ̇ = 0), and ``"hx"``, ``"hy"``
-            (the hub's acceleration a_X, a_Y).
+            (the hub's acceleration a_X, a_Y), ``"vx"``, ``"vy"`` (the hub's velocity v_X,
+            v_Y seen by the air).
         hub : array_like, shape (2,) or (P, 2), optional
             The hub's acceleration (a_X, a_Y) [Ω²R]; None: at rest (zero, with its blocks).
+        hub_velocity : array_like, shape (2,) or (P, 2), optional
+            The hub's velocity (v_X, v_Y) in the air loads [ΩR]; None: left out (zero, with
+            its blocks, if ``"vx"``/``"vy"`` are asked for).
         shear : bool
             Also return the root shear's jets (F_X, F_Y) (:meth:`_rows`).
 
@@ -649,6 +663,7 @@ class BladeEquations:
         inflow = Jet(inflow, {"lam": one} if "lam" in blocks else {})
         inflow_rate = (Jet(np.zeros((P, 1)), {"lamd": one}) if "lamd" in blocks else None)
         hub = jet_hub(hub, blocks, P)
+        hub_velocity = jet_hub(hub_velocity, blocks, P, ("vx", "vy"))
         if qd is not None:
             qd = np.atleast_2d(np.asarray(qd, dtype=float))
         fields = self._jet_fields(q, qd, blocks)
@@ -656,7 +671,7 @@ class BladeEquations:
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
                           accelerating=acceleration_blocks, thrust=thrust, hub=hub,
-                          shear=shear, inflow_rate=inflow_rate)
+                          shear=shear, inflow_rate=inflow_rate, hub_velocity=hub_velocity)
 
     def jet_bytes(self, points: int = 1, blocks=None) -> int:
         """Estimated peak memory of one jet pass of ``points`` operating points carrying
@@ -672,10 +687,10 @@ class BladeEquations:
     def block_widths(self) -> dict:
         """The number of directions D of each derivative block (:mod:`hingeless.model.jets`):
         N for the lag and flap coordinates, rates, accelerations, N_t for the torsion's, 1
-        for λ, λ̇, θ and the hub's a_X, a_Y."""
+        for λ, λ̇, θ, the hub's a_X, a_Y and its v_X, v_Y."""
         widths = dict.fromkeys(("qv", "qw", "dv", "dw", "av", "aw"), self.nb)
         widths.update(dict.fromkeys(("qf", "df", "af"), self.nt))
-        return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy"), 1)}
+        return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy", "vx", "vy"), 1)}
 
     def _check_memory(self, points, blocks):
         """Stop a jet pass that would not fit in memory, before it starts
@@ -771,9 +786,10 @@ class BladeEquations:
         return self._linearization(q, theta, inflow, with_theta, True)[:2]
 
     def _linearization(self, q, theta, inflow, with_theta, with_thrust, hub=None,
-                       with_hub=False):
+                       with_hub=False, with_hub_velocity=False):
         """(Linearization, Thrust or None, ∂R/∂(a_X, a_Y) (P, n, 2) or None) of one jet
-        pass."""
+        pass; with ``with_hub_velocity`` also ∂R/∂(v_X, v_Y) (P, n, 2), the hub's velocity
+        seen by the air (§17.5), as a fourth item."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
         coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
@@ -783,6 +799,8 @@ class BladeEquations:
                                                                     else ()))
         if with_hub:
             blocks |= {"hx", "hy"}
+        if with_hub_velocity:
+            blocks |= {"vx", "vy"}
         # The inflow's rate enters Greenberg's apparent mass only (docs/theory.md §8.4).
         with_rate = with_thrust and self.has_aero and bool(self.aero.apparent_mass)
         if with_rate:
@@ -798,7 +816,7 @@ class BladeEquations:
         residual = np.concatenate([np.broadcast_to(r.value, (P, r.width)) for r in rows],
                                   axis=1)
         columns = self._jet_matrix(rows, ("lam", "th") if with_theta else ("lam",), P)
-        return Linearization(
+        out = Linearization(
             residual=residual,
             stiffness=self._jet_matrix(rows, coordinate, P),
             inflow_column=columns[:, :, 0],
@@ -808,6 +826,9 @@ class BladeEquations:
             inflow_rate_column=(self._jet_matrix(rows, ("lamd",), P)[:, :, 0] if with_rate
                                 else None),
         ), thrust, self._jet_matrix(rows, ("hx", "hy"), P) if with_hub else None
+        if with_hub_velocity:
+            return out + (self._jet_matrix(rows, ("vx", "vy"), P),)
+        return out
 
     def static_jacobian(self, q, theta, inflow):
         """Residual and Jacobian of the static problem in the unknowns z = (q, λ).

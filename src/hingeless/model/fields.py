@@ -173,11 +173,11 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
     return fields
 
 
-def plain_arguments(q, qd, qdd, theta, inflow, hub=None):
+def plain_arguments(q, qd, qdd, theta, inflow, hub=None, hub_velocity=None):
     """The plain residual's arguments in its layout: (the given coordinate arrays (and the
-    hub's acceleration), q as (batch, n), θ and λ as (batch, 1) columns or scalars, and
+    hub's acceleration and velocity), q as (batch, n), θ and λ as (batch, 1) columns or scalars, and
     whether all were given for one point, so that the result drops its batch axis)."""
-    arrays = [np.asarray(a) for a in (q, qd, qdd, hub) if a is not None]
+    arrays = [np.asarray(a) for a in (q, qd, qdd, hub, hub_velocity) if a is not None]
     inflow, theta = np.asarray(inflow), np.asarray(theta)
     single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
     inflow = inflow[:, None] if inflow.ndim == 1 else inflow
@@ -194,13 +194,14 @@ def plain_hub(hub):
     return hub[:, 0:1], hub[:, 1:2]
 
 
-def jet_hub(hub, blocks, points):
+def jet_hub(hub, blocks, points, keys=("hx", "hy")):
     """The hub's acceleration (a_X, a_Y) (shape (2,) or (P, 2), or None: zero) as two
     (P, 1) jets carrying the blocks ``"hx"``, ``"hy"`` if in ``blocks``; None when neither
-    the acceleration nor its blocks are asked for [Ω²R]."""
-    if hub is None and "hx" not in blocks and "hy" not in blocks:
+    the acceleration nor its blocks are asked for [Ω²R]. With ``keys`` ``("vx", "vy")``
+    the same for the hub's velocity (v_X, v_Y) [ΩR]."""
+    if hub is None and keys[0] not in blocks and keys[1] not in blocks:
         return None
     hub = np.broadcast_to(np.zeros(2) if hub is None else np.asarray(hub, float), (points, 2))
     one = np.ones((1, 1, 1))
     return tuple(Jet(hub[:, j:j + 1], {key: one} if key in blocks else {})
-                 for j, key in enumerate(("hx", "hy")))
+                 for j, key in enumerate(keys))

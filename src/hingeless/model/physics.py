@@ -322,12 +322,14 @@ def tension_centre_loads(tension_, chordwise, normal, s: Section, pitch_sin_cos,
 
 def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_precone,
                        sin_precone, x, inflow, *, apparent_mass: bool,
-                       inflow_rate=None) -> Velocities:
+                       inflow_rate=None, hub_velocity=None) -> Velocities:
     """The air's velocities at the deformed section and its pitch and spin
     (docs/theory.md "Aerodynamics"); ``pitch`` is the structural pitch ϑ [rad],
     ``inflow`` λ [ΩR], ``inflow_rate`` λ̇ (a state's rate under dynamic inflow, in the
     velocities' rates only; None: 0) [ΩR Ω], ``from_root`` the integrals of
-    :func:`root_integrands`."""
+    :func:`root_integrands`; ``hub_velocity`` the hub's in-plane velocity (v_X, v_Y) in the
+    rotating hub frame as two (batch, 1) columns, added to the section's velocity in U_T,
+    U_P (not in their rates), or None (docs/theory.md §17.5) [ΩR]."""
     c, s_ = cos_precone, sin_precone
     v, v1, _, w, w1, _, vd, vd1, _, wd, wd1, _, vdd, _, wdd, _, _, _, phid, phidd = s
     pitch = pitch + from_root["kinematic_pitch"]
@@ -339,6 +341,11 @@ def section_velocities(s: Section, k: Kinematics, from_root: dict, pitch, cos_pr
     tangential = (c * (x + k.u) + vd - s_ * w + c * v * v1 - 0.5 * c * x * v1 * v1
                   - lam_s * v1)
     normal = inflow * c + wd + s_ * v + c * v * w1 - lam_s * w1
+    if hub_velocity is not None:  # (c_p v_X, v_Y, −s_p v_X) on e₂′, e₃′ (§17.5)
+        nodes = np.ones_like(x)  # spread over the nodes, as the jets' blocks need
+        radial = c * hub_velocity[0]
+        tangential = tangential + hub_velocity[1] * nodes - radial * v1
+        normal = normal - hub_velocity[0] * (s_ * nodes) - radial * w1
     if not apparent_mass:
         return Velocities(tangential, normal, 0.0, 0.0, pitch, pitch_rate, spin, 0.0)
     # The rates of the velocities (Greenberg only).

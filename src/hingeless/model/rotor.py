@@ -105,6 +105,13 @@ class BladeMatrices:
     first_moment : numpy.ndarray or None
         b of :meth:`from_first_moment`, whose rows it is (None for another blade): the
         periodic assembly then keeps the rigid lag blade's own arithmetic, bit for bit.
+    velocity_input : numpy.ndarray or None
+        B_v, (n, 2): the coefficients of the hub's velocity (v_X, v_Y) in the blade's rows,
+        through the air loads (docs/theory.md §17.5) [kg m/s]; None: the air does not see
+        the hub's velocity (in vacuo, the rigid lag blade, or ``hub_air`` off).
+    shear_velocity : numpy.ndarray or None
+        F_v, (2, 2): the air's root shear per unit hub velocity, rows F_X, F_Y, columns
+        v_X, v_Y [N s/m]; None with :attr:`velocity_input`.
     """
 
     mass: np.ndarray
@@ -119,6 +126,8 @@ class BladeMatrices:
     mode_shapes: np.ndarray | None = None
     mode_labels: tuple | None = None
     first_moment: np.ndarray | None = None
+    velocity_input: np.ndarray | None = None
+    shear_velocity: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.mode_labels is None:
@@ -250,10 +259,16 @@ class ElasticBlade:
         The blade's case: in SI units (``case.rotor``) or nondimensional.
     theta : float
         θ, the collective pitch [rad].
+    hub_air : bool
+        True (the default): the air loads see the hub's velocity, so that the rotor's air
+        damps (or drives) the hub's motion (docs/theory.md §17.5); False: the air sees the
+        blade's motion relative to the hub only (the package's rotor before it; case key
+        ``hub_air = false``). Nothing changes in vacuo.
     """
 
     case: Case
     theta: float = 0.0
+    hub_air: bool = True
 
     def __post_init__(self) -> None:
         if not isinstance(self.case, Case):
@@ -265,6 +280,9 @@ class ElasticBlade:
             raise ParameterError(f"theta (the rotor's collective pitch) must be a number from "
                                  f"-0.5 to 0.5 [rad], got {theta!r}")
         object.__setattr__(self, "theta", float(theta))
+        if not isinstance(self.hub_air, bool):
+            raise ParameterError(f"hub_air (the hub's velocity in the air loads) must be true "
+                                 f"or false, got {self.hub_air!r}")
 
     @property
     def nondimensional(self) -> bool:
@@ -520,7 +538,7 @@ _HINGELESS_KEYS = ("sections", "damping", "base", "sweep") + BLADE_FIELDS + OPTI
 #: [rotor] keys of a hingeless blade in SI units (not of the rigid form).
 _SI_ROTOR_KEYS = ("radius", "rotor_speed", "air_density", "precone", "root_cutout")
 #: The rotor's own keys beside the hingeless blade's: in [rotor] (SI) or at the top level.
-_ELASTIC_ROTOR_KEYS = ("blades", "inoperative_dampers", "theta")
+_ELASTIC_ROTOR_KEYS = ("blades", "inoperative_dampers", "theta", "hub_air")
 
 
 def _support_table(data: dict, source: str) -> dict:
@@ -539,7 +557,7 @@ def _support_table(data: dict, source: str) -> dict:
 def _elastic_rotor_case(data: dict, path: Path) -> RotorCase:
     """The rotor of hingeless blades: a blade's case file (SI with [rotor] and [sections],
     or nondimensional) with a [support] table; the rotor's keys ``blades``,
-    ``inoperative_dampers`` and ``theta`` in [rotor] (SI) or at the top level
+    ``inoperative_dampers``, ``theta`` and ``hub_air`` in [rotor] (SI) or at the top level
     (nondimensional, where [support] is in the units of docs/theory.md §18.6)."""
     source = str(path)
     support = _support_table(data, source)
@@ -558,7 +576,7 @@ def _elastic_rotor_case(data: dict, path: Path) -> RotorCase:
         if misplaced:
             raise CaseFileError(f"{source}: {misplaced[0]!r} of a rotor case in SI units goes "
                                 "in its [rotor] table (with blades)")
-        own = {key: rotor_table.pop(key) for key in ("inoperative_dampers", "theta")
+        own = {key: rotor_table.pop(key) for key in ("inoperative_dampers", "theta", "hub_air")
                if key in rotor_table}
         own["blades"] = rotor_table.get("blades")
         where = "[rotor] "
@@ -582,7 +600,8 @@ def _elastic_rotor_case(data: dict, path: Path) -> RotorCase:
     if isinstance(dampers, list):
         dampers = tuple(dampers)
     try:
-        blade = ElasticBlade(case=case, theta=own.get("theta", 0.0))
+        blade = ElasticBlade(case=case, theta=own.get("theta", 0.0),
+                             hub_air=own.get("hub_air", True))
         return RotorCase(blade=blade, support=Support(**support), blades=own["blades"],
                          rpm=(case.rotor.rpm if case.rotor is not None else 1.0),
                          inoperative_dampers=dampers, name=case.name)
