@@ -508,6 +508,19 @@ def _nrel_mode_convergence() -> str:
     return f'"mode_convergence": {shown}'
 
 
+def _hub_air_damping() -> str:
+    from hingeless.analyses.ground_resonance import multiblade_matrices
+    from hingeless.model.rotor import load_rotor_case
+
+    rotor = load_rotor_case(ROOT / "examples" / "ground-resonance-hingeless.toml")
+    on = multiblade_matrices(rotor, 380.0)[1][:2, :2]
+    off = multiblade_matrices(rotor.replace(blade_hub_air=False), 380.0)[1][:2, :2]
+    added = on - off
+    return (f"at 380 rpm the air adds {added[0, 0]:.1f} N s/m to the gear's "
+            f"{rotor.support.damping_x:.0f} N s/m in x and y (and a skew "
+            f"{abs(added[0, 1]):.2f} N s/m")
+
+
 # Numbers measured by running the code that a document states in its text rather than as a
 # block's output: (document, the text as it stands, how to compute it). The text must still
 # be in the document (else update the claim), and the computed text must match it. Times
@@ -527,6 +540,10 @@ PROSE_CLAIMS = [
         "docs/real-blades.md", '"mode_convergence": {"modes": 40, "estimated_error": '
         '0.000144..., "tolerance": 0.0001, "converged": false, "modes_tried": [6, 8, 12, 16, '
         '24, 32, 40]}', _nrel_mode_convergence, id="real-blades.md the NREL mode convergence"),
+    pytest.param(
+        "docs/ground-resonance.md", "at 380 rpm the air adds 5.6 N s/m to the gear's 1100 N "
+        "s/m in x and y (and a skew 0.89 N s/m", _hub_air_damping,
+        id="ground-resonance.md the air's damping of the hub"),
 ]
 
 
