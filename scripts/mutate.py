@@ -312,6 +312,15 @@ MUTANTS = (
            "add(flap, torsion, basis.shape, first_moment * cos, basis.twist)",
            "add(flap, torsion, basis.shape, -first_moment * cos, basis.twist)",
            "sign of the offset's flap–torsion inertia m x_I cos ϑ in the energy fractions"),
+    # The hub's velocity in the air loads (theory.md §17.5).
+    Mutant("hub-air-tangential", PHYS,
+           "tangential = tangential + hub_velocity[1] * nodes - radial * v1",
+           "tangential = tangential - hub_velocity[1] * nodes - radial * v1",
+           "sign of the hub's in-plane velocity v_Y in U_T (the H-force)"),
+    Mutant("hub-air-slope", PHYS,
+           "normal = normal - hub_velocity[0] * (s_ * nodes) - radial * w1",
+           "normal = normal - hub_velocity[0] * (s_ * nodes) + radial * w1",
+           "sign of the radial hub velocity seen by a flapped section, −c_p v_X w′ in U_P"),
 )
 
 

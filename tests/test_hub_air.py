@@ -114,8 +114,10 @@ def _undeflected_closed_form(lock, drag_ratio, precone, theta, inflow):
     lam = inflow
     shear = np.array([[-s * s * g * (1 + d) * c / 2, -s * g * (c * theta - lam * c * (1 + d))],
                       [s * g * (c * theta / 2 - 2 * lam * c), -g * (lam * c * theta + d * c)]])
-    rows = np.array([[-s * g * (c * theta / 3 - lam * c), g * (lam * c * theta / 2 + 2 * d * c / 3)],
-                     [-s * g * (1 + d) * c / 3, -g * (2 * c * theta / 3 - lam * c * (1 + d) / 2)]])
+    rows = np.array([[-s * g * (c * theta / 3 - lam * c),
+                      g * (lam * c * theta / 2 + 2 * d * c / 3)],
+                     [-s * g * (1 + d) * c / 3,
+                      -g * (2 * c * theta / 3 - lam * c * (1 + d) / 2)]])
     return shear, rows
 
 
@@ -299,3 +301,42 @@ def test_the_case_key_and_the_command_line(tmp_path):
     assert rigid.exit_code == 2 and "--hub-air" in rigid.output
     with pytest.raises(ParameterError, match="hub_air"):
         ElasticBlade(Case(), hub_air="yes")
+
+
+def test_the_periodic_velocity_rows_are_the_residuals_in_the_fixed_frame():
+    """Each blade's velocity columns and the hub's velocity rows of the periodic assembly
+    against complex steps of the one residual and its root shear at the blade's
+    equilibrium, the hub's fixed-frame velocity (ẋ, ẏ) turned into the blade's rotating
+    frame by v_X + i v_Y = e^{-iψ_k}(ẋ + iẏ) and the root shears summed back as
+    Σ_k R(ψ_k) F_k (units m₀ = R = 1, Ω = Ω₀; 1e-10 relative)."""
+    from hingeless.analyses.analysis import build_equations
+
+    rotor = _elastic_rotor(blades=4)
+    case, theta = rotor.blade.case, rotor.blade.theta
+    state = equilibrium_at(case, theta)
+    eq = build_equations(case)
+    q = state.coordinates.astype(complex)
+    system = _PeriodicSystem(rotor, 1.0)
+    azimuth, n, omega = 0.7, eq.size, W0
+    C = system.matrices(azimuth)[1]
+    hub_rows = np.zeros((2, 2))
+    for k in range(rotor.blades):
+        psi = azimuth + 2 * math.pi * k / rotor.blades
+        turn = np.array([[math.cos(psi), -math.sin(psi)], [math.sin(psi), math.cos(psi)]])
+        for j in range(2):
+            fixed = np.zeros(2, dtype=complex)
+            fixed[j] = 1j * STEP
+            velocity = turn.T @ fixed / omega  # [ΩR], R = 1
+            rows = eq.residual(q, theta=theta, inflow=state.inflow,
+                               hub_velocity=velocity).imag / STEP * omega**2
+            force = turn @ root_shear(eq, q, theta=theta, inflow=state.inflow,
+                                      hub_velocity=velocity).imag / STEP * omega**2
+            column = C[2 + k * n:2 + (k + 1) * n, j]
+            assert np.max(np.abs(rows)) > 1e-6
+            np.testing.assert_allclose(column, rows, rtol=0.0,
+                                       atol=1e-10 * np.max(np.abs(rows)))
+            hub_rows[:, j] += force
+    support = np.diag([rotor.support.damping_x, rotor.support.damping_y])
+    assert np.max(np.abs(hub_rows)) > 1e-3 * np.max(support)
+    np.testing.assert_allclose(support - C[:2, :2], hub_rows, rtol=0.0,
+                               atol=1e-10 * np.max(np.abs(hub_rows)))

@@ -175,8 +175,9 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
 
 def plain_arguments(q, qd, qdd, theta, inflow, hub=None, hub_velocity=None):
     """The plain residual's arguments in its layout: (the given coordinate arrays (and the
-    hub's acceleration and velocity), q as (batch, n), θ and λ as (batch, 1) columns or scalars, and
-    whether all were given for one point, so that the result drops its batch axis)."""
+    hub's acceleration and velocity), q as (batch, n), θ and λ as (batch, 1) columns or
+    scalars, and whether all were given for one point, so that the result drops its batch
+    axis)."""
     arrays = [np.asarray(a) for a in (q, qd, qdd, hub, hub_velocity) if a is not None]
     inflow, theta = np.asarray(inflow), np.asarray(theta)
     single = all(a.ndim == 1 for a in arrays) and inflow.ndim == 0 and theta.ndim == 0
