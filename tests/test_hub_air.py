@@ -340,3 +340,23 @@ def test_the_periodic_velocity_rows_are_the_residuals_in_the_fixed_frame():
     assert np.max(np.abs(hub_rows)) > 1e-3 * np.max(support)
     np.testing.assert_allclose(support - C[:2, :2], hub_rows, rtol=0.0,
                                atol=1e-10 * np.max(np.abs(hub_rows)))
+
+
+def test_a_lockstep_stack_takes_one_hub_velocity_per_point():
+    """Two blades of different precone and Lock number stacked: each row of the stack's
+    residual and B_v is that blade's own with its own (v_X, v_Y)."""
+    from hingeless.model.stacking import stack_equations
+
+    points = [BladeEquations(Blade(precone=p, lock_number=g), Options(torsion="elastic"))
+              for p, g in ((0.0, 5.0), (0.05, 8.0))]
+    stacked = stack_equations(points)
+    q = 0.03 * np.random.default_rng(5).standard_normal((2, stacked.size))
+    velocity = np.array([[0.01, -0.02], [-0.03, 0.015]])
+    rows = stacked.residual(q, theta=[0.1, 0.12], inflow=[0.03, 0.04], hub_velocity=velocity)
+    _, _, inputs = hub_linearization(stacked, q, [0.1, 0.12], [0.03, 0.04],
+                                     with_velocity=True)
+    for k, (theta, inflow) in enumerate(((0.1, 0.03), (0.12, 0.04))):
+        own = points[k].residual(q[k], theta=theta, inflow=inflow, hub_velocity=velocity[k])
+        np.testing.assert_allclose(rows[k], own, rtol=1e-13, atol=1e-13)
+        alone = hub_linearization(points[k], q[k][None], theta, inflow, with_velocity=True)[2]
+        np.testing.assert_allclose(inputs[k], alone[0], rtol=1e-13, atol=1e-13)

@@ -22,7 +22,8 @@ the groups, :func:`_split_double`); a hingeless blade's after its own modes
 that gives :class:`~hingeless.model.rotor.BladeMatrices` (its rows, the input matrix of the
 hub's acceleration, the root shear's rows) is assembled by the same general rows
 (docs/theory.md §18.6): the rigid lag blade (in vacuo) and the elastic hingeless blade (its
-own loads, in air or in vacuo).
+own loads, in air or in vacuo; in air with the hub's velocity in the loads, its input
+matrix B_v and the air's root shear F_v as damping rows, §17.5).
 
 Units: real parts [1/s], frequencies [Hz] and [per rev], rotor speed [rpm].
 """
@@ -46,6 +47,7 @@ __all__ = [
     "RotorRoot",
     "RotorStability",
     "multiblade_matrices",
+    "isotropic_part",
     "multiblade_stability",
     "floquet_stability",
     "FloquetModes",

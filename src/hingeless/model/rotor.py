@@ -77,7 +77,9 @@ class BladeMatrices:
     e^{-iψ}(ẍ + iÿ), ψ the blade's azimuth and (x, y) the hub's displacement in the fixed
     frame. The force the blade applies on the hub, in the same frame, is (perturbation about
     the equilibrium) F = F_q q + F_q̇ q̇ + F_q̈ q̈ − m_b (a_X, a_Y) (docs/theory.md §17.2,
-    §18.2). The rigid lag blade is the special case :meth:`from_first_moment`.
+    §18.2). In air the hub's velocity (v_X, v_Y), v_X + i v_Y = e^{-iψ}(ẋ + iẏ), adds
+    B_v (v_X, v_Y) to the rows and F_v (v_X, v_Y) to F (§17.5). The rigid lag blade is the
+    special case :meth:`from_first_moment`.
 
     Attributes
     ----------
