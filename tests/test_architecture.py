@@ -256,3 +256,15 @@ def test_no_import_circle():
     assert not unknown, f"import circles: {[sorted(c) for c in unknown]}"
     stale = set(KNOWN_CIRCLES) - found
     assert not stale, f"remove from KNOWN_CIRCLES: {[sorted(c) for c in stale]}"
+
+
+#: The modules that hold physics: the residual's terms are written there and assembled once,
+#: in ``BladeEquations._rows`` (model/equations.py).
+PHYSICS = {"model/physics.py", "model/aerodynamics.py", "model/inflow.py", "model/constants.py"}
+
+
+def test_the_jet_derivatives_write_no_physics():
+    """model/linearization.py reads every derivative off jet passes of ``_rows``: it may not
+    import a module that holds physics (a second copy of a term would start there)."""
+    imported = _import_graph()["model/linearization.py"]
+    assert not imported & PHYSICS, f"model/linearization.py imports {sorted(imported & PHYSICS)}"
