@@ -21,6 +21,7 @@ its modal coordinates stay as they are [-]. A blade without its lag damper is th
 from __future__ import annotations
 
 import functools
+from dataclasses import replace
 
 import numpy as np
 
@@ -29,6 +30,8 @@ from hingeless.model.rotor import BladeMatrices, ElasticBlade
 
 from .analysis import build_equations, equilibrium_at, stability_at
 from .campbell_diagram import at_speed
+from .linear import _structural, _with_inflow, analyze, has_inflow_root
+from .tracking import LOW_CONFIDENCE, track_branches
 
 __all__ = ["elastic_hub_matrices", "inertial_shear_rows", "coordinate_labels"]
 
@@ -64,10 +67,8 @@ def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
     hingeless.errors.ConvergenceError
         If the blade's equilibrium does not converge at this speed.
     """
-    mass_per_length, radius, nominal = blade.scales
-    case = at_speed(blade.case, rotor_speed / nominal)
-    if not damper:
-        case = case.replace(damping_lag=0.0)
+    mass_per_length, radius, _ = blade.scales
+    case = _speed_case(blade, rotor_speed, damper)
     equations = build_equations(case)
     state = equilibrium_at(case, blade.theta)
     c = hub_coupling(equations, state.coordinates, blade.theta, state.inflow)
@@ -93,16 +94,80 @@ def elastic_hub_matrices(blade: ElasticBlade, rotor_speed: float, *,
         shear_coordinates=shear * omega ** 2 * inertial[0],
         shear_rates=shear * omega * inertial[1],
         shear_accelerations=shear * inertial[2], total_mass=total_mass,
-        labels=coordinate_labels(equations), **velocity, **_named_modes(case, blade.theta))
+        labels=coordinate_labels(equations), **velocity,
+        **_named_modes(blade, rotor_speed, damper, equations, state))
 
 
-def _named_modes(case, theta: float) -> dict:
-    """The isolated blade's mode shapes (displacements) and the package's names for them
-    (:func:`hingeless.analyses.analysis.stability_at`: each root named by the in-vacuo
-    mode it continues from), for naming the rotor's roots."""
-    stability = stability_at(case, theta)
+#: The spacing of the naming's anchor speeds, a fraction of the blade's nominal speed [-]:
+#: the isolated blade's roots are named from vacuum at the anchor nearest each speed and
+#: carried from there to the speed by the mode tracker, one step of at most half of it.
+ANCHOR_SPACING = 0.2
+
+
+def anchor_speed(blade: ElasticBlade, rotor_speed: float) -> float:
+    """The anchor speed [rad/s] the names at Ω = ``rotor_speed`` are carried from: the
+    multiple of :data:`ANCHOR_SPACING` times the nominal speed nearest Ω (Ω itself below
+    half a spacing)."""
+    nominal = blade.scales[2]
+    multiple = round(rotor_speed / (ANCHOR_SPACING * nominal))
+    return rotor_speed if multiple < 1 else multiple * ANCHOR_SPACING * nominal
+
+
+def _speed_case(blade: ElasticBlade, rotor_speed: float, damper: bool):
+    case = at_speed(blade.case, rotor_speed / blade.scales[2])
+    return case if damper else case.replace(damping_lag=0.0)
+
+
+@functools.lru_cache(maxsize=64)
+def _anchor_stability(blade: ElasticBlade, rotor_speed: float, damper: bool):
+    """The isolated blade's analysis at Ω [rad/s], every root named from vacuum
+    (:func:`hingeless.analyses.analysis.stability_at`); cached per (blade, Ω, damper)."""
+    return stability_at(_speed_case(blade, rotor_speed, damper), blade.theta)
+
+
+def _named_modes(blade: ElasticBlade, rotor_speed: float, damper: bool, equations,
+                 state) -> dict:
+    """The isolated blade's mode shapes (displacements) at Ω and the package's names for
+    them, for naming the rotor's roots: each root named by the in-vacuo mode it continues
+    from (:func:`hingeless.analyses.analysis.stability_at`) at the anchor speed
+    (:func:`anchor_speed`), and carried from the anchor to Ω by the mode tracker
+    (:func:`hingeless.analyses.tracking.track_branches`, as the Campbell diagram carries
+    its names over the speeds). The speed then costs one linear analysis of the blade at
+    its equilibrium ``state``; where the tracker is not confident (below
+    :data:`~hingeless.analyses.tracking.LOW_CONFIDENCE`) or a root continues no branch, the
+    roots are named from vacuum at Ω itself."""
+    anchor = anchor_speed(blade, rotor_speed)
+    stability = None
+    if anchor != rotor_speed:
+        stability = _carried(_anchor_stability(blade, anchor, damper),
+                             analyze(equations, state), equations)
+    if stability is None:
+        stability = _anchor_stability(blade, rotor_speed, damper)
     return {"mode_shapes": np.asarray(stability.modes),
             "mode_labels": tuple(root.name or root.label for root in stability.roots)}
+
+
+def _carried(named, target, equations):
+    """``target`` with the names of ``named``'s roots carried by one step of the mode
+    tracker, or None where the step is not confident."""
+    inflow = has_inflow_root(equations)
+    source, goal = (_structural(named), _structural(target)) if inflow else (named, target)
+    count = len(source.roots)
+    if len(goal.roots) != count:
+        return None
+    tracked = track_branches([source.eigenvalues, goal.eigenvalues],
+                             [source.modes, goal.modes], weights=equations.structural_mass,
+                             first_order=np.arange(count))
+    row = tracked.index[1]
+    if (tracked.branches != count or np.any(row < 0)
+            or np.any(tracked.confidence[1] < LOW_CONFIDENCE)):
+        return None
+    roots = list(goal.roots)
+    for branch, j in enumerate(row):
+        roots[j] = replace(goal.roots[j], label=source.roots[branch].label,
+                           name=source.roots[branch].name)
+    carried = replace(goal, roots=tuple(roots))
+    return _with_inflow(carried, target) if inflow else carried
 
 
 def inertial_shear_rows(input_matrix) -> list[np.ndarray]:
