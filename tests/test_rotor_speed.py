@@ -68,3 +68,37 @@ def test_one_point_is_the_batch_of_one(hingeless):
     assert [r.name for r in alone.roots] == [r.name for r in again.roots]
     np.testing.assert_allclose([r.eigenvalue for r in alone.roots],
                                [r.eigenvalue for r in again.roots], rtol=1e-12)
+
+
+@pytest.mark.parametrize("example, changes, rpm", [
+    ("ground-resonance-articulated.toml", {"inoperative_dampers": ()}, 230.0),
+    ("ground-resonance-hingeless.toml", {"support_stiffness_y": 2.0e5}, None)])
+def test_cyclic_floquet_is_dop853_over_the_revolution(example, changes, rpm):
+    """The monodromy from one N-th of the revolution and the blades' cyclic symmetry
+    against DOP853 over the whole revolution (the reference, both at rtol 1e-12): the
+    multipliers to 1e-8 and the roots' harmonic content to 1e-8, for the rigid lag blades
+    (anisotropic support, identical blades) and the elastic blades."""
+    from hingeless.analyses.ground_resonance import floquet_modes
+    from hingeless.analyses.tracking import pair_roots
+
+    case = load_rotor_case(EXAMPLES / example).replace(**changes)
+    rpm = rpm or case.rpm
+    fast = floquet_modes(case, rpm, integrator="cyclic")
+    reference = floquet_modes(case, rpm, integrator="dop853")
+    rows, cols, _ = pair_roots(reference.multipliers, fast.multipliers)
+    assert len(rows) == len(reference.multipliers)
+    np.testing.assert_allclose(fast.multipliers[cols], reference.multipliers[rows],
+                               rtol=0, atol=1e-8)
+    for i, j in zip(rows, cols):
+        np.testing.assert_allclose(fast.energy[j] / fast.energy[j].sum(),
+                                   reference.energy[i] / reference.energy[i].sum(),
+                                   rtol=0, atol=1e-8)
+
+
+def test_floquet_integrator_is_checked():
+    from hingeless.analyses.ground_resonance import floquet_modes
+    from hingeless.errors import ParameterError
+
+    case = load_rotor_case(EXAMPLES / "ground-resonance-articulated.toml")
+    with pytest.raises(ParameterError, match="integrator must be 'cyclic' or 'dop853'"):
+        floquet_modes(case, 230.0, integrator="rk4")
