@@ -17,6 +17,7 @@ import numpy as np
 
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
+from hingeless.interfaces.cli_rotor import blade_loads
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
 from hingeless.validation import check_output_file
 
@@ -123,7 +124,7 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
                    f"{', '.join(map(str, dampers))}" if dampers else "")
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}{inoperative}); stability "
-         f"map over {over}, {where}; in vacuo")
+         f"map over {over}, {where}; {blade_loads(rotor)}")
     if out is not None:
         _out(f"wrote {out}")
     _out()

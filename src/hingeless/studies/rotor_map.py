@@ -37,7 +37,7 @@ from ..analyses.ground_resonance import rotor_stability
 from ..analyses.rotor_sweep import GROWTH_THRESHOLD, UnstableBand, rotor_sweep
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
-from ..model.rotor import RotorCase
+from ..model.rotor import ElasticBlade, RotorCase
 from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
@@ -96,12 +96,33 @@ def _numeric(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
+#: The elastic blade's structural damping ratios, axes of every hingeless rotor (SI or not).
+DAMPING_AXES = ("damping_lag", "damping_flap", "damping_torsion")
+
+
+def blade_case_axes(case: RotorCase) -> tuple[str, ...]:
+    """The parameters of a hingeless blade's own case a rotor map can sweep (as
+    ``blade_<name>``): the structural damping ratios :data:`DAMPING_AXES` always (the
+    classical hingeless map: lag damping against the gear's damping); for a nondimensional
+    case without a section table also each of its numeric blade parameters (lambda_lag,
+    lock_number, ...). An SI case's other parameters come from its section table and
+    rotor, so they are not axes. None for a rigid lag blade."""
+    if not isinstance(case.blade, ElasticBlade):
+        return ()
+    blade = case.blade.case.blade
+    if case.blade.case.rotor is not None or blade.sections is not None:
+        return DAMPING_AXES
+    return tuple(field.name for field in dataclasses.fields(blade)
+                 if _numeric(getattr(blade, field.name)))
+
+
 def rotor_axes(case: RotorCase) -> dict[str, str]:
     """The names a rotor map of ``case`` can sweep, with their units.
 
     ``rpm``; ``support_<field>`` for each field of the support and ``support_mass``,
     ``support_stiffness``, ``support_damping`` (x and y together); ``blade_<field>`` for
-    each numeric field of the blade model.
+    each numeric field of the blade model and, for a hingeless blade, of its own case
+    (:func:`blade_case_axes`, nondimensional).
     """
     axes = {"rpm": "rpm"}
     for name in BOTH_AXES:
@@ -110,10 +131,20 @@ def rotor_axes(case: RotorCase) -> dict[str, str]:
         for field in dataclasses.fields(part):
             if _numeric(getattr(part, field.name)):
                 axes[prefix + field.name] = _UNITS.get(field.name, "")
+    for name in blade_case_axes(case):
+        axes.setdefault("blade_" + name, "1")
+    if isinstance(case.blade, ElasticBlade):
+        axes["blade_theta"] = "rad"
     return axes
 
 
 def _unknown(name: str, case: RotorCase) -> ParameterError:
+    if isinstance(case.blade, ElasticBlade) and name[6:] in (
+            field.name for field in dataclasses.fields(case.blade.case.blade)):
+        return ParameterError(
+            f"--grid {name}: the hingeless blade's case is in SI units or has a section "
+            f"table, so its {name[6:]} follows from them; its blade axes are "
+            f"{', '.join(n for n in rotor_axes(case) if n.startswith('blade_'))}")
     return ParameterError(f"--grid {name}: not an axis of a rotor case; axes are "
                           f"{', '.join(rotor_axes(case))}")
 
@@ -174,14 +205,22 @@ def _settings(axes: Sequence[RotorAxis], index: tuple) -> dict[str, float]:
 
 def _point_case(case: RotorCase, settings: dict[str, float]) -> RotorCase:
     """The case at one grid point (the ``rpm`` axis is the speed, not the case's)."""
-    changes = {}
+    changes, own = {}, {}
+    inner = blade_case_axes(case)
     for name, value in settings.items():
         if name == "rpm":
+            continue
+        if name.startswith("blade_") and name[6:] in inner:
+            own[name[6:]] = value  # a parameter of the hingeless blade's own case
             continue
         for field in BOTH_AXES.get(name, (name,)):
             changes[field] = value
     try:
-        return case.replace(**changes)
+        case = case.replace(**changes)
+        if own:
+            case = dataclasses.replace(case, blade=dataclasses.replace(
+                case.blade, case=case.blade.case.replace(**own)))
+        return case
     except ParameterError as exc:
         shown = ", ".join(f"{k}={v:g}" for k, v in settings.items())
         raise ParameterError(f"--grid at {shown}: {exc}") from None

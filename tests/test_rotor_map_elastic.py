@@ -1,0 +1,92 @@
+"""Rotor maps of hingeless blades over their own case's parameters (``blade_damping_lag``
+etc., studies/rotor_map.py ``blade_case_axes``): a grid point is the case file with those
+values written into it, and the axes an SI case cannot take get one line."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from hingeless.errors import ParameterError
+from hingeless.interfaces.cli import app
+from hingeless.model.rotor import load_rotor_case
+from hingeless.studies.rotor_map import (blade_case_axes, map_point, parse_rotor_grid,
+                                         rotor_axes, rotor_map)
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "ground-resonance-hingeless.toml"
+SPEEDS = np.linspace(340.0, 420.0, 5)
+
+
+@pytest.fixture(scope="module")
+def case():
+    return load_rotor_case(EXAMPLE)
+
+
+def _edited(tmp_path, lag: float, gear: float):
+    """The example file with its structural lag damping and gear dampers rewritten."""
+    text = EXAMPLE.read_text()
+    for key, value in (("lag = 0.01 ", f"lag = {lag!r} "),
+                       ("damping_x = 1100.0", f"damping_x = {gear!r}"),
+                       ("damping_y = 1100.0", f"damping_y = {gear!r}")):
+        assert key in text
+        text = text.replace(key, value)
+    shutil.copy(EXAMPLE.with_name("hingeless-soft-inplane-sections.csv"), tmp_path)
+    path = tmp_path / "edited.toml"
+    path.write_text(text)
+    return load_rotor_case(path)
+
+
+def test_an_si_blade_offers_its_damping_ratios_and_pitch(case):
+    axes = rotor_axes(case)
+    assert blade_case_axes(case) == ("damping_lag", "damping_flap", "damping_torsion")
+    assert axes["blade_damping_lag"] == "1" and axes["blade_theta"] == "rad"
+    assert "blade_case" not in axes and "blade_hub_air" not in axes
+    with pytest.raises(ParameterError, match=r"^--grid blade_lambda_lag: the hingeless "
+                       r"blade's case is in SI units .* its blade axes are blade_theta, "
+                       r"blade_damping_lag, blade_damping_flap, blade_damping_torsion$"):
+        parse_rotor_grid("blade_lambda_lag=0.01,0.02", case)
+
+
+def test_a_grid_point_is_the_case_file_with_its_values(case, tmp_path):
+    """The map at (gear 2200 N s/m, lag damping 2 %) is the map point of the case file with
+    those numbers in it, to rounding; and more structural lag damping is more stable."""
+    axes = [parse_rotor_grid("support_damping=2200", case),
+            parse_rotor_grid("blade_damping_lag=0.005,0.02", case)]
+    ds = rotor_map(case, axes, SPEEDS)
+    reference = map_point(_edited(tmp_path, 0.02, 2200.0), SPEEDS)
+    assert float(ds["max_real"][0, 1]) == pytest.approx(reference.max_real, rel=1e-9)
+    assert str(ds["name"].values[0, 1]) == reference.name
+    assert float(ds["max_real"][0, 0]) > float(ds["max_real"][0, 1])
+
+
+def test_a_nondimensional_blade_offers_its_parameters():
+    """Without SI scales or sections the blade's nondimensional parameters are axes too,
+    and a grid point is the rotor built with them."""
+    from hingeless.model.parameters import Blade, Case, Options
+    from hingeless.model.rotor import ElasticBlade, RotorCase, Support
+    from hingeless.studies.rotor_map import _point_case
+
+    def rotor(**blade):
+        case = Case(blade=Blade(precone=0.03, **blade), options=Options(modes=2))
+        return RotorCase(blade=ElasticBlade(case, theta=0.1),
+                         support=Support(mass_x=2.0, mass_y=2.0, stiffness_x=1.0,
+                                         stiffness_y=1.0), blades=4, rpm=1.0)
+
+    base = rotor(lambda_lag=0.05)
+    axes = rotor_axes(base)
+    for name in ("blade_lambda_lag", "blade_lock_number", "blade_damping_lag", "blade_theta"):
+        assert name in axes
+    assert _point_case(base, {"blade_lambda_lag": 0.06, "blade_lock_number": 4.0}) == rotor(
+        lambda_lag=0.06, lock_number=4.0)
+
+
+def test_the_cli_names_the_point_that_a_value_fails(case):
+    result = CliRunner().invoke(app, ["rotor", "--case", str(EXAMPLE), "--rpm", "340:420:5",
+                                      "--grid", "blade_damping_lag=-0.1,0.01"])
+    assert result.exit_code == 2
+    assert "--grid at blade_damping_lag=-0.1: damping_lag must be" in result.output
+    assert "Traceback" not in result.output
