@@ -8,11 +8,14 @@
    support, one damper inoperative) over a 36-point rpm sweep from 120 to 340 rpm with
    its unstable band's edges and peak: seconds, and the ms per Floquet point.
 3. The hingeless rotor ``examples/ground-resonance-hingeless.toml`` (four sectioned blades of
-   3 modes, in air): one multiblade rotor speed from scratch (the blade's equilibrium and
-   matrices, the naming of its own modes, the coupled eigen-solve), against its parts: the
-   isolated blade's equilibrium and linearization, the naming (``stability_at``, continued
-   from vacuum as every output names its roots), one bare eigen-solve of the coupled state
-   matrix.
+   3 modes, in air): one multiblade rotor speed of a sweep (the blade's equilibrium and
+   matrices, its own modes' names carried from the anchor speed, the coupled eigen-solve)
+   and one speed alone (its anchor's names from vacuum too), against their parts: the
+   isolated blade's equilibrium and linearization, the naming from vacuum
+   (``stability_at``), one bare eigen-solve of the coupled state matrix; the ratio of a
+   sweep's speed to one linearization + one eigen-solve. Floquet of the example made
+   anisotropic (``stiffness_y = 2.0e5``): one speed by the cyclic symmetry and by DOP853
+   over the whole revolution.
 
 Run: ``.venv/bin/python benchmarks/rotor.py [--json]``.
 """
@@ -27,8 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from hingeless.analyses.ground_resonance import (_state_matrix, floquet_stability,
-                                                 multiblade_matrices, multiblade_stability)
+from hingeless.analyses.ground_resonance import (_state_matrix, floquet_modes,
+                                                 floquet_stability, multiblade_matrices,
+                                                 multiblade_stability)
 from hingeless.analyses.rotor_sweep import rotor_sweep
 from hingeless.model.rotor import load_rotor_case
 
@@ -41,10 +45,10 @@ HINGELESS = EXAMPLE.with_name("ground-resonance-hingeless.toml")
 
 def _hingeless() -> dict:
     """Item 3: ms of one speed of the hingeless rotor and of its parts (best of repeats,
-    each at a new speed so that nothing is cached)."""
+    each at a new speed so that nothing is cached but the names at the anchor speeds)."""
+    from hingeless.analyses import elastic_hub
     from hingeless.analyses.analysis import build_equations, equilibrium_at, stability_at
     from hingeless.analyses.campbell_diagram import at_speed
-    from hingeless.analyses.elastic_hub import elastic_hub_matrices
     from hingeless.model.hub import hub_coupling
 
     rotor = load_rotor_case(HINGELESS)
@@ -59,17 +63,30 @@ def _hingeless() -> dict:
     def naming():
         stability_at(at_speed(blade.case, next(speeds)), blade.theta)
 
-    def point():
-        elastic_hub_matrices.cache_clear()
+    def point():  # a speed of a sweep: the anchors' names known
+        elastic_hub.elastic_hub_matrices.cache_clear()
         multiblade_stability(rotor, next(speeds) * rotor.rpm)
 
+    def cold():  # one speed alone: its anchor named too
+        elastic_hub.elastic_hub_matrices.cache_clear()
+        elastic_hub._anchor_stability.cache_clear()
+        multiblade_stability(rotor, next(speeds) * rotor.rpm)
+
+    point()
     A = _state_matrix(*multiblade_matrices(rotor, rotor.rpm)[:3])
     best = {name: min(clock(f) for _ in range(5)) * 1e3
-            for name, f in (("hingeless_point_ms", point),
+            for name, f in (("hingeless_point_ms", point), ("hingeless_cold_point_ms", cold),
                             ("hingeless_linearization_ms", linearization),
                             ("hingeless_naming_ms", naming))}
     best["hingeless_eig_ms"] = clock(lambda: [np.linalg.eig(A) for _ in range(20)]) / 20 * 1e3
     best["hingeless_state_size"] = A.shape[0]
+    best["hingeless_point_per_linearization_and_eig"] = best["hingeless_point_ms"] / (
+        best["hingeless_linearization_ms"] + best["hingeless_eig_ms"])
+    anisotropic = rotor.replace(support_stiffness_y=2.0e5)
+    floquet_stability(anisotropic, rotor.rpm)  # the blade's matrices cached: Floquet alone
+    for integrator in ("cyclic", "dop853"):
+        best[f"hingeless_floquet_{integrator}_ms"] = clock(
+            lambda: floquet_modes(anisotropic, rotor.rpm, integrator=integrator)) * 1e3
     return best
 
 
@@ -102,11 +119,19 @@ def main(argv=None) -> dict:
               f"{A.shape[0]} x {A.shape[0]} state matrix ({eig * 1e3:.3f} ms)")
         print(f"floquet: {floquet_point * 1e3:.1f} ms a speed; 36-point sweep with its band "
               f"{seconds:.2f} s")
-        print(f"hingeless: {figures['hingeless_point_ms']:.0f} ms a speed = blade "
-              f"{figures['hingeless_linearization_ms']:.0f} ms + naming "
-              f"{figures['hingeless_naming_ms']:.0f} ms + eig of the "
+        print(f"hingeless parts: blade equilibrium and linearization "
+              f"{figures['hingeless_linearization_ms']:.1f} ms, naming from vacuum "
+              f"{figures['hingeless_naming_ms']:.0f} ms, eig of the "
               f"{figures['hingeless_state_size']} x {figures['hingeless_state_size']} state "
               f"matrix {figures['hingeless_eig_ms']:.1f} ms")
+        print(f"hingeless in a sweep: {figures['hingeless_point_ms']:.1f} ms a speed = "
+              f"{figures['hingeless_point_per_linearization_and_eig']:.2f} x (one blade "
+              f"linearization {figures['hingeless_linearization_ms']:.1f} ms + one eig); "
+              f"alone (its anchor named too) {figures['hingeless_cold_point_ms']:.0f} ms")
+        print(f"hingeless Floquet (stiffness_y = 2.0e5): "
+              f"{figures['hingeless_floquet_cyclic_ms']:.0f} ms a speed by one quarter "
+              f"revolution and the cyclic symmetry, "
+              f"{figures['hingeless_floquet_dop853_ms']:.0f} ms over the whole revolution")
     return figures
 
 
