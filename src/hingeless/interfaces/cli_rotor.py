@@ -152,25 +152,14 @@ def _draw(sweep, path: Path) -> None:
     figure.savefig(path, dpi=130)
 
 
-def blade_loads(rotor) -> str:
-    """The header's words for the blades' loads: in vacuo, or the hingeless blades' pitch and
-    air."""
-    from hingeless.model.rotor import ElasticBlade
-
-    if not isinstance(rotor.blade, ElasticBlade):
-        return "in vacuo"
-    lock = rotor.blade.case.blade.lock_number
-    return (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
-            + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
-               else "in air, the hub's velocity left out of the air loads (hub_air off)"))
-
-
 def _print_text(sweep, plot) -> None:
     from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade
 
     rotor = sweep.case
     support = rotor.support
     elastic = isinstance(rotor.blade, ElasticBlade)
+    from hingeless.interfaces.cli_rotor_map import blade_loads
+
     loads = blade_loads(rotor)
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}"

@@ -17,7 +17,6 @@ import numpy as np
 
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
-from hingeless.interfaces.cli_rotor import blade_loads
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
 from hingeless.validation import check_output_file
 
@@ -108,6 +107,19 @@ def _draw(ds, path: Path) -> None:
     figure = Figure(figsize=(7.5, 5.5), layout="constrained")
     plot_rotor_map(ds, figure.subplots())
     figure.savefig(path, dpi=130)
+
+
+def blade_loads(rotor) -> str:
+    """The header's words for the blades' loads: in vacuo, or the hingeless blades' pitch and
+    air."""
+    from hingeless.model.rotor import ElasticBlade
+
+    if not isinstance(rotor.blade, ElasticBlade):
+        return "in vacuo"
+    lock = rotor.blade.case.blade.lock_number
+    return (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
+            + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
+               else "in air, the hub's velocity left out of the air loads (hub_air off)"))
 
 
 def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
