@@ -25,6 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from hingeless.errors import ConvergenceError
 from hingeless.model.hub import hub_coupling, root_shear_linearization
 from hingeless.model.rotor import BladeMatrices, ElasticBlade
 
@@ -139,8 +140,12 @@ def _named_modes(blade: ElasticBlade, rotor_speed: float, damper: bool, equation
     anchor = anchor_speed(blade, rotor_speed)
     stability = None
     if anchor != rotor_speed:
-        stability = _carried(_anchor_stability(blade, anchor, damper),
-                             analyze(equations, state), equations)
+        try:
+            named = _anchor_stability(blade, anchor, damper)
+        except ConvergenceError:  # the anchor's equilibrium fails: named at Ω itself
+            named = None
+        if named is not None:
+            stability = _carried(named, analyze(equations, state), equations)
     if stability is None:
         stability = _anchor_stability(blade, rotor_speed, damper)
     return {"mode_shapes": np.asarray(stability.modes),
