@@ -158,13 +158,9 @@ def _print_text(sweep, plot) -> None:
     rotor = sweep.case
     support = rotor.support
     elastic = isinstance(rotor.blade, ElasticBlade)
-    if elastic:
-        lock = rotor.blade.case.blade.lock_number
-        loads = (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
-                 + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
-                    else "in air, the hub's velocity left out of the air loads (hub_air off)"))
-    else:
-        loads = "in vacuo"
+    from hingeless.interfaces.cli_rotor_map import blade_loads
+
+    loads = blade_loads(rotor)
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}"
          + (f", lag damper inoperative on blade"

@@ -109,6 +109,19 @@ def _draw(ds, path: Path) -> None:
     figure.savefig(path, dpi=130)
 
 
+def blade_loads(rotor) -> str:
+    """The header's words for the blades' loads: in vacuo, or the hingeless blades' pitch and
+    air."""
+    from hingeless.model.rotor import ElasticBlade
+
+    if not isinstance(rotor.blade, ElasticBlade):
+        return "in vacuo"
+    lock = rotor.blade.case.blade.lock_number
+    return (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
+            + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
+               else "in air, the hub's velocity left out of the air loads (hub_air off)"))
+
+
 def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
     support = rotor.support
     over = " × ".join(f"{a.name} ({len(a)})" for a in axes)
@@ -123,7 +136,7 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
                    f"{', '.join(map(str, dampers))}" if dampers else "")
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}{inoperative}); stability "
-         f"map over {over}, {where}; in vacuo")
+         f"map over {over}, {where}; {blade_loads(rotor)}")
     if out is not None:
         _out(f"wrote {out}")
     _out()
