@@ -16,6 +16,11 @@ another still moves). The first N_k with e_k within the tolerance is chosen, els
 largest, reported as not converged. The frequencies checked are those of the blade in vacuo
 about its undeformed state at θ = 0: at its nominal speed, or at rest for a case at rest;
 the lowest :data:`CHECKED_ROOTS` and the lowest torsion root.
+
+With the blade's own modes (``basis = "blade"``, docs/theory.md §16.10) the same rule runs on
+the same N, and the estimate adds the error of the modes' own expansion, which no change of
+N can show (:func:`hingeless.model.blade_modes.expansion_error`, the same rule on the number
+of expansion functions).
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model.blade import AUTO_MODES, MAX_MODES, Options
+from ..model.blade_modes import expansion_error
 from ..model.equations import BladeEquations
 from ..model.modes import ModeConvergence
 from ..model.parameters import Case
@@ -98,6 +104,8 @@ def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.nd
 def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> ModeConvergence:
     tried, errors, changes = [], [], []
     previous = None
+    floor = (expansion_error(blade, options.torsion == "elastic", CHECKED_ROOTS)
+             if options.basis == "blade" else 0.0)
     for count in AUTO_SEQUENCE:
         current = checked_frequencies(blade, dataclasses.replace(options, modes=count),
                                       at_rest)
@@ -110,13 +118,14 @@ def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> Mo
             change = float(np.max(np.abs(current[:size] - previous[:size]) / current[:size]))
             ratio = (count / tried[-2]) ** CONVERGENCE_RATE - 1.0
             changes.append(change)
-            errors.append(change / ratio)
+            errors.append(change / ratio + floor)
             if errors[-1] <= tolerance:
                 break
         previous = current
     return ModeConvergence(count=tried[-1], estimated_error=errors[-1], tolerance=tolerance,
                            tried=tuple(tried), errors=tuple(errors), changes=tuple(changes),
-                           roots=len(previous if previous is not None else current))
+                           roots=len(previous if previous is not None else current),
+                           basis=options.basis)
 
 
 def mode_convergence(case: Case, tolerance: float = AUTO_TOLERANCE) -> ModeConvergence:

@@ -131,6 +131,8 @@ def _model_record(case: Case) -> dict:
               "inflow_dynamics": o.inflow_dynamics}
     if o.rotary_inertia:  # the bending rotary inertia (docs/theory.md §6.1)
         record["rotary_inertia"] = True
+    if o.basis != "cantilever":  # the blade's own modes (docs/theory.md §16.10)
+        record["basis"] = o.basis
     damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
     if any(value > 0.0 for value in damping.values()):
         record["structural_damping"] = damping
@@ -185,6 +187,8 @@ def _header(case: Case) -> str:
         parts.append(f"inflow_dynamics={o.inflow_dynamics}")
     if o.rotary_inertia:
         parts.append("rotary_inertia=true")
+    if o.basis != "cantilever":
+        parts.append(f"basis={o.basis}")
     if o.model == "rigid":
         for key, value in (("ω_β", b.flap_frequency), ("ω_ζ", b.lag_frequency)):
             if value is not None:

@@ -31,6 +31,7 @@ __all__ = [
     "INFLOW_DYNAMICS",
     "TORSION_MODELS",
     "BLADE_MODELS",
+    "GALERKIN_BASES",
     "MAX_MODES",
     "AUTO_MODES",
     "MAX_STIFFNESS",
@@ -53,6 +54,8 @@ INFLOW_DYNAMICS: tuple[str, ...] = ("frozen", "quasi-static", "dynamic")
 TORSION_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Allowed values of :attr:`Options.model`.
 BLADE_MODELS: tuple[str, ...] = ("elastic", "rigid")
+#: Allowed values of :attr:`Options.basis` (model/blade_modes.py keeps its own copy, BASES).
+GALERKIN_BASES: tuple[str, ...] = ("cantilever", "blade")
 #: Largest allowed :attr:`Options.modes`.
 MAX_MODES: int = 40
 #: The value of :attr:`Options.modes` that lets the analysis choose N (a section table's
@@ -399,6 +402,12 @@ class Options:
         the normal with k_m2, at the structural pitch), its centrifugal stiffness and its
         gyroscopic coupling with the twist rate (elastic blade only; the rigid blade ignores
         it). False keeps the seed's ordering, μ = k_m/R = O(ε). See docs/theory.md §6.1 [-].
+    basis : {'cantilever', 'blade'}, default 'cantilever'
+        Galerkin basis of the elastic blade: the uniform cantilever's modes, or the blade's
+        own non-rotating, in-vacuo, uncoupled modes (of its section table and root cutout;
+        flap and lag modes interleaved into the N bending shapes), which converge much
+        faster on a section table; for the uniform blade the two are the same basis.
+        See docs/theory.md §16.10 [-].
 
     Raises
     ------
@@ -415,6 +424,7 @@ class Options:
     coupling_model: str | None = None
     inflow_dynamics: str = "frozen"
     rotary_inertia: bool = False
+    basis: str = "cantilever"
 
     def __post_init__(self) -> None:
         if self.modes != AUTO_MODES:
@@ -429,6 +439,10 @@ class Options:
         _choice("torsion", self.torsion, TORSION_MODELS)
         _choice("model", self.model, BLADE_MODELS)
         _choice("inflow_dynamics", self.inflow_dynamics, INFLOW_DYNAMICS)
+        _choice("basis", self.basis, GALERKIN_BASES)
+        if self.basis != "cantilever" and self.model == "rigid":
+            raise ParameterError("basis = 'blade' is a basis of the elastic blade; the rigid "
+                                 "blade has none: give model = 'elastic' or basis = 'cantilever'")
         if not _is_bool(self.rotary_inertia):
             raise ParameterError(
                 f"rotary_inertia must be true or false, got {_show(self.rotary_inertia)}")

@@ -39,6 +39,7 @@ from .fields import basis_tables, jet_fields, plain_arguments, plain_fields, pla
 from .inflow import inflow_residual, uniform_inflow
 from .jets import Jet, sin_cos, times
 from .linearization import JetDerivatives, Linearization, Thrust
+from .blade_modes import RESIDUAL_NODES, blade_basis
 from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
 
 # Linearization and Thrust, the types of the jet passes, live in hingeless.model.linearization
@@ -116,6 +117,17 @@ class BladeEquations(JetDerivatives):
                                  "a section table or a root_cutout needs model='elastic'")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
+        elif options.basis == "blade":  # the blade's own modes (docs/theory.md §16.10)
+            if self.sectioned:
+                count = basis_nodes(options.modes, nodes or RESIDUAL_NODES, cutout,
+                                    sections.r)
+                resources.check_memory(
+                    resources.table_bytes(count, 3 * options.modes),
+                    f"the mode tables of a {len(sections.r)}-station section table "
+                    f"({count} quadrature nodes, N = {options.modes})",
+                    "use fewer stations or fewer modes")
+            self.basis = blade_basis(blade, options.modes,
+                                     torsion=(options.torsion == "elastic"), nodes=nodes)
         elif cutout > 0.0 or nodes is not None or self.sectioned:
             if self.sectioned:  # the node tables of a large table: will they fit?
                 count = basis_nodes(options.modes, nodes, cutout, sections.r)

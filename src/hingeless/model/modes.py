@@ -661,6 +661,9 @@ class ModeConvergence:
         The largest relative change of the checked frequencies from the previous N [-].
     roots : int
         Number of frequencies checked [-].
+    basis : str
+        The Galerkin basis, ``"cantilever"`` or ``"blade"`` (the blade's own modes, whose
+        estimate includes the error of their expansion, docs/theory.md §16.10).
     """
 
     count: int
@@ -670,6 +673,7 @@ class ModeConvergence:
     errors: tuple
     changes: tuple
     roots: int
+    basis: str = "cantilever"
 
     @property
     def converged(self) -> bool:
@@ -680,13 +684,14 @@ class ModeConvergence:
         """The JSON record ``"mode_convergence"``."""
         return {"modes": self.count, "estimated_error": self.estimated_error,
                 "tolerance": self.tolerance, "converged": self.converged,
-                "modes_tried": list(self.tried)}
+                "modes_tried": list(self.tried), "basis": self.basis}
 
     def text(self) -> str:
         """One line for the text outputs."""
         relation = "<=" if self.converged else ">"
         note = "" if self.converged else (f"; not converged within N <= {self.tried[-1]}: "
                                           "the frequencies may be high by about that much")
-        return (f"modes: auto, N = {self.count} (estimated error {self.estimated_error:.1e} "
+        basis = "" if self.basis == "cantilever" else f", basis {self.basis}"
+        return (f"modes: auto{basis}, N = {self.count} (estimated error {self.estimated_error:.1e} "
                 f"{relation} tolerance {self.tolerance:.0e} on the lowest {self.roots} "
                 f"in-vacuo frequencies{note})")
