@@ -185,8 +185,6 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     change divided by (3/2)^p − 1 with p = 1, the slowest rate of a table (docs/theory.md
     §16.9, §16.10), so that the estimate errs high [-].
     """
-    from scipy.linalg import eigh
-
     size = EXPANSION_MODES
     sections = getattr(blade, "sections", None)
     properties = _properties(sections, float(getattr(blade, "root_cutout", 0.0)), size, torsion)
@@ -200,8 +198,8 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     full, part = [], []
     for scale, matrix, inertia_matrix in pairs:
         for store, n in ((full, size), (part, fewer)):
-            store.append(scale * eigh(matrix[:n, :n], inertia_matrix[:n, :n], eigvals_only=True,
-                                      subset_by_index=(0, count - 1)))
+            store.append(scale * _lowest_modes(matrix[:n, :n], inertia_matrix[:n, :n],
+                                               count)[0])
     full, part = np.concatenate(full), np.concatenate(part)
     lowest = list(np.argsort(full, kind="stable")[:count])
     if torsion and 2 * count not in lowest:  # the lowest torsion frequency, checked too
@@ -210,18 +208,34 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     return float(np.max(np.abs(change)) / (size / fewer - 1.0))
 
 
-def _solve(count, torsion, *properties):
-    """The coefficient matrices of :func:`blade_coefficients` from :func:`_properties`."""
+def _lowest_modes(stiffness, mass, count):
+    """The ``count`` lowest modes of K c = λ M c, columns with cᵀ M c = 1, ascending in λ.
+
+    Solved as the largest of M̃ y = (1/λ) K̃ y with K̃ = D K D, M̃ = D M D and D = diag(K)^-1/2:
+    the generalized eigen-solver's error is of the order of rounding times the largest
+    eigenvalue, here 1/λ₁, so that the lowest modes come out to rounding (solved directly,
+    the range λ_max/λ₁ ≈ 1e10 of the expansion would cost them about 1e-6 of a shape).
+    """
     from scipy.linalg import eigh
 
+    scale = 1.0 / np.sqrt(np.diag(stiffness))
+    size = stiffness.shape[0]
+    values, vectors = eigh(scale[:, None] * mass * scale[None, :],
+                           scale[:, None] * stiffness * scale[None, :],
+                           subset_by_index=(size - count, size - 1))
+    vectors = scale[:, None] * vectors[:, ::-1]
+    norms = np.sqrt(np.einsum("ik,ij,jk->k", vectors, mass, vectors))
+    return 1.0 / values[::-1], vectors / norms
+
+
+def _solve(count, torsion, *properties):
+    """The coefficient matrices of :func:`blade_coefficients` from :func:`_properties`."""
     mass, flap, lag, inertia, stiffness = _matrices(*properties)
-    modes = [_signed(eigh(matrix, mass, subset_by_index=(0, count - 1))[1])
-             for matrix in (flap, lag)]
+    modes = [_signed(_lowest_modes(matrix, mass, count)[1]) for matrix in (flap, lag)]
     bending = _interleaved(modes[0], modes[1], mass, count)
     if not torsion:
         return _frozen(bending), _frozen(np.zeros((mass.shape[0], 0)))
-    vectors = eigh(stiffness, inertia, subset_by_index=(0, count - 1))[1]
-    return _frozen(bending), _frozen(_signed(vectors))
+    return _frozen(bending), _frozen(_signed(_lowest_modes(stiffness, inertia, count)[1]))
 
 
 def _frozen(array):

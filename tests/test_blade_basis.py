@@ -1,0 +1,122 @@
+"""The blade's own modes as the Galerkin basis (``basis = "blade"``, docs/theory.md §16.10).
+
+Independent references: the uniform blade, whose own modes are the cantilever modes (the two
+bases must agree to rounding); the project's finite-element oracle (tests/reference_beam.py,
+120 and 240 elements extrapolated) on the NREL 5-MW table and on the five-station example,
+turning and at rest, for the error that ``modes = "auto"`` estimates; mass-orthonormality of
+the shapes on the residual's own quadrature, a property of the construction.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+from test_mode_convergence import NONUNIFORM, NREL, _case_and_oracle
+from typer.testing import CliRunner
+
+import hingeless as h
+from hingeless.analyses.convergence import checked_frequencies, mode_convergence
+from hingeless.errors import ParameterError
+from hingeless.interfaces.cli import app
+from hingeless.model.blade import Options
+from hingeless.model.blade_modes import blade_basis, expansion_error
+from hingeless.model.modes import elastic_basis
+from hingeless.model.parameters import load_case
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize("cutout", [0.0, 0.1])
+def test_the_uniform_blades_own_modes_are_the_cantilever_modes(cutout):
+    blade = dataclasses.replace(h.resolve_case("seed-eq15").blade, root_cutout=cutout)
+    for count in (1, 6, 12):
+        own = blade_basis(blade, count)
+        cantilever = elastic_basis(count, nodes=own.x.size, root=cutout)
+        np.testing.assert_allclose(own.x, cantilever.x, rtol=0, atol=1e-15)
+        for name in ("shape", "slope", "curvature", "twist", "twist_slope", "tip_bending",
+                     "tip_twist", "twist_75"):
+            ours, theirs = getattr(own, name), getattr(cantilever, name)
+            scale = np.max(np.abs(theirs))
+            np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-10 * scale, err_msg=name)
+    for at_rest in (False, True):
+        plain = checked_frequencies(blade, Options(modes=6), at_rest)
+        own = checked_frequencies(blade, Options(modes=6, basis="blade"), at_rest)
+        np.testing.assert_allclose(own, plain, rtol=1e-10)
+
+
+def test_the_bending_shapes_are_mass_orthonormal_on_the_residuals_rule():
+    case = load_case(NREL)
+    basis = blade_basis(case.blade, 12)
+    from hingeless.model.sections import node_properties
+
+    mass = node_properties(case.blade, basis.x).mass
+    gram = (basis.shape * (mass * basis.weights)) @ basis.shape.T
+    np.testing.assert_allclose(gram, np.eye(12), atol=1e-9)
+    # Flap 1 and lag 1 of this table differ (EI_lag/EI_flap varies along the span): the
+    # second shape is the part of lag 1 not in flap 1, not a copy of it.
+    assert np.max(np.abs(basis.shape[1])) > 0.1
+
+
+# The measured true errors (docs/theory.md §16.10, benchmarks/basis.py): NREL N = 8, 12, 16:
+# 3.9e-4, 6.6e-6, 3.5e-6 turning; five stations N = 6, 8, 12: 9.6e-5, 2.6e-5, 5.3e-6
+# turning, 5.9e-6, 2.6e-6 at rest.
+@pytest.mark.parametrize("at_rest", [False, True], ids=["turning", "at rest"])
+@pytest.mark.parametrize("path, precone, chosen", [(NREL, 0.0, 16), (NONUNIFORM, None, None)],
+                         ids=["NREL 5-MW", "five stations"])
+def test_auto_with_the_blades_modes_converges_and_the_estimate_bounds_the_error(
+        path, precone, chosen, at_rest):
+    case, oracle = _case_and_oracle(path, at_rest, precone)
+    case = case.replace(basis="blade")
+    record = mode_convergence(case)
+    assert record.basis == "blade" and record.converged
+    for count, estimate in zip(record.tried[1:], record.errors[1:]):
+        ours = checked_frequencies(case.blade, dataclasses.replace(case.options, modes=count),
+                                   at_rest)[:6]
+        true = np.max(np.abs(ours / oracle - 1.0))
+        assert true <= estimate, (count, true, estimate)
+    assert true < 1e-5  # converged well within the tolerance, against the oracle
+    # Far fewer modes than the cantilever basis (N = 40, not converged, on NREL; N = 24
+    # on the five-station table).
+    assert record.count == chosen if chosen else record.count <= 12
+
+
+def test_the_expansion_error_is_estimated_and_bounds_its_part():
+    # 80 of the 120 expansion functions against 120: the estimate (p = 1) must exceed the
+    # part of the oracle error that the N-change cannot see; measured 1.4e-5 on NREL, where
+    # the true error at N = 16 is 3.5e-6 (less than the estimate), and 5.6e-7 on the five
+    # stations.
+    nrel = load_case(NREL).blade
+    assert 3.5e-6 < expansion_error(nrel, True) < 1e-4
+    assert expansion_error(h.resolve_case("seed-eq15").blade, True) < 1e-12
+    assert expansion_error(load_case(NONUNIFORM).blade, True) < 1e-5
+
+
+def test_the_cli_reports_the_basis_and_refuses_what_it_cannot_do():
+    args = ["frequencies", "--case", str(NONUNIFORM), "--set", "modes=auto", "--set",
+            "basis=blade", "--vacuum"]
+    text = runner.invoke(app, args)
+    assert text.exit_code == 0, text.stderr
+    assert "basis=blade" in text.stdout.splitlines()[0]
+    assert "modes: auto, basis blade, N = " in text.stdout
+    data = json.loads(runner.invoke(app, [*args, "--json"]).stdout)
+    assert data["model"]["basis"] == "blade" and data["mode_convergence"]["basis"] == "blade"
+    plain = json.loads(runner.invoke(app, [*args[:5], "--vacuum", "--json"]).stdout)
+    assert "basis" not in plain["model"] and plain["mode_convergence"]["basis"] == "cantilever"
+    bad = runner.invoke(app, [*args[:3], "--set", "basis=fe", "--vacuum"])
+    assert bad.exit_code == 2 and "basis must be one of 'cantilever', 'blade'" in bad.stderr
+    rigid = runner.invoke(app, ["frequencies", "--case", "seed-eq15", "--set", "model=rigid",
+                                "--set", "basis=blade"])
+    assert rigid.exit_code == 2 and "rigid blade has none" in rigid.stderr
+    with pytest.raises(ParameterError, match="basis must be one of"):
+        Options(basis="Blade")
+
+
+def test_a_torsionally_rigid_blade_and_a_sweep_share_one_basis():
+    case = load_case(NREL).replace(modes=8, basis="blade", torsion="rigid")
+    equations = h.build_equations(case)
+    assert equations.nt == 0 and equations.size == 16
+    stiffer = h.build_equations(case.replace(lambda_flap=2 * case.blade.lambda_flap))
+    assert stiffer.basis is equations.basis  # the modes do not depend on the scales
