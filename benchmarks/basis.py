@@ -15,13 +15,21 @@ six lowest rotating frequencies with N modes per direction of
 Measured (docs/theory.md §16.9): cantilever N = 12, 24, 40: 3.2e-3, 2.3e-4, 8.4e-5; own
 modes N = 4, 6, 8: 1.2e-5, 1.3e-5, 1.3e-5, flat: the floor of the dense eigen-solutions of
 the stiff finite-element matrices (GJ = 100 EI_lag on 240 elements), not of the basis,
-whose subspaces are nested. Run: ``.venv/bin/python benchmarks/basis.py``.
+whose subspaces are nested.
+
+The package's own blade basis (``basis = "blade"``, docs/theory.md §16.11: the blade's
+non-rotating modes expanded in 120 cantilever functions, flap and lag interleaved into the N
+bending shapes) is then timed against the cantilever basis on the same frequencies, with the
+peak of the memory it allocates (tracemalloc), each from a cold cache. Run:
+``.venv/bin/python benchmarks/basis.py``.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import sys
+import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +42,8 @@ import reference_beam as rb  # noqa: E402
 from test_mode_convergence import NREL, _oracle_columns  # noqa: E402
 
 from hingeless.analyses.convergence import checked_frequencies  # noqa: E402
+from hingeless.model import blade_modes  # noqa: E402
+from hingeless.model import modes as mode_tables  # noqa: E402
 from hingeless.model.parameters import load_case  # noqa: E402
 
 
@@ -66,6 +76,22 @@ def main() -> None:
         basis = modes[:, pick]
         roots = np.sqrt(eigh(basis.T @ k1 @ basis, basis.T @ m1 @ basis, eigvals_only=True)[:6])
         print(f"  N = {count:2d}: largest relative error {np.max(np.abs(roots / full - 1)):.1e}")
+    print("the package, cold cache: error against the FE oracle, time, peak memory:")
+    for basis, counts in (("cantilever", (24, 40)), ("blade", (8, 12, 16))):
+        for count in counts:
+            for cache in (checked_frequencies, blade_modes.blade_coefficients,
+                          blade_modes._blade_basis, mode_tables._elastic_basis):
+                cache.cache_clear()
+            tracemalloc.start()
+            start = time.perf_counter()
+            ours = checked_frequencies(case.blade, dataclasses.replace(
+                case.options, modes=count, basis=basis))
+            elapsed = time.perf_counter() - start
+            peak = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            error = np.max(np.abs(ours[:6] / oracle - 1))
+            print(f"  {basis:10s} N = {count:2d}: {error:.1e}, {elapsed:5.2f} s, "
+                  f"{peak / 1e6:6.1f} MB")
 
 
 if __name__ == "__main__":

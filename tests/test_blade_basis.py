@@ -1,4 +1,4 @@
-"""The blade's own modes as the Galerkin basis (``basis = "blade"``, docs/theory.md §16.10).
+"""The blade's own modes as the Galerkin basis (``basis = "blade"``, docs/theory.md §16.11).
 
 Independent references: the uniform blade, whose own modes are the cantilever modes (the two
 bases must agree to rounding); the project's finite-element oracle (tests/reference_beam.py,
@@ -60,7 +60,7 @@ def test_the_bending_shapes_are_mass_orthonormal_on_the_residuals_rule():
     assert np.max(np.abs(basis.shape[1])) > 0.1
 
 
-# The measured true errors (docs/theory.md §16.10, benchmarks/basis.py): NREL N = 8, 12, 16:
+# The measured true errors (docs/theory.md §16.11, benchmarks/basis.py): NREL N = 8, 12, 16:
 # 3.9e-4, 6.6e-6, 3.5e-6 turning; five stations N = 6, 8, 12: 9.6e-5, 2.6e-5, 5.3e-6
 # turning, 5.9e-6, 2.6e-6 at rest.
 @pytest.mark.parametrize("at_rest", [False, True], ids=["turning", "at rest"])

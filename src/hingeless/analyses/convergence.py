@@ -17,7 +17,7 @@ largest, reported as not converged. The frequencies checked are those of the bla
 about its undeformed state at θ = 0: at its nominal speed, or at rest for a case at rest;
 the lowest :data:`CHECKED_ROOTS` and the lowest torsion root.
 
-With the blade's own modes (``basis = "blade"``, docs/theory.md §16.10) the same rule runs on
+With the blade's own modes (``basis = "blade"``, docs/theory.md §16.11) the same rule runs on
 the same N, and the estimate adds the error of the modes' own expansion, which no change of
 N can show (:func:`hingeless.model.blade_modes.expansion_error`, the same rule on the number
 of expansion functions).

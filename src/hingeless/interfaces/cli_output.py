@@ -131,7 +131,7 @@ def _model_record(case: Case) -> dict:
               "inflow_dynamics": o.inflow_dynamics}
     if o.rotary_inertia:  # the bending rotary inertia (docs/theory.md §6.1)
         record["rotary_inertia"] = True
-    if o.basis != "cantilever":  # the blade's own modes (docs/theory.md §16.10)
+    if o.basis != "cantilever":  # the blade's own modes (docs/theory.md §16.11)
         record["basis"] = o.basis
     damping = {d: getattr(case.blade, f"damping_{d}") for d in ("lag", "flap", "torsion")}
     if any(value > 0.0 for value in damping.values()):

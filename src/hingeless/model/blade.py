@@ -407,7 +407,7 @@ class Options:
         own non-rotating, in-vacuo, uncoupled modes (of its section table and root cutout;
         flap and lag modes interleaved into the N bending shapes), which converge much
         faster on a section table; for the uniform blade the two are the same basis.
-        See docs/theory.md §16.10 [-].
+        See docs/theory.md §16.11 [-].
 
     Raises
     ------

@@ -1,4 +1,4 @@
-"""The blade's own modes as a Galerkin basis (``basis = "blade"``, docs/theory.md §16.10).
+"""The blade's own modes as a Galerkin basis (``basis = "blade"``, docs/theory.md §16.11).
 
 A section table changes abruptly where the uniform-cantilever shapes are smooth, so the
 cantilever basis converges slowly in N (about N⁻², docs/theory.md §16.9). The non-rotating,
@@ -183,7 +183,7 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     and the lowest torsion frequency, as the roots ``modes = "auto"`` checks, in the first 2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested
     spaces, whose Rayleigh–Ritz values fall as functions are added. Their largest relative
     change divided by (3/2)^p − 1 with p = 1, the slowest rate of a table (docs/theory.md
-    §16.9, §16.10), so that the estimate errs high [-].
+    §16.9, §16.11), so that the estimate errs high [-].
     """
     size = EXPANSION_MODES
     sections = getattr(blade, "sections", None)

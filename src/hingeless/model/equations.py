@@ -117,7 +117,7 @@ class BladeEquations(JetDerivatives):
                                  "a section table or a root_cutout needs model='elastic'")
         if self.rigid:
             self.basis: ModeBasis = rigid_basis()
-        elif options.basis == "blade":  # the blade's own modes (docs/theory.md §16.10)
+        elif options.basis == "blade":  # the blade's own modes (docs/theory.md §16.11)
             if self.sectioned:
                 count = basis_nodes(options.modes, nodes or RESIDUAL_NODES, cutout,
                                     sections.r)

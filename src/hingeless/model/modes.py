@@ -663,7 +663,7 @@ class ModeConvergence:
         Number of frequencies checked [-].
     basis : str
         The Galerkin basis, ``"cantilever"`` or ``"blade"`` (the blade's own modes, whose
-        estimate includes the error of their expansion, docs/theory.md §16.10).
+        estimate includes the error of their expansion, docs/theory.md §16.11).
     """
 
     count: int
