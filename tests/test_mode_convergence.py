@@ -50,7 +50,9 @@ def _oracle_columns(path: Path) -> dict:
 
 def _case_and_oracle(path: Path, at_rest: bool, precone=None):
     """The case (auto) and the oracle's lowest six frequencies in the case's units."""
-    case = load_case(path).replace(modes="auto")
+    # The cantilever basis, whose convergence these tests measure (a table without modes
+    # has the blade's own modes: tests/test_blade_basis.py).
+    case = load_case(path).replace(modes="auto", basis="cantilever")
     if precone is not None:
         case = case.replace(precone=precone)
     case = dataclasses.replace(case, rotor=dataclasses.replace(case.rotor, at_rest=at_rest))
@@ -85,8 +87,8 @@ def test_the_estimate_bounds_the_true_error_at_every_n(path, precone, at_rest):
 
 
 def test_two_neighbouring_n_agreeing_is_no_evidence():
-    # The issue's finding: lag 1 of the NREL blade changes by less than 1e-4 from N = 8 to
-    # 9 to 10 (measured 1e-5, 6e-5), yet is 4.2e-3 off at all three; the estimate pools the
+    # The issue's finding, with cantilever modes: lag 1 of the NREL blade changes by less
+    # than 1e-4 from N = 8 to 9 to 10 (measured 1e-5, 6e-5), yet is 4.2e-3 off at all three; the estimate pools the
     # roots and steps N by 1.3-1.5, and is 7e-3 at N = 12 (true 3.2e-3) and 2.8e-1 at N = 8.
     case, oracle = _case_and_oracle(NREL, False, 0.0)
     lag = {n: checked_frequencies(case.blade, dataclasses.replace(case.options, modes=n))[1]
@@ -105,13 +107,20 @@ def test_a_uniform_table_keeps_six_modes_and_a_given_n_is_kept(tmp_path):
     assert h.build_equations(case).nb == 6 and case.mode_convergence is None
     # The two teaching examples give modes = 6, and get it.
     assert load_case(NONUNIFORM).options.modes == 6
-    # A table without modes gets "auto"; --set modes=N is N with no record.
+    # A table without modes gets "auto" with the blade's own modes (theory.md §16.11), N = 16
+    # on this one; --set modes=N is N with no record.
     table = load_case(NREL)
-    assert table.options.modes == "auto"
+    assert table.options.modes == "auto" and table.options.basis == "blade"
     resolved = h.resolve_case(table)
-    assert resolved.options.modes == resolved.mode_convergence.count == 40
+    assert resolved.options.modes == resolved.mode_convergence.count == 16
+    assert resolved.mode_convergence.basis == "blade"
+    cantilever = h.resolve_case(table.replace(basis="cantilever"))
+    assert cantilever.options.modes == cantilever.mode_convergence.count == 40
     given = h.resolve_case(table, modes=12)
     assert given.options.modes == 12 and given.mode_convergence is None
+    assert given.options.basis == "blade"
+    # A file that gives N keeps the cantilever modes (its documented numbers).
+    assert load_case(NONUNIFORM).options.basis == "cantilever"
 
 
 def test_auto_from_python_and_the_rigid_blade():

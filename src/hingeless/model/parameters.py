@@ -482,8 +482,13 @@ def case_from_file_data(data: dict[str, Any],
         case = dataclasses.replace(case, rotor=rotor)
     if case.blade.sections is not None and "modes" not in data:
         # A section table converges slowly in N: the analysis chooses it (docs/theory.md
-        # §16.9); a uniform blade keeps N = 6.
+        # §16.9); a uniform blade keeps N = 6. With the blade's own modes, unless the file
+        # names a basis: N = 16 of them converge the NREL 5-MW table to 4e-6 where 40
+        # cantilever modes leave 8e-5 (§16.11). A file that gives N keeps the basis it names
+        # (the cantilever modes by default), as its documented numbers have it.
         case = case.replace(modes=AUTO_MODES)
+        if "basis" not in data:
+            case = case.replace(basis="blade")
     return case, sweep
 
 
