@@ -537,9 +537,9 @@ PROSE_CLAIMS = [
         "docs/campbell.md", "on 13 speeds from 0.6 to 1.2 (h = 0.05) at 0.7318.",
         _crossing_fine_grid, id="campbell.md crossing flap 2 / 4P on the finer grid"),
     pytest.param(
-        "docs/real-blades.md", '"mode_convergence": {"modes": 40, "estimated_error": '
-        '0.000144..., "tolerance": 0.0001, "converged": false, "modes_tried": [6, 8, 12, 16, '
-        '24, 32, 40]}', _nrel_mode_convergence, id="real-blades.md the NREL mode convergence"),
+        "docs/real-blades.md", '"mode_convergence": {"modes": 16, "estimated_error": '
+        '0.000028..., "tolerance": 0.0001, "converged": true, "modes_tried": [6, 8, 12, 16], '
+        '"basis": "blade"}', _nrel_mode_convergence, id="real-blades.md the NREL mode convergence"),
     pytest.param(
         "docs/ground-resonance.md", "at 380 rpm the air adds 5.6 N s/m to the gear's 1100 N "
         "s/m in x and y (and a skew 0.89 N s/m", _hub_air_damping,
