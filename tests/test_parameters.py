@@ -83,11 +83,12 @@ def test_options_defaults():
         "coupling_model": None,
         "inflow_dynamics": "frozen",
         "rotary_inertia": False,
+        "basis": "cantilever",
     }
     assert options.resolved_coupling_model == "axes"
     assert Options(model="rigid").resolved_coupling_model == "compliance"
     assert OPTIONS_FIELDS == ("modes", "aero", "inflow", "torsion", "model", "coupling_model",
-                             "inflow_dynamics", "rotary_inertia")
+                             "inflow_dynamics", "rotary_inertia", "basis")
 
 
 def test_blade_and_options_field_names_are_disjoint():
