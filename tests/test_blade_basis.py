@@ -120,3 +120,34 @@ def test_a_torsionally_rigid_blade_and_a_sweep_share_one_basis():
     assert equations.nt == 0 and equations.size == 16
     stiffer = h.build_equations(case.replace(lambda_flap=2 * case.blade.lambda_flap))
     assert stiffer.basis is equations.basis  # the modes do not depend on the scales
+
+
+def test_in_air_the_roots_about_the_equilibrium_converge_in_fewer_modes():
+    # The five-station example at θ = 0.2 in air: the roots about the equilibrium with N = 12
+    # of the blade's modes against N = 40 cantilever modes (an independent basis of the same
+    # residual, itself converged to about 1e-5: N = 24 differs from it by up to 1.4e-5 in
+    # frequency, 8e-5 in the real part). Measured: the blade basis at N = 12 within 5e-6 in
+    # frequency and 1.4e-5 in the real part; the cantilever basis at N = 12 is 2e-4 and 1e-3
+    # off. The static tip twist is the exception (docs/theory.md §16.11): 4e-4 at N = 12.
+    from scipy.optimize import linear_sum_assignment
+
+    def lowest(stability, count=None):
+        values = np.array([complex(r.real, r.imag) for r in stability.roots if r.imag > 0])
+        return values[np.argsort(values.imag)[:count]] if count else values
+
+    def worst(actual, reference):
+        # Each reference root paired with one of the actual roots by an optimal assignment
+        # on their distances (as tests/roots.py does), not by order.
+        rows, columns = linear_sum_assignment(np.abs(reference[:, None] - actual[None, :]))
+        pairs = actual[columns[np.argsort(rows)]]
+        return (np.max(np.abs(pairs.imag / reference.imag - 1)),
+                np.max(np.abs(pairs.real / reference.real - 1)))
+
+    case = load_case(NONUNIFORM)
+    # The seven lowest roots: flap 1-3, lag 1-2, torsion 1-2, well apart.
+    reference = lowest(h.stability_at(case.replace(modes=40), theta=0.2), 7)
+    own = worst(lowest(h.stability_at(case.replace(modes=12, basis="blade"), theta=0.2)),
+                reference)
+    plain = worst(lowest(h.stability_at(case.replace(modes=12), theta=0.2)), reference)
+    assert own[0] < 1e-5 and own[1] < 3e-5, own
+    assert plain[0] > 1e-4 and plain[1] > 5e-4, plain  # the comparison: N = 12 cantilever
