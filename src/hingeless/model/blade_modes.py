@@ -180,8 +180,8 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
 
     The lowest ``count`` non-rotating, in-vacuo frequencies of the uncoupled flap, lag and
     torsion problems together (scaled by the blade's Λ1, Λ2, κ and μ, so that they compare)
-    and the lowest torsion frequency, as the roots ``modes = "auto"`` checks, in the first 2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested
-    spaces, whose Rayleigh–Ritz values fall as functions are added. Their largest relative
+    and the lowest torsion frequency, as the roots ``modes = "auto"`` checks, in the first
+    2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested spaces, whose Rayleigh–Ritz values fall as functions are added. Their largest relative
     change divided by (3/2)^p − 1 with p = 1, the slowest rate of a table (docs/theory.md
     §16.9, §16.11), so that the estimate errs high [-].
     """
@@ -211,7 +211,7 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
 def _lowest_modes(stiffness, mass, count):
     """The ``count`` lowest modes of K c = λ M c, columns with cᵀ M c = 1, ascending in λ.
 
-    Solved as the largest of M̃ y = (1/λ) K̃ y with K̃ = D K D, M̃ = D M D and D = diag(K)^-1/2:
+    Solved as the largest of M̃ y = (1/λ) K̃ y, K̃ = D K D, M̃ = D M D, D = diag(K)^-1/2:
     the generalized eigen-solver's error is of the order of rounding times the largest
     eigenvalue, here 1/λ₁, so that the lowest modes come out to rounding (solved directly,
     the range λ_max/λ₁ ≈ 1e10 of the expansion would cost them about 1e-6 of a shape).
