@@ -89,7 +89,8 @@ def test_the_estimate_bounds_the_true_error_at_every_n(path, precone, at_rest):
 def test_two_neighbouring_n_agreeing_is_no_evidence():
     # The finding, with cantilever modes: lag 1 of the NREL blade changes by less
     # than 1e-4 from N = 8 to 9 to 10 (measured 1e-5, 6e-5), yet is 4.2e-3 off at all
-    # three; the estimate pools the roots and steps N by 1.3-1.5, and is 7e-3 at N = 12 (true 3.2e-3) and 2.8e-1 at N = 8.
+    # three; the estimate pools the roots and steps N by 1.3-1.5, and is 7e-3 at N = 12
+    # (true 3.2e-3) and 2.8e-1 at N = 8.
     case, oracle = _case_and_oracle(NREL, False, 0.0)
     lag = {n: checked_frequencies(case.blade, dataclasses.replace(case.options, modes=n))[1]
            for n in (8, 9, 10)}
