@@ -57,18 +57,7 @@ def _expansion_roots(count: int) -> tuple[float, ...]:
 def _bending(x: np.ndarray, count: int):
     """Cantilever shapes, slopes, curvatures of ``count`` functions on ξ in [0, 1] (the
     evaluation of :func:`~hingeless.model.modes.bending_shapes`, past its N ≤ 40)."""
-    x = np.asarray(x, dtype=float)
-    shape = np.empty((count, x.size))
-    slope, curvature = np.empty_like(shape), np.empty_like(shape)
-    for j, beta in enumerate(_expansion_roots(count)):
-        alpha, growing = _modes.cantilever_alpha(beta)
-        grow = growing * np.exp(beta * (x - 1.0))
-        decay = 0.5 * (1.0 + alpha) * np.exp(-beta * x)
-        c, s = np.cos(beta * x), np.sin(beta * x)
-        shape[j] = grow + decay - c + alpha * s
-        slope[j] = beta * (grow - decay + s + alpha * c)
-        curvature[j] = beta**2 * (grow + decay + c - alpha * s)
-    return shape, slope, curvature
+    return _modes.cantilever_functions(x, _expansion_roots(count))
 
 
 def _mapped(xi, root, count, torsion_count):

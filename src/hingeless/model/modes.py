@@ -29,6 +29,7 @@ __all__ = [
     "cantilever_roots",
     "cantilever_alpha",
     "bending_shapes",
+    "cantilever_functions",
     "torsion_shapes",
     "quadrature",
     "composite_quadrature",
@@ -143,9 +144,15 @@ def bending_shapes(x: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, n
     :math:`\\cosh\\beta x - \\cos\\beta x - \\alpha(\\sinh\\beta x - \\sin\\beta x)` but has no
     difference of large numbers.
     """
+    return cantilever_functions(x, cantilever_roots(count))
+
+
+def cantilever_functions(x: np.ndarray, roots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The cantilever functions of the given roots β_j and their first two derivatives, by
+    the evaluation of :func:`bending_shapes` (which takes the first N roots); the blade's own
+    modes (:mod:`hingeless.model.blade_modes`) expand in more of them [-]."""
     x = np.asarray(x, dtype=float)
-    roots = cantilever_roots(count)
-    shape = np.empty((count, x.size))
+    shape = np.empty((len(roots), x.size))
     slope = np.empty_like(shape)
     curvature = np.empty_like(shape)
     for j, beta in enumerate(roots):
