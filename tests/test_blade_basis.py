@@ -78,9 +78,13 @@ def test_auto_with_the_blades_modes_converges_and_the_estimate_bounds_the_error(
         true = np.max(np.abs(ours / oracle - 1.0))
         assert true <= estimate, (count, true, estimate)
     assert true < 1e-5  # converged well within the tolerance, against the oracle
-    # Far fewer modes than the cantilever basis (N = 40, not converged, on NREL; N = 24
-    # on the five-station table).
-    assert record.count == chosen if chosen else record.count <= 12
+    # Far fewer modes than the cantilever basis on NREL (N = 40, not converged). On the
+    # five-station table turning, the static tip twist, checked too, asks for N = 32
+    # (test_auto_with_the_blades_modes_converges_the_static_tip).
+    if chosen:
+        assert record.count == chosen, record
+    else:
+        assert record.count == (8 if at_rest else 32), record
 
 
 def test_the_expansion_error_is_estimated_and_bounds_its_part():
@@ -92,6 +96,32 @@ def test_the_expansion_error_is_estimated_and_bounds_its_part():
     assert 3.5e-6 < expansion_error(nrel, True) < 1e-4
     assert expansion_error(h.resolve_case("seed-eq15").blade, True) < 1e-12
     assert expansion_error(load_case(NONUNIFORM).blade, True) < 1e-5
+
+
+def test_auto_with_the_blades_modes_converges_the_static_tip():
+    # The five-station example in air at θ = CHECKED_PITCH = 0.2: the blade's own torsion modes
+    # converge the static tip twist slowly (against N = 40 cantilever modes, an independent
+    # basis of the same residual, itself within 3e-6 of N = 32: 1.4e-3, 3.8e-4, 1.3e-4,
+    # 4.4e-5 at N = 8, 12, 16, 24, where the frequencies are within 1e-5 at N = 12;
+    # docs/theory.md §16.11). modes = "auto" checks the equilibrium tip too: at the N it
+    # picks flap, lag and twist are within 1e-4 of the reference, and the estimate is above
+    # their true error at every N tried.
+    from hingeless.analyses.convergence import CHECKED_PITCH, checked_tip
+
+    case = load_case(NONUNIFORM).replace(modes="auto", basis="blade")
+    record = mode_convergence(case)
+    assert record.converged
+    reference = h.equilibrium_at(case.replace(modes=40, basis="cantilever"),
+                                 theta=CHECKED_PITCH)
+    reference = np.array([reference.tip_flap, reference.tip_lag, reference.tip_twist])
+    for count, estimate in zip(record.tried[1:], record.errors[1:]):
+        tip, _ = checked_tip(case.blade, dataclasses.replace(case.options, modes=count))
+        true = np.max(np.abs(tip / reference - 1.0))
+        assert true <= estimate, (count, true, estimate)
+    assert true < 1e-4
+    # The guard matters: at N = 12, where the frequencies alone stop, the twist is 3.8e-4 off.
+    tip12, _ = checked_tip(case.blade, dataclasses.replace(case.options, modes=12))
+    assert abs(tip12[2] / reference[2] - 1.0) > 2e-4
 
 
 def test_the_cli_reports_the_basis_and_refuses_what_it_cannot_do():

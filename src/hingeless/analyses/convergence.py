@@ -20,7 +20,11 @@ the lowest :data:`CHECKED_ROOTS` and the lowest torsion root.
 With the blade's own modes (``basis = "blade"``, docs/theory.md §16.11) the same rule runs on
 the same N, and the estimate adds the error of the modes' own expansion, which no change of
 N can show (:func:`hingeless.model.blade_modes.expansion_error`, the same rule on the number
-of expansion functions).
+of expansion functions). The blade's own torsion modes represent the static twist less
+well than its frequencies (docs/theory.md §16.11: 4e-4 at N = 12 on the five-station table
+in air at θ = 0.2, where the frequencies are within 1e-5), so with that basis the rule also
+pools the equilibrium tip deflections (flap, lag, twist) at :data:`CHECKED_PITCH`, and the
+chosen N converges them too.
 """
 
 from __future__ import annotations
@@ -37,10 +41,12 @@ from ..model.blade_modes import expansion_error
 from ..model.equations import BladeEquations
 from ..model.modes import ModeConvergence
 from ..model.parameters import Case
+from .equilibrium import equilibrium_path
 from .linear import eigen_analysis
 
 __all__ = ["AUTO_SEQUENCE", "AUTO_TOLERANCE", "CONVERGENCE_RATE", "CHECKED_ROOTS",
-           "resolve_modes", "mode_convergence", "checked_frequencies"]
+           "CHECKED_PITCH", "resolve_modes", "mode_convergence", "checked_frequencies",
+           "checked_tip"]
 
 AUTO_SEQUENCE: tuple[int, ...] = (6, 8, 12, 16, 24, 32, 40)
 """The numbers of modes ``modes = "auto"`` tries, in order [-]."""
@@ -54,6 +60,15 @@ table (a step in a stiffness, docs/theory.md §16.9), so that the estimate errs 
 
 CHECKED_ROOTS = 6
 """The lowest in-vacuo frequencies checked (with the lowest torsion frequency) [-]."""
+
+CHECKED_PITCH = 0.2
+"""Collective pitch θ of the equilibrium whose tip deflections ``modes = "auto"`` also checks
+with the blade's own modes (docs/theory.md §16.11) [rad]."""
+
+TIP_FLOOR = (1e-6, 1e-4)
+"""The smallest scales the tip's bending deflection [R] and its twist [rad] are compared to: a
+change of a tip deflection smaller than these is measured against them, not against itself
+(a torsionally stiff blade's twist of 1e-9 rad, NREL 5-MW, is not a number to converge) [-]."""
 
 
 @functools.lru_cache(maxsize=128)
@@ -100,15 +115,62 @@ def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.nd
     return chosen
 
 
+@functools.lru_cache(maxsize=128)
+def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
+    """The equilibrium tip deflections at pitch ``theta``, and the scale of each.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade, in air or in vacuo as given.
+    options : Options
+        With ``modes`` an integer.
+    theta : float
+        Collective pitch θ, reached by continuation from θ = 0 [rad].
+
+    Returns
+    -------
+    tip : ndarray, shape (3,)
+        Tip flap w, lag v [R] and elastic twist φ [rad].
+    scale : ndarray, shape (3,)
+        The size each is compared to: the tip's bending deflection √(w² + v²) for w and v,
+        |φ| for φ, at least :data:`TIP_FLOOR` [R, rad]; read-only (cached per blade, options
+        and pitch). None when the continuation does not reach ``theta``.
+    """
+    equations = BladeEquations(blade, options)
+    path = np.linspace(0.0, theta, 1 + math.ceil(abs(theta) / 0.05))
+    result = equilibrium_path(equations, path)
+    if not result.success:  # the tip is then not checked (the frequencies still are)
+        return None
+    w, v, phi = equations.tip(result.records[-1].coordinates)
+    tip = np.array([w, v, phi], dtype=float)
+    bending = max(math.hypot(tip[0], tip[1]), TIP_FLOOR[0])
+    scale = np.array([bending, bending, max(abs(tip[2]), TIP_FLOOR[1])])
+    for array in (tip, scale):
+        array.setflags(write=False)
+    return tip, scale
+
+
+def _tip_change(previous, current) -> float:
+    """The largest change of the checked tip deflections relative to their scales (0 when
+    either is missing)."""
+    if previous is None or current is None:
+        return 0.0
+    return float(np.max(np.abs(current[0] - previous[0]) / current[1]))
+
+
 @functools.lru_cache(maxsize=64)
 def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> ModeConvergence:
     tried, errors, changes = [], [], []
     previous = None
     floor = (expansion_error(blade, options.torsion == "elastic", CHECKED_ROOTS)
              if options.basis == "blade" else 0.0)
+    tips = options.basis == "blade" and not at_rest  # the static tip too (§16.11)
+    previous_tip = None
     for count in AUTO_SEQUENCE:
-        current = checked_frequencies(blade, dataclasses.replace(options, modes=count),
-                                      at_rest)
+        counted = dataclasses.replace(options, modes=count)
+        current = checked_frequencies(blade, counted, at_rest)
+        current_tip = checked_tip(blade, counted) if tips else None
         tried.append(count)
         if previous is None:
             errors.append(math.nan)
@@ -116,12 +178,13 @@ def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> Mo
         else:
             size = min(len(previous), len(current))
             change = float(np.max(np.abs(current[:size] - previous[:size]) / current[:size]))
+            change = max(change, _tip_change(previous_tip, current_tip))
             ratio = (count / tried[-2]) ** CONVERGENCE_RATE - 1.0
             changes.append(change)
             errors.append(change / ratio + floor)
             if errors[-1] <= tolerance:
                 break
-        previous = current
+        previous, previous_tip = current, current_tip
     return ModeConvergence(count=tried[-1], estimated_error=errors[-1], tolerance=tolerance,
                            tried=tuple(tried), errors=tuple(errors), changes=tuple(changes),
                            roots=len(previous if previous is not None else current),
