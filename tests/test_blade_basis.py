@@ -110,7 +110,10 @@ def test_auto_with_the_blades_modes_converges_the_static_tip():
 
     case = load_case(NONUNIFORM).replace(modes="auto", basis="blade")
     record = mode_convergence(case)
-    assert record.converged
+    assert record.converged and record.tip_pitch == CHECKED_PITCH
+    assert "and the equilibrium tip at θ = 0.2 rad" in record.text()
+    at_rest = dataclasses.replace(case, rotor=dataclasses.replace(case.rotor, at_rest=True))
+    assert mode_convergence(at_rest).tip_pitch is None  # no equilibrium at rest
     reference = h.equilibrium_at(case.replace(modes=40, basis="cantilever"),
                                  theta=CHECKED_PITCH)
     reference = np.array([reference.tip_flap, reference.tip_lag, reference.tip_twist])

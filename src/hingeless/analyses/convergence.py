@@ -188,7 +188,7 @@ def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> Mo
     return ModeConvergence(count=tried[-1], estimated_error=errors[-1], tolerance=tolerance,
                            tried=tuple(tried), errors=tuple(errors), changes=tuple(changes),
                            roots=len(previous if previous is not None else current),
-                           basis=options.basis)
+                           basis=options.basis, tip_pitch=CHECKED_PITCH if tips else None)
 
 
 def mode_convergence(case: Case, tolerance: float = AUTO_TOLERANCE) -> ModeConvergence:

@@ -664,6 +664,10 @@ class ModeConvergence:
     basis : str
         The Galerkin basis, ``"cantilever"`` or ``"blade"`` (the blade's own modes, whose
         estimate includes the error of their expansion, docs/theory.md §16.11).
+    tip_pitch : float or None
+        With the blade's own modes turning: the collective pitch θ of the equilibrium whose
+        tip deflections (flap, lag, twist) the estimate also covers (docs/theory.md §16.11)
+        [rad]; None when only the frequencies are checked.
     """
 
     count: int
@@ -674,6 +678,7 @@ class ModeConvergence:
     changes: tuple
     roots: int
     basis: str = "cantilever"
+    tip_pitch: float | None = None
 
     @property
     def converged(self) -> bool:
@@ -689,9 +694,13 @@ class ModeConvergence:
     def text(self) -> str:
         """One line for the text outputs."""
         relation = "<=" if self.converged else ">"
+        what = ("the frequencies may be high" if self.tip_pitch is None
+                else "the results may be off")
         note = "" if self.converged else (f"; not converged within N <= {self.tried[-1]}: "
-                                          "the frequencies may be high by about that much")
+                                          f"{what} by about that much")
         basis = "" if self.basis == "cantilever" else f", basis {self.basis}"
+        tip = ("" if self.tip_pitch is None else
+               f" and the equilibrium tip at θ = {self.tip_pitch:g} rad")
         return (f"modes: auto{basis}, N = {self.count} (estimated error {self.estimated_error:.1e} "
                 f"{relation} tolerance {self.tolerance:.0e} on the lowest {self.roots} "
-                f"in-vacuo frequencies{note})")
+                f"in-vacuo frequencies{tip}{note})")
