@@ -130,12 +130,12 @@ def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
 
     Returns
     -------
-    tip : ndarray, shape (3,)
-        Tip flap w, lag v [R] and elastic twist φ [rad].
-    scale : ndarray, shape (3,)
-        The size each is compared to: the tip's bending deflection √(w² + v²) for w and v,
-        |φ| for φ, at least :data:`TIP_FLOOR` [R, rad]; read-only (cached per blade, options
-        and pitch). None when the continuation does not reach ``theta``.
+    (tip, scale) or None
+        None when the continuation does not reach ``theta`` (the tip is then not checked at
+        that N; the frequencies still are). ``tip``, shape (3,): tip flap w, lag v [R] and
+        elastic twist φ [rad]; ``scale``, shape (3,): the size each is compared to, the
+        tip's bending deflection √(w² + v²) for w and v, |φ| for φ, at least
+        :data:`TIP_FLOOR` [R, rad]. Read-only (cached per blade, options and pitch).
     """
     equations = BladeEquations(blade, options)
     path = np.linspace(0.0, theta, 1 + math.ceil(abs(theta) / 0.05))
