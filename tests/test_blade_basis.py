@@ -127,6 +127,31 @@ def test_auto_with_the_blades_modes_converges_the_static_tip():
     assert abs(tip12[2] / reference[2] - 1.0) > 2e-4
 
 
+def test_a_tip_equilibrium_not_found_is_never_converged(monkeypatch):
+    # Where the continuation to θ = 0.2 fails at an N, the tip's change there is unknown:
+    # that N and the next cannot be taken as converged, and the text says why (not a silent
+    # skip). Failing from N = 32 on (the N this table converges at) leaves it unconverged.
+    from hingeless.analyses import convergence
+
+    real = convergence.checked_tip
+
+    def failing(blade, options, theta=convergence.CHECKED_PITCH):
+        return None if options.modes >= 32 else real(blade, options, theta)
+
+    monkeypatch.setattr(convergence, "checked_tip", failing)
+    convergence._convergence.cache_clear()
+    try:
+        case = load_case(NONUNIFORM).replace(modes="auto", basis="blade")
+        record = mode_convergence(case)
+    finally:
+        convergence._convergence.cache_clear()
+    assert not record.converged and record.count == 40
+    assert record.errors[-2:] == (float("inf"), float("inf"))
+    assert "estimated error unknown: the equilibrium at θ = 0.2 rad not found" in record.text()
+    assert "not converged within N <= 40" in record.text()
+    assert json.loads(json.dumps(h.jsonable.plain_json(record.to_dict())))["converged"] is False
+
+
 def test_the_cli_reports_the_basis_and_refuses_what_it_cannot_do():
     args = ["frequencies", "--case", str(NONUNIFORM), "--set", "modes=auto", "--set",
             "basis=blade", "--vacuum"]

@@ -131,8 +131,8 @@ def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
     Returns
     -------
     (tip, scale) or None
-        None when the continuation does not reach ``theta`` (the tip is then not checked at
-        that N; the frequencies still are). ``tip``, shape (3,): tip flap w, lag v [R] and
+        None when the continuation does not reach ``theta``: the estimate at that N and the
+        next is then unknown (infinite), so that N is never taken as converged. ``tip``, shape (3,): tip flap w, lag v [R] and
         elastic twist φ [rad]; ``scale``, shape (3,): the size each is compared to, the
         tip's bending deflection √(w² + v²) for w and v, |φ| for φ, at least
         :data:`TIP_FLOOR` [R, rad]. Read-only (cached per blade, options and pitch).
@@ -140,7 +140,7 @@ def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
     equations = BladeEquations(blade, options)
     path = np.linspace(0.0, theta, 1 + math.ceil(abs(theta) / 0.05))
     result = equilibrium_path(equations, path)
-    if not result.success:  # the tip is then not checked (the frequencies still are)
+    if not result.success:  # the estimate is then unknown at this N (never converged)
         return None
     w, v, phi = equations.tip(result.records[-1].coordinates)
     tip = np.array([w, v, phi], dtype=float)
@@ -151,11 +151,14 @@ def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
     return tip, scale
 
 
-def _tip_change(previous, current) -> float:
-    """The largest change of the checked tip deflections relative to their scales (0 when
-    either is missing)."""
-    if previous is None or current is None:
+def _tip_change(previous, current, checked: bool) -> float:
+    """The largest change of the checked tip deflections relative to their scales: 0 when
+    the tip is not checked, infinite (unknown: never converged) when it is and the
+    equilibrium was not found at either N."""
+    if not checked:
         return 0.0
+    if previous is None or current is None:
+        return math.inf
     return float(np.max(np.abs(current[0] - previous[0]) / current[1]))
 
 
@@ -178,7 +181,7 @@ def _convergence(blade, options: Options, at_rest: bool, tolerance: float) -> Mo
         else:
             size = min(len(previous), len(current))
             change = float(np.max(np.abs(current[:size] - previous[:size]) / current[:size]))
-            change = max(change, _tip_change(previous_tip, current_tip))
+            change = max(change, _tip_change(previous_tip, current_tip, tips))
             ratio = (count / tried[-2]) ** CONVERGENCE_RATE - 1.0
             changes.append(change)
             errors.append(change / ratio + floor)

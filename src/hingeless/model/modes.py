@@ -17,6 +17,7 @@ panel (:class:`PanelIntegral`), so that memory and work stay linear in the stati
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -708,6 +709,12 @@ class ModeConvergence:
         basis = "" if self.basis == "cantilever" else f", basis {self.basis}"
         tip = ("" if self.tip_pitch is None else
                f" and the equilibrium tip at θ = {self.tip_pitch:g} rad")
-        return (f"modes: auto{basis}, N = {self.count} (estimated error {self.estimated_error:.1e} "
-                f"{relation} tolerance {self.tolerance:.0e} on the lowest {self.roots} "
+        if math.isfinite(self.estimated_error):
+            error = f"estimated error {self.estimated_error:.1e} {relation}"
+        else:  # the tip's equilibrium was not found at this N or the one before
+            error = (f"estimated error unknown: the equilibrium at θ = {self.tip_pitch:g} rad "
+                     f"not found at N = {self.tried[-2]} or {self.count};")
+            note = f"; not converged within N <= {self.tried[-1]}"
+        return (f"modes: auto{basis}, N = {self.count} ({error} "
+                f"tolerance {self.tolerance:.0e} on the lowest {self.roots} "
                 f"in-vacuo frequencies{tip}{note})")
