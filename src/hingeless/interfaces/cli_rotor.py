@@ -146,7 +146,7 @@ def _draw(sweep, path: Path) -> None:
 
     from hingeless.plots.rotor import plot_coleman
 
-    figure = Figure(figsize=(8.0, 7.0), layout="constrained")
+    figure = Figure(figsize=(10.0, 7.0), layout="constrained")
     top, bottom = figure.subplots(2, 1, sharex=True)
     plot_coleman(sweep, top, bottom)
     figure.savefig(path, dpi=130)

@@ -9,6 +9,7 @@ tracking confidence marked, the 1P line and the unstable bands shaded.
 from __future__ import annotations
 
 import math
+import textwrap
 
 __all__ = ["plot_coleman"]
 
@@ -40,7 +41,7 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
     if ax_frequency is None and ax_real is None:
         from matplotlib.figure import Figure
 
-        figure = Figure(figsize=(8.0, 7.0), layout="constrained")
+        figure = Figure(figsize=(10.0, 7.0), layout="constrained")
         ax_frequency, ax_real = figure.subplots(2, 1, sharex=True)
     from hingeless.analyses.tracking import LOW_CONFIDENCE
 
@@ -94,8 +95,10 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
                                 + ("[per rev of Ω₀]" if nondimensional else "[Hz]"))
         if top is not None:
             ax_frequency.set_ylim(0.0, top)
-        ax_frequency.legend(fontsize="small", loc="upper left")
-        ax_frequency.set_title(f"{sweep.case.name}: Coleman diagram ({sweep.method})")
+        # Beside the axes, where it hides no branch; a long case name wraps.
+        ax_frequency.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        ax_frequency.set_title(textwrap.fill(f"{sweep.case.name}: Coleman diagram "
+                                             f"({sweep.method})", 70), fontsize="medium")
     if ax_real is not None:
         ax_real.axhline(0.0, color="k", lw=0.8)
         if real_limits is not None:
