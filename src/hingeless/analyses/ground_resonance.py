@@ -37,11 +37,11 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from hingeless.errors import ConvergenceError, ParameterError
+from hingeless.errors import ParameterError
 from hingeless.model.rotor import BladeMatrices, ElasticBlade, RotorCase
 
 from .elastic_hub import elastic_hub_matrices
-from .monodromy import FLOQUET_ATOL, FLOQUET_RTOL, cyclic_history, dop853_history
+from .monodromy import cyclic_history, dop853_history
 
 __all__ = [
     "RotorRoot",
@@ -688,7 +688,7 @@ def floquet_modes(case: RotorCase, rpm: float, *, samples: int = FLOQUET_SAMPLES
         ``"cyclic"``: DOP853 over one N-th of the revolution and the rest by the rotor's
         cyclic symmetry (:func:`~hingeless.analyses.monodromy.cyclic_history`), where the
         blades are identical and N divides ``samples`` (the whole revolution otherwise);
-        ``"dop853"``: the whole revolution, the reference. Both at :data:`FLOQUET_RTOL`.
+        ``"dop853"``: the whole revolution, the reference. Both at :data:`~hingeless.analyses.monodromy.FLOQUET_RTOL`.
         Default: cyclic for the elastic blade (3.3 times faster), DOP853 for the rigid
         lag blade (its 12 states integrate as fast either way).
 
@@ -750,7 +750,7 @@ def floquet_stability(case: RotorCase, rpm: float, *,
     """The rotor's roots at one speed by Floquet analysis over one revolution.
 
     The monodromy matrix Φ(T), T = 2π/Ω, by integrating Φ' = A(t) Φ (DOP853, relative
-    tolerance :data:`FLOQUET_RTOL`) with the state at ``samples`` azimuths kept. Each
+    tolerance :data:`~hingeless.analyses.monodromy.FLOQUET_RTOL`) with the state at ``samples`` azimuths kept. Each
     multiplier μ gives σ = ln|μ| / T and a frequency arg(μ)/T known modulo Ω; the mode's
     periodic part p(t) = e^{-λ₀ t} Φ(t) v, seen in the fixed frame, has one dominant
     harmonic m (by the kinetic-energy weights), and the frequency is arg(μ)/T + m Ω. For a

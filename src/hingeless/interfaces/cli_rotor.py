@@ -153,12 +153,11 @@ def _draw(sweep, path: Path) -> None:
 
 
 def _print_text(sweep, plot) -> None:
-    from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade
+    from hingeless.interfaces.cli_rotor_map import blade_loads
+    from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED
 
     rotor = sweep.case
     support = rotor.support
-    elastic = isinstance(rotor.blade, ElasticBlade)
-    from hingeless.interfaces.cli_rotor_map import blade_loads
 
     loads = blade_loads(rotor)
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
