@@ -90,3 +90,54 @@ def test_the_cli_names_the_point_that_a_value_fails(case):
     assert result.exit_code == 2
     assert "--grid at blade_damping_lag=-0.1: damping_lag must be" in result.output
     assert "Traceback" not in result.output
+
+
+def test_a_pitch_axis_is_named_as_such_not_the_base_pitch(case, tmp_path):
+    """With ``blade_theta`` an axis the base case's θ holds at no point: the text header says
+    the pitch is the axis's, the Dataset's case record holds "grid axis blade_theta" in place
+    of θ (and so for every field an axis sets), ``--theta`` beside it is refused; each point
+    is still the rotor at its own θ."""
+    import json
+
+    from hingeless.studies.rotor_map import map_point as point_of
+
+    pitched = case.replace(blade_theta=0.1)  # a base θ that no grid point has
+    axes = [parse_rotor_grid("blade_theta=0,0.2", pitched),
+            parse_rotor_grid("support_damping=1100", pitched)]
+    ds = rotor_map(pitched, axes, [381.0])
+    record = json.loads(ds.attrs["case"])
+    assert record["blade"]["theta"] == "grid axis blade_theta"
+    assert record["support"]["damping_x"] == record["support"]["damping_y"] == (
+        "grid axis support_damping")
+    assert record["support"]["stiffness_x"] == case.support.stiffness_x  # not an axis
+    assert record["blade"]["hub_air"] is True and record["rpm"] == case.rpm
+    for j, theta in enumerate((0.0, 0.2)):
+        alone = point_of(case.replace(blade_theta=theta), [381.0])
+        assert float(ds["max_real"][j, 0]) == pytest.approx(alone.max_real, rel=1e-12)
+    # without a pitch axis the record keeps the case's θ, and the header prints it
+    other = rotor_map(pitched, [parse_rotor_grid("blade_damping_lag=0.01", pitched)], [381.0])
+    assert json.loads(other.attrs["case"])["blade"]["theta"] == 0.1
+
+    runner = CliRunner()
+    over_theta = runner.invoke(app, ["rotor", "--case", str(EXAMPLE), "--rpm", "381",
+                                     "--grid", "blade_theta=0,0.2", "--out",
+                                     str(tmp_path / "theta.nc")])
+    assert over_theta.exit_code == 0, over_theta.output
+    header = over_theta.stdout.splitlines()[0]
+    assert header.endswith("; hingeless blades at each point's theta (the blade_theta axis), "
+                           "in air")
+    assert "at theta 0 rad" not in over_theta.stdout
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "theta.nc") as stored:
+        assert json.loads(stored.attrs["case"])["blade"]["theta"] == "grid axis blade_theta"
+    over_damping = runner.invoke(app, ["rotor", "--case", str(EXAMPLE), "--rpm", "381",
+                                       "--theta", "0.1", "--grid", "blade_damping_lag=0.01"])
+    assert over_damping.exit_code == 0, over_damping.output
+    assert over_damping.stdout.splitlines()[0].endswith(
+        "; hingeless blades at theta 0.1 rad, in air")
+    both = runner.invoke(app, ["rotor", "--case", str(EXAMPLE), "--rpm", "381", "--theta",
+                               "0.1", "--grid", "blade_theta=0,0.2"])
+    assert both.exit_code == 2
+    assert both.output.strip() == ("hingeless: error: --grid blade_theta gives each point its "
+                                   "pitch; give it or --theta, not both")

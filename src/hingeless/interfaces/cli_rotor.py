@@ -115,6 +115,9 @@ def rotor_command(
             if not isinstance(rotor.blade, ElasticBlade):
                 raise ParameterError("--theta is the collective pitch of a hingeless rotor's "
                                      "blades; the rigid lag blade of this case has none")
+            if any(text.partition("=")[0].strip() == "blade_theta" for text in grid or ()):
+                raise ParameterError("--grid blade_theta gives each point its pitch; give it "
+                                     "or --theta, not both")
             rotor = rotor.replace(blade_theta=theta)
         if hub_air is not None:
             if hub_air not in ("on", "off"):

@@ -109,15 +109,17 @@ def _draw(ds, path: Path) -> None:
     figure.savefig(path, dpi=130)
 
 
-def blade_loads(rotor) -> str:
+def blade_loads(rotor, theta_axis: bool = False) -> str:
     """The header's words for the blades' loads: in vacuo, or the hingeless blades' pitch and
-    air."""
+    air; with ``theta_axis`` (a map over ``blade_theta``) the pitch is each grid point's."""
     from hingeless.model.rotor import ElasticBlade
 
     if not isinstance(rotor.blade, ElasticBlade):
         return "in vacuo"
     lock = rotor.blade.case.blade.lock_number
-    return (f"hingeless blades at theta {rotor.blade.theta:g} rad, "
+    pitch = ("at each point's theta (the blade_theta axis)" if theta_axis
+             else f"at theta {rotor.blade.theta:g} rad")
+    return (f"hingeless blades {pitch}, "
             + ("in vacuo" if lock == 0.0 else "in air" if rotor.blade.hub_air
                else "in air, the hub's velocity left out of the air loads (hub_air off)"))
 
@@ -136,7 +138,7 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
                    f"{', '.join(map(str, dampers))}" if dampers else "")
     _out(f"{rotor.name}: {rotor.blades} blades on a support "
          f"({'isotropic' if support.isotropic else 'anisotropic'}{inoperative}); stability "
-         f"map over {over}, {where}; {blade_loads(rotor)}")
+         f"map over {over}, {where}; {blade_loads(rotor, 'blade_theta' in ds.dims)}")
     if out is not None:
         _out(f"wrote {out}")
     _out()

@@ -517,7 +517,7 @@ def _dataset(case, axes, speeds, results, shape, xr):
         "title": f"hingeless rotor stability map of case {case.name}",
         "hingeless_version": __version__,
         "kind": "rotor_map",
-        "case": json.dumps(plain_json(_case_record(case)), sort_keys=True,
+        "case": json.dumps(plain_json(_case_record(case, axes)), sort_keys=True,
                            default=lambda value: (value.tolist() if hasattr(value, "tolist")
                                                   else str(value))),
         "grid": json.dumps([[a.name, list(a.values)] for a in axes]),
@@ -532,9 +532,28 @@ def _dataset(case, axes, speeds, results, shape, xr):
     return xr.Dataset(variables, coords=coords, attrs=attrs)
 
 
-def _case_record(case: RotorCase) -> dict:
-    """The case as plain data (its blade, support and rotor fields)."""
+#: The value a map's case record holds for a field that is a grid axis: the base case's
+#: value does not hold at the points (``grid`` has theirs).
+AXIS_IN_RECORD = "grid axis {name}"
+
+
+def _case_record(case: RotorCase, axes: Sequence[RotorAxis] = ()) -> dict:
+    """The case as plain data (its blade, support and rotor fields), each field that an
+    axis sets holding :data:`AXIS_IN_RECORD` (e.g. the blade's ``theta`` of a
+    ``blade_theta`` axis: ``"grid axis blade_theta"``) instead of the base case's value."""
     record = dataclasses.asdict(case)
     record["inoperative_dampers"] = list(case.inoperative_dampers)
     record["blade_model"] = type(case.blade).__name__
+    inner = blade_case_axes(case)
+    for axis in axes:
+        marker = AXIS_IN_RECORD.format(name=axis.name)
+        if axis.name == "rpm":
+            record["rpm"] = marker
+        elif axis.name.startswith("blade_") and axis.name[6:] in inner:
+            record["blade"]["case"]["blade"][axis.name[6:]] = marker
+        elif axis.name.startswith("blade_"):
+            record["blade"][axis.name[6:]] = marker
+        else:
+            for field in BOTH_AXES.get(axis.name, (axis.name,)):
+                record["support"][field[8:]] = marker
     return record
