@@ -20,8 +20,8 @@ from __future__ import annotations
 from ..errors import HingelessError
 from .analysis import equivalent_rigid_frequencies
 
-__all__ = ["plausibility_warnings", "REAL_BLADE_RANGES", "WIND_TURBINE_BLADE_RANGES",
-           "IMPLAUSIBLE_FACTOR", "IMPLAUSIBLE_FLAP_FREQUENCY",
+__all__ = ["plausibility_warnings", "blade_class", "REAL_BLADE_RANGES",
+           "WIND_TURBINE_BLADE_RANGES", "IMPLAUSIBLE_FACTOR", "IMPLAUSIBLE_FLAP_FREQUENCY",
            "IMPLAUSIBLE_WIND_TURBINE_FLAP_FREQUENCY", "WIND_TURBINE_TIP_SPEED",
            "REAL_TIP_SPEEDS"]
 
@@ -35,10 +35,11 @@ REAL_BLADE_RANGES: dict[str, tuple[float, float]] = {
 }
 #: Ranges of the nondimensional groups of real wind-turbine blades [-], those of a case in
 #: SI units whose tip speed is below :data:`WIND_TURBINE_TIP_SPEED` (docs/real-blades.md,
-#: "Plausibility warnings"): Λ1 and Λ2 of the reference turbines' blades at their decks'
-#: speeds (pyBModes: NREL 5-MW, IEA 3.4, 10, 15 and 22 MW, a 25 MW upscale), κ from the
-#: NREL 5-MW blade's published torsion (0.014) up to the decks' stiff-torsion placeholder
-#: GJ = 100 EI_lag (106), γ up to the NREL 5-MW blade's 27 with its chord at a = 2π.
+#: "Plausibility warnings by the blade's class"): Λ1 and Λ2 of the reference turbines'
+#: blades at their decks' speeds (pyBModes: NREL 5-MW, IEA 3.4, 10, 15 and 22 MW, a 25 MW
+#: upscale), κ from the NREL 5-MW blade's published torsion (0.014) up to the decks'
+#: stiff-torsion placeholder, GJ = 100 times the edgewise stiffness (106), γ up to the
+#: NREL 5-MW blade's 27 with its chord at a = 2π.
 WIND_TURBINE_BLADE_RANGES: dict[str, tuple[float, float]] = {
     "lambda_flap": (0.08, 0.6), "lambda_lag": (0.2, 1.1), "kappa": (0.01, 110.0),
     "lock_number": (3.0, 30.0),
@@ -59,8 +60,8 @@ WIND_TURBINE_TIP_SPEED: float = 150.0
 #: Tip speeds Ω R outside which no real rotor turns at its operating speed [m/s]: below
 #: the slowest reference wind turbine's 34 m/s, above the helicopters' 240 m/s (a tip Mach
 #: number 0.7 in hover) short of the speed of sound. A rotor speed in the wrong unit (a
-#: factor 60/(2π) = 9.55) puts every real rotor outside, except a helicopter faster than
-#: 239 m/s with its rad/s given as rpm.
+#: factor 60/(2π) = 9.55) puts every rotor of 34–240 m/s outside, except a helicopter
+#: faster than 239 m/s with its rad/s given as rpm.
 REAL_TIP_SPEEDS: tuple[float, float] = (25.0, 300.0)
 
 _SYMBOLS = {"lambda_flap": "Λ1", "lambda_lag": "Λ2", "kappa": "κ", "lock_number": "γ"}
