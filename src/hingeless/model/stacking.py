@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
+import weakref
 
 import numpy as np
 
@@ -69,6 +71,25 @@ def stack_rule(field: dataclasses.Field) -> str:
     except KeyError:
         raise ValueError(f"internal: the field {field.name!r} declares no stacking rule "
                          "(hingeless.model.stacking.stacks)") from None
+
+
+@functools.lru_cache(maxsize=None)
+def _plan(cls) -> tuple:
+    """(name, rule) of each field of the constants class ``cls``, in declaration order
+    (:func:`dataclasses.fields` and :func:`stack_rule`, read once per class)."""
+    return tuple((field.name, stack_rule(field)) for field in dataclasses.fields(cls))
+
+
+def _replaced(constants, changes: dict):
+    """:func:`dataclasses.replace` of a frozen constants dataclass without a
+    ``__post_init__`` (the constants classes have none): the same fields, ``changes``
+    taking the place of theirs, without the generated ``__init__``'s per-field work."""
+    if not changes:
+        return constants
+    out = object.__new__(type(constants))
+    out.__dict__.update(constants.__dict__)
+    out.__dict__.update(changes)
+    return out
 
 
 def _same(a, b) -> bool:
@@ -123,28 +144,32 @@ def _stack_constants(objects, where=""):
 def _select_constants(constants, index):
     """The stacked ``constants`` of the points ``index`` only."""
     changes = {}
-    for field in dataclasses.fields(constants):
-        rule, value = stack_rule(field), getattr(constants, field.name)
+    for name, rule in _plan(type(constants)):
+        value = getattr(constants, name)
         if value is None or rule in (OWN, SHARED):
             continue
         if rule == BY_FIELDS:
-            changes[field.name] = _select_constants(value, index)
+            changes[name] = _select_constants(value, index)
         elif isinstance(value, tuple):
-            changes[field.name] = tuple(part[index] for part in value)
+            changes[name] = tuple(part[index] for part in value)
         else:
-            changes[field.name] = value[index]
-    return dataclasses.replace(constants, **changes)
+            changes[name] = value[index]
+    return _replaced(constants, changes)
 
 
 def _optional_constants(constants) -> tuple:
     """Which constants are set (not None), nested ones included: a blade's optional terms."""
     out = []
-    for field in dataclasses.fields(constants):
-        value = getattr(constants, field.name)
+    for name, rule in _plan(type(constants)):
+        value = getattr(constants, name)
         out.append(value is not None)
-        if value is not None and stack_rule(field) == BY_FIELDS:
+        if value is not None and rule == BY_FIELDS:
             out.extend(_optional_constants(value))
     return tuple(out)
+
+
+_KEYS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+"""equations -> (their constants, basis and options when keyed, their structure_key)."""
 
 
 def structure_key(equations) -> tuple:
@@ -159,8 +184,29 @@ def structure_key(equations) -> tuple:
     constant has one layout. The inflow perturbation (``options.inflow_dynamics``) must be
     the same too: it decides the linearization (with the thrust or not) and the state matrix
     (2n or 2n + 1 states).
+
+    The key is kept for each equations object while its constants, basis and sizes are the
+    same objects (a θ_crit map asks for it at every request of every round).
     """
     constants = equations.constants
+    try:
+        hit = _KEYS.get(equations)
+    except TypeError:  # not weakly referable: no cache
+        hit = None
+    if (hit is not None and hit[0] is constants and hit[1] is equations.basis
+            and hit[2] == (equations.rigid, equations.size, equations.nb, equations.nt)):
+        return hit[3]
+    key = _structure_key(equations, constants)
+    try:
+        _KEYS[equations] = (constants, equations.basis,
+                            (equations.rigid, equations.size, equations.nb, equations.nt), key)
+    except TypeError:
+        pass
+    return key
+
+
+def _structure_key(equations, constants) -> tuple:
+    """:func:`structure_key`, computed."""
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, constants.aero.chordwise,
             constants.aero.apparent_mass, constants.axes, constants.has_aero,
