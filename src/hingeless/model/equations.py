@@ -39,6 +39,7 @@ from .fields import basis_tables, jet_fields, plain_arguments, plain_fields, pla
 from .inflow import inflow_residual, uniform_inflow
 from .jets import Jet, sin_cos, times
 from .linearization import JetDerivatives, Linearization, Thrust
+from .stacking import compact_constants
 from .blade_modes import RESIDUAL_NODES, blade_basis
 from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
 
@@ -320,7 +321,8 @@ class BladeEquations(JetDerivatives):
         apparent mass only; None: 0. ``hub_velocity``: the hub's velocity (v_X, v_Y) as two
         (batch, 1) columns or jets, seen by the air only (§17.5), or None.
         """
-        k, tables, x = self.constants, self._tables, self.basis.x
+        # The constants, those equal at every point of a stack as one row (bit for bit).
+        k, tables, x = compact_constants(self.constants), self._tables, self.basis.x
         c, s = k.cos_precone, k.sin_precone
         torsion, air = bool(self.nt), k.has_aero
         section = fields["section"]

@@ -116,7 +116,14 @@ class Jet:
                 sv = _spread(self.value)
                 for key, b in other.blocks.items():
                     a = blocks.get(key)
-                    blocks[key] = sv * b if a is None else a + sv * b
+                    if a is None:
+                        blocks[key] = sv * b
+                        continue
+                    term = sv * b
+                    if term.shape == a.shape and term.dtype == a.dtype:
+                        a += term  # a is this call's own a * ov: a + sv * b, in place
+                    else:
+                        blocks[key] = a + term
             value = None if (self.value is None or other.value is None) \
                 else self.value * other.value
             return Jet(value, blocks)
@@ -142,7 +149,12 @@ class Jet:
             for key, b in other.blocks.items():
                 a = blocks.get(key)
                 term = (ratio * b) / ov
-                blocks[key] = -term if a is None else a - term
+                if a is None:
+                    blocks[key] = np.negative(term, out=term)
+                elif term.shape == a.shape and term.dtype == a.dtype:
+                    a -= term  # a is this call's own a / ov: a − term, in place
+                else:
+                    blocks[key] = a - term
             return Jet(value, blocks)
         spread = _spread(other)
         return Jet(None if self.value is None else self.value / other,
@@ -163,9 +175,11 @@ class Jet:
         """(sin, cos) of the jet."""
         angle = np.zeros((1, 1)) if self.value is None else self.value
         s, c = np.sin(angle), np.cos(angle)
-        s3, c3 = _spread(s), _spread(c)
+        # a * (−sin) is −(a * sin) exactly (IEEE products are symmetric in sign): one
+        # product per block instead of a product and a negation.
+        c3, minus_s3 = _spread(c), _spread(-s)
         return (Jet(s, {key: a * c3 for key, a in self.blocks.items()}),
-                Jet(c, {key: -(a * s3) for key, a in self.blocks.items()}))
+                Jet(c, {key: a * minus_s3 for key, a in self.blocks.items()}))
 
     def block(self, key, batch, width):
         """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""

@@ -466,13 +466,14 @@ def bending_moments(sin_cos_, flap_curvature, lag_curvature, coupling, inverse_f
     inv_flap, inv_lag = inverse_flap, inverse_lag
     diff = inv_lag - inv_flap
     s, c = sin_cos_
-    s_ww = coupling * (c * c * inv_flap + s * s * inv_lag) + (1.0 - coupling) * inv_flap
-    s_vv = coupling * (s * s * inv_flap + c * c * inv_lag) + (1.0 - coupling) * inv_lag
+    cc, ss = c * c, s * s  # each used three times (the same products as written out)
+    s_ww = coupling * (cc * inv_flap + ss * inv_lag) + (1.0 - coupling) * inv_flap
+    s_vv = coupling * (ss * inv_flap + cc * inv_lag) + (1.0 - coupling) * inv_lag
     s_wv = coupling * diff * s * c
     det = s_ww * s_vv - s_wv * s_wv
     moment_flap = (s_vv * flap_curvature - s_wv * lag_curvature) / det
     moment_lag = (s_ww * lag_curvature - s_wv * flap_curvature) / det
-    sin2, cos2 = 2.0 * s * c, c * c - s * s
+    sin2, cos2 = 2.0 * s * c, cc - ss
     energy_rate = -0.5 * coupling * diff * (
         sin2 * (moment_flap * moment_flap - moment_lag * moment_lag)
         + 2.0 * cos2 * moment_flap * moment_lag

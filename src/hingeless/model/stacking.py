@@ -40,7 +40,8 @@ import weakref
 import numpy as np
 
 __all__ = ["PER_POINT", "PER_POINT_VECTOR", "SHARED", "OWN", "BY_FIELDS", "stacks",
-           "stack_rule", "structure_key", "stack_equations", "select_points"]
+           "stack_rule", "structure_key", "stack_equations", "select_points",
+           "compact_constants"]
 
 PER_POINT = "per_point"
 """Stacked along a new first axis; scalars as (P, 1) columns."""
@@ -271,3 +272,49 @@ def select_points(stacked, index):
     out = copy.copy(stacked)
     out.constants = _select_constants(stacked.constants, index)
     return out
+
+
+def _compacted(constants):
+    """The constants with every per-point array of two dimensions whose P rows are all equal
+    replaced by its first row (None: no change anywhere)."""
+    changes = {}
+    for name, rule in _plan(type(constants)):
+        value = getattr(constants, name)
+        if value is None:
+            continue
+        if rule == BY_FIELDS:
+            inner = _compacted(value)
+            if inner is not None:
+                changes[name] = inner
+        elif (rule == PER_POINT and isinstance(value, np.ndarray) and value.ndim == 2
+              and value.shape[0] > 1 and bool(np.all(value == value[:1]))):
+            changes[name] = value[:1]
+    return _replaced(constants, changes) if changes else None
+
+
+_COMPACT: dict = {}
+"""id(constants) -> (constants, their compact form); at most _COMPACT_SIZE entries."""
+_COMPACT_SIZE = 128
+
+
+def compact_constants(constants):
+    """The constants as the residual reads them: a stack's per-point columns and node rows
+    that are equal at every point ((P, 1) or (P, G), e.g. the precone, the coupling, the
+    aerodynamic constants of a sweep over the lag stiffness) as their first row ((1, 1),
+    (1, G)); the constants themselves when nothing is (one blade, or all differ).
+
+    Broadcasting makes the residual's numbers the same, bit for bit (each element is the
+    same operation on the same values), but a constant times a field straight from the
+    mode tables (whose derivative blocks are (1, D, G)) keeps one row instead of P, so the
+    jet pass (:mod:`hingeless.model.jets`) does less arithmetic. Kept for each constants
+    object (an equations object's constants are replaced, never changed in place).
+    """
+    key = id(constants)
+    hit = _COMPACT.get(key)
+    if hit is not None and hit[0] is constants:
+        return hit[1]
+    compact = _compacted(constants)
+    if len(_COMPACT) >= _COMPACT_SIZE:
+        _COMPACT.clear()
+    _COMPACT[key] = (constants, constants if compact is None else compact)
+    return _COMPACT[key][1]
