@@ -8,9 +8,10 @@ and structural damping, with quasi-static and dynamic inflow, at N = 4, 6 and 12
 on a stack of 31 points (``stack_equations``); equilibria, iteration counts and
 eigenvalues from the lockstep eigen sweep (``eigen_points``, 31 points x 12 θ), one case's
 θ sweep (``stability.sweep``, segments and point after point) and a small θ_crit map in
-lockstep. Every leaf (arrays, floats, ints, strings) is saved; the comparison is
-``np.array_equal`` (NaN equal to NaN) on every one, and reports the largest difference of
-any that is not.
+lockstep. Every leaf (arrays, floats, ints, strings) is saved, with each array's memory
+layout (strides: a BLAS product of the same numbers in another layout may round
+differently); the comparison is ``np.array_equal`` (NaN equal to NaN) on every one, and
+reports the largest difference of any that is not.
 
 Run: ``python benchmarks/round_identity.py --save FILE`` with the code before a change,
 ``python benchmarks/round_identity.py --compare FILE`` after (with ``PYTHONPATH`` set to a
@@ -42,6 +43,8 @@ def leaves(obj, prefix, out, depth=0):
         out[prefix] = obj
     elif isinstance(obj, np.ndarray):
         out[prefix] = np.array(obj)
+        out[prefix + ".layout"] = (obj.strides, obj.flags["C_CONTIGUOUS"],
+                                   obj.flags["F_CONTIGUOUS"])  # later products may round by it
     elif isinstance(obj, dict):
         for key in sorted(obj, key=str):
             leaves(obj[key], f"{prefix}.{key}", out, depth + 1)

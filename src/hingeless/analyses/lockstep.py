@@ -125,7 +125,16 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
                  <= 1e-11 * np.maximum(np.abs(ordered[:, 1:]), 1.0)).any(axis=1)
         for p in np.flatnonzero(equal):  # rare: a double root (eigen_parts' rule)
             order[p] = order[p][equal_root_order(ordered[p], fractions[p, order[p]])]
-        return [(v[p, order[p]], x[p][:, order[p]], fractions[p, order[p]]) for p in range(P)]
+        # Each point's roots, modes and fractions in its order (the same copies as
+        # v[p, order[p]], x[p][:, order[p]], fractions[p, order[p]], made at once).
+        values_out = np.ascontiguousarray(np.take_along_axis(v, order, axis=1))
+        # Each point's modes in the layout x[p][:, order[p]] has (Fortran order): later
+        # products (the tracking's MAC) may round by layout.
+        modes_out = np.take_along_axis(x.transpose(0, 2, 1), order[:, :, None],
+                                       axis=1).transpose(0, 2, 1)
+        fractions_out = np.ascontiguousarray(
+            np.take_along_axis(fractions, order[:, :, None], axis=1))
+        return [(values_out[p], modes_out[p], fractions_out[p]) for p in range(P)]
     # One by one: with the dynamic inflow state (each point's inflow root placed by its
     # eigenvectors), or where a pair turned real somewhere (the points keep other counts).
     return [eigen_parts(values[p], vectors[p], n, structural_mass[p], directions,
@@ -161,6 +170,15 @@ def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     for p, row in enumerate(values):  # rare: a pair turned real somewhere
         keep, order = root_order(row, None if component is None else component[p])
         out.append(row[keep][order])
+    return out
+
+
+def _states(equilibria) -> np.ndarray:
+    """The states z = (q, λ) of equilibria as rows (P, n + 1): each row what
+    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls."""
+    out = np.empty((len(equilibria), equilibria[0].coordinates.shape[-1] + 1))
+    out[:, :-1] = [e.coordinates for e in equilibria]
+    out[:, -1] = [e.inflow for e in equilibria]
     return out
 
 
@@ -250,13 +268,14 @@ class LockstepPath:
             good = np.isfinite(new_norm) & ((new_norm <= 0.5 * norm[act])
                                             | (new_norm < RESIDUAL_TOLERANCE))
             bad = act[~good]
-            stale = bad[~current[bad]]
+            was_current = current[bad]
+            stale = bad[~was_current]
             if stale.size:  # refresh the Jacobian at z and retry the full step
                 jacobian[stale] = self.jacobians(self.points(index[stale]), z[stale],
                                                  theta[stale])
                 self.refreshes += 1
                 current[stale], scale[stale], fresh[stale] = True, 1.0, True
-            halve = bad[current[bad] & ~np.isin(bad, stale)]
+            halve = bad[was_current]  # exact already: halve the step
             scale[halve] *= 0.5
             lost = halve[scale[halve] < 1e-4]
             ok[lost], need[lost] = False, False
@@ -393,8 +412,7 @@ class LockstepPath:
         :func:`hingeless.analyses.continuation.continue_equilibrium` makes them."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
-        states = [np.stack([np.append(h[k].equilibrium.coordinates, h[k].equilibrium.inflow)
-                            for h in history]) for k in range(depth)]
+        states = [_states([h[k].equilibrium for h in history]) for k in range(depth)]
         have = [all(h[k].tangent is not None for h in history) for k in range(depth)]
         tangents = [np.stack([h[k].tangent for h in history]) if have[k] else None
                     for k in range(depth)]
@@ -417,8 +435,7 @@ class LockstepPath:
             z[n] = self.single[p].initial_inflow(float(theta))
             return z, None
         z = predict(theta, [h.theta for h in history],
-                    [np.append(h.equilibrium.coordinates, h.equilibrium.inflow)
-                     for h in history],
+                    list(_states([h.equilibrium for h in history])),
                     [getattr(h, "tangent", None) for h in history])
         return z, predict_jacobian(theta, history, jacobian_order)
 
@@ -526,7 +543,7 @@ class LockstepPath:
         """:func:`hingeless.analyses.linear.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
         index = np.asarray(points, dtype=np.intp)
-        z = np.stack([np.append(e.coordinates, e.inflow) for e in equilibria])
+        z = _states(equilibria)
         thetas = np.array([e.theta for e in equilibria], dtype=float)
         try:
             jac, tangents, eig, parts = self.linear(index, thetas, z, vectors=True)
