@@ -142,15 +142,19 @@ def _stack_constants(objects, where=""):
     return dataclasses.replace(first, **changes)
 
 
-def _select_constants(constants, index):
-    """The stacked ``constants`` of the points ``index`` only."""
+def _select_constants(constants, index, compact=False):
+    """The stacked ``constants`` of the points ``index`` only (``compact``: constants of
+    :func:`compact_constants`, whose one-row arrays, equal at every point, stay as they
+    are)."""
     changes = {}
     for name, rule in _plan(type(constants)):
         value = getattr(constants, name)
         if value is None or rule in (OWN, SHARED):
             continue
         if rule == BY_FIELDS:
-            changes[name] = _select_constants(value, index)
+            changes[name] = _select_constants(value, index, compact)
+        elif compact and isinstance(value, np.ndarray) and value.shape[0] == 1:
+            continue
         elif isinstance(value, tuple):
             changes[name] = tuple(part[index] for part in value)
         else:
@@ -271,6 +275,9 @@ def select_points(stacked, index):
     only."""
     out = copy.copy(stacked)
     out.constants = _select_constants(stacked.constants, index)
+    compact = compact_constants(stacked.constants)
+    if compact is not stacked.constants:  # the subset's compact form, from the stack's
+        _remember_compact(out.constants, _select_constants(compact, index, compact=True))
     return out
 
 
@@ -314,7 +321,12 @@ def compact_constants(constants):
     if hit is not None and hit[0] is constants:
         return hit[1]
     compact = _compacted(constants)
+    return _remember_compact(constants, constants if compact is None else compact)
+
+
+def _remember_compact(constants, compact):
+    """Keep ``compact`` as the compact form of ``constants``; returns it."""
     if len(_COMPACT) >= _COMPACT_SIZE:
         _COMPACT.clear()
-    _COMPACT[key] = (constants, constants if compact is None else compact)
-    return _COMPACT[key][1]
+    _COMPACT[id(constants)] = (constants, compact)
+    return compact
