@@ -300,8 +300,8 @@ def _compacted(constants):
 
 
 _COMPACT: dict = {}
-"""id(constants) -> (constants, their compact form); at most _COMPACT_SIZE entries."""
-_COMPACT_SIZE = 128
+"""id(constants) -> (a weak reference to the constants, their compact form); an entry
+leaves with its constants."""
 
 
 def compact_constants(constants):
@@ -314,19 +314,25 @@ def compact_constants(constants):
     same operation on the same values), but a constant times a field straight from the
     mode tables (whose derivative blocks are (1, D, G)) keeps one row instead of P, so the
     jet pass (:mod:`hingeless.model.jets`) does less arithmetic. Kept for each constants
-    object (an equations object's constants are replaced, never changed in place).
+    object while it lives (an equations object's constants are replaced, never changed in
+    place); a subset's (:func:`select_points`) is taken from its stack's.
     """
-    key = id(constants)
-    hit = _COMPACT.get(key)
-    if hit is not None and hit[0] is constants:
+    hit = _COMPACT.get(id(constants))
+    if hit is not None and hit[0]() is constants:
         return hit[1]
     compact = _compacted(constants)
     return _remember_compact(constants, constants if compact is None else compact)
 
 
 def _remember_compact(constants, compact):
-    """Keep ``compact`` as the compact form of ``constants``; returns it."""
-    if len(_COMPACT) >= _COMPACT_SIZE:
-        _COMPACT.clear()
-    _COMPACT[id(constants)] = (constants, compact)
+    """Keep ``compact`` as the compact form of ``constants`` while they live; returns it."""
+    key = id(constants)
+
+    def forget(_, key=key):
+        _COMPACT.pop(key, None)
+
+    try:
+        _COMPACT[key] = (weakref.ref(constants, forget), compact)
+    except TypeError:  # not weakly referable: not kept
+        pass
     return compact
