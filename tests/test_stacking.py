@@ -115,3 +115,58 @@ def test_a_constant_set_at_some_points_only_is_another_structure():
     assert stacking.structure_key(one) != stacking.structure_key(two)
     with pytest.raises(ValueError, match="only equations of one structure stack"):
         stack_equations([one, two])
+
+
+def _uncompacted(monkeypatch):
+    """The residual reading the stacked constants as they are (no compact form)."""
+    from hingeless.model import equations
+
+    monkeypatch.setattr(equations, "compact_constants", lambda constants: constants)
+
+
+def test_the_compact_constants_give_the_residual_and_its_derivatives_bit_for_bit(
+        monkeypatch):
+    # A stack over lambda_lag and coupling: the precone, the aerodynamic constants, the
+    # flap compliance are equal at every point and read as one row; the lag compliance and
+    # the coupling are not. Both forms are the same numbers, operation by operation.
+    points = [resolve_case("seed-eq15", modes=4, lambda_lag=lag, coupling=coupling,
+                           aero="greenberg")
+              for lag, coupling in ((0.08, 0.0), (0.15, 0.6), (0.1, 0.6), (0.12, 0.3))]
+    stacked = stack_equations([build_equations(c) for c in points])
+    compact = stacking.compact_constants(stacked.constants)
+    assert compact.cos_precone.shape == (1, 1) and compact.aero.lift_factor.shape == (1, 1)
+    assert compact.inverse_lag.shape == (4, 1) and compact.coupling.shape == (4, 1)
+    assert stacked.constants.cos_precone.shape == (4, 1)  # the stack itself keeps P rows
+    rng = np.random.default_rng(5)
+    q = 0.02 * rng.standard_normal((4, stacked.size))
+    theta, inflow = np.array([0.1, 0.2, 0.3, 0.25]), np.array([0.03, 0.05, 0.06, 0.04])
+    subset = select_points(stacked, np.array([3, 1]))
+
+    def outputs():
+        lin, thrust = stacked.thrust_linearization(q, theta, inflow, with_theta=True)
+        part = subset.linearization(q[[3, 1]], theta[[3, 1]], inflow[[3, 1]])
+        return [a for a in (*lin, *thrust, *part) if a is not None] + [
+            stacked.residual(q, 0.1 * q, 0.01 * q, theta=theta, inflow=inflow)]
+
+    with_compact = outputs()
+    _uncompacted(monkeypatch)
+    for a, b in zip(with_compact, outputs(), strict=True):
+        assert np.array_equal(a, b)
+
+
+def test_rows_that_differ_in_the_sign_of_a_zero_are_not_one_row():
+    assert stacking._rows_identical(np.array([[0.5], [0.5]]))
+    assert not stacking._rows_identical(np.array([[0.0], [-0.0]]))
+
+
+def test_the_kept_structure_key_follows_new_constants():
+    from hingeless.model.equations import BladeEquations
+
+    case = CASES[0]
+    one = BladeEquations(case.blade, case.options)  # not the cached equations of the case
+    key = stacking.structure_key(one)
+    assert stacking.structure_key(one) is key  # kept
+    one.constants = HubConstants(**{f.name: getattr(one.constants, f.name)
+                                    for f in dataclasses.fields(BladeConstants)},
+                                 hub_acceleration=None)
+    assert stacking.structure_key(one) != key  # new constants (one more, unset): made again

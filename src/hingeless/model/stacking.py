@@ -283,9 +283,14 @@ def select_points(stacked, index):
 
 def _compacted(constants):
     """The constants with every per-point array of two dimensions whose P rows are all equal
-    replaced by its first row (None: no change anywhere)."""
+    replaced by its first row (None: no change anywhere, or constants that do not declare
+    how they stack, which no stack holds)."""
+    try:
+        plan = _plan(type(constants))
+    except ValueError:
+        return None
     changes = {}
-    for name, rule in _plan(type(constants)):
+    for name, rule in plan:
         value = getattr(constants, name)
         if value is None:
             continue
@@ -294,9 +299,16 @@ def _compacted(constants):
             if inner is not None:
                 changes[name] = inner
         elif (rule == PER_POINT and isinstance(value, np.ndarray) and value.ndim == 2
-              and value.shape[0] > 1 and bool(np.all(value == value[:1]))):
+              and value.shape[0] > 1 and _rows_identical(value)):
             changes[name] = value[:1]
     return _replaced(constants, changes) if changes else None
+
+
+def _rows_identical(array) -> bool:
+    """Every row of ``array`` is the first, bit for bit (a −0.0 is not a 0.0)."""
+    raw = np.ascontiguousarray(array)
+    raw = raw.view(np.uint8).reshape(raw.shape[0], -1)
+    return bool(np.all(raw == raw[:1]))
 
 
 _COMPACT: dict = {}
