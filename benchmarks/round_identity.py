@@ -43,8 +43,10 @@ def leaves(obj, prefix, out, depth=0):
         out[prefix] = obj
     elif isinstance(obj, np.ndarray):
         out[prefix] = np.array(obj)
-        out[prefix + ".layout"] = (obj.strides, obj.flags["C_CONTIGUOUS"],
-                                   obj.flags["F_CONTIGUOUS"])  # later products may round by it
+        out[prefix + ".layout"] = (  # later products may round by it (axes of length 1
+            # have no layout)
+            tuple(st for st, size in zip(obj.strides, obj.shape) if size > 1),
+            obj.flags["C_CONTIGUOUS"], obj.flags["F_CONTIGUOUS"])
     elif isinstance(obj, dict):
         for key in sorted(obj, key=str):
             leaves(obj[key], f"{prefix}.{key}", out, depth + 1)
@@ -61,6 +63,9 @@ def leaves(obj, prefix, out, depth=0):
         for key, value in sorted(vars(obj).items()):
             if not key.startswith("_"):
                 leaves(value, f"{prefix}.{key}", out, depth + 1)
+    elif type(obj).__name__ == "Jet":  # its value and blocks, however they are kept
+        leaves(obj.value, f"{prefix}.value", out, depth + 1)
+        leaves(dict(obj.blocks), f"{prefix}.blocks", out, depth + 1)
     elif hasattr(obj, "__slots__"):
         for key in obj.__slots__:
             leaves(getattr(obj, key, None), f"{prefix}.{key}", out, depth + 1)
