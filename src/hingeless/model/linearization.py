@@ -18,6 +18,7 @@ them; it reads the equations' ``_rows``, ``_jet_fields``, ``size``, ``nb``, ``nt
 
 from __future__ import annotations
 
+import functools
 from typing import NamedTuple
 
 import numpy as np
@@ -79,6 +80,15 @@ class Thrust(NamedTuple):
     accelerations: np.ndarray
     inflow: np.ndarray
     inflow_rate: np.ndarray | None = None
+
+
+@functools.lru_cache(maxsize=None)
+def _block_widths(bending: int, torsion: int) -> dict:
+    """:attr:`JetDerivatives.block_widths` of N = ``bending``, N_t = ``torsion`` (made once;
+    read only)."""
+    widths = dict.fromkeys(("qv", "qw", "dv", "dw", "av", "aw"), bending)
+    widths.update(dict.fromkeys(("qf", "df", "af"), torsion))
+    return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy", "vx", "vy"), 1)}
 
 
 class JetDerivatives:
@@ -185,7 +195,8 @@ class JetDerivatives:
         if blocks is None:
             directions = 3 * self.size + 2
         else:
-            directions = sum(self.block_widths[key] for key in blocks)
+            widths = _block_widths(self.nb, self.nt)
+            directions = sum(widths[key] for key in blocks)
         return resources.jet_bytes(points, self.basis.x.size, directions)
 
     @property
@@ -193,9 +204,7 @@ class JetDerivatives:
         """The number of directions D of each derivative block (:mod:`hingeless.model.jets`):
         N for the lag and flap coordinates, rates, accelerations, N_t for the torsion's, 1
         for λ, λ̇, θ, the hub's a_X, a_Y and its v_X, v_Y."""
-        widths = dict.fromkeys(("qv", "qw", "dv", "dw", "av", "aw"), self.nb)
-        widths.update(dict.fromkeys(("qf", "df", "af"), self.nt))
-        return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy", "vx", "vy"), 1)}
+        return dict(_block_widths(self.nb, self.nt))
 
     def _check_memory(self, points, blocks):
         """Stop a jet pass that would not fit in memory, before it starts
@@ -214,7 +223,7 @@ class JetDerivatives:
 
     def _jet_matrix(self, rows, keys, batch):
         """Assemble ∂R/∂(blocks ``keys``) as (batch, n, D_total) from jet rows."""
-        widths = self.block_widths
+        widths = _block_widths(self.nb, self.nt)
         total = sum(widths[k] for k in keys)
         out = np.zeros((batch, self.size, total))
         start = 0
@@ -233,7 +242,7 @@ class JetDerivatives:
     def _thrust_derivatives(self, integral, keys, P):
         """C_T and its derivatives in the blocks ``keys`` (each (P, width)) from the jet
         ∫f_Z (or 0.0 in vacuo)."""
-        widths = self.block_widths
+        widths = _block_widths(self.nb, self.nt)
         scale = self.thrust_scale
         scale_row = np.reshape(scale, (-1, 1)) if np.ndim(scale) else scale
         out = []
