@@ -27,7 +27,13 @@ the figures (wall time on a loaded 2-core machine is mostly their noise).
 ``git archive`` of main) in a second process, the two processes taking turns (``--turns``
 each), so that both see the same load; the report gives both and their ratio.
 
-Run: ``.venv/bin/python benchmarks/round.py [--before DIR] [--turns 3] [--json]``.
+``--blas-threads``: this version twice, with OpenBLAS's default threads (one per core) and
+with one (``OPENBLAS_NUM_THREADS=1``), in wall time (each against an eig with the same
+threads): on a shared machine the threads mostly wait for each other (the numbers are the
+same: ``round_identity.py`` finds them identical with 1 and 2 threads).
+
+Run: ``.venv/bin/python benchmarks/round.py [--before DIR | --blas-threads] [--turns 3]
+[--json]``.
 """
 
 from __future__ import annotations
@@ -127,28 +133,44 @@ def measure(repeat=3, timer=time.process_time):
     return out
 
 
-def _child(src):
-    env = dict(os.environ, PYTHONPATH=src, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-    done = subprocess.run([sys.executable, os.path.abspath(__file__), "--child"], env=env,
-                          capture_output=True, text=True, check=True)
+def _child(src, threads="1", wall=False):
+    """The measures of the package in ``src`` in a new process: BLAS on ``threads`` threads
+    (None: OpenBLAS's default, one per core), in CPU time or with ``wall`` in wall time (the
+    CPU time of a process counts every thread's, their waiting too)."""
+    env = dict(os.environ, PYTHONPATH=src)
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+        env.pop(name, None)
+        if threads is not None:
+            env[name] = threads
+    command = [sys.executable, os.path.abspath(__file__), "--child"]
+    if wall:
+        command.append("--wall")
+    done = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def main(argv):
     if "--child" in argv:
-        print(json.dumps(measure()))
+        print(json.dumps(measure(timer=time.perf_counter if "--wall" in argv
+                                 else time.process_time)))
         return 0
     before = argv[argv.index("--before") + 1] if "--before" in argv else None
     turns = int(argv[argv.index("--turns") + 1]) if "--turns" in argv else 3
-    here_src = os.path.join(HERE, "..", "src")
+    here_src = os.path.abspath(os.path.join(HERE, "..", "src"))
+    threads = "--blas-threads" in argv  # this version, BLAS on 1 thread against its default
     runs = {"after": [], "before": []}
     load = [os.getloadavg()[0]]
     for _ in range(turns):
-        runs["after"].append(_child(os.path.abspath(here_src)))
-        if before:
-            runs["before"].append(_child(os.path.join(os.path.abspath(before), "src")))
+        if threads:
+            runs["after"].append(_child(here_src, None, wall=True))
+            runs["before"].append(_child(here_src, "1", wall=True))
+        else:
+            runs["after"].append(_child(here_src))
+            if before:
+                runs["before"].append(_child(os.path.join(os.path.abspath(before), "src")))
         load.append(os.getloadavg()[0])
-    best = {side: {k: min(r[k] for r in rs) for k in rs[0]} for side, rs in runs.items() if rs}
+    best = {side: {k: min(r[k] for r in rs) for k in MEASURES + ("eig_seconds",)}
+            for side, rs in runs.items() if rs}
     result = {"best": best, "load_average": [min(load), max(load)], "turns": turns,
               "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
     if "--json" in argv:
@@ -156,11 +178,13 @@ def main(argv):
         return 0
     print(f"{result['date']}, load average {min(load):.1f}-{max(load):.1f}, best of {turns} "
           f"turns; eig {best['after']['eig_seconds'] * 1e3:.3f} ms")
+    if threads:
+        print("wall time; 'after': OpenBLAS's default threads, 'before': OPENBLAS_NUM_THREADS=1")
     print(f"{'measure (bare eigs per point)':32s} {'after':>8s}" + (
-        f" {'before':>8s} {'after/before':>13s}" if before else ""))
+        f" {'before':>8s} {'after/before':>13s}" if (before or threads) else ""))
     for name in MEASURES:
         line = f"{name:32s} {best['after'][name]:8.3f}"
-        if before:
+        if before or threads:
             line += f" {best['before'][name]:8.3f} {best['after'][name] / best['before'][name]:13.3f}"
         print(line)
     return 0
