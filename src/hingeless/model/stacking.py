@@ -87,6 +87,8 @@ def _replaced(constants, changes: dict):
     taking the place of theirs, without the generated ``__init__``'s per-field work."""
     if not changes:
         return constants
+    if not hasattr(constants, "__dict__") or hasattr(constants, "__post_init__"):
+        return dataclasses.replace(constants, **changes)  # slots or a check: the general way
     out = object.__new__(type(constants))
     out.__dict__.update(constants.__dict__)
     out.__dict__.update(changes)
