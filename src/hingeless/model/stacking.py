@@ -34,11 +34,14 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
+import weakref
 
 import numpy as np
 
 __all__ = ["PER_POINT", "PER_POINT_VECTOR", "SHARED", "OWN", "BY_FIELDS", "stacks",
-           "stack_rule", "structure_key", "stack_equations", "select_points"]
+           "stack_rule", "structure_key", "stack_equations", "select_points",
+           "compact_constants"]
 
 PER_POINT = "per_point"
 """Stacked along a new first axis; scalars as (P, 1) columns."""
@@ -69,6 +72,27 @@ def stack_rule(field: dataclasses.Field) -> str:
     except KeyError:
         raise ValueError(f"internal: the field {field.name!r} declares no stacking rule "
                          "(hingeless.model.stacking.stacks)") from None
+
+
+@functools.lru_cache(maxsize=None)
+def _plan(cls) -> tuple:
+    """(name, rule) of each field of the constants class ``cls``, in declaration order
+    (:func:`dataclasses.fields` and :func:`stack_rule`, read once per class)."""
+    return tuple((field.name, stack_rule(field)) for field in dataclasses.fields(cls))
+
+
+def _replaced(constants, changes: dict):
+    """:func:`dataclasses.replace` of a frozen constants dataclass without a
+    ``__post_init__`` (the constants classes have none): the same fields, ``changes``
+    taking the place of theirs, without the generated ``__init__``'s per-field work."""
+    if not changes:
+        return constants
+    if not hasattr(constants, "__dict__") or hasattr(constants, "__post_init__"):
+        return dataclasses.replace(constants, **changes)  # slots or a check: the general way
+    out = object.__new__(type(constants))
+    out.__dict__.update(constants.__dict__)
+    out.__dict__.update(changes)
+    return out
 
 
 def _same(a, b) -> bool:
@@ -120,31 +144,39 @@ def _stack_constants(objects, where=""):
     return dataclasses.replace(first, **changes)
 
 
-def _select_constants(constants, index):
-    """The stacked ``constants`` of the points ``index`` only."""
+def _select_constants(constants, index, compact=False):
+    """The stacked ``constants`` of the points ``index`` only (``compact``: constants of
+    :func:`compact_constants`, whose one-row arrays, equal at every point, stay as they
+    are)."""
     changes = {}
-    for field in dataclasses.fields(constants):
-        rule, value = stack_rule(field), getattr(constants, field.name)
+    for name, rule in _plan(type(constants)):
+        value = getattr(constants, name)
         if value is None or rule in (OWN, SHARED):
             continue
         if rule == BY_FIELDS:
-            changes[field.name] = _select_constants(value, index)
+            changes[name] = _select_constants(value, index, compact)
+        elif compact and isinstance(value, np.ndarray) and value.shape[0] == 1:
+            continue
         elif isinstance(value, tuple):
-            changes[field.name] = tuple(part[index] for part in value)
+            changes[name] = tuple(part[index] for part in value)
         else:
-            changes[field.name] = value[index]
-    return dataclasses.replace(constants, **changes)
+            changes[name] = value[index]
+    return _replaced(constants, changes)
 
 
 def _optional_constants(constants) -> tuple:
     """Which constants are set (not None), nested ones included: a blade's optional terms."""
     out = []
-    for field in dataclasses.fields(constants):
-        value = getattr(constants, field.name)
+    for name, rule in _plan(type(constants)):
+        value = getattr(constants, name)
         out.append(value is not None)
-        if value is not None and stack_rule(field) == BY_FIELDS:
+        if value is not None and rule == BY_FIELDS:
             out.extend(_optional_constants(value))
     return tuple(out)
+
+
+_KEYS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+"""equations -> (their constants, basis and options when keyed, their structure_key)."""
 
 
 def structure_key(equations) -> tuple:
@@ -159,8 +191,29 @@ def structure_key(equations) -> tuple:
     constant has one layout. The inflow perturbation (``options.inflow_dynamics``) must be
     the same too: it decides the linearization (with the thrust or not) and the state matrix
     (2n or 2n + 1 states).
+
+    The key is kept for each equations object while its constants, basis and sizes are the
+    same objects (a θ_crit map asks for it at every request of every round).
     """
     constants = equations.constants
+    try:
+        hit = _KEYS.get(equations)
+    except TypeError:  # not weakly referable: no cache
+        hit = None
+    if (hit is not None and hit[0] is constants and hit[1] is equations.basis
+            and hit[2] == (equations.rigid, equations.size, equations.nb, equations.nt)):
+        return hit[3]
+    key = _structure_key(equations, constants)
+    try:
+        _KEYS[equations] = (constants, equations.basis,
+                            (equations.rigid, equations.size, equations.nb, equations.nt), key)
+    except TypeError:
+        pass
+    return key
+
+
+def _structure_key(equations, constants) -> tuple:
+    """:func:`structure_key`, computed."""
     return (equations.rigid, equations.size, equations.nb, equations.nt,
             equations.options.modes, equations.options.torsion, constants.aero.chordwise,
             constants.aero.apparent_mass, constants.axes, constants.has_aero,
@@ -224,4 +277,76 @@ def select_points(stacked, index):
     only."""
     out = copy.copy(stacked)
     out.constants = _select_constants(stacked.constants, index)
+    compact = compact_constants(stacked.constants)
+    if compact is not stacked.constants:  # the subset's compact form, from the stack's
+        _remember_compact(out.constants, _select_constants(compact, index, compact=True))
     return out
+
+
+def _compacted(constants):
+    """The constants with every per-point array of two dimensions whose P rows are all equal
+    replaced by its first row (None: no change anywhere, or constants that do not declare
+    how they stack, which no stack holds)."""
+    try:
+        plan = _plan(type(constants))
+    except ValueError:
+        return None
+    changes = {}
+    for name, rule in plan:
+        value = getattr(constants, name)
+        if value is None:
+            continue
+        if rule == BY_FIELDS:
+            inner = _compacted(value)
+            if inner is not None:
+                changes[name] = inner
+        elif (rule == PER_POINT and isinstance(value, np.ndarray) and value.ndim == 2
+              and value.shape[0] > 1 and _rows_identical(value)):
+            changes[name] = value[:1]
+    return _replaced(constants, changes) if changes else None
+
+
+def _rows_identical(array) -> bool:
+    """Every row of ``array`` is the first, bit for bit (a −0.0 is not a 0.0)."""
+    raw = np.ascontiguousarray(array)
+    raw = raw.view(np.uint8).reshape(raw.shape[0], -1)
+    return bool(np.all(raw == raw[:1]))
+
+
+_COMPACT: dict = {}
+"""id(constants) -> (a weak reference to the constants, their compact form); an entry
+leaves with its constants."""
+
+
+def compact_constants(constants):
+    """The constants as the residual reads them: a stack's per-point columns and node rows
+    that are equal at every point ((P, 1) or (P, G), e.g. the precone, the coupling, the
+    aerodynamic constants of a sweep over the lag stiffness) as their first row ((1, 1),
+    (1, G)); the constants themselves when nothing is (one blade, or all differ).
+
+    Broadcasting makes the residual's numbers the same, bit for bit (each element is the
+    same operation on the same values), but a constant times a field straight from the
+    mode tables (whose derivative blocks are (1, D, G)) keeps one row instead of P, so the
+    jet pass (:mod:`hingeless.model.jets`) does less arithmetic. Kept for each constants
+    object while it lives (an equations object's constants are replaced, never changed in
+    place); a subset's (:func:`select_points`) is taken from its stack's.
+    """
+    hit = _COMPACT.get(id(constants))
+    if hit is not None and hit[0]() is constants:
+        return hit[1]
+    compact = _compacted(constants)
+    return _remember_compact(constants, constants if compact is None else compact)
+
+
+def _remember_compact(constants, compact):
+    """Keep ``compact`` as the compact form of ``constants`` while they live; returns it."""
+    key = id(constants)
+
+    def forget(_, key=key):
+        _COMPACT.pop(key, None)
+
+    try:
+        _COMPACT[key] = (weakref.ref(constants, forget), compact)
+    except TypeError:  # not weakly referable: not kept
+        pass
+    return compact
