@@ -23,6 +23,7 @@ from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
 from .requests import EigenvaluesStep, FullAnalysis, drive, solve
 from .tracking import match_roots, predict_roots
+from ..rootfinding import brent_steps as _brent_steps
 
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
@@ -318,56 +319,6 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
         before, before_values = now, current
     result.evaluations = evaluations
     return result
-
-
-def _brent_steps(low, high, xtol, rtol, maxiter):
-    """Brent's method (``scipy.optimize.brentq``'s algorithm and arithmetic, step for
-    step) as a generator: yields each abscissa x [rad], is sent f(x), returns the root.
-
-    Raises :class:`~hingeless.errors.BracketError` (a ValueError) when f(low) and f(high)
-    have the same sign and :class:`~hingeless.errors.ConvergenceError` (a RuntimeError) when
-    it does not converge in ``maxiter`` iterations, where :func:`scipy.optimize.brentq`
-    raises ValueError and RuntimeError.
-    """
-    xpre, xcur = float(low), float(high)
-    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
-    fpre = yield xpre
-    fcur = yield xcur
-    if fpre == 0:
-        return xpre
-    if fcur == 0:
-        return xcur
-    if np.signbit(fpre) == np.signbit(fcur):
-        raise BracketError("f(a) and f(b) must have different signs")
-    for _ in range(maxiter):
-        if fpre != 0 and fcur != 0 and np.signbit(fpre) != np.signbit(fcur):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + rtol * abs(xcur)) / 2
-        sbis = (xblk - xcur) / 2
-        if fcur == 0 or abs(sbis) < delta:
-            return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:  # interpolate
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:  # extrapolate
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
-                spre, scur = scur, stry  # a good short step
-            else:
-                spre, scur = sbis, sbis  # bisect
-        else:
-            spre, scur = sbis, sbis  # bisect
-        xpre, fpre = xcur, fcur
-        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = yield xcur
-    raise ConvergenceError(f"Failed to converge after {maxiter} iterations, value is {xcur}",
-                           theta=xcur, iterations=maxiter)
 
 
 def critical_steps(equations: BladeEquations, start: float, stop: float, *,

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.polynomial import legendre as _legendre
 
 from ..errors import ParameterError
+from ..rootfinding import brent_root
 
 __all__ = [
     "MAX_MODES",
@@ -80,10 +81,10 @@ def cantilever_roots(count: int) -> tuple[float, ...]:
     -----
     The equation is solved as :math:`\\cos\\beta + \\operatorname{sech}\\beta = 0`, which has
     exactly one root in each interval :math:`((j-1)\\pi, j\\pi)` for j >= 1 and stays well
-    conditioned for large :math:`\\beta`.
+    conditioned for large :math:`\\beta`; by Brent's method
+    (:func:`hingeless.rootfinding.brent_root`, scipy's ``brentq`` bit for bit, without
+    importing scipy.optimize).
     """
-    from scipy.optimize import brentq  # here, not at import: scipy.optimize costs 0.3 s
-
     count = _check_modes(count)
 
     def f(beta):
@@ -92,7 +93,8 @@ def cantilever_roots(count: int) -> tuple[float, ...]:
     roots = []
     for j in range(1, count + 1):
         lo, hi = (j - 1) * np.pi + 1e-9, j * np.pi
-        roots.append(brentq(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+        roots.append(brent_root(f, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                                maxiter=200))
     return tuple(roots)
 
 

@@ -1,0 +1,92 @@
+"""Brent's method of hingeless.rootfinding is scipy.optimize.brentq step for step: the same
+iterates and the same root, bit for bit, checked against scipy itself (the independent
+oracle); the cantilever roots it gives are brentq's and the published ones."""
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from hingeless.errors import BracketError, ConvergenceError
+from hingeless.model.modes import MAX_MODES, _sech, cantilever_roots
+from hingeless.rootfinding import brent_root, brent_steps
+
+EPS4 = 4 * np.finfo(float).eps
+FUNCTIONS = [(lambda x: x ** 3 - 2 * x - 5, (2.0, 3.0)),
+             (lambda x: np.tanh(20 * (x - 0.3)) + 0.1 * x, (0.0, 1.0)),
+             (lambda x: (x - 0.123456789) * (1 + x * x), (0.0, 1.0)),
+             (lambda x: np.sin(7 * x) - 0.2, (0.3, 0.6)),
+             (lambda x: np.exp(x) - 1e-8, (-40.0, 5.0))]
+
+
+@pytest.mark.parametrize("which", range(len(FUNCTIONS)))
+def test_brent_root_takes_brentqs_iterates_and_root(which):
+    f, (a, b) = FUNCTIONS[which]
+    rng = np.random.default_rng(which)
+    for _ in range(25):
+        lo, hi = a + rng.uniform(0, 0.03), b - rng.uniform(0, 0.03)
+        xtol = 10 ** rng.uniform(-15, -3)
+        ours, theirs = [], []
+        root = brent_root(lambda x: ours.append(x) or f(x), lo, hi, xtol=xtol, rtol=EPS4,
+                          maxiter=200)
+        expected = brentq(lambda x: theirs.append(x) or float(f(x)), lo, hi, xtol=xtol,
+                          rtol=EPS4, maxiter=200)
+        assert root == expected and ours == theirs
+        assert ours[:2] == [lo, hi] and len(ours) > 3
+
+
+def test_brent_root_defaults_are_brentqs():
+    f, (a, b) = FUNCTIONS[1]
+    assert brent_root(f, a, b) == brentq(f, a, b)
+
+
+def test_an_end_that_is_a_root_is_returned_as_brentq_does():
+    assert brent_root(lambda x: x, 0.0, 1.0) == brentq(lambda x: x, 0.0, 1.0) == 0.0
+    assert brent_root(lambda x: x - 1.0, 0.0, 1.0) == 1.0
+
+
+def test_no_sign_change_and_no_convergence_raise_the_packages_errors():
+    with pytest.raises(BracketError, match="different signs"):
+        brent_root(lambda x: 1.0 + x, 0.0, 1.0)
+    with pytest.raises(ValueError):  # a BracketError is a ValueError, as brentq's
+        brent_root(lambda x: -1.0 - x, 0.0, 1.0)
+    with pytest.raises(ConvergenceError, match="Failed to converge after 3 iterations"):
+        brent_root(FUNCTIONS[0][0], 2.0, 3.0, xtol=1e-15, maxiter=3)
+    with pytest.raises(RuntimeError):
+        brentq(FUNCTIONS[0][0], 2.0, 3.0, xtol=1e-15, maxiter=3)
+
+
+def test_the_generator_yields_the_ends_first_and_returns_the_root():
+    steps = brent_steps(0.0, 2.0, 1e-12, EPS4, 100)
+    assert next(steps) == 0.0
+    assert steps.send(-2.0) == 2.0  # f(0) = -2 for f = x^2 - 2
+    x = steps.send(2.0)
+    with pytest.raises(StopIteration) as done:
+        while True:
+            x = steps.send(x * x - 2.0)
+    assert done.value.value == brentq(lambda x: x * x - 2.0, 0.0, 2.0, xtol=1e-12)
+
+
+def test_cantilever_roots_are_brentqs_bit_for_bit_and_the_published_values():
+    roots = cantilever_roots(MAX_MODES)
+    for j, root in enumerate(roots, start=1):
+        lo, hi = (j - 1) * np.pi + 1e-9, j * np.pi
+        assert root == brentq(lambda b: np.cos(b) + _sech(b), lo, hi, xtol=1e-15, rtol=EPS4,
+                              maxiter=200)
+    # Blevins, Formulas for Natural Frequency and Mode Shape, table 8-1 (clamped-free)
+    published = [1.87510407, 4.69409113, 7.85475744, 10.99554073, 14.13716839]
+    assert np.allclose(roots[:5], published, rtol=0, atol=5e-9)
+    # (2j - 1) pi / 2 asymptotically, the difference ~ 2 (-1)^(j+1) e^(-beta)
+    j = np.arange(8, 21)
+    assert np.allclose(np.array(roots[7:20]), (2 * j - 1) * np.pi / 2, rtol=0, atol=1e-6)
+
+
+def test_cantilever_roots_do_not_import_scipy_optimize():
+    import subprocess
+    import sys
+
+    code = ("import sys; from hingeless.model.modes import cantilever_roots;"
+            " cantilever_roots.cache_clear(); cantilever_roots(12);"
+            " print('scipy.optimize' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip() == "False"
