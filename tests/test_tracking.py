@@ -254,3 +254,56 @@ def test_a_tracking_failure_never_loses_the_computed_chunks(tmp_path, monkeypatc
     assert out.exists() and not (tmp_path / "s.nc.parts").exists()
     assert "tracking across the grid failed" in ds.attrs["grid_tracking"]
     assert np.isfinite(ds.frequency.isel(theta=0)).sum("mode").values.tolist() == [3, 6]
+
+
+def _assignment_problems(rng, count):
+    """Cost matrices of every shape up to 7 x 7: random, with ties (small integers), with
+    a clear minimum per row, and nearly the identity within 1e-10 (below the gap)."""
+    for trial in range(count):
+        k, m = rng.integers(1, 8, size=2)
+        kind = trial % 4
+        if kind == 0:
+            yield rng.random((k, m))
+        elif kind == 1:
+            yield rng.integers(0, 3, (k, m)).astype(float)
+        elif kind == 2:
+            cost = rng.random((k, m)) + 5.0
+            for i in range(min(k, m)):
+                cost[i, rng.integers(m)] = 1e-3 * rng.random()
+            yield cost
+        else:
+            yield 1.0 - np.eye(max(k, m))[:k, :m] + 1e-10 * rng.random((k, m))
+
+
+def test_the_assignment_is_scipys_linear_sum_assignment_whether_or_not_it_calls_it():
+    from scipy.optimize import linear_sum_assignment
+
+    from hingeless.analyses.tracking import _assignment, _assignments
+
+    rng = np.random.default_rng(11)
+    for cost in _assignment_problems(rng, 4000):
+        rows, cols = _assignment(cost)
+        expected_rows, expected_cols = linear_sum_assignment(cost)
+        assert np.array_equal(rows, expected_rows) and np.array_equal(cols, expected_cols)
+        assert rows.dtype == expected_rows.dtype and cols.dtype == expected_cols.dtype
+    # A stack mixing clear problems and ties: each problem as linear_sum_assignment solves it.
+    stack = rng.random((50, 5, 6))
+    stack[::3] = rng.integers(0, 2, (17, 5, 6))
+    rows, cols = _assignments(stack)
+    for p in range(50):
+        expected = linear_sum_assignment(stack[p])
+        assert np.array_equal(rows[p], expected[0]) and np.array_equal(cols[p], expected[1])
+    empty_rows, empty_cols = _assignment(np.zeros((0, 3)))
+    assert empty_rows.shape == empty_cols.shape == (0,)
+
+
+def test_clear_minima_need_no_scipy_optimize():
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np; from hingeless.analyses.tracking import _assignment;"
+            " r, c = _assignment(np.array([[0.1, 0.9, 0.5], [0.8, 0.7, 0.01]]));"
+            " print(list(c), 'scipy.optimize' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.split() == ["[np.int64(0),", "np.int64(2)]", "False"]

@@ -197,11 +197,7 @@ def _assign_stack(previous_vectors, current_values, current_vectors, predicted, 
     chosen_mac = np.full((points, k), np.nan)
     confidence = np.zeros((points, k))
     if k and m:
-        if points == 1:
-            rows, cols = (pair[None] for pair in _assignment(cost[0]))
-        else:  # (P, min(k, m)): the same count for all
-            pairs = [_assignment(cost[p]) for p in range(points)]
-            rows, cols = np.stack([r for r, _ in pairs]), np.stack([c for _, c in pairs])
+        rows, cols = _assignments(cost)  # (P, min(k, m)): the same count for all
         take = np.arange(points)[:, None]
         index[take, rows] = cols
         chosen_mac[take, rows] = paired_mac = mac[take, rows, cols]
@@ -627,9 +623,50 @@ def predict_roots(last, before, ratio):
     return np.where(np.isfinite(trend), trend, last)
 
 
-def _assignment(cost):
-    """:func:`scipy.optimize.linear_sum_assignment` (imported here, not with the package:
-    scipy.optimize alone costs 0.3 s of start-up)."""
-    from scipy.optimize import linear_sum_assignment
+ASSIGNMENT_GAP = 1e-9
+"""Relative margin [-] by which every row's least cost must beat the row's next one for
+:func:`_assignments` to take the rows' minima as the optimal assignment without
+:func:`scipy.optimize.linear_sum_assignment`."""
 
-    return linear_sum_assignment(cost)
+
+def _assignments(cost):
+    """:func:`scipy.optimize.linear_sum_assignment` of each problem of a stack ``cost``
+    (P, k, m), as its (rows, cols), each (P, min(k, m)).
+
+    Where k <= m and each row's least cost is in a column of its own and beats the row's
+    next cost by more than :data:`ASSIGNMENT_GAP` (relative), the rows' minima are the one
+    optimal assignment: any other gives some row more and none less. That is what
+    linear_sum_assignment returns (rows 0 to k-1, their columns), found here for the whole
+    stack at once; the other problems go to linear_sum_assignment, imported only then
+    (scipy.optimize alone costs 0.1-0.3 s of start-up), one by one.
+    """
+    points, k, m = cost.shape
+    rows = np.tile(np.arange(min(k, m)), (points, 1))
+    cols = np.empty((points, min(k, m)), dtype=rows.dtype)
+    if not (k and m):
+        return rows, cols
+    plain = np.zeros(points, dtype=bool)
+    if k <= m:
+        best = np.argmin(cost, axis=2)
+        if m > 1:
+            ordered = np.partition(cost, 1, axis=2)
+            least, next_least = ordered[:, :, 0], ordered[:, :, 1]
+            clear = next_least - least > ASSIGNMENT_GAP * (1.0 + np.abs(least))
+        else:
+            clear = np.ones((points, k), dtype=bool)
+        taken = np.sort(best, axis=1)
+        distinct = (np.diff(taken, axis=1) != 0).all(axis=1)
+        plain = clear.all(axis=1) & distinct
+        cols[plain] = best[plain]
+    if not plain.all():
+        from scipy.optimize import linear_sum_assignment
+
+        for p in np.flatnonzero(~plain):
+            rows[p], cols[p] = linear_sum_assignment(cost[p])
+    return rows, cols
+
+
+def _assignment(cost):
+    """:func:`scipy.optimize.linear_sum_assignment` of one problem, by :func:`_assignments`."""
+    rows, cols = _assignments(np.asarray(cost)[None])
+    return rows[0], cols[0]
