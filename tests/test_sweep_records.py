@@ -196,3 +196,74 @@ def test_the_caller_waits_once_after_the_first_submissions():
                         while_waiting=lambda: calls.append("waiting"))
     assert calls[:3] == [("task", 0), "waiting", ("result", 0)]
     assert calls.count("waiting") == 1 and len(calls) == 7
+
+
+@pytest.mark.parametrize("critical", [False, True])
+def test_the_variables_made_on_xarrays_fast_path_give_the_same_dataset(monkeypatch, critical):
+    """dataset._variables hands numpy arrays to xarray as they are; xarray's own
+    conversion of the (dims, data, attrs) tuples gives the same Dataset, dtypes included."""
+    grid = {"lambda_lag": [0.05, 0.1], "kappa": [0.002, 0.004]}
+    if critical:
+        spec = sweeps.make_spec(h.resolve_case("seed-eq15", modes=2), sweeps.axes_of(grid),
+                                critical=True, theta_range=(0.0, 0.3))
+    else:
+        spec = sweeps.make_spec(h.resolve_case("seed-eq15", modes=2), sweeps.axes_of(grid),
+                                [0.0, 0.1])
+    records = [r for i in range(spec.chunks) for r in points.run_chunk(spec, i)]
+    fast = dataset.assemble(spec, records)
+    monkeypatch.setattr(dataset, "_variables", lambda mapping: mapping)
+    plain = dataset.assemble(spec, records)
+    assert fast.identical(plain)
+    for name, variable in plain.variables.items():
+        assert fast[name].dtype == variable.dtype and fast[name].dims == variable.dims, name
+        assert type(fast.variables[name]) is type(variable), name
+    assert isinstance(fast.variables["lambda_lag"], xr.IndexVariable)
+
+
+def test_the_file_is_to_netcdfs_byte_for_byte_and_each_variable_encoded_as_xarray_does(
+        tmp_path):
+    """The store of write_netcdf takes xarray's string coders' step directly for numbers
+    and unicode: every variable of a sweep encoded both ways is the same, encoding
+    included, and the file is the one to_netcdf writes, byte for byte."""
+    from xarray.backends.netCDF4_ import _encode_nc4_variable
+    from xarray.conventions import cf_encoder
+
+    from hingeless.studies.store import _netcdf4_store
+
+    ds = sweeps.sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, theta=[0.0, 0.1], modes=2)
+    write_netcdf(ds, tmp_path / "ours.nc")
+    ds.to_netcdf(tmp_path / "xarray.nc", engine="h5netcdf")
+    assert (tmp_path / "ours.nc").read_bytes() == (tmp_path / "xarray.nc").read_bytes()
+    variables, _ = cf_encoder(dict(ds.variables), ds.attrs)
+    assert {v.dtype.kind for v in variables.values()} >= {"f", "i", "U"}
+    store = _netcdf4_store().open(tmp_path / "probe.nc", mode="w")
+    try:
+        for name, variable in variables.items():
+            ours = store.encode_variable(variable.copy(deep=False), name=name)
+            theirs = _encode_nc4_variable(variable.copy(deep=False), name=name)
+            assert ours.identical(theirs) and ours.encoding == theirs.encoding, name
+            assert type(ours.data) is type(theirs.data) and ours.dtype == theirs.dtype, name
+        # a bytes variable is left to xarray's coders (to characters)
+        text = xr.Variable(("x",), np.array([b"ab", b"c"]))
+        assert store.encode_variable(text).dims == ("x", "string2")
+    finally:
+        store.close()
+
+
+def test_a_serial_sweep_to_netcdf_imports_neither_dask_array_nor_scipy_optimize(tmp_path):
+    """From the command line, one process: no dask array is in play and no root is found
+    by scipy, so neither dask.array (0.1-0.3 s) nor scipy.optimize (0.1-0.3 s) is
+    imported; the file is written."""
+    out = tmp_path / "serial.nc"
+    code = ("import sys; from hingeless.interfaces.cli import app\n"
+            "try:\n"
+            f"    app(['sweep', '--grid', 'lambda_lag=0.05:0.1:3', '--theta', '0:0.1:3',"
+            f" '--set', 'modes=2', '--out', {str(out)!r}])\n"
+            "except SystemExit as exc:\n"
+            "    assert not exc.code, exc.code\n"
+            "print(sorted(m for m in ('dask.array', 'scipy.optimize', 'distributed')"
+            " if m in sys.modules), 'xarray' in sys.modules)")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip().splitlines()[-1] == "[] True"
+    assert sweeps.load(out).sizes["lambda_lag"] == 3

@@ -123,6 +123,25 @@ def assemble(spec: SweepSpec, records: Sequence[dict]):
     return _assemble_eigen(spec, records)
 
 
+def _variables(mapping: dict) -> dict:
+    """The ``(dims, data[, attrs])`` of ``mapping`` as :class:`xarray.Variable` objects.
+
+    A numpy array that is not of object, datetime or timedelta dtype is handed to xarray
+    as it is (``fastpath``): that is what xarray would make of it anyway, without asking
+    whether it is a dask array, a question that imports dask.array (0.1–0.3 s) when no
+    dask array is in play. The Dataset is the same (``identical``, tested).
+    """
+    import xarray as xr
+
+    out = {}
+    for name, (dims, data, *attrs) in mapping.items():
+        if type(data) is np.ndarray and data.dtype.kind not in "OMm":
+            out[name] = xr.Variable(dims, data, *attrs, fastpath=True)
+        else:
+            out[name] = (dims, data, *attrs)
+    return out
+
+
 def _assemble_critical(spec, records):
     import xarray as xr
 
@@ -171,7 +190,7 @@ def _assemble_critical(spec, records):
     attrs["theta_range_units"] = "rad"
     attrs["band"] = "all" if spec.band is None else f"{spec.band[0]:g}:{spec.band[1]:g}"
     attrs["min_growth"] = float(spec.min_growth)
-    return xr.Dataset(data, coords=_grid_coords(spec), attrs=attrs)
+    return xr.Dataset(_variables(data), coords=_variables(_grid_coords(spec)), attrs=attrs)
 
 
 def _field_or(records, name, default, dtype, shape):
@@ -428,19 +447,20 @@ def _assemble_eigen(spec, records):
     attrs["grid_tracking"] = tracking_problem or "ok"
     attrs["mode_naming"] = naming
     attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return xr.Dataset(_variables(data), coords=_variables(coords), attrs=attrs)
 
 
 
 def import_for_dataset() -> None:
-    """Import what assembling and writing a sweep's Dataset needs: xarray, dask.array
-    (which xarray imports to tell dask arrays from others when it makes a variable) and
-    the NetCDF engine, 0.4–0.6 s in all. :func:`hingeless.studies.sweeps.run_sweep`
-    calls it while its workers compute, so the caller's imports overlap their work."""
+    """Import what assembling and writing a sweep's Dataset needs: xarray and the NetCDF
+    engine, 0.2–0.3 s in all (dask.array is not needed: :func:`_variables`,
+    :func:`hingeless.studies.store.write_netcdf`).
+    :func:`hingeless.studies.sweeps.run_sweep` calls it while its workers compute, so the
+    caller's imports overlap their work."""
     import importlib
 
     engine = "h5netcdf" if netcdf_engine() == "h5netcdf" else "scipy.io"
-    for module in ("xarray", "dask.array", engine):
+    for module in ("xarray", engine):
         try:
             importlib.import_module(module)
         except ImportError:  # an optional one; xarray itself then fails where it is used

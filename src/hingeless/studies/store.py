@@ -21,6 +21,7 @@ Only the calling process writes files; workers return data.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import json
 import os
@@ -304,15 +305,44 @@ def _to_netcdf(dataset, path, engine: str) -> None:
     xarray's own store with the HDF5 lock given: ``to_netcdf`` asks dask which scheduler
     is active to choose its write lock, which imports dask.distributed (0.2–0.3 s, a fifth
     of a 1,240-point sweep from the command line) for a file this process alone writes.
-    The file read back is the same Dataset (``identical``, tested)."""
+    The file read back is the same Dataset (``identical``, tested); the store is
+    :func:`_netcdf4_store`'s, which does not import dask.array."""
     if engine != "h5netcdf":
         dataset.to_netcdf(path, engine=engine)
         return
-    from xarray.backends import H5NetCDFStore
     from xarray.backends.locks import HDF5_LOCK
 
-    store = H5NetCDFStore.open(path, mode="w", lock=HDF5_LOCK)
+    store = _netcdf4_store().open(path, mode="w", lock=HDF5_LOCK)
     try:
         dataset.dump_to_store(store)
     finally:
         store.close()
+
+
+@functools.lru_cache(maxsize=1)
+def _netcdf4_store():
+    """xarray's :class:`~xarray.backends.H5NetCDFStore` with one step taken directly.
+
+    Before a variable is written, xarray's NetCDF-4 stores run it through two string
+    coders (unicode to bytes where asked, bytes to characters); for a numpy array of
+    numbers or of unicode strings (``dtype.kind`` in ``"biufU"``) without the ``"S1"``
+    encoding, neither changes anything but makes a new Variable of the same dims, data,
+    attributes and encoding, and that new Variable asks whether its data is a dask array,
+    which imports dask.array (0.1–0.3 s) for a file with no dask array in it. This store
+    makes that Variable directly (``fastpath``) and leaves every other variable to
+    xarray's coders; the file is bit for bit the one ``to_netcdf`` writes (tested: each
+    variable of a sweep encoded both ways is ``identical``, encoding included).
+    """
+    from xarray import Variable
+    from xarray.backends import H5NetCDFStore
+
+    class NetCDF4Store(H5NetCDFStore):
+        def encode_variable(self, variable, name=None):
+            if (self.format != "NETCDF4_CLASSIC" and type(variable.data) is np.ndarray
+                    and variable.dtype.kind in "biufU"
+                    and variable.encoding.get("dtype") != "S1"):
+                return Variable(variable.dims, variable.data, variable.attrs.copy(),
+                                variable.encoding.copy(), fastpath=True)
+            return super().encode_variable(variable, name=name)
+
+    return NetCDF4Store
