@@ -266,6 +266,16 @@ def test_cli_caps_workers_and_says_so(recorded_pools):
     assert result.exit_code == 0, result.stderr
     assert recorded_pools == [3]
     assert "--workers 1000 capped at 3" in result.stderr
+    assert "--chunk-size" not in result.stderr  # it was given
+
+
+def test_cli_capping_the_default_chunks_says_how_to_get_more(recorded_pools):
+    result = run("sweep", "--set", "modes=1", "--grid", "kappa=0.001:0.003:12",
+                 "--theta", "0:0.05:2", "--workers", "2")
+    assert result.exit_code == 0, result.stderr
+    assert recorded_pools == []  # one chunk: run in this process
+    assert ("--workers 2 capped at 1: the sweep has 1 chunk (tasks) of 12 points; a smaller"
+            " --chunk-size makes more") in result.stderr
 
 
 def test_report_caps_its_workers(monkeypatch, tmp_path):

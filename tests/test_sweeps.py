@@ -549,3 +549,10 @@ def test_default_chunks_eigen_32_critical_256_and_at_least_four():
     assert sweeps.make_spec(case, big, critical=True).chunk_points == sweeps.CRITICAL_CHUNK == 256
     small = [sweeps.parse_grid("lambda_lag=0.02:0.2:6"), sweeps.parse_grid("kappa=0.001:0.006:6")]
     assert sweeps.make_spec(case, small, critical=True).chunk_points == 9
+    # A small eigenvalue sweep: chunks of at least MIN_LOCKSTEP_CHUNK (16) points where the
+    # grid has them, in equal parts (its lockstep stacks' fixed cost spread over more points).
+    assert sweeps.make_spec(case, small, [0.0, 0.1]).chunk_points == 12  # 36 points: 3 of 12
+    for size, chunk in [(1, 1), (10, 10), (16, 16), (17, 9), (31, 16), (48, 16), (49, 13),
+                        (64, 16), (100, 25), (200, 32)]:
+        axis = [sweeps.parse_grid(f"lambda_lag=0.02:0.2:{size}")]
+        assert sweeps.make_spec(case, axis, [0.0]).chunk_points == chunk, size

@@ -138,7 +138,8 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
                                       "in lockstep (default: up to 32, 256 with --critical, "
-                                      "at least ~4 chunks, at most ~1 GiB of memory).")]
+                                      "at least ~4 chunks but of 16 or more points where "
+                                      "the grid has them, at most ~1 GiB of memory).")]
 
 
 def sweep_command(
@@ -183,8 +184,10 @@ def sweep_command(
             check_output_file(out, "--out")
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
+            more = ("" if chunk_size is not None or spec.chunk_points == 1 else
+                    f" of {spec.chunk_points} points; a smaller --chunk-size makes more")
             _err(f"hingeless: --workers {workers} capped at {capped}: the sweep has "
-                 f"{spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks)")
+                 f"{spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks){more}")
             workers = capped
         bar = ProgressBar(_interactive() and not json_output)
         client = None

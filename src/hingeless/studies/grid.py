@@ -424,12 +424,27 @@ last rounds of a chunk hold fewer. A chunk of 256 is about 8 s of work on one pr
 (what a killed run can lose)."""
 
 
+MIN_LOCKSTEP_CHUNK = 16
+"""Fewest grid points per chunk of a small eigenvalue sweep, where the grid has them: a
+lockstep stack has a fixed cost (the jet pass's Python, one stacked call per step) that
+a stack of 8 pays twice as often per point as one of 16; measured 2026-12-24 on the
+1,240-point sweep of docs/sweeps.md "Speed" (31 grid points), 4 chunks of 8 cost ~1 × eig
+per operating point more than one of 31, 2 chunks of 16 ~0.25 × more."""
+
+
 def _auto_chunk(critical: bool, size: int, point_bytes: int | None = None) -> int:
     """Grid points per chunk: up to :data:`LOCKSTEP_CHUNK` (:data:`CRITICAL_CHUNK` for a
     critical sweep) points in lockstep (:mod:`hingeless.analyses.lockstep`) and at least
-    ~4 chunks; with ``point_bytes`` (one point's jet pass), no more points in lockstep than
-    :data:`hingeless.resources.BATCH_BUDGET` holds (a large section table), at least one."""
-    chunk = max(1, min(CRITICAL_CHUNK if critical else LOCKSTEP_CHUNK, -(-size // 4)))
+    ~4 chunks, but for an eigenvalue sweep no more chunks than chunks of at least
+    :data:`MIN_LOCKSTEP_CHUNK` points make (1 to 4 chunks of equal size below 64 grid
+    points; from 49 points on, as ~4 chunks); with ``point_bytes`` (one point's jet
+    pass), no more points in lockstep than :data:`hingeless.resources.BATCH_BUDGET` holds
+    (a large section table), at least one."""
+    if critical:
+        chunk = max(1, min(CRITICAL_CHUNK, -(-size // 4)))
+    else:
+        chunks = max(1, min(4, -(-size // MIN_LOCKSTEP_CHUNK)))
+        chunk = max(1, min(LOCKSTEP_CHUNK, -(-size // chunks)))
     if point_bytes:
         chunk = min(chunk, max(1, resources.BATCH_BUDGET // point_bytes))
     return chunk
