@@ -18,12 +18,13 @@
    0.39, N = 6) as ``hingeless sweep ... --out FILE`` runs it, in a fresh process each
    time: from the CLI entry (``hingeless.interfaces.cli.app`` called, ``import hingeless``
    done: start-up is its own target) to the NetCDF file written, every import the command
-   makes on the way included (scipy.optimize, xarray, dask.array, h5netcdf); per operating
-   point as a ratio to one bare 36 x 36 ``numpy.linalg.eig`` timed right after the
-   command in the same process (wall time; and CPU time, the command's with its workers'
-   over the eig's). On 1 and 2 workers with the default chunks (4 of 8 points), and on 1
-   worker in one chunk of 31; with the whole command's wall time (interpreter start-up
-   included) for information.
+   makes on the way included (xarray with pandas, h5netcdf; no longer scipy.optimize nor
+   dask.array); per operating point as a ratio to one bare 36 x 36 ``numpy.linalg.eig``
+   timed right after the command in the same process (wall time; and CPU time, the
+   command's with its workers' over the eig's). On 1 and 2 workers with the default chunks
+   (2 of 16 and 15 points), on 1 worker in one chunk of 31, and on 1 and 2 workers in the
+   previous default chunks (4 of 8, ``--chunk-size 8``); with the whole command's wall time
+   (interpreter start-up included) for information.
 
 Timings interleave the thing measured with its reference and keep the best of several
 repeats, so that both see the same machine load. Run:
@@ -275,9 +276,12 @@ def end_to_end(repeat=3):
     import tempfile
 
     operating_points = 31 * 40
-    variants = {"1 worker, default chunks (4 of 8 points)": [],
+    variants = {"1 worker, default chunks (2 of 16, 15 points)": [],
                 "2 workers, default chunks": ["--workers", "2"],
-                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"]}
+                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"],
+                "1 worker, 4 chunks of 8 (--chunk-size 8)": ["--chunk-size", "8"],
+                "2 workers, 4 chunks of 8 (--chunk-size 8)": ["--workers", "2",
+                                                              "--chunk-size", "8"]}
     rows = {name: {"ratios": [], "cpu_ratios": [], "process_ratios": []} for name in variants}
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(repeat):
@@ -307,7 +311,7 @@ def _print_end_to_end(e):
     for name, row in e["variants"].items():
         cpu = (f"; CPU {row['cpu_over_eig_per_point']:5.2f} x" if "cpu_over_eig_per_point"
                in row else "")
-        print(f"   {name:<44s} entry to file {row['command_over_eig_per_point']:5.2f} x"
+        print(f"   {name:<46s} entry to file {row['command_over_eig_per_point']:5.2f} x"
               f" ({row['command_seconds']:5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
               f" target <= 2){cpu}; whole process {row['process_over_eig_per_point']:5.2f}"
               " x")

@@ -454,7 +454,9 @@ def _assemble_eigen(spec, records):
 def import_for_dataset() -> None:
     """Import what assembling and writing a sweep's Dataset needs: xarray and the NetCDF
     engine, 0.2–0.3 s in all (dask.array is not needed: :func:`_variables`,
-    :func:`hingeless.studies.store.write_netcdf`).
+    :func:`hingeless.studies.store.write_netcdf`), and make a first, one-element Dataset:
+    the first one a process makes costs ~0.05 s more than the next (xarray's first check
+    for dask collections imports dask's core, which the file's writing needs too).
     :func:`hingeless.studies.sweeps.run_sweep` calls it while its workers compute, so the
     caller's imports overlap their work."""
     import importlib
@@ -465,6 +467,11 @@ def import_for_dataset() -> None:
             importlib.import_module(module)
         except ImportError:  # an optional one; xarray itself then fails where it is used
             pass
+    try:
+        import xarray as xr
+    except ImportError:
+        return
+    xr.Dataset(_variables({"first": (("first",), np.zeros(1))}))
 
 
 def load(path) -> "Any":
