@@ -201,8 +201,10 @@ def test_the_caller_waits_once_after_the_first_submissions():
 @pytest.mark.parametrize("critical", [False, True])
 def test_the_variables_made_on_xarrays_fast_path_give_the_same_dataset(monkeypatch, critical):
     """dataset._variables hands numpy arrays to xarray as they are; xarray's own
-    conversion of the (dims, data, attrs) tuples gives the same Dataset, dtypes included."""
-    grid = {"lambda_lag": [0.05, 0.1], "kappa": [0.002, 0.004]}
+    conversion of the (dims, data, attrs) tuples gives the same Dataset, dtypes included,
+    with a float, a categorical (strings), a switch (int8) and an integer axis."""
+    grid = {"lambda_lag": [0.05, 0.1], "aero": ["quasi-steady", "greenberg"],
+            "rotary_inertia": [False, True], "modes": [1, 2]}
     if critical:
         spec = sweeps.make_spec(h.resolve_case("seed-eq15", modes=2), sweeps.axes_of(grid),
                                 critical=True, theta_range=(0.0, 0.3))
@@ -218,6 +220,7 @@ def test_the_variables_made_on_xarrays_fast_path_give_the_same_dataset(monkeypat
         assert fast[name].dtype == variable.dtype and fast[name].dims == variable.dims, name
         assert type(fast.variables[name]) is type(variable), name
     assert isinstance(fast.variables["lambda_lag"], xr.IndexVariable)
+    assert [fast[a].dtype.kind for a in grid] == ["f", "U", "i", "i"]
 
 
 def test_the_file_is_to_netcdfs_byte_for_byte_and_each_variable_encoded_as_xarray_does(
