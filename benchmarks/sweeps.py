@@ -26,9 +26,15 @@
    previous default chunks (4 of 8, ``--chunk-size 8``); with the whole command's wall time
    (interpreter start-up included) for information.
 
+   ``--stages`` (alone or with ``--end-to-end``): the CPU time of each stage of that
+   command in one chunk of 31 on one process (the case and specification, the chunk, the
+   Dataset with the imports it makes, the NetCDF file, the rest), per operating point
+   over one eig's CPU time in the same process.
+
 Timings interleave the thing measured with its reference and keep the best of several
 repeats, so that both see the same machine load. Run:
-``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick] [--end-to-end]``.
+``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick] [--end-to-end]
+[--stages]``.
 """
 
 from __future__ import annotations
@@ -305,6 +311,79 @@ def end_to_end(repeat=3):
             "command": "hingeless " + " ".join(END_TO_END) + " --out FILE"}
 
 
+_STAGED_COMMAND = """
+import contextlib, io, json, sys, time
+clock, spent = time.process_time, {}
+def timed(owner, name, label):
+    function = getattr(owner, name)
+    def wrapper(*args, **kwargs):
+        start = clock()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            spent[label] = spent.get(label, 0.0) + clock() - start
+    setattr(owner, name, wrapper)
+from hingeless.interfaces.cli import app
+from hingeless.interfaces import cli_sweep
+from hingeless.studies import store, sweeps
+timed(cli_sweep, "_spec", "the case and the sweep's specification")
+timed(sweeps, "run_chunk", "the chunks")
+timed(sweeps, "assemble", "the Dataset (xarray and pandas imported there)")
+timed(store.SweepStore, "finish", "the NetCDF file")
+start = clock()
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        app(sys.argv[1:], standalone_mode=False)
+    except SystemExit:
+        pass
+spent["in all"] = clock() - start
+spent["the rest (typer's parsing, the store, the report)"] = 2 * spent["in all"] - sum(
+    spent.values())
+import numpy as np
+from hingeless.analyses.stability import state_matrix, sweep
+st = sweep(__import__("hingeless").build_equations("seed-eq15"), np.linspace(0, 0.2, 21))[-1]
+matrix = state_matrix(st.mass, st.damping, st.stiffness)
+eig = float("inf")
+for _ in range(5):
+    a = time.thread_time()
+    for _ in range(40):
+        np.linalg.eig(matrix)
+    eig = min(eig, (time.thread_time() - a) / 40)
+print(json.dumps({"eig_cpu_seconds": eig, "stages": spent}))
+"""
+
+
+def end_to_end_stages(repeat=3):
+    """CPU time of each stage of the command in one chunk of 31 on one process
+    (``--stages``), per operating point over one eig's CPU time in the same process; the
+    smallest of ``repeat`` fresh runs of each stage."""
+    import subprocess
+    import tempfile
+
+    runs = []
+    with tempfile.TemporaryDirectory() as folder:
+        for tag in range(repeat):
+            out = os.path.join(folder, f"stages-{tag}.nc")
+            result = subprocess.run([sys.executable, "-c", _STAGED_COMMAND, *END_TO_END,
+                                     "--chunk-size", "31", "--out", out],
+                                    capture_output=True, text=True, check=True)
+            runs.append(json.loads(result.stdout))
+    stages = {}
+    for name in runs[0]["stages"]:
+        ratios = [r["stages"][name] / (31 * 40) / r["eig_cpu_seconds"] for r in runs]
+        stages[name] = {"seconds": min(r["stages"][name] for r in runs),
+                        "over_eig_per_point": min(ratios), "each_run": ratios}
+    return {"eig_cpu_seconds": min(r["eig_cpu_seconds"] for r in runs), "stages": stages}
+
+
+def _print_stages(result):
+    print("   CPU time per stage, one chunk of 31 on one process (x one eig per operating"
+          f" point; eig {result['eig_cpu_seconds'] * 1e3:.3f} ms of CPU):")
+    for name, row in result["stages"].items():
+        print(f"     {name:<52s} {row['seconds']:6.3f} s  {row['over_eig_per_point']:5.2f} x"
+              "  (each run: " + ", ".join(f"{r:.2f}" for r in row["each_run"]) + ")")
+
+
 def _print_end_to_end(e):
     print(f"4. End to end, {e['command']} ({e['operating_points']} operating points),"
           " x one bare eig per operating point, best of the runs")
@@ -324,14 +403,20 @@ def growth(modes_list=(4, 6, 10, 16, 20)):
 
 def main(argv):
     quick = "--quick" in argv
-    if "--end-to-end" in argv:
+    if "--end-to-end" in argv or "--stages" in argv:
         load_before = os.getloadavg()[0]
-        result = {"end_to_end": end_to_end(2 if quick else 3),
-                  "load_average_1min": [load_before, os.getloadavg()[0]]}
+        result = ({"end_to_end": end_to_end(2 if quick else 3)} if "--end-to-end" in argv
+                  else {})
+        if "--stages" in argv:
+            result["stages"] = end_to_end_stages(2 if quick else 4)
+        result["load_average_1min"] = [load_before, os.getloadavg()[0]]
         if "--json" in argv:
             print(json.dumps(result, indent=2))
         else:
-            _print_end_to_end(result["end_to_end"])
+            if "end_to_end" in result:
+                _print_end_to_end(result["end_to_end"])
+            if "stages" in result:
+                _print_stages(result["stages"])
             print(f"(1-minute load average {load_before:.2f} before,"
                   f" {result['load_average_1min'][1]:.2f} after)")
         return
