@@ -278,7 +278,9 @@ def end_to_end(repeat=3):
     over one bare eig timed in the same process right after it (wall time; and the CPU
     time of the command and its worker processes over the eig's: the figure the shared
     machine's load disturbs least), best of ``repeat`` fresh runs of each variant, the
-    variants interleaved."""
+    variants interleaved. The figure is the least time of the command over the least time
+    of the eig in the same runs: the smallest ratio of one run would take a run whose eig
+    the load slowed (it gave 2.0 x wall for a process whose CPU time alone was 3.5 x)."""
     import tempfile
 
     operating_points = 31 * 40
@@ -295,18 +297,19 @@ def end_to_end(repeat=3):
                 command, wall, cpu, eig, eig_cpu = _command_seconds(END_TO_END + extra,
                                                                     folder, tag)
                 row = rows[name]
+                for key, value in (("commands", command), ("processes", wall), ("cpus", cpu),
+                                   ("eigs", eig), ("eig_cpus", eig_cpu)):
+                    row.setdefault(key, []).append(value)
                 row["ratios"].append(command / operating_points / eig)
                 row["process_ratios"].append(wall / operating_points / eig)
                 # CPU time of the command and of its worker processes (ended with it)
                 row["cpu_ratios"].append(cpu / operating_points / eig_cpu)
-                if command < row.get("command_seconds", np.inf):
-                    row.update(command_seconds=command, process_seconds=wall,
-                               eig_seconds=eig)
     for row in rows.values():
-        row["command_over_eig_per_point"] = min(row["ratios"])
-        row["process_over_eig_per_point"] = min(row["process_ratios"])
-        if row["cpu_ratios"]:
-            row["cpu_over_eig_per_point"] = min(row["cpu_ratios"])
+        eig, eig_cpu = min(row["eigs"]), min(row["eig_cpus"])
+        row["eig_seconds"] = eig
+        row["command_over_eig_per_point"] = min(row["commands"]) / operating_points / eig
+        row["process_over_eig_per_point"] = min(row["processes"]) / operating_points / eig
+        row["cpu_over_eig_per_point"] = min(row["cpus"]) / operating_points / eig_cpu
     return {"operating_points": operating_points, "variants": rows,
             "command": "hingeless " + " ".join(END_TO_END) + " --out FILE"}
 
@@ -371,8 +374,9 @@ def end_to_end_stages(repeat=3):
     stages = {}
     for name in runs[0]["stages"]:
         ratios = [r["stages"][name] / (31 * 40) / r["eig_cpu_seconds"] for r in runs]
-        stages[name] = {"seconds": min(r["stages"][name] for r in runs),
-                        "over_eig_per_point": min(ratios), "each_run": ratios}
+        seconds = min(r["stages"][name] for r in runs)
+        stages[name] = {"seconds": seconds, "each_run": ratios, "over_eig_per_point":
+                        seconds / (31 * 40) / min(r["eig_cpu_seconds"] for r in runs)}
     return {"eig_cpu_seconds": min(r["eig_cpu_seconds"] for r in runs), "stages": stages}
 
 
@@ -386,12 +390,12 @@ def _print_stages(result):
 
 def _print_end_to_end(e):
     print(f"4. End to end, {e['command']} ({e['operating_points']} operating points),"
-          " x one bare eig per operating point, best of the runs")
+          " x one bare eig per operating point: the least time over the least eig of the"
+          " runs")
     for name, row in e["variants"].items():
-        cpu = (f"; CPU {row['cpu_over_eig_per_point']:5.2f} x" if "cpu_over_eig_per_point"
-               in row else "")
+        cpu = f"; CPU {row['cpu_over_eig_per_point']:5.2f} x"
         print(f"   {name:<46s} entry to file {row['command_over_eig_per_point']:5.2f} x"
-              f" ({row['command_seconds']:5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
+              f" ({min(row['commands']):5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
               f" target <= 2){cpu}; whole process {row['process_over_eig_per_point']:5.2f}"
               " x")
         print("      each run: " + ", ".join(f"{r:.2f}" for r in row["ratios"]))
