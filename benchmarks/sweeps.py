@@ -18,16 +18,23 @@
    0.39, N = 6) as ``hingeless sweep ... --out FILE`` runs it, in a fresh process each
    time: from the CLI entry (``hingeless.interfaces.cli.app`` called, ``import hingeless``
    done: start-up is its own target) to the NetCDF file written, every import the command
-   makes on the way included (scipy.optimize, xarray, dask.array, h5netcdf); per operating
-   point as a ratio to one bare 36 x 36 ``numpy.linalg.eig`` timed right after the
-   command in the same process (wall time; and CPU time, the command's with its workers'
-   over the eig's). On 1 and 2 workers with the default chunks (4 of 8 points), and on 1
-   worker in one chunk of 31; with the whole command's wall time (interpreter start-up
-   included) for information.
+   makes on the way included (xarray with pandas, h5netcdf; no longer scipy.optimize nor
+   dask.array); per operating point as a ratio to one bare 36 x 36 ``numpy.linalg.eig``
+   timed right after the command in the same process (wall time; and CPU time, the
+   command's with its workers' over the eig's). On 1 and 2 workers with the default chunks
+   (2 of 16 and 15 points), on 1 worker in one chunk of 31, and on 1 and 2 workers in the
+   previous default chunks (4 of 8, ``--chunk-size 8``); with the whole command's wall time
+   (interpreter start-up included) for information.
+
+   ``--stages`` (alone or with ``--end-to-end``): the CPU time of each stage of that
+   command in one chunk of 31 on one process (the case and specification, the chunk, the
+   Dataset with the imports it makes, the NetCDF file, the rest), per operating point
+   over one eig's CPU time in the same process.
 
 Timings interleave the thing measured with its reference and keep the best of several
 repeats, so that both see the same machine load. Run:
-``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick] [--end-to-end]``.
+``.venv/bin/python benchmarks/sweeps.py [--json] [--map K] [--quick] [--end-to-end]
+[--stages]``.
 """
 
 from __future__ import annotations
@@ -271,13 +278,18 @@ def end_to_end(repeat=3):
     over one bare eig timed in the same process right after it (wall time; and the CPU
     time of the command and its worker processes over the eig's: the figure the shared
     machine's load disturbs least), best of ``repeat`` fresh runs of each variant, the
-    variants interleaved."""
+    variants interleaved. The figure is the least time of the command over the least time
+    of the eig in the same runs: the smallest ratio of one run would take a run whose eig
+    the load slowed (it gave 2.0 x wall for a process whose CPU time alone was 3.5 x)."""
     import tempfile
 
     operating_points = 31 * 40
-    variants = {"1 worker, default chunks (4 of 8 points)": [],
+    variants = {"1 worker, default chunks (2 of 16, 15 points)": [],
                 "2 workers, default chunks": ["--workers", "2"],
-                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"]}
+                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"],
+                "1 worker, 4 chunks of 8 (--chunk-size 8)": ["--chunk-size", "8"],
+                "2 workers, 4 chunks of 8 (--chunk-size 8)": ["--workers", "2",
+                                                              "--chunk-size", "8"]}
     rows = {name: {"ratios": [], "cpu_ratios": [], "process_ratios": []} for name in variants}
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(repeat):
@@ -285,30 +297,105 @@ def end_to_end(repeat=3):
                 command, wall, cpu, eig, eig_cpu = _command_seconds(END_TO_END + extra,
                                                                     folder, tag)
                 row = rows[name]
+                for key, value in (("commands", command), ("processes", wall), ("cpus", cpu),
+                                   ("eigs", eig), ("eig_cpus", eig_cpu)):
+                    row.setdefault(key, []).append(value)
                 row["ratios"].append(command / operating_points / eig)
                 row["process_ratios"].append(wall / operating_points / eig)
                 # CPU time of the command and of its worker processes (ended with it)
                 row["cpu_ratios"].append(cpu / operating_points / eig_cpu)
-                if command < row.get("command_seconds", np.inf):
-                    row.update(command_seconds=command, process_seconds=wall,
-                               eig_seconds=eig)
     for row in rows.values():
-        row["command_over_eig_per_point"] = min(row["ratios"])
-        row["process_over_eig_per_point"] = min(row["process_ratios"])
-        if row["cpu_ratios"]:
-            row["cpu_over_eig_per_point"] = min(row["cpu_ratios"])
+        eig, eig_cpu = min(row["eigs"]), min(row["eig_cpus"])
+        row["eig_seconds"] = eig
+        row["command_over_eig_per_point"] = min(row["commands"]) / operating_points / eig
+        row["process_over_eig_per_point"] = min(row["processes"]) / operating_points / eig
+        row["cpu_over_eig_per_point"] = min(row["cpus"]) / operating_points / eig_cpu
     return {"operating_points": operating_points, "variants": rows,
             "command": "hingeless " + " ".join(END_TO_END) + " --out FILE"}
 
 
+_STAGED_COMMAND = """
+import contextlib, io, json, sys, time
+clock, spent = time.process_time, {}
+def timed(owner, name, label):
+    function = getattr(owner, name)
+    def wrapper(*args, **kwargs):
+        start = clock()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            spent[label] = spent.get(label, 0.0) + clock() - start
+    setattr(owner, name, wrapper)
+from hingeless.interfaces.cli import app
+from hingeless.interfaces import cli_sweep
+from hingeless.studies import store, sweeps
+timed(cli_sweep, "_spec", "the case and the sweep's specification")
+timed(sweeps, "run_chunk", "the chunks")
+timed(sweeps, "assemble", "the Dataset (xarray and pandas imported there)")
+timed(store.SweepStore, "finish", "the NetCDF file")
+start = clock()
+with contextlib.redirect_stdout(io.StringIO()):
+    try:
+        app(sys.argv[1:], standalone_mode=False)
+    except SystemExit:
+        pass
+spent["in all"] = clock() - start
+spent["the rest (typer's parsing, the store, the report)"] = 2 * spent["in all"] - sum(
+    spent.values())
+import numpy as np
+from hingeless.analyses.stability import state_matrix, sweep
+st = sweep(__import__("hingeless").build_equations("seed-eq15"), np.linspace(0, 0.2, 21))[-1]
+matrix = state_matrix(st.mass, st.damping, st.stiffness)
+eig = float("inf")
+for _ in range(5):
+    a = time.thread_time()
+    for _ in range(40):
+        np.linalg.eig(matrix)
+    eig = min(eig, (time.thread_time() - a) / 40)
+print(json.dumps({"eig_cpu_seconds": eig, "stages": spent}))
+"""
+
+
+def end_to_end_stages(repeat=3):
+    """CPU time of each stage of the command in one chunk of 31 on one process
+    (``--stages``), per operating point over one eig's CPU time in the same process; the
+    smallest of ``repeat`` fresh runs of each stage."""
+    import subprocess
+    import tempfile
+
+    runs = []
+    with tempfile.TemporaryDirectory() as folder:
+        for tag in range(repeat):
+            out = os.path.join(folder, f"stages-{tag}.nc")
+            result = subprocess.run([sys.executable, "-c", _STAGED_COMMAND, *END_TO_END,
+                                     "--chunk-size", "31", "--out", out],
+                                    capture_output=True, text=True, check=True)
+            runs.append(json.loads(result.stdout))
+    stages = {}
+    for name in runs[0]["stages"]:
+        ratios = [r["stages"][name] / (31 * 40) / r["eig_cpu_seconds"] for r in runs]
+        seconds = min(r["stages"][name] for r in runs)
+        stages[name] = {"seconds": seconds, "each_run": ratios, "over_eig_per_point":
+                        seconds / (31 * 40) / min(r["eig_cpu_seconds"] for r in runs)}
+    return {"eig_cpu_seconds": min(r["eig_cpu_seconds"] for r in runs), "stages": stages}
+
+
+def _print_stages(result):
+    print("   CPU time per stage, one chunk of 31 on one process (x one eig per operating"
+          f" point; eig {result['eig_cpu_seconds'] * 1e3:.3f} ms of CPU):")
+    for name, row in result["stages"].items():
+        print(f"     {name:<52s} {row['seconds']:6.3f} s  {row['over_eig_per_point']:5.2f} x"
+              "  (each run: " + ", ".join(f"{r:.2f}" for r in row["each_run"]) + ")")
+
+
 def _print_end_to_end(e):
     print(f"4. End to end, {e['command']} ({e['operating_points']} operating points),"
-          " x one bare eig per operating point, best of the runs")
+          " x one bare eig per operating point: the least time over the least eig of the"
+          " runs")
     for name, row in e["variants"].items():
-        cpu = (f"; CPU {row['cpu_over_eig_per_point']:5.2f} x" if "cpu_over_eig_per_point"
-               in row else "")
-        print(f"   {name:<44s} entry to file {row['command_over_eig_per_point']:5.2f} x"
-              f" ({row['command_seconds']:5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
+        cpu = f"; CPU {row['cpu_over_eig_per_point']:5.2f} x"
+        print(f"   {name:<46s} entry to file {row['command_over_eig_per_point']:5.2f} x"
+              f" ({min(row['commands']):5.2f} s, eig {row['eig_seconds'] * 1e3:.3f} ms;"
               f" target <= 2){cpu}; whole process {row['process_over_eig_per_point']:5.2f}"
               " x")
         print("      each run: " + ", ".join(f"{r:.2f}" for r in row["ratios"]))
@@ -320,14 +407,20 @@ def growth(modes_list=(4, 6, 10, 16, 20)):
 
 def main(argv):
     quick = "--quick" in argv
-    if "--end-to-end" in argv:
+    if "--end-to-end" in argv or "--stages" in argv:
         load_before = os.getloadavg()[0]
-        result = {"end_to_end": end_to_end(2 if quick else 3),
-                  "load_average_1min": [load_before, os.getloadavg()[0]]}
+        result = ({"end_to_end": end_to_end(2 if quick else 3)} if "--end-to-end" in argv
+                  else {})
+        if "--stages" in argv:
+            result["stages"] = end_to_end_stages(2 if quick else 4)
+        result["load_average_1min"] = [load_before, os.getloadavg()[0]]
         if "--json" in argv:
             print(json.dumps(result, indent=2))
         else:
-            _print_end_to_end(result["end_to_end"])
+            if "end_to_end" in result:
+                _print_end_to_end(result["end_to_end"])
+            if "stages" in result:
+                _print_stages(result["stages"])
             print(f"(1-minute load average {load_before:.2f} before,"
                   f" {result['load_average_1min'][1]:.2f} after)")
         return
