@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..errors import SweepError
+from ..blas_threads import limit_blas_threads
 
 __all__ = ["SerialExecutor", "process_pool", "stop_pool", "run_tasks", "connect"]
 
@@ -40,15 +41,20 @@ class SerialExecutor(cf.Executor):
 
 
 def _ignore_interrupts() -> None:
-    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers)."""
+    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers), and
+    BLAS runs on one thread (:func:`hingeless.blas_threads.limit_blas_threads`: two workers
+    with a BLAS pool each would spin against each other on the cores they share)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    limit_blas_threads(1)
 
 
 def process_pool(workers: int) -> cf.ProcessPoolExecutor:
     """The package's local worker processes.
 
     Forked on Linux (a script needs no ``__main__`` guard and the workers start at once),
-    spawned elsewhere; the workers ignore SIGINT (:func:`stop_pool` ends them).
+    spawned elsewhere; the workers ignore SIGINT (:func:`stop_pool` ends them) and run BLAS
+    on one thread unless the environment sets its threads
+    (:func:`hingeless.blas_threads.limit_blas_threads`).
 
     Parameters
     ----------

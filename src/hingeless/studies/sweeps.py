@@ -41,6 +41,7 @@ from typing import Any
 from ..analyses.analysis import refuse_at_rest, resolve_case
 from ..analyses.equilibrium import CONTINUATION_STEP
 from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
+from ..blas_threads import one_blas_thread
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
@@ -71,6 +72,7 @@ __all__ = [
 ]
 
 
+@one_blas_thread
 def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int | None = None,
               executor: cf.Executor | None = None,
               progress: Callable[[int, int], Any] | None = None):

@@ -1,0 +1,105 @@
+"""BLAS on one thread (hingeless.blas_threads): what the CLI and the workers set, that the
+user's environment wins, and that results do not depend on the thread count."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from threadpoolctl import threadpool_info, threadpool_limits
+
+import hingeless as h
+from hingeless.blas_threads import USER_VARIABLES, limit_blas_threads
+from hingeless.studies.points import eigen_points
+
+
+def _blas_threads():
+    return [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
+
+
+def test_the_environment_wins(monkeypatch):
+    for name in USER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    assert limit_blas_threads(1) is False
+
+
+def test_the_limit_is_applied(monkeypatch):
+    for name in USER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    with threadpool_limits(limits=None):  # restore whatever it was afterwards
+        assert limit_blas_threads(1) is True
+        assert _blas_threads() and set(_blas_threads()) == {1}
+
+
+CHILD = """
+import os, sys, pickle
+for name in {variables!r}:
+    os.environ.pop(name, None)
+from threadpoolctl import threadpool_info
+from hingeless.interfaces.cli import main
+try:
+    main(["frequencies", "--set", "modes=2"])
+except SystemExit:
+    pass
+threads = [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
+sys.stderr.write("THREADS" + repr(threads))
+"""
+
+
+def test_a_command_runs_blas_on_one_thread():
+    out = subprocess.run([sys.executable, "-c", CHILD.format(variables=USER_VARIABLES)],
+                         capture_output=True, text=True, timeout=120)
+    threads = eval(out.stderr.rsplit("THREADS", 1)[1])
+    assert threads and set(threads) == {1}
+
+
+@pytest.mark.parametrize("threads", [2, 4])
+def test_results_do_not_depend_on_the_threads(threads):
+    """A lockstep stack of 24 points (the products large enough for OpenBLAS to split):
+    every record's arrays equal bit for bit on 1 and on more threads."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        one = eigen_points_arrays()
+    with threadpool_limits(limits=threads, user_api="blas"):
+        more = eigen_points_arrays()
+    assert one.keys() == more.keys()
+    for key in one:
+        assert np.array_equal(one[key], more[key], equal_nan=True), key
+
+
+def eigen_points_arrays():
+    case = h.resolve_case("seed-eq15")
+    points = [(k, case.replace(lambda_lag=float(v)))
+              for k, v in enumerate(np.linspace(0.02, 0.2, 24))]
+    out = {}
+    for record in eigen_points(points, [0.0, 0.1, 0.2]):
+        for name, value in record.items():
+            array = np.asarray(value) if not isinstance(value, (str, bytes)) else None
+            if array is not None and array.dtype.kind in "fciub":
+                out[(record["point"], name)] = array
+    return out
+
+
+def test_a_sweep_gives_the_setting_back(monkeypatch):
+    """run_sweep runs on one BLAS thread and restores the process's setting after."""
+    from hingeless.blas_threads import blas_threads
+    from hingeless.studies import sweeps
+
+    for name in USER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    seen = []
+    original = sweeps.execution.run_tasks
+
+    def spy(*args, **kwargs):
+        seen.append(_blas_threads())
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(sweeps.execution, "run_tasks", spy)
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = _blas_threads()
+        h.sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, theta=[0.0, 0.1])
+        assert _blas_threads() == before
+        with blas_threads(1):
+            assert set(_blas_threads()) == {1}
+        assert _blas_threads() == before
+    assert seen and all(set(threads) == {1} for threads in seen)
