@@ -78,8 +78,8 @@ def test_a_window_carries_a_few_points_at_once_with_the_same_outcomes(equations,
     making room for the next; every outcome is the one of critical_pitch."""
     original = lockstep.answer_steps
     sizes = []
-    monkeypatch.setattr(lockstep, "answer_steps", lambda requests, runner_of: sizes.append(
-        len(requests)) or original(requests, runner_of))
+    monkeypatch.setattr(lockstep, "answer_steps", lambda requests, *engine: sizes.append(
+        len(requests)) or original(requests, *engine))
     together = lockstep.critical_points(equations, 0.0, 0.6, window=3)
     assert max(sizes) == 3 and sizes.count(3) > len(sizes) // 2
     for eqs, lock in zip(equations, together):

@@ -26,7 +26,8 @@ from .tracking import match_roots, predict_roots
 
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
-           "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS"]
+           "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS", "MAP_STRIDE",
+           "MapScan", "scan_grid", "landings_of"]
 
 
 @dataclass(frozen=True)
@@ -164,6 +165,58 @@ def _stride(thetas, position, values, rates, max_stride):
     return 1
 
 
+MAP_STRIDE = 10
+"""Most grid steps in one step of a map point's scan (:class:`MapScan`)."""
+
+
+@dataclass(frozen=True)
+class MapScan:
+    """The scan rule of a point of a θ_crit map (:func:`critical_steps` with ``map_scan``).
+
+    It differs from the one-point scan's in three ways. The stride (:func:`_map_stride`)
+    takes each root's curvature into account besides its rate, so it can be longer
+    (``max_stride``, default :data:`MAP_STRIDE`); a stride whose end finds a root newly
+    unstable goes back and halves (the next strides at most half the one that failed,
+    until its end is passed) instead of visiting each skipped grid point; and it never
+    strides over a *landing*: a grid point where a solved neighbour of the map found its
+    crossing (the two ends of the neighbour's bracket), so that a root that turns
+    unstable there at the neighbour is looked at there.
+
+    Attributes
+    ----------
+    max_stride : int
+        Most grid steps in one scan step.
+    landings : tuple of int
+        Grid indices the scan must visit (its neighbours' brackets).
+    """
+
+    max_stride: int = MAP_STRIDE
+    landings: tuple = ()
+
+
+def _map_stride(thetas, position, values, rates, bends, max_stride):
+    """Grid steps to the next point of a map point's scan: the most (up to
+    ``max_stride``) for which every root stays stable up to the new point when it moves at
+    twice its last rate and bends at twice its last curvature,
+    Re s + 2 max(ρ, 0) Δθ + max(κ, 0) Δθ² < −:data:`UNSTABLE_TOLERANCE` (ρ its rate over
+    the last step, κ the change of the rate over the last two steps per unit θ, 0 while
+    unknown); one where any root is unstable, near Re s = 0 or without a known rate."""
+    values = np.asarray(values)
+    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
+        return 1
+    real = values.real
+    if real.max() >= -UNSTABLE_TOLERANCE:
+        return 1
+    rising = 2.0 * np.maximum(rates, 0.0)
+    bending = np.where(np.isfinite(bends), np.maximum(bends, 0.0), 0.0)
+    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
+        distance = thetas[position + stride] - thetas[position]
+        bound = real + distance * rising + distance * distance * bending
+        if bound.max() < -UNSTABLE_TOLERANCE:
+            return stride
+    return 1
+
+
 @dataclass
 class ScanResult:
     """What the θ scan of :func:`scan_crossing` found.
@@ -206,7 +259,8 @@ class CriticalOutcome:
     crossing: tuple | None = None
 
 
-def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
+def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1,
+                  map_scan=None):
     """Scan the pitch steps for the first counted unstable root (the matching and
     bracketing of :func:`search_critical_pitch`, on any eigenvalue source).
 
@@ -228,16 +282,19 @@ def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1):
         root newly unstable (counted or excluded) goes back and visits the grid points it
         skipped one by one, so each is found at its first unstable grid point, as by the
         scan of every grid point. 1: every grid point.
+    map_scan : MapScan, optional
+        The scan rule of a map point instead (``max_stride`` is then its own).
 
     Returns
     -------
     ScanResult
     """
     return drive(_scan_steps(thetas, band=band, min_growth=min_growth,
-                             max_stride=max_stride), lambda request: evaluate(*request))
+                             max_stride=max_stride, map_scan=map_scan),
+                 lambda request: evaluate(*request))
 
 
-def _scan_steps(thetas, *, band, min_growth, max_stride):
+def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     """:func:`scan_crossing` as a generator: yields ``(theta, index)``, is sent the result
     there, returns the :class:`ScanResult` (so that many scans can run in lockstep)."""
     threshold = max(min_growth, UNSTABLE_TOLERANCE)
@@ -267,11 +324,23 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
     previous_values = np.full(values.shape, np.nan + 0j)  # each root one step earlier
     previous_step = None
     rates = np.full(values.shape, np.nan)  # d(Re s)/dθ over the last step; NaN: unknown
+    bends = np.full(values.shape, np.nan)  # the change of the rate per unit θ (map scan)
     position = 0
     careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
+    failed = 0  # the map scan: the last stride that went back
     seen = None  # (position, result) of the stride's end, to reuse on the way back
+    landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
     while position < len(thetas) - 1:
-        if position < careful_until:
+        if map_scan is not None:
+            if position >= careful_until:
+                most = map_scan.max_stride
+            else:  # never past the end of the stride that went back
+                most = max(1, min(failed // 2, careful_until - position))
+            stride = _map_stride(thetas, position, before_values, rates, bends, most)
+            ahead = landings[landings > position]
+            if ahead.size:
+                stride = min(stride, int(ahead[0]) - position)
+        elif position < careful_until:
             stride = 1
         else:
             stride = _stride(thetas, position, before_values, rates, max_stride)
@@ -297,6 +366,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
             # visit them one by one, so that the crossing and the excluded roots are
             # found at their first unstable grid point, as by the scan of every point.
             careful_until, seen, position = position, (position, now), start_position
+            failed = stride
             continue
         for j in new_excluded:
             excluded.append((float(now.theta), now, int(j)))
@@ -313,6 +383,11 @@ def _scan_steps(thetas, *, band, min_growth, max_stride):
         flagged = unstable_excluded
         successor = np.full(current.shape, np.nan + 0j)
         successor[index] = before_values
+        if map_scan is not None and previous_step is not None:
+            earlier = np.full(current.shape, np.nan)
+            earlier[index] = rates
+            now_rates = (current.real - successor.real) / (theta - before.theta)
+            bends = (now_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
         rates = (current.real - successor.real) / (theta - before.theta)
         previous_values, previous_step = successor, theta - before.theta
         before, before_values = now, current
@@ -373,7 +448,7 @@ def _brent_steps(low, high, xtol, rtol, maxiter):
 def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                    step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
-                   max_stride: int = MAX_STRIDE):
+                   max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None):
     """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and Brent's
     refinement) as a generator, so that many points can be driven in lockstep.
 
@@ -383,13 +458,14 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     :func:`~hingeless.analyses.continuation.continue_equilibrium` takes them) and must be sent
     that step's light analysis; it returns the outcome that :func:`critical_result` turns into
     a :class:`CriticalPitch`. Arguments are those of :func:`search_critical_pitch`, checked
-    already.
+    already; ``map_scan`` (a :class:`MapScan`): the scan rule of a map point instead of
+    the one-point scan's (:func:`hingeless.analyses.lockstep.critical_points` with
+    ``seeds``).
     """
-    count = int(np.ceil((stop - start) / step)) + 1
-    thetas = np.linspace(start, stop, count)
+    thetas = scan_grid(start, stop, step)
     recent = []
     scan_steps = _scan_steps(thetas, band=band, min_growth=min_growth,
-                             max_stride=int(max_stride))
+                             max_stride=int(max_stride), map_scan=map_scan)
     try:
         theta, index = next(scan_steps)
         while True:
@@ -446,6 +522,27 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     yield from tracked(theta_crit)
     outcome.crossing = (float(theta_crit),) + cache[theta_crit]
     return outcome
+
+
+def scan_grid(start: float, stop: float, step: float = 0.01) -> np.ndarray:
+    """The scan's grid of :func:`critical_steps`: equal steps of at most ``step`` from
+    ``start`` to ``stop`` [rad]."""
+    count = int(np.ceil((stop - start) / step)) + 1
+    return np.linspace(start, stop, count)
+
+
+def landings_of(outcome, thetas) -> tuple:
+    """The grid indices (of the scan grid ``thetas``) a map point's scan must visit after a
+    neighbour's :func:`critical_steps` ended with ``outcome`` (:class:`MapScan`): the ends
+    of its bracket, and the grid points where an excluded root was first seen unstable and
+    the one before."""
+    scan = outcome.scan
+    found = [] if scan.bracket is None else [scan.bracket[0].theta, scan.bracket[1].theta]
+    for theta, _, _ in scan.excluded:
+        found.append(theta)
+        found.append(theta - (thetas[1] - thetas[0]) if len(thetas) > 1 else theta)
+    index = {int(np.argmin(np.abs(thetas - theta))) for theta in found}
+    return tuple(sorted(k for k in index if k > 0))
 
 
 def critical_result(equations: BladeEquations, outcome, start: float, stop: float, *,

@@ -61,6 +61,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..model.energy import kinetic_energy_metric
 from ..model.equations import BladeEquations
 from ..model.stacking import select_points as _subset
@@ -75,7 +76,8 @@ from .equilibrium import (
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
-from .critical import MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .critical import (MAP_STRIDE, MAX_STRIDE, CriticalOutcome, MapScan, check_critical,
+                       critical_result_steps, critical_steps, landings_of, scan_grid)
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
@@ -538,7 +540,7 @@ class LockstepPath:
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
-def answer_steps(requests, runner_of) -> list:
+def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     """Answer many analysis requests of the naming and θ_crit generators together (the
     batched answers of :class:`LockstepEngine`; the one-point answers are the requests' own,
     :meth:`hingeless.analyses.requests.Request.solve`).
@@ -557,6 +559,9 @@ def answer_steps(requests, runner_of) -> list:
         Typed requests (:mod:`hingeless.analyses.requests`).
     runner_of : callable
         ``runner_of(equations_list)`` → (LockstepPath, point indices) of those equations.
+    key_of : callable
+        ``key_of(equations)`` → its structure (default :func:`structure_key`; an engine
+        passes its own, which knows its chunk's).
 
     Returns
     -------
@@ -567,7 +572,7 @@ def answer_steps(requests, runner_of) -> list:
     """
     groups: dict = {}
     for k, request in enumerate(requests):
-        groups.setdefault((type(request), structure_key(request.equations)), []).append(k)
+        groups.setdefault((type(request), key_of(request.equations)), []).append(k)
     out = [None] * len(requests)
     for (kind, _), members in groups.items():
         if len(members) < 2:
@@ -606,6 +611,13 @@ class LockstepEngine:
     def __init__(self, equations):
         self.main = LockstepPath(equations)
         self.position = {id(e): p for p, e in enumerate(self.main.single)}
+        self._keys = {id(e): structure_key(e) for e in self.main.single}
+
+    def key_of(self, equations):
+        """:func:`structure_key` of ``equations``, known once for the chunk's own (a round
+        asks for it for every request)."""
+        key = self._keys.get(id(equations))
+        return structure_key(equations) if key is None else key
 
     def path_of(self, equations):
         """(LockstepPath, point indices) of the equations ``equations``."""
@@ -615,7 +627,7 @@ class LockstepEngine:
 
     def answer(self, requests: list) -> list:
         """Per request its batched answer, None where the batch cannot make it."""
-        return answer_steps(requests, self.path_of)
+        return answer_steps(requests, self.path_of, self.key_of)
 
 
 CRITICAL_WINDOW = 64
@@ -627,7 +639,8 @@ point that finishes makes room for the next, so that every round holds about thi
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                     max_stride: int | None = None, failures=(), stats=None,
-                    window: int | None = CRITICAL_WINDOW) -> list:
+                    window: int | None = CRITICAL_WINDOW, seeds=None,
+                    map_stride: int = MAP_STRIDE) -> list:
     """:func:`hingeless.analyses.critical.search_critical_pitch` of P points of one structure,
     their scans, refinements and namings in lockstep.
 
@@ -664,6 +677,16 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
         point finishes, the next one starts. The outcomes do not depend on it (to
         rounding).
+    seeds : sequence of sequences of int, optional
+        The map search: per point, the indices (into ``equations``) of its neighbours on
+        the map whose searches must end before its own starts. Every point then scans by
+        the map's rule (:class:`~hingeless.analyses.critical.MapScan`, ``map_stride`` grid
+        steps at most), its scan landing on the grid points where those neighbours found
+        their crossings (:func:`~hingeless.analyses.critical.landings_of`). The points
+        run in passes: those without seeds, then those whose seeds are done, and so on
+        (each pass in lockstep). None (default): every point by the one-point scan.
+    map_stride : int
+        Most grid steps of the map's scan (:data:`~hingeless.analyses.critical.MAP_STRIDE`).
 
     Returns
     -------
@@ -678,16 +701,60 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     single = engine.main.single
     # First every point's scan and refinement, then every point's naming: so the points
     # that need names start their continuations from vacuum together, in one batch.
-    outcomes = run([critical_steps(
-        eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
-        max_stride=max_stride) for eqs in single], engine, failures=failures, window=window,
-        stats=stats)
+    if seeds is None:
+        outcomes = run([critical_steps(
+            eqs, start, stop, step=step, tolerance=tolerance, band=band,
+            min_growth=min_growth, max_stride=max_stride) for eqs in single], engine,
+            failures=failures, window=window, stats=stats)
+    else:
+        outcomes = _seeded_outcomes(engine, seeds, map_stride, dict(
+            step=step, tolerance=tolerance, band=band, min_growth=min_growth),
+            start, stop, failures, window, stats)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
         for p in live], engine, failures=failures, window=window, stats=stats)
     for p, result in zip(live, named):
         outcomes[p] = result
+    return outcomes
+
+
+def _seeded_outcomes(engine, seeds, map_stride, options, start, stop, failures, window,
+                     stats) -> list:
+    """The map search of :func:`critical_points` (``seeds``): the points' scans and
+    refinements in passes, each point after its seeds, its scan landing on their
+    brackets."""
+    single = engine.main.single
+    P = len(single)
+    if len(seeds) != P:
+        raise ParameterError(f"seeds must give the seeds of each of the {P} points, got"
+                             f" {len(seeds)} rows")
+    seeds = [tuple(int(q) for q in seeds[p] if int(q) != p) for p in range(P)]
+    if any(not 0 <= q < P for row in seeds for q in row):
+        raise ParameterError("seeds must give, for each point, indices of the other points")
+    if not (isinstance(map_stride, (int, np.integer)) and map_stride >= 1):
+        raise ParameterError(f"map_stride must be an integer >= 1, got {map_stride!r}")
+    thetas = scan_grid(start, stop, options["step"])
+    outcomes: list = [None] * P
+    remaining = list(range(P))
+    while remaining:
+        ready = [p for p in remaining if all(outcomes[q] is not None for q in seeds[p])]
+        if not ready:
+            raise ParameterError("seeds must not go round in a circle")
+        steps = []
+        for p in ready:
+            landings = set()
+            for q in seeds[p]:
+                if isinstance(outcomes[q], CriticalOutcome):
+                    landings.update(landings_of(outcomes[q], thetas))
+            steps.append(critical_steps(single[p], start, stop, **options,
+                                        map_scan=MapScan(int(map_stride),
+                                                         tuple(sorted(landings)))))
+        for p, outcome in zip(ready, run(steps, engine, failures=failures, window=window,
+                                         stats=stats)):
+            outcomes[p] = outcome
+        done = set(ready)
+        remaining = [p for p in remaining if p not in done]
     return outcomes
 
 

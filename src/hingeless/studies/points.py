@@ -28,7 +28,7 @@ from ..model.parameters import Case
 from .grid import NAMED_OPTIONS, SWITCH_OPTIONS, SweepSpec
 
 __all__ = ["LABELS", "eigen_point", "eigen_points", "critical_point", "critical_points",
-           "run_chunk"]
+           "map_seeds", "run_chunk"]
 
 LABELS = DIRECTIONS + ("inflow",)
 """Root labels of the datasets, indexed by the integer label codes (−1: none); ``"inflow"``
@@ -300,15 +300,55 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
                            spec.thetas)
     else:
         out = critical_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
-                              spec.theta_range, spec.band, spec.min_growth)
+                              spec.theta_range, spec.band, spec.min_growth, shape=spec.shape)
     for record in out:
         _per_nominal_rev(record, spec.point_speed(record["point"]))
     name_chunk_origins(spec, out)  # eigenvalue sweeps: the names, here and not in the caller
     return out
 
 
+def map_seeds(flats, shape) -> list:
+    """The seeds of a chunk's map search (:func:`hingeless.analyses.lockstep.critical_points`):
+    the grid points in a checkerboard, those whose indices sum to an even number first,
+    each of the others after its neighbours along every axis (one index up or down) that
+    are in ``flats``.
+
+    Parameters
+    ----------
+    flats : sequence of int
+        Flat indices (C order) of the points, in the order of the call.
+    shape : tuple of int
+        The grid's shape.
+
+    Returns
+    -------
+    list of tuple of int
+        Per point, the positions in ``flats`` of its seeds (empty for the even ones).
+    """
+    shape = tuple(int(n) for n in shape)
+    where = {int(f): k for k, f in enumerate(flats)}
+    out = []
+    for flat in flats:
+        index = np.unravel_index(int(flat), shape)
+        if sum(int(i) for i in index) % 2 == 0:
+            out.append(())
+            continue
+        near = []
+        for axis, n in enumerate(shape):
+            for move in (-1, 1):
+                i = int(index[axis]) + move
+                if 0 <= i < n:
+                    other = list(index)
+                    other[axis] = i
+                    k = where.get(int(np.ravel_multi_index(other, shape)))
+                    if k is not None:
+                        near.append(k)
+        out.append(tuple(near))
+    return out
+
+
 def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
-                    lockstep: bool = True) -> list:
+                    lockstep: bool = True, shape=None) -> list:
     """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
 
     Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`,
@@ -329,6 +369,13 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         The filters of :func:`hingeless.analyses.critical.search_critical_pitch`.
     lockstep : bool
         False: every point by :func:`critical_point` on its own.
+    shape : tuple of int, optional
+        The grid's shape, of which the flat indices are (C order): the map search
+        (:func:`map_seeds`), each point of a chunk after its solved neighbours; θ_crit
+        equals the one-point search's to the refinement tolerance wherever the map's scan
+        steps over nothing the one-point scan sees (measured on 12 × 12 and 40 × 40
+        maps: the same points cross, with the same names), ``evaluations`` are the map
+        search's. None: the one-point search in lockstep.
 
     Returns
     -------
@@ -364,9 +411,10 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
                                                          members[0][1].options.modes)
         for (_, _, _, record), (flap, lag) in zip(members, frequencies):
             record["flap_frequency"], record["lag_frequency"] = float(flap), float(lag)
+        seeds = None if shape is None else map_seeds([m[0] for m in members], shape)
         results = _lockstep.critical_points(
             [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
-            failures=POINT_FAILURES)
+            failures=POINT_FAILURES, seeds=seeds)
         for (flat, _, _, record), result in zip(members, results):
             if isinstance(result, BaseException):
                 record["message"] = one_line(result)
