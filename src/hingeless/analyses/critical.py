@@ -238,6 +238,9 @@ class ScanResult:
         Results asked for.
     visited : list of float
         The pitch steps evaluated, in order [rad].
+    solved : dict
+        The map scan's (:class:`MapScan`) results by grid index (for the checks of
+        :mod:`hingeless.analyses.critical_map`); empty for the one-point scan.
     """
 
     first: object
@@ -246,6 +249,7 @@ class ScanResult:
     excluded: list = field(default_factory=list)
     evaluations: int = 0
     visited: list = field(default_factory=list)
+    solved: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -318,6 +322,8 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     excluded += [(float(first.theta), first, int(k)) for k in np.flatnonzero(flagged)]
     visited = [float(thetas[0])]
     result = ScanResult(first, at_start, None, excluded, evaluations, visited)
+    if map_scan is not None:
+        result.solved[0] = first
     if at_start.size:
         return result
     before, before_values = first, values
@@ -352,6 +358,8 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             now = yield float(theta), position
             evaluations += 1
             visited.append(float(theta))
+            if map_scan is not None:
+                result.solved[position] = now
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)

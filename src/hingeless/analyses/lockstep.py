@@ -61,7 +61,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
 from ..model.energy import kinetic_energy_metric
 from ..model.equations import BladeEquations
 from ..model.stacking import select_points as _subset
@@ -76,8 +75,8 @@ from .equilibrium import (
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
-from .critical import (MAP_STRIDE, MAX_STRIDE, CriticalOutcome, MapScan, check_critical,
-                       critical_result_steps, critical_steps, landings_of, scan_grid)
+from .critical import MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
@@ -707,54 +706,15 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
             min_growth=min_growth, max_stride=max_stride) for eqs in single], engine,
             failures=failures, window=window, stats=stats)
     else:
-        outcomes = _seeded_outcomes(engine, seeds, map_stride, dict(
-            step=step, tolerance=tolerance, band=band, min_growth=min_growth),
-            start, stop, failures, window, stats)
+        outcomes = map_outcomes(engine, seeds, start, stop, step=step, tolerance=tolerance,
+                                band=band, min_growth=min_growth, map_stride=map_stride,
+                                failures=failures, window=window, stats=stats)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
         for p in live], engine, failures=failures, window=window, stats=stats)
     for p, result in zip(live, named):
         outcomes[p] = result
-    return outcomes
-
-
-def _seeded_outcomes(engine, seeds, map_stride, options, start, stop, failures, window,
-                     stats) -> list:
-    """The map search of :func:`critical_points` (``seeds``): the points' scans and
-    refinements in passes, each point after its seeds, its scan landing on their
-    brackets."""
-    single = engine.main.single
-    P = len(single)
-    if len(seeds) != P:
-        raise ParameterError(f"seeds must give the seeds of each of the {P} points, got"
-                             f" {len(seeds)} rows")
-    seeds = [tuple(int(q) for q in seeds[p] if int(q) != p) for p in range(P)]
-    if any(not 0 <= q < P for row in seeds for q in row):
-        raise ParameterError("seeds must give, for each point, indices of the other points")
-    if not (isinstance(map_stride, (int, np.integer)) and map_stride >= 1):
-        raise ParameterError(f"map_stride must be an integer >= 1, got {map_stride!r}")
-    thetas = scan_grid(start, stop, options["step"])
-    outcomes: list = [None] * P
-    remaining = list(range(P))
-    while remaining:
-        ready = [p for p in remaining if all(outcomes[q] is not None for q in seeds[p])]
-        if not ready:
-            raise ParameterError("seeds must not go round in a circle")
-        steps = []
-        for p in ready:
-            landings = set()
-            for q in seeds[p]:
-                if isinstance(outcomes[q], CriticalOutcome):
-                    landings.update(landings_of(outcomes[q], thetas))
-            steps.append(critical_steps(single[p], start, stop, **options,
-                                        map_scan=MapScan(int(map_stride),
-                                                         tuple(sorted(landings)))))
-        for p, outcome in zip(ready, run(steps, engine, failures=failures, window=window,
-                                         stats=stats)):
-            outcomes[p] = outcome
-        done = set(ready)
-        remaining = [p for p in remaining if p not in done]
     return outcomes
 
 
