@@ -1,0 +1,217 @@
+"""The θ_crit map search (issue 22, target 2): the points of a chunk in a checkerboard, each
+odd one after its solved neighbours, its scan landing on their brackets
+(:mod:`hingeless.analyses.critical_map`, :class:`hingeless.analyses.critical.MapScan`).
+
+The references are independent of the map search: closed-form synthetic roots, the scan
+over every grid point, and the one-point :func:`search_critical_pitch` of each point.
+"""
+
+import numpy as np
+import pytest
+
+from hingeless.analyses import lockstep
+from hingeless.analyses.analysis import build_equations, resolve_case
+from hingeless.analyses.critical import (MAP_STRIDE, UNSTABLE_TOLERANCE, CriticalOutcome,
+                                         MapScan, _map_stride, landings_of, scan_crossing,
+                                         search_critical_pitch)
+from hingeless.analyses.critical_map import _check_steps, _missed_landings
+from hingeless.analyses.requests import drive
+from hingeless.errors import ParameterError
+from hingeless.studies import sweeps
+from hingeless.studies.points import map_seeds
+
+TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
+GRID = np.round(np.linspace(0.0, 0.3, 31), 12)
+
+
+class _Point:
+    def __init__(self, theta, values):
+        self.theta = theta
+        self.eigenvalues = values
+
+
+def _scan(roots, thetas=GRID, map_scan=None, max_stride=1, shuffle=False):
+    rng = np.random.default_rng(7)
+
+    def evaluate(theta, index):
+        values = roots(theta)
+        return _Point(theta, values[rng.permutation(len(values))] if shuffle else values)
+    return scan_crossing(thetas, evaluate, max_stride=max_stride, map_scan=map_scan)
+
+
+# The bubble of tests/test_critical.py: flat to θ = 0.04, unstable only on
+# (0.0835, 0.0925), which only the grid point 0.09 sees:
+#   Re a(θ) = 1e-4 − 5 (max(θ, 0.04) − 0.088)²
+def _bubble(theta):
+    return np.array([1e-4 - 5.0 * (max(theta, 0.04) - 0.088) ** 2 + 1.1j, -0.2 + 2.3j,
+                     -0.05 - 0.1 * theta + 0.4j])
+
+
+def test_a_neighbours_bracket_is_where_the_map_scan_finds_a_bubble_it_would_step_over():
+    alone = _scan(_bubble, map_scan=MapScan())
+    assert alone.bracket is None  # flat, then up and down within one stride of 10: missed
+    # A neighbour that crossed there (the bubble's own scan over every grid point):
+    neighbour = CriticalOutcome(_scan(_bubble), 0)
+    assert landings_of(neighbour, GRID) == (8, 9)
+    seeded = _scan(_bubble, map_scan=MapScan(landings=(8, 9)))
+    low, high, _, s_high = seeded.bracket
+    assert (low.theta, high.theta) == pytest.approx((0.08, 0.09))
+    assert s_high == pytest.approx(_bubble(0.09)[0])
+    assert seeded.evaluations < len(GRID[GRID <= 0.09])
+
+
+# Swap and kink (tests/test_critical.py): a crosses Re s = 0 at θ = 0.125 while b falls
+# through its frequency (swap) or is kinked next to it (kink), inside the bracketing step.
+def _swap(theta):
+    d = theta - 0.12
+    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
+                     -0.05 + 1j * (1.06 - 6 * d),
+                     -0.30 + 1j * (1.40 - 3 * d)])
+
+
+def _kink(theta):
+    d = theta - 0.12
+    rise = 3.0 * d if d <= 0 else -15.0 * d
+    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
+                     -0.006 - (0.0 if d <= 0 else 4.4 * d) + 1j * (1.05 + rise),
+                     -0.30 + 1j * (1.40 - 3 * d)])
+
+
+# A root flat at Re s = −0.02, then rising linearly from θ = 0.1 to cross at 0.1333:
+# a long stride overshoots it and must go back.
+def _ramp(theta):
+    return np.array([-0.02 + 0.6 * max(theta - 0.1, 0.0) + 0.9j,
+                     -0.001 - 0.002 * theta + 1.7j, -0.3 + 3.1j])
+
+
+@pytest.mark.parametrize("roots", [_swap, _kink, _ramp], ids=["swap", "kink", "ramp"])
+def test_the_map_scan_brackets_as_the_scan_of_every_grid_point(roots):
+    fast = _scan(roots, map_scan=MapScan(), shuffle=True)
+    every = _scan(roots, shuffle=True)
+    assert [p.theta for p in fast.bracket[:2]] == [p.theta for p in every.bracket[:2]]
+    np.testing.assert_allclose(fast.bracket[2:], [roots(every.bracket[0].theta)[0],
+                                                  roots(every.bracket[1].theta)[0]])
+    end = fast.bracket[1].theta
+    skipped = [t for t in GRID if t <= end and not np.isclose(fast.visited, t).any()]
+    assert skipped and all((roots(t).real < -UNSTABLE_TOLERANCE).all() for t in skipped)
+    assert fast.evaluations < every.evaluations
+
+
+def test_a_stride_that_went_back_halves():
+    # The ramp, by hand: at 0.11 Re s = −0.014, its rate over 0.01 → 0.11 is 0.06 and its
+    # curvature (0.06 − 0) / 0.055 = 1.09, so the bound −0.014 + 0.12 Δθ + 1.09 Δθ² < 0
+    # allows 7 grid steps: 0.18, unstable (+0.028). Back to 0.11, at most 3: 0.14, unstable
+    # (+0.004); back, at most 1: 0.12, 0.13 (−0.002), then 0.14 again (its result kept).
+    fast = _scan(_ramp, map_scan=MapScan())
+    assert fast.visited == pytest.approx([0.0, 0.01, 0.11, 0.18, 0.14, 0.12, 0.13])
+    assert [p.theta for p in fast.bracket[:2]] == pytest.approx([0.13, 0.14])
+    # The one-point scan's step back visits every skipped grid point instead.
+    assert _scan(_ramp, max_stride=5).evaluations > fast.evaluations
+
+
+def test_the_stride_bound_takes_a_roots_curvature():
+    thetas = np.round(np.arange(0.0, 0.61, 0.01), 12)
+    values = np.array([-0.01 + 1j, -0.2 + 2j])
+    rates = np.array([0.01, 0.0])
+    flat = _map_stride(thetas, 0, values, rates, np.array([0.0, 0.0]), MAP_STRIDE)
+    bent = _map_stride(thetas, 0, values, rates, np.array([5.0, 0.0]), MAP_STRIDE)
+    # Re s + 2 ρ Δθ + κ Δθ² < 0: Δθ < 0.5 without κ (the cap, 10); with κ = 5, Δθ < 0.0429
+    assert (flat, bent) == (MAP_STRIDE, 4)
+    assert _map_stride(thetas, 0, values, np.array([np.nan, 0.0]), np.zeros(2), 10) == 1
+
+
+def test_map_seeds_are_a_checkerboard_within_the_chunk():
+    shape = (3, 4)
+    seeds = map_seeds(list(range(12)), shape)
+    for flat, row in enumerate(seeds):
+        i, j = divmod(flat, 4)
+        if (i + j) % 2 == 0:
+            assert row == ()
+        else:
+            near = {(i + di) * 4 + j + dj for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                    if 0 <= i + di < 3 and 0 <= j + dj < 4}
+            assert set(row) == near
+    chunk = list(range(5, 9))  # a chunk of the middle: neighbours outside it are not seeds
+    assert map_seeds(chunk, shape) == [(), (0, 2), (), ()]  # 6 after 5 and 7
+
+
+def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():
+    first = _scan(_bubble, map_scan=MapScan())  # ran first: stepped over the bubble
+    later = CriticalOutcome(_scan(_bubble), 0)  # its neighbour, after it: crossed at 0.09
+    outcomes = [CriticalOutcome(first, first.evaluations), later]
+    missed = _missed_landings(outcomes, [(), (0,)], GRID)
+    assert missed == {0: ((8, 9), (8, 9))}
+    asked = []
+    unstable = drive(_check_steps(None, outcomes[0], missed[0][0], GRID),
+                     lambda r: asked.append((r.theta, len(r.history))) or _Point(
+                         r.theta, _bubble(r.theta)))
+    # 0.08 stable, 0.09 not: searched again (by map_outcomes), landing there.
+    assert unstable is True and [t for t, _ in asked] == pytest.approx([0.08, 0.09])
+    assert all(depth >= 1 for _, depth in asked)
+    assert outcomes[0].evaluations == first.evaluations + 2
+
+
+# ------------------------------------------------------------------- on the blade (N = 6)
+# seed-eq15 over lambda_lag × kappa, values of the 12 × 12 map of benchmarks/speed.py:
+# lag 2 crosses at lambda_lag = 0.036, lag 3 at 0.053 and 0.069, one point does not cross.
+LAGS = np.linspace(0.02, 0.2, 12)
+KAPPAS = np.linspace(0.001, 0.006, 12)
+
+
+def _same_as_one_point(equations, result):
+    single = search_critical_pitch(equations, 0.0, 0.6)
+    if single.theta_crit is None:
+        assert result.theta_crit is None
+    else:
+        assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
+        assert result.frequency == pytest.approx(single.frequency, abs=1e-8)
+    assert (result.name, result.label) == (single.name, single.label)
+    return single
+
+
+def test_a_map_whose_critical_root_changes_across_the_plane():
+    grid = {"lambda_lag": LAGS[1:4], "kappa": KAPPAS[5:8]}
+    ds = sweeps.sweep("seed-eq15", grid, critical=True, theta_range=(0.0, 0.6))
+    names = set()
+    for lag in grid["lambda_lag"]:
+        for kappa in grid["kappa"]:
+            point = ds.sel(lambda_lag=lag, kappa=kappa)
+            single = search_critical_pitch(
+                build_equations("seed-eq15", lambda_lag=lag, kappa=kappa), 0.0, 0.6)
+            if single.theta_crit is None:
+                assert np.isnan(point.theta_crit)
+                continue
+            assert float(point.theta_crit) == pytest.approx(single.theta_crit, abs=TOLERANCE)
+            assert float(point.frequency) == pytest.approx(single.frequency, abs=1e-8)
+            assert str(point["name"].values) == single.name
+            names.add(single.name)
+    assert names == {"lag 2", "lag 3"} and np.isnan(ds.theta_crit.values).sum() == 1
+
+
+def test_a_second_root_crossing_below_the_neighbours_theta_crit_is_found():
+    case = resolve_case("seed-eq15")
+    neighbour, point = (build_equations(case.replace(lambda_lag=LAGS[4], kappa=k))
+                        for k in KAPPAS[7:9])
+    stats = {}
+    first, second = lockstep.critical_points([neighbour, point], 0.0, 0.6, seeds=[(), (0,)],
+                                             stats=stats)
+    one = _same_as_one_point(neighbour, first)
+    two = _same_as_one_point(point, second)
+    # The neighbour's lag 4 crosses at 0.286; the point's lag 3, at 0.272, below it.
+    assert (one.name, two.name) == ("lag 4", "lag 3")
+    assert two.theta_crit < one.theta_crit - 0.01
+    assert second.evaluations < two.evaluations  # the map scan's strides are longer
+    # The other order: the point first, the neighbour after it, landing on its bracket.
+    again = lockstep.critical_points([point, neighbour], 0.0, 0.6, seeds=[(), (0,)])
+    assert [r.name for r in again] == ["lag 3", "lag 4"]
+    assert again[1].theta_crit == pytest.approx(one.theta_crit, abs=TOLERANCE)
+
+
+def test_the_map_search_refuses_bad_seeds():
+    equations = [build_equations("seed-eq15", modes=2, lambda_lag=v) for v in (0.05, 0.1)]
+    with pytest.raises(ParameterError, match="circle"):
+        lockstep.critical_points(equations, 0.0, 0.1, seeds=[(1,), (0,)])
+    with pytest.raises(ParameterError, match="seeds"):
+        lockstep.critical_points(equations, 0.0, 0.1, seeds=[()])
+    with pytest.raises(ParameterError, match="map_stride"):
+        lockstep.critical_points(equations, 0.0, 0.1, seeds=[(), (0,)], map_stride=0)
