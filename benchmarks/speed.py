@@ -14,9 +14,11 @@ machine is shared: ratios, not seconds, are the figures to compare).
    Newton iterations per point and the parts of a point after point step.
 3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 12 x 12, chunks of
    ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 64 at a time, as a large
-   map is cut): points per second and bare eigs per point on one process, analyses
-   (equilibrium + eigen-analyses) per point: the scan's and Brent's eigenvalues-only ones
-   and the naming's full ones; the same points one at a time.
+   map is cut; the map search): points per second and bare eigs per point on one process,
+   analyses (equilibrium + eigen-analyses) per point: the scan's, Brent's and the checks'
+   eigenvalues-only ones and the naming's full ones; the map search against the one-point
+   scan in lockstep, interleaved (CPU time, outcomes compared); the same points one at a
+   time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
    11-point θ path).
 
@@ -147,9 +149,13 @@ def single_case(repeat=5):
 def critical_map(size=12, repeat=3, alone_points=6):
     """θ_crit map over lambda_lag x kappa (size x size), N = 6, on one process: chunks of
     up to ``CRITICAL_CHUNK`` points in lockstep through ``run_sweep`` (the Dataset
-    included), against a bare eig timed interleaved; the analyses per point by kind; the same points one at a time
-    (``lockstep=False``) on a few of them."""
+    included; the map search: each chunk's points in a checkerboard, the odd ones after
+    their solved neighbours), against a bare eig timed interleaved; the same chunks by the
+    one-point scan in lockstep (``lockstep.critical_points`` without seeds), interleaved
+    too; the analyses per point by kind; the same points one at a time (``lockstep=False``)
+    on a few of them."""
     from hingeless.analyses import lockstep
+    from hingeless.studies.points import map_seeds
 
     grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
             "kappa": np.linspace(0.001, 0.006, size)}
@@ -173,33 +179,62 @@ def critical_map(size=12, repeat=3, alone_points=6):
         fresh()
         holder.update(ds=sweeps.run_sweep(spec))
 
+    points = [spec.point_case(flat) for flat in range(spec.size)]
+    chunk = spec.chunk_points
+
+    def by_chunks(seeded, stats=None):
+        fresh()
+        out = []
+        for start in range(0, len(points), chunk):
+            flats = list(range(start, min(start + chunk, len(points))))
+            out += lockstep.critical_points(
+                [h.build_equations(points[f]) for f in flats], 0.0, 0.6, stats=stats,
+                seeds=map_seeds(flats, spec.shape) if seeded else None)
+        return out
+
     seconds, eig = interleaved(run, matrix, spec.size, repeat)
     cpu, cpu_eig = interleaved(run, matrix, spec.size, repeat, timer=time.thread_time)
+    old_cpu, old_eig = interleaved(lambda: by_chunks(False), matrix, spec.size, repeat,
+                                   timer=time.thread_time)
+    new_cpu, new_eig = interleaved(lambda: by_chunks(True), matrix, spec.size, repeat,
+                                   timer=time.thread_time)
     ds = holder["ds"]
-    points = [spec.point_case(flat) for flat in range(spec.size)]
-    stats = {}
-    fresh()
-    chunk = spec.chunk_points
-    for start in range(0, len(points), chunk):
-        lockstep.critical_points([h.build_equations(c) for c in points[start:start + chunk]],
-                                 0.0, 0.6, stats=stats)
-    scan = (stats.get("batched_light", 0) + stats.get("single_light", 0)) / spec.size
-    naming = sum(v for k, v in stats.items() if k != "rounds" and not k.endswith("light")) \
-        / spec.size
-    single = (stats.get("single_light", 0) + sum(v for k, v in stats.items()
-                                                  if k.startswith("single_"))) / spec.size
+    stats, old_stats = {}, {}
+    new, old = by_chunks(True, stats), by_chunks(False, old_stats)
+
+    def per_point(counts, light):
+        return sum(v for k, v in counts.items() if k.startswith(("batched_", "single_"))
+                   and k.endswith("light") == light) / spec.size
+
+    def theta(result):
+        return np.nan if result.theta_crit is None else result.theta_crit
+
+    crossing = [theta(r) for r in new]
+    same = (np.array_equal(np.isnan(crossing), np.isnan([theta(r) for r in old]))
+            and all(a.name == b.name for a, b in zip(new, old)))
+    scan = per_point(stats, True)
+    naming = per_point(stats, False)
+    single = sum(v for k, v in stats.items() if k.startswith("single_")) / spec.size
     few = [(i, c) for i, c in enumerate(points[::max(1, len(points) // alone_points)])]
     alone, eig2 = interleaved(lambda: fresh() or sweeps.critical_points(
         few, (0.0, 0.6), lockstep=False), matrix, len(few), 1)
-    crossing = int(np.isfinite(ds.theta_crit.values).sum())
     return {"grid": f"{size} x {size}", "points": spec.size, "chunk_points": spec.chunk_points,
             "seconds_per_point": seconds, "points_per_second": 1.0 / seconds,
             "eigs_per_point": seconds / eig, "cpu_eigs_per_point": cpu / cpu_eig,
             "cpu_seconds_per_point": cpu, "one_at_a_time_eigs_per_point": alone / eig2,
+            "map_search_cpu_eigs_per_point": new_cpu / new_eig,
+            "one_point_scan_cpu_eigs_per_point": old_cpu / old_eig,
             "scan_analyses_per_point": float(ds.evaluations.mean()),
             "scan_analyses_per_point_lockstep": scan,
+            "one_point_scan_analyses_per_point": per_point(old_stats, True),
             "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
-            "crossing_points": crossing, "eig_seconds": min(eig, eig2),
+            "checked_points": stats.get("map_checked", 0),
+            "searched_again_points": stats.get("map_searched_again", 0),
+            "max_theta_crit_difference": float(np.nanmax(np.abs(
+                np.array(crossing) - [theta(r) for r in old]), initial=0.0)),
+            "same_crossings_and_names": bool(same),
+            "crossing_points": int(np.isfinite(ds.theta_crit.values).sum()),
+            "eig_seconds": min(eig, eig2),
             "extrapolated_100x100_minutes_1_worker": 1e4 * seconds / 60}
 
 
@@ -267,9 +302,17 @@ def main(argv):
         print(f"   {m['points_per_second']:.1f} points/s = {m['eigs_per_point']:.1f} x eig per"
               f" point in wall time, {m['cpu_eigs_per_point']:.1f} x in CPU time (target <= 40);"
               f" one point at a time {m['one_at_a_time_eigs_per_point']:.0f} x eig")
-        print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan and"
-              f" Brent (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full ones for"
-              f" the names; {m['analyses_alone_per_point']:.2f} of them one at a time")
+        print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan, Brent"
+              f" and the checks (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full"
+              f" ones for the names; {m['analyses_alone_per_point']:.2f} of them one at a"
+              f" time; {m['checked_points']} points checked at a neighbour's bracket,"
+              f" {m['searched_again_points']} searched again")
+        print(f"   the map search {m['map_search_cpu_eigs_per_point']:.1f} x eig per point in"
+              f" CPU time, the one-point scan in lockstep"
+              f" {m['one_point_scan_cpu_eigs_per_point']:.1f} x"
+              f" ({m['one_point_scan_analyses_per_point']:.1f} eigenvalues-only analyses per"
+              f" point); the same crossings and names: {m['same_crossings_and_names']},"
+              f" theta_crit within {m['max_theta_crit_difference']:.1e} rad")
         print(f"   100 x 100 at this rate: {m['extrapolated_100x100_minutes_1_worker']:.1f} min"
               " on 1 worker")
     if "growth_with_n" in result:

@@ -165,8 +165,16 @@ def _stride(thetas, position, values, rates, max_stride):
     return 1
 
 
-MAP_STRIDE = 10
-"""Most grid steps in one step of a map point's scan (:class:`MapScan`)."""
+MAP_STRIDE = 15
+"""Most grid steps in one step of a map point's scan (:class:`MapScan`): on the 12 × 12 and
+40 × 40 maps of ``seed-eq15`` over ``lambda_lag`` × ``kappa`` strides of 10, 15 and 20 give
+the crossings of the one-point scan; 20 makes the batched Newton fail more often (25
+single-point steps on the 40 × 40 map against 12) for 6 % fewer analyses."""
+
+MAP_GROWTH = 10
+"""Most times the last step's grid steps that a map point's scan takes next (the
+equilibrium's predictor extrapolates from the last steps: 0.01 → 0.21 rad from θ = 0 and
+0.01 leaves Newton a residual of 0.3–0.5, which it does not reduce)."""
 
 
 @dataclass(frozen=True)
@@ -334,6 +342,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     position = 0
     careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
     failed = 0  # the map scan: the last stride that went back
+    accepted = 1  # the map scan: grid steps of the last step taken
     seen = None  # (position, result) of the stride's end, to reuse on the way back
     landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
     while position < len(thetas) - 1:
@@ -343,6 +352,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             else:  # never past the end of the stride that went back
                 most = max(1, min(failed // 2, careful_until - position))
             stride = _map_stride(thetas, position, before_values, rates, bends, most)
+            stride = min(stride, MAP_GROWTH * accepted)
             ahead = landings[landings > position]
             if ahead.size:
                 stride = min(stride, int(ahead[0]) - position)
@@ -398,6 +408,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             bends = (now_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
         rates = (current.real - successor.real) / (theta - before.theta)
         previous_values, previous_step = successor, theta - before.theta
+        accepted = position - start_position
         before, before_values = now, current
     result.evaluations = evaluations
     return result

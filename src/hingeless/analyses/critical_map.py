@@ -82,6 +82,9 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas)
                   for p in points], engine, **common)
     again = [p for p, unstable in zip(points, checks) if unstable is True]
+    if stats is not None:
+        stats["map_checked"] = stats.get("map_checked", 0) + len(points)
+        stats["map_searched_again"] = stats.get("map_searched_again", 0) + len(again)
     for p, unstable in zip(points, checks):
         if isinstance(unstable, BaseException):
             outcomes[p] = unstable

@@ -671,7 +671,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Filled with counts: ``rounds`` (batched rounds), and per request kind
         (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
         ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
-        (``batched_KIND``) and one at a time (``single_KIND``).
+        (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
+        ``map_checked`` (points analysed at a later neighbour's bracket) and
+        ``map_searched_again`` (points searched again after that check).
     window : int or None
         Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
         point finishes, the next one starts. The outcomes do not depend on it (to

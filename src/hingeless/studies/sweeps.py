@@ -7,8 +7,11 @@ either
 * the eigenvalues at every collective pitch of a θ axis, solved by continuation in θ from
   θ = 0 (:func:`hingeless.analyses.stability.sweep`'s method) with every branch tracked
   (:mod:`hingeless.analyses.tracking`), or
-* the critical pitch θ_crit (``critical=True``), by the search of
-  :func:`hingeless.analyses.critical.search_critical_pitch`, the points of a chunk in lockstep (:func:`hingeless.analyses.lockstep.critical_points`).
+* the critical pitch θ_crit (``critical=True``), by the map search: the points of a chunk
+  in lockstep (:func:`hingeless.analyses.lockstep.critical_points`), each odd point of a
+  checkerboard after its solved neighbours (:mod:`hingeless.analyses.critical_map`), with
+  the θ_crit of :func:`hingeless.analyses.critical.search_critical_pitch` to its tolerance
+  wherever the map's scan steps over nothing the one-point scan sees.
 
 The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
 dimensions, units in the attributes of every variable, and the resolved case, the grid, the
