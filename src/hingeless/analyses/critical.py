@@ -183,12 +183,13 @@ class MapScan:
 
     It differs from the one-point scan's in three ways. The stride (:func:`_map_stride`)
     takes each root's curvature into account besides its rate, so it can be longer
-    (``max_stride``, default :data:`MAP_STRIDE`); a stride whose end finds a root newly
-    unstable goes back and halves (the next strides at most half the one that failed,
-    until its end is passed) instead of visiting each skipped grid point; and it never
-    strides over a *landing*: a grid point where a solved neighbour of the map found its
-    crossing (the two ends of the neighbour's bracket), so that a root that turns
-    unstable there at the neighbour is looked at there.
+    (``max_stride``, default :data:`MAP_STRIDE`, and at most :data:`MAP_GROWTH` times the
+    last step); a stride whose end finds a root newly unstable goes back and halves (the
+    next strides at most half the one that failed, never past its end) instead of
+    visiting each skipped grid point; and it never strides over a *landing*: a grid point
+    where a solved neighbour of the map found its crossing (the two ends of the
+    neighbour's bracket, :func:`landings_of`), so that a root that turns unstable there at
+    the neighbour is looked at there.
 
     Attributes
     ----------
@@ -401,12 +402,12 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
         flagged = unstable_excluded
         successor = np.full(current.shape, np.nan + 0j)
         successor[index] = before_values
+        new_rates = (current.real - successor.real) / (theta - before.theta)
         if map_scan is not None and previous_step is not None:
             earlier = np.full(current.shape, np.nan)
-            earlier[index] = rates
-            now_rates = (current.real - successor.real) / (theta - before.theta)
-            bends = (now_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
-        rates = (current.real - successor.real) / (theta - before.theta)
+            earlier[index] = rates  # each root's rate one step earlier
+            bends = (new_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
+        rates = new_rates
         previous_values, previous_step = successor, theta - before.theta
         accepted = position - start_position
         before, before_values = now, current
