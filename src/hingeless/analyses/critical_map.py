@@ -8,8 +8,9 @@ the grid points where its seeds found their crossings
 (:func:`~hingeless.analyses.critical.landings_of`). Then the other way round: a point whose
 scan passed over a landing of a neighbour that ran after it, below its own crossing (or
 anywhere, without one), is analysed there (:func:`_check_steps`, continued from its own
-solved scan points), and searched again, landing there, if a root is unstable there. So
-every two neighbours of the map have looked at each other's crossings.
+solved scan points), and searched again, landing there, if a root is unstable there (or
+the check's continuation failed). So every two neighbours of the map have looked at each
+other's crossings.
 """
 
 from __future__ import annotations
@@ -81,13 +82,12 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     points = list(missed)
     checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas)
                   for p in points], engine, **common)
-    again = [p for p, unstable in zip(points, checks) if unstable is True]
+    # Unstable there, or a check that failed (a continuation that did not converge): the
+    # point is searched again, landing there.
+    again = [p for p, unstable in zip(points, checks) if unstable is not False]
     if stats is not None:
         stats["map_checked"] = stats.get("map_checked", 0) + len(points)
         stats["map_searched_again"] = stats.get("map_searched_again", 0) + len(again)
-    for p, unstable in zip(points, checks):
-        if isinstance(unstable, BaseException):
-            outcomes[p] = unstable
     for p, outcome in zip(again, search(again, {p: missed[p][1] for p in again})):
         if isinstance(outcome, CriticalOutcome):
             outcome.evaluations += outcomes[p].evaluations  # every search counts
