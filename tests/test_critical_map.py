@@ -215,3 +215,32 @@ def test_the_map_search_refuses_bad_seeds():
         lockstep.critical_points(equations, 0.0, 0.1, seeds=[()])
     with pytest.raises(ParameterError, match="map_stride"):
         lockstep.critical_points(equations, 0.0, 0.1, seeds=[(), (0,)], map_stride=0)
+
+
+# The points of tests/test_critical_lockstep.py (N = 2): unstable at the start, crossing
+# just above it, stable throughout; with the filters, roots excluded at their first grid
+# point. Seeds across them as a map's would be.
+POINTS = [dict(lambda_lag=lag, kappa=kappa, precone=pc) for lag, kappa, pc in [
+    (0.05, 0.001, 0.05), (0.03, 0.001, 0.05), (0.1, 0.001, 0.05), (0.15, 0.002, 0.1),
+    (0.2, 0.004, 0.0), (0.02, 0.002, 0.0), (0.1, 0.006, 0.1)]]
+
+
+@pytest.mark.parametrize("filters", [{}, {"band": (0.5, 2.0)}, {"min_growth": 2e-3}])
+def test_the_map_search_with_filters_equals_critical_pitch(filters):
+    equations = [build_equations("seed-eq15", modes=2, **p) for p in POINTS]
+    seeds = [(), (0,), (), (2, 4), (), (4, 6), ()]
+    together = lockstep.critical_points(equations, 0.0, 0.6, seeds=seeds, **filters)
+    excluded = 0
+    for eqs, result in zip(equations, together):
+        single = search_critical_pitch(eqs, 0.0, 0.6, **filters)
+        if single.theta_crit is None:
+            assert result.theta_crit is None
+        else:
+            assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
+        assert (result.name, result.label) == (single.name, single.label)
+        assert [r.name for r in result.unstable_at_start] == \
+            [r.name for r in single.unstable_at_start]
+        assert [(t, r.name) for t, r in result.excluded] == \
+            [(pytest.approx(t, abs=1e-12), r.name) for t, r in single.excluded]
+        excluded += len(single.excluded)
+    assert excluded or "min_growth" not in filters  # min_growth excludes lag 1 somewhere
