@@ -355,9 +355,9 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     the inflow perturbation ``inflow_dynamics`` included) scan θ and refine their brackets
     together (:func:`hingeless.analyses.lockstep.critical_points`); a point alone in its
     structure, or one that cannot be built, goes through
-    :func:`critical_point`. θ_crit equals :func:`critical_point`'s to the refinement
-    tolerance, 1e-8 rad (measured ~1e-13); the labels, names, counts and ``evaluations``
-    are the same.
+    :func:`critical_point`. Without ``shape``, θ_crit equals :func:`critical_point`'s to
+    the refinement tolerance, 1e-8 rad (measured ~1e-13), and the labels, names, counts and
+    ``evaluations`` are the same; with it, the map search (below).
 
     Parameters
     ----------
@@ -373,9 +373,10 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         The grid's shape, of which the flat indices are (C order): the map search
         (:func:`map_seeds`), each point of a chunk after its solved neighbours; θ_crit
         equals the one-point search's to the refinement tolerance wherever the map's scan
-        steps over nothing the one-point scan sees (measured on 12 × 12 and 40 × 40
-        maps: the same points cross, with the same names), ``evaluations`` are the map
-        search's. None: the one-point search in lockstep.
+        steps over nothing the one-point scan sees (measured on 12 × 12, 40 × 40 and
+        100 × 100 maps: the same points cross, with the same names, θ_crit within
+        3.6e-11 rad), ``evaluations`` are the map search's. None: the one-point search in
+        lockstep.
 
     Returns
     -------
