@@ -49,7 +49,9 @@ points ask for, each at its own θ from its own neighbours, are made at once
 ``eig`` too, the inflow components ordering the roots, as
 :func:`hingeless.analyses.linear.light_analysis` does). The search is the single-point
 one, so θ_crit equals :func:`hingeless.analyses.critical.search_critical_pitch`'s to its
-refinement tolerance.
+refinement tolerance. With ``seeds`` it is the map search instead
+(:mod:`hingeless.analyses.critical_map`: the points after their solved neighbours, a
+longer stride landing on the neighbours' brackets).
 
 One case's θ sweep (:func:`hingeless.analyses.segments.segment_path`, the default of
 :func:`hingeless.analyses.segments.sweep`): its path cut into segments, the segments are
