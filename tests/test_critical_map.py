@@ -115,7 +115,7 @@ def test_the_stride_bound_takes_a_roots_curvature():
     rates = np.array([0.01, 0.0])
     flat = _map_stride(thetas, 0, values, rates, np.array([0.0, 0.0]), MAP_STRIDE)
     bent = _map_stride(thetas, 0, values, rates, np.array([5.0, 0.0]), MAP_STRIDE)
-    # Re s + 2 ρ Δθ + κ Δθ² < 0: Δθ < 0.5 without κ (the cap, 10); with κ = 5, Δθ < 0.0429
+    # Re s + 2 ρ Δθ + κ Δθ² < 0: Δθ < 0.5 without κ (the cap); with κ = 5, Δθ < 0.0429
     assert (flat, bent) == (MAP_STRIDE, 4)
     assert _map_stride(thetas, 0, values, np.array([np.nan, 0.0]), np.zeros(2), 10) == 1
 

@@ -77,7 +77,8 @@ from .equilibrium import (
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
-from .critical import MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .critical import (MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps,
+                       critical_steps)
 from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
