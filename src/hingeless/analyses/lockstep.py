@@ -49,7 +49,9 @@ points ask for, each at its own θ from its own neighbours, are made at once
 ``eig`` too, the inflow components ordering the roots, as
 :func:`hingeless.analyses.linear.light_analysis` does). The search is the single-point
 one, so θ_crit equals :func:`hingeless.analyses.critical.search_critical_pitch`'s to its
-refinement tolerance.
+refinement tolerance. With ``seeds`` it is the map search instead
+(:mod:`hingeless.analyses.critical_map`: the points after their solved neighbours, a
+longer stride landing on the neighbours' brackets).
 
 One case's θ sweep (:func:`hingeless.analyses.segments.segment_path`, the default of
 :func:`hingeless.analyses.segments.sweep`): its path cut into segments, the segments are
@@ -75,7 +77,9 @@ from .equilibrium import (
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
-from .critical import MAX_STRIDE, check_critical, critical_result_steps, critical_steps
+from .critical import (MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps,
+                       critical_steps)
+from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
@@ -555,7 +559,7 @@ class LockstepPath:
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
-def answer_steps(requests, runner_of) -> list:
+def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     """Answer many analysis requests of the naming and θ_crit generators together (the
     batched answers of :class:`LockstepEngine`; the one-point answers are the requests' own,
     :meth:`hingeless.analyses.requests.Request.solve`).
@@ -574,6 +578,9 @@ def answer_steps(requests, runner_of) -> list:
         Typed requests (:mod:`hingeless.analyses.requests`).
     runner_of : callable
         ``runner_of(equations_list)`` → (LockstepPath, point indices) of those equations.
+    key_of : callable
+        ``key_of(equations)`` → its structure (default :func:`structure_key`; an engine
+        passes its own, which knows its chunk's).
 
     Returns
     -------
@@ -584,7 +591,7 @@ def answer_steps(requests, runner_of) -> list:
     """
     groups: dict = {}
     for k, request in enumerate(requests):
-        groups.setdefault((type(request), structure_key(request.equations)), []).append(k)
+        groups.setdefault((type(request), key_of(request.equations)), []).append(k)
     out = [None] * len(requests)
     for (kind, _), members in groups.items():
         if len(members) < 2:
@@ -623,6 +630,13 @@ class LockstepEngine:
     def __init__(self, equations):
         self.main = LockstepPath(equations)
         self.position = {id(e): p for p, e in enumerate(self.main.single)}
+        self._keys = {id(e): structure_key(e) for e in self.main.single}
+
+    def key_of(self, equations):
+        """:func:`structure_key` of ``equations``, known once for the chunk's own (a round
+        asks for it for every request)."""
+        key = self._keys.get(id(equations))
+        return structure_key(equations) if key is None else key
 
     def path_of(self, equations):
         """(LockstepPath, point indices) of the equations ``equations``."""
@@ -632,7 +646,7 @@ class LockstepEngine:
 
     def answer(self, requests: list) -> list:
         """Per request its batched answer, None where the batch cannot make it."""
-        return answer_steps(requests, self.path_of)
+        return answer_steps(requests, self.path_of, self.key_of)
 
 
 CRITICAL_WINDOW = 64
@@ -644,7 +658,8 @@ point that finishes makes room for the next, so that every round holds about thi
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
                     tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                     max_stride: int | None = None, failures=(), stats=None,
-                    window: int | None = CRITICAL_WINDOW) -> list:
+                    window: int | None = CRITICAL_WINDOW, seeds=None,
+                    map_stride: int = MAP_STRIDE) -> list:
     """:func:`hingeless.analyses.critical.search_critical_pitch` of P points of one structure,
     their scans, refinements and namings in lockstep.
 
@@ -676,11 +691,23 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Filled with counts: ``rounds`` (batched rounds), and per request kind
         (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
         ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
-        (``batched_KIND``) and one at a time (``single_KIND``).
+        (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
+        ``map_checked`` (points analysed at a later neighbour's bracket) and
+        ``map_searched_again`` (points searched again after that check).
     window : int or None
         Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
         point finishes, the next one starts. The outcomes do not depend on it (to
         rounding).
+    seeds : sequence of sequences of int, optional
+        The map search: per point, the indices (into ``equations``) of its neighbours on
+        the map whose searches must end before its own starts. Every point then scans by
+        the map's rule (:class:`~hingeless.analyses.critical.MapScan`, ``map_stride`` grid
+        steps at most), its scan landing on the grid points where those neighbours found
+        their crossings (:func:`~hingeless.analyses.critical.landings_of`). The points
+        run in passes: those without seeds, then those whose seeds are done, and so on
+        (each pass in lockstep). None (default): every point by the one-point scan.
+    map_stride : int
+        Most grid steps of the map's scan (:data:`~hingeless.analyses.critical.MAP_STRIDE`).
 
     Returns
     -------
@@ -695,10 +722,15 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     single = engine.main.single
     # First every point's scan and refinement, then every point's naming: so the points
     # that need names start their continuations from vacuum together, in one batch.
-    outcomes = run([critical_steps(
-        eqs, start, stop, step=step, tolerance=tolerance, band=band, min_growth=min_growth,
-        max_stride=max_stride) for eqs in single], engine, failures=failures, window=window,
-        stats=stats)
+    if seeds is None:
+        outcomes = run([critical_steps(
+            eqs, start, stop, step=step, tolerance=tolerance, band=band,
+            min_growth=min_growth, max_stride=max_stride) for eqs in single], engine,
+            failures=failures, window=window, stats=stats)
+    else:
+        outcomes = map_outcomes(engine, seeds, start, stop, step=step, tolerance=tolerance,
+                                band=band, min_growth=min_growth, map_stride=map_stride,
+                                failures=failures, window=window, stats=stats)
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
