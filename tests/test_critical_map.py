@@ -6,6 +6,9 @@ The references are independent of the map search: closed-form synthetic roots, t
 over every grid point, and the one-point :func:`search_critical_pitch` of each point.
 """
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -19,6 +22,9 @@ from hingeless.analyses.requests import drive
 from hingeless.errors import ParameterError
 from hingeless.studies import sweeps
 from hingeless.studies.points import map_seeds
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from test_critical import _kink, _swap  # noqa: E402  (the same synthetic roots)
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
 GRID = np.round(np.linspace(0.0, 0.3, 31), 12)
@@ -61,21 +67,8 @@ def test_a_neighbours_bracket_is_where_the_map_scan_finds_a_bubble_it_would_step
 
 
 # Swap and kink (tests/test_critical.py): a crosses Re s = 0 at θ = 0.125 while b falls
-# through its frequency (swap) or is kinked next to it (kink), inside the bracketing step.
-def _swap(theta):
-    d = theta - 0.12
-    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
-                     -0.05 + 1j * (1.06 - 6 * d),
-                     -0.30 + 1j * (1.40 - 3 * d)])
-
-
-def _kink(theta):
-    d = theta - 0.12
-    rise = 3.0 * d if d <= 0 else -15.0 * d
-    return np.array([0.8 * (theta - 0.125) + 1j * (1.00 + 8 * d),
-                     -0.006 - (0.0 if d <= 0 else 4.4 * d) + 1j * (1.05 + rise),
-                     -0.30 + 1j * (1.40 - 3 * d)])
-
+# through its frequency (swap) or is kinked next to it (kink), inside the bracketing step;
+# imported from there.
 
 # A root flat at Re s = −0.02, then rising linearly from θ = 0.1 to cross at 0.1333:
 # a long stride overshoots it and must go back.

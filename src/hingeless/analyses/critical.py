@@ -149,21 +149,9 @@ MAX_STRIDE = 5
 def _stride(thetas, position, values, rates, max_stride):
     """Grid steps to the next scan point: the most (up to ``max_stride``) for which every
     root is stable now and, moving at twice its last rate, stays so up to the new point;
-    one where any root is unstable, near Re s = 0 or without a known rate."""
-    values = np.asarray(values)
-    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
-        return 1
-    real = values.real
-    if real.max() >= -UNSTABLE_TOLERANCE:
-        return 1
-    rising = 2.0 * np.maximum(rates, 0.0)
-    # The longest first; a shorter stride is safe wherever a longer one is (the rates
-    # taken are >= 0), so the first safe one is the answer.
-    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
-        distance = thetas[position + stride] - thetas[position]
-        if (real + distance * rising).max() < -UNSTABLE_TOLERANCE:
-            return stride
-    return 1
+    one where any root is unstable, near Re s = 0 or without a known rate (the map's rule,
+    :func:`_map_stride`, without the curvature)."""
+    return _map_stride(thetas, position, values, rates, None, max_stride)
 
 
 MAP_STRIDE = 15
@@ -210,7 +198,8 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     twice its last rate and bends at twice its last curvature,
     Re s + 2 max(ρ, 0) Δθ + max(κ, 0) Δθ² < −:data:`UNSTABLE_TOLERANCE` (ρ its rate over
     the last step, κ the change of the rate over the last two steps per unit θ, 0 while
-    unknown); one where any root is unstable, near Re s = 0 or without a known rate."""
+    unknown; ``bends`` None: no curvature term); one where any root is unstable, near
+    Re s = 0 or without a known rate."""
     values = np.asarray(values)
     if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
         return 1
@@ -218,10 +207,14 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     if real.max() >= -UNSTABLE_TOLERANCE:
         return 1
     rising = 2.0 * np.maximum(rates, 0.0)
-    bending = np.where(np.isfinite(bends), np.maximum(bends, 0.0), 0.0)
+    # The longest first; a shorter stride is safe wherever a longer one is (the rates and
+    # curvatures taken are >= 0), so the first safe one is the answer.
     for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
         distance = thetas[position + stride] - thetas[position]
-        bound = real + distance * rising + distance * distance * bending
+        bound = real + distance * rising
+        if bends is not None:
+            bound = bound + distance * distance * np.where(np.isfinite(bends),
+                                                           np.maximum(bends, 0.0), 0.0)
         if bound.max() < -UNSTABLE_TOLERANCE:
             return stride
     return 1
