@@ -41,7 +41,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
+from scipy.linalg import lu_factor
+from scipy.linalg.lapack import dgetrs, zgetrs
 
 __all__ = ["ImplicitRadau"]
 
@@ -86,7 +87,24 @@ EPS = np.finfo(float).eps
 
 
 def _norm(x):
-    return float(np.linalg.norm(x) / math.sqrt(x.size))
+    """RMS norm: ‖x‖₂/√size, ‖x‖₂ = √(x·x) as ``numpy.linalg.norm`` forms it."""
+    flat = x.ravel()
+    return math.sqrt(float(flat @ flat)) / math.sqrt(x.size)
+
+
+def _solve(factorization, rhs):
+    """x with (LU) x = rhs: LAPACK's getrs, real or complex, as ``scipy.linalg.lu_solve``
+    calls it (without the wrapper's checks, which cost six times the solve at N = 36)."""
+    lu, pivots = factorization
+    x, info = (zgetrs if lu.dtype.kind == "c" else dgetrs)(lu, pivots, rhs)
+    if info != 0:
+        raise ValueError(f"illegal value in argument {-info} of getrs")
+    return x
+
+
+def _finite(x):
+    """True when every element of x is finite (the sum first: one pass when it is)."""
+    return math.isfinite(float(x.sum())) or bool(np.isfinite(x).all())
 
 
 class _Dense:
@@ -197,18 +215,18 @@ class ImplicitRadau:
         for k in range(NEWTON_MAXITER):
             points, rates = y + z, (STAGE_RATES @ z) / h
             if self.force is None:  # F(y₀, 0) and F(y₀, ẏ₀) for the error estimate
-                points = np.vstack([points, y, y])
-                rates = np.vstack([rates, np.zeros(self.n), self.ydot])
+                points = np.concatenate([points, y[None], y[None]])
+                rates = np.concatenate([rates, np.zeros((1, self.n)), self.ydot[None]])
                 g = self._residual(points, rates)
                 self.force, self.weighted_rate = -g[3], g[4] - g[3]
                 g = g[:3]
             else:
                 g = self._residual(points, rates)
-            if not np.all(np.isfinite(g)):
+            if not _finite(g):
                 break
             g = t_inv @ g
-            dw[0] = -lu_solve(self.lu_real, g[0], check_finite=False)
-            dc = -lu_solve(self.lu_complex, g[1] + 1j * g[2], check_finite=False)
+            dw[0] = -_solve(self.lu_real, g[0])
+            dc = -_solve(self.lu_complex, g[1] + 1j * g[2])
             dw[1], dw[2] = dc.real, dc.imag
             dw_norm = _norm(dw / scale)
             if previous is not None:
@@ -231,8 +249,9 @@ class ImplicitRadau:
             multiplier = 1.0
         else:
             multiplier = h_abs / h_abs_old * (error_norm_old / error_norm) ** 0.25
-        with np.errstate(divide="ignore"):
-            return min(1.0, multiplier) * error_norm ** -0.25
+        if error_norm == 0.0:  # an exact step (a Python float cannot be raised to −¼ there)
+            return math.inf
+        return min(1.0, multiplier) * error_norm ** -0.25
 
     # ------------------------------------------------------------------ one step
     def step(self):
@@ -248,7 +267,7 @@ class ImplicitRadau:
 
     def _step(self):
         t, y = self.t, self.y
-        min_step = 10.0 * abs(np.nextafter(t, math.inf) - t)
+        min_step = 10.0 * abs(math.nextafter(t, math.inf) - t)
         if self.h_abs < min_step:
             h_abs, h_abs_old, error_norm_old = min_step, None, None
         else:
@@ -282,13 +301,13 @@ class ImplicitRadau:
             # ẏ), the second, O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the Newton
             # matrices.
             weighted = self.matrices[0] @ (ze + self.ydot) - self.weighted_rate
-            error = lu_solve(self.lu_real, self.force + weighted, check_finite=False)
+            error = _solve(self.lu_real, self.force + weighted)
             scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
             error_norm = _norm(error / scale)
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + iterations)
             if rejected and error_norm > 1.0:
                 again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
-                error = lu_solve(self.lu_real, weighted - again, check_finite=False)
+                error = _solve(self.lu_real, weighted - again)
                 error_norm = _norm(error / scale)
             if error_norm > 1.0:
                 factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)

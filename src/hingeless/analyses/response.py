@@ -129,6 +129,9 @@ initial δλ [ΩR]."""
 
 _VELOCITY_SUFFIX = "_velocity"
 
+_PROBE_FRACTIONS = np.arange(1.0, 5.0)
+"""Interior points of each step where the bound is checked: ψ_old + k h/4, k = 1..4."""
+
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -508,10 +511,14 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                 return times, states, (False, False, text), steps
             t_old, t_new = solver.t_old, solver.t
             dense = _first(solver.dense_output(), size)
-            # Samples in this step, and a few interior points to catch a crossing of the bound.
+            # Samples in this step, and a few interior points to catch a crossing of the bound
+            # (np.linspace(t_old, t_new, 5)[1:], formed as linspace forms it).
             last = np.searchsorted(grid, t_new, side="right")
             sample_times = grid[next_sample:last]
-            probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
+            probe = t_old + _PROBE_FRACTIONS * ((t_new - t_old) / 4.0)
+            probe[-1] = t_new
+            if sample_times.size:
+                probe = np.union1d(sample_times, probe)
             probe_states = np.atleast_2d(dense(probe).T)
             over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
             if over.size:
