@@ -15,7 +15,8 @@ import pytest
 
 from hingeless.analyses import response as response_module
 from hingeless.analyses.integrator import (BUTCHER, MU_COMPLEX, MU_REAL, NODES, STAGE_RATES,
-                                           TRANSFORM, TRANSFORM_INVERSE, ImplicitRadau)
+                                           TRANSFORM, TRANSFORM_INVERSE, UNMEASURED_STEPS,
+                                           ImplicitRadau)
 from hingeless.analyses.response import simulate
 from hingeless.model.equations import BladeEquations
 
@@ -76,6 +77,30 @@ def test_damped_oscillator_matches_the_closed_form():
     dense = solver.dense_output()
     inside = np.linspace(solver.t_old, solver.t, 4)
     assert np.max(np.abs(dense(inside)[0] - exact(inside)[0])) < 1e-6
+
+
+def test_linear_system_stops_newton_after_one_iteration():
+    """A linear system with its exact (constant) E and ∂F/∂y: the simplified Newton iteration
+    is Newton's, exact after one iteration (the stage equations are affine in Z), and the
+    contraction rate it measures is rounding. So every step but the first and one in
+    UNMEASURED_STEPS + 1 (which measure the rate again) takes one residual pass, and the
+    response is still the closed form's (to 1e-6 at rtol 1e-8, as above)."""
+    omega, zeta = 3.0, 0.01
+    wd = omega * math.sqrt(1 - zeta * zeta)
+    end = 20 * 2 * math.pi / wd
+    solver = ImplicitRadau(_Oscillator(), 0.0, np.array([1.0, 0.0]), end, rtol=1e-8,
+                           atol=1e-10)
+    steps = 0
+    while solver.status == "running":
+        assert solver.step() is None
+        steps += 1
+    measured = steps - solver.single_iteration_steps
+    assert steps > 1000
+    assert measured <= steps / (UNMEASURED_STEPS + 1) + 5
+    assert solver.residual_passes <= steps + measured + 10
+    a = zeta * omega
+    x = math.exp(-a * end) * (math.cos(wd * end) + a / wd * math.sin(wd * end))
+    assert abs(solver.y[0] - x) < 1e-6
 
 
 class _StateMass:
@@ -142,7 +167,8 @@ def test_section_table_example_reproduces_scipy_radau():
 def test_no_mass_matrix_per_evaluation(monkeypatch):
     """The implicit form needs no M(q, q̇) jet pass per evaluation: with Greenberg's
     state-dependent mass, M is formed only for the Jacobians (a few per run) and the start,
-    and a step costs about two batched residual passes (scipy's Radau: 7, each with M)."""
+    and a step costs one or two batched residual passes, one in most steps (scipy's Radau:
+    7, each with M)."""
     calls = []
     original = BladeEquations.mass_and_force
 
@@ -154,7 +180,7 @@ def test_no_mass_matrix_per_evaluation(monkeypatch):
     response = simulate("seed-eq15", 0.2, {"tip_lag": 1e-3}, duration=1.0, modes=2)
     assert response.method == "Radau" and response.steps > 100
     assert len(calls) < 0.1 * response.steps
-    assert response.evaluations < 3.0 * response.steps
+    assert response.evaluations < 1.5 * response.steps
 
 
 def test_quasi_static_inflow_is_an_algebraic_state():

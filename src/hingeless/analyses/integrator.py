@@ -13,9 +13,11 @@ residual passes (the three stages in one batch) and never M⁻¹: an explicit ri
 The method is the three-stage Radau IIA collocation (Hairer & Wanner, *Solving Ordinary
 Differential Equations II*, §IV.8) with the mass-matrix form of its simplified Newton
 iteration, its embedded error estimate and its step-size rule; the stage values, the step
-control and the dense output follow the algorithm of ``scipy.integrate.Radau`` step for
-step (same tolerances, same Newton tolerance, same safety factors), with E entering where
-the identity stands for an explicit system:
+control and the dense output follow the algorithm of ``scipy.integrate.Radau`` (same
+tolerances, same Newton tolerance, same safety factors, a step of one Newton iteration
+counted as one of two), with E entering where the identity stands for an explicit
+system, and one departure, the stopping rule of Newton's iteration (below), which saves a
+residual pass in most steps:
 
 * the stages Y_i = y₀ + Z_i at ψ₀ + c_i h satisfy F(Y_i, (A⁻¹Z)_i / h) = 0, A the Radau
   IIA matrix;
@@ -23,11 +25,24 @@ the identity stands for an explicit system:
   system, with the matrices (μ/h)E + ∂F/∂y, factorized once and reused while the iteration
   converges (a new Jacobian only when it converges slowly or not at all, a new
   factorization when the step changes);
+* Newton stops when the predicted distance to the solution, θ/(1 − θ) times the last
+  correction's scaled norm, is below the Newton tolerance κ, θ the contraction rate (the
+  ratio of successive corrections). scipy measures θ within the step, so that every step
+  takes at least two iterations (two batched passes). Here a step may stop after one: when
+  the factorization is that of this very step size (not the shortened last step, say),
+  θ was measured with the same Jacobian within the last :data:`UNMEASURED_STEPS` steps (the
+  first ratio of an earlier step, the one that bounds what a first correction leaves), and
+  θ/(1 − θ) · max(1, h/h_θ) · ‖ΔW₁‖ < κ, h_θ the step θ was measured at (the rate grows
+  with h). This is RADAU5's use of the last step's rate (Hairer & Wanner; its FACCON),
+  with the first rate and the step ratio in place of its inflation of FACCON. Measured on
+  the blade (docs/response.md): the correction a second iteration would have made is below
+  κ in the median and at most 30 κ, 3 % of the local error tolerance; the steps and the
+  errors against a 10⁴ times tighter run are those of the two-iteration rule;
 * the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E(y₀) e·Z/h): F being linear in ẏ,
   f(y₀) = −F(y₀, 0) and E(y₀)ẏ₀ = F(y₀, ẏ₀) − F(y₀, 0) exactly, from two more rows of the
   step's first Newton pass (ẏ₀ the slope of the last step's polynomial), and the small
   rest E(y₀)(e·Z/h + ẏ₀) = O(h³) with the E of the Newton matrices — so a step costs one
-  batched pass per Newton iteration (about two) and nothing more;
+  batched pass per Newton iteration (one to two) and nothing more;
 * dense output: the collocation polynomial through (0, y₀), (c_i h, Y_i).
 
 The system object supplies ``residual(y, ydot)`` (batched, rows of states and rates),
@@ -81,6 +96,9 @@ DENSE = np.linalg.inv(NODES[:, None] ** np.arange(1, 4)[None, :])
 """Z_i = Σ_k b_k c_iᵏ (k = 1..3) solved for the coefficients b of the collocation polynomial."""
 
 NEWTON_MAXITER = 6
+UNMEASURED_STEPS = 10
+"""Most consecutive steps accepted after one Newton iteration on a contraction rate
+measured earlier; the next one measures it again [-]."""
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 EPS = np.finfo(float).eps
@@ -144,6 +162,9 @@ class ImplicitRadau:
         Current time, the previous one and the state.
     residual_passes, jacobians, factorizations : int
         Batched residual evaluations, Jacobians and pairs of LU factorizations so far [-].
+    iterations, single_iteration_steps : int
+        Newton iterations of the last accepted step, and the accepted steps so far that
+        took one (see the module notes) [-].
     """
 
     TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
@@ -161,9 +182,13 @@ class ImplicitRadau:
         self.residual_passes = 0
         self.jacobians = 0
         self.factorizations = 0
+        self.iterations = 0
+        self.single_iteration_steps = 0
         self.matrices = self._matrices(self.y)
         self.current_jac = True
         self.lu_real = self.lu_complex = None
+        self.lu_h = None  # the step the LU factors are for
+        self.unmeasured = 0  # steps of one Newton iteration since the rate was measured
         self.force = None  # f(y) = E ẏ at the current state, from the first Newton pass
         self.h_abs = self._initial_step()
         self.h_abs_old = None
@@ -177,11 +202,14 @@ class ImplicitRadau:
 
     def _matrices(self, y):
         self.jacobians += 1
+        # θ/(1 − θ), θ the first Newton rate measured with these matrices, and its step
+        self.contraction, self.contraction_h = math.inf, math.inf
         return self.system.matrices(y)
 
     def _factorize(self, h):
         mass, jac = self.matrices
         self.factorizations += 1
+        self.lu_h = h
         return (lu_factor(MU_REAL / h * mass + jac, check_finite=False),
                 lu_factor(MU_COMPLEX / h * mass + jac, check_finite=False))
 
@@ -209,7 +237,7 @@ class ImplicitRadau:
         z = z0
         dw = np.empty_like(w)
         previous = None
-        rate = None
+        rate = first = None
         converged = False
         k = 0
         for k in range(NEWTON_MAXITER):
@@ -231,17 +259,23 @@ class ImplicitRadau:
             dw_norm = _norm(dw / scale)
             if previous is not None:
                 rate = dw_norm / previous
+                if first is None:
+                    first = rate
             if rate is not None and (rate >= 1.0 or rate ** (NEWTON_MAXITER - k)
                                      / (1.0 - rate) * dw_norm > self.newton_tol):
                 break
             w = w + dw
             z = TRANSFORM @ w
             if dw_norm == 0.0 or (rate is not None
-                                  and rate / (1.0 - rate) * dw_norm < self.newton_tol):
+                                  and rate / (1.0 - rate) * dw_norm < self.newton_tol) \
+                    or (rate is None and abs(h - self.lu_h) <= 1e-6 * h
+                        and self.unmeasured < UNMEASURED_STEPS
+                        and self.contraction * max(1.0, h / self.contraction_h) * dw_norm
+                        < self.newton_tol):
                 converged = True
                 break
             previous = dw_norm
-        return converged, k + 1, z, rate
+        return converged, k + 1, z, rate, first
 
     @staticmethod
     def _factor(h_abs, h_abs_old, error_norm, error_norm_old):
@@ -285,7 +319,7 @@ class ImplicitRadau:
             while True:
                 if self.lu_real is None:
                     self.lu_real, self.lu_complex = self._factorize(h)
-                converged, iterations, z, rate = self._collocation(h, z0, scale)
+                converged, iterations, z, rate, first = self._collocation(h, z0, scale)
                 if converged or self.current_jac:
                     break
                 self.matrices = self._matrices(y)
@@ -304,7 +338,10 @@ class ImplicitRadau:
             error = _solve(self.lu_real, self.force + weighted)
             scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
             error_norm = _norm(error / scale)
-            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + iterations)
+            # scipy's safety factor, a step of one iteration counted as two (the fewest a
+            # measured convergence takes): the step sizes stay those of scipy's Radau.
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER
+                                                       + max(iterations, 2))
             if rejected and error_norm > 1.0:
                 again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
                 error = _solve(self.lu_real, weighted - again)
@@ -316,6 +353,12 @@ class ImplicitRadau:
                 rejected = True
                 continue
             break
+        self.iterations = iterations
+        if first is not None:  # converged: every rate, the first too, is below 1
+            self.contraction, self.contraction_h, self.unmeasured = first / (1.0 - first), h, 0
+        else:
+            self.unmeasured += 1
+            self.single_iteration_steps += iterations == 1
         recompute = iterations > 2 and rate > 1e-3
         factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
         factor = min(MAX_FACTOR, safety * factor)
