@@ -16,6 +16,10 @@ Runs, each from the equilibrium plus ``tip_lag = 0.001``, rtol = 1e-6:
    ``"quasi-static"`` (an algebraic state; scipy's Radau solves it in every evaluation).
 3. seed-eq15 as ``hingeless simulate`` runs it by default (R̄ = 1, θ = 0, 10 revolutions).
 
+Each ratio is given twice: wall time (``time.perf_counter``) and the thread's CPU time
+(``time.thread_time``, which leaves out the time the process waits for a core on a shared
+machine), the eig timed the same way.
+
 Run: ``make bench`` or ``.venv/bin/python benchmarks/response.py [--json] [--quick]``.
 """
 
@@ -36,8 +40,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from timing import clock  # noqa: E402
 
 
-def eig_seconds(matrix, number=40):
-    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)]) / number
+def eig_seconds(matrix, number=40, timer=time.perf_counter):
+    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)], timer) / number
 
 
 def measure(settings, theta, duration, methods, repeat):
@@ -47,24 +51,29 @@ def measure(settings, theta, duration, methods, repeat):
                      state).state_matrix()
     disturbance = {"tip_lag": 1e-3}
     rows, responses = {}, {}
-    eig = np.inf
+    eig = eig_cpu = np.inf
     for method in methods:
-        best = np.inf
+        best = best_cpu = np.inf
         for _ in range(repeat):
             eig = min(eig, eig_seconds(matrix))
-            start = time.perf_counter()
+            eig_cpu = min(eig_cpu, eig_seconds(matrix, timer=time.thread_time))
+            start, start_cpu = time.perf_counter(), time.thread_time()
             response = simulate_equations(equations, state, disturbance, duration=duration,
                                           method=method)
             best = min(best, time.perf_counter() - start)
+            best_cpu = min(best_cpu, time.thread_time() - start_cpu)
         eig = min(eig, eig_seconds(matrix))
+        eig_cpu = min(eig_cpu, eig_seconds(matrix, timer=time.thread_time))
         responses[method] = response
-        rows[method] = {"steps": response.steps, "seconds": best,
+        rows[method] = {"steps": response.steps, "seconds": best, "cpu_seconds": best_cpu,
                         "ms_per_step": 1e3 * best / response.steps,
+                        "cpu_ms_per_step": 1e3 * best_cpu / response.steps,
                         "evaluations_per_step": response.evaluations / response.steps}
     for row in rows.values():
         row["eigs_per_step"] = row["ms_per_step"] / (1e3 * eig)
+        row["cpu_eigs_per_step"] = row["cpu_ms_per_step"] / (1e3 * eig_cpu)
     out = {"settings": settings, "theta": theta, "revolutions": duration,
-           "eig_ms": 1e3 * eig, "methods": rows}
+           "eig_ms": 1e3 * eig, "eig_cpu_ms": 1e3 * eig_cpu, "methods": rows}
     if len(responses) == 2:
         a, b = responses.values()
         size = max(np.max(np.abs(d)) for d in b.tip_deviation().values())
@@ -98,12 +107,13 @@ def main(argv):
     print("time response, N = 6 (36 states), tip_lag = 0.001, rtol = 1e-6; per integrator step")
     for key, title in titles.items():
         r = result[key]
-        print(f"{title}, {r['revolutions']:g} rev (eig {r['eig_ms']:.3f} ms):")
+        print(f"{title}, {r['revolutions']:g} rev (eig {r['eig_ms']:.3f} ms, CPU"
+              f" {r['eig_cpu_ms']:.3f} ms):")
         for method, row in r["methods"].items():
             print(f"   {method:12s} {row['steps']:6d} steps {row['seconds']:7.2f} s"
                   f" {row['ms_per_step']:7.3f} ms/step = {row['eigs_per_step']:6.2f} x eig"
-                  f" per step (target <= 3), {row['evaluations_per_step']:.2f} residual"
-                  " passes/step")
+                  f" per step (CPU {row['cpu_eigs_per_step']:.2f}; target <= 3),"
+                  f" {row['evaluations_per_step']:.2f} residual passes/step")
         if "max_difference_over_motion" in r:
             print(f"   largest difference of the tip histories: "
                   f"{r['max_difference_over_motion']:.1e} of the motion (rtol 1e-6)")

@@ -455,6 +455,15 @@ def _bound_message(time, bound, equations=None, y=None):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
+def _step_bound(equations, polynomial):
+    """An upper bound of the tip deviation over one step of the implicit Radau: the
+    collocation polynomial is y_old + Σ_k b_k x^k with x in [0, 1] and the tip linear in
+    the coordinates, so |tip(y(x))| ≤ |tip(y_old)| + Σ_k |tip(b_k)| for each of w, v, φ."""
+    n = equations.size
+    rows = np.concatenate([polynomial.y_old[None, :n], polynomial.coefficients[:, :n]])
+    return max(float(np.abs(part).sum()) for part in equations.tip(rows))
+
+
 def _first(dense, size):
     """The dense output restricted to the first ``size`` states."""
     full = getattr(dense, "y_old", None)
@@ -510,31 +519,34 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                         "up to there are kept")
                 return times, states, (False, False, text), steps
             t_old, t_new = solver.t_old, solver.t
-            dense = _first(solver.dense_output(), size)
-            # Samples in this step, and a few interior points to catch a crossing of the bound
-            # (np.linspace(t_old, t_new, 5)[1:], formed as linspace forms it).
+            polynomial = solver.dense_output()
+            dense = _first(polynomial, size)
             last = np.searchsorted(grid, t_new, side="right")
             sample_times = grid[next_sample:last]
-            probe = t_old + _PROBE_FRACTIONS * ((t_new - t_old) / 4.0)
-            probe[-1] = t_new
-            if sample_times.size:
-                probe = np.union1d(sample_times, probe)
-            probe_states = np.atleast_2d(dense(probe).T)
-            over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
-            if over.size:
-                t_hit = probe[over[0]]
-                t_before = probe[over[0] - 1] if over[0] > 0 else t_old
-                crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
-                                  t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
-                    if _tip_deviation(equations, dense(t_before)) < bound else t_before
-                keep = sample_times[sample_times < crossing]
-                for t in keep:
-                    times.append(float(t))
-                    states.append(dense(t))
-                times.append(float(crossing))
-                states.append(dense(crossing))
-                return times, states, (True, True, _bound_message(crossing, bound, equations,
-                                                                  states[-1])), steps
+            # Unless the tip cannot reach the bound in this step (the implicit Radau's bound
+            # of its polynomial), look for a crossing at the samples in the step and a few
+            # interior points (np.linspace(t_old, t_new, 5)[1:], formed as linspace forms it).
+            if not implicit or _step_bound(equations, polynomial) >= bound * (1.0 - 1e-9):
+                probe = t_old + _PROBE_FRACTIONS * ((t_new - t_old) / 4.0)
+                probe[-1] = t_new
+                if sample_times.size:
+                    probe = np.union1d(sample_times, probe)
+                probe_states = np.atleast_2d(dense(probe).T)
+                over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
+                if over.size:
+                    t_hit = probe[over[0]]
+                    t_before = probe[over[0] - 1] if over[0] > 0 else t_old
+                    crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
+                                      t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
+                        if _tip_deviation(equations, dense(t_before)) < bound else t_before
+                    keep = sample_times[sample_times < crossing]
+                    for t in keep:
+                        times.append(float(t))
+                        states.append(dense(t))
+                    times.append(float(crossing))
+                    states.append(dense(crossing))
+                    return times, states, (True, True, _bound_message(
+                        crossing, bound, equations, states[-1])), steps
             for t in sample_times:
                 times.append(float(t))
                 states.append(dense(t))
