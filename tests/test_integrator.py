@@ -103,6 +103,36 @@ def test_linear_system_stops_newton_after_one_iteration():
     assert abs(solver.y[0] - x) < 1e-6
 
 
+def test_one_iteration_steps_leave_little_to_a_second(monkeypatch):
+    """What a step stopped after one Newton iteration leaves: the correction a second
+    iteration would make (computed here after each such step) stays within 20 Newton
+    tolerances κ (2 % of the local error tolerance) where the blade's large flap motion in
+    vacuo makes the contraction rate grow from step to step (measured 5 κ; 73 κ without the
+    check of the last step at the next step's first pass); in the median it is about κ."""
+    from hingeless.analyses import integrator
+
+    left = []
+    collocation = ImplicitRadau._collocation
+
+    def checked(self, h, z0, scale):
+        out = collocation(self, h, z0, scale)
+        converged, iterations, z = out[:3]
+        if converged and iterations == 1:
+            g = TRANSFORM_INVERSE @ self.system.residual(self.y + z, (STAGE_RATES @ z) / h)
+            dw = np.empty_like(g)
+            dw[0] = integrator._solve(self.lu_real, g[0])
+            rest = integrator._solve(self.lu_complex, g[1] + 1j * g[2])
+            dw[1], dw[2] = rest.real, rest.imag
+            left.append(integrator._norm(dw / scale) / self.newton_tol)
+        return out
+
+    monkeypatch.setattr(ImplicitRadau, "_collocation", checked)
+    response = simulate("seed-eq15", 0.3, {"tip_flap": 0.01}, vacuum=True, duration=0.5,
+                        modes=2)
+    assert response.success and len(left) >= 5
+    assert max(left) < 20.0 and np.median(left) < 2.0
+
+
 class _StateMass:
     """(1 + y²) ẏ = 1: the solution satisfies y + y³/3 = t + y₀ + y₀³/3 (a mass that
     depends on the state, as Greenberg's apparent mass does)."""

@@ -34,10 +34,14 @@ residual pass in most steps:
   first ratio of an earlier step, the one that bounds what a first correction leaves), and
   θ/(1 − θ) · max(1, h/h_θ) · ‖ΔW₁‖ < κ, h_θ the step θ was measured at (the rate grows
   with h). This is RADAU5's use of the last step's rate (Hairer & Wanner; its FACCON),
-  with the first rate and the step ratio in place of its inflation of FACCON. Measured on
-  the blade (docs/response.md): the correction a second iteration would have made is below
-  κ in the median and at most 30 κ, 3 % of the local error tolerance; the steps and the
-  errors against a 10⁴ times tighter run are those of the two-iteration rule;
+  with the first rate and the step ratio in place of its inflation of FACCON. What such a
+  step left is checked at the next step's first pass, whose row F(y₀, ẏ₀) is the
+  residual of the third stage at the accepted iterate: the correction it calls for over
+  ‖ΔW₁‖ is a rate the estimate is raised to (a state moving away from the Jacobian's makes
+  θ grow from step to step). Measured on the blade (docs/response.md): the correction a
+  second iteration would have made is below κ in the median and at most 10 κ, 1 % of the
+  local error tolerance; the steps and the errors against a 10⁴ times tighter run are
+  those of the two-iteration rule;
 * the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E(y₀) e·Z/h): F being linear in ẏ,
   f(y₀) = −F(y₀, 0) and E(y₀)ẏ₀ = F(y₀, ẏ₀) − F(y₀, 0) exactly, from two more rows of the
   step's first Newton pass (ẏ₀ the slope of the last step's polynomial), and the small
@@ -190,6 +194,7 @@ class ImplicitRadau:
         self.lu_h = None  # the step the LU factors are for
         self.unmeasured = 0  # steps of one Newton iteration since the rate was measured
         self.force = None  # f(y) = E ẏ at the current state, from the first Newton pass
+        self.first_correction = 0.0  # scaled norm of the first Newton correction
         self.h_abs = self._initial_step()
         self.h_abs_old = None
         self.error_norm_old = None
@@ -247,6 +252,8 @@ class ImplicitRadau:
                 rates = np.concatenate([rates, np.zeros((1, self.n)), self.ydot[None]])
                 g = self._residual(points, rates)
                 self.force, self.weighted_rate = -g[3], g[4] - g[3]
+                if self.unmeasured:  # the last step stopped after one iteration
+                    self._check_last_step(g[4], scale)
                 g = g[:3]
             else:
                 g = self._residual(points, rates)
@@ -257,6 +264,8 @@ class ImplicitRadau:
             dc = -_solve(self.lu_complex, g[1] + 1j * g[2])
             dw[1], dw[2] = dc.real, dc.imag
             dw_norm = _norm(dw / scale)
+            if k == 0:
+                self.first_correction = dw_norm
             if previous is not None:
                 rate = dw_norm / previous
                 if first is None:
@@ -276,6 +285,22 @@ class ImplicitRadau:
                 break
             previous = dw_norm
         return converged, k + 1, z, rate, first
+
+    def _check_last_step(self, residual, scale):
+        """Raise the contraction estimate to what the last step, stopped after one Newton
+        iteration, left: F(y₀, ẏ₀) of this step's first pass is the residual of its third
+        stage at the accepted iterate, and the correction it alone calls for, over the
+        step's first correction, is a rate that the one-iteration rule must not undercut."""
+        weights = TRANSFORM_INVERSE[:, 2]
+        left = np.empty((3, self.n))
+        left[0] = _solve(self.lu_real, weights[0] * residual)
+        rest = _solve(self.lu_complex, (weights[1] + 1j * weights[2]) * residual)
+        left[1], left[2] = rest.real, rest.imag
+        rate = _norm(left / scale) / self.first_correction if self.first_correction else 1.0
+        step = self.t - self.t_old
+        current = self.contraction * max(1.0, step / self.contraction_h)
+        self.contraction = max(current, rate / (1.0 - rate) if rate < 1.0 else math.inf)
+        self.contraction_h = step
 
     @staticmethod
     def _factor(h_abs, h_abs_old, error_norm, error_norm_old):
