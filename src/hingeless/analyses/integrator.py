@@ -43,10 +43,11 @@ residual pass in most steps:
   local error tolerance; the steps and the errors against a 10⁴ times tighter run are
   those of the two-iteration rule;
 * the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E(y₀) e·Z/h): F being linear in ẏ,
-  f(y₀) = −F(y₀, 0) and E(y₀)ẏ₀ = F(y₀, ẏ₀) − F(y₀, 0) exactly, from two more rows of the
-  step's first Newton pass (ẏ₀ the slope of the last step's polynomial), and the small
-  rest E(y₀)(e·Z/h + ẏ₀) = O(h³) with the E of the Newton matrices — so a step costs one
-  batched pass per Newton iteration (one to two) and nothing more;
+  f(y₀) + E(y₀)e·Z/h = −F(y₀, ẏ₀) + E(y₀)(e·Z/h + ẏ₀), the first term exact from one
+  more row of the step's first Newton pass (ẏ₀ the slope of the last step's polynomial),
+  the second, O(h³), with the E of the Newton matrices — so a step costs one batched pass
+  per Newton iteration (one to two) and nothing more (a rejected step's second estimate,
+  scipy's f(y₀ + error) + E(y₀)e·Z/h, one more with F(y₀, 0));
 * dense output: the collocation polynomial through (0, y₀), (c_i h, Y_i).
 
 The system object supplies ``residual(y, ydot)`` (batched, rows of states and rates),
@@ -193,7 +194,8 @@ class ImplicitRadau:
         self.lu_real = self.lu_complex = None
         self.lu_h = None  # the step the LU factors are for
         self.unmeasured = 0  # steps of one Newton iteration since the rate was measured
-        self.force = None  # f(y) = E ẏ at the current state, from the first Newton pass
+        self.left = None  # F(y₀, ẏ₀) at the current state, from the step's first Newton pass
+        self.at_rest = None  # F(y₀, 0), formed only for a rejected step's second estimate
         self.first_correction = 0.0  # scaled norm of the first Newton correction
         self.h_abs = self._initial_step()
         self.h_abs_old = None
@@ -247,13 +249,12 @@ class ImplicitRadau:
         k = 0
         for k in range(NEWTON_MAXITER):
             points, rates = y + z, (STAGE_RATES @ z) / h
-            if self.force is None:  # F(y₀, 0) and F(y₀, ẏ₀) for the error estimate
-                points = np.concatenate([points, y[None], y[None]])
-                rates = np.concatenate([rates, np.zeros((1, self.n)), self.ydot[None]])
-                g = self._residual(points, rates)
-                self.force, self.weighted_rate = -g[3], g[4] - g[3]
+            if self.left is None:  # F(y₀, ẏ₀) for the error estimate
+                g = self._residual(np.concatenate([points, y[None]]),
+                                   np.concatenate([rates, self.ydot[None]]))
+                self.left = g[3]
                 if self.unmeasured:  # the last step stopped after one iteration
-                    self._check_last_step(g[4], scale)
+                    self._check_last_step(self.left, scale)
                 g = g[:3]
             else:
                 g = self._residual(points, rates)
@@ -356,19 +357,24 @@ class ImplicitRadau:
                 continue
             y_new = y + z[-1]
             ze = (z.T @ ERROR_WEIGHTS) / h
-            # E(y₀) ze = −E(y₀) ẏ₀ + E(y₀)(ze + ẏ₀): the first term exact (F is linear in
-            # ẏ), the second, O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the Newton
-            # matrices.
-            weighted = self.matrices[0] @ (ze + self.ydot) - self.weighted_rate
-            error = _solve(self.lu_real, self.force + weighted)
+            # f(y₀) + E(y₀) ze = −F(y₀, ẏ₀) + E(y₀)(ze + ẏ₀) (F is linear in ẏ): the first
+            # term exact, the second O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the
+            # Newton matrices.
+            moved = self.matrices[0] @ (ze + self.ydot)
+            error = _solve(self.lu_real, moved - self.left)
             scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
             error_norm = _norm(error / scale)
             # scipy's safety factor, a step of one iteration counted as two (the fewest a
             # measured convergence takes): the step sizes stay those of scipy's Radau.
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER
                                                        + max(iterations, 2))
-            if rejected and error_norm > 1.0:
-                again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
+            if rejected and error_norm > 1.0:  # scipy's f(y₀ + error) + E(y₀) ze
+                if self.at_rest is None:
+                    again, self.at_rest = self._residual(np.stack([y + error, y]),
+                                                         np.zeros((2, self.n)))
+                else:
+                    again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
+                weighted = moved - (self.left - self.at_rest)  # E(y₀) ze
                 error = _solve(self.lu_real, weighted - again)
                 error_norm = _norm(error / scale)
             if error_norm > 1.0:
@@ -401,7 +407,7 @@ class ImplicitRadau:
         self.h_abs = h_abs * factor
         self.t_old, self.t, self.y = t, t_new, y_new
         self.ydot = (STAGE_RATES[2] @ z) / h  # the collocation polynomial's slope at t_new
-        self.force = None
+        self.left = self.at_rest = None
         self.sol = _Dense(t, h, y, DENSE @ z)
         return None
 
