@@ -34,7 +34,8 @@ value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory
   the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
 * ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation: with
   the default Radau λ is an algebraic state of the implicit form; with scipy's integrators
-  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇).
+  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇),
+  λ beside them (the default Radau's algebraic state; scipy's: the balance solved).
 
 Time is the azimuth ψ = Ωt [rad]; one revolution is 2π. Deflections are divided by R, the
 twist is in rad. See ``docs/response.md``.
@@ -410,14 +411,18 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
+    algebraic = None
+    if states.shape[1] > motion.base.size:  # the quasi-static λ − λ₀ of the implicit Radau
+        algebraic, states = states[:, motion.base.size], states[:, :motion.base.size]
     full = motion.base + states
     coordinates, velocities = full[:, :n], full[:, n:2 * n]
     inflow_history = None
     if responding and linearized:
         inflow_history = float(equilibrium.inflow) + (
             states[:, 2 * n] if inflow_row is None else states @ inflow_row)
-    elif responding:
-        inflow_history = motion.inflow_at(states)
+    elif responding:  # quasi-static: the implicit Radau's λ, or the balance solved
+        inflow_history = motion.inflow_at(states) if algebraic is None \
+            else motion.inflow + algebraic
     w, v, phi = equations.tip(coordinates)
     arrays = [np.asarray(a, dtype=float) for a in (times, coordinates, velocities, w, v, phi)]
     if inflow_history is not None:
@@ -494,7 +499,6 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     implicit = method == "Radau"  # ImplicitRadau on the motion's implicit form
     if method in ("scipy-Radau", "BDF"):
         kwargs["jac"] = motion.jacobian
-    size = y0.size  # quasi-static: the integrator's state has λ last, the samples do not
     try:
         if implicit:
             solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
@@ -502,6 +506,10 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
             solver = _integrator(method)(motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
+    # The samples are the integrator's states: quasi-static, the implicit Radau's carry the
+    # algebraic λ − λ₀ last (simulate_equations splits it off), scipy's do not have it.
+    states[0] = solver.y.copy()
+    size = solver.y.size
     try:
         next_sample = 1
         while solver.status == "running":

@@ -73,8 +73,9 @@ class Response:
         The case simulated, when known.
     inflow_history : ndarray, shape (k,), or None
         Uniform inflow λ(ψ), equilibrium included [ΩR], when it responds
-        (``inflow_dynamics`` ``"dynamic"``: the state; ``"quasi-static"``: the balance solved
-        at each sample); None when it is frozen at :attr:`inflow`.
+        (``inflow_dynamics`` ``"dynamic"``: the state; ``"quasi-static"``: the algebraic
+        state of the default Radau, or with scipy's integrators the balance solved at each
+        sample); None when it is frozen at :attr:`inflow`.
     inflow_dynamics : str
         The option the run used: ``"frozen"``, ``"quasi-static"`` or ``"dynamic"``.
     interrupted : bool
