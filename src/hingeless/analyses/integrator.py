@@ -117,12 +117,11 @@ def _norm(x):
 
 def _solve(factorization, rhs):
     """x with (LU) x = rhs: LAPACK's getrs, real or complex, as ``scipy.linalg.lu_solve``
-    calls it (without the wrapper's checks, which cost six times the solve at N = 36)."""
+    calls it (without the wrapper's checks, which cost six times the solve at N = 36).
+    getrs reports only an illegal argument (info < 0), which a factorization of getrf and a
+    right-hand side of its size cannot be."""
     lu, pivots = factorization
-    x, info = (zgetrs if lu.dtype.kind == "c" else dgetrs)(lu, pivots, rhs)
-    if info != 0:
-        raise ValueError(f"illegal value in argument {-info} of getrs")
-    return x
+    return (zgetrs if lu.dtype.kind == "c" else dgetrs)(lu, pivots, rhs)[0]
 
 
 def _finite(x):
