@@ -460,13 +460,14 @@ def _bound_message(time, bound, equations=None, y=None):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
-def _step_bound(equations, polynomial):
+def _step_bound(tips, polynomial):
     """An upper bound of the tip deviation over one step of the implicit Radau: the
     collocation polynomial is y_old + Σ_k b_k x^k with x in [0, 1] and the tip linear in
-    the coordinates, so |tip(y(x))| ≤ |tip(y_old)| + Σ_k |tip(b_k)| for each of w, v, φ."""
-    n = equations.size
+    the coordinates (``tips``, n × 3: w, v, φ of each coordinate), so
+    |tip(y(x))| ≤ |tip(y_old)| + Σ_k |tip(b_k)| for each of w, v, φ."""
+    n = tips.shape[0]
     rows = np.concatenate([polynomial.y_old[None, :n], polynomial.coefficients[:, :n]])
-    return max(float(np.abs(part).sum()) for part in equations.tip(rows))
+    return float(np.abs(rows @ tips).sum(axis=0).max())
 
 
 def _first(dense, size):
@@ -510,6 +511,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     # algebraic λ − λ₀ last (simulate_equations splits it off), scipy's do not have it.
     states[0] = solver.y.copy()
     size = solver.y.size
+    tips = np.column_stack(equations.tip(np.eye(equations.size)))  # the tip map, n × 3
     try:
         next_sample = 1
         while solver.status == "running":
@@ -534,7 +536,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
             # Unless the tip cannot reach the bound in this step (the implicit Radau's bound
             # of its polynomial), look for a crossing at the samples in the step and a few
             # interior points (np.linspace(t_old, t_new, 5)[1:], formed as linspace forms it).
-            if not implicit or _step_bound(equations, polynomial) >= bound * (1.0 - 1e-9):
+            if not implicit or _step_bound(tips, polynomial) >= bound * (1.0 - 1e-9):
                 probe = t_old + _PROBE_FRACTIONS * ((t_new - t_old) / 4.0)
                 probe[-1] = t_new
                 if sample_times.size:
