@@ -470,14 +470,6 @@ def _step_bound(tips, polynomial):
     return float(np.abs(rows @ tips).sum(axis=0).max())
 
 
-def _first(dense, size):
-    """The dense output restricted to the first ``size`` states."""
-    full = getattr(dense, "y_old", None)
-    if full is None or full.size == size:
-        return dense
-    return lambda t: dense(t)[:size]
-
-
 class _Interrupted(Exception):
     """A run stopped by KeyboardInterrupt, with the samples and steps it had."""
 
@@ -510,7 +502,6 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     # The samples are the integrator's states: quasi-static, the implicit Radau's carry the
     # algebraic λ − λ₀ last (simulate_equations splits it off), scipy's do not have it.
     states[0] = solver.y.copy()
-    size = solver.y.size
     tips = np.column_stack(equations.tip(np.eye(equations.size)))  # the tip map, n × 3
     try:
         next_sample = 1
@@ -529,8 +520,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                         "up to there are kept")
                 return times, states, (False, False, text), steps
             t_old, t_new = solver.t_old, solver.t
-            polynomial = solver.dense_output()
-            dense = _first(polynomial, size)
+            dense = polynomial = solver.dense_output()
             last = np.searchsorted(grid, t_new, side="right")
             sample_times = grid[next_sample:last]
             # Unless the tip cannot reach the bound in this step (the implicit Radau's bound
@@ -565,7 +555,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
         raise _Interrupted(times, states, steps) from None
     if next_sample < grid.size:  # the end point, if rounding left it out
         times.append(float(grid[-1]))
-        states.append(solver.y[:size].copy())
+        states.append(solver.y.copy())
     text = (f"integrated to psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev) with "
             f"{steps} steps")
     return times, states, (True, False, text), steps
