@@ -13,9 +13,11 @@ residual passes (the three stages in one batch) and never M⁻¹: an explicit ri
 The method is the three-stage Radau IIA collocation (Hairer & Wanner, *Solving Ordinary
 Differential Equations II*, §IV.8) with the mass-matrix form of its simplified Newton
 iteration, its embedded error estimate and its step-size rule; the stage values, the step
-control and the dense output follow the algorithm of ``scipy.integrate.Radau`` step for
-step (same tolerances, same Newton tolerance, same safety factors), with E entering where
-the identity stands for an explicit system:
+control and the dense output follow the algorithm of ``scipy.integrate.Radau`` (same
+tolerances, same Newton tolerance, same safety factors, a step of one Newton iteration
+counted as one of two), with E entering where the identity stands for an explicit
+system, and one departure, the stopping rule of Newton's iteration (below), which saves a
+residual pass in most steps:
 
 * the stages Y_i = y₀ + Z_i at ψ₀ + c_i h satisfy F(Y_i, (A⁻¹Z)_i / h) = 0, A the Radau
   IIA matrix;
@@ -23,11 +25,29 @@ the identity stands for an explicit system:
   system, with the matrices (μ/h)E + ∂F/∂y, factorized once and reused while the iteration
   converges (a new Jacobian only when it converges slowly or not at all, a new
   factorization when the step changes);
+* Newton stops when the predicted distance to the solution, θ/(1 − θ) times the last
+  correction's scaled norm, is below the Newton tolerance κ, θ the contraction rate (the
+  ratio of successive corrections). scipy measures θ within the step, so that every step
+  takes at least two iterations (two batched passes). Here a step may stop after one: when
+  the factorization is that of this very step size (not the shortened last step, say),
+  θ was measured with the same Jacobian within the last :data:`UNMEASURED_STEPS` steps (the
+  first ratio of an earlier step, the one that bounds what a first correction leaves), and
+  θ/(1 − θ) · max(1, h/h_θ) · ‖ΔW₁‖ < κ, h_θ the step θ was measured at (the rate grows
+  with h). This is RADAU5's use of the last step's rate (Hairer & Wanner; its FACCON),
+  with the first rate and the step ratio in place of its inflation of FACCON. What such a
+  step left is checked at the next step's first pass, whose row F(y₀, ẏ₀) is the
+  residual of the third stage at the accepted iterate: the correction it calls for over
+  ‖ΔW₁‖ is a rate the estimate is raised to (a state moving away from the Jacobian's makes
+  θ grow from step to step). Measured on the blade (docs/response.md): the correction a
+  second iteration would have made is below κ in the median and at most 10 κ, 1 % of the
+  local error tolerance; the steps and the errors against a 10⁴ times tighter run are
+  those of the two-iteration rule;
 * the error estimate (μ_real/h E + ∂F/∂y)⁻¹ (f(y₀) + E(y₀) e·Z/h): F being linear in ẏ,
-  f(y₀) = −F(y₀, 0) and E(y₀)ẏ₀ = F(y₀, ẏ₀) − F(y₀, 0) exactly, from two more rows of the
-  step's first Newton pass (ẏ₀ the slope of the last step's polynomial), and the small
-  rest E(y₀)(e·Z/h + ẏ₀) = O(h³) with the E of the Newton matrices — so a step costs one
-  batched pass per Newton iteration (about two) and nothing more;
+  f(y₀) + E(y₀)e·Z/h = −F(y₀, ẏ₀) + E(y₀)(e·Z/h + ẏ₀), the first term exact from one
+  more row of the step's first Newton pass (ẏ₀ the slope of the last step's polynomial),
+  the second, O(h³), with the E of the Newton matrices — so a step costs one batched pass
+  per Newton iteration (one to two) and nothing more (a rejected step's second estimate,
+  scipy's f(y₀ + error) + E(y₀)e·Z/h, one more with F(y₀, 0));
 * dense output: the collocation polynomial through (0, y₀), (c_i h, Y_i).
 
 The system object supplies ``residual(y, ydot)`` (batched, rows of states and rates),
@@ -41,7 +61,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
+from scipy.linalg import lu_factor
+from scipy.linalg.lapack import dgetrs, zgetrs
 
 __all__ = ["ImplicitRadau"]
 
@@ -80,13 +101,32 @@ DENSE = np.linalg.inv(NODES[:, None] ** np.arange(1, 4)[None, :])
 """Z_i = Σ_k b_k c_iᵏ (k = 1..3) solved for the coefficients b of the collocation polynomial."""
 
 NEWTON_MAXITER = 6
+UNMEASURED_STEPS = 10
+"""Most consecutive steps accepted after one Newton iteration on a contraction rate
+measured earlier; the next one measures it again [-]."""
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 EPS = np.finfo(float).eps
 
 
 def _norm(x):
-    return float(np.linalg.norm(x) / math.sqrt(x.size))
+    """RMS norm: ‖x‖₂/√size, ‖x‖₂ = √(x·x) as ``numpy.linalg.norm`` forms it."""
+    flat = x.ravel()
+    return math.sqrt(float(flat @ flat)) / math.sqrt(x.size)
+
+
+def _solve(factorization, rhs):
+    """x with (LU) x = rhs: LAPACK's getrs, real or complex, as ``scipy.linalg.lu_solve``
+    calls it (without the wrapper's checks, which cost six times the solve at N = 36).
+    getrs reports only an illegal argument (info < 0), which a factorization of getrf and a
+    right-hand side of its size cannot be."""
+    lu, pivots = factorization
+    return (zgetrs if lu.dtype.kind == "c" else dgetrs)(lu, pivots, rhs)[0]
+
+
+def _finite(x):
+    """True when every element of x is finite (the sum first: one pass when it is)."""
+    return math.isfinite(float(x.sum())) or bool(np.isfinite(x).all())
 
 
 class _Dense:
@@ -126,6 +166,9 @@ class ImplicitRadau:
         Current time, the previous one and the state.
     residual_passes, jacobians, factorizations : int
         Batched residual evaluations, Jacobians and pairs of LU factorizations so far [-].
+    iterations, single_iteration_steps : int
+        Newton iterations of the last accepted step, and the accepted steps so far that
+        took one (see the module notes) [-].
     """
 
     TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
@@ -143,10 +186,16 @@ class ImplicitRadau:
         self.residual_passes = 0
         self.jacobians = 0
         self.factorizations = 0
+        self.iterations = 0
+        self.single_iteration_steps = 0
         self.matrices = self._matrices(self.y)
         self.current_jac = True
         self.lu_real = self.lu_complex = None
-        self.force = None  # f(y) = E ẏ at the current state, from the first Newton pass
+        self.lu_h = None  # the step the LU factors are for
+        self.unmeasured = 0  # steps of one Newton iteration since the rate was measured
+        self.left = None  # F(y₀, ẏ₀) at the current state, from the step's first Newton pass
+        self.at_rest = None  # F(y₀, 0), formed only for a rejected step's second estimate
+        self.first_correction = 0.0  # scaled norm of the first Newton correction
         self.h_abs = self._initial_step()
         self.h_abs_old = None
         self.error_norm_old = None
@@ -159,11 +208,14 @@ class ImplicitRadau:
 
     def _matrices(self, y):
         self.jacobians += 1
+        # θ/(1 − θ), θ the first Newton rate measured with these matrices, and its step
+        self.contraction, self.contraction_h = math.inf, math.inf
         return self.system.matrices(y)
 
     def _factorize(self, h):
         mass, jac = self.matrices
         self.factorizations += 1
+        self.lu_h = h
         return (lu_factor(MU_REAL / h * mass + jac, check_finite=False),
                 lu_factor(MU_COMPLEX / h * mass + jac, check_finite=False))
 
@@ -191,39 +243,64 @@ class ImplicitRadau:
         z = z0
         dw = np.empty_like(w)
         previous = None
-        rate = None
+        rate = first = None
         converged = False
         k = 0
         for k in range(NEWTON_MAXITER):
             points, rates = y + z, (STAGE_RATES @ z) / h
-            if self.force is None:  # F(y₀, 0) and F(y₀, ẏ₀) for the error estimate
-                points = np.vstack([points, y, y])
-                rates = np.vstack([rates, np.zeros(self.n), self.ydot])
-                g = self._residual(points, rates)
-                self.force, self.weighted_rate = -g[3], g[4] - g[3]
+            if self.left is None:  # F(y₀, ẏ₀) for the error estimate
+                g = self._residual(np.concatenate([points, y[None]]),
+                                   np.concatenate([rates, self.ydot[None]]))
+                self.left = g[3]
+                if self.unmeasured:  # the last step stopped after one iteration
+                    self._check_last_step(self.left, scale)
                 g = g[:3]
             else:
                 g = self._residual(points, rates)
-            if not np.all(np.isfinite(g)):
+            if not _finite(g):
                 break
             g = t_inv @ g
-            dw[0] = -lu_solve(self.lu_real, g[0], check_finite=False)
-            dc = -lu_solve(self.lu_complex, g[1] + 1j * g[2], check_finite=False)
+            dw[0] = -_solve(self.lu_real, g[0])
+            dc = -_solve(self.lu_complex, g[1] + 1j * g[2])
             dw[1], dw[2] = dc.real, dc.imag
             dw_norm = _norm(dw / scale)
+            if k == 0:
+                self.first_correction = dw_norm
             if previous is not None:
                 rate = dw_norm / previous
+                if first is None:
+                    first = rate
             if rate is not None and (rate >= 1.0 or rate ** (NEWTON_MAXITER - k)
                                      / (1.0 - rate) * dw_norm > self.newton_tol):
                 break
             w = w + dw
             z = TRANSFORM @ w
             if dw_norm == 0.0 or (rate is not None
-                                  and rate / (1.0 - rate) * dw_norm < self.newton_tol):
+                                  and rate / (1.0 - rate) * dw_norm < self.newton_tol) \
+                    or (rate is None and abs(h - self.lu_h) <= 1e-6 * h
+                        and self.unmeasured < UNMEASURED_STEPS
+                        and self.contraction * max(1.0, h / self.contraction_h) * dw_norm
+                        < self.newton_tol):
                 converged = True
                 break
             previous = dw_norm
-        return converged, k + 1, z, rate
+        return converged, k + 1, z, rate, first
+
+    def _check_last_step(self, residual, scale):
+        """Raise the contraction estimate to what the last step, stopped after one Newton
+        iteration, left: F(y₀, ẏ₀) of this step's first pass is the residual of its third
+        stage at the accepted iterate, and the correction it alone calls for, over the
+        step's first correction, is a rate that the one-iteration rule must not undercut."""
+        weights = TRANSFORM_INVERSE[:, 2]
+        left = np.empty((3, self.n))
+        left[0] = _solve(self.lu_real, weights[0] * residual)
+        rest = _solve(self.lu_complex, (weights[1] + 1j * weights[2]) * residual)
+        left[1], left[2] = rest.real, rest.imag
+        rate = _norm(left / scale) / self.first_correction if self.first_correction else 1.0
+        step = self.t - self.t_old
+        current = self.contraction * max(1.0, step / self.contraction_h)
+        self.contraction = max(current, rate / (1.0 - rate) if rate < 1.0 else math.inf)
+        self.contraction_h = step
 
     @staticmethod
     def _factor(h_abs, h_abs_old, error_norm, error_norm_old):
@@ -231,8 +308,9 @@ class ImplicitRadau:
             multiplier = 1.0
         else:
             multiplier = h_abs / h_abs_old * (error_norm_old / error_norm) ** 0.25
-        with np.errstate(divide="ignore"):
-            return min(1.0, multiplier) * error_norm ** -0.25
+        if error_norm == 0.0:  # an exact step (a Python float cannot be raised to −¼ there)
+            return math.inf
+        return min(1.0, multiplier) * error_norm ** -0.25
 
     # ------------------------------------------------------------------ one step
     def step(self):
@@ -248,7 +326,7 @@ class ImplicitRadau:
 
     def _step(self):
         t, y = self.t, self.y
-        min_step = 10.0 * abs(np.nextafter(t, math.inf) - t)
+        min_step = 10.0 * abs(math.nextafter(t, math.inf) - t)
         if self.h_abs < min_step:
             h_abs, h_abs_old, error_norm_old = min_step, None, None
         else:
@@ -266,7 +344,7 @@ class ImplicitRadau:
             while True:
                 if self.lu_real is None:
                     self.lu_real, self.lu_complex = self._factorize(h)
-                converged, iterations, z, rate = self._collocation(h, z0, scale)
+                converged, iterations, z, rate, first = self._collocation(h, z0, scale)
                 if converged or self.current_jac:
                     break
                 self.matrices = self._matrices(y)
@@ -278,17 +356,25 @@ class ImplicitRadau:
                 continue
             y_new = y + z[-1]
             ze = (z.T @ ERROR_WEIGHTS) / h
-            # E(y₀) ze = −E(y₀) ẏ₀ + E(y₀)(ze + ẏ₀): the first term exact (F is linear in
-            # ẏ), the second, O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the Newton
-            # matrices.
-            weighted = self.matrices[0] @ (ze + self.ydot) - self.weighted_rate
-            error = lu_solve(self.lu_real, self.force + weighted, check_finite=False)
+            # f(y₀) + E(y₀) ze = −F(y₀, ẏ₀) + E(y₀)(ze + ẏ₀) (F is linear in ẏ): the first
+            # term exact, the second O(h³) (e·c = −1, e·c² = e·c³ = 0), with the E of the
+            # Newton matrices.
+            moved = self.matrices[0] @ (ze + self.ydot)
+            error = _solve(self.lu_real, moved - self.left)
             scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
             error_norm = _norm(error / scale)
-            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + iterations)
-            if rejected and error_norm > 1.0:
-                again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
-                error = lu_solve(self.lu_real, weighted - again, check_finite=False)
+            # scipy's safety factor, a step of one iteration counted as two (the fewest a
+            # measured convergence takes): the step sizes stay those of scipy's Radau.
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER
+                                                       + max(iterations, 2))
+            if rejected and error_norm > 1.0:  # scipy's f(y₀ + error) + E(y₀) ze
+                if self.at_rest is None:
+                    again, self.at_rest = self._residual(np.stack([y + error, y]),
+                                                         np.zeros((2, self.n)))
+                else:
+                    again = self._residual((y + error)[None], np.zeros((1, self.n)))[0]
+                weighted = moved - (self.left - self.at_rest)  # E(y₀) ze
+                error = _solve(self.lu_real, weighted - again)
                 error_norm = _norm(error / scale)
             if error_norm > 1.0:
                 factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
@@ -297,6 +383,12 @@ class ImplicitRadau:
                 rejected = True
                 continue
             break
+        self.iterations = iterations
+        if first is not None:  # converged: every rate, the first too, is below 1
+            self.contraction, self.contraction_h, self.unmeasured = first / (1.0 - first), h, 0
+        else:
+            self.unmeasured += 1
+            self.single_iteration_steps += iterations == 1
         recompute = iterations > 2 and rate > 1e-3
         factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
         factor = min(MAX_FACTOR, safety * factor)
@@ -314,7 +406,7 @@ class ImplicitRadau:
         self.h_abs = h_abs * factor
         self.t_old, self.t, self.y = t, t_new, y_new
         self.ydot = (STAGE_RATES[2] @ z) / h  # the collocation polynomial's slope at t_new
-        self.force = None
+        self.left = self.at_rest = None
         self.sol = _Dense(t, h, y, DENSE @ z)
         return None
 

@@ -34,7 +34,8 @@ value; the uniform inflow λ follows the option ``inflow_dynamics`` (docs/theory
   the system's mass matrix is block lower-triangular, [[M, 0], [−∂C_T/∂q̈, m_a]];
 * ``"quasi-static"``: the same balance with m_a = 0, an index-1 algebraic equation: with
   the default Radau λ is an algebraic state of the implicit form; with scipy's integrators
-  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇).
+  it is solved at every evaluation (chord Newton from the last λ). The samples stay (q, q̇),
+  λ beside them (the default Radau's algebraic state; scipy's: the balance solved).
 
 Time is the azimuth ψ = Ωt [rad]; one revolution is 2π. Deflections are divided by R, the
 twist is in rad. See ``docs/response.md``.
@@ -128,6 +129,9 @@ INFLOW_DISTURBANCE = "inflow"
 initial δλ [ΩR]."""
 
 _VELOCITY_SUFFIX = "_velocity"
+
+_PROBE_FRACTIONS = np.arange(1.0, 5.0)
+"""Interior points of each step where the bound is checked: ψ_old + k h/4, k = 1..4."""
 
 
 
@@ -407,14 +411,18 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         progress(float(duration), float(duration))
     success, reached, message = status
     states = np.asarray(states)
+    algebraic = None
+    if states.shape[1] > motion.base.size:  # the quasi-static λ − λ₀ of the implicit Radau
+        algebraic, states = states[:, motion.base.size], states[:, :motion.base.size]
     full = motion.base + states
     coordinates, velocities = full[:, :n], full[:, n:2 * n]
     inflow_history = None
     if responding and linearized:
         inflow_history = float(equilibrium.inflow) + (
             states[:, 2 * n] if inflow_row is None else states @ inflow_row)
-    elif responding:
-        inflow_history = motion.inflow_at(states)
+    elif responding:  # quasi-static: the implicit Radau's λ, or the balance solved
+        inflow_history = motion.inflow_at(states) if algebraic is None \
+            else motion.inflow + algebraic
     w, v, phi = equations.tip(coordinates)
     arrays = [np.asarray(a, dtype=float) for a in (times, coordinates, velocities, w, v, phi)]
     if inflow_history is not None:
@@ -452,12 +460,14 @@ def _bound_message(time, bound, equations=None, y=None):
             f"reached the amplitude bound {bound:g} (growing response)")
 
 
-def _first(dense, size):
-    """The dense output restricted to the first ``size`` states."""
-    full = getattr(dense, "y_old", None)
-    if full is None or full.size == size:
-        return dense
-    return lambda t: dense(t)[:size]
+def _step_bound(tips, polynomial):
+    """An upper bound of the tip deviation over one step of the implicit Radau: the
+    collocation polynomial is y_old + Σ_k b_k x^k with x in [0, 1] and the tip linear in
+    the coordinates (``tips``, n × 3: w, v, φ of each coordinate), so
+    |tip(y(x))| ≤ |tip(y_old)| + Σ_k |tip(b_k)| for each of w, v, φ."""
+    n = tips.shape[0]
+    rows = np.concatenate([polynomial.y_old[None, :n], polynomial.coefficients[:, :n]])
+    return float(np.abs(rows @ tips).sum(axis=0).max())
 
 
 class _Interrupted(Exception):
@@ -482,7 +492,6 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
     implicit = method == "Radau"  # ImplicitRadau on the motion's implicit form
     if method in ("scipy-Radau", "BDF"):
         kwargs["jac"] = motion.jacobian
-    size = y0.size  # quasi-static: the integrator's state has λ last, the samples do not
     try:
         if implicit:
             solver = ImplicitRadau(motion, 0.0, motion.implicit_start(y0), end, **kwargs)
@@ -490,6 +499,10 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
             solver = _integrator(method)(motion.rhs, 0.0, y0, end, **kwargs)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
         return times, states, (False, False, f"integration failed at psi = 0: {exc}"), steps
+    # The samples are the integrator's states: quasi-static, the implicit Radau's carry the
+    # algebraic λ − λ₀ last (simulate_equations splits it off), scipy's do not have it.
+    states[0] = solver.y.copy()
+    tips = np.column_stack(equations.tip(np.eye(equations.size)))  # the tip map, n × 3
     try:
         next_sample = 1
         while solver.status == "running":
@@ -507,27 +520,33 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                         "up to there are kept")
                 return times, states, (False, False, text), steps
             t_old, t_new = solver.t_old, solver.t
-            dense = _first(solver.dense_output(), size)
-            # Samples in this step, and a few interior points to catch a crossing of the bound.
+            dense = polynomial = solver.dense_output()
             last = np.searchsorted(grid, t_new, side="right")
             sample_times = grid[next_sample:last]
-            probe = np.union1d(sample_times, np.linspace(t_old, t_new, 5)[1:])
-            probe_states = np.atleast_2d(dense(probe).T)
-            over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
-            if over.size:
-                t_hit = probe[over[0]]
-                t_before = probe[over[0] - 1] if over[0] > 0 else t_old
-                crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
-                                  t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
-                    if _tip_deviation(equations, dense(t_before)) < bound else t_before
-                keep = sample_times[sample_times < crossing]
-                for t in keep:
-                    times.append(float(t))
-                    states.append(dense(t))
-                times.append(float(crossing))
-                states.append(dense(crossing))
-                return times, states, (True, True, _bound_message(crossing, bound, equations,
-                                                                  states[-1])), steps
+            # Unless the tip cannot reach the bound in this step (the implicit Radau's bound
+            # of its polynomial), look for a crossing at the samples in the step and a few
+            # interior points (np.linspace(t_old, t_new, 5)[1:], formed as linspace forms it).
+            if not implicit or _step_bound(tips, polynomial) >= bound * (1.0 - 1e-9):
+                probe = t_old + _PROBE_FRACTIONS * ((t_new - t_old) / 4.0)
+                probe[-1] = t_new
+                if sample_times.size:
+                    probe = np.union1d(sample_times, probe)
+                probe_states = np.atleast_2d(dense(probe).T)
+                over = np.flatnonzero(_tip_deviation(equations, probe_states) >= bound)
+                if over.size:
+                    t_hit = probe[over[0]]
+                    t_before = probe[over[0] - 1] if over[0] > 0 else t_old
+                    crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
+                                      t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
+                        if _tip_deviation(equations, dense(t_before)) < bound else t_before
+                    keep = sample_times[sample_times < crossing]
+                    for t in keep:
+                        times.append(float(t))
+                        states.append(dense(t))
+                    times.append(float(crossing))
+                    states.append(dense(crossing))
+                    return times, states, (True, True, _bound_message(
+                        crossing, bound, equations, states[-1])), steps
             for t in sample_times:
                 times.append(float(t))
                 states.append(dense(t))
@@ -536,7 +555,7 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
         raise _Interrupted(times, states, steps) from None
     if next_sample < grid.size:  # the end point, if rounding left it out
         times.append(float(grid[-1]))
-        states.append(solver.y[:size].copy())
+        states.append(solver.y.copy())
     text = (f"integrated to psi = {grid[-1]:.6g} rad ({grid[-1] / TWO_PI:.4g} rev) with "
             f"{steps} steps")
     return times, states, (True, False, text), steps
