@@ -141,6 +141,12 @@ ChunkOption = Annotated[int | None, typer.Option(
                                       "at least ~4 chunks but of 16 or more points where "
                                       "the grid has them, at most ~1 GiB of memory).")]
 
+ScanStrideOption = Annotated[int | None, typer.Option(
+    "--scan-stride", metavar="K",
+    help="With --critical: most grid steps of 0.01 rad in one step of each point's theta "
+         "scan, 1 to 15 (default 15, the map search, which also looks at its neighbours' "
+         "crossings; 1 visits every grid point: slowest, the reference).")]
+
 
 def sweep_command(
     case: CaseOption = DEFAULT_CASE,
@@ -158,6 +164,7 @@ def sweep_command(
     vacuum: VacuumOption = False,
     band: BandOption = None,
     min_growth: MinGrowthOption = None,
+    scan_stride: ScanStrideOption = None,
     json_output: JsonOption = False,
 ) -> None:
     """Sweep a grid of parameters: tracked eigenvalues at every theta, or theta_crit.
@@ -169,8 +176,11 @@ def sweep_command(
     from hingeless.studies import sweeps
 
     with _reported_errors():
+        filters = _filters(band, min_growth)
+        if scan_stride is not None:
+            filters["scan_stride"] = scan_stride
         spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
-                     _filters(band, min_growth))
+                     filters)
         if workers is not None and workers < 1:
             raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
         if workers is not None and scheduler is not None:

@@ -190,6 +190,7 @@ def _assemble_critical(spec, records):
     attrs["theta_range_units"] = "rad"
     attrs["band"] = "all" if spec.band is None else f"{spec.band[0]:g}:{spec.band[1]:g}"
     attrs["min_growth"] = float(spec.min_growth)
+    attrs["scan_stride"] = int(spec.scan_stride)
     return xr.Dataset(_variables(data), coords=_variables(_grid_coords(spec)), attrs=attrs)
 
 

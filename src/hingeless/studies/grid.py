@@ -21,7 +21,7 @@ from .. import resources
 from .._version import __version__
 from ..analyses.analysis import build_equations
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
-from ..analyses.critical import _check_filters
+from ..analyses.critical import MAP_STRIDE, _check_filters
 from ..errors import HingelessError, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, parse_settings
 from ..validation import decimal_range
@@ -332,6 +332,10 @@ class SweepSpec:
         [per rev]; None: all roots.
     min_growth : float
         The θ_crit search counts a root as unstable only when Re s > min_growth [per rev].
+    scan_stride : int
+        Most grid steps (of 0.01 rad) in one step of a point's θ_crit scan
+        (:data:`hingeless.analyses.critical.MAP_STRIDE` by default; 1: every grid point)
+        [-].
     """
 
     case: Case
@@ -342,6 +346,7 @@ class SweepSpec:
     chunk_points: int
     band: tuple | None = None
     min_growth: float = 0.0
+    scan_stride: int = MAP_STRIDE
 
     @property
     def shape(self) -> tuple:
@@ -401,6 +406,8 @@ class SweepSpec:
                 out["band"] = list(self.band)
             if self.min_growth:
                 out["min_growth"] = self.min_growth
+            if self.scan_stride != MAP_STRIDE:
+                out["scan_stride"] = self.scan_stride
         else:
             out["theta"] = list(self.thetas)
         return out
@@ -481,7 +488,7 @@ def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
 
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
               theta_range=None, chunk_points: int | None = None, band=None,
-              min_growth: float = 0.0) -> SweepSpec:
+              min_growth: float = 0.0, scan_stride: int | None = None) -> SweepSpec:
     """Check a sweep's specification and return it.
 
     Parameters
@@ -500,6 +507,10 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         Grid points per chunk; default chosen from the sweep's size.
     band, min_growth : optional
         The critical-pitch filters (:func:`hingeless.analyses.critical.search_critical_pitch`).
+    scan_stride : int, optional
+        θ_crit sweeps: most grid steps in one step of a point's scan, 1 to
+        :data:`~hingeless.analyses.critical.MAP_STRIDE` (the default); 1 visits every grid
+        point of 0.01 rad (the slowest, the reference the longer strides are checked against).
 
     Raises
     ------
@@ -534,6 +545,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         theta_values: tuple = ()
         theta_range = (start, stop)
         band, min_growth = _check_filters(band, min_growth)
+        scan_stride = _check_scan_stride(scan_stride)
         if (band is not None or min_growth) and SPEED_AXIS in names:
             raise ParameterError(f"--band and --min-growth are per rev of each point's own "
                                  f"speed, which a {SPEED_AXIS} axis changes: give them "
@@ -555,7 +567,9 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         if band is not None or min_growth:
             raise ParameterError("--band and --min-growth filter the critical pitch: they"
                                  " need --critical")
-        band, min_growth = None, 0.0
+        if scan_stride is not None:
+            raise ParameterError("--scan-stride is the θ_crit scan's: it needs --critical")
+        band, min_growth, scan_stride = None, 0.0, MAP_STRIDE
     spec = SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=1)
     point_bytes, equations = _point_bytes(case)
@@ -574,7 +588,18 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
                 spec.point_case(flat)
     return SweepSpec(case=case, axes=axes, thetas=theta_values, critical=critical,
                      theta_range=theta_range, chunk_points=int(chunk_points), band=band,
-                     min_growth=min_growth)
+                     min_growth=min_growth, scan_stride=scan_stride)
+
+
+def _check_scan_stride(scan_stride) -> int:
+    """The θ_crit scan's most grid steps in one step: an integer 1 to MAP_STRIDE."""
+    if scan_stride is None:
+        return MAP_STRIDE
+    if isinstance(scan_stride, bool) or not isinstance(scan_stride, (int, np.integer)) \
+            or not 1 <= scan_stride <= MAP_STRIDE:
+        raise ParameterError(f"--scan-stride must be an integer from 1 (every grid point) to"
+                             f" {MAP_STRIDE} (the default), got {scan_stride!r}")
+    return int(scan_stride)
 
 
 

@@ -211,7 +211,8 @@ def _eigen_record(equations, thetas, solved, message, start, targets, tracked=No
     return record
 
 
-def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) -> dict:
+def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0,
+                   max_stride: int | None = None) -> dict:
     """θ_crit of one case by :func:`hingeless.analyses.critical.search_critical_pitch`, as
     plain values.
 
@@ -223,6 +224,8 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
         Search range (start, stop) [rad].
     band, min_growth : optional
         The filters of :func:`hingeless.analyses.critical.search_critical_pitch`.
+    max_stride : int, optional
+        Its scan's most grid steps in one step (None: its default).
 
     Returns
     -------
@@ -238,8 +241,9 @@ def critical_point(case: Case, theta_range, band=None, min_growth: float = 0.0) 
     record = _critical_blank()
     try:
         equations = _critical_start(case, record)
+        strides = {} if max_stride is None else {"max_stride": max_stride}
         result = search_critical_pitch(equations, *theta_range, band=band,
-                                       min_growth=min_growth)
+                                       min_growth=min_growth, **strides)
     except POINT_FAILURES as exc:
         record["message"] = one_line(exc)
         return record
@@ -300,7 +304,8 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
                            spec.thetas)
     else:
         out = critical_points([(flat, spec.point_case(flat)) for flat in spec.chunk_range(index)],
-                              spec.theta_range, spec.band, spec.min_growth, shape=spec.shape)
+                              spec.theta_range, spec.band, spec.min_growth, shape=spec.shape,
+                              scan_stride=spec.scan_stride)
     for record in out:
         _per_nominal_rev(record, spec.point_speed(record["point"]))
     name_chunk_origins(spec, out)  # eigenvalue sweeps: the names, here and not in the caller
@@ -348,7 +353,7 @@ def map_seeds(flats, shape) -> list:
 
 
 def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
-                    lockstep: bool = True, shape=None) -> list:
+                    lockstep: bool = True, shape=None, scan_stride: int | None = None) -> list:
     """:func:`critical_point` of several cases, their θ_crit scans in lockstep.
 
     Points whose equations share a structure (:func:`hingeless.analyses.lockstep.structure_key`,
@@ -377,6 +382,12 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         100 × 100 maps: the same points cross, with the same names, θ_crit within
         3.6e-11 rad), ``evaluations`` are the map search's. None: the one-point search in
         lockstep.
+    scan_stride : int, optional
+        Most grid steps in one step of the map's scan (None: its default,
+        :data:`hingeless.analyses.critical.MAP_STRIDE`); the one-point scans (without
+        ``shape``, and of a point alone in its structure) take at most this many too
+        (their default :data:`~hingeless.analyses.critical.MAX_STRIDE` when it is more).
+        1: every grid point, the reference.
 
     Returns
     -------
@@ -384,12 +395,15 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         The records, in the order of ``points``, with ``"point"`` set.
     """
     from ..analyses import lockstep as _lockstep
+    from ..analyses.critical import MAP_STRIDE, MAX_STRIDE
 
+    map_stride = MAP_STRIDE if scan_stride is None else int(scan_stride)
+    one_point = None if scan_stride is None else min(MAX_STRIDE, map_stride)
     records = {}
     groups: dict = {}
     for flat, case in points:
         if not lockstep:
-            records[flat] = critical_point(case, theta_range, band, min_growth)
+            records[flat] = critical_point(case, theta_range, band, min_growth, one_point)
             continue
         record = _critical_blank()
         try:
@@ -403,7 +417,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
     for members in groups.values():
         if len(members) == 1:
             flat, case, _, _ = members[0]
-            records[flat] = critical_point(case, theta_range, band, min_growth)
+            records[flat] = critical_point(case, theta_range, band, min_growth, one_point)
             continue
         if members[0][1].options.model == "rigid":
             frequencies = [m[2].rigid_frequencies for m in members]
@@ -415,7 +429,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         seeds = None if shape is None else map_seeds([m[0] for m in members], shape)
         results = _lockstep.critical_points(
             [m[2] for m in members], *theta_range, band=band, min_growth=min_growth,
-            failures=POINT_FAILURES, seeds=seeds)
+            failures=POINT_FAILURES, seeds=seeds, max_stride=one_point, map_stride=map_stride)
         for (flat, _, _, record), result in zip(members, results):
             if isinstance(result, BaseException):
                 record["message"] = one_line(result)

@@ -178,7 +178,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
           theta_range=None, out=None, resume: bool = False, workers: int | None = None,
           executor: cf.Executor | None = None, progress: Callable | None = None,
           chunk_points: int | None = None, vacuum: bool = False, band=None,
-          min_growth: float = 0.0, **settings):
+          min_growth: float = 0.0, scan_stride: int | None = None, **settings):
     """Sweep a grid of parameters: eigenvalues at every θ, or θ_crit at every grid point.
 
     Parameters
@@ -224,6 +224,10 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         (default all; see :func:`hingeless.analyses.critical.search_critical_pitch`).
     min_growth : float
         Critical sweeps: count a root as unstable only when Re s > min_growth [per rev].
+    scan_stride : int, optional
+        Critical sweeps: most grid steps (of 0.01 rad) in one step of a point's θ scan, 1
+        to :data:`hingeless.analyses.critical.MAP_STRIDE` (the default); 1 visits every
+        grid point (docs/sweeps.md, "The map search").
     **settings
         Changes to the base case (any Blade or Options field) that are not swept.
 
@@ -261,6 +265,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     if not critical:
         thetas = check_thetas(0.0 if theta is None else theta, "theta")
     spec = make_spec(base, swept, thetas, critical=critical, theta_range=theta_range,
-                     chunk_points=chunk_points, band=band, min_growth=min_growth)
+                     chunk_points=chunk_points, band=band, min_growth=min_growth,
+                     scan_stride=scan_stride)
     return run_sweep(spec, out=out, resume=resume, workers=workers, executor=executor,
                      progress=progress)
