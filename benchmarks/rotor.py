@@ -136,4 +136,7 @@ def main(argv=None) -> dict:
 
 
 if __name__ == "__main__":
+    from hingeless.blas_threads import limit_blas_threads
+
+    limit_blas_threads(1)  # as the command line and run_sweep (hingeless.blas_threads)
     main()

@@ -327,4 +327,9 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # As the command line and run_sweep do (hingeless.blas_threads): every measure here,
+    # the bare eig included, on one BLAS thread unless the environment sets the threads.
+    from hingeless.blas_threads import limit_blas_threads
+
+    limit_blas_threads(1)
     main(sys.argv[1:])
