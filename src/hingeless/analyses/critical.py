@@ -541,7 +541,9 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
         if key in full:
             continue
         analysis = yield FullAnalysis(equations, result.equilibrium)
-        at = yield from label_roots_steps(equations, analysis)
+        # Each result was continued along θ from the undeformed blade: its analysis is the
+        # last step of the naming's continuation.
+        at = yield from label_roots_steps(equations, analysis, on_path=True)
         full[key] = (at, match_roots(np.asarray(result.eigenvalues), at.eigenvalues))
 
     def root_of(result, j):

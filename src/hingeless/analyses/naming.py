@@ -299,18 +299,29 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
     return solve(label_roots_steps(equations, stability))
 
 
-def label_roots_steps(equations: BladeEquations, stability: Stability):
+def label_roots_steps(equations: BladeEquations, stability: Stability, *,
+                      on_path: bool = False):
     """:func:`label_roots` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`),
-    so that the names of many points can be found in lockstep."""
+    so that the names of many points can be found in lockstep.
+
+    ``on_path``: ``stability``'s equilibrium is the one the continuation from θ = 0 reaches
+    at its θ (it was continued along θ from the undeformed blade, as a θ_crit search's
+    results are, :func:`hingeless.analyses.critical.critical_result_steps`): it is then the
+    path's last step itself, instead of a continuation step solved again at its θ (the same
+    point to Newton's convergence; the path, its other steps and the tracking are
+    :func:`label_roots`'s).
+    """
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
     zero = yield from _named_at_zero_steps(equations)
-    along = yield from continuation_steps(equations, [float(t) for t in path[1:]], [zero])
+    end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
+    along = yield from continuation_steps(
+        equations, [float(t) for t in path[1:len(path) - end]], [zero])
     if not along.success:
         raise along.failure
-    steps = [zero] + along.records
+    steps = [zero] + along.records + ([stability] if end else [])
     return _transfer((yield from _carry_names_steps(equations, steps, last_only=True))[-1],
                      stability)
 
