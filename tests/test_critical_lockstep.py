@@ -308,3 +308,35 @@ def test_points_of_other_mode_bases_do_not_stack():
             expected = np.sort(alone["frequency"], axis=1)
             np.testing.assert_allclose(np.sort(values[:, :expected.shape[1]], axis=1),
                                        expected, rtol=1e-10, atol=1e-12)
+
+
+def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equations):
+    """label_roots_steps(on_path=True): the result's analysis is the naming continuation's
+    last step (one continuation step fewer), every root named as by label_roots, whose
+    continuation solves that step again."""
+    from hingeless.analyses.naming import _ZERO_NAMES, label_roots, label_roots_steps
+
+    checked = 0
+    for eqs in equations:
+        result = search_critical_pitch(eqs, 0.0, 0.6)
+        if result.stability is None:
+            continue
+        analysis = linear.analyze(eqs, result.stability.equilibrium)
+        for on_path in (False, True):
+            _ZERO_NAMES.clear()
+            stats = {}
+            named = requests.run([label_roots_steps(eqs, analysis, on_path=on_path)],
+                                 stats=stats)[0]
+            steps = stats.get("single_step", 0)
+            if on_path:
+                assert steps == plain_steps - (result.stability.theta > 0)
+            else:
+                plain_steps = steps
+                assert steps == len(sweeps.theta_path([analysis.theta])[0])
+        _ZERO_NAMES.clear()
+        reference = label_roots(eqs, analysis)
+        assert [(r.name, r.label, r.dominant, r.vacuum_frequency) for r in named.roots] == \
+            [(r.name, r.label, r.dominant, r.vacuum_frequency) for r in reference.roots]
+        assert [r.name for r in named.roots] == [r.name for r in result.stability.roots]
+        checked += result.stability.theta > 0
+    assert checked >= 2
