@@ -246,19 +246,26 @@ def carry_names(equations: BladeEquations, steps) -> list:
     return solve(_carry_names_steps(equations, steps))
 
 
+def _named_first(named: Stability, first: Stability) -> Stability:
+    """A continuation's first step ``first`` (at θ = 0) with the names of ``named`` (the
+    named analysis at θ = 0): ``named`` itself where the path starts from it (the naming's
+    own path, :func:`label_roots_steps`), else :func:`_transfer`."""
+    return named if first is named else _transfer(named, first)
+
+
 def _carry_names_steps(equations: BladeEquations, steps, last_only: bool = False):
     """:func:`carry_names` as a generator of analysis requests (``last_only``: only the
     last step named, returned alone in the list: what :func:`label_roots` needs; its names
     are the same, since each step's come from the first step's and the tracking)."""
     if has_inflow_root(equations):
         originals = list(steps)
-        first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+        first = _named_first((yield from _named_at_zero_steps(equations)), steps[0])
         named = yield from _carry_structural_steps(equations, _structural(first),
                                                    [_structural(st) for st in steps],
                                                    last_only)
         originals = originals[-len(named):]
         return [_with_inflow(st, original) for st, original in zip(named, originals)]
-    first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+    first = _named_first((yield from _named_at_zero_steps(equations)), steps[0])
     return (yield from _carry_structural_steps(equations, first, steps, last_only))
 
 
@@ -322,6 +329,6 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
     if not along.success:
         raise along.failure
     steps = [zero] + along.records + ([stability] if end else [])
-    return _transfer((yield from _carry_names_steps(equations, steps, last_only=True))[-1],
-                     stability)
+    named = (yield from _carry_names_steps(equations, steps, last_only=True))[-1]
+    return named if end else _transfer(named, stability)  # at the end: stability named
 
