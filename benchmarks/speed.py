@@ -192,7 +192,39 @@ def critical_map(size=12, repeat=3, alone_points=6):
                 seeds=map_seeds(flats, spec.shape) if seeded else None)
         return out
 
+    def searched():
+        """Per chunk its lockstep engine, equations, seeds' outcomes (the map search
+        without the names), for timing the names alone."""
+        from hingeless.analyses.critical import MAP_STRIDE, check_critical
+        from hingeless.analyses.critical_map import map_outcomes
+
+        band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
+        out = []
+        for start in range(0, len(points), chunk):
+            flats = list(range(start, min(start + chunk, len(points))))
+            equations = [h.build_equations(points[f]) for f in flats]
+            engine = lockstep.LockstepEngine(equations)
+            out.append((engine, equations, map_outcomes(
+                engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01, tolerance=1e-8,
+                band=band, min_growth=min_growth, map_stride=MAP_STRIDE)))
+        return out
+
+    def names(chunks):
+        """The names of the map's results (critical_result_steps of every point, in
+        lockstep as critical_points runs them), from the searched outcomes."""
+        from hingeless.analyses.critical import critical_result_steps
+        from hingeless.analyses.requests import run as run_requests
+
+        fresh()
+        for engine, equations, outcomes in chunks:
+            run_requests([critical_result_steps(e, o, 0.0, 0.6)
+                          for e, o in zip(equations, outcomes)], engine,
+                         window=lockstep.CRITICAL_WINDOW)
+
     seconds, eig = interleaved(run, matrix, spec.size, repeat)
+    chunks = searched()
+    names_cpu, names_eig = interleaved(lambda: names(chunks), matrix, spec.size, repeat,
+                                       timer=time.thread_time)
     cpu, cpu_eig = interleaved(run, matrix, spec.size, repeat, timer=time.thread_time)
     old_cpu, old_eig = interleaved(lambda: by_chunks(False), matrix, spec.size, repeat,
                                    timer=time.thread_time)
@@ -228,6 +260,7 @@ def critical_map(size=12, repeat=3, alone_points=6):
             "scan_analyses_per_point_lockstep": scan,
             "one_point_scan_analyses_per_point": per_point(old_stats, True),
             "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
+            "naming_cpu_eigs_per_point": names_cpu / names_eig,
             "checked_points": stats.get("map_checked", 0),
             "searched_again_points": stats.get("map_searched_again", 0),
             "max_theta_crit_difference": float(np.nanmax(np.abs(
@@ -304,7 +337,8 @@ def main(argv):
               f" one point at a time {m['one_at_a_time_eigs_per_point']:.0f} x eig")
         print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan, Brent"
               f" and the checks (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full"
-              f" ones for the names; {m['analyses_alone_per_point']:.2f} of them one at a"
+              f" ones for the names ({m['naming_cpu_eigs_per_point']:.1f} x eig per point"
+              f" in CPU time); {m['analyses_alone_per_point']:.2f} of them one at a"
               f" time; {m['checked_points']} points checked at a neighbour's bracket,"
               f" {m['searched_again_points']} searched again")
         print(f"   the map search {m['map_search_cpu_eigs_per_point']:.1f} x eig per point in"
