@@ -340,3 +340,36 @@ def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equ
         assert [r.name for r in named.roots] == [r.name for r in result.stability.roots]
         checked += result.stability.theta > 0
     assert checked >= 2
+
+
+def test_continuation_steps_start_between_anchors_and_reach_the_same_points(equations):
+    """continuation_steps(anchors=...): a step between two solved points of the path starts
+    from them (the naming of a θ_crit result from its scan's points); the steps reach the
+    same equilibria as from the last steps, to Newton's convergence."""
+    from hingeless.analyses.path import continuation_steps
+
+    eqs = equations[4]
+    anchors, history = [], []
+    for theta in np.linspace(0.0, 0.24, 9):  # light steps every 0.03 rad
+        history = (history + [light_step(eqs, float(theta), tuple(history))])[-3:]
+        anchors.append(history[-1])
+    thetas = [0.05, 0.1, 0.14, 0.2, 0.3]  # the last one beyond the anchors
+    zero = linear.analyze(eqs, anchors[0].equilibrium)
+    generator = continuation_steps(eqs, thetas, [zero], anchors=anchors[1:])
+    request, starts = next(generator), []
+    try:
+        while True:
+            starts.append(request.history)
+            request = generator.send(request.solve())
+    except StopIteration as done:
+        anchored = done.value
+    for theta, start in zip(thetas[:-1], starts):
+        low, high = start
+        assert low.light and high.light and low.theta < theta < high.theta
+        assert high.theta - low.theta == pytest.approx(0.03)
+    assert not starts[-1][-1].light  # beyond the anchors: from its own last steps
+    plain = requests.solve(continuation_steps(eqs, thetas, [zero]))
+    for a, b in zip(anchored.records, plain.records):
+        assert a.theta == b.theta
+        assert np.max(np.abs(a.equilibrium.coordinates - b.equilibrium.coordinates)) < 1e-9
+        assert np.max(np.abs(a.eigenvalues - b.eigenvalues)) < 1e-8

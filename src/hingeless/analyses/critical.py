@@ -533,6 +533,12 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
         limit, reported = float(outcome.crossing[0]), [outcome.crossing[1]]
     excluded = [(theta, res, j) for theta, res, j in scan.excluded
                 if limit is None or theta <= limit]
+    # The naming's continuation from θ = 0 goes along the scan's: its steps start from the
+    # scan's solved points (the map scan's) and the crossing on either side.
+    anchors = list(scan.solved.values())
+    if outcome.crossing is not None:
+        anchors.append(outcome.crossing[1])
+    anchors.sort(key=lambda r: r.theta)
     full = {}
     for result in reported + [res for _, res, _ in excluded]:
         # The full analysis at the result's equilibrium, roots named, and the index of
@@ -543,7 +549,8 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
         analysis = yield FullAnalysis(equations, result.equilibrium)
         # Each result was continued along θ from the undeformed blade: its analysis is the
         # last step of the naming's continuation.
-        at = yield from label_roots_steps(equations, analysis, on_path=True)
+        at = yield from label_roots_steps(equations, analysis, on_path=True,
+                                          anchors=anchors)
         full[key] = (at, match_roots(np.asarray(result.eigenvalues), at.eigenvalues))
 
     def root_of(result, j):

@@ -307,17 +307,26 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
 
 
 def label_roots_steps(equations: BladeEquations, stability: Stability, *,
-                      on_path: bool = False):
+                      on_path: bool = False, anchors=()):
     """:func:`label_roots` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`),
     so that the names of many points can be found in lockstep.
 
-    ``on_path``: ``stability``'s equilibrium is the one the continuation from θ = 0 reaches
-    at its θ (it was continued along θ from the undeformed blade, as a θ_crit search's
-    results are, :func:`hingeless.analyses.critical.critical_result_steps`): it is then the
-    path's last step itself, instead of a continuation step solved again at its θ (the same
-    point to Newton's convergence; the path, its other steps and the tracking are
-    :func:`label_roots`'s).
+    Two shortcuts for an analysis whose equilibrium was continued along θ from the
+    undeformed blade (a θ_crit search's results,
+    :func:`hingeless.analyses.critical.critical_result_steps`); the path, its steps and the
+    tracking stay :func:`label_roots`'s, the steps' equilibria the same points to Newton's
+    convergence.
+
+    Parameters
+    ----------
+    on_path : bool
+        ``stability``'s equilibrium is the one the continuation from θ = 0 reaches at its
+        θ: it is the path's last step itself, instead of a step solved again at its θ.
+    anchors : sequence of Stability
+        Solved points of that continuation (light analyses will do), ascending in θ: each
+        step of the path between two of them starts from them
+        (:func:`hingeless.analyses.path.continuation_steps`).
     """
     if stability.roots and stability.roots[0].name is not None:
         return stability
@@ -325,7 +334,7 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
     zero = yield from _named_at_zero_steps(equations)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
     along = yield from continuation_steps(
-        equations, [float(t) for t in path[1:len(path) - end]], [zero])
+        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors)
     if not along.success:
         raise along.failure
     steps = [zero] + along.records + ([stability] if end else [])

@@ -19,7 +19,7 @@ from .requests import ContinuationStep, solve
 __all__ = ["continuation_steps", "sequential_path"]
 
 
-def continuation_steps(equations: BladeEquations, thetas, history=()):
+def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()):
     """Full analyses along ``thetas``, each step continued from the last solutions, as a
     generator of :class:`~hingeless.analyses.requests.ContinuationStep` requests.
 
@@ -30,6 +30,11 @@ def continuation_steps(equations: BladeEquations, thetas, history=()):
         Pitch angles in the order to visit them [rad].
     history : sequence of Stability
         Up to three solved neighbours of the first pitch, oldest first.
+    anchors : sequence of Stability, optional
+        Points of the same path solved already (with equilibrium, tangent and static
+        Jacobian: light analyses will do), ascending in θ: a step between two of them
+        starts from the nearest on either side (the cubic Hermite interpolation and the
+        Jacobian interpolated linearly) instead of from the last steps.
 
     Returns
     -------
@@ -42,8 +47,13 @@ def continuation_steps(equations: BladeEquations, thetas, history=()):
     out = []
     history = list(history)[-3:]
     for theta in thetas:
+        start = tuple(history)
+        below = [a for a in anchors if a.theta < theta]
+        above = [a for a in anchors if a.theta > theta]
+        if below and above:
+            start = (below[-1], above[0])
         try:
-            result = yield ContinuationStep(equations, theta, tuple(history))
+            result = yield ContinuationStep(equations, theta, start)
         except ConvergenceError as error:
             return PathResult.failed(out, error)
         out.append(result)
