@@ -246,19 +246,26 @@ def carry_names(equations: BladeEquations, steps) -> list:
     return solve(_carry_names_steps(equations, steps))
 
 
+def _named_first(named: Stability, first: Stability) -> Stability:
+    """A continuation's first step ``first`` (at θ = 0) with the names of ``named`` (the
+    named analysis at θ = 0): ``named`` itself where the path starts from it (the naming's
+    own path, :func:`label_roots_steps`), else :func:`_transfer`."""
+    return named if first is named else _transfer(named, first)
+
+
 def _carry_names_steps(equations: BladeEquations, steps, last_only: bool = False):
     """:func:`carry_names` as a generator of analysis requests (``last_only``: only the
     last step named, returned alone in the list: what :func:`label_roots` needs; its names
     are the same, since each step's come from the first step's and the tracking)."""
     if has_inflow_root(equations):
         originals = list(steps)
-        first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+        first = _named_first((yield from _named_at_zero_steps(equations)), steps[0])
         named = yield from _carry_structural_steps(equations, _structural(first),
                                                    [_structural(st) for st in steps],
                                                    last_only)
         originals = originals[-len(named):]
         return [_with_inflow(st, original) for st, original in zip(named, originals)]
-    first = _transfer((yield from _named_at_zero_steps(equations)), steps[0])
+    first = _named_first((yield from _named_at_zero_steps(equations)), steps[0])
     return (yield from _carry_structural_steps(equations, first, steps, last_only))
 
 
@@ -299,18 +306,38 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
     return solve(label_roots_steps(equations, stability))
 
 
-def label_roots_steps(equations: BladeEquations, stability: Stability):
+def label_roots_steps(equations: BladeEquations, stability: Stability, *,
+                      on_path: bool = False, anchors=()):
     """:func:`label_roots` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`),
-    so that the names of many points can be found in lockstep."""
+    so that the names of many points can be found in lockstep.
+
+    Two shortcuts for an analysis whose equilibrium was continued along θ from the
+    undeformed blade (a θ_crit search's results,
+    :func:`hingeless.analyses.critical.critical_result_steps`); the path, its steps and the
+    tracking stay :func:`label_roots`'s, the steps' equilibria the same points to Newton's
+    convergence.
+
+    Parameters
+    ----------
+    on_path : bool
+        ``stability``'s equilibrium is the one the continuation from θ = 0 reaches at its
+        θ: it is the path's last step itself, instead of a step solved again at its θ.
+    anchors : sequence of Stability
+        Solved points of that continuation (light analyses will do), ascending in θ: each
+        step of the path between two of them starts from them
+        (:func:`hingeless.analyses.path.continuation_steps`).
+    """
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
     zero = yield from _named_at_zero_steps(equations)
-    along = yield from continuation_steps(equations, [float(t) for t in path[1:]], [zero])
+    end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
+    along = yield from continuation_steps(
+        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors)
     if not along.success:
         raise along.failure
-    steps = [zero] + along.records
-    return _transfer((yield from _carry_names_steps(equations, steps, last_only=True))[-1],
-                     stability)
+    steps = [zero] + along.records + ([stability] if end else [])
+    named = (yield from _carry_names_steps(equations, steps, last_only=True))[-1]
+    return named if end else _transfer(named, stability)  # at the end: stability named
 
