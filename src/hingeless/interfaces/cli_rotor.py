@@ -20,7 +20,7 @@ from typing import Annotated
 import typer
 
 from hingeless.errors import ParameterError
-from hingeless.interfaces.cli_options import parse_count_range
+from hingeless.interfaces.cli_options import JsonOption, parse_count_range
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
 from hingeless.validation import check_output_file
 
@@ -69,9 +69,7 @@ def rotor_command(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Coleman diagram: frequency and real part against rpm, the unstable "
              "bands shaded.")] = None,
-    json_output: Annotated[bool, typer.Option(
-        "--json", help="Print the result as JSON on stdout (and nothing else there).")
-    ] = False,
+    json_output: JsonOption = False,
     theta: Annotated[float | None, typer.Option(
         "--theta", metavar="RAD",
         help="Collective pitch of a hingeless rotor's blades [rad]; default the case's "
