@@ -154,19 +154,11 @@ def _draw(sweep, path: Path) -> None:
 
 
 def _print_text(sweep, plot) -> None:
-    from hingeless.interfaces.cli_rotor_map import blade_loads
+    from hingeless.interfaces.cli_rotor_map import blade_loads, on_support
     from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED
 
     rotor = sweep.case
-    support = rotor.support
-
-    loads = blade_loads(rotor)
-    _out(f"{rotor.name}: {rotor.blades} blades on a support "
-         f"({'isotropic' if support.isotropic else 'anisotropic'}"
-         + (f", lag damper inoperative on blade"
-            f"{'s' if len(rotor.inoperative_dampers) > 1 else ''} "
-            f"{', '.join(map(str, rotor.inoperative_dampers))}"
-            if rotor.inoperative_dampers else "") + f"); method {sweep.method}; {loads}")
+    _out(f"{on_support(rotor)}; method {sweep.method}; {blade_loads(rotor)}")
     nondimensional = rotor.nondimensional
     if nondimensional:
         _out("nondimensional case: speeds are Ω/Ω₀, real parts per rev of Ω₀")

@@ -20,7 +20,7 @@ from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
 from hingeless.validation import check_output_file
 
-__all__ = ["run_rotor_map", "MAX_ROWS"]
+__all__ = ["run_rotor_map", "MAX_ROWS", "blade_loads", "on_support"]
 
 #: Rows of the text table; the rest is in the file.
 MAX_ROWS = 40
@@ -124,8 +124,17 @@ def blade_loads(rotor, theta_axis: bool = False) -> str:
                else "in air, the hub's velocity left out of the air loads (hub_air off)"))
 
 
+def on_support(rotor) -> str:
+    """The header's first words: the case's name, its blades and its support (isotropic or
+    not, and the blades whose lag damper is inoperative)."""
+    dampers = rotor.inoperative_dampers
+    inoperative = (f", lag damper inoperative on blade{'s' if len(dampers) > 1 else ''} "
+                   f"{', '.join(map(str, dampers))}" if dampers else "")
+    return (f"{rotor.name}: {rotor.blades} blades on a support "
+            f"({'isotropic' if rotor.support.isotropic else 'anisotropic'}{inoperative})")
+
+
 def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
-    support = rotor.support
     over = " × ".join(f"{a.name} ({len(a)})" for a in axes)
     if speeds is None:
         where = "each point at its rpm" if "rpm" in ds.dims else f"at {_g(rotor.rpm)} rpm"
@@ -133,12 +142,8 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
         where = f"at {_g(speeds[0])} rpm"
     else:
         where = f"over {_g(speeds[0])} to {_g(speeds[-1])} rpm ({len(speeds)} speeds)"
-    dampers = rotor.inoperative_dampers
-    inoperative = (f", lag damper inoperative on blade{'s' if len(dampers) > 1 else ''} "
-                   f"{', '.join(map(str, dampers))}" if dampers else "")
-    _out(f"{rotor.name}: {rotor.blades} blades on a support "
-         f"({'isotropic' if support.isotropic else 'anisotropic'}{inoperative}); stability "
-         f"map over {over}, {where}; {blade_loads(rotor, 'blade_theta' in ds.dims)}")
+    _out(f"{on_support(rotor)}; stability map over {over}, {where}; "
+         f"{blade_loads(rotor, 'blade_theta' in ds.dims)}")
     if out is not None:
         _out(f"wrote {out}")
     _out()
