@@ -38,6 +38,7 @@ from ..analyses.rotor_sweep import GROWTH_THRESHOLD, UnstableBand, rotor_sweep
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
 from ..model.rotor import ElasticBlade, RotorCase
+from ..validation import capped_workers
 from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
@@ -396,7 +397,7 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
         :func:`~hingeless.analyses.ground_resonance.rotor_stability` chooses.
     workers : int, optional
         Run on this many local processes (:func:`~hingeless.studies.execution.
-        process_pool`); default in this process.
+        process_pool`), at most one per task; default in this process.
     executor : concurrent.futures.Executor, optional
         Run on this executor instead (e.g. a dask client's).
     progress : callable, optional
@@ -457,12 +458,13 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
     for index in indices:  # every point's case is checked before anything runs
         settings = _settings(axes, index)
         points.append((_point_case(case, settings), settings.get("rpm")))
-    pool = process_pool(workers) if executor is None and workers and workers > 1 else None
-    runner = executor or pool or SerialExecutor()
     parallel = (workers or 1) if executor is None else 4
     chunk = chunk_points or max(1, math.ceil(size / (4 * parallel)))
     tasks = [(start, _chunk, (points[start:start + chunk], speeds, method))
              for start in range(0, size, chunk)]
+    used = capped_workers(workers, len(tasks)) if workers else 1  # no idle process
+    pool = process_pool(used) if executor is None and used > 1 else None
+    runner = executor or pool or SerialExecutor()
     results: list = [None] * size
     done = [0]
 
