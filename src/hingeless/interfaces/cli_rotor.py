@@ -20,7 +20,7 @@ from typing import Annotated
 import typer
 
 from hingeless.errors import ParameterError
-from hingeless.interfaces.cli_options import parse_count_range
+from hingeless.interfaces.cli_options import JsonOption, parse_count_range
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
 from hingeless.validation import check_output_file
 
@@ -69,9 +69,7 @@ def rotor_command(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Coleman diagram: frequency and real part against rpm, the unstable "
              "bands shaded.")] = None,
-    json_output: Annotated[bool, typer.Option(
-        "--json", help="Print the result as JSON on stdout (and nothing else there).")
-    ] = False,
+    json_output: JsonOption = False,
     theta: Annotated[float | None, typer.Option(
         "--theta", metavar="RAD",
         help="Collective pitch of a hingeless rotor's blades [rad]; default the case's "
@@ -156,19 +154,11 @@ def _draw(sweep, path: Path) -> None:
 
 
 def _print_text(sweep, plot) -> None:
-    from hingeless.interfaces.cli_rotor_map import blade_loads
+    from hingeless.interfaces.cli_rotor_map import blade_loads, on_support
     from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED
 
     rotor = sweep.case
-    support = rotor.support
-
-    loads = blade_loads(rotor)
-    _out(f"{rotor.name}: {rotor.blades} blades on a support "
-         f"({'isotropic' if support.isotropic else 'anisotropic'}"
-         + (f", lag damper inoperative on blade"
-            f"{'s' if len(rotor.inoperative_dampers) > 1 else ''} "
-            f"{', '.join(map(str, rotor.inoperative_dampers))}"
-            if rotor.inoperative_dampers else "") + f"); method {sweep.method}; {loads}")
+    _out(f"{on_support(rotor)}; method {sweep.method}; {blade_loads(rotor)}")
     nondimensional = rotor.nondimensional
     if nondimensional:
         _out("nondimensional case: speeds are Ω/Ω₀, real parts per rev of Ω₀")
