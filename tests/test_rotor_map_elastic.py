@@ -141,3 +141,46 @@ def test_a_pitch_axis_is_named_as_such_not_the_base_pitch(case, tmp_path):
     assert both.exit_code == 2
     assert both.output.strip() == ("hingeless: error: --grid blade_theta gives each point its "
                                    "pitch; give it or --theta, not both")
+
+
+def test_a_nondimensional_map_is_per_rev_of_the_nominal_speed():
+    """A nondimensional case's map gives its real parts per rev of Ω₀ and its speeds as
+    Ω/Ω₀, as ``hingeless rotor`` prints them: max_real is the point's largest real part in
+    the package's units (Ω₀ = NONDIMENSIONAL_ROTOR_SPEED) divided by Ω₀, and the text,
+    the plot and the attributes say per rev and Ω/Ω₀, never 1/s or rpm."""
+    import io
+    from contextlib import redirect_stdout
+
+    from hingeless.interfaces.cli_rotor_map import _print_text, _records
+    from hingeless.model.parameters import Blade, Case, Options
+    from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase, \
+        Support
+    from hingeless.plots.rotor_map import plot_rotor_map
+    from hingeless.studies.rotor_map import RotorAxis, rotor_map
+
+    case = Case(blade=Blade(precone=0.03, lambda_lag=0.05), options=Options(modes=2))
+    base = RotorCase(blade=ElasticBlade(case, theta=0.1),
+                     support=Support(mass_x=2.0, mass_y=2.0, stiffness_x=1.0,
+                                     stiffness_y=1.0), blades=4, rpm=1.0)
+    speeds = [0.8, 1.0, 1.2]
+    axes = [RotorAxis("support_damping", (0.0, 0.05))]
+    ds = rotor_map(base, axes, speeds)
+    for k, damping in enumerate(axes[0].values):
+        point = map_point(base.replace(support_damping_x=damping,
+                                       support_damping_y=damping), speeds)
+        assert float(ds["max_real"][k]) == pytest.approx(
+            point.max_real / NONDIMENSIONAL_ROTOR_SPEED, rel=1e-12)
+        assert float(ds["peak_rpm"][k]) == pytest.approx(point.peak_rpm, rel=1e-12)
+    assert (ds.attrs["real_units"], ds.attrs["speed_units"]) == ("per rev", "Ω/Ω₀")
+    assert ds["max_real"].attrs["units"] == "1" and ds["support_damping"].attrs["units"] == "1"
+    text = io.StringIO()
+    with redirect_stdout(text):
+        _print_text(base, ds, axes, speeds, _records(ds, axes), None, None)
+    # (_out writes Ω/Ω₀ as Omega/Omega0 where the stream cannot encode it)
+    assert "max real [per rev]" in text.getvalue()
+    assert "peak [Ω/Ω₀]" in text.getvalue() or "peak [Omega/Omega" in text.getvalue()
+    assert " = 0.8 to 1.2 (3 speeds)" in text.getvalue()
+    assert "rpm" not in text.getvalue() and "1/s" not in text.getvalue()
+    drawn = plot_rotor_map(ds)
+    assert drawn["ax"].get_ylabel() == "largest real part [per rev]"
+    assert "rpm" not in drawn["ax"].get_title()

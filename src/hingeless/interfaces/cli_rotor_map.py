@@ -136,12 +136,15 @@ def on_support(rotor) -> str:
 
 def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
     over = " × ".join(f"{a.name} ({len(a)})" for a in axes)
+    real_units, speed = ds.attrs["real_units"], ds.attrs["speed_units"]
+    at = (lambda v: f"{_g(v)} rpm") if speed == "rpm" else (lambda v: f"{speed} = {_g(v)}")
     if speeds is None:
-        where = "each point at its rpm" if "rpm" in ds.dims else f"at {_g(rotor.rpm)} rpm"
+        where = f"each point at its {speed}" if "rpm" in ds.dims else f"at {at(rotor.rpm)}"
     elif len(speeds) == 1:
-        where = f"at {_g(speeds[0])} rpm"
+        where = f"at {at(speeds[0])}"
     else:
-        where = f"over {_g(speeds[0])} to {_g(speeds[-1])} rpm ({len(speeds)} speeds)"
+        where = (f"over {at(speeds[0])} to {_g(speeds[-1])}{' rpm' if speed == 'rpm' else ''}"
+                 f" ({len(speeds)} speeds)")
     _out(f"{on_support(rotor)}; stability map over {over}, {where}; "
          f"{blade_loads(rotor, 'blade_theta' in ds.dims)}")
     if out is not None:
@@ -163,8 +166,8 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
         rows.append(cells + [f"{record['max_real']:+.6f}", f"{record['peak_rpm']:.2f}",
                              record["name"] or "",
                              "unstable " + band if record["unstable"] else "stable"])
-    headers = [a.name for a in axes] + ["max real [1/s]", "peak [rpm]", "name",
-                                        "stability [band rpm]"]
+    headers = [a.name for a in axes] + [f"max real [{real_units}]", f"peak [{speed}]", "name",
+                                        f"stability [band {speed}]"]
     for line in _table(headers, rows, "r" * (len(axes) + 2) + "ll", indent="  "):
         _out(line)
     if len(records) > MAX_ROWS:

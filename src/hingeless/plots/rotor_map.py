@@ -71,8 +71,12 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     high = float(finite.max()) if finite.size else span
     norm = TwoSlopeNorm(vcenter=0.0, vmin=min(low, -1e-3 * span), vmax=max(high, 1e-3 * span))
     speeds = json.loads(ds.attrs.get("rpm_range", "null"))
-    where = (f"over {speeds[0]:g} to {speeds[-1]:g} rpm" if speeds and len(speeds) > 1
-             else f"at {speeds[0]:g} rpm" if speeds else "at each rpm")
+    speed = ds.attrs.get("speed_units", "rpm")  # a nondimensional case: Ω/Ω₀
+    real_label = f"largest real part [{ds.attrs.get('real_units', '1/s')}]"
+    at = (lambda v: f"{v:g} rpm") if speed == "rpm" else (lambda v: f"{speed} = {v:g}")
+    where = (f"over {at(speeds[0])} to {speeds[-1]:g}{' rpm' if speed == 'rpm' else ''}"
+             if speeds and len(speeds) > 1
+             else f"at {at(speeds[0])}" if speeds else f"at each {speed}")
     title = ds.attrs.get("title", "rotor map").replace("hingeless rotor stability map of "
                                                        "case ", "")
     out = {"ax": ax, "boundary": None, "filled": None, "colorbar": None,
@@ -87,7 +91,7 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
         filled = ax.contourf(x, y, real, levels=edges, cmap="RdBu_r", norm=norm)
         out["filled"] = filled
         out["colorbar"] = ax.figure.colorbar(filled, ax=ax,
-                                             label="largest real part [1/s]")
+                                             label=real_label)
         if finite.size and low < 0.0 < high:
             out["boundary"] = ax.contour(x, y, real, levels=[0.0], colors="k",
                                          linewidths=2.0)
@@ -104,7 +108,7 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
         ax.fill_between(x, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
                         color="tab:red", alpha=0.15, lw=0, label="unstable")
         ax.set_xlabel(_label(ds, x_name))
-        ax.set_ylabel("largest real part [1/s]")
+        ax.set_ylabel(real_label)
         ax.grid(True, alpha=0.3)
     ax.set_title(f"{title}: largest real part {where}")
     return out

@@ -37,12 +37,12 @@ from ..analyses.ground_resonance import rotor_stability
 from ..analyses.rotor_sweep import GROWTH_THRESHOLD, UnstableBand, rotor_sweep
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
-from ..model.rotor import ElasticBlade, RotorCase
+from ..model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 from ..validation import capped_workers
 from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
-           "rotor_map", "MAX_AXIS_VALUES", "MAX_MAP_POINTS", "MAP_VARIABLES"]
+           "rotor_map", "map_units", "MAX_AXIS_VALUES", "MAX_MAP_POINTS", "MAP_VARIABLES"]
 
 #: Values one axis may have, and grid points a map may have.
 MAX_AXIS_VALUES = 1000
@@ -481,16 +481,28 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
     return _dataset(case, axes, speeds, results, shape, xr)
 
 
+def map_units(case: RotorCase) -> tuple[str, str]:
+    """The units of a map's real parts and rotor speeds, as the text, the plot and the
+    Dataset's attributes ``real_units`` and ``speed_units`` give them: ``("1/s", "rpm")``,
+    or for a nondimensional case ``("per rev", "Ω/Ω₀")`` (its "rpm" are speed ratios and
+    its real parts are given per rev of Ω₀, as ``hingeless rotor`` prints them)."""
+    return ("per rev", "Ω/Ω₀") if case.nondimensional else ("1/s", "rpm")
+
+
 def _dataset(case, axes, speeds, results, shape, xr):
-    """The map's Dataset from the points in grid (C) order."""
+    """The map's Dataset from the points in grid (C) order (a nondimensional case's real
+    parts per rev of Ω₀, its speeds and support fields nondimensional)."""
     dims = tuple(axis.name for axis in axes)
+    nondimensional = case.nondimensional
+    real_scale = 1.0 / NONDIMENSIONAL_ROTOR_SPEED if nondimensional else 1.0
+    real_units, speed_units = map_units(case)
 
     def grid(values, dtype):
         return np.array(values, dtype=dtype).reshape(shape)
 
     worst = [p.worst for p in results]
     data = {
-        "max_real": grid([p.max_real for p in results], float),
+        "max_real": grid([p.max_real * real_scale for p in results], float),
         "peak_rpm": grid([p.peak_rpm for p in results], float),
         "name": grid([p.name for p in results], object),
         "unstable": grid([p.unstable for p in results], bool),
@@ -504,6 +516,9 @@ def _dataset(case, axes, speeds, results, shape, xr):
     variables = {}
     for name, values in data.items():
         unit, description = MAP_VARIABLES[name]
+        if nondimensional and unit:  # "1/s" -> per rev of Ω₀, "rpm" -> Ω/Ω₀
+            description += " [per rev of Ω₀]" if unit == "1/s" else " [Ω/Ω₀]"
+            unit = "1"
         attrs = {"long_name": description}
         if unit:
             attrs["units"] = unit
@@ -511,6 +526,9 @@ def _dataset(case, axes, speeds, results, shape, xr):
             values = values.astype(str)
         variables[name] = (dims, values, attrs)
     units = rotor_axes(case)
+    if nondimensional:  # the support's and the rpm axis's values are in m₀, R and Ω₀
+        units = {name: ("1" if name == "rpm" or name.startswith("support_") else unit)
+                 for name, unit in units.items()}
     coords = {axis.name: ((axis.name,), np.array(axis.values, dtype=float),
                           {"units": units[axis.name], "long_name": axis.name})
               for axis in axes}
@@ -525,7 +543,11 @@ def _dataset(case, axes, speeds, results, shape, xr):
         "grid": json.dumps([[a.name, list(a.values)] for a in axes]),
         "rpm_range": json.dumps(speeds),
         "growth_threshold": json.dumps({m: GROWTH_THRESHOLD[m] for m in methods}),
-        "conventions_note": ("SI units; max_real is the largest real part of any root over"
+        "real_units": real_units,
+        "speed_units": speed_units,
+        "conventions_note": ("nondimensional case: speeds Ω/Ω₀, the support in m₀, R and Ω₀,"
+                             " max_real per rev of Ω₀; " if nondimensional else "") + (
+                             "SI units; max_real is the largest real part of any root over"
                              " rpm_range (each point at its own speed with an rpm axis), "
                              "maximized between the sweep's speeds; unstable where it "
                              "exceeds growth_threshold times the rotor speed [rad/s]; see "
