@@ -143,8 +143,9 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
     elif len(speeds) == 1:
         where = f"at {at(speeds[0])}"
     else:
-        where = (f"over {at(speeds[0])} to {_g(speeds[-1])}{' rpm' if speed == 'rpm' else ''}"
-                 f" ({len(speeds)} speeds)")
+        span = f"{_g(speeds[0])} to {_g(speeds[-1])}"
+        where = (f"over {span} rpm" if speed == "rpm" else f"over {speed} = {span}") + (
+            f" ({len(speeds)} speeds)")
     _out(f"{on_support(rotor)}; stability map over {over}, {where}; "
          f"{blade_loads(rotor, 'blade_theta' in ds.dims)}")
     if out is not None:

@@ -74,7 +74,8 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     speed = ds.attrs.get("speed_units", "rpm")  # a nondimensional case: Ω/Ω₀
     real_label = f"largest real part [{ds.attrs.get('real_units', '1/s')}]"
     at = (lambda v: f"{v:g} rpm") if speed == "rpm" else (lambda v: f"{speed} = {v:g}")
-    where = (f"over {at(speeds[0])} to {speeds[-1]:g}{' rpm' if speed == 'rpm' else ''}"
+    span = f"{speeds[0]:g} to {speeds[-1]:g}" if speeds else ""
+    where = ((f"over {span} rpm" if speed == "rpm" else f"over {speed} = {span}")
              if speeds and len(speeds) > 1
              else f"at {at(speeds[0])}" if speeds else f"at each {speed}")
     title = ds.attrs.get("title", "rotor map").replace("hingeless rotor stability map of "
