@@ -333,10 +333,11 @@ class BladeEquations(JetDerivatives):
         from_root = physics.named_integrals(physics.root_integrands(
             section, moving=moving, air=air, spin_rate=spin_rate), tables.from_root)
         motion = physics.kinematics(from_root)
+        pitch = physics.structural_pitch(theta, section.phi if torsion else None, k.twist)
+        pitch_sin_cos = None if self.rigid else sin_cos(pitch)
         tension_pitch = None
         if k.tension_offset is not None:  # the tension centre's stretch (§16.8)
-            tension_pitch = sin_cos(physics.structural_pitch(
-                theta, section.phi if torsion else None, k.twist))
+            tension_pitch = sin_cos(pitch) if pitch_sin_cos is None else pitch_sin_cos
             motion = physics.tension_centre_kinematics(motion, physics.named_integrals(
                 physics.tension_centre_stretch(
                     section, k.tension_offset, k.tension_offset_flap, tension_pitch,
@@ -344,8 +345,6 @@ class BladeEquations(JetDerivatives):
         # Section loads per unit length, and the integrands of the tension (to the tip).
         lag, flap, to_tip = physics.inertial_loads(section, motion, c, s, x, k.mass,
                                                    moving=moving, hub=hub)
-        pitch = physics.structural_pitch(theta, section.phi if torsion else None, k.twist)
-        pitch_sin_cos = None if self.rigid else sin_cos(pitch)
         offset = None
         if k.offset is not None:
             offset = physics.centre_of_mass_offset(
