@@ -54,7 +54,7 @@ INFLOW_DYNAMICS: tuple[str, ...] = ("frozen", "quasi-static", "dynamic")
 TORSION_MODELS: tuple[str, ...] = ("elastic", "rigid")
 #: Allowed values of :attr:`Options.model`.
 BLADE_MODELS: tuple[str, ...] = ("elastic", "rigid")
-#: Allowed values of :attr:`Options.basis` (model/blade_modes.py keeps its own copy, BASES).
+#: Allowed values of :attr:`Options.basis` (docs/theory.md §16.11).
 GALERKIN_BASES: tuple[str, ...] = ("cantilever", "blade")
 #: Largest allowed :attr:`Options.modes`.
 MAX_MODES: int = 40

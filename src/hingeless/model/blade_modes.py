@@ -26,7 +26,7 @@ from ..errors import ParameterError
 from . import modes as _modes
 from .modes import ModeBasis
 
-__all__ = ["EXPANSION_MODES", "INDEPENDENCE", "BASES", "blade_basis", "blade_coefficients",
+__all__ = ["EXPANSION_MODES", "INDEPENDENCE", "blade_basis", "blade_coefficients",
            "expansion_error"]
 
 EXPANSION_MODES = 120
@@ -39,10 +39,6 @@ join the bending basis [-]."""
 RESIDUAL_NODES = _modes.default_nodes(_modes.MAX_MODES)
 """Quadrature nodes of the residual with the blade's modes: those of 40 cantilever modes, for
 the upper functions of the expansion (a section table's rule has at least 8 per panel) [-]."""
-
-BASES = ("cantilever", "blade")
-"""The Galerkin bases: uniform-cantilever modes, or the blade's own non-rotating modes."""
-
 
 def _expansion_roots(count: int) -> tuple[float, ...]:
     """Cantilever roots β_j beyond :data:`~hingeless.model.modes.MAX_MODES`: the first 40 from
