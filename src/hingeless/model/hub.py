@@ -178,9 +178,9 @@ def root_shear_linearization(equations: BladeEquations, q, theta, inflow, hub=No
     """
     q = np.atleast_2d(np.asarray(q, dtype=float))
     P, eq = q.shape[0], equations
-    coordinate = ("qv", "qw", "qf") if eq.nt else ("qv", "qw")
-    rate = ("dv", "dw", "df") if eq.nt else ("dv", "dw")
-    acceleration = ("av", "aw", "af") if eq.nt else ("av", "aw")
+    coordinate = eq._direction_blocks("q")
+    rate = eq._direction_blocks("d")
+    acceleration = eq._direction_blocks("a")
     blocks = set(coordinate + rate + acceleration + ("hx", "hy", "vx", "vy"))
     _, shear = eq.jet_rows(q, theta, inflow, blocks=blocks, hub=hub, shear=True)
     widths = eq.block_widths

@@ -91,10 +91,18 @@ def _block_widths(bending: int, torsion: int) -> dict:
     return {**widths, **dict.fromkeys(("lam", "lamd", "th", "hx", "hy", "vx", "vy"), 1)}
 
 
+_DIRECTION_BLOCKS = {kind: (kind + "v", kind + "w", kind + "f") for kind in "qda"}
+
+
 class JetDerivatives:
     """The residual's exact first derivatives from jet passes, methods of
     :class:`hingeless.model.equations.BladeEquations` (its base class; see the module's
     docstring for what it reads of the equations)."""
+
+    def _direction_blocks(self, kind: str) -> tuple:
+        """The derivative blocks of the coordinates (``kind`` ``"q"``), their rates
+        (``"d"``) or accelerations (``"a"``): lag, flap and, with torsion, torsion."""
+        return _DIRECTION_BLOCKS[kind][:3 if self.nt else 2]
 
     def mass_force_and_thrust(self, q, qd=None, *, theta, inflow, with_inflow_rate=False):
         """:meth:`mass_and_force` and the thrust with its q̈ derivative, from one jet pass.
@@ -118,7 +126,7 @@ class JetDerivatives:
         thrust_rate : float
             ∂C_T/∂λ̇ [-], only with ``with_inflow_rate``.
         """
-        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        acceleration = self._direction_blocks("a")
         keys = acceleration + (("lamd",) if with_inflow_rate else ())
         q = np.asarray(q, dtype=float)
         rows, integral = self.jet_rows(
@@ -306,9 +314,9 @@ class JetDerivatives:
         seen by the air (§17.5), as a fourth item."""
         q = np.atleast_2d(np.asarray(q, dtype=float))
         P = q.shape[0]
-        coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
-        rate = ("dv", "dw", "df") if self.nt else ("dv", "dw")
-        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        coordinate = self._direction_blocks("q")
+        rate = self._direction_blocks("d")
+        acceleration = self._direction_blocks("a")
         blocks = set(coordinate + rate + acceleration + ("lam",) + (("th",) if with_theta
                                                                     else ()))
         if with_hub:
@@ -356,7 +364,7 @@ class JetDerivatives:
         """
         n = self.size
         q = np.asarray(q, dtype=float)
-        coordinate = ("qv", "qw", "qf") if self.nt else ("qv", "qw")
+        coordinate = self._direction_blocks("q")
         rows = self.jet_rows(q[None], theta, inflow, blocks=set(coordinate + ("lam",)))
         jac = np.empty((n + 1, n + 1))
         jac[:n] = self._jet_matrix(rows, coordinate + ("lam",), 1)[0]
@@ -394,7 +402,7 @@ class JetDerivatives:
 
     def mass_and_force(self, q, qd=None, *, theta, inflow):
         """M(q, q̇) = ∂R/∂q̈ and R(q, q̇, 0), from one jet pass (R is linear in q̈)."""
-        acceleration = ("av", "aw", "af") if self.nt else ("av", "aw")
+        acceleration = self._direction_blocks("a")
         q = np.asarray(q, dtype=float)
         rows = self.jet_rows(q[None], theta, inflow,
                              None if qd is None else np.asarray(qd, dtype=float)[None],
