@@ -414,8 +414,7 @@ class BladeEquations(JetDerivatives):
                     self._project(flap, flap_slope, moment_flap)]
             if torsion:
                 # The c.g. offsets' share of the axial force in the tension–torsion (§16.8).
-                offset_tension = (-(c * s)) * tip_integrals["offset_axial"] \
-                    if "offset_axial" in tip_integrals else None
+                offset_tension = physics.offset_axial_force(tip_integrals, c, s)
                 torque, twist_moment = physics.torsion_loads(
                     k, section, pitch_sin_cos, energy_rate, air_moment,
                     None if offset is None else offset.torque, accelerating=accelerating,

@@ -26,7 +26,7 @@ from .jets import integrals, sin_cos, times
 __all__ = ["Section", "Kinematics", "Velocities", "Offset", "AirLoads", "named_integrals",
            "root_integrands", "kinematics", "inertial_loads", "structural_pitch",
            "centre_of_mass_offset", "section_velocities", "air_loads", "follower_load",
-           "tension", "slope_loads", "bending_moments", "elastic_moments",
+           "tension", "offset_axial_force", "slope_loads", "bending_moments", "elastic_moments",
            "rigid_root_moments", "torsion_loads", "RotaryInertia", "rotary_inertia",
            "root_shear"]
 
@@ -425,7 +425,7 @@ def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass
         out = out + to_tip["air_axial"]
     moment_to_tip = to_tip.get("air_moment")
     if "offset_axial" in to_tip:
-        out = out - (c * s_) * to_tip["offset_axial"]
+        out = out + offset_axial_force(to_tip, c, s_)
         offset_moment = to_tip["offset_moment"]
         moment_to_tip = -offset_moment if moment_to_tip is None else (
             moment_to_tip - offset_moment)
@@ -434,6 +434,16 @@ def tension(to_tip: dict, tension_base, cos_precone, sin_precone, hub=None, mass
         moment_to_tip = -propeller_moment if moment_to_tip is None else (
             moment_to_tip - propeller_moment)
     return out, moment_to_tip
+
+
+def offset_axial_force(to_tip: dict, cos_precone, sin_precone):
+    """The centre-of-mass offsets' share of the axial force under precone,
+    −c_ps_p∫ₓ¹m(x_I sin ϑ + z_I cos ϑ) [mΩ²R²], from the integrals to the tip of
+    :func:`centre_of_mass_offset` (``"offset_axial"``): a part of :func:`tension`, and what
+    the tension–torsion of :func:`torsion_loads` takes as ``offset_tension``; None without
+    an offset (docs/theory.md §16.4, §16.8)."""
+    axial = to_tip.get("offset_axial")
+    return None if axial is None else (-(cos_precone * sin_precone)) * axial
 
 
 def slope_loads(s: Section, tension_, moment_to_tip, offset_slopes):
