@@ -26,6 +26,11 @@ USER_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
 the library's own setting alone."""
 
 
+def _chosen_in_environment() -> bool:
+    """Whether one of :data:`USER_VARIABLES` is set (not empty)."""
+    return any(os.environ.get(name) for name in USER_VARIABLES)
+
+
 def limit_blas_threads(threads: int = 1) -> bool:
     """Limit this process's BLAS library to ``threads`` threads, unless one of
     :data:`USER_VARIABLES` is set.
@@ -40,7 +45,7 @@ def limit_blas_threads(threads: int = 1) -> bool:
     bool
         True if the limit was applied, False if the environment chose already.
     """
-    if any(os.environ.get(name) for name in USER_VARIABLES):
+    if _chosen_in_environment():
         return False
     from threadpoolctl import threadpool_limits  # here: only the CLI and workers need it
 
@@ -58,7 +63,7 @@ def blas_threads(threads: int = 1):
     threads : int
         Threads the BLAS library may use in the block [-], >= 1.
     """
-    if any(os.environ.get(name) for name in USER_VARIABLES):
+    if _chosen_in_environment():
         yield
         return
     from threadpoolctl import threadpool_limits
