@@ -121,7 +121,6 @@ def blade_coefficients(sections, root: float, count: int,
     return _solve(count, torsion, *_properties(sections, root, size, torsion))
 
 
-
 def _properties(sections, root: float, size: int, torsion: bool):
     """The expansion functions and the table's distributions on the eigen-solve's rule."""
     interior = _modes._interior(root, sections.r if sections is not None else None)
@@ -166,7 +165,8 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     The lowest ``count`` non-rotating, in-vacuo frequencies of the uncoupled flap, lag and
     torsion problems together (scaled by the blade's Λ1, Λ2, κ and μ, so that they compare)
     and the lowest torsion frequency, as the roots ``modes = "auto"`` checks, in the first
-    2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested spaces, whose Rayleigh–Ritz values fall as functions are added. Their largest relative
+    2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested spaces, whose
+    Rayleigh–Ritz values fall as functions are added. Their largest relative
     change divided by (3/2)^p − 1 with p = 1, the slowest rate of a table (docs/theory.md
     §16.9, §16.11), so that the estimate errs high [-].
     """

@@ -8,10 +8,10 @@ mass matrix of the blade's inertia at the analysis' pitch: the mass at the elast
 offset's flap–torsion and lag–torsion inertia ∫m x_I cos ϑ ψ_i ϑ_j, −∫m x_I sin ϑ ψ_i ϑ_j
 (§16.4), those of the flapwise one with the direction turned a quarter, −∫m z_I sin ϑ ψ_i ϑ_j,
 −∫m z_I cos ϑ ψ_i ϑ_j (§16.8; the tension-centre offsets are stiffness-side and add no
-inertia to the order kept), and the bending rotary inertia on the slopes, ∫I_vv ψ_i′ψ_j′, ∫I_ww ψ_i′ψ_j′,
-∫I_vw ψ_i′ψ_j′ (§6.1), with ϑ = θ + θ_tw + φ₀ the structural pitch at the nodes. These are the
-q̈ terms of the residual's inertial loads at q = 0 in vacuo, exactly; a blade with no c.g.
-offset and no rotary inertia keeps its θ-independent metric
+inertia to the order kept), and the bending rotary inertia on the slopes, ∫I_vv ψ_i′ψ_j′,
+∫I_ww ψ_i′ψ_j′, ∫I_vw ψ_i′ψ_j′ (§6.1), with ϑ = θ + θ_tw + φ₀ the structural pitch at the
+nodes. These are the q̈ terms of the residual's inertial loads at q = 0 in vacuo, exactly; a
+blade with no c.g. offset and no rotary inertia keeps its θ-independent metric
 (:attr:`hingeless.model.equations.BladeEquations.energy_metric`) bit for bit.
 """
 

@@ -12,7 +12,8 @@ Layout. A value is an array of the plain residual's layout, ``(batch, G)`` (or a
 that broadcasts to it, e.g. ``(batch, 1)``), or None for an exact zero. Each derivative
 *block* (``"qv"``, ``"qw"``, ``"qf"``: the lag, flap and torsion coordinates; ``"lam"``,
 ``"th"``; ``"dv"``, ``"dw"``, ``"df"``: their rates; ``"av"``, ``"aw"``, ``"af"``: their
-accelerations; ``"lamd"``: the inflow's rate) is an array ``(batch or 1, D, G)``: D directions of the block at each node.
+accelerations; ``"lamd"``: the inflow's rate) is an array ``(batch or 1, D, G)``: D
+directions of the block at each node.
 A block a field does not depend on is absent, so a rate field about q̇ = 0 has value None
 and only its own block, and the product of two rate fields has neither value nor blocks:
 the second-order terms in the rates drop out exactly, with no arithmetic.

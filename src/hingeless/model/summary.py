@@ -35,7 +35,8 @@ def section_summary(blade, rotor=None) -> dict[str, Any] | None:
         None for a uniform blade clamped at the axis (nothing to add). Otherwise
         ``stations`` (count), ``span`` ([first station, 1], in R), ``root_cutout`` [R],
         ``nonzero`` (the optional columns twist / cg_offset / aero_offset / cg_offset_flap /
-        tension_offset / tension_offset_flap that are nonzero somewhere, in that order), ``file`` (the CSV as the case file names it, or None),
+        tension_offset / tension_offset_flap that are nonzero somewhere, in that order),
+        ``file`` (the CSV as the case file names it, or None),
         and ``reference``: the values the table's ratios refer to, nondimensional
         (``lambda_flap``, ``lambda_lag``, ``kappa``, ``chord`` [R], ``gyration_radius``
         [R], ``trapeze_ratio``) and, for a dimensional case, ``si`` (``mass`` [kg/m],
