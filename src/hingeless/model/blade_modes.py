@@ -26,7 +26,7 @@ from ..errors import ParameterError
 from . import modes as _modes
 from .modes import ModeBasis
 
-__all__ = ["EXPANSION_MODES", "INDEPENDENCE", "BASES", "blade_basis", "blade_coefficients",
+__all__ = ["EXPANSION_MODES", "INDEPENDENCE", "blade_basis", "blade_coefficients",
            "expansion_error"]
 
 EXPANSION_MODES = 120
@@ -39,10 +39,6 @@ join the bending basis [-]."""
 RESIDUAL_NODES = _modes.default_nodes(_modes.MAX_MODES)
 """Quadrature nodes of the residual with the blade's modes: those of 40 cantilever modes, for
 the upper functions of the expansion (a section table's rule has at least 8 per panel) [-]."""
-
-BASES = ("cantilever", "blade")
-"""The Galerkin bases: uniform-cantilever modes, or the blade's own non-rotating modes."""
-
 
 def _expansion_roots(count: int) -> tuple[float, ...]:
     """Cantilever roots β_j beyond :data:`~hingeless.model.modes.MAX_MODES`: the first 40 from
@@ -125,7 +121,6 @@ def blade_coefficients(sections, root: float, count: int,
     return _solve(count, torsion, *_properties(sections, root, size, torsion))
 
 
-
 def _properties(sections, root: float, size: int, torsion: bool):
     """The expansion functions and the table's distributions on the eigen-solve's rule."""
     interior = _modes._interior(root, sections.r if sections is not None else None)
@@ -170,7 +165,8 @@ def expansion_error(blade, torsion: bool, count: int = 6) -> float:
     The lowest ``count`` non-rotating, in-vacuo frequencies of the uncoupled flap, lag and
     torsion problems together (scaled by the blade's Λ1, Λ2, κ and μ, so that they compare)
     and the lowest torsion frequency, as the roots ``modes = "auto"`` checks, in the first
-    2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested spaces, whose Rayleigh–Ritz values fall as functions are added. Their largest relative
+    2/3 of the :data:`EXPANSION_MODES` functions and in all of them: nested spaces, whose
+    Rayleigh–Ritz values fall as functions are added. Their largest relative
     change divided by (3/2)^p − 1 with p = 1, the slowest rate of a table (docs/theory.md
     §16.9, §16.11), so that the estimate errs high [-].
     """
