@@ -16,14 +16,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import BracketError, ConvergenceError, ParameterError
+from ..errors import ParameterError
 from ..model.equations import BladeEquations
+from ..rootfinding import brent_steps as _brent_steps
 from .equilibrium import continuation_path
 from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
 from .requests import EigenvaluesStep, FullAnalysis, drive, solve
 from .tracking import match_roots, predict_roots
-from ..rootfinding import brent_steps as _brent_steps
 
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
