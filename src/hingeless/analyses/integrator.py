@@ -386,9 +386,9 @@ class ImplicitRadau:
         self.iterations = iterations
         if first is not None:  # converged: every rate, the first too, is below 1
             self.contraction, self.contraction_h, self.unmeasured = first / (1.0 - first), h, 0
-        else:
+        else:  # no rate: converged at the first iteration (one-iteration rule or ΔW = 0)
             self.unmeasured += 1
-            self.single_iteration_steps += iterations == 1
+            self.single_iteration_steps += 1
         recompute = iterations > 2 and rate > 1e-3
         factor = self._factor(h_abs, h_abs_old, error_norm, error_norm_old)
         factor = min(MAX_FACTOR, safety * factor)
