@@ -38,6 +38,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.blade import AUTO_MODES, MAX_MODES, Options
 from ..model.blade_modes import expansion_error
+from ..model.energy import kinetic_energy_metric
 from ..model.equations import BladeEquations
 from ..model.modes import ModeConvergence
 from ..model.parameters import Case
@@ -101,7 +102,10 @@ def checked_frequencies(blade, options: Options, at_rest: bool = False) -> np.nd
                                       lambda_lag=2.0 * bare.lambda_lag, kappa=2.0 * bare.kappa)
         stiffness = BladeEquations(doubled, options).linearize(zero, 0.0, 0.0)[2] - stiffness
         damping = np.zeros_like(mass)
-    values, _, fractions = eigen_analysis(mass, damping, stiffness, equations.energy_metric,
+    # The fractions by the kinetic-energy metric every analysis names its roots by (the
+    # offsets' and rotary inertia's terms included), so the torsion root is theirs.
+    values, _, fractions = eigen_analysis(mass, damping, stiffness,
+                                          kinetic_energy_metric(equations, 0.0),
                                           equations.directions)
     frequency = np.abs(values.imag)
     order = np.argsort(frequency, kind="stable")
