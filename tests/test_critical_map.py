@@ -144,6 +144,16 @@ def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():
     assert outcomes[0].evaluations == first.evaluations + 2
 
 
+def test_a_landing_checked_in_an_earlier_round_is_not_missed_again():
+    # map_outcomes checks in rounds until no landing is left; a grid point checked once
+    # (stable there) is not asked again, so the rounds end.
+    first = _scan(_bubble, map_scan=MapScan())
+    later = CriticalOutcome(_scan(_bubble), 0)
+    outcomes = [CriticalOutcome(first, first.evaluations), later]
+    assert _missed_landings(outcomes, [(), (0,)], GRID, [{8, 9}, set()]) == {}
+    assert _missed_landings(outcomes, [(), (0,)], GRID, [{8}, set()]) == {0: ((9,), (8, 9))}
+
+
 # ------------------------------------------------------------------- on the blade (N = 6)
 # seed-eq15 over lambda_lag × kappa, values of the 12 × 12 map of benchmarks/speed.py:
 # lag 2 crosses at lambda_lag = 0.036, lag 3 at 0.053 and 0.069, one point does not cross.

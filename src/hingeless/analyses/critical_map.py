@@ -9,8 +9,8 @@ the grid points where its seeds found their crossings
 scan passed over a landing of a neighbour that ran after it, below its own crossing (or
 anywhere, without one), is analysed there (:func:`_check_steps`, continued from its own
 solved scan points), and searched again, landing there, if a root is unstable there (or
-the check's continuation failed). So every two neighbours of the map have looked at each
-other's crossings.
+the check's continuation failed), until no point has a neighbour's landing left to look
+at. So every two neighbours of the map have looked at each other's crossings.
 """
 
 from __future__ import annotations
@@ -75,29 +75,36 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
             outcomes[p] = outcome
         done = set(ready)
         remaining = [p for p in remaining if p not in done]
-    # The other way round: each point at the landings of the neighbours that ran after it.
-    missed = _missed_landings(outcomes, seeds, thetas)
-    if not missed:
-        return outcomes
-    points = list(missed)
-    checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas)
-                  for p in points], engine, **common)
-    # Unstable there, or a check that failed (a continuation that did not converge): the
-    # point is searched again, landing there.
-    again = [p for p, unstable in zip(points, checks) if unstable is not False]
-    if stats is not None:
-        stats["map_checked"] = stats.get("map_checked", 0) + len(points)
-        stats["map_searched_again"] = stats.get("map_searched_again", 0) + len(again)
-    for p, outcome in zip(again, search(again, {p: missed[p][1] for p in again})):
-        if isinstance(outcome, CriticalOutcome):
-            outcome.evaluations += outcomes[p].evaluations  # every search counts
-        outcomes[p] = outcome
-    return outcomes
+    # The other way round: each point at the landings of the neighbours that ran after it,
+    # until none is left: a point searched again may find a new crossing, whose landings
+    # its neighbours then look at too. Every round checks grid points no earlier round
+    # checked or solved (``checked``), so the rounds end.
+    checked = [set() for _ in range(P)]
+    while True:
+        missed = _missed_landings(outcomes, seeds, thetas, checked)
+        if not missed:
+            return outcomes
+        points = list(missed)
+        checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas)
+                      for p in points], engine, **common)
+        for p in points:
+            checked[p].update(missed[p][0])
+        # Unstable there, or a check that failed (a continuation that did not converge):
+        # the point is searched again, landing there.
+        again = [p for p, unstable in zip(points, checks) if unstable is not False]
+        if stats is not None:
+            stats["map_checked"] = stats.get("map_checked", 0) + len(points)
+            stats["map_searched_again"] = stats.get("map_searched_again", 0) + len(again)
+        for p, outcome in zip(again, search(again, {p: missed[p][1] for p in again})):
+            if isinstance(outcome, CriticalOutcome):
+                outcome.evaluations += outcomes[p].evaluations  # every search counts
+            outcomes[p] = outcome
 
 
-def _missed_landings(outcomes, seeds, thetas) -> dict:
+def _missed_landings(outcomes, seeds, thetas, checked=None) -> dict:
     """Per point of the map search whose scan did not visit a landing of a neighbour
-    (either way of ``seeds``) below its own bracket (anywhere without one): (the grid
+    (either way of ``seeds``) below its own bracket (anywhere without one), nor checked it
+    already (``checked``: per point the grid indices of its earlier checks): (the grid
     indices it missed, every such landing of its neighbours)."""
     near = [set(row) for row in seeds]
     for p, row in enumerate(seeds):
@@ -117,7 +124,7 @@ def _missed_landings(outcomes, seeds, thetas) -> dict:
         for q in near[p]:
             if isinstance(outcomes[q], CriticalOutcome):
                 wanted.update(k for k in landings_of(outcomes[q], thetas) if k <= top)
-        left = sorted(wanted - set(scan.solved))
+        left = sorted(wanted - set(scan.solved) - (checked[p] if checked else set()))
         if left:
             missed[p] = (tuple(left), tuple(sorted(wanted)))
     return missed
