@@ -225,7 +225,7 @@ class LockstepPath:
     def jacobians(self, eqs, z, theta):
         """Exact static Jacobians (P, n + 1, n + 1) at z (one jet pass)."""
         n = self.size
-        coordinate = ("qv", "qw", "qf") if eqs.nt else ("qv", "qw")
+        coordinate = eqs._direction_blocks("q")
         rows = eqs.jet_rows(z[:, :n], theta, z[:, n], blocks=set(coordinate + ("lam",)))
         P = z.shape[0]
         jac = np.empty((P, n + 1, n + 1))
