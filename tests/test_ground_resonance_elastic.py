@@ -555,3 +555,48 @@ def test_theta_from_the_command_line_and_the_inoperative_damper(tmp_path):
                                 str(ROOT / "examples" / "ground-resonance-articulated.toml"),
                                 "--theta", "0.1"])
     assert rigid.exit_code == 2 and "rigid lag blade" in rigid.output
+
+
+def test_growth_below_the_elastic_floor_is_reported_neutral_alike_by_rotor_and_map(tmp_path):
+    """The undamped sectioned blade in vacuo grows at its model floor (~1e-8 Ω, below
+    τ = 1e-6 Ω): ``hingeless rotor`` and the rotor map both count it neutral (the map used
+    the rigid blades' round-off floor and called it unstable) and both flag it, with the
+    isolated blade's own floor as the reference for the size of the growth."""
+    from hingeless.analyses.rotor_sweep import ELASTIC_GROWTH_THRESHOLD
+    from hingeless.studies.rotor_map import RotorAxis, rotor_map
+
+    text = SI_CASE.format(rotor_extra="").replace("damping_x = 2000.0", "damping_x = 0.0")
+    text = text.replace("damping_y = 2000.0", "damping_y = 0.0").replace("1.8e5", "3.0e6")
+    path = _write(tmp_path, text)
+    rotor = load_rotor_case(path)
+    rpms = [rotor.rpm - 20.0, rotor.rpm]
+    sweep = rotor_sweep(rotor, rpms)
+    assert sweep.bands == ()
+    slow = sweep.slow_growth
+    omega = slow.rpm * math.pi / 30.0
+    assert slow.threshold == pytest.approx(ELASTIC_GROWTH_THRESHOLD * omega, rel=1e-12)
+    largest = max(root.real for point in sweep.points for root in point.roots)
+    assert slow.real == largest and 1e-10 * omega < slow.real <= slow.threshold
+    matrices = blade_matrices(rotor.blade, slow.rpm * math.pi / 30.0)
+    n = matrices.mass.shape[0]
+    state = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-np.linalg.solve(matrices.mass, matrices.stiffness),
+                       -np.linalg.solve(matrices.mass, matrices.damping)]])
+    own = np.max(scipy.linalg.eigvals(state).real)
+    assert slow.real <= 1.5 * own  # the blade's own floor, the coupling adding none
+    ds = rotor_map(rotor, [RotorAxis("support_damping", (0.0,))], rpms)
+    assert not ds["unstable"].values.any() and ds["slow_growth"].values.all()
+    assert json.loads(ds.attrs["growth_threshold"]) == {"multiblade": ELASTIC_GROWTH_THRESHOLD}
+    runner = CliRunner()
+    result = runner.invoke(app, ["rotor", "--case", str(path), "--rpm",
+                                 f"{rpms[0]}:{rpms[1]}:2", "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["slow_growth"]["name"] == slow.name
+    result = runner.invoke(app, ["rotor", "--case", str(path), "--rpm",
+                                 f"{rpms[0]}:{rpms[1]}:2"])
+    assert "no unstable band" in result.stdout and "counted neutral" in result.stdout
+    result = runner.invoke(app, ["rotor", "--case", str(path), "--rpm",
+                                 f"{rpms[0]}:{rpms[1]}:2", "--grid", "support_damping=0"])
+    assert result.exit_code == 0, result.output
+    assert "0 of 1 grid points unstable" in result.stdout
+    assert "neutral (below τ)" in result.stdout and "counted neutral" in result.stdout

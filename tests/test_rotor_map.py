@@ -299,8 +299,9 @@ def test_the_command_line_map(case, tmp_path):
     first = data["results"][0]
     assert first["grid"] == {"support_damping": 10000.0, "blade_lag_damping": 5000.0}
     assert first["max_real"] == expected.max_real and first["unstable"] is True
-    assert set(first) == {"grid", "max_real", "peak_rpm", "name", "unstable", "band_count",
-                          "start_rpm", "stop_rpm", "method", "failed", "message"}
+    assert set(first) == {"grid", "max_real", "peak_rpm", "name", "unstable", "slow_growth",
+                          "band_count", "start_rpm", "stop_rpm", "method", "failed",
+                          "message"}
     assert (tmp_path / "m.png").stat().st_size > 10_000
     with xr.open_dataset(tmp_path / "m.nc") as stored:
         assert stored["max_real"].values[0, 0] == expected.max_real

@@ -31,8 +31,9 @@ from hingeless.analyses.ground_resonance import (FloquetModes, RotorRoot, RotorS
 from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
 from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
-__all__ = ["UnstableBand", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD",
-           "ELASTIC_GROWTH_THRESHOLD"]
+__all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD",
+           "ELASTIC_GROWTH_THRESHOLD", "growth_threshold_ratio", "growth_threshold",
+           "slow_growth_of"]
 
 #: τ / Ω, the growth rate below which a root counts as neutral, by method [-].
 GROWTH_THRESHOLD = {"multiblade": 1e-10, "floquet": 1e-8}
@@ -70,6 +71,34 @@ class UnstableBand:
 
 
 @dataclasses.dataclass(frozen=True)
+class SlowGrowth:
+    """The fastest-growing root that counts as neutral only because of the elastic blade's
+    model floor: its real part is above the method's round-off floor
+    (:data:`GROWTH_THRESHOLD`) but not above τ (:data:`ELASTIC_GROWTH_THRESHOLD` times Ω,
+    docs/theory.md §18.6). Reported so that the threshold never hides it.
+
+    Attributes
+    ----------
+    rpm : float
+        Where [rpm].
+    name : str
+        The root's name.
+    real : float
+        Its growth rate, the real part [1/s].
+    threshold : float
+        τ there [1/s].
+    """
+
+    rpm: float
+    name: str
+    real: float
+    threshold: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclasses.dataclass(frozen=True)
 class RotorSweep:
     """The roots of the rotor at each speed of a sweep and its unstable bands.
 
@@ -85,6 +114,9 @@ class RotorSweep:
         (−1 where it has none), ``confidence[s, b]`` its step's confidence [-].
     names : tuple of str
         Each branch's name.
+    slow_growth : SlowGrowth or None
+        The fastest root that grows but more slowly than τ (counted neutral,
+        :func:`slow_growth_of`); None if there is none.
     """
 
     case: RotorCase
@@ -93,6 +125,7 @@ class RotorSweep:
     method: str
     branches: TrackedBranches | None = None
     names: tuple = ()
+    slow_growth: SlowGrowth | None = None
 
     @property
     def rpm(self) -> np.ndarray:
@@ -101,13 +134,17 @@ class RotorSweep:
 
     def to_dict(self) -> dict[str, Any]:
         """The sweep as the JSON of ``hingeless rotor``: ``rpm``, ``roots`` (a list per
-        rpm), ``bands``, ``method``."""
+        rpm), ``bands``, ``method``, and ``slow_growth`` (:class:`SlowGrowth`) where a root
+        grows more slowly than τ."""
         if self.case.nondimensional:
             return self._nondimensional_dict()
-        return {"rpm": [float(r) for r in self.rpm],
-                "roots": [[root.to_dict() for root in p.roots] for p in self.points],
-                "bands": [band.to_dict() for band in self.bands],
-                "method": self.method}
+        out = {"rpm": [float(r) for r in self.rpm],
+               "roots": [[root.to_dict() for root in p.roots] for p in self.points],
+               "bands": [band.to_dict() for band in self.bands],
+               "method": self.method}
+        if self.slow_growth is not None:
+            out["slow_growth"] = self.slow_growth.to_dict()
+        return out
 
     def _nondimensional_dict(self) -> dict[str, Any]:
         """A nondimensional case's JSON: ``rpm`` the speed ratios Ω/Ω₀, ``real`` and
@@ -125,9 +162,13 @@ class RotorSweep:
             out = band.to_dict()
             out["peak_real"] = band.peak_real / nominal
             bands.append(out)
-        return {"rpm": [float(r) for r in self.rpm],
-                "roots": [[root(r) for r in p.roots] for p in self.points],
-                "bands": bands, "method": self.method, "units": "nondimensional"}
+        out = {"rpm": [float(r) for r in self.rpm],
+               "roots": [[root(r) for r in p.roots] for p in self.points],
+               "bands": bands, "method": self.method, "units": "nondimensional"}
+        if self.slow_growth is not None:
+            slow = out["slow_growth"] = self.slow_growth.to_dict()
+            slow.update(real=slow["real"] / nominal, threshold=slow["threshold"] / nominal)
+        return out
 
 
 def _method(case: RotorCase, method: str | None) -> str:
@@ -182,7 +223,8 @@ def rotor_sweep(case: RotorCase, rpms, *, method: str | None = None) -> RotorSwe
              for band in _branch_bands(case, chosen, steps, tracked, by_step, names[b])]
     return RotorSweep(case=case, points=tuple(points),
                       bands=tuple(sorted(bands, key=lambda x: (x.start_rpm, x.name))),
-                      method=chosen, branches=branches, names=tuple(names))
+                      method=chosen, branches=branches, names=tuple(names),
+                      slow_growth=slow_growth_of(case, points))
 
 
 def _key(root: RotorRoot):
@@ -301,11 +343,37 @@ def _branch_names(roots) -> list[str]:
     return names
 
 
-def _threshold(case: RotorCase, method: str, rpm: float) -> float:
-    scale = GROWTH_THRESHOLD[method]
+def growth_threshold_ratio(case: RotorCase, method: str) -> float:
+    """τ / Ω for ``case`` by ``method``: :data:`GROWTH_THRESHOLD`, or for an elastic
+    (hingeless) blade its model's floor :data:`ELASTIC_GROWTH_THRESHOLD` if larger [-]."""
+    ratio = GROWTH_THRESHOLD[method]
     if isinstance(case.blade, ElasticBlade):
-        scale = max(scale, ELASTIC_GROWTH_THRESHOLD)
-    return scale * rpm * math.pi / 30.0
+        ratio = max(ratio, ELASTIC_GROWTH_THRESHOLD)
+    return ratio
+
+
+def growth_threshold(case: RotorCase, method: str, rpm: float) -> float:
+    """τ at ``rpm`` [1/s]: a root whose real part does not exceed it counts as neutral
+    (:func:`growth_threshold_ratio` times Ω)."""
+    return growth_threshold_ratio(case, method) * rpm * math.pi / 30.0
+
+
+def slow_growth_of(case: RotorCase, points) -> SlowGrowth | None:
+    """The root of ``points`` (:class:`RotorStability` at each speed) with the largest
+    real part among those above the method's round-off floor (:data:`GROWTH_THRESHOLD`
+    times Ω) but not above τ (:func:`growth_threshold`): a root the elastic blade's
+    threshold counts as neutral; None if there is none (always for rigid blades, whose τ
+    is the round-off floor)."""
+    found = None
+    for point in points:
+        rpm = point.rpm
+        floor = GROWTH_THRESHOLD[point.method] * rpm * math.pi / 30.0
+        tau = growth_threshold(case, point.method, rpm)
+        for root in point.roots:
+            if floor < root.real <= tau and (found is None or root.real > found.real):
+                found = SlowGrowth(rpm=float(rpm), name=root.name, real=float(root.real),
+                                   threshold=float(tau))
+    return found
 
 
 def _real_between(case: RotorCase, method: str, steps, tracked: TrackedBranches, key: int):
@@ -340,13 +408,13 @@ def _branch_bands(case: RotorCase, method: str, steps, tracked: TrackedBranches,
     key = by_step.key
     at = sorted(by_step)
     rpms = [steps[s].rpm for s in at]
-    values = [by_step[s].real - _threshold(case, method, r) for s, r in zip(at, rpms)]
+    values = [by_step[s].real - growth_threshold(case, method, r) for s, r in zip(at, rpms)]
     if not any(v > 0 for v in values):
         return []
     real = _real_between(case, method, steps, tracked, key)
 
     def excess(rpm: float) -> float:
-        return real(rpm) - _threshold(case, method, rpm)
+        return real(rpm) - growth_threshold(case, method, rpm)
 
     bands = []
     start = rpms[0] if values[0] > 0 else None

@@ -164,6 +164,7 @@ def _print_text(sweep, plot) -> None:
         _out("nondimensional case: speeds are Ω/Ω₀, real parts per rev of Ω₀")
     scale = 1.0 / NONDIMENSIONAL_ROTOR_SPEED if nondimensional else 1.0
     speed, real = ("speed", "real [per rev]") if nondimensional else ("rpm", "real [1/s]")
+    unit_of_real = "per rev" if nondimensional else "1/s"
     for point in sweep.points:
         _out()
         _out(f"{speed} {_fixed(point.rpm, 2)}")
@@ -187,5 +188,12 @@ def _print_text(sweep, plot) -> None:
                             f"peak real {unit}", f"peak [{speed}]"], rows, "rrlrr",
                            indent="  "):
             _out(line)
+    slow = sweep.slow_growth
+    if slow is not None:
+        at = f"{speed} {_fixed(slow.rpm, 2)}"
+        _out(f"note: {slow.name} grows at {slow.real * scale:+.3g} {unit_of_real} at {at},"
+             f" below the growth threshold τ = {slow.threshold * scale:.3g} {unit_of_real}"
+             " (the elastic blade's model floor, docs/theory.md §18.6): counted neutral, not"
+             " stable")
     if plot is not None:
         _out(f"wrote {plot}")

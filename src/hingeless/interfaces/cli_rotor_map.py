@@ -10,6 +10,7 @@ and a record per point, ``--out`` the Dataset as NetCDF, ``--plot`` the boundary
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -77,8 +78,8 @@ def _records(ds, axes) -> list[dict]:
     """One record per grid point, in grid (C) order."""
     names = [a.name for a in axes]
     flat = {k: ds[k].values.ravel() for k in ("max_real", "peak_rpm", "name", "unstable",
-                                              "band_count", "start_rpm", "stop_rpm",
-                                              "method", "failed", "message")}
+                                              "slow_growth", "band_count", "start_rpm",
+                                              "stop_rpm", "method", "failed", "message")}
     grids = [g.ravel() for g in
              np.meshgrid(*[ds[n].values for n in names], indexing="ij")]
     out = []
@@ -91,6 +92,7 @@ def _records(ds, axes) -> list[dict]:
             "peak_rpm": float(flat["peak_rpm"][j]) if math.isfinite(real) else None,
             "name": str(flat["name"][j]) or None,
             "unstable": bool(flat["unstable"][j]),
+            "slow_growth": bool(flat["slow_growth"][j]),
             "band_count": int(flat["band_count"][j]),
             "start_rpm": start if math.isfinite(start) else None,
             "stop_rpm": stop if math.isfinite(stop) else None,
@@ -166,7 +168,8 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
                 band += f" (+{record['band_count'] - 1})"
         rows.append(cells + [f"{record['max_real']:+.6f}", f"{record['peak_rpm']:.2f}",
                              record["name"] or "",
-                             "unstable " + band if record["unstable"] else "stable"])
+                             "unstable " + band if record["unstable"] else
+                             "neutral (below τ)" if record["slow_growth"] else "stable"])
     headers = [a.name for a in axes] + [f"max real [{real_units}]", f"peak [{speed}]", "name",
                                         f"stability [band {speed}]"]
     for line in _table(headers, rows, "r" * (len(axes) + 2) + "ll", indent="  "):
@@ -177,5 +180,12 @@ def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
     _out()
     unstable = sum(r["unstable"] for r in records)
     _out(f"{unstable} of {len(records)} grid points unstable")
+    slow = sum(r["slow_growth"] for r in records)
+    if slow:
+        threshold = json.loads(ds.attrs["growth_threshold"])
+        shown = ", ".join(f"{t:g} Ω ({m})" for m, t in sorted(threshold.items()))
+        _out(f"{slow} grid point{'s' if slow != 1 else ''} grow more slowly than the growth"
+             f" threshold τ = {shown}, the elastic blade's model floor: counted neutral,"
+             " not stable (docs/theory.md §18.6)")
     if plot is not None:
         _out(f"wrote {plot}")

@@ -34,7 +34,8 @@ import scipy.optimize
 
 from .._version import __version__
 from ..analyses.ground_resonance import rotor_stability
-from ..analyses.rotor_sweep import GROWTH_THRESHOLD, UnstableBand, rotor_sweep
+from ..analyses.rotor_sweep import (GROWTH_THRESHOLD, UnstableBand, growth_threshold,
+                                    growth_threshold_ratio, rotor_sweep)
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
 from ..model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
@@ -65,6 +66,9 @@ MAP_VARIABLES = {
     "name": ("", "name of the tracked branch with the largest real part"),
     "unstable": ("", "whether a root grows somewhere in the range (max_real above the "
                      "growth threshold)"),
+    "slow_growth": ("", "whether max_real is above the method's round-off floor but not above"
+                        " the growth threshold, which an elastic blade's model floor raises"
+                        " (counted neutral; docs/theory.md §18.6)"),
     "band_count": ("", "number of unstable bands over the range"),
     "start_rpm": ("rpm", "lower edge of the worst unstable band (NaN: none)"),
     "stop_rpm": ("rpm", "upper edge of the worst unstable band (NaN: none)"),
@@ -240,13 +244,18 @@ class MapPoint:
     name : str
         The name of the tracked branch that has it.
     unstable : bool
-        Whether ``max_real`` exceeds the growth threshold τ of the method
-        (:data:`~hingeless.analyses.rotor_sweep.GROWTH_THRESHOLD` times Ω).
+        Whether ``max_real`` exceeds the growth threshold τ
+        (:func:`~hingeless.analyses.rotor_sweep.growth_threshold`, that of ``hingeless
+        rotor``).
     bands : tuple of UnstableBand
         The unstable bands, in rpm order.
     method : str
     message : str
         Why the point failed; empty if it did not.
+    slow_growth : bool
+        Whether ``max_real`` is above the method's round-off floor
+        (:data:`~hingeless.analyses.rotor_sweep.GROWTH_THRESHOLD` times Ω) but not above
+        τ: a growth that only an elastic blade's model floor counts as neutral.
     """
 
     max_real: float
@@ -256,6 +265,7 @@ class MapPoint:
     bands: tuple
     method: str
     message: str = ""
+    slow_growth: bool = False
 
     @property
     def worst(self) -> UnstableBand | None:
@@ -266,7 +276,7 @@ class MapPoint:
         return {"max_real": self.max_real, "peak_rpm": self.peak_rpm, "name": self.name,
                 "unstable": self.unstable, "bands": [b.to_dict() for b in self.bands],
                 "method": self.method, "failed": bool(self.message),
-                "message": self.message}
+                "message": self.message, "slow_growth": self.slow_growth}
 
 
 def _largest_real(case: RotorCase, method: str) -> Callable[[float], float]:
@@ -319,13 +329,21 @@ def map_point(case: RotorCase, rpms: Sequence[float], *,
                 options={"xatol": 1e-7 * high})
             if -found.fun > peak[0]:
                 peak = (float(-found.fun), float(found.x), names[j])
-    threshold = GROWTH_THRESHOLD[chosen] * peak[1] * math.pi / 30.0
+    threshold = growth_threshold(case, chosen, peak[1])
     if peak[0] > threshold and len(rpms) > 1:  # a band between two speeds
         band = _narrow_band(case, chosen, rpms, peak)
         if band is not None:
             bands.append(band)
     return MapPoint(max_real=peak[0], peak_rpm=peak[1], name=peak[2],
-                    unstable=peak[0] > threshold, bands=tuple(bands), method=chosen)
+                    unstable=peak[0] > threshold, bands=tuple(bands), method=chosen,
+                    slow_growth=_slow(case, chosen, peak[0], peak[1]))
+
+
+def _slow(case: RotorCase, method: str, real: float, rpm: float) -> bool:
+    """Whether a largest real part ``real`` [1/s] at ``rpm`` is above the method's
+    round-off floor but not above τ (:class:`MapPoint`'s ``slow_growth``)."""
+    floor = GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
+    return bool(floor < real <= growth_threshold(case, method, rpm))
 
 
 def _narrow_band(case: RotorCase, method: str, rpms: list, peak: tuple):
@@ -334,7 +352,7 @@ def _narrow_band(case: RotorCase, method: str, rpms: list, peak: tuple):
     real = _largest_real(case, method)
 
     def excess(rpm: float) -> float:
-        return real(rpm) - GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
+        return real(rpm) - growth_threshold(case, method, rpm)
 
     value, at, name = peak
     k = int(np.searchsorted(rpms, at))
@@ -354,9 +372,10 @@ def _single_speed(case: RotorCase, rpm: float, method: str | None) -> MapPoint:
     """The rotor at one speed (an ``rpm`` axis): its least damped root."""
     point = rotor_stability(case, rpm, method=method)
     root = point.roots[0]
-    threshold = GROWTH_THRESHOLD[point.method] * rpm * math.pi / 30.0
+    threshold = growth_threshold(case, point.method, rpm)
     return MapPoint(max_real=root.real, peak_rpm=float(rpm), name=root.name,
-                    unstable=root.real > threshold, bands=(), method=point.method)
+                    unstable=root.real > threshold, bands=(), method=point.method,
+                    slow_growth=_slow(case, point.method, root.real, rpm))
 
 
 def _chunk(cases: list, rpms: list | None, method: str | None) -> list[MapPoint]:
@@ -506,6 +525,7 @@ def _dataset(case, axes, speeds, results, shape, xr):
         "peak_rpm": grid([p.peak_rpm for p in results], float),
         "name": grid([p.name for p in results], object),
         "unstable": grid([p.unstable for p in results], bool),
+        "slow_growth": grid([p.slow_growth for p in results], bool),
         "band_count": grid([len(p.bands) for p in results], np.int64),
         "start_rpm": grid([w.start_rpm if w else math.nan for w in worst], float),
         "stop_rpm": grid([w.stop_rpm if w else math.nan for w in worst], float),
@@ -542,7 +562,7 @@ def _dataset(case, axes, speeds, results, shape, xr):
                                                   else str(value))),
         "grid": json.dumps([[a.name, list(a.values)] for a in axes]),
         "rpm_range": json.dumps(speeds),
-        "growth_threshold": json.dumps({m: GROWTH_THRESHOLD[m] for m in methods}),
+        "growth_threshold": json.dumps({m: growth_threshold_ratio(case, m) for m in methods}),
         "real_units": real_units,
         "speed_units": speed_units,
         "conventions_note": ("nondimensional case: speeds Ω/Ω₀, the support in m₀, R and Ω₀,"
