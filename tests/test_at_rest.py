@@ -71,6 +71,15 @@ def test_uniform_cantilever_at_rest_is_the_closed_form(tmp_path, speed, cutout):
         assert got[f"torsion {n}"] == pytest.approx(exact / (2 * math.pi), rel=1e-12)
 
 
+def test_the_case_says_whether_it_is_at_rest(tmp_path):
+    """Case.at_rest, the one question every command asks: a nondimensional case (no rotor)
+    and a turning rotor are not at rest; rpm = 0 in the file or by --set is."""
+    turning = load_case(_write(tmp_path, "rpm = 300.0", name="turning.toml"))
+    assert not load_case("seed-eq15").at_rest and not turning.at_rest
+    assert load_case(_write(tmp_path)).at_rest and apply_settings(turning, ["rpm=0"]).at_rest
+    assert not apply_settings(turning, ["rpm=0", "rpm=300"]).at_rest
+
+
 def test_set_rpm_zero_is_the_file_at_rest(tmp_path):
     at_rest = load_case(_write(tmp_path))
     turning = load_case(_write(tmp_path, "rpm = 300.0", name="turning.toml"))

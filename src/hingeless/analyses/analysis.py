@@ -130,7 +130,7 @@ def build_equations(case: Case | str | None = None, **settings) -> BladeEquation
 
 def refuse_at_rest(case: Case) -> None:
     """Raise the one-line error of a per-rev analysis asked of a case at rest (rpm = 0)."""
-    if getattr(case.rotor, "at_rest", False):
+    if case.at_rest:
         raise ParameterError(
             f"case {case.name!r} is at rest (rpm = 0): its one analysis is its natural "
             "frequencies in Hz (hingeless frequencies); equilibria, stability, flutter, "

@@ -29,8 +29,9 @@ __all__ = ["RestMode", "RestFrequencies", "frequencies_at_rest", "is_at_rest"]
 
 
 def is_at_rest(case: Case) -> bool:
-    """True for a case in SI units whose rotor does not turn (``rpm = 0``)."""
-    return bool(getattr(case.rotor, "at_rest", False))
+    """True for a case in SI units whose rotor does not turn (``rpm = 0``): :attr:`Case.at_rest
+    <hingeless.model.parameters.Case.at_rest>`."""
+    return case.at_rest
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,7 @@ def frequencies_at_rest(case: Case, theta: float = 0.0) -> RestFrequencies:
         For a case that turns (its frequencies at rest are the Campbell diagram's speed
         ratio 0), or a bad ``theta``.
     """
-    if not is_at_rest(case):
+    if not case.at_rest:
         raise ParameterError("frequencies_at_rest takes a case at rest (rpm = 0); a turning "
                              "blade's frequencies at rest are its Campbell diagram at speed 0")
     theta = check_theta(theta, "theta")

@@ -218,8 +218,7 @@ def mode_convergence(case: Case, tolerance: float = AUTO_TOLERANCE) -> ModeConve
         raise ParameterError("modes = 'auto' chooses the elastic blade's number of modes; the "
                              "rigid blade has none: give model = 'elastic' or a number")
     options = dataclasses.replace(case.options, modes=AUTO_SEQUENCE[0])
-    at_rest = bool(getattr(case.rotor, "at_rest", False))
-    return _convergence(case.blade, options, at_rest, float(tolerance))
+    return _convergence(case.blade, options, case.at_rest, float(tolerance))
 
 
 def resolve_modes(case: Case) -> Case:

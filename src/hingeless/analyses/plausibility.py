@@ -108,7 +108,7 @@ def blade_class(case) -> str:
         ``"helicopter"`` or ``"wind turbine"``.
     """
     rotor = case.rotor
-    if rotor is None or rotor.at_rest:
+    if rotor is None or case.at_rest:
         return "helicopter"
     return ("wind turbine" if rotor.speed * rotor.radius < WIND_TURBINE_TIP_SPEED
             else "helicopter")
@@ -139,9 +139,9 @@ def plausibility_warnings(case) -> list[str]:
         The warnings, empty for a plausible blade.
     """
     blade, rotor = case.blade, case.rotor
-    dimensional = rotor is not None
-    if dimensional and rotor.at_rest:
+    if case.at_rest:
         return []
+    dimensional = rotor is not None
     out = [] if rotor is None else _tip_speed_warnings(rotor.speed * rotor.radius)
     kind = blade_class(case)
     for name, (low, high) in _CLASS_RANGES[kind].items():

@@ -200,7 +200,7 @@ def _header(case: Case) -> str:
     if b.lock_number == 0.0:
         parts.append("(in vacuo)")
     line = f"case {case.name}: " + "  ".join(parts)
-    if case.rotor is not None and case.rotor.at_rest:
+    if case.at_rest:
         r = case.rotor
         line += (f"\nreference: R={_g(r.radius)} m  at rest (rpm 0); units of time 1/Ω_u, "
                  f"Ω_u=√(EI_flap/(m R⁴))={_g(r.rotor_speed)} rad/s  m={_g(r.mass)} kg/m  "

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from hingeless.analyses.analysis import (build_equations, critical_pitch, equilibria,
                                          stability_sweep)
-from hingeless.analyses.at_rest import frequencies_at_rest, is_at_rest
+from hingeless.analyses.at_rest import frequencies_at_rest
 from hingeless.analyses.linear import MIXED_THRESHOLD, UNSTABLE_TOLERANCE
 from hingeless.errors import ConvergenceError, ParameterError
 from hingeless.model.parameters import Case
@@ -173,7 +173,7 @@ def frequencies(
         thetas, is_range = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum, at_rest=True)
         multiple = is_range or len(thetas) > 1
-        if is_at_rest(resolved):
+        if resolved.at_rest:
             if mode_shape is not None or plot_shape is not None:
                 raise ParameterError("--mode-shape and --plot-shape draw a root of the "
                                      "turning blade; this case is at rest (rpm = 0)")

@@ -146,6 +146,13 @@ class Case:
                 "chord column, so it is in vacuo only; add a chord column and air_density "
                 "to analyse it in air")
 
+    @property
+    def at_rest(self) -> bool:
+        """True for a case in SI units whose rotor does not turn (``rpm = 0``:
+        :attr:`hingeless.model.dimensional.Rotor.at_rest`); a nondimensional case, per rev
+        of its speed, always turns [-]."""
+        return self.rotor is not None and bool(self.rotor.at_rest)
+
     def replace(self, **settings: Any) -> Case:
         """Return a copy with some parameters changed.
 
