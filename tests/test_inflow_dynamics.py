@@ -591,3 +591,32 @@ def test_inflow_rate_derivatives_of_the_undeformed_blade(precone):
     steady = BladeEquations(blade, replace(case.options, modes=3, aero="quasi-steady"))
     lin, thrust = steady.thrust_linearization(q, 0.2, 0.05)
     assert lin.inflow_rate_column is None and thrust.inflow_rate is None
+
+
+@pytest.mark.parametrize("points", [(), (3,)])
+def test_inflow_rate_elimination_solves_the_bordered_system(points):
+    """eliminate_inflow_rate (the one elimination of the state matrix and the time response)
+    against numpy's solve of the full (n + 1) bordered system
+    [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]] (q̈, λ̇) = (−R₀, g₀), k right-hand sides, one point
+    and a stack; agreement to rounding of the conditioned system (1e-12)."""
+    rng = np.random.default_rng(7)
+    n, k = 5, 4
+    root = rng.standard_normal(points + (n, n))
+    mass = root @ np.swapaxes(root, -1, -2) + n * np.eye(n)  # symmetric positive definite
+    rate_column, thrust_acceleration = rng.standard_normal((2,) + points + (n,))
+    rate_thrust = rng.standard_normal(points) * 0.1
+    apparent_mass = 8.0 / (3.0 * np.pi)
+    force, inflow_force = rng.standard_normal(points + (n, k)), rng.standard_normal(points + (k,))
+    free = -np.linalg.solve(mass, force)  # q̈₀ at λ̇ = 0
+    balance = inflow_force + (thrust_acceleration[..., None, :] @ free)[..., 0, :]
+    acceleration, inflow_rate = stability_module.eliminate_inflow_rate(
+        mass, free, balance, rate_column, thrust_acceleration, apparent_mass, rate_thrust)
+    bordered = np.zeros(points + (n + 1, n + 1))
+    bordered[..., :n, :n] = mass
+    bordered[..., :n, n] = rate_column
+    bordered[..., n, :n] = -thrust_acceleration
+    bordered[..., n, n] = apparent_mass - rate_thrust
+    exact = np.linalg.solve(bordered, np.concatenate([-force, inflow_force[..., None, :]],
+                                                      axis=-2))
+    np.testing.assert_allclose(acceleration, exact[..., :n, :], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(inflow_rate, exact[..., n, :], rtol=0, atol=1e-12)

@@ -38,6 +38,7 @@ __all__ = [
     "inflow_perturbation",
     "quasi_static_matrices",
     "state_matrix",
+    "eliminate_inflow_rate",
     "lowest_block_mode",
     "eigen_analysis",
     "eigen_parts",
@@ -296,9 +297,8 @@ def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None)
     dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated.
 
     With the inflow rate's terms (``inflow.rate_column``, Greenberg's apparent mass) δq̈ and
-    δλ̇ solve the bordered system [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]]: with
-    δq̈ = ℓ x + w δλ̇ (ℓ = −M⁻¹[K, C, r], w = −M⁻¹r_λ̇), the inflow row is
-    (T_q̈ ℓ + [T_q, T_q̇, −D]) x / (m_a − T_λ̇ − T_q̈ w), and δq̈ gets w times it.
+    δλ̇ solve a bordered system (:func:`eliminate_inflow_rate`, with q̈₀ = ℓ x,
+    ℓ = −M⁻¹[K, C, r], and g = (T_q̈ ℓ + [T_q, T_q̇, −D]) x).
 
     M, C, K may have a leading batch axis (P, n, n) (with ``inflow`` a stacked
     :class:`InflowCoupling`): the P state matrices, (P, 2n, 2n) or (P, 2n + 1, 2n + 1).
@@ -325,12 +325,26 @@ def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None)
     if inflow.rate_column is None:
         a[..., 2 * n, :] = row / np.asarray(inflow.apparent_mass)[..., None]
         return a
-    shift = -np.linalg.solve(mass, inflow.rate_column[..., :, None])[..., 0]  # w
-    inertia = (np.asarray(inflow.apparent_mass) - np.asarray(inflow.rate_thrust)
-               - np.sum(accelerations * shift, axis=-1))
-    a[..., 2 * n, :] = row / np.asarray(inertia)[..., None]
-    a[..., n:2 * n, :] += shift[..., :, None] * a[..., 2 * n, None, :]
+    a[..., n:2 * n, :], a[..., 2 * n, :] = eliminate_inflow_rate(
+        mass, lower, row, inflow.rate_column, accelerations, inflow.apparent_mass,
+        inflow.rate_thrust)
     return a
+
+
+def eliminate_inflow_rate(mass, acceleration, balance, rate_column, thrust_acceleration,
+                          apparent_mass, rate_thrust):
+    """q̈ and λ̇ of the bordered system [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]] (q̈, λ̇) = (−R₀, g₀)
+    (Greenberg's apparent mass under dynamic inflow, docs/theory.md §8.4), from its solution
+    at λ̇ = 0: q̈₀ = −M⁻¹R₀ (``acceleration``, shape (..., n, k): k right-hand sides, the
+    columns of a state matrix or one state) and the balance g = g₀ + T_q̈ q̈₀ there
+    (``balance``, (..., k)). With w = −M⁻¹r_λ̇: λ̇ = g/(m_a − T_λ̇ − T_q̈ w), q̈ = q̈₀ + w λ̇.
+    ``rate_column`` r_λ̇ and ``thrust_acceleration`` T_q̈ are (..., n), ``rate_thrust`` T_λ̇
+    (...), ``apparent_mass`` m_a a number; returns (q̈, λ̇), shapes (..., n, k) and (..., k)."""
+    shift = -np.linalg.solve(mass, rate_column[..., :, None])[..., 0]  # w
+    inertia = (np.asarray(apparent_mass) - np.asarray(rate_thrust)
+               - np.sum(thrust_acceleration * shift, axis=-1))
+    inflow_rate = balance / np.asarray(inertia)[..., None]
+    return acceleration + shift[..., :, None] * inflow_rate[..., None, :], inflow_rate
 
 
 def lowest_block_mode(mass, stiffness, index):

@@ -16,7 +16,7 @@ from ..model.equations import COMPLEX_STEP, BladeEquations
 from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
 from . import linear
-from .linear import InflowCoupling, quasi_static_matrices, state_matrix
+from .linear import InflowCoupling, eliminate_inflow_rate, quasi_static_matrices, state_matrix
 
 __all__ = ["MAX_INFLOW_ITERATIONS", "jacobi_integral"]
 
@@ -196,10 +196,10 @@ class _InflowMotion:
         balance = (float(thrust) - self.reference_thrust) - (
             float(momentum_thrust(inflow)) - self.reference_momentum)
         if not self.constant_mass and self.dynamic:
-            shift = -np.linalg.solve(mass, rate_column)
-            inflow_rate = balance / (self.apparent_mass - rate_thrust
-                                     - thrust_acceleration @ shift)
-            acceleration = acceleration + shift * inflow_rate
+            acceleration, inflow_rate = eliminate_inflow_rate(
+                mass, acceleration[:, None], np.array([balance]), rate_column,
+                thrust_acceleration, self.apparent_mass, rate_thrust)
+            acceleration, inflow_rate = acceleration[:, 0], inflow_rate[0]
             balance = self.apparent_mass * inflow_rate
             rated = (rate_column, rate_thrust, inflow_rate)
         return acceleration, balance, mass, thrust_acceleration, rated
