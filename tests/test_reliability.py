@@ -134,6 +134,34 @@ def test_sweep_checks_out_before_computing(tmp_path, no_computing):
                          "--out", path), "--out", words)
 
 
+ISOTROPIC_ROTOR = str(Path(__file__).parents[1] / "examples" / "ground-resonance-isotropic.toml")
+
+
+@pytest.mark.parametrize("command", [
+    ("sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002"),
+    ("rotor", "--case", ISOTROPIC_ROTOR, "--rpm", "200:250:2", "--grid", "support_damping=0,1"),
+    ("campbell", "--set", "modes=1", "--speed", "0:1:2"),
+])
+@pytest.mark.parametrize("name", ["map.csv", "map", "map.nc4", "map.nc.txt"])
+def test_every_netcdf_out_must_end_in_nc(tmp_path, monkeypatch, no_computing, command, name):
+    """One rule for every --out that writes NetCDF (sweep, rotor --grid, campbell): the name
+    ends in .nc (any case), else one line naming --out and .nc, status 2, before anything is
+    computed or written."""
+    import hingeless.interfaces.cli_campbell
+    import hingeless.studies.rotor_map
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("computed before --out was checked")
+    monkeypatch.setattr(hingeless.studies.rotor_map, "rotor_map", forbidden)
+    monkeypatch.setattr(hingeless.interfaces.cli_campbell, "campbell", forbidden)
+    path = tmp_path / name
+    assert_error(run(*command, "--out", str(path)), "--out must end in .nc", repr(str(path)))
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(AssertionError, match="computed before"):  # .NC passes the check
+        runner.invoke(app, [*command, "--out", str(tmp_path / "MAP.NC")],
+                      catch_exceptions=False)
+
+
 def test_report_checks_its_folder_before_computing(tmp_path, no_computing):
     regular = tmp_path / "report.md"
     regular.write_text("x")

@@ -3,8 +3,9 @@
 * Arguments of the Python API (:func:`check_theta`, :func:`check_thetas`,
   :func:`check_theta_range`, :func:`check_segments`, :func:`check_disturbance`): a bad one raises
   :class:`hingeless.errors.ParameterError` naming the argument, as the command line does.
-* Output paths (:func:`check_output_file`, :func:`check_output_directory`): checked before
-  a long computation, so a result is never computed only to be lost.
+* Output paths (:func:`check_output_file`, :func:`check_output_directory`,
+  :func:`check_netcdf_file`): checked before a long computation, so a result is never
+  computed only to be lost.
 * Local workers (:func:`capped_workers`): never more processes than tasks.
 * The model's range of validity (:data:`VALIDITY_LIMITS`, :func:`validity_problems`): the
   moderate-deflection equations hold for small slopes and twists; an equilibrium beyond
@@ -38,6 +39,7 @@ __all__ = [
     "check_segments",
     "check_disturbance",
     "check_output_file",
+    "check_netcdf_file",
     "check_output_directory",
     "capped_workers",
     "validity_problems",
@@ -221,6 +223,39 @@ def check_output_file(path: Any, option: str = "output", *, overwrite: bool = Tr
         if not os.access(target, os.W_OK):
             raise ParameterError(f"{option}: cannot write {target}: the file is read-only")
     _probe_directory(parent, option, target)
+    return target
+
+
+NETCDF_SUFFIX = ".nc"
+"""The suffix of every NetCDF file a command writes (``--out``; any case of its letters)."""
+
+
+def check_netcdf_file(path: Any, option: str = "--out") -> Path:
+    """Check that ``path`` names a NetCDF file (``.nc``) that can be written, before anything
+    is computed: the one rule of every ``--out`` that writes NetCDF (``sweep``, ``rotor
+    --grid``, ``campbell``), so that ``--out map.csv`` is not a NetCDF file under another
+    name.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    option : str
+        The option named in the message [-].
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    ParameterError
+        As :func:`check_output_file` (checked first), or if the name does not end in
+        ``.nc``.
+    """
+    target = check_output_file(path, option)  # a folder is named as such, not by its suffix
+    if target.suffix.lower() != NETCDF_SUFFIX:
+        raise ParameterError(f"{option} must end in {NETCDF_SUFFIX} (a NetCDF file), got "
+                             f"{str(path)!r}")
     return target
 
 

@@ -42,7 +42,7 @@ from hingeless.interfaces.cli_output import (
 )
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
-from hingeless.validation import check_output_file
+from hingeless.validation import check_netcdf_file, check_output_file
 from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
                                                 check_shape_options, write_shape)
 
@@ -152,8 +152,8 @@ def campbell_command(
                    ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
                     (plot_shape, "--plot-shape")) if path is not None]
         _distinct(outputs)
-        for path, option in outputs:  # writable before anything is computed
-            check_output_file(path, option)
+        for path, option in outputs:  # writable (--out: a .nc file) before anything is computed
+            (check_netcdf_file if option == "--out" else check_output_file)(path, option)
         if not with_air and any(item.partition("=")[0].strip() == "lock_number"
                                 for item in settings or ()):
             raise ParameterError(

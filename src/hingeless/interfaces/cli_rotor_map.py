@@ -18,7 +18,7 @@ import numpy as np
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
-from hingeless.validation import check_output_file
+from hingeless.validation import check_netcdf_file
 
 __all__ = ["run_rotor_map", "MAX_ROWS", "blade_loads", "on_support"]
 
@@ -44,9 +44,7 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: Path | None, workers: 
     if workers is not None and workers < 1:
         raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
     if out is not None:
-        if out.suffix.lower() != ".nc":
-            raise ParameterError(f"--out must end in .nc (a NetCDF file), got {str(out)!r}")
-        check_output_file(out, "--out")
+        check_netcdf_file(out, "--out")
     axes = [parse_rotor_grid(text, rotor) for text in grid]
     bar = ProgressBar(_interactive() and not json_output)
     try:

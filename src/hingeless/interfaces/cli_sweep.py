@@ -46,7 +46,7 @@ from hingeless.interfaces.cli_output import (
 )
 from hingeless.errors import HingelessWarning, ParameterError
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
-from hingeless.validation import capped_workers, check_output_file
+from hingeless.validation import capped_workers, check_netcdf_file
 
 __all__ = ["sweep_command", "ProgressBar"]
 
@@ -121,8 +121,9 @@ CriticalOption = Annotated[bool, typer.Option(
     "--critical", help="The critical pitch theta_crit at every grid point instead of the "
                        "eigenvalues at every theta.")]
 OutOption = Annotated[Path | None, typer.Option(
-    "--out", metavar="PATH",
-    help="NetCDF file to write (chunks are kept in PATH.parts until the sweep is done).")]
+    "--out", metavar="FILE.nc",
+    help="NetCDF file to write, its name ending in .nc (chunks are kept in FILE.nc.parts "
+         "until the sweep is done).")]
 ResumeOption = Annotated[bool, typer.Option(
     "--resume", help="Continue the sweep stored at --out; nothing already done is computed "
                      "again.")]
@@ -191,7 +192,7 @@ def sweep_command(
         if resume and out is None:
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
-            check_output_file(out, "--out")
+            check_netcdf_file(out, "--out")
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
             more = ("" if chunk_size is not None or spec.chunk_points == 1 else
