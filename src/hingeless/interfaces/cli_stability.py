@@ -74,6 +74,15 @@ def _solve(case: Case, thetas: Sequence[float], json_output: bool, with_stabilit
         return [t for t, _ in kept], [r for _, r in kept], error
 
 
+def _stabilities(case, thetas, mode_shape, plot_shape, json_output: bool):
+    """The stability at every pitch of a turning blade (``frequencies``, ``stability``):
+    --mode-shape checked first, then :func:`_solve`'s (pitches, results, error) and the
+    validity flag of each equilibrium."""
+    _check_shape(mode_shape, plot_shape, case, thetas)
+    thetas, results, stopped = _solve(case, thetas, json_output, with_stability=True)
+    return thetas, results, stopped, _validity(thetas, [result.equilibrium for result in results])
+
+
 def _check_shape(name, path, case, thetas) -> None:
     """--mode-shape/--plot-shape checked before anything is computed (one pitch only)."""
     check_shape_options(name, path, case)
@@ -110,8 +119,7 @@ def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
         real, imag = _fixed(root.real, 6), _fixed(root.imag, 6)
         damping = _fixed(root.damping_ratio, 6)
         name = (root.name or root.label) + mark
-        shares = "/".join(f"{100 * root.fractions.get(d, 0.0):.0f}"
-                          for d in ("lag", "flap", "torsion"))
+        shares = _share_column(root)
         if frequency_first:
             rows.append([str(index), name, imag, real, damping, shares, state])
         else:
@@ -119,19 +127,28 @@ def _root_rows(roots, *, frequency_first: bool) -> tuple[list, bool]:
     return rows, any_mixed
 
 
+def _share_column(root) -> str:
+    """The root's kinetic-energy shares, lag/flap/torsion in per cent, as one column."""
+    return "/".join(f"{100 * root.fractions.get(d, 0.0):.0f}" for d in ("lag", "flap", "torsion"))
+
+
 def _root_tables(titles, root_lists, *, frequency_first: bool) -> None:
     """One aligned table of roots per pitch, under its title, and the note on mixed roots."""
     values = (["frequency [/rev]", "real [/rev]"] if frequency_first
               else ["real [/rev]", "frequency [/rev]"])
-    any_mixed = False
-    for title, roots in zip(titles, root_lists):
-        rows, mixed = _root_rows(roots, frequency_first=frequency_first)
-        any_mixed |= mixed
+    tables = [_root_rows(roots, frequency_first=frequency_first) for roots in root_lists]
+    _titled_tables(titles, [rows for rows, _ in tables],
+                   ["#", "name", *values, "damping_ratio", "fractions lag/flap/torsion [%]", ""],
+                   "rlrrrrl", any(mixed for _, mixed in tables))
+
+
+def _titled_tables(titles, tables, headers, align: str, any_mixed: bool) -> None:
+    """Each table of rows under its title (a pitch), aligned, then the note on mixed roots
+    if any root is mixed."""
+    for title, rows in zip(titles, tables):
         _out()
         _out(title)
-        for line in _table(["#", "name", *values, "damping_ratio",
-                            "fractions lag/flap/torsion [%]", ""], rows, "rlrrrrl",
-                           indent="  "):
+        for line in _table(headers, rows, align, indent="  "):
             _out(line)
     if any_mixed:
         _out()
@@ -179,9 +196,8 @@ def frequencies(
                                      "turning blade; this case is at rest (rpm = 0)")
             _frequencies_at_rest(resolved, thetas, multiple, json_output)
             return
-        _check_shape(mode_shape, plot_shape, resolved, thetas)
-        thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
-        outside = _validity(thetas, [result.equilibrium for result in results])
+        thetas, results, stopped, outside = _stabilities(resolved, thetas, mode_shape,
+                                                         plot_shape, json_output)
         ordered = [result.by_frequency() for result in results]
         if json_output:
             records = [[root.to_dict() for root in roots] for roots in ordered]
@@ -210,24 +226,14 @@ def _frequencies_at_rest(case: Case, thetas, multiple: bool, json_output: bool) 
             _print_json({"at_rest": True, "theta": thetas[0], "roots": records[0]}, case)
         return
     _out(_header(case))
-    any_mixed = False
-    for t, result in zip(thetas, results):
-        rows = []
-        for index, root in enumerate(result.roots, 1):
-            any_mixed |= root.mixed
-            shares = "/".join(f"{100 * root.fractions[d]:.0f}"
-                              for d in ("lag", "flap", "torsion"))
-            rows.append([str(index), root.name + ("*" if root.mixed else ""),
-                         _fixed(root.frequency_hz, 6), _fixed(root.angular_frequency, 5),
-                         shares])
-        _out()
-        _out(f"{_theta_deg(t)}, at rest (rpm 0), in vacuo")
-        for line in _table(["#", "name", "frequency [Hz]", "frequency [rad/s]",
-                            "fractions lag/flap/torsion [%]"], rows, "rlrrr", indent="  "):
-            _out(line)
-    if any_mixed:
-        _out()
-        _out(_mixed_note())
+    tables = [[[str(index), root.name + ("*" if root.mixed else ""),
+                _fixed(root.frequency_hz, 6), _fixed(root.angular_frequency, 5),
+                _share_column(root)] for index, root in enumerate(result.roots, 1)]
+              for result in results]
+    _titled_tables([f"{_theta_deg(t)}, at rest (rpm 0), in vacuo" for t in thetas], tables,
+                   ["#", "name", "frequency [Hz]", "frequency [rad/s]",
+                    "fractions lag/flap/torsion [%]"], "rlrrr",
+                   any(root.mixed for result in results for root in result.roots))
 
 
 def equilibrium(
@@ -295,9 +301,8 @@ def stability(
     with _reported_errors():
         thetas, _ = parse_theta(theta) if theta is not None else ([0.0], False)
         resolved = _case(case, settings, model, vacuum)
-        _check_shape(mode_shape, plot_shape, resolved, thetas)
-        thetas, results, stopped = _solve(resolved, thetas, json_output, with_stability=True)
-        outside = _validity(thetas, [result.equilibrium for result in results])
+        thetas, results, stopped, outside = _stabilities(resolved, thetas, mode_shape,
+                                                         plot_shape, json_output)
         if json_output:
             _print_json({
                 "theta": thetas,
