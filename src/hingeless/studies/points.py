@@ -436,6 +436,12 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
                 records[flat] = record
             else:
                 records[flat] = _critical_record(record, result)
+    return _in_point_order(points, records)
+
+
+def _in_point_order(points, records: dict) -> list:
+    """The records of ``points`` ((flat index, case) pairs) in their order, each with its
+    flat index as ``"point"``."""
     out = []
     for flat, _ in points:
         record = records[flat]
@@ -515,12 +521,7 @@ def eigen_points(points, thetas, *, lockstep: bool = True) -> list:
             message = "" if error is None else one_line(error)
             records[flat] = _eigen_record(eqs, thetas, points_solved[start:], message, start,
                                           targets, tracked=branches)
-    out = []
-    for flat, _ in points:
-        record = records[flat]
-        record["point"] = flat
-        out.append(record)
-    return out
+    return _in_point_order(points, records)
 
 
 # ------------------------------------------------ what the Dataset needs, made in the worker
