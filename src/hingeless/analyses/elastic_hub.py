@@ -21,7 +21,6 @@ its modal coordinates stay as they are [-]. A blade without its lag damper is th
 from __future__ import annotations
 
 import functools
-from dataclasses import replace
 
 import numpy as np
 
@@ -32,6 +31,7 @@ from hingeless.model.rotor import BladeMatrices, ElasticBlade
 from .analysis import build_equations, equilibrium_at, stability_at
 from .campbell_diagram import at_speed
 from .linear import _structural, _with_inflow, analyze, has_inflow_root
+from .naming import names_by_branch
 from .tracking import LOW_CONFIDENCE, track_branches
 
 __all__ = ["elastic_hub_matrices", "inertial_shear_rows", "coordinate_labels"]
@@ -163,15 +163,11 @@ def _carried(named, target, equations):
     tracked = track_branches([source.eigenvalues, goal.eigenvalues],
                              [source.modes, goal.modes], weights=equations.structural_mass,
                              first_order=np.arange(count))
-    row = tracked.index[1]
-    if (tracked.branches != count or np.any(row < 0)
-            or np.any(tracked.confidence[1] < LOW_CONFIDENCE)):
+    if np.any(tracked.confidence[1] < LOW_CONFIDENCE):  # one long step: confident only
         return None
-    roots = list(goal.roots)
-    for branch, j in enumerate(row):
-        roots[j] = replace(goal.roots[j], label=source.roots[branch].label,
-                           name=source.roots[branch].name)
-    carried = replace(goal, roots=tuple(roots))
+    carried = names_by_branch(source, goal, tracked.index[1])
+    if carried is None:
+        return None
     return _with_inflow(carried, target) if inflow else carried
 
 

@@ -24,7 +24,8 @@ from .path import continuation_steps
 from .requests import ContinuationStep, LockNumberStep, solve
 from .tracking import pair_roots, track_branches
 
-__all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "label_roots", "label_roots_steps"]
+__all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "names_by_branch", "label_roots",
+           "label_roots_steps"]
 
 
 LOCK_STEP = 1.0
@@ -278,18 +279,34 @@ def _carry_structural_steps(equations, first, steps, last_only: bool = False):
                              first_order=np.arange(count))
     out = [first]
     for k in range(max(1, len(steps) - 1) if last_only else 1, len(steps)):
-        st, row = steps[k], tracked.index[k]
-        if len(st.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
-            out.append((yield from _label_direct_structural_steps(equations, st)))
-            continue
-        roots = list(st.roots)
-        for branch, j in enumerate(row[:count]):
-            source = first.roots[branch]
-            roots[j] = replace(st.roots[j], label=source.label, name=source.name,
-                               dominant=st.roots[j].label,
-                               vacuum_frequency=source.vacuum_frequency)
-        out.append(replace(st, roots=tuple(roots)))
+        carried = names_by_branch(first, steps[k], tracked.index[k])
+        if carried is None:
+            carried = yield from _label_direct_structural_steps(equations, steps[k])
+        out.append(carried)
     return out[-1:] if last_only else out
+
+
+def names_by_branch(named: Stability, target: Stability, row) -> Stability | None:
+    """``target`` with the names of ``named``'s roots carried by the mode tracker: root
+    ``row[b]`` of ``target`` continues branch b, ``named``'s root b (``row`` a row of
+    :attr:`~hingeless.analyses.tracking.TrackedBranches.index`, −1 where a branch is absent,
+    ``named``'s roots the first branches); the one rule of the θ continuation
+    (:func:`carry_names`) and the rotor speed's (:mod:`hingeless.analyses.elastic_hub`).
+    Its ``label`` and ``name`` are the branch's, ``dominant`` its own direction,
+    ``vacuum_frequency`` the branch's. None where the counts differ, a root of ``named``
+    continues to no root, or a branch starts at ``target``: those are named where they are.
+    """
+    count = len(named.roots)
+    row = np.asarray(row)
+    if len(target.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
+        return None
+    roots = list(target.roots)
+    for branch, j in enumerate(row[:count]):
+        source = named.roots[branch]
+        roots[j] = replace(target.roots[j], label=source.label, name=source.name,
+                           dominant=target.roots[j].label,
+                           vacuum_frequency=source.vacuum_frequency)
+    return replace(target, roots=tuple(roots))
 
 
 def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
