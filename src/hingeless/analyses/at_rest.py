@@ -25,13 +25,7 @@ from ..validation import check_theta
 from .campbell_diagram import _nonrotating
 from .linear import MIXED_THRESHOLD
 
-__all__ = ["RestMode", "RestFrequencies", "frequencies_at_rest", "is_at_rest"]
-
-
-def is_at_rest(case: Case) -> bool:
-    """True for a case in SI units whose rotor does not turn (``rpm = 0``): :attr:`Case.at_rest
-    <hingeless.model.parameters.Case.at_rest>`."""
-    return case.at_rest
+__all__ = ["RestMode", "RestFrequencies", "frequencies_at_rest"]
 
 
 @dataclass(frozen=True)
