@@ -14,11 +14,12 @@ import pytest
 
 from hingeless.analyses import lockstep
 from hingeless.analyses.analysis import build_equations, resolve_case
+from hingeless.analyses.continuation import light_step, reference_start
 from hingeless.analyses.critical import (MAP_STRIDE, UNSTABLE_TOLERANCE, CriticalOutcome,
-                                         MapScan, _map_stride, landings_of, scan_crossing,
-                                         search_critical_pitch)
+                                         MapScan, _map_stride, landings_of, references_at,
+                                         scan_crossing, search_critical_pitch)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
-from hingeless.analyses.requests import drive
+from hingeless.analyses.requests import EigenvaluesStep, drive
 from hingeless.errors import ParameterError
 from hingeless.studies import sweeps
 from hingeless.studies.points import map_seeds
@@ -208,6 +209,57 @@ def test_a_second_root_crossing_below_the_neighbours_theta_crit_is_found():
     again = lockstep.critical_points([point, neighbour], 0.0, 0.6, seeds=[(), (0,)])
     assert [r.name for r in again] == ["lag 3", "lag 4"]
     assert again[1].theta_crit == pytest.approx(one.theta_crit, abs=TOLERANCE)
+
+
+def _light_path(equations, thetas):
+    out = []
+    for theta in thetas:
+        out.append(light_step(equations, theta, tuple(out[-3:])))
+    return out
+
+
+def test_a_point_that_is_its_own_reference_starts_newton_at_its_solution():
+    # The limit of reference_start: a reference with the point's own parameters misses
+    # its prediction by exactly the point's own error, so the start is the solution.
+    eqs = build_equations("seed-eq15", modes=2, lambda_lag=0.1, kappa=0.003)
+    history = _light_path(eqs, (0.0, 0.01, 0.11))
+    plain = light_step(eqs, 0.26, tuple(history))
+    z, jacobian = reference_start(0.26, history, [(plain, *history)])
+    assert np.allclose(z, np.append(plain.equilibrium.coordinates, plain.equilibrium.inflow),
+                       rtol=0, atol=1e-15)
+    assert np.allclose(jacobian, plain.static_jacobian, rtol=0, atol=1e-15)
+    again = light_step(eqs, 0.26, tuple(history), [(plain, *history)])
+    assert again.equilibrium.iterations == 0
+
+
+def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batched():
+    # Two neighbours of the 12 x 12 map's lambda_lag axis: a stride of 15 grid steps from
+    # (0, 0.01, 0.11), the start corrected by the neighbour's own path.
+    case = resolve_case("seed-eq15", modes=2)
+    eqs, near = (build_equations(case.replace(lambda_lag=lag, kappa=0.003))
+                 for lag in (0.1, 0.1 + 0.18 / 11))
+    thetas = (0.0, 0.01, 0.11, 0.26)
+    history, other = _light_path(eqs, thetas[:3]), _light_path(near, thetas)
+    references = ((other[3], *other[:3]),)
+    plain = light_step(eqs, 0.26, tuple(history))  # the continuation along θ alone
+    request = EigenvaluesStep(eqs, 0.26, tuple(history), references)
+    alone = request.solve()
+    engine = lockstep.LockstepEngine([eqs, near])
+    batched = engine.answer([request, EigenvaluesStep(near, 0.26, tuple(other[:3]))])[0]
+    for step in (alone, batched):
+        assert np.allclose(step.equilibrium.coordinates, plain.equilibrium.coordinates,
+                           rtol=0, atol=1e-12)
+        assert np.allclose(step.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-10)
+        assert step.equilibrium.iterations < plain.equilibrium.iterations
+    assert batched.equilibrium.iterations == alone.equilibrium.iterations
+
+
+def test_references_are_the_neighbours_that_solved_every_grid_point_of_the_step():
+    a, b = {0: "a0", 1: "a1", 11: "a11"}, {0: "b0", 11: "b11"}
+    assert references_at((a, b), 11, (0, 1)) == (("a11", "a0", "a1"),)
+    assert references_at((a, b), 11, (0,)) == (("a11", "a0"), ("b11", "b0"))
+    assert references_at((a, b), 11, (None, 0)) == ()  # off the grid: none
+    assert references_at((a, b), 26, (0, 1)) == ()
 
 
 def test_the_map_search_refuses_bad_seeds():

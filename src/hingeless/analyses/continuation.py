@@ -12,12 +12,16 @@ from it (:meth:`PathResult.error`).
 
 from __future__ import annotations
 
+import numpy as np
+
+from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
-from .equilibrium import Equilibrium, PathResult, solve_equilibria
+from .equilibrium import (Equilibrium, PathResult, predict, solve_equilibria,
+                          solve_equilibrium)
 from .linear import Stability, light_analysis
 
 __all__ = ["PathResult", "continue_equilibrium", "predict_jacobian", "LIGHT_JACOBIAN_ORDER",
-           "light_step"]
+           "light_step", "reference_start"]
 
 
 def continue_equilibrium(equations: BladeEquations, theta: float, history, *,
@@ -66,10 +70,75 @@ LIGHT_JACOBIAN_ORDER = 2
 its strides are long, where the linear one makes Newton slow."""
 
 
-def light_step(equations: BladeEquations, theta: float, history) -> Stability:
+def reference_start(theta: float, history, references):
+    """Newton's start at θ from ``history`` corrected by nearby points' (a θ_crit map's
+    solved neighbours): (z, static Jacobian).
+
+    The start of :func:`continue_equilibrium` (the cubic Hermite predictor of
+    :func:`~hingeless.analyses.equilibrium.predict` and the Jacobian extrapolated with
+    :data:`LIGHT_JACOBIAN_ORDER`) misses the solution by an error that a nearby point's
+    path, extrapolated from the same pitches, misses its own by nearly as much: the
+    error changes with the points' parameters as smoothly as the paths do. So each
+    reference's error, its solution at θ less its own prediction there, is added to this
+    point's prediction, averaged over the references:
+
+        z(θ) ≈ P[z](θ) + mean_r (z_r(θ) − P[z_r](θ)),
+
+    and likewise the static Jacobian. The predictors being linear in the data, this is
+    the neighbour's solution plus the two paths' difference extrapolated. On the 12 × 12
+    map of ``seed-eq15`` over ``lambda_lag`` × ``kappa`` it misses by 5e-5 (median, strides
+    of 6 to 15 grid steps) where the prediction alone misses by 1e-2 to 4e-2, and the
+    Jacobian by 4e-4 of its largest entry against 6e-3 to 9e-3.
+
+    Parameters
+    ----------
+    theta : float
+        Target pitch [rad].
+    history : sequence
+        This point's solved neighbours along θ, oldest first (objects with ``theta``,
+        ``equilibrium``, ``static_jacobian`` and ``tangent``: a light
+        :class:`~hingeless.analyses.linear.Stability`).
+    references : sequence of tuples
+        Per nearby point its solution at θ, then its solutions at the pitches of
+        ``history``, in the same order.
+    """
+    z = _prediction(theta, history)
+    jacobian = predict_jacobian(theta, history, LIGHT_JACOBIAN_ORDER)
+    z_error, jacobian_error = 0.0, 0.0
+    for at, *along in references:
+        z_error = z_error + (_state(at) - _prediction(theta, along))
+        jacobian_error = jacobian_error + (at.static_jacobian - predict_jacobian(
+            theta, along, LIGHT_JACOBIAN_ORDER))
+    count = len(references)
+    return z + z_error / count, jacobian + jacobian_error / count
+
+
+def _state(result) -> np.ndarray:
+    """z = (q, λ) of a solved result."""
+    return np.append(result.equilibrium.coordinates, result.equilibrium.inflow)
+
+
+def _prediction(theta, history) -> np.ndarray:
+    """:func:`~hingeless.analyses.equilibrium.predict` at θ from solved results."""
+    return predict(theta, [r.theta for r in history], [_state(r) for r in history],
+                   [getattr(r, "tangent", None) for r in history])
+
+
+def light_step(equations: BladeEquations, theta: float, history,
+               references=()) -> Stability:
     """One eigenvalues-only continuation step: the equilibrium at θ continued from
     ``history`` (:func:`continue_equilibrium`, the Jacobian extrapolated with
     :data:`LIGHT_JACOBIAN_ORDER`) and its light analysis
-    (:func:`~hingeless.analyses.linear.light_analysis`)."""
+    (:func:`~hingeless.analyses.linear.light_analysis`). With ``references`` (solutions
+    of nearby points, :func:`reference_start`) Newton starts from the prediction they
+    correct, and only if it does not converge from there by the continuation from
+    ``history``."""
+    if references and history:
+        z, jacobian = reference_start(theta, history, references)
+        try:
+            return light_analysis(equations, solve_equilibrium(
+                equations, theta, coordinates=z[:-1], inflow=z[-1], jacobian=jacobian))
+        except ConvergenceError:
+            pass
     return light_analysis(equations, continue_equilibrium(
         equations, theta, history, jacobian_order=LIGHT_JACOBIAN_ORDER))

@@ -28,7 +28,7 @@ from .tracking import match_roots, predict_roots
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
            "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS", "MAP_STRIDE",
-           "MapScan", "scan_grid", "landings_of"]
+           "MapScan", "scan_grid", "landings_of", "references_at"]
 
 
 @dataclass(frozen=True)
@@ -180,16 +180,28 @@ class MapScan:
     neighbour's bracket, :func:`landings_of`), so that a root that turns unstable there at
     the neighbour is looked at there.
 
+    Its continuation steps start where they can from the neighbours' solutions
+    (``neighbours``): at a grid point that a neighbour solved, as well as the point's last
+    one, Newton starts from the neighbour's solution there shifted by the two points'
+    difference at the last one
+    (:func:`~hingeless.analyses.continuation.reference_start`), which over a long stride
+    is far closer than the extrapolation along θ. The solution is the same (Newton's
+    tolerance), and so is the scan.
+
     Attributes
     ----------
     max_stride : int
         Most grid steps in one scan step.
     landings : tuple of int
         Grid indices the scan must visit (its neighbours' brackets).
+    neighbours : tuple of dict
+        The solved neighbours' scan results by grid index (their
+        :attr:`ScanResult.solved`).
     """
 
     max_stride: int = MAP_STRIDE
     landings: tuple = ()
+    neighbours: tuple = field(default=(), compare=False, repr=False)
 
 
 def _map_stride(thetas, position, values, rates, bends, max_stride):
@@ -428,6 +440,8 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     """
     thetas = scan_grid(start, stop, step)
     recent = []
+    neighbours = () if map_scan is None else map_scan.neighbours
+    indices = []  # the grid index of each of recent (None: off the grid)
     scan_steps = _scan_steps(thetas, band=band, min_growth=min_growth,
                              max_stride=int(max_stride), map_scan=map_scan)
     try:
@@ -435,12 +449,16 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         while True:
             if index == 0:
                 # Reach the start of the range by continuation from the undeformed blade.
-                for point in continuation_path([start])[0]:
+                path = continuation_path([start])[0]
+                for point in path:
                     recent = (recent + [(yield EigenvaluesStep(equations, point,
                                                                tuple(recent)))])[-3:]
+                indices = ([None] * (len(path) - 1) + [0])[-3:]
             else:
-                recent = (recent + [(yield EigenvaluesStep(equations, theta,
-                                                           tuple(recent)))])[-3:]
+                recent = (recent + [(yield EigenvaluesStep(
+                    equations, theta, tuple(recent),
+                    references_at(neighbours, index, indices)))])[-3:]
+                indices = (indices + [index])[-3:]
             theta, index = scan_steps.send(recent[-1])
     except StopIteration as stop_scan:
         scan = stop_scan.value
@@ -486,6 +504,19 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     yield from tracked(theta_crit)
     outcome.crossing = (float(theta_crit),) + cache[theta_crit]
     return outcome
+
+
+def references_at(neighbours, index: int, history) -> tuple:
+    """The references of a map point's continuation step to the grid index ``index`` from
+    its solutions at the grid indices ``history`` (oldest first; None: off the grid)
+    (:func:`~hingeless.analyses.continuation.reference_start`): of each neighbour (its
+    solved scan results by grid index) that solved all of them, its solutions at
+    ``index`` and at ``history``."""
+    wanted = (index, *history)
+    if None in wanted:
+        return ()
+    return tuple(tuple(solved[k] for k in wanted) for solved in neighbours
+                 if all(k in solved for k in wanted))
 
 
 def scan_grid(start: float, stop: float, step: float = 0.01) -> np.ndarray:

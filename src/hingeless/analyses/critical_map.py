@@ -18,7 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from .critical import (CriticalOutcome, MapScan, critical_steps, landings_of, scan_grid)
+from .critical import (CriticalOutcome, MapScan, critical_steps, landings_of, references_at,
+                       scan_grid)
 from .linear import UNSTABLE_TOLERANCE
 from .requests import EigenvaluesStep, run
 
@@ -53,9 +54,20 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     thetas = scan_grid(start, stop, step)
     common = dict(failures=failures, window=window, stats=stats)
 
+    near = [set(row) for row in seeds]  # the neighbours either way
+    for p, row in enumerate(seeds):
+        for q in row:
+            near[q].add(p)
+
+    def solved_near(p):
+        """The scan results of p's neighbours that have finished (by grid index)."""
+        return tuple(outcomes[q].scan.solved for q in sorted(near[p])
+                     if isinstance(outcomes[q], CriticalOutcome))
+
     def search(points, landings):
         return run([critical_steps(single[p], start, stop, **options,
-                                   map_scan=MapScan(int(map_stride), landings[p]))
+                                   map_scan=MapScan(int(map_stride), landings[p],
+                                                    solved_near(p)))
                     for p in points], engine, **common)
 
     outcomes: list = [None] * P
@@ -85,8 +97,8 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
         if not missed:
             return outcomes
         points = list(missed)
-        checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas)
-                      for p in points], engine, **common)
+        checks = run([_check_steps(single[p], outcomes[p], missed[p][0], thetas,
+                                   solved_near(p)) for p in points], engine, **common)
         for p in points:
             checked[p].update(missed[p][0])
         # Unstable there, or a check that failed (a continuation that did not converge):
@@ -130,16 +142,19 @@ def _missed_landings(outcomes, seeds, thetas, checked=None) -> dict:
     return missed
 
 
-def _check_steps(equations, outcome, indices, thetas):
+def _check_steps(equations, outcome, indices, thetas, neighbours=()):
     """Light analyses of a searched point at the grid points ``indices`` (ascending), each
-    continued from the point's solved scan points below it (up to three, nearest last);
-    returns True at the first where a root is unstable (Re s > UNSTABLE_TOLERANCE: the
-    point is then searched again), False if none is. Each counts in the outcome's
-    ``evaluations``."""
+    continued from the point's solved scan points below it (up to three, nearest last;
+    Newton started from the ``neighbours``' solutions where they have both,
+    :func:`~hingeless.analyses.critical.references_at`); returns True at the first where
+    a root is unstable (Re s > UNSTABLE_TOLERANCE: the point is then searched again),
+    False if none is. Each counts in the outcome's ``evaluations``."""
     solved = dict(outcome.scan.solved)
     for k in indices:
-        below = [solved[j] for j in sorted(j for j in solved if j < k)[-3:]]
-        result = yield EigenvaluesStep(equations, float(thetas[k]), tuple(below))
+        lower = sorted(j for j in solved if j < k)[-3:]
+        below = [solved[j] for j in lower]
+        result = yield EigenvaluesStep(equations, float(thetas[k]), tuple(below),
+                                       references_at(neighbours, k, lower))
         outcome.evaluations += 1
         solved[k] = result
         if (np.asarray(result.eigenvalues).real > UNSTABLE_TOLERANCE).any():

@@ -76,7 +76,7 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
+from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import (MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps,
                        critical_steps)
 from .critical_map import map_outcomes
@@ -429,11 +429,14 @@ class LockstepPath:
         return np.array(z, dtype=float), jacobian
 
     # ------------------------------------------------------------------ θ_crit
-    def _start(self, p, theta, history, jacobian_order=1):
+    def _start(self, p, theta, history, jacobian_order=1, references=()):
         """Newton's start of point p at θ from its solved neighbours, as
         :func:`hingeless.analyses.continuation.continue_equilibrium` makes it: (z, Jacobian), the
-        Jacobian None (exact at z) from the undeformed blade."""
+        Jacobian None (exact at z) from the undeformed blade; with ``references`` as
+        :func:`hingeless.analyses.continuation.light_step` makes it from those."""
         n = self.size
+        if references and history:
+            return reference_start(theta, history, references)
         if not history:
             z = np.zeros(n + 1)
             z[n] = self.single[p].initial_inflow(float(theta))
@@ -600,7 +603,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
         mine = [requests[k] for k in members]
         if kind in (EigenvaluesStep, ContinuationStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
-            starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
+            starts = [runner._start(p, r.theta, r.history, order,
+                                    getattr(r, "references", ())) for p, r in zip(points, mine)]
             made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is LockNumberStep:
             starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)

@@ -60,14 +60,19 @@ class ContinuationStep(Request):
 class EigenvaluesStep(Request):
     """The eigenvalues-only continuation step to θ from ``history``
     (:func:`~hingeless.analyses.continuation.light_step`) → a light
-    :class:`~hingeless.analyses.linear.Stability`."""
+    :class:`~hingeless.analyses.linear.Stability`; with ``references`` (per nearby point
+    its solutions at θ and at the pitches of ``history``) Newton starts from the
+    prediction they correct (:func:`~hingeless.analyses.continuation.reference_start`)."""
 
     kind: ClassVar[str] = "light"
     equations: BladeEquations
     theta: float
     history: tuple = ()
+    references: tuple = ()
 
     def solve(self):
+        if self.references:
+            return light_step(self.equations, self.theta, self.history, self.references)
         return light_step(self.equations, self.theta, self.history)
 
 
