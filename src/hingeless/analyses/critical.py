@@ -219,14 +219,15 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     if real.max() >= -UNSTABLE_TOLERANCE:
         return 1
     rising = 2.0 * np.maximum(rates, 0.0)
+    bending = None if bends is None else np.where(np.isfinite(bends),
+                                                  np.maximum(bends, 0.0), 0.0)
     # The longest first; a shorter stride is safe wherever a longer one is (the rates and
     # curvatures taken are >= 0), so the first safe one is the answer.
     for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
         distance = thetas[position + stride] - thetas[position]
         bound = real + distance * rising
-        if bends is not None:
-            bound = bound + distance * distance * np.where(np.isfinite(bends),
-                                                           np.maximum(bends, 0.0), 0.0)
+        if bending is not None:
+            bound = bound + distance * distance * bending
         if bound.max() < -UNSTABLE_TOLERANCE:
             return stride
     return 1
