@@ -2,7 +2,8 @@
 
 Two neighbouring solutions (the next θ of a continuation, or the neighbouring point of a
 parameter grid) are paired root by root with an optimal (Hungarian) assignment,
-:func:`scipy.optimize.linear_sum_assignment`, on the cost
+:func:`scipy.optimize.linear_sum_assignment`'s (made without scipy.optimize,
+:mod:`hingeless.analyses.assignment`), on the cost
 
 .. math:: c_{ij} = 1 - \\mathrm{MAC}_{ij} + w\\,\\frac{|\\hat s_i - s_j|}{\\max(|\\hat s_i|, 1)},
 
@@ -33,6 +34,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from .assignment import optimal_assignment
 
 __all__ = [
     "LOW_CONFIDENCE",
@@ -637,8 +640,11 @@ def _assignments(cost):
     next cost by more than :data:`ASSIGNMENT_GAP` (relative), the rows' minima are the one
     optimal assignment: any other gives some row more and none less. That is what
     linear_sum_assignment returns (rows 0 to k-1, their columns), found here for the whole
-    stack at once; the other problems go to linear_sum_assignment, imported only then
-    (scipy.optimize alone costs 0.1-0.3 s of start-up), one by one.
+    stack at once; the other problems, one by one, to
+    :func:`~hingeless.analyses.assignment.optimal_assignment` (linear_sum_assignment's
+    algorithm and pairs, without importing scipy.optimize, 0.1-0.3 s of start-up), or
+    where a cost is not finite to linear_sum_assignment itself (its errors and its
+    infinite costs).
     """
     points, k, m = cost.shape
     rows = np.tile(np.arange(min(k, m)), (points, 1))
@@ -658,10 +664,12 @@ def _assignments(cost):
         distinct = (np.diff(taken, axis=1) != 0).all(axis=1)
         plain = clear.all(axis=1) & distinct
         cols[plain] = best[plain]
-    if not plain.all():
-        from scipy.optimize import linear_sum_assignment
+    for p in np.flatnonzero(~plain):
+        if np.isfinite(cost[p]).all():
+            rows[p], cols[p] = optimal_assignment(cost[p])
+        else:
+            from scipy.optimize import linear_sum_assignment
 
-        for p in np.flatnonzero(~plain):
             rows[p], cols[p] = linear_sum_assignment(cost[p])
     return rows, cols
 

@@ -1,0 +1,70 @@
+"""The optimal assignment without scipy.optimize (:mod:`hingeless.analyses.assignment`).
+
+The reference is :func:`scipy.optimize.linear_sum_assignment` itself: the same pairs on
+every problem, ties included (its tie rule taken, so that the tracking's pairs and the
+scan's do not depend on which of the two made them), and the least total cost.
+"""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.optimize import linear_sum_assignment
+
+from hingeless.analyses.assignment import optimal_assignment
+
+
+def _problems(rng):
+    for _ in range(300):  # continuous costs: one optimum
+        k, m = rng.integers(1, 41, size=2)
+        yield rng.random((k, m))
+    for _ in range(300):  # few distinct costs: ties everywhere
+        k, m = rng.integers(1, 13, size=2)
+        yield rng.integers(0, 3, size=(k, m)).astype(float)
+    for _ in range(100):  # the θ scan's: distances between predicted and new roots
+        roots = rng.normal(size=36) + 5j * rng.normal(size=36)
+        moved = roots[rng.permutation(36)] + 0.3 * (rng.normal(size=36)
+                                                    + 1j * rng.normal(size=36))
+        yield np.abs(moved[:, None] - roots[None, :])
+
+
+def test_the_pairs_are_linear_sum_assignments_ties_included():
+    rng = np.random.default_rng(5)
+    for cost in _problems(rng):
+        rows, cols = optimal_assignment(cost)
+        expected_rows, expected_cols = linear_sum_assignment(cost)
+        assert np.array_equal(rows, expected_rows) and np.array_equal(cols, expected_cols)
+        assert rows.dtype == expected_rows.dtype and cols.dtype == expected_cols.dtype
+
+
+def test_a_small_problem_by_hand():
+    # Both rows are nearest to column 0; of the six assignments, 0.3 + 0.2 is the least
+    # (0.1 + 0.5 = 0.6, 0.1 + 0.6 = 0.7, ...).
+    cost = np.array([[0.1, 0.3, 0.9], [0.2, 0.5, 0.6]])
+    rows, cols = optimal_assignment(cost)
+    assert list(rows) == [0, 1] and list(cols) == [1, 0]
+    assert cost[rows, cols].sum() == pytest.approx(0.5)
+    rows, cols = optimal_assignment(cost.T)  # three rows, two columns
+    assert list(rows) == [0, 1] and list(cols) == [1, 0]
+
+
+def test_empty_and_bad_costs():
+    rows, cols = optimal_assignment(np.zeros((0, 4)))
+    assert rows.shape == cols.shape == (0,)
+    with pytest.raises(ValueError, match="finite"):
+        optimal_assignment([[np.nan, 1.0]])
+    with pytest.raises(ValueError, match="matrix"):
+        optimal_assignment([1.0, 2.0])
+
+
+def test_a_map_search_does_not_import_scipy_optimize():
+    code = ("import sys, numpy as np; from hingeless.analyses.tracking import match_roots;"
+            " a = np.array([0.0, 1.0, 2.0]) + 1j;"
+            " print(*match_roots(np.array([0.8, 1.1, 5.0]) + 1j, a),"
+            " 'scipy.optimize' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    # 0.8 and 1.1 are both nearest to 1: an assignment problem (0.8 + 0.1 + 3 is the
+    # least total distance), solved without scipy.optimize.
+    assert out == ["0", "1", "2", "False"]
