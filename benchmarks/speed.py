@@ -16,7 +16,8 @@ machine is shared: ratios, not seconds, are the figures to compare).
    ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 64 at a time, as a large
    map is cut; the map search): points per second and bare eigs per point on one process,
    analyses (equilibrium + eigen-analyses) per point: the scan's, Brent's and the checks'
-   eigenvalues-only ones and the naming's full ones; the map search against the one-point
+   eigenvalues-only ones and the naming's full ones, the searches' Newton iterations and
+   Jacobian refreshes; the map search against the one-point
    scan in lockstep, interleaved (CPU time, outcomes compared); the same points one at a
    time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
@@ -261,6 +262,11 @@ def critical_map(size=12, repeat=3, alone_points=6):
             "one_point_scan_analyses_per_point": per_point(old_stats, True),
             "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
             "naming_cpu_eigs_per_point": names_cpu / names_eig,
+            "newton_iterations_per_search_analysis":
+                stats.get("search_newton_iterations", 0) / max(per_point(stats, True)
+                                                               * spec.size, 1),
+            "jacobian_refreshes_per_point": stats.get("search_jacobian_refreshes", 0)
+                / spec.size,
             "checked_points": stats.get("map_checked", 0),
             "searched_again_points": stats.get("map_searched_again", 0),
             "max_theta_crit_difference": float(np.nanmax(np.abs(
@@ -340,7 +346,10 @@ def main(argv):
               f" ones for the names ({m['naming_cpu_eigs_per_point']:.1f} x eig per point"
               f" in CPU time); {m['analyses_alone_per_point']:.2f} of them one at a"
               f" time; {m['checked_points']} points checked at a neighbour's bracket,"
-              f" {m['searched_again_points']} searched again")
+              f" {m['searched_again_points']} searched again; the batched Newton of the"
+              f" searches {m['newton_iterations_per_search_analysis']:.2f} iterations per"
+              f" analysis, {m['jacobian_refreshes_per_point']:.2f} exact-Jacobian"
+              " refreshes (jet passes of some points) per point")
         print(f"   the map search {m['map_search_cpu_eigs_per_point']:.1f} x eig per point in"
               f" CPU time, the one-point scan in lockstep"
               f" {m['one_point_scan_cpu_eigs_per_point']:.1f} x"

@@ -697,7 +697,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
         ``map_checked`` (points analysed at a later neighbour's bracket) and
-        ``map_searched_again`` (points searched again after that check).
+        ``map_searched_again`` (points searched again after that check); and the batched
+        Newton's ``search_newton_iterations`` and ``search_jacobian_refreshes`` of the
+        searches (before the names).
     window : int or None
         Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
         point finishes, the next one starts. The outcomes do not depend on it (to
@@ -735,6 +737,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         outcomes = map_outcomes(engine, seeds, start, stop, step=step, tolerance=tolerance,
                                 band=band, min_growth=min_growth, map_stride=map_stride,
                                 failures=failures, window=window, stats=stats)
+    for key, count in (("search_newton_iterations", engine.main.newton_iterations),
+                       ("search_jacobian_refreshes", engine.main.refreshes)):
+        stats[key] = stats.get(key, 0) + count
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
