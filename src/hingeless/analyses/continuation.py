@@ -86,9 +86,10 @@ def reference_start(theta: float, history, references):
 
     and likewise the static Jacobian. The predictors being linear in the data, this is
     the neighbour's solution plus the two paths' difference extrapolated. On the 12 × 12
-    map of ``seed-eq15`` over ``lambda_lag`` × ``kappa`` it misses by 5e-5 (median, strides
-    of 6 to 15 grid steps) where the prediction alone misses by 1e-2 to 4e-2, and the
-    Jacobian by 4e-4 of its largest entry against 6e-3 to 9e-3.
+    map of ``seed-eq15`` over ``lambda_lag`` × ``kappa``, over strides of 6 to 15 grid
+    steps, it misses by 4e-5 to 1e-4 (medians, with one to four references) where the
+    prediction alone misses by 2.5e-3 to 3.6e-2, and the Jacobian by 1e-5 to 4e-4 of its
+    largest entry against 4e-3 to 9e-3.
 
     Parameters
     ----------
