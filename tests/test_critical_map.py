@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hingeless.analyses import lockstep
+from hingeless.analyses import continuation, lockstep, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.continuation import light_step, reference_start
 from hingeless.analyses.critical import (MAP_STRIDE, UNSTABLE_TOLERANCE, CriticalOutcome,
@@ -20,7 +20,7 @@ from hingeless.analyses.critical import (MAP_STRIDE, UNSTABLE_TOLERANCE, Critica
                                          scan_crossing, search_critical_pitch)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
 from hingeless.analyses.requests import EigenvaluesStep, drive
-from hingeless.errors import ParameterError
+from hingeless.errors import ConvergenceError, ParameterError
 from hingeless.studies import sweeps
 from hingeless.studies.points import map_seeds
 
@@ -252,6 +252,56 @@ def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batch
         assert np.allclose(step.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-10)
         assert step.equilibrium.iterations < plain.equilibrium.iterations
     assert batched.equilibrium.iterations == alone.equilibrium.iterations
+
+
+def test_a_reference_start_that_does_not_converge_falls_back_on_the_continuation(
+        monkeypatch):
+    eqs = build_equations("seed-eq15", modes=2, lambda_lag=0.1, kappa=0.003)
+    history = _light_path(eqs, (0.0, 0.01, 0.11))
+    plain = light_step(eqs, 0.26, tuple(history))
+    original = continuation.solve_equilibrium
+
+    def failing(*args, **kwargs):  # the reference start's Newton (continuation's own)
+        raise ConvergenceError("equilibrium did not converge at theta = 0.26 rad")
+
+    monkeypatch.setattr(continuation, "solve_equilibrium", failing)
+    again = light_step(eqs, 0.26, tuple(history), [(plain, *history)])
+    monkeypatch.setattr(continuation, "solve_equilibrium", original)
+    assert np.array_equal(again.equilibrium.coordinates, plain.equilibrium.coordinates)
+    assert np.array_equal(again.eigenvalues, plain.eigenvalues)
+
+
+def test_a_map_point_whose_batched_newton_fails_goes_on_alone_from_its_references(
+        monkeypatch):
+    # A 3 x 3 map; the middle of its left column (index 3, after its three neighbours)
+    # has its batched Newton "fail": its steps are made one at a time, from its
+    # neighbours' references, with the same outcome.
+    equations = [build_equations("seed-eq15", modes=2, lambda_lag=lag, kappa=kappa)
+                 for lag in (0.02, 0.03, 0.04) for kappa in (0.002, 0.0025, 0.003)]
+    seeds = map_seeds(range(9), (3, 3))
+    assert seeds[3] == (0, 6, 4)
+    original = lockstep.LockstepPath.newton
+
+    def flaky(self, index, z, theta, jacobian):
+        z, norm, its, ok = original(self, index, z, theta, jacobian)
+        return z, norm, its, ok & (np.asarray(index) != 3)
+
+    monkeypatch.setattr(lockstep.LockstepPath, "newton", flaky)
+    alone = []
+    original_step = requests.light_step
+    monkeypatch.setattr(requests, "light_step", lambda eqs, *request: alone.append(
+        (eqs, len(request))) or original_step(eqs, *request))
+    together = lockstep.critical_points(equations, 0.0, 0.6, seeds=seeds)
+    # With references where its neighbours solved the same grid points (0.01 and 0.11;
+    # its later strides are its own):
+    assert sum(eqs is equations[3] and n == 3 for eqs, n in alone) >= 2
+    for eqs, result in zip(equations, together):
+        single = search_critical_pitch(eqs, 0.0, 0.6)
+        if single.theta_crit is None:
+            assert result.theta_crit is None
+        else:
+            assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
+        assert (result.name, result.label) == (single.name, single.label)
 
 
 def test_references_are_the_neighbours_that_solved_every_grid_point_of_the_step():
