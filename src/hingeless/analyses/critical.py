@@ -181,12 +181,12 @@ class MapScan:
     the neighbour is looked at there.
 
     Its continuation steps start where they can from the neighbours' solutions
-    (``neighbours``): at a grid point that a neighbour solved, as well as the point's last
-    one, Newton starts from the neighbour's solution there shifted by the two points'
-    difference at the last one
-    (:func:`~hingeless.analyses.continuation.reference_start`), which over a long stride
-    is far closer than the extrapolation along θ. The solution is the same (Newton's
-    tolerance), and so is the scan.
+    (``neighbours``): at a grid point that a neighbour solved, as well as every grid point
+    of the step's history, Newton starts from the point's own prediction plus the
+    neighbour's own prediction error there (its solution less its prediction from the same
+    grid points, :func:`~hingeless.analyses.continuation.reference_start`), which over a
+    long stride is far closer than the prediction alone. The solution is the same (to
+    Newton's tolerance), and so is the scan.
 
     Attributes
     ----------
