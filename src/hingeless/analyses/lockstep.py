@@ -76,7 +76,7 @@ from .equilibrium import (
     chord_too_slow,
     predict,
 )
-from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian
+from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import (MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps,
                        critical_steps)
 from .critical_map import map_outcomes
@@ -429,11 +429,14 @@ class LockstepPath:
         return np.array(z, dtype=float), jacobian
 
     # ------------------------------------------------------------------ θ_crit
-    def _start(self, p, theta, history, jacobian_order=1):
+    def _start(self, p, theta, history, jacobian_order=1, references=()):
         """Newton's start of point p at θ from its solved neighbours, as
         :func:`hingeless.analyses.continuation.continue_equilibrium` makes it: (z, Jacobian), the
-        Jacobian None (exact at z) from the undeformed blade."""
+        Jacobian None (exact at z) from the undeformed blade; with ``references`` as
+        :func:`hingeless.analyses.continuation.light_step` makes it from those."""
         n = self.size
+        if references and history:
+            return reference_start(theta, history, references)
         if not history:
             z = np.zeros(n + 1)
             z[n] = self.single[p].initial_inflow(float(theta))
@@ -600,7 +603,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
         mine = [requests[k] for k in members]
         if kind in (EigenvaluesStep, ContinuationStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
-            starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
+            starts = [runner._start(p, r.theta, r.history, order,
+                                    getattr(r, "references", ())) for p, r in zip(points, mine)]
             made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is LockNumberStep:
             starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)
@@ -693,7 +697,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
         ``map_checked`` (points analysed at a later neighbour's bracket) and
-        ``map_searched_again`` (points searched again after that check).
+        ``map_searched_again`` (points searched again after that check); and the batched
+        Newton's ``search_newton_iterations`` and ``search_jacobian_refreshes`` of the
+        searches (before the names).
     window : int or None
         Most points carried at once (default :data:`CRITICAL_WINDOW`; None: all); as a
         point finishes, the next one starts. The outcomes do not depend on it (to
@@ -731,6 +737,9 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         outcomes = map_outcomes(engine, seeds, start, stop, step=step, tolerance=tolerance,
                                 band=band, min_growth=min_growth, map_stride=map_stride,
                                 failures=failures, window=window, stats=stats)
+    for key, count in (("search_newton_iterations", engine.main.newton_iterations),
+                       ("search_jacobian_refreshes", engine.main.refreshes)):
+        stats[key] = stats.get(key, 0) + count
     live = [p for p, outcome in enumerate(outcomes) if not isinstance(outcome, BaseException)]
     named = run([critical_result_steps(
         single[p], outcomes[p], start, stop, band=band, min_growth=min_growth)
