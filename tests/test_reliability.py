@@ -98,6 +98,7 @@ def no_computing(monkeypatch):
 
     monkeypatch.setattr(hingeless.analyses.response, "simulate_equations", forbidden)
     monkeypatch.setattr(hingeless.studies.sweeps, "run_sweep", forbidden)
+    monkeypatch.setattr(hingeless.studies.sweeps, "run_sweep_plain", forbidden)
     monkeypatch.setattr(hingeless.studies.seed_report, "build_report", forbidden)
 
 

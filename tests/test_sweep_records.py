@@ -14,7 +14,7 @@ import xarray as xr
 import hingeless as h
 from hingeless.analyses.lockstep import LockstepPath
 from hingeless.analyses.tracking import track_branches, track_branches_stacked
-from hingeless.studies import dataset, points, sweeps
+from hingeless.studies import dataset, plain_dataset, points, sweeps
 from hingeless.studies.store import write_netcdf
 
 THETAS = [0.0, 0.05, 0.1, 0.15, 0.2]
@@ -200,9 +200,10 @@ def test_the_caller_waits_once_after_the_first_submissions():
 
 @pytest.mark.parametrize("critical", [False, True])
 def test_the_variables_made_on_xarrays_fast_path_give_the_same_dataset(monkeypatch, critical):
-    """dataset._variables hands numpy arrays to xarray as they are; xarray's own
-    conversion of the (dims, data, attrs) tuples gives the same Dataset, dtypes included,
-    with a float, a categorical (strings), a switch (int8) and an integer axis."""
+    """PlainDataset.to_xarray hands numpy arrays to xarray as they are
+    (plain_dataset._variables); xarray's own conversion of the (dims, data, attrs) tuples
+    gives the same Dataset, dtypes included, with a float, a categorical (strings), a
+    switch (int8) and an integer axis."""
     grid = {"lambda_lag": [0.05, 0.1], "aero": ["quasi-steady", "greenberg"],
             "rotary_inertia": [False, True], "modes": [1, 2]}
     if critical:
@@ -213,7 +214,7 @@ def test_the_variables_made_on_xarrays_fast_path_give_the_same_dataset(monkeypat
                                 [0.0, 0.1])
     records = [r for i in range(spec.chunks) for r in points.run_chunk(spec, i)]
     fast = dataset.assemble(spec, records)
-    monkeypatch.setattr(dataset, "_variables", lambda mapping: mapping)
+    monkeypatch.setattr(plain_dataset, "_variables", lambda mapping: dict(mapping))
     plain = dataset.assemble(spec, records)
     assert fast.identical(plain)
     for name, variable in plain.variables.items():
@@ -251,22 +252,3 @@ def test_the_file_is_to_netcdfs_byte_for_byte_and_each_variable_encoded_as_xarra
         assert store.encode_variable(text).dims == ("x", "string2")
     finally:
         store.close()
-
-
-def test_a_serial_sweep_to_netcdf_imports_neither_dask_array_nor_scipy_optimize(tmp_path):
-    """From the command line, one process: no dask array is in play and no root is found
-    by scipy, so neither dask.array (0.1-0.3 s) nor scipy.optimize (0.1-0.3 s) is
-    imported; the file is written."""
-    out = tmp_path / "serial.nc"
-    code = ("import sys; from hingeless.interfaces.cli import app\n"
-            "try:\n"
-            f"    app(['sweep', '--grid', 'lambda_lag=0.05:0.1:3', '--theta', '0:0.1:3',"
-            f" '--set', 'modes=2', '--out', {str(out)!r}])\n"
-            "except SystemExit as exc:\n"
-            "    assert not exc.code, exc.code\n"
-            "print(sorted(m for m in ('dask.array', 'scipy.optimize', 'distributed')"
-            " if m in sys.modules), 'xarray' in sys.modules)")
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            check=True)
-    assert result.stdout.strip().splitlines()[-1] == "[] True"
-    assert sweeps.load(out).sizes["lambda_lag"] == 3

@@ -227,8 +227,9 @@ def sweep_command(
                 warnings.simplefilter("always", HingelessWarning)
                 previous = warnings.showwarning
                 warnings.showwarning = show
-                dataset = sweeps.run_sweep(spec, out=out, resume=resume, workers=workers,
-                                           executor=executor, progress=progress)
+                dataset = sweeps.run_sweep_plain(spec, out=out, resume=resume,
+                                                 workers=workers, executor=executor,
+                                                 progress=progress)
         except KeyboardInterrupt:
             bar.close()
             _err(_interrupted(spec, out))
@@ -315,15 +316,15 @@ def _cell(value) -> str:
 
 def _critical_rows(spec, ds):
     rows, records = [], []
-    theta_crit = ds.theta_crit.values.reshape(spec.size)
-    labels = ds.label.values.reshape(spec.size)
-    freq = ds.frequency.values.reshape(spec.size)
-    at_start = ds.unstable_at_start.values.reshape(spec.size)
+    theta_crit = ds["theta_crit"].values.reshape(spec.size)
+    labels = ds["label"].values.reshape(spec.size)
+    freq = ds["frequency"].values.reshape(spec.size)
+    at_start = ds["unstable_at_start"].values.reshape(spec.size)
     names = (ds["name"].values.reshape(spec.size) if "name" in ds
              else np.full(spec.size, ""))
-    excluded = (ds.excluded.values.reshape(spec.size) if "excluded" in ds
+    excluded = (ds["excluded"].values.reshape(spec.size) if "excluded" in ds
                 else np.zeros(spec.size, dtype=int))
-    messages = ds.message.values.reshape(spec.size)
+    messages = ds["message"].values.reshape(spec.size)
     for flat in range(spec.size):
         values = _point_values(spec, flat)
         crit = float(theta_crit[flat])
@@ -359,13 +360,13 @@ def _critical_rows(spec, ds):
 def _eigen_rows(spec, ds):
     rows, records = [], []
     count, modes = len(spec.thetas), ds.sizes["mode"]
-    unstable = ds.unstable.values.reshape(spec.size, count)
+    unstable = ds["unstable"].values.reshape(spec.size, count)
     real = ds["real"].values.reshape(spec.size, count, modes)
-    labels = ds.label.values.reshape(spec.size, count, modes)
+    labels = ds["label"].values.reshape(spec.size, count, modes)
     names = ds["name"].values
-    freq = ds.frequency.values.reshape(spec.size, count, modes)
-    low = ds.low_confidence.values.reshape(spec.size, count, modes)
-    messages = ds.message.values.reshape(spec.size)
+    freq = ds["frequency"].values.reshape(spec.size, count, modes)
+    low = ds["low_confidence"].values.reshape(spec.size, count, modes)
+    messages = ds["message"].values.reshape(spec.size)
     for flat in range(spec.size):
         values = _point_values(spec, flat)
         first = np.flatnonzero(unstable[flat])
@@ -393,11 +394,13 @@ def _eigen_rows(spec, ds):
 
 
 def _report(spec, ds, out, json_output) -> None:
+    """Print the sweep's summary from ``ds``: a PlainDataset (the sweep just run) or an
+    xarray Dataset (a finished file resumed), read alike (``ds[name].values``)."""
     if spec.critical:
         headers, rows, records = _critical_rows(spec, ds)
     else:
         headers, rows, records = _eigen_rows(spec, ds)
-    failed = int(np.count_nonzero(ds.failed.values))
+    failed = int(np.count_nonzero(ds["failed"].values))
     summary = {
         "kind": "critical" if spec.critical else "eigenvalues",
         "out": None if out is None else str(out),
@@ -408,13 +411,14 @@ def _report(spec, ds, out, json_output) -> None:
     outside = 0
     if not spec.critical:
         summary["theta"] = list(spec.thetas)
-        summary["low_confidence_steps"] = int(np.count_nonzero(ds.low_confidence.values))
+        summary["low_confidence_steps"] = int(np.count_nonzero(
+            ds["low_confidence"].values))
         summary["grid_tracking"] = str(ds.attrs.get("grid_tracking", "ok"))
-        outside = int(np.count_nonzero(ds.outside_validity.values))
+        outside = int(np.count_nonzero(ds["outside_validity"].values))
         summary["outside_validity"] = outside
     if outside:
-        _err(f"hingeless: warning: {outside} of {ds.outside_validity.size} equilibria (grid "
-             "point and theta) are outside the model's range of validity (|tip w|, |tip v| "
+        _err(f"hingeless: warning: {outside} of {ds['outside_validity'].size} equilibria"
+             " (grid point and theta) are outside the model's range of validity (|tip w|, |tip v| "
              "<= 0.2 R, |tip phi| <= 0.3 rad); see the 'outside_validity' variable")
     if json_output:
         summary["results"] = records

@@ -1,10 +1,14 @@
-"""The :class:`xarray.Dataset` of a sweep, assembled from its per-point records.
+"""The Dataset of a sweep, assembled once from its per-point records.
 
 The records (:mod:`hingeless.studies.points`, in any order, from any executor or a resumed
 store) become the variables of ``docs/sweeps.md``: the eigenvalue sweeps' branches tracked
 across the grid and named by the in-vacuo mode they continue from, or the critical sweeps'
 θ_crit; units in every variable's attributes and the resolved case, the grid, the package
-version and the digest of the specification in the global attributes.
+version and the digest of the specification in the global attributes. They are assembled
+once, as plain arrays (:func:`assemble_plain`, a
+:class:`~hingeless.studies.plain_dataset.PlainDataset`), which the command line writes to
+NetCDF and prints from without xarray, and which :func:`assemble` makes the
+:class:`xarray.Dataset` of.
 """
 
 from __future__ import annotations
@@ -27,9 +31,11 @@ from ..validation import VALIDITY_LIMITS, outside_validity
 from .grid import PARAMETER_UNITS, SPEED_AXIS, SWITCH_OPTIONS, SweepSpec
 from .points import (POINT_FAILURES, LABELS, categorical_axes, first_theta_keys,
                      first_theta_names, one_line)
+from .plain_dataset import PlainDataset, _variables
 from .store import flat_items, netcdf_engine
 
-__all__ = ["OUTPUT_NAMES", "assemble", "load", "import_for_dataset"]
+__all__ = ["OUTPUT_NAMES", "assemble", "assemble_plain", "load", "import_for_dataset",
+           "import_for_file"]
 
 OUTPUT_NAMES = 2
 """Version of the output names of the sweep Datasets (attribute ``output_names``): 2 since
@@ -114,7 +120,15 @@ def _labels(codes) -> np.ndarray:
 
 
 def assemble(spec: SweepSpec, records: Sequence[dict]):
-    """The Dataset of a sweep from its per-point records (any order)."""
+    """The Dataset of a sweep from its per-point records (any order): the
+    :class:`xarray.Dataset` of :func:`assemble_plain`."""
+    return assemble_plain(spec, records).to_xarray()
+
+
+def assemble_plain(spec: SweepSpec, records: Sequence[dict]) -> PlainDataset:
+    """The variables and attributes of a sweep's Dataset from its per-point records (any
+    order), as plain arrays (:class:`~hingeless.studies.plain_dataset.PlainDataset`:
+    written to NetCDF and read without xarray)."""
     records = sorted(records, key=lambda r: r["point"])
     if len(records) != spec.size or any(r["point"] != i for i, r in enumerate(records)):
         raise SweepError("internal: the sweep's records do not cover the grid")
@@ -123,28 +137,7 @@ def assemble(spec: SweepSpec, records: Sequence[dict]):
     return _assemble_eigen(spec, records)
 
 
-def _variables(mapping: dict) -> dict:
-    """The ``(dims, data[, attrs])`` of ``mapping`` as :class:`xarray.Variable` objects.
-
-    A numpy array that is not of object, datetime or timedelta dtype is handed to xarray
-    as it is (``fastpath``): that is what xarray would make of it anyway, without asking
-    whether it is a dask array, a question that imports dask.array (0.1–0.3 s) when no
-    dask array is in play. The Dataset is the same (``identical``, tested).
-    """
-    import xarray as xr
-
-    out = {}
-    for name, (dims, data, *attrs) in mapping.items():
-        if type(data) is np.ndarray and data.dtype.kind not in "OMm":
-            out[name] = xr.Variable(dims, data, *attrs, fastpath=True)
-        else:
-            out[name] = (dims, data, *attrs)
-    return out
-
-
 def _assemble_critical(spec, records):
-    import xarray as xr
-
     shape = spec.shape
     dims = tuple(axis.name for axis in spec.axes)
 
@@ -191,7 +184,7 @@ def _assemble_critical(spec, records):
     attrs["band"] = "all" if spec.band is None else f"{spec.band[0]:g}:{spec.band[1]:g}"
     attrs["min_growth"] = float(spec.min_growth)
     attrs["scan_stride"] = int(spec.scan_stride)
-    return xr.Dataset(_variables(data), coords=_variables(_grid_coords(spec)), attrs=attrs)
+    return PlainDataset(data, _grid_coords(spec), attrs)
 
 
 def _field_or(records, name, default, dtype, shape):
@@ -314,8 +307,6 @@ def _identity_names(spec, records, origin):
 
 
 def _assemble_eigen(spec, records):
-    import xarray as xr
-
     shape = spec.shape
     dims = tuple(axis.name for axis in spec.axes)
     count = len(spec.thetas)
@@ -448,13 +439,14 @@ def _assemble_eigen(spec, records):
     attrs["grid_tracking"] = tracking_problem or "ok"
     attrs["mode_naming"] = naming
     attrs["unstable_tolerance"] = UNSTABLE_TOLERANCE
-    return xr.Dataset(_variables(data), coords=_variables(coords), attrs=attrs)
+    return PlainDataset(data, coords, attrs)
 
 
 
 def import_for_dataset() -> None:
-    """Import what assembling and writing a sweep's Dataset needs: xarray and the NetCDF
-    engine, 0.2–0.3 s in all (dask.array is not needed: :func:`_variables`,
+    """Import what assembling and writing a sweep's :class:`xarray.Dataset` needs: xarray
+    and the NetCDF engine, 0.2–0.3 s in all (dask.array is not needed:
+    :func:`hingeless.studies.plain_dataset._variables`,
     :func:`hingeless.studies.store.write_netcdf`), and make a first, one-element Dataset:
     the first one a process makes costs ~0.05 s more than the next (xarray's first check
     for dask collections imports dask's core, which the file's writing needs too).
@@ -472,7 +464,19 @@ def import_for_dataset() -> None:
         import xarray as xr
     except ImportError:
         return
-    xr.Dataset(_variables({"first": (("first",), np.zeros(1))}))
+    xr.Dataset(_variables({"first": (("first",), np.zeros(1), {})}))
+
+
+def import_for_file() -> None:
+    """Import what writing a sweep's :class:`PlainDataset` to NetCDF-4 needs (h5netcdf and
+    h5py, ~0.04 s; not xarray): :func:`hingeless.studies.sweeps.sweep_result` calls it
+    while its workers compute. Without h5netcdf, what the NetCDF-3 fallback needs
+    (:func:`import_for_dataset`)."""
+    if netcdf_engine() != "h5netcdf":
+        import_for_dataset()
+        return
+    import h5netcdf  # noqa: F401
+    import h5py  # noqa: F401
 
 
 def load(path) -> "Any":

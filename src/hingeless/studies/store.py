@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import StoreError
+from .plain_dataset import PlainDataset
 
 __all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
 
@@ -289,14 +290,32 @@ class SweepStore:
 
     # ---------------------------------------------------------------- the end
     def finish(self, dataset) -> None:
-        """Write the assembled Dataset to ``out`` atomically, then remove the chunks."""
+        """Write the assembled Dataset (an :class:`xarray.Dataset` or a
+        :class:`~hingeless.studies.plain_dataset.PlainDataset`) to ``out`` atomically
+        (:func:`write_netcdf`), then remove the chunks."""
         write_netcdf(dataset, self.out)
         shutil.rmtree(self.parts, ignore_errors=True)
 
 
 def write_netcdf(dataset, path) -> None:
-    """Write a Dataset to a NetCDF file atomically (temporary name, then rename)."""
+    """Write a Dataset to a NetCDF file atomically (temporary name, then rename).
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset or PlainDataset
+        What to write. A :class:`~hingeless.studies.plain_dataset.PlainDataset` is written
+        with h5netcdf alone (its ``write_netcdf4``: the file xarray writes of its Dataset,
+        byte for byte, without importing xarray); without h5netcdf, through xarray
+        (NetCDF-3, the scipy engine).
+    path : str or os.PathLike
+        The file.
+    """
     engine = netcdf_engine()
+    if isinstance(dataset, PlainDataset):
+        if engine == "h5netcdf":
+            atomic_write(path, dataset.write_netcdf4)
+            return
+        dataset = dataset.to_xarray()
     atomic_write(path, lambda p: _to_netcdf(dataset, p, engine))
 
 

@@ -13,9 +13,11 @@ either
   the θ_crit of :func:`hingeless.analyses.critical.search_critical_pitch` to its tolerance
   wherever the map's scan steps over nothing the one-point scan sees.
 
-The result is an :class:`xarray.Dataset` with the grid axes (and ``theta``, ``mode``) as
-dimensions, units in the attributes of every variable, and the resolved case, the grid, the
-package version and the digest of the specification in the global attributes; see
+The result is an :class:`xarray.Dataset` (:func:`run_sweep`; :func:`run_sweep_plain` gives
+the same variables as plain arrays, without importing xarray) with the grid axes (and
+``theta``, ``mode``) as dimensions, units in the attributes of every variable, and the
+resolved case, the grid, the package version and the digest of the specification in the
+global attributes; see
 ``docs/sweeps.md`` for the variables.
 
 The rooms: :mod:`~hingeless.studies.grid` (the axes and the :class:`SweepSpec`),
@@ -48,11 +50,13 @@ from ..blas_threads import one_blas_thread
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
-from .dataset import OUTPUT_NAMES, assemble, import_for_dataset, load
+from .dataset import (OUTPUT_NAMES, assemble, assemble_plain, import_for_dataset,
+                      import_for_file, load)
 from .execution import connect
 from .grid import (CRITICAL_CHUNK, DEFAULT_THETA_RANGE, LOCKSTEP_CHUNK, PARAMETER_UNITS,
                    SPEED_AXIS, Axis, SweepSpec, axes_of, grid_from_table, make_spec,
                    parse_grid)
+from .plain_dataset import PlainDataset
 from .points import (LABELS, theta_path, critical_point, critical_points, eigen_point,
                      eigen_points, run_chunk)
 from .store import SweepStore, netcdf_engine
@@ -63,6 +67,8 @@ __all__ = [
     "SweepError",
     "sweep",
     "run_sweep",
+    "run_sweep_plain",
+    "PlainDataset",
     "make_spec",
     "parse_grid",
     "grid_from_table",
@@ -75,11 +81,40 @@ __all__ = [
 ]
 
 
-@one_blas_thread
 def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int | None = None,
               executor: cf.Executor | None = None,
               progress: Callable[[int, int], Any] | None = None):
-    """Run a checked sweep and return its Dataset (see :func:`sweep`)."""
+    """Run a checked sweep and return its :class:`xarray.Dataset` (see :func:`sweep`)."""
+    result = _run(spec, out=out, resume=resume, workers=workers, executor=executor,
+                  progress=progress, while_waiting=import_for_dataset)
+    return result.to_xarray() if isinstance(result, PlainDataset) else result
+
+
+def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
+                    workers: int | None = None, executor: cf.Executor | None = None,
+                    progress: Callable[[int, int], Any] | None = None):
+    """Run a checked sweep as :func:`run_sweep` does, without xarray: the result as plain
+    arrays, written to ``out`` with h5netcdf alone (the same file, byte for byte).
+
+    Returns
+    -------
+    PlainDataset or xarray.Dataset
+        The :class:`~hingeless.studies.plain_dataset.PlainDataset` of the sweep (its
+        ``to_xarray()`` is :func:`run_sweep`'s Dataset); or, when ``out`` already holds
+        this sweep's result and ``resume`` is given, the :class:`xarray.Dataset` read from
+        it. Both are read the same way (``result["name"].values``, ``result.sizes``,
+        ``result.attrs``).
+    """
+    return _run(spec, out=out, resume=resume, workers=workers, executor=executor,
+                progress=progress, while_waiting=import_for_file)
+
+
+@one_blas_thread
+def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
+         executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
+         while_waiting: Callable[[], Any]):
+    """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
+    called while workers compute (the imports the caller will need)."""
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
@@ -144,7 +179,7 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
             progress(done_points, total)
 
     owned = None
-    waiting = import_for_dataset  # while the workers compute (not with the serial loop)
+    waiting = while_waiting  # while the workers compute (not with the serial loop)
     if executor is None:
         if workers is None or workers == 1:
             executor, window, waiting = execution.SerialExecutor(), 1, None
@@ -168,7 +203,7 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
     for write in writes:
         write.result()
     records = [r for index in sorted(results) for r in results[index]]
-    dataset = assemble(spec, records)
+    dataset = assemble_plain(spec, records)
     if store is not None:
         store.finish(dataset)
     return dataset
