@@ -331,7 +331,7 @@ from hingeless.interfaces import cli_sweep
 from hingeless.studies import store, sweeps
 timed(cli_sweep, "_spec", "the case and the sweep's specification")
 timed(sweeps, "run_chunk", "the chunks")
-timed(sweeps, "assemble", "the Dataset (xarray and pandas imported there)")
+timed(sweeps, "assemble_plain", "the Dataset's arrays (no xarray)")
 timed(store.SweepStore, "finish", "the NetCDF file")
 start = clock()
 with contextlib.redirect_stdout(io.StringIO()):

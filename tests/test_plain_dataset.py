@@ -200,3 +200,16 @@ def test_the_command_writes_its_sweeps_without_xarray_pandas_or_dask(tmp_path):
         assert sweeps.load(written).identical(reference), tag
         write_netcdf(reference, tmp_path / f"{tag}-xarray.nc")
         assert written.read_bytes() == (tmp_path / f"{tag}-xarray.nc").read_bytes(), tag
+
+
+def test_without_h5netcdf_a_plain_dataset_is_written_through_xarray(tmp_path, monkeypatch):
+    """The NetCDF-3 fallback (no h5netcdf: xarray's scipy engine) writes a PlainDataset as
+    it writes its to_xarray(), byte for byte."""
+    from hingeless.studies import store
+
+    plain = SWEEPS["eigenvalues over a float axis"]()
+    monkeypatch.setattr(store, "netcdf_engine", lambda: "scipy")
+    write_netcdf(plain, tmp_path / "plain.nc")
+    write_netcdf(plain.to_xarray(), tmp_path / "xarray.nc")
+    assert (tmp_path / "plain.nc").read_bytes()[:4] == b"CDF\x02"  # NetCDF-3, 64-bit offsets
+    assert (tmp_path / "plain.nc").read_bytes() == (tmp_path / "xarray.nc").read_bytes()

@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
+from hingeless import resolve_case
 from hingeless.studies import store as store_module
 from hingeless.errors import HingelessWarning
 from hingeless.studies import sweeps
@@ -217,3 +218,46 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     assert "add --chunk-size 1 to resume it" in result.stderr
     result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
     assert result.exit_code == 0, result.stderr
+
+
+def test_the_file_takes_its_name_only_when_every_chunk_is_on_disk(tmp_path, monkeypatch):
+    """The Dataset is assembled and written while the last chunks are flushed (a slow
+    chunk write here), but the file is renamed into place only after all of them are on
+    disk; a chunk write that fails leaves no file, the chunks written before kept."""
+    spec = sweeps.make_spec(resolve_case("seed-eq15", modes=1),
+                            sweeps.axes_of({"kappa": [0.001, 0.002, 0.003]}), [0.0, 0.1],
+                            chunk_points=1)
+    original = SweepStore.write_chunk
+
+    def slow(self, index, records):
+        if index == spec.chunks - 1:
+            time.sleep(0.3)
+        original(self, index, records)
+
+    out = tmp_path / "s.nc"
+    replaced = []
+    real_replace = os.replace
+
+    def replace(source, target):
+        if Path(target) == out:
+            replaced.append(sorted(SweepStore(out).completed()))
+        real_replace(source, target)
+
+    monkeypatch.setattr(SweepStore, "write_chunk", slow)
+    monkeypatch.setattr(os, "replace", replace)
+    sweeps.run_sweep(spec, out=out)
+    assert replaced == [list(range(spec.chunks))] and out.exists()
+
+    def failing(self, index, records):
+        if index == spec.chunks - 1:
+            time.sleep(0.1)
+            raise OSError("disk full")
+        original(self, index, records)
+
+    monkeypatch.setattr(SweepStore, "write_chunk", failing)
+    other = tmp_path / "t.nc"
+    with pytest.raises(OSError, match="disk full"):
+        sweeps.run_sweep(spec, out=other)
+    assert not other.exists()
+    assert sorted(SweepStore(other).completed()) == list(range(spec.chunks - 1))
+    assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]

@@ -63,7 +63,7 @@ def _fsync_directory(path: Path) -> None:
         os.close(fd)
 
 
-def atomic_write(path, write) -> None:
+def atomic_write(path, write, before_replace=None) -> None:
     """Write a file by ``write(temporary_path)`` and rename it over ``path`` atomically.
 
     Parameters
@@ -72,6 +72,10 @@ def atomic_write(path, write) -> None:
         Final file name.
     write : callable
         Called with the temporary path (in the same directory); it must create the file.
+    before_replace : callable, optional
+        Called after the temporary file is written and flushed, before it is renamed: what
+        must be done before the file may take its name (an exception there leaves ``path``
+        as it was).
     """
     path = Path(path)
     temporary = path.with_name(f".{path.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}")
@@ -79,6 +83,8 @@ def atomic_write(path, write) -> None:
         write(temporary)
         with open(temporary, "rb+") as handle:
             os.fsync(handle.fileno())
+        if before_replace is not None:
+            before_replace()
         os.replace(temporary, path)
     except BaseException:
         try:
@@ -289,15 +295,16 @@ class SweepStore:
         return records
 
     # ---------------------------------------------------------------- the end
-    def finish(self, dataset) -> None:
+    def finish(self, dataset, before_replace=None) -> None:
         """Write the assembled Dataset (an :class:`xarray.Dataset` or a
         :class:`~hingeless.studies.plain_dataset.PlainDataset`) to ``out`` atomically
-        (:func:`write_netcdf`), then remove the chunks."""
-        write_netcdf(dataset, self.out)
+        (:func:`write_netcdf`; ``before_replace`` as in :func:`atomic_write`), then remove
+        the chunks."""
+        write_netcdf(dataset, self.out, before_replace)
         shutil.rmtree(self.parts, ignore_errors=True)
 
 
-def write_netcdf(dataset, path) -> None:
+def write_netcdf(dataset, path, before_replace=None) -> None:
     """Write a Dataset to a NetCDF file atomically (temporary name, then rename).
 
     Parameters
@@ -309,14 +316,16 @@ def write_netcdf(dataset, path) -> None:
         (NetCDF-3, the scipy engine).
     path : str or os.PathLike
         The file.
+    before_replace : callable, optional
+        See :func:`atomic_write`.
     """
     engine = netcdf_engine()
     if isinstance(dataset, PlainDataset):
         if engine == "h5netcdf":
-            atomic_write(path, dataset.write_netcdf4)
+            atomic_write(path, dataset.write_netcdf4, before_replace)
             return
         dataset = dataset.to_xarray()
-    atomic_write(path, lambda p: _to_netcdf(dataset, p, engine))
+    atomic_write(path, lambda p: _to_netcdf(dataset, p, engine), before_replace)
 
 
 def _to_netcdf(dataset, path, engine: str) -> None:

@@ -160,9 +160,10 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
         progress(done_points, total)
 
     # Chunk files are written by one thread of their own, in order, so that computing goes
-    # on while a file is flushed to disk (fsync: ~20 ms a chunk, the time of ~80 eigs);
-    # every write is waited for before the sweep ends, is interrupted or fails, and a write
-    # that failed raises here as it did in line.
+    # on while a file is flushed to disk (fsync: ~10-20 ms a chunk, the time of ~50-80
+    # eigs), and the Dataset is assembled and its file written while the last ones are;
+    # every write is waited for before the file takes its name and before the sweep ends,
+    # is interrupted or fails, and a write that failed raises as it did in line.
     writer = (cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="hingeless-chunks")
               if store is not None else None)
     writes: list = []
@@ -194,18 +195,23 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     else:
         window = 64
     tasks = [(index, run_chunk, (spec, index)) for index in todo]
+
+    def chunks_on_disk():
+        writer.shutdown(wait=True)
+        for write in writes:  # a write that failed raises here as it did in line
+            write.result()
+
     try:
         with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
             execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
+        records = [r for index in sorted(results) for r in results[index]]
+        dataset = assemble_plain(spec, records)
+        if store is not None:  # assembled and written while the last chunks are flushed;
+            # the file replaces nothing before every chunk computed is on disk
+            store.finish(dataset, before_replace=chunks_on_disk)
     finally:
-        if writer is not None:  # the chunks computed are on disk before anything else
+        if writer is not None:  # the chunks computed are on disk whatever happens
             writer.shutdown(wait=True)
-    for write in writes:
-        write.result()
-    records = [r for index in sorted(results) for r in results[index]]
-    dataset = assemble_plain(spec, records)
-    if store is not None:
-        store.finish(dataset)
     return dataset
 
 
