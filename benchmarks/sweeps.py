@@ -18,18 +18,20 @@
    0.39, N = 6) as ``hingeless sweep ... --out FILE`` runs it, in a fresh process each
    time: from the CLI entry (``hingeless.interfaces.cli.app`` called, ``import hingeless``
    done: start-up is its own target) to the NetCDF file written, every import the command
-   makes on the way included (xarray with pandas, h5netcdf; no longer scipy.optimize nor
-   dask.array); per operating point as a ratio to one bare 36 x 36 ``numpy.linalg.eig``
-   timed right after the command in the same process (wall time; and CPU time, the
-   command's with its workers' over the eig's). On 1 and 2 workers with the default chunks
-   (2 of 16 and 15 points), on 1 worker in one chunk of 31, and on 1 and 2 workers in the
-   previous default chunks (4 of 8, ``--chunk-size 8``); with the whole command's wall time
-   (interpreter start-up included) for information.
+   makes on the way included (h5netcdf with h5py, and typer's pydantic; no longer xarray,
+   pandas, scipy.optimize nor dask.array); per operating point as a ratio to one bare
+   36 x 36 ``numpy.linalg.eig`` timed right after the command in the same process (wall
+   time; and CPU time, the command's with its workers' over the eig's). On 1 and 2
+   workers with the default chunks (2 of 16 and 15 points), on 1 worker in one chunk of
+   31, and on 1 and 2 workers in the previous default chunks (4 of 8, ``--chunk-size
+   8``); with the whole command's wall time (interpreter start-up included) for
+   information.
 
    ``--stages`` (alone or with ``--end-to-end``): the CPU time of each stage of that
    command in one chunk of 31 on one process (the case and specification, the chunk, the
-   Dataset with the imports it makes, the NetCDF file, the rest), per operating point
-   over one eig's CPU time in the same process.
+   Dataset's arrays (``assemble_plain``: no xarray), the NetCDF file (h5netcdf, with the
+   wait for the last chunk file), the rest), per operating point over one eig's CPU time
+   in the same process.
 
 Timings interleave the thing measured with its reference and keep the best of several
 repeats, so that both see the same machine load. Run:
