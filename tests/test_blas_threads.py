@@ -103,3 +103,46 @@ def test_a_sweep_gives_the_setting_back(monkeypatch):
             assert set(_blas_threads()) == {1}
         assert _blas_threads() == before
     assert seen and all(set(threads) == {1} for threads in seen)
+
+
+WORKERS = """
+import contextlib, io, os, sys
+for name in {variables!r}:
+    os.environ.pop(name, None)
+from hingeless.interfaces.cli import app
+from hingeless.studies import points, sweeps
+
+def threads():
+    return len(os.listdir("/proc/self/task"))
+
+real = points.run_chunk
+
+def run_chunk(spec, index):
+    records = real(spec, index)
+    sys.stderr.write(f"WORKER {{threads()}}\\n")
+    return records
+
+points.run_chunk = sweeps.run_chunk = run_chunk
+before = threads()
+with contextlib.redirect_stdout(io.StringIO()):
+    app(["sweep", "--grid", "lambda_lag=0.05:0.1:3", "--theta", "0:0.1:3", "--set",
+         "modes=2", "--chunk-size", "2", "--workers", "2"], standalone_mode=False)
+sys.stderr.write(f"CALLER {{before}} {{threads()}}\\n")
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers, /proc")
+def test_forked_workers_start_no_blas_thread_pool():
+    """A forked worker inherits the caller's one BLAS thread; told the count again,
+    OpenBLAS would first start the thread pool the fork left behind (one thread per
+    OpenBLAS, numpy's and scipy's), threads that spin ~0.1 s of CPU each. So a worker of
+    ``hingeless sweep --workers 2`` runs its chunk on its one thread, and the caller has
+    no more threads after the sweep than before (before this was fixed: 3 threads a
+    worker, and the caller's pools started again when the sweep gave its setting back)."""
+    out = subprocess.run([sys.executable, "-c", WORKERS.format(variables=USER_VARIABLES)],
+                         capture_output=True, text=True, timeout=120, check=True)
+    lines = out.stderr.splitlines()
+    workers = [int(line.split()[1]) for line in lines if line.startswith("WORKER")]
+    assert workers == [1, 1], out.stderr
+    before, after = (int(v) for v in lines[-1].split()[1:])
+    assert after <= before, out.stderr

@@ -8,8 +8,10 @@ than with one; docs/sweeps.md, "BLAS threads"). The command line and the package
 processes therefore run BLAS on one thread, as dask.distributed's workers do, unless the
 user has chosen a number in the environment (:data:`USER_VARIABLES`); a sweep or map run
 from Python does the same for its own duration (:func:`one_blas_thread` on
-:func:`hingeless.studies.sweeps.run_sweep`) and gives the setting back. Results do not
-depend on it (the products are the same, bit for bit; tested).
+:func:`hingeless.studies.sweeps.run_sweep`) and gives the setting back. A library that
+runs the number asked for already is not told it again (:func:`_blas_to_change`: in a
+forked worker that would start OpenBLAS's thread pool anew). Results do not depend on it
+(the products are the same, bit for bit; tested).
 """
 
 from __future__ import annotations
@@ -31,6 +33,24 @@ def _chosen_in_environment() -> bool:
     return any(os.environ.get(name) for name in USER_VARIABLES)
 
 
+def _blas_to_change(threads: int):
+    """threadpoolctl's controller of this process's BLAS libraries if one of them runs
+    another number of threads than ``threads``, else None.
+
+    A library already at that number is left alone: setting it again is no change, but
+    OpenBLAS, told its thread count in a forked child, first starts the thread pool that
+    the fork left behind, and the new threads spin for 50–100 ms of CPU each before they
+    sleep (measured 2026-12-24: two such threads, one per OpenBLAS of numpy and scipy, in
+    every worker of a sweep and again in the caller after it, ~0.1–0.2 s of CPU a process
+    on 2 cores shared with the chunks' computing)."""
+    from threadpoolctl import ThreadpoolController
+
+    blas = ThreadpoolController().select(user_api="blas")
+    if all(library.num_threads == threads for library in blas.lib_controllers):
+        return None
+    return blas
+
+
 def limit_blas_threads(threads: int = 1) -> bool:
     """Limit this process's BLAS library to ``threads`` threads, unless one of
     :data:`USER_VARIABLES` is set.
@@ -43,13 +63,14 @@ def limit_blas_threads(threads: int = 1) -> bool:
     Returns
     -------
     bool
-        True if the limit was applied, False if the environment chose already.
+        True if the limit was applied (or already held), False if the environment chose
+        already.
     """
     if _chosen_in_environment():
         return False
-    from threadpoolctl import threadpool_limits  # here: only the CLI and workers need it
-
-    threadpool_limits(limits=int(threads), user_api="blas")
+    blas = _blas_to_change(int(threads))  # here: only the CLI and workers need it
+    if blas is not None:
+        blas.limit(limits=int(threads), user_api="blas")
     return True
 
 
@@ -63,12 +84,11 @@ def blas_threads(threads: int = 1):
     threads : int
         Threads the BLAS library may use in the block [-], >= 1.
     """
-    if _chosen_in_environment():
+    blas = None if _chosen_in_environment() else _blas_to_change(int(threads))
+    if blas is None:  # the environment chose, or every library runs that number already
         yield
         return
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(limits=int(threads), user_api="blas"):
+    with blas.limit(limits=int(threads), user_api="blas"):
         yield
 
 

@@ -43,7 +43,10 @@ class SerialExecutor(cf.Executor):
 def _ignore_interrupts() -> None:
     """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers), and
     BLAS runs on one thread (:func:`hingeless.blas_threads.limit_blas_threads`: two workers
-    with a BLAS pool each would spin against each other on the cores they share)."""
+    with a BLAS pool each would spin against each other on the cores they share). A worker
+    forked from a caller that runs one thread already is left as it is: setting the count
+    again would start OpenBLAS's thread pools anew in it, threads that spin ~0.1 s of CPU
+    each (tests/test_blas_threads.py)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     limit_blas_threads(1)
 
