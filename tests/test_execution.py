@@ -87,6 +87,33 @@ def test_the_process_pool_runs_tasks_and_stops_at_once():
     assert seen == {0: 0, 1: 1, 2: 4, 3: 9}
 
 
+def test_a_pool_shut_down_soon_leaves_no_worker_nor_thread_once_waited_for():
+    """shutdown_soon returns at once and its workers exit on their own; once its waiter
+    has run no worker process and no thread of the pool is left, and the pool's
+    lifetime ends without waiting (a sweep on 2 workers does this: tested here too)."""
+    import multiprocessing
+    import threading
+
+    from hingeless.studies import sweeps
+
+    threads = set(threading.enumerate())
+    pool = execution.process_pool(2)
+    seen = {}
+    with execution.pool_lifetime(pool):
+        execution.run_tasks(pool, [(k, _square, (k,)) for k in range(4)],
+                            lambda k, v: seen.update({k: v}))
+        gone = execution.shutdown_soon(pool)
+    gone()
+    assert seen == {0: 0, 1: 1, 2: 4, 3: 9}
+    assert not multiprocessing.active_children()
+    assert set(threading.enumerate()) <= threads
+    sweeps.sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, theta=[0.0, 0.1], modes=1,
+                 workers=2, chunk_points=1)
+    assert not multiprocessing.active_children()
+    assert set(threading.enumerate()) <= threads
+    execution.shutdown_soon(None)()  # no pool: nothing to wait for
+
+
 def _imports(path: Path) -> set[str]:
     """The hingeless modules a file imports (absolute names)."""
     package = ".".join(("hingeless",) + path.relative_to(SRC).with_suffix("").parts[:-1])

@@ -201,9 +201,11 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
         for write in writes:  # a write that failed raises here as it did in line
             write.result()
 
+    workers_gone = execution.shutdown_soon(None)
     try:
         with execution.pool_lifetime(owned):  # Ctrl-C or an error: stopped, not waited for
             execution.run_tasks(executor, tasks, on_result, window, while_waiting=waiting)
+            workers_gone = execution.shutdown_soon(owned)  # they exit while we assemble
         records = [r for index in sorted(results) for r in results[index]]
         dataset = assemble_plain(spec, records)
         if store is not None:  # assembled and written while the last chunks are flushed;
@@ -212,6 +214,7 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     finally:
         if writer is not None:  # the chunks computed are on disk whatever happens
             writer.shutdown(wait=True)
+        workers_gone()
     return dataset
 
 
