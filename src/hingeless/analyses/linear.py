@@ -692,38 +692,44 @@ def path_tangent(jacobian, dtheta):
         return None
 
 
-def analyze(equations: BladeEquations, equilibrium: Equilibrium) -> Stability:
+def analyze(equations: BladeEquations, equilibrium: Equilibrium, *,
+            records: bool = True) -> Stability:
     """Linearize about an equilibrium and solve the eigenproblem.
 
     Parameters
     ----------
     equations : BladeEquations
     equilibrium : Equilibrium
+    records : bool
+        Make the root records (False: ``roots`` empty, as :func:`stability_record`).
 
     Returns
     -------
     Stability
     """
     return stability_record(equations, equilibrium,
-                            linear_analysis(equations, equilibrium, tangent=True))
+                            linear_analysis(equations, equilibrium, tangent=True),
+                            records=records)
 
 
 def stability_record(equations: BladeEquations, equilibrium: Equilibrium,
-                     linear: LinearAnalysis) -> Stability:
+                     linear: LinearAnalysis, *, records: bool = True) -> Stability:
     """The :class:`Stability` of :func:`analyze` from its :class:`LinearAnalysis`: the roots
-    labelled by their largest kinetic-energy share."""
+    labelled by their largest kinetic-energy share. ``records`` False: without them
+    (``roots`` empty; what the mode tracker reads of a continuation step, the rest made
+    later by this function from the same fields if asked)."""
     mass, damping, stiffness, coupling = linear.mass, linear.damping, linear.stiffness, \
         linear.inflow
     values, fractions = linear.eigenvalues, linear.fractions
     roots = []
-    for value, frac in zip(values, fractions):
+    for value, frac in zip(values if records else (), fractions):
         top = int(np.argmax(frac))
         roots.append(Root(
             real=float(value.real), imag=float(max(value.imag, 0.0)), label=DIRECTIONS[top],
             fractions={d: float(f) for d, f in zip(DIRECTIONS, frac)},
             mixed=bool(frac[top] < MIXED_THRESHOLD),
         ))
-    if has_inflow_root(equations):
+    if has_inflow_root(equations) and records:
         confidence = inflow_label_confidence(state_matrix(mass, damping, stiffness,
                                                           coupling))
         roots[-1] = _inflow_root(roots[-1], confidence < INFLOW_LABEL_CONFIDENCE)

@@ -84,7 +84,7 @@ from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
 from .requests import (ContinuationStep, EigenvaluesStep, FullAnalysis, LockNumberAnswer,
-                       LockNumberStep, run)
+                       LockNumberStep, TrackingStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -515,6 +515,7 @@ class LockstepPath:
         """Newton from ``starts`` and the analyses that answer the request type ``kind``
         (:class:`~hingeless.analyses.requests.EigenvaluesStep`: eigenvalues only;
         :class:`~hingeless.analyses.requests.ContinuationStep`: full analyses;
+        :class:`~hingeless.analyses.requests.TrackingStep`: full ones without root records;
         :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
@@ -540,7 +541,8 @@ class LockstepPath:
             else:
                 out[k] = stability_record(self.single[p], eq,
                                           LinearAnalysis(*parts(g)[:3], *eig[g], jac[g],
-                                                         tangents[g], parts(g)[3]))
+                                                         tangents[g], parts(g)[3]),
+                                          records=kind is not TrackingStep)
         return out
 
     def analyses(self, points, equilibria):
@@ -566,7 +568,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
 
     The requests of one kind whose equations share a structure are made as one batch: the
     continuation steps (:class:`~hingeless.analyses.requests.EigenvaluesStep`,
-    :class:`~hingeless.analyses.requests.ContinuationStep`) with the predictor of
+    :class:`~hingeless.analyses.requests.ContinuationStep`,
+    :class:`~hingeless.analyses.requests.TrackingStep`) with the predictor of
     :func:`hingeless.analyses.continuation.continue_equilibrium`, the Lock-number steps
     (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
@@ -598,7 +601,7 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
             continue
         runner, points = runner_of([requests[k].equations for k in members])
         mine = [requests[k] for k in members]
-        if kind in (EigenvaluesStep, ContinuationStep):
+        if kind in (EigenvaluesStep, ContinuationStep, TrackingStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
             starts = [runner._start(p, r.theta, r.history, order) for p, r in zip(points, mine)]
             made = runner._steps(points, [r.theta for r in mine], starts, kind)
@@ -690,7 +693,8 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     stats : dict, optional
         Filled with counts: ``rounds`` (batched rounds), and per request kind
         (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
-        ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
+        ``"track"`` (without root records), ``"lock"``, ``"analyze"``: the naming's full
+        analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
         ``map_checked`` (points analysed at a later neighbour's bracket) and
         ``map_searched_again`` (points searched again after that check).

@@ -19,7 +19,8 @@ import numpy as np
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
-from .linear import Stability, _structural, _with_inflow, has_inflow_root
+from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
+                     stability_record)
 from .path import continuation_steps
 from .requests import ContinuationStep, LockNumberStep, solve
 from .tracking import pair_roots, track_branches
@@ -234,6 +235,17 @@ def _transfer(named: Stability, target: Stability) -> Stability:
     return replace(target, roots=tuple(roots))
 
 
+def _recorded(equations: BladeEquations, stability: Stability) -> Stability:
+    """A continuation step answered without root records
+    (:class:`~hingeless.analyses.requests.TrackingStep`) with them: the records
+    :func:`~hingeless.analyses.linear.stability_record` makes of its fields (the same as
+    those of the step made with them)."""
+    return stability_record(equations, stability.equilibrium, LinearAnalysis(
+        stability.mass, stability.damping, stability.stiffness, stability.eigenvalues,
+        stability.modes, stability.fractions, stability.static_jacobian, stability.tangent,
+        stability.inflow))
+
+
 def _label_direct_root(root):
     return replace(root, name=f"{root.label} (new root)", dominant=root.label)
 
@@ -350,11 +362,17 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
     path = continuation_path([stability.theta])[0]
     zero = yield from _named_at_zero_steps(equations)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
+    # The steps between θ = 0 and the last one are only tracked (eigenvalues and modes):
+    # their analyses come without root records; the last one's are made (or it is
+    # ``stability`` itself), the same as a recorded step's.
     along = yield from continuation_steps(
-        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors)
+        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors,
+        records=False)
     if not along.success:
         raise along.failure
     steps = [zero] + along.records + ([stability] if end else [])
+    if not end and len(steps) > 1:
+        steps[-1] = _recorded(equations, steps[-1])
     named = (yield from _carry_names_steps(equations, steps, last_only=True))[-1]
     return named if end else _transfer(named, stability)  # at the end: stability named
 

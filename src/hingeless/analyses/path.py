@@ -14,14 +14,16 @@ from __future__ import annotations
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from .continuation import PathResult
-from .requests import ContinuationStep, solve
+from .requests import ContinuationStep, TrackingStep, solve
 
 __all__ = ["continuation_steps", "sequential_path"]
 
 
-def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()):
+def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=(), *,
+                       records: bool = True):
     """Full analyses along ``thetas``, each step continued from the last solutions, as a
-    generator of :class:`~hingeless.analyses.requests.ContinuationStep` requests.
+    generator of :class:`~hingeless.analyses.requests.ContinuationStep` requests
+    (:class:`~hingeless.analyses.requests.TrackingStep` without ``records``).
 
     Parameters
     ----------
@@ -35,6 +37,9 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
         Jacobian: light analyses will do), ascending in θ: a step between two of them
         starts from the nearest on either side (the cubic Hermite interpolation and the
         Jacobian interpolated linearly) instead of from the last steps.
+    records : bool
+        The steps' analyses with their root records (False: without, ``roots`` empty;
+        the equilibria, eigenvalues and modes the same).
 
     Returns
     -------
@@ -45,6 +50,7 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
         the path there.
     """
     out = []
+    request = ContinuationStep if records else TrackingStep
     history = list(history)[-3:]
     for theta in thetas:
         start = tuple(history)
@@ -53,7 +59,7 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
         if below and above:
             start = (below[-1], above[0])
         try:
-            result = yield ContinuationStep(equations, theta, start)
+            result = yield request(equations, theta, start)
         except ConvergenceError as error:
             return PathResult.failed(out, error)
         out.append(result)

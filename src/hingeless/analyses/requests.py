@@ -3,8 +3,8 @@
 The algorithms that need analyses at points of their own choosing (the naming of the roots,
 :mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
-request (:class:`ContinuationStep`, :class:`EigenvaluesStep`, :class:`FullAnalysis`,
-:class:`LockNumberStep`), is sent its answer, and returns its result. An *engine* answers the
+request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
+:class:`FullAnalysis`, :class:`LockNumberStep`), is sent its answer, and returns its result. An *engine* answers the
 requests of many generators at once (:class:`Engine`): the one-point engine
 (:data:`ONE_POINT`) leaves each request to its own one-point answer
 (:meth:`Request.solve`), the lockstep engine
@@ -25,7 +25,7 @@ from .continuation import continue_equilibrium, light_step
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria, solve_equilibrium
 from .linear import analyze, linear_analysis
 
-__all__ = ["Request", "ContinuationStep", "EigenvaluesStep", "FullAnalysis", "LockNumberStep",
+__all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis", "LockNumberStep",
            "LockNumberAnswer", "Engine", "OnePointEngine", "ONE_POINT", "run", "solve",
            "drive"]
 
@@ -54,6 +54,22 @@ class ContinuationStep(Request):
     def solve(self):
         return analyze(self.equations,
                        continue_equilibrium(self.equations, self.theta, self.history))
+
+
+@dataclass(frozen=True, eq=False)
+class TrackingStep(ContinuationStep):
+    """A :class:`ContinuationStep` whose answer has no root records: the
+    :class:`~hingeless.analyses.linear.Stability` with its equilibrium, matrices,
+    eigenvalues, modes, fractions, static Jacobian and tangent (what the mode tracker and
+    the next step read), ``roots`` empty (the steps of the naming's continuation between
+    θ = 0 and the point named, :func:`hingeless.analyses.naming.label_roots_steps`)."""
+
+    kind: ClassVar[str] = "track"
+
+    def solve(self):
+        return analyze(self.equations,
+                       continue_equilibrium(self.equations, self.theta, self.history),
+                       records=False)
 
 
 @dataclass(frozen=True, eq=False)
