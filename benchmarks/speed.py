@@ -234,9 +234,9 @@ def critical_map(size=12, repeat=3, alone_points=6):
     stats, old_stats = {}, {}
     new, old = by_chunks(True, stats), by_chunks(False, old_stats)
 
-    def per_point(counts, light):
+    def per_point(counts, light):  # analyses (the namings' trackings are none)
         return sum(v for k, v in counts.items() if k.startswith(("batched_", "single_"))
-                   and k.endswith("light") == light) / spec.size
+                   and not k.endswith("tracking") and k.endswith("light") == light) / spec.size
 
     def theta(result):
         return np.nan if result.theta_crit is None else result.theta_crit
@@ -246,7 +246,8 @@ def critical_map(size=12, repeat=3, alone_points=6):
             and all(a.name == b.name for a, b in zip(new, old)))
     scan = per_point(stats, True)
     naming = per_point(stats, False)
-    single = sum(v for k, v in stats.items() if k.startswith("single_")) / spec.size
+    single = sum(v for k, v in stats.items() if k.startswith("single_")
+                 and not k.endswith("tracking")) / spec.size
     few = [(i, c) for i, c in enumerate(points[::max(1, len(points) // alone_points)])]
     alone, eig2 = interleaved(lambda: fresh() or sweeps.critical_points(
         few, (0.0, 0.6), lockstep=False), matrix, len(few), 1)

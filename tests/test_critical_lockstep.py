@@ -327,7 +327,8 @@ def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equ
             stats = {}
             named = requests.run([label_roots_steps(eqs, analysis, on_path=on_path)],
                                  stats=stats)[0]
-            steps = stats.get("single_step", 0)
+            # θ = 0 a full step, the steps after it without root records
+            steps = stats.get("single_step", 0) + stats.get("single_track", 0)
             if on_path:
                 assert steps == plain_steps - (result.stability.theta > 0)
             else:

@@ -83,8 +83,8 @@ from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
-from .requests import (ContinuationStep, EigenvaluesStep, FullAnalysis, LockNumberAnswer,
-                       LockNumberStep, TrackingStep, run)
+from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, FullAnalysis,
+                       LockNumberAnswer, LockNumberStep, TrackingStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -573,7 +573,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     :func:`hingeless.analyses.continuation.continue_equilibrium`, the Lock-number steps
     (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
-    the eigenvalues steps).
+    the eigenvalues steps); the namings' mode trackings
+    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker.
 
     Parameters
     ----------
@@ -598,6 +599,11 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     out = [None] * len(requests)
     for (kind, _), members in groups.items():
         if len(members) < 2:
+            continue
+        if kind is BranchTracking:  # no analysis: the stacked tracker
+            for k, answer in zip(members, BranchTracking.together([requests[k]
+                                                                    for k in members])):
+                out[k] = answer
             continue
         runner, points = runner_of([requests[k].equations for k in members])
         mine = [requests[k] for k in members]

@@ -22,8 +22,8 @@ from .equilibrium import Equilibrium, continuation_path
 from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
                      stability_record)
 from .path import continuation_steps
-from .requests import ContinuationStep, LockNumberStep, solve
-from .tracking import pair_roots, track_branches
+from .requests import BranchTracking, ContinuationStep, LockNumberStep, solve
+from .tracking import pair_roots
 
 __all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "names_by_branch", "label_roots",
            "label_roots_steps"]
@@ -113,9 +113,9 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
             steps.append((eqs, state, values, vectors, shares))
             guess = state
         steps.reverse()  # from vacuum up to the blade's Lock number
-    gammas = [float(st[0].blade.lock_number) for st in steps]
-    tracked = track_branches([st[2] for st in steps], [st[3] for st in steps], gammas,
-                             weights=equations.structural_mass)
+    gammas = tuple(float(st[0].blade.lock_number) for st in steps)
+    tracked = yield BranchTracking(equations, tuple(st[2] for st in steps),
+                                   tuple(st[3] for st in steps), gammas)
     vacuum_values, vacuum_fractions = steps[0][2], steps[0][4]
     index0 = tracked.index[0]
     count = {d: 0 for d in DIRECTIONS}
@@ -286,9 +286,9 @@ def _carry_structural_steps(equations, first, steps, last_only: bool = False):
     """:func:`carry_names` from the named first step ``first`` (a generator of analysis
     requests; ``last_only`` as :func:`_carry_names_steps`)."""
     count = len(first.roots)
-    tracked = track_branches([st.eigenvalues for st in steps], [st.modes for st in steps],
-                             [st.theta for st in steps], weights=equations.structural_mass,
-                             first_order=np.arange(count))
+    tracked = yield BranchTracking(equations, tuple(st.eigenvalues for st in steps),
+                                   tuple(st.modes for st in steps),
+                                   tuple(st.theta for st in steps), np.arange(count))
     out = [first]
     for k in range(max(1, len(steps) - 1) if last_only else 1, len(steps)):
         carried = names_by_branch(first, steps[k], tracked.index[k])

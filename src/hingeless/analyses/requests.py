@@ -19,15 +19,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
+import numpy as np
+
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from .continuation import continue_equilibrium, light_step
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria, solve_equilibrium
 from .linear import analyze, linear_analysis
+from .tracking import track_branches, track_branches_stacked
 
-__all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis", "LockNumberStep",
-           "LockNumberAnswer", "Engine", "OnePointEngine", "ONE_POINT", "run", "solve",
-           "drive"]
+__all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis",
+           "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine", "OnePointEngine",
+           "ONE_POINT", "run", "solve", "drive"]
 
 
 class Request:
@@ -132,6 +135,61 @@ class LockNumberStep(Request):
         linear = linear_analysis(self.equations, state)
         return LockNumberAnswer(state, linear.eigenvalues, linear.modes, linear.fractions,
                                 linear.static_jacobian)
+
+
+@dataclass(frozen=True, eq=False)
+class BranchTracking(Request):
+    """The mode tracker along one continuation's steps, the branches of the point
+    ``equations`` (weights its structural mass) →
+    :class:`~hingeless.analyses.tracking.TrackedBranches`
+    (:func:`~hingeless.analyses.tracking.track_branches`); the lockstep engine tracks
+    many points' continuations at once (:meth:`together`)."""
+
+    kind: ClassVar[str] = "tracking"
+    equations: BladeEquations
+    values: tuple
+    vectors: tuple
+    parameter: tuple
+    first_order: Any = None
+
+    def solve(self):
+        return track_branches(list(self.values), list(self.vectors), self.parameter,
+                              weights=self.equations.structural_mass,
+                              first_order=self.first_order)
+
+    @staticmethod
+    def together(requests) -> list:
+        """Per request its tracking, made with the others of its shape (steps, roots at
+        every step, coordinates, the first step's order given or not) by
+        :func:`~hingeless.analyses.tracking.track_branches_stacked`, which makes
+        ``track_branches``' pairings with its order of operations; None where a request
+        has no partner or another count of roots somewhere (tracked on its own)."""
+        groups: dict = {}
+        for k, r in enumerate(requests):
+            counts = {len(v) for v in r.values}
+            if len(counts) != 1 or (r.first_order is not None
+                                    and len(r.first_order) not in counts):
+                continue
+            shape = (len(r.values), counts.pop(), np.shape(r.vectors[0])[0],
+                     r.first_order is None)
+            groups.setdefault(shape, []).append(k)
+        out = [None] * len(requests)
+        for (_, _, _, plain), members in groups.items():
+            if len(members) < 2:
+                continue
+            mine = [requests[k] for k in members]
+            # Each step's vectors laid out as the eigen-analysis gives them (columns
+            # contiguous), as track_branches reads them.
+            vectors = np.swapaxes(np.array([[np.asarray(v).T for v in r.vectors]
+                                            for r in mine]), 2, 3)
+            tracked = track_branches_stacked(
+                np.array([list(r.values) for r in mine]), vectors,
+                np.array([list(r.parameter) for r in mine], dtype=float),
+                weights=np.array([r.equations.structural_mass for r in mine]),
+                first_order=None if plain else np.array([r.first_order for r in mine]))
+            for k, branches in zip(members, tracked or [None] * len(members)):
+                out[k] = branches
+        return out
 
 
 class Engine(Protocol):

@@ -327,7 +327,8 @@ def _parent(index: tuple, categorical=()):
     return None, None
 
 
-def track_branches_stacked(values, vectors, parameter, *, weights) -> list | None:
+def track_branches_stacked(values, vectors, parameter, *, weights,
+                           first_order=None) -> list | None:
     """:func:`track_branches` of several points at once, or None where it cannot be.
 
     The points of a lockstep stack (:mod:`hingeless.analyses.lockstep`) are tracked along
@@ -346,16 +347,19 @@ def track_branches_stacked(values, vectors, parameter, *, weights) -> list | Non
         The eigenvalues of each point at each step [per rev].
     vectors : array_like, shape (P, steps, n, k)
         Their mode vectors [-].
-    parameter : array_like, shape (steps,)
-        The swept parameter at each step (θ [rad]) [-].
+    parameter : array_like, shape (steps,) or (P, steps)
+        The swept parameter at each step (θ [rad]), common or each point's [-].
     weights : array_like, shape (P, n)
         Structural mass of each point's coordinates [-].
+    first_order : array_like of int, shape (P, k), optional
+        Each point's order of its first step's roots on the branches, as
+        :func:`track_branches`'s; default ascending frequency.
 
     Returns
     -------
     list of TrackedBranches or None
-        The first step's roots in ascending frequency on branches 0, 1, ..., as
-        :func:`track_branches` orders them.
+        The first step's roots in ``first_order`` (ascending frequency) on branches 0, 1,
+        ..., as :func:`track_branches` orders them.
     """
     values = np.asarray(values)
     if values.ndim != 3 or values.shape[1] == 0 or values.shape[2] == 0:
@@ -363,8 +367,11 @@ def track_branches_stacked(values, vectors, parameter, *, weights) -> list | Non
     vectors = np.asarray(vectors)
     points, steps, count = values.shape
     parameter = np.asarray(parameter, dtype=float)
+    # Per point (a column) where each has its own: the same arithmetic, broadcast.
+    parameter = parameter.T[..., None] if parameter.ndim == 2 else parameter
     w = np.asarray(weights, dtype=float)  # (P, n)
-    order = np.stack([np.lexsort((v.real, v.imag)) for v in values[:, 0]])  # (P, k)
+    order = (np.stack([np.lexsort((v.real, v.imag)) for v in values[:, 0]])
+             if first_order is None else np.asarray(first_order, dtype=int))  # (P, k)
     take = np.arange(points)[:, None]
     index = np.zeros((points, steps, count), dtype=int)
     confidence = np.ones((points, steps, count))
