@@ -4,7 +4,8 @@ The algorithms that need analyses at points of their own choosing (the naming of
 :mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
 request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
-:class:`FullAnalysis`, :class:`LockNumberStep`), is sent its answer, and returns its result. An *engine* answers the
+:class:`FullAnalysis`, :class:`LockNumberStep`, and the naming's mode tracking,
+:class:`BranchTracking`), is sent its answer, and returns its result. An *engine* answers the
 requests of many generators at once (:class:`Engine`): the one-point engine
 (:data:`ONE_POINT`) leaves each request to its own one-point answer
 (:meth:`Request.solve`), the lockstep engine
