@@ -83,8 +83,8 @@ from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
-from .requests import (ContinuationStep, EigenvaluesStep, FullAnalysis, LockNumberAnswer,
-                       LockNumberStep, run)
+from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, FullAnalysis,
+                       LockNumberAnswer, LockNumberStep, TrackingStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -518,6 +518,7 @@ class LockstepPath:
         """Newton from ``starts`` and the analyses that answer the request type ``kind``
         (:class:`~hingeless.analyses.requests.EigenvaluesStep`: eigenvalues only;
         :class:`~hingeless.analyses.requests.ContinuationStep`: full analyses;
+        :class:`~hingeless.analyses.requests.TrackingStep`: full ones without root records;
         :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
@@ -543,7 +544,8 @@ class LockstepPath:
             else:
                 out[k] = stability_record(self.single[p], eq,
                                           LinearAnalysis(*parts(g)[:3], *eig[g], jac[g],
-                                                         tangents[g], parts(g)[3]))
+                                                         tangents[g], parts(g)[3]),
+                                          records=kind is not TrackingStep)
         return out
 
     def analyses(self, points, equilibria):
@@ -569,11 +571,13 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
 
     The requests of one kind whose equations share a structure are made as one batch: the
     continuation steps (:class:`~hingeless.analyses.requests.EigenvaluesStep`,
-    :class:`~hingeless.analyses.requests.ContinuationStep`) with the predictor of
+    :class:`~hingeless.analyses.requests.ContinuationStep`,
+    :class:`~hingeless.analyses.requests.TrackingStep`) with the predictor of
     :func:`hingeless.analyses.continuation.continue_equilibrium`, the Lock-number steps
     (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
-    the eigenvalues steps).
+    the eigenvalues steps); the namings' mode trackings
+    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker.
 
     Parameters
     ----------
@@ -599,9 +603,14 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     for (kind, _), members in groups.items():
         if len(members) < 2:
             continue
+        if kind is BranchTracking:  # no analysis: the stacked tracker
+            for k, answer in zip(members, BranchTracking.together([requests[k]
+                                                                    for k in members])):
+                out[k] = answer
+            continue
         runner, points = runner_of([requests[k].equations for k in members])
         mine = [requests[k] for k in members]
-        if kind in (EigenvaluesStep, ContinuationStep):
+        if kind in (EigenvaluesStep, ContinuationStep, TrackingStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
             starts = [runner._start(p, r.theta, r.history, order,
                                     getattr(r, "references", ())) for p, r in zip(points, mine)]
@@ -694,7 +703,8 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     stats : dict, optional
         Filled with counts: ``rounds`` (batched rounds), and per request kind
         (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
-        ``"lock"``, ``"analyze"``: the naming's full analyses) the analyses made in batches
+        ``"track"`` (without root records), ``"lock"``, ``"analyze"``: the naming's full
+        analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also
         ``map_checked`` (points analysed at a later neighbour's bracket) and
         ``map_searched_again`` (points searched again after that check); and the batched

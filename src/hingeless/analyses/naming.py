@@ -19,10 +19,11 @@ import numpy as np
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
-from .linear import Stability, _structural, _with_inflow, has_inflow_root
+from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
+                     stability_record)
 from .path import continuation_steps
-from .requests import ContinuationStep, LockNumberStep, solve
-from .tracking import pair_roots, track_branches
+from .requests import BranchTracking, ContinuationStep, LockNumberStep, solve
+from .tracking import pair_roots
 
 __all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "names_by_branch", "label_roots",
            "label_roots_steps"]
@@ -112,9 +113,9 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
             steps.append((eqs, state, values, vectors, shares))
             guess = state
         steps.reverse()  # from vacuum up to the blade's Lock number
-    gammas = [float(st[0].blade.lock_number) for st in steps]
-    tracked = track_branches([st[2] for st in steps], [st[3] for st in steps], gammas,
-                             weights=equations.structural_mass)
+    gammas = tuple(float(st[0].blade.lock_number) for st in steps)
+    tracked = yield BranchTracking(equations, tuple(st[2] for st in steps),
+                                   tuple(st[3] for st in steps), gammas)
     vacuum_values, vacuum_fractions = steps[0][2], steps[0][4]
     index0 = tracked.index[0]
     count = {d: 0 for d in DIRECTIONS}
@@ -234,6 +235,17 @@ def _transfer(named: Stability, target: Stability) -> Stability:
     return replace(target, roots=tuple(roots))
 
 
+def _recorded(equations: BladeEquations, stability: Stability) -> Stability:
+    """A continuation step answered without root records
+    (:class:`~hingeless.analyses.requests.TrackingStep`) with them: the records
+    :func:`~hingeless.analyses.linear.stability_record` makes of its fields (the same as
+    those of the step made with them)."""
+    return stability_record(equations, stability.equilibrium, LinearAnalysis(
+        stability.mass, stability.damping, stability.stiffness, stability.eigenvalues,
+        stability.modes, stability.fractions, stability.static_jacobian, stability.tangent,
+        stability.inflow))
+
+
 def _label_direct_root(root):
     return replace(root, name=f"{root.label} (new root)", dominant=root.label)
 
@@ -274,9 +286,9 @@ def _carry_structural_steps(equations, first, steps, last_only: bool = False):
     """:func:`carry_names` from the named first step ``first`` (a generator of analysis
     requests; ``last_only`` as :func:`_carry_names_steps`)."""
     count = len(first.roots)
-    tracked = track_branches([st.eigenvalues for st in steps], [st.modes for st in steps],
-                             [st.theta for st in steps], weights=equations.structural_mass,
-                             first_order=np.arange(count))
+    tracked = yield BranchTracking(equations, tuple(st.eigenvalues for st in steps),
+                                   tuple(st.modes for st in steps),
+                                   tuple(st.theta for st in steps), np.arange(count))
     out = [first]
     for k in range(max(1, len(steps) - 1) if last_only else 1, len(steps)):
         carried = names_by_branch(first, steps[k], tracked.index[k])
@@ -350,11 +362,17 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
     path = continuation_path([stability.theta])[0]
     zero = yield from _named_at_zero_steps(equations)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
+    # The steps between θ = 0 and the last one are only tracked (eigenvalues and modes):
+    # their analyses come without root records; the last one's are made (or it is
+    # ``stability`` itself), the same as a recorded step's.
     along = yield from continuation_steps(
-        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors)
+        equations, [float(t) for t in path[1:len(path) - end]], [zero], anchors=anchors,
+        records=False)
     if not along.success:
         raise along.failure
     steps = [zero] + along.records + ([stability] if end else [])
+    if not end and len(steps) > 1:
+        steps[-1] = _recorded(equations, steps[-1])
     named = (yield from _carry_names_steps(equations, steps, last_only=True))[-1]
     return named if end else _transfer(named, stability)  # at the end: stability named
 
