@@ -6,6 +6,7 @@ The references are independent of the map search: closed-form synthetic roots, t
 over every grid point, and the one-point :func:`search_critical_pitch` of each point.
 """
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -252,6 +253,41 @@ def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batch
         assert np.allclose(step.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-10)
         assert step.equilibrium.iterations < plain.equilibrium.iterations
     assert batched.equilibrium.iterations == alone.equilibrium.iterations
+
+
+def test_a_reference_on_another_path_is_refused():
+    # A neighbour whose solution at θ is off its own prediction by more than this point's
+    # whole predicted step (as if its continuation had reached another equilibrium): no
+    # reference start, the continuation's own, bit for bit, one point and batched.
+    case = resolve_case("seed-eq15", modes=2)
+    eqs, near = (build_equations(case.replace(lambda_lag=lag, kappa=0.003))
+                 for lag in (0.1, 0.1 + 0.18 / 11))
+    thetas = (0.0, 0.01, 0.11, 0.26)
+    history, other = _light_path(eqs, thetas[:3]), _light_path(near, thetas)
+    state = continuation._state
+    step = np.linalg.norm(continuation._prediction(0.26, history) - state(history[-1]))
+    error = state(other[3]) - continuation._prediction(0.26, other[:3])
+    assert np.linalg.norm(error) < 0.5 * step  # the true neighbour: taken
+    assert reference_start(0.26, history, ((other[3], *other[:3]),)) is not None
+    shift = np.zeros(len(error))
+    shift[0] = 2.0 * step  # the neighbour's error now more than the step
+    jumped = dataclasses.replace(other[3], equilibrium=dataclasses.replace(
+        other[3].equilibrium, coordinates=other[3].equilibrium.coordinates + shift[:-1]))
+    references = ((jumped, *other[:3]),)
+    assert reference_start(0.26, history, references) is None
+    plain = light_step(eqs, 0.26, tuple(history))
+    alone = light_step(eqs, 0.26, tuple(history), references)
+    engine = lockstep.LockstepEngine([eqs, near])
+    batched, = engine.answer([EigenvaluesStep(eqs, 0.26, tuple(history), references),
+                              EigenvaluesStep(near, 0.26, tuple(other[:3]))])[:1]
+    unreferenced = lockstep.LockstepEngine([eqs, near]).answer([
+        EigenvaluesStep(eqs, 0.26, tuple(history)),
+        EigenvaluesStep(near, 0.26, tuple(other[:3]))])[0]
+    assert np.array_equal(alone.equilibrium.coordinates, plain.equilibrium.coordinates)
+    assert np.array_equal(alone.eigenvalues, plain.eigenvalues)
+    assert np.array_equal(batched.equilibrium.coordinates,
+                          unreferenced.equilibrium.coordinates)
+    assert np.array_equal(batched.eigenvalues, unreferenced.eigenvalues)
 
 
 def test_a_reference_start_that_does_not_converge_falls_back_on_the_continuation(

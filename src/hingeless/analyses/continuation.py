@@ -91,6 +91,13 @@ def reference_start(theta: float, history, references):
     prediction alone misses by 2.5e-3 to 3.6e-2, and the Jacobian by 1e-5 to 4e-4 of its
     largest entry against 4e-3 to 9e-3.
 
+    A reference whose error is larger than this point's own predicted step (the
+    prediction less the last solution, in the 2-norm) is not a correction but another
+    path: a neighbour whose continuation reached another equilibrium, or one past a fold
+    that this point has not reached. Then there is no reference start (None) and Newton
+    starts from the prediction alone, as without references. (On that 12 × 12 map the
+    largest reference error is 0.57 of the step.)
+
     Parameters
     ----------
     theta : float
@@ -102,12 +109,21 @@ def reference_start(theta: float, history, references):
     references : sequence of tuples
         Per nearby point its solution at θ, then its solutions at the pitches of
         ``history``, in the same order.
+
+    Returns
+    -------
+    tuple or None
+        (z, static Jacobian), or None where a reference's error exceeds the step.
     """
     z = _prediction(theta, history)
+    step = np.linalg.norm(z - _state(history[-1]))
     jacobian = predict_jacobian(theta, history, LIGHT_JACOBIAN_ORDER)
     z_error, jacobian_error = 0.0, 0.0
     for at, *along in references:
-        z_error = z_error + (_state(at) - _prediction(theta, along))
+        error = _state(at) - _prediction(theta, along)
+        if not np.linalg.norm(error) <= step:
+            return None
+        z_error = z_error + error
         jacobian_error = jacobian_error + (at.static_jacobian - predict_jacobian(
             theta, along, LIGHT_JACOBIAN_ORDER))
     count = len(references)
@@ -133,9 +149,10 @@ def light_step(equations: BladeEquations, theta: float, history,
     (:func:`~hingeless.analyses.linear.light_analysis`). With ``references`` (solutions
     of nearby points, :func:`reference_start`) Newton starts from the prediction they
     correct, and only if it does not converge from there by the continuation from
-    ``history``."""
-    if references and history:
-        z, jacobian = reference_start(theta, history, references)
+    ``history`` (also where :func:`reference_start` refuses them)."""
+    start = reference_start(theta, history, references) if references and history else None
+    if start is not None:
+        z, jacobian = start
         try:
             return light_analysis(equations, solve_equilibrium(
                 equations, theta, coordinates=z[:-1], inflow=z[-1], jacobian=jacobian))

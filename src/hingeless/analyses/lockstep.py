@@ -435,8 +435,9 @@ class LockstepPath:
         Jacobian None (exact at z) from the undeformed blade; with ``references`` as
         :func:`hingeless.analyses.continuation.light_step` makes it from those."""
         n = self.size
-        if references and history:
-            return reference_start(theta, history, references)
+        start = reference_start(theta, history, references) if references and history else None
+        if start is not None:
+            return start
         if not history:
             z = np.zeros(n + 1)
             z[n] = self.single[p].initial_inflow(float(theta))
