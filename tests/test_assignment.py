@@ -22,6 +22,12 @@ def _problems(rng):
     for _ in range(300):  # few distinct costs: ties everywhere
         k, m = rng.integers(1, 13, size=2)
         yield rng.integers(0, 3, size=(k, m)).astype(float)
+    for _ in range(100):  # degenerate: constant, rank one (sums), signed zeros, huge scales
+        k, m = rng.integers(1, 9, size=2)
+        yield np.full((k, m), 0.5)
+        yield rng.random((k, 1)) + rng.random((1, m))
+        yield np.where(rng.random((k, m)) < 0.5, -0.0, 0.0)
+        yield (rng.random((k, m)) - 0.5) * 10.0 ** rng.integers(-300, 300)
     for _ in range(100):  # the θ scan's: distances between predicted and new roots
         roots = rng.normal(size=36) + 5j * rng.normal(size=36)
         moved = roots[rng.permutation(36)] + 0.3 * (rng.normal(size=36)
