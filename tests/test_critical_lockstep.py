@@ -118,10 +118,10 @@ def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypa
             original(self, index, *a)))
     original_step = requests.light_step
 
-    def failing(eqs, theta, history):
+    def failing(eqs, theta, history, references=()):
         if eqs is equations[last] and theta > 0.005:
             raise ConvergenceError("equilibrium did not converge at theta = ...")
-        return original_step(eqs, theta, history)
+        return original_step(eqs, theta, history, references)
 
     monkeypatch.setattr(requests, "light_step", failing)
     together = lockstep.critical_points(equations, 0.0, 0.6, failures=(ConvergenceError,))

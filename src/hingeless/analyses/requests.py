@@ -91,9 +91,7 @@ class EigenvaluesStep(Request):
     references: tuple = ()
 
     def solve(self):
-        if self.references:
-            return light_step(self.equations, self.theta, self.history, self.references)
-        return light_step(self.equations, self.theta, self.history)
+        return light_step(self.equations, self.theta, self.history, self.references)
 
 
 @dataclass(frozen=True, eq=False)
