@@ -213,3 +213,25 @@ def test_without_h5netcdf_a_plain_dataset_is_written_through_xarray(tmp_path, mo
     write_netcdf(plain.to_xarray(), tmp_path / "xarray.nc")
     assert (tmp_path / "plain.nc").read_bytes()[:4] == b"CDF\x02"  # NetCDF-3, 64-bit offsets
     assert (tmp_path / "plain.nc").read_bytes() == (tmp_path / "xarray.nc").read_bytes()
+
+
+def test_an_h5netcdf_before_1_7_is_not_given_the_format(tmp_path, monkeypatch):
+    """h5netcdf up to 1.6.4 (the package asks for >= 1.3) takes no ``format`` and hands it
+    on to h5py, which refuses it (a sweep's whole computation lost at its file, measured
+    with h5netcdf 1.6.4): the writer gives it, as xarray does, only to later versions, and
+    writes xarray's bytes either way."""
+    import h5netcdf
+
+    plain = SWEEPS["eigenvalues over a float axis"]()
+
+    class OldFile(h5netcdf.File):
+        def __init__(self, *args, **kwargs):
+            if "format" in kwargs:
+                raise TypeError("'format' is an invalid keyword argument for this function")
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(h5netcdf, "__version__", "1.6.4")
+    monkeypatch.setattr(h5netcdf, "File", OldFile)
+    write_netcdf(plain, tmp_path / "plain.nc")
+    assert (tmp_path / "plain.nc").read_bytes() == _xarray_bytes(plain.to_xarray(),
+                                                                 tmp_path / "xarray.nc")

@@ -34,7 +34,7 @@ h5netcdf itself makes the dimension scales and their ``_Netcdf4Dimid`` and
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
@@ -194,7 +194,7 @@ class PlainDataset:
                              " xarray")
         referenced, global_coordinates = _coordinates(self)
         with h5netcdf.File(path, mode="w", invalid_netcdf=None, decode_vlen_strings=True,
-                           driver=None, format="NETCDF4") as file:
+                           driver=None, **_format_option(h5netcdf.__version__)) as file:
             attrs = dict(self.attrs)
             if global_coordinates and "coordinates" not in attrs:
                 attrs["coordinates"] = " ".join(sorted(global_coordinates))
@@ -220,6 +220,15 @@ class PlainDataset:
                 for key, value in attrs.items():
                     variable.attrs[key] = value
                 variable[...] = values
+
+
+def _format_option(version: str) -> dict:
+    """The ``format`` argument xarray gives :class:`h5netcdf.File` of this ``version``:
+    ``format="NETCDF4"`` from h5netcdf 1.7 (xarray: above 1.6.4), nothing before, whose
+    ``File`` hands an unknown keyword on to :class:`h5py.File`, which refuses it."""
+    from packaging.version import Version  # a dependency of h5netcdf (and of xarray)
+
+    return {"format": "NETCDF4"} if Version(version) > Version("1.6.4") else {}
 
 
 def encodable(values: np.ndarray) -> bool:
