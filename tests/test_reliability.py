@@ -143,7 +143,7 @@ ISOTROPIC_ROTOR = str(Path(__file__).parents[1] / "examples" / "ground-resonance
     ("rotor", "--case", ISOTROPIC_ROTOR, "--rpm", "200:250:2", "--grid", "support_damping=0,1"),
     ("campbell", "--set", "modes=1", "--speed", "0:1:2"),
 ])
-@pytest.mark.parametrize("name", ["map.csv", "map", "map.nc4", "map.nc.txt"])
+@pytest.mark.parametrize("name", ["map.csv", "map", "map.nc4", "map.nc.txt", ".nc"])
 def test_every_netcdf_out_must_end_in_nc(tmp_path, monkeypatch, no_computing, command, name):
     """One rule for every --out that writes NetCDF (sweep, rotor --grid, campbell): the name
     ends in .nc (any case), else one line naming --out and .nc, status 2, before anything is

@@ -253,9 +253,10 @@ def check_netcdf_file(path: Any, option: str = "--out") -> Path:
         ``.nc``.
     """
     target = check_output_file(path, option)  # a folder is named as such, not by its suffix
-    if target.suffix.lower() != NETCDF_SUFFIX:
-        raise ParameterError(f"{option} must end in {NETCDF_SUFFIX} (a NetCDF file), got "
-                             f"{str(path)!r}")
+    if target.suffix.lower() != NETCDF_SUFFIX:  # '.nc' alone is a name without a suffix
+        bare = " after a name, e.g. sweep.nc" if target.name.lower() == NETCDF_SUFFIX else ""
+        raise ParameterError(f"{option} must end in {NETCDF_SUFFIX} (a NetCDF file){bare}, got"
+                             f" {str(path)!r}")
     return target
 
 
