@@ -293,7 +293,7 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
         refuse_at_rest(resolved)
     _large_table_note(resolved)
     # The plausibility checks are per rev of a turning rotor: none at rest (rpm = 0).
-    _WARNINGS[:] = [] if resolved.at_rest else plausibility_warnings(resolved)
+    _WARNINGS[:] = plausibility_warnings(resolved)
     for warning in _WARNINGS:
         _err(f"hingeless: warning: {warning}")
     return resolved
