@@ -33,7 +33,7 @@ from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, Roto
 
 __all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD",
            "ELASTIC_GROWTH_THRESHOLD", "growth_threshold_ratio", "growth_threshold",
-           "slow_growth_of"]
+           "grows_slowly", "slow_growth_of"]
 
 #: τ / Ω, the growth rate below which a root counts as neutral, by method [-].
 GROWTH_THRESHOLD = {"multiblade": 1e-10, "floquet": 1e-8}
@@ -358,6 +358,14 @@ def growth_threshold(case: RotorCase, method: str, rpm: float) -> float:
     return growth_threshold_ratio(case, method) * rpm * math.pi / 30.0
 
 
+def grows_slowly(case: RotorCase, method: str, real: float, rpm: float) -> bool:
+    """Whether a real part ``real`` [1/s] at ``rpm`` is above the method's round-off floor
+    (:data:`GROWTH_THRESHOLD` times Ω) but not above τ (:func:`growth_threshold`): a
+    growth that only the elastic blade's threshold counts as neutral."""
+    floor = GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
+    return bool(floor < real <= growth_threshold(case, method, rpm))
+
+
 def slow_growth_of(case: RotorCase, points) -> SlowGrowth | None:
     """The root of ``points`` (:class:`RotorStability` at each speed) with the largest
     real part among those above the method's round-off floor (:data:`GROWTH_THRESHOLD`
@@ -367,12 +375,11 @@ def slow_growth_of(case: RotorCase, points) -> SlowGrowth | None:
     found = None
     for point in points:
         rpm = point.rpm
-        floor = GROWTH_THRESHOLD[point.method] * rpm * math.pi / 30.0
-        tau = growth_threshold(case, point.method, rpm)
         for root in point.roots:
-            if floor < root.real <= tau and (found is None or root.real > found.real):
+            if (grows_slowly(case, point.method, root.real, rpm)
+                    and (found is None or root.real > found.real)):
                 found = SlowGrowth(rpm=float(rpm), name=root.name, real=float(root.real),
-                                   threshold=float(tau))
+                                   threshold=float(growth_threshold(case, point.method, rpm)))
     return found
 
 

@@ -34,8 +34,8 @@ import scipy.optimize
 
 from .._version import __version__
 from ..analyses.ground_resonance import rotor_stability
-from ..analyses.rotor_sweep import (GROWTH_THRESHOLD, UnstableBand, growth_threshold,
-                                    growth_threshold_ratio, rotor_sweep)
+from ..analyses.rotor_sweep import (UnstableBand, growth_threshold, growth_threshold_ratio,
+                                    grows_slowly, rotor_sweep)
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
 from ..model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
@@ -336,14 +336,7 @@ def map_point(case: RotorCase, rpms: Sequence[float], *,
             bands.append(band)
     return MapPoint(max_real=peak[0], peak_rpm=peak[1], name=peak[2],
                     unstable=peak[0] > threshold, bands=tuple(bands), method=chosen,
-                    slow_growth=_slow(case, chosen, peak[0], peak[1]))
-
-
-def _slow(case: RotorCase, method: str, real: float, rpm: float) -> bool:
-    """Whether a largest real part ``real`` [1/s] at ``rpm`` is above the method's
-    round-off floor but not above τ (:class:`MapPoint`'s ``slow_growth``)."""
-    floor = GROWTH_THRESHOLD[method] * rpm * math.pi / 30.0
-    return bool(floor < real <= growth_threshold(case, method, rpm))
+                    slow_growth=grows_slowly(case, chosen, peak[0], peak[1]))
 
 
 def _narrow_band(case: RotorCase, method: str, rpms: list, peak: tuple):
@@ -375,7 +368,7 @@ def _single_speed(case: RotorCase, rpm: float, method: str | None) -> MapPoint:
     threshold = growth_threshold(case, point.method, rpm)
     return MapPoint(max_real=root.real, peak_rpm=float(rpm), name=root.name,
                     unstable=root.real > threshold, bands=(), method=point.method,
-                    slow_growth=_slow(case, point.method, root.real, rpm))
+                    slow_growth=grows_slowly(case, point.method, root.real, rpm))
 
 
 def _chunk(cases: list, rpms: list | None, method: str | None) -> list[MapPoint]:
