@@ -229,6 +229,26 @@ def check_output_file(path: Any, option: str = "output", *, overwrite: bool = Tr
 NETCDF_SUFFIX = ".nc"
 """The suffix of every NetCDF file a command writes (``--out``; any case of its letters)."""
 
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+"""The suffixes of a figure a command draws (``--plot``, ``--plot-shape``; any case)."""
+
+
+def check_suffix(path: Any, allowed, option: str) -> str:
+    """The suffix of ``path`` in lower case, if it is one of ``allowed``; else a one-line
+    ParameterError naming ``option`` and what is allowed (the rule of every option whose
+    file's kind its suffix says)."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in allowed:
+        raise ParameterError(f"{option} must end in {', '.join(allowed)}, got {str(path)!r}")
+    return suffix
+
+
+def check_plot_file(path: Any, option: str = "--plot") -> Path:
+    """Check that ``path`` names a figure (:data:`PLOT_SUFFIXES`) that can be written
+    (:func:`check_output_file`), before anything is computed."""
+    check_suffix(path, PLOT_SUFFIXES, option)
+    return check_output_file(path, option)
+
 
 def check_netcdf_file(path: Any, option: str = "--out") -> Path:
     """Check that ``path`` names a NetCDF file (``.nc``) that can be written, before anything

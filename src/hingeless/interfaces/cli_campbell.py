@@ -42,13 +42,12 @@ from hingeless.interfaces.cli_output import (
 )
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
-from hingeless.validation import check_netcdf_file, check_output_file
+from hingeless.validation import PLOT_SUFFIXES, check_netcdf_file, check_output_file, check_suffix
 from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
                                                 check_shape_options, write_shape)
 
 __all__ = ["campbell_command", "parse_speed"]
 
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 MAX_SPEED_COUNT = 1000
 _SPEED_FORMS = "VALUE or START:STOP:COUNT (ratios of the nominal rotor speed, COUNT >= 1)"
 
@@ -145,9 +144,8 @@ def campbell_command(
                                               and max_frequency > 0):
             raise ParameterError(
                 f"--max-frequency must be a finite number > 0, got {max_frequency:g}")
-        if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
-            raise ParameterError(
-                f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
+        if plot is not None:
+            check_suffix(plot, PLOT_SUFFIXES, "--plot")
         outputs = [(path, option) for path, option in
                    ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
                     (plot_shape, "--plot-shape")) if path is not None]

@@ -50,7 +50,8 @@ from hingeless.interfaces.cli_output import (
     _validity,
 )
 from hingeless.errors import ParameterError
-from hingeless.validation import check_output_directory, check_output_file
+from hingeless.validation import (PLOT_SUFFIXES, check_output_directory, check_output_file,
+                                  check_suffix)
 
 __all__ = ["parse_disturbances"]
 
@@ -58,7 +59,6 @@ EXIT_FAILED = 1
 """Exit status of ``simulate`` when the integration failed (its output is still printed)."""
 
 OUTPUT_SUFFIXES = (".nc", ".csv")
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def _allowed_names(equations) -> str:
@@ -157,13 +157,6 @@ def _one_theta(theta: str | None) -> float:
     return values[0]
 
 
-def _suffix(path: Path, allowed, option: str) -> str:
-    suffix = path.suffix.lower()
-    if suffix not in allowed:
-        raise ParameterError(f"{option} must end in {', '.join(allowed)}, got {str(path)!r}")
-    return suffix
-
-
 def simulate(
     case: CaseOption = DEFAULT_CASE,
     settings: SetOption = None,
@@ -212,10 +205,10 @@ def simulate(
     failed = interrupted = False
     with _reported_errors():
         theta_value = _one_theta(theta)
-        outputs = [(Path(p), _suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
+        outputs = [(Path(p), check_suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
                    for p in (output or [])]
         if plot is not None:
-            _suffix(plot, PLOT_SUFFIXES, "--plot")
+            check_suffix(plot, PLOT_SUFFIXES, "--plot")
         # Every output path is checked before anything is computed.
         for path, _ in outputs:
             check_output_file(path, "--output")

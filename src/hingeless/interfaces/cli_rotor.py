@@ -22,11 +22,10 @@ import typer
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_options import JsonOption, parse_count_range
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
-from hingeless.validation import check_output_file
+from hingeless.validation import check_plot_file
 
 __all__ = ["rotor_command", "parse_rpm"]
 
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 MAX_RPM_COUNT = 2000
 _FORMS = "VALUE or START:STOP:COUNT [rpm], START < STOP, COUNT >= 2"
 
@@ -104,10 +103,7 @@ def rotor_command(
 
     with _reported_errors():
         if plot is not None:
-            if plot.suffix.lower() not in PLOT_SUFFIXES:
-                raise ParameterError(
-                    f"--plot must end in {', '.join(PLOT_SUFFIXES)}, got {str(plot)!r}")
-            check_output_file(plot, "--plot")  # writable before anything is computed
+            check_plot_file(plot)  # writable before anything is computed
         rotor = load_rotor_case(case)
         if theta is not None:
             if not isinstance(rotor.blade, ElasticBlade):
@@ -164,7 +160,7 @@ def _print_text(sweep, plot) -> None:
         _out("nondimensional case: speeds are Ω/Ω₀, real parts per rev of Ω₀")
     scale = 1.0 / NONDIMENSIONAL_ROTOR_SPEED if nondimensional else 1.0
     speed, real = ("speed", "real [per rev]") if nondimensional else ("rpm", "real [1/s]")
-    unit_of_real = "per rev" if nondimensional else "1/s"
+    unit = "per rev" if nondimensional else "1/s"
     for point in sweep.points:
         _out()
         _out(f"{speed} {_fixed(point.rpm, 2)}")
@@ -183,16 +179,15 @@ def _print_text(sweep, plot) -> None:
         _out("unstable bands")
         rows = [[_fixed(b.start_rpm, 4), _fixed(b.stop_rpm, 4), b.name,
                  f"{b.peak_real * scale:.6f}", _fixed(b.peak_rpm, 3)] for b in sweep.bands]
-        unit = "[per rev]" if nondimensional else "[1/s]"
         for line in _table([f"start [{speed}]", f"stop [{speed}]", "name",
-                            f"peak real {unit}", f"peak [{speed}]"], rows, "rrlrr",
+                            f"peak real [{unit}]", f"peak [{speed}]"], rows, "rrlrr",
                            indent="  "):
             _out(line)
     slow = sweep.slow_growth
     if slow is not None:
         at = f"{speed} {_fixed(slow.rpm, 2)}"
-        _out(f"note: {slow.name} grows at {slow.real * scale:+.3g} {unit_of_real} at {at},"
-             f" below the growth threshold τ = {slow.threshold * scale:.3g} {unit_of_real}"
+        _out(f"note: {slow.name} grows at {slow.real * scale:+.3g} {unit} at {at},"
+             f" below the growth threshold τ = {slow.threshold * scale:.3g} {unit}"
              " (the elastic blade's model floor, docs/theory.md §18.6): counted neutral, not"
              " stable")
     if plot is not None:

@@ -15,12 +15,11 @@ from typing import Annotated
 import typer
 
 from hingeless.errors import ParameterError
-from hingeless.validation import check_output_file
+from hingeless.validation import check_plot_file
 
-__all__ = ["ModeShapeOption", "PlotShapeOption", "PLOT_SUFFIXES", "check_shape_options",
+__all__ = ["ModeShapeOption", "PlotShapeOption", "check_shape_options",
            "write_shape"]
 
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 ModeShapeOption = Annotated[str | None, typer.Option(
     "--mode-shape", metavar="NAME",
@@ -51,10 +50,7 @@ def check_shape_options(name: str | None, path: Path | None, case) -> None:
             "--plot-shape", "--mode-shape")
         raise ParameterError(f"{given} needs {missing} (the root to draw and the file to "
                              "draw it in go together)")
-    if path.suffix.lower() not in PLOT_SUFFIXES:
-        raise ParameterError(
-            f"--plot-shape must end in {', '.join(PLOT_SUFFIXES)}, got {str(path)!r}")
-    check_output_file(path, "--plot-shape")
+    check_plot_file(path, "--plot-shape")
     options = case.options
     rigid = options.model == "rigid"
     counts = {"flap": 1 if rigid else options.modes, "lag": 1 if rigid else options.modes,
