@@ -552,3 +552,31 @@ def test_cli_sweep_counts_equilibria_outside_validity():
     assert result.exit_code == 0, result.stderr
     assert json.loads(result.stdout)["outside_validity"] == 2
     assert "2 of 4 equilibria" in result.stderr
+
+
+def test_a_sweep_whose_file_cannot_be_written_says_so_in_one_line_and_keeps_its_chunks(
+        tmp_path, monkeypatch):
+    """The disk failing at the end (full, here) is not the user's input, but it gets one
+    line and exit 2 too, not a traceback, and the computed chunks stay on disk: the same
+    command with --resume then writes the file without computing again."""
+    from hingeless.studies import plain_dataset
+
+    out = tmp_path / "s.nc"
+    args = ["sweep", "--grid", "lambda_lag=0.05,0.1", "--theta", "0:0.1:3",
+            "--chunk-size", "1", "--out", str(out)]
+
+    def full(self, path, *a, **k):
+        raise OSError(28, "No space left on device")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(plain_dataset.PlainDataset, "write_netcdf4", full)
+        result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert lines == [f"hingeless: error: cannot write {out}: No space left on device; 2 of 2"
+                     f" chunks (2 of 2 grid points) are kept in {out}.parts; run the same"
+                     " command with --resume to continue"]
+    assert not out.exists()
+    again = runner.invoke(app, args + ["--resume"])
+    assert again.exit_code == 0, again.output
+    assert "2 of 2 grid points are done and reused" in again.stderr and out.exists()

@@ -44,7 +44,7 @@ from hingeless.interfaces.cli_output import (
     _reported_errors,
     _table,
 )
-from hingeless.errors import HingelessWarning, ParameterError
+from hingeless.errors import HingelessWarning, ParameterError, StoreError
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
 from hingeless.validation import capped_workers, check_netcdf_file
 
@@ -235,6 +235,11 @@ def sweep_command(
             bar.close()
             _err(_interrupted(spec, out))
             raise
+        except OSError as exc:  # the disk (full, gone, read-only), not the input: one line
+            bar.close()
+            where = "the sweep's chunks" if out is None else str(out)
+            raise StoreError(f"cannot write {where}: {exc.strerror or exc}"
+                             + ("" if out is None else f"; {_kept(spec, out)}")) from None
         finally:
             bar.close()
             if client is not None:
@@ -246,6 +251,11 @@ def _interrupted(spec, out) -> str:
     """What an interrupted sweep leaves behind, and how to go on."""
     if out is None:
         return "hingeless: interrupted; nothing was kept (give --out to keep a sweep's chunks)"
+    return f"hingeless: interrupted: {_kept(spec, out)}"
+
+
+def _kept(spec, out) -> str:
+    """The chunks of the sweep to ``out`` on disk, and how to go on from them."""
     from hingeless.studies.store import SweepStore
 
     store = SweepStore(out)
@@ -254,9 +264,8 @@ def _interrupted(spec, out) -> str:
     except OSError:
         kept = []
     points = sum(len(spec.chunk_range(i)) for i in kept if i < spec.chunks)
-    return (f"hingeless: interrupted: {len(kept)} of {spec.chunks} chunks ({points} of "
-            f"{spec.size} grid points) are kept in {store.parts}; run the same command with "
-            "--resume to continue")
+    return (f"{len(kept)} of {spec.chunks} chunks ({points} of {spec.size} grid points) are"
+            f" kept in {store.parts}; run the same command with --resume to continue")
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
