@@ -114,7 +114,8 @@ def shutdown_soon(pool: cf.Executor | None) -> Callable[[], None]:
         return lambda: None
     manager = getattr(pool, "_executor_manager_thread", None)  # joins the workers
     pool.shutdown(wait=False, cancel_futures=True)
-    return manager.join if manager is not None else (lambda: None)
+    # Without that thread (another Python's pool), the plain shutdown that waits.
+    return manager.join if manager is not None else (lambda: pool.shutdown(wait=True))
 
 
 def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]],
