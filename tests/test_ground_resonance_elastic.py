@@ -600,3 +600,9 @@ def test_growth_below_the_elastic_floor_is_reported_neutral_alike_by_rotor_and_m
     assert result.exit_code == 0, result.output
     assert "0 of 1 grid points unstable" in result.stdout
     assert "neutral (below τ)" in result.stdout and "counted neutral" in result.stdout
+    from matplotlib.figure import Figure
+
+    from hingeless.plots.rotor_map import plot_rotor_map
+
+    drawn = plot_rotor_map(ds, Figure().subplots())
+    assert drawn["unstable"] == 0 and drawn["slow_growth"] == 1

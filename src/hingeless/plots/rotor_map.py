@@ -11,6 +11,7 @@ stretches shaded.
 from __future__ import annotations
 
 import json
+import textwrap
 
 import numpy as np
 
@@ -42,7 +43,9 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     dict
         ``"ax"``; ``"boundary"``: the zero contour's matplotlib object (two axes, None if
         the map does not cross zero); ``"filled"``: the filled contour (two axes);
-        ``"colorbar"``; ``"unstable"``: how many grid points are unstable.
+        ``"colorbar"``; ``"unstable"``: how many grid points are unstable;
+        ``"slow_growth"``: how many grow more slowly than τ (counted neutral; shaded over
+        one axis).
 
     Raises
     ------
@@ -81,7 +84,9 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     title = ds.attrs.get("title", "rotor map").replace("hingeless rotor stability map of "
                                                        "case ", "")
     out = {"ax": ax, "boundary": None, "filled": None, "colorbar": None,
-           "unstable": int(np.count_nonzero(ds["unstable"].values))}
+           "unstable": int(np.count_nonzero(ds["unstable"].values)),
+           "slow_growth": int(np.count_nonzero(ds["slow_growth"].values))
+           if "slow_growth" in ds else 0}
     if len(dims) == 2:
         y_name, x_name = dims
         x = ds[x_name].values
@@ -107,9 +112,16 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
         ax.axhline(0.0, color="k", lw=0.8)
         unstable = np.asarray(ds["unstable"].values, dtype=bool)
         ax.fill_between(x, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
-                        color="tab:red", alpha=0.15, lw=0, label="unstable")
+                        color="tab:red", alpha=0.15, lw=0,
+                        label="unstable" if unstable.any() else None)
+        slow = ds.get("slow_growth")  # growing below τ, counted neutral (an older file: none)
+        if slow is not None and bool(slow.values.any()):
+            ax.fill_between(x, 0, 1, where=np.asarray(slow.values, dtype=bool),
+                            transform=ax.get_xaxis_transform(), color="tab:orange",
+                            alpha=0.12, lw=0, label="grows below τ (counted neutral)")
+            ax.legend(loc="best", fontsize="small")
         ax.set_xlabel(_label(ds, x_name))
         ax.set_ylabel(real_label)
         ax.grid(True, alpha=0.3)
-    ax.set_title(f"{title}: largest real part {where}")
+    ax.set_title("\n".join(textwrap.wrap(f"{title}: largest real part {where}", 72)))
     return out
