@@ -103,6 +103,13 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
                                          linewidths=2.0)
             ax.plot([], [], "k-", lw=2.0, label="stability boundary (real part 0)")
             ax.legend(loc="upper right", fontsize="small")
+        slow = ds.get("slow_growth")  # growing below τ, counted neutral (an older file: none)
+        if slow is not None and bool(slow.values.any()):
+            ax.contourf(x, y, np.asarray(slow.values, dtype=float), levels=[0.5, 1.5],
+                        colors="none", hatches=["..."])
+            ax.fill_between([], [], [], facecolor="none", hatch="...",
+                            label="grows below τ (counted neutral)")
+            ax.legend(loc="upper right", fontsize="small")
         ax.set_xlabel(_label(ds, x_name))
         ax.set_ylabel(_label(ds, y_name))
     else:
