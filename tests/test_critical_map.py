@@ -92,16 +92,34 @@ def test_the_map_scan_brackets_as_the_scan_of_every_grid_point(roots):
     assert fast.evaluations < every.evaluations
 
 
-def test_a_stride_that_went_back_halves():
+def test_a_stride_that_went_back_visits_every_grid_point_it_skipped():
     # The ramp, by hand: at 0.11 Re s = −0.014, its rate over 0.01 → 0.11 is 0.06 and its
     # curvature (0.06 − 0) / 0.055 = 1.09, so the bound −0.014 + 0.12 Δθ + 1.09 Δθ² < 0
-    # allows 7 grid steps: 0.18, unstable (+0.028). Back to 0.11, at most 3: 0.14, unstable
-    # (+0.004); back, at most 1: 0.12, 0.13 (−0.002), then 0.14 again (its result kept).
+    # allows 7 grid steps: 0.18, unstable (+0.028). Back to 0.11, then every grid point:
+    # 0.12, 0.13 (−0.002), 0.14 (+0.004).
     fast = _scan(_ramp, map_scan=MapScan())
-    assert fast.visited == pytest.approx([0.0, 0.01, 0.11, 0.18, 0.14, 0.12, 0.13])
+    assert fast.visited == pytest.approx([0.0, 0.01, 0.11, 0.18, 0.12, 0.13, 0.14])
     assert [p.theta for p in fast.bracket[:2]] == pytest.approx([0.13, 0.14])
-    # The one-point scan's step back visits every skipped grid point instead.
-    assert _scan(_ramp, max_stride=5).evaluations > fast.evaluations
+
+
+# A ramp crossing at 0.15, and a second root unstable only at the grid point 0.12:
+#   Re b(θ) = 1e-4 − 50 (max(θ, 0.11) − 0.12)²
+def _ramp_and_bubble(theta):
+    return np.array([-0.02 + 0.4 * max(theta - 0.1, 0.0) + 0.9j,
+                     1e-4 - 50.0 * (max(theta, 0.11) - 0.12) ** 2 + 1.7j, -0.3 + 3.1j])
+
+
+@pytest.mark.parametrize("max_stride", [MAP_STRIDE, 5])
+def test_inside_a_stride_that_went_back_the_first_unstable_grid_point_is_found(max_stride):
+    """A stride whose end is unstable proves its bound wrong over the grid points it
+    skipped, so they are visited one by one: halving the stride there (the map scan
+    before) stepped from 0.11 over the bubble at 0.12 and bracketed the ramp at
+    [0.15, 0.16], a critical pitch 0.04 rad too high."""
+    fast = _scan(_ramp_and_bubble, map_scan=MapScan(max_stride=max_stride))
+    every = _scan(_ramp_and_bubble)
+    assert [p.theta for p in every.bracket[:2]] == pytest.approx([0.11, 0.12])
+    assert [p.theta for p in fast.bracket[:2]] == pytest.approx([0.11, 0.12])
+    assert fast.bracket[3] == pytest.approx(_ramp_and_bubble(0.12)[1])
 
 
 def test_the_stride_bound_takes_a_roots_curvature():

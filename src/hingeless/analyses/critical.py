@@ -173,9 +173,9 @@ class MapScan:
     It differs from the one-point scan's in three ways. The stride (:func:`_map_stride`)
     takes each root's curvature into account besides its rate, so it can be longer
     (``max_stride``, default :data:`MAP_STRIDE`, and at most :data:`MAP_GROWTH` times the
-    last step); a stride whose end finds a root newly unstable goes back and halves (the
-    next strides at most half the one that failed, never past its end) instead of
-    visiting each skipped grid point; and it never strides over a *landing*: a grid point
+    last step); a stride whose end finds a root newly unstable goes back and visits each
+    grid point it skipped, as the one-point scan does (the bound proved wrong there, so no
+    stride inside it is trusted); and it never strides over a *landing*: a grid point
     where a solved neighbour of the map found its crossing (the two ends of the
     neighbour's bracket, :func:`landings_of`), so that a root that turns unstable there at
     the neighbour is looked at there.
@@ -349,23 +349,20 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     bends = np.full(values.shape, np.nan)  # the change of the rate per unit θ (map scan)
     position = 0
     careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
-    failed = 0  # the map scan: the last stride that went back
     accepted = 1  # the map scan: grid steps of the last step taken
     seen = None  # (position, result) of the stride's end, to reuse on the way back
     landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
     while position < len(thetas) - 1:
-        if map_scan is not None:
-            if position >= careful_until:
-                most = map_scan.max_stride
-            else:  # never past the end of the stride that went back
-                most = max(1, min(failed // 2, careful_until - position))
-            stride = _map_stride(thetas, position, before_values, rates, bends, most)
+        if position < careful_until:
+            # every grid point the stride that went back skipped: its bound proved wrong
+            stride = 1
+        elif map_scan is not None:
+            stride = _map_stride(thetas, position, before_values, rates, bends,
+                                 map_scan.max_stride)
             stride = min(stride, MAP_GROWTH * accepted)
             ahead = landings[landings > position]
             if ahead.size:
                 stride = min(stride, int(ahead[0]) - position)
-        elif position < careful_until:
-            stride = 1
         else:
             stride = _stride(thetas, position, before_values, rates, max_stride)
         start_position, position = position, position + stride
@@ -392,7 +389,6 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             # visit them one by one, so that the crossing and the excluded roots are
             # found at their first unstable grid point, as by the scan of every point.
             careful_until, seen, position = position, (position, now), start_position
-            failed = stride
             continue
         for j in new_excluded:
             excluded.append((float(now.theta), now, int(j)))
