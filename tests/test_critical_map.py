@@ -55,6 +55,14 @@ def _bubble(theta):
                      -0.05 - 0.1 * theta + 0.4j])
 
 
+@pytest.mark.parametrize("cap", [5, 1])
+def test_a_capped_stride_finds_the_bubble_alone(cap):
+    """``--scan-stride 5`` (the one-point scan's cap) and 1 find what the default steps
+    over, at the grid point every scan of every grid point finds it."""
+    capped = _scan(_bubble, map_scan=MapScan(max_stride=cap))
+    assert [p.theta for p in capped.bracket[:2]] == pytest.approx([0.08, 0.09])
+
+
 def test_a_neighbours_bracket_is_where_the_map_scan_finds_a_bubble_it_would_step_over():
     alone = _scan(_bubble, map_scan=MapScan())
     assert alone.bracket is None  # flat, then up and down within one stride of 10: missed
