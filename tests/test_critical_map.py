@@ -163,14 +163,18 @@ LAGS = np.linspace(0.02, 0.2, 12)
 KAPPAS = np.linspace(0.001, 0.006, 12)
 
 
-def _same_as_one_point(equations, result):
-    single = search_critical_pitch(equations, 0.0, 0.6)
+def _same_as_one_point(equations, result, **filters):
+    single = search_critical_pitch(equations, 0.0, 0.6, **filters)
     if single.theta_crit is None:
         assert result.theta_crit is None
     else:
         assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
         assert result.frequency == pytest.approx(single.frequency, abs=1e-8)
     assert (result.name, result.label) == (single.name, single.label)
+    assert [r.name for r in result.unstable_at_start] == \
+        [r.name for r in single.unstable_at_start]
+    assert [(t, r.name) for t, r in result.excluded] == \
+        [(pytest.approx(t, abs=1e-12), r.name) for t, r in single.excluded]
     return single
 
 
@@ -219,6 +223,16 @@ def _light_path(equations, thetas):
     return out
 
 
+def _neighbours_paths():
+    """Two neighbours of the 12 x 12 map's lambda_lag axis and their light paths: the
+    point's to 0.11, the neighbour's on to 0.26 (a stride of 15 grid steps)."""
+    case = resolve_case("seed-eq15", modes=2)
+    eqs, near = (build_equations(case.replace(lambda_lag=lag, kappa=0.003))
+                 for lag in (0.1, 0.1 + 0.18 / 11))
+    thetas = (0.0, 0.01, 0.11, 0.26)
+    return eqs, near, _light_path(eqs, thetas[:3]), _light_path(near, thetas)
+
+
 def test_a_point_that_is_its_own_reference_starts_newton_at_its_solution():
     # The limit of reference_start: a reference with the point's own parameters misses
     # its prediction by exactly the point's own error, so the start is the solution.
@@ -236,11 +250,7 @@ def test_a_point_that_is_its_own_reference_starts_newton_at_its_solution():
 def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batched():
     # Two neighbours of the 12 x 12 map's lambda_lag axis: a stride of 15 grid steps from
     # (0, 0.01, 0.11), the start corrected by the neighbour's own path.
-    case = resolve_case("seed-eq15", modes=2)
-    eqs, near = (build_equations(case.replace(lambda_lag=lag, kappa=0.003))
-                 for lag in (0.1, 0.1 + 0.18 / 11))
-    thetas = (0.0, 0.01, 0.11, 0.26)
-    history, other = _light_path(eqs, thetas[:3]), _light_path(near, thetas)
+    eqs, near, history, other = _neighbours_paths()
     references = ((other[3], *other[:3]),)
     plain = light_step(eqs, 0.26, tuple(history))  # the continuation along θ alone
     request = EigenvaluesStep(eqs, 0.26, tuple(history), references)
@@ -259,11 +269,7 @@ def test_a_reference_on_another_path_is_refused():
     # A neighbour whose solution at θ is off its own prediction by more than this point's
     # whole predicted step (as if its continuation had reached another equilibrium): no
     # reference start, the continuation's own, bit for bit, one point and batched.
-    case = resolve_case("seed-eq15", modes=2)
-    eqs, near = (build_equations(case.replace(lambda_lag=lag, kappa=0.003))
-                 for lag in (0.1, 0.1 + 0.18 / 11))
-    thetas = (0.0, 0.01, 0.11, 0.26)
-    history, other = _light_path(eqs, thetas[:3]), _light_path(near, thetas)
+    eqs, near, history, other = _neighbours_paths()
     state = continuation._state
     step = np.linalg.norm(continuation._prediction(0.26, history) - state(history[-1]))
     error = state(other[3]) - continuation._prediction(0.26, other[:3])
@@ -332,12 +338,7 @@ def test_a_map_point_whose_batched_newton_fails_goes_on_alone_from_its_reference
     # its later strides are its own):
     assert sum(eqs is equations[3] and n == 3 for eqs, n in alone) >= 2
     for eqs, result in zip(equations, together):
-        single = search_critical_pitch(eqs, 0.0, 0.6)
-        if single.theta_crit is None:
-            assert result.theta_crit is None
-        else:
-            assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
-        assert (result.name, result.label) == (single.name, single.label)
+        _same_as_one_point(eqs, result)
 
 
 def test_references_are_the_neighbours_that_solved_every_grid_point_of_the_step():
@@ -373,15 +374,5 @@ def test_the_map_search_with_filters_equals_critical_pitch(filters):
     together = lockstep.critical_points(equations, 0.0, 0.6, seeds=seeds, **filters)
     excluded = 0
     for eqs, result in zip(equations, together):
-        single = search_critical_pitch(eqs, 0.0, 0.6, **filters)
-        if single.theta_crit is None:
-            assert result.theta_crit is None
-        else:
-            assert result.theta_crit == pytest.approx(single.theta_crit, abs=TOLERANCE)
-        assert (result.name, result.label) == (single.name, single.label)
-        assert [r.name for r in result.unstable_at_start] == \
-            [r.name for r in single.unstable_at_start]
-        assert [(t, r.name) for t, r in result.excluded] == \
-            [(pytest.approx(t, abs=1e-12), r.name) for t, r in single.excluded]
-        excluded += len(single.excluded)
+        excluded += len(_same_as_one_point(eqs, result, **filters).excluded)
     assert excluded or "min_growth" not in filters  # min_growth excludes lag 1 somewhere
