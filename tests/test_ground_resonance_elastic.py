@@ -29,7 +29,7 @@ import scipy.optimize
 from typer.testing import CliRunner
 
 from hingeless.analyses.analysis import build_equations, stability_at
-from hingeless.analyses.elastic_hub import elastic_hub_matrices, inertial_shear_rows
+from hingeless.analyses.elastic_hub import inertial_shear_rows
 from hingeless.analyses.ground_resonance import (_PeriodicSystem, blade_matrices,
                                                  floquet_modes,
                                                  multiblade_matrices, multiblade_stability,
@@ -37,7 +37,7 @@ from hingeless.analyses.ground_resonance import (_PeriodicSystem, blade_matrices
 from hingeless.analyses.rotor_sweep import rotor_sweep
 from hingeless.errors import CaseFileError, ParameterError
 from hingeless.interfaces.cli import app
-from hingeless.model.hub import hub_coupling, root_shear_linearization
+from hingeless.model.hub import hub_coupling
 from hingeless.model.parameters import Blade, Case, Options
 from hingeless.model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, LagBlade,
                                    RotorCase, Support, load_rotor_case)
