@@ -322,6 +322,7 @@ def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equ
         if result.stability is None:
             continue
         analysis = linear.analyze(eqs, result.stability.equilibrium)
+        plain_steps = None  # the steps without on_path (its first pass)
         for on_path in (False, True):
             _ZERO_NAMES.clear()
             stats = {}
