@@ -54,10 +54,7 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     thetas = scan_grid(start, stop, step)
     common = dict(failures=failures, window=window, stats=stats)
 
-    near = [set(row) for row in seeds]  # the neighbours either way
-    for p, row in enumerate(seeds):
-        for q in row:
-            near[q].add(p)
+    near = _either_way(seeds)
 
     def solved_near(p):
         """The scan results of p's neighbours that have finished (by grid index)."""
@@ -113,15 +110,22 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
             outcomes[p] = outcome
 
 
+def _either_way(seeds) -> list:
+    """Per point the set of its neighbours either way of ``seeds``: its seeds and the
+    points it seeds."""
+    near = [set(row) for row in seeds]
+    for p, row in enumerate(seeds):
+        for q in row:
+            near[q].add(p)
+    return near
+
+
 def _missed_landings(outcomes, seeds, thetas, checked=None) -> dict:
     """Per point of the map search whose scan did not visit a landing of a neighbour
     (either way of ``seeds``) below its own bracket (anywhere without one), nor checked it
     already (``checked``: per point the grid indices of its earlier checks): (the grid
     indices it missed, every such landing of its neighbours)."""
-    near = [set(row) for row in seeds]
-    for p, row in enumerate(seeds):
-        for q in row:
-            near[q].add(p)
+    near = _either_way(seeds)
 
     def grid_index(theta):
         return int(np.argmin(np.abs(thetas - theta)))
