@@ -303,7 +303,7 @@ def test_clear_minima_need_no_scipy_optimize():
 
     code = ("import sys, numpy as np; from hingeless.analyses.tracking import _assignment;"
             " r, c = _assignment(np.array([[0.1, 0.9, 0.5], [0.8, 0.7, 0.01]]));"
-            " print(list(c), 'scipy.optimize' in sys.modules)")
+            " print(*map(int, c), 'scipy.optimize' in sys.modules)")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
-    assert result.stdout.split() == ["[np.int64(0),", "np.int64(2)]", "False"]
+    assert result.stdout.split() == ["0", "2", "False"]
