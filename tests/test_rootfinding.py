@@ -80,13 +80,23 @@ def test_cantilever_roots_are_brentqs_bit_for_bit_and_the_published_values():
     assert np.allclose(np.array(roots[7:20]), (2 * j - 1) * np.pi / 2, rtol=0, atol=1e-6)
 
 
-def test_cantilever_roots_do_not_import_scipy_optimize():
+NO_SCIPY_OPTIMIZE = {
+    "cantilever roots": "from hingeless.model.modes import cantilever_roots;"
+                        " cantilever_roots.cache_clear(); cantilever_roots(12)",
+    # a response stopped at its amplitude bound: the crossing is found by brent_root
+    "time response to the bound": "from hingeless.analyses.response import simulate;"
+                                  " r = simulate('seed-eq15', 0.4, {'tip_lag': 1e-3},"
+                                  " duration=1.0, modes=2, amplitude_bound=1.05e-3);"
+                                  " assert 'reached the amplitude bound' in r.message",
+}
+
+
+@pytest.mark.parametrize("what", NO_SCIPY_OPTIMIZE)
+def test_brent_root_users_do_not_import_scipy_optimize(what):
     import subprocess
     import sys
 
-    code = ("import sys; from hingeless.model.modes import cantilever_roots;"
-            " cantilever_roots.cache_clear(); cantilever_roots(12);"
-            " print('scipy.optimize' in sys.modules)")
+    code = f"import sys; {NO_SCIPY_OPTIMIZE[what]}; print('scipy.optimize' in sys.modules)"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True)
     assert result.stdout.strip() == "False"

@@ -51,6 +51,7 @@ import numpy as np
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
+from ..rootfinding import brent_root
 from . import linear
 from .integrator import ImplicitRadau
 from .linear import (InflowCoupling, inflow_coupling, lowest_block_mode,
@@ -481,8 +482,6 @@ class _Interrupted(Exception):
 
 def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=None):
     """Step the integrator, sampling on ``grid`` from its dense output; stop at the bound."""
-    from scipy.optimize import brentq
-
     equations = motion.equations
     times, states = [0.0], [y0.copy()]
     steps = 0
@@ -536,8 +535,9 @@ def _nonlinear_run(motion, y0, grid, end, bound, method, rtol, atol, advanced=No
                 if over.size:
                     t_hit = probe[over[0]]
                     t_before = probe[over[0] - 1] if over[0] > 0 else t_old
-                    crossing = brentq(lambda t: _tip_deviation(equations, dense(t)) - bound,
-                                      t_before, t_hit, xtol=1e-12 * max(1.0, t_hit)) \
+                    crossing = brent_root(
+                        lambda t: _tip_deviation(equations, dense(t)) - bound, t_before,
+                        t_hit, xtol=1e-12 * max(1.0, t_hit)) \
                         if _tip_deviation(equations, dense(t_before)) < bound else t_before
                     keep = sample_times[sample_times < crossing]
                     for t in keep:
@@ -596,7 +596,6 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid, A the
     first-order state matrix."""
     from scipy.linalg import expm
-    from scipy.optimize import brentq
 
     spacing = grid[1] - grid[0]
     propagator = expm(a * spacing)
@@ -611,7 +610,7 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
                 start = grid[k - 1]
                 def excess(tau, y=y):
                     return _tip_deviation(equations, expm(a * tau) @ y) - bound
-                tau = brentq(excess, 0.0, spacing, xtol=1e-12)
+                tau = brent_root(excess, 0.0, spacing, xtol=1e-12)
                 times.append(float(start + tau))
                 states.append(expm(a * tau) @ y)
                 message = _bound_message(start + tau, bound, equations, states[-1])
