@@ -322,7 +322,7 @@ class PanelIntegral:
         return 2
 
     def _gather(self, f, group):
-        panels, nodes = group[0], group[1]
+        nodes = group[1]
         if self._contiguous:
             return f.reshape(f.shape[:-1] + nodes.shape)
         return f[..., nodes]
