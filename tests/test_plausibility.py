@@ -30,16 +30,22 @@ STIFFNESSES = ("flap_stiffness", "lag_stiffness", "torsion_stiffness")
 RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)  # 9.549
 
 
-def _seed_si(tmp_path, columns=(), factor=1.0, speed_line=None, name="seed.toml"):
-    """examples/seed-eq15-si.toml with ``columns`` of its inline table × ``factor`` and its
-    ``rotor_speed`` line replaced by ``speed_line``."""
-    text = SEED_SI.read_text(encoding="utf-8")
-    for column in columns:
+def _scaled(text, scales):
+    """The case file's ``text`` with each column of its inline table named in ``scales``
+    multiplied by its factor."""
+    for column, factor in scales.items():
         text, count = re.subn(rf"^({column}\s*=\s*)\[([^\]]*)\]",
                               lambda m: m.group(1) + "[" + ", ".join(
                                   repr(float(v) * factor) for v in m.group(2).split(",")
                                   if v.strip()) + "]", text, flags=re.M)
         assert count == 1, column
+    return text
+
+
+def _seed_si(tmp_path, columns=(), factor=1.0, speed_line=None, name="seed.toml"):
+    """examples/seed-eq15-si.toml with ``columns`` of its inline table × ``factor`` and its
+    ``rotor_speed`` line replaced by ``speed_line``."""
+    text = _scaled(SEED_SI.read_text(encoding="utf-8"), dict.fromkeys(columns, factor))
     if speed_line is not None:
         text, count = re.subn(r"^rotor_speed = .*$", speed_line, text, flags=re.M)
         assert count == 1
@@ -204,10 +210,7 @@ def test_the_class_follows_the_tip_speed_and_a_slow_model_rotor_is_plausible(tmp
     lengths = ("chord", "mass_radius", "mass_radius_flap", "mass_radius_lag", "tension_radius")
     scales = {"mass": scale_mass, "r": radius / 5.0, **{c: radius / 5.0 for c in lengths},
               **{c: scale_stiffness for c in STIFFNESSES}}
-    for column, factor in scales.items():
-        text = re.sub(rf"^({column}\s*=\s*)\[([^\]]*)\]", lambda m: m.group(1) + "[" + ", ".join(
-            repr(float(v) * factor) for v in m.group(2).split(",") if v.strip()) + "]",
-            text, flags=re.M)
+    text = _scaled(text, scales)
     text = re.sub(r"^radius = .*$", f"radius = {radius!r}", text, flags=re.M)
     text = re.sub(r"^rotor_speed = .*$", f"rotor_speed = {speed!r}", text, flags=re.M)
     (tmp_path / "model.toml").write_text(text, encoding="utf-8")
