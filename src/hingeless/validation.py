@@ -4,8 +4,8 @@
   :func:`check_theta_range`, :func:`check_segments`, :func:`check_disturbance`): a bad one raises
   :class:`hingeless.errors.ParameterError` naming the argument, as the command line does.
 * Output paths (:func:`check_output_file`, :func:`check_output_directory`,
-  :func:`check_netcdf_file`): checked before a long computation, so a result is never
-  computed only to be lost.
+  :func:`check_netcdf_file`, :func:`check_plot_file`, :func:`check_suffix`): checked before
+  a long computation, so a result is never computed only to be lost.
 * Local workers (:func:`capped_workers`): never more processes than tasks.
 * The model's range of validity (:data:`VALIDITY_LIMITS`, :func:`validity_problems`): the
   moderate-deflection equations hold for small slopes and twists; an equilibrium beyond
@@ -39,6 +39,10 @@ __all__ = [
     "check_segments",
     "check_disturbance",
     "check_output_file",
+    "NETCDF_SUFFIX",
+    "PLOT_SUFFIXES",
+    "check_suffix",
+    "check_plot_file",
     "check_netcdf_file",
     "check_output_directory",
     "capped_workers",
