@@ -38,11 +38,7 @@ from hingeless.analyses.response import simulate_equations
 from hingeless.analyses.stability import analyze
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from timing import clock  # noqa: E402
-
-
-def eig_seconds(matrix, number=40, timer=time.perf_counter):
-    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)], timer) / number
+from timing import eig_seconds  # noqa: E402
 
 
 def measure(settings, theta, duration, methods, repeat):

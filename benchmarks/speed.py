@@ -43,16 +43,12 @@ from hingeless.analyses.stability import state_matrix
 from hingeless.analyses.stability import sweep as theta_sweep
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from timing import clock, relative_to_n6  # noqa: E402
+from timing import clock, eig_seconds, relative_to_n6  # noqa: E402
 
 
 def reference_matrix(eqs, theta=0.2):
     st = theta_sweep(eqs, np.linspace(0.0, theta, 21))[-1]
     return state_matrix(st.mass, st.damping, st.stiffness)
-
-
-def eig_seconds(matrix, number=40, timer=time.perf_counter):
-    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)], timer) / number
 
 
 def interleaved(func, matrix, operating_points, repeat=3, timer=time.perf_counter):

@@ -15,6 +15,14 @@ def clock(func, timer=time.perf_counter):
     return timer() - start
 
 
+def eig_seconds(matrix, number=40, timer=time.perf_counter):
+    """Seconds of one bare ``numpy.linalg.eig`` of ``matrix``, the mean of ``number`` in a
+    row (``timer`` as in :func:`clock`): the unit of the benchmarks' ratios."""
+    import numpy as np
+
+    return clock(lambda: [np.linalg.eig(matrix) for _ in range(number)], timer) / number
+
+
 def relative_to_n6(rows, key="per_point_seconds"):
     """Add ``per_point_over_n6`` (``key`` over that of the N = 6 row) to each row of a
     growth-with-N table; returns the rows."""
