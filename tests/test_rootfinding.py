@@ -93,10 +93,6 @@ NO_SCIPY_OPTIMIZE = {
 
 @pytest.mark.parametrize("what", NO_SCIPY_OPTIMIZE)
 def test_brent_root_users_do_not_import_scipy_optimize(what):
-    import subprocess
-    import sys
+    from test_startup import _loaded_after  # the fresh interpreter's check of test_startup
 
-    code = f"import sys; {NO_SCIPY_OPTIMIZE[what]}; print('scipy.optimize' in sys.modules)"
-    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            check=True)
-    assert result.stdout.strip() == "False"
+    assert "scipy.optimize" not in _loaded_after(NO_SCIPY_OPTIMIZE[what])
