@@ -166,9 +166,8 @@ class ImplicitRadau:
         Current time, the previous one and the state.
     residual_passes, jacobians, factorizations : int
         Batched residual evaluations, Jacobians and pairs of LU factorizations so far [-].
-    iterations, single_iteration_steps : int
-        Newton iterations of the last accepted step, and the accepted steps so far that
-        took one (see the module notes) [-].
+    single_iteration_steps : int
+        The accepted steps so far that took one Newton iteration (see the module notes) [-].
     """
 
     TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
@@ -186,7 +185,6 @@ class ImplicitRadau:
         self.residual_passes = 0
         self.jacobians = 0
         self.factorizations = 0
-        self.iterations = 0
         self.single_iteration_steps = 0
         self.matrices = self._matrices(self.y)
         self.current_jac = True
@@ -383,7 +381,6 @@ class ImplicitRadau:
                 rejected = True
                 continue
             break
-        self.iterations = iterations
         if first is not None:  # converged: every rate, the first too, is below 1
             self.contraction, self.contraction_h, self.unmeasured = first / (1.0 - first), h, 0
         else:  # no rate: converged at the first iteration (one-iteration rule or ΔW = 0)
