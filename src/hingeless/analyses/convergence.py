@@ -136,10 +136,11 @@ def checked_tip(blade, options: Options, theta: float = CHECKED_PITCH):
     -------
     (tip, scale) or None
         None when the continuation does not reach ``theta``: the estimate at that N and the
-        next is then unknown (infinite), so that N is never taken as converged. ``tip``, shape (3,): tip flap w, lag v [R] and
-        elastic twist φ [rad]; ``scale``, shape (3,): the size each is compared to, the
-        tip's bending deflection √(w² + v²) for w and v, |φ| for φ, at least
-        :data:`TIP_FLOOR` [R, rad]. Read-only (cached per blade, options and pitch).
+        next is then unknown (infinite), so that N is never taken as converged. ``tip``,
+        shape (3,): tip flap w, lag v [R] and elastic twist φ [rad]; ``scale``, shape (3,):
+        the size each is compared to, the tip's bending deflection √(w² + v²) for w and v,
+        |φ| for φ, at least :data:`TIP_FLOOR` [R, rad]. Read-only (cached per blade,
+        options and pitch).
     """
     equations = BladeEquations(blade, options)
     path = np.linspace(0.0, theta, 1 + math.ceil(abs(theta) / 0.05))
