@@ -548,7 +548,8 @@ class BladeEquations(JetDerivatives):
 
     # ------------------------------------------------------------------ outputs
     def tip(self, q):
-        """Tip lag v, flap w [R] and elastic twist φ [rad] (seed Eq. 14) of coordinates q."""
+        """(w, v, φ): tip flap w, lag v [R] and elastic twist φ [rad] (seed Eq. 14) of
+        coordinates q."""
         q = np.asarray(q)
         b = self.basis
         v = q[..., :self.nb] @ b.tip_bending
