@@ -13,6 +13,9 @@ import textwrap
 
 __all__ = ["plot_coleman"]
 
+#: Most entries in one column of the legend beside the frequency axes.
+LEGEND_ROWS = 16
+
 
 def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
                  real_limits=None) -> dict:
@@ -95,8 +98,12 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
                                 + ("[per rev of Ω₀]" if nondimensional else "[Hz]"))
         if top is not None:
             ax_frequency.set_ylim(0.0, top)
-        # Beside the axes, where it hides no branch; a long case name wraps.
-        ax_frequency.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        # Beside the axes, where it hides no branch, in columns of at most LEGEND_ROWS
+        # entries (an elastic blade's every branch in one column is taller than the figure,
+        # and the layout collapses the axes); a long case name wraps.
+        entries = len(ax_frequency.get_legend_handles_labels()[1])
+        ax_frequency.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                            ncols=max(1, math.ceil(entries / LEGEND_ROWS)))
         ax_frequency.set_title(textwrap.fill(f"{sweep.case.name}: Coleman diagram "
                                              f"({sweep.method})", 70), fontsize="medium")
     if ax_real is not None:
