@@ -126,6 +126,7 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
             ax.fill_between(x, 0, 1, where=np.asarray(slow.values, dtype=bool),
                             transform=ax.get_xaxis_transform(), color="tab:orange",
                             alpha=0.12, lw=0, label="grows below τ (counted neutral)")
+        if ax.get_legend_handles_labels()[1]:  # what the shading means, where there is some
             ax.legend(loc="best", fontsize="small")
         ax.set_xlabel(_label(ds, x_name))
         ax.set_ylabel(real_label)
