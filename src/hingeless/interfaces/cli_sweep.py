@@ -139,8 +139,9 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
                                       "in lockstep (default: up to 32, 256 with --critical, "
-                                      "at least ~4 chunks but of 16 or more points where "
-                                      "the grid has them, at most ~1 GiB of memory).")]
+                                      "at least ~4 chunks, but an eigenvalue sweep's of "
+                                      "16 or more points where the grid has them, at most "
+                                      "~1 GiB of memory).")]
 
 ScanStrideOption = Annotated[int | None, typer.Option(
     "--scan-stride", metavar="K",
