@@ -173,6 +173,9 @@ def test_a_nondimensional_map_is_per_rev_of_the_nominal_speed():
         assert float(ds["peak_rpm"][k]) == pytest.approx(point.peak_rpm, rel=1e-12)
     assert (ds.attrs["real_units"], ds.attrs["speed_units"]) == ("per rev", "Ω/Ω₀")
     assert ds["max_real"].attrs["units"] == "1" and ds["support_damping"].attrs["units"] == "1"
+    note = ds.attrs["conventions_note"]
+    assert note.startswith("nondimensional case") and "SI units" not in note
+    assert "rad/s" not in note
     text = io.StringIO()
     with redirect_stdout(text):
         _print_text(base, ds, axes, speeds, _records(ds, axes), None, None)

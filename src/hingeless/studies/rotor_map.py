@@ -559,12 +559,13 @@ def _dataset(case, axes, speeds, results, shape, xr):
         "real_units": real_units,
         "speed_units": speed_units,
         "conventions_note": ("nondimensional case: speeds Ω/Ω₀, the support in m₀, R and Ω₀,"
-                             " max_real per rev of Ω₀; " if nondimensional else "") + (
-                             "SI units; max_real is the largest real part of any root over"
-                             " rpm_range (each point at its own speed with an rpm axis), "
-                             "maximized between the sweep's speeds; unstable where it "
-                             "exceeds growth_threshold times the rotor speed [rad/s]; see "
-                             "docs/ground-resonance.md"),
+                             " max_real per rev of Ω₀; " if nondimensional else "SI units; ")
+                            + ("max_real is the largest real part of any root over"
+                               " rpm_range (each point at its own speed with an rpm axis), "
+                               "maximized between the sweep's speeds; unstable where it "
+                               "exceeds growth_threshold times the rotor speed"
+                               + ("" if nondimensional else " [rad/s]")
+                               + "; see docs/ground-resonance.md"),
     }
     return xr.Dataset(variables, coords=coords, attrs=attrs)
 
