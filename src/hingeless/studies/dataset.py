@@ -469,7 +469,7 @@ def import_for_dataset() -> None:
 
 def import_for_file() -> None:
     """Import what writing a sweep's :class:`PlainDataset` to NetCDF-4 needs (h5netcdf and
-    h5py, ~0.04 s; not xarray): :func:`hingeless.studies.sweeps.sweep_result` calls it
+    h5py, ~0.04 s; not xarray): :func:`hingeless.studies.sweeps.run_sweep_plain` calls it
     while its workers compute. Without h5netcdf, what the NetCDF-3 fallback needs
     (:func:`import_for_dataset`)."""
     if netcdf_engine() != "h5netcdf":
