@@ -580,3 +580,19 @@ def test_a_sweep_whose_file_cannot_be_written_says_so_in_one_line_and_keeps_its_
     again = runner.invoke(app, args + ["--resume"])
     assert again.exit_code == 0, again.output
     assert "2 of 2 grid points are done and reused" in again.stderr and out.exists()
+
+
+def test_a_sweep_without_out_that_the_system_stops_says_so_not_a_file(monkeypatch):
+    """Without --out nothing is written: an OSError there (here the workers cannot be
+    started) is one line and exit 2 that names no file or chunks."""
+    from hingeless.studies import execution
+
+    def no_processes(workers):
+        raise OSError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(execution, "process_pool", no_processes)
+    result = runner.invoke(app, ["sweep", "--grid", "lambda_lag=0.05,0.1", "--chunk-size",
+                                 "1", "--workers", "2"])
+    assert result.exit_code == 2
+    assert result.stderr.strip().splitlines() == [
+        "hingeless: error: the sweep stopped: Resource temporarily unavailable"]

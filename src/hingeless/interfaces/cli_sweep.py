@@ -238,9 +238,10 @@ def sweep_command(
             raise
         except OSError as exc:  # the disk (full, gone, read-only), not the input: one line
             bar.close()
-            where = "the sweep's chunks" if out is None else str(out)
-            raise StoreError(f"cannot write {where}: {exc.strerror or exc}"
-                             + ("" if out is None else f"; {_kept(spec, out)}")) from None
+            if out is None:  # nothing is written without --out: the system refused a resource
+                raise StoreError(f"the sweep stopped: {exc.strerror or exc}") from None
+            raise StoreError(f"cannot write {out}: {exc.strerror or exc}; "
+                             f"{_kept(spec, out)}") from None
         finally:
             bar.close()
             if client is not None:
