@@ -320,3 +320,23 @@ def test_the_command_line_refuses_bad_map_options_in_one_line(extra, message, tm
                                  *extra])
     assert result.exit_code == 2
     assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_one_axis_map_shades_an_unstable_point_alone_over_its_own_stretch():
+    """One unstable point between stable ones is shaded half way to each neighbour (a
+    zero-width span showed nothing while the legend said 'unstable')."""
+    import xarray as xr
+    from matplotlib.figure import Figure
+
+    from hingeless.plots.rotor_map import plot_rotor_map
+
+    x = np.array([0.0, 1.0, 2.0, 4.0])
+    ds = xr.Dataset({"max_real": (("support_damping",), np.array([-1.0, 0.5, -1.0, -2.0])),
+                     "unstable": (("support_damping",), np.array([False, True, False, False]))},
+                    coords={"support_damping": x}, attrs={"kind": "rotor_map"})
+    ax = Figure().subplots()
+    plot_rotor_map(ds, ax)
+    spans = [p for p in ax.patches if p.get_label() == "unstable"]
+    assert len(spans) == 1
+    assert (spans[0].get_x(), spans[0].get_x() + spans[0].get_width()) == (0.5, 1.5)
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["unstable"]

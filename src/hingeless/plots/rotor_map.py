@@ -25,6 +25,23 @@ def _label(ds, name: str) -> str:
     return f"{name} [{unit}]" if unit else name
 
 
+def _shade(ax, x, flagged, *, label: str, **style) -> None:
+    """Shade each flagged point of a one-axis map over its own stretch of the axis (half
+    way to its neighbours; a run of flagged points as one span), so that a point alone is
+    shaded too; one legend entry."""
+    flagged = np.asarray(flagged, dtype=bool)
+    if not flagged.any():
+        return
+    x = np.asarray(x, dtype=float)
+    middles = (x[1:] + x[:-1]) / 2.0
+    low = np.concatenate(([x[0]], middles))
+    high = np.concatenate((middles, [x[-1]]))
+    runs = np.flatnonzero(np.diff(np.concatenate(([0], flagged.astype(int), [0]))))
+    for start, stop in zip(runs[::2], runs[1::2]):
+        ax.axvspan(low[start], high[stop - 1], lw=0, label=label, **style)
+        label = None
+
+
 def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     """Draw a rotor stability map.
 
@@ -117,15 +134,11 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
         x = ds[x_name].values
         ax.plot(x, real, "-o", ms=3, color="k", lw=1.4)
         ax.axhline(0.0, color="k", lw=0.8)
-        unstable = np.asarray(ds["unstable"].values, dtype=bool)
-        ax.fill_between(x, 0, 1, where=unstable, transform=ax.get_xaxis_transform(),
-                        color="tab:red", alpha=0.15, lw=0,
-                        label="unstable" if unstable.any() else None)
+        _shade(ax, x, ds["unstable"].values, color="tab:red", alpha=0.15, label="unstable")
         slow = ds.get("slow_growth")  # growing below τ, counted neutral (an older file: none)
-        if slow is not None and bool(slow.values.any()):
-            ax.fill_between(x, 0, 1, where=np.asarray(slow.values, dtype=bool),
-                            transform=ax.get_xaxis_transform(), color="tab:orange",
-                            alpha=0.12, lw=0, label="grows below τ (counted neutral)")
+        if slow is not None:
+            _shade(ax, x, slow.values, color="tab:orange", alpha=0.12,
+                   label="grows below τ (counted neutral)")
         if ax.get_legend_handles_labels()[1]:  # what the shading means, where there is some
             ax.legend(loc="best", fontsize="small")
         ax.set_xlabel(_label(ds, x_name))
