@@ -261,3 +261,12 @@ def test_the_file_takes_its_name_only_when_every_chunk_is_on_disk(tmp_path, monk
     assert not other.exists()
     assert sorted(SweepStore(other).completed()) == list(range(spec.chunks - 1))
     assert not [p for p in tmp_path.iterdir() if ".tmp-" in p.name]
+
+
+def test_a_difference_in_an_entry_one_specification_leaves_out_says_not_given():
+    """A default left out of the stored specification (e.g. scan_stride) is 'not given'
+    there, not JSON's 'null'."""
+    from hingeless.studies.store import describe_difference
+
+    assert describe_difference({"kind": "critical"}, {"kind": "critical", "scan_stride": 3}) \
+        == "scan_stride not given there, 3 here"

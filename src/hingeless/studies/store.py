@@ -124,6 +124,8 @@ def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     found = differences(stored, current)
 
     def show(value):
+        if value is None:  # an entry one specification has not (e.g. a default left out)
+            return "not given"
         text = json.dumps(list(value) if isinstance(value, tuple) else value)
         return text if len(text) <= 40 else text[:37] + "..."
 
