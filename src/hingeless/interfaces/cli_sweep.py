@@ -139,8 +139,9 @@ ConnectTimeoutOption = Annotated[float, typer.Option(
 ChunkOption = Annotated[int | None, typer.Option(
     "--chunk-size", metavar="N", help="Grid points per task and per stored chunk, carried "
                                       "in lockstep (default: up to 32, 256 with --critical, "
-                                      "at least ~4 chunks but of 16 or more points where "
-                                      "the grid has them, at most ~1 GiB of memory).")]
+                                      "at least ~4 chunks, but an eigenvalue sweep's of "
+                                      "16 or more points where the grid has them, at most "
+                                      "~1 GiB of memory).")]
 
 ScanStrideOption = Annotated[int | None, typer.Option(
     "--scan-stride", metavar="K",
@@ -237,9 +238,10 @@ def sweep_command(
             raise
         except OSError as exc:  # the disk (full, gone, read-only), not the input: one line
             bar.close()
-            where = "the sweep's chunks" if out is None else str(out)
-            raise StoreError(f"cannot write {where}: {exc.strerror or exc}"
-                             + ("" if out is None else f"; {_kept(spec, out)}")) from None
+            if out is None:  # nothing is written without --out: the system refused a resource
+                raise StoreError(f"the sweep stopped: {exc.strerror or exc}") from None
+            raise StoreError(f"cannot write {out}: {exc.strerror or exc}; "
+                             f"{_kept(spec, out)}") from None
         finally:
             bar.close()
             if client is not None:
