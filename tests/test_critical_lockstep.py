@@ -375,3 +375,41 @@ def test_continuation_steps_start_between_anchors_and_reach_the_same_points(equa
         assert a.theta == b.theta
         assert np.max(np.abs(a.equilibrium.coordinates - b.equilibrium.coordinates)) < 1e-9
         assert np.max(np.abs(a.eigenvalues - b.eigenvalues)) < 1e-8
+
+
+def test_a_step_between_sparse_anchors_starts_from_its_last_step_where_that_is_nearer(
+        equations):
+    """continuation_steps(anchors=...) with anchors 0.15 rad apart (the map scan's long
+    strides): a step starts from the nearest solved point below, its own last step where
+    that is nearer than the anchor (0.1 from 0.05, not from the anchor at 0), else the
+    anchor (0.2 from 0.15); the equilibria those of the plain continuation to Newton's
+    convergence."""
+    from hingeless.analyses.path import continuation_steps
+
+    eqs = equations[4]
+    anchors, history = [], []
+    for theta in np.linspace(0.0, 0.3, 21):  # light steps every 0.015 rad, three kept
+        history = (history + [light_step(eqs, float(theta), tuple(history))])[-3:]
+        if np.isclose(theta, [0.0, 0.15, 0.3]).any():
+            anchors.append(history[-1])
+    thetas = [0.05, 0.1, 0.2, 0.25]
+    zero = linear.analyze(eqs, anchors[0].equilibrium)
+    generator = continuation_steps(eqs, thetas, [zero], anchors=anchors)
+    request, starts, made = next(generator), [], []
+    try:
+        while True:
+            starts.append(request.history)
+            made.append(request.solve())
+            request = generator.send(made[-1])
+    except StopIteration as done:
+        anchored = done.value
+    low = [start[0] for start in starts]
+    assert low[0] is anchors[0] and low[1] is made[0]  # 0.05: the anchor at 0 (= its last)
+    assert low[2] is anchors[1] and low[3] is made[2]  # 0.2: the anchor at 0.15
+    assert all(start[1] is anchors[1] for start in starts[:2])
+    assert all(start[1] is anchors[2] for start in starts[2:])
+    plain = requests.solve(continuation_steps(eqs, thetas, [zero]))
+    for a, b in zip(anchored.records, plain.records):
+        assert a.theta == b.theta
+        assert np.max(np.abs(a.equilibrium.coordinates - b.equilibrium.coordinates)) < 1e-9
+        assert np.max(np.abs(a.eigenvalues - b.eigenvalues)) < 1e-8

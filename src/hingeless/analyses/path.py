@@ -35,8 +35,9 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
     anchors : sequence of Stability, optional
         Points of the same path solved already (with equilibrium, tangent and static
         Jacobian: light analyses will do), ascending in θ: a step between two of them
-        starts from the nearest on either side (the cubic Hermite interpolation and the
-        Jacobian interpolated linearly) instead of from the last steps.
+        starts from the nearest solved point on either side (the cubic Hermite
+        interpolation and the Jacobian interpolated linearly) instead of from the last
+        steps; below, the path's own last step where it is nearer than the anchor.
     records : bool
         The steps' analyses with their root records (False: without, ``roots`` empty;
         the equilibria, eigenvalues and modes the same).
@@ -57,7 +58,13 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
         below = [a for a in anchors if a.theta < theta]
         above = [a for a in anchors if a.theta > theta]
         if below and above:
-            start = (below[-1], above[0])
+            # The nearest solved point below: the last step where it is nearer than the
+            # anchor (the scan's strides leave anchors up to 0.15 rad apart; a chord
+            # Jacobian interpolated over less makes Newton refresh it less often).
+            nearest = below[-1]
+            if history and nearest.theta < history[-1].theta < theta:
+                nearest = history[-1]
+            start = (nearest, above[0])
         try:
             result = yield request(equations, theta, start)
         except ConvergenceError as error:
