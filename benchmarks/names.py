@@ -1,0 +1,160 @@
+"""What the names of a θ_crit map's results cost, by the kind of analysis they ask for.
+
+The map of ``speed.py``'s ``critical_map`` (K × K over ``lambda_lag`` × ``kappa`` of
+``seed-eq15``, N = 6, chunks of ``CRITICAL_CHUNK`` points, the map search) is searched once;
+then the names of its results (``critical_result_steps`` of every point after its search,
+in lockstep, as ``lockstep.critical_points`` runs them) are timed alone, in CPU time, against
+a bare ``numpy.linalg.eig`` of the 36 × 36 state matrix interleaved with them (best of the
+repeats). Reported:
+
+* the names' CPU time per map point in eigs;
+* the full analyses per crossing point by kind (``analyze``: the reported result's own,
+  ``step``: θ = 0, ``lock``: the Lock-number steps from vacuum, ``track``: the θ steps of at
+  most 0.05 rad between), and the count ``label_roots``' rule asks for: per crossing point
+  1 + the Lock-number steps + (the steps of ``continuation_path([θ_crit])`` − 1), the last
+  one being the result's own analysis;
+* per kind its CPU time per request in eigs (the rounds timed as the lockstep engine
+  answers them; a round that mixes kinds, e.g. ``track+tracking``, under their names
+  joined, per request of any of them).
+
+Run: ``.venv/bin/python benchmarks/names.py [--map K] [--repeat R] [--json]``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from collections import Counter, defaultdict
+
+import numpy as np
+
+import hingeless as h
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from timing import eig_seconds  # noqa: E402
+
+
+def searched(size):
+    """Per chunk of the map: its lockstep engine, equations and outcomes of the map
+    search (without the names)."""
+    from hingeless.analyses import lockstep
+    from hingeless.analyses.critical import MAP_STRIDE, check_critical
+    from hingeless.analyses.critical_map import map_outcomes
+    from hingeless.studies import sweeps
+    from hingeless.studies.points import map_seeds
+
+    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
+            "kappa": np.linspace(0.001, 0.006, size)}
+    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid), critical=True,
+                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
+    points = [spec.point_case(flat) for flat in range(spec.size)]
+    band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
+    chunks = []
+    for start in range(0, len(points), spec.chunk_points):
+        flats = list(range(start, min(start + spec.chunk_points, len(points))))
+        equations = [h.build_equations(points[f]) for f in flats]
+        engine = lockstep.LockstepEngine(equations)
+        chunks.append((engine, equations, map_outcomes(
+            engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01, tolerance=1e-8,
+            band=band, min_growth=min_growth, map_stride=MAP_STRIDE)))
+    return chunks
+
+
+class TimedEngine:
+    """A chunk's lockstep engine whose rounds are timed by the kinds they answer."""
+
+    def __init__(self, engine, seconds, requests):
+        self.engine, self.seconds, self.requests = engine, seconds, requests
+
+    def answer(self, requests):
+        start = time.thread_time()
+        out = self.engine.answer(requests)
+        kind = "+".join(sorted({r.kind for r in requests}))
+        self.seconds[kind] += time.thread_time() - start
+        self.requests[kind] += len(requests)
+        return out
+
+
+def names(chunks, stats=None, seconds=None, requests=None):
+    """The names of every point's result, chunk by chunk; the results."""
+    from hingeless.analyses import lockstep, naming
+    from hingeless.analyses.critical import critical_result_steps
+    from hingeless.analyses.requests import run
+
+    naming._ZERO_NAMES.clear()  # a map names each point once
+    out = []
+    for engine, equations, outcomes in chunks:
+        if seconds is not None:
+            engine = TimedEngine(engine, seconds, requests)
+        out += run([critical_result_steps(e, o, 0.0, 0.6) for e, o in zip(equations, outcomes)],
+                   engine, window=lockstep.CRITICAL_WINDOW, stats=stats)
+    return out
+
+
+def rule_count(equations, theta_crit: float) -> int:
+    """Full analyses ``label_roots``' rule asks for to name a crossing at θ_crit: θ = 0,
+    the Lock-number steps, the θ steps between, the result's own."""
+    from hingeless.analyses.equilibrium import continuation_path
+    from hingeless.analyses.naming import _lock_path
+
+    lock_steps = len(_lock_path(float(equations.blade.lock_number))) - 1
+    return 1 + lock_steps + len(continuation_path([theta_crit])[0]) - 1
+
+
+def measure(size=12, repeat=3):
+    from speed import reference_matrix
+
+    load = os.getloadavg()[0]
+    chunks = searched(size)
+    matrix = reference_matrix(h.build_equations(h.resolve_case("seed-eq15")))
+    points = sum(len(c[1]) for c in chunks)
+    names(chunks)  # warm
+    best, eig = np.inf, np.inf
+    for _ in range(repeat):
+        start = time.thread_time()
+        names(chunks)
+        best = min(best, (time.thread_time() - start) / points)
+        eig = min(eig, eig_seconds(matrix, timer=time.thread_time))
+    stats, seconds, requests = {}, defaultdict(float), Counter()
+    results = names(chunks, stats, seconds, requests)
+    equations = [e for c in chunks for e in c[1]]
+    crossing = [(e, r) for e, r in zip(equations, results)
+                if r.theta_crit is not None and not r.at_start]
+    kinds = Counter()
+    for key, count in stats.items():
+        if key.startswith(("batched_", "single_")) and not key.endswith("tracking"):
+            kinds[key.split("_", 1)[1]] += count
+    rule = sum(rule_count(e, r.theta_crit) for e, r in crossing)
+    return {"grid": f"{size} x {size}", "points": points, "crossing_points": len(crossing),
+            "names_cpu_eigs_per_point": best / eig,
+            "full_analyses_per_crossing_point": sum(kinds.values()) / max(len(crossing), 1),
+            "by_kind_per_crossing_point": {k: v / max(len(crossing), 1)
+                                           for k, v in sorted(kinds.items())},
+            "rule_analyses_per_crossing_point": rule / max(len(crossing), 1),
+            "cpu_eigs_per_request": {k: seconds[k] / requests[k] / eig
+                                     for k in sorted(requests)},
+            "eig_seconds": eig, "load_average_1min": [load, os.getloadavg()[0]]}
+
+
+def main(argv):
+    size = int(argv[argv.index("--map") + 1]) if "--map" in argv else 12
+    repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
+    result = measure(size, repeat)
+    if "--json" in argv:
+        print(json.dumps(result, indent=2))
+        return
+    print(f"names of the {result['grid']} theta_crit map ({result['crossing_points']} of"
+          f" {result['points']} points cross): {result['names_cpu_eigs_per_point']:.2f} x eig"
+          " per map point in CPU time")
+    print(f"full analyses per crossing point {result['full_analyses_per_crossing_point']:.2f}"
+          f" (label_roots' rule: {result['rule_analyses_per_crossing_point']:.2f}): " + ", ".join(
+              f"{k} {v:.2f}" for k, v in result["by_kind_per_crossing_point"].items()))
+    print("CPU x eig per request: " + ", ".join(
+        f"{k} {v:.2f}" for k, v in result["cpu_eigs_per_request"].items()))
+    print(f"(eig {result['eig_seconds'] * 1e3:.3f} ms, load {result['load_average_1min']})")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
