@@ -298,12 +298,12 @@ class BladeEquations(JetDerivatives):
         return plain_fields(self.basis, self._tables, q, qd, qdd, rigid=self.rigid,
                             damped=self.constants.damping_transposed is not None)
 
-    def _jet_fields(self, q, qd, blocks):
+    def _jet_fields(self, q, qd, blocks, seeds=None):
         """Fields of coordinates q (and rates q̇, if given) as jets about q̈ = 0 (and q̇ = 0
-        if not given), carrying the derivative blocks named in ``blocks``
-        (:func:`hingeless.model.fields.jet_fields`)."""
+        if not given), carrying the derivative blocks named in ``blocks`` (in the
+        directions ``seeds``, if given) (:func:`hingeless.model.fields.jet_fields`)."""
         return jet_fields(self.basis, self._tables, q, qd, blocks, rigid=self.rigid,
-                          damped=self.constants.damping_transposed is not None)
+                          damped=self.constants.damping_transposed is not None, seeds=seeds)
 
     # ------------------------------------------------------------------ the physics
     def _rows(self, fields, theta, inflow, *, moving, accelerating, thrust=False, hub=None,

@@ -118,14 +118,25 @@ def plain_fields(basis: ModeBasis, tables: BasisTables, q, qd, qdd, *, rigid: bo
 
 
 def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: bool,
-               damped: bool) -> dict:
+               damped: bool, seeds=None) -> dict:
     """Fields of coordinates q (and rates q̇, if given) as jets about q̈ = 0 (and q̇ = 0
     if not given), carrying the derivative blocks named in ``blocks``; as
-    :func:`plain_fields` (with ``damped``, the rates as a jet whenever they carry blocks)."""
+    :func:`plain_fields` (with ``damped``, the rates as a jet whenever they carry blocks).
+
+    ``seeds`` (optional): per block name a (P or 1, D, width) array; the block then
+    carries the D directions it gives (its rows, in that block's coordinates) instead of
+    one direction per coordinate (the directional derivatives of
+    :meth:`hingeless.model.linearization.JetDerivatives.directional_derivatives`)."""
     nb, nt = basis.bending_count, basis.torsion_count
     b = basis
     shapes = [b.shape[None], b.slope[None], b.curvature[None]]
     table = tables.bending
+    seeded = {} if seeds is None else seeds
+
+    def seed(key, tab):
+        """The block ``key`` of a field whose per-coordinate block is ``tab`` (1, N, G)."""
+        direction = seeded.get(key)
+        return tab if direction is None else direction @ tab[0]
 
     def bending(values, lag_block, flap_block):
         if values is None:
@@ -137,7 +148,7 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
         for key, parts in ((lag_block, lag), (flap_block, flap)):
             wanted = key in blocks
             for part, tab in zip(parts, shapes):
-                out.append(Jet(part, {key: tab} if wanted else {}))
+                out.append(Jet(part, {key: seed(key, tab)} if wanted else {}))
         return tuple(out)
 
     def twist(values, key, table_, count):
@@ -147,7 +158,8 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
             tabs = [b.twist[None]]
         else:
             tabs = [b.twist[None], b.twist_slope[None]]
-        return [Jet(p, {key: t} if key in blocks else {}) for p, t in zip(parts, tabs)]
+        return [Jet(p, {key: seed(key, t)} if key in blocks else {})
+                for p, t in zip(parts, tabs)]
 
     if nt:
         twist_fields = twist(q, "qf", tables.twist, 2)
@@ -160,13 +172,14 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
                                   twist_acceleration)}
     if rigid:
         one = np.ones((1, 1, 1))
-        fields["coordinates"] = (Jet(q[:, :1], {"qv": one} if "qv" in blocks else {}),
-                                 Jet(q[:, nb:nb + 1], {"qw": one} if "qw" in blocks else {}))
+        fields["coordinates"] = (
+            Jet(q[:, :1], {"qv": seed("qv", one)} if "qv" in blocks else {}),
+            Jet(q[:, nb:nb + 1], {"qw": seed("qw", one)} if "qw" in blocks else {}))
     if damped:
         # The raw rates, for the structural damping force C_s q̇.
         n, identity = basis.size, np.eye(basis.size)[None]
         spans = {"dv": (0, nb), "dw": (nb, 2 * nb), "df": (2 * nb, n)}
-        rates = {key: identity[:, a:b] for key, (a, b) in spans.items()
+        rates = {key: seed(key, identity[:, a:b]) for key, (a, b) in spans.items()
                  if key in blocks and b > a}
         if qd is not None or rates:
             fields["velocity"] = Jet(qd, rates)

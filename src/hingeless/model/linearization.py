@@ -140,7 +140,7 @@ class JetDerivatives:
         return out + (matrix[:, n], float(t_a[0, n])) if with_inflow_rate else out
 
     def jet_rows(self, q, theta, inflow, qd=None, *, blocks, thrust=False, hub=None,
-                 shear=False, hub_velocity=None):
+                 shear=False, hub_velocity=None, seeds=None):
         """The residual on jets: its row blocks with the derivative blocks ``blocks``.
 
         Parameters
@@ -164,6 +164,12 @@ class JetDerivatives:
             its blocks, if ``"vx"``/``"vy"`` are asked for).
         shear : bool
             Also return the root shear's jets (F_X, F_Y) (:meth:`_rows`).
+        seeds : dict, optional
+            Per block name a (P or 1, D, width) array of D directions in that block's
+            coordinates, carried instead of one direction per coordinate (the blocks
+            ``"qv"``, ``"qw"``, ``"qf"``, their rates and accelerations, ``"lam"``,
+            ``"lamd"``; :meth:`directional_derivatives`). With seeds, q, θ and λ may be
+            complex (a complex step along a path).
 
         Returns
         -------
@@ -176,25 +182,80 @@ class JetDerivatives:
             Before the pass, when its estimated peak (:meth:`jet_bytes`) exceeds 80 % of the
             available memory (a large section table, many points at once).
         """
-        q = np.atleast_2d(np.asarray(q, dtype=float))
+        kind = float if seeds is None else complex  # complex values: seeded passes only
+        q = np.atleast_2d(np.asarray(q, dtype=kind))
         P = q.shape[0]
         self._check_memory(P, blocks)
-        theta = np.broadcast_to(np.asarray(theta, dtype=float), (P,))[:, None]
-        inflow = np.broadcast_to(np.asarray(inflow, dtype=float), (P,))[:, None]
+        theta = np.broadcast_to(np.asarray(theta, dtype=kind), (P,))[:, None]
+        inflow = np.broadcast_to(np.asarray(inflow, dtype=kind), (P,))[:, None]
         one = np.ones((1, 1, 1))
+        seeded = {} if seeds is None else seeds
         theta = Jet(theta, {"th": one} if "th" in blocks else {})
-        inflow = Jet(inflow, {"lam": one} if "lam" in blocks else {})
-        inflow_rate = (Jet(np.zeros((P, 1)), {"lamd": one}) if "lamd" in blocks else None)
+        inflow = Jet(inflow, {"lam": seeded.get("lam", one)} if "lam" in blocks else {})
+        inflow_rate = (Jet(np.zeros((P, 1)), {"lamd": seeded.get("lamd", one)})
+                       if "lamd" in blocks else None)
         hub = jet_hub(hub, blocks, P)
         hub_velocity = jet_hub(hub_velocity, blocks, P, ("vx", "vy"))
         if qd is not None:
             qd = np.atleast_2d(np.asarray(qd, dtype=float))
-        fields = self._jet_fields(q, qd, blocks)
+        fields = self._jet_fields(q, qd, blocks, seeds)
         rate_blocks = any(key in blocks for key in ("dv", "dw", "df"))
         acceleration_blocks = any(key in blocks for key in ("av", "aw", "af"))
         return self._rows(fields, theta, inflow, moving=qd is not None or rate_blocks,
                           accelerating=acceleration_blocks, thrust=thrust, hub=hub,
                           shear=shear, inflow_rate=inflow_rate, hub_velocity=hub_velocity)
+
+    def directional_derivatives(self, q, theta, inflow, seeds, *, thrust=False):
+        """The residual's (and the thrust's) derivatives along D given directions, one
+        seeded jet pass (docs/theory.md §20.3).
+
+        Each direction d has a component in each of the blocks of ``seeds`` (coordinates,
+        rates, accelerations, λ, λ̇, all at q̇ = q̈ = λ̇ = 0); the derivative along it is
+        Σ_blocks ∂R/∂(block) · d_block. The values may be complex: q + i h t_q,
+        θ + i h, λ + i h t_λ (h ≈ 1e-30) make the imaginary parts, divided by h, the
+        derivatives of these directional derivatives along the path (q, λ)(θ) with
+        tangent t (the complex step: every operation of the residual is analytic there).
+
+        Parameters
+        ----------
+        q : array_like, shape (P, n)
+            Coordinates, real or complex [-].
+        theta, inflow : array_like, shape (P,)
+            Pitch [rad] and inflow [ΩR], real or complex.
+        seeds : dict
+            Block name (``"qv"``, ``"qw"``, ``"qf"``, ``"dv"``, ..., ``"av"``, ...,
+            ``"lam"``, ``"lamd"``) → (P or 1, D, width) real directions in its
+            coordinates (``"lamd"``: the inflow rate of Greenberg's apparent mass).
+        thrust : bool
+            Also the thrust coefficient's derivatives.
+
+        Returns
+        -------
+        rows : ndarray, shape (P, D, n)
+            Σ ∂R/∂(block) · d of each direction (complex with complex values).
+        thrust : ndarray, shape (P, D), or None
+            The same of C_T (with ``thrust``; zeros in vacuo).
+        """
+        keys = set(seeds)
+        q = np.atleast_2d(q)
+        P, D = q.shape[0], next(iter(seeds.values())).shape[1]
+        rows = self.jet_rows(q, theta, inflow, blocks=keys, thrust=thrust, seeds=seeds)
+        if thrust:
+            rows, integral = rows
+        out = np.zeros((P, D, self.size), dtype=complex)
+        start = 0
+        for r in rows:
+            for a in r.blocks.values():
+                out[:, :, start:start + r.width] += a
+            start += r.width
+        if not thrust:
+            return out, None
+        total = np.zeros((P, D), dtype=complex)
+        if isinstance(integral, Jet):
+            for a in integral.blocks.values():
+                total += a[..., 0]
+        scale = self.thrust_scale
+        return out, total * (np.reshape(scale, (-1, 1)) if np.ndim(scale) else scale)
 
     def jet_bytes(self, points: int = 1, blocks=None) -> int:
         """Estimated peak memory of one jet pass of ``points`` operating points carrying

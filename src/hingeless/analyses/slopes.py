@@ -1,0 +1,194 @@
+"""Exact derivatives of the eigenvalues along the equilibrium path, ds/dθ (docs/theory.md §20).
+
+A root s of the state matrix A(θ) moves along the equilibrium path z(θ) = (q, λ)(θ) at
+
+.. math:: \\frac{ds}{d\\theta} = \\frac{y^H (dA/d\\theta)\\, x}{y^H x}
+          = -\\frac{\\tilde\\psi^H B_\\theta(s)\\, \\tilde\\phi}{\\tilde\\psi^H B_s(s)\\, \\tilde\\phi},
+
+x, y its right and left eigenvectors, dA/dθ the total derivative along the path
+(∂A/∂θ + ∂A/∂z · dz/dθ). The second form is the same number written on the bordered
+matrix B(s) of the linearized equations and the inflow balance, B(s) φ̃ = 0 (φ̃ = (φ, μ): the
+mode and its inflow perturbation, ψ̃ the left null vector): B(s) φ̃ is the derivative of
+(R, g) along the direction (q, q̇, q̈, λ, λ̇) = (φ, sφ, s²φ, μ, sμ), so B_θ φ̃ is one
+directional second derivative of the residual, which a jet pass seeded with that direction
+(two real directions per root) on values complex-stepped along the path gives exactly
+(:meth:`~hingeless.model.linearization.JetDerivatives.directional_derivatives`). No
+derivative of M, C or K as matrices is ever formed.
+
+:func:`eigenvalue_slopes` is the one-point form (the batch of one of
+:func:`stacked_slopes`, which the lockstep engine calls for many points at once).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.equations import COMPLEX_STEP, BladeEquations
+from .linear import INFLOW_APPARENT_MASS, Stability
+
+__all__ = ["eigenvalue_slopes", "stacked_slopes"]
+
+
+def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None) -> np.ndarray:
+    """ds/dθ of the roots of an analysis along its equilibrium path, exact to rounding.
+
+    Parameters
+    ----------
+    equations : BladeEquations
+    analysis : Stability
+        A light or full analysis with its eigenvalues and path tangent (every analysis of
+        :func:`~hingeless.analyses.linear.analyze`, of a continuation step).
+    roots : sequence of int, optional
+        Indices into ``analysis.eigenvalues`` (default: all).
+
+    Returns
+    -------
+    ndarray of complex, shape (k,)
+        dσ/dθ + i dω/dθ of each root [per rev per rad], with the options' inflow
+        perturbation (frozen, quasi-static, dynamic).
+
+    Raises
+    ------
+    ValueError
+        When the analysis has no path tangent (its static Jacobian is singular).
+    """
+    values = np.asarray(analysis.eigenvalues)
+    index = np.arange(values.size) if roots is None else np.asarray(roots, dtype=int)
+    if analysis.tangent is None:
+        raise ValueError("the analysis has no path tangent (singular static Jacobian): "
+                         "its eigenvalues have no derivative along the path")
+    eq = analysis.equilibrium
+    state = np.append(eq.coordinates, eq.inflow)[None]
+    return stacked_slopes(equations, state, np.array([eq.theta]),
+                          np.asarray(analysis.tangent)[None], values[index][None])[0]
+
+
+def _null_vectors(matrices):
+    """Right and left null vectors (unit 2-norm) of nearly singular matrices (..., m, m):
+    two steps of inverse iteration each (one LU per matrix and side)."""
+    m = matrices.shape[-1]
+    start = 1.0 + (np.arange(m) / m) * (0.37 + 0.29j)  # not orthogonal to a null vector
+    start = np.broadcast_to(start / np.linalg.norm(start), matrices.shape[:-1])
+    adjoint = np.conj(np.swapaxes(matrices, -1, -2))
+    out = []
+    for matrix in (matrices, adjoint):
+        try:
+            vector = start
+            for _ in range(2):
+                vector = np.linalg.solve(matrix, vector[..., None])[..., 0]
+                vector = vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+        except np.linalg.LinAlgError:  # exactly singular: shifted off by rounding
+            scale = np.abs(matrix).max(axis=(-2, -1), keepdims=True)
+            shifted = matrix + (1e-14 * scale) * np.eye(m)
+            vector = start
+            for _ in range(2):
+                vector = np.linalg.solve(shifted, vector[..., None])[..., 0]
+                vector = vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+        out.append(vector)
+    return out
+
+
+def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) -> np.ndarray:
+    """ds/dθ of k roots at each of P points of one structure (:func:`eigenvalue_slopes`
+    batched: one jet pass for the matrices, one seeded complex-step pass for the path
+    derivatives).
+
+    Parameters
+    ----------
+    equations : BladeEquations
+        The P points' equations (a lockstep stack, or one point's for P = 1).
+    states : ndarray, shape (P, n + 1)
+        Equilibria z = (q, λ) [-], [ΩR].
+    thetas : ndarray, shape (P,)
+        Their pitch [rad].
+    tangents : ndarray, shape (P, n + 1)
+        Their path tangents dz/dθ [per rad].
+    values : ndarray of complex, shape (P, k)
+        The roots to differentiate at each point [per rev].
+
+    Returns
+    -------
+    ndarray of complex, shape (P, k)
+        ds/dθ [per rev per rad].
+    """
+    eqs = equations
+    states, tangents = np.asarray(states, dtype=float), np.asarray(tangents, dtype=float)
+    thetas = np.asarray(thetas, dtype=float)
+    s = np.asarray(values, dtype=complex)
+    P, k = s.shape
+    n = eqs.size
+    q, lam = states[:, :n], states[:, n]
+    mode, air = eqs.options.inflow_dynamics, bool(eqs.has_aero)
+    bordered = mode == "dynamic" or (mode == "quasi-static" and air)
+    if mode != "frozen" and air:
+        lin, thrust = eqs.thrust_linearization(q, thetas, lam)
+    else:
+        lin, thrust = eqs.linearization(q, thetas, lam), None
+    rated = (mode == "dynamic" and air and lin.inflow_rate_column is not None
+             and thrust.inflow_rate is not None)
+    ss = s[..., None, None]
+    M, C, K = (a[:, None] for a in (lin.mass, lin.damping, lin.stiffness))
+    m = n + 1 if bordered else n
+    B = np.zeros((P, k, m, m), dtype=complex)
+    Bs = np.zeros((P, k, m, m), dtype=complex)
+    B[..., :n, :n] = ss * ss * M + ss * C + K
+    Bs[..., :n, :n] = 2.0 * ss * M + C
+    if bordered:
+        sv = s[..., None]
+        if air:
+            r = lin.inflow_column[:, None]
+            t_q, t_d, t_a = (a[:, None] for a in (thrust.coordinates, thrust.rates,
+                                                  thrust.accelerations))
+            t_lam = thrust.inflow[:, None]
+        else:  # in vacuo the inflow state is uncoupled (dynamic inflow only)
+            r = t_q = t_d = t_a = np.zeros((P, 1, n))
+            t_lam = np.zeros((P, 1))
+        stiffness = 4.0 * np.abs(lam)[:, None] - t_lam  # D = 4|λ₀| − T_λ
+        B[..., :n, n] = r
+        B[..., n, :n] = -(t_q + sv * t_d + sv * sv * t_a)
+        B[..., n, n] = stiffness
+        Bs[..., n, :n] = -(t_d + 2.0 * sv * t_a)
+        if mode == "dynamic":
+            inertia = float(INFLOW_APPARENT_MASS) - (thrust.inflow_rate[:, None] if rated
+                                                     else 0.0)
+            B[..., n, n] += s * inertia
+            Bs[..., n, n] = inertia
+            if rated:
+                rate_column = lin.inflow_rate_column[:, None]
+                B[..., :n, n] += sv * rate_column
+                Bs[..., :n, n] = rate_column
+    right, left = _null_vectors(B)
+    denominator = np.sum(np.conj(left) * (Bs @ right[..., None])[..., 0], axis=-1)
+
+    # The direction (φ, sφ, s²φ, μ, sμ) of each root as two real directions (its real and
+    # imaginary parts), the values complex-stepped along the path.
+    phi = right[..., :n]
+    parts = {"q": phi, "d": s[..., None] * phi, "a": (s * s)[..., None] * phi}
+    seeds = {}
+    spans = ((0, eqs.nb), (eqs.nb, 2 * eqs.nb), (2 * eqs.nb, n))
+    for kind, direction in parts.items():
+        both = np.concatenate([direction.real, direction.imag], axis=1)  # (P, 2k, n)
+        for key, (a, b) in zip(eqs._direction_blocks(kind), spans):
+            seeds[key] = both[:, :, a:b]
+    if bordered:
+        mu = right[..., n]
+        seeds["lam"] = np.concatenate([mu.real, mu.imag], axis=1)[..., None]
+        if rated:
+            rate = s * mu
+            seeds["lamd"] = np.concatenate([rate.real, rate.imag], axis=1)[..., None]
+    h = COMPLEX_STEP
+    rows, thrusts = eqs.directional_derivatives(
+        q + 1j * h * tangents[:, :n], thetas + 1j * h, lam + 1j * h * tangents[:, n],
+        seeds, thrust=bordered and air)
+    path = rows.imag / h
+    along = path[:, :k] + 1j * path[:, k:]  # (P, k, n): the top rows of B_θ φ̃
+    numerator = np.sum(np.conj(left[..., :n]) * along, axis=-1)
+    if bordered:
+        # g = m_a λ̇ + 2λ|λ| − C_T: its directional derivative 4|λ₀|μ − δC_T (+ m_a sμ)
+        # moves along the path by 4 sign(λ₀) (dλ₀/dθ) μ − d(δC_T)/dθ.
+        bottom = 4.0 * (np.sign(lam) * tangents[:, n])[:, None] * mu
+        if air:
+            moved = thrusts.imag / h
+            bottom = bottom - (moved[:, :k] + 1j * moved[:, k:])
+        numerator = numerator + np.conj(left[..., n]) * bottom
+    return -numerator / denominator

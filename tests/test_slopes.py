@@ -1,0 +1,102 @@
+"""The eigenvalues' exact derivatives along the equilibrium path, ds/dθ (docs/theory.md §20):
+against central differences of converged equilibria (Richardson), on seed-eq15 and a blade
+with a section table, frozen, quasi-static and dynamic inflow; against the closed form of the
+rigid blade in vacuo, whose state matrix turns with the pitch; the batch against the one
+point.
+"""
+
+import numpy as np
+import pytest
+
+from hingeless.analyses.analysis import build_equations
+from hingeless.analyses.equilibrium import continuation_path, solve_equilibria, solve_equilibrium
+from hingeless.analyses.linear import analyze, light_analysis
+from hingeless.model.stacking import stack_equations
+from hingeless.analyses.slopes import eigenvalue_slopes, stacked_slopes
+from roots import assert_roots_close, match
+
+NONUNIFORM = "examples/hingeless-nonuniform.toml"
+
+
+def _analysis(equations, theta):
+    return analyze(equations, solve_equilibria(equations, continuation_path([theta])[0])[-1])
+
+
+def _central(equations, analysis, step):
+    """(s(θ + h) − s(θ − h))/2h, each root followed by optimal assignment (Newton converged
+    at θ ± h from the analysis' equilibrium)."""
+    eq = analysis.equilibrium
+    out = []
+    for sign in (1.0, -1.0):
+        state = solve_equilibrium(equations, eq.theta + sign * step,
+                                  coordinates=eq.coordinates, inflow=eq.inflow)
+        values = light_analysis(equations, state).eigenvalues
+        out.append(values[match(values, analysis.eigenvalues)])
+    return (out[0] - out[1]) / (2.0 * step)
+
+
+@pytest.mark.parametrize("case", ["seed-eq15", NONUNIFORM])
+@pytest.mark.parametrize("inflow", ["frozen", "quasi-static", "dynamic"])
+def test_slopes_against_richardson_central_differences(case, inflow):
+    """The FD's own precision: Richardson's (4D(h/2) − D(h))/3 with h = 2e-3 rad has a
+    truncation error ~h⁴ and the equilibria's convergence (residual 1e-12) spread over 2h,
+    ~1e-9 per rev per rad; measured agreement 1e-9–2e-8 (the largest slopes ~1.8)."""
+    equations = build_equations(case, inflow_dynamics=inflow)
+    analysis = _analysis(equations, 0.2)
+    slopes = eigenvalue_slopes(equations, analysis)
+    coarse, fine = _central(equations, analysis, 2e-3), _central(equations, analysis, 1e-3)
+    richardson = (4.0 * fine - coarse) / 3.0
+    assert np.abs(slopes).max() > 0.5  # roots that move
+    np.testing.assert_allclose(slopes, richardson, rtol=0, atol=1e-7)
+    # Without the path term ∂A/∂z · dz/dθ (a zero tangent) it is wrong by far more.
+    eq = analysis.equilibrium
+    partial = stacked_slopes(equations, np.append(eq.coordinates, eq.inflow)[None],
+                             np.array([eq.theta]), np.zeros((1, equations.size + 1)),
+                             analysis.eigenvalues[None])[0]
+    assert np.abs(partial - richardson).max() > 1e-2
+
+
+def test_slopes_of_the_rigid_blade_in_vacuo_against_the_closed_form():
+    """The rigid flap-lag blade in vacuo with R̄ = 1: its equilibrium stays at β = ζ = 0 and
+    its springs turn with the pitch, K(θ) = diag(0, I) + T(θ) S T(θ)ᵀ (S the springs, I the
+    flap inertia whose centrifugal stiffness I Ω² does not turn), M = I·1: ω² the
+    eigenvalues of M⁻¹K(θ), and ds/dθ = i (dω²/dθ)/(2ω) in closed form."""
+    equations = build_equations("seed-eq15", model="rigid", lock_number=0.0, precone=0.0,
+                                coupling=1.0)
+    at_zero = _analysis(equations, 0.0)
+    inertia = at_zero.mass[1, 1]
+    springs = np.diag(np.diag(at_zero.stiffness) - [0.0, inertia])  # (lag, flap)
+    theta = 0.3
+    analysis = _analysis(equations, theta)
+    np.testing.assert_array_equal(analysis.tangent, 0.0)  # the path does not move
+    s1, s2 = springs[0, 0], springs[1, 1]
+    c, s = np.cos(theta), np.sin(theta)
+    a, d, b = s1 * c * c + s2 * s * s, inertia + s1 * s * s + s2 * c * c, (s2 - s1) * s * c
+    da, db = (s2 - s1) * np.sin(2 * theta), (s2 - s1) * np.cos(2 * theta)
+    root = np.hypot(0.5 * (a - d), b)
+    expected = []
+    for sign in (1.0, -1.0):
+        lam = 0.5 * (a + d) + sign * root
+        dlam = sign * (0.5 * (a - d) * da + b * db) / root  # (a + d)' = 0
+        omega = np.sqrt(lam / inertia)
+        expected.append((1j * omega, 1j * dlam / inertia / (2.0 * omega)))
+    values = np.array([v for v, _ in expected])
+    assert_roots_close(analysis.eigenvalues, values, rtol=0, atol=1e-13)
+    slopes = eigenvalue_slopes(equations, analysis)[match(analysis.eigenvalues, values)]
+    np.testing.assert_allclose(slopes, [ds for _, ds in expected], rtol=0, atol=1e-13)
+    assert np.abs(slopes).min() > 0.3
+
+
+@pytest.mark.parametrize("inflow", ["frozen", "quasi-static"])
+def test_the_batch_is_the_one_point_slopes(inflow):
+    cases = [build_equations("seed-eq15", inflow_dynamics=inflow, lambda_lag=v)
+             for v in (0.05, 0.1, 0.15)]
+    analyses = [_analysis(e, t) for e, t in zip(cases, (0.1, 0.2, 0.3))]
+    one = [eigenvalue_slopes(e, a, roots=[0, 2]) for e, a in zip(cases, analyses)]
+    states = np.array([np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
+                       for a in analyses])
+    batch = stacked_slopes(stack_equations(cases), states,
+                           np.array([a.theta for a in analyses]),
+                           np.array([a.tangent for a in analyses]),
+                           np.array([a.eigenvalues[[0, 2]] for a in analyses]))
+    np.testing.assert_allclose(batch, np.array(one), rtol=1e-10, atol=1e-13)
