@@ -1,4 +1,6 @@
-"""Brent's method for a bracketed root, without scipy.optimize (0.1–0.3 s to import).
+"""Brent's method for a bracketed root, without scipy.optimize (0.1–0.3 s to import), and a
+safeguarded Newton's method for a bracketed root whose derivative is known
+(:func:`newton_steps`, the critical pitch's refinement).
 
 :func:`brent_steps` is :func:`scipy.optimize.brentq`'s algorithm and arithmetic step for
 step (the same iterates, the same root, bit for bit; tested against it) written as a
@@ -15,7 +17,7 @@ import numpy as np
 
 from .errors import BracketError, ConvergenceError
 
-__all__ = ["brent_steps", "brent_root"]
+__all__ = ["brent_steps", "brent_root", "newton_steps", "hermite_root"]
 
 
 def brent_steps(low: float, high: float, xtol: float, rtol: float,
@@ -110,3 +112,112 @@ def brent_root(function: Callable[[float], float], low: float, high: float, *,
             x = steps.send(float(function(x)))
     except StopIteration as done:
         return done.value
+
+
+def hermite_root(low: float, f_low: float, d_low: float, high: float, f_high: float,
+                 d_high: float):
+    """The first root in [low, high] of the cubic Hermite interpolant of f through the
+    values and derivatives at both ends, and the interpolant's derivative there; None when
+    it has no real root inside (f_low and f_high of opposite signs make one likely, not
+    certain, when a derivative is wild)."""
+    width = high - low
+    # H(t) = h00 f0 + h10 w d0 + h01 f1 + h11 w d1 on t in [0, 1], as a cubic in t.
+    m0, m1 = width * d_low, width * d_high
+    coefficients = (2.0 * f_low + m0 - 2.0 * f_high + m1,
+                    -3.0 * f_low - 2.0 * m0 + 3.0 * f_high - m1, m0, f_low)
+    roots = np.roots(coefficients)
+    inside = sorted(r.real for r in roots if abs(r.imag) <= 1e-12 and 0.0 <= r.real <= 1.0)
+    if not inside:
+        return None
+    t = inside[0]
+    slope = (3.0 * coefficients[0] * t * t + 2.0 * coefficients[1] * t + m0) / width
+    return low + t * width, slope
+
+
+def newton_steps(low: float, high: float, f_low: float, f_high: float, xtol: float,
+                 rtol: float, maxiter: int = 100):
+    """Newton's method on a bracket, safeguarded, as a generator: yields ``("value", x)``
+    (to be sent f(x)) and ``("slope", x)`` (to be sent f'(x), at an x whose value it has),
+    returns the root.
+
+    The first iterate is the first root of the cubic Hermite interpolant through the ends'
+    values and derivatives (:func:`hermite_root`; the midpoint if it has none), the second
+    a step from it with the interpolant's derivative there (a chord step: the derivative
+    of the interpolant is that of f to a relative ~ width³); then Newton's. Every
+    iterate stays inside the current bracket, which shrinks to the side of each new sign;
+    a Newton step that leaves it, or follows one that did not halve |f|, is replaced by
+    the bisection of the bracket. The root is taken at an evaluated x whose estimated
+    distance to the root |f(x)/f'| is at most a quarter of ``xtol + rtol |x|`` (f' the
+    exact derivative there, or before it is asked for, the derivative that predicted x:
+    the interpolant's or the last iterate's), or at the better end of a bracket narrower
+    than that tolerance (Brent's criterion).
+
+    Parameters
+    ----------
+    low, high : float
+        The bracket [unit of x].
+    f_low, f_high : float
+        f there, of opposite signs (a zero: that end is the root).
+    xtol, rtol : float
+        The tolerance ``xtol + rtol |x|`` on the root [unit of x], [-], as
+        :func:`brent_steps`'.
+    maxiter : int
+        Most evaluations of f after the ends [-].
+
+    Raises
+    ------
+    hingeless.errors.BracketError
+        When f_low and f_high have the same sign.
+    hingeless.errors.ConvergenceError
+        When it does not converge in ``maxiter`` evaluations.
+    """
+    a, fa, b, fb = float(low), float(f_low), float(high), float(f_high)
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    if np.signbit(fa) == np.signbit(fb):
+        raise BracketError("f(a) and f(b) must have different signs")
+
+    def tolerance(x):
+        return xtol + rtol * abs(x)
+
+    da = yield "slope", a
+    db = yield "slope", b
+    guess = hermite_root(a, fa, da, b, fb, db)
+    x, predicted = ((0.5 * (a + b), None) if guess is None or not a < guess[0] < b
+                    else guess)
+    previous = None  # |f| of the last iterate
+    chord = guess is not None  # the interpolant's derivative not used for a step yet
+    for _ in range(maxiter):
+        fx = yield "value", x
+        if fx == 0:
+            return x
+        if np.signbit(fx) == np.signbit(fa):
+            a, fa = x, fx
+        else:
+            b, fb = x, fx
+        if predicted is not None and predicted != 0 \
+                and abs(fx / predicted) <= 0.25 * tolerance(x):
+            return x
+        if b - a <= tolerance(x):
+            return a if abs(fa) <= abs(fb) else b
+        if chord and predicted is not None and predicted != 0:
+            # The interpolant's derivative (relative error ~ width³) makes as good a step
+            # from its own root as the exact one would: one chord step, then exact slopes.
+            chord, step = False, x - fx / predicted
+            if a < step < b:
+                x, previous = step, abs(fx)
+                continue
+        dx = yield "slope", x
+        if dx != 0 and abs(fx / dx) <= 0.25 * tolerance(x):
+            return x
+        step = x - fx / dx if dx != 0 else None
+        stalled = previous is not None and abs(fx) > 0.5 * previous
+        previous = abs(fx)
+        if step is None or stalled or not a < step < b:
+            x, predicted, previous = 0.5 * (a + b), None, None  # bisect
+        else:
+            x, predicted = step, dx
+    raise ConvergenceError(f"Failed to converge after {maxiter} iterations, value is {x}",
+                           theta=x, iterations=maxiter)

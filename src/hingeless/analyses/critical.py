@@ -19,16 +19,17 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.equations import BladeEquations
 from ..rootfinding import brent_steps as _brent_steps
+from ..rootfinding import newton_steps as _newton_steps
 from .equilibrium import continuation_path
 from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
-from .requests import EigenvaluesStep, FullAnalysis, drive, solve
+from .requests import EigenvaluesStep, EigenvalueSlopes, FullAnalysis, drive, solve
 from .tracking import match_roots, predict_roots
 
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
            "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS", "MAP_STRIDE",
-           "MapScan", "scan_grid", "landings_of", "references_at"]
+           "MapScan", "scan_grid", "landings_of", "references_at", "REFINEMENTS"]
 
 
 @dataclass(frozen=True)
@@ -140,6 +141,24 @@ def _margin(values, band, min_growth):
         omega = np.abs(values.imag)
         margin = np.minimum(margin, np.minimum(omega - band[0], band[1] - omega))
     return margin
+
+
+def _margin_slope(value, slope, band, min_growth):
+    """d/dθ of :func:`_margin` of one root of value s and slope ds/dθ: the derivative of
+    its smallest term (the active one; at a kink, either side's)."""
+    terms, rates = [value.real - min_growth], [slope.real]
+    if band is not None:
+        omega = abs(value.imag)
+        rate = slope.imag if value.imag >= 0.0 else -slope.imag  # d|ω|/dθ
+        terms += [omega - band[0], band[1] - omega]
+        rates += [rate, -rate]
+    return float(rates[int(np.argmin(terms))])
+
+
+REFINEMENTS = ("newton", "brent")
+"""The refinements of the crossing in a bracket (:func:`critical_steps`' ``refinement``):
+Newton's method on the margin with the root's exact derivative (the default), or Brent's
+method on the margin alone."""
 
 
 MAX_STRIDE = 5
@@ -270,13 +289,15 @@ class ScanResult:
 
 @dataclass
 class CriticalOutcome:
-    """What :func:`critical_steps` returns: the scan, the analyses made, and the refined
+    """What :func:`critical_steps` returns: the scan, the light analyses made, the refined
     crossing ((θ_crit [rad], the light analysis there, the crossing root's index), or None
-    without one)."""
+    without one), and the refinement's root derivatives asked for."""
 
     scan: ScanResult
     evaluations: int
     crossing: tuple | None = None
+    slopes: int = 0
+    """The refinement's :class:`~hingeless.analyses.requests.EigenvalueSlopes` requests."""
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1,
@@ -421,9 +442,11 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
 def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                    step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
-                   max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None):
-    """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and Brent's
-    refinement) as a generator, so that many points can be driven in lockstep.
+                   max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None,
+                   refinement: str = "newton"):
+    """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and the
+    refinement of the crossing) as a generator, so that many points can be driven in
+    lockstep.
 
     It yields each continuation step it needs as an
     :class:`~hingeless.analyses.requests.EigenvaluesStep` (history: up to three solved
@@ -434,6 +457,14 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     already; ``map_scan`` (a :class:`MapScan`): the scan rule of a map point instead of
     the one-point scan's (:func:`hingeless.analyses.lockstep.critical_points` with
     ``seeds``).
+
+    The crossing in the scan's bracket is refined (``refinement``, :data:`REFINEMENTS`)
+    by default by Newton's method on the crossing root's margin with its exact
+    derivative (:func:`~hingeless.rootfinding.newton_steps`: started at the root of the
+    cubic Hermite interpolant of the margin through the bracket's ends, each derivative
+    an :class:`~hingeless.analyses.requests.EigenvalueSlopes` request of the root,
+    docs/theory.md §20), or by Brent's method (``"brent"``); both to ``tolerance`` (with
+    rtol 4 eps), the root followed from the bracket by the same matching.
     """
     thetas = scan_grid(start, stop, step)
     recent = []
@@ -486,16 +517,38 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         predicted = s_low + fraction * (s_high - s_low)
         cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
 
+    def slope_at(theta):
+        """The margin's derivative at θ (in ``cache``) along the path: one request."""
+        res, j = cache[theta]
+        value = complex(res.eigenvalues[j])
+        slopes = yield EigenvalueSlopes(equations, res, (value,))
+        outcome.slopes += 1
+        return _margin_slope(value, complex(slopes[0]), band, min_growth)
+
     if margin_at(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
-    else:
+    elif refinement == "brent":
         brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
         try:
             x = next(brent)
             while True:
                 yield from tracked(x)
                 x = brent.send(margin_at(x))
+        except StopIteration as done:
+            theta_crit = done.value
+    else:
+        newton = _newton_steps(low.theta, high.theta, margin_at(low.theta),
+                               margin_at(high.theta), tolerance, 4 * np.finfo(float).eps, 100)
+        try:
+            need, x = next(newton)
+            while True:
+                if need == "value":
+                    yield from tracked(x)
+                    answer = margin_at(x)
+                else:
+                    answer = yield from slope_at(x)
+                need, x = newton.send(answer)
         except StopIteration as done:
             theta_crit = done.value
     yield from tracked(theta_crit)

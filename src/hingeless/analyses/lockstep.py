@@ -83,8 +83,8 @@ from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
-from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, FullAnalysis,
-                       LockNumberAnswer, LockNumberStep, TrackingStep, run)
+from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
+                       FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -578,7 +578,9 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
     the eigenvalues steps); the namings' mode trackings
-    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker.
+    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker; the
+    roots' path derivatives (:class:`~hingeless.analyses.requests.EigenvalueSlopes`, as
+    many roots each) by one batch of :func:`hingeless.analyses.slopes.stacked_slopes`.
 
     Parameters
     ----------
@@ -622,6 +624,11 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
             made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is FullAnalysis:
             made = runner.analyses(points, [r.equilibrium for r in mine])
+        elif kind is EigenvalueSlopes:
+            if len({len(r.values) for r in mine}) != 1:
+                continue
+            made = EigenvalueSlopes.together(
+                runner.points(np.asarray(points, dtype=np.intp)), mine)
         else:
             continue
         for k, answer in zip(members, made):

@@ -4,8 +4,9 @@ The algorithms that need analyses at points of their own choosing (the naming of
 :mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
 request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
-:class:`FullAnalysis`, :class:`LockNumberStep`, and the naming's mode tracking,
-:class:`BranchTracking`), is sent its answer, and returns its result. An *engine* answers the
+:class:`FullAnalysis`, :class:`LockNumberStep`, the roots' path derivatives
+:class:`EigenvalueSlopes`, and the naming's mode tracking, :class:`BranchTracking`), is
+sent its answer, and returns its result. An *engine* answers the
 requests of many generators at once (:class:`Engine`): the one-point engine
 (:data:`ONE_POINT`) leaves each request to its own one-point answer
 (:meth:`Request.solve`), the lockstep engine
@@ -27,11 +28,12 @@ from ..model.equations import BladeEquations
 from .continuation import continue_equilibrium, light_step
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria, solve_equilibrium
 from .linear import analyze, linear_analysis
+from .slopes import stacked_slopes
 from .tracking import track_branches, track_branches_stacked
 
 __all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis",
-           "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine", "OnePointEngine",
-           "ONE_POINT", "run", "solve", "drive"]
+           "EigenvalueSlopes", "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine",
+           "OnePointEngine", "ONE_POINT", "run", "solve", "drive"]
 
 
 class Request:
@@ -105,6 +107,41 @@ class FullAnalysis(Request):
 
     def solve(self):
         return analyze(self.equations, self.equilibrium)
+
+
+@dataclass(frozen=True, eq=False)
+class EigenvalueSlopes(Request):
+    """The exact derivatives ds/dθ along the equilibrium path of the roots ``values`` of
+    the analysis ``analysis`` (light or full, with its tangent)
+    (:func:`~hingeless.analyses.slopes.eigenvalue_slopes`) → ndarray of complex, one per
+    value [per rev per rad]."""
+
+    kind: ClassVar[str] = "slope"
+    equations: BladeEquations
+    analysis: Any
+    values: tuple
+
+    def state(self):
+        """The equilibrium z = (q, λ) of the analysis."""
+        eq = self.analysis.equilibrium
+        return np.append(eq.coordinates, eq.inflow)
+
+    def solve(self):
+        return stacked_slopes(self.equations, self.state()[None],
+                              np.array([self.analysis.theta]),
+                              np.asarray(self.analysis.tangent)[None],
+                              np.array([self.values], dtype=complex))[0]
+
+    @staticmethod
+    def together(equations, requests) -> list:
+        """The slopes of several requests of one structure, as many values each, from
+        their stacked equations ``equations`` (one batch of
+        :func:`~hingeless.analyses.slopes.stacked_slopes`)."""
+        return list(stacked_slopes(
+            equations, np.array([r.state() for r in requests]),
+            np.array([r.analysis.theta for r in requests]),
+            np.array([r.analysis.tangent for r in requests]),
+            np.array([r.values for r in requests], dtype=complex)))
 
 
 @dataclass(frozen=True)

@@ -123,8 +123,9 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
     if not given), carrying the derivative blocks named in ``blocks``; as
     :func:`plain_fields` (with ``damped``, the rates as a jet whenever they carry blocks).
 
-    ``seeds`` (optional): per block name a (P or 1, D, width) array; the block then
-    carries the D directions it gives (its rows, in that block's coordinates) instead of
+    ``seeds`` (optional): per block name a (P or 1, D, width) array; the fields then
+    carry one block, ``"seed"``, of the D directions the seeds give together (row d of
+    each block's seed: direction d's components in that block's coordinates) instead of
     one direction per coordinate (the directional derivatives of
     :meth:`hingeless.model.linearization.JetDerivatives.directional_derivatives`)."""
     nb, nt = basis.bending_count, basis.torsion_count
@@ -138,6 +139,10 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
         direction = seeded.get(key)
         return tab if direction is None else direction @ tab[0]
 
+    def name(key):
+        """The name of the block ``key`` in the fields' jets."""
+        return key if seeds is None else "seed"
+
     def bending(values, lag_block, flap_block):
         if values is None:
             lag, flap = (None,) * 3, (None,) * 3
@@ -148,7 +153,7 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
         for key, parts in ((lag_block, lag), (flap_block, flap)):
             wanted = key in blocks
             for part, tab in zip(parts, shapes):
-                out.append(Jet(part, {key: seed(key, tab)} if wanted else {}))
+                out.append(Jet(part, {name(key): seed(key, tab)} if wanted else {}))
         return tuple(out)
 
     def twist(values, key, table_, count):
@@ -158,7 +163,7 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
             tabs = [b.twist[None]]
         else:
             tabs = [b.twist[None], b.twist_slope[None]]
-        return [Jet(p, {key: seed(key, t)} if key in blocks else {})
+        return [Jet(p, {name(key): seed(key, t)} if key in blocks else {})
                 for p, t in zip(parts, tabs)]
 
     if nt:
@@ -173,14 +178,17 @@ def jet_fields(basis: ModeBasis, tables: BasisTables, q, qd, blocks, *, rigid: b
     if rigid:
         one = np.ones((1, 1, 1))
         fields["coordinates"] = (
-            Jet(q[:, :1], {"qv": seed("qv", one)} if "qv" in blocks else {}),
-            Jet(q[:, nb:nb + 1], {"qw": seed("qw", one)} if "qw" in blocks else {}))
+            Jet(q[:, :1], {name("qv"): seed("qv", one)} if "qv" in blocks else {}),
+            Jet(q[:, nb:nb + 1], {name("qw"): seed("qw", one)} if "qw" in blocks else {}))
     if damped:
         # The raw rates, for the structural damping force C_s q̇.
         n, identity = basis.size, np.eye(basis.size)[None]
         spans = {"dv": (0, nb), "dw": (nb, 2 * nb), "df": (2 * nb, n)}
-        rates = {key: seed(key, identity[:, a:b]) for key, (a, b) in spans.items()
-                 if key in blocks and b > a}
+        rates = {}
+        for key, (a, b) in spans.items():
+            if key in blocks and b > a:
+                block = seed(key, identity[:, a:b])
+                rates[name(key)] = block + rates[name(key)] if name(key) in rates else block
         if qd is not None or rates:
             fields["velocity"] = Jet(qd, rates)
     return fields

@@ -165,11 +165,12 @@ class JetDerivatives:
         shear : bool
             Also return the root shear's jets (F_X, F_Y) (:meth:`_rows`).
         seeds : dict, optional
-            Per block name a (P or 1, D, width) array of D directions in that block's
-            coordinates, carried instead of one direction per coordinate (the blocks
-            ``"qv"``, ``"qw"``, ``"qf"``, their rates and accelerations, ``"lam"``,
-            ``"lamd"``; :meth:`directional_derivatives`). With seeds, q, θ and λ may be
-            complex (a complex step along a path).
+            Per block name a (P or 1, D, width) array: D directions, row d of each
+            block's array direction d's components in that block's coordinates (the
+            blocks ``"qv"``, ``"qw"``, ``"qf"``, their rates and accelerations, ``"lam"``,
+            ``"lamd"``), carried together as the one block ``"seed"`` instead of one
+            direction per coordinate (:meth:`directional_derivatives`). With seeds, q, θ
+            and λ may be complex (a complex step along a path).
 
         Returns
         -------
@@ -191,8 +192,9 @@ class JetDerivatives:
         one = np.ones((1, 1, 1))
         seeded = {} if seeds is None else seeds
         theta = Jet(theta, {"th": one} if "th" in blocks else {})
-        inflow = Jet(inflow, {"lam": seeded.get("lam", one)} if "lam" in blocks else {})
-        inflow_rate = (Jet(np.zeros((P, 1)), {"lamd": seeded.get("lamd", one)})
+        lam, lamd = ("seed", "seed") if seeds else ("lam", "lamd")
+        inflow = Jet(inflow, {lam: seeded.get("lam", one)} if "lam" in blocks else {})
+        inflow_rate = (Jet(np.zeros((P, 1)), {lamd: seeded.get("lamd", one)})
                        if "lamd" in blocks else None)
         hub = jet_hub(hub, blocks, P)
         hub_velocity = jet_hub(hub_velocity, blocks, P, ("vx", "vy"))
