@@ -231,9 +231,10 @@ def critical_map(size=12, repeat=3, alone_points=6):
     stats, old_stats = {}, {}
     new, old = by_chunks(True, stats), by_chunks(False, old_stats)
 
-    def per_point(counts, light):  # analyses (the namings' trackings are none)
+    def per_point(counts, light):  # analyses (the namings' trackings, the slopes are none)
         return sum(v for k, v in counts.items() if k.startswith(("batched_", "single_"))
-                   and not k.endswith("tracking") and k.endswith("light") == light) / spec.size
+                   and not k.endswith(("tracking", "slope"))
+                   and k.endswith("light") == light) / spec.size
 
     def theta(result):
         return np.nan if result.theta_crit is None else result.theta_crit
@@ -258,6 +259,8 @@ def critical_map(size=12, repeat=3, alone_points=6):
             "scan_analyses_per_point_lockstep": scan,
             "one_point_scan_analyses_per_point": per_point(old_stats, True),
             "naming_analyses_per_point": naming, "analyses_alone_per_point": single,
+            "refinement_slopes_per_point": sum(v for k, v in stats.items()
+                                               if k.endswith("_slope")) / spec.size,
             "naming_cpu_eigs_per_point": names_cpu / names_eig,
             "newton_iterations_per_search_analysis":
                 stats.get("search_newton_iterations", 0) / max(per_point(stats, True)
@@ -338,8 +341,10 @@ def main(argv):
         print(f"   {m['points_per_second']:.1f} points/s = {m['eigs_per_point']:.1f} x eig per"
               f" point in wall time, {m['cpu_eigs_per_point']:.1f} x in CPU time (target <= 40);"
               f" one point at a time {m['one_at_a_time_eigs_per_point']:.0f} x eig")
-        print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan, Brent"
-              f" and the checks (eigenvalues only) + {m['naming_analyses_per_point']:.1f} full"
+        print(f"   analyses per point: {m['scan_analyses_per_point']:.1f} of the scan, the"
+              f" refinement and the checks (eigenvalues only; and"
+              f" {m['refinement_slopes_per_point']:.2f} root slopes of the refinement's"
+              f" Newton) + {m['naming_analyses_per_point']:.1f} full"
               f" ones for the names ({m['naming_cpu_eigs_per_point']:.1f} x eig per point"
               f" in CPU time); {m['analyses_alone_per_point']:.2f} of them one at a"
               f" time; {m['checked_points']} points checked at a neighbour's bracket,"

@@ -96,3 +96,64 @@ def test_brent_root_users_do_not_import_scipy_optimize(what):
     from test_startup import _loaded_after  # the fresh interpreter's check of test_startup
 
     assert "scipy.optimize" not in _loaded_after(NO_SCIPY_OPTIMIZE[what])
+
+
+# ------------------------------------------------------------- safeguarded Newton
+
+
+def _newton(f, df, low, high, xtol=1e-8, rtol=4 * np.finfo(float).eps):
+    """Run newton_steps on f, f'; returns (root, abscissae of the values, of the slopes)."""
+    from hingeless.rootfinding import newton_steps
+
+    values, slopes = [], []
+    steps = newton_steps(low, high, f(low), f(high), xtol, rtol)
+    try:
+        need, x = next(steps)
+        while True:
+            (values if need == "value" else slopes).append(x)
+            need, x = steps.send(float(f(x) if need == "value" else df(x)))
+    except StopIteration as done:
+        return done.value, values, slopes
+
+
+def test_newton_finds_closed_form_roots_within_the_tolerance():
+    """x³ − 2 on [1, 2] (root 2^(1/3)), cos x − x on [0, 1] (0.7390851332151607, the
+    Dottie number), e^x − 3 on [0, 0.01] shifted (a narrow bracket, as the scan's)."""
+    cases = [(lambda x: x ** 3 - 2.0, lambda x: 3.0 * x * x, 1.0, 2.0, 2.0 ** (1.0 / 3.0)),
+             (lambda x: np.cos(x) - x, lambda x: -np.sin(x) - 1.0, 0.0, 1.0,
+              0.7390851332151607),
+             (lambda x: np.exp(x) - np.exp(0.2537), np.exp, 0.25, 0.26, 0.2537)]
+    for f, df, low, high, root in cases:
+        found, values, slopes = _newton(f, df, low, high)
+        assert abs(found - root) <= 1e-8
+        assert all(low < x < high for x in values)
+        assert len(values) <= 5
+    # The scan's bracket of one grid step: the interpolant's root (its error estimate
+    # below a quarter of the tolerance), at most one chord step, the slopes at the ends only.
+    found, values, slopes = _newton(*cases[2][:4])
+    assert abs(found - 0.2537) < 0.25e-8 and len(values) <= 2 and slopes == [0.25, 0.26]
+
+
+def test_newton_keeps_inside_the_bracket_on_a_kinked_function():
+    """The band filter's margin min(a, b): a kink between the ends; the iterates stay in
+    the shrinking bracket, bisection takes over where Newton leaves it, and the root is
+    found to the tolerance."""
+    def f(x):
+        return min(x - 0.3, 0.1 * (x - 0.3) + 0.02)
+
+    def df(x):
+        return 1.0 if x - 0.3 <= 0.1 * (x - 0.3) + 0.02 else 0.1
+
+    found, values, _ = _newton(f, df, 0.0, 1.0)
+    assert abs(found - 0.3) <= 1e-8 and all(0.0 < x < 1.0 for x in values)
+    # A derivative that lies (sign and size wrong) cannot take it out of the bracket.
+    found, values, _ = _newton(lambda x: x - 0.61, lambda x: -1e-3, 0.0, 1.0)
+    assert abs(found - 0.61) <= 1e-8 and all(0.0 < x < 1.0 for x in values)
+
+
+def test_newton_refuses_a_bracket_without_a_sign_change():
+    from hingeless.errors import BracketError
+    from hingeless.rootfinding import newton_steps
+
+    with pytest.raises(BracketError):
+        next(newton_steps(0.0, 1.0, 1.0, 2.0, 1e-8, 1e-15))

@@ -1,9 +1,11 @@
-"""The critical (flutter) pitch of one case: a scan in θ and Brent's refinement.
+"""The critical (flutter) pitch of one case: a scan in θ and the refinement of the crossing.
 
 :func:`search_critical_pitch` scans a pitch range by eigenvalues-only continuation steps,
 follows the roots from step to step by optimal assignment (:func:`match_roots`), brackets the
-first counted unstable root and refines its crossing with Brent's method
-(:func:`_brent_steps`, scipy's ``brentq`` step for step). The scan and the refinement are one
+first counted unstable root and refines its crossing with Newton's method on its margin with
+the root's exact derivative along the path (:func:`_newton_steps`, safeguarded in the
+bracket; :mod:`hingeless.analyses.slopes`), or with Brent's method (:func:`_brent_steps`,
+scipy's ``brentq`` step for step). The scan and the refinement are one
 request generator (:func:`critical_steps`), then the naming of what is reported
 (:func:`critical_result_steps`): the one-point engine drives them for one case, the lockstep
 engine for many (:func:`hingeless.analyses.lockstep.critical_points`).
@@ -134,7 +136,7 @@ def _check_filters(band, min_growth):
 
 def _margin(values, band, min_growth):
     """min(Re s − min_growth, ω − low, high − ω): positive exactly for the counted unstable
-    roots (with the band, also continuous in θ, for Brent's method)."""
+    roots (with the band, also continuous in θ, for the refinement)."""
     values = np.asarray(values)
     margin = values.real - min_growth
     if band is not None:
@@ -494,7 +496,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     if scan.at_start.size or scan.bracket is None:
         return outcome
     low, high, s_low, s_high = scan.bracket
-    # The bracket ends are solved already: Brent's first two evaluations come from here.
+    # The bracket ends are solved already: the refinement's first two values come from here.
     cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
              high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
 
@@ -507,7 +509,8 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         if theta in cache:
             return
         # Newton's start: the cubic Hermite interpolation between the nearest solved
-        # points on either side (the bracket's ends at first, then Brent's own iterates).
+        # points on either side (the bracket's ends at first, then the refinement's own
+        # iterates).
         solved = [r for r, _ in cache.values()]
         below = max((r for r in solved if r.theta < theta), key=lambda r: r.theta)
         above = min((r for r in solved if r.theta > theta), key=lambda r: r.theta)
@@ -692,7 +695,8 @@ def check_critical(start, stop, band, min_growth, max_stride, step: float = 0.01
 def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6,
                           *, step: float = 0.01, tolerance: float = 1e-8, band=None,
                           min_growth: float = 0.0,
-                          max_stride: int = MAX_STRIDE) -> CriticalPitch:
+                          max_stride: int = MAX_STRIDE,
+                          refinement: str = "newton") -> CriticalPitch:
     """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
     unstable.
 
@@ -712,9 +716,12 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     root is first seen. If a counted root is unstable at
     ``start``, the blade is unstable there: ``theta_crit`` is ``start`` and
     ``unstable_at_start`` lists those roots. Otherwise the first step with a counted
-    unstable root defines the bracket, which Brent's method refines on that root's margin
+    unstable root defines the bracket, in which that root's margin
     min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
-    equilibrium re-solved from the bracketing solutions) to ``tolerance``.
+    equilibrium re-solved from the bracketing solutions) is refined to ``tolerance`` by
+    Newton's method with the root's exact derivative along the path, safeguarded in the
+    bracket (``refinement="newton"``, docs/theory.md §20) or by Brent's method
+    (``"brent"``).
 
     Parameters
     ----------
@@ -734,6 +741,9 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     max_stride : int
         Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
         it beyond the tolerance.
+    refinement : str
+        ``"newton"`` (default) or ``"brent"`` (:data:`REFINEMENTS`); θ_crit does not depend
+        on it beyond the tolerance.
 
     Returns
     -------
@@ -748,8 +758,12 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     function is :func:`hingeless.analyses.analysis.critical_pitch`.
     """
     band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
+    if refinement not in REFINEMENTS:
+        raise ParameterError(f"refinement must be one of {', '.join(REFINEMENTS)}, got "
+                             f"{refinement!r}")
     steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
-                           min_growth=min_growth, max_stride=max_stride)
+                           min_growth=min_growth, max_stride=max_stride,
+                           refinement=refinement)
     outcome = solve(steps)
     return critical_result(equations, outcome, start, stop, band=band, min_growth=min_growth)
 

@@ -41,7 +41,7 @@ as before this stacking, about 2 ×).
 
 θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
 request generator :func:`hingeless.analyses.critical.critical_steps` (scan, stride, root
-matching, Brent) and then the naming of what it reports
+matching, refinement) and then the naming of what it reports
 (:func:`hingeless.analyses.critical.critical_result_steps`); the analyses all unfinished
 points ask for, each at its own θ from its own neighbours, are made at once
 (:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
@@ -685,7 +685,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     their scans, refinements and namings in lockstep.
 
     Every point runs its own :func:`hingeless.analyses.critical.critical_steps` (the same
-    scan, stride, root matching and Brent iterations as ``search_critical_pitch``); when all are
+    scan, stride, root matching and refinement as ``search_critical_pitch``); when all are
     done, each runs its own :func:`hingeless.analyses.critical.critical_result_steps` (the
     full analyses with the names, at θ_crit, at the start, at excluded roots: the
     continuation from vacuum in Lock number and along θ of
@@ -710,7 +710,8 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Exceptions that end a point (returned in its place) rather than the call.
     stats : dict, optional
         Filled with counts: ``rounds`` (batched rounds), and per request kind
-        (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
+        (``"light"``: the scan's and the refinement's eigenvalues-only analyses;
+        ``"slope"``: the refinement's root derivatives; ``"step"``,
         ``"track"`` (without root records), ``"lock"``, ``"analyze"``: the naming's full
         analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
 from .linear import INFLOW_APPARENT_MASS, Stability
 
@@ -49,13 +50,14 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
 
     Raises
     ------
-    ValueError
-        When the analysis has no path tangent (its static Jacobian is singular).
+    hingeless.errors.ParameterError
+        (a ValueError) When the analysis has no path tangent (its static Jacobian is
+        singular).
     """
     values = np.asarray(analysis.eigenvalues)
     index = np.arange(values.size) if roots is None else np.asarray(roots, dtype=int)
     if analysis.tangent is None:
-        raise ValueError("the analysis has no path tangent (singular static Jacobian): "
+        raise ParameterError("the analysis has no path tangent (singular static Jacobian): "
                          "its eigenvalues have no derivative along the path")
     eq = analysis.equilibrium
     state = np.append(eq.coordinates, eq.inflow)[None]
