@@ -110,6 +110,10 @@ def _newton(f, df, low, high, xtol=1e-8, rtol=4 * np.finfo(float).eps):
     try:
         need, x = next(steps)
         while True:
+            if need == "slopes":
+                slopes += list(x)
+                need, x = steps.send(tuple(float(df(v)) for v in x))
+                continue
             (values if need == "value" else slopes).append(x)
             need, x = steps.send(float(f(x) if need == "value" else df(x)))
     except StopIteration as done:

@@ -137,8 +137,8 @@ def hermite_root(low: float, f_low: float, d_low: float, high: float, f_high: fl
 def newton_steps(low: float, high: float, f_low: float, f_high: float, xtol: float,
                  rtol: float, maxiter: int = 100):
     """Newton's method on a bracket, safeguarded, as a generator: yields ``("value", x)``
-    (to be sent f(x)) and ``("slope", x)`` (to be sent f'(x), at an x whose value it has),
-    returns the root.
+    (to be sent f(x)), ``("slope", x)`` (to be sent f'(x), at an x whose value it has) and
+    first ``("slopes", (low, high))`` (to be sent (f'(low), f'(high))), returns the root.
 
     The first iterate is the first root of the cubic Hermite interpolant through the ends'
     values and derivatives (:func:`hermite_root`; the midpoint if it has none), the second
@@ -182,8 +182,7 @@ def newton_steps(low: float, high: float, f_low: float, f_high: float, xtol: flo
     def tolerance(x):
         return xtol + rtol * abs(x)
 
-    da = yield "slope", a
-    db = yield "slope", b
+    da, db = yield "slopes", (a, b)
     guess = hermite_root(a, fa, da, b, fb, db)
     x, predicted = ((0.5 * (a + b), None) if guess is None or not a < guess[0] < b
                     else guess)

@@ -299,7 +299,8 @@ class CriticalOutcome:
     evaluations: int
     crossing: tuple | None = None
     slopes: int = 0
-    """The refinement's :class:`~hingeless.analyses.requests.EigenvalueSlopes` requests."""
+    """The root derivatives the refinement asked for (the bracket's two ends in one
+    :class:`~hingeless.analyses.requests.EigenvalueSlopes` request)."""
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1,
@@ -520,13 +521,15 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         predicted = s_low + fraction * (s_high - s_low)
         cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
 
-    def slope_at(theta):
-        """The margin's derivative at θ (in ``cache``) along the path: one request."""
-        res, j = cache[theta]
-        value = complex(res.eigenvalues[j])
-        slopes = yield EigenvalueSlopes(equations, res, (value,))
-        outcome.slopes += 1
-        return _margin_slope(value, complex(slopes[0]), band, min_growth)
+    def slopes_at(thetas):
+        """The margin's derivatives at the pitches ``thetas`` (in ``cache``) along the
+        path: one request."""
+        found = [cache[theta] for theta in thetas]
+        values = tuple(complex(res.eigenvalues[j]) for res, j in found)
+        slopes = yield EigenvalueSlopes(equations, tuple(res for res, _ in found), values)
+        outcome.slopes += len(values)
+        return tuple(_margin_slope(v, complex(d), band, min_growth)
+                     for v, d in zip(values, slopes))
 
     if margin_at(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
@@ -549,8 +552,10 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                 if need == "value":
                     yield from tracked(x)
                     answer = margin_at(x)
+                elif need == "slopes":  # the bracket's ends together
+                    answer = yield from slopes_at(x)
                 else:
-                    answer = yield from slope_at(x)
+                    answer = (yield from slopes_at((x,)))[0]
                 need, x = newton.send(answer)
         except StopIteration as done:
             theta_crit = done.value

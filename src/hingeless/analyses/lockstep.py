@@ -579,8 +579,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
     the eigenvalues steps); the namings' mode trackings
     (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker; the
-    roots' path derivatives (:class:`~hingeless.analyses.requests.EigenvalueSlopes`, as
-    many roots each) by one batch of :func:`hingeless.analyses.slopes.stacked_slopes`.
+    roots' path derivatives (:class:`~hingeless.analyses.requests.EigenvalueSlopes`) by
+    one batch of :func:`hingeless.analyses.slopes.stacked_slopes`.
 
     Parameters
     ----------
@@ -625,10 +625,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
         elif kind is FullAnalysis:
             made = runner.analyses(points, [r.equilibrium for r in mine])
         elif kind is EigenvalueSlopes:
-            if len({len(r.values) for r in mine}) != 1:
-                continue
-            made = EigenvalueSlopes.together(
-                runner.points(np.asarray(points, dtype=np.intp)), mine)
+            made = EigenvalueSlopes.together(runner.points(np.repeat(
+                np.asarray(points, dtype=np.intp), [len(r.analyses) for r in mine])), mine)
         else:
             continue
         for k, answer in zip(members, made):

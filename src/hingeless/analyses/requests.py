@@ -111,37 +111,43 @@ class FullAnalysis(Request):
 
 @dataclass(frozen=True, eq=False)
 class EigenvalueSlopes(Request):
-    """The exact derivatives ds/dθ along the equilibrium path of the roots ``values`` of
-    the analysis ``analysis`` (light or full, with its tangent)
+    """The exact derivatives ds/dθ along the equilibrium path of one root of each of the
+    analyses ``analyses`` of the point ``equations`` (light or full, with their tangents),
+    the root of value ``values[i]`` of ``analyses[i]``
     (:func:`~hingeless.analyses.slopes.eigenvalue_slopes`) → ndarray of complex, one per
-    value [per rev per rad]."""
+    analysis [per rev per rad]."""
 
     kind: ClassVar[str] = "slope"
     equations: BladeEquations
-    analysis: Any
+    analyses: tuple
     values: tuple
 
-    def state(self):
-        """The equilibrium z = (q, λ) of the analysis."""
-        eq = self.analysis.equilibrium
-        return np.append(eq.coordinates, eq.inflow)
+    def arguments(self):
+        """(states z = (q, λ), pitches, tangents, values) of the analyses."""
+        states = [np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
+                  for a in self.analyses]
+        return (states, [a.theta for a in self.analyses],
+                [np.asarray(a.tangent) for a in self.analyses], list(self.values))
 
     def solve(self):
-        return stacked_slopes(self.equations, self.state()[None],
-                              np.array([self.analysis.theta]),
-                              np.asarray(self.analysis.tangent)[None],
-                              np.array([self.values], dtype=complex))[0]
+        states, thetas, tangents, values = self.arguments()
+        return stacked_slopes(self.equations, np.array(states), np.array(thetas),
+                              np.array(tangents), np.array(values, dtype=complex)[:, None])[:, 0]
 
     @staticmethod
     def together(equations, requests) -> list:
-        """The slopes of several requests of one structure, as many values each, from
-        their stacked equations ``equations`` (one batch of
-        :func:`~hingeless.analyses.slopes.stacked_slopes`)."""
-        return list(stacked_slopes(
-            equations, np.array([r.state() for r in requests]),
-            np.array([r.analysis.theta for r in requests]),
-            np.array([r.analysis.tangent for r in requests]),
-            np.array([r.values for r in requests], dtype=complex)))
+        """The slopes of several requests of one structure from the stacked equations
+        ``equations`` of their points, each point repeated once per analysis of its
+        request (one batch of :func:`~hingeless.analyses.slopes.stacked_slopes`)."""
+        parts = [r.arguments() for r in requests]
+        joined = [np.array(sum((list(p[k]) for p in parts), [])) for k in range(4)]
+        slopes = stacked_slopes(equations, joined[0], joined[1], joined[2],
+                                joined[3].astype(complex)[:, None])[:, 0]
+        out, start = [], 0
+        for r in requests:
+            out.append(slopes[start:start + len(r.analyses)])
+            start += len(r.analyses)
+        return out
 
 
 @dataclass(frozen=True)
