@@ -124,4 +124,8 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # As the command line and run_sweep do (hingeless.blas_threads): one BLAS thread.
+    from hingeless.blas_threads import limit_blas_threads
+
+    limit_blas_threads(1)
     main(sys.argv[1:])

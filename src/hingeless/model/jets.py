@@ -38,7 +38,10 @@ def _spread(array):
 
 
 def _rmat(array, matrix):
-    """``array @ matrix`` over the last axis, as one 2-D product."""
+    """``array @ matrix`` over the last axis, as one 2-D product (a complex array of a
+    complex-stepped pass as two real ones: numpy's complex-by-real product is not BLAS's)."""
+    if array.dtype.kind == "c":
+        return _rmat(array.real, matrix) + 1j * _rmat(array.imag, matrix)
     shape = array.shape
     return (array.reshape(-1, shape[-1]) @ matrix).reshape(shape[:-1] + (matrix.shape[1],))
 
