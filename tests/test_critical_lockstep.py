@@ -105,8 +105,7 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
     monkeypatch.setattr(requests, "light_step",
                         lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
     together = lockstep.critical_points(equations, 0.0, 0.6)
-    # (the light steps of its refinement after the 4th round: Newton's 2, Brent's 3 or more)
-    assert sum(eqs is equations[2] for eqs in alone) >= 2
+    assert sum(eqs is equations[2] for eqs in alone) >= 3
     for eqs, lock in zip(equations, together):
         _same(lock, search_critical_pitch(eqs, 0.0, 0.6))
 

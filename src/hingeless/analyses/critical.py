@@ -2,10 +2,11 @@
 
 :func:`search_critical_pitch` scans a pitch range by eigenvalues-only continuation steps,
 follows the roots from step to step by optimal assignment (:func:`match_roots`), brackets the
-first counted unstable root and refines its crossing with Newton's method on its margin with
-the root's exact derivative along the path (:func:`_newton_steps`, safeguarded in the
-bracket; :mod:`hingeless.analyses.slopes`), or with Brent's method (:func:`_brent_steps`,
-scipy's ``brentq`` step for step). The scan and the refinement are one
+first counted unstable root and refines its crossing with Brent's method (:func:`_brent_steps`,
+scipy's ``brentq`` step for step) or, with ``refinement="newton"``, with Newton's method on
+its margin with the root's exact derivative along the path (:func:`_newton_steps`,
+safeguarded in the bracket; :mod:`hingeless.analyses.slopes`). The scan and the refinement
+are one
 request generator (:func:`critical_steps`), then the naming of what is reported
 (:func:`critical_result_steps`): the one-point engine drives them for one case, the lockstep
 engine for many (:func:`hingeless.analyses.lockstep.critical_points`).
@@ -157,10 +158,14 @@ def _margin_slope(value, slope, band, min_growth):
     return float(rates[int(np.argmin(terms))])
 
 
-REFINEMENTS = ("newton", "brent")
+REFINEMENTS = ("brent", "newton")
 """The refinements of the crossing in a bracket (:func:`critical_steps`' ``refinement``):
-Newton's method on the margin with the root's exact derivative (the default), or Brent's
-method on the margin alone."""
+Brent's method on the margin (the default), or Newton's method on the margin with the root's
+exact derivative. Newton takes fewer eigenvalues-only analyses (on the 12 × 12 map of
+``seed-eq15`` over ``lambda_lag`` × ``kappa`` 2.32 per crossing point against 4.39, and one
+request of the two ends' slopes) but a slope request arrives nearly alone in its lockstep
+round, where its two jet passes cost ~9 eigs, so the map search costs 3 % more (20.9–22.0
+against 20.2–21.1 eigs per point, 2026-12-24; docs/theory.md §20.4)."""
 
 
 MAX_STRIDE = 5
@@ -446,7 +451,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                    step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                    max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None,
-                   refinement: str = "newton"):
+                   refinement: str = "brent"):
     """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and the
     refinement of the crossing) as a generator, so that many points can be driven in
     lockstep.
@@ -462,12 +467,13 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     ``seeds``).
 
     The crossing in the scan's bracket is refined (``refinement``, :data:`REFINEMENTS`)
-    by default by Newton's method on the crossing root's margin with its exact
-    derivative (:func:`~hingeless.rootfinding.newton_steps`: started at the root of the
-    cubic Hermite interpolant of the margin through the bracket's ends, each derivative
-    an :class:`~hingeless.analyses.requests.EigenvalueSlopes` request of the root,
-    docs/theory.md §20), or by Brent's method (``"brent"``); both to ``tolerance`` (with
-    rtol 4 eps), the root followed from the bracket by the same matching.
+    by Brent's method (the default), or by Newton's method on the crossing root's margin
+    with its exact derivative (``"newton"``: :func:`~hingeless.rootfinding.newton_steps`,
+    started at the root of the cubic Hermite interpolant of the margin through the
+    bracket's ends, the derivatives
+    :class:`~hingeless.analyses.requests.EigenvalueSlopes` requests of the root,
+    docs/theory.md §20); both to ``tolerance`` (with rtol 4 eps), the root followed from
+    the bracket by the same matching.
     """
     thetas = scan_grid(start, stop, step)
     recent = []
@@ -534,7 +540,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     if margin_at(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
-    elif refinement == "brent":
+    elif refinement != "newton":
         brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
         try:
             x = next(brent)
@@ -701,7 +707,7 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
                           *, step: float = 0.01, tolerance: float = 1e-8, band=None,
                           min_growth: float = 0.0,
                           max_stride: int = MAX_STRIDE,
-                          refinement: str = "newton") -> CriticalPitch:
+                          refinement: str = "brent") -> CriticalPitch:
     """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
     unstable.
 
@@ -724,9 +730,9 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     unstable root defines the bracket, in which that root's margin
     min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
     equilibrium re-solved from the bracketing solutions) is refined to ``tolerance`` by
-    Newton's method with the root's exact derivative along the path, safeguarded in the
-    bracket (``refinement="newton"``, docs/theory.md §20) or by Brent's method
-    (``"brent"``).
+    Brent's method (``refinement="brent"``) or by Newton's method with the root's exact
+    derivative along the path, safeguarded in the bracket (``"newton"``, docs/theory.md
+    §20).
 
     Parameters
     ----------
@@ -747,7 +753,7 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
         Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
         it beyond the tolerance.
     refinement : str
-        ``"newton"`` (default) or ``"brent"`` (:data:`REFINEMENTS`); θ_crit does not depend
+        ``"brent"`` (default) or ``"newton"`` (:data:`REFINEMENTS`); θ_crit does not depend
         on it beyond the tolerance.
 
     Returns
