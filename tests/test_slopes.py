@@ -100,3 +100,27 @@ def test_the_batch_is_the_one_point_slopes(inflow):
                            np.array([a.tangent for a in analyses]),
                            np.array([a.eigenvalues[[0, 2]] for a in analyses]))
     np.testing.assert_allclose(batch, np.array(one), rtol=1e-10, atol=1e-13)
+
+
+def test_the_newton_refinement_in_lockstep_is_the_one_point_one():
+    """critical_steps with refinement="newton" of several points driven by the lockstep
+    engine (their slope requests batched, the bracket's two ends in one) and one by one:
+    the same crossings, roots and counts; θ_crit to the batched arithmetic's rounding."""
+    from hingeless.analyses.critical import critical_steps
+    from hingeless.analyses.lockstep import LockstepEngine
+    from hingeless.analyses.requests import run, solve
+
+    equations = [build_equations("seed-eq15", lambda_lag=lag, kappa=kappa)
+                 for lag, kappa in ((0.05, 0.003), (0.06, 0.003), (0.05, 0.0032),
+                                    (0.02, 0.0025))]
+    stats = {}
+    together = run([critical_steps(e, 0.0, 0.6, refinement="newton") for e in equations],
+                   LockstepEngine(equations), stats=stats)
+    assert stats.get("batched_slope", 0) >= 2
+    for eqs, lock in zip(equations, together):
+        alone = solve(critical_steps(eqs, 0.0, 0.6, refinement="newton"))
+        assert lock.crossing is not None and alone.crossing is not None
+        assert lock.crossing[0] == pytest.approx(alone.crossing[0], abs=1e-10)
+        assert lock.crossing[2] == alone.crossing[2]
+        assert (lock.evaluations, lock.slopes) == (alone.evaluations, alone.slopes)
+        assert lock.slopes >= 2
