@@ -3,7 +3,8 @@
 A root s of the state matrix A(θ) moves along the equilibrium path z(θ) = (q, λ)(θ) at
 
 .. math:: \\frac{ds}{d\\theta} = \\frac{y^H (dA/d\\theta)\\, x}{y^H x}
-          = -\\frac{\\tilde\\psi^H B_\\theta(s)\\, \\tilde\\phi}{\\tilde\\psi^H B_s(s)\\, \\tilde\\phi},
+          = -\\frac{\\tilde\\psi^H B_\\theta(s)\\, \\tilde\\phi}
+                   {\\tilde\\psi^H B_s(s)\\, \\tilde\\phi},
 
 x, y its right and left eigenvectors, dA/dθ the total derivative along the path
 (∂A/∂θ + ∂A/∂z · dz/dθ). The second form is the same number written on the bordered
