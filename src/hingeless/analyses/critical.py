@@ -1,9 +1,12 @@
-"""The critical (flutter) pitch of one case: a scan in θ and Brent's refinement.
+"""The critical (flutter) pitch of one case: a scan in θ and the refinement of the crossing.
 
 :func:`search_critical_pitch` scans a pitch range by eigenvalues-only continuation steps,
 follows the roots from step to step by optimal assignment (:func:`match_roots`), brackets the
-first counted unstable root and refines its crossing with Brent's method
-(:func:`_brent_steps`, scipy's ``brentq`` step for step). The scan and the refinement are one
+first counted unstable root and refines its crossing with Brent's method (:func:`_brent_steps`,
+scipy's ``brentq`` step for step) or, with ``refinement="newton"``, with Newton's method on
+its margin with the root's exact derivative along the path (:func:`_newton_steps`,
+safeguarded in the bracket; :mod:`hingeless.analyses.slopes`). The scan and the refinement
+are one
 request generator (:func:`critical_steps`), then the naming of what is reported
 (:func:`critical_result_steps`): the one-point engine drives them for one case, the lockstep
 engine for many (:func:`hingeless.analyses.lockstep.critical_points`).
@@ -19,16 +22,17 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.equations import BladeEquations
 from ..rootfinding import brent_steps as _brent_steps
+from ..rootfinding import newton_steps as _newton_steps
 from .equilibrium import continuation_path
 from .linear import UNSTABLE_TOLERANCE, Stability
 from .naming import label_roots_steps
-from .requests import EigenvaluesStep, FullAnalysis, drive, solve
+from .requests import EigenvaluesStep, EigenvalueSlopes, FullAnalysis, drive, solve
 from .tracking import match_roots, predict_roots
 
 __all__ = ["CriticalPitch", "ScanResult", "CriticalOutcome", "search_critical_pitch",
            "critical_steps", "critical_result", "critical_result_steps", "scan_crossing",
            "check_critical", "check_scan_range", "MAX_STRIDE", "MAX_SCAN_STEPS", "MAP_STRIDE",
-           "MapScan", "scan_grid", "landings_of", "references_at"]
+           "MapScan", "scan_grid", "landings_of", "references_at", "REFINEMENTS"]
 
 
 @dataclass(frozen=True)
@@ -133,13 +137,35 @@ def _check_filters(band, min_growth):
 
 def _margin(values, band, min_growth):
     """min(Re s − min_growth, ω − low, high − ω): positive exactly for the counted unstable
-    roots (with the band, also continuous in θ, for Brent's method)."""
+    roots (with the band, also continuous in θ, for the refinement)."""
     values = np.asarray(values)
     margin = values.real - min_growth
     if band is not None:
         omega = np.abs(values.imag)
         margin = np.minimum(margin, np.minimum(omega - band[0], band[1] - omega))
     return margin
+
+
+def _margin_slope(value, slope, band, min_growth):
+    """d/dθ of :func:`_margin` of one root of value s and slope ds/dθ: the derivative of
+    its smallest term (the active one; at a kink, either side's)."""
+    terms, rates = [value.real - min_growth], [slope.real]
+    if band is not None:
+        omega = abs(value.imag)
+        rate = slope.imag if value.imag >= 0.0 else -slope.imag  # d|ω|/dθ
+        terms += [omega - band[0], band[1] - omega]
+        rates += [rate, -rate]
+    return float(rates[int(np.argmin(terms))])
+
+
+REFINEMENTS = ("brent", "newton")
+"""The refinements of the crossing in a bracket (:func:`critical_steps`' ``refinement``):
+Brent's method on the margin (the default), or Newton's method on the margin with the root's
+exact derivative. Newton takes fewer eigenvalues-only analyses (on the 12 × 12 map of
+``seed-eq15`` over ``lambda_lag`` × ``kappa`` 2.32 per crossing point against 4.39, and one
+request of the two ends' slopes) but a slope request arrives nearly alone in its lockstep
+round, where its two jet passes cost ~9 eigs, so the map search costs 3 % more (20.9–22.0
+against 20.2–21.1 eigs per point, 2026-12-24; docs/theory.md §20.4)."""
 
 
 MAX_STRIDE = 5
@@ -270,13 +296,16 @@ class ScanResult:
 
 @dataclass
 class CriticalOutcome:
-    """What :func:`critical_steps` returns: the scan, the analyses made, and the refined
+    """What :func:`critical_steps` returns: the scan, the light analyses made, the refined
     crossing ((θ_crit [rad], the light analysis there, the crossing root's index), or None
-    without one)."""
+    without one), and the refinement's root derivatives asked for."""
 
     scan: ScanResult
     evaluations: int
     crossing: tuple | None = None
+    slopes: int = 0
+    """The root derivatives the refinement asked for (the bracket's two ends in one
+    :class:`~hingeless.analyses.requests.EigenvalueSlopes` request)."""
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1,
@@ -421,9 +450,11 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
 def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                    step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
-                   max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None):
-    """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and Brent's
-    refinement) as a generator, so that many points can be driven in lockstep.
+                   max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None,
+                   refinement: str = "brent"):
+    """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and the
+    refinement of the crossing) as a generator, so that many points can be driven in
+    lockstep.
 
     It yields each continuation step it needs as an
     :class:`~hingeless.analyses.requests.EigenvaluesStep` (history: up to three solved
@@ -434,6 +465,15 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     already; ``map_scan`` (a :class:`MapScan`): the scan rule of a map point instead of
     the one-point scan's (:func:`hingeless.analyses.lockstep.critical_points` with
     ``seeds``).
+
+    The crossing in the scan's bracket is refined (``refinement``, :data:`REFINEMENTS`)
+    by Brent's method (the default), or by Newton's method on the crossing root's margin
+    with its exact derivative (``"newton"``: :func:`~hingeless.rootfinding.newton_steps`,
+    started at the root of the cubic Hermite interpolant of the margin through the
+    bracket's ends, the derivatives
+    :class:`~hingeless.analyses.requests.EigenvalueSlopes` requests of the root,
+    docs/theory.md §20); both to ``tolerance`` (with rtol 4 eps), the root followed from
+    the bracket by the same matching.
     """
     thetas = scan_grid(start, stop, step)
     recent = []
@@ -463,7 +503,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     if scan.at_start.size or scan.bracket is None:
         return outcome
     low, high, s_low, s_high = scan.bracket
-    # The bracket ends are solved already: Brent's first two evaluations come from here.
+    # The bracket ends are solved already: the refinement's first two values come from here.
     cache = {low.theta: (low, int(np.argmin(np.abs(low.eigenvalues - s_low)))),
              high.theta: (high, int(np.argmin(np.abs(high.eigenvalues - s_high))))}
 
@@ -476,7 +516,8 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         if theta in cache:
             return
         # Newton's start: the cubic Hermite interpolation between the nearest solved
-        # points on either side (the bracket's ends at first, then Brent's own iterates).
+        # points on either side (the bracket's ends at first, then the refinement's own
+        # iterates).
         solved = [r for r, _ in cache.values()]
         below = max((r for r in solved if r.theta < theta), key=lambda r: r.theta)
         above = min((r for r in solved if r.theta > theta), key=lambda r: r.theta)
@@ -486,16 +527,42 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
         predicted = s_low + fraction * (s_high - s_low)
         cache[theta] = (res, int(np.argmin(np.abs(res.eigenvalues - predicted))))
 
+    def slopes_at(thetas):
+        """The margin's derivatives at the pitches ``thetas`` (in ``cache``) along the
+        path: one request."""
+        found = [cache[theta] for theta in thetas]
+        values = tuple(complex(res.eigenvalues[j]) for res, j in found)
+        slopes = yield EigenvalueSlopes(equations, tuple(res for res, _ in found), values)
+        outcome.slopes += len(values)
+        return tuple(_margin_slope(v, complex(d), band, min_growth)
+                     for v, d in zip(values, slopes))
+
     if margin_at(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
-    else:
+    elif refinement != "newton":
         brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
         try:
             x = next(brent)
             while True:
                 yield from tracked(x)
                 x = brent.send(margin_at(x))
+        except StopIteration as done:
+            theta_crit = done.value
+    else:
+        newton = _newton_steps(low.theta, high.theta, margin_at(low.theta),
+                               margin_at(high.theta), tolerance, 4 * np.finfo(float).eps, 100)
+        try:
+            need, x = next(newton)
+            while True:
+                if need == "value":
+                    yield from tracked(x)
+                    answer = margin_at(x)
+                elif need == "slopes":  # the bracket's ends together
+                    answer = yield from slopes_at(x)
+                else:
+                    answer = (yield from slopes_at((x,)))[0]
+                need, x = newton.send(answer)
         except StopIteration as done:
             theta_crit = done.value
     yield from tracked(theta_crit)
@@ -639,7 +706,8 @@ def check_critical(start, stop, band, min_growth, max_stride, step: float = 0.01
 def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: float = 0.6,
                           *, step: float = 0.01, tolerance: float = 1e-8, band=None,
                           min_growth: float = 0.0,
-                          max_stride: int = MAX_STRIDE) -> CriticalPitch:
+                          max_stride: int = MAX_STRIDE,
+                          refinement: str = "brent") -> CriticalPitch:
     """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
     unstable.
 
@@ -659,9 +727,12 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     root is first seen. If a counted root is unstable at
     ``start``, the blade is unstable there: ``theta_crit`` is ``start`` and
     ``unstable_at_start`` lists those roots. Otherwise the first step with a counted
-    unstable root defines the bracket, which Brent's method refines on that root's margin
+    unstable root defines the bracket, in which that root's margin
     min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
-    equilibrium re-solved from the bracketing solutions) to ``tolerance``.
+    equilibrium re-solved from the bracketing solutions) is refined to ``tolerance`` by
+    Brent's method (``refinement="brent"``) or by Newton's method with the root's exact
+    derivative along the path, safeguarded in the bracket (``"newton"``, docs/theory.md
+    §20).
 
     Parameters
     ----------
@@ -681,6 +752,9 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     max_stride : int
         Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
         it beyond the tolerance.
+    refinement : str
+        ``"brent"`` (default) or ``"newton"`` (:data:`REFINEMENTS`); θ_crit does not depend
+        on it beyond the tolerance.
 
     Returns
     -------
@@ -695,8 +769,12 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     function is :func:`hingeless.analyses.analysis.critical_pitch`.
     """
     band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
+    if refinement not in REFINEMENTS:
+        raise ParameterError(f"refinement must be one of {', '.join(REFINEMENTS)}, got "
+                             f"{refinement!r}")
     steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
-                           min_growth=min_growth, max_stride=max_stride)
+                           min_growth=min_growth, max_stride=max_stride,
+                           refinement=refinement)
     outcome = solve(steps)
     return critical_result(equations, outcome, start, stop, band=band, min_growth=min_growth)
 

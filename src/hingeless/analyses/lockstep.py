@@ -41,7 +41,7 @@ as before this stacking, about 2 ×).
 
 θ_crit maps (:func:`critical_points`): each point of a chunk runs its own θ_crit search, the
 request generator :func:`hingeless.analyses.critical.critical_steps` (scan, stride, root
-matching, Brent) and then the naming of what it reports
+matching, refinement) and then the naming of what it reports
 (:func:`hingeless.analyses.critical.critical_result_steps`); the analyses all unfinished
 points ask for, each at its own θ from its own neighbours, are made at once
 (:func:`answer_steps`: batched Newton with per-point masks, one jet pass, one stacked
@@ -83,8 +83,8 @@ from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
-from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, FullAnalysis,
-                       LockNumberAnswer, LockNumberStep, TrackingStep, run)
+from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
+                       FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -578,7 +578,9 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
     (:class:`~hingeless.analyses.requests.LockNumberStep`) by Newton from their guess with
     their Jacobian, then one jet pass and one stacked eigen-analysis (eigenvalues only for
     the eigenvalues steps); the namings' mode trackings
-    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker.
+    (:class:`~hingeless.analyses.requests.BranchTracking`) by the stacked tracker; the
+    roots' path derivatives (:class:`~hingeless.analyses.requests.EigenvalueSlopes`) by
+    one batch of :func:`hingeless.analyses.slopes.stacked_slopes`.
 
     Parameters
     ----------
@@ -622,6 +624,9 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
             made = runner._steps(points, [r.theta for r in mine], starts, kind)
         elif kind is FullAnalysis:
             made = runner.analyses(points, [r.equilibrium for r in mine])
+        elif kind is EigenvalueSlopes:
+            made = EigenvalueSlopes.together(runner.points(np.repeat(
+                np.asarray(points, dtype=np.intp), [len(r.analyses) for r in mine])), mine)
         else:
             continue
         for k, answer in zip(members, made):
@@ -678,7 +683,7 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     their scans, refinements and namings in lockstep.
 
     Every point runs its own :func:`hingeless.analyses.critical.critical_steps` (the same
-    scan, stride, root matching and Brent iterations as ``search_critical_pitch``); when all are
+    scan, stride, root matching and refinement as ``search_critical_pitch``); when all are
     done, each runs its own :func:`hingeless.analyses.critical.critical_result_steps` (the
     full analyses with the names, at θ_crit, at the start, at excluded roots: the
     continuation from vacuum in Lock number and along θ of
@@ -703,7 +708,8 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
         Exceptions that end a point (returned in its place) rather than the call.
     stats : dict, optional
         Filled with counts: ``rounds`` (batched rounds), and per request kind
-        (``"light"``: the scan's and Brent's eigenvalues-only analyses; ``"step"``,
+        (``"light"``: the scan's and the refinement's eigenvalues-only analyses;
+        ``"slope"``: the refinement's root derivatives; ``"step"``,
         ``"track"`` (without root records), ``"lock"``, ``"analyze"``: the naming's full
         analyses) the analyses made in batches
         (``batched_KIND``) and one at a time (``single_KIND``); with ``seeds`` also

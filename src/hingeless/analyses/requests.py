@@ -4,8 +4,9 @@ The algorithms that need analyses at points of their own choosing (the naming of
 :mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
 request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
-:class:`FullAnalysis`, :class:`LockNumberStep`, and the naming's mode tracking,
-:class:`BranchTracking`), is sent its answer, and returns its result. An *engine* answers the
+:class:`FullAnalysis`, :class:`LockNumberStep`, the roots' path derivatives
+:class:`EigenvalueSlopes`, and the naming's mode tracking, :class:`BranchTracking`), is
+sent its answer, and returns its result. An *engine* answers the
 requests of many generators at once (:class:`Engine`): the one-point engine
 (:data:`ONE_POINT`) leaves each request to its own one-point answer
 (:meth:`Request.solve`), the lockstep engine
@@ -27,11 +28,12 @@ from ..model.equations import BladeEquations
 from .continuation import continue_equilibrium, light_step
 from .equilibrium import Equilibrium, continuation_path, solve_equilibria, solve_equilibrium
 from .linear import analyze, linear_analysis
+from .slopes import stacked_slopes
 from .tracking import track_branches, track_branches_stacked
 
 __all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis",
-           "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine", "OnePointEngine",
-           "ONE_POINT", "run", "solve", "drive"]
+           "EigenvalueSlopes", "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine",
+           "OnePointEngine", "ONE_POINT", "run", "solve", "drive"]
 
 
 class Request:
@@ -105,6 +107,47 @@ class FullAnalysis(Request):
 
     def solve(self):
         return analyze(self.equations, self.equilibrium)
+
+
+@dataclass(frozen=True, eq=False)
+class EigenvalueSlopes(Request):
+    """The exact derivatives ds/dθ along the equilibrium path of one root of each of the
+    analyses ``analyses`` of the point ``equations`` (light or full, with their tangents),
+    the root of value ``values[i]`` of ``analyses[i]``
+    (:func:`~hingeless.analyses.slopes.eigenvalue_slopes`) → ndarray of complex, one per
+    analysis [per rev per rad]."""
+
+    kind: ClassVar[str] = "slope"
+    equations: BladeEquations
+    analyses: tuple
+    values: tuple
+
+    def arguments(self):
+        """(states z = (q, λ), pitches, tangents, values) of the analyses."""
+        states = [np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
+                  for a in self.analyses]
+        return (states, [a.theta for a in self.analyses],
+                [np.asarray(a.tangent) for a in self.analyses], list(self.values))
+
+    def solve(self):
+        states, thetas, tangents, values = self.arguments()
+        return stacked_slopes(self.equations, np.array(states), np.array(thetas),
+                              np.array(tangents), np.array(values, dtype=complex)[:, None])[:, 0]
+
+    @staticmethod
+    def together(equations, requests) -> list:
+        """The slopes of several requests of one structure from the stacked equations
+        ``equations`` of their points, each point repeated once per analysis of its
+        request (one batch of :func:`~hingeless.analyses.slopes.stacked_slopes`)."""
+        parts = [r.arguments() for r in requests]
+        joined = [np.array(sum((list(p[k]) for p in parts), [])) for k in range(4)]
+        slopes = stacked_slopes(equations, joined[0], joined[1], joined[2],
+                                joined[3].astype(complex)[:, None])[:, 0]
+        out, start = [], 0
+        for r in requests:
+            out.append(slopes[start:start + len(r.analyses)])
+            start += len(r.analyses)
+        return out
 
 
 @dataclass(frozen=True)
