@@ -270,3 +270,21 @@ def test_a_difference_in_an_entry_one_specification_leaves_out_says_not_given():
 
     assert describe_difference({"kind": "critical"}, {"kind": "critical", "scan_stride": 3}) \
         == "scan_stride not given there, 3 here"
+
+
+def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, monkeypatch):
+    """--resume means "continue what I started": with neither FILE.nc nor its chunk store
+    (a mistyped --out, a store removed) it is one line and exit status 2 before any point
+    is computed, and nothing is created; the library refuses the same."""
+    counter = Counter()
+    monkeypatch.setattr(sweeps, "run_chunk", counter)
+    out = tmp_path / "typo.nc"
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 2
+    assert result.stderr == (f"hingeless: error: --resume: nothing to resume at {out} (no "
+                             f"chunks in {out}.parts and no finished file); run without "
+                             "--resume to start\n")
+    assert result.stdout == ""
+    with pytest.raises(StoreError, match="nothing to resume"):
+        sweeps.sweep(**LIBRARY, out=out, resume=True)
+    assert counter.chunks == [] and os.listdir(tmp_path) == []

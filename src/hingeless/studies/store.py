@@ -160,7 +160,8 @@ class SweepStore:
         digest : str
             Its SHA-256 digest.
         resume : bool
-            Continue a store (or accept a finished file) of the same sweep.
+            Continue a store (or accept a finished file) of the same sweep; one of them
+            must be there.
 
         Returns
         -------
@@ -172,7 +173,9 @@ class SweepStore:
         ------
         StoreError
             If ``out`` or its store exists and ``resume`` is False, if they belong to a
-            different sweep, or if the directory of ``out`` does not exist.
+            different sweep, if ``resume`` is True and neither exists (nothing to
+            continue: a sweep is started without it), or if the directory of ``out`` does
+            not exist.
         """
         out, parts = self.out, self.parts
         if not out.parent.is_dir():
@@ -216,6 +219,9 @@ class SweepStore:
                     " --set, --grid and --theta, or choose another --out"
                 )
             return "complete"
+        else:  # resume asked for, and nothing there: a mistyped --out would start afresh
+            raise StoreError(f"--resume: nothing to resume at {out} (no chunks in {parts} and"
+                             " no finished file); run without --resume to start")
         parts.mkdir()
         manifest = {"format": STORE_FORMAT, "digest": digest, "spec": spec}
         atomic_write(self.manifest_path, lambda p: p.write_bytes(_json_bytes(manifest)))

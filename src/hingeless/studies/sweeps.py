@@ -246,7 +246,9 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         NetCDF file to write; the work in progress is kept in ``<out>.parts`` chunk by
         chunk (:mod:`hingeless.studies.store`).
     resume : bool
-        Continue the sweep stored at ``out`` (only the missing chunks are computed).
+        Continue the sweep stored at ``out`` (only the missing chunks are computed); its
+        chunks (``<out>.parts``) or its finished file must be there, else StoreError
+        (nothing to resume: a mistyped ``out`` does not start a new sweep).
     workers : int, optional
         Run on this many local processes (a ProcessPoolExecutor).
     executor : concurrent.futures.Executor, optional
@@ -285,7 +287,8 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
     hingeless.errors.ParameterError
         For an empty or inconsistent specification or an unknown parameter.
     hingeless.errors.StoreError
-        If ``out`` exists (without ``resume``) or belongs to a different sweep.
+        If ``out`` exists (without ``resume``) or belongs to a different sweep, or if
+        ``resume`` is given and there is nothing at ``out`` to resume.
 
     Examples
     --------
