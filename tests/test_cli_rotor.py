@@ -4,6 +4,7 @@ Coleman diagram plot, and the one-line errors with exit status 2."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -128,3 +129,91 @@ def test_the_blade_commands_send_a_rotor_case_to_rotor():
     result = runner.invoke(app, ["frequencies", "--case", str(EXAMPLE)])
     assert result.exit_code == 2
     assert "is a rotor case: run it with 'hingeless rotor --case FILE'" in result.stderr
+
+
+HINGELESS = ROOT / "examples" / "ground-resonance-hingeless.toml"
+
+
+def _drawn(monkeypatch, *args):
+    """Run ``hingeless rotor ... --plot`` and return (stdout, the figure it saved)."""
+    from matplotlib.figure import Figure
+
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda figure, *a, **k: saved.append(figure))
+    result = _run(*args)
+    assert result.exit_code == 0, result.stderr
+    (figure,) = saved
+    return result.stdout, figure
+
+
+def _below(roots_by_speed, top_hz):
+    """The branch names with a root at or below ``top_hz`` at some speed (from --json)."""
+    return {root["name"] for roots in roots_by_speed for root in roots
+            if root["frequency_hz"] <= top_hz}
+
+
+@pytest.mark.parametrize("extra, top_hz", [
+    ((), 2 * 420.0 / 60.0),  # the default: 2 per rev of the top speed
+    (("--max-frequency", "1.5"), 1.5 * 40.0 / (2 * math.pi)),  # 1.5 per rev of 40 rad/s
+])
+def test_the_hingeless_coleman_plot_ends_at_max_frequency(tmp_path, monkeypatch, extra,
+                                                          top_hz):
+    """The frequency axis ends at --max-frequency [per rev of the nominal speed, the
+    case's 40 rad/s], by default at 2 per rev of the top speed; the branches drawn are
+    exactly those the JSON has at or below it somewhere (the 38 branches of three modes
+    per direction reach 25 per rev), the others counted in the legend's title; the text
+    is that of the run without a plot but for the line naming the file."""
+    args = ("--case", str(HINGELESS), "--rpm", "340:420:3")
+    plot = tmp_path / "coleman.png"
+    text, figure = _drawn(monkeypatch, *args, "--plot", str(plot), *extra)
+    frequency_axes = figure.axes[0]
+    assert frequency_axes.get_ylim() == pytest.approx((-0.02 * top_hz, top_hz), rel=1e-12)
+    data = json.loads(_run(*args, "--json").stdout)
+    expected = _below(data["roots"], top_hz)
+    everything = {root["name"] for roots in data["roots"] for root in roots}
+    legend = frequency_axes.get_legend()
+    labels = {t.get_text() for t in legend.get_texts()} - {"1P"}
+    assert labels == expected and 5 < len(expected) < len(everything) == 38
+    assert legend.get_title().get_text() == (
+        f"{len(everything) - len(expected)} branches above {top_hz:.3g} Hz not drawn")
+    plain = _run(*args).stdout
+    assert text == plain + f"wrote {plot}\n"
+
+
+def test_no_two_branches_share_colour_and_line():
+    """Every branch of the hingeless rotor drawn (38 names, more than the palette's 20
+    colours): no two names with the same colour and line style."""
+    from matplotlib.figure import Figure
+
+    from hingeless.analyses.rotor_sweep import rotor_sweep
+    from hingeless.model.rotor import load_rotor_case
+    from hingeless.plots.rotor import plot_coleman
+
+    sweep = rotor_sweep(load_rotor_case(HINGELESS), [380.0, 400.0])
+    axes = Figure().subplots()
+    drawn = plot_coleman(sweep, axes)
+    styles = {line.get_label(): (tuple(line.get_color()) if not isinstance(
+        line.get_color(), str) else line.get_color(), line.get_linestyle())
+        for line in axes.get_lines() if not line.get_label().startswith("_")
+        and line.get_label() != "1P"}
+    assert len(styles) == len(drawn["names"]) == 38 and drawn["left_out"] == []
+    assert len(set(styles.values())) == 38
+
+
+@pytest.mark.parametrize("extra, message", [
+    (("--max-frequency", "0"), "--max-frequency must be a finite number > 0, got 0"),
+    (("--max-frequency", "-2"), "--max-frequency must be a finite number > 0, got -2"),
+    (("--max-frequency", "nan"), "--max-frequency must be a finite number > 0, got nan"),
+    (("--max-frequency", "2"), "--max-frequency is the top of the Coleman diagram's "
+                               "frequency axis: give --plot (without --grid)"),
+    (("--max-frequency", "2", "--plot", "m.png", "--grid", "support_damping=0,100"),
+     "--max-frequency is the top of the Coleman diagram's frequency axis"),
+])
+def test_max_frequency_is_checked_as_campbell_checks_it(extra, message):
+    result = _run("--case", str(EXAMPLE), "--rpm", "200:300:3", *extra)
+    assert result.exit_code == 2 and result.stdout == ""
+    assert result.stderr.startswith(f"hingeless: error: {message}")
+    assert result.stderr.count("\n") == 1
+    if "nan" in extra or "0" in extra:  # campbell's own message, word for word
+        same = runner.invoke(app, ["campbell", *extra])
+        assert same.stderr == result.stderr

@@ -22,6 +22,7 @@ import typer
 from hingeless.analyses.campbell_diagram import DEFAULT_SPEEDS, MAX_SPEED, PER_REV, campbell
 from hingeless.interfaces.cli_options import (
     CaseOption,
+    check_max_frequency,
     DEFAULT_CASE,
     JsonOption,
     ModelOption,
@@ -140,10 +141,7 @@ def campbell_command(
             np.linspace(*DEFAULT_SPEEDS))
         pitch = _one_theta(theta) if theta is not None else 0.0
         with_air = aero or theta is not None
-        if max_frequency is not None and not (math.isfinite(max_frequency)
-                                              and max_frequency > 0):
-            raise ParameterError(
-                f"--max-frequency must be a finite number > 0, got {max_frequency:g}")
+        check_max_frequency(max_frequency)
         if plot is not None:
             check_suffix(plot, PLOT_SUFFIXES, "--plot")
         outputs = [(path, option) for path, option in

@@ -31,7 +31,8 @@ from hingeless.analyses.plausibility import plausibility_warnings
 from hingeless.validation import check_given_settings, check_vacuum
 from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress
 
-__all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band"]
+__all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band",
+           "check_max_frequency"]
 
 DEFAULT_CASE = "seed-eq15"
 DEFAULT_FLUTTER_RANGE = (0.0, 0.6)
@@ -252,6 +253,20 @@ def parse_band(spec: str) -> tuple[float, float]:
     if not (math.isfinite(low) and low >= 0.0 and high > low and not math.isnan(high)):
         raise ParameterError(f"--band must have 0 <= LOW < HIGH [per rev], got {spec!r}")
     return low, high
+
+
+def check_max_frequency(value: float | None) -> float | None:
+    """``--max-frequency F`` of ``campbell`` and ``rotor``: None (the command's default) or
+    a finite number > 0 [per rev of the nominal rotor speed].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming the option, if F is not a finite number > 0.
+    """
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise ParameterError(f"--max-frequency must be a finite number > 0, got {value:g}")
+    return value
 
 
 def _filters(band: str | None, min_growth: float | None) -> dict:

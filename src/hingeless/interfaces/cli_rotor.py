@@ -2,12 +2,13 @@
 :data:`hingeless.interfaces.cli.app`.
 
 ``hingeless rotor --case FILE --rpm START:STOP:COUNT [--theta RAD] [--hub-air on|off] [--json]
-[--plot FILE]``:
+[--plot FILE [--max-frequency F]]``:
 the rotor of a rotor case file (``[support]`` with rigid lag blades, ``[rotor]`` and
 ``[blade]``, or with a hingeless blade's case; :mod:`hingeless.model.rotor`) on its
 support, at each rpm its roots in the fixed frame,
 least damped first, and the unstable bands. ``--json`` prints ``{"rpm", "roots", "bands",
-"method"}``; ``--plot FILE.png|.svg|.pdf`` draws the Coleman diagram. See
+"method"}``; ``--plot FILE.png|.svg|.pdf`` draws the Coleman diagram, to ``--max-frequency``
+[per rev of the nominal speed] (default 2 per rev of the top speed). See
 :mod:`hingeless.analyses.rotor_sweep`.
 """
 
@@ -20,13 +21,20 @@ from typing import Annotated
 import typer
 
 from hingeless.errors import ParameterError
-from hingeless.interfaces.cli_options import JsonOption, parse_count_range
+from hingeless.interfaces.cli_options import JsonOption, check_max_frequency, parse_count_range
 from hingeless.interfaces.cli_output import _fixed, _out, _print_json, _reported_errors, _table
 from hingeless.validation import check_plot_file
 
 __all__ = ["rotor_command", "parse_rpm"]
 
 MAX_RPM_COUNT = 2000
+
+#: The default top of the Coleman diagram of ``--plot``, per rev of the sweep's highest
+#: speed [-]: the fixed-frame frequencies of ground resonance, the regressing and advancing
+#: lag ((1 ∓ ν)Ω with ν < 1), the support's modes and the first flap modes, lie below
+#: 2 per rev; a hingeless blade's higher modes (to ~25 per rev with three torsion modes)
+#: would hide them.
+DEFAULT_PLOT_PER_REV = 2.0
 _FORMS = "VALUE or START:STOP:COUNT [rpm], START < STOP, COUNT >= 2"
 
 
@@ -68,6 +76,11 @@ def rotor_command(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Coleman diagram: frequency and real part against rpm, the unstable "
              "bands shaded.")] = None,
+    max_frequency: Annotated[float | None, typer.Option(
+        "--max-frequency", metavar="F",
+        help="Plot the branches with a frequency below F [per rev of the nominal speed, the "
+             "case's rpm] and end the frequency axis there; default 2 x the top speed, 2 per "
+             "rev of it (the text and the JSON have every root).")] = None,
     json_output: JsonOption = False,
     theta: Annotated[float | None, typer.Option(
         "--theta", metavar="RAD",
@@ -102,6 +115,10 @@ def rotor_command(
     from hingeless.model.rotor import ElasticBlade, load_rotor_case
 
     with _reported_errors():
+        check_max_frequency(max_frequency)
+        if max_frequency is not None and (plot is None or grid):
+            raise ParameterError("--max-frequency is the top of the Coleman diagram's "
+                                 "frequency axis: give --plot (without --grid)")
         if plot is not None:
             check_plot_file(plot)  # writable before anything is computed
         rotor = load_rotor_case(case)
@@ -131,21 +148,31 @@ def rotor_command(
         speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
         sweep = rotor_sweep(rotor, speeds)
         if plot is not None:
-            _draw(sweep, plot)
+            _draw(sweep, plot, max_frequency)
         if json_output:
             _print_json(sweep.to_dict())
         else:
             _print_text(sweep, plot)
 
 
-def _draw(sweep, path: Path) -> None:
+def plot_top(sweep, max_frequency: float | None) -> float:
+    """The top of the Coleman diagram's frequency axis as :func:`~hingeless.plots.rotor.
+    plot_coleman` takes it, per rev of the sweep's highest speed [-]: ``--max-frequency``
+    (per rev of the nominal speed, the case's rpm) converted, or
+    :data:`DEFAULT_PLOT_PER_REV`."""
+    if max_frequency is None:
+        return DEFAULT_PLOT_PER_REV
+    return max_frequency * sweep.case.rpm / float(max(sweep.rpm))
+
+
+def _draw(sweep, path: Path, max_frequency: float | None) -> None:
     from matplotlib.figure import Figure
 
     from hingeless.plots.rotor import plot_coleman
 
     figure = Figure(figsize=(10.0, 7.0), layout="constrained")
     top, bottom = figure.subplots(2, 1, sharex=True)
-    plot_coleman(sweep, top, bottom)
+    plot_coleman(sweep, top, bottom, max_frequency=plot_top(sweep, max_frequency))
     figure.savefig(path, dpi=130)
 
 
