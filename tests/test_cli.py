@@ -6,6 +6,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -523,3 +524,43 @@ def test_implausible_groups_warn(settings, words):
     assert len(lines) == 1 and lines[0].startswith("hingeless: warning: ")
     for word in words:
         assert word in lines[0], lines[0]
+
+
+ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
+                 / "ground-resonance-hingeless.toml")
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["sweep", "--grid", "kappa=0.001,0.002", "--chunk-size", "0"],
+     "--chunk-size must be an integer >= 1 (grid points per chunk), got 0"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--theta", "5"],
+     "--theta must be a number from -0.5 to 0.5 [rad], got 5.0"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--theta", "nan"],
+     "--theta must be a number from -0.5 to 0.5 [rad], got nan"),
+    (["simulate", "--duration", "0"],
+     "--duration must be a finite number > 0 (revolutions), got 0.0"),
+    (["simulate", "--samples", "10"], "--samples must be an integer from 20 to 3600, got 10"),
+    (["simulate", "--duration", "1e6", "--samples", "3600"],
+     "--duration x --samples must be at most 2,000,000 output samples, got 1e+06 x 3600"),
+    (["simulate", "--bound", "-1"], "--bound must be a finite number > 0 (R or rad), got -1.0"),
+    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.22e-14 (100 times the "
+                                  "machine epsilon) to below 1, got 1.0"),
+    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.22e-14"),
+])
+def test_messages_name_the_option_typed(args, message, monkeypatch):
+    """A bad value is named by the option the user typed (not the library's field:
+    chunk_points, theta, samples_per_revolution, amplitude_bound), with what is allowed,
+    in one line, exit 2, before anything is computed (the equations are never built)."""
+    from hingeless.analyses import analysis
+    from hingeless.studies import sweeps
+
+    def computed(*args, **kwargs):
+        raise AssertionError("computed before the options were checked")
+
+    monkeypatch.setattr(analysis, "build_equations", computed)
+    monkeypatch.setattr(sweeps, "run_chunk", computed)
+    result = run(*args)
+    assert_error(result, message)
+    for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",
+                  "rotor's collective pitch"):
+        assert field not in result.stderr

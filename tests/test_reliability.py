@@ -451,7 +451,7 @@ def test_cli_simulate_draws_progress_on_a_terminal(monkeypatch):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["--samples", "100000000"], ["samples_per_revolution", "3600"]),
+    (["--samples", "100000000"], ["--samples must be an integer", "3600"]),
     (["--samples", "3600", "--duration", "1000"], ["at most 2,000,000"]),
 ])
 def test_cli_simulate_rejects_absurd_samples(args, words):

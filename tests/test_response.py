@@ -312,7 +312,8 @@ def test_bad_disturbances_name_the_allowed_ones():
 
 @pytest.mark.parametrize("changes, word", [
     ({"duration": 0.0}, "duration"), ({"samples_per_revolution": 10}, "samples_per_revolution"),
-    ({"amplitude_bound": -1.0}, "amplitude_bound"), ({"method": "RK45"}, "method")])
+    ({"amplitude_bound": -1.0}, "amplitude_bound"), ({"method": "RK45"}, "method"),
+    ({"rtol": 1e-20}, "rtol must be a number from 2.22e-14")])
 def test_bad_run_settings(changes, word):
     with pytest.raises(ParameterError, match=word):
         simulate("seed-eq15", 0.0, modes=1, **changes)

@@ -371,7 +371,7 @@ def test_command_reads_the_case_files_sweep_table(tmp_path):
      ["not both"]),
     (["--grid", "kappa=0.001", "--theta", "0:0.1:x"], ["--theta"]),
     (["--grid", "kappa=0.001", "--critical", "--theta", "0.3:0.1"], ["START"]),
-    (["--grid", "kappa=0.001", "--chunk-size", "0"], ["chunk size"]),
+    (["--grid", "kappa=0.001", "--chunk-size", "0"], ["--chunk-size must be an integer >= 1"]),
 ])
 def test_command_bad_input_is_one_line_with_status_2(args, words):
     assert_error(run(*SMALL, *args), *words)

@@ -66,11 +66,13 @@ __all__ = [
     "DEFAULT_DISTURBANCE",
     "INFLOW_DISTURBANCE",
     "INTEGRATORS",
+    "MIN_RTOL",
     "SAMPLES_PER_REVOLUTION",
     "TIP_DISTURBANCES",
     "DampedSinusoids",
     "Response",
     "SimulationInterrupted",
+    "check_run",
     "disturbance_names",
     "disturbance_state",
     "fit_damped_sinusoids",
@@ -90,6 +92,11 @@ MAX_SAMPLES_PER_REVOLUTION = 3600
 
 MAX_SAMPLES = 2_000_000
 """Most output samples of one run (duration times samples per revolution) [-]."""
+
+MIN_RTOL = 100.0 * float(np.finfo(float).eps)
+"""Smallest relative tolerance of a run, 100 times the machine epsilon (≈ 2.2e-14, the floor
+scipy's solvers put on theirs) [-]: below it the error test asks for digits a double does
+not hold, and the step shrinks for nothing (an rtol of 1e-20 runs for minutes)."""
 
 AMPLITUDE_BOUND = 0.1
 """Default bound on the tip deviation from the equilibrium: |Δw|, |Δv| [R] or |Δφ| [rad].
@@ -263,34 +270,62 @@ def _tip_deviation(equations, y):
 # --------------------------------------------------------------------------- simulation
 
 
-def _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol):
+def check_run(duration, samples_per_revolution=SAMPLES_PER_REVOLUTION,
+              amplitude_bound=AMPLITUDE_BOUND, method="Radau", rtol=1e-6, atol=None, *,
+              names: Mapping[str, str] | None = None) -> None:
+    """Check the settings of a run (:func:`simulate_equations`) before anything is computed.
+
+    Parameters
+    ----------
+    duration, samples_per_revolution, amplitude_bound, method, rtol, atol
+        As :func:`simulate_equations` takes them.
+    names : mapping of str to str, optional
+        What to call a setting in the messages (e.g. ``{"samples_per_revolution":
+        "--samples"}`` for the command line); default its argument's name.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming the setting and what is allowed: ``duration`` not a finite number > 0
+        [rev]; ``samples_per_revolution`` not an integer from
+        :data:`MIN_SAMPLES_PER_REVOLUTION` to :data:`MAX_SAMPLES_PER_REVOLUTION`; more than
+        :data:`MAX_SAMPLES` samples in all; ``amplitude_bound`` not a finite number > 0;
+        an unknown ``method``; ``rtol`` not from :data:`MIN_RTOL` to below 1; ``atol`` not
+        a finite number > 0.
+    """
+    def name(key: str) -> str:
+        return (names or {}).get(key, key)
+
     if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
             or not math.isfinite(duration) or duration <= 0:
-        raise ParameterError(f"duration must be a finite number > 0 (revolutions), "
+        raise ParameterError(f"{name('duration')} must be a finite number > 0 (revolutions), "
                              f"got {duration!r}")
     if isinstance(samples_per_revolution, bool) or not isinstance(samples_per_revolution, int) \
             or not MIN_SAMPLES_PER_REVOLUTION <= samples_per_revolution \
             <= MAX_SAMPLES_PER_REVOLUTION:
         raise ParameterError(
-            f"samples_per_revolution must be an integer from {MIN_SAMPLES_PER_REVOLUTION} to "
-            f"{MAX_SAMPLES_PER_REVOLUTION}, got {samples_per_revolution!r}")
+            f"{name('samples_per_revolution')} must be an integer from "
+            f"{MIN_SAMPLES_PER_REVOLUTION} to {MAX_SAMPLES_PER_REVOLUTION}, got "
+            f"{samples_per_revolution!r}")
     if duration * samples_per_revolution > MAX_SAMPLES:
         raise ParameterError(
-            f"duration x samples_per_revolution must be at most {MAX_SAMPLES:,} output "
-            f"samples, got {duration:g} x {samples_per_revolution} (fewer samples or a "
-            "shorter run)")
+            f"{name('duration')} x {name('samples_per_revolution')} must be at most "
+            f"{MAX_SAMPLES:,} output samples, got {duration:g} x {samples_per_revolution} "
+            "(fewer samples or a shorter run)")
     if not (isinstance(amplitude_bound, (int, float)) and amplitude_bound > 0
             and math.isfinite(amplitude_bound)):
-        raise ParameterError(f"amplitude_bound must be a finite number > 0 (R or rad), "
-                             f"got {amplitude_bound!r}")
+        raise ParameterError(f"{name('amplitude_bound')} must be a finite number > 0 (R or "
+                             f"rad), got {amplitude_bound!r}")
     if method not in INTEGRATORS:
         allowed = ", ".join(repr(m) for m in INTEGRATORS)
-        raise ParameterError(f"method must be one of {allowed}, got {method!r}")
-    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not (0 < rtol < 1):
-        raise ParameterError(f"rtol must be in (0, 1), got {rtol!r}")
+        raise ParameterError(f"{name('method')} must be one of {allowed}, got {method!r}")
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) \
+            or not MIN_RTOL <= rtol < 1:
+        raise ParameterError(f"{name('rtol')} must be a number from {MIN_RTOL:.3g} (100 times "
+                             f"the machine epsilon) to below 1, got {rtol!r}")
     if atol is not None and (isinstance(atol, bool) or not isinstance(atol, (int, float))
                              or not math.isfinite(atol) or not atol > 0):
-        raise ParameterError(f"atol must be a finite number > 0, got {atol!r}")
+        raise ParameterError(f"{name('atol')} must be a finite number > 0, got {atol!r}")
 
 
 def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
@@ -324,7 +359,8 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
     method : {'Radau', 'BDF', 'LSODA'}
         scipy integrator of the nonlinear equations.
     rtol : float
-        Relative tolerance of the integrator on the deviation from the equilibrium [-].
+        Relative tolerance of the integrator on the deviation from the equilibrium, from
+        :data:`MIN_RTOL` to below 1 [-].
     atol : float, optional
         Absolute tolerance [-]; default ``rtol`` times the largest initial
         deviation (coordinates and rates), so that the tolerance follows the size of the
@@ -352,7 +388,7 @@ def simulate_equations(equations: BladeEquations, equilibrium: Equilibrium,
         On KeyboardInterrupt during the integration; its ``response`` holds the samples
         computed until then.
     """
-    _check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
+    check_run(duration, samples_per_revolution, amplitude_bound, method, rtol, atol)
     disturbance = check_disturbance(disturbance)
     if disturbance is None:
         disturbance = dict(DEFAULT_DISTURBANCE)

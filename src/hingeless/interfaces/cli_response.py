@@ -148,6 +148,12 @@ class _RevolutionProgress(StderrLine):
                    60)
 
 
+#: The options of ``simulate`` named in the messages of
+#: :func:`hingeless.analyses.response.check_run`, by its arguments.
+RUN_OPTIONS = {"duration": "--duration", "samples_per_revolution": "--samples",
+               "amplitude_bound": "--bound", "rtol": "--rtol"}
+
+
 def _one_theta(theta: str | None) -> float:
     if theta is None:
         return 0.0
@@ -182,7 +188,9 @@ def simulate(
         "--bound", metavar="AMPLITUDE",
         help="Stop when a tip deviation |Δw|, |Δv| [R] or |Δφ| [rad] reaches this.")] = 0.1,
     rtol: Annotated[float, typer.Option(
-        "--rtol", help="Relative tolerance of the integrator.")] = 1e-6,
+        "--rtol", metavar="R",
+        help="Relative tolerance of the integrator, from 100 x the machine epsilon "
+             "(2.2e-14) to below 1.")] = 1e-6,
     output: Annotated[list[Path] | None, typer.Option(
         "--output", metavar="FILE.nc|FILE.csv",
         help="Write the response: NetCDF (xarray, h5netcdf) or CSV (repeatable).")] = None,
@@ -200,11 +208,12 @@ def simulate(
     """
     from hingeless.analyses.analysis import build_equations, equilibria
     from hingeless.analyses.response import (DEFAULT_DISTURBANCE, SimulationInterrupted,
-                                              simulate_equations)
+                                              check_run, simulate_equations)
 
     failed = interrupted = False
     with _reported_errors():
         theta_value = _one_theta(theta)
+        check_run(duration, samples, bound, rtol=rtol, names=RUN_OPTIONS)
         outputs = [(Path(p), check_suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
                    for p in (output or [])]
         if plot is not None:

@@ -112,7 +112,7 @@ def rotor_command(
     range.
     """
     from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
-    from hingeless.model.rotor import ElasticBlade, load_rotor_case
+    from hingeless.model.rotor import ElasticBlade, check_blade_theta, load_rotor_case
 
     with _reported_errors():
         check_max_frequency(max_frequency)
@@ -126,6 +126,7 @@ def rotor_command(
             if not isinstance(rotor.blade, ElasticBlade):
                 raise ParameterError("--theta is the collective pitch of a hingeless rotor's "
                                      "blades; the rigid lag blade of this case has none")
+            theta = check_blade_theta(theta, "--theta")
             if any(text.partition("=")[0].strip() == "blade_theta" for text in grid or ()):
                 raise ParameterError("--grid blade_theta gives each point its pitch; give it "
                                      "or --theta, not both")

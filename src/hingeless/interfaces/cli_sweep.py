@@ -176,8 +176,11 @@ def sweep_command(
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
     from hingeless.studies import sweeps
+    from hingeless.studies.grid import check_chunk_points
 
     with _reported_errors():
+        if chunk_size is not None:
+            check_chunk_points(chunk_size, "--chunk-size")
         filters = _filters(band, min_growth)
         if scan_stride is not None:
             filters["scan_stride"] = scan_stride

@@ -47,6 +47,8 @@ __all__ = [
     "Support",
     "RotorCase",
     "MAX_BLADES",
+    "MAX_BLADE_THETA",
+    "check_blade_theta",
     "load_rotor_case",
     "rotor_case_from_mapping",
     "is_rotor_case_file",
@@ -245,6 +247,26 @@ class LagBlade:
 NONDIMENSIONAL_ROTOR_SPEED = math.pi / 30.0
 
 
+#: The largest collective pitch of a hingeless rotor's blades, either way [rad].
+MAX_BLADE_THETA = 0.5
+
+
+def check_blade_theta(theta, name: str = "theta (the rotor's collective pitch)") -> float:
+    """A hingeless rotor's collective pitch: a number from −:data:`MAX_BLADE_THETA` to
+    :data:`MAX_BLADE_THETA` [rad].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming ``name`` (the command line's ``--theta``), if it is not.
+    """
+    if isinstance(theta, bool) or not isinstance(theta, (int, float)) or not (
+            math.isfinite(theta) and abs(theta) <= MAX_BLADE_THETA):
+        raise ParameterError(f"{name} must be a number from -{MAX_BLADE_THETA:g} to "
+                             f"{MAX_BLADE_THETA:g} [rad], got {theta!r}")
+    return float(theta)
+
+
 @dataclasses.dataclass(frozen=True)
 class ElasticBlade:
     """The elastic (or rigid-model) hingeless blade of a case on the moving hub.
@@ -276,12 +298,7 @@ class ElasticBlade:
         if not isinstance(self.case, Case):
             raise ParameterError(f"an elastic rotor blade needs a Case, got "
                                  f"{type(self.case).__name__}")
-        theta = self.theta
-        if isinstance(theta, bool) or not isinstance(theta, (int, float)) or not (
-                math.isfinite(theta) and abs(theta) <= 0.5):
-            raise ParameterError(f"theta (the rotor's collective pitch) must be a number from "
-                                 f"-0.5 to 0.5 [rad], got {theta!r}")
-        object.__setattr__(self, "theta", float(theta))
+        object.__setattr__(self, "theta", check_blade_theta(self.theta))
         if not isinstance(self.hub_air, bool):
             raise ParameterError(f"hub_air (the hub's velocity in the air loads) must be true "
                                  f"or false, got {self.hub_air!r}")

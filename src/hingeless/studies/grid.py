@@ -27,7 +27,7 @@ from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, pars
 from ..validation import decimal_range
 
 __all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
-           "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS", "LOCKSTEP_CHUNK",
+           "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS", "LOCKSTEP_CHUNK",
            "CRITICAL_CHUNK", "SWITCH_OPTIONS"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
@@ -486,6 +486,21 @@ def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
         "a point; each worker holds its own chunk)", available=available)
 
 
+def check_chunk_points(chunk_points, name: str = "chunk_points") -> int:
+    """Grid points per chunk: an integer >= 1 [-].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming ``name`` (the command line's ``--chunk-size``), if it is not.
+    """
+    if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
+            or chunk_points < 1:
+        raise ParameterError(f"{name} must be an integer >= 1 (grid points per chunk), got "
+                             f"{chunk_points!r}")
+    return int(chunk_points)
+
+
 def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool = False,
               theta_range=None, chunk_points: int | None = None, band=None,
               min_growth: float = 0.0, scan_stride: int | None = None) -> SweepSpec:
@@ -575,9 +590,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     point_bytes, equations = _point_bytes(case)
     if chunk_points is None:
         chunk_points = _auto_chunk(critical, spec.size, point_bytes)
-    if isinstance(chunk_points, bool) or not isinstance(chunk_points, (int, np.integer)) \
-            or chunk_points < 1:
-        raise ParameterError(f"chunk size must be an integer >= 1, got {chunk_points!r}")
+    check_chunk_points(chunk_points)
     _check_chunk_memory(int(chunk_points), point_bytes, equations)
     if SPEED_AXIS in names:
         # Before any point is solved: the slowest points have the largest stiffnesses (1/s²),
