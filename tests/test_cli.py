@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -564,3 +565,52 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
     for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",
                   "rotor's collective pitch"):
         assert field not in result.stderr
+
+
+ARTICULATED = str(Path(__file__).resolve().parents[1] / "examples"
+                  / "ground-resonance-articulated.toml")
+_TRAILING = [
+    (["sweep", "--grid", "kappa=0.001,0.002", "--out"], "--out", "a.nc"),
+    (["rotor", "--case", ARTICULATED, "--rpm", "200", "--plot"], "--plot", "a.png"),
+    (["rotor", "--case", ARTICULATED, "--rpm", "200:300:3", "--grid", "support_damping=0,1",
+      "--out"], "--out", "a.nc"),
+    (["campbell", "--plot"], "--plot", "a.png"),
+    (["campbell", "--csv"], "--csv", "a.csv"),
+    (["campbell", "--out"], "--out", "a.nc"),
+    (["campbell", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["stability", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["frequencies", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["simulate", "--output", "r.csv", "--output"], "--output", "r.nc"),
+    (["simulate", "--plot"], "--plot", "p.png"),
+    (["convert", "bmodes", "deck.bmi", "--out"], "--out", "case.toml"),
+]
+
+
+@pytest.mark.parametrize(("args", "option", "name"), _TRAILING,
+                         ids=[" ".join(a[:1] + [o]) for a, o, _ in _TRAILING])
+@pytest.mark.parametrize("separator", sorted({os.sep, os.altsep} - {None}))
+def test_a_file_option_ending_in_a_separator_is_refused(args, option, name, separator,
+                                                        tmp_path, monkeypatch):
+    """`--out adir.nc/` names a folder: the option's text as typed is checked
+    (validation.check_output_file, under check_netcdf_file and check_plot_file), one line,
+    exit 2, before anything is computed, and nothing is written (typer's Path would have
+    dropped the separator and written adir.nc)."""
+    monkeypatch.chdir(tmp_path)
+    typed = name + separator
+    result = run(*args, typed)
+    assert_error(result, f"{option} must be the path of a file, got {typed!r}, which ends "
+                         "in a path separator (the name of a folder)")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_separator_rule_is_the_validation_checks(tmp_path):
+    from hingeless.validation import check_netcdf_file, check_plot_file, ends_in_separator
+
+    folder = str(tmp_path / "adir.nc") + os.sep
+    with pytest.raises(ParameterError, match="ends in a path separator"):
+        check_netcdf_file(folder, "--out")
+    with pytest.raises(ParameterError, match="--plot must be the path of a file"):
+        check_plot_file(str(tmp_path / "f.png") + os.sep)
+    assert check_netcdf_file(str(tmp_path / "adir.nc")) == tmp_path / "adir.nc"
+    assert not ends_in_separator(tmp_path / "adir.nc") and ends_in_separator("a/")
+    assert list(tmp_path.iterdir()) == []

@@ -39,6 +39,7 @@ __all__ = [
     "check_segments",
     "check_disturbance",
     "check_output_file",
+    "ends_in_separator",
     "NETCDF_SUFFIX",
     "PLOT_SUFFIXES",
     "check_suffix",
@@ -188,12 +189,22 @@ def _probe_directory(directory: Path, option: str, target: Path) -> None:
         pass
 
 
+def ends_in_separator(path: Any) -> bool:
+    """Whether the text of a path ends in a path separator (``/``, or ``\\`` on Windows),
+    which names a folder: ``Path`` drops it (``Path("adir.nc/")`` is ``Path("adir.nc")``),
+    so only the text as given (a ``str``) can tell."""
+    separators = tuple(sep for sep in (os.sep, os.altsep) if sep)
+    return isinstance(path, str) and path.endswith(separators)
+
+
 def check_output_file(path: Any, option: str = "output", *, overwrite: bool = True) -> Path:
     """Check that a file can be written at ``path`` before anything is computed.
 
     Parameters
     ----------
     path : str or os.PathLike
+        The path; the command line passes the text as typed (a ``str``), so that a
+        trailing separator is seen (:func:`ends_in_separator`).
     option : str
         The option or argument named in the message (e.g. ``"--output"``).
     overwrite : bool
@@ -206,13 +217,16 @@ def check_output_file(path: Any, option: str = "output", *, overwrite: bool = Tr
     Raises
     ------
     ParameterError
-        If the path is a directory, its parent does not exist or is not a directory, the
-        directory is not writable (checked with a probe file), or the file exists and
-        ``overwrite`` is False.
+        If the path is empty, ends in a path separator or names a directory, its parent
+        does not exist or is not a directory, the directory is not writable (checked with
+        a probe file), or the file exists and ``overwrite`` is False.
     """
     target = Path(path)
     if str(path) == "" or target.name in ("", ".", ".."):
         raise ParameterError(f"{option} must be the path of a file, got {str(path)!r}")
+    if ends_in_separator(path):  # Path("adir.nc/") is Path("adir.nc"): check the text
+        raise ParameterError(f"{option} must be the path of a file, got {str(path)!r}, which "
+                             "ends in a path separator (the name of a folder)")
     if target.is_dir():
         raise ParameterError(f"{option}: {target} is a directory; give the path of a file")
     parent = target.parent

@@ -107,16 +107,16 @@ def campbell_command(
         "--max-frequency", metavar="F",
         help="Table and plot the branches with a frequency below F [per rev of the nominal "
              "speed]; default 6 x the top speed (the JSON has every root).")] = None,
-    plot: Annotated[Path | None, typer.Option(
+    plot: Annotated[str | None, typer.Option(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Campbell diagram with the 1P-6P lines (and the damping, with air).")
     ] = None,
-    csv: Annotated[Path | None, typer.Option(
+    csv: Annotated[str | None, typer.Option(
         "--csv", metavar="FILE",
         help="Write every root as CSV: one row per speed and branch (speed, rpm, name, "
              "label, frequency, frequency_hz, real, damping_ratio, dominant, mixed, "
              "confidence, fractions_lag/_flap/_torsion).")] = None,
-    out: Annotated[Path | None, typer.Option(
+    out: Annotated[str | None, typer.Option(
         "--out", metavar="FILE.nc",
         help="Write the result as a NetCDF file (xarray Dataset: dims speed, mode, "
              "direction).")] = None,
@@ -148,8 +148,10 @@ def campbell_command(
                    ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
                     (plot_shape, "--plot-shape")) if path is not None]
         _distinct(outputs)
-        for path, option in outputs:  # writable (--out: a .nc file) before anything is computed
-            (check_netcdf_file if option == "--out" else check_output_file)(path, option)
+        checked = {option: (check_netcdf_file if option == "--out" else check_output_file)(
+            path, option) for path, option in outputs}  # writable before anything is computed
+        plot, csv, out, plot_shape = (checked.get(option) for option in (
+            "--plot", "--csv", "--out", "--plot-shape"))  # the texts as typed, now checked
         if not with_air and any(item.partition("=")[0].strip() == "lock_number"
                                 for item in settings or ()):
             raise ParameterError(

@@ -19,6 +19,7 @@ from hingeless.interfaces.cli_output import _out, _reported_errors
 from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.bmodes import CONVENTIONS, convert_bmodes
 from hingeless.model.parameters import load_case
+from hingeless.validation import check_output_file
 
 __all__ = ["convert_app"]
 
@@ -33,7 +34,7 @@ def bmodes_command(
     deck: Annotated[Path, typer.Argument(
         help="The BModes/pyBModes main file (.bmi); its section-property file is read from "
              "the name it gives, relative to its folder.")],
-    out: Annotated[Path | None, typer.Option(
+    out: Annotated[str | None, typer.Option(
         "--out", help="The case file to write (.toml); default: the deck's name with .toml "
                       "in the current folder. The section table goes beside it, "
                       "<stem>-sections.csv.")] = None,
@@ -49,8 +50,10 @@ def bmodes_command(
     Prints the files written and every convention applied (stations, mass radii, twist
     and offset signs, hub radius as the root cutout, what is not used)."""
     with _reported_errors():
-        if out is not None and out.suffix.lower() != ".toml":
-            raise ParameterError(f"--out {out}: the case file must end in .toml")
+        if out is not None:
+            if Path(out).suffix.lower() != ".toml":
+                raise ParameterError(f"--out {out}: the case file must end in .toml")
+            out = check_output_file(out, "--out")  # as typed: "case.toml/" is refused
         case_file, csv_file = convert_bmodes(deck, out, blades=blades, rpm=rpm)
         try:
             case = load_case(case_file)

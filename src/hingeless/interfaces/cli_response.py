@@ -191,10 +191,10 @@ def simulate(
         "--rtol", metavar="R",
         help="Relative tolerance of the integrator, from 100 x the machine epsilon "
              "(2.2e-14) to below 1.")] = 1e-6,
-    output: Annotated[list[Path] | None, typer.Option(
+    output: Annotated[list[str] | None, typer.Option(
         "--output", metavar="FILE.nc|FILE.csv",
         help="Write the response: NetCDF (xarray, h5netcdf) or CSV (repeatable).")] = None,
-    plot: Annotated[Path | None, typer.Option(
+    plot: Annotated[str | None, typer.Option(
         "--plot", metavar="FILE.png|.svg|.pdf", help="Plot the tip histories.")] = None,
     json_output: JsonOption = False,
 ) -> None:
@@ -214,15 +214,14 @@ def simulate(
     with _reported_errors():
         theta_value = _one_theta(theta)
         check_run(duration, samples, bound, rtol=rtol, names=RUN_OPTIONS)
-        outputs = [(Path(p), check_suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
-                   for p in (output or [])]
+        outputs = [(p, check_suffix(p, OUTPUT_SUFFIXES, "--output")) for p in (output or [])]
         if plot is not None:
             check_suffix(plot, PLOT_SUFFIXES, "--plot")
-        # Every output path is checked before anything is computed.
-        for path, _ in outputs:
-            check_output_file(path, "--output")
+        # Every output path is checked before anything is computed, as typed ("r.nc/" is
+        # refused), then taken as a Path.
+        outputs = [(check_output_file(p, "--output"), suffix) for p, suffix in outputs]
         if plot is not None:
-            check_output_file(plot, "--plot")
+            plot = check_output_file(plot, "--plot")
         try:
             resolved = _case(case, settings, model, vacuum)
             equations = build_equations(resolved)

@@ -72,7 +72,7 @@ def rotor_command(
         "--rpm", metavar="START:STOP:COUNT|VALUE",
         help="Rotor speeds [rpm], COUNT evenly spaced from START to STOP inclusive; default "
              "the case's rpm.")] = None,
-    plot: Annotated[Path | None, typer.Option(
+    plot: Annotated[str | None, typer.Option(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Coleman diagram: frequency and real part against rpm, the unstable "
              "bands shaded.")] = None,
@@ -97,7 +97,7 @@ def rotor_command(
              "support_damping=0:40000:9 or blade_lag_damping=0:20000:9 (repeatable); at "
              "each point the largest real part over the --rpm range. --plot then draws the "
              "boundary map.")] = None,
-    out: Annotated[Path | None, typer.Option(
+    out: Annotated[str | None, typer.Option(
         "--out", metavar="FILE.nc", help="With --grid: write the map as NetCDF.")] = None,
     workers: Annotated[int | None, typer.Option(
         "--workers", metavar="N", help="With --grid: run on N local processes.")] = None,
@@ -120,7 +120,7 @@ def rotor_command(
             raise ParameterError("--max-frequency is the top of the Coleman diagram's "
                                  "frequency axis: give --plot (without --grid)")
         if plot is not None:
-            check_plot_file(plot)  # writable before anything is computed
+            plot = check_plot_file(plot)  # writable before anything is computed
         rotor = load_rotor_case(case)
         if theta is not None:
             if not isinstance(rotor.blade, ElasticBlade):

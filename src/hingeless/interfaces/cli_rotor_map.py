@@ -27,7 +27,8 @@ __all__ = ["run_rotor_map", "MAX_ROWS", "blade_loads", "on_support"]
 MAX_ROWS = 40
 
 
-def run_rotor_map(rotor, speeds, grid: list[str], *, out: Path | None, workers: int | None,
+def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
+                  workers: int | None,
                   plot: Path | None, json_output: bool) -> None:
     """Compute and report a rotor map (inside the command's error reporting).
 
@@ -45,7 +46,7 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: Path | None, workers: 
     if workers is not None and workers < 1:
         raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
     if out is not None:
-        check_netcdf_file(out, "--out")
+        out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
     axes = [parse_rotor_grid(text, rotor) for text in grid]
     bar = ProgressBar(_interactive() and not json_output)
     try:

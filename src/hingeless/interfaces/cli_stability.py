@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from pathlib import Path
 
 from hingeless.analyses.analysis import (build_equations, critical_pitch, equilibria,
                                          stability_sweep)
@@ -100,7 +101,7 @@ def _draw_shape(name, path, results, case, json_output: bool) -> None:
 
     write_shape(mode_shape(results[0], name.strip(), case=case), path)
     if not json_output:
-        _out(f"wrote {path}")
+        _out(f"wrote {Path(path)}")
 
 
 def _stopped(error) -> dict:

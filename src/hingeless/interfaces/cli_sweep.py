@@ -14,7 +14,6 @@ import math
 import sys
 import time
 import warnings
-from pathlib import Path
 from typing import Annotated
 
 import numpy as np
@@ -120,7 +119,7 @@ GridOption = Annotated[list[str] | None, typer.Option(
 CriticalOption = Annotated[bool, typer.Option(
     "--critical", help="The critical pitch theta_crit at every grid point instead of the "
                        "eigenvalues at every theta.")]
-OutOption = Annotated[Path | None, typer.Option(
+OutOption = Annotated[str | None, typer.Option(
     "--out", metavar="FILE.nc",
     help="NetCDF file to write, its name ending in .nc (chunks are kept in FILE.nc.parts "
          "until the sweep is done).")]
@@ -196,7 +195,7 @@ def sweep_command(
         if resume and out is None:
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
-            check_netcdf_file(out, "--out")
+            out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
             more = ("" if chunk_size is not None or spec.chunk_points == 1 else

@@ -25,7 +25,7 @@ ModeShapeOption = Annotated[str | None, typer.Option(
     "--mode-shape", metavar="NAME",
     help='Draw the mode shape of the root of this name (e.g. "lag 1", "torsion 1", '
          '"inflow") to --plot-shape: flap w, lag v and torsion φ along the span.')]
-PlotShapeOption = Annotated[Path | None, typer.Option(
+PlotShapeOption = Annotated[str | None, typer.Option(
     "--plot-shape", metavar="FILE.png|.svg|.pdf",
     help="The figure of --mode-shape.")]
 
@@ -33,14 +33,14 @@ _NAME = re.compile(r"^(?:(flap|lag|torsion) (\d+)(?: \(2nd real\))?|(?:flap|lag|
                    r"\(new root\)|inflow)(?: \(\d+\))?$")
 
 
-def check_shape_options(name: str | None, path: Path | None, case) -> None:
+def check_shape_options(name: str | None, path: str | Path | None, case) -> None:
     """Check ``--mode-shape``/``--plot-shape`` before anything is computed.
 
     Raises
     ------
     hingeless.errors.ParameterError
-        If one is given without the other, the file cannot be written or has another
-        suffix, or the name cannot be one of the case's roots (a direction and a number
+        If one is given without the other, the file cannot be written, has another suffix
+        or ends in a path separator (``path`` is the text as typed), or the name cannot be one of the case's roots (a direction and a number
         from 1 to the modes of that direction, ``"inflow"`` with the dynamic inflow).
     """
     if name is None and path is None:
@@ -72,7 +72,7 @@ def check_shape_options(name: str | None, path: Path | None, case) -> None:
                              "inflow_dynamics=dynamic")
 
 
-def write_shape(shape, path: Path) -> None:
+def write_shape(shape, path: str | Path) -> None:
     """Draw ``shape`` (a ModeShape) and save the figure to ``path``."""
     from matplotlib.figure import Figure
 
