@@ -187,3 +187,39 @@ def test_a_nondimensional_map_is_per_rev_of_the_nominal_speed():
     drawn = plot_rotor_map(ds)
     assert drawn["ax"].get_ylabel() == "largest real part [per rev]"
     assert "rpm" not in drawn["ax"].get_title()
+
+
+def test_a_peak_between_the_speeds_is_named_after_the_branch_that_carries_it(tmp_path):
+    """The example in vacuo with 2.2 % lag damping and the flap and torsion modes lightly
+    damped (0.2 %, 1 %): over 360, 390, 420 rpm the least damped root at every speed is a
+    first flap root (~7-8 Hz, real part -0.09 to -0.105 1/s), but between 360 and 390 rpm
+    the gear's forward whirl, coalescing with the regressing lag near 378 rpm (1.3 Hz),
+    rises to about -0.055 1/s. The map's peak is there and must be named after the branch
+    that carries it: the branch whose frequency at the sweep's speeds is that of the
+    root with the largest real part at the peak (solved on its own at that speed), not the
+    flap root least damped at the nearest sample (the name it had)."""
+    from hingeless.analyses.ground_resonance import rotor_stability
+    from hingeless.analyses.rotor_sweep import rotor_sweep
+
+    text = EXAMPLE.read_text()
+    for key, value in (("air_density = 1.225", "air_density = 0.0"),
+                       ("lag = 0.01 ", "lag = 0.022\nflap = 0.002\ntorsion = 0.01\n")):
+        assert key in text
+        text = text.replace(key, value)
+    shutil.copy(EXAMPLE.with_name("hingeless-soft-inplane-sections.csv"), tmp_path)
+    (tmp_path / "vacuo.toml").write_text(text)
+    case = load_rotor_case(tmp_path / "vacuo.toml")
+    speeds = [360.0, 390.0, 420.0]
+    point = map_point(case, speeds)
+    assert point.bands == () and not point.unstable
+    assert 360.0 < point.peak_rpm < 390.0
+    peak = rotor_stability(case, point.peak_rpm).roots[0]  # the largest real part there
+    assert peak.real == pytest.approx(point.max_real, rel=1e-12)
+    sweep = rotor_sweep(case, speeds)
+    least = {sweep.points[s].roots[0].frequency_hz for s in range(len(speeds))}
+    assert min(least) > 4 * peak.frequency_hz  # the samples' least damped: another root
+    (branch,) = [b for b, name in enumerate(sweep.names) if name == point.name]
+    frequencies = [sweep.points[s].roots[sweep.branches.index[s, branch]].frequency_hz
+                   for s in range(len(speeds)) if sweep.branches.index[s, branch] >= 0]
+    assert len(frequencies) == len(speeds)
+    assert max(abs(f - peak.frequency_hz) for f in frequencies) < 0.1 * peak.frequency_hz

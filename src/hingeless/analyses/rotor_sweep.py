@@ -31,7 +31,8 @@ from hingeless.analyses.ground_resonance import (FloquetModes, RotorRoot, RotorS
 from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
 from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
-__all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "GROWTH_THRESHOLD",
+__all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "largest_branch_at",
+           "GROWTH_THRESHOLD",
            "ELASTIC_GROWTH_THRESHOLD", "growth_threshold_ratio", "growth_threshold",
            "grows_slowly", "slow_growth_of"]
 
@@ -117,6 +118,10 @@ class RotorSweep:
     slow_growth : SlowGrowth or None
         The fastest root that grows but more slowly than τ (counted neutral,
         :func:`slow_growth_of`); None if there is none.
+    tracking : tuple or None
+        What the tracker saw, for :func:`largest_branch_at`: each speed's step, the tracked
+        branches over the steps' roots, and each named branch's column among them (not
+        compared, not printed).
     """
 
     case: RotorCase
@@ -126,6 +131,7 @@ class RotorSweep:
     branches: TrackedBranches | None = None
     names: tuple = ()
     slow_growth: SlowGrowth | None = None
+    tracking: tuple | None = dataclasses.field(default=None, compare=False, repr=False)
 
     @property
     def rpm(self) -> np.ndarray:
@@ -224,7 +230,8 @@ def rotor_sweep(case: RotorCase, rpms, *, method: str | None = None) -> RotorSwe
     return RotorSweep(case=case, points=tuple(points),
                       bands=tuple(sorted(bands, key=lambda x: (x.start_rpm, x.name))),
                       method=chosen, branches=branches, names=tuple(names),
-                      slow_growth=slow_growth_of(case, points))
+                      slow_growth=slow_growth_of(case, points),
+                      tracking=(tuple(steps), tracked, tuple(r.key for r in roots)))
 
 
 def _key(root: RotorRoot):
@@ -383,26 +390,72 @@ def slow_growth_of(case: RotorCase, points) -> SlowGrowth | None:
     return found
 
 
+def _continuing(steps, tracked: TrackedBranches, key: int, rpm: float):
+    """Branch ``key``'s mode vector at the sweep speed nearest ``rpm`` that has it, and its
+    value at ``rpm`` predicted by linear interpolation between the bracketing ones: what a
+    root at ``rpm`` is paired with (:func:`~hingeless.analyses.tracking.assign`)."""
+    at = [s for s in range(len(steps)) if tracked.index[s, key] >= 0]
+    rpms = np.array([steps[s].rpm for s in at])
+    values = np.array([steps[s].values[tracked.index[s, key]] for s in at])
+    if len(at) > 1:
+        k = int(np.clip(np.searchsorted(rpms, rpm), 1, len(at) - 1))
+        t = (rpm - rpms[k - 1]) / (rpms[k] - rpms[k - 1])
+        predicted = (1 - t) * values[k - 1] + t * values[k]
+        near = k if abs(rpms[k] - rpm) < abs(rpms[k - 1] - rpm) else k - 1
+    else:
+        predicted, near = values[0], 0
+    return steps[at[near]].vectors[:, tracked.index[at[near], key]], predicted
+
+
+def largest_branch_at(sweep: RotorSweep, rpm: float) -> tuple[int, float]:
+    """The named branch whose root has the largest real part at a speed between the
+    sweep's, and that real part.
+
+    The roots at ``rpm`` are paired with every tracked branch at once, as one more step of
+    the sweep would pair them (:func:`~hingeless.analyses.tracking.assign`: the MAC with
+    each branch's vector at the nearest sweep speed that has it, and its eigenvalue
+    interpolated between the bracketing ones); of the named branches, the one paired with
+    the root of the largest real part is returned (a tie, as a double root's, goes to the
+    first name in alphabetical order).
+
+    Parameters
+    ----------
+    sweep : RotorSweep
+        A sweep of :func:`rotor_sweep` (with its ``tracking``).
+    rpm : float
+        The speed [rpm], within the sweep's range.
+
+    Returns
+    -------
+    branch : int
+        Its index in ``sweep.names``.
+    real : float
+        Its root's real part at ``rpm`` [1/s].
+    """
+    steps, tracked, keys = sweep.tracking
+    step = _step(sweep.case, float(rpm), sweep.method)
+    columns = [c for c in range(tracked.branches) if np.any(tracked.index[:, c] >= 0)]
+    pairs = [_continuing(steps, tracked, c, float(rpm)) for c in columns]
+    found = assign(np.column_stack([vector for vector, _ in pairs]), step.values,
+                   step.vectors, predicted=np.array([value for _, value in pairs]),
+                   weights=step.weights)
+    root_of = dict(zip(columns, (int(j) for j in found.index)))
+    named = sorted((sweep.names[b], b, step.real(root_of[key])) for b, key in enumerate(keys)
+                   if root_of.get(key, -1) >= 0)
+    _, branch, real = max(named, key=lambda item: item[2])  # the first name of a tie
+    return branch, float(real)
+
+
 def _real_between(case: RotorCase, method: str, steps, tracked: TrackedBranches, key: int):
     """The real part [1/s] of branch ``key``'s root at any speed between the sweep's: the
     roots there paired (:func:`~hingeless.analyses.tracking.assign`) with the branch's
     vector at the nearest sweep speed that has it, its value predicted by linear
-    interpolation between the bracketing ones."""
-    at = [s for s in range(len(steps)) if tracked.index[s, key] >= 0]
-    rpms = np.array([steps[s].rpm for s in at])
-    vectors = [steps[s].vectors[:, tracked.index[s, key]] for s in at]
-    values = np.array([steps[s].values[tracked.index[s, key]] for s in at])
+    interpolation between the bracketing ones (:func:`_continuing`)."""
 
     def real(rpm: float) -> float:
         step = _step(case, rpm, method)
-        if len(at) > 1:
-            k = int(np.clip(np.searchsorted(rpms, rpm), 1, len(at) - 1))
-            t = (rpm - rpms[k - 1]) / (rpms[k] - rpms[k - 1])
-            predicted = (1 - t) * values[k - 1] + t * values[k]
-            near = k if abs(rpms[k] - rpm) < abs(rpms[k - 1] - rpm) else k - 1
-        else:
-            predicted, near = values[0], 0
-        found = assign(vectors[near][:, None], step.values, step.vectors,
+        vector, predicted = _continuing(steps, tracked, key, rpm)
+        found = assign(vector[:, None], step.values, step.vectors,
                        predicted=np.array([predicted]), weights=step.weights)
         return step.real(int(found.index[0]))
 

@@ -35,7 +35,7 @@ import scipy.optimize
 from .._version import __version__
 from ..analyses.ground_resonance import rotor_stability
 from ..analyses.rotor_sweep import (UnstableBand, growth_threshold, growth_threshold_ratio,
-                                    grows_slowly, rotor_sweep)
+                                    grows_slowly, largest_branch_at, rotor_sweep)
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
 from ..model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
@@ -63,7 +63,8 @@ _UNITS = {"mass": "kg", "first_moment": "kg m", "inertia": "kg m^2", "hinge_offs
 MAP_VARIABLES = {
     "max_real": ("1/s", "largest real part of any root over the rpm range (> 0: unstable)"),
     "peak_rpm": ("rpm", "rotor speed of the largest real part"),
-    "name": ("", "name of the tracked branch with the largest real part"),
+    "name": ("", "name of the tracked branch with the largest real part (at peak_rpm, "
+                 "between the sweep's speeds too)"),
     "unstable": ("", "whether a root grows somewhere in the range (max_real above the "
                      "growth threshold)"),
     "slow_growth": ("", "whether max_real is above the method's round-off floor but not above"
@@ -301,9 +302,12 @@ def map_point(case: RotorCase, rpms: Sequence[float], *,
     The roots are tracked over the speeds (:func:`~hingeless.analyses.rotor_sweep.
     rotor_sweep`). Each band's peak is the band search's. Where there is none, the largest
     real part f(Ω) = max_j Re λ_j (continuous in Ω) is maximized by a bounded scalar search
-    between the neighbours of the sweep's two highest local maxima; should that find
-    f > τ (a band narrower than the spacing), the band's edges are found by Brent's
-    method between the peak and the neighbours.
+    between the neighbours of the sweep's two highest local maxima, and a peak found between
+    the speeds is named after the tracked branch whose root has it there
+    (:func:`~hingeless.analyses.rotor_sweep.largest_branch_at`), not after the nearest
+    sample's least damped root; should that find f > τ (a band narrower than the
+    spacing), the band's edges are found by Brent's method between the peak and the
+    neighbours.
     """
     chosen = method or ("multiblade" if case.time_invariant else "floquet")
     rpms = [float(r) for r in rpms]
@@ -317,6 +321,7 @@ def map_point(case: RotorCase, rpms: Sequence[float], *,
                         unstable=True, bands=tuple(bands), method=chosen)
     best = int(np.argmax(samples))
     peak = (float(samples[best]), rpms[best], names[best])
+    between = False  # whether the peak lies between the sweep's speeds
     if len(rpms) > 1:
         real = _largest_real(case, chosen)
         interior = [j for j in range(len(rpms))
@@ -328,7 +333,10 @@ def map_point(case: RotorCase, rpms: Sequence[float], *,
                 lambda rpm: -real(rpm), bounds=(low, high), method="bounded",
                 options={"xatol": 1e-7 * high})
             if -found.fun > peak[0]:
-                peak = (float(-found.fun), float(found.x), names[j])
+                peak, between = (float(-found.fun), float(found.x), names[j]), True
+    if between:  # named after the branch that carries it there, not the nearest sample's
+        branch, _ = largest_branch_at(sweep, peak[1])
+        peak = (peak[0], peak[1], sweep.names[branch])
     threshold = growth_threshold(case, chosen, peak[1])
     if peak[0] > threshold and len(rpms) > 1:  # a band between two speeds
         band = _narrow_band(case, chosen, rpms, peak)
