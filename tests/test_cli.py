@@ -538,6 +538,8 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
      "--theta must be a number from -0.5 to 0.5 [rad], got 5.0"),
     (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--theta", "nan"],
      "--theta must be a number from -0.5 to 0.5 [rad], got nan"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--grid", "blade_theta=0,5"],
+     "--grid blade_theta must be a number from -0.5 to 0.5 [rad], got 5.0"),
     (["simulate", "--duration", "0"],
      "--duration must be a finite number > 0 (revolutions), got 0.0"),
     (["simulate", "--samples", "10"], "--samples must be an integer from 20 to 3600, got 10"),

@@ -38,7 +38,8 @@ from ..analyses.rotor_sweep import (UnstableBand, growth_threshold, growth_thres
                                     grows_slowly, largest_branch_at, rotor_sweep)
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
-from ..model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
+from ..model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase,
+                           check_blade_theta)
 from ..validation import capped_workers
 from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
 
@@ -201,6 +202,8 @@ def parse_rotor_grid(spec: str, case: RotorCase) -> RotorAxis:
         raise ParameterError(f"--grid must be {forms}, got {spec!r}")
     if len(set(values)) != len(values):
         raise ParameterError(f"--grid {name}: a value is repeated (in {spec!r})")
+    if name == "blade_theta":  # named as typed, not as the blade's field theta
+        values = [check_blade_theta(value, "--grid blade_theta") for value in values]
     return RotorAxis(name, tuple(values))
 
 
