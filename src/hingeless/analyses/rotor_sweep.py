@@ -32,9 +32,8 @@ from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
 from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
 __all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "largest_branch_at",
-           "GROWTH_THRESHOLD",
-           "ELASTIC_GROWTH_THRESHOLD", "growth_threshold_ratio", "growth_threshold",
-           "grows_slowly", "slow_growth_of"]
+           "GROWTH_THRESHOLD", "ELASTIC_GROWTH_THRESHOLD", "growth_threshold_ratio",
+           "growth_threshold", "grows_slowly", "slow_growth_of"]
 
 #: τ / Ω, the growth rate below which a root counts as neutral, by method [-].
 GROWTH_THRESHOLD = {"multiblade": 1e-10, "floquet": 1e-8}

@@ -79,8 +79,8 @@ def rotor_command(
     max_frequency: Annotated[float | None, typer.Option(
         "--max-frequency", metavar="F",
         help="Plot the branches with a frequency below F [per rev of the nominal speed, the "
-             "case's rpm] and end the frequency axis there; default 2 x the top speed, 2 per "
-             "rev of it (the text and the JSON have every root).")] = None,
+             "case's rpm] and end the frequency axis there; default 2 per rev of the highest "
+             "--rpm (the text and the JSON have every root).")] = None,
     json_output: JsonOption = False,
     theta: Annotated[float | None, typer.Option(
         "--theta", metavar="RAD",
@@ -156,7 +156,7 @@ def rotor_command(
             _print_text(sweep, plot)
 
 
-def plot_top(sweep, max_frequency: float | None) -> float:
+def _plot_top(sweep, max_frequency: float | None) -> float:
     """The top of the Coleman diagram's frequency axis as :func:`~hingeless.plots.rotor.
     plot_coleman` takes it, per rev of the sweep's highest speed [-]: ``--max-frequency``
     (per rev of the nominal speed, the case's rpm) converted, or
@@ -173,7 +173,7 @@ def _draw(sweep, path: Path, max_frequency: float | None) -> None:
 
     figure = Figure(figsize=(10.0, 7.0), layout="constrained")
     top, bottom = figure.subplots(2, 1, sharex=True)
-    plot_coleman(sweep, top, bottom, max_frequency=plot_top(sweep, max_frequency))
+    plot_coleman(sweep, top, bottom, max_frequency=_plot_top(sweep, max_frequency))
     figure.savefig(path, dpi=130)
 
 
