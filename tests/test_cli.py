@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -523,3 +525,94 @@ def test_implausible_groups_warn(settings, words):
     assert len(lines) == 1 and lines[0].startswith("hingeless: warning: ")
     for word in words:
         assert word in lines[0], lines[0]
+
+
+ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
+                 / "ground-resonance-hingeless.toml")
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["sweep", "--grid", "kappa=0.001,0.002", "--chunk-size", "0"],
+     "--chunk-size must be an integer >= 1 (grid points per chunk), got 0"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--theta", "5"],
+     "--theta must be a number from -0.5 to 0.5 [rad], got 5.0"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--theta", "nan"],
+     "--theta must be a number from -0.5 to 0.5 [rad], got nan"),
+    (["rotor", "--case", ROTOR_CASE, "--rpm", "380", "--grid", "blade_theta=0,5"],
+     "--grid blade_theta must be a number from -0.5 to 0.5 [rad], got 5.0"),
+    (["simulate", "--duration", "0"],
+     "--duration must be a finite number > 0 (revolutions), got 0.0"),
+    (["simulate", "--samples", "10"], "--samples must be an integer from 20 to 3600, got 10"),
+    (["simulate", "--duration", "1e6", "--samples", "3600"],
+     "--duration x --samples must be at most 2,000,000 output samples, got 1e+06 x 3600"),
+    (["simulate", "--bound", "-1"], "--bound must be a finite number > 0 (R or rad), got -1.0"),
+    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.22e-14 (100 times the "
+                                  "machine epsilon) to below 1, got 1.0"),
+    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.22e-14"),
+])
+def test_messages_name_the_option_typed(args, message, monkeypatch):
+    """A bad value is named by the option the user typed (not the library's field:
+    chunk_points, theta, samples_per_revolution, amplitude_bound), with what is allowed,
+    in one line, exit 2, before anything is computed (the equations are never built)."""
+    from hingeless.analyses import analysis
+    from hingeless.studies import sweeps
+
+    def computed(*args, **kwargs):
+        raise AssertionError("computed before the options were checked")
+
+    monkeypatch.setattr(analysis, "build_equations", computed)
+    monkeypatch.setattr(sweeps, "run_chunk", computed)
+    result = run(*args)
+    assert_error(result, message)
+    for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",
+                  "rotor's collective pitch"):
+        assert field not in result.stderr
+
+
+ARTICULATED = str(Path(__file__).resolve().parents[1] / "examples"
+                  / "ground-resonance-articulated.toml")
+_TRAILING = [
+    (["sweep", "--grid", "kappa=0.001,0.002", "--out"], "--out", "a.nc"),
+    (["rotor", "--case", ARTICULATED, "--rpm", "200", "--plot"], "--plot", "a.png"),
+    (["rotor", "--case", ARTICULATED, "--rpm", "200:300:3", "--grid", "support_damping=0,1",
+      "--out"], "--out", "a.nc"),
+    (["campbell", "--plot"], "--plot", "a.png"),
+    (["campbell", "--csv"], "--csv", "a.csv"),
+    (["campbell", "--out"], "--out", "a.nc"),
+    (["campbell", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["stability", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["frequencies", "--mode-shape", "lag 1", "--plot-shape"], "--plot-shape", "s.png"),
+    (["simulate", "--output", "r.csv", "--output"], "--output", "r.nc"),
+    (["simulate", "--plot"], "--plot", "p.png"),
+    (["convert", "bmodes", "deck.bmi", "--out"], "--out", "case.toml"),
+]
+
+
+@pytest.mark.parametrize(("args", "option", "name"), _TRAILING,
+                         ids=[" ".join(a[:1] + [o]) for a, o, _ in _TRAILING])
+@pytest.mark.parametrize("separator", sorted({os.sep, os.altsep} - {None}))
+def test_a_file_option_ending_in_a_separator_is_refused(args, option, name, separator,
+                                                        tmp_path, monkeypatch):
+    """`--out adir.nc/` names a folder: the option's text as typed is checked
+    (validation.check_output_file, under check_netcdf_file and check_plot_file), one line,
+    exit 2, before anything is computed, and nothing is written (typer's Path would have
+    dropped the separator and written adir.nc)."""
+    monkeypatch.chdir(tmp_path)
+    typed = name + separator
+    result = run(*args, typed)
+    assert_error(result, f"{option} must be the path of a file, got {typed!r}, which ends "
+                         "in a path separator (the name of a folder)")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_separator_rule_is_the_validation_checks(tmp_path):
+    from hingeless.validation import check_netcdf_file, check_plot_file, ends_in_separator
+
+    folder = str(tmp_path / "adir.nc") + os.sep
+    with pytest.raises(ParameterError, match="ends in a path separator"):
+        check_netcdf_file(folder, "--out")
+    with pytest.raises(ParameterError, match="--plot must be the path of a file"):
+        check_plot_file(str(tmp_path / "f.png") + os.sep)
+    assert check_netcdf_file(str(tmp_path / "adir.nc")) == tmp_path / "adir.nc"
+    assert not ends_in_separator(tmp_path / "adir.nc") and ends_in_separator("a/")
+    assert list(tmp_path.iterdir()) == []

@@ -148,6 +148,12 @@ class _RevolutionProgress(StderrLine):
                    60)
 
 
+#: The options of ``simulate`` named in the messages of
+#: :func:`hingeless.analyses.response.check_run`, by its arguments.
+RUN_OPTIONS = {"duration": "--duration", "samples_per_revolution": "--samples",
+               "amplitude_bound": "--bound", "rtol": "--rtol"}
+
+
 def _one_theta(theta: str | None) -> float:
     if theta is None:
         return 0.0
@@ -182,11 +188,13 @@ def simulate(
         "--bound", metavar="AMPLITUDE",
         help="Stop when a tip deviation |Δw|, |Δv| [R] or |Δφ| [rad] reaches this.")] = 0.1,
     rtol: Annotated[float, typer.Option(
-        "--rtol", help="Relative tolerance of the integrator.")] = 1e-6,
-    output: Annotated[list[Path] | None, typer.Option(
+        "--rtol", metavar="R",
+        help="Relative tolerance of the integrator, from 100 x the machine epsilon "
+             "(2.2e-14) to below 1.")] = 1e-6,
+    output: Annotated[list[str] | None, typer.Option(
         "--output", metavar="FILE.nc|FILE.csv",
         help="Write the response: NetCDF (xarray, h5netcdf) or CSV (repeatable).")] = None,
-    plot: Annotated[Path | None, typer.Option(
+    plot: Annotated[str | None, typer.Option(
         "--plot", metavar="FILE.png|.svg|.pdf", help="Plot the tip histories.")] = None,
     json_output: JsonOption = False,
 ) -> None:
@@ -200,20 +208,20 @@ def simulate(
     """
     from hingeless.analyses.analysis import build_equations, equilibria
     from hingeless.analyses.response import (DEFAULT_DISTURBANCE, SimulationInterrupted,
-                                              simulate_equations)
+                                              check_run, simulate_equations)
 
     failed = interrupted = False
     with _reported_errors():
         theta_value = _one_theta(theta)
-        outputs = [(Path(p), check_suffix(Path(p), OUTPUT_SUFFIXES, "--output"))
-                   for p in (output or [])]
+        check_run(duration, samples, bound, rtol=rtol, names=RUN_OPTIONS)
+        outputs = [(p, check_suffix(p, OUTPUT_SUFFIXES, "--output")) for p in (output or [])]
         if plot is not None:
             check_suffix(plot, PLOT_SUFFIXES, "--plot")
-        # Every output path is checked before anything is computed.
-        for path, _ in outputs:
-            check_output_file(path, "--output")
+        # Every output path is checked before anything is computed, as typed ("r.nc/" is
+        # refused), then taken as a Path.
+        outputs = [(check_output_file(p, "--output"), suffix) for p, suffix in outputs]
         if plot is not None:
-            check_output_file(plot, "--plot")
+            plot = check_output_file(plot, "--plot")
         try:
             resolved = _case(case, settings, model, vacuum)
             equations = build_equations(resolved)
