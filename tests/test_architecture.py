@@ -159,7 +159,7 @@ def test_the_command_line_modules_import_downward(level):
 
 
 LAYERS = {"errors": 0, "validation": 0, "_version": 0, "resources": 0, "jsonable": 0,
-          "rootfinding": 0, "blas_threads": 0,
+          "rootfinding": 0, "blas_threads": 0, "heap": 0,
           "model": 1, "analyses": 2, "plots": 3, "studies": 4, "interfaces": 5}
 TOP = 6  # hingeless/__init__.py and __main__.py
 

@@ -47,6 +47,7 @@ except ImportError:  # pragma: no cover - older typer on click
 
 from hingeless._version import __version__
 from hingeless.blas_threads import limit_blas_threads
+from hingeless.heap import keep_freed_memory
 from hingeless.interfaces import (cli_campbell, cli_convert, cli_response, cli_rotor,
                                   cli_stability, cli_sweep)
 from hingeless.interfaces.cli_options import parse_theta, parse_theta_range
@@ -112,8 +113,10 @@ def _root(
     Angles are in rad, frequencies and real parts per rev, deflections divided by R.
     """
     # Every command computes with BLAS on one thread unless the environment says otherwise
-    # (hingeless.blas_threads: many small products, a thread pool only costs).
+    # (hingeless.blas_threads: many small products, a thread pool only costs), and the
+    # allocator keeps the memory numpy frees for the next arrays (hingeless.heap).
     limit_blas_threads(1)
+    keep_freed_memory()
 
 
 # The commands, in the order of ``hingeless --help``.

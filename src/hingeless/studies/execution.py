@@ -24,6 +24,7 @@ from typing import Any
 
 from ..errors import SweepError
 from ..blas_threads import limit_blas_threads
+from ..heap import keep_freed_memory
 
 __all__ = ["SerialExecutor", "process_pool", "stop_pool", "shutdown_soon", "run_tasks",
            "connect"]
@@ -47,9 +48,12 @@ def _ignore_interrupts() -> None:
     with a BLAS pool each would spin against each other on the cores they share). A worker
     forked from a caller that runs one thread already is left as it is: setting the count
     again would start OpenBLAS's thread pools anew in it, threads that spin ~0.1 s of CPU
-    each (tests/test_blas_threads.py)."""
+    each (tests/test_blas_threads.py). The allocator keeps the memory numpy frees
+    (:func:`hingeless.heap.keep_freed_memory`; a forked worker has its caller's setting
+    already)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     limit_blas_threads(1)
+    keep_freed_memory()
 
 
 def process_pool(workers: int) -> cf.ProcessPoolExecutor:

@@ -47,6 +47,7 @@ from ..analyses.analysis import refuse_at_rest, resolve_case
 from ..analyses.equilibrium import CONTINUATION_STEP
 from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
 from ..blas_threads import one_blas_thread
+from ..heap import keep_freed_memory
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
@@ -114,7 +115,9 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
          while_waiting: Callable[[], Any]):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
-    called while workers compute (the imports the caller will need)."""
+    called while workers compute (the imports the caller will need). The allocator keeps
+    the memory numpy frees from here on (:func:`hingeless.heap.keep_freed_memory`)."""
+    keep_freed_memory()
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
