@@ -74,3 +74,35 @@ def test_a_map_search_does_not_import_scipy_optimize():
     # 0.8 and 1.1 are both nearest to 1: an assignment problem (0.8 + 0.1 + 3 is the
     # least total distance), solved without scipy.optimize.
     assert out == ["0", "1", "2", "False"]
+
+
+def test_one_problem_is_the_stack_of_one():
+    """tracking._assignment's own path for one problem (the rows' minima when they are the
+    one optimal assignment) gives the pairs, dtypes included, of the stacked
+    _assignments and of linear_sum_assignment: clear minima, ties, a near tie inside
+    ASSIGNMENT_GAP, two rows wanting one column, more rows than columns, 1 x 1; a NaN refused by both."""
+    from hingeless.analyses.tracking import ASSIGNMENT_GAP, _assignment, _assignments
+
+    rng = np.random.default_rng(7)
+    clear = np.abs(rng.normal(size=(6, 8))) + 10.0
+    clear[np.arange(6), [3, 0, 7, 1, 5, 2]] = 0.1  # each row's own least column
+    near = clear.copy()
+    near[2, 4] = 0.1 + 0.5 * ASSIGNMENT_GAP  # a second least inside the gap
+    shared = clear.copy()
+    shared[4, 3] = 0.05  # rows 0 and 4 both least in column 3
+    tie = np.ones((3, 3))
+    tall = np.abs(rng.normal(size=(5, 3)))
+    nan = clear.copy()
+    nan[1, 2] = np.nan
+    for cost in (clear, near, shared, tie, tall, np.array([[2.0]]),
+                 np.abs(rng.normal(size=(36, 36)))):
+        rows, cols = _assignment(cost)
+        stacked = _assignments(cost[None])
+        assert rows.dtype == stacked[0].dtype and cols.dtype == stacked[1].dtype
+        assert np.array_equal(rows, stacked[0][0]) and np.array_equal(cols, stacked[1][0])
+        if np.isfinite(cost).all():
+            reference = linear_sum_assignment(cost)
+            assert np.array_equal(rows, reference[0]) and np.array_equal(cols, reference[1])
+    for call in (lambda: _assignment(nan), lambda: _assignments(nan[None])):
+        with pytest.raises(ValueError, match="invalid numeric entries"):
+            call()

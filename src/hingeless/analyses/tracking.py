@@ -682,6 +682,21 @@ def _assignments(cost):
 
 
 def _assignment(cost):
-    """:func:`scipy.optimize.linear_sum_assignment` of one problem, by :func:`_assignments`."""
-    rows, cols = _assignments(np.asarray(cost)[None])
+    """:func:`scipy.optimize.linear_sum_assignment` of one problem, by :func:`_assignments`
+    (its rows' minima, when they are the one optimal assignment, found here on the 2-D
+    array: the same test and pairs without the stack's bookkeeping, a θ_crit scan asks for
+    one at each of its steps)."""
+    cost = np.asarray(cost)
+    k, m = cost.shape
+    if 0 < k <= m:
+        best = np.argmin(cost, axis=1)
+        if m > 1:
+            ordered = np.partition(cost, 1, axis=1)
+            least = ordered[:, 0]
+            clear = (ordered[:, 1] - least > ASSIGNMENT_GAP * (1.0 + np.abs(least))).all()
+        else:
+            clear = True
+        if clear and (k == 1 or (np.diff(np.sort(best)) != 0).all()):
+            return np.arange(k), best
+    rows, cols = _assignments(cost[None])
     return rows[0], cols[0]

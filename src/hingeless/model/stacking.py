@@ -144,22 +144,29 @@ def _stack_constants(objects, where=""):
     return dataclasses.replace(first, **changes)
 
 
+@functools.lru_cache(maxsize=None)
+def _selected_plan(cls) -> tuple:
+    """(name, nested) of each field of ``cls`` that a selection of points indexes (the
+    per-point ones; ``nested``: a dataclass of its own, :data:`BY_FIELDS`)."""
+    return tuple((name, rule == BY_FIELDS) for name, rule in _plan(cls)
+                 if rule not in (OWN, SHARED))
+
+
 def _select_constants(constants, index, compact=False):
     """The stacked ``constants`` of the points ``index`` only (``compact``: constants of
     :func:`compact_constants`, whose one-row arrays, equal at every point, stay as they
     are)."""
     changes = {}
-    for name, rule in _plan(type(constants)):
-        value = getattr(constants, name)
-        if value is None or rule in (OWN, SHARED):
+    fields = getattr(constants, "__dict__", None)
+    for name, nested in _selected_plan(type(constants)):
+        value = getattr(constants, name) if fields is None else fields[name]
+        if value is None:
             continue
-        if rule == BY_FIELDS:
+        if nested:
             changes[name] = _select_constants(value, index, compact)
-        elif compact and isinstance(value, np.ndarray) and value.shape[0] == 1:
-            continue
-        elif isinstance(value, tuple):
+        elif type(value) is tuple:
             changes[name] = tuple(part[index] for part in value)
-        else:
+        elif not (compact and value.shape[0] == 1):
             changes[name] = value[index]
     return _replaced(constants, changes)
 
