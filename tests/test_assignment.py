@@ -80,7 +80,8 @@ def test_one_problem_is_the_stack_of_one():
     """tracking._assignment's own path for one problem (the rows' minima when they are the
     one optimal assignment) gives the pairs, dtypes included, of the stacked
     _assignments and of linear_sum_assignment: clear minima, ties, a near tie inside
-    ASSIGNMENT_GAP, two rows wanting one column, more rows than columns, 1 x 1; a NaN refused by both."""
+    ASSIGNMENT_GAP, two rows wanting one column, more rows than columns, 1 x 1; a NaN
+    refused by both."""
     from hingeless.analyses.tracking import ASSIGNMENT_GAP, _assignment, _assignments
 
     rng = np.random.default_rng(7)

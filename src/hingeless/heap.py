@@ -17,10 +17,11 @@ the 1,240-point eigen sweep's chunk 2.15 → 1.98 × eig per point of CPU time, 
 :data:`TRIM_THRESHOLD`), so the freed arrays' pages stay with the process for the next
 ones: at most :data:`TRIM_THRESHOLD` of free heap is kept, and an array above
 :data:`MMAP_THRESHOLD` is still mapped on its own. The command line and the package's
-worker processes set it, and so does a sweep run from Python (:func:`hingeless.studies.sweeps.run_sweep`),
-for the rest of the process (glibc cannot be asked for its setting, so it cannot be given
-back); unless the user has set the allocator in the environment
-(:data:`USER_VARIABLES`). Elsewhere (another C library, another system) nothing is done.
+worker processes set it, and so does a sweep run from Python
+(:func:`hingeless.studies.sweeps.run_sweep`), for the rest of the process (glibc cannot be
+asked for its setting, so it cannot be given back); unless the user has set the allocator
+in the environment (:data:`USER_VARIABLES`). Elsewhere (another C library, another
+system) nothing is done.
 Results do not depend on it: where an array's memory comes from changes no arithmetic.
 """
 
