@@ -37,6 +37,22 @@ def _spread(array):
     return array
 
 
+def _factor(value, block, kept):
+    """``value`` as the factor of the derivative block ``block`` (batch or 1, D, G): a
+    field's value (batch, G) repeated over the D directions, made once per D and kept in
+    the dict ``kept`` (numpy multiplies two arrays of one shape about twice as fast as it
+    broadcasts a (batch, 1, G) over D; the products are the same, element by element);
+    any other operand spread (:func:`_spread`)."""
+    width = block.shape[1]
+    if not (type(value) is np.ndarray and value.ndim == 2 and width > 1
+            and value.shape[1] > 1):
+        return _spread(value)
+    out = kept.get(width)
+    if out is None:
+        out = kept[width] = np.repeat(value[:, None, :], width, axis=1)
+    return out
+
+
 def _rmat(array, matrix):
     """``array @ matrix`` over the last axis, as one 2-D product."""
     shape = array.shape
@@ -54,12 +70,19 @@ class Jet:
         Block name -> derivative array (batch or 1, D, G).
     """
 
-    __slots__ = ("value", "blocks")
+    __slots__ = ("value", "blocks", "_wide")
     __array_ufunc__ = None  # ndarray (op) Jet -> the Jet's reflected operator
 
     def __init__(self, value, blocks):
         self.value = value
         self.blocks = blocks
+        self._wide = None
+
+    def _value_for(self, block):
+        """The value as the factor of ``block`` (:func:`_factor`), kept on the jet."""
+        if self._wide is None:
+            self._wide = {}
+        return _factor(self.value, block, self._wide)
 
     # ------------------------------------------------------------------ arithmetic
     def __add__(self, other):
@@ -110,17 +133,15 @@ class Jet:
         if isinstance(other, Jet):
             blocks = {}
             if other.value is not None:
-                ov = _spread(other.value)
                 for key, a in self.blocks.items():
-                    blocks[key] = a * ov
+                    blocks[key] = a * other._value_for(a)
             if self.value is not None:
-                sv = _spread(self.value)
                 for key, b in other.blocks.items():
                     a = blocks.get(key)
                     if a is None:
-                        blocks[key] = sv * b
+                        blocks[key] = self._value_for(b) * b
                         continue
-                    term = sv * b
+                    term = self._value_for(b) * b
                     if term.shape == a.shape and term.dtype == a.dtype:
                         a += term  # a is this call's own a * ov: a + sv * b, in place
                     else:
@@ -133,23 +154,23 @@ class Jet:
                 return ZERO
             if other == 1.0:
                 return self
-        spread = _spread(other)
+        kept = {}
         return Jet(None if self.value is None else self.value * other,
-                   {key: a * spread for key, a in self.blocks.items()})
+                   {key: a * _factor(other, a, kept) for key, a in self.blocks.items()})
 
     __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
-            ov = _spread(other.value)
             if self.value is None:
-                return Jet(None, {key: a / ov for key, a in self.blocks.items()})
+                return Jet(None, {key: a / other._value_for(a)
+                                  for key, a in self.blocks.items()})
             value = self.value / other.value
-            blocks = {key: a / ov for key, a in self.blocks.items()}
-            ratio = _spread(value)
+            blocks = {key: a / other._value_for(a) for key, a in self.blocks.items()}
+            kept = {}
             for key, b in other.blocks.items():
                 a = blocks.get(key)
-                term = (ratio * b) / ov
+                term = (_factor(value, b, kept) * b) / other._value_for(b)
                 if a is None:
                     blocks[key] = np.negative(term, out=term)
                 elif term.shape == a.shape and term.dtype == a.dtype:
@@ -157,14 +178,14 @@ class Jet:
                 else:
                     blocks[key] = a - term
             return Jet(value, blocks)
-        spread = _spread(other)
+        kept = {}
         return Jet(None if self.value is None else self.value / other,
-                   {key: a / spread for key, a in self.blocks.items()})
+                   {key: a / _factor(other, a, kept) for key, a in self.blocks.items()})
 
     def __rtruediv__(self, other):  # other / self, other not a jet
         value = other / self.value
-        factor = _spread(-value / self.value)
-        return Jet(value, {key: a * factor for key, a in self.blocks.items()})
+        factor, kept = -value / self.value, {}
+        return Jet(value, {key: a * _factor(factor, a, kept) for key, a in self.blocks.items()})
 
     # ------------------------------------------------------------------ functions
     def integral(self, matrix):
@@ -178,9 +199,10 @@ class Jet:
         s, c = np.sin(angle), np.cos(angle)
         # a * (−sin) is −(a * sin) exactly (IEEE products are symmetric in sign): one
         # product per block instead of a product and a negation.
-        c3, minus_s3 = _spread(c), _spread(-s)
-        return (Jet(s, {key: a * c3 for key, a in self.blocks.items()}),
-                Jet(c, {key: a * minus_s3 for key, a in self.blocks.items()}))
+        minus_s, kept_c, kept_s = -s, {}, {}
+        return (Jet(s, {key: a * _factor(c, a, kept_c) for key, a in self.blocks.items()}),
+                Jet(c, {key: a * _factor(minus_s, a, kept_s)
+                        for key, a in self.blocks.items()}))
 
     def block(self, key, batch, width):
         """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""
