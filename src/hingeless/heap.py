@@ -5,13 +5,13 @@ hundreds of kB each. With glibc's defaults an array above its mmap threshold (12
 start, then raised to the largest one freed) is mapped anew each time, and the heap's free
 top above the trim threshold (twice that) is given back to the system at each free; either
 way the next array's pages are new to the process, and the kernel zeroes each 4 kB page at
-its first touch. Measured 2026-12-24 (this 2-core machine, load 2–3, N = 6, the stacked
+its first touch. Measured 2026-12-24 (this 2-core machine, load 5, N = 6, the stacked
 linearization of :meth:`~hingeless.model.equations.BladeEquations.linearization` repeated
-in a fresh process): 1,540 page faults per pass of 22 points (4.6 ms), 12,860 per pass of
-144 points (30 ms); with the settings below none, 2.1 ms and 10.7 ms. In a whole
-command the arrays' sizes vary and the allocator's own adaptation catches part of it:
-the 1,240-point eigen sweep's chunk 2.15 → 1.98 × eig per point of CPU time, the 12 × 12
-θ_crit map 29.3 → 26.8 × (docs/sweeps.md, "The heap").
+in a fresh process, ``benchmarks/analysis_cost.py``): 1,759 page faults and 4.9 ms per pass
+of 22 points, 5,788 and 13.5 ms per pass of 64; with the settings below none, 2.1 ms and
+4.4 ms. In a whole command the arrays' sizes vary and the allocator's own adaptation
+catches part of it: the 1,240-point eigen sweep's chunk 2.21 → 2.00 × eig per point of CPU
+time (docs/sweeps.md, "The heap").
 
 :func:`keep_freed_memory` raises the two thresholds (:data:`MMAP_THRESHOLD`,
 :data:`TRIM_THRESHOLD`), so the freed arrays' pages stay with the process for the next

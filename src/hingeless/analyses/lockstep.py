@@ -666,7 +666,11 @@ class LockstepEngine:
 CRITICAL_WINDOW = 64
 """Most points of a :func:`critical_points` call whose searches are carried at once: a
 point that finishes makes room for the next, so that every round holds about this many
-(at N = 6 the jet pass costs 0.49 × eig per point at 64 points, 0.61 at 32, 0.66 at 128)."""
+(at N = 6 the jet pass costs 0.49 × eig per point at 64 points, 0.61 at 32, 0.66 at 128;
+with the allocator's setting of :mod:`hingeless.heap` and the jets' repeated factors, 0.54 at
+22, 0.35 at 64, 0.37 at 144, ``benchmarks/analysis_cost.py``, 2026-12-24). The outcomes'
+last bits depend on it (OpenBLAS rounds a product's odd last row in another kernel): all 72
+points of the 12 × 12 map's pass at once take 4 % less time, θ_crit within 6e-15 rad."""
 
 
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,
