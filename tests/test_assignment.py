@@ -107,3 +107,23 @@ def test_one_problem_is_the_stack_of_one():
     for call in (lambda: _assignment(nan), lambda: _assignments(nan[None])):
         with pytest.raises(ValueError, match="invalid numeric entries"):
             call()
+
+
+def test_match_roots_is_the_assignment_completed_by_the_nearest():
+    """match_roots (the rows' minima straight where they settle the problem) equals its
+    rule written out: each previous root's nearest new one, then the optimal pairs of
+    pair_roots in their place; on clear steps, collisions, more and fewer new roots."""
+    from hingeless.analyses.tracking import match_roots, pair_roots
+
+    rng = np.random.default_rng(11)
+    roots = rng.normal(size=36) + 1j * rng.normal(size=36)
+    moved = roots + 1e-3 * (rng.normal(size=36) + 1j * rng.normal(size=36))
+    collide = moved.copy()
+    collide[[4, 5]] = roots[4] + 1e-6  # two previous roots nearest one new one
+    for previous, current in ((roots, moved), (roots, collide), (roots, moved[:30]),
+                              (roots[:30], moved), (roots[:1], moved[:1])):
+        rows, cols, cost = pair_roots(previous, current)
+        expected = np.argmin(cost, axis=1)
+        expected[rows] = cols
+        got = match_roots(previous, current)
+        assert got.dtype == expected.dtype and np.array_equal(got, expected)

@@ -616,7 +616,11 @@ def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     previous roots extrapolated to the current step, see :func:`predict_roots`); roots
     that appear or vanish (a pair turning real) are matched to the nearest one left.
     """
-    rows, cols, cost = pair_roots(previous, current)
+    cost = np.abs(previous[:, None] - current[None, :])
+    best = _row_minima(cost)
+    if best is not None:  # each root's nearest: index = argmin, the pairs the same
+        return best
+    rows, cols = _assignment(cost)
     index = np.argmin(cost, axis=1)
     index[rows] = cols
     return index
@@ -681,22 +685,32 @@ def _assignments(cost):
     return rows, cols
 
 
+def _row_minima(cost):
+    """The columns of the rows' minima of one problem ``cost`` (k, m) when they are its one
+    optimal assignment by :func:`_assignments`' test (k <= m, each row's least cost in a
+    column of its own and beating the row's next cost by more than :data:`ASSIGNMENT_GAP`,
+    relative), else None: the test on the 2-D array, without the stack's bookkeeping (a
+    θ_crit scan asks for one problem at each of its steps)."""
+    k, m = cost.shape
+    if not 0 < k <= m:
+        return None
+    best = np.argmin(cost, axis=1)
+    if m > 1:
+        ordered = np.partition(cost, 1, axis=1)
+        least = ordered[:, 0]
+        if not (ordered[:, 1] - least > ASSIGNMENT_GAP * (1.0 + np.abs(least))).all():
+            return None
+    if k > 1 and not (np.diff(np.sort(best)) != 0).all():
+        return None
+    return best
+
+
 def _assignment(cost):
     """:func:`scipy.optimize.linear_sum_assignment` of one problem, by :func:`_assignments`
-    (its rows' minima, when they are the one optimal assignment, found here on the 2-D
-    array: the same test and pairs without the stack's bookkeeping, a θ_crit scan asks for
-    one at each of its steps)."""
+    (the rows' minima found by :func:`_row_minima` where they settle it)."""
     cost = np.asarray(cost)
-    k, m = cost.shape
-    if 0 < k <= m:
-        best = np.argmin(cost, axis=1)
-        if m > 1:
-            ordered = np.partition(cost, 1, axis=1)
-            least = ordered[:, 0]
-            clear = (ordered[:, 1] - least > ASSIGNMENT_GAP * (1.0 + np.abs(least))).all()
-        else:
-            clear = True
-        if clear and (k == 1 or (np.diff(np.sort(best)) != 0).all()):
-            return np.arange(k), best
+    best = _row_minima(cost)
+    if best is not None:
+        return np.arange(cost.shape[0]), best
     rows, cols = _assignments(cost[None])
     return rows[0], cols[0]
