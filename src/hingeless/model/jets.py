@@ -49,7 +49,7 @@ def _factor(value, block, kept):
         return _spread(value)
     out = kept.get(width)
     if out is None:
-        out = kept[width] = np.repeat(value[:, None, :], width, axis=1)
+        out = kept[width] = value[:, None, :].repeat(width, axis=1)
     return out
 
 
@@ -79,10 +79,16 @@ class Jet:
         self._wide = None
 
     def _value_for(self, block):
-        """The value as the factor of ``block`` (:func:`_factor`), kept on the jet."""
-        if self._wide is None:
-            self._wide = {}
-        return _factor(self.value, block, self._wide)
+        """The value as the factor of ``block`` (:func:`_factor`), kept on the jet for each
+        number of directions D."""
+        kept = self._wide
+        if kept is None:
+            kept = self._wide = {}
+        width = block.shape[1]
+        out = kept.get(width)
+        if out is None:
+            out = kept[width] = _factor(self.value, block, {})
+        return out
 
     # ------------------------------------------------------------------ arithmetic
     def __add__(self, other):
