@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
-from .linear import INFLOW_APPARENT_MASS, Stability
+from .linear import INFLOW_APPARENT_MASS, Stability, inflow_coupling
 
 __all__ = ["eigenvalue_slopes", "stacked_slopes"]
 
@@ -122,13 +122,16 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     n = eqs.size
     q, lam = states[:, :n], states[:, n]
     mode, air = eqs.options.inflow_dynamics, bool(eqs.has_aero)
-    bordered = mode == "dynamic" or (mode == "quasi-static" and air)
     if mode != "frozen" and air:
         lin, thrust = eqs.thrust_linearization(q, thetas, lam)
     else:
         lin, thrust = eqs.linearization(q, thetas, lam), None
-    rated = (mode == "dynamic" and air and lin.inflow_rate_column is not None
-             and thrust.inflow_rate is not None)
+    # The inflow perturbation of the state matrix's (§8.4; None: frozen, or in vacuo), so
+    # that B(s) is the pencil of the same equations; in vacuo the dynamic inflow state is
+    # uncoupled.
+    coupling = inflow_coupling(eqs, lin, thrust, lam, point=None)
+    bordered = coupling is not None or mode == "dynamic"
+    rated = coupling is not None and coupling.rate_column is not None
     ss = s[..., None, None]
     M, C, K = (a[:, None] for a in (lin.mass, lin.damping, lin.stiffness))
     m = n + 1 if bordered else n
@@ -138,26 +141,25 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     Bs[..., :n, :n] = 2.0 * ss * M + C
     if bordered:
         sv = s[..., None]
-        if air:
-            r = lin.inflow_column[:, None]
-            t_q, t_d, t_a = (a[:, None] for a in (thrust.coordinates, thrust.rates,
-                                                  thrust.accelerations))
-            t_lam = thrust.inflow[:, None]
-        else:  # in vacuo the inflow state is uncoupled (dynamic inflow only)
+        if coupling is not None:
+            r, t_q, t_d, t_a = (a[:, None] for a in (
+                coupling.column, coupling.coordinates, coupling.rates,
+                coupling.accelerations))
+            stiffness = np.asarray(coupling.stiffness)[:, None]  # D = 4|λ₀| − T_λ
+        else:
             r = t_q = t_d = t_a = np.zeros((P, 1, n))
-            t_lam = np.zeros((P, 1))
-        stiffness = 4.0 * np.abs(lam)[:, None] - t_lam  # D = 4|λ₀| − T_λ
+            stiffness = 4.0 * np.abs(lam)[:, None]
         B[..., :n, n] = r
         B[..., n, :n] = -(t_q + sv * t_d + sv * sv * t_a)
         B[..., n, n] = stiffness
         Bs[..., n, :n] = -(t_d + 2.0 * sv * t_a)
         if mode == "dynamic":
-            inertia = float(INFLOW_APPARENT_MASS) - (thrust.inflow_rate[:, None] if rated
-                                                     else 0.0)
+            inertia = float(INFLOW_APPARENT_MASS) if coupling is None else (
+                coupling.apparent_mass - np.asarray(coupling.rate_thrust)[..., None])
             B[..., n, n] += s * inertia
             Bs[..., n, n] = inertia
             if rated:
-                rate_column = lin.inflow_rate_column[:, None]
+                rate_column = coupling.rate_column[:, None]
                 B[..., :n, n] += sv * rate_column
                 Bs[..., :n, n] = rate_column
     right, left = _null_vectors(B)
