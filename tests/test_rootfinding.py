@@ -155,6 +155,24 @@ def test_newton_keeps_inside_the_bracket_on_a_kinked_function():
     assert abs(found - 0.61) <= 1e-8 and all(0.0 < x < 1.0 for x in values)
 
 
+def test_newton_bisects_where_the_slope_is_not_a_number():
+    """A slope that could not be computed (NaN, docs/theory.md §20.2's unreliable roots): no
+    interpolant, no Newton step; the bracket is bisected to the tolerance (the root
+    0.61 within 1e-8, every iterate inside, about log2(1/1e-8) ≈ 27 values)."""
+    from hingeless.rootfinding import hermite_root
+
+    assert hermite_root(0.0, -1.0, float("nan"), 1.0, 1.0, 1.0) is None
+    found, values, _ = _newton(lambda x: x - 0.61, lambda x: float("nan"), 0.0, 1.0)
+    assert abs(found - 0.61) <= 1e-8 and all(0.0 < x < 1.0 for x in values)
+    assert 20 <= len(values) <= 40
+    # NaN at the ends only: the midpoint first, then exact Newton steps, quickly.
+    def slope(x):
+        return float("nan") if x in (0.0, 1.0) else 3.0 * x * x
+
+    found, values, _ = _newton(lambda x: x ** 3 - 0.2, slope, 0.0, 1.0)
+    assert abs(found - 0.2 ** (1.0 / 3.0)) <= 1e-8 and values[0] == 0.5 and len(values) <= 8
+
+
 def test_newton_refuses_a_bracket_without_a_sign_change():
     from hingeless.errors import BracketError
     from hingeless.rootfinding import newton_steps

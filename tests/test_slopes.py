@@ -124,3 +124,102 @@ def test_the_newton_refinement_in_lockstep_is_the_one_point_one():
         assert lock.crossing[2] == alone.crossing[2]
         assert (lock.evaluations, lock.slopes) == (alone.evaluations, alone.slopes)
         assert lock.slopes >= 2
+
+
+def _stencil(equations, analysis, step):
+    """The five-point central difference (−s(θ+2h) + 8s(θ+h) − 8s(θ−h) + s(θ−2h))/12h of
+    converged eigenvalues (truncation ~h⁴/30 s⁽⁵⁾), each root paired by optimal assignment."""
+    eq = analysis.equilibrium
+    out = {}
+    for k in (-2, -1, 1, 2):
+        state = solve_equilibrium(equations, eq.theta + k * step,
+                                  coordinates=eq.coordinates, inflow=eq.inflow)
+        values = light_analysis(equations, state).eigenvalues
+        out[k] = values[match(values, analysis.eigenvalues)]
+    return (-out[2] + 8.0 * out[1] - 8.0 * out[-1] + out[-2]) / (12.0 * step)
+
+
+@pytest.mark.parametrize("case, settings, theta", [
+    # precone 0.04, a CSV section table with pretwist, c.g. offset and root cutout
+    ("examples/hingeless-soft-inplane.toml", {"inflow_dynamics": "dynamic"}, 0.15),
+    (NONUNIFORM, {"inflow_dynamics": "dynamic", "aero": "steady"}, 0.2),
+    (NONUNIFORM, {"inflow_dynamics": "quasi-static", "aero": "quasi-steady", "modes": 3}, 0.2),
+    ("seed-eq15", {"inflow_dynamics": "quasi-static", "modes": 8}, 0.25),
+    ("seed-eq15", {"inflow_dynamics": "dynamic", "damping_flap": 0.02, "damping_lag": 0.01,
+                   "damping_torsion": 0.01}, 0.2),
+    ("seed-eq15", {"inflow_dynamics": "dynamic", "model": "rigid"}, 0.2),
+    # λ₀ < 0 (sign(λ₀) = −1 in D's path derivative), the seed's k = 3/8
+    ("seed-eq15", {"inflow_dynamics": "dynamic", "aero": "quasi-steady", "inflow": "seed",
+                   "rotary_inertia": True}, -0.1),
+])
+def test_slopes_against_five_point_differences_on_other_models(case, settings, theta):
+    """The options the Richardson test above leaves out (precone with a CSV table, the
+    steady and quasi-steady air, N = 3 and 8, structural damping, the rigid blade in air,
+    a negative inflow) against the five-point differences at h = 2e-3 and 1e-3 rad
+    extrapolated, (16 D(h/2) − D(h))/15: truncation ~h⁶, and the equilibria converged to a
+    residual of 1e-12 (not to rounding) differenced over 12h, ~1e-9 per rev per rad;
+    measured 5e-11–1.9e-9 (the two differences themselves 2e-9–1.7e-7 apart; without the
+    path term the slopes are off by more than 1e-2)."""
+    equations = build_equations(case, **settings)
+    analysis = _analysis(equations, theta)
+    slopes = eigenvalue_slopes(equations, analysis)
+    coarse, fine = _stencil(equations, analysis, 2e-3), _stencil(equations, analysis, 1e-3)
+    assert np.abs(slopes).max() > 0.4
+    np.testing.assert_allclose(slopes, (16.0 * fine - coarse) / 15.0, rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("inflow", ["quasi-static", "dynamic"])
+def test_at_zero_inflow_the_slope_is_the_one_from_above(inflow):
+    """θ = 0 of the untwisted seed blade: λ₀ = 0, where D = 4|λ₀| − T_λ has a kink and the
+    roots move as |θ| (the flap root's damping by ∓3.9 per rev per rad either side). The
+    slope is the derivative from above (θ increasing, as the scan and the refinement go):
+    against the one-sided difference (4s(h) − s(2h) − 3s(0))/2h, h = 1e-5 rad (truncation
+    ~h² s‴, rounding 1e-13/h: ≲ 1e-7), and far from the one from below."""
+    equations = build_equations("seed-eq15", inflow_dynamics=inflow)
+    analysis = _analysis(equations, 0.0)
+    assert analysis.equilibrium.inflow == 0.0
+    slopes = eigenvalue_slopes(equations, analysis)
+    eq, base = analysis.equilibrium, analysis.eigenvalues
+    sides = {}
+    for sign in (1.0, -1.0):
+        found = []
+        for step in (1e-5, 2e-5):
+            state = solve_equilibrium(equations, sign * step, coordinates=eq.coordinates,
+                                      inflow=eq.inflow)
+            values = light_analysis(equations, state).eigenvalues
+            found.append(values[match(values, base)])
+        sides[sign] = sign * (4.0 * found[0] - found[1] - 3.0 * base) / 2e-5
+    np.testing.assert_allclose(slopes, sides[1.0], rtol=0, atol=1e-6)
+    assert np.abs(sides[1.0] - sides[-1.0]).max() > 5.0
+
+
+def test_a_value_that_is_not_a_root_has_no_slope():
+    """NaN, not a number that looks like a slope: the values 1e-3 off the roots (the null
+    vectors' estimated distance to a root 1e-3, above ROOT_DISTANCE); the roots themselves
+    all have theirs."""
+    equations = build_equations("seed-eq15", inflow_dynamics="dynamic")
+    analysis = _analysis(equations, 0.2)
+    eq = analysis.equilibrium
+    arguments = (np.append(eq.coordinates, eq.inflow)[None], np.array([eq.theta]),
+                 analysis.tangent[None])
+    assert np.isfinite(stacked_slopes(equations, *arguments, analysis.eigenvalues[None])).all()
+    off = stacked_slopes(equations, *arguments, (analysis.eigenvalues + 1e-3)[None])
+    assert np.isnan(off).all()
+
+
+def test_a_slope_request_without_a_path_tangent_is_nan_for_that_analysis_only():
+    """An analysis whose static Jacobian is singular has no tangent: its slope is NaN (the
+    Newton refinement then bisects), the other analysis' of the same request its own."""
+    import dataclasses
+
+    from hingeless.analyses.requests import EigenvalueSlopes
+
+    equations = build_equations("seed-eq15")
+    first, second = _analysis(equations, 0.1), _analysis(equations, 0.2)
+    values = (complex(first.eigenvalues[0]), complex(second.eigenvalues[0]))
+    both = EigenvalueSlopes(equations, (first, second), values).solve()
+    lost = EigenvalueSlopes(equations, (dataclasses.replace(first, tangent=None), second),
+                            values).solve()
+    assert np.isnan(lost[0]) and lost[1] == both[1]
+    assert both[1] == pytest.approx(eigenvalue_slopes(equations, second, roots=[0])[0],
+                                    rel=1e-12)  # a batch of two against one: rounding

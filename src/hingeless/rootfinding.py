@@ -119,7 +119,10 @@ def hermite_root(low: float, f_low: float, d_low: float, high: float, f_high: fl
     """The first root in [low, high] of the cubic Hermite interpolant of f through the
     values and derivatives at both ends, and the interpolant's derivative there; None when
     it has no real root inside (f_low and f_high of opposite signs make one likely, not
-    certain, when a derivative is wild)."""
+    certain, when a derivative is wild); None also when a value or derivative is not finite
+    (a slope that could not be computed, NaN)."""
+    if not np.all(np.isfinite([low, f_low, d_low, high, f_high, d_high])):
+        return None
     width = high - low
     # H(t) = h00 f0 + h10 w d0 + h01 f1 + h11 w d1 on t in [0, 1], as a cubic in t.
     m0, m1 = width * d_low, width * d_high

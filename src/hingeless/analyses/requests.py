@@ -115,7 +115,8 @@ class EigenvalueSlopes(Request):
     analyses ``analyses`` of the point ``equations`` (light or full, with their tangents),
     the root of value ``values[i]`` of ``analyses[i]``
     (:func:`~hingeless.analyses.slopes.eigenvalue_slopes`) → ndarray of complex, one per
-    analysis [per rev per rad]."""
+    analysis [per rev per rad]; NaN for an analysis without a path tangent (a singular
+    static Jacobian) and where :func:`~hingeless.analyses.slopes.stacked_slopes` gives it."""
 
     kind: ClassVar[str] = "slope"
     equations: BladeEquations
@@ -126,8 +127,9 @@ class EigenvalueSlopes(Request):
         """(states z = (q, λ), pitches, tangents, values) of the analyses."""
         states = [np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
                   for a in self.analyses]
-        return (states, [a.theta for a in self.analyses],
-                [np.asarray(a.tangent) for a in self.analyses], list(self.values))
+        tangents = [np.full(len(z), np.nan) if a.tangent is None else np.asarray(a.tangent)
+                    for a, z in zip(self.analyses, states)]
+        return states, [a.theta for a in self.analyses], tangents, list(self.values)
 
     def solve(self):
         states, thetas, tangents, values = self.arguments()

@@ -28,7 +28,17 @@ from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
 from .linear import INFLOW_APPARENT_MASS, Stability, inflow_coupling
 
-__all__ = ["eigenvalue_slopes", "stacked_slopes"]
+__all__ = ["eigenvalue_slopes", "stacked_slopes", "ROOT_DISTANCE", "CONDITION_LIMIT"]
+
+ROOT_DISTANCE = 1e-8
+"""Largest distance of a value from a root of B(s), relative to 1 + |s|, estimated to first
+order from its null vectors' residuals, |B φ̃|/|ψ̃ᴴ B_s φ̃| (and the left one's), whose
+slope is returned [-]: ~1e-14 at a root the eigen-analysis computed."""
+
+CONDITION_LIMIT = 1e10
+"""Largest condition |B_s|_F/|ψ̃ᴴ B_s φ̃| (unit null vectors) of a root whose slope is
+returned [-]: 1–2·10⁴ on the blades of the tests (N = 3 to 12); near a defective root (two
+roots coalescing, where ds/dθ is unbounded) it grows as the inverse of their distance."""
 
 
 def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None) -> np.ndarray:
@@ -47,7 +57,9 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
     -------
     ndarray of complex, shape (k,)
         dσ/dθ + i dω/dθ of each root [per rev per rad], with the options' inflow
-        perturbation (frozen, quasi-static, dynamic).
+        perturbation (frozen, quasi-static, dynamic); at λ₀ = 0 (the kink of the momentum
+        term 4|λ₀|) the derivative from above; NaN for a root whose slope cannot be given
+        (as :func:`stacked_slopes`).
 
     Raises
     ------
@@ -105,20 +117,27 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     thetas : ndarray, shape (P,)
         Their pitch [rad].
     tangents : ndarray, shape (P, n + 1)
-        Their path tangents dz/dθ [per rad].
+        Their path tangents dz/dθ [per rad] (NaN: none, a singular static Jacobian; the
+        point's slopes are NaN).
     values : ndarray of complex, shape (P, k)
         The roots to differentiate at each point [per rev].
 
     Returns
     -------
     ndarray of complex, shape (P, k)
-        ds/dθ [per rev per rad].
+        ds/dθ [per rev per rad]; NaN where a value is not a root to :data:`ROOT_DISTANCE`
+        (or its inverse iteration did not converge) or the root is numerically defective
+        (its condition above :data:`CONDITION_LIMIT`: two roots coalescing, ds/dθ
+        unbounded) (docs/theory.md §20.2).
     """
     eqs = equations
     states, tangents = np.asarray(states, dtype=float), np.asarray(tangents, dtype=float)
     thetas = np.asarray(thetas, dtype=float)
     s = np.asarray(values, dtype=complex)
     P, k = s.shape
+    lost = ~np.isfinite(tangents).all(axis=1)  # no tangent (NaN): no slope, NaN
+    if lost.any():
+        tangents = np.where(lost[:, None], 0.0, tangents)
     n = eqs.size
     q, lam = states[:, :n], states[:, n]
     mode, air = eqs.options.inflow_dynamics, bool(eqs.has_aero)
@@ -190,10 +209,27 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     numerator = np.sum(np.conj(left[..., :n]) * along, axis=-1)
     if bordered:
         # g = m_a λ̇ + 2λ|λ| − C_T: its directional derivative 4|λ₀|μ − δC_T (+ m_a sμ)
-        # moves along the path by 4 sign(λ₀) (dλ₀/dθ) μ − d(δC_T)/dθ.
-        bottom = 4.0 * (np.sign(lam) * tangents[:, n])[:, None] * mu
+        # moves along the path by 4 (d|λ₀|/dθ) μ − d(δC_T)/dθ; at λ₀ = 0 (θ = 0 of an
+        # untwisted blade), where |λ₀| has a kink, d|λ₀|/dθ from above, |dλ₀/dθ|.
+        rate = tangents[:, n]
+        bottom = 4.0 * np.where(lam == 0.0, np.abs(rate), np.sign(lam) * rate)[:, None] * mu
         if air:
             moved = thrusts.imag / h
             bottom = bottom - (moved[:, :k] + 1j * moved[:, k:])
         numerator = numerator + np.conj(left[..., n]) * bottom
-    return -numerator / denominator
+    slopes = -numerator / denominator
+    # A slope the arithmetic cannot give is NaN, never a wrong number: a value that is
+    # not a root (the distance to the nearest root of B, estimated to first order as
+    # |B φ̃|/|ψ̃ᴴ B_s φ̃|, above ROOT_DISTANCE), null vectors that are not (the inverse
+    # iteration not converged: the same estimate from the left), or a root numerically
+    # defective (two roots coalescing: ψ̃ᴴ B_s φ̃ → 0, the slope unbounded).
+    norm = np.linalg.norm
+    residual = np.maximum(
+        norm((B @ right[..., None])[..., 0], axis=-1),
+        norm((np.conj(np.swapaxes(B, -1, -2)) @ left[..., None])[..., 0], axis=-1))
+    distance = residual / np.abs(denominator)
+    condition = norm(Bs, axis=(-2, -1)) / np.abs(denominator)
+    unreliable = ~((distance <= ROOT_DISTANCE * (1.0 + np.abs(s)))
+                   & (condition <= CONDITION_LIMIT))
+    slopes[unreliable | lost[:, None]] = np.nan
+    return slopes
