@@ -223,3 +223,37 @@ def test_a_slope_request_without_a_path_tangent_is_nan_for_that_analysis_only():
     assert np.isnan(lost[0]) and lost[1] == both[1]
     assert both[1] == pytest.approx(eigenvalue_slopes(equations, second, roots=[0])[0],
                                     rel=1e-12)  # a batch of two against one: rounding
+
+
+def test_a_coalescing_pair_has_no_slope_and_one_nearby_its_exact_one():
+    """The rigid blade's flap pair at θ = 0.2 turns real at a Lock number γ* (bisected to
+    the last bit): a defective double root, where ds/dθ is unbounded and the two roots the
+    eigen-analysis splits by rounding have condition ~1e6 > CONDITION_LIMIT: NaN, on both
+    sides of γ*; the lag root's slope stays. At γ* + 1e-3 the pair is real and apart, its
+    slopes (±75.8) against five-point differences at h = 2e-6 and 1e-6 extrapolated, whose
+    own precision |D(h) − D(h/2)|/15 is 5e-7 (measured agreement 3.9e-7)."""
+    def at(lock):
+        equations = build_equations("seed-eq15", model="rigid", lock_number=lock)
+        return equations, _analysis(equations, 0.2)
+
+    low, high = 15.0, 20.0  # complex pair at 15, two real roots at 20
+    assert at(low)[1].eigenvalues.size == 2 and at(high)[1].eigenvalues.size == 3
+    while True:
+        middle = 0.5 * (low + high)
+        if middle in (low, high):
+            break
+        if at(middle)[1].eigenvalues.size == 3:
+            high = middle
+        else:
+            low = middle
+    for lock in (low, high):
+        equations, analysis = at(lock)
+        slopes = eigenvalue_slopes(equations, analysis)
+        lag = int(np.argmax(analysis.eigenvalues.imag))  # ω ≈ 1.21 per rev
+        assert np.isfinite(slopes[lag]) and abs(slopes[lag]) > 0.1
+        assert np.isnan(np.delete(slopes, lag)).all()
+    equations, analysis = at(high + 1e-3)
+    slopes = eigenvalue_slopes(equations, analysis)
+    coarse, fine = _stencil(equations, analysis, 2e-6), _stencil(equations, analysis, 1e-6)
+    assert np.abs(slopes).max() > 50.0
+    np.testing.assert_allclose(slopes, (16.0 * fine - coarse) / 15.0, rtol=0, atol=2e-6)

@@ -35,10 +35,12 @@ ROOT_DISTANCE = 1e-8
 order from its null vectors' residuals, |B φ̃|/|ψ̃ᴴ B_s φ̃| (and the left one's), whose
 slope is returned [-]: ~1e-14 at a root the eigen-analysis computed."""
 
-CONDITION_LIMIT = 1e10
-"""Largest condition |B_s|_F/|ψ̃ᴴ B_s φ̃| (unit null vectors) of a root whose slope is
-returned [-]: 1–2·10⁴ on the blades of the tests (N = 3 to 12); near a defective root (two
-roots coalescing, where ds/dθ is unbounded) it grows as the inverse of their distance."""
+CONDITION_LIMIT = 1e5
+"""Largest condition |B_s φ̃|/|ψ̃ᴴ B_s φ̃| (unit null vectors: one over the cosine of ψ̃ and
+B_s φ̃) of a root whose slope is returned [-]: 1 to 2.3·10² on the blades of the tests; it
+grows as two roots coalesce (a defective root, where ds/dθ is unbounded), ~10⁶ at a
+coalescence the eigen-analysis splits by rounding. The slope's relative error is about
+ε c², ≲ 10⁻⁶ below the limit."""
 
 
 def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None) -> np.ndarray:
@@ -80,7 +82,9 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
 
 def _null_vectors(matrices):
     """Right and left null vectors (unit 2-norm) of nearly singular matrices (..., m, m):
-    two steps of inverse iteration each (one LU per matrix and side)."""
+    two steps of inverse iteration each (two solves per matrix and side; a stack with an
+    exactly singular matrix is shifted off by 1e-14 of its largest entry, every matrix of
+    it)."""
     m = matrices.shape[-1]
     start = 1.0 + (np.arange(m) / m) * (0.37 + 0.29j)  # not orthogonal to a null vector
     start = np.broadcast_to(start / np.linalg.norm(start), matrices.shape[:-1])
@@ -228,7 +232,7 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
         norm((B @ right[..., None])[..., 0], axis=-1),
         norm((np.conj(np.swapaxes(B, -1, -2)) @ left[..., None])[..., 0], axis=-1))
     distance = residual / np.abs(denominator)
-    condition = norm(Bs, axis=(-2, -1)) / np.abs(denominator)
+    condition = norm((Bs @ right[..., None])[..., 0], axis=-1) / np.abs(denominator)
     unreliable = ~((distance <= ROOT_DISTANCE * (1.0 + np.abs(s)))
                    & (condition <= CONDITION_LIMIT))
     slopes[unreliable | lost[:, None]] = np.nan
