@@ -26,9 +26,21 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
-from .linear import INFLOW_APPARENT_MASS, Stability
+from .linear import INFLOW_APPARENT_MASS, Stability, inflow_coupling
 
-__all__ = ["eigenvalue_slopes", "stacked_slopes"]
+__all__ = ["eigenvalue_slopes", "stacked_slopes", "ROOT_DISTANCE", "CONDITION_LIMIT"]
+
+ROOT_DISTANCE = 1e-8
+"""Largest distance of a value from a root of B(s), relative to 1 + |s|, estimated to first
+order from its null vectors' residuals, |B φ̃|/|ψ̃ᴴ B_s φ̃| (and the left one's), whose
+slope is returned [-]: ~1e-14 at a root the eigen-analysis computed."""
+
+CONDITION_LIMIT = 1e5
+"""Largest condition |B_s φ̃|/|ψ̃ᴴ B_s φ̃| (unit null vectors: one over the cosine of ψ̃ and
+B_s φ̃) of a root whose slope is returned [-]: 1 to 2.3·10² on the blades of the tests; it
+grows as two roots coalesce (a defective root, where ds/dθ is unbounded), ~10⁶ at a
+coalescence the eigen-analysis splits by rounding. The slope's relative error is about
+ε c², ≲ 10⁻⁶ below the limit."""
 
 
 def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None) -> np.ndarray:
@@ -47,7 +59,9 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
     -------
     ndarray of complex, shape (k,)
         dσ/dθ + i dω/dθ of each root [per rev per rad], with the options' inflow
-        perturbation (frozen, quasi-static, dynamic).
+        perturbation (frozen, quasi-static, dynamic); at λ₀ = 0 (the kink of the momentum
+        term 4|λ₀|) the derivative from above; NaN for a root whose slope cannot be given
+        (as :func:`stacked_slopes`).
 
     Raises
     ------
@@ -68,7 +82,9 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
 
 def _null_vectors(matrices):
     """Right and left null vectors (unit 2-norm) of nearly singular matrices (..., m, m):
-    two steps of inverse iteration each (one LU per matrix and side)."""
+    two steps of inverse iteration each (two solves per matrix and side; a stack with an
+    exactly singular matrix is shifted off by 1e-14 of its largest entry, every matrix of
+    it)."""
     m = matrices.shape[-1]
     start = 1.0 + (np.arange(m) / m) * (0.37 + 0.29j)  # not orthogonal to a null vector
     start = np.broadcast_to(start / np.linalg.norm(start), matrices.shape[:-1])
@@ -105,30 +121,40 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     thetas : ndarray, shape (P,)
         Their pitch [rad].
     tangents : ndarray, shape (P, n + 1)
-        Their path tangents dz/dθ [per rad].
+        Their path tangents dz/dθ [per rad] (NaN: none, a singular static Jacobian; the
+        point's slopes are NaN).
     values : ndarray of complex, shape (P, k)
         The roots to differentiate at each point [per rev].
 
     Returns
     -------
     ndarray of complex, shape (P, k)
-        ds/dθ [per rev per rad].
+        ds/dθ [per rev per rad]; NaN where a value is not a root to :data:`ROOT_DISTANCE`
+        (or its inverse iteration did not converge) or the root is numerically defective
+        (its condition above :data:`CONDITION_LIMIT`: two roots coalescing, ds/dθ
+        unbounded) (docs/theory.md §20.2).
     """
     eqs = equations
     states, tangents = np.asarray(states, dtype=float), np.asarray(tangents, dtype=float)
     thetas = np.asarray(thetas, dtype=float)
     s = np.asarray(values, dtype=complex)
     P, k = s.shape
+    lost = ~np.isfinite(tangents).all(axis=1)  # no tangent (NaN): no slope, NaN
+    if lost.any():
+        tangents = np.where(lost[:, None], 0.0, tangents)
     n = eqs.size
     q, lam = states[:, :n], states[:, n]
     mode, air = eqs.options.inflow_dynamics, bool(eqs.has_aero)
-    bordered = mode == "dynamic" or (mode == "quasi-static" and air)
     if mode != "frozen" and air:
         lin, thrust = eqs.thrust_linearization(q, thetas, lam)
     else:
         lin, thrust = eqs.linearization(q, thetas, lam), None
-    rated = (mode == "dynamic" and air and lin.inflow_rate_column is not None
-             and thrust.inflow_rate is not None)
+    # The inflow perturbation of the state matrix's (§8.4; None: frozen, or in vacuo), so
+    # that B(s) is the pencil of the same equations; in vacuo the dynamic inflow state is
+    # uncoupled.
+    coupling = inflow_coupling(eqs, lin, thrust, lam, point=None)
+    bordered = coupling is not None or mode == "dynamic"
+    rated = coupling is not None and coupling.rate_column is not None
     ss = s[..., None, None]
     M, C, K = (a[:, None] for a in (lin.mass, lin.damping, lin.stiffness))
     m = n + 1 if bordered else n
@@ -138,26 +164,25 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     Bs[..., :n, :n] = 2.0 * ss * M + C
     if bordered:
         sv = s[..., None]
-        if air:
-            r = lin.inflow_column[:, None]
-            t_q, t_d, t_a = (a[:, None] for a in (thrust.coordinates, thrust.rates,
-                                                  thrust.accelerations))
-            t_lam = thrust.inflow[:, None]
-        else:  # in vacuo the inflow state is uncoupled (dynamic inflow only)
+        if coupling is not None:
+            r, t_q, t_d, t_a = (a[:, None] for a in (
+                coupling.column, coupling.coordinates, coupling.rates,
+                coupling.accelerations))
+            stiffness = np.asarray(coupling.stiffness)[:, None]  # D = 4|λ₀| − T_λ
+        else:
             r = t_q = t_d = t_a = np.zeros((P, 1, n))
-            t_lam = np.zeros((P, 1))
-        stiffness = 4.0 * np.abs(lam)[:, None] - t_lam  # D = 4|λ₀| − T_λ
+            stiffness = 4.0 * np.abs(lam)[:, None]
         B[..., :n, n] = r
         B[..., n, :n] = -(t_q + sv * t_d + sv * sv * t_a)
         B[..., n, n] = stiffness
         Bs[..., n, :n] = -(t_d + 2.0 * sv * t_a)
         if mode == "dynamic":
-            inertia = float(INFLOW_APPARENT_MASS) - (thrust.inflow_rate[:, None] if rated
-                                                     else 0.0)
+            inertia = float(INFLOW_APPARENT_MASS) if coupling is None else (
+                coupling.apparent_mass - np.asarray(coupling.rate_thrust)[..., None])
             B[..., n, n] += s * inertia
             Bs[..., n, n] = inertia
             if rated:
-                rate_column = lin.inflow_rate_column[:, None]
+                rate_column = coupling.rate_column[:, None]
                 B[..., :n, n] += sv * rate_column
                 Bs[..., :n, n] = rate_column
     right, left = _null_vectors(B)
@@ -188,10 +213,27 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     numerator = np.sum(np.conj(left[..., :n]) * along, axis=-1)
     if bordered:
         # g = m_a λ̇ + 2λ|λ| − C_T: its directional derivative 4|λ₀|μ − δC_T (+ m_a sμ)
-        # moves along the path by 4 sign(λ₀) (dλ₀/dθ) μ − d(δC_T)/dθ.
-        bottom = 4.0 * (np.sign(lam) * tangents[:, n])[:, None] * mu
+        # moves along the path by 4 (d|λ₀|/dθ) μ − d(δC_T)/dθ; at λ₀ = 0 (θ = 0 of an
+        # untwisted blade), where |λ₀| has a kink, d|λ₀|/dθ from above, |dλ₀/dθ|.
+        rate = tangents[:, n]
+        bottom = 4.0 * np.where(lam == 0.0, np.abs(rate), np.sign(lam) * rate)[:, None] * mu
         if air:
             moved = thrusts.imag / h
             bottom = bottom - (moved[:, :k] + 1j * moved[:, k:])
         numerator = numerator + np.conj(left[..., n]) * bottom
-    return -numerator / denominator
+    slopes = -numerator / denominator
+    # A slope the arithmetic cannot give is NaN, never a wrong number: a value that is
+    # not a root (the distance to the nearest root of B, estimated to first order as
+    # |B φ̃|/|ψ̃ᴴ B_s φ̃|, above ROOT_DISTANCE), null vectors that are not (the inverse
+    # iteration not converged: the same estimate from the left), or a root numerically
+    # defective (two roots coalescing: ψ̃ᴴ B_s φ̃ → 0, the slope unbounded).
+    norm = np.linalg.norm
+    residual = np.maximum(
+        norm((B @ right[..., None])[..., 0], axis=-1),
+        norm((np.conj(np.swapaxes(B, -1, -2)) @ left[..., None])[..., 0], axis=-1))
+    distance = residual / np.abs(denominator)
+    condition = norm((Bs @ right[..., None])[..., 0], axis=-1) / np.abs(denominator)
+    unreliable = ~((distance <= ROOT_DISTANCE * (1.0 + np.abs(s)))
+                   & (condition <= CONDITION_LIMIT))
+    slopes[unreliable | lost[:, None]] = np.nan
+    return slopes
