@@ -16,7 +16,8 @@ import pytest
 from hingeless.analyses import continuation, lockstep, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.continuation import light_step, reference_start
-from hingeless.analyses.critical import (MAP_STRIDE, UNSTABLE_TOLERANCE, CriticalOutcome,
+from hingeless.analyses.critical import (MAP_PASSED, MAP_REACH, MAP_STRIDE, UNSTABLE_TOLERANCE,
+                                         CriticalOutcome, _neighbour_rates,
                                          MapScan, _map_stride, landings_of, references_at,
                                          scan_crossing, search_critical_pitch)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
@@ -402,3 +403,114 @@ def test_the_map_search_with_filters_equals_critical_pitch(filters):
     for eqs, result in zip(equations, together):
         excluded += len(_same_as_one_point(eqs, result, **filters).excluded)
     assert excluded or "min_growth" not in filters  # min_growth excludes lag 1 somewhere
+
+
+# ------------------------------------------ seeded scans: neighbours' rates and grid points
+def _flat(theta):
+    return np.array([-0.002 - 0.001 * theta + 1.1j, -0.2 + 2.3j, -0.05 - 0.1 * theta + 0.4j])
+
+
+def test_a_seeded_scan_strides_from_its_neighbours_rates_onto_their_grid_points():
+    neighbour = _scan(_flat, map_scan=MapScan())  # its own first step 0 → 0.01, then on
+    assert [round(t / 0.01) for t in neighbour.visited] == [0, 1, 11, 26, 30]
+    assert neighbour.start_rates[2] == pytest.approx(0.01)
+    seeded = _scan(_flat, map_scan=MapScan(neighbours=(neighbour.solved,),
+                                           starts=(neighbour.start_rates,)))
+    visited = [round(t / 0.01) for t in seeded.visited]
+    # No first step of its own: the neighbour's rates at θ = 0; each stride ends on a grid
+    # point the neighbour solved (Newton from its references) and passes over at most
+    # MAP_PASSED of them, at most MAP_REACH × MAP_STRIDE grid steps.
+    assert visited == [0, 11, 30]
+    for low, high in zip(visited, visited[1:]):
+        assert high in neighbour.solved and high - low <= MAP_REACH * MAP_STRIDE
+        assert sum(low < k < high for k in neighbour.solved) <= MAP_PASSED
+    assert seeded.bracket is None and seeded.evaluations < neighbour.evaluations
+
+
+def test_without_its_neighbours_first_steps_a_seeded_scan_takes_its_own():
+    neighbour = _scan(_flat, map_scan=MapScan())
+    alone = _scan(_flat, map_scan=MapScan(neighbours=(neighbour.solved,)))
+    assert [round(t / 0.01) for t in alone.visited[:2]] == [0, 1]
+    capped = _scan(_flat, map_scan=MapScan(max_stride=1, neighbours=(neighbour.solved,),
+                                           starts=(neighbour.start_rates,)))
+    assert len(capped.visited) == len(GRID)  # --scan-stride 1: every grid point
+
+
+def test_neighbour_rates_take_the_fastest_of_the_roots_paired_at_the_start():
+    values = np.array([-0.01 + 1.0j, -0.2 + 2.0j])
+    starts = ((np.array([-0.2 + 2.01j, -0.011 + 1.01j]), np.array([0.5, 0.02]), 0.01),
+              (np.array([-0.012 + 0.99j, -0.19 + 1.98j]), np.array([0.03, -0.1]), 0.11))
+    rates, step = _neighbour_rates(values, starts)
+    assert rates == pytest.approx([0.03, 0.5]) and step == pytest.approx(0.01)
+    rates, step = _neighbour_rates(values, ((np.array([-0.01 + 1.0j]), np.array([0.0]),
+                                             0.01),))
+    assert np.isnan(rates).all() and step is None  # no neighbour with the same roots
+
+
+# A map of closed-form roots whose critical root changes across the plane: over (μ, ν) in
+# [0, 1]², a = −0.01 + 0.5 max(θ − θa + 0.02, 0) crosses Re s = 0 at θa = 0.1012 + 0.15 μ,
+# b = −0.004 + 0.2 max(θ − θb + 0.02, 0) at θb = 0.2837 − 0.15 ν; the first of them is
+# critical (a where μ + ν < 1.2215, b beyond), so along that line a point's a crosses
+# below its neighbour's θ_crit, which is b's.
+def _crossings(mu, nu):
+    return 0.1012 + 0.15 * mu, 0.2837 - 0.15 * nu
+
+
+class _Plane:
+    """The "equations" of a point of the closed-form map: its roots at θ."""
+
+    def __init__(self, mu, nu):
+        self.theta_a, self.theta_b = _crossings(mu, nu)
+
+    def __call__(self, theta):
+        return np.array([-0.01 + 0.5 * max(theta - self.theta_a + 0.02, 0.0) + 1.1j,
+                         -0.004 + 0.2 * max(theta - self.theta_b + 0.02, 0.0) + 1.7j,
+                         -0.2 + 3.1j])
+
+
+class _Engine:
+    """A lockstep engine's interface answering every request from closed-form roots."""
+
+    def __init__(self, points):
+        self.main = type("Main", (), {"single": points})()
+        self.asked = 0
+
+    def answer(self, asked):
+        self.asked += len(asked)
+        return [_Point(r.theta, r.equations(r.theta)) for r in asked]
+
+
+def test_a_closed_form_map_whose_critical_root_changes_is_searched_as_every_grid_point():
+    from hingeless.analyses.critical import critical_steps
+    from hingeless.analyses.critical_map import map_outcomes
+
+    shape = (7, 7)
+    grid = [(mu, nu) for mu in np.linspace(0.0, 1.0, 7) for nu in np.linspace(0.0, 1.0, 7)]
+    points = [_Plane(mu, nu) for mu, nu in grid]
+    options = dict(step=0.01, tolerance=TOLERANCE, band=None, min_growth=0.0)
+    engine = _Engine(points)
+    found = map_outcomes(engine, map_seeds(range(len(points)), shape), 0.0, 0.3,
+                         map_stride=MAP_STRIDE, **options)
+    every = _Engine(points)
+    reference = requests.run([critical_steps(p, 0.0, 0.3, max_stride=1, **options)
+                              for p in points], every)
+    below = 0
+    for flat, (mu, nu) in enumerate(grid):
+        outcome, scanned = found[flat], reference[flat]
+        exact = min(_crossings(mu, nu))
+        critical = 0 if _crossings(mu, nu)[0] < _crossings(mu, nu)[1] else 1
+        assert outcome.crossing[0] == pytest.approx(exact, abs=TOLERANCE)
+        assert [r.theta for r in outcome.scan.bracket[:2]] == \
+            [r.theta for r in scanned.scan.bracket[:2]]
+        assert outcome.crossing[1].eigenvalues[outcome.crossing[2]].imag == \
+            pytest.approx((1.1, 1.7)[critical])
+        i, j = divmod(flat, shape[1])
+        for k in [(i + di) * shape[1] + j + dj for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                  if 0 <= i + di < shape[0] and 0 <= j + dj < shape[1]]:
+            if found[k].crossing[0] > exact + 0.01 and \
+                    found[k].crossing[2] != outcome.crossing[2]:
+                below += 1  # another root, below the neighbour's θ_crit
+    assert below >= 5
+    assert engine.asked < 0.5 * every.asked
+    # The seeded points' scans strode from their neighbours' rates: no step to 0.01.
+    assert sum(0.01 not in [round(t, 12) for t in o.scan.visited] for o in found) >= 10

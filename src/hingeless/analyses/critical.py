@@ -165,6 +165,13 @@ MAP_GROWTH = 10
 equilibrium's predictor extrapolates from the last steps: 0.01 → 0.21 rad from θ = 0 and
 0.01 leaves Newton a residual of 0.3–0.5, which it does not reduce)."""
 
+MAP_REACH = 2
+"""Most times ``max_stride`` grid steps in one step of a map point's scan to a grid point
+its solved neighbours visited along with every grid point of the step's history (its
+Newton then starts from their references, :func:`references_at`, so neither
+``max_stride`` nor :data:`MAP_GROWTH`, which are there for the predictor alone, caps it;
+the stride bound of :func:`_map_stride` does)."""
+
 
 @dataclass(frozen=True)
 class MapScan:
@@ -202,6 +209,7 @@ class MapScan:
     max_stride: int = MAP_STRIDE
     landings: tuple = ()
     neighbours: tuple = field(default=(), compare=False, repr=False)
+    starts: tuple = field(default=(), compare=False, repr=False)
 
 
 def _map_stride(thetas, position, values, rates, bends, max_stride):
@@ -233,6 +241,51 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     return 1
 
 
+MAP_PASSED = 1
+"""Most grid points a neighbour visited that a map point's referenced stride
+(:func:`_referenced_stride`) passes over: where the neighbour's scan slowed down (its roots
+nearer Re s = 0), the point's does too."""
+
+
+def _referenced_stride(thetas, position, values, rates, bends, reach, stride, neighbours,
+                       history):
+    """The stride of a map point's scan (:func:`_scan_steps`) to the farthest grid point,
+    up to ``reach`` grid steps, that the stride bound of :func:`_map_stride` allows and the
+    ``neighbours`` solved along with every grid point of ``history`` (so that the step's
+    Newton starts from their references, :func:`references_at`); ``stride`` (the scan's
+    own) where there is none farther."""
+    longest = _map_stride(thetas, position, values, rates, bends, reach)
+    for candidate in range(longest, stride, -1):
+        end = position + candidate
+        for solved in neighbours:
+            inside = sum(1 for k in solved if position < k < end)
+            if inside <= MAP_PASSED and references_at((solved,), end, history):
+                return candidate
+    return stride
+
+
+def _neighbour_rates(values, starts):
+    """The rates d(Re s)/dθ at the start of a map point's scan from its solved neighbours'
+    first steps (``starts``: per neighbour (its roots at the start, each one's rate over
+    its first step, that step [rad]), :attr:`ScanResult.start_rates`): per root of
+    ``values`` (the point's at the start) the largest rate of the neighbours' roots paired
+    with it there (:func:`match_roots`). Returns (rates, the shortest of those steps), or
+    (NaN rates, None) unless every root has one."""
+    values = np.asarray(values)
+    rates = np.full(values.shape, -np.inf)
+    shortest = None
+    for start, rate, step in starts:
+        start = np.asarray(start)
+        if start.shape != values.shape:
+            continue
+        mine = match_roots(start, values)  # values[mine[i]] is the neighbour's root i
+        rates[mine] = np.maximum(rates[mine], rate)
+        shortest = step if shortest is None else min(shortest, step)
+    if not np.isfinite(rates).all():
+        return np.full(values.shape, np.nan), None
+    return rates, shortest
+
+
 @dataclass
 class ScanResult:
     """What the θ scan of :func:`scan_crossing` found.
@@ -257,6 +310,10 @@ class ScanResult:
     solved : dict
         The map scan's (:class:`MapScan`) results by grid index (for the checks of
         :mod:`hingeless.analyses.critical_map`); empty for the one-point scan.
+    start_rates : tuple or None
+        The map scan's first step: (the roots at the start, each one's rate
+        d(Re s)/dθ over the step [per rev per rad], the step [rad]), for the points that
+        start after it (:attr:`MapScan.starts`); None before a step is taken.
     """
 
     first: object
@@ -266,6 +323,7 @@ class ScanResult:
     evaluations: int = 0
     visited: list = field(default_factory=list)
     solved: dict = field(default_factory=dict)
+    start_rates: tuple | None = None
 
 
 @dataclass
@@ -352,6 +410,15 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     accepted = 1  # the map scan: grid steps of the last step taken
     seen = None  # (position, result) of the stride's end, to reuse on the way back
     landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
+    # The grid indices of the last three steps asked for, as critical_steps keeps them
+    # (None: a step of the continuation to the start, off the grid), for the references.
+    history = ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
+    reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.starts \
+        else MAP_REACH * map_scan.max_stride
+    if reach:
+        # The first step's rates from the neighbours' first steps: the scan then strides
+        # from θ = 0 at once where they allow (else its first step is one grid step).
+        rates, previous_step = _neighbour_rates(values, map_scan.starts)
     while position < len(thetas) - 1:
         if position < careful_until:
             # every grid point the stride that went back skipped: its bound proved wrong
@@ -360,6 +427,9 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             stride = _map_stride(thetas, position, before_values, rates, bends,
                                  map_scan.max_stride)
             stride = min(stride, MAP_GROWTH * accepted)
+            if reach > 1:
+                stride = _referenced_stride(thetas, position, before_values, rates, bends,
+                                            reach, stride, map_scan.neighbours, history)
             ahead = landings[landings > position]
             if ahead.size:
                 stride = min(stride, int(ahead[0]) - position)
@@ -373,6 +443,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             now = yield float(theta), position
             evaluations += 1
             visited.append(float(theta))
+            history = (history + [position])[-3:]
             if map_scan is not None:
                 result.solved[position] = now
         current = np.asarray(now.eigenvalues)
@@ -410,6 +481,8 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             earlier = np.full(current.shape, np.nan)
             earlier[index] = rates  # each root's rate one step earlier
             bends = (new_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
+        if map_scan is not None and before is first and result.start_rates is None:
+            result.start_rates = (values, new_rates[index], float(theta - before.theta))
         rates = new_rates
         previous_values, previous_step = successor, theta - before.theta
         accepted = position - start_position
