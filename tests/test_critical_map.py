@@ -419,8 +419,9 @@ def test_a_seeded_scan_strides_from_its_neighbours_rates_onto_their_grid_points(
     visited = [round(t / 0.01) for t in seeded.visited]
     # No first step of its own: the neighbour's rates at θ = 0; each stride ends on a grid
     # point the neighbour solved (Newton from its references) and passes over at most
-    # MAP_PASSED of them, at most MAP_REACH × MAP_STRIDE grid steps.
-    assert visited == [0, 11, 30]
+    # MAP_PASSED (2) of them, at most MAP_REACH × MAP_STRIDE grid steps: over the
+    # neighbour's 0.01 and 0.11 to 0.26, then to the end.
+    assert visited == [0, 26, 30]
     for low, high in zip(visited, visited[1:]):
         assert high in neighbour.solved and high - low <= MAP_REACH * MAP_STRIDE
         assert sum(low < k < high for k in neighbour.solved) <= MAP_PASSED

@@ -195,15 +195,25 @@ class MapScan:
     long stride is far closer than the prediction alone. The solution is the same (to
     Newton's tolerance), and so is the scan.
 
+    With the neighbours' first steps (``starts``) a point takes no first step of its own:
+    its roots' rates at the start are theirs (:func:`_neighbour_rates`); and with
+    ``neighbours`` its stride may be up to :data:`MAP_REACH` times ``max_stride`` onto a
+    grid point a neighbour solved along with the step's history, by the same bound,
+    passing over at most :data:`MAP_PASSED` of that neighbour's solved grid points
+    (:func:`_referenced_stride`). ``max_stride`` 1 visits every grid point all the same.
+
     Attributes
     ----------
     max_stride : int
-        Most grid steps in one scan step.
+        Most grid steps in one scan step from the point's own data (:data:`MAP_REACH`
+        times that onto a neighbour's solved grid point).
     landings : tuple of int
         Grid indices the scan must visit (its neighbours' brackets).
     neighbours : tuple of dict
         The solved neighbours' scan results by grid index (their
         :attr:`ScanResult.solved`).
+    starts : tuple
+        The solved neighbours' first steps (their :attr:`ScanResult.start_rates`).
     """
 
     max_stride: int = MAP_STRIDE
@@ -241,7 +251,7 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     return 1
 
 
-MAP_PASSED = 1
+MAP_PASSED = 2
 """Most grid points a neighbour visited that a map point's referenced stride
 (:func:`_referenced_stride`) passes over: where the neighbour's scan slowed down (its roots
 nearer Re s = 0), the point's does too."""

@@ -408,7 +408,9 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         lockstep.
     scan_stride : int, optional
         Most grid steps in one step of the map's scan (None: its default,
-        :data:`hingeless.analyses.critical.MAP_STRIDE`); the one-point scans (without
+        :data:`hingeless.analyses.critical.MAP_STRIDE`; a seeded point's onto a grid point
+        its neighbours solved up to :data:`~hingeless.analyses.critical.MAP_REACH` times
+        that); the one-point scans (without
         ``shape``, and of a point alone in its structure) take at most this many too
         (their default :data:`~hingeless.analyses.critical.MAX_STRIDE` when it is more).
         1: every grid point, the reference.
