@@ -252,9 +252,11 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
 
 
 MAP_PASSED = 2
-"""Most grid points a neighbour visited that a map point's referenced stride
+"""Most grid points a neighbour solved that a map point's referenced stride
 (:func:`_referenced_stride`) passes over: where the neighbour's scan slowed down (its roots
-nearer Re s = 0), the point's does too."""
+nearer Re s = 0 or turning up), the point's does too, to at most three of the neighbour's
+strides (on the 12 × 12 map of ``seed-eq15`` 1 gives 8.56 analyses per point, 2 gives
+8.19; the same crossings)."""
 
 
 def _referenced_stride(thetas, position, values, rates, bends, reach, stride, neighbours,
@@ -422,7 +424,8 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
     # The grid indices of the last three steps asked for, as critical_steps keeps them
     # (None: a step of the continuation to the start, off the grid), for the references.
-    history = ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
+    history = [] if map_scan is None else \
+        ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
     reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.starts \
         else MAP_REACH * map_scan.max_stride
     if reach:
