@@ -184,6 +184,8 @@ def test_map_seeds_coarse_to_fine():
         done |= ready
     assert passes[0] == 5 and sum(len(row) >= 2 for row in seeds) >= 70
     assert map_seeds(list(range(81)), shape, levels=0) == map_seeds(list(range(81)), shape)
+    with pytest.raises(ParameterError, match="levels must be an integer >= 0"):
+        map_seeds(list(range(81)), shape, levels=-1)
 
 
 def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():

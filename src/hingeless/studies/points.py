@@ -313,13 +313,18 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
 
 
 MAP_LEVELS = 0
-"""Levels of :func:`map_seeds`' coarse-to-fine order: the coarsest lattice has a spacing of
-2 ** MAP_LEVELS grid steps along every axis."""
+"""Levels of :func:`map_seeds`' coarse-to-fine order (the coarsest lattice has a spacing of
+2 ** MAP_LEVELS grid steps along every axis): 0, the checkerboard of the grid. On the
+12 × 12 map of ``seed-eq15`` 1 and 2 took 8 % and 12 % fewer analyses per point, but each
+level is another pass of the chunk, as long as its slowest (crossing) points: 40 → 70 and
+101 lockstep rounds, and more time (docs/sweeps.md, *The map search's cost*)."""
 
 
 def map_seeds(flats, shape, levels: int = MAP_LEVELS) -> list:
-    """The seeds of a chunk's map search (:func:`hingeless.analyses.lockstep.critical_points`),
-    coarse to fine: most points start after solved neighbours on either side.
+    """The seeds of a chunk's map search (:func:`hingeless.analyses.lockstep.critical_points`):
+    by default a checkerboard, those whose indices sum to an even number first, the others
+    after their neighbours one index up or down along every axis; with ``levels``, coarse
+    to fine.
 
     The coarsest lattice (every index a multiple of s = 2 ** ``levels``) is a checkerboard:
     its points whose indices over s sum to an even number have no seeds, the others come
@@ -348,6 +353,8 @@ def map_seeds(flats, shape, levels: int = MAP_LEVELS) -> list:
     """
     shape = tuple(int(n) for n in shape)
     where = {int(f): k for k, f in enumerate(flats)}
+    if not (isinstance(levels, (int, np.integer)) and levels >= 0):
+        raise ParameterError(f"levels must be an integer >= 0, got {levels!r}")
     coarsest = 2 ** int(levels)
 
     def position(index, axis, move):
