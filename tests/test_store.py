@@ -220,6 +220,17 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     assert result.exit_code == 0, result.stderr
 
 
+def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give(tmp_path):
+    # The finished file of the same sweep in other chunks: the same advice as for a store.
+    out = tmp_path / "s.nc"
+    assert runner.invoke(app, ["sweep", *ARGS, "--out", str(out)]).exit_code == 0
+    result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
+                                 "--resume"])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1
+    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "add --chunk-size 1 to resume it" in result.stderr
+
+
 def test_the_file_takes_its_name_only_when_every_chunk_is_on_disk(tmp_path, monkeypatch):
     """The Dataset is assembled and written while the last chunks are flushed (a slow
     chunk write here), but the file is renamed into place only after all of them are on

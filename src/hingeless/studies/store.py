@@ -135,6 +135,15 @@ def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     return "; ".join(parts)
 
 
+def _resume_advice(stored: dict, current: dict) -> str:
+    """What to do when ``--resume`` finds another sweep's store or file: the
+    ``--chunk-size`` it was made with if that is the only difference (e.g. an earlier
+    default), else the same sweep or another ``--out``."""
+    if [key for key, _, _ in differences(stored, current)] == ["chunk_points"]:
+        return f"add --chunk-size {stored['chunk_points']} to resume it"
+    return "use the same case, --set, --grid and --theta, or choose another --out"
+
+
 class SweepStore:
     """The chunk directory of one sweep written to ``out``.
 
@@ -194,15 +203,10 @@ class SweepStore:
             if stored.get("digest") != digest:
                 made = stored.get("spec", {})
                 difference = describe_difference(made, spec)
-                if [key for key, _, _ in differences(made, spec)] == ["chunk_points"]:
-                    # e.g. made with an earlier default
-                    advice = f"add --chunk-size {made['chunk_points']} to resume it"
-                else:
-                    advice = ("use the same case, --set, --grid and --theta, or choose"
-                              " another --out")
                 raise StoreError(
                     f"cannot resume: {parts} was made by a different sweep"
-                    f"{' (' + difference + ')' if difference else ''}; {advice}"
+                    f"{' (' + difference + ')' if difference else ''}; "
+                    f"{_resume_advice(made, spec)}"
                 )
             self._clean_temporaries()
             return "resume"
@@ -210,13 +214,14 @@ class SweepStore:
             attrs = self._finished_attrs()
             if attrs.get("spec_hash") != digest:
                 try:
-                    difference = describe_difference(json.loads(attrs["spec"]), spec)
+                    made = json.loads(attrs["spec"])
+                    difference = describe_difference(made, spec)
                 except (KeyError, TypeError, ValueError):
-                    difference = "not a hingeless sweep file"
+                    made, difference = {}, "not a hingeless sweep file"
                 raise StoreError(
                     f"cannot resume: {out} holds the result of a different sweep"
-                    f"{' (' + difference + ')' if difference else ''}; use the same case,"
-                    " --set, --grid and --theta, or choose another --out"
+                    f"{' (' + difference + ')' if difference else ''}; "
+                    f"{_resume_advice(made, spec)}"
                 )
             return "complete"
         else:  # resume asked for, and nothing there: a mistyped --out would start afresh
