@@ -200,6 +200,28 @@ def test_no_two_branches_share_colour_and_line():
     assert len(set(styles.values())) == 38
 
 
+def test_a_growing_branch_above_max_frequency_is_drawn_all_the_same():
+    """The articulated example's regressing lag grows from about 187 to 271 rpm at 2.2 to
+    3.4 Hz: with the frequency axis ending at 2 Hz it is drawn all the same (a figure
+    must not hide the instability it shades), while the hub modes and the advancing lag,
+    above 2 Hz at every speed and damped, are left out and counted."""
+    from matplotlib.figure import Figure
+
+    from hingeless.analyses.rotor_sweep import rotor_sweep
+    from hingeless.model.rotor import load_rotor_case
+    from hingeless.plots.rotor import plot_coleman
+
+    sweep = rotor_sweep(load_rotor_case(EXAMPLE), [180.0, 220.0, 260.0, 300.0])
+    assert [band.name for band in sweep.bands] == ["regressing lag"]
+    top_axes, bottom_axes = Figure().subplots(2, 1)
+    drawn = plot_coleman(sweep, top_axes, bottom_axes, max_frequency=2.0 / (300.0 / 60.0))
+    assert drawn["names"] == ["collective/differential lag", "regressing lag"]
+    assert drawn["left_out"] == ["advancing lag", "hub x", "hub y"]
+    assert top_axes.get_legend().get_title().get_text() == "3 branches above 2 Hz not drawn"
+    growing = [line for line in bottom_axes.get_lines() if line.get_label() == "regressing lag"]
+    assert len(growing) == 1 and max(growing[0].get_ydata()) > 0
+
+
 @pytest.mark.parametrize("extra, message", [
     (("--max-frequency", "0"), "--max-frequency must be a finite number > 0, got 0"),
     (("--max-frequency", "-2"), "--max-frequency must be a finite number > 0, got -2"),

@@ -80,7 +80,8 @@ def rotor_command(
         "--max-frequency", metavar="F",
         help="Plot the branches with a frequency below F [per rev of the nominal speed, the "
              "case's rpm] and end the frequency axis there; default 2 per rev of the highest "
-             "--rpm (the text and the JSON have every root).")] = None,
+             "--rpm (a branch that grows is drawn whatever its frequency; the text and the "
+             "JSON have every root).")] = None,
     json_output: JsonOption = False,
     theta: Annotated[float | None, typer.Option(
         "--theta", metavar="RAD",

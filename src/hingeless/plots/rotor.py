@@ -38,7 +38,9 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
         Leave out the branches whose frequency is above this at every speed, and end the
         frequency axis there [per rev of the sweep's highest speed] (an elastic blade's
         higher modes; default: every branch); the axis starts just below 0
-        (:data:`FREQUENCY_MARGIN`).
+        (:data:`FREQUENCY_MARGIN`). A branch that grows in one of the sweep's unstable
+        bands is drawn whatever its frequency (its real part crosses zero on the lower
+        axes), never left out.
     real_limits : (float, float), optional
         The real-part axis' limits [1/s; per rev of Ω₀ for a nondimensional case] (to
         zoom on a band; default: all of it).
@@ -49,8 +51,8 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
         ``"frequency"`` and ``"real"``: the axes drawn on; ``"names"``: the branch names in
         their colours' order (a cross marks a step of low tracking confidence);
         ``"bands"``: the (start_rpm, stop_rpm) shaded; ``"left_out"``: the names of the
-        branches above ``max_frequency`` at every speed, not drawn (the legend's title
-        counts them).
+        branches above ``max_frequency`` at every speed and in no unstable band, not drawn
+        (the legend's title counts them).
     """
     if ax_frequency is None and ax_real is None:
         from matplotlib.figure import Figure
@@ -63,6 +65,7 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
     hz, per_second = (60.0, 30.0 / math.pi) if nondimensional else (1.0, 1.0)
     top = None if max_frequency is None else max_frequency * float(max(sweep.rpm)) / 60.0 * hz
     series, left_out = [], set()
+    growing = {band.name for band in sweep.bands}  # drawn at any frequency: never hidden
     for b, name in enumerate(sweep.names):
         rpm, frequency, real, low = [], [], [], []
         for s, point in enumerate(sweep.points):
@@ -73,7 +76,7 @@ def plot_coleman(sweep, ax_frequency=None, ax_real=None, *, max_frequency=None,
                 frequency.append(root.frequency_hz * hz)
                 real.append(root.real * per_second)
                 low.append(root.confidence < LOW_CONFIDENCE)
-        if top is None or min(frequency, default=0.0) <= top:
+        if top is None or name in growing or min(frequency, default=0.0) <= top:
             series.append((name, rpm, frequency, real, low))
         else:
             left_out.add(name)
