@@ -615,4 +615,8 @@ def test_the_separator_rule_is_the_validation_checks(tmp_path):
         check_plot_file(str(tmp_path / "f.png") + os.sep)
     assert check_netcdf_file(str(tmp_path / "adir.nc")) == tmp_path / "adir.nc"
     assert not ends_in_separator(tmp_path / "adir.nc") and ends_in_separator("a/")
+    for dots in (".", ".."):  # Path drops a last "." (adir.nc/. would be written as adir.nc)
+        typed = str(tmp_path / "adir.nc") + os.sep + dots
+        with pytest.raises(ParameterError, match=f"got {typed!r}$"):
+            check_netcdf_file(typed, "--out")
     assert list(tmp_path.iterdir()) == []

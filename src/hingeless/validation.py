@@ -217,12 +217,15 @@ def check_output_file(path: Any, option: str = "output", *, overwrite: bool = Tr
     Raises
     ------
     ParameterError
-        If the path is empty, ends in a path separator or names a directory, its parent
-        does not exist or is not a directory, the directory is not writable (checked with
-        a probe file), or the file exists and ``overwrite`` is False.
+        If the path is empty, ends in a path separator or in ``.`` or ``..`` (of a folder),
+        or names a directory, its parent does not exist or is not a directory, the
+        directory is not writable (checked with a probe file), or the file exists and
+        ``overwrite`` is False.
     """
     target = Path(path)
-    if str(path) == "" or target.name in ("", ".", ".."):
+    # The text's last part too: Path("adir.nc/.") is Path("adir.nc"), which would be written.
+    if str(path) == "" or target.name in ("", ".", "..") \
+            or os.path.basename(os.fspath(path)) in (".", ".."):
         raise ParameterError(f"{option} must be the path of a file, got {str(path)!r}")
     if ends_in_separator(path):  # Path("adir.nc/") is Path("adir.nc"): check the text
         raise ParameterError(f"{option} must be the path of a file, got {str(path)!r}, which "
