@@ -128,6 +128,23 @@ def test_inconsistent_specifications():
         sweeps.sweep("seed-eq15", {"kappa": [0.001]}, theta_range=(0, 0.3))
 
 
+def test_a_chunk_size_above_the_grid_is_checked_for_the_points_the_chunk_holds(monkeypatch):
+    """--chunk-size 1000000 on 4 points is one chunk of 4 points (about 2 MB in lockstep),
+    not refused as if it held a million (474 GB); a chunk that does not fit still is."""
+    from hingeless import resources
+    from hingeless.errors import ResourceError
+
+    monkeypatch.setattr(resources, "available_memory", lambda: 1_000_000_000)
+    case = resolve_case("seed-eq15")
+    small = sweeps.parse_grid("kappa=0.001:0.004:4")
+    spec = sweeps.make_spec(case, [small], chunk_points=10**6)
+    assert spec.chunk_points == 10**6 and spec.chunks == 1
+    large = sweeps.parse_grid("kappa=0.001:0.004:1000")
+    monkeypatch.setattr(resources, "available_memory", lambda: 100_000_000)
+    with pytest.raises(ResourceError, match="a sweep chunk of 1000 points in lockstep"):
+        sweeps.make_spec(case, [large], chunk_points=10**6)
+
+
 def test_spec_digest_changes_with_the_case_and_the_grid():
     case = resolve_case("seed-eq15", modes=2)
     axis = sweeps.parse_grid("kappa=0.001,0.002")

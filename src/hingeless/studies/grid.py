@@ -591,7 +591,8 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     if chunk_points is None:
         chunk_points = _auto_chunk(critical, spec.size, point_bytes)
     check_chunk_points(chunk_points)
-    _check_chunk_memory(int(chunk_points), point_bytes, equations)
+    # The points a chunk holds: a --chunk-size above the grid's is one chunk of the grid.
+    _check_chunk_memory(min(int(chunk_points), spec.size), point_bytes, equations)
     if SPEED_AXIS in names:
         # Before any point is solved: the slowest points have the largest stiffnesses (1/s²),
         # so if their cases are valid every point's is.
