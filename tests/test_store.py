@@ -283,6 +283,15 @@ def test_a_difference_in_an_entry_one_specification_leaves_out_says_not_given():
         == "scan_stride not given there, 3 here"
 
 
+def test_the_library_refuses_an_out_ending_in_a_separator(tmp_path):
+    """sweep(out="adir.nc/") names a folder, as the command line's --out does: refused,
+    nothing written (Path would drop the separator and write adir.nc)."""
+    typed = str(tmp_path / "adir.nc") + os.sep
+    with pytest.raises(StoreError, match="ends in a path separator"):
+        sweeps.sweep(**LIBRARY, out=typed)
+    assert os.listdir(tmp_path) == []
+
+
 def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, monkeypatch):
     """--resume means "continue what I started": with neither FILE.nc nor its chunk store
     (a mistyped --out, a store removed) it is one line and exit status 2 before any point

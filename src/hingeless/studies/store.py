@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import StoreError
+from ..validation import ends_in_separator
 from .plain_dataset import PlainDataset
 
 __all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
@@ -151,9 +152,17 @@ class SweepStore:
     ----------
     out : str or os.PathLike
         The NetCDF file the sweep ends in; the chunks live in ``<out>.parts``.
+
+    Raises
+    ------
+    StoreError
+        If ``out`` is text ending in a path separator (a folder's name).
     """
 
     def __init__(self, out):
+        if ends_in_separator(out):  # Path("adir.nc/") is Path("adir.nc"): check the text
+            raise StoreError(f"cannot write {out}: it ends in a path separator (the name of a"
+                             " folder); give the path of a .nc file")
         self.out = Path(out)
         self.parts = self.out.with_name(self.out.name + ".parts")
         self.manifest_path = self.parts / MANIFEST_NAME
