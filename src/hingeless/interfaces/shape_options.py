@@ -40,8 +40,9 @@ def check_shape_options(name: str | None, path: str | Path | None, case) -> None
     ------
     hingeless.errors.ParameterError
         If one is given without the other, the file cannot be written, has another suffix
-        or ends in a path separator (``path`` is the text as typed), or the name cannot be one of the case's roots (a direction and a number
-        from 1 to the modes of that direction, ``"inflow"`` with the dynamic inflow).
+        or ends in a path separator (``path`` is the text as typed), or the name cannot be
+        one of the case's roots (a direction and a number from 1 to the modes of that
+        direction, ``"inflow"`` with the dynamic inflow).
     """
     if name is None and path is None:
         return
