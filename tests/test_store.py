@@ -220,6 +220,17 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     assert result.exit_code == 0, result.stderr
 
 
+def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give(tmp_path):
+    # The finished file of the same sweep in other chunks: the same advice as for a store.
+    out = tmp_path / "s.nc"
+    assert runner.invoke(app, ["sweep", *ARGS, "--out", str(out)]).exit_code == 0
+    result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
+                                 "--resume"])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1
+    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "add --chunk-size 1 to resume it" in result.stderr
+
+
 def test_the_file_takes_its_name_only_when_every_chunk_is_on_disk(tmp_path, monkeypatch):
     """The Dataset is assembled and written while the last chunks are flushed (a slow
     chunk write here), but the file is renamed into place only after all of them are on
@@ -270,6 +281,15 @@ def test_a_difference_in_an_entry_one_specification_leaves_out_says_not_given():
 
     assert describe_difference({"kind": "critical"}, {"kind": "critical", "scan_stride": 3}) \
         == "scan_stride not given there, 3 here"
+
+
+def test_the_library_refuses_an_out_ending_in_a_separator(tmp_path):
+    """sweep(out="adir.nc/") names a folder, as the command line's --out does: refused,
+    nothing written (Path would drop the separator and write adir.nc)."""
+    typed = str(tmp_path / "adir.nc") + os.sep
+    with pytest.raises(StoreError, match="ends in a path separator"):
+        sweeps.sweep(**LIBRARY, out=typed)
+    assert os.listdir(tmp_path) == []
 
 
 def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, monkeypatch):
