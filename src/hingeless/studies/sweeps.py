@@ -293,6 +293,15 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         If ``out`` exists (without ``resume``) or belongs to a different sweep, or if
         ``resume`` is given and there is nothing at ``out`` to resume.
 
+    Notes
+    -----
+    The sweep runs BLAS on one thread (the caller's setting is restored after it) and,
+    on glibc, raises the allocator's mmap and trim thresholds for the rest of the calling
+    process (:func:`hingeless.heap.keep_freed_memory`: up to 64 MB of freed memory kept
+    for reuse; glibc's setting cannot be read back, so it is not restored). An allocator
+    set in the environment (``GLIBC_TUNABLES``, ``MALLOC_TRIM_THRESHOLD_``, ...:
+    :data:`hingeless.heap.USER_VARIABLES`) is left alone. No result depends on either.
+
     Examples
     --------
     >>> ds = sweep("seed-eq15", {"lambda_lag": [0.05, 0.1]}, critical=True,
