@@ -620,9 +620,9 @@ def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     best = _row_minima(cost)
     if best is not None:  # each root's nearest: index = argmin, the pairs the same
         return best
-    rows, cols = _assignment(cost)
+    rows, cols = _assignments(cost[None])  # the rows' minima tested already
     index = np.argmin(cost, axis=1)
-    index[rows] = cols
+    index[rows[0]] = cols[0]
     return index
 
 
