@@ -38,16 +38,14 @@ from hingeless.blas_threads import limit_blas_threads
 from hingeless.heap import keep_freed_memory
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import speed  # noqa: E402
 from timing import eig_seconds  # noqa: E402
 
 CLOCK = time.thread_time
 
 
 def reference_matrix():
-    from hingeless.analyses.stability import state_matrix, sweep
-
-    st = sweep(h.build_equations("seed-eq15"), np.linspace(0.0, 0.2, 21))[-1]
-    return state_matrix(st.mass, st.damping, st.stiffness)
+    return speed.reference_matrix(h.build_equations("seed-eq15"))
 
 
 def eig_cpu(matrix, repeat=7):
@@ -55,13 +53,9 @@ def eig_cpu(matrix, repeat=7):
 
 
 def map_equations(size=12):
-    from hingeless.studies import sweeps
     from hingeless.studies.points import map_seeds
 
-    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
-            "kappa": np.linspace(0.001, 0.006, size)}
-    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid), critical=True,
-                            chunk_points=size * size)
+    spec = speed.map_spec(size, chunk_points=size * size)
     equations = [h.build_equations(spec.point_case(f)) for f in range(spec.size)]
     return equations, map_seeds(list(range(spec.size)), spec.shape)
 

@@ -33,33 +33,8 @@ import numpy as np
 import hingeless as h
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from speed import map_names, map_search, map_spec, reference_matrix  # noqa: E402
 from timing import eig_seconds  # noqa: E402
-
-
-def searched(size):
-    """Per chunk of the map: its lockstep engine, equations and outcomes of the map
-    search (without the names)."""
-    from hingeless.analyses import lockstep
-    from hingeless.analyses.critical import MAP_STRIDE, check_critical
-    from hingeless.analyses.critical_map import map_outcomes
-    from hingeless.studies import sweeps
-    from hingeless.studies.points import map_seeds
-
-    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
-            "kappa": np.linspace(0.001, 0.006, size)}
-    spec = sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid), critical=True,
-                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
-    points = [spec.point_case(flat) for flat in range(spec.size)]
-    band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
-    chunks = []
-    for start in range(0, len(points), spec.chunk_points):
-        flats = list(range(start, min(start + spec.chunk_points, len(points))))
-        equations = [h.build_equations(points[f]) for f in flats]
-        engine = lockstep.LockstepEngine(equations)
-        chunks.append((engine, equations, map_outcomes(
-            engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01, tolerance=1e-8,
-            band=band, min_growth=min_growth, map_stride=MAP_STRIDE)))
-    return chunks
 
 
 class TimedEngine:
@@ -78,19 +53,10 @@ class TimedEngine:
 
 
 def names(chunks, stats=None, seconds=None, requests=None):
-    """The names of every point's result, chunk by chunk; the results."""
-    from hingeless.analyses import lockstep, naming
-    from hingeless.analyses.critical import critical_result_steps
-    from hingeless.analyses.requests import run
-
-    naming._ZERO_NAMES.clear()  # a map names each point once
-    out = []
-    for engine, equations, outcomes in chunks:
-        if seconds is not None:
-            engine = TimedEngine(engine, seconds, requests)
-        out += run([critical_result_steps(e, o, 0.0, 0.6) for e, o in zip(equations, outcomes)],
-                   engine, window=lockstep.CRITICAL_WINDOW, stats=stats)
-    return out
+    """The names of every point's result, chunk by chunk (:func:`speed.map_names`; with
+    ``seconds``, its rounds timed by kind); the results."""
+    return map_names(chunks, stats, None if seconds is None
+                     else lambda engine: TimedEngine(engine, seconds, requests))
 
 
 def rule_count(equations, theta_crit: float) -> int:
@@ -104,10 +70,9 @@ def rule_count(equations, theta_crit: float) -> int:
 
 
 def measure(size=12, repeat=3):
-    from speed import reference_matrix
-
     load = os.getloadavg()[0]
-    chunks = searched(size)
+    spec = map_spec(size)
+    chunks = map_search(spec, [h.build_equations(spec.point_case(f)) for f in range(spec.size)])
     matrix = reference_matrix(h.build_equations(h.resolve_case("seed-eq15")))
     points = sum(len(c[1]) for c in chunks)
     names(chunks)  # warm

@@ -21,43 +21,29 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless.analyses import critical, critical_map, lockstep
-from hingeless.studies import sweeps
-from hingeless.studies.points import map_seeds
+from hingeless.analyses import critical_map
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from speed import map_search, map_spec  # noqa: E402
 from timing import clock, eig_seconds  # noqa: E402
 
 
 def searches(size):
     """A function running the map search of the K x K map with a refinement: returns the
     outcomes in grid order."""
-    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
-            "kappa": np.linspace(0.001, 0.006, size)}
-    case = h.resolve_case("seed-eq15")
-    spec = sweeps.make_spec(case, sweeps.axes_of(grid), critical=True,
-                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
-    points = [spec.point_case(flat) for flat in range(spec.size)]
-    equations = [h.build_equations(p) for p in points]
-    band, min_growth = critical.check_critical(0.0, 0.6, None, 0.0, critical.MAP_STRIDE)
+    spec = map_spec(size)
+    equations = [h.build_equations(spec.point_case(flat)) for flat in range(spec.size)]
     original = critical_map.critical_steps
 
     def search(refinement, stats=None):
         critical_map.critical_steps = functools.partial(original, refinement=refinement)
         try:
-            out = []
-            for start in range(0, len(points), spec.chunk_points):
-                flats = list(range(start, min(start + spec.chunk_points, len(points))))
-                engine = lockstep.LockstepEngine([equations[f] for f in flats])
-                out += critical_map.map_outcomes(
-                    engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01,
-                    tolerance=1e-8, band=band, min_growth=min_growth,
-                    map_stride=critical.MAP_STRIDE, stats=stats)
-            return out
+            return [o for _, _, outcomes in map_search(spec, equations, stats)
+                    for o in outcomes]
         finally:
             critical_map.critical_steps = original
 
-    return search, len(points)
+    return search, spec.size
 
 
 def main(argv):
@@ -90,7 +76,7 @@ def main(argv):
             "refinement_light_per_crossing": float(np.mean(
                 [o.evaluations - o.scan.evaluations for o in crossing])),
             "refinement_slopes_per_crossing": float(np.mean(
-                [getattr(o, "slopes", 0) for o in crossing])),
+                [o.slopes for o in crossing])),
             "slope_requests": sum(v for k, v in stats.items() if k.endswith("_slope")),
             "light_per_point": sum(v for k, v in stats.items() if k.endswith("_light"))
             / count}

@@ -61,6 +61,56 @@ def interleaved(func, matrix, operating_points, repeat=3, timer=time.perf_counte
     return best, eig
 
 
+def map_spec(size=12, chunk_points=None):
+    """The K x K θ_crit map of :func:`critical_map` (and of ``names.py``, ``refinement.py``,
+    ``analysis_cost.py``): ``seed-eq15`` over lambda_lag = 0.02-0.2 x kappa = 0.001-0.006,
+    N = 6, in chunks of up to ``CRITICAL_CHUNK`` points (or of ``chunk_points``)."""
+    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
+            "kappa": np.linspace(0.001, 0.006, size)}
+    return sweeps.make_spec(h.resolve_case("seed-eq15"), sweeps.axes_of(grid), critical=True,
+                            chunk_points=chunk_points or min(sweeps.CRITICAL_CHUNK,
+                                                             size * size))
+
+
+def map_search(spec, equations, stats=None):
+    """The map search of the points of ``spec`` (``equations``: theirs, in grid order), chunk
+    by chunk as ``run_sweep`` runs it, without the names (``critical_map.map_outcomes``):
+    per chunk its lockstep engine, equations and outcomes."""
+    from hingeless.analyses import lockstep
+    from hingeless.analyses.critical import MAP_STRIDE, check_critical
+    from hingeless.analyses.critical_map import map_outcomes
+    from hingeless.studies.points import map_seeds
+
+    band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
+    out = []
+    for start in range(0, spec.size, spec.chunk_points):
+        flats = list(range(start, min(start + spec.chunk_points, spec.size)))
+        chunk = [equations[f] for f in flats]
+        engine = lockstep.LockstepEngine(chunk)
+        out.append((engine, chunk, map_outcomes(
+            engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01, tolerance=1e-8,
+            band=band, min_growth=min_growth, map_stride=MAP_STRIDE, stats=stats)))
+    return out
+
+
+def map_names(chunks, stats=None, wrap=None):
+    """The names of the results of :func:`map_search`'s outcomes (``critical_result_steps``
+    of every point, in lockstep as ``lockstep.critical_points`` runs them), chunk by chunk
+    (``wrap``: a function of a chunk's engine giving the engine the rounds go to); the
+    results."""
+    from hingeless.analyses import lockstep, naming
+    from hingeless.analyses.critical import critical_result_steps
+    from hingeless.analyses.requests import run
+
+    naming._ZERO_NAMES.clear()  # a map names each point once
+    out = []
+    for engine, equations, outcomes in chunks:
+        out += run([critical_result_steps(e, o, 0.0, 0.6) for e, o in zip(equations, outcomes)],
+                   engine if wrap is None else wrap(engine), window=lockstep.CRITICAL_WINDOW,
+                   stats=stats)
+    return out
+
+
 def grid_points(count, modes=6):
     case = h.resolve_case("seed-eq15", modes=modes)
     side = int(np.ceil(np.sqrt(count)))
@@ -154,11 +204,8 @@ def critical_map(size=12, repeat=3, alone_points=6):
     from hingeless.analyses import lockstep
     from hingeless.studies.points import map_seeds
 
-    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
-            "kappa": np.linspace(0.001, 0.006, size)}
     case = h.resolve_case("seed-eq15")
-    spec = sweeps.make_spec(case, sweeps.axes_of(grid), critical=True,
-                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
+    spec = map_spec(size)
     matrix = reference_matrix(h.build_equations(case))
     sweeps.critical_points([(0, case), (1, case.replace(kappa=0.002))], (0.0, 0.6))  # warm
     holder = {}
@@ -189,37 +236,12 @@ def critical_map(size=12, repeat=3, alone_points=6):
                 seeds=map_seeds(flats, spec.shape) if seeded else None)
         return out
 
-    def searched():
-        """Per chunk its lockstep engine, equations, seeds' outcomes (the map search
-        without the names), for timing the names alone."""
-        from hingeless.analyses.critical import MAP_STRIDE, check_critical
-        from hingeless.analyses.critical_map import map_outcomes
-
-        band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
-        out = []
-        for start in range(0, len(points), chunk):
-            flats = list(range(start, min(start + chunk, len(points))))
-            equations = [h.build_equations(points[f]) for f in flats]
-            engine = lockstep.LockstepEngine(equations)
-            out.append((engine, equations, map_outcomes(
-                engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01, tolerance=1e-8,
-                band=band, min_growth=min_growth, map_stride=MAP_STRIDE)))
-        return out
-
     def names(chunks):
-        """The names of the map's results (critical_result_steps of every point, in
-        lockstep as critical_points runs them), from the searched outcomes."""
-        from hingeless.analyses.critical import critical_result_steps
-        from hingeless.analyses.requests import run as run_requests
-
         fresh()
-        for engine, equations, outcomes in chunks:
-            run_requests([critical_result_steps(e, o, 0.0, 0.6)
-                          for e, o in zip(equations, outcomes)], engine,
-                         window=lockstep.CRITICAL_WINDOW)
+        map_names(chunks)
 
     seconds, eig = interleaved(run, matrix, spec.size, repeat)
-    chunks = searched()
+    chunks = map_search(spec, [h.build_equations(p) for p in points])
     names_cpu, names_eig = interleaved(lambda: names(chunks), matrix, spec.size, repeat,
                                        timer=time.thread_time)
     cpu, cpu_eig = interleaved(run, matrix, spec.size, repeat, timer=time.thread_time)
