@@ -73,7 +73,7 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
     index = np.arange(values.size) if roots is None else np.asarray(roots, dtype=int)
     if analysis.tangent is None:
         raise ParameterError("the analysis has no path tangent (singular static Jacobian): "
-                         "its eigenvalues have no derivative along the path")
+                             "its eigenvalues have no derivative along the path")
     eq = analysis.equilibrium
     state = np.append(eq.coordinates, eq.inflow)[None]
     return stacked_slopes(equations, state, np.array([eq.theta]),
@@ -89,20 +89,21 @@ def _null_vectors(matrices):
     start = 1.0 + (np.arange(m) / m) * (0.37 + 0.29j)  # not orthogonal to a null vector
     start = np.broadcast_to(start / np.linalg.norm(start), matrices.shape[:-1])
     adjoint = np.conj(np.swapaxes(matrices, -1, -2))
+
+    def iterated(matrix):
+        vector = start
+        for _ in range(2):
+            vector = np.linalg.solve(matrix, vector[..., None])[..., 0]
+            vector = vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+        return vector
+
     out = []
     for matrix in (matrices, adjoint):
         try:
-            vector = start
-            for _ in range(2):
-                vector = np.linalg.solve(matrix, vector[..., None])[..., 0]
-                vector = vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+            vector = iterated(matrix)
         except np.linalg.LinAlgError:  # exactly singular: shifted off by rounding
             scale = np.abs(matrix).max(axis=(-2, -1), keepdims=True)
-            shifted = matrix + (1e-14 * scale) * np.eye(m)
-            vector = start
-            for _ in range(2):
-                vector = np.linalg.solve(shifted, vector[..., None])[..., 0]
-                vector = vector / np.linalg.norm(vector, axis=-1, keepdims=True)
+            vector = iterated(matrix + (1e-14 * scale) * np.eye(m))
         out.append(vector)
     return out
 
