@@ -257,3 +257,23 @@ def test_a_coalescing_pair_has_no_slope_and_one_nearby_its_exact_one():
     coarse, fine = _stencil(equations, analysis, 2e-6), _stencil(equations, analysis, 1e-6)
     assert np.abs(slopes).max() > 50.0
     np.testing.assert_allclose(slopes, (16.0 * fine - coarse) / 15.0, rtol=0, atol=2e-6)
+
+
+def test_the_null_vectors_of_an_exactly_singular_matrix():
+    """_null_vectors where numpy's solve refuses (a matrix exactly singular, as B(s) at a
+    root whose pencil rounds to singular): the stack shifted off by rounding gives the
+    exact null vectors. Closed form: the rank-one matrix u vᴴ has right null vectors ⊥ v
+    and left ⊥ u; on a 2 × 2 stack both are one direction each."""
+    from hingeless.analyses.slopes import _null_vectors
+
+    u, v = np.array([1.0, 2.0j]), np.array([3.0, -1.0 + 1.0j])
+    singular = np.outer(u, np.conj(v))
+    regular = np.array([[1.0, 1.0], [1.0, 1.0 + 1e-9]])  # nearly singular, solvable
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.solve(singular, np.ones(2))
+    right, left = _null_vectors(np.stack([singular, regular]))
+    for vector, across in ((right[0], v), (left[0], u)):
+        assert np.linalg.norm(vector) == pytest.approx(1.0, abs=1e-14)
+        assert abs(np.vdot(across, vector)) < 1e-12 * np.linalg.norm(across)
+    for vector, matrix in ((right[1], regular), (left[1], regular.T)):
+        assert np.linalg.norm(matrix @ vector) < 1e-8
