@@ -306,3 +306,9 @@ def test_newton_refinement_finds_brents_crossing(band):
     assert newton.evaluations < brent.evaluations
     with pytest.raises(ParameterError, match="refinement must be one of brent, newton"):
         search_critical_pitch(equations, refinement="secant")
+    # The generator of the lockstep engines refuses it too, before its first request (it
+    # ran Brent's method for any other word).
+    from hingeless.analyses.critical import critical_steps
+
+    with pytest.raises(ParameterError, match="got 'Newton'"):
+        next(critical_steps(equations, 0.0, 0.6, refinement="Newton"))

@@ -475,6 +475,9 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     docs/theory.md §20); both to ``tolerance`` (with rtol 4 eps), the root followed from
     the bracket by the same matching.
     """
+    if refinement not in REFINEMENTS:  # before the scan (the generator's first step)
+        raise ParameterError(f"refinement must be one of {', '.join(REFINEMENTS)}, got "
+                             f"{refinement!r}")
     thetas = scan_grid(start, stop, step)
     recent = []
     neighbours = () if map_scan is None else map_scan.neighbours
@@ -540,7 +543,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     if margin_at(low.theta) >= 0.0:
         # A neutral root (|Re s| below the tolerance) that turns unstable at once.
         theta_crit = low.theta
-    elif refinement != "newton":
+    elif refinement == "brent":
         brent = _brent_steps(low.theta, high.theta, tolerance, 4 * np.finfo(float).eps, 100)
         try:
             x = next(brent)
@@ -769,9 +772,6 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     function is :func:`hingeless.analyses.analysis.critical_pitch`.
     """
     band, min_growth = check_critical(start, stop, band, min_growth, max_stride, step)
-    if refinement not in REFINEMENTS:
-        raise ParameterError(f"refinement must be one of {', '.join(REFINEMENTS)}, got "
-                             f"{refinement!r}")
     steps = critical_steps(equations, start, stop, step=step, tolerance=tolerance, band=band,
                            min_growth=min_growth, max_stride=max_stride,
                            refinement=refinement)
