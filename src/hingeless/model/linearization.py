@@ -192,7 +192,7 @@ class JetDerivatives:
         one = np.ones((1, 1, 1))
         seeded = {} if seeds is None else seeds
         theta = Jet(theta, {"th": one} if "th" in blocks else {})
-        lam, lamd = ("seed", "seed") if seeds else ("lam", "lamd")
+        lam, lamd = ("seed", "seed") if seeds is not None else ("lam", "lamd")
         inflow = Jet(inflow, {lam: seeded.get("lam", one)} if "lam" in blocks else {})
         inflow_rate = (Jet(np.zeros((P, 1)), {lamd: seeded.get("lamd", one)})
                        if "lamd" in blocks else None)
