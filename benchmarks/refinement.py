@@ -6,6 +6,9 @@ for both), once with each refinement (``critical_steps(refinement=...)``), inter
 a bare ``numpy.linalg.eig`` of the 36 x 36 state matrix: CPU time per point in eigs (best of
 repeats), and exact counts per crossing point: the refinement's eigenvalues-only analyses
 and its root slopes, the largest θ_crit difference and whether the crossings are the same.
+Then the cost of the slopes themselves (``slopes.stacked_slopes``, docs/theory.md §20.3-20.4):
+CPU time per point in eigs of the least damped root's slope and of every root's, at P = 1,
+16 and 64 of the map's points stacked at θ = 0.2 (best of repeats).
 
 Run: ``.venv/bin/python benchmarks/refinement.py [--map K] [--repeat R] [--json]``.
 """
@@ -44,6 +47,38 @@ def searches(size):
             critical_map.critical_steps = original
 
     return search, spec.size
+
+
+def slope_costs(matrix, sizes=(1, 16, 64), repeat=5, number=5):
+    """CPU seconds per point, as eigs, of ``stacked_slopes`` at P points of the map stacked
+    (θ = 0.2): of the least damped root and of all roots of each point."""
+    from hingeless.analyses.slopes import stacked_slopes
+    from hingeless.model.stacking import stack_equations
+
+    spec = map_spec(12)
+    out = {}
+    for P in sizes:
+        cases = [spec.point_case(int(f)) for f in np.linspace(0, spec.size - 1, P)]
+        equations = [h.build_equations(c) for c in cases]
+        analyses = [h.analyze(e, h.equilibrium_at(c, 0.2)) for e, c in zip(equations, cases)]
+        stack = stack_equations(equations)
+        states = np.array([np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
+                           for a in analyses])
+        thetas = np.array([a.theta for a in analyses])
+        tangents = np.array([a.tangent for a in analyses])
+        every = np.array([a.eigenvalues for a in analyses])
+        least = every[np.arange(P), np.argmax(every.real, axis=1)][:, None]
+        row = {}
+        for name, values in (("least damped root", least), ("all roots", every)):
+            def call():
+                return [stacked_slopes(stack, states, thetas, tangents, values)
+                        for _ in range(number)]
+            call()
+            seconds = min(clock(call, time.thread_time) for _ in range(repeat)) / number
+            eig = min(eig_seconds(matrix, timer=time.thread_time) for _ in range(3))
+            row[name] = seconds / P / eig
+        out[P] = row
+    return out
 
 
 def main(argv):
@@ -88,6 +123,7 @@ def main(argv):
     b = np.array([theta(o) for o in outcomes["brent"]])
     result["same_crossings"] = bool(np.array_equal(np.isnan(a), np.isnan(b)))
     result["max_theta_crit_difference"] = float(np.nanmax(np.abs(a - b), initial=0.0))
+    result["slope_cpu_eigs_per_point"] = {str(k): v for k, v in slope_costs(matrix).items()}
     result["load_average_1min"] = [load, os.getloadavg()[0]]
     if "--json" in argv:
         print(json.dumps(result, indent=2))
@@ -105,6 +141,9 @@ def main(argv):
               f" {m['light_per_point']:.2f} light analyses per point")
     print(f"  same crossings: {result['same_crossings']}, theta_crit within"
           f" {result['max_theta_crit_difference']:.1e} rad")
+    print("  the slopes (stacked_slopes at theta = 0.2), CPU x eig per point: " + "; ".join(
+        f"P = {k}: " + ", ".join(f"{n} {v:.2f}" for n, v in row.items())
+        for k, row in result["slope_cpu_eigs_per_point"].items()))
     print(f"(load average {result['load_average_1min'][0]:.2f} before,"
           f" {result['load_average_1min'][1]:.2f} after)")
 
