@@ -277,3 +277,55 @@ def test_the_null_vectors_of_an_exactly_singular_matrix():
         assert abs(np.vdot(across, vector)) < 1e-12 * np.linalg.norm(across)
     for vector, matrix in ((right[1], regular), (left[1], regular.T)):
         assert np.linalg.norm(matrix @ vector) < 1e-8
+
+
+def test_the_memory_check_of_a_seeded_pass_bounds_its_peak(monkeypatch):
+    """A seeded, complex-stepped pass (the slopes') is checked by its own D directions
+    (SEEDED_PASS_BYTES; before, by a linearization's, about ten times too little for every
+    root's slopes): the estimate bounds the pass's traced peak, within 50 %, and a pass
+    that would not fit stops before it starts."""
+    import tracemalloc
+
+    from hingeless import resources
+    from hingeless.errors import ResourceError
+    from hingeless.model.equations import BladeEquations
+    from hingeless.model.linearization import SEEDED_PASS_BYTES
+    from hingeless.model.parameters import Blade, Options
+    from test_stations import tapered_table
+
+    eqs = BladeEquations(Blade(root_cutout=0.1, sections=tapered_table(
+        np.linspace(0.1, 1.0, 300))), Options(modes=6, inflow_dynamics="dynamic"))
+    n, rng = eqs.size, np.random.default_rng(3)
+    spans = ((0, eqs.nb), (eqs.nb, 2 * eqs.nb), (2 * eqs.nb, n))
+
+    def seeds(points, directions):
+        out = {key: rng.normal(size=(points, directions, b - a)) for kind in "qda"
+               for key, (a, b) in zip(eqs._direction_blocks(kind), spans)}
+        out.update(lam=rng.normal(size=(points, directions, 1)),
+                   lamd=rng.normal(size=(points, directions, 1)))
+        return out
+
+    def state(points):
+        return (np.full((points, n), 1e-3) + 1e-30j, np.full(points, 0.1) + 1e-30j,
+                np.full(points, 0.05) + 0j)
+
+    for points, directions in ((1, 2), (2, 38)):
+        arguments = state(points) + (seeds(points, directions),)
+        eqs.directional_derivatives(*arguments, thrust=True)  # warm
+        tracemalloc.start()
+        try:
+            eqs.directional_derivatives(*arguments, thrust=True)
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        estimate = SEEDED_PASS_BYTES * resources.jet_bytes(points, eqs.basis.x.size,
+                                                           directions)
+        assert peak <= estimate <= 1.5 * peak, (points, directions, peak, estimate)
+    # Every root's slopes (D = 2k = 74) of 8 points: about 2.4 GB, where a linearization of
+    # 8 points is estimated at 0.23 GB (not even checked: below CHECKED_ABOVE).
+    monkeypatch.setattr(resources, "available_memory", lambda: 2_000_000_000)
+    assert eqs.jet_bytes(8) < 0.8 * 2e9
+    with pytest.raises(ResourceError, match=r"at 8 operating points at once on 2392 "
+                       r"quadrature nodes \(N = 6, a 300-station section table\) needs "
+                       r"about 2\.\d GB of memory and 2\.0 GB is available"):
+        eqs.directional_derivatives(*state(8), seeds(8, 74), thrust=True)

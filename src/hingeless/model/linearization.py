@@ -93,6 +93,14 @@ def _block_widths(bending: int, torsion: int) -> dict:
 
 _DIRECTION_BLOCKS = {kind: (kind + "v", kind + "w", kind + "f") for kind in "qda"}
 
+SEEDED_PASS_BYTES = 8
+"""A seeded jet pass of D directions (:meth:`JetDerivatives.directional_derivatives`, the
+eigenvalues' slopes) holds about this many times :func:`hingeless.resources.jet_bytes` of
+D directions at its peak: complex values (twice the bytes) and every field's block (P, D,
+G) from the start (the coordinates' blocks of a linearization are (1, N, G) tables):
+tracemalloc 7.0–7.8 × on the soft-in-plane example resampled onto 30, 300 and 700 stations,
+D = 2 to 74, 1 to 4 points (2026-12-24), rounded up; the estimate of its memory check [-]."""
+
 
 class JetDerivatives:
     """The residual's exact first derivatives from jet passes, methods of
@@ -186,7 +194,7 @@ class JetDerivatives:
         kind = float if seeds is None else complex  # complex values: seeded passes only
         q = np.atleast_2d(np.asarray(q, dtype=kind))
         P = q.shape[0]
-        self._check_memory(P, blocks)
+        self._check_memory(P, blocks, seeds)
         theta = np.broadcast_to(np.asarray(theta, dtype=kind), (P,))[:, None]
         inflow = np.broadcast_to(np.asarray(inflow, dtype=kind), (P,))[:, None]
         one = np.ones((1, 1, 1))
@@ -277,10 +285,16 @@ class JetDerivatives:
         for λ, λ̇, θ, the hub's a_X, a_Y and its v_X, v_Y."""
         return dict(_block_widths(self.nb, self.nt))
 
-    def _check_memory(self, points, blocks):
+    def _check_memory(self, points, blocks, seeds=None):
         """Stop a jet pass that would not fit in memory, before it starts
-        (:func:`hingeless.resources.check_memory`)."""
-        needed = self.jet_bytes(points, blocks)
+        (:func:`hingeless.resources.check_memory`); a seeded pass by the seeds' D
+        directions (:data:`SEEDED_PASS_BYTES`)."""
+        if seeds is None:
+            needed = self.jet_bytes(points, blocks)
+        else:
+            directions = next(iter(seeds.values())).shape[1]
+            needed = SEEDED_PASS_BYTES * resources.jet_bytes(points, self.basis.x.size,
+                                                            directions)
         if needed <= resources.CHECKED_ABOVE:
             return
         sections = getattr(self.blade, "sections", None)
