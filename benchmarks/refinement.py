@@ -6,6 +6,9 @@ for both), once with each refinement (``critical_steps(refinement=...)``), inter
 a bare ``numpy.linalg.eig`` of the 36 x 36 state matrix: CPU time per point in eigs (best of
 repeats), and exact counts per crossing point: the refinement's eigenvalues-only analyses
 and its root slopes, the largest θ_crit difference and whether the crossings are the same.
+Then the cost of the slopes themselves (``slopes.stacked_slopes``, docs/theory.md §20.3-20.4):
+CPU time per point in eigs of the least damped root's slope and of every root's, at P = 1,
+16 and 64 of the map's points stacked at θ = 0.2 (best of repeats).
 
 Run: ``.venv/bin/python benchmarks/refinement.py [--map K] [--repeat R] [--json]``.
 """
@@ -21,43 +24,61 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless.analyses import critical, critical_map, lockstep
-from hingeless.studies import sweeps
-from hingeless.studies.points import map_seeds
+from hingeless.analyses import critical_map
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from speed import map_search, map_spec  # noqa: E402
 from timing import clock, eig_seconds  # noqa: E402
 
 
 def searches(size):
     """A function running the map search of the K x K map with a refinement: returns the
     outcomes in grid order."""
-    grid = {"lambda_lag": np.linspace(0.02, 0.2, size),
-            "kappa": np.linspace(0.001, 0.006, size)}
-    case = h.resolve_case("seed-eq15")
-    spec = sweeps.make_spec(case, sweeps.axes_of(grid), critical=True,
-                            chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
-    points = [spec.point_case(flat) for flat in range(spec.size)]
-    equations = [h.build_equations(p) for p in points]
-    band, min_growth = critical.check_critical(0.0, 0.6, None, 0.0, critical.MAP_STRIDE)
+    spec = map_spec(size)
+    equations = [h.build_equations(spec.point_case(flat)) for flat in range(spec.size)]
     original = critical_map.critical_steps
 
     def search(refinement, stats=None):
         critical_map.critical_steps = functools.partial(original, refinement=refinement)
         try:
-            out = []
-            for start in range(0, len(points), spec.chunk_points):
-                flats = list(range(start, min(start + spec.chunk_points, len(points))))
-                engine = lockstep.LockstepEngine([equations[f] for f in flats])
-                out += critical_map.map_outcomes(
-                    engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01,
-                    tolerance=1e-8, band=band, min_growth=min_growth,
-                    map_stride=critical.MAP_STRIDE, stats=stats)
-            return out
+            return [o for _, _, outcomes in map_search(spec, equations, stats)
+                    for o in outcomes]
         finally:
             critical_map.critical_steps = original
 
-    return search, len(points)
+    return search, spec.size
+
+
+def slope_costs(matrix, sizes=(1, 16, 64), repeat=5, number=5):
+    """CPU seconds per point, as eigs, of ``stacked_slopes`` at P points of the map stacked
+    (θ = 0.2): of the least damped root and of all roots of each point."""
+    from hingeless.analyses.slopes import stacked_slopes
+    from hingeless.model.stacking import stack_equations
+
+    spec = map_spec(12)
+    out = {}
+    for P in sizes:
+        cases = [spec.point_case(int(f)) for f in np.linspace(0, spec.size - 1, P)]
+        equations = [h.build_equations(c) for c in cases]
+        analyses = [h.analyze(e, h.equilibrium_at(c, 0.2)) for e, c in zip(equations, cases)]
+        stack = stack_equations(equations)
+        states = np.array([np.append(a.equilibrium.coordinates, a.equilibrium.inflow)
+                           for a in analyses])
+        thetas = np.array([a.theta for a in analyses])
+        tangents = np.array([a.tangent for a in analyses])
+        every = np.array([a.eigenvalues for a in analyses])
+        least = every[np.arange(P), np.argmax(every.real, axis=1)][:, None]
+        row = {}
+        for name, values in (("least damped root", least), ("all roots", every)):
+            def call():
+                return [stacked_slopes(stack, states, thetas, tangents, values)
+                        for _ in range(number)]
+            call()
+            seconds = min(clock(call, time.thread_time) for _ in range(repeat)) / number
+            eig = min(eig_seconds(matrix, timer=time.thread_time) for _ in range(3))
+            row[name] = seconds / P / eig
+        out[P] = row
+    return out
 
 
 def main(argv):
@@ -90,7 +111,7 @@ def main(argv):
             "refinement_light_per_crossing": float(np.mean(
                 [o.evaluations - o.scan.evaluations for o in crossing])),
             "refinement_slopes_per_crossing": float(np.mean(
-                [getattr(o, "slopes", 0) for o in crossing])),
+                [o.slopes for o in crossing])),
             "slope_requests": sum(v for k, v in stats.items() if k.endswith("_slope")),
             "light_per_point": sum(v for k, v in stats.items() if k.endswith("_light"))
             / count}
@@ -102,6 +123,7 @@ def main(argv):
     b = np.array([theta(o) for o in outcomes["brent"]])
     result["same_crossings"] = bool(np.array_equal(np.isnan(a), np.isnan(b)))
     result["max_theta_crit_difference"] = float(np.nanmax(np.abs(a - b), initial=0.0))
+    result["slope_cpu_eigs_per_point"] = {str(k): v for k, v in slope_costs(matrix).items()}
     result["load_average_1min"] = [load, os.getloadavg()[0]]
     if "--json" in argv:
         print(json.dumps(result, indent=2))
@@ -119,6 +141,9 @@ def main(argv):
               f" {m['light_per_point']:.2f} light analyses per point")
     print(f"  same crossings: {result['same_crossings']}, theta_crit within"
           f" {result['max_theta_crit_difference']:.1e} rad")
+    print("  the slopes (stacked_slopes at theta = 0.2), CPU x eig per point: " + "; ".join(
+        f"P = {k}: " + ", ".join(f"{n} {v:.2f}" for n, v in row.items())
+        for k, row in result["slope_cpu_eigs_per_point"].items()))
     print(f"(load average {result['load_average_1min'][0]:.2f} before,"
           f" {result['load_average_1min'][1]:.2f} after)")
 
