@@ -394,9 +394,12 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    # As the command line and run_sweep do (hingeless.blas_threads): every measure here,
-    # the bare eig included, on one BLAS thread unless the environment sets the threads.
+    # As the command line and its workers do (hingeless.blas_threads, hingeless.heap):
+    # every measure here, the bare eig included, on one BLAS thread unless the environment
+    # sets the threads, and with the allocator keeping the memory numpy frees.
     from hingeless.blas_threads import limit_blas_threads
+    from hingeless.heap import keep_freed_memory
 
     limit_blas_threads(1)
+    keep_freed_memory()
     main(sys.argv[1:])

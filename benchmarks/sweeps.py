@@ -476,6 +476,8 @@ def main(argv):
 
 if __name__ == "__main__":
     from hingeless.blas_threads import limit_blas_threads
+    from hingeless.heap import keep_freed_memory
 
     limit_blas_threads(1)  # as the command line and run_sweep (hingeless.blas_threads)
+    keep_freed_memory()  # as the command line and its workers (hingeless.heap)
     main(sys.argv[1:])

@@ -17,10 +17,11 @@ time (docs/sweeps.md, "The heap").
 :data:`TRIM_THRESHOLD`), so the freed arrays' pages stay with the process for the next
 ones: at most :data:`TRIM_THRESHOLD` of free heap is kept, and an array above
 :data:`MMAP_THRESHOLD` is still mapped on its own. The command line and the package's
-worker processes set it, and so does a sweep run from Python
-(:func:`hingeless.studies.sweeps.run_sweep`), for the rest of the process (glibc cannot be
-asked for its setting, so it cannot be given back); unless the user has set the allocator
-in the environment (:data:`USER_VARIABLES`). Elsewhere (another C library, another
+worker processes set it, for the rest of the process (glibc cannot be asked for its
+setting, so it cannot be given back); a library call run in the caller's own process
+(:func:`hingeless.studies.sweeps.run_sweep` without workers) does not, since it could not
+undo it: a Python user who wants it calls :func:`keep_freed_memory` once. Nothing is done
+where the user has set the allocator in the environment (:data:`USER_VARIABLES`). Elsewhere (another C library, another
 system) nothing is done.
 Results do not depend on it: where an array's memory comes from changes no arithmetic.
 """

@@ -47,7 +47,6 @@ from ..analyses.analysis import refuse_at_rest, resolve_case
 from ..analyses.equilibrium import CONTINUATION_STEP
 from ..errors import HingelessWarning, ParameterError, StoreError, SweepError
 from ..blas_threads import one_blas_thread
-from ..heap import keep_freed_memory
 from ..model.parameters import Case
 from ..validation import capped_workers, check_thetas
 from . import execution
@@ -115,9 +114,7 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
          while_waiting: Callable[[], Any]):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
-    called while workers compute (the imports the caller will need). The allocator keeps
-    the memory numpy frees from here on (:func:`hingeless.heap.keep_freed_memory`)."""
-    keep_freed_memory()
+    called while workers compute (the imports the caller will need)."""
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
@@ -295,12 +292,12 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
 
     Notes
     -----
-    The sweep runs BLAS on one thread (the caller's setting is restored after it) and,
-    on glibc, raises the allocator's mmap and trim thresholds for the rest of the calling
-    process (:func:`hingeless.heap.keep_freed_memory`: up to 64 MB of freed memory kept
-    for reuse; glibc's setting cannot be read back, so it is not restored). An allocator
-    set in the environment (``GLIBC_TUNABLES``, ``MALLOC_TRIM_THRESHOLD_``, ...:
-    :data:`hingeless.heap.USER_VARIABLES`) is left alone. No result depends on either.
+    The sweep runs BLAS on one thread (the caller's setting is restored after it). Its
+    worker processes, like the command line, raise glibc's mmap and trim thresholds
+    (:func:`hingeless.heap.keep_freed_memory`); the calling process's allocator is left
+    as it is, since glibc's setting cannot be read back and restored: call
+    ``hingeless.heap.keep_freed_memory()`` once for the ~10 % it saves a serial sweep's
+    chunks (docs/sweeps.md, "The heap"). No result depends on either.
 
     Examples
     --------
