@@ -242,6 +242,28 @@ def test_the_estimate_bounds_the_measured_peak_of_a_pass():
     assert max(peaks) <= estimate <= 1.5 * min(peaks), (peaks, estimate)
 
 
+def test_the_estimate_bounds_the_peak_of_the_soft_in_plane_example():
+    # The largest peak measured (28.9 live arrays of the 30 estimated: its linearization
+    # with the thrust; offsets and a section table carry more fields than the tapered
+    # blade above).
+    import tracemalloc
+
+    eqs = h.build_equations(h.resolve_case(str(EXAMPLES / "hingeless-soft-inplane.toml")))
+    q = 0.01 * np.ones((3, eqs.size))
+    theta, inflow = np.full(3, 0.2), np.full(3, 0.05)
+    peaks = []
+    for method in (eqs.linearization, eqs.thrust_linearization):
+        method(q, theta, inflow, with_theta=True)  # warm (caches)
+        tracemalloc.start()
+        try:
+            method(q, theta, inflow, with_theta=True)
+            peaks.append(tracemalloc.get_traced_memory()[1])
+        finally:
+            tracemalloc.stop()
+    estimate = eqs.jet_bytes(3)
+    assert max(peaks) <= estimate <= 1.5 * min(peaks), (peaks, estimate)
+
+
 def test_a_pass_that_does_not_fit_stops_before_it_starts(monkeypatch):
     from hingeless import resources
     from hingeless.errors import ResourceError
@@ -251,9 +273,9 @@ def test_a_pass_that_does_not_fit_stops_before_it_starts(monkeypatch):
     eqs = BladeEquations(Blade(root_cutout=0.1, sections=table), Options(modes=6))
     with pytest.raises(ResourceError, match=r"at 10 operating points at once on 15992 "
                        r"quadrature nodes \(N = 6, a 2000-station section table\) needs "
-                       r"about 1\.9 GB of memory and 1\.0 GB is available"):
+                       r"about 2\.1 GB of memory and 1\.0 GB is available"):
         eqs.linearization(np.zeros((10, eqs.size)), 0.1, 0.05)
-    eqs.linearization(np.zeros((1, eqs.size)), 0.1, 0.05)  # 190 MB: fits
+    eqs.linearization(np.zeros((1, eqs.size)), 0.1, 0.05)  # 219 MB: fits
 
 
 def test_mode_tables_that_do_not_fit_stop_before_they_are_built(monkeypatch):
@@ -313,7 +335,7 @@ def test_a_large_table_gets_a_note_of_its_memory(monkeypatch):
         case.replace(sections=tapered_table(np.linspace(0.1, 1.0, 99))))
     assert len(notes) == 1
     assert notes[0].startswith("note: 2000 stations, 15992 quadrature nodes, N = 6: about "
-                               "190 MB of memory per operating point in a linearization")
+                               "219 MB of memory per operating point in a linearization")
 
 
 def test_blades_of_one_basis_share_its_tables():

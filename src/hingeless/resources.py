@@ -5,7 +5,7 @@ operating points at once, each field at the G quadrature nodes with its derivati
 directions (D = 3n + 2 for a full linearization of n coordinates: q, q̇, q̈, λ and θ): arrays of
 P × D × G numbers, about :data:`LIVE_ARRAYS` of them alive at the peak. G is 16 + 4N for a
 uniform blade and 8 per interval between stations for a large section table
-(docs/theory.md §16.3), so the memory is linear in the stations: about 190 MB per point for
+(docs/theory.md §16.3), so the memory is linear in the stations: about 220 MB per point for
 a 2000-station table with N = 6, 0.5 MB for the uniform blade (benchmarks/stations.py
 measures it). No physical limit bounds the stations; memory does, and :func:`check_memory`
 stops a pass that would not fit with a one-line :class:`hingeless.errors.ResourceError`
@@ -21,9 +21,11 @@ from .errors import ResourceError
 __all__ = ["LIVE_ARRAYS", "TABLE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION",
            "jet_bytes", "table_bytes", "available_memory", "check_memory", "describe_bytes"]
 
-LIVE_ARRAYS = 26
-"""(P, D, G) float arrays alive at the peak of a jet pass (tracemalloc: 23.9–24.8 for N = 6
-and 12, 100 to 2000 stations, 1 and 8 points; benchmarks/stations.py), rounded up."""
+LIVE_ARRAYS = 30
+"""(P, D, G) float arrays alive at the peak of a jet pass, rounded up (tracemalloc: 23.9–24.8
+for N = 6 and 12, 100 to 2000 stations, 1 and 8 points, benchmarks/stations.py, before the
+jets kept their values repeated over the directions; 27.2–28.9 since, the soft-in-plane
+example's linearization with the thrust the largest, tests/test_stations.py)."""
 
 BATCH_BUDGET = 1 << 30
 """Bytes that a sweep's default chunk may hold in one jet pass (1 GiB): the default chunk

@@ -316,7 +316,7 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
 
 LARGE_PASS = 100e6
 """A case whose jet pass of one point is estimated above this [bytes] gets a note on stderr
-(at a terminal): a 2000-station table with N = 6 is 190 MB, about 0.2 s per linearization."""
+(at a terminal): a 2000-station table with N = 6 is 219 MB, about 0.2 s per linearization."""
 
 
 def _large_table_note(case: Case) -> None:
