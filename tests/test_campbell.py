@@ -571,3 +571,22 @@ def test_branches_born_on_both_sides_of_the_nominal_speed():
         "flap 1 (2nd real)"
     assert _born_name(values, 2, fractions, [-1, 1], ["flap 1", "lag 1"]) == \
         "flap (new root)"
+
+
+def test_an_unstable_branch_is_tabled_and_drawn_whatever_its_frequency():
+    # The --max-frequency filter leaves out high branches, never an instability: a branch
+    # above the axis that grows, and a real root that grows (a divergence), are kept; the
+    # same stable ones are left out.
+    from types import SimpleNamespace
+
+    from hingeless.plots.campbell import _campbell_branches
+
+    frequency = np.array([[0.5, 9.0, 9.5, 0.0, 0.0],
+                          [0.6, 9.1, 9.6, 0.0, 0.0]])
+    real = np.array([[-0.1, -0.2, -0.2, -0.3, -0.3],
+                     [-0.1, 0.01, -0.2, 0.02, -0.3]])
+    result = SimpleNamespace(real=real, frequency=frequency, branches=5)
+    assert _campbell_branches(result, 6.0) == [0, 1, 3]
+    assert _campbell_branches(result, 10.0) == [0, 1, 2, 3]
+    stable = SimpleNamespace(real=np.minimum(real, -0.05), frequency=frequency, branches=5)
+    assert _campbell_branches(stable, 6.0) == [0]

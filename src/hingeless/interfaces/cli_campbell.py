@@ -106,7 +106,8 @@ def campbell_command(
     max_frequency: Annotated[float | None, typer.Option(
         "--max-frequency", metavar="F",
         help="Table and plot the branches with a frequency below F [per rev of the nominal "
-             "speed]; default 6 x the top speed (the JSON has every root).")] = None,
+             "speed], and every branch with an unstable root whatever its frequency; "
+             "default 6 x the top speed (the JSON has every root).")] = None,
     plot: Annotated[str | None, typer.Option(
         "--plot", metavar="FILE.png|.svg|.pdf",
         help="Draw the Campbell diagram with the 1P-6P lines (and the damping, with air).")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..analyses.linear import UNSTABLE_TOLERANCE
 from .common import _new_axes, _prefixed
 
 __all__ = ["plot_campbell", "plot_campbell_damping", "plot_mode_shape"]
@@ -22,12 +23,18 @@ def _campbell_default_max(result, per_rev: int) -> float:
 
 
 def _campbell_branches(result, max_frequency: float):
-    """Branches with an oscillating root at or below ``max_frequency`` somewhere."""
+    """Branches with an oscillating root at or below ``max_frequency`` somewhere, and every
+    branch with an unstable root somewhere (Re s above
+    :data:`~hingeless.analyses.linear.UNSTABLE_TOLERANCE`, a real root included), whatever
+    its frequency: an instability is never left out."""
     frequency = np.where(np.isnan(result.real), np.nan, result.frequency)
+    real = np.nan_to_num(np.asarray(result.real, dtype=float), nan=-np.inf)
+    unstable = real > UNSTABLE_TOLERANCE
     chosen = []
     for j in range(result.branches):
         f = frequency[:, j]
-        if np.any(f > 0) and np.nanmin(np.where(f > 0, f, np.inf)) <= max_frequency:
+        low = np.any(f > 0) and np.nanmin(np.where(f > 0, f, np.inf)) <= max_frequency
+        if low or unstable[:, j].any():
             chosen.append(j)
     return chosen
 
@@ -56,8 +63,9 @@ def plot_campbell(result, ax=None, *, max_frequency: float | None = None, per_re
     result : hingeless.campbell.Campbell
     ax : matplotlib Axes, optional
     max_frequency : float, optional
-        Top of the frequency axis; branches with a root below it are drawn [per rev of Ω₀].
-        Default ``per_rev`` × the largest speed.
+        Top of the frequency axis; branches with a root below it are drawn [per rev of Ω₀],
+        and every branch with an unstable root, whatever its frequency. Default
+        ``per_rev`` × the largest speed.
     per_rev : int
         Draw the lines 1P to ``per_rev``P (0 for none).
     label : str, optional
