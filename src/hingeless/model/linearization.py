@@ -93,13 +93,15 @@ def _block_widths(bending: int, torsion: int) -> dict:
 
 _DIRECTION_BLOCKS = {kind: (kind + "v", kind + "w", kind + "f") for kind in "qda"}
 
-SEEDED_PASS_BYTES = 8
+SEEDED_PASS_BYTES = 7
 """A seeded jet pass of D directions (:meth:`JetDerivatives.directional_derivatives`, the
 eigenvalues' slopes) holds about this many times :func:`hingeless.resources.jet_bytes` of
 D directions at its peak: complex values (twice the bytes) and every field's block (P, D,
 G) from the start (the coordinates' blocks of a linearization are (1, N, G) tables):
-tracemalloc 7.0–7.8 × on the soft-in-plane example resampled onto 30, 300 and 700 stations,
-D = 2 to 74, 1 to 4 points (2026-12-24), rounded up; the estimate of its memory check [-]."""
+tracemalloc 6.1–6.8 × on the soft-in-plane example resampled onto 30, 300 and 700 stations,
+D = 2 to 74, 1 to 4 points (2026-12-24; 7.0–7.8 × of the estimate of 26 arrays before
+:data:`~hingeless.resources.LIVE_ARRAYS` became 30), rounded up; the estimate of its memory
+check [-]."""
 
 
 class JetDerivatives:
