@@ -157,37 +157,6 @@ def test_map_seeds_are_a_checkerboard_within_the_chunk():
     assert map_seeds(chunk, shape) == [(), (0, 2), (), ()]  # 6 after 5 and 7
 
 
-def test_map_seeds_coarse_to_fine():
-    shape = (9, 9)
-    seeds = map_seeds(list(range(81)), shape, levels=2)
-    index = [divmod(flat, 9) for flat in range(81)]
-    # Without seeds: the coarsest lattice's (spacing 4) checkerboard, indices over 4 even.
-    assert [index[f] for f in range(81) if not seeds[f]] == \
-        [(0, 0), (0, 8), (4, 4), (8, 0), (8, 8)]
-    for flat, row in enumerate(seeds):
-        i, j = index[flat]
-        spacing = next(s for s in (4, 2, 1) if i % s == 0 and j % s == 0)
-        if spacing == 4:
-            expected = [] if (i // 4 + j // 4) % 2 == 0 else \
-                [(i + d, j) for d in (-4, 4)] + [(i, j + d) for d in (-4, 4)]
-        else:  # on either side along each axis whose index over the spacing is odd
-            expected = [(i + d, j) for d in (-spacing, spacing) if (i // spacing) % 2] + \
-                [(i, j + d) for d in (-spacing, spacing) if (j // spacing) % 2]
-        assert [index[k] for k in row] == [(a, b) for a, b in expected
-                                           if 0 <= a < 9 and 0 <= b < 9]
-    # Passes end (no circle): 5, then the rest in order, most points after two or more.
-    done, passes = set(), []
-    while len(done) < 81:
-        ready = {p for p in range(81) if p not in done and set(seeds[p]) <= done}
-        assert ready
-        passes.append(len(ready))
-        done |= ready
-    assert passes[0] == 5 and sum(len(row) >= 2 for row in seeds) >= 70
-    assert map_seeds(list(range(81)), shape, levels=0) == map_seeds(list(range(81)), shape)
-    with pytest.raises(ParameterError, match="levels must be an integer >= 0"):
-        map_seeds(list(range(81)), shape, levels=-1)
-
-
 def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():
     first = _scan(_bubble, map_scan=MapScan())  # ran first: stepped over the bubble
     later = CriticalOutcome(_scan(_bubble), 0)  # its neighbour, after it: crossed at 0.09

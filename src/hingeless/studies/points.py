@@ -312,30 +312,11 @@ def run_chunk(spec: SweepSpec, index: int) -> list:
     return out
 
 
-MAP_LEVELS = 0
-"""Levels of :func:`map_seeds`' coarse-to-fine order (the coarsest lattice has a spacing of
-2 ** MAP_LEVELS grid steps along every axis): 0, the checkerboard of the grid. On the
-12 × 12 map of ``seed-eq15`` 1 and 2 took 8 % and 12 % fewer analyses per point, but each
-level is another pass of the chunk, as long as its slowest (crossing) points: 40 → 70 and
-101 lockstep rounds, and more time (docs/sweeps.md, *The map search's cost*)."""
-
-
-def map_seeds(flats, shape, levels: int = MAP_LEVELS) -> list:
+def map_seeds(flats, shape) -> list:
     """The seeds of a chunk's map search (:func:`hingeless.analyses.lockstep.critical_points`):
-    by default a checkerboard, those whose indices sum to an even number first, the others
-    after their neighbours one index up or down along every axis; with ``levels``, coarse
-    to fine.
-
-    The coarsest lattice (every index a multiple of s = 2 ** ``levels``) is a checkerboard:
-    its points whose indices over s sum to an even number have no seeds, the others come
-    after their lattice neighbours (s up or down along every axis). Then, level by level
-    (s = 2 ** (levels − 1), ..., 2, 1), each point of the lattice of spacing s that is not
-    on the coarser one comes after its neighbours s up and down along each axis whose
-    index over s is odd: a point between two coarser points along one axis after those
-    two, a point between them along two axes after the four points of the first kind
-    around it, and so on. Only neighbours in ``flats`` count (a chunk is the same whoever
-    computes it); a point left without any is searched without seeds. ``levels`` = 0: the
-    checkerboard of the grid itself.
+    the grid points in a checkerboard, those whose indices sum to an even number first,
+    each of the others after its neighbours along every axis (one index up or down) that
+    are in ``flats``.
 
     Parameters
     ----------
@@ -343,43 +324,31 @@ def map_seeds(flats, shape, levels: int = MAP_LEVELS) -> list:
         Flat indices (C order) of the points, in the order of the call.
     shape : tuple of int
         The grid's shape.
-    levels : int
-        Levels below the coarsest lattice (default :data:`MAP_LEVELS`).
 
     Returns
     -------
     list of tuple of int
-        Per point, the positions in ``flats`` of its seeds (empty for those without).
+        Per point, the positions in ``flats`` of its seeds (empty for the even ones).
     """
     shape = tuple(int(n) for n in shape)
     where = {int(f): k for k, f in enumerate(flats)}
-    if not (isinstance(levels, (int, np.integer)) and levels >= 0):
-        raise ParameterError(f"levels must be an integer >= 0, got {levels!r}")
-    coarsest = 2 ** int(levels)
-
-    def position(index, axis, move):
-        i = int(index[axis]) + move
-        if not 0 <= i < shape[axis]:
-            return None
-        other = list(index)
-        other[axis] = i
-        return where.get(int(np.ravel_multi_index(other, shape)))
-
     out = []
     for flat in flats:
-        index = tuple(int(i) for i in np.unravel_index(int(flat), shape))
-        spacing = coarsest
-        while spacing > 1 and any(i % spacing for i in index):
-            spacing //= 2
-        if spacing == coarsest:  # the coarsest lattice: a checkerboard
-            if sum(i // spacing for i in index) % 2 == 0:
-                out.append(())
-                continue
-            axes = range(len(shape))
-        else:  # the axes along which the point lies between two coarser ones
-            axes = [a for a, i in enumerate(index) if (i // spacing) % 2]
-        near = [position(index, axis, move) for axis in axes for move in (-spacing, spacing)]
-        out.append(tuple(k for k in near if k is not None))
+        index = np.unravel_index(int(flat), shape)
+        if sum(int(i) for i in index) % 2 == 0:
+            out.append(())
+            continue
+        near = []
+        for axis, n in enumerate(shape):
+            for move in (-1, 1):
+                i = int(index[axis]) + move
+                if 0 <= i < n:
+                    other = list(index)
+                    other[axis] = i
+                    k = where.get(int(np.ravel_multi_index(other, shape)))
+                    if k is not None:
+                        near.append(k)
+        out.append(tuple(near))
     return out
 
 
