@@ -40,7 +40,8 @@ def searched(size):
     """Per chunk of the map: its lockstep engine, equations and outcomes of the map
     search (without the names)."""
     from hingeless.analyses import lockstep
-    from hingeless.analyses.critical import MAP_STRIDE, check_critical
+    from hingeless.analyses.critical import check_critical
+    from hingeless.analyses.scan import MAP_STRIDE
     from hingeless.analyses.critical_map import map_outcomes
     from hingeless.studies import sweeps
     from hingeless.studies.points import map_seeds

@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 import hingeless as h
-from hingeless.analyses import critical, critical_map, lockstep
+from hingeless.analyses import critical, critical_map, lockstep, scan
 from hingeless.studies import sweeps
 from hingeless.studies.points import map_seeds
 
@@ -39,7 +39,7 @@ def searches(size):
                             chunk_points=min(sweeps.CRITICAL_CHUNK, size * size))
     points = [spec.point_case(flat) for flat in range(spec.size)]
     equations = [h.build_equations(p) for p in points]
-    band, min_growth = critical.check_critical(0.0, 0.6, None, 0.0, critical.MAP_STRIDE)
+    band, min_growth = critical.check_critical(0.0, 0.6, None, 0.0, scan.MAP_STRIDE)
     original = critical_map.critical_steps
 
     def search(refinement, stats=None):
@@ -52,7 +52,7 @@ def searches(size):
                 out += critical_map.map_outcomes(
                     engine, map_seeds(flats, spec.shape), 0.0, 0.6, step=0.01,
                     tolerance=1e-8, band=band, min_growth=min_growth,
-                    map_stride=critical.MAP_STRIDE, stats=stats)
+                    map_stride=scan.MAP_STRIDE, stats=stats)
             return out
         finally:
             critical_map.critical_steps = original

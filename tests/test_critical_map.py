@@ -1,6 +1,6 @@
 """The θ_crit map search (issue 22, target 2): the points of a chunk in a checkerboard, each
 odd one after its solved neighbours, its scan landing on their brackets
-(:mod:`hingeless.analyses.critical_map`, :class:`hingeless.analyses.critical.MapScan`).
+(:mod:`hingeless.analyses.critical_map`, :class:`hingeless.analyses.scan.MapScan`).
 
 The references are independent of the map search: closed-form synthetic roots, the scan
 over every grid point, and the one-point :func:`search_critical_pitch` of each point.
@@ -16,10 +16,11 @@ import pytest
 from hingeless.analyses import continuation, lockstep, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.continuation import light_step, reference_start
-from hingeless.analyses.critical import (MAP_PASSED, MAP_REACH, MAP_STRIDE, UNSTABLE_TOLERANCE,
-                                         CriticalOutcome, _neighbour_rates,
-                                         MapScan, _map_stride, landings_of, references_at,
-                                         scan_crossing, search_critical_pitch)
+from hingeless.analyses.critical import CriticalOutcome, landings_of, search_critical_pitch
+from hingeless.analyses.linear import UNSTABLE_TOLERANCE
+from hingeless.analyses.scan import (MAP_PASSED, MAP_REACH, MAP_STRIDE, MapScan,
+                                     _map_stride, _neighbour_rates, references_at,
+                                     scan_crossing)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
 from hingeless.analyses.requests import EigenvaluesStep, drive
 from hingeless.errors import ConvergenceError, ParameterError

@@ -7,7 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 import hingeless as h
-from hingeless.analyses.critical import MAP_STRIDE
+from hingeless.analyses.scan import MAP_STRIDE
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli import app
 from hingeless.studies import sweeps

@@ -2,7 +2,7 @@
 
 :func:`map_outcomes` runs the scans and refinements of
 :func:`hingeless.analyses.critical.critical_steps` of a chunk's points with the map's scan
-rule (:class:`~hingeless.analyses.critical.MapScan`): in passes (the points without seeds,
+rule (:class:`~hingeless.analyses.scan.MapScan`): in passes (the points without seeds,
 then those whose seeds are done, ...), each pass in lockstep, each point's scan landing on
 the grid points where its seeds found their crossings
 (:func:`~hingeless.analyses.critical.landings_of`). Then the other way round: a point whose
@@ -18,10 +18,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from .critical import (CriticalOutcome, MapScan, critical_steps, landings_of, references_at,
-                       scan_grid)
+from .critical import CriticalOutcome, critical_steps, landings_of, scan_grid
 from .linear import UNSTABLE_TOLERANCE
 from .requests import EigenvaluesStep, run
+from .scan import MapScan, references_at
 
 __all__ = ["map_outcomes"]
 
@@ -156,7 +156,7 @@ def _check_steps(equations, outcome, indices, thetas, neighbours=()):
     """Light analyses of a searched point at the grid points ``indices`` (ascending), each
     continued from the point's solved scan points below it (up to three, nearest last;
     Newton started from the ``neighbours``' solutions where they have both,
-    :func:`~hingeless.analyses.critical.references_at`); returns True at the first where
+    :func:`~hingeless.analyses.scan.references_at`); returns True at the first where
     a root is unstable (Re s > UNSTABLE_TOLERANCE: the point is then searched again),
     False if none is. Each counts in the outcome's ``evaluations``."""
     solved = dict(outcome.scan.solved)

@@ -77,14 +77,14 @@ from .equilibrium import (
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
-from .critical import (MAP_STRIDE, MAX_STRIDE, check_critical, critical_result_steps,
-                       critical_steps)
+from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
                      equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
                      path_tangent, root_order, state_matrix, stability_record)
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
+from .scan import MAP_STRIDE, MAX_STRIDE
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -728,13 +728,13 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     seeds : sequence of sequences of int, optional
         The map search: per point, the indices (into ``equations``) of its neighbours on
         the map whose searches must end before its own starts. Every point then scans by
-        the map's rule (:class:`~hingeless.analyses.critical.MapScan`, ``map_stride`` grid
+        the map's rule (:class:`~hingeless.analyses.scan.MapScan`, ``map_stride`` grid
         steps at most), its scan landing on the grid points where those neighbours found
         their crossings (:func:`~hingeless.analyses.critical.landings_of`). The points
         run in passes: those without seeds, then those whose seeds are done, and so on
         (each pass in lockstep). None (default): every point by the one-point scan.
     map_stride : int
-        Most grid steps of the map's scan (:data:`~hingeless.analyses.critical.MAP_STRIDE`).
+        Most grid steps of the map's scan (:data:`~hingeless.analyses.scan.MAP_STRIDE`).
 
     Returns
     -------

@@ -11,13 +11,14 @@ of one case (:mod:`.segments`: :func:`sweep`), the names of the roots (:mod:`.na
 
 from __future__ import annotations
 
-from .critical import (MAX_STRIDE, CriticalPitch, critical_result, critical_result_steps,
-                       critical_steps, scan_crossing, search_critical_pitch)
+from .critical import (CriticalPitch, critical_result, critical_result_steps, critical_steps,
+                       search_critical_pitch)
 from .linear import (MIXED_THRESHOLD, UNSTABLE_TOLERANCE, LightAnalysis, Root, Stability,
                      analyze, eigen_analysis, eigen_parts, equal_root_order,
                      inflow_perturbation, lowest_block_mode, root_order, stability_record,
                      state_matrix)
 from .naming import carry_names, label_roots, label_roots_steps, vacuum_names
+from .scan import MAX_STRIDE, scan_crossing
 from .segments import sweep
 from .tracking import match_roots, predict_roots
 

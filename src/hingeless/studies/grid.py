@@ -21,7 +21,8 @@ from .. import resources
 from .._version import __version__
 from ..analyses.analysis import build_equations
 from ..analyses.equilibrium import CONTINUATION_STEP, continuation_path
-from ..analyses.critical import MAP_STRIDE, _check_filters
+from ..analyses.critical import _check_filters
+from ..analyses.scan import MAP_STRIDE
 from ..errors import HingelessError, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, parse_settings
 from ..validation import decimal_range
@@ -334,7 +335,7 @@ class SweepSpec:
         The θ_crit search counts a root as unstable only when Re s > min_growth [per rev].
     scan_stride : int
         Most grid steps (of 0.01 rad) in one step of a point's θ_crit scan
-        (:data:`hingeless.analyses.critical.MAP_STRIDE` by default; 1: every grid point)
+        (:data:`hingeless.analyses.scan.MAP_STRIDE` by default; 1: every grid point)
         [-].
     """
 
@@ -524,7 +525,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
         The critical-pitch filters (:func:`hingeless.analyses.critical.search_critical_pitch`).
     scan_stride : int, optional
         θ_crit sweeps: most grid steps in one step of a point's scan, 1 to
-        :data:`~hingeless.analyses.critical.MAP_STRIDE` (the default); 1 visits every grid
+        :data:`~hingeless.analyses.scan.MAP_STRIDE` (the default); 1 visits every grid
         point of 0.01 rad (the slowest, the reference the longer strides are checked against).
 
     Raises

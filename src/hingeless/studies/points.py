@@ -384,11 +384,11 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         lockstep.
     scan_stride : int, optional
         Most grid steps in one step of the map's scan (None: its default,
-        :data:`hingeless.analyses.critical.MAP_STRIDE`; a seeded point's onto a grid point
-        its neighbours solved up to :data:`~hingeless.analyses.critical.MAP_REACH` times
+        :data:`hingeless.analyses.scan.MAP_STRIDE`; a seeded point's onto a grid point
+        its neighbours solved up to :data:`~hingeless.analyses.scan.MAP_REACH` times
         that); the one-point scans (without
         ``shape``, and of a point alone in its structure) take at most this many too
-        (their default :data:`~hingeless.analyses.critical.MAX_STRIDE` when it is more).
+        (their default :data:`~hingeless.analyses.scan.MAX_STRIDE` when it is more).
         1: every grid point, the reference.
 
     Returns
@@ -397,7 +397,7 @@ def critical_points(points, theta_range, band=None, min_growth: float = 0.0, *,
         The records, in the order of ``points``, with ``"point"`` set.
     """
     from ..analyses import lockstep as _lockstep
-    from ..analyses.critical import MAP_STRIDE, MAX_STRIDE
+    from ..analyses.scan import MAP_STRIDE, MAX_STRIDE
 
     map_stride = MAP_STRIDE if scan_stride is None else int(scan_stride)
     one_point = None if scan_stride is None else min(MAX_STRIDE, map_stride)

@@ -275,7 +275,7 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         Critical sweeps: count a root as unstable only when Re s > min_growth [per rev].
     scan_stride : int, optional
         Critical sweeps: most grid steps (of 0.01 rad) in one step of a point's θ scan, 1
-        to :data:`hingeless.analyses.critical.MAP_STRIDE` (the default); 1 visits every
+        to :data:`hingeless.analyses.scan.MAP_STRIDE` (the default); 1 visits every
         grid point (docs/sweeps.md, "The map search").
     **settings
         Changes to the base case (any Blade or Options field) that are not swept.
