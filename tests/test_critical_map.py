@@ -148,7 +148,7 @@ def test_map_seeds_are_a_checkerboard_within_the_chunk():
     seeds = map_seeds(list(range(12)), shape)
     for flat, row in enumerate(seeds):
         i, j = divmod(flat, 4)
-        if (i + j) % 2 == 0:
+        if (i + j) % 2 == 0 or (i, j) in ((0, 3), (2, 3)):  # the corners: one side only
             assert row == ()
         else:
             near = {(i + di) * 4 + j + dj for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1))
@@ -156,6 +156,9 @@ def test_map_seeds_are_a_checkerboard_within_the_chunk():
             assert set(row) == near
     chunk = list(range(5, 9))  # a chunk of the middle: neighbours outside it are not seeds
     assert map_seeds(chunk, shape) == [(), (0, 2), (), ()]  # 6 after 5 and 7
+    # a chunk's first point: (1, 3) has 6 alone in it (no seeds); (2, 1) after 8 and 10
+    assert map_seeds(list(range(7, 11)), shape) == [(), (), (1, 3), ()]
+    assert map_seeds(list(range(4)), (4,)) == [(), (0, 2), (), ()]  # 3: the end, 2 only
 
 
 def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():
@@ -516,3 +519,44 @@ def test_a_closed_form_map_whose_critical_root_changes_is_searched_as_every_grid
     assert engine.asked < 0.5 * every.asked
     # The seeded points' scans strode from their neighbours' rates: no step to 0.01.
     assert sum(0.01 not in [round(t, 12) for t in o.scan.visited] for o in found) >= 10
+
+
+# A hump above Re s = 0 at a map's corner alone: over the 4 × 4 grid (i, j), the first root
+# Re a = −0.03 + w (1.033 θ − 8.61 θ²), w = max(1 − 0.82 (i + 3 − j), 0), is unstable on
+# θ = 0.0493 … 0.0707 at the corner (0, 3) (w = 1) and stable elsewhere; at θ = 0 it rises
+# at 1.033 w per rad, at the corner's two neighbours (0, 2) and (1, 3) 0.18 of the corner's.
+class _Corner:
+    def __init__(self, i, j):
+        self.weight = max(1.0 - 0.82 * (i + 3 - j), 0.0)
+
+    def __call__(self, theta):
+        return np.array([-0.03 + self.weight * (1.033 * theta - 8.61 * theta ** 2) + 1.1j,
+                         -0.2 + 2.3j, -0.05 - 0.1 * theta + 0.4j])
+
+
+def test_a_corner_with_its_neighbours_on_one_side_takes_its_own_first_step():
+    """The neighbours' rates at θ = 0 bound a point's only by interpolation: the corner
+    (0, 3), whose two neighbours are both on one side of it, strides from theirs over its
+    hump to θ = 0.08 and misses the crossing that the scan of every grid point finds at
+    θ = 0.0493 (the root of the hump's parabola); map_seeds gives it no seeds, so it takes
+    its own first step and finds it."""
+    from hingeless.analyses.critical import critical_steps
+    from hingeless.analyses.critical_map import map_outcomes
+
+    shape = (4, 4)
+    points = [_Corner(i, j) for i in range(4) for j in range(4)]
+    options = dict(step=0.01, tolerance=TOLERANCE, band=None, min_growth=0.0)
+    exact = (1.033 - np.sqrt(1.033 ** 2 - 4 * 8.61 * 0.03)) / (2 * 8.61)  # the lower root
+    reference = requests.run([critical_steps(p, 0.0, 0.3, max_stride=1, **options)
+                              for p in points], _Engine(points))
+    assert reference[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
+    assert all(o.crossing is None for k, o in enumerate(reference) if k != 3)
+    seeds = map_seeds(range(16), shape)
+    assert seeds[3] == () and seeds[12] == ()  # the odd corners
+    found = map_outcomes(_Engine(points), seeds, 0.0, 0.3, map_stride=MAP_STRIDE, **options)
+    assert found[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
+    assert all(o.crossing is None for k, o in enumerate(found) if k != 3)
+    extrapolated = map_outcomes(_Engine(points), seeds[:3] + [(2, 7)] + seeds[4:], 0.0, 0.3,
+                                map_stride=MAP_STRIDE, **options)
+    assert extrapolated[3].crossing is None  # stepped over it: 0 → 0.08
+    assert [round(t, 12) for t in extrapolated[3].scan.visited[:2]] == [0.0, 0.08]

@@ -93,7 +93,9 @@ class MapScan:
     Newton's tolerance), and so is the scan.
 
     With the neighbours' first steps (``starts``) a point takes no first step of its own:
-    its roots' rates at the start are theirs (:func:`_neighbour_rates`); and with
+    its roots' rates at the start are theirs (:func:`_neighbour_rates`; an interpolation
+    where two of them are on either side of it, which is where
+    :func:`~hingeless.studies.points.map_seeds` gives seeds); and with
     ``neighbours`` its stride may be up to :data:`MAP_REACH` times ``max_stride`` onto a
     grid point a neighbour solved along with the step's history, by the same bound,
     passing over at most :data:`MAP_PASSED` of that neighbour's solved grid points
