@@ -430,6 +430,8 @@ def test_a_seeded_scan_strides_from_its_neighbours_rates_onto_their_grid_points(
         assert high in neighbour.solved and high - low <= MAP_REACH * MAP_STRIDE
         assert sum(low < k < high for k in neighbour.solved) <= MAP_PASSED
     assert seeded.bracket is None and seeded.evaluations < neighbour.evaluations
+    # its rates over 0 → 0.26 are a secant, not rates at θ = 0 for the points after it
+    assert seeded.start_rates is None
 
 
 def test_without_its_neighbours_first_steps_a_seeded_scan_takes_its_own():

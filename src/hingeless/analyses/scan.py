@@ -224,7 +224,8 @@ class ScanResult:
     start_rates : tuple or None
         The map scan's first step: (the roots at the start, each one's rate
         d(Re s)/dθ over the step [per rev per rad], the step [rad]), for the points that
-        start after it (:attr:`MapScan.starts`); None before a step is taken.
+        start after it (:attr:`MapScan.starts`); None before a step is taken, and for a
+        scan whose first step is longer than one grid step (a seeded point's).
     """
 
     first: object
@@ -383,7 +384,9 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             earlier = np.full(current.shape, np.nan)
             earlier[index] = rates  # each root's rate one step earlier
             bends = (new_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
-        if map_scan is not None and before is first and result.start_rates is None:
+        if map_scan is not None and position == 1 and result.start_rates is None:
+            # a first step of one grid step: over a longer one a rate is a secant, which
+            # a root that rises and falls again inside it makes too small for the others
             result.start_rates = (values, new_rates[index], float(theta - before.theta))
         rates = new_rates
         previous_values, previous_step = successor, theta - before.theta
