@@ -193,8 +193,8 @@ def critical_map(size=12, repeat=3, alone_points=6):
         """Per chunk its lockstep engine, equations, seeds' outcomes (the map search
         without the names), for timing the names alone."""
         from hingeless.analyses.critical import check_critical
-        from hingeless.analyses.scan import MAP_STRIDE
         from hingeless.analyses.critical_map import map_outcomes
+        from hingeless.analyses.scan import MAP_STRIDE
 
         band, min_growth = check_critical(0.0, 0.6, None, 0.0, MAP_STRIDE)
         out = []
