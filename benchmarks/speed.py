@@ -77,7 +77,8 @@ def map_search(spec, equations, stats=None):
     by chunk as ``run_sweep`` runs it, without the names (``critical_map.map_outcomes``):
     per chunk its lockstep engine, equations and outcomes."""
     from hingeless.analyses import lockstep
-    from hingeless.analyses.critical import MAP_STRIDE, check_critical
+    from hingeless.analyses.critical import check_critical
+    from hingeless.analyses.scan import MAP_STRIDE
     from hingeless.analyses.critical_map import map_outcomes
     from hingeless.studies.points import map_seeds
 
