@@ -19,8 +19,7 @@ from hingeless.analyses.continuation import light_step, reference_start
 from hingeless.analyses.critical import CriticalOutcome, landings_of, search_critical_pitch
 from hingeless.analyses.linear import UNSTABLE_TOLERANCE
 from hingeless.analyses.scan import (MAP_PASSED, MAP_REACH, MAP_STRIDE, MapScan,
-                                     _map_stride, _neighbour_rates, references_at,
-                                     scan_crossing)
+                                     _map_stride, references_at, scan_crossing)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
 from hingeless.analyses.requests import EigenvaluesStep, drive
 from hingeless.errors import ConvergenceError, ParameterError
@@ -148,7 +147,7 @@ def test_map_seeds_are_a_checkerboard_within_the_chunk():
     seeds = map_seeds(list(range(12)), shape)
     for flat, row in enumerate(seeds):
         i, j = divmod(flat, 4)
-        if (i + j) % 2 == 0 or (i, j) in ((0, 3), (2, 3)):  # the corners: one side only
+        if (i + j) % 2 == 0:
             assert row == ()
         else:
             near = {(i + di) * 4 + j + dj for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1))
@@ -156,9 +155,6 @@ def test_map_seeds_are_a_checkerboard_within_the_chunk():
             assert set(row) == near
     chunk = list(range(5, 9))  # a chunk of the middle: neighbours outside it are not seeds
     assert map_seeds(chunk, shape) == [(), (0, 2), (), ()]  # 6 after 5 and 7
-    # a chunk's first point: (1, 3) has 6 alone in it (no seeds); (2, 1) after 8 and 10
-    assert map_seeds(list(range(7, 11)), shape) == [(), (), (1, 3), ()]
-    assert map_seeds(list(range(4)), (4,)) == [(), (0, 2), (), ()]  # 3: the end, 2 only
 
 
 def test_a_point_is_checked_at_a_later_neighbours_bracket_it_passed_over():
@@ -409,49 +405,26 @@ def test_the_map_search_with_filters_equals_critical_pitch(filters):
     assert excluded or "min_growth" not in filters  # min_growth excludes lag 1 somewhere
 
 
-# ------------------------------------------ seeded scans: neighbours' rates and grid points
+# ------------------------------------------------ seeded scans: the neighbours' grid points
 def _flat(theta):
     return np.array([-0.002 - 0.001 * theta + 1.1j, -0.2 + 2.3j, -0.05 - 0.1 * theta + 0.4j])
 
 
-def test_a_seeded_scan_strides_from_its_neighbours_rates_onto_their_grid_points():
-    neighbour = _scan(_flat, map_scan=MapScan())  # its own first step 0 → 0.01, then on
+def test_a_seeded_scan_strides_onto_its_neighbours_grid_points():
+    neighbour = _scan(_flat, map_scan=MapScan())  # 0 → 0.01, then at most 10 times that
     assert [round(t / 0.01) for t in neighbour.visited] == [0, 1, 11, 26, 30]
-    assert neighbour.start_rates[2] == pytest.approx(0.01)
-    seeded = _scan(_flat, map_scan=MapScan(neighbours=(neighbour.solved,),
-                                           starts=(neighbour.start_rates,)))
+    seeded = _scan(_flat, map_scan=MapScan(neighbours=(neighbour.solved,)))
     visited = [round(t / 0.01) for t in seeded.visited]
-    # No first step of its own: the neighbour's rates at θ = 0; each stride ends on a grid
-    # point the neighbour solved (Newton from its references) and passes over at most
-    # MAP_PASSED (2) of them, at most MAP_REACH × MAP_STRIDE grid steps: over the
-    # neighbour's 0.01 and 0.11 to 0.26, then to the end.
-    assert visited == [0, 26, 30]
-    for low, high in zip(visited, visited[1:]):
+    # Its own first step (its roots' rates), then each stride ends on a grid point the
+    # neighbour solved (Newton from its references) and passes over at most MAP_PASSED
+    # (2) of them, at most MAP_REACH × MAP_STRIDE grid steps: over 0.11 and 0.26 to 0.3.
+    assert visited == [0, 1, 30]
+    for low, high in zip(visited[1:], visited[2:]):
         assert high in neighbour.solved and high - low <= MAP_REACH * MAP_STRIDE
         assert sum(low < k < high for k in neighbour.solved) <= MAP_PASSED
     assert seeded.bracket is None and seeded.evaluations < neighbour.evaluations
-    # its rates over 0 → 0.26 are a secant, not rates at θ = 0 for the points after it
-    assert seeded.start_rates is None
-
-
-def test_without_its_neighbours_first_steps_a_seeded_scan_takes_its_own():
-    neighbour = _scan(_flat, map_scan=MapScan())
-    alone = _scan(_flat, map_scan=MapScan(neighbours=(neighbour.solved,)))
-    assert [round(t / 0.01) for t in alone.visited[:2]] == [0, 1]
-    capped = _scan(_flat, map_scan=MapScan(max_stride=1, neighbours=(neighbour.solved,),
-                                           starts=(neighbour.start_rates,)))
+    capped = _scan(_flat, map_scan=MapScan(max_stride=1, neighbours=(neighbour.solved,)))
     assert len(capped.visited) == len(GRID)  # --scan-stride 1: every grid point
-
-
-def test_neighbour_rates_take_the_fastest_of_the_roots_paired_at_the_start():
-    values = np.array([-0.01 + 1.0j, -0.2 + 2.0j])
-    starts = ((np.array([-0.2 + 2.01j, -0.011 + 1.01j]), np.array([0.5, 0.02]), 0.01),
-              (np.array([-0.012 + 0.99j, -0.19 + 1.98j]), np.array([0.03, -0.1]), 0.11))
-    rates, step = _neighbour_rates(values, starts)
-    assert rates == pytest.approx([0.03, 0.5]) and step == pytest.approx(0.01)
-    rates, step = _neighbour_rates(values, ((np.array([-0.01 + 1.0j]), np.array([0.0]),
-                                             0.01),))
-    assert np.isnan(rates).all() and step is None  # no neighbour with the same roots
 
 
 # A map of closed-form roots whose critical root changes across the plane: over (μ, ν) in
@@ -518,9 +491,7 @@ def test_a_closed_form_map_whose_critical_root_changes_is_searched_as_every_grid
                     found[k].crossing[2] != outcome.crossing[2]:
                 below += 1  # another root, below the neighbour's θ_crit
     assert below >= 5
-    assert engine.asked < 0.5 * every.asked
-    # The seeded points' scans strode from their neighbours' rates: no step to 0.01.
-    assert sum(0.01 not in [round(t, 12) for t in o.scan.visited] for o in found) >= 10
+    assert engine.asked < 0.55 * every.asked  # 470 of the 914 analyses
 
 
 # A hump above Re s = 0 at a map's corner alone: over the 4 × 4 grid (i, j), the first root
@@ -536,12 +507,11 @@ class _Corner:
                          -0.2 + 2.3j, -0.05 - 0.1 * theta + 0.4j])
 
 
-def test_a_corner_with_its_neighbours_on_one_side_takes_its_own_first_step():
-    """The neighbours' rates at θ = 0 bound a point's only by interpolation: the corner
-    (0, 3), whose two neighbours are both on one side of it, strides from theirs over its
-    hump to θ = 0.08 and misses the crossing that the scan of every grid point finds at
-    θ = 0.0493 (the root of the hump's parabola); map_seeds gives it no seeds, so it takes
-    its own first step and finds it."""
+def test_a_hump_at_a_corner_alone_is_found_as_by_every_grid_point():
+    """A root rising at θ = 0 five times as fast at the corner (0, 3) as at its two
+    neighbours, both on one side of it: the corner's scan takes its own first step (its
+    rates, not theirs) and finds the crossing that the scan of every grid point finds at
+    θ = 0.0493 (the lower root of the hump's parabola), and no other point crosses."""
     from hingeless.analyses.critical import critical_steps
     from hingeless.analyses.critical_map import map_outcomes
 
@@ -551,14 +521,10 @@ def test_a_corner_with_its_neighbours_on_one_side_takes_its_own_first_step():
     exact = (1.033 - np.sqrt(1.033 ** 2 - 4 * 8.61 * 0.03)) / (2 * 8.61)  # the lower root
     reference = requests.run([critical_steps(p, 0.0, 0.3, max_stride=1, **options)
                               for p in points], _Engine(points))
-    assert reference[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
-    assert all(o.crossing is None for k, o in enumerate(reference) if k != 3)
     seeds = map_seeds(range(16), shape)
-    assert seeds[3] == () and seeds[12] == ()  # the odd corners
+    assert set(seeds[3]) == {2, 7}  # the corner after its neighbours (0, 2) and (1, 3)
     found = map_outcomes(_Engine(points), seeds, 0.0, 0.3, map_stride=MAP_STRIDE, **options)
-    assert found[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
-    assert all(o.crossing is None for k, o in enumerate(found) if k != 3)
-    extrapolated = map_outcomes(_Engine(points), seeds[:3] + [(2, 7)] + seeds[4:], 0.0, 0.3,
-                                map_stride=MAP_STRIDE, **options)
-    assert extrapolated[3].crossing is None  # stepped over it: 0 → 0.08
-    assert [round(t, 12) for t in extrapolated[3].scan.visited[:2]] == [0.0, 0.08]
+    for outcomes in (reference, found):
+        assert outcomes[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
+        assert all(o.crossing is None for k, o in enumerate(outcomes) if k != 3)
+    assert [round(t, 12) for t in found[3].scan.visited[:2]] == [0.0, 0.01]

@@ -61,16 +61,10 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
         return tuple(outcomes[q].scan.solved for q in sorted(near[p])
                      if isinstance(outcomes[q], CriticalOutcome))
 
-    def starts_near(p):
-        """The first steps of p's finished neighbours (:attr:`ScanResult.start_rates`)."""
-        return tuple(outcomes[q].scan.start_rates for q in sorted(near[p])
-                     if isinstance(outcomes[q], CriticalOutcome)
-                     and outcomes[q].scan.start_rates is not None)
-
     def search(points, landings):
         return run([critical_steps(single[p], start, stop, **options,
                                    map_scan=MapScan(int(map_stride), landings[p],
-                                                    solved_near(p), starts_near(p)))
+                                                    solved_near(p)))
                     for p in points], engine, **common)
 
     outcomes: list = [None] * P

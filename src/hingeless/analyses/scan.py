@@ -92,12 +92,8 @@ class MapScan:
     long stride is far closer than the prediction alone. The solution is the same (to
     Newton's tolerance), and so is the scan.
 
-    With the neighbours' first steps (``starts``) a point takes no first step of its own:
-    its roots' rates at the start are theirs (:func:`_neighbour_rates`; an interpolation
-    where two of them are on either side of it, which is where
-    :func:`~hingeless.studies.points.map_seeds` gives seeds); and with
-    ``neighbours`` its stride may be up to :data:`MAP_REACH` times ``max_stride`` onto a
-    grid point a neighbour solved along with the step's history, by the same bound,
+    With ``neighbours`` its stride may be up to :data:`MAP_REACH` times ``max_stride``
+    onto a grid point a neighbour solved along with the step's history, by the same bound,
     passing over at most :data:`MAP_PASSED` of that neighbour's solved grid points
     (:func:`_referenced_stride`). ``max_stride`` 1 visits every grid point all the same.
 
@@ -111,14 +107,11 @@ class MapScan:
     neighbours : tuple of dict
         The solved neighbours' scan results by grid index (their
         :attr:`ScanResult.solved`).
-    starts : tuple
-        The solved neighbours' first steps (their :attr:`ScanResult.start_rates`).
     """
 
     max_stride: int = MAP_STRIDE
     landings: tuple = ()
     neighbours: tuple = field(default=(), compare=False, repr=False)
-    starts: tuple = field(default=(), compare=False, repr=False)
 
 
 def _map_stride(thetas, position, values, rates, bends, max_stride):
@@ -175,28 +168,6 @@ def _referenced_stride(thetas, position, values, rates, bends, reach, stride, ne
     return stride
 
 
-def _neighbour_rates(values, starts):
-    """The rates d(Re s)/dθ at the start of a map point's scan from its solved neighbours'
-    first steps (``starts``: per neighbour (its roots at the start, each one's rate over
-    its first step, that step [rad]), :attr:`ScanResult.start_rates`): per root of
-    ``values`` (the point's at the start) the largest rate of the neighbours' roots paired
-    with it there (:func:`match_roots`). Returns (rates, the shortest of those steps), or
-    (NaN rates, None) unless every root has one."""
-    values = np.asarray(values)
-    rates = np.full(values.shape, -np.inf)
-    shortest = None
-    for start, rate, step in starts:
-        start = np.asarray(start)
-        if start.shape != values.shape:
-            continue
-        mine = match_roots(start, values)  # values[mine[i]] is the neighbour's root i
-        rates[mine] = np.maximum(rates[mine], rate)
-        shortest = step if shortest is None else min(shortest, step)
-    if not np.isfinite(rates).all():
-        return np.full(values.shape, np.nan), None
-    return rates, shortest
-
-
 @dataclass
 class ScanResult:
     """What the θ scan of :func:`scan_crossing` found.
@@ -221,11 +192,6 @@ class ScanResult:
     solved : dict
         The map scan's (:class:`MapScan`) results by grid index (for the checks of
         :mod:`hingeless.analyses.critical_map`); empty for the one-point scan.
-    start_rates : tuple or None
-        The map scan's first step: (the roots at the start, each one's rate
-        d(Re s)/dθ over the step [per rev per rad], the step [rad]), for the points that
-        start after it (:attr:`MapScan.starts`); None before a step is taken, and for a
-        scan whose first step is longer than one grid step (a seeded point's).
     """
 
     first: object
@@ -235,7 +201,6 @@ class ScanResult:
     evaluations: int = 0
     visited: list = field(default_factory=list)
     solved: dict = field(default_factory=dict)
-    start_rates: tuple | None = None
 
 
 def scan_crossing(thetas, evaluate, *, band=None, min_growth=0.0, max_stride=1,
@@ -316,12 +281,8 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     # (None: a step of the continuation to the start, off the grid), for the references.
     history = [] if map_scan is None else \
         ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
-    reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.starts \
+    reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.neighbours \
         else MAP_REACH * map_scan.max_stride
-    if reach:
-        # The first step's rates from the neighbours' first steps: the scan then strides
-        # from θ = 0 at once where they allow (else its first step is one grid step).
-        rates, previous_step = _neighbour_rates(values, map_scan.starts)
     while position < len(thetas) - 1:
         if position < careful_until:
             # every grid point the stride that went back skipped: its bound proved wrong
@@ -384,10 +345,6 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             earlier = np.full(current.shape, np.nan)
             earlier[index] = rates  # each root's rate one step earlier
             bends = (new_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
-        if map_scan is not None and position == 1 and result.start_rates is None:
-            # a first step of one grid step: over a longer one a rate is a secant, which
-            # a root that rises and falls again inside it makes too small for the others
-            result.start_rates = (values, new_rates[index], float(theta - before.theta))
         rates = new_rates
         previous_values, previous_step = successor, theta - before.theta
         accepted = position - start_position

@@ -316,18 +316,7 @@ def map_seeds(flats, shape) -> list:
     """The seeds of a chunk's map search (:func:`hingeless.analyses.lockstep.critical_points`):
     the grid points in a checkerboard, those whose indices sum to an even number first,
     each of the others after its neighbours along every axis (one index up or down) that
-    are in ``flats``, where two of them are on either side of it along an axis.
-
-    A seeded point's scan takes its roots' rates at θ = 0 from its neighbours' first steps,
-    the largest of those paired with each root (:class:`~hingeless.analyses.scan.MapScan`).
-    With two neighbours on either side of it along an axis, that is at least its own rate
-    where the rates vary linearly across the map (one of the two is on the side where the
-    rate grows), and the stride bound's factor 2 leaves room for their curvature; with its
-    neighbours all on one side (a map's corner, a chunk's first or last point, the end of
-    a one-axis map) it would be an extrapolation, which a root rising at θ = 0 some five
-    times as fast as at its neighbours breaks (its hump above Re s = 0 stepped over,
-    tests/test_critical_map.py): such a point is searched first, without seeds, taking its
-    own first step.
+    are in ``flats``.
 
     Parameters
     ----------
@@ -339,8 +328,7 @@ def map_seeds(flats, shape) -> list:
     Returns
     -------
     list of tuple of int
-        Per point, the positions in ``flats`` of its seeds (empty for the even ones and
-        those without neighbours on either side along an axis).
+        Per point, the positions in ``flats`` of its seeds (empty for the even ones).
     """
     shape = tuple(int(n) for n in shape)
     where = {int(f): k for k, f in enumerate(flats)}
@@ -350,9 +338,8 @@ def map_seeds(flats, shape) -> list:
         if sum(int(i) for i in index) % 2 == 0:
             out.append(())
             continue
-        near, between = [], False
+        near = []
         for axis, n in enumerate(shape):
-            sides = 0
             for move in (-1, 1):
                 i = int(index[axis]) + move
                 if 0 <= i < n:
@@ -361,9 +348,7 @@ def map_seeds(flats, shape) -> list:
                     k = where.get(int(np.ravel_multi_index(other, shape)))
                     if k is not None:
                         near.append(k)
-                        sides += 1
-            between = between or sides == 2
-        out.append(tuple(near) if between else ())
+        out.append(tuple(near))
     return out
 
 
