@@ -219,14 +219,11 @@ def test_check_memory_says_what_it_needs_and_what_is_available():
     assert resources.available_memory() is None or resources.available_memory() > 0
 
 
-def test_the_estimate_bounds_the_measured_peak_of_a_pass():
-    # The check is conservative: the estimate is at least the traced peak of the largest
-    # pass (the linearization with the thrust; measured 24.3 live arrays) and within 50 % of
-    # the plain linearization's (19.5); tracemalloc counts numpy's buffers.
+def _traced_peaks(eqs) -> list:
+    """The traced peak bytes (tracemalloc counts numpy's buffers) of the linearization and
+    of the linearization with the thrust, with ∂/∂θ, of three points at θ = 0.2."""
     import tracemalloc
 
-    table = tapered_table(np.linspace(0.1, 1.0, 300))
-    eqs = BladeEquations(Blade(root_cutout=0.1, sections=table), Options(modes=6))
     q = 0.01 * np.ones((3, eqs.size))
     theta, inflow = np.full(3, 0.2), np.full(3, 0.05)
     peaks = []
@@ -238,6 +235,16 @@ def test_the_estimate_bounds_the_measured_peak_of_a_pass():
             peaks.append(tracemalloc.get_traced_memory()[1])
         finally:
             tracemalloc.stop()
+    return peaks
+
+
+def test_the_estimate_bounds_the_measured_peak_of_a_pass():
+    # The check is conservative: the estimate is at least the traced peak of the largest
+    # pass (the linearization with the thrust; measured 24.3 live arrays) and within 50 % of
+    # the plain linearization's (19.5); tracemalloc counts numpy's buffers.
+    table = tapered_table(np.linspace(0.1, 1.0, 300))
+    eqs = BladeEquations(Blade(root_cutout=0.1, sections=table), Options(modes=6))
+    peaks = _traced_peaks(eqs)
     estimate = eqs.jet_bytes(3)
     assert max(peaks) <= estimate <= 1.5 * min(peaks), (peaks, estimate)
 
@@ -246,20 +253,8 @@ def test_the_estimate_bounds_the_peak_of_the_soft_in_plane_example():
     # The largest peak measured (28.9 live arrays of the 30 estimated: its linearization
     # with the thrust; offsets and a section table carry more fields than the tapered
     # blade above).
-    import tracemalloc
-
     eqs = h.build_equations(h.resolve_case(str(EXAMPLES / "hingeless-soft-inplane.toml")))
-    q = 0.01 * np.ones((3, eqs.size))
-    theta, inflow = np.full(3, 0.2), np.full(3, 0.05)
-    peaks = []
-    for method in (eqs.linearization, eqs.thrust_linearization):
-        method(q, theta, inflow, with_theta=True)  # warm (caches)
-        tracemalloc.start()
-        try:
-            method(q, theta, inflow, with_theta=True)
-            peaks.append(tracemalloc.get_traced_memory()[1])
-        finally:
-            tracemalloc.stop()
+    peaks = _traced_peaks(eqs)
     estimate = eqs.jet_bytes(3)
     assert max(peaks) <= estimate <= 1.5 * min(peaks), (peaks, estimate)
 
