@@ -89,7 +89,7 @@ NOT_RUN = {
         "needs a dask scheduler at tcp://HOST:8786 (10,000 points)",
     ("docs/sweeps.md", "hingeless sweep --critical --grid lambda_lag=0.02:0.2:100"):
         "needs a dask scheduler at tcp://HOST:8786 (10,000 points)",
-    ("docs/sweeps.md", "hingeless sweep --critical --case seed-eq15 --grid"):
+    ("docs/speed-history.md", "hingeless sweep --critical --case seed-eq15 --grid"):
         "the 100 x 100 map: 3 minutes on two cores",
     ("docs/response.md", "hingeless report --output report"): "the full report: ~50 s",
     ("docs/ground-resonance.md", "hingeless rotor --case examples/ground-resonance-isotropic"
