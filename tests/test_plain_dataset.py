@@ -1,5 +1,5 @@
 """A sweep's result as plain arrays and its NetCDF-4 file written with h5netcdf alone
-(hingeless.studies.plain_dataset; issue 22, target 1; docs/sweeps.md, "Speed").
+(hingeless.studies.plain_dataset; issue 22, target 1; docs/speed-history.md, "Target 1").
 
 The reference is xarray itself: the file ``Dataset.to_netcdf(engine="h5netcdf")`` writes of
 the same variables, compared byte for byte (HDF5 writes no time stamps or random ids, so

@@ -1,6 +1,6 @@
 """What the workers of an eigenvalue sweep hand back: branches tracked along θ with the
 lockstep stack, the names of the branches that start in their chunk, and a Dataset built
-from the records alone (issue 22, target 1; docs/sweeps.md, "Speed")."""
+from the records alone (issue 22, target 1; docs/speed-history.md, "Target 1")."""
 
 from __future__ import annotations
 

@@ -11,7 +11,7 @@ in a fresh process, ``benchmarks/analysis_cost.py``): 1,759 page faults and 4.9 
 of 22 points, 5,788 and 13.5 ms per pass of 64; with the settings below none, 2.1 ms and
 4.4 ms. In a whole command the arrays' sizes vary and the allocator's own adaptation
 catches part of it: the 1,240-point eigen sweep's chunk 2.21 → 2.00 × eig per point of CPU
-time (docs/sweeps.md, "The heap").
+time (docs/sweeps.md, "The heap"; every measurement: docs/speed-history.md).
 
 :func:`keep_freed_memory` raises the two thresholds (:data:`MMAP_THRESHOLD`,
 :data:`TRIM_THRESHOLD`), so the freed arrays' pages stay with the process for the next
