@@ -11,7 +11,7 @@ from hingeless.model.equations import BladeEquations
 from hingeless.analyses.equilibrium import continuation_path, solve_equilibria
 from hingeless.errors import ParameterError
 from hingeless.model.parameters import Options, builtin_case
-from hingeless.analyses import linear as stability_module
+from hingeless.analyses import state_space as stability_module
 from hingeless.analyses.stability import analyze, label_roots
 from hingeless.analyses.analysis import build_equations, equilibria
 from hingeless.analyses.response import (_InflowMotion, disturbance_state,

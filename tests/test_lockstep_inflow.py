@@ -2,7 +2,7 @@
 ``"dynamic"``): such grid points stack like the frozen ones
 (:mod:`hingeless.analyses.lockstep`), their linearization the one jet pass that also carries
 the thrust and its derivatives, with the inflow perturbation of each point
-(:func:`hingeless.analyses.stability.inflow_perturbation`: M, C, K folded, or the
+(:func:`hingeless.analyses.state_space.inflow_perturbation`: M, C, K folded, or the
 (2n + 1)-state matrix with the inflow state).
 
 A stack must give each point's single-point results to rounding, the tolerances of the
@@ -22,10 +22,10 @@ import pytest
 
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.critical import search_critical_pitch
-from hingeless.analyses.linear import (
+from hingeless.analyses.linear import root_order
+from hingeless.analyses.state_space import (
     inflow_perturbation,
     quasi_static_matrices,
-    root_order,
     state_matrix,
 )
 from hingeless.model.sections import Sections

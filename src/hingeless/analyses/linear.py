@@ -1,5 +1,6 @@
-"""Linear analysis about one equilibrium: M, C, K, the state matrix, the eigen-analysis, the
-kinetic-energy fractions, the order of the roots, and the result types.
+"""Linear analysis about one equilibrium: M, C, K, the eigen-analysis, the kinetic-energy
+fractions, the order of the roots, and the result types (the inflow perturbation and the state
+matrix are :mod:`hingeless.analyses.state_space`'s).
 
 M, C and K are the exact derivatives of the residual at the equilibrium
 (:meth:`hingeless.model.equations.BladeEquations.linearize`); the eigenvalues s = σ + iω of the
@@ -24,21 +25,15 @@ import numpy as np
 from ..model.energy import kinetic_energy_metric
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium
+from .state_space import InflowCoupling, inflow_perturbation, state_matrix
 
 __all__ = [
     "MIXED_THRESHOLD",
     "UNSTABLE_TOLERANCE",
-    "INFLOW_APPARENT_MASS",
     "Root",
     "Stability",
     "LightAnalysis",
     "LinearAnalysis",
-    "InflowCoupling",
-    "inflow_coupling",
-    "inflow_perturbation",
-    "quasi_static_matrices",
-    "state_matrix",
-    "eliminate_inflow_rate",
     "lowest_block_mode",
     "eigen_analysis",
     "eigen_parts",
@@ -197,154 +192,6 @@ class Stability:
         """First-order state matrix A = [[0, I], [−M⁻¹K, −M⁻¹C]] of x = (q, q̇) (with the
         dynamic inflow, of x = (q, q̇, δλ))."""
         return state_matrix(self.mass, self.damping, self.stiffness, self.inflow)
-
-
-INFLOW_APPARENT_MASS = 8.0 / (3.0 * np.pi)
-"""Pitt–Peters apparent mass of the uniform inflow, 8/(3π) in ψ and ΩR (docs/theory.md
-§8.4); read at each analysis, so a test may scale it."""
-
-
-@dataclass(frozen=True)
-class InflowCoupling:
-    """The inflow perturbation of the linear analysis (docs/theory.md §8.4):
-    M δq̈ + C δq̇ + K δq + r δλ + r_λ̇ δλ̇ = 0 and
-    m_a δλ̇ + D δλ = T_q δq + T_q̇ δq̇ + T_q̈ δq̈ + T_λ̇ δλ̇, with D = V − T_λ, V = 4|λ₀|.
-
-    Attributes
-    ----------
-    column : ndarray, shape (n,)
-        r = ∂R/∂λ.
-    coordinates, rates, accelerations : ndarray, shape (n,)
-        T_q, T_q̇, T_q̈: derivatives of the strip-theory thrust coefficient.
-    stiffness : float
-        D = 4|λ₀| − T_λ [-].
-    apparent_mass : float
-        m_a [-].
-    rate_column : ndarray, shape (n,), or None
-        r_λ̇ = ∂R/∂λ̇, the inflow rate in Greenberg's apparent mass (None: zero, the other
-        aerodynamic models and the quasi-static inflow).
-    rate_thrust : float
-        T_λ̇ = ∂C_T/∂λ̇ [-] (0 with ``rate_column`` None).
-
-    Notes
-    -----
-    The coupling of P points at once (``inflow_coupling(..., point=None)``, the lockstep
-    of :mod:`hingeless.analyses.lockstep`) has a leading axis P on every field but
-    ``apparent_mass``: ``column`` and the thrust derivatives (P, n), ``stiffness`` (P,);
-    :func:`quasi_static_matrices` and :func:`state_matrix` take it with stacked M, C, K
-    (:meth:`point` gives one point's); ``rate_column`` (P, n), ``rate_thrust`` (P,).
-    """
-
-    column: np.ndarray
-    coordinates: np.ndarray
-    rates: np.ndarray
-    accelerations: np.ndarray
-    stiffness: float
-    apparent_mass: float
-    rate_column: np.ndarray | None = None
-    rate_thrust: float = 0.0
-
-    def point(self, p: int) -> InflowCoupling:
-        """The coupling of point ``p`` of a stacked coupling (see Notes)."""
-        rated = self.rate_column is not None
-        return InflowCoupling(self.column[p], self.coordinates[p], self.rates[p],
-                              self.accelerations[p], float(self.stiffness[p]),
-                              self.apparent_mass,
-                              self.rate_column[p] if rated else None,
-                              float(self.rate_thrust[p]) if rated else 0.0)
-
-
-def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
-    """The :class:`InflowCoupling` of point ``point`` of a linearization and its
-    :class:`~hingeless.model.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
-    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes)."""
-    if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
-        return None
-    t = thrust
-    # The inflow's rate in Greenberg's apparent mass: a state's rate under dynamic inflow
-    # only (the quasi-static inflow has no rate of its own, docs/theory.md §8.4).
-    rated = (equations.options.inflow_dynamics == "dynamic"
-             and lin.inflow_rate_column is not None and t.inflow_rate is not None)
-    if point is None:
-        return InflowCoupling(
-            column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
-            accelerations=t.accelerations,
-            stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
-            apparent_mass=float(INFLOW_APPARENT_MASS),
-            rate_column=lin.inflow_rate_column if rated else None,
-            rate_thrust=t.inflow_rate if rated else 0.0)
-    return InflowCoupling(
-        column=lin.inflow_column[point], coordinates=t.coordinates[point],
-        rates=t.rates[point], accelerations=t.accelerations[point],
-        stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),
-        apparent_mass=float(INFLOW_APPARENT_MASS),
-        rate_column=lin.inflow_rate_column[point] if rated else None,
-        rate_thrust=float(t.inflow_rate[point]) if rated else 0.0)
-
-
-def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
-    """M, C, K with δλ = (T_q δq + T_q̇ δq̇ + T_q̈ δq̈)/D substituted: rank-one updates by
-    the column r = ∂R/∂λ (of one point, or of P points: M, C, K (P, n, n) with a stacked
-    coupling)."""
-    r = coupling.column[..., :, None] / np.asarray(coupling.stiffness)[..., None, None]
-    return (mass + r * coupling.accelerations[..., None, :],
-            damping + r * coupling.rates[..., None, :],
-            stiffness + r * coupling.coordinates[..., None, :])
-
-
-def state_matrix(mass, damping, stiffness, inflow: InflowCoupling | None = None) -> np.ndarray:
-    """First-order state matrix of M q̈ + C q̇ + K q = 0, x = (q, q̇); with ``inflow`` (the
-    dynamic inflow), of x = (q, q̇, δλ) with the Pitt–Peters row, δq̈ eliminated.
-
-    With the inflow rate's terms (``inflow.rate_column``, Greenberg's apparent mass) δq̈ and
-    δλ̇ solve a bordered system (:func:`eliminate_inflow_rate`, with q̈₀ = ℓ x,
-    ℓ = −M⁻¹[K, C, r], and g = (T_q̈ ℓ + [T_q, T_q̇, −D]) x).
-
-    M, C, K may have a leading batch axis (P, n, n) (with ``inflow`` a stacked
-    :class:`InflowCoupling`): the P state matrices, (P, 2n, 2n) or (P, 2n + 1, 2n + 1).
-    """
-    mass = np.asarray(mass)
-    n = mass.shape[-1]
-    batch = mass.shape[:-2]
-    if inflow is None:
-        lower = -np.linalg.solve(mass, np.concatenate([stiffness, damping], axis=-1))
-        a = np.zeros(batch + (2 * n, 2 * n))
-        a[..., :n, n:] = np.eye(n)
-        a[..., n:, :] = lower
-        return a
-    lower = -np.linalg.solve(mass, np.concatenate(
-        [stiffness, damping, inflow.column[..., :, None]], axis=-1))
-    a = np.zeros(batch + (2 * n + 1, 2 * n + 1))
-    a[..., :n, n:2 * n] = np.eye(n)
-    a[..., n:2 * n, :] = lower
-    accelerations = inflow.accelerations
-    row = accelerations @ lower if not batch else (accelerations[..., None, :] @ lower)[..., 0, :]
-    row[..., :n] += inflow.coordinates
-    row[..., n:2 * n] += inflow.rates
-    row[..., 2 * n] -= inflow.stiffness
-    if inflow.rate_column is None:
-        a[..., 2 * n, :] = row / np.asarray(inflow.apparent_mass)[..., None]
-        return a
-    a[..., n:2 * n, :], a[..., 2 * n, :] = eliminate_inflow_rate(
-        mass, lower, row, inflow.rate_column, accelerations, inflow.apparent_mass,
-        inflow.rate_thrust)
-    return a
-
-
-def eliminate_inflow_rate(mass, acceleration, balance, rate_column, thrust_acceleration,
-                          apparent_mass, rate_thrust):
-    """q̈ and λ̇ of the bordered system [[M, r_λ̇], [−T_q̈, m_a − T_λ̇]] (q̈, λ̇) = (−R₀, g₀)
-    (Greenberg's apparent mass under dynamic inflow, docs/theory.md §8.4), from its solution
-    at λ̇ = 0: q̈₀ = −M⁻¹R₀ (``acceleration``, shape (..., n, k): k right-hand sides, the
-    columns of a state matrix or one state) and the balance g = g₀ + T_q̈ q̈₀ there
-    (``balance``, (..., k)). With w = −M⁻¹r_λ̇: λ̇ = g/(m_a − T_λ̇ − T_q̈ w), q̈ = q̈₀ + w λ̇.
-    ``rate_column`` r_λ̇ and ``thrust_acceleration`` T_q̈ are (..., n), ``rate_thrust`` T_λ̇
-    (...), ``apparent_mass`` m_a a number; returns (q̈, λ̇), shapes (..., n, k) and (..., k)."""
-    shift = -np.linalg.solve(mass, rate_column[..., :, None])[..., 0]  # w
-    inertia = (np.asarray(apparent_mass) - np.asarray(rate_thrust)
-               - np.sum(thrust_acceleration * shift, axis=-1))
-    inflow_rate = balance / np.asarray(inertia)[..., None]
-    return acceleration + shift[..., :, None] * inflow_rate[..., None, :], inflow_rate
 
 
 def lowest_block_mode(mass, stiffness, index):
@@ -580,50 +427,6 @@ def _linear_parts(equations: BladeEquations, equilibrium: Equilibrium):
     else:
         lin, thrust = equations.thrust_linearization(q, theta, lam, with_theta=True)
     return (lin,) + inflow_perturbation(equations, lin, thrust, lam)
-
-
-def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
-    """M, C, K and the inflow coupling of the options' inflow perturbation at point
-    ``point`` of a linearization: M, C, K folded for ``"quasi-static"``
-    (:func:`quasi_static_matrices`, coupling None), the coupling of the dynamic inflow
-    state for ``"dynamic"`` (uncoupled in vacuo), the plain M, C, K for ``"frozen"``.
-
-    Parameters
-    ----------
-    equations : BladeEquations
-        Their options and ``has_aero`` decide (a lockstep stack's are its points').
-    lin : Linearization
-    thrust : Thrust or None
-        From the same jet pass (``BladeEquations.thrust_linearization``;
-        None for ``"frozen"``).
-    inflow : float or ndarray, shape (P,)
-        The equilibrium inflow λ₀ of each point [ΩR].
-    point : int or None
-        The point; None: all P points at once (M, C, K (P, n, n), a stacked
-        :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.analyses.lockstep`).
-
-    Returns
-    -------
-    mass, damping, stiffness : ndarray
-    coupling : InflowCoupling or None
-    """
-    mode = equations.options.inflow_dynamics
-    if point is None:
-        mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
-    else:
-        mass, damping, stiffness = lin.mass[point], lin.damping[point], lin.stiffness[point]
-    coupling = inflow_coupling(equations, lin, thrust, inflow, point)
-    if mode == "quasi-static" and coupling is not None:
-        mass, damping, stiffness = quasi_static_matrices(mass, damping, stiffness, coupling)
-        coupling = None
-    if mode == "dynamic" and coupling is None:  # in vacuo: the inflow state is uncoupled
-        zero = np.zeros(mass.shape[:-1])
-        if point is None:
-            stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
-        else:
-            stiff = 4.0 * abs(float(np.ravel(inflow)[point]))
-        coupling = InflowCoupling(zero, zero, zero, zero, stiff, float(INFLOW_APPARENT_MASS))
-    return mass, damping, stiffness, coupling
 
 
 @dataclass(frozen=True)

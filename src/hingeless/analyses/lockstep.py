@@ -20,10 +20,10 @@ Along the common θ path, for all points at once:
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
   (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`), and
-  :func:`hingeless.analyses.linear.inflow_perturbation` builds for all points at once
+  :func:`hingeless.analyses.state_space.inflow_perturbation` builds for all points at once
   what it builds for one (:meth:`LockstepPath.linearize`): the rank-one folded M, C, K
   (quasi-static) or the stacked inflow coupling of the (2n + 1)-state matrix (dynamic);
-* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.linear.state_matrix`
+* eigen-analysis: a stacked state matrix (:func:`hingeless.analyses.state_space.state_matrix`
   with a batch axis) and one :func:`numpy.linalg.eig` on the stack, kinetic-energy fractions
   vectorized (:func:`stacked_eigen_analysis`); with the dynamic inflow state each point's
   inflow root is put last by :func:`hingeless.analyses.linear.root_order` on the
@@ -80,11 +80,12 @@ from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_star
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
 from .linear import (LinearAnalysis, Stability, eigen_parts, energy_fractions,
-                     equal_root_order, inflow_perturbation, kept_roots, lowest_block_mode,
-                     path_tangent, root_order, state_matrix, stability_record)
+                     equal_root_order, kept_roots, lowest_block_mode,
+                     path_tangent, root_order, stability_record)
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
 from .scan import MAP_STRIDE, MAX_STRIDE
+from .state_space import inflow_perturbation, state_matrix
 
 __all__ = ["structure_key", "stack_equations", "stacked_eigen_analysis", "stacked_eigenvalues",
            "answer_steps", "LockstepEngine",
@@ -104,7 +105,7 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
     directions : ndarray of str, shape (n,)
     inflow : InflowCoupling, optional
         The dynamic inflow state of the P points, stacked
-        (:func:`~hingeless.analyses.linear.inflow_perturbation` with ``point=None``):
+        (:func:`~hingeless.analyses.state_space.inflow_perturbation` with ``point=None``):
         each point's inflow root last, as ``eigen_analysis`` places it (the same
         :func:`~hingeless.analyses.linear.root_order` on the eigenvectors' inflow
         components), its energy fractions those of its structural part.
@@ -150,7 +151,7 @@ def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     stack), each kept and ordered by :func:`~hingeless.analyses.linear.root_order`.
 
     With ``inflow`` (the dynamic inflow state, a stacked
-    :class:`~hingeless.analyses.linear.InflowCoupling`) the order needs the
+    :class:`~hingeless.analyses.state_space.InflowCoupling`) the order needs the
     eigenvectors' inflow components, so the stack takes :func:`numpy.linalg.eig`, as
     :func:`hingeless.analyses.linear.light_analysis` does.
 
@@ -312,7 +313,7 @@ class LockstepPath:
         (Linearization, M, C, K, coupling). Frozen: the plain linearization (coupling
         None); otherwise the jet pass that also carries the thrust and its derivatives
         (:meth:`~hingeless.model.equations.BladeEquations.thrust_linearization`) and
-        :func:`~hingeless.analyses.linear.inflow_perturbation` of all the points at
+        :func:`~hingeless.analyses.state_space.inflow_perturbation` of all the points at
         once (quasi-static: M, C, K folded; dynamic: a stacked coupling)."""
         n = self.size
         if eqs.options.inflow_dynamics == "frozen":

@@ -15,8 +15,8 @@ import numpy as np
 from ..model.equations import COMPLEX_STEP, BladeEquations
 from ..model.inflow import momentum_thrust
 from .equilibrium import Equilibrium
-from . import linear
-from .linear import InflowCoupling, eliminate_inflow_rate, quasi_static_matrices, state_matrix
+from . import state_space
+from .state_space import InflowCoupling, eliminate_inflow_rate, quasi_static_matrices, state_matrix
 
 __all__ = ["MAX_INFLOW_ITERATIONS", "jacobi_integral"]
 
@@ -131,7 +131,7 @@ class _InflowMotion:
     equilibrium's inflow model (its closed-form blade-element thrust is not the deformed
     blade's strip thrust), and its linearization is the Pitt–Peters perturbation of the
     eigen-analysis exactly. ``"dynamic"``: the state is y = (Δq, Δq̇, Δλ), m_a the
-    Pitt–Peters apparent mass (:data:`hingeless.analyses.linear.INFLOW_APPARENT_MASS`,
+    Pitt–Peters apparent mass (:data:`hingeless.analyses.state_space.INFLOW_APPARENT_MASS`,
     read here). ``"quasi-static"``: m_a = 0, g = 0 solved for λ at each evaluation by chord
     Newton (the slope ∂g/∂λ of the last Jacobian, updated by secants) from the first-order
     predictor λ_J + ℓ·(y − y_J) of the last Jacobian, to 10⁻³ of the integrator's atol
@@ -152,7 +152,7 @@ class _InflowMotion:
         self.constant_mass = not (equations.has_aero and equations.aero.apparent_mass)
         self.mass = equations.mass_and_force(q0, np.zeros(n), theta=self.theta,
                                              inflow=self.inflow)[0]
-        self.apparent_mass = float(linear.INFLOW_APPARENT_MASS)
+        self.apparent_mass = float(state_space.INFLOW_APPARENT_MASS)
         self.reference_thrust = float(equations.residual_and_thrust(
             q0, np.zeros(n), theta=self.theta, inflow=self.inflow)[1])
         self.reference_momentum = float(momentum_thrust(self.inflow))

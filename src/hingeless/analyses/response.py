@@ -52,10 +52,10 @@ from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
 from ..rootfinding import brent_root
-from . import linear
+from . import state_space
 from .integrator import ImplicitRadau
-from .linear import (InflowCoupling, inflow_coupling, lowest_block_mode,
-                     quasi_static_matrices, state_matrix)
+from .linear import lowest_block_mode
+from .state_space import InflowCoupling, inflow_coupling, quasi_static_matrices, state_matrix
 from .motion import _InflowMotion, _Motion, jacobi_integral
 from .response_result import TWO_PI, Response, SimulationInterrupted
 from .signals import DampedSinusoids, fit_damped_sinusoids
@@ -609,7 +609,7 @@ def _responding_state_matrix(equations, equilibrium):
     if coupling is None:  # in vacuo (dynamic): the inflow state is uncoupled
         zero = np.zeros(n)
         coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
-                                  float(linear.INFLOW_APPARENT_MASS))
+                                  float(state_space.INFLOW_APPARENT_MASS))
     if equations.options.inflow_dynamics == "dynamic":
         return state_matrix(*matrices, coupling), None
     a = state_matrix(*quasi_static_matrices(*matrices, coupling))

@@ -26,7 +26,8 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
-from .linear import INFLOW_APPARENT_MASS, Stability, inflow_coupling
+from .linear import Stability
+from .state_space import INFLOW_APPARENT_MASS, inflow_coupling
 
 __all__ = ["eigenvalue_slopes", "stacked_slopes", "ROOT_DISTANCE", "CONDITION_LIMIT"]
 
