@@ -19,7 +19,7 @@ from hingeless.analyses.continuation import light_step, predict_jacobian
 from hingeless.analyses.critical import _brent_steps, search_critical_pitch
 from hingeless.analyses.linear import root_order
 from hingeless.analyses.requests import drive
-from hingeless.analyses import lockstep
+from hingeless.analyses import lockstep, stacked_eigen
 from hingeless.model.equations import DIRECTIONS
 from hingeless.studies import sweeps
 
@@ -245,7 +245,7 @@ def test_the_stacked_eigen_analysis_orders_a_double_root_as_one_point():
     stiffness = np.array([np.diag([1.3225, 1.3225]), np.diag([1.0, 1.3225])])
     mass, damping = np.broadcast_to(np.eye(2), (2, 2, 2)), np.zeros((2, 2, 2))
     directions = np.array(["lag", "flap"])
-    stacked = lockstep.stacked_eigen_analysis(mass, damping, stiffness, np.ones((2, 2)),
+    stacked = stacked_eigen.stacked_eigen_analysis(mass, damping, stiffness, np.ones((2, 2)),
                                               directions)
     for p, (values, modes, fractions) in enumerate(stacked):
         alone = linear.eigen_analysis(mass[p], damping[p], stiffness[p], np.ones(2),

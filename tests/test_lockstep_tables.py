@@ -23,7 +23,7 @@ from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.stability import eigen_analysis, search_critical_pitch
 from hingeless.model.equations import BladeEquations
 from hingeless.model.sections import Sections
-from hingeless.analyses import lockstep
+from hingeless.analyses import lockstep, stacked_eigen
 from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
@@ -140,7 +140,7 @@ def test_stacked_residual_and_linearization_are_each_points(kind):
         np.testing.assert_allclose(dtheta[p], dtheta1[0], rtol=0,
                                    atol=1e-13 * np.abs(dtheta1).max())
     assert stacked.energy_metric.shape == (P, n, n)
-    eig = lockstep.stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
+    eig = stacked_eigen.stacked_eigen_analysis(lin.mass, lin.damping, lin.stiffness,
                                           stacked.energy_metric, stacked.directions)
     for p, eqs in enumerate(single):
         values, _, fractions = eigen_analysis(lin.mass[p], lin.damping[p], lin.stiffness[p],
@@ -164,7 +164,7 @@ def test_stacked_eigen_analysis_with_a_real_pair_is_each_points(full):
     stiffness[1, 2, 2] = -0.3
     b = 0.2 * rng.standard_normal((P, n, n))
     metric = np.eye(n) + b @ b.transpose(0, 2, 1) if full else rng.uniform(0.5, 2.0, (P, n))
-    stacked = lockstep.stacked_eigen_analysis(mass, damping, stiffness, metric, directions)
+    stacked = stacked_eigen.stacked_eigen_analysis(mass, damping, stiffness, metric, directions)
     assert len({len(values) for values, _, _ in stacked}) > 1
     for p in range(P):
         values, modes, fractions = eigen_analysis(mass[p], damping[p], stiffness[p],

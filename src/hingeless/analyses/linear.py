@@ -244,7 +244,7 @@ def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow
 def eigen_parts(values, vectors, n, structural_mass, directions, inflow_state=False):
     """What :func:`eigen_analysis` makes of the eigenvalues and eigenvectors of one state
     matrix (the lockstep's stacked ``eig`` gives them for many,
-    :func:`hingeless.analyses.lockstep.stacked_eigen_analysis`).
+    :func:`hingeless.analyses.stacked_eigen.stacked_eigen_analysis`).
 
     Parameters
     ----------
