@@ -30,10 +30,11 @@ from typer.testing import CliRunner
 
 from hingeless.analyses.analysis import build_equations, stability_at
 from hingeless.analyses.elastic_hub import inertial_shear_rows
-from hingeless.analyses.ground_resonance import (_PeriodicSystem, blade_matrices,
+from hingeless.analyses.ground_resonance import (_PeriodicSystem,
                                                  floquet_modes,
                                                  multiblade_matrices, multiblade_stability,
                                                  rotating_matrices, rotor_stability)
+from hingeless.analyses.rotor_roots import blade_matrices
 from hingeless.analyses.rotor_sweep import rotor_sweep
 from hingeless.errors import CaseFileError, ParameterError
 from hingeless.interfaces.cli import app

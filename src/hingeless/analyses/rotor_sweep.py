@@ -24,10 +24,10 @@ from typing import Any, NamedTuple
 import numpy as np
 import scipy.optimize
 
-from hingeless.analyses.ground_resonance import (FloquetModes, RotorRoot, RotorStability,
-                                                 fixed_frame_weights, floquet_modes,
-                                                 floquet_root, rotating_weights,
+from hingeless.analyses.ground_resonance import (FloquetModes, floquet_modes, floquet_root,
                                                  rotor_stability)
+from hingeless.analyses.rotor_roots import (RotorRoot, RotorStability, fixed_frame_weights,
+                                            rotating_weights)
 from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
 from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
