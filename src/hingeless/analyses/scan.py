@@ -36,7 +36,6 @@ def _margin(values, band, min_growth):
     return margin
 
 
-
 MAX_STRIDE = 5
 """Most grid steps of :func:`~hingeless.analyses.critical.search_critical_pitch`'s scan in
 one step (:func:`scan_crossing`)."""
@@ -243,7 +242,6 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     """:func:`scan_crossing` as a generator: yields ``(theta, index)``, is sent the result
     there, returns the :class:`ScanResult` (so that many scans can run in lockstep)."""
     threshold = max(min_growth, UNSTABLE_TOLERANCE)
-    level = min_growth
     thetas = np.asarray(thetas, dtype=float)
 
     def counted(values):
@@ -328,7 +326,7 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
         for j in new_excluded:
             excluded.append((float(now.theta), now, int(j)))
         if hit.size:
-            j = int(max(hit, key=lambda j: _margin(current[j], band, level)))
+            j = int(max(hit, key=lambda j: _margin(current[j], band, min_growth)))
             # The crossing root's value one step before: the root it continues.
             sources = np.flatnonzero(index == j)
             if sources.size == 1:
