@@ -138,6 +138,27 @@ def test_newton_finds_closed_form_roots_within_the_tolerance():
     assert abs(found - 0.2537) < 0.25e-8 and len(values) <= 2 and slopes == [0.25, 0.26]
 
 
+def test_the_hermite_root_of_a_cubic_is_its_first_root_exactly():
+    """The cubic Hermite interpolant of a cubic through its values and slopes at two ends
+    is the cubic itself: (x − 0.2)(x − 0.6)(x − 0.9) on [0, 1] has three roots inside, the
+    first, 0.2, is returned with f'(0.2) = (0.2 − 0.6)(0.2 − 0.9) = 0.28 (to rounding);
+    x² + 1 (no real root) gives None."""
+    from hingeless.rootfinding import hermite_root
+
+    def f(x):
+        return (x - 0.2) * (x - 0.6) * (x - 0.9)
+
+    def df(x):
+        return (x - 0.6) * (x - 0.9) + (x - 0.2) * (x - 0.9) + (x - 0.2) * (x - 0.6)
+
+    root, slope = hermite_root(0.0, f(0.0), df(0.0), 1.0, f(1.0), df(1.0))
+    assert abs(root - 0.2) <= 1e-14 and abs(slope - 0.28) <= 1e-14
+    # On a bracket of another width and offset: the same root, the slope in x's units.
+    root, slope = hermite_root(0.1, f(0.1), df(0.1), 0.5, f(0.5), df(0.5))
+    assert abs(root - 0.2) <= 1e-14 and abs(slope - 0.28) <= 1e-14
+    assert hermite_root(-1.0, 2.0, -2.0, 1.0, 2.0, 2.0) is None
+
+
 def test_newton_keeps_inside_the_bracket_on_a_kinked_function():
     """The band filter's margin min(a, b): a kink between the ends; the iterates stay in
     the shrinking bracket, bisection takes over where Newton leaves it, and the root is
