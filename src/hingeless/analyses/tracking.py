@@ -620,9 +620,9 @@ def match_roots(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
     best = _row_minima(cost)
     if best is not None:  # each root's nearest: index = argmin, the pairs the same
         return best
-    rows, cols = _assignments(cost[None])  # the rows' minima tested already
+    rows, cols = _solved_assignment(cost)  # the rows' minima tested already
     index = np.argmin(cost, axis=1)
-    index[rows[0]] = cols[0]
+    index[rows] = cols
     return index
 
 
@@ -676,13 +676,20 @@ def _assignments(cost):
         plain = clear.all(axis=1) & distinct
         cols[plain] = best[plain]
     for p in np.flatnonzero(~plain):
-        if np.isfinite(cost[p]).all():
-            rows[p], cols[p] = optimal_assignment(cost[p])
-        else:
-            from scipy.optimize import linear_sum_assignment
-
-            rows[p], cols[p] = linear_sum_assignment(cost[p])
+        rows[p], cols[p] = _solved_assignment(cost[p])
     return rows, cols
+
+
+def _solved_assignment(cost):
+    """The optimal assignment of one problem ``cost`` (k, m) by the algorithm:
+    :func:`~hingeless.analyses.assignment.optimal_assignment`, or where a cost is not
+    finite :func:`scipy.optimize.linear_sum_assignment` itself (its errors and its infinite
+    costs)."""
+    if np.isfinite(cost).all():
+        return optimal_assignment(cost)
+    from scipy.optimize import linear_sum_assignment
+
+    return linear_sum_assignment(cost)
 
 
 def _row_minima(cost):
@@ -706,11 +713,10 @@ def _row_minima(cost):
 
 
 def _assignment(cost):
-    """:func:`scipy.optimize.linear_sum_assignment` of one problem, by :func:`_assignments`
-    (the rows' minima found by :func:`_row_minima` where they settle it)."""
+    """:func:`scipy.optimize.linear_sum_assignment` of one problem: the rows' minima where
+    they settle it (:func:`_row_minima`), else :func:`_solved_assignment`."""
     cost = np.asarray(cost)
     best = _row_minima(cost)
     if best is not None:
         return np.arange(cost.shape[0]), best
-    rows, cols = _assignments(cost[None])
-    return rows[0], cols[0]
+    return _solved_assignment(cost)
