@@ -289,6 +289,22 @@ def test_a_stride_past_a_change_goes_back_to_its_first_unstable_grid_point():
     assert len(fast.visited) == len(set(np.round(fast.visited, 12)))
 
 
+@pytest.mark.parametrize("value", [-0.01 + 3.0j, -0.01 - 3.0j, 0.02 + 1.01j, 0.02 - 1.01j, 0.02 - 4.99j, 0.02 + 4.99j])
+@pytest.mark.parametrize("band", [None, (1.0, 5.0)])
+def test_the_margins_slope_is_its_derivative_along_the_root(value, band):
+    """The slope Newton's refinement takes for the margin min(Re s − g, |ω| − low,
+    high − |ω|) (its active term's) against the central difference of the margin itself
+    along s(θ) = s + θ ds, h = 1e-6 (linear in θ: exact to rounding), for roots of either
+    sign of ω with each term active."""
+    from hingeless.analyses.critical import _margin_slope
+    from hingeless.analyses.scan import _margin
+
+    slope, h = 0.7 - 1.3j, 1e-6
+    difference = (_margin(value + h * slope, band, 0.005)
+                  - _margin(value - h * slope, band, 0.005)) / (2.0 * h)
+    assert _margin_slope(value, slope, band, 0.005) == pytest.approx(difference, abs=1e-9)
+
+
 @pytest.mark.parametrize("band", [None, (0.0, 14.3897), (0.0, 14.38957)])
 def test_newton_refinement_finds_brents_crossing(band):
     """Newton on the margin with the exact slope and Brent's method (the default) on the
