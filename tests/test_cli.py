@@ -546,9 +546,9 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     (["simulate", "--duration", "1e6", "--samples", "3600"],
      "--duration x --samples must be at most 2,000,000 output samples, got 1e+06 x 3600"),
     (["simulate", "--bound", "-1"], "--bound must be a finite number > 0 (R or rad), got -1.0"),
-    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.22e-14 (100 times the "
-                                  "machine epsilon) to below 1, got 1.0"),
-    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.22e-14"),
+    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.220446049250313e-14 (100 "
+                                  "times the machine epsilon) to below 1, got 1.0"),
+    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.220446049250313e-14"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:

@@ -321,7 +321,8 @@ def check_run(duration, samples_per_revolution=SAMPLES_PER_REVOLUTION,
         raise ParameterError(f"{name('method')} must be one of {allowed}, got {method!r}")
     if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) \
             or not MIN_RTOL <= rtol < 1:
-        raise ParameterError(f"{name('rtol')} must be a number from {MIN_RTOL:.3g} (100 times "
+        # the bound exact (the shortest round trip): 2.22e-14, typed, is below it
+        raise ParameterError(f"{name('rtol')} must be a number from {MIN_RTOL!r} (100 times "
                              f"the machine epsilon) to below 1, got {rtol!r}")
     if atol is not None and (isinstance(atol, bool) or not isinstance(atol, (int, float))
                              or not math.isfinite(atol) or not atol > 0):
