@@ -546,21 +546,32 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     (["simulate", "--duration", "1e6", "--samples", "3600"],
      "--duration x --samples must be at most 2,000,000 output samples, got 1e+06 x 3600"),
     (["simulate", "--bound", "-1"], "--bound must be a finite number > 0 (R or rad), got -1.0"),
-    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.220446049250313e-14 (100 "
-                                  "times the machine epsilon) to below 1, got 1.0"),
-    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.220446049250313e-14"),
+    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.2e-14 (about "
+                                  "100 times the machine epsilon) to below 1, got 1.0"),
+    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.2e-14"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:
     chunk_points, theta, samples_per_revolution, amplitude_bound), with what is allowed,
     in one line, exit 2, before anything is computed (the equations are never built)."""
+    import importlib
+    import sys
+
     from hingeless.analyses import analysis
     from hingeless.studies import sweeps
 
     def computed(*args, **kwargs):
         raise AssertionError("computed before the options were checked")
 
-    monkeypatch.setattr(analysis, "build_equations", computed)
+    # Every module that holds build_equations by name, imported first and patched there:
+    # a module first imported while only analysis' name was patched would keep the patched
+    # function for good (elastic_hub did, failing later tests that build a rotor).
+    importlib.import_module("hingeless.analyses.elastic_hub")
+    real = analysis.build_equations
+    for module in list(sys.modules.values()):
+        if (getattr(module, "__name__", "").startswith("hingeless")
+                and getattr(module, "build_equations", None) is real):
+            monkeypatch.setattr(module, "build_equations", computed)
     monkeypatch.setattr(sweeps, "run_chunk", computed)
     result = run(*args)
     assert_error(result, message)

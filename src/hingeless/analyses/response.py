@@ -93,9 +93,9 @@ MAX_SAMPLES_PER_REVOLUTION = 3600
 MAX_SAMPLES = 2_000_000
 """Most output samples of one run (duration times samples per revolution) [-]."""
 
-MIN_RTOL = 100.0 * float(np.finfo(float).eps)
-"""Smallest relative tolerance of a run, 100 times the machine epsilon (≈ 2.2e-14, the floor
-scipy's solvers put on theirs) [-]: below it the error test asks for digits a double does
+MIN_RTOL = 2.2e-14
+"""Smallest relative tolerance of a run, about 100 times the machine epsilon (99.1 eps: the
+floor scipy's solvers put on theirs, rounded to a number a user can type) [-]: below it the error test asks for digits a double does
 not hold, and the step shrinks for nothing (an rtol of 1e-20 runs for minutes)."""
 
 AMPLITUDE_BOUND = 0.1
@@ -321,9 +321,8 @@ def check_run(duration, samples_per_revolution=SAMPLES_PER_REVOLUTION,
         raise ParameterError(f"{name('method')} must be one of {allowed}, got {method!r}")
     if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) \
             or not MIN_RTOL <= rtol < 1:
-        # the bound exact (the shortest round trip): 2.22e-14, typed, is below it
-        raise ParameterError(f"{name('rtol')} must be a number from {MIN_RTOL!r} (100 times "
-                             f"the machine epsilon) to below 1, got {rtol!r}")
+        raise ParameterError(f"{name('rtol')} must be a number from {MIN_RTOL!r} (about 100 "
+                             f"times the machine epsilon) to below 1, got {rtol!r}")
     if atol is not None and (isinstance(atol, bool) or not isinstance(atol, (int, float))
                              or not math.isfinite(atol) or not atol > 0):
         raise ParameterError(f"{name('atol')} must be a finite number > 0, got {atol!r}")
