@@ -84,14 +84,9 @@ class Jet:
     def _value_for(self, block):
         """The value as the factor of ``block`` (:func:`_factor`), kept on the jet for each
         number of directions D."""
-        kept = self._wide
-        if kept is None:
-            kept = self._wide = {}
-        width = block.shape[1]
-        out = kept.get(width)
-        if out is None:
-            out = kept[width] = _factor(self.value, block, {})
-        return out
+        if self._wide is None:
+            self._wide = {}
+        return _factor(self.value, block, self._wide)
 
     # ------------------------------------------------------------------ arithmetic
     def __add__(self, other):
