@@ -285,6 +285,19 @@ def test_axes_that_clash_or_values_the_case_refuses(case):
     assert {"blade_lag_damping", "support_damping", "rpm"} <= set(rotor_axes(case))
 
 
+@pytest.mark.parametrize("settings, message", [
+    ({"chunk_points": -1}, "chunk_points must be an integer >= 1"),
+    ({"chunk_points": 0}, "chunk_points must be an integer >= 1"),
+    ({"chunk_points": 2.5}, "chunk_points must be an integer >= 1"),
+    ({"workers": 0}, "workers must be an integer >= 1"),
+    ({"workers": -1}, "workers must be an integer >= 1"),
+    ({"workers": 2.0}, "workers must be an integer >= 1"),
+])
+def test_a_bad_worker_or_chunk_count_is_one_line(case, settings, message):
+    with pytest.raises(ParameterError, match=message):
+        rotor_map(case, [parse_rotor_grid("support_damping=0,1", case)], RPMS, **settings)
+
+
 def test_the_command_line_map(case, tmp_path):
     args = ["rotor", "--case", str(ISOTROPIC), "--rpm", "180:280:3",
             "--grid", "support_damping=10000,30000", "--grid", "blade_lag_damping=5000"]

@@ -42,6 +42,7 @@ from ..model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase,
                            check_blade_theta)
 from ..validation import capped_workers
 from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
+from .grid import check_chunk_points
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
            "rotor_map", "map_units", "MAX_AXIS_VALUES", "MAX_MAP_POINTS", "MAP_VARIABLES"]
@@ -439,11 +440,16 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
     ------
     hingeless.errors.ParameterError
         For no axis, an axis given twice or with its x/y part, an ``rpm`` axis together
-        with ``rpms``, too many points, or a grid value the case refuses (the message names
-        the point).
+        with ``rpms``, too many points, a grid value the case refuses (the message names
+        the point), or ``workers`` or ``chunk_points`` not an integer >= 1.
     """
     import xarray as xr
 
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    if chunk_points is not None:
+        chunk_points = check_chunk_points(chunk_points)
     axes = list(axes)
     if not axes:
         raise ParameterError("a rotor map needs at least one --grid axis")
