@@ -22,12 +22,12 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ..errors import SweepError
+from ..errors import ParameterError, SweepError
 from ..blas_threads import limit_blas_threads
 from ..heap import keep_freed_memory
 
-__all__ = ["SerialExecutor", "process_pool", "stop_pool", "shutdown_soon", "run_tasks",
-           "connect"]
+__all__ = ["SerialExecutor", "check_workers", "process_pool", "stop_pool", "shutdown_soon",
+           "run_tasks", "connect"]
 
 
 class SerialExecutor(cf.Executor):
@@ -54,6 +54,21 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     limit_blas_threads(1)
     keep_freed_memory()
+
+
+def check_workers(workers) -> int | None:
+    """Local worker processes asked of a study: None (run in this process) or an integer
+    >= 1 [-].
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming ``workers``, if it is not.
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    return workers
 
 
 def process_pool(workers: int) -> cf.ProcessPoolExecutor:

@@ -41,7 +41,8 @@ from ..jsonable import plain_json
 from ..model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase,
                            check_blade_theta)
 from ..validation import capped_workers
-from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
+from .execution import (SerialExecutor, check_workers, pool_lifetime, process_pool,
+                        run_tasks)
 from .grid import check_chunk_points
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
@@ -445,9 +446,7 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
     """
     import xarray as xr
 
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
-        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    check_workers(workers)
     if chunk_points is not None:
         chunk_points = check_chunk_points(chunk_points)
     axes = list(axes)

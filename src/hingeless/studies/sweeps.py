@@ -115,9 +115,7 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          while_waiting: Callable[[], Any]):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
     called while workers compute (the imports the caller will need)."""
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
-        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    execution.check_workers(workers)
     if workers is not None and executor is not None:
         raise ParameterError("give workers or an executor, not both")
     if resume and out is None:
