@@ -28,8 +28,8 @@ from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, pars
 from ..validation import decimal_range
 
 __all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
-           "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS", "LOCKSTEP_CHUNK",
-           "CRITICAL_CHUNK", "SWITCH_OPTIONS"]
+           "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS",
+           "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
