@@ -31,7 +31,7 @@ from ..validation import VALIDITY_LIMITS, outside_validity
 from .grid import PARAMETER_UNITS, SPEED_AXIS, SWITCH_OPTIONS, SweepSpec
 from .points import (POINT_FAILURES, LABELS, categorical_axes, first_theta_keys,
                      first_theta_names, one_line)
-from .plain_dataset import PlainDataset, _variables
+from .plain_dataset import PlainDataset
 from .store import flat_items, netcdf_engine
 
 __all__ = ["OUTPUT_NAMES", "assemble", "assemble_plain", "load", "import_for_dataset",
@@ -461,10 +461,10 @@ def import_for_dataset() -> None:
         except ImportError:  # an optional one; xarray itself then fails where it is used
             pass
     try:
-        import xarray as xr
+        import xarray  # noqa: F401
     except ImportError:
         return
-    xr.Dataset(_variables({"first": (("first",), np.zeros(1), {})}))
+    PlainDataset({"first": (("first",), np.zeros(1))}, {}, {}).to_xarray()
 
 
 def import_for_file() -> None:
