@@ -41,7 +41,9 @@ from ..jsonable import plain_json
 from ..model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase,
                            check_blade_theta)
 from ..validation import capped_workers
-from .execution import SerialExecutor, pool_lifetime, process_pool, run_tasks
+from .execution import (SerialExecutor, check_workers, pool_lifetime, process_pool,
+                        run_tasks)
+from .grid import check_chunk_points
 
 __all__ = ["RotorAxis", "MapPoint", "rotor_axes", "parse_rotor_grid", "map_point",
            "rotor_map", "map_units", "MAX_AXIS_VALUES", "MAX_MAP_POINTS", "MAP_VARIABLES"]
@@ -439,11 +441,14 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
     ------
     hingeless.errors.ParameterError
         For no axis, an axis given twice or with its x/y part, an ``rpm`` axis together
-        with ``rpms``, too many points, or a grid value the case refuses (the message names
-        the point).
+        with ``rpms``, too many points, a grid value the case refuses (the message names
+        the point), or ``workers`` or ``chunk_points`` not an integer >= 1.
     """
     import xarray as xr
 
+    check_workers(workers)
+    if chunk_points is not None:
+        chunk_points = check_chunk_points(chunk_points)
     axes = list(axes)
     if not axes:
         raise ParameterError("a rotor map needs at least one --grid axis")
