@@ -43,7 +43,7 @@ from hingeless.interfaces.cli_output import (
 )
 from hingeless.errors import ParameterError
 from hingeless.analyses.tracking import LOW_CONFIDENCE
-from hingeless.validation import PLOT_SUFFIXES, check_netcdf_file, check_output_file, check_suffix
+from hingeless.validation import check_netcdf_file, check_output_file, check_plot_file
 from hingeless.interfaces.shape_options import (ModeShapeOption, PlotShapeOption,
                                                 check_shape_options, write_shape)
 
@@ -143,14 +143,14 @@ def campbell_command(
         pitch = _one_theta(theta) if theta is not None else 0.0
         with_air = aero or theta is not None
         check_max_frequency(max_frequency)
-        if plot is not None:
-            check_suffix(plot, PLOT_SUFFIXES, "--plot")
         outputs = [(path, option) for path, option in
                    ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
                     (plot_shape, "--plot-shape")) if path is not None]
         _distinct(outputs)
-        checked = {option: (check_netcdf_file if option == "--out" else check_output_file)(
-            path, option) for path, option in outputs}  # writable before anything is computed
+        # Writable before anything is computed; --plot-shape's suffix with --mode-shape.
+        checkers = {"--plot": check_plot_file, "--out": check_netcdf_file}
+        checked = {option: checkers.get(option, check_output_file)(path, option)
+                   for path, option in outputs}
         plot, csv, out, plot_shape = (checked.get(option) for option in (
             "--plot", "--csv", "--out", "--plot-shape"))  # the texts as typed, now checked
         if not with_air and any(item.partition("=")[0].strip() == "lock_number"

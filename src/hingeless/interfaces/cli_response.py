@@ -50,7 +50,7 @@ from hingeless.interfaces.cli_output import (
     _validity,
 )
 from hingeless.errors import ParameterError
-from hingeless.validation import (PLOT_SUFFIXES, check_output_directory, check_output_file,
+from hingeless.validation import (check_output_directory, check_output_file, check_plot_file,
                                   check_suffix)
 
 __all__ = ["parse_disturbances"]
@@ -215,13 +215,11 @@ def simulate(
         theta_value = _one_theta(theta)
         check_run(duration, samples, bound, rtol=rtol, names=RUN_OPTIONS)
         outputs = [(p, check_suffix(p, OUTPUT_SUFFIXES, "--output")) for p in (output or [])]
-        if plot is not None:
-            check_suffix(plot, PLOT_SUFFIXES, "--plot")
         # Every output path is checked before anything is computed, as typed ("r.nc/" is
         # refused), then taken as a Path.
         outputs = [(check_output_file(p, "--output"), suffix) for p, suffix in outputs]
         if plot is not None:
-            plot = check_output_file(plot, "--plot")
+            plot = check_plot_file(plot)
         try:
             resolved = _case(case, settings, model, vacuum)
             equations = build_equations(resolved)
