@@ -554,8 +554,17 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:
     chunk_points, theta, samples_per_revolution, amplitude_bound), with what is allowed,
     in one line, exit 2, before anything is computed (the equations are never built)."""
+    import importlib
+
     from hingeless.analyses import analysis
     from hingeless.studies import sweeps
+
+    # The modules that take build_equations by name when first imported, imported before it
+    # is patched: one first imported by a command below (the elastic hub's, by rotor) would
+    # keep the stand-in for the rest of the session.
+    for module in ("hingeless.analyses.elastic_hub", "hingeless.analyses.campbell_diagram",
+                   "hingeless.studies.points", "hingeless.studies.grid"):
+        importlib.import_module(module)
 
     def computed(*args, **kwargs):
         raise AssertionError("computed before the options were checked")
