@@ -266,9 +266,11 @@ def check_suffix(path: Any, allowed, option: str) -> str:
 
 def check_plot_file(path: Any, option: str = "--plot") -> Path:
     """Check that ``path`` names a figure (:data:`PLOT_SUFFIXES`) that can be written
-    (:func:`check_output_file`), before anything is computed."""
+    (:func:`check_output_file`, checked first, as :func:`check_netcdf_file` does: a folder
+    is named as such, not by its suffix), before anything is computed."""
+    target = check_output_file(path, option)
     check_suffix(path, PLOT_SUFFIXES, option)
-    return check_output_file(path, option)
+    return target
 
 
 def check_netcdf_file(path: Any, option: str = "--out") -> Path:
