@@ -21,8 +21,8 @@ worker processes set it, for the rest of the process (glibc cannot be asked for 
 setting, so it cannot be given back); a library call run in the caller's own process
 (:func:`hingeless.studies.sweeps.run_sweep` without workers) does not, since it could not
 undo it: a Python user who wants it calls :func:`keep_freed_memory` once. Nothing is done
-where the user has set the allocator in the environment (:data:`USER_VARIABLES`). Elsewhere (another C library, another
-system) nothing is done.
+where the user has set the allocator in the environment (:data:`USER_VARIABLES`), nor
+elsewhere (another C library, another system).
 Results do not depend on it: where an array's memory comes from changes no arithmetic.
 """
 
