@@ -340,3 +340,14 @@ def test_a_one_axis_map_shades_an_unstable_point_alone_over_its_own_stretch():
     assert len(spans) == 1
     assert (spans[0].get_x(), spans[0].get_x() + spans[0].get_width()) == (0.5, 1.5)
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["unstable"]
+
+
+def test_the_speeds_in_words_are_the_texts_and_the_plots():
+    """One phrase for a map's speeds, shared by the text and the plot's title: one speed or
+    the first and last, in rpm or as Ω/Ω₀ for a nondimensional case."""
+    from hingeless.plots.rotor_map import speed_span
+
+    assert speed_span([380.0]) == "at 380 rpm"
+    assert speed_span([300.0, 350.0, 400.0]) == "over 300 to 400 rpm"
+    assert speed_span([1.0], "Ω/Ω₀") == "at Ω/Ω₀ = 1"
+    assert speed_span([0.8, 1.0, 1.2], "Ω/Ω₀") == "over Ω/Ω₀ = 0.8 to 1.2"

@@ -19,6 +19,7 @@ import numpy as np
 from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
+from hingeless.plots.rotor_map import speed_span
 from hingeless.validation import check_netcdf_file
 
 __all__ = ["run_rotor_map", "MAX_ROWS", "blade_loads", "on_support"]
@@ -138,15 +139,12 @@ def on_support(rotor) -> str:
 def _print_text(rotor, ds, axes, speeds, records, out, plot) -> None:
     over = " × ".join(f"{a.name} ({len(a)})" for a in axes)
     real_units, speed = ds.attrs["real_units"], ds.attrs["speed_units"]
-    at = (lambda v: f"{_g(v)} rpm") if speed == "rpm" else (lambda v: f"{speed} = {_g(v)}")
     if speeds is None:
-        where = f"each point at its {speed}" if "rpm" in ds.dims else f"at {at(rotor.rpm)}"
-    elif len(speeds) == 1:
-        where = f"at {at(speeds[0])}"
+        where = (f"each point at its {speed}" if "rpm" in ds.dims
+                 else speed_span([rotor.rpm], speed))
     else:
-        span = f"{_g(speeds[0])} to {_g(speeds[-1])}"
-        where = (f"over {span} rpm" if speed == "rpm" else f"over {speed} = {span}") + (
-            f" ({len(speeds)} speeds)")
+        where = speed_span(speeds, speed) + (f" ({len(speeds)} speeds)"
+                                             if len(speeds) > 1 else "")
     _out(f"{on_support(rotor)}; stability map over {over}, {where}; "
          f"{blade_loads(rotor, 'blade_theta' in ds.dims)}")
     if out is not None:

@@ -17,7 +17,17 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["plot_rotor_map"]
+__all__ = ["plot_rotor_map", "speed_span"]
+
+
+def speed_span(speeds, speed: str = "rpm") -> str:
+    """The speeds of a map in words: ``"at 380 rpm"``, ``"over 300 to 400 rpm"``, or for a
+    nondimensional case (``speed`` its ``speed_units``, Ω/Ω₀) ``"at Ω/Ω₀ = 1"``,
+    ``"over Ω/Ω₀ = 0.8 to 1.2"`` (the first and the last of ``speeds``, one or more)."""
+    if len(speeds) == 1:
+        return f"at {speeds[0]:g} rpm" if speed == "rpm" else f"at {speed} = {speeds[0]:g}"
+    span = f"{speeds[0]:g} to {speeds[-1]:g}"
+    return f"over {span} rpm" if speed == "rpm" else f"over {speed} = {span}"
 
 
 def _label(ds, name: str) -> str:
@@ -93,11 +103,7 @@ def plot_rotor_map(ds, ax=None, *, levels: int = 21) -> dict:
     speeds = json.loads(ds.attrs.get("rpm_range", "null"))
     speed = ds.attrs.get("speed_units", "rpm")  # a nondimensional case: Ω/Ω₀
     real_label = f"largest real part [{ds.attrs.get('real_units', '1/s')}]"
-    at = (lambda v: f"{v:g} rpm") if speed == "rpm" else (lambda v: f"{speed} = {v:g}")
-    span = f"{speeds[0]:g} to {speeds[-1]:g}" if speeds else ""
-    where = ((f"over {span} rpm" if speed == "rpm" else f"over {speed} = {span}")
-             if speeds and len(speeds) > 1
-             else f"at {at(speeds[0])}" if speeds else f"at each {speed}")
+    where = speed_span(speeds, speed) if speeds else f"at each {speed}"
     title = ds.attrs.get("title", "rotor map").replace("hingeless rotor stability map of "
                                                        "case ", "")
     out = {"ax": ax, "boundary": None, "filled": None, "colorbar": None,
