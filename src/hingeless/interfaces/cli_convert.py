@@ -16,10 +16,10 @@ from typing import Annotated
 import typer
 
 from hingeless.interfaces.cli_output import _out, _reported_errors
-from hingeless.errors import HingelessError, ParameterError
+from hingeless.errors import HingelessError
 from hingeless.model.bmodes import CONVENTIONS, convert_bmodes
 from hingeless.model.parameters import load_case
-from hingeless.validation import check_output_file
+from hingeless.validation import check_output_file, check_suffix
 
 __all__ = ["convert_app"]
 
@@ -51,8 +51,7 @@ def bmodes_command(
     and offset signs, hub radius as the root cutout, what is not used)."""
     with _reported_errors():
         if out is not None:
-            if Path(out).suffix.lower() != ".toml":
-                raise ParameterError(f"--out {out}: the case file must end in .toml")
+            check_suffix(out, (".toml",), "--out")  # the case file
             out = check_output_file(out, "--out")  # as typed: "case.toml/" is refused
         case_file, csv_file = convert_bmodes(deck, out, blades=blades, rpm=rpm)
         try:
