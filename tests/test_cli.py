@@ -556,7 +556,7 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
     in one line, exit 2, before anything is computed (the equations are never built)."""
     import importlib
 
-    from hingeless.analyses import analysis
+    from hingeless.analyses import analysis, rotor_sweep
     from hingeless.studies import sweeps
 
     # The modules that take build_equations by name when first imported, imported before it
@@ -571,6 +571,7 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
 
     monkeypatch.setattr(analysis, "build_equations", computed)
     monkeypatch.setattr(sweeps, "run_chunk", computed)
+    monkeypatch.setattr(rotor_sweep, "rotor_sweep", computed)  # the elastic hub's are bound
     result = run(*args)
     assert_error(result, message)
     for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",
