@@ -557,22 +557,27 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
     import importlib
     import sys
 
-    from hingeless.analyses import analysis
+    from hingeless.analyses import analysis, rotor_sweep
     from hingeless.studies import sweeps
+
+    # The modules that take build_equations by name when first imported, imported before it
+    # is patched: one first imported by a command below (the elastic hub's, by rotor) would
+    # keep the stand-in for the rest of the session.
+    for module in ("hingeless.analyses.elastic_hub", "hingeless.analyses.campbell_diagram",
+                   "hingeless.studies.points", "hingeless.studies.grid"):
+        importlib.import_module(module)
 
     def computed(*args, **kwargs):
         raise AssertionError("computed before the options were checked")
 
-    # Every module that holds build_equations by name, imported first and patched there:
-    # a module first imported while only analysis' name was patched would keep the patched
-    # function for good (elastic_hub did, failing later tests that build a rotor).
-    importlib.import_module("hingeless.analyses.elastic_hub")
+    # ... and patched in every module that holds it, so that none computes unseen.
     real = analysis.build_equations
     for module in list(sys.modules.values()):
         if (getattr(module, "__name__", "").startswith("hingeless")
                 and getattr(module, "build_equations", None) is real):
             monkeypatch.setattr(module, "build_equations", computed)
     monkeypatch.setattr(sweeps, "run_chunk", computed)
+    monkeypatch.setattr(rotor_sweep, "rotor_sweep", computed)  # the elastic hub's are bound
     result = run(*args)
     assert_error(result, message)
     for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",
