@@ -555,29 +555,32 @@ def test_messages_name_the_option_typed(args, message, monkeypatch):
     chunk_points, theta, samples_per_revolution, amplitude_bound), with what is allowed,
     in one line, exit 2, before anything is computed (the equations are never built)."""
     import importlib
+    import pkgutil
     import sys
 
+    import hingeless
     from hingeless.analyses import analysis, rotor_sweep
     from hingeless.studies import sweeps
 
-    # The modules that take build_equations by name when first imported, imported before it
-    # is patched: one first imported by a command below (the elastic hub's, by rotor) would
-    # keep the stand-in for the rest of the session.
-    for module in ("hingeless.analyses.elastic_hub", "hingeless.analyses.campbell_diagram",
-                   "hingeless.studies.points", "hingeless.studies.grid"):
-        importlib.import_module(module)
+    # Every module of the package imported before anything is patched: a module first
+    # imported by a command below takes the stand-in by name (``from .analysis import
+    # build_equations``) and would keep it for the rest of the session (the elastic hub's,
+    # first imported by rotor, failed the Coleman and rotor-map tests run after this one).
+    for info in pkgutil.walk_packages(hingeless.__path__, "hingeless."):
+        if not info.name.endswith("__main__"):  # that one runs the command line
+            importlib.import_module(info.name)
 
     def computed(*args, **kwargs):
         raise AssertionError("computed before the options were checked")
 
-    # ... and patched in every module that holds it, so that none computes unseen.
-    real = analysis.build_equations
-    for module in list(sys.modules.values()):
-        if (getattr(module, "__name__", "").startswith("hingeless")
-                and getattr(module, "build_equations", None) is real):
-            monkeypatch.setattr(module, "build_equations", computed)
-    monkeypatch.setattr(sweeps, "run_chunk", computed)
-    monkeypatch.setattr(rotor_sweep, "rotor_sweep", computed)  # the elastic hub's are bound
+    # Each patched in every module that holds it by name, so that none computes unseen.
+    for owner, name in ((analysis, "build_equations"), (sweeps, "run_chunk"),
+                        (rotor_sweep, "rotor_sweep")):
+        real = getattr(owner, name)
+        for module in list(sys.modules.values()):
+            if (getattr(module, "__name__", "").startswith("hingeless")
+                    and getattr(module, name, None) is real):
+                monkeypatch.setattr(module, name, computed)
     result = run(*args)
     assert_error(result, message)
     for field in ("chunk size", "chunk_points", "samples_per_revolution", "amplitude_bound",

@@ -54,7 +54,10 @@ def test_the_pages_stay_and_the_numbers_do_not_change():
         faults, matrices = run.stdout.split(b"\n", 1)
         out[mode] = int(faults), matrices
     assert out["set"][1] == out["default"][1]
-    assert out["set"][0] < 50 < out["default"][0]
+    # With the thresholds set the pass takes (nearly) no new page. Without them this machine
+    # takes thousands (5,788 measured), but another C library version may adapt its own
+    # thresholds sooner, so the default's count is reported, not asserted.
+    assert out["set"][0] < 50, (out["set"][0], out["default"][0])
 
 
 @glibc
