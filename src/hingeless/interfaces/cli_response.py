@@ -342,6 +342,7 @@ def report(
     verification against the seed's θ_crit = 0.195 rad and the six conclusions as measured
     statements, for Greenberg and quasi-steady aerodynamics. Progress goes to stderr.
     """
+    from hingeless.studies.execution import check_workers
     from hingeless.studies.seed_report import build_report
 
     with _reported_errors():
@@ -349,8 +350,7 @@ def report(
                            if e.strip())
         if not extensions:
             raise ParameterError("--format must list at least one of png, svg, pdf")
-        if workers is not None and workers < 1:
-            raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        check_workers(workers, "--workers")
         check_output_directory(output, "--output", overwrite=overwrite)
         started = time.perf_counter()
         before = _file_times(output)

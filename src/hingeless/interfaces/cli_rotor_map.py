@@ -16,7 +16,6 @@ from pathlib import Path
 
 import numpy as np
 
-from hingeless.errors import ParameterError
 from hingeless.interfaces.cli_output import _err, _g, _out, _print_json, _table
 from hingeless.interfaces.cli_sweep import ProgressBar, _interactive
 from hingeless.plots.rotor_map import speed_span
@@ -41,11 +40,11 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
     grid : list of str
         The ``--grid`` texts.
     """
+    from hingeless.studies.execution import check_workers
     from hingeless.studies.rotor_map import parse_rotor_grid, rotor_map
     from hingeless.studies.store import write_netcdf
 
-    if workers is not None and workers < 1:
-        raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+    check_workers(workers, "--workers")
     if out is not None:
         out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
     axes = [parse_rotor_grid(text, rotor) for text in grid]

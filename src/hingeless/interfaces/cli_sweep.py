@@ -175,6 +175,7 @@ def sweep_command(
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
     from hingeless.studies import sweeps
+    from hingeless.studies.execution import check_workers
     from hingeless.studies.grid import check_chunk_points
 
     with _reported_errors():
@@ -185,8 +186,7 @@ def sweep_command(
             filters["scan_stride"] = scan_stride
         spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
                      filters)
-        if workers is not None and workers < 1:
-            raise ParameterError(f"--workers must be an integer >= 1, got {workers}")
+        check_workers(workers, "--workers")
         if workers is not None and scheduler is not None:
             raise ParameterError("give --workers or --scheduler, not both")
         if not (math.isfinite(connect_timeout) and connect_timeout > 0):

@@ -56,18 +56,18 @@ def _ignore_interrupts() -> None:
     keep_freed_memory()
 
 
-def check_workers(workers) -> int | None:
+def check_workers(workers, name: str = "workers") -> int | None:
     """Local worker processes asked of a study: None (run in this process) or an integer
     >= 1 [-].
 
     Raises
     ------
     hingeless.errors.ParameterError
-        Naming ``workers``, if it is not.
+        Naming ``name`` (``--workers`` from the command line), if it is not.
     """
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
-        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+        raise ParameterError(f"{name} must be an integer >= 1, got {workers!r}")
     return workers
 
 
