@@ -1,7 +1,7 @@
 """Where the cost of one analysis in lockstep goes (issue 22, targets 1 and 2).
 
 1. The 12 x 12 θ_crit map of ``benchmarks/speed.py`` (``seed-eq15`` over lambda_lag x kappa,
-   N = 6, one chunk of 144 points carried ``CRITICAL_WINDOW`` = 64 at a time, the map search
+   N = 6, one chunk of 144 points carried ``CRITICAL_WINDOW`` = 256 at a time (all), the map search
    with its names, ``lockstep.critical_points``): its CPU time per point and per analysis,
    split into the parts of a lockstep round (the batched Newton: its residuals, its
    exact-Jacobian passes and the rest; the jet pass of the linearization; the stacked
@@ -240,7 +240,7 @@ def main(argv):
     if "--json" in argv:
         print(json.dumps(result, indent=2))
         return
-    print(f"1. the 12 x 12 map (map search with names, one chunk of {P}, 64 at a time):"
+    print(f"1. the 12 x 12 map (map search with names, one chunk of {P}, all at once):"
           f" {result['map_cpu_eigs_per_point']:.2f} x eig per point of CPU time,"
           f" {result['analyses_per_point']:.2f} analyses per point,"
           f" {result['map_cpu_eigs_per_analysis']:.2f} x eig per analysis")

@@ -13,7 +13,7 @@ machine is shared: ratios, not seconds, are the figures to compare).
    into segments carried in lockstep, and point after point with ``segments=1``), with
    Newton iterations per point and the parts of a point after point step.
 3. A θ_crit map at N = 6 (K x K over lambda_lag x kappa, default 12 x 12, chunks of
-   ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 64 at a time, as a large
+   ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 256 at a time, as a large
    map is cut; the map search): points per second and bare eigs per point on one process,
    analyses (equilibrium + eigen-analyses) per point: the scan's, Brent's and the checks'
    eigenvalues-only ones and the naming's full ones, the searches' Newton iterations and

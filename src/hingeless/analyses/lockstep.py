@@ -583,14 +583,19 @@ class LockstepEngine:
         return answer_steps(requests, self.path_of, self.key_of)
 
 
-CRITICAL_WINDOW = 64
+CRITICAL_WINDOW = 256
 """Most points of a :func:`critical_points` call whose searches are carried at once: a
-point that finishes makes room for the next, so that every round holds about this many
-(at N = 6 the jet pass costs 0.49 × eig per point at 64 points, 0.61 at 32, 0.66 at 128;
-with the allocator's setting of :mod:`hingeless.heap` and the jets' repeated factors, 0.54 at
-22, 0.35 at 64, 0.37 at 144, ``benchmarks/analysis_cost.py``, 2026-12-24). The outcomes'
-last bits depend on it (OpenBLAS rounds a product's odd last row in another kernel): all 72
-points of the 12 × 12 map's pass at once take 4 % less time, θ_crit within 6e-15 rad."""
+point that finishes makes room for the next. It equals
+:data:`hingeless.studies.grid.CRITICAL_CHUNK`, so a sweep's chunk is carried whole: a round
+costs a fixed part (one batched Newton, jet pass and ``eigvals`` call each, whatever the
+batch) besides its points', and a map's passes (the seeds, then their neighbours) fill
+their rounds only with every point of the pass at once. At N = 6 the jet pass costs 0.54 ×
+eig per point at 22 points, 0.35 at 64, 0.37 at 144 (``benchmarks/analysis_cost.py``,
+2026-12-24). On a 256-point chunk of the 100 × 100 map of docs/sweeps.md 256 take 48–57
+rounds against 64's 69–77, and 8–13 % less CPU time (2026-12-24, docs/speed-history.md).
+The outcomes' last bits depend on it (OpenBLAS rounds a product's odd last row in another
+kernel): on that map θ_crit moves by at most 1.9e-11 rad (the refinement's tolerance is
+1e-8), Brent's evaluations by one at 13 of 10,000 points, the names and labels not."""
 
 
 def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: float = 0.01,

@@ -425,11 +425,11 @@ LOCKSTEP_CHUNK = 32
 
 CRITICAL_CHUNK = 256
 """Grid points per chunk of a large critical sweep. Its θ_crit searches are carried
-:data:`hingeless.analyses.lockstep.CRITICAL_WINDOW` (64) at a time, a point that finishes
-(a search stable over the whole range ends after its scan; one that crosses goes on to
-Brent and the names) making room for the next, so that the rounds stay full; only the
-last rounds of a chunk hold fewer. A chunk of 256 is about 8 s of work on one process
-(what a killed run can lose)."""
+together (:data:`hingeless.analyses.lockstep.CRITICAL_WINDOW`, 256: the whole chunk), a
+point that finishes (a search stable over the whole range ends after its scan; one that
+crosses goes on to Brent and the names) leaving the batch; only the last rounds of a
+chunk hold few points. A chunk of 256 is about 1–2 s of work on one process (what a
+killed run can lose)."""
 
 
 MIN_LOCKSTEP_CHUNK = 16
