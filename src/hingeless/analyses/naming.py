@@ -99,11 +99,11 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
     gamma = float(equations.blade.lock_number)
     steps = [(equations, equilibrium, eigenvalues, modes, fractions)]
     if gamma > 0.0:
-        rigid = getattr(equations, "rigid_frequencies", None) if equations.rigid else None
         guess, jacobian = equilibrium, None
         for value in _lock_path(gamma)[-2::-1]:
-            eqs = BladeEquations(replace(equations.blade, lock_number=float(value)),
-                                 equations.options, rigid_frequencies=rigid)
+            # The blade's equations at this Lock number, without rebuilding what γ does not
+            # enter (BladeEquations.with_lock_number: the same constants).
+            eqs = equations.with_lock_number(float(value))
             answer = yield LockNumberStep(eqs, equilibrium.theta, guess, jacobian)
             state, values, vectors, shares, jacobian = (
                 answer.equilibrium, answer.eigenvalues, answer.modes, answer.fractions,

@@ -120,14 +120,14 @@ def _real(
     """Check that ``value`` is a finite real number within bounds; return it as float."""
     if optional and value is None:
         return None
-    allowed = "a finite number"
-    bounds = _bound_text(minimum, maximum, min_open, max_open)
-    if bounds:
-        allowed += " " + bounds
-    if optional:
-        allowed = "None or " + allowed
 
-    def fail() -> ParameterError:
+    def fail() -> ParameterError:  # the message made only when it is raised
+        allowed = "a finite number"
+        bounds = _bound_text(minimum, maximum, min_open, max_open)
+        if bounds:
+            allowed += " " + bounds
+        if optional:
+            allowed = "None or " + allowed
         return ParameterError(f"{name} must be {allowed}, got {_show(value)}")
 
     if _is_bool(value) or not isinstance(value, numbers.Real):
@@ -322,6 +322,23 @@ class Blade:
             raise ParameterError("gyration_ratio must be 0 with a section table (its "
                                  "mass_radius_flap and mass_radius_lag give the propeller "
                                  f"moment), got {self.gyration_ratio:g}")
+
+    def with_lock_number(self, lock_number: float) -> "Blade":
+        """The blade with another Lock number γ: ``dataclasses.replace(self,
+        lock_number=lock_number)``, equal to it field for field, checking only the new value
+        (the others are checked already, and γ enters none of the other checks); the
+        naming's continuation from vacuum makes one per Lock-number step.
+
+        Parameters
+        ----------
+        lock_number : float
+            γ, >= 0 and <= the largest Lock number [-].
+        """
+        out = object.__new__(Blade)
+        out.__dict__.update(self.__dict__)
+        object.__setattr__(out, "lock_number",
+                           _real("lock_number", lock_number, **_BLADE_RULES["lock_number"]))
+        return out
 
 
 _BLADE_RULES: dict[str, dict[str, Any]] = {

@@ -24,7 +24,7 @@ from .modes import ModeBasis
 from .sections import node_properties
 from .stacking import BY_FIELDS, OWN, PER_POINT, PER_POINT_VECTOR, SHARED, stacks
 
-__all__ = ["BladeConstants", "blade_constants"]
+__all__ = ["BladeConstants", "blade_constants", "aero_constants"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -153,6 +153,30 @@ def _rigid_frequencies(blade, given):
     return float(flap), float(lag)
 
 
+def aero_constants(blade, options, props) -> dict:
+    """The constants of :class:`BladeConstants` that the Lock number γ enters (the only
+    ones): the section-load constants ``aero`` (γ/6, chord-scaled at the nodes with a
+    section table), ``lift_reference`` (γ/6 before that scaling, with a table) and
+    ``has_aero`` (γ > 0).
+
+    Parameters
+    ----------
+    blade, options
+        The blade's parameters and modelling options.
+    props : hingeless.model.sections.NodeProperties or None
+        The section table's properties at the nodes (None: the uniform blade).
+    """
+    out = {}
+    aero = SectionCoefficients.from_blade(blade, options.aero)
+    if props is not None:
+        out["lift_reference"] = aero.lift_factor
+        aero = dataclasses.replace(aero, lift_factor=aero.lift_factor * props.chord,
+                                   semichord=aero.semichord * props.chord)
+    out["aero"] = aero
+    out["has_aero"] = blade.lock_number > 0.0
+    return out
+
+
 def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
                     rigid_frequencies=None) -> BladeConstants:
     """The constants of one blade's residual (without the structural damping, which
@@ -209,13 +233,7 @@ def blade_constants(blade, options, basis: ModeBasis, to_tip, *, rigid: bool,
     span_mass = basis.weights * (1.0 if props is None else props.mass)
     k["root_mass"] = float(np.sum(span_mass))
     k["root_tension_base"] = cos_precone**2 * float(span_mass @ x)
-    aero = SectionCoefficients.from_blade(blade, options.aero)
-    if props is not None:
-        k["lift_reference"] = aero.lift_factor
-        aero = dataclasses.replace(aero, lift_factor=aero.lift_factor * props.chord,
-                                   semichord=aero.semichord * props.chord)
-    k["aero"] = aero
-    k["has_aero"] = blade.lock_number > 0.0
+    k.update(aero_constants(blade, options, props))
     thrust_factor = THRUST_FACTOR[options.inflow]
     # Blade-element thrust of the undeformed blade (docs/theory.md §16.2):
     # C_T = (σa/2)(k θ₇₅ − k_λ λ), k = k₀ 3∫c̄x², k_λ = ∫c̄x over [e, 1].

@@ -26,6 +26,7 @@ torsion. For the rigid-blade model ``q = (ζ, β)``.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import operator
 
@@ -34,7 +35,7 @@ import numpy as np
 from .. import resources
 from ..errors import ParameterError
 from . import physics
-from .constants import BladeConstants, blade_constants
+from .constants import BladeConstants, aero_constants, blade_constants
 from .fields import basis_tables, jet_fields, plain_arguments, plain_fields, plain_hub
 from .inflow import inflow_residual, uniform_inflow
 from .jets import Jet, sin_cos, times
@@ -171,6 +172,32 @@ class BladeEquations(JetDerivatives):
         # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
         if any(getattr(blade, f"damping_{d}", 0.0) > 0.0 for d in DIRECTIONS):
             self.constants = self._with_modal_damping(self.constants)
+
+    def with_lock_number(self, lock_number: float) -> "BladeEquations":
+        """The equations of the same blade with another Lock number γ, equal constant for
+        constant to ``BladeEquations(dataclasses.replace(blade, lock_number=γ), options)``
+        (with the same ``rigid_frequencies`` and ``nodes``) without building them again: γ
+        enters only the constants of :func:`hingeless.model.constants.aero_constants`; the
+        basis, its tables and every other constant (the structural damping too, made from
+        the blade in vacuo) are these equations' own. The naming's continuation from vacuum
+        (:mod:`hingeless.analyses.naming`) takes one per Lock-number step.
+
+        Parameters
+        ----------
+        lock_number : float
+            γ, >= 0 [-].
+
+        Returns
+        -------
+        BladeEquations
+        """
+        constants = self.constants
+        blade = constants.blade.with_lock_number(lock_number)
+        out = copy.copy(self)
+        out.constants = dataclasses.replace(
+            constants, blade=blade,
+            **aero_constants(blade, constants.options, constants.properties))
+        return out
 
     @property
     def energy_metric(self) -> np.ndarray:
