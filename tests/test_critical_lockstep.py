@@ -344,10 +344,24 @@ def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equ
     assert checked >= 2
 
 
+class _Rounds:
+    """An engine that leaves every request to its one-point answer and keeps the requests
+    of each round."""
+
+    def __init__(self):
+        self.rounds = []
+
+    def answer(self, asked):
+        self.rounds.append(list(asked))
+        return [None] * len(asked)
+
+
 def test_continuation_steps_start_between_anchors_and_reach_the_same_points(equations):
     """continuation_steps(anchors=...): a step between two solved points of the path starts
-    from them (the naming of a θ_crit result from its scan's points); the steps reach the
-    same equilibria as from the last steps, to Newton's convergence."""
+    from them (the naming of a θ_crit result from its scan's points), so the steps between
+    anchors are asked in one round; a step beyond the anchors comes after them, from its
+    own last steps; the steps reach the same equilibria as from the last steps, to Newton's
+    convergence."""
     from hingeless.analyses.path import continuation_steps
 
     eqs = equations[4]
@@ -357,33 +371,30 @@ def test_continuation_steps_start_between_anchors_and_reach_the_same_points(equa
         anchors.append(history[-1])
     thetas = [0.05, 0.1, 0.14, 0.2, 0.3]  # the last one beyond the anchors
     zero = linear.analyze(eqs, anchors[0].equilibrium)
-    generator = continuation_steps(eqs, thetas, [zero], anchors=anchors[1:])
-    request, starts = next(generator), []
-    try:
-        while True:
-            starts.append(request.history)
-            request = generator.send(request.solve())
-    except StopIteration as done:
-        anchored = done.value
-    for theta, start in zip(thetas[:-1], starts):
-        low, high = start
-        assert low.light and high.light and low.theta < theta < high.theta
+    engine = _Rounds()
+    anchored = requests.run([continuation_steps(eqs, thetas, [zero], anchors=anchors[1:])],
+                            engine)[0]
+    assert [[r.theta for r in asked] for asked in engine.rounds] == [thetas[:-1], thetas[-1:]]
+    for request in engine.rounds[0]:
+        low, high = request.history
+        assert low.light and high.light and low.theta < request.theta < high.theta
         assert high.theta - low.theta == pytest.approx(0.03)
-    assert not starts[-1][-1].light  # beyond the anchors: from its own last steps
+    last = engine.rounds[1][0].history  # beyond the anchors: from its own last steps
+    assert [st.theta for st in last] == thetas[1:4] and not last[-1].light
+    assert all(a is b for a, b in zip(last, anchored.records[1:4]))
     plain = requests.solve(continuation_steps(eqs, thetas, [zero]))
+    assert [a.theta for a in anchored.records] == [b.theta for b in plain.records] == thetas
     for a, b in zip(anchored.records, plain.records):
-        assert a.theta == b.theta
         assert np.max(np.abs(a.equilibrium.coordinates - b.equilibrium.coordinates)) < 1e-9
         assert np.max(np.abs(a.eigenvalues - b.eigenvalues)) < 1e-8
 
 
-def test_a_step_between_sparse_anchors_starts_from_its_last_step_where_that_is_nearer(
-        equations):
+def test_the_steps_between_sparse_anchors_are_asked_at_once_from_them(equations):
     """continuation_steps(anchors=...) with anchors 0.15 rad apart (the map scan's long
-    strides): a step starts from the nearest solved point below, its own last step where
-    that is nearer than the anchor (0.1 from 0.05, not from the anchor at 0), else the
-    anchor (0.2 from 0.15); the equilibria those of the plain continuation to Newton's
-    convergence."""
+    strides): every step between them starts from the nearest anchor on either side (0.05
+    and 0.1 from those at 0 and 0.15, 0.2 and 0.25 from those at 0.15 and 0.3), none from
+    another step, all asked in one round; in lockstep they are one batch and the
+    equilibria those of the plain continuation to Newton's convergence."""
     from hingeless.analyses.path import continuation_steps
 
     eqs = equations[4]
@@ -394,22 +405,44 @@ def test_a_step_between_sparse_anchors_starts_from_its_last_step_where_that_is_n
             anchors.append(history[-1])
     thetas = [0.05, 0.1, 0.2, 0.25]
     zero = linear.analyze(eqs, anchors[0].equilibrium)
-    generator = continuation_steps(eqs, thetas, [zero], anchors=anchors)
-    request, starts, made = next(generator), [], []
-    try:
-        while True:
-            starts.append(request.history)
-            made.append(request.solve())
-            request = generator.send(made[-1])
-    except StopIteration as done:
-        anchored = done.value
-    low = [start[0] for start in starts]
-    assert low[0] is anchors[0] and low[1] is made[0]  # 0.05: the anchor at 0 (= its last)
-    assert low[2] is anchors[1] and low[3] is made[2]  # 0.2: the anchor at 0.15
-    assert all(start[1] is anchors[1] for start in starts[:2])
-    assert all(start[1] is anchors[2] for start in starts[2:])
+    engine = _Rounds()
+    requests.run([continuation_steps(eqs, thetas, [zero], anchors=anchors)], engine)
+    (asked,) = engine.rounds
+    assert [r.theta for r in asked] == thetas
+    assert [tuple(r.history) for r in asked] == [(anchors[0], anchors[1])] * 2 + [
+        (anchors[1], anchors[2])] * 2
+    stats = {}
+    lock = requests.run([continuation_steps(eqs, thetas, [zero], anchors=anchors)],
+                        lockstep.LockstepEngine([eqs]), stats=stats)[0]
+    assert stats["rounds"] == 1 and stats["batched_step"] == 4
     plain = requests.solve(continuation_steps(eqs, thetas, [zero]))
-    for a, b in zip(anchored.records, plain.records):
+    for a, b in zip(lock.records, plain.records):
         assert a.theta == b.theta
         assert np.max(np.abs(a.equilibrium.coordinates - b.equilibrium.coordinates)) < 1e-9
         assert np.max(np.abs(a.eigenvalues - b.eigenvalues)) < 1e-8
+
+
+def test_a_failed_step_of_a_round_asked_at_once_ends_the_path_before_that_round(equations,
+                                                                               monkeypatch):
+    """A step of a round asked at once (requests.Together) whose answer raises a
+    ConvergenceError: the continuation ends there, with the steps before that round, and
+    the first failure in the round's order is the path's."""
+    from hingeless.analyses.path import continuation_steps
+
+    eqs = equations[4]
+    anchors = [light_step(eqs, 0.0, ())]
+    anchors.append(light_step(eqs, 0.1, (anchors[0],)))
+    zero = linear.analyze(eqs, anchors[0].equilibrium)
+
+    original = requests.ContinuationStep.solve
+
+    def solve(request):
+        if request.theta > 0.06:
+            raise ConvergenceError(f"step at {request.theta:g} failed")
+        return original(request)
+
+    monkeypatch.setattr(requests.ContinuationStep, "solve", solve)
+    result = requests.run([continuation_steps(eqs, [0.03, 0.05, 0.07, 0.08, 0.2], [zero],
+                                              anchors=anchors)], _Rounds())[0]
+    assert not result.success and str(result.failure) == "step at 0.07 failed"
+    assert result.records == []  # the round of 0.03 to 0.08 failed as a whole

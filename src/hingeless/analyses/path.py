@@ -14,7 +14,7 @@ from __future__ import annotations
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
 from .continuation import PathResult
-from .requests import ContinuationStep, TrackingStep, solve
+from .requests import ContinuationStep, Together, TrackingStep, solve
 
 __all__ = ["continuation_steps", "sequential_path"]
 
@@ -35,9 +35,10 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
     anchors : sequence of Stability, optional
         Points of the same path solved already (with equilibrium, tangent and static
         Jacobian: light analyses will do), ascending in θ: a step between two of them
-        starts from the nearest solved point on either side (the cubic Hermite
-        interpolation and the Jacobian interpolated linearly) instead of from the last
-        steps; below, the path's own last step where it is nearer than the anchor.
+        starts from the nearest one on either side (the cubic Hermite interpolation and
+        the Jacobian interpolated linearly) instead of from the last steps, so the steps
+        between anchors need none of each other and are asked at once
+        (:class:`~hingeless.analyses.requests.Together`: one round for all of them).
     records : bool
         The steps' analyses with their root records (False: without, ``roots`` empty;
         the equilibria, eigenvalues and modes the same).
@@ -48,29 +49,34 @@ def continuation_steps(equations: BladeEquations, thetas, history=(), anchors=()
         Its records the :class:`~hingeless.analyses.linear.Stability` of each pitch solved;
         a step whose answer raises a :class:`~hingeless.errors.ConvergenceError` (after the
         step halving of :func:`~hingeless.analyses.continuation.continue_equilibrium`) ends
-        the path there.
+        the path there (a round of steps asked at once: before that round).
     """
     out = []
     request = ContinuationStep if records else TrackingStep
     history = list(history)[-3:]
-    for theta in thetas:
-        start = tuple(history)
-        below = [a for a in anchors if a.theta < theta]
-        above = [a for a in anchors if a.theta > theta]
-        if below and above:
-            # The nearest solved point below: the last step where it is nearer than the
-            # anchor (the scan's strides leave anchors up to 0.15 rad apart; a chord
-            # Jacobian interpolated over less makes Newton refresh it less often).
-            nearest = below[-1]
-            if history and nearest.theta < history[-1].theta < theta:
-                nearest = history[-1]
-            start = (nearest, above[0])
+    thetas = list(thetas)
+    k = 0
+    while k < len(thetas):
+        # The steps with anchors on either side start from those alone, so they are asked
+        # at once, in one round (Together); the others from the last solutions, one by one.
+        together = []
+        while k + len(together) < len(thetas):
+            theta = thetas[k + len(together)]
+            below = [a for a in anchors if a.theta < theta]
+            above = [a for a in anchors if a.theta > theta]
+            if not (below and above):
+                break
+            together.append(request(equations, theta, (below[-1], above[0])))
         try:
-            result = yield request(equations, theta, start)
+            if together:
+                made = list((yield Together(tuple(together))))
+            else:
+                made = [(yield request(equations, thetas[k], tuple(history)))]
         except ConvergenceError as error:
             return PathResult.failed(out, error)
-        out.append(result)
-        history = (history + [result])[-3:]
+        out += made
+        history = (history + made)[-3:]
+        k += len(made)
     return PathResult(out)
 
 

@@ -32,8 +32,8 @@ from .slopes import stacked_slopes
 from .tracking import track_branches, track_branches_stacked
 
 __all__ = ["Request", "ContinuationStep", "TrackingStep", "EigenvaluesStep", "FullAnalysis",
-           "EigenvalueSlopes", "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Engine",
-           "OnePointEngine", "ONE_POINT", "run", "solve", "drive"]
+           "EigenvalueSlopes", "LockNumberStep", "LockNumberAnswer", "BranchTracking", "Together",
+           "Engine", "OnePointEngine", "ONE_POINT", "run", "solve", "drive"]
 
 
 class Request:
@@ -241,6 +241,17 @@ class BranchTracking(Request):
         return out
 
 
+@dataclass(frozen=True, eq=False)
+class Together:
+    """Requests of one generator that need none of each other's answers, asked in one
+    round (their engine makes them with the other generators' requests of their kinds) →
+    the tuple of their answers, in order. Where the answer of one of them raises, the first
+    such exception in their order is thrown into the generator instead (the requests after
+    it are not answered one at a time)."""
+
+    requests: tuple
+
+
 class Engine(Protocol):
     """What answers the requests of a round (one request per unfinished generator)."""
 
@@ -301,22 +312,35 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
             except StopIteration as done:
                 results[p] = done.value
 
+    def parts(asked):
+        return asked.requests if type(asked) is Together else (asked,)
+
     start()
     while pending:
         live = sorted(pending)
         stats["rounds"] = stats.get("rounds", 0) + 1
-        answers = engine.answer([pending[p] for p in live])
-        for p, answer in zip(live, answers):
-            key = ("batched_" if answer is not None else "single_") + pending[p].kind
-            stats[key] = stats.get(key, 0) + 1
+        asked = [pending[p] for p in live]
+        flat = [r for a in asked for r in parts(a)]
+        answers = iter(engine.answer(flat))
+        for p, request in zip(live, asked):
+            mine = [next(answers) for _ in parts(request)]
             try:
-                if answer is None:  # by the single-point path
-                    try:
-                        answer = pending[p].solve()
-                    except Exception as exc:  # the generator's to handle (a continuation
-                        pending[p] = generators[p].throw(exc)  # ends there) or to raise
-                        continue
-                pending[p] = generators[p].send(answer)
+                made, failure = [], None
+                for one, answer in zip(parts(request), mine):
+                    key = ("batched_" if answer is not None else "single_") + one.kind
+                    stats[key] = stats.get(key, 0) + 1
+                    if answer is None:  # by the single-point path
+                        try:
+                            answer = one.solve()
+                        except Exception as exc:  # the generator's to handle (a
+                            failure = exc  # continuation ends there) or to raise
+                            break
+                    made.append(answer)
+                if failure is not None:
+                    pending[p] = generators[p].throw(failure)
+                    continue
+                pending[p] = generators[p].send(tuple(made) if type(request) is Together
+                                                else made[0])
             except StopIteration as done:
                 results[p] = done.value
                 del pending[p]
