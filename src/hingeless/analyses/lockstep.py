@@ -379,12 +379,13 @@ class LockstepPath:
                     index[group], z[group], thetas[group], jacobian)
         return z, norm, its, ok
 
-    def linear(self, points, thetas, z, *, vectors):
+    def linear(self, points, thetas, z, *, vectors, split=False):
         """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
         θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
         fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
         (M, C, K, coupling) as :func:`hingeless.analyses.linear.linear_analysis` has
-        them: for :func:`~hingeless.analyses.linear.stability_record`)."""
+        them: for :func:`~hingeless.analyses.linear.stability_record`; ``split``: as
+        :func:`~hingeless.analyses.stacked_eigen.stacked_eigen_analysis`)."""
         n = self.size
         eqs = self.points(points)
         lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
@@ -392,7 +393,7 @@ class LockstepPath:
         if vectors:
             eig = stacked_eigen_analysis(
                 mass, damping, stiffness, kinetic_energy_metric(eqs, thetas, z[:, :n]),
-                eqs.directions, coupling)
+                eqs.directions, coupling, split=split)
         else:
             eig = stacked_eigenvalues(mass, damping, stiffness, coupling)
 
@@ -445,8 +446,11 @@ class LockstepPath:
             return out
         index = np.asarray(points, dtype=np.intp)[good]
         try:
+            # The Lock-number steps (at θ = 0 in the naming) take the eig of the lag block
+            # and of the others apart where nothing couples them.
             jac, tangents, eig, parts = self.linear(index, thetas[good], z[good],
-                                                    vectors=kind is not EigenvaluesStep)
+                                                    vectors=kind is not EigenvaluesStep,
+                                                    split=kind is LockNumberStep)
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):

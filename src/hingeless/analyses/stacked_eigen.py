@@ -14,11 +14,50 @@ import numpy as np
 from .linear import eigen_parts, energy_fractions, equal_root_order, kept_roots, root_order
 from .state_space import state_matrix
 
-__all__ = ["stacked_eigen_analysis", "stacked_eigenvalues"]
+__all__ = ["stacked_eigen_analysis", "stacked_eigenvalues", "uncoupled_lag", "block_eig"]
+
+
+def uncoupled_lag(matrices, directions):
+    """The states (q, q̇) of the lag coordinates and of the others, where the state matrices
+    ``matrices`` (P, 2n, 2n) couple none of the one to the other at any of the P points
+    (their blocks exactly zero both ways: the untwisted blade without precone at θ = 0,
+    whose equilibrium deflects only in lag, where M, C and K have no lag–flap or
+    lag–torsion terms); None where some point couples them, or where there are no lag
+    coordinates or only lag ones."""
+    n = len(directions)
+    lag = np.asarray(directions) == "lag"
+    if not lag.any() or lag.all() or matrices.shape[-1] != 2 * n:
+        return None
+    mine = np.flatnonzero(np.concatenate([lag, lag]))
+    others = np.flatnonzero(~np.concatenate([lag, lag]))
+    if matrices[:, mine[:, None], others].any() or matrices[:, others[:, None], mine].any():
+        return None
+    return mine, others
+
+
+def block_eig(matrices, blocks):
+    """:func:`numpy.linalg.eig` of a stack of state matrices (P, m, m) that no two of the
+    state groups ``blocks`` (index arrays that partition the m states) couple: each group's
+    block on its own (about half the time of the whole at N = 6 with the lag block of 12
+    states and the flap–torsion block of 24). The eigenvalues are the whole matrix's to
+    rounding (each block's eig is its own factorization), group by group; each eigenvector
+    is its block's, zero outside its group (the whole matrix's eigenvector there is zero to
+    rounding), of unit norm, as ``eig`` scales them."""
+    P, m, _ = matrices.shape
+    values = np.empty((P, m), dtype=complex)
+    vectors = np.zeros((P, m, m), dtype=complex)
+    start = 0
+    for group in blocks:
+        part, shapes = np.linalg.eig(matrices[:, group[:, None], group])
+        columns = np.arange(start, start + len(group))
+        values[:, columns] = part
+        vectors[:, group[:, None], columns] = shapes
+        start += len(group)
+    return values, vectors
 
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
-                           inflow=None):
+                           inflow=None, *, split=False):
     """:func:`hingeless.analyses.linear.eigen_analysis` of P points at once.
 
     Parameters
@@ -34,6 +73,12 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         each point's inflow root last, as ``eigen_analysis`` places it (the same
         :func:`~hingeless.analyses.linear.root_order` on the eigenvectors' inflow
         components), its energy fractions those of its structural part.
+    split : bool
+        Where the lag states are uncoupled from the others at every point
+        (:func:`uncoupled_lag`; without the dynamic inflow state), the two blocks' eig
+        (:func:`block_eig`) instead of the whole matrix's: the same roots, modes and
+        fractions to rounding (the naming's Lock-number steps at θ = 0,
+        :class:`~hingeless.analyses.requests.LockNumberStep`).
 
     Returns
     -------
@@ -42,7 +87,10 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
         (kept and ordered by :func:`~hingeless.analyses.linear.root_order`).
     """
     P, n, _ = mass.shape
-    values, vectors = np.linalg.eig(state_matrix(mass, damping, stiffness, inflow))
+    matrices = state_matrix(mass, damping, stiffness, inflow)
+    blocks = uncoupled_lag(matrices, directions) if split and inflow is None else None
+    values, vectors = (np.linalg.eig(matrices) if blocks is None
+                       else block_eig(matrices, blocks))
     counts = kept_roots(values).sum(axis=1)
     if inflow is None and np.all(counts == counts[0]):
         keep, order = root_order(values)

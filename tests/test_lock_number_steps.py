@@ -1,4 +1,5 @@
-"""The equations at another Lock number without building them again.
+"""The naming's Lock-number steps: equations at another Lock number without building them
+again, and the eig of uncoupled blocks.
 
 The naming's continuation from vacuum (:mod:`hingeless.analyses.naming`) needs the blade's
 equations at each Lock-number step, γ = 0 … γ_blade. The Lock number enters only the
@@ -8,6 +9,13 @@ and the switch "in vacuo" (:func:`hingeless.model.constants.aero_constants`), so
 The reference is the equations built from scratch for the blade with that Lock number: every
 constant must be the same bit for bit, and so must the residual and its jet linearization
 at an arbitrary state (an equal constant cannot give another number).
+
+Those steps are at θ = 0, where an untwisted blade without precone deflects only in lag and
+its M, C and K have no lag–flap or lag–torsion terms: the state matrix is block diagonal
+(exactly), and the lockstep engine takes the eig of its two blocks
+(:func:`hingeless.analyses.stacked_eigen.block_eig`). The reference is the whole matrix's
+eig: the same roots, modes and fractions to rounding, and the whole matrix's own eig where
+anything couples the blocks.
 """
 
 import dataclasses
@@ -112,3 +120,92 @@ def test_a_lock_number_out_of_range_is_refused_as_the_blade_refuses_it(gamma):
         blade.with_lock_number(gamma)
     assert str(shortcut.value) == str(direct.value)
     assert str(direct.value).startswith("lock_number must be a finite number >= 0 and <= ")
+
+
+def _theta_zero_parts(count=3, **settings):
+    """M, C, K, the energy metric and the directions of ``count`` points at θ = 0."""
+    from hingeless.analyses.continuation import continue_equilibrium
+    from hingeless.analyses.linear import analyze
+
+    parts = []
+    for k in range(count):
+        eqs = build_equations(resolve_case("seed-eq15", modes=4, lambda_lag=0.04 + 0.05 * k,
+                                           kappa=0.002 + 0.001 * k, **settings))
+        st = analyze(eqs, continue_equilibrium(eqs, 0.0, ()))
+        parts.append((st.mass, st.damping, st.stiffness, eqs.energy_metric))
+    return [np.array(a) for a in zip(*parts)] + [eqs.directions]
+
+
+def test_at_theta_zero_the_lag_block_is_uncoupled_and_its_eig_is_the_whole_ones():
+    from hingeless.analyses.stacked_eigen import stacked_eigen_analysis, uncoupled_lag
+    from hingeless.analyses.state_space import state_matrix
+
+    mass, damping, stiffness, metric, directions = _theta_zero_parts()
+    blocks = uncoupled_lag(state_matrix(mass, damping, stiffness), directions)
+    assert blocks is not None and sorted(np.concatenate(blocks)) == list(range(24))
+    whole = stacked_eigen_analysis(mass, damping, stiffness, metric, directions)
+    split = stacked_eigen_analysis(mass, damping, stiffness, metric, directions, split=True)
+    for (values, modes, fractions), (v, m, f) in zip(whole, split):
+        assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
+        assert np.max(np.abs(f - fractions)) <= 1e-12
+        # Modes of unit kinetic energy, each up to the unit factor eig leaves free (what
+        # reads them, the tracking's MAC and the fractions, does not see it): the same to
+        # rounding.
+        phase = np.sum(np.conj(m) * modes, axis=0)
+        phase /= np.abs(phase)
+        assert np.max(np.abs(m * phase - modes)) <= 1e-10 * np.max(np.abs(modes))
+        lag = directions == "lag"
+        assert np.all((np.abs(m[lag]) == 0) | (np.abs(m[~lag]).sum(axis=0) == 0))
+
+
+@pytest.mark.parametrize("settings", [dict(precone=0.03), dict(coupling=0.5, theta=0.1)])
+def test_where_anything_couples_lag_the_whole_matrix_is_taken(settings):
+    from hingeless.analyses.continuation import continue_equilibrium
+    from hingeless.analyses.linear import analyze
+    from hingeless.analyses.stacked_eigen import stacked_eigen_analysis, uncoupled_lag
+    from hingeless.analyses.state_space import state_matrix
+
+    theta = settings.pop("theta", 0.0)
+    eqs = build_equations(resolve_case("seed-eq15", modes=4, **settings))
+    st = analyze(eqs, continue_equilibrium(eqs, theta, ()))
+    mass, damping, stiffness = (np.array([a]) for a in (st.mass, st.damping, st.stiffness))
+    assert uncoupled_lag(state_matrix(mass, damping, stiffness), eqs.directions) is None
+    whole = stacked_eigen_analysis(mass, damping, stiffness, np.array([eqs.energy_metric]),
+                                   eqs.directions)
+    split = stacked_eigen_analysis(mass, damping, stiffness, np.array([eqs.energy_metric]),
+                                   eqs.directions, split=True)
+    for a, b in zip(whole[0], split[0]):
+        assert np.array_equal(a, b)
+
+
+def test_the_lockstep_names_with_the_split_eig_are_the_one_point_names(monkeypatch):
+    """The Lock-number steps in lockstep (their eig split at θ = 0) name every root as the
+    one-point path does (the whole matrix's eig), the in-vacuo frequencies within 1e-12
+    per rev (rounding: measured 2.8e-13 on the 12 × 12 map)."""
+    from hingeless.analyses import lockstep, requests, stacked_eigen
+    from hingeless.analyses.linear import analyze
+    from hingeless.analyses.naming import _ZERO_NAMES, label_roots_steps
+
+    split = []
+    block_eig = stacked_eigen.block_eig
+    monkeypatch.setattr(stacked_eigen, "block_eig",
+                        lambda *args: split.append(len(args[0])) or block_eig(*args))
+    from hingeless.analyses.path import sequential_path
+
+    equations = [build_equations(resolve_case("seed-eq15", modes=3, lambda_lag=lag,
+                                              kappa=0.002)) for lag in (0.03, 0.08, 0.15)]
+    analyses = [analyze(e, sequential_path(e, [0.0, 0.05, 0.1, 0.12]).records[-1]
+                        .equilibrium) for e in equations]
+    _ZERO_NAMES.clear()
+    stats = {}
+    together = requests.run([label_roots_steps(e, a) for e, a in zip(equations, analyses)],
+                            lockstep.LockstepEngine(equations), stats=stats)
+    assert stats["batched_lock"] == 3 * 5  # five Lock-number steps each, in lockstep
+    assert split == [3] * 5  # each round's eig split
+    _ZERO_NAMES.clear()
+    for e, a, named in zip(equations, analyses, together):
+        alone = requests.solve(label_roots_steps(e, a))
+        assert [(r.name, r.label, r.dominant) for r in named.roots] == \
+            [(r.name, r.label, r.dominant) for r in alone.roots]
+        assert np.allclose([r.vacuum_frequency for r in named.roots],
+                           [r.vacuum_frequency for r in alone.roots], rtol=0, atol=1e-12)
