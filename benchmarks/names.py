@@ -17,7 +17,9 @@ repeats). Reported:
   answers them; a round that mixes kinds, e.g. ``track+tracking``, under their names
   joined, per request of any of them).
 
-Run: ``.venv/bin/python benchmarks/names.py [--map K] [--repeat R] [--json]``.
+Run: ``.venv/bin/python benchmarks/names.py [--map K] [--repeat R] [--json]`` (one BLAS
+thread and :func:`hingeless.heap.keep_freed_memory`, as the command line runs; before
+2026-12-24 10:50 UTC this script ran on the allocator's defaults).
 """
 
 from __future__ import annotations
@@ -122,4 +124,12 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # As the command line and its workers run (and speed.py measures): one BLAS thread
+    # unless the environment sets the threads, the allocator keeping the memory numpy
+    # frees (hingeless.heap: without it, the large rounds' arrays are mapped anew each time).
+    from hingeless.blas_threads import limit_blas_threads
+    from hingeless.heap import keep_freed_memory
+
+    limit_blas_threads(1)
+    keep_freed_memory()
     main(sys.argv[1:])
