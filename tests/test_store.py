@@ -179,6 +179,55 @@ def test_chunk_round_trip(tmp_path):
     assert list(store.parts.glob(".*")) == []
 
 
+def _same_record(a, b) -> bool:
+    """Same keys, and each value of the same type, dtype, shape and value (NaN = NaN)."""
+    if a.keys() != b.keys():
+        return False
+    for key, x in a.items():
+        y = b[key]
+        if type(x) is not type(y):
+            return False
+        if isinstance(x, (np.ndarray, np.generic)):
+            if x.dtype != y.dtype or np.shape(x) != np.shape(y) or not np.array_equal(
+                    x, y, equal_nan=x.dtype.kind in "fc"):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def test_chunk_columns_read_back_as_the_per_point_layout(tmp_path):
+    """A key of one shape and dtype at every point is one array of the chunk; the records
+    read back are those of the one-array-per-point layout of the versions before (which is
+    still read), to the type: numpy scalars, strings of other lengths, arrays whose shape
+    differs between the points and keys some points lack stay one array per point."""
+    store = SweepStore(tmp_path / "x.nc")
+    store.parts.mkdir()
+    records = [{"point": 3 + j, "theta_crit": float(j) / 7 if j != 1 else np.nan,
+                "label": np.int8(j - 1), "evaluations": np.int64(11 * j),
+                "name": ["", "lag 2", "torsion 1"][j], "message": ["", "no", ""][j],
+                "eigenvalues": np.arange(4.0) * (1 + 1j) * j,
+                "modes": np.full(j + 1, "flap 1"), "flag": np.array([j > 0, True])}
+               for j in range(3)]
+    records[2]["extra"] = np.float64(2.5)
+    store.write_chunk(0, records)
+    with np.load(store.chunk_path(0)) as data:
+        names = set(data.files)
+    assert {"points", "c.theta_crit", "c.label", "c.evaluations", "c.name", "c.message",
+            "c.eigenvalues", "c.flag"} <= names
+    assert {"0.modes", "1.modes", "2.modes", "2.extra"} <= names and len(names) == 12
+    arrays = {"points": np.array([r["point"] for r in records])}  # the layout before
+    for j, record in enumerate(records):
+        arrays.update({f"{j}.{k}": np.asarray(v) for k, v in record.items() if k != "point"})
+    with open(store.chunk_path(1), "wb") as handle:
+        np.savez(handle, **arrays)
+    new, old = store.read_chunk(0), store.read_chunk(1)
+    assert [r["point"] for r in new] == [3, 4, 5]
+    assert all(_same_record(a, b) for a, b in zip(new, old))
+    assert new[1]["message"] == "no" and type(new[1]["message"]) is str
+    assert new[2]["name"] == "torsion 1" and np.isnan(new[1]["theta_crit"])
+
+
 def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
     path = tmp_path / "f.txt"
     path.write_text("old")

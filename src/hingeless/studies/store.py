@@ -96,6 +96,22 @@ def atomic_write(path, write, before_replace=None) -> None:
     _fsync_directory(path.parent)
 
 
+def _one_column(values: list) -> bool:
+    """Whether the values of one key at the points of a chunk (None where a point has
+    none) stack into one array that gives each back unchanged: all there, of one shape and
+    of one dtype (strings and bytes: of one kind, their lengths may differ)."""
+    if not values or any(v is None for v in values):
+        return False
+    first = values[0]
+    for value in values[1:]:
+        if value.shape != first.shape:
+            return False
+        if value.dtype != first.dtype and not (value.dtype.kind == first.dtype.kind
+                                               and first.dtype.kind in "US"):
+            return False
+    return first.dtype.kind != "O"
+
+
 def _json_bytes(data) -> bytes:
     return (json.dumps(data, indent=1, sort_keys=True) + "\n").encode("utf-8")
 
@@ -284,11 +300,28 @@ class SweepStore:
         return done
 
     def write_chunk(self, index: int, points: list) -> None:
-        """Write the results of one chunk (a list of per-point dicts of arrays)."""
+        """Write the results of one chunk (a list of per-point dicts of arrays).
+
+        A key that every point has, with values of one shape and one dtype (strings: of one
+        kind), is one array ``"c.KEY"`` with the points along its first axis; any other as
+        one array per point, ``"J.KEY"`` (J the point's place in the chunk).
+        :meth:`read_chunk` reads both, and chunks of the one-array-per-point layout alone
+        (written before 2026-12-24). A chunk of 256 θ_crit points is 11 arrays instead of
+        2,561: 1–2 ms to write instead of ~50 ms, the time of ~200 eigs, which the caller
+        spent per chunk while its workers computed.
+        """
         arrays = {"points": np.array([p["point"] for p in points], dtype=np.int64)}
+        keys = [key for key in points[0] if key != "point"] if points else []
+        separate = set()
+        for key in keys:
+            values = [np.asarray(p[key]) if key in p else None for p in points]
+            if _one_column(values):
+                arrays[f"c.{key}"] = np.stack(values)
+            else:
+                separate.add(key)
         for j, record in enumerate(points):
             for key, value in record.items():
-                if key != "point":
+                if key != "point" and (key in separate or key not in keys):
                     arrays[f"{j}.{key}"] = np.asarray(value)
 
         def write(path):
@@ -308,8 +341,14 @@ class SweepStore:
                         continue
                     j, _, name = key.partition(".")
                     value = data[key]
-                    records[int(j)][name] = value[()] if value.ndim == 0 else value
-        except (OSError, ValueError, KeyError, EOFError):
+                    if j == "c":
+                        if len(value) != len(records):
+                            return None
+                        for record, row in zip(records, value):
+                            record[name] = row
+                    else:
+                        records[int(j)][name] = value[()] if value.ndim == 0 else value
+        except (OSError, ValueError, KeyError, EOFError, IndexError):
             return None
         for record in records:
             if "message" in record:
