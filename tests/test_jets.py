@@ -98,3 +98,18 @@ def test_a_batch_is_its_points():
                 continue
             # Equal to rounding: the matrix products of a batch may round differently.
             np.testing.assert_allclose(a[p], b[0], rtol=0, atol=1e-14 * max(np.max(np.abs(b)), 1.0))
+
+
+def test_mass_and_stiffness_are_the_linearizations_to_the_bit():
+    """The pass with the coordinate and acceleration blocks only gives the full pass's M
+    and K bit for bit (each block its own arithmetic), and M and K are the oracle's."""
+    eqs = build_equations(resolve_case("seed-eq15", modes=3))
+    qs = [solve_equilibrium(eqs, t) for t in (0.0, 0.15, 0.3)]
+    q = np.stack([e.coordinates for e in qs])
+    thetas, inflows = [e.theta for e in qs], [e.inflow for e in qs]
+    mass, stiffness = eqs.mass_and_stiffness(q, thetas, inflows)
+    lin = eqs.linearization(q, thetas, inflows)
+    assert np.array_equal(mass, lin.mass) and np.array_equal(stiffness, lin.stiffness)
+    want_k, _, _, _, want_m = oracle(eqs, q[2], thetas[2], inflows[2])
+    for got, want in ((stiffness[2], want_k), (mass[2], want_m)):
+        assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))

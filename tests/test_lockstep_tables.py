@@ -312,3 +312,40 @@ def test_a_sweep_of_tables_through_run_sweep_matches_chunks_of_one():
     assert np.array_equal(ds.iterations.values, single.iterations.values)
     assert np.array_equal(ds.label.values, single.label.values)
     assert np.array_equal(ds["name"].values, single["name"].values)
+
+
+def test_lowest_block_modes_of_a_stack_are_each_matrix_alone():
+    """One stacked solve and eig give each point's lowest block mode bit for bit, and for
+    diagonal M and K the closed form min k_i/m_i with a unit vector."""
+    from hingeless.analyses.linear import lowest_block_mode, lowest_block_modes
+
+    rng = np.random.default_rng(7)
+    a, b = rng.normal(size=(2, 5, 6, 6))
+    mass = a @ a.transpose(0, 2, 1) + 6 * np.eye(6)
+    stiffness = b @ b.transpose(0, 2, 1) + rng.normal(size=(5, 6, 6))  # some complex roots
+    index = np.array([0, 2, 3, 5])
+    values, vectors = lowest_block_modes(mass, stiffness, index)
+    for p in range(5):
+        alone = lowest_block_mode(mass[p], stiffness[p], index)
+        assert values[p] == alone[0] and np.array_equal(vectors[p], alone[1])
+    m, k = np.diag([2.0, 1.0, 4.0, 3.0]), np.diag([3.0, 5.0, 2.0, 6.0])
+    values, vectors = lowest_block_modes(m[None], k[None], np.arange(4))
+    assert values[0] == pytest.approx(0.5, rel=1e-15)
+    assert np.abs(vectors[0]).tolist() == [0.0, 0.0, 1.0, 0.0]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_rotating_frequencies_of_tables_are_each_blades(kind):
+    """The in-vacuo rotating frequencies of a sweep's points from one stack (one M, K pass,
+    one stacked solve and eig per direction) are each blade's alone
+    (equivalent_rigid_frequencies) to rounding."""
+    from hingeless.analyses.analysis import equivalent_rigid_frequencies
+
+    blades = [base(kind, lambda_lag=lag, lock_number=gamma, precone=pc).blade
+              for lag, gamma, pc in ((0.02, 5.0, 0.0), (0.2, 8.0, 0.05), (1.0, 0.0, -0.02))]
+    got = lockstep.rotating_frequencies(blades, 3)
+    for blade, (flap, lag) in zip(blades, got):
+        want = equivalent_rigid_frequencies(blade, 3)
+        assert flap == pytest.approx(want[0], rel=1e-12)
+        assert lag == pytest.approx(want[1], rel=1e-12)
+    assert got[0][1] < got[1][1] < got[2][1]  # the lag frequency rises with λ_lag

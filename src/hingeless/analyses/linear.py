@@ -35,6 +35,7 @@ __all__ = [
     "LightAnalysis",
     "LinearAnalysis",
     "lowest_block_mode",
+    "lowest_block_modes",
     "eigen_analysis",
     "eigen_parts",
     "energy_fractions",
@@ -195,7 +196,8 @@ class Stability:
 
 
 def lowest_block_mode(mass, stiffness, index):
-    """Lowest undamped mode of the block ``index`` of M q̈ + K q = 0 (other coordinates held).
+    """Lowest undamped mode of the block ``index`` of M q̈ + K q = 0 (other coordinates held):
+    :func:`lowest_block_modes` of one point.
 
     Returns
     -------
@@ -204,10 +206,36 @@ def lowest_block_mode(mass, stiffness, index):
     vector : ndarray
         Its (real) eigenvector on the block.
     """
-    block = np.ix_(index, index)
+    values, vectors = lowest_block_modes(np.asarray(mass)[None], np.asarray(stiffness)[None],
+                                         index)
+    return float(values[0]), vectors[0]
+
+
+def lowest_block_modes(mass, stiffness, index):
+    """Lowest undamped mode of the block ``index`` of M q̈ + K q = 0 at each of P points,
+    from one stacked ``solve`` and ``eig`` (LAPACK's routine for each matrix, so each point's
+    numbers are those of the point alone).
+
+    Parameters
+    ----------
+    mass, stiffness : ndarray, shape (P, n, n)
+        M and K of each point [-].
+    index : ndarray of int
+        The coordinates of the block, the same at every point.
+
+    Returns
+    -------
+    omega_squared : ndarray, shape (P,)
+        Smallest real part of the eigenvalues of M⁻¹K on the block [per rev²].
+    vectors : ndarray, shape (P, len(index))
+        Their eigenvectors' real parts.
+    """
+    index = np.asarray(index)
+    block = (slice(None), index[:, None], index[None, :])
     values, vectors = np.linalg.eig(np.linalg.solve(mass[block], stiffness[block]))
-    lowest = int(np.argmin(values.real))
-    return float(values[lowest].real), np.real(vectors[:, lowest])
+    points = np.arange(values.shape[0])
+    lowest = np.argmin(values.real, axis=1)
+    return values[points, lowest].real, np.real(vectors[points, :, lowest])
 
 
 def eigen_analysis(mass, damping, stiffness, structural_mass, directions, inflow=None):

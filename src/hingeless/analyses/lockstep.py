@@ -80,7 +80,8 @@ from .equilibrium import (
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
-from .linear import LinearAnalysis, Stability, lowest_block_mode, path_tangent, stability_record
+from .linear import (LinearAnalysis, Stability, lowest_block_modes, path_tangent,
+                     stability_record)
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
 from .scan import MAP_STRIDE, MAX_STRIDE
@@ -688,7 +689,10 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
 def rotating_frequencies(blades, modes: int) -> list:
     """:func:`hingeless.analyses.analysis.equivalent_rigid_frequencies` of several blades
     (the first rotating flap and lag frequencies in vacuo at θ = 0, no precone, torsion
-    rigid) from one stacked jet linearization; equal to it to rounding.
+    rigid) from one stacked jet pass for M and K
+    (:meth:`~hingeless.model.equations.BladeEquations.mass_and_stiffness`) and, per
+    direction, one stacked ``solve`` and ``eig`` of the blocks
+    (:func:`hingeless.analyses.linear.lowest_block_modes`); equal to it to rounding.
 
     Parameters
     ----------
@@ -714,10 +718,10 @@ def rotating_frequencies(blades, modes: int) -> list:
     for members in groups.values():
         stacked = stack_equations([bare[p] for p in members])
         P, n = len(members), stacked.size
-        lin = stacked.linearization(np.zeros((P, n)), np.zeros(P), np.zeros(P))
+        mass, stiffness = stacked.mass_and_stiffness(np.zeros((P, n)), np.zeros(P), np.zeros(P))
+        flap, lag = (np.sqrt(lowest_block_modes(
+            mass, stiffness, np.flatnonzero(stacked.directions == direction))[0])
+            for direction in ("flap", "lag"))
         for g, p in enumerate(members):
-            out[p] = tuple(float(np.sqrt(lowest_block_mode(
-                lin.mass[g], lin.stiffness[g],
-                np.flatnonzero(bare[p].directions == direction))[0]))
-                for direction in ("flap", "lag"))
+            out[p] = (float(flap[g]), float(lag[g]))
     return out

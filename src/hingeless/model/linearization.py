@@ -489,6 +489,29 @@ class JetDerivatives:
         force = np.concatenate([r.value[0] for r in rows])
         return self._jet_matrix(rows, acceleration, 1)[0], force
 
+    def mass_and_stiffness(self, q, theta, inflow):
+        """M = ∂R/∂q̈ and K = ∂R/∂q of P points at q̇ = q̈ = 0, from one jet pass that
+        carries those derivative blocks only (:meth:`linearization`'s M and K, bit for bit:
+        each block is its own arithmetic; about half the pass).
+
+        Parameters
+        ----------
+        q : array_like, shape (P, n)
+            Coordinates [-].
+        theta, inflow : float or array_like, shape (P,)
+            Pitch [rad] and inflow [ΩR], held fixed.
+
+        Returns
+        -------
+        mass, stiffness : ndarray, shape (P, n, n)
+        """
+        coordinate = self._direction_blocks("q")
+        acceleration = self._direction_blocks("a")
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        rows = self.jet_rows(q, theta, inflow, blocks=set(coordinate + acceleration))
+        P = q.shape[0]
+        return self._jet_matrix(rows, acceleration, P), self._jet_matrix(rows, coordinate, P)
+
     def static_jacobians(self, lin: Linearization, inflow):
         """Static Jacobians (P, n + 1, n + 1) and ∂/∂θ of the static residual (P, n + 1)
         of a batched :class:`Linearization` (with ``theta_column`` for the latter)."""
