@@ -328,7 +328,8 @@ def _cell(value) -> str:
     return value if isinstance(value, str) else _g(value)
 
 
-def _critical_rows(spec, ds):
+def _critical_rows(spec, ds, shown):
+    """Headers, table rows and JSON records of the first ``shown`` grid points."""
     rows, records = [], []
     theta_crit = ds["theta_crit"].values.reshape(spec.size)
     labels = ds["label"].values.reshape(spec.size)
@@ -339,7 +340,7 @@ def _critical_rows(spec, ds):
     excluded = (ds["excluded"].values.reshape(spec.size) if "excluded" in ds
                 else np.zeros(spec.size, dtype=int))
     messages = ds["message"].values.reshape(spec.size)
-    for flat in range(spec.size):
+    for flat in range(shown):
         values = _point_values(spec, flat)
         crit = float(theta_crit[flat])
         note = ""
@@ -371,7 +372,8 @@ def _critical_rows(spec, ds):
     return headers, rows, records
 
 
-def _eigen_rows(spec, ds):
+def _eigen_rows(spec, ds, shown):
+    """Headers, table rows and JSON records of the first ``shown`` grid points."""
     rows, records = [], []
     count, modes = len(spec.thetas), ds.sizes["mode"]
     unstable = ds["unstable"].values.reshape(spec.size, count)
@@ -381,7 +383,7 @@ def _eigen_rows(spec, ds):
     freq = ds["frequency"].values.reshape(spec.size, count, modes)
     low = ds["low_confidence"].values.reshape(spec.size, count, modes)
     messages = ds["message"].values.reshape(spec.size)
-    for flat in range(spec.size):
+    for flat in range(shown):
         values = _point_values(spec, flat)
         first = np.flatnonzero(unstable[flat])
         record = {"grid": dict(zip([a.name for a in spec.axes], values)),
@@ -410,10 +412,12 @@ def _eigen_rows(spec, ds):
 def _report(spec, ds, out, json_output) -> None:
     """Print the sweep's summary from ``ds``: a PlainDataset (the sweep just run) or an
     xarray Dataset (a finished file resumed), read alike (``ds[name].values``)."""
+    # The table shows the first MAX_ROWS points; the JSON summary has every point.
+    shown = spec.size if json_output else min(spec.size, MAX_ROWS)
     if spec.critical:
-        headers, rows, records = _critical_rows(spec, ds)
+        headers, rows, records = _critical_rows(spec, ds, shown)
     else:
-        headers, rows, records = _eigen_rows(spec, ds)
+        headers, rows, records = _eigen_rows(spec, ds, shown)
     failed = int(np.count_nonzero(ds["failed"].values))
     summary = {
         "kind": "critical" if spec.critical else "eigenvalues",
@@ -447,11 +451,11 @@ def _report(spec, ds, out, json_output) -> None:
     align = "r" * (len(headers) - 1) + "l"
     if not spec.critical:
         align = "r" * len(spec.axes) + "rlrrl"
-    for line in _table(headers, rows[:MAX_ROWS], align):
+    for line in _table(headers, rows, align):
         _out(line)
-    if len(rows) > MAX_ROWS:
+    if spec.size > MAX_ROWS:
         where = f" (all in {out})" if out is not None else ""
-        _out(f"... {len(rows) - MAX_ROWS} more grid points{where}")
+        _out(f"... {spec.size - MAX_ROWS} more grid points{where}")
     if failed:
         _err(f"hingeless: {failed} grid point{'s' if failed != 1 else ''} failed to converge;"
              " see the 'message' variable")
