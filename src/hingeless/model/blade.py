@@ -120,14 +120,14 @@ def _real(
     """Check that ``value`` is a finite real number within bounds; return it as float."""
     if optional and value is None:
         return None
-    allowed = "a finite number"
-    bounds = _bound_text(minimum, maximum, min_open, max_open)
-    if bounds:
-        allowed += " " + bounds
-    if optional:
-        allowed = "None or " + allowed
 
-    def fail() -> ParameterError:
+    def fail() -> ParameterError:  # the text only when it is needed (a Blade has 20 checks)
+        allowed = "a finite number"
+        bounds = _bound_text(minimum, maximum, min_open, max_open)
+        if bounds:
+            allowed += " " + bounds
+        if optional:
+            allowed = "None or " + allowed
         return ParameterError(f"{name} must be {allowed}, got {_show(value)}")
 
     if _is_bool(value) or not isinstance(value, numbers.Real):
