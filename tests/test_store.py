@@ -114,6 +114,22 @@ def test_interrupted_in_process_then_resumed(tmp_path, reference, monkeypatch):
     xr.testing.assert_identical(ds, reference)
 
 
+def test_a_critical_map_resumed_from_chunks_of_many_points_is_the_same(tmp_path):
+    """A θ_crit map's chunks of several points (one array per key) read back into the same
+    Dataset as the map run at once."""
+    grid = {"lambda_lag": [0.02, 0.08, 0.14, 0.2], "kappa": [0.001, 0.003, 0.006]}
+    settings = dict(critical=True, theta_range=(0.0, 0.3), chunk_points=4, modes=2)
+    whole = sweeps.sweep("seed-eq15", grid, **settings)
+    out = tmp_path / "map.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep("seed-eq15", grid, **settings, out=out, progress=_stop_after(8))
+    assert SweepStore(out).completed() == {0, 1}
+    resumed = sweeps.sweep("seed-eq15", grid, **settings, out=out, resume=True)
+    assert np.isfinite(whole.theta_crit.values).any()
+    xr.testing.assert_identical(resumed, whole)
+    xr.testing.assert_identical(xr.load_dataset(out), whole)
+
+
 def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
