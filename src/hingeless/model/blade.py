@@ -130,12 +130,15 @@ def _real(
             allowed = "None or " + allowed
         return ParameterError(f"{name} must be {allowed}, got {_show(value)}")
 
-    if _is_bool(value) or not isinstance(value, numbers.Real):
+    if type(value) is float:  # most values: a float is a real number and no bool
+        number = value
+    elif _is_bool(value) or not isinstance(value, numbers.Real):
         raise fail()
-    try:
-        number = float(value)
-    except (OverflowError, TypeError, ValueError):
-        raise fail() from None
+    else:
+        try:
+            number = float(value)
+        except (OverflowError, TypeError, ValueError):
+            raise fail() from None
     if not math.isfinite(number):
         raise fail()
     if minimum is not None and (number <= minimum if min_open else number < minimum):
