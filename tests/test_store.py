@@ -215,15 +215,17 @@ def _same_record(a, b) -> bool:
 def test_chunk_columns_read_back_as_the_per_point_layout(tmp_path):
     """A key of one shape and dtype at every point is one array of the chunk; the records
     read back are those of the one-array-per-point layout of the versions before (which is
-    still read), to the type: numpy scalars, strings of other lengths, arrays whose shape
-    differs between the points and keys some points lack stay one array per point."""
+    still read), to the type: numpy scalars, single strings of other lengths; arrays whose
+    shape or dtype differs between the points and keys some points lack stay one array per
+    point."""
     store = SweepStore(tmp_path / "x.nc")
     store.parts.mkdir()
     records = [{"point": 3 + j, "theta_crit": float(j) / 7 if j != 1 else np.nan,
                 "label": np.int8(j - 1), "evaluations": np.int64(11 * j),
                 "name": ["", "lag 2", "torsion 1"][j], "message": ["", "no", ""][j],
                 "eigenvalues": np.arange(4.0) * (1 + 1j) * j,
-                "modes": np.full(j + 1, "flap 1"), "flag": np.array([j > 0, True])}
+                "modes": np.full(j + 1, "flap 1"), "flag": np.array([j > 0, True]),
+                "labels": np.array(["lag", "flap" if j else "torsion"])}
                for j in range(3)]
     records[2]["extra"] = np.float64(2.5)
     store.write_chunk(0, records)
@@ -231,7 +233,9 @@ def test_chunk_columns_read_back_as_the_per_point_layout(tmp_path):
         names = set(data.files)
     assert {"points", "c.theta_crit", "c.label", "c.evaluations", "c.name", "c.message",
             "c.eigenvalues", "c.flag"} <= names
-    assert {"0.modes", "1.modes", "2.modes", "2.extra"} <= names and len(names) == 12
+    # labels: of one shape, but U7 at the first point and U4 at the others
+    assert {"0.modes", "1.modes", "2.modes", "2.extra", "0.labels"} <= names
+    assert len(names) == 15
     arrays = {"points": np.array([r["point"] for r in records])}  # the layout before
     for j, record in enumerate(records):
         arrays.update({f"{j}.{k}": np.asarray(v) for k, v in record.items() if k != "point"})

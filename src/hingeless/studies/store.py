@@ -99,7 +99,8 @@ def atomic_write(path, write, before_replace=None) -> None:
 def _one_column(values: list) -> bool:
     """Whether the values of one key at the points of a chunk (None where a point has
     none) stack into one array that gives each back unchanged: all there, of one shape and
-    of one dtype (strings and bytes: of one kind, their lengths may differ)."""
+    of one dtype (single strings or bytes: of one kind, their lengths may differ, each
+    reads back as the same ``numpy.str_`` or ``numpy.bytes_``)."""
     if not values or any(v is None for v in values):
         return False
     first = values[0]
@@ -107,7 +108,8 @@ def _one_column(values: list) -> bool:
         if value.shape != first.shape:
             return False
         if value.dtype != first.dtype and not (value.dtype.kind == first.dtype.kind
-                                               and first.dtype.kind in "US"):
+                                               and first.dtype.kind in "US"
+                                               and first.ndim == 0):
             return False
     return first.dtype.kind != "O"
 
