@@ -114,6 +114,22 @@ def test_interrupted_in_process_then_resumed(tmp_path, reference, monkeypatch):
     xr.testing.assert_identical(ds, reference)
 
 
+def test_a_critical_map_resumed_from_chunks_of_many_points_is_the_same(tmp_path):
+    """A θ_crit map's chunks of several points (one array per key) read back into the same
+    Dataset as the map run at once."""
+    grid = {"lambda_lag": [0.02, 0.08, 0.14, 0.2], "kappa": [0.001, 0.003, 0.006]}
+    settings = dict(critical=True, theta_range=(0.0, 0.3), chunk_points=4, modes=2)
+    whole = sweeps.sweep("seed-eq15", grid, **settings)
+    out = tmp_path / "map.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep("seed-eq15", grid, **settings, out=out, progress=_stop_after(8))
+    assert SweepStore(out).completed() == {0, 1}
+    resumed = sweeps.sweep("seed-eq15", grid, **settings, out=out, resume=True)
+    assert np.isfinite(whole.theta_crit.values).any()
+    xr.testing.assert_identical(resumed, whole)
+    xr.testing.assert_identical(xr.load_dataset(out), whole)
+
+
 def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
@@ -177,6 +193,59 @@ def test_chunk_round_trip(tmp_path):
     assert back[0]["b"][0, 0] == 1 + 2j and back[0]["flag"].tolist() == [True, False]
     assert store.completed() == {0}
     assert list(store.parts.glob(".*")) == []
+
+
+def _same_record(a, b) -> bool:
+    """Same keys, and each value of the same type, dtype, shape and value (NaN = NaN)."""
+    if a.keys() != b.keys():
+        return False
+    for key, x in a.items():
+        y = b[key]
+        if type(x) is not type(y):
+            return False
+        if isinstance(x, (np.ndarray, np.generic)):
+            if x.dtype != y.dtype or np.shape(x) != np.shape(y) or not np.array_equal(
+                    x, y, equal_nan=x.dtype.kind in "fc"):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def test_chunk_columns_read_back_as_the_per_point_layout(tmp_path):
+    """A key of one shape and dtype at every point is one array of the chunk; the records
+    read back are those of the one-array-per-point layout of the versions before (which is
+    still read), to the type: numpy scalars, single strings of other lengths; arrays whose
+    shape or dtype differs between the points and keys some points lack stay one array per
+    point."""
+    store = SweepStore(tmp_path / "x.nc")
+    store.parts.mkdir()
+    records = [{"point": 3 + j, "theta_crit": float(j) / 7 if j != 1 else np.nan,
+                "label": np.int8(j - 1), "evaluations": np.int64(11 * j),
+                "name": ["", "lag 2", "torsion 1"][j], "message": ["", "no", ""][j],
+                "eigenvalues": np.arange(4.0) * (1 + 1j) * j,
+                "modes": np.full(j + 1, "flap 1"), "flag": np.array([j > 0, True]),
+                "labels": np.array(["lag", "flap" if j else "torsion"])}
+               for j in range(3)]
+    records[2]["extra"] = np.float64(2.5)
+    store.write_chunk(0, records)
+    with np.load(store.chunk_path(0)) as data:
+        names = set(data.files)
+    assert {"points", "c.theta_crit", "c.label", "c.evaluations", "c.name", "c.message",
+            "c.eigenvalues", "c.flag"} <= names
+    # labels: of one shape, but U7 at the first point and U4 at the others
+    assert {"0.modes", "1.modes", "2.modes", "2.extra", "0.labels"} <= names
+    assert len(names) == 15
+    arrays = {"points": np.array([r["point"] for r in records])}  # the layout before
+    for j, record in enumerate(records):
+        arrays.update({f"{j}.{k}": np.asarray(v) for k, v in record.items() if k != "point"})
+    with open(store.chunk_path(1), "wb") as handle:
+        np.savez(handle, **arrays)
+    new, old = store.read_chunk(0), store.read_chunk(1)
+    assert [r["point"] for r in new] == [3, 4, 5]
+    assert all(_same_record(a, b) for a, b in zip(new, old))
+    assert new[1]["message"] == "no" and type(new[1]["message"]) is str
+    assert new[2]["name"] == "torsion 1" and np.isnan(new[1]["theta_crit"])
 
 
 def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):

@@ -121,7 +121,7 @@ def _real(
     if optional and value is None:
         return None
 
-    def fail() -> ParameterError:  # the message made only when it is raised
+    def fail() -> ParameterError:  # the text only when it is needed (a Blade has 20 checks)
         allowed = "a finite number"
         bounds = _bound_text(minimum, maximum, min_open, max_open)
         if bounds:
@@ -130,12 +130,15 @@ def _real(
             allowed = "None or " + allowed
         return ParameterError(f"{name} must be {allowed}, got {_show(value)}")
 
-    if _is_bool(value) or not isinstance(value, numbers.Real):
+    if type(value) is float:  # most values: a float is a real number and no bool
+        number = value
+    elif _is_bool(value) or not isinstance(value, numbers.Real):
         raise fail()
-    try:
-        number = float(value)
-    except (OverflowError, TypeError, ValueError):
-        raise fail() from None
+    else:
+        try:
+            number = float(value)
+        except (OverflowError, TypeError, ValueError):
+            raise fail() from None
     if not math.isfinite(number):
         raise fail()
     if minimum is not None and (number <= minimum if min_open else number < minimum):
