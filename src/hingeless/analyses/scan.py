@@ -12,6 +12,7 @@ crossing.
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -121,25 +122,43 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     the last step, κ the change of the rate over the last two steps per unit θ, 0 while
     unknown; ``bends`` None: no curvature term); one where any root is unstable, near
     Re s = 0 or without a known rate."""
+    return _longest_safe(_safe_strides(thetas, position, values, rates, bends, max_stride),
+                         max_stride)
+
+
+def _safe_strides(thetas, position, values, rates, bends, cap):
+    """The stride bound of :func:`_map_stride` at every stride from 2 to ``cap`` at once
+    (to the end of the grid at most): a boolean array, entry k for the stride k + 2, True
+    where every root's bound is below −:data:`UNSTABLE_TOLERANCE`; None where no stride
+    over one grid step may be taken (``cap`` <= 1, no roots, a rate unknown, a root
+    unstable or near Re s = 0, or one grid point left). Each stride's bound is the same
+    elementwise arithmetic as one stride's alone, so the strides are the same bit for bit
+    (:func:`_longest_safe` picks them)."""
     values = np.asarray(values)
-    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
-        return 1
+    if cap <= 1 or not values.size or not np.isfinite(rates).all():
+        return None
     real = values.real
     if real.max() >= -UNSTABLE_TOLERANCE:
+        return None
+    top = min(cap, len(thetas) - 1 - position)
+    if top < 2:
+        return None
+    distance = thetas[position + 2:position + top + 1] - thetas[position]
+    bound = real + distance[:, None] * (2.0 * np.maximum(rates, 0.0))
+    if bends is not None:
+        bending = np.where(np.isfinite(bends), np.maximum(bends, 0.0), 0.0)
+        bound = bound + (distance * distance)[:, None] * bending
+    return bound.max(axis=1) < -UNSTABLE_TOLERANCE
+
+
+def _longest_safe(safe, cap):
+    """The longest stride of at most ``cap`` grid steps whose bound :func:`_safe_strides`
+    found safe (``safe``), the first safe one from the longest down, as a loop over the
+    strides tried longest first would find it; 1 where there is none."""
+    if safe is None or cap < 2:
         return 1
-    rising = 2.0 * np.maximum(rates, 0.0)
-    bending = None if bends is None else np.where(np.isfinite(bends),
-                                                  np.maximum(bends, 0.0), 0.0)
-    # The longest first; a shorter stride is safe wherever a longer one is (the rates and
-    # curvatures taken are >= 0), so the first safe one is the answer.
-    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
-        distance = thetas[position + stride] - thetas[position]
-        bound = real + distance * rising
-        if bending is not None:
-            bound = bound + distance * distance * bending
-        if bound.max() < -UNSTABLE_TOLERANCE:
-            return stride
-    return 1
+    taken = np.flatnonzero(safe[:cap - 1])
+    return int(taken[-1]) + 2 if taken.size else 1
 
 
 MAP_PASSED = 2
@@ -150,18 +169,20 @@ strides (on the 12 × 12 map of ``seed-eq15`` 1 gives 8.56 analyses per point, 2
 8.19; the same crossings)."""
 
 
-def _referenced_stride(thetas, position, values, rates, bends, reach, stride, neighbours,
-                       history):
+def _referenced_stride(position, longest, stride, neighbours, keys, history):
     """The stride of a map point's scan (:func:`_scan_steps`) to the farthest grid point,
-    up to ``reach`` grid steps, that the stride bound of :func:`_map_stride` allows and the
-    ``neighbours`` solved along with every grid point of ``history`` (so that the step's
-    Newton starts from their references, :func:`references_at`); ``stride`` (the scan's
-    own) where there is none farther."""
-    longest = _map_stride(thetas, position, values, rates, bends, reach)
+    up to ``longest`` grid steps (the longest the stride bound of :func:`_map_stride`
+    allows within the reach), that the ``neighbours`` solved along with every grid point
+    of ``history`` (so that the step's Newton starts from their references,
+    :func:`references_at`), passing over at most :data:`MAP_PASSED` of that neighbour's
+    solved grid points (``keys``: each neighbour's solved grid indices, ascending);
+    ``stride`` (the scan's own) where there is none farther."""
     for candidate in range(longest, stride, -1):
         end = position + candidate
-        for solved in neighbours:
-            inside = sum(1 for k in solved if position < k < end)
+        for solved, indices in zip(neighbours, keys):
+            if end not in solved:
+                continue
+            inside = bisect_left(indices, end) - bisect_right(indices, position)
             if inside <= MAP_PASSED and references_at((solved,), end, history):
                 return candidate
     return stride
@@ -274,27 +295,30 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
     accepted = 1  # the map scan: grid steps of the last step taken
     seen = None  # (position, result) of the stride's end, to reuse on the way back
-    landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
+    landings = sorted(set(map_scan.landings)) if map_scan else []
     # The grid indices of the last three steps asked for, as critical_steps keeps them
     # (None: a step of the continuation to the start, off the grid), for the references.
     history = [] if map_scan is None else \
         ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
     reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.neighbours \
         else MAP_REACH * map_scan.max_stride
+    # The neighbours' solved grid indices, ascending (they are done: their scans are fixed).
+    keys = [sorted(solved) for solved in map_scan.neighbours] if reach > 1 else []
     while position < len(thetas) - 1:
         if position < careful_until:
             # every grid point the stride that went back skipped: its bound proved wrong
             stride = 1
         elif map_scan is not None:
-            stride = _map_stride(thetas, position, before_values, rates, bends,
-                                 map_scan.max_stride)
-            stride = min(stride, MAP_GROWTH * accepted)
+            # The bound at every stride up to the longer of the two caps, once.
+            safe = _safe_strides(thetas, position, before_values, rates, bends,
+                                 max(map_scan.max_stride, reach))
+            stride = min(_longest_safe(safe, map_scan.max_stride), MAP_GROWTH * accepted)
             if reach > 1:
-                stride = _referenced_stride(thetas, position, before_values, rates, bends,
-                                            reach, stride, map_scan.neighbours, history)
-            ahead = landings[landings > position]
-            if ahead.size:
-                stride = min(stride, int(ahead[0]) - position)
+                stride = _referenced_stride(position, _longest_safe(safe, reach), stride,
+                                            map_scan.neighbours, keys, history)
+            ahead = bisect_right(landings, position)
+            if ahead < len(landings):
+                stride = min(stride, landings[ahead] - position)
         else:
             stride = _stride(thetas, position, before_values, rates, max_stride)
         start_position, position = position, position + stride
