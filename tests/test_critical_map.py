@@ -19,7 +19,8 @@ from hingeless.analyses.continuation import light_step, reference_start
 from hingeless.analyses.critical import CriticalOutcome, landings_of, search_critical_pitch
 from hingeless.analyses.linear import UNSTABLE_TOLERANCE
 from hingeless.analyses.scan import (MAP_PASSED, MAP_REACH, MAP_STRIDE, MapScan,
-                                     _map_stride, references_at, scan_crossing)
+                                     _map_stride, _map_strides, references_at,
+                                     scan_crossing)
 from hingeless.analyses.critical_map import _check_steps, _missed_landings
 from hingeless.analyses.requests import EigenvaluesStep, drive
 from hingeless.errors import ConvergenceError, ParameterError
@@ -140,6 +141,50 @@ def test_the_stride_bound_takes_a_roots_curvature():
     # Re s + 2 ρ Δθ + κ Δθ² < 0: Δθ < 0.5 without κ (the cap); with κ = 5, Δθ < 0.0429
     assert (flat, bent) == (MAP_STRIDE, 4)
     assert _map_stride(thetas, 0, values, np.array([np.nan, 0.0]), np.zeros(2), 10) == 1
+
+
+def _stride_by_the_rule(thetas, position, values, rates, bends, cap):
+    """The stride rule written out stride by stride, longest first (the reference)."""
+    values = np.asarray(values)
+    if cap <= 1 or not values.size or not np.isfinite(rates).all():
+        return 1
+    if values.real.max() >= -UNSTABLE_TOLERANCE:
+        return 1
+    for stride in range(min(cap, len(thetas) - 1 - position), 1, -1):
+        distance = thetas[position + stride] - thetas[position]
+        bound = values.real + distance * (2.0 * np.maximum(rates, 0.0))
+        if bends is not None:
+            bound = bound + distance * distance * np.where(
+                np.isfinite(bends), np.maximum(bends, 0.0), 0.0)
+        if bound.max() < -UNSTABLE_TOLERANCE:
+            return stride
+    return 1
+
+
+def test_the_strides_of_several_caps_at_once_are_the_rules_stride_by_stride():
+    """The bound made once for the scan's own cap and the reach (the rows of all strides
+    together) gives each cap the stride the rule's loop gives, on roots that allow the
+    longest stride, none, or one in between, with unknown and infinite curvatures, near
+    the grid's end, and with caps of 0, 1 and 2."""
+    thetas = np.linspace(0.0, 0.6, 61)
+    rng = np.random.default_rng(22)
+    strides = set()
+    for trial in range(400):
+        roots = int(rng.integers(1, 12))
+        values = -rng.uniform(1e-9, 0.05, roots) * rng.choice([1.0, 1e-3], roots) \
+            + 1j * rng.uniform(0.0, 5.0, roots)
+        rates = rng.normal(0.0, 0.05, roots) * rng.choice([0.0, 1.0, 10.0], roots)
+        bends = rng.normal(0.0, 2.0, roots)
+        bends[rng.random(roots) < 0.2] = rng.choice([np.nan, np.inf, -np.inf])
+        position = int(rng.integers(0, 60))
+        for caps in ((MAP_STRIDE, MAP_REACH * MAP_STRIDE), (MAP_STRIDE, 0), (2, 1), (7, 30)):
+            for curved in (bends, None):
+                got = _map_strides(thetas, position, values, rates, curved, caps)
+                want = tuple(_stride_by_the_rule(thetas, position, values, rates, curved,
+                                                 cap) for cap in caps)
+                assert got == want, (trial, caps)
+                strides.update(got)
+    assert {1, 2, MAP_STRIDE, MAP_REACH * MAP_STRIDE} <= strides and len(strides) > 20
 
 
 def test_map_seeds_are_a_checkerboard_within_the_chunk():
@@ -290,6 +335,31 @@ def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batch
         assert np.allclose(step.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-10)
         assert step.equilibrium.iterations < plain.equilibrium.iterations
     assert batched.equilibrium.iterations == alone.equilibrium.iterations
+
+
+def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
+    # reference_start's ``known``: a neighbour's error made once, by θ and the identity of
+    # its results, gives the start it gives made afresh; another result with the same
+    # numbers in another object is made afresh, not taken from the dict.
+    eqs, near, history, other = _neighbours_paths()
+    references = ((other[3], *other[:3]),)
+    plain = reference_start(0.26, history, references)
+    known = {}
+    first = reference_start(0.26, history, references, known)
+    assert len(known) == 1
+    (key, (held, made)), = known.items()
+    assert all(a is b for a, b in zip(held, references[0]))
+    assert np.array_equal(made[0], np.append(other[3].equilibrium.coordinates,
+                                             other[3].equilibrium.inflow)
+                          - continuation._prediction(0.26, other[:3]))
+    second = reference_start(0.26, history, references, known)
+    for z, jacobian in (first, second):
+        assert np.array_equal(z, plain[0]) and np.array_equal(jacobian, plain[1])
+    twin = dataclasses.replace(other[3])  # equal numbers, another object
+    known[(0.26,) + tuple(id(r) for r in (twin, *other[:3]))] = (held, tuple(
+        np.zeros_like(m) for m in made))  # a stale entry under the twin's id
+    z, jacobian = reference_start(0.26, history, ((twin, *other[:3]),), known)
+    assert np.array_equal(z, plain[0]) and np.array_equal(jacobian, plain[1])
 
 
 def test_a_reference_on_another_path_is_refused():

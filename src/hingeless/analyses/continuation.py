@@ -70,7 +70,7 @@ LIGHT_JACOBIAN_ORDER = 2
 its strides are long, where the linear one makes Newton slow."""
 
 
-def reference_start(theta: float, history, references):
+def reference_start(theta: float, history, references, known=None):
     """Newton's start at θ from ``history`` corrected by nearby points' (a θ_crit map's
     solved neighbours): (z, static Jacobian).
 
@@ -109,6 +109,11 @@ def reference_start(theta: float, history, references):
     references : sequence of tuples
         Per nearby point its solution at θ, then its solutions at the pitches of
         ``history``, in the same order.
+    known : dict, optional
+        Each reference's error (of z, its 2-norm, of the Jacobian) by θ and the reference's
+        results, kept for the next point that refers to the same (a map point's
+        neighbour is the reference of up to four points, often along the same grid
+        points): the same numbers, made once. The dict holds the results it is keyed by.
 
     Returns
     -------
@@ -119,20 +124,41 @@ def reference_start(theta: float, history, references):
     step = np.linalg.norm(z - _state(history[-1]))
     jacobian = predict_jacobian(theta, history, LIGHT_JACOBIAN_ORDER)
     z_error, jacobian_error = 0.0, 0.0
-    for at, *along in references:
-        error = _state(at) - _prediction(theta, along)
-        if not np.linalg.norm(error) <= step:
+    for reference in references:
+        error, size, jacobian_miss = _reference_error(theta, reference, known)
+        if not size <= step:
             return None
         z_error = z_error + error
-        jacobian_error = jacobian_error + (at.static_jacobian - predict_jacobian(
-            theta, along, LIGHT_JACOBIAN_ORDER))
+        jacobian_error = jacobian_error + jacobian_miss
     count = len(references)
     return z + z_error / count, jacobian + jacobian_error / count
 
 
+def _reference_error(theta, reference, known):
+    """(z_r(θ) − P[z_r](θ), its 2-norm, J_r(θ) − P[J_r](θ)) of one reference of
+    :func:`reference_start`, from ``known`` where it is there (the results compared by
+    identity), else made and kept there."""
+    key = (theta,) + tuple(id(result) for result in reference)
+    hit = None if known is None else known.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], reference)):
+        return hit[1]
+    at, *along = reference
+    error = _state(at) - _prediction(theta, along)
+    made = (error, np.linalg.norm(error),
+            at.static_jacobian - predict_jacobian(theta, along, LIGHT_JACOBIAN_ORDER))
+    if known is not None:
+        known[key] = (tuple(reference), made)
+    return made
+
+
 def _state(result) -> np.ndarray:
-    """z = (q, λ) of a solved result."""
-    return np.append(result.equilibrium.coordinates, result.equilibrium.inflow)
+    """z = (q, λ) of a solved result (``np.append(coordinates, inflow)``'s array)."""
+    equilibrium = result.equilibrium
+    coordinates = equilibrium.coordinates
+    z = np.empty(coordinates.shape[-1] + 1)
+    z[:-1] = coordinates
+    z[-1] = equilibrium.inflow
+    return z
 
 
 def _prediction(theta, history) -> np.ndarray:

@@ -117,6 +117,7 @@ class LockstepPath:
         self.newton_iterations = 0  # accepted Newton steps, all points
         self.refreshes = 0  # exact-Jacobian refreshes (jet passes of some points)
         self._subsets = {}
+        self._reference_errors = {}  # the map neighbours' errors (reference_start's known)
 
     def points(self, index) -> BladeEquations:
         """The stacked equations of the points ``index`` (kept for reuse: Newton asks for
@@ -350,7 +351,11 @@ class LockstepPath:
         Jacobian None (exact at z) from the undeformed blade; with ``references`` as
         :func:`hingeless.analyses.continuation.light_step` makes it from those."""
         n = self.size
-        start = reference_start(theta, history, references) if references and history else None
+        start = None
+        if references and history:
+            if len(self._reference_errors) >= 4096:
+                self._reference_errors.clear()
+            start = reference_start(theta, history, references, self._reference_errors)
         if start is not None:
             return start
         if not history:

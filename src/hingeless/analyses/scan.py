@@ -121,44 +121,49 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     Re s + 2 max(ρ, 0) Δθ + max(κ, 0) Δθ² < −:data:`UNSTABLE_TOLERANCE` (ρ its rate over
     the last step, κ the change of the rate over the last two steps per unit θ, 0 while
     unknown; ``bends`` None: no curvature term); one where any root is unstable, near
-    Re s = 0 or without a known rate."""
-    return _longest_safe(_safe_strides(thetas, position, values, rates, bends, max_stride),
-                         max_stride)
+    Re s = 0 or without a known rate (:func:`_map_strides` of one cap)."""
+    return _map_strides(thetas, position, values, rates, bends, (max_stride,))[0]
 
 
-def _safe_strides(thetas, position, values, rates, bends, cap):
-    """The stride bound of :func:`_map_stride` at every stride from 2 to ``cap`` at once
-    (to the end of the grid at most): a boolean array, entry k for the stride k + 2, True
-    where every root's bound is below −:data:`UNSTABLE_TOLERANCE`; None where no stride
-    over one grid step may be taken (``cap`` <= 1, no roots, a rate unknown, a root
-    unstable or near Re s = 0, or one grid point left). Each stride's bound is the same
-    elementwise arithmetic as one stride's alone, so the strides are the same bit for bit
-    (:func:`_longest_safe` picks them)."""
+def _map_strides(thetas, position, values, rates, bends, caps) -> tuple:
+    """:func:`_map_stride` for each of the caps ``caps`` (most grid steps), the bound made
+    once for all of them: first at each cap's longest stride (to the end of the grid at
+    most), all together; where that is not safe for every cap, at every stride from 2 to
+    the longest cap at once, each cap's answer then the longest safe stride up to it. A
+    stride's bound is the same elementwise arithmetic as one stride's alone and each cap
+    gets the first safe stride from its longest down, so the strides are those of a loop
+    over the strides tried longest first, bit for bit."""
     values = np.asarray(values)
-    if cap <= 1 or not values.size or not np.isfinite(rates).all():
-        return None
+    if not values.size or not np.isfinite(rates).all():
+        return (1,) * len(caps)
     real = values.real
     if real.max() >= -UNSTABLE_TOLERANCE:
-        return None
-    top = min(cap, len(thetas) - 1 - position)
-    if top < 2:
-        return None
-    distance = thetas[position + 2:position + top + 1] - thetas[position]
-    bound = real + distance[:, None] * (2.0 * np.maximum(rates, 0.0))
-    if bends is not None:
-        bending = np.where(np.isfinite(bends), np.maximum(bends, 0.0), 0.0)
-        bound = bound + (distance * distance)[:, None] * bending
-    return bound.max(axis=1) < -UNSTABLE_TOLERANCE
+        return (1,) * len(caps)
+    left = len(thetas) - 1 - position
+    tops = [min(cap, left) for cap in caps]
+    tried = sorted({top for top in tops if top >= 2})
+    if not tried:
+        return (1,) * len(caps)
+    rising = 2.0 * np.maximum(rates, 0.0)
+    bending = None if bends is None else np.where(np.isfinite(bends),
+                                                  np.maximum(bends, 0.0), 0.0)
 
+    def safe(strides):
+        """Per stride (an array of grid steps) whether every root's bound holds there."""
+        distance = thetas[position + strides] - thetas[position]
+        bound = real + distance[:, None] * rising
+        if bending is not None:
+            bound = bound + (distance * distance)[:, None] * bending
+        return bound.max(axis=1) < -UNSTABLE_TOLERANCE
 
-def _longest_safe(safe, cap):
-    """The longest stride of at most ``cap`` grid steps whose bound :func:`_safe_strides`
-    found safe (``safe``), the first safe one from the longest down, as a loop over the
-    strides tried longest first would find it; 1 where there is none."""
-    if safe is None or cap < 2:
-        return 1
-    taken = np.flatnonzero(safe[:cap - 1])
-    return int(taken[-1]) + 2 if taken.size else 1
+    if safe(np.array(tried)).all():  # the longest of each cap (the common case)
+        return tuple(top if top >= 2 else 1 for top in tops)
+    every = safe(np.arange(2, tried[-1] + 1))  # entry k: the stride k + 2
+    out = []
+    for top in tops:
+        taken = np.flatnonzero(every[:top - 1]) if top >= 2 else ()
+        out.append(int(taken[-1]) + 2 if len(taken) else 1)
+    return tuple(out)
 
 
 MAP_PASSED = 2
@@ -309,13 +314,13 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             # every grid point the stride that went back skipped: its bound proved wrong
             stride = 1
         elif map_scan is not None:
-            # The bound at every stride up to the longer of the two caps, once.
-            safe = _safe_strides(thetas, position, before_values, rates, bends,
-                                 max(map_scan.max_stride, reach))
-            stride = min(_longest_safe(safe, map_scan.max_stride), MAP_GROWTH * accepted)
+            # The stride bound of the scan's own cap and of the reach, made once.
+            own, longest = _map_strides(thetas, position, before_values, rates, bends,
+                                        (map_scan.max_stride, reach))
+            stride = min(own, MAP_GROWTH * accepted)
             if reach > 1:
-                stride = _referenced_stride(position, _longest_safe(safe, reach), stride,
-                                            map_scan.neighbours, keys, history)
+                stride = _referenced_stride(position, longest, stride, map_scan.neighbours,
+                                            keys, history)
             ahead = bisect_right(landings, position)
             if ahead < len(landings):
                 stride = min(stride, landings[ahead] - position)
