@@ -55,6 +55,7 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     common = dict(failures=failures, window=window, stats=stats)
 
     near = _either_way(seeds)
+    known = {}  # each finished outcome's landings (landings_of), made once
 
     def solved_near(p):
         """The scan results of p's neighbours that have finished (by grid index)."""
@@ -78,7 +79,7 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
             found = set()
             for q in seeds[p]:
                 if isinstance(outcomes[q], CriticalOutcome):
-                    found.update(landings_of(outcomes[q], thetas))
+                    found.update(_landings(outcomes[q], thetas, known))
             landings[p] = tuple(sorted(found))
         for p, outcome in zip(ready, search(ready, landings)):
             outcomes[p] = outcome
@@ -90,7 +91,7 @@ def map_outcomes(engine, seeds, start: float, stop: float, *, step: float, toler
     # checked or solved (``checked``), so the rounds end.
     checked = [set() for _ in range(P)]
     while True:
-        missed = _missed_landings(outcomes, seeds, thetas, checked)
+        missed = _missed_landings(outcomes, seeds, thetas, checked, known)
         if not missed:
             return outcomes
         points = list(missed)
@@ -120,11 +121,23 @@ def _either_way(seeds) -> list:
     return near
 
 
-def _missed_landings(outcomes, seeds, thetas, checked=None) -> dict:
+def _landings(outcome, thetas, known=None) -> tuple:
+    """:func:`~hingeless.analyses.critical.landings_of` of a finished outcome, kept in
+    ``known`` (by the outcome's identity: a point searched again has a new outcome)."""
+    if known is None:
+        return landings_of(outcome, thetas)
+    hit = known.get(id(outcome))
+    if hit is None or hit[0] is not outcome:
+        hit = known[id(outcome)] = (outcome, landings_of(outcome, thetas))
+    return hit[1]
+
+
+def _missed_landings(outcomes, seeds, thetas, checked=None, known=None) -> dict:
     """Per point of the map search whose scan did not visit a landing of a neighbour
     (either way of ``seeds``) below its own bracket (anywhere without one), nor checked it
     already (``checked``: per point the grid indices of its earlier checks): (the grid
-    indices it missed, every such landing of its neighbours)."""
+    indices it missed, every such landing of its neighbours); ``known``: the outcomes'
+    landings made already (:func:`_landings`)."""
     near = _either_way(seeds)
 
     def grid_index(theta):
@@ -139,7 +152,7 @@ def _missed_landings(outcomes, seeds, thetas, checked=None) -> dict:
         wanted = set()
         for q in near[p]:
             if isinstance(outcomes[q], CriticalOutcome):
-                wanted.update(k for k in landings_of(outcomes[q], thetas) if k <= top)
+                wanted.update(k for k in _landings(outcomes[q], thetas, known) if k <= top)
         left = sorted(wanted - set(scan.solved) - (checked[p] if checked else set()))
         if left:
             missed[p] = (tuple(left), tuple(sorted(wanted)))

@@ -340,12 +340,16 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)
-        inside = counted(current)
-        hit = np.flatnonzero(inside)
-        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~inside
-        was = np.zeros(len(current), dtype=bool)
-        was[index] = flagged  # each root's flag follows it to its continuation
-        new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        unstable_excluded = current.real > UNSTABLE_TOLERANCE
+        if unstable_excluded.any():
+            inside = counted(current)
+            hit = np.flatnonzero(inside)
+            unstable_excluded &= ~inside
+            was = np.zeros(len(current), dtype=bool)
+            was[index] = flagged  # each root's flag follows it to its continuation
+            new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        else:  # every root stable (the counted ones are among the unstable): none
+            hit = new_excluded = _NONE
         if stride > 1 and (hit.size or new_excluded.size):
             # A root turned unstable somewhere in the skipped grid points: go back and
             # visit them one by one, so that the crossing and the excluded roots are
@@ -378,6 +382,10 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
         before, before_values = now, current
     result.evaluations = evaluations
     return result
+
+
+_NONE = np.zeros(0, dtype=np.intp)
+"""No root (the scan's empty index arrays)."""
 
 
 def references_at(neighbours, index: int, history) -> tuple:

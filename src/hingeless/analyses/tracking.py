@@ -707,7 +707,7 @@ def _row_minima(cost):
         least = ordered[:, 0]
         if not (ordered[:, 1] - least > ASSIGNMENT_GAP * (1.0 + np.abs(least))).all():
             return None
-    if k > 1 and not (np.diff(np.sort(best)) != 0).all():
+    if k > 1 and len(set(best.tolist())) < k:  # two rows' minima in one column
         return None
     return best
 
