@@ -128,8 +128,8 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
 def _map_strides(thetas, position, values, rates, bends, caps) -> tuple:
     """:func:`_map_stride` for each of the caps ``caps`` (most grid steps), the bound made
     once for all of them: first at each cap's longest stride (to the end of the grid at
-    most), all together; where that is not safe for every cap, at every stride from 2 to
-    the longest cap at once, each cap's answer then the longest safe stride up to it. A
+    most); where that is not safe for every cap, at every stride from 2 to the longest
+    cap at once (one array), each cap's answer then the longest safe stride up to it. A
     stride's bound is the same elementwise arithmetic as one stride's alone and each cap
     gets the first safe stride from its longest down, so the strides are those of a loop
     over the strides tried longest first, bit for bit."""
@@ -148,17 +148,22 @@ def _map_strides(thetas, position, values, rates, bends, caps) -> tuple:
     bending = None if bends is None else np.where(np.isfinite(bends),
                                                   np.maximum(bends, 0.0), 0.0)
 
-    def safe(strides):
-        """Per stride (an array of grid steps) whether every root's bound holds there."""
-        distance = thetas[position + strides] - thetas[position]
-        bound = real + distance[:, None] * rising
+    def safe_at(stride):
+        """Whether every root's bound holds at the stride ``stride`` (grid steps)."""
+        distance = thetas[position + stride] - thetas[position]
+        bound = real + distance * rising
         if bending is not None:
-            bound = bound + (distance * distance)[:, None] * bending
-        return bound.max(axis=1) < -UNSTABLE_TOLERANCE
+            bound = bound + distance * distance * bending
+        return bound.max() < -UNSTABLE_TOLERANCE
 
-    if safe(np.array(tried)).all():  # the longest of each cap (the common case)
+    if all(safe_at(top) for top in tried):  # the longest of each cap (the common case)
         return tuple(top if top >= 2 else 1 for top in tops)
-    every = safe(np.arange(2, tried[-1] + 1))  # entry k: the stride k + 2
+    # Every stride at once (entry k: the stride k + 2), each row the arithmetic of safe_at.
+    distance = thetas[position + 2:position + tried[-1] + 1] - thetas[position]
+    bound = real + distance[:, None] * rising
+    if bending is not None:
+        bound = bound + (distance * distance)[:, None] * bending
+    every = bound.max(axis=1) < -UNSTABLE_TOLERANCE
     out = []
     for top in tops:
         taken = np.flatnonzero(every[:top - 1]) if top >= 2 else ()
