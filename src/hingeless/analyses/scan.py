@@ -403,4 +403,4 @@ def references_at(neighbours, index: int, history) -> tuple:
     if None in wanted:
         return ()
     return tuple(tuple(solved[k] for k in wanted) for solved in neighbours
-                 if all(k in solved for k in wanted))
+                 if solved.keys() >= set(wanted))
