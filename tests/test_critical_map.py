@@ -15,7 +15,8 @@ import pytest
 
 from hingeless.analyses import continuation, lockstep, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
-from hingeless.analyses.continuation import light_step, reference_start
+from hingeless.analyses.continuation import (LIGHT_JACOBIAN_ORDER, light_step,
+                                             reference_start)
 from hingeless.analyses.critical import CriticalOutcome, landings_of, search_critical_pitch
 from hingeless.analyses.linear import UNSTABLE_TOLERANCE
 from hingeless.analyses.scan import (MAP_PASSED, MAP_REACH, MAP_STRIDE, MapScan,
@@ -360,6 +361,31 @@ def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
         np.zeros_like(m) for m in made))  # a stale entry under the twin's id
     z, jacobian = reference_start(0.26, history, ((twin, *other[:3]),), known)
     assert np.array_equal(z, plain[0]) and np.array_equal(jacobian, plain[1])
+
+
+def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
+    # LockstepPath._starts: the common case (three solved steps with tangents) stacked,
+    # with and without references, the others (two steps, a refused reference) point by
+    # point; every start the one-point _start's, to the byte.
+    eqs, near, history, other = _neighbours_paths()
+    path = lockstep.LockstepPath([eqs, near])
+    jumped = dataclasses.replace(other[3], equilibrium=dataclasses.replace(
+        other[3].equilibrium, coordinates=other[3].equilibrium.coordinates + 1.0))
+    requests_ = [EigenvaluesStep(eqs, 0.26, tuple(history)),
+                 EigenvaluesStep(near, 0.26, tuple(other[:3])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history), ((other[3], *other[:3]),)),
+                 EigenvaluesStep(eqs, 0.26, tuple(history), ((jumped, *other[:3]),)),
+                 EigenvaluesStep(eqs, 0.21, tuple(history[1:])),
+                 EigenvaluesStep(near, 0.41, tuple(other[1:]))]
+    points = [0, 1, 0, 0, 0, 1]
+    got = path._starts(points, requests_, LIGHT_JACOBIAN_ORDER)
+    for p, request, (z, jacobian) in zip(points, requests_, got):
+        want_z, want_jacobian = path._start(p, request.theta, request.history,
+                                            LIGHT_JACOBIAN_ORDER, request.references)
+        assert z.tobytes() == want_z.tobytes()
+        assert jacobian.tobytes() == want_jacobian.tobytes()
+    assert not np.array_equal(got[2][0], got[0][0])  # the reference corrects the start
+    assert np.array_equal(got[3][0], got[0][0])  # refused: the prediction alone
 
 
 def test_a_reference_on_another_path_is_refused():

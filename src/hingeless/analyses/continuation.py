@@ -70,7 +70,7 @@ LIGHT_JACOBIAN_ORDER = 2
 its strides are long, where the linear one makes Newton slow."""
 
 
-def reference_start(theta: float, history, references, known=None):
+def reference_start(theta: float, history, references, known=None, prediction=None):
     """Newton's start at θ from ``history`` corrected by nearby points' (a θ_crit map's
     solved neighbours): (z, static Jacobian).
 
@@ -114,15 +114,21 @@ def reference_start(theta: float, history, references, known=None):
         results, kept for the next point that refers to the same (a map point's
         neighbour is the reference of up to four points, often along the same grid
         points): the same numbers, made once. The dict holds the results it is keyed by.
+    prediction : tuple, optional
+        (z, static Jacobian) predicted from ``history`` at θ, made already (the lockstep
+        engine's, for many points at once, with this function's arithmetic); default
+        made here.
 
     Returns
     -------
     tuple or None
         (z, static Jacobian), or None where a reference's error exceeds the step.
     """
-    z = _prediction(theta, history)
+    if prediction is None:
+        prediction = (_prediction(theta, history),
+                      predict_jacobian(theta, history, LIGHT_JACOBIAN_ORDER))
+    z, jacobian = prediction
     step = np.linalg.norm(z - _state(history[-1]))
-    jacobian = predict_jacobian(theta, history, LIGHT_JACOBIAN_ORDER)
     z_error, jacobian_error = 0.0, 0.0
     for reference in references:
         error, size, jacobian_miss = _reference_error(theta, reference, known)

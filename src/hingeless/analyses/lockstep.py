@@ -353,9 +353,7 @@ class LockstepPath:
         n = self.size
         start = None
         if references and history:
-            if len(self._reference_errors) >= 4096:
-                self._reference_errors.clear()
-            start = reference_start(theta, history, references, self._reference_errors)
+            start = reference_start(theta, history, references, self._known_errors())
         if start is not None:
             return start
         if not history:
@@ -366,6 +364,73 @@ class LockstepPath:
                     list(_states([h.equilibrium for h in history])),
                     [getattr(h, "tangent", None) for h in history])
         return z, predict_jacobian(theta, history, jacobian_order)
+
+    def _known_errors(self) -> dict:
+        """The map neighbours' errors kept for ``reference_start`` (at most 4,096)."""
+        if len(self._reference_errors) >= 4096:
+            self._reference_errors.clear()
+        return self._reference_errors
+
+    def _starts(self, points, requests, jacobian_order=1) -> list:
+        """:meth:`_start` of each request (a continuation step of the point ``points[k]``),
+        the common case of the eigenvalues-only steps made for all of them at once: three
+        solved steps at three distinct pitches, the last two with tangents (the cubic
+        Hermite predictor of :func:`~hingeless.analyses.equilibrium.predict` and, with
+        ``jacobian_order`` 2, the quadratic Jacobian of
+        :func:`~hingeless.analyses.continuation.predict_jacobian`; with references,
+        :func:`~hingeless.analyses.continuation.reference_start` corrects them). The
+        arithmetic is theirs, each operation in its order on each point's numbers, so the
+        starts are theirs bit for bit."""
+        starts = [None] * len(requests)
+        common = []
+        for k, request in enumerate(requests):
+            history = request.history
+            if (jacobian_order == 2 and len(history) == 3
+                    and history[1].tangent is not None and history[2].tangent is not None
+                    and len({step.theta for step in history}) == 3):
+                common.append(k)
+            else:
+                starts[k] = self._start(points[k], request.theta, history, jacobian_order,
+                                        getattr(request, "references", ()))
+        if len(common) < 2:
+            for k in common:
+                request = requests[k]
+                starts[k] = self._start(points[k], request.theta, request.history,
+                                        jacobian_order, getattr(request, "references", ()))
+            return starts
+        mine = [requests[k] for k in common]
+        theta = np.array([r.theta for r in mine], dtype=float)
+        pitches = np.array([[step.theta for step in r.history] for r in mine])
+        # predict's cubic Hermite step through the last two solutions and tangents
+        t0, t1 = pitches[:, 1], pitches[:, 2]
+        width = t1 - t0
+        t = (theta - t0) / width
+        t2, t3 = t * t, t * t * t
+        z = ((2.0 * t3 - 3.0 * t2 + 1.0)[:, None]
+             * _states([r.history[1].equilibrium for r in mine])
+             + ((t3 - 2.0 * t2 + t) * width)[:, None]
+             * np.stack([r.history[1].tangent for r in mine])
+             + (-2.0 * t3 + 3.0 * t2)[:, None] * _states([r.history[2].equilibrium
+                                                         for r in mine])
+             + ((t3 - t2) * width)[:, None] * np.stack([r.history[2].tangent for r in mine]))
+        # predict_jacobian's Lagrange extrapolation through the three Jacobians
+        jacobian = 0.0
+        for i in range(3):
+            weight = np.ones(len(mine))
+            for j in range(3):
+                if j != i:
+                    weight *= (theta - pitches[:, j]) / (pitches[:, i] - pitches[:, j])
+            jacobian = jacobian + weight[:, None, None] * np.stack(
+                [r.history[i].static_jacobian for r in mine])
+        for g, (k, request) in enumerate(zip(common, mine)):
+            starts[k] = (z[g], jacobian[g])
+            if getattr(request, "references", ()):
+                corrected = reference_start(request.theta, request.history,
+                                            request.references, self._known_errors(),
+                                            starts[k])
+                if corrected is not None:
+                    starts[k] = corrected
+        return starts
 
     def solve(self, points, thetas, starts):
         """Batched Newton of the points ``points`` at their own θ from ``starts`` (z,
@@ -535,9 +600,8 @@ def answer_steps(requests, runner_of, key_of=structure_key) -> list:
         mine = [requests[k] for k in members]
         if kind in (EigenvaluesStep, ContinuationStep, TrackingStep):
             order = LIGHT_JACOBIAN_ORDER if kind is EigenvaluesStep else 1
-            starts = [runner._start(p, r.theta, r.history, order,
-                                    getattr(r, "references", ())) for p, r in zip(points, mine)]
-            made = runner._steps(points, [r.theta for r in mine], starts, kind)
+            made = runner._steps(points, [r.theta for r in mine],
+                                 runner._starts(points, mine, order), kind)
         elif kind is LockNumberStep:
             starts = [(np.append(r.guess.coordinates, r.guess.inflow), r.jacobian)
                       for r in mine]
