@@ -381,22 +381,16 @@ class LockstepPath:
         :func:`~hingeless.analyses.continuation.reference_start` corrects them). The
         arithmetic is theirs, each operation in its order on each point's numbers, so the
         starts are theirs bit for bit."""
-        starts = [None] * len(requests)
-        common = []
-        for k, request in enumerate(requests):
-            history = request.history
-            if (jacobian_order == 2 and len(history) == 3
-                    and history[1].tangent is not None and history[2].tangent is not None
-                    and len({step.theta for step in history}) == 3):
-                common.append(k)
-            else:
-                starts[k] = self._start(points[k], request.theta, history, jacobian_order,
-                                        getattr(request, "references", ()))
-        if len(common) < 2:
-            for k in common:
-                request = requests[k]
-                starts[k] = self._start(points[k], request.theta, request.history,
-                                        jacobian_order, getattr(request, "references", ()))
+        common = [k for k, r in enumerate(requests) if jacobian_order == 2
+                  and len(r.history) == 3 and r.history[1].tangent is not None
+                  and r.history[2].tangent is not None
+                  and len({step.theta for step in r.history}) == 3]
+        common = common if len(common) > 1 else []
+        chosen = set(common)
+        starts = [None if k in chosen else self._start(
+            points[k], r.theta, r.history, jacobian_order, getattr(r, "references", ()))
+            for k, r in enumerate(requests)]
+        if not common:
             return starts
         mine = [requests[k] for k in common]
         theta = np.array([r.theta for r in mine], dtype=float)
