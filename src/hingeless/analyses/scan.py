@@ -12,6 +12,7 @@ crossing.
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -120,26 +121,54 @@ def _map_stride(thetas, position, values, rates, bends, max_stride):
     Re s + 2 max(ρ, 0) Δθ + max(κ, 0) Δθ² < −:data:`UNSTABLE_TOLERANCE` (ρ its rate over
     the last step, κ the change of the rate over the last two steps per unit θ, 0 while
     unknown; ``bends`` None: no curvature term); one where any root is unstable, near
-    Re s = 0 or without a known rate."""
+    Re s = 0 or without a known rate (:func:`_map_strides` of one cap)."""
+    return _map_strides(thetas, position, values, rates, bends, (max_stride,))[0]
+
+
+def _map_strides(thetas, position, values, rates, bends, caps) -> tuple:
+    """:func:`_map_stride` for each of the caps ``caps`` (most grid steps), the bound made
+    once for all of them: first at each cap's longest stride (to the end of the grid at
+    most); where that is not safe for every cap, at every stride from 2 to the longest
+    cap at once (one array), each cap's answer then the longest safe stride up to it. A
+    stride's bound is the same elementwise arithmetic as one stride's alone and each cap
+    gets the first safe stride from its longest down, so the strides are those of a loop
+    over the strides tried longest first, bit for bit."""
     values = np.asarray(values)
-    if max_stride <= 1 or not values.size or not np.isfinite(rates).all():
-        return 1
+    if not values.size or not np.isfinite(rates).all():
+        return (1,) * len(caps)
     real = values.real
     if real.max() >= -UNSTABLE_TOLERANCE:
-        return 1
+        return (1,) * len(caps)
+    left = len(thetas) - 1 - position
+    tops = [min(cap, left) for cap in caps]
+    tried = sorted({top for top in tops if top >= 2})
+    if not tried:
+        return (1,) * len(caps)
     rising = 2.0 * np.maximum(rates, 0.0)
     bending = None if bends is None else np.where(np.isfinite(bends),
                                                   np.maximum(bends, 0.0), 0.0)
-    # The longest first; a shorter stride is safe wherever a longer one is (the rates and
-    # curvatures taken are >= 0), so the first safe one is the answer.
-    for stride in range(min(max_stride, len(thetas) - 1 - position), 1, -1):
+
+    def safe_at(stride):
+        """Whether every root's bound holds at the stride ``stride`` (grid steps)."""
         distance = thetas[position + stride] - thetas[position]
         bound = real + distance * rising
         if bending is not None:
             bound = bound + distance * distance * bending
-        if bound.max() < -UNSTABLE_TOLERANCE:
-            return stride
-    return 1
+        return bound.max() < -UNSTABLE_TOLERANCE
+
+    if all(safe_at(top) for top in tried):  # the longest of each cap (the common case)
+        return tuple(top if top >= 2 else 1 for top in tops)
+    # Every stride at once (entry k: the stride k + 2), each row the arithmetic of safe_at.
+    distance = thetas[position + 2:position + tried[-1] + 1] - thetas[position]
+    bound = real + distance[:, None] * rising
+    if bending is not None:
+        bound = bound + (distance * distance)[:, None] * bending
+    every = bound.max(axis=1) < -UNSTABLE_TOLERANCE
+    out = []
+    for top in tops:
+        taken = np.flatnonzero(every[:top - 1]) if top >= 2 else ()
+        out.append(int(taken[-1]) + 2 if len(taken) else 1)
+    return tuple(out)
 
 
 MAP_PASSED = 2
@@ -150,18 +179,20 @@ strides (on the 12 × 12 map of ``seed-eq15`` 1 gives 8.56 analyses per point, 2
 8.19; the same crossings)."""
 
 
-def _referenced_stride(thetas, position, values, rates, bends, reach, stride, neighbours,
-                       history):
+def _referenced_stride(position, longest, stride, neighbours, keys, history):
     """The stride of a map point's scan (:func:`_scan_steps`) to the farthest grid point,
-    up to ``reach`` grid steps, that the stride bound of :func:`_map_stride` allows and the
-    ``neighbours`` solved along with every grid point of ``history`` (so that the step's
-    Newton starts from their references, :func:`references_at`); ``stride`` (the scan's
-    own) where there is none farther."""
-    longest = _map_stride(thetas, position, values, rates, bends, reach)
+    up to ``longest`` grid steps (the longest the stride bound of :func:`_map_stride`
+    allows within the reach), that the ``neighbours`` solved along with every grid point
+    of ``history`` (so that the step's Newton starts from their references,
+    :func:`references_at`), passing over at most :data:`MAP_PASSED` of that neighbour's
+    solved grid points (``keys``: each neighbour's solved grid indices, ascending);
+    ``stride`` (the scan's own) where there is none farther."""
     for candidate in range(longest, stride, -1):
         end = position + candidate
-        for solved in neighbours:
-            inside = sum(1 for k in solved if position < k < end)
+        for solved, indices in zip(neighbours, keys):
+            if end not in solved:
+                continue
+            inside = bisect_left(indices, end) - bisect_right(indices, position)
             if inside <= MAP_PASSED and references_at((solved,), end, history):
                 return candidate
     return stride
@@ -274,27 +305,30 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     careful_until = 0  # revisit every grid point up to here (after a stride saw a change)
     accepted = 1  # the map scan: grid steps of the last step taken
     seen = None  # (position, result) of the stride's end, to reuse on the way back
-    landings = np.array(sorted(set(map_scan.landings)) if map_scan else [], dtype=int)
+    landings = sorted(set(map_scan.landings)) if map_scan else []
     # The grid indices of the last three steps asked for, as critical_steps keeps them
     # (None: a step of the continuation to the start, off the grid), for the references.
     history = [] if map_scan is None else \
         ([None] * (len(continuation_path([float(thetas[0])])[0]) - 1) + [0])[-3:]
     reach = 0 if map_scan is None or map_scan.max_stride <= 1 or not map_scan.neighbours \
         else MAP_REACH * map_scan.max_stride
+    # The neighbours' solved grid indices, ascending (they are done: their scans are fixed).
+    keys = [sorted(solved) for solved in map_scan.neighbours] if reach > 1 else []
     while position < len(thetas) - 1:
         if position < careful_until:
             # every grid point the stride that went back skipped: its bound proved wrong
             stride = 1
         elif map_scan is not None:
-            stride = _map_stride(thetas, position, before_values, rates, bends,
-                                 map_scan.max_stride)
-            stride = min(stride, MAP_GROWTH * accepted)
+            # The stride bound of the scan's own cap and of the reach, made once.
+            own, longest = _map_strides(thetas, position, before_values, rates, bends,
+                                        (map_scan.max_stride, reach))
+            stride = min(own, MAP_GROWTH * accepted)
             if reach > 1:
-                stride = _referenced_stride(thetas, position, before_values, rates, bends,
-                                            reach, stride, map_scan.neighbours, history)
-            ahead = landings[landings > position]
-            if ahead.size:
-                stride = min(stride, int(ahead[0]) - position)
+                stride = _referenced_stride(position, longest, stride, map_scan.neighbours,
+                                            keys, history)
+            ahead = bisect_right(landings, position)
+            if ahead < len(landings):
+                stride = min(stride, landings[ahead] - position)
         else:
             stride = _stride(thetas, position, before_values, rates, max_stride)
         start_position, position = position, position + stride
@@ -311,12 +345,16 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
         current = np.asarray(now.eigenvalues)
         ratio = 0.0 if previous_step is None else (theta - before.theta) / previous_step
         index = match_roots(predict_roots(before_values, previous_values, ratio), current)
-        inside = counted(current)
-        hit = np.flatnonzero(inside)
-        unstable_excluded = (current.real > UNSTABLE_TOLERANCE) & ~inside
-        was = np.zeros(len(current), dtype=bool)
-        was[index] = flagged  # each root's flag follows it to its continuation
-        new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        unstable_excluded = current.real > UNSTABLE_TOLERANCE
+        if unstable_excluded.any():
+            inside = counted(current)
+            hit = np.flatnonzero(inside)
+            unstable_excluded &= ~inside
+            was = np.zeros(len(current), dtype=bool)
+            was[index] = flagged  # each root's flag follows it to its continuation
+            new_excluded = np.flatnonzero(unstable_excluded & ~was)
+        else:  # every root stable (the counted ones are among the unstable): none
+            hit = new_excluded = _NONE
         if stride > 1 and (hit.size or new_excluded.size):
             # A root turned unstable somewhere in the skipped grid points: go back and
             # visit them one by one, so that the crossing and the excluded roots are
@@ -351,6 +389,10 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
     return result
 
 
+_NONE = np.zeros(0, dtype=np.intp)
+"""No root (the scan's empty index arrays)."""
+
+
 def references_at(neighbours, index: int, history) -> tuple:
     """The references of a map point's continuation step to the grid index ``index`` from
     its solutions at the grid indices ``history`` (oldest first; None: off the grid)
@@ -361,4 +403,4 @@ def references_at(neighbours, index: int, history) -> tuple:
     if None in wanted:
         return ()
     return tuple(tuple(solved[k] for k in wanted) for solved in neighbours
-                 if all(k in solved for k in wanted))
+                 if solved.keys() >= set(wanted))
