@@ -9,6 +9,7 @@ the coupled system's time response against the Floquet exponent. docs/validation
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -20,8 +21,8 @@ import scipy.optimize
 from hingeless.analyses.ground_resonance import (floquet_stability, multiblade_matrices,
                                                  multiblade_stability, rotating_matrices,
                                                  rotor_stability)
-from hingeless.analyses.rotor_sweep import rotor_sweep
-from hingeless.errors import CaseFileError, ParameterError
+from hingeless.analyses.rotor_sweep import largest_branch_at, rotor_sweep
+from hingeless.errors import CaseFileError, ConvergenceError, ParameterError
 from hingeless.model.rotor import (LagBlade, RotorCase, Support, load_rotor_case,
                                    rotor_case_from_mapping)
 
@@ -342,3 +343,44 @@ def test_an_isotropic_multiblade_sweep_has_continuous_named_branches():
     later = rotor_sweep(case, np.linspace(160.0, 400.0, 25))
     for rpm, root, twin in _shared(later, sweep):
         assert twin.name == root.name, rpm
+
+
+def test_a_speed_whose_roots_pair_with_no_named_branch_is_one_line_not_max_of_nothing():
+    """Between two speeds, the branch of the largest root is the multiblade root with the
+    largest real part there (every multiblade branch is named); a sweep none of whose
+    branches is named (which no sweep makes: the guard of largest_branch_at) is one
+    message naming the speed, not max() of an empty sequence."""
+    case = _case(lag_damping=1000.0, support_damping=2e4)
+    sweep = rotor_sweep(case, [200.0, 250.0])
+    branch, real = largest_branch_at(sweep, 225.0)
+    assert real == multiblade_stability(case, 225.0).max_real
+    steps, tracked, _ = sweep.tracking
+    unnamed = dataclasses.replace(sweep, names=(), tracking=(steps, tracked, ()))
+    with pytest.raises(ConvergenceError) as error:
+        largest_branch_at(unnamed, 225.0)
+    assert str(error.value) == ("the roots at 225 rpm pair with none of the sweep's named "
+                                "branches; the peak there cannot be named")
+
+
+def test_a_band_search_gathers_its_branch_once():
+    """The function a band's Brent search calls reads the branch's samples once, when it
+    is made, and then one sample's vector a call; the real part it gives is that of a
+    root at that speed."""
+    from hingeless.analyses.rotor_sweep import _real_between
+
+    class Reads(list):
+        count = 0
+
+        def __getitem__(self, index):
+            Reads.count += 1
+            return super().__getitem__(index)
+
+    case = _case(lag_damping=1000.0, support_damping=2e4)
+    sweep = rotor_sweep(case, np.linspace(200.0, 250.0, 6))
+    steps, tracked, keys = sweep.tracking
+    real = _real_between(case, "multiblade", Reads(steps), tracked, keys[0])
+    made = Reads.count
+    assert made == 2 * 6  # each sample's speed and value
+    for rpm in (201.0, 215.0, 233.0, 249.0):
+        assert real(rpm) in [r.real for r in multiblade_stability(case, rpm).roots]
+    assert Reads.count - made == 4  # one vector a call

@@ -29,6 +29,7 @@ from hingeless.analyses.ground_resonance import (FloquetModes, floquet_modes, fl
 from hingeless.analyses.rotor_roots import (RotorRoot, RotorStability, fixed_frame_weights,
                                             rotating_weights)
 from hingeless.analyses.tracking import TrackedBranches, assign, track_branches
+from hingeless.errors import ConvergenceError
 from hingeless.model.rotor import NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase
 
 __all__ = ["UnstableBand", "SlowGrowth", "RotorSweep", "rotor_sweep", "largest_branch_at",
@@ -389,21 +390,27 @@ def slow_growth_of(case: RotorCase, points) -> SlowGrowth | None:
     return found
 
 
-def _continuing(steps, tracked: TrackedBranches, key: int, rpm: float):
-    """Branch ``key``'s mode vector at the sweep speed nearest ``rpm`` that has it, and its
-    value at ``rpm`` predicted by linear interpolation between the bracketing ones: what a
-    root at ``rpm`` is paired with (:func:`~hingeless.analyses.tracking.assign`)."""
+def _continuation(steps, tracked: TrackedBranches, key: int):
+    """What a root at a speed between the sweep's is paired with on branch ``key``
+    (:func:`~hingeless.analyses.tracking.assign`): a function of the speed [rpm] giving the
+    branch's mode vector at the sweep speed nearest it that has one, and its value there
+    predicted by linear interpolation between the bracketing ones. The branch's samples
+    are gathered once, here, for every call (a band's Brent search makes dozens)."""
     at = [s for s in range(len(steps)) if tracked.index[s, key] >= 0]
     rpms = np.array([steps[s].rpm for s in at])
     values = np.array([steps[s].values[tracked.index[s, key]] for s in at])
-    if len(at) > 1:
-        k = int(np.clip(np.searchsorted(rpms, rpm), 1, len(at) - 1))
-        t = (rpm - rpms[k - 1]) / (rpms[k] - rpms[k - 1])
-        predicted = (1 - t) * values[k - 1] + t * values[k]
-        near = k if abs(rpms[k] - rpm) < abs(rpms[k - 1] - rpm) else k - 1
-    else:
-        predicted, near = values[0], 0
-    return steps[at[near]].vectors[:, tracked.index[at[near], key]], predicted
+
+    def continuing(rpm: float):
+        if len(at) > 1:
+            k = int(np.clip(np.searchsorted(rpms, rpm), 1, len(at) - 1))
+            t = (rpm - rpms[k - 1]) / (rpms[k] - rpms[k - 1])
+            predicted = (1 - t) * values[k - 1] + t * values[k]
+            near = k if abs(rpms[k] - rpm) < abs(rpms[k - 1] - rpm) else k - 1
+        else:
+            predicted, near = values[0], 0
+        return steps[at[near]].vectors[:, tracked.index[at[near], key]], predicted
+
+    return continuing
 
 
 def largest_branch_at(sweep: RotorSweep, rpm: float) -> tuple[int, float]:
@@ -430,17 +437,31 @@ def largest_branch_at(sweep: RotorSweep, rpm: float) -> tuple[int, float]:
         Its index in ``sweep.names``.
     real : float
         Its root's real part at ``rpm`` [1/s].
+
+    Raises
+    ------
+    hingeless.errors.ConvergenceError
+        If no named branch is paired with a root at ``rpm``, which no sweep reaches: the
+        pairing is a complete assignment of min(branches, roots) >= 1 pairs; by multiblade
+        every tracked branch is named (and a real system has a root with ω >= 0); by
+        Floquet the count of multipliers never changes, so every branch is paired, and of
+        a conjugate pair at least one is named. The guard gives a map point's one-line
+        message (:func:`~hingeless.studies.rotor_map.rotor_map` records it as failed)
+        rather than ``max`` of an empty sequence.
     """
     steps, tracked, keys = sweep.tracking
     step = _step(sweep.case, float(rpm), sweep.method)
     columns = [c for c in range(tracked.branches) if np.any(tracked.index[:, c] >= 0)]
-    pairs = [_continuing(steps, tracked, c, float(rpm)) for c in columns]
+    pairs = [_continuation(steps, tracked, c)(float(rpm)) for c in columns]
     found = assign(np.column_stack([vector for vector, _ in pairs]), step.values,
                    step.vectors, predicted=np.array([value for _, value in pairs]),
                    weights=step.weights)
     root_of = dict(zip(columns, (int(j) for j in found.index)))
     named = sorted((sweep.names[b], b, step.real(root_of[key])) for b, key in enumerate(keys)
                    if root_of.get(key, -1) >= 0)
+    if not named:  # not reached: see Raises
+        raise ConvergenceError(f"the roots at {float(rpm):g} rpm pair with none of the "
+                               "sweep's named branches; the peak there cannot be named")
     _, branch, real = max(named, key=lambda item: item[2])  # the first name of a tie
     return branch, float(real)
 
@@ -449,11 +470,12 @@ def _real_between(case: RotorCase, method: str, steps, tracked: TrackedBranches,
     """The real part [1/s] of branch ``key``'s root at any speed between the sweep's: the
     roots there paired (:func:`~hingeless.analyses.tracking.assign`) with the branch's
     vector at the nearest sweep speed that has it, its value predicted by linear
-    interpolation between the bracketing ones (:func:`_continuing`)."""
+    interpolation between the bracketing ones (:func:`_continuation`)."""
+    continuing = _continuation(steps, tracked, key)
 
     def real(rpm: float) -> float:
         step = _step(case, rpm, method)
-        vector, predicted = _continuing(steps, tracked, key, rpm)
+        vector, predicted = continuing(rpm)
         found = assign(vector[:, None], step.values, step.vectors,
                        predicted=np.array([predicted]), weights=step.weights)
         return step.real(int(found.index[0]))
