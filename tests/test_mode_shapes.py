@@ -192,6 +192,9 @@ def test_cli_draws_the_mode_shape(tmp_path, command):
       "{tmp}/s.png"], ["one --theta VALUE"]),
     (["campbell", "--speed", "0:1:3", "--shape-speed", "0.7", "--mode-shape", "lag 1",
       "--plot-shape", "{tmp}/s.png"], ["--shape-speed", "0.5"]),
+    (["campbell", "--mode-shape", "lag 1", "--plot-shape", "{tmp}/s.gif"], [".png"]),
+    (["campbell", "--mode-shape", "lag 1", "--plot-shape", "{tmp}/"],
+     ["--plot-shape", "path separator"]),
 ])
 def test_cli_shape_options_are_checked_before_computing(tmp_path, monkeypatch, args, words):
     import hingeless.interfaces.cli_campbell as cli_campbell
@@ -208,3 +211,19 @@ def test_cli_shape_options_are_checked_before_computing(tmp_path, monkeypatch, a
     assert len(lines) == 1 and lines[0].startswith("hingeless: error:")
     for word in words:
         assert word in lines[0]
+
+
+def test_campbell_probes_each_output_file_once(tmp_path, monkeypatch):
+    """Each output's folder is probed once (a file made and removed), --plot-shape's too."""
+    import hingeless.validation as validation
+
+    probed = []
+    probe = validation._probe_directory
+    monkeypatch.setattr(validation, "_probe_directory",
+                        lambda directory, option, target: probed.append(option)
+                        or probe(directory, option, target))
+    result = _run("campbell", "--speed", "0:1:3", "--set", "modes=2", "--mode-shape", "lag 1",
+                  "--plot-shape", str(tmp_path / "s.png"), "--csv", str(tmp_path / "c.csv"))
+    assert result.exit_code == 0, result.stderr
+    assert sorted(probed) == ["--csv", "--plot-shape"]
+    assert (tmp_path / "s.png").stat().st_size > 10_000

@@ -147,8 +147,10 @@ def campbell_command(
                    ((plot, "--plot"), (csv, "--csv"), (out, "--out"),
                     (plot_shape, "--plot-shape")) if path is not None]
         _distinct(outputs)
-        # Writable before anything is computed; --plot-shape's suffix with --mode-shape.
-        checkers = {"--plot": check_plot_file, "--out": check_netcdf_file}
+        # Writable before anything is computed, each once (--plot-shape's pairing with
+        # --mode-shape and the root's name by check_shape_options).
+        checkers = {"--plot": check_plot_file, "--out": check_netcdf_file,
+                    "--plot-shape": check_plot_file}
         checked = {option: checkers.get(option, check_output_file)(path, option)
                    for path, option in outputs}
         plot, csv, out, plot_shape = (checked.get(option) for option in (
@@ -159,7 +161,7 @@ def campbell_command(
                 "--set lock_number has no effect in vacuo: campbell has the aerodynamic loads"
                 " only with --aero or --theta")
         resolved = _case(case, settings, model, False)
-        check_shape_options(mode_shape, plot_shape, resolved)
+        check_shape_options(mode_shape, plot_shape, resolved, file_checked=True)
         at = _shape_speed(shape_speed, speeds, mode_shape)
         _progress(f"solving {len(speeds)} rotor speeds ...", json_output)
         result = campbell(resolved, speeds, theta=pitch, aero=with_air)

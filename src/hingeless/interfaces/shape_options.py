@@ -33,8 +33,13 @@ _NAME = re.compile(r"^(?:(flap|lag|torsion) (\d+)(?: \(2nd real\))?|(?:flap|lag|
                    r"\(new root\)|inflow)(?: \(\d+\))?$")
 
 
-def check_shape_options(name: str | None, path: str | Path | None, case) -> None:
+def check_shape_options(name: str | None, path: str | Path | None, case, *,
+                        file_checked: bool = False) -> None:
     """Check ``--mode-shape``/``--plot-shape`` before anything is computed.
+
+    ``file_checked``: the command has checked ``--plot-shape``'s file already (with its
+    other outputs, :func:`~hingeless.validation.check_plot_file`), so it is not probed
+    again.
 
     Raises
     ------
@@ -51,7 +56,8 @@ def check_shape_options(name: str | None, path: str | Path | None, case) -> None
             "--plot-shape", "--mode-shape")
         raise ParameterError(f"{given} needs {missing} (the root to draw and the file to "
                              "draw it in go together)")
-    check_plot_file(path, "--plot-shape")
+    if not file_checked:
+        check_plot_file(path, "--plot-shape")
     options = case.options
     rigid = options.model == "rigid"
     counts = {"flap": 1 if rigid else options.modes, "lag": 1 if rigid else options.modes,
