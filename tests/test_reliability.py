@@ -307,6 +307,34 @@ def test_cli_capping_the_default_chunks_says_how_to_get_more(recorded_pools):
             " --chunk-size makes more") in result.stderr
 
 
+def test_a_store_that_cannot_be_opened_is_the_error_alone_without_the_capped_note(
+        recorded_pools, tmp_path):
+    # The store is checked before the --workers note is said: a refused --out or --resume
+    # is one line, and a finished file resumed computes nothing, so it caps nothing.
+    out = str(tmp_path / "s.nc")
+    sweep = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001:0.003:3", "--critical",
+             "--theta", "0:0.05", "--chunk-size", "1", "--workers", "1000"]
+    result = run(*sweep, "--out", out, "--resume")
+    assert result.exit_code == 2
+    assert result.stderr == (f"hingeless: error: --resume: nothing to resume at {out} (no "
+                             f"chunks in {out}.parts and no finished file); run without "
+                             "--resume to start\n")
+    assert run(*sweep, "--out", out).exit_code == 0
+    assert recorded_pools == [3]
+    for other, said in (([], "exists: add --resume"),
+                        (["--resume", "--set", "lambda_lag=0.12"], "a different sweep")):
+        result = run(*sweep, *other, "--out", out)
+        assert result.exit_code == 2
+        lines = result.stderr.splitlines()
+        assert len(lines) == 1 and lines[0].startswith("hingeless: error: "), lines
+        assert said in lines[0]
+    result = run(*sweep, "--out", out, "--resume")
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == (f"hingeless: resuming {out}: 3 of 3 grid points are done and "
+                             "reused\n")
+    assert recorded_pools == [3]  # nothing computed again
+
+
 def test_report_caps_its_workers(monkeypatch, tmp_path):
     import concurrent.futures as cf
 

@@ -196,20 +196,24 @@ def sweep_command(
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
             out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
+        capped_note = None  # said once the store is checked (its errors come alone)
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
             more = ("" if chunk_size is not None or spec.chunk_points == 1 else
                     f" of {spec.chunk_points} points; a smaller --chunk-size makes more")
-            _err(f"hingeless: --workers {workers} capped at {capped}: the sweep has "
-                 f"{spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks){more}")
+            capped_note = (f"hingeless: --workers {workers} capped at {capped}: the sweep has"
+                           f" {spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks)"
+                           f"{more}")
             workers = capped
         bar = ProgressBar(_interactive() and not json_output)
         client = None
         first = []
 
         def progress(done, total):
-            if not first:
+            if not first:  # the store (if any) is open: nothing is refused any more
                 first.append(done)
+                if capped_note is not None and done < total:  # only if workers will run
+                    _err(capped_note)
                 if resume:
                     _err(f"hingeless: resuming {out}: {done} of {total} grid points are done "
                          "and reused" + ("" if done == total else "; computing the rest"))
