@@ -126,6 +126,9 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
                                  "--resume"])
     assert result.exit_code == 2
     assert result.stderr.count("\n") == 1 and "different sweep" in result.stderr
+    assert result.stderr.endswith("(case.coupling 1.0 there, 0.5 here); give the same --set "
+                                  "coupling (or case file) to resume it, or choose another "
+                                  "--out\n")
     with pytest.raises(StoreError, match="partial sweep"):
         sweeps.sweep(**LIBRARY, out=out)  # without --resume
     assert snapshot(tmp_path) == before
@@ -218,6 +221,58 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     assert "add --chunk-size 1 to resume it" in result.stderr
     result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
     assert result.exit_code == 0, result.stderr
+
+
+SMALL = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001:0.003:3", "--critical",
+         "--theta", "0:0.05"]  # the default chunks: 3 of one point
+
+
+def test_the_same_command_resumes_its_default_chunks(tmp_path, monkeypatch):
+    # Without --chunk-size the chunks are the default's, recomputed the same from the same
+    # options (the grid's size, the kind, the base case's jet bytes against a fixed 1 GiB),
+    # so the same command with --resume is never refused; it ends identical to one run.
+    whole = tmp_path / "whole.nc"
+    assert runner.invoke(app, [*SMALL, "--out", str(whole)]).exit_code == 0
+    out = tmp_path / "s.nc"
+    original, calls = sweeps.run_chunk, []
+
+    def stop_at_the_second(spec, index):
+        calls.append(index)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return original(spec, index)
+
+    monkeypatch.setattr(sweeps, "run_chunk", stop_at_the_second)
+    result = runner.invoke(app, [*SMALL, "--out", str(out)])
+    assert "interrupted: 1 of 3 chunks (1 of 3 grid points) are kept" in result.stderr
+    monkeypatch.setattr(sweeps, "run_chunk", original)
+    result = runner.invoke(app, [*SMALL, "--out", str(out), "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert "1 of 3 grid points are done and reused" in result.stderr
+    xr.testing.assert_identical(xr.load_dataset(out), xr.load_dataset(whole))
+
+
+def test_a_store_of_another_version_says_which_made_it(tmp_path):
+    # The one refusal of the same command: chunks another hingeless made are not mixed
+    # with this one's; the message says so rather than to change the options.
+    import hashlib
+    import json
+
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+    manifest = tmp_path / "s.nc.parts" / "manifest.json"
+    data = json.loads(manifest.read_text())
+    this = data["spec"]["hingeless_version"]
+    data["spec"]["hingeless_version"] = "0.1.0"
+    data["digest"] = hashlib.sha256(json.dumps(data["spec"], sort_keys=True, separators=(
+        ",", ":")).encode()).hexdigest()
+    manifest.write_text(json.dumps(data))
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1
+    assert result.stderr.endswith(
+        f'(hingeless_version "0.1.0" there, "{this}" here); it was made by hingeless 0.1.0 '
+        f"and this is {this}: finish it with that version, or choose another --out\n")
 
 
 def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give(tmp_path):

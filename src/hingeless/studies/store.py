@@ -136,13 +136,47 @@ def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     return "; ".join(parts)
 
 
+#: The command-line option of each entry of a sweep's specification (``case.X``: ``--set X``).
+_OPTION_OF = {"kind": "--critical", "axes": "--grid", "theta": "--theta",
+              "theta_range": "--theta", "chunk_points": "--chunk-size", "band": "--band",
+              "min_growth": "--min-growth", "scan_stride": "--scan-stride",
+              "case.name": "--case", "case.model": "--model",
+              "case.lock_number": "--set lock_number (or --vacuum)"}
+
+
+def _options_of(keys) -> list:
+    """The command-line options that give the entries ``keys`` of a specification, each
+    once, in the order of ``keys``."""
+    options = []
+    for key in keys:
+        option = _OPTION_OF.get(key) or (f"--set {key.split('.')[1]}"
+                                         if key.startswith("case.") else key)
+        if option not in options:
+            options.append(option)
+    return options
+
+
 def _resume_advice(stored: dict, current: dict) -> str:
     """What to do when ``--resume`` finds another sweep's store or file: the
     ``--chunk-size`` it was made with if that is the only difference (e.g. an earlier
-    default), else the same sweep or another ``--out``."""
-    if [key for key, _, _ in differences(stored, current)] == ["chunk_points"]:
+    default); the version that made it if that differs (chunks of two versions are not
+    mixed); else the options that differ (``--chunk-size`` only alone: with others it is
+    the default that follows the grid), given as they were, or another ``--out``."""
+    if not stored:  # not a hingeless sweep file
+        return "choose another --out"
+    keys = [key for key, _, _ in differences(stored, current)]
+    if keys == ["chunk_points"]:
         return f"add --chunk-size {stored['chunk_points']} to resume it"
-    return "use the same case, --set, --grid and --theta, or choose another --out"
+    made_by, this = stored.get("hingeless_version"), current.get("hingeless_version")
+    if "hingeless_version" in keys:
+        return (f"it was made by hingeless {made_by or '(unknown version)'} and this is "
+                f"{this}: finish it with that version, or choose another --out")
+    # With others, chunk_points is the default that follows the grid, not an option given.
+    options = _options_of([key for key in keys if key != "chunk_points"])
+    shown = ", ".join(options[:-1]) + " and " + options[-1] if len(options) > 1 else options[0]
+    case = any(key.startswith("case.") and key not in _OPTION_OF for key in keys)
+    return (f"give the same {shown}{' (or case file)' if case else ''} to resume it, or "
+            "choose another --out")
 
 
 class SweepStore:
