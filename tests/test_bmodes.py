@@ -100,6 +100,17 @@ def test_multipliers_and_rpm_mult_are_applied(tmp_path):
     assert scaled.columns["mass_den"] == [1.5 * v for v in plain.columns["mass_den"]]
 
 
+@pytest.mark.parametrize("rpm", [-5.0, math.nan, math.inf])
+def test_a_speed_given_that_is_not_one_is_named_as_given(tmp_path, rpm):
+    # rpm= is the caller's, not the deck's rot_rpm * rpm_mult; nothing is written.
+    deck = _own_deck(tmp_path)
+    with pytest.raises(ParameterError) as error:
+        convert_bmodes(deck, tmp_path / "case.toml", rpm=rpm)
+    assert str(error.value) == (f"rpm must be a finite number >= 0 [rev/min] (0: the blade "
+                                f"at rest), got {rpm:g}")
+    assert not (tmp_path / "case.toml").exists()
+
+
 def _pybmodes_frequencies(deck: Path, nodes: int = 401) -> np.ndarray:
     models = pytest.importorskip("pybmodes.models")
     with warnings.catch_warnings():

@@ -527,6 +527,7 @@ def test_implausible_groups_warn(settings, words):
         assert word in lines[0], lines[0]
 
 
+EXAMPLES = str(Path(__file__).resolve().parents[1] / "examples")
 ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
                  / "ground-resonance-hingeless.toml")
 
@@ -549,6 +550,21 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     (["simulate", "--rtol", "1"], "--rtol must be a number from 2.2e-14 (about "
                                   "100 times the machine epsilon) to below 1, got 1.0"),
     (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.2e-14"),
+    # Checked before the deck is read (deck.bmi is not there), not as the written case's
+    # [rotor] keys or the deck's rot_rpm.
+    (["convert", "bmodes", "deck.bmi", "--blades", "0"],
+     "--blades must be an integer from 1 to 20, got 0"),
+    (["convert", "bmodes", "deck.bmi", "--rpm", "nan"],
+     "--rpm must be a finite number >= 0 [rev/min] (0: the blade at rest), got nan"),
+    (["convert", "bmodes", "deck.bmi", "--out", EXAMPLES],  # a folder: named so, not by suffix
+     f"--out: {EXAMPLES} is a directory; give the path of a file"),
+    (["simulate", "--output", EXAMPLES], f"--output: {EXAMPLES} is a directory; give the path"),
+    (["report", "--format", "png,gif"],
+     "--format must list png, svg, pdf (comma-separated), got 'gif'"),
+    (["report", "--aero", "foo"],
+     "--aero must be one of greenberg, quasi-steady, steady, got 'foo'"),
+    (["report", "--output", ""], "--output must be the path of a folder, got ''"),
+    (["rotor", "--case", ""], "cannot read rotor case '': give the path of a .toml file"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:

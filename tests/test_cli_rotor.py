@@ -100,6 +100,20 @@ def test_not_a_rotor_case(tmp_path):
     assert result.exit_code == 2 and "not a rotor case" in result.stderr
 
 
+def test_a_case_file_that_is_not_text_or_not_given_is_one_line(tmp_path):
+    binary = tmp_path / "case.toml"
+    binary.write_bytes(b"[support]\nmass_x = \xff\xfe\n")
+    for case, message in ((str(binary), f"{binary}: not UTF-8 text (bad byte at offset 19)"),
+                          ("", "cannot read rotor case '': give the path of a .toml file")):
+        result = _run("--case", case)
+        assert result.exit_code == 2
+        assert result.stderr == f"hingeless: error: {message}\n"
+    marked = tmp_path / "bom.toml"  # a byte-order mark, as some editors write: read
+    marked.write_bytes(b"\xef\xbb\xbf" + ISOTROPIC.encode())
+    result = _run("--case", str(marked), "--rpm", "200")
+    assert result.exit_code == 0, result.stderr
+
+
 def test_parse_rpm():
     assert parse_rpm("100:200:3") == [100.0, 150.0, 200.0]
     assert parse_rpm("230") == [230.0]

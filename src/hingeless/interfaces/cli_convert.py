@@ -10,14 +10,16 @@ one-line error naming the file, the column and the station, with exit status 2.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from hingeless.interfaces.cli_output import _out, _reported_errors
-from hingeless.errors import HingelessError
+from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.bmodes import CONVENTIONS, convert_bmodes
+from hingeless.model.dimensional import MAX_CASE_BLADES
 from hingeless.model.parameters import load_case
 from hingeless.validation import check_output_file, check_suffix
 
@@ -32,15 +34,20 @@ convert_app = typer.Typer(
 @convert_app.command("bmodes")
 def bmodes_command(
     deck: Annotated[Path, typer.Argument(
+        metavar="FILE.bmi",
         help="The BModes/pyBModes main file (.bmi); its section-property file is read from "
              "the name it gives, relative to its folder.")],
     out: Annotated[str | None, typer.Option(
-        "--out", help="The case file to write (.toml); default: the deck's name with .toml "
-                      "in the current folder. The section table goes beside it, "
-                      "<stem>-sections.csv.")] = None,
+        "--out", metavar="CASE.toml",
+        help="The case file to write (.toml); default: the deck's name with .toml in the "
+             "current folder. The section table goes beside it, <stem>-sections.csv.")
+    ] = None,
     blades: Annotated[int, typer.Option(
-        help="Number of blades (a deck has none; in vacuo it changes nothing).")] = 3,
+        "--blades", metavar="N",
+        help="Number of blades, 1 to 20 (a deck has none; in vacuo it changes nothing).")
+    ] = 3,
     rpm: Annotated[float | None, typer.Option(
+        "--rpm", metavar="RPM",
         help="Rotor speed to write instead of the deck's [rev/min] (a deck at rest, "
              "rot_rpm = 0, converts to rpm = 0: the blade at rest, its frequencies in "
              "Hz).")] = None,
@@ -50,9 +57,17 @@ def bmodes_command(
     Prints the files written and every convention applied (stations, mass radii, twist
     and offset signs, hub radius as the root cutout, what is not used)."""
     with _reported_errors():
-        if out is not None:
+        # The options typed, before the deck is read (not as the written case's keys).
+        if not 1 <= blades <= MAX_CASE_BLADES:
+            raise ParameterError(f"--blades must be an integer from 1 to {MAX_CASE_BLADES}, "
+                                 f"got {blades}")
+        if rpm is not None and not (math.isfinite(rpm) and rpm >= 0.0):
+            raise ParameterError(f"--rpm must be a finite number >= 0 [rev/min] (0: the blade "
+                                 f"at rest), got {rpm:g}")
+        if out is not None:  # as typed: "case.toml/" is refused; a folder before a suffix
+            target = check_output_file(out, "--out")
             check_suffix(out, (".toml",), "--out")  # the case file
-            out = check_output_file(out, "--out")  # as typed: "case.toml/" is refused
+            out = target
         case_file, csv_file = convert_bmodes(deck, out, blades=blades, rpm=rpm)
         try:
             case = load_case(case_file)

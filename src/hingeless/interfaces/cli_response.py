@@ -50,8 +50,9 @@ from hingeless.interfaces.cli_output import (
     _validity,
 )
 from hingeless.errors import ParameterError
-from hingeless.validation import (check_output_directory, check_output_file, check_plot_file,
-                                  check_suffix)
+from hingeless.model.parameters import AERODYNAMIC_MODELS
+from hingeless.validation import (PLOT_SUFFIXES, check_output_directory, check_output_file,
+                                  check_plot_file, check_suffix)
 
 __all__ = ["parse_disturbances"]
 
@@ -214,10 +215,12 @@ def simulate(
     with _reported_errors():
         theta_value = _one_theta(theta)
         check_run(duration, samples, bound, rtol=rtol, names=RUN_OPTIONS)
-        outputs = [(p, check_suffix(p, OUTPUT_SUFFIXES, "--output")) for p in (output or [])]
         # Every output path is checked before anything is computed, as typed ("r.nc/" is
-        # refused), then taken as a Path.
-        outputs = [(check_output_file(p, "--output"), suffix) for p, suffix in outputs]
+        # refused), then its suffix (a folder is named as such, as check_plot_file does),
+        # then taken as a Path.
+        outputs = [(check_output_file(p, "--output"), check_suffix(p, OUTPUT_SUFFIXES,
+                                                                   "--output"))
+                   for p in (output or [])]
         if plot is not None:
             plot = check_plot_file(plot)
         try:
@@ -317,8 +320,8 @@ def _file_times(folder: Path) -> dict:
 
 
 def report(
-    output: Annotated[Path, typer.Option(
-        "--output", metavar="DIR", help="Folder to write (created).")] = Path("report"),
+    output: Annotated[str, typer.Option(
+        "--output", metavar="DIR", help="Folder to write (created).")] = "report",
     quick: Annotated[bool, typer.Option(
         "--quick", help="Small version for CI: N = 3, coarse grids, short responses "
                         "(numbers not converged).")] = False,
@@ -348,10 +351,20 @@ def report(
     with _reported_errors():
         extensions = tuple(e.strip().lower().lstrip(".") for e in formats.split(",")
                            if e.strip())
+        figures = tuple(suffix.lstrip(".") for suffix in PLOT_SUFFIXES)
         if not extensions:
             raise ParameterError("--format must list at least one of png, svg, pdf")
+        for extension in extensions:  # named as typed (the library's names are its own)
+            if extension not in figures:
+                raise ParameterError(f"--format must list {', '.join(figures)} (comma-"
+                                     f"separated), got {extension!r}")
+        for model in aero or ():
+            if model not in AERODYNAMIC_MODELS:
+                raise ParameterError(f"--aero must be one of "
+                                     f"{', '.join(AERODYNAMIC_MODELS)}, got {model!r}")
         check_workers(workers, "--workers")
-        check_output_directory(output, "--output", overwrite=overwrite)
+        # The text as typed: "" is no folder (Path("") would be the current one).
+        output = check_output_directory(output, "--output", overwrite=overwrite)
         started = time.perf_counter()
         before = _file_times(output)
 

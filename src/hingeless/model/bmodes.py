@@ -451,10 +451,13 @@ def bmodes_case_tables(deck: BModesDeck, *, blades: int = 3, rpm: float | None =
     Raises
     ------
     hingeless.errors.ParameterError
-        A negative speed, or what a hingeless case cannot represent; the message names the
-        file, the column and the station.
+        A negative speed (``rpm`` given: also not finite), or what a hingeless case
+        cannot represent; the message names the file, the column and the station.
     """
     speed = deck.rpm if rpm is None else float(rpm)
+    if rpm is not None and not (math.isfinite(speed) and speed >= 0.0):  # given: named so
+        raise ParameterError(f"rpm must be a finite number >= 0 [rev/min] (0: the blade at "
+                             f"rest), got {speed:g}")
     if not speed >= 0.0:
         raise ParameterError(
             f"{deck.main_file}: rot_rpm * rpm_mult = {speed:g}: the rotor speed must be >= 0 "

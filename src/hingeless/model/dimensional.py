@@ -33,7 +33,10 @@ from .sections import GYRATION_TOLERANCE, check_mass_radii, derived_mass_radius
 
 __all__ = ["Rotor", "SECTION_COLUMNS", "DAMPING_KEYS", "DEFAULT_TENSION_RADIUS",
            "read_dimensional_blade", "read_section_csv", "section_csv_path", "speed_change",
-           "reference_attrs"]
+           "reference_attrs", "MAX_CASE_BLADES"]
+
+#: The most blades of a case's ``[rotor]`` table [-].
+MAX_CASE_BLADES = 20
 
 #: Columns of a section table: name → (unit, required, lowest value, whether the lowest is
 #: excluded). Only what cannot be physical is refused here (a mass or stiffness <= 0, a
@@ -423,8 +426,10 @@ def read_dimensional_blade(data: dict, path: Path) -> tuple[dict[str, Any], Roto
                              "and 'rpm'")
     speed = values.get("rotor_speed", values.get("rpm", 0.0) * 2.0 * math.pi / 60.0)
     blades = rotor_table.get("blades")
-    if isinstance(blades, bool) or not isinstance(blades, int) or not 1 <= blades <= 20:
-        raise ParameterError(f"{source}: [rotor] blades must be an integer from 1 to 20, "
+    if isinstance(blades, bool) or not isinstance(blades, int) \
+            or not 1 <= blades <= MAX_CASE_BLADES:
+        raise ParameterError(f"{source}: [rotor] blades must be an integer from 1 to "
+                             f"{MAX_CASE_BLADES}, "
                              f"got {blades!r}")
     radius = values["radius"]
     cutout = values.get("root_cutout", 0.0)

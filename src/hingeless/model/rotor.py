@@ -523,16 +523,23 @@ def load_rotor_case(path: str | os.PathLike[str]) -> RotorCase:
     Raises
     ------
     CaseFileError
-        If the file cannot be read, is not TOML, has no ``[support]`` table or an unknown
-        key.
+        If the file cannot be read, is not UTF-8 text or not TOML, has no ``[support]``
+        table or an unknown key.
     ParameterError
         For a bad value.
     """
+    if str(path) == "":  # Path("") is the current folder
+        raise CaseFileError("cannot read rotor case '': give the path of a .toml file")
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
     except OSError as exc:
         raise CaseFileError(f"cannot read rotor case {str(path)!r}: {exc.strerror}") from None
+    try:  # a byte-order mark (some editors write one) is fine, as in a blade's case file
+        data = tomllib.loads(raw.decode("utf-8-sig"))
+    except UnicodeDecodeError as exc:
+        raise CaseFileError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})"
+                            ) from None
     except tomllib.TOMLDecodeError as exc:
         raise CaseFileError(f"{path}: not valid TOML: {exc}") from None
     if not is_rotor_case_file(data):
