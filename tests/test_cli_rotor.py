@@ -114,6 +114,41 @@ def test_a_case_file_that_is_not_text_or_not_given_is_one_line(tmp_path):
     assert result.exit_code == 0, result.stderr
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--rpm", "1e300"], "--rpm: 1e+300 rpm is outside 0.23 to 1e+06 rpm, the speeds this "
+                         "case is solved at (from 0.001 times its rpm 230: a slower "
+                         "revolution takes the Floquet method minutes)"),  # was OverflowError
+    (["--rpm", "1e-300"], "--rpm: 1e-300 rpm is outside 0.23 to 1e+06 rpm"),  # ran for hours
+    (["--rpm", "0.2:300:3"], "--rpm: 0.2 rpm is outside 0.23 to 1e+06 rpm"),
+    (["--grid", "rpm=100,2e6"], "--grid rpm: 2e+06 rpm is outside 0.23 to 1e+06 rpm"),
+    (["--rpm", "100:2e6:2", "--grid", "support_damping=0,1"],
+     "--rpm: 2e+06 rpm is outside 0.23 to 1e+06 rpm"),
+])
+def test_a_speed_no_case_is_solved_at_is_one_line_before_computing(monkeypatch, args,
+                                                                    message):
+    import hingeless.analyses.rotor_sweep as rotor_sweep
+    import hingeless.studies.rotor_map as rotor_map
+
+    def computed(*a, **k):
+        raise AssertionError("computed before the speeds were checked")
+
+    monkeypatch.setattr(rotor_sweep, "rotor_sweep", computed)
+    monkeypatch.setattr(rotor_map, "rotor_sweep", computed)
+    monkeypatch.setattr(rotor_map, "rotor_stability", computed)
+    result = _run("--case", str(EXAMPLE), *args)
+    assert result.exit_code == 2
+    assert result.stderr.startswith(f"hingeless: error: {message}")
+    assert result.stderr.count("\n") == 1
+
+
+def test_a_case_faster_than_any_rotor_is_refused(tmp_path):
+    path = _file(tmp_path, ISOTROPIC.replace("rpm = 250.0", "rpm = 1e300"))
+    result = _run("--case", str(path))
+    assert result.exit_code == 2
+    assert result.stderr == (f"hingeless: error: {path}: [rotor] rpm must be at most 1e+06 "
+                             "[rpm], got 1e+300\n")
+
+
 def test_parse_rpm():
     assert parse_rpm("100:200:3") == [100.0, 150.0, 200.0]
     assert parse_rpm("230") == [230.0]

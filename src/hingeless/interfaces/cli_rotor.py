@@ -113,7 +113,8 @@ def rotor_command(
     range.
     """
     from hingeless.analyses.rotor_sweep import rotor_sweep  # scipy: only when it runs
-    from hingeless.model.rotor import ElasticBlade, check_blade_theta, load_rotor_case
+    from hingeless.model.rotor import (ElasticBlade, check_blade_theta, check_rotor_speeds,
+                                       load_rotor_case)
 
     with _reported_errors():
         check_max_frequency(max_frequency)
@@ -139,15 +140,18 @@ def rotor_command(
                 raise ParameterError("--hub-air is for a hingeless rotor's blades in air; the "
                                      "rigid lag blade of this case is in vacuo")
             rotor = rotor.replace(blade_hub_air=(hub_air == "on"))
+        speeds = parse_rpm(rpm) if rpm is not None else None
+        if speeds is not None:
+            check_rotor_speeds(rotor, speeds, "--rpm")
         if grid:  # a stability map (hingeless.interfaces.cli_rotor_map)
             from hingeless.interfaces.cli_rotor_map import run_rotor_map
 
-            run_rotor_map(rotor, parse_rpm(rpm) if rpm is not None else None, grid, out=out,
-                          workers=workers, plot=plot, json_output=json_output)
+            run_rotor_map(rotor, speeds, grid, out=out, workers=workers, plot=plot,
+                          json_output=json_output)
             return
         if out is not None or workers is not None:
             raise ParameterError("--out and --workers are for a stability map: give --grid")
-        speeds = parse_rpm(rpm) if rpm is not None else [rotor.rpm]
+        speeds = speeds if speeds is not None else [rotor.rpm]
         sweep = rotor_sweep(rotor, speeds)
         if plot is not None:
             _draw(sweep, plot, max_frequency)

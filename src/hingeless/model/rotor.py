@@ -47,6 +47,9 @@ __all__ = [
     "Support",
     "RotorCase",
     "MAX_BLADES",
+    "MAX_RPM",
+    "MIN_RPM_RATIO",
+    "check_rotor_speeds",
     "MAX_BLADE_THETA",
     "check_blade_theta",
     "load_rotor_case",
@@ -56,6 +59,34 @@ __all__ = [
 
 #: The largest number of blades a rotor case may have.
 MAX_BLADES = 20
+
+#: The fastest rotor speed of a case or a sweep [rpm]: no rotor runs near it, and far
+#: above it the hub's Ω² terms overflow (a speed of 1e300 rpm was an OverflowError).
+MAX_RPM = 1e6
+
+#: The slowest speed of a sweep, as a ratio to the case's rpm [-]: the Floquet method
+#: integrates one revolution, whose length grows as 1/Ω (the articulated example, rpm 230,
+#: one speed from the command line: 3.6 s at 250 rpm, 3.3 s at 2.5, 15 s at 0.025, more
+#: than 100 s at 0.0025).
+MIN_RPM_RATIO = 1e-3
+
+
+def check_rotor_speeds(case: "RotorCase", rpms, name: str = "rpm") -> None:
+    """Check that every speed of ``rpms`` [rpm] is one ``case`` can be solved at: from
+    :data:`MIN_RPM_RATIO` times its rpm to :data:`MAX_RPM`.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming ``name`` (the option typed, e.g. ``--rpm``) and the range.
+    """
+    low = MIN_RPM_RATIO * case.rpm
+    for rpm in rpms:
+        if not (math.isfinite(rpm) and low <= rpm <= MAX_RPM):
+            raise ParameterError(
+                f"{name}: {rpm:g} rpm is outside {low:g} to {MAX_RPM:g} rpm, the speeds this "
+                f"case is solved at (from {MIN_RPM_RATIO:g} times its rpm {case.rpm:g}: a "
+                "slower revolution takes the Floquet method minutes)")
 
 
 def _number(where: str, value: Any, unit: str, *, positive: bool) -> float:
@@ -396,6 +427,9 @@ class RotorCase:
                 f"support (one blade on a support is not a rotor), got {self.blades!r}")
         object.__setattr__(self, "rpm", _number("[rotor] rpm", self.rpm, "rpm",
                                                 positive=True))
+        if self.rpm > MAX_RPM:
+            raise ParameterError(f"[rotor] rpm must be at most {MAX_RPM:g} [rpm], got "
+                                 f"{self.rpm:g}")
         dampers = self.inoperative_dampers
         if isinstance(dampers, (int, str)) or not all(
                 isinstance(k, int) and not isinstance(k, bool) for k in dampers):

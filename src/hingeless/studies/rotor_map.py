@@ -39,7 +39,7 @@ from ..analyses.rotor_sweep import (UnstableBand, growth_threshold, growth_thres
 from ..errors import ConvergenceError, ParameterError
 from ..jsonable import plain_json
 from ..model.rotor import (NONDIMENSIONAL_ROTOR_SPEED, ElasticBlade, RotorCase,
-                           check_blade_theta)
+                           check_blade_theta, check_rotor_speeds)
 from ..validation import capped_workers
 from .execution import (SerialExecutor, check_workers, pool_lifetime, process_pool,
                         run_tasks)
@@ -471,12 +471,16 @@ def rotor_map(case: RotorCase, axes: Sequence[RotorAxis], rpms: Sequence[float] 
                              "not both")
     if on_axis and any(v <= 0 for v in axes[names.index("rpm")].values):
         raise ParameterError("--grid rpm: the speeds must be > 0 [rpm]")
+    if on_axis:
+        check_rotor_speeds(case, axes[names.index("rpm")].values, "--grid rpm")
     speeds = None if on_axis else [float(r) for r in (rpms if rpms is not None
                                                       else [case.rpm])]
     if speeds is not None and (not speeds or not all(math.isfinite(r) and r > 0 for r in speeds)
                                or any(b <= a for a, b in zip(speeds, speeds[1:]))):
         raise ParameterError(f"the rpm range must be rotor speeds > 0 [rpm], increasing; got "
                              f"{speeds!r}")
+    if speeds is not None:
+        check_rotor_speeds(case, speeds, "the rpm range")
     shape = tuple(len(axis) for axis in axes)
     size = int(np.prod(shape))
     if size > MAX_MAP_POINTS:
