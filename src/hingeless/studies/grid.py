@@ -29,13 +29,17 @@ from ..validation import decimal_range
 
 __all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
            "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS",
-           "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS"]
+           "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS", "MAX_SWEEP_POINTS"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
 
 GRID_FORMS = "NAME=START:STOP:COUNT or NAME=V1,V2,..."
 _MAX_COUNT = 1_000_000
+MAX_SWEEP_POINTS = 1_000_000
+"""Grid points a sweep may have (a 1000 x 1000 map; the 100 x 100 θ_crit map took 27 s on 2
+workers): a larger grid is refused before anything is laid out (two axes of 100,000 values
+were 10^10 points, whose list of chunks alone never ended)."""
 SWITCH_OPTIONS = tuple(f.name for f in fields(Options) if isinstance(f.default, bool))
 """The Options fields that are switches, true or false (``rotary_inertia``): an axis of
 them is categorical, and a Dataset stores it as an int8 coordinate 1 (true) and 0 (false)
@@ -545,6 +549,11 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     for axis in axes:
         if not isinstance(axis, Axis):
             raise ParameterError(f"grid axes must be Axis objects, got {axis!r}")
+    size = math.prod(len(axis) for axis in axes)
+    if size > MAX_SWEEP_POINTS:
+        counts = " x ".join(str(len(axis)) for axis in axes)
+        raise ParameterError(f"--grid: {size} grid points ({counts}); at most "
+                             f"{MAX_SWEEP_POINTS}")
     if critical:
         start, stop = DEFAULT_THETA_RANGE if theta_range is None else theta_range
         start, stop = float(start), float(stop)
