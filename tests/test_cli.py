@@ -565,6 +565,9 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
      "--aero must be one of greenberg, quasi-steady, steady, got 'foo'"),
     (["report", "--output", ""], "--output must be the path of a folder, got ''"),
     (["rotor", "--case", ""], "cannot read rotor case '': give the path of a .toml file"),
+    (["frequencies", "--set", "sections=blade.csv"],
+     '--set sections: a section table is given in a case file (--case FILE.toml with '
+     'sections = "FILE.csv" or a [sections] table), not with --set'),
     # 10^10 points laid out chunk by chunk never ended; the cap is said before that.
     (["sweep", "--grid", "kappa=0.001:0.003:1001", "--grid", "lambda_lag=0.02:0.2:1000"],
      "--grid: 1001000 grid points (1001 x 1000); at most 1000000"),

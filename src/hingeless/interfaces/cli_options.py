@@ -296,6 +296,10 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
         key = item.partition("=")[0].strip()
         if key in seen:
             raise ParameterError(f"--set {key} is given twice; give each parameter once")
+        if key == "sections":  # a table, not one value (apply_settings would say "got str")
+            raise ParameterError('--set sections: a section table is given in a case file '
+                                 '(--case FILE.toml with sections = "FILE.csv" or a '
+                                 '[sections] table), not with --set')
         seen.add(key)
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
