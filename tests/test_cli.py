@@ -511,6 +511,39 @@ def test_implausible_stiffness_warns_and_names_the_unit_mistake():
     assert plain.stderr == "" and "warnings" not in json.loads(plain.stdout)
 
 
+@pytest.mark.parametrize("args", [
+    ["sweep", "--grid", "foo=1,2"], ["sweep", "--grid", "lambda_lag=0.1,0.2", "--workers", "0"],
+    ["frequencies", "--mode-shape", "lag 9", "--plot-shape", "s.png"],
+    ["simulate", "--disturb", "foo=1"]])
+def test_a_bad_option_after_the_case_is_its_error_alone(args):
+    # The case's plausibility warnings are said once every option is checked: an option
+    # checked after the case is resolved is one line, without them before it.
+    result = run(*args, "--set", "lambda_flap=10500")
+    assert result.exit_code == 2
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: "), lines
+
+
+def test_the_warnings_come_before_a_solve_that_fails_and_before_the_output(monkeypatch):
+    # A solve that fails is told with the warnings that may explain it.
+    import hingeless.interfaces.cli_stability as cli_stability
+    from hingeless.errors import ConvergenceError
+
+    ran = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500")
+    assert ran.exit_code == 0 and ran.stderr.count("hingeless: warning: ") == 2
+
+    def fails(*args, **kwargs):
+        raise ConvergenceError("equilibrium did not converge (a stand-in)")
+
+    monkeypatch.setattr(cli_stability, "stability_sweep", fails)
+    failed = run("stability", "--set", "lambda_lag=1e6")
+    assert failed.exit_code == 2
+    lines = failed.stderr.splitlines()
+    assert [line.split(":")[1] for line in lines] == [" warning", " error"]
+    assert lines[0].startswith("hingeless: warning: lambda_lag (Λ2) = 1e+06")
+    assert lines[1] == "hingeless: error: equilibrium did not converge (a stand-in)"
+
+
 @pytest.mark.parametrize("settings, words", [
     (["kappa=5e-6"], ["kappa (κ) = 5e-06 is 1/200 of the smallest of real blades (0.001–0.05)"]),
     (["lock_number=0.01"], ["lock_number (γ) = 0.01 is 1/300 of the smallest"]),

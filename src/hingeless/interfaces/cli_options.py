@@ -29,7 +29,7 @@ from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.analyses.plausibility import plausibility_warnings
 from hingeless.validation import check_given_settings, check_vacuum
-from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress
+from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress, _say_later
 
 __all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band",
            "check_max_frequency"]
@@ -313,8 +313,8 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     _large_table_note(resolved)
     # The plausibility checks are per rev of a turning rotor: none at rest (rpm = 0).
     _WARNINGS[:] = plausibility_warnings(resolved)
-    for warning in _WARNINGS:
-        _err(f"hingeless: warning: {warning}")
+    for warning in _WARNINGS:  # once the command's other options are checked
+        _say_later(f"hingeless: warning: {warning}")
     return resolved
 
 

@@ -23,7 +23,7 @@ from typing import Any
 import typer
 
 from hingeless.jsonable import plain_json
-from hingeless.errors import HingelessError
+from hingeless.errors import ConvergenceError, HingelessError
 from hingeless.model.parameters import Case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.validation import validity_note, validity_problems
@@ -37,6 +37,23 @@ EXIT_INTERRUPT = 130
 #: :func:`hingeless.interfaces.cli_options._case`), for its JSON.
 _WARNINGS: list = []
 
+#: Lines for stderr said once the command's options are all checked (:func:`_say_later`).
+_PENDING: list = []
+
+
+def _say_later(text: str) -> None:
+    """Say ``text`` on stderr before the command's next line (or when it ends), so that an
+    option found bad after it (the case's warnings come before the other options' checks)
+    is its error alone; a solve that fails (ConvergenceError) says it before its error."""
+    _PENDING.append(text)
+
+
+def _say_pending() -> None:
+    lines = list(_PENDING)
+    _PENDING.clear()
+    for line in lines:
+        typer.echo(_printable(line, sys.stderr), err=True)
+
 
 class StderrLine:
     """A status line redrawn in place on stderr (progress of long work); ``close`` ends it."""
@@ -44,6 +61,7 @@ class StderrLine:
     drawn = False
 
     def _draw(self, text: str, width: int) -> None:
+        _say_pending()
         sys.stderr.write("\r" + text.ljust(width))
         sys.stderr.flush()
         self.drawn = True
@@ -60,21 +78,28 @@ class StderrLine:
 def _reported_errors() -> Iterator[None]:
     """Turn a user's error into one stderr line and exit status 2; an interrupt into 130."""
     _WARNINGS.clear()  # a new command: no warnings yet
+    _PENDING.clear()
     try:
         yield
     except HingelessError as exc:
+        if not isinstance(exc, ConvergenceError):  # a bad option: its error alone
+            _PENDING.clear()
         message = " ".join(str(exc).split()) or type(exc).__name__
         _err(f"hingeless: error: {message}")
         raise typer.Exit(EXIT_USAGE) from None
     except KeyboardInterrupt:
+        _say_pending()
         raise typer.Exit(EXIT_INTERRUPT) from None
+    _say_pending()  # a command that printed nothing
 
 
 def _err(text: str) -> None:
+    _say_pending()
     typer.echo(_printable(text, sys.stderr), err=True)
 
 
 def _out(text: str = "") -> None:
+    _say_pending()
     typer.echo(_printable(text, sys.stdout))
 
 
@@ -119,6 +144,7 @@ def _print_json(data: Any, case: Case | None = None) -> None:
         data = {**data, "mode_convergence": convergence.to_dict()}
     if _WARNINGS and isinstance(data, dict):
         data = {**data, "warnings": list(_WARNINGS)}
+    _say_pending()
     typer.echo(json.dumps(plain_json(data), indent=2, allow_nan=False))
 
 
