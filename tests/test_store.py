@@ -363,3 +363,23 @@ def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, mon
     with pytest.raises(StoreError, match="nothing to resume"):
         sweeps.sweep(**LIBRARY, out=out, resume=True)
     assert counter.chunks == [] and os.listdir(tmp_path) == []
+
+
+def test_the_advice_names_the_options_that_give_what_differs():
+    from hingeless.studies.store import _resume_advice
+
+    def advice(stored, current):
+        return _resume_advice({"hingeless_version": "1", **stored},
+                              {"hingeless_version": "1", **current})
+
+    assert advice({"case": {"sections": {"r": [0, 1]}}}, {"case": {"sections": {"r": [0, 2]}}}
+                  ) == "give the same --case to resume it, or choose another --out"
+    assert advice({"case": {"lock_number": 5.0}, "axes": [["kappa", [1]]]},
+                  {"case": {"lock_number": 0.0}, "axes": [["kappa", [2]]]}) == (
+        "give the same --grid and --vacuum or --set lock_number to resume it, or choose "
+        "another --out")
+    assert advice({"chunk_points": 4, "theta": [0.0]}, {"chunk_points": 5, "theta": [0.1]}
+                  ) == "give the same --theta to resume it, or choose another --out"
+    assert advice({"chunk_points": 4}, {"chunk_points": 5}) == "add --chunk-size 4 to resume it"
+    assert advice({}, {}) == "choose another --out"  # the digests alone differ
+    assert _resume_advice({}, {"kind": "critical"}) == "choose another --out"  # not a sweep

@@ -141,7 +141,7 @@ _OPTION_OF = {"kind": "--critical", "axes": "--grid", "theta": "--theta",
               "theta_range": "--theta", "chunk_points": "--chunk-size", "band": "--band",
               "min_growth": "--min-growth", "scan_stride": "--scan-stride",
               "case.name": "--case", "case.model": "--model",
-              "case.lock_number": "--set lock_number (or --vacuum)"}
+              "case.lock_number": "--vacuum or --set lock_number"}
 
 
 def _options_of(keys) -> list:
@@ -149,8 +149,13 @@ def _options_of(keys) -> list:
     once, in the order of ``keys``."""
     options = []
     for key in keys:
-        option = _OPTION_OF.get(key) or (f"--set {key.split('.')[1]}"
-                                         if key.startswith("case.") else key)
+        field = key.split(".")[1] if key.startswith("case.") else None
+        if key in _OPTION_OF:
+            option = _OPTION_OF[key]
+        elif field in ("sections", "rotor"):  # tables: only a case file gives them
+            option = "--case"
+        else:
+            option = key if field is None else f"--set {field}"
         if option not in options:
             options.append(option)
     return options
@@ -173,8 +178,10 @@ def _resume_advice(stored: dict, current: dict) -> str:
                 f"{this}: finish it with that version, or choose another --out")
     # With others, chunk_points is the default that follows the grid, not an option given.
     options = _options_of([key for key in keys if key != "chunk_points"])
+    if not options:  # the digests differ, the specifications do not: a manifest edited
+        return "choose another --out"
     shown = ", ".join(options[:-1]) + " and " + options[-1] if len(options) > 1 else options[0]
-    case = any(key.startswith("case.") and key not in _OPTION_OF for key in keys)
+    case = any(option.startswith("--set ") for option in options)
     return (f"give the same {shown}{' (or case file)' if case else ''} to resume it, or "
             "choose another --out")
 
