@@ -511,6 +511,39 @@ def test_implausible_stiffness_warns_and_names_the_unit_mistake():
     assert plain.stderr == "" and "warnings" not in json.loads(plain.stdout)
 
 
+@pytest.mark.parametrize("args", [
+    ["sweep", "--grid", "foo=1,2"], ["sweep", "--grid", "lambda_lag=0.1,0.2", "--workers", "0"],
+    ["frequencies", "--mode-shape", "lag 9", "--plot-shape", "s.png"],
+    ["simulate", "--disturb", "foo=1"]])
+def test_a_bad_option_after_the_case_is_its_error_alone(args):
+    # The case's plausibility warnings are said once every option is checked: an option
+    # checked after the case is resolved is one line, without them before it.
+    result = run(*args, "--set", "lambda_flap=10500")
+    assert result.exit_code == 2
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: "), lines
+
+
+def test_the_warnings_come_before_a_solve_that_fails_and_before_the_output(monkeypatch):
+    # A solve that fails is told with the warnings that may explain it.
+    import hingeless.interfaces.cli_stability as cli_stability
+    from hingeless.errors import ConvergenceError
+
+    ran = run("frequencies", *FEW_MODES, "--set", "lambda_flap=10500")
+    assert ran.exit_code == 0 and ran.stderr.count("hingeless: warning: ") == 2
+
+    def fails(*args, **kwargs):
+        raise ConvergenceError("equilibrium did not converge (a stand-in)")
+
+    monkeypatch.setattr(cli_stability, "stability_sweep", fails)
+    failed = run("stability", "--set", "lambda_lag=1e6")
+    assert failed.exit_code == 2
+    lines = failed.stderr.splitlines()
+    assert [line.split(":")[1] for line in lines] == [" warning", " error"]
+    assert lines[0].startswith("hingeless: warning: lambda_lag (Λ2) = 1e+06")
+    assert lines[1] == "hingeless: error: equilibrium did not converge (a stand-in)"
+
+
 @pytest.mark.parametrize("settings, words", [
     (["kappa=5e-6"], ["kappa (κ) = 5e-06 is 1/200 of the smallest of real blades (0.001–0.05)"]),
     (["lock_number=0.01"], ["lock_number (γ) = 0.01 is 1/300 of the smallest"]),
@@ -527,6 +560,7 @@ def test_implausible_groups_warn(settings, words):
         assert word in lines[0], lines[0]
 
 
+EXAMPLES = str(Path(__file__).resolve().parents[1] / "examples")
 ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
                  / "ground-resonance-hingeless.toml")
 
@@ -549,6 +583,27 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     (["simulate", "--rtol", "1"], "--rtol must be a number from 2.2e-14 (about "
                                   "100 times the machine epsilon) to below 1, got 1.0"),
     (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.2e-14"),
+    # Checked before the deck is read (deck.bmi is not there), not as the written case's
+    # [rotor] keys or the deck's rot_rpm.
+    (["convert", "bmodes", "deck.bmi", "--blades", "0"],
+     "--blades must be an integer from 1 to 20, got 0"),
+    (["convert", "bmodes", "deck.bmi", "--rpm", "nan"],
+     "--rpm must be a finite number >= 0 [rev/min] (0: the blade at rest), got nan"),
+    (["convert", "bmodes", "deck.bmi", "--out", EXAMPLES],  # a folder: named so, not by suffix
+     f"--out: {EXAMPLES} is a directory; give the path of a file"),
+    (["simulate", "--output", EXAMPLES], f"--output: {EXAMPLES} is a directory; give the path"),
+    (["report", "--format", "png,gif"],
+     "--format must list png, svg, pdf (comma-separated), got 'gif'"),
+    (["report", "--aero", "foo"],
+     "--aero must be one of greenberg, quasi-steady, steady, got 'foo'"),
+    (["report", "--output", ""], "--output must be the path of a folder, got ''"),
+    (["rotor", "--case", ""], "cannot read rotor case '': give the path of a .toml file"),
+    (["frequencies", "--set", "sections=blade.csv"],
+     '--set sections: a section table is given in a case file (--case FILE.toml with '
+     'sections = "FILE.csv" or a [sections] table), not with --set'),
+    # 10^10 points laid out chunk by chunk never ended; the cap is said before that.
+    (["sweep", "--grid", "kappa=0.001:0.003:1001", "--grid", "lambda_lag=0.02:0.2:1000"],
+     "--grid: 1001000 grid points (1001 x 1000); at most 1000000"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:

@@ -142,6 +142,9 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
                                  "--resume"])
     assert result.exit_code == 2
     assert result.stderr.count("\n") == 1 and "different sweep" in result.stderr
+    assert result.stderr.endswith("(case.coupling 1.0 there, 0.5 here); give the same --set "
+                                  "coupling (or case file) to resume it, or choose another "
+                                  "--out\n")
     with pytest.raises(StoreError, match="partial sweep"):
         sweeps.sweep(**LIBRARY, out=out)  # without --resume
     assert snapshot(tmp_path) == before
@@ -289,6 +292,58 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     assert result.exit_code == 0, result.stderr
 
 
+SMALL = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001:0.003:3", "--critical",
+         "--theta", "0:0.05"]  # the default chunks: 3 of one point
+
+
+def test_the_same_command_resumes_its_default_chunks(tmp_path, monkeypatch):
+    # Without --chunk-size the chunks are the default's, recomputed the same from the same
+    # options (the grid's size, the kind, the base case's jet bytes against a fixed 1 GiB),
+    # so the same command with --resume is never refused; it ends identical to one run.
+    whole = tmp_path / "whole.nc"
+    assert runner.invoke(app, [*SMALL, "--out", str(whole)]).exit_code == 0
+    out = tmp_path / "s.nc"
+    original, calls = sweeps.run_chunk, []
+
+    def stop_at_the_second(spec, index):
+        calls.append(index)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return original(spec, index)
+
+    monkeypatch.setattr(sweeps, "run_chunk", stop_at_the_second)
+    result = runner.invoke(app, [*SMALL, "--out", str(out)])
+    assert "interrupted: 1 of 3 chunks (1 of 3 grid points) are kept" in result.stderr
+    monkeypatch.setattr(sweeps, "run_chunk", original)
+    result = runner.invoke(app, [*SMALL, "--out", str(out), "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert "1 of 3 grid points are done and reused" in result.stderr
+    xr.testing.assert_identical(xr.load_dataset(out), xr.load_dataset(whole))
+
+
+def test_a_store_of_another_version_says_which_made_it(tmp_path):
+    # The one refusal of the same command: chunks another hingeless made are not mixed
+    # with this one's; the message says so rather than to change the options.
+    import hashlib
+    import json
+
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+    manifest = tmp_path / "s.nc.parts" / "manifest.json"
+    data = json.loads(manifest.read_text())
+    this = data["spec"]["hingeless_version"]
+    data["spec"]["hingeless_version"] = "0.1.0"
+    data["digest"] = hashlib.sha256(json.dumps(data["spec"], sort_keys=True, separators=(
+        ",", ":")).encode()).hexdigest()
+    manifest.write_text(json.dumps(data))
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1
+    assert result.stderr.endswith(
+        f'(hingeless_version "0.1.0" there, "{this}" here); it was made by hingeless 0.1.0 '
+        f"and this is {this}: finish it with that version, or choose another --out\n")
+
+
 def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give(tmp_path):
     # The finished file of the same sweep in other chunks: the same advice as for a store.
     out = tmp_path / "s.nc"
@@ -377,3 +432,23 @@ def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, mon
     with pytest.raises(StoreError, match="nothing to resume"):
         sweeps.sweep(**LIBRARY, out=out, resume=True)
     assert counter.chunks == [] and os.listdir(tmp_path) == []
+
+
+def test_the_advice_names_the_options_that_give_what_differs():
+    from hingeless.studies.store import _resume_advice
+
+    def advice(stored, current):
+        return _resume_advice({"hingeless_version": "1", **stored},
+                              {"hingeless_version": "1", **current})
+
+    assert advice({"case": {"sections": {"r": [0, 1]}}}, {"case": {"sections": {"r": [0, 2]}}}
+                  ) == "give the same --case to resume it, or choose another --out"
+    assert advice({"case": {"lock_number": 5.0}, "axes": [["kappa", [1]]]},
+                  {"case": {"lock_number": 0.0}, "axes": [["kappa", [2]]]}) == (
+        "give the same --grid and --vacuum or --set lock_number to resume it, or choose "
+        "another --out")
+    assert advice({"chunk_points": 4, "theta": [0.0]}, {"chunk_points": 5, "theta": [0.1]}
+                  ) == "give the same --theta to resume it, or choose another --out"
+    assert advice({"chunk_points": 4}, {"chunk_points": 5}) == "add --chunk-size 4 to resume it"
+    assert advice({}, {}) == "choose another --out"  # the digests alone differ
+    assert _resume_advice({}, {"kind": "critical"}) == "choose another --out"  # not a sweep

@@ -29,7 +29,7 @@ from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.analyses.plausibility import plausibility_warnings
 from hingeless.validation import check_given_settings, check_vacuum
-from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress
+from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress, _say_later
 
 __all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band",
            "check_max_frequency"]
@@ -296,6 +296,10 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
         key = item.partition("=")[0].strip()
         if key in seen:
             raise ParameterError(f"--set {key} is given twice; give each parameter once")
+        if key == "sections":  # a table, not one value (apply_settings would say "got str")
+            raise ParameterError('--set sections: a section table is given in a case file '
+                                 '(--case FILE.toml with sections = "FILE.csv" or a '
+                                 '[sections] table), not with --set')
         seen.add(key)
     resolved = apply_settings(load_case(case), list(settings or ()))
     if model is not None:
@@ -309,8 +313,8 @@ def _case(case: str, settings: Sequence[str] | None, model: BladeModel | None,
     _large_table_note(resolved)
     # The plausibility checks are per rev of a turning rotor: none at rest (rpm = 0).
     _WARNINGS[:] = plausibility_warnings(resolved)
-    for warning in _WARNINGS:
-        _err(f"hingeless: warning: {warning}")
+    for warning in _WARNINGS:  # once the command's other options are checked
+        _say_later(f"hingeless: warning: {warning}")
     return resolved
 
 

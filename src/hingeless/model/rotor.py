@@ -47,6 +47,9 @@ __all__ = [
     "Support",
     "RotorCase",
     "MAX_BLADES",
+    "MAX_RPM",
+    "MIN_RPM_RATIO",
+    "check_rotor_speeds",
     "MAX_BLADE_THETA",
     "check_blade_theta",
     "load_rotor_case",
@@ -56,6 +59,34 @@ __all__ = [
 
 #: The largest number of blades a rotor case may have.
 MAX_BLADES = 20
+
+#: The fastest rotor speed of a case or a sweep [rpm]: no rotor runs near it, and far
+#: above it the hub's Ω² terms overflow (a speed of 1e300 rpm was an OverflowError).
+MAX_RPM = 1e6
+
+#: The slowest speed of a sweep, as a ratio to the case's rpm [-]: the Floquet method
+#: integrates one revolution, whose length grows as 1/Ω (the articulated example, rpm 230,
+#: one speed from the command line: 3.6 s at 250 rpm, 3.3 s at 2.5, 15 s at 0.025, more
+#: than 100 s at 0.0025).
+MIN_RPM_RATIO = 1e-3
+
+
+def check_rotor_speeds(case: "RotorCase", rpms, name: str = "rpm") -> None:
+    """Check that every speed of ``rpms`` [rpm] is one ``case`` can be solved at: from
+    :data:`MIN_RPM_RATIO` times its rpm to :data:`MAX_RPM`.
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        Naming ``name`` (the option typed, e.g. ``--rpm``) and the range.
+    """
+    low = MIN_RPM_RATIO * case.rpm
+    for rpm in rpms:
+        if not (math.isfinite(rpm) and low <= rpm <= MAX_RPM):
+            raise ParameterError(
+                f"{name}: {rpm:g} rpm is outside {low:g} to {MAX_RPM:g} rpm, the speeds this "
+                f"case is solved at (from {MIN_RPM_RATIO:g} times its rpm {case.rpm:g}: a "
+                "slower revolution takes the Floquet method minutes)")
 
 
 def _number(where: str, value: Any, unit: str, *, positive: bool) -> float:
@@ -396,6 +427,9 @@ class RotorCase:
                 f"support (one blade on a support is not a rotor), got {self.blades!r}")
         object.__setattr__(self, "rpm", _number("[rotor] rpm", self.rpm, "rpm",
                                                 positive=True))
+        if self.rpm > MAX_RPM:
+            raise ParameterError(f"[rotor] rpm must be at most {MAX_RPM:g} [rpm], got "
+                                 f"{self.rpm:g}")
         dampers = self.inoperative_dampers
         if isinstance(dampers, (int, str)) or not all(
                 isinstance(k, int) and not isinstance(k, bool) for k in dampers):
@@ -523,16 +557,23 @@ def load_rotor_case(path: str | os.PathLike[str]) -> RotorCase:
     Raises
     ------
     CaseFileError
-        If the file cannot be read, is not TOML, has no ``[support]`` table or an unknown
-        key.
+        If the file cannot be read, is not UTF-8 text or not TOML, has no ``[support]``
+        table or an unknown key.
     ParameterError
         For a bad value.
     """
+    if str(path) == "":  # Path("") is the current folder
+        raise CaseFileError("cannot read rotor case '': give the path of a .toml file")
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
     except OSError as exc:
         raise CaseFileError(f"cannot read rotor case {str(path)!r}: {exc.strerror}") from None
+    try:  # a byte-order mark (some editors write one) is fine, as in a blade's case file
+        data = tomllib.loads(raw.decode("utf-8-sig"))
+    except UnicodeDecodeError as exc:
+        raise CaseFileError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})"
+                            ) from None
     except tomllib.TOMLDecodeError as exc:
         raise CaseFileError(f"{path}: not valid TOML: {exc}") from None
     if not is_rotor_case_file(data):
