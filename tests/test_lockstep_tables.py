@@ -23,7 +23,7 @@ from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.analyses.stability import eigen_analysis, search_critical_pitch
 from hingeless.model.equations import BladeEquations
 from hingeless.model.sections import Sections
-from hingeless.analyses import lockstep, stacked_eigen
+from hingeless.analyses import lockstep, rigid_frequencies, stacked_eigen
 from hingeless.studies import sweeps
 
 TOLERANCE = 1e-8  # the refinement tolerance of critical_pitch [rad]
@@ -58,8 +58,9 @@ def batches(monkeypatch):
     """The sizes of the lockstep stacks made (stack_equations calls)."""
     sizes = []
     original = lockstep.stack_equations
-    monkeypatch.setattr(lockstep, "stack_equations",
-                        lambda eqs: sizes.append(len(eqs)) or original(eqs))
+    for module in (lockstep, rigid_frequencies):  # the rotating frequencies' stacks too
+        monkeypatch.setattr(module, "stack_equations",
+                            lambda eqs: sizes.append(len(eqs)) or original(eqs))
     return sizes
 
 

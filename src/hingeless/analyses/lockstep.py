@@ -80,8 +80,8 @@ from .equilibrium import (
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
-from .linear import (LinearAnalysis, Stability, lowest_block_modes, path_tangent,
-                     stability_record)
+from .linear import LinearAnalysis, Stability, path_tangent, stability_record
+from .rigid_frequencies import rotating_frequencies
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
 from .scan import MAP_STRIDE, MAX_STRIDE
@@ -90,7 +90,7 @@ from .state_space import inflow_perturbation
 
 __all__ = ["structure_key", "stack_equations",
            "answer_steps", "LockstepEngine",
-           "LockstepPath", "critical_points"]
+           "LockstepPath", "critical_points", "rotating_frequencies"]
 
 
 def _states(equilibria) -> np.ndarray:
@@ -756,44 +756,3 @@ def critical_points(equations, start: float = 0.0, stop: float = 0.6, *, step: f
     for p, result in zip(live, named):
         outcomes[p] = result
     return outcomes
-
-
-def rotating_frequencies(blades, modes: int) -> list:
-    """:func:`hingeless.analyses.analysis.equivalent_rigid_frequencies` of several blades
-    (the first rotating flap and lag frequencies in vacuo at θ = 0, no precone, torsion
-    rigid) from one stacked jet pass for M and K
-    (:meth:`~hingeless.model.equations.BladeEquations.mass_and_stiffness`) and, per
-    direction, one stacked ``solve`` and ``eig`` of the blocks
-    (:func:`hingeless.analyses.linear.lowest_block_modes`); equal to it to rounding.
-
-    Parameters
-    ----------
-    blades : sequence of Blade
-    modes : int
-        Galerkin modes [-].
-
-    Returns
-    -------
-    list of (float, float)
-        (flap, lag) per blade [per rev].
-    """
-    from dataclasses import replace
-
-    from ..model.parameters import Options
-
-    options = Options(modes=modes, torsion="rigid")
-    bare = [BladeEquations(replace(b, lock_number=0.0, precone=0.0), options) for b in blades]
-    groups: dict = {}  # blades of other bases or kinds of table: one stack each
-    for p, eqs in enumerate(bare):
-        groups.setdefault(structure_key(eqs), []).append(p)
-    out = [None] * len(bare)
-    for members in groups.values():
-        stacked = stack_equations([bare[p] for p in members])
-        P, n = len(members), stacked.size
-        mass, stiffness = stacked.mass_and_stiffness(np.zeros((P, n)), np.zeros(P), np.zeros(P))
-        flap, lag = (np.sqrt(lowest_block_modes(
-            mass, stiffness, np.flatnonzero(stacked.directions == direction))[0])
-            for direction in ("flap", "lag"))
-        for g, p in enumerate(members):
-            out[p] = (float(flap[g]), float(lag[g]))
-    return out
