@@ -5,8 +5,9 @@ The algorithms that need analyses at points of their own choosing (the naming of
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
 request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
 :class:`FullAnalysis`, :class:`LockNumberStep`, the roots' path derivatives
-:class:`EigenvalueSlopes`, and the naming's mode tracking, :class:`BranchTracking`), is
-sent its answer, and returns its result. An *engine* answers the
+:class:`EigenvalueSlopes`, and the naming's mode tracking, :class:`BranchTracking`), or
+several that need none of each other's answers at once (:class:`Together`), is sent its
+answer, and returns its result. An *engine* answers the
 requests of many generators at once (:class:`Engine`): the one-point engine
 (:data:`ONE_POINT`) leaves each request to its own one-point answer
 (:meth:`Request.solve`), the lockstep engine
@@ -284,7 +285,8 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
     Parameters
     ----------
     generators : sequence of generator
-        Each yields :class:`Request` objects and returns its result.
+        Each yields :class:`Request` objects (or :class:`Together` of several) and returns
+        its result.
     engine : Engine
     failures : tuple of exception types
         Exceptions that end a generator (returned in its place) rather than the call.
