@@ -209,3 +209,38 @@ def test_the_lockstep_names_with_the_split_eig_are_the_one_point_names(monkeypat
             [(r.name, r.label, r.dominant) for r in alone.roots]
         assert np.allclose([r.vacuum_frequency for r in named.roots],
                            [r.vacuum_frequency for r in alone.roots], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("inflow", ["dynamic", "quasi-static"])
+def test_with_a_responding_inflow_the_split_is_the_whole_eig_or_none(inflow, monkeypatch):
+    """The Lock-number steps' split (LockstepPath.linear with ``split``) at θ = 0 with the
+    inflow that responds: with the dynamic inflow state (whose root eig_parts places last
+    by the eigenvectors' inflow components) the whole matrix's eig is taken, the same
+    arrays; the quasi-static inflow folded into M, C, K splits only where nothing couples
+    lag to the rest (at θ = 0 it does split), the same roots and fractions as the whole
+    eig's to rounding."""
+    from hingeless.analyses import lockstep, stacked_eigen
+    from hingeless.analyses.continuation import continue_equilibrium
+
+    calls = []
+    block_eig = stacked_eigen.block_eig
+    monkeypatch.setattr(stacked_eigen, "block_eig",
+                        lambda *args: calls.append(len(args[0])) or block_eig(*args))
+    equations = [build_equations(resolve_case("seed-eq15", modes=3, lambda_lag=lag,
+                                              inflow_dynamics=inflow)) for lag in (0.05, 0.12)]
+    z = np.array([np.append(e.coordinates, e.inflow) for e in
+                  (continue_equilibrium(eqs, 0.0, ()) for eqs in equations)])
+    path = lockstep.LockstepPath(equations)
+    thetas = np.zeros(2)
+    whole = path.linear([0, 1], thetas, z, vectors=True)[2]
+    split = path.linear([0, 1], thetas, z, vectors=True, split=True)[2]
+    if inflow == "dynamic":
+        assert calls == []
+        for a, b in zip(whole, split):
+            for x, y in zip(a, b):
+                assert np.array_equal(x, y)
+    else:
+        assert calls == [2]  # at θ = 0 the folded thrust terms leave lag uncoupled
+        for (values, _, fractions), (v, _, f) in zip(whole, split):
+            assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
+            assert np.max(np.abs(f - fractions)) <= 1e-12
