@@ -3,6 +3,7 @@ moment resumes without recomputing what is done and ends identical to an uninter
 run; a store of another sweep is refused and left untouched.
 """
 
+import io
 import os
 import signal
 import subprocess
@@ -377,3 +378,29 @@ def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, mon
     with pytest.raises(StoreError, match="nothing to resume"):
         sweeps.sweep(**LIBRARY, out=out, resume=True)
     assert counter.chunks == [] and os.listdir(tmp_path) == []
+
+
+def _npz_bytes(**arrays) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("damage", ["truncated", "0-d points", "2-d points", "0-d column",
+                                    "one array, not an archive"])
+def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
+    """A chunk file cut short, or an archive not of a chunk's layout, is unreadable (None:
+    the sweep warns in one line and computes it again), never a traceback."""
+    store = SweepStore(tmp_path / "x.nc")
+    store.parts.mkdir()
+    store.write_chunk(0, [{"point": j, "theta_crit": 0.1 * j, "message": ""} for j in range(3)])
+    whole = store.chunk_path(0).read_bytes()
+    one = io.BytesIO()
+    np.save(one, np.arange(3))
+    content = {"truncated": whole[: len(whole) // 2],
+               "0-d points": _npz_bytes(points=np.array(3)),
+               "2-d points": _npz_bytes(points=np.zeros((2, 2), dtype=np.int64)),
+               "0-d column": _npz_bytes(points=np.arange(3), **{"c.theta_crit": np.array(1.0)}),
+               "one array, not an archive": one.getvalue()}[damage]
+    store.chunk_path(0).write_bytes(content)
+    assert store.read_chunk(0) is None

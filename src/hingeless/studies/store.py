@@ -28,6 +28,7 @@ import os
 import re
 import shutil
 import uuid
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -350,7 +351,8 @@ class SweepStore:
                             record[name] = row
                     else:
                         records[int(j)][name] = value[()] if value.ndim == 0 else value
-        except (OSError, ValueError, KeyError, EOFError, IndexError):
+        except (OSError, ValueError, KeyError, EOFError, IndexError, TypeError,
+                zipfile.BadZipFile):  # a damaged or foreign file: computed again
             return None
         for record in records:
             if "message" in record:
