@@ -310,8 +310,8 @@ class SweepStore:
         one array per point, ``"J.KEY"`` (J the point's place in the chunk).
         :meth:`read_chunk` reads both, and chunks of the one-array-per-point layout alone
         (written before 2026-12-24). A chunk of 256 θ_crit points is 11 arrays instead of
-        2,561: 1–2 ms to write instead of ~50 ms, the time of ~200 eigs, which the caller
-        spent per chunk while its workers computed.
+        2,561, written in a few ms instead of ~60 (the caller's CPU while its workers
+        compute; measured in docs/speed-history.md, *Outside the searches*).
         """
         arrays = {"points": np.array([p["point"] for p in points], dtype=np.int64)}
         keys = [key for key in points[0] if key != "point"] if points else []
