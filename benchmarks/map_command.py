@@ -73,8 +73,6 @@ def _fill(spec, records, index) -> list:
 
 
 def parts(size: int, repeat: int, store: Path) -> dict:
-    from dataclasses import replace  # noqa: F401  (the imports out of the timings)
-
     from hingeless.analyses import lockstep
     from hingeless.analyses.analysis import _equations, build_equations
     from hingeless.studies.dataset import assemble_plain
