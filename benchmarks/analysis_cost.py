@@ -1,7 +1,7 @@
 """Where the cost of one analysis in lockstep goes (issue 22, targets 1 and 2).
 
 1. The 12 x 12 θ_crit map of ``benchmarks/speed.py`` (``seed-eq15`` over lambda_lag x kappa,
-   N = 6, one chunk of 144 points carried ``CRITICAL_WINDOW`` = 256 at a time (all), the map search
+   N = 6, one chunk of 144 points carried at once (``CRITICAL_WINDOW`` = 256), the map search
    with its names, ``lockstep.critical_points``): its CPU time per point and per analysis,
    split into the parts of a lockstep round (the batched Newton: its residuals, its
    exact-Jacobian passes and the rest; the jet pass of the linearization; the stacked
