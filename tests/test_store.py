@@ -387,7 +387,7 @@ def _npz_bytes(**arrays) -> bytes:
 
 
 @pytest.mark.parametrize("damage", ["truncated", "0-d points", "2-d points", "0-d column",
-                                    "one array, not an archive"])
+                                    "one array, not an archive", "points alone"])
 def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
     """A chunk file cut short, or an archive not of a chunk's layout, is unreadable (None:
     the sweep warns in one line and computes it again), never a traceback."""
@@ -401,6 +401,7 @@ def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
                "0-d points": _npz_bytes(points=np.array(3)),
                "2-d points": _npz_bytes(points=np.zeros((2, 2), dtype=np.int64)),
                "0-d column": _npz_bytes(points=np.arange(3), **{"c.theta_crit": np.array(1.0)}),
-               "one array, not an archive": one.getvalue()}[damage]
+               "one array, not an archive": one.getvalue(),
+               "points alone": _npz_bytes(points=np.arange(3))}[damage]
     store.chunk_path(0).write_bytes(content)
     assert store.read_chunk(0) is None

@@ -334,7 +334,8 @@ class SweepStore:
         atomic_write(self.chunk_path(index), write)
 
     def read_chunk(self, index: int) -> list | None:
-        """The per-point records of chunk ``index``, or None if the file is unreadable."""
+        """The per-point records of chunk ``index``, or None if the file is unreadable or
+        not a chunk's (a point without its ``message``)."""
         try:
             with np.load(self.chunk_path(index), allow_pickle=False) as data:
                 points = data["points"]
@@ -355,8 +356,9 @@ class SweepStore:
                 zipfile.BadZipFile):  # a damaged or foreign file: computed again
             return None
         for record in records:
-            if "message" in record:
-                record["message"] = str(record["message"])
+            if "message" not in record:  # every point's record has one (empty: no failure)
+                return None
+            record["message"] = str(record["message"])
         return records
 
     # ---------------------------------------------------------------- the end
