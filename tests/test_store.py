@@ -3,6 +3,7 @@ moment resumes without recomputing what is done and ends identical to an uninter
 run; a store of another sweep is refused and left untouched.
 """
 
+import io
 import os
 import signal
 import subprocess
@@ -452,3 +453,30 @@ def test_the_advice_names_the_options_that_give_what_differs():
     assert advice({"chunk_points": 4}, {"chunk_points": 5}) == "add --chunk-size 4 to resume it"
     assert advice({}, {}) == "choose another --out"  # the digests alone differ
     assert _resume_advice({}, {"kind": "critical"}) == "choose another --out"  # not a sweep
+
+
+def _npz_bytes(**arrays) -> bytes:
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+@pytest.mark.parametrize("damage", ["truncated", "0-d points", "2-d points", "0-d column",
+                                    "one array, not an archive", "points alone"])
+def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
+    """A chunk file cut short, or an archive not of a chunk's layout, is unreadable (None:
+    the sweep warns in one line and computes it again), never a traceback."""
+    store = SweepStore(tmp_path / "x.nc")
+    store.parts.mkdir()
+    store.write_chunk(0, [{"point": j, "theta_crit": 0.1 * j, "message": ""} for j in range(3)])
+    whole = store.chunk_path(0).read_bytes()
+    one = io.BytesIO()
+    np.save(one, np.arange(3))
+    content = {"truncated": whole[: len(whole) // 2],
+               "0-d points": _npz_bytes(points=np.array(3)),
+               "2-d points": _npz_bytes(points=np.zeros((2, 2), dtype=np.int64)),
+               "0-d column": _npz_bytes(points=np.arange(3), **{"c.theta_crit": np.array(1.0)}),
+               "one array, not an archive": one.getvalue(),
+               "points alone": _npz_bytes(points=np.arange(3))}[damage]
+    store.chunk_path(0).write_bytes(content)
+    assert store.read_chunk(0) is None

@@ -28,6 +28,7 @@ import os
 import re
 import shutil
 import uuid
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -350,8 +351,8 @@ class SweepStore:
         one array per point, ``"J.KEY"`` (J the point's place in the chunk).
         :meth:`read_chunk` reads both, and chunks of the one-array-per-point layout alone
         (written before 2026-12-24). A chunk of 256 θ_crit points is 11 arrays instead of
-        2,561: 1–2 ms to write instead of ~50 ms, the time of ~200 eigs, which the caller
-        spent per chunk while its workers computed.
+        2,561, written in a few ms instead of ~60 (the caller's CPU while its workers
+        compute; measured in docs/speed-history.md, *Outside the searches*).
         """
         arrays = {"points": np.array([p["point"] for p in points], dtype=np.int64)}
         keys = [key for key in points[0] if key != "point"] if points else []
@@ -374,7 +375,8 @@ class SweepStore:
         atomic_write(self.chunk_path(index), write)
 
     def read_chunk(self, index: int) -> list | None:
-        """The per-point records of chunk ``index``, or None if the file is unreadable."""
+        """The per-point records of chunk ``index``, or None if the file is unreadable or
+        not a chunk's (a point without its ``message``)."""
         try:
             with np.load(self.chunk_path(index), allow_pickle=False) as data:
                 points = data["points"]
@@ -391,11 +393,13 @@ class SweepStore:
                             record[name] = row
                     else:
                         records[int(j)][name] = value[()] if value.ndim == 0 else value
-        except (OSError, ValueError, KeyError, EOFError, IndexError):
+        except (OSError, ValueError, KeyError, EOFError, IndexError, TypeError,
+                zipfile.BadZipFile):  # a damaged or foreign file: computed again
             return None
         for record in records:
-            if "message" in record:
-                record["message"] = str(record["message"])
+            if "message" not in record:  # every point's record has one (empty: no failure)
+                return None
+            record["message"] = str(record["message"])
         return records
 
     # ---------------------------------------------------------------- the end
