@@ -564,6 +564,8 @@ def test_default_chunks_eigen_32_critical_256_and_at_least_four():
     big = [sweeps.parse_grid("lambda_lag=0.02:0.2:40"), sweeps.parse_grid("kappa=0.001:0.006:40")]
     assert sweeps.make_spec(case, big, [0.0, 0.1]).chunk_points == sweeps.LOCKSTEP_CHUNK == 32
     assert sweeps.make_spec(case, big, critical=True).chunk_points == sweeps.CRITICAL_CHUNK == 256
+    from hingeless.analyses.lockstep import CRITICAL_WINDOW
+    assert CRITICAL_WINDOW == sweeps.CRITICAL_CHUNK  # a chunk's searches carried whole
     small = [sweeps.parse_grid("lambda_lag=0.02:0.2:6"), sweeps.parse_grid("kappa=0.001:0.006:6")]
     assert sweeps.make_spec(case, small, critical=True).chunk_points == 9
     # A small eigenvalue sweep: chunks of at least MIN_LOCKSTEP_CHUNK (16) points where the

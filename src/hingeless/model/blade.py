@@ -337,7 +337,7 @@ class Blade:
         lock_number : float
             γ, >= 0 and <= the largest Lock number [-].
         """
-        out = object.__new__(Blade)
+        out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
         object.__setattr__(out, "lock_number",
                            _real("lock_number", lock_number, **_BLADE_RULES["lock_number"]))
