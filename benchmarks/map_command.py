@@ -11,9 +11,14 @@ process, interleaved, best of ``--repeat`` (CPU time of the thread: the machine 
   reading the chunk's file); once, the Dataset and its NetCDF file;
 * ``--shell``: the whole command in a fresh process with each chunk's computing replaced
   by one chunk's stored records, on 2 and on 1 worker: the wall and CPU time of all that is
-  not the points' computing (start, workers, collection, chunk files, Dataset, file, table).
+  not the points' computing (start, workers, collection, chunk files, Dataset, file, table);
+* ``--whole``: the whole command as a user runs it (target 2's figure), on 2 and on 1
+  worker, ``--repeat`` times each, alternated: its wall and CPU time (the workers' included)
+  per grid point over one bare eig (wall time, BLAS on one thread as the command runs it)
+  timed just before and just after each run, the faster of the two (the larger ratio: the
+  shared machine's speed drifts over a minute).
 
-Run: ``.venv/bin/python benchmarks/map_command.py [--shell] [--size K] [--repeat N]``.
+Run: ``.venv/bin/python benchmarks/map_command.py [--shell | --whole] [--size K] [--repeat N]``.
 """
 
 from __future__ import annotations
@@ -159,14 +164,53 @@ def shell(size: int, repeat: int, store: Path) -> dict:
     return out
 
 
+def whole(size: int, repeat: int, store: Path) -> dict:
+    import shutil
+
+    matrix = _state_matrix()
+    command = [shutil.which("hingeless") or str(Path(sys.executable).with_name("hingeless")),
+               "sweep", "--critical", "--grid", f"lambda_lag=0.02:0.2:{size}", "--grid",
+               f"kappa=0.001:0.006:{size}"]
+    runs: dict = {2: [], 1: []}
+    for index in range(repeat):
+        for workers in (2, 1):
+            out = store / f"map{index}_{workers}.nc"
+            before_eig = eig_seconds(matrix)
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            subprocess.run(command + ["--out", str(out), "--workers", str(workers)],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            eig = min(before_eig, eig_seconds(matrix))
+            cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+            runs[workers].append((wall / size**2 / eig, cpu / size**2 / eig, wall, cpu,
+                                  eig))
+            out.unlink()
+    result = {}
+    for workers, rows in runs.items():
+        rows.sort()
+        result[f"workers_{workers}"] = {
+            "wall_eigs_per_point": [round(r[0], 2) for r in rows],
+            "cpu_eigs_per_point": [round(r[1], 2) for r in rows],
+            "wall_s": [round(r[2], 2) for r in rows], "cpu_s": [round(r[3], 2) for r in rows],
+            "eig_ms": [round(r[4] * 1e3, 4) for r in rows]}
+    return result
+
+
 def main(argv) -> None:
     if argv[:1] == ["--child"]:
         _child(int(argv[1]), int(argv[2]), Path(argv[3]))
         return
     size = int(argv[argv.index("--size") + 1]) if "--size" in argv else 100
     repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 5
+    run = shell if "--shell" in argv else whole if "--whole" in argv else parts
+    if run is whole:
+        from hingeless.blas_threads import limit_blas_threads
+
+        limit_blas_threads(1)  # the eig's BLAS as the command runs its own
     with tempfile.TemporaryDirectory() as folder:
-        result = (shell if "--shell" in argv else parts)(size, repeat, Path(folder))
+        result = run(size, repeat, Path(folder))
     print(f"load average {os.getloadavg()[0]:.2f}")
     for key, value in result.items():
         print(f"  {key:40s} {value}" if isinstance(value, dict) else f"  {key:40s} {value:.4g}")
