@@ -20,6 +20,24 @@ from .errors import BracketError, ConvergenceError
 __all__ = ["brent_steps", "brent_root", "newton_steps", "hermite_root"]
 
 
+def _bracket_end(a: float, fa: float, b: float, fb: float) -> float | None:
+    """The end of the bracket [a, b] where f is 0 (a first), None where neither is: the
+    root finders' check of their bracket before the first iterate.
+
+    Raises
+    ------
+    hingeless.errors.BracketError
+        When f(a) and f(b) are nonzero and of one sign.
+    """
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    if np.signbit(fa) == np.signbit(fb):
+        raise BracketError("f(a) and f(b) must have different signs")
+    return None
+
+
 def brent_steps(low: float, high: float, xtol: float, rtol: float,
                 maxiter: int) -> Generator[float, float, float]:
     """Brent's method (``scipy.optimize.brentq``'s algorithm and arithmetic, step for
@@ -47,12 +65,9 @@ def brent_steps(low: float, high: float, xtol: float, rtol: float,
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
     fpre = yield xpre
     fcur = yield xcur
-    if fpre == 0:
-        return xpre
-    if fcur == 0:
-        return xcur
-    if np.signbit(fpre) == np.signbit(fcur):
-        raise BracketError("f(a) and f(b) must have different signs")
+    end = _bracket_end(xpre, fpre, xcur, fcur)
+    if end is not None:
+        return end
     for _ in range(maxiter):
         if fpre != 0 and fcur != 0 and np.signbit(fpre) != np.signbit(fcur):
             xblk, fblk = xpre, fpre
@@ -175,12 +190,9 @@ def newton_steps(low: float, high: float, f_low: float, f_high: float, xtol: flo
         When it does not converge in ``maxiter`` evaluations.
     """
     a, fa, b, fb = float(low), float(f_low), float(high), float(f_high)
-    if fa == 0:
-        return a
-    if fb == 0:
-        return b
-    if np.signbit(fa) == np.signbit(fb):
-        raise BracketError("f(a) and f(b) must have different signs")
+    end = _bracket_end(a, fa, b, fb)
+    if end is not None:
+        return end
 
     def tolerance(x):
         return xtol + rtol * abs(x)
