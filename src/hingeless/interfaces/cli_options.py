@@ -29,7 +29,7 @@ from hingeless.errors import HingelessError, ParameterError
 from hingeless.model.parameters import Case, apply_settings, load_case
 from hingeless.analyses.plausibility import plausibility_warnings
 from hingeless.validation import check_given_settings, check_vacuum
-from hingeless.interfaces.cli_output import _WARNINGS, _err, _progress, _say_later
+from hingeless.interfaces.cli_output import _WARNINGS, _progress, _say_later
 
 __all__ = ["BladeModel", "parse_theta", "parse_theta_range", "parse_band",
            "check_max_frequency"]
