@@ -327,8 +327,8 @@ def report(
                         "(numbers not converged).")] = False,
     aero: Annotated[list[str] | None, typer.Option(
         "--aero", metavar="MODEL",
-        help="Aerodynamic model to include: greenberg, quasi-steady (repeatable; default "
-             "both).")] = None,
+        help="Aerodynamic model to include: greenberg, quasi-steady or steady (repeatable; "
+             "default greenberg and quasi-steady).")] = None,
     formats: Annotated[str, typer.Option(
         "--format", metavar="EXT[,EXT]", help="Figure formats: png, svg, pdf.")] = "png,svg",
     workers: Annotated[int | None, typer.Option(
