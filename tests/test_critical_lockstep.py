@@ -446,3 +446,31 @@ def test_a_failed_step_of_a_round_asked_at_once_ends_the_path_before_that_round(
                                               anchors=anchors)], _Rounds())[0]
     assert not result.success and str(result.failure) == "step at 0.07 failed"
     assert result.records == []  # the round of 0.03 to 0.08 failed as a whole
+
+
+def test_a_singular_static_jacobian_loses_that_points_tangent_alone(equations, monkeypatch):
+    """Where one point of a stack has a singular static Jacobian, that point has no path
+    tangent (None, as :func:`~hingeless.analyses.linear.path_tangent` gives it alone) and
+    the others keep theirs, bit for bit: in the sweep's analyses
+    (:meth:`LockstepPath.analyze`) as in the θ_crit steps (:meth:`LockstepPath.linear`)."""
+    runner = lockstep.LockstepPath(equations)
+    P = len(equations)
+    steps = runner.light_steps(range(P), [0.1] * P, [()] * P)
+    z = np.array([np.append(s.equilibrium.coordinates, s.equilibrium.inflow) for s in steps])
+    index = np.arange(P)
+    plain = runner.analyze(index, z.copy(), 0.1)[1]
+    linear_plain = runner.linear(index, np.full(P, 0.1), z.copy(), vectors=False)[1]
+    original = type(runner.stacked).static_jacobians
+
+    def singular_first(self, lin, inflow):
+        jac, dtheta = original(self, lin, inflow)
+        jac[0] = 0.0
+        return jac, dtheta
+
+    monkeypatch.setattr(type(runner.stacked), "static_jacobians", singular_first)
+    for made, reference in ((runner.analyze(index, z.copy(), 0.1)[1], plain),
+                            (runner.linear(index, np.full(P, 0.1), z.copy(),
+                                           vectors=False)[1], linear_plain)):
+        assert made[0] is None
+        assert all(np.array_equal(a, b) for a, b in zip(made[1:], reference[1:]))
+        assert all(np.isfinite(t).all() for t in made[1:])

@@ -102,6 +102,16 @@ def _states(equilibria) -> np.ndarray:
     return out
 
 
+def _tangents(jacobians, dtheta) -> list:
+    """The path tangents dz/dθ of P points (P, n + 1, n + 1), (P, n + 1): one stacked solve;
+    where some point's Jacobian is singular, each point's
+    :func:`~hingeless.analyses.linear.path_tangent` (None for that point alone)."""
+    try:
+        return list(-np.linalg.solve(jacobians, dtheta[..., None])[..., 0])
+    except np.linalg.LinAlgError:
+        return [path_tangent(j, d) for j, d in zip(jacobians, dtheta)]
+
+
 class LockstepPath:
     """Continuation of P stacked points along one θ path.
 
@@ -245,10 +255,7 @@ class LockstepPath:
         lin, mass, damping, stiffness, coupling = self.linearize(
             eqs, z, np.full(P, float(theta)))
         jac, dtheta = eqs.static_jacobians(lin, z[:, self.size])
-        try:
-            tangents = -np.linalg.solve(jac, dtheta[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            tangents = [None] * P
+        tangents = _tangents(jac, dtheta)
         eig = stacked_eigen_analysis(
             mass, damping, stiffness,
             kinetic_energy_metric(eqs, np.full(P, float(theta)), z[:, :self.size]),
@@ -465,11 +472,7 @@ class LockstepPath:
         def parts(g):
             return (mass[g], damping[g], stiffness[g],
                     None if coupling is None else coupling.point(g))
-        try:
-            tangents = list(-np.linalg.solve(jac, dtheta[..., None])[..., 0])
-        except np.linalg.LinAlgError:
-            tangents = [path_tangent(j, d) for j, d in zip(jac, dtheta)]
-        return jac, tangents, eig, parts
+        return jac, _tangents(jac, dtheta), eig, parts
 
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
