@@ -43,6 +43,7 @@ from hingeless.model.rotor import RotorCase
 from .monodromy import cyclic_history, dop853_history
 from .rotor_roots import (RotorRoot, RotorStability, _blade_set, _groups, _hub, _ordered, _root,
                           _split_double, _weights, blade_matrices)
+from .state_space import state_matrix
 
 __all__ = [
     "multiblade_matrices",
@@ -149,12 +150,6 @@ def isotropic_part(matrix) -> np.ndarray:
     return 0.5 * np.array([[a + d, b - c], [c - b, a + d]])
 
 
-def _state_matrix(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
-    n = M.shape[0]
-    stiffness, damping = np.hsplit(np.linalg.solve(M, np.hstack([K, C])), 2)
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]])
-
-
 def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     """The rotor's roots at one speed in multiblade coordinates (time-invariant case).
 
@@ -170,7 +165,7 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     """
     omega = rpm * math.pi / 30.0
     M, C, K, _ = multiblade_matrices(case, rpm)
-    values, vectors = scipy.linalg.eig(_state_matrix(M, C, K))
+    values, vectors = scipy.linalg.eig(state_matrix(M, C, K))
     n = M.shape[0]
     blade = blade_matrices(case.blade, omega)
     weights, spans = _weights(case, blade)
