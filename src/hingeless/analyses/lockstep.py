@@ -455,8 +455,9 @@ class LockstepPath:
         """One jet pass and the stacked eigen-analysis of the points ``points`` at their own
         θ: (static Jacobians, tangents, per point eigenvalues, or (eigenvalues, modes,
         fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
-        (M, C, K, coupling) as :func:`hingeless.analyses.linear.linear_analysis` has
-        them: for :func:`~hingeless.analyses.linear.stability_record`; ``split``: as
+        :class:`~hingeless.analyses.linear.LinearAnalysis` as
+        :func:`hingeless.analyses.linear.linear_analysis` makes it, with ``vectors``: for
+        :func:`~hingeless.analyses.linear.stability_record`; ``split``: as
         :func:`~hingeless.analyses.stacked_eigen.stacked_eigen_analysis`)."""
         n = self.size
         eqs = self.points(points)
@@ -469,10 +470,12 @@ class LockstepPath:
         else:
             eig = stacked_eigenvalues(mass, damping, stiffness, coupling)
 
-        def parts(g):
-            return (mass[g], damping[g], stiffness[g],
-                    None if coupling is None else coupling.point(g))
-        return jac, _tangents(jac, dtheta), eig, parts
+        tangents = _tangents(jac, dtheta)
+
+        def analysis_of(g):
+            return LinearAnalysis(mass[g], damping[g], stiffness[g], *eig[g], jac[g],
+                                  tangents[g], None if coupling is None else coupling.point(g))
+        return jac, tangents, eig, analysis_of
 
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
@@ -516,9 +519,9 @@ class LockstepPath:
         try:
             # The Lock-number steps (at θ = 0 in the naming) take the eig of the lag block
             # and of the others apart where nothing couples them.
-            jac, tangents, eig, parts = self.linear(index, thetas[good], z[good],
-                                                    vectors=kind is not EigenvaluesStep,
-                                                    split=kind is LockNumberStep)
+            jac, tangents, eig, analysis_of = self.linear(
+                index, thetas[good], z[good], vectors=kind is not EigenvaluesStep,
+                split=kind is LockNumberStep)
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):
@@ -530,9 +533,7 @@ class LockstepPath:
             elif kind is LockNumberStep:
                 out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
-                out[k] = stability_record(self.single[p], eq,
-                                          LinearAnalysis(*parts(g)[:3], *eig[g], jac[g],
-                                                         tangents[g], parts(g)[3]),
+                out[k] = stability_record(self.single[p], eq, analysis_of(g),
                                           records=kind is not TrackingStep)
         return out
 
@@ -543,12 +544,10 @@ class LockstepPath:
         z = _states(equilibria)
         thetas = np.array([e.theta for e in equilibria], dtype=float)
         try:
-            jac, tangents, eig, parts = self.linear(index, thetas, z, vectors=True)
+            _, _, _, analysis_of = self.linear(index, thetas, z, vectors=True)
         except np.linalg.LinAlgError:
             return [None] * len(equilibria)
-        return [stability_record(self.single[p], e,
-                                 LinearAnalysis(*parts(g)[:3], *eig[g], jac[g], tangents[g],
-                                                parts(g)[3]))
+        return [stability_record(self.single[p], e, analysis_of(g))
                 for g, (p, e) in enumerate(zip(points, equilibria))]
 
 
