@@ -52,10 +52,10 @@ from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium
 from ..errors import ParameterError
 from ..rootfinding import brent_root
-from . import state_space
 from .integrator import ImplicitRadau
 from .linear import lowest_block_mode
-from .state_space import InflowCoupling, inflow_coupling, quasi_static_matrices, state_matrix
+from .state_space import (inflow_coupling, inflow_perturbation, quasi_static_matrices,
+                          state_matrix)
 from .motion import _InflowMotion, _Motion, jacobi_integral
 from .response_result import TWO_PI, Response, SimulationInterrupted
 from .signals import DampedSinusoids, fit_damped_sinusoids
@@ -603,15 +603,11 @@ def _responding_state_matrix(equations, equilibrium):
     last state). The matrices of the eigen-analysis (docs/theory.md §8.4)."""
     q, theta, lam = equilibrium.coordinates, equilibrium.theta, equilibrium.inflow
     lin, thrust = equations.thrust_linearization(q, theta, lam)
+    if equations.options.inflow_dynamics == "dynamic":  # in vacuo the inflow state uncoupled
+        return state_matrix(*inflow_perturbation(equations, lin, thrust, lam)), None
     matrices = (lin.mass[0], lin.damping[0], lin.stiffness[0])
-    coupling = inflow_coupling(equations, lin, thrust, lam)
+    coupling = inflow_coupling(equations, lin, thrust, lam)  # in air (quasi-static)
     n = equations.size
-    if coupling is None:  # in vacuo (dynamic): the inflow state is uncoupled
-        zero = np.zeros(n)
-        coupling = InflowCoupling(zero, zero, zero, zero, 4.0 * abs(float(lam)),
-                                  float(state_space.INFLOW_APPARENT_MASS))
-    if equations.options.inflow_dynamics == "dynamic":
-        return state_matrix(*matrices, coupling), None
     a = state_matrix(*quasi_static_matrices(*matrices, coupling))
     row = (np.concatenate([coupling.coordinates, coupling.rates])
            + coupling.accelerations @ a[n:]) / coupling.stiffness
