@@ -14,9 +14,10 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.equations import BladeEquations
 from .equilibrium import Equilibrium, PathResult, continuation_path, equilibrium_path
-from ..model.parameters import Case, Options, load_case
+from ..model.parameters import Case, load_case
 from .critical import CriticalPitch, search_critical_pitch
-from .linear import Stability, analyze, lowest_block_mode
+from .linear import Stability, analyze
+from .rigid_frequencies import rotating_frequencies
 from .convergence import resolve_modes
 from .naming import carry_names, label_roots
 from .segments import sweep_path
@@ -95,17 +96,15 @@ def equivalent_rigid_frequencies(blade, modes: int = 6) -> tuple[float, float]:
     -------
     (flap, lag) : tuple of float
         [per rev]
-    """
-    from dataclasses import replace
 
-    bare = replace(blade, lock_number=0.0, precone=0.0)
-    eqs = BladeEquations(bare, Options(modes=modes, torsion="rigid"))
-    mass, _, stiffness = eqs.linearize(np.zeros(eqs.size), 0.0, 0.0)
-    return tuple(
-        float(np.sqrt(lowest_block_mode(mass, stiffness,
-                                        np.flatnonzero(eqs.directions == direction))[0]))
-        for direction in ("flap", "lag")
-    )
+    Notes
+    -----
+    The batch of one of
+    :func:`~hingeless.analyses.rigid_frequencies.rotating_frequencies` (a θ_crit map's
+    ``flap_frequency`` and ``lag_frequency`` of many blades at once): one rule, the blade
+    without Lock number and precone, torsion rigid.
+    """
+    return rotating_frequencies([blade], modes)[0]
 
 
 @functools.lru_cache(maxsize=256)
