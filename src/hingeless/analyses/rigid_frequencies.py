@@ -8,9 +8,12 @@ chunk's equations (:func:`hingeless.model.stacking.stack_equations`).
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..model.equations import BladeEquations
+from ..model.parameters import Options
 from ..model.stacking import stack_equations, structure_key
 from .linear import lowest_block_modes
 
@@ -36,10 +39,6 @@ def rotating_frequencies(blades, modes: int) -> list:
     list of (float, float)
         (flap, lag) per blade [per rev].
     """
-    from dataclasses import replace
-
-    from ..model.parameters import Options
-
     options = Options(modes=modes, torsion="rigid")
     bare = [BladeEquations(replace(b, lock_number=0.0, precone=0.0), options) for b in blades]
     groups: dict = {}  # blades of other bases or kinds of table: one stack each
