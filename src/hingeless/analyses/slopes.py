@@ -27,7 +27,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..model.equations import COMPLEX_STEP, BladeEquations
 from .linear import Stability
-from .state_space import INFLOW_APPARENT_MASS, inflow_coupling
+from .state_space import inflow_coupling, inflow_perturbation
 
 __all__ = ["eigenvalue_slopes", "stacked_slopes", "ROOT_DISTANCE", "CONDITION_LIMIT"]
 
@@ -151,11 +151,12 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
         lin, thrust = eqs.thrust_linearization(q, thetas, lam)
     else:
         lin, thrust = eqs.linearization(q, thetas, lam), None
-    # The inflow perturbation of the state matrix's (§8.4; None: frozen, or in vacuo), so
-    # that B(s) is the pencil of the same equations; in vacuo the dynamic inflow state is
-    # uncoupled.
-    coupling = inflow_coupling(eqs, lin, thrust, lam, point=None)
-    bordered = coupling is not None or mode == "dynamic"
+    # The inflow perturbation of the state matrix's (§8.4; None: frozen, or quasi-static in
+    # vacuo), so that B(s) is the pencil of the same equations; in vacuo the dynamic inflow
+    # state is uncoupled (inflow_perturbation's coupling).
+    coupling = (inflow_perturbation(eqs, lin, thrust, lam, point=None)[3]
+                if mode == "dynamic" else inflow_coupling(eqs, lin, thrust, lam, point=None))
+    bordered = coupling is not None
     rated = coupling is not None and coupling.rate_column is not None
     ss = s[..., None, None]
     M, C, K = (a[:, None] for a in (lin.mass, lin.damping, lin.stiffness))
@@ -166,21 +167,15 @@ def stacked_slopes(equations: BladeEquations, states, thetas, tangents, values) 
     Bs[..., :n, :n] = 2.0 * ss * M + C
     if bordered:
         sv = s[..., None]
-        if coupling is not None:
-            r, t_q, t_d, t_a = (a[:, None] for a in (
-                coupling.column, coupling.coordinates, coupling.rates,
-                coupling.accelerations))
-            stiffness = np.asarray(coupling.stiffness)[:, None]  # D = 4|λ₀| − T_λ
-        else:
-            r = t_q = t_d = t_a = np.zeros((P, 1, n))
-            stiffness = 4.0 * np.abs(lam)[:, None]
+        r, t_q, t_d, t_a = (a[:, None] for a in (
+            coupling.column, coupling.coordinates, coupling.rates, coupling.accelerations))
+        stiffness = np.asarray(coupling.stiffness)[:, None]  # D = 4|λ₀| − T_λ
         B[..., :n, n] = r
         B[..., n, :n] = -(t_q + sv * t_d + sv * sv * t_a)
         B[..., n, n] = stiffness
         Bs[..., n, :n] = -(t_d + 2.0 * sv * t_a)
         if mode == "dynamic":
-            inertia = float(INFLOW_APPARENT_MASS) if coupling is None else (
-                coupling.apparent_mass - np.asarray(coupling.rate_thrust)[..., None])
+            inertia = coupling.apparent_mass - np.asarray(coupling.rate_thrust)[..., None]
             B[..., n, n] += s * inertia
             Bs[..., n, n] = inertia
             if rated:
