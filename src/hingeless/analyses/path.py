@@ -2,12 +2,12 @@
 
 :func:`continuation_steps` yields one :class:`~hingeless.analyses.requests.ContinuationStep`
 per pitch, each from the last three solutions (between two solved anchors: from those, the
-steps there asked at once), and returns a
-:class:`~hingeless.analyses.continuation.PathResult` (where a step fails: the records before
-it, or before its round of steps asked at once, ``success`` False). The θ sweep of one case point after point is this generator on the
+steps there asked at once), and returns a :class:`~hingeless.analyses.continuation.PathResult`
+(where a step fails: the records before it, or before its round of steps asked at once,
+``success`` False). The θ sweep of one case point after point is this generator on the
 one-point engine (:func:`sequential_path`); the naming carries the roots along the same
-generator from θ = 0 (:func:`hingeless.analyses.naming.label_roots_steps`), so its
-continuation is the sweep's, on either engine.
+generator from θ = 0 (:func:`hingeless.analyses.naming.label_roots_steps`), so its continuation
+is the sweep's, on either engine.
 """
 
 from __future__ import annotations

@@ -293,8 +293,8 @@ def _branch_roots(case: RotorCase, steps, tracked: TrackedBranches) -> list[_ByS
     the one alias (the integer added to the unwrapped arg μ / 2π) is the dominant
     harmonic at the branch's least damped speed (largest |μ|: where it matters, and inside
     any band, so the same whatever the sweep's range), so the frequency is continuous
-    along the branch and the fixed-frame shape is that of the same harmonic. Of a conjugate pair of multipliers the one with ω >= 0 is kept, a real
-    multiplier always.
+    along the branch and the fixed-frame shape is that of the same harmonic. Of a conjugate
+    pair of multipliers the one with ω >= 0 is kept, a real multiplier always.
     """
     out = []
     for b in range(tracked.branches):
