@@ -580,9 +580,9 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     (["simulate", "--duration", "1e6", "--samples", "3600"],
      "--duration x --samples must be at most 2,000,000 output samples, got 1e+06 x 3600"),
     (["simulate", "--bound", "-1"], "--bound must be a finite number > 0 (R or rad), got -1.0"),
-    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.2e-14 (about "
+    (["simulate", "--rtol", "1"], "--rtol must be a number from 2.3e-14 (about "
                                   "100 times the machine epsilon) to below 1, got 1.0"),
-    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.2e-14"),
+    (["simulate", "--rtol", "1e-20"], "--rtol must be a number from 2.3e-14"),
     # Checked before the deck is read (deck.bmi is not there), not as the written case's
     # [rotor] keys or the deck's rot_rpm.
     (["convert", "bmodes", "deck.bmi", "--blades", "0"],

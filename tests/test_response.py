@@ -313,8 +313,8 @@ def test_bad_disturbances_name_the_allowed_ones():
 @pytest.mark.parametrize("changes, word", [
     ({"duration": 0.0}, "duration"), ({"samples_per_revolution": 10}, "samples_per_revolution"),
     ({"amplitude_bound": -1.0}, "amplitude_bound"), ({"method": "RK45"}, "method"),
-    ({"rtol": 1e-20}, "rtol must be a number from 2.2e-14"),
-    ({"rtol": 2.19e-14}, "rtol must be a number from 2.2e-14")])
+    ({"rtol": 1e-20}, "rtol must be a number from 2.3e-14"),
+    ({"rtol": 2.29e-14}, "rtol must be a number from 2.3e-14")])
 def test_bad_run_settings(changes, word):
     with pytest.raises(ParameterError, match=word):
         simulate("seed-eq15", 0.0, modes=1, **changes)
@@ -322,13 +322,16 @@ def test_bad_run_settings(changes, word):
 
 def test_the_least_rtol_the_message_gives_is_accepted():
     """The bound the message prints is the bound: typed back, it passes (once printed to
-    three digits, 2.22e-14, below 100 eps, and refused by the message that named it)."""
+    three digits, 2.22e-14, below 100 eps, and refused by the message that named it); and it
+    is not below scipy's own floor of 100 eps (2.2e-14 was, and scipy's solvers warned and
+    raised it)."""
     from hingeless.analyses.response import MIN_RTOL, check_run
 
     with pytest.raises(ParameterError) as refused:
         check_run(1.0, rtol=0.0)
     printed = float(str(refused.value).split("from ")[1].split(" ")[0])
-    assert printed == MIN_RTOL and abs(MIN_RTOL / (100.0 * np.finfo(float).eps) - 1) < 0.01
+    floor = 100.0 * np.finfo(float).eps
+    assert printed == MIN_RTOL and floor <= MIN_RTOL < 1.05 * floor
     check_run(1.0, rtol=printed)
 
 

@@ -93,9 +93,10 @@ MAX_SAMPLES_PER_REVOLUTION = 3600
 MAX_SAMPLES = 2_000_000
 """Most output samples of one run (duration times samples per revolution) [-]."""
 
-MIN_RTOL = 2.2e-14
-"""Smallest relative tolerance of a run, about 100 times the machine epsilon (99.1 eps: the floor
-scipy's solvers put on theirs, rounded to a number a user can type) [-]: below it the error
+MIN_RTOL = 2.3e-14
+"""Smallest relative tolerance of a run, about 100 times the machine epsilon (103.6 eps: the floor
+scipy's solvers put on theirs, 100 eps = 2.2204e-14, rounded up to a number a user can type, so
+that no solver raises it again with a warning) [-]: below it the error
 test asks for digits a double does not hold, and the step shrinks for nothing (an rtol of 1e-20
 runs for minutes)."""
 

@@ -191,7 +191,7 @@ def simulate(
     rtol: Annotated[float, typer.Option(
         "--rtol", metavar="R",
         help="Relative tolerance of the integrator, from 100 x the machine epsilon "
-             "(2.2e-14) to below 1.")] = 1e-6,
+             "(2.3e-14) to below 1.")] = 1e-6,
     output: Annotated[list[str] | None, typer.Option(
         "--output", metavar="FILE.nc|FILE.csv",
         help="Write the response: NetCDF (xarray, h5netcdf) or CSV (repeatable).")] = None,
