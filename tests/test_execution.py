@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ast
 import concurrent.futures as cf
+import sys
 from pathlib import Path
 
 import pytest
@@ -155,3 +156,45 @@ def test_report_sections_come_from_the_registry():
                for section in build._SECTIONS)
     assert "globals()" not in (SRC / "studies" / "seed_report" / "build.py").read_text(
         encoding="utf-8")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="prctl(PR_SET_PDEATHSIG)")
+@pytest.mark.parametrize("how", ["SIGKILL", "SIGTERM"])
+def test_the_workers_of_a_killed_caller_end_with_it(how, tmp_path):
+    """A sweep killed (SIGKILL) or ended by SIGTERM runs no Python code to stop its pool:
+    its workers must end on their own, not wait on their task queue for ever."""
+    import os
+    import signal
+    import subprocess
+    import time
+
+    script = (
+        "import os, signal, sys, time\n"
+        "from hingeless.studies import execution\n"
+        "pool = execution.process_pool(2)\n"
+        "futures = [pool.submit(time.sleep, 60) for _ in range(2)]\n"
+        "time.sleep(0.5)\n"
+        "print(' '.join(str(p) for p in pool._processes), flush=True)\n"
+        f"os.kill(os.getpid(), signal.{how})\n"
+        "time.sleep(60)\n")
+    out = tmp_path / "workers.txt"  # not a pipe: workers left behind would hold it open
+    with open(out, "w") as stdout:
+        run = subprocess.run([sys.executable, "-c", script], stdout=stdout, timeout=60)
+    assert run.returncode == -getattr(signal, how)
+    workers = [int(p) for p in out.read_text().split()]
+    assert len(workers) == 2
+
+    def alive(pid):  # a zombie (ended, not yet reaped by init) is not
+        try:
+            with open(f"/proc/{pid}/stat") as stat:
+                return stat.read().rpartition(")")[2].split()[0] != "Z"
+        except FileNotFoundError:
+            return False
+
+    deadline = time.monotonic() + 10.0
+    while any(alive(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = [p for p in workers if alive(p)]
+    for pid in left:  # never leave them behind, even when the test fails
+        os.kill(pid, signal.SIGKILL)
+    assert not left

@@ -9,14 +9,19 @@ independent tasks, each a picklable function and its arguments that returns plai
 result to the caller as it ends; only the caller writes.
 
 The process pool's workers ignore Ctrl-C (SIGINT): the parent handles it, and
-:func:`stop_pool` ends the workers at once instead of waiting for their running tasks.
+:func:`stop_pool` ends the workers at once instead of waiting for their running tasks. On
+Linux a worker also ends when its parent does (killed, or ended by SIGTERM, where no Python
+code of the parent runs): without that, the idle workers of a killed sweep waited on their
+task queue for ever.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+import ctypes
 import multiprocessing
+import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
@@ -42,7 +47,23 @@ class SerialExecutor(cf.Executor):
         return future
 
 
-def _ignore_interrupts() -> None:
+_PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when its parent ends
+
+
+def _end_with_parent(parent: int) -> None:
+    """Ask Linux to end this worker (SIGTERM) when its parent process ``parent`` ends, and
+    end at once if it has ended already; elsewhere, or without prctl, nothing."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return
+    if prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0) == 0 and os.getppid() != parent:
+        os._exit(1)  # the parent ended before the request was made
+
+
+def _ignore_interrupts(parent: int | None = None) -> None:
     """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers), and
     BLAS runs on one thread (:func:`hingeless.blas_threads.limit_blas_threads`: two workers
     with a BLAS pool each would spin against each other on the cores they share). A worker
@@ -50,8 +71,10 @@ def _ignore_interrupts() -> None:
     again would start OpenBLAS's thread pools anew in it, threads that spin ~0.1 s of CPU
     each (tests/test_blas_threads.py). The allocator keeps the memory numpy frees
     (:func:`hingeless.heap.keep_freed_memory`; a forked worker has its caller's setting
-    already)."""
+    already). On Linux the worker ends with its ``parent`` process (:func:`_end_with_parent`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        _end_with_parent(parent)
     limit_blas_threads(1)
     keep_freed_memory()
 
@@ -75,8 +98,9 @@ def process_pool(workers: int) -> cf.ProcessPoolExecutor:
     """The package's local worker processes.
 
     Forked on Linux (a script needs no ``__main__`` guard and the workers start at once),
-    spawned elsewhere; the workers ignore SIGINT (:func:`stop_pool` ends them) and run BLAS
-    on one thread unless the environment sets its threads
+    spawned elsewhere; the workers ignore SIGINT (:func:`stop_pool` ends them), end with
+    this process on Linux (a killed sweep leaves none behind) and run BLAS on one thread
+    unless the environment sets its threads
     (:func:`hingeless.blas_threads.limit_blas_threads`).
 
     Parameters
@@ -87,7 +111,8 @@ def process_pool(workers: int) -> cf.ProcessPoolExecutor:
     method = "fork" if sys.platform.startswith("linux") else "spawn"
     return cf.ProcessPoolExecutor(max_workers=workers,
                                   mp_context=multiprocessing.get_context(method),
-                                  initializer=_ignore_interrupts)
+                                  initializer=_ignore_interrupts,
+                                  initargs=(os.getpid(),))
 
 
 def stop_pool(pool: cf.Executor) -> None:
