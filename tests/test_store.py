@@ -417,6 +417,23 @@ def test_the_library_refuses_an_out_ending_in_a_separator(tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+@pytest.mark.parametrize("content", [b"hello\n", b""])
+def test_resume_onto_a_file_that_is_no_sweep_says_so_and_touches_it_not(tmp_path, content,
+                                                                        monkeypatch):
+    """--resume with --out a file hingeless did not write (text, empty): one line that says
+    what it is, exit status 2 before any point is computed, and the file left as it was."""
+    counter = Counter()
+    monkeypatch.setattr(sweeps, "run_chunk", counter)
+    out = tmp_path / "other.nc"
+    out.write_bytes(content)
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    assert result.exit_code == 2
+    assert result.stderr == (f"hingeless: error: cannot resume: {out} is not a hingeless "
+                             "sweep file; choose another --out\n")
+    assert counter.chunks == [] and out.read_bytes() == content
+    assert os.listdir(tmp_path) == ["other.nc"]
+
+
 def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, monkeypatch):
     """--resume means "continue what I started": with neither FILE.nc nor its chunk store
     (a mistyped --out, a store removed) it is one line and exit status 2 before any point

@@ -286,7 +286,8 @@ class SweepStore:
                     made = json.loads(attrs["spec"])
                     difference = describe_difference(made, spec)
                 except (KeyError, TypeError, ValueError):
-                    made, difference = {}, "not a hingeless sweep file"
+                    raise StoreError(f"cannot resume: {out} is not a hingeless sweep file; "
+                                     "choose another --out") from None
                 raise StoreError(
                     f"cannot resume: {out} holds the result of a different sweep"
                     f"{' (' + difference + ')' if difference else ''}; "
