@@ -113,3 +113,19 @@ def test_mass_and_stiffness_are_the_linearizations_to_the_bit():
     want_k, _, _, _, want_m = oracle(eqs, q[2], thetas[2], inflows[2])
     for got, want in ((stiffness[2], want_k), (mass[2], want_m)):
         assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))
+
+
+@pytest.mark.parametrize("settings", CASES + [
+    dict(inflow_dynamics="dynamic"), dict(root_cutout=0.1, damping_flap=0.01, modes=3)])
+def test_mass_and_stiffness_are_the_linearizations_at_any_state(settings):
+    """Every model variant, at a deflected state that is no equilibrium (random q, a pitch
+    and inflow of each point's own): M and K of the pass with those blocks only are the
+    full linearization's bit for bit."""
+    eqs = build_equations(resolve_case("seed-eq15", **settings))
+    rng = np.random.default_rng(11)
+    q = 0.03 * rng.standard_normal((4, eqs.size))
+    thetas, inflows = np.array([0.0, 0.1, 0.2, 0.35]), np.array([0.0, 0.02, 0.04, 0.06])
+    mass, stiffness = eqs.mass_and_stiffness(q, thetas, inflows)
+    lin = eqs.linearization(q, thetas, inflows)
+    assert mass.shape == stiffness.shape == (4, eqs.size, eqs.size)
+    assert np.array_equal(mass, lin.mass) and np.array_equal(stiffness, lin.stiffness)
