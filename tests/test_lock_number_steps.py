@@ -47,6 +47,9 @@ CASES = {
                                          aero="quasi-steady"),
     "section table, cutout": dict(modes=3, sections=_tapered(), root_cutout=0.1,
                                   damping_flap=0.005),
+    "the blade's own modes, seed inflow, compliance coupling": dict(
+        modes=3, basis="blade", inflow="seed", coupling=0.5, coupling_model="compliance",
+        precone=0.05, aero="steady"),
     "rigid": dict(model="rigid", flap_frequency=1.15, lag_frequency=0.7),
     "rigid, frequencies from the elastic blade": dict(model="rigid"),
 }
