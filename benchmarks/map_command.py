@@ -168,8 +168,11 @@ def whole(size: int, repeat: int, store: Path) -> dict:
     import shutil
 
     matrix = _state_matrix()
-    command = [shutil.which("hingeless") or str(Path(sys.executable).with_name("hingeless")),
-               "sweep", "--critical", "--grid", f"lambda_lag=0.02:0.2:{size}", "--grid",
+    # This Python's own command first: another on PATH (an activated venv, another
+    # worktree's) would time another version, silently.
+    beside = Path(sys.executable).with_name("hingeless")
+    command = [str(beside) if beside.exists() else shutil.which("hingeless"), "sweep",
+               "--critical", "--grid", f"lambda_lag=0.02:0.2:{size}", "--grid",
                f"kappa=0.001:0.006:{size}"]
     runs: dict = {2: [], 1: []}
     for index in range(repeat):
