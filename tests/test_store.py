@@ -408,6 +408,21 @@ def test_a_difference_in_an_entry_one_specification_leaves_out_says_not_given():
         == "scan_stride not given there, 3 here"
 
 
+def test_two_long_values_that_begin_alike_are_shown_where_they_differ():
+    """Two grids whose long JSON begins alike (an axis added, a count changed) are shown
+    from the element where they first differ, not as the same 37 first characters."""
+    from hingeless.studies.store import describe_difference
+
+    axis = ["lambda_lag", [0.02 + 0.01 * k for k in range(12)]]
+    added = describe_difference({"axes": [axis]}, {"axes": [axis, ["modes", [4, 5]]]})
+    assert added == 'axes ...0.13]]] there, ...0.13]], ["modes", [4, 5]]] here'
+    changed = describe_difference({"axes": [["kappa", [0.001, 0.002, 0.003, 0.004, 0.005]]]},
+                                  {"axes": [["kappa", [0.001, 0.002, 0.003, 0.0045]]]})
+    assert changed == "axes ...0.004, 0.005]]] there, ...0.0045]]] here"
+    short = describe_difference({"kind": "critical"}, {"kind": "eigenvalues"})
+    assert short == 'kind "critical" there, "eigenvalues" here'
+
+
 def test_the_library_refuses_an_out_ending_in_a_separator(tmp_path):
     """sweep(out="adir.nc/") names a folder, as the command line's --out does: refused,
     nothing written (Path would drop the separator and write adir.nc)."""

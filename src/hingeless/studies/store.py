@@ -143,13 +143,33 @@ def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     """A short text of how two sweep specifications differ (``key: stored vs current``)."""
     found = differences(stored, current)
 
-    def show(value):
+    def text(value):
+        return json.dumps(list(value) if isinstance(value, tuple) else value)
+
+    def show(value, start):
         if value is None:  # an entry one specification has not (e.g. a default left out)
             return "not given"
-        text = json.dumps(list(value) if isinstance(value, tuple) else value)
-        return text if len(text) <= 40 else text[:37] + "..."
+        whole = text(value)
+        if len(whole) <= 40:
+            return whole
+        return ("..." if start else "") + whole[start:start + 37] + (
+            "..." if len(whole) > start + 37 else "")
 
-    parts = [f"{key} {show(a)} there, {show(b)} here" for key, a, b in found[:limit]]
+    def shown(a, b):
+        """Both values, long ones cut from the element where they first differ (two grids
+        of 12 and 13 values of one axis begin alike)."""
+        if a is None or b is None:
+            return show(a, 0), show(b, 0)
+        first, second = text(a), text(b)
+        same = next((k for k, (x, y) in enumerate(zip(first, second)) if x != y),
+                    min(len(first), len(second)))
+        start = 0
+        if same > 30:  # from the element they first differ in (the prefix is common)
+            cut = first.rfind(", ", 0, same)
+            start = cut + 2 if cut > 0 else same - 12
+        return show(a, start), show(b, start)
+
+    parts = [f"{key} {{}} there, {{}} here".format(*shown(a, b)) for key, a, b in found[:limit]]
     if len(found) > limit:
         parts.append(f"and {len(found) - limit} more")
     return "; ".join(parts)
