@@ -116,9 +116,11 @@ def test_a_case_file_that_is_not_text_or_not_given_is_one_line(tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["--rpm", "1e300"], "--rpm: 1e+300 rpm is outside 0.23 to 1e+06 rpm, the speeds this "
-                         "case is solved at (from 0.001 times its rpm 230: a slower "
-                         "revolution takes the Floquet method minutes)"),  # was OverflowError
-    (["--rpm", "1e-300"], "--rpm: 1e-300 rpm is outside 0.23 to 1e+06 rpm"),  # ran for hours
+                         "case is solved at (no rotor runs near 1e+06 rpm, and far above it "
+                         "the hub's terms overflow)\n"),  # was OverflowError
+    (["--rpm", "1e-300"], "--rpm: 1e-300 rpm is outside 0.23 to 1e+06 rpm, the speeds this "
+                          "case is solved at (from 0.001 times its rpm 230: a slower "
+                          "revolution takes the Floquet method minutes)\n"),  # ran for hours
     (["--rpm", "0.2:300:3"], "--rpm: 0.2 rpm is outside 0.23 to 1e+06 rpm"),
     (["--grid", "rpm=100,2e6"], "--grid rpm: 2e+06 rpm is outside 0.23 to 1e+06 rpm"),
     (["--rpm", "100:2e6:2", "--grid", "support_damping=0,1"],

@@ -83,10 +83,13 @@ def check_rotor_speeds(case: "RotorCase", rpms, name: str = "rpm") -> None:
     low = MIN_RPM_RATIO * case.rpm
     for rpm in rpms:
         if not (math.isfinite(rpm) and low <= rpm <= MAX_RPM):
+            why = (f"from {MIN_RPM_RATIO:g} times its rpm {case.rpm:g}: a slower revolution "
+                   "takes the Floquet method minutes" if rpm < low else
+                   f"no rotor runs near {MAX_RPM:g} rpm, and far above it the hub's terms "
+                   "overflow")
             raise ParameterError(
                 f"{name}: {rpm:g} rpm is outside {low:g} to {MAX_RPM:g} rpm, the speeds this "
-                f"case is solved at (from {MIN_RPM_RATIO:g} times its rpm {case.rpm:g}: a "
-                "slower revolution takes the Floquet method minutes)")
+                f"case is solved at ({why})")
 
 
 def _number(where: str, value: Any, unit: str, *, positive: bool) -> float:
