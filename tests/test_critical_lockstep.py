@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from hingeless.analyses import linear, requests
+from hingeless.analyses import equilibrium, linear, requests
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.errors import ConvergenceError
 from hingeless.analyses.continuation import light_step, predict_jacobian
@@ -278,6 +278,42 @@ def test_predict_jacobian_is_exact_on_polynomials_of_its_order():
     assert np.array_equal(predict_jacobian(target, quadratic[:2], 2),
                           predict_jacobian(target, quadratic[:2], 1))
     assert predict_jacobian(target, [], 2) is None
+
+
+def test_the_hermite_and_lagrange_predictors_are_exact_on_their_polynomials_per_point():
+    # The cubic Hermite polynomial through two values and slopes reproduces a cubic, the
+    # Lagrange one through three values a quadratic (closed forms); P points each at its
+    # own pitches in one call give each point's one-point call to the byte.
+    rng = np.random.default_rng(11)
+    size = 5
+    a, b, c, d = rng.normal(size=(4, 3, size))  # three points' cubics, one per component
+    theta = np.array([0.23, 0.31, 0.12])
+    pitches = np.array([[0.10, 0.13, 0.18], [0.20, 0.24, 0.27], [0.02, 0.05, 0.09]])
+
+    def cubic(t):
+        t = t[:, None]
+        return a + b * t + c * t ** 2 + d * t ** 3
+
+    def slope(t):
+        t = t[:, None]
+        return b + 2.0 * c * t + 3.0 * d * t ** 2
+
+    start, end = pitches[:, 1], pitches[:, 2]
+    batch = equilibrium.hermite_extrapolation(theta, start, end, cubic(start), slope(start),
+                                              cubic(end), slope(end))
+    np.testing.assert_allclose(batch, cubic(theta), rtol=0, atol=1e-13)
+    values = [a + b * t[:, None] + c * t[:, None] ** 2 for t in pitches.T]
+    quadratic = equilibrium.lagrange_extrapolation(theta, list(pitches.T), values)
+    np.testing.assert_allclose(quadratic, a + b * theta[:, None] + c * theta[:, None] ** 2,
+                               rtol=0, atol=1e-13)
+    for p in range(3):
+        one = equilibrium.hermite_extrapolation(
+            float(theta[p]), float(start[p]), float(end[p]), cubic(start)[p], slope(start)[p],
+            cubic(end)[p], slope(end)[p])
+        assert one.tobytes() == batch[p].tobytes()
+        one = equilibrium.lagrange_extrapolation(
+            float(theta[p]), [float(t) for t in pitches[p]], [v[p] for v in values])
+        assert one.tobytes() == quadratic[p].tobytes()
 
 
 def test_points_of_other_mode_bases_do_not_stack():

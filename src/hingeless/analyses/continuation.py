@@ -16,8 +16,8 @@ import numpy as np
 
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
-from .equilibrium import (Equilibrium, PathResult, predict, solve_equilibria,
-                          solve_equilibrium)
+from .equilibrium import (Equilibrium, PathResult, lagrange_extrapolation, predict,
+                          solve_equilibria, solve_equilibrium)
 from .linear import Stability, light_analysis
 
 __all__ = ["PathResult", "continue_equilibrium", "predict_jacobian", "LIGHT_JACOBIAN_ORDER",
@@ -51,14 +51,8 @@ def predict_jacobian(theta: float, history, order: int = 1):
     jacobian = history[-1].static_jacobian
     if order >= 2 and len(history) >= 3 and len({st.theta for st in history[-3:]}) == 3:
         points = history[-3:]
-        out = 0.0
-        for i, a in enumerate(points):
-            weight = 1.0
-            for j, b in enumerate(points):
-                if j != i:
-                    weight *= (theta - b.theta) / (a.theta - b.theta)
-            out = out + weight * a.static_jacobian
-        return out
+        return lagrange_extrapolation(theta, [st.theta for st in points],
+                                      [st.static_jacobian for st in points])
     if len(history) > 1 and history[-1].theta != history[-2].theta:
         ratio = (theta - history[-1].theta) / (history[-1].theta - history[-2].theta)
         jacobian = jacobian + ratio * (jacobian - history[-2].static_jacobian)

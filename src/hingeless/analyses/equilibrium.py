@@ -382,26 +382,85 @@ def predict(theta, thetas, states, tangents=()):
     tangents = list(tangents) + [None] * (len(states) - len(tangents))
     if len(states) >= 2 and tangents[-1] is not None and tangents[-2] is not None \
             and thetas[-1] != thetas[-2]:
-        t0, t1 = thetas[-2], thetas[-1]
-        width = t1 - t0
-        t = (theta - t0) / width
-        t2, t3 = t * t, t * t * t
-        return ((2.0 * t3 - 3.0 * t2 + 1.0) * states[-2] + ((t3 - 2.0 * t2 + t) * width)
-                * tangents[-2] + (-2.0 * t3 + 3.0 * t2) * states[-1]
-                + ((t3 - t2) * width) * tangents[-1])
+        return hermite_extrapolation(theta, thetas[-2], thetas[-1], states[-2], tangents[-2],
+                                     states[-1], tangents[-1])
     if len(states) == 1 and tangents[-1] is not None:
         return states[-1] + (theta - thetas[-1]) * tangents[-1]
     points = [k for k, t in enumerate(thetas) if t != theta]
     if not points or len({thetas[k] for k in points}) < len(points):
         points = [len(states) - 1]
-    z = 0.0
-    for i in points:
+    return lagrange_extrapolation(theta, [thetas[k] for k in points],
+                                  [states[k] for k in points])
+
+
+def _per_point(coefficient, value):
+    """``coefficient`` (a number, or one per point, shape (P,)) shaped to multiply ``value``
+    (shape (P, ...)) point by point: a number as it is."""
+    if not isinstance(coefficient, np.ndarray):
+        return coefficient
+    return coefficient.reshape(coefficient.shape + (1,) * (value.ndim - coefficient.ndim))
+
+
+def hermite_extrapolation(theta, start, end, state_start, tangent_start, state_end,
+                          tangent_end):
+    """The cubic Hermite polynomial through two solved states and their tangents dz/dθ,
+    evaluated at θ (the continuation predictor of :func:`predict`).
+
+    With t = (θ − θ₀)/h, h = θ₁ − θ₀:
+    z(θ) = (2t³ − 3t² + 1) z₀ + (t³ − 2t² + t) h z₀' + (−2t³ + 3t²) z₁ + (t³ − t²) h z₁'.
+    One point (θ, θ₀, θ₁ numbers, states (n + 1,)), P points at one pitch (states
+    (P, n + 1)), or P points each at its own pitches (θ, θ₀, θ₁ of shape (P,),
+    :meth:`hingeless.analyses.lockstep.LockstepPath._starts`): each point's numbers go
+    through the same operations in the same order, so a point's prediction is the same to
+    the last bit alone or in a batch.
+
+    Parameters
+    ----------
+    theta : float or ndarray, shape (P,)
+        Target pitch [rad].
+    start, end : float or ndarray, shape (P,)
+        Pitches θ₀ and θ₁ of the two states, θ₀ ≠ θ₁ [rad].
+    state_start, state_end : ndarray, shape (n + 1,) or (P, n + 1)
+        z = (q, λ) at θ₀ and θ₁.
+    tangent_start, tangent_end : ndarray, shape (n + 1,) or (P, n + 1)
+        dz/dθ at θ₀ and θ₁ [1/rad].
+    """
+    width = end - start
+    t = (theta - start) / width
+    t2, t3 = t * t, t * t * t
+    return (_per_point(2.0 * t3 - 3.0 * t2 + 1.0, state_start) * state_start
+            + _per_point((t3 - 2.0 * t2 + t) * width, tangent_start) * tangent_start
+            + _per_point(-2.0 * t3 + 3.0 * t2, state_end) * state_end
+            + _per_point((t3 - t2) * width, tangent_end) * tangent_end)
+
+
+def lagrange_extrapolation(theta, pitches, values):
+    """The Lagrange polynomial through ``values`` at ``pitches``, evaluated at θ:
+    Σᵢ Πⱼ≠ᵢ (θ − θⱼ)/(θᵢ − θⱼ) vᵢ (of the states in :func:`predict`, of the static
+    Jacobians in :func:`hingeless.analyses.continuation.predict_jacobian`).
+
+    One point (θ and each pitch numbers, values of any shape) or P points each at its own
+    pitches (θ and each pitch of shape (P,), values (P, ...)), each point's numbers
+    through the same operations in the same order: a point's value is the same to the
+    last bit alone or in a batch.
+
+    Parameters
+    ----------
+    theta : float or ndarray, shape (P,)
+        Target pitch [rad].
+    pitches : sequence of float or of ndarray, shape (P,)
+        Distinct pitches of the values [rad].
+    values : sequence of ndarray
+        The values at ``pitches``, aligned with them.
+    """
+    out = 0.0
+    for i, value in enumerate(values):
         weight = 1.0
-        for j in points:
+        for j, pitch in enumerate(pitches):
             if j != i:
-                weight *= (theta - thetas[j]) / (thetas[i] - thetas[j])
-        z = z + weight * states[i]
-    return z
+                weight = weight * ((theta - pitch) / (pitches[i] - pitch))
+        out = out + _per_point(weight, value) * value
+    return out
 
 
 def continuation_path(targets, step: float = CONTINUATION_STEP):

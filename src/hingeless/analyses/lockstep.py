@@ -75,6 +75,8 @@ from .equilibrium import (
     Equilibrium,
     _package,
     chord_too_slow,
+    hermite_extrapolation,
+    lagrange_extrapolation,
     predict,
 )
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
@@ -386,9 +388,10 @@ class LockstepPath:
         Hermite predictor of :func:`~hingeless.analyses.equilibrium.predict` and, with
         ``jacobian_order`` 2, the quadratic Jacobian of
         :func:`~hingeless.analyses.continuation.predict_jacobian`; with references,
-        :func:`~hingeless.analyses.continuation.reference_start` corrects them). The
-        arithmetic is theirs, each operation in its order on each point's numbers, so the
-        starts are theirs bit for bit."""
+        :func:`~hingeless.analyses.continuation.reference_start` corrects them). Their own
+        :func:`~hingeless.analyses.equilibrium.hermite_extrapolation` and
+        :func:`~hingeless.analyses.equilibrium.lagrange_extrapolation` make them, each
+        point at its own pitches, so the starts are theirs bit for bit."""
         common = [k for k, r in enumerate(requests) if jacobian_order == 2
                   and len(r.history) == 3 and r.history[1].tangent is not None
                   and r.history[2].tangent is not None
@@ -403,27 +406,16 @@ class LockstepPath:
         mine = [requests[k] for k in common]
         theta = np.array([r.theta for r in mine], dtype=float)
         pitches = np.array([[step.theta for step in r.history] for r in mine])
-        # predict's cubic Hermite step through the last two solutions and tangents
-        t0, t1 = pitches[:, 1], pitches[:, 2]
-        width = t1 - t0
-        t = (theta - t0) / width
-        t2, t3 = t * t, t * t * t
-        z = ((2.0 * t3 - 3.0 * t2 + 1.0)[:, None]
-             * _states([r.history[1].equilibrium for r in mine])
-             + ((t3 - 2.0 * t2 + t) * width)[:, None]
-             * np.stack([r.history[1].tangent for r in mine])
-             + (-2.0 * t3 + 3.0 * t2)[:, None] * _states([r.history[2].equilibrium
-                                                         for r in mine])
-             + ((t3 - t2) * width)[:, None] * np.stack([r.history[2].tangent for r in mine]))
-        # predict_jacobian's Lagrange extrapolation through the three Jacobians
-        jacobian = 0.0
-        for i in range(3):
-            weight = np.ones(len(mine))
-            for j in range(3):
-                if j != i:
-                    weight *= (theta - pitches[:, j]) / (pitches[:, i] - pitches[:, j])
-            jacobian = jacobian + weight[:, None, None] * np.stack(
-                [r.history[i].static_jacobian for r in mine])
+        # predict's cubic Hermite step and predict_jacobian's quadratic, point by point
+        z = hermite_extrapolation(
+            theta, pitches[:, 1], pitches[:, 2],
+            _states([r.history[1].equilibrium for r in mine]),
+            np.stack([r.history[1].tangent for r in mine]),
+            _states([r.history[2].equilibrium for r in mine]),
+            np.stack([r.history[2].tangent for r in mine]))
+        jacobian = lagrange_extrapolation(
+            theta, list(pitches.T),
+            [np.stack([r.history[i].static_jacobian for r in mine]) for i in range(3)])
         for g, (k, request) in enumerate(zip(common, mine)):
             starts[k] = (z[g], jacobian[g])
             if getattr(request, "references", ()):
