@@ -189,8 +189,8 @@ MUTANTS = (
            "INFLOW_APPARENT_MASS = 8.0 / (3.0 * np.pi) * 1.1",
            "Pitt–Peters apparent mass 8/(3π) ten per cent too large"),
     Mutant("momentum-slope", "analyses/state_space.py",
-           "stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),",
-           "stiffness=float(2.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),",
+           "stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,",
+           "stiffness=2.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,",
            "momentum-theory slope d(2λ|λ|)/dλ = 4|λ₀| taken as 2|λ₀|"),
     # Rigid blade (theory.md §12).
     Mutant("rigid-flap-spring", CONST,

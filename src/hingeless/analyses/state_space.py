@@ -86,7 +86,8 @@ class InflowCoupling:
 def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
     """The :class:`InflowCoupling` of point ``point`` of a linearization and its
     :class:`~hingeless.model.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
-    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes)."""
+    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes).
+    One point's is the stacked one's :meth:`InflowCoupling.point`."""
     if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
         return None
     t = thrust
@@ -94,21 +95,14 @@ def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int |
     # only (the quasi-static inflow has no rate of its own, docs/theory.md §8.4).
     rated = (equations.options.inflow_dynamics == "dynamic"
              and lin.inflow_rate_column is not None and t.inflow_rate is not None)
-    if point is None:
-        return InflowCoupling(
-            column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
-            accelerations=t.accelerations,
-            stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
-            apparent_mass=float(INFLOW_APPARENT_MASS),
-            rate_column=lin.inflow_rate_column if rated else None,
-            rate_thrust=t.inflow_rate if rated else 0.0)
-    return InflowCoupling(
-        column=lin.inflow_column[point], coordinates=t.coordinates[point],
-        rates=t.rates[point], accelerations=t.accelerations[point],
-        stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),
+    stacked = InflowCoupling(
+        column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
+        accelerations=t.accelerations,
+        stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
         apparent_mass=float(INFLOW_APPARENT_MASS),
-        rate_column=lin.inflow_rate_column[point] if rated else None,
-        rate_thrust=float(t.inflow_rate[point]) if rated else 0.0)
+        rate_column=lin.inflow_rate_column if rated else None,
+        rate_thrust=t.inflow_rate if rated else 0.0)
+    return stacked if point is None else stacked.point(point)
 
 
 def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
