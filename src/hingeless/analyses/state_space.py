@@ -189,6 +189,7 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
     point : int or None
         The point; None: all P points at once (M, C, K (P, n, n), a stacked
         :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.analyses.lockstep`).
+        One point's are the stacked ones' at ``point`` (:meth:`InflowCoupling.point`).
 
     Returns
     -------
@@ -196,19 +197,16 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
     coupling : InflowCoupling or None
     """
     mode = equations.options.inflow_dynamics
-    if point is None:
-        mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
-    else:
-        mass, damping, stiffness = lin.mass[point], lin.damping[point], lin.stiffness[point]
-    coupling = inflow_coupling(equations, lin, thrust, inflow, point)
+    mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
+    coupling = inflow_coupling(equations, lin, thrust, inflow, point=None)
     if mode == "quasi-static" and coupling is not None:
         mass, damping, stiffness = quasi_static_matrices(mass, damping, stiffness, coupling)
         coupling = None
     if mode == "dynamic" and coupling is None:  # in vacuo: the inflow state is uncoupled
         zero = np.zeros(mass.shape[:-1])
-        if point is None:
-            stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
-        else:
-            stiff = 4.0 * abs(float(np.ravel(inflow)[point]))
+        stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
         coupling = InflowCoupling(zero, zero, zero, zero, stiff, float(INFLOW_APPARENT_MASS))
-    return mass, damping, stiffness, coupling
+    if point is None:
+        return mass, damping, stiffness, coupling
+    return (mass[point], damping[point], stiffness[point],
+            None if coupling is None else coupling.point(point))
