@@ -86,7 +86,8 @@ class InflowCoupling:
 def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int | None = 0):
     """The :class:`InflowCoupling` of point ``point`` of a linearization and its
     :class:`~hingeless.model.equations.Thrust` (None for ``inflow_dynamics = "frozen"`` or in
-    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes)."""
+    vacuo); ``point=None``: of all its points, stacked (:class:`InflowCoupling`, Notes).
+    One point's is the stacked one's :meth:`InflowCoupling.point`."""
     if equations.options.inflow_dynamics == "frozen" or not equations.has_aero:
         return None
     t = thrust
@@ -94,21 +95,14 @@ def inflow_coupling(equations: BladeEquations, lin, thrust, inflow, point: int |
     # only (the quasi-static inflow has no rate of its own, docs/theory.md §8.4).
     rated = (equations.options.inflow_dynamics == "dynamic"
              and lin.inflow_rate_column is not None and t.inflow_rate is not None)
-    if point is None:
-        return InflowCoupling(
-            column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
-            accelerations=t.accelerations,
-            stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
-            apparent_mass=float(INFLOW_APPARENT_MASS),
-            rate_column=lin.inflow_rate_column if rated else None,
-            rate_thrust=t.inflow_rate if rated else 0.0)
-    return InflowCoupling(
-        column=lin.inflow_column[point], coordinates=t.coordinates[point],
-        rates=t.rates[point], accelerations=t.accelerations[point],
-        stiffness=float(4.0 * abs(float(np.ravel(inflow)[point])) - t.inflow[point]),
+    stacked = InflowCoupling(
+        column=lin.inflow_column, coordinates=t.coordinates, rates=t.rates,
+        accelerations=t.accelerations,
+        stiffness=4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float))) - t.inflow,
         apparent_mass=float(INFLOW_APPARENT_MASS),
-        rate_column=lin.inflow_rate_column[point] if rated else None,
-        rate_thrust=float(t.inflow_rate[point]) if rated else 0.0)
+        rate_column=lin.inflow_rate_column if rated else None,
+        rate_thrust=t.inflow_rate if rated else 0.0)
+    return stacked if point is None else stacked.point(point)
 
 
 def quasi_static_matrices(mass, damping, stiffness, coupling: InflowCoupling):
@@ -195,6 +189,7 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
     point : int or None
         The point; None: all P points at once (M, C, K (P, n, n), a stacked
         :class:`InflowCoupling`), the lockstep's (:mod:`hingeless.analyses.lockstep`).
+        One point's are the stacked ones' at ``point`` (:meth:`InflowCoupling.point`).
 
     Returns
     -------
@@ -202,19 +197,16 @@ def inflow_perturbation(equations: BladeEquations, lin, thrust, inflow, point: i
     coupling : InflowCoupling or None
     """
     mode = equations.options.inflow_dynamics
-    if point is None:
-        mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
-    else:
-        mass, damping, stiffness = lin.mass[point], lin.damping[point], lin.stiffness[point]
-    coupling = inflow_coupling(equations, lin, thrust, inflow, point)
+    mass, damping, stiffness = lin.mass, lin.damping, lin.stiffness
+    coupling = inflow_coupling(equations, lin, thrust, inflow, point=None)
     if mode == "quasi-static" and coupling is not None:
         mass, damping, stiffness = quasi_static_matrices(mass, damping, stiffness, coupling)
         coupling = None
     if mode == "dynamic" and coupling is None:  # in vacuo: the inflow state is uncoupled
         zero = np.zeros(mass.shape[:-1])
-        if point is None:
-            stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
-        else:
-            stiff = 4.0 * abs(float(np.ravel(inflow)[point]))
+        stiff = 4.0 * np.abs(np.ravel(np.asarray(inflow, dtype=float)))
         coupling = InflowCoupling(zero, zero, zero, zero, stiff, float(INFLOW_APPARENT_MASS))
-    return mass, damping, stiffness, coupling
+    if point is None:
+        return mass, damping, stiffness, coupling
+    return (mass[point], damping[point], stiffness[point],
+            None if coupling is None else coupling.point(point))
