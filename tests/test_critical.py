@@ -307,15 +307,19 @@ def test_the_margins_slope_is_its_derivative_along_the_root(value, band):
 
 @pytest.mark.parametrize("band", [None, (0.0, 14.3897), (0.0, 14.38957)])
 def test_newton_refinement_finds_brents_crossing(band):
-    """Newton on the margin with the exact slope and Brent's method (the default) on the
-    margin alone find the same crossing to the tolerance 1e-8 rad, the same root; with a
-    band edge just above the root's frequency 14.3896/rev the margin is the minimum of two
-    terms with a kink near the crossing (the safeguard's case). Newton needs fewer
-    eigenvalues-only analyses."""
+    """Newton on the margin with the exact slope (the default) and Brent's method on the
+    margin alone each find the crossing of Brent's method run to 1e-12 rad (a reference that
+    takes no slope) within the tolerance 1e-8 rad, the same root; with a band edge just
+    above the root's frequency 14.3896/rev the margin is the minimum of two terms with a
+    kink near the crossing (the safeguard's case). Newton needs fewer eigenvalues-only
+    analyses."""
     equations = build_equations("seed-eq15", lambda_lag=0.05, kappa=0.003)
-    brent = search_critical_pitch(equations, band=band)
-    newton = search_critical_pitch(equations, band=band, refinement="newton")
-    assert newton.theta_crit == pytest.approx(brent.theta_crit, abs=1e-8)
+    reference = search_critical_pitch(equations, band=band, refinement="brent",
+                                      tolerance=1e-12)
+    brent = search_critical_pitch(equations, band=band, refinement="brent")
+    newton = search_critical_pitch(equations, band=band)
+    for found in (brent, newton):
+        assert found.theta_crit == pytest.approx(reference.theta_crit, abs=1e-8)
     assert 0.2 < newton.theta_crit < 0.3
     assert (newton.name, newton.label) == (brent.name, brent.label) == ("lag 3", "lag")
     assert newton.frequency == pytest.approx(brent.frequency, abs=1e-8)

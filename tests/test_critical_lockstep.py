@@ -105,7 +105,7 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
     monkeypatch.setattr(requests, "light_step",
                         lambda eqs, *request: alone.append(eqs) or original_step(eqs, *request))
     together = lockstep.critical_points(equations, 0.0, 0.6)
-    assert sum(eqs is equations[2] for eqs in alone) >= 3
+    assert sum(eqs is equations[2] for eqs in alone) >= 2  # its last light steps
     for eqs, lock in zip(equations, together):
         _same(lock, search_critical_pitch(eqs, 0.0, 0.6))
 

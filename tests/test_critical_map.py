@@ -544,8 +544,17 @@ class _Plane:
                          -0.2 + 3.1j])
 
 
+def _closed_form_slope(roots, theta, value, h=1e-7):
+    """ds/dθ of the closed-form root of ``roots`` at θ nearest ``value``: a central
+    difference, exact away from a kink for these linear and quadratic roots (at a kink, the
+    mean of the two sides, which Newton's safeguard takes as any other slope)."""
+    j = int(np.argmin(np.abs(roots(theta) - value)))
+    return (roots(theta + h)[j] - roots(theta - h)[j]) / (2.0 * h)
+
+
 class _Engine:
-    """A lockstep engine's interface answering every request from closed-form roots."""
+    """A lockstep engine's interface answering every request from closed-form roots: the
+    light analyses' roots, and the refinement's root slopes."""
 
     def __init__(self, points):
         self.main = type("Main", (), {"single": points})()
@@ -553,7 +562,10 @@ class _Engine:
 
     def answer(self, asked):
         self.asked += len(asked)
-        return [_Point(r.theta, r.equations(r.theta)) for r in asked]
+        return [np.array([_closed_form_slope(r.equations, a.theta, v)
+                          for a, v in zip(r.analyses, r.values)])
+                if r.kind == "slope" else _Point(r.theta, r.equations(r.theta))
+                for r in asked]
 
 
 def test_a_closed_form_map_whose_critical_root_changes_is_searched_as_every_grid_point():

@@ -2,10 +2,10 @@
 
 :func:`search_critical_pitch` scans a pitch range by eigenvalues-only continuation steps,
 follows the roots from step to step by optimal assignment (:func:`match_roots`), brackets the
-first counted unstable root and refines its crossing with Brent's method (:func:`_brent_steps`,
-scipy's ``brentq`` step for step) or, with ``refinement="newton"``, with Newton's method on
-its margin with the root's exact derivative along the path (:func:`_newton_steps`,
-safeguarded in the bracket; :mod:`hingeless.analyses.slopes`). The scan's rule, the one
+first counted unstable root and refines its crossing with Newton's method on its margin with
+the root's exact derivative along the path (:func:`_newton_steps`, safeguarded in the bracket;
+:mod:`hingeless.analyses.slopes`) or, with ``refinement="brent"``, with Brent's method
+(:func:`_brent_steps`, scipy's ``brentq`` step for step). The scan's rule, the one
 point's and a θ_crit map point's, is :mod:`hingeless.analyses.scan`. The scan and the
 refinement are one request generator (:func:`critical_steps`), then the naming of what is
 reported
@@ -150,12 +150,11 @@ def _margin_slope(value, slope, band, min_growth):
 
 REFINEMENTS = ("brent", "newton")
 """The refinements of the crossing in a bracket (:func:`critical_steps`' ``refinement``):
-Brent's method on the margin (the default), or Newton's method on the margin with the root's
-exact derivative. Newton takes fewer eigenvalues-only analyses (on the 12 × 12 map of
-``seed-eq15`` over ``lambda_lag`` × ``kappa`` 2.32 per crossing point against 4.39, and one
-request of the two ends' slopes) but a slope request arrives nearly alone in its lockstep
-round, where its two jet passes cost ~9 eigs, so the map search costs 3 % more (20.9–22.0
-against 20.2–21.1 eigs per point, 2026-12-24; docs/theory.md §20.4)."""
+Newton's method on the margin with the root's exact derivative (the default), or Brent's
+method on the margin alone. Both stop within the tolerance (1e-8 rad); Newton takes fewer
+eigenvalues-only analyses (on the 40 × 40 map of ``seed-eq15`` over ``lambda_lag`` ×
+``kappa`` 1.96 per crossing point against 4.02, and one request of the two ends' slopes),
+the map search about 2 % less CPU time, and lands nearer the root (docs/theory.md §20.4)."""
 
 
 @dataclass
@@ -176,7 +175,7 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
                    step: float = 0.01,
                    tolerance: float = 1e-8, band=None, min_growth: float = 0.0,
                    max_stride: int = MAX_STRIDE, map_scan: MapScan | None = None,
-                   refinement: str = "brent"):
+                   refinement: str = "newton"):
     """The eigenvalues-only part of :func:`search_critical_pitch` (the scan and the
     refinement of the crossing) as a generator, so that many points can be driven in
     lockstep.
@@ -192,13 +191,13 @@ def critical_steps(equations: BladeEquations, start: float, stop: float, *,
     ``seeds``).
 
     The crossing in the scan's bracket is refined (``refinement``, :data:`REFINEMENTS`)
-    by Brent's method (the default), or by Newton's method on the crossing root's margin
-    with its exact derivative (``"newton"``: :func:`~hingeless.rootfinding.newton_steps`,
+    by Newton's method on the crossing root's margin with its exact derivative (the
+    default, ``"newton"``: :func:`~hingeless.rootfinding.newton_steps`,
     started at the root of the cubic Hermite interpolant of the margin through the
     bracket's ends, the derivatives
     :class:`~hingeless.analyses.requests.EigenvalueSlopes` requests of the root,
-    docs/theory.md §20); both to ``tolerance`` (with rtol 4 eps), the root followed from
-    the bracket by the same matching.
+    docs/theory.md §20), or by Brent's method (``"brent"``); both to ``tolerance`` (with
+    rtol 4 eps), the root followed from the bracket by the same matching.
     """
     if refinement not in REFINEMENTS:  # before the scan (the generator's first step)
         raise ParameterError(f"refinement must be one of {', '.join(REFINEMENTS)}, got "
@@ -422,7 +421,7 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
                           *, step: float = 0.01, tolerance: float = 1e-8, band=None,
                           min_growth: float = 0.0,
                           max_stride: int = MAX_STRIDE,
-                          refinement: str = "brent") -> CriticalPitch:
+                          refinement: str = "newton") -> CriticalPitch:
     """Critical (flutter) pitch: the first θ in [start, stop] where a counted root is
     unstable.
 
@@ -446,9 +445,9 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
     unstable root defines the bracket, in which that root's margin
     min(Re s − min_growth, ω − low, high − ω) (just Re s − min_growth without a band;
     equilibrium re-solved from the bracketing solutions) is refined to ``tolerance`` by
-    Brent's method (``refinement="brent"``) or by Newton's method with the root's exact
-    derivative along the path, safeguarded in the bracket (``"newton"``, docs/theory.md
-    §20).
+    Newton's method with the root's exact derivative along the path, safeguarded in the
+    bracket (``refinement="newton"``, the default, docs/theory.md §20), or by Brent's
+    method (``"brent"``).
 
     Parameters
     ----------
@@ -469,7 +468,7 @@ def search_critical_pitch(equations: BladeEquations, start: float = 0.0, stop: f
         Most grid steps in one scan step (1: every grid point); θ_crit does not depend on
         it beyond the tolerance.
     refinement : str
-        ``"brent"`` (default) or ``"newton"`` (:data:`REFINEMENTS`); θ_crit does not depend
+        ``"newton"`` (default) or ``"brent"`` (:data:`REFINEMENTS`); θ_crit does not depend
         on it beyond the tolerance.
 
     Returns
