@@ -575,3 +575,78 @@ def test_default_chunks_eigen_32_critical_256_and_at_least_four():
                         (64, 16), (100, 25), (200, 32)]:
         axis = [sweeps.parse_grid(f"lambda_lag=0.02:0.2:{size}")]
         assert sweeps.make_spec(case, axis, [0.0]).chunk_points == chunk, size
+
+
+class _ValueChecks:
+    """Counts the grid values laid out and checked (one Case each: ~0.04 ms, so 10^5
+    values of two axes were ~8 s before a grid of 10^10 points was refused)."""
+
+    def __init__(self, monkeypatch):
+        from hingeless.studies import grid
+
+        self.checked = 0
+        original = grid._axis_values
+
+        def counted(name, values, where):
+            self.checked += len(values)
+            return original(name, values, where)
+
+        monkeypatch.setattr(grid, "_axis_values", counted)
+
+
+@pytest.mark.parametrize("source", ["cli", "table", "library"])
+def test_too_large_a_grid_is_refused_before_any_value_is_checked(tmp_path, monkeypatch,
+                                                                 source):
+    """The count is checked first: --grid, a case file's [sweep] table and the library's
+    grid= are refused with the grid's size and the limit, no value laid out or checked."""
+    from hingeless.studies import grid
+
+    laid_out = []
+    layout = grid._range_layout
+    monkeypatch.setattr(grid, "_range_layout", lambda *a: laid_out.append(a) or layout(*a))
+    checks = _ValueChecks(monkeypatch)
+    expected = "10000000000 grid points (100000 x 100000); at most 1000000"
+    if source == "cli":
+        assert_error(run("--critical", "--grid", "lambda_lag=0.02:0.2:100000", "--grid",
+                         "kappa=0.001:0.006:100000", "--out", str(tmp_path / "F.nc")),
+                     "--grid: " + expected)
+        assert list(tmp_path.iterdir()) == []
+    elif source == "table":
+        with pytest.raises(ParameterError) as caught:
+            sweeps.grid_from_table({"lambda_lag": "0.02:0.2:100000",
+                                    "kappa": "0.001:0.006:100000"}, "big.toml [sweep]")
+        assert str(caught.value) == "big.toml [sweep]: " + expected
+    else:
+        with pytest.raises(ParameterError) as caught:
+            hingeless.sweep("seed-eq15", {"lambda_lag": np.linspace(0.02, 0.2, 100000),
+                                          "kappa": "0.001:0.006:100000"}, critical=True)
+        assert str(caught.value) == "grid: " + expected
+    assert checks.checked == 0 and laid_out == []
+    # An unknown name among the axes is said first (the fix the user needs before any).
+    with pytest.raises(ParameterError, match="unknown parameter 'lamda_lag'; did you mean"):
+        grid.parse_grids(["lamda_lag=0.02:0.2:100000", "kappa=0.001:0.006:100000"])
+    assert checks.checked == 0
+
+
+def test_a_large_allowed_grid_still_checks_every_value(monkeypatch):
+    """At the limit (1000 x 1000) every value is laid out and checked, as one axis alone:
+    the values are parse_grid's, a bad one anywhere is refused."""
+    from hingeless.studies import grid
+    from hingeless.validation import decimal_range
+
+    checks = _ValueChecks(monkeypatch)
+    axes = grid.parse_grids(["lambda_lag=0.02:0.2:1000", "kappa=0.001:0.006:1000"])
+    assert checks.checked == 2000
+    assert axes[0].values == tuple(decimal_range(0.02, 0.2, 1000))
+    assert axes == [grid.parse_grid("lambda_lag=0.02:0.2:1000"),
+                    grid.parse_grid("kappa=0.001:0.006:1000")]
+    spec = sweeps.make_spec(resolve_case("seed-eq15", modes=2), axes, critical=True)
+    assert spec.size == grid.MAX_SWEEP_POINTS
+    with pytest.raises(ParameterError, match="kappa"):  # the last value of 1000 < 0
+        grid.parse_grids(["lambda_lag=0.02:0.2:1000", "kappa=0.006:-0.000006:1000"])
+    values = ",".join(["0.1"] + [f"{0.02 + 1e-4 * k:.4f}" for k in range(998)] + ["-1"])
+    with pytest.raises(ParameterError, match="lambda_lag"):  # the last of a 1000-value list
+        grid.parse_grids([f"lambda_lag={values}", "kappa=0.001:0.006:1000"])
+    axes, _ = sweeps.grid_from_table({"lambda_lag": "0.02:0.2:1000",
+                                      "kappa": list(axes[1].values)}, "f.toml [sweep]")
+    assert [len(axis) for axis in axes] == [1000, 1000]

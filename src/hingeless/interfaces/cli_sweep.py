@@ -278,6 +278,7 @@ def _kept(spec, out) -> str:
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
     from hingeless.studies import sweeps
+    from hingeless.studies.grid import parse_grids
 
     resolved = _case(case, settings, model, vacuum)
     table = {}
@@ -285,7 +286,7 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
         table = load_case_file(case)[1]
     source = f"{case} [sweep]"
     table_axes, table_theta = sweeps.grid_from_table(table, source) if table else ([], None)
-    axes = [sweeps.parse_grid(text) for text in (grid or [])] or table_axes
+    axes = parse_grids(grid) if grid else table_axes
     fixed = set(parse_settings(list(settings or ())))
     if model is not None:
         fixed.add("model")

@@ -27,7 +27,7 @@ from ..errors import HingelessError, ParameterError
 from ..model.parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, Options, parse_settings
 from ..validation import decimal_range
 
-__all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
+__all__ = ["Axis", "SweepSpec", "parse_grid", "parse_grids", "grid_from_table", "make_spec",
            "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS",
            "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS", "MAX_SWEEP_POINTS"]
 
@@ -130,10 +130,10 @@ def _speed_values(values: Sequence, where: str) -> tuple:
     return tuple(out)
 
 
-def _axis_values(name: str, values: Sequence, where: str) -> tuple:
-    """Check and normalize the values of one axis."""
+def _check_axis_name(name: str, where: str) -> None:
+    """Refuse a name that cannot be a grid axis (without looking at any value)."""
     if name == SPEED_AXIS:
-        return _speed_values(values, where)
+        return
     if name == "name":
         raise ParameterError(f"{where}: the case name cannot be swept")
     if name == "theta":
@@ -145,6 +145,13 @@ def _axis_values(name: str, values: Sequence, where: str) -> tuple:
             Case().replace(**{name: None})
         except ParameterError as exc:
             raise ParameterError(f"{where}: {exc}") from None
+
+
+def _axis_values(name: str, values: Sequence, where: str) -> tuple:
+    """Check and normalize the values of one axis."""
+    _check_axis_name(name, where)
+    if name == SPEED_AXIS:
+        return _speed_values(values, where)
     if len(values) == 0:
         raise ParameterError(f"{where}: {name} has no values (an empty sweep)")
     out = []
@@ -185,6 +192,12 @@ def _axis_values(name: str, values: Sequence, where: str) -> tuple:
 
 
 def _range_values(name, start_text, stop_text, count_text, spec, where):
+    return _range_layout(name, *_range_count(name, start_text, stop_text, count_text, spec,
+                                             where))
+
+
+def _range_count(name, start_text, stop_text, count_text, spec, where):
+    """(START, STOP, COUNT) of a range, checked as text (no value is laid out)."""
     try:
         start, stop = float(start_text), float(stop_text)
     except ValueError:
@@ -203,9 +216,63 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
         raise ParameterError(f"{where}: {name} takes true,false, not a range")
     if count > 1 and start == stop:
         raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
+    return start, stop, count
+
+
+def _range_layout(name, start, stop, count):
     if name == "theta":  # the θ axis is numpy.linspace's, as for --theta
         return [float(v) for v in np.linspace(start, stop, count)]
     return decimal_range(start, stop, count)
+
+
+@dataclass(frozen=True)
+class _AxisText:
+    """An axis read as text, its values not laid out or checked yet: what a grid's size
+    is known from (100,000 values took ~4 s to check, one Case a value)."""
+
+    name: str
+    where: str
+    count: int
+    values: Any  # () -> list: the values, laid out
+
+    def axis(self) -> Axis:
+        return Axis(self.name, _axis_values(self.name, self.values(), self.where))
+
+
+def _read_grid(spec: str) -> _AxisText:
+    """``--grid`` text checked as text: its form, COUNT, the name of a range."""
+    if "=" not in spec:
+        raise _grid_error("no '='", spec)
+    name, _, text = spec.partition("=")
+    name, text = name.strip(), text.strip()
+    if not name:
+        raise _grid_error("empty NAME", spec)
+    where = f"--grid {spec}"
+    if not text:
+        _axis_values(name, [], where)  # the name first, then "no values"
+    parts = text.split(":")
+    if len(parts) == 3 and "," not in text:
+        layout = _range_count(name, *parts, spec=spec, where=where)
+        return _AxisText(name, where, layout[2], lambda: _range_layout(name, *layout))
+    if len(parts) == 1:
+        items = [item.strip() for item in text.split(",")]
+        if any(not item for item in items):
+            raise _grid_error("an empty value in the list", spec)
+        return _AxisText(name, where, len(items), lambda: [
+            parse_settings([f"{name}={item}"])[name] for item in items])
+    raise _grid_error("a range needs exactly START:STOP:COUNT", spec)
+
+
+def _check_grid_size(axes: Sequence[_AxisText], where: str) -> None:
+    """Refuse a grid of more than :data:`MAX_SWEEP_POINTS` points before any of its values
+    is laid out or checked (an unknown name among its axes is said first)."""
+    size = math.prod(axis.count for axis in axes)
+    if size > MAX_SWEEP_POINTS:
+        for axis in axes:
+            _check_axis_name(axis.name, axis.where)
+        counts = " x ".join(str(axis.count) for axis in axes)
+        raise ParameterError(f"{where}: {size} grid points ({counts}); at most "
+                             f"{MAX_SWEEP_POINTS}")
 
 
 def parse_grid(spec: str) -> Axis:
@@ -229,26 +296,30 @@ def parse_grid(spec: str) -> Axis:
         If the text is malformed, the name is not a parameter, a value is invalid or
         repeated, or there are no values.
     """
-    if "=" not in spec:
-        raise _grid_error("no '='", spec)
-    name, _, text = spec.partition("=")
-    name, text = name.strip(), text.strip()
-    if not name:
-        raise _grid_error("empty NAME", spec)
-    where = f"--grid {spec}"
-    if not text:
-        _axis_values(name, [], where)  # the name first, then "no values"
-    parts = text.split(":")
-    if len(parts) == 3 and "," not in text:
-        values = _range_values(name, *parts, spec=spec, where=where)
-    elif len(parts) == 1:
-        items = [item.strip() for item in text.split(",")]
-        if any(not item for item in items):
-            raise _grid_error("an empty value in the list", spec)
-        values = [parse_settings([f"{name}={item}"])[name] for item in items]
-    else:
-        raise _grid_error("a range needs exactly START:STOP:COUNT", spec)
-    return Axis(name, _axis_values(name, values, where))
+    return _read_grid(spec).axis()
+
+
+def parse_grids(specs: Sequence[str]) -> list:
+    """Parse the texts of several ``--grid`` options (:func:`parse_grid`), refusing a grid
+    of more than :data:`MAX_SWEEP_POINTS` points before any value is laid out or checked.
+
+    Parameters
+    ----------
+    specs : sequence of str
+        The options' texts, outermost axis first.
+
+    Returns
+    -------
+    list of Axis
+
+    Raises
+    ------
+    hingeless.errors.ParameterError
+        As :func:`parse_grid`, and for a grid of too many points.
+    """
+    read = [_read_grid(spec) for spec in specs]
+    _check_grid_size(read, "--grid")
+    return [axis.axis() for axis in read]
 
 
 def grid_from_table(table: Mapping[str, Any], source: str = "[sweep]"):
@@ -274,7 +345,7 @@ def grid_from_table(table: Mapping[str, Any], source: str = "[sweep]"):
     hingeless.errors.ParameterError
         On an unknown name, a bad value or an empty list.
     """
-    axes, theta = [], None
+    read, theta = [], None
     for name, value in table.items():
         where = f"{source} {name}"
         if name == "theta":
@@ -285,15 +356,18 @@ def grid_from_table(table: Mapping[str, Any], source: str = "[sweep]"):
             if len(parts) != 3:
                 raise ParameterError(f"{where}: must be a list of values or"
                                      f" 'START:STOP:COUNT', got {value!r}")
-            values = _range_values(name, *parts, spec=value, where=where)
+            layout = _range_count(name, *parts, spec=value, where=where)
+            read.append(_AxisText(name, where, layout[2],
+                                  lambda name=name, layout=layout: _range_layout(name,
+                                                                                 *layout)))
         elif isinstance(value, (list, tuple)):
-            values = list(value)
+            read.append(_AxisText(name, where, len(value), lambda value=value: list(value)))
         else:
             raise ParameterError(f"{where}: must be a list of values or 'START:STOP:COUNT',"
                                  f" got {value!r} (put a single value at the top level of"
                                  " the case file)")
-        axes.append(Axis(name, _axis_values(name, values, where)))
-    return axes, theta
+    _check_grid_size(read, source)
+    return [axis.axis() for axis in read], theta
 
 
 def _theta_values(value, where):
@@ -628,24 +702,28 @@ def _check_scan_stride(scan_stride) -> int:
 
 
 def axes_of(grid) -> list:
+    """The checked axes of a library call's ``grid`` (a mapping or pairs of name and
+    values, ``"START:STOP:COUNT"`` text or :class:`Axis` objects); a grid of more than
+    :data:`MAX_SWEEP_POINTS` points is refused before any value is checked."""
     if grid is None:
         return []
     if isinstance(grid, Mapping):
         items = list(grid.items())
     else:
         items = list(grid)
-    axes = []
+    read = []
     for item in items:
         if isinstance(item, Axis):
-            axes.append(Axis(item.name, _axis_values(item.name, list(item.values),
-                                                     "grid")))
+            read.append(_AxisText(item.name, "grid", len(item.values),
+                                  lambda item=item: list(item.values)))
             continue
         name, values = item
         if isinstance(values, str) and ":" in values:
-            axes.append(parse_grid(f"{name}={values}"))
+            read.append(_read_grid(f"{name}={values}"))
             continue
-        if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)):
+        if isinstance(values, (str, bytes)) or not isinstance(values, (Sequence, np.ndarray)) \
+                or np.ndim(values) == 0:
             values = [values]
-        axes.append(Axis(name, _axis_values(name, list(values), "grid")))
-    return axes
-
+        read.append(_AxisText(name, "grid", len(values), lambda values=values: list(values)))
+    _check_grid_size(read, "grid")
+    return [axis.axis() for axis in read]
