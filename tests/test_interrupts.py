@@ -124,3 +124,47 @@ def test_report_stops_promptly_on_sigint(tmp_path):
     assert "hingeless: report interrupted after" in err and "report.md" in err
     assert reaction < 5.0
     assert not (out / "report.md").exists()
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs (a zombie, ended and not yet reaped, does not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as handle:
+            return handle.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("workers", [None, 2])
+def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
+    """SIGTERM (a batch system's, or kill's) stops a sweep as Ctrl-C does: the line of the
+    chunks kept and how to resume, the workers ended, exit status 143 (128 + 15); the kept
+    chunks resume. The signal is sent once the first chunk is on disk (no timing)."""
+    out = tmp_path / "t.nc"
+    parts = tmp_path / "t.nc.parts"
+    args = ["sweep", "--model", "rigid", "--set", "flap_frequency=1.15", "--grid",
+            "lag_frequency=0.6:1.5:60", "--theta", "0:0.3:13", "--chunk-size", "1",
+            "--out", str(out)] + ([] if workers is None else ["--workers", str(workers)])
+    child = _command(*args)
+    try:
+        while not list(parts.glob("chunk-*.npz")) and child.poll() is None:
+            time.sleep(0.005)
+        children = open(f"/proc/{child.pid}/task/{child.pid}/children").read().split()
+        child.send_signal(signal.SIGTERM)
+        _, err = child.communicate(timeout=60)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 143, err
+    kept = len(list(parts.glob("chunk-*.npz")))
+    lines = err.strip().splitlines()
+    assert lines == [f"hingeless: interrupted: {kept} of 60 chunks ({kept} of 60 grid points)"
+                     f" are kept in {parts}; run the same command with --resume to continue"]
+    assert 1 <= kept < 60 and not out.exists()
+    assert len(children) == (0 if workers is None else workers)
+    assert not any(_alive(int(pid)) for pid in children)
+    resumed = CliRunner().invoke(app, args + ["--resume"])
+    assert resumed.exit_code == 0, resumed.stderr
+    assert f"resuming {out}: {kept} of 60 grid points are done and reused" in resumed.stderr
+    assert out.exists() and not parts.exists()

@@ -14,7 +14,8 @@ nose up); every output names a quantity the same way (README "Outputs").
 
 A bad input (any :class:`hingeless.errors.HingelessError`, or a malformed ``--theta``)
 prints one line ``hingeless: error: <message>`` on stderr and exits with status 2;
-usage errors found by the option parser also exit with 2; an interrupt exits with 130.
+usage errors found by the option parser also exit with 2; an interrupt exits with 130, and
+SIGTERM (a batch system's or ``kill``'s) stops the command as Ctrl-C does, with 143.
 The command line is the only part of hingeless that prints.
 
 The modules, each importing only those below it:
@@ -33,7 +34,9 @@ The modules, each importing only those below it:
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 from typing import Annotated
 
@@ -51,7 +54,7 @@ from hingeless.heap import keep_freed_memory
 from hingeless.interfaces import (cli_campbell, cli_convert, cli_response, cli_rotor,
                                   cli_stability, cli_sweep)
 from hingeless.interfaces.cli_options import parse_theta, parse_theta_range
-from hingeless.interfaces.cli_output import EXIT_INTERRUPT, EXIT_USAGE, _err
+from hingeless.interfaces.cli_output import EXIT_INTERRUPT, EXIT_TERMINATED, EXIT_USAGE, _err
 
 __all__ = ["app", "main", "parse_theta", "parse_theta_range"]
 
@@ -140,10 +143,41 @@ def main(argv: Sequence[str] | None = None) -> None:
     argv : sequence of str, optional
         The arguments after the program name; default: ``sys.argv[1:]``.
     """
+    terminated = []
+    previous = _stop_on_sigterm(terminated)
     try:
         app(args=None if argv is None else list(argv), prog_name="hingeless")
     except KeyboardInterrupt:
-        sys.exit(EXIT_INTERRUPT)
+        sys.exit(EXIT_TERMINATED if terminated else EXIT_INTERRUPT)
+    except SystemExit as exc:
+        if terminated and exc.code == EXIT_INTERRUPT:  # said and kept as after Ctrl-C
+            sys.exit(EXIT_TERMINATED)
+        raise
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _stop_on_sigterm(terminated: list):
+    """Make SIGTERM stop the command as Ctrl-C does (a KeyboardInterrupt: a sweep says
+    which chunks it kept and ends its workers, ``simulate`` writes its samples), noting it
+    in ``terminated`` for the exit status; a second SIGTERM ends the process at once. Left
+    alone where the caller handles or ignores SIGTERM, or off the main thread.
+
+    Returns
+    -------
+    The handler to restore afterwards, or None if none was set.
+    """
+    if threading.current_thread() is not threading.main_thread() \
+            or signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        return None
+
+    def stop(signum, frame):
+        terminated.append(signum)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, stop)
 
 
 if __name__ == "__main__":

@@ -28,10 +28,13 @@ from hingeless.model.parameters import Case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.validation import validity_note, validity_problems
 
-__all__ = ["EXIT_USAGE", "EXIT_INTERRUPT", "StderrLine"]
+__all__ = ["EXIT_USAGE", "EXIT_INTERRUPT", "EXIT_TERMINATED", "StderrLine"]
 
 EXIT_USAGE = 2
 EXIT_INTERRUPT = 130
+EXIT_TERMINATED = 143
+"""Exit status of a command ended by SIGTERM: 128 + 15, what a shell reports of a process
+the signal ended; the command stops as after Ctrl-C (130), saying what it kept."""
 
 #: The plausibility warnings of the command's case (set by
 #: :func:`hingeless.interfaces.cli_options._case`), for its JSON.

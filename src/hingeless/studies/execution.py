@@ -64,7 +64,8 @@ def _end_with_parent(parent: int) -> None:
 
 
 def _ignore_interrupts(parent: int | None = None) -> None:
-    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers), and
+    """Worker initializer: Ctrl-C is the parent's to handle (it stops the workers), SIGTERM
+    ends the worker, and
     BLAS runs on one thread (:func:`hingeless.blas_threads.limit_blas_threads`: two workers
     with a BLAS pool each would spin against each other on the cores they share). A worker
     forked from a caller that runs one thread already is left as it is: setting the count
@@ -73,6 +74,10 @@ def _ignore_interrupts(parent: int | None = None) -> None:
     (:func:`hingeless.heap.keep_freed_memory`; a forked worker has its caller's setting
     already). On Linux the worker ends with its ``parent`` process (:func:`_end_with_parent`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # SIGTERM ends a worker (stop_pool's, or its parent's end), whatever handler the
+    # parent had when it forked it (the command line's raises KeyboardInterrupt, which a
+    # worker would hand back as its task's result and wait for the next).
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if parent is not None:
         _end_with_parent(parent)
     limit_blas_threads(1)
