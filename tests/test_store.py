@@ -143,9 +143,8 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
                                  "--resume"])
     assert result.exit_code == 2
     assert result.stderr.count("\n") == 1 and "different sweep" in result.stderr
-    assert result.stderr.endswith("(case.coupling 1.0 there, 0.5 here); give the same --set "
-                                  "coupling (or case file) to resume it, or choose another "
-                                  "--out\n")
+    assert result.stderr.endswith("(--set coupling 1.0 there, 0.5 here); to resume it give "
+                                  "--set coupling=1.0, or choose another --out\n")
     with pytest.raises(StoreError, match="partial sweep"):
         sweeps.sweep(**LIBRARY, out=out)  # without --resume
     assert snapshot(tmp_path) == before
@@ -287,7 +286,7 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
                                  "--resume"])
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
-    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "(--chunk-size 1 there, 2 here)" in result.stderr
     assert "add --chunk-size 1 to resume it" in result.stderr
     result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
     assert result.exit_code == 0, result.stderr
@@ -352,7 +351,7 @@ def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give
     result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
                                  "--resume"])
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
-    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "(--chunk-size 1 there, 2 here)" in result.stderr
     assert "add --chunk-size 1 to resume it" in result.stderr
 
 
@@ -512,3 +511,83 @@ def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
                "points alone": _npz_bytes(points=np.arange(3))}[damage]
     store.chunk_path(0).write_bytes(content)
     assert store.read_chunk(0) is None
+
+
+def _stopped_store(tmp_path, case_text, *args):
+    """The command ``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` (and its case
+    file), interrupted after 3 chunks: a store to resume."""
+    case = tmp_path / "c.toml"
+    case.write_text(case_text)
+    command = ["sweep", "--case", str(case), *args, "--chunk-size", "1", "--out",
+               str(tmp_path / "s.nc")]
+    run_sweep = sweeps.run_sweep_plain
+
+    def stopped(*positional, **keywords):
+        return run_sweep(*positional, **dict(keywords, progress=_stop_after(3)))
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(sweeps, "run_sweep_plain", stopped)
+        result = runner.invoke(app, command)
+    assert result.exit_code == 130, result.stderr
+    assert "interrupted: 3 of 24 chunks" in result.stderr
+    return case, command
+
+
+RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
+RANGE = ["--grid", "lag_frequency=0.6:1.5:24", "--theta", "0:0.3:13"]
+
+
+def _refusal(command):
+    result = runner.invoke(app, command + ["--resume"])
+    assert result.exit_code == 2 and result.stdout == "", result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: cannot resume: "), lines
+    return lines[0].split(" a different sweep ", 1)[1]
+
+
+def test_resume_after_the_case_file_changed_names_the_file(tmp_path):
+    """--resume once the case file is edited: the refusal names the file and the value it
+    gave, and what resumes (the file as it was, or --set), not the stored key
+    (case.flap_frequency) as an option to give again; the --set resumes (the file as it
+    was: below, for the [sweep] table)."""
+    case, command = _stopped_store(tmp_path, RIGID, *RANGE)
+    case.write_text(RIGID.replace("1.15", "1.2"))
+    assert _refusal(command) == (
+        f"({case}: flap_frequency 1.15 there, 1.2 here); to resume it give {case} as it was"
+        " (or --set flap_frequency=1.15), or choose another --out")
+    result = runner.invoke(app, command + ["--set", "flap_frequency=1.15", "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert "3 of 24 grid points are done and reused" in result.stderr
+
+
+def test_resume_with_an_option_changed_names_the_option(tmp_path):
+    """An option typed differently: named as typed (--set, --vacuum, --grid, --critical),
+    with the value that resumes."""
+    case, command = _stopped_store(tmp_path, RIGID, *RANGE)
+    assert _refusal(command + ["--set", "lock_number=6"]) == (
+        "(--set lock_number 5.0 there, 6.0 here); to resume it give --set lock_number=5.0, "
+        "or choose another --out")
+    assert _refusal(command + ["--vacuum"]) == (
+        "(--vacuum: lock_number 5.0 there, 0.0 here); to resume it give no --vacuum, or "
+        "choose another --out")
+    grid = command.index("lag_frequency=0.6:1.5:24")
+    assert _refusal(command[:grid] + ["lag_frequency=0.6:1.5:25"] + command[grid + 1:]) == (
+        "(--grid: lag_frequency (24 values, 0.6 to 1.5) there, lag_frequency (25 values, 0.6"
+        " to 1.5) here); to resume it give the same --grid, or choose another --out")
+    assert _refusal(command + ["--set", "lock_number=6", "--set", "coupling=0.5"]) == (
+        "(--set coupling 1.0 there, 0.5 here; --set lock_number 5.0 there, 6.0 here); to "
+        "resume it give --set coupling=1.0 and --set lock_number=5.0, or choose another --out")
+
+
+def test_resume_after_the_sweep_table_changed_names_the_table(tmp_path):
+    """The grid or θ axis of the case file's [sweep] table edited: the table is named, and
+    the file as it was resumes."""
+    table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:24"\ntheta = "0:0.3:13"\n'
+    case, command = _stopped_store(tmp_path, table)
+    case.write_text(table.replace("0:0.3:13", "0:0.3:12"))
+    assert _refusal(command) == (
+        f"({case} [sweep]: theta (13 values, 0.0 to 0.3) there, theta (12 values, 0.0 to "
+        f"0.3) here); to resume it give {case} [sweep] as it was, or choose another --out")
+    case.write_text(table)
+    result = runner.invoke(app, command + ["--resume"])
+    assert result.exit_code == 0, result.stderr

@@ -16,6 +16,7 @@ __all__ = [
     "ResourceError",
     "SweepError",
     "StoreError",
+    "DifferentSweepError",
     "HingelessWarning",
     "BracketError",
 ]
@@ -70,6 +71,27 @@ class SweepError(HingelessError, ValueError):
 
 class StoreError(HingelessError, ValueError):
     """A sweep's output cannot be created or resumed (exists, belongs to another sweep)."""
+
+
+class DifferentSweepError(StoreError):
+    """A resumed sweep's store or file was made by a different sweep.
+
+    Attributes
+    ----------
+    found : str
+        What was found, e.g. ``"map.nc.parts was made by"`` or ``"map.nc holds the result
+        of"`` (the message goes on "a different sweep").
+    stored, current : dict
+        The specifications (:meth:`hingeless.studies.grid.SweepSpec.to_dict`) of the sweep
+        that made it and of the one asked for, so that the command line can name the
+        options and files that differ.
+    """
+
+    def __init__(self, message: str, *, found: str, stored: dict, current: dict):
+        super().__init__(message)
+        self.found = found
+        self.stored = stored
+        self.current = current
 
 
 class HingelessWarning(UserWarning):

@@ -10,11 +10,12 @@ one line on stderr and exit status 2, with any existing results left untouched.
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
 import warnings
-from typing import Annotated
+from typing import Annotated, NamedTuple
 
 import numpy as np
 import typer
@@ -43,7 +44,8 @@ from hingeless.interfaces.cli_output import (
     _reported_errors,
     _table,
 )
-from hingeless.errors import HingelessWarning, ParameterError, StoreError
+from hingeless.errors import (DifferentSweepError, HingelessWarning, ParameterError,
+                              StoreError)
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
 from hingeless.validation import capped_workers, check_netcdf_file
 
@@ -186,6 +188,8 @@ def sweep_command(
             filters["scan_stride"] = scan_stride
         spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
                      filters)
+        given = _Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
+                       model is not None, vacuum, bool(grid), theta is not None)
         check_workers(workers, "--workers")
         if workers is not None and scheduler is not None:
             raise ParameterError("give --workers or --scheduler, not both")
@@ -238,6 +242,8 @@ def sweep_command(
                 dataset = sweeps.run_sweep_plain(spec, out=out, resume=resume,
                                                  workers=workers, executor=executor,
                                                  progress=progress)
+        except DifferentSweepError as exc:  # named by the options and files typed
+            raise StoreError(_different_sweep(exc, given)) from None
         except KeyboardInterrupt:
             bar.close()
             _err(_interrupted(spec, out))
@@ -274,6 +280,143 @@ def _kept(spec, out) -> str:
     points = sum(len(spec.chunk_range(i)) for i in kept if i < spec.chunks)
     return (f"{len(kept)} of {spec.chunks} chunks ({points} of {spec.size} grid points) are"
             f" kept in {store.parts}; run the same command with --resume to continue")
+
+
+class _Given(NamedTuple):
+    """Where the sweep's specification came from on this command line."""
+
+    case: str  # --case as typed
+    case_file: bool  # --case is a file (else a built-in case)
+    settings: set  # the fields given with --set
+    model: bool  # --model given
+    vacuum: bool  # --vacuum given
+    grid: bool  # --grid given (else the case file's [sweep] axes)
+    theta: bool  # --theta given (else the [sweep] table's theta, or the default)
+
+
+def _value(value) -> str:
+    """A specification's value as it is typed on the command line."""
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return value
+    return json.dumps(value)
+
+
+def _values(name, values) -> str:
+    """A grid axis (or the θ axis) in a few words: its values, or their count and ends."""
+    if values is None:
+        return "not given"
+    values = list(values)
+    if len(values) <= 3:
+        return f"{name}={','.join(_value(v) for v in values)}"
+    return f"{name} ({len(values)} values, {_value(values[0])} to {_value(values[-1])})"
+
+
+def _axes(axes) -> str:
+    if axes is None:
+        return "not given"
+    return " × ".join(_values(name, values) for name, values in axes) or "no axis"
+
+
+def _pair(stored, current, show=_value) -> tuple:
+    return tuple("not given" if v is None else show(v) for v in (stored, current))
+
+
+def _difference(key, stored, current, given: _Given):
+    """(What differs, in the command line's terms; what to give to resume it, or None)."""
+    case_file = given.case if given.case_file else None
+    if key == "kind":
+        if stored == "critical":
+            return "--critical: given there, not here", "--critical"
+        return "--critical: given here, not there", "no --critical"
+    if key == "axes":
+        there, here = _pair(stored, current, _axes)
+        if there == here:  # alike in a few words: where they first differ
+            from hingeless.studies.store import describe_difference
+
+            return describe_difference({key: stored}, {key: current}).replace(
+                "axes", "--grid", 1), "the same --grid"
+        if given.grid or not case_file:
+            return f"--grid: {there} there, {here} here", "the same --grid"
+        return (f"{case_file} [sweep]: {there} there, {here} here",
+                f"{case_file} [sweep] as it was")
+    if key == "theta":
+        there, here = _pair(stored, current, lambda v: _values("theta", v))
+        if given.theta or not case_file:
+            return f"--theta: {there} there, {here} here", "the same --theta"
+        return (f"{case_file} [sweep]: {there} there, {here} here",
+                f"{case_file} [sweep] as it was")
+    if key == "theta_range":
+        there, here = _pair(stored, current, lambda v: ":".join(_value(x) for x in v))
+        return f"--theta {there} there, {here} here", f"--theta {there}"
+    options = {"chunk_points": "--chunk-size", "band": "--band", "min_growth": "--min-growth",
+               "scan_stride": "--scan-stride"}
+    if key in options:
+        option = options[key]
+        show = (lambda v: ":".join(_value(x) for x in v)) if key == "band" else _value
+        there, here = _pair(stored, current, show)
+        return (f"{option} {there} there, {here} here",
+                f"no {option}" if stored is None else f"{option} {there}")
+    if key == "case.name":
+        return (f"--case: the case {_value(stored)} there, {_value(current)} here",
+                "the same --case")
+    if key.startswith("case."):
+        field = key.split(".")[1]
+        there, here = _pair(stored, current)
+        if field in ("sections", "rotor"):  # tables: a case file alone gives them
+            return (f"the {field} table of {case_file or given.case} differs",
+                    f"{case_file or 'the case file'} as it was")
+        if field == "model" and given.model:
+            return f"--model {there} there, {here} here", f"--model {there}"
+        if field == "lock_number" and given.vacuum:
+            return f"--vacuum: lock_number {there} there, {here} here", "no --vacuum"
+        if field in given.settings:
+            return f"--set {field} {there} there, {here} here", f"--set {field}={there}"
+        source = case_file or f"the case {given.case}"
+        remedy = f"--set {field}={there}"
+        if case_file:
+            remedy = f"{case_file} as it was (or {remedy})"
+        return f"{source}: {field} {there} there, {here} here", remedy
+    there, here = _pair(stored, current)
+    return f"{key} {there} there, {here} here", None
+
+
+def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) -> str:
+    """The refusal of ``--resume`` onto another sweep's store or file, naming the options
+    and case file that differ (``--set kappa``, ``soft.toml``) and what resumes it, not the
+    keys of the stored specification (``case.kappa``)."""
+    from hingeless.studies.store import differences
+
+    found = differences(error.stored, error.current)
+    keys = [key for key, _, _ in found]
+    if not found or "hingeless_version" in keys:  # the store's own advice says it all
+        return str(error)
+    if keys == ["chunk_points"]:
+        what, _ = _difference("chunk_points", *found[0][1:], given)
+        return (f"cannot resume: {error.found} a different sweep ({what}); add --chunk-size "
+                f"{_value(found[0][1])} to resume it")
+    # With others, chunk_points is the default that follows the grid, not an option given.
+    found = [item for item in found if item[0] != "chunk_points"]
+    if "kind" in keys:  # the θ axis and the search's options follow from --critical
+        found = [item for item in found if item[0] not in ("theta", "theta_range")]
+    told = [_difference(key, stored, current, given) for key, stored, current in found]
+    whats = [what for what, _ in told[:limit]]
+    if len(told) > limit:
+        whats.append(f"and {len(told) - limit} more")
+    remedies = []
+    for _, remedy in told:
+        if remedy is not None and remedy not in remedies:
+            remedies.append(remedy)
+    if len(told) > limit or not remedies:
+        advice = "the case and options it was made with"
+    else:
+        advice = ", ".join(remedies[:-1]) + " and " + remedies[-1] if len(remedies) > 1 \
+            else remedies[0]
+    return (f"cannot resume: {error.found} a different sweep ({'; '.join(whats)}); to resume "
+            f"it give {advice}, or choose another --out")
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import StoreError
+from ..errors import DifferentSweepError, StoreError
 from ..validation import ends_in_separator
 from .plain_dataset import PlainDataset
 
@@ -292,10 +292,11 @@ class SweepStore:
             if stored.get("digest") != digest:
                 made = stored.get("spec", {})
                 difference = describe_difference(made, spec)
-                raise StoreError(
+                raise DifferentSweepError(
                     f"cannot resume: {parts} was made by a different sweep"
                     f"{' (' + difference + ')' if difference else ''}; "
-                    f"{_resume_advice(made, spec)}"
+                    f"{_resume_advice(made, spec)}", found=f"{parts} was made by",
+                    stored=made, current=spec
                 )
             self._clean_temporaries()
             return "resume"
@@ -308,10 +309,11 @@ class SweepStore:
                 except (KeyError, TypeError, ValueError):
                     raise StoreError(f"cannot resume: {out} is not a hingeless sweep file; "
                                      "choose another --out") from None
-                raise StoreError(
+                raise DifferentSweepError(
                     f"cannot resume: {out} holds the result of a different sweep"
                     f"{' (' + difference + ')' if difference else ''}; "
-                    f"{_resume_advice(made, spec)}"
+                    f"{_resume_advice(made, spec)}", found=f"{out} holds the result of",
+                    stored=made, current=spec
                 )
             return "complete"
         else:  # resume asked for, and nothing there: a mistyped --out would start afresh
