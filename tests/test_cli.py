@@ -604,6 +604,12 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
     # 10^10 points laid out chunk by chunk never ended; the cap is said before that.
     (["sweep", "--grid", "kappa=0.001:0.003:1001", "--grid", "lambda_lag=0.02:0.2:1000"],
      "--grid: 1001000 grid points (1001 x 1000); at most 1000000"),
+    # One file written twice (the second write over the first): refused as typed.
+    (["simulate", "--output", "r.nc", "--output", "./r.nc"],
+     "--output names the same file twice ('r.nc' and './r.nc'); give each --output its own "
+     "file"),
+    (["simulate", "--output", "r.csv", "--output", "r.nc", "--output", str(Path.cwd() / "r.csv")],
+     f"--output names the same file twice ('r.csv' and '{Path.cwd() / 'r.csv'}')"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:

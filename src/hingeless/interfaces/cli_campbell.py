@@ -32,6 +32,7 @@ from hingeless.interfaces.cli_options import (
     _case,
 )
 from hingeless.interfaces.cli_output import (
+    _distinct,
     _fixed,
     _g,
     _header,
@@ -194,17 +195,6 @@ def _shape_speed(value, speeds, name) -> float | None:
     shown = ", ".join(_g(s) for s in speeds[:8]) + (", ..." if len(speeds) > 8 else "")
     raise ParameterError(f"--shape-speed must be one of the --speed values ({shown}), got "
                          f"{value:g}")
-
-
-def _distinct(outputs) -> None:
-    """Two output options naming one file would overwrite each other: one-line error."""
-    seen: dict = {}
-    for path, option in outputs:
-        key = Path(path).resolve()
-        if key in seen:
-            raise ParameterError(f"{option} and {seen[key]} name the same file {str(path)!r}; "
-                                 "give each its own")
-        seen[key] = option
 
 
 def _write(result, csv: Path | None, out: Path | None) -> list:

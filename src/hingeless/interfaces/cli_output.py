@@ -18,12 +18,13 @@ import json
 import math
 import sys
 from collections.abc import Iterator, Sequence
+from pathlib import Path
 from typing import Any
 
 import typer
 
 from hingeless.jsonable import plain_json
-from hingeless.errors import ConvergenceError, HingelessError
+from hingeless.errors import ConvergenceError, HingelessError, ParameterError
 from hingeless.model.parameters import Case
 from hingeless.model.summary import section_summary, section_summary_text
 from hingeless.validation import validity_note, validity_problems
@@ -94,6 +95,29 @@ def _reported_errors() -> Iterator[None]:
         _say_pending()
         raise typer.Exit(EXIT_INTERRUPT) from None
     _say_pending()  # a command that printed nothing
+
+
+def _distinct(outputs) -> None:
+    """Refuse two outputs that name one file (:meth:`pathlib.Path.resolve`: ``r.nc`` and
+    ``./r.nc``), which would overwrite each other: one line naming the option(s).
+
+    Parameters
+    ----------
+    outputs : sequence of (path, option)
+        The output paths as typed and the option of each (one option may come several
+        times: a repeatable ``--output``).
+    """
+    seen: dict = {}
+    for path, option in outputs:
+        key = Path(path).resolve()
+        if key in seen:
+            first, other = seen[key]
+            if option == other:
+                raise ParameterError(f"{option} names the same file twice ({str(first)!r} and "
+                                     f"{str(path)!r}); give each {option} its own file")
+            raise ParameterError(f"{option} and {other} name the same file {str(path)!r}; "
+                                 "give each its own")
+        seen[key] = (path, option)
 
 
 def _err(text: str) -> None:

@@ -38,6 +38,7 @@ from hingeless.interfaces.cli_options import (
 from hingeless.interfaces.cli_output import (
     EXIT_INTERRUPT,
     StderrLine,
+    _distinct,
     _err,
     _fixed,
     _g,
@@ -223,6 +224,8 @@ def simulate(
                    for p in (output or [])]
         if plot is not None:
             plot = check_plot_file(plot)
+        _distinct([(p, "--output") for p in (output or [])]
+                  + ([(plot, "--plot")] if plot is not None else []))
         try:
             resolved = _case(case, settings, model, vacuum)
             equations = build_equations(resolved)
