@@ -329,3 +329,30 @@ def test_the_memory_check_of_a_seeded_pass_bounds_its_peak(monkeypatch):
                        r"quadrature nodes \(N = 6, a 300-station section table\) needs "
                        r"about 2\.\d GB of memory and 2\.0 GB is available"):
         eqs.directional_derivatives(*state(8), seeds(8, 74), thrust=True)
+
+
+def test_roots_out_of_range_or_not_integers_are_one_line_parameter_errors():
+    """``roots`` are indices into the analysis's eigenvalues, -n to n - 1 (a negative one
+    from the end, as a list's): one out of range, a float (it was truncated: 1.5 gave root
+    1's slope), a bool or a bare integer is a ParameterError (a ValueError) naming roots
+    and the range, not a bare IndexError."""
+    from hingeless.errors import ParameterError
+
+    equations = build_equations("seed-eq15", modes=2)
+    analysis = _analysis(equations, 0.1)
+    n = analysis.eigenvalues.size
+    every = eigenvalue_slopes(equations, analysis)
+    assert np.array_equal(eigenvalue_slopes(equations, analysis, roots=[-1, 0]),
+                          every[[n - 1, 0]], equal_nan=True)  # the same numbers, bit for bit
+    allowed = f"from {-n} to {n - 1} (the analysis has {n} eigenvalues)"
+    for roots, said in (([n], f"roots: index {n} is out of range; give indices {allowed}"),
+                        ([0, -n - 1], f"roots: index {-n - 1} is out of range; give indices "
+                                      f"{allowed}"),
+                        ([1.5], f"roots must be integer indices {allowed}, got 1.5"),
+                        ([True], f"roots must be integer indices {allowed}, got True"),
+                        (3, f"roots must be a sequence of root indices {allowed}, got 3")):
+        with pytest.raises(ParameterError) as caught:
+            eigenvalue_slopes(equations, analysis, roots=roots)
+        assert str(caught.value) == said
+        assert isinstance(caught.value, ValueError)
+    assert eigenvalue_slopes(equations, analysis, roots=[]).shape == (0,)

@@ -54,7 +54,8 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
         A light or full analysis with its eigenvalues and path tangent (every analysis of
         :func:`~hingeless.analyses.linear.analyze`, of a continuation step).
     roots : sequence of int, optional
-        Indices into ``analysis.eigenvalues`` (default: all).
+        Indices into ``analysis.eigenvalues`` (default: all), from -n to n - 1 for n
+        eigenvalues (a negative one counts from the end, as in a Python list).
 
     Returns
     -------
@@ -68,10 +69,10 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
     ------
     hingeless.errors.ParameterError
         (a ValueError) When the analysis has no path tangent (its static Jacobian is
-        singular).
+        singular), or ``roots`` is not a sequence of integers in range.
     """
     values = np.asarray(analysis.eigenvalues)
-    index = np.arange(values.size) if roots is None else np.asarray(roots, dtype=int)
+    index = np.arange(values.size) if roots is None else _root_indices(roots, values.size)
     if analysis.tangent is None:
         raise ParameterError("the analysis has no path tangent (singular static Jacobian): "
                              "its eigenvalues have no derivative along the path")
@@ -79,6 +80,22 @@ def eigenvalue_slopes(equations: BladeEquations, analysis: Stability, roots=None
     state = np.append(eq.coordinates, eq.inflow)[None]
     return stacked_slopes(equations, state, np.array([eq.theta]),
                           np.asarray(analysis.tangent)[None], values[index][None])[0]
+
+
+def _root_indices(roots, count: int) -> np.ndarray:
+    """``roots`` checked as indices into ``count`` eigenvalues: integers from -count to
+    count - 1 (a float, a bool or a bare integer is refused, not truncated or read as 0/1)."""
+    allowed = f"from {-count} to {count - 1} (the analysis has {count} eigenvalues)"
+    if isinstance(roots, (str, bytes)) or np.ndim(roots) != 1:
+        raise ParameterError(f"roots must be a sequence of root indices {allowed}, got "
+                             f"{roots!r}")
+    for root in roots:
+        if isinstance(root, (bool, np.bool_)) or not isinstance(root, (int, np.integer)):
+            raise ParameterError(f"roots must be integer indices {allowed}, got {root!r}")
+        if not -count <= root < count:
+            raise ParameterError(f"roots: index {int(root)} is out of range; give indices "
+                                 f"{allowed}")
+    return np.asarray(roots, dtype=int).reshape(-1)
 
 
 def _null_vectors(matrices):
