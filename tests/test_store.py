@@ -591,3 +591,56 @@ def test_resume_after_the_sweep_table_changed_names_the_table(tmp_path):
     case.write_text(table)
     result = runner.invoke(app, command + ["--resume"])
     assert result.exit_code == 0, result.stderr
+
+
+CRITICAL = dict(case="seed-eq15", grid={"kappa": [0.001, 0.002, 0.003]}, critical=True,
+                theta_range=(0.0, 0.05), modes=1, chunk_points=1)
+
+
+def test_a_foreign_chunk_with_a_message_but_no_theta_crit_is_computed_again(tmp_path):
+    """A chunk file of the right name and points whose records have a message but not the
+    θ_crit fields (another program's, or another kind of sweep's): damaged, said in one
+    warning and computed again (it was a KeyError at assembly); the result is the
+    uninterrupted sweep's."""
+    whole = sweeps.sweep(**CRITICAL)
+    out = tmp_path / "c.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**CRITICAL, out=out, progress=_stop_after(2))
+    foreign = tmp_path / "c.nc.parts" / "chunk-000001.npz"
+    np.savez(foreign, points=np.array([1]), **{"c.message": np.array([""])})
+    with pytest.warns(HingelessWarning, match=r"1 damaged chunk in .* \(chunk-000001.npz\) "
+                                              "will be computed again"):
+        resumed = sweeps.sweep(**CRITICAL, out=out, resume=True)
+    xr.testing.assert_identical(resumed, whole)
+    # A θ_crit given as an array is not a θ_crit point's either.
+    store = SweepStore(tmp_path / "d.nc")
+    store.kind = "critical"
+    store.parts.mkdir()
+    good = sweeps.run_chunk(sweeps.make_spec(resolve_case("seed-eq15", modes=1),
+                                             sweeps.axes_of(CRITICAL["grid"]), critical=True,
+                                             theta_range=(0.0, 0.05), chunk_points=1), 0)
+    store.write_chunk(0, good)
+    assert np.array_equal(store.read_chunk(0)[0]["theta_crit"], good[0]["theta_crit"],
+                          equal_nan=True)
+    store.write_chunk(1, [dict(good[0], point=1, theta_crit=np.zeros(2))])
+    assert store.read_chunk(1) is None
+
+
+@pytest.mark.parametrize("critical", [True, False])
+def test_the_point_keys_are_every_key_the_assembly_needs(critical):
+    """POINT_KEYS is complete: a chunk whose points lack any other key of a real record
+    still assembles (an older chunk without 'excluded' or 'name', say), and one that lacks
+    a key of POINT_KEYS is refused by read_chunk, so no foreign chunk reaches a KeyError."""
+    from hingeless.studies.dataset import assemble_plain
+    from hingeless.studies.store import POINT_KEYS
+
+    case = resolve_case("seed-eq15", modes=1)
+    axes = sweeps.axes_of({"kappa": [0.001, 0.002]})
+    spec = (sweeps.make_spec(case, axes, critical=True, theta_range=(0.0, 0.05),
+                             chunk_points=2) if critical
+            else sweeps.make_spec(case, axes, [0.0, 0.05], chunk_points=2))
+    records = sweeps.run_chunk(spec, 0)
+    keys = POINT_KEYS["critical" if critical else "eigenvalues"]
+    assert set(keys) <= set(records[0])
+    for key in set(records[0]) - {"point"} - set(keys):
+        assemble_plain(spec, [{k: v for k, v in r.items() if k != key} for r in records])

@@ -37,11 +37,25 @@ from ..errors import DifferentSweepError, StoreError
 from ..validation import ends_in_separator
 from .plain_dataset import PlainDataset
 
-__all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME"]
+__all__ = ["StoreError", "SweepStore", "atomic_write", "netcdf_engine", "MANIFEST_NAME",
+           "POINT_KEYS"]
 
 MANIFEST_NAME = "manifest.json"
 STORE_FORMAT = 1
 _CHUNK = re.compile(r"^chunk-(\d{6,})\.npz$")
+
+#: The keys of every point's record, by the sweep's kind (``SweepSpec.to_dict()["kind"]``):
+#: those the Dataset is assembled from (:mod:`hingeless.studies.dataset`). A chunk with a
+#: point without one of them is foreign or damaged, and computed again (tested: a record
+#: without any other key still assembles). A θ_crit point's are single values.
+POINT_KEYS = {
+    "critical": ("message", "theta_crit", "label", "frequency", "unstable_at_start",
+                 "evaluations", "lag_frequency", "flap_frequency"),
+    "eigenvalues": ("message", "tip_flap", "tip_lag", "tip_twist", "inflow", "residual",
+                    "iterations", "converged", "frequency", "decay_rate", "damping_ratio",
+                    "label", "mixed", "confidence", "fractions", "modes", "layout",
+                    "weights"),
+}
 
 
 def netcdf_engine() -> str:
@@ -246,6 +260,7 @@ class SweepStore:
         self.out = Path(out)
         self.parts = self.out.with_name(self.out.name + ".parts")
         self.manifest_path = self.parts / MANIFEST_NAME
+        self.kind = None  # the sweep's kind, once opened: what its chunks' points hold
 
     # ---------------------------------------------------------------- opening
     def open(self, spec: dict, digest: str, *, resume: bool) -> str:
@@ -276,6 +291,7 @@ class SweepStore:
             not exist.
         """
         out, parts = self.out, self.parts
+        self.kind = spec.get("kind")
         if not out.parent.is_dir():
             raise StoreError(f"cannot write {out}: directory {out.parent} does not exist")
         if out.is_dir():
@@ -399,7 +415,8 @@ class SweepStore:
 
     def read_chunk(self, index: int) -> list | None:
         """The per-point records of chunk ``index``, or None if the file is unreadable or
-        not a chunk's (a point without its ``message``)."""
+        not a chunk of this sweep's kind (a point without its ``message``, or, once the
+        store is opened, without a key of :data:`POINT_KEYS`)."""
         try:
             with np.load(self.chunk_path(index), allow_pickle=False) as data:
                 points = data["points"]
@@ -419,8 +436,12 @@ class SweepStore:
         except (OSError, ValueError, KeyError, EOFError, IndexError, TypeError,
                 zipfile.BadZipFile):  # a damaged or foreign file: computed again
             return None
+        keys = POINT_KEYS.get(self.kind, ("message",))
         for record in records:
-            if "message" not in record:  # every point's record has one (empty: no failure)
+            # Every point's record has a message (empty: no failure) and its kind's keys.
+            if any(key not in record for key in keys):
+                return None
+            if self.kind == "critical" and any(np.ndim(record[key]) for key in keys):
                 return None
             record["message"] = str(record["message"])
         return records
