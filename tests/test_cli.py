@@ -610,6 +610,18 @@ ROTOR_CASE = str(Path(__file__).resolve().parents[1] / "examples"
      "file"),
     (["simulate", "--output", "r.csv", "--output", "r.nc", "--output", str(Path.cwd() / "r.csv")],
      f"--output names the same file twice ('r.csv' and '{Path.cwd() / 'r.csv'}')"),
+    # Where and how a sweep runs, before its spec builds the base case's equations.
+    (["sweep", "--grid", "kappa=0.001,0.002", "--workers", "0"],
+     "--workers must be an integer >= 1, got 0"),
+    (["sweep", "--grid", "kappa=0.001,0.002", "--connect-timeout", "nan"],
+     "--connect-timeout must be a number of seconds > 0, got nan"),
+    (["sweep", "--grid", "kappa=0.001,0.002", "--out", "map.csv"],
+     "--out must end in .nc (a NetCDF file), got 'map.csv'"),
+    (["sweep", "--grid", "sections=a,b"], "--grid sections=a,b: the section table cannot be "
+     "swept (it is a table of a case file: sweep one case file per table)"),
+    # inf was within 1e-9 x inf of every speed: the first one's shape was drawn.
+    (["campbell", "--speed", "1", "--mode-shape", "lag 1", "--plot-shape", "s.png",
+      "--shape-speed", "inf"], "--shape-speed must be one of the --speed values (1), got inf"),
 ])
 def test_messages_name_the_option_typed(args, message, monkeypatch):
     """A bad value is named by the option the user typed (not the library's field:

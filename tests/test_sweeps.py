@@ -650,3 +650,19 @@ def test_a_large_allowed_grid_still_checks_every_value(monkeypatch):
     axes, _ = sweeps.grid_from_table({"lambda_lag": "0.02:0.2:1000",
                                       "kappa": list(axes[1].values)}, "f.toml [sweep]")
     assert [len(axis) for axis in axes] == [1000, 1000]
+
+
+@pytest.mark.parametrize("entry, said", [
+    ('theta = "a:b:c"', "[sweep] theta: must be 'START:STOP:COUNT' or a list of values: START "
+                        "and STOP must be numbers (in 'a:b:c')"),
+    ('kappa = "0.001:0.002:0"', "[sweep] kappa: must be 'START:STOP:COUNT' or a list of "
+                                "values: COUNT must be an integer from 1 to 1000000 (in "
+                                "'0.001:0.002:0')"),
+])
+def test_a_bad_range_in_the_sweep_table_names_the_table(tmp_path, entry, said):
+    """A malformed range of a case file's [sweep] table is named by the file and its
+    entry, not as a --grid option the user did not give."""
+    case = tmp_path / "t.toml"
+    case.write_text(f'modes = 1\n[sweep]\nlambda_lag = [0.1]\n{entry}\n')
+    assert_error(run("--case", str(case)), f"hingeless: error: {case} {said}")
+    assert "--grid" not in run("--case", str(case)).stderr

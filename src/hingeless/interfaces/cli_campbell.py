@@ -189,7 +189,7 @@ def _shape_speed(value, speeds, name) -> float | None:
         return None
     if name is None:
         raise ParameterError("--shape-speed needs --mode-shape and --plot-shape")
-    for s in speeds:
+    for s in speeds if math.isfinite(value) else ():  # inf was within 1e-9 x inf of any
         if abs(s - value) <= 1e-9 * max(1.0, abs(value)):
             return float(s)
     shown = ", ".join(_g(s) for s in speeds[:8]) + (", ..." if len(speeds) > 8 else "")

@@ -186,10 +186,8 @@ def sweep_command(
         filters = _filters(band, min_growth)
         if scan_stride is not None:
             filters["scan_stride"] = scan_stride
-        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
-                     filters)
-        given = _Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
-                       model is not None, vacuum, bool(grid), theta is not None)
+        # The options of where and how it runs first: the spec builds the base case's
+        # equations (its memory a point), a while for a large section table.
         check_workers(workers, "--workers")
         if workers is not None and scheduler is not None:
             raise ParameterError("give --workers or --scheduler, not both")
@@ -200,6 +198,10 @@ def sweep_command(
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
             out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
+        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
+                     filters)
+        given = _Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
+                       model is not None, vacuum, bool(grid), theta is not None)
         capped_note = None  # said once the store is checked (its errors come alone)
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)

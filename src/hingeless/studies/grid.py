@@ -136,6 +136,9 @@ def _check_axis_name(name: str, where: str) -> None:
         return
     if name == "name":
         raise ParameterError(f"{where}: the case name cannot be swept")
+    if name == "sections":
+        raise ParameterError(f"{where}: the section table cannot be swept (it is a table of "
+                             "a case file: sweep one case file per table)")
     if name == "theta":
         raise ParameterError(f"{where}: sweep theta with --theta (or 'theta' in [sweep]),"
                              " not as a grid axis")
@@ -198,24 +201,31 @@ def _range_values(name, start_text, stop_text, count_text, spec, where):
 
 def _range_count(name, start_text, stop_text, count_text, spec, where):
     """(START, STOP, COUNT) of a range, checked as text (no value is laid out)."""
+
+    def error(text):  # named by the --grid option, or by the [sweep] table's entry
+        if where.startswith("--grid"):
+            return _grid_error(text, spec)
+        return ParameterError(f"{where}: must be 'START:STOP:COUNT' or a list of values: "
+                              f"{text} (in {spec!r})")
+
     try:
         start, stop = float(start_text), float(stop_text)
     except ValueError:
-        raise _grid_error("START and STOP must be numbers", spec) from None
+        raise error("START and STOP must be numbers") from None
     if not (math.isfinite(start) and math.isfinite(stop)):
-        raise _grid_error("START and STOP must be finite numbers", spec)
+        raise error("START and STOP must be finite numbers")
     try:
         count = int(str(count_text).strip())
     except ValueError:
         count = 0
     if not 1 <= count <= _MAX_COUNT:
-        raise _grid_error(f"COUNT must be an integer from 1 to {_MAX_COUNT}", spec)
+        raise error(f"COUNT must be an integer from 1 to {_MAX_COUNT}")
     if name in NAMED_OPTIONS:
         raise ParameterError(f"{where}: {name} takes names, not a range")
     if name in SWITCH_OPTIONS:
         raise ParameterError(f"{where}: {name} takes true,false, not a range")
     if count > 1 and start == stop:
-        raise _grid_error("START equals STOP with COUNT > 1 (repeated values)", spec)
+        raise error("START equals STOP with COUNT > 1 (repeated values)")
     return start, stop, count
 
 
