@@ -644,3 +644,16 @@ def test_the_point_keys_are_every_key_the_assembly_needs(critical):
     assert set(keys) <= set(records[0])
     for key in set(records[0]) - {"point"} - set(keys):
         assemble_plain(spec, [{k: v for k, v in r.items() if k != key} for r in records])
+
+
+def test_resume_without_the_options_it_was_made_with_names_them(tmp_path):
+    """Made with --vacuum and --model, resumed without them: the options to add again,
+    not the case file (unchanged) as it was."""
+    case, command = _stopped_store(tmp_path, 'base = "seed-eq15"\nmodes = 1\n', "--grid",
+                                   "lambda_lag=0.05:0.2:24", "--theta", "0:0.1:3",
+                                   "--vacuum", "--model", "rigid")
+    bare = [item for item in command if item not in ("--vacuum", "--model", "rigid")]
+    said = _refusal(bare)
+    assert said.endswith("to resume it give --vacuum and --model rigid, or choose another "
+                         "--out"), said
+    assert f"{case}: lock_number 0.0 there, 5.0 here" in said

@@ -379,7 +379,11 @@ def _difference(key, stored, current, given: _Given):
             return f"--set {field} {there} there, {here} here", f"--set {field}={there}"
         source = case_file or f"the case {given.case}"
         remedy = f"--set {field}={there}"
-        if case_file:
+        if field == "model":  # the option that sets it, whichever gave it there
+            remedy = f"--model {there}"
+        elif field == "lock_number" and stored == 0:
+            remedy = "--vacuum"
+        elif case_file:
             remedy = f"{case_file} as it was (or {remedy})"
         return f"{source}: {field} {there} there, {here} here", remedy
     there, here = _pair(stored, current)
