@@ -143,9 +143,8 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
                                  "--resume"])
     assert result.exit_code == 2
     assert result.stderr.count("\n") == 1 and "different sweep" in result.stderr
-    assert result.stderr.endswith("(case.coupling 1.0 there, 0.5 here); give the same --set "
-                                  "coupling (or case file) to resume it, or choose another "
-                                  "--out\n")
+    assert result.stderr.endswith("(--set coupling 1.0 there, 0.5 here); to resume it give "
+                                  "--set coupling=1.0, or choose another --out\n")
     with pytest.raises(StoreError, match="partial sweep"):
         sweeps.sweep(**LIBRARY, out=out)  # without --resume
     assert snapshot(tmp_path) == before
@@ -287,7 +286,7 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
                                  "--resume"])
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
-    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "(--chunk-size 1 there, 2 here)" in result.stderr
     assert "add --chunk-size 1 to resume it" in result.stderr
     result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
     assert result.exit_code == 0, result.stderr
@@ -352,7 +351,7 @@ def test_resume_of_a_finished_file_with_another_chunk_size_names_the_one_to_give
     result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
                                  "--resume"])
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
-    assert "chunk_points 1 there, 2 here" in result.stderr
+    assert "(--chunk-size 1 there, 2 here)" in result.stderr
     assert "add --chunk-size 1 to resume it" in result.stderr
 
 
@@ -512,3 +511,149 @@ def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
                "points alone": _npz_bytes(points=np.arange(3))}[damage]
     store.chunk_path(0).write_bytes(content)
     assert store.read_chunk(0) is None
+
+
+def _stopped_store(tmp_path, case_text, *args):
+    """The command ``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` (and its case
+    file), interrupted after 3 chunks: a store to resume."""
+    case = tmp_path / "c.toml"
+    case.write_text(case_text)
+    command = ["sweep", "--case", str(case), *args, "--chunk-size", "1", "--out",
+               str(tmp_path / "s.nc")]
+    run_sweep = sweeps.run_sweep_plain
+
+    def stopped(*positional, **keywords):
+        return run_sweep(*positional, **dict(keywords, progress=_stop_after(3)))
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(sweeps, "run_sweep_plain", stopped)
+        result = runner.invoke(app, command)
+    assert result.exit_code == 130, result.stderr
+    assert "interrupted: 3 of 24 chunks" in result.stderr
+    return case, command
+
+
+RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
+RANGE = ["--grid", "lag_frequency=0.6:1.5:24", "--theta", "0:0.3:13"]
+
+
+def _refusal(command):
+    result = runner.invoke(app, command + ["--resume"])
+    assert result.exit_code == 2 and result.stdout == "", result.stderr
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: cannot resume: "), lines
+    return lines[0].split(" a different sweep ", 1)[1]
+
+
+def test_resume_after_the_case_file_changed_names_the_file(tmp_path):
+    """--resume once the case file is edited: the refusal names the file and the value it
+    gave, and what resumes (the file as it was, or --set), not the stored key
+    (case.flap_frequency) as an option to give again; the --set resumes (the file as it
+    was: below, for the [sweep] table)."""
+    case, command = _stopped_store(tmp_path, RIGID, *RANGE)
+    case.write_text(RIGID.replace("1.15", "1.2"))
+    assert _refusal(command) == (
+        f"({case}: flap_frequency 1.15 there, 1.2 here); to resume it give {case} as it was"
+        " (or --set flap_frequency=1.15), or choose another --out")
+    result = runner.invoke(app, command + ["--set", "flap_frequency=1.15", "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert "3 of 24 grid points are done and reused" in result.stderr
+
+
+def test_resume_with_an_option_changed_names_the_option(tmp_path):
+    """An option typed differently: named as typed (--set, --vacuum, --grid, --critical),
+    with the value that resumes."""
+    case, command = _stopped_store(tmp_path, RIGID, *RANGE)
+    assert _refusal(command + ["--set", "lock_number=6"]) == (
+        "(--set lock_number 5.0 there, 6.0 here); to resume it give --set lock_number=5.0, "
+        "or choose another --out")
+    assert _refusal(command + ["--vacuum"]) == (
+        "(--vacuum: lock_number 5.0 there, 0.0 here); to resume it give no --vacuum, or "
+        "choose another --out")
+    grid = command.index("lag_frequency=0.6:1.5:24")
+    assert _refusal(command[:grid] + ["lag_frequency=0.6:1.5:25"] + command[grid + 1:]) == (
+        "(--grid: lag_frequency (24 values, 0.6 to 1.5) there, lag_frequency (25 values, 0.6"
+        " to 1.5) here); to resume it give the same --grid, or choose another --out")
+    assert _refusal(command + ["--set", "lock_number=6", "--set", "coupling=0.5"]) == (
+        "(--set coupling 1.0 there, 0.5 here; --set lock_number 5.0 there, 6.0 here); to "
+        "resume it give --set coupling=1.0 and --set lock_number=5.0, or choose another --out")
+
+
+def test_resume_after_the_sweep_table_changed_names_the_table(tmp_path):
+    """The grid or θ axis of the case file's [sweep] table edited: the table is named, and
+    the file as it was resumes."""
+    table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:24"\ntheta = "0:0.3:13"\n'
+    case, command = _stopped_store(tmp_path, table)
+    case.write_text(table.replace("0:0.3:13", "0:0.3:12"))
+    assert _refusal(command) == (
+        f"({case} [sweep]: theta (13 values, 0.0 to 0.3) there, theta (12 values, 0.0 to "
+        f"0.3) here); to resume it give {case} [sweep] as it was, or choose another --out")
+    case.write_text(table)
+    result = runner.invoke(app, command + ["--resume"])
+    assert result.exit_code == 0, result.stderr
+
+
+CRITICAL = dict(case="seed-eq15", grid={"kappa": [0.001, 0.002, 0.003]}, critical=True,
+                theta_range=(0.0, 0.05), modes=1, chunk_points=1)
+
+
+def test_a_foreign_chunk_with_a_message_but_no_theta_crit_is_computed_again(tmp_path):
+    """A chunk file of the right name and points whose records have a message but not the
+    θ_crit fields (another program's, or another kind of sweep's): damaged, said in one
+    warning and computed again (it was a KeyError at assembly); the result is the
+    uninterrupted sweep's."""
+    whole = sweeps.sweep(**CRITICAL)
+    out = tmp_path / "c.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**CRITICAL, out=out, progress=_stop_after(2))
+    foreign = tmp_path / "c.nc.parts" / "chunk-000001.npz"
+    np.savez(foreign, points=np.array([1]), **{"c.message": np.array([""])})
+    with pytest.warns(HingelessWarning, match=r"1 damaged chunk in .* \(chunk-000001.npz\) "
+                                              "will be computed again"):
+        resumed = sweeps.sweep(**CRITICAL, out=out, resume=True)
+    xr.testing.assert_identical(resumed, whole)
+    # A θ_crit given as an array is not a θ_crit point's either.
+    store = SweepStore(tmp_path / "d.nc")
+    store.kind = "critical"
+    store.parts.mkdir()
+    good = sweeps.run_chunk(sweeps.make_spec(resolve_case("seed-eq15", modes=1),
+                                             sweeps.axes_of(CRITICAL["grid"]), critical=True,
+                                             theta_range=(0.0, 0.05), chunk_points=1), 0)
+    store.write_chunk(0, good)
+    assert np.array_equal(store.read_chunk(0)[0]["theta_crit"], good[0]["theta_crit"],
+                          equal_nan=True)
+    store.write_chunk(1, [dict(good[0], point=1, theta_crit=np.zeros(2))])
+    assert store.read_chunk(1) is None
+
+
+@pytest.mark.parametrize("critical", [True, False])
+def test_the_point_keys_are_every_key_the_assembly_needs(critical):
+    """POINT_KEYS is complete: a chunk whose points lack any other key of a real record
+    still assembles (an older chunk without 'excluded' or 'name', say), and one that lacks
+    a key of POINT_KEYS is refused by read_chunk, so no foreign chunk reaches a KeyError."""
+    from hingeless.studies.dataset import assemble_plain
+    from hingeless.studies.store import POINT_KEYS
+
+    case = resolve_case("seed-eq15", modes=1)
+    axes = sweeps.axes_of({"kappa": [0.001, 0.002]})
+    spec = (sweeps.make_spec(case, axes, critical=True, theta_range=(0.0, 0.05),
+                             chunk_points=2) if critical
+            else sweeps.make_spec(case, axes, [0.0, 0.05], chunk_points=2))
+    records = sweeps.run_chunk(spec, 0)
+    keys = POINT_KEYS["critical" if critical else "eigenvalues"]
+    assert set(keys) <= set(records[0])
+    for key in set(records[0]) - {"point"} - set(keys):
+        assemble_plain(spec, [{k: v for k, v in r.items() if k != key} for r in records])
+
+
+def test_resume_without_the_options_it_was_made_with_names_them(tmp_path):
+    """Made with --vacuum and --model, resumed without them: the options to add again,
+    not the case file (unchanged) as it was."""
+    case, command = _stopped_store(tmp_path, 'base = "seed-eq15"\nmodes = 1\n', "--grid",
+                                   "lambda_lag=0.05:0.2:24", "--theta", "0:0.1:3",
+                                   "--vacuum", "--model", "rigid")
+    bare = [item for item in command if item not in ("--vacuum", "--model", "rigid")]
+    said = _refusal(bare)
+    assert said.endswith("to resume it give --vacuum and --model rigid, or choose another "
+                         "--out"), said
+    assert f"{case}: lock_number 0.0 there, 5.0 here" in said
