@@ -371,6 +371,13 @@ def test_command_reads_the_case_files_sweep_table(tmp_path):
     # --grid replaces the table's axes; the table's theta still applies.
     data = json.loads(run("--case", str(path), "--grid", "precone=0,0.1", "--json").stdout)
     assert data["grid"] == {"precone": [0.0, 0.1]} and data["theta"] == [0.0, 0.1, 0.2]
+    # ... so a table too large to run is not refused when --grid replaces it (it was,
+    # by the table's count), and is refused when it is the grid.
+    path.write_text('base = "seed-fig2"\nmodes = 2\n[sweep]\nkappa = "0.001:0.006:2000"\n'
+                    'precone = "0:0.1:2000"\ntheta = "0:0.2:3"\n')
+    data = json.loads(run("--case", str(path), "--grid", "precone=0,0.1", "--json").stdout)
+    assert data["grid"] == {"precone": [0.0, 0.1]} and data["theta"] == [0.0, 0.1, 0.2]
+    assert_error(run("--case", str(path), "--json"), "4000000 grid points", "at most 1000000")
 
 
 @pytest.mark.parametrize("args, words", [

@@ -434,6 +434,8 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
     if case not in BUILTIN_CASES:
         table = load_case_file(case)[1]
     source = f"{case} [sweep]"
+    if grid:  # --grid replaces the table's axes: only its theta is read
+        table = {key: value for key, value in table.items() if key == "theta"}
     table_axes, table_theta = sweeps.grid_from_table(table, source) if table else ([], None)
     axes = parse_grids(grid) if grid else table_axes
     fixed = set(parse_settings(list(settings or ())))
