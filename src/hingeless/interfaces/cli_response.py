@@ -332,7 +332,8 @@ def report(
     formats: Annotated[str, typer.Option(
         "--format", metavar="EXT[,EXT]", help="Figure formats: png, svg, pdf.")] = "png,svg",
     workers: Annotated[int | None, typer.Option(
-        "--workers", metavar="N", help="Worker processes (default: the CPUs, at most 4).")
+        "--workers", metavar="N", help="Worker processes; 1: in this process (default: one "
+                                       "per CPU, at most 4).")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", help="No progress on stderr.")] = False,
     overwrite: Annotated[bool, typer.Option(

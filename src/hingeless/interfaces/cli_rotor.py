@@ -101,7 +101,9 @@ def rotor_command(
     out: Annotated[str | None, typer.Option(
         "--out", metavar="FILE.nc", help="With --grid: write the map as NetCDF.")] = None,
     workers: Annotated[int | None, typer.Option(
-        "--workers", metavar="N", help="With --grid: run on N local processes.")] = None,
+        "--workers", metavar="N",
+        help="With --grid: run on N local processes; 1: in this process (default: one per "
+             "CPU, at most one per grid point).")] = None,
 ) -> None:
     """Ground resonance: the rotor on its support, roots in the fixed frame against rpm.
 

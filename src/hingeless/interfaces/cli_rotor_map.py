@@ -39,8 +39,11 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
         ``--rpm`` [rpm]; None: the case's rpm (or the ``rpm`` axis).
     grid : list of str
         The ``--grid`` texts.
+    workers : int or None
+        ``--workers``; None: one per CPU, at most one per grid point
+        (:func:`hingeless.studies.execution.default_workers`), 1 in this process.
     """
-    from hingeless.studies.execution import check_workers
+    from hingeless.studies.execution import check_workers, default_workers
     from hingeless.studies.rotor_map import parse_rotor_grid, rotor_map
     from hingeless.studies.store import write_netcdf
 
@@ -48,6 +51,8 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
     if out is not None:
         out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
     axes = [parse_rotor_grid(text, rotor) for text in grid]
+    if workers is None:  # one per CPU, at most one per grid point; 1: in this process
+        workers = default_workers(math.prod(len(axis.values) for axis in axes))
     bar = ProgressBar(_interactive() and not json_output)
     try:
         ds = rotor_map(rotor, axes, speeds, workers=workers, progress=bar)

@@ -127,7 +127,9 @@ ResumeOption = Annotated[bool, typer.Option(
     "--resume", help="Continue the sweep stored at --out; nothing already done is computed "
                      "again.")]
 WorkersOption = Annotated[int | None, typer.Option(
-    "--workers", metavar="N", help="Run on N local processes.")]
+    "--workers", metavar="N", help="Run on N local processes; 1: in this process (default: "
+                                   "one per CPU, at most one per chunk, as many as fit in "
+                                   "memory).")]
 SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", metavar="ADDRESS",
     help="Run on the dask.distributed cluster whose scheduler is at ADDRESS, e.g. "
@@ -175,8 +177,8 @@ def sweep_command(
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
     from hingeless.studies import sweeps
-    from hingeless.studies.execution import check_workers
-    from hingeless.studies.grid import check_chunk_points
+    from hingeless.studies.execution import check_workers, default_workers, workers_in_memory
+    from hingeless.studies.grid import check_chunk_points, chunk_bytes
 
     with _reported_errors():
         if chunk_size is not None:
@@ -205,6 +207,16 @@ def sweep_command(
                            f" {spec.chunks} chunk{'s' if spec.chunks != 1 else ''} (tasks)"
                            f"{more}")
             workers = capped
+        by_default = workers is None and scheduler is None
+        if by_default:  # one per CPU and chunk, silently; 1: in this process
+            workers = default_workers(spec.chunks)
+        if workers is not None and workers > 1:
+            fit = workers_in_memory(workers, chunk_bytes(spec))
+            if fit < workers:
+                if not by_default:
+                    raise _workers_refused(spec, workers, fit)
+                capped_note = _fewer_workers_note(spec, workers, fit)
+                workers = fit
         bar = ProgressBar(_interactive() and not json_output)
         client = None
         first = []
@@ -237,7 +249,8 @@ def sweep_command(
                 warnings.showwarning = show
                 dataset = sweeps.run_sweep_plain(spec, out=out, resume=resume,
                                                  workers=workers, executor=executor,
-                                                 progress=progress)
+                                                 progress=progress,
+                                                 workers_by_default=by_default)
         except KeyboardInterrupt:
             bar.close()
             _err(_interrupted(spec, out))
@@ -253,6 +266,36 @@ def sweep_command(
             if client is not None:
                 client.close()
         _report(spec, dataset, out, json_output)
+
+
+def _memory_text(spec, workers: int) -> str:
+    """What ``workers`` chunks of ``spec`` at once need, and what may be used of the
+    memory available (:data:`hingeless.resources.SAFE_FRACTION`)."""
+    from hingeless.resources import SAFE_FRACTION, available_memory, describe_bytes
+    from hingeless.studies.grid import chunk_bytes
+
+    points = min(spec.chunk_points, spec.size)
+    available = available_memory()
+    free = ("" if available is None else f" and {describe_bytes(available)} is available "
+            f"({SAFE_FRACTION * 100:g} % of it may be used)")
+    return (f"{workers} chunks of {points} point{'s' if points != 1 else ''} in lockstep at "
+            f"once need about {describe_bytes(workers * chunk_bytes(spec))} of memory{free}")
+
+
+def _workers_refused(spec, workers: int, fit: int):
+    """The one-line error of an explicit --workers whose chunks do not fit in memory."""
+    from hingeless.errors import ResourceError
+
+    smaller = ", or a smaller --chunk-size" if min(spec.chunk_points, spec.size) > 1 else ""
+    return ResourceError(f"--workers {workers}: {_memory_text(spec, workers)}: give "
+                         f"--workers {fit} or fewer{smaller}")
+
+
+def _fewer_workers_note(spec, workers: int, fit: int) -> str:
+    """The note of a default worker count cut to the chunks that fit in memory."""
+    return (f"hingeless: note: {fit} chunk{'s' if fit != 1 else ''} at a time instead of "
+            f"{workers} (one per CPU): {_memory_text(spec, workers)}; --workers N sets the "
+            "count")
 
 
 def _interrupted(spec, out) -> str:

@@ -27,12 +27,14 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from .. import resources
 from ..errors import ParameterError, SweepError
 from ..blas_threads import limit_blas_threads
 from ..heap import keep_freed_memory
 
-__all__ = ["SerialExecutor", "check_workers", "process_pool", "stop_pool", "shutdown_soon",
-           "run_tasks", "connect"]
+__all__ = ["SerialExecutor", "check_workers", "available_cpus", "default_workers",
+           "workers_in_memory", "process_pool", "stop_pool", "shutdown_soon", "run_tasks",
+           "connect"]
 
 
 class SerialExecutor(cf.Executor):
@@ -92,6 +94,69 @@ def check_workers(workers, name: str = "workers") -> int | None:
                                 or workers < 1):
         raise ParameterError(f"{name} must be an integer >= 1, got {workers!r}")
     return workers
+
+
+def available_cpus() -> int:
+    """The CPUs this process may run on: its affinity mask where the system has one
+    (``os.sched_getaffinity``, Linux: what ``taskset`` or a batch scheduler's cgroup
+    cpuset gave it), else ``os.cpu_count()``, else 1 [-]."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # no affinity on this system (macOS, Windows)
+        return max(1, os.cpu_count() or 1)
+
+
+def default_workers(tasks: int, *, most: int | None = None) -> int:
+    """The local worker processes a command runs on when ``--workers`` is not given: one
+    per CPU this process may run on (:func:`available_cpus`), at most one per task and at
+    most ``most``, at least 1 [-].
+
+    1 means: run in this process, as with ``--workers 1`` (no pool for one task or one
+    CPU). No cap of its own: a serious tool takes the cores it is given, and
+    ``--workers N`` asks for fewer. The library's studies (:func:`hingeless.sweep`,
+    :func:`~hingeless.studies.rotor_map.rotor_map`) do not call it: without ``workers``
+    they run in the calling process (a library starts no processes unasked).
+
+    Parameters
+    ----------
+    tasks : int
+        The study's tasks (a sweep's chunks to compute) [-].
+    most : int, optional
+        A cap of the caller's own (the report's 4) [-].
+    """
+    count = min(available_cpus(), int(tasks))
+    if most is not None:
+        count = min(count, int(most))
+    return max(1, count)
+
+
+def workers_in_memory(workers: int, task_bytes: int | None,
+                      available: int | None = None) -> int:
+    """The most of ``workers`` processes whose tasks fit in memory together: each holds
+    one task of ``task_bytes`` at once, and together they may take
+    :data:`hingeless.resources.SAFE_FRACTION` of the available memory, as one pass may
+    (:func:`hingeless.resources.check_memory`); at least 1 (one task's own fit is checked
+    where the task is made) [-].
+
+    Parameters
+    ----------
+    workers : int
+        Processes asked for [-].
+    task_bytes : int or None
+        Estimated peak bytes of one task (a sweep chunk's points in lockstep); None:
+        unknown, no limit [bytes].
+    available : int, optional
+        Bytes available (default :func:`hingeless.resources.available_memory`, read only
+        when the tasks together exceed :data:`hingeless.resources.CHECKED_ABOVE`; unknown:
+        no limit) [bytes].
+    """
+    workers = int(workers)
+    if not task_bytes or workers * task_bytes <= resources.CHECKED_ABOVE:
+        return workers
+    available = resources.available_memory() if available is None else available
+    if available is None:
+        return workers
+    return max(1, min(workers, int(resources.SAFE_FRACTION * available // task_bytes)))
 
 
 def process_pool(workers: int) -> cf.ProcessPoolExecutor:

@@ -29,7 +29,8 @@ from ..validation import decimal_range
 
 __all__ = ["Axis", "SweepSpec", "parse_grid", "grid_from_table", "make_spec",
            "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS",
-           "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS", "MAX_SWEEP_POINTS"]
+           "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS", "MAX_SWEEP_POINTS",
+           "chunk_bytes"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
@@ -489,6 +490,15 @@ def _check_chunk_memory(chunk: int, point_bytes, equations) -> None:
         f"quadrature nodes (N = {equations.nb}{table})",
         f"give --chunk-size {fit} or less (about {resources.describe_bytes(point_bytes)} "
         "a point; each worker holds its own chunk)", available=available)
+
+
+def chunk_bytes(spec: SweepSpec) -> int | None:
+    """Estimated peak bytes of one chunk of ``spec``: its points in lockstep in one jet
+    pass, as :func:`make_spec` checks it (the base case's equations, cached); None if the
+    base case has none of its own (the grid makes them) [bytes]. A worker process holds
+    one chunk at a time (:func:`hingeless.studies.execution.workers_in_memory`)."""
+    point_bytes, _ = _point_bytes(spec.case)
+    return min(spec.chunk_points, spec.size) * point_bytes if point_bytes else None
 
 
 def check_chunk_points(chunk_points, name: str = "chunk_points") -> int:

@@ -84,7 +84,8 @@ __all__ = [
 def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int | None = None,
               executor: cf.Executor | None = None,
               progress: Callable[[int, int], Any] | None = None):
-    """Run a checked sweep and return its :class:`xarray.Dataset` (see :func:`sweep`)."""
+    """Run a checked sweep and return its :class:`xarray.Dataset` (see :func:`sweep`);
+    without ``workers`` or ``executor``, in this process."""
     result = _run(spec, out=out, resume=resume, workers=workers, executor=executor,
                   progress=progress, while_waiting=import_for_dataset)
     return result.to_xarray() if isinstance(result, PlainDataset) else result
@@ -92,9 +93,14 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
 
 def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
                     workers: int | None = None, executor: cf.Executor | None = None,
-                    progress: Callable[[int, int], Any] | None = None):
+                    progress: Callable[[int, int], Any] | None = None,
+                    workers_by_default: bool = False):
     """Run a checked sweep as :func:`run_sweep` does, without xarray: the result as plain
     arrays, written to ``out`` with h5netcdf alone (the same file, byte for byte).
+
+    ``workers_by_default``: ``workers`` is the command line's default
+    (:func:`hingeless.studies.execution.default_workers`), not the user's: fewer chunks
+    left to compute (a resumed sweep) cap it silently, and one runs in this process.
 
     Returns
     -------
@@ -106,13 +112,14 @@ def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
         ``result.attrs``).
     """
     return _run(spec, out=out, resume=resume, workers=workers, executor=executor,
-                progress=progress, while_waiting=import_for_file)
+                progress=progress, while_waiting=import_for_file,
+                workers_by_default=workers_by_default)
 
 
 @one_blas_thread
 def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
-         while_waiting: Callable[[], Any]):
+         while_waiting: Callable[[], Any], workers_by_default: bool = False):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
     called while workers compute (the imports the caller will need)."""
     execution.check_workers(workers)
@@ -180,6 +187,8 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     owned = None
     waiting = while_waiting  # while the workers compute (not with the serial loop)
     if executor is None:
+        if workers_by_default and workers is not None:  # silently: the chunks left
+            workers = capped_workers(workers, len(todo))
         if workers is None or workers == 1:
             executor, window, waiting = execution.SerialExecutor(), 1, None
         else:
@@ -248,7 +257,11 @@ def sweep(case: Case | str | None = None, grid=None, theta=None, *, critical: bo
         chunks (``<out>.parts``) or its finished file must be there, else StoreError
         (nothing to resume: a mistyped ``out`` does not start a new sweep).
     workers : int, optional
-        Run on this many local processes (a ProcessPoolExecutor).
+        Run on this many local processes (a ProcessPoolExecutor), at most one per chunk
+        to compute (more warns with :class:`hingeless.errors.HingelessWarning`); 1 runs in
+        this process. Default: in this process, for a library starts no processes
+        unasked (only the command line, ``hingeless sweep`` without ``--workers``, takes
+        the CPUs: :func:`hingeless.studies.execution.default_workers`).
     executor : concurrent.futures.Executor, optional
         Run the chunks on this executor, e.g.
         ``distributed.Client(...).get_executor(pure=False)`` (``pure=False``: every

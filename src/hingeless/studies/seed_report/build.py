@@ -4,7 +4,6 @@ then the Markdown and ``numbers.json`` written."""
 from __future__ import annotations
 
 import json
-import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +28,13 @@ from .conclusions import (
 from .comparisons import section_inflow, section_models, section_torsion
 
 
+REPORT_WORKERS = 4
+"""The most worker processes :func:`build_report` takes unasked (the cap it has had since
+it was written; no measurement above 2 cores says more would help or hurt): a library call
+starts these processes by default, so what it takes unasked stays bounded; ``workers=N``
+(``--workers N``) takes more."""
+
+
 def build_report(directory="report", *, quick: bool = False,
                  aero: Sequence[str] | None = None, formats: Sequence[str] = ("png", "svg"),
                  workers: int | None = None, progress: Callable | None = None,
@@ -46,7 +52,9 @@ def build_report(directory="report", *, quick: bool = False,
     formats : sequence of str
         Figure formats, e.g. ``("png", "svg")``.
     workers : int, optional
-        Worker processes; default the number of CPUs (at most 4). 1 runs in this process.
+        Worker processes; default one per CPU this process may run on, at most
+        :data:`REPORT_WORKERS` (:func:`hingeless.studies.execution.default_workers`). 1 runs
+        in this process.
     progress : callable, optional
         Called as ``progress(done, total, message)`` after each task and figure.
     settings : ReportSettings, optional
@@ -69,8 +77,6 @@ def build_report(directory="report", *, quick: bool = False,
                                      f"got {extension!r}")
         preset = ReportSettings.quick_preset if quick else ReportSettings.full
         settings = preset(aero=tuple(dict.fromkeys(models)), formats=tuple(formats))
-    if workers is None:
-        workers = max(1, min(os.cpu_count() or 1, 4))
     directory = Path(directory)
     if directory.exists() and not directory.is_dir():
         raise ParameterError(f"cannot write the report into {directory}: it exists and is "
@@ -80,7 +86,8 @@ def build_report(directory="report", *, quick: bool = False,
     tasks = report_tasks(settings)
     renders = _SECTIONS if len(settings.aero) > 1 else _SECTIONS[:-1]
     total = len(tasks) + len(renders)
-    workers = capped_workers(workers, len(tasks))  # never more processes than tasks
+    workers = (execution.default_workers(len(tasks), most=REPORT_WORKERS) if workers is None
+               else capped_workers(workers, len(tasks)))  # never more processes than tasks
     if workers > 1:
         # Import the drawing modules before the workers fork, so that each need not.
         import matplotlib.backends.backend_agg  # noqa: F401
