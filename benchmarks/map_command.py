@@ -13,7 +13,8 @@ process, interleaved, best of ``--repeat`` (CPU time of the thread: the machine 
   by one chunk's stored records, on 2 and on 1 worker: the wall and CPU time of all that is
   not the points' computing (start, workers, collection, chunk files, Dataset, file, table);
 * ``--whole``: the whole command as a user runs it (target 2's figure), on 2 and on 1
-  worker, ``--repeat`` times each, alternated: its wall and CPU time (the workers' included)
+  worker and without ``--workers`` (the default: one per CPU), ``--repeat`` times each,
+  alternated, the default's first file checked ``identical`` to 2's and 1's: its wall and CPU time (the workers' included)
   per grid point over one bare eig (wall time, BLAS on one thread as the command runs it)
   timed just before and just after each run, the faster of the two (the larger ratio: the
   shared machine's speed drifts over a minute).
@@ -174,14 +175,15 @@ def whole(size: int, repeat: int, store: Path) -> dict:
     command = [str(beside) if beside.exists() else shutil.which("hingeless"), "sweep",
                "--critical", "--grid", f"lambda_lag=0.02:0.2:{size}", "--grid",
                f"kappa=0.001:0.006:{size}"]
-    runs: dict = {2: [], 1: []}
+    runs: dict = {2: [], 1: [], "default": []}
     for index in range(repeat):
-        for workers in (2, 1):
+        for workers in (2, 1, "default"):
             out = store / f"map{index}_{workers}.nc"
             before_eig = eig_seconds(matrix)
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
-            subprocess.run(command + ["--out", str(out), "--workers", str(workers)],
+            asked = [] if workers == "default" else ["--workers", str(workers)]
+            subprocess.run(command + ["--out", str(out), *asked],
                            check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             wall = time.perf_counter() - start
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -189,8 +191,14 @@ def whole(size: int, repeat: int, store: Path) -> dict:
             cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
             runs[workers].append((wall / size**2 / eig, cpu / size**2 / eig, wall, cpu,
                                   eig))
-            out.unlink()
-    result = {}
+            if index:  # the first round's files are compared below
+                out.unlink()
+    import xarray as xr
+
+    files = [xr.load_dataset(store / f"map0_{workers}.nc") for workers in ("default", 2, 1)]
+    result = {"default_identical_to_2_and_1": all(files[0].identical(f) for f in files[1:]),
+              "cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+              else os.cpu_count(), "load_average_1min": os.getloadavg()[0]}
     for workers, rows in runs.items():
         rows.sort()
         result[f"workers_{workers}"] = {

@@ -286,10 +286,13 @@ def end_to_end(repeat=3):
     import tempfile
 
     operating_points = 31 * 40
-    variants = {"1 worker, default chunks (2 of 16, 15 points)": [],
+    # --workers 1 where one worker is meant: the command's default is one per CPU.
+    variants = {"1 worker, default chunks (2 of 16, 15 points)": ["--workers", "1"],
                 "2 workers, default chunks": ["--workers", "2"],
-                "1 worker, one chunk of 31 (--chunk-size 31)": ["--chunk-size", "31"],
-                "1 worker, 4 chunks of 8 (--chunk-size 8)": ["--chunk-size", "8"],
+                "1 worker, one chunk of 31 (--chunk-size 31)": ["--workers", "1",
+                                                                "--chunk-size", "31"],
+                "1 worker, 4 chunks of 8 (--chunk-size 8)": ["--workers", "1",
+                                                             "--chunk-size", "8"],
                 "2 workers, 4 chunks of 8 (--chunk-size 8)": ["--workers", "2",
                                                               "--chunk-size", "8"]}
     rows = {name: {"ratios": [], "cpu_ratios": [], "process_ratios": []} for name in variants}

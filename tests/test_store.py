@@ -83,7 +83,9 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path, reference, monkeypatc
     assert 4 <= len(done) < 24
     counter = Counter()
     monkeypatch.setattr(sweeps, "run_chunk", counter)
-    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    # --workers 1: in this process, where the counter sees the chunks computed
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume",
+                                 "--workers", "1"])
     assert result.exit_code == 0, result.stderr
     assert sorted(counter.chunks) == sorted(set(range(24)) - done)  # nothing done twice
     resumed = xr.load_dataset(out)
@@ -313,7 +315,7 @@ def test_the_same_command_resumes_its_default_chunks(tmp_path, monkeypatch):
         return original(spec, index)
 
     monkeypatch.setattr(sweeps, "run_chunk", stop_at_the_second)
-    result = runner.invoke(app, [*SMALL, "--out", str(out)])
+    result = runner.invoke(app, [*SMALL, "--out", str(out), "--workers", "1"])  # stopped here
     assert "interrupted: 1 of 3 chunks (1 of 3 grid points) are kept" in result.stderr
     monkeypatch.setattr(sweeps, "run_chunk", original)
     result = runner.invoke(app, [*SMALL, "--out", str(out), "--resume"])
