@@ -136,7 +136,7 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("workers", [None, 2])
+@pytest.mark.parametrize("workers", [1, 2])  # 1: in the command's own process
 def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     """SIGTERM (a batch system's, or kill's) stops a sweep as Ctrl-C does: the line of the
     chunks kept and how to resume, the workers ended, exit status 143 (128 + 15); the kept
@@ -145,7 +145,7 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     parts = tmp_path / "t.nc.parts"
     args = ["sweep", "--model", "rigid", "--set", "flap_frequency=1.15", "--grid",
             "lag_frequency=0.6:1.5:60", "--theta", "0:0.3:13", "--chunk-size", "1",
-            "--out", str(out)] + ([] if workers is None else ["--workers", str(workers)])
+            "--out", str(out), "--workers", str(workers)]
     child = _command(*args)
     try:
         while not list(parts.glob("chunk-*.npz")) and child.poll() is None:
@@ -162,7 +162,7 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     assert lines == [f"hingeless: interrupted: {kept} of 60 chunks ({kept} of 60 grid points)"
                      f" are kept in {parts}; run the same command with --resume to continue"]
     assert 1 <= kept < 60 and not out.exists()
-    assert len(children) == (0 if workers is None else workers)
+    assert len(children) == (0 if workers == 1 else workers)
     assert not any(_alive(int(pid)) for pid in children)
     resumed = CliRunner().invoke(app, args + ["--resume"])
     assert resumed.exit_code == 0, resumed.stderr
