@@ -50,9 +50,41 @@ def pools(monkeypatch):
     return asked
 
 
+CPU_QUOTA = execution.cpu_quota  # the real one, before any test patches it
+
+
 def _cpus(monkeypatch, count: int) -> None:
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(count)),
                         raising=False)
+
+
+@pytest.fixture(autouse=True)
+def _no_quota(monkeypatch):
+    """The counts below are of the patched affinity and cpu_count, not of a quota the
+    machine running the tests may have (a CI container's)."""
+    monkeypatch.setattr(execution, "cpu_quota", lambda paths=None: None)
+
+
+@pytest.mark.parametrize("files, expected", [
+    ({"cpu.max": "200000 100000\n"}, 2),            # cgroup v2: 2 CPUs
+    ({"cpu.max": "150000 100000\n"}, 2),            # 1.5 CPUs: rounded up
+    ({"cpu.max": "50000 100000\n"}, 1),             # half a CPU: one process
+    ({"cpu.max": "max 100000\n"}, None),            # no quota
+    ({"quota": "300000\n", "period": "100000\n"}, 3),  # cgroup v1
+    ({"quota": "-1\n", "period": "100000\n"}, None),   # v1 without a quota
+    ({"cpu.max": "garbled\n"}, None),
+    ({}, None),                                       # no cgroup files (not Linux)
+])
+def test_a_containers_cpu_quota_caps_the_cpus(tmp_path, monkeypatch, files, expected):
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    paths = ((str(tmp_path / "cpu.max"), None),
+             (str(tmp_path / "quota"), str(tmp_path / "period")))
+    assert CPU_QUOTA(paths) == expected
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(64)), raising=False)
+    monkeypatch.setattr(execution, "CGROUP_QUOTAS", paths)
+    monkeypatch.setattr(execution, "cpu_quota", CPU_QUOTA)
+    assert execution.available_cpus() == (64 if expected is None else expected)
 
 
 # --------------------------------------------------------------------------- the count

@@ -101,14 +101,49 @@ def check_workers(workers, name: str = "workers") -> int | None:
     return workers
 
 
+CGROUP_QUOTAS = (("/sys/fs/cgroup/cpu.max", None),
+                 ("/sys/fs/cgroup/cpu/cpu.cfs_quota_us", "/sys/fs/cgroup/cpu/cpu.cfs_period_us"))
+"""Where a Linux container's CPU quota is read (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or
+"max PERIOD"; cgroup v1's quota and period files, a quota of -1 for none)."""
+
+
+def cpu_quota(paths=None) -> int | None:
+    """The CPUs a Linux container's cgroup quota allows this process, rounded up (a quota of
+    1.5 CPUs: 2), or None without a quota or where none can be read [-]; ``paths``: the
+    files to read (default :data:`CGROUP_QUOTAS`)."""
+    for first, second in CGROUP_QUOTAS if paths is None else paths:
+        try:
+            with open(first) as file:
+                fields = file.read().split()
+            if second is not None:
+                with open(second) as file:
+                    fields = fields[:1] + file.read().split()[:1]
+        except OSError:
+            continue
+        if len(fields) < 2 or fields[0] in ("max", "-1"):
+            return None
+        try:
+            quota, period = int(fields[0]), int(fields[1])
+        except ValueError:
+            return None
+        if quota > 0 and period > 0:
+            return max(1, -(-quota // period))
+        return None
+    return None
+
+
 def available_cpus() -> int:
     """The CPUs this process may run on: its affinity mask where the system has one
     (``os.sched_getaffinity``, Linux: what ``taskset`` or a batch scheduler's cgroup
-    cpuset gave it), else ``os.cpu_count()``, else 1 [-]."""
+    cpuset gave it), else ``os.cpu_count()``, else 1; at most what a container's CPU quota
+    allows (:func:`cpu_quota`: a container limited to 2 CPUs of a 64-core host sees 64 in
+    its affinity) [-]."""
     try:
-        return max(1, len(os.sched_getaffinity(0)))
+        count = max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):  # no affinity on this system (macOS, Windows)
-        return max(1, os.cpu_count() or 1)
+        count = max(1, os.cpu_count() or 1)
+    quota = cpu_quota()
+    return count if quota is None else min(count, quota)
 
 
 def default_workers(tasks: int, *, most: int | None = None) -> int:
