@@ -146,3 +146,58 @@ def test_forked_workers_start_no_blas_thread_pool():
     assert workers == [1, 1], out.stderr
     before, after = (int(v) for v in lines[-1].split()[1:])
     assert after <= before, out.stderr
+
+
+LATE = """
+import os, sys
+for name in {variables!r}:
+    os.environ.pop(name, None)
+from threadpoolctl import threadpool_info
+import hingeless.blas_threads as bt
+
+NUMPYS = {{p["filepath"] for p in threadpool_info() if p["user_api"] == "blas"}}
+
+def scipys():  # the BLAS libraries loaded since numpy's: scipy's own
+    return [p["num_threads"] for p in threadpool_info()
+            if p["user_api"] == "blas" and p["filepath"] not in NUMPYS]
+
+assert "scipy.linalg" not in sys.modules
+{body}
+"""
+
+
+def _late(body):
+    out = subprocess.run([sys.executable, "-c", LATE.format(variables=USER_VARIABLES,
+                                                            body=body)],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return eval(out.stdout.strip().splitlines()[-1])  # the last line: what the body printed
+
+
+def test_scipy_loaded_after_the_process_limit_gets_it():
+    """scipy.linalg is imported where it is used (issue 22, start-up), after the command
+    line's limit: :func:`scipy_linalg` gives scipy's own OpenBLAS that limit too (on more
+    threads its LU rounds otherwise: a time response's last digits changed)."""
+    loaded = _late("bt.limit_blas_threads(1); bt.scipy_linalg(); print(scipys())")
+    assert loaded == [1]
+
+
+def test_scipy_loaded_in_a_block_gets_its_count_then_its_own_back():
+    counts = _late("with bt.blas_threads(1):\n"
+                   "    bt.scipy_linalg(); inside = scipys()\n"
+                   "print([inside, scipys(), [p['num_threads'] for p in threadpool_info()"
+                   " if p['filepath'] in NUMPYS]])")
+    inside, after, numpy_after = counts
+    assert inside == [1]
+    assert after[0] >= 1 and after == numpy_after  # both back to the default
+
+
+def test_a_time_response_runs_scipy_on_one_thread():
+    threads = _late("from hingeless.interfaces.cli import main\n"
+                    "try:\n"
+                    "    main(['simulate', '--set', 'modes=2', '--duration', '0.2'])\n"
+                    "except SystemExit:\n"
+                    "    pass\n"
+                    "import sys\n"
+                    "print(scipys() if 'scipy.linalg' in sys.modules else None)")
+    assert threads == [1]

@@ -148,6 +148,39 @@ def test_non_convergence_raises():
         h.solve_equilibrium(eqs, 0.4, max_iterations=1)
 
 
+def test_a_singular_or_unfinished_start_jacobian():
+    """An exactly singular Jacobian passed in is refreshed at the start (the same solve,
+    bit for bit, as from no Jacobian: the exact one at the same point); a non-finite one
+    ends the solve unconverged with a ConvergenceError, not numpy's error."""
+    eqs = h.build_equations("seed-eq15")
+    size = eqs.size + 1
+    plain = h.solve_equilibrium(eqs, 0.2)
+    singular = h.solve_equilibrium(eqs, 0.2, jacobian=np.zeros((size, size)))
+    np.testing.assert_array_equal(singular.coordinates, plain.coordinates)
+    assert singular.inflow == plain.inflow and singular.iterations == plain.iterations
+    with pytest.raises(h.ConvergenceError, match="theta = 0.2"):
+        h.solve_equilibrium(eqs, 0.2, jacobian=np.full((size, size), np.nan))
+
+
+def test_the_newton_step_is_scipys_lu_bit_for_bit():
+    """The one-point Newton's step is numpy's gesv (getrf, getrs): on one BLAS thread, the
+    step scipy's lu_factor and lu_solve gave, to the bit, on the blade's Jacobians at N =
+    2 to 40 (up to 121 unknowns) and θ = 0 to 0.4."""
+    from scipy.linalg import lu_factor, lu_solve
+    from threadpoolctl import threadpool_limits
+
+    from hingeless.analyses.equilibrium import _newton_step
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        for modes in (2, 6, 12, 34, 40):
+            eqs = h.build_equations("seed-eq15", modes=modes)
+            for theta in (0.0, 0.2, 0.4):
+                q = np.linspace(-0.01, 0.02, eqs.size)
+                residual, jacobian = eqs.static_jacobian(q, theta, 0.05)
+                np.testing.assert_array_equal(_newton_step(jacobian, residual),
+                                              lu_solve(lu_factor(jacobian), -residual))
+
+
 def test_continuation_matches_a_direct_solve():
     eqs = h.build_equations("seed-eq15")
     path = h.equilibria(eqs, [0.1, 0.3, 0.2])

@@ -6,8 +6,8 @@ import json
 import subprocess
 import sys
 
-HEAVY = ("scipy.optimize", "scipy.integrate", "matplotlib", "xarray", "dask", "pandas",
-         "h5netcdf")
+HEAVY = ("scipy.linalg", "scipy.optimize", "scipy.integrate", "matplotlib", "xarray", "dask",
+         "pandas", "h5netcdf")
 
 
 def _loaded_after(statement: str) -> list[str]:

@@ -12,6 +12,11 @@ from Python does the same for its own duration (:func:`one_blas_thread` on
 runs the number asked for already is not told it again (:func:`_blas_to_change`: in a
 forked worker that would start OpenBLAS's thread pool anew). Results do not depend on it
 (the products are the same, bit for bit; tested).
+
+A BLAS library loaded after the limit was set is not limited by it: scipy's (its own
+OpenBLAS), which the package imports only where it is used (about 0.15 s of every start
+otherwise: issue 22, start-up), is imported through :func:`scipy_linalg`, which gives it the
+count in force, so that the results stay those of one thread.
 """
 
 from __future__ import annotations
@@ -20,12 +25,20 @@ import contextlib
 import functools
 import os
 
-__all__ = ["USER_VARIABLES", "limit_blas_threads", "blas_threads", "one_blas_thread"]
+__all__ = ["USER_VARIABLES", "limit_blas_threads", "blas_threads", "one_blas_thread",
+           "scipy_linalg"]
 
 USER_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
                   "BLIS_NUM_THREADS")
 """Environment variables by which a user chooses the BLAS threads; any of them set leaves
 the library's own setting alone."""
+
+_process_threads: int | None = None
+"""The count :func:`limit_blas_threads` set for the rest of the process (None: not set)."""
+
+_blocks: list = []
+"""The open :func:`blas_threads` blocks, innermost last: each [its count, the threadpoolctl
+limiters of the libraries first loaded in it, given back at its end]."""
 
 
 def _chosen_in_environment() -> bool:
@@ -66,11 +79,13 @@ def limit_blas_threads(threads: int = 1) -> bool:
         True if the limit was applied (or already held), False if the environment chose
         already.
     """
+    global _process_threads
     if _chosen_in_environment():
         return False
     blas = _blas_to_change(int(threads))  # here: only the CLI and workers need it
     if blas is not None:
         blas.limit(limits=int(threads), user_api="blas")
+    _process_threads = int(threads)
     return True
 
 
@@ -84,12 +99,21 @@ def blas_threads(threads: int = 1):
     threads : int
         Threads the BLAS library may use in the block [-], >= 1.
     """
-    blas = None if _chosen_in_environment() else _blas_to_change(int(threads))
-    if blas is None:  # the environment chose, or every library runs that number already
+    if _chosen_in_environment():
         yield
         return
-    with blas.limit(limits=int(threads), user_api="blas"):
+    blas = _blas_to_change(int(threads))  # None: every library runs that number already
+    limiter = None if blas is None else blas.limit(limits=int(threads), user_api="blas")
+    block = [int(threads), []]
+    _blocks.append(block)
+    try:
         yield
+    finally:
+        _blocks.remove(block)
+        for late in reversed(block[1]):  # the libraries first loaded in the block, first
+            late.restore_original_limits()
+        if limiter is not None:
+            limiter.restore_original_limits()
 
 
 def one_blas_thread(function):
@@ -101,3 +125,33 @@ def one_blas_thread(function):
             return function(*args, **kwargs)
 
     return wrapper
+
+
+_scipy_linalg = None
+
+
+def scipy_linalg():
+    """The module ``scipy.linalg``, imported at the first call, its BLAS library (scipy's
+    own OpenBLAS, which a limit set before it was loaded does not reach) then given the
+    counts in force: :func:`limit_blas_threads`'s for the rest of the process, then each
+    open :func:`blas_threads` block's, outermost first, given back at the block's end.
+
+    The package imports scipy.linalg only through this, where it is used: about 0.15 s of
+    ``import hingeless`` and of every command's start otherwise (issue 22, start-up). On
+    more than one thread scipy's LU rounds otherwise (a time response's last digits).
+    """
+    global _scipy_linalg
+    if _scipy_linalg is None:
+        import scipy.linalg
+
+        if not _chosen_in_environment():
+            if _process_threads is not None:
+                blas = _blas_to_change(_process_threads)
+                if blas is not None:
+                    blas.limit(limits=_process_threads, user_api="blas")
+            for block in _blocks:
+                blas = _blas_to_change(block[0])
+                if blas is not None:
+                    block[1].append(blas.limit(limits=block[0], user_api="blas"))
+        _scipy_linalg = scipy.linalg
+    return _scipy_linalg

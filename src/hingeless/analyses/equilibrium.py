@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
 from ..model.equations import BladeEquations
 from ..errors import ConvergenceError, ParameterError
@@ -105,6 +104,23 @@ def chord_too_slow(rate, norm):
     return rate > np.minimum(CHORD_RATE, reach)
 
 
+def _newton_step(jacobian, residual):
+    """The Newton step −J⁻¹R, or None where J is exactly singular.
+
+    ``numpy.linalg.solve`` is LAPACK's gesv, getrf then getrs: the step, bit for bit, that
+    ``scipy.linalg.lu_solve(lu_factor(J), −R)`` gave, checked on every Newton step of the
+    one-point analyses and on random matrices of 1 to 200 rows (for 100 rows and more, N ≥
+    33, only with one BLAS thread, every command's: numpy's OpenBLAS splits such a getrf
+    between its threads and rounds otherwise). A chord step factorizes its Jacobian again,
+    which at N = 6 costs less than scipy's ``lu_solve`` alone, and the module needs no
+    scipy.linalg, about 0.15 s of every command's start (issue 22, start-up).
+    """
+    try:
+        return np.linalg.solve(jacobian, -residual)
+    except np.linalg.LinAlgError:
+        return None
+
+
 def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int,
             jacobian=None):
     """Newton's method on z = (q, λ); returns (z, residual norm, iterations, ok, jacobian).
@@ -113,6 +129,8 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
     point may be passed in; it is kept while its steps converge fast enough
     (:func:`chord_too_slow`) and replaced by the exact Jacobian at the current point
     otherwise, so the converged solution is that of the same residual whatever the start.
+    A Jacobian that is not finite ends the solve unconverged; an exactly singular one is
+    treated as a step that does not reduce the residual (refreshed where it is stale).
     """
     n = equations.size
     z = np.concatenate([np.asarray(q0, dtype=float), [float(lam0)]])
@@ -128,26 +146,25 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
     current = jacobian is None  # is the Jacobian evaluated at the current z?
     if current:
         jacobian = exact_at(z)
-    try:
-        factors = lu_factor(jacobian)
-    except (ValueError, np.linalg.LinAlgError):
+    if not np.isfinite(jacobian).all():
         return z, norm, 0, False, None
     for iteration in range(1, max_iterations + 1):
-        step = lu_solve(factors, -residual)
+        step = _newton_step(jacobian, residual)
         scale = 1.0
         while True:
-            trial = z + scale * step
-            new_residual = equations.static_residual(trial[:n], theta, trial[n])
-            new_norm = np.max(np.abs(new_residual))
-            if np.isfinite(new_norm) and (new_norm <= 0.5 * norm or new_norm < RESIDUAL_TOLERANCE):
-                break
+            if step is not None:
+                trial = z + scale * step
+                new_residual = equations.static_residual(trial[:n], theta, trial[n])
+                new_norm = np.max(np.abs(new_residual))
+                if np.isfinite(new_norm) and (new_norm <= 0.5 * norm
+                                              or new_norm < RESIDUAL_TOLERANCE):
+                    break
             if not current:  # stale Jacobian: refresh it here and retry the full step
-                jacobian = exact_at(z)
-                factors, current = lu_factor(jacobian), True
-                step, scale = lu_solve(factors, -residual), 1.0
+                jacobian, current = exact_at(z), True
+                step, scale = _newton_step(jacobian, residual), 1.0
                 continue
             scale *= 0.5  # backtracking on the exact Newton direction
-            if scale < 1e-4:
+            if step is None or scale < 1e-4:
                 return z, norm, iteration, False, jacobian
         step_size = scale * np.max(np.abs(step))
         z, residual, rate, norm = trial, new_residual, new_norm / max(norm, 1e-300), new_norm
@@ -155,8 +172,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
             return z, norm, iteration, True, jacobian
         current = False
         if chord_too_slow(rate, norm):  # slow: Newton proper from here
-            jacobian = exact_at(z)
-            factors, current = lu_factor(jacobian), True
+            jacobian, current = exact_at(z), True
     return z, norm, max_iterations, False, jacobian
 
 

@@ -61,8 +61,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.linalg import lu_factor
-from scipy.linalg.lapack import dgetrs, zgetrs
+
+from ..blas_threads import scipy_linalg
 
 __all__ = ["ImplicitRadau"]
 
@@ -115,13 +115,24 @@ def _norm(x):
     return math.sqrt(float(flat @ flat)) / math.sqrt(x.size)
 
 
+def _factorization(matrix):
+    """LAPACK's getrf of ``matrix`` (``scipy.linalg.lu_factor``), real or complex, with the
+    getrs that solves with it: (LU, pivots, getrs). scipy.linalg is imported at the first
+    factorization (:func:`hingeless.blas_threads.scipy_linalg`), not with the module: it is
+    about 0.15 s of ``import hingeless``, and only a time response needs it (issue 22,
+    start-up)."""
+    linalg = scipy_linalg()
+    lu, pivots = linalg.lu_factor(matrix, check_finite=False)
+    return lu, pivots, (linalg.lapack.zgetrs if lu.dtype.kind == "c" else linalg.lapack.dgetrs)
+
+
 def _solve(factorization, rhs):
-    """x with (LU) x = rhs: LAPACK's getrs, real or complex, as ``scipy.linalg.lu_solve``
-    calls it (without the wrapper's checks, which cost six times the solve at N = 36).
-    getrs reports only an illegal argument (info < 0), which a factorization of getrf and a
-    right-hand side of its size cannot be."""
-    lu, pivots = factorization
-    return (zgetrs if lu.dtype.kind == "c" else dgetrs)(lu, pivots, rhs)[0]
+    """x with (LU) x = rhs for a :func:`_factorization`: LAPACK's getrs, real or complex, as
+    ``scipy.linalg.lu_solve`` calls it (without the wrapper's checks, which cost six times
+    the solve at N = 36). getrs reports only an illegal argument (info < 0), which a
+    factorization of getrf and a right-hand side of its size cannot be."""
+    lu, pivots, getrs = factorization
+    return getrs(lu, pivots, rhs)[0]
 
 
 def _finite(x):
@@ -214,8 +225,8 @@ class ImplicitRadau:
         mass, jac = self.matrices
         self.factorizations += 1
         self.lu_h = h
-        return (lu_factor(MU_REAL / h * mass + jac, check_finite=False),
-                lu_factor(MU_COMPLEX / h * mass + jac, check_finite=False))
+        return (_factorization(MU_REAL / h * mass + jac),
+                _factorization(MU_COMPLEX / h * mass + jac))
 
     def _initial_step(self):
         """Hairer, Nørsett & Wanner's starting step for an error estimator of order 3."""

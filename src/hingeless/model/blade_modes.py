@@ -201,8 +201,9 @@ def _lowest_modes(stiffness, mass, count):
     eigenvalue, here 1/λ₁, so that the lowest modes come out to rounding (solved directly,
     the range λ_max/λ₁ ≈ 1e10 of the expansion would cost them about 1e-6 of a shape).
     """
-    from scipy.linalg import eigh
+    from ..blas_threads import scipy_linalg  # scipy's BLAS on the threads in force
 
+    eigh = scipy_linalg().eigh
     scale = 1.0 / np.sqrt(np.diag(stiffness))
     size = stiffness.shape[0]
     values, vectors = eigh(scale[:, None] * mass * scale[None, :],

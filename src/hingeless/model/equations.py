@@ -218,7 +218,7 @@ class BladeEquations(JetDerivatives):
         kinetic energy. Also sets the records ``modal_frequencies`` and
         ``modal_directions``.
         """
-        import scipy.linalg
+        from ..blas_threads import scipy_linalg  # scipy's BLAS on the threads in force
 
         blade = constants.blade
         bare = dataclasses.replace(blade, lock_number=0.0, damping_flap=0.0,
@@ -227,7 +227,7 @@ class BladeEquations(JetDerivatives):
         eqs = BladeEquations(bare, constants.options, rigid_frequencies=given,
                              nodes=self._nodes)
         mass, _, stiffness = eqs.linearize(np.zeros(self.size), 0.0, 0.0)
-        squared, shapes = scipy.linalg.eigh(0.5 * (stiffness + stiffness.T), mass)
+        squared, shapes = scipy_linalg().eigh(0.5 * (stiffness + stiffness.T), mass)
         if not np.all(squared > 0.0):
             raise ParameterError(
                 "structural damping needs a blade whose in-vacuo modes at θ = 0 are stable, "
