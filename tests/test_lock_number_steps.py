@@ -247,3 +247,69 @@ def test_with_a_responding_inflow_the_split_is_the_whole_eig_or_none(inflow, mon
         for (values, _, fractions), (v, _, f) in zip(whole, split):
             assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
             assert np.max(np.abs(f - fractions)) <= 1e-12
+
+
+def test_at_theta_zero_the_eigenvalues_only_split_is_the_whole_ones():
+    """The θ_crit scan's eigenvalues-only analyses at θ = 0 take the two blocks' eigvals
+    (:func:`~hingeless.analyses.stacked_eigen.stacked_eigenvalues` with the directions):
+    the whole matrix's kept and ordered roots to rounding (measured 1.5e-14 relative on
+    72 points at N = 6); a NaN anywhere between the blocks counts as coupling (the whole
+    matrix's eigvals)."""
+    from hingeless.analyses import stacked_eigen
+    from hingeless.analyses.stacked_eigen import stacked_eigenvalues
+
+    mass, damping, stiffness, _, directions = _theta_zero_parts()
+    whole = stacked_eigenvalues(mass, damping, stiffness)
+    split = stacked_eigenvalues(mass, damping, stiffness, directions=directions)
+    for values, v in zip(whole, split):
+        assert len(v) == len(values)
+        assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
+    lag = np.flatnonzero(directions == "lag")[0]
+    flap = np.flatnonzero(directions == "flap")[0]
+    # One point's coupling not known: the whole stack's eigvals, which refuse it (the
+    # blocks alone would leave the NaN out and give finite roots).
+    stiffness[1, lag, flap] = np.nan
+    with pytest.raises(np.linalg.LinAlgError):
+        stacked_eigenvalues(mass, damping, stiffness, directions=directions)
+
+
+def test_the_scan_splits_its_theta_zero_analyses_only(monkeypatch):
+    """In lockstep the map search's eigenvalues-only steps at θ = 0, and only those (with
+    the Lock-number steps), take the split; with the dynamic inflow none does; the outcomes
+    of a small map the same as with the whole matrices' eigvals (θ_crit within 1e-10 rad,
+    names and labels equal)."""
+    from hingeless.analyses import lockstep, stacked_eigen
+
+    calls = []
+    block_eigvals = stacked_eigen.block_eigvals
+    monkeypatch.setattr(stacked_eigen, "block_eigvals",
+                        lambda m, b: calls.append(len(m)) or block_eigvals(m, b))
+    cases = [resolve_case("seed-eq15", modes=4, lambda_lag=lag, kappa=0.002)
+             for lag in (0.03, 0.08, 0.15)]
+    split = lockstep.critical_points([build_equations(c) for c in cases], 0.0, 0.6)
+    assert calls == [3]  # the first round, every point at θ = 0
+    monkeypatch.setattr(lockstep.LockstepPath, "_steps", _without_split(
+        lockstep.LockstepPath._steps))
+    whole = lockstep.critical_points([build_equations(c) for c in cases], 0.0, 0.6)
+    assert calls == [3]
+    for a, b in zip(split, whole):
+        assert a.theta_crit == pytest.approx(b.theta_crit, abs=1e-10)
+        assert (a.label, a.name) == (b.label, b.name)
+    calls.clear()
+    dynamic = [c.replace(inflow_dynamics="dynamic") for c in cases[:2]]
+    lockstep.critical_points([build_equations(c) for c in dynamic], 0.0, 0.3)
+    assert calls == []
+
+
+def _without_split(steps):
+    """LockstepPath._steps with the eigenvalues-only split off (the whole matrices)."""
+    from hingeless.analyses import stacked_eigen
+
+    def whole(self, points, thetas, starts, kind):
+        original = stacked_eigen.uncoupled_lag
+        stacked_eigen.uncoupled_lag = lambda *args: None
+        try:
+            return steps(self, points, thetas, starts, kind)
+        finally:
+            stacked_eigen.uncoupled_lag = original
+    return whole

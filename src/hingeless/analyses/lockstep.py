@@ -457,8 +457,10 @@ class LockstepPath:
         fractions) with ``vectors``, and a function of the point g (0 to P' − 1) giving its
         :class:`~hingeless.analyses.linear.LinearAnalysis` as
         :func:`hingeless.analyses.linear.linear_analysis` makes it, with ``vectors``: for
-        :func:`~hingeless.analyses.linear.stability_record`; ``split``: as
-        :func:`~hingeless.analyses.stacked_eigen.stacked_eigen_analysis`)."""
+        :func:`~hingeless.analyses.linear.stability_record`; ``split``: the lag block apart
+        where it is uncoupled, as :func:`~hingeless.analyses.stacked_eigen.stacked_eigen_analysis`
+        and, eigenvalues only, :func:`~hingeless.analyses.stacked_eigen.stacked_eigenvalues`
+        do)."""
         n = self.size
         eqs = self.points(points)
         lin, mass, damping, stiffness, coupling = self.linearize(eqs, z, thetas)
@@ -468,7 +470,8 @@ class LockstepPath:
                 mass, damping, stiffness, kinetic_energy_metric(eqs, thetas, z[:, :n]),
                 eqs.directions, coupling, split=split)
         else:
-            eig = stacked_eigenvalues(mass, damping, stiffness, coupling)
+            eig = stacked_eigenvalues(mass, damping, stiffness, coupling,
+                                      directions=eqs.directions if split else None)
 
         tangents = _tangents(jac, dtheta)
 
@@ -517,11 +520,13 @@ class LockstepPath:
             return out
         index = np.asarray(points, dtype=np.intp)[good]
         try:
-            # The Lock-number steps (at θ = 0 in the naming) take the eig of the lag block
-            # and of the others apart where nothing couples them.
+            # The Lock-number steps (at θ = 0 in the naming) and the eigenvalues-only
+            # steps at θ = 0 (the scan's first) take the eig of the lag block and of the
+            # others apart where nothing couples them.
             jac, tangents, eig, analysis_of = self.linear(
                 index, thetas[good], z[good], vectors=kind is not EigenvaluesStep,
-                split=kind is LockNumberStep)
+                split=kind is LockNumberStep
+                or (kind is EigenvaluesStep and not thetas[good].any()))
         except np.linalg.LinAlgError:  # a singular mass somewhere: point by point
             return out
         for g, k in enumerate(good):

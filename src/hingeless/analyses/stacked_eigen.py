@@ -14,7 +14,8 @@ import numpy as np
 from .linear import eigen_parts, energy_fractions, equal_root_order, kept_roots, root_order
 from .state_space import state_matrix
 
-__all__ = ["stacked_eigen_analysis", "stacked_eigenvalues", "uncoupled_lag", "block_eig"]
+__all__ = ["stacked_eigen_analysis", "stacked_eigenvalues", "uncoupled_lag", "block_eig",
+           "block_eigvals"]
 
 
 def uncoupled_lag(matrices, directions):
@@ -54,6 +55,15 @@ def block_eig(matrices, blocks):
         vectors[:, group[:, None], columns] = shapes
         start += len(group)
     return values, vectors
+
+
+def block_eigvals(matrices, blocks):
+    """:func:`numpy.linalg.eigvals` of a stack of state matrices (P, m, m) that no two of
+    the state groups ``blocks`` couple (as :func:`block_eig`): each group's block on its
+    own, the eigenvalues group by group, the whole matrix's to rounding (at N = 6 the lag
+    block of 12 states and the flap–torsion block of 24: about a third of the 36 × 36)."""
+    return np.concatenate([np.linalg.eigvals(matrices[:, group[:, None], group])
+                           for group in blocks], axis=1)
 
 
 def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions,
@@ -119,7 +129,7 @@ def stacked_eigen_analysis(mass, damping, stiffness, structural_mass, directions
                         inflow is not None) for p in range(P)]
 
 
-def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
+def stacked_eigenvalues(mass, damping, stiffness, inflow=None, *, directions=None):
     """Eigenvalues only of P points' state matrices (:func:`numpy.linalg.eigvals` on the
     stack), each kept and ordered by :func:`~hingeless.analyses.linear.root_order`.
 
@@ -128,6 +138,12 @@ def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     eigenvectors' inflow components, so the stack takes :func:`numpy.linalg.eig`, as
     :func:`hingeless.analyses.linear.light_analysis` does.
 
+    With ``directions`` (the coordinates' directions, shape (n,)) and without ``inflow``,
+    where the lag states are uncoupled from the others at every point
+    (:func:`uncoupled_lag`: exact zeros, a NaN counts as coupling), the two blocks'
+    eigenvalues (:func:`block_eigvals`) instead of the whole matrix's: the same roots to
+    rounding (the θ_crit scan's first analyses, at θ = 0).
+
     Returns
     -------
     list of ndarray
@@ -135,7 +151,10 @@ def stacked_eigenvalues(mass, damping, stiffness, inflow=None):
     """
     matrices = state_matrix(mass, damping, stiffness, inflow)
     if inflow is None:
-        values, component = np.linalg.eigvals(matrices), None
+        blocks = None if directions is None else uncoupled_lag(matrices, directions)
+        values = (np.linalg.eigvals(matrices) if blocks is None
+                  else block_eigvals(matrices, blocks))
+        component = None
     else:
         values, vectors = np.linalg.eig(matrices)
         component = vectors[:, mass.shape[1] * 2, :]
