@@ -3,6 +3,7 @@ user's environment wins, and that results do not depend on the thread count."""
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -196,6 +197,24 @@ def test_a_time_response_runs_scipy_on_one_thread():
     threads = _late("from hingeless.interfaces.cli import main\n"
                     "try:\n"
                     "    main(['simulate', '--set', 'modes=2', '--duration', '0.2'])\n"
+                    "except SystemExit:\n"
+                    "    pass\n"
+                    "import sys\n"
+                    "print(scipys() if 'scipy.linalg' in sys.modules else None)")
+    assert threads == [1]
+
+
+@pytest.mark.parametrize("case", ["ground-resonance-isotropic.toml",
+                                  "ground-resonance-hingeless.toml"])
+def test_a_ground_resonance_runs_scipy_on_one_thread(case):
+    """`rotor` (its eigen-solves are scipy's, imported with the rotor analyses after the
+    command line's limit, and scipy.optimize loads scipy's BLAS on its own): scipy's BLAS on
+    the command's one thread too."""
+    path = Path(__file__).resolve().parents[1] / "examples" / case
+    threads = _late("from hingeless.interfaces.cli import main\n"
+                    "try:\n"
+                    f"    main(['rotor', '--case', {str(path)!r}, '--rpm', '200:300:3', "
+                    "'--json'])\n"
                     "except SystemExit:\n"
                     "    pass\n"
                     "import sys\n"

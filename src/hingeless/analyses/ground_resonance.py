@@ -35,8 +35,8 @@ import dataclasses
 import math
 
 import numpy as np
-import scipy.linalg
 
+from hingeless.blas_threads import scipy_linalg
 from hingeless.errors import ParameterError
 from hingeless.model.rotor import RotorCase
 
@@ -165,7 +165,7 @@ def multiblade_stability(case: RotorCase, rpm: float) -> RotorStability:
     """
     omega = rpm * math.pi / 30.0
     M, C, K, _ = multiblade_matrices(case, rpm)
-    values, vectors = scipy.linalg.eig(state_matrix(M, C, K))
+    values, vectors = scipy_linalg().eig(state_matrix(M, C, K))
     n = M.shape[0]
     blade = blade_matrices(case.blade, omega)
     weights, spans = _weights(case, blade)
@@ -377,7 +377,7 @@ def floquet_modes(case: RotorCase, rpm: float, *, samples: int = FLOQUET_SAMPLES
     else:
         raise ParameterError(f"integrator must be 'cyclic' or 'dop853', got {integrator!r}")
     monodromy = history[:, :, -1]
-    multipliers, vectors = scipy.linalg.eig(monodromy)
+    multipliers, vectors = scipy_linalg().eig(monodromy)
     blade = blade_matrices(case.blade, omega)
     nb = blade.mass.shape[0]
     weights, spans = _weights(case, blade)

@@ -629,10 +629,10 @@ def _integrator(method: str):
 def _linear_run(equations, a, y0, grid, bound, advanced=None):
     """Exact response of the linearized equations: y(ψ) = exp(Aψ) y₀ on the grid, A the
     first-order state matrix."""
-    from scipy.linalg import expm
+    from hingeless.blas_threads import scipy_linalg
 
     spacing = grid[1] - grid[0]
-    propagator = expm(a * spacing)
+    propagator = scipy_linalg().expm(a * spacing)
     times, states = [0.0], [y0.copy()]
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), 0

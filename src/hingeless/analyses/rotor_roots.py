@@ -17,8 +17,8 @@ import math
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
+from hingeless.blas_threads import scipy_linalg
 from hingeless.model.rotor import BladeMatrices, ElasticBlade, RotorCase
 
 from .elastic_hub import elastic_hub_matrices
@@ -359,7 +359,7 @@ def _split_double(values: np.ndarray, vectors: np.ndarray, transform: np.ndarray
         gram = basis.conj().T @ energy @ basis
         if np.linalg.cond(gram) > 1e8:  # a defective root (a coalescence): one direction
             continue
-        _, mix = scipy.linalg.eigh(basis.conj().T @ coded @ basis, gram)
+        _, mix = scipy_linalg().eigh(basis.conj().T @ coded @ basis, gram)
         split = vectors[:, near] @ mix
         vectors[:, near] = split / np.linalg.norm(split, axis=0)
     return vectors
