@@ -631,8 +631,9 @@ def _linear_run(equations, a, y0, grid, bound, advanced=None):
     first-order state matrix."""
     from hingeless.blas_threads import scipy_linalg
 
+    expm = scipy_linalg().expm
     spacing = grid[1] - grid[0]
-    propagator = scipy_linalg().expm(a * spacing)
+    propagator = expm(a * spacing)
     times, states = [0.0], [y0.copy()]
     if _tip_deviation(equations, y0) >= bound:
         return times, states, (True, True, _bound_message(0.0, bound)), 0
