@@ -162,23 +162,31 @@ def test_a_singular_or_unfinished_start_jacobian():
         h.solve_equilibrium(eqs, 0.2, jacobian=np.full((size, size), np.nan))
 
 
-def test_the_newton_step_is_scipys_lu_bit_for_bit():
-    """The one-point Newton's step is numpy's gesv (getrf, getrs): on one BLAS thread, the
-    step scipy's lu_factor and lu_solve gave, to the bit, on the blade's Jacobians at N =
-    2 to 40 (up to 121 unknowns) and θ = 0 to 0.4."""
+def test_the_newton_step_is_scipys_lu_to_rounding():
+    """The one-point Newton's step is numpy's gesv (getrf, getrs), scipy's lu_factor and
+    lu_solve before: the same LAPACK algorithm, on the blade's Jacobians at N = 2 to 40 (up
+    to 121 unknowns) and θ = 0 to 0.4 the two agree within the forward error of a
+    backward-stable solve, 100 ε κ(J) |step| (bit for bit on this machine's pinned wheels on
+    one BLAS thread, measured; numpy and scipy ship their own OpenBLAS builds, whose kernels
+    another CPU may pick otherwise, so the test does not ask for the bits), and the step
+    solves J step = −R to that bound."""
     from scipy.linalg import lu_factor, lu_solve
     from threadpoolctl import threadpool_limits
 
     from hingeless.analyses.equilibrium import _newton_step
 
+    eps = np.finfo(float).eps
     with threadpool_limits(limits=1, user_api="blas"):
         for modes in (2, 6, 12, 34, 40):
             eqs = h.build_equations("seed-eq15", modes=modes)
             for theta in (0.0, 0.2, 0.4):
                 q = np.linspace(-0.01, 0.02, eqs.size)
                 residual, jacobian = eqs.static_jacobian(q, theta, 0.05)
-                np.testing.assert_array_equal(_newton_step(jacobian, residual),
-                                              lu_solve(lu_factor(jacobian), -residual))
+                step = _newton_step(jacobian, residual)
+                bound = 100 * eps * np.linalg.cond(jacobian) * np.linalg.norm(step)
+                assert np.linalg.norm(step - lu_solve(lu_factor(jacobian), -residual)) <= bound
+                assert np.linalg.norm(jacobian @ step + residual) <= \
+                    100 * eps * np.linalg.norm(jacobian) * np.linalg.norm(step)
 
 
 def test_continuation_matches_a_direct_solve():

@@ -1,7 +1,7 @@
 """Requests between the algorithms and the engines that answer them.
 
 The algorithms that need analyses at points of their own choosing (the naming of the roots,
-:mod:`hingeless.analyses.naming`; the θ_crit scan and Brent's refinement,
+:mod:`hingeless.analyses.naming`; the θ_crit scan and its refinement,
 :mod:`hingeless.analyses.critical`) are written once, as generators: each yields a typed
 request (:class:`ContinuationStep`, :class:`TrackingStep`, :class:`EigenvaluesStep`,
 :class:`FullAnalysis`, :class:`LockNumberStep`, the roots' path derivatives
@@ -361,7 +361,8 @@ def solve(generator):
 
 def drive(steps, answer):
     """Run a coroutine to its end: each value it yields is answered with
-    ``answer(value)``; returns its return value (the scan's and Brent's plain loops)."""
+    ``answer(value)``; returns its return value (the scan's and the refinement's plain
+    loops)."""
     try:
         request = next(steps)
         while True:

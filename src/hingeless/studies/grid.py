@@ -516,7 +516,7 @@ CRITICAL_CHUNK = 256
 """Grid points per chunk of a large critical sweep. Its θ_crit searches are carried
 together (:data:`hingeless.analyses.lockstep.CRITICAL_WINDOW`, 256: the whole chunk), a
 point that finishes (a search stable over the whole range ends after its scan; one that
-crosses goes on to Brent and the names) leaving the batch; only the last rounds of a
+crosses goes on to the refinement and the names) leaving the batch; only the last rounds of a
 chunk hold few points. A chunk of 256 is about 1–2 s of work on one process (what a
 killed run can lose)."""
 
