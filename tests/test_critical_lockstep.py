@@ -2,7 +2,8 @@
 together (:func:`hingeless.analyses.lockstep.critical_points`), with the semantics of the
 single-point :func:`hingeless.analyses.critical.search_critical_pitch`.
 
-The scan, the stride, the root matching and Brent's iterations are the same code for both
+The scan, the stride, the root matching and the refinement's iterations (Newton's by
+default, Brent's with ``refinement="brent"``) are the same code for both
 (:func:`hingeless.analyses.critical.critical_steps`); only the arithmetic of the batched
 steps rounds differently, so θ_crit is compared at the refinement tolerance, 1e-8 rad
 (measured ~1e-12), and the labels, names, counts and scan points must be equal.
@@ -37,8 +38,8 @@ def _same(lock, single):
         [r.name for r in single.unstable_at_start]
     assert [(t, r.name) for t, r in lock.excluded] == \
         [(pytest.approx(t, abs=TOLERANCE), r.name) for t, r in single.excluded]
-    # The scan's analyses are the same; Brent may stop one iteration apart when the
-    # margins differ in the last digits.
+    # The scan's analyses are the same; the refinement may stop one iteration apart when
+    # the margins differ in the last digits.
     assert abs(lock.evaluations - single.evaluations) <= 1
 
 

@@ -255,7 +255,6 @@ def test_at_theta_zero_the_eigenvalues_only_split_is_the_whole_ones():
     the whole matrix's kept and ordered roots to rounding (measured 1.5e-14 relative on
     72 points at N = 6); a NaN anywhere between the blocks counts as coupling (the whole
     matrix's eigvals)."""
-    from hingeless.analyses import stacked_eigen
     from hingeless.analyses.stacked_eigen import stacked_eigenvalues
 
     mass, damping, stiffness, _, directions = _theta_zero_parts()
