@@ -158,9 +158,11 @@ import hingeless.blas_threads as bt
 
 NUMPYS = {{p["filepath"] for p in threadpool_info() if p["user_api"] == "blas"}}
 
-def scipys():  # the BLAS libraries loaded since numpy's: scipy's own
-    return [p["num_threads"] for p in threadpool_info()
-            if p["user_api"] == "blas" and p["filepath"] not in NUMPYS]
+def scipys():  # the BLAS libraries loaded since numpy's: scipy's own (a wheel's), else
+    # the one BLAS numpy and scipy share (a distribution's or conda's build)
+    blas = [p for p in threadpool_info() if p["user_api"] == "blas"]
+    return ([p["num_threads"] for p in blas if p["filepath"] not in NUMPYS]
+            or [p["num_threads"] for p in blas])
 
 assert "scipy.linalg" not in sys.modules
 {body}
