@@ -195,10 +195,12 @@ def whole(size: int, repeat: int, store: Path) -> dict:
                 out.unlink()
     import xarray as xr
 
+    from hingeless.studies.execution import available_cpus
+
     files = [xr.load_dataset(store / f"map0_{workers}.nc") for workers in ("default", 2, 1)]
     result = {"default_identical_to_2_and_1": all(files[0].identical(f) for f in files[1:]),
-              "cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-              else os.cpu_count(), "load_average_1min": os.getloadavg()[0]}
+              "cpus": available_cpus(),  # what the default takes (the quota included)
+              "load_average_1min": os.getloadavg()[0]}
     for workers, rows in runs.items():
         rows.sort()
         result[f"workers_{workers}"] = {
