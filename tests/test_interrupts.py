@@ -168,3 +168,27 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     assert resumed.exit_code == 0, resumed.stderr
     assert f"resuming {out}: {kept} of 60 grid points are done and reused" in resumed.stderr
     assert out.exists() and not parts.exists()
+
+
+def test_a_second_sigterm_ends_the_command_at_once():
+    """The command's SIGTERM handler (docs/sweeps.md: "a second SIGTERM ends it at once"):
+    the first signal is noted and raised as a KeyboardInterrupt, and leaves SIGTERM's
+    default action (the process ends) for a second one; a handler the caller installed
+    is left alone. Called in this process: no timing of two signals."""
+    from hingeless.interfaces.cli import _stop_on_sigterm
+
+    original = signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        terminated = []
+        assert _stop_on_sigterm(terminated) is signal.SIG_DFL  # what to restore
+        handler = signal.getsignal(signal.SIGTERM)
+        assert callable(handler)
+        with pytest.raises(KeyboardInterrupt):
+            handler(signal.SIGTERM, None)
+        assert terminated == [signal.SIGTERM]
+        assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # the caller's choice: kept
+        assert _stop_on_sigterm([]) is None
+        assert signal.getsignal(signal.SIGTERM) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGTERM, original)
