@@ -220,3 +220,29 @@ def test_a_ground_resonance_runs_scipy_on_one_thread(case):
                     "import sys\n"
                     "print(scipys() if 'scipy.linalg' in sys.modules else None)")
     assert threads == [1]
+
+
+@pytest.mark.parametrize("method", ["scipy-Radau", "BDF"])
+def test_scipys_integrators_run_its_lu_on_the_limit(method):
+    """A time response by scipy.integrate's Radau or BDF (whose LU is scipy.linalg's):
+    scipy.integrate, imported when the response runs, after the limit, loads scipy's BLAS
+    with it; the LU must run on the limit's one thread, not on the default's (seen from
+    inside scipy's lu_factor, not at the end)."""
+    threads = _late("bt.limit_blas_threads(1)\n"
+                    "from hingeless.analyses import response\n"
+                    "seen = []\n"
+                    "integrator = response._integrator\n"
+                    "def spy(method):\n"
+                    "    cls = integrator(method)\n"
+                    "    import scipy.integrate._ivp.radau as r, scipy.integrate._ivp.bdf as b\n"
+                    "    for mod in (r, b):\n"
+                    "        def lu(*a, _lu=mod.lu_factor, **k):\n"
+                    "            seen.append(tuple(scipys()))\n"
+                    "            return _lu(*a, **k)\n"
+                    "        mod.lu_factor = lu\n"
+                    "    return cls\n"
+                    "response._integrator = spy\n"
+                    f"response.simulate('seed-eq15', 0.1, {{'tip_lag': 1e-3}}, duration=0.2, "
+                    f"method={method!r}, modes=2)\n"
+                    "print(sorted(set(seen)))")
+    assert threads == [(1,)]

@@ -618,9 +618,14 @@ def _responding_state_matrix(equations, equilibrium):
 
 def _integrator(method: str):
     """The integrator class of :data:`INTEGRATORS` (scipy.integrate is imported here, when a
-    response is computed, not with the package: it costs 0.15 s of start-up)."""
+    response is computed, not with the package: it costs 0.15 s of start-up). scipy.linalg
+    first, through :func:`hingeless.blas_threads.scipy_linalg`: scipy.integrate would load
+    scipy's BLAS itself, past the limit in force, and its Radau and BDF factorize with it."""
     if method == "Radau":
         return ImplicitRadau
+    from hingeless.blas_threads import scipy_linalg
+
+    scipy_linalg()
     import scipy.integrate
 
     return getattr(scipy.integrate, INTEGRATORS[method])
