@@ -193,6 +193,21 @@ def test_scipy_loaded_in_a_block_gets_its_count_then_its_own_back():
     assert after[0] >= 1 and after == numpy_after  # both back to the default
 
 
+def test_scipy_loaded_after_a_nested_block_of_one_count_is_given_back_once():
+    """Two open blocks of one count, scipy loaded in the outer after the inner ended: the
+    outer block's end gives scipy's BLAS its own count back (the blocks were told apart by
+    equality, and the outer's end raised ValueError)."""
+    counts = _late("with bt.blas_threads(1):\n"
+                   "    with bt.blas_threads(1):\n"
+                   "        pass\n"
+                   "    bt.scipy_linalg(); inside = scipys()\n"
+                   "print([inside, scipys(), [p['num_threads'] for p in threadpool_info()"
+                   " if p['filepath'] in NUMPYS]])")
+    inside, after, numpy_after = counts
+    assert inside == [1]
+    assert after == numpy_after  # back to the default, as numpy's
+
+
 def test_a_time_response_runs_scipy_on_one_thread():
     threads = _late("from hingeless.interfaces.cli import main\n"
                     "try:\n"

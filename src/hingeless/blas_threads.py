@@ -109,7 +109,9 @@ def blas_threads(threads: int = 1):
     try:
         yield
     finally:
-        _blocks.remove(block)
+        # By identity: two open blocks of one count are equal lists (list.remove took the
+        # outer one, and then could not find the other).
+        del _blocks[next(k for k, open_block in enumerate(_blocks) if open_block is block)]
         for late in reversed(block[1]):  # the libraries first loaded in the block, first
             late.restore_original_limits()
         if limiter is not None:
