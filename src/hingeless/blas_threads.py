@@ -10,8 +10,10 @@ user has chosen a number in the environment (:data:`USER_VARIABLES`); a sweep or
 from Python does the same for its own duration (:func:`one_blas_thread` on
 :func:`hingeless.studies.sweeps.run_sweep`) and gives the setting back. A library that
 runs the number asked for already is not told it again (:func:`_blas_to_change`: in a
-forked worker that would start OpenBLAS's thread pool anew). Results do not depend on it
-(the products are the same, bit for bit; tested).
+forked worker that would start OpenBLAS's thread pool anew). A lockstep's results do not
+depend on it (its products the same, bit for bit; tested); an LU of 100 rows or more
+(numpy's, a one-point equilibrium at N ≥ 33) and scipy's LU of a time response do, in their
+last digits, which is why scipy's BLAS gets the limit too.
 
 A BLAS library loaded after the limit was set is not limited by it: scipy's (its own
 OpenBLAS), which the package imports only where it is used (about 0.15 s of every start
