@@ -350,7 +350,9 @@ def test_roots_out_of_range_or_not_integers_are_one_line_parameter_errors():
                                       f"{allowed}"),
                         ([1.5], f"roots must be integer indices {allowed}, got 1.5"),
                         ([True], f"roots must be integer indices {allowed}, got True"),
-                        (3, f"roots must be a sequence of root indices {allowed}, got 3")):
+                        (3, f"roots must be a sequence of root indices {allowed}, got 3"),
+                        ([[0], [0, 1]], f"roots must be a sequence of root indices {allowed}"
+                                        ", got [[0], [0, 1]]")):
         with pytest.raises(ParameterError) as caught:
             eigenvalue_slopes(equations, analysis, roots=roots)
         assert str(caught.value) == said

@@ -86,7 +86,11 @@ def _root_indices(roots, count: int) -> np.ndarray:
     """``roots`` checked as indices into ``count`` eigenvalues: integers from -count to
     count - 1 (a float, a bool or a bare integer is refused, not truncated or read as 0/1)."""
     allowed = f"from {-count} to {count - 1} (the analysis has {count} eigenvalues)"
-    if isinstance(roots, (str, bytes)) or np.ndim(roots) != 1:
+    try:
+        flat = not isinstance(roots, (str, bytes)) and np.ndim(roots) == 1
+    except ValueError:  # a ragged nesting, which numpy cannot shape
+        flat = False
+    if not flat:
         raise ParameterError(f"roots must be a sequence of root indices {allowed}, got "
                              f"{roots!r}")
     for root in roots:
