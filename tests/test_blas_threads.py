@@ -195,6 +195,21 @@ def test_scipy_loaded_in_a_block_gets_its_count_then_its_own_back():
     assert after[0] >= 1 and after == numpy_after  # both back to the default
 
 
+def test_scipy_loaded_after_a_nested_block_of_one_count_is_given_back_once():
+    """Two open blocks of one count, scipy loaded in the outer after the inner ended: the
+    outer block's end gives scipy's BLAS its own count back (the blocks were told apart by
+    equality, and the outer's end raised ValueError)."""
+    counts = _late("with bt.blas_threads(1):\n"
+                   "    with bt.blas_threads(1):\n"
+                   "        pass\n"
+                   "    bt.scipy_linalg(); inside = scipys()\n"
+                   "print([inside, scipys(), [p['num_threads'] for p in threadpool_info()"
+                   " if p['filepath'] in NUMPYS]])")
+    inside, after, numpy_after = counts
+    assert inside == [1]
+    assert after == numpy_after  # back to the default, as numpy's
+
+
 def test_a_time_response_runs_scipy_on_one_thread():
     threads = _late("from hingeless.interfaces.cli import main\n"
                     "try:\n"
@@ -222,3 +237,29 @@ def test_a_ground_resonance_runs_scipy_on_one_thread(case):
                     "import sys\n"
                     "print(scipys() if 'scipy.linalg' in sys.modules else None)")
     assert threads == [1]
+
+
+@pytest.mark.parametrize("method", ["scipy-Radau", "BDF"])
+def test_scipys_integrators_run_its_lu_on_the_limit(method):
+    """A time response by scipy.integrate's Radau or BDF (whose LU is scipy.linalg's):
+    scipy.integrate, imported when the response runs, after the limit, loads scipy's BLAS
+    with it; the LU must run on the limit's one thread, not on the default's (seen from
+    inside scipy's lu_factor, not at the end)."""
+    threads = _late("bt.limit_blas_threads(1)\n"
+                    "from hingeless.analyses import response\n"
+                    "seen = []\n"
+                    "integrator = response._integrator\n"
+                    "def spy(method):\n"
+                    "    cls = integrator(method)\n"
+                    "    import scipy.integrate._ivp.radau as r, scipy.integrate._ivp.bdf as b\n"
+                    "    for mod in (r, b):\n"
+                    "        def lu(*a, _lu=mod.lu_factor, **k):\n"
+                    "            seen.append(tuple(scipys()))\n"
+                    "            return _lu(*a, **k)\n"
+                    "        mod.lu_factor = lu\n"
+                    "    return cls\n"
+                    "response._integrator = spy\n"
+                    f"response.simulate('seed-eq15', 0.1, {{'tip_lag': 1e-3}}, duration=0.2, "
+                    f"method={method!r}, modes=2)\n"
+                    "print(sorted(set(seen)))")
+    assert threads == [(1,)]

@@ -10,8 +10,10 @@ user has chosen a number in the environment (:data:`USER_VARIABLES`); a sweep or
 from Python does the same for its own duration (:func:`one_blas_thread` on
 :func:`hingeless.studies.sweeps.run_sweep`) and gives the setting back. A library that
 runs the number asked for already is not told it again (:func:`_blas_to_change`: in a
-forked worker that would start OpenBLAS's thread pool anew). Results do not depend on it
-(the products are the same, bit for bit; tested).
+forked worker that would start OpenBLAS's thread pool anew). A lockstep's results do not
+depend on it (its products the same, bit for bit; tested); an LU of 100 rows or more
+(numpy's, a one-point equilibrium at N ≥ 33) and scipy's LU of a time response do, in their
+last digits, which is why scipy's BLAS gets the limit too.
 
 A BLAS library loaded after the limit was set is not limited by it: scipy's (its own
 OpenBLAS), which the package imports only where it is used (about 0.15 s of every start
@@ -109,7 +111,9 @@ def blas_threads(threads: int = 1):
     try:
         yield
     finally:
-        _blocks.remove(block)
+        # By identity: two open blocks of one count are equal lists (list.remove took the
+        # outer one, and then could not find the other).
+        del _blocks[next(k for k, open_block in enumerate(_blocks) if open_block is block)]
         for late in reversed(block[1]):  # the libraries first loaded in the block, first
             late.restore_original_limits()
         if limiter is not None:
