@@ -194,6 +194,20 @@ def test_newton_bisects_where_the_slope_is_not_a_number():
     assert abs(found - 0.2 ** (1.0 / 3.0)) <= 1e-8 and values[0] == 0.5 and len(values) <= 8
 
 
+@pytest.mark.parametrize("slope", [float("inf"), -float("inf")])
+def test_newton_takes_an_infinite_slope_as_none(slope):
+    """|f/f'| with f' = ±inf is 0, no estimate of the distance to the root: such a slope is
+    taken as none, as NaN is (bisection). Without slopes at the ends the first iterate is
+    the midpoint 0.5, which an infinite slope there would have accepted, 0.11 from the
+    root 0.61; it is found within the tolerance."""
+    def df(x):
+        return float("nan") if x in (0.0, 1.0) else slope
+
+    found, values, _ = _newton(lambda x: x - 0.61, df, 0.0, 1.0)
+    assert values[0] == 0.5
+    assert abs(found - 0.61) <= 1e-8 and all(0.0 < x < 1.0 for x in values)
+
+
 def test_newton_refuses_a_bracket_without_a_sign_change():
     from hingeless.errors import BracketError
     from hingeless.rootfinding import newton_steps

@@ -224,6 +224,8 @@ def newton_steps(low: float, high: float, f_low: float, f_high: float, xtol: flo
                 x, previous = step, abs(fx)
                 continue
         dx = yield "slope", x
+        if not np.isfinite(dx):  # no slope (NaN, ±inf: |f/f'| = 0 is no estimate): bisect
+            dx = 0.0
         if dx != 0 and abs(fx / dx) <= 0.25 * tolerance(x):
             return x
         step = x - fx / dx if dx != 0 else None
