@@ -263,3 +263,17 @@ def test_scipys_integrators_run_its_lu_on_the_limit(method):
                     f"method={method!r}, modes=2)\n"
                     "print(sorted(set(seen)))")
     assert threads == [(1,)]
+
+
+def test_a_pool_is_forked_after_a_late_blas_is_limited():
+    """scipy.optimize, imported after the command line's limit (the rotor analyses'),
+    loads scipy's BLAS on its default threads; a pool's workers forked from there would each
+    limit it themselves, starting its thread pool anew: process_pool limits it first."""
+    threads = _late("bt.limit_blas_threads(1); import scipy.optimize; late = scipys()\n"
+                    "from hingeless.studies.execution import process_pool\n"
+                    "pool = process_pool(1); pool.shutdown()\n"
+                    "print([late, scipys()])")
+    late, after = threads
+    if late == [1]:
+        pytest.skip("scipy's BLAS starts on one thread here (one CPU, or one shared BLAS)")
+    assert after == [1]

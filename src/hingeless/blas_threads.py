@@ -28,7 +28,7 @@ import functools
 import os
 
 __all__ = ["USER_VARIABLES", "limit_blas_threads", "blas_threads", "one_blas_thread",
-           "scipy_linalg"]
+           "limit_loaded_since", "scipy_linalg"]
 
 USER_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS",
                   "BLIS_NUM_THREADS")
@@ -131,6 +131,19 @@ def one_blas_thread(function):
     return wrapper
 
 
+def limit_loaded_since() -> None:
+    """Give a BLAS library loaded since :func:`limit_blas_threads` (scipy's own OpenBLAS,
+    which ``import scipy.optimize`` or ``scipy.integrate`` loads too) the process's count,
+    unless the environment chose or no limit was set. Called before a pool of workers is
+    forked (:func:`hingeless.studies.execution.process_pool`): a worker that had to limit
+    an inherited library itself would start its thread pool anew (:func:`_blas_to_change`)."""
+    if _process_threads is None or _chosen_in_environment():
+        return
+    blas = _blas_to_change(_process_threads)
+    if blas is not None:
+        blas.limit(limits=_process_threads, user_api="blas")
+
+
 _scipy_linalg = None
 
 
@@ -149,10 +162,7 @@ def scipy_linalg():
         import scipy.linalg
 
         if not _chosen_in_environment():
-            if _process_threads is not None:
-                blas = _blas_to_change(_process_threads)
-                if blas is not None:
-                    blas.limit(limits=_process_threads, user_api="blas")
+            limit_loaded_since()
             for block in _blocks:
                 blas = _blas_to_change(block[0])
                 if blas is not None:

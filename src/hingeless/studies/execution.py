@@ -29,7 +29,7 @@ from typing import Any
 
 from .. import resources
 from ..errors import ParameterError, SweepError
-from ..blas_threads import limit_blas_threads
+from ..blas_threads import limit_blas_threads, limit_loaded_since
 from ..heap import keep_freed_memory
 
 __all__ = ["SerialExecutor", "check_workers", "available_cpus", "default_workers",
@@ -214,6 +214,7 @@ def process_pool(workers: int) -> cf.ProcessPoolExecutor:
         Number of worker processes [-].
     """
     method = "fork" if sys.platform.startswith("linux") else "spawn"
+    limit_loaded_since()  # scipy's BLAS, loaded after the limit: limited before the fork
     return cf.ProcessPoolExecutor(max_workers=workers,
                                   mp_context=multiprocessing.get_context(method),
                                   initializer=_ignore_interrupts,
