@@ -244,8 +244,7 @@ def test_the_default_takes_no_more_workers_than_their_chunks_fit_in_memory(
     assert result.exit_code == 2
     assert result.stderr == (
         "hingeless: error: --workers 2: 2 chunks of 1 point in lockstep at once need about "
-        "400 MB of memory and 300 MB is available (80 % of it may be used): give --workers 1"
-        " or fewer\n")
+        "400 MB of memory and 300 MB is available (80 % of it may be used): give --workers 1\n")
     assert not serial.exists() and not (tmp_path / "one.nc.parts").exists()
     assert pools == []
     # Room for both: the default takes both CPUs again.

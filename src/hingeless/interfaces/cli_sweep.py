@@ -295,8 +295,9 @@ def _workers_refused(spec, workers: int, fit: int):
     from hingeless.errors import ResourceError
 
     smaller = ", or a smaller --chunk-size" if min(spec.chunk_points, spec.size) > 1 else ""
+    fewer = " or fewer" if fit > 1 else ""  # never fewer than 1
     return ResourceError(f"--workers {workers}: {_memory_text(spec, workers)}: give "
-                         f"--workers {fit} or fewer{smaller}")
+                         f"--workers {fit}{fewer}{smaller}")
 
 
 def _fewer_workers_note(spec, workers: int, fit: int) -> str:
