@@ -14,6 +14,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -168,3 +169,23 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     assert resumed.exit_code == 0, resumed.stderr
     assert f"resuming {out}: {kept} of 60 grid points are done and reused" in resumed.stderr
     assert out.exists() and not parts.exists()
+
+
+def test_cli_rotor_map_interrupted_says_so(tmp_path, monkeypatch):
+    """Ctrl-C (or SIGTERM, the same KeyboardInterrupt) in a rotor map: one line on stderr,
+    exit 130, no file."""
+    from hingeless.studies import rotor_map
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(rotor_map, "rotor_map", interrupt)
+    out = tmp_path / "map.nc"
+    result = CliRunner().invoke(app, [
+        "rotor", "--case", str(Path(__file__).resolve().parents[1] / "examples"
+                               / "ground-resonance-articulated.toml"), "--rpm", "180:280:3",
+        "--grid", "support_damping_x=1000:5000:2", "--out", str(out), "--workers", "1"])
+    assert result.exit_code == 130
+    assert result.stderr == ("hingeless: interrupted; nothing was written (a map is written "
+                             "once all its grid points are done)\n")
+    assert not out.exists()

@@ -56,6 +56,11 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
     bar = ProgressBar(_interactive() and not json_output)
     try:
         ds = rotor_map(rotor, axes, speeds, workers=workers, progress=bar)
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: said, as a sweep says what it kept
+        bar.close()
+        _err("hingeless: interrupted; nothing was written (a map is written once all its "
+             "grid points are done)")
+        raise
     finally:
         bar.close()
     if out is not None:
