@@ -331,3 +331,22 @@ def test_the_report_takes_one_worker_per_cpu_at_most_four(monkeypatch, tmp_path)
     with pytest.raises(KeyboardInterrupt):
         build.build_report(tmp_path / "r", quick=True)
     assert asked == [4, 3]  # one CPU: in this process
+
+
+def _die(spec, index):  # a worker killed (the system's OOM killer, a kill -9)
+    os._exit(1)
+
+
+def test_a_worker_killed_is_one_line_saying_what_is_kept(monkeypatch, pools, tmp_path):
+    import hingeless.studies.sweeps as sweeps
+
+    _cpus(monkeypatch, 2)
+    monkeypatch.setattr(sweeps, "run_chunk", _die)  # forked: the workers run it
+    out = tmp_path / "map.nc"
+    result = run(*SWEEP, "--out", str(out))
+    assert pools == [2] and result.exit_code == 2
+    assert result.stderr == (
+        "hingeless: error: a worker process ended abruptly (killed from outside, or by the "
+        f"system when memory ran out): 0 of 3 chunks (0 of 3 grid points) are kept in {out}"
+        ".parts; run the same command with --resume to continue (fewer --workers or a "
+        "smaller --chunk-size take less memory)\n")

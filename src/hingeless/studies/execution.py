@@ -25,6 +25,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from .. import resources
@@ -267,6 +268,11 @@ def shutdown_soon(pool: cf.Executor | None) -> Callable[[], None]:
     return manager.join if manager is not None else (lambda: pool.shutdown(wait=True))
 
 
+WORKER_LOST = ("a worker process ended abruptly (killed from outside, or by the system when "
+               "memory ran out)")
+"""The message of a study whose local worker process died (:func:`run_tasks`)."""
+
+
 def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]],
               on_result: Callable[[Any, Any], Any], window: int | None = None,
               retries: int = 3, while_waiting: Callable[[], Any] | None = None) -> None:
@@ -295,6 +301,8 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
     ------
     BaseException
         The first exception of a task (the tasks not yet ended are cancelled).
+    hingeless.errors.SweepError
+        If a worker process of a process pool ended abruptly (:data:`WORKER_LOST`).
     """
     window = len(tasks) if window is None else window
     pending: dict = {}
@@ -327,6 +335,8 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
                         raise
                     submit(position)
                     continue
+                except BrokenProcessPool as exc:  # a worker killed: one line, not a traceback
+                    raise SweepError(WORKER_LOST) from exc
                 on_result(tasks[position][0], result)
             refill()
     finally:
