@@ -591,6 +591,11 @@ def test_resume_after_the_sweep_table_changed_names_the_table(tmp_path):
         f"({case} [sweep]: theta (13 values, 0.0 to 0.3) there, theta (12 values, 0.0 to "
         f"0.3) here); to resume it give {case} [sweep] as it was, or choose another --out")
     case.write_text(table)
+    # The table's grid there, a --grid here: no --grid resumes it.
+    assert _refusal(command + ["--grid", "lag_frequency=0.6:1.5:25"]) == (
+        f"({case} [sweep] there (lag_frequency (24 values, 0.6 to 1.5)), --grid here "
+        "(lag_frequency (25 values, 0.6 to 1.5))); to resume it give no --grid, or choose "
+        "another --out")
     result = runner.invoke(app, command + ["--resume"])
     assert result.exit_code == 0, result.stderr
 

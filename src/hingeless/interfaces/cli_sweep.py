@@ -380,6 +380,22 @@ def _pair(stored, current, show=_value) -> tuple:
     return tuple("not given" if v is None else show(v) for v in (stored, current))
 
 
+def _table_axes(case_file: str):
+    """The axes of ``case_file``'s [sweep] table as a sweep's specification stores them
+    (``[[name, values], ...]``), or None where it has none or they cannot be read (read
+    only to tell where a refused ``--resume``'s grid came from)."""
+    from hingeless.errors import HingelessError
+    from hingeless.studies.grid import grid_from_table
+
+    try:
+        table = {key: value for key, value in load_case_file(case_file)[1].items()
+                 if key != "theta"}
+        axes = grid_from_table(table, f"{case_file} [sweep]")[0] if table else []
+    except (HingelessError, OSError):
+        return None
+    return [[axis.name, list(axis.values)] for axis in axes] or None
+
+
 def _difference(key, stored, current, given: _Given):
     """(What differs, in the command line's terms; what to give to resume it, or None)."""
     case_file = given.case if given.case_file else None
@@ -394,6 +410,8 @@ def _difference(key, stored, current, given: _Given):
 
             return describe_difference({key: stored}, {key: current}).replace(
                 "axes", "--grid", 1), "the same --grid"
+        if given.grid and case_file and _table_axes(case_file) == list(stored):
+            return (f"{case_file} [sweep] there ({there}), --grid here ({here})", "no --grid")
         if given.grid or not case_file:
             return f"--grid: {there} there, {here} here", "the same --grid"
         return (f"{case_file} [sweep]: {there} there, {here} here",
