@@ -244,8 +244,7 @@ def test_the_default_takes_no_more_workers_than_their_chunks_fit_in_memory(
     assert result.exit_code == 2
     assert result.stderr == (
         "hingeless: error: --workers 2: 2 chunks of 1 point in lockstep at once need about "
-        "400 MB of memory and 300 MB is available (80 % of it may be used): give --workers 1"
-        " or fewer\n")
+        "400 MB of memory and 300 MB is available (80 % of it may be used): give --workers 1\n")
     assert not serial.exists() and not (tmp_path / "one.nc.parts").exists()
     assert pools == []
     # Room for both: the default takes both CPUs again.
@@ -332,3 +331,22 @@ def test_the_report_takes_one_worker_per_cpu_at_most_four(monkeypatch, tmp_path)
     with pytest.raises(KeyboardInterrupt):
         build.build_report(tmp_path / "r", quick=True)
     assert asked == [4, 3]  # one CPU: in this process
+
+
+def _die(spec, index):  # a worker killed (the system's OOM killer, a kill -9)
+    os._exit(1)
+
+
+def test_a_worker_killed_is_one_line_saying_what_is_kept(monkeypatch, pools, tmp_path):
+    import hingeless.studies.sweeps as sweeps
+
+    _cpus(monkeypatch, 2)
+    monkeypatch.setattr(sweeps, "run_chunk", _die)  # forked: the workers run it
+    out = tmp_path / "map.nc"
+    result = run(*SWEEP, "--out", str(out))
+    assert pools == [2] and result.exit_code == 2
+    assert result.stderr == (
+        "hingeless: error: a worker process ended abruptly (killed from outside, or by the "
+        f"system when memory ran out): 0 of 3 chunks (0 of 3 grid points) are kept in {out}"
+        ".parts; run the same command with --resume to continue (fewer --workers or a "
+        "smaller --chunk-size take less memory)\n")

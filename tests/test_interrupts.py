@@ -14,6 +14,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -192,3 +193,23 @@ def test_a_second_sigterm_ends_the_command_at_once():
         assert signal.getsignal(signal.SIGTERM) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGTERM, original)
+
+
+def test_cli_rotor_map_interrupted_says_so(tmp_path, monkeypatch):
+    """Ctrl-C (or SIGTERM, the same KeyboardInterrupt) in a rotor map: one line on stderr,
+    exit 130, no file."""
+    from hingeless.studies import rotor_map
+
+    def interrupt(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(rotor_map, "rotor_map", interrupt)
+    out = tmp_path / "map.nc"
+    result = CliRunner().invoke(app, [
+        "rotor", "--case", str(Path(__file__).resolve().parents[1] / "examples"
+                               / "ground-resonance-articulated.toml"), "--rpm", "180:280:3",
+        "--grid", "support_damping_x=1000:5000:2", "--out", str(out), "--workers", "1"])
+    assert result.exit_code == 130
+    assert result.stderr == ("hingeless: interrupted; nothing was written (a map is written "
+                             "once all its grid points are done)\n")
+    assert not out.exists()

@@ -45,7 +45,7 @@ from hingeless.interfaces.cli_output import (
     _table,
 )
 from hingeless.errors import (DifferentSweepError, HingelessWarning, ParameterError,
-                              StoreError)
+                              StoreError, SweepError)
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
 from hingeless.validation import capped_workers, check_netcdf_file
 
@@ -179,7 +179,8 @@ def sweep_command(
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
     from hingeless.studies import sweeps
-    from hingeless.studies.execution import check_workers, default_workers, workers_in_memory
+    from hingeless.studies.execution import (WORKER_LOST, check_workers, default_workers,
+                                             workers_in_memory)
     from hingeless.studies.grid import check_chunk_points, chunk_bytes
 
     with _reported_errors():
@@ -259,6 +260,14 @@ def sweep_command(
                                                  workers_by_default=by_default)
         except DifferentSweepError as exc:  # named by the options and files typed
             raise StoreError(_different_sweep(exc, given)) from None
+        except SweepError as exc:
+            if str(exc) != WORKER_LOST:
+                raise
+            bar.close()
+            kept = ("nothing was kept (give --out to keep a sweep's chunks)" if out is None
+                    else _kept(spec, out))
+            raise SweepError(f"{exc}: {kept} (fewer --workers or a smaller --chunk-size take "
+                             "less memory)") from None
         except KeyboardInterrupt:
             bar.close()
             _err(_interrupted(spec, out))
@@ -295,8 +304,9 @@ def _workers_refused(spec, workers: int, fit: int):
     from hingeless.errors import ResourceError
 
     smaller = ", or a smaller --chunk-size" if min(spec.chunk_points, spec.size) > 1 else ""
+    fewer = " or fewer" if fit > 1 else ""  # never fewer than 1
     return ResourceError(f"--workers {workers}: {_memory_text(spec, workers)}: give "
-                         f"--workers {fit} or fewer{smaller}")
+                         f"--workers {fit}{fewer}{smaller}")
 
 
 def _fewer_workers_note(spec, workers: int, fit: int) -> str:
@@ -370,6 +380,22 @@ def _pair(stored, current, show=_value) -> tuple:
     return tuple("not given" if v is None else show(v) for v in (stored, current))
 
 
+def _table_axes(case_file: str):
+    """The axes of ``case_file``'s [sweep] table as a sweep's specification stores them
+    (``[[name, values], ...]``), or None where it has none or they cannot be read (read
+    only to tell where a refused ``--resume``'s grid came from)."""
+    from hingeless.errors import HingelessError
+    from hingeless.studies.grid import grid_from_table
+
+    try:
+        table = {key: value for key, value in load_case_file(case_file)[1].items()
+                 if key != "theta"}
+        axes = grid_from_table(table, f"{case_file} [sweep]")[0] if table else []
+    except (HingelessError, OSError):
+        return None
+    return [[axis.name, list(axis.values)] for axis in axes] or None
+
+
 def _difference(key, stored, current, given: _Given):
     """(What differs, in the command line's terms; what to give to resume it, or None)."""
     case_file = given.case if given.case_file else None
@@ -384,6 +410,8 @@ def _difference(key, stored, current, given: _Given):
 
             return describe_difference({key: stored}, {key: current}).replace(
                 "axes", "--grid", 1), "the same --grid"
+        if given.grid and case_file and _table_axes(case_file) == list(stored):
+            return (f"{case_file} [sweep] there ({there}), --grid here ({here})", "no --grid")
         if given.grid or not case_file:
             return f"--grid: {there} there, {here} here", "the same --grid"
         return (f"{case_file} [sweep]: {there} there, {here} here",
