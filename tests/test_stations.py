@@ -219,6 +219,36 @@ def test_check_memory_says_what_it_needs_and_what_is_available():
     assert resources.available_memory() is None or resources.available_memory() > 0
 
 
+@pytest.mark.parametrize("files, expected", [
+    # cgroup v2: 2 GB limit, 1.5 GB used of which 0.3 GB reclaimable page cache
+    ({"max": "2000000000\n", "current": "1500000000\n",
+      "stat": "anon 1200000000\ninactive_file 300000000\n"}, 800_000_000),
+    ({"max": "max\n", "current": "1500000000\n"}, None),  # v2 without a limit
+    ({"max": "2000000000\n", "current": "2500000000\n"}, 0),  # over it: nothing left
+    ({"v1limit": "9223372036854771712\n", "v1usage": "5\n"}, None),  # v1 "no limit"
+    ({"v1limit": "4000000000\n", "v1usage": "1000000000\n",
+      "v1stat": "cache 5\ntotal_inactive_file 200000000\n"}, 3_200_000_000),
+    ({}, None),  # no cgroup files (not Linux, or no memory controller)
+])
+def test_a_containers_memory_limit_caps_the_available_memory(tmp_path, monkeypatch, files,
+                                                            expected):
+    """In a memory-limited container /proc/meminfo shows the host's memory: the limit less
+    the usage (the reclaimable page cache counted free) is what a pass may take."""
+    from hingeless import resources
+
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    paths = tuple(tuple(str(tmp_path / n) for n in names) + (key,) for names, key in (
+        (("max", "current", "stat"), "inactive_file"),
+        (("v1limit", "v1usage", "v1stat"), "total_inactive_file")))
+    assert resources.container_memory(paths) == expected
+    monkeypatch.setattr(resources, "CGROUP_MEMORY", paths)
+    got = resources.available_memory()
+    monkeypatch.setattr(resources, "CGROUP_MEMORY", ())  # the host's figure alone
+    host = resources.available_memory()
+    assert got == (host if expected is None else min(host, expected))
+
+
 def _traced_peaks(eqs) -> list:
     """The traced peak bytes (tracemalloc counts numpy's buffers) of the linearization and
     of the linearization with the thrust, with ∂/∂θ, of three points at θ = 0.2."""

@@ -18,8 +18,9 @@ import os
 
 from .errors import ResourceError
 
-__all__ = ["LIVE_ARRAYS", "TABLE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION",
-           "jet_bytes", "table_bytes", "available_memory", "check_memory", "describe_bytes"]
+__all__ = ["CGROUP_MEMORY", "NO_MEMORY_LIMIT", "container_memory", "LIVE_ARRAYS",
+           "TABLE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION", "jet_bytes",
+           "table_bytes", "available_memory", "check_memory", "describe_bytes"]
 
 LIVE_ARRAYS = 30
 """(P, D, G) float arrays alive at the peak of a jet pass, rounded up (tracemalloc: 23.9–24.8
@@ -71,21 +72,79 @@ def table_bytes(nodes: int, size: int) -> int:
     return int(TABLE_ARRAYS * 8 * int(nodes) * (int(size) + 1))
 
 
+CGROUP_MEMORY = (("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current",
+                  "/sys/fs/cgroup/memory.stat", "inactive_file"),
+                 ("/sys/fs/cgroup/memory/memory.limit_in_bytes",
+                  "/sys/fs/cgroup/memory/memory.usage_in_bytes",
+                  "/sys/fs/cgroup/memory/memory.stat", "total_inactive_file"))
+"""Where a Linux container's memory limit is read: cgroup v2's, then v1's (limit, usage,
+the statistics file and its reclaimable page cache's key)."""
+
+NO_MEMORY_LIMIT = 1 << 60
+"""A cgroup limit at or above this is none (v1 writes 2^63 rounded to pages) [bytes]."""
+
+
+def _read_int(path: str) -> int | None:
+    try:
+        with open(path, encoding="ascii") as file:
+            text = file.read().strip()
+    except OSError:
+        return None
+    try:
+        return int(text)
+    except ValueError:
+        return None  # "max" (no limit) or unreadable
+
+
+def container_memory(paths=None) -> int | None:
+    """Memory a Linux container's cgroup limit leaves to a new allocation: the limit less the
+    usage, the reclaimable page cache (inactive files) counted as free; None without a limit
+    or where none can be read [bytes]; ``paths``: the files (default :data:`CGROUP_MEMORY`)."""
+    for limit_path, usage_path, stat_path, cache_key in (CGROUP_MEMORY if paths is None
+                                                          else paths):
+        limit = _read_int(limit_path)
+        if limit is None or limit >= NO_MEMORY_LIMIT:
+            if os.path.exists(limit_path):
+                return None  # this version's file, without a limit
+            continue
+        usage = _read_int(usage_path) or 0
+        cache = 0
+        try:
+            with open(stat_path, encoding="ascii") as stat:
+                for line in stat:
+                    key, _, value = line.partition(" ")
+                    if key == cache_key:
+                        cache = int(value)
+                        break
+        except (OSError, ValueError):
+            pass
+        return max(0, limit - usage + min(cache, usage))
+    return None
+
+
 def available_memory() -> int | None:
     """Memory available to a new allocation without swapping: ``MemAvailable`` of
-    /proc/meminfo, else the free physical pages (``os.sysconf``); None if neither is known
-    [bytes]."""
+    /proc/meminfo, else the free physical pages (``os.sysconf``), at most what a Linux
+    container's memory limit leaves (:func:`container_memory`: the host's figure is not the
+    container's); None if none is known [bytes]."""
+    host = None
     try:
         with open("/proc/meminfo", encoding="ascii") as meminfo:
             for line in meminfo:
                 if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
+                    host = int(line.split()[1]) * 1024
+                    break
     except (OSError, ValueError, IndexError):
         pass
-    try:
-        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
-    except (AttributeError, ValueError, OSError):
-        return None
+    if host is None:
+        try:
+            host = int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+        except (AttributeError, ValueError, OSError):
+            host = None
+    container = container_memory()
+    if container is None:
+        return host
+    return container if host is None else min(host, container)
 
 
 def describe_bytes(count: float) -> str:
