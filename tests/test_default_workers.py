@@ -13,24 +13,16 @@ import os
 
 import pytest
 import xarray as xr
-from typer.testing import CliRunner
 
 import hingeless.studies.execution as execution
-from hingeless.interfaces.cli import app
 
-runner = CliRunner()
+from cli_run import run  # noqa: E402
 
 # Three chunks of one point each: a default of two or more workers makes a pool.
 SWEEP = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002,0.003", "--critical",
          "--theta", "0:0.05", "--chunk-size", "1"]
 
 
-def run(*args: str):
-    result = runner.invoke(app, list(args))
-    assert "Traceback" not in result.stdout + result.stderr, result.stderr
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        repr(result.exception))
-    return result
 
 
 @pytest.fixture
@@ -315,7 +307,9 @@ def test_the_rotor_map_without_workers_runs_one_per_cpu_and_writes_the_same_file
 
 
 def test_the_report_takes_one_worker_per_cpu_at_most_four(monkeypatch, tmp_path):
-    from hingeless.studies.seed_report import build
+    """The report's default: one worker per CPU, at most 4, one CPU in this process; an
+    explicit count is capped at its tasks."""
+    from hingeless.studies.seed_report import ReportSettings, build, tasks
 
     asked = []
     monkeypatch.setattr(execution, "process_pool",
@@ -331,6 +325,9 @@ def test_the_report_takes_one_worker_per_cpu_at_most_four(monkeypatch, tmp_path)
     with pytest.raises(KeyboardInterrupt):
         build.build_report(tmp_path / "r", quick=True)
     assert asked == [4, 3]  # one CPU: in this process
+    with pytest.raises(KeyboardInterrupt):
+        build.build_report(tmp_path / "r", quick=True, workers=100000)
+    assert asked[2] <= len(tasks.report_tasks(ReportSettings.quick_preset()))
 
 
 def _die(spec, index):  # a worker killed (the system's OOM killer, a kill -9)

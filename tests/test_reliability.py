@@ -62,19 +62,12 @@ def test_python_api_accepts_numpy_pitch_values():
 
 # --------------------------------------------------------------------------- CLI helpers
 
-from typer.testing import CliRunner  # noqa: E402
 
 from hingeless.interfaces.cli import app  # noqa: E402
 
-runner = CliRunner()
+from cli_run import run, runner  # noqa: E402
 
 
-def run(*args: str):
-    result = runner.invoke(app, list(args))
-    assert "Traceback" not in result.stdout + result.stderr, result.stderr
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        repr(result.exception))
-    return result
 
 
 def assert_error(result, *words: str) -> None:
@@ -333,22 +326,6 @@ def test_a_store_that_cannot_be_opened_is_the_error_alone_without_the_capped_not
     assert result.stderr == (f"hingeless: resuming {out}: 3 of 3 grid points are done and "
                              "reused\n")
     assert recorded_pools == [3]  # nothing computed again
-
-
-def test_report_caps_its_workers(monkeypatch, tmp_path):
-    import concurrent.futures as cf
-
-    import hingeless.studies.execution as execution
-    from hingeless.studies.seed_report import ReportSettings, build, tasks
-
-    asked = []
-    monkeypatch.setattr(execution, "process_pool",
-                        lambda w: asked.append(w) or cf.ThreadPoolExecutor(1))
-    monkeypatch.setattr(build, "_run", lambda tasks, pool, *a, **k: (_ for _ in ()).throw(
-        KeyboardInterrupt))
-    with pytest.raises(KeyboardInterrupt):
-        build.build_report(tmp_path / "r", quick=True, workers=100000)
-    assert asked and asked[0] <= len(tasks.report_tasks(ReportSettings.quick_preset()))
 
 
 # --------------------------------------------------------------------------- item 6: validity
