@@ -378,6 +378,10 @@ def test_command_reads_the_case_files_sweep_table(tmp_path):
     data = json.loads(run("--case", str(path), "--grid", "precone=0,0.1", "--json").stdout)
     assert data["grid"] == {"precone": [0.0, 0.1]} and data["theta"] == [0.0, 0.1, 0.2]
     assert_error(run("--case", str(path), "--json"), "4000000 grid points", "at most 1000000")
+    # ... but a name that cannot be an axis is still said.
+    path.write_text('base = "seed-fig2"\nmodes = 2\n[sweep]\nkapa = [0.001, 0.002]\n')
+    assert_error(run("--case", str(path), "--grid", "precone=0,0.1", "--json"),
+                 "soft.toml [sweep] kapa", "did you mean 'kappa'")
 
 
 @pytest.mark.parametrize("args, words", [

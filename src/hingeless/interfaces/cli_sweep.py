@@ -498,14 +498,15 @@ def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
     from hingeless.studies import sweeps
-    from hingeless.studies.grid import parse_grids
+    from hingeless.studies.grid import check_table_names, parse_grids
 
     resolved = _case(case, settings, model, vacuum)
     table = {}
     if case not in BUILTIN_CASES:
         table = load_case_file(case)[1]
     source = f"{case} [sweep]"
-    if grid:  # --grid replaces the table's axes: only its theta is read
+    if grid:  # --grid replaces the table's axes: only its theta is read, their names checked
+        check_table_names(table, source)
         table = {key: value for key, value in table.items() if key == "theta"}
     table_axes, table_theta = sweeps.grid_from_table(table, source) if table else ([], None)
     axes = parse_grids(grid) if grid else table_axes

@@ -30,7 +30,7 @@ from ..validation import decimal_range
 __all__ = ["Axis", "SweepSpec", "parse_grid", "parse_grids", "grid_from_table", "make_spec",
            "check_chunk_points", "DEFAULT_THETA_RANGE", "PARAMETER_UNITS", "SPEED_AXIS",
            "LOCKSTEP_CHUNK", "CRITICAL_CHUNK", "SWITCH_OPTIONS", "MAX_SWEEP_POINTS",
-           "chunk_bytes"]
+           "chunk_bytes", "check_table_names"]
 
 DEFAULT_THETA_RANGE = (0.0, 0.6)
 """Default search range of the critical pitch [rad]."""
@@ -331,6 +331,14 @@ def parse_grids(specs: Sequence[str]) -> list:
     read = [_read_grid(spec) for spec in specs]
     _check_grid_size(read, "--grid")
     return [axis.axis() for axis in read]
+
+
+def check_table_names(table: Mapping[str, Any], source: str = "[sweep]") -> None:
+    """Refuse a ``[sweep]`` table's axis that cannot be one, without reading any value: the
+    check of a table whose axes ``--grid`` replaces (a misspelt name is still said)."""
+    for name in table:
+        if name != "theta":
+            _check_axis_name(name, f"{source} {name}")
 
 
 def grid_from_table(table: Mapping[str, Any], source: str = "[sweep]"):
