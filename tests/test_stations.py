@@ -224,6 +224,8 @@ def test_check_memory_says_what_it_needs_and_what_is_available():
     ({"max": "2000000000\n", "current": "1500000000\n",
       "stat": "anon 1200000000\ninactive_file 300000000\n"}, 800_000_000),
     ({"max": "max\n", "current": "1500000000\n"}, None),  # v2 without a limit
+    ({"max": "max\n", "v1limit": "4000000000\n", "v1usage": "1000000000\n"},
+     3_000_000_000),  # the first folder without a limit, the next with one: that one
     ({"max": "2000000000\n", "current": "2500000000\n"}, 0),  # over it: nothing left
     ({"v1limit": "9223372036854771712\n", "v1usage": "5\n"}, None),  # v1 "no limit"
     ({"v1limit": "4000000000\n", "v1usage": "1000000000\n",
@@ -374,3 +376,23 @@ def test_blades_of_one_basis_share_its_tables():
     for name in a._tables._fields:  # every table, not a copy of it
         assert getattr(a._tables, name) is getattr(b._tables, name), name
     assert not a._tables.projection.flags.writeable
+
+
+def test_the_cgroup_folders_are_the_processs_own_then_the_roots(tmp_path):
+    """/proc/self/cgroup names the process's cgroup (a batch job's, a service's); a
+    container's namespace shows "/", its own root."""
+    from hingeless import resources
+
+    membership = tmp_path / "cgroup"
+    membership.write_text("12:memory:/slurm/job_7\n4:cpu,cpuacct:/slurm/job_7\n"
+                          "0::/user.slice/job.scope\n")
+    root = str(tmp_path)
+    assert resources.cgroup_folders("memory", root, str(membership)) == (
+        [f"{root}/user.slice/job.scope", root], [f"{root}/memory/slurm/job_7", f"{root}/memory"])
+    assert resources.cgroup_folders("cpu", root, str(membership))[1] == [
+        f"{root}/cpu/slurm/job_7", f"{root}/cpu"]
+    membership.write_text("0::/\n")  # a container's own namespace
+    assert resources.cgroup_folders("memory", root, str(membership)) == (
+        [root], [f"{root}/memory"])
+    assert resources.cgroup_folders("memory", root, str(tmp_path / "none")) == (
+        [root], [f"{root}/memory"])

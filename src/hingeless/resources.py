@@ -18,7 +18,8 @@ import os
 
 from .errors import ResourceError
 
-__all__ = ["CGROUP_MEMORY", "NO_MEMORY_LIMIT", "container_memory", "LIVE_ARRAYS",
+__all__ = ["CGROUP_ROOT", "CGROUP_MEMORY", "NO_MEMORY_LIMIT", "cgroup_folders",
+           "container_memory", "LIVE_ARRAYS",
            "TABLE_ARRAYS", "BATCH_BUDGET", "CHECKED_ABOVE", "SAFE_FRACTION", "jet_bytes",
            "table_bytes", "available_memory", "check_memory", "describe_bytes"]
 
@@ -72,13 +73,50 @@ def table_bytes(nodes: int, size: int) -> int:
     return int(TABLE_ARRAYS * 8 * int(nodes) * (int(size) + 1))
 
 
-CGROUP_MEMORY = (("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current",
-                  "/sys/fs/cgroup/memory.stat", "inactive_file"),
-                 ("/sys/fs/cgroup/memory/memory.limit_in_bytes",
-                  "/sys/fs/cgroup/memory/memory.usage_in_bytes",
-                  "/sys/fs/cgroup/memory/memory.stat", "total_inactive_file"))
-"""Where a Linux container's memory limit is read: cgroup v2's, then v1's (limit, usage,
-the statistics file and its reclaimable page cache's key)."""
+CGROUP_ROOT = "/sys/fs/cgroup"
+"""Where the cgroup hierarchies are mounted (v2 there, v1 one folder per controller)."""
+
+CGROUP_MEMORY = None
+"""The files a Linux container's memory limit is read from, as (limit, usage, statistics,
+the statistics' reclaimable page-cache key) in order, the first with a limit counting;
+None: this process's own cgroup's, then its hierarchy's root (:func:`cgroup_folders`), in
+cgroup v2 (``memory.max``) and v1 (``memory.limit_in_bytes``)."""
+
+
+def cgroup_folders(controller: str, root: str | None = None,
+                   membership: str = "/proc/self/cgroup") -> tuple[list, list]:
+    """This process's cgroup folders for ``controller`` (``"memory"``, ``"cpu"``): (the v2
+    folders, the v1 folders), each its own cgroup's first (read from ``membership``, where a
+    batch job's or a service's cgroup shows), then the hierarchy's root (what a container's
+    namespace shows as its own) [paths]."""
+    root = CGROUP_ROOT if root is None else root
+    own_v2 = own_v1 = None
+    try:
+        with open(membership, encoding="utf-8") as file:
+            for line in file:
+                ident, controllers, path = (line.rstrip("\n").split(":", 2) + ["", ""])[:3]
+                if ident == "0" and controllers == "":
+                    own_v2 = path
+                elif controller in controllers.split(","):
+                    own_v1 = path
+    except OSError:
+        pass
+
+    def folders(base, own):
+        found = [] if own in (None, "", "/") else [os.path.join(base, own.lstrip("/"))]
+        return found + [base]
+
+    return folders(root, own_v2), folders(os.path.join(root, controller), own_v1)
+
+
+def _memory_files() -> tuple:
+    v2, v1 = cgroup_folders("memory")
+    return (tuple((os.path.join(f, "memory.max"), os.path.join(f, "memory.current"),
+                   os.path.join(f, "memory.stat"), "inactive_file") for f in v2)
+            + tuple((os.path.join(f, "memory.limit_in_bytes"),
+                     os.path.join(f, "memory.usage_in_bytes"),
+                     os.path.join(f, "memory.stat"), "total_inactive_file") for f in v1))
+
 
 NO_MEMORY_LIMIT = 1 << 60
 """A cgroup limit at or above this is none (v1 writes 2^63 rounded to pages) [bytes]."""
@@ -97,16 +135,16 @@ def _read_int(path: str) -> int | None:
 
 
 def container_memory(paths=None) -> int | None:
-    """Memory a Linux container's cgroup limit leaves to a new allocation: the limit less the
-    usage, the reclaimable page cache (inactive files) counted as free; None without a limit
-    or where none can be read [bytes]; ``paths``: the files (default :data:`CGROUP_MEMORY`)."""
-    for limit_path, usage_path, stat_path, cache_key in (CGROUP_MEMORY if paths is None
-                                                          else paths):
+    """Memory a Linux container's (or a batch job's) cgroup limit leaves to a new
+    allocation: the limit less the usage, the reclaimable page cache (inactive files)
+    counted as free; None without a limit or where none can be read [bytes]; ``paths``: the
+    files (default :data:`CGROUP_MEMORY`), the first with a limit counting."""
+    if paths is None:
+        paths = _memory_files() if CGROUP_MEMORY is None else CGROUP_MEMORY
+    for limit_path, usage_path, stat_path, cache_key in paths:
         limit = _read_int(limit_path)
         if limit is None or limit >= NO_MEMORY_LIMIT:
-            if os.path.exists(limit_path):
-                return None  # this version's file, without a limit
-            continue
+            continue  # no file, "max", or v1's "no limit"
         usage = _read_int(usage_path) or 0
         cache = 0
         try:

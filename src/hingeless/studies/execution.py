@@ -102,17 +102,27 @@ def check_workers(workers, name: str = "workers") -> int | None:
     return workers
 
 
-CGROUP_QUOTAS = (("/sys/fs/cgroup/cpu.max", None),
-                 ("/sys/fs/cgroup/cpu/cpu.cfs_quota_us", "/sys/fs/cgroup/cpu/cpu.cfs_period_us"))
-"""Where a Linux container's CPU quota is read (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or
-"max PERIOD"; cgroup v1's quota and period files, a quota of -1 for none)."""
+CGROUP_QUOTAS = None
+"""The files a Linux container's CPU quota is read from, as (file, period file or None) in
+order, the first with a quota counting (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or "max
+PERIOD"; v1's quota and period files, a quota of -1 for none); None: this process's own
+cgroup's, then its hierarchy's root (:func:`hingeless.resources.cgroup_folders`)."""
+
+
+def _quota_files() -> tuple:
+    v2, v1 = resources.cgroup_folders("cpu")
+    return (tuple((os.path.join(f, "cpu.max"), None) for f in v2)
+            + tuple((os.path.join(f, "cpu.cfs_quota_us"), os.path.join(f, "cpu.cfs_period_us"))
+                    for f in v1))
 
 
 def cpu_quota(paths=None) -> int | None:
     """The CPUs a Linux container's cgroup quota allows this process, rounded up (a quota of
     1.5 CPUs: 2), or None without a quota or where none can be read [-]; ``paths``: the
     files to read (default :data:`CGROUP_QUOTAS`)."""
-    for first, second in CGROUP_QUOTAS if paths is None else paths:
+    if paths is None:
+        paths = _quota_files() if CGROUP_QUOTAS is None else CGROUP_QUOTAS
+    for first, second in paths:
         try:
             with open(first) as file:
                 fields = file.read().split()
@@ -121,15 +131,12 @@ def cpu_quota(paths=None) -> int | None:
                     fields = fields[:1] + file.read().split()[:1]
         except OSError:
             continue
-        if len(fields) < 2 or fields[0] in ("max", "-1"):
-            return None
         try:
             quota, period = int(fields[0]), int(fields[1])
-        except ValueError:
-            return None
-        if quota > 0 and period > 0:
+        except (ValueError, IndexError):
+            continue  # "max" (no quota), or not a quota
+        if quota > 0 and period > 0:  # v1's -1: no quota
             return max(1, -(-quota // period))
-        return None
     return None
 
 
