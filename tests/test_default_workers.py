@@ -64,6 +64,8 @@ def _no_quota(monkeypatch):
     ({"cpu.max": "max 100000\n"}, None),            # no quota
     ({"quota": "300000\n", "period": "100000\n"}, 3),  # cgroup v1
     ({"quota": "-1\n", "period": "100000\n"}, None),   # v1 without a quota
+    ({"cpu.max": "400000 100000\n", "quota": "200000\n", "period": "100000\n"},
+     2),                                            # the least quota of the folders
     ({"cpu.max": "garbled\n"}, None),
     ({}, None),                                       # no cgroup files (not Linux)
 ])

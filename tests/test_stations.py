@@ -227,6 +227,8 @@ def test_check_memory_says_what_it_needs_and_what_is_available():
     ({"max": "max\n", "v1limit": "4000000000\n", "v1usage": "1000000000\n"},
      3_000_000_000),  # the first folder without a limit, the next with one: that one
     ({"max": "2000000000\n", "current": "2500000000\n"}, 0),  # over it: nothing left
+    ({"max": "5000000000\n", "current": "1000000000\n", "v1limit": "2000000000\n",
+      "v1usage": "500000000\n"}, 1_500_000_000),  # a looser own limit: the parent's counts
     ({"v1limit": "9223372036854771712\n", "v1usage": "5\n"}, None),  # v1 "no limit"
     ({"v1limit": "4000000000\n", "v1usage": "1000000000\n",
       "v1stat": "cache 5\ntotal_inactive_file 200000000\n"}, 3_200_000_000),
@@ -379,8 +381,8 @@ def test_blades_of_one_basis_share_its_tables():
 
 
 def test_the_cgroup_folders_are_the_processs_own_then_the_roots(tmp_path):
-    """/proc/self/cgroup names the process's cgroup (a batch job's, a service's); a
-    container's namespace shows "/", its own root."""
+    """/proc/self/cgroup names the process's cgroup (a batch job's, a service's), whose
+    ancestors' limits hold for it too; a container's namespace shows "/", its own root."""
     from hingeless import resources
 
     membership = tmp_path / "cgroup"
@@ -388,9 +390,12 @@ def test_the_cgroup_folders_are_the_processs_own_then_the_roots(tmp_path):
                           "0::/user.slice/job.scope\n")
     root = str(tmp_path)
     assert resources.cgroup_folders("memory", root, str(membership)) == (
-        [f"{root}/user.slice/job.scope", root], [f"{root}/memory/slurm/job_7", f"{root}/memory"])
+        [f"{root}/user.slice/job.scope", f"{root}/user.slice", root],
+        [f"{root}/memory/slurm/job_7", f"{root}/memory/slurm", f"{root}/memory"])
     assert resources.cgroup_folders("cpu", root, str(membership))[1] == [
-        f"{root}/cpu/slurm/job_7", f"{root}/cpu"]
+        f"{root}/cpu/slurm/job_7", f"{root}/cpu/slurm", f"{root}/cpu"]
+    membership.write_text("0::/../outside\n")  # outside the namespace's root: the root
+    assert resources.cgroup_folders("memory", root, str(membership))[0] == [root]
     membership.write_text("0::/\n")  # a container's own namespace
     assert resources.cgroup_folders("memory", root, str(membership)) == (
         [root], [f"{root}/memory"])

@@ -78,8 +78,9 @@ CGROUP_ROOT = "/sys/fs/cgroup"
 
 CGROUP_MEMORY = None
 """The files a Linux container's memory limit is read from, as (limit, usage, statistics,
-the statistics' reclaimable page-cache key) in order, the first with a limit counting;
-None: this process's own cgroup's, then its hierarchy's root (:func:`cgroup_folders`), in
+the statistics' reclaimable page-cache key), the least that a limit leaves counting;
+None: this process's own cgroup's, its ancestors' and its hierarchy's root
+(:func:`cgroup_folders`), in
 cgroup v2 (``memory.max``) and v1 (``memory.limit_in_bytes``)."""
 
 
@@ -87,7 +88,8 @@ def cgroup_folders(controller: str, root: str | None = None,
                    membership: str = "/proc/self/cgroup") -> tuple[list, list]:
     """This process's cgroup folders for ``controller`` (``"memory"``, ``"cpu"``): (the v2
     folders, the v1 folders), each its own cgroup's first (read from ``membership``, where a
-    batch job's or a service's cgroup shows), then the hierarchy's root (what a container's
+    batch job's or a service's cgroup shows), then its ancestors' (a limit set on a job
+    holds for its steps' cgroups below it) up to the hierarchy's root (what a container's
     namespace shows as its own) [paths]."""
     root = CGROUP_ROOT if root is None else root
     own_v2 = own_v1 = None
@@ -103,8 +105,11 @@ def cgroup_folders(controller: str, root: str | None = None,
         pass
 
     def folders(base, own):
-        found = [] if own in (None, "", "/") else [os.path.join(base, own.lstrip("/"))]
-        return found + [base]
+        parts = [] if own is None else [part for part in own.split("/") if part]
+        if ".." in parts:  # a cgroup outside the namespace's root: the root alone
+            parts = []
+        return [os.path.join(base, *parts[:depth]) for depth in range(len(parts), 0, -1)] \
+            + [base]
 
     return folders(root, own_v2), folders(os.path.join(root, controller), own_v1)
 
@@ -138,9 +143,11 @@ def container_memory(paths=None) -> int | None:
     """Memory a Linux container's (or a batch job's) cgroup limit leaves to a new
     allocation: the limit less the usage, the reclaimable page cache (inactive files)
     counted as free; None without a limit or where none can be read [bytes]; ``paths``: the
-    files (default :data:`CGROUP_MEMORY`), the first with a limit counting."""
+    files (default :data:`CGROUP_MEMORY`), the least that any limit leaves counting (a
+    cgroup's own limit may be looser than its parent's)."""
     if paths is None:
         paths = _memory_files() if CGROUP_MEMORY is None else CGROUP_MEMORY
+    left = []
     for limit_path, usage_path, stat_path, cache_key in paths:
         limit = _read_int(limit_path)
         if limit is None or limit >= NO_MEMORY_LIMIT:
@@ -156,8 +163,8 @@ def container_memory(paths=None) -> int | None:
                         break
         except (OSError, ValueError):
             pass
-        return max(0, limit - usage + min(cache, usage))
-    return None
+        left.append(max(0, limit - usage + min(cache, usage)))
+    return min(left, default=None)
 
 
 def available_memory() -> int | None:

@@ -104,9 +104,10 @@ def check_workers(workers, name: str = "workers") -> int | None:
 
 CGROUP_QUOTAS = None
 """The files a Linux container's CPU quota is read from, as (file, period file or None) in
-order, the first with a quota counting (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or "max
+order, the least quota counting (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or "max
 PERIOD"; v1's quota and period files, a quota of -1 for none); None: this process's own
-cgroup's, then its hierarchy's root (:func:`hingeless.resources.cgroup_folders`)."""
+cgroup's, its ancestors' and its hierarchy's root
+(:func:`hingeless.resources.cgroup_folders`)."""
 
 
 def _quota_files() -> tuple:
@@ -119,9 +120,11 @@ def _quota_files() -> tuple:
 def cpu_quota(paths=None) -> int | None:
     """The CPUs a Linux container's cgroup quota allows this process, rounded up (a quota of
     1.5 CPUs: 2), or None without a quota or where none can be read [-]; ``paths``: the
-    files to read (default :data:`CGROUP_QUOTAS`)."""
+    files to read (default :data:`CGROUP_QUOTAS`), the least quota counting (a cgroup's
+    own may be looser than its parent's)."""
     if paths is None:
         paths = _quota_files() if CGROUP_QUOTAS is None else CGROUP_QUOTAS
+    quotas = []
     for first, second in paths:
         try:
             with open(first) as file:
@@ -136,8 +139,8 @@ def cpu_quota(paths=None) -> int | None:
         except (ValueError, IndexError):
             continue  # "max" (no quota), or not a quota
         if quota > 0 and period > 0:  # v1's -1: no quota
-            return max(1, -(-quota // period))
-    return None
+            quotas.append(max(1, -(-quota // period)))
+    return min(quotas, default=None)
 
 
 def available_cpus() -> int:
