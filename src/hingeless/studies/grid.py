@@ -274,16 +274,23 @@ def _read_grid(spec: str) -> _AxisText:
     raise _grid_error("a range needs exactly START:STOP:COUNT", spec)
 
 
+def _refuse_large(counts: Sequence[int], where: str) -> None:
+    """Refuse a grid of axes of ``counts`` values of more than :data:`MAX_SWEEP_POINTS`
+    points, the message naming ``where``."""
+    size = math.prod(counts)
+    if size > MAX_SWEEP_POINTS:
+        raise ParameterError(f"{where}: {size} grid points "
+                             f"({' x '.join(str(count) for count in counts)}); at most "
+                             f"{MAX_SWEEP_POINTS}")
+
+
 def _check_grid_size(axes: Sequence[_AxisText], where: str) -> None:
     """Refuse a grid of more than :data:`MAX_SWEEP_POINTS` points before any of its values
     is laid out or checked (an unknown name among its axes is said first)."""
-    size = math.prod(axis.count for axis in axes)
-    if size > MAX_SWEEP_POINTS:
+    if math.prod(axis.count for axis in axes) > MAX_SWEEP_POINTS:
         for axis in axes:
             _check_axis_name(axis.name, axis.where)
-        counts = " x ".join(str(axis.count) for axis in axes)
-        raise ParameterError(f"{where}: {size} grid points ({counts}); at most "
-                             f"{MAX_SWEEP_POINTS}")
+        _refuse_large([axis.count for axis in axes], where)
 
 
 def parse_grid(spec: str) -> Axis:
@@ -651,11 +658,7 @@ def make_spec(case: Case, axes: Sequence[Axis], thetas=None, *, critical: bool =
     for axis in axes:
         if not isinstance(axis, Axis):
             raise ParameterError(f"grid axes must be Axis objects, got {axis!r}")
-    size = math.prod(len(axis) for axis in axes)
-    if size > MAX_SWEEP_POINTS:
-        counts = " x ".join(str(len(axis)) for axis in axes)
-        raise ParameterError(f"--grid: {size} grid points ({counts}); at most "
-                             f"{MAX_SWEEP_POINTS}")
+    _refuse_large([len(axis) for axis in axes], "--grid")
     if critical:
         start, stop = DEFAULT_THETA_RANGE if theta_range is None else theta_range
         start, stop = float(start), float(stop)
