@@ -36,6 +36,7 @@ import numpy as np
 
 from hingeless.errors import CaseFileError, ParameterError
 
+from .dimensional import MAX_CASE_BLADES
 from .parameters import BLADE_FIELDS, OPTIONS_FIELDS, Case, case_from_file_data
 
 __all__ = [
@@ -57,8 +58,9 @@ __all__ = [
     "is_rotor_case_file",
 ]
 
-#: The largest number of blades a rotor case may have.
-MAX_BLADES = 20
+#: The largest number of blades a rotor case may have: a case's ``[rotor]`` table's
+#: (:data:`hingeless.model.dimensional.MAX_CASE_BLADES`), one number for both.
+MAX_BLADES = MAX_CASE_BLADES
 
 #: The fastest rotor speed of a case or a sweep [rpm]: no rotor runs near it, and far
 #: above it the hub's Ω² terms overflow (a speed of 1e300 rpm was an OverflowError).
