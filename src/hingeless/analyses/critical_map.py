@@ -123,11 +123,12 @@ def _either_way(seeds) -> list:
 
 def _landings(outcome, thetas, known=None) -> tuple:
     """:func:`~hingeless.analyses.critical.landings_of` of a finished outcome, kept in
-    ``known`` (by the outcome's identity: a point searched again has a new outcome)."""
+    ``known`` (by the outcome's identity: a point searched again has a new outcome; the
+    entry holds its outcome, so no other object takes that identity while it is kept)."""
     if known is None:
         return landings_of(outcome, thetas)
     hit = known.get(id(outcome))
-    if hit is None or hit[0] is not outcome:
+    if hit is None:
         hit = known[id(outcome)] = (outcome, landings_of(outcome, thetas))
     return hit[1]
 
