@@ -111,7 +111,10 @@ def _newton_step(jacobian, residual):
     ``scipy.linalg.lu_solve(lu_factor(J), −R)`` gave, checked on every Newton step of the
     one-point analyses and on random matrices of 1 to 200 rows (for 100 rows and more, N ≥
     33, only with one BLAS thread, every command's: numpy's OpenBLAS splits such a getrf
-    between its threads and rounds otherwise). A chord step factorizes its Jacobian again,
+    between its threads and rounds otherwise), on this project's machine: numpy and scipy
+    ship their own OpenBLAS builds, whose kernels for another CPU may round otherwise, so
+    the tests hold the step to a backward-stable solve's forward error, not to the bit
+    (tests/test_equilibrium.py). A chord step factorizes its Jacobian again,
     which at N = 6 costs less than scipy's ``lu_solve`` alone, and the module needs no
     scipy.linalg, about 0.15 s of every command's start (issue 22, start-up).
     """
