@@ -251,18 +251,10 @@ class LockstepPath:
         return (lin,) + inflow_perturbation(eqs, lin, thrust, z[:, n], point=None)
 
     def analyze(self, index, z, theta):
-        """Jet linearization, static Jacobians, tangents and stacked eigen-analysis."""
-        eqs = self.points(index)
-        P = z.shape[0]
-        lin, mass, damping, stiffness, coupling = self.linearize(
-            eqs, z, np.full(P, float(theta)))
-        jac, dtheta = eqs.static_jacobians(lin, z[:, self.size])
-        tangents = _tangents(jac, dtheta)
-        eig = stacked_eigen_analysis(
-            mass, damping, stiffness,
-            kinetic_energy_metric(eqs, np.full(P, float(theta)), z[:, :self.size]),
-            eqs.directions, coupling)
-        return jac, tangents, eig
+        """Jet linearization, static Jacobians, tangents and stacked eigen-analysis of the
+        points ``index`` at one θ: :meth:`linear`'s (static Jacobians, tangents,
+        (eigenvalues, modes, fractions) per point) with every point at θ."""
+        return self.linear(index, np.full(z.shape[0], float(theta)), z, vectors=True)[:3]
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
         """Point p's solution z = (q, λ) at θ as the single-point solver returns it."""
