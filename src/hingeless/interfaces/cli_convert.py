@@ -10,7 +10,6 @@ one-line error naming the file, the column and the station, with exit status 2.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated
 
@@ -18,7 +17,7 @@ import typer
 
 from hingeless.interfaces.cli_output import _out, _reported_errors
 from hingeless.errors import HingelessError, ParameterError
-from hingeless.model.bmodes import CONVENTIONS, convert_bmodes
+from hingeless.model.bmodes import CONVENTIONS, check_rpm, convert_bmodes
 from hingeless.model.dimensional import MAX_CASE_BLADES
 from hingeless.model.parameters import load_case
 from hingeless.validation import check_output_file, check_suffix
@@ -61,9 +60,8 @@ def bmodes_command(
         if not 1 <= blades <= MAX_CASE_BLADES:
             raise ParameterError(f"--blades must be an integer from 1 to {MAX_CASE_BLADES}, "
                                  f"got {blades}")
-        if rpm is not None and not (math.isfinite(rpm) and rpm >= 0.0):
-            raise ParameterError(f"--rpm must be a finite number >= 0 [rev/min] (0: the blade "
-                                 f"at rest), got {rpm:g}")
+        if rpm is not None:
+            check_rpm(rpm, "--rpm")
         if out is not None:  # as typed: "case.toml/" is refused; a folder before a suffix
             target = check_output_file(out, "--out")
             check_suffix(out, (".toml",), "--out")  # the case file

@@ -55,7 +55,7 @@ from pathlib import Path
 
 from hingeless.errors import CaseFileError, ParameterError
 
-__all__ = ["BModesDeck", "CONVENTIONS", "SECTION_FILE_COLUMNS", "read_bmodes",
+__all__ = ["BModesDeck", "CONVENTIONS", "SECTION_FILE_COLUMNS", "read_bmodes", "check_rpm",
            "bmodes_case_tables", "bmodes_case_files", "convert_bmodes"]
 
 #: The 13 columns of a BModes section-property file, in order.
@@ -427,6 +427,17 @@ def bmodes_case_files(deck: BModesDeck, csv_name: str, *, blades: int = 3,
     return "\n".join(lines) + "\n", "\n".join(rows) + "\n"
 
 
+def check_rpm(rpm, name: str = "rpm") -> float:
+    """A rotor speed given instead of the deck's: a finite number >= 0 [rev/min] (0: the
+    blade at rest), else a ParameterError naming ``name`` (``--rpm`` from the command line,
+    checked before the deck is read)."""
+    speed = float(rpm)
+    if not (math.isfinite(speed) and speed >= 0.0):
+        raise ParameterError(f"{name} must be a finite number >= 0 [rev/min] (0: the blade "
+                             f"at rest), got {speed:g}")
+    return speed
+
+
 def bmodes_case_tables(deck: BModesDeck, *, blades: int = 3, rpm: float | None = None
                        ) -> tuple[dict, dict]:
     """The ``[rotor]`` table and the section columns (SI) of a case for a BModes deck.
@@ -454,10 +465,7 @@ def bmodes_case_tables(deck: BModesDeck, *, blades: int = 3, rpm: float | None =
         A negative speed (``rpm`` given: also not finite), or what a hingeless case
         cannot represent; the message names the file, the column and the station.
     """
-    speed = deck.rpm if rpm is None else float(rpm)
-    if rpm is not None and not (math.isfinite(speed) and speed >= 0.0):  # given: named so
-        raise ParameterError(f"rpm must be a finite number >= 0 [rev/min] (0: the blade at "
-                             f"rest), got {speed:g}")
+    speed = deck.rpm if rpm is None else check_rpm(rpm)
     if not speed >= 0.0:
         raise ParameterError(
             f"{deck.main_file}: rot_rpm * rpm_mult = {speed:g}: the rotor speed must be >= 0 "
