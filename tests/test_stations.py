@@ -11,6 +11,7 @@ rule is the dense one. Memory and time per station count are measured by
 from __future__ import annotations
 
 import dataclasses
+import io
 from pathlib import Path
 
 import numpy as np
@@ -244,11 +245,20 @@ def test_a_containers_memory_limit_caps_the_available_memory(tmp_path, monkeypat
         (("max", "current", "stat"), "inactive_file"),
         (("v1limit", "v1usage", "v1stat"), "total_inactive_file")))
     assert resources.container_memory(paths) == expected
-    monkeypatch.setattr(resources, "CGROUP_MEMORY", paths)
-    got = resources.available_memory()
+    # The host's /proc/meminfo written here: two live reads of it differ on a busy machine.
+    host = 3_100_000 * 1024  # below one limit (3.2 GB), above the others
+    real_open = open
+
+    def meminfo(path, *args, **kwargs):
+        if path == "/proc/meminfo":
+            return io.StringIO("MemTotal: 9000000 kB\nMemAvailable: 3100000 kB\n")
+        return real_open(path, *args, **kwargs)
+
+    monkeypatch.setattr(resources, "open", meminfo, raising=False)
     monkeypatch.setattr(resources, "CGROUP_MEMORY", ())  # the host's figure alone
-    host = resources.available_memory()
-    assert got == (host if expected is None else min(host, expected))
+    assert resources.available_memory() == host
+    monkeypatch.setattr(resources, "CGROUP_MEMORY", paths)
+    assert resources.available_memory() == (host if expected is None else min(host, expected))
 
 
 def _traced_peaks(eqs) -> list:
