@@ -442,7 +442,9 @@ def test_resume_onto_a_file_that_is_no_sweep_says_so_and_touches_it_not(tmp_path
     monkeypatch.setattr(sweeps, "run_chunk", counter)
     out = tmp_path / "other.nc"
     out.write_bytes(content)
-    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    # --workers 1: in this process, where the counter would see a chunk computed
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume",
+                                 "--workers", "1"])
     assert result.exit_code == 2
     assert result.stderr == (f"hingeless: error: cannot resume: {out} is not a hingeless "
                              "sweep file; choose another --out\n")
@@ -457,7 +459,8 @@ def test_resume_with_nothing_to_resume_is_refused_before_computing(tmp_path, mon
     counter = Counter()
     monkeypatch.setattr(sweeps, "run_chunk", counter)
     out = tmp_path / "typo.nc"
-    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume"])
+    result = runner.invoke(app, ["sweep", *ARGS, "--out", str(out), "--resume",
+                                 "--workers", "1"])  # in this process: the counter sees it
     assert result.exit_code == 2
     assert result.stderr == (f"hingeless: error: --resume: nothing to resume at {out} (no "
                              f"chunks in {out}.parts and no finished file); run without "
