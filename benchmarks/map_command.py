@@ -226,7 +226,8 @@ def main(argv) -> None:
         result = run(size, repeat, Path(folder))
     print(f"load average {os.getloadavg()[0]:.2f}")
     for key, value in result.items():
-        print(f"  {key:40s} {value}" if isinstance(value, dict) else f"  {key:40s} {value:.4g}")
+        # a float to 4 digits; a dict, a count and the files' identity (True, not 1) as they are
+        print(f"  {key:40s} {value:.4g}" if isinstance(value, float) else f"  {key:40s} {value}")
 
 
 if __name__ == "__main__":
