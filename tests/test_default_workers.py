@@ -23,8 +23,6 @@ SWEEP = ["sweep", "--set", "modes=1", "--grid", "kappa=0.001,0.002,0.003", "--cr
          "--theta", "0:0.05", "--chunk-size", "1"]
 
 
-
-
 @pytest.fixture
 def pools(monkeypatch):
     """The package's process pools made (their worker counts), the real ones."""
