@@ -16,8 +16,8 @@ machine is shared: ratios, not seconds, are the figures to compare).
    ``CRITICAL_CHUNK`` = 256 points carried ``CRITICAL_WINDOW`` = 256 at a time, as a large
    map is cut; the map search): points per second and bare eigs per point on one process,
    analyses (equilibrium + eigen-analyses) per point: the scan's, the refinement's
-   (Newton's) and the checks' eigenvalues-only ones and the naming's full ones, the searches' Newton iterations and
-   Jacobian refreshes; the map search against the one-point
+   (Newton's) and the checks' eigenvalues-only ones and the naming's full ones, the
+   searches' Newton iterations and Jacobian refreshes; the map search against the one-point
    scan in lockstep, interleaved (CPU time, outcomes compared); the same points one at a
    time.
 4. Lockstep cost per operating point against N = 4, 6, 10, 16, 20 (16 grid points x an
