@@ -136,6 +136,12 @@ def _alive(pid: int) -> bool:
         return False
 
 
+POINTS = 240
+"""The SIGTERM test's sweep: chunks of one point, about 4 s of work in all, so that the
+signal sent once the first chunk is on disk arrives with most of them still to do even on
+a starved machine (with 60 it finished 0.7–1 s after the first chunk)."""
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("workers", [1, 2])  # 1: in the command's own process
 def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
@@ -145,7 +151,7 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     out = tmp_path / "t.nc"
     parts = tmp_path / "t.nc.parts"
     args = ["sweep", "--model", "rigid", "--set", "flap_frequency=1.15", "--grid",
-            "lag_frequency=0.6:1.5:60", "--theta", "0:0.3:13", "--chunk-size", "1",
+            f"lag_frequency=0.6:1.5:{POINTS}", "--theta", "0:0.3:13", "--chunk-size", "1",
             "--out", str(out), "--workers", str(workers)]
     child = _command(*args)
     try:
@@ -160,14 +166,16 @@ def test_sweep_ended_by_sigterm_says_what_it_kept(tmp_path, workers):
     assert child.returncode == 143, err
     kept = len(list(parts.glob("chunk-*.npz")))
     lines = err.strip().splitlines()
-    assert lines == [f"hingeless: interrupted: {kept} of 60 chunks ({kept} of 60 grid points)"
+    assert lines == [f"hingeless: interrupted: {kept} of {POINTS} chunks ({kept} of {POINTS}"
+                     " grid points)"
                      f" are kept in {parts}; run the same command with --resume to continue"]
-    assert 1 <= kept < 60 and not out.exists()
+    assert 1 <= kept < POINTS and not out.exists()
     assert len(children) == (0 if workers == 1 else workers)
     assert not any(_alive(int(pid)) for pid in children)
     resumed = CliRunner().invoke(app, args + ["--resume"])
     assert resumed.exit_code == 0, resumed.stderr
-    assert f"resuming {out}: {kept} of 60 grid points are done and reused" in resumed.stderr
+    assert (f"resuming {out}: {kept} of {POINTS} grid points are done and reused"
+            in resumed.stderr)
     assert out.exists() and not parts.exists()
 
 
