@@ -22,6 +22,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from roots import match, matched
 
 from hingeless.analyses.analysis import build_equations, resolve_case
 from hingeless.errors import ParameterError
@@ -149,6 +150,8 @@ def test_at_theta_zero_the_lag_block_is_uncoupled_and_its_eig_is_the_whole_ones(
     whole = stacked_eigen_analysis(mass, damping, stiffness, metric, directions)
     split = stacked_eigen_analysis(mass, damping, stiffness, metric, directions, split=True)
     for (values, modes, fractions), (v, m, f) in zip(whole, split):
+        j = match(v, values)  # paired by value, not by position (no order is tested)
+        v, m, f = v[j], m[:, j], f[j]
         assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
         assert np.max(np.abs(f - fractions)) <= 1e-12
         # Modes of unit kinetic energy, each up to the unit factor eig leaves free (what
@@ -245,6 +248,8 @@ def test_with_a_responding_inflow_the_split_is_the_whole_eig_or_none(inflow, mon
     else:
         assert calls == [2]  # at θ = 0 the folded thrust terms leave lag uncoupled
         for (values, _, fractions), (v, _, f) in zip(whole, split):
+            j = match(v, values)  # paired by value, not by position
+            v, f = v[j], f[j]
             assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
             assert np.max(np.abs(f - fractions)) <= 1e-12
 
@@ -262,6 +267,7 @@ def test_at_theta_zero_the_eigenvalues_only_split_is_the_whole_ones():
     split = stacked_eigenvalues(mass, damping, stiffness, directions=directions)
     for values, v in zip(whole, split):
         assert len(v) == len(values)
+        v = matched(v, values)  # paired by value, not by position
         assert np.max(np.abs(v - values)) <= 1e-13 * np.max(np.abs(values))
     lag = np.flatnonzero(directions == "lag")[0]
     flap = np.flatnonzero(directions == "flap")[0]
