@@ -85,13 +85,20 @@ class DifferentSweepError(StoreError):
         The specifications (:meth:`hingeless.studies.grid.SweepSpec.to_dict`) of the sweep
         that made it and of the one asked for, so that the command line can name the
         options and files that differ.
+    made_with : dict
+        Where the stored sweep's grid and θ axis were taken from, as its store recorded it
+        (``{"grid": "--grid", "theta": "[sweep]"}``; :meth:`hingeless.studies.store.
+        SweepStore.open`); {} where nothing was recorded (a finished file, an older store,
+        one made by the library).
     """
 
-    def __init__(self, message: str, *, found: str, stored: dict, current: dict):
+    def __init__(self, message: str, *, found: str, stored: dict, current: dict,
+                 made_with: dict | None = None):
         super().__init__(message)
         self.found = found
         self.stored = stored
         self.current = current
+        self.made_with = dict(made_with or {})
 
 
 class HingelessWarning(UserWarning):

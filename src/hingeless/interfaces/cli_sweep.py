@@ -201,10 +201,10 @@ def sweep_command(
             raise ParameterError("--resume needs --out (the file of the sweep to continue)")
         if out is not None:  # writable before anything is computed (the store checks the rest)
             out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
-        spec = _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum,
-                     filters)
+        spec, made_with = _spec(case, settings, model, theta, grid, critical, chunk_size,
+                                vacuum, filters)
         given = _Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
-                       model is not None, vacuum, bool(grid), theta is not None)
+                       model is not None, vacuum, made_with["grid"], made_with["theta"])
         capped_note = None  # said once the store is checked (its errors come alone)
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
@@ -257,7 +257,8 @@ def sweep_command(
                 dataset = sweeps.run_sweep_plain(spec, out=out, resume=resume,
                                                  workers=workers, executor=executor,
                                                  progress=progress,
-                                                 workers_by_default=by_default)
+                                                 workers_by_default=by_default,
+                                                 made_with=made_with)
         except DifferentSweepError as exc:  # named by the options and files typed
             raise StoreError(_different_sweep(exc, given)) from None
         except SweepError as exc:
@@ -345,8 +346,8 @@ class _Given(NamedTuple):
     settings: set  # the fields given with --set
     model: bool  # --model given
     vacuum: bool  # --vacuum given
-    grid: bool  # --grid given (else the case file's [sweep] axes)
-    theta: bool  # --theta given (else the [sweep] table's theta, or the default)
+    grid: str  # "--grid", "[sweep]" (the case file's table) or "none" (no axis)
+    theta: str  # "--theta", "[sweep]" (the table's theta) or "default"
 
 
 def _value(value) -> str:
@@ -380,80 +381,124 @@ def _pair(stored, current, show=_value) -> tuple:
     return tuple("not given" if v is None else show(v) for v in (stored, current))
 
 
-def _table_axes(case_file: str):
-    """The axes of ``case_file``'s [sweep] table as a sweep's specification stores them
-    (``[[name, values], ...]``), or None where it has none or they cannot be read (read
-    only to tell where a refused ``--resume``'s grid came from)."""
+def _table_entries(case_file: str) -> dict:
+    """The axes (``"axes"``) and θ axis (``"theta"``) of ``case_file``'s [sweep] table as a
+    sweep's specification stores them (``[[name, values], ...]``, ``[θ, ...]``), those it
+    has; {} where it has none or they cannot be read (read only to tell where a refused
+    ``--resume``'s grid came from when its store did not record it)."""
     from hingeless.errors import HingelessError
     from hingeless.studies.grid import grid_from_table
 
     try:
-        table = {key: value for key, value in load_case_file(case_file)[1].items()
-                 if key != "theta"}
-        axes = grid_from_table(table, f"{case_file} [sweep]")[0] if table else []
+        table = load_case_file(case_file)[1]
+        axes, theta = grid_from_table(table, f"{case_file} [sweep]") if table else ([], None)
     except (HingelessError, OSError):
-        return None
-    return [[axis.name, list(axis.values)] for axis in axes] or None
+        return {}
+    found = {"axes": [[axis.name, list(axis.values)] for axis in axes]} if axes else {}
+    if theta is not None:
+        found["theta"] = list(theta)
+    return found
 
 
-def _difference(key, stored, current, given: _Given):
-    """(What differs, in the command line's terms; what to give to resume it, or None)."""
+def _source_difference(key, stored, current, there_from, given: _Given):
+    """(What differs, what resumes it) of the grid (``key`` ``"axes"``) or the θ axis
+    (``"theta"``), by where each was given: the option (``--grid``, ``--theta``), the case
+    file's [sweep] table, or neither (no axis, the default θ). ``there_from`` is where the
+    stored sweep's was given, as its store recorded it, or None where it did not (a
+    finished file, an older store): then the table is read to tell."""
+    from hingeless.studies.store import describe_difference, options_of
+
+    option = options_of(key)[0]
     case_file = given.case if given.case_file else None
+    table = f"{case_file or 'the case file'} [sweep]"
+    here_from = given.grid if key == "axes" else given.theta
+    show = _axes if key == "axes" else (lambda v: _values("theta", v))
+    there, here = _pair(stored, current, show)
+
+    def table_unchanged():  # the table's entry as it is now, the stored sweep's
+        return bool(case_file) and stored is not None and _table_entries(case_file).get(
+            key) == list(stored)
+
+    if there_from is None:  # not recorded: the table as it is now tells one case
+        if here_from == option and table_unchanged():
+            there_from = "[sweep]"
+        elif here_from == option or not case_file:
+            there_from = option
+        else:  # the table here, and the option or the table there: both are named
+            return (f"{table}: {there} there, {here} here",
+                    f"{table} as it was (or the {option} it was made with)")
+    name = {option: option, "[sweep]": table, "none": "no grid",
+            "default": "the default theta"}
+    if there_from == here_from:
+        if there_from == "[sweep]":
+            return f"{table}: {there} there, {here} here", f"{table} as it was"
+        if there == here and key == "axes":  # alike in a few words: where they first differ
+            return describe_difference({key: stored}, {key: current}).replace(
+                key, option, 1), f"the same {option}"
+        return f"{name.get(there_from, there_from)}: {there} there, {here} here", (
+            f"the same {option}" if there_from == option else None)
+    what = (f"{name.get(there_from, there_from)} there ({there}), "
+            f"{name.get(here_from, here_from)} here ({here})")
+    if there_from == option:
+        return what, f"the same {option}"
+    if there_from == "[sweep]":
+        if here_from != option:  # the table here has lost the entry
+            return what, f"{table} as it was"
+        return what, f"no {option}" + ("" if table_unchanged() else f" and {table} as it was")
+    if here_from == option:  # none or the default there
+        return what, f"no {option}"
+    return what, f"{table} without {'its axes' if key == 'axes' else 'theta'}"
+
+
+def _difference(key, stored, current, given: _Given, made_with=None):
+    """(What differs, in the command line's terms; what to give to resume it, or None).
+    ``made_with``: where the stored sweep's grid and θ axis were given, as its store
+    recorded it (:attr:`hingeless.errors.DifferentSweepError.made_with`)."""
+    from hingeless.studies.store import options_of
+
+    made_with = made_with or {}
+    case_file = given.case if given.case_file else None
+    option = options_of(key)[0]
     if key == "kind":
         if stored == "critical":
-            return "--critical: given there, not here", "--critical"
-        return "--critical: given here, not there", "no --critical"
-    if key == "axes":
-        there, here = _pair(stored, current, _axes)
-        if there == here:  # alike in a few words: where they first differ
-            from hingeless.studies.store import describe_difference
-
-            return describe_difference({key: stored}, {key: current}).replace(
-                "axes", "--grid", 1), "the same --grid"
-        if given.grid and case_file and _table_axes(case_file) == list(stored):
-            return (f"{case_file} [sweep] there ({there}), --grid here ({here})", "no --grid")
-        if given.grid or not case_file:
-            return f"--grid: {there} there, {here} here", "the same --grid"
-        return (f"{case_file} [sweep]: {there} there, {here} here",
-                f"{case_file} [sweep] as it was")
-    if key == "theta":
-        there, here = _pair(stored, current, lambda v: _values("theta", v))
-        if given.theta or not case_file:
-            return f"--theta: {there} there, {here} here", "the same --theta"
-        return (f"{case_file} [sweep]: {there} there, {here} here",
-                f"{case_file} [sweep] as it was")
+            return f"{option}: given there, not here", option
+        return f"{option}: given here, not there", f"no {option}"
+    if key in ("axes", "theta"):
+        return _source_difference(key, stored, current,
+                                  made_with.get("grid" if key == "axes" else "theta"), given)
     if key == "theta_range":
         there, here = _pair(stored, current, lambda v: ":".join(_value(x) for x in v))
-        return f"--theta {there} there, {here} here", f"--theta {there}"
-    options = {"chunk_points": "--chunk-size", "band": "--band", "min_growth": "--min-growth",
-               "scan_stride": "--scan-stride"}
-    if key in options:
-        option = options[key]
+        remedy = (f"no {option}" if made_with.get("theta") == "default"
+                  else f"{option} {there}")
+        return f"{option} {there} there, {here} here", remedy
+    if key in ("chunk_points", "band", "min_growth", "scan_stride"):
         show = (lambda v: ":".join(_value(x) for x in v)) if key == "band" else _value
         there, here = _pair(stored, current, show)
         return (f"{option} {there} there, {here} here",
                 f"no {option}" if stored is None else f"{option} {there}")
     if key == "case.name":
-        return (f"--case: the case {_value(stored)} there, {_value(current)} here",
-                "the same --case")
+        return (f"{option}: the case {_value(stored)} there, {_value(current)} here",
+                f"the same {option}")
     if key.startswith("case."):
         field = key.split(".")[1]
         there, here = _pair(stored, current)
-        if field in ("sections", "rotor"):  # tables: a case file alone gives them
+        options = options_of(key)
+        setting = options[-1]  # --set FIELD, or --case for a table
+        if setting == "--case":  # tables: a case file alone gives them
             return (f"the {field} table of {case_file or given.case} differs",
                     f"{case_file or 'the case file'} as it was")
         if field == "model" and given.model:
-            return f"--model {there} there, {here} here", f"--model {there}"
+            return f"{option} {there} there, {here} here", f"{option} {there}"
         if field == "lock_number" and given.vacuum:
-            return f"--vacuum: lock_number {there} there, {here} here", "no --vacuum"
+            return f"{option}: lock_number {there} there, {here} here", f"no {option}"
         if field in given.settings:
-            return f"--set {field} {there} there, {here} here", f"--set {field}={there}"
+            return f"{setting} {there} there, {here} here", f"{setting}={there}"
         source = case_file or f"the case {given.case}"
-        remedy = f"--set {field}={there}"
+        remedy = f"{setting}={there}"
         if field == "model":  # the option that sets it, whichever gave it there
-            remedy = f"--model {there}"
+            remedy = f"{option} {there}"
         elif field == "lock_number" and stored == 0:
-            remedy = "--vacuum"
+            remedy = option
         elif case_file:
             remedy = f"{case_file} as it was (or {remedy})"
         return f"{source}: {field} {there} there, {here} here", remedy
@@ -472,14 +517,15 @@ def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) 
     if not found or "hingeless_version" in keys:  # the store's own advice says it all
         return str(error)
     if keys == ["chunk_points"]:
-        what, _ = _difference("chunk_points", *found[0][1:], given)
+        what, _ = _difference("chunk_points", *found[0][1:], given, error.made_with)
         return (f"cannot resume: {error.found} a different sweep ({what}); add --chunk-size "
                 f"{_value(found[0][1])} to resume it")
     # With others, chunk_points is the default that follows the grid, not an option given.
     found = [item for item in found if item[0] != "chunk_points"]
     if "kind" in keys:  # the θ axis and the search's options follow from --critical
         found = [item for item in found if item[0] not in ("theta", "theta_range")]
-    told = [_difference(key, stored, current, given) for key, stored, current in found]
+    told = [_difference(key, stored, current, given, error.made_with)
+            for key, stored, current in found]
     whats = [what for what, _ in told[:limit]]
     if len(told) > limit:
         whats.append(f"and {len(told) - limit} more")
@@ -497,6 +543,9 @@ def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) 
 
 
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
+    """The sweep's specification, and where its grid and θ axis were given (``{"grid":
+    "--grid" | "[sweep]" | "none", "theta": "--theta" | "[sweep]" | "default"}``, recorded in
+    its store to word a refused ``--resume``)."""
     from hingeless.studies import sweeps
     from hingeless.studies.grid import check_table_names, parse_grids
 
@@ -520,17 +569,21 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
             how = {"model": "--model", "lock_number": "--vacuum"}.get(axis.name, "--set")
             raise ParameterError(f"{axis.name} is both fixed with {how} and swept with --grid;"
                                  " give it once")
+    made_with = {"grid": "--grid" if grid else "[sweep]" if axes else "none",
+                 "theta": "--theta" if theta is not None else "default"}
     if critical:
         theta_range = (parse_theta_range(theta, "sweep --critical") if theta is not None
                        else None)
         return sweeps.make_spec(resolved, axes, critical=True, theta_range=theta_range,
-                                chunk_points=chunk_size, **(filters or {}))
+                                chunk_points=chunk_size, **(filters or {})), made_with
     if theta is not None:
         thetas = parse_theta(theta)[0]
     else:
         thetas = table_theta if table_theta is not None else [0.0]
+        if table_theta is not None:
+            made_with["theta"] = "[sweep]"
     return sweeps.make_spec(resolved, axes, thetas, chunk_points=chunk_size,
-                            **(filters or {}))
+                            **(filters or {})), made_with
 
 
 # --------------------------------------------------------------------------- output

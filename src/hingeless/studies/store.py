@@ -189,26 +189,50 @@ def describe_difference(stored: dict, current: dict, limit: int = 3) -> str:
     return "; ".join(parts)
 
 
-#: The command-line option of each entry of a sweep's specification (``case.X``: ``--set X``).
-_OPTION_OF = {"kind": "--critical", "axes": "--grid", "theta": "--theta",
-              "theta_range": "--theta", "chunk_points": "--chunk-size", "band": "--band",
-              "min_growth": "--min-growth", "scan_stride": "--scan-stride",
-              "case.name": "--case", "case.model": "--model",
-              "case.lock_number": "--vacuum or --set lock_number"}
+#: The command-line options of the entries of a sweep's specification that have options of
+#: their own, the option that gives any value first: the one table of their spellings, for
+#: the library's refusals and the command line's (:func:`options_of`).
+OPTIONS_OF = {"kind": ("--critical",), "axes": ("--grid",), "theta": ("--theta",),
+              "theta_range": ("--theta",), "chunk_points": ("--chunk-size",),
+              "band": ("--band",), "min_growth": ("--min-growth",),
+              "scan_stride": ("--scan-stride",), "case.name": ("--case",),
+              "case.model": ("--model", "--set model"),
+              "case.lock_number": ("--vacuum", "--set lock_number")}
+
+#: The entries of a case that only a case file gives (tables).
+CASE_FILE_ONLY = ("sections", "rotor")
+
+
+def options_of(key: str) -> tuple:
+    """The command-line options that give the entry ``key`` of a sweep's specification.
+
+    Parameters
+    ----------
+    key : str
+        The entry, as :func:`differences` names it (``"chunk_points"``, ``"case.kappa"``).
+
+    Returns
+    -------
+    tuple of str
+        ``("--chunk-size",)`` for ``chunk_points``; for a field of the case, ``--set`` last:
+        ``("--set kappa",)`` (``case.kappa``), ``("--vacuum", "--set lock_number")``
+        (``case.lock_number``); ``("--case",)`` for a table only a case file gives
+        (``case.sections``); ``(key,)`` for an entry no option gives.
+    """
+    if key in OPTIONS_OF:
+        return OPTIONS_OF[key]
+    if not key.startswith("case."):
+        return (key,)
+    field = key.split(".")[1]
+    return ("--case",) if field in CASE_FILE_ONLY else (f"--set {field}",)
 
 
 def _options_of(keys) -> list:
-    """The command-line options that give the entries ``keys`` of a specification, each
-    once, in the order of ``keys``."""
+    """The command-line options that give the entries ``keys`` of a specification (``--vacuum
+    or --set lock_number`` where two can), each once, in the order of ``keys``."""
     options = []
     for key in keys:
-        field = key.split(".")[1] if key.startswith("case.") else None
-        if key in _OPTION_OF:
-            option = _OPTION_OF[key]
-        elif field in ("sections", "rotor"):  # tables: only a case file gives them
-            option = "--case"
-        else:
-            option = key if field is None else f"--set {field}"
+        option = " or ".join(options_of(key))
         if option not in options:
             options.append(option)
     return options
@@ -239,6 +263,15 @@ def _resume_advice(stored: dict, current: dict) -> str:
             "choose another --out")
 
 
+def _made_with(manifest: dict) -> dict:
+    """The manifest's record of where its sweep's specification was taken from; {} for a
+    store made before it was recorded, or by the library (nothing said)."""
+    made_with = manifest.get("made_with")
+    if not isinstance(made_with, dict):
+        return {}
+    return {key: value for key, value in made_with.items() if isinstance(value, str)}
+
+
 class SweepStore:
     """The chunk directory of one sweep written to ``out``.
 
@@ -263,7 +296,8 @@ class SweepStore:
         self.kind = None  # the sweep's kind, once opened: what its chunks' points hold
 
     # ---------------------------------------------------------------- opening
-    def open(self, spec: dict, digest: str, *, resume: bool) -> str:
+    def open(self, spec: dict, digest: str, *, resume: bool,
+             made_with: dict | None = None) -> str:
         """Check the output against this sweep and prepare it; nothing is touched on error.
 
         Parameters
@@ -275,6 +309,12 @@ class SweepStore:
         resume : bool
             Continue a store (or accept a finished file) of the same sweep; one of them
             must be there.
+        made_with : dict, optional
+            Where the caller took the specification from (the command line: ``{"grid":
+            "--grid", "theta": "--theta"}``, ``"[sweep]"`` for the case file's table,
+            ``"none"`` or ``"default"`` for neither), recorded in a new store's manifest
+            (not in the digest: the same sweep however given) and given back by
+            :class:`~hingeless.errors.DifferentSweepError` when another sweep resumes it.
 
         Returns
         -------
@@ -312,7 +352,7 @@ class SweepStore:
                     f"cannot resume: {parts} was made by a different sweep"
                     f"{' (' + difference + ')' if difference else ''}; "
                     f"{_resume_advice(made, spec)}", found=f"{parts} was made by",
-                    stored=made, current=spec
+                    stored=made, current=spec, made_with=_made_with(stored)
                 )
             self._clean_temporaries()
             return "resume"
@@ -337,6 +377,8 @@ class SweepStore:
                              " no finished file); run without --resume to start")
         parts.mkdir()
         manifest = {"format": STORE_FORMAT, "digest": digest, "spec": spec}
+        if made_with:
+            manifest["made_with"] = made_with
         atomic_write(self.manifest_path, lambda p: p.write_bytes(_json_bytes(manifest)))
         return "new"
 

@@ -94,13 +94,15 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
 def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
                     workers: int | None = None, executor: cf.Executor | None = None,
                     progress: Callable[[int, int], Any] | None = None,
-                    workers_by_default: bool = False):
+                    workers_by_default: bool = False, made_with: dict | None = None):
     """Run a checked sweep as :func:`run_sweep` does, without xarray: the result as plain
     arrays, written to ``out`` with h5netcdf alone (the same file, byte for byte).
 
     ``workers_by_default``: ``workers`` is the command line's default
     (:func:`hingeless.studies.execution.default_workers`), not the user's: fewer chunks
     left to compute (a resumed sweep) cap it silently, and one runs in this process.
+    ``made_with``: where the command line took the grid and θ axis from, recorded in a new
+    store (:meth:`hingeless.studies.store.SweepStore.open`).
 
     Returns
     -------
@@ -113,13 +115,14 @@ def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
     """
     return _run(spec, out=out, resume=resume, workers=workers, executor=executor,
                 progress=progress, while_waiting=import_for_file,
-                workers_by_default=workers_by_default)
+                workers_by_default=workers_by_default, made_with=made_with)
 
 
 @one_blas_thread
 def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
-         while_waiting: Callable[[], Any], workers_by_default: bool = False):
+         while_waiting: Callable[[], Any], workers_by_default: bool = False,
+         made_with: dict | None = None):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
     called while workers compute (the imports the caller will need)."""
     execution.check_workers(workers)
@@ -133,7 +136,8 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     results: dict[int, list] = {}
     if out is not None:
         store = SweepStore(out)
-        status = store.open(spec.to_dict(), spec.digest(), resume=resume)
+        status = store.open(spec.to_dict(), spec.digest(), resume=resume,
+                            made_with=made_with)
         if status == "complete":
             import xarray as xr
 
