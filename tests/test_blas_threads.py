@@ -277,3 +277,44 @@ def test_a_pool_is_forked_after_a_late_blas_is_limited():
     if late == [1]:
         pytest.skip("scipy's BLAS starts on one thread here (one CPU, or one shared BLAS)")
     assert after == [1]
+
+
+def test_the_first_call_of_scipy_linalg_limits_once_from_many_threads(monkeypatch):
+    """Eight threads released together on the first call of scipy_linalg(): the late
+    library is limited once (one thread imports and limits, the others wait for it and get
+    the same module), never twice at the same time. The limiting step gives the other
+    threads the interpreter (sched_yield) many times, so that without the lock they would
+    enter it too; no time is measured."""
+    import os
+    import threading
+
+    import hingeless.blas_threads as bt
+
+    threads, rounds = 8, 20
+    for _ in range(rounds):
+        monkeypatch.setattr(bt, "_scipy_linalg", None)
+        calls = []
+
+        def counted():
+            calls.append(threading.get_ident())
+            for _ in range(200):
+                os.sched_yield()
+
+        monkeypatch.setattr(bt, "limit_loaded_since", counted)
+        monkeypatch.setattr(bt, "_chosen_in_environment", lambda: False)
+        start = threading.Barrier(threads)
+        got = []
+
+        def call():
+            start.wait()
+            got.append(bt.scipy_linalg())
+
+        workers = [threading.Thread(target=call) for _ in range(threads)]
+        for worker in workers:
+            worker.start()
+        for worker in workers:
+            worker.join()
+        import scipy.linalg
+
+        assert len(calls) == 1, calls
+        assert len(got) == threads and all(module is scipy.linalg for module in got)

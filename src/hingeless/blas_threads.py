@@ -26,6 +26,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import threading
 
 __all__ = ["USER_VARIABLES", "limit_blas_threads", "blas_threads", "one_blas_thread",
            "limit_loaded_since", "scipy_linalg"]
@@ -146,6 +147,10 @@ def limit_loaded_since() -> None:
 
 _scipy_linalg = None
 
+_scipy_linalg_lock = threading.Lock()
+"""Held by the first call of :func:`scipy_linalg` while it imports and limits: a second
+thread's first call waits for it, and neither limits the library twice at once."""
+
 
 def scipy_linalg():
     """The module ``scipy.linalg``, imported at the first call, its BLAS library (scipy's
@@ -156,16 +161,20 @@ def scipy_linalg():
     The package imports scipy.linalg only through this, where it is used: about 0.15 s of
     ``import hingeless`` and of every command's start otherwise (issue 22, start-up). On
     more than one thread scipy's LU rounds otherwise (a time response's last digits).
+    Thread-safe: the first calls of several threads import and limit once (a lock), and
+    every later call reads the module without it.
     """
     global _scipy_linalg
     if _scipy_linalg is None:
-        import scipy.linalg
+        with _scipy_linalg_lock:
+            if _scipy_linalg is None:  # not set by the thread that held the lock before
+                import scipy.linalg
 
-        if not _chosen_in_environment():
-            limit_loaded_since()
-            for block in _blocks:
-                blas = _blas_to_change(block[0])
-                if blas is not None:
-                    block[1].append(blas.limit(limits=block[0], user_api="blas"))
-        _scipy_linalg = scipy.linalg
+                if not _chosen_in_environment():
+                    limit_loaded_since()
+                    for block in _blocks:
+                        blas = _blas_to_change(block[0])
+                        if blas is not None:
+                            block[1].append(blas.limit(limits=block[0], user_api="blas"))
+                _scipy_linalg = scipy.linalg
     return _scipy_linalg
