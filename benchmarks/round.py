@@ -9,8 +9,9 @@ of ``seed-eq15`` (N = 6) timed in the same process, interleaved with it, best of
 * ``jet_pass_31``, ``jet_pass_1``: one jet linearization (R, K, ∂R/∂λ, ∂R/∂θ, C, M) of 31
   stacked points, per point, and of one point;
 * ``jacobian_64``: the static Jacobians' jet pass of 64 points, per point (a θ_crit round);
-* ``light_31``: 31 eigenvalues-only steps at once (Newton + jet pass + stacked eigvals,
-  ``LockstepPath.light_steps``, the θ_crit scan's analysis), per point;
+* ``light_31``: 31 eigenvalues-only steps at once from three solved steps each (Newton +
+  jet pass + stacked eigvals: the θ_crit scan's round, ``LockstepEngine.answer`` of their
+  ``EigenvaluesStep`` requests), per point;
 * ``full_31``: 31 full analyses at their equilibria (jet pass, stacked eig, energy fractions,
   records, ``LockstepPath.analyses``), per point;
 * ``eigen_sweep``: ``eigen_points`` of 31 points x the 40-point θ path 0–0.39, one lockstep
@@ -57,6 +58,7 @@ MEASURES = ("residual_31", "newton_31", "jet_pass_31", "jet_pass_1", "jacobian_6
 def _setup():
     import hingeless as h
     from hingeless.analyses import lockstep
+    from hingeless.analyses.requests import EigenvaluesStep
     from hingeless.analyses.stability import state_matrix
     from hingeless.analyses.stability import sweep as theta_sweep
     from hingeless.model.stacking import stack_equations
@@ -89,6 +91,8 @@ def _setup():
     sweep_thetas = np.linspace(0.0, 0.3, 61)
     equilibria = [st[-1].equilibrium for st in histories]
     index = np.arange(31)
+    engine = lockstep.LockstepEngine(single)
+    light = [EigenvaluesStep(e, 0.2, tuple(st[-3:])) for e, st in zip(single, histories)]
 
     def newton():
         starts = [path._start(p, 0.2, histories[p], 1) for p in range(31)]
@@ -102,7 +106,7 @@ def _setup():
         "jet_pass_31": (lambda: stacked.linearization(q, theta, lam, with_theta=True), 31),
         "jet_pass_1": (lambda: eqs.linearization(q[0], 0.18, lam[0], with_theta=True), 1),
         "jacobian_64": (lambda: path.jacobians(stack64, z64, np.full(64, 0.2)), 64),
-        "light_31": (lambda: path.light_steps(range(31), [0.2] * 31, histories), 31),
+        "light_31": (lambda: engine.answer(light), 31),
         "full_31": (lambda: path.analyses(range(31), equilibria), 31),
         "eigen_sweep": (lambda: sweeps.eigen_points(points, thetas), 31 * 40),
         "critical_map": (lambda: lockstep.critical_points(grid_equations, 0.0, 0.6), 144),

@@ -156,12 +156,18 @@ def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
                                                                          rel=1e-12)
 
 
+def _light_steps(engine, equations, thetas, histories):
+    """The eigenvalues-only steps of the points ``equations`` made together, as a map's
+    round makes them (:meth:`lockstep.LockstepEngine.answer` of their requests)."""
+    return engine.answer([requests.EigenvaluesStep(e, float(t), tuple(h))
+                          for e, t, h in zip(equations, thetas, histories)])
+
+
 def test_batched_light_steps_equal_single_steps_to_rounding(equations):
-    runner = lockstep.LockstepPath(equations)
-    first = runner.light_steps(range(len(equations)), [0.0] * len(equations),
-                               [()] * len(equations))
+    engine = lockstep.LockstepEngine(equations)
+    first = _light_steps(engine, equations, [0.0] * len(equations), [()] * len(equations))
     thetas = np.linspace(0.02, 0.14, len(equations))  # each point its own θ
-    made = runner.light_steps(range(len(equations)), thetas, [(f,) for f in first])
+    made = _light_steps(engine, equations, thetas, [(f,) for f in first])
     for eqs, theta, start, step in zip(equations, thetas, first, made):
         alone = light_step(eqs, theta, (light_step(eqs, 0.0, ()),))
         assert step.theta == theta
@@ -492,7 +498,7 @@ def test_a_singular_static_jacobian_loses_that_points_tangent_alone(equations, m
     (:meth:`LockstepPath.analyze`) as in the θ_crit steps (:meth:`LockstepPath.linear`)."""
     runner = lockstep.LockstepPath(equations)
     P = len(equations)
-    steps = runner.light_steps(range(P), [0.1] * P, [()] * P)
+    steps = _light_steps(lockstep.LockstepEngine(equations), equations, [0.1] * P, [()] * P)
     z = np.array([np.append(s.equilibrium.coordinates, s.equilibrium.inflow) for s in steps])
     index = np.arange(P)
     plain = runner.analyze(index, z.copy(), 0.1)[1]

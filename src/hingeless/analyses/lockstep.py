@@ -464,31 +464,6 @@ class LockstepPath:
                                   tangents[g], None if coupling is None else coupling.point(g))
         return jac, tangents, eig, analysis_of
 
-    def light_steps(self, points, thetas, histories):
-        """Eigenvalues-only continuation steps of several points at once, each at its own
-        θ from its own solved neighbours: the batched form of
-        :func:`hingeless.analyses.continuation.light_step`.
-
-        Parameters
-        ----------
-        points : sequence of int
-            The points (indices into the equations of the path).
-        thetas : sequence of float
-            The pitch of each point's step [rad].
-        histories : sequence of sequences
-            Each point's solved neighbours, oldest first (up to three; empty: from the
-            undeformed blade).
-
-        Returns
-        -------
-        list of Stability (light) or None
-            Per point; None where the batched Newton failed (the caller takes the
-            single-point step, with its step halving).
-        """
-        return self._steps(points, thetas, [self._start(p, t, h, LIGHT_JACOBIAN_ORDER)
-                                            for p, t, h in zip(points, thetas, histories)],
-                           EigenvaluesStep)
-
     def _steps(self, points, thetas, starts, kind):
         """Newton from ``starts`` and the analyses that answer the request type ``kind``
         (:class:`~hingeless.analyses.requests.EigenvaluesStep`: eigenvalues only;
