@@ -59,7 +59,7 @@ def _grid(size: int) -> list:
 def _spec(size: int):
     from hingeless.interfaces.cli_sweep import _spec as command_spec
 
-    return command_spec("seed-eq15", None, None, None, _grid(size), True, None, False)
+    return command_spec("seed-eq15", None, None, None, _grid(size), True, None, False)[0]
 
 
 def _records(spec, path: Path) -> list:
