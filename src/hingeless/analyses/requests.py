@@ -248,7 +248,13 @@ class Together:
     round (their engine makes them with the other generators' requests of their kinds) →
     the tuple of their answers, in order. Where the answer of one of them raises, the first
     such exception in their order is thrown into the generator instead (the requests after
-    it are not answered one at a time)."""
+    it are not answered one at a time).
+
+    A round of them can hold more requests than :func:`run` has generators under way (the
+    naming's steps between a map scan's anchors: on the 100 × 100 θ_crit map of
+    docs/sweeps.md up to 668 of 256 generators, 226 MiB at its peak, growing with the search
+    range); :func:`run` gives the engine at most its window of one kind and structure at
+    once (:func:`_bounded_answers`)."""
 
     requests: tuple
 
@@ -291,7 +297,10 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
     failures : tuple of exception types
         Exceptions that end a generator (returned in its place) rather than the call.
     window : int or None
-        Most generators under way at once (None: all); the next starts as one ends.
+        Most generators under way at once (None: all); the next starts as one ends. Also
+        the most requests of one kind and structure given to ``engine.answer`` at once (at
+        least :data:`MIN_BOUND`; None: no bound): a larger round (:class:`Together`) is
+        given in parts (:func:`_bounded_answers`).
     stats : dict, optional
         Filled with counts: ``rounds``, and per request kind the answers made by the engine
         (``batched_KIND``) and one at a time (``single_KIND``).
@@ -302,6 +311,7 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
         Each generator's result, or the exception (one of ``failures``) that ended it.
     """
     stats = {} if stats is None else stats
+    limit = None if window is None else max(int(window), MIN_BOUND)
     results = [None] * len(generators)
     pending = {}
     waiting = list(range(len(generators)))[::-1]  # not started yet, the next one last
@@ -323,7 +333,7 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
         stats["rounds"] = stats.get("rounds", 0) + 1
         asked = [pending[p] for p in live]
         flat = [r for a in asked for r in parts(a)]
-        answers = iter(engine.answer(flat))
+        answers = iter(_bounded_answers(engine, flat, limit))
         for p, request in zip(live, asked):
             mine = [next(answers) for _ in parts(request)]
             try:
@@ -352,6 +362,49 @@ def run(generators, engine: Engine = ONE_POINT, *, failures=(), window: int | No
                 del pending[p]
         start()
     return results
+
+
+MIN_BOUND = 4
+"""The least bound of :func:`_bounded_answers`: a group of more requests is cut into parts of
+more than half of it, so of at least 2 (a request alone in its kind goes to the one-point
+path)."""
+
+
+def _bounded_answers(engine, requests: list, limit: int | None) -> list:
+    """``engine.answer(requests)``, with at most ``limit`` requests of one kind and
+    structure (the engine's ``key_of`` of their equations, where it has one) in one call,
+    so that a batch (one Newton, jet pass and eigen-analysis) never holds more: a group
+    larger than ``limit`` is cut into nearly equal parts in its order (each of more than
+    half of ``limit``, so, with ``limit`` at least :data:`MIN_BOUND`, none is left alone
+    to the one-point path); every other group is given whole in the first call, in the
+    round's order, as it was without the bound. ``limit`` None: all in one call.
+
+    Bit for bit it is not the undivided batch: a stacked product's last bits depend on
+    the rows beside it (on the 100 × 100 map the divided rounds' naming steps differ by
+    ~2e-15 relative in their eigenvalues; the map's Dataset is identical,
+    benchmarks/naming_rounds.py)."""
+    if limit is None or len(requests) <= limit:
+        return engine.answer(requests)
+    key_of = getattr(engine, "key_of", None)
+    groups: dict = {}
+    for k, request in enumerate(requests):
+        key = (type(request), None if key_of is None else key_of(request.equations))
+        groups.setdefault(key, []).append(k)
+    calls: list = []  # per call, the positions in ``requests`` it answers
+    for members in groups.values():
+        parts = -(-len(members) // limit)
+        for j in range(parts):
+            if j == len(calls):
+                calls.append([])
+            calls[j] += members[j * len(members) // parts:(j + 1) * len(members) // parts]
+    if len(calls) == 1:
+        return engine.answer(requests)
+    out = [None] * len(requests)
+    for positions in calls:
+        positions.sort()  # the round's order within each call
+        for k, answer in zip(positions, engine.answer([requests[k] for k in positions])):
+            out[k] = answer
+    return out
 
 
 def solve(generator):
