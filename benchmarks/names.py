@@ -8,8 +8,9 @@ a bare ``numpy.linalg.eig`` of the 36 × 36 state matrix interleaved with them (
 repeats). Reported:
 
 * the names' CPU time per map point in eigs;
-* the full analyses per crossing point by kind (``analyze``: the reported result's own,
-  ``step``: θ = 0, ``lock``: the Lock-number steps from vacuum, ``track``: the θ steps of at
+* the full analyses per crossing point by kind (``analyze``: the reported result's own
+  and θ = 0's, at the scan's first point (``step`` before 2026-12-24 15:30 UTC: θ = 0
+  solved again), ``lock``: the Lock-number steps from vacuum, ``track``: the θ steps of at
   most 0.05 rad between), and the count ``label_roots``' rule asks for: per crossing point
   1 + the Lock-number steps + (the steps of ``continuation_path([θ_crit])`` − 1), the last
   one being the result's own analysis;

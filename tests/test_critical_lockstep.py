@@ -381,6 +381,43 @@ def test_the_naming_of_a_result_ends_at_its_own_analysis_with_the_same_names(equ
     assert checked >= 2
 
 
+def test_the_naming_of_a_result_takes_the_scans_equilibrium_at_zero(equations):
+    """critical_result_steps: the naming's analysis at θ = 0 is made at the scan's first
+    point (one full analysis there, no continuation step solving θ = 0 again; at a point
+    unstable at the start the result's own analysis is it), which on the one-point path
+    is the naming's own θ = 0 equilibrium bit for bit (the same Newton from the undeformed
+    blade): every root's name, label, dominant direction and in-vacuo frequency those of
+    label_roots, which solves θ = 0 again."""
+    from hingeless.analyses.critical import critical_result_steps, critical_steps
+    from hingeless.analyses.naming import _ZERO_NAMES, label_roots
+    from hingeless.analyses.requests import ContinuationStep
+
+    kinds = set()
+    for eqs in equations:
+        _ZERO_NAMES.clear()
+        outcome = requests.solve(critical_steps(eqs, 0.0, 0.6))
+        first = outcome.scan.first
+        assert first.theta == 0.0
+        again = ContinuationStep(eqs, 0.0, ()).solve().equilibrium
+        np.testing.assert_array_equal(first.equilibrium.coordinates, again.coordinates)
+        assert first.equilibrium.inflow == again.inflow
+        stats = {}
+        result = requests.run([critical_result_steps(eqs, outcome, 0.0, 0.6)], stats=stats)[0]
+        if result.stability is None:
+            assert not stats
+            continue
+        kinds.add("start" if result.at_start else "crossing")
+        assert "single_step" not in stats
+        assert stats["single_analyze"] == (1 if result.at_start else 2)
+        _ZERO_NAMES.clear()
+        reference = label_roots(eqs, linear.analyze(eqs, result.stability.equilibrium))
+        assert [(r.name, r.label, r.dominant, r.vacuum_frequency, r.real, r.imag)
+                for r in result.stability.roots] == \
+            [(r.name, r.label, r.dominant, r.vacuum_frequency, r.real, r.imag)
+             for r in reference.roots]
+    assert kinds == {"start", "crossing"}
+
+
 class _Rounds:
     """An engine that leaves every request to its one-point answer and keeps the requests
     of each round."""

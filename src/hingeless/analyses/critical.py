@@ -348,6 +348,9 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
     if outcome.crossing is not None:
         anchors.append(outcome.crossing[1])
     anchors.sort(key=lambda r: r.theta)
+    # The scan's first point at θ = 0 was solved from the undeformed blade, as the naming's
+    # first step would solve it again: the naming's analysis at θ = 0 is made there.
+    zero = first if float(first.theta) == 0.0 else None
     full = {}
     for result in reported + [res for _, res, _ in excluded]:
         # The full analysis at the result's equilibrium, roots named, and the index of
@@ -357,9 +360,11 @@ def critical_result_steps(equations: BladeEquations, outcome, start: float, stop
             continue
         analysis = yield FullAnalysis(equations, result.equilibrium)
         # Each result was continued along θ from the undeformed blade: its analysis is the
-        # last step of the naming's continuation.
+        # last step of the naming's continuation (and at the scan's first point, its θ = 0
+        # analysis too).
         at = yield from label_roots_steps(equations, analysis, on_path=True,
-                                          anchors=anchors)
+                                          anchors=anchors,
+                                          zero=analysis if result is zero else zero)
         full[key] = (at, match_roots(np.asarray(result.eigenvalues), at.eigenvalues))
 
     def root_of(result, j):

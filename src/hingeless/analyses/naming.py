@@ -22,7 +22,7 @@ from .equilibrium import Equilibrium, continuation_path
 from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
                      stability_record)
 from .path import continuation_steps
-from .requests import BranchTracking, ContinuationStep, LockNumberStep, solve
+from .requests import BranchTracking, ContinuationStep, FullAnalysis, LockNumberStep, solve
 from .tracking import pair_roots
 
 __all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "names_by_branch", "label_roots",
@@ -201,13 +201,21 @@ _ZERO_NAMES = weakref.WeakKeyDictionary()
 """The named analysis at θ = 0 of each equations object (dropped with the object)."""
 
 
-def _named_at_zero_steps(equations: BladeEquations):
+def _named_at_zero_steps(equations: BladeEquations, solved: Stability | None = None):
     """The analysis at θ = 0 (from the undeformed blade), its roots named from vacuum;
-    cached per equations object (a generator of analysis requests)."""
+    cached per equations object (a generator of analysis requests). ``solved``: that
+    equilibrium solved already (:func:`label_roots_steps`' ``zero``): its full analysis
+    as it is, or made there (a :class:`~hingeless.analyses.requests.FullAnalysis`
+    request) when it is light, instead of the continuation step that solves it again."""
     hit = _ZERO_NAMES.get(equations)
     if hit is not None:
         return hit
-    zero = yield ContinuationStep(equations, 0.0, ())
+    if solved is None:
+        zero = yield ContinuationStep(equations, 0.0, ())
+    elif solved.light:
+        zero = yield FullAnalysis(equations, solved.equilibrium)
+    else:
+        zero = solved
     named = yield from _label_direct_steps(equations, zero)
     _ZERO_NAMES[equations] = named
     return named
@@ -336,12 +344,12 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
 
 
 def label_roots_steps(equations: BladeEquations, stability: Stability, *,
-                      on_path: bool = False, anchors=()):
+                      on_path: bool = False, anchors=(), zero: Stability | None = None):
     """:func:`label_roots` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`),
     so that the names of many points can be found in lockstep.
 
-    Two shortcuts for an analysis whose equilibrium was continued along θ from the
+    Three shortcuts for an analysis whose equilibrium was continued along θ from the
     undeformed blade (a θ_crit search's results,
     :func:`hingeless.analyses.critical.critical_result_steps`); the path, its steps and the
     tracking stay :func:`label_roots`'s, the steps' equilibria the same points to Newton's
@@ -356,11 +364,20 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
         Solved points of that continuation (light analyses will do), ascending in θ: each
         step of the path between two of them starts from them
         (:func:`hingeless.analyses.path.continuation_steps`).
+    zero : Stability, optional
+        The equilibrium at θ = 0 solved from the undeformed blade already (a θ_crit scan's
+        first point: the same Newton as the naming's first step), light or full: the
+        naming's analysis at θ = 0 is made at it (a full one as it is) instead of solving
+        it again. On the one-point path the two equilibria are the same bit for bit; in a
+        lockstep batch of other points Newton's last bits may differ (docs/speed-history.md,
+        "Target 2").
     """
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
-    zero = yield from _named_at_zero_steps(equations)
+    if zero is not None and float(zero.theta) != 0.0:
+        raise ValueError(f"internal: zero must be at theta = 0, got {zero.theta!r}")
+    zero = yield from _named_at_zero_steps(equations, zero)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
     # The steps between θ = 0 and the last one are only tracked (eigenvalues and modes):
     # their analyses come without root records; the last one's are made (or it is
