@@ -553,13 +553,17 @@ def stability_record(equations: BladeEquations, equilibrium: Equilibrium,
         linear.inflow
     values, fractions = linear.eigenvalues, linear.fractions
     roots = []
-    for value, frac in zip(values if records else (), fractions):
-        top = int(np.argmax(frac))
-        roots.append(Root(
-            real=float(value.real), imag=float(max(value.imag, 0.0)), label=DIRECTIONS[top],
-            fractions={d: float(f) for d, f in zip(DIRECTIONS, frac)},
-            mixed=bool(frac[top] < MIXED_THRESHOLD),
-        ))
+    if records and len(values):
+        # Each root's numbers as Python floats at once (tolist: the float of each element)
+        # and its largest share's index (argmax per row: the first of equal shares).
+        shares = np.asarray(fractions)
+        tops = shares.argmax(axis=1).tolist()
+        numbers = np.asarray(values)
+        for real, imag, frac, top in zip(numbers.real.tolist(), numbers.imag.tolist(),
+                                         shares.tolist(), tops):
+            roots.append(Root(real=real, imag=max(imag, 0.0), label=DIRECTIONS[top],
+                              fractions=dict(zip(DIRECTIONS, frac)),
+                              mixed=frac[top] < MIXED_THRESHOLD))
     if has_inflow_root(equations) and records:
         confidence = inflow_label_confidence(state_matrix(mass, damping, stiffness,
                                                           coupling))
