@@ -375,8 +375,6 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
-    if zero is not None and float(zero.theta) != 0.0:
-        raise ValueError(f"internal: zero must be at theta = 0, got {zero.theta!r}")
     zero = yield from _named_at_zero_steps(equations, zero)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
     # The steps between θ = 0 and the last one are only tracked (eigenvalues and modes):
