@@ -40,7 +40,7 @@ from .fields import basis_tables, jet_fields, plain_arguments, plain_fields, pla
 from .inflow import inflow_residual, uniform_inflow
 from .jets import Jet, sin_cos, times
 from .linearization import JetDerivatives, Linearization, Thrust
-from .stacking import compact_constants
+from .stacking import _replaced, compact_constants
 from .blade_modes import RESIDUAL_NODES, blade_basis
 from .modes import ModeBasis, basis_nodes, elastic_basis, rigid_basis
 
@@ -194,9 +194,10 @@ class BladeEquations(JetDerivatives):
         constants = self.constants
         blade = constants.blade.with_lock_number(lock_number)
         out = copy.copy(self)
-        out.constants = dataclasses.replace(
-            constants, blade=blade,
-            **aero_constants(blade, constants.options, constants.properties))
+        # dataclasses.replace's fields without its generated __init__ (the constants have
+        # no __post_init__): 19 -> 5 us a step, five steps per named map point.
+        out.constants = _replaced(constants, dict(
+            blade=blade, **aero_constants(blade, constants.options, constants.properties)))
         return out
 
     @property
