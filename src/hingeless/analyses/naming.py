@@ -19,7 +19,7 @@ import numpy as np
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
-from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
+from .linear import (LinearAnalysis, Root, Stability, _structural, _with_inflow, has_inflow_root,
                      stability_record)
 from .path import continuation_steps
 from .requests import BranchTracking, ContinuationStep, FullAnalysis, LockNumberStep, solve
@@ -117,16 +117,20 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
     tracked = yield BranchTracking(equations, tuple(st[2] for st in steps),
                                    tuple(st[3] for st in steps), gammas)
     vacuum_values, vacuum_fractions = steps[0][2], steps[0][4]
-    index0 = tracked.index[0]
+    index0 = tracked.index[0].tolist()
+    # Each vacuum root's largest share (argmax per row: the first of equal shares) and
+    # frequency |ω| [per rev], for all roots at once.
+    vacuum_tops = np.argmax(vacuum_fractions, axis=1).tolist() if len(index0) else []
+    vacuum_omegas = np.abs(np.asarray(vacuum_values).imag).tolist()
     count = {d: 0 for d in DIRECTIONS}
     branch_names, branch_labels, branch_freq = [], [], []
     for b in range(tracked.branches):  # branches 0.. are the vacuum roots, by frequency
         if b < len(index0) and index0[b] >= 0:
-            direction = DIRECTIONS[int(np.argmax(vacuum_fractions[index0[b]]))]
+            direction = DIRECTIONS[vacuum_tops[index0[b]]]
             count[direction] += 1
             branch_names.append(f"{direction} {count[direction]}")
             branch_labels.append(direction)
-            branch_freq.append(float(abs(vacuum_values[index0[b]].imag)))
+            branch_freq.append(vacuum_omegas[index0[b]])
         else:
             branch_names.append(None)
             branch_labels.append(None)
@@ -170,6 +174,14 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
     return names, labels, frequencies
 
 
+def _renamed(root: Root, label, name, dominant, vacuum_frequency) -> Root:
+    """``dataclasses.replace(root, label=..., name=..., dominant=...,
+    vacuum_frequency=...)``, built directly (half its time; a map names 36 roots per
+    crossing point)."""
+    return Root(root.real, root.imag, label, root.fractions, root.mixed, name, dominant,
+                vacuum_frequency)
+
+
 def _label_direct_structural_steps(equations, stability):
     """:func:`_label_direct` of an analysis whose inflow root is stripped already (a
     generator of analysis requests)."""
@@ -190,9 +202,8 @@ def _label_direct_steps(equations: BladeEquations, stability: Stability):
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions)
     roots = tuple(
-        replace(root, label=label, name=name,
-                dominant=root.dominant if root.label == "inflow" else root.label,
-                vacuum_frequency=None if not np.isfinite(freq) else freq)
+        _renamed(root, label, name, root.dominant if root.label == "inflow" else root.label,
+                 None if not np.isfinite(freq) else freq)
         for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
     return replace(stability, roots=roots)
 
@@ -321,11 +332,10 @@ def names_by_branch(named: Stability, target: Stability, row) -> Stability | Non
     if len(target.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
         return None
     roots = list(target.roots)
-    for branch, j in enumerate(row[:count]):
-        source = named.roots[branch]
-        roots[j] = replace(target.roots[j], label=source.label, name=source.name,
-                           dominant=target.roots[j].label,
-                           vacuum_frequency=source.vacuum_frequency)
+    for branch, j in enumerate(row[:count].tolist()):
+        source, root = named.roots[branch], target.roots[j]
+        roots[j] = _renamed(root, source.label, source.name, root.label,
+                            source.vacuum_frequency)
     return replace(target, roots=tuple(roots))
 
 
