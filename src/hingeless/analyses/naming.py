@@ -19,10 +19,10 @@ import numpy as np
 
 from ..model.equations import DIRECTIONS, BladeEquations
 from .equilibrium import Equilibrium, continuation_path
-from .linear import (LinearAnalysis, Stability, _structural, _with_inflow, has_inflow_root,
+from .linear import (LinearAnalysis, Root, Stability, _structural, _with_inflow, has_inflow_root,
                      stability_record)
 from .path import continuation_steps
-from .requests import BranchTracking, ContinuationStep, LockNumberStep, solve
+from .requests import BranchTracking, ContinuationStep, FullAnalysis, LockNumberStep, solve
 from .tracking import pair_roots
 
 __all__ = ["LOCK_STEP", "vacuum_names", "carry_names", "names_by_branch", "label_roots",
@@ -117,16 +117,20 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
     tracked = yield BranchTracking(equations, tuple(st[2] for st in steps),
                                    tuple(st[3] for st in steps), gammas)
     vacuum_values, vacuum_fractions = steps[0][2], steps[0][4]
-    index0 = tracked.index[0]
+    index0 = tracked.index[0].tolist()
+    # Each vacuum root's largest share (argmax per row: the first of equal shares) and
+    # frequency |ω| [per rev], for all roots at once.
+    vacuum_tops = np.argmax(vacuum_fractions, axis=1).tolist() if len(index0) else []
+    vacuum_omegas = np.abs(np.asarray(vacuum_values).imag).tolist()
     count = {d: 0 for d in DIRECTIONS}
     branch_names, branch_labels, branch_freq = [], [], []
     for b in range(tracked.branches):  # branches 0.. are the vacuum roots, by frequency
         if b < len(index0) and index0[b] >= 0:
-            direction = DIRECTIONS[int(np.argmax(vacuum_fractions[index0[b]]))]
+            direction = DIRECTIONS[vacuum_tops[index0[b]]]
             count[direction] += 1
             branch_names.append(f"{direction} {count[direction]}")
             branch_labels.append(direction)
-            branch_freq.append(float(abs(vacuum_values[index0[b]].imag)))
+            branch_freq.append(vacuum_omegas[index0[b]])
         else:
             branch_names.append(None)
             branch_labels.append(None)
@@ -170,6 +174,14 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
     return names, labels, frequencies
 
 
+def _renamed(root: Root, label, name, dominant, vacuum_frequency) -> Root:
+    """``dataclasses.replace(root, label=..., name=..., dominant=...,
+    vacuum_frequency=...)``, built directly (half its time; a map names 36 roots per
+    crossing point)."""
+    return Root(root.real, root.imag, label, root.fractions, root.mixed, name, dominant,
+                vacuum_frequency)
+
+
 def _label_direct_structural_steps(equations, stability):
     """:func:`_label_direct` of an analysis whose inflow root is stripped already (a
     generator of analysis requests)."""
@@ -190,9 +202,8 @@ def _label_direct_steps(equations: BladeEquations, stability: Stability):
         equations, stability.equilibrium, stability.eigenvalues, stability.modes,
         stability.fractions)
     roots = tuple(
-        replace(root, label=label, name=name,
-                dominant=root.dominant if root.label == "inflow" else root.label,
-                vacuum_frequency=None if not np.isfinite(freq) else freq)
+        _renamed(root, label, name, root.dominant if root.label == "inflow" else root.label,
+                 None if not np.isfinite(freq) else freq)
         for root, name, label, freq in zip(stability.roots, names, labels, frequencies))
     return replace(stability, roots=roots)
 
@@ -201,13 +212,21 @@ _ZERO_NAMES = weakref.WeakKeyDictionary()
 """The named analysis at θ = 0 of each equations object (dropped with the object)."""
 
 
-def _named_at_zero_steps(equations: BladeEquations):
+def _named_at_zero_steps(equations: BladeEquations, solved: Stability | None = None):
     """The analysis at θ = 0 (from the undeformed blade), its roots named from vacuum;
-    cached per equations object (a generator of analysis requests)."""
+    cached per equations object (a generator of analysis requests). ``solved``: that
+    equilibrium solved already (:func:`label_roots_steps`' ``zero``): its full analysis
+    as it is, or made there (a :class:`~hingeless.analyses.requests.FullAnalysis`
+    request) when it is light, instead of the continuation step that solves it again."""
     hit = _ZERO_NAMES.get(equations)
     if hit is not None:
         return hit
-    zero = yield ContinuationStep(equations, 0.0, ())
+    if solved is None:
+        zero = yield ContinuationStep(equations, 0.0, ())
+    elif solved.light:
+        zero = yield FullAnalysis(equations, solved.equilibrium)
+    else:
+        zero = solved
     named = yield from _label_direct_steps(equations, zero)
     _ZERO_NAMES[equations] = named
     return named
@@ -313,11 +332,10 @@ def names_by_branch(named: Stability, target: Stability, row) -> Stability | Non
     if len(target.roots) != count or np.any(row[:count] < 0) or np.any(row[count:] >= 0):
         return None
     roots = list(target.roots)
-    for branch, j in enumerate(row[:count]):
-        source = named.roots[branch]
-        roots[j] = replace(target.roots[j], label=source.label, name=source.name,
-                           dominant=target.roots[j].label,
-                           vacuum_frequency=source.vacuum_frequency)
+    for branch, j in enumerate(row[:count].tolist()):
+        source, root = named.roots[branch], target.roots[j]
+        roots[j] = _renamed(root, source.label, source.name, root.label,
+                            source.vacuum_frequency)
     return replace(target, roots=tuple(roots))
 
 
@@ -336,12 +354,12 @@ def label_roots(equations: BladeEquations, stability: Stability) -> Stability:
 
 
 def label_roots_steps(equations: BladeEquations, stability: Stability, *,
-                      on_path: bool = False, anchors=()):
+                      on_path: bool = False, anchors=(), zero: Stability | None = None):
     """:func:`label_roots` as a generator of analysis requests
     (:mod:`hingeless.analyses.requests`),
     so that the names of many points can be found in lockstep.
 
-    Two shortcuts for an analysis whose equilibrium was continued along θ from the
+    Three shortcuts for an analysis whose equilibrium was continued along θ from the
     undeformed blade (a θ_crit search's results,
     :func:`hingeless.analyses.critical.critical_result_steps`); the path, its steps and the
     tracking stay :func:`label_roots`'s, the steps' equilibria the same points to Newton's
@@ -356,11 +374,18 @@ def label_roots_steps(equations: BladeEquations, stability: Stability, *,
         Solved points of that continuation (light analyses will do), ascending in θ: each
         step of the path between two of them starts from them
         (:func:`hingeless.analyses.path.continuation_steps`).
+    zero : Stability, optional
+        The equilibrium at θ = 0 solved from the undeformed blade already (a θ_crit scan's
+        first point: the same Newton as the naming's first step), light or full: the
+        naming's analysis at θ = 0 is made at it (a full one as it is) instead of solving
+        it again. On the one-point path the two equilibria are the same bit for bit; in a
+        lockstep batch of other points Newton's last bits may differ (docs/speed-history.md,
+        "Target 2").
     """
     if stability.roots and stability.roots[0].name is not None:
         return stability
     path = continuation_path([stability.theta])[0]
-    zero = yield from _named_at_zero_steps(equations)
+    zero = yield from _named_at_zero_steps(equations, zero)
     end = on_path and len(path) > 1 and float(path[-1]) == float(stability.theta)
     # The steps between θ = 0 and the last one are only tracked (eigenvalues and modes):
     # their analyses come without root records; the last one's are made (or it is
