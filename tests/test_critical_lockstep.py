@@ -93,8 +93,8 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
     original = lockstep.LockstepPath.newton
     calls = {"rounds": 0}
 
-    def flaky(self, index, z, theta, jacobian):
-        z, norm, its, ok = original(self, index, z, theta, jacobian)
+    def flaky(self, index, z, theta, jacobian, **rules):
+        z, norm, its, ok = original(self, index, z, theta, jacobian, **rules)
         calls["rounds"] += 1
         if calls["rounds"] >= 4:
             ok = ok & (np.asarray(index) != 2)
@@ -114,9 +114,9 @@ def test_a_point_whose_batched_newton_fails_goes_on_alone(equations, monkeypatch
 def test_a_point_that_fails_alone_is_returned_as_its_failure(equations, monkeypatch):
     last = len(equations) - 1
     original = lockstep.LockstepPath.newton
-    monkeypatch.setattr(lockstep.LockstepPath, "newton", lambda self, index, *a: (
+    monkeypatch.setattr(lockstep.LockstepPath, "newton", lambda self, index, *a, **rules: (
         lambda out: out[:3] + (out[3] & (np.asarray(index) != last),))(
-            original(self, index, *a)))
+            original(self, index, *a, **rules)))
     original_step = requests.light_step
 
     def failing(eqs, theta, history, references=()):
@@ -157,18 +157,34 @@ def test_critical_sweep_in_lockstep_chunks_serial_and_workers_agree():
 
 
 def test_batched_light_steps_equal_single_steps_to_rounding(equations):
+    # The batched steps take Broyden's update (LockstepPath.newton): the same equilibria
+    # and eigenvalues as the single-point chord steps to rounding, each point's iterations
+    # its own (the same in the batch as alone); without the update the chord's rule and
+    # iterations are the single-point ones.
     runner = lockstep.LockstepPath(equations)
-    first = runner.light_steps(range(len(equations)), [0.0] * len(equations),
-                               [()] * len(equations))
+    points = range(len(equations))
+    first = runner.light_steps(points, [0.0] * len(equations), [()] * len(equations))
     thetas = np.linspace(0.02, 0.14, len(equations))  # each point its own θ
-    made = runner.light_steps(range(len(equations)), thetas, [(f,) for f in first])
-    for eqs, theta, start, step in zip(equations, thetas, first, made):
+    made = runner.light_steps(points, thetas, [(f,) for f in first])
+    starts = [runner._start(p, theta, (f,), lockstep.LIGHT_JACOBIAN_ORDER)
+              for p, theta, f in zip(points, thetas, first)]
+    chord = runner.solve(points, thetas, starts, broyden=False)
+    for p, (eqs, theta, step) in enumerate(zip(equations, thetas, made)):
         alone = light_step(eqs, theta, (light_step(eqs, 0.0, ()),))
         assert step.theta == theta
-        assert step.equilibrium.iterations == alone.equilibrium.iterations
+        assert step.equilibrium.iterations == runner.light_steps(
+            [p], [theta], [(first[p],)])[0].equilibrium.iterations
+        assert chord[2][p] == alone.equilibrium.iterations
         assert np.allclose(step.eigenvalues, alone.eigenvalues, rtol=0, atol=1e-10)
-        assert np.allclose(step.equilibrium.coordinates, alone.equilibrium.coordinates,
-                           rtol=0, atol=1e-12)
+        assert np.allclose(chord[0][p, :-1], alone.equilibrium.coordinates, rtol=0,
+                           atol=1e-12)
+        # Two solutions of R(z) = 0 each to its residual: |Δz| ≤ ‖J⁻¹‖ (|R₁| + |R₂|) to
+        # first order (a quarter more for the Jacobian's own change over Δz).
+        bound = 1.25 * np.linalg.norm(np.linalg.inv(alone.static_jacobian), np.inf) * (
+            step.equilibrium.residual + alone.equilibrium.residual)
+        difference = np.append(step.equilibrium.coordinates - alone.equilibrium.coordinates,
+                               step.equilibrium.inflow - alone.equilibrium.inflow)
+        assert np.max(np.abs(difference)) <= bound
 
 
 def test_brent_generator_takes_scipys_iterates():

@@ -335,7 +335,12 @@ def test_a_neighbours_reference_reaches_the_same_equilibrium_one_point_and_batch
                            rtol=0, atol=1e-12)
         assert np.allclose(step.eigenvalues, plain.eigenvalues, rtol=0, atol=1e-10)
         assert step.equilibrium.iterations < plain.equilibrium.iterations
-    assert batched.equilibrium.iterations == alone.equilibrium.iterations
+    # The batch's Newton takes Broyden's update (LockstepPath.newton): from the same
+    # start, without it, the one-point chord's iterations; with it, those of the batch.
+    start = engine.main._starts([0], [request], lockstep.LIGHT_JACOBIAN_ORDER)
+    for broyden, step in ((False, alone), (True, batched)):
+        its = engine.main.solve([0], [0.26], start, broyden=broyden)[2][0]
+        assert its == step.equilibrium.iterations
 
 
 def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
@@ -447,8 +452,8 @@ def test_a_map_point_whose_batched_newton_fails_goes_on_alone_from_its_reference
     assert seeds[3] == (0, 6, 4)
     original = lockstep.LockstepPath.newton
 
-    def flaky(self, index, z, theta, jacobian):
-        z, norm, its, ok = original(self, index, z, theta, jacobian)
+    def flaky(self, index, z, theta, jacobian, **rules):
+        z, norm, its, ok = original(self, index, z, theta, jacobian, **rules)
         return z, norm, its, ok & (np.asarray(index) != 3)
 
     monkeypatch.setattr(lockstep.LockstepPath, "newton", flaky)

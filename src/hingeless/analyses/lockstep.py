@@ -114,6 +114,21 @@ def _tangents(jacobians, dtheta) -> list:
         return [path_tangent(j, d) for j, d in zip(jacobians, dtheta)]
 
 
+def broyden_inverse(inverse, moved, change):
+    """Broyden's ("good") update of inverse Jacobians H = J⁻¹ (P, m, m) after the steps Δz
+    ``moved`` (P, m) that changed the residuals by ΔR ``change`` (P, m): the inverse of
+    J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), by Sherman–Morrison
+    H + (Δz − H ΔR) Δzᵀ H / (Δzᵀ H ΔR) (docs/theory.md §21). The updated J maps Δz onto
+    ΔR (the secant condition) and acts as J did on every direction orthogonal to Δz.
+    Where Δzᵀ H ΔR is 0 the updated J is singular: that point's H is not finite, its next
+    step fails to halve the residual and brings the exact Jacobian."""
+    back = (inverse @ change[:, :, None])[:, :, 0]
+    row = (moved[:, None, :] @ inverse)[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return inverse + ((moved - back)[:, :, None] * row[:, None, :]
+                          / np.sum(row * change, axis=1)[:, None, None])
+
+
 class LockstepPath:
     """Continuation of P stacked points along one θ path.
 
@@ -162,10 +177,19 @@ class LockstepPath:
         jac[:, n] = eqs._inflow_row_derivatives(z[:, n])[0]
         return jac
 
-    def newton(self, index, z, theta, jacobian):
+    def newton(self, index, z, theta, jacobian, *, broyden=False):
         """Batched Newton for the points ``index`` from z (P', n + 1) at θ (one for all or
         one per point) with the predicted Jacobians (None: exact at z); returns (z, norms,
-        iterations, ok)."""
+        iterations, ok).
+
+        With ``broyden`` (the θ_crit searches' eigenvalues-only steps) the chord's Jacobian
+        learns from each accepted step that does not end a point: Broyden's rank-one update
+        J ← J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), kept as the inverse H = J⁻¹ by
+        Sherman–Morrison (:func:`broyden_inverse`, docs/theory.md §21), the step −H R. The
+        exact Jacobian then comes only where a step fails to halve the residual (not for a
+        slow one, ``chord_too_slow``); the acceptance, the step halving, the tolerances,
+        ``MAX_ITERATIONS`` and the failures are the chord's.
+        """
         index = np.asarray(index, dtype=np.intp)
         eqs = self.points(index)
         P = z.shape[0]
@@ -184,12 +208,21 @@ class LockstepPath:
         need = ~done
         fresh = np.zeros(P, dtype=bool)  # the step must be (re)computed
         fresh[need] = True
+        inverse = np.empty_like(jacobian) if broyden else None
+        invert = need.copy()  # Broyden: H must be made from J
         while need.any():
             live = np.flatnonzero(need & fresh)
             if live.size:
                 try:
-                    step[live] = np.linalg.solve(jacobian[live],
-                                                 -residual[live][..., None])[..., 0]
+                    if broyden:
+                        made = live[invert[live]]
+                        if made.size:
+                            inverse[made] = np.linalg.inv(jacobian[made])
+                            invert[made] = False
+                        step[live] = -(inverse[live] @ residual[live][:, :, None])[:, :, 0]
+                    else:
+                        step[live] = np.linalg.solve(jacobian[live],
+                                                     -residual[live][..., None])[..., 0]
                 except np.linalg.LinAlgError:  # left to the single-point path
                     ok[live], need[live] = False, False
                     continue
@@ -208,6 +241,7 @@ class LockstepPath:
                                                  theta[stale])
                 self.refreshes += 1
                 current[stale], scale[stale], fresh[stale] = True, 1.0, True
+                invert[stale] = True
             halve = bad[was_current]  # exact already: halve the step
             scale[halve] *= 0.5
             lost = halve[scale[halve] < 1e-4]
@@ -217,13 +251,20 @@ class LockstepPath:
                 its[acc] += 1
                 size = scale[acc] * np.max(np.abs(step[acc]), axis=1)
                 rate = new_norm[good] / np.maximum(norm[acc], 1e-300)
+                if broyden:
+                    moved, change = trial[good] - z[acc], new[good] - residual[acc]
                 z[acc], residual[acc], norm[acc] = trial[good], new[good], new_norm[good]
                 conv = (norm[acc] < RESIDUAL_TOLERANCE) | (
                     size < STEP_TOLERANCE * np.maximum(1.0, np.max(np.abs(z[acc]), axis=1)))
                 need[acc[conv]] = False
                 going = acc[~conv]
                 current[going], scale[going], fresh[going] = False, 1.0, True
-                slow = going[chord_too_slow(rate[~conv], norm[going])]
+                if broyden:
+                    inverse[going] = broyden_inverse(inverse[going], moved[~conv],
+                                                     change[~conv])
+                    slow = going[:0]
+                else:
+                    slow = going[chord_too_slow(rate[~conv], norm[going])]
                 if slow.size:
                     jacobian[slow] = self.jacobians(self.points(index[slow]), z[slow],
                                                     theta[slow])
@@ -418,9 +459,10 @@ class LockstepPath:
                     starts[k] = corrected
         return starts
 
-    def solve(self, points, thetas, starts):
+    def solve(self, points, thetas, starts, *, broyden=False):
         """Batched Newton of the points ``points`` at their own θ from ``starts`` (z,
-        Jacobian or None); returns (z, norms, iterations, ok)."""
+        Jacobian or None), with Broyden's update if ``broyden`` (:meth:`newton`); returns
+        (z, norms, iterations, ok)."""
         n = self.size
         P = len(points)
         index = np.asarray(points, dtype=np.intp)
@@ -432,7 +474,7 @@ class LockstepPath:
             if group.size:
                 jacobian = None if fresh else np.stack([starts[k][1] for k in group])
                 z[group], norm[group], its[group], ok[group] = self.newton(
-                    index[group], z[group], thetas[group], jacobian)
+                    index[group], z[group], thetas[group], jacobian, broyden=broyden)
         return z, norm, its, ok
 
     def linear(self, points, thetas, z, *, vectors, split=False):
@@ -497,7 +539,8 @@ class LockstepPath:
         :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
-        z, norm, its, ok = self.solve(points, thetas, starts)
+        z, norm, its, ok = self.solve(points, thetas, starts,
+                                      broyden=kind is EigenvaluesStep)
         out = [None] * len(points)
         good = np.flatnonzero(ok)
         if not good.size:
