@@ -186,9 +186,10 @@ class LockstepPath:
         learns from each accepted step that does not end a point: Broyden's rank-one update
         J ← J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), kept as the inverse H = J⁻¹ by
         Sherman–Morrison (:func:`broyden_inverse`, docs/theory.md §21), the step −H R. The
-        exact Jacobian then comes only where a step fails to halve the residual (not for a
-        slow one, ``chord_too_slow``); the acceptance, the step halving, the tolerances,
-        ``MAX_ITERATIONS`` and the failures are the chord's.
+        exact Jacobian then comes where a step fails to halve the residual, and for a slow
+        step (``chord_too_slow``) only after an exact Jacobian (far from the root: Newton
+        proper), not after a learned one; the acceptance, the step halving, the
+        tolerances, ``MAX_ITERATIONS`` and the failures are the chord's.
         """
         index = np.asarray(index, dtype=np.intp)
         eqs = self.points(index)
@@ -258,18 +259,19 @@ class LockstepPath:
                     size < STEP_TOLERANCE * np.maximum(1.0, np.max(np.abs(z[acc]), axis=1)))
                 need[acc[conv]] = False
                 going = acc[~conv]
+                too_slow = chord_too_slow(rate[~conv], norm[going])
+                if broyden:  # slow after an exact Jacobian: Newton proper, as the chord
+                    too_slow &= current[going]
+                    learn = ~too_slow
+                    inverse[going[learn]] = broyden_inverse(
+                        inverse[going[learn]], moved[~conv][learn], change[~conv][learn])
                 current[going], scale[going], fresh[going] = False, 1.0, True
-                if broyden:
-                    inverse[going] = broyden_inverse(inverse[going], moved[~conv],
-                                                     change[~conv])
-                    slow = going[:0]
-                else:
-                    slow = going[chord_too_slow(rate[~conv], norm[going])]
+                slow = going[too_slow]
                 if slow.size:
                     jacobian[slow] = self.jacobians(self.points(index[slow]), z[slow],
                                                     theta[slow])
                     self.refreshes += 1
-                    current[slow] = True
+                    current[slow], invert[slow] = True, True
                 out_of = going[its[going] >= MAX_ITERATIONS]
                 ok[out_of], need[out_of] = False, False
         self.newton_iterations += int(its.sum())
