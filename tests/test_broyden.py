@@ -1,6 +1,6 @@
 """Broyden's update of the batched Newton of the θ_crit searches (docs/theory.md §21).
 
-:func:`hingeless.analyses.lockstep.broyden_inverse` against its definition (the inverse of
+:func:`hingeless.analyses.broyden.broyden_inverse` against its definition (the inverse of
 the rank-one corrected Jacobian, made by ``numpy.linalg.inv``), the secant condition and
 the directions it leaves alone; Broyden's method on a linear residual against Gay's
 theorem (the exact root in at most 2m steps from any nonsingular start, Gay 1979,
@@ -14,7 +14,8 @@ import pytest
 from hingeless.analyses import lockstep
 from hingeless.analyses.analysis import build_equations
 from hingeless.analyses.equilibrium import RESIDUAL_TOLERANCE, solve_equilibrium
-from hingeless.analyses.lockstep import LockstepPath, broyden_inverse
+from hingeless.analyses.broyden import broyden_inverse
+from hingeless.analyses.lockstep import LockstepPath
 
 
 def _problem(seed, m=7, P=5):

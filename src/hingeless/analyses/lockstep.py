@@ -15,7 +15,8 @@ Along the common θ path, for all points at once:
 * Newton: chord steps with per-point convergence masks, the exact Jacobian (a jet pass of
   the points concerned) where a step fails to halve the residual or convergence is slow,
   backtracking on the exact direction, the same rules as
-  :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``);
+  :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``); the θ_crit
+  searches' steps with Broyden's update instead of the slow steps' refreshes (§21);
 * linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point; with the
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
@@ -79,6 +80,7 @@ from .equilibrium import (
     lagrange_extrapolation,
     predict,
 )
+from .broyden import broyden_inverse
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
@@ -112,21 +114,6 @@ def _tangents(jacobians, dtheta) -> list:
         return list(-np.linalg.solve(jacobians, dtheta[..., None])[..., 0])
     except np.linalg.LinAlgError:
         return [path_tangent(j, d) for j, d in zip(jacobians, dtheta)]
-
-
-def broyden_inverse(inverse, moved, change):
-    """Broyden's ("good") update of inverse Jacobians H = J⁻¹ (P, m, m) after the steps Δz
-    ``moved`` (P, m) that changed the residuals by ΔR ``change`` (P, m): the inverse of
-    J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), by Sherman–Morrison
-    H + (Δz − H ΔR) Δzᵀ H / (Δzᵀ H ΔR) (docs/theory.md §21). The updated J maps Δz onto
-    ΔR (the secant condition) and acts as J did on every direction orthogonal to Δz.
-    Where Δzᵀ H ΔR is 0 the updated J is singular: that point's H is not finite, its next
-    step fails to halve the residual and brings the exact Jacobian."""
-    back = (inverse @ change[:, :, None])[:, :, 0]
-    row = (moved[:, None, :] @ inverse)[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return inverse + ((moved - back)[:, :, None] * row[:, None, :]
-                          / np.sum(row * change, axis=1)[:, None, None])
 
 
 class LockstepPath:
@@ -185,11 +172,11 @@ class LockstepPath:
         With ``broyden`` (the θ_crit searches' eigenvalues-only steps) the chord's Jacobian
         learns from each accepted step that does not end a point: Broyden's rank-one update
         J ← J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), kept as the inverse H = J⁻¹ by
-        Sherman–Morrison (:func:`broyden_inverse`, docs/theory.md §21), the step −H R. The
-        exact Jacobian then comes where a step fails to halve the residual, and for a slow
-        step (``chord_too_slow``) only after an exact Jacobian (far from the root: Newton
-        proper), not after a learned one; the acceptance, the step halving, the
-        tolerances, ``MAX_ITERATIONS`` and the failures are the chord's.
+        Sherman–Morrison (:func:`~hingeless.analyses.broyden.broyden_inverse`, docs/theory.md
+        §21), the step −H R. The exact Jacobian then comes where a step fails to halve the
+        residual, and for a slow step (``chord_too_slow``) only after an exact Jacobian (far
+        from the root: Newton proper), not after a learned one; the acceptance, the step
+        halving, the tolerances, ``MAX_ITERATIONS`` and the failures are the chord's.
         """
         index = np.asarray(index, dtype=np.intp)
         eqs = self.points(index)
@@ -511,7 +498,8 @@ class LockstepPath:
     def light_steps(self, points, thetas, histories):
         """Eigenvalues-only continuation steps of several points at once, each at its own
         θ from its own solved neighbours: the batched form of
-        :func:`hingeless.analyses.continuation.light_step`.
+        :func:`hingeless.analyses.continuation.light_step` (its Newton with Broyden's
+        update, :meth:`newton`: the same equilibria to rounding, other iterations).
 
         Parameters
         ----------
