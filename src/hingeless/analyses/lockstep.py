@@ -16,7 +16,8 @@ Along the common θ path, for all points at once:
   the points concerned) where a step fails to halve the residual or convergence is slow,
   backtracking on the exact direction, the same rules as
   :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``); the θ_crit
-  searches' steps with Broyden's update instead of the slow steps' refreshes (§21);
+  searches' steps with Broyden's update instead of most slow-step refreshes
+  (docs/theory.md §21);
 * linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point; with the
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
