@@ -15,7 +15,9 @@ Along the common θ path, for all points at once:
 * Newton: chord steps with per-point convergence masks, the exact Jacobian (a jet pass of
   the points concerned) where a step fails to halve the residual or convergence is slow,
   backtracking on the exact direction, the same rules as
-  :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``);
+  :func:`hingeless.analyses.equilibrium._newton` (slow: ``chord_too_slow``); the θ_crit
+  searches' steps with Broyden's update instead of most slow-step refreshes
+  (docs/theory.md §21);
 * linearization: one jet pass for R, K, ∂R/∂λ, ∂R/∂θ, C and M of every point; with the
   responding inflow (``"quasi-static"``, ``"dynamic"``) the same pass carries the thrust and
   its derivatives T_q, T_q̇, T_q̈, T_λ
@@ -79,6 +81,7 @@ from .equilibrium import (
     lagrange_extrapolation,
     predict,
 )
+from .broyden import broyden_inverse
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
@@ -162,10 +165,20 @@ class LockstepPath:
         jac[:, n] = eqs._inflow_row_derivatives(z[:, n])[0]
         return jac
 
-    def newton(self, index, z, theta, jacobian):
+    def newton(self, index, z, theta, jacobian, *, broyden=False):
         """Batched Newton for the points ``index`` from z (P', n + 1) at θ (one for all or
         one per point) with the predicted Jacobians (None: exact at z); returns (z, norms,
-        iterations, ok)."""
+        iterations, ok).
+
+        With ``broyden`` (the θ_crit searches' eigenvalues-only steps) the chord's Jacobian
+        learns from each accepted step that does not end a point: Broyden's rank-one update
+        J ← J + (ΔR − J Δz) Δzᵀ / (Δzᵀ Δz), kept as the inverse H = J⁻¹ by
+        Sherman–Morrison (:func:`~hingeless.analyses.broyden.broyden_inverse`, docs/theory.md
+        §21), the step −H R. The exact Jacobian then comes where a step fails to halve the
+        residual, and for a slow step (``chord_too_slow``) only after an exact Jacobian (far
+        from the root: Newton proper), not after a learned one; the acceptance, the step
+        halving, the tolerances, ``MAX_ITERATIONS`` and the failures are the chord's.
+        """
         index = np.asarray(index, dtype=np.intp)
         eqs = self.points(index)
         P = z.shape[0]
@@ -184,12 +197,21 @@ class LockstepPath:
         need = ~done
         fresh = np.zeros(P, dtype=bool)  # the step must be (re)computed
         fresh[need] = True
+        inverse = np.empty_like(jacobian) if broyden else None
+        invert = need.copy()  # Broyden: H must be made from J
         while need.any():
             live = np.flatnonzero(need & fresh)
             if live.size:
                 try:
-                    step[live] = np.linalg.solve(jacobian[live],
-                                                 -residual[live][..., None])[..., 0]
+                    if broyden:
+                        made = live[invert[live]]
+                        if made.size:
+                            inverse[made] = np.linalg.inv(jacobian[made])
+                            invert[made] = False
+                        step[live] = -(inverse[live] @ residual[live][:, :, None])[:, :, 0]
+                    else:
+                        step[live] = np.linalg.solve(jacobian[live],
+                                                     -residual[live][..., None])[..., 0]
                 except np.linalg.LinAlgError:  # left to the single-point path
                     ok[live], need[live] = False, False
                     continue
@@ -208,6 +230,7 @@ class LockstepPath:
                                                  theta[stale])
                 self.refreshes += 1
                 current[stale], scale[stale], fresh[stale] = True, 1.0, True
+                invert[stale] = True
             halve = bad[was_current]  # exact already: halve the step
             scale[halve] *= 0.5
             lost = halve[scale[halve] < 1e-4]
@@ -217,18 +240,26 @@ class LockstepPath:
                 its[acc] += 1
                 size = scale[acc] * np.max(np.abs(step[acc]), axis=1)
                 rate = new_norm[good] / np.maximum(norm[acc], 1e-300)
+                if broyden:
+                    moved, change = trial[good] - z[acc], new[good] - residual[acc]
                 z[acc], residual[acc], norm[acc] = trial[good], new[good], new_norm[good]
                 conv = (norm[acc] < RESIDUAL_TOLERANCE) | (
                     size < STEP_TOLERANCE * np.maximum(1.0, np.max(np.abs(z[acc]), axis=1)))
                 need[acc[conv]] = False
                 going = acc[~conv]
+                too_slow = chord_too_slow(rate[~conv], norm[going])
+                if broyden:  # slow after an exact Jacobian: Newton proper, as the chord
+                    too_slow &= current[going]
+                    learn = ~too_slow
+                    inverse[going[learn]] = broyden_inverse(
+                        inverse[going[learn]], moved[~conv][learn], change[~conv][learn])
                 current[going], scale[going], fresh[going] = False, 1.0, True
-                slow = going[chord_too_slow(rate[~conv], norm[going])]
+                slow = going[too_slow]
                 if slow.size:
                     jacobian[slow] = self.jacobians(self.points(index[slow]), z[slow],
                                                     theta[slow])
                     self.refreshes += 1
-                    current[slow] = True
+                    current[slow], invert[slow] = True, True
                 out_of = going[its[going] >= MAX_ITERATIONS]
                 ok[out_of], need[out_of] = False, False
         self.newton_iterations += int(its.sum())
@@ -418,9 +449,10 @@ class LockstepPath:
                     starts[k] = corrected
         return starts
 
-    def solve(self, points, thetas, starts):
+    def solve(self, points, thetas, starts, *, broyden=False):
         """Batched Newton of the points ``points`` at their own θ from ``starts`` (z,
-        Jacobian or None); returns (z, norms, iterations, ok)."""
+        Jacobian or None), with Broyden's update if ``broyden`` (:meth:`newton`); returns
+        (z, norms, iterations, ok)."""
         n = self.size
         P = len(points)
         index = np.asarray(points, dtype=np.intp)
@@ -432,7 +464,7 @@ class LockstepPath:
             if group.size:
                 jacobian = None if fresh else np.stack([starts[k][1] for k in group])
                 z[group], norm[group], its[group], ok[group] = self.newton(
-                    index[group], z[group], thetas[group], jacobian)
+                    index[group], z[group], thetas[group], jacobian, broyden=broyden)
         return z, norm, its, ok
 
     def linear(self, points, thetas, z, *, vectors, split=False):
@@ -472,7 +504,8 @@ class LockstepPath:
         :class:`~hingeless.analyses.requests.LockNumberStep`: the naming's answers)."""
         points = list(points)
         thetas = np.asarray(thetas, dtype=float)
-        z, norm, its, ok = self.solve(points, thetas, starts)
+        z, norm, its, ok = self.solve(points, thetas, starts,
+                                      broyden=kind is EigenvaluesStep)
         out = [None] * len(points)
         good = np.flatnonzero(ok)
         if not good.size:
