@@ -46,12 +46,38 @@ def test_the_update_is_the_inverse_of_broydens_rank_one_jacobian(seed):
                        (jacobian @ w[:, :, None])[:, :, 0], rtol=0, atol=1e-10)
 
 
-def test_a_singular_update_is_not_finite():
-    # ΔzᵀHΔR = 0: the corrected Jacobian is singular, its "inverse" not finite, so the
-    # next step fails to halve the residual and Newton takes the exact Jacobian.
-    inverse = np.eye(3)[None]
-    moved, change = np.array([[1.0, 0.0, 0.0]]), np.array([[0.0, 1.0, 0.0]])
-    assert not np.all(np.isfinite(broyden_inverse(inverse, moved, change)))
+def test_a_singular_update_is_nan_and_leaves_the_other_points():
+    # ΔzᵀHΔR = 0: the corrected Jacobian is singular, its "inverse" all NaN (no
+    # infinities: their products with the residual warn), so the next step fails to halve
+    # the residual and Newton takes the exact Jacobian. The batch's other point is updated.
+    inverse = np.stack([np.eye(3), np.eye(3)])
+    moved = np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    change = np.array([[0.0, 1.0, 0.0], [2.0, 0.0, 0.0]])
+    updated = broyden_inverse(inverse, moved, change)
+    assert np.all(np.isnan(updated[0]))
+    # J = I, Δz = e₁, ΔR = 2e₁: J₊ = I + e₁e₁ᵀ, H₊ = I − e₁e₁ᵀ/2.
+    assert np.array_equal(updated[1], np.diag([0.5, 1.0, 1.0]))
+
+
+def test_batched_newton_recovers_from_updates_that_are_not_finite(monkeypatch):
+    # Every update singular (all NaN): each learned step fails, the exact Jacobian is
+    # taken at the iterate and its step accepted, so the batch still converges (Newton
+    # proper), without a RuntimeWarning (an error here: pyproject's filterwarnings).
+    equations = [build_equations("seed-eq15", modes=3, lambda_lag=lag, kappa=kappa)
+                 for lag, kappa in ((0.04, 0.002), (0.16, 0.005))]
+    path = LockstepPath(equations)
+    P = len(equations)
+    start = np.stack([np.append(e.coordinates, e.inflow) for e in
+                      (solve_equilibrium(eqs, 0.0) for eqs in equations)])
+    chord = path.jacobians(path.points(np.arange(P)), start, np.zeros(P))
+    singular = broyden_inverse(np.eye(3)[None], np.array([[1.0, 0.0, 0.0]]),
+                               np.array([[0.0, 1.0, 0.0]]))
+    monkeypatch.setattr(lockstep, "broyden_inverse",
+                        lambda inverse, moved, change: np.full_like(inverse, singular[0, 0, 0]))
+    path.refreshes = 0
+    z, norm, its, ok = path.newton(np.arange(P), start, 0.12, chord, broyden=True)
+    assert ok.all() and np.all(norm < RESIDUAL_TOLERANCE)
+    assert path.refreshes >= int(its.max()) - 1  # an exact Jacobian after each update
 
 
 @pytest.mark.parametrize("seed", range(4))

@@ -32,12 +32,15 @@ def broyden_inverse(inverse, moved, change):
     Returns
     -------
     ndarray, shape (P, m, m)
-        The updated inverses H₊ [state per residual]; not finite where Δzᵀ H ΔR = 0 (J₊
-        singular), so that the next step fails to halve the residual and brings the
+        The updated inverses H₊ [state per residual]; all NaN where an entry is not
+        finite (Δzᵀ H ΔR = 0: J₊ singular, or an overflow), so that the next step is NaN
+        (no infinities, whose products warn), fails to halve the residual and brings the
         exact Jacobian.
     """
     back = (inverse @ change[:, :, None])[:, :, 0]
     row = (moved[:, None, :] @ inverse)[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return inverse + ((moved - back)[:, :, None] * row[:, None, :]
-                          / np.sum(row * change, axis=1)[:, None, None])
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        updated = inverse + ((moved - back)[:, :, None] * row[:, None, :]
+                             / np.sum(row * change, axis=1)[:, None, None])
+    updated[~np.isfinite(updated).all(axis=(1, 2))] = np.nan
+    return updated
