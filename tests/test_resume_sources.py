@@ -13,7 +13,7 @@ from hingeless.errors import DifferentSweepError
 from hingeless.interfaces import cli_sweep
 from hingeless.interfaces.cli import app
 from hingeless.studies import sweeps
-from hingeless.studies.store import OPTIONS_OF, _resume_advice, options_of
+from hingeless.studies.store import MADE_WITH, OPTIONS_OF, _resume_advice, options_of
 
 runner = CliRunner()
 
@@ -138,6 +138,23 @@ def test_the_error_carries_the_record_and_an_empty_one_where_none_was_kept(tmp_p
     with pytest.raises(DifferentSweepError) as raised:
         raise DifferentSweepError("x", found="f", stored={}, current={})
     assert raised.value.made_with == {}
+
+
+def test_an_edited_record_keeps_only_the_places_it_may_name(tmp_path):
+    """A manifest's ``made_with`` edited by hand (a number, an unknown place, an unknown
+    key) is read as not recorded there; the command line records only the places of
+    MADE_WITH."""
+    case, command = _stopped(tmp_path, RIGID, *GRID, "--theta", "0:0.3:3")
+    path = tmp_path / "s.nc.parts" / "manifest.json"
+    manifest = json.loads(path.read_text())
+    assert all(manifest["made_with"][key] in places for key, places in MADE_WITH.items())
+    manifest["made_with"] = {"grid": 5, "theta": "weird", "band": "--band"}
+    path.write_text(json.dumps(manifest))
+    spec = cli_sweep._spec(str(case), None, None, "0:0.3:4", GRID[1:], False, 1, False)[0]
+    with pytest.raises(DifferentSweepError) as raised:
+        sweeps.run_sweep(spec, out=tmp_path / "s.nc", resume=True)
+    assert raised.value.made_with == {}
+    assert "weird" not in _refusal(command + ["--theta", "0:0.3:4"])
 
 
 @pytest.mark.parametrize("key", sorted(OPTIONS_OF))

@@ -263,13 +263,20 @@ def _resume_advice(stored: dict, current: dict) -> str:
             "choose another --out")
 
 
+#: The places a store's ``made_with`` may name for the grid and the θ axis (the option, the
+#: case file's table, or neither).
+MADE_WITH = {"grid": ("--grid", "[sweep]", "none"), "theta": ("--theta", "[sweep]", "default")}
+
+
 def _made_with(manifest: dict) -> dict:
-    """The manifest's record of where its sweep's specification was taken from; {} for a
-    store made before it was recorded, or by the library (nothing said)."""
+    """The manifest's record of where its sweep's specification was taken from, the
+    entries of :data:`MADE_WITH` only (an edited manifest's others are not recorded); {}
+    for a store made before it was recorded, or by the library (nothing said)."""
     made_with = manifest.get("made_with")
     if not isinstance(made_with, dict):
         return {}
-    return {key: value for key, value in made_with.items() if isinstance(value, str)}
+    return {key: value for key, value in made_with.items()
+            if isinstance(value, str) and value in MADE_WITH.get(key, ())}
 
 
 class SweepStore:
