@@ -113,7 +113,7 @@ def test_batched_newton_with_broyden_reaches_the_one_point_equilibria(theta):
     equations = [build_equations("seed-eq15", modes=3, lambda_lag=lag, kappa=kappa)
                  for lag, kappa in ((0.04, 0.002), (0.1, 0.004), (0.16, 0.005))]
     path = LockstepPath(equations)
-    n, P = path.size, len(equations)
+    P = len(equations)
     start = np.stack([np.append(e.coordinates, e.inflow) for e in
                       (solve_equilibrium(eqs, 0.0) for eqs in equations)])
     chord = path.jacobians(path.points(np.arange(P)), start, np.zeros(P))
