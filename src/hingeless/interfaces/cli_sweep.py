@@ -31,6 +31,7 @@ from hingeless.interfaces.cli_options import (
     parse_theta_range,
     SetOption,
     VacuumOption,
+    _RANGE_FORMS,
     _case,
     _filters,
 )
@@ -542,6 +543,20 @@ def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) 
             f"it give {advice}, or choose another --out")
 
 
+def _table_theta_range(value, source: str) -> tuple[float, float]:
+    """The search range of a critical sweep from its case file's ``[sweep]`` ``theta``, read
+    as ``--theta`` is with ``--critical``: ``"START:STOP"`` or ``"START:STOP:COUNT"`` (COUNT
+    ignored); a list of values is refused, not read as a range (one line naming the table)."""
+    if isinstance(value, str):
+        try:
+            return parse_theta_range(value, "sweep --critical")
+        except ParameterError:
+            pass
+    raise ParameterError(
+        f"{source} theta for sweep --critical is the search range: it must be "
+        f"{_RANGE_FORMS}, in rad; got {value!r} (or give --theta START:STOP, which wins)")
+
+
 def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filters=None):
     """The sweep's specification, and where its grid and θ axis were given (``{"grid":
     "--grid" | "[sweep]" | "none", "theta": "--theta" | "[sweep]" | "default"}``, recorded in
@@ -572,8 +587,12 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
     made_with = {"grid": "--grid" if grid else "[sweep]" if axes else "none",
                  "theta": "--theta" if theta is not None else "default"}
     if critical:
-        theta_range = (parse_theta_range(theta, "sweep --critical") if theta is not None
-                       else None)
+        theta_range = None
+        if theta is not None:
+            theta_range = parse_theta_range(theta, "sweep --critical")
+        elif "theta" in table:
+            theta_range = _table_theta_range(table["theta"], source)
+            made_with["theta"] = "[sweep]"
         return sweeps.make_spec(resolved, axes, critical=True, theta_range=theta_range,
                                 chunk_points=chunk_size, **(filters or {})), made_with
     if theta is not None:

@@ -1,0 +1,47 @@
+"""A critical sweep's search range from its case file's ``[sweep]`` ``theta``: read as
+``--theta`` is with ``--critical`` (``START:STOP[:COUNT]``), ``--theta`` winning; a list of
+values refused in one line, never silently replaced by the default 0:0.6."""
+
+import numpy as np
+import xarray as xr
+
+from cli_run import run
+
+
+def _case(tmp_path, theta):
+    path = tmp_path / "t.toml"
+    path.write_text(f'base = "seed-eq15"\n[sweep]\nlambda_lag = [0.05, 0.1]\ntheta = {theta}\n')
+    return str(path)
+
+
+def _range(path):
+    with xr.open_dataset(path) as ds:
+        return np.asarray(ds.attrs["theta_range"], dtype=float)
+
+
+def test_table_theta_is_the_search_range(tmp_path):
+    case = _case(tmp_path, '"0:0.3:4"')
+    out = str(tmp_path / "c.nc")
+    result = run("sweep", "--case", case, "--critical", "--out", out, "--workers", "1")
+    assert result.exit_code == 0, result.stderr
+    assert np.array_equal(_range(out), [0.0, 0.3])
+
+
+def test_theta_option_wins_over_the_table(tmp_path):
+    case = _case(tmp_path, "[0.0, 0.1]")  # a list: the table's range would be refused
+    out = str(tmp_path / "c.nc")
+    result = run("sweep", "--case", case, "--critical", "--theta", "0:0.5", "--out", out,
+                 "--workers", "1")
+    assert result.exit_code == 0, result.stderr
+    assert np.array_equal(_range(out), [0.0, 0.5])
+
+
+def test_table_theta_list_refused_in_one_line(tmp_path):
+    case = _case(tmp_path, "[0.0, 0.1]")
+    out = tmp_path / "c.nc"
+    result = run("sweep", "--case", case, "--critical", "--out", str(out), "--workers", "1")
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hingeless: error: ")
+    assert "[sweep] theta for sweep --critical is the search range" in lines[0]
+    assert not out.exists()
