@@ -15,43 +15,20 @@ from hingeless.interfaces.cli import app
 from hingeless.studies import sweeps
 from hingeless.studies.store import MADE_WITH, OPTIONS_OF, _resume_advice, options_of
 
+from cli_run import interrupted_sweep, resume_refusal
+
 runner = CliRunner()
 
 RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
 TABLE = '[sweep]\nlag_frequency = "0.6:1.5:24"\n'
 
 
-def _stop_after(count):
-    def progress(done, total):
-        if done >= count:
-            raise KeyboardInterrupt
-    return progress
-
-
 def _stopped(tmp_path, case_text, *args):
-    """``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` stopped after 3 chunks."""
-    case = tmp_path / "c.toml"
-    case.write_text(case_text)
-    command = ["sweep", "--case", str(case), "--chunk-size", "1", "--out",
-               str(tmp_path / "s.nc")]
-    run_sweep = sweeps.run_sweep_plain
-
-    def stopped(*positional, **keywords):
-        return run_sweep(*positional, **dict(keywords, progress=_stop_after(3)))
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(sweeps, "run_sweep_plain", stopped)
-        result = runner.invoke(app, command + list(args))
-    assert result.exit_code == 130, result.stderr
-    return case, command
+    """``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` stopped after 3 chunks: the
+    case and the command without ARGS."""
+    return interrupted_sweep(tmp_path, case_text, args)
 
 
-def _refusal(command):
-    result = runner.invoke(app, command + ["--resume"])
-    assert result.exit_code == 2 and result.stdout == "", result.stderr
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("hingeless: error: cannot resume: "), lines
-    return lines[0].split(" a different sweep ", 1)[1]
 
 
 def _resumes(command):
@@ -76,7 +53,7 @@ def test_made_with_grid_resumed_with_the_table_names_the_grid(tmp_path):
     what resumes it, not "the table as it was" (it never gave this grid)."""
     table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:12"\n'
     case, command = _stopped(tmp_path, table, *GRID, "--theta", "0:0.3:3")
-    assert _refusal(command + ["--theta", "0:0.3:3"]) == (
+    assert resume_refusal(command + ["--theta", "0:0.3:3"]) == (
         f"(--grid there ({OTHER}), {case} [sweep] here (lag_frequency (12 values, 0.6 to "
         "1.5))); to resume it give the same --grid, or choose another --out")
     _resumes(command + GRID + ["--theta", "0:0.3:3"])
@@ -87,7 +64,7 @@ def test_made_with_the_table_resumed_with_a_grid_after_an_edit(tmp_path):
     and the table as it was resume it."""
     case, command = _stopped(tmp_path, RIGID + TABLE, "--theta", "0:0.3:3")
     case.write_text(RIGID + TABLE.replace(":24", ":25"))
-    assert _refusal(command + ["--grid", "lag_frequency=0.6:1.5:23", "--theta", "0:0.3:3"]) == (
+    assert resume_refusal(command + ["--grid", "lag_frequency=0.6:1.5:23", "--theta", "0:0.3:3"]) == (
         f"({case} [sweep] there ({OTHER}), --grid here (lag_frequency (23 values, 0.6 to "
         f"1.5))); to resume it give no --grid and {case} [sweep] as it was, or choose another"
         " --out")
@@ -99,7 +76,7 @@ def test_theta_given_there_and_the_default_here(tmp_path):
     """Made with --theta, resumed without it from a case file whose table has no theta:
     the --theta, not "the table as it was"."""
     case, command = _stopped(tmp_path, RIGID, *GRID, "--theta", "0:0.3:13")
-    assert _refusal(command + GRID) == (
+    assert resume_refusal(command + GRID) == (
         "(--theta there (theta (13 values, 0.0 to 0.3)), the default theta here (theta=0.0));"
         " to resume it give the same --theta, or choose another --out")
     _resumes(command + GRID + ["--theta", "0:0.3:13"])
@@ -107,7 +84,7 @@ def test_theta_given_there_and_the_default_here(tmp_path):
 
 def test_the_default_theta_there_and_a_theta_here(tmp_path):
     case, command = _stopped(tmp_path, RIGID, *GRID)
-    assert _refusal(command + GRID + ["--theta", "0:0.3:13"]) == (
+    assert resume_refusal(command + GRID + ["--theta", "0:0.3:13"]) == (
         "(the default theta there (theta=0.0), --theta here (theta (13 values, 0.0 to 0.3)));"
         " to resume it give no --theta, or choose another --out")
     _resumes(command + GRID)
@@ -122,7 +99,7 @@ def test_a_store_without_the_record_is_worded_without_guessing(tmp_path):
     manifest = json.loads(path.read_text())
     del manifest["made_with"]
     path.write_text(json.dumps(manifest))
-    assert _refusal(command + ["--theta", "0:0.3:3"]) == (
+    assert resume_refusal(command + ["--theta", "0:0.3:3"]) == (
         f"({case} [sweep]: {OTHER} there, lag_frequency (12 values, 0.6 to 1.5) here); to "
         f"resume it give {case} [sweep] as it was (or the --grid it was made with), or "
         "choose another --out")
@@ -154,7 +131,7 @@ def test_an_edited_record_keeps_only_the_places_it_may_name(tmp_path):
     with pytest.raises(DifferentSweepError) as raised:
         sweeps.run_sweep(spec, out=tmp_path / "s.nc", resume=True)
     assert raised.value.made_with == {}
-    assert "weird" not in _refusal(command + ["--theta", "0:0.3:4"])
+    assert "weird" not in resume_refusal(command + ["--theta", "0:0.3:4"])
 
 
 @pytest.mark.parametrize("key", sorted(OPTIONS_OF))

@@ -23,6 +23,8 @@ from hingeless.studies import sweeps
 from hingeless.interfaces.cli import app
 from hingeless.studies.store import StoreError, SweepStore, atomic_write
 
+from cli_run import interrupted_sweep, resume_refusal, stop_after
+
 runner = CliRunner()
 
 # The rigid blade: cheap points, so that a sweep has many chunks and takes a few seconds.
@@ -125,7 +127,7 @@ def test_a_critical_map_resumed_from_chunks_of_many_points_is_the_same(tmp_path)
     whole = sweeps.sweep("seed-eq15", grid, **settings)
     out = tmp_path / "map.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep("seed-eq15", grid, **settings, out=out, progress=_stop_after(8))
+        sweeps.sweep("seed-eq15", grid, **settings, out=out, progress=stop_after(8))
     assert SweepStore(out).completed() == {0, 1}
     resumed = sweeps.sweep("seed-eq15", grid, **settings, out=out, resume=True)
     assert np.isfinite(whole.theta_crit.values).any()
@@ -136,7 +138,7 @@ def test_a_critical_map_resumed_from_chunks_of_many_points_is_the_same(tmp_path)
 def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(3))
     before = snapshot(tmp_path)
     other = dict(LIBRARY, flap_frequency=1.2)
     with pytest.raises(StoreError, match="different sweep.*flap_frequency"):
@@ -152,17 +154,12 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
     assert snapshot(tmp_path) == before
 
 
-def _stop_after(count):
-    def progress(done, total):
-        if done >= count:
-            raise KeyboardInterrupt
-    return progress
 
 
 def test_unreadable_manifest_is_an_error(tmp_path):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(1))
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(1))
     (tmp_path / "s.nc.parts" / "manifest.json").write_text("{not json")
     with pytest.raises(StoreError, match="missing or unreadable"):
         sweeps.sweep(**LIBRARY, out=out, resume=True)
@@ -172,7 +169,7 @@ def test_leftover_temporaries_and_a_damaged_chunk_are_recomputed(tmp_path, refer
                                                                  monkeypatch):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(3))
     parts = tmp_path / "s.nc.parts"
     (parts / ".chunk-000003.npz.tmp-1-abc").write_bytes(b"half a chunk")
     (parts / "chunk-000002.npz").write_bytes(b"not an npz")  # damaged by hand
@@ -284,7 +281,7 @@ def test_resume_with_another_chunk_size_names_the_one_to_give(tmp_path):
     # says which --chunk-size resumes it, and that one does.
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(3))
     result = runner.invoke(app, ["sweep", *ARGS[:-2], "--chunk-size", "2", "--out", str(out),
                                  "--resume"])
     assert result.exit_code == 2 and result.stderr.count("\n") == 1
@@ -331,7 +328,7 @@ def test_a_store_of_another_version_says_which_made_it(tmp_path):
 
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**LIBRARY, out=out, progress=_stop_after(3))
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(3))
     manifest = tmp_path / "s.nc.parts" / "manifest.json"
     data = json.loads(manifest.read_text())
     this = data["spec"]["hingeless_version"]
@@ -521,33 +518,14 @@ def test_a_damaged_or_foreign_chunk_reads_as_none(tmp_path, damage):
 def _stopped_store(tmp_path, case_text, *args):
     """The command ``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` (and its case
     file), interrupted after 3 chunks: a store to resume."""
-    case = tmp_path / "c.toml"
-    case.write_text(case_text)
-    command = ["sweep", "--case", str(case), *args, "--chunk-size", "1", "--out",
-               str(tmp_path / "s.nc")]
-    run_sweep = sweeps.run_sweep_plain
-
-    def stopped(*positional, **keywords):
-        return run_sweep(*positional, **dict(keywords, progress=_stop_after(3)))
-
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(sweeps, "run_sweep_plain", stopped)
-        result = runner.invoke(app, command)
-    assert result.exit_code == 130, result.stderr
-    assert "interrupted: 3 of 24 chunks" in result.stderr
-    return case, command
+    case, command = interrupted_sweep(tmp_path, case_text, args)
+    return case, command + list(args)
 
 
 RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
 RANGE = ["--grid", "lag_frequency=0.6:1.5:24", "--theta", "0:0.3:13"]
 
 
-def _refusal(command):
-    result = runner.invoke(app, command + ["--resume"])
-    assert result.exit_code == 2 and result.stdout == "", result.stderr
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("hingeless: error: cannot resume: "), lines
-    return lines[0].split(" a different sweep ", 1)[1]
 
 
 def test_resume_after_the_case_file_changed_names_the_file(tmp_path):
@@ -557,7 +535,7 @@ def test_resume_after_the_case_file_changed_names_the_file(tmp_path):
     was: below, for the [sweep] table)."""
     case, command = _stopped_store(tmp_path, RIGID, *RANGE)
     case.write_text(RIGID.replace("1.15", "1.2"))
-    assert _refusal(command) == (
+    assert resume_refusal(command) == (
         f"({case}: flap_frequency 1.15 there, 1.2 here); to resume it give {case} as it was"
         " (or --set flap_frequency=1.15), or choose another --out")
     result = runner.invoke(app, command + ["--set", "flap_frequency=1.15", "--resume"])
@@ -569,17 +547,17 @@ def test_resume_with_an_option_changed_names_the_option(tmp_path):
     """An option typed differently: named as typed (--set, --vacuum, --grid, --critical),
     with the value that resumes."""
     case, command = _stopped_store(tmp_path, RIGID, *RANGE)
-    assert _refusal(command + ["--set", "lock_number=6"]) == (
+    assert resume_refusal(command + ["--set", "lock_number=6"]) == (
         "(--set lock_number 5.0 there, 6.0 here); to resume it give --set lock_number=5.0, "
         "or choose another --out")
-    assert _refusal(command + ["--vacuum"]) == (
+    assert resume_refusal(command + ["--vacuum"]) == (
         "(--vacuum: lock_number 5.0 there, 0.0 here); to resume it give no --vacuum, or "
         "choose another --out")
     grid = command.index("lag_frequency=0.6:1.5:24")
-    assert _refusal(command[:grid] + ["lag_frequency=0.6:1.5:25"] + command[grid + 1:]) == (
+    assert resume_refusal(command[:grid] + ["lag_frequency=0.6:1.5:25"] + command[grid + 1:]) == (
         "(--grid: lag_frequency (24 values, 0.6 to 1.5) there, lag_frequency (25 values, 0.6"
         " to 1.5) here); to resume it give the same --grid, or choose another --out")
-    assert _refusal(command + ["--set", "lock_number=6", "--set", "coupling=0.5"]) == (
+    assert resume_refusal(command + ["--set", "lock_number=6", "--set", "coupling=0.5"]) == (
         "(--set coupling 1.0 there, 0.5 here; --set lock_number 5.0 there, 6.0 here); to "
         "resume it give --set coupling=1.0 and --set lock_number=5.0, or choose another --out")
 
@@ -590,12 +568,12 @@ def test_resume_after_the_sweep_table_changed_names_the_table(tmp_path):
     table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:24"\ntheta = "0:0.3:13"\n'
     case, command = _stopped_store(tmp_path, table)
     case.write_text(table.replace("0:0.3:13", "0:0.3:12"))
-    assert _refusal(command) == (
+    assert resume_refusal(command) == (
         f"({case} [sweep]: theta (13 values, 0.0 to 0.3) there, theta (12 values, 0.0 to "
         f"0.3) here); to resume it give {case} [sweep] as it was, or choose another --out")
     case.write_text(table)
     # The table's grid there, a --grid here: no --grid resumes it.
-    assert _refusal(command + ["--grid", "lag_frequency=0.6:1.5:25"]) == (
+    assert resume_refusal(command + ["--grid", "lag_frequency=0.6:1.5:25"]) == (
         f"({case} [sweep] there (lag_frequency (24 values, 0.6 to 1.5)), --grid here "
         "(lag_frequency (25 values, 0.6 to 1.5))); to resume it give no --grid, or choose "
         "another --out")
@@ -615,7 +593,7 @@ def test_a_foreign_chunk_with_a_message_but_no_theta_crit_is_computed_again(tmp_
     whole = sweeps.sweep(**CRITICAL)
     out = tmp_path / "c.nc"
     with pytest.raises(KeyboardInterrupt):
-        sweeps.sweep(**CRITICAL, out=out, progress=_stop_after(2))
+        sweeps.sweep(**CRITICAL, out=out, progress=stop_after(2))
     foreign = tmp_path / "c.nc.parts" / "chunk-000001.npz"
     np.savez(foreign, points=np.array([1]), **{"c.message": np.array([""])})
     with pytest.warns(HingelessWarning, match=r"1 damaged chunk in .* \(chunk-000001.npz\) "
@@ -663,7 +641,7 @@ def test_resume_without_the_options_it_was_made_with_names_them(tmp_path):
                                    "lambda_lag=0.05:0.2:24", "--theta", "0:0.1:3",
                                    "--vacuum", "--model", "rigid")
     bare = [item for item in command if item not in ("--vacuum", "--model", "rigid")]
-    said = _refusal(bare)
+    said = resume_refusal(bare)
     assert said.endswith("to resume it give --vacuum and --model rigid, or choose another "
                          "--out"), said
     assert f"{case}: lock_number 0.0 there, 5.0 here" in said
