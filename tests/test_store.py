@@ -154,8 +154,6 @@ def test_resume_of_another_sweep_is_refused_and_touches_nothing(tmp_path):
     assert snapshot(tmp_path) == before
 
 
-
-
 def test_unreadable_manifest_is_an_error(tmp_path):
     out = tmp_path / "s.nc"
     with pytest.raises(KeyboardInterrupt):
