@@ -64,12 +64,26 @@ def test_made_with_the_table_resumed_with_a_grid_after_an_edit(tmp_path):
     and the table as it was resume it."""
     case, command = _stopped(tmp_path, RIGID + TABLE, "--theta", "0:0.3:3")
     case.write_text(RIGID + TABLE.replace(":24", ":25"))
-    assert resume_refusal(command + ["--grid", "lag_frequency=0.6:1.5:23", "--theta", "0:0.3:3"]) == (
+    given = command + ["--grid", "lag_frequency=0.6:1.5:23", "--theta", "0:0.3:3"]
+    assert resume_refusal(given) == (
         f"({case} [sweep] there ({OTHER}), --grid here (lag_frequency (23 values, 0.6 to "
         f"1.5))); to resume it give no --grid and {case} [sweep] as it was, or choose another"
         " --out")
     case.write_text(RIGID + TABLE)
     _resumes(command + ["--theta", "0:0.3:3"])
+
+
+def test_resumed_with_another_case_file_does_not_name_it_for_the_stored_table(tmp_path):
+    """Made with c.toml's [sweep] table, resumed with u.toml (another case, another table):
+    the stored table is the case file's, as it was, not u.toml's, and the same --case."""
+    case, command = _stopped(tmp_path, RIGID + TABLE)
+    other = tmp_path / "u.toml"
+    other.write_text(RIGID + TABLE.replace("1.5:24", "1.4:24"))
+    command = [str(other) if part == str(case) else part for part in command]
+    assert resume_refusal(command) == (
+        f"(the case file's [sweep]: {OTHER} there, lag_frequency (24 values, 0.6 to 1.4) here;"
+        " --case: the case c there, u here); to resume it give the case file's [sweep] as it"
+        " was and the same --case, or choose another --out")
 
 
 def test_theta_given_there_and_the_default_here(tmp_path):

@@ -401,24 +401,29 @@ def _table_entries(case_file: str) -> dict:
     return found
 
 
-def _source_difference(key, stored, current, there_from, given: _Given):
+def _source_difference(key, stored, current, there_from, given: _Given,
+                       other_case: bool = False):
     """(What differs, what resumes it) of the grid (``key`` ``"axes"``) or the θ axis
     (``"theta"``), by where each was given: the option (``--grid``, ``--theta``), the case
     file's [sweep] table, or neither (no axis, the default θ). ``there_from`` is where the
     stored sweep's was given, as its store recorded it, or None where it did not (a
-    finished file, an older store): then the table is read to tell."""
+    finished file, an older store): then the table is read to tell. ``other_case``: the
+    stored sweep was made from another case than the one typed now, so its table is not
+    that file's (it is named "the case file's [sweep]", and the file now is not read for
+    it)."""
     from hingeless.studies.store import describe_difference, options_of
 
     option = options_of(key)[0]
     case_file = given.case if given.case_file else None
-    table = f"{case_file or 'the case file'} [sweep]"
+    table = ("the case file's [sweep]" if other_case
+             else f"{case_file or 'the case file'} [sweep]")
     here_from = given.grid if key == "axes" else given.theta
     show = _axes if key == "axes" else (lambda v: _values("theta", v))
     there, here = _pair(stored, current, show)
 
     def table_unchanged():  # the table's entry as it is now, the stored sweep's
-        return bool(case_file) and stored is not None and _table_entries(case_file).get(
-            key) == list(stored)
+        return (bool(case_file) and not other_case and stored is not None
+                and _table_entries(case_file).get(key) == list(stored))
 
     if there_from is None:  # not recorded: the table as it is now tells one case
         if here_from == option and table_unchanged():
@@ -451,10 +456,11 @@ def _source_difference(key, stored, current, there_from, given: _Given):
     return what, f"{table} without {'its axes' if key == 'axes' else 'theta'}"
 
 
-def _difference(key, stored, current, given: _Given, made_with=None):
+def _difference(key, stored, current, given: _Given, made_with=None, other_case=False):
     """(What differs, in the command line's terms; what to give to resume it, or None).
     ``made_with``: where the stored sweep's grid and θ axis were given, as its store
-    recorded it (:attr:`hingeless.errors.DifferentSweepError.made_with`)."""
+    recorded it (:attr:`hingeless.errors.DifferentSweepError.made_with`); ``other_case``:
+    the stored sweep's case is another than the one typed now (:func:`_source_difference`)."""
     from hingeless.studies.store import options_of
 
     made_with = made_with or {}
@@ -466,7 +472,8 @@ def _difference(key, stored, current, given: _Given, made_with=None):
         return f"{option}: given here, not there", f"no {option}"
     if key in ("axes", "theta"):
         return _source_difference(key, stored, current,
-                                  made_with.get("grid" if key == "axes" else "theta"), given)
+                                  made_with.get("grid" if key == "axes" else "theta"), given,
+                                  other_case)
     if key == "theta_range":
         there, here = _pair(stored, current, lambda v: ":".join(_value(x) for x in v))
         remedy = (f"no {option}" if made_with.get("theta") == "default"
@@ -525,7 +532,8 @@ def _different_sweep(error: DifferentSweepError, given: _Given, limit: int = 3) 
     found = [item for item in found if item[0] != "chunk_points"]
     if "kind" in keys:  # the θ axis and the search's options follow from --critical
         found = [item for item in found if item[0] not in ("theta", "theta_range")]
-    told = [_difference(key, stored, current, given, error.made_with)
+    other_case = "case.name" in keys  # its grid's table was another file's
+    told = [_difference(key, stored, current, given, error.made_with, other_case)
             for key, stored, current in found]
     whats = [what for what, _ in told[:limit]]
     if len(told) > limit:
