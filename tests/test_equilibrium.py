@@ -173,7 +173,7 @@ def test_the_newton_step_is_scipys_lu_to_rounding():
     from scipy.linalg import lu_factor, lu_solve
     from threadpoolctl import threadpool_limits
 
-    from hingeless.analyses.equilibrium import _newton_step
+    from hingeless.analyses.equilibrium import _newton_step, _Steps
 
     eps = np.finfo(float).eps
     with threadpool_limits(limits=1, user_api="blas"):
@@ -187,6 +187,25 @@ def test_the_newton_step_is_scipys_lu_to_rounding():
                 assert np.linalg.norm(step - lu_solve(lu_factor(jacobian), -residual)) <= bound
                 assert np.linalg.norm(jacobian @ step + residual) <= \
                     100 * eps * np.linalg.norm(jacobian) * np.linalg.norm(step)
+                # The steps with one Jacobian (its LU factors from FACTORED_ROWS rows on):
+                # the same step to that bound, twice from the same factors.
+                steps = _Steps(jacobian)
+                for _ in range(2):
+                    assert np.linalg.norm(steps(residual) - step) <= bound
+
+
+def test_the_factored_steps_see_an_exactly_singular_jacobian():
+    """From FACTORED_ROWS rows the chord's steps solve with J's LU factors made once: an
+    exactly singular J (a zero column) gives no step (None), as gesv's below."""
+    from hingeless.analyses.equilibrium import FACTORED_ROWS, _newton_step, _Steps
+
+    for rows in (FACTORED_ROWS - 1, FACTORED_ROWS, 2 * FACTORED_ROWS):
+        jacobian = np.eye(rows) + np.triu(np.ones((rows, rows)), 1)
+        residual = np.arange(1.0, rows + 1)
+        expected = np.linalg.solve(jacobian, -residual)
+        assert np.allclose(_Steps(jacobian)(residual), expected, rtol=0, atol=1e-12 * rows)
+        jacobian[:, 3] = 0.0
+        assert _Steps(jacobian)(residual) is None and _newton_step(jacobian, residual) is None
 
 
 def test_continuation_matches_a_direct_solve():

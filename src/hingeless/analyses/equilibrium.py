@@ -114,14 +114,47 @@ def _newton_step(jacobian, residual):
     between its threads and rounds otherwise), on this project's machine: numpy and scipy
     ship their own OpenBLAS builds, whose kernels for another CPU may round otherwise, so
     the tests hold the step to a backward-stable solve's forward error, not to the bit
-    (tests/test_equilibrium.py). A chord step factorizes its Jacobian again,
-    which at N = 6 costs less than scipy's ``lu_solve`` alone, and the module needs no
-    scipy.linalg, about 0.15 s of every command's start (issue 22, start-up).
+    (tests/test_equilibrium.py). Below :data:`FACTORED_ROWS` rows a chord step
+    factorizes its Jacobian again, which costs less than scipy's ``lu_solve`` alone (N = 6),
+    and the module needs no scipy.linalg, about 0.15 s of every command's start (issue 22,
+    start-up); from there on :class:`_Steps` factorizes each Jacobian once.
     """
     try:
         return np.linalg.solve(jacobian, -residual)
     except np.linalg.LinAlgError:
         return None
+
+
+FACTORED_ROWS = 40
+"""Rows of the Jacobian (n + 1: N ≥ 13) from which the one-point Newton's steps with one
+Jacobian solve with its LU factors, made once (LAPACK's getrf, then getrs a step: the
+algorithm of ``numpy.linalg.solve``'s gesv, split), instead of gesv at every step. Measured
+2026-12-24 (one BLAS thread, load 1.2–2.0): gesv 4.4 µs against getrs 6.5 µs at 19 rows,
+38.5 against 8.3 µs at 100 (about 20 % of a residual there), 176 against 12 at 200."""
+
+
+class _Steps:
+    """Newton steps −J⁻¹R with one Jacobian J (:func:`_newton_step`; from
+    :data:`FACTORED_ROWS` rows by J's LU factors, made at the first step; None where J is
+    exactly singular)."""
+
+    def __init__(self, jacobian):
+        self.jacobian = jacobian
+        self._factors = None
+
+    def __call__(self, residual):
+        if self.jacobian.shape[0] < FACTORED_ROWS:
+            return _newton_step(self.jacobian, residual)
+        from ..blas_threads import scipy_linalg
+
+        lapack = scipy_linalg().lapack
+        if self._factors is None:
+            lu, pivots, info = lapack.dgetrf(self.jacobian)
+            self._factors = (lu, pivots) if info == 0 else ()  # info > 0: U singular
+        if not self._factors:
+            return None
+        step, info = lapack.dgetrs(*self._factors, -residual)
+        return step if info == 0 else None
 
 
 def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: int,
@@ -151,8 +184,9 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
         jacobian = exact_at(z)
     if not np.isfinite(jacobian).all():
         return z, norm, 0, False, None
+    steps = _Steps(jacobian)
     for iteration in range(1, max_iterations + 1):
-        step = _newton_step(jacobian, residual)
+        step = steps(residual)
         scale = 1.0
         while True:
             if step is not None:
@@ -164,7 +198,8 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
                     break
             if not current:  # stale Jacobian: refresh it here and retry the full step
                 jacobian, current = exact_at(z), True
-                step, scale = _newton_step(jacobian, residual), 1.0
+                steps = _Steps(jacobian)
+                step, scale = steps(residual), 1.0
                 continue
             scale *= 0.5  # backtracking on the exact Newton direction
             if step is None or scale < 1e-4:
@@ -176,6 +211,7 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
         current = False
         if chord_too_slow(rate, norm):  # slow: Newton proper from here
             jacobian, current = exact_at(z), True
+            steps = _Steps(jacobian)
     return z, norm, max_iterations, False, jacobian
 
 
