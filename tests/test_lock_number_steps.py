@@ -164,11 +164,20 @@ def test_at_theta_zero_the_lag_block_is_uncoupled_and_its_eig_is_the_whole_ones(
         assert np.all((np.abs(m[lag]) == 0) | (np.abs(m[~lag]).sum(axis=0) == 0))
 
 
-@pytest.mark.parametrize("settings", [dict(precone=0.03), dict(coupling=0.5, theta=0.1)])
+@pytest.mark.parametrize("settings", [
+    dict(precone=0.03), dict(coupling=0.5, theta=0.1),
+    # At θ = 0 too: the pretwist (a lift at θ = 0, so flap deflection) and a flapwise
+    # centre-of-mass offset (lag–torsion inertia) couple lag; the structure decides.
+    dict(root_cutout=0.1, sections=dataclasses.replace(_tapered(), cg_offset=None,
+                                                       aero_offset=None)),
+    dict(root_cutout=0.1, sections=dataclasses.replace(_tapered(), twist=None, cg_offset=None,
+                                                       aero_offset=None,
+                                                       cg_offset_flap=(0.001, 0.001)))])
 def test_where_anything_couples_lag_the_whole_matrix_is_taken(settings):
     from hingeless.analyses.continuation import continue_equilibrium
     from hingeless.analyses.linear import analyze
-    from hingeless.analyses.stacked_eigen import stacked_eigen_analysis, uncoupled_lag
+    from hingeless.analyses.stacked_eigen import (stacked_eigen_analysis, stacked_eigenvalues,
+                                                  uncoupled_lag)
     from hingeless.analyses.state_space import state_matrix
 
     theta = settings.pop("theta", 0.0)
@@ -182,6 +191,10 @@ def test_where_anything_couples_lag_the_whole_matrix_is_taken(settings):
                                    eqs.directions, split=True)
     for a, b in zip(whole[0], split[0]):
         assert np.array_equal(a, b)
+    # The eigenvalues only (the θ_crit scan's first analyses): the whole matrix's too.
+    assert np.array_equal(stacked_eigenvalues(mass, damping, stiffness)[0],
+                          stacked_eigenvalues(mass, damping, stiffness,
+                                              directions=eqs.directions)[0])
 
 
 def test_the_lockstep_names_with_the_split_eig_are_the_one_point_names(monkeypatch):

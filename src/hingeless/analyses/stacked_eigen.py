@@ -21,10 +21,11 @@ __all__ = ["stacked_eigen_analysis", "stacked_eigenvalues", "uncoupled_lag", "bl
 def uncoupled_lag(matrices, directions):
     """The states (q, q̇) of the lag coordinates and of the others, where the state matrices
     ``matrices`` (P, 2n, 2n) couple none of the one to the other at any of the P points
-    (their blocks exactly zero both ways: the untwisted blade without precone at θ = 0,
-    whose equilibrium deflects only in lag, where M, C and K have no lag–flap or
-    lag–torsion terms); None where some point couples them, or where there are no lag
-    coordinates or only lag ones."""
+    (their blocks exactly zero both ways: e.g. the untwisted blade without precone at
+    θ = 0, whose equilibrium deflects only in lag, where M, C and K have no lag–flap or
+    lag–torsion terms; a flapwise offset of the centre of mass couples them there); None
+    where some point couples them, or where there are no lag coordinates or only lag
+    ones."""
     n = len(directions)
     lag = np.asarray(directions) == "lag"
     if not lag.any() or lag.all() or matrices.shape[-1] != 2 * n:
