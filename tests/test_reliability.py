@@ -62,12 +62,9 @@ def test_python_api_accepts_numpy_pitch_values():
 
 # --------------------------------------------------------------------------- CLI helpers
 
-
 from hingeless.interfaces.cli import app  # noqa: E402
 
 from cli_run import run, runner  # noqa: E402
-
-
 
 
 def assert_error(result, *words: str) -> None:

@@ -23,14 +23,6 @@ RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
 TABLE = '[sweep]\nlag_frequency = "0.6:1.5:24"\n'
 
 
-def _stopped(tmp_path, case_text, *args):
-    """``sweep --case c.toml ARGS --chunk-size 1 --out s.nc`` stopped after 3 chunks: the
-    case and the command without ARGS."""
-    return interrupted_sweep(tmp_path, case_text, args)
-
-
-
-
 def _resumes(command):
     result = runner.invoke(app, command + ["--resume"])
     assert result.exit_code == 0, result.stderr
@@ -42,7 +34,7 @@ OTHER = "lag_frequency (24 values, 0.6 to 1.5)"
 
 
 def test_the_store_records_where_the_grid_and_theta_were_given(tmp_path):
-    case, _ = _stopped(tmp_path, RIGID + TABLE, "--theta", "0:0.3:3")
+    case, _ = interrupted_sweep(tmp_path, RIGID + TABLE, ["--theta", "0:0.3:3"])
     manifest = json.loads((tmp_path / "s.nc.parts" / "manifest.json").read_text())
     assert manifest["made_with"] == {"grid": "[sweep]", "theta": "--theta"}
     assert "made_with" not in manifest["spec"]  # not in the digest: the same sweep
@@ -52,7 +44,7 @@ def test_made_with_grid_resumed_with_the_table_names_the_grid(tmp_path):
     """Made with --grid, resumed with the case file's (other) [sweep] axes: the --grid is
     what resumes it, not "the table as it was" (it never gave this grid)."""
     table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:12"\n'
-    case, command = _stopped(tmp_path, table, *GRID, "--theta", "0:0.3:3")
+    case, command = interrupted_sweep(tmp_path, table, [*GRID, "--theta", "0:0.3:3"])
     assert resume_refusal(command + ["--theta", "0:0.3:3"]) == (
         f"(--grid there ({OTHER}), {case} [sweep] here (lag_frequency (12 values, 0.6 to "
         "1.5))); to resume it give the same --grid, or choose another --out")
@@ -62,7 +54,7 @@ def test_made_with_grid_resumed_with_the_table_names_the_grid(tmp_path):
 def test_made_with_the_table_resumed_with_a_grid_after_an_edit(tmp_path):
     """Made with the [sweep] table, which was edited since, resumed with --grid: no --grid
     and the table as it was resume it."""
-    case, command = _stopped(tmp_path, RIGID + TABLE, "--theta", "0:0.3:3")
+    case, command = interrupted_sweep(tmp_path, RIGID + TABLE, ["--theta", "0:0.3:3"])
     case.write_text(RIGID + TABLE.replace(":24", ":25"))
     given = command + ["--grid", "lag_frequency=0.6:1.5:23", "--theta", "0:0.3:3"]
     assert resume_refusal(given) == (
@@ -76,7 +68,7 @@ def test_made_with_the_table_resumed_with_a_grid_after_an_edit(tmp_path):
 def test_resumed_with_another_case_file_does_not_name_it_for_the_stored_table(tmp_path):
     """Made with c.toml's [sweep] table, resumed with u.toml (another case, another table):
     the stored table is the case file's, as it was, not u.toml's, and the same --case."""
-    case, command = _stopped(tmp_path, RIGID + TABLE)
+    case, command = interrupted_sweep(tmp_path, RIGID + TABLE)
     other = tmp_path / "u.toml"
     other.write_text(RIGID + TABLE.replace("1.5:24", "1.4:24"))
     command = [str(other) if part == str(case) else part for part in command]
@@ -89,7 +81,7 @@ def test_resumed_with_another_case_file_does_not_name_it_for_the_stored_table(tm
 def test_theta_given_there_and_the_default_here(tmp_path):
     """Made with --theta, resumed without it from a case file whose table has no theta:
     the --theta, not "the table as it was"."""
-    case, command = _stopped(tmp_path, RIGID, *GRID, "--theta", "0:0.3:13")
+    case, command = interrupted_sweep(tmp_path, RIGID, [*GRID, "--theta", "0:0.3:13"])
     assert resume_refusal(command + GRID) == (
         "(--theta there (theta (13 values, 0.0 to 0.3)), the default theta here (theta=0.0));"
         " to resume it give the same --theta, or choose another --out")
@@ -97,7 +89,7 @@ def test_theta_given_there_and_the_default_here(tmp_path):
 
 
 def test_the_default_theta_there_and_a_theta_here(tmp_path):
-    case, command = _stopped(tmp_path, RIGID, *GRID)
+    case, command = interrupted_sweep(tmp_path, RIGID, GRID)
     assert resume_refusal(command + GRID + ["--theta", "0:0.3:13"]) == (
         "(the default theta there (theta=0.0), --theta here (theta (13 values, 0.0 to 0.3)));"
         " to resume it give no --theta, or choose another --out")
@@ -108,7 +100,7 @@ def test_a_store_without_the_record_is_worded_without_guessing(tmp_path):
     """A store made before the record (no made_with in its manifest) still resumes, and a
     refusal with the table here names both ways its grid may have been given."""
     table = RIGID + '[sweep]\nlag_frequency = "0.6:1.5:12"\n'
-    case, command = _stopped(tmp_path, table, *GRID, "--theta", "0:0.3:3")
+    case, command = interrupted_sweep(tmp_path, table, [*GRID, "--theta", "0:0.3:3"])
     path = tmp_path / "s.nc.parts" / "manifest.json"
     manifest = json.loads(path.read_text())
     del manifest["made_with"]
@@ -121,7 +113,7 @@ def test_a_store_without_the_record_is_worded_without_guessing(tmp_path):
 
 
 def test_the_error_carries_the_record_and_an_empty_one_where_none_was_kept(tmp_path):
-    case, command = _stopped(tmp_path, RIGID, *GRID, "--theta", "0:0.3:3")
+    case, command = interrupted_sweep(tmp_path, RIGID, [*GRID, "--theta", "0:0.3:3"])
     spec = cli_sweep._spec(str(case), None, None, "0:0.3:4", GRID[1:], False, 1, False)[0]
     with pytest.raises(DifferentSweepError) as raised:
         sweeps.run_sweep(spec, out=tmp_path / "s.nc", resume=True)
@@ -135,7 +127,7 @@ def test_an_edited_record_keeps_only_the_places_it_may_name(tmp_path):
     """A manifest's ``made_with`` edited by hand (a number, an unknown place, an unknown
     key) is read as not recorded there; the command line records only the places of
     MADE_WITH."""
-    case, command = _stopped(tmp_path, RIGID, *GRID, "--theta", "0:0.3:3")
+    case, command = interrupted_sweep(tmp_path, RIGID, [*GRID, "--theta", "0:0.3:3"])
     path = tmp_path / "s.nc.parts" / "manifest.json"
     manifest = json.loads(path.read_text())
     assert all(manifest["made_with"][key] in places for key, places in MADE_WITH.items())

@@ -524,8 +524,6 @@ RIGID = 'base = "seed-eq15"\nmodel = "rigid"\nflap_frequency = 1.15\n'
 RANGE = ["--grid", "lag_frequency=0.6:1.5:24", "--theta", "0:0.3:13"]
 
 
-
-
 def test_resume_after_the_case_file_changed_names_the_file(tmp_path):
     """--resume once the case file is edited: the refusal names the file and the value it
     gave, and what resumes (the file as it was, or --set), not the stored key
