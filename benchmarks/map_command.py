@@ -14,8 +14,9 @@ process, interleaved, best of ``--repeat`` (CPU time of the thread: the machine 
   not the points' computing (start, workers, collection, chunk files, Dataset, file, table);
 * ``--whole``: the whole command as a user runs it (target 2's figure), on 2 and on 1
   worker and without ``--workers`` (the default: one per CPU), ``--repeat`` times each,
-  alternated, the default's first file checked ``identical`` to 2's and 1's: its wall and CPU time (the workers' included)
-  per grid point over one bare eig (wall time, BLAS on one thread as the command runs it)
+  alternated, the default's first file checked ``identical`` to 2's and 1's: its wall and
+  CPU time (the workers' included) per grid point over one bare eig (wall time, BLAS on
+  one thread as the command runs it)
   timed just before and just after each run, the faster of the two (the larger ratio: the
   shared machine's speed drifts over a minute).
 
