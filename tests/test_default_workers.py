@@ -347,3 +347,17 @@ def test_a_worker_killed_is_one_line_saying_what_is_kept(monkeypatch, pools, tmp
         f"system when memory ran out): 0 of 3 chunks (0 of 3 grid points) are kept in {out}"
         ".parts; run the same command with --resume to continue (fewer --workers or a "
         "smaller --chunk-size take less memory)\n")
+
+
+def test_a_worker_killed_is_its_own_error_in_the_library():
+    """run_tasks turns a pool broken by a worker's death into WorkerLostError (a
+    SweepError), the class the command line tells it by, not its message."""
+    from hingeless.errors import SweepError, WorkerLostError
+
+    pool = execution.process_pool(1)
+    try:
+        with pytest.raises(WorkerLostError, match="ended abruptly") as raised:
+            execution.run_tasks(pool, [(0, _die, (None, 0))], lambda key, result: None)
+    finally:
+        execution.stop_pool(pool)
+    assert isinstance(raised.value, SweepError)

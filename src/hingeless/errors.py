@@ -15,6 +15,7 @@ __all__ = [
     "ConvergenceError",
     "ResourceError",
     "SweepError",
+    "WorkerLostError",
     "StoreError",
     "DifferentSweepError",
     "HingelessWarning",
@@ -67,6 +68,11 @@ class ResourceError(HingelessError, MemoryError):
 
 class SweepError(HingelessError, ValueError):
     """A sweep cannot run as asked (no executor, scheduler unreachable, ...)."""
+
+
+class WorkerLostError(SweepError):
+    """A local worker process of a study ended abruptly (killed from outside, or by the
+    system when memory ran out): what a caller that kept some results can say so by."""
 
 
 class StoreError(HingelessError, ValueError):

@@ -46,7 +46,7 @@ from hingeless.interfaces.cli_output import (
     _table,
 )
 from hingeless.errors import (DifferentSweepError, HingelessWarning, ParameterError,
-                              StoreError, SweepError)
+                              StoreError, WorkerLostError)
 from hingeless.model.parameters import BUILTIN_CASES, load_case_file, parse_settings
 from hingeless.validation import capped_workers, check_netcdf_file
 
@@ -180,8 +180,7 @@ def sweep_command(
     NetCDF, written chunk by chunk, so an interrupted sweep continues with --resume.
     """
     from hingeless.studies import sweeps
-    from hingeless.studies.execution import (WORKER_LOST, check_workers, default_workers,
-                                             workers_in_memory)
+    from hingeless.studies.execution import check_workers, default_workers, workers_in_memory
     from hingeless.studies.grid import check_chunk_points, chunk_bytes
 
     with _reported_errors():
@@ -262,13 +261,11 @@ def sweep_command(
                                                  made_with=made_with)
         except DifferentSweepError as exc:  # named by the options and files typed
             raise StoreError(_different_sweep(exc, given)) from None
-        except SweepError as exc:
-            if str(exc) != WORKER_LOST:
-                raise
+        except WorkerLostError as exc:
             bar.close()
             kept = ("nothing was kept (give --out to keep a sweep's chunks)" if out is None
                     else _kept(spec, out))
-            raise SweepError(f"{exc}: {kept} (fewer --workers or a smaller --chunk-size take "
+            raise WorkerLostError(f"{exc}: {kept} (fewer --workers or a smaller --chunk-size take "
                              "less memory)") from None
         except KeyboardInterrupt:
             bar.close()

@@ -29,7 +29,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from .. import resources
-from ..errors import ParameterError, SweepError
+from ..errors import ParameterError, SweepError, WorkerLostError
 from ..blas_threads import limit_blas_threads, limit_loaded_since
 from ..heap import keep_freed_memory
 
@@ -312,7 +312,7 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
     ------
     BaseException
         The first exception of a task (the tasks not yet ended are cancelled).
-    hingeless.errors.SweepError
+    hingeless.errors.WorkerLostError
         If a worker process of a process pool ended abruptly (:data:`WORKER_LOST`).
     """
     window = len(tasks) if window is None else window
@@ -347,7 +347,7 @@ def run_tasks(executor: cf.Executor, tasks: Sequence[tuple[Any, Callable, tuple]
                     submit(position)
                     continue
                 except BrokenProcessPool as exc:  # a worker killed: one line, not a traceback
-                    raise SweepError(WORKER_LOST) from exc
+                    raise WorkerLostError(WORKER_LOST) from exc
                 on_result(tasks[position][0], result)
             refill()
     finally:
