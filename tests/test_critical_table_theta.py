@@ -45,3 +45,22 @@ def test_table_theta_list_refused_in_one_line(tmp_path):
     assert len(lines) == 1 and lines[0].startswith("hingeless: error: ")
     assert "[sweep] theta for sweep --critical is the search range" in lines[0]
     assert not out.exists()
+
+
+def test_table_theta_start_stop_is_the_search_range(tmp_path):
+    """"START:STOP" without a COUNT, as --theta takes it with --critical (it was refused
+    as a θ axis, which needs a COUNT, before the search range was read)."""
+    case = _case(tmp_path, '"0:0.3"')
+    out = str(tmp_path / "c.nc")
+    result = run("sweep", "--case", case, "--critical", "--out", out, "--workers", "1")
+    assert result.exit_code == 0, result.stderr
+    assert np.array_equal(_range(out), [0.0, 0.3])
+
+
+def test_table_theta_reversed_range_is_refused_as_a_search_range(tmp_path):
+    case = _case(tmp_path, '"0.3:0.1"')
+    result = run("sweep", "--case", case, "--critical", "--workers", "1")
+    assert result.exit_code == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "[sweep] theta for sweep --critical is the search range" \
+        in lines[0] and "'0.3:0.1'" in lines[0]

@@ -577,7 +577,11 @@ def _spec(case, settings, model, theta, grid, critical, chunk_size, vacuum, filt
     if grid:  # --grid replaces the table's axes: only its theta is read, their names checked
         check_table_names(table, source)
         table = {key: value for key, value in table.items() if key == "theta"}
-    table_axes, table_theta = sweeps.grid_from_table(table, source) if table else ([], None)
+    # A critical sweep's table theta is its search range (_table_theta_range), not a θ axis.
+    axes_table = {key: value for key, value in table.items()
+                  if not (critical and key == "theta")}
+    table_axes, table_theta = (sweeps.grid_from_table(axes_table, source) if axes_table
+                               else ([], None))
     axes = parse_grids(grid) if grid else table_axes
     fixed = set(parse_settings(list(settings or ())))
     if model is not None:
