@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -116,6 +117,24 @@ def test_interrupted_in_process_then_resumed(tmp_path, reference, monkeypatch):
                       progress=lambda done, total: seen.append(done))
     assert seen[0] == 5 and seen[-1] == 24
     assert sorted(counter.chunks) == list(range(5, 24))
+    xr.testing.assert_identical(ds, reference)
+
+
+def test_resumed_with_every_chunk_on_disk_starts_no_workers(tmp_path, reference, monkeypatch):
+    """Every chunk stored, the file not yet written (stopped at the last chunk): a resume
+    with workers=4 computes nothing, starts no pool and warns of no cap (0 chunks left)."""
+    out = tmp_path / "s.nc"
+    with pytest.raises(KeyboardInterrupt):
+        sweeps.sweep(**LIBRARY, out=out, progress=stop_after(24))
+    assert SweepStore(out).completed() == set(range(24)) and not out.exists()
+
+    def no_pool(*args, **kwargs):
+        raise AssertionError("a pool was started with no chunk to compute")
+
+    monkeypatch.setattr(sweeps.execution, "process_pool", no_pool)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", HingelessWarning)
+        ds = sweeps.sweep(**LIBRARY, out=out, resume=True, workers=4)
     xr.testing.assert_identical(ds, reference)
 
 

@@ -193,7 +193,7 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     if executor is None:
         if workers_by_default and workers is not None:  # silently: the chunks left
             workers = capped_workers(workers, len(todo))
-        if workers is None or workers == 1:
+        if workers is None or workers == 1 or not todo:  # nothing left: no pool
             executor, window, waiting = execution.SerialExecutor(), 1, None
         else:
             used = capped_workers(workers, len(todo))
