@@ -301,6 +301,10 @@ def test_the_rotor_map_without_workers_runs_one_per_cpu_and_writes_the_same_file
                  "--grid", "support_damping=10000"]
     assert run(*one_point).exit_code == 0
     assert pools == [2]  # one grid point: in this process
+    result = run(*args, "--workers", "5")  # an explicit count above the points: the note
+    assert result.exit_code == 0, result.stderr
+    assert pools == [2, 2]
+    assert result.stderr == "hingeless: --workers 5 capped at 2: the map has 2 grid points\n"
 
 
 # --------------------------------------------------------------------------- the report

@@ -51,8 +51,13 @@ def run_rotor_map(rotor, speeds, grid: list[str], *, out: str | Path | None,
     if out is not None:
         out = check_netcdf_file(out, "--out")  # the text as typed: "adir.nc/" refused
     axes = [parse_rotor_grid(text, rotor) for text in grid]
+    size = math.prod(len(axis.values) for axis in axes)
     if workers is None:  # one per CPU, at most one per grid point; 1: in this process
-        workers = default_workers(math.prod(len(axis.values) for axis in axes))
+        workers = default_workers(size)
+    elif workers > size:  # as sweep says it: no idle process, and the user told so
+        _err(f"hingeless: --workers {workers} capped at {size}: the map has {size} grid "
+             f"point{'s' if size != 1 else ''}")
+        workers = size
     bar = ProgressBar(_interactive() and not json_output)
     try:
         ds = rotor_map(rotor, axes, speeds, workers=workers, progress=bar)
