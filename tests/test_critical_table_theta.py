@@ -3,6 +3,7 @@
 values refused in one line, never silently replaced by the default 0:0.6."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from cli_run import run
@@ -19,8 +20,12 @@ def _range(path):
         return np.asarray(ds.attrs["theta_range"], dtype=float)
 
 
-def test_table_theta_is_the_search_range(tmp_path):
-    case = _case(tmp_path, '"0:0.3:4"')
+@pytest.mark.parametrize("theta", ['"0:0.3:4"', '"0:0.3"'])
+def test_table_theta_is_the_search_range(tmp_path, theta):
+    """"START:STOP:COUNT" (COUNT ignored) or "START:STOP", as --theta takes it with
+    --critical ("START:STOP" was refused as a θ axis, which needs a COUNT, before the
+    search range was read)."""
+    case = _case(tmp_path, theta)
     out = str(tmp_path / "c.nc")
     result = run("sweep", "--case", case, "--critical", "--out", out, "--workers", "1")
     assert result.exit_code == 0, result.stderr
@@ -45,16 +50,6 @@ def test_table_theta_list_refused_in_one_line(tmp_path):
     assert len(lines) == 1 and lines[0].startswith("hingeless: error: ")
     assert "[sweep] theta for sweep --critical is the search range" in lines[0]
     assert not out.exists()
-
-
-def test_table_theta_start_stop_is_the_search_range(tmp_path):
-    """"START:STOP" without a COUNT, as --theta takes it with --critical (it was refused
-    as a θ axis, which needs a COUNT, before the search range was read)."""
-    case = _case(tmp_path, '"0:0.3"')
-    out = str(tmp_path / "c.nc")
-    result = run("sweep", "--case", case, "--critical", "--out", out, "--workers", "1")
-    assert result.exit_code == 0, result.stderr
-    assert np.array_equal(_range(out), [0.0, 0.3])
 
 
 def test_table_theta_reversed_range_is_refused_as_a_search_range(tmp_path):

@@ -14,6 +14,7 @@ import os
 import pytest
 import xarray as xr
 
+import hingeless.resources as resources
 import hingeless.studies.execution as execution
 
 from cli_run import run  # noqa: E402
@@ -40,7 +41,7 @@ def pools(monkeypatch):
     return asked
 
 
-CPU_QUOTA = execution.cpu_quota  # the real one, before any test patches it
+CPU_QUOTA = resources.cpu_quota  # the real one, before any test patches it
 
 
 def _cpus(monkeypatch, count: int) -> None:
@@ -52,7 +53,7 @@ def _cpus(monkeypatch, count: int) -> None:
 def _no_quota(monkeypatch):
     """The counts below are of the patched affinity and cpu_count, not of a quota the
     machine running the tests may have (a CI container's)."""
-    monkeypatch.setattr(execution, "cpu_quota", lambda paths=None: None)
+    monkeypatch.setattr(resources, "cpu_quota", lambda paths=None: None)
 
 
 @pytest.mark.parametrize("files, expected", [
@@ -74,8 +75,8 @@ def test_a_containers_cpu_quota_caps_the_cpus(tmp_path, monkeypatch, files, expe
              (str(tmp_path / "quota"), str(tmp_path / "period")))
     assert CPU_QUOTA(paths) == expected
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(64)), raising=False)
-    monkeypatch.setattr(execution, "CGROUP_QUOTAS", paths)
-    monkeypatch.setattr(execution, "cpu_quota", CPU_QUOTA)
+    monkeypatch.setattr(resources, "CGROUP_QUOTAS", paths)
+    monkeypatch.setattr(resources, "cpu_quota", CPU_QUOTA)
     assert execution.available_cpus() == (64 if expected is None else expected)
 
 

@@ -102,58 +102,17 @@ def check_workers(workers, name: str = "workers") -> int | None:
     return workers
 
 
-CGROUP_QUOTAS = None
-"""The files a Linux container's CPU quota is read from, as (file, period file or None) in
-order, the least quota counting (cgroup v2's ``cpu.max``, "QUOTA PERIOD" or "max
-PERIOD"; v1's quota and period files, a quota of -1 for none); None: this process's own
-cgroup's, its ancestors' and its hierarchy's root
-(:func:`hingeless.resources.cgroup_folders`)."""
-
-
-def _quota_files() -> tuple:
-    v2, v1 = resources.cgroup_folders("cpu")
-    return (tuple((os.path.join(f, "cpu.max"), None) for f in v2)
-            + tuple((os.path.join(f, "cpu.cfs_quota_us"), os.path.join(f, "cpu.cfs_period_us"))
-                    for f in v1))
-
-
-def cpu_quota(paths=None) -> int | None:
-    """The CPUs a Linux container's cgroup quota allows this process, rounded up (a quota of
-    1.5 CPUs: 2), or None without a quota or where none can be read [-]; ``paths``: the
-    files to read (default :data:`CGROUP_QUOTAS`), the least quota counting (a cgroup's
-    own may be looser than its parent's)."""
-    if paths is None:
-        paths = _quota_files() if CGROUP_QUOTAS is None else CGROUP_QUOTAS
-    quotas = []
-    for first, second in paths:
-        try:
-            with open(first) as file:
-                fields = file.read().split()
-            if second is not None:
-                with open(second) as file:
-                    fields = fields[:1] + file.read().split()[:1]
-        except OSError:
-            continue
-        try:
-            quota, period = int(fields[0]), int(fields[1])
-        except (ValueError, IndexError):
-            continue  # "max" (no quota), or not a quota
-        if quota > 0 and period > 0:  # v1's -1: no quota
-            quotas.append(max(1, -(-quota // period)))
-    return min(quotas, default=None)
-
-
 def available_cpus() -> int:
     """The CPUs this process may run on: its affinity mask where the system has one
     (``os.sched_getaffinity``, Linux: what ``taskset`` or a batch scheduler's cgroup
     cpuset gave it), else ``os.cpu_count()``, else 1; at most what a container's CPU quota
-    allows (:func:`cpu_quota`: a container limited to 2 CPUs of a 64-core host sees 64 in
+    allows (:func:`hingeless.resources.cpu_quota`: a container limited to 2 CPUs of a 64-core host sees 64 in
     its affinity) [-]."""
     try:
         count = max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):  # no affinity on this system (macOS, Windows)
         count = max(1, os.cpu_count() or 1)
-    quota = cpu_quota()
+    quota = resources.cpu_quota()
     return count if quota is None else min(count, quota)
 
 
