@@ -135,7 +135,7 @@ def _is_exception_base(base: ast.expr) -> bool:
 
 CLI_LAYERS = [
     {"cli_output"},
-    {"cli_options", "shape_options"},
+    {"cli_options", "shape_options", "cli_resume"},
     {"cli_stability", "cli_campbell", "cli_response", "cli_sweep"},
     {"cli"},
 ]

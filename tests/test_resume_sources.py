@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from hingeless.errors import DifferentSweepError
-from hingeless.interfaces import cli_sweep
+from hingeless.interfaces import cli_resume, cli_sweep
 from hingeless.interfaces.cli import app
 from hingeless.studies import sweeps
 from hingeless.studies.store import MADE_WITH, OPTIONS_OF, _resume_advice, options_of
@@ -144,14 +144,14 @@ def test_an_edited_record_keeps_only_the_places_it_may_name(tmp_path):
 def test_the_command_line_spells_each_option_as_the_table(key):
     """The command line's refusal names the option of each entry as the store's table
     spells it (its first: the one of its own where it has one)."""
-    given = cli_sweep._Given("c.toml", True, {"lock_number", "model"}, True, True, "--grid",
+    given = cli_resume.Given("c.toml", True, {"lock_number", "model"}, True, True, "--grid",
                              "--theta")
     stored, current = {"kind": ("critical", "eigenvalues"), "axes": ([["kappa", [1.0]]],
                                                                       [["kappa", [2.0]]]),
                        "theta": ([0.0], [0.1]), "theta_range": ([0.0, 0.6], [0.0, 0.5]),
                        "band": ([0.0, 1.0], [0.0, 2.0]), "case.name": ("a", "b"),
                        "case.model": ("rigid", "elastic")}.get(key, (1.0, 2.0))
-    what, _ = cli_sweep._difference(key, stored, current, given)
+    what, _ = cli_resume._difference(key, stored, current, given)
     assert options_of(key)[0] in what
 
 
