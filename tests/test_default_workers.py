@@ -187,28 +187,90 @@ def test_one_cpu_runs_in_this_process(monkeypatch, pools):
     assert pools == [] and result.stderr == ""
 
 
-def test_a_resumed_sweep_caps_the_default_at_the_chunks_left_silently(
-        monkeypatch, pools, tmp_path):
+def _chunks_left(monkeypatch, tmp_path, left: int = 1):
+    """A store of SWEEP with its last ``left`` chunks (of 3) left to compute, and the whole
+    sweep's file computed in one go; their paths."""
     import hingeless.studies.sweeps as sweeps
 
-    _cpus(monkeypatch, 2)
     whole_file, out = tmp_path / "whole.nc", tmp_path / "s.nc"
     assert run(*SWEEP, "--out", str(whole_file), "--workers", "1").exit_code == 0
     real = sweeps.run_chunk
 
     def interrupted_at_the_last(spec, index):
-        if index == 2:
+        if index == 3 - left:
             raise KeyboardInterrupt
         return real(spec, index)
 
     monkeypatch.setattr(sweeps, "run_chunk", interrupted_at_the_last)
     assert run(*SWEEP, "--out", str(out), "--workers", "1").exit_code == 130
     monkeypatch.setattr(sweeps, "run_chunk", real)
+    return whole_file, out
+
+
+def test_a_resumed_sweep_caps_the_default_at_the_chunks_left_silently(
+        monkeypatch, pools, tmp_path):
+    _cpus(monkeypatch, 2)
+    whole_file, out = _chunks_left(monkeypatch, tmp_path)
     result = run(*SWEEP, "--out", str(out), "--resume")
     assert result.exit_code == 0, result.stderr
     assert pools == []  # one chunk left: in this process, without a note of capping
     assert result.stderr == (f"hingeless: resuming {out}: 2 of 3 grid points are done and "
                              "reused; computing the rest\n")
+    with xr.open_dataset(out) as resumed, xr.open_dataset(whole_file) as whole:
+        resumed.load(), whole.load()
+    assert resumed.identical(whole)
+
+
+@pytest.mark.parametrize("given, note", [
+    ([], ""),  # the default: no note of memory, one chunk at a time is what runs anyway
+    (["--workers", "2"],  # the count given is capped at the chunk left, as with room for two
+     "hingeless: workers=2 capped at 1: the sweep has only 1 chunk to compute\n"),
+])
+def test_a_resumed_sweep_checks_the_memory_of_the_workers_that_will_run(
+        monkeypatch, pools, tmp_path, given, note):
+    """One chunk left: one worker runs it, so the memory of one chunk is what is checked,
+    not that of the two the CPUs (or --workers 2) would take for the whole sweep."""
+    from hingeless.studies import grid
+
+    _cpus(monkeypatch, 2)
+    whole_file, out = _chunks_left(monkeypatch, tmp_path)
+    mb = 10**6
+    # A chunk of 200 MB and 300 MB available: 80 % of it (240 MB) holds one chunk, not two.
+    monkeypatch.setattr(grid, "chunk_bytes", lambda spec: 200 * mb)
+    monkeypatch.setattr(resources, "available_memory", lambda: 300 * mb)
+    result = run(*SWEEP, "--out", str(out), "--resume", *given)
+    assert result.exit_code == 0, result.stderr
+    assert max(pools, default=1) == 1  # one chunk, one process
+    assert result.stderr == (f"hingeless: resuming {out}: 2 of 3 grid points are done and "
+                             "reused; computing the rest\n" + note)
+    with xr.open_dataset(out) as resumed, xr.open_dataset(whole_file) as whole:
+        resumed.load(), whole.load()
+    assert resumed.identical(whole)
+
+
+def test_a_resumed_sweep_with_two_chunks_left_checks_two_workers(monkeypatch, pools,
+                                                                 tmp_path):
+    """Two chunks left and memory for one: the default is cut to one, with its note, and
+    --workers 2 is refused, as for a new sweep of two chunks, once the store is checked."""
+    from hingeless.studies import grid
+
+    _cpus(monkeypatch, 2)
+    whole_file, out = _chunks_left(monkeypatch, tmp_path, left=2)
+    mb = 10**6
+    monkeypatch.setattr(grid, "chunk_bytes", lambda spec: 200 * mb)
+    monkeypatch.setattr(resources, "available_memory", lambda: 300 * mb)
+    need = ("2 chunks of 1 point in lockstep at once need about 400 MB of memory and 300 MB "
+            "is available (80 % of it may be used)")
+    result = run(*SWEEP, "--out", str(out), "--resume", "--workers", "2")
+    assert result.exit_code == 2
+    assert result.stderr == f"hingeless: error: --workers 2: {need}: give --workers 1\n"
+    result = run(*SWEEP, "--out", str(out), "--resume")
+    assert result.exit_code == 0, result.stderr
+    assert pools == []  # one at a time: in this process
+    assert result.stderr == (
+        f"hingeless: note: 1 chunk at a time instead of 2 (one per CPU): {need}; --workers N "
+        f"sets the count\nhingeless: resuming {out}: 1 of 3 grid points are done and reused;"
+        " computing the rest\n")
     with xr.open_dataset(out) as resumed, xr.open_dataset(whole_file) as whole:
         resumed.load(), whole.load()
     assert resumed.identical(whole)

@@ -204,7 +204,7 @@ def sweep_command(
         spec, made_with = _spec(case, settings, model, theta, grid, critical, chunk_size,
                                 vacuum, filters)
         given = Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
-                       model is not None, vacuum, made_with["grid"], made_with["theta"])
+                      model is not None, vacuum, made_with["grid"], made_with["theta"])
         capped_note = None  # said once the store is checked (its errors come alone)
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
@@ -215,15 +215,26 @@ def sweep_command(
                            f"{more}")
             workers = capped
         by_default = workers is None and scheduler is None
-        if by_default:  # one per CPU and chunk, silently; 1: in this process
-            workers = default_workers(spec.chunks)
-        if workers is not None and workers > 1:
-            fit = workers_in_memory(workers, chunk_bytes(spec))
-            if fit < workers:
+        given_workers = workers
+
+        def workers_for(left: int) -> int:
+            """The local workers for ``left`` chunks to compute: the default (one per CPU
+            and chunk left, silently; 1: in this process) or --workers, their memory
+            checked with the count that will run (at most one per chunk left)."""
+            nonlocal capped_note
+            count = default_workers(left) if by_default else given_workers
+            running = capped_workers(count, left)
+            fit = workers_in_memory(running, chunk_bytes(spec)) if running > 1 else running
+            if fit < running:
                 if not by_default:
-                    raise _workers_refused(spec, workers, fit)
-                capped_note = _fewer_workers_note(spec, workers, fit)
-                workers = fit
+                    raise _workers_refused(spec, count, running, fit)
+                capped_note = _fewer_workers_note(spec, running, fit)
+                return fit
+            return count  # more than the chunks left: capped by the sweep, which says so
+
+        local = scheduler is None
+        if local and not resume:  # every chunk is left: refused before anything is made
+            workers = workers_for(spec.chunks)
         bar = ProgressBar(_interactive() and not json_output)
         client = None
         first = []
@@ -254,10 +265,12 @@ def sweep_command(
                 warnings.simplefilter("always", HingelessWarning)
                 previous = warnings.showwarning
                 warnings.showwarning = show
+                # A resumed sweep's chunks left are known once its store is read.
                 dataset = sweeps.run_sweep_plain(spec, out=out, resume=resume,
                                                  workers=workers, executor=executor,
                                                  progress=progress,
-                                                 workers_by_default=by_default,
+                                                 workers_for=(workers_for if local and resume
+                                                              else None),
                                                  made_with=made_with)
         except DifferentSweepError as exc:  # named by the options and files typed
             raise StoreError(different_sweep(exc, given)) from None
@@ -298,13 +311,14 @@ def _memory_text(spec, workers: int) -> str:
             f"once need about {describe_bytes(workers * chunk_bytes(spec))} of memory{free}")
 
 
-def _workers_refused(spec, workers: int, fit: int):
-    """The one-line error of an explicit --workers whose chunks do not fit in memory."""
+def _workers_refused(spec, workers: int, running: int, fit: int):
+    """The one-line error of an explicit ``--workers`` whose ``running`` chunks at once (at
+    most one per chunk left) do not fit in memory."""
     from hingeless.errors import ResourceError
 
     smaller = ", or a smaller --chunk-size" if min(spec.chunk_points, spec.size) > 1 else ""
     fewer = " or fewer" if fit > 1 else ""  # never fewer than 1
-    return ResourceError(f"--workers {workers}: {_memory_text(spec, workers)}: give "
+    return ResourceError(f"--workers {workers}: {_memory_text(spec, running)}: give "
                          f"--workers {fit}{fewer}{smaller}")
 
 

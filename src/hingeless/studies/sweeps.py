@@ -94,13 +94,17 @@ def run_sweep(spec: SweepSpec, *, out=None, resume: bool = False, workers: int |
 def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
                     workers: int | None = None, executor: cf.Executor | None = None,
                     progress: Callable[[int, int], Any] | None = None,
-                    workers_by_default: bool = False, made_with: dict | None = None):
+                    workers_for: Callable[[int], int | None] | None = None,
+                    made_with: dict | None = None):
     """Run a checked sweep as :func:`run_sweep` does, without xarray: the result as plain
     arrays, written to ``out`` with h5netcdf alone (the same file, byte for byte).
 
-    ``workers_by_default``: ``workers`` is the command line's default
-    (:func:`hingeless.studies.execution.default_workers`), not the user's: fewer chunks
-    left to compute (a resumed sweep) cap it silently, and one runs in this process.
+    ``workers_for``: called with the number of chunks left to compute once the store is
+    checked and read, before any is computed, it gives the local workers to compute them
+    on in place of ``workers`` (the command line's: its default
+    (:func:`hingeless.studies.execution.default_workers`) for the chunks left, or its
+    ``--workers``, checked against the memory with the count that will run); an error it
+    raises stops the sweep with nothing computed.
     ``made_with``: where the command line took the grid and θ axis from, recorded in a new
     store (:meth:`hingeless.studies.store.SweepStore.open`).
 
@@ -115,13 +119,14 @@ def run_sweep_plain(spec: SweepSpec, *, out=None, resume: bool = False,
     """
     return _run(spec, out=out, resume=resume, workers=workers, executor=executor,
                 progress=progress, while_waiting=import_for_file,
-                workers_by_default=workers_by_default, made_with=made_with)
+                workers_for=workers_for, made_with=made_with)
 
 
 @one_blas_thread
 def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
          executor: cf.Executor | None, progress: Callable[[int, int], Any] | None,
-         while_waiting: Callable[[], Any], workers_by_default: bool = False,
+         while_waiting: Callable[[], Any],
+         workers_for: Callable[[int], int | None] | None = None,
          made_with: dict | None = None):
     """The sweep of :func:`run_sweep` and :func:`run_sweep_plain`; ``while_waiting`` is
     called while workers compute (the imports the caller will need)."""
@@ -165,6 +170,8 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
                           HingelessWarning, stacklevel=2)
     done_points = sum(len(r) for r in results.values())
     todo = [i for i in range(spec.chunks) if i not in results]
+    if workers_for is not None:
+        workers = execution.check_workers(workers_for(len(todo)))
     if progress is not None:
         progress(done_points, total)
 
@@ -191,8 +198,6 @@ def _run(spec: SweepSpec, *, out, resume: bool, workers: int | None,
     owned = None
     waiting = while_waiting  # while the workers compute (not with the serial loop)
     if executor is None:
-        if workers_by_default and workers is not None:  # silently: the chunks left
-            workers = capped_workers(workers, len(todo))
         if workers is None or workers == 1 or not todo:  # nothing left: no pool
             executor, window, waiting = execution.SerialExecutor(), 1, None
         else:
