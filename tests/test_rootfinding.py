@@ -194,6 +194,37 @@ def test_newton_bisects_where_the_slope_is_not_a_number():
     assert abs(found - 0.2 ** (1.0 / 3.0)) <= 1e-8 and values[0] == 0.5 and len(values) <= 8
 
 
+def test_newton_takes_the_chord_step_only_inside_the_bracket():
+    """(x − 0.6)(1 + 10 sin²3x) on [0, 1], root 0.6 exactly: the interpolant's root is
+    x₀ = 0.339 (f < 0 there: the bracket is [x₀, 1]) and its slope 2.158 there would step to
+    1.335, outside; the exact slope at x₀ is asked instead, and the root found within the
+    tolerance with every iterate inside."""
+    from hingeless.rootfinding import hermite_root
+
+    def f(x):
+        return (x - 0.6) * (1.0 + 10.0 * np.sin(3.0 * x) ** 2)
+
+    def df(x):
+        return 1.0 + 10.0 * np.sin(3.0 * x) ** 2 + (x - 0.6) * 30.0 * np.sin(6.0 * x)
+
+    first, slope = hermite_root(0.0, f(0.0), df(0.0), 1.0, f(1.0), df(1.0))
+    assert abs(first - 0.33908) < 1e-5 and f(first) < 0 and first - f(first) / slope > 1.0
+    found, values, slopes = _newton(f, df, 0.0, 1.0)
+    assert values[0] == first and slopes[:3] == [0.0, 1.0, first]
+    assert abs(found - 0.6) <= 1e-8 and all(first <= x < 1.0 for x in values)
+
+
+def test_newton_accepts_an_iterate_on_its_exact_slope_without_another_value():
+    """x − (0.5 + 10⁻¹²) on [0, 1] without slopes at the ends: the midpoint 0.5 first, with
+    no slope that predicted it; its exact slope 1 puts it 10⁻¹² from the root, below a
+    quarter of the tolerance 10⁻⁸, so it is the root, with no further value of f."""
+    def slope(x):
+        return float("nan") if x in (0.0, 1.0) else 1.0
+
+    found, values, slopes = _newton(lambda x: x - (0.5 + 1e-12), slope, 0.0, 1.0)
+    assert found == 0.5 and values == [0.5] and slopes == [0.0, 1.0, 0.5]
+
+
 @pytest.mark.parametrize("slope", [float("inf"), -float("inf")])
 def test_newton_takes_an_infinite_slope_as_none(slope):
     """|f/f'| with f' = ±inf is 0, no estimate of the distance to the root: such a slope is
