@@ -129,3 +129,135 @@ def test_mass_and_stiffness_are_the_linearizations_at_any_state(settings):
     lin = eqs.linearization(q, thetas, inflows)
     assert mass.shape == stiffness.shape == (4, eqs.size, eqs.size)
     assert np.array_equal(mass, lin.mass) and np.array_equal(stiffness, lin.stiffness)
+
+
+# ---------------------------------------------------------------------------------------
+# The jets' arithmetic against its plain formulas, bit for bit. The reference writes each
+# block's rule with numpy's broadcasting and nothing else (no factor repeated over the
+# directions, none kept on a jet, no block updated in place): the arithmetic of
+# hingeless.model.jets must give the same numbers to the last bit, block by block.
+
+from hingeless.model.jets import ZERO, Jet, integrals, sin_cos  # noqa: E402
+
+
+def _wide(value):
+    return value[:, None, :] if isinstance(value, np.ndarray) and value.ndim == 2 else value
+
+
+def _reference_mul(x, y):
+    """(x y)' = x' y + x y' with the blocks of both (absent: exact zero)."""
+    blocks = {}
+    if y.value is not None:
+        blocks = {key: a * _wide(y.value) for key, a in x.blocks.items()}
+    if x.value is not None:
+        for key, b in y.blocks.items():
+            term = _wide(x.value) * b
+            blocks[key] = term if key not in blocks else blocks[key] + term
+    value = None if x.value is None or y.value is None else x.value * y.value
+    return value, blocks
+
+
+def _reference_div(x, y):
+    """(x / y)' = x' / y − (x / y) y' / y."""
+    blocks = {key: a / _wide(y.value) for key, a in x.blocks.items()}
+    if x.value is None:
+        return None, blocks
+    value = x.value / y.value
+    for key, b in y.blocks.items():
+        term = (_wide(value) * b) / _wide(y.value)
+        blocks[key] = -term if key not in blocks else blocks[key] - term
+    return value, blocks
+
+
+def _same(jet, value, blocks):
+    assert (jet.value is None) == (value is None)
+    if value is not None:
+        assert np.array_equal(jet.value, value) and jet.value.dtype == np.asarray(value).dtype
+    assert set(jet.blocks) == set(blocks)
+    for key, b in blocks.items():
+        a = jet.blocks[key]
+        assert a.shape == np.shape(b) and a.dtype == b.dtype and np.array_equal(a, b), key
+
+
+def _jets(rng, batch=5, nodes=7, dtype=float):
+    """Jets of the shapes a pass meets: tables (1, D, G) shared by the batch, per-point
+    blocks (batch, D, G), one-direction blocks (batch, 1, G), a rate field with no value."""
+    def arr(*shape):
+        a = rng.standard_normal(shape)
+        return a + 1j * rng.standard_normal(shape) * 1e-3 if dtype is complex else a
+
+    value = lambda: arr(batch, nodes) + 3.0  # noqa: E731  (away from zero: divisors)
+    return [
+        Jet(value(), {"qv": arr(1, 4, nodes)}),
+        Jet(value(), {"qv": arr(batch, 4, nodes), "qw": arr(1, 4, nodes),
+                      "lam": arr(batch, 1, nodes)}),
+        Jet(value(), {"qw": arr(batch, 4, nodes), "th": arr(batch, 1, nodes),
+                      "qf": arr(batch, 2, nodes)}),
+        Jet(None, {"dv": arr(1, 4, nodes)}),
+        Jet(arr(batch, 1) + 2.0, {"lam": arr(batch, 1, 1), "qv": arr(batch, 4, 1)}),
+    ]
+
+
+@pytest.mark.parametrize("dtype", [float, complex])
+def test_jet_arithmetic_is_its_plain_formulas_to_the_bit(dtype):
+    rng = np.random.default_rng(7)
+    jets = _jets(rng, dtype=dtype)
+    constants = [2.5, rng.standard_normal((5, 1)), rng.standard_normal((1, 1)),
+                 rng.standard_normal((5, 7)), rng.standard_normal(7)]
+    for x in jets:
+        for y in jets:
+            if x.value is not None and y.value is not None and x.value.shape != y.value.shape:
+                continue  # (a column times a field: the same rules, covered below)
+            _same(x * y, *_reference_mul(x, y))
+            # the same jets again: a factor kept on a jet is the one made the first time
+            _same(x * y, *_reference_mul(x, y))
+            if y.value is not None:
+                _same(x / y, *_reference_div(x, y))
+            want = {**x.blocks}
+            for key, b in y.blocks.items():
+                want[key] = b if key not in want else want[key] + b
+            _same(x + y, None if x.value is None and y.value is None else
+                  (x.value if y.value is None else y.value if x.value is None
+                   else x.value + y.value), want)
+            want = {**x.blocks}
+            for key, b in y.blocks.items():
+                want[key] = -b if key not in want else want[key] - b
+            if x.value is not None and y.value is not None:
+                _same(x - y, x.value - y.value, want)
+        for c in constants:
+            if x.value is None or np.broadcast_shapes(np.shape(c), x.value.shape) == \
+                    x.value.shape:
+                _same(x * c, None if x.value is None else x.value * c,
+                      {key: a * _wide(c) for key, a in x.blocks.items()})
+                _same(c * x, None if x.value is None else x.value * c,
+                      {key: a * _wide(c) for key, a in x.blocks.items()})
+                _same(x / c, None if x.value is None else x.value / c,
+                      {key: a / _wide(c) for key, a in x.blocks.items()})
+        if x.value is not None:
+            value = 1.5 / x.value
+            _same(1.5 / x, value, {key: a * _wide(-value / x.value)
+                                   for key, a in x.blocks.items()})
+            s, c = sin_cos(x)
+            _same(s, np.sin(x.value), {key: a * _wide(np.cos(x.value))
+                                       for key, a in x.blocks.items()})
+            _same(c, np.cos(x.value), {key: a * _wide(-np.sin(x.value))
+                                       for key, a in x.blocks.items()})
+    assert x * 0.0 is ZERO and (x * 1.0) is x
+
+
+def test_jet_products_are_exact_on_polynomials():
+    """x³ − 2x² + 5x at small binary numbers in two directions d₁ = 1, d₂ = 2 (a table shared by the
+    batch): every product and sum is exact in binary, so the value and the derivative
+    3x² − 4x + 5 times each direction are the exact integers."""
+    x = np.array([[1.0, 2.0, -3.0], [4.0, 0.5, 7.0]])
+    jet = Jet(x, {"qv": np.array([[[1.0, 1.0, 1.0], [2.0, 2.0, 2.0]]])})
+    p = jet * jet * jet - 2.0 * (jet * jet) + 5.0 * jet
+    assert np.array_equal(p.value, x**3 - 2 * x**2 + 5 * x)
+    slope = 3 * x**2 - 4 * x + 5
+    assert np.array_equal(p.blocks["qv"], np.stack([slope, 2 * slope], axis=1))
+    q = (jet * jet) / jet  # x² / x = x, its derivative 1 per unit direction, exactly
+    assert np.array_equal(q.value, x)
+    assert np.array_equal(q.blocks["qv"], np.broadcast_to([[[1.0], [2.0]]], (2, 2, 3)))
+    (column,) = integrals([jet], np.array([[1.0], [1.0], [1.0]]))
+    assert np.array_equal(column.value, x.sum(axis=1, keepdims=True))
+    assert np.array_equal(column.blocks["qv"], np.array([[[3.0], [6.0]]]))

@@ -37,19 +37,28 @@ def _spread(array):
     return array
 
 
-def _factor(value, block, kept):
-    """``value`` as the factor of the derivative block ``block`` (batch or 1, D, G): a
-    field's value (batch, G) repeated over the D directions, made once per D and kept in
-    the dict ``kept`` (numpy multiplies two arrays of one shape about twice as fast as it
-    broadcasts a (batch, 1, G) over D; the products are the same, element by element);
-    any other operand spread (:func:`_spread`)."""
-    width = block.shape[1]
-    if not (type(value) is np.ndarray and value.ndim == 2 and width > 1
-            and value.shape[1] > 1):
-        return _spread(value)
-    out = kept.get(width)
-    if out is None:
-        out = kept[width] = value[:, None, :].repeat(width, axis=1)
+def _factor(value, width):
+    """``value`` as the factor of a derivative block of ``width`` directions
+    (batch or 1, D, G): a field's value (batch, G) repeated over the D directions (numpy
+    multiplies two arrays of one shape about twice as fast as it broadcasts a
+    (batch, 1, G) over D; the products are the same, element by element); any other
+    operand spread (:func:`_spread`)."""
+    if type(value) is np.ndarray and value.ndim == 2 and width > 1 and value.shape[1] > 1:
+        return value[:, None, :].repeat(width, axis=1)
+    return _spread(value)
+
+
+def _times(blocks, value, kept=None):
+    """``{key: a * factor}`` for the blocks ``a`` of ``blocks``, the factor of ``value``
+    (:func:`_factor`) made once per number of directions D and kept in ``kept`` (a jet's
+    own dict of its value's factors, or a new one)."""
+    kept = {} if kept is None else kept
+    out = {}
+    for key, a in blocks.items():
+        factor = kept.get(a.shape[1])
+        if factor is None:
+            factor = kept[a.shape[1]] = _factor(value, a.shape[1])
+        out[key] = a * factor
     return out
 
 
@@ -81,14 +90,18 @@ class Jet:
         self.blocks = blocks
         self._wide = None
 
-    def _value_for(self, block):
-        """The value as the factor of ``block`` (:func:`_factor`), kept on the jet for each
-        number of directions D."""
-        if self._wide is None:
-            self._wide = {}
-        return _factor(self.value, block, self._wide)
+    def _kept(self):
+        """The dict of the value's factors (:func:`_factor`) by number of directions D,
+        made on first use and kept on the jet (a jet is never changed once made)."""
+        kept = self._wide
+        if kept is None:
+            kept = self._wide = {}
+        return kept
 
     # ------------------------------------------------------------------ arithmetic
+    # Each block's arithmetic is written out in the loops (no helper call per block: a
+    # pass makes thousands of block operations, and at 16-64 points their Python costs
+    # as much as their numbers). The factors of a value are looked up by D in its dict.
     def __add__(self, other):
         if isinstance(other, Jet):
             if other.value is None:
@@ -135,46 +148,59 @@ class Jet:
 
     def __mul__(self, other):
         if isinstance(other, Jet):
-            blocks = {}
-            if other.value is not None:
-                for key, a in self.blocks.items():
-                    blocks[key] = a * other._value_for(a)
-            if self.value is not None:
+            value, other_value = self.value, other.value
+            # a * ov, for each block a of self
+            blocks = {} if other_value is None else _times(self.blocks, other_value,
+                                                           other._kept())
+            if value is not None:  # + sv * b, for each block b of other
+                kept = self._kept()
                 for key, b in other.blocks.items():
+                    factor = kept.get(b.shape[1])
+                    if factor is None:
+                        factor = kept[b.shape[1]] = _factor(value, b.shape[1])
                     a = blocks.get(key)
                     if a is None:
-                        blocks[key] = self._value_for(b) * b
+                        blocks[key] = factor * b
                         continue
-                    term = self._value_for(b) * b
+                    term = factor * b
                     if term.shape == a.shape and term.dtype == a.dtype:
                         a += term  # a is this call's own a * ov: a + sv * b, in place
                     else:
                         blocks[key] = a + term
-            value = None if (self.value is None or other.value is None) \
-                else self.value * other.value
+                value = None if other_value is None else value * other_value
             return Jet(value, blocks)
         if isinstance(other, float):
             if other == 0.0:
                 return ZERO
             if other == 1.0:
                 return self
-        kept = {}
         return Jet(None if self.value is None else self.value * other,
-                   {key: a * _factor(other, a, kept) for key, a in self.blocks.items()})
+                   _times(self.blocks, other))
 
     __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
+            kept, blocks = other._kept(), {}
+            for key, a in self.blocks.items():
+                factor = kept.get(a.shape[1])
+                if factor is None:
+                    factor = kept[a.shape[1]] = _factor(other.value, a.shape[1])
+                blocks[key] = a / factor
             if self.value is None:
-                return Jet(None, {key: a / other._value_for(a)
-                                  for key, a in self.blocks.items()})
+                return Jet(None, blocks)
             value = self.value / other.value
-            blocks = {key: a / other._value_for(a) for key, a in self.blocks.items()}
-            kept = {}
+            kept_value = {}
             for key, b in other.blocks.items():
+                width = b.shape[1]
+                factor = kept_value.get(width)
+                if factor is None:
+                    factor = kept_value[width] = _factor(value, width)
+                divisor = kept.get(width)
+                if divisor is None:
+                    divisor = kept[width] = _factor(other.value, width)
                 a = blocks.get(key)
-                term = (_factor(value, b, kept) * b) / other._value_for(b)
+                term = (factor * b) / divisor
                 if a is None:
                     blocks[key] = np.negative(term, out=term)
                 elif term.shape == a.shape and term.dtype == a.dtype:
@@ -182,14 +208,17 @@ class Jet:
                 else:
                     blocks[key] = a - term
             return Jet(value, blocks)
-        kept = {}
-        return Jet(None if self.value is None else self.value / other,
-                   {key: a / _factor(other, a, kept) for key, a in self.blocks.items()})
+        kept, blocks = {}, {}
+        for key, a in self.blocks.items():
+            factor = kept.get(a.shape[1])
+            if factor is None:
+                factor = kept[a.shape[1]] = _factor(other, a.shape[1])
+            blocks[key] = a / factor
+        return Jet(None if self.value is None else self.value / other, blocks)
 
     def __rtruediv__(self, other):  # other / self, other not a jet
         value = other / self.value
-        factor, kept = -value / self.value, {}
-        return Jet(value, {key: a * _factor(factor, a, kept) for key, a in self.blocks.items()})
+        return Jet(value, _times(self.blocks, -value / self.value))
 
     # ------------------------------------------------------------------ functions
     def integral(self, matrix):
@@ -203,10 +232,7 @@ class Jet:
         s, c = np.sin(angle), np.cos(angle)
         # a * (−sin) is −(a * sin) exactly (IEEE products are symmetric in sign): one
         # product per block instead of a product and a negation.
-        minus_s, kept_c, kept_s = -s, {}, {}
-        return (Jet(s, {key: a * _factor(c, a, kept_c) for key, a in self.blocks.items()}),
-                Jet(c, {key: a * _factor(minus_s, a, kept_s)
-                        for key, a in self.blocks.items()}))
+        return Jet(s, _times(self.blocks, c)), Jet(c, _times(self.blocks, -s))
 
     def block(self, key, batch, width):
         """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""
