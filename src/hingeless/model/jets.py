@@ -48,17 +48,19 @@ def _factor(value, width):
     return _spread(value)
 
 
-def _times(blocks, value, kept=None):
+def _times(blocks, value, kept=None, *, factor_first=False):
     """``{key: a * factor}`` for the blocks ``a`` of ``blocks``, the factor of ``value``
     (:func:`_factor`) made once per number of directions D and kept in ``kept`` (a jet's
-    own dict of its value's factors, or a new one)."""
+    own dict of its value's factors, or a new one); ``factor * a`` with ``factor_first``
+    (a complex product is not symmetric in its operands to the bit: numpy's fused
+    multiply-adds)."""
     kept = {} if kept is None else kept
     out = {}
     for key, a in blocks.items():
         factor = kept.get(a.shape[1])
         if factor is None:
             factor = kept[a.shape[1]] = _factor(value, a.shape[1])
-        out[key] = a * factor
+        out[key] = factor * a if factor_first else a * factor
     return out
 
 
@@ -149,26 +151,40 @@ class Jet:
     def __mul__(self, other):
         if isinstance(other, Jet):
             value, other_value = self.value, other.value
-            # a * ov, for each block a of self
-            blocks = {} if other_value is None else _times(self.blocks, other_value,
-                                                           other._kept())
-            if value is not None:  # + sv * b, for each block b of other
-                kept = self._kept()
-                for key, b in other.blocks.items():
+            if value is None or other_value is None:  # a * ov alone, or sv * b alone
+                if other_value is not None:
+                    return Jet(None, _times(self.blocks, other_value, other._kept()))
+                if value is not None:
+                    return Jet(None, _times(other.blocks, value, self._kept(),
+                                                factor_first=True))
+                return ZERO
+            # a * ov + sv * b; a block of both made and summed before the next (the three
+            # arrays still in the cache), in place in the call's own a * ov.
+            kept, other_kept, other_blocks = self._kept(), other._kept(), other.blocks
+            blocks = {}
+            for key, a in self.blocks.items():
+                factor = other_kept.get(a.shape[1])
+                if factor is None:
+                    factor = other_kept[a.shape[1]] = _factor(other_value, a.shape[1])
+                product = a * factor
+                b = other_blocks.get(key)
+                if b is not None:
                     factor = kept.get(b.shape[1])
                     if factor is None:
                         factor = kept[b.shape[1]] = _factor(value, b.shape[1])
-                    a = blocks.get(key)
-                    if a is None:
-                        blocks[key] = factor * b
-                        continue
                     term = factor * b
-                    if term.shape == a.shape and term.dtype == a.dtype:
-                        a += term  # a is this call's own a * ov: a + sv * b, in place
+                    if term.shape == product.shape and term.dtype == product.dtype:
+                        product += term
                     else:
-                        blocks[key] = a + term
-                value = None if other_value is None else value * other_value
-            return Jet(value, blocks)
+                        product = product + term
+                blocks[key] = product
+            for key, b in other_blocks.items():
+                if key not in blocks:
+                    factor = kept.get(b.shape[1])
+                    if factor is None:
+                        factor = kept[b.shape[1]] = _factor(value, b.shape[1])
+                    blocks[key] = factor * b
+            return Jet(value * other_value, blocks)
         if isinstance(other, float):
             if other == 0.0:
                 return ZERO
