@@ -48,19 +48,25 @@ def _factor(value, width):
     return _spread(value)
 
 
-def _times(blocks, value, kept=None, *, factor_first=False):
-    """``{key: a * factor}`` for the blocks ``a`` of ``blocks``, the factor of ``value``
-    (:func:`_factor`) made once per number of directions D and kept in ``kept`` (a jet's
-    own dict of its value's factors, or a new one); ``factor * a`` with ``factor_first``
-    (a complex product is not symmetric in its operands to the bit: numpy's fused
-    multiply-adds)."""
+def _kept_factor(kept, value, width):
+    """:func:`_factor` of ``value`` for ``width`` directions, made once per width and kept
+    in the dict ``kept`` (a jet's own, :meth:`Jet._kept`, or one call's)."""
+    factor = kept.get(width)
+    if factor is None:
+        factor = kept[width] = _factor(value, width)
+    return factor
+
+
+def _scaled(blocks, value, kept=None, *, divide=False, factor_first=False):
+    """``{key: a * factor}`` for the blocks ``a`` of ``blocks``, the factor
+    :func:`_kept_factor` of ``value``; ``a / factor`` with ``divide``; ``factor * a`` with
+    ``factor_first`` (a complex product is not symmetric in its operands to the bit:
+    numpy's complex multiply uses fused multiply-adds)."""
     kept = {} if kept is None else kept
     out = {}
     for key, a in blocks.items():
-        factor = kept.get(a.shape[1])
-        if factor is None:
-            factor = kept[a.shape[1]] = _factor(value, a.shape[1])
-        out[key] = factor * a if factor_first else a * factor
+        factor = _kept_factor(kept, value, a.shape[1])
+        out[key] = a / factor if divide else factor * a if factor_first else a * factor
     return out
 
 
@@ -101,9 +107,9 @@ class Jet:
         return kept
 
     # ------------------------------------------------------------------ arithmetic
-    # Each block's arithmetic is written out in the loops (no helper call per block: a
-    # pass makes thousands of block operations, and at 16-64 points their Python costs
-    # as much as their numbers). The factors of a value are looked up by D in its dict.
+    # A pass makes about a thousand block operations, and at 16-64 points their Python
+    # costs as much as their numbers: the loops look each factor up in a dict by D, one
+    # call per block (:func:`_kept_factor`), and name each block once.
     def __add__(self, other):
         if isinstance(other, Jet):
             if other.value is None:
@@ -153,26 +159,20 @@ class Jet:
             value, other_value = self.value, other.value
             if value is None or other_value is None:  # a * ov alone, or sv * b alone
                 if other_value is not None:
-                    return Jet(None, _times(self.blocks, other_value, other._kept()))
+                    return Jet(None, _scaled(self.blocks, other_value, other._kept()))
                 if value is not None:
-                    return Jet(None, _times(other.blocks, value, self._kept(),
-                                                factor_first=True))
+                    return Jet(None, _scaled(other.blocks, value, self._kept(),
+                                             factor_first=True))
                 return ZERO
-            # a * ov + sv * b; a block of both made and summed before the next (the three
+            # a * ov + sv * b, a block of both made and summed before the next (its
             # arrays still in the cache), in place in the call's own a * ov.
             kept, other_kept, other_blocks = self._kept(), other._kept(), other.blocks
             blocks = {}
             for key, a in self.blocks.items():
-                factor = other_kept.get(a.shape[1])
-                if factor is None:
-                    factor = other_kept[a.shape[1]] = _factor(other_value, a.shape[1])
-                product = a * factor
+                product = a * _kept_factor(other_kept, other_value, a.shape[1])
                 b = other_blocks.get(key)
                 if b is not None:
-                    factor = kept.get(b.shape[1])
-                    if factor is None:
-                        factor = kept[b.shape[1]] = _factor(value, b.shape[1])
-                    term = factor * b
+                    term = _kept_factor(kept, value, b.shape[1]) * b
                     if term.shape == product.shape and term.dtype == product.dtype:
                         product += term
                     else:
@@ -180,10 +180,7 @@ class Jet:
                 blocks[key] = product
             for key, b in other_blocks.items():
                 if key not in blocks:
-                    factor = kept.get(b.shape[1])
-                    if factor is None:
-                        factor = kept[b.shape[1]] = _factor(value, b.shape[1])
-                    blocks[key] = factor * b
+                    blocks[key] = _kept_factor(kept, value, b.shape[1]) * b
             return Jet(value * other_value, blocks)
         if isinstance(other, float):
             if other == 0.0:
@@ -191,32 +188,22 @@ class Jet:
             if other == 1.0:
                 return self
         return Jet(None if self.value is None else self.value * other,
-                   _times(self.blocks, other))
+                   _scaled(self.blocks, other))
 
     __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
-            kept, blocks = other._kept(), {}
-            for key, a in self.blocks.items():
-                factor = kept.get(a.shape[1])
-                if factor is None:
-                    factor = kept[a.shape[1]] = _factor(other.value, a.shape[1])
-                blocks[key] = a / factor
+            kept = other._kept()
+            blocks = _scaled(self.blocks, other.value, kept, divide=True)
             if self.value is None:
                 return Jet(None, blocks)
-            value = self.value / other.value
-            kept_value = {}
+            value, kept_value = self.value / other.value, {}
             for key, b in other.blocks.items():
                 width = b.shape[1]
-                factor = kept_value.get(width)
-                if factor is None:
-                    factor = kept_value[width] = _factor(value, width)
-                divisor = kept.get(width)
-                if divisor is None:
-                    divisor = kept[width] = _factor(other.value, width)
+                term = (_kept_factor(kept_value, value, width) * b) \
+                    / _kept_factor(kept, other.value, width)
                 a = blocks.get(key)
-                term = (factor * b) / divisor
                 if a is None:
                     blocks[key] = np.negative(term, out=term)
                 elif term.shape == a.shape and term.dtype == a.dtype:
@@ -224,17 +211,12 @@ class Jet:
                 else:
                     blocks[key] = a - term
             return Jet(value, blocks)
-        kept, blocks = {}, {}
-        for key, a in self.blocks.items():
-            factor = kept.get(a.shape[1])
-            if factor is None:
-                factor = kept[a.shape[1]] = _factor(other, a.shape[1])
-            blocks[key] = a / factor
-        return Jet(None if self.value is None else self.value / other, blocks)
+        return Jet(None if self.value is None else self.value / other,
+                   _scaled(self.blocks, other, divide=True))
 
     def __rtruediv__(self, other):  # other / self, other not a jet
         value = other / self.value
-        return Jet(value, _times(self.blocks, -value / self.value))
+        return Jet(value, _scaled(self.blocks, -value / self.value))
 
     # ------------------------------------------------------------------ functions
     def integral(self, matrix):
@@ -248,7 +230,7 @@ class Jet:
         s, c = np.sin(angle), np.cos(angle)
         # a * (−sin) is −(a * sin) exactly (IEEE products are symmetric in sign): one
         # product per block instead of a product and a negation.
-        return Jet(s, _times(self.blocks, c)), Jet(c, _times(self.blocks, -s))
+        return Jet(s, _scaled(self.blocks, c)), Jet(c, _scaled(self.blocks, -s))
 
     def block(self, key, batch, width):
         """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""
