@@ -190,7 +190,9 @@ class Jet:
         return Jet(None if self.value is None else self.value * other,
                    _scaled(self.blocks, other))
 
-    __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
+    # other * self, other not a jet, as self * other: real products commute exactly (a
+    # complex one is not symmetric to the bit, :func:`_scaled`; the seeded pass's own order)
+    __rmul__ = __mul__
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
