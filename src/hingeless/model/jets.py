@@ -37,19 +37,36 @@ def _spread(array):
     return array
 
 
-def _factor(value, block, kept):
-    """``value`` as the factor of the derivative block ``block`` (batch or 1, D, G): a
-    field's value (batch, G) repeated over the D directions, made once per D and kept in
-    the dict ``kept`` (numpy multiplies two arrays of one shape about twice as fast as it
-    broadcasts a (batch, 1, G) over D; the products are the same, element by element);
-    any other operand spread (:func:`_spread`)."""
-    width = block.shape[1]
-    if not (type(value) is np.ndarray and value.ndim == 2 and width > 1
-            and value.shape[1] > 1):
-        return _spread(value)
-    out = kept.get(width)
-    if out is None:
-        out = kept[width] = value[:, None, :].repeat(width, axis=1)
+def _factor(value, width):
+    """``value`` as the factor of a derivative block of ``width`` directions
+    (batch or 1, D, G): a field's value (batch, G) repeated over the D directions (numpy
+    multiplies two arrays of one shape about twice as fast as it broadcasts a
+    (batch, 1, G) over D; the products are the same, element by element); any other
+    operand spread (:func:`_spread`)."""
+    if type(value) is np.ndarray and value.ndim == 2 and width > 1 and value.shape[1] > 1:
+        return value[:, None, :].repeat(width, axis=1)
+    return _spread(value)
+
+
+def _kept_factor(kept, value, width):
+    """:func:`_factor` of ``value`` for ``width`` directions, made once per width and kept
+    in the dict ``kept`` (a jet's own, :meth:`Jet._kept`, or one call's)."""
+    factor = kept.get(width)
+    if factor is None:
+        factor = kept[width] = _factor(value, width)
+    return factor
+
+
+def _scaled(blocks, value, kept=None, *, divide=False, factor_first=False):
+    """``{key: a * factor}`` for the blocks ``a`` of ``blocks``, the factor
+    :func:`_kept_factor` of ``value``; ``a / factor`` with ``divide``; ``factor * a`` with
+    ``factor_first`` (a complex product is not symmetric in its operands to the bit:
+    numpy's complex multiply uses fused multiply-adds)."""
+    kept = {} if kept is None else kept
+    out = {}
+    for key, a in blocks.items():
+        factor = _kept_factor(kept, value, a.shape[1])
+        out[key] = a / factor if divide else factor * a if factor_first else a * factor
     return out
 
 
@@ -81,14 +98,18 @@ class Jet:
         self.blocks = blocks
         self._wide = None
 
-    def _value_for(self, block):
-        """The value as the factor of ``block`` (:func:`_factor`), kept on the jet for each
-        number of directions D."""
-        if self._wide is None:
-            self._wide = {}
-        return _factor(self.value, block, self._wide)
+    def _kept(self):
+        """The dict of the value's factors (:func:`_factor`) by number of directions D,
+        made on first use and kept on the jet (a jet is never changed once made)."""
+        kept = self._wide
+        if kept is None:
+            kept = self._wide = {}
+        return kept
 
     # ------------------------------------------------------------------ arithmetic
+    # A pass makes about a thousand block operations, and at 16-64 points their Python
+    # costs as much as their numbers: the loops look each factor up in a dict by D, one
+    # call per block (:func:`_kept_factor`), and name each block once.
     def __add__(self, other):
         if isinstance(other, Jet):
             if other.value is None:
@@ -135,46 +156,56 @@ class Jet:
 
     def __mul__(self, other):
         if isinstance(other, Jet):
+            value, other_value = self.value, other.value
+            if value is None or other_value is None:  # a * ov alone, or sv * b alone
+                if other_value is not None:
+                    return Jet(None, _scaled(self.blocks, other_value, other._kept()))
+                if value is not None:
+                    return Jet(None, _scaled(other.blocks, value, self._kept(),
+                                             factor_first=True))
+                return ZERO
+            # a * ov + sv * b, a block of both made and summed before the next (its
+            # arrays still in the cache), in place in the call's own a * ov.
+            kept, other_kept, other_blocks = self._kept(), other._kept(), other.blocks
             blocks = {}
-            if other.value is not None:
-                for key, a in self.blocks.items():
-                    blocks[key] = a * other._value_for(a)
-            if self.value is not None:
-                for key, b in other.blocks.items():
-                    a = blocks.get(key)
-                    if a is None:
-                        blocks[key] = self._value_for(b) * b
-                        continue
-                    term = self._value_for(b) * b
-                    if term.shape == a.shape and term.dtype == a.dtype:
-                        a += term  # a is this call's own a * ov: a + sv * b, in place
+            for key, a in self.blocks.items():
+                product = a * _kept_factor(other_kept, other_value, a.shape[1])
+                b = other_blocks.get(key)
+                if b is not None:
+                    term = _kept_factor(kept, value, b.shape[1]) * b
+                    if term.shape == product.shape and term.dtype == product.dtype:
+                        product += term
                     else:
-                        blocks[key] = a + term
-            value = None if (self.value is None or other.value is None) \
-                else self.value * other.value
-            return Jet(value, blocks)
+                        product = product + term
+                blocks[key] = product
+            for key, b in other_blocks.items():
+                if key not in blocks:
+                    blocks[key] = _kept_factor(kept, value, b.shape[1]) * b
+            return Jet(value * other_value, blocks)
         if isinstance(other, float):
             if other == 0.0:
                 return ZERO
             if other == 1.0:
                 return self
-        kept = {}
         return Jet(None if self.value is None else self.value * other,
-                   {key: a * _factor(other, a, kept) for key, a in self.blocks.items()})
+                   _scaled(self.blocks, other))
 
-    __rmul__ = __mul__  # other * self, other not a jet: IEEE products commute exactly
+    # other * self, other not a jet, as self * other: real products commute exactly (a
+    # complex one is not symmetric to the bit, :func:`_scaled`; the seeded pass's own order)
+    __rmul__ = __mul__
 
     def __truediv__(self, other):
         if isinstance(other, Jet):
+            kept = other._kept()
+            blocks = _scaled(self.blocks, other.value, kept, divide=True)
             if self.value is None:
-                return Jet(None, {key: a / other._value_for(a)
-                                  for key, a in self.blocks.items()})
-            value = self.value / other.value
-            blocks = {key: a / other._value_for(a) for key, a in self.blocks.items()}
-            kept = {}
+                return Jet(None, blocks)
+            value, kept_value = self.value / other.value, {}
             for key, b in other.blocks.items():
+                width = b.shape[1]
+                term = (_kept_factor(kept_value, value, width) * b) \
+                    / _kept_factor(kept, other.value, width)
                 a = blocks.get(key)
-                term = (_factor(value, b, kept) * b) / other._value_for(b)
                 if a is None:
                     blocks[key] = np.negative(term, out=term)
                 elif term.shape == a.shape and term.dtype == a.dtype:
@@ -182,14 +213,12 @@ class Jet:
                 else:
                     blocks[key] = a - term
             return Jet(value, blocks)
-        kept = {}
         return Jet(None if self.value is None else self.value / other,
-                   {key: a / _factor(other, a, kept) for key, a in self.blocks.items()})
+                   _scaled(self.blocks, other, divide=True))
 
     def __rtruediv__(self, other):  # other / self, other not a jet
         value = other / self.value
-        factor, kept = -value / self.value, {}
-        return Jet(value, {key: a * _factor(factor, a, kept) for key, a in self.blocks.items()})
+        return Jet(value, _scaled(self.blocks, -value / self.value))
 
     # ------------------------------------------------------------------ functions
     def integral(self, matrix):
@@ -203,10 +232,7 @@ class Jet:
         s, c = np.sin(angle), np.cos(angle)
         # a * (−sin) is −(a * sin) exactly (IEEE products are symmetric in sign): one
         # product per block instead of a product and a negation.
-        minus_s, kept_c, kept_s = -s, {}, {}
-        return (Jet(s, {key: a * _factor(c, a, kept_c) for key, a in self.blocks.items()}),
-                Jet(c, {key: a * _factor(minus_s, a, kept_s)
-                        for key, a in self.blocks.items()}))
+        return Jet(s, _scaled(self.blocks, c)), Jet(c, _scaled(self.blocks, -s))
 
     def block(self, key, batch, width):
         """The derivative block ``key`` as a (batch, D, G) array; zeros (D = width) if absent."""
