@@ -8,8 +8,6 @@ chunk's equations (:func:`hingeless.model.stacking.stack_equations`).
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from ..model.equations import BladeEquations
@@ -40,7 +38,8 @@ def rotating_frequencies(blades, modes: int) -> list:
         (flap, lag) per blade [per rev].
     """
     options = Options(modes=modes, torsion="rigid")
-    bare = [BladeEquations(replace(b, lock_number=0.0, precone=0.0), options) for b in blades]
+    bare = [BladeEquations(b.with_values(lock_number=0.0, precone=0.0), options)
+            for b in blades]
     groups: dict = {}  # blades of other bases or kinds of table: one stack each
     for p, eqs in enumerate(bare):
         groups.setdefault(structure_key(eqs), []).append(p)

@@ -329,18 +329,38 @@ class Blade:
     def with_lock_number(self, lock_number: float) -> "Blade":
         """The blade with another Lock number γ: ``dataclasses.replace(self,
         lock_number=lock_number)``, equal to it field for field, checking only the new value
-        (the others are checked already, and γ enters none of the other checks); the
-        naming's continuation from vacuum makes one per Lock-number step.
+        (:meth:`with_values`); the naming's continuation from vacuum makes one per
+        Lock-number step.
 
         Parameters
         ----------
         lock_number : float
             γ, >= 0 and <= the largest Lock number [-].
         """
+        return self.with_values(lock_number=lock_number)
+
+    def with_values(self, **values: Any) -> "Blade":
+        """The blade with some scalar parameters changed: ``dataclasses.replace(self,
+        **values)``, equal to it field for field, the same error for a bad value (the
+        first in the fields' order), checking only the new values: the others are checked
+        already, and none of these enters another field's check. Values of other fields
+        (those the section table's checks read: ``root_cutout``, ``gyration_radius``,
+        ``gyration_ratio``; ``sections``) go through ``dataclasses.replace``. A θ_crit
+        map makes one per grid point (its case) and one more (its blade in vacuo).
+
+        Parameters
+        ----------
+        **values
+            Field names of :data:`_BLADE_RULES` and their new values [-].
+        """
+        if (type(self).__post_init__ is not Blade.__post_init__
+                or any(name not in _SCALAR_RULES for name in values)):
+            return dataclasses.replace(self, **values)
         out = object.__new__(type(self))
         out.__dict__.update(self.__dict__)
-        object.__setattr__(out, "lock_number",
-                           _real("lock_number", lock_number, **_BLADE_RULES["lock_number"]))
+        for name, rule in _SCALAR_RULES.items():
+            if name in values:
+                object.__setattr__(out, name, _real(name, values[name], **rule))
         return out
 
 
@@ -370,6 +390,10 @@ _BLADE_RULES: dict[str, dict[str, Any]] = {
     "root_cutout": dict(minimum=0.0, maximum=0.5),
 }
 _SECTION_FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Sections))
+_SCALAR_RULES: dict[str, dict[str, Any]] = {
+    name: rule for name, rule in _BLADE_RULES.items()
+    if name not in ("root_cutout", "gyration_radius", "gyration_ratio")}
+"""The rules of the fields that no other field's check reads (:meth:`Blade.with_values`)."""
 
 
 # --------------------------------------------------------------------------- Options

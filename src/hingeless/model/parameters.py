@@ -181,7 +181,7 @@ class Case:
                 raise ParameterError(f"unknown parameter {key!r}{hint}")
         blade_changes = {k: v for k, v in settings.items() if k in BLADE_FIELDS}
         options_changes = {k: v for k, v in settings.items() if k in OPTIONS_FIELDS}
-        blade = dataclasses.replace(self.blade, **blade_changes) if blade_changes else self.blade
+        blade = self.blade.with_values(**blade_changes) if blade_changes else self.blade
         options = (
             dataclasses.replace(self.options, **options_changes)
             if options_changes
