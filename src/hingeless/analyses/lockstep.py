@@ -130,6 +130,8 @@ class LockstepPath:
         self.single = list(equations)
         self.stacked = stack_equations(self.single)
         self.size = self.stacked.size
+        # The points' coordinate names, one tuple (equal at every point of a stack).
+        self._names = tuple(self.stacked.coordinate_names)
         self.newton_iterations = 0  # accepted Newton steps, all points
         self.refreshes = 0  # exact-Jacobian refreshes (jet passes of some points)
         self._subsets = {}
@@ -289,7 +291,7 @@ class LockstepPath:
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
         """Point p's solution z = (q, λ) at θ as the single-point solver returns it."""
-        return _package(self.single[p], theta, z, norm, its)
+        return _package(self.single[p], theta, z, norm, its, self._names)
 
     # ------------------------------------------------------------------ the path
     def run(self, path, make, fallback, failures):
