@@ -369,9 +369,9 @@ def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
 
 
 def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
-    # LockstepPath._starts: the common case (three solved steps with tangents) stacked,
-    # with and without references, the others (two steps, a refused reference) point by
-    # point; every start the one-point _start's, to the byte.
+    # LockstepPath._starts: the common cases (three solved steps with tangents, two, one)
+    # stacked, with and without references (one refused), the others (no step, a lone
+    # case) point by point; every start the one-point _start's, to the byte.
     eqs, near, history, other = _neighbours_paths()
     path = lockstep.LockstepPath([eqs, near])
     jumped = dataclasses.replace(other[3], equilibrium=dataclasses.replace(
@@ -381,16 +381,27 @@ def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
                  EigenvaluesStep(eqs, 0.26, tuple(history), ((other[3], *other[:3]),)),
                  EigenvaluesStep(eqs, 0.26, tuple(history), ((jumped, *other[:3]),)),
                  EigenvaluesStep(eqs, 0.21, tuple(history[1:])),
-                 EigenvaluesStep(near, 0.41, tuple(other[1:]))]
-    points = [0, 1, 0, 0, 0, 1]
+                 EigenvaluesStep(near, 0.41, tuple(other[1:])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[1:])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[1:]), ((other[3], *other[1:3]),)),
+                 EigenvaluesStep(eqs, 0.23, tuple(history[2:])),
+                 EigenvaluesStep(near, 0.25, tuple(other[2:3])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[2:]), ((other[3], other[2]),)),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[2:])),
+                 EigenvaluesStep(eqs, 0.0, ())]
+    points = [0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]
     got = path._starts(points, requests_, LIGHT_JACOBIAN_ORDER)
     for p, request, (z, jacobian) in zip(points, requests_, got):
         want_z, want_jacobian = path._start(p, request.theta, request.history,
                                             LIGHT_JACOBIAN_ORDER, request.references)
         assert z.tobytes() == want_z.tobytes()
-        assert jacobian.tobytes() == want_jacobian.tobytes()
+        assert (jacobian is None) == (want_jacobian is None)
+        assert jacobian is None or jacobian.tobytes() == want_jacobian.tobytes()
     assert not np.array_equal(got[2][0], got[0][0])  # the reference corrects the start
     assert np.array_equal(got[3][0], got[0][0])  # refused: the prediction alone
+    assert not np.array_equal(got[7][0], got[6][0])  # corrected from two steps
+    assert not np.array_equal(got[10][0], got[11][0])  # and from one
+    assert got[12][1] is None  # from the undeformed blade: the exact Jacobian
 
 
 def test_a_reference_on_another_path_is_refused():

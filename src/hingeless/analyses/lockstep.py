@@ -117,6 +117,60 @@ def _tangents(jacobians, dtheta) -> list:
         return [path_tangent(j, d) for j, d in zip(jacobians, dtheta)]
 
 
+def _start_kind(history, jacobian_order) -> int | None:
+    """Which common start of :meth:`LockstepPath._starts` a step from ``history`` takes:
+    3 (three solved steps at three pitches, the last two with tangents, ``jacobian_order``
+    2), 2 (two at two pitches with tangents), 1 (one with its tangent); None: none."""
+    count = len(history)
+    if count == 3:
+        if (jacobian_order == 2 and history[1].tangent is not None
+                and history[2].tangent is not None
+                and len({step.theta for step in history}) == 3):
+            return 3
+        return None
+    if count == 2:
+        if (getattr(history[0], "tangent", None) is not None
+                and getattr(history[1], "tangent", None) is not None
+                and history[0].theta != history[1].theta):
+            return 2
+        return None
+    if count == 1 and getattr(history[0], "tangent", None) is not None:
+        return 1
+    return None
+
+
+def _common_starts(kind, requests) -> tuple:
+    """The starts (z (P, n + 1), Jacobians (P, n + 1, n + 1)) of the requests of one common
+    kind of :func:`_start_kind`, each row the arithmetic of
+    :func:`~hingeless.analyses.equilibrium.predict` and
+    :func:`~hingeless.analyses.continuation.predict_jacobian` for its own request: kind 3
+    the cubic Hermite step through the last two and the quadratic Jacobian through the
+    three; kind 2 the cubic Hermite step and the Jacobian linear in θ,
+    J₁ + (θ − θ₁)/(θ₁ − θ₀) (J₁ − J₀); kind 1 the Taylor step z₀ + (θ − θ₀) z₀' and the
+    Jacobian J₀."""
+    theta = np.array([r.theta for r in requests], dtype=float)
+    last = kind - 1
+    if kind == 1:
+        pitch = np.array([r.history[0].theta for r in requests], dtype=float)
+        state = _states([r.history[0].equilibrium for r in requests])
+        tangent = np.stack([r.history[0].tangent for r in requests])
+        z = state + (theta - pitch)[:, None] * tangent
+        return z, np.stack([r.history[0].static_jacobian for r in requests])
+    pitches = np.array([[step.theta for step in r.history] for r in requests])
+    z = hermite_extrapolation(
+        theta, pitches[:, last - 1], pitches[:, last],
+        _states([r.history[last - 1].equilibrium for r in requests]),
+        np.stack([r.history[last - 1].tangent for r in requests]),
+        _states([r.history[last].equilibrium for r in requests]),
+        np.stack([r.history[last].tangent for r in requests]))
+    jacobians = [np.stack([r.history[i].static_jacobian for r in requests])
+                 for i in range(kind)]
+    if kind == 3:
+        return z, lagrange_extrapolation(theta, list(pitches.T), jacobians)
+    ratio = (theta - pitches[:, 1]) / (pitches[:, 1] - pitches[:, 0])
+    return z, jacobians[1] + ratio[:, None, None] * (jacobians[1] - jacobians[0])
+
+
 class LockstepPath:
     """Continuation of P stacked points along one θ path.
 
@@ -408,47 +462,32 @@ class LockstepPath:
 
     def _starts(self, points, requests, jacobian_order=1) -> list:
         """:meth:`_start` of each request (a continuation step of the point ``points[k]``),
-        the common case of the eigenvalues-only steps made for all of them at once: three
-        solved steps at three distinct pitches, the last two with tangents (the cubic
-        Hermite predictor of :func:`~hingeless.analyses.equilibrium.predict` and, with
-        ``jacobian_order`` 2, the quadratic Jacobian of
-        :func:`~hingeless.analyses.continuation.predict_jacobian`; with references,
-        :func:`~hingeless.analyses.continuation.reference_start` corrects them). Their own
-        :func:`~hingeless.analyses.equilibrium.hermite_extrapolation` and
-        :func:`~hingeless.analyses.equilibrium.lagrange_extrapolation` make them, each
-        point at its own pitches, so the starts are theirs bit for bit."""
-        common = [k for k, r in enumerate(requests) if jacobian_order == 2
-                  and len(r.history) == 3 and r.history[1].tangent is not None
-                  and r.history[2].tangent is not None
-                  and len({step.theta for step in r.history}) == 3]
-        common = common if len(common) > 1 else []
-        chosen = set(common)
+        the common cases (:func:`_start_kind`: three solved steps, two, one; the scan's and
+        the refinement's steps) made for all of them at once by :func:`_common_starts`,
+        bit for bit :meth:`_start`'s; with references,
+        :func:`~hingeless.analyses.continuation.reference_start` corrects them."""
+        kinds: dict = {}
+        for k, r in enumerate(requests):
+            kind = _start_kind(r.history, jacobian_order)
+            if kind is not None:
+                kinds.setdefault(kind, []).append(k)
+        chosen = {k for members in kinds.values() if len(members) > 1 for k in members}
         starts = [None if k in chosen else self._start(
             points[k], r.theta, r.history, jacobian_order, getattr(r, "references", ()))
             for k, r in enumerate(requests)]
-        if not common:
-            return starts
-        mine = [requests[k] for k in common]
-        theta = np.array([r.theta for r in mine], dtype=float)
-        pitches = np.array([[step.theta for step in r.history] for r in mine])
-        # predict's cubic Hermite step and predict_jacobian's quadratic, point by point
-        z = hermite_extrapolation(
-            theta, pitches[:, 1], pitches[:, 2],
-            _states([r.history[1].equilibrium for r in mine]),
-            np.stack([r.history[1].tangent for r in mine]),
-            _states([r.history[2].equilibrium for r in mine]),
-            np.stack([r.history[2].tangent for r in mine]))
-        jacobian = lagrange_extrapolation(
-            theta, list(pitches.T),
-            [np.stack([r.history[i].static_jacobian for r in mine]) for i in range(3)])
-        for g, (k, request) in enumerate(zip(common, mine)):
-            starts[k] = (z[g], jacobian[g])
-            if getattr(request, "references", ()):
-                corrected = reference_start(request.theta, request.history,
-                                            request.references, self._known_errors(),
-                                            starts[k])
-                if corrected is not None:
-                    starts[k] = corrected
+        for kind, common in kinds.items():
+            if len(common) < 2:
+                continue
+            mine = [requests[k] for k in common]
+            z, jacobian = _common_starts(kind, mine)
+            for g, (k, request) in enumerate(zip(common, mine)):
+                starts[k] = (z[g], jacobian[g])
+                if getattr(request, "references", ()):
+                    corrected = reference_start(request.theta, request.history,
+                                                request.references, self._known_errors(),
+                                                starts[k])
+                    if corrected is not None:
+                        starts[k] = corrected
         return starts
 
     def solve(self, points, thetas, starts, *, broyden=False):
