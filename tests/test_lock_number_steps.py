@@ -19,6 +19,7 @@ anything couples the blocks.
 """
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -104,6 +105,37 @@ def test_the_equations_at_another_lock_number_are_those_built_for_it(name, gamma
     b = built.linearization(q, theta, inflow, with_theta=True)
     for field in ("residual", "stiffness", "damping", "mass"):
         assert np.array_equal(getattr(a, field), getattr(b, field)), field
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_the_equations_of_another_blade_are_those_built_for_it(name):
+    # BladeEquations.with_blade (a θ_crit map's in-vacuo frequencies, one per grid point):
+    # every attribute and constant of BladeEquations(other blade, options), bit for bit,
+    # the basis and its tables shared where they do not depend on the blade; the same
+    # error where that build fails (the rigid blade without its own frequencies).
+    case = resolve_case("seed-eq15", **CASES[name])
+    equations = build_equations(case)
+    other = case.blade.with_values(lambda_lag=0.05, kappa=0.004, lock_number=3.0,
+                                   precone=0.0)
+    try:
+        built = BladeEquations(other, case.options)
+    except ParameterError as exc:
+        with pytest.raises(ParameterError, match=re.escape(str(exc))):
+            equations.with_blade(other)
+        return
+    made = equations.with_blade(other)
+    _same(made.constants, built.constants, "constants")
+    assert vars(made).keys() == vars(built).keys()
+    for attribute, value in vars(built).items():
+        if attribute not in ("constants", "basis", "_tables"):
+            _same(getattr(made, attribute), value, attribute)
+    if getattr(case.blade, "sections", None) is None and (case.options.basis != "blade"
+                                                          or case.options.model == "rigid"):
+        assert made.basis is equations.basis and made._tables is equations._tables
+        assert structure_key(made) == structure_key(built)
+    q = 0.02 * np.random.default_rng(3).standard_normal(made.size)
+    assert np.array_equal(made.residual(q, theta=0.2, inflow=0.04),
+                          built.residual(q, theta=0.2, inflow=0.04))
 
 
 def test_the_blades_own_equations_are_left_as_they_are():

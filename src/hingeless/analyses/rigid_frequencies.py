@@ -24,7 +24,9 @@ def rotating_frequencies(blades, modes: int) -> list:
     rigid) from one stacked jet pass for M and K
     (:meth:`~hingeless.model.equations.BladeEquations.mass_and_stiffness`) and, per
     direction, one stacked ``solve`` and ``eig`` of the blocks
-    (:func:`hingeless.analyses.linear.lowest_block_modes`); equal to it to rounding.
+    (:func:`hingeless.analyses.linear.lowest_block_modes`); equal to it to rounding. The
+    blades' equations after the first are its
+    :meth:`~hingeless.model.equations.BladeEquations.with_blade` (the same attributes).
 
     Parameters
     ----------
@@ -38,8 +40,10 @@ def rotating_frequencies(blades, modes: int) -> list:
         (flap, lag) per blade [per rev].
     """
     options = Options(modes=modes, torsion="rigid")
-    bare = [BladeEquations(b.with_values(lock_number=0.0, precone=0.0), options)
-            for b in blades]
+    bare = []  # the first built, the others its equations of another blade (with_blade)
+    for b in blades:
+        b = b.with_values(lock_number=0.0, precone=0.0)
+        bare.append(bare[0].with_blade(b) if bare else BladeEquations(b, options))
     groups: dict = {}  # blades of other bases or kinds of table: one stack each
     for p, eqs in enumerate(bare):
         groups.setdefault(structure_key(eqs), []).append(p)

@@ -163,15 +163,51 @@ class BladeEquations(JetDerivatives):
         # Stacked tables, so that each field block is one matrix product in the residual;
         # one read-only set per basis, shared by the blades of it (a sweep's points).
         self._tables = basis_tables(basis)
-        # Every constant of the residual, each declaring how it stacks across the points of
-        # a lockstep batch (hingeless.model.stacking).
-        self.constants: BladeConstants = blade_constants(
-            blade, options, basis, self._tables.to_tip, rigid=self.rigid,
-            rigid_frequencies=rigid_frequencies)
+        self.constants: BladeConstants = self._blade_constants(blade, options,
+                                                               rigid_frequencies)
+
+    def _blade_constants(self, blade, options, rigid_frequencies) -> BladeConstants:
+        """Every constant of the residual of ``blade`` on these equations' basis, each
+        declaring how it stacks across the points of a lockstep batch
+        (:mod:`hingeless.model.stacking`)."""
+        constants = blade_constants(blade, options, self.basis, self._tables.to_tip,
+                                    rigid=self.rigid, rigid_frequencies=rigid_frequencies)
         # Structural damping C_s (docs/theory.md §9.1), also stored transposed so that its
         # generalized force is q̇ @ C_sᵀ; None (no term at all) when every ratio is zero.
         if any(getattr(blade, f"damping_{d}", 0.0) > 0.0 for d in DIRECTIONS):
-            self.constants = self._with_modal_damping(self.constants)
+            constants = self._with_modal_damping(constants)
+        return constants
+
+    def with_blade(self, blade) -> "BladeEquations":
+        """The equations of another blade under these options, equal attribute for
+        attribute to ``BladeEquations(blade, options)`` (no ``rigid_frequencies``): where
+        the basis does not depend on the blade (the rigid blade, or the elastic one's
+        cantilever modes, neither blade with a section table or a root cutout, no own
+        ``nodes``), these equations' basis, tables, sizes and names and the new blade's
+        constants (:meth:`_blade_constants`), without building the rest again; otherwise
+        built anew. A θ_crit map's in-vacuo frequencies take one per grid point
+        (:func:`hingeless.analyses.rigid_frequencies.rotating_frequencies`).
+
+        Parameters
+        ----------
+        blade : Blade
+            The other blade.
+
+        Returns
+        -------
+        BladeEquations
+        """
+        options = self.constants.options
+        shared = (self._nodes is None and not self.sectioned
+                  and getattr(blade, "sections", None) is None
+                  and float(getattr(self.constants.blade, "root_cutout", 0.0)) == 0.0
+                  and float(getattr(blade, "root_cutout", 0.0)) == 0.0
+                  and (self.rigid or options.basis != "blade"))
+        if not shared:
+            return BladeEquations(blade, options)
+        out = copy.copy(self)
+        out.constants = out._blade_constants(blade, options, None)
+        return out
 
     def with_lock_number(self, lock_number: float) -> "BladeEquations":
         """The equations of the same blade with another Lock number γ, equal constant for
