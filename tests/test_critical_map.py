@@ -652,3 +652,35 @@ def test_a_hump_at_a_corner_alone_is_found_as_by_every_grid_point():
         assert outcomes[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
         assert all(o.crossing is None for k, o in enumerate(outcomes) if k != 3)
     assert [round(t, 12) for t in found[3].scan.visited[:2]] == [0.0, 0.01]
+
+
+def test_the_lockstep_paths_results_are_the_dataclasses_own_field_for_field():
+    # LockstepPath.package and light_stability set the fields of an Equilibrium and of a
+    # light Stability without the frozen __init__: the same fields, values and order as
+    # Equilibrium(...) and Stability(...) make (the map's file would not tell an order).
+    from hingeless.analyses.equilibrium import Equilibrium
+    from hingeless.analyses.linear import Stability, light_stability
+
+    eqs, near, history, _ = _neighbours_paths()
+    path = lockstep.LockstepPath([eqs, near])
+    z = np.append(history[-1].equilibrium.coordinates, history[-1].equilibrium.inflow)
+    made = path.package(1, np.float64(0.11), z, np.float64(3e-13), np.int64(4))
+    w, v, phi = near.tip(z[:-1])
+    want = Equilibrium(theta=0.11, coordinates=z[:-1], inflow=float(z[-1]),
+                       tip_flap=float(w), tip_lag=float(v), tip_twist=float(phi),
+                       residual=3e-13, iterations=4,
+                       coordinate_names=tuple(near.coordinate_names))
+    assert list(vars(made)) == list(vars(want))
+    for name, value in vars(want).items():
+        got = vars(made)[name]
+        assert type(got) is type(value)
+        assert np.array_equal(got, value) if name == "coordinates" else got == value
+    assert not made.coordinates.flags.writeable
+    light = light_stability(made, history[-1].eigenvalues, history[-1].static_jacobian,
+                            history[-1].tangent)
+    plain = Stability(made, eigenvalues=history[-1].eigenvalues,
+                      static_jacobian=history[-1].static_jacobian,
+                      tangent=history[-1].tangent)
+    assert list(vars(light)) == list(vars(plain))
+    assert all(vars(light)[k] is vars(plain)[k] for k in vars(plain))
+    assert light.light and light.theta == 0.11

@@ -18,7 +18,7 @@ iterates in θ or names.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -638,7 +638,25 @@ def light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> Stabi
     else:
         values, vectors = np.linalg.eig(matrix)
         keep, order = root_order(values, vectors[equations.size])
-    return Stability(equilibrium, eigenvalues=values[keep][order],
-                     static_jacobian=jacobians[0],
-                     tangent=path_tangent(jacobians[0], dtheta[0]))
+    return light_stability(equilibrium, values[keep][order], jacobians[0],
+                           path_tangent(jacobians[0], dtheta[0]))
+
+
+def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stability:
+    """The light :class:`Stability` ``Stability(equilibrium, eigenvalues=...,
+    static_jacobian=..., tangent=...)``, its fields set as the dataclass's generated
+    ``__init__`` sets them (the others their defaults, all in their order) without its
+    per-field ``object.__setattr__``: the same object field for field (a θ_crit map makes
+    seven a point)."""
+    out = object.__new__(Stability)
+    values = dict(_STABILITY_DEFAULTS)
+    values.update(equilibrium=equilibrium, eigenvalues=eigenvalues,
+                  static_jacobian=static_jacobian, tangent=tangent)
+    out.__dict__.update(values)
+    return out
+
+
+_STABILITY_DEFAULTS = {f.name: f.default for f in fields(Stability)}
+"""Every field of :class:`Stability` with its default (None, ``()``; ``equilibrium``,
+which has none, set by :func:`light_stability`), in their order."""
 

@@ -85,7 +85,7 @@ from .broyden import broyden_inverse
 from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
-from .linear import LinearAnalysis, Stability, path_tangent, stability_record
+from .linear import LinearAnalysis, light_stability, path_tangent, stability_record
 from .rigid_frequencies import rotating_frequencies
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
@@ -566,8 +566,7 @@ class LockstepPath:
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
             if kind is EigenvaluesStep:
-                out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
-                                   tangent=tangents[g])
+                out[k] = light_stability(eq, eig[g], jac[g], tangents[g])
             elif kind is LockNumberStep:
                 out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
