@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from fractions import Fraction
 
 import numpy as np
@@ -675,3 +676,34 @@ def test_apply_settings_errors():
         ParameterError, match=r"^lock_number must be a finite number >= 0 and <= 30, got True$"
     ):
         apply_settings(Case(), ["lock_number=true"])
+
+
+@pytest.mark.parametrize("values", [
+    dict(lock_number=0.0, precone=0.0),
+    dict(kappa=np.float64(0.003), lambda_lag=np.float32(0.05)),
+    dict(kappa=1, coupling=Fraction(1, 2)),
+    dict(lag_frequency=None, flap_frequency=1.1),
+    dict(root_cutout=0.1),
+    dict(gyration_radius=0.03, gyration_ratio=0.5),
+])
+def test_with_values_is_dataclasses_replace_field_for_field(values):
+    # Blade.with_values checks only the new values (the map's point cases, its blades in
+    # vacuo): the same fields, values, types and order as dataclasses.replace; the fields
+    # another field's check reads go through replace itself.
+    blade = Blade(lambda_lag=0.1, kappa=0.002, lock_number=5.0, precone=0.02)
+    made, want = blade.with_values(**values), dataclasses.replace(blade, **values)
+    assert made == want and list(vars(made)) == list(vars(want))
+    assert [type(v) for v in vars(made).values()] == [type(v) for v in vars(want).values()]
+
+
+@pytest.mark.parametrize("values", [
+    dict(kappa=-1.0, lambda_lag=-2.0), dict(lambda_lag=-2.0, kappa=-1.0),
+    dict(kappa="stiff"), dict(precone=True), dict(lock_number=math.nan),
+    dict(flap_frequency=0.0),
+])
+def test_with_values_refuses_what_replace_refuses_with_its_message(values):
+    blade = Blade()
+    with pytest.raises(ParameterError) as replaced:
+        dataclasses.replace(blade, **values)
+    with pytest.raises(ParameterError, match=re.escape(str(replaced.value))):
+        blade.with_values(**values)
