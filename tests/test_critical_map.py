@@ -370,8 +370,9 @@ def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
 
 def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
     # LockstepPath._starts: the common cases (three solved steps with tangents, two, one)
-    # stacked, with and without references (one refused), the others (no step, a lone
-    # case) point by point; every start the one-point _start's, to the byte.
+    # stacked, with and without references (one refused; the references' errors of each
+    # kind made at once too, continuation.reference_errors), the others (no step) point by
+    # point; every start the one-point _start's, to the byte.
     eqs, near, history, other = _neighbours_paths()
     path = lockstep.LockstepPath([eqs, near])
     jumped = dataclasses.replace(other[3], equilibrium=dataclasses.replace(
@@ -388,9 +389,12 @@ def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
                  EigenvaluesStep(near, 0.25, tuple(other[2:3])),
                  EigenvaluesStep(eqs, 0.26, tuple(history[2:]), ((other[3], other[2]),)),
                  EigenvaluesStep(eqs, 0.26, tuple(history[2:])),
-                 EigenvaluesStep(eqs, 0.0, ())]
-    points = [0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]
+                 EigenvaluesStep(eqs, 0.0, ()),
+                 EigenvaluesStep(near, 0.11, tuple(other[:2]), ((history[2], *history[:2]),)),
+                 EigenvaluesStep(near, 0.11, tuple(other[1:2]), ((history[2], history[1]),))]
+    points = [0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1]
     got = path._starts(points, requests_, LIGHT_JACOBIAN_ORDER)
+    path._reference_errors.clear()  # the one-point starts make their own errors
     for p, request, (z, jacobian) in zip(points, requests_, got):
         want_z, want_jacobian = path._start(p, request.theta, request.history,
                                             LIGHT_JACOBIAN_ORDER, request.references)

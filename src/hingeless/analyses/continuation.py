@@ -16,12 +16,14 @@ import numpy as np
 
 from ..errors import ConvergenceError
 from ..model.equations import BladeEquations
-from .equilibrium import (Equilibrium, PathResult, lagrange_extrapolation, predict,
-                          solve_equilibria, solve_equilibrium)
+from .equilibrium import (Equilibrium, PathResult, hermite_extrapolation,
+                          lagrange_extrapolation, predict, solve_equilibria,
+                          solve_equilibrium)
 from .linear import Stability, light_analysis
 
 __all__ = ["PathResult", "continue_equilibrium", "predict_jacobian", "LIGHT_JACOBIAN_ORDER",
-           "light_step", "reference_start"]
+           "light_step", "reference_start", "reference_errors", "start_kind", "common_starts",
+           "states_of"]
 
 
 def continue_equilibrium(equations: BladeEquations, theta: float, history, *,
@@ -138,17 +140,33 @@ def _reference_error(theta, reference, known):
     """(z_r(θ) − P[z_r](θ), its 2-norm, J_r(θ) − P[J_r](θ)) of one reference of
     :func:`reference_start`, from ``known`` where it is there (the results compared by
     identity), else made and kept there."""
-    key = (theta,) + tuple(id(result) for result in reference)
-    hit = None if known is None else known.get(key)
-    if hit is not None and all(a is b for a, b in zip(hit[0], reference)):
-        return hit[1]
+    made = known_reference_error(theta, reference, known)
+    if made is not None:
+        return made
     at, *along = reference
     error = _state(at) - _prediction(theta, along)
     made = (error, np.linalg.norm(error),
             at.static_jacobian - predict_jacobian(theta, along, LIGHT_JACOBIAN_ORDER))
-    if known is not None:
-        known[key] = (tuple(reference), made)
+    remember_reference_error(theta, reference, known, made)
     return made
+
+
+def known_reference_error(theta, reference, known):
+    """The error of the reference ``reference`` at θ that ``known`` holds (its results the
+    same objects), None where it holds none (:func:`reference_start`)."""
+    hit = None if known is None else known.get(
+        (theta,) + tuple(id(result) for result in reference))
+    if hit is not None and all(a is b for a, b in zip(hit[0], reference)):
+        return hit[1]
+    return None
+
+
+def remember_reference_error(theta, reference, known, made) -> None:
+    """Keep ``made``, (error, its 2-norm, Jacobian error) of the reference ``reference`` at
+    θ, in ``known`` (None: nowhere) for :func:`reference_start`; made with
+    :func:`_reference_error`'s arithmetic (the lockstep engine makes a round's at once)."""
+    if known is not None:
+        known[(theta,) + tuple(id(result) for result in reference)] = (tuple(reference), made)
 
 
 def _state(result) -> np.ndarray:
@@ -186,3 +204,114 @@ def light_step(equations: BladeEquations, theta: float, history,
             pass
     return light_analysis(equations, continue_equilibrium(
         equations, theta, history, jacobian_order=LIGHT_JACOBIAN_ORDER))
+
+
+def states_of(equilibria) -> np.ndarray:
+    """The states z = (q, λ) of equilibria as rows (P, n + 1): each row what
+    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls."""
+    out = np.empty((len(equilibria), equilibria[0].coordinates.shape[-1] + 1))
+    out[:, :-1] = [e.coordinates for e in equilibria]
+    out[:, -1] = [e.inflow for e in equilibria]
+    return out
+
+
+class _Along:
+    """A reference of a step at θ as :func:`common_starts` reads a request: its path
+    (``history``, the results after its solution at θ)."""
+
+    def __init__(self, theta, reference):
+        self.theta, self.reference, self.history = theta, reference, reference[1:]
+
+
+def start_kind(history, jacobian_order) -> int | None:
+    """Which common start of :meth:`hingeless.analyses.lockstep.LockstepPath._starts` (and
+    :func:`reference_errors`) a step from ``history`` takes: 3 (three solved steps at three
+    pitches, the last two with tangents, ``jacobian_order`` 2), 2 (two at two pitches with
+    tangents), 1 (one with its tangent); None: none."""
+    count = len(history)
+    if count == 3:
+        if (jacobian_order == 2 and history[1].tangent is not None
+                and history[2].tangent is not None
+                and len({step.theta for step in history}) == 3):
+            return 3
+        return None
+    if count == 2:
+        if (getattr(history[0], "tangent", None) is not None
+                and getattr(history[1], "tangent", None) is not None
+                and history[0].theta != history[1].theta):
+            return 2
+        return None
+    if count == 1 and getattr(history[0], "tangent", None) is not None:
+        return 1
+    return None
+
+
+def common_starts(kind, requests) -> tuple:
+    """The starts (z (P, n + 1), Jacobians (P, n + 1, n + 1)) of the requests of one common
+    kind of :func:`start_kind`, each row the arithmetic of
+    :func:`~hingeless.analyses.equilibrium.predict` and
+    :func:`~hingeless.analyses.continuation.predict_jacobian` for its own request: kind 3
+    the cubic Hermite step through the last two and the quadratic Jacobian through the
+    three; kind 2 the cubic Hermite step and the Jacobian linear in θ,
+    J₁ + (θ − θ₁)/(θ₁ − θ₀) (J₁ − J₀); kind 1 the Taylor step z₀ + (θ − θ₀) z₀' and the
+    Jacobian J₀."""
+    theta = np.array([r.theta for r in requests], dtype=float)
+    last = kind - 1
+    if kind == 1:
+        pitch = np.array([r.history[0].theta for r in requests], dtype=float)
+        state = states_of([r.history[0].equilibrium for r in requests])
+        tangent = np.stack([r.history[0].tangent for r in requests])
+        z = state + (theta - pitch)[:, None] * tangent
+        return z, np.stack([r.history[0].static_jacobian for r in requests])
+    pitches = np.array([[step.theta for step in r.history] for r in requests])
+    z = hermite_extrapolation(
+        theta, pitches[:, last - 1], pitches[:, last],
+        states_of([r.history[last - 1].equilibrium for r in requests]),
+        np.stack([r.history[last - 1].tangent for r in requests]),
+        states_of([r.history[last].equilibrium for r in requests]),
+        np.stack([r.history[last].tangent for r in requests]))
+    jacobians = [np.stack([r.history[i].static_jacobian for r in requests])
+                 for i in range(kind)]
+    if kind == 3:
+        return z, lagrange_extrapolation(theta, list(pitches.T), jacobians)
+    ratio = (theta - pitches[:, 1]) / (pitches[:, 1] - pitches[:, 0])
+    return z, jacobians[1] + ratio[:, None, None] * (jacobians[1] - jacobians[0])
+
+
+def reference_errors(requests, known) -> None:
+    """Keep in ``known`` the errors of the references of ``requests`` (continuation steps
+    at their θ) that :func:`reference_start` will ask it for and it lacks, made at once
+    where their paths are of one common kind (:func:`start_kind` of
+    :data:`LIGHT_JACOBIAN_ORDER`: :func:`common_starts` is then ``_reference_error``'s
+    prediction row by row, bit for bit; each norm :func:`numpy.linalg.norm` of its own
+    row); the others are left to ``_reference_error``.
+
+    Parameters
+    ----------
+    requests : sequence
+        Objects with ``theta`` [rad] and ``references`` (as :func:`reference_start` takes
+        them; none: nothing to make).
+    known : dict
+        The errors kept (:func:`reference_start`'s ``known``).
+    """
+    kinds, seen = {}, set()
+    for request in requests:
+        for reference in getattr(request, "references", ()):
+            key = (request.theta,) + tuple(id(result) for result in reference)
+            if key in seen or known_reference_error(request.theta, reference,
+                                                    known) is not None:
+                continue
+            seen.add(key)
+            kind = start_kind(reference[1:], LIGHT_JACOBIAN_ORDER)
+            if kind is not None:
+                kinds.setdefault(kind, []).append(_Along(request.theta, reference))
+    for kind, mine in kinds.items():
+        if len(mine) < 2:
+            continue
+        z, jacobian = common_starts(kind, mine)
+        error = states_of([a.reference[0].equilibrium for a in mine]) - z
+        misses = np.stack([a.reference[0].static_jacobian for a in mine]) - jacobian
+        for g, along in enumerate(mine):
+            row = error[g].copy()  # an array of its own, as _reference_error's
+            remember_reference_error(along.theta, along.reference, known,
+                                     (row, np.linalg.norm(row), misses[g]))

@@ -82,7 +82,8 @@ from .equilibrium import (
     predict,
 )
 from .broyden import broyden_inverse
-from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
+from .continuation import (LIGHT_JACOBIAN_ORDER, common_starts, predict_jacobian,
+                           reference_errors, reference_start, start_kind, states_of)
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
 from .linear import LinearAnalysis, light_stability, path_tangent, stability_record
@@ -98,15 +99,6 @@ __all__ = ["structure_key", "stack_equations",
            "LockstepPath", "critical_points", "rotating_frequencies"]
 
 
-def _states(equilibria) -> np.ndarray:
-    """The states z = (q, λ) of equilibria as rows (P, n + 1): each row what
-    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls."""
-    out = np.empty((len(equilibria), equilibria[0].coordinates.shape[-1] + 1))
-    out[:, :-1] = [e.coordinates for e in equilibria]
-    out[:, -1] = [e.inflow for e in equilibria]
-    return out
-
-
 def _tangents(jacobians, dtheta) -> list:
     """The path tangents dz/dθ of P points (P, n + 1, n + 1), (P, n + 1): one stacked solve;
     where some point's Jacobian is singular, each point's
@@ -115,60 +107,6 @@ def _tangents(jacobians, dtheta) -> list:
         return list(-np.linalg.solve(jacobians, dtheta[..., None])[..., 0])
     except np.linalg.LinAlgError:
         return [path_tangent(j, d) for j, d in zip(jacobians, dtheta)]
-
-
-def _start_kind(history, jacobian_order) -> int | None:
-    """Which common start of :meth:`LockstepPath._starts` a step from ``history`` takes:
-    3 (three solved steps at three pitches, the last two with tangents, ``jacobian_order``
-    2), 2 (two at two pitches with tangents), 1 (one with its tangent); None: none."""
-    count = len(history)
-    if count == 3:
-        if (jacobian_order == 2 and history[1].tangent is not None
-                and history[2].tangent is not None
-                and len({step.theta for step in history}) == 3):
-            return 3
-        return None
-    if count == 2:
-        if (getattr(history[0], "tangent", None) is not None
-                and getattr(history[1], "tangent", None) is not None
-                and history[0].theta != history[1].theta):
-            return 2
-        return None
-    if count == 1 and getattr(history[0], "tangent", None) is not None:
-        return 1
-    return None
-
-
-def _common_starts(kind, requests) -> tuple:
-    """The starts (z (P, n + 1), Jacobians (P, n + 1, n + 1)) of the requests of one common
-    kind of :func:`_start_kind`, each row the arithmetic of
-    :func:`~hingeless.analyses.equilibrium.predict` and
-    :func:`~hingeless.analyses.continuation.predict_jacobian` for its own request: kind 3
-    the cubic Hermite step through the last two and the quadratic Jacobian through the
-    three; kind 2 the cubic Hermite step and the Jacobian linear in θ,
-    J₁ + (θ − θ₁)/(θ₁ − θ₀) (J₁ − J₀); kind 1 the Taylor step z₀ + (θ − θ₀) z₀' and the
-    Jacobian J₀."""
-    theta = np.array([r.theta for r in requests], dtype=float)
-    last = kind - 1
-    if kind == 1:
-        pitch = np.array([r.history[0].theta for r in requests], dtype=float)
-        state = _states([r.history[0].equilibrium for r in requests])
-        tangent = np.stack([r.history[0].tangent for r in requests])
-        z = state + (theta - pitch)[:, None] * tangent
-        return z, np.stack([r.history[0].static_jacobian for r in requests])
-    pitches = np.array([[step.theta for step in r.history] for r in requests])
-    z = hermite_extrapolation(
-        theta, pitches[:, last - 1], pitches[:, last],
-        _states([r.history[last - 1].equilibrium for r in requests]),
-        np.stack([r.history[last - 1].tangent for r in requests]),
-        _states([r.history[last].equilibrium for r in requests]),
-        np.stack([r.history[last].tangent for r in requests]))
-    jacobians = [np.stack([r.history[i].static_jacobian for r in requests])
-                 for i in range(kind)]
-    if kind == 3:
-        return z, lagrange_extrapolation(theta, list(pitches.T), jacobians)
-    ratio = (theta - pitches[:, 1]) / (pitches[:, 1] - pitches[:, 0])
-    return z, jacobians[1] + ratio[:, None, None] * (jacobians[1] - jacobians[0])
 
 
 class LockstepPath:
@@ -421,7 +359,7 @@ class LockstepPath:
         :func:`hingeless.analyses.continuation.continue_equilibrium` makes them."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
-        states = [_states([h[k].equilibrium for h in history]) for k in range(depth)]
+        states = [states_of([h[k].equilibrium for h in history]) for k in range(depth)]
         have = [all(h[k].tangent is not None for h in history) for k in range(depth)]
         tangents = [np.stack([h[k].tangent for h in history]) if have[k] else None
                     for k in range(depth)]
@@ -450,7 +388,7 @@ class LockstepPath:
             z[n] = self.single[p].initial_inflow(float(theta))
             return z, None
         z = predict(theta, [h.theta for h in history],
-                    list(_states([h.equilibrium for h in history])),
+                    list(states_of([h.equilibrium for h in history])),
                     [getattr(h, "tangent", None) for h in history])
         return z, predict_jacobian(theta, history, jacobian_order)
 
@@ -462,24 +400,25 @@ class LockstepPath:
 
     def _starts(self, points, requests, jacobian_order=1) -> list:
         """:meth:`_start` of each request (a continuation step of the point ``points[k]``),
-        the common cases (:func:`_start_kind`: three solved steps, two, one; the scan's and
-        the refinement's steps) made for all of them at once by :func:`_common_starts`,
+        the common cases (:func:`start_kind`: three solved steps, two, one; the scan's and
+        the refinement's steps) made for all of them at once by :func:`common_starts`,
         bit for bit :meth:`_start`'s; with references,
         :func:`~hingeless.analyses.continuation.reference_start` corrects them."""
         kinds: dict = {}
         for k, r in enumerate(requests):
-            kind = _start_kind(r.history, jacobian_order)
+            kind = start_kind(r.history, jacobian_order)
             if kind is not None:
                 kinds.setdefault(kind, []).append(k)
         chosen = {k for members in kinds.values() if len(members) > 1 for k in members}
         starts = [None if k in chosen else self._start(
             points[k], r.theta, r.history, jacobian_order, getattr(r, "references", ()))
             for k, r in enumerate(requests)]
+        reference_errors([requests[k] for k in chosen], self._known_errors())
         for kind, common in kinds.items():
             if len(common) < 2:
                 continue
             mine = [requests[k] for k in common]
-            z, jacobian = _common_starts(kind, mine)
+            z, jacobian = common_starts(kind, mine)
             for g, (k, request) in enumerate(zip(common, mine)):
                 starts[k] = (z[g], jacobian[g])
                 if getattr(request, "references", ()):
@@ -578,7 +517,7 @@ class LockstepPath:
         """:func:`hingeless.analyses.linear.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
         index = np.asarray(points, dtype=np.intp)
-        z = _states(equilibria)
+        z = states_of(equilibria)
         thetas = np.array([e.theta for e in equilibria], dtype=float)
         try:
             _, _, _, analysis_of = self.linear(index, thetas, z, vectors=True)
