@@ -369,8 +369,9 @@ def test_a_references_error_kept_for_the_next_point_is_the_same_bit_for_bit():
 
 
 def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
-    # LockstepPath._starts: the common case (three solved steps with tangents) stacked,
-    # with and without references, the others (two steps, a refused reference) point by
+    # LockstepPath._starts: the common cases (three solved steps with tangents, two, one)
+    # stacked, with and without references (one refused; the references' errors of each
+    # kind made at once too, continuation.reference_errors), the others (no step) point by
     # point; every start the one-point _start's, to the byte.
     eqs, near, history, other = _neighbours_paths()
     path = lockstep.LockstepPath([eqs, near])
@@ -381,16 +382,30 @@ def test_the_starts_made_for_a_round_at_once_are_each_points_own_bit_for_bit():
                  EigenvaluesStep(eqs, 0.26, tuple(history), ((other[3], *other[:3]),)),
                  EigenvaluesStep(eqs, 0.26, tuple(history), ((jumped, *other[:3]),)),
                  EigenvaluesStep(eqs, 0.21, tuple(history[1:])),
-                 EigenvaluesStep(near, 0.41, tuple(other[1:]))]
-    points = [0, 1, 0, 0, 0, 1]
+                 EigenvaluesStep(near, 0.41, tuple(other[1:])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[1:])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[1:]), ((other[3], *other[1:3]),)),
+                 EigenvaluesStep(eqs, 0.23, tuple(history[2:])),
+                 EigenvaluesStep(near, 0.25, tuple(other[2:3])),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[2:]), ((other[3], other[2]),)),
+                 EigenvaluesStep(eqs, 0.26, tuple(history[2:])),
+                 EigenvaluesStep(eqs, 0.0, ()),
+                 EigenvaluesStep(near, 0.11, tuple(other[:2]), ((history[2], *history[:2]),)),
+                 EigenvaluesStep(near, 0.11, tuple(other[1:2]), ((history[2], history[1]),))]
+    points = [0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1]
     got = path._starts(points, requests_, LIGHT_JACOBIAN_ORDER)
+    path._reference_errors.clear()  # the one-point starts make their own errors
     for p, request, (z, jacobian) in zip(points, requests_, got):
         want_z, want_jacobian = path._start(p, request.theta, request.history,
                                             LIGHT_JACOBIAN_ORDER, request.references)
         assert z.tobytes() == want_z.tobytes()
-        assert jacobian.tobytes() == want_jacobian.tobytes()
+        assert (jacobian is None) == (want_jacobian is None)
+        assert jacobian is None or jacobian.tobytes() == want_jacobian.tobytes()
     assert not np.array_equal(got[2][0], got[0][0])  # the reference corrects the start
     assert np.array_equal(got[3][0], got[0][0])  # refused: the prediction alone
+    assert not np.array_equal(got[7][0], got[6][0])  # corrected from two steps
+    assert not np.array_equal(got[10][0], got[11][0])  # and from one
+    assert got[12][1] is None  # from the undeformed blade: the exact Jacobian
 
 
 def test_a_reference_on_another_path_is_refused():
@@ -641,3 +656,35 @@ def test_a_hump_at_a_corner_alone_is_found_as_by_every_grid_point():
         assert outcomes[3].crossing[0] == pytest.approx(exact, abs=TOLERANCE)
         assert all(o.crossing is None for k, o in enumerate(outcomes) if k != 3)
     assert [round(t, 12) for t in found[3].scan.visited[:2]] == [0.0, 0.01]
+
+
+def test_the_lockstep_paths_results_are_the_dataclasses_own_field_for_field():
+    # LockstepPath.package and light_stability set the fields of an Equilibrium and of a
+    # light Stability without the frozen __init__: the same fields, values and order as
+    # Equilibrium(...) and Stability(...) make (the map's file would not tell an order).
+    from hingeless.analyses.equilibrium import Equilibrium
+    from hingeless.analyses.linear import Stability, light_stability
+
+    eqs, near, history, _ = _neighbours_paths()
+    path = lockstep.LockstepPath([eqs, near])
+    z = np.append(history[-1].equilibrium.coordinates, history[-1].equilibrium.inflow)
+    made = path.package(1, np.float64(0.11), z, np.float64(3e-13), np.int64(4))
+    w, v, phi = near.tip(z[:-1])
+    want = Equilibrium(theta=0.11, coordinates=z[:-1], inflow=float(z[-1]),
+                       tip_flap=float(w), tip_lag=float(v), tip_twist=float(phi),
+                       residual=3e-13, iterations=4,
+                       coordinate_names=tuple(near.coordinate_names))
+    assert list(vars(made)) == list(vars(want))
+    for name, value in vars(want).items():
+        got = vars(made)[name]
+        assert type(got) is type(value)
+        assert np.array_equal(got, value) if name == "coordinates" else got == value
+    assert not made.coordinates.flags.writeable
+    light = light_stability(made, history[-1].eigenvalues, history[-1].static_jacobian,
+                            history[-1].tangent)
+    plain = Stability(made, eigenvalues=history[-1].eigenvalues,
+                      static_jacobian=history[-1].static_jacobian,
+                      tangent=history[-1].tangent)
+    assert list(vars(light)) == list(vars(plain))
+    assert all(vars(light)[k] is vars(plain)[k] for k in vars(plain))
+    assert light.light and light.theta == 0.11

@@ -82,10 +82,11 @@ from .equilibrium import (
     predict,
 )
 from .broyden import broyden_inverse
-from .continuation import LIGHT_JACOBIAN_ORDER, predict_jacobian, reference_start
+from .continuation import (LIGHT_JACOBIAN_ORDER, common_starts, predict_jacobian,
+                           reference_errors, reference_start, start_kind, states_of)
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
-from .linear import LinearAnalysis, Stability, path_tangent, stability_record
+from .linear import LinearAnalysis, light_stability, path_tangent, stability_record
 from .rigid_frequencies import rotating_frequencies
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
@@ -96,15 +97,6 @@ from .state_space import inflow_perturbation
 __all__ = ["structure_key", "stack_equations",
            "answer_steps", "LockstepEngine",
            "LockstepPath", "critical_points", "rotating_frequencies"]
-
-
-def _states(equilibria) -> np.ndarray:
-    """The states z = (q, λ) of equilibria as rows (P, n + 1): each row what
-    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls."""
-    out = np.empty((len(equilibria), equilibria[0].coordinates.shape[-1] + 1))
-    out[:, :-1] = [e.coordinates for e in equilibria]
-    out[:, -1] = [e.inflow for e in equilibria]
-    return out
 
 
 def _tangents(jacobians, dtheta) -> list:
@@ -130,6 +122,8 @@ class LockstepPath:
         self.single = list(equations)
         self.stacked = stack_equations(self.single)
         self.size = self.stacked.size
+        # The points' coordinate names, one tuple (equal at every point of a stack).
+        self._names = tuple(self.stacked.coordinate_names)
         self.newton_iterations = 0  # accepted Newton steps, all points
         self.refreshes = 0  # exact-Jacobian refreshes (jet passes of some points)
         self._subsets = {}
@@ -289,7 +283,7 @@ class LockstepPath:
 
     def package(self, p, theta, z, norm, its) -> Equilibrium:
         """Point p's solution z = (q, λ) at θ as the single-point solver returns it."""
-        return _package(self.single[p], theta, z, norm, its)
+        return _package(self.single[p], theta, z, norm, its, self._names)
 
     # ------------------------------------------------------------------ the path
     def run(self, path, make, fallback, failures):
@@ -365,7 +359,7 @@ class LockstepPath:
         :func:`hingeless.analyses.continuation.continue_equilibrium` makes them."""
         depth = len(history[0])
         thetas = [st.theta for st in history[0]]
-        states = [_states([h[k].equilibrium for h in history]) for k in range(depth)]
+        states = [states_of([h[k].equilibrium for h in history]) for k in range(depth)]
         have = [all(h[k].tangent is not None for h in history) for k in range(depth)]
         tangents = [np.stack([h[k].tangent for h in history]) if have[k] else None
                     for k in range(depth)]
@@ -394,7 +388,7 @@ class LockstepPath:
             z[n] = self.single[p].initial_inflow(float(theta))
             return z, None
         z = predict(theta, [h.theta for h in history],
-                    list(_states([h.equilibrium for h in history])),
+                    list(states_of([h.equilibrium for h in history])),
                     [getattr(h, "tangent", None) for h in history])
         return z, predict_jacobian(theta, history, jacobian_order)
 
@@ -406,47 +400,33 @@ class LockstepPath:
 
     def _starts(self, points, requests, jacobian_order=1) -> list:
         """:meth:`_start` of each request (a continuation step of the point ``points[k]``),
-        the common case of the eigenvalues-only steps made for all of them at once: three
-        solved steps at three distinct pitches, the last two with tangents (the cubic
-        Hermite predictor of :func:`~hingeless.analyses.equilibrium.predict` and, with
-        ``jacobian_order`` 2, the quadratic Jacobian of
-        :func:`~hingeless.analyses.continuation.predict_jacobian`; with references,
-        :func:`~hingeless.analyses.continuation.reference_start` corrects them). Their own
-        :func:`~hingeless.analyses.equilibrium.hermite_extrapolation` and
-        :func:`~hingeless.analyses.equilibrium.lagrange_extrapolation` make them, each
-        point at its own pitches, so the starts are theirs bit for bit."""
-        common = [k for k, r in enumerate(requests) if jacobian_order == 2
-                  and len(r.history) == 3 and r.history[1].tangent is not None
-                  and r.history[2].tangent is not None
-                  and len({step.theta for step in r.history}) == 3]
-        common = common if len(common) > 1 else []
-        chosen = set(common)
+        the common cases (:func:`start_kind`: three solved steps, two, one; the scan's and
+        the refinement's steps) made for all of them at once by :func:`common_starts`,
+        bit for bit :meth:`_start`'s; with references,
+        :func:`~hingeless.analyses.continuation.reference_start` corrects them."""
+        kinds: dict = {}
+        for k, r in enumerate(requests):
+            kind = start_kind(r.history, jacobian_order)
+            if kind is not None:
+                kinds.setdefault(kind, []).append(k)
+        chosen = {k for members in kinds.values() if len(members) > 1 for k in members}
         starts = [None if k in chosen else self._start(
             points[k], r.theta, r.history, jacobian_order, getattr(r, "references", ()))
             for k, r in enumerate(requests)]
-        if not common:
-            return starts
-        mine = [requests[k] for k in common]
-        theta = np.array([r.theta for r in mine], dtype=float)
-        pitches = np.array([[step.theta for step in r.history] for r in mine])
-        # predict's cubic Hermite step and predict_jacobian's quadratic, point by point
-        z = hermite_extrapolation(
-            theta, pitches[:, 1], pitches[:, 2],
-            _states([r.history[1].equilibrium for r in mine]),
-            np.stack([r.history[1].tangent for r in mine]),
-            _states([r.history[2].equilibrium for r in mine]),
-            np.stack([r.history[2].tangent for r in mine]))
-        jacobian = lagrange_extrapolation(
-            theta, list(pitches.T),
-            [np.stack([r.history[i].static_jacobian for r in mine]) for i in range(3)])
-        for g, (k, request) in enumerate(zip(common, mine)):
-            starts[k] = (z[g], jacobian[g])
-            if getattr(request, "references", ()):
-                corrected = reference_start(request.theta, request.history,
-                                            request.references, self._known_errors(),
-                                            starts[k])
-                if corrected is not None:
-                    starts[k] = corrected
+        reference_errors([requests[k] for k in chosen], self._known_errors())
+        for kind, common in kinds.items():
+            if len(common) < 2:
+                continue
+            mine = [requests[k] for k in common]
+            z, jacobian = common_starts(kind, mine)
+            for g, (k, request) in enumerate(zip(common, mine)):
+                starts[k] = (z[g], jacobian[g])
+                if getattr(request, "references", ()):
+                    corrected = reference_start(request.theta, request.history,
+                                                request.references, self._known_errors(),
+                                                starts[k])
+                    if corrected is not None:
+                        starts[k] = corrected
         return starts
 
     def solve(self, points, thetas, starts, *, broyden=False):
@@ -525,8 +505,7 @@ class LockstepPath:
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
             if kind is EigenvaluesStep:
-                out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
-                                   tangent=tangents[g])
+                out[k] = light_stability(eq, eig[g], jac[g], tangents[g])
             elif kind is LockNumberStep:
                 out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:
@@ -538,7 +517,7 @@ class LockstepPath:
         """:func:`hingeless.analyses.linear.analyze` of the points ``points`` at their
         equilibria, batched (no Newton)."""
         index = np.asarray(points, dtype=np.intp)
-        z = _states(equilibria)
+        z = states_of(equilibria)
         thetas = np.array([e.theta for e in equilibria], dtype=float)
         try:
             _, _, _, analysis_of = self.linear(index, thetas, z, vectors=True)
