@@ -224,7 +224,9 @@ def test_a_resumed_sweep_caps_the_default_at_the_chunks_left_silently(
 @pytest.mark.parametrize("given, note", [
     ([], ""),  # the default: no note of memory, one chunk at a time is what runs anyway
     (["--workers", "2"],  # the count given is capped at the chunk left, as with room for two
-     "hingeless: workers=2 capped at 1: the sweep has only 1 chunk to compute\n"),
+     "hingeless: --workers 2 capped at 1: the sweep has 1 chunk left to compute\n"),
+    (["--workers", "8"],  # more than the sweep's 3 chunks: one line, of the chunk left
+     "hingeless: --workers 8 capped at 1: the sweep has 1 chunk left to compute\n"),
 ])
 def test_a_resumed_sweep_checks_the_memory_of_the_workers_that_will_run(
         monkeypatch, pools, tmp_path, given, note):
@@ -240,9 +242,9 @@ def test_a_resumed_sweep_checks_the_memory_of_the_workers_that_will_run(
     monkeypatch.setattr(resources, "available_memory", lambda: 300 * mb)
     result = run(*SWEEP, "--out", str(out), "--resume", *given)
     assert result.exit_code == 0, result.stderr
-    assert max(pools, default=1) == 1  # one chunk, one process
-    assert result.stderr == (f"hingeless: resuming {out}: 2 of 3 grid points are done and "
-                             "reused; computing the rest\n" + note)
+    assert pools == []  # one chunk: in this process, as a new sweep of one chunk runs it
+    assert result.stderr == note + (f"hingeless: resuming {out}: 2 of 3 grid points are done "
+                                    "and reused; computing the rest\n")
     with xr.open_dataset(out) as resumed, xr.open_dataset(whole_file) as whole:
         resumed.load(), whole.load()
     assert resumed.identical(whole)

@@ -206,6 +206,7 @@ def sweep_command(
         given = Given(case, case not in BUILTIN_CASES, set(parse_settings(list(settings or ()))),
                       model is not None, vacuum, made_with["grid"], made_with["theta"])
         capped_note = None  # said once the store is checked (its errors come alone)
+        typed_workers = workers  # --workers as typed
         if workers is not None and workers > spec.chunks:
             capped = capped_workers(workers, spec.chunks)
             more = ("" if chunk_size is not None or spec.chunk_points == 1 else
@@ -215,12 +216,13 @@ def sweep_command(
                            f"{more}")
             workers = capped
         by_default = workers is None and scheduler is None
-        given_workers = workers
+        given_workers = workers  # at most the sweep's chunks
 
         def workers_for(left: int) -> int:
             """The local workers for ``left`` chunks to compute: the default (one per CPU
-            and chunk left, silently; 1: in this process) or --workers, their memory
-            checked with the count that will run (at most one per chunk left)."""
+            and chunk left, silently; 1: in this process) or --workers, at most one per
+            chunk left (a resumed sweep's cap said once, in the command line's terms), their
+            memory checked with the count that will run."""
             nonlocal capped_note
             count = default_workers(left) if by_default else given_workers
             running = capped_workers(count, left)
@@ -230,7 +232,11 @@ def sweep_command(
                     raise _workers_refused(spec, count, running, fit)
                 capped_note = _fewer_workers_note(spec, running, fit)
                 return fit
-            return count  # more than the chunks left: capped by the sweep, which says so
+            if left and running < count:  # a resumed sweep's --workers: the chunks left
+                capped_note = (f"hingeless: --workers {typed_workers} capped at {running}: "
+                               f"the sweep has {left} chunk{'s' if left != 1 else ''} left "
+                               "to compute")
+            return running
 
         local = scheduler is None
         if local and not resume:  # every chunk is left: refused before anything is made
