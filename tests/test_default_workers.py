@@ -266,6 +266,11 @@ def test_a_resumed_sweep_with_two_chunks_left_checks_two_workers(monkeypatch, po
     result = run(*SWEEP, "--out", str(out), "--resume", "--workers", "2")
     assert result.exit_code == 2
     assert result.stderr == f"hingeless: error: --workers 2: {need}: give --workers 1\n"
+    # --workers as typed in the refusal, not the count it was capped at (the sweep's 3
+    # chunks, then the 2 left).
+    result = run(*SWEEP, "--out", str(out), "--resume", "--workers", "5")
+    assert result.exit_code == 2
+    assert result.stderr == f"hingeless: error: --workers 5: {need}: give --workers 1\n"
     result = run(*SWEEP, "--out", str(out), "--resume")
     assert result.exit_code == 0, result.stderr
     assert pools == []  # one at a time: in this process

@@ -229,7 +229,7 @@ def sweep_command(
             fit = workers_in_memory(running, chunk_bytes(spec)) if running > 1 else running
             if fit < running:
                 if not by_default:
-                    raise _workers_refused(spec, count, running, fit)
+                    raise _workers_refused(spec, typed_workers, running, fit)
                 capped_note = _fewer_workers_note(spec, running, fit)
                 return fit
             if left and running < count:  # a resumed sweep's --workers: the chunks left
