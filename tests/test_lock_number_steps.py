@@ -138,6 +138,27 @@ def test_the_equations_of_another_blade_are_those_built_for_it(name):
                           built.residual(q, theta=0.2, inflow=0.04))
 
 
+def test_equations_made_from_others_share_nothing_that_can_change():
+    # with_blade and with_lock_number copy their equations: what they share must be
+    # read-only (the basis, its tables); the writable coordinate directions and names are
+    # each equations' own, as BladeEquations(...) makes them, so that changing one leaves
+    # the other as built.
+    case = resolve_case("seed-eq15", modes=3)
+    equations = build_equations(case)
+    directions, names = equations.directions.copy(), list(equations.coordinate_names)
+    for made in (equations.with_blade(case.blade.with_values(kappa=0.004)),
+                 equations.with_lock_number(3.0)):
+        assert made.basis is equations.basis  # the copy path, not a new build
+        made.directions[0] = "flap"
+        made.coordinate_names[0] = "X"
+        assert np.array_equal(equations.directions, directions)
+        assert equations.coordinate_names == names == ["V1", "V2", "V3", "W1", "W2", "W3",
+                                                        "PHI1", "PHI2", "PHI3"]
+        for value in vars(made).values():  # every other shared array is read-only
+            if isinstance(value, np.ndarray) and value is not made.directions:
+                assert not value.flags.writeable
+
+
 def test_the_blades_own_equations_are_left_as_they_are():
     equations = build_equations(resolve_case("seed-eq15", modes=3))
     before = equations.constants

@@ -183,9 +183,10 @@ class BladeEquations(JetDerivatives):
         attribute to ``BladeEquations(blade, options)`` (no ``rigid_frequencies``): where
         the basis does not depend on the blade (the rigid blade, or the elastic one's
         cantilever modes, neither blade with a section table or a root cutout, no own
-        ``nodes``), these equations' basis, tables, sizes and names and the new blade's
-        constants (:meth:`_blade_constants`), without building the rest again; otherwise
-        built anew. A θ_crit map's in-vacuo frequencies take one per grid point
+        ``nodes``), these equations' basis, tables and sizes, copies of their names
+        (:meth:`_copy`) and the new blade's constants (:meth:`_blade_constants`), without
+        building the rest again; otherwise built anew. A θ_crit map's in-vacuo
+        frequencies take one per grid point
         (:func:`hingeless.analyses.rigid_frequencies.rotating_frequencies`).
 
         Parameters
@@ -205,8 +206,19 @@ class BladeEquations(JetDerivatives):
                   and (self.rigid or options.basis != "blade"))
         if not shared:
             return BladeEquations(blade, options)
-        out = copy.copy(self)
+        out = self._copy()
         out.constants = out._blade_constants(blade, options, None)
+        return out
+
+    def _copy(self) -> "BladeEquations":
+        """A shallow copy of these equations that shares only what cannot change: the
+        basis and its tables (read-only arrays) and the numbers; ``directions`` and
+        ``coordinate_names`` (a writable array and a list) its own, so that changing one
+        equations' leaves another's as built (:meth:`with_blade`,
+        :meth:`with_lock_number`)."""
+        out = copy.copy(self)
+        out.directions = self.directions.copy()
+        out.coordinate_names = list(self.coordinate_names)
         return out
 
     def with_lock_number(self, lock_number: float) -> "BladeEquations":
@@ -229,7 +241,7 @@ class BladeEquations(JetDerivatives):
         """
         constants = self.constants
         blade = constants.blade.with_lock_number(lock_number)
-        out = copy.copy(self)
+        out = self._copy()
         # dataclasses.replace's fields without its generated __init__ (the constants have
         # no __post_init__): 19 -> 5 us a step, five steps per named map point.
         out.constants = _replaced(constants, dict(
