@@ -18,7 +18,7 @@ iterates in θ or names.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 
 import numpy as np
 
@@ -647,7 +647,23 @@ def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stabi
     static_jacobian=..., tangent=...)``, its fields set as the dataclass's generated
     ``__init__`` sets them (the others their defaults, all in their order) without its
     per-field ``object.__setattr__``: the same object field for field (a θ_crit map makes
-    seven a point)."""
+    seven a point).
+
+    Parameters
+    ----------
+    equilibrium : Equilibrium
+        The solved equilibrium.
+    eigenvalues : ndarray of complex
+        The roots s [per rev], in :func:`root_order`.
+    static_jacobian : ndarray
+        ∂F/∂(q, λ) of the static residual with the inflow row, (n + 1, n + 1).
+    tangent : ndarray
+        d(q, λ)/dθ along the equilibrium path [per rad], (n + 1,).
+
+    Returns
+    -------
+    Stability
+    """
     out = object.__new__(Stability)
     values = dict(_STABILITY_DEFAULTS)
     values.update(equilibrium=equilibrium, eigenvalues=eigenvalues,
@@ -659,4 +675,7 @@ def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stabi
 _STABILITY_DEFAULTS = {f.name: f.default for f in fields(Stability)}
 """Every field of :class:`Stability` with its default (None, ``()``; ``equilibrium``,
 which has none, set by :func:`light_stability`), in their order."""
+if any(f.default_factory is not MISSING for f in fields(Stability)):  # pragma: no cover
+    raise TypeError("light_stability sets Stability's defaults as they are: a field with a "
+                    "default_factory needs its own value there")
 
