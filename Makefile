@@ -1,7 +1,10 @@
 # Set-up and everyday commands for hingeless. Everything runs in .venv, which `venv`
 # creates and installs into at the exact versions of requirements/lock.txt (pip itself
 # included); the stamp .venv/.installed is redone when pyproject.toml or the lock changes,
-# so a new dependency or a new pin is installed by the next `make` of any target.
+# so a new dependency or a new pin is installed by the next `make` of any target. The
+# package's bytecode is compiled there too, as pip compiles an installed wheel's: where
+# PYTHONDONTWRITEBYTECODE is set (this machine), an editable install's modules would
+# otherwise be compiled from source at every start (~0.2 s of `import hingeless`'s 0.5 s).
 # `make lock` refreshes the lock: the newest releases pyproject.toml allows, in a fresh
 # venv, written to the lock only if the whole suite passes there.
 
@@ -27,6 +30,7 @@ $(VENV)/bin/python:
 $(STAMP): pyproject.toml $(LOCK) | $(VENV)/bin/python
 	$(VENV)/bin/python -m pip install --quiet -c $(LOCK) pip
 	$(VENV)/bin/python -m pip install -c $(LOCK) -e ".[test]"
+	$(VENV)/bin/python -m compileall -q src
 	touch $(STAMP)
 
 demo: venv
