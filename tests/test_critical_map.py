@@ -688,3 +688,17 @@ def test_the_lockstep_paths_results_are_the_dataclasses_own_field_for_field():
     assert list(vars(light)) == list(vars(plain))
     assert all(vars(light)[k] is vars(plain)[k] for k in vars(plain))
     assert light.light and light.theta == 0.11
+
+
+def test_a_light_stabilitys_factory_defaults_are_its_own(monkeypatch):
+    # A field whose default is made by a factory (none today) gets a new value for each
+    # light Stability, as the dataclass's __init__ gives it, not one shared by all.
+    from hingeless.analyses import linear
+
+    monkeypatch.setattr(linear, "_STABILITY_FACTORIES", {"roots": list})
+    eqs, _, history, _ = _neighbours_paths()
+    step = history[-1]
+    first, second = (linear.light_stability(step.equilibrium, step.eigenvalues,
+                                            step.static_jacobian, step.tangent)
+                     for _ in range(2))
+    assert first.roots == [] and second.roots == [] and first.roots is not second.roots

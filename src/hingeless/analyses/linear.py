@@ -666,6 +666,8 @@ def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stabi
     """
     out = object.__new__(Stability)
     values = dict(_STABILITY_DEFAULTS)
+    for name, make in _STABILITY_FACTORIES.items():
+        values[name] = make()
     values.update(equilibrium=equilibrium, eigenvalues=eigenvalues,
                   static_jacobian=static_jacobian, tangent=tangent)
     out.__dict__.update(values)
@@ -675,7 +677,9 @@ def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stabi
 _STABILITY_DEFAULTS = {f.name: f.default for f in fields(Stability)}
 """Every field of :class:`Stability` with its default (None, ``()``; ``equilibrium``,
 which has none, set by :func:`light_stability`), in their order."""
-if any(f.default_factory is not MISSING for f in fields(Stability)):  # pragma: no cover
-    raise TypeError("light_stability sets Stability's defaults as they are: a field with a "
-                    "default_factory needs its own value there")
+
+_STABILITY_FACTORIES = {f.name: f.default_factory for f in fields(Stability)
+                        if f.default_factory is not MISSING}
+"""The fields of :class:`Stability` whose default is made by a factory, a new value for
+each object as the generated ``__init__`` makes it (none today)."""
 
