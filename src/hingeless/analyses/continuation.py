@@ -152,8 +152,24 @@ def _reference_error(theta, reference, known):
 
 
 def known_reference_error(theta, reference, known):
-    """The error of the reference ``reference`` at θ that ``known`` holds (its results the
-    same objects), None where it holds none (:func:`reference_start`)."""
+    """The error of the reference ``reference`` at θ that ``known`` holds
+    (:func:`reference_start`).
+
+    Parameters
+    ----------
+    theta : float
+        The step's pitch [rad].
+    reference : tuple
+        A nearby point's solved results at θ and along the step's history.
+    known : dict or None
+        The errors kept (:func:`remember_reference_error`).
+
+    Returns
+    -------
+    tuple or None
+        (error, its 2-norm, Jacobian error), kept for these very result objects; None
+        where none is kept.
+    """
     hit = None if known is None else known.get(
         (theta,) + tuple(id(result) for result in reference))
     if hit is not None and all(a is b for a, b in zip(hit[0], reference)):
@@ -162,9 +178,21 @@ def known_reference_error(theta, reference, known):
 
 
 def remember_reference_error(theta, reference, known, made) -> None:
-    """Keep ``made``, (error, its 2-norm, Jacobian error) of the reference ``reference`` at
-    θ, in ``known`` (None: nowhere) for :func:`reference_start`; made with
-    :func:`_reference_error`'s arithmetic (the lockstep engine makes a round's at once)."""
+    """Keep the error of the reference ``reference`` at θ for :func:`reference_start`
+    (made with :func:`_reference_error`'s arithmetic; the lockstep engine makes a round's
+    at once, :func:`reference_errors`).
+
+    Parameters
+    ----------
+    theta : float
+        The step's pitch [rad].
+    reference : tuple
+        A nearby point's solved results at θ and along the step's history.
+    known : dict or None
+        Where to keep it (None: nowhere).
+    made : tuple
+        (error, its 2-norm, Jacobian error).
+    """
     if known is not None:
         known[(theta,) + tuple(id(result) for result in reference)] = (tuple(reference), made)
 
@@ -207,8 +235,19 @@ def light_step(equations: BladeEquations, theta: float, history,
 
 
 def states_of(equilibria) -> np.ndarray:
-    """The states z = (q, λ) of equilibria as rows (P, n + 1): each row what
-    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls."""
+    """The states z = (q, λ) of equilibria as rows: each row what
+    ``np.append(e.coordinates, e.inflow)`` makes, without its per-row calls.
+
+    Parameters
+    ----------
+    equilibria : sequence of Equilibrium
+        P solved equilibria of one size n (at least one).
+
+    Returns
+    -------
+    ndarray, shape (P, n + 1)
+        Generalized coordinates q [-] and the inflow λ [ΩR] of each.
+    """
     out = np.empty((len(equilibria), equilibria[0].coordinates.shape[-1] + 1))
     out[:, :-1] = [e.coordinates for e in equilibria]
     out[:, -1] = [e.inflow for e in equilibria]
@@ -225,9 +264,23 @@ class _Along:
 
 def start_kind(history, jacobian_order) -> int | None:
     """Which common start of :meth:`hingeless.analyses.lockstep.LockstepPath._starts` (and
-    :func:`reference_errors`) a step from ``history`` takes: 3 (three solved steps at three
-    pitches, the last two with tangents, ``jacobian_order`` 2), 2 (two at two pitches with
-    tangents), 1 (one with its tangent); None: none."""
+    :func:`reference_errors`) a step from ``history`` takes.
+
+    Parameters
+    ----------
+    history : sequence
+        The step's solved neighbours, oldest first (objects with ``theta`` [rad] and,
+        where known, ``tangent``).
+    jacobian_order : int
+        The order of the static Jacobian's extrapolation in θ (:func:`predict_jacobian`).
+
+    Returns
+    -------
+    int or None
+        3: three solved steps at three pitches, the last two with tangents, and
+        ``jacobian_order`` 2; 2: two at two pitches, both with tangents; 1: one with its
+        tangent; None: none of these (the step's start is made on its own).
+    """
     count = len(history)
     if count == 3:
         if (jacobian_order == 2 and history[1].tangent is not None
@@ -247,14 +300,29 @@ def start_kind(history, jacobian_order) -> int | None:
 
 
 def common_starts(kind, requests) -> tuple:
-    """The starts (z (P, n + 1), Jacobians (P, n + 1, n + 1)) of the requests of one common
-    kind of :func:`start_kind`, each row the arithmetic of
-    :func:`~hingeless.analyses.equilibrium.predict` and
+    """The Newton starts of the requests of one common kind of :func:`start_kind`, each row
+    the arithmetic of :func:`~hingeless.analyses.equilibrium.predict` and
     :func:`~hingeless.analyses.continuation.predict_jacobian` for its own request: kind 3
     the cubic Hermite step through the last two and the quadratic Jacobian through the
     three; kind 2 the cubic Hermite step and the Jacobian linear in θ,
     J₁ + (θ − θ₁)/(θ₁ − θ₀) (J₁ − J₀); kind 1 the Taylor step z₀ + (θ − θ₀) z₀' and the
-    Jacobian J₀."""
+    Jacobian J₀.
+
+    Parameters
+    ----------
+    kind : int
+        1, 2 or 3 (:func:`start_kind` of every request's ``history``).
+    requests : sequence
+        P continuation steps (objects with ``theta`` [rad] and ``history``: solved results
+        with ``theta``, ``equilibrium``, ``tangent`` and ``static_jacobian``).
+
+    Returns
+    -------
+    z : ndarray, shape (P, n + 1)
+        The predicted states (q, λ).
+    jacobians : ndarray, shape (P, n + 1, n + 1)
+        The extrapolated static Jacobians.
+    """
     theta = np.array([r.theta for r in requests], dtype=float)
     last = kind - 1
     if kind == 1:
