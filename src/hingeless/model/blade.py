@@ -352,6 +352,11 @@ class Blade:
         ----------
         **values
             Field names of :data:`_BLADE_RULES` and their new values [-].
+
+        Returns
+        -------
+        Blade
+            A new blade (of this blade's class); this one is unchanged.
         """
         if (type(self).__post_init__ is not Blade.__post_init__
                 or any(name not in _SCALAR_RULES for name in values)):
