@@ -184,10 +184,8 @@ def remember_reference_error(theta, reference, known, made) -> None:
 
     Parameters
     ----------
-    theta : float
-        The step's pitch [rad].
-    reference : tuple
-        A nearby point's solved results at θ and along the step's history.
+    theta, reference
+        As :func:`known_reference_error` takes them.
     known : dict or None
         Where to keep it (None: nowhere).
     made : tuple
