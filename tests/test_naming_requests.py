@@ -146,22 +146,3 @@ def test_the_naming_asks_for_tracking_steps_and_names_as_with_full_steps():
         [(r.name, r.label, r.dominant, r.vacuum_frequency) for r in reference.roots]
     assert all(r.name for r in named.roots)
 
-
-def test_a_renamed_root_is_dataclasses_replace_of_it():
-    """naming._renamed builds the named root directly (a map names 36 roots per crossing
-    point): it must be ``dataclasses.replace`` of the root with the four naming fields, so
-    every other field of Root is carried (a field added to Root must be added there)."""
-    from dataclasses import fields, replace
-
-    from hingeless.analyses.linear import Root
-    from hingeless.analyses.naming import _renamed
-
-    assert [f.name for f in fields(Root)] == ["real", "imag", "label", "fractions", "mixed",
-                                              "name", "dominant", "vacuum_frequency"]
-    root = Root(real=-0.25, imag=1.5, label="flap", fractions={"lag": 0.1, "flap": 0.6,
-                "torsion": 0.3}, mixed=True, name="lag 1", dominant="lag",
-                vacuum_frequency=0.7)
-    made = _renamed(root, "torsion", "torsion 2", "flap", 3.25)
-    assert made == replace(root, label="torsion", name="torsion 2", dominant="flap",
-                           vacuum_frequency=3.25)
-    assert made.fractions is root.fractions

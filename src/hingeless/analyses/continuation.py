@@ -170,8 +170,7 @@ def known_reference_error(theta, reference, known):
         (error, its 2-norm, Jacobian error), kept for these very result objects; None
         where none is kept.
     """
-    hit = None if known is None else known.get(
-        (theta,) + tuple(id(result) for result in reference))
+    hit = None if known is None else known.get(_reference_key(theta, reference))
     if hit is not None and all(a is b for a, b in zip(hit[0], reference)):
         return hit[1]
     return None
@@ -192,7 +191,13 @@ def remember_reference_error(theta, reference, known, made) -> None:
         (error, its 2-norm, Jacobian error).
     """
     if known is not None:
-        known[(theta,) + tuple(id(result) for result in reference)] = (tuple(reference), made)
+        known[_reference_key(theta, reference)] = (tuple(reference), made)
+
+
+def _reference_key(theta, reference) -> tuple:
+    """The key of a reference's error at θ in ``known``: θ and its results' identities
+    (kept with the results themselves, so that a reused id cannot match)."""
+    return (theta,) + tuple(id(result) for result in reference)
 
 
 def _state(result) -> np.ndarray:
@@ -363,7 +368,7 @@ def reference_errors(requests, known) -> None:
     kinds, seen = {}, set()
     for request in requests:
         for reference in getattr(request, "references", ()):
-            key = (request.theta,) + tuple(id(result) for result in reference)
+            key = _reference_key(request.theta, reference)
             if key in seen or known_reference_error(request.theta, reference,
                                                     known) is not None:
                 continue

@@ -217,22 +217,16 @@ def _newton(equations: BladeEquations, theta: float, q0, lam0, max_iterations: i
 
 def _package(equations, theta, z, norm, iterations, names=None) -> Equilibrium:
     """The :class:`Equilibrium` of the solution z = (q, λ) at θ of ``equations`` (``names``:
-    their coordinate names as a tuple, made already; default made here).
-
-    Its fields are set as the dataclass's generated ``__init__`` sets them, in their order,
-    without its per-field ``object.__setattr__`` (a θ_crit map packages ten solutions a
-    point): the same object field for field."""
+    their coordinate names as a tuple, made already; default made here)."""
     n = equations.size
     q = z[:n].copy()
     q.setflags(write=False)
     w, v, phi = equations.tip(q)
-    out = object.__new__(Equilibrium)
-    out.__dict__.update(
+    return Equilibrium(
         theta=float(theta), coordinates=q, inflow=float(z[n]), tip_flap=float(w),
         tip_lag=float(v), tip_twist=float(phi), residual=float(norm),
         iterations=int(iterations),
         coordinate_names=tuple(equations.coordinate_names) if names is None else names)
-    return out
 
 
 def solve_equilibrium(equations: BladeEquations, theta: float, guess: Equilibrium | None = None,

@@ -18,7 +18,7 @@ iterates in θ or names.
 
 from __future__ import annotations
 
-from dataclasses import MISSING, dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -638,48 +638,8 @@ def light_analysis(equations: BladeEquations, equilibrium: Equilibrium) -> Stabi
     else:
         values, vectors = np.linalg.eig(matrix)
         keep, order = root_order(values, vectors[equations.size])
-    return light_stability(equilibrium, values[keep][order], jacobians[0],
-                           path_tangent(jacobians[0], dtheta[0]))
+    return Stability(equilibrium, eigenvalues=values[keep][order],
+                     static_jacobian=jacobians[0],
+                     tangent=path_tangent(jacobians[0], dtheta[0]))
 
-
-def light_stability(equilibrium, eigenvalues, static_jacobian, tangent) -> Stability:
-    """The light :class:`Stability` ``Stability(equilibrium, eigenvalues=...,
-    static_jacobian=..., tangent=...)``, its fields set as the dataclass's generated
-    ``__init__`` sets them (the others their defaults, all in their order) without its
-    per-field ``object.__setattr__``: the same object field for field (a θ_crit map makes
-    seven a point).
-
-    Parameters
-    ----------
-    equilibrium : Equilibrium
-        The solved equilibrium.
-    eigenvalues : ndarray of complex
-        The roots s [per rev], in :func:`root_order`.
-    static_jacobian : ndarray
-        ∂F/∂(q, λ) of the static residual with the inflow row, (n + 1, n + 1).
-    tangent : ndarray
-        d(q, λ)/dθ along the equilibrium path [per rad], (n + 1,).
-
-    Returns
-    -------
-    Stability
-    """
-    out = object.__new__(Stability)
-    values = dict(_STABILITY_DEFAULTS)
-    for name, make in _STABILITY_FACTORIES.items():
-        values[name] = make()
-    values.update(equilibrium=equilibrium, eigenvalues=eigenvalues,
-                  static_jacobian=static_jacobian, tangent=tangent)
-    out.__dict__.update(values)
-    return out
-
-
-_STABILITY_DEFAULTS = {f.name: f.default for f in fields(Stability)}
-"""Every field of :class:`Stability` with its default (None, ``()``; ``equilibrium``,
-which has none, set by :func:`light_stability`), in their order."""
-
-_STABILITY_FACTORIES = {f.name: f.default_factory for f in fields(Stability)
-                        if f.default_factory is not MISSING}
-"""The fields of :class:`Stability` whose default is made by a factory, a new value for
-each object as the generated ``__init__`` makes it (none today)."""
 

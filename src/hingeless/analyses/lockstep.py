@@ -77,8 +77,6 @@ from .equilibrium import (
     Equilibrium,
     _package,
     chord_too_slow,
-    hermite_extrapolation,
-    lagrange_extrapolation,
     predict,
 )
 from .broyden import broyden_inverse
@@ -86,7 +84,7 @@ from .continuation import (LIGHT_JACOBIAN_ORDER, common_starts, predict_jacobian
                            reference_errors, reference_start, start_kind, states_of)
 from .critical import check_critical, critical_result_steps, critical_steps
 from .critical_map import map_outcomes
-from .linear import LinearAnalysis, light_stability, path_tangent, stability_record
+from .linear import LinearAnalysis, Stability, path_tangent, stability_record
 from .rigid_frequencies import rotating_frequencies
 from .requests import (BranchTracking, ContinuationStep, EigenvaluesStep, EigenvalueSlopes,
                        FullAnalysis, LockNumberAnswer, LockNumberStep, TrackingStep, run)
@@ -505,7 +503,8 @@ class LockstepPath:
             p = points[k]
             eq = self.package(p, thetas[k], z[k], norm[k], its[k])
             if kind is EigenvaluesStep:
-                out[k] = light_stability(eq, eig[g], jac[g], tangents[g])
+                out[k] = Stability(eq, eigenvalues=eig[g], static_jacobian=jac[g],
+                                   tangent=tangents[g])
             elif kind is LockNumberStep:
                 out[k] = LockNumberAnswer(eq, *eig[g], jac[g])
             else:

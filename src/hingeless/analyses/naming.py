@@ -175,11 +175,9 @@ def _structural_names_steps(equations, equilibrium, eigenvalues, modes, fraction
 
 
 def _renamed(root: Root, label, name, dominant, vacuum_frequency) -> Root:
-    """``dataclasses.replace(root, label=..., name=..., dominant=...,
-    vacuum_frequency=...)``, built directly (half its time; a map names 36 roots per
-    crossing point)."""
-    return Root(root.real, root.imag, label, root.fractions, root.mixed, name, dominant,
-                vacuum_frequency)
+    """The root with its name, label, dominant direction and vacuum frequency [per rev]."""
+    return replace(root, label=label, name=name, dominant=dominant,
+                   vacuum_frequency=vacuum_frequency)
 
 
 def _label_direct_structural_steps(equations, stability):

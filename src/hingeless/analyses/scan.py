@@ -374,13 +374,11 @@ def _scan_steps(thetas, *, band, min_growth, max_stride, map_scan=None):
             result.bracket = (before, now, s_low, current[j])
             break
         flagged = unstable_excluded
-        successor = np.empty(current.shape, dtype=complex)  # np.full's array, made
-        successor.fill(np.nan + 0j)  # without its dispatch (two a step: 2.6 -> 0.9 us)
+        successor = np.full(current.shape, np.nan + 0j)
         successor[index] = before_values
         new_rates = (current.real - successor.real) / (theta - before.theta)
         if map_scan is not None and previous_step is not None:
-            earlier = np.empty(current.shape)
-            earlier.fill(np.nan)
+            earlier = np.full(current.shape, np.nan)
             earlier[index] = rates  # each root's rate one step earlier
             bends = (new_rates - earlier) / (0.5 * (theta - before.theta + previous_step))
         rates = new_rates
