@@ -285,21 +285,11 @@ def start_kind(history, jacobian_order) -> int | None:
         tangent; None: none of these (the step's start is made on its own).
     """
     count = len(history)
-    if count == 3:
-        if (jacobian_order == 2 and history[1].tangent is not None
-                and history[2].tangent is not None
-                and len({step.theta for step in history}) == 3):
-            return 3
+    if not 1 <= count <= 3 or (count == 3 and jacobian_order != 2):
         return None
-    if count == 2:
-        if (getattr(history[0], "tangent", None) is not None
-                and getattr(history[1], "tangent", None) is not None
-                and history[0].theta != history[1].theta):
-            return 2
+    if any(getattr(step, "tangent", None) is None for step in history[-2:]):
         return None
-    if count == 1 and getattr(history[0], "tangent", None) is not None:
-        return 1
-    return None
+    return count if len({step.theta for step in history}) == count else None
 
 
 def common_starts(kind, requests) -> tuple:
