@@ -169,3 +169,17 @@ def test_the_library_names_every_option_that_gives_an_entry():
     assert advice("case.kappa") == ("give the same --set kappa (or case file) to resume it,"
                                     " or choose another --out")
     assert advice("band") == "give the same --band to resume it, or choose another --out"
+
+
+def test_a_critical_file_made_with_the_table_and_its_range_names_the_table(tmp_path):
+    """A finished --critical file (no record) of a table whose theta is a search range
+    ("0:0.3", not a θ axis), resumed with another --grid: the table gave the stored grid,
+    so no --grid resumes it (the range did not hide the table's axes)."""
+    case = tmp_path / "c.toml"
+    case.write_text(RIGID + '[sweep]\nlag_frequency = [0.8, 1.2]\ntheta = "0:0.3"\n')
+    command = ["sweep", "--case", str(case), "--critical", "--out", str(tmp_path / "s.nc")]
+    result = runner.invoke(app, command)
+    assert result.exit_code == 0, result.stderr
+    assert resume_refusal(command + ["--grid", "lag_frequency=0.8,1.3"]) == (
+        f"({case} [sweep] there (lag_frequency=0.8,1.2), --grid here (lag_frequency=0.8,1.3));"
+        " to resume it give no --grid, or choose another --out")

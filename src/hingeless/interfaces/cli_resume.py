@@ -74,12 +74,21 @@ def _table_entries(case_file: str) -> dict:
 
     try:
         table = load_case_file(case_file)[1]
-        axes, theta = grid_from_table(table, f"{case_file} [sweep]") if table else ([], None)
     except (HingelessError, OSError):
         return {}
-    found = {"axes": [[axis.name, list(axis.values)] for axis in axes]} if axes else {}
-    if theta is not None:
-        found["theta"] = list(theta)
+    found = {}
+    # Each apart: a critical sweep's theta is its search range ("0:0.5"), not a θ axis,
+    # and does not hide the table's axes.
+    for key, part in (("axes", {k: v for k, v in table.items() if k != "theta"}),
+                      ("theta", {k: v for k, v in table.items() if k == "theta"})):
+        try:
+            axes, theta = grid_from_table(part, f"{case_file} [sweep]") if part else ([], None)
+        except HingelessError:
+            continue
+        if axes:
+            found["axes"] = [[axis.name, list(axis.values)] for axis in axes]
+        if theta is not None:
+            found["theta"] = list(theta)
     return found
 
 
