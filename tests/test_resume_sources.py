@@ -183,3 +183,17 @@ def test_a_critical_file_made_with_the_table_and_its_range_names_the_table(tmp_p
     assert resume_refusal(command + ["--grid", "lag_frequency=0.8,1.3"]) == (
         f"({case} [sweep] there (lag_frequency=0.8,1.2), --grid here (lag_frequency=0.8,1.3));"
         " to resume it give no --grid, or choose another --out")
+
+
+def test_a_critical_store_of_the_default_range_resumed_with_a_table_theta(tmp_path):
+    """Made with --critical and the default search range, resumed once the case file's
+    table has a theta: no --theta is already what is typed; the --theta of the default
+    (which wins over the table) resumes it, and each range is named where it came from."""
+    case, command = interrupted_sweep(tmp_path, RIGID + TABLE, ["--critical"])
+    case.write_text(RIGID + TABLE + 'theta = "0:0.5"\n')
+    assert resume_refusal(command + ["--critical"]) == (
+        f"(the default 0.0:0.6 there, {case} [sweep] theta 0.0:0.5 here); to resume it give "
+        "--theta 0.0:0.6, or choose another --out")
+    result = runner.invoke(app, command + ["--critical", "--theta", "0.0:0.6", "--resume"])
+    assert result.exit_code == 0, result.stderr
+    assert "3 of 24 grid points are done and reused" in result.stderr

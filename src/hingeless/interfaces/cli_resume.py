@@ -165,11 +165,18 @@ def _difference(key, stored, current, given: Given, made_with=None, other_case=F
         return _source_difference(key, stored, current,
                                   made_with.get("grid" if key == "axes" else "theta"), given,
                                   other_case)
-    if key == "theta_range":
+    if key == "theta_range":  # the search range: --theta, the table's theta or the default
         there, here = _pair(stored, current, lambda v: ":".join(_value(x) for x in v))
-        remedy = (f"no {option}" if made_with.get("theta") == "default"
+        there_from, here_from = made_with.get("theta"), given.theta
+        # "no --theta" resumes the default only where --theta gave this one (not a table's)
+        remedy = (f"no {option}" if there_from == "default" and here_from == option
                   else f"{option} {there}")
-        return f"{option} {there} there, {here} here", remedy
+        if there_from is None or there_from == here_from == option:
+            return f"{option} {there} there, {here} here", remedy
+        table = ("the case file's [sweep]" if other_case
+                 else f"{case_file or 'the case file'} [sweep]")
+        place = {option: option, "[sweep]": f"{table} theta", "default": "the default"}
+        return f"{place[there_from]} {there} there, {place[here_from]} {here} here", remedy
     if key in ("chunk_points", "band", "min_growth", "scan_stride"):
         show = (lambda v: ":".join(_value(x) for x in v)) if key == "band" else _value
         there, here = _pair(stored, current, show)
