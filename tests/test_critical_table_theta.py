@@ -59,3 +59,21 @@ def test_table_theta_reversed_range_is_refused_as_a_search_range(tmp_path):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "[sweep] theta for sweep --critical is the search range" \
         in lines[0] and "'0.3:0.1'" in lines[0]
+
+
+def test_the_theta_help_names_the_table_as_the_critical_default():
+    """--theta's help says a --critical sweep's default range is the table's theta first
+    (it said 0:0.6 alone once the table's theta was read as the range)."""
+    from typing import get_args
+
+    from hingeless.interfaces.cli_sweep import ThetaSweepOption
+
+    help_text = get_args(ThetaSweepOption)[1].help
+    critical = help_text.split("With --critical:", 1)[1]
+    assert "[sweep] table's theta, else 0:0.6" in critical
+    from pathlib import Path
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    row = next(line for line in readme.splitlines()
+               if line.startswith("| `--theta") and "with `--critical`" in line)
+    assert "the `[sweep]` table's `theta`, else `0:0.6`" in row

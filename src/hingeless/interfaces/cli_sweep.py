@@ -114,7 +114,7 @@ ThetaSweepOption = Annotated[str | None, typer.Option(
     "--theta", metavar="VALUE|START:STOP:COUNT",
     help="Collective pitch axis [rad], solved by continuation from 0 (default 0, or the "
          "[sweep] table's theta). With --critical: the search range START:STOP "
-         "(default 0:0.6).")]
+         "(default the [sweep] table's theta, else 0:0.6).")]
 GridOption = Annotated[list[str] | None, typer.Option(
     "--grid", metavar="NAME=START:STOP:COUNT|NAME=V1,V2,...",
     help="A grid axis over any parameter or option, e.g. lambda_lag=0.02:0.2:10 or "
